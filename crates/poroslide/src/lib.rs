@@ -1,0 +1,44 @@
+//! # poroslide
+//!
+//! Transient friction of a rigid sphere sliding on a thin poroelastic hydrogel film,
+//! after Ciapa et al., "Transient sliding of thin hydrogel films: the role of
+//! poroelasticity". The physics is specified in `MODEL.md`; each module below
+//! implements one of its sections:
+//!
+//! | module | MODEL.md |
+//! |---|---|
+//! | [`parameters`](Film) — film, probe, load, scales | §1, §2, §9 |
+//! | [`circular`](indentation_radius) — indentation law P29/P30, friction P36 | §5 |
+//! | [`model`](ContactModel) — the model interface; circular and approximate (P34) models | §5, §6 |
+//! | [`transient`](evolve) — integration of `dā/dt̄` | §7 (transient) |
+//! | [`protocol`](Protocol) — holds, slides, load changes | §8 |
+//! | [`units`](parse_quantity) — quantities with units | — |
+//!
+//! The library prints nothing; the `poroslide` binary is a thin layer over it.
+
+mod circular;
+mod model;
+mod parameters;
+mod protocol;
+mod transient;
+mod units;
+
+pub use circular::{
+    circle_admissible, circular_friction_ratio, indentation_potential, indentation_radius,
+    indentation_radius_from, indentation_rate, indentation_time, indentation_time_between,
+    CircularError,
+};
+pub use model::{
+    ApproximateModel, CircularModel, ContactModel, ContactRate, ModelError, SteadySource,
+    SteadyTarget,
+};
+pub use parameters::{
+    hydraulic_mobility, oedometric_modulus, ContactSetup, Film, ParameterError, Scales,
+    CAVITATION_PECLET, FILM_PRESETS, PAPER_LOAD_N, PAPER_PROBE_RADIUS_M, PDMA_A0_AT_200MN_M,
+    PDMA_TAU_AT_200MN_S, PDMA_THICKNESS_M, THIN_FILM_LIMIT,
+};
+pub use protocol::{
+    Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, Transient, TransientKind,
+};
+pub use transient::{evolve, IntegrationStats, IntegratorConfig};
+pub use units::{parse_quantity, QuantityKind, UnitError};

@@ -1,0 +1,284 @@
+//! What a contact model is, for the protocol simulation: given the reduced state
+//! `(ā, Pe0)` it returns `dā/dt̄` and the friction (MODEL.md sections 5–7). The
+//! protocol code (`protocol.rs`) drives any model through this trait and never
+//! asks which one it is.
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use serde::Serialize;
+use thiserror::Error;
+
+use crate::circular::{
+    circular_friction_ratio, indentation_radius_from, indentation_rate, CircularError,
+};
+
+/// A model could not produce the state of the contact.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ModelError {
+    /// Closed-form evaluation failed.
+    #[error(transparent)]
+    Circular(#[from] CircularError),
+    /// The numerical model failed (no admissible shape, root not converged, …).
+    #[error("numerical contact model failed: {0}")]
+    Numerical(String),
+    /// The state handed to the model is not physical.
+    #[error("invalid contact state: abar = {abar}, pe0 = {pe0}")]
+    InvalidState { abar: f64, pe0: f64 },
+    /// The ODE integration of `dā/dt̄` failed.
+    #[error(
+        "integration of the contact radius failed at Pe0 = {pe0} from abar = {abar}: {reason}"
+    )]
+    Integration { pe0: f64, abar: f64, reason: String },
+    /// The approximate model has no steady radius for this Péclet number.
+    #[error("the approximate model needs the steady sliding radius at Pe0 = {pe0}")]
+    MissingSteadyRadius { pe0: f64 },
+}
+
+/// The instantaneous state of the contact returned by a model, all reduced
+/// (MODEL.md section 7, "Derived quantities": forces normalized by `2F/π`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ContactRate {
+    /// `dā/dt̄`.
+    pub abar_dot: f64,
+    /// `Ft/F`.
+    pub friction_ratio: f64,
+    /// Rear semi-axis ratio of the contact line (1 for a circle).
+    pub zeta: f64,
+    /// Lift force `F̄_lift` (normalized by `2F/π`).
+    pub lift: f64,
+    /// Elastic load `F̄_el = ā⁴ ∬(1 − r̄²) r̄ dr̄ dθ` (normalized by `2F/π`).
+    pub elastic_load: f64,
+}
+
+/// A contact model: the law `dā/dt̄ = f(ā; Pe0)` plus the friction it predicts.
+///
+/// Implementations must be thread-safe (sweeps and fits run them in parallel).
+pub trait ContactModel: Send + Sync {
+    /// Short name (`circular`, `approx`, `numerical`).
+    fn name(&self) -> &'static str;
+
+    /// The state of the contact at reduced radius `abar > 0` and Péclet number
+    /// `pe0 ≥ 0` (on the current load's `a0` and `τ`).
+    fn rate(&self, abar: f64, pe0: f64) -> Result<ContactRate, ModelError>;
+
+    /// Closed-form propagation: the reduced radius after reduced time `dt_bar ≥ 0`
+    /// at constant `pe0`, starting from `abar ≥ 0`. `None` when the model has no
+    /// closed form (the protocol then integrates [`ContactModel::rate`]).
+    fn propagate(&self, abar: f64, pe0: f64, dt_bar: f64) -> Option<Result<f64, ModelError>> {
+        let _ = (abar, pe0, dt_bar);
+        None
+    }
+
+    /// Radius below which the model *is* the circular indentation law (P29) at this
+    /// Péclet number; used to start from first contact, where `dā/dt̄` is singular.
+    fn circular_below(&self, pe0: f64) -> f64;
+
+    /// The reduced steady sliding radius `ā_s(Pe0)`.
+    fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError>;
+
+    /// A warning when `pe0` is outside the model's assumptions.
+    fn validity_warning(&self, pe0: f64) -> Option<String> {
+        let _ = pe0;
+        None
+    }
+}
+
+/// The circular model (MODEL.md section 5): `ā` follows the indentation law P29
+/// whatever the sliding, friction from P36. Valid for `Pe0 ≤ 1`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CircularModel;
+
+impl ContactModel for CircularModel {
+    fn name(&self) -> &'static str {
+        "circular"
+    }
+
+    fn rate(&self, abar: f64, pe0: f64) -> Result<ContactRate, ModelError> {
+        check_state(abar, pe0)?;
+        Ok(ContactRate {
+            abar_dot: indentation_rate(abar),
+            friction_ratio: circular_friction_ratio(abar, pe0),
+            zeta: 1.0,
+            lift: 0.0,
+            elastic_load: PI / 2.0 * abar.powi(4),
+        })
+    }
+
+    fn propagate(&self, abar: f64, _pe0: f64, dt_bar: f64) -> Option<Result<f64, ModelError>> {
+        Some(indentation_radius_from(abar, dt_bar).map_err(ModelError::from))
+    }
+
+    fn circular_below(&self, _pe0: f64) -> f64 {
+        f64::INFINITY
+    }
+
+    fn steady_abar(&self, _pe0: f64) -> Result<f64, ModelError> {
+        Ok(1.0)
+    }
+
+    fn validity_warning(&self, pe0: f64) -> Option<String> {
+        (pe0 > 1.0).then(|| {
+            format!(
+                "the circular model assumes Pe0 <= 1, but Pe0 = {pe0:.3}: the real contact lifts \
+                 and shrinks; use --model approx or numerical"
+            )
+        })
+    }
+}
+
+fn check_state(abar: f64, pe0: f64) -> Result<(), ModelError> {
+    if abar.is_finite() && abar >= 0.0 && pe0.is_finite() && pe0 >= 0.0 {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidState { abar, pe0 })
+    }
+}
+
+/// The steady sliding state an approximate model relaxes to.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SteadyTarget {
+    /// `ā_s = a_s/a0`.
+    pub abar: f64,
+    /// Steady `Ft/F`.
+    pub friction_ratio: f64,
+}
+
+type SteadyFunction = dyn Fn(f64) -> Result<SteadyTarget, ModelError> + Send + Sync;
+
+/// Where the approximate model gets its steady radius from.
+#[derive(Clone)]
+pub enum SteadySource {
+    /// A measured or given reduced steady radius, used for every sliding state
+    /// (`pe0 > 0`); the steady friction is then that of a circle of that radius (P36).
+    Given {
+        /// `ā_s`.
+        abar: f64,
+    },
+    /// A function of `Pe0`, e.g. the numerical model's steady solution.
+    Function(Arc<SteadyFunction>),
+}
+
+impl std::fmt::Debug for SteadySource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SteadySource::Given { abar } => write!(f, "Given {{ abar: {abar} }}"),
+            SteadySource::Function(_) => f.write_str("Function(..)"),
+        }
+    }
+}
+
+/// The approximate high-Pe model (MODEL.md section 6, P31–P34): the lift is lumped
+/// into a constant effective load `F_eq ≈ π E a_s⁴/(4 R e0)` reached as soon as
+/// sliding starts, so `ã = a/a_s` follows the indentation law in `t̃ = t/τ_s`,
+/// `τ_s = τ a_s²/a0²`; friction `Ft = F_s (a/a_s)^{9/2}` (P38–P39).
+#[derive(Debug, Clone)]
+pub struct ApproximateModel {
+    steady: SteadySource,
+}
+
+impl ApproximateModel {
+    /// An approximate model relaxing to the steady states given by `steady`.
+    pub fn new(steady: SteadySource) -> Self {
+        ApproximateModel { steady }
+    }
+
+    /// The steady state it relaxes to at `pe0` (at rest: `ā_s = 1`, no friction).
+    pub fn target(&self, pe0: f64) -> Result<SteadyTarget, ModelError> {
+        if pe0 == 0.0 {
+            return Ok(SteadyTarget {
+                abar: 1.0,
+                friction_ratio: 0.0,
+            });
+        }
+        let target = match &self.steady {
+            SteadySource::Given { abar } => SteadyTarget {
+                abar: *abar,
+                friction_ratio: circular_friction_ratio(*abar, pe0),
+            },
+            SteadySource::Function(f) => f(pe0)?,
+        };
+        if !(target.abar.is_finite() && target.abar > 0.0) {
+            return Err(ModelError::MissingSteadyRadius { pe0 });
+        }
+        Ok(target)
+    }
+}
+
+impl ContactModel for ApproximateModel {
+    fn name(&self) -> &'static str {
+        "approx"
+    }
+
+    fn rate(&self, abar: f64, pe0: f64) -> Result<ContactRate, ModelError> {
+        check_state(abar, pe0)?;
+        let s = self.target(pe0)?;
+        let a_tilde = abar / s.abar;
+        Ok(ContactRate {
+            // dā/dt̄ = ā_s dã/dt̃ · (dt̃/dt̄) with t̃ = t̄/ā_s²
+            abar_dot: indentation_rate(a_tilde) / s.abar,
+            friction_ratio: s.friction_ratio * a_tilde.powf(4.5),
+            zeta: 1.0,
+            lift: PI / 2.0 * (1.0 - s.abar.powi(4)),
+            elastic_load: PI / 2.0 * abar.powi(4),
+        })
+    }
+
+    fn propagate(&self, abar: f64, pe0: f64, dt_bar: f64) -> Option<Result<f64, ModelError>> {
+        Some(self.target(pe0).and_then(|s| {
+            indentation_radius_from(abar / s.abar, dt_bar / (s.abar * s.abar))
+                .map(|a_tilde| a_tilde * s.abar)
+                .map_err(ModelError::from)
+        }))
+    }
+
+    fn circular_below(&self, pe0: f64) -> f64 {
+        if pe0 == 0.0 {
+            f64::INFINITY
+        } else {
+            0.0
+        }
+    }
+
+    fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {
+        Ok(self.target(pe0)?.abar)
+    }
+
+    fn validity_warning(&self, pe0: f64) -> Option<String> {
+        (pe0 > 10.0).then(|| {
+            format!("the approximate model lumps the lift into a constant load; at Pe0 = {pe0:.3} the contact is far from circular")
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn approximate_model_is_the_indentation_law_rescaled() {
+        let m = ApproximateModel::new(SteadySource::Given { abar: 0.9 });
+        // at the steady radius nothing moves
+        let r = m.rate(0.9, 6.0).unwrap();
+        assert!(r.abar_dot.abs() < 1e-15);
+        // P34 in tildes: relaxation time τ_s = τ ā_s²
+        let a = m.propagate(0.5, 6.0, 0.3).unwrap().unwrap();
+        let a_tilde = indentation_radius_from(0.5 / 0.9, 0.3 / 0.81).unwrap();
+        assert_relative_eq!(a, 0.9 * a_tilde, max_relative = 1e-14);
+        // friction relative to steady: (a/a_s)^{9/2}
+        let rs = m.rate(0.9, 6.0).unwrap();
+        let r2 = m.rate(0.99, 6.0).unwrap();
+        assert_relative_eq!(
+            r2.friction_ratio / rs.friction_ratio,
+            1.1f64.powf(4.5),
+            max_relative = 1e-12
+        );
+    }
+
+    #[test]
+    fn circular_model_warns_above_pe_one() {
+        assert!(CircularModel.validity_warning(0.9).is_none());
+        assert!(CircularModel.validity_warning(1.4).is_some());
+    }
+}

@@ -1,0 +1,285 @@
+//! Physical inputs and the scales built from them (MODEL.md sections 1, 2 and 9).
+//!
+//! Everything here is in SI units. Constructors validate their inputs (finite and
+//! strictly positive) so that the rest of the library never sees a NaN or a zero
+//! modulus.
+
+use std::f64::consts::PI;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// A physical parameter was not usable.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ParameterError {
+    /// Non-positive or non-finite value.
+    #[error("{name} must be a finite positive number, got {value:e}")]
+    NotPositive { name: &'static str, value: f64 },
+    /// A drained Poisson ratio outside (-1, 1/2).
+    #[error("poisson ratio must lie in (-1, 0.5) for a drained network, got {value}")]
+    PoissonRatio { value: f64 },
+    /// Unknown built-in film.
+    #[error("unknown film '{name}'; known films: {known}")]
+    UnknownFilm { name: String, known: String },
+}
+
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, ParameterError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ParameterError::NotPositive { name, value })
+    }
+}
+
+/// The paper's PDMA film (MODEL.md section 9): calibrated so that at F = 200 mN on a
+/// R = 25.9 mm sphere, a0 = 138 µm and τ = 19 s (E ≈ 27 MPa, κ ≈ 9.2e-18 m⁴/(N·s)).
+pub const PDMA_THICKNESS_M: f64 = 1.5e-6;
+/// Probe radius of the paper's experiments, metres.
+pub const PAPER_PROBE_RADIUS_M: f64 = 25.9e-3;
+/// Normal load of the paper's reference experiments, newtons.
+pub const PAPER_LOAD_N: f64 = 0.2;
+/// Equilibrium contact radius measured at 200 mN, metres.
+pub const PDMA_A0_AT_200MN_M: f64 = 138e-6;
+/// Poroelastic time measured at 200 mN, seconds.
+pub const PDMA_TAU_AT_200MN_S: f64 = 19.0;
+
+/// A thin poroelastic film bonded to a rigid substrate (MODEL.md section 1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Film {
+    /// Swollen film thickness `e0`, metres.
+    pub thickness_m: f64,
+    /// Drained oedometric modulus `E` (Ẽ in the paper), pascals.
+    pub modulus_pa: f64,
+    /// Hydraulic mobility `κ = Dp/η`, m⁴/(N·s).
+    pub mobility_m4_per_n_s: f64,
+}
+
+impl Film {
+    /// A film from its thickness, oedometric modulus and mobility (all SI, all > 0).
+    pub fn new(
+        thickness_m: f64,
+        modulus_pa: f64,
+        mobility_m4_per_n_s: f64,
+    ) -> Result<Self, ParameterError> {
+        Ok(Film {
+            thickness_m: positive("thickness", thickness_m)?,
+            modulus_pa: positive("modulus", modulus_pa)?,
+            mobility_m4_per_n_s: positive("mobility", mobility_m4_per_n_s)?,
+        })
+    }
+
+    /// The film whose equilibrium radius is `a0_m` and poroelastic time `tau_s` under
+    /// `load_n` on a sphere of radius `radius_m` — the inverse relations of MODEL.md
+    /// section 2: `E = 4 R e0 F / (π a0⁴)`, `κ = a0² / (4 τ E)`.
+    pub fn from_calibration(
+        thickness_m: f64,
+        radius_m: f64,
+        load_n: f64,
+        a0_m: f64,
+        tau_s: f64,
+    ) -> Result<Self, ParameterError> {
+        let e0 = positive("thickness", thickness_m)?;
+        let r = positive("radius", radius_m)?;
+        let f = positive("load", load_n)?;
+        let a0 = positive("a0", a0_m)?;
+        let tau = positive("tau", tau_s)?;
+        let modulus = 4.0 * r * e0 * f / (PI * a0.powi(4));
+        let mobility = a0 * a0 / (4.0 * tau * modulus);
+        Film::new(e0, modulus, mobility)
+    }
+
+    /// The paper's PDMA film (MODEL.md section 9), the built-in default.
+    pub fn pdma() -> Self {
+        Film::from_calibration(
+            PDMA_THICKNESS_M,
+            PAPER_PROBE_RADIUS_M,
+            PAPER_LOAD_N,
+            PDMA_A0_AT_200MN_M,
+            PDMA_TAU_AT_200MN_S,
+        )
+        .expect("built-in PDMA constants are positive")
+    }
+
+    /// A built-in film by name (`pdma`).
+    pub fn preset(name: &str) -> Result<Self, ParameterError> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "pdma" => Ok(Film::pdma()),
+            _ => Err(ParameterError::UnknownFilm {
+                name: name.to_string(),
+                known: FILM_PRESETS.join(", "),
+            }),
+        }
+    }
+}
+
+/// Names accepted by [`Film::preset`].
+pub const FILM_PRESETS: &[&str] = &["pdma"];
+
+/// Oedometric modulus from shear modulus and drained Poisson ratio (P7):
+/// `E = 2G(1−ν)/(1−2ν)`, pascals.
+pub fn oedometric_modulus(
+    shear_modulus_pa: f64,
+    poisson_ratio: f64,
+) -> Result<f64, ParameterError> {
+    let g = positive("shear modulus", shear_modulus_pa)?;
+    if !(poisson_ratio.is_finite() && poisson_ratio > -1.0 && poisson_ratio < 0.5) {
+        return Err(ParameterError::PoissonRatio {
+            value: poisson_ratio,
+        });
+    }
+    Ok(2.0 * g * (1.0 - poisson_ratio) / (1.0 - 2.0 * poisson_ratio))
+}
+
+/// Hydraulic mobility `κ = Dp/η` from permeability (m²) and solvent viscosity (Pa·s).
+pub fn hydraulic_mobility(
+    permeability_m2: f64,
+    viscosity_pa_s: f64,
+) -> Result<f64, ParameterError> {
+    Ok(positive("permeability", permeability_m2)? / positive("viscosity", viscosity_pa_s)?)
+}
+
+/// A film, a rigid spherical probe and a normal load: everything that fixes the
+/// scales of MODEL.md section 2.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactSetup {
+    /// The film.
+    pub film: Film,
+    /// Probe (sphere) radius `R`, metres.
+    pub radius_m: f64,
+    /// Normal load `F`, newtons.
+    pub load_n: f64,
+}
+
+impl ContactSetup {
+    /// Validated setup (radius and load finite and > 0).
+    pub fn new(film: Film, radius_m: f64, load_n: f64) -> Result<Self, ParameterError> {
+        Ok(ContactSetup {
+            film,
+            radius_m: positive("radius", radius_m)?,
+            load_n: positive("load", load_n)?,
+        })
+    }
+
+    /// The paper's reference experiment: PDMA film, R = 25.9 mm, F = 200 mN.
+    pub fn paper_default() -> Self {
+        ContactSetup {
+            film: Film::pdma(),
+            radius_m: PAPER_PROBE_RADIUS_M,
+            load_n: PAPER_LOAD_N,
+        }
+    }
+
+    /// The same film and probe under another load.
+    pub fn with_load(&self, load_n: f64) -> Result<Self, ParameterError> {
+        ContactSetup::new(self.film, self.radius_m, load_n)
+    }
+
+    /// The scales of MODEL.md section 2 at this load.
+    pub fn scales(&self) -> Scales {
+        Scales::of(self)
+    }
+}
+
+/// Scales of MODEL.md section 2 (all SI).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Scales {
+    /// Equilibrium contact radius `a0 = (4 R e0 F / (π E))^(1/4)` (P13), metres.
+    pub a0_m: f64,
+    /// Poroelastic time `τ = a0² / (4 κ E)` (P14), seconds.
+    pub tau_s: f64,
+    /// Pressure scale `P = 2F / (π a0²)`, pascals.
+    pub pressure_scale_pa: f64,
+}
+
+impl Scales {
+    /// Compute the scales of a setup.
+    pub fn of(setup: &ContactSetup) -> Scales {
+        let f = &setup.film;
+        let a0 =
+            (4.0 * setup.radius_m * f.thickness_m * setup.load_n / (PI * f.modulus_pa)).powf(0.25);
+        let tau = a0 * a0 / (4.0 * f.mobility_m4_per_n_s * f.modulus_pa);
+        Scales {
+            a0_m: a0,
+            tau_s: tau,
+            pressure_scale_pa: 2.0 * setup.load_n / (PI * a0 * a0),
+        }
+    }
+
+    /// Péclet number on `a0`: `Pe0 = τ v / a0` (MODEL.md section 2).
+    pub fn peclet(&self, velocity_m_per_s: f64) -> f64 {
+        self.tau_s * velocity_m_per_s / self.a0_m
+    }
+
+    /// Velocity that gives a reduced Péclet number `pe0`, m/s.
+    pub fn velocity_for_peclet(&self, pe0: f64) -> f64 {
+        pe0 * self.a0_m / self.tau_s
+    }
+}
+
+/// The ratio `e0/a0` above which the thin-film approximation is doubtful.
+pub const THIN_FILM_LIMIT: f64 = 0.1;
+/// Péclet number above which the paper observed cavitation.
+pub const CAVITATION_PECLET: f64 = 10.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use proptest::prelude::*;
+
+    #[test]
+    fn pdma_reproduces_the_paper_scales_at_200_mn() {
+        let s = ContactSetup::paper_default().scales();
+        assert_relative_eq!(s.a0_m, 138e-6, max_relative = 1e-12);
+        assert_relative_eq!(s.tau_s, 19.0, max_relative = 1e-12);
+        let film = Film::pdma();
+        // MODEL.md section 9: E ≈ 27 MPa, κ ≈ 9.2e-18 m⁴/(N·s)
+        assert!(
+            (film.modulus_pa / 27.3e6 - 1.0).abs() < 0.01,
+            "{}",
+            film.modulus_pa
+        );
+        assert!((film.mobility_m4_per_n_s / 9.2e-18 - 1.0).abs() < 0.01);
+        // Pe0 at 45 µm/s ≈ 6.2, at 10 µm/s ≈ 1.38
+        assert_relative_eq!(s.peclet(45e-6), 19.0 * 45.0 / 138.0, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn modulus_and_mobility_from_microscopic_parameters() {
+        // ν = 0: E = 2G
+        assert_relative_eq!(oedometric_modulus(1e6, 0.0).unwrap(), 2e6);
+        // ν = 1/3: E = 2G(2/3)/(1/3) = 4G
+        assert_relative_eq!(
+            oedometric_modulus(1e6, 1.0 / 3.0).unwrap(),
+            4e6,
+            max_relative = 1e-12
+        );
+        assert!(oedometric_modulus(1e6, 0.5).is_err());
+        assert_relative_eq!(hydraulic_mobility(1e-20, 1e-3).unwrap(), 1e-17);
+        assert!(hydraulic_mobility(-1.0, 1e-3).is_err());
+    }
+
+    #[test]
+    fn bad_values_are_rejected_with_their_name() {
+        let e = Film::new(0.0, 1.0, 1.0).unwrap_err();
+        assert!(e.to_string().contains("thickness"));
+        assert!(Film::new(1.0, f64::NAN, 1.0).is_err());
+        assert!(ContactSetup::new(Film::pdma(), 1.0, f64::INFINITY).is_err());
+        assert!(Film::preset("agarose")
+            .unwrap_err()
+            .to_string()
+            .contains("pdma"));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(7), ..ProptestConfig::default() })]
+        /// MODEL.md section 2: a0 ∝ F^(1/4), τ ∝ F^(1/2) at fixed material.
+        #[test]
+        fn load_scaling(f in 1e-3f64..10.0, k in 1.1f64..20.0) {
+            let s1 = ContactSetup::paper_default().with_load(f).unwrap().scales();
+            let s2 = ContactSetup::paper_default().with_load(f * k).unwrap().scales();
+            prop_assert!((s2.a0_m / s1.a0_m - k.powf(0.25)).abs() < 1e-12 * k);
+            prop_assert!((s2.tau_s / s1.tau_s - k.sqrt()).abs() < 1e-12 * k);
+        }
+    }
+}

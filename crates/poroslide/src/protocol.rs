@@ -1,0 +1,534 @@
+//! Protocols (MODEL.md section 8): a sequence of holds, slides and load changes
+//! applied to one contact, and the time series of `a(t)` and `Ft(t)` it produces.
+//!
+//! Within a segment the load `F` and velocity `v` are constant, so the reduced law
+//! `dā/dt̄ = f(ā; Pe0)` of the model applies with that load's `a0` and `τ`. The
+//! dimensional radius is continuous across segments; when the load changes, `ā`
+//! jumps because `a0(F)` does (MODEL.md section 8, "general protocols").
+
+use serde::Serialize;
+use thiserror::Error;
+
+use crate::model::{ContactModel, ModelError};
+use crate::parameters::{
+    positive, ContactSetup, ParameterError, Scales, CAVITATION_PECLET, THIN_FILM_LIMIT,
+};
+use crate::transient::{evolve, IntegrationStats, IntegratorConfig};
+
+/// A protocol that cannot be run.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ProtocolError {
+    /// A physical parameter is invalid.
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
+    /// The protocol itself is malformed.
+    #[error("segment {segment}: {message}")]
+    Segment { segment: usize, message: String },
+    /// The protocol has no segment of positive duration.
+    #[error("the protocol has no segment of positive duration")]
+    Empty,
+    /// Sample times outside the protocol or not increasing.
+    #[error("sample times must be finite, increasing and within [0, {total_s}] s")]
+    SampleTimes { total_s: f64 },
+    /// The model failed during a segment.
+    #[error("segment {segment} (from t = {start_s} s, Pe0 = {pe0:.4}): {source}")]
+    Model {
+        segment: usize,
+        start_s: f64,
+        pe0: f64,
+        source: ModelError,
+    },
+}
+
+/// What a segment does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SegmentKind {
+    /// Static contact (`v = 0`).
+    Hold,
+    /// Sliding at constant velocity.
+    Slide,
+    /// An instantaneous change of the normal load.
+    Load,
+}
+
+/// One step of a protocol. `load_n`, when given, is the load from the start of the
+/// segment on; otherwise the previous load is kept.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Segment {
+    /// What it does.
+    pub kind: SegmentKind,
+    /// Duration, seconds (0 for a load step).
+    pub duration_s: f64,
+    /// Sliding velocity, m/s (0 for a hold).
+    pub velocity_m_per_s: f64,
+    /// New normal load, newtons.
+    pub load_n: Option<f64>,
+}
+
+impl Segment {
+    /// Static contact for `duration_s`.
+    pub fn hold(duration_s: f64) -> Self {
+        Segment {
+            kind: SegmentKind::Hold,
+            duration_s,
+            velocity_m_per_s: 0.0,
+            load_n: None,
+        }
+    }
+    /// Sliding at `velocity_m_per_s` for `duration_s`.
+    pub fn slide(duration_s: f64, velocity_m_per_s: f64) -> Self {
+        Segment {
+            kind: SegmentKind::Slide,
+            duration_s,
+            velocity_m_per_s,
+            load_n: None,
+        }
+    }
+    /// Instantaneous change of the load to `load_n`.
+    pub fn load_step(load_n: f64) -> Self {
+        Segment {
+            kind: SegmentKind::Load,
+            duration_s: 0.0,
+            velocity_m_per_s: 0.0,
+            load_n: Some(load_n),
+        }
+    }
+    /// The same segment, starting with load `load_n`.
+    pub fn with_load(mut self, load_n: f64) -> Self {
+        self.load_n = Some(load_n);
+        self
+    }
+}
+
+/// A sequence of segments applied to one contact from a given initial radius.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Protocol {
+    /// Film, probe and initial load.
+    pub setup: ContactSetup,
+    /// Contact radius at `t = 0`, metres (0: first contact).
+    pub initial_radius_m: f64,
+    /// The segments, in order.
+    pub segments: Vec<Segment>,
+}
+
+/// One row of a simulated time series (SI units, reduced quantities named as such).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Sliding time `t_sli = t_tot − t_sta` (negative before sliding starts), s.
+    pub t_sli_s: f64,
+    /// Total contact time `t_tot` since the protocol started, s.
+    pub t_tot_s: f64,
+    /// Contact radius `a`, m.
+    pub a_m: f64,
+    /// `ā = a/a0(F)`.
+    pub abar: f64,
+    /// Friction force `Ft`, N.
+    pub ft_n: f64,
+    /// `Ft/F`.
+    pub ft_over_f: f64,
+    /// Péclet number `Pe0 = τ v/a0` of the current segment.
+    pub pe0: f64,
+    /// Rear semi-axis ratio ζ of the contact (1: circle).
+    pub zeta: f64,
+    /// Lift force normalized by `2F/π`.
+    pub lift: f64,
+    /// Elastic load normalized by `2F/π`.
+    pub elastic_load: f64,
+    /// Index of the segment.
+    pub segment: usize,
+    /// Normal load, N.
+    pub load_n: f64,
+    /// Sliding velocity, m/s.
+    pub velocity_m_per_s: f64,
+}
+
+/// Whether a sliding transient rises or falls to its steady state (MODEL.md §6, §8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TransientKind {
+    /// `a_ini < a_s`: monotonic rise, no friction peak.
+    Undershoot,
+    /// `a_ini > a_s`: a static friction peak.
+    Overshoot,
+    /// `a_ini = a_s` to 1e-9.
+    Steady,
+}
+
+/// Summary of one sliding segment.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Transient {
+    /// Index of the segment.
+    pub segment: usize,
+    /// Péclet number `Pe0`.
+    pub pe0: f64,
+    /// Contact radius when sliding starts, m.
+    pub initial_radius_m: f64,
+    /// Steady sliding radius of the model, m.
+    pub steady_radius_m: f64,
+    /// Undershoot or overshoot.
+    pub kind: TransientKind,
+    /// Steady friction `Ft/F` of the model.
+    pub steady_friction_ratio: f64,
+    /// Friction at the start of sliding over the steady friction (> 1: a peak).
+    pub initial_over_steady_friction: f64,
+    /// Reduced relaxation time `τ_s/τ = ā_s²` of the approximate law P34.
+    pub relaxation_time_s: f64,
+}
+
+/// The result of simulating a protocol.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProtocolReport {
+    /// Model that produced it.
+    pub model: String,
+    /// The time series.
+    pub samples: Vec<Sample>,
+    /// One summary per sliding segment.
+    pub transients: Vec<Transient>,
+    /// Where the inputs leave the model's assumptions.
+    pub warnings: Vec<String>,
+    /// Integration counters.
+    pub stats: IntegrationStats,
+}
+
+impl Protocol {
+    /// The paper's experiment: indentation from first contact for `static_time_s`,
+    /// then sliding at `velocity_m_per_s` for `sliding_duration_s`.
+    pub fn static_then_slide(
+        setup: ContactSetup,
+        static_time_s: f64,
+        velocity_m_per_s: f64,
+        sliding_duration_s: f64,
+    ) -> Self {
+        let mut segments = Vec::new();
+        if static_time_s > 0.0 {
+            segments.push(Segment::hold(static_time_s));
+        }
+        segments.push(Segment::slide(sliding_duration_s, velocity_m_per_s));
+        Protocol {
+            setup,
+            initial_radius_m: 0.0,
+            segments,
+        }
+    }
+
+    /// Total duration, seconds.
+    pub fn total_duration_s(&self) -> f64 {
+        self.segments.iter().map(|s| s.duration_s).sum()
+    }
+
+    /// Start time of the first sliding segment (the static time `t_sta`), seconds.
+    pub fn sliding_start_s(&self) -> Option<f64> {
+        let mut t = 0.0;
+        for s in &self.segments {
+            if s.kind == SegmentKind::Slide && s.velocity_m_per_s > 0.0 {
+                return Some(t);
+            }
+            t += s.duration_s;
+        }
+        None
+    }
+
+    /// Check every segment: durations ≥ 0 (> 0 for holds and slides), velocities
+    /// ≥ 0 (> 0 for slides), loads > 0, all finite.
+    pub fn validate(&self) -> Result<(), ProtocolError> {
+        ContactSetup::new(self.setup.film, self.setup.radius_m, self.setup.load_n)?;
+        if !(self.initial_radius_m.is_finite() && self.initial_radius_m >= 0.0) {
+            return Err(ProtocolError::Segment {
+                segment: 0,
+                message: format!("initial radius must be >= 0, got {}", self.initial_radius_m),
+            });
+        }
+        for (i, s) in self.segments.iter().enumerate() {
+            let bad = |message: String| ProtocolError::Segment {
+                segment: i,
+                message,
+            };
+            match s.kind {
+                SegmentKind::Load => {
+                    if s.load_n.is_none() {
+                        return Err(bad("a load step needs a load".into()));
+                    }
+                }
+                SegmentKind::Hold | SegmentKind::Slide => {
+                    if !(s.duration_s.is_finite() && s.duration_s > 0.0) {
+                        return Err(bad(format!("duration must be > 0 s, got {}", s.duration_s)));
+                    }
+                }
+            }
+            if s.kind == SegmentKind::Slide
+                && !(s.velocity_m_per_s.is_finite() && s.velocity_m_per_s > 0.0)
+            {
+                return Err(bad(format!(
+                    "sliding velocity must be > 0 m/s, got {}",
+                    s.velocity_m_per_s
+                )));
+            }
+            if let Some(load) = s.load_n {
+                positive("load", load).map_err(|e| bad(e.to_string()))?;
+            }
+        }
+        if self.total_duration_s() <= 0.0 {
+            return Err(ProtocolError::Empty);
+        }
+        Ok(())
+    }
+
+    /// `points ≥ 2` times spread uniformly over `[start_s, end_s]`, both ends included.
+    pub fn uniform_times(start_s: f64, end_s: f64, points: usize) -> Vec<f64> {
+        let n = points.max(2);
+        (0..n)
+            .map(|i| {
+                if i == n - 1 {
+                    end_s
+                } else {
+                    start_s + (end_s - start_s) * i as f64 / (n - 1) as f64
+                }
+            })
+            .collect()
+    }
+
+    /// Simulate the protocol with `model`, sampling at `times_s` (increasing, within
+    /// `[0, total duration]`, measured from the start of the protocol).
+    pub fn simulate(
+        &self,
+        model: &dyn ContactModel,
+        times_s: &[f64],
+        config: &IntegratorConfig,
+    ) -> Result<ProtocolReport, ProtocolError> {
+        self.validate()?;
+        let total = self.total_duration_s();
+        let increasing = times_s.windows(2).all(|w| w[1] >= w[0]);
+        let in_range = times_s
+            .iter()
+            .all(|t| t.is_finite() && *t >= 0.0 && *t <= total * (1.0 + 1e-12));
+        if !(increasing && in_range) {
+            return Err(ProtocolError::SampleTimes { total_s: total });
+        }
+        let sliding_start = self.sliding_start_s().unwrap_or(0.0);
+        let mut report = ProtocolReport {
+            model: model.name().to_string(),
+            samples: Vec::with_capacity(times_s.len()),
+            transients: Vec::new(),
+            warnings: Vec::new(),
+            stats: IntegrationStats::default(),
+        };
+        let warn = |w: String, warnings: &mut Vec<String>| {
+            if !warnings.contains(&w) {
+                warnings.push(w);
+            }
+        };
+        let mut setup = self.setup;
+        let mut radius = self.initial_radius_m;
+        let mut start = 0.0;
+        let mut next_sample = 0;
+        let last_timed = self
+            .segments
+            .iter()
+            .rposition(|s| s.duration_s > 0.0)
+            .expect("validated: one segment has a duration");
+        for (index, segment) in self.segments.iter().enumerate() {
+            if let Some(load) = segment.load_n {
+                setup = setup.with_load(load)?;
+            }
+            let scales: Scales = setup.scales();
+            let pe0 = scales.peclet(segment.velocity_m_per_s);
+            let thinness = setup.film.thickness_m / scales.a0_m;
+            if thinness > THIN_FILM_LIMIT {
+                warn(
+                    format!(
+                        "the film is not thin compared to the contact: e0/a0 = {thinness:.3} > {THIN_FILM_LIMIT} at F = {} N",
+                        setup.load_n
+                    ),
+                    &mut report.warnings,
+                );
+            }
+            if pe0 > CAVITATION_PECLET {
+                warn(
+                    format!("Pe0 = {pe0:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"),
+                    &mut report.warnings,
+                );
+            }
+            if let Some(w) = model.validity_warning(pe0) {
+                warn(w, &mut report.warnings);
+            }
+            let model_error = |source: ModelError| ProtocolError::Model {
+                segment: index,
+                start_s: start,
+                pe0,
+                source,
+            };
+            if segment.duration_s <= 0.0 {
+                continue;
+            }
+            let end = start + segment.duration_s;
+            let abar_start = radius / scales.a0_m;
+            // samples in [start, end), and the final end in the last timed segment
+            let mut offsets = Vec::new();
+            let first_sample = next_sample;
+            while next_sample < times_s.len() {
+                let t = times_s[next_sample];
+                let inside = t < end || (index == last_timed);
+                if !inside {
+                    break;
+                }
+                offsets.push(((t - start) / scales.tau_s).max(0.0));
+                next_sample += 1;
+            }
+            offsets.push(segment.duration_s / scales.tau_s);
+            let (abars, stats) =
+                evolve(model, abar_start, pe0, &offsets, config).map_err(model_error)?;
+            report.stats += stats;
+            for (k, &abar) in abars[..abars.len() - 1].iter().enumerate() {
+                let t = times_s[first_sample + k];
+                let state = if abar > 0.0 {
+                    Some(model.rate(abar, pe0).map_err(model_error)?)
+                } else {
+                    None
+                };
+                let ft_over_f = state.map_or(0.0, |s| s.friction_ratio);
+                report.samples.push(Sample {
+                    t_sli_s: t - sliding_start,
+                    t_tot_s: t,
+                    a_m: abar * scales.a0_m,
+                    abar,
+                    ft_n: ft_over_f * setup.load_n,
+                    ft_over_f,
+                    pe0,
+                    zeta: state.map_or(1.0, |s| s.zeta),
+                    lift: state.map_or(0.0, |s| s.lift),
+                    elastic_load: state.map_or(0.0, |s| s.elastic_load),
+                    segment: index,
+                    load_n: setup.load_n,
+                    velocity_m_per_s: segment.velocity_m_per_s,
+                });
+            }
+            if segment.kind == SegmentKind::Slide {
+                let steady = model.steady_abar(pe0).map_err(model_error)?;
+                let steady_state = model.rate(steady, pe0).map_err(model_error)?;
+                let initial_friction = if abar_start > 0.0 {
+                    model
+                        .rate(abar_start, pe0)
+                        .map_err(model_error)?
+                        .friction_ratio
+                } else {
+                    0.0
+                };
+                let ratio = abar_start / steady;
+                report.transients.push(Transient {
+                    segment: index,
+                    pe0,
+                    initial_radius_m: radius,
+                    steady_radius_m: steady * scales.a0_m,
+                    kind: if (ratio - 1.0).abs() <= 1e-9 {
+                        TransientKind::Steady
+                    } else if ratio > 1.0 {
+                        TransientKind::Overshoot
+                    } else {
+                        TransientKind::Undershoot
+                    },
+                    steady_friction_ratio: steady_state.friction_ratio,
+                    initial_over_steady_friction: initial_friction / steady_state.friction_ratio,
+                    relaxation_time_s: scales.tau_s * steady * steady,
+                });
+            }
+            radius = abars[abars.len() - 1] * scales.a0_m;
+            start = end;
+        }
+        Ok(report)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::circular::indentation_radius;
+    use crate::model::{ApproximateModel, CircularModel, SteadySource};
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn low_pe_master_curve_in_total_contact_time() {
+        // MODEL.md §8 / paper Fig. 3: with the circular model a(t_tot) is the static
+        // indentation curve whatever the static time.
+        let setup = ContactSetup::paper_default();
+        let tau = setup.scales().tau_s;
+        for &t_sta in &[1.4, 19.1, 58.5] {
+            let p = Protocol::static_then_slide(setup, t_sta, 10e-6, 60.0);
+            let times = Protocol::uniform_times(t_sta, t_sta + 60.0, 31);
+            let r = p
+                .simulate(&CircularModel, &times, &IntegratorConfig::default())
+                .unwrap();
+            assert_eq!(r.samples.len(), 31);
+            assert_eq!(r.samples[0].t_sli_s, 0.0);
+            for s in &r.samples {
+                let a = indentation_radius(s.t_tot_s / tau).unwrap();
+                assert_relative_eq!(s.abar, a, max_relative = 1e-12);
+                assert!(s.ft_n > 0.0);
+            }
+            assert_eq!(r.transients[0].kind, TransientKind::Undershoot);
+            assert!(
+                !r.warnings.is_empty(),
+                "Pe0 = 1.38 > 1 must warn for circular"
+            );
+        }
+    }
+
+    #[test]
+    fn approximate_model_overshoots_after_long_hold() {
+        let setup = ContactSetup::paper_default();
+        let a0 = setup.scales().a0_m;
+        let model = ApproximateModel::new(SteadySource::Given { abar: 128e-6 / a0 });
+        let p = Protocol::static_then_slide(setup, 51.9, 45e-6, 200.0);
+        let times = Protocol::uniform_times(51.9, 251.9, 61);
+        let r = p
+            .simulate(&model, &times, &IntegratorConfig::default())
+            .unwrap();
+        let t = r.transients[0];
+        assert_eq!(t.kind, TransientKind::Overshoot);
+        assert!(t.initial_over_steady_friction > 1.0);
+        // friction decreases monotonically towards steady
+        for w in r.samples.windows(2) {
+            assert!(w[1].ft_n <= w[0].ft_n);
+        }
+        assert_relative_eq!(r.samples.last().unwrap().a_m, 128e-6, max_relative = 1e-3);
+    }
+
+    #[test]
+    fn load_change_keeps_the_radius_continuous() {
+        let setup = ContactSetup::paper_default();
+        let p = Protocol {
+            setup,
+            initial_radius_m: 0.0,
+            segments: vec![
+                Segment::hold(30.0),
+                Segment::load_step(0.4),
+                Segment::hold(30.0),
+            ],
+        };
+        let times = Protocol::uniform_times(0.0, 60.0, 61);
+        let r = p
+            .simulate(&CircularModel, &times, &IntegratorConfig::default())
+            .unwrap();
+        let at30 = &r.samples[30];
+        let before = &r.samples[29];
+        assert_eq!(at30.load_n, 0.4);
+        assert!((at30.a_m - before.a_m).abs() < 0.02 * before.a_m);
+        // final radius approaches a0(400 mN) = a0(200 mN)·2^(1/4)
+        let a0_400 = setup.with_load(0.4).unwrap().scales().a0_m;
+        assert!(r.samples[60].a_m < a0_400 && r.samples[60].a_m > 0.9 * a0_400);
+    }
+
+    #[test]
+    fn invalid_protocols_are_rejected() {
+        let setup = ContactSetup::paper_default();
+        let p = Protocol::static_then_slide(setup, 10.0, -1.0, 10.0);
+        assert!(p.validate().is_err());
+        let p = Protocol::static_then_slide(setup, 10.0, 1e-6, 0.0);
+        assert!(p.validate().is_err());
+        let p = Protocol::static_then_slide(setup, 10.0, 1e-6, 10.0);
+        assert!(matches!(
+            p.simulate(&CircularModel, &[30.0], &IntegratorConfig::default()),
+            Err(ProtocolError::SampleTimes { .. })
+        ));
+    }
+}

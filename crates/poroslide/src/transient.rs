@@ -1,0 +1,258 @@
+//! Transient evolution of the reduced contact radius at constant load and velocity:
+//! `dā/dt̄ = ā̇(ā; Pe0)` (MODEL.md section 7, "Transient sliding").
+//!
+//! Models with a closed form (circular, approximate) are propagated exactly; the
+//! others are integrated with diffsol's adaptive Tsitouras 5(4) Runge–Kutta method
+//! and its dense output. From first contact (`ā = 0`, where the rate is singular) the
+//! circular indentation law is used up to the radius where the model stops being
+//! circular ([`ContactModel::circular_below`]).
+
+use std::cell::{Cell, RefCell};
+
+use diffsol::{NalgebraMat, OdeBuilder, OdeSolverMethod};
+use serde::{Deserialize, Serialize};
+
+use crate::circular::{indentation_radius_from, indentation_time_between};
+use crate::model::{ContactModel, ModelError};
+
+/// Solver knobs of the transient integration.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct IntegratorConfig {
+    /// Relative tolerance of the adaptive step control (default 1e-10).
+    pub relative_tolerance: f64,
+    /// Absolute tolerance on `ā` (default 1e-12).
+    pub absolute_tolerance: f64,
+    /// Use a model's closed form when it has one (default true). Off, every model is
+    /// integrated numerically — the way to check closed forms against the ODE.
+    pub use_closed_forms: bool,
+}
+
+impl Default for IntegratorConfig {
+    fn default() -> Self {
+        IntegratorConfig {
+            relative_tolerance: 1e-10,
+            absolute_tolerance: 1e-12,
+            use_closed_forms: true,
+        }
+    }
+}
+
+/// Counters of one evolution.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct IntegrationStats {
+    /// Right-hand-side evaluations of the ODE (0 for closed forms).
+    pub rhs_evaluations: usize,
+    /// Samples given by a closed form.
+    pub closed_form_samples: usize,
+    /// Samples given by the ODE integrator.
+    pub integrated_samples: usize,
+}
+
+impl std::ops::AddAssign for IntegrationStats {
+    fn add_assign(&mut self, o: Self) {
+        self.rhs_evaluations += o.rhs_evaluations;
+        self.closed_form_samples += o.closed_form_samples;
+        self.integrated_samples += o.integrated_samples;
+    }
+}
+
+/// Reduced radius at each of the reduced times `t_bar` (offsets from the start,
+/// non-decreasing, ≥ 0), starting from `abar_start ≥ 0` at constant `pe0`.
+pub fn evolve(
+    model: &dyn ContactModel,
+    abar_start: f64,
+    pe0: f64,
+    t_bar: &[f64],
+    config: &IntegratorConfig,
+) -> Result<(Vec<f64>, IntegrationStats), ModelError> {
+    let mut stats = IntegrationStats::default();
+    if t_bar.is_empty() {
+        return Ok((Vec::new(), stats));
+    }
+    if config.use_closed_forms {
+        if let Some(first) = model.propagate(abar_start, pe0, t_bar[0]) {
+            let mut out = Vec::with_capacity(t_bar.len());
+            out.push(first?);
+            for &t in &t_bar[1..] {
+                out.push(model.propagate(abar_start, pe0, t).expect("same model")?);
+            }
+            stats.closed_form_samples = t_bar.len();
+            return Ok((out, stats));
+        }
+    }
+    // Phase 1: exactly circular below `circular_below` (needed to leave ā = 0).
+    let limit = model.circular_below(pe0);
+    let mut out = vec![f64::NAN; t_bar.len()];
+    let mut ode_start_abar = abar_start;
+    let mut ode_start_time = 0.0;
+    let starts_singular = abar_start < 1e-3;
+    if (config.use_closed_forms || starts_singular) && abar_start < limit.min(1.0) {
+        let switch = if limit >= 1.0 { f64::INFINITY } else { limit };
+        let time_to_switch = if switch.is_finite() {
+            indentation_time_between(abar_start, switch).unwrap_or(f64::INFINITY)
+        } else {
+            f64::INFINITY
+        };
+        for (o, &t) in out.iter_mut().zip(t_bar) {
+            if t <= time_to_switch {
+                *o = indentation_radius_from(abar_start, t)?;
+                stats.closed_form_samples += 1;
+            }
+        }
+        if time_to_switch.is_infinite() {
+            return Ok((out, stats));
+        }
+        ode_start_abar = switch;
+        ode_start_time = time_to_switch;
+    } else if starts_singular {
+        return Err(ModelError::InvalidState {
+            abar: abar_start,
+            pe0,
+        });
+    }
+    // Phase 2: adaptive ODE integration of the model's rate.
+    let pending: Vec<(usize, f64)> = t_bar
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| out[*i].is_nan())
+        .map(|(i, &t)| (i, t - ode_start_time))
+        .collect();
+    if pending.is_empty() {
+        return Ok((out, stats));
+    }
+    let mut eval_times: Vec<f64> = Vec::with_capacity(pending.len());
+    let mut at_start = Vec::new();
+    for &(i, dt) in &pending {
+        if dt <= 0.0 {
+            at_start.push(i);
+        } else {
+            eval_times.push(dt);
+        }
+    }
+    for i in at_start {
+        out[i] = ode_start_abar;
+        stats.integrated_samples += 1;
+    }
+    if eval_times.is_empty() {
+        return Ok((out, stats));
+    }
+    let (values, rhs_evaluations) =
+        integrate_rate(model, ode_start_abar, pe0, &eval_times, config)?;
+    stats.rhs_evaluations += rhs_evaluations;
+    let mut k = 0;
+    for &(i, dt) in &pending {
+        if dt > 0.0 {
+            out[i] = values[k];
+            k += 1;
+            stats.integrated_samples += 1;
+        }
+    }
+    Ok((out, stats))
+}
+
+/// Integrate `dā/dt̄ = model.rate(ā, pe0).abar_dot` from `abar0` at `t̄ = 0` and
+/// return `ā` at the strictly positive, increasing `times`.
+fn integrate_rate(
+    model: &dyn ContactModel,
+    abar0: f64,
+    pe0: f64,
+    times: &[f64],
+    config: &IntegratorConfig,
+) -> Result<(Vec<f64>, usize), ModelError> {
+    let failure: RefCell<Option<ModelError>> = RefCell::new(None);
+    let evaluations = Cell::new(0usize);
+    let integration_error = |reason: String| ModelError::Integration {
+        pe0,
+        abar: abar0,
+        reason,
+    };
+    let rhs = |x: &diffsol::NalgebraVec<f64>,
+               _p: &diffsol::NalgebraVec<f64>,
+               _t: f64,
+               y: &mut diffsol::NalgebraVec<f64>| {
+        evaluations.set(evaluations.get() + 1);
+        let abar = x[0];
+        let value = if abar > 0.0 {
+            model.rate(abar, pe0).map(|r| r.abar_dot)
+        } else {
+            Err(ModelError::InvalidState { abar, pe0 })
+        };
+        y[0] = match value {
+            Ok(v) if v.is_finite() => v,
+            Ok(v) => {
+                failure
+                    .borrow_mut()
+                    .get_or_insert(ModelError::InvalidState { abar: v, pe0 });
+                0.0
+            }
+            Err(e) => {
+                failure.borrow_mut().get_or_insert(e);
+                0.0
+            }
+        };
+    };
+    let problem = OdeBuilder::<NalgebraMat<f64>>::new()
+        .t0(0.0)
+        .rtol(config.relative_tolerance)
+        .atol([config.absolute_tolerance])
+        .rhs(rhs)
+        .init(move |_p, _t, y| y[0] = abar0, 1)
+        .build()
+        .map_err(|e| integration_error(e.to_string()))?;
+    let mut solver = problem
+        .tsit45()
+        .map_err(|e| integration_error(e.to_string()))?;
+    let result = solver.solve_dense(times);
+    drop(solver);
+    if let Some(e) = failure.borrow_mut().take() {
+        return Err(e);
+    }
+    let (solution, _) = result.map_err(|e| integration_error(e.to_string()))?;
+    let values: Vec<f64> = (0..times.len()).map(|j| solution[(0, j)]).collect();
+    if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
+        return Err(integration_error(format!("non-finite radius {bad}")));
+    }
+    Ok((values, evaluations.get()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::circular::indentation_radius;
+    use crate::model::CircularModel;
+
+    /// The closed form of P29/P30 against an independent adaptive ODE integration of
+    /// the indentation law itself (MODEL.md section 5).
+    #[test]
+    fn closed_form_agrees_with_ode_integration_of_p29() {
+        let config = IntegratorConfig {
+            use_closed_forms: false,
+            ..IntegratorConfig::default()
+        };
+        let times: Vec<f64> = (0..=60).map(|i| 0.05 * i as f64).collect();
+        for &a0 in &[0.05, 0.4, 0.95, 1.05, 1.6] {
+            let (ode, stats) = evolve(&CircularModel, a0, 0.0, &times, &config).unwrap();
+            assert!(stats.rhs_evaluations > 10);
+            for (t, a) in times.iter().zip(&ode) {
+                let exact = indentation_radius_from(a0, *t).unwrap();
+                assert!(
+                    (a - exact).abs() <= 1e-8 * exact + 1e-10,
+                    "a0={a0} t={t}: ode {a} vs closed form {exact}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn first_contact_uses_the_circular_law() {
+        let times = [0.0, 1e-6, 0.1, 1.0, 10.0];
+        let config = IntegratorConfig {
+            use_closed_forms: false,
+            ..IntegratorConfig::default()
+        };
+        let (a, _) = evolve(&CircularModel, 0.0, 0.5, &times, &config).unwrap();
+        for (t, v) in times.iter().zip(&a) {
+            assert!((v - indentation_radius(*t).unwrap()).abs() < 1e-12);
+        }
+    }
+}
