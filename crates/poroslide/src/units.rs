@@ -273,7 +273,15 @@ pub fn parse_quantity(input: &str, expected: QuantityKind) -> Result<f64, UnitEr
         return Ok(raw);
     }
     let unit_norm = normalise_unit(unit);
-    if let Some(v) = try_kind(number, &unit_norm, expected) {
+    if let Some(factor) = try_kind("1", &unit_norm, expected) {
+        // Divide by an exact power of ten where the unit is a sub-multiple, so that
+        // `45um/s` is 4.5e-5 and not 4.4999999999999996e-5.
+        let inverse = 1.0 / factor;
+        let v = if factor < 1.0 && (inverse - inverse.round()).abs() < 1e-9 * inverse {
+            raw / inverse.round()
+        } else {
+            raw * factor
+        };
         if !v.is_finite() {
             return Err(UnitError::NotFinite {
                 input: input.to_string(),
@@ -331,6 +339,9 @@ mod tests {
         assert_relative_eq!(q("0.01nm^2", Permeability), 1e-20, max_relative = 1e-12);
         assert_relative_eq!(q("2e3", Force), 2e3, max_relative = 1e-14);
         assert_relative_eq!(q("-1mN", Force), -1e-3, max_relative = 1e-14);
+        // sub-multiples are exact divisions: no 4.4999999999999996e-5
+        assert_eq!(q("45um/s", Velocity), 4.5e-5);
+        assert_eq!(q("138um", Length), 138e-6);
     }
 
     #[test]

@@ -1,0 +1,428 @@
+//! Experiment files for `poroslide run`: film, probe, load, model and one or more
+//! protocols (sequences of holds, slides and load changes) in TOML.
+//!
+//! ```toml
+//! model = "circular"          # circular | approx
+//! points = 301                # samples per run, both ends included
+//!
+//! [film]                      # all optional: start from `preset`, override the rest
+//! preset = "pdma"
+//! thickness = "1.5um"
+//! modulus = "27MPa"           # or shear_modulus + poisson_ratio
+//! mobility = "9.2e-18"        # m^4/(N s); or permeability + viscosity
+//!
+//! [probe]
+//! radius = "25.9mm"
+//! load = "200mN"              # initial load
+//!
+//! [[segment]]                 # a single protocol ...
+//! kind = "hold"
+//! duration = "20s"
+//!
+//! [[segment]]
+//! kind = "slide"
+//! duration = "60s"
+//! velocity = "10um/s"
+//! load = "300mN"              # optional: load from this segment on
+//! ```
+//!
+//! or several named protocols sharing film and model, as `[[run]]` tables each
+//! with `name`, optional `initial_radius` and their own `[[run.segment]]` list.
+
+use std::path::Path;
+
+use anyhow::{anyhow, bail, Context};
+use poroslide::{
+    hydraulic_mobility, oedometric_modulus, parse_quantity, ContactSetup, Film, Protocol,
+    QuantityKind, Segment, PAPER_LOAD_N, PAPER_PROBE_RADIUS_M,
+};
+use serde::Deserialize;
+use toml::Spanned;
+
+/// A quantity in the file: a string with a unit, or a bare number (SI).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum QuantityText {
+    Text(String),
+    Number(f64),
+}
+
+type Q = Spanned<QuantityText>;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileFilm {
+    preset: Option<String>,
+    thickness: Option<Q>,
+    modulus: Option<Q>,
+    shear_modulus: Option<Q>,
+    poisson_ratio: Option<Q>,
+    mobility: Option<Q>,
+    permeability: Option<Q>,
+    viscosity: Option<Q>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileProbe {
+    radius: Option<Q>,
+    load: Option<Q>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileSegment {
+    kind: Spanned<String>,
+    duration: Option<Q>,
+    velocity: Option<Q>,
+    load: Option<Q>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileRun {
+    name: Option<String>,
+    initial_radius: Option<Q>,
+    segment: Vec<FileSegment>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileExperiment {
+    title: Option<String>,
+    model: Option<Spanned<String>>,
+    points: Option<Spanned<i64>>,
+    steady_radius: Option<Q>,
+    initial_radius: Option<Q>,
+    film: Option<FileFilm>,
+    probe: Option<FileProbe>,
+    segment: Option<Vec<FileSegment>>,
+    run: Option<Vec<FileRun>>,
+}
+
+/// A parsed, validated experiment file.
+#[derive(Debug, Clone)]
+pub struct Experiment {
+    /// Free text.
+    pub title: Option<String>,
+    /// Model name as written (`circular`, `approx`).
+    pub model: Option<String>,
+    /// Samples per run.
+    pub points: Option<usize>,
+    /// Steady radius for the approximate model, metres.
+    pub steady_radius_m: Option<f64>,
+    /// Named protocols.
+    pub runs: Vec<(String, Protocol)>,
+}
+
+struct Reader<'a> {
+    file: &'a str,
+    text: &'a str,
+}
+
+impl Reader<'_> {
+    fn line_of(&self, offset: usize) -> usize {
+        self.text[..offset.min(self.text.len())]
+            .bytes()
+            .filter(|&b| b == b'\n')
+            .count()
+            + 1
+    }
+
+    fn quantity(&self, q: &Q, key: &str, kind: QuantityKind) -> anyhow::Result<f64> {
+        let line = self.line_of(q.span().start);
+        let value = match q.get_ref() {
+            QuantityText::Number(v) => {
+                if !v.is_finite() {
+                    bail!("{}:{line}: '{key}' must be finite, got {v}", self.file);
+                }
+                *v
+            }
+            QuantityText::Text(s) => parse_quantity(s, kind)
+                .map_err(|e| anyhow!("{}:{line}: '{key}': {e}", self.file))?,
+        };
+        Ok(value)
+    }
+
+    fn positive(&self, q: &Q, key: &str, kind: QuantityKind) -> anyhow::Result<f64> {
+        let v = self.quantity(q, key, kind)?;
+        if v <= 0.0 {
+            bail!(
+                "{}:{}: '{key}' must be positive, got {v}",
+                self.file,
+                self.line_of(q.span().start)
+            );
+        }
+        Ok(v)
+    }
+
+    fn non_negative(&self, q: &Q, key: &str, kind: QuantityKind) -> anyhow::Result<f64> {
+        let v = self.quantity(q, key, kind)?;
+        if v < 0.0 {
+            bail!(
+                "{}:{}: '{key}' must not be negative, got {v}",
+                self.file,
+                self.line_of(q.span().start)
+            );
+        }
+        Ok(v)
+    }
+
+    fn segments(&self, list: &[FileSegment], where_: &str) -> anyhow::Result<Vec<Segment>> {
+        if list.is_empty() {
+            bail!("{}: {where_} has no [[segment]]", self.file);
+        }
+        let mut out = Vec::with_capacity(list.len());
+        for s in list {
+            let line = self.line_of(s.kind.span().start);
+            fn need_impl<'q>(
+                q: &'q Option<Q>,
+                key: &str,
+                file: &str,
+                line: usize,
+                kind: &str,
+            ) -> anyhow::Result<&'q Q> {
+                q.as_ref().ok_or_else(|| {
+                    anyhow!("{file}:{line}: a '{kind}' segment needs the key '{key}'")
+                })
+            }
+            let load = match &s.load {
+                Some(q) => Some(self.positive(q, "load", QuantityKind::Force)?),
+                None => None,
+            };
+            let segment = match s.kind.get_ref().as_str() {
+                "hold" => {
+                    if s.velocity.is_some() {
+                        bail!("{}:{line}: a 'hold' segment has no velocity (use kind = \"slide\")", self.file);
+                    }
+                    Segment::hold(self.positive(need_impl(&s.duration, "duration", self.file, line, s.kind.get_ref())?, "duration", QuantityKind::Time)?)
+                }
+                "slide" => Segment::slide(
+                    self.positive(need_impl(&s.duration, "duration", self.file, line, s.kind.get_ref())?, "duration", QuantityKind::Time)?,
+                    self.positive(need_impl(&s.velocity, "velocity", self.file, line, s.kind.get_ref())?, "velocity", QuantityKind::Velocity)?,
+                ),
+                "load" => {
+                    if s.duration.is_some() || s.velocity.is_some() {
+                        bail!("{}:{line}: a 'load' segment is an instantaneous load change: only 'load' is allowed", self.file);
+                    }
+                    Segment::load_step(load.ok_or_else(|| anyhow!("{}:{line}: a 'load' segment needs the key 'load'", self.file))?)
+                }
+                other => bail!(
+                    "{}:{line}: unknown segment kind '{other}'; expected \"hold\", \"slide\" or \"load\"",
+                    self.file
+                ),
+            };
+            out.push(match load {
+                Some(l) => segment.with_load(l),
+                None => segment,
+            });
+        }
+        Ok(out)
+    }
+
+    fn film(&self, f: Option<&FileFilm>) -> anyhow::Result<Film> {
+        let Some(f) = f else {
+            return Ok(Film::pdma());
+        };
+        let base = Film::preset(f.preset.as_deref().unwrap_or("pdma"))
+            .map_err(|e| anyhow!("{}: [film] preset: {e}", self.file))?;
+        let thickness = match &f.thickness {
+            Some(q) => self.positive(q, "thickness", QuantityKind::Length)?,
+            None => base.thickness_m,
+        };
+        let modulus = match (&f.modulus, &f.shear_modulus, &f.poisson_ratio) {
+            (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+                bail!("{}: [film] give either 'modulus' or 'shear_modulus' + 'poisson_ratio', not both", self.file)
+            }
+            (Some(q), None, None) => self.positive(q, "modulus", QuantityKind::Pressure)?,
+            (None, Some(g), Some(nu)) => oedometric_modulus(
+                self.positive(g, "shear_modulus", QuantityKind::Pressure)?,
+                self.quantity(nu, "poisson_ratio", QuantityKind::Dimensionless)?,
+            )
+            .map_err(|e| anyhow!("{}: [film] {e}", self.file))?,
+            (None, Some(_), None) | (None, None, Some(_)) => {
+                bail!(
+                    "{}: [film] 'shear_modulus' and 'poisson_ratio' go together",
+                    self.file
+                )
+            }
+            (None, None, None) => base.modulus_pa,
+        };
+        let mobility = match (&f.mobility, &f.permeability, &f.viscosity) {
+            (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+                bail!(
+                    "{}: [film] give either 'mobility' or 'permeability' + 'viscosity', not both",
+                    self.file
+                )
+            }
+            (Some(q), None, None) => self.positive(q, "mobility", QuantityKind::Mobility)?,
+            (None, Some(k), Some(eta)) => hydraulic_mobility(
+                self.positive(k, "permeability", QuantityKind::Permeability)?,
+                self.positive(eta, "viscosity", QuantityKind::Viscosity)?,
+            )
+            .map_err(|e| anyhow!("{}: [film] {e}", self.file))?,
+            (None, Some(_), None) | (None, None, Some(_)) => {
+                bail!(
+                    "{}: [film] 'permeability' and 'viscosity' go together",
+                    self.file
+                )
+            }
+            (None, None, None) => base.mobility_m4_per_n_s,
+        };
+        Ok(Film::new(thickness, modulus, mobility)?)
+    }
+}
+
+/// Read and validate an experiment file.
+pub fn load(path: &Path) -> anyhow::Result<Experiment> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read '{file}'"))?;
+    parse(&file, &text)
+}
+
+/// Parse an experiment from TOML text; `file` names it in errors.
+pub fn parse(file: &str, text: &str) -> anyhow::Result<Experiment> {
+    let reader = Reader { file, text };
+    let raw: FileExperiment = toml::from_str(text).map_err(|e| {
+        let line = e.span().map(|s| reader.line_of(s.start));
+        match line {
+            Some(l) => anyhow!("{file}:{l}: {}", e.message().trim()),
+            None => anyhow!("{file}: {}", e.message().trim()),
+        }
+    })?;
+    let film = reader.film(raw.film.as_ref())?;
+    let (radius, load) = match &raw.probe {
+        Some(p) => (
+            match &p.radius {
+                Some(q) => reader.positive(q, "radius", QuantityKind::Length)?,
+                None => PAPER_PROBE_RADIUS_M,
+            },
+            match &p.load {
+                Some(q) => reader.positive(q, "load", QuantityKind::Force)?,
+                None => PAPER_LOAD_N,
+            },
+        ),
+        None => (PAPER_PROBE_RADIUS_M, PAPER_LOAD_N),
+    };
+    let setup = ContactSetup::new(film, radius, load)?;
+    let default_initial = match &raw.initial_radius {
+        Some(q) => reader.non_negative(q, "initial_radius", QuantityKind::Length)?,
+        None => 0.0,
+    };
+    let mut runs = Vec::new();
+    match (&raw.segment, &raw.run) {
+        (Some(_), Some(_)) => {
+            bail!("{file}: use either top-level [[segment]] or [[run]] tables, not both")
+        }
+        (None, None) => bail!(
+            "{file}: no protocol: add [[segment]] tables (or [[run]] tables with [[run.segment]])"
+        ),
+        (Some(list), None) => runs.push((
+            "run".to_string(),
+            Protocol {
+                setup,
+                initial_radius_m: default_initial,
+                segments: reader.segments(list, "the file")?,
+            },
+        )),
+        (None, Some(list)) => {
+            for (i, r) in list.iter().enumerate() {
+                let name = r.name.clone().unwrap_or_else(|| format!("run{}", i + 1));
+                let initial = match &r.initial_radius {
+                    Some(q) => reader.non_negative(q, "initial_radius", QuantityKind::Length)?,
+                    None => default_initial,
+                };
+                runs.push((
+                    name.clone(),
+                    Protocol {
+                        setup,
+                        initial_radius_m: initial,
+                        segments: reader.segments(&r.segment, &format!("run '{name}'"))?,
+                    },
+                ));
+            }
+        }
+    }
+    let points = match &raw.points {
+        Some(p) => {
+            let n = *p.get_ref();
+            if n < 2 {
+                bail!(
+                    "{file}:{}: 'points' must be at least 2, got {n}",
+                    reader.line_of(p.span().start)
+                );
+            }
+            Some(n as usize)
+        }
+        None => None,
+    };
+    let steady_radius_m = match &raw.steady_radius {
+        Some(q) => Some(reader.positive(q, "steady_radius", QuantityKind::Length)?),
+        None => None,
+    };
+    Ok(Experiment {
+        title: raw.title,
+        model: raw.model.map(|m| m.into_inner()),
+        points,
+        steady_radius_m,
+        runs,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn single_protocol() {
+        let e = parse(
+            "x.toml",
+            r#"
+model = "circular"
+[probe]
+load = "200mN"
+[[segment]]
+kind = "hold"
+duration = "20s"
+[[segment]]
+kind = "slide"
+duration = "1min"
+velocity = "10um/s"
+"#,
+        )
+        .unwrap();
+        assert_eq!(e.runs.len(), 1);
+        let p = &e.runs[0].1;
+        assert_eq!(p.segments.len(), 2);
+        assert_eq!(p.segments[1].duration_s, 60.0);
+        assert!((p.segments[1].velocity_m_per_s - 1e-5).abs() < 1e-18);
+    }
+
+    #[test]
+    fn errors_name_the_file_line_and_key() {
+        let e = parse(
+            "x.toml",
+            "[[segment]]\nkind = \"slide\"\nduration = \"5s\"\n",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("x.toml:2") && e.to_string().contains("velocity"),
+            "{e}"
+        );
+        let e = parse(
+            "x.toml",
+            "[[segment]]\nkind = \"hold\"\nduration = \"5mm\"\n",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("x.toml:3") && e.to_string().contains("a time"),
+            "{e}"
+        );
+        let e = parse("x.toml", "[[segment]]\nkind = \"hold\"\nduraton = \"5s\"\n").unwrap_err();
+        assert!(e.to_string().contains("duraton"), "{e}");
+        let e = parse("x.toml", "[[segment]\n").unwrap_err();
+        assert!(e.to_string().starts_with("x.toml:1"), "{e}");
+        let e = parse("x.toml", "model = \"circular\"\n").unwrap_err();
+        assert!(e.to_string().contains("no protocol"), "{e}");
+    }
+}

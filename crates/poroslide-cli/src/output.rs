@@ -1,0 +1,126 @@
+//! Writing results: CSV with `#` comment lines before the header, JSON, and
+//! human-readable numbers with SI prefixes.
+
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::Path;
+
+use anyhow::Context;
+use serde::Serialize;
+
+/// `138e-6, "m"` → `"138.0 µm"`: four significant digits with an SI prefix.
+pub fn si(value: f64, unit: &str) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value} {unit}");
+    }
+    let prefixes = [
+        (1e9, "G"),
+        (1e6, "M"),
+        (1e3, "k"),
+        (1.0, ""),
+        (1e-3, "m"),
+        (1e-6, "µ"),
+        (1e-9, "n"),
+        (1e-12, "p"),
+    ];
+    let magnitude = value.abs();
+    for (scale, prefix) in prefixes {
+        if magnitude >= scale * 0.9995 {
+            return format!("{} {prefix}{unit}", significant(value / scale, 4));
+        }
+    }
+    format!("{value:.3e} {unit}")
+}
+
+/// A number with `digits` significant digits, without exponent for 1e-3..1e6.
+pub fn significant(value: f64, digits: usize) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value}");
+    }
+    let magnitude = value.abs().log10().floor() as i32;
+    if !(-3..6).contains(&magnitude) {
+        return format!("{value:.*e}", digits.saturating_sub(1));
+    }
+    let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
+    format!("{value:.decimals$}")
+}
+
+/// Where a time series goes: a file or standard output.
+pub fn open_output(path: Option<&Path>) -> anyhow::Result<Box<dyn Write>> {
+    Ok(match path {
+        Some(p) => Box::new(BufWriter::new(
+            File::create(p).with_context(|| format!("cannot write '{}'", p.display()))?,
+        )),
+        None => Box::new(BufWriter::new(io::stdout().lock())),
+    })
+}
+
+/// Write `rows` as CSV, preceded by `comments` (each prefixed with `# `).
+pub fn write_csv<T: Serialize>(
+    out: &mut dyn Write,
+    comments: &[String],
+    rows: &[T],
+) -> anyhow::Result<()> {
+    for c in comments {
+        writeln!(out, "# {c}")?;
+    }
+    let mut w = csv::Writer::from_writer(out);
+    for r in rows {
+        w.serialize(r)?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// Write `rows` as CSV with a leading text column `label` (e.g. the run name):
+/// header `label,<fields of T>`, preceded by `comments`.
+pub fn write_labelled_csv<T: Serialize>(
+    out: &mut dyn Write,
+    comments: &[String],
+    label: &str,
+    rows: &[(&str, &T)],
+) -> anyhow::Result<()> {
+    for c in comments {
+        writeln!(out, "# {c}")?;
+    }
+    // The field names of T, from a header-writing serialization of one row.
+    let mut header = Vec::new();
+    if let Some((_, first)) = rows.first() {
+        let mut w = csv::Writer::from_writer(&mut header);
+        w.serialize(first)?;
+        w.flush()?;
+    }
+    let header = String::from_utf8(header)?;
+    let fields = header.lines().next().unwrap_or("");
+    writeln!(out, "{label},{fields}")?;
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(out);
+    for r in rows {
+        w.serialize(r)?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// Pretty JSON followed by a newline.
+pub fn write_json<T: Serialize>(out: &mut dyn Write, value: &T) -> anyhow::Result<()> {
+    serde_json::to_writer_pretty(&mut *out, value)?;
+    writeln!(out)?;
+    out.flush()?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn si_prefixes() {
+        assert_eq!(si(138e-6, "m"), "138.0 µm");
+        assert_eq!(si(0.2, "N"), "200.0 mN");
+        assert_eq!(si(27.28e6, "Pa"), "27.28 MPa");
+        assert_eq!(si(19.0, "s"), "19.00 s");
+        assert_eq!(si(1.5e-6, "m"), "1.500 µm");
+    }
+}

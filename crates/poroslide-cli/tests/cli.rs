@@ -1,0 +1,377 @@
+//! Integration tests: the real `poroslide` binary, as a user runs it.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn poroslide(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_poroslide"))
+        .args(args)
+        .current_dir(workspace_root())
+        .output()
+        .expect("run poroslide")
+}
+
+fn workspace_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .unwrap()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+/// CSV body (comment lines dropped) as header + rows of cells.
+fn csv_table(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<String> = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    (header, rows)
+}
+
+fn column(header: &[String], rows: &[Vec<String>], name: &str) -> Vec<f64> {
+    let i = header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {header:?}"));
+    rows.iter().map(|r| r[i].parse().unwrap()).collect()
+}
+
+fn assert_no_nan(text: &str) {
+    for l in text.lines().filter(|l| !l.starts_with('#')) {
+        let lower = l.to_ascii_lowercase();
+        assert!(!lower.contains("nan") && !lower.contains("inf"), "{l}");
+    }
+}
+
+#[test]
+fn describe_default_film_prints_the_paper_scales() {
+    let o = poroslide(&["describe"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(s.contains("a0 = 138.0 µm"), "{s}");
+    assert!(s.contains("τ  = 19.00 s"), "{s}");
+}
+
+#[test]
+fn describe_json_has_the_contract_keys() {
+    let o = poroslide(&["describe", "--json", "--velocity", "45um/s"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "a0_m",
+        "tau_s",
+        "pressure_scale_pa",
+        "modulus_pa",
+        "mobility_m4_per_n_s",
+        "thickness_m",
+        "radius_m",
+        "load_n",
+        "velocity_m_per_s",
+        "pe0",
+    ] {
+        assert!(v[key].is_number(), "missing {key}: {v}");
+    }
+    assert!((v["a0_m"].as_f64().unwrap() - 138e-6).abs() < 1e-12);
+    assert!((v["tau_s"].as_f64().unwrap() - 19.0).abs() < 1e-9);
+    assert!((v["pe0"].as_f64().unwrap() - 19.0 * 45.0 / 138.0).abs() < 1e-9);
+    let o = poroslide(&["describe", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v.get("pe0").is_none());
+}
+
+#[test]
+fn describe_from_microscopic_parameters() {
+    let o = poroslide(&[
+        "describe",
+        "--json",
+        "--shear-modulus",
+        "9MPa",
+        "--poisson-ratio",
+        "0.25",
+        "--permeability",
+        "0.01nm^2",
+        "--viscosity",
+        "1mPa.s",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["modulus_pa"].as_f64().unwrap() - 27e6).abs() < 1.0);
+    assert!((v["mobility_m4_per_n_s"].as_f64().unwrap() / 1e-17 - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn indent_samples_uniformly_and_matches_p30() {
+    let o = poroslide(&["indent", "--duration", "60s", "--points", "301"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_no_nan(&text);
+    let (h, rows) = csv_table(&text);
+    assert_eq!(rows.len(), 301);
+    let t = column(&h, &rows, "t_s");
+    let a = column(&h, &rows, "a_m");
+    let abar = column(&h, &rows, "abar");
+    assert_eq!(t[0], 0.0);
+    assert_eq!(*t.last().unwrap(), 60.0);
+    assert!((t[1] - 0.2).abs() < 1e-12);
+    for i in 1..rows.len() {
+        assert!(a[i] > a[i - 1]);
+        // P30: t/τ = artanh(ā²) − ā²
+        let x = abar[i] * abar[i];
+        let tbar = 0.5 * ((1.0 + x) / (1.0 - x)).ln() - x;
+        assert!(
+            (tbar * 19.0 - t[i]).abs() < 1e-6 * t[i].max(1.0) / (1.0 - x),
+            "{}",
+            t[i]
+        );
+    }
+}
+
+#[test]
+fn slide_series_runs_in_sliding_time_with_the_contract_columns() {
+    let o = poroslide(&[
+        "slide",
+        "--velocity",
+        "10um/s",
+        "--static-time",
+        "20s",
+        "--duration",
+        "60s",
+        "--points",
+        "61",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_no_nan(&text);
+    assert!(text.contains("undershoot"), "{text}");
+    // Pe0 = 1.38 > 1 with the circular model: warned on stderr, still exit 0
+    assert!(stderr(&o).contains("Pe0"), "{}", stderr(&o));
+    let (h, rows) = csv_table(&text);
+    for c in [
+        "t_sli_s",
+        "t_tot_s",
+        "a_m",
+        "abar",
+        "ft_n",
+        "ft_over_f",
+        "pe0",
+    ] {
+        assert!(h.iter().any(|x| x == c), "missing {c}");
+    }
+    let t_sli = column(&h, &rows, "t_sli_s");
+    let t_tot = column(&h, &rows, "t_tot_s");
+    assert_eq!(rows.len(), 61);
+    assert_eq!(t_sli[0], 0.0);
+    assert_eq!(t_tot[0], 20.0);
+    assert_eq!(*t_sli.last().unwrap(), 60.0);
+    let ft = column(&h, &rows, "ft_n");
+    assert!(ft.windows(2).all(|w| w[1] >= w[0]));
+}
+
+#[test]
+fn slide_approx_overshoots_after_a_long_hold() {
+    let o = poroslide(&[
+        "slide",
+        "--model",
+        "approx",
+        "--steady-radius",
+        "128um",
+        "--velocity",
+        "45um/s",
+        "--static-time",
+        "51.9s",
+        "--points",
+        "11",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("OVERSHOOT"));
+    let o = poroslide(&[
+        "slide",
+        "--model",
+        "approx",
+        "--steady-radius",
+        "128um",
+        "--velocity",
+        "45um/s",
+        "--initial-radius",
+        "100um",
+        "--points",
+        "11",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("undershoot"));
+}
+
+#[test]
+fn slide_writes_to_a_file_and_json() {
+    let dir = std::env::temp_dir().join(format!("poroslide-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("slide.csv");
+    let o = poroslide(&[
+        "slide",
+        "--static-time",
+        "5s",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&file).unwrap();
+    let (_, rows) = csv_table(&text);
+    assert_eq!(rows.len(), 301);
+    let o = poroslide(&["slide", "--static-time", "5s", "--points", "3", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["samples"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn every_example_file_runs() {
+    let dir = workspace_root().join("examples");
+    let mut count = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml")
+            && !path.to_string_lossy().contains("campaign")
+        {
+            let o = poroslide(&["run", path.to_str().unwrap(), "--points", "21"]);
+            assert!(o.status.success(), "{}: {}", path.display(), stderr(&o));
+            assert_no_nan(&stdout(&o));
+            count += 1;
+        }
+    }
+    assert!(count >= 5);
+}
+
+#[test]
+fn fig2_example_has_the_five_static_times() {
+    let o = poroslide(&["run", "examples/fig2-static-times.toml", "--points", "11"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let (h, rows) = csv_table(&text);
+    assert_eq!(h[0], "run");
+    let mut names: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();
+    names.dedup();
+    assert_eq!(names.len(), 5);
+    assert!(text.contains("t_sta=58.5s"));
+}
+
+fn assert_bad_input(args: &[&str], needle: &str) {
+    let o = poroslide(args);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{args:?} should exit 2; stderr: {}",
+        stderr(&o)
+    );
+    let err = stderr(&o);
+    assert!(
+        err.to_lowercase().contains(&needle.to_lowercase()),
+        "{args:?}: stderr should mention '{needle}': {err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(o.stdout.is_empty() || !stdout(&o).to_lowercase().contains("nan"));
+}
+
+#[test]
+fn bad_input_exits_2_and_names_the_problem() {
+    assert_bad_input(&["describe", "--load", "-1mN"], "--load");
+    assert_bad_input(&["describe", "--load", "nan"], "finite");
+    assert_bad_input(&["describe", "--load", "1e400"], "finite");
+    assert_bad_input(&["describe", "--thickness", "0um"], "--thickness");
+    assert_bad_input(&["describe", "--load", "5mm"], "a force");
+    assert_bad_input(&["describe", "--load", "abc"], "--load");
+    assert_bad_input(&["describe", "--film", "agarose"], "agarose");
+    assert_bad_input(
+        &[
+            "describe",
+            "--modulus",
+            "27MPa",
+            "--shear-modulus",
+            "9MPa",
+            "--poisson-ratio",
+            "0.3",
+        ],
+        "cannot be used",
+    );
+    assert_bad_input(
+        &[
+            "describe",
+            "--shear-modulus",
+            "9MPa",
+            "--poisson-ratio",
+            "0.5",
+        ],
+        "poisson",
+    );
+    assert_bad_input(&["indent", "--duration", "-5s"], "--duration");
+    assert_bad_input(&["indent", "--duration", "0s"], "--duration");
+    assert_bad_input(&["indent", "--points", "1"], "--points");
+    assert_bad_input(&["slide", "--velocity", "0um/s"], "--velocity");
+    assert_bad_input(&["slide", "--velocity", "10mN"], "a velocity");
+    assert_bad_input(&["slide", "--model", "approx"], "--steady-radius");
+    assert_bad_input(
+        &["slide", "--static-time", "5s", "--initial-radius", "100um"],
+        "cannot be used",
+    );
+    assert_bad_input(&["run", "no-such-file.toml"], "no-such-file.toml");
+}
+
+#[test]
+fn bad_experiment_files_name_file_line_and_key() {
+    let dir = std::env::temp_dir().join(format!("poroslide-toml-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases = [
+        (
+            "malformed.toml",
+            "[[segment]\nkind = \"hold\"\n",
+            "malformed.toml:1",
+        ),
+        (
+            "missing.toml",
+            "[[segment]]\nkind = \"slide\"\nduration = \"5s\"\n",
+            "velocity",
+        ),
+        (
+            "kind.toml",
+            "[[segment]]\nkind = \"hold\"\nduration = \"5mm\"\n",
+            "kind.toml:3",
+        ),
+        (
+            "unknown.toml",
+            "[[segment]]\nkind = \"hold\"\nduraton = \"5s\"\n",
+            "duraton",
+        ),
+        (
+            "negative.toml",
+            "[[segment]]\nkind = \"hold\"\nduration = \"-5s\"\n",
+            "positive",
+        ),
+        ("empty.toml", "", "no protocol"),
+        (
+            "model.toml",
+            "model = \"magic\"\n[[segment]]\nkind = \"hold\"\nduration = \"5s\"\n",
+            "magic",
+        ),
+        (
+            "film.toml",
+            "[film]\nmodulus = \"0Pa\"\n[[segment]]\nkind = \"hold\"\nduration = \"5s\"\n",
+            "modulus",
+        ),
+    ];
+    for (name, text, needle) in cases {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        assert_bad_input(&["run", path.to_str().unwrap()], needle);
+    }
+}
