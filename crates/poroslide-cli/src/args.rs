@@ -165,10 +165,144 @@ impl SetupArgs {
 /// Which contact model drives a simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ModelChoice {
+    /// The best model available: the numerical non-circular model (exact circular law where the circle is admissible).
+    Auto,
+    /// Numerical non-circular contact model of the paper's SI, at any Pe0.
+    Numerical,
     /// Circular contact following the indentation law (valid for Pe0 <= 1).
     Circular,
-    /// Approximate high-Pe law P34 relaxing to a given steady radius (--steady-radius).
+    /// Approximate high-Pe law P34 relaxing to the steady radius (--steady-radius, or the numerical model's).
     Approx,
+}
+
+/// Whether the edge criterion is checked on the whole contact line or on the axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ScopeChoice {
+    /// Every point of the contact line (default).
+    Contour,
+    /// Only the leading and trailing points on the sliding axis y = 0.
+    Axis,
+}
+
+fn edge_band(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v < 0.0 {
+        return Err(format!(
+            "the edge band must be >= 0 (in units of a0), got {s}"
+        ));
+    }
+    if v > 0.5 {
+        return Err(format!(
+            "the edge band is a fraction of a0 (default 0.01); {s} is larger than half the contact"
+        ));
+    }
+    Ok(v)
+}
+
+fn harmonics(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("expected a whole number of harmonics (>= 1), got '{s}'"))?;
+    if n < 1 {
+        return Err("at least 1 harmonic is needed".to_string());
+    }
+    if n > 200 {
+        return Err(format!("at most 200 harmonics, got {n}"));
+    }
+    Ok(n)
+}
+
+/// Knobs of the numerical contact model (MODEL.md section 7).
+#[derive(Debug, Clone, Args)]
+pub struct SolverArgs {
+    /// Edge band w̄ in units of a0 over which the contact stress must stay >= 0 (MODEL.md §7, criterion 3).
+    #[arg(long, value_parser = edge_band, default_value = "0.01", allow_hyphen_values = true, help_heading = "Numerical model")]
+    pub edge_band: f64,
+    /// Where the edge criterion is checked.
+    #[arg(
+        long,
+        value_enum,
+        default_value = "contour",
+        help_heading = "Numerical model"
+    )]
+    pub edge_scope: ScopeChoice,
+    /// Number of harmonics N of the pore-pressure series.
+    #[arg(long, value_parser = harmonics, default_value = "24", allow_hyphen_values = true, help_heading = "Numerical model")]
+    pub harmonics: usize,
+}
+
+impl SolverArgs {
+    /// The numerical model's configuration.
+    pub fn config(&self) -> poroslide::NumericalConfig {
+        let defaults = poroslide::NumericalConfig::default();
+        poroslide::NumericalConfig {
+            harmonics: self.harmonics,
+            collocation_points: 6 * (self.harmonics + 1),
+            edge_band: self.edge_band,
+            edge_scope: match self.edge_scope {
+                ScopeChoice::Contour => poroslide::EdgeScope::Contour,
+                ScopeChoice::Axis => poroslide::EdgeScope::Axis,
+            },
+            ..defaults
+        }
+    }
+
+    /// The numerical model.
+    pub fn model(&self) -> anyhow::Result<poroslide::NumericalModel> {
+        Ok(poroslide::NumericalModel::new(self.config())?)
+    }
+}
+
+/// Largest Péclet number the numerical model accepts.
+pub const MAX_PECLET: f64 = 100.0;
+
+fn one_peclet(s: &str) -> Result<f64, String> {
+    let v = parse_quantity(s, QuantityKind::Dimensionless).map_err(|e| e.to_string())?;
+    if v < 0.0 {
+        return Err(format!("Pe0 must be >= 0, got {s}"));
+    }
+    if v > MAX_PECLET {
+        return Err(format!("Pe0 must be <= {MAX_PECLET} (the model's validated range; the paper saw cavitation above 10), got {s}"));
+    }
+    Ok(v)
+}
+
+/// A Péclet number `6` or a range `2:12`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PecletRange {
+    /// First value.
+    pub start: f64,
+    /// Last value (= start for a single value).
+    pub end: f64,
+}
+
+/// Parse `6` or `2:12`.
+pub fn peclet_range(s: &str) -> Result<PecletRange, String> {
+    match s.split_once(':') {
+        Some((a, b)) => {
+            let (start, end) = (one_peclet(a)?, one_peclet(b)?);
+            if end <= start {
+                return Err(format!("a Pe0 range goes upwards, got {s}"));
+            }
+            Ok(PecletRange { start, end })
+        }
+        None => {
+            let v = one_peclet(s)?;
+            Ok(PecletRange { start: v, end: v })
+        }
+    }
+}
+
+impl PecletRange {
+    /// The values: one, or `points` uniformly spaced including both ends.
+    pub fn values(&self, points: usize) -> Vec<f64> {
+        if self.start == self.end {
+            vec![self.start]
+        } else {
+            poroslide::Protocol::uniform_times(self.start, self.end, points)
+        }
+    }
 }
 
 /// Where time series go.

@@ -13,11 +13,12 @@ use anyhow::{bail, Context};
 use clap::{Parser, Subcommand};
 use serde::Serialize;
 
-use args::{ModelChoice, OutputArgs, SetupArgs};
+use args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use output::{open_output, si, significant, write_csv, write_json, write_labelled_csv};
 use poroslide::{
-    indentation_time, ApproximateModel, CircularModel, ContactModel, ContactSetup,
-    IntegratorConfig, Protocol, ProtocolReport, Segment, SteadySource, TransientKind,
+    approximate_from_numerical, indentation_time, steady_sweep, stiction_map, ApproximateModel,
+    CircularModel, ContactModel, ContactSetup, IntegratorConfig, NumericalModel, Protocol,
+    ProtocolReport, Segment, SteadySource, SteadyState, StictionPoint, TransientKind,
     CAVITATION_PECLET, THIN_FILM_LIMIT,
 };
 
@@ -85,11 +86,13 @@ enum Command {
         #[arg(long, value_parser = args::points, default_value = "301", allow_hyphen_values = true)]
         points: usize,
         /// Contact model.
-        #[arg(long, value_enum, default_value = "circular")]
+        #[arg(long, value_enum, default_value = "auto")]
         model: ModelChoice,
-        /// Steady sliding radius a_s for --model approx (e.g. the measured 128um).
+        /// Steady sliding radius a_s for --model approx (e.g. the measured 128um); default: the numerical model's.
         #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
         steady_radius: Option<f64>,
+        #[command(flatten)]
+        solver: SolverArgs,
         #[command(flatten)]
         output: OutputArgs,
     },
@@ -104,8 +107,90 @@ enum Command {
         #[arg(long, value_enum)]
         model: Option<ModelChoice>,
         #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
         output: OutputArgs,
     },
+    /// Steady sliding with the numerical model: a_s, ζ, friction, lift at one Pe0 or over a range.
+    Steady {
+        /// Péclet number Pe0 = τv/a0, or a range 2:12 swept over --points values.
+        #[arg(long, value_parser = args::peclet_range, conflicts_with = "velocity", required_unless_present = "velocity", allow_hyphen_values = true)]
+        pe0: Option<PecletRange>,
+        /// A sliding velocity on the film instead of --pe0: adds a_s in metres and Ft in newtons.
+        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        velocity: Option<f64>,
+        /// Points of a Pe0 sweep, both ends included.
+        #[arg(long, value_parser = args::points, default_value = "101", allow_hyphen_values = true)]
+        points: usize,
+        #[command(flatten)]
+        setup: SetupArgs,
+        #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Pore pressure, contact stress and elastic stress along the sliding axis (or on a 2-D grid).
+    Field {
+        /// Péclet number Pe0.
+        #[arg(long, value_parser = args::peclet_range, conflicts_with = "velocity", required_unless_present = "velocity", allow_hyphen_values = true)]
+        pe0: Option<PecletRange>,
+        /// A sliding velocity on the film instead of --pe0.
+        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        velocity: Option<f64>,
+        /// A transient state: reduced radius a/a0 (its rate and shape follow from the model); default the steady state.
+        #[arg(long, value_parser = args::number, allow_hyphen_values = true)]
+        abar: Option<f64>,
+        /// Points along the axis, from the trailing to the leading edge.
+        #[arg(long, value_parser = args::points, default_value = "401", allow_hyphen_values = true)]
+        points: usize,
+        /// A 2-D grid over the contact instead of the axis: N (N x N) or NXxNY.
+        #[arg(long, value_parser = grid_size)]
+        grid: Option<(usize, usize)>,
+        #[command(flatten)]
+        setup: SetupArgs,
+        #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Critical static time above which a friction peak appears, over a range of Pe0.
+    StictionMap {
+        /// Péclet range, e.g. 0.5:15 (or one value).
+        #[arg(long, value_parser = args::peclet_range, default_value = "0.5:15", allow_hyphen_values = true)]
+        pe0: PecletRange,
+        /// Points of the sweep, both ends included.
+        #[arg(long, value_parser = args::points, default_value = "60", allow_hyphen_values = true)]
+        points: usize,
+        /// A static time: adds whether it gives a peak and the peak height Ft_peak/F_s.
+        #[arg(long, value_parser = args::time_or_zero, allow_hyphen_values = true)]
+        static_time: Option<f64>,
+        #[command(flatten)]
+        setup: SetupArgs,
+        #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+}
+
+fn grid_size(s: &str) -> Result<(usize, usize), String> {
+    let parse = |t: &str| -> Result<usize, String> {
+        let n: usize = t
+            .trim()
+            .parse()
+            .map_err(|_| format!("expected a grid size N or NXxNY, got '{s}'"))?;
+        if !(2..=2000).contains(&n) {
+            return Err(format!("grid sizes must be between 2 and 2000, got {n}"));
+        }
+        Ok(n)
+    };
+    match s.split_once(['x', 'X']) {
+        Some((a, b)) => Ok((parse(a)?, parse(b)?)),
+        None => {
+            let n = parse(s)?;
+            Ok((n, n))
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -163,6 +248,7 @@ fn execute(command: Command) -> anyhow::Result<()> {
             points,
             model,
             steady_radius,
+            solver,
             output,
         } => slide(
             &setup,
@@ -175,14 +261,42 @@ fn execute(command: Command) -> anyhow::Result<()> {
                 model,
                 steady_radius,
             },
+            &solver,
             &output,
         ),
         Command::Run {
             file,
             points,
             model,
+            solver,
             output,
-        } => run_file(&file, points, model, &output),
+        } => run_file(&file, points, model, &solver, &output),
+        Command::Steady {
+            pe0,
+            velocity,
+            points,
+            setup,
+            solver,
+            output,
+        } => steady(pe0, velocity, points, &setup, &solver, &output),
+        Command::Field {
+            pe0,
+            velocity,
+            abar,
+            points,
+            grid,
+            setup,
+            solver,
+            output,
+        } => field(pe0, velocity, abar, points, grid, &setup, &solver, &output),
+        Command::StictionMap {
+            pe0,
+            points,
+            static_time,
+            setup,
+            solver,
+            output,
+        } => stiction(pe0, points, static_time, &setup, &solver, &output),
     }
 }
 
@@ -381,29 +495,42 @@ fn build_model(
     choice: ModelChoice,
     steady_radius_m: Option<f64>,
     setup: &ContactSetup,
+    solver: &SolverArgs,
 ) -> anyhow::Result<Box<dyn ContactModel>> {
+    if steady_radius_m.is_some() && choice != ModelChoice::Approx {
+        bail!("--steady-radius is only used by --model approx");
+    }
     match choice {
-        ModelChoice::Circular => {
-            if steady_radius_m.is_some() {
-                bail!("--steady-radius is only used by --model approx");
-            }
-            Ok(Box::new(CircularModel))
-        }
-        ModelChoice::Approx => {
-            let Some(a_s) = steady_radius_m else {
-                bail!("--model approx needs the steady sliding radius: give --steady-radius (e.g. 128um, as measured at 45 um/s on the PDMA film)");
-            };
-            Ok(Box::new(ApproximateModel::new(SteadySource::Given {
+        ModelChoice::Circular => Ok(Box::new(CircularModel)),
+        ModelChoice::Auto | ModelChoice::Numerical => Ok(Box::new(solver.model()?)),
+        ModelChoice::Approx => Ok(match steady_radius_m {
+            Some(a_s) => Box::new(ApproximateModel::new(SteadySource::Given {
                 abar: a_s / setup.scales().a0_m,
-            })))
-        }
+            })),
+            None => Box::new(approximate_from_numerical(std::sync::Arc::new(
+                solver.model()?,
+            ))),
+        }),
     }
 }
 
-fn slide(args: &SetupArgs, o: SlideOptions, output: &OutputArgs) -> anyhow::Result<()> {
+fn model_section(name: &str) -> &'static str {
+    match name {
+        "circular" => "5",
+        "approx" => "6",
+        _ => "7",
+    }
+}
+
+fn slide(
+    args: &SetupArgs,
+    o: SlideOptions,
+    solver: &SolverArgs,
+    output: &OutputArgs,
+) -> anyhow::Result<()> {
     let (setup, label) = args.setup()?;
     let scales = setup.scales();
-    let model = build_model(o.model, o.steady_radius, &setup)?;
+    let model = build_model(o.model, o.steady_radius, &setup, solver)?;
     let (protocol, t_sta, equivalent) = match (o.static_time, o.initial_radius) {
         (_, Some(a_i)) => {
             let abar = a_i / scales.a0_m;
@@ -431,17 +558,20 @@ fn slide(args: &SetupArgs, o: SlideOptions, output: &OutputArgs) -> anyhow::Resu
     let start = protocol.sliding_start_s().unwrap_or(0.0);
     let times = Protocol::uniform_times(start, start + o.duration, o.points);
     let mut report = protocol.simulate(model.as_ref(), &times, &IntegratorConfig::default())?;
-    // t_tot counts the static time; with --initial-radius, the equivalent one.
-    for s in &mut report.samples {
-        s.t_tot_s = s.t_sli_s + t_sta;
+    // Sliding time on the exact uniform grid; t_tot counts the static time (with
+    // --initial-radius, the equivalent one).
+    let sliding_times = Protocol::uniform_times(0.0, o.duration, o.points);
+    for (s, t) in report.samples.iter_mut().zip(sliding_times) {
+        s.t_sli_s = t;
+        s.t_tot_s = t + t_sta;
     }
     for w in &report.warnings {
         warn(w);
     }
     let mut comments = vec![format!(
-        "poroslide slide: model {} (MODEL.md sections {})",
+        "poroslide slide: model {} (MODEL.md section {})",
         model.name(),
-        if model.name() == "circular" { "5" } else { "6" }
+        model_section(model.name())
     )];
     comments.extend(film_comments(&setup, &label));
     comments.push(format!(
@@ -514,12 +644,13 @@ fn run_file(
     file: &std::path::Path,
     points: Option<usize>,
     model_override: Option<ModelChoice>,
+    solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
     let experiment = experiment::load(file)?;
     let choice = match (model_override, experiment.model.as_deref()) {
         (Some(m), _) => m,
-        (None, None) => ModelChoice::Circular,
+        (None, None) => ModelChoice::Auto,
         (None, Some(name)) => {
             <ModelChoice as clap::ValueEnum>::from_str(name, true).map_err(|_| {
                 anyhow::anyhow!(
@@ -532,7 +663,7 @@ fn run_file(
     let points = points.or(experiment.points).unwrap_or(301);
     let mut reports = Vec::new();
     for (name, protocol) in &experiment.runs {
-        let model = build_model(choice, experiment.steady_radius_m, &protocol.setup)
+        let model = build_model(choice, experiment.steady_radius_m, &protocol.setup, solver)
             .with_context(|| format!("{}", file.display()))?;
         let times = Protocol::uniform_times(0.0, protocol.total_duration_s(), points);
         let report = protocol
@@ -576,4 +707,376 @@ fn run_file(
         .flat_map(|(name, _, r)| r.samples.iter().map(move |s| (name.as_str(), s)))
         .collect();
     write_labelled_csv(&mut *out, &comments, "run", &rows)
+}
+
+/// A progress bar on stderr that appears only once a job has run for a second
+/// (and only on a terminal), and the callback that advances it.
+fn progress(len: usize) -> (indicatif::ProgressBar, impl Fn() + Sync) {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(len as u64),
+        indicatif::ProgressDrawTarget::hidden(),
+    );
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta} left)")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    let start = std::time::Instant::now();
+    let shown = std::sync::atomic::AtomicBool::new(false);
+    let handle = bar.clone();
+    let tick = move || {
+        handle.inc(1);
+        if start.elapsed().as_secs_f64() > 1.0
+            && !shown.swap(true, std::sync::atomic::Ordering::Relaxed)
+        {
+            handle.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+        }
+    };
+    (bar, tick)
+}
+
+/// Pe0 from `--pe0` or from `--velocity` on the film.
+fn peclet_values(
+    pe0: Option<PecletRange>,
+    velocity: Option<f64>,
+    points: usize,
+    setup: &ContactSetup,
+) -> anyhow::Result<Vec<f64>> {
+    match (pe0, velocity) {
+        (Some(r), _) => Ok(r.values(points)),
+        (None, Some(v)) => {
+            let p = setup.scales().peclet(v);
+            if p > args::MAX_PECLET {
+                bail!(
+                    "--velocity: Pe0 = {p:.4} on this film exceeds {}",
+                    args::MAX_PECLET
+                );
+            }
+            Ok(vec![p])
+        }
+        (None, None) => bail!("give --pe0 or --velocity"),
+    }
+}
+
+#[derive(Debug, Serialize)]
+struct DimensionalSteady<'a> {
+    #[serde(flatten)]
+    steady: &'a SteadyState,
+    velocity_m_per_s: f64,
+    steady_radius_m: f64,
+    a0_m: f64,
+    tau_s: f64,
+    friction_n: f64,
+    relaxation_time_s: f64,
+    note: &'static str,
+}
+
+const PREFACTOR_NOTE: &str = "friction from the scaling law P28: its Pe0, radius and shape dependence is predicted, its prefactor is not";
+
+fn steady(
+    pe0: Option<PecletRange>,
+    velocity: Option<f64>,
+    points: usize,
+    setup_args: &SetupArgs,
+    solver: &SolverArgs,
+    output: &OutputArgs,
+) -> anyhow::Result<()> {
+    let (setup, label) = setup_args.setup()?;
+    let model = solver.model()?;
+    let values = peclet_values(pe0, velocity, points, &setup)?;
+    for p in values.iter().filter(|p| **p > CAVITATION_PECLET).take(1) {
+        warn(&format!(
+            "Pe0 = {p:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"
+        ));
+    }
+    let (bar, tick) = progress(values.len());
+    bar.set_message("steady sweep");
+    let results = steady_sweep(&model, &values, &tick);
+    bar.finish_and_clear();
+    let mut states = Vec::with_capacity(results.len());
+    for r in results {
+        states.push(r?);
+    }
+    let mut out = open_output(output.out.as_deref())?;
+    let scales = setup.scales();
+    if states.len() == 1 {
+        let s = &states[0];
+        if let Some(v) = velocity {
+            let d = DimensionalSteady {
+                steady: s,
+                velocity_m_per_s: v,
+                steady_radius_m: s.abar * scales.a0_m,
+                a0_m: scales.a0_m,
+                tau_s: scales.tau_s,
+                friction_n: s.friction_ratio * setup.load_n,
+                relaxation_time_s: scales.tau_s * s.abar * s.abar,
+                note: PREFACTOR_NOTE,
+            };
+            if output.json {
+                return write_json(&mut out, &d);
+            }
+            writeln!(
+                out,
+                "steady sliding at v = {}/s on {label}: Pe0 = {}",
+                si(v, "m"),
+                significant(s.pe0, 4)
+            )?;
+            writeln!(
+                out,
+                "  steady radius   a_s = {} (a_s/a0 = {}, a0 = {})",
+                si(d.steady_radius_m, "m"),
+                significant(s.abar, 6),
+                si(scales.a0_m, "m")
+            )?;
+            writeln!(out, "  asymmetry       ζ = {}", significant(s.zeta, 6))?;
+            writeln!(
+                out,
+                "  friction        Ft = {} (Ft/F = {}; {})",
+                si(d.friction_n, "N"),
+                significant(s.friction_ratio, 4),
+                PREFACTOR_NOTE
+            )?;
+            writeln!(
+                out,
+                "  lift            F_lift = {} x 2F/π, elastic load {} x 2F/π",
+                significant(s.lift, 5),
+                significant(s.elastic_load, 5)
+            )?;
+            writeln!(
+                out,
+                "  relaxation time τ a_s²/a0² = {}",
+                si(d.relaxation_time_s, "s")
+            )?;
+            return Ok(());
+        }
+        if output.json {
+            return write_json(&mut out, s);
+        }
+        writeln!(out, "steady sliding at Pe0 = {}", significant(s.pe0, 4))?;
+        writeln!(
+            out,
+            "  a_s/a0 = {}   ζ = {}",
+            significant(s.abar, 6),
+            significant(s.zeta, 6)
+        )?;
+        writeln!(
+            out,
+            "  Ft/F = {}   ({PREFACTOR_NOTE})",
+            significant(s.friction_ratio, 5)
+        )?;
+        writeln!(
+            out,
+            "  I = {}   A/A0 = {}",
+            significant(s.dissipation_integral, 6),
+            significant(s.area_ratio, 6)
+        )?;
+        writeln!(
+            out,
+            "  lift = {}   elastic load = {}   (units of 2F/π; sum π/2)",
+            significant(s.lift, 6),
+            significant(s.elastic_load, 6)
+        )?;
+        return Ok(());
+    }
+    if output.json {
+        return write_json(&mut out, &states);
+    }
+    let comments = vec![
+        format!(
+            "poroslide steady: numerical model (MODEL.md section 7), {} Pe0 values from {} to {}",
+            states.len(),
+            values[0],
+            values[values.len() - 1]
+        ),
+        format!(
+            "solver: edge band {} a0 ({:?}), {} harmonics; {PREFACTOR_NOTE}",
+            solver.edge_band, solver.edge_scope, solver.harmonics
+        ),
+    ];
+    write_csv(&mut *out, &comments, &states)
+}
+
+#[derive(Debug, Serialize)]
+struct AxisRow {
+    x_bar: f64,
+    p_bar: f64,
+    sigma_bar: f64,
+    elastic_bar: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct GridRow {
+    x_bar: f64,
+    y_bar: f64,
+    inside: bool,
+    p_bar: f64,
+    sigma_bar: f64,
+    elastic_bar: f64,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn field(
+    pe0: Option<PecletRange>,
+    velocity: Option<f64>,
+    abar: Option<f64>,
+    points: usize,
+    grid: Option<(usize, usize)>,
+    setup_args: &SetupArgs,
+    solver: &SolverArgs,
+    output: &OutputArgs,
+) -> anyhow::Result<()> {
+    let (setup, _) = setup_args.setup()?;
+    if matches!(pe0, Some(r) if r.start != r.end) {
+        bail!("--pe0: field takes one Péclet number, not a range");
+    }
+    let pe0 = peclet_values(pe0, velocity, 2, &setup)?[0];
+    let model = solver.model()?;
+    let (abar, abar_dot, zeta, what) = match abar {
+        None => {
+            let s = model.steady(pe0)?;
+            (s.abar, 0.0, s.zeta, "steady state".to_string())
+        }
+        Some(a) => {
+            if !(a > 0.0 && a <= 10.0) {
+                bail!("--abar: the reduced radius a/a0 must be in (0, 10], got {a}");
+            }
+            let r = model.rate(a, pe0)?;
+            (
+                a,
+                r.abar_dot,
+                r.zeta,
+                format!(
+                    "transient state, da/dt = {} a0/τ",
+                    significant(r.abar_dot, 5)
+                ),
+            )
+        }
+    };
+    let scales = setup.scales();
+    let comments = vec![
+        format!(
+            "poroslide field: Pe0 = {}, {what}: a/a0 = {}, zeta = {} (MODEL.md section 7)",
+            significant(pe0, 4),
+            significant(abar, 6),
+            significant(zeta, 6)
+        ),
+        format!(
+            "reduced: x_bar = x/a, p_bar = p/P, sigma_bar = sigma/P with P = 2F/(pi a0^2) = {}; a = {}",
+            si(scales.pressure_scale_pa, "Pa"),
+            si(abar * scales.a0_m, "m")
+        ),
+    ];
+    let mut out = open_output(output.out.as_deref())?;
+    match grid {
+        None => {
+            let f = model.field_axis(abar, abar_dot, pe0, zeta, points)?;
+            if output.json {
+                return write_json(&mut out, &f);
+            }
+            let rows: Vec<AxisRow> = (0..f.x.len())
+                .map(|i| AxisRow {
+                    x_bar: f.x[i],
+                    p_bar: f.pressure[i],
+                    sigma_bar: f.stress[i],
+                    elastic_bar: f.elastic[i],
+                })
+                .collect();
+            write_csv(&mut *out, &comments, &rows)
+        }
+        Some((nx, ny)) => {
+            let g = model.field_grid(abar, abar_dot, pe0, zeta, nx, ny)?;
+            if output.json {
+                return write_json(&mut out, &g);
+            }
+            let mut rows = Vec::with_capacity(g.inside.len());
+            for (j, &y) in g.y.iter().enumerate() {
+                for (i, &x) in g.x.iter().enumerate() {
+                    let k = j * g.x.len() + i;
+                    rows.push(GridRow {
+                        x_bar: x,
+                        y_bar: y,
+                        inside: g.inside[k],
+                        p_bar: g.pressure[k],
+                        sigma_bar: g.stress[k],
+                        elastic_bar: g.elastic[k],
+                    });
+                }
+            }
+            write_csv(&mut *out, &comments, &rows)
+        }
+    }
+}
+
+#[derive(Debug, Serialize)]
+struct StictionRow {
+    pe0: f64,
+    velocity_m_per_s: f64,
+    steady_abar: f64,
+    steady_radius_m: f64,
+    zeta: f64,
+    steady_friction_ratio: f64,
+    critical_static_time_bar: Option<f64>,
+    critical_static_time_s: Option<f64>,
+    static_time_s: Option<f64>,
+    initial_abar: Option<f64>,
+    peak: Option<bool>,
+    peak_over_steady: Option<f64>,
+    peak_over_steady_model: Option<f64>,
+}
+
+fn stiction(
+    pe0: PecletRange,
+    points: usize,
+    static_time: Option<f64>,
+    setup_args: &SetupArgs,
+    solver: &SolverArgs,
+    output: &OutputArgs,
+) -> anyhow::Result<()> {
+    let (setup, label) = setup_args.setup()?;
+    let scales = setup.scales();
+    let model: NumericalModel = solver.model()?;
+    let values = pe0.values(points);
+    let (bar, tick) = progress(values.len());
+    bar.set_message("stiction map");
+    let results = stiction_map(
+        &model,
+        &values,
+        static_time.map(|t| t / scales.tau_s),
+        &tick,
+    );
+    bar.finish_and_clear();
+    let mut rows = Vec::with_capacity(results.len());
+    for r in results {
+        let p: StictionPoint = r?;
+        rows.push(StictionRow {
+            pe0: p.pe0,
+            velocity_m_per_s: scales.velocity_for_peclet(p.pe0),
+            steady_abar: p.steady_abar,
+            steady_radius_m: p.steady_abar * scales.a0_m,
+            zeta: p.zeta,
+            steady_friction_ratio: p.steady_friction_ratio,
+            critical_static_time_bar: p.critical_static_time_bar,
+            critical_static_time_s: p.critical_static_time_bar.map(|t| t * scales.tau_s),
+            static_time_s: static_time,
+            initial_abar: p.initial_abar,
+            peak: p.peak,
+            peak_over_steady: p.peak_over_steady,
+            peak_over_steady_model: p.peak_over_steady_model,
+        });
+    }
+    let mut out = open_output(output.out.as_deref())?;
+    if output.json {
+        return write_json(&mut out, &rows);
+    }
+    let mut comments = vec![
+        "poroslide stiction-map: a friction peak appears iff t_sta > t_c = tau [artanh(a_s^2/a0^2) - a_s^2/a0^2] (MODEL.md section 8); empty t_c: no peak possible (Pe0 <= 1)".to_string(),
+    ];
+    comments.extend(film_comments(&setup, &label));
+    if let Some(t) = static_time {
+        comments.push(format!(
+            "static time {}: peak_over_steady = (a(t_sta)/a_s)^(9/2) (P38-P39); peak_over_steady_model uses the numerical friction at a(t_sta), empty where that state has no admissible shape",
+            si(t, "s")
+        ));
+    }
+    write_csv(&mut *out, &comments, &rows)
 }

@@ -151,6 +151,8 @@ fn slide_series_runs_in_sliding_time_with_the_contract_columns() {
         "60s",
         "--points",
         "61",
+        "--model",
+        "circular",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
@@ -319,7 +321,23 @@ fn bad_input_exits_2_and_names_the_problem() {
     assert_bad_input(&["indent", "--points", "1"], "--points");
     assert_bad_input(&["slide", "--velocity", "0um/s"], "--velocity");
     assert_bad_input(&["slide", "--velocity", "10mN"], "a velocity");
-    assert_bad_input(&["slide", "--model", "approx"], "--steady-radius");
+    assert_bad_input(
+        &["slide", "--model", "circular", "--steady-radius", "128um"],
+        "--steady-radius",
+    );
+    assert_bad_input(&["steady", "--pe0", "-1"], "--pe0");
+    assert_bad_input(&["steady", "--pe0", "nan"], "finite");
+    assert_bad_input(&["steady", "--pe0", "150"], "100");
+    assert_bad_input(
+        &["steady", "--pe0", "6", "--edge-band", "-0.01"],
+        "--edge-band",
+    );
+    assert_bad_input(&["steady", "--pe0", "6", "--harmonics", "0"], "--harmonics");
+    assert_bad_input(&["steady"], "--pe0");
+    assert_bad_input(&["field", "--pe0", "2:6"], "range");
+    assert_bad_input(&["field", "--pe0", "6", "--abar", "-1"], "--abar");
+    assert_bad_input(&["field", "--pe0", "6", "--grid", "1"], "--grid");
+    assert_bad_input(&["stiction-map", "--pe0", "5:2"], "--pe0");
     assert_bad_input(
         &["slide", "--static-time", "5s", "--initial-radius", "100um"],
         "cannot be used",
@@ -374,4 +392,139 @@ fn bad_experiment_files_name_file_line_and_key() {
         std::fs::write(&path, text).unwrap();
         assert_bad_input(&["run", path.to_str().unwrap()], needle);
     }
+}
+
+#[test]
+fn default_slide_uses_the_numerical_model_and_no_nan() {
+    let o = poroslide(&[
+        "slide",
+        "--velocity",
+        "45um/s",
+        "--static-time",
+        "51.9s",
+        "--points",
+        "21",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_no_nan(&text);
+    assert!(text.contains("model numerical"), "{text}");
+    assert!(text.contains("OVERSHOOT"), "{text}");
+    let (h, rows) = csv_table(&text);
+    for c in ["zeta", "lift", "elastic_load"] {
+        assert!(h.iter().any(|x| x == c), "missing {c}");
+    }
+    let zeta = column(&h, &rows, "zeta");
+    assert!(zeta.iter().all(|z| *z > 0.0 && *z < 1.0));
+    let a = column(&h, &rows, "a_m");
+    assert!(
+        a.windows(2).all(|w| w[1] <= w[0]),
+        "overshoot relaxes downwards"
+    );
+}
+
+#[test]
+fn steady_json_has_the_contract_keys_and_circle_below_pe_one() {
+    let o = poroslide(&["steady", "--pe0", "6", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "pe0",
+        "abar",
+        "zeta",
+        "friction_ratio",
+        "dissipation_integral",
+        "area_ratio",
+        "lift",
+        "elastic_load",
+    ] {
+        assert!(v[key].is_number(), "missing {key}: {v}");
+    }
+    let sum = v["lift"].as_f64().unwrap() + v["elastic_load"].as_f64().unwrap();
+    assert!((sum - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+    let o = poroslide(&["steady", "--pe0", "0.7", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["abar"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    assert_eq!(v["zeta"].as_f64().unwrap(), 1.0);
+}
+
+#[test]
+fn steady_sweep_and_dimensional_steady() {
+    let o = poroslide(&["steady", "--pe0", "2:12", "--points", "11"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_no_nan(&text);
+    let (h, rows) = csv_table(&text);
+    assert_eq!(rows.len(), 11);
+    let pe = column(&h, &rows, "pe0");
+    assert_eq!(pe[0], 2.0);
+    assert_eq!(pe[10], 12.0);
+    let a = column(&h, &rows, "abar");
+    assert!(a.windows(2).all(|w| w[1] < w[0]), "a_s decreases with Pe0");
+    let o = poroslide(&["steady", "--velocity", "45um/s", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let a_s = v["steady_radius_m"].as_f64().unwrap();
+    assert!(a_s > 100e-6 && a_s < 138e-6, "{a_s}");
+    assert!(v["friction_n"].as_f64().unwrap() > 0.0);
+    assert!(v["note"].as_str().unwrap().contains("prefactor"));
+}
+
+#[test]
+fn field_profiles_and_grid() {
+    let o = poroslide(&["field", "--pe0", "6", "--points", "101"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_no_nan(&text);
+    let (h, rows) = csv_table(&text);
+    assert_eq!(rows.len(), 101);
+    let x = column(&h, &rows, "x_bar");
+    let p = column(&h, &rows, "p_bar");
+    assert!(x[0] < 0.0 && (x[100] - 1.0).abs() < 1e-12);
+    // p = 0 on the contact line, > 0 near the leading edge, < 0 near the trailing edge
+    // (to the least-squares residual of the series on the contour)
+    assert!(
+        p[0].abs() < 1e-4 && p[100].abs() < 1e-4,
+        "{} {}",
+        p[0],
+        p[100]
+    );
+    assert!(p[90] > 0.0 && p[10] < 0.0);
+    let o = poroslide(&["field", "--pe0", "6", "--grid", "21x11"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_no_nan(&text);
+    let (_, rows) = csv_table(&text);
+    assert_eq!(rows.len(), 231);
+    let o = poroslide(&["field", "--pe0", "6", "--abar", "0.9"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("transient state"));
+}
+
+#[test]
+fn stiction_map_has_no_peak_below_pe_one() {
+    let o = poroslide(&[
+        "stiction-map",
+        "--pe0",
+        "0.5:15",
+        "--points",
+        "8",
+        "--static-time",
+        "20s",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_no_nan(&text);
+    let (h, rows) = csv_table(&text);
+    assert_eq!(rows.len(), 8);
+    let i = h
+        .iter()
+        .position(|c| c == "critical_static_time_s")
+        .unwrap();
+    assert_eq!(rows[0][i], "", "no critical time at Pe0 = 0.5");
+    let tc: Vec<f64> = rows[1..].iter().map(|r| r[i].parse().unwrap()).collect();
+    assert!(
+        tc.windows(2).all(|w| w[1] < w[0]),
+        "t_c decreases with Pe0: {tc:?}"
+    );
 }

@@ -11,15 +11,21 @@
 //! | [`circular`](indentation_radius) — indentation law P29/P30, friction P36 | §5 |
 //! | [`model`](ContactModel) — the model interface; circular and approximate (P34) models | §5, §6 |
 //! | [`transient`](evolve) — integration of `dā/dt̄` | §7 (transient) |
+//! | [`shape`](ContactShape) — contact line, pore-pressure series, shape integrals | §4, §7 |
+//! | [`numerical`](NumericalModel) — steady and transient non-circular solver, fields | §7 |
 //! | [`protocol`](Protocol) — holds, slides, load changes | §8 |
+//! | [`stiction`](stiction_point) — critical static time and friction peak | §8 |
 //! | [`units`](parse_quantity) — quantities with units | — |
 //!
 //! The library prints nothing; the `poroslide` binary is a thin layer over it.
 
 mod circular;
 mod model;
+mod numerical;
 mod parameters;
 mod protocol;
+mod shape;
+mod stiction;
 mod transient;
 mod units;
 
@@ -29,8 +35,12 @@ pub use circular::{
     CircularError,
 };
 pub use model::{
-    ApproximateModel, CircularModel, ContactModel, ContactRate, ModelError, SteadySource,
-    SteadyTarget,
+    approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactRate,
+    ModelError, SteadySource, SteadyTarget,
+};
+pub use numerical::{
+    EdgeScope, FieldGrid, FieldProfile, NumericalConfig, NumericalModel, RateState, SolverError,
+    SteadyState,
 };
 pub use parameters::{
     hydraulic_mobility, oedometric_modulus, ContactSetup, Film, ParameterError, Scales,
@@ -40,5 +50,7 @@ pub use parameters::{
 pub use protocol::{
     Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, Transient, TransientKind,
 };
+pub use shape::{contact_radius, ContactShape, ShapeSolver};
+pub use stiction::{steady_sweep, stiction_map, stiction_point, StictionPoint};
 pub use transient::{evolve, IntegrationStats, IntegratorConfig};
 pub use units::{parse_quantity, QuantityKind, UnitError};

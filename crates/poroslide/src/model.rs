@@ -12,6 +12,7 @@ use thiserror::Error;
 use crate::circular::{
     circular_friction_ratio, indentation_radius_from, indentation_rate, CircularError,
 };
+use crate::numerical::{NumericalModel, SolverError};
 
 /// A model could not produce the state of the contact.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -20,8 +21,8 @@ pub enum ModelError {
     #[error(transparent)]
     Circular(#[from] CircularError),
     /// The numerical model failed (no admissible shape, root not converged, …).
-    #[error("numerical contact model failed: {0}")]
-    Numerical(String),
+    #[error(transparent)]
+    Numerical(#[from] SolverError),
     /// The state handed to the model is not physical.
     #[error("invalid contact state: abar = {abar}, pe0 = {pe0}")]
     InvalidState { abar: f64, pe0: f64 },
@@ -249,6 +250,51 @@ impl ContactModel for ApproximateModel {
             format!("the approximate model lumps the lift into a constant load; at Pe0 = {pe0:.3} the contact is far from circular")
         })
     }
+}
+
+/// The numerical non-circular model (MODEL.md section 7): `ā̇(ā; Pe0)` from the force
+/// balance on the least asymmetric admissible contact shape.
+impl ContactModel for NumericalModel {
+    fn name(&self) -> &'static str {
+        "numerical"
+    }
+
+    fn rate(&self, abar: f64, pe0: f64) -> Result<ContactRate, ModelError> {
+        check_state(abar, pe0)?;
+        let r = NumericalModel::rate(self, abar, pe0)?;
+        Ok(ContactRate {
+            abar_dot: r.abar_dot,
+            friction_ratio: r.friction_ratio,
+            zeta: r.zeta,
+            lift: r.lift,
+            elastic_load: r.elastic_load,
+        })
+    }
+
+    /// The circle is admissible while `ā⁵ Pe0 ≤ 1` (MODEL.md section 5), and then
+    /// the model is the indentation law exactly.
+    fn circular_below(&self, pe0: f64) -> f64 {
+        if pe0 > 0.0 {
+            pe0.powf(-0.2)
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {
+        Ok(self.steady(pe0)?.abar)
+    }
+}
+
+/// The approximate model relaxing to the numerical model's steady states.
+pub fn approximate_from_numerical(model: std::sync::Arc<NumericalModel>) -> ApproximateModel {
+    ApproximateModel::new(SteadySource::Function(Arc::new(move |pe0| {
+        let s = model.steady(pe0)?;
+        Ok(SteadyTarget {
+            abar: s.abar,
+            friction_ratio: s.friction_ratio,
+        })
+    })))
 }
 
 #[cfg(test)]

@@ -372,7 +372,10 @@ impl Protocol {
                 if !inside {
                     break;
                 }
-                offsets.push(((t - start) / scales.tau_s).max(0.0));
+                // clamp: `t − start` may exceed the duration by rounding at the end
+                offsets.push(
+                    ((t - start) / scales.tau_s).clamp(0.0, segment.duration_s / scales.tau_s),
+                );
                 next_sample += 1;
             }
             offsets.push(segment.duration_s / scales.tau_s);

@@ -86,6 +86,16 @@ pub fn evolve(
     let mut ode_start_abar = abar_start;
     let mut ode_start_time = 0.0;
     let starts_singular = abar_start < 1e-3;
+    // Above equilibrium the indentation law contracts towards 1: if the start is
+    // still circular, the whole path is.
+    if config.use_closed_forms && abar_start >= 1.0 && abar_start <= limit {
+        let mut out = Vec::with_capacity(t_bar.len());
+        for &t in t_bar {
+            out.push(indentation_radius_from(abar_start, t)?);
+        }
+        stats.closed_form_samples = t_bar.len();
+        return Ok((out, stats));
+    }
     if (config.use_closed_forms || starts_singular) && abar_start < limit.min(1.0) {
         let switch = if limit >= 1.0 { f64::INFINITY } else { limit };
         let time_to_switch = if switch.is_finite() {
@@ -136,8 +146,19 @@ pub fn evolve(
     if eval_times.is_empty() {
         return Ok((out, stats));
     }
-    let (values, rhs_evaluations) =
-        integrate_rate(model, ode_start_abar, pe0, &eval_times, config)?;
+    // diffsol wants strictly increasing output times: integrate the distinct ones.
+    let mut distinct = eval_times.clone();
+    distinct.dedup();
+    let (distinct_values, rhs_evaluations) =
+        integrate_rate(model, ode_start_abar, pe0, &distinct, config)?;
+    let mut values = Vec::with_capacity(eval_times.len());
+    let mut j = 0;
+    for &t in &eval_times {
+        while distinct[j] < t {
+            j += 1;
+        }
+        values.push(distinct_values[j]);
+    }
     stats.rhs_evaluations += rhs_evaluations;
     let mut k = 0;
     for &(i, dt) in &pending {
@@ -239,6 +260,50 @@ mod tests {
                     (a - exact).abs() <= 1e-8 * exact + 1e-10,
                     "a0={a0} t={t}: ode {a} vs closed form {exact}"
                 );
+            }
+        }
+    }
+
+    /// MODEL.md §7 quality bar: for Pe0 ≤ 1 the numerical transient equals the
+    /// closed form of §5, here integrated through the numerical model's rate.
+    #[test]
+    fn numerical_transient_equals_closed_form_at_low_peclet() {
+        let model = crate::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
+        let config = IntegratorConfig {
+            use_closed_forms: false,
+            ..IntegratorConfig::default()
+        };
+        let times: Vec<f64> = (0..=40).map(|i| 0.1 * i as f64).collect();
+        for &(a0, pe0) in &[(0.3, 0.5), (0.7, 1.0), (0.95, 0.2)] {
+            let (ode, _) = evolve(&model, a0, pe0, &times, &config).unwrap();
+            for (t, a) in times.iter().zip(&ode) {
+                let exact = indentation_radius_from(a0, *t).unwrap();
+                assert!(
+                    (a - exact).abs() <= 1e-8 * exact,
+                    "pe0={pe0} t={t}: {a} vs {exact}"
+                );
+            }
+        }
+    }
+
+    /// A transient started below or above the steady radius ends at the steady
+    /// solution of the numerical model (MODEL.md §7).
+    #[test]
+    fn numerical_transient_ends_at_the_steady_solution() {
+        let model = crate::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
+        let config = IntegratorConfig::default();
+        for &pe0 in &[3.0, 6.0] {
+            let steady = model.steady(pe0).unwrap().abar;
+            for &start in &[0.6 * steady, 0.89 * steady, 1.04 * steady] {
+                let (a, stats) = evolve(&model, start, pe0, &[0.5, 20.0], &config).unwrap();
+                assert!(stats.rhs_evaluations > 0);
+                assert!(
+                    (a[1] - steady).abs() < 1e-6 * steady,
+                    "pe0={pe0} start={start}: {} vs {steady}",
+                    a[1]
+                );
+                // monotone approach
+                assert!((a[0] - steady).abs() < (start - steady).abs());
             }
         }
     }

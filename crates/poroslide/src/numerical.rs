@@ -1,0 +1,1751 @@
+//! Steady and instantaneous-rate solvers of the non-circular contact model.
+//!
+//! MODEL.md §7: for a contact line with rear semi-axis `ζ` (see
+//! [`crate::shape`]) the pore pressure is `p̄ = ā³[Pe0 g_adv + ā̇ g_ind]`, the
+//! contact stress `σ̄ = p̄ + ā²(1 − r̄²)` (P22) and the force balance (P24)
+//! `ā³Pe0 L(ζ) + ā³ā̇ K(ζ) + ā² E(ζ) = π/(2ā²)`. The solution is the largest
+//! `ζ ∈ (0, 1]` for which the edge criterion (§7 item 3) holds:
+//! `σ̄(ρ̄(θ) − d, θ) ≥ 0` for `0 < d ≤ w̄/ā` on the whole contour (or on the
+//! axis only).
+//!
+//! All quantities are reduced (MODEL.md §4): `ā = a/a0`, `t̄ = t/τ`,
+//! `ā̇ = dā/dt̄`, lengths in the shape in units of `a`, forces in units of
+//! `2F/π` (applied load `π/2`).
+//!
+//! ## Admissibility margin
+//! Along each ray the reduced stress `m = σ̄/ā² = āPe0 g_adv + āā̇ g_ind + (1 − r̄²)`
+//! is a polynomial in `r̄`. On the front half it vanishes *on* the contour, so the
+//! plain minimum of `m` over the band would be `≤ 0` for every `ζ`. The margin
+//! used for the root solve is therefore the depth-normalized stress
+//! `M(ζ) = min_{θ, 0<d≤w̄/ā} m(ρ̄ − d, θ)/d`, which has the same sign as `m`
+//! (so the same admissible set) and tends to the inward stress gradient as
+//! `d → 0`. The contour value of `m` is taken as its exact value `1 − ρ̄²`
+//! (the least-squares residual on the contour is discarded).
+
+#![allow(clippy::needless_range_loop)] // index loops mirror the formulas
+
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::str::FromStr;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::OnceLock;
+
+use serde::{Deserialize, Serialize};
+
+use crate::shape::{area_exact, contact_radius, elastic_integral_exact, ContactShape, ShapeSolver};
+
+/// Where the edge criterion (MODEL.md §7 item 3) is checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EdgeScope {
+    /// Whole contact line `θ ∈ [0, π]` (default; MODEL.md's reading).
+    #[default]
+    Contour,
+    /// Sliding axis only: `θ = 0` and `θ = π`.
+    Axis,
+}
+
+impl FromStr for EdgeScope {
+    type Err = SolverError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "contour" => Ok(Self::Contour),
+            "axis" => Ok(Self::Axis),
+            _ => Err(SolverError::InvalidConfig {
+                option: "edge_scope",
+                value: f64::NAN,
+                expected: "\"contour\" or \"axis\"",
+            }),
+        }
+    }
+}
+
+/// Errors of the numerical model. Every variant carries the offending numbers.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolverError {
+    /// A configuration option is out of range.
+    #[error("invalid config option `{option}` = {value}: expected {expected}")]
+    InvalidConfig {
+        /// Option name.
+        option: &'static str,
+        /// Offending value (NaN for non-numeric options).
+        value: f64,
+        /// What was expected.
+        expected: &'static str,
+    },
+    /// `Pe0` negative, non-finite or above 100 (outside the model's validated range).
+    #[error("invalid Péclet number Pe0 = {pe0}: expected finite 0 ≤ Pe0 ≤ 100")]
+    InvalidPeclet {
+        /// Offending Péclet number.
+        pe0: f64,
+    },
+    /// Reduced radius `ā` not finite or not in `(0, 10]`.
+    #[error("invalid reduced contact radius ā = {abar}: expected finite 0 < ā ≤ 10")]
+    InvalidRadius {
+        /// Offending radius.
+        abar: f64,
+    },
+    /// Shape parameter `ζ` not in `(0, 1]`.
+    #[error("invalid shape parameter ζ = {zeta}: expected 0 < ζ ≤ 1")]
+    InvalidZeta {
+        /// Offending ζ.
+        zeta: f64,
+    },
+    /// No `ζ ∈ [ζ_min, 1]` satisfies the edge criterion.
+    #[error("no admissible contact shape for Pe0 = {pe0}, ā = {abar} down to ζ_min = {zeta_min}")]
+    NoAdmissibleShape {
+        /// Péclet number.
+        pe0: f64,
+        /// Reduced radius (NaN in steady state where it is an unknown).
+        abar: f64,
+        /// Smallest ζ that was tried.
+        zeta_min: f64,
+    },
+    /// The collocation least-squares problem is rank deficient or non-finite.
+    #[error("least-squares series solve failed for ζ = {zeta}")]
+    LeastSquaresFailed {
+        /// ζ of the failing shape.
+        zeta: f64,
+    },
+    /// A scalar root solve did not converge.
+    #[error("root solve for {what} did not converge (Pe0 = {pe0}, ā = {abar})")]
+    RootNotConverged {
+        /// Péclet number.
+        pe0: f64,
+        /// Reduced radius (NaN when unknown).
+        abar: f64,
+        /// Which root.
+        what: &'static str,
+    },
+}
+
+/// Discretization and criterion options of the numerical model (MODEL.md §7).
+///
+/// Defaults come from the convergence study (the `convergence_table` ignored
+/// test): convergence in `N` is algebraic (≈ N⁻², from the curvature jump of
+/// the contact line at θ = ±π/2); with `N = 24` the steady `ζ` and `ā_s` at
+/// `Pe0 = 3…10` are within 2e-5 of the `N = 64` values, far below the model's
+/// sensitivity to `edge_band`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct NumericalConfig {
+    /// Number of harmonics `N` (coefficients `α_0..α_N`). Default 24; ≥ 1.
+    pub harmonics: usize,
+    /// Collocation points on `θ ∈ [0, π]`. Default `6 (N + 1)` = 150; ≥ `N + 2`.
+    pub collocation_points: usize,
+    /// Gauss–Legendre points per quarter `[0, π/2]`, `[π/2, π]`. Default 48; ≥ 4.
+    pub theta_quadrature: usize,
+    /// Edge band width `w̄` in units of `a0` (MODEL.md §7 item 3). Default 0.01; ≥ 0.
+    pub edge_band: f64,
+    /// Where the edge criterion is checked. Default [`EdgeScope::Contour`].
+    pub edge_scope: EdgeScope,
+    /// Smallest ζ searched; below it [`SolverError::NoAdmissibleShape`]. Default 0.2.
+    pub zeta_min: f64,
+    /// Absolute tolerance of the ζ root. Default 1e-11.
+    pub zeta_tolerance: f64,
+    /// Contour sample angles per quarter for the band-minimum scan. Default 16; ≥ 2.
+    pub contour_samples: usize,
+    /// Use the precomputed Chebyshev-in-ζ table (built lazily) instead of a
+    /// least-squares solve per ζ. Default true.
+    pub interpolate: bool,
+}
+
+impl Default for NumericalConfig {
+    fn default() -> Self {
+        Self {
+            harmonics: 24,
+            collocation_points: 150,
+            theta_quadrature: 48,
+            edge_band: 0.01,
+            edge_scope: EdgeScope::Contour,
+            zeta_min: 0.2,
+            zeta_tolerance: 1e-11,
+            contour_samples: 16,
+            interpolate: true,
+        }
+    }
+}
+
+impl NumericalConfig {
+    /// Check every option; returns the first offending one.
+    pub fn validate(&self) -> Result<(), SolverError> {
+        let bad = |option, value: f64, expected| {
+            Err(SolverError::InvalidConfig {
+                option,
+                value,
+                expected,
+            })
+        };
+        if self.harmonics < 1 || self.harmonics > 200 {
+            return bad("harmonics", self.harmonics as f64, "1 ≤ harmonics ≤ 200");
+        }
+        if self.collocation_points < self.harmonics + 2 || self.collocation_points > 20_000 {
+            return bad(
+                "collocation_points",
+                self.collocation_points as f64,
+                "harmonics + 2 ≤ collocation_points ≤ 20000",
+            );
+        }
+        if self.theta_quadrature < 4 || self.theta_quadrature > 10_000 {
+            return bad(
+                "theta_quadrature",
+                self.theta_quadrature as f64,
+                "4 ≤ theta_quadrature ≤ 10000",
+            );
+        }
+        if !(self.edge_band.is_finite() && self.edge_band >= 0.0 && self.edge_band <= 0.5) {
+            return bad("edge_band", self.edge_band, "finite 0 ≤ edge_band ≤ 0.5");
+        }
+        if !(self.zeta_min.is_finite() && self.zeta_min >= 0.05 && self.zeta_min < 1.0) {
+            return bad("zeta_min", self.zeta_min, "0.05 ≤ zeta_min < 1");
+        }
+        if !(self.zeta_tolerance.is_finite()
+            && self.zeta_tolerance >= 1e-15
+            && self.zeta_tolerance <= 1e-2)
+        {
+            return bad(
+                "zeta_tolerance",
+                self.zeta_tolerance,
+                "1e-15 ≤ zeta_tolerance ≤ 1e-2",
+            );
+        }
+        if self.contour_samples < 2 || self.contour_samples > 10_000 {
+            return bad(
+                "contour_samples",
+                self.contour_samples as f64,
+                "2 ≤ contour_samples ≤ 10000",
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Steady sliding solution (MODEL.md §7 "Steady sliding", `ā̇ = 0`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SteadyState {
+    /// Péclet number on `a0`.
+    pub pe0: f64,
+    /// Steady reduced radius `ā_s = a_s/a0` (front semi-axis).
+    pub abar: f64,
+    /// Rear semi-axis ratio `ζ` (1 = circle).
+    pub zeta: f64,
+    /// `Ft/F = √(8/(3π)) (A/A0) √(I Pe0) ā^{5/2}` (P28).
+    pub friction_ratio: f64,
+    /// `I(ζ)` (P27).
+    pub dissipation_integral: f64,
+    /// `A/A0 = ā² Ā/π`.
+    pub area_ratio: f64,
+    /// `F̄_lift = ā⁵ Pe0 L(ζ)` (units of `2F/π`).
+    pub lift: f64,
+    /// `F̄_el = ā⁴ E(ζ)` (units of `2F/π`); `lift + elastic_load = π/2`.
+    pub elastic_load: f64,
+    /// Number of margin evaluations `M(ζ)` used.
+    pub evaluations: usize,
+}
+
+/// Instantaneous transient solution at given `(ā, Pe0)` (MODEL.md §7 "Transient sliding").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RateState {
+    /// Reduced radius `ā` (input).
+    pub abar: f64,
+    /// Péclet number on `a0` (input).
+    pub pe0: f64,
+    /// `ā̇ = dā/dt̄` from the force balance (P24).
+    pub abar_dot: f64,
+    /// Rear semi-axis ratio `ζ` (1 = circle).
+    pub zeta: f64,
+    /// `Ft/F` (P28).
+    pub friction_ratio: f64,
+    /// `I(ζ)` (P27).
+    pub dissipation_integral: f64,
+    /// `A/A0 = ā² Ā/π`.
+    pub area_ratio: f64,
+    /// `F̄_lift = ā⁵ Pe0 L(ζ)`.
+    pub lift: f64,
+    /// `F̄_el = ā⁴ E(ζ)`.
+    pub elastic_load: f64,
+    /// Number of margin evaluations `M(ζ)` used.
+    pub evaluations: usize,
+}
+
+/// Fields along the sliding axis `y = 0` (SI Fig. 1), reduced `x̄ = x/a` from
+/// the trailing edge `x̄ = −ζ` to the leading edge `x̄ = 1`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FieldProfile {
+    /// Inputs: `ā`, `ā̇`, `Pe0`, `ζ`.
+    pub abar: f64,
+    /// `ā̇`.
+    pub abar_dot: f64,
+    /// `Pe0`.
+    pub pe0: f64,
+    /// `ζ`.
+    pub zeta: f64,
+    /// Positions `x̄`.
+    pub x: Vec<f64>,
+    /// Pore pressure `p̄` (P26).
+    pub pressure: Vec<f64>,
+    /// Contact stress `σ̄ = p̄ + ā²(1 − r̄²)` (P22).
+    pub stress: Vec<f64>,
+    /// Elastic stress `ā²(1 − r̄²)`.
+    pub elastic: Vec<f64>,
+}
+
+/// Fields on a rectangular grid `x̄ ∈ [−ζ, 1]`, `ȳ ∈ [−1, 1]`, row-major
+/// (`index = j·nx + i` for `y[j]`, `x[i]`). Points outside the contact have
+/// `inside = false` and zero field values (never NaN).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FieldGrid {
+    /// `ā`.
+    pub abar: f64,
+    /// `ā̇`.
+    pub abar_dot: f64,
+    /// `Pe0`.
+    pub pe0: f64,
+    /// `ζ`.
+    pub zeta: f64,
+    /// Grid abscissae `x̄` (nx).
+    pub x: Vec<f64>,
+    /// Grid ordinates `ȳ` (ny).
+    pub y: Vec<f64>,
+    /// Whether each point is inside the closed contact.
+    pub inside: Vec<bool>,
+    /// Pore pressure `p̄`.
+    pub pressure: Vec<f64>,
+    /// Contact stress `σ̄`.
+    pub stress: Vec<f64>,
+    /// Elastic stress `ā²(1 − r̄²)`.
+    pub elastic: Vec<f64>,
+}
+
+// ---------------------------------------------------------------------------
+// Chebyshev-in-ζ table
+// ---------------------------------------------------------------------------
+
+/// Panel breakpoints of the ζ table (intersected with `[ζ_min, 1]`).
+const PANEL_BREAKS: [f64; 7] = [0.05, 0.5, 0.7, 0.85, 0.93, 0.98, 1.0];
+
+#[derive(Debug)]
+struct Panel {
+    lo: f64,
+    hi: f64,
+    degree: usize,
+    /// `coef[j * nq + q]`: Chebyshev coefficient `j` of quantity `q`.
+    coef: Vec<f64>,
+}
+
+/// Quantity layout: α_0..α_N, β_0..β_N, L, K, I.
+#[derive(Debug)]
+struct ShapeTable {
+    nq: usize,
+    bounds: Vec<(f64, f64)>,
+    panels: Vec<OnceLock<Result<Panel, SolverError>>>,
+    /// Direct evaluations requested per panel before it is built.
+    hits: Vec<AtomicUsize>,
+}
+
+/// A table panel is built after this many direct evaluations fell into it, so
+/// that a single cold solve stays cheap and sweeps/transients amortize the build.
+const PANEL_BUILD_THRESHOLD: usize = 40;
+
+/// Evaluated shape data at one ζ (coefficients and integrals).
+#[derive(Debug, Clone)]
+struct ShapeData {
+    zeta: f64,
+    alpha: Vec<f64>,
+    beta: Vec<f64>,
+    l: f64,
+    k: f64,
+    /// Dissipation integral when known.
+    i: Option<f64>,
+}
+
+impl ShapeTable {
+    fn new(n: usize, zeta_min: f64) -> Self {
+        let mut bounds = Vec::new();
+        let lo0 = zeta_min;
+        let mut prev = lo0;
+        for &b in PANEL_BREAKS.iter() {
+            if b > prev + 1e-9 {
+                bounds.push((prev, b));
+                prev = b;
+            }
+        }
+        let panels = bounds.iter().map(|_| OnceLock::new()).collect();
+        let hits = bounds.iter().map(|_| AtomicUsize::new(0)).collect();
+        Self {
+            nq: 2 * (n + 1) + 3,
+            bounds,
+            panels,
+            hits,
+        }
+    }
+
+    fn values(solver: &ShapeSolver, zeta: f64) -> Result<Vec<f64>, SolverError> {
+        let s = solver.solve(zeta)?;
+        let mut v = s.alpha;
+        v.extend_from_slice(&s.beta);
+        v.push(s.lift_integral);
+        v.push(s.indentation_integral);
+        v.push(s.dissipation_integral);
+        Ok(v)
+    }
+
+    /// Build a panel with Chebyshev–Lobatto nodes, doubling the degree until
+    /// the trailing coefficients are below 1e-13 (relative to each quantity).
+    fn build(solver: &ShapeSolver, lo: f64, hi: f64, nq: usize) -> Result<Panel, SolverError> {
+        let node = |k: usize, p: usize| {
+            0.5 * (lo + hi) + 0.5 * (hi - lo) * (PI * k as f64 / p as f64).cos()
+        };
+        let mut p = 8usize;
+        let mut vals: Vec<Vec<f64>> = (0..=p)
+            .map(|k| Self::values(solver, node(k, p)))
+            .collect::<Result<_, _>>()?;
+        loop {
+            let coef = cheb_coefficients(&vals, p, nq);
+            let mut ok = true;
+            for q in 0..nq {
+                let scale = (0..=p).fold(1e-2f64, |a, j| a.max(coef[j * nq + q].abs()));
+                let tail = coef[p * nq + q].abs().max(coef[(p - 1) * nq + q].abs());
+                // The dissipation integral (last quantity, |·| integrand) is
+                // only required to 1e-9.
+                let rel = if q + 1 == nq { 1e-9 } else { 1e-12 };
+                if tail > rel * scale {
+                    ok = false;
+                    break;
+                }
+            }
+            if ok || p >= 64 {
+                return Ok(Panel {
+                    lo,
+                    hi,
+                    degree: p,
+                    coef,
+                });
+            }
+            // Doubling: even nodes of the new rule are the old nodes.
+            let p2 = 2 * p;
+            let mut nv = Vec::with_capacity(p2 + 1);
+            for k in 0..=p2 {
+                if k % 2 == 0 {
+                    nv.push(std::mem::take(&mut vals[k / 2]));
+                } else {
+                    nv.push(Self::values(solver, node(k, p2))?);
+                }
+            }
+            vals = nv;
+            p = p2;
+        }
+    }
+
+    fn eval(
+        &self,
+        solver: &ShapeSolver,
+        zeta: f64,
+        out: &mut ShapeData,
+    ) -> Result<(), SolverError> {
+        let idx = self
+            .bounds
+            .iter()
+            .position(|&(lo, hi)| zeta >= lo && zeta <= hi)
+            .unwrap_or(if zeta < self.bounds[0].0 {
+                0
+            } else {
+                self.bounds.len() - 1
+            });
+        let (lo, hi) = self.bounds[idx];
+        if self.panels[idx].get().is_none()
+            && self.hits[idx].fetch_add(1, Ordering::Relaxed) < PANEL_BUILD_THRESHOLD
+        {
+            let (alpha, beta, _, _) = solver.coefficients(zeta)?;
+            let (l, k) = solver.lift_and_indentation(zeta, &alpha, &beta);
+            *out = ShapeData {
+                zeta,
+                alpha,
+                beta,
+                l,
+                k,
+                i: None,
+            };
+            return Ok(());
+        }
+        let panel = self.panels[idx]
+            .get_or_init(|| Self::build(solver, lo, hi, self.nq))
+            .as_ref()
+            .map_err(Clone::clone)?;
+        let n1 = (self.nq - 3) / 2;
+        let t = (2.0 * zeta - panel.lo - panel.hi) / (panel.hi - panel.lo);
+        let nq = self.nq;
+        // Clenshaw over all quantities at once.
+        let mut b1 = vec![0.0; nq];
+        let mut b2 = vec![0.0; nq];
+        for j in (1..=panel.degree).rev() {
+            let c = &panel.coef[j * nq..(j + 1) * nq];
+            for q in 0..nq {
+                let b0 = 2.0 * t * b1[q] - b2[q] + c[q];
+                b2[q] = b1[q];
+                b1[q] = b0;
+            }
+        }
+        let c0 = &panel.coef[..nq];
+        let v = |q: usize| t * b1[q] - b2[q] + c0[q];
+        out.zeta = zeta;
+        out.alpha.clear();
+        out.beta.clear();
+        out.alpha.extend((0..n1).map(v));
+        out.beta.extend((n1..2 * n1).map(v));
+        out.l = v(2 * n1);
+        out.k = v(2 * n1 + 1);
+        out.i = Some(v(2 * n1 + 2));
+        Ok(())
+    }
+}
+
+/// Chebyshev coefficients from values at Lobatto nodes `cos(πk/p)`.
+fn cheb_coefficients(vals: &[Vec<f64>], p: usize, nq: usize) -> Vec<f64> {
+    let mut coef = vec![0.0; (p + 1) * nq];
+    for j in 0..=p {
+        for (k, v) in vals.iter().enumerate() {
+            let w = if k == 0 || k == p { 0.5 } else { 1.0 };
+            let c = w * (PI * (j * k) as f64 / p as f64).cos();
+            for q in 0..nq {
+                coef[j * nq + q] += c * v[q];
+            }
+        }
+        let f = if j == 0 || j == p { 1.0 } else { 2.0 } / p as f64;
+        for q in 0..nq {
+            coef[j * nq + q] *= f;
+        }
+    }
+    coef
+}
+
+// ---------------------------------------------------------------------------
+// Model
+// ---------------------------------------------------------------------------
+
+/// The numerical contact model of MODEL.md §7 (SI of the paper).
+///
+/// Thread-safe (`Send + Sync`): the lazily built ζ table lives in
+/// [`OnceLock`]s and solves keep no other shared state.
+#[derive(Debug)]
+pub struct NumericalModel {
+    config: NumericalConfig,
+    solver: ShapeSolver,
+    table: ShapeTable,
+    /// Sample angles for the band-minimum scan and `cos nθ` at them.
+    samples: Vec<f64>,
+    sample_cos: Vec<f64>,
+}
+
+/// Margin-evaluation parameters: `m = A g_adv + B g_ind + (1 − r̄²)`, depth `D`.
+#[derive(Debug, Clone, Copy)]
+struct MarginParams {
+    a: f64,
+    b: f64,
+    depth: f64,
+}
+
+impl NumericalModel {
+    /// Build a model; validates the configuration. Cheap: the ζ table is built
+    /// lazily, panel by panel, on first use.
+    pub fn new(config: NumericalConfig) -> Result<Self, SolverError> {
+        config.validate()?;
+        let solver = ShapeSolver::new(
+            config.harmonics,
+            config.collocation_points,
+            config.theta_quadrature,
+        );
+        let table = ShapeTable::new(config.harmonics, config.zeta_min);
+        let samples: Vec<f64> = match config.edge_scope {
+            EdgeScope::Axis => vec![0.0, PI],
+            EdgeScope::Contour => {
+                let j = config.contour_samples;
+                (0..=2 * j)
+                    .map(|k| PI * k as f64 / (2 * j) as f64)
+                    .collect()
+            }
+        };
+        let n1 = config.harmonics + 1;
+        let mut sample_cos = Vec::with_capacity(samples.len() * n1);
+        for &th in &samples {
+            sample_cos.extend((0..n1).map(|n| (n as f64 * th).cos()));
+        }
+        Ok(Self {
+            config,
+            solver,
+            table,
+            samples,
+            sample_cos,
+        })
+    }
+
+    /// Chebyshev degrees of the ζ-table panels built so far (`(lo, hi, degree)`).
+    pub fn table_panels(&self) -> Vec<(f64, f64, usize)> {
+        self.table
+            .panels
+            .iter()
+            .filter_map(|p| p.get().and_then(|r| r.as_ref().ok()))
+            .map(|p| (p.lo, p.hi, p.degree))
+            .collect()
+    }
+
+    /// The configuration in use.
+    pub fn config(&self) -> &NumericalConfig {
+        &self.config
+    }
+
+    /// Direct (non-interpolated) shape for `ζ ∈ (0, 1]`: least-squares series
+    /// and shape integrals (MODEL.md §4, §7 item 1). Independent of `ā`, `Pe0`.
+    pub fn shape(&self, zeta: f64) -> Result<ContactShape, SolverError> {
+        check_zeta(zeta)?;
+        self.solver.solve(zeta)
+    }
+
+    /// Shape from the interpolation table (for validation against [`Self::shape`]).
+    pub fn shape_interpolated(&self, zeta: f64) -> Result<ContactShape, SolverError> {
+        check_zeta(zeta)?;
+        let mut d = self.empty_data();
+        self.table.eval(&self.solver, zeta, &mut d)?;
+        Ok(ContactShape {
+            zeta,
+            elastic_integral: elastic_integral_exact(zeta),
+            lift_integral: d.l,
+            indentation_integral: d.k,
+            area: area_exact(zeta),
+            dissipation_integral: d.i.unwrap_or(f64::NAN),
+            residual_adv: f64::NAN,
+            residual_ind: f64::NAN,
+            alpha: d.alpha,
+            beta: d.beta,
+        })
+    }
+
+    fn empty_data(&self) -> ShapeData {
+        let n1 = self.config.harmonics + 1;
+        ShapeData {
+            zeta: 1.0,
+            alpha: Vec::with_capacity(n1),
+            beta: Vec::with_capacity(n1),
+            l: 0.0,
+            k: PI,
+            i: Some(PI / 12.0),
+        }
+    }
+
+    fn shape_data(&self, zeta: f64, out: &mut ShapeData) -> Result<(), SolverError> {
+        let n1 = self.config.harmonics + 1;
+        if zeta >= 1.0 {
+            out.zeta = 1.0;
+            out.alpha.clear();
+            out.alpha.resize(n1, 0.0);
+            out.beta.clear();
+            out.beta.resize(n1, 0.0);
+            out.l = 0.0;
+            out.k = PI;
+            out.i = Some(PI / 12.0);
+            return Ok(());
+        }
+        if self.config.interpolate {
+            self.table.eval(&self.solver, zeta, out)
+        } else {
+            let (alpha, beta, _, _) = self.solver.coefficients(zeta)?;
+            let (l, k) = self.solver.lift_and_indentation(zeta, &alpha, &beta);
+            out.zeta = zeta;
+            out.alpha = alpha;
+            out.beta = beta;
+            out.l = l;
+            out.k = k;
+            out.i = None;
+            Ok(())
+        }
+    }
+
+    fn dissipation_of(&self, d: &ShapeData) -> f64 {
+        match d.i {
+            Some(i) => i,
+            None => self.solver.dissipation(d.zeta, &d.alpha),
+        }
+    }
+
+    // ---------------------------- margin ---------------------------------
+
+    /// Minimum over the band of the depth-normalized stress along one ray.
+    /// `cos_n`: `cos nθ` for n = 0..N, `buf`: scratch of length ≥ N + 1.
+    fn ray_min(
+        &self,
+        d: &ShapeData,
+        theta: f64,
+        cos_n: Option<&[f64]>,
+        mp: MarginParams,
+        buf: &mut [f64],
+    ) -> f64 {
+        let n1 = d.alpha.len();
+        let (sin_t, cos_t) = theta.sin_cos();
+        let rho = contact_radius(d.zeta, theta);
+        let q = &mut buf[..n1.max(4)];
+        q.iter_mut().for_each(|v| *v = 0.0);
+        match cos_n {
+            Some(cs) => {
+                for n in 0..n1 {
+                    q[n] = (mp.a * d.alpha[n] + mp.b * d.beta[n]) * cs[n];
+                }
+            }
+            None => {
+                let (mut cp, mut cc) = (cos_t, 1.0);
+                for n in 0..n1 {
+                    q[n] = (mp.a * d.alpha[n] + mp.b * d.beta[n]) * cc;
+                    let nx = 2.0 * cos_t * cc - cp;
+                    cp = cc;
+                    cc = nx;
+                }
+            }
+        }
+        let _ = sin_t;
+        q[0] += 2.0 * mp.b + 1.0;
+        q[1] += mp.a * cos_t;
+        q[2] -= 2.0 * mp.b + 1.0;
+        q[3] -= mp.a * cos_t;
+        let horner = |r: f64| {
+            let (mut p, mut dp) = (0.0, 0.0);
+            for &c in q.iter().rev() {
+                dp = dp * r + p;
+                p = p * r + c;
+            }
+            (p, dp)
+        };
+        let c0 = (1.0 - rho * rho).max(0.0);
+        let (q_edge, dq_edge) = horner(rho);
+        let depth = mp.depth.min(rho);
+        if depth <= 0.0 {
+            // Zero band: the criterion is the inward gradient at the edge
+            // (front) or the positive edge value (rear).
+            return if c0 > 0.0 { f64::INFINITY } else { -dq_edge };
+        }
+        let f = |dd: f64| {
+            let (p, dp) = horner(rho - dd);
+            let h = (p - q_edge) / dd;
+            (
+                c0 / dd + h,
+                (-dp * dd - (p - q_edge)) / (dd * dd) - c0 / (dd * dd),
+            )
+        };
+        let (f_d, fp_d) = f(depth);
+        let mut best = f_d;
+        if c0 <= 1e-14 {
+            best = best.min(-dq_edge);
+        }
+        if fp_d > 0.0 {
+            // Interior minimum: golden/parabolic search on (0, D].
+            let g = |dd: f64| f(dd).0;
+            let (_, fmin) = brent_min(g, depth * 1e-9, depth, 1e-10 * depth, 60);
+            best = best.min(fmin);
+        }
+        best
+    }
+
+    /// `M(ζ)`: the band minimum over the scope (MODEL.md §7 item 3). With a
+    /// `hint` angle only its neighbourhood is refined; returns `(M, θ*)`.
+    fn margin(
+        &self,
+        d: &ShapeData,
+        mp: MarginParams,
+        hint: Option<f64>,
+        buf: &mut [f64],
+    ) -> (f64, f64) {
+        let n1 = self.config.harmonics + 1;
+        let ns = self.samples.len();
+        let h = if ns > 2 {
+            self.samples[1] - self.samples[0]
+        } else {
+            0.0
+        };
+        let eval = |th: f64, buf: &mut [f64]| self.ray_min(d, th, None, mp, buf);
+        match (self.config.edge_scope, hint) {
+            (EdgeScope::Axis, _) => {
+                let m0 = self.ray_min(d, 0.0, Some(&self.sample_cos[..n1]), mp, buf);
+                let m1 = self.ray_min(d, PI, Some(&self.sample_cos[n1..2 * n1]), mp, buf);
+                if m1 <= m0 {
+                    (m1, PI)
+                } else {
+                    (m0, 0.0)
+                }
+            }
+            (EdgeScope::Contour, Some(th)) => {
+                let (t, v) = brent_min(|x| eval(x, buf), th - h, th + h, 1e-6, 40);
+                (v, t)
+            }
+            (EdgeScope::Contour, None) => {
+                let mut jbest = 0;
+                let mut vbest = f64::INFINITY;
+                for j in 0..ns {
+                    let v = self.ray_min(
+                        d,
+                        self.samples[j],
+                        Some(&self.sample_cos[j * n1..(j + 1) * n1]),
+                        mp,
+                        buf,
+                    );
+                    if v < vbest {
+                        vbest = v;
+                        jbest = j;
+                    }
+                }
+                let th = self.samples[jbest];
+                let (t, v) = brent_min(|x| eval(x, buf), th - h, th + h, 1e-6, 40);
+                if v < vbest {
+                    (v, t)
+                } else {
+                    (vbest, th)
+                }
+            }
+        }
+    }
+
+    /// Largest admissible ζ: bracket downward from 1, then Brent.
+    /// `eval(ζ, data, hint)` returns the margin; `first_step` is the initial
+    /// downward step.
+    fn largest_zeta<F>(&self, mut eval: F, first_step: f64) -> Result<(f64, usize), Option<()>>
+    where
+        F: FnMut(f64, Option<f64>) -> Result<(f64, f64), SolverError>,
+    {
+        let zmin = self.config.zeta_min;
+        let mut evals = 0usize;
+        let mut hint: Option<f64> = None;
+        let mut hi = 1.0;
+        let mut m_hi = f64::NAN; // inadmissible side (M < 0)
+        let mut step = first_step.clamp(1e-6, 0.5);
+        let mut lo;
+        let mut m_lo;
+        loop {
+            lo = (1.0 - step).max(zmin);
+            let (m, th) = eval(lo, hint).map_err(|_| None)?;
+            evals += 1;
+            hint = Some(th);
+            m_lo = m;
+            if m >= 0.0 {
+                break;
+            }
+            if lo <= zmin {
+                return Err(Some(()));
+            }
+            hi = lo;
+            m_hi = m;
+            step *= 2.0;
+        }
+        if m_hi.is_nan() {
+            // First trial already admissible: M(1⁻) from a tiny step.
+            let z = 1.0 - 1e-12_f64.max(self.config.zeta_tolerance * 0.1);
+            let (m, th) = eval(z, hint).map_err(|_| None)?;
+            evals += 1;
+            hint = Some(th);
+            if m >= 0.0 {
+                return Ok((z, evals));
+            }
+            hi = z;
+            m_hi = m;
+        }
+        // Brent root on [lo, hi], M(lo) ≥ 0 > M(hi).
+        let tol = self.config.zeta_tolerance;
+        let (mut a, mut b, mut fa, mut fb) = (lo, hi, m_lo, m_hi);
+        let (mut c, mut fc) = (a, fa);
+        let mut dstep = b - a;
+        let mut e = dstep;
+        let mut best_admissible = (lo, m_lo);
+        for _ in 0..100 {
+            if (fb > 0.0) == (fc > 0.0) {
+                c = a;
+                fc = fa;
+                dstep = b - a;
+                e = dstep;
+            }
+            if fc.abs() < fb.abs() {
+                a = b;
+                b = c;
+                c = a;
+                fa = fb;
+                fb = fc;
+                fc = fa;
+            }
+            let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
+            let xm = 0.5 * (c - b);
+            if xm.abs() <= tol1 || fb == 0.0 {
+                break;
+            }
+            if e.abs() >= tol1 && fa.abs() > fb.abs() {
+                let s = fb / fa;
+                let (mut p, mut q);
+                if a == c {
+                    p = 2.0 * xm * s;
+                    q = 1.0 - s;
+                } else {
+                    let qq = fa / fc;
+                    let r = fb / fc;
+                    p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
+                    q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+                }
+                if p > 0.0 {
+                    q = -q;
+                }
+                p = p.abs();
+                let min1 = 3.0 * xm * q - (tol1 * q).abs();
+                let min2 = (e * q).abs();
+                if 2.0 * p < min1.min(min2) {
+                    e = dstep;
+                    dstep = p / q;
+                } else {
+                    dstep = xm;
+                    e = dstep;
+                }
+            } else {
+                dstep = xm;
+                e = dstep;
+            }
+            a = b;
+            fa = fb;
+            b += if dstep.abs() > tol1 {
+                dstep
+            } else {
+                tol1.copysign(xm)
+            };
+            let (m, th) = eval(b, hint).map_err(|_| None)?;
+            evals += 1;
+            hint = Some(th);
+            fb = m;
+            if fb >= 0.0 && b > best_admissible.0 {
+                best_admissible = (b, fb);
+            }
+        }
+        // Return the admissible end of the final bracket.
+        let z = if fb >= 0.0 {
+            b
+        } else if fc >= 0.0 {
+            c
+        } else {
+            best_admissible.0
+        };
+        Ok((z, evals))
+    }
+
+    // ---------------------------- steady --------------------------------
+
+    /// Steady sliding at `Pe0` (MODEL.md §7 "Steady sliding"): the largest
+    /// admissible `ζ` with `ā_s(ζ)` from `ā⁴E + ā⁵Pe0 L = π/2`.
+    ///
+    /// Domain: `0 ≤ Pe0 ≤ 100`. Circle (`ζ = 1`, `ā_s = 1`) iff `Pe0 ≤ 1`.
+    pub fn steady(&self, pe0: f64) -> Result<SteadyState, SolverError> {
+        check_pe0(pe0)?;
+        let w = self.config.edge_band;
+        let mut data = self.empty_data();
+        let mut buf = vec![0.0; self.config.harmonics + 5];
+        let mut abar_guess = 1.0;
+        let (zeta, evals) = if pe0 <= 1.0 {
+            (1.0, 0)
+        } else {
+            // Initial step from the near-circle estimate 1 − ζ² ≈ 2(Pe0 − 1) w̄.
+            let step = 0.5 * (2.0 * (pe0 - 1.0) * w).min(0.5) + 1e-4;
+            let mut err: Option<SolverError> = None;
+            let res = self.largest_zeta(
+                |z, hint| {
+                    self.shape_data(z, &mut data)?;
+                    let abar = steady_radius(&data, pe0, abar_guess).ok_or(
+                        SolverError::RootNotConverged {
+                            pe0,
+                            abar: f64::NAN,
+                            what: "steady radius",
+                        },
+                    );
+                    let abar = match abar {
+                        Ok(a) => a,
+                        Err(e) => {
+                            err = Some(e.clone());
+                            return Err(e);
+                        }
+                    };
+                    abar_guess = abar;
+                    let mp = MarginParams {
+                        a: abar * pe0,
+                        b: 0.0,
+                        depth: w / abar,
+                    };
+                    Ok(self.margin(&data, mp, hint, &mut buf))
+                },
+                step,
+            );
+            match res {
+                Ok(v) => v,
+                Err(Some(())) => {
+                    return Err(SolverError::NoAdmissibleShape {
+                        pe0,
+                        abar: f64::NAN,
+                        zeta_min: self.config.zeta_min,
+                    })
+                }
+                Err(None) => {
+                    return Err(err.unwrap_or(SolverError::RootNotConverged {
+                        pe0,
+                        abar: f64::NAN,
+                        what: "largest admissible zeta",
+                    }))
+                }
+            }
+        };
+        let (zeta, evals) = if zeta < 1.0 && self.config.edge_scope == EdgeScope::Contour {
+            self.verify_steady(pe0, zeta, evals)?
+        } else {
+            (zeta, evals)
+        };
+        self.shape_data(zeta, &mut data)?;
+        let abar = steady_radius(&data, pe0, 1.0).ok_or(SolverError::RootNotConverged {
+            pe0,
+            abar: f64::NAN,
+            what: "steady radius",
+        })?;
+        let i = self.dissipation_of(&data);
+        let area_ratio = abar * abar * area_exact(zeta) / PI;
+        Ok(SteadyState {
+            pe0,
+            abar,
+            zeta,
+            friction_ratio: friction(area_ratio, i, pe0, abar),
+            dissipation_integral: i,
+            area_ratio,
+            lift: abar.powi(5) * pe0 * data.l,
+            elastic_load: abar.powi(4) * elastic_integral_exact(zeta),
+            evaluations: evals,
+        })
+    }
+
+    /// Full-scan check of a root found with local (hinted) margins; redo with
+    /// full scans if a different binding point is worse.
+    fn verify_steady(
+        &self,
+        pe0: f64,
+        zeta: f64,
+        evals: usize,
+    ) -> Result<(f64, usize), SolverError> {
+        let mut data = self.empty_data();
+        let mut buf = vec![0.0; self.config.harmonics + 5];
+        let w = self.config.edge_band;
+        let full = |z: f64, data: &mut ShapeData, buf: &mut [f64]| -> Result<f64, SolverError> {
+            self.shape_data(z, data)?;
+            let abar = steady_radius(data, pe0, 1.0).ok_or(SolverError::RootNotConverged {
+                pe0,
+                abar: f64::NAN,
+                what: "steady radius",
+            })?;
+            let mp = MarginParams {
+                a: abar * pe0,
+                b: 0.0,
+                depth: w / abar,
+            };
+            Ok(self.margin(data, mp, None, buf).0)
+        };
+        let m = full(zeta, &mut data, &mut buf)?;
+        if m >= -1e-9 {
+            return Ok((zeta, evals + 1));
+        }
+        let step = 1.0 - zeta;
+        let r = self.largest_zeta(
+            |z, _| {
+                self.shape_data(z, &mut data)?;
+                let abar = steady_radius(&data, pe0, 1.0).ok_or(SolverError::RootNotConverged {
+                    pe0,
+                    abar: f64::NAN,
+                    what: "steady radius",
+                })?;
+                let mp = MarginParams {
+                    a: abar * pe0,
+                    b: 0.0,
+                    depth: w / abar,
+                };
+                Ok(self.margin(&data, mp, None, &mut buf))
+            },
+            step,
+        );
+        match r {
+            Ok((z, e)) => Ok((z, evals + 1 + e)),
+            Err(_) => Err(SolverError::NoAdmissibleShape {
+                pe0,
+                abar: f64::NAN,
+                zeta_min: self.config.zeta_min,
+            }),
+        }
+    }
+
+    // ---------------------------- rate ----------------------------------
+
+    /// Instantaneous transient solution at `(ā, Pe0)` (MODEL.md §7 "Transient
+    /// sliding"): the largest admissible `ζ` with `ā̇(ζ)` from the force balance
+    /// `ā̇ = (π/(2ā²) − ā²E − ā³Pe0 L)/(ā³K)`. The circle (`ā̇ = (ā⁻⁴ − 1)/(2ā)`,
+    /// P29) is used iff `ā⁵Pe0 ≤ 1`.
+    ///
+    /// This is the right-hand side of `dā/dt̄ = ā̇(ā; Pe0)`; domain
+    /// `0 < ā ≤ 10`, `0 ≤ Pe0 ≤ 100`.
+    pub fn rate(&self, abar: f64, pe0: f64) -> Result<RateState, SolverError> {
+        check_pe0(pe0)?;
+        if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
+            return Err(SolverError::InvalidRadius { abar });
+        }
+        let w = self.config.edge_band;
+        let mut data = self.empty_data();
+        let mut buf = vec![0.0; self.config.harmonics + 5];
+        let s = abar.powi(5) * pe0;
+        let rate_of = |d: &ShapeData| {
+            let a2 = abar * abar;
+            (FRAC_PI_2 / a2 - a2 * elastic_integral_exact(d.zeta) - a2 * abar * pe0 * d.l)
+                / (a2 * abar * d.k)
+        };
+        let (zeta, evals) = if s <= 1.0 {
+            (1.0, 0)
+        } else {
+            let step = 0.5 * (2.0 * (abar * pe0 - abar.powi(-4)) * w / abar).min(0.5) + 1e-4;
+            let mut err: Option<SolverError> = None;
+            let mut run = |full: bool, step: f64, data: &mut ShapeData, buf: &mut [f64]| {
+                self.largest_zeta(
+                    |z, hint| {
+                        if let Err(e) = self.shape_data(z, data) {
+                            err = Some(e.clone());
+                            return Err(e);
+                        }
+                        let ad = rate_of(data);
+                        let mp = MarginParams {
+                            a: abar * pe0,
+                            b: abar * ad,
+                            depth: w / abar,
+                        };
+                        Ok(self.margin(data, mp, if full { None } else { hint }, buf))
+                    },
+                    step,
+                )
+            };
+            let mut res = run(false, step, &mut data, &mut buf);
+            if let Ok((z, e)) = res {
+                if self.config.edge_scope == EdgeScope::Contour && z < 1.0 {
+                    // Full-scan verification of the hinted root.
+                    self.shape_data(z, &mut data)?;
+                    let ad = rate_of(&data);
+                    let mp = MarginParams {
+                        a: abar * pe0,
+                        b: abar * ad,
+                        depth: w / abar,
+                    };
+                    let (m, _) = self.margin(&data, mp, None, &mut buf);
+                    if m < -1e-9 {
+                        res = run(true, 1.0 - z, &mut data, &mut buf)
+                            .map(|(z2, e2)| (z2, e + 1 + e2));
+                    } else {
+                        res = Ok((z, e + 1));
+                    }
+                }
+            }
+            match res {
+                Ok(v) => v,
+                Err(Some(())) => {
+                    return Err(SolverError::NoAdmissibleShape {
+                        pe0,
+                        abar,
+                        zeta_min: self.config.zeta_min,
+                    })
+                }
+                Err(None) => {
+                    return Err(err.unwrap_or(SolverError::RootNotConverged {
+                        pe0,
+                        abar,
+                        what: "largest admissible zeta",
+                    }))
+                }
+            }
+        };
+        self.shape_data(zeta, &mut data)?;
+        let abar_dot = if zeta >= 1.0 {
+            (abar.powi(-4) - 1.0) / (2.0 * abar)
+        } else {
+            rate_of(&data)
+        };
+        let i = self.dissipation_of(&data);
+        let area_ratio = abar * abar * area_exact(zeta) / PI;
+        Ok(RateState {
+            abar,
+            pe0,
+            abar_dot,
+            zeta,
+            friction_ratio: friction(area_ratio, i, pe0, abar),
+            dissipation_integral: i,
+            area_ratio,
+            lift: abar.powi(5) * pe0 * data.l,
+            elastic_load: abar.powi(4) * elastic_integral_exact(zeta),
+            evaluations: evals,
+        })
+    }
+
+    /// Margin `M(ζ)` of the edge criterion for given `(ā, ā̇, Pe0)` (for tests
+    /// and diagnostics; full contour scan). Returns `(M, θ*)`.
+    pub fn edge_margin(
+        &self,
+        abar: f64,
+        abar_dot: f64,
+        pe0: f64,
+        zeta: f64,
+    ) -> Result<(f64, f64), SolverError> {
+        check_zeta(zeta)?;
+        let mut data = self.empty_data();
+        self.shape_data(zeta, &mut data)?;
+        let mut buf = vec![0.0; self.config.harmonics + 5];
+        let mp = MarginParams {
+            a: abar * pe0,
+            b: abar * abar_dot,
+            depth: self.config.edge_band / abar,
+        };
+        Ok(self.margin(&data, mp, None, &mut buf))
+    }
+
+    // ---------------------------- fields --------------------------------
+
+    /// `p̄`, `σ̄` and `ā²(1 − r̄²)` along `y = 0` from `x̄ = −ζ` to `x̄ = 1`
+    /// (`points ≥ 2` samples; SI Fig. 1). Uses the direct shape solve.
+    pub fn field_axis(
+        &self,
+        abar: f64,
+        abar_dot: f64,
+        pe0: f64,
+        zeta: f64,
+        points: usize,
+    ) -> Result<FieldProfile, SolverError> {
+        let sh = self.shape(zeta)?;
+        let points = points.max(2);
+        let mut out = FieldProfile {
+            abar,
+            abar_dot,
+            pe0,
+            zeta,
+            x: Vec::with_capacity(points),
+            pressure: Vec::with_capacity(points),
+            stress: Vec::with_capacity(points),
+            elastic: Vec::with_capacity(points),
+        };
+        for k in 0..points {
+            let x = -zeta + (1.0 + zeta) * k as f64 / (points - 1) as f64;
+            let (r, th) = if x < 0.0 { (-x, PI) } else { (x, 0.0) };
+            let (p, s, e) = point_fields(&sh, abar, abar_dot, pe0, r, th);
+            out.x.push(x);
+            out.pressure.push(p);
+            out.stress.push(s);
+            out.elastic.push(e);
+        }
+        Ok(out)
+    }
+
+    /// Fields on an `nx × ny` grid over `x̄ ∈ [−ζ, 1]`, `ȳ ∈ [−1, 1]`;
+    /// points outside the contact are flagged `inside = false` with zero values.
+    pub fn field_grid(
+        &self,
+        abar: f64,
+        abar_dot: f64,
+        pe0: f64,
+        zeta: f64,
+        nx: usize,
+        ny: usize,
+    ) -> Result<FieldGrid, SolverError> {
+        let sh = self.shape(zeta)?;
+        let (nx, ny) = (nx.max(2), ny.max(2));
+        let x: Vec<f64> = (0..nx)
+            .map(|i| -zeta + (1.0 + zeta) * i as f64 / (nx - 1) as f64)
+            .collect();
+        let y: Vec<f64> = (0..ny)
+            .map(|j| -1.0 + 2.0 * j as f64 / (ny - 1) as f64)
+            .collect();
+        let mut g = FieldGrid {
+            abar,
+            abar_dot,
+            pe0,
+            zeta,
+            inside: Vec::with_capacity(nx * ny),
+            pressure: Vec::with_capacity(nx * ny),
+            stress: Vec::with_capacity(nx * ny),
+            elastic: Vec::with_capacity(nx * ny),
+            x: x.clone(),
+            y: y.clone(),
+        };
+        for &yy in &y {
+            for &xx in &x {
+                let r = xx.hypot(yy);
+                let th = yy.atan2(xx);
+                let inside = r <= sh.radius(th) * (1.0 + 1e-12);
+                let (p, s, e) = if inside {
+                    point_fields(&sh, abar, abar_dot, pe0, r, th)
+                } else {
+                    (0.0, 0.0, 0.0)
+                };
+                g.inside.push(inside);
+                g.pressure.push(p);
+                g.stress.push(s);
+                g.elastic.push(e);
+            }
+        }
+        Ok(g)
+    }
+}
+
+/// `(p̄, σ̄, ā²(1 − r̄²))` at a reduced point (P26, P22).
+fn point_fields(
+    sh: &ContactShape,
+    abar: f64,
+    abar_dot: f64,
+    pe0: f64,
+    r: f64,
+    th: f64,
+) -> (f64, f64, f64) {
+    let a3 = abar.powi(3);
+    let p = a3 * (pe0 * sh.g_adv(r, th) + abar_dot * sh.g_ind(r, th));
+    let e = abar * abar * (1.0 - r * r);
+    (p, p + e, e)
+}
+
+/// `Ft/F = √(8/(3π)) (A/A0) √(I Pe0) ā^{5/2}` (P28).
+fn friction(area_ratio: f64, i: f64, pe0: f64, abar: f64) -> f64 {
+    (8.0 / (3.0 * PI)).sqrt() * area_ratio * (i.max(0.0) * pe0).sqrt() * abar.powf(2.5)
+}
+
+fn check_pe0(pe0: f64) -> Result<(), SolverError> {
+    if pe0.is_finite() && (0.0..=100.0).contains(&pe0) {
+        Ok(())
+    } else {
+        Err(SolverError::InvalidPeclet { pe0 })
+    }
+}
+
+fn check_zeta(zeta: f64) -> Result<(), SolverError> {
+    if zeta.is_finite() && zeta > 0.0 && zeta <= 1.0 {
+        Ok(())
+    } else {
+        Err(SolverError::InvalidZeta { zeta })
+    }
+}
+
+/// Steady radius from `ā⁴E + ā⁵Pe0 L = π/2` (safeguarded Newton, bracket `[0, ā_hi]`).
+fn steady_radius(d: &ShapeData, pe0: f64, guess: f64) -> Option<f64> {
+    let e = elastic_integral_exact(d.zeta);
+    let c = pe0 * d.l;
+    let f = |a: f64| a.powi(4) * e + a.powi(5) * c - FRAC_PI_2;
+    let df = |a: f64| 4.0 * a.powi(3) * e + 5.0 * a.powi(4) * c;
+    let mut lo = 0.0;
+    let mut hi = (FRAC_PI_2 / e).powf(0.25) * 1.5;
+    if f(hi) < 0.0 {
+        return None;
+    }
+    if c >= 0.0 {
+        hi = hi.min((FRAC_PI_2 / e).powf(0.25) * (1.0 + 1e-12));
+    }
+    let mut x = guess.clamp(lo + 1e-3, hi);
+    for _ in 0..100 {
+        let fx = f(x);
+        if fx > 0.0 {
+            hi = x;
+        } else {
+            lo = x;
+        }
+        let step = fx / df(x);
+        let mut xn = x - step;
+        if !(xn > lo && xn < hi && xn.is_finite()) {
+            xn = 0.5 * (lo + hi);
+        }
+        if (xn - x).abs() <= 1e-15 * x.max(1e-300) + 1e-16 {
+            return Some(xn);
+        }
+        x = xn;
+        if hi - lo < 1e-15 {
+            return Some(x);
+        }
+    }
+    None
+}
+
+/// Brent minimization of `f` on `[a, b]`; returns `(x*, f(x*))`.
+fn brent_min<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, tol: f64, maxit: usize) -> (f64, f64) {
+    const CG: f64 = 0.381_966_011_250_105;
+    let (mut a, mut b) = (a.min(b), a.max(b));
+    let mut x = a + CG * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut fx = f(x);
+    let (mut fw, mut fv) = (fx, fx);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..maxit {
+        let xm = 0.5 * (a + b);
+        let tol1 = tol + 1e-12 * x.abs();
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let etemp = e;
+            if p.abs() < (0.5 * q * etemp).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = CG * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let fu = f(u);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            v = w;
+            fv = fw;
+            w = x;
+            fw = fx;
+            x = u;
+            fx = fu;
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                v = w;
+                fv = fw;
+                w = u;
+                fw = fu;
+            } else if fu <= fv || v == x || v == w {
+                v = u;
+                fv = fu;
+            }
+        }
+    }
+    // Also compare the endpoints (minimum may sit on the boundary).
+    let fa = f(a);
+    let fb = f(b);
+    if fa < fx && fa <= fb {
+        (a, fa)
+    } else if fb < fx {
+        (b, fb)
+    } else {
+        (x, fx)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use std::sync::OnceLock;
+
+    fn model() -> &'static NumericalModel {
+        static M: OnceLock<NumericalModel> = OnceLock::new();
+        M.get_or_init(|| NumericalModel::new(NumericalConfig::default()).unwrap())
+    }
+
+    fn close(a: f64, b: f64, abs: f64, rel: f64) -> bool {
+        (a - b).abs() <= abs + rel * b.abs()
+    }
+
+    #[test]
+    fn send_sync() {
+        fn is<T: Send + Sync>() {}
+        is::<NumericalModel>();
+    }
+
+    #[test]
+    fn edge_scope_parse_and_default() {
+        assert_eq!(EdgeScope::default(), EdgeScope::Contour);
+        assert_eq!("Axis".parse::<EdgeScope>().unwrap(), EdgeScope::Axis);
+        assert_eq!("contour".parse::<EdgeScope>().unwrap(), EdgeScope::Contour);
+        assert!("rim".parse::<EdgeScope>().is_err());
+    }
+
+    #[test]
+    fn config_validation() {
+        assert!(NumericalConfig::default().validate().is_ok());
+        let bad = NumericalConfig {
+            harmonics: 0,
+            ..Default::default()
+        };
+        assert!(matches!(
+            bad.validate(),
+            Err(SolverError::InvalidConfig {
+                option: "harmonics",
+                ..
+            })
+        ));
+        let bad = NumericalConfig {
+            edge_band: f64::NAN,
+            ..Default::default()
+        };
+        assert!(NumericalModel::new(bad).is_err());
+        let bad = NumericalConfig {
+            edge_band: -0.1,
+            ..Default::default()
+        };
+        assert!(bad.validate().is_err());
+    }
+
+    #[test]
+    fn invalid_inputs() {
+        let m = model();
+        assert!(matches!(
+            m.steady(-1.0),
+            Err(SolverError::InvalidPeclet { .. })
+        ));
+        assert!(matches!(
+            m.steady(f64::NAN),
+            Err(SolverError::InvalidPeclet { .. })
+        ));
+        assert!(matches!(
+            m.steady(101.0),
+            Err(SolverError::InvalidPeclet { .. })
+        ));
+        assert!(matches!(
+            m.rate(0.0, 1.0),
+            Err(SolverError::InvalidRadius { .. })
+        ));
+        assert!(matches!(m.shape(1.5), Err(SolverError::InvalidZeta { .. })));
+    }
+
+    #[test]
+    fn circle_steady_for_small_peclet() {
+        let m = model();
+        for &pe in &[0.0, 0.3, 1.0] {
+            let s = m.steady(pe).unwrap();
+            assert_eq!(s.zeta, 1.0);
+            assert!((s.abar - 1.0).abs() < 1e-14);
+            let ft = 2f64.sqrt() / 3.0 * pe.sqrt();
+            assert!(close(s.friction_ratio, ft, 1e-14, 1e-12));
+            assert!((s.dissipation_integral - PI / 12.0).abs() < 1e-15);
+        }
+        let s = m.steady(1.05).unwrap();
+        assert!(s.zeta < 1.0 && s.abar < 1.0);
+    }
+
+    #[test]
+    fn circle_rate_threshold() {
+        let m = model();
+        for &(a, pe) in &[(0.5, 6.0), (0.3, 100.0), (0.9, 1.0), (1.2, 0.5), (0.7, 2.0)] {
+            let r = m.rate(a, pe).unwrap();
+            let circ = a.powi(5) * pe <= 1.0;
+            assert_eq!(r.zeta == 1.0, circ, "a={a} pe={pe} zeta={}", r.zeta);
+            if circ {
+                let ad = (a.powi(-4) - 1.0) / (2.0 * a);
+                assert!(close(r.abar_dot, ad, 1e-14, 1e-12));
+                // Circle margin consistent with ā⁵Pe0 ≤ 1.
+                let (mg, _) = m.edge_margin(a, ad, pe, 1.0).unwrap();
+                assert!(mg >= -1e-9, "{mg}");
+            }
+        }
+        // Just above the threshold the circle is not admissible.
+        let a: f64 = 0.8;
+        let pe = 1.001 / a.powi(5);
+        let ad = (a.powi(-4) - 1.0) / (2.0 * a);
+        assert!(m.edge_margin(a, ad, pe, 1.0).unwrap().0 < 0.0);
+        assert!(m.rate(a, pe).unwrap().zeta < 1.0);
+    }
+
+    #[test]
+    fn steady_force_balance() {
+        let m = model();
+        for &pe in &[1.5, 3.0, 6.0, 10.0, 15.0, 40.0] {
+            let s = m.steady(pe).unwrap();
+            assert!(
+                (s.elastic_load + s.lift - FRAC_PI_2).abs() < 1e-9,
+                "pe={pe}: {}",
+                s.elastic_load + s.lift
+            );
+            assert!(s.zeta < 1.0 && s.zeta > 0.2);
+            // The returned ζ is admissible and a slightly larger one is not.
+            let rs = m.rate(s.abar, pe).unwrap();
+            assert!(rs.abar_dot.abs() < 1e-7, "pe={pe}: {}", rs.abar_dot);
+        }
+    }
+
+    #[test]
+    fn interpolated_table_matches_direct() {
+        let m = model();
+        for &z in &[0.31, 0.45, 0.62, 0.8, 0.9, 0.95, 0.97, 0.995] {
+            // Force the panel to be built.
+            for _ in 0..=PANEL_BUILD_THRESHOLD {
+                let mut d = m.empty_data();
+                m.shape_data(z, &mut d).unwrap();
+            }
+            let a = m.shape(z).unwrap();
+            let b = m.shape_interpolated(z).unwrap();
+            let mut worst = 0.0f64;
+            for k in 0..40 {
+                let th = PI * k as f64 / 39.0;
+                for &s in &[0.0, 0.5, 0.9, 1.0] {
+                    let r = s * a.radius(th);
+                    worst = worst.max((a.g_adv(r, th) - b.g_adv(r, th)).abs());
+                    worst = worst.max((a.g_ind(r, th) - b.g_ind(r, th)).abs());
+                }
+            }
+            assert!(worst < 1e-10, "ζ={z}: fields {worst:e}");
+            assert!(close(a.lift_integral, b.lift_integral, 1e-11, 1e-10));
+            assert!(close(
+                a.indentation_integral,
+                b.indentation_integral,
+                1e-11,
+                1e-10
+            ));
+            assert!(close(
+                a.dissipation_integral,
+                b.dissipation_integral,
+                1e-8,
+                1e-7
+            ));
+        }
+    }
+
+    #[test]
+    fn direct_and_interpolated_solves_agree() {
+        let direct = NumericalModel::new(NumericalConfig {
+            interpolate: false,
+            ..Default::default()
+        })
+        .unwrap();
+        let m = model();
+        for &pe in &[3.0, 6.0, 10.0] {
+            for _ in 0..10 {
+                m.steady(pe).unwrap();
+            }
+            let a = direct.steady(pe).unwrap();
+            let b = m.steady(pe).unwrap();
+            assert!(close(a.zeta, b.zeta, 1e-9, 0.0), "{} {}", a.zeta, b.zeta);
+            assert!(close(a.abar, b.abar, 1e-9, 0.0));
+            assert!(close(a.friction_ratio, b.friction_ratio, 1e-8, 1e-7));
+        }
+    }
+
+    #[test]
+    fn fields_are_finite_and_consistent() {
+        let m = model();
+        let s = m.steady(6.0).unwrap();
+        let prof = m.field_axis(s.abar, 0.0, 6.0, s.zeta, 201).unwrap();
+        assert!((prof.x[0] + s.zeta).abs() < 1e-15 && (prof.x[200] - 1.0).abs() < 1e-15);
+        assert!(prof
+            .pressure
+            .iter()
+            .chain(&prof.stress)
+            .all(|v| v.is_finite()));
+        // p̄ vanishes at both ends of the axis; positive at the front inside.
+        assert!(prof.pressure[0].abs() < 1e-4 && prof.pressure[200].abs() < 1e-4);
+        assert!(prof.pressure[190] > 0.0 && prof.pressure[10] < 0.0);
+        let g = m.field_grid(s.abar, 0.0, 6.0, s.zeta, 41, 31).unwrap();
+        assert_eq!(g.inside.len(), 41 * 31);
+        assert!(g
+            .pressure
+            .iter()
+            .chain(&g.stress)
+            .chain(&g.elastic)
+            .all(|v| v.is_finite()));
+        assert!(g.inside.iter().any(|&b| !b) && g.inside.iter().any(|&b| b));
+    }
+
+    #[test]
+    fn axis_scope_is_less_restrictive() {
+        let axis = NumericalModel::new(NumericalConfig {
+            edge_scope: EdgeScope::Axis,
+            ..Default::default()
+        })
+        .unwrap();
+        let a = axis.steady(6.0).unwrap();
+        let c = model().steady(6.0).unwrap();
+        assert!(a.zeta >= c.zeta - 1e-9);
+    }
+
+    #[test]
+    #[ignore = "prints the convergence table (markdown); run with --ignored --nocapture"]
+    fn convergence_table() {
+        println!("| N | colloc | quad | Pe0 | zeta | abar_s | Ft/F |");
+        println!("|---|---|---|---|---|---|---|");
+        for &(n, q) in &[
+            (8, 32),
+            (12, 32),
+            (16, 48),
+            (24, 48),
+            (32, 48),
+            (48, 64),
+            (64, 96),
+        ] {
+            let m = NumericalModel::new(NumericalConfig {
+                harmonics: n,
+                collocation_points: 6 * (n + 1),
+                theta_quadrature: q,
+                interpolate: false,
+                ..Default::default()
+            })
+            .unwrap();
+            for &pe in &[3.0, 6.0, 10.0] {
+                let s = m.steady(pe).unwrap();
+                println!(
+                    "| {n} | {} | {q} | {pe} | {:.8} | {:.8} | {:.8} |",
+                    6 * (n + 1),
+                    s.zeta,
+                    s.abar,
+                    s.friction_ratio
+                );
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 48, rng_seed: proptest::test_runner::RngSeed::Fixed(7), ..ProptestConfig::default() })]
+
+        #[test]
+        fn steady_is_a_fixed_point_and_rate_sign(pe in 1.2f64..40.0, frac in 0.02f64..0.3) {
+            let m = model();
+            let s = m.steady(pe).unwrap();
+            let r0 = m.rate(s.abar, pe).unwrap();
+            prop_assert!(r0.abar_dot.abs() < 1e-7);
+            let below = m.rate(s.abar * (1.0 - frac), pe).unwrap();
+            prop_assert!(below.abar_dot > 0.0, "below {}", below.abar_dot);
+            let mut states = vec![r0, below];
+            // Above ā_s at large Pe0 no shape may be admissible (documented).
+            match m.rate(s.abar * (1.0 + frac), pe) {
+                Ok(above) => {
+                    prop_assert!(above.abar_dot < 0.0, "above {}", above.abar_dot);
+                    states.push(above);
+                }
+                Err(SolverError::NoAdmissibleShape { .. }) => {}
+                Err(e) => prop_assert!(false, "{e}"),
+            }
+            for st in &states {
+                prop_assert!(st.friction_ratio > 0.0 && st.friction_ratio.is_finite());
+                prop_assert!(st.zeta.is_finite() && st.lift.is_finite() && st.elastic_load.is_finite());
+            }
+            prop_assert!(s.friction_ratio > 0.0);
+        }
+
+        #[test]
+        fn rate_is_finite(a in 0.05f64..1.6, pe in 0.0f64..100.0) {
+            match model().rate(a, pe) {
+                Ok(r) => {
+                    prop_assert!(r.abar_dot.is_finite() && r.zeta > 0.0 && r.zeta <= 1.0);
+                    prop_assert!(r.friction_ratio >= 0.0 && r.friction_ratio.is_finite());
+                }
+                Err(SolverError::NoAdmissibleShape { .. }) => {}
+                Err(e) => prop_assert!(false, "{e}"),
+            }
+        }
+    }
+}

@@ -1,0 +1,139 @@
+//! The stiction map (MODEL.md section 8): after a static hold of `t_sta` a friction
+//! peak (overshoot) appears iff the contact grew larger than its steady sliding size,
+//! `a(t_sta) > a_s`, i.e. iff `t_sta > t_c(Pe0) = τ [artanh(ā_s²) − ā_s²]`; none is
+//! possible for `Pe0 ≤ 1` (`ā_s = 1`). The peak height is
+//! `F_peak/F_s ≈ (a(t_sta)/a_s)^{9/2}` (P38–P39).
+
+use serde::Serialize;
+
+use crate::circular::{indentation_radius, indentation_time};
+use crate::model::ModelError;
+use crate::numerical::NumericalModel;
+
+/// Where friction peaks appear at one Péclet number, all reduced (`t̄ = t/τ`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StictionPoint {
+    /// Péclet number `Pe0`.
+    pub pe0: f64,
+    /// Steady sliding radius `ā_s`.
+    pub steady_abar: f64,
+    /// Steady contact asymmetry ζ.
+    pub zeta: f64,
+    /// Steady `Ft/F`.
+    pub steady_friction_ratio: f64,
+    /// Critical static time `t_c/τ`; `None` when no peak is possible (`ā_s ≥ 1`).
+    pub critical_static_time_bar: Option<f64>,
+    /// The static time asked about, `t_sta/τ`.
+    pub static_time_bar: Option<f64>,
+    /// Radius at the start of sliding, `ā(t_sta)`.
+    pub initial_abar: Option<f64>,
+    /// Whether that static time gives a friction peak.
+    pub peak: Option<bool>,
+    /// Peak height of the approximate law, `(a(t_sta)/a_s)^{9/2}` (1 if no peak).
+    pub peak_over_steady: Option<f64>,
+    /// Peak height from the numerical model's friction at `a(t_sta)` over its steady
+    /// friction (includes the shape factors `A` and `I`); `None` where that state has
+    /// no admissible shape.
+    pub peak_over_steady_model: Option<f64>,
+}
+
+/// The stiction point at `pe0`, and with `static_time_bar = t_sta/τ` the predicted
+/// peak after that hold.
+pub fn stiction_point(
+    model: &NumericalModel,
+    pe0: f64,
+    static_time_bar: Option<f64>,
+) -> Result<StictionPoint, ModelError> {
+    let steady = model.steady(pe0)?;
+    let a_s = steady.abar;
+    let critical = (a_s < 1.0).then(|| indentation_time(a_s));
+    let mut point = StictionPoint {
+        pe0,
+        steady_abar: a_s,
+        zeta: steady.zeta,
+        steady_friction_ratio: steady.friction_ratio,
+        critical_static_time_bar: critical,
+        static_time_bar,
+        initial_abar: None,
+        peak: None,
+        peak_over_steady: None,
+        peak_over_steady_model: None,
+    };
+    if let Some(t) = static_time_bar {
+        let a_i = indentation_radius(t)?;
+        let peak = a_i > a_s;
+        point.initial_abar = Some(a_i);
+        point.peak = Some(peak);
+        point.peak_over_steady = Some(if peak { (a_i / a_s).powf(4.5) } else { 1.0 });
+        point.peak_over_steady_model = if peak {
+            model
+                .rate(a_i, pe0)
+                .ok()
+                .map(|r| r.friction_ratio / steady.friction_ratio)
+        } else {
+            Some(1.0)
+        };
+    }
+    Ok(point)
+}
+
+/// Steady solutions over a list of Péclet numbers, in parallel (rayon), in order.
+/// `progress` is called once per finished point (from worker threads).
+pub fn steady_sweep(
+    model: &NumericalModel,
+    pe0: &[f64],
+    progress: &(dyn Fn() + Sync),
+) -> Vec<Result<crate::numerical::SteadyState, ModelError>> {
+    use rayon::prelude::*;
+    pe0.par_iter()
+        .map(|&p| {
+            let r = model.steady(p).map_err(ModelError::from);
+            progress();
+            r
+        })
+        .collect()
+}
+
+/// The stiction map over a list of Péclet numbers (see [`stiction_point`]).
+pub fn stiction_map(
+    model: &NumericalModel,
+    pe0: &[f64],
+    static_time_bar: Option<f64>,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<Result<StictionPoint, ModelError>> {
+    use rayon::prelude::*;
+    pe0.par_iter()
+        .map(|&p| {
+            let r = stiction_point(model, p, static_time_bar);
+            progress();
+            r
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::numerical::NumericalConfig;
+
+    #[test]
+    fn no_peak_below_pe_one_and_a_critical_time_above() {
+        let m = NumericalModel::new(NumericalConfig::default()).unwrap();
+        let low = stiction_point(&m, 0.8, Some(10.0)).unwrap();
+        assert_eq!(low.critical_static_time_bar, None);
+        assert_eq!(low.peak, Some(false));
+        let high = stiction_point(&m, 6.0, Some(3.0)).unwrap();
+        let tc = high.critical_static_time_bar.unwrap();
+        // a(t_c) = a_s by construction
+        let a_c = crate::circular::indentation_radius(tc).unwrap();
+        assert!((a_c - high.steady_abar).abs() < 1e-12);
+        assert_eq!(high.peak, Some(3.0 > tc));
+        assert!(high.peak_over_steady.unwrap() > 1.0);
+        // the map is ordered like its input
+        let pe = [0.5, 2.0, 6.0];
+        let map = stiction_map(&m, &pe, None, &|| {});
+        for (p, r) in pe.iter().zip(&map) {
+            assert_eq!(r.as_ref().unwrap().pe0, *p);
+        }
+    }
+}
