@@ -27,7 +27,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::str::FromStr;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 use serde::{Deserialize, Serialize};
 
@@ -240,6 +240,13 @@ pub struct SteadyState {
     pub elastic_load: f64,
     /// Number of margin evaluations `M(ζ)` used.
     pub evaluations: usize,
+    /// Binding angle `θ*` of the edge criterion at the root (`π`, the trailing
+    /// edge, for a circle).
+    pub binding_angle: f64,
+    /// Slope `dM/dζ` of the admissibility margin at the root (0 for a circle;
+    /// NaN if not estimated); with `binding_angle` it makes a state a
+    /// warm-start hint.
+    pub margin_slope: f64,
 }
 
 /// Instantaneous transient solution at given `(ā, Pe0)` (MODEL.md §7 "Transient sliding").
@@ -265,6 +272,13 @@ pub struct RateState {
     pub elastic_load: f64,
     /// Number of margin evaluations `M(ζ)` used.
     pub evaluations: usize,
+    /// Binding angle `θ*` of the edge criterion at the root (`π`, the trailing
+    /// edge, for a circle).
+    pub binding_angle: f64,
+    /// Slope `dM/dζ` of the admissibility margin at the root (0 for a circle;
+    /// NaN if not estimated); with `binding_angle` it makes a state a
+    /// warm-start hint.
+    pub margin_slope: f64,
 }
 
 /// Fields along the sliding axis `y = 0` (SI Fig. 1), reduced `x̄ = x/a` from
@@ -356,6 +370,8 @@ struct ShapeData {
     k: f64,
     /// Dissipation integral when known.
     i: Option<f64>,
+    /// Scratch for the table evaluation.
+    scratch: Vec<f64>,
 }
 
 impl ShapeTable {
@@ -464,6 +480,7 @@ impl ShapeTable {
                 l,
                 k,
                 i: None,
+                scratch: std::mem::take(&mut out.scratch),
             };
             return Ok(());
         }
@@ -474,27 +491,35 @@ impl ShapeTable {
         let n1 = (self.nq - 3) / 2;
         let t = (2.0 * zeta - panel.lo - panel.hi) / (panel.hi - panel.lo);
         let nq = self.nq;
-        // Clenshaw over all quantities at once.
-        let mut b1 = vec![0.0; nq];
-        let mut b2 = vec![0.0; nq];
-        for j in (1..=panel.degree).rev() {
+        // T_j(t) by the three-term recurrence, then one vectorizable pass over
+        // the coefficient rows (no allocation: `out.scratch` is reused).
+        let mut tj = [0.0f64; 129];
+        let p = panel.degree;
+        tj[0] = 1.0;
+        if p >= 1 {
+            tj[1] = t;
+        }
+        for j in 2..=p {
+            tj[j] = 2.0 * t * tj[j - 1] - tj[j - 2];
+        }
+        let acc = &mut out.scratch;
+        acc.clear();
+        acc.resize(nq, 0.0);
+        for j in 0..=p {
+            let w = tj[j];
             let c = &panel.coef[j * nq..(j + 1) * nq];
-            for q in 0..nq {
-                let b0 = 2.0 * t * b1[q] - b2[q] + c[q];
-                b2[q] = b1[q];
-                b1[q] = b0;
+            for (a, &v) in acc.iter_mut().zip(c) {
+                *a += w * v;
             }
         }
-        let c0 = &panel.coef[..nq];
-        let v = |q: usize| t * b1[q] - b2[q] + c0[q];
         out.zeta = zeta;
         out.alpha.clear();
         out.beta.clear();
-        out.alpha.extend((0..n1).map(v));
-        out.beta.extend((n1..2 * n1).map(v));
-        out.l = v(2 * n1);
-        out.k = v(2 * n1 + 1);
-        out.i = Some(v(2 * n1 + 2));
+        out.alpha.extend_from_slice(&acc[..n1]);
+        out.beta.extend_from_slice(&acc[n1..2 * n1]);
+        out.l = acc[2 * n1];
+        out.k = acc[2 * n1 + 1];
+        out.i = Some(acc[2 * n1 + 2]);
         Ok(())
     }
 }
@@ -534,6 +559,102 @@ pub struct NumericalModel {
     /// Sample angles for the band-minimum scan and `cos nθ` at them.
     samples: Vec<f64>,
     sample_cos: Vec<f64>,
+    /// Last non-circular steady / rate solutions (warm starts).
+    warm_steady: Mutex<Option<Warm>>,
+    warm_rate: Mutex<Option<Warm>>,
+}
+
+/// Warm-start data for the ζ root: a previous root, its binding angle and
+/// the slope `dM/dζ` of the margin there.
+#[derive(Debug, Clone, Copy)]
+struct Warm {
+    pe0: f64,
+    abar: f64,
+    zeta: f64,
+    theta: f64,
+    slope: f64,
+}
+
+impl Warm {
+    fn from_steady(s: &SteadyState) -> Self {
+        Self {
+            pe0: s.pe0,
+            abar: s.abar,
+            zeta: s.zeta,
+            theta: s.binding_angle,
+            slope: s.margin_slope,
+        }
+    }
+
+    fn from_rate(r: &RateState) -> Self {
+        Self {
+            pe0: r.pe0,
+            abar: r.abar,
+            zeta: r.zeta,
+            theta: r.binding_angle,
+            slope: r.margin_slope,
+        }
+    }
+
+    fn usable(self) -> Option<Self> {
+        (self.zeta.is_finite() && self.zeta > 0.0 && self.zeta < 1.0 && self.theta.is_finite())
+            .then_some(self)
+    }
+
+    fn from_steady_opt(s: &SteadyState) -> Option<Self> {
+        Self::from_steady(s).usable()
+    }
+
+    fn from_rate_opt(r: &RateState) -> Option<Self> {
+        Self::from_rate(r).usable()
+    }
+}
+
+/// Result of the ζ root solve.
+#[derive(Debug, Clone, Copy)]
+struct Root {
+    zeta: f64,
+    evals: usize,
+    theta: f64,
+    slope: f64,
+}
+
+impl Root {
+    fn circle() -> Self {
+        Self {
+            zeta: 1.0,
+            evals: 0,
+            theta: PI,
+            slope: 0.0,
+        }
+    }
+
+    /// Root `z` with the evaluation history `(ζ, M)`; the slope is the secant
+    /// to the nearest evaluation at least 1e-7 away (NaN if none).
+    fn new(z: f64, hist: &[(f64, f64)], theta: Option<f64>) -> Self {
+        let mz = hist
+            .iter()
+            .min_by(|a, b| (a.0 - z).abs().total_cmp(&(b.0 - z).abs()))
+            .map_or(f64::NAN, |p| p.1);
+        let slope = hist
+            .iter()
+            .filter(|p| (p.0 - z).abs() >= 1e-7)
+            .min_by(|a, b| (a.0 - z).abs().total_cmp(&(b.0 - z).abs()))
+            .map_or(f64::NAN, |p| (p.1 - mz) / (p.0 - z));
+        Self {
+            zeta: z,
+            evals: hist.len(),
+            theta: theta.unwrap_or(f64::NAN),
+            slope,
+        }
+    }
+}
+
+/// Failure of the ζ root solve.
+#[derive(Debug)]
+enum RootErr {
+    NoAdmissible,
+    Solver(SolverError),
 }
 
 /// Margin-evaluation parameters: `m = A g_adv + B g_ind + (1 − r̄²)`, depth `D`.
@@ -575,6 +696,8 @@ impl NumericalModel {
             table,
             samples,
             sample_cos,
+            warm_steady: Mutex::new(None),
+            warm_rate: Mutex::new(None),
         })
     }
 
@@ -628,6 +751,7 @@ impl NumericalModel {
             l: 0.0,
             k: PI,
             i: Some(PI / 12.0),
+            scratch: Vec::new(),
         }
     }
 
@@ -713,8 +837,17 @@ impl NumericalModel {
             (p, dp)
         };
         let c0 = (1.0 - rho * rho).max(0.0);
-        let (q_edge, dq_edge) = horner(rho);
         let depth = mp.depth.min(rho);
+        // Edge and band-end values together (independent Horner chains).
+        let r_in = rho - depth;
+        let (mut pe, mut dpe, mut pd, mut dpd) = (0.0, 0.0, 0.0, 0.0);
+        for &c in q.iter().rev() {
+            dpe = dpe * rho + pe;
+            pe = pe * rho + c;
+            dpd = dpd * r_in + pd;
+            pd = pd * r_in + c;
+        }
+        let (q_edge, dq_edge) = (pe, dpe);
         if depth <= 0.0 {
             // Zero band: the criterion is the inward gradient at the edge
             // (front) or the positive edge value (rear).
@@ -728,7 +861,13 @@ impl NumericalModel {
                 (-dp * dd - (p - q_edge)) / (dd * dd) - c0 / (dd * dd),
             )
         };
-        let (f_d, fp_d) = f(depth);
+        let (f_d, fp_d) = {
+            let (p, dp, dd) = (pd, dpd, depth);
+            (
+                c0 / dd + (p - q_edge) / dd,
+                (-dp * dd - (p - q_edge)) / (dd * dd) - c0 / (dd * dd),
+            )
+        };
         let mut best = f_d;
         if c0 <= 1e-14 {
             best = best.min(-dq_edge);
@@ -758,7 +897,6 @@ impl NumericalModel {
         } else {
             0.0
         };
-        let eval = |th: f64, buf: &mut [f64]| self.ray_min(d, th, None, mp, buf);
         match (self.config.edge_scope, hint) {
             (EdgeScope::Axis, _) => {
                 let m0 = self.ray_min(d, 0.0, Some(&self.sample_cos[..n1]), mp, buf);
@@ -770,7 +908,7 @@ impl NumericalModel {
                 }
             }
             (EdgeScope::Contour, Some(th)) => {
-                let (t, v) = brent_min(|x| eval(x, buf), th - h, th + h, 1e-6, 40);
+                let (t, v) = self.local_min(d, mp, th, h, buf);
                 (v, t)
             }
             (EdgeScope::Contour, None) => {
@@ -790,7 +928,7 @@ impl NumericalModel {
                     }
                 }
                 let th = self.samples[jbest];
-                let (t, v) = brent_min(|x| eval(x, buf), th - h, th + h, 1e-6, 40);
+                let (t, v) = self.local_min(d, mp, th, h, buf);
                 if v < vbest {
                     (v, t)
                 } else {
@@ -800,48 +938,205 @@ impl NumericalModel {
         }
     }
 
-    /// Largest admissible ζ: bracket downward from 1, then Brent.
-    /// `eval(ζ, data, hint)` returns the margin; `first_step` is the initial
-    /// downward step.
-    fn largest_zeta<F>(&self, mut eval: F, first_step: f64) -> Result<(f64, usize), Option<()>>
+    /// Full-contour margin at a root whose binding angle `theta` was already
+    /// refined: the sample scan, with the local refinement of the best sample
+    /// (as in [`Self::margin`]) done only when that sample is not next to
+    /// `theta` (next to it the refinement would return the known minimum).
+    fn verify_margin(
+        &self,
+        d: &ShapeData,
+        mp: MarginParams,
+        theta: f64,
+        buf: &mut [f64],
+    ) -> (f64, f64) {
+        let n1 = self.config.harmonics + 1;
+        let ns = self.samples.len();
+        if ns <= 2 || !theta.is_finite() {
+            return self.margin(d, mp, None, buf);
+        }
+        let h = self.samples[1] - self.samples[0];
+        let mut jbest = 0;
+        let mut vbest = f64::INFINITY;
+        for j in 0..ns {
+            let v = self.ray_min(
+                d,
+                self.samples[j],
+                Some(&self.sample_cos[j * n1..(j + 1) * n1]),
+                mp,
+                buf,
+            );
+            if v < vbest {
+                vbest = v;
+                jbest = j;
+            }
+        }
+        let th = self.samples[jbest];
+        let at_root = self.ray_min(d, theta, None, mp, buf);
+        if (th - theta).abs() <= 1.01 * h {
+            return if at_root <= vbest {
+                (at_root, theta)
+            } else {
+                (vbest, th)
+            };
+        }
+        let (t, v) = self.local_min(d, mp, th, h, buf);
+        let (t, v) = if v < vbest { (t, v) } else { (th, vbest) };
+        if at_root <= v {
+            (at_root, theta)
+        } else {
+            (v, t)
+        }
+    }
+
+    /// Local minimum of the ray minimum `F(θ)` near `th0` (within `±h`).
+    ///
+    /// Parabolic (three-point Newton) steps with a fixed small spacing, which
+    /// converge in one or two steps when `th0` is a good guess (the binding
+    /// angle moves continuously with ζ); falls back to Brent on `[th0 − h,
+    /// th0 + h]` when the local model is not convex or the step leaves the
+    /// window. Returns `(θ*, F(θ*))`, the best point evaluated.
+    fn local_min(
+        &self,
+        d: &ShapeData,
+        mp: MarginParams,
+        th0: f64,
+        h: f64,
+        buf: &mut [f64],
+    ) -> (f64, f64) {
+        let mut f = |t: f64| self.ray_min(d, t, None, mp, buf);
+        let eps = (2e-4f64).min(0.25 * h);
+        let mut c = th0;
+        let mut fc = f(c);
+        let mut best = (c, fc);
+        let upd = |best: &mut (f64, f64), t: f64, v: f64| {
+            if v < best.1 {
+                *best = (t, v);
+            }
+        };
+        let mut converged = false;
+        if eps > 0.0 {
+            for _ in 0..8 {
+                let fm = f(c - eps);
+                let fp = f(c + eps);
+                upd(&mut best, c - eps, fm);
+                upd(&mut best, c + eps, fp);
+                let c2 = fp + fm - 2.0 * fc;
+                if !(c2 > 0.0 && c2.is_finite()) {
+                    break;
+                }
+                let step = 0.5 * eps * (fm - fp) / c2;
+                if !step.is_finite() || step.abs() > h || (c + step - th0).abs() > h {
+                    break;
+                }
+                let t = c + step;
+                let ft = f(t);
+                upd(&mut best, t, ft);
+                if step.abs() <= eps {
+                    converged = true;
+                    break;
+                }
+                c = t;
+                fc = ft;
+            }
+        }
+        if !converged {
+            let (t, v) = brent_min(&mut f, th0 - h, th0 + h, 1e-6, 40);
+            upd(&mut best, t, v);
+        }
+        best
+    }
+
+    /// Largest admissible ζ (cold: bracket downward from 1; warm: bracket
+    /// around the hint), then Brent. `eval(ζ, θ-hint)` returns `(M, θ*)`;
+    /// `first_step` is the initial downward step of the cold bracket.
+    fn largest_zeta<F>(
+        &self,
+        mut eval: F,
+        first_step: f64,
+        warm: Option<Warm>,
+    ) -> Result<Root, RootErr>
     where
         F: FnMut(f64, Option<f64>) -> Result<(f64, f64), SolverError>,
     {
         let zmin = self.config.zeta_min;
-        let mut evals = 0usize;
+        let ztop = 1.0 - 1e-12_f64.max(self.config.zeta_tolerance * 0.1);
+        let mut hist: Vec<(f64, f64)> = Vec::with_capacity(24);
         let mut hint: Option<f64> = None;
-        let mut hi = 1.0;
-        let mut m_hi = f64::NAN; // inadmissible side (M < 0)
-        let mut step = first_step.clamp(1e-6, 0.5);
-        let mut lo;
-        let mut m_lo;
-        loop {
-            lo = (1.0 - step).max(zmin);
-            let (m, th) = eval(lo, hint).map_err(|_| None)?;
-            evals += 1;
-            hint = Some(th);
-            m_lo = m;
-            if m >= 0.0 {
-                break;
+        let mut ev = |z: f64, hint: &mut Option<f64>, hist: &mut Vec<(f64, f64)>| {
+            let (m, th) = eval(z, *hint).map_err(RootErr::Solver)?;
+            *hint = Some(th);
+            hist.push((z, m));
+            Ok::<f64, RootErr>(m)
+        };
+        let (lo, m_lo, hi, m_hi);
+        if let Some(w) = warm {
+            // Warm bracket: Newton-like step from the hint with the previous
+            // slope (10 % overshoot), expanded ×4 until the sign changes.
+            let z0 = w.zeta.clamp(zmin, ztop);
+            hint = Some(w.theta);
+            let m0 = ev(z0, &mut hint, &mut hist)?;
+            let slope = if w.slope.is_finite() && w.slope < 0.0 {
+                w.slope
+            } else {
+                -50.0
+            };
+            let up = m0 >= 0.0; // admissible: the root lies above
+            let mut step = (1.1 * (m0 / slope).abs() + 1e-9).min(0.05);
+            let (mut za, mut ma) = (z0, m0);
+            loop {
+                let z1 = if up {
+                    (za + step).min(ztop)
+                } else {
+                    (za - step).max(zmin)
+                };
+                let m1 = ev(z1, &mut hint, &mut hist)?;
+                if (m1 >= 0.0) != up {
+                    if up {
+                        (lo, m_lo, hi, m_hi) = (za, ma, z1, m1);
+                    } else {
+                        (lo, m_lo, hi, m_hi) = (z1, m1, za, ma);
+                    }
+                    break;
+                }
+                if up && z1 >= ztop {
+                    return Ok(Root::new(z1, &hist, hint));
+                }
+                if !up && z1 <= zmin {
+                    return Err(RootErr::NoAdmissible);
+                }
+                za = z1;
+                ma = m1;
+                step *= 4.0;
             }
-            if lo <= zmin {
-                return Err(Some(()));
+        } else {
+            let mut h = 1.0;
+            let mut mh = f64::NAN; // inadmissible side (M < 0)
+            let mut step = first_step.clamp(1e-6, 0.5);
+            let (mut l, mut ml);
+            loop {
+                l = (1.0 - step).max(zmin);
+                let m = ev(l, &mut hint, &mut hist)?;
+                ml = m;
+                if m >= 0.0 {
+                    break;
+                }
+                if l <= zmin {
+                    return Err(RootErr::NoAdmissible);
+                }
+                h = l;
+                mh = m;
+                step *= 2.0;
             }
-            hi = lo;
-            m_hi = m;
-            step *= 2.0;
-        }
-        if m_hi.is_nan() {
-            // First trial already admissible: M(1⁻) from a tiny step.
-            let z = 1.0 - 1e-12_f64.max(self.config.zeta_tolerance * 0.1);
-            let (m, th) = eval(z, hint).map_err(|_| None)?;
-            evals += 1;
-            hint = Some(th);
-            if m >= 0.0 {
-                return Ok((z, evals));
+            if mh.is_nan() {
+                // First trial already admissible: M(1⁻) from a tiny step.
+                let m = ev(ztop, &mut hint, &mut hist)?;
+                if m >= 0.0 {
+                    return Ok(Root::new(ztop, &hist, hint));
+                }
+                h = ztop;
+                mh = m;
             }
-            hi = z;
-            m_hi = m;
+            (lo, m_lo, hi, m_hi) = (l, ml, h, mh);
         }
         // Brent root on [lo, hi], M(lo) ≥ 0 > M(hi).
         let tol = self.config.zeta_tolerance;
@@ -906,10 +1201,7 @@ impl NumericalModel {
             } else {
                 tol1.copysign(xm)
             };
-            let (m, th) = eval(b, hint).map_err(|_| None)?;
-            evals += 1;
-            hint = Some(th);
-            fb = m;
+            fb = ev(b, &mut hint, &mut hist)?;
             if fb >= 0.0 && b > best_admissible.0 {
                 best_admissible = (b, fb);
             }
@@ -922,7 +1214,59 @@ impl NumericalModel {
         } else {
             best_admissible.0
         };
-        Ok((z, evals))
+        Ok(Root::new(z, &hist, hint))
+    }
+
+    /// Common root driver of `steady` and `rate`: hinted (local-angle) margins,
+    /// then a full-contour check at the root, redone with full scans if another
+    /// binding point is worse. On success `data` holds the shape at the root.
+    fn solve_root<P>(
+        &self,
+        mut params: P,
+        first_step: f64,
+        warm: Option<Warm>,
+        data: &mut ShapeData,
+        buf: &mut [f64],
+    ) -> Result<Root, RootErr>
+    where
+        P: FnMut(&ShapeData) -> Result<MarginParams, SolverError>,
+    {
+        let run = |full: bool,
+                   step: f64,
+                   warm: Option<Warm>,
+                   data: &mut ShapeData,
+                   buf: &mut [f64],
+                   params: &mut P| {
+            self.largest_zeta(
+                |z, hint| {
+                    self.shape_data(z, data)?;
+                    let mp = params(data)?;
+                    Ok(self.margin(data, mp, if full { None } else { hint }, buf))
+                },
+                step,
+                warm,
+            )
+        };
+        let mut root = run(false, first_step, warm, data, buf, &mut params)?;
+        if self.config.edge_scope == EdgeScope::Contour && root.zeta < 1.0 {
+            if data.zeta != root.zeta {
+                self.shape_data(root.zeta, data).map_err(RootErr::Solver)?;
+            }
+            let mp = params(data).map_err(RootErr::Solver)?;
+            let (m, th) = self.verify_margin(data, mp, root.theta, buf);
+            root.evals += 1;
+            if m < -1e-9 {
+                let e = root.evals;
+                root = run(true, 1.0 - root.zeta, None, data, buf, &mut params)?;
+                root.evals += e;
+            } else {
+                root.theta = th;
+            }
+        }
+        if data.zeta != root.zeta {
+            self.shape_data(root.zeta, data).map_err(RootErr::Solver)?;
+        }
+        Ok(root)
     }
 
     // ---------------------------- steady --------------------------------
@@ -931,74 +1275,87 @@ impl NumericalModel {
     /// admissible `ζ` with `ā_s(ζ)` from `ā⁴E + ā⁵Pe0 L = π/2`.
     ///
     /// Domain: `0 ≤ Pe0 ≤ 100`. Circle (`ζ = 1`, `ā_s = 1`) iff `Pe0 ≤ 1`.
+    ///
+    /// Warm-started from the previous non-circular steady solution of this
+    /// model when its `Pe0` is close (an internal one-entry cache); the result
+    /// agrees with the cold solve ([`Self::steady_from`] with `None`) to the ζ
+    /// root tolerance.
     pub fn steady(&self, pe0: f64) -> Result<SteadyState, SolverError> {
+        let warm = self
+            .warm_steady
+            .try_lock()
+            .ok()
+            .and_then(|g| *g)
+            .filter(|w| (w.pe0 - pe0).abs() <= 0.25 * pe0.max(1.0));
+        let s = self.steady_impl(pe0, warm)?;
+        if s.zeta < 1.0 {
+            if let Ok(mut g) = self.warm_steady.try_lock() {
+                *g = Some(Warm::from_steady(&s));
+            }
+        }
+        Ok(s)
+    }
+
+    /// [`Self::steady`] started from an explicit `hint` (typically the solution
+    /// at a nearby `Pe0`, e.g. the previous point of a sweep). `None` gives a
+    /// cold solve (no internal cache). The answer does not depend on the hint
+    /// beyond the ζ root tolerance; a poor hint only costs evaluations.
+    pub fn steady_from(
+        &self,
+        pe0: f64,
+        hint: Option<&SteadyState>,
+    ) -> Result<SteadyState, SolverError> {
+        self.steady_impl(pe0, hint.and_then(Warm::from_steady_opt))
+    }
+
+    fn steady_impl(&self, pe0: f64, warm: Option<Warm>) -> Result<SteadyState, SolverError> {
         check_pe0(pe0)?;
         let w = self.config.edge_band;
         let mut data = self.empty_data();
         let mut buf = vec![0.0; self.config.harmonics + 5];
-        let mut abar_guess = 1.0;
-        let (zeta, evals) = if pe0 <= 1.0 {
-            (1.0, 0)
+        let no_radius = SolverError::RootNotConverged {
+            pe0,
+            abar: f64::NAN,
+            what: "steady radius",
+        };
+        let root = if pe0 <= 1.0 {
+            Root::circle()
         } else {
             // Initial step from the near-circle estimate 1 − ζ² ≈ 2(Pe0 − 1) w̄.
             let step = 0.5 * (2.0 * (pe0 - 1.0) * w).min(0.5) + 1e-4;
-            let mut err: Option<SolverError> = None;
-            let res = self.largest_zeta(
-                |z, hint| {
-                    self.shape_data(z, &mut data)?;
-                    let abar = steady_radius(&data, pe0, abar_guess).ok_or(
-                        SolverError::RootNotConverged {
-                            pe0,
-                            abar: f64::NAN,
-                            what: "steady radius",
-                        },
-                    );
-                    let abar = match abar {
-                        Ok(a) => a,
-                        Err(e) => {
-                            err = Some(e.clone());
-                            return Err(e);
-                        }
-                    };
+            let mut abar_guess = 1.0;
+            let res = self.solve_root(
+                |d| {
+                    let abar = steady_radius(d, pe0, abar_guess).ok_or(no_radius.clone())?;
                     abar_guess = abar;
-                    let mp = MarginParams {
+                    Ok(MarginParams {
                         a: abar * pe0,
                         b: 0.0,
                         depth: w / abar,
-                    };
-                    Ok(self.margin(&data, mp, hint, &mut buf))
+                    })
                 },
                 step,
+                warm.filter(|w| w.zeta < 1.0),
+                &mut data,
+                &mut buf,
             );
             match res {
-                Ok(v) => v,
-                Err(Some(())) => {
+                Ok(r) => r,
+                Err(RootErr::NoAdmissible) => {
                     return Err(SolverError::NoAdmissibleShape {
                         pe0,
                         abar: f64::NAN,
                         zeta_min: self.config.zeta_min,
                     })
                 }
-                Err(None) => {
-                    return Err(err.unwrap_or(SolverError::RootNotConverged {
-                        pe0,
-                        abar: f64::NAN,
-                        what: "largest admissible zeta",
-                    }))
-                }
+                Err(RootErr::Solver(e)) => return Err(e),
             }
         };
-        let (zeta, evals) = if zeta < 1.0 && self.config.edge_scope == EdgeScope::Contour {
-            self.verify_steady(pe0, zeta, evals)?
-        } else {
-            (zeta, evals)
-        };
-        self.shape_data(zeta, &mut data)?;
-        let abar = steady_radius(&data, pe0, 1.0).ok_or(SolverError::RootNotConverged {
-            pe0,
-            abar: f64::NAN,
-            what: "steady radius",
-        })?;
+        let zeta = root.zeta;
+        if data.zeta != zeta {
+            self.shape_data(zeta, &mut data)?;
+        }
+        let abar = steady_radius(&data, pe0, 1.0).ok_or(no_radius)?;
         let i = self.dissipation_of(&data);
         let area_ratio = abar * abar * area_exact(zeta) / PI;
         Ok(SteadyState {
@@ -1010,65 +1367,28 @@ impl NumericalModel {
             area_ratio,
             lift: abar.powi(5) * pe0 * data.l,
             elastic_load: abar.powi(4) * elastic_integral_exact(zeta),
-            evaluations: evals,
+            evaluations: root.evals,
+            binding_angle: root.theta,
+            margin_slope: root.slope,
         })
     }
 
-    /// Full-scan check of a root found with local (hinted) margins; redo with
-    /// full scans if a different binding point is worse.
-    fn verify_steady(
-        &self,
-        pe0: f64,
-        zeta: f64,
-        evals: usize,
-    ) -> Result<(f64, usize), SolverError> {
-        let mut data = self.empty_data();
-        let mut buf = vec![0.0; self.config.harmonics + 5];
-        let w = self.config.edge_band;
-        let full = |z: f64, data: &mut ShapeData, buf: &mut [f64]| -> Result<f64, SolverError> {
-            self.shape_data(z, data)?;
-            let abar = steady_radius(data, pe0, 1.0).ok_or(SolverError::RootNotConverged {
-                pe0,
-                abar: f64::NAN,
-                what: "steady radius",
-            })?;
-            let mp = MarginParams {
-                a: abar * pe0,
-                b: 0.0,
-                depth: w / abar,
-            };
-            Ok(self.margin(data, mp, None, buf).0)
-        };
-        let m = full(zeta, &mut data, &mut buf)?;
-        if m >= -1e-9 {
-            return Ok((zeta, evals + 1));
-        }
-        let step = 1.0 - zeta;
-        let r = self.largest_zeta(
-            |z, _| {
-                self.shape_data(z, &mut data)?;
-                let abar = steady_radius(&data, pe0, 1.0).ok_or(SolverError::RootNotConverged {
-                    pe0,
-                    abar: f64::NAN,
-                    what: "steady radius",
-                })?;
-                let mp = MarginParams {
-                    a: abar * pe0,
-                    b: 0.0,
-                    depth: w / abar,
-                };
-                Ok(self.margin(&data, mp, None, &mut buf))
-            },
-            step,
-        );
-        match r {
-            Ok((z, e)) => Ok((z, evals + 1 + e)),
-            Err(_) => Err(SolverError::NoAdmissibleShape {
-                pe0,
-                abar: f64::NAN,
-                zeta_min: self.config.zeta_min,
-            }),
-        }
+    /// Steady states along `pe0s` in order, each warm-started from the previous
+    /// non-circular one (a sweep). Same answers as [`Self::steady`] per point
+    /// to the ζ root tolerance.
+    pub fn steady_sweep(&self, pe0s: &[f64]) -> Vec<Result<SteadyState, SolverError>> {
+        let mut prev: Option<SteadyState> = None;
+        pe0s.iter()
+            .map(|&pe| {
+                let r = self.steady_from(pe, prev.as_ref());
+                if let Ok(s) = &r {
+                    if s.zeta < 1.0 {
+                        prev = Some(s.clone());
+                    }
+                }
+                r
+            })
+            .collect()
     }
 
     // ---------------------------- rate ----------------------------------
@@ -1080,7 +1400,38 @@ impl NumericalModel {
     ///
     /// This is the right-hand side of `dā/dt̄ = ā̇(ā; Pe0)`; domain
     /// `0 < ā ≤ 10`, `0 ≤ Pe0 ≤ 100`.
+    ///
+    /// Warm-started from the previous non-circular rate solution of this model
+    /// when `(ā, Pe0)` is close (an internal one-entry cache, as in an ODE
+    /// integration); the result agrees with the cold solve
+    /// ([`Self::rate_from`] with `None`) to the ζ root tolerance.
     pub fn rate(&self, abar: f64, pe0: f64) -> Result<RateState, SolverError> {
+        let warm = self.warm_rate.try_lock().ok().and_then(|g| *g).filter(|w| {
+            (w.pe0 - pe0).abs() <= 0.25 * pe0.max(1.0) && (w.abar - abar).abs() <= 0.2 * abar
+        });
+        let r = self.rate_impl(abar, pe0, warm)?;
+        if r.zeta < 1.0 {
+            if let Ok(mut g) = self.warm_rate.try_lock() {
+                *g = Some(Warm::from_rate(&r));
+            }
+        }
+        Ok(r)
+    }
+
+    /// [`Self::rate`] started from an explicit `hint` (a solution at a nearby
+    /// `(ā, Pe0)`, e.g. the previous right-hand-side call of an ODE solver).
+    /// `None` gives a cold solve (no internal cache). The answer does not
+    /// depend on the hint beyond the ζ root tolerance.
+    pub fn rate_from(
+        &self,
+        abar: f64,
+        pe0: f64,
+        hint: Option<&RateState>,
+    ) -> Result<RateState, SolverError> {
+        self.rate_impl(abar, pe0, hint.and_then(Warm::from_rate_opt))
+    }
+
+    fn rate_impl(&self, abar: f64, pe0: f64, warm: Option<Warm>) -> Result<RateState, SolverError> {
         check_pe0(pe0)?;
         if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
             return Err(SolverError::InvalidRadius { abar });
@@ -1094,68 +1445,39 @@ impl NumericalModel {
             (FRAC_PI_2 / a2 - a2 * elastic_integral_exact(d.zeta) - a2 * abar * pe0 * d.l)
                 / (a2 * abar * d.k)
         };
-        let (zeta, evals) = if s <= 1.0 {
-            (1.0, 0)
+        let root = if s <= 1.0 {
+            Root::circle()
         } else {
             let step = 0.5 * (2.0 * (abar * pe0 - abar.powi(-4)) * w / abar).min(0.5) + 1e-4;
-            let mut err: Option<SolverError> = None;
-            let mut run = |full: bool, step: f64, data: &mut ShapeData, buf: &mut [f64]| {
-                self.largest_zeta(
-                    |z, hint| {
-                        if let Err(e) = self.shape_data(z, data) {
-                            err = Some(e.clone());
-                            return Err(e);
-                        }
-                        let ad = rate_of(data);
-                        let mp = MarginParams {
-                            a: abar * pe0,
-                            b: abar * ad,
-                            depth: w / abar,
-                        };
-                        Ok(self.margin(data, mp, if full { None } else { hint }, buf))
-                    },
-                    step,
-                )
-            };
-            let mut res = run(false, step, &mut data, &mut buf);
-            if let Ok((z, e)) = res {
-                if self.config.edge_scope == EdgeScope::Contour && z < 1.0 {
-                    // Full-scan verification of the hinted root.
-                    self.shape_data(z, &mut data)?;
-                    let ad = rate_of(&data);
-                    let mp = MarginParams {
+            let res = self.solve_root(
+                |d| {
+                    Ok(MarginParams {
                         a: abar * pe0,
-                        b: abar * ad,
+                        b: abar * rate_of(d),
                         depth: w / abar,
-                    };
-                    let (m, _) = self.margin(&data, mp, None, &mut buf);
-                    if m < -1e-9 {
-                        res = run(true, 1.0 - z, &mut data, &mut buf)
-                            .map(|(z2, e2)| (z2, e + 1 + e2));
-                    } else {
-                        res = Ok((z, e + 1));
-                    }
-                }
-            }
+                    })
+                },
+                step,
+                warm.filter(|w| w.zeta < 1.0),
+                &mut data,
+                &mut buf,
+            );
             match res {
-                Ok(v) => v,
-                Err(Some(())) => {
+                Ok(r) => r,
+                Err(RootErr::NoAdmissible) => {
                     return Err(SolverError::NoAdmissibleShape {
                         pe0,
                         abar,
                         zeta_min: self.config.zeta_min,
                     })
                 }
-                Err(None) => {
-                    return Err(err.unwrap_or(SolverError::RootNotConverged {
-                        pe0,
-                        abar,
-                        what: "largest admissible zeta",
-                    }))
-                }
+                Err(RootErr::Solver(e)) => return Err(e),
             }
         };
-        self.shape_data(zeta, &mut data)?;
+        let zeta = root.zeta;
+        if data.zeta != zeta {
+            self.shape_data(zeta, &mut data)?;
+        }
         let abar_dot = if zeta >= 1.0 {
             (abar.powi(-4) - 1.0) / (2.0 * abar)
         } else {
@@ -1173,8 +1495,22 @@ impl NumericalModel {
             area_ratio,
             lift: abar.powi(5) * pe0 * data.l,
             elastic_load: abar.powi(4) * elastic_integral_exact(zeta),
-            evaluations: evals,
+            evaluations: root.evals,
+            binding_angle: root.theta,
+            margin_slope: root.slope,
         })
+    }
+
+    /// Forget the warm-start caches of [`Self::steady`] and [`Self::rate`]
+    /// (the next calls are cold solves; answers are unchanged to the ζ root
+    /// tolerance).
+    pub fn clear_warm_start(&self) {
+        if let Ok(mut g) = self.warm_steady.lock() {
+            *g = None;
+        }
+        if let Ok(mut g) = self.warm_rate.lock() {
+            *g = None;
+        }
     }
 
     /// Margin `M(ζ)` of the edge criterion for given `(ā, ā̇, Pe0)` (for tests
@@ -1705,6 +2041,93 @@ mod tests {
                     s.friction_ratio
                 );
             }
+        }
+    }
+
+    #[test]
+    fn hinted_rate_matches_cold() {
+        let m = NumericalModel::new(NumericalConfig::default()).unwrap();
+        let s = m.steady_from(6.0, None).unwrap();
+        let mut hint: Option<RateState> = None;
+        for k in 0..60 {
+            let a = s.abar * (1.05 - 0.05 * k as f64 / 59.0);
+            let h = m.rate_from(a, 6.0, hint.as_ref()).unwrap();
+            let c = m.rate_from(a, 6.0, None).unwrap();
+            let w = m.rate(a, 6.0).unwrap();
+            for r in [&h, &w] {
+                assert!(
+                    (r.zeta - c.zeta).abs() < 1e-10,
+                    "a={a}: {} {}",
+                    r.zeta,
+                    c.zeta
+                );
+                assert!((r.abar_dot - c.abar_dot).abs() < 1e-10, "a={a}");
+                assert!(close(r.friction_ratio, c.friction_ratio, 1e-10, 1e-9));
+            }
+            assert!(h.binding_angle.is_finite() && h.margin_slope < 0.0);
+            hint = Some(h);
+        }
+        // A poor hint (other ā, other Pe0) costs evaluations, not accuracy.
+        let far = m.rate_from(0.8, 12.0, None).unwrap();
+        for &(a, pe) in &[(0.9, 6.0), (1.1, 3.0), (0.6, 30.0)] {
+            let c = m.rate_from(a, pe, None).unwrap();
+            let h = m.rate_from(a, pe, Some(&far)).unwrap();
+            assert!((h.zeta - c.zeta).abs() < 1e-10 && (h.abar_dot - c.abar_dot).abs() < 1e-10);
+        }
+        // Circle hint or circle answer.
+        let circ = m.rate_from(0.5, 6.0, None).unwrap();
+        assert_eq!(circ.zeta, 1.0);
+        let h = m.rate_from(0.9, 6.0, Some(&circ)).unwrap();
+        assert!((h.zeta - m.rate_from(0.9, 6.0, None).unwrap().zeta).abs() < 1e-10);
+        assert_eq!(m.rate_from(0.5, 6.0, Some(&h)).unwrap(), circ);
+    }
+
+    #[test]
+    fn hinted_steady_matches_cold() {
+        let m = NumericalModel::new(NumericalConfig::default()).unwrap();
+        let pes: Vec<f64> = (0..40).map(|k| 0.5 + 14.5 * k as f64 / 39.0).collect();
+        let sweep = m.steady_sweep(&pes);
+        for (pe, r) in pes.iter().zip(&sweep) {
+            let r = r.as_ref().unwrap();
+            let c = m.steady_from(*pe, None).unwrap();
+            let w = m.steady(*pe).unwrap();
+            for x in [r, &w] {
+                assert!((x.zeta - c.zeta).abs() < 1e-10, "pe={pe}");
+                assert!((x.abar - c.abar).abs() < 1e-10, "pe={pe}");
+                assert!(close(x.friction_ratio, c.friction_ratio, 1e-10, 1e-9));
+            }
+        }
+        let far = m.steady_from(14.0, None).unwrap();
+        let c = m.steady_from(2.0, None).unwrap();
+        let h = m.steady_from(2.0, Some(&far)).unwrap();
+        assert!((h.zeta - c.zeta).abs() < 1e-10 && (h.abar - c.abar).abs() < 1e-10);
+        m.clear_warm_start();
+        let after = m.steady(2.0).unwrap();
+        assert!((after.zeta - c.zeta).abs() < 1e-10);
+    }
+
+    #[test]
+    fn warm_and_cold_models_agree() {
+        // A fresh model (direct least squares, no table) against a warm one.
+        let warm = model();
+        for &pe in &[1.5, 6.0, 12.0] {
+            let cold = NumericalModel::new(NumericalConfig::default()).unwrap();
+            let a = cold.steady(pe).unwrap();
+            for _ in 0..50 {
+                warm.steady(pe).unwrap();
+            }
+            let b = warm.steady(pe).unwrap();
+            assert!(
+                (a.zeta - b.zeta).abs() < 1e-10,
+                "pe={pe}: {} {}",
+                a.zeta,
+                b.zeta
+            );
+            assert!((a.abar - b.abar).abs() < 1e-10);
+            let cold = NumericalModel::new(NumericalConfig::default()).unwrap();
+            let ra = cold.rate(0.95 * a.abar, pe).unwrap();
+            let rb = warm.rate(0.95 * a.abar, pe).unwrap();
+            assert!((ra.zeta - rb.zeta).abs() < 1e-10 && (ra.abar_dot - rb.abar_dot).abs() < 1e-10);
         }
     }
 

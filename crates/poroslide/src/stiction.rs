@@ -77,19 +77,30 @@ pub fn stiction_point(
     Ok(point)
 }
 
-/// Steady solutions over a list of Péclet numbers, in parallel (rayon), in order.
-/// `progress` is called once per finished point (from worker threads).
+/// Steady solutions over a list of Péclet numbers, in order. The list is cut into
+/// chunks solved in parallel (rayon); within a chunk each solve is warm-started from
+/// the previous one ([`NumericalModel::steady_from`]), which is what makes a sweep
+/// cheap. `progress` is called once per finished point (from worker threads).
 pub fn steady_sweep(
     model: &NumericalModel,
     pe0: &[f64],
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Result<crate::numerical::SteadyState, ModelError>> {
     use rayon::prelude::*;
-    pe0.par_iter()
-        .map(|&p| {
-            let r = model.steady(p).map_err(ModelError::from);
-            progress();
-            r
+    let chunk = pe0.len().div_ceil(4 * rayon::current_num_threads()).max(16);
+    pe0.par_chunks(chunk)
+        .flat_map_iter(|part| {
+            let mut hint: Option<crate::numerical::SteadyState> = None;
+            part.iter()
+                .map(|&p| {
+                    let r = model.steady_from(p, hint.as_ref());
+                    if let Ok(s) = &r {
+                        hint = Some(s.clone());
+                    }
+                    progress();
+                    r.map_err(ModelError::from)
+                })
+                .collect::<Vec<_>>()
         })
         .collect()
 }
