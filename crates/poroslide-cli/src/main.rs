@@ -204,7 +204,7 @@ fn main() -> ExitCode {
                     return ExitCode::SUCCESS;
                 }
             }
-            eprintln!("error: {}", one_line(&e));
+            eprintln!("error: {}{}", one_line(&e), hint(&e));
             ExitCode::from(2)
         }
     }
@@ -219,6 +219,27 @@ fn one_line(e: &anyhow::Error) -> String {
         }
     }
     parts.join(": ").replace('\n', " ")
+}
+
+/// Advice for errors a user can do something about.
+fn hint(e: &anyhow::Error) -> &'static str {
+    let no_shape = e.chain().any(|c| {
+        matches!(
+            c.downcast_ref::<poroslide::ModelError>(),
+            Some(poroslide::ModelError::Numerical(
+                poroslide::SolverError::NoAdmissibleShape { .. }
+            ))
+        ) || matches!(
+            c.downcast_ref::<poroslide::SolverError>(),
+            Some(poroslide::SolverError::NoAdmissibleShape { .. })
+        )
+    });
+    if no_shape {
+        " (the contact is too far above its steady sliding size for this shape family to keep a \
+         non-negative edge stress; a narrower --edge-band, --edge-scope axis, or --model approx may apply)"
+    } else {
+        ""
+    }
 }
 
 fn warn(message: &str) {

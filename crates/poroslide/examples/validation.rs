@@ -118,7 +118,8 @@ fn main() {
     println!("## Closed form against ODE integration of P29\n");
     let config = IntegratorConfig {
         use_closed_forms: false,
-        ..IntegratorConfig::default()
+        relative_tolerance: 1e-10,
+        absolute_tolerance: 1e-12,
     };
     let times: Vec<f64> = (0..=100).map(|i| 0.05 * i as f64).collect();
     let mut worst: f64 = 0.0;
@@ -183,6 +184,27 @@ fn main() {
                 tau * s62 * s62
             );
         }
+    }
+
+    println!("\n## Linearised relaxation time at the steady state (default criterion)\n");
+    println!(
+        "| Pe0 | a_s/a0 | zeta | tau_lin/tau = -1/(d abar_dot/d abar) | P34: a_s^2/2 | ratio |"
+    );
+    println!("|---|---|---|---|---|---|");
+    for &pe in &[2.0, 3.0, 6.0, PE0_45, 10.0] {
+        let s = m.steady(pe).unwrap();
+        let h = 1e-5 * s.abar;
+        let up = m.rate(s.abar + h, pe).unwrap().abar_dot;
+        let down = m.rate(s.abar - h, pe).unwrap().abar_dot;
+        let slope = (up - down) / (2.0 * h);
+        let tau_lin = -1.0 / slope;
+        let p34 = s.abar * s.abar / 2.0;
+        println!(
+            "| {pe:.3} | {:.5} | {:.5} | {tau_lin:.4} | {p34:.4} | {:.3} |",
+            s.abar,
+            s.zeta,
+            tau_lin / p34
+        );
     }
 
     println!("\n## SI Fig. 3: numerical transients at Pe0 = {PE0_45:.3} (v = 45 µm/s), default criterion\n");

@@ -18,9 +18,10 @@ use crate::model::{ContactModel, ModelError};
 /// Solver knobs of the transient integration.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct IntegratorConfig {
-    /// Relative tolerance of the adaptive step control (default 1e-10).
+    /// Relative tolerance of the adaptive step control (default 1e-9: the radius
+    /// to ~1e-9 relative, far below any measurement).
     pub relative_tolerance: f64,
-    /// Absolute tolerance on `ā` (default 1e-12).
+    /// Absolute tolerance on `ā` (default 1e-11).
     pub absolute_tolerance: f64,
     /// Use a model's closed form when it has one (default true). Off, every model is
     /// integrated numerically — the way to check closed forms against the ODE.
@@ -30,8 +31,8 @@ pub struct IntegratorConfig {
 impl Default for IntegratorConfig {
     fn default() -> Self {
         IntegratorConfig {
-            relative_tolerance: 1e-10,
-            absolute_tolerance: 1e-12,
+            relative_tolerance: 1e-9,
+            absolute_tolerance: 1e-11,
             use_closed_forms: true,
         }
     }
@@ -248,7 +249,8 @@ mod tests {
     fn closed_form_agrees_with_ode_integration_of_p29() {
         let config = IntegratorConfig {
             use_closed_forms: false,
-            ..IntegratorConfig::default()
+            relative_tolerance: 1e-10,
+            absolute_tolerance: 1e-12,
         };
         let times: Vec<f64> = (0..=60).map(|i| 0.05 * i as f64).collect();
         for &a0 in &[0.05, 0.4, 0.95, 1.05, 1.6] {
@@ -271,7 +273,8 @@ mod tests {
         let model = crate::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
         let config = IntegratorConfig {
             use_closed_forms: false,
-            ..IntegratorConfig::default()
+            relative_tolerance: 1e-10,
+            absolute_tolerance: 1e-12,
         };
         let times: Vec<f64> = (0..=40).map(|i| 0.1 * i as f64).collect();
         for &(a0, pe0) in &[(0.3, 0.5), (0.7, 1.0), (0.95, 0.2)] {
