@@ -140,6 +140,12 @@ enum Command {
         /// A transient state: reduced radius a/a0 (its rate and shape follow from the model); default the steady state.
         #[arg(long, value_parser = args::number, allow_hyphen_values = true)]
         abar: Option<f64>,
+        /// With --abar and --zeta: a fully given state (rate da/dt in a0/τ), fields evaluated without solving.
+        #[arg(long, value_parser = args::number, allow_hyphen_values = true, requires_all = ["abar", "zeta"])]
+        abar_dot: Option<f64>,
+        /// With --abar and --abar-dot: the contact's rear semi-axis ratio ζ in (0, 1].
+        #[arg(long, value_parser = args::number, allow_hyphen_values = true, requires = "abar_dot")]
+        zeta: Option<f64>,
         /// Points along the axis, from the trailing to the leading edge.
         #[arg(long, value_parser = args::points, default_value = "401", allow_hyphen_values = true)]
         points: usize,
@@ -304,12 +310,23 @@ fn execute(command: Command) -> anyhow::Result<()> {
             pe0,
             velocity,
             abar,
+            abar_dot,
+            zeta,
             points,
             grid,
             setup,
             solver,
             output,
-        } => field(pe0, velocity, abar, points, grid, &setup, &solver, &output),
+        } => field(
+            pe0,
+            velocity,
+            (abar, abar_dot, zeta),
+            points,
+            grid,
+            &setup,
+            &solver,
+            &output,
+        ),
         Command::StictionMap {
             pe0,
             points,
@@ -939,7 +956,8 @@ struct GridRow {
 fn field(
     pe0: Option<PecletRange>,
     velocity: Option<f64>,
-    abar: Option<f64>,
+    state: (Option<f64>, Option<f64>, Option<f64>),
+
     points: usize,
     grid: Option<(usize, usize)>,
     setup_args: &SetupArgs,
@@ -952,15 +970,17 @@ fn field(
     }
     let pe0 = peclet_values(pe0, velocity, 2, &setup)?[0];
     let model = solver.model()?;
-    let (abar, abar_dot, zeta, what) = match abar {
-        None => {
+    if let Some(a) = state.0 {
+        if !(a > 0.0 && a <= 10.0) {
+            bail!("--abar: the reduced radius a/a0 must be in (0, 10], got {a}");
+        }
+    }
+    let (abar, abar_dot, zeta, what) = match state {
+        (None, _, _) => {
             let s = model.steady(pe0)?;
             (s.abar, 0.0, s.zeta, "steady state".to_string())
         }
-        Some(a) => {
-            if !(a > 0.0 && a <= 10.0) {
-                bail!("--abar: the reduced radius a/a0 must be in (0, 10], got {a}");
-            }
+        (Some(a), None, _) => {
             let r = model.rate(a, pe0)?;
             (
                 a,
@@ -972,6 +992,18 @@ fn field(
                 ),
             )
         }
+        (Some(a), Some(d), Some(z)) => {
+            if !(z > 0.0 && z <= 1.0) {
+                bail!("--zeta: the shape ratio must be in (0, 1], got {z}");
+            }
+            (
+                a,
+                d,
+                z,
+                "given state (no force balance or edge criterion imposed)".to_string(),
+            )
+        }
+        (Some(_), Some(_), None) => bail!("--abar-dot needs --zeta"),
     };
     let scales = setup.scales();
     let comments = vec![

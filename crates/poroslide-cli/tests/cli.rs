@@ -499,6 +499,35 @@ fn field_profiles_and_grid() {
     let o = poroslide(&["field", "--pe0", "6", "--abar", "0.9"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("transient state"));
+    let o = poroslide(&[
+        "field",
+        "--pe0",
+        "6",
+        "--abar",
+        "0.9",
+        "--abar-dot",
+        "0.1",
+        "--zeta",
+        "0.95",
+        "--points",
+        "11",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("given state"));
+    assert_bad_input(
+        &[
+            "field",
+            "--pe0",
+            "6",
+            "--abar",
+            "0.9",
+            "--abar-dot",
+            "0.1",
+            "--zeta",
+            "1.5",
+        ],
+        "--zeta",
+    );
 }
 
 #[test]
