@@ -205,10 +205,17 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             // A closed pipe (`poroslide slide | head`) is not an error.
-            if let Some(io) = e.downcast_ref::<std::io::Error>() {
-                if io.kind() == std::io::ErrorKind::BrokenPipe {
-                    return ExitCode::SUCCESS;
-                }
+            let broken_pipe = e.chain().any(|c| {
+                let io = c.downcast_ref::<std::io::Error>().or_else(|| {
+                    c.downcast_ref::<csv::Error>().and_then(|c| match c.kind() {
+                        csv::ErrorKind::Io(io) => Some(io),
+                        _ => None,
+                    })
+                });
+                io.is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            });
+            if broken_pipe {
+                return ExitCode::SUCCESS;
             }
             eprintln!("error: {}{}", one_line(&e), hint(&e));
             ExitCode::from(2)
@@ -667,7 +674,7 @@ fn transient_comments(report: &ProtocolReport, load_n: f64) -> Vec<String> {
                 TransientKind::Steady => "already steady".to_string(),
             };
             format!(
-                "transient: a from {} to steady a_s = {} (a_ini/a_s = {}); steady Ft = {} (Ft/F = {}); {what}",
+                "transient: a from {} to steady a_s = {} (a_ini/a_s = {}); steady Ft = {} (Ft/F = {}, scaling law with unknown prefactor); {what}",
                 si(t.initial_radius_m, "m"),
                 si(t.steady_radius_m, "m"),
                 significant(t.initial_radius_m / t.steady_radius_m, 4),
