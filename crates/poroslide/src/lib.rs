@@ -16,16 +16,22 @@
 //! | [`protocol`](Protocol) — holds, slides, load changes | §8 |
 //! | [`stiction`](stiction_point) — critical static time and friction peak | §8 |
 //! | [`units`](parse_quantity) — quantities with units | — |
+//! | [`data`](read_series) — reading measured `a(t)`, `Ft(t)` series | — |
+//! | [`fitting`](fit_indentation) — fits of indentation, transients, power law, campaigns | §2, §5–§8 |
+//! | [`synthetic`](synthetic_indentation) — model data plus seeded noise | §5–§8 |
 //!
 //! The library prints nothing; the `poroslide` binary is a thin layer over it.
 
 mod circular;
+mod data;
+mod fitting;
 mod model;
 mod numerical;
 mod parameters;
 mod protocol;
 mod shape;
 mod stiction;
+mod synthetic;
 mod transient;
 mod units;
 
@@ -33,6 +39,12 @@ pub use circular::{
     circle_admissible, circular_friction_ratio, indentation_potential, indentation_radius,
     indentation_radius_from, indentation_rate, indentation_time, indentation_time_between,
     CircularError,
+};
+pub use data::{parse_series, read_series, ColumnChoice, DataError, ReadOptions, Series};
+pub use fitting::{
+    fit_campaign, fit_indentation, fit_power_law, fit_transient, student_t_cdf, student_t_quantile,
+    CampaignOptions, CampaignRun, Estimate, Extra, FitError, FitReport, FitSummary,
+    IndentationOptions, PowerLawOptions, ResidualRow, RunKind, RunResidual, TransientOptions,
 };
 pub use model::{
     approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactRate,
@@ -52,5 +64,9 @@ pub use protocol::{
 };
 pub use shape::{contact_radius, ContactShape, ShapeSolver};
 pub use stiction::{steady_sweep, stiction_map, stiction_point, StictionPoint};
+pub use synthetic::{
+    synthetic_indentation, synthetic_sliding, synthetic_transient, IndentationPoint, Noise,
+    SlidingPoint,
+};
 pub use transient::{evolve, IntegrationStats, IntegratorConfig};
 pub use units::{parse_quantity, QuantityKind, UnitError};

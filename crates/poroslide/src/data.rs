@@ -1,0 +1,486 @@
+//! Reading measured time series: `a(t)` (contact images) and `Ft(t)` (force sensor)
+//! from CSV-like text files, for the fits of [`crate::fitting`].
+//!
+//! A file has one header row; columns are found by name, case-insensitively:
+//! the files poroslide writes (`t_s`, `t_sli_s`, `t_tot_s`, `a_m`, `ft_n`) and the
+//! usual lab spellings with the unit in brackets or parentheses (`t [s]`,
+//! `time (s)`, `a [um]`, `radius (µm)`, `Ft [mN]`). Units are read with
+//! [`crate::parse_quantity`]. Cells are separated by commas, semicolons or tabs
+//! (detected from the header); lines starting with `#` and blank lines are skipped.
+//! With semicolons, a decimal comma (`1,5`) is accepted.
+//!
+//! Every error names the file and, where it applies, the 1-based line number.
+
+use std::path::Path;
+
+use serde::Serialize;
+use thiserror::Error;
+
+use crate::units::{parse_quantity, QuantityKind};
+
+/// Why a data file cannot be used.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DataError {
+    /// The file does not exist.
+    #[error("{file}: no such file")]
+    Missing { file: String },
+    /// The file cannot be read.
+    #[error("{file}: cannot read: {message}")]
+    Io { file: String, message: String },
+    /// No header row (only comments or blank lines).
+    #[error("{file}: the file is empty (no header row)")]
+    Empty { file: String },
+    /// A needed column is not there.
+    #[error("{file}: no {what} column (looked for {looked_for}); columns found: {found}")]
+    MissingColumn {
+        file: String,
+        what: &'static str,
+        looked_for: String,
+        found: String,
+    },
+    /// A column's unit is not one of the expected kind.
+    #[error("{file}: column '{column}': {message}")]
+    BadUnit {
+        file: String,
+        column: String,
+        message: String,
+    },
+    /// A cell is not a number (or is missing).
+    #[error("{file}, line {line}: column '{column}': '{cell}' is not a number")]
+    NotNumber {
+        file: String,
+        line: usize,
+        column: String,
+        cell: String,
+    },
+    /// A NaN or infinite value.
+    #[error("{file}, line {line}: column '{column}': '{cell}' is not finite (NaN or infinite)")]
+    NotFinite {
+        file: String,
+        line: usize,
+        column: String,
+        cell: String,
+    },
+    /// Time does not strictly increase.
+    #[error("{file}, line {line}: time is not strictly increasing ({value} s after {previous} s)")]
+    NotIncreasing {
+        file: String,
+        line: usize,
+        previous: f64,
+        value: f64,
+    },
+    /// Fewer data points than the fit needs.
+    #[error("{file}: {points} data points, but at least {needed} are needed for {parameters} fitted parameters")]
+    TooFewPoints {
+        file: String,
+        points: usize,
+        needed: usize,
+        parameters: usize,
+    },
+}
+
+/// Which column to use for one quantity, and in which unit.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ColumnChoice {
+    /// Exact header (case-insensitive); `None`: detect by name.
+    pub name: Option<String>,
+    /// Unit of the column (`um`, `mN`, `min`, ...); `None`: from the header, else SI.
+    pub unit: Option<String>,
+}
+
+/// What to read from a file.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ReadOptions {
+    /// Time column.
+    pub time: ColumnChoice,
+    /// Contact radius column.
+    pub radius: ColumnChoice,
+    /// Friction force column.
+    pub force: ColumnChoice,
+    /// Fail if there is no radius column.
+    pub need_radius: bool,
+    /// Fail if there is no force column.
+    pub need_force: bool,
+}
+
+/// A measured series in SI units.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Series {
+    /// The file it came from.
+    pub file: String,
+    /// Time, seconds (strictly increasing).
+    pub time_s: Vec<f64>,
+    /// Contact radius, metres, if the file has it.
+    pub radius_m: Option<Vec<f64>>,
+    /// Friction force, newtons, if the file has it.
+    pub force_n: Option<Vec<f64>>,
+    /// Header of the time column used.
+    pub time_column: String,
+}
+
+impl Series {
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.time_s.len()
+    }
+
+    /// Whether there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.time_s.is_empty()
+    }
+
+    /// Fail with [`DataError::TooFewPoints`] unless there are more than `parameters` points.
+    pub fn require_points(&self, parameters: usize) -> Result<(), DataError> {
+        require_points(&self.file, self.len(), parameters)
+    }
+}
+
+pub(crate) fn require_points(
+    file: &str,
+    points: usize,
+    parameters: usize,
+) -> Result<(), DataError> {
+    let needed = parameters + 1;
+    if points < needed {
+        return Err(DataError::TooFewPoints {
+            file: file.to_string(),
+            points,
+            needed,
+            parameters,
+        });
+    }
+    Ok(())
+}
+
+/// Read a series from a file (see the module documentation for the format).
+pub fn read_series(path: &Path, options: &ReadOptions) -> Result<Series, DataError> {
+    let file = path.display().to_string();
+    let text = std::fs::read(path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => DataError::Missing { file: file.clone() },
+        _ => DataError::Io {
+            file: file.clone(),
+            message: e.to_string(),
+        },
+    })?;
+    let text = String::from_utf8_lossy(&text);
+    parse_series(&text, &file, options)
+}
+
+/// A header split into its name (lower case, trimmed) and its unit, if any.
+fn split_header(header: &str) -> (String, Option<String>) {
+    let h = header.trim().trim_matches('"').trim();
+    for (open, close) in [('[', ']'), ('(', ')')] {
+        if let (Some(i), true) = (h.find(open), h.ends_with(close)) {
+            let name = h[..i].trim().to_lowercase();
+            let unit = h[i + 1..h.len() - 1].trim().to_string();
+            return (name, (!unit.is_empty()).then_some(unit));
+        }
+    }
+    let lower = h.to_lowercase();
+    // poroslide's own spellings: t_s, t_sli_s, a_m, ft_n
+    for (suffix, unit) in [("_s", "s"), ("_m", "m"), ("_n", "N")] {
+        if let Some(base) = lower.strip_suffix(suffix) {
+            if !base.is_empty() {
+                return (base.to_string(), Some(unit.to_string()));
+            }
+        }
+    }
+    (lower, None)
+}
+
+const TIME_NAMES: &[&str] = &[
+    "t_sli",
+    "t",
+    "time",
+    "t_tot",
+    "sliding time",
+    "t_sliding",
+    "elapsed time",
+];
+const RADIUS_NAMES: &[&str] = &["a", "radius", "contact radius", "contact_radius", "a_c"];
+const FORCE_NAMES: &[&str] = &[
+    "ft",
+    "f_t",
+    "friction",
+    "friction force",
+    "friction_force",
+    "force",
+    "lateral force",
+];
+
+struct Column {
+    index: usize,
+    header: String,
+    scale: f64,
+}
+
+fn find_column(
+    file: &str,
+    headers: &[&str],
+    choice: &ColumnChoice,
+    names: &[&str],
+    kind: QuantityKind,
+    what: &'static str,
+) -> Result<Option<Column>, DataError> {
+    let split: Vec<(String, Option<String>)> = headers.iter().map(|h| split_header(h)).collect();
+    let index = match &choice.name {
+        Some(wanted) => {
+            let w = wanted.trim().to_lowercase();
+            headers
+                .iter()
+                .position(|h| h.trim().trim_matches('"').trim().to_lowercase() == w)
+                .or_else(|| split.iter().position(|(n, _)| *n == w))
+        }
+        None => names
+            .iter()
+            .find_map(|name| split.iter().position(|(n, _)| n == name)),
+    };
+    let Some(index) = index else {
+        return Ok(None);
+    };
+    let header = headers[index].trim().trim_matches('"').trim().to_string();
+    let unit = choice.unit.clone().or_else(|| split[index].1.clone());
+    let scale = match unit {
+        None => 1.0,
+        Some(u) => parse_quantity(&format!("1 {u}"), kind).map_err(|e| DataError::BadUnit {
+            file: file.to_string(),
+            column: header.clone(),
+            message: format!("unit '{u}' is not {what}-like: {e}"),
+        })?,
+    };
+    Ok(Some(Column {
+        index,
+        header,
+        scale,
+    }))
+}
+
+fn missing(
+    file: &str,
+    what: &'static str,
+    choice: &ColumnChoice,
+    names: &[&str],
+    headers: &[&str],
+) -> DataError {
+    DataError::MissingColumn {
+        file: file.to_string(),
+        what,
+        looked_for: match &choice.name {
+            Some(n) => format!("'{n}'"),
+            None => names.join(", "),
+        },
+        found: headers
+            .iter()
+            .map(|h| format!("'{}'", h.trim()))
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
+}
+
+/// Parse a series from text; `file` names it in errors.
+pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Series, DataError> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim_start_matches('\u{feff}')))
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let Some((_, header_line)) = lines.next() else {
+        return Err(DataError::Empty {
+            file: file.to_string(),
+        });
+    };
+    let separator = if header_line.contains('\t') {
+        '\t'
+    } else if header_line.contains(';') {
+        ';'
+    } else {
+        ','
+    };
+    let headers: Vec<&str> = header_line.split(separator).collect();
+    let time = find_column(
+        file,
+        &headers,
+        &options.time,
+        TIME_NAMES,
+        QuantityKind::Time,
+        "time",
+    )?
+    .ok_or_else(|| missing(file, "time", &options.time, TIME_NAMES, &headers))?;
+    let radius = find_column(
+        file,
+        &headers,
+        &options.radius,
+        RADIUS_NAMES,
+        QuantityKind::Length,
+        "length",
+    )?;
+    if options.need_radius && radius.is_none() {
+        return Err(missing(
+            file,
+            "contact radius",
+            &options.radius,
+            RADIUS_NAMES,
+            &headers,
+        ));
+    }
+    let force = find_column(
+        file,
+        &headers,
+        &options.force,
+        FORCE_NAMES,
+        QuantityKind::Force,
+        "force",
+    )?;
+    if options.need_force && force.is_none() {
+        return Err(missing(
+            file,
+            "friction force",
+            &options.force,
+            FORCE_NAMES,
+            &headers,
+        ));
+    }
+    let mut series = Series {
+        file: file.to_string(),
+        time_s: Vec::new(),
+        radius_m: radius.as_ref().map(|_| Vec::new()),
+        force_n: force.as_ref().map(|_| Vec::new()),
+        time_column: time.header.clone(),
+    };
+    for (line, text) in lines {
+        let cells: Vec<&str> = text.split(separator).collect();
+        let cell = |c: &Column| -> Result<f64, DataError> {
+            let raw = cells
+                .get(c.index)
+                .map(|s| s.trim().trim_matches('"').trim())
+                .unwrap_or("");
+            let owned;
+            let s = if separator == ';' && raw.contains(',') && !raw.contains('.') {
+                owned = raw.replace(',', ".");
+                owned.as_str()
+            } else {
+                raw
+            };
+            let v: f64 = s.parse().map_err(|_| DataError::NotNumber {
+                file: file.to_string(),
+                line,
+                column: c.header.clone(),
+                cell: raw.to_string(),
+            })?;
+            let v = v * c.scale;
+            if !v.is_finite() {
+                return Err(DataError::NotFinite {
+                    file: file.to_string(),
+                    line,
+                    column: c.header.clone(),
+                    cell: raw.to_string(),
+                });
+            }
+            Ok(v)
+        };
+        let t = cell(&time)?;
+        if let Some(&previous) = series.time_s.last() {
+            if t <= previous {
+                return Err(DataError::NotIncreasing {
+                    file: file.to_string(),
+                    line,
+                    previous,
+                    value: t,
+                });
+            }
+        }
+        series.time_s.push(t);
+        if let (Some(c), Some(v)) = (&radius, series.radius_m.as_mut()) {
+            v.push(cell(c)?);
+        }
+        if let (Some(c), Some(v)) = (&force, series.force_n.as_mut()) {
+            v.push(cell(c)?);
+        }
+    }
+    if series.time_s.is_empty() {
+        return Err(DataError::Empty {
+            file: file.to_string(),
+        });
+    }
+    Ok(series)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn opts() -> ReadOptions {
+        ReadOptions {
+            need_radius: true,
+            ..ReadOptions::default()
+        }
+    }
+
+    #[test]
+    fn reads_poroslide_and_lab_spellings() {
+        let s = parse_series(
+            "# c\nt_sli_s,t_tot_s,a_m,ft_n\n0,5,1e-4,0.01\n1,6,1.1e-4,0.02\n",
+            "x",
+            &opts(),
+        )
+        .unwrap();
+        assert_eq!(s.time_s, vec![0.0, 1.0]);
+        assert_eq!(s.radius_m.unwrap()[1], 1.1e-4);
+        assert_eq!(s.force_n.unwrap()[0], 0.01);
+        assert_eq!(s.time_column, "t_sli_s");
+
+        let s = parse_series(
+            "Time (min);Radius (µm);Ft [mN]\n0;100,5;1\n0,5;120;2\n",
+            "x",
+            &opts(),
+        )
+        .unwrap();
+        assert_eq!(s.time_s, vec![0.0, 30.0]);
+        let r = s.radius_m.unwrap();
+        assert!((r[0] - 100.5e-6).abs() < 1e-18);
+        assert!((s.force_n.unwrap()[1] - 2e-3).abs() < 1e-15);
+
+        let s = parse_series("t [s]\ta [um]\n1\t2\n2\t3\n", "x", &opts()).unwrap();
+        assert!((s.radius_m.unwrap()[1] - 3e-6).abs() < 1e-18);
+    }
+
+    #[test]
+    fn overrides_pick_columns_and_units() {
+        let o = ReadOptions {
+            time: ColumnChoice {
+                name: Some("frame_time".into()),
+                unit: Some("ms".into()),
+            },
+            radius: ColumnChoice {
+                name: Some("R_contact".into()),
+                unit: Some("um".into()),
+            },
+            need_radius: true,
+            ..ReadOptions::default()
+        };
+        let s = parse_series("frame_time,R_contact\n10,5\n20,6\n", "x", &o).unwrap();
+        assert_eq!(s.time_s, vec![0.01, 0.02]);
+        assert!((s.radius_m.unwrap()[0] - 5e-6).abs() < 1e-18);
+    }
+
+    #[test]
+    fn errors_name_file_and_line() {
+        let e = parse_series("t_s,a_m\n0,1\n1,x\n", "f.csv", &opts()).unwrap_err();
+        assert!(matches!(e, DataError::NotNumber { line: 3, .. }), "{e}");
+        assert!(e.to_string().starts_with("f.csv, line 3"));
+        let e = parse_series("t_s,a_m\n0,1\n1,NaN\n", "f.csv", &opts()).unwrap_err();
+        assert!(matches!(e, DataError::NotFinite { line: 3, .. }), "{e}");
+        let e = parse_series("t_s,a_m\n0,1\n0,1\n", "f.csv", &opts()).unwrap_err();
+        assert!(matches!(e, DataError::NotIncreasing { line: 3, .. }), "{e}");
+        let e = parse_series("time,b\n0,1\n", "f.csv", &opts()).unwrap_err();
+        assert!(e.to_string().contains("columns found: 'time', 'b'"), "{e}");
+        let e = parse_series("# only\n\n", "f.csv", &opts()).unwrap_err();
+        assert!(matches!(e, DataError::Empty { .. }));
+        let e = parse_series("t_s,a_m\n", "f.csv", &opts()).unwrap_err();
+        assert!(matches!(e, DataError::Empty { .. }));
+        let e = parse_series("t [s],a [mN]\n0,1\n", "f.csv", &opts()).unwrap_err();
+        assert!(matches!(e, DataError::BadUnit { .. }), "{e}");
+        let e = read_series(Path::new("/nonexistent/x.csv"), &opts()).unwrap_err();
+        assert!(matches!(e, DataError::Missing { .. }));
+    }
+}

@@ -1,0 +1,576 @@
+//! The least-squares machinery shared by every fit: a Levenberg–Marquardt solve
+//! (the `levenberg-marquardt` crate), the covariance `(JᵀJ)⁻¹·s²` with
+//! `s² = SSR/(n−p)` at the optimum, Student-t 95 % intervals, and the summary
+//! statistics every report carries.
+
+use std::cell::Cell;
+
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
+use nalgebra::storage::Owned;
+use nalgebra::{DMatrix, DVector, Dyn};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::FitError;
+
+/// A residual vector `r(q)` over internal (scaled, usually logarithmic) parameters `q`.
+pub(crate) trait Residuals: Sync {
+    /// Residuals at `q`, or `None` where the model cannot be evaluated.
+    fn residuals(&self, q: &[f64]) -> Option<Vec<f64>>;
+
+    /// Jacobian `∂r/∂q`; default: central finite differences, columns in parallel.
+    fn jacobian(&self, q: &[f64]) -> Option<DMatrix<f64>> {
+        finite_difference_jacobian(self, q, self.step())
+    }
+
+    /// Finite-difference step on `q`.
+    fn step(&self) -> f64 {
+        1e-6
+    }
+}
+
+/// Central-difference Jacobian, one column per rayon task.
+pub(crate) fn finite_difference_jacobian<P: Residuals + ?Sized>(
+    problem: &P,
+    q: &[f64],
+    h: f64,
+) -> Option<DMatrix<f64>> {
+    let columns: Vec<Option<Vec<f64>>> = (0..q.len())
+        .into_par_iter()
+        .map(|j| {
+            let mut plus = q.to_vec();
+            let mut minus = q.to_vec();
+            let hj = h * q[j].abs().max(1.0);
+            plus[j] += hj;
+            minus[j] -= hj;
+            let rp = problem.residuals(&plus)?;
+            let rm = problem.residuals(&minus)?;
+            Some(
+                rp.iter()
+                    .zip(&rm)
+                    .map(|(a, b)| (a - b) / (2.0 * hj))
+                    .collect(),
+            )
+        })
+        .collect();
+    let columns: Option<Vec<Vec<f64>>> = columns.into_iter().collect();
+    let columns = columns?;
+    let m = columns.first().map_or(0, |c| c.len());
+    Some(DMatrix::from_fn(m, q.len(), |i, j| columns[j][i]))
+}
+
+struct Adapter<'a, P: Residuals + ?Sized> {
+    problem: &'a P,
+    q: DVector<f64>,
+    r: Option<DVector<f64>>,
+    jacobians: Cell<usize>,
+}
+
+impl<P: Residuals + ?Sized> LeastSquaresProblem<f64, Dyn, Dyn> for Adapter<'_, P> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, Dyn>;
+    type ParameterStorage = Owned<f64, Dyn>;
+
+    fn set_params(&mut self, q: &DVector<f64>) {
+        self.q.copy_from(q);
+        self.r = self
+            .problem
+            .residuals(q.as_slice())
+            .filter(|r| r.iter().all(|v| v.is_finite()))
+            .map(DVector::from_vec);
+    }
+
+    fn params(&self) -> DVector<f64> {
+        self.q.clone()
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        self.r.clone()
+    }
+
+    fn jacobian(&self) -> Option<DMatrix<f64>> {
+        self.jacobians.set(self.jacobians.get() + 1);
+        self.problem
+            .jacobian(self.q.as_slice())
+            .filter(|j| j.iter().all(|v| v.is_finite()))
+    }
+}
+
+/// The optimum of a least-squares problem and its covariance.
+#[derive(Debug, Clone)]
+pub(crate) struct Solution {
+    /// Internal parameters at the optimum.
+    pub q: Vec<f64>,
+    /// Residuals at the optimum (in the problem's weighting).
+    pub residuals: Vec<f64>,
+    /// Covariance of `q`: `(JᵀJ)⁻¹·s²`.
+    pub covariance: DMatrix<f64>,
+    /// Sum of squared residuals.
+    #[allow(dead_code)] // read by the tests
+    pub ssr: f64,
+    /// Outer iterations (Jacobian evaluations).
+    pub iterations: usize,
+    /// Residual evaluations.
+    pub evaluations: usize,
+    /// Why the optimizer stopped.
+    pub termination: String,
+    /// Student-t quantile for a two-sided 95 % interval with `n − p` degrees of freedom.
+    pub t95: f64,
+}
+
+impl Solution {
+    /// Standard error of a quantity `g(q)` with gradient `∂g/∂q` (delta method; exact
+    /// for the linearized model, so it does not depend on the parameterization).
+    pub fn stderr_of(&self, gradient: &[f64]) -> f64 {
+        let g = DVector::from_column_slice(gradient);
+        (g.transpose() * &self.covariance * &g)[(0, 0)]
+            .max(0.0)
+            .sqrt()
+    }
+}
+
+fn describe(t: &TerminationReason) -> String {
+    match t {
+        TerminationReason::User(s) => format!("the model could not be evaluated ({s})"),
+        TerminationReason::Numerical(s) => format!("non-finite numbers in {s}"),
+        TerminationReason::ResidualsZero => "residuals are zero".into(),
+        TerminationReason::Orthogonal => {
+            "converged: residuals orthogonal to the Jacobian (gtol)".into()
+        }
+        TerminationReason::Converged { ftol, xtol } => match (ftol, xtol) {
+            (true, true) => "converged: relative reduction of the sum of squares and of the step below tolerance (ftol, xtol)".into(),
+            (true, false) => "converged: relative reduction of the sum of squares below tolerance (ftol)".into(),
+            _ => "converged: relative step below tolerance (xtol)".into(),
+        },
+        TerminationReason::NoImprovementPossible(s) => {
+            format!("no further improvement possible ({s} at machine precision)")
+        }
+        TerminationReason::LostPatience => "maximum number of evaluations reached".into(),
+        TerminationReason::NoParameters => "no parameters".into(),
+        TerminationReason::NoResiduals => "no residuals".into(),
+        TerminationReason::WrongDimensions(s) => format!("wrong dimensions ({s})"),
+    }
+}
+
+/// Minimize `|r(q)|²` from `q0` and compute the covariance at the optimum.
+///
+/// `names` label the parameters in the "not converged" message; `display` maps the
+/// internal parameters to human-readable values for that message.
+pub(crate) fn solve<P: Residuals + ?Sized>(
+    problem: &P,
+    q0: &[f64],
+    patience: usize,
+    display: &dyn Fn(&[f64]) -> String,
+) -> Result<Solution, FitError> {
+    let adapter = Adapter {
+        problem,
+        q: DVector::from_column_slice(q0),
+        r: None,
+        jacobians: Cell::new(0),
+    };
+    let mut adapter = adapter;
+    adapter.set_params(&DVector::from_column_slice(q0));
+    if adapter.r.is_none() {
+        return Err(FitError::BadStart { state: display(q0) });
+    }
+    let (adapter, report) = LevenbergMarquardt::new()
+        .with_patience(patience)
+        .minimize(adapter);
+    let q: Vec<f64> = adapter.q.iter().copied().collect();
+    let termination = describe(&report.termination);
+    let iterations = adapter.jacobians.get();
+    let evaluations = report.number_of_evaluations;
+    let converged = report.termination.was_successful()
+        || matches!(
+            report.termination,
+            TerminationReason::NoImprovementPossible(_)
+        );
+    let residuals = match (&adapter.r, converged) {
+        (Some(r), true) => r.iter().copied().collect::<Vec<f64>>(),
+        _ => {
+            return Err(FitError::NotConverged {
+                reason: termination,
+                iterations,
+                evaluations,
+                state: display(&q),
+            })
+        }
+    };
+    let n = residuals.len();
+    let p = q.len();
+    let ssr: f64 = residuals.iter().map(|r| r * r).sum();
+    let jacobian = problem.jacobian(&q).ok_or_else(|| FitError::NotConverged {
+        reason: "the Jacobian could not be evaluated at the optimum".into(),
+        iterations,
+        evaluations,
+        state: display(&q),
+    })?;
+    let jtj = jacobian.transpose() * &jacobian;
+    // Scale to unit diagonal before inverting, and refuse near-singular problems.
+    let d: Vec<f64> = (0..p).map(|i| jtj[(i, i)].sqrt()).collect();
+    if d.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+        return Err(FitError::NotIdentifiable {
+            state: display(&q),
+            detail: "a parameter has no effect on the residuals".into(),
+        });
+    }
+    let scaled = DMatrix::from_fn(p, p, |i, j| jtj[(i, j)] / (d[i] * d[j]));
+    let svd = scaled.clone().svd(false, false);
+    let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
+    if !(smin > 1e-13 * smax) {
+        return Err(FitError::NotIdentifiable {
+            state: display(&q),
+            detail: format!(
+                "the normal matrix is singular (condition {:.1e})",
+                smax / smin
+            ),
+        });
+    }
+    let inverse = scaled
+        .try_inverse()
+        .ok_or_else(|| FitError::NotIdentifiable {
+            state: display(&q),
+            detail: "the normal matrix cannot be inverted".into(),
+        })?;
+    let dof = n - p;
+    let s2 = ssr / dof as f64;
+    let covariance = DMatrix::from_fn(p, p, |i, j| inverse[(i, j)] / (d[i] * d[j]) * s2);
+    Ok(Solution {
+        q,
+        residuals,
+        covariance,
+        ssr,
+        iterations,
+        evaluations,
+        termination,
+        t95: student_t_quantile(0.975, dof as f64),
+    })
+}
+
+/// One fitted or derived quantity with its uncertainty.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Estimate {
+    /// Display name (e.g. `a0`, `E`).
+    pub name: String,
+    /// Stem of its JSON keys (`a0` gives `a0_m`, `a0_stderr_m`, `a0_ci95_m`).
+    pub key: String,
+    /// Unit suffix of its JSON keys (`m`, `s`, `pa`, `m4_per_n_s`; empty: none).
+    pub unit_key: String,
+    /// SI unit (`m`, `s`, `Pa`, ...; empty for pure numbers).
+    pub unit: String,
+    /// Value, SI.
+    pub value: f64,
+    /// Standard error, SI.
+    pub stderr: f64,
+    /// Lower end of the 95 % confidence interval (Student t, `n − p` dof).
+    pub ci95_low: f64,
+    /// Upper end of the 95 % confidence interval.
+    pub ci95_high: f64,
+    /// Whether it was fitted (`false`: derived from the fitted ones, or fixed).
+    pub fitted: bool,
+}
+
+impl Estimate {
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        name: &str,
+        key: &str,
+        unit: &str,
+        unit_key: &str,
+        value: f64,
+        stderr: f64,
+        t95: f64,
+        fitted: bool,
+    ) -> Self {
+        Estimate {
+            name: name.into(),
+            key: key.into(),
+            unit_key: unit_key.into(),
+            unit: unit.into(),
+            value,
+            stderr,
+            ci95_low: value - t95 * stderr,
+            ci95_high: value + t95 * stderr,
+            fitted,
+        }
+    }
+
+    /// Whether `truth` lies inside the 95 % interval.
+    pub fn covers(&self, truth: f64) -> bool {
+        self.ci95_low <= truth && truth <= self.ci95_high
+    }
+}
+
+/// Summary statistics of a fit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FitSummary {
+    /// Coefficient of determination `1 − SSR/SST` of the fitted series.
+    pub r_squared: f64,
+    /// Number of data points.
+    pub points: usize,
+    /// Number of fitted parameters.
+    pub parameters: usize,
+    /// Degrees of freedom `n − p`.
+    pub degrees_of_freedom: usize,
+    /// Student-t quantile used for the 95 % intervals.
+    pub t_quantile_95: f64,
+    /// Optimizer iterations (Jacobian evaluations).
+    pub iterations: usize,
+    /// Residual evaluations.
+    pub evaluations: usize,
+    /// Why the optimizer stopped.
+    pub termination: String,
+    /// Always true in a report (a fit that does not converge is an error).
+    pub converged: bool,
+}
+
+/// `1 − SSR/SST` over observed values and residuals in the same units.
+pub(crate) fn r_squared(observed: &[f64], residuals: &[f64]) -> f64 {
+    let n = observed.len() as f64;
+    let mean = observed.iter().sum::<f64>() / n;
+    let sst: f64 = observed.iter().map(|y| (y - mean).powi(2)).sum();
+    let ssr: f64 = residuals.iter().map(|r| r * r).sum();
+    if sst > 0.0 {
+        1.0 - ssr / sst
+    } else {
+        0.0
+    }
+}
+
+pub(crate) fn rms(residuals: &[f64]) -> f64 {
+    (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len().max(1) as f64).sqrt()
+}
+
+impl Solution {
+    pub(crate) fn summary(&self, observed: &[f64], residuals_si: &[f64]) -> FitSummary {
+        FitSummary {
+            r_squared: r_squared(observed, residuals_si),
+            points: self.residuals.len(),
+            parameters: self.q.len(),
+            degrees_of_freedom: self.residuals.len() - self.q.len(),
+            t_quantile_95: self.t95,
+            iterations: self.iterations,
+            evaluations: self.evaluations,
+            termination: self.termination.clone(),
+            converged: true,
+        }
+    }
+}
+
+/// One row of a residual series.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResidualRow {
+    /// Run (file) the point belongs to.
+    pub run: String,
+    /// Which quantity (`a_m`, `ft_n`, `ln_ft_over_fs`).
+    pub quantity: String,
+    /// Abscissa: time in seconds (or `ln(a/a_s)` for the power law).
+    pub x: f64,
+    /// Measured value.
+    pub observed: f64,
+    /// Fitted model value.
+    pub fitted: f64,
+    /// `observed − fitted`.
+    pub residual: f64,
+}
+
+// ---- Student t quantile ---------------------------------------------------------
+
+fn ln_gamma(x: f64) -> f64 {
+    // Lanczos (g = 7, n = 9), ~1e-15 relative.
+    const C: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        let pi = std::f64::consts::PI;
+        return (pi / (pi * x).sin()).ln() - ln_gamma(1.0 - x);
+    }
+    let x = x - 1.0;
+    let mut a = C[0];
+    let t = x + 7.5;
+    for (i, c) in C.iter().enumerate().skip(1) {
+        a += c / (x + i as f64);
+    }
+    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+}
+
+/// Continued fraction of the incomplete beta function (modified Lentz).
+fn beta_cf(a: f64, b: f64, x: f64) -> f64 {
+    let tiny = 1e-300;
+    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
+    let mut c = 1.0;
+    let mut d = 1.0 - qab * x / qap;
+    if d.abs() < tiny {
+        d = tiny;
+    }
+    d = 1.0 / d;
+    let mut h = d;
+    for m in 1..500 {
+        let m = m as f64;
+        let m2 = 2.0 * m;
+        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < tiny {
+            d = tiny;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < tiny {
+            c = tiny;
+        }
+        d = 1.0 / d;
+        h *= d * c;
+        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < tiny {
+            d = tiny;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < tiny {
+            c = tiny;
+        }
+        d = 1.0 / d;
+        let del = d * c;
+        h *= del;
+        if (del - 1.0).abs() < 1e-16 {
+            break;
+        }
+    }
+    h
+}
+
+/// Regularized incomplete beta `I_x(a, b)`.
+fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    if x >= 1.0 {
+        return 1.0;
+    }
+    let front =
+        (ln_gamma(a + b) - ln_gamma(a) - ln_gamma(b) + a * x.ln() + b * (1.0 - x).ln()).exp();
+    if x < (a + 1.0) / (a + b + 2.0) {
+        front * beta_cf(a, b, x) / a
+    } else {
+        1.0 - front * beta_cf(b, a, 1.0 - x) / b
+    }
+}
+
+/// CDF of Student's t distribution with `dof` degrees of freedom.
+pub fn student_t_cdf(t: f64, dof: f64) -> f64 {
+    let tail = 0.5 * incomplete_beta(0.5 * dof, 0.5, dof / (dof + t * t));
+    if t >= 0.0 {
+        1.0 - tail
+    } else {
+        tail
+    }
+}
+
+/// Quantile of Student's t distribution (`p` in (0, 1), `dof` > 0), by bisection
+/// on [`student_t_cdf`] to 1e-12.
+pub fn student_t_quantile(p: f64, dof: f64) -> f64 {
+    if p == 0.5 {
+        return 0.0;
+    }
+    if p < 0.5 {
+        return -student_t_quantile(1.0 - p, dof);
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    while student_t_cdf(hi, dof) < p {
+        hi *= 2.0;
+        if hi > 1e12 {
+            return f64::INFINITY;
+        }
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if student_t_cdf(mid, dof) < p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo < 1e-12 * hi {
+            break;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn t_quantiles_match_tables() {
+        // Standard tables: t_{0.975}
+        for (dof, q) in [
+            (1.0, 12.7062),
+            (2.0, 4.3027),
+            (5.0, 2.5706),
+            (10.0, 2.2281),
+            (30.0, 2.0423),
+            (1000.0, 1.9623),
+        ] {
+            let v = student_t_quantile(0.975, dof);
+            assert!((v - q).abs() < 1e-4, "dof {dof}: {v} vs {q}");
+        }
+        assert!((student_t_quantile(0.025, 5.0) + 2.5706).abs() < 1e-4);
+    }
+
+    struct Line {
+        x: Vec<f64>,
+        y: Vec<f64>,
+    }
+    impl Residuals for Line {
+        fn residuals(&self, q: &[f64]) -> Option<Vec<f64>> {
+            Some(
+                self.x
+                    .iter()
+                    .zip(&self.y)
+                    .map(|(x, y)| q[0] + q[1] * x - y)
+                    .collect(),
+            )
+        }
+    }
+
+    #[test]
+    fn straight_line_matches_the_textbook_formulas() {
+        let x: Vec<f64> = (0..10).map(|i| i as f64).collect();
+        let noise = [0.1, -0.2, 0.05, 0.3, -0.1, 0.0, -0.25, 0.15, 0.1, -0.05];
+        let y: Vec<f64> = x
+            .iter()
+            .zip(noise)
+            .map(|(x, e)| 1.0 + 2.0 * x + e)
+            .collect();
+        let s = solve(
+            &Line {
+                x: x.clone(),
+                y: y.clone(),
+            },
+            &[0.0, 0.0],
+            1000,
+            &|q| format!("{q:?}"),
+        )
+        .unwrap();
+        let n = 10.0;
+        let xm = x.iter().sum::<f64>() / n;
+        let ym = y.iter().sum::<f64>() / n;
+        let sxx: f64 = x.iter().map(|v| (v - xm).powi(2)).sum();
+        let sxy: f64 = x.iter().zip(&y).map(|(a, b)| (a - xm) * (b - ym)).sum();
+        let slope = sxy / sxx;
+        let icpt = ym - slope * xm;
+        let s2 = s.ssr / (n - 2.0);
+        assert!((s.q[1] - slope).abs() < 1e-7);
+        assert!((s.q[0] - icpt).abs() < 1e-7);
+        assert!((s.covariance[(1, 1)].sqrt() - (s2 / sxx).sqrt()).abs() < 1e-7);
+        let se_icpt = (s2 * (1.0 / n + xm * xm / sxx)).sqrt();
+        assert!((s.covariance[(0, 0)].sqrt() - se_icpt).abs() < 1e-7);
+    }
+}

@@ -1,0 +1,785 @@
+//! Fitting measured curves (issue #4): the film's modulus and mobility from an
+//! indentation `a(t)` (MODEL.md §5, P29/P30 with the inverse relations of §2),
+//! relaxation times from sliding transients (§6, P34), the friction–radius power
+//! law (§6, P38–P39), and sliding runs or whole campaigns with the numerical model
+//! (§7, §8).
+//!
+//! Every fit is a Levenberg–Marquardt least-squares solve (the
+//! `levenberg-marquardt` crate) in scaled or logarithmic internal parameters; the
+//! reports give the parameters in SI with standard errors from the covariance
+//! `(JᵀJ)⁻¹·s²`, `s² = SSR/(n−p)`, at the optimum (delta method for derived
+//! quantities) and Student-t 95 % confidence intervals with `n − p` degrees of
+//! freedom.
+
+mod core;
+mod model_fit;
+
+use std::collections::BTreeMap;
+
+use serde::ser::{SerializeMap, Serializer};
+use serde::Serialize;
+use thiserror::Error;
+
+use crate::circular::{
+    indentation_radius, indentation_radius_from, indentation_rate, indentation_time,
+};
+use crate::data::{require_points, DataError, Series};
+use crate::parameters::{positive, ParameterError};
+
+use self::core::{rms, solve, Residuals, Solution};
+pub use self::core::{student_t_cdf, student_t_quantile, Estimate, FitSummary, ResidualRow};
+pub use model_fit::{fit_campaign, CampaignOptions, CampaignRun, RunKind, RunResidual};
+
+/// Why a fit gave no answer.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum FitError {
+    /// The data cannot be used.
+    #[error(transparent)]
+    Data(#[from] DataError),
+    /// A physical input is invalid.
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
+    /// The data do not fit this kind of fit.
+    #[error("{file}: {message}")]
+    Input { file: String, message: String },
+    /// The model cannot be evaluated at the starting point.
+    #[error("the model cannot be evaluated at the starting point ({state})")]
+    BadStart { state: String },
+    /// The optimizer stopped without converging.
+    #[error("the fit did not converge: {reason} after {iterations} iterations ({evaluations} evaluations); last state: {state}")]
+    NotConverged {
+        reason: String,
+        iterations: usize,
+        evaluations: usize,
+        state: String,
+    },
+    /// The parameters cannot be determined from these data.
+    #[error("the parameters cannot be determined from these data: {detail}; at {state}")]
+    NotIdentifiable { state: String, detail: String },
+}
+
+/// A value of a report's extra fields.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Extra {
+    /// A number (SI).
+    Number(f64),
+    /// A text.
+    Text(String),
+}
+
+/// The result of any fit.
+///
+/// Serialized (`--json`) as a flat object: for each estimate `<key>_<unit>`,
+/// `<key>_stderr_<unit>` and `<key>_ci95_<unit>` (a `[low, high]` pair), then
+/// `rms_residual_<unit>`, the [`FitSummary`] fields, the extra fields, the
+/// per-run residuals of a campaign (`runs`), and the full `estimates` list.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitReport {
+    /// Which fit (`indentation`, `transient`, `power-law`, `sliding`, `campaign`).
+    pub fit: String,
+    /// Fitted parameters first, then derived quantities.
+    pub estimates: Vec<Estimate>,
+    /// RMS residual, in [`FitReport::rms_unit_key`] units.
+    pub rms_residual: f64,
+    /// Unit suffix of the RMS key (`m`; empty for a dimensionless residual).
+    pub rms_unit_key: String,
+    /// Points, iterations, termination, R².
+    pub summary: FitSummary,
+    /// Further fields (predicted relaxation time, undershoot/overshoot, ...).
+    pub extra: BTreeMap<String, Extra>,
+    /// Per-run residuals of a campaign or sliding fit.
+    pub runs: Vec<RunResidual>,
+    /// The residual series (for `--residuals FILE`).
+    pub residuals: Vec<ResidualRow>,
+    /// Where the inputs leave the model's assumptions.
+    pub warnings: Vec<String>,
+}
+
+impl FitReport {
+    /// The estimate named by its key stem (`a0`, `tau`, ...).
+    pub fn get(&self, key: &str) -> Option<&Estimate> {
+        self.estimates.iter().find(|e| e.key == key)
+    }
+}
+
+fn suffixed(stem: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        stem.to_string()
+    } else {
+        format!("{stem}_{unit}")
+    }
+}
+
+impl Serialize for FitReport {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(None)?;
+        map.serialize_entry("fit", &self.fit)?;
+        for e in &self.estimates {
+            map.serialize_entry(&suffixed(&e.key, &e.unit_key), &e.value)?;
+            map.serialize_entry(
+                &suffixed(&format!("{}_stderr", e.key), &e.unit_key),
+                &e.stderr,
+            )?;
+            map.serialize_entry(
+                &suffixed(&format!("{}_ci95", e.key), &e.unit_key),
+                &[e.ci95_low, e.ci95_high],
+            )?;
+        }
+        map.serialize_entry(
+            &suffixed("rms_residual", &self.rms_unit_key),
+            &self.rms_residual,
+        )?;
+        let s = &self.summary;
+        map.serialize_entry("r_squared", &s.r_squared)?;
+        map.serialize_entry("points", &s.points)?;
+        map.serialize_entry("parameters", &s.parameters)?;
+        map.serialize_entry("degrees_of_freedom", &s.degrees_of_freedom)?;
+        map.serialize_entry("t_quantile_95", &s.t_quantile_95)?;
+        map.serialize_entry("iterations", &s.iterations)?;
+        map.serialize_entry("evaluations", &s.evaluations)?;
+        map.serialize_entry("termination", &s.termination)?;
+        map.serialize_entry("converged", &s.converged)?;
+        for (k, v) in &self.extra {
+            map.serialize_entry(k, v)?;
+        }
+        if !self.runs.is_empty() {
+            map.serialize_entry("runs", &self.runs)?;
+        }
+        map.serialize_entry("warnings", &self.warnings)?;
+        map.serialize_entry("estimates", &self.estimates)?;
+        map.end()
+    }
+}
+
+fn radius_of(series: &Series) -> Result<&[f64], FitError> {
+    series.radius_m.as_deref().ok_or_else(|| FitError::Input {
+        file: series.file.clone(),
+        message: "no contact radius column".into(),
+    })
+}
+
+fn check_positive_radii(file: &str, a: &[f64]) -> Result<(), FitError> {
+    if a.iter().all(|v| *v <= 0.0) {
+        return Err(FitError::Input {
+            file: file.into(),
+            message: "every contact radius is zero or negative".into(),
+        });
+    }
+    Ok(())
+}
+
+// ---- indentation -------------------------------------------------------------
+
+/// Geometry and load of an indentation (or a campaign): what turns a0 and τ into
+/// the film's modulus and mobility (MODEL.md §2 inverse relations).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct IndentationOptions {
+    /// Swollen film thickness `e0`, m.
+    pub thickness_m: f64,
+    /// Probe radius `R`, m.
+    pub probe_radius_m: f64,
+    /// Normal load `F`, N.
+    pub load_n: f64,
+    /// Fit the instant of first contact `t0` as a third parameter.
+    pub fit_time_offset: bool,
+}
+
+/// `a(t) = a0 · ā((t − t0)/τ)` with `ā` the inverse of P30 (MODEL.md §5); internal
+/// parameters `q = [ln a0, ln τ, t0/τ_start]`.
+struct IndentationProblem<'a> {
+    t: &'a [f64],
+    a: &'a [f64],
+    scale: f64,
+    offset_unit: Option<f64>,
+}
+
+impl IndentationProblem<'_> {
+    fn unpack(&self, q: &[f64]) -> (f64, f64, f64) {
+        let t0 = self.offset_unit.map_or(0.0, |u| q[2] * u);
+        (q[0].exp(), q[1].exp(), t0)
+    }
+
+    /// Model values `a` and `dā/dt̄` at each time.
+    fn model(&self, q: &[f64]) -> Option<Vec<(f64, f64, f64)>> {
+        let (a0, tau, t0) = self.unpack(q);
+        if !(a0.is_finite() && tau.is_finite() && tau > 0.0) {
+            return None;
+        }
+        self.t
+            .iter()
+            .map(|&t| {
+                let s = (t - t0) / tau;
+                if s <= 0.0 {
+                    return Some((0.0, 0.0, 0.0));
+                }
+                let abar = indentation_radius(s).ok()?;
+                let rate = if abar > 0.0 {
+                    indentation_rate(abar)
+                } else {
+                    0.0
+                };
+                Some((a0 * abar, rate, s))
+            })
+            .collect()
+    }
+}
+
+impl Residuals for IndentationProblem<'_> {
+    fn residuals(&self, q: &[f64]) -> Option<Vec<f64>> {
+        let m = self.model(q)?;
+        Some(
+            m.iter()
+                .zip(self.a)
+                .map(|((am, _, _), y)| (am - y) / self.scale)
+                .collect(),
+        )
+    }
+
+    fn jacobian(&self, q: &[f64]) -> Option<nalgebra::DMatrix<f64>> {
+        let (a0, tau, _) = self.unpack(q);
+        let m = self.model(q)?;
+        let p = q.len();
+        Some(nalgebra::DMatrix::from_fn(self.t.len(), p, |i, j| {
+            let (am, rate, s) = m[i];
+            let d = match j {
+                0 => am,
+                1 => -a0 * rate * s,
+                _ => -a0 * rate * self.offset_unit.unwrap_or(0.0) / tau,
+            };
+            d / self.scale
+        }))
+    }
+}
+
+/// Starting value of τ for a given a0: the median of `t / t̄(a/a0)` (P30) over the
+/// points between 20 % and 97 % of a0.
+fn tau_guess(t: &[f64], a: &[f64], a0: f64) -> Option<f64> {
+    let mut v: Vec<f64> = t
+        .iter()
+        .zip(a)
+        .filter_map(|(&t, &y)| {
+            let x = y / a0;
+            (x > 0.2 && x < 0.97 && t > 0.0).then(|| t / indentation_time(x))
+        })
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    Some(v[v.len() / 2])
+}
+
+/// Fit an indentation `a(t)` at zero velocity with the indentation law (MODEL.md §5,
+/// P29/P30) for `a0` and `τ` (and `t0`, the instant of first contact, if asked), and
+/// report the film's modulus `E = 4 R e0 F / (π a0⁴)` and mobility
+/// `κ = a0² / (4 τ E)` (MODEL.md §2) with their delta-method errors.
+pub fn fit_indentation(
+    series: &Series,
+    options: &IndentationOptions,
+) -> Result<FitReport, FitError> {
+    let e0 = positive("thickness", options.thickness_m)?;
+    let r = positive("probe radius", options.probe_radius_m)?;
+    let f = positive("load", options.load_n)?;
+    let a = radius_of(series)?;
+    let t = &series.time_s;
+    let p = if options.fit_time_offset { 3 } else { 2 };
+    series.require_points(p)?;
+    check_positive_radii(&series.file, a)?;
+    let amax = a.iter().copied().fold(f64::MIN, f64::max);
+    let span = t[t.len() - 1] - t[0].min(0.0);
+    // multi-start on a0 (the data may stop before the plateau); keep the best start
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    let mut problem = IndentationProblem {
+        t,
+        a,
+        scale: amax,
+        offset_unit: None,
+    };
+    for factor in [1.0, 1.03, 1.1, 1.3, 1.6, 2.0, 3.0] {
+        let a0 = amax * factor;
+        let tau = tau_guess(t, a, a0).unwrap_or(span / 3.0).max(1e-300);
+        problem.offset_unit = options.fit_time_offset.then_some(tau);
+        let mut q = vec![a0.ln(), tau.ln()];
+        if options.fit_time_offset {
+            q.push(0.0);
+        }
+        if let Some(res) = problem.residuals(&q) {
+            let ssr: f64 = res.iter().map(|v| v * v).sum();
+            if best.as_ref().map_or(true, |(b, _)| ssr < *b) {
+                best = Some((ssr, q));
+            }
+        }
+    }
+    let (_, q0) = best.ok_or_else(|| FitError::BadStart {
+        state: "no starting point".into(),
+    })?;
+    problem.offset_unit = options.fit_time_offset.then(|| q0[1].exp());
+    let unit = problem.offset_unit;
+    let display = move |q: &[f64]| {
+        let mut s = format!("a0 = {:.6e} m, tau = {:.6e} s", q[0].exp(), q[1].exp());
+        if let Some(u) = unit {
+            s += &format!(", t0 = {:.6e} s", q[2] * u);
+        }
+        s
+    };
+    let sol = solve(&problem, &q0, 200 * (p + 1), &display)?;
+    let (a0, tau, t0) = problem.unpack(&sol.q);
+    let modulus = 4.0 * r * e0 * f / (std::f64::consts::PI * a0.powi(4));
+    let mobility = a0 * a0 / (4.0 * tau * modulus);
+    let g = |v: &[f64]| {
+        let mut g = v.to_vec();
+        g.resize(p, 0.0);
+        sol.stderr_of(&g)
+    };
+    let t95 = sol.t95;
+    let mut estimates = vec![
+        Estimate::new("a0", "a0", "m", "m", a0, g(&[a0]), t95, true),
+        Estimate::new("tau", "tau", "s", "s", tau, g(&[0.0, tau]), t95, true),
+    ];
+    if let Some(u) = unit {
+        estimates.push(Estimate::new(
+            "t0",
+            "time_offset",
+            "s",
+            "s",
+            t0,
+            g(&[0.0, 0.0, u]),
+            t95,
+            true,
+        ));
+    }
+    estimates.push(Estimate::new(
+        "E",
+        "modulus",
+        "Pa",
+        "pa",
+        modulus,
+        g(&[-4.0 * modulus]),
+        t95,
+        false,
+    ));
+    estimates.push(Estimate::new(
+        "kappa",
+        "mobility",
+        "m^4/(N s)",
+        "m4_per_n_s",
+        mobility,
+        g(&[6.0 * mobility, -mobility]),
+        t95,
+        false,
+    ));
+    finish(
+        "indentation",
+        &sol,
+        estimates,
+        "m",
+        &series.file,
+        "a_m",
+        t,
+        a,
+        amax,
+    )
+}
+
+/// Assemble a report from a solution whose residuals are `(model − y)/scale`.
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    fit: &str,
+    sol: &Solution,
+    estimates: Vec<Estimate>,
+    unit_key: &str,
+    file: &str,
+    quantity: &str,
+    x: &[f64],
+    y: &[f64],
+    scale: f64,
+) -> Result<FitReport, FitError> {
+    let res_si: Vec<f64> = sol.residuals.iter().map(|r| -r * scale).collect();
+    let residuals = x
+        .iter()
+        .zip(y)
+        .zip(&res_si)
+        .map(|((&x, &y), &r)| ResidualRow {
+            run: file.to_string(),
+            quantity: quantity.into(),
+            x,
+            observed: y,
+            fitted: y - r,
+            residual: r,
+        })
+        .collect();
+    Ok(FitReport {
+        fit: fit.into(),
+        estimates,
+        rms_residual: rms(&res_si),
+        rms_unit_key: unit_key.into(),
+        summary: sol.summary(y, &res_si),
+        extra: BTreeMap::new(),
+        runs: Vec::new(),
+        residuals,
+        warnings: Vec::new(),
+    })
+}
+
+// ---- sliding transient (P34) ----------------------------------------------------
+
+/// What is known about a sliding transient besides the data.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct TransientOptions {
+    /// Fix the initial radius `a_ini` instead of fitting it, m.
+    pub initial_radius_m: Option<f64>,
+    /// Poroelastic time τ of the film at this load (with `a0`: adds `τ a_s²/a0²`), s.
+    pub tau_s: Option<f64>,
+    /// Equilibrium radius `a0` at this load, m.
+    pub a0_m: Option<f64>,
+}
+
+/// `a(t) = a_s · ã(t/τ_s)` with `ã` the solution of P34 from `ã_ini = a_ini/a_s`;
+/// internal parameters `q = [ln a_s, ln τ_s, ln a_ini]` (the last one unless fixed).
+struct TransientProblem<'a> {
+    t: &'a [f64],
+    a: &'a [f64],
+    scale: f64,
+    fixed_initial: Option<f64>,
+}
+
+impl TransientProblem<'_> {
+    fn unpack(&self, q: &[f64]) -> (f64, f64, f64) {
+        (
+            q[0].exp(),
+            q[1].exp(),
+            self.fixed_initial.unwrap_or_else(|| q[2].exp()),
+        )
+    }
+
+    fn model(&self, q: &[f64]) -> Option<Vec<f64>> {
+        let (a_s, tau_s, a_ini) = self.unpack(q);
+        if !(a_s.is_finite() && tau_s.is_finite() && a_ini.is_finite()) {
+            return None;
+        }
+        let xi = a_ini / a_s;
+        self.t
+            .iter()
+            .map(|&t| Some(a_s * indentation_radius_from(xi, (t / tau_s).max(0.0)).ok()?))
+            .collect()
+    }
+}
+
+impl Residuals for TransientProblem<'_> {
+    fn residuals(&self, q: &[f64]) -> Option<Vec<f64>> {
+        Some(
+            self.model(q)?
+                .iter()
+                .zip(self.a)
+                .map(|(m, y)| (m - y) / self.scale)
+                .collect(),
+        )
+    }
+
+    /// Implicit differentiation of `H(x) = H(x_i) + t/τ_s` (x = ã², H the
+    /// indentation potential, `H'(x) = x²/(1 − x²)`).
+    fn jacobian(&self, q: &[f64]) -> Option<nalgebra::DMatrix<f64>> {
+        let (a_s, tau_s, a_ini) = self.unpack(q);
+        let m = self.model(q)?;
+        let xi = (a_ini / a_s).powi(2);
+        let p = q.len();
+        let mut jac = nalgebra::DMatrix::zeros(self.t.len(), p);
+        for (i, (&t, &am)) in self.t.iter().zip(&m).enumerate() {
+            let x = (am / a_s).powi(2);
+            // 1/H'(x) = (1 − x²)/x²; H'(x_i)/H'(x)
+            let inv_h = (1.0 - x * x) / (x * x);
+            let ratio = if (1.0 - xi * xi).abs() > 0.0 {
+                xi * xi / (1.0 - xi * xi) * inv_h
+            } else {
+                1.0
+            };
+            let da_dx = a_s / (2.0 * x.sqrt());
+            let tt = (t / tau_s).max(0.0);
+            jac[(i, 0)] = am + da_dx * ratio * (-2.0 * xi);
+            jac[(i, 1)] = da_dx * (-tt * inv_h);
+            if p > 2 {
+                jac[(i, 2)] = da_dx * ratio * 2.0 * xi;
+            }
+        }
+        jac /= self.scale;
+        jac.iter().all(|v| v.is_finite()).then_some(jac)
+    }
+}
+
+/// Fit a sliding transient `a(t_sli)` with the relaxation law P34 (MODEL.md §6):
+/// steady radius `a_s`, relaxation time `τ_s` and initial radius `a_ini` (fixed if
+/// given). With τ and a0, adds the prediction `τ a_s²/a0²` of §6. Points before
+/// sliding starts (`t < 0`) are ignored.
+pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitReport, FitError> {
+    let a_all = radius_of(series)?;
+    let (t, a): (Vec<f64>, Vec<f64>) = series
+        .time_s
+        .iter()
+        .zip(a_all)
+        .filter(|(t, _)| **t >= 0.0)
+        .map(|(t, a)| (*t, *a))
+        .unzip();
+    let p = if options.initial_radius_m.is_some() {
+        2
+    } else {
+        3
+    };
+    require_points(&series.file, t.len(), p)?;
+    if a.iter().any(|v| *v <= 0.0) {
+        return Err(FitError::Input {
+            file: series.file.clone(),
+            message: "contact radii must be positive during sliding".into(),
+        });
+    }
+    if let Some(ai) = options.initial_radius_m {
+        positive("initial radius", ai)?;
+    }
+    let n = t.len();
+    let tail = (n / 10).max(3).min(n);
+    let a_s0 = a[n - tail..].iter().sum::<f64>() / tail as f64;
+    let a_ini0 = options.initial_radius_m.unwrap_or(a[0]);
+    let amax = a.iter().copied().fold(f64::MIN, f64::max);
+    let problem = TransientProblem {
+        t: &t,
+        a: &a,
+        scale: amax,
+        fixed_initial: options.initial_radius_m,
+    };
+    let span = t[n - 1] - t[0];
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for frac in [0.02, 0.05, 0.1, 0.2, 0.4, 0.8, 1.5] {
+        let mut q = vec![a_s0.ln(), (span * frac).max(1e-300).ln()];
+        if options.initial_radius_m.is_none() {
+            q.push(a_ini0.ln());
+        }
+        if let Some(r) = problem.residuals(&q) {
+            let ssr: f64 = r.iter().map(|v| v * v).sum();
+            if best.as_ref().map_or(true, |(b, _)| ssr < *b) {
+                best = Some((ssr, q));
+            }
+        }
+    }
+    let (_, q0) = best.ok_or_else(|| FitError::BadStart {
+        state: "no starting point".into(),
+    })?;
+    let fixed = options.initial_radius_m;
+    let display = move |q: &[f64]| {
+        format!(
+            "a_s = {:.6e} m, tau_s = {:.6e} s, a_ini = {:.6e} m",
+            q[0].exp(),
+            q[1].exp(),
+            fixed.unwrap_or_else(|| q.get(2).map_or(f64::NAN, |v| v.exp()))
+        )
+    };
+    let sol = solve(&problem, &q0, 200 * (p + 1), &display)?;
+    let (a_s, tau_s, a_ini) = problem.unpack(&sol.q);
+    let g = |v: &[f64]| {
+        let mut g = v.to_vec();
+        g.resize(p, 0.0);
+        sol.stderr_of(&g)
+    };
+    let t95 = sol.t95;
+    let mut estimates = vec![
+        Estimate::new("a_s", "steady_radius", "m", "m", a_s, g(&[a_s]), t95, true),
+        Estimate::new(
+            "tau_s",
+            "relaxation_time",
+            "s",
+            "s",
+            tau_s,
+            g(&[0.0, tau_s]),
+            t95,
+            true,
+        ),
+    ];
+    estimates.push(if p == 3 {
+        Estimate::new(
+            "a_ini",
+            "initial_radius",
+            "m",
+            "m",
+            a_ini,
+            g(&[0.0, 0.0, a_ini]),
+            t95,
+            true,
+        )
+    } else {
+        Estimate::new("a_ini", "initial_radius", "m", "m", a_ini, 0.0, t95, false)
+    });
+    let mut report = finish(
+        "transient",
+        &sol,
+        estimates,
+        "m",
+        &series.file,
+        "a_m",
+        &t,
+        &a,
+        amax,
+    )?;
+    let kind = if a_ini > a_s {
+        "overshoot"
+    } else {
+        "undershoot"
+    };
+    report
+        .extra
+        .insert("transient".into(), Extra::Text(kind.into()));
+    if let (Some(tau), Some(a0)) = (options.tau_s, options.a0_m) {
+        let predicted = tau * a_s * a_s / (a0 * a0);
+        report.extra.insert(
+            "predicted_relaxation_time_s".into(),
+            Extra::Number(predicted),
+        );
+        report.extra.insert(
+            "relaxation_time_over_predicted".into(),
+            Extra::Number(tau_s / predicted),
+        );
+    }
+    Ok(report)
+}
+
+// ---- power law (P38–P39) -------------------------------------------------------
+
+/// How the steady values of each sliding series are found.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct PowerLawOptions {
+    /// Average the tail from this sliding time on (default: the last 20 % of the series), s.
+    pub steady_from_s: Option<f64>,
+    /// Steady radius, if known (same for every series), m.
+    pub steady_radius_m: Option<f64>,
+    /// Steady friction, if known (same for every series), N.
+    pub steady_force_n: Option<f64>,
+}
+
+struct PowerLawProblem {
+    x: Vec<f64>,
+    y: Vec<f64>,
+}
+
+impl Residuals for PowerLawProblem {
+    fn residuals(&self, q: &[f64]) -> Option<Vec<f64>> {
+        Some(
+            self.x
+                .iter()
+                .zip(&self.y)
+                .map(|(x, y)| q[0] * x - y)
+                .collect(),
+        )
+    }
+    fn jacobian(&self, _q: &[f64]) -> Option<nalgebra::DMatrix<f64>> {
+        Some(nalgebra::DMatrix::from_column_slice(
+            self.x.len(),
+            1,
+            &self.x,
+        ))
+    }
+}
+
+/// Pool sliding series, normalize each by its steady values (tail average or
+/// given) and fit `Ft/F_s = (a/a_s)^n` on log-log axes (MODEL.md §6, P38–P39: the
+/// approximate law predicts `n = 9/2`). Points before sliding (`t < 0`) and with
+/// non-positive `a` or `Ft` are left out.
+pub fn fit_power_law(series: &[Series], options: &PowerLawOptions) -> Result<FitReport, FitError> {
+    let mut x = Vec::new();
+    let mut y = Vec::new();
+    let mut labels = Vec::new();
+    let mut files = Vec::new();
+    for s in series {
+        let a = radius_of(s)?;
+        let ft = s.force_n.as_deref().ok_or_else(|| FitError::Input {
+            file: s.file.clone(),
+            message: "no friction force column".into(),
+        })?;
+        let rows: Vec<(f64, f64, f64)> = s
+            .time_s
+            .iter()
+            .zip(a)
+            .zip(ft)
+            .filter(|((t, _), _)| **t >= 0.0)
+            .map(|((t, a), f)| (*t, *a, *f))
+            .collect();
+        require_points(&s.file, rows.len(), 2)?;
+        let (t_first, t_last) = (rows[0].0, rows[rows.len() - 1].0);
+        let from = options
+            .steady_from_s
+            .unwrap_or(t_first + 0.8 * (t_last - t_first));
+        let tail: Vec<&(f64, f64, f64)> = rows.iter().filter(|r| r.0 >= from).collect();
+        if tail.is_empty() {
+            return Err(FitError::Input {
+                file: s.file.clone(),
+                message: format!("no points after the steady-state start {from} s"),
+            });
+        }
+        let mean = |k: usize| {
+            tail.iter()
+                .map(|r| if k == 0 { r.1 } else { r.2 })
+                .sum::<f64>()
+                / tail.len() as f64
+        };
+        let a_s = options.steady_radius_m.unwrap_or_else(|| mean(0));
+        let f_s = options.steady_force_n.unwrap_or_else(|| mean(1));
+        if !(a_s > 0.0 && f_s > 0.0) {
+            return Err(FitError::Input {
+                file: s.file.clone(),
+                message: format!("steady values must be positive (a_s = {a_s} m, F_s = {f_s} N)"),
+            });
+        }
+        for r in &rows {
+            if r.1 > 0.0 && r.2 > 0.0 {
+                x.push((r.1 / a_s).ln());
+                y.push((r.2 / f_s).ln());
+                labels.push(s.file.clone());
+            }
+        }
+        files.push(s.file.clone());
+    }
+    let name = files.join(", ");
+    require_points(&name, x.len(), 1)?;
+    if x.iter().all(|v| v.abs() < 1e-12) {
+        return Err(FitError::Input {
+            file: name,
+            message: "the radius never leaves its steady value: the exponent is undetermined"
+                .into(),
+        });
+    }
+    let problem = PowerLawProblem { x, y };
+    let sol = solve(&problem, &[4.5], 100, &|q| format!("n = {}", q[0]))?;
+    let n = sol.q[0];
+    let estimates = vec![Estimate::new(
+        "n",
+        "exponent",
+        "",
+        "",
+        n,
+        sol.stderr_of(&[1.0]),
+        sol.t95,
+        true,
+    )];
+    let mut report = finish(
+        "power-law",
+        &sol,
+        estimates,
+        "",
+        &name,
+        "ln_ft_over_fs",
+        &problem.x,
+        &problem.y,
+        1.0,
+    )?;
+    for (row, label) in report.residuals.iter_mut().zip(labels) {
+        row.run = label;
+    }
+    report
+        .extra
+        .insert("files".into(), Extra::Number(series.len() as f64));
+    report
+        .extra
+        .insert("exponent_expected".into(), Extra::Number(4.5));
+    Ok(report)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,541 @@
+//! Fitting the film's modulus `E` and mobility `κ` (optionally the edge band `w̄`
+//! and a friction prefactor) to sliding runs with the numerical model of MODEL.md
+//! §7 driven by the static-then-slide protocol of §8, and to mixed campaigns of
+//! indentation (closed form, §5) and sliding runs with one set of film parameters.
+//!
+//! Each (run, quantity) block of residuals is weighted by its noise level: a first
+//! solve uses `1 %` of the block's largest value, a second one — started from the
+//! first optimum — the RMS residual of the block found by the first. The reported
+//! covariance is that of the second solve.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::core::{r_squared, rms, solve, Estimate, FitSummary, ResidualRow, Residuals};
+use super::{Extra, FitError, FitReport};
+use crate::circular::indentation_radius;
+use crate::data::{require_points, Series};
+use crate::numerical::{NumericalConfig, NumericalModel};
+use crate::parameters::{positive, ContactSetup, Film};
+use crate::protocol::Protocol;
+use crate::transient::IntegratorConfig;
+
+/// What kind of run a data file holds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "lowercase", tag = "kind")]
+pub enum RunKind {
+    /// Static indentation from first contact at `t = 0` (MODEL.md §5).
+    Indentation,
+    /// Static hold for `static_time_s`, then sliding at `velocity_m_per_s` (MODEL.md §8).
+    Sliding {
+        /// Sliding velocity, m/s.
+        velocity_m_per_s: f64,
+        /// Static contact time before sliding, s.
+        static_time_s: f64,
+    },
+}
+
+/// One run of a campaign.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampaignRun {
+    /// Label in reports (usually the file name).
+    pub name: String,
+    /// The measured series (time: sliding time, or total time if its column is `t_tot`).
+    pub series: Series,
+    /// Normal load, N.
+    pub load_n: f64,
+    /// Indentation or sliding.
+    pub kind: RunKind,
+    /// Also fit the friction force (sliding runs with a force column).
+    pub use_force: bool,
+}
+
+/// Fixed geometry, starting values and what is free.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampaignOptions {
+    /// Film thickness `e0`, m.
+    pub thickness_m: f64,
+    /// Probe radius `R`, m.
+    pub probe_radius_m: f64,
+    /// Starting modulus, Pa (default: from an indentation run, else the PDMA film).
+    pub start_modulus_pa: Option<f64>,
+    /// Starting mobility, m⁴/(N·s).
+    pub start_mobility_m4_per_n_s: Option<f64>,
+    /// Fit the edge band `w̄` of the numerical model (start: `numerical.edge_band`).
+    pub fit_edge_band: bool,
+    /// The numerical model's configuration.
+    pub numerical: NumericalConfig,
+}
+
+/// Residual summary of one (run, quantity) block.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunResidual {
+    /// Run label.
+    pub run: String,
+    /// `indentation` or `sliding`.
+    pub kind: String,
+    /// `a_m` or `ft_n`.
+    pub quantity: String,
+    /// Number of points.
+    pub points: usize,
+    /// RMS residual, SI (m or N).
+    pub rms_residual: f64,
+    /// R² of this block.
+    pub r_squared: f64,
+}
+
+struct Block {
+    run: usize,
+    force: bool,
+    y: Vec<f64>,
+    sigma: f64,
+}
+
+struct PreparedRun {
+    times: Vec<f64>,
+    load_n: f64,
+    kind: RunKind,
+    duration: f64,
+}
+
+struct CampaignProblem<'a> {
+    runs: Vec<PreparedRun>,
+    blocks: Vec<Block>,
+    options: &'a CampaignOptions,
+    shared_model: Arc<NumericalModel>,
+    any_force: bool,
+    progress: &'a (dyn Fn() + Sync),
+}
+
+struct Params {
+    modulus: f64,
+    mobility: f64,
+    edge_band: Option<f64>,
+    prefactor: f64,
+}
+
+impl CampaignProblem<'_> {
+    fn unpack(&self, q: &[f64]) -> Params {
+        let mut k = 2;
+        let edge_band = self.options.fit_edge_band.then(|| {
+            k += 1;
+            q[k - 1].exp()
+        });
+        let prefactor = if self.any_force { q[k].exp() } else { 1.0 };
+        Params {
+            modulus: q[0].exp(),
+            mobility: q[1].exp(),
+            edge_band,
+            prefactor,
+        }
+    }
+
+    /// Model `(a, Ft)` of every run.
+    fn evaluate(&self, q: &[f64]) -> Option<Vec<(Vec<f64>, Vec<f64>)>> {
+        let p = self.unpack(q);
+        let film = Film::new(self.options.thickness_m, p.modulus, p.mobility).ok()?;
+        let model = match p.edge_band {
+            Some(w) => Arc::new(
+                NumericalModel::new(NumericalConfig {
+                    edge_band: w,
+                    ..self.options.numerical.clone()
+                })
+                .ok()?,
+            ),
+            None => self.shared_model.clone(),
+        };
+        self.runs
+            .par_iter()
+            .map(|run| {
+                let setup =
+                    ContactSetup::new(film, self.options.probe_radius_m, run.load_n).ok()?;
+                let out = match run.kind {
+                    RunKind::Indentation => {
+                        let s = setup.scales();
+                        let a = run
+                            .times
+                            .iter()
+                            .map(|t| {
+                                Some(s.a0_m * indentation_radius((t / s.tau_s).max(0.0)).ok()?)
+                            })
+                            .collect::<Option<Vec<f64>>>()?;
+                        (a, Vec::new())
+                    }
+                    RunKind::Sliding {
+                        velocity_m_per_s,
+                        static_time_s,
+                    } => {
+                        let protocol = Protocol::static_then_slide(
+                            setup,
+                            static_time_s,
+                            velocity_m_per_s,
+                            run.duration,
+                        );
+                        let report = protocol
+                            .simulate(model.as_ref(), &run.times, &IntegratorConfig::default())
+                            .ok()?;
+                        report
+                            .samples
+                            .iter()
+                            .map(|s| (s.a_m, s.ft_n * p.prefactor))
+                            .unzip()
+                    }
+                };
+                (self.progress)();
+                Some(out)
+            })
+            .collect()
+    }
+
+    fn split(&self, q: &[f64]) -> Option<Vec<Vec<f64>>> {
+        let model = self.evaluate(q)?;
+        Some(
+            self.blocks
+                .iter()
+                .map(|b| {
+                    let (a, f) = &model[b.run];
+                    let m = if b.force { f } else { a };
+                    m.iter().zip(&b.y).map(|(m, y)| m - y).collect()
+                })
+                .collect(),
+        )
+    }
+}
+
+impl Residuals for CampaignProblem<'_> {
+    fn residuals(&self, q: &[f64]) -> Option<Vec<f64>> {
+        let blocks = self.split(q)?;
+        Some(
+            blocks
+                .iter()
+                .zip(&self.blocks)
+                .flat_map(|(r, b)| r.iter().map(move |v| v / b.sigma))
+                .collect(),
+        )
+    }
+
+    fn step(&self) -> f64 {
+        1e-5
+    }
+}
+
+/// Fit one set of film parameters (`E`, `κ`, optionally `w̄` and a friction
+/// prefactor shared by all runs with force data) to every run at once: indentation
+/// runs with the closed form of MODEL.md §5, sliding runs with the numerical model
+/// (§7) under the static-then-slide protocol (§8). `progress` is called once per
+/// run evaluated.
+pub fn fit_campaign(
+    runs: &[CampaignRun],
+    options: &CampaignOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<FitReport, FitError> {
+    positive("thickness", options.thickness_m)?;
+    positive("probe radius", options.probe_radius_m)?;
+    if runs.is_empty() {
+        return Err(FitError::Input {
+            file: "campaign".into(),
+            message: "no runs".into(),
+        });
+    }
+    let any_force = runs
+        .iter()
+        .any(|r| r.use_force && matches!(r.kind, RunKind::Sliding { .. }));
+    let n_params = 2 + usize::from(options.fit_edge_band) + usize::from(any_force);
+    let mut prepared = Vec::new();
+    let mut blocks = Vec::new();
+    for (index, run) in runs.iter().enumerate() {
+        positive("load", run.load_n)?;
+        let s = &run.series;
+        let a = s.radius_m.as_deref().ok_or_else(|| FitError::Input {
+            file: s.file.clone(),
+            message: "no contact radius column".into(),
+        })?;
+        let total_time = s.time_column.to_lowercase().starts_with("t_tot");
+        let offset = match run.kind {
+            RunKind::Indentation => 0.0,
+            RunKind::Sliding { static_time_s, .. } => {
+                if total_time {
+                    0.0
+                } else {
+                    static_time_s
+                }
+            }
+        };
+        let keep: Vec<usize> = (0..s.len())
+            .filter(|&i| s.time_s[i] + offset >= 0.0)
+            .collect();
+        require_points(&s.file, keep.len(), 1)?;
+        let times: Vec<f64> = keep.iter().map(|&i| s.time_s[i] + offset).collect();
+        let duration = match run.kind {
+            RunKind::Indentation => 0.0,
+            RunKind::Sliding { static_time_s, .. } => {
+                (times[times.len() - 1] - static_time_s).max(1e-9)
+            }
+        };
+        let ya: Vec<f64> = keep.iter().map(|&i| a[i]).collect();
+        let scale = ya.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+        blocks.push(Block {
+            run: index,
+            force: false,
+            y: ya,
+            sigma: 0.01 * scale,
+        });
+        if run.use_force && matches!(run.kind, RunKind::Sliding { .. }) {
+            let f = s.force_n.as_deref().ok_or_else(|| FitError::Input {
+                file: s.file.clone(),
+                message: "no friction force column (needed to fit the force)".into(),
+            })?;
+            let yf: Vec<f64> = keep.iter().map(|&i| f[i]).collect();
+            let scale = yf.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+            blocks.push(Block {
+                run: index,
+                force: true,
+                y: yf,
+                sigma: 0.01 * scale,
+            });
+        }
+        prepared.push(PreparedRun {
+            times,
+            load_n: run.load_n,
+            kind: run.kind,
+            duration,
+        });
+    }
+    let total: usize = blocks.iter().map(|b| b.y.len()).sum();
+    let label = runs
+        .iter()
+        .map(|r| r.name.as_str())
+        .collect::<Vec<_>>()
+        .join(", ");
+    require_points(&label, total, n_params)?;
+
+    // starting values: an indentation run's own fit, else the options, else PDMA
+    let pdma = Film::pdma();
+    let mut start = (pdma.modulus_pa, pdma.mobility_m4_per_n_s);
+    if let Some(run) = runs.iter().find(|r| r.kind == RunKind::Indentation) {
+        let fit = super::fit_indentation(
+            &run.series,
+            &super::IndentationOptions {
+                thickness_m: options.thickness_m,
+                probe_radius_m: options.probe_radius_m,
+                load_n: run.load_n,
+                fit_time_offset: false,
+            },
+        );
+        if let Ok(fit) = fit {
+            if let (Some(e), Some(k)) = (fit.get("modulus"), fit.get("mobility")) {
+                start = (e.value, k.value);
+            }
+        }
+    }
+    let start = (
+        options.start_modulus_pa.unwrap_or(start.0),
+        options.start_mobility_m4_per_n_s.unwrap_or(start.1),
+    );
+    let mut q0 = vec![start.0.ln(), start.1.ln()];
+    if options.fit_edge_band {
+        q0.push(positive("edge band", options.numerical.edge_band)?.ln());
+    }
+    if any_force {
+        q0.push(0.0);
+    }
+    let shared_model =
+        Arc::new(
+            NumericalModel::new(options.numerical.clone()).map_err(|e| FitError::Input {
+                file: label.clone(),
+                message: format!("numerical model: {e}"),
+            })?,
+        );
+    let mut problem = CampaignProblem {
+        runs: prepared,
+        blocks,
+        options,
+        shared_model,
+        any_force,
+        progress,
+    };
+    let fe = options.fit_edge_band;
+    let display = move |q: &[f64]| {
+        let mut s = format!(
+            "E = {:.6e} Pa, kappa = {:.6e} m^4/(N s)",
+            q[0].exp(),
+            q[1].exp()
+        );
+        let mut k = 2;
+        if fe {
+            s += &format!(", edge band = {:.4e}", q[k].exp());
+            k += 1;
+        }
+        if any_force {
+            s += &format!(", friction prefactor = {:.6}", q[k].exp());
+        }
+        s
+    };
+    // pass 1: scale weights; pass 2: noise weights from pass 1
+    let first = solve(&problem, &q0, 100 * (n_params + 1), &display)?;
+    let blocks_res = problem.split(&first.q).ok_or_else(|| FitError::BadStart {
+        state: display(&first.q),
+    })?;
+    for (b, r) in problem.blocks.iter_mut().zip(&blocks_res) {
+        let s = rms(r);
+        if s > 0.0 {
+            b.sigma = s;
+        }
+    }
+    let sol = solve(&problem, &first.q, 100 * (n_params + 1), &display)?;
+    let blocks_res = problem.split(&sol.q).ok_or_else(|| FitError::BadStart {
+        state: display(&sol.q),
+    })?;
+
+    let p = problem.unpack(&sol.q);
+    let t95 = sol.t95;
+    let g = |v: &[(usize, f64)]| {
+        let mut g = vec![0.0; n_params];
+        for &(i, x) in v {
+            g[i] = x;
+        }
+        sol.stderr_of(&g)
+    };
+    let mut estimates = vec![
+        Estimate::new(
+            "E",
+            "modulus",
+            "Pa",
+            "pa",
+            p.modulus,
+            g(&[(0, p.modulus)]),
+            t95,
+            true,
+        ),
+        Estimate::new(
+            "kappa",
+            "mobility",
+            "m^4/(N s)",
+            "m4_per_n_s",
+            p.mobility,
+            g(&[(1, p.mobility)]),
+            t95,
+            true,
+        ),
+    ];
+    let mut k = 2;
+    if let Some(w) = p.edge_band {
+        estimates.push(Estimate::new(
+            "w",
+            "edge_band",
+            "",
+            "",
+            w,
+            g(&[(k, w)]),
+            t95,
+            true,
+        ));
+        k += 1;
+    }
+    if any_force {
+        estimates.push(Estimate::new(
+            "c",
+            "friction_prefactor",
+            "",
+            "",
+            p.prefactor,
+            g(&[(k, p.prefactor)]),
+            t95,
+            true,
+        ));
+    }
+    // a0 and τ at the first run's load: ln a0 = −¼ ln E + const, ln τ = 2 ln a0 − ln κ − ln E + const
+    let film = Film::new(options.thickness_m, p.modulus, p.mobility)?;
+    let scales = ContactSetup::new(film, options.probe_radius_m, runs[0].load_n)?.scales();
+    estimates.push(Estimate::new(
+        "a0",
+        "a0",
+        "m",
+        "m",
+        scales.a0_m,
+        g(&[(0, -0.25 * scales.a0_m)]),
+        t95,
+        false,
+    ));
+    estimates.push(Estimate::new(
+        "tau",
+        "tau",
+        "s",
+        "s",
+        scales.tau_s,
+        g(&[(0, -1.5 * scales.tau_s), (1, -scales.tau_s)]),
+        t95,
+        false,
+    ));
+
+    let mut residual_rows = Vec::new();
+    let mut run_summaries = Vec::new();
+    let (mut a_obs, mut a_res, mut f_res) = (Vec::new(), Vec::new(), Vec::new());
+    for (b, r) in problem.blocks.iter().zip(&blocks_res) {
+        let run = &runs[b.run];
+        let quantity = if b.force { "ft_n" } else { "a_m" };
+        // residual = observed − fitted
+        let res: Vec<f64> = r.iter().map(|v| -v).collect();
+        for ((t, y), e) in problem.runs[b.run].times.iter().zip(&b.y).zip(&res) {
+            let x = match run.kind {
+                RunKind::Indentation => *t,
+                RunKind::Sliding { static_time_s, .. } => t - static_time_s,
+            };
+            residual_rows.push(ResidualRow {
+                run: run.name.clone(),
+                quantity: quantity.into(),
+                x,
+                observed: *y,
+                fitted: y - e,
+                residual: *e,
+            });
+        }
+        run_summaries.push(RunResidual {
+            run: run.name.clone(),
+            kind: match run.kind {
+                RunKind::Indentation => "indentation".into(),
+                RunKind::Sliding { .. } => "sliding".into(),
+            },
+            quantity: quantity.into(),
+            points: b.y.len(),
+            rms_residual: rms(&res),
+            r_squared: r_squared(&b.y, &res),
+        });
+        if b.force {
+            f_res.extend(res);
+        } else {
+            a_obs.extend(b.y.iter().copied());
+            a_res.extend(res);
+        }
+    }
+    let mut extra = BTreeMap::new();
+    if any_force {
+        extra.insert("rms_residual_force_n".into(), Extra::Number(rms(&f_res)));
+    }
+    extra.insert("runs_count".into(), Extra::Number(runs.len() as f64));
+    let summary = FitSummary {
+        iterations: first.iterations + sol.iterations,
+        evaluations: first.evaluations + sol.evaluations,
+        r_squared: r_squared(&a_obs, &a_res),
+        ..sol.summary(&a_obs, &a_res)
+    };
+    Ok(FitReport {
+        fit: if runs.len() == 1 {
+            "sliding"
+        } else {
+            "campaign"
+        }
+        .into(),
+        estimates,
+        rms_residual: rms(&a_res),
+        rms_unit_key: "m".into(),
+        summary,
+        extra,
+        runs: run_summaries,
+        residuals: residual_rows,
+        warnings: Vec::new(),
+    })
+}

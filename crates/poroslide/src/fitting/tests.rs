@@ -1,0 +1,415 @@
+use super::core::finite_difference_jacobian;
+use super::*;
+use crate::parameters::{ContactSetup, Film};
+use crate::synthetic::{synthetic_indentation, synthetic_transient};
+use nalgebra::{DMatrix, DVector};
+
+fn series(t: Vec<f64>, a: Vec<f64>, f: Option<Vec<f64>>) -> Series {
+    Series {
+        file: "synthetic".into(),
+        time_s: t,
+        radius_m: Some(a),
+        force_n: f,
+        time_column: "t_s".into(),
+    }
+}
+
+fn indentation_data(
+    setup: &ContactSetup,
+    n: usize,
+    end: f64,
+    offset: f64,
+    noise: f64,
+    seed: u64,
+) -> Series {
+    let times: Vec<f64> = (0..n).map(|i| end * (i as f64 + 0.5) / n as f64).collect();
+    let pts = synthetic_indentation(setup, &times, offset, noise, seed);
+    series(
+        pts.iter().map(|p| p.t_s).collect(),
+        pts.iter().map(|p| p.a_m).collect(),
+        None,
+    )
+}
+
+fn paper_options(fit_time_offset: bool) -> IndentationOptions {
+    IndentationOptions {
+        thickness_m: 1.5e-6,
+        probe_radius_m: 25.9e-3,
+        load_n: 0.2,
+        fit_time_offset,
+    }
+}
+
+#[test]
+fn indentation_recovers_the_paper_film() {
+    let setup = ContactSetup::paper_default();
+    let s = indentation_data(&setup, 300, 60.0, 0.0, 0.5e-6, 7);
+    let fit = fit_indentation(&s, &paper_options(false)).unwrap();
+    let a0 = fit.get("a0").unwrap();
+    let tau = fit.get("tau").unwrap();
+    assert!((a0.value / 138e-6 - 1.0).abs() < 4.0 * a0.stderr / a0.value);
+    assert!((tau.value / 19.0 - 1.0).abs() < 4.0 * tau.stderr / tau.value);
+    let e = fit.get("modulus").unwrap();
+    assert!((e.value / Film::pdma().modulus_pa - 1.0).abs() < 0.02);
+    assert!(fit.rms_residual > 0.3e-6 && fit.rms_residual < 0.7e-6);
+    assert!(fit.summary.r_squared > 0.99);
+    assert_eq!(fit.summary.points, 300);
+}
+
+#[test]
+fn indentation_with_time_offset() {
+    let setup = ContactSetup::paper_default();
+    let times: Vec<f64> = (0..300).map(|i| 2.0 + i as f64 * 0.2).collect();
+    let pts = synthetic_indentation(&setup, &times, 1.3, 0.3e-6, 3);
+    let s = series(
+        pts.iter().map(|p| p.t_s).collect(),
+        pts.iter().map(|p| p.a_m).collect(),
+        None,
+    );
+    let fit = fit_indentation(&s, &paper_options(true)).unwrap();
+    let t0 = fit.get("time_offset").unwrap();
+    assert!((t0.value - 1.3).abs() < 4.0 * t0.stderr, "{t0:?}");
+    let tau = fit.get("tau").unwrap();
+    assert!((tau.value - 19.0).abs() < 4.0 * tau.stderr, "{tau:?}");
+}
+
+#[test]
+fn analytic_jacobians_match_finite_differences() {
+    let t: Vec<f64> = (1..60).map(|i| i as f64).collect();
+    let a: Vec<f64> = t.iter().map(|_| 1e-4).collect();
+    for offset in [None, Some(19.0)] {
+        let p = IndentationProblem {
+            t: &t,
+            a: &a,
+            scale: 1e-4,
+            offset_unit: offset,
+        };
+        let mut q = vec![(138e-6f64).ln(), 19f64.ln()];
+        if offset.is_some() {
+            q.push(0.02);
+        }
+        let ja = p.jacobian(&q).unwrap();
+        let jn = finite_difference_jacobian(&p, &q, 1e-7).unwrap();
+        assert!(
+            (&ja - &jn).abs().max() < 1e-5 * ja.abs().max(),
+            "{}",
+            (&ja - &jn).abs().max()
+        );
+    }
+    for (ai, fixed) in [(0.8e-4, None), (1.3e-4, None), (0.9e-4, Some(0.9e-4))] {
+        let p = TransientProblem {
+            t: &t,
+            a: &a,
+            scale: 1e-4,
+            fixed_initial: fixed,
+        };
+        let mut q = vec![(1e-4f64).ln(), 7f64.ln()];
+        if fixed.is_none() {
+            q.push((ai as f64).ln());
+        }
+        let ja = p.jacobian(&q).unwrap();
+        let jn = finite_difference_jacobian(&p, &q, 1e-7).unwrap();
+        assert!(
+            (&ja - &jn).abs().max() < 1e-5 * ja.abs().max(),
+            "{}",
+            (&ja - &jn).abs().max()
+        );
+    }
+}
+
+/// Over many seeds the 95 % intervals contain the truth about 95 % of the time.
+#[test]
+fn indentation_coverage_over_200_seeds() {
+    let setup = ContactSetup::paper_default();
+    let (mut a0_in, mut tau_in, mut e_in) = (0, 0, 0);
+    let seeds = 200;
+    for seed in 0..seeds {
+        let s = indentation_data(&setup, 60, 40.0, 0.0, 1e-6, 1000 + seed);
+        let fit = fit_indentation(&s, &paper_options(false)).unwrap();
+        a0_in += usize::from(fit.get("a0").unwrap().covers(138e-6));
+        tau_in += usize::from(fit.get("tau").unwrap().covers(19.0));
+        e_in += usize::from(fit.get("modulus").unwrap().covers(Film::pdma().modulus_pa));
+    }
+    for (name, k) in [("a0", a0_in), ("tau", tau_in), ("E", e_in)] {
+        let frac = k as f64 / seeds as f64;
+        eprintln!("indentation coverage {name}: {frac}");
+        assert!((0.9..=0.99).contains(&frac), "{name}: {frac}");
+    }
+}
+
+#[test]
+fn transient_coverage_over_200_seeds() {
+    let (a_s, tau_s) = (128e-6, 7.0);
+    let mut inside = [0usize; 3];
+    let seeds = 200;
+    let times: Vec<f64> = (0..80).map(|i| i as f64 * 0.5).collect();
+    for seed in 0..seeds {
+        let a_ini = if seed % 2 == 0 { 110e-6 } else { 140e-6 };
+        let pts = synthetic_transient(a_s, tau_s, a_ini, 0.1, &times, 0.7e-6, 0.0, seed).unwrap();
+        let s = series(times.clone(), pts.iter().map(|p| p.a_m).collect(), None);
+        let fit = fit_transient(&s, &TransientOptions::default()).unwrap();
+        inside[0] += usize::from(fit.get("steady_radius").unwrap().covers(a_s));
+        inside[1] += usize::from(fit.get("relaxation_time").unwrap().covers(tau_s));
+        inside[2] += usize::from(fit.get("initial_radius").unwrap().covers(a_ini));
+    }
+    for (name, k) in ["a_s", "tau_s", "a_ini"].iter().zip(inside) {
+        let frac = k as f64 / seeds as f64;
+        eprintln!("transient coverage {name}: {frac}");
+        assert!((0.9..=0.99).contains(&frac), "{name}: {frac}");
+    }
+}
+
+#[test]
+fn transient_reports_prediction_and_kind() {
+    let times: Vec<f64> = (0..100).map(|i| i as f64 * 0.4).collect();
+    let pts = synthetic_transient(128e-6, 7.0, 140e-6, 0.1, &times, 0.3e-6, 0.0, 1).unwrap();
+    let s = series(times.clone(), pts.iter().map(|p| p.a_m).collect(), None);
+    let fit = fit_transient(
+        &s,
+        &TransientOptions {
+            initial_radius_m: None,
+            tau_s: Some(19.0),
+            a0_m: Some(138e-6),
+        },
+    )
+    .unwrap();
+    assert_eq!(fit.extra["transient"], Extra::Text("overshoot".into()));
+    let Extra::Number(pred) = fit.extra["predicted_relaxation_time_s"] else {
+        panic!()
+    };
+    assert!((pred - 19.0 * (128.0f64 / 138.0).powi(2)).abs() < 0.5);
+    // fixed initial radius: two parameters
+    let fit = fit_transient(
+        &s,
+        &TransientOptions {
+            initial_radius_m: Some(140e-6),
+            ..TransientOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(fit.summary.parameters, 2);
+    assert!((fit.get("relaxation_time").unwrap().value - 7.0).abs() < 0.2);
+}
+
+/// Independent least squares: Gauss–Newton in SI parameters with an SVD solve and a
+/// finite-difference Jacobian (no log parameters, no analytic derivatives, no LM).
+fn gauss_newton(
+    f: &dyn Fn(&[f64]) -> Vec<f64>,
+    y: &[f64],
+    mut p: Vec<f64>,
+) -> (Vec<f64>, Vec<f64>) {
+    let n = y.len();
+    let jac = |p: &[f64]| {
+        DMatrix::from_fn(n, p.len(), |i, j| {
+            let h = 1e-6 * p[j].abs().max(1e-3);
+            let mut pp = p.to_vec();
+            let mut pm = p.to_vec();
+            pp[j] += h;
+            pm[j] -= h;
+            (f(&pp)[i] - f(&pm)[i]) / (2.0 * h)
+        })
+    };
+    for _ in 0..100 {
+        let r = DVector::from_iterator(n, f(&p).iter().zip(y).map(|(m, y)| y - m));
+        let j = jac(&p);
+        let step = j.svd(true, true).solve(&r, 1e-14).unwrap();
+        for (pi, s) in p.iter_mut().zip(step.iter()) {
+            *pi += s;
+        }
+        if step.iter().zip(&p).all(|(s, p)| s.abs() < 1e-13 * p.abs()) {
+            break;
+        }
+    }
+    let r: Vec<f64> = f(&p).iter().zip(y).map(|(m, y)| y - m).collect();
+    let s2 = r.iter().map(|v| v * v).sum::<f64>() / (n - p.len()) as f64;
+    let j = jac(&p);
+    let cov = (j.transpose() * &j).try_inverse().unwrap() * s2;
+    let se = (0..p.len()).map(|i| cov[(i, i)].sqrt()).collect();
+    (p, se)
+}
+
+#[test]
+fn indentation_agrees_with_an_independent_gauss_newton() {
+    let setup = ContactSetup::paper_default();
+    for (seed, fit_offset) in [(11, false), (12, false), (13, true)] {
+        let s = indentation_data(
+            &setup,
+            200,
+            50.0,
+            if fit_offset { 0.4 } else { 0.0 },
+            0.8e-6,
+            seed,
+        );
+        let fit = fit_indentation(&s, &paper_options(fit_offset)).unwrap();
+        let t = s.time_s.clone();
+        let model = move |p: &[f64]| -> Vec<f64> {
+            let t0 = p.get(2).copied().unwrap_or(0.0);
+            t.iter()
+                .map(|&t| {
+                    p[0] * crate::circular::indentation_radius(((t - t0) / p[1]).max(0.0)).unwrap()
+                })
+                .collect()
+        };
+        let mut start = vec![
+            fit.get("a0").unwrap().value * 1.03,
+            fit.get("tau").unwrap().value * 0.95,
+        ];
+        let mut keys = vec!["a0", "tau"];
+        if fit_offset {
+            start.push(fit.get("time_offset").unwrap().value + 0.1);
+            keys.push("time_offset");
+        }
+        let (p, se) = gauss_newton(&model, s.radius_m.as_ref().unwrap(), start);
+        for (k, key) in keys.iter().enumerate() {
+            let e = fit.get(key).unwrap();
+            let rel = (e.value - p[k]).abs() / p[k].abs().max(e.stderr);
+            assert!(rel < 1e-4, "{key}: {} vs {}", e.value, p[k]);
+            let rel_se = (e.stderr / se[k] - 1.0).abs();
+            eprintln!(
+                "independent check {key}: value rel diff {rel:.2e}, stderr rel diff {rel_se:.2e}"
+            );
+            assert!(rel_se < 0.1, "{key} stderr: {} vs {}", e.stderr, se[k]);
+        }
+    }
+}
+
+#[test]
+fn transient_agrees_with_an_independent_gauss_newton() {
+    let times: Vec<f64> = (0..120).map(|i| i as f64 * 0.3).collect();
+    let pts = synthetic_transient(128e-6, 7.0, 112e-6, 0.1, &times, 0.5e-6, 0.0, 5).unwrap();
+    let s = series(times.clone(), pts.iter().map(|p| p.a_m).collect(), None);
+    let fit = fit_transient(&s, &TransientOptions::default()).unwrap();
+    let model = move |p: &[f64]| -> Vec<f64> {
+        times
+            .iter()
+            .map(|&t| {
+                p[0] * crate::circular::indentation_radius_from(p[2] / p[0], t / p[1]).unwrap()
+            })
+            .collect()
+    };
+    let keys = ["steady_radius", "relaxation_time", "initial_radius"];
+    let start: Vec<f64> = keys
+        .iter()
+        .map(|k| fit.get(k).unwrap().value * 1.02)
+        .collect();
+    let (p, se) = gauss_newton(&model, s.radius_m.as_ref().unwrap(), start);
+    for (k, key) in keys.iter().enumerate() {
+        let e = fit.get(key).unwrap();
+        assert!((e.value / p[k] - 1.0).abs() < 1e-4, "{key}");
+        assert!(
+            (e.stderr / se[k] - 1.0).abs() < 0.1,
+            "{key} stderr {} vs {}",
+            e.stderr,
+            se[k]
+        );
+    }
+}
+
+#[test]
+fn power_law_of_circular_contacts_is_nine_halves() {
+    // P36: Ft/F ∝ ā^{9/2} for a circular contact, so Ft/F_s = (a/a_s)^{9/2} exactly.
+    let mut all = Vec::new();
+    for (k, a_s) in [100e-6, 130e-6].iter().enumerate() {
+        let times: Vec<f64> = (0..60).map(|i| i as f64).collect();
+        let pts =
+            synthetic_transient(*a_s, 5.0, a_s * 0.8, 0.05, &times, 0.0, 0.0, k as u64).unwrap();
+        let mut s = series(
+            times,
+            pts.iter().map(|p| p.a_m).collect(),
+            Some(pts.iter().map(|p| p.ft_n).collect()),
+        );
+        // add multiplicative noise to the force
+        let mut noise = crate::synthetic::Noise::new(k as u64 + 10);
+        for f in s.force_n.as_mut().unwrap() {
+            *f *= (noise.draw(0.02)).exp();
+        }
+        all.push(s);
+    }
+    let fit = fit_power_law(
+        &all,
+        &PowerLawOptions {
+            steady_from_s: Some(40.0),
+            ..PowerLawOptions::default()
+        },
+    )
+    .unwrap();
+    let n = fit.get("exponent").unwrap();
+    assert!((n.value - 4.5).abs() < 4.0 * n.stderr + 0.02, "{n:?}");
+    assert!(n.stderr > 0.0 && n.stderr < 0.1);
+}
+
+#[test]
+fn flat_data_is_not_identifiable_and_says_so() {
+    let times: Vec<f64> = (0..30).map(|i| i as f64).collect();
+    let s = series(times, vec![1e-4; 30], None);
+    let e = fit_transient(&s, &TransientOptions::default()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            FitError::NotIdentifiable { .. } | FitError::NotConverged { .. }
+        ),
+        "{e}"
+    );
+    let too_few = series(vec![1.0, 2.0], vec![1e-5, 2e-5], None);
+    assert!(matches!(
+        fit_indentation(&too_few, &paper_options(false)),
+        Err(FitError::Data(DataError::TooFewPoints { .. }))
+    ));
+}
+
+#[test]
+fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
+    // a film 1.5x stiffer and 2x more permeable than PDMA
+    let truth = Film::new(
+        1.5e-6,
+        1.5 * Film::pdma().modulus_pa,
+        2.0 * Film::pdma().mobility_m4_per_n_s,
+    )
+    .unwrap();
+    let model = NumericalModel::new(NumericalConfig::default()).unwrap();
+    let mut runs = Vec::new();
+    for (k, (load, v, tsta)) in [(0.2, 45e-6, 3.0), (0.1, 20e-6, 10.0)].iter().enumerate() {
+        let setup = ContactSetup::new(truth, 25.9e-3, *load).unwrap();
+        let times: Vec<f64> = (0..40).map(|i| i as f64 * 0.75).collect();
+        let pts = crate::synthetic::synthetic_sliding(
+            &setup, &model, *tsta, *v, &times, 0.5e-6, 0.0, k as u64,
+        )
+        .unwrap();
+        runs.push(CampaignRun {
+            name: format!("run{k}"),
+            series: Series {
+                file: format!("run{k}"),
+                time_s: pts.iter().map(|p| p.t_sli_s).collect(),
+                radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
+                force_n: Some(pts.iter().map(|p| p.ft_n).collect()),
+                time_column: "t_sli_s".into(),
+            },
+            load_n: *load,
+            kind: RunKind::Sliding {
+                velocity_m_per_s: *v,
+                static_time_s: *tsta,
+            },
+            use_force: false,
+        });
+    }
+    let options = CampaignOptions {
+        thickness_m: 1.5e-6,
+        probe_radius_m: 25.9e-3,
+        start_modulus_pa: None,
+        start_mobility_m4_per_n_s: None,
+        fit_edge_band: false,
+        numerical: NumericalConfig::default(),
+    };
+    let fit = fit_campaign(&runs, &options, &|| {}).unwrap();
+    let e = fit.get("modulus").unwrap();
+    let k = fit.get("mobility").unwrap();
+    assert!((e.value - truth.modulus_pa).abs() < 4.0 * e.stderr, "{e:?}");
+    assert!(
+        (k.value - truth.mobility_m4_per_n_s).abs() < 4.0 * k.stderr,
+        "{k:?}"
+    );
+    assert_eq!(fit.runs.len(), 2);
+    assert!(fit.rms_residual < 0.8e-6);
+}
+
+use crate::numerical::{NumericalConfig, NumericalModel};

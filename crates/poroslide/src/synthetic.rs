@@ -1,0 +1,178 @@
+//! Synthetic measurements: the model's `a(t)` and `Ft(t)` plus seeded Gaussian
+//! noise, for trying the fits and for their tests.
+//!
+//! The noise is white and Gaussian with a given standard deviation, drawn from a
+//! ChaCha8 generator seeded by the caller, so a seed always gives the same file.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use serde::Serialize;
+
+use crate::circular::{indentation_radius, indentation_radius_from};
+use crate::model::ContactModel;
+use crate::parameters::{ContactSetup, ParameterError};
+use crate::protocol::{Protocol, ProtocolError};
+use crate::transient::IntegratorConfig;
+
+/// Seeded white Gaussian noise.
+#[derive(Debug, Clone)]
+pub struct Noise {
+    rng: ChaCha8Rng,
+}
+
+impl Noise {
+    /// A generator for `seed`.
+    pub fn new(seed: u64) -> Self {
+        Noise {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        }
+    }
+
+    /// One draw with standard deviation `sigma` (0: exactly 0).
+    pub fn draw(&mut self, sigma: f64) -> f64 {
+        if sigma > 0.0 && sigma.is_finite() {
+            Normal::new(0.0, sigma)
+                .map(|d| d.sample(&mut self.rng))
+                .unwrap_or(0.0)
+        } else {
+            0.0
+        }
+    }
+}
+
+/// One sample of a synthetic indentation (columns `t_s`, `a_m`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct IndentationPoint {
+    /// Time since the start of the record, s.
+    pub t_s: f64,
+    /// Measured contact radius, m.
+    pub a_m: f64,
+}
+
+/// One sample of a synthetic sliding run (columns `t_sli_s`, `t_tot_s`, `a_m`, `ft_n`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SlidingPoint {
+    /// Sliding time (negative during the static hold), s.
+    pub t_sli_s: f64,
+    /// Total contact time, s.
+    pub t_tot_s: f64,
+    /// Measured contact radius, m.
+    pub a_m: f64,
+    /// Measured friction force, N.
+    pub ft_n: f64,
+}
+
+/// A noisy indentation `a(t) = a0 ā((t − t0)/τ)` (MODEL.md §5, P30) at `times_s`,
+/// first contact at `time_offset_s`, noise of standard deviation `noise_m`.
+pub fn synthetic_indentation(
+    setup: &ContactSetup,
+    times_s: &[f64],
+    time_offset_s: f64,
+    noise_m: f64,
+    seed: u64,
+) -> Vec<IndentationPoint> {
+    let s = setup.scales();
+    let mut noise = Noise::new(seed);
+    times_s
+        .iter()
+        .map(|&t| {
+            let tb = ((t - time_offset_s) / s.tau_s).max(0.0);
+            let a = s.a0_m * indentation_radius(tb).unwrap_or(1.0);
+            IndentationPoint {
+                t_s: t,
+                a_m: a + noise.draw(noise_m),
+            }
+        })
+        .collect()
+}
+
+/// A noisy sliding transient under the relaxation law P34 (MODEL.md §6):
+/// `a = a_s ã(t/τ_s)` from `ã(0) = a_ini/a_s`, columns `t_sli_s`, `a_m`
+/// (`t_tot_s` = `t_sli_s`, `ft_n = (a/a_s)^{9/2}` × `steady_force_n`, P38–P39,
+/// with relative noise `noise_m / a_s`).
+#[allow(clippy::too_many_arguments)]
+pub fn synthetic_transient(
+    steady_radius_m: f64,
+    relaxation_time_s: f64,
+    initial_radius_m: f64,
+    steady_force_n: f64,
+    times_s: &[f64],
+    noise_m: f64,
+    force_noise_n: f64,
+    seed: u64,
+) -> Result<Vec<SlidingPoint>, ParameterError> {
+    let a_s = crate::parameters::positive("steady radius", steady_radius_m)?;
+    let tau_s = crate::parameters::positive("relaxation time", relaxation_time_s)?;
+    let a_i = crate::parameters::positive("initial radius", initial_radius_m)?;
+    let mut noise = Noise::new(seed);
+    Ok(times_s
+        .iter()
+        .map(|&t| {
+            let at = indentation_radius_from(a_i / a_s, (t / tau_s).max(0.0)).unwrap_or(1.0);
+            SlidingPoint {
+                t_sli_s: t,
+                t_tot_s: t,
+                a_m: a_s * at + noise.draw(noise_m),
+                ft_n: steady_force_n * at.powf(4.5) + noise.draw(force_noise_n),
+            }
+        })
+        .collect())
+}
+
+/// A noisy static-then-slide run (MODEL.md §8) simulated with `model`: static time
+/// `static_time_s`, then sliding at `velocity_m_per_s`, sampled at sliding times
+/// `sliding_times_s` (negative values fall in the static hold).
+#[allow(clippy::too_many_arguments)]
+pub fn synthetic_sliding(
+    setup: &ContactSetup,
+    model: &dyn ContactModel,
+    static_time_s: f64,
+    velocity_m_per_s: f64,
+    sliding_times_s: &[f64],
+    noise_m: f64,
+    force_noise_n: f64,
+    seed: u64,
+) -> Result<Vec<SlidingPoint>, ProtocolError> {
+    let last = sliding_times_s.last().copied().unwrap_or(0.0).max(1e-9);
+    let protocol = Protocol::static_then_slide(*setup, static_time_s, velocity_m_per_s, last);
+    let times: Vec<f64> = sliding_times_s.iter().map(|t| t + static_time_s).collect();
+    let report = protocol.simulate(model, &times, &IntegratorConfig::default())?;
+    let mut noise = Noise::new(seed);
+    Ok(report
+        .samples
+        .iter()
+        .map(|s| SlidingPoint {
+            t_sli_s: s.t_tot_s - static_time_s,
+            t_tot_s: s.t_tot_s,
+            a_m: s.a_m + noise.draw(noise_m),
+            ft_n: s.ft_n + noise.draw(force_noise_n),
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_seed_same_data() {
+        let setup = ContactSetup::paper_default();
+        let t: Vec<f64> = (0..50).map(|i| i as f64).collect();
+        let a = synthetic_indentation(&setup, &t, 0.0, 0.5e-6, 7);
+        let b = synthetic_indentation(&setup, &t, 0.0, 0.5e-6, 7);
+        let c = synthetic_indentation(&setup, &t, 0.0, 0.5e-6, 8);
+        assert_eq!(a, b);
+        assert_ne!(a, c);
+        let clean = synthetic_indentation(&setup, &t, 0.0, 0.0, 7);
+        let sd = (a
+            .iter()
+            .zip(&clean)
+            .map(|(x, y)| (x.a_m - y.a_m).powi(2))
+            .sum::<f64>()
+            / 50.0)
+            .sqrt();
+        assert!((sd / 0.5e-6 - 1.0).abs() < 0.3, "{sd}");
+        assert!((clean[49].a_m / 138e-6 - 1.0).abs() < 0.01);
+    }
+}
