@@ -3,6 +3,7 @@
 
 mod args;
 mod experiment;
+mod fit;
 mod output;
 
 use std::io::Write;
@@ -171,6 +172,10 @@ enum Command {
         #[command(flatten)]
         output: OutputArgs,
     },
+    /// Fit measured a(t), Ft(t): indentation, transient, power-law, sliding, campaign.
+    Fit(fit::FitCommand),
+    /// Write synthetic noisy data from the model (for trying the fits).
+    Synth(fit::SynthCommand),
 }
 
 fn grid_size(s: &str) -> Result<(usize, usize), String> {
@@ -297,6 +302,8 @@ fn execute(command: Command) -> anyhow::Result<()> {
             solver,
             output,
         } => stiction(pe0, points, static_time, &setup, &solver, &output),
+        Command::Fit(command) => fit::run_fit(command),
+        Command::Synth(command) => fit::run_synth(command),
     }
 }
 

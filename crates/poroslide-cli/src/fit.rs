@@ -1,0 +1,777 @@
+//! `poroslide fit ...` (fitting measured a(t), Ft(t)) and `poroslide synth ...`
+//! (synthetic noisy data from the model). The fits themselves live in the library.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use clap::{Args, Subcommand};
+use serde::Deserialize;
+
+use crate::args::{self, SetupArgs, SolverArgs};
+use crate::output::{open_output, si, significant, write_csv, write_json};
+use poroslide::{
+    fit_campaign, fit_indentation, fit_power_law, fit_transient, parse_quantity, read_series,
+    synthetic_indentation, synthetic_sliding, synthetic_transient, CampaignOptions, CampaignRun,
+    ColumnChoice, Estimate, Extra, FitReport, IndentationOptions, PowerLawOptions, Protocol,
+    QuantityKind, ReadOptions, RunKind, Series, TransientOptions,
+};
+
+/// Fit measured curves.
+#[derive(Debug, Args)]
+pub struct FitCommand {
+    #[command(subcommand)]
+    kind: FitKind,
+}
+
+/// Write synthetic noisy data from the model.
+#[derive(Debug, Args)]
+pub struct SynthCommand {
+    #[command(subcommand)]
+    kind: SynthKind,
+}
+
+/// Which columns hold what (default: detected by name, unit from the header).
+#[derive(Debug, Clone, Args)]
+pub struct ColumnArgs {
+    /// Header of the time column (default: t_sli_s, t_s, t [s], time (s), ...).
+    #[arg(long, help_heading = "Columns")]
+    time_column: Option<String>,
+    /// Unit of the time column, overriding the header's (e.g. ms, min).
+    #[arg(long, help_heading = "Columns")]
+    time_unit: Option<String>,
+    /// Header of the contact-radius column (default: a_m, a [um], radius (µm), ...).
+    #[arg(long, help_heading = "Columns")]
+    radius_column: Option<String>,
+    /// Unit of the radius column (e.g. um).
+    #[arg(long, help_heading = "Columns")]
+    radius_unit: Option<String>,
+    /// Header of the friction-force column (default: ft_n, Ft [mN], friction, ...).
+    #[arg(long, help_heading = "Columns")]
+    force_column: Option<String>,
+    /// Unit of the force column (e.g. mN).
+    #[arg(long, help_heading = "Columns")]
+    force_unit: Option<String>,
+}
+
+impl ColumnArgs {
+    fn options(&self, need_force: bool) -> ReadOptions {
+        ReadOptions {
+            time: ColumnChoice {
+                name: self.time_column.clone(),
+                unit: self.time_unit.clone(),
+            },
+            radius: ColumnChoice {
+                name: self.radius_column.clone(),
+                unit: self.radius_unit.clone(),
+            },
+            force: ColumnChoice {
+                name: self.force_column.clone(),
+                unit: self.force_unit.clone(),
+            },
+            need_radius: true,
+            need_force,
+        }
+    }
+}
+
+/// Where a fit's results go.
+#[derive(Debug, Clone, Args)]
+pub struct FitOutputArgs {
+    /// Print the report as JSON (SI units) instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Write the residual series (observed, fitted, residual) to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    residuals: Option<PathBuf>,
+}
+
+#[derive(Debug, Subcommand)]
+enum FitKind {
+    /// a(t) at zero velocity with the indentation law (MODEL.md §5): a0, τ, and the film's E and κ.
+    Indentation {
+        /// Data file (CSV with a header; time and contact radius columns).
+        file: PathBuf,
+        /// Normal load F of the indentation.
+        #[arg(long, value_parser = args::force, allow_hyphen_values = true)]
+        load: f64,
+        /// Probe (sphere) radius R.
+        #[arg(long, value_parser = args::length, default_value = "25.9mm", allow_hyphen_values = true)]
+        radius: f64,
+        /// Swollen film thickness e0.
+        #[arg(long, value_parser = args::length, default_value = "1.5um", allow_hyphen_values = true)]
+        thickness: f64,
+        /// Also fit the unknown instant of first contact t0.
+        #[arg(long)]
+        fit_time_offset: bool,
+        #[command(flatten)]
+        columns: ColumnArgs,
+        #[command(flatten)]
+        output: FitOutputArgs,
+    },
+    /// a(t_sli) of a sliding transient with the relaxation law P34 (MODEL.md §6): a_s, τ_s, a_ini.
+    Transient {
+        /// Data file (time since sliding started, contact radius).
+        file: PathBuf,
+        /// Fix the initial radius a_ini instead of fitting it.
+        #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
+        initial_radius: Option<f64>,
+        /// Poroelastic time τ at this load (with --a0: also report τ a_s²/a0²).
+        #[arg(long, value_parser = args::duration, requires = "a0", allow_hyphen_values = true)]
+        tau: Option<f64>,
+        /// Equilibrium radius a0 at this load (with --tau).
+        #[arg(long, value_parser = args::length, requires = "tau", allow_hyphen_values = true)]
+        a0: Option<f64>,
+        #[command(flatten)]
+        columns: ColumnArgs,
+        #[command(flatten)]
+        output: FitOutputArgs,
+    },
+    /// Ft/F_s = (a/a_s)^n over pooled sliding series (MODEL.md §6, P38–P39; paper: n ≈ 9/2).
+    PowerLaw {
+        /// Data files (time, contact radius and friction force columns).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Steady values are the average from this sliding time on (default: the last 20 % of each series).
+        #[arg(long, value_parser = args::time_or_zero, allow_hyphen_values = true)]
+        steady_from: Option<f64>,
+        /// Steady radius a_s, if known (same for every file).
+        #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
+        steady_radius: Option<f64>,
+        /// Steady friction F_s, if known (same for every file).
+        #[arg(long, value_parser = args::force, allow_hyphen_values = true)]
+        steady_force: Option<f64>,
+        #[command(flatten)]
+        columns: ColumnArgs,
+        #[command(flatten)]
+        output: FitOutputArgs,
+    },
+    /// E and κ of the film from one static-then-slide run with the numerical model (MODEL.md §7, §8).
+    Sliding {
+        /// Data file (sliding time t_sli, or total time t_tot; contact radius; optionally friction).
+        file: PathBuf,
+        /// Normal load F.
+        #[arg(long, value_parser = args::force, allow_hyphen_values = true)]
+        load: f64,
+        /// Sliding velocity v.
+        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        velocity: f64,
+        /// Static contact time before sliding.
+        #[arg(long, value_parser = args::time_or_zero, allow_hyphen_values = true)]
+        static_time: f64,
+        #[command(flatten)]
+        film: ModelFitArgs,
+        #[command(flatten)]
+        columns: ColumnArgs,
+        #[command(flatten)]
+        output: FitOutputArgs,
+    },
+    /// One set of film parameters fitted to every run of a campaign file (see examples/campaign/).
+    Campaign {
+        /// The campaign TOML file.
+        file: PathBuf,
+        /// Fit the edge band w̄ too (overrides the file).
+        #[arg(long)]
+        fit_edge_band: bool,
+        /// Also fit the friction force of sliding runs with a free prefactor (overrides the file).
+        #[arg(long)]
+        fit_force: bool,
+        #[command(flatten)]
+        output: FitOutputArgs,
+    },
+}
+
+/// Geometry, starting values and free parameters of a numerical-model fit.
+#[derive(Debug, Clone, Args)]
+pub struct ModelFitArgs {
+    /// Probe (sphere) radius R.
+    #[arg(long, value_parser = args::length, default_value = "25.9mm", allow_hyphen_values = true, help_heading = "Model fit")]
+    radius: f64,
+    /// Swollen film thickness e0.
+    #[arg(long, value_parser = args::length, default_value = "1.5um", allow_hyphen_values = true, help_heading = "Model fit")]
+    thickness: f64,
+    /// Starting modulus E (default: the PDMA film's).
+    #[arg(long, value_parser = args::pressure, allow_hyphen_values = true, help_heading = "Model fit")]
+    start_modulus: Option<f64>,
+    /// Starting mobility κ in m^4/(N s) (default: the PDMA film's).
+    #[arg(long, value_parser = args::mobility, allow_hyphen_values = true, help_heading = "Model fit")]
+    start_mobility: Option<f64>,
+    /// Also fit the friction force with a free prefactor.
+    #[arg(long, help_heading = "Model fit")]
+    fit_force: bool,
+    /// Also fit the edge band w̄ of the numerical model (start: --edge-band).
+    #[arg(long, help_heading = "Model fit")]
+    fit_edge_band: bool,
+    #[command(flatten)]
+    solver: SolverArgs,
+}
+
+#[derive(Debug, Subcommand)]
+enum SynthKind {
+    /// A static indentation a(t) (columns t_s, a_m) under the indentation law, plus noise.
+    Indentation {
+        #[command(flatten)]
+        setup: SetupArgs,
+        /// Duration of the record.
+        #[arg(long, value_parser = args::duration, default_value = "60s", allow_hyphen_values = true)]
+        duration: f64,
+        /// Number of samples (uniform, from duration/points to duration).
+        #[arg(long, value_parser = args::points, default_value = "200", allow_hyphen_values = true)]
+        points: usize,
+        /// Instant of first contact within the record.
+        #[arg(long, value_parser = args::time_or_zero, default_value = "0s", allow_hyphen_values = true)]
+        time_offset: f64,
+        #[command(flatten)]
+        noise: NoiseArgs,
+    },
+    /// A static-then-slide run (columns t_sli_s, t_tot_s, a_m, ft_n) with the numerical model, plus noise.
+    Sliding {
+        #[command(flatten)]
+        setup: SetupArgs,
+        /// Sliding velocity v.
+        #[arg(long, value_parser = args::velocity, default_value = "45um/s", allow_hyphen_values = true)]
+        velocity: f64,
+        /// Static contact time before sliding.
+        #[arg(long, value_parser = args::time_or_zero, default_value = "5s", allow_hyphen_values = true)]
+        static_time: f64,
+        /// Sliding duration (samples from 0 to this).
+        #[arg(long, value_parser = args::duration, default_value = "60s", allow_hyphen_values = true)]
+        duration: f64,
+        /// Number of samples, both ends included.
+        #[arg(long, value_parser = args::points, default_value = "200", allow_hyphen_values = true)]
+        points: usize,
+        /// Standard deviation of the friction noise.
+        #[arg(long, value_parser = force_or_zero, default_value = "0N", allow_hyphen_values = true)]
+        force_noise: f64,
+        #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
+        noise: NoiseArgs,
+    },
+    /// A sliding transient under the relaxation law P34 (columns t_sli_s, t_tot_s, a_m, ft_n = F_s (a/a_s)^(9/2)).
+    Transient {
+        /// Steady radius a_s.
+        #[arg(long, value_parser = args::length, default_value = "128um", allow_hyphen_values = true)]
+        steady_radius: f64,
+        /// Relaxation time τ_s.
+        #[arg(long, value_parser = args::duration, default_value = "7s", allow_hyphen_values = true)]
+        relaxation_time: f64,
+        /// Initial radius a_ini (below a_s: undershoot; above: overshoot).
+        #[arg(long, value_parser = args::length, default_value = "110um", allow_hyphen_values = true)]
+        initial_radius: f64,
+        /// Steady friction F_s.
+        #[arg(long, value_parser = args::force, default_value = "30mN", allow_hyphen_values = true)]
+        steady_force: f64,
+        /// Duration (samples from 0 to this).
+        #[arg(long, value_parser = args::duration, default_value = "40s", allow_hyphen_values = true)]
+        duration: f64,
+        /// Number of samples, both ends included.
+        #[arg(long, value_parser = args::points, default_value = "200", allow_hyphen_values = true)]
+        points: usize,
+        /// Standard deviation of the friction noise.
+        #[arg(long, value_parser = force_or_zero, default_value = "0N", allow_hyphen_values = true)]
+        force_noise: f64,
+        #[command(flatten)]
+        noise: NoiseArgs,
+    },
+}
+
+/// Noise, seed and destination of synthetic data.
+#[derive(Debug, Clone, Args)]
+pub struct NoiseArgs {
+    /// Standard deviation of the contact-radius noise (white, Gaussian).
+    #[arg(long, value_parser = args::length_or_zero, default_value = "0.5um", allow_hyphen_values = true)]
+    noise: f64,
+    /// Seed of the noise generator.
+    #[arg(long, default_value_t = 7)]
+    seed: u64,
+    /// Write the CSV to this file instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+/// Force ≥ 0, N.
+fn force_or_zero(s: &str) -> Result<f64, String> {
+    let v = parse_quantity(s, QuantityKind::Force).map_err(|e| e.to_string())?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must not be negative, got '{s}'"))
+    }
+}
+
+fn read(file: &Path, columns: &ColumnArgs, need_force: bool) -> anyhow::Result<Series> {
+    Ok(read_series(file, &columns.options(need_force))?)
+}
+
+/// Run `poroslide fit ...`.
+pub fn run_fit(command: FitCommand) -> anyhow::Result<()> {
+    match command.kind {
+        FitKind::Indentation {
+            file,
+            load,
+            radius,
+            thickness,
+            fit_time_offset,
+            columns,
+            output,
+        } => {
+            let series = read(&file, &columns, false)?;
+            let options = IndentationOptions {
+                thickness_m: thickness,
+                probe_radius_m: radius,
+                load_n: load,
+                fit_time_offset,
+            };
+            let report = fit_indentation(&series, &options)
+                .with_context(|| format!("fit of {}", file.display()))?;
+            emit(&report, &output, &file.display().to_string())
+        }
+        FitKind::Transient {
+            file,
+            initial_radius,
+            tau,
+            a0,
+            columns,
+            output,
+        } => {
+            let series = read(&file, &columns, false)?;
+            let options = TransientOptions {
+                initial_radius_m: initial_radius,
+                tau_s: tau,
+                a0_m: a0,
+            };
+            let report = fit_transient(&series, &options)
+                .with_context(|| format!("fit of {}", file.display()))?;
+            emit(&report, &output, &file.display().to_string())
+        }
+        FitKind::PowerLaw {
+            files,
+            steady_from,
+            steady_radius,
+            steady_force,
+            columns,
+            output,
+        } => {
+            let series = files
+                .iter()
+                .map(|f| read(f, &columns, true))
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            let options = PowerLawOptions {
+                steady_from_s: steady_from,
+                steady_radius_m: steady_radius,
+                steady_force_n: steady_force,
+            };
+            let report = fit_power_law(&series, &options)?;
+            let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+            emit(&report, &output, &names.join(", "))
+        }
+        FitKind::Sliding {
+            file,
+            load,
+            velocity,
+            static_time,
+            film,
+            columns,
+            output,
+        } => {
+            let series = read(&file, &columns, film.fit_force)?;
+            let run = CampaignRun {
+                name: file.display().to_string(),
+                series,
+                load_n: load,
+                kind: RunKind::Sliding {
+                    velocity_m_per_s: velocity,
+                    static_time_s: static_time,
+                },
+                use_force: film.fit_force,
+            };
+            let options = CampaignOptions {
+                thickness_m: film.thickness,
+                probe_radius_m: film.radius,
+                start_modulus_pa: film.start_modulus,
+                start_mobility_m4_per_n_s: film.start_mobility,
+                fit_edge_band: film.fit_edge_band,
+                numerical: film.solver.config(),
+            };
+            let report = with_progress(|tick| fit_campaign(&[run], &options, tick))
+                .with_context(|| format!("fit of {}", file.display()))?;
+            emit(&report, &output, &file.display().to_string())
+        }
+        FitKind::Campaign {
+            file,
+            fit_edge_band,
+            fit_force,
+            output,
+        } => {
+            let (runs, mut options) = read_campaign(&file, fit_force)?;
+            options.fit_edge_band |= fit_edge_band;
+            let report = with_progress(|tick| fit_campaign(&runs, &options, tick))
+                .with_context(|| format!("campaign {}", file.display()))?;
+            emit(&report, &output, &file.display().to_string())
+        }
+    }
+}
+
+/// A spinner on stderr counting model runs; shown only on a terminal, after a second.
+fn with_progress<T>(job: impl FnOnce(&(dyn Fn() + Sync)) -> T) -> T {
+    let bar =
+        indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::hidden());
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{spinner} fitting: {pos} model runs ({elapsed})")
+    {
+        bar.set_style(style);
+    }
+    let start = std::time::Instant::now();
+    let shown = std::sync::atomic::AtomicBool::new(false);
+    let handle = bar.clone();
+    let tick = move || {
+        handle.inc(1);
+        if start.elapsed().as_secs_f64() > 1.0
+            && !shown.swap(true, std::sync::atomic::Ordering::Relaxed)
+        {
+            handle.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+        }
+    };
+    let out = job(&tick);
+    bar.finish_and_clear();
+    out
+}
+
+fn show(e: &Estimate) -> String {
+    if e.unit.contains('/') {
+        format!("{:.4e} {}", e.value, e.unit)
+    } else if e.unit.is_empty() {
+        significant(e.value, 5)
+    } else {
+        si(e.value, &e.unit)
+    }
+}
+
+fn show_value(v: f64, unit: &str) -> String {
+    if unit.contains('/') {
+        format!("{v:.3e} {unit}")
+    } else if unit.is_empty() {
+        significant(v, 3)
+    } else {
+        si(v, unit)
+    }
+}
+
+fn emit(report: &FitReport, output: &FitOutputArgs, source: &str) -> anyhow::Result<()> {
+    if let Some(path) = &output.residuals {
+        let mut out = open_output(Some(path))?;
+        let comments = vec![
+            format!("poroslide fit {}: residuals of {source}", report.fit),
+            "x is the time in s (sliding time for sliding runs), or ln(a/a_s) for the power law; residual = observed - fitted (SI)".to_string(),
+        ];
+        write_csv(&mut *out, &comments, &report.residuals)?;
+    }
+    let mut out = std::io::stdout().lock();
+    if output.json {
+        return write_json(&mut out, report);
+    }
+    let s = &report.summary;
+    writeln!(out, "poroslide fit {}: {source}", report.fit)?;
+    let width = report
+        .estimates
+        .iter()
+        .map(|e| e.name.len())
+        .max()
+        .unwrap_or(1);
+    for e in &report.estimates {
+        writeln!(
+            out,
+            "  {:width$} = {} ± {}   (95 % CI {} … {}){}",
+            e.name,
+            show(e),
+            show_value(e.stderr, &e.unit),
+            show_value(e.ci95_low, &e.unit),
+            show_value(e.ci95_high, &e.unit),
+            if e.fitted { "" } else { "   [derived]" },
+        )?;
+    }
+    for (k, v) in &report.extra {
+        match v {
+            Extra::Number(x) if x.fract() == 0.0 && x.abs() < 1e9 => writeln!(out, "  {k} = {x}")?,
+            Extra::Number(x) => writeln!(out, "  {k} = {}", significant(*x, 4))?,
+            Extra::Text(t) => writeln!(out, "  {k}: {t}")?,
+        }
+    }
+    let rms = if report.rms_unit_key.is_empty() {
+        significant(report.rms_residual, 3)
+    } else {
+        si(report.rms_residual, &report.rms_unit_key)
+    };
+    writeln!(
+        out,
+        "fit: rms residual {rms}, R² = {}, {} points, {} parameters, {} dof (t95 = {})",
+        significant(s.r_squared, 6),
+        s.points,
+        s.parameters,
+        s.degrees_of_freedom,
+        significant(s.t_quantile_95, 4)
+    )?;
+    writeln!(
+        out,
+        "optimizer: {} iterations, {} evaluations; {}",
+        s.iterations, s.evaluations, s.termination
+    )?;
+    if !report.runs.is_empty() {
+        writeln!(out, "per-run residuals:")?;
+        for r in &report.runs {
+            let unit = if r.quantity == "ft_n" { "N" } else { "m" };
+            writeln!(
+                out,
+                "  {} ({}, {}): {} points, rms {}, R² = {}",
+                r.run,
+                r.kind,
+                r.quantity,
+                r.points,
+                si(r.rms_residual, unit),
+                significant(r.r_squared, 5)
+            )?;
+        }
+    }
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(())
+}
+
+// ---- campaign files -------------------------------------------------------------
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CampaignFile {
+    /// Film thickness e0 (default 1.5um).
+    thickness: Option<String>,
+    /// Probe radius R (default 25.9mm).
+    radius: Option<String>,
+    start_modulus: Option<String>,
+    start_mobility: Option<String>,
+    #[serde(default)]
+    fit_edge_band: bool,
+    #[serde(default)]
+    fit_force: bool,
+    edge_band: Option<f64>,
+    #[serde(default)]
+    run: Vec<CampaignEntry>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CampaignEntry {
+    file: String,
+    kind: String,
+    load: String,
+    velocity: Option<String>,
+    static_time: Option<String>,
+    time_column: Option<String>,
+    time_unit: Option<String>,
+    radius_column: Option<String>,
+    radius_unit: Option<String>,
+    force_column: Option<String>,
+    force_unit: Option<String>,
+}
+
+fn quantity(value: &str, kind: QuantityKind, what: &str, path: &Path) -> anyhow::Result<f64> {
+    let v = parse_quantity(value, kind)
+        .map_err(|e| anyhow::anyhow!("{}: {what}: {e}", path.display()))?;
+    if v < 0.0 || (v == 0.0 && kind != QuantityKind::Time) {
+        anyhow::bail!("{}: {what} must be positive, got '{value}'", path.display());
+    }
+    Ok(v)
+}
+
+fn read_campaign(
+    path: &Path,
+    fit_force: bool,
+) -> anyhow::Result<(Vec<CampaignRun>, CampaignOptions)> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            anyhow::anyhow!("{}: no such file", path.display())
+        } else {
+            anyhow::anyhow!("{}: cannot read: {e}", path.display())
+        }
+    })?;
+    let raw: CampaignFile = toml::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.to_string().replace('\n', " ")))?;
+    if raw.run.is_empty() {
+        anyhow::bail!("{}: no [[run]] entries", path.display());
+    }
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let fit_force = fit_force || raw.fit_force;
+    let mut runs = Vec::new();
+    for (i, r) in raw.run.iter().enumerate() {
+        let what = |s: &str| format!("run {} ({}): {s}", i + 1, r.file);
+        let load = quantity(&r.load, QuantityKind::Force, &what("load"), path)?;
+        let kind = match r.kind.trim().to_lowercase().as_str() {
+            "indentation" => RunKind::Indentation,
+            "sliding" => {
+                let v = r.velocity.as_deref().ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "{}: {}",
+                        path.display(),
+                        what("a sliding run needs 'velocity'")
+                    )
+                })?;
+                let ts = r.static_time.as_deref().ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "{}: {}",
+                        path.display(),
+                        what("a sliding run needs 'static_time'")
+                    )
+                })?;
+                RunKind::Sliding {
+                    velocity_m_per_s: quantity(v, QuantityKind::Velocity, &what("velocity"), path)?,
+                    static_time_s: quantity(ts, QuantityKind::Time, &what("static_time"), path)?,
+                }
+            }
+            other => anyhow::bail!(
+                "{}: {}",
+                path.display(),
+                what(&format!(
+                    "kind must be 'indentation' or 'sliding', got '{other}'"
+                ))
+            ),
+        };
+        let columns = ColumnArgs {
+            time_column: r.time_column.clone(),
+            time_unit: r.time_unit.clone(),
+            radius_column: r.radius_column.clone(),
+            radius_unit: r.radius_unit.clone(),
+            force_column: r.force_column.clone(),
+            force_unit: r.force_unit.clone(),
+        };
+        let use_force = fit_force && matches!(kind, RunKind::Sliding { .. });
+        let series = read(&dir.join(&r.file), &columns, use_force)?;
+        runs.push(CampaignRun {
+            name: r.file.clone(),
+            series,
+            load_n: load,
+            kind,
+            use_force,
+        });
+    }
+    let mut numerical = poroslide::NumericalConfig::default();
+    if let Some(w) = raw.edge_band {
+        if !(w > 0.0 && w <= 0.5) {
+            anyhow::bail!("{}: edge_band must be in (0, 0.5], got {w}", path.display());
+        }
+        numerical.edge_band = w;
+    }
+    let options = CampaignOptions {
+        thickness_m: match &raw.thickness {
+            Some(t) => quantity(t, QuantityKind::Length, "thickness", path)?,
+            None => 1.5e-6,
+        },
+        probe_radius_m: match &raw.radius {
+            Some(t) => quantity(t, QuantityKind::Length, "radius", path)?,
+            None => 25.9e-3,
+        },
+        start_modulus_pa: raw
+            .start_modulus
+            .as_deref()
+            .map(|s| quantity(s, QuantityKind::Pressure, "start_modulus", path))
+            .transpose()?,
+        start_mobility_m4_per_n_s: raw
+            .start_mobility
+            .as_deref()
+            .map(|s| quantity(s, QuantityKind::Mobility, "start_mobility", path))
+            .transpose()?,
+        fit_edge_band: raw.fit_edge_band,
+        numerical,
+    };
+    Ok((runs, options))
+}
+
+// ---- synthetic data ---------------------------------------------------------------
+
+/// Run `poroslide synth ...`.
+pub fn run_synth(command: SynthCommand) -> anyhow::Result<()> {
+    match command.kind {
+        SynthKind::Indentation {
+            setup,
+            duration,
+            points,
+            time_offset,
+            noise,
+        } => {
+            let (setup, label) = setup.setup()?;
+            let times: Vec<f64> = (1..=points)
+                .map(|i| duration * i as f64 / points as f64)
+                .collect();
+            let rows = synthetic_indentation(&setup, &times, time_offset, noise.noise, noise.seed);
+            let s = setup.scales();
+            let comments = vec![
+                format!("poroslide synth indentation: film {label}, e0 = {}, R = {}, F = {}", si(setup.film.thickness_m, "m"), si(setup.radius_m, "m"), si(setup.load_n, "N")),
+                format!("truth: a0 = {:.6e} m, tau = {:.6e} s, E = {:.6e} Pa, kappa = {:.6e} m^4/(N s), first contact at t = {} s", s.a0_m, s.tau_s, setup.film.modulus_pa, setup.film.mobility_m4_per_n_s, time_offset),
+                format!("noise: sd {} m on a, seed {}", noise.noise, noise.seed),
+            ];
+            let mut out = open_output(noise.out.as_deref())?;
+            write_csv(&mut *out, &comments, &rows)
+        }
+        SynthKind::Sliding {
+            setup,
+            velocity,
+            static_time,
+            duration,
+            points,
+            force_noise,
+            solver,
+            noise,
+        } => {
+            let (setup, label) = setup.setup()?;
+            let model = solver.model()?;
+            let times = Protocol::uniform_times(0.0, duration, points);
+            let rows = synthetic_sliding(
+                &setup,
+                &model,
+                static_time,
+                velocity,
+                &times,
+                noise.noise,
+                force_noise,
+                noise.seed,
+            )?;
+            let s = setup.scales();
+            let comments = vec![
+                format!("poroslide synth sliding: numerical model, film {label}, e0 = {}, R = {}, F = {}, v = {}/s, t_sta = {} s", si(setup.film.thickness_m, "m"), si(setup.radius_m, "m"), si(setup.load_n, "N"), si(velocity, "m"), static_time),
+                format!("truth: E = {:.6e} Pa, kappa = {:.6e} m^4/(N s), a0 = {:.6e} m, tau = {:.6e} s, Pe0 = {:.4}", setup.film.modulus_pa, setup.film.mobility_m4_per_n_s, s.a0_m, s.tau_s, s.peclet(velocity)),
+                format!("noise: sd {} m on a, {} N on Ft, seed {}", noise.noise, force_noise, noise.seed),
+            ];
+            let mut out = open_output(noise.out.as_deref())?;
+            write_csv(&mut *out, &comments, &rows)
+        }
+        SynthKind::Transient {
+            steady_radius,
+            relaxation_time,
+            initial_radius,
+            steady_force,
+            duration,
+            points,
+            force_noise,
+            noise,
+        } => {
+            let times = Protocol::uniform_times(0.0, duration, points);
+            let rows = synthetic_transient(
+                steady_radius,
+                relaxation_time,
+                initial_radius,
+                steady_force,
+                &times,
+                noise.noise,
+                force_noise,
+                noise.seed,
+            )?;
+            let comments = vec![
+                "poroslide synth transient: relaxation law P34 (MODEL.md section 6), Ft = F_s (a/a_s)^(9/2)".to_string(),
+                format!("truth: a_s = {steady_radius:.6e} m, tau_s = {relaxation_time:.6e} s, a_ini = {initial_radius:.6e} m, F_s = {steady_force:.6e} N"),
+                format!("noise: sd {} m on a, {} N on Ft, seed {}", noise.noise, force_noise, noise.seed),
+            ];
+            let mut out = open_output(noise.out.as_deref())?;
+            write_csv(&mut *out, &comments, &rows)
+        }
+    }
+}
