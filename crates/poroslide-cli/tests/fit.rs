@@ -1,0 +1,362 @@
+//! Integration tests of `poroslide fit ...` and `poroslide synth ...`: the real binary.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_poroslide"))
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("binary runs")
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("poroslide-fit-tests-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+#[test]
+fn synth_then_fit_indentation_recovers_the_film() {
+    let d = dir("indent");
+    let file = d.join("ind.csv").display().to_string();
+    let s = run(&[
+        "synth",
+        "indentation",
+        "--load",
+        "200mN",
+        "--noise",
+        "0.5um",
+        "--seed",
+        "7",
+        "--out",
+        &file,
+    ]);
+    assert!(s.status.success());
+    let res = d.join("res.csv").display().to_string();
+    let out = run(&[
+        "fit",
+        "indentation",
+        &file,
+        "--load",
+        "200mN",
+        "--radius",
+        "25.9mm",
+        "--thickness",
+        "1.5um",
+        "--json",
+        "--residuals",
+        &res,
+    ]);
+    let v = json(&out);
+    for key in [
+        "a0_m",
+        "tau_s",
+        "a0_stderr_m",
+        "tau_stderr_s",
+        "modulus_pa",
+        "mobility_m4_per_n_s",
+        "rms_residual_m",
+        "r_squared",
+        "points",
+        "iterations",
+        "termination",
+        "a0_ci95_m",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    let a0 = v["a0_m"].as_f64().unwrap();
+    let se = v["a0_stderr_m"].as_f64().unwrap();
+    assert!((a0 - 138e-6).abs() < 4.0 * se, "{a0} ± {se}");
+    assert!(
+        (v["tau_s"].as_f64().unwrap() - 19.0).abs() < 4.0 * v["tau_stderr_s"].as_f64().unwrap()
+    );
+    assert_eq!(v["points"], 200);
+    let residuals = std::fs::read_to_string(&res).unwrap();
+    assert!(residuals.contains("run,quantity,x,observed,fitted,residual"));
+    assert_eq!(
+        residuals.lines().filter(|l| !l.starts_with('#')).count(),
+        201
+    );
+    // human-readable
+    let out = run(&[
+        "fit",
+        "indentation",
+        &file,
+        "--load",
+        "200mN",
+        "--fit-time-offset",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    assert!(
+        text.contains("a0")
+            && text.contains("µm")
+            && text.contains("95 % CI")
+            && text.contains("t0"),
+        "{text}"
+    );
+}
+
+#[test]
+fn transient_and_power_law_fits() {
+    let d = dir("transient");
+    let file = d.join("tr.csv").display().to_string();
+    assert!(run(&[
+        "synth",
+        "transient",
+        "--initial-radius",
+        "140um",
+        "--force-noise",
+        "0.3mN",
+        "--out",
+        &file
+    ])
+    .status
+    .success());
+    let v = json(&run(&[
+        "fit",
+        "transient",
+        &file,
+        "--tau",
+        "19s",
+        "--a0",
+        "138um",
+        "--json",
+    ]));
+    for key in [
+        "steady_radius_m",
+        "relaxation_time_s",
+        "initial_radius_m",
+        "steady_radius_stderr_m",
+        "relaxation_time_stderr_s",
+        "initial_radius_stderr_m",
+        "rms_residual_m",
+        "r_squared",
+        "points",
+        "predicted_relaxation_time_s",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["transient"], "overshoot");
+    assert!(
+        (v["relaxation_time_s"].as_f64().unwrap() - 7.0).abs()
+            < 4.0 * v["relaxation_time_stderr_s"].as_f64().unwrap()
+    );
+    let v = json(&run(&[
+        "fit",
+        "transient",
+        &file,
+        "--initial-radius",
+        "140um",
+        "--json",
+    ]));
+    assert_eq!(v["parameters"], 2);
+    let v = json(&run(&[
+        "fit",
+        "power-law",
+        &file,
+        "--steady-from",
+        "30s",
+        "--json",
+    ]));
+    let n = v["exponent"].as_f64().unwrap();
+    assert!(
+        (n - 4.5).abs() < 4.0 * v["exponent_stderr"].as_f64().unwrap() + 0.05,
+        "{v}"
+    );
+}
+
+#[test]
+fn lab_spellings_are_read() {
+    let d = dir("lab");
+    // semicolons, decimal commas, units in parentheses, minutes and micrometres
+    let mut text = String::from("# exported by the lab software\nTime (min);Radius (µm)\n");
+    let out = run(&["synth", "indentation", "--points", "40", "--noise", "0.2um"]);
+    for line in String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+    {
+        let (t, a) = line.split_once(',').unwrap();
+        let t: f64 = t.parse().unwrap();
+        let a: f64 = a.parse().unwrap();
+        text += &format!(
+            "{};{}\n",
+            format!("{}", t / 60.0).replace('.', ","),
+            format!("{}", a * 1e6).replace('.', ",")
+        );
+    }
+    let file = write(&d, "lab.csv", &text);
+    let v = json(&run(&[
+        "fit",
+        "indentation",
+        &file,
+        "--load",
+        "200mN",
+        "--json",
+    ]));
+    assert!(
+        (v["a0_m"].as_f64().unwrap() / 138e-6 - 1.0).abs() < 0.01,
+        "{v}"
+    );
+    // explicit columns and units, tab separated
+    let mut text = String::from("frame\tR\n");
+    for line in String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+    {
+        let (t, a) = line.split_once(',').unwrap();
+        let t: f64 = t.parse().unwrap();
+        let a: f64 = a.parse().unwrap();
+        text += &format!("{}\t{}\n", t * 1e3, a * 1e6);
+    }
+    let file = write(&d, "cols.csv", &text);
+    let v = json(&run(&[
+        "fit",
+        "indentation",
+        &file,
+        "--load",
+        "200mN",
+        "--time-column",
+        "frame",
+        "--time-unit",
+        "ms",
+        "--radius-column",
+        "R",
+        "--radius-unit",
+        "um",
+        "--json",
+    ]));
+    assert!(
+        (v["a0_m"].as_f64().unwrap() / 138e-6 - 1.0).abs() < 0.01,
+        "{v}"
+    );
+}
+
+fn bad(args: &[&str], expect: &[&str]) {
+    let out = run(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        out.stdout.is_empty(),
+        "no answer on stdout: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    for e in expect {
+        assert!(err.contains(e), "{args:?}: expected '{e}' in: {err}");
+    }
+}
+
+#[test]
+fn bad_files_exit_2_with_file_and_line() {
+    let d = dir("bad");
+    let ind = |f: &str| {
+        vec![
+            "fit".to_string(),
+            "indentation".into(),
+            f.to_string(),
+            "--load".into(),
+            "200mN".into(),
+        ]
+    };
+    let call = |f: &str, expect: &[&str]| {
+        let a = ind(f);
+        let a: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
+        bad(&a, expect);
+    };
+    let f = write(&d, "text.csv", "t_s,a_m\n1,1e-5\n2,abc\n3,3e-5\n");
+    call(&f, &["text.csv", "line 3", "'abc' is not a number"]);
+    let f = write(&d, "nan.csv", "t_s,a_m\n1,1e-5\n2,NaN\n3,3e-5\n");
+    call(&f, &["nan.csv", "line 3", "not finite"]);
+    let f = write(&d, "inf.csv", "t_s,a_m\n1,1e-5\n2,2e-5\n3,inf\n");
+    call(&f, &["inf.csv", "line 4", "not finite"]);
+    let f = write(&d, "order.csv", "t_s,a_m\n1,1e-5\n3,2e-5\n2,3e-5\n");
+    call(&f, &["order.csv", "line 4", "not strictly increasing"]);
+    let f = write(&d, "cols.csv", "time,width\n1,1e-5\n2,2e-5\n");
+    call(
+        &f,
+        &[
+            "cols.csv",
+            "no contact radius column",
+            "columns found: 'time', 'width'",
+        ],
+    );
+    let f = write(&d, "notime.csv", "x,a_m\n1,1e-5\n2,2e-5\n");
+    call(&f, &["notime.csv", "no time column", "columns found"]);
+    let f = write(&d, "few.csv", "t_s,a_m\n1,1e-5\n2,2e-5\n");
+    call(&f, &["few.csv", "2 data points", "at least 3"]);
+    let f = write(&d, "empty.csv", "");
+    call(&f, &["empty.csv", "empty"]);
+    let f = write(&d, "header.csv", "# comment\nt_s,a_m\n");
+    call(&f, &["header.csv", "empty"]);
+    let f = write(&d, "unit.csv", "t [s],a [mN]\n1,1\n2,2\n3,3\n");
+    call(&f, &["unit.csv", "a [mN]"]);
+    let missing = d.join("nope.csv").display().to_string();
+    call(&missing, &["nope.csv", "no such file"]);
+    // power law needs a force column
+    let f = write(&d, "noforce.csv", "t_s,a_m\n1,1e-5\n2,2e-5\n3,3e-5\n");
+    bad(
+        &["fit", "power-law", &f],
+        &["noforce.csv", "friction force"],
+    );
+    // a flat record cannot give a relaxation time: say so, no confident answer
+    let f = write(
+        &d,
+        "flat.csv",
+        &(String::from("t_s,a_m\n") + &(0..30).map(|i| format!("{i},1e-4\n")).collect::<String>()),
+    );
+    bad(&["fit", "transient", &f], &["cannot be determined"]);
+    // campaign errors name the file
+    let c = write(&d, "bad.toml", "thickness = \"1.5um\"\n[[run]]\nfile = \"nope.csv\"\nkind = \"sliding\"\nload = \"200mN\"\n");
+    bad(&["fit", "campaign", &c], &["bad.toml", "velocity"]);
+    let c = write(
+        &d,
+        "bad2.toml",
+        "[[run]]\nfile = \"text.csv\"\nkind = \"indentation\"\nload = \"200mN\"\n",
+    );
+    bad(&["fit", "campaign", &c], &["text.csv", "line 3"]);
+}
+
+#[test]
+fn example_campaign_fits() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/campaign/campaign.toml");
+    let v = json(&run(&["fit", "campaign", root.to_str().unwrap(), "--json"]));
+    for key in [
+        "modulus_pa",
+        "modulus_stderr_pa",
+        "mobility_m4_per_n_s",
+        "mobility_stderr_m4_per_n_s",
+        "rms_residual_m",
+        "r_squared",
+        "points",
+        "runs",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["runs"].as_array().unwrap().len(), 3);
+    // truth: the PDMA film
+    let e = v["modulus_pa"].as_f64().unwrap();
+    assert!(
+        (e / 27.278e6 - 1.0).abs() < 4.0 * v["modulus_stderr_pa"].as_f64().unwrap() / e + 1e-3,
+        "{e}"
+    );
+}
