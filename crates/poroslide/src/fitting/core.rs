@@ -217,7 +217,7 @@ pub(crate) fn solve<P: Residuals + ?Sized>(
     let scaled = DMatrix::from_fn(p, p, |i, j| jtj[(i, j)] / (d[i] * d[j]));
     let svd = scaled.clone().svd(false, false);
     let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
-    if !(smin > 1e-13 * smax) {
+    if smin.is_nan() || smin <= 1e-13 * smax {
         return Err(FitError::NotIdentifiable {
             state: display(&q),
             detail: format!(

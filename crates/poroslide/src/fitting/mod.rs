@@ -307,7 +307,7 @@ pub fn fit_indentation(
         }
         if let Some(res) = problem.residuals(&q) {
             let ssr: f64 = res.iter().map(|v| v * v).sum();
-            if best.as_ref().map_or(true, |(b, _)| ssr < *b) {
+            if best.as_ref().map(|(b, _)| ssr < *b).unwrap_or(true) {
                 best = Some((ssr, q));
             }
         }
@@ -556,7 +556,7 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
         }
         if let Some(r) = problem.residuals(&q) {
             let ssr: f64 = r.iter().map(|v| v * v).sum();
-            if best.as_ref().map_or(true, |(b, _)| ssr < *b) {
+            if best.as_ref().map(|(b, _)| ssr < *b).unwrap_or(true) {
                 best = Some((ssr, q));
             }
         }

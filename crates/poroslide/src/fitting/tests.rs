@@ -96,7 +96,7 @@ fn analytic_jacobians_match_finite_differences() {
             (&ja - &jn).abs().max()
         );
     }
-    for (ai, fixed) in [(0.8e-4, None), (1.3e-4, None), (0.9e-4, Some(0.9e-4))] {
+    for (ai, fixed) in [(0.8e-4f64, None), (1.3e-4, None), (0.9e-4, Some(0.9e-4))] {
         let p = TransientProblem {
             t: &t,
             a: &a,
@@ -105,7 +105,7 @@ fn analytic_jacobians_match_finite_differences() {
         };
         let mut q = vec![(1e-4f64).ln(), 7f64.ln()];
         if fixed.is_none() {
-            q.push((ai as f64).ln());
+            q.push(ai.ln());
         }
         let ja = p.jacobian(&q).unwrap();
         let jn = finite_difference_jacobian(&p, &q, 1e-7).unwrap();
