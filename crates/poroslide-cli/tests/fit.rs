@@ -360,3 +360,71 @@ fn example_campaign_fits() {
         "{e}"
     );
 }
+
+/// Optional independent check with scipy's `curve_fit`: runs only when
+/// `python3 -c "import scipy"` works, and is skipped (passes) otherwise.
+#[test]
+fn indentation_agrees_with_scipy_curve_fit_when_available() {
+    let has_scipy = Command::new("python3")
+        .args(["-c", "import scipy"])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !has_scipy {
+        eprintln!("skipped: python3 with scipy is not available");
+        return;
+    }
+    let d = dir("scipy");
+    let file = d.join("ind.csv").display().to_string();
+    assert!(run(&[
+        "synth",
+        "indentation",
+        "--noise",
+        "0.8um",
+        "--seed",
+        "3",
+        "--out",
+        &file
+    ])
+    .status
+    .success());
+    let v = json(&run(&[
+        "fit",
+        "indentation",
+        &file,
+        "--load",
+        "200mN",
+        "--json",
+    ]));
+    let script = r#"
+import sys, json, numpy as np
+from scipy.optimize import curve_fit, brentq
+d = np.loadtxt(sys.argv[1], delimiter=',', comments='#', skiprows=4)
+t, a = d[:, 0], d[:, 1]
+def abar(tb):
+    if tb <= 0: return 0.0
+    f = lambda x: np.arctanh(x*x) - x*x - tb
+    return brentq(f, 0.0, 1.0 - 1e-16, xtol=1e-15, rtol=1e-15)
+def model(t, a0, tau):
+    return np.array([a0 * abar(ti / tau) for ti in t])
+p, cov = curve_fit(model, t, a, p0=[1.05 * a.max(), 10.0], xtol=1e-14, ftol=1e-14)
+print(json.dumps({"a0": p[0], "tau": p[1], "a0_se": float(np.sqrt(cov[0, 0])), "tau_se": float(np.sqrt(cov[1, 1]))}))
+"#;
+    let out = Command::new("python3")
+        .args(["-c", script, &file])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rel = |a: &serde_json::Value, b: &serde_json::Value| {
+        (a.as_f64().unwrap() / b.as_f64().unwrap() - 1.0).abs()
+    };
+    assert!(rel(&v["a0_m"], &s["a0"]) < 1e-4);
+    assert!(rel(&v["tau_s"], &s["tau"]) < 1e-4);
+    assert!(rel(&v["a0_stderr_m"], &s["a0_se"]) < 0.1);
+    assert!(rel(&v["tau_stderr_s"], &s["tau_se"]) < 0.1);
+}
