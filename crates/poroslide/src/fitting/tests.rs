@@ -78,12 +78,8 @@ fn analytic_jacobians_match_finite_differences() {
     let t: Vec<f64> = (1..60).map(|i| i as f64).collect();
     let a: Vec<f64> = t.iter().map(|_| 1e-4).collect();
     for offset in [None, Some(19.0)] {
-        let p = IndentationProblem {
-            t: &t,
-            a: &a,
-            scale: 1e-4,
-            offset_unit: offset,
-        };
+        let mut p = IndentationProblem::new(&t, &a, 1e-4);
+        p.offset_unit = offset;
         let mut q = vec![(138e-6f64).ln(), 19f64.ln()];
         if offset.is_some() {
             q.push(0.02);
@@ -200,14 +196,21 @@ fn gauss_newton(
 ) -> (Vec<f64>, Vec<f64>) {
     let n = y.len();
     let jac = |p: &[f64]| {
-        DMatrix::from_fn(n, p.len(), |i, j| {
-            let h = 1e-6 * p[j].abs().max(1e-3);
-            let mut pp = p.to_vec();
-            let mut pm = p.to_vec();
-            pp[j] += h;
-            pm[j] -= h;
-            (f(&pp)[i] - f(&pm)[i]) / (2.0 * h)
-        })
+        let columns: Vec<Vec<f64>> = (0..p.len())
+            .map(|j| {
+                let h = 1e-6 * p[j].abs().max(1e-3);
+                let mut pp = p.to_vec();
+                let mut pm = p.to_vec();
+                pp[j] += h;
+                pm[j] -= h;
+                let (fp, fm) = (f(&pp), f(&pm));
+                fp.iter()
+                    .zip(&fm)
+                    .map(|(a, b)| (a - b) / (2.0 * h))
+                    .collect()
+            })
+            .collect();
+        DMatrix::from_fn(n, p.len(), |i, j| columns[j][i])
     };
     for _ in 0..100 {
         let r = DVector::from_iterator(n, f(&p).iter().zip(y).map(|(m, y)| y - m));
@@ -413,3 +416,15 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
 }
 
 use crate::numerical::{NumericalConfig, NumericalModel};
+
+#[test]
+fn fast_inversion_matches_the_library_inversion() {
+    let mut worst: f64 = 0.0;
+    for k in 0..2000 {
+        let tb = 10f64.powf(-9.0 + 10.6 * k as f64 / 1999.0);
+        let fast = fast_indentation_radius(tb).unwrap();
+        let slow = crate::circular::indentation_radius(tb).unwrap();
+        worst = worst.max((fast / slow - 1.0).abs());
+    }
+    assert!(worst < 1e-13, "{worst}");
+}
