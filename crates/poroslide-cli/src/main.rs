@@ -3,7 +3,9 @@
 
 mod args;
 mod experiment;
+mod figures;
 mod output;
+mod plot;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -171,6 +173,18 @@ enum Command {
         #[command(flatten)]
         output: OutputArgs,
     },
+    /// Regenerate the model side of the paper's figures (and two more) as PNG + SVG, with an index.
+    Figures {
+        /// Directory to write into (created if missing).
+        #[arg(long, value_name = "DIR", default_value = "figures")]
+        out: PathBuf,
+        /// Also write the plotted numbers of each figure as CSV.
+        #[arg(long)]
+        data: bool,
+        /// Small runs (fewer points and curves): for tests and previews.
+        #[arg(long)]
+        quick: bool,
+    },
 }
 
 fn grid_size(s: &str) -> Result<(usize, usize), String> {
@@ -318,6 +332,7 @@ fn execute(command: Command) -> anyhow::Result<()> {
             solver,
             output,
         } => stiction(pe0, points, static_time, &setup, &solver, &output),
+        Command::Figures { out, data, quick } => figures_command(&out, data, quick),
     }
 }
 
@@ -728,6 +743,23 @@ fn run_file(
         .flat_map(|(name, _, r)| r.samples.iter().map(move |s| (name.as_str(), s)))
         .collect();
     write_labelled_csv(&mut *out, &comments, "run", &rows)
+}
+
+fn figures_command(dir: &std::path::Path, data: bool, quick: bool) -> anyhow::Result<()> {
+    let (bar, tick) = progress(figures::STEPS);
+    bar.set_message("figures");
+    let made = figures::make_all(figures::Quality { quick }, &tick)?;
+    bar.set_message("writing");
+    let written = figures::write_all(&made, dir, data)?;
+    bar.finish_and_clear();
+    println!(
+        "wrote {} figures ({} files) to {}; captions in {}",
+        made.len(),
+        written.len(),
+        dir.display(),
+        dir.join("index.md").display()
+    );
+    Ok(())
 }
 
 /// A progress bar on stderr that appears only once a job has run for a second

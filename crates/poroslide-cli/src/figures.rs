@@ -1,0 +1,878 @@
+//! `poroslide figures`: the model side of every figure of the paper (and two more),
+//! at the paper's parameters (MODEL.md section 9), as PNG + SVG, with an index of
+//! captions and, with `--data`, the plotted numbers as CSV.
+//!
+//! All physics comes from the library; this file only chooses parameters, samples
+//! and describes the plots.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::Context;
+use poroslide::{
+    approximate_from_numerical, contact_radius, indentation_radius, indentation_radius_from,
+    ContactModel, ContactSetup, EdgeScope, Film, IntegratorConfig, NumericalConfig, NumericalModel,
+    Protocol, ProtocolReport, PAPER_PROBE_RADIUS_M,
+};
+
+use crate::plot::{ramp, Figure, Legend, MapPanel, Mark, Panel, PanelKind, Series, PALETTE};
+
+/// One figure: its file stem, caption and drawing.
+pub struct Made {
+    pub name: &'static str,
+    pub title: &'static str,
+    pub caption: String,
+    pub figure: Figure,
+}
+
+/// Sizes of the runs: full quality or the small runs the tests use.
+#[derive(Debug, Clone, Copy)]
+pub struct Quality {
+    pub quick: bool,
+}
+
+impl Quality {
+    fn n(&self, full: usize, quick: usize) -> usize {
+        if self.quick {
+            quick
+        } else {
+            full
+        }
+    }
+}
+
+fn pdma(load_n: f64) -> anyhow::Result<ContactSetup> {
+    let film = Film::preset("pdma")?;
+    Ok(ContactSetup::new(film, PAPER_PROBE_RADIUS_M, load_n)?)
+}
+
+fn numerical(scope: EdgeScope) -> anyhow::Result<NumericalModel> {
+    Ok(NumericalModel::new(NumericalConfig {
+        edge_scope: scope,
+        ..NumericalConfig::default()
+    })?)
+}
+
+const FRICTION_NOTE: &str = "Ft is the model's scaling law P28 with its prefactor as is (the paper does not give it): its shape and trends are predicted, not its absolute value";
+
+/// Static hold for `t_sta`, then sliding at `v` for `duration`, sampled on `points` sliding times.
+fn slide_run(
+    model: &dyn ContactModel,
+    setup: ContactSetup,
+    t_sta: f64,
+    v: f64,
+    duration: f64,
+    points: usize,
+) -> anyhow::Result<ProtocolReport> {
+    let protocol = Protocol::static_then_slide(setup, t_sta, v, duration);
+    let times = Protocol::uniform_times(t_sta, t_sta + duration, points);
+    protocol
+        .simulate(model, &times, &IntegratorConfig::default())
+        .with_context(|| format!("slide after t_sta = {t_sta} s at v = {v} m/s"))
+}
+
+fn um(a_m: f64) -> f64 {
+    a_m * 1e6
+}
+
+/// Fig. 2 and Fig. 3 (same runs: v = 10 µm/s, F = 200 mN, five static times).
+fn fig2_fig3(q: Quality, model: &NumericalModel) -> anyhow::Result<Vec<Made>> {
+    let setup = pdma(0.2)?;
+    let s = setup.scales();
+    let v = 10e-6;
+    let t_sta = [1.4, 8.9, 19.1, 38.8, 58.5];
+    let duration = 120.0;
+    let points = q.n(241, 41);
+    let mut runs = Vec::new();
+    for &t in &t_sta {
+        runs.push((t, slide_run(model, setup, t, v, duration, points)?));
+    }
+    let label = |t: f64| format!("t_sta = {t} s");
+    let (mut a_sli, mut f_sli, mut a_tot, mut f_tot) = (
+        Panel::new("sliding time t_sli (s)", "contact radius a (µm)")
+            .title("(a) contact radius")
+            .legend(Legend::LowerRight),
+        Panel::new("sliding time t_sli (s)", "friction force Ft (mN)")
+            .title("(b) friction force")
+            .legend(Legend::LowerRight),
+        Panel::new("total contact time t_tot (s)", "contact radius a (µm)")
+            .title("(a) contact radius")
+            .legend(Legend::LowerRight),
+        Panel::new("total contact time t_tot (s)", "friction force Ft (mN)")
+            .title("(b) friction force")
+            .legend(Legend::LowerRight),
+    );
+    for (i, (t, r)) in runs.iter().enumerate() {
+        let c = ramp(i, t_sta.len());
+        let x: Vec<f64> = r.samples.iter().map(|p| p.t_sli_s).collect();
+        let xt: Vec<f64> = r.samples.iter().map(|p| p.t_tot_s).collect();
+        let a: Vec<f64> = r.samples.iter().map(|p| um(p.a_m)).collect();
+        let f: Vec<f64> = r.samples.iter().map(|p| p.ft_n * 1e3).collect();
+        a_sli
+            .series
+            .push(Series::line(x.clone(), a.clone(), c).label(label(*t)));
+        f_sli
+            .series
+            .push(Series::line(x, f.clone(), c).label(label(*t)));
+        a_tot
+            .series
+            .push(Series::line(xt.clone(), a, c).label(label(*t)));
+        f_tot.series.push(Series::line(xt, f, c).label(label(*t)));
+    }
+    // static indentation master curve
+    let t_max = t_sta[t_sta.len() - 1] + duration;
+    let n = q.n(400, 60);
+    let (mut ti, mut ai) = (Vec::new(), Vec::new());
+    for k in 1..=n {
+        let t = t_max * k as f64 / n as f64;
+        ti.push(t);
+        ai.push(um(s.a0_m * indentation_radius(t / s.tau_s)?));
+    }
+    a_tot.series.push(
+        Series::line(ti, ai, PALETTE[7])
+            .mark(Mark::Dashed)
+            .label("static indentation (P30)"),
+    );
+    let pe0 = s.peclet(v);
+    let a_s = runs[0].1.transients.first().map(|t| um(t.steady_radius_m));
+    let common = format!(
+        "PDMA film, F = 200 mN, v = 10 µm/s (a0 = {:.1} µm, τ = {:.1} s, Pe0 = {pe0:.3}); static times 1.4, 8.9, 19.1, 38.8, 58.5 s (colour, dark to light). \
+         Model: numerical non-circular contact (MODEL.md §7, default edge criterion: band 0.01 a0 on the whole contour), circular where that is admissible; steady radius a_s = {} µm. {FRICTION_NOTE}.",
+        um(s.a0_m),
+        s.tau_s,
+        a_s.map_or("?".into(), |a| format!("{a:.1}"))
+    );
+    Ok(vec![
+        Made {
+            name: "fig2",
+            title: "Fig. 2: a and Ft against sliding time, v = 10 µm/s",
+            caption: format!("Contact radius (a) and friction force (b) against sliding time t_sli. {common}"),
+            figure: Figure::new(vec![a_sli.into(), f_sli.into()], 2),
+        },
+        Made {
+            name: "fig3",
+            title: "Fig. 3: the same against total contact time",
+            caption: format!(
+                "The runs of Fig. 2 against total contact time t_tot = t_sta + t_sli; dashed: static indentation a(t) from first contact (P30, no sliding). {common}"
+            ),
+            figure: Figure::new(vec![a_tot.into(), f_tot.into()], 2),
+        },
+    ])
+}
+
+/// Fig. 4: v = 45 µm/s, ten static times, numerical model and P34.
+fn fig4(q: Quality, model: &Arc<NumericalModel>) -> anyhow::Result<Made> {
+    let setup = pdma(0.2)?;
+    let s = setup.scales();
+    let v = 45e-6;
+    let all = [0.8, 1.8, 3.0, 4.0, 4.7, 6.9, 12.1, 16.9, 29.9, 51.9];
+    let t_sta: Vec<f64> = if q.quick {
+        vec![0.8, 4.7, 51.9]
+    } else {
+        all.to_vec()
+    };
+    let duration = 40.0;
+    let points = q.n(161, 41);
+    let approx = approximate_from_numerical(model.clone());
+    let mut pa = Panel::new("sliding time t_sli (s)", "a / a_s")
+        .title("(a) normalized contact radius")
+        .legend(Legend::LowerRight);
+    let mut pf = Panel::new("sliding time t_sli (s)", "friction force Ft (mN)")
+        .title("(b) friction force")
+        .legend(Legend::LowerRight);
+    let mut a_s_um = 0.0;
+    let mut tau_s = 0.0;
+    for (i, &t) in t_sta.iter().enumerate() {
+        let c = ramp(i, t_sta.len());
+        let r = slide_run(model.as_ref(), setup, t, v, duration, points)?;
+        let p = slide_run(&approx, setup, t, v, duration, points)?;
+        let a_s = r.transients.first().map_or(s.a0_m, |t| t.steady_radius_m);
+        a_s_um = um(a_s);
+        tau_s = s.tau_s * (a_s / s.a0_m).powi(2);
+        let x: Vec<f64> = r.samples.iter().map(|p| p.t_sli_s).collect();
+        let lab = format!("t_sta = {t} s");
+        pa.series.push(
+            Series::line(
+                x.clone(),
+                r.samples.iter().map(|p| p.a_m / a_s).collect(),
+                c,
+            )
+            .label(lab.clone()),
+        );
+        pa.series.push(
+            Series::line(
+                x.clone(),
+                p.samples.iter().map(|p| p.a_m / a_s).collect(),
+                c,
+            )
+            .mark(Mark::Dashed)
+            .size(1),
+        );
+        pf.series.push(
+            Series::line(
+                x.clone(),
+                r.samples.iter().map(|p| p.ft_n * 1e3).collect(),
+                c,
+            )
+            .label(lab),
+        );
+        pf.series.push(
+            Series::line(x, p.samples.iter().map(|p| p.ft_n * 1e3).collect(), c)
+                .mark(Mark::Dashed)
+                .size(1),
+        );
+    }
+    // legend entries for the line styles
+    pa.series
+        .push(Series::line(vec![], vec![], PALETTE[7]).label("numerical (solid)"));
+    pa.series.push(
+        Series::line(vec![], vec![], PALETTE[7])
+            .mark(Mark::Dashed)
+            .size(1)
+            .label("P34 (dashed)"),
+    );
+    Ok(Made {
+        name: "fig4",
+        title: "Fig. 4: a/a_s and Ft against sliding time, v = 45 µm/s",
+        caption: format!(
+            "Normalized contact radius a/a_s (a) and friction force (b) against sliding time at v = 45 µm/s, F = 200 mN (Pe0 = {:.3}), after static times {} s (colour, dark to light). \
+             Solid: numerical non-circular model (MODEL.md §7, default criterion); dashed: approximate law P34 with the numerical steady radius a_s = {a_s_um:.1} µm and τ_s = τ a_s²/a0² = {tau_s:.1} s (the paper fitted τ_s = 7 s to its data). {FRICTION_NOTE}.",
+            s.peclet(v),
+            t_sta.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(", ")
+        ),
+        figure: Figure::new(vec![pa.into(), pf.into()], 2),
+    })
+}
+
+/// Fig. 5: Ft/F_s against a/a_s, log-log, loads x velocities x static times.
+fn fig5(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
+    let loads: &[(f64, Mark)] = &[
+        (0.5, Mark::Square),
+        (0.3, Mark::Diamond),
+        (0.2, Mark::OpenCircle),
+        (0.1, Mark::Triangle),
+    ];
+    // the paper's colours: blue 45, purple 10, black 5, red 3, green 1 µm/s
+    let velocities: &[(f64, plotters::style::RGBColor)] = &[
+        (45e-6, plotters::style::RGBColor(0, 90, 200)),
+        (10e-6, plotters::style::RGBColor(140, 40, 160)),
+        (5e-6, plotters::style::RGBColor(0, 0, 0)),
+        (3e-6, plotters::style::RGBColor(210, 30, 30)),
+        (1e-6, plotters::style::RGBColor(0, 150, 60)),
+    ];
+    let t_sta: &[f64] = if q.quick {
+        &[1.0, 60.0]
+    } else {
+        &[1.0, 5.0, 20.0, 60.0]
+    };
+    let (loads, velocities) = if q.quick {
+        (&loads[1..3], &velocities[..2])
+    } else {
+        (loads, velocities)
+    };
+    let points = q.n(15, 6);
+    let mut panel = Panel::new("a / a_s", "Ft / F_s")
+        .log_x()
+        .log_y()
+        .legend(Legend::UpperLeft);
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    let mut pe_range = (f64::INFINITY, 0.0f64);
+    for &(load, mark) in loads {
+        let setup = pdma(load)?;
+        for &(v, color) in velocities {
+            let pe0 = setup.scales().peclet(v);
+            pe_range = (pe_range.0.min(pe0), pe_range.1.max(pe0));
+            let (mut x, mut y) = (Vec::new(), Vec::new());
+            for &t in t_sta {
+                let r = slide_run(model, setup, t, v, 60.0, 61)?;
+                let tr = r.transients.first().context("a sliding transient")?;
+                let f_s = tr.steady_friction_ratio * load;
+                // log-spaced subsample: the start carries the transient
+                for k in 0..points {
+                    let i = ((61f64).powf(k as f64 / (points - 1) as f64) - 1.0).round() as usize;
+                    let smp = &r.samples[i.min(60)];
+                    x.push(smp.a_m / tr.steady_radius_m);
+                    y.push(smp.ft_n / f_s);
+                }
+            }
+            for &xi in &x {
+                lo = lo.min(xi);
+                hi = hi.max(xi);
+            }
+            panel.series.push(Series::points(x, y, color, mark));
+        }
+    }
+    let (lo, hi) = (lo * 0.97, hi * 1.03);
+    let xs: Vec<f64> = (0..=50)
+        .map(|k| lo * (hi / lo).powf(k as f64 / 50.0))
+        .collect();
+    let ys: Vec<f64> = xs.iter().map(|x| x.powf(4.5)).collect();
+    panel.series.insert(
+        0,
+        Series::line(xs, ys, PALETTE[6])
+            .mark(Mark::Dashed)
+            .label("(a/a_s)^(9/2)"),
+    );
+    for &(v, color) in velocities {
+        panel.series.push(
+            Series::points(vec![], vec![], color, Mark::Circle)
+                .label(format!("v = {:.0} µm/s", v * 1e6)),
+        );
+    }
+    for &(load, mark) in loads {
+        panel.series.push(
+            Series::points(vec![], vec![], PALETTE[7], mark)
+                .label(format!("F = {:.0} mN", load * 1e3)),
+        );
+    }
+    let mut fig = Figure::single(panel);
+    fig.panel_size = (860, 680);
+    Ok(Made {
+        name: "fig5",
+        title: "Fig. 5: Ft/F_s against a/a_s (log-log)",
+        caption: format!(
+            "Friction normalized by its steady value against contact radius normalized by the steady radius, during slide transients after static times {} s, for loads {} mN (markers: □ 500, ◇ 300, ○ 200, △ 100) and velocities {} µm/s (colours: blue 45, purple 10, black 5, red 3, green 1); Pe0 from {:.2} to {:.2}. \
+             Model: numerical (MODEL.md §7, default criterion), each run normalized by its own a_s and F_s; dashed: the power law (a/a_s)^(9/2) (P38–P39). Points are log-spaced in sliding time over 60 s.",
+            t_sta.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(", "),
+            loads.iter().map(|l| format!("{:.0}", l.0 * 1e3)).collect::<Vec<_>>().join(", "),
+            velocities.iter().map(|v| format!("{:.0}", v.0 * 1e6)).collect::<Vec<_>>().join(", "),
+            pe_range.0,
+            pe_range.1
+        ),
+        figure: fig,
+    })
+}
+
+/// SI Fig. 1: p̄, σ̄ and the elastic stress along the sliding axis, edge inset.
+fn si_fig1(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
+    let pe0 = 6.0;
+    let st = model.steady(pe0)?;
+    let f = model.field_axis(st.abar, 0.0, pe0, st.zeta, q.n(801, 201))?;
+    let series = |lo: f64| {
+        let keep: Vec<usize> = (0..f.x.len()).filter(|&i| f.x[i] >= lo).collect();
+        let pick = |v: &Vec<f64>| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+        let x = pick(&f.x);
+        vec![
+            Series::line(x.clone(), pick(&f.pressure), PALETTE[0]).label("pore pressure p/P"),
+            Series::line(x.clone(), pick(&f.stress), PALETTE[1]).label("contact stress σ/P"),
+            Series::line(x, pick(&f.elastic), PALETTE[2])
+                .label("elastic stress (a/a0)²(1 − r²/a²)"),
+        ]
+    };
+    let mut main = Panel::new("x / a  (y = 0; sliding towards +x)", "stress / P")
+        .title(format!(
+            "Pe0 = {pe0}, steady state: a_s/a0 = {:.3}, ζ = {:.3}",
+            st.abar, st.zeta
+        ))
+        .legend(Legend::LowerLeft);
+    main.series = series(f64::NEG_INFINITY);
+    let band = model.config().edge_band / st.abar;
+    let mut inset = Panel::new("x / a", "");
+    let lo = 1.0 - 4.0 * band;
+    inset.series = series(lo);
+    let y_hi = inset
+        .series
+        .iter()
+        .flat_map(|s| s.y.iter().copied())
+        .fold(0.0f64, f64::max);
+    let y_lo = inset
+        .series
+        .iter()
+        .flat_map(|s| s.y.iter().copied())
+        .fold(0.0f64, f64::min);
+    inset.series.push(
+        Series::line(vec![1.0 - band, 1.0 - band], vec![y_lo, y_hi], PALETTE[7])
+            .mark(Mark::Dotted)
+            .size(1),
+    );
+    inset.legend = Legend::None;
+    inset.title = Some(format!(
+        "leading edge; dashed: edge band, x/a = 1 − {band:.4}"
+    ));
+    main.inset = Some((Box::new(inset), [0.5, 0.56, 0.48, 0.42]));
+    let mut fig = Figure::single(main);
+    fig.panel_size = (900, 640);
+    Ok(Made {
+        name: "si-fig1",
+        title: "SI Fig. 1: pore pressure, contact stress and elastic stress on the sliding axis",
+        caption: format!(
+            "Reduced pore pressure p̄ = p/P, contact stress σ̄ and elastic stress ā²(1 − r̄²) along the sliding axis (y = 0) of the steady contact at Pe0 = {pe0} (a_s/a0 = {:.4}, ζ = {:.4}); P = 2F/(π a0²). \
+             Inset: the leading edge, where σ̄ must stay ≥ 0 over the band w̄ = {} a0 (dotted line, x/a = 1 − w̄/ā). Model: numerical, default criterion (whole contour).",
+            st.abar,
+            st.zeta,
+            model.config().edge_band
+        ),
+        figure: fig,
+    })
+}
+
+/// SI Fig. 2: ā_s and ζ against Pe0; Ft/F against Pe0.
+fn si_fig2(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
+    let n = q.n(150, 30);
+    let pe: Vec<f64> = (0..n)
+        .map(|k| 0.1 + 14.9 * k as f64 / (n - 1) as f64)
+        .collect();
+    let states: Vec<_> = poroslide::steady_sweep(model, &pe, &|| {})
+        .into_iter()
+        .collect::<Result<_, _>>()?;
+    let x: Vec<f64> = states.iter().map(|s| s.pe0).collect();
+    let shape = Panel::new("Pe0 = τ v / a0", "a_s / a0,  ζ")
+        .title("(a) steady contact shape")
+        .legend(Legend::LowerLeft)
+        .with(
+            Series::line(
+                x.clone(),
+                states.iter().map(|s| s.abar).collect(),
+                PALETTE[0],
+            )
+            .label("a_s / a0"),
+        )
+        .with(
+            Series::line(
+                x.clone(),
+                states.iter().map(|s| s.zeta).collect(),
+                PALETTE[1],
+            )
+            .label("ζ (rear semi-axis / a)"),
+        );
+    let (imax, fmax) = states
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (i, s.friction_ratio))
+        .fold((0, 0.0), |b, c| if c.1 > b.1 { c } else { b });
+    let fric = Panel::new("Pe0 = τ v / a0", "Ft / F")
+        .title("(b) steady friction")
+        .legend(Legend::LowerRight)
+        .with(
+            Series::line(
+                x.clone(),
+                states.iter().map(|s| s.friction_ratio).collect(),
+                PALETTE[0],
+            )
+            .label("numerical"),
+        )
+        .with(
+            Series::line(
+                x.iter().copied().filter(|p| *p <= 1.0).collect(),
+                x.iter()
+                    .copied()
+                    .filter(|p| *p <= 1.0)
+                    .map(|p| poroslide::circular_friction_ratio(1.0, p))
+                    .collect(),
+                PALETTE[2],
+            )
+            .mark(Mark::Dashed)
+            .label("circle, P36 (Pe0 ≤ 1)"),
+        )
+        .with(
+            Series::points(vec![x[imax]], vec![fmax], PALETTE[1], Mark::Circle)
+                .label(format!("maximum at Pe0 = {:.2}", x[imax])),
+        );
+    Ok(Made {
+        name: "si-fig2",
+        title: "SI Fig. 2: steady shape and friction against Pe0",
+        caption: format!(
+            "Steady sliding from the numerical model (MODEL.md §7, default criterion: band 0.01 a0 on the whole contour), {n} values of Pe0 from 0.1 to 15: (a) steady radius a_s/a0 and rear semi-axis ratio ζ (ζ = 1: circle, for Pe0 ≤ 1); (b) friction Ft/F (scaling law P28, prefactor as is), maximal at Pe0 = {:.2}; dashed: the circular law P36 at a = a0. The paper reports a maximum near Pe0 = 8.",
+            x[imax]
+        ),
+        figure: Figure::new(vec![shape.into(), fric.into()], 2),
+    })
+}
+
+/// SI Fig. 3: numerical a(t) at Pe0 = 6 from a/a_s = 0.89 and 1.05.
+fn si_fig3(q: Quality, model: &Arc<NumericalModel>) -> anyhow::Result<Made> {
+    let pe0 = 6.0;
+    let tau = pdma(0.2)?.scales().tau_s;
+    let st = model.steady(pe0)?;
+    let n = q.n(201, 41);
+    let t_s: Vec<f64> = (0..n).map(|k| 60.0 * k as f64 / (n - 1) as f64).collect();
+    let t_bar: Vec<f64> = t_s.iter().map(|t| t / tau).collect();
+    let mut panel = Panel::new("sliding time t_sli (s)", "a / a_s")
+        .title(format!(
+            "Pe0 = {pe0}: a_s/a0 = {:.4}, ζ_s = {:.4}",
+            st.abar, st.zeta
+        ))
+        .legend(Legend::UpperRight);
+    for (i, ratio) in [0.89, 1.05].into_iter().enumerate() {
+        let (a, _) = poroslide::evolve(
+            model.as_ref(),
+            ratio * st.abar,
+            pe0,
+            &t_bar,
+            &IntegratorConfig::default(),
+        )?;
+        panel.series.push(
+            Series::line(
+                t_s.clone(),
+                a.iter().map(|a| a / st.abar).collect(),
+                PALETTE[i],
+            )
+            .label(format!("numerical, from a/a_s = {ratio}")),
+        );
+        // P34 with tau_s = tau a_s^2/a0^2
+        let p34: Vec<f64> = t_bar
+            .iter()
+            .map(|t| indentation_radius_from(ratio, t / (st.abar * st.abar)).unwrap_or(f64::NAN))
+            .collect();
+        panel.series.push(
+            Series::line(t_s.clone(), p34, PALETTE[i])
+                .mark(Mark::Dashed)
+                .label(format!("P34, from a/a_s = {ratio}")),
+        );
+    }
+    Ok(Made {
+        name: "si-fig3",
+        title: "SI Fig. 3: numerical transients at Pe = 6",
+        caption: format!(
+            "Contact radius against sliding time at Pe0 = {pe0} (PDMA, F = 200 mN: τ = {tau:.1} s) from a/a_s = 0.89 (undershoot) and 1.05 (overshoot). Solid: numerical model (MODEL.md §7, default criterion) integrated with an adaptive ODE solver; dashed: approximate law P34 with τ_s = τ a_s²/a0² = {:.1} s.",
+            tau * st.abar * st.abar
+        ),
+        figure: Figure::single(panel),
+    })
+}
+
+/// SI Fig. 4: elastic load against a/a_s during transients at Pe = 3, 6, 10, 15.
+fn si_fig4(q: Quality, model: &NumericalModel, axis: &NumericalModel) -> anyhow::Result<Made> {
+    let pes = [3.0, 6.0, 10.0, 15.0];
+    let colors = [PALETTE[0], PALETTE[3], PALETTE[1], PALETTE[4]];
+    let n = q.n(40, 10);
+    let mut panel = Panel::new("a / a_s", "elastic load F_el (units of 2F/π)")
+        .title("transients at Pe0 = 3, 6, 10, 15")
+        .legend(Legend::UpperLeft);
+    let mut notes = Vec::new();
+    let (mut xmin, mut xmax) = (1.0f64, 1.0f64);
+    for (k, &pe) in pes.iter().enumerate() {
+        let st = model.steady(pe)?;
+        for (start, open) in [(0.8, true), (1.1, false)] {
+            // above a_s at high Pe the whole-contour criterion has no admissible shape: axis scope
+            let use_axis = !open && pe > 8.0;
+            let m = if use_axis { axis } else { model };
+            let st_m = m.steady(pe)?;
+            let (mut x, mut y) = (Vec::new(), Vec::new());
+            let mut failed = None;
+            for i in 0..n {
+                let r = start + (1.0 - start) * i as f64 / n as f64;
+                match m.rate(r * st_m.abar, pe) {
+                    Ok(s) => {
+                        x.push(r);
+                        y.push(s.elastic_load);
+                    }
+                    Err(e) => {
+                        failed.get_or_insert((r, e.to_string()));
+                    }
+                }
+            }
+            x.push(1.0);
+            y.push(st_m.elastic_load);
+            for xi in &x {
+                xmin = xmin.min(*xi);
+                xmax = xmax.max(*xi);
+            }
+            if let Some((r, e)) = failed {
+                notes.push(format!("Pe0 = {pe}, from a/a_s = {start}: no admissible shape at a/a_s = {r:.3} and others ({e}); those points are missing"));
+            }
+            if use_axis {
+                notes.push(format!("Pe0 = {pe} above a_s (a/a_s > 1): edge criterion on the sliding axis only (whole-contour criterion has no admissible shape there)"));
+            }
+            let s = Series::points(
+                x,
+                y,
+                colors[k],
+                if open { Mark::OpenCircle } else { Mark::Circle },
+            );
+            panel.series.push(if open {
+                s.label(format!("Pe0 = {pe}"))
+            } else {
+                s
+            });
+        }
+        panel.series.push(
+            Series::line(
+                vec![0.0, 2.0],
+                vec![st.elastic_load, st.elastic_load],
+                colors[k],
+            )
+            .mark(Mark::Dotted)
+            .size(1),
+        );
+    }
+    panel.series.push(
+        Series::line(vec![0.0, 2.0], vec![FRAC_PI_2, FRAC_PI_2], PALETTE[7])
+            .mark(Mark::Dashed)
+            .size(1)
+            .label("applied load π/2"),
+    );
+    panel.x_range = Some((xmin - 0.02, xmax + 0.02));
+    Ok(Made {
+        name: "si-fig4",
+        title: "SI Fig. 4: elastic load against a/a_s during transients",
+        caption: format!(
+            "Elastic load F̄_el = (π/4) ā⁴ (1 + ζ(3 − ζ²)/2) (units of 2F/π) of the transient states between a/a_s = 0.8 (open symbols) or 1.1 (filled symbols) and the steady state, at Pe0 = 3, 6, 10, 15. Dotted: steady elastic load (= effective load F̄_eq); dashed: the applied load π/2. \
+             Model: numerical, default criterion (band 0.01 a0, whole contour){}.{}",
+            " except where stated",
+            if notes.is_empty() { String::new() } else { format!(" {}", notes.join("; ")) }
+        ),
+        figure: Figure::single(panel),
+    })
+}
+
+/// Stiction map: static time against Pe0, where a friction peak appears and its height.
+fn stiction(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
+    let setup = pdma(0.2)?;
+    let s = setup.scales();
+    let (npe, nt) = (q.n(90, 20), q.n(80, 20));
+    let pe: Vec<f64> = (0..npe)
+        .map(|k| 0.5 + 14.5 * (k as f64 + 0.5) / npe as f64)
+        .collect();
+    let steady: Vec<_> = poroslide::steady_sweep(model, &pe, &|| {})
+        .into_iter()
+        .collect::<Result<_, _>>()?;
+    let t: Vec<f64> = (0..nt)
+        .map(|k| 60.0 * (k as f64 + 0.5) / nt as f64)
+        .collect();
+    let mut values = Vec::with_capacity(npe * nt);
+    for &ti in &t {
+        let a = indentation_radius(ti / s.tau_s)?;
+        for st in &steady {
+            let ratio = a / st.abar;
+            values.push(if ratio > 1.0 {
+                ratio.powf(4.5)
+            } else {
+                f64::NAN
+            });
+        }
+    }
+    // critical static time t_c(Pe0)
+    let outline: Vec<(f64, f64)> = steady
+        .iter()
+        .filter(|st| st.abar < 1.0)
+        .map(|st| {
+            let a2 = st.abar * st.abar;
+            (st.pe0, s.tau_s * (a2.atanh() - a2))
+        })
+        .filter(|(_, tc)| *tc <= 60.0)
+        .collect();
+    let map = MapPanel {
+        title: Some("friction peak height Ft_peak / F_s".into()),
+        x_label: "Pe0 = τ v / a0".into(),
+        y_label: "static time t_sta (s)".into(),
+        x: pe,
+        y: t,
+        values,
+        value_label: "Ft_peak/F_s".into(),
+        diverging: false,
+        outline,
+        outline_closed: false,
+    };
+    let mut fig = Figure::single(map);
+    fig.panel_size = (860, 600);
+    Ok(Made {
+        name: "stiction-map",
+        title: "Stiction map: where a friction peak appears, and its height",
+        caption: format!(
+            "PDMA film, F = 200 mN (τ = {:.1} s, a0 = {:.1} µm). Colour: the height of the static friction peak, Ft_peak/F_s = (a(t_sta)/a_s)^(9/2) (P38–P39), with a(t_sta) from static indentation (P30) and a_s from the numerical steady state (MODEL.md §7, default criterion); blank: no peak (a(t_sta) ≤ a_s, always for Pe0 ≤ 1). \
+             Black line: the critical static time t_c = τ[artanh(ā_s²) − ā_s²] above which a peak appears (MODEL.md §8).",
+            s.tau_s,
+            um(s.a0_m)
+        ),
+        figure: fig,
+    })
+}
+
+/// 2-D maps of p̄ and σ̄ over a non-circular contact.
+fn field_map(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
+    let pe0 = 10.0;
+    let st = model.steady(pe0)?;
+    let n = q.n(161, 41);
+    let g = model.field_grid(st.abar, 0.0, pe0, st.zeta, n, n)?;
+    let outline: Vec<(f64, f64)> = (0..361)
+        .map(|k| {
+            let th = -PI + 2.0 * PI * k as f64 / 360.0;
+            let r = contact_radius(st.zeta, th);
+            (r * th.cos(), r * th.sin())
+        })
+        .collect();
+    let mask = |v: &Vec<f64>| -> Vec<f64> {
+        v.iter()
+            .zip(&g.inside)
+            .map(|(v, inside)| if *inside { *v } else { f64::NAN })
+            .collect()
+    };
+    let mk = |title: &str, values: Vec<f64>, label: &str, diverging: bool| MapPanel {
+        title: Some(title.into()),
+        x_label: "x / a  (sliding towards +x)".into(),
+        y_label: "y / a".into(),
+        x: g.x.clone(),
+        y: g.y.clone(),
+        values,
+        value_label: label.into(),
+        diverging,
+        outline: outline.clone(),
+        outline_closed: true,
+    };
+    let p = mk("(a) pore pressure p/P", mask(&g.pressure), "p/P", true);
+    let sg = mk("(b) contact stress σ/P", mask(&g.stress), "σ/P", true);
+    let mut fig = Figure::new(vec![PanelKind::Map(p), PanelKind::Map(sg)], 2);
+    fig.panel_size = (700, 560);
+    Ok(Made {
+        name: "field-map",
+        title: "2-D maps of pore pressure and contact stress over a non-circular contact",
+        caption: format!(
+            "Reduced pore pressure p̄ (a) and contact stress σ̄ (b) over the steady contact at Pe0 = {pe0} (a_s/a0 = {:.4}, ζ = {:.4}: circular front, half-elliptical rear receding to x/a = −ζ); black: the contact line. Diverging colours centred on 0 (red > 0, blue < 0): squeeze pressure at the leading edge, suction at the trailing edge. Model: numerical, default criterion; {n} × {n} grid.",
+            st.abar, st.zeta
+        ),
+        figure: fig,
+    })
+}
+
+/// Make every figure; `tick` is called after each step (9 steps).
+pub fn make_all(q: Quality, tick: &(dyn Fn() + Sync)) -> anyhow::Result<Vec<Made>> {
+    let model = Arc::new(numerical(EdgeScope::Contour)?);
+    let axis = numerical(EdgeScope::Axis)?;
+    let mut out = Vec::new();
+    let mut step = |m: anyhow::Result<Vec<Made>>, what: &str| -> anyhow::Result<()> {
+        out.extend(m.with_context(|| format!("figure {what}"))?);
+        tick();
+        Ok(())
+    };
+    step(fig2_fig3(q, &model), "fig2/fig3")?;
+    step(fig4(q, &model).map(|m| vec![m]), "fig4")?;
+    step(fig5(q, &model).map(|m| vec![m]), "fig5")?;
+    step(si_fig1(q, &model).map(|m| vec![m]), "si-fig1")?;
+    step(si_fig2(q, &model).map(|m| vec![m]), "si-fig2")?;
+    step(si_fig3(q, &model).map(|m| vec![m]), "si-fig3")?;
+    step(si_fig4(q, &model, &axis).map(|m| vec![m]), "si-fig4")?;
+    step(stiction(q, &model).map(|m| vec![m]), "stiction-map")?;
+    step(field_map(q, &model).map(|m| vec![m]), "field-map")?;
+    Ok(out)
+}
+
+/// Number of progress steps of [`make_all`].
+pub const STEPS: usize = 9;
+
+/// Write PNG + SVG (+ CSV) of each figure and the index into `dir`.
+pub fn write_all(made: &[Made], dir: &Path, data: bool) -> anyhow::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create '{}'", dir.display()))?;
+    let mut written = Vec::new();
+    let mut index = String::from(
+        "# poroslide figures\n\nThe model side of the figures of Ciapa et al., \"Transient sliding of thin hydrogel films: the role of poroelasticity\", at the paper's parameters (PDMA film, R = 25.9 mm; MODEL.md section 9), regenerated by `poroslide figures`. Each figure is given as PNG and SVG",
+    );
+    index.push_str(if data {
+        ", with the plotted numbers as CSV.\n\n"
+    } else {
+        " (add `--data` for the plotted numbers as CSV).\n\n"
+    });
+    for m in made {
+        for ext in ["png", "svg"] {
+            let p = dir.join(format!("{}.{ext}", m.name));
+            crate::plot::save(&m.figure, &p)?;
+            written.push(p);
+        }
+        index.push_str(&format!(
+            "## {}\n\n![{}]({}.png)\n\n{}\n\nFiles: [`{0}.png`]({0}.png), [`{0}.svg`]({0}.svg)",
+            m.title, m.name, m.name, m.caption
+        ));
+        if data {
+            let p = dir.join(format!("{}.csv", m.name));
+            write_data(&m.figure, &m.caption, &p)?;
+            index.push_str(&format!(", [`{0}.csv`]({0}.csv)", m.name));
+            written.push(p);
+        }
+        index.push_str("\n\n");
+        // keep the first line of the header name stable
+        let _ = m.name;
+    }
+    let p = dir.join("index.md");
+    std::fs::write(&p, index).with_context(|| format!("cannot write '{}'", p.display()))?;
+    written.push(p);
+    Ok(written)
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The data behind a figure, long format: one row per plotted point.
+pub fn write_data(figure: &Figure, caption: &str, path: &Path) -> anyhow::Result<()> {
+    let file = std::fs::File::create(path)
+        .with_context(|| format!("cannot write '{}'", path.display()))?;
+    let mut out = std::io::BufWriter::new(file);
+    writeln!(out, "# {}", caption.replace('\n', " "))?;
+    writeln!(out, "panel,series,x_label,y_label,x,y,value")?;
+    for (k, panel) in figure.panels.iter().enumerate() {
+        match panel {
+            PanelKind::Xy(p) => {
+                let title = p
+                    .title
+                    .clone()
+                    .unwrap_or_else(|| format!("panel {}", k + 1));
+                let mut all: Vec<(&Series, &str)> = p.series.iter().map(|s| (s, "")).collect();
+                if let Some((inset, _)) = &p.inset {
+                    all.extend(inset.series.iter().map(|s| (s, "inset")));
+                }
+                for (j, (s, tag)) in all.iter().enumerate() {
+                    let name = s
+                        .label
+                        .clone()
+                        .unwrap_or_else(|| format!("series {}", j + 1));
+                    let name = if tag.is_empty() {
+                        name
+                    } else {
+                        format!("{tag}: {name}")
+                    };
+                    for (x, y) in s.x.iter().zip(&s.y) {
+                        writeln!(
+                            out,
+                            "{},{},{},{},{x},{y},",
+                            csv_field(&title),
+                            csv_field(&name),
+                            csv_field(&p.x_label),
+                            csv_field(&p.y_label)
+                        )?;
+                    }
+                }
+            }
+            PanelKind::Map(m) => {
+                let title = m
+                    .title
+                    .clone()
+                    .unwrap_or_else(|| format!("panel {}", k + 1));
+                for (j, y) in m.y.iter().enumerate() {
+                    for (i, x) in m.x.iter().enumerate() {
+                        let v = m.values[j * m.x.len() + i];
+                        let v = if v.is_finite() {
+                            v.to_string()
+                        } else {
+                            String::new()
+                        };
+                        writeln!(
+                            out,
+                            "{},{},{},{},{x},{y},{v}",
+                            csv_field(&title),
+                            csv_field(&m.value_label),
+                            csv_field(&m.x_label),
+                            csv_field(&m.y_label)
+                        )?;
+                    }
+                }
+                for (x, y) in &m.outline {
+                    writeln!(
+                        out,
+                        "{},outline,{},{},{x},{y},",
+                        csv_field(&title),
+                        csv_field(&m.x_label),
+                        csv_field(&m.y_label)
+                    )?;
+                }
+            }
+        }
+    }
+    out.flush()?;
+    Ok(())
+}
