@@ -314,6 +314,9 @@ pub struct OutputArgs {
     /// Print the whole report as JSON instead of CSV.
     #[arg(long)]
     pub json: bool,
+    /// Also draw the result to this image (.png or .svg).
+    #[arg(long, value_name = "FILE.png|FILE.svg")]
+    pub plot: Option<std::path::PathBuf>,
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! file I/O and formatting only; the physics lives in the library crate.
 
 mod args;
+mod command_plots;
 mod experiment;
 mod figures;
 mod output;
@@ -479,6 +480,7 @@ fn indent(
     initial_radius: Option<f64>,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let (setup, label) = args.setup()?;
     for w in setup_warnings(&setup) {
         warn(&w);
@@ -490,6 +492,16 @@ fn indent(
     };
     let times = Protocol::uniform_times(0.0, duration, points);
     let report = protocol.simulate(&CircularModel, &times, &IntegratorConfig::default())?;
+    if let Some(p) = &output.plot {
+        let t: Vec<f64> = report.samples.iter().map(|s| s.t_tot_s).collect();
+        let a: Vec<f64> = report.samples.iter().map(|s| s.a_m).collect();
+        command_plots::indent(
+            p,
+            &t,
+            &a,
+            &format!("static indentation, F = {}", si(setup.load_n, "N")),
+        )?;
+    }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
         return write_json(&mut out, &report);
@@ -564,6 +576,7 @@ fn slide(
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let (setup, label) = args.setup()?;
     let scales = setup.scales();
     let model = build_model(o.model, o.steady_radius, &setup, solver)?;
@@ -635,6 +648,15 @@ fn slide(
         ));
     }
     comments.extend(transient_comments(&report, setup.load_n));
+    if let Some(p) = &output.plot {
+        let title = format!(
+            "v = {}/s, t_sta = {}, model {}",
+            si(o.velocity, "m"),
+            si(t_sta, "s"),
+            model.name()
+        );
+        command_plots::transients(p, &[(String::new(), &report)], true, &title)?;
+    }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
         return write_json(&mut out, &report);
@@ -683,6 +705,7 @@ fn run_file(
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let experiment = experiment::load(file)?;
     let choice = match (model_override, experiment.model.as_deref()) {
         (Some(m), _) => m,
@@ -709,6 +732,15 @@ fn run_file(
             warn(&format!("run '{name}': {w}"));
         }
         reports.push((name.clone(), protocol.setup.load_n, report));
+    }
+    if let Some(p) = &output.plot {
+        let runs: Vec<(String, &ProtocolReport)> =
+            reports.iter().map(|(n, _, r)| (n.clone(), r)).collect();
+        let title = experiment
+            .title
+            .clone()
+            .unwrap_or_else(|| format!("{}", file.display()));
+        command_plots::transients(p, &runs, false, &title)?;
     }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
@@ -834,6 +866,7 @@ fn steady(
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let (setup, label) = setup_args.setup()?;
     let model = solver.model()?;
     let values = peclet_values(pe0, velocity, points, &setup)?;
@@ -849,6 +882,9 @@ fn steady(
     let mut states = Vec::with_capacity(results.len());
     for r in results {
         states.push(r?);
+    }
+    if let Some(p) = &output.plot {
+        command_plots::steady(p, &states)?;
     }
     let mut out = open_output(output.out.as_deref())?;
     let scales = setup.scales();
@@ -978,6 +1014,7 @@ fn field(
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let (setup, _) = setup_args.setup()?;
     if matches!(pe0, Some(r) if r.start != r.end) {
         bail!("--pe0: field takes one Péclet number, not a range");
@@ -1023,6 +1060,15 @@ fn field(
     match grid {
         None => {
             let f = model.field_axis(abar, abar_dot, pe0, zeta, points)?;
+            if let Some(p) = &output.plot {
+                let title = format!(
+                    "Pe0 = {}, a/a0 = {}, ζ = {}",
+                    significant(pe0, 4),
+                    significant(abar, 4),
+                    significant(zeta, 4)
+                );
+                command_plots::field_axis(p, &f.x, &f.pressure, &f.stress, &f.elastic, &title)?;
+            }
             if output.json {
                 return write_json(&mut out, &f);
             }
@@ -1038,6 +1084,15 @@ fn field(
         }
         Some((nx, ny)) => {
             let g = model.field_grid(abar, abar_dot, pe0, zeta, nx, ny)?;
+            if let Some(p) = &output.plot {
+                let mask = |v: &[f64]| -> Vec<f64> {
+                    v.iter()
+                        .zip(&g.inside)
+                        .map(|(v, i)| if *i { *v } else { f64::NAN })
+                        .collect()
+                };
+                command_plots::field_grid(p, &g.x, &g.y, mask(&g.pressure), mask(&g.stress))?;
+            }
             if output.json {
                 return write_json(&mut out, &g);
             }
@@ -1085,6 +1140,7 @@ fn stiction(
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let (setup, label) = setup_args.setup()?;
     let scales = setup.scales();
     let model: NumericalModel = solver.model()?;
@@ -1116,6 +1172,12 @@ fn stiction(
             peak_over_steady: p.peak_over_steady,
             peak_over_steady_model: p.peak_over_steady_model,
         });
+    }
+    if let Some(p) = &output.plot {
+        let pe: Vec<f64> = rows.iter().map(|r| r.pe0).collect();
+        let tc: Vec<Option<f64>> = rows.iter().map(|r| r.critical_static_time_s).collect();
+        let heights: Vec<Option<f64>> = rows.iter().map(|r| r.peak_over_steady).collect();
+        command_plots::stiction(p, &pe, &tc, static_time.map(|t| (heights.as_slice(), t)))?;
     }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
