@@ -537,7 +537,7 @@ fn si_fig3(q: Quality, model: &Arc<NumericalModel>) -> anyhow::Result<Made> {
 fn si_fig4(q: Quality, model: &NumericalModel, axis: &NumericalModel) -> anyhow::Result<Made> {
     let pes = [3.0, 6.0, 10.0, 15.0];
     let colors = [PALETTE[0], PALETTE[3], PALETTE[1], PALETTE[4]];
-    let n = q.n(40, 10);
+    let n = q.n(24, 10);
     let mut panel = Panel::new("a / a_s", "elastic load F_el (units of 2F/π)")
         .title("transients at Pe0 = 3, 6, 10, 15")
         .legend(Legend::UpperLeft);

@@ -692,7 +692,7 @@ fn draw_map<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &MapPanel) -> 
         }
     };
     let (w, _h) = area.dim_in_pixel();
-    let bar_width = 110u32.min(w / 4);
+    let bar_width = 150u32.min(w / 4);
     let (main, bar) = area.split_horizontally(w - bar_width);
     let xr = (m.x[0] - dx / 2.0)..(m.x[nx - 1] + dx / 2.0);
     let yr = (m.y[0] - dy / 2.0)..(m.y[ny - 1] + dy / 2.0);
@@ -744,11 +744,11 @@ fn draw_map<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &MapPanel) -> 
     let mut bb = ChartBuilder::on(&bar);
     bb.margin_top(if m.title.is_some() { 46 } else { 14 })
         .margin_bottom(70)
-        .margin_right(52)
-        .margin_left(8)
+        .margin_right(14)
+        .margin_left(24)
         .caption(m.value_label.as_str(), (FAMILY, 17));
     let mut cb = bb
-        .set_label_area_size(LabelAreaPosition::Right, 46)
+        .set_label_area_size(LabelAreaPosition::Right, 52)
         .build_cartesian_2d(0.0..1.0, lo..hi)
         .map_err(plot_err)?;
     cb.configure_mesh()
