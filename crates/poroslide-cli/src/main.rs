@@ -2,9 +2,12 @@
 //! file I/O and formatting only; the physics lives in the library crate.
 
 mod args;
+mod command_plots;
 mod experiment;
+mod figures;
 mod fit;
 mod output;
+mod plot;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -182,6 +185,18 @@ enum Command {
     Fit(fit::FitCommand),
     /// Write synthetic noisy data from the model (for trying the fits).
     Synth(fit::SynthCommand),
+    /// Regenerate the model side of the paper's figures (and two more) as PNG + SVG, with an index.
+    Figures {
+        /// Directory to write into (created if missing).
+        #[arg(long, value_name = "DIR", default_value = "figures")]
+        out: PathBuf,
+        /// Also write the plotted numbers of each figure as CSV.
+        #[arg(long)]
+        data: bool,
+        /// Small runs (fewer points and curves): for tests and previews.
+        #[arg(long)]
+        quick: bool,
+    },
 }
 
 fn grid_size(s: &str) -> Result<(usize, usize), String> {
@@ -349,6 +364,7 @@ fn execute(command: Command) -> anyhow::Result<()> {
         } => stiction(pe0, points, static_time, &setup, &solver, &output),
         Command::Fit(command) => fit::run_fit(command),
         Command::Synth(command) => fit::run_synth(command),
+        Command::Figures { out, data, quick } => figures_command(&out, data, quick),
     }
 }
 
@@ -495,6 +511,7 @@ fn indent(
     initial_radius: Option<f64>,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let (setup, label) = args.setup()?;
     for w in setup_warnings(&setup) {
         warn(&w);
@@ -506,6 +523,16 @@ fn indent(
     };
     let times = Protocol::uniform_times(0.0, duration, points);
     let report = protocol.simulate(&CircularModel, &times, &IntegratorConfig::default())?;
+    if let Some(p) = &output.plot {
+        let t: Vec<f64> = report.samples.iter().map(|s| s.t_tot_s).collect();
+        let a: Vec<f64> = report.samples.iter().map(|s| s.a_m).collect();
+        command_plots::indent(
+            p,
+            &t,
+            &a,
+            &format!("static indentation, F = {}", si(setup.load_n, "N")),
+        )?;
+    }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
         return write_json(&mut out, &report);
@@ -580,6 +607,7 @@ fn slide(
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let (setup, label) = args.setup()?;
     let scales = setup.scales();
     let model = build_model(o.model, o.steady_radius, &setup, solver)?;
@@ -651,6 +679,15 @@ fn slide(
         ));
     }
     comments.extend(transient_comments(&report, setup.load_n));
+    if let Some(p) = &output.plot {
+        let title = format!(
+            "v = {}/s, t_sta = {}, model {}",
+            si(o.velocity, "m"),
+            si(t_sta, "s"),
+            model.name()
+        );
+        command_plots::transients(p, &[(String::new(), &report)], true, &title)?;
+    }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
         return write_json(&mut out, &report);
@@ -699,6 +736,7 @@ fn run_file(
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let experiment = experiment::load(file)?;
     let choice = match (model_override, experiment.model.as_deref()) {
         (Some(m), _) => m,
@@ -725,6 +763,15 @@ fn run_file(
             warn(&format!("run '{name}': {w}"));
         }
         reports.push((name.clone(), protocol.setup.load_n, report));
+    }
+    if let Some(p) = &output.plot {
+        let runs: Vec<(String, &ProtocolReport)> =
+            reports.iter().map(|(n, _, r)| (n.clone(), r)).collect();
+        let title = experiment
+            .title
+            .clone()
+            .unwrap_or_else(|| format!("{}", file.display()));
+        command_plots::transients(p, &runs, false, &title)?;
     }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
@@ -759,6 +806,23 @@ fn run_file(
         .flat_map(|(name, _, r)| r.samples.iter().map(move |s| (name.as_str(), s)))
         .collect();
     write_labelled_csv(&mut *out, &comments, "run", &rows)
+}
+
+fn figures_command(dir: &std::path::Path, data: bool, quick: bool) -> anyhow::Result<()> {
+    let (bar, tick) = progress(figures::STEPS);
+    bar.set_message("figures");
+    let made = figures::make_all(figures::Quality { quick }, &tick)?;
+    bar.set_message("writing");
+    let written = figures::write_all(&made, dir, data)?;
+    bar.finish_and_clear();
+    println!(
+        "wrote {} figures ({} files) to {}; captions in {}",
+        made.len(),
+        written.len(),
+        dir.display(),
+        dir.join("index.md").display()
+    );
+    Ok(())
 }
 
 /// A progress bar on stderr that appears only once a job has run for a second
@@ -833,6 +897,7 @@ fn steady(
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let (setup, label) = setup_args.setup()?;
     let model = solver.model()?;
     let values = peclet_values(pe0, velocity, points, &setup)?;
@@ -848,6 +913,9 @@ fn steady(
     let mut states = Vec::with_capacity(results.len());
     for r in results {
         states.push(r?);
+    }
+    if let Some(p) = &output.plot {
+        command_plots::steady(p, &states)?;
     }
     let mut out = open_output(output.out.as_deref())?;
     let scales = setup.scales();
@@ -978,6 +1046,7 @@ fn field(
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let (setup, _) = setup_args.setup()?;
     if matches!(pe0, Some(r) if r.start != r.end) {
         bail!("--pe0: field takes one Péclet number, not a range");
@@ -1037,6 +1106,15 @@ fn field(
     match grid {
         None => {
             let f = model.field_axis(abar, abar_dot, pe0, zeta, points)?;
+            if let Some(p) = &output.plot {
+                let title = format!(
+                    "Pe0 = {}, a/a0 = {}, ζ = {}",
+                    significant(pe0, 4),
+                    significant(abar, 4),
+                    significant(zeta, 4)
+                );
+                command_plots::field_axis(p, &f.x, &f.pressure, &f.stress, &f.elastic, &title)?;
+            }
             if output.json {
                 return write_json(&mut out, &f);
             }
@@ -1052,6 +1130,15 @@ fn field(
         }
         Some((nx, ny)) => {
             let g = model.field_grid(abar, abar_dot, pe0, zeta, nx, ny)?;
+            if let Some(p) = &output.plot {
+                let mask = |v: &[f64]| -> Vec<f64> {
+                    v.iter()
+                        .zip(&g.inside)
+                        .map(|(v, i)| if *i { *v } else { f64::NAN })
+                        .collect()
+                };
+                command_plots::field_grid(p, &g.x, &g.y, mask(&g.pressure), mask(&g.stress))?;
+            }
             if output.json {
                 return write_json(&mut out, &g);
             }
@@ -1099,6 +1186,7 @@ fn stiction(
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    command_plots::check(output)?;
     let (setup, label) = setup_args.setup()?;
     let scales = setup.scales();
     let model: NumericalModel = solver.model()?;
@@ -1130,6 +1218,12 @@ fn stiction(
             peak_over_steady: p.peak_over_steady,
             peak_over_steady_model: p.peak_over_steady_model,
         });
+    }
+    if let Some(p) = &output.plot {
+        let pe: Vec<f64> = rows.iter().map(|r| r.pe0).collect();
+        let tc: Vec<Option<f64>> = rows.iter().map(|r| r.critical_static_time_s).collect();
+        let heights: Vec<Option<f64>> = rows.iter().map(|r| r.peak_over_steady).collect();
+        command_plots::stiction(p, &pe, &tc, static_time.map(|t| (heights.as_slice(), t)))?;
     }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
