@@ -368,6 +368,14 @@ fn si_fig1(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
         ))
         .legend(Legend::LowerLeft);
     main.series = series(f64::NEG_INFINITY);
+    // Room below the curves for the legend and the inset, so neither hides data.
+    let (y_min, y_max) = main
+        .series
+        .iter()
+        .flat_map(|s| s.y.iter().copied())
+        .fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    let span = y_max - y_min;
+    main.y_range = Some((y_min - 0.85 * span, y_max + 0.05 * span));
     let band = model.config().edge_band / st.abar;
     let mut inset = Panel::new("x / a", "");
     let lo = 1.0 - 4.0 * band;
@@ -391,7 +399,7 @@ fn si_fig1(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
     inset.title = Some(format!(
         "leading edge; dashed: edge band, x/a = 1 − {band:.4}"
     ));
-    main.inset = Some((Box::new(inset), [0.5, 0.56, 0.48, 0.42]));
+    main.inset = Some((Box::new(inset), [0.52, 0.6, 0.46, 0.38]));
     let mut fig = Figure::single(main);
     fig.panel_size = (900, 640);
     Ok(Made {

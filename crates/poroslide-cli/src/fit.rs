@@ -84,6 +84,80 @@ pub struct FitOutputArgs {
     /// Write the residual series (observed, fitted, residual) to this CSV file.
     #[arg(long, value_name = "FILE")]
     residuals: Option<PathBuf>,
+    /// Plot data, fitted curve and residuals to FILE.png or FILE.svg (one file per run
+    /// and quantity when there are several: FILE-<run>-<quantity>.png).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+}
+
+/// Plot every (run, quantity) group of a fit's residual series.
+fn plot_report(report: &FitReport, path: &std::path::Path) -> anyhow::Result<()> {
+    crate::plot::format_of(path)?;
+    let mut groups: Vec<(String, String)> = Vec::new();
+    for r in &report.residuals {
+        let key = (r.run.clone(), r.quantity.clone());
+        if !groups.contains(&key) {
+            groups.push(key);
+        }
+    }
+    for (run, quantity) in &groups {
+        let (scale, y_label) = match quantity.as_str() {
+            "a_m" => (1e6, "contact radius a (µm)".to_string()),
+            "ft_n" => (1e3, "friction force Ft (mN)".to_string()),
+            "ln_ft_over_fs" => (1.0, "ln(Ft/F_s)".to_string()),
+            other => (1.0, other.to_string()),
+        };
+        let x_label = if quantity == "ln_ft_over_fs" {
+            "ln(a/a_s)".to_string()
+        } else {
+            "time (s)".to_string()
+        };
+        let mut rows: Vec<&poroslide::ResidualRow> = report
+            .residuals
+            .iter()
+            .filter(|r| &r.run == run && &r.quantity == quantity)
+            .collect();
+        rows.sort_by(|a, b| a.x.total_cmp(&b.x));
+        let data: Vec<(f64, f64)> = rows.iter().map(|r| (r.x, r.observed * scale)).collect();
+        let fitted: Vec<(f64, f64)> = rows.iter().map(|r| (r.x, r.fitted * scale)).collect();
+        let residuals: Vec<(f64, f64)> = rows.iter().map(|r| (r.x, r.residual * scale)).collect();
+        let target = if groups.len() == 1 {
+            path.to_path_buf()
+        } else {
+            let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("fit");
+            let ext = path.extension().and_then(|s| s.to_str()).unwrap_or("png");
+            let safe: String = format!("{run}-{quantity}")
+                .chars()
+                .map(|c| {
+                    if c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.' {
+                        c
+                    } else {
+                        '_'
+                    }
+                })
+                .collect();
+            path.with_file_name(format!("{stem}-{safe}.{ext}"))
+        };
+        crate::plot::plot_fit(
+            &target,
+            &data,
+            &fitted,
+            &residuals,
+            &crate::plot::FitLabels {
+                title: format!("fit {}: {run}", report.fit),
+                x: x_label,
+                y: y_label,
+                data: "data".to_string(),
+                fitted: "fit".to_string(),
+                residual_unit: match quantity.as_str() {
+                    "a_m" => "µm".to_string(),
+                    "ft_n" => "mN".to_string(),
+                    _ => String::new(),
+                },
+            },
+        )?;
+    }
+    Ok(())
 }
 
 #[derive(Debug, Subcommand)]
@@ -459,6 +533,9 @@ fn show_value(v: f64, unit: &str) -> String {
 }
 
 fn emit(report: &FitReport, output: &FitOutputArgs, source: &str) -> anyhow::Result<()> {
+    if let Some(path) = &output.plot {
+        plot_report(report, path)?;
+    }
     if let Some(path) = &output.residuals {
         let mut out = open_output(Some(path))?;
         let comments = vec![

@@ -428,3 +428,41 @@ print(json.dumps({"a0": p[0], "tau": p[1], "a0_se": float(np.sqrt(cov[0, 0])), "
     assert!(rel(&v["a0_stderr_m"], &s["a0_se"]) < 0.1);
     assert!(rel(&v["tau_stderr_s"], &s["tau_se"]) < 0.1);
 }
+
+#[test]
+fn every_fit_takes_plot() {
+    let d = dir("plot");
+    let ind = d.join("ind.csv").display().to_string();
+    assert!(run(&["synth", "indentation", "--seed", "5", "--out", &ind])
+        .status
+        .success());
+    let png = d.join("ind.png");
+    let o = run(&[
+        "fit",
+        "indentation",
+        &ind,
+        "--load",
+        "200mN",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000);
+    let tr = d.join("tr.csv").display().to_string();
+    assert!(run(&["synth", "transient", "--seed", "5", "--out", &tr])
+        .status
+        .success());
+    let svg = d.join("tr.svg");
+    let o = run(&["fit", "transient", &tr, "--plot", svg.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    let o = run(&[
+        "fit",
+        "transient",
+        &tr,
+        "--plot",
+        d.join("tr.pdf").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
