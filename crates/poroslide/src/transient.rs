@@ -18,10 +18,11 @@ use crate::model::{ContactModel, ModelError};
 /// Solver knobs of the transient integration.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct IntegratorConfig {
-    /// Relative tolerance of the adaptive step control (default 1e-8: the radius to
-    /// ~1e-8 relative, a picometre on a 100 µm contact).
+    /// Relative tolerance of the adaptive step control (default 1e-7: the radius to
+    /// ~1e-7 relative, 10 pm on a 100 µm contact, four orders below optical
+    /// resolution; tighten it for convergence studies).
     pub relative_tolerance: f64,
-    /// Absolute tolerance on `ā` (default 1e-10).
+    /// Absolute tolerance on `ā` (default 1e-9).
     pub absolute_tolerance: f64,
     /// Use a model's closed form when it has one (default true). Off, every model is
     /// integrated numerically — the way to check closed forms against the ODE.
@@ -31,8 +32,8 @@ pub struct IntegratorConfig {
 impl Default for IntegratorConfig {
     fn default() -> Self {
         IntegratorConfig {
-            relative_tolerance: 1e-8,
-            absolute_tolerance: 1e-10,
+            relative_tolerance: 1e-7,
+            absolute_tolerance: 1e-9,
             use_closed_forms: true,
         }
     }
