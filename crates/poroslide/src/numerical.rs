@@ -1113,6 +1113,9 @@ impl NumericalModel {
             let mut mh = f64::NAN; // inadmissible side (M < 0)
             let mut step = first_step.clamp(1e-6, 0.5);
             let (mut l, mut ml);
+            // The first step comes from the near-circle estimate of the root: grow
+            // gently at first (a tight bracket saves Brent iterations), then double.
+            let mut tries = 0;
             loop {
                 l = (1.0 - step).max(zmin);
                 let m = ev(l, &mut hint, &mut hist)?;
@@ -1125,7 +1128,8 @@ impl NumericalModel {
                 }
                 h = l;
                 mh = m;
-                step *= 2.0;
+                step *= if tries < 2 { 1.15 } else { 2.0 };
+                tries += 1;
             }
             if mh.is_nan() {
                 // First trial already admissible: M(1⁻) from a tiny step.
@@ -1321,8 +1325,10 @@ impl NumericalModel {
         let root = if pe0 <= 1.0 {
             Root::circle()
         } else {
-            // Initial step from the near-circle estimate 1 − ζ² ≈ 2(Pe0 − 1) w̄.
-            let step = 0.5 * (2.0 * (pe0 - 1.0) * w).min(0.5) + 1e-4;
+            // Initial step from the near-circle estimate 1 − ζ² ≈ 2(Pe0 − 1) w̄, i.e.
+            // 1 − ζ ≈ (Pe0 − 1) w̄; the converged roots lie 1.0–1.25 times beyond it
+            // (Pe0 = 3…15, docs/validation.md), so the first trial is just short of it.
+            let step = (1.1 * (pe0 - 1.0) * w).min(0.5) + 1e-4;
             let mut abar_guess = 1.0;
             let res = self.solve_root(
                 |d| {
