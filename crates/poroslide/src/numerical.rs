@@ -91,7 +91,7 @@ pub enum SolverError {
         zeta: f64,
     },
     /// No `ζ ∈ [ζ_min, 1]` satisfies the edge criterion.
-    #[error("no admissible contact shape for Pe0 = {pe0}, ā = {abar} down to ζ_min = {zeta_min}")]
+    #[error("no admissible contact shape for Pe0 = {pe0}, {} down to ζ_min = {zeta_min}", radius_text(*abar))]
     NoAdmissibleShape {
         /// Péclet number.
         pe0: f64,
@@ -107,7 +107,7 @@ pub enum SolverError {
         zeta: f64,
     },
     /// A scalar root solve did not converge.
-    #[error("root solve for {what} did not converge (Pe0 = {pe0}, ā = {abar})")]
+    #[error("root solve for {what} did not converge (Pe0 = {pe0}, {})", radius_text(*abar))]
     RootNotConverged {
         /// Péclet number.
         pe0: f64,
@@ -116,6 +116,16 @@ pub enum SolverError {
         /// Which root.
         what: &'static str,
     },
+}
+
+/// `ā = …` for error messages, or the steady state where the radius is the unknown
+/// (stored as NaN), so that no message prints a NaN.
+fn radius_text(abar: f64) -> String {
+    if abar.is_finite() {
+        format!("ā = {abar}")
+    } else {
+        "steady state (ā unknown)".to_string()
+    }
 }
 
 /// Discretization and criterion options of the numerical model (MODEL.md §7).
