@@ -144,6 +144,14 @@ pub struct ShapeSolver {
     quad: Vec<(f64, f64)>,
     /// `∫_{−π/2}^{π/2} cos nθ dθ / (n + 2)`: exact front-half radial-angular integrals.
     front_moments: Vec<f64>,
+    /// Number of leading collocation points on the front half `θ ≤ π/2`, where
+    /// `ρ̄ = 1` whatever ζ.
+    front_count: usize,
+    /// The R factor (column-major, `(N+1)²`) of the front rows of the collocation
+    /// matrix. Those rows and their right-hand sides (zero) do not depend on ζ, so
+    /// replacing them by R (an orthogonal transformation) leaves the least-squares
+    /// solution unchanged and makes every solve a third smaller.
+    front_r: Option<Vec<f64>>,
 }
 
 impl ShapeSolver {
@@ -181,11 +189,32 @@ impl ShapeSolver {
                 ang / (n as f64 + 2.0)
             })
             .collect();
+        let n = harmonics + 1;
+        let front_count = half + 1;
+        let front_r = (front_count >= n).then(|| {
+            let mut af = vec![0.0; front_count * n];
+            for (i, &th) in collocation[..front_count].iter().enumerate() {
+                let (s, c) = th.sin_cos();
+                let (mut pr, mut pi) = (1.0, 0.0);
+                for j in 0..n {
+                    af[j * front_count + i] = pr;
+                    let nr = pr * c - pi * s;
+                    pi = pr * s + pi * c;
+                    pr = nr;
+                }
+            }
+            let r = nalgebra::DMatrix::from_column_slice(front_count, n, &af)
+                .qr()
+                .r();
+            r.as_slice().to_vec()
+        });
         Self {
             harmonics,
             collocation,
             quad,
             front_moments,
+            front_count,
+            front_r,
         }
     }
 
@@ -220,12 +249,24 @@ impl ShapeSolver {
         if !(zeta > 0.0 && zeta.is_finite()) {
             return Err(SolverError::LeastSquaresFailed { zeta });
         }
-        let m = self.collocation.len();
+        // The ζ-independent front rows enter through their R factor (zero
+        // right-hand sides), followed by the rear rows.
+        let (rows, skip) = match &self.front_r {
+            Some(_) => (self.collocation[self.front_count..].to_vec(), n),
+            None => (self.collocation.clone(), 0),
+        };
+        let m = skip + rows.len();
         // Column-major m×n matrix, two right-hand sides.
         let mut a = vec![0.0; m * n];
         let mut b0 = vec![0.0; m];
         let mut b1 = vec![0.0; m];
-        for (i, &th) in self.collocation.iter().enumerate() {
+        if let Some(r) = &self.front_r {
+            for j in 0..n {
+                a[j * m..j * m + n].copy_from_slice(&r[j * n..(j + 1) * n]);
+            }
+        }
+        for (k, &th) in rows.iter().enumerate() {
+            let i = skip + k;
             let rho = contact_radius(zeta, th);
             let (s, c) = th.sin_cos();
             let (zr, zi) = (rho * c, rho * s);
