@@ -489,24 +489,8 @@ pub fn run_fit(command: FitCommand) -> anyhow::Result<()> {
 
 /// A spinner on stderr counting model runs; shown only on a terminal, after a second.
 fn with_progress<T>(job: impl FnOnce(&(dyn Fn() + Sync)) -> T) -> T {
-    let bar =
-        indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::hidden());
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{spinner} fitting: {pos} model runs ({elapsed})")
-    {
-        bar.set_style(style);
-    }
-    let start = std::time::Instant::now();
-    let shown = std::sync::atomic::AtomicBool::new(false);
-    let handle = bar.clone();
-    let tick = move || {
-        handle.inc(1);
-        if start.elapsed().as_secs_f64() > 1.0
-            && !shown.swap(true, std::sync::atomic::Ordering::Relaxed)
-        {
-            handle.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-        }
-    };
+    let (bar, tick) =
+        crate::output::delayed_progress(None, "{spinner} fitting: {pos} model runs ({elapsed})");
     let out = job(&tick);
     bar.finish_and_clear();
     out

@@ -825,30 +825,10 @@ fn figures_command(dir: &std::path::Path, data: bool, quick: bool) -> anyhow::Re
     Ok(())
 }
 
-/// A progress bar on stderr that appears only once a job has run for a second
-/// (and only on a terminal), and the callback that advances it.
+/// A bar on stderr for a job of `len` steps, shown after a second (see
+/// [`output::delayed_progress`]).
 fn progress(len: usize) -> (indicatif::ProgressBar, impl Fn() + Sync) {
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some(len as u64),
-        indicatif::ProgressDrawTarget::hidden(),
-    );
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta} left)")
-    {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    let start = std::time::Instant::now();
-    let shown = std::sync::atomic::AtomicBool::new(false);
-    let handle = bar.clone();
-    let tick = move || {
-        handle.inc(1);
-        if start.elapsed().as_secs_f64() > 1.0
-            && !shown.swap(true, std::sync::atomic::Ordering::Relaxed)
-        {
-            handle.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-        }
-    };
-    (bar, tick)
+    output::delayed_progress(Some(len), "{msg} [{bar:40}] {pos}/{len} ({eta} left)")
 }
 
 /// Pe0 from `--pe0` or from `--velocity` on the film.

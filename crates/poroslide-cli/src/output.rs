@@ -8,6 +8,34 @@ use std::path::Path;
 use anyhow::Context;
 use serde::Serialize;
 
+/// A progress indicator on stderr that appears only once a job has run for a second
+/// (and only on a terminal, as indicatif decides), and the callback that advances it:
+/// a bar when the number of steps is known, a spinner counting steps otherwise.
+pub fn delayed_progress(
+    len: Option<usize>,
+    template: &str,
+) -> (indicatif::ProgressBar, impl Fn() + Sync) {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        len.map(|n| n as u64),
+        indicatif::ProgressDrawTarget::hidden(),
+    );
+    if let Ok(style) = indicatif::ProgressStyle::with_template(template) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    let start = std::time::Instant::now();
+    let shown = std::sync::atomic::AtomicBool::new(false);
+    let handle = bar.clone();
+    let tick = move || {
+        handle.inc(1);
+        if start.elapsed().as_secs_f64() > 1.0
+            && !shown.swap(true, std::sync::atomic::Ordering::Relaxed)
+        {
+            handle.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+        }
+    };
+    (bar, tick)
+}
+
 /// `138e-6, "m"` → `"138.0 µm"`: four significant digits with an SI prefix.
 pub fn si(value: f64, unit: &str) -> String {
     if value == 0.0 || !value.is_finite() {
