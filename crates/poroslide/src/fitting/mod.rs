@@ -354,30 +354,24 @@ pub fn fit_indentation(
     let amax = a.iter().copied().fold(f64::MIN, f64::max);
     let span = t[t.len() - 1] - t[0].min(0.0);
     // multi-start on a0 (the data may stop before the plateau); keep the best start
-    let mut best: Option<(f64, Vec<f64>)> = None;
     // the starts are compared on at most ~100 points
     let stride = (t.len() / 100).max(1);
     let ts: Vec<f64> = t.iter().step_by(stride).copied().collect();
     let as_: Vec<f64> = a.iter().step_by(stride).copied().collect();
     let mut subsample = IndentationProblem::new(&ts, &as_, amax);
-    for factor in [1.0, 1.03, 1.1, 1.3, 1.6, 2.0, 3.0] {
+    let starts = [1.0, 1.03, 1.1, 1.3, 1.6, 2.0, 3.0].map(|factor| {
         let a0 = amax * factor;
         let tau = tau_guess(t, a, a0).unwrap_or(span / 3.0).max(1e-300);
-        subsample.offset_unit = options.fit_time_offset.then_some(tau);
-        let problem = &subsample;
         let mut q = vec![a0.ln(), tau.ln()];
         if options.fit_time_offset {
             q.push(0.0);
         }
-        if let Some(res) = problem.residuals(&q) {
-            let ssr: f64 = res.iter().map(|v| v * v).sum();
-            if best.as_ref().map(|(b, _)| ssr < *b).unwrap_or(true) {
-                best = Some((ssr, q));
-            }
-        }
-    }
-    let (_, q0) = best.ok_or_else(|| FitError::BadStart {
-        state: "no starting point".into(),
+        q
+    });
+    let q0 = best_start(starts, |q| {
+        // the time offset is measured in units of the start's τ
+        subsample.offset_unit = options.fit_time_offset.then(|| q[1].exp());
+        subsample.residuals(q)
     })?;
     let mut problem = IndentationProblem::new(t, a, amax);
     problem.offset_unit = options.fit_time_offset.then(|| q0[1].exp());
@@ -613,22 +607,14 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
         fixed_initial: options.initial_radius_m,
     };
     let span = t[n - 1] - t[0];
-    let mut best: Option<(f64, Vec<f64>)> = None;
-    for frac in [0.02, 0.05, 0.1, 0.2, 0.4, 0.8, 1.5] {
+    let starts = [0.02, 0.05, 0.1, 0.2, 0.4, 0.8, 1.5].map(|frac| {
         let mut q = vec![a_s0.ln(), (span * frac).max(1e-300).ln()];
         if options.initial_radius_m.is_none() {
             q.push(a_ini0.ln());
         }
-        if let Some(r) = problem.residuals(&q) {
-            let ssr: f64 = r.iter().map(|v| v * v).sum();
-            if best.as_ref().map(|(b, _)| ssr < *b).unwrap_or(true) {
-                best = Some((ssr, q));
-            }
-        }
-    }
-    let (_, q0) = best.ok_or_else(|| FitError::BadStart {
-        state: "no starting point".into(),
-    })?;
+        q
+    });
+    let q0 = best_start(starts, |q| problem.residuals(q))?;
     let fixed = options.initial_radius_m;
     let display = move |q: &[f64]| {
         format!(
@@ -848,3 +834,23 @@ pub fn fit_power_law(series: &[Series], options: &PowerLawOptions) -> Result<Fit
 
 #[cfg(test)]
 mod tests;
+
+/// Of several starting points, the one with the smallest sum of squared residuals
+/// (the first on ties); an error if none can be evaluated.
+fn best_start(
+    candidates: impl IntoIterator<Item = Vec<f64>>,
+    mut residuals: impl FnMut(&[f64]) -> Option<Vec<f64>>,
+) -> Result<Vec<f64>, FitError> {
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for q in candidates {
+        if let Some(r) = residuals(&q) {
+            let ssr: f64 = r.iter().map(|v| v * v).sum();
+            if best.as_ref().map(|(b, _)| ssr < *b).unwrap_or(true) {
+                best = Some((ssr, q));
+            }
+        }
+    }
+    best.map(|(_, q)| q).ok_or_else(|| FitError::BadStart {
+        state: "no starting point".into(),
+    })
+}
