@@ -120,6 +120,7 @@ fn main() {
         use_closed_forms: false,
         relative_tolerance: 1e-10,
         absolute_tolerance: 1e-12,
+        ..IntegratorConfig::default()
     };
     let times: Vec<f64> = (0..=100).map(|i| 0.05 * i as f64).collect();
     let mut worst: f64 = 0.0;

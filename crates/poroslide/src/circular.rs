@@ -8,7 +8,6 @@
 //! which gives P30 (`t̄ = artanh(ā²) − ā²` from first contact) and the general form
 //! from any initial radius on either side of equilibrium.
 
-use roots::{find_root_brent, Convergency};
 use thiserror::Error;
 
 /// Why a closed-form evaluation was refused.
@@ -97,110 +96,126 @@ pub fn indentation_time_between(abar_initial: f64, abar: f64) -> Option<f64> {
     }
 }
 
-/// Brent convergence on a relative interval width, no test on f.
-struct RelativeWidth {
-    tolerance: f64,
-    max_iterations: usize,
+/// Iteration cap of the monotone Newton inversions below. From the starting
+/// bounds they converge quadratically in a handful of steps; the cap only turns a
+/// numerical accident into an error instead of a loop.
+const MAX_NEWTON_ITERATIONS: usize = 100;
+
+/// A deficit (`1 − x` below equilibrium, `x − 1` above) under which `x` rounds to
+/// 1 and the deficit equals its leading asymptotic term to relative 1e-30.
+const NEGLIGIBLE_DEFICIT: f64 = 1e-30;
+
+/// Newton iterations on a convex, monotone `g` started on the side of the root
+/// where they approach it monotonically (`g(x0) ≥ 0` for decreasing `g` from
+/// below; `x0` an upper bound for increasing `g`). `f` returns `(g, g')`.
+/// Stops when a step is below `4e-16 · x` or does not move towards the root any
+/// more (rounding), and gives up after [`MAX_NEWTON_ITERATIONS`].
+fn monotone_newton(mut x: f64, f: impl Fn(f64) -> (f64, f64)) -> Option<f64> {
+    let mut previous_step = f64::INFINITY;
+    for _ in 0..MAX_NEWTON_ITERATIONS {
+        let (value, slope) = f(x);
+        if value == 0.0 {
+            return Some(x);
+        }
+        if !(value.is_finite() && slope.is_finite() && slope != 0.0) {
+            return None;
+        }
+        let step = value / slope;
+        // Monotone convergence: steps shrink. A step that does not is rounding noise
+        // at the root (or the iteration left the side it started on).
+        if step.abs() >= previous_step.abs() && step.abs() <= 1e-12 * x.abs() {
+            return Some(x);
+        }
+        let next = x - step;
+        if !(next.is_finite() && next > 0.0) {
+            return None;
+        }
+        if step.abs() <= 4e-16 * x.abs() || next == x {
+            return Some(next);
+        }
+        previous_step = step;
+        x = next;
+    }
+    None
 }
 
-impl Convergency<f64> for RelativeWidth {
-    fn is_root_found(&mut self, y: f64) -> bool {
-        y == 0.0
-    }
-    fn is_converged(&mut self, x1: f64, x2: f64) -> bool {
-        (x1 - x2).abs() <= self.tolerance * x1.abs().max(x2.abs())
-    }
-    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
-        iter >= self.max_iterations
-    }
-}
-
-/// Solve `H(x) = h` for `x ∈ (0, 1)` (the side below equilibrium), `h > 0`.
+/// Solve `H(x) = h` for `x ∈ (0, 1)` (the side below equilibrium), `h > 0`:
+/// finite and exact for every `h`, `x = 1` once the deficit `1 − x` is below
+/// rounding.
 fn invert_below(h: f64) -> Option<f64> {
     const SMALL: f64 = 0.5;
-    let h_small = artanh_minus_identity(SMALL);
-    if h <= h_small {
-        // H(x) = x³/3 (1 + O(x²)) with x³/3 ≤ H(x) ≤ x³/(3(1−x²)): bracket in x.
-        let hi = (3.0 * h).cbrt().min(SMALL);
-        let lo = (2.25 * h).cbrt().min(hi);
-        let mut conv = RelativeWidth {
-            tolerance: 1e-15,
-            max_iterations: 200,
-        };
-        let x = find_root_brent(lo, hi, |x| artanh_minus_identity(x) - h, &mut conv).ok()?;
-        // Newton polish: H'(x) = x²/(1 − x²).
-        Some(newton_polish(x, |x| {
+    if h <= artanh_minus_identity(SMALL) {
+        // H(x) = x³/3 (1 + O(x²)) ≥ x³/3: (3h)^⅓ is an upper bound of the root, and
+        // H is convex and increasing (H' = x²/(1 − x²)), so Newton descends onto it.
+        let x0 = (3.0 * h).cbrt().min(SMALL);
+        return monotone_newton(x0, |x| {
             (artanh_minus_identity(x) - h, x * x / (1.0 - x * x))
-        }))
-    } else {
-        // Work with u = 1 − x, which can be far below machine epsilon relative to 1:
-        // H = ½ ln((2 − u)/u) − 1 + u. Decreasing in u; u ≈ 2 e^{−2(h+1)}.
-        let g = |u: f64| 0.5 * ((2.0 - u) / u).ln() - 1.0 + u - h;
-        let guess = 2.0 / (1.0 + (2.0 * (h + 1.0)).exp());
-        let mut lo = (guess * 0.25).max(f64::MIN_POSITIVE);
-        let mut hi = (guess * 4.0).min(1.0 - SMALL);
-        while g(lo) < 0.0 {
-            lo *= 0.1;
-        }
-        while g(hi) > 0.0 && hi < 1.0 - SMALL {
-            hi = (hi * 2.0).min(1.0 - SMALL);
-        }
-        let mut conv = RelativeWidth {
-            tolerance: 1e-15,
-            max_iterations: 200,
-        };
-        let u = find_root_brent(lo, hi, g, &mut conv).ok()?;
-        // dG/du = −1/(u(2−u)) + 1
-        let u = newton_polish(u, |u| (g(u), 1.0 - 1.0 / (u * (2.0 - u))));
-        Some(1.0 - u)
+        });
     }
+    // On the deficit u = 1 − x, which can be far below machine epsilon relative to
+    // 1: g(u) = ½ ln((2 − u)/u) − 1 + u − h, convex and decreasing. The exact law
+    // u = 2/(1 + e^{2(h + 1 − u)}) gives the lower bound u₀ = 2e/(1 + e) with
+    // e = e^{−2(h+1)} (no overflow: e underflows to 0 for large h).
+    let e = (-2.0 * (h + 1.0)).exp();
+    let u0 = 2.0 * e / (1.0 + e);
+    if u0 < NEGLIGIBLE_DEFICIT {
+        // u = u₀ (1 + O(u)): x = 1 to machine precision (the asymptotic branch
+        // 1 − ā² ≈ 2 e^{−2(t̄+1)} of MODEL.md section 5).
+        return Some(1.0 - u0);
+    }
+    let u = monotone_newton(u0, |u| {
+        (
+            0.5 * ((2.0 - u) / u).ln() - 1.0 + u - h,
+            1.0 - 1.0 / (u * (2.0 - u)),
+        )
+    })?;
+    Some(1.0 - u)
 }
 
 /// Solve `H(x) = h` for `x > 1` (above equilibrium), any real `h`.
 fn invert_above(h: f64) -> Option<f64> {
-    // With w = x − 1 > 0: H = ½ ln((2 + w)/w) − 1 − w, decreasing in w.
-    let g = |w: f64| 0.5 * ((2.0 + w) / w).ln() - 1.0 - w - h;
-    let mut lo = 2.0 / ((2.0 * (h + 1.0)).exp() - 1.0).max(1e-300);
-    lo = lo.clamp(f64::MIN_POSITIVE, 1e300) * 0.25;
-    let mut hi = lo * 16.0 + 1.0;
-    let mut guard = 0;
-    while g(lo) < 0.0 && guard < 2000 {
-        lo *= 0.1;
-        guard += 1;
-    }
-    while g(hi) > 0.0 && guard < 4000 {
-        hi *= 2.0;
-        guard += 1;
-    }
-    let mut conv = RelativeWidth {
-        tolerance: 1e-15,
-        max_iterations: 300,
+    // With w = x − 1 > 0: g(w) = ½ ln(1 + 2/w) − 1 − w − h, convex and decreasing.
+    // Lower bounds of the root (g ≥ 0), from which Newton climbs monotonically:
+    // - h < −1: ½ ln(1 + 2/w) > 0, so g(−1 − h) > 0;
+    // - h < −½: ½ ln(1 + 2/w) ≥ 1/(w + 2), so g ≥ 0 up to the positive root of
+    //   (w + 2)(1 + w + h) = 1;
+    // - h > −1: the exact law w = 2/(e^{2(h + 1 + w)} − 1) is below
+    //   w⁺ = 2/(e^{2(h+1)} − 1), hence above 2/(e^{2(h + 1 + w⁺)} − 1) (sharp for
+    //   large h, where w⁺ is small).
+    // Each is poor somewhere in [−1, −½]; the largest of the valid ones is not.
+    let w0 = if h < -2.0 {
+        -1.0 - h
+    } else {
+        let quadratic = if h < -0.5 {
+            0.5 * (-(3.0 + h) + (h * h - 2.0 * h + 5.0).sqrt())
+        } else {
+            0.0
+        };
+        let law = if h > -1.0 {
+            let upper = 2.0 / (2.0 * (h + 1.0)).exp_m1();
+            let e = (-2.0 * (h + 1.0 + upper)).exp();
+            2.0 * e / (1.0 - e)
+        } else {
+            0.0
+        };
+        if h >= -0.5 && law < NEGLIGIBLE_DEFICIT {
+            // w = w₀ (1 + O(w)): x = 1 to machine precision.
+            return Some(1.0 + law);
+        }
+        quadratic.max(law).max((-1.0 - h).max(0.0))
     };
-    let w = find_root_brent(lo, hi, g, &mut conv).ok()?;
-    let w = newton_polish(w, |w| (g(w), -1.0 / (w * (2.0 + w)) - 1.0));
+    let w = monotone_newton(w0, |w| {
+        (
+            0.5 * (2.0 / w).ln_1p() - 1.0 - w - h,
+            -1.0 / (w * (2.0 + w)) - 1.0,
+        )
+    })?;
     Some(1.0 + w)
 }
 
-fn newton_polish(mut x: f64, f: impl Fn(f64) -> (f64, f64)) -> f64 {
-    for _ in 0..3 {
-        let (value, slope) = f(x);
-        if !(slope.is_finite() && slope != 0.0) {
-            break;
-        }
-        let next = x - value / slope;
-        if !next.is_finite() || next <= 0.0 || (next - x).abs() > 0.5 * x.abs() {
-            break;
-        }
-        if next == x {
-            break;
-        }
-        x = next;
-    }
-    x
-}
-
 /// Inverse of P30: the reduced contact radius `ā(t̄)` reached `t̄ ≥ 0` after first
-/// contact under the indentation law. Accurate to ~1e-15 relative for all `t̄`.
+/// contact under the indentation law. Accurate to ~1e-15 relative and finite for
+/// every finite `t̄ ≥ 0`: exactly 1 once `1 − ā²` is below rounding (`t̄ ≳ 18`).
 pub fn indentation_radius(t_bar: f64) -> Result<f64, CircularError> {
     indentation_radius_from(0.0, t_bar)
 }
@@ -289,6 +304,68 @@ mod tests {
                 assert_relative_eq!(1.0 - x, u, max_relative = 1e-6, epsilon = 1e-15);
             }
             t *= 1.7;
+        }
+    }
+
+    /// Regression (issue 14): beyond t̄ ≈ 354 the bracket of the old inversion
+    /// overflowed and its search never ended. On a logarithmic grid of t̄ from 1e-12
+    /// to 1e12 the inverse is finite, monotone, at most 1 and exactly 1 at the top.
+    #[test]
+    fn inversion_is_finite_and_monotone_from_1e_minus_12_to_1e12() {
+        let mut previous = 0.0;
+        for k in 0..=2400 {
+            let t = 10f64.powf(-12.0 + 24.0 * k as f64 / 2400.0);
+            let a = indentation_radius(t).unwrap();
+            assert!(a.is_finite() && a > 0.0 && a <= 1.0, "t={t}: {a}");
+            assert!(a >= previous, "t={t}: {a} < {previous}");
+            previous = a;
+        }
+        assert_eq!(indentation_radius(1e12).unwrap(), 1.0);
+        for &t in &[354.0, 355.0, 400.0, 1e6, 1e20, 1e300, f64::MAX] {
+            assert_eq!(indentation_radius(t).unwrap(), 1.0, "t = {t}");
+        }
+        // the same from above equilibrium and from any start below it
+        for &ai in &[1e-300, 1e-3, 0.5, 0.999_999, 1.000_001, 1.5, 10.0] {
+            let mut previous_gap = f64::INFINITY;
+            for k in 0..=240 {
+                let t = 10f64.powf(-12.0 + 24.0 * k as f64 / 240.0);
+                let a = indentation_radius_from(ai, t).unwrap();
+                assert!(a.is_finite() && a > 0.0, "ai={ai} t={t}: {a}");
+                // on the side it started, or exactly at equilibrium once the gap rounds away
+                assert!(
+                    if ai < 1.0 { a <= 1.0 } else { a >= 1.0 },
+                    "ai={ai} t={t}: {a}"
+                );
+                let gap = (a - 1.0).abs();
+                assert!(gap <= previous_gap, "ai={ai} t={t}: {a}");
+                previous_gap = gap;
+            }
+            assert_eq!(indentation_radius_from(ai, 1e12).unwrap(), 1.0, "ai={ai}");
+        }
+        // far above, H(x) ≈ −x: x = ā² falls by t̄ (a slow contraction)
+        let a = indentation_radius_from(1e10, 1e12).unwrap();
+        assert_relative_eq!(a * a, 1e20 - 1e12, max_relative = 1e-12);
+    }
+
+    /// Around the switch between the inversion's branches (x = ½, the asymptotic
+    /// branch, the three lower bounds above equilibrium) the inverse still round-trips.
+    #[test]
+    fn inversion_round_trips_across_its_branches() {
+        let half = indentation_potential(0.5);
+        // (the forward map is ill-conditioned as x → 1: checked where 1 − x ≳ 1e-8)
+        for &h in &[half * 0.999, half, half * 1.001, 1.0, 3.0, 8.0] {
+            let x = indentation_radius(h).unwrap().powi(2);
+            assert_relative_eq!(indentation_potential(x), h, max_relative = 1e-9);
+        }
+        // the asymptotic branch: 1 − x = 2 e^{−2(h+1)} (1 + O(1 − x))
+        for &h in &[40.0, 100.0, 354.0, 400.0] {
+            let deficit = 1.0 - invert_below(h).unwrap();
+            assert_eq!(deficit, 0.0, "h = {h}");
+        }
+        // above: H(x) = h for h around −2, −1, −½ (x − 1 of order one)
+        for &x in &[1.01f64, 1.1, 1.3, 1.6, 2.0, 3.0, 5.0, 50.0, 1e6] {
+            let h = indentation_potential(x);
+            assert_relative_eq!(invert_above(h).unwrap(), x, max_relative = 1e-13);
         }
     }
 

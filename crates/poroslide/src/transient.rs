@@ -9,7 +9,7 @@
 
 use std::cell::{Cell, RefCell};
 
-use diffsol::{NalgebraMat, OdeBuilder, OdeSolverMethod};
+use diffsol::{NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason};
 use serde::{Deserialize, Serialize};
 
 use crate::circular::{indentation_radius_from, indentation_time_between};
@@ -17,6 +17,7 @@ use crate::model::{ContactModel, ModelError};
 
 /// Solver knobs of the transient integration.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct IntegratorConfig {
     /// Relative tolerance of the adaptive step control (default 1e-7: the radius to
     /// ~1e-7 relative, 10 pm on a 100 µm contact, four orders below optical
@@ -27,6 +28,10 @@ pub struct IntegratorConfig {
     /// Use a model's closed form when it has one (default true). Off, every model is
     /// integrated numerically — the way to check closed forms against the ODE.
     pub use_closed_forms: bool,
+    /// Cap on the adaptive steps of one integration (default 1 000 000): a bound on
+    /// the work, reached only by a stiff or ill-posed rate; exceeding it is an error
+    /// naming Pe0, the starting ā and the time reached.
+    pub max_steps: usize,
 }
 
 impl Default for IntegratorConfig {
@@ -35,6 +40,7 @@ impl Default for IntegratorConfig {
             relative_tolerance: 1e-7,
             absolute_tolerance: 1e-9,
             use_closed_forms: true,
+            max_steps: 1_000_000,
         }
     }
 }
@@ -225,13 +231,54 @@ fn integrate_rate(
     let mut solver = problem
         .tsit45()
         .map_err(|e| integration_error(e.to_string()))?;
-    let result = solver.solve_dense(times);
+    // The output loop is ours rather than diffsol's `solve_dense`: diffsol reports
+    // its stop time as reached when within 100 ε (|t| + |h|) of it, possibly *below*
+    // it, and `solve_dense` then asserts that every output time was consumed —
+    // a panic for a last output time in that rounding gap (issue 13). Here the
+    // output times in the gap take the final state, which is their value to
+    // rounding (|ā̇| · 100 ε t̄ ≪ the tolerances).
+    let final_time = times[times.len() - 1];
+    let outcome = (|| -> Result<Vec<f64>, ModelError> {
+        solver
+            .set_stop_time(final_time)
+            .map_err(|e| integration_error(e.to_string()))?;
+        let mut values = Vec::with_capacity(times.len());
+        let mut steps = 0usize;
+        while values.len() < times.len() {
+            if steps >= config.max_steps {
+                return Err(integration_error(format!(
+                    "no convergence within {} steps (reached t_bar = {:.6}, asked {:.6})",
+                    config.max_steps,
+                    solver.state().t,
+                    final_time
+                )));
+            }
+            let reason = solver
+                .step()
+                .map_err(|e| integration_error(e.to_string()))?;
+            steps += 1;
+            if failure.borrow().is_some() {
+                break;
+            }
+            let reached = solver.state().t;
+            while values.len() < times.len() && times[values.len()] <= reached {
+                let y = solver
+                    .interpolate(times[values.len()])
+                    .map_err(|e| integration_error(e.to_string()))?;
+                values.push(y[0]);
+            }
+            if matches!(reason, OdeSolverStopReason::TstopReached) {
+                let last = solver.state().y[0];
+                values.resize(times.len(), last);
+            }
+        }
+        Ok(values)
+    })();
     drop(solver);
     if let Some(e) = failure.borrow_mut().take() {
         return Err(e);
     }
-    let (solution, _) = result.map_err(|e| integration_error(e.to_string()))?;
-    let values: Vec<f64> = (0..times.len()).map(|j| solution[(0, j)]).collect();
+    let values = outcome?;
     if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
         return Err(integration_error(format!("non-finite radius {bad}")));
     }
@@ -252,6 +299,7 @@ mod tests {
             use_closed_forms: false,
             relative_tolerance: 1e-10,
             absolute_tolerance: 1e-12,
+            ..IntegratorConfig::default()
         };
         let times: Vec<f64> = (0..=60).map(|i| 0.05 * i as f64).collect();
         for &a0 in &[0.05, 0.4, 0.95, 1.05, 1.6] {
@@ -276,6 +324,7 @@ mod tests {
             use_closed_forms: false,
             relative_tolerance: 1e-10,
             absolute_tolerance: 1e-12,
+            ..IntegratorConfig::default()
         };
         let times: Vec<f64> = (0..=40).map(|i| 0.1 * i as f64).collect();
         for &(a0, pe0) in &[(0.3, 0.5), (0.7, 1.0), (0.95, 0.2)] {

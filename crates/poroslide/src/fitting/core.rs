@@ -152,16 +152,14 @@ fn describe(t: &TerminationReason) -> String {
     }
 }
 
-/// Minimize `|r(q)|²` from `q0` and compute the covariance at the optimum.
-///
-/// `names` label the parameters in the "not converged" message; `display` maps the
-/// internal parameters to human-readable values for that message.
-pub(crate) fn solve<P: Residuals + ?Sized>(
+/// Minimize `|r(q)|²` from `q0` with Levenberg–Marquardt (at most `patience`
+/// evaluations per parameter); `display` renders the parameters for the messages.
+pub(crate) fn minimize<P: Residuals + ?Sized>(
     problem: &P,
     q0: &[f64],
     patience: usize,
     display: &dyn Fn(&[f64]) -> String,
-) -> Result<Solution, FitError> {
+) -> Result<Minimum, FitError> {
     let adapter = Adapter {
         problem,
         q: DVector::from_column_slice(q0),
@@ -196,6 +194,53 @@ pub(crate) fn solve<P: Residuals + ?Sized>(
             })
         }
     };
+    Ok(Minimum {
+        q,
+        residuals,
+        iterations,
+        evaluations,
+        termination,
+    })
+}
+
+/// The point where the optimizer stopped, before its covariance is computed (a
+/// fit may check at this stage that its parameters are determined by the data).
+#[derive(Debug, Clone)]
+pub(crate) struct Minimum {
+    pub q: Vec<f64>,
+    pub residuals: Vec<f64>,
+    pub iterations: usize,
+    pub evaluations: usize,
+    pub termination: String,
+}
+
+/// Minimize `|r(q)|²` from `q0` and compute the covariance at the optimum.
+///
+/// `display` maps the internal parameters to human-readable values for the error
+/// messages.
+pub(crate) fn solve<P: Residuals + ?Sized>(
+    problem: &P,
+    q0: &[f64],
+    patience: usize,
+    display: &dyn Fn(&[f64]) -> String,
+) -> Result<Solution, FitError> {
+    let minimum = minimize(problem, q0, patience, display)?;
+    covariance_at(problem, minimum, display)
+}
+
+/// The covariance `(JᵀJ)⁻¹·s²` at a minimum, refusing near-singular problems.
+pub(crate) fn covariance_at<P: Residuals + ?Sized>(
+    problem: &P,
+    minimum: Minimum,
+    display: &dyn Fn(&[f64]) -> String,
+) -> Result<Solution, FitError> {
+    let Minimum {
+        q,
+        residuals,
+        iterations,
+        evaluations,
+        termination,
+    } = minimum;
     let n = residuals.len();
     let p = q.len();
     let ssr: f64 = residuals.iter().map(|r| r * r).sum();

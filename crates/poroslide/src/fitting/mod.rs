@@ -26,7 +26,7 @@ use crate::circular::{
 use crate::data::{require_points, DataError, Series};
 use crate::parameters::{positive, ParameterError};
 
-use self::core::{rms, solve, Residuals, Solution};
+use self::core::{covariance_at, minimize, rms, solve, Residuals, Solution};
 pub use self::core::{student_t_cdf, student_t_quantile, Estimate, FitSummary, ResidualRow};
 pub use model_fit::{fit_campaign, CampaignOptions, CampaignRun, RunKind, RunResidual};
 
@@ -198,43 +198,6 @@ struct IndentationProblem<'a> {
 
 type ModelValues = std::sync::Arc<Vec<(f64, f64, f64)>>;
 
-/// Inverse of P30, `ā(t̄)` from first contact, by monotone Newton iterations on
-/// `H(x) = t̄` (`x = ā²`, `H` convex and increasing) from an upper bound of the
-/// root; far from contact on `u = 1 − x`. Falls back to [`indentation_radius`].
-/// About 5× faster than the bracketing solver, same accuracy (tested to 1e-13).
-fn fast_indentation_radius(t_bar: f64) -> Option<f64> {
-    if t_bar <= 0.0 {
-        return Some(0.0);
-    }
-    if t_bar <= 3.0 {
-        // H(x) ≥ x³/3 and H(1 − e^{−2(t̄+1)}) > t̄: both are upper bounds of the root
-        let mut x = (3.0 * t_bar).cbrt().min(1.0 - (-2.0 * (t_bar + 1.0)).exp());
-        for _ in 0..60 {
-            let step =
-                (crate::circular::indentation_potential(x) - t_bar) * (1.0 - x * x) / (x * x);
-            x -= step;
-            if step.abs() <= 4e-16 * x {
-                return Some(x.sqrt());
-            }
-        }
-    } else {
-        // g(u) = ½ ln((2 − u)/u) − 1 + u − t̄, convex and decreasing
-        let mut u = 2.0 / (1.0 + (2.0 * (t_bar + 1.0)).exp());
-        for _ in 0..60 {
-            let g = 0.5 * ((2.0 - u) / u).ln() - 1.0 + u - t_bar;
-            let step = g / (1.0 - 1.0 / (u * (2.0 - u)));
-            u -= step;
-            if u.is_nan() || u <= 0.0 {
-                break;
-            }
-            if step.abs() <= 1e-15 * u {
-                return Some((1.0 - u).sqrt());
-            }
-        }
-    }
-    indentation_radius(t_bar).ok()
-}
-
 impl<'a> IndentationProblem<'a> {
     fn new(t: &'a [f64], a: &'a [f64], scale: f64) -> Self {
         IndentationProblem {
@@ -272,7 +235,7 @@ impl<'a> IndentationProblem<'a> {
                 if s <= 0.0 {
                     return Some((0.0, 0.0, 0.0));
                 }
-                let abar = fast_indentation_radius(s)?;
+                let abar = indentation_radius(s).ok()?;
                 let rate = if abar > 0.0 {
                     indentation_rate(abar)
                 } else {
@@ -335,6 +298,62 @@ fn tau_guess(t: &[f64], a: &[f64], a0: f64) -> Option<f64> {
     Some(v[v.len() / 2])
 }
 
+/// τ is only determined by data that show the indentation transient. On data that
+/// are flat (constant, pure noise, or all recorded long after contact) the least
+/// squares drive τ towards 0 until every point sits at the plateau `ā = 1` and τ
+/// stops mattering, or fit a chance dip of the first points: what the optimizer
+/// returns is then a bound or noise, not an estimate. Refuse unless the indentation
+/// law explains the data significantly better than a constant radius (its one extra
+/// parameter τ): an F test, `F = (SSR_const − SSR_fit) / (SSR_fit / (n − p))` with
+/// (1, n − p) degrees of freedom, at the 1 % level, and a rise of the fitted
+/// curve above 1e-6 of a0.
+fn require_visible_rise(
+    t: &[f64],
+    a: &[f64],
+    a0: f64,
+    tau: f64,
+    t0: f64,
+    parameters: usize,
+    state: &str,
+) -> Result<(), FitError> {
+    let fitted: Vec<f64> = t
+        .iter()
+        .map(|&time| {
+            indentation_radius(((time - t0) / tau).max(0.0)).map_or(f64::NAN, |abar| a0 * abar)
+        })
+        .collect();
+    let ssr_fit: f64 = a.iter().zip(&fitted).map(|(x, m)| (x - m).powi(2)).sum();
+    let mean = a.iter().sum::<f64>() / a.len() as f64;
+    let ssr_constant: f64 = a.iter().map(|x| (x - mean).powi(2)).sum();
+    let dof = a.len().saturating_sub(parameters).max(1) as f64;
+    let f_statistic = (ssr_constant - ssr_fit) / (ssr_fit / dof);
+    // F(1, ν) = T(ν)²: the upper tail of F is the two-sided tail of Student's t.
+    let p_value = if f_statistic.is_nan() || f_statistic <= 0.0 {
+        1.0
+    } else if f_statistic.is_infinite() {
+        0.0
+    } else {
+        2.0 * (1.0 - student_t_cdf(f_statistic.sqrt(), dof))
+    };
+    let rise = fitted.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - fitted.iter().copied().fold(f64::INFINITY, f64::min);
+    // A rise below 1e-6 of a0 (0.1 nm on 100 µm) is rounding, not a transient.
+    if rise.is_finite() && rise > 1e-6 * a0 && p_value < 0.01 {
+        return Ok(());
+    }
+    Err(FitError::NotIdentifiable {
+        state: state.to_string(),
+        detail: format!(
+            "no information on tau: the indentation law explains these radii no better than \
+             a constant (F test p = {p_value:.2}; the fitted curve rises by {rise:.3e} m, their \
+             scatter about it is {:.3e} m rms): the data show no indentation transient (flat, \
+             noise, or recorded after the contact equilibrated). Fit data that include the \
+             rise of a(t)",
+            (ssr_fit / a.len() as f64).sqrt()
+        ),
+    })
+}
+
 /// Fit an indentation `a(t)` at zero velocity with the indentation law (MODEL.md §5,
 /// P29/P30) for `a0` and `τ` (and `t0`, the instant of first contact, if asked), and
 /// report the film's modulus `E = 4 R e0 F / (π a0⁴)` and mobility
@@ -383,8 +402,10 @@ pub fn fit_indentation(
         }
         s
     };
-    let sol = solve(&problem, &q0, 200 * (p + 1), &display)?;
-    let (a0, tau, t0) = problem.unpack(&sol.q);
+    let minimum = minimize(&problem, &q0, 200 * (p + 1), &display)?;
+    let (a0, tau, t0) = problem.unpack(&minimum.q);
+    require_visible_rise(t, a, a0, tau, t0, p, &display(&minimum.q))?;
+    let sol = covariance_at(&problem, minimum, &display)?;
     let modulus = 4.0 * r * e0 * f / (std::f64::consts::PI * a0.powi(4));
     let mobility = a0 * a0 / (4.0 * tau * modulus);
     let g = |v: &[f64]| {

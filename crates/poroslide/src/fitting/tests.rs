@@ -417,14 +417,26 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
 
 use crate::numerical::{NumericalConfig, NumericalModel};
 
+/// Issue 14: flat data (constant, or recorded only after the contact equilibrated)
+/// carry no information on τ; the fit must say so instead of returning the bound the
+/// optimizer stops at, with and without a fitted time offset.
 #[test]
-fn fast_inversion_matches_the_library_inversion() {
-    let mut worst: f64 = 0.0;
-    for k in 0..2000 {
-        let tb = 10f64.powf(-9.0 + 10.6 * k as f64 / 1999.0);
-        let fast = fast_indentation_radius(tb).unwrap();
-        let slow = crate::circular::indentation_radius(tb).unwrap();
-        worst = worst.max((fast / slow - 1.0).abs());
+fn flat_indentation_data_have_no_information_on_tau() {
+    let t: Vec<f64> = (1..60).map(f64::from).collect();
+    let late: Vec<f64> = t.iter().map(|x| x + 2000.0).collect();
+    for (times, radii) in [
+        (t.clone(), vec![138e-6; t.len()]),
+        // a real film, but 100 τ after contact: a(t) = a0 to rounding
+        (late.clone(), vec![138e-6; late.len()]),
+    ] {
+        for offset in [false, true] {
+            let data = series(times.clone(), radii.clone(), None);
+            match fit_indentation(&data, &paper_options(offset)) {
+                Err(FitError::NotIdentifiable { detail, .. }) => {
+                    assert!(detail.contains("no information on tau"), "{detail}")
+                }
+                other => panic!("offset {offset}: expected no information on tau, got {other:?}"),
+            }
+        }
     }
-    assert!(worst < 1e-13, "{worst}");
 }

@@ -1,0 +1,240 @@
+//! Regression tests named after what broke: the real binary on the inputs of the
+//! bug reports, each of which must answer (exit 0, finite numbers) or fail cleanly
+//! (exit 2, one line naming the cause) — never panic or hang.
+
+use std::process::{Command, Output};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_poroslide"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Exit 0 and a CSV body without NaN or inf; returns the data rows.
+fn answers(args: &[&str]) -> Vec<Vec<String>> {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: exit {:?}, stderr: {}",
+        out.status.code(),
+        stderr(&out)
+    );
+    let text = stdout(&out);
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<String> = lines.next().unwrap().split(',').map(Into::into).collect();
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(Into::into).collect())
+        .collect();
+    for row in &rows {
+        assert_eq!(row.len(), header.len());
+        for cell in row {
+            let lower = cell.to_ascii_lowercase();
+            assert!(
+                !lower.contains("nan") && !lower.contains("inf"),
+                "{args:?}: {row:?}"
+            );
+        }
+    }
+    let mut all = vec![header];
+    all.extend(rows);
+    all
+}
+
+fn column(table: &[Vec<String>], name: &str) -> Vec<f64> {
+    let i = table[0].iter().position(|h| h == name).unwrap();
+    table[1..].iter().map(|r| r[i].parse().unwrap()).collect()
+}
+
+/// Issue 13: short slides after long holds panicked inside diffsol
+/// ("Solver reached stop time before consuming all t_eval points"): the integrator
+/// declares its stop time reached a rounding error below it, and its dense-output
+/// driver then asserted. Each of these commands panicked (exit 101).
+#[test]
+fn short_slides_after_long_holds_do_not_panic_in_the_integrator() {
+    let cases: &[&[&str]] = &[
+        &[
+            "--velocity",
+            "21.91um/s",
+            "--static-time",
+            "112.2s",
+            "--duration",
+            "1.063s",
+            "--points",
+            "112",
+        ],
+        &[
+            "--velocity",
+            "13.51um/s",
+            "--static-time",
+            "60.58s",
+            "--duration",
+            "0.5488s",
+            "--points",
+            "254",
+        ],
+        &[
+            "--velocity",
+            "24.08um/s",
+            "--static-time",
+            "41.21s",
+            "--duration",
+            "1.154s",
+            "--points",
+            "270",
+        ],
+        &[
+            "--velocity",
+            "32.26um/s",
+            "--static-time",
+            "70.03s",
+            "--duration",
+            "0.9107s",
+            "--points",
+            "184",
+            "--edge-scope",
+            "axis",
+            "--edge-band",
+            "0.0118",
+        ],
+        &[
+            "--velocity",
+            "41.34um/s",
+            "--static-time",
+            "518.2s",
+            "--duration",
+            "1.086s",
+            "--points",
+            "184",
+            "--edge-band",
+            "0.00291",
+        ],
+        &[
+            "--velocity",
+            "8.143um/s",
+            "--static-time",
+            "440.7s",
+            "--duration",
+            "0.5109s",
+            "--points",
+            "100",
+            "--edge-band",
+            "0.00186",
+        ],
+        &[
+            "--velocity",
+            "0.9083um/s",
+            "--static-time",
+            "119.9s",
+            "--duration",
+            "4.451s",
+            "--points",
+            "50",
+            "--shear-modulus",
+            "57.45 MPa",
+            "--poisson-ratio",
+            "0.063",
+        ],
+    ];
+    for case in cases {
+        let mut args = vec!["slide"];
+        args.extend_from_slice(case);
+        let table = answers(&args);
+        let points: usize = case[case.iter().position(|a| *a == "--points").unwrap() + 1]
+            .parse()
+            .unwrap();
+        assert_eq!(table.len() - 1, points, "{case:?}");
+        let abar = column(&table, "abar");
+        assert!(
+            abar.iter().all(|a| *a > 0.9 && *a <= 1.0),
+            "{case:?}: {abar:?}"
+        );
+    }
+}
+
+/// Issue 14: beyond t/τ ≈ 354 the inversion of P30 overflowed its bracket and
+/// looped forever; just below, it failed with "did not converge". A two-hour
+/// indentation ends at a = a0 to machine precision.
+#[test]
+fn indentation_beyond_354_poroelastic_times_ends_at_equilibrium() {
+    let table = answers(&["indent", "--duration", "7000s", "--points", "11"]);
+    let abar = column(&table, "abar");
+    assert_eq!(abar.len(), 11);
+    assert!(abar.windows(2).all(|w| w[1] >= w[0]));
+    assert_eq!(*abar.last().unwrap(), 1.0);
+    // just below the old threshold (t/τ ≈ 345–354 at τ = 19 s), where it failed
+    let table = answers(&["indent", "--duration", "6650s", "--points", "41"]);
+    assert_eq!(*column(&table, "abar").last().unwrap(), 1.0);
+}
+
+/// Issue 14: at 1 mN (τ ≈ 1.3 s) any hold beyond ~475 s hung.
+#[test]
+fn low_load_long_hold_slide_answers() {
+    let table = answers(&[
+        "slide",
+        "--load",
+        "1mN",
+        "--velocity",
+        "1um/s",
+        "--static-time",
+        "600s",
+        "--points",
+        "5",
+    ]);
+    assert_eq!(column(&table, "abar")[0], 1.0);
+}
+
+/// Issue 14: an hour-long synthetic transient hung.
+#[test]
+fn hour_long_synthetic_transient_answers() {
+    let table = answers(&["synth", "transient", "--duration", "1h", "--points", "7"]);
+    assert_eq!(table.len() - 1, 7);
+}
+
+/// Issue 14: a fit of constant radii drove τ towards 0 (t/τ beyond the overflow)
+/// and hung; once that was fixed it returned a τ bound as if it were an estimate.
+/// It must end at once with a clear "no information on tau" error (exit 2).
+#[test]
+fn indentation_fit_of_constant_or_noisy_radii_says_no_information_on_tau() {
+    let dir = std::env::temp_dir().join(format!("poroslide-regressions-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let constant = dir.join("constant.csv");
+    let mut text = String::from("t_s,a_m\n");
+    for i in 1..60 {
+        text += &format!("{i},138e-6\n");
+    }
+    std::fs::write(&constant, text).unwrap();
+    // noise without a trend (seeded linear congruential generator)
+    let noisy = dir.join("noise.csv");
+    let mut text = String::from("t_s,a_m\n");
+    let mut state: u64 = 12345;
+    for i in 1..60 {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+        text += &format!("{i},{}\n", 138e-6 * (1.0 + 0.05 * (u - 0.5)));
+    }
+    std::fs::write(&noisy, text).unwrap();
+    for file in [&constant, &noisy] {
+        let out = run(&[
+            "fit",
+            "indentation",
+            file.to_str().unwrap(),
+            "--load",
+            "200mN",
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{}", stdout(&out));
+        let message = stderr(&out);
+        assert!(message.contains("no information on tau"), "{message}");
+        assert_eq!(message.trim().lines().count(), 1, "{message}");
+    }
+}
