@@ -1,34 +1,33 @@
 //! Performance targets: warm `steady` ≤ 20 µs, cold ≤ 1 ms, warm `rate` ≲ 3 µs,
 //! a 200-point warm-started Pe0 sweep ≤ 5 ms, a 300-call hinted transient-like
 //! sequence of `rate` ≤ 2 ms.
+//!
+//! The model keeps no state between calls (issue 8): "warm" means warm-started from
+//! an explicit hint, the solution at the same or a nearby state.
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
-use poroslide::{NumericalConfig, NumericalModel, RateState};
+use poroslide::{steady_sweep, NumericalConfig, NumericalModel, RateState};
 
 fn benches(c: &mut Criterion) {
     let warm = NumericalModel::new(NumericalConfig::default()).unwrap();
     let pes: Vec<f64> = (0..200).map(|k| 0.5 + 14.5 * k as f64 / 199.0).collect();
-    for _ in 0..200 {
-        warm.steady(6.0).unwrap();
-        warm.rate(0.9, 6.0).unwrap();
-    }
-    warm.steady_sweep(&pes); // build the table panels the sweep needs
     let s6 = warm.steady(6.0).unwrap();
+    let r9 = warm.rate(0.9, 6.0).unwrap();
     let path: Vec<f64> = (0..300)
         .map(|k| s6.abar * (1.05 - 0.05 * k as f64 / 299.0))
         .collect();
     for &a in &path {
         warm.rate(a, 6.0).unwrap();
     }
-    // Single Pe0 repeated: the internal warm start applies.
+    // Single Pe0 repeated, warm-started from its previous solution.
     c.bench_function("steady_warm_pe6", |b| {
-        b.iter(|| warm.steady(black_box(6.0)).unwrap())
+        b.iter(|| warm.steady_from(black_box(6.0), Some(&s6)).unwrap())
     });
     // Same, without any warm start (table built, cold root bracket).
     c.bench_function("steady_nohint_pe6", |b| {
         b.iter(|| warm.steady_from(black_box(6.0), None).unwrap())
     });
     c.bench_function("steady_sweep_200_pe0.5-15", |b| {
-        b.iter(|| warm.steady_sweep(black_box(&pes)))
+        b.iter(|| steady_sweep(&warm, black_box(&pes), &|| {}))
     });
     c.bench_function("steady_cold_pe6", |b| {
         b.iter_batched(
@@ -38,7 +37,10 @@ fn benches(c: &mut Criterion) {
         )
     });
     c.bench_function("rate_warm_a0.9_pe6", |b| {
-        b.iter(|| warm.rate(black_box(0.9), black_box(6.0)).unwrap())
+        b.iter(|| {
+            warm.rate_from(black_box(0.9), black_box(6.0), Some(&r9))
+                .unwrap()
+        })
     });
     c.bench_function("rate_nohint_a0.9_pe6", |b| {
         b.iter(|| {

@@ -48,7 +48,7 @@ pub use fitting::{
 };
 pub use model::{
     approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactRate,
-    ModelError, SteadySource, SteadyTarget,
+    ModelError, RateWorkspace, SteadySource, SteadyTarget,
 };
 pub use numerical::{
     EdgeScope, FieldGrid, FieldProfile, NumericalConfig, NumericalModel, RateState, SolverError,

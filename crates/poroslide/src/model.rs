@@ -12,7 +12,7 @@ use thiserror::Error;
 use crate::circular::{
     circular_friction_ratio, indentation_radius_from, indentation_rate, CircularError,
 };
-use crate::numerical::{NumericalModel, SolverError};
+use crate::numerical::{NumericalModel, RateState, SolverError};
 
 /// A model could not produce the state of the contact.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -52,6 +52,22 @@ pub struct ContactRate {
     pub elastic_load: f64,
 }
 
+/// Caller-owned warm-start state for a sequence of rate evaluations at nearby states
+/// (one ODE integration): the numerical model starts its ζ root search from the
+/// previous solution held here. A model keeps no such state itself, so the same
+/// sequence of calls with a fresh workspace gives the same bits, on any thread.
+#[derive(Debug, Clone, Default)]
+pub struct RateWorkspace {
+    previous: Option<RateState>,
+}
+
+impl RateWorkspace {
+    /// An empty workspace: the first evaluation is a cold solve.
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
 /// A contact model: the law `dā/dt̄ = f(ā; Pe0)` plus the friction it predicts.
 ///
 /// Implementations must be thread-safe (sweeps and fits run them in parallel).
@@ -62,6 +78,19 @@ pub trait ContactModel: Send + Sync {
     /// The state of the contact at reduced radius `abar > 0` and Péclet number
     /// `pe0 ≥ 0` (on the current load's `a0` and `τ`).
     fn rate(&self, abar: f64, pe0: f64) -> Result<ContactRate, ModelError>;
+
+    /// [`ContactModel::rate`] warm-started from (and updating) a caller-owned
+    /// `workspace`; the answer differs from the cold one only within the model's
+    /// solver tolerance. Models without iterative solves ignore the workspace.
+    fn rate_with(
+        &self,
+        abar: f64,
+        pe0: f64,
+        workspace: &mut RateWorkspace,
+    ) -> Result<ContactRate, ModelError> {
+        let _ = workspace;
+        self.rate(abar, pe0)
+    }
 
     /// Closed-form propagation: the reduced radius after reduced time `dt_bar ≥ 0`
     /// at constant `pe0`, starting from `abar ≥ 0`. `None` when the model has no
@@ -261,14 +290,26 @@ impl ContactModel for NumericalModel {
 
     fn rate(&self, abar: f64, pe0: f64) -> Result<ContactRate, ModelError> {
         check_state(abar, pe0)?;
-        let r = NumericalModel::rate(self, abar, pe0)?;
-        Ok(ContactRate {
-            abar_dot: r.abar_dot,
-            friction_ratio: r.friction_ratio,
-            zeta: r.zeta,
-            lift: r.lift,
-            elastic_load: r.elastic_load,
-        })
+        Ok(contact_rate(&NumericalModel::rate(self, abar, pe0)?))
+    }
+
+    fn rate_with(
+        &self,
+        abar: f64,
+        pe0: f64,
+        workspace: &mut RateWorkspace,
+    ) -> Result<ContactRate, ModelError> {
+        check_state(abar, pe0)?;
+        // A hint from far away costs more evaluations than a cold bracket.
+        let hint = workspace.previous.as_ref().filter(|w| {
+            (w.pe0 - pe0).abs() <= 0.25 * pe0.max(1.0) && (w.abar - abar).abs() <= 0.2 * abar
+        });
+        let r = self.rate_from(abar, pe0, hint)?;
+        let out = contact_rate(&r);
+        if r.zeta < 1.0 {
+            workspace.previous = Some(r);
+        }
+        Ok(out)
     }
 
     /// The circle is admissible while `ā⁵ Pe0 ≤ 1` (MODEL.md section 5), and then
@@ -283,6 +324,16 @@ impl ContactModel for NumericalModel {
 
     fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {
         Ok(self.steady(pe0)?.abar)
+    }
+}
+
+fn contact_rate(r: &RateState) -> ContactRate {
+    ContactRate {
+        abar_dot: r.abar_dot,
+        friction_ratio: r.friction_ratio,
+        zeta: r.zeta,
+        lift: r.lift,
+        elastic_load: r.elastic_load,
     }
 }
 

@@ -77,23 +77,35 @@ pub fn stiction_point(
     Ok(point)
 }
 
-/// Steady solutions over a list of Péclet numbers, in order. The list is cut into
-/// chunks solved in parallel (rayon); within a chunk each solve is warm-started from
-/// the previous one ([`NumericalModel::steady_from`]), which is what makes a sweep
-/// cheap. `progress` is called once per finished point (from worker threads).
+/// Points per warm-started chain of a sweep. Fixed (not derived from the number of
+/// threads) so that a sweep gives the same bits on any machine.
+const SWEEP_CHAIN: usize = 8;
+
+/// Steady solutions over a list of Péclet numbers, returned in the order given.
+///
+/// Deterministic: the values are sorted, cut into fixed chains of [`SWEEP_CHAIN`]
+/// points solved in parallel (rayon), and within a chain each solve is warm-started
+/// from the previous one ([`NumericalModel::steady_from`]), which is what makes a
+/// sweep cheap. The answers therefore depend on the set of values only — not on
+/// their order, the number of threads or earlier calls — and differ from cold
+/// solves within the ζ root tolerance. `progress` is called once per finished point
+/// (from worker threads).
 pub fn steady_sweep(
     model: &NumericalModel,
     pe0: &[f64],
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Result<crate::numerical::SteadyState, ModelError>> {
     use rayon::prelude::*;
-    let chunk = pe0.len().div_ceil(4 * rayon::current_num_threads()).max(16);
-    pe0.par_chunks(chunk)
-        .flat_map_iter(|part| {
+    let mut order: Vec<usize> = (0..pe0.len()).collect();
+    order.sort_by(|&i, &j| pe0[i].total_cmp(&pe0[j]).then(i.cmp(&j)));
+    let sorted: Vec<Result<crate::numerical::SteadyState, ModelError>> = order
+        .par_chunks(SWEEP_CHAIN)
+        .flat_map_iter(|chain| {
             let mut hint: Option<crate::numerical::SteadyState> = None;
-            part.iter()
-                .map(|&p| {
-                    let r = model.steady_from(p, hint.as_ref());
+            chain
+                .iter()
+                .map(|&i| {
+                    let r = model.steady_from(pe0[i], hint.as_ref());
                     if let Ok(s) = &r {
                         hint = Some(s.clone());
                     }
@@ -102,6 +114,14 @@ pub fn steady_sweep(
                 })
                 .collect::<Vec<_>>()
         })
+        .collect();
+    let mut out: Vec<Option<Result<crate::numerical::SteadyState, ModelError>>> =
+        (0..pe0.len()).map(|_| None).collect();
+    for (&i, r) in order.iter().zip(sorted) {
+        out[i] = Some(r);
+    }
+    out.into_iter()
+        .map(|r| r.expect("every index is filled once"))
         .collect()
 }
 

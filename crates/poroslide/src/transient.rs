@@ -13,7 +13,7 @@ use diffsol::{NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason};
 use serde::{Deserialize, Serialize};
 
 use crate::circular::{indentation_radius_from, indentation_time_between};
-use crate::model::{ContactModel, ModelError};
+use crate::model::{ContactModel, ModelError, RateWorkspace};
 
 /// Solver knobs of the transient integration.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -190,6 +190,9 @@ fn integrate_rate(
 ) -> Result<(Vec<f64>, usize), ModelError> {
     let failure: RefCell<Option<ModelError>> = RefCell::new(None);
     let evaluations = Cell::new(0usize);
+    // One workspace per integration: its warm starts follow the integrator's own
+    // (deterministic) sequence of evaluations.
+    let workspace = RefCell::new(RateWorkspace::new());
     let integration_error = |reason: String| ModelError::Integration {
         pe0,
         abar: abar0,
@@ -202,7 +205,9 @@ fn integrate_rate(
         evaluations.set(evaluations.get() + 1);
         let abar = x[0];
         let value = if abar > 0.0 {
-            model.rate(abar, pe0).map(|r| r.abar_dot)
+            model
+                .rate_with(abar, pe0, &mut workspace.borrow_mut())
+                .map(|r| r.abar_dot)
         } else {
             Err(ModelError::InvalidState { abar, pe0 })
         };

@@ -138,12 +138,11 @@ impl CampaignProblem<'_> {
         let p = self.unpack(q);
         let film = Film::new(self.options.thickness_m, p.modulus, p.mobility).ok()?;
         let model = match p.edge_band {
+            // another band, the same discretization: the ζ table is shared
             Some(w) => Arc::new(
-                NumericalModel::new(NumericalConfig {
-                    edge_band: w,
-                    ..self.options.numerical.clone()
-                })
-                .ok()?,
+                self.shared_model
+                    .with_edge(w, self.options.numerical.edge_scope)
+                    .ok()?,
             ),
             None => self.shared_model.clone(),
         };
