@@ -275,6 +275,19 @@ fn hint(e: &anyhow::Error) -> &'static str {
     }
 }
 
+/// The numerical model's shape lies on a range of ζ not connected to the circle
+/// (issue 8): say so, never silently.
+fn warn_disconnected(disconnected: bool, pe0: f64, abar: f64, zeta: f64) {
+    if disconnected {
+        warn(&format!(
+            "Pe0 = {pe0:.4}, a/a0 = {abar:.4}: the contact shape lies on an admissible range of \
+             zeta not connected to the circle (zeta = {zeta:.3}): a second solution branch, \
+             poorly converged in the number of harmonics (docs/validation.md, \"Disconnected \
+             branch\")"
+        ));
+    }
+}
+
 fn warn(message: &str) {
     eprintln!("warning: {message}");
 }
@@ -894,6 +907,9 @@ fn steady(
     for r in results {
         states.push(r?);
     }
+    if let Some(s) = states.iter().find(|s| s.disconnected_branch) {
+        warn_disconnected(true, s.pe0, s.abar, s.zeta);
+    }
     if let Some(p) = &output.plot {
         command_plots::steady(p, &states)?;
     }
@@ -1041,10 +1057,12 @@ fn field(
     let (abar, abar_dot, zeta, what) = match state {
         (None, _, _) => {
             let s = model.steady(pe0)?;
+            warn_disconnected(s.disconnected_branch, pe0, s.abar, s.zeta);
             (s.abar, 0.0, s.zeta, "steady state".to_string())
         }
         (Some(a), None, _) => {
             let r = model.rate(a, pe0)?;
+            warn_disconnected(r.disconnected_branch, pe0, a, r.zeta);
             (
                 a,
                 r.abar_dot,

@@ -236,4 +236,34 @@ fn main() {
             .collect();
         println!("  {}", show.join("; "));
     }
+
+    println!("\n## Disconnected branch: Pe0 = 10 above the steady radius, convergence in N\n");
+    println!(
+        "| N | zeta(0.94) | flag | zeta(0.9425) | flag | zeta(0.945) | flag | zeta(0.95) | flag |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for n in [16usize, 24, 32, 48, 64, 96] {
+        let m = NumericalModel::new(NumericalConfig {
+            harmonics: n,
+            collocation_points: 6 * (n + 1),
+            ..NumericalConfig::default()
+        })
+        .unwrap();
+        let cells: Vec<String> = [0.94, 0.9425, 0.945, 0.95]
+            .iter()
+            .map(|&a| match m.rate(a, 10.0) {
+                Ok(r) => format!(
+                    "{:.4} | {}",
+                    r.zeta,
+                    if r.disconnected_branch {
+                        "disconnected"
+                    } else {
+                        "from circle"
+                    }
+                ),
+                Err(e) => format!("{e} | -"),
+            })
+            .collect();
+        println!("| {n} | {} |", cells.join(" | "));
+    }
 }

@@ -50,6 +50,9 @@ pub struct ContactRate {
     pub lift: f64,
     /// Elastic load `F̄_el = ā⁴ ∬(1 − r̄²) r̄ dr̄ dθ` (normalized by `2F/π`).
     pub elastic_load: f64,
+    /// The shape lies on an admissible range not connected to the circle
+    /// (numerical model only; see [`crate::SteadyState::disconnected_branch`]).
+    pub disconnected_branch: bool,
 }
 
 /// Caller-owned warm-start state for a sequence of rate evaluations at nearby states
@@ -132,6 +135,7 @@ impl ContactModel for CircularModel {
             zeta: 1.0,
             lift: 0.0,
             elastic_load: PI / 2.0 * abar.powi(4),
+            disconnected_branch: false,
         })
     }
 
@@ -251,6 +255,7 @@ impl ContactModel for ApproximateModel {
             zeta: 1.0,
             lift: PI / 2.0 * (1.0 - s.abar.powi(4)),
             elastic_load: PI / 2.0 * abar.powi(4),
+            disconnected_branch: false,
         })
     }
 
@@ -334,6 +339,7 @@ fn contact_rate(r: &RateState) -> ContactRate {
         zeta: r.zeta,
         lift: r.lift,
         elastic_load: r.elastic_load,
+        disconnected_branch: r.disconnected_branch,
     }
 }
 

@@ -256,6 +256,12 @@ pub struct SteadyState {
     /// NaN if not estimated); with `binding_angle` it makes a state a
     /// warm-start hint.
     pub margin_slope: f64,
+    /// Whether ζ lies on an admissible range *not connected to the circle*: the
+    /// margin `M` rises again somewhere between ζ and 1 (a hump of a range that has
+    /// vanished), so the largest admissible ζ has jumped to a second, disconnected
+    /// range (issue 8; docs/validation.md shows that ζ there is poorly converged in
+    /// the number of harmonics). False on the branch that leaves the circle.
+    pub disconnected_branch: bool,
 }
 
 /// Instantaneous transient solution at given `(ā, Pe0)` (MODEL.md §7 "Transient sliding").
@@ -288,6 +294,12 @@ pub struct RateState {
     /// NaN if not estimated); with `binding_angle` it makes a state a
     /// warm-start hint.
     pub margin_slope: f64,
+    /// Whether ζ lies on an admissible range *not connected to the circle*: the
+    /// margin `M` rises again somewhere between ζ and 1 (a hump of a range that has
+    /// vanished), so the largest admissible ζ has jumped to a second, disconnected
+    /// range (issue 8; docs/validation.md shows that ζ there is poorly converged in
+    /// the number of harmonics). False on the branch that leaves the circle.
+    pub disconnected_branch: bool,
 }
 
 /// Fields along the sliding axis `y = 0` (SI Fig. 1), reduced `x̄ = x/a` from
@@ -668,6 +680,7 @@ pub struct NumericalModel {
 #[derive(Debug, Clone, Copy)]
 struct Warm {
     zeta: f64,
+    disconnected: bool,
     theta: f64,
     slope: f64,
 }
@@ -676,6 +689,7 @@ impl Warm {
     fn from_steady(s: &SteadyState) -> Self {
         Self {
             zeta: s.zeta,
+            disconnected: s.disconnected_branch,
             theta: s.binding_angle,
             slope: s.margin_slope,
         }
@@ -684,6 +698,7 @@ impl Warm {
     fn from_rate(r: &RateState) -> Self {
         Self {
             zeta: r.zeta,
+            disconnected: r.disconnected_branch,
             theta: r.binding_angle,
             slope: r.margin_slope,
         }
@@ -710,6 +725,8 @@ struct Root {
     evals: usize,
     theta: f64,
     slope: f64,
+    /// See [`SteadyState::disconnected_branch`].
+    disconnected: bool,
 }
 
 impl Root {
@@ -719,6 +736,7 @@ impl Root {
             evals: 0,
             theta: PI,
             slope: 0.0,
+            disconnected: false,
         }
     }
 
@@ -739,6 +757,7 @@ impl Root {
             evals: hist.len(),
             theta: theta.unwrap_or(f64::NAN),
             slope,
+            disconnected: false,
         }
     }
 }
@@ -749,6 +768,12 @@ enum RootErr {
     NoAdmissible,
     Solver(SolverError),
 }
+
+/// A hinted ζ root within this distance of its hint is on the hint's range.
+const BRANCH_CONTINUITY: f64 = 0.05;
+
+/// Largest ζ spacing of the scan that tells which range a root ends.
+const BRANCH_SCAN_STEP: f64 = 0.1;
 
 /// Margin-evaluation parameters: `m = A g_adv + B g_ind + (1 − r̄²)`, depth `D`.
 #[derive(Debug, Clone, Copy)]
@@ -1384,7 +1409,19 @@ impl NumericalModel {
                 warm,
             )
         };
-        let mut root = run(false, first_step, warm, data, buf, &mut params)?;
+        // A hint on a disconnected range is no guide: a hinted search finds the
+        // top of the hint's own range, and a higher range may have reappeared.
+        let mut warm = warm.filter(|w| !w.disconnected);
+        let mut root = match (warm, run(false, first_step, warm, data, buf, &mut params)) {
+            (Some(w), Ok(r)) if (r.zeta - w.zeta).abs() <= BRANCH_CONTINUITY => r,
+            // The hint's range ended or moved far (a hinted search may then step over
+            // a narrow range above): the answer is the cold search's.
+            (Some(_), Ok(_) | Err(RootErr::NoAdmissible)) => {
+                warm = None;
+                run(false, first_step, None, data, buf, &mut params)?
+            }
+            (_, r) => r?,
+        };
         if self.config.edge_scope == EdgeScope::Contour && root.zeta < 1.0 {
             if data.zeta != root.zeta {
                 self.shape_data(root.zeta, data).map_err(RootErr::Solver)?;
@@ -1400,10 +1437,54 @@ impl NumericalModel {
                 root.theta = th;
             }
         }
+        // Which admissible range the root ends (issue 8, item 7). A hinted root that
+        // moved continuously from its hint stays on the hint's range; otherwise scan.
+        root.disconnected = match warm {
+            Some(w) if (root.zeta - w.zeta).abs() <= BRANCH_CONTINUITY => false,
+            _ if root.zeta < 1.0 => {
+                let (rises, evals) = self
+                    .margin_rises_above(root.zeta, &mut params, data, buf)
+                    .map_err(RootErr::Solver)?;
+                root.evals += evals;
+                rises
+            }
+            _ => false,
+        };
         if data.zeta != root.zeta {
             self.shape_data(root.zeta, data).map_err(RootErr::Solver)?;
         }
         Ok(root)
+    }
+
+    /// Whether the margin `M(ζ)` (full contour scan) rises again between the root
+    /// `zeta` and the circle: on the branch that leaves the circle it decreases
+    /// monotonically from `M(ζ*) = 0` to `M(1)`; a root on a range disconnected from
+    /// the circle has above it the hump of a range that vanished (docs/validation.md).
+    /// Checked on a grid of spacing at most [`BRANCH_SCAN_STEP`] (1–8 evaluations).
+    /// Returns the answer and the number of evaluations.
+    fn margin_rises_above<P>(
+        &self,
+        zeta: f64,
+        params: &mut P,
+        data: &mut ShapeData,
+        buf: &mut [f64],
+    ) -> Result<(bool, usize), SolverError>
+    where
+        P: FnMut(&ShapeData) -> Result<MarginParams, SolverError>,
+    {
+        let steps = ((1.0 - zeta) / BRANCH_SCAN_STEP).ceil().max(1.0) as usize;
+        let mut previous = 0.0;
+        for j in 1..=steps {
+            let z = (zeta + (1.0 - zeta) * j as f64 / steps as f64).min(1.0);
+            self.shape_data(z, data)?;
+            let mp = params(data)?;
+            let (m, _) = self.margin(data, mp, None, buf);
+            if m > previous + 1e-9 {
+                return Ok((true, j));
+            }
+            previous = m;
+        }
+        Ok((false, steps))
     }
 
     // ---------------------------- steady --------------------------------
@@ -1494,6 +1575,7 @@ impl NumericalModel {
             evaluations: root.evals,
             binding_angle: root.theta,
             margin_slope: root.slope,
+            disconnected_branch: root.disconnected,
         })
     }
 
@@ -1593,7 +1675,44 @@ impl NumericalModel {
             evaluations: root.evals,
             binding_angle: root.theta,
             margin_slope: root.slope,
+            disconnected_branch: root.disconnected,
         })
+    }
+
+    /// The normalized edge margin `M(ζ)` of the instantaneous state `(ā, Pe0)` at
+    /// each of `zetas`, with `ā̇(ζ)` from the force balance (MODEL.md §7): the
+    /// function whose largest non-negative point [`Self::rate`] selects. Full scans
+    /// (no hints); for diagnostics, branch detection and tests. Returns `(M, ā̇)`.
+    pub fn rate_margin_scan(
+        &self,
+        abar: f64,
+        pe0: f64,
+        zetas: &[f64],
+    ) -> Result<Vec<(f64, f64)>, SolverError> {
+        check_pe0(pe0)?;
+        if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
+            return Err(SolverError::InvalidRadius { abar });
+        }
+        let mut data = self.empty_data();
+        let mut buf = vec![0.0; self.config.harmonics + 5];
+        zetas
+            .iter()
+            .map(|&z| {
+                check_zeta(z)?;
+                self.shape_data(z, &mut data)?;
+                let a2 = abar * abar;
+                let abar_dot = (FRAC_PI_2 / a2
+                    - a2 * elastic_integral_exact(data.zeta)
+                    - a2 * abar * pe0 * data.l)
+                    / (a2 * abar * data.k);
+                let mp = MarginParams {
+                    a: abar * pe0,
+                    b: abar * abar_dot,
+                    depth: self.config.edge_band / abar,
+                };
+                Ok((self.margin(&data, mp, None, &mut buf).0, abar_dot))
+            })
+            .collect()
     }
 
     /// Margin `M(ζ)` of the edge criterion for given `(ā, ā̇, Pe0)` (for tests
@@ -2179,6 +2298,65 @@ mod tests {
         let c = m.steady_from(2.0, None).unwrap();
         let h = m.steady_from(2.0, Some(&far)).unwrap();
         assert!((h.zeta - c.zeta).abs() < 1e-10 && (h.abar - c.abar).abs() < 1e-10);
+    }
+
+    /// Issue 8, item 7: at Pe0 = 10 above the steady radius the largest admissible ζ
+    /// jumped, with no word, from the range that leaves the circle (ζ ≈ 0.75 at
+    /// ā = 0.9425) to a disconnected one (ζ ≈ 0.35 at ā = 0.945). The jump is
+    /// flagged — on cold solves, along a warm-started path, by the definition checked
+    /// on a dense scan of M — and nowhere on the branch from the circle.
+    #[test]
+    fn disconnected_branch_is_flagged() {
+        let m = model();
+        let near = m.rate(0.9425, 10.0).unwrap();
+        assert!(!near.disconnected_branch && near.zeta > 0.7, "{near:?}");
+        let far = m.rate(0.945, 10.0).unwrap();
+        assert!(far.disconnected_branch && far.zeta < 0.4, "{far:?}");
+        for (abar, expected) in [
+            (0.9, false),
+            (0.93, false),
+            (0.9425, false),
+            (0.945, true),
+            (0.97, true),
+        ] {
+            let r = m.rate(abar, 10.0).unwrap();
+            let zs: Vec<f64> = (0..=400)
+                .map(|j| (r.zeta + (1.0 - r.zeta) * j as f64 / 400.0).min(1.0))
+                .collect();
+            let scan = m.rate_margin_scan(abar, 10.0, &zs).unwrap();
+            assert!(scan[0].0 >= -1e-9, "abar {abar}: M(zeta*) = {}", scan[0].0);
+            let rises = scan.windows(2).any(|w| w[1].0 > w[0].0 + 1e-9);
+            assert_eq!(rises, expected, "abar {abar}: dense scan");
+            // and ζ* is the largest admissible ζ on that grid
+            assert!(
+                scan[1..].iter().all(|v| v.0 < 0.0),
+                "abar {abar}: admissible above"
+            );
+            assert_eq!(r.disconnected_branch, expected, "abar {abar}: flag");
+        }
+        // warm-started along a path across the jump, both ways: the cold flags
+        for direction in [1.0, -1.0] {
+            let mut hint: Option<RateState> = None;
+            for k in 0..=16 {
+                let abar = if direction > 0.0 {
+                    0.93 + 0.0025 * k as f64
+                } else {
+                    0.97 - 0.0025 * k as f64
+                };
+                let warm = m.rate_from(abar, 10.0, hint.as_ref()).unwrap();
+                let cold = m.rate(abar, 10.0).unwrap();
+                assert_eq!(
+                    warm.disconnected_branch, cold.disconnected_branch,
+                    "abar {abar}, direction {direction}: warm {warm:?} cold {cold:?}"
+                );
+                assert!((warm.zeta - cold.zeta).abs() < 1e-9, "abar {abar}");
+                hint = Some(warm);
+            }
+        }
+        // steady states lie on the branch from the circle
+        for pe in [1.5, 3.0, 6.0, 10.0, 15.0, 20.0, 25.0] {
+            assert!(!m.steady(pe).unwrap().disconnected_branch, "Pe0 {pe}");
+        }
     }
 
     /// Issue 8: a model used to keep warm starts behind a mutex and to build its

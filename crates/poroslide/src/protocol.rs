@@ -382,6 +382,7 @@ impl Protocol {
             let (abars, stats) =
                 evolve(model, abar_start, pe0, &offsets, config).map_err(model_error)?;
             report.stats += stats;
+            let mut branch_warned = false;
             for (k, &abar) in abars[..abars.len() - 1].iter().enumerate() {
                 let t = times_s[first_sample + k];
                 let state = if abar > 0.0 {
@@ -389,6 +390,20 @@ impl Protocol {
                 } else {
                     None
                 };
+                if let Some(s) = state.filter(|s| s.disconnected_branch && !branch_warned) {
+                    branch_warned = true;
+                    warn(
+                        format!(
+                            "segment {index}, Pe0 = {pe0:.4}: from a/a0 = {abar:.4} (t = {t:.4} s) the \
+                             contact shape lies on an admissible range of zeta not connected to \
+                             the circle (zeta = {:.3}): a second solution branch, poorly \
+                             converged in the number of harmonics (docs/validation.md, \
+                             \"Disconnected branch\")",
+                            s.zeta
+                        ),
+                        &mut report.warnings,
+                    );
+                }
                 let ft_over_f = state.map_or(0.0, |s| s.friction_ratio);
                 report.samples.push(Sample {
                     t_sli_s: t - sliding_start,
