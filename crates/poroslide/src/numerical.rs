@@ -719,7 +719,7 @@ impl Warm {
 }
 
 /// Result of the ζ root solve.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Root {
     zeta: f64,
     evals: usize,
@@ -727,6 +727,8 @@ struct Root {
     slope: f64,
     /// See [`SteadyState::disconnected_branch`].
     disconnected: bool,
+    /// The margins `(ζ, M)` evaluated by the search that found the root.
+    history: Vec<(f64, f64)>,
 }
 
 impl Root {
@@ -737,6 +739,7 @@ impl Root {
             theta: PI,
             slope: 0.0,
             disconnected: false,
+            history: Vec::new(),
         }
     }
 
@@ -758,6 +761,7 @@ impl Root {
             theta: theta.unwrap_or(f64::NAN),
             slope,
             disconnected: false,
+            history: hist.to_vec(),
         }
     }
 }
@@ -1443,7 +1447,7 @@ impl NumericalModel {
             Some(w) if (root.zeta - w.zeta).abs() <= BRANCH_CONTINUITY => false,
             _ if root.zeta < 1.0 => {
                 let (rises, evals) = self
-                    .margin_rises_above(root.zeta, &mut params, data, buf)
+                    .margin_rises_above(&root, &mut params, data, buf)
                     .map_err(RootErr::Solver)?;
                 root.evals += evals;
                 rises
@@ -1456,15 +1460,16 @@ impl NumericalModel {
         Ok(root)
     }
 
-    /// Whether the margin `M(ζ)` (full contour scan) rises again between the root
-    /// `zeta` and the circle: on the branch that leaves the circle it decreases
-    /// monotonically from `M(ζ*) = 0` to `M(1)`; a root on a range disconnected from
-    /// the circle has above it the hump of a range that vanished (docs/validation.md).
-    /// Checked on a grid of spacing at most [`BRANCH_SCAN_STEP`] (1–8 evaluations).
-    /// Returns the answer and the number of evaluations.
+    /// Whether the margin `M(ζ)` rises again between the root and the circle: on
+    /// the branch that leaves the circle it decreases monotonically from `M(ζ*) = 0`
+    /// to `M(1)`; a root on a range disconnected from the circle has above it the
+    /// hump of a range that vanished (docs/validation.md). Uses the margins the
+    /// search already evaluated above the root and fills the gaps wider than
+    /// [`BRANCH_SCAN_STEP`] (with the root's binding angle as the scan's hint, as the
+    /// search does). Returns the answer and the number of extra evaluations.
     fn margin_rises_above<P>(
         &self,
-        zeta: f64,
+        root: &Root,
         params: &mut P,
         data: &mut ShapeData,
         buf: &mut [f64],
@@ -1472,19 +1477,34 @@ impl NumericalModel {
     where
         P: FnMut(&ShapeData) -> Result<MarginParams, SolverError>,
     {
-        let steps = ((1.0 - zeta) / BRANCH_SCAN_STEP).ceil().max(1.0) as usize;
-        let mut previous = 0.0;
-        for j in 1..=steps {
-            let z = (zeta + (1.0 - zeta) * j as f64 / steps as f64).min(1.0);
-            self.shape_data(z, data)?;
-            let mp = params(data)?;
-            let (m, _) = self.margin(data, mp, None, buf);
-            if m > previous + 1e-9 {
-                return Ok((true, j));
+        let z0 = root.zeta;
+        let mut known: Vec<(f64, f64)> = std::iter::once((z0, 0.0))
+            .chain(root.history.iter().copied().filter(|p| p.0 > z0 + 1e-12))
+            .collect();
+        known.sort_by(|a, b| a.0.total_cmp(&b.0));
+        known.dedup_by(|a, b| a.0 == b.0);
+        let hint = root.theta.is_finite().then_some(root.theta);
+        let mut points = Vec::with_capacity(known.len() + 8);
+        let mut evaluations = 0;
+        for (k, &(za, ma)) in known.iter().enumerate() {
+            points.push((za, ma));
+            let last = k + 1 == known.len();
+            let zb = if last { 1.0 } else { known[k + 1].0 };
+            let gap = zb - za;
+            if gap > BRANCH_SCAN_STEP {
+                let pieces = (gap / BRANCH_SCAN_STEP).ceil() as usize;
+                let through = if last { pieces } else { pieces - 1 };
+                for j in 1..=through {
+                    let z = (za + gap * j as f64 / pieces as f64).min(1.0);
+                    self.shape_data(z, data)?;
+                    let mp = params(data)?;
+                    points.push((z, self.margin(data, mp, hint, buf).0));
+                    evaluations += 1;
+                }
             }
-            previous = m;
         }
-        Ok((false, steps))
+        let rises = points.windows(2).any(|w| w[1].1 > w[0].1 + 1e-9);
+        Ok((rises, evaluations))
     }
 
     // ---------------------------- steady --------------------------------

@@ -9,7 +9,7 @@
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::model::{ContactModel, ModelError};
+use crate::model::{ContactModel, ModelError, RateWorkspace};
 use crate::parameters::{
     positive, ContactSetup, ParameterError, Scales, CAVITATION_PECLET, THIN_FILM_LIMIT,
 };
@@ -383,10 +383,18 @@ impl Protocol {
                 evolve(model, abar_start, pe0, &offsets, config).map_err(model_error)?;
             report.stats += stats;
             let mut branch_warned = false;
+            // the samples of a segment are neighbouring states: warm-start each from
+            // the previous one (a fresh workspace per segment keeps this a pure
+            // function of the protocol)
+            let mut workspace = RateWorkspace::new();
             for (k, &abar) in abars[..abars.len() - 1].iter().enumerate() {
                 let t = times_s[first_sample + k];
                 let state = if abar > 0.0 {
-                    Some(model.rate(abar, pe0).map_err(model_error)?)
+                    Some(
+                        model
+                            .rate_with(abar, pe0, &mut workspace)
+                            .map_err(model_error)?,
+                    )
                 } else {
                     None
                 };
