@@ -49,27 +49,33 @@ impl FromStr for EdgeScope {
         match s.trim().to_ascii_lowercase().as_str() {
             "contour" => Ok(Self::Contour),
             "axis" => Ok(Self::Axis),
-            _ => Err(SolverError::InvalidConfig {
-                option: "edge_scope",
-                value: f64::NAN,
-                expected: "\"contour\" or \"axis\"",
+            _ => Err(SolverError::UnknownEdgeScope {
+                given: s.to_string(),
             }),
         }
     }
 }
 
-/// Errors of the numerical model. Every variant carries the offending numbers.
+/// Errors of the numerical model. Every variant carries the offending numbers (an
+/// `Option` where a number is not defined, never NaN).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SolverError {
     /// A configuration option is out of range.
     #[error("invalid config option `{option}` = {value}: expected {expected}")]
     InvalidConfig {
         /// Option name.
         option: &'static str,
-        /// Offending value (NaN for non-numeric options).
+        /// Offending value.
         value: f64,
         /// What was expected.
         expected: &'static str,
+    },
+    /// An edge scope other than `contour` or `axis`.
+    #[error("unknown edge scope \"{given}\": expected \"contour\" or \"axis\"")]
+    UnknownEdgeScope {
+        /// What was given.
+        given: String,
     },
     /// `Pe0` negative, non-finite or above 100 (outside the model's validated range).
     #[error("invalid Péclet number Pe0 = {pe0}: expected finite 0 ≤ Pe0 ≤ 100")]
@@ -94,8 +100,8 @@ pub enum SolverError {
     NoAdmissibleShape {
         /// Péclet number.
         pe0: f64,
-        /// Reduced radius (NaN in steady state where it is an unknown).
-        abar: f64,
+        /// Reduced radius; `None` in steady state, where it is an unknown.
+        abar: Option<f64>,
         /// Smallest ζ that was tried.
         zeta_min: f64,
     },
@@ -110,20 +116,18 @@ pub enum SolverError {
     RootNotConverged {
         /// Péclet number.
         pe0: f64,
-        /// Reduced radius (NaN when unknown).
-        abar: f64,
+        /// Reduced radius; `None` when it is the unknown.
+        abar: Option<f64>,
         /// Which root.
         what: &'static str,
     },
 }
 
-/// `ā = …` for error messages, or the steady state where the radius is the unknown
-/// (stored as NaN), so that no message prints a NaN.
-fn radius_text(abar: f64) -> String {
-    if abar.is_finite() {
-        format!("ā = {abar}")
-    } else {
-        "steady state (ā unknown)".to_string()
+/// `ā = …` for error messages, or the steady state where the radius is the unknown.
+fn radius_text(abar: Option<f64>) -> String {
+    match abar {
+        Some(abar) => format!("ā = {abar}"),
+        None => "steady state (ā unknown)".to_string(),
     }
 }
 
@@ -1538,7 +1542,7 @@ impl NumericalModel {
         let mut buf = vec![0.0; self.config.harmonics + 5];
         let no_radius = SolverError::RootNotConverged {
             pe0,
-            abar: f64::NAN,
+            abar: None,
             what: "steady radius",
         };
         let root = if pe0 <= 1.0 {
@@ -1569,7 +1573,7 @@ impl NumericalModel {
                 Err(RootErr::NoAdmissible) => {
                     return Err(SolverError::NoAdmissibleShape {
                         pe0,
-                        abar: f64::NAN,
+                        abar: None,
                         zeta_min: self.config.zeta_min,
                     })
                 }
@@ -1664,7 +1668,7 @@ impl NumericalModel {
                 Err(RootErr::NoAdmissible) => {
                     return Err(SolverError::NoAdmissibleShape {
                         pe0,
-                        abar,
+                        abar: Some(abar),
                         zeta_min: self.config.zeta_min,
                     })
                 }

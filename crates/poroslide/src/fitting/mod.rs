@@ -32,6 +32,7 @@ pub use model_fit::{fit_campaign, CampaignOptions, CampaignRun, RunKind, RunResi
 
 /// Why a fit gave no answer.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum FitError {
     /// The data cannot be used.
     #[error(transparent)]
@@ -56,6 +57,16 @@ pub enum FitError {
     /// The parameters cannot be determined from these data.
     #[error("the parameters cannot be determined from these data: {detail}; at {state}")]
     NotIdentifiable { state: String, detail: String },
+    /// The model could not simulate a run at the parameters the optimizer asked for.
+    #[error("the model failed for {run} at {state}: {reason}")]
+    Model {
+        /// The run (its name, or "all runs").
+        run: String,
+        /// The model's own error (Pe0, ā, …).
+        reason: String,
+        /// The parameters at which it failed.
+        state: String,
+    },
 }
 
 /// A value of a report's extra fields.

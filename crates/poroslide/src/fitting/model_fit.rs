@@ -95,6 +95,7 @@ struct Block {
 }
 
 struct PreparedRun {
+    name: String,
     times: Vec<f64>,
     load_n: f64,
     kind: RunKind,
@@ -108,6 +109,17 @@ struct CampaignProblem<'a> {
     shared_model: Arc<NumericalModel>,
     any_force: bool,
     progress: &'a (dyn Fn() + Sync),
+    /// Why the model could not be evaluated at the last parameters where it failed
+    /// (the first failing run in run order, so the same whatever the threads): what
+    /// the fit reports instead of "the model could not be evaluated".
+    last_failure: std::sync::Mutex<Option<ModelFailure>>,
+}
+
+/// A run the model could not simulate, and why.
+#[derive(Debug, Clone)]
+struct ModelFailure {
+    run: String,
+    reason: String,
 }
 
 struct Params {
@@ -133,24 +145,46 @@ impl CampaignProblem<'_> {
         }
     }
 
-    /// Model `(a, Ft)` of every run.
+    /// Model `(a, Ft)` of every run, or `None` after recording why it failed.
     fn evaluate(&self, q: &[f64]) -> Option<Vec<(Vec<f64>, Vec<f64>)>> {
+        let outcome = self.try_evaluate(q);
+        match outcome {
+            Ok(values) => Some(values),
+            Err(failure) => {
+                if let Ok(mut slot) = self.last_failure.lock() {
+                    *slot = Some(failure);
+                }
+                None
+            }
+        }
+    }
+
+    fn try_evaluate(&self, q: &[f64]) -> Result<Vec<(Vec<f64>, Vec<f64>)>, ModelFailure> {
         let p = self.unpack(q);
-        let film = Film::new(self.options.thickness_m, p.modulus, p.mobility).ok()?;
+        let all = |reason: String| ModelFailure {
+            run: "all runs".into(),
+            reason,
+        };
+        let film = Film::new(self.options.thickness_m, p.modulus, p.mobility)
+            .map_err(|e| all(e.to_string()))?;
         let model = match p.edge_band {
             // another band, the same discretization: the ζ table is shared
             Some(w) => Arc::new(
                 self.shared_model
                     .with_edge(w, self.options.numerical.edge_scope)
-                    .ok()?,
+                    .map_err(|e| all(e.to_string()))?,
             ),
             None => self.shared_model.clone(),
         };
         self.runs
             .par_iter()
             .map(|run| {
-                let setup =
-                    ContactSetup::new(film, self.options.probe_radius_m, run.load_n).ok()?;
+                let failed = |reason: String| ModelFailure {
+                    run: run.name.clone(),
+                    reason,
+                };
+                let setup = ContactSetup::new(film, self.options.probe_radius_m, run.load_n)
+                    .map_err(|e| failed(e.to_string()))?;
                 let out = match run.kind {
                     RunKind::Indentation => {
                         let s = setup.scales();
@@ -158,9 +192,11 @@ impl CampaignProblem<'_> {
                             .times
                             .iter()
                             .map(|t| {
-                                Some(s.a0_m * indentation_radius((t / s.tau_s).max(0.0)).ok()?)
+                                indentation_radius((t / s.tau_s).max(0.0))
+                                    .map(|abar| s.a0_m * abar)
+                                    .map_err(|e| failed(e.to_string()))
                             })
-                            .collect::<Option<Vec<f64>>>()?;
+                            .collect::<Result<Vec<f64>, _>>()?;
                         (a, Vec::new())
                     }
                     RunKind::Sliding {
@@ -175,7 +211,7 @@ impl CampaignProblem<'_> {
                         );
                         let report = protocol
                             .simulate(model.as_ref(), &run.times, &IntegratorConfig::default())
-                            .ok()?;
+                            .map_err(|e| failed(e.to_string()))?;
                         report
                             .samples
                             .iter()
@@ -184,9 +220,23 @@ impl CampaignProblem<'_> {
                     }
                 };
                 (self.progress)();
-                Some(out)
+                Ok(out)
             })
             .collect()
+    }
+
+    /// An optimizer error, with the model's own reason when the model failed.
+    fn explain(&self, error: FitError) -> FitError {
+        let failure = self.last_failure.lock().ok().and_then(|f| f.clone());
+        match (error, failure) {
+            (FitError::BadStart { state }, Some(f))
+            | (FitError::NotConverged { state, .. }, Some(f)) => FitError::Model {
+                run: f.run,
+                reason: f.reason,
+                state,
+            },
+            (error, _) => error,
+        }
     }
 
     fn split(&self, q: &[f64]) -> Option<Vec<Vec<f64>>> {
@@ -297,6 +347,7 @@ pub fn fit_campaign(
             });
         }
         prepared.push(PreparedRun {
+            name: run.name.clone(),
             times,
             load_n: run.load_n,
             kind: run.kind,
@@ -355,6 +406,7 @@ pub fn fit_campaign(
         shared_model,
         any_force,
         progress,
+        last_failure: std::sync::Mutex::new(None),
     };
     let fe = options.fit_edge_band;
     let display = move |q: &[f64]| {
@@ -374,9 +426,12 @@ pub fn fit_campaign(
         s
     };
     // pass 1: scale weights; pass 2: noise weights from pass 1
-    let first = solve(&problem, &q0, 100 * (n_params + 1), &display)?;
-    let blocks_res = problem.split(&first.q).ok_or_else(|| FitError::BadStart {
-        state: display(&first.q),
+    let first =
+        solve(&problem, &q0, 100 * (n_params + 1), &display).map_err(|e| problem.explain(e))?;
+    let blocks_res = problem.split(&first.q).ok_or_else(|| {
+        problem.explain(FitError::BadStart {
+            state: display(&first.q),
+        })
     })?;
     for (b, r) in problem.blocks.iter_mut().zip(&blocks_res) {
         let s = rms(r);
@@ -384,9 +439,12 @@ pub fn fit_campaign(
             b.sigma = s;
         }
     }
-    let sol = solve(&problem, &first.q, 100 * (n_params + 1), &display)?;
-    let blocks_res = problem.split(&sol.q).ok_or_else(|| FitError::BadStart {
-        state: display(&sol.q),
+    let sol = solve(&problem, &first.q, 100 * (n_params + 1), &display)
+        .map_err(|e| problem.explain(e))?;
+    let blocks_res = problem.split(&sol.q).ok_or_else(|| {
+        problem.explain(FitError::BadStart {
+            state: display(&sol.q),
+        })
     })?;
 
     let p = problem.unpack(&sol.q);

@@ -440,3 +440,44 @@ fn flat_indentation_data_have_no_information_on_tau() {
         }
     }
 }
+
+/// Issue 8: a model failure inside a fit used to reach the user as "the model
+/// cannot be evaluated". A sliding run at 90 µm/s after a 60 s hold has no
+/// admissible SI shape at the PDMA film (Pe0 = 12.4, ā ≈ 1): the fit names the run
+/// and the model's own reason (Pe0 and ā).
+#[test]
+fn campaign_fit_says_why_the_model_failed() {
+    let times: Vec<f64> = (0..20).map(|i| i as f64).collect();
+    let runs = vec![CampaignRun {
+        name: "fast after a long hold".into(),
+        series: Series {
+            file: "fast.csv".into(),
+            time_s: times.clone(),
+            radius_m: Some(vec![130e-6; times.len()]),
+            force_n: None,
+            time_column: "t_sli_s".into(),
+        },
+        load_n: 0.2,
+        kind: RunKind::Sliding {
+            velocity_m_per_s: 90e-6,
+            static_time_s: 60.0,
+        },
+        use_force: false,
+    }];
+    let options = CampaignOptions {
+        thickness_m: 1.5e-6,
+        probe_radius_m: 25.9e-3,
+        start_modulus_pa: None,
+        start_mobility_m4_per_n_s: None,
+        fit_edge_band: false,
+        numerical: NumericalConfig::default(),
+    };
+    match fit_campaign(&runs, &options, &|| {}) {
+        Err(FitError::Model { run, reason, .. }) => {
+            assert_eq!(run, "fast after a long hold");
+            assert!(reason.contains("no admissible contact shape"), "{reason}");
+            assert!(reason.contains("Pe0 = 12.3"), "{reason}");
+        }
+        other => panic!("expected a model error, got {other:?}"),
+    }
+}
