@@ -115,6 +115,9 @@ struct CampaignProblem<'a> {
     last_failure: std::sync::Mutex<Option<ModelFailure>>,
 }
 
+/// Model values of one run: radii and friction forces at its times (SI).
+type RunValues = (Vec<f64>, Vec<f64>);
+
 /// A run the model could not simulate, and why.
 #[derive(Debug, Clone)]
 struct ModelFailure {
@@ -146,7 +149,7 @@ impl CampaignProblem<'_> {
     }
 
     /// Model `(a, Ft)` of every run, or `None` after recording why it failed.
-    fn evaluate(&self, q: &[f64]) -> Option<Vec<(Vec<f64>, Vec<f64>)>> {
+    fn evaluate(&self, q: &[f64]) -> Option<Vec<RunValues>> {
         let outcome = self.try_evaluate(q);
         match outcome {
             Ok(values) => Some(values),
@@ -159,7 +162,7 @@ impl CampaignProblem<'_> {
         }
     }
 
-    fn try_evaluate(&self, q: &[f64]) -> Result<Vec<(Vec<f64>, Vec<f64>)>, ModelFailure> {
+    fn try_evaluate(&self, q: &[f64]) -> Result<Vec<RunValues>, ModelFailure> {
         let p = self.unpack(q);
         let all = |reason: String| ModelFailure {
             run: "all runs".into(),
