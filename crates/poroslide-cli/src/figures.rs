@@ -12,9 +12,9 @@ use std::sync::Arc;
 
 use anyhow::Context;
 use poroslide::{
-    approximate_from_numerical, contact_radius, indentation_radius, indentation_radius_from,
-    ContactModel, ContactSetup, EdgeScope, Film, IntegratorConfig, NumericalConfig, NumericalModel,
-    Protocol, ProtocolReport, PAPER_PROBE_RADIUS_M,
+    approximate_from_numerical, contact_radius, indentation_radius, ContactModel, ContactSetup,
+    EdgeScope, Film, IntegratorConfig, NumericalConfig, NumericalModel, Protocol, ProtocolReport,
+    PAPER_PROBE_RADIUS_M,
 };
 
 use crate::plot::{ramp, Figure, Legend, MapPanel, Mark, Panel, PanelKind, Series, PALETTE};
@@ -308,7 +308,10 @@ fn fig5(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
     let xs: Vec<f64> = (0..=50)
         .map(|k| lo * (hi / lo).powf(k as f64 / 50.0))
         .collect();
-    let ys: Vec<f64> = xs.iter().map(|x| x.powf(4.5)).collect();
+    let ys: Vec<f64> = xs
+        .iter()
+        .map(|&x| poroslide::approximate_friction_ratio(x))
+        .collect();
     panel.series.insert(
         0,
         Series::line(xs, ys, PALETTE[6])
@@ -522,7 +525,13 @@ fn si_fig3(q: Quality, model: &Arc<NumericalModel>) -> anyhow::Result<Made> {
         // P34 with tau_s = tau a_s^2/a0^2
         let p34: Vec<f64> = t_bar
             .iter()
-            .map(|t| indentation_radius_from(ratio, t / (st.abar * st.abar)).unwrap_or(f64::NAN))
+            .map(|t| {
+                poroslide::approximate_radius_ratio(
+                    ratio,
+                    t / poroslide::relaxation_time(1.0, st.abar),
+                )
+                .unwrap_or(f64::NAN)
+            })
             .collect();
         panel.series.push(
             Series::line(t_s.clone(), p34, PALETTE[i])
@@ -646,7 +655,7 @@ fn stiction(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
         for st in &steady {
             let ratio = a / st.abar;
             values.push(if ratio > 1.0 {
-                ratio.powf(4.5)
+                poroslide::approximate_friction_ratio(ratio)
             } else {
                 f64::NAN
             });
@@ -655,10 +664,8 @@ fn stiction(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
     // critical static time t_c(Pe0)
     let outline: Vec<(f64, f64)> = steady
         .iter()
-        .filter(|st| st.abar < 1.0)
-        .map(|st| {
-            let a2 = st.abar * st.abar;
-            (st.pe0, s.tau_s * (a2.atanh() - a2))
+        .filter_map(|st| {
+            poroslide::critical_static_time_bar(st.abar).map(|tc| (st.pe0, s.tau_s * tc))
         })
         .filter(|(_, tc)| *tc <= 60.0)
         .collect();

@@ -925,7 +925,7 @@ fn steady(
                 a0_m: scales.a0_m,
                 tau_s: scales.tau_s,
                 friction_n: s.friction_ratio * setup.load_n,
-                relaxation_time_s: scales.tau_s * s.abar * s.abar,
+                relaxation_time_s: poroslide::relaxation_time(scales.tau_s, s.abar),
                 note: PREFACTOR_NOTE,
             };
             if output.json {

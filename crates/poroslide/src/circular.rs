@@ -258,6 +258,17 @@ pub fn circle_admissible(abar: f64, pe0: f64) -> bool {
     abar.powi(5) * pe0 <= 1.0
 }
 
+/// The largest radius at which a circular contact is admissible while sliding at
+/// `pe0` (MODEL.md section 5): `ā = Pe0^{−1/5}`, where `ā⁵ Pe0 = 1`; infinite at
+/// `Pe0 = 0` (no sliding: always circular).
+pub fn circle_admissible_below(pe0: f64) -> f64 {
+    if pe0 > 0.0 {
+        pe0.powf(-0.2)
+    } else {
+        f64::INFINITY
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

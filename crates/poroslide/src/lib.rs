@@ -9,6 +9,7 @@
 //! |---|---|
 //! | [`parameters`](Film) — film, probe, load, scales | §1, §2, §9 |
 //! | [`circular`](indentation_radius) — indentation law P29/P30, friction P36 | §5 |
+//! | [`approximate`](approximate_radius_ratio) — the approximate high-Pe law P34, τ_s, P38–P39 | §6 |
 //! | [`model`](ContactModel) — the model interface; circular and approximate (P34) models | §5, §6 |
 //! | [`transient`](evolve) — integration of `dā/dt̄` | §7 (transient) |
 //! | [`shape`](ContactShape) — contact line, pore-pressure series, shape integrals | §4, §7 |
@@ -22,6 +23,7 @@
 //!
 //! The library prints nothing; the `poroslide` binary is a thin layer over it.
 
+mod approximate;
 mod circular;
 mod data;
 mod fitting;
@@ -35,10 +37,11 @@ mod synthetic;
 mod transient;
 mod units;
 
+pub use approximate::{approximate_friction_ratio, approximate_radius_ratio, relaxation_time};
 pub use circular::{
-    circle_admissible, circular_friction_ratio, indentation_potential, indentation_radius,
-    indentation_radius_from, indentation_rate, indentation_time, indentation_time_between,
-    CircularError,
+    circle_admissible, circle_admissible_below, circular_friction_ratio, indentation_potential,
+    indentation_radius, indentation_radius_from, indentation_rate, indentation_time,
+    indentation_time_between, CircularError,
 };
 pub use data::{parse_series, read_series, ColumnChoice, DataError, ReadOptions, Series};
 pub use fitting::{
@@ -63,7 +66,9 @@ pub use protocol::{
     Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, Transient, TransientKind,
 };
 pub use shape::{contact_radius, ContactShape, ShapeSolver};
-pub use stiction::{steady_sweep, stiction_map, stiction_point, StictionPoint};
+pub use stiction::{
+    critical_static_time_bar, steady_sweep, stiction_map, stiction_point, StictionPoint,
+};
 pub use synthetic::{
     synthetic_indentation, synthetic_sliding, synthetic_transient, IndentationPoint, Noise,
     SlidingPoint,

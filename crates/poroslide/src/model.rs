@@ -9,8 +9,10 @@ use std::sync::Arc;
 use serde::Serialize;
 use thiserror::Error;
 
+use crate::approximate::{approximate_friction_ratio, approximate_radius_ratio, relaxation_time};
 use crate::circular::{
-    circular_friction_ratio, indentation_radius_from, indentation_rate, CircularError,
+    circle_admissible_below, circular_friction_ratio, indentation_radius_from, indentation_rate,
+    CircularError,
 };
 use crate::numerical::{NumericalModel, RateState, SolverError};
 
@@ -251,7 +253,7 @@ impl ContactModel for ApproximateModel {
         Ok(ContactRate {
             // dā/dt̄ = ā_s dã/dt̃ · (dt̃/dt̄) with t̃ = t̄/ā_s²
             abar_dot: indentation_rate(a_tilde) / s.abar,
-            friction_ratio: s.friction_ratio * a_tilde.powf(4.5),
+            friction_ratio: s.friction_ratio * approximate_friction_ratio(a_tilde),
             zeta: 1.0,
             lift: PI / 2.0 * (1.0 - s.abar.powi(4)),
             elastic_load: PI / 2.0 * abar.powi(4),
@@ -261,7 +263,7 @@ impl ContactModel for ApproximateModel {
 
     fn propagate(&self, abar: f64, pe0: f64, dt_bar: f64) -> Option<Result<f64, ModelError>> {
         Some(self.target(pe0).and_then(|s| {
-            indentation_radius_from(abar / s.abar, dt_bar / (s.abar * s.abar))
+            approximate_radius_ratio(abar / s.abar, dt_bar / relaxation_time(1.0, s.abar))
                 .map(|a_tilde| a_tilde * s.abar)
                 .map_err(ModelError::from)
         }))
@@ -320,11 +322,7 @@ impl ContactModel for NumericalModel {
     /// The circle is admissible while `ā⁵ Pe0 ≤ 1` (MODEL.md section 5), and then
     /// the model is the indentation law exactly.
     fn circular_below(&self, pe0: f64) -> f64 {
-        if pe0 > 0.0 {
-            pe0.powf(-0.2)
-        } else {
-            f64::INFINITY
-        }
+        circle_admissible_below(pe0)
     }
 
     fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {

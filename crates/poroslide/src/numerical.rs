@@ -1640,13 +1640,13 @@ impl NumericalModel {
         let w = self.config.edge_band;
         let mut data = self.empty_data();
         let mut buf = vec![0.0; self.config.harmonics + 5];
-        let s = abar.powi(5) * pe0;
+        let circular = crate::circular::circle_admissible(abar, pe0);
         let rate_of = |d: &ShapeData| {
             let a2 = abar * abar;
             (FRAC_PI_2 / a2 - a2 * elastic_integral_exact(d.zeta) - a2 * abar * pe0 * d.l)
                 / (a2 * abar * d.k)
         };
-        let root = if s <= 1.0 {
+        let root = if circular {
             Root::circle()
         } else {
             let step = 0.5 * (2.0 * (abar * pe0 - abar.powi(-4)) * w / abar).min(0.5) + 1e-4;

@@ -9,6 +9,7 @@
 use serde::Serialize;
 use thiserror::Error;
 
+use crate::approximate::relaxation_time;
 use crate::model::{ContactModel, ModelError, RateWorkspace};
 use crate::parameters::{
     positive, ContactSetup, ParameterError, Scales, CAVITATION_PECLET, THIN_FILM_LIMIT,
@@ -455,7 +456,7 @@ impl Protocol {
                     },
                     steady_friction_ratio: steady_state.friction_ratio,
                     initial_over_steady_friction: initial_friction / steady_state.friction_ratio,
-                    relaxation_time_s: scales.tau_s * steady * steady,
+                    relaxation_time_s: relaxation_time(scales.tau_s, steady),
                 });
             }
             radius = abars[abars.len() - 1] * scales.a0_m;

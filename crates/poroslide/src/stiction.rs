@@ -6,6 +6,7 @@
 
 use serde::Serialize;
 
+use crate::approximate::approximate_friction_ratio;
 use crate::circular::{indentation_radius, indentation_time};
 use crate::model::ModelError;
 use crate::numerical::NumericalModel;
@@ -37,6 +38,14 @@ pub struct StictionPoint {
     pub peak_over_steady_model: Option<f64>,
 }
 
+/// The critical static time `t_c/τ = artanh(ā_s²) − ā_s²` (MODEL.md §8): a hold
+/// longer than that leaves the contact larger than its steady sliding radius `ā_s`,
+/// so sliding starts with a friction peak. `None` when `ā_s ≥ 1` (Pe0 ≤ 1): no peak
+/// is possible.
+pub fn critical_static_time_bar(steady_abar: f64) -> Option<f64> {
+    (steady_abar < 1.0).then(|| indentation_time(steady_abar))
+}
+
 /// The stiction point at `pe0`, and with `static_time_bar = t_sta/τ` the predicted
 /// peak after that hold.
 pub fn stiction_point(
@@ -46,7 +55,7 @@ pub fn stiction_point(
 ) -> Result<StictionPoint, ModelError> {
     let steady = model.steady(pe0)?;
     let a_s = steady.abar;
-    let critical = (a_s < 1.0).then(|| indentation_time(a_s));
+    let critical = critical_static_time_bar(a_s);
     let mut point = StictionPoint {
         pe0,
         steady_abar: a_s,
@@ -64,7 +73,11 @@ pub fn stiction_point(
         let peak = a_i > a_s;
         point.initial_abar = Some(a_i);
         point.peak = Some(peak);
-        point.peak_over_steady = Some(if peak { (a_i / a_s).powf(4.5) } else { 1.0 });
+        point.peak_over_steady = Some(if peak {
+            approximate_friction_ratio(a_i / a_s)
+        } else {
+            1.0
+        });
         point.peak_over_steady_model = if peak {
             model
                 .rate(a_i, pe0)

@@ -9,7 +9,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
-use crate::circular::{indentation_radius, indentation_radius_from};
+use crate::approximate::{approximate_friction_ratio, approximate_radius_ratio};
+use crate::circular::indentation_radius;
 use crate::model::ContactModel;
 use crate::parameters::{ContactSetup, ParameterError};
 use crate::protocol::{Protocol, ProtocolError};
@@ -109,12 +110,12 @@ pub fn synthetic_transient(
     Ok(times_s
         .iter()
         .map(|&t| {
-            let at = indentation_radius_from(a_i / a_s, (t / tau_s).max(0.0)).unwrap_or(1.0);
+            let at = approximate_radius_ratio(a_i / a_s, (t / tau_s).max(0.0)).unwrap_or(1.0);
             SlidingPoint {
                 t_sli_s: t,
                 t_tot_s: t,
                 a_m: a_s * at + noise.draw(noise_m),
-                ft_n: steady_force_n * at.powf(4.5) + noise.draw(force_noise_n),
+                ft_n: steady_force_n * approximate_friction_ratio(at) + noise.draw(force_noise_n),
             }
         })
         .collect())

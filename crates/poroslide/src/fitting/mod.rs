@@ -20,9 +20,8 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::circular::{
-    indentation_radius, indentation_radius_from, indentation_rate, indentation_time,
-};
+use crate::approximate::{approximate_radius_ratio, relaxation_time};
+use crate::circular::{indentation_radius, indentation_rate, indentation_time};
 use crate::data::{require_points, DataError, Series};
 use crate::parameters::{positive, ParameterError};
 
@@ -553,7 +552,7 @@ impl TransientProblem<'_> {
         let xi = a_ini / a_s;
         self.t
             .iter()
-            .map(|&t| Some(a_s * indentation_radius_from(xi, (t / tau_s).max(0.0)).ok()?))
+            .map(|&t| Some(a_s * approximate_radius_ratio(xi, (t / tau_s).max(0.0)).ok()?))
             .collect()
     }
 }
@@ -711,7 +710,7 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
         .extra
         .insert("transient".into(), Extra::Text(kind.into()));
     if let (Some(tau), Some(a0)) = (options.tau_s, options.a0_m) {
-        let predicted = tau * a_s * a_s / (a0 * a0);
+        let predicted = relaxation_time(tau, a_s / a0);
         report.extra.insert(
             "predicted_relaxation_time_s".into(),
             Extra::Number(predicted),
