@@ -777,6 +777,15 @@ enum RootErr {
     Solver(SolverError),
 }
 
+/// The §7 derived quantities shared by steady and instantaneous states.
+struct Derived {
+    friction_ratio: f64,
+    dissipation_integral: f64,
+    area_ratio: f64,
+    lift: f64,
+    elastic_load: f64,
+}
+
 /// A hinted ζ root within this distance of its hint is on the hint's range.
 const BRANCH_CONTINUITY: f64 = 0.05;
 
@@ -1585,22 +1594,37 @@ impl NumericalModel {
             self.shape_data(zeta, &mut data)?;
         }
         let abar = steady_radius(&data, pe0, 1.0).ok_or(no_radius)?;
-        let i = self.dissipation_of(&data);
-        let area_ratio = abar * abar * area_exact(zeta) / PI;
+        let d = self.derived(abar, pe0, &data);
         Ok(SteadyState {
             pe0,
             abar,
             zeta,
-            friction_ratio: friction(area_ratio, i, pe0, abar),
-            dissipation_integral: i,
-            area_ratio,
-            lift: abar.powi(5) * pe0 * data.l,
-            elastic_load: abar.powi(4) * elastic_integral_exact(zeta),
+            friction_ratio: d.friction_ratio,
+            dissipation_integral: d.dissipation_integral,
+            area_ratio: d.area_ratio,
+            lift: d.lift,
+            elastic_load: d.elastic_load,
             evaluations: root.evals,
             binding_angle: root.theta,
             margin_slope: root.slope,
             disconnected_branch: root.disconnected,
         })
+    }
+
+    /// The derived quantities of MODEL.md §7 for a contact of reduced radius `abar`
+    /// with the shape in `data`, forces in units of `2F/π`: area
+    /// `A/A0 = ā² Ā(ζ)/π`, dissipation integral `I` (P27), friction (P28), lift
+    /// `ā⁵ Pe0 L(ζ)` and elastic load `ā⁴ E(ζ)`.
+    fn derived(&self, abar: f64, pe0: f64, data: &ShapeData) -> Derived {
+        let dissipation_integral = self.dissipation_of(data);
+        let area_ratio = abar * abar * area_exact(data.zeta) / PI;
+        Derived {
+            friction_ratio: friction(area_ratio, dissipation_integral, pe0, abar),
+            dissipation_integral,
+            area_ratio,
+            lift: abar.powi(5) * pe0 * data.l,
+            elastic_load: abar.powi(4) * elastic_integral_exact(data.zeta),
+        }
     }
 
     // ---------------------------- rate ----------------------------------
@@ -1684,18 +1708,17 @@ impl NumericalModel {
         } else {
             rate_of(&data)
         };
-        let i = self.dissipation_of(&data);
-        let area_ratio = abar * abar * area_exact(zeta) / PI;
+        let d = self.derived(abar, pe0, &data);
         Ok(RateState {
             abar,
             pe0,
             abar_dot,
             zeta,
-            friction_ratio: friction(area_ratio, i, pe0, abar),
-            dissipation_integral: i,
-            area_ratio,
-            lift: abar.powi(5) * pe0 * data.l,
-            elastic_load: abar.powi(4) * elastic_integral_exact(zeta),
+            friction_ratio: d.friction_ratio,
+            dissipation_integral: d.dissipation_integral,
+            area_ratio: d.area_ratio,
+            lift: d.lift,
+            elastic_load: d.elastic_load,
             evaluations: root.evals,
             binding_angle: root.theta,
             margin_slope: root.slope,
