@@ -128,7 +128,7 @@ impl SetupArgs {
         let thickness = self
             .thickness
             .inspect(|_| customised = true)
-            .unwrap_or(base.thickness_m);
+            .unwrap_or(base.thickness_m());
         let modulus = match (self.modulus, self.shear_modulus, self.poisson_ratio) {
             (Some(e), _, _) => {
                 customised = true;
@@ -139,7 +139,7 @@ impl SetupArgs {
                 oedometric_modulus(g, nu)
                     .map_err(|e| anyhow::anyhow!("--shear-modulus/--poisson-ratio: {e}"))?
             }
-            _ => base.modulus_pa,
+            _ => base.modulus_pa(),
         };
         let mobility = match (self.mobility, self.permeability, self.viscosity) {
             (Some(k), _, _) => {
@@ -151,7 +151,7 @@ impl SetupArgs {
                 hydraulic_mobility(dp, eta)
                     .map_err(|e| anyhow::anyhow!("--permeability/--viscosity: {e}"))?
             }
-            _ => base.mobility_m4_per_n_s,
+            _ => base.mobility_m4_per_n_s(),
         };
         if customised {
             label = format!("custom (from {} with overrides)", self.film.to_uppercase());

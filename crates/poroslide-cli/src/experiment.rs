@@ -228,7 +228,7 @@ impl Reader<'_> {
             .map_err(|e| anyhow!("{}: [film] preset: {e}", self.file))?;
         let thickness = match &f.thickness {
             Some(q) => self.positive(q, "thickness", QuantityKind::Length)?,
-            None => base.thickness_m,
+            None => base.thickness_m(),
         };
         let modulus = match (&f.modulus, &f.shear_modulus, &f.poisson_ratio) {
             (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
@@ -246,7 +246,7 @@ impl Reader<'_> {
                     self.file
                 )
             }
-            (None, None, None) => base.modulus_pa,
+            (None, None, None) => base.modulus_pa(),
         };
         let mobility = match (&f.mobility, &f.permeability, &f.viscosity) {
             (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
@@ -267,7 +267,7 @@ impl Reader<'_> {
                     self.file
                 )
             }
-            (None, None, None) => base.mobility_m4_per_n_s,
+            (None, None, None) => base.mobility_m4_per_n_s(),
         };
         Ok(Film::new(thickness, modulus, mobility)?)
     }

@@ -401,7 +401,7 @@ struct Description {
 
 fn setup_warnings(setup: &ContactSetup) -> Vec<String> {
     let s = setup.scales();
-    let ratio = setup.film.thickness_m / s.a0_m;
+    let ratio = setup.film.thickness_m() / s.a0_m;
     let mut w = Vec::new();
     if ratio > THIN_FILM_LIMIT {
         w.push(format!(
@@ -430,12 +430,12 @@ fn describe(args: &SetupArgs, velocity: Option<f64>, json: bool) -> anyhow::Resu
         a0_m: s.a0_m,
         tau_s: s.tau_s,
         pressure_scale_pa: s.pressure_scale_pa,
-        modulus_pa: setup.film.modulus_pa,
-        mobility_m4_per_n_s: setup.film.mobility_m4_per_n_s,
-        thickness_m: setup.film.thickness_m,
+        modulus_pa: setup.film.modulus_pa(),
+        mobility_m4_per_n_s: setup.film.mobility_m4_per_n_s(),
+        thickness_m: setup.film.thickness_m(),
         radius_m: setup.radius_m,
         load_n: setup.load_n,
-        thickness_over_a0: setup.film.thickness_m / s.a0_m,
+        thickness_over_a0: setup.film.thickness_m() / s.a0_m,
         velocity_m_per_s: velocity,
         pe0,
     };
@@ -503,9 +503,9 @@ fn film_comments(setup: &ContactSetup, label: &str) -> Vec<String> {
     vec![
         format!(
             "film {label}: e0 = {}, E = {}, kappa = {:.4e} m^4/(N s); probe R = {}; load F = {}",
-            si(setup.film.thickness_m, "m"),
-            si(setup.film.modulus_pa, "Pa"),
-            setup.film.mobility_m4_per_n_s,
+            si(setup.film.thickness_m(), "m"),
+            si(setup.film.modulus_pa(), "Pa"),
+            setup.film.mobility_m4_per_n_s(),
             si(setup.radius_m, "m"),
             si(setup.load_n, "N"),
         ),

@@ -37,8 +37,8 @@ fn indentation(c: &mut Criterion) {
 fn campaign(c: &mut Criterion) {
     let truth = Film::new(
         1.5e-6,
-        1.3 * Film::pdma().modulus_pa,
-        1.5 * Film::pdma().mobility_m4_per_n_s,
+        1.3 * Film::pdma().modulus_pa(),
+        1.5 * Film::pdma().mobility_m4_per_n_s(),
     )
     .unwrap();
     let model = NumericalModel::new(NumericalConfig::default()).unwrap();

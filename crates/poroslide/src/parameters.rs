@@ -44,14 +44,31 @@ pub const PDMA_A0_AT_200MN_M: f64 = 138e-6;
 pub const PDMA_TAU_AT_200MN_S: f64 = 19.0;
 
 /// A thin poroelastic film bonded to a rigid substrate (MODEL.md section 1).
+///
+/// Its fields are private so that every `Film` is valid (finite, positive): build one
+/// with [`Film::new`], [`Film::from_calibration`], [`Film::preset`] or
+/// [`FilmSpec::resolve`]; deserialization goes through [`Film::new`] too.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "FilmFields")]
 pub struct Film {
-    /// Swollen film thickness `e0`, metres.
-    pub thickness_m: f64,
-    /// Drained oedometric modulus `E` (Ẽ in the paper), pascals.
-    pub modulus_pa: f64,
-    /// Hydraulic mobility `κ = Dp/η`, m⁴/(N·s).
-    pub mobility_m4_per_n_s: f64,
+    thickness_m: f64,
+    modulus_pa: f64,
+    mobility_m4_per_n_s: f64,
+}
+
+/// The serialized form of a [`Film`], validated into one by [`Film::new`].
+#[derive(Debug, Clone, Copy, Deserialize)]
+struct FilmFields {
+    thickness_m: f64,
+    modulus_pa: f64,
+    mobility_m4_per_n_s: f64,
+}
+
+impl TryFrom<FilmFields> for Film {
+    type Error = ParameterError;
+    fn try_from(f: FilmFields) -> Result<Self, Self::Error> {
+        Film::new(f.thickness_m, f.modulus_pa, f.mobility_m4_per_n_s)
+    }
 }
 
 impl Film {
@@ -66,6 +83,21 @@ impl Film {
             modulus_pa: positive("modulus", modulus_pa)?,
             mobility_m4_per_n_s: positive("mobility", mobility_m4_per_n_s)?,
         })
+    }
+
+    /// Swollen film thickness `e0`, metres.
+    pub fn thickness_m(&self) -> f64 {
+        self.thickness_m
+    }
+
+    /// Drained oedometric modulus `E` (Ẽ in the paper), pascals.
+    pub fn modulus_pa(&self) -> f64 {
+        self.modulus_pa
+    }
+
+    /// Hydraulic mobility `κ = Dp/η`, m⁴/(N·s).
+    pub fn mobility_m4_per_n_s(&self) -> f64 {
+        self.mobility_m4_per_n_s
     }
 
     /// The film whose equilibrium radius is `a0_m` and poroelastic time `tau_s` under
@@ -195,9 +227,9 @@ impl Scales {
     /// Compute the scales of a setup.
     pub fn of(setup: &ContactSetup) -> Scales {
         let f = &setup.film;
-        let a0 =
-            (4.0 * setup.radius_m * f.thickness_m * setup.load_n / (PI * f.modulus_pa)).powf(0.25);
-        let tau = a0 * a0 / (4.0 * f.mobility_m4_per_n_s * f.modulus_pa);
+        let a0 = (4.0 * setup.radius_m * f.thickness_m() * setup.load_n / (PI * f.modulus_pa()))
+            .powf(0.25);
+        let tau = a0 * a0 / (4.0 * f.mobility_m4_per_n_s() * f.modulus_pa());
         Scales {
             a0_m: a0,
             tau_s: tau,
@@ -235,11 +267,11 @@ mod tests {
         let film = Film::pdma();
         // MODEL.md section 9: E ≈ 27 MPa, κ ≈ 9.2e-18 m⁴/(N·s)
         assert!(
-            (film.modulus_pa / 27.3e6 - 1.0).abs() < 0.01,
+            (film.modulus_pa() / 27.3e6 - 1.0).abs() < 0.01,
             "{}",
-            film.modulus_pa
+            film.modulus_pa()
         );
-        assert!((film.mobility_m4_per_n_s / 9.2e-18 - 1.0).abs() < 0.01);
+        assert!((film.mobility_m4_per_n_s() / 9.2e-18 - 1.0).abs() < 0.01);
         // Pe0 at 45 µm/s ≈ 6.2, at 10 µm/s ≈ 1.38
         assert_relative_eq!(s.peclet(45e-6), 19.0 * 45.0 / 138.0, max_relative = 1e-12);
     }
@@ -281,5 +313,28 @@ mod tests {
             prop_assert!((s2.a0_m / s1.a0_m - k.powf(0.25)).abs() < 1e-12 * k);
             prop_assert!((s2.tau_s / s1.tau_s - k.sqrt()).abs() < 1e-12 * k);
         }
+    }
+}
+
+#[cfg(test)]
+mod deserialization_tests {
+    use super::*;
+
+    /// Issue 8: `Film` derived `Deserialize` on public fields, so a zero modulus
+    /// could be read from a file. Deserialization now goes through `Film::new`.
+    #[test]
+    fn deserialized_films_are_validated() {
+        let good: Film = serde_json::from_str(
+            r#"{"thickness_m": 1.5e-6, "modulus_pa": 2.7e7, "mobility_m4_per_n_s": 9.2e-18}"#,
+        )
+        .unwrap();
+        assert_eq!(good, Film::new(1.5e-6, 2.7e7, 9.2e-18).unwrap());
+        let bad = serde_json::from_str::<Film>(
+            r#"{"thickness_m": 1.5e-6, "modulus_pa": 0.0, "mobility_m4_per_n_s": 9.2e-18}"#,
+        );
+        assert!(bad.unwrap_err().to_string().contains("modulus"));
+        // round trip
+        let text = serde_json::to_string(&Film::pdma()).unwrap();
+        assert_eq!(serde_json::from_str::<Film>(&text).unwrap(), Film::pdma());
     }
 }

@@ -334,7 +334,7 @@ impl Protocol {
             }
             let scales: Scales = setup.scales();
             let pe0 = scales.peclet(segment.velocity_m_per_s);
-            let thinness = setup.film.thickness_m / scales.a0_m;
+            let thinness = setup.film.thickness_m() / scales.a0_m;
             if thinness > THIN_FILM_LIMIT {
                 warn(
                     format!(

@@ -74,8 +74,8 @@ proptest! {
         let pdma = Film::pdma();
         let film = Film::new(
             thickness,
-            pdma.modulus_pa * modulus_factor,
-            pdma.mobility_m4_per_n_s * mobility_factor,
+            pdma.modulus_pa() * modulus_factor,
+            pdma.mobility_m4_per_n_s() * mobility_factor,
         )
         .unwrap();
         let setup = ContactSetup::new(film, PAPER_PROBE_RADIUS_M, load_n).unwrap();

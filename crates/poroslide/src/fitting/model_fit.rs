@@ -367,7 +367,7 @@ pub fn fit_campaign(
 
     // starting values: an indentation run's own fit, else the options, else PDMA
     let pdma = Film::pdma();
-    let mut start = (pdma.modulus_pa, pdma.mobility_m4_per_n_s);
+    let mut start = (pdma.modulus_pa(), pdma.mobility_m4_per_n_s());
     if let Some(run) = runs.iter().find(|r| r.kind == RunKind::Indentation) {
         let fit = super::fit_indentation(
             &run.series,

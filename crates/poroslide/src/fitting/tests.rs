@@ -50,7 +50,7 @@ fn indentation_recovers_the_paper_film() {
     assert!((a0.value / 138e-6 - 1.0).abs() < 4.0 * a0.stderr / a0.value);
     assert!((tau.value / 19.0 - 1.0).abs() < 4.0 * tau.stderr / tau.value);
     let e = fit.get("modulus").unwrap();
-    assert!((e.value / Film::pdma().modulus_pa - 1.0).abs() < 0.02);
+    assert!((e.value / Film::pdma().modulus_pa() - 1.0).abs() < 0.02);
     assert!(fit.rms_residual > 0.3e-6 && fit.rms_residual < 0.7e-6);
     assert!(fit.summary.r_squared > 0.99);
     assert_eq!(fit.summary.points, 300);
@@ -124,7 +124,11 @@ fn indentation_coverage_over_200_seeds() {
         let fit = fit_indentation(&s, &paper_options(false)).unwrap();
         a0_in += usize::from(fit.get("a0").unwrap().covers(138e-6));
         tau_in += usize::from(fit.get("tau").unwrap().covers(19.0));
-        e_in += usize::from(fit.get("modulus").unwrap().covers(Film::pdma().modulus_pa));
+        e_in += usize::from(
+            fit.get("modulus")
+                .unwrap()
+                .covers(Film::pdma().modulus_pa()),
+        );
     }
     for (name, k) in [("a0", a0_in), ("tau", tau_in), ("E", e_in)] {
         let frac = k as f64 / seeds as f64;
@@ -365,8 +369,8 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
     // a film 1.5x stiffer and 2x more permeable than PDMA
     let truth = Film::new(
         1.5e-6,
-        1.5 * Film::pdma().modulus_pa,
-        2.0 * Film::pdma().mobility_m4_per_n_s,
+        1.5 * Film::pdma().modulus_pa(),
+        2.0 * Film::pdma().mobility_m4_per_n_s(),
     )
     .unwrap();
     let model = NumericalModel::new(NumericalConfig::default()).unwrap();
@@ -406,9 +410,12 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
     let fit = fit_campaign(&runs, &options, &|| {}).unwrap();
     let e = fit.get("modulus").unwrap();
     let k = fit.get("mobility").unwrap();
-    assert!((e.value - truth.modulus_pa).abs() < 4.0 * e.stderr, "{e:?}");
     assert!(
-        (k.value - truth.mobility_m4_per_n_s).abs() < 4.0 * k.stderr,
+        (e.value - truth.modulus_pa()).abs() < 4.0 * e.stderr,
+        "{e:?}"
+    );
+    assert!(
+        (k.value - truth.mobility_m4_per_n_s()).abs() < 4.0 * k.stderr,
         "{k:?}"
     );
     assert_eq!(fit.runs.len(), 2);
