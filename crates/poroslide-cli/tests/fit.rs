@@ -361,18 +361,22 @@ fn example_campaign_fits() {
     );
 }
 
-/// Optional independent check with scipy's `curve_fit`: runs only when
-/// `python3 -c "import scipy"` works, and is skipped (passes) otherwise.
+/// Independent check with scipy's `curve_fit` (python3 with scipy required).
+/// Ignored by a plain `cargo test`; `.ci/run` installs scipy and runs it with
+/// `--ignored`, and then a missing scipy is a failure, not a skip.
 #[test]
-fn indentation_agrees_with_scipy_curve_fit_when_available() {
-    let has_scipy = Command::new("python3")
+#[ignore = "needs python3 with scipy; .ci/run runs it"]
+fn indentation_agrees_with_scipy_curve_fit() {
+    let probe = Command::new("python3")
         .args(["-c", "import scipy"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !has_scipy {
-        eprintln!("skipped: python3 with scipy is not available");
-        return;
+        .output();
+    match probe {
+        Ok(o) if o.status.success() => {}
+        Ok(o) => panic!(
+            "python3 cannot import scipy (install it: python3 -m pip install scipy): {}",
+            String::from_utf8_lossy(&o.stderr)
+        ),
+        Err(e) => panic!("python3 is not available: {e}"),
     }
     let d = dir("scipy");
     let file = d.join("ind.csv").display().to_string();

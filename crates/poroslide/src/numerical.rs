@@ -2131,9 +2131,38 @@ mod tests {
                 s.elastic_load + s.lift
             );
             assert!(s.zeta < 1.0 && s.zeta > 0.2);
-            // The returned ζ is admissible and a slightly larger one is not.
             let rs = m.rate(s.abar, pe).unwrap();
             assert!(rs.abar_dot.abs() < 1e-7, "pe={pe}: {}", rs.abar_dot);
+            // The returned ζ is admissible and a slightly larger one is not: the
+            // steady margin at ζ' uses the steady radius ā_s(ζ') of ζ' (ā̇ = 0).
+            let steady_margin = |z: f64| {
+                let mut d = m.empty_data();
+                m.shape_data(z, &mut d).unwrap();
+                let a = steady_radius(&d, pe, s.abar).unwrap();
+                m.edge_margin(a, 0.0, pe, z).unwrap().0
+            };
+            let at_root = steady_margin(s.zeta);
+            assert!(at_root >= -1e-8, "pe={pe}: M(ζ={}) = {at_root:e}", s.zeta);
+            let above = steady_margin(s.zeta + 1e-6);
+            assert!(
+                above < 0.0,
+                "pe={pe}: ζ + 1e-6 = {} is admissible, M = {above:e}",
+                s.zeta + 1e-6
+            );
+            // ... and so is every larger ζ (the largest admissible one, MODEL.md §7).
+            for k in 1..=40 {
+                let z = s.zeta + (1.0 - s.zeta) * k as f64 / 40.0;
+                let mz = steady_margin(z);
+                assert!(
+                    mz < 0.0,
+                    "pe={pe}: ζ = {z} > {} is admissible, M = {mz:e}",
+                    s.zeta
+                );
+            }
+            eprintln!(
+                "pe={pe}: zeta={:.9} M(zeta)={at_root:.2e} M(zeta+1e-6)={above:.2e}",
+                s.zeta
+            );
         }
     }
 
@@ -2226,11 +2255,75 @@ mod tests {
         assert!(a.zeta >= c.zeta - 1e-9);
     }
 
+    /// Steady `(ζ, ā_s, Ft/F)` at `Pe0` = 3, 6, 10 for `N` harmonics (direct solves,
+    /// `6(N + 1)` collocation points, `q` quadrature points per quarter).
+    fn convergence_rows(n: usize, q: usize) -> Vec<(f64, f64, f64)> {
+        let m = NumericalModel::new(NumericalConfig {
+            harmonics: n,
+            collocation_points: 6 * (n + 1),
+            theta_quadrature: q,
+            interpolate: false,
+            ..Default::default()
+        })
+        .unwrap();
+        [3.0, 6.0, 10.0]
+            .iter()
+            .map(|&pe| {
+                let s = m.steady(pe).unwrap();
+                (s.zeta, s.abar, s.friction_ratio)
+            })
+            .collect()
+    }
+
+    /// What the convergence study claims (NumericalConfig docs, docs/validation.md §2):
+    /// the change from N = 48 to 64 is smaller than from 16 to 24 (convergence), and the
+    /// default N = 24 is within 2e-5 of N = 64 in ζ and ā_s (1e-4 in Ft/F).
+    fn assert_converged(
+        r16: &[(f64, f64, f64)],
+        r24: &[(f64, f64, f64)],
+        r48: &[(f64, f64, f64)],
+        r64: &[(f64, f64, f64)],
+    ) {
+        for (i, pe) in [3.0, 6.0, 10.0].iter().enumerate() {
+            let (a, b, c, d) = (r16[i], r24[i], r48[i], r64[i]);
+            let coarse = ((a.0 - b.0).abs(), (a.1 - b.1).abs());
+            let fine = ((c.0 - d.0).abs(), (c.1 - d.1).abs());
+            assert!(
+                fine.0 < coarse.0,
+                "Pe0={pe}: ζ changes by {:e} (48→64) vs {:e} (16→24)",
+                fine.0,
+                coarse.0
+            );
+            assert!(
+                fine.1 < coarse.1,
+                "Pe0={pe}: ā_s changes by {:e} (48→64) vs {:e} (16→24)",
+                fine.1,
+                coarse.1
+            );
+            assert!(
+                (b.0 - d.0).abs() < 2e-5,
+                "Pe0={pe}: ζ(24) − ζ(64) = {:e}",
+                b.0 - d.0
+            );
+            assert!(
+                (b.1 - d.1).abs() < 2e-5,
+                "Pe0={pe}: ā_s(24) − ā_s(64) = {:e}",
+                b.1 - d.1
+            );
+            assert!(
+                close(b.2, d.2, 1e-4, 0.0),
+                "Pe0={pe}: Ft/F(24) − Ft/F(64) = {:e}",
+                b.2 - d.2
+            );
+        }
+    }
+
     #[test]
     #[ignore = "prints the convergence table (markdown); run with --ignored --nocapture"]
     fn convergence_table() {
         println!("| N | colloc | quad | Pe0 | zeta | abar_s | Ft/F |");
         println!("|---|---|---|---|---|---|---|");
+        let mut rows = std::collections::HashMap::new();
         for &(n, q) in &[
             (8, 32),
             (12, 32),
@@ -2240,25 +2333,31 @@ mod tests {
             (48, 64),
             (64, 96),
         ] {
-            let m = NumericalModel::new(NumericalConfig {
-                harmonics: n,
-                collocation_points: 6 * (n + 1),
-                theta_quadrature: q,
-                interpolate: false,
-                ..Default::default()
-            })
-            .unwrap();
-            for &pe in &[3.0, 6.0, 10.0] {
-                let s = m.steady(pe).unwrap();
+            let r = convergence_rows(n, q);
+            for (pe, s) in [3.0, 6.0, 10.0].iter().zip(&r) {
                 println!(
                     "| {n} | {} | {q} | {pe} | {:.8} | {:.8} | {:.8} |",
                     6 * (n + 1),
-                    s.zeta,
-                    s.abar,
-                    s.friction_ratio
+                    s.0,
+                    s.1,
+                    s.2
                 );
             }
+            rows.insert(n, r);
         }
+        assert_converged(&rows[&16], &rows[&24], &rows[&48], &rows[&64]);
+    }
+
+    /// The assertions of `convergence_table` without the printing (the four
+    /// discretizations they need take well under a second).
+    #[test]
+    fn convergence_in_harmonics() {
+        assert_converged(
+            &convergence_rows(16, 48),
+            &convergence_rows(24, 48),
+            &convergence_rows(48, 64),
+            &convergence_rows(64, 96),
+        );
     }
 
     #[test]

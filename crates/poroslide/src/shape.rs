@@ -720,18 +720,90 @@ mod tests {
         }
     }
 
+    /// `Δ̄g_adv = −8 r̄ cosθ`, `Δ̄g_ind = −8` (MODEL.md §4: `p̄ = ā³[Pe0 g_adv + ā̇ g_ind]`
+    /// solves `Δ̄p̄ = −8ā³ā̇ − 8ā³Pe0 r̄ cosθ`; the harmonic series adds nothing) for the
+    /// library's own `ContactShape::g_adv`/`g_ind`, by a Richardson-extrapolated
+    /// 5-point Laplacian in Cartesian coordinates, and both vanish on the contact line.
     #[test]
     fn laplacian_of_particular_parts() {
-        // Δg_adv = −8 r cosθ, Δg_ind = −8 by a 5-point stencil on the Cartesian forms.
-        let ga = |x: f64, y: f64| x * (1.0 - x * x - y * y);
-        let gi = |x: f64, y: f64| 2.0 * (1.0 - x * x - y * y);
-        let h = 1e-3;
-        for &(x, y) in &[(0.3, 0.2), (-0.5, 0.1), (0.1, -0.7)] {
-            let lap = |g: &dyn Fn(f64, f64) -> f64| {
-                (g(x + h, y) + g(x - h, y) + g(x, y + h) + g(x, y - h) - 4.0 * g(x, y)) / (h * h)
-            };
-            assert!((lap(&ga) + 8.0 * x).abs() < 1e-6);
-            assert!((lap(&gi) + 8.0).abs() < 1e-6);
+        let solver = ShapeSolver::new(24, 150, 48);
+        let mut shapes = vec![ContactShape::circle(24)];
+        for z in [0.97, 0.8, 0.5] {
+            shapes.push(solver.solve(z).unwrap());
+        }
+        let lap5 = |g: &dyn Fn(f64, f64) -> f64, x: f64, y: f64, h: f64| {
+            (g(x + h, y) + g(x - h, y) + g(x, y + h) + g(x, y - h) - 4.0 * g(x, y)) / (h * h)
+        };
+        // (4 L(h/2) − L(h))/3: O(h⁴) truncation.
+        let lap = |g: &dyn Fn(f64, f64) -> f64, x: f64, y: f64| {
+            let h = 4e-3;
+            (4.0 * lap5(g, x, y, 0.5 * h) - lap5(g, x, y, h)) / 3.0
+        };
+        for sh in &shapes {
+            assert!(sh.alpha.len() == 25 && sh.beta.len() == 25);
+            if sh.zeta < 1.0 {
+                // Not a trivially zero series: the test exercises the harmonics.
+                assert!(sh.alpha.iter().any(|v| v.abs() > 1e-6));
+                assert!(sh.beta.iter().any(|v| v.abs() > 1e-6));
+            }
+            let ga = |x: f64, y: f64| sh.g_adv(x.hypot(y), y.atan2(x));
+            let gi = |x: f64, y: f64| sh.g_ind(x.hypot(y), y.atan2(x));
+            let mut worst = (0.0f64, 0.0f64);
+            for k in 0..24 {
+                let th = -PI + 2.0 * PI * (k as f64 + 0.37) / 24.0;
+                for s in [0.15, 0.5, 0.85] {
+                    let r = s * sh.radius(th);
+                    let (x, y) = (r * th.cos(), r * th.sin());
+                    let ea = (lap(&ga, x, y) + 8.0 * x).abs();
+                    let ei = (lap(&gi, x, y) + 8.0).abs();
+                    worst = (worst.0.max(ea), worst.1.max(ei));
+                    assert!(
+                        ea < 1e-7 + 1e-7 * (8.0 * x).abs(),
+                        "ζ={} ({x},{y}): Δg_adv off by {ea:e}",
+                        sh.zeta
+                    );
+                    assert!(
+                        ei < 1e-7 + 1e-7 * 8.0,
+                        "ζ={} ({x},{y}): Δg_ind off by {ei:e}",
+                        sh.zeta
+                    );
+                }
+            }
+            eprintln!(
+                "ζ={}: max |Δg_adv + 8x| = {:.2e}, max |Δg_ind + 8| = {:.2e}",
+                sh.zeta, worst.0, worst.1
+            );
+            // Zero on the contact line, also between collocation points.
+            // The series converges algebraically (curvature jump at ±π/2): the
+            // residual is bounded relative to the particular parts it cancels
+            // (measured with N = 24: 3.6e-4 of max 2(1 − ρ̄²) for g_ind, less for g_adv).
+            let mut edge = (0.0f64, 0.0f64);
+            let mut part = (0.0f64, 0.0f64);
+            for k in 0..=2001 {
+                let th = PI * k as f64 / 2001.0;
+                let r = sh.radius(th);
+                part.0 = part.0.max((r * th.cos() * (1.0 - r * r)).abs());
+                part.1 = part.1.max(2.0 * (1.0 - r * r));
+                edge.0 = edge
+                    .0
+                    .max(sh.g_adv(r, th).abs())
+                    .max(sh.g_adv(r, -th).abs());
+                edge.1 = edge
+                    .1
+                    .max(sh.g_ind(r, th).abs())
+                    .max(sh.g_ind(r, -th).abs());
+            }
+            eprintln!(
+                "ζ={}: max contour |g_adv| = {:.2e}, |g_ind| = {:.2e}",
+                sh.zeta, edge.0, edge.1
+            );
+            assert!(
+                edge.0 <= 1e-3 * part.0 && edge.1 <= 1e-3 * part.1,
+                "ζ={}: contour values {edge:?}, particular parts {part:?}",
+                sh.zeta
+            );
+            // Inside, g_ind > 0 (a positive source, zero boundary values: maximum principle).
+            assert!(sh.g_ind(0.0, 0.0) > 0.0);
         }
     }
 
