@@ -18,6 +18,7 @@ use crate::numerical::{NumericalModel, RateState, SolverError};
 
 /// A model could not produce the state of the contact.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum ModelError {
     /// Closed-form evaluation failed.
     #[error(transparent)]
@@ -28,6 +29,9 @@ pub enum ModelError {
     /// The state handed to the model is not physical.
     #[error("invalid contact state: abar = {abar}, pe0 = {pe0}")]
     InvalidState { abar: f64, pe0: f64 },
+    /// A negative or non-finite Péclet number.
+    #[error("invalid Péclet number Pe0 = {pe0}: expected finite Pe0 >= 0")]
+    InvalidPeclet { pe0: f64 },
     /// The ODE integration of `dā/dt̄` failed.
     #[error(
         "integration of the contact radius failed at Pe0 = {pe0} from abar = {abar}: {reason}"
@@ -149,7 +153,8 @@ impl ContactModel for CircularModel {
         f64::INFINITY
     }
 
-    fn steady_abar(&self, _pe0: f64) -> Result<f64, ModelError> {
+    fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {
+        check_peclet(pe0)?;
         Ok(1.0)
     }
 
@@ -163,11 +168,21 @@ impl ContactModel for CircularModel {
     }
 }
 
+/// A rate needs `ā > 0` (the indentation law is singular at first contact, which
+/// the protocol handles by the closed form) and a finite `Pe0 ≥ 0`.
 fn check_state(abar: f64, pe0: f64) -> Result<(), ModelError> {
-    if abar.is_finite() && abar >= 0.0 && pe0.is_finite() && pe0 >= 0.0 {
+    if abar.is_finite() && abar > 0.0 && check_peclet(pe0).is_ok() {
         Ok(())
     } else {
         Err(ModelError::InvalidState { abar, pe0 })
+    }
+}
+
+fn check_peclet(pe0: f64) -> Result<(), ModelError> {
+    if pe0.is_finite() && pe0 >= 0.0 {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidPeclet { pe0 })
     }
 }
 

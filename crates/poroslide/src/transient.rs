@@ -214,9 +214,11 @@ fn integrate_rate(
         y[0] = match value {
             Ok(v) if v.is_finite() => v,
             Ok(v) => {
-                failure
-                    .borrow_mut()
-                    .get_or_insert(ModelError::InvalidState { abar: v, pe0 });
+                failure.borrow_mut().get_or_insert(ModelError::Integration {
+                    pe0,
+                    abar,
+                    reason: format!("the model's rate is not finite ({v}) at abar = {abar}"),
+                });
                 0.0
             }
             Err(e) => {

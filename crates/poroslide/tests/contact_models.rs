@@ -292,7 +292,6 @@ fn bad_input_is_an_error_not_a_nan() {
 
 /// `steady_abar` of a negative or NaN Péclet number should be an error.
 #[test]
-#[ignore = "fails: CircularModel::steady_abar ignores pe0 (Ok(1.0) for pe0 = -1, NaN, inf)"]
 fn steady_radius_of_a_bad_peclet_number_is_an_error() {
     let mut wrong = Vec::new();
     for m in models() {
@@ -308,7 +307,6 @@ fn steady_radius_of_a_bad_peclet_number_is_an_error() {
 /// The trait documents `rate` for `abar > 0`; at `ā = 0` the indentation law is
 /// singular (`ā̇ = ∞`), which should be an error too.
 #[test]
-#[ignore = "fails: CircularModel and ApproximateModel accept abar = 0 (check_state allows it) and return abar_dot = inf"]
 fn rate_at_zero_radius_is_an_error() {
     let mut wrong = Vec::new();
     for m in models() {
