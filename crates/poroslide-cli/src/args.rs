@@ -2,9 +2,7 @@
 //! `10um/s` into SI numbers with an error that names what was expected.
 
 use clap::{Args, ValueEnum};
-use poroslide::{
-    hydraulic_mobility, oedometric_modulus, parse_quantity, ContactSetup, Film, QuantityKind,
-};
+use poroslide::{parse_quantity, ContactSetup, QuantityKind};
 
 fn positive(s: &str, kind: QuantityKind) -> Result<f64, String> {
     let v = parse_quantity(s, kind).map_err(|e| e.to_string())?;
@@ -122,41 +120,37 @@ pub struct SetupArgs {
 impl SetupArgs {
     /// The validated film, probe and load.
     pub fn setup(&self) -> anyhow::Result<(ContactSetup, String)> {
-        let base = Film::preset(&self.film).map_err(|e| anyhow::anyhow!("--film: {e}"))?;
-        let mut label = format!("{} (built-in)", self.film.to_uppercase());
-        let mut customised = false;
-        let thickness = self
-            .thickness
-            .inspect(|_| customised = true)
-            .unwrap_or(base.thickness_m());
-        let modulus = match (self.modulus, self.shear_modulus, self.poisson_ratio) {
-            (Some(e), _, _) => {
-                customised = true;
-                e
-            }
-            (None, Some(g), Some(nu)) => {
-                customised = true;
-                oedometric_modulus(g, nu)
-                    .map_err(|e| anyhow::anyhow!("--shear-modulus/--poisson-ratio: {e}"))?
-            }
-            _ => base.modulus_pa(),
+        // clap enforces the pairs and conflicts; the library combines them
+        let spec = poroslide::FilmSpec {
+            preset: Some(self.film.clone()),
+            thickness_m: self.thickness,
+            modulus_pa: self.modulus,
+            shear_modulus_pa: self.shear_modulus,
+            poisson_ratio: self.poisson_ratio,
+            mobility_m4_per_n_s: self.mobility,
+            permeability_m2: self.permeability,
+            viscosity_pa_s: self.viscosity,
         };
-        let mobility = match (self.mobility, self.permeability, self.viscosity) {
-            (Some(k), _, _) => {
-                customised = true;
-                k
+        let film = spec.resolve().map_err(|e| match e {
+            poroslide::ParameterError::UnknownFilm { .. } => anyhow::anyhow!("--film: {e}"),
+            poroslide::ParameterError::PoissonRatio { .. } => {
+                anyhow::anyhow!("--shear-modulus/--poisson-ratio: {e}")
             }
-            (None, Some(dp), Some(eta)) => {
-                customised = true;
-                hydraulic_mobility(dp, eta)
-                    .map_err(|e| anyhow::anyhow!("--permeability/--viscosity: {e}"))?
-            }
-            _ => base.mobility_m4_per_n_s(),
+            poroslide::ParameterError::NotPositive {
+                name: "permeability" | "viscosity",
+                ..
+            } => anyhow::anyhow!("--permeability/--viscosity: {e}"),
+            poroslide::ParameterError::NotPositive {
+                name: "shear modulus",
+                ..
+            } => anyhow::anyhow!("--shear-modulus/--poisson-ratio: {e}"),
+            e => anyhow::Error::from(e),
+        })?;
+        let label = if spec.is_customised() {
+            format!("custom (from {} with overrides)", self.film.to_uppercase())
+        } else {
+            format!("{} (built-in)", self.film.to_uppercase())
         };
-        if customised {
-            label = format!("custom (from {} with overrides)", self.film.to_uppercase());
-        }
-        let film = Film::new(thickness, modulus, mobility)?;
         let setup = ContactSetup::new(film, self.radius, self.load)?;
         Ok((setup, label))
     }

@@ -33,8 +33,8 @@ use std::path::Path;
 
 use anyhow::{anyhow, bail, Context};
 use poroslide::{
-    hydraulic_mobility, oedometric_modulus, parse_quantity, ContactSetup, Film, Protocol,
-    QuantityKind, Segment, PAPER_LOAD_N, PAPER_PROBE_RADIUS_M,
+    parse_quantity, ContactSetup, Film, ParameterError, Protocol, QuantityKind, Segment,
+    PAPER_LOAD_N, PAPER_PROBE_RADIUS_M,
 };
 use serde::Deserialize;
 use toml::Spanned;
@@ -224,52 +224,67 @@ impl Reader<'_> {
         let Some(f) = f else {
             return Ok(Film::pdma());
         };
-        let base = Film::preset(f.preset.as_deref().unwrap_or("pdma"))
-            .map_err(|e| anyhow!("{}: [film] preset: {e}", self.file))?;
-        let thickness = match &f.thickness {
-            Some(q) => self.positive(q, "thickness", QuantityKind::Length)?,
-            None => base.thickness_m(),
+        let length = |q: &Option<_>, key| {
+            q.as_ref()
+                .map(|q| self.positive(q, key, QuantityKind::Length))
+                .transpose()
         };
-        let modulus = match (&f.modulus, &f.shear_modulus, &f.poisson_ratio) {
-            (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
-                bail!("{}: [film] give either 'modulus' or 'shear_modulus' + 'poisson_ratio', not both", self.file)
-            }
-            (Some(q), None, None) => self.positive(q, "modulus", QuantityKind::Pressure)?,
-            (None, Some(g), Some(nu)) => oedometric_modulus(
-                self.positive(g, "shear_modulus", QuantityKind::Pressure)?,
-                self.quantity(nu, "poisson_ratio", QuantityKind::Dimensionless)?,
-            )
-            .map_err(|e| anyhow!("{}: [film] {e}", self.file))?,
-            (None, Some(_), None) | (None, None, Some(_)) => {
-                bail!(
-                    "{}: [film] 'shear_modulus' and 'poisson_ratio' go together",
-                    self.file
-                )
-            }
-            (None, None, None) => base.modulus_pa(),
+        let pressure = |q: &Option<_>, key| {
+            q.as_ref()
+                .map(|q| self.positive(q, key, QuantityKind::Pressure))
+                .transpose()
         };
-        let mobility = match (&f.mobility, &f.permeability, &f.viscosity) {
-            (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
-                bail!(
-                    "{}: [film] give either 'mobility' or 'permeability' + 'viscosity', not both",
-                    self.file
-                )
-            }
-            (Some(q), None, None) => self.positive(q, "mobility", QuantityKind::Mobility)?,
-            (None, Some(k), Some(eta)) => hydraulic_mobility(
-                self.positive(k, "permeability", QuantityKind::Permeability)?,
-                self.positive(eta, "viscosity", QuantityKind::Viscosity)?,
-            )
-            .map_err(|e| anyhow!("{}: [film] {e}", self.file))?,
-            (None, Some(_), None) | (None, None, Some(_)) => {
-                bail!(
-                    "{}: [film] 'permeability' and 'viscosity' go together",
-                    self.file
-                )
-            }
-            (None, None, None) => base.mobility_m4_per_n_s(),
+        let spec = poroslide::FilmSpec {
+            preset: f.preset.clone(),
+            thickness_m: length(&f.thickness, "thickness")?,
+            modulus_pa: pressure(&f.modulus, "modulus")?,
+            shear_modulus_pa: pressure(&f.shear_modulus, "shear_modulus")?,
+            poisson_ratio: f
+                .poisson_ratio
+                .as_ref()
+                .map(|q| self.quantity(q, "poisson_ratio", QuantityKind::Dimensionless))
+                .transpose()?,
+            mobility_m4_per_n_s: f
+                .mobility
+                .as_ref()
+                .map(|q| self.positive(q, "mobility", QuantityKind::Mobility))
+                .transpose()?,
+            permeability_m2: f
+                .permeability
+                .as_ref()
+                .map(|q| self.positive(q, "permeability", QuantityKind::Permeability))
+                .transpose()?,
+            viscosity_pa_s: f
+                .viscosity
+                .as_ref()
+                .map(|q| self.positive(q, "viscosity", QuantityKind::Viscosity))
+                .transpose()?,
         };
-        Ok(Film::new(thickness, modulus, mobility)?)
+        spec.resolve().map_err(|e| match e {
+            ParameterError::UnknownFilm { .. } => anyhow!("{}: [film] preset: {e}", self.file),
+            ParameterError::Conflict {
+                first: "modulus", ..
+            } => anyhow!(
+                "{}: [film] give either 'modulus' or 'shear_modulus' + 'poisson_ratio', not both",
+                self.file
+            ),
+            ParameterError::Conflict { .. } => anyhow!(
+                "{}: [film] give either 'mobility' or 'permeability' + 'viscosity', not both",
+                self.file
+            ),
+            ParameterError::Incomplete {
+                given: "shear modulus" | "Poisson ratio",
+                ..
+            } => anyhow!(
+                "{}: [film] 'shear_modulus' and 'poisson_ratio' go together",
+                self.file
+            ),
+            ParameterError::Incomplete { .. } => anyhow!(
+                "{}: [film] 'permeability' and 'viscosity' go together",
+                self.file
+            ),
+            e => anyhow!("{}: [film] {e}", self.file),
+        })
     }
 }
 

@@ -58,7 +58,7 @@ pub use numerical::{
     SteadyState,
 };
 pub use parameters::{
-    hydraulic_mobility, oedometric_modulus, ContactSetup, Film, ParameterError, Scales,
+    hydraulic_mobility, oedometric_modulus, ContactSetup, Film, FilmSpec, ParameterError, Scales,
     CAVITATION_PECLET, FILM_PRESETS, PAPER_LOAD_N, PAPER_PROBE_RADIUS_M, PDMA_A0_AT_200MN_M,
     PDMA_TAU_AT_200MN_S, PDMA_THICKNESS_M, THIN_FILM_LIMIT,
 };

@@ -21,6 +21,18 @@ pub enum ParameterError {
     /// Unknown built-in film.
     #[error("unknown film '{name}'; known films: {known}")]
     UnknownFilm { name: String, known: String },
+    /// Two ways of giving the same film property at once.
+    #[error("give either {first} or {second}, not both")]
+    Conflict {
+        first: &'static str,
+        second: &'static str,
+    },
+    /// One half of a pair that goes together.
+    #[error("{given} needs {missing}")]
+    Incomplete {
+        given: &'static str,
+        missing: &'static str,
+    },
 }
 
 pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, ParameterError> {
@@ -168,6 +180,110 @@ pub fn hydraulic_mobility(
     viscosity_pa_s: f64,
 ) -> Result<f64, ParameterError> {
     Ok(positive("permeability", permeability_m2)? / positive("viscosity", viscosity_pa_s)?)
+}
+
+/// A film as users specify one (command-line options, experiment files, the Python
+/// package): a built-in preset (default `pdma`) and overrides of its thickness, its
+/// modulus — directly, or from a shear modulus and a drained Poisson ratio (P7) — and
+/// its mobility — directly, or from a permeability and a solvent viscosity. All SI.
+/// [`FilmSpec::resolve`] is the one place where these combine.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FilmSpec {
+    /// Built-in film to start from ([`FILM_PRESETS`]); `None`: `pdma`.
+    pub preset: Option<String>,
+    /// Swollen thickness `e0`, m.
+    pub thickness_m: Option<f64>,
+    /// Oedometric modulus `E`, Pa.
+    pub modulus_pa: Option<f64>,
+    /// Shear modulus `G` of the drained network, Pa (with `poisson_ratio`).
+    pub shear_modulus_pa: Option<f64>,
+    /// Drained Poisson ratio `ν` (with `shear_modulus_pa`).
+    pub poisson_ratio: Option<f64>,
+    /// Mobility `κ`, m⁴/(N·s).
+    pub mobility_m4_per_n_s: Option<f64>,
+    /// Permeability `Dp`, m² (with `viscosity_pa_s`).
+    pub permeability_m2: Option<f64>,
+    /// Solvent viscosity `η`, Pa·s (with `permeability_m2`).
+    pub viscosity_pa_s: Option<f64>,
+}
+
+impl FilmSpec {
+    /// Whether anything overrides the preset.
+    pub fn is_customised(&self) -> bool {
+        self.thickness_m.is_some()
+            || self.modulus_pa.is_some()
+            || self.shear_modulus_pa.is_some()
+            || self.poisson_ratio.is_some()
+            || self.mobility_m4_per_n_s.is_some()
+            || self.permeability_m2.is_some()
+            || self.viscosity_pa_s.is_some()
+    }
+
+    /// The preset's name (`pdma` when none is given).
+    pub fn preset_name(&self) -> &str {
+        self.preset.as_deref().unwrap_or("pdma")
+    }
+
+    /// The validated film: the preset with the overrides applied.
+    pub fn resolve(&self) -> Result<Film, ParameterError> {
+        let base = Film::preset(self.preset_name())?;
+        let modulus = match (self.modulus_pa, self.shear_modulus_pa, self.poisson_ratio) {
+            (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+                return Err(ParameterError::Conflict {
+                    first: "modulus",
+                    second: "shear modulus + Poisson ratio",
+                })
+            }
+            (Some(e), None, None) => e,
+            (None, Some(g), Some(nu)) => oedometric_modulus(g, nu)?,
+            (None, Some(_), None) => {
+                return Err(ParameterError::Incomplete {
+                    given: "shear modulus",
+                    missing: "Poisson ratio",
+                })
+            }
+            (None, None, Some(_)) => {
+                return Err(ParameterError::Incomplete {
+                    given: "Poisson ratio",
+                    missing: "shear modulus",
+                })
+            }
+            (None, None, None) => base.modulus_pa,
+        };
+        let mobility = match (
+            self.mobility_m4_per_n_s,
+            self.permeability_m2,
+            self.viscosity_pa_s,
+        ) {
+            (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+                return Err(ParameterError::Conflict {
+                    first: "mobility",
+                    second: "permeability + viscosity",
+                })
+            }
+            (Some(k), None, None) => k,
+            (None, Some(dp), Some(eta)) => hydraulic_mobility(dp, eta)?,
+            (None, Some(_), None) => {
+                return Err(ParameterError::Incomplete {
+                    given: "permeability",
+                    missing: "viscosity",
+                })
+            }
+            (None, None, Some(_)) => {
+                return Err(ParameterError::Incomplete {
+                    given: "viscosity",
+                    missing: "permeability",
+                })
+            }
+            (None, None, None) => base.mobility_m4_per_n_s,
+        };
+        Film::new(
+            self.thickness_m.unwrap_or(base.thickness_m),
+            modulus,
+            mobility,
+        )
+    }
 }
 
 /// A film, a rigid spherical probe and a normal load: everything that fixes the
@@ -336,5 +452,60 @@ mod deserialization_tests {
         // round trip
         let text = serde_json::to_string(&Film::pdma()).unwrap();
         assert_eq!(serde_json::from_str::<Film>(&text).unwrap(), Film::pdma());
+    }
+}
+
+#[cfg(test)]
+mod film_spec_tests {
+    use super::*;
+
+    #[test]
+    fn overrides_combine_once() {
+        assert_eq!(FilmSpec::default().resolve().unwrap(), Film::pdma());
+        assert!(!FilmSpec::default().is_customised());
+        let spec = FilmSpec {
+            shear_modulus_pa: Some(1e6),
+            poisson_ratio: Some(0.0),
+            permeability_m2: Some(1e-20),
+            viscosity_pa_s: Some(1e-3),
+            ..FilmSpec::default()
+        };
+        let film = spec.resolve().unwrap();
+        assert_eq!(film.modulus_pa(), 2e6);
+        assert_eq!(film.mobility_m4_per_n_s(), 1e-20 / 1e-3);
+        assert_eq!(film.thickness_m(), PDMA_THICKNESS_M);
+        assert!(spec.is_customised());
+        let both = FilmSpec {
+            modulus_pa: Some(1e6),
+            shear_modulus_pa: Some(1e6),
+            poisson_ratio: Some(0.2),
+            ..FilmSpec::default()
+        };
+        assert!(matches!(
+            both.resolve(),
+            Err(ParameterError::Conflict {
+                first: "modulus",
+                ..
+            })
+        ));
+        let half = FilmSpec {
+            viscosity_pa_s: Some(1e-3),
+            ..FilmSpec::default()
+        };
+        assert!(matches!(
+            half.resolve(),
+            Err(ParameterError::Incomplete {
+                given: "viscosity",
+                ..
+            })
+        ));
+        let unknown = FilmSpec {
+            preset: Some("agarose".into()),
+            ..FilmSpec::default()
+        };
+        assert!(matches!(
+            unknown.resolve(),
+            Err(ParameterError::UnknownFilm { .. })
+        ));
     }
 }
