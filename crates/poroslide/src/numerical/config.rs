@@ -1,0 +1,129 @@
+//! Solver knobs of the numerical model: the discretization and the edge criterion
+//! (band `w̄`, scope) of MODEL.md §7.
+
+use super::*;
+
+/// Where the edge criterion (MODEL.md §7 item 3) is checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EdgeScope {
+    /// Whole contact line `θ ∈ [0, π]` (default; MODEL.md's reading).
+    #[default]
+    Contour,
+    /// Sliding axis only: `θ = 0` and `θ = π`.
+    Axis,
+}
+
+impl FromStr for EdgeScope {
+    type Err = SolverError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "contour" => Ok(Self::Contour),
+            "axis" => Ok(Self::Axis),
+            _ => Err(SolverError::UnknownEdgeScope {
+                given: s.to_string(),
+            }),
+        }
+    }
+}
+
+/// Discretization and criterion options of the numerical model (MODEL.md §7).
+///
+/// Defaults come from the convergence study (the `convergence_table` ignored
+/// test): convergence in `N` is algebraic (≈ N⁻², from the curvature jump of
+/// the contact line at θ = ±π/2); with `N = 24` the steady `ζ` and `ā_s` at
+/// `Pe0 = 3…10` are within 2e-5 of the `N = 64` values, far below the model's
+/// sensitivity to `edge_band`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct NumericalConfig {
+    /// Number of harmonics `N` (coefficients `α_0..α_N`). Default 24; ≥ 1.
+    pub harmonics: usize,
+    /// Collocation points on `θ ∈ [0, π]`. Default `6 (N + 1)` = 150; ≥ `N + 2`.
+    pub collocation_points: usize,
+    /// Gauss–Legendre points per quarter `[0, π/2]`, `[π/2, π]`. Default 48; ≥ 4.
+    pub theta_quadrature: usize,
+    /// Edge band width `w̄` in units of `a0` (MODEL.md §7 item 3). Default 0.01; ≥ 0.
+    pub edge_band: f64,
+    /// Where the edge criterion is checked. Default [`EdgeScope::Contour`].
+    pub edge_scope: EdgeScope,
+    /// Smallest ζ searched; below it [`SolverError::NoAdmissibleShape`]. Default 0.2.
+    pub zeta_min: f64,
+    /// Absolute tolerance of the ζ root. Default 1e-11.
+    pub zeta_tolerance: f64,
+    /// Contour sample angles per quarter for the band-minimum scan. Default 16; ≥ 2.
+    pub contour_samples: usize,
+    /// Use the precomputed Chebyshev-in-ζ table (built lazily) instead of a
+    /// least-squares solve per ζ. Default true.
+    pub interpolate: bool,
+}
+
+impl Default for NumericalConfig {
+    fn default() -> Self {
+        Self {
+            harmonics: 24,
+            collocation_points: 150,
+            theta_quadrature: 48,
+            edge_band: 0.01,
+            edge_scope: EdgeScope::Contour,
+            zeta_min: 0.2,
+            zeta_tolerance: 1e-11,
+            contour_samples: 16,
+            interpolate: true,
+        }
+    }
+}
+
+impl NumericalConfig {
+    /// Check every option; returns the first offending one.
+    pub fn validate(&self) -> Result<(), SolverError> {
+        let bad = |option, value: f64, expected| {
+            Err(SolverError::InvalidConfig {
+                option,
+                value,
+                expected,
+            })
+        };
+        if self.harmonics < 1 || self.harmonics > 200 {
+            return bad("harmonics", self.harmonics as f64, "1 ≤ harmonics ≤ 200");
+        }
+        if self.collocation_points < self.harmonics + 2 || self.collocation_points > 20_000 {
+            return bad(
+                "collocation_points",
+                self.collocation_points as f64,
+                "harmonics + 2 ≤ collocation_points ≤ 20000",
+            );
+        }
+        if self.theta_quadrature < 4 || self.theta_quadrature > 10_000 {
+            return bad(
+                "theta_quadrature",
+                self.theta_quadrature as f64,
+                "4 ≤ theta_quadrature ≤ 10000",
+            );
+        }
+        if !(self.edge_band.is_finite() && self.edge_band >= 0.0 && self.edge_band <= 0.5) {
+            return bad("edge_band", self.edge_band, "finite 0 ≤ edge_band ≤ 0.5");
+        }
+        if !(self.zeta_min.is_finite() && self.zeta_min >= 0.05 && self.zeta_min < 1.0) {
+            return bad("zeta_min", self.zeta_min, "0.05 ≤ zeta_min < 1");
+        }
+        if !(self.zeta_tolerance.is_finite()
+            && self.zeta_tolerance >= 1e-15
+            && self.zeta_tolerance <= 1e-2)
+        {
+            return bad(
+                "zeta_tolerance",
+                self.zeta_tolerance,
+                "1e-15 ≤ zeta_tolerance ≤ 1e-2",
+            );
+        }
+        if self.contour_samples < 2 || self.contour_samples > 10_000 {
+            return bad(
+                "contour_samples",
+                self.contour_samples as f64,
+                "2 ≤ contour_samples ≤ 10000",
+            );
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,263 @@
+//! The edge criterion of MODEL.md §7 item 3: the depth-normalized admissibility
+//! margin `M(ζ)` along rays of the contour (whole contour or axis), its local and
+//! verified minima.
+
+use super::*;
+
+impl NumericalModel {
+    // ---------------------------- margin ---------------------------------
+
+    /// Minimum over the band of the depth-normalized stress along one ray.
+    /// `cos_n`: `cos nθ` for n = 0..N, `buf`: scratch of length ≥ N + 1.
+    pub(super) fn ray_min(
+        &self,
+        d: &ShapeData,
+        theta: f64,
+        cos_n: Option<&[f64]>,
+        mp: MarginParams,
+        buf: &mut [f64],
+    ) -> f64 {
+        let n1 = d.alpha.len();
+        let (sin_t, cos_t) = theta.sin_cos();
+        let rho = contact_radius(d.zeta, theta);
+        let q = &mut buf[..n1.max(4)];
+        q.iter_mut().for_each(|v| *v = 0.0);
+        match cos_n {
+            Some(cs) => {
+                for n in 0..n1 {
+                    q[n] = (mp.a * d.alpha[n] + mp.b * d.beta[n]) * cs[n];
+                }
+            }
+            None => {
+                let (mut cp, mut cc) = (cos_t, 1.0);
+                for n in 0..n1 {
+                    q[n] = (mp.a * d.alpha[n] + mp.b * d.beta[n]) * cc;
+                    let nx = 2.0 * cos_t * cc - cp;
+                    cp = cc;
+                    cc = nx;
+                }
+            }
+        }
+        let _ = sin_t;
+        q[0] += 2.0 * mp.b + 1.0;
+        q[1] += mp.a * cos_t;
+        q[2] -= 2.0 * mp.b + 1.0;
+        q[3] -= mp.a * cos_t;
+        let horner = |r: f64| {
+            let (mut p, mut dp) = (0.0, 0.0);
+            for &c in q.iter().rev() {
+                dp = dp * r + p;
+                p = p * r + c;
+            }
+            (p, dp)
+        };
+        let c0 = (1.0 - rho * rho).max(0.0);
+        let depth = mp.depth.min(rho);
+        // Edge and band-end values together (independent Horner chains).
+        let r_in = rho - depth;
+        let (mut pe, mut dpe, mut pd, mut dpd) = (0.0, 0.0, 0.0, 0.0);
+        for &c in q.iter().rev() {
+            dpe = dpe * rho + pe;
+            pe = pe * rho + c;
+            dpd = dpd * r_in + pd;
+            pd = pd * r_in + c;
+        }
+        let (q_edge, dq_edge) = (pe, dpe);
+        if depth <= 0.0 {
+            // Zero band: the criterion is the inward gradient at the edge
+            // (front) or the positive edge value (rear).
+            return if c0 > 0.0 { f64::INFINITY } else { -dq_edge };
+        }
+        let f = |dd: f64| {
+            let (p, dp) = horner(rho - dd);
+            let h = (p - q_edge) / dd;
+            (
+                c0 / dd + h,
+                (-dp * dd - (p - q_edge)) / (dd * dd) - c0 / (dd * dd),
+            )
+        };
+        let (f_d, fp_d) = {
+            let (p, dp, dd) = (pd, dpd, depth);
+            (
+                c0 / dd + (p - q_edge) / dd,
+                (-dp * dd - (p - q_edge)) / (dd * dd) - c0 / (dd * dd),
+            )
+        };
+        let mut best = f_d;
+        if c0 <= 1e-14 {
+            best = best.min(-dq_edge);
+        }
+        if fp_d > 0.0 {
+            // Interior minimum: golden/parabolic search on (0, D].
+            let g = |dd: f64| f(dd).0;
+            let (_, fmin) = brent_min(g, depth * 1e-9, depth, 1e-10 * depth, 60);
+            best = best.min(fmin);
+        }
+        best
+    }
+
+    /// `M(ζ)`: the band minimum over the scope (MODEL.md §7 item 3). With a
+    /// `hint` angle only its neighbourhood is refined; returns `(M, θ*)`.
+    pub(super) fn margin(
+        &self,
+        d: &ShapeData,
+        mp: MarginParams,
+        hint: Option<f64>,
+        buf: &mut [f64],
+    ) -> (f64, f64) {
+        let n1 = self.config.harmonics + 1;
+        let ns = self.samples.len();
+        let h = if ns > 2 {
+            self.samples[1] - self.samples[0]
+        } else {
+            0.0
+        };
+        match (self.config.edge_scope, hint) {
+            (EdgeScope::Axis, _) => {
+                let m0 = self.ray_min(d, 0.0, Some(&self.sample_cos[..n1]), mp, buf);
+                let m1 = self.ray_min(d, PI, Some(&self.sample_cos[n1..2 * n1]), mp, buf);
+                if m1 <= m0 {
+                    (m1, PI)
+                } else {
+                    (m0, 0.0)
+                }
+            }
+            (EdgeScope::Contour, Some(th)) => {
+                let (t, v) = self.local_min(d, mp, th, h, buf);
+                (v, t)
+            }
+            (EdgeScope::Contour, None) => {
+                let mut jbest = 0;
+                let mut vbest = f64::INFINITY;
+                for j in 0..ns {
+                    let v = self.ray_min(
+                        d,
+                        self.samples[j],
+                        Some(&self.sample_cos[j * n1..(j + 1) * n1]),
+                        mp,
+                        buf,
+                    );
+                    if v < vbest {
+                        vbest = v;
+                        jbest = j;
+                    }
+                }
+                let th = self.samples[jbest];
+                let (t, v) = self.local_min(d, mp, th, h, buf);
+                if v < vbest {
+                    (v, t)
+                } else {
+                    (vbest, th)
+                }
+            }
+        }
+    }
+
+    /// Full-contour margin at a root whose binding angle `theta` was already
+    /// refined: the sample scan, with the local refinement of the best sample
+    /// (as in [`Self::margin`]) done only when that sample is not next to
+    /// `theta` (next to it the refinement would return the known minimum).
+    pub(super) fn verify_margin(
+        &self,
+        d: &ShapeData,
+        mp: MarginParams,
+        theta: f64,
+        buf: &mut [f64],
+    ) -> (f64, f64) {
+        let n1 = self.config.harmonics + 1;
+        let ns = self.samples.len();
+        if ns <= 2 || !theta.is_finite() {
+            return self.margin(d, mp, None, buf);
+        }
+        let h = self.samples[1] - self.samples[0];
+        let mut jbest = 0;
+        let mut vbest = f64::INFINITY;
+        for j in 0..ns {
+            let v = self.ray_min(
+                d,
+                self.samples[j],
+                Some(&self.sample_cos[j * n1..(j + 1) * n1]),
+                mp,
+                buf,
+            );
+            if v < vbest {
+                vbest = v;
+                jbest = j;
+            }
+        }
+        let th = self.samples[jbest];
+        let at_root = self.ray_min(d, theta, None, mp, buf);
+        if (th - theta).abs() <= 1.01 * h {
+            return if at_root <= vbest {
+                (at_root, theta)
+            } else {
+                (vbest, th)
+            };
+        }
+        let (t, v) = self.local_min(d, mp, th, h, buf);
+        let (t, v) = if v < vbest { (t, v) } else { (th, vbest) };
+        if at_root <= v {
+            (at_root, theta)
+        } else {
+            (v, t)
+        }
+    }
+
+    /// Local minimum of the ray minimum `F(θ)` near `th0` (within `±h`).
+    ///
+    /// Parabolic (three-point Newton) steps with a fixed small spacing, which
+    /// converge in one or two steps when `th0` is a good guess (the binding
+    /// angle moves continuously with ζ); falls back to Brent on `[th0 − h,
+    /// th0 + h]` when the local model is not convex or the step leaves the
+    /// window. Returns `(θ*, F(θ*))`, the best point evaluated.
+    pub(super) fn local_min(
+        &self,
+        d: &ShapeData,
+        mp: MarginParams,
+        th0: f64,
+        h: f64,
+        buf: &mut [f64],
+    ) -> (f64, f64) {
+        let mut f = |t: f64| self.ray_min(d, t, None, mp, buf);
+        let eps = (2e-4f64).min(0.25 * h);
+        let mut c = th0;
+        let mut fc = f(c);
+        let mut best = (c, fc);
+        let upd = |best: &mut (f64, f64), t: f64, v: f64| {
+            if v < best.1 {
+                *best = (t, v);
+            }
+        };
+        let mut converged = false;
+        if eps > 0.0 {
+            for _ in 0..8 {
+                let fm = f(c - eps);
+                let fp = f(c + eps);
+                upd(&mut best, c - eps, fm);
+                upd(&mut best, c + eps, fp);
+                let c2 = fp + fm - 2.0 * fc;
+                if !(c2 > 0.0 && c2.is_finite()) {
+                    break;
+                }
+                let step = 0.5 * eps * (fm - fp) / c2;
+                if !step.is_finite() || step.abs() > h || (c + step - th0).abs() > h {
+                    break;
+                }
+                let t = c + step;
+                let ft = f(t);
+                upd(&mut best, t, ft);
+                if step.abs() <= eps {
+                    converged = true;
+                    break;
+                }
+                c = t;
+                fc = ft;
+            }
+        }
+        if !converged {
+            let (t, v) = brent_min(&mut f, th0 - h, th0 + h, 1e-6, 40);
+            upd(&mut best, t, v);
+        }
+        best
+    }
+}

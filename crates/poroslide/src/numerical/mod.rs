@@ -1,0 +1,519 @@
+//! Steady and instantaneous-rate solvers of the non-circular contact model.
+//!
+//! MODEL.md §7: for a contact line with rear semi-axis `ζ` (see
+//! [`crate::shape`]) the pore pressure is `p̄ = ā³[Pe0 g_adv + ā̇ g_ind]`, the
+//! contact stress `σ̄ = p̄ + ā²(1 − r̄²)` (P22) and the force balance (P24)
+//! `ā³Pe0 L(ζ) + ā³ā̇ K(ζ) + ā² E(ζ) = π/(2ā²)`. The solution is the largest
+//! `ζ ∈ (0, 1]` for which the edge criterion (§7 item 3) holds:
+//! `σ̄(ρ̄(θ) − d, θ) ≥ 0` for `0 < d ≤ w̄/ā` on the whole contour (or on the
+//! axis only).
+//!
+//! All quantities are reduced (MODEL.md §4): `ā = a/a0`, `t̄ = t/τ`,
+//! `ā̇ = dā/dt̄`, lengths in the shape in units of `a`, forces in units of
+//! `2F/π` (applied load `π/2`).
+//!
+//! ## Admissibility margin
+//! Along each ray the reduced stress `m = σ̄/ā² = āPe0 g_adv + āā̇ g_ind + (1 − r̄²)`
+//! is a polynomial in `r̄`. On the front half it vanishes *on* the contour, so the
+//! plain minimum of `m` over the band would be `≤ 0` for every `ζ`. The margin
+//! used for the root solve is therefore the depth-normalized stress
+//! `M(ζ) = min_{θ, 0<d≤w̄/ā} m(ρ̄ − d, θ)/d`, which has the same sign as `m`
+//! (so the same admissible set) and tends to the inward stress gradient as
+//! `d → 0`. The contour value of `m` is taken as its exact value `1 − ρ̄²`
+//! (the least-squares residual on the contour is discarded).
+
+#![allow(clippy::needless_range_loop)] // index loops mirror the formulas
+
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::str::FromStr;
+use std::sync::{Arc, OnceLock};
+
+use serde::{Deserialize, Serialize};
+
+use crate::shape::{area_exact, contact_radius, elastic_integral_exact, ContactShape, ShapeSolver};
+
+mod config;
+mod criterion;
+mod error;
+mod fields;
+mod root;
+mod solve;
+mod states;
+mod table;
+#[cfg(test)]
+mod tests;
+
+pub use config::{EdgeScope, NumericalConfig};
+pub use error::SolverError;
+pub use states::{FieldGrid, FieldProfile, RateState, SteadyState};
+#[cfg(test)]
+use table::DEFAULT_TABLE_BYTES;
+use table::{ShapeData, ShapeTable, TableKey};
+
+/// The numerical contact model of MODEL.md §7 (SI of the paper).
+///
+/// Immutable once built, so `Send + Sync` and deterministic: every answer is a pure
+/// function of its arguments and the configuration, whatever was solved before and
+/// on however many threads. What makes repeated solves cheap is explicit: the ζ table
+/// (built whole in [`NumericalModel::new`], shared by [`NumericalModel::with_edge`])
+/// and the warm starts a caller passes in ([`NumericalModel::steady_from`],
+/// [`NumericalModel::rate_from`]).
+#[derive(Debug, Clone)]
+pub struct NumericalModel {
+    config: NumericalConfig,
+    solver: ShapeSolver,
+    /// `None` when the configuration asks for direct solves (`interpolate = false`).
+    table: Option<Arc<ShapeTable>>,
+    /// Sample angles for the band-minimum scan and `cos nθ` at them.
+    samples: Vec<f64>,
+    sample_cos: Vec<f64>,
+}
+
+/// Warm-start data for the ζ root: a previous root, its binding angle and
+/// the slope `dM/dζ` of the margin there.
+#[derive(Debug, Clone, Copy)]
+struct Warm {
+    zeta: f64,
+    disconnected: bool,
+    theta: f64,
+    slope: f64,
+}
+
+impl Warm {
+    fn from_steady(s: &SteadyState) -> Self {
+        Self {
+            zeta: s.zeta,
+            disconnected: s.disconnected_branch,
+            theta: s.binding_angle,
+            slope: s.margin_slope,
+        }
+    }
+
+    fn from_rate(r: &RateState) -> Self {
+        Self {
+            zeta: r.zeta,
+            disconnected: r.disconnected_branch,
+            theta: r.binding_angle,
+            slope: r.margin_slope,
+        }
+    }
+
+    fn usable(self) -> Option<Self> {
+        (self.zeta.is_finite() && self.zeta > 0.0 && self.zeta < 1.0 && self.theta.is_finite())
+            .then_some(self)
+    }
+
+    fn from_steady_opt(s: &SteadyState) -> Option<Self> {
+        Self::from_steady(s).usable()
+    }
+
+    fn from_rate_opt(r: &RateState) -> Option<Self> {
+        Self::from_rate(r).usable()
+    }
+}
+
+/// Result of the ζ root solve.
+#[derive(Debug, Clone)]
+struct Root {
+    zeta: f64,
+    evals: usize,
+    theta: f64,
+    slope: f64,
+    /// See [`SteadyState::disconnected_branch`].
+    disconnected: bool,
+    /// The margins `(ζ, M)` evaluated by the search that found the root.
+    history: Vec<(f64, f64)>,
+}
+
+impl Root {
+    fn circle() -> Self {
+        Self {
+            zeta: 1.0,
+            evals: 0,
+            theta: PI,
+            slope: 0.0,
+            disconnected: false,
+            history: Vec::new(),
+        }
+    }
+
+    /// Root `z` with the evaluation history `(ζ, M)`; the slope is the secant
+    /// to the nearest evaluation at least 1e-7 away (NaN if none).
+    fn new(z: f64, hist: &[(f64, f64)], theta: Option<f64>) -> Self {
+        let mz = hist
+            .iter()
+            .min_by(|a, b| (a.0 - z).abs().total_cmp(&(b.0 - z).abs()))
+            .map_or(f64::NAN, |p| p.1);
+        let slope = hist
+            .iter()
+            .filter(|p| (p.0 - z).abs() >= 1e-7)
+            .min_by(|a, b| (a.0 - z).abs().total_cmp(&(b.0 - z).abs()))
+            .map_or(f64::NAN, |p| (p.1 - mz) / (p.0 - z));
+        Self {
+            zeta: z,
+            evals: hist.len(),
+            theta: theta.unwrap_or(f64::NAN),
+            slope,
+            disconnected: false,
+            history: hist.to_vec(),
+        }
+    }
+}
+
+/// Failure of the ζ root solve.
+#[derive(Debug)]
+enum RootErr {
+    NoAdmissible,
+    Solver(SolverError),
+}
+
+/// The §7 derived quantities shared by steady and instantaneous states.
+struct Derived {
+    friction_ratio: f64,
+    dissipation_integral: f64,
+    area_ratio: f64,
+    lift: f64,
+    elastic_load: f64,
+}
+
+/// A hinted ζ root within this distance of its hint is on the hint's range.
+const BRANCH_CONTINUITY: f64 = 0.05;
+
+/// Largest ζ spacing of the scan that tells which range a root ends.
+const BRANCH_SCAN_STEP: f64 = 0.1;
+
+/// Margin-evaluation parameters: `m = A g_adv + B g_ind + (1 − r̄²)`, depth `D`.
+#[derive(Debug, Clone, Copy)]
+struct MarginParams {
+    a: f64,
+    b: f64,
+    depth: f64,
+}
+
+impl NumericalModel {
+    /// Build a model; validates the configuration. The ζ table of the default
+    /// discretization is the checked-in one (cheap); any other discretization builds
+    /// its table here, whole (tens of milliseconds).
+    pub fn new(config: NumericalConfig) -> Result<Self, SolverError> {
+        config.validate()?;
+        let solver = ShapeSolver::new(
+            config.harmonics,
+            config.collocation_points,
+            config.theta_quadrature,
+        );
+        let table = if config.interpolate {
+            Some(ShapeTable::for_key(&solver, TableKey::of(&config))?)
+        } else {
+            None
+        };
+        let mut model = Self {
+            config,
+            solver,
+            table,
+            samples: Vec::new(),
+            sample_cos: Vec::new(),
+        };
+        model.set_samples();
+        Ok(model)
+    }
+
+    /// The same discretization (and so the same ζ table, not rebuilt) with another
+    /// edge criterion: band `w̄` and scope (MODEL.md §7 item 3). What a fit of the
+    /// band uses at every residual evaluation.
+    pub fn with_edge(&self, edge_band: f64, edge_scope: EdgeScope) -> Result<Self, SolverError> {
+        let config = NumericalConfig {
+            edge_band,
+            edge_scope,
+            ..self.config.clone()
+        };
+        config.validate()?;
+        let mut model = Self {
+            config,
+            ..self.clone()
+        };
+        model.set_samples();
+        Ok(model)
+    }
+
+    fn set_samples(&mut self) {
+        self.samples = match self.config.edge_scope {
+            EdgeScope::Axis => vec![0.0, PI],
+            EdgeScope::Contour => {
+                let j = self.config.contour_samples;
+                (0..=2 * j)
+                    .map(|k| PI * k as f64 / (2 * j) as f64)
+                    .collect()
+            }
+        };
+        let n1 = self.config.harmonics + 1;
+        self.sample_cos = Vec::with_capacity(self.samples.len() * n1);
+        for &th in &self.samples {
+            self.sample_cos
+                .extend((0..n1).map(|n| (n as f64 * th).cos()));
+        }
+    }
+
+    /// Chebyshev degrees of the ζ-table panels (`(lo, hi, degree)`); empty without
+    /// a table.
+    pub fn table_panels(&self) -> Vec<(f64, f64, usize)> {
+        self.table
+            .iter()
+            .flat_map(|t| t.panels.iter().map(|p| (p.lo, p.hi, p.degree)))
+            .collect()
+    }
+
+    /// A fresh build of the ζ table of `config`'s discretization, serialized as the
+    /// checked-in `data/shape_table.bin` is (for the example that regenerates it and
+    /// the test that compares the two).
+    #[doc(hidden)]
+    pub fn fresh_table_bytes(config: &NumericalConfig) -> Result<Vec<u8>, SolverError> {
+        config.validate()?;
+        let solver = ShapeSolver::new(
+            config.harmonics,
+            config.collocation_points,
+            config.theta_quadrature,
+        );
+        Ok(ShapeTable::build_all(&solver, TableKey::of(config))?.to_bytes())
+    }
+
+    /// The configuration in use.
+    pub fn config(&self) -> &NumericalConfig {
+        &self.config
+    }
+
+    /// Direct (non-interpolated) shape for `ζ ∈ (0, 1]`: least-squares series
+    /// and shape integrals (MODEL.md §4, §7 item 1). Independent of `ā`, `Pe0`.
+    pub fn shape(&self, zeta: f64) -> Result<ContactShape, SolverError> {
+        check_zeta(zeta)?;
+        self.solver.solve(zeta)
+    }
+
+    /// Shape from the interpolation table (for validation against [`Self::shape`]).
+    pub fn shape_interpolated(&self, zeta: f64) -> Result<ContactShape, SolverError> {
+        check_zeta(zeta)?;
+        let mut d = self.empty_data();
+        self.shape_data(zeta, &mut d)?;
+        Ok(ContactShape {
+            zeta,
+            elastic_integral: elastic_integral_exact(zeta),
+            lift_integral: d.l,
+            indentation_integral: d.k,
+            area: area_exact(zeta),
+            dissipation_integral: d.i.unwrap_or(f64::NAN),
+            residual_adv: f64::NAN,
+            residual_ind: f64::NAN,
+            alpha: d.alpha,
+            beta: d.beta,
+        })
+    }
+
+    fn empty_data(&self) -> ShapeData {
+        let n1 = self.config.harmonics + 1;
+        ShapeData {
+            zeta: 1.0,
+            alpha: Vec::with_capacity(n1),
+            beta: Vec::with_capacity(n1),
+            l: 0.0,
+            k: PI,
+            i: Some(PI / 12.0),
+            scratch: Vec::new(),
+        }
+    }
+
+    fn shape_data(&self, zeta: f64, out: &mut ShapeData) -> Result<(), SolverError> {
+        let n1 = self.config.harmonics + 1;
+        if zeta >= 1.0 {
+            out.zeta = 1.0;
+            out.alpha.clear();
+            out.alpha.resize(n1, 0.0);
+            out.beta.clear();
+            out.beta.resize(n1, 0.0);
+            out.l = 0.0;
+            out.k = PI;
+            out.i = Some(PI / 12.0);
+            return Ok(());
+        }
+        if let Some(table) = &self.table {
+            table.eval(zeta, out)
+        } else {
+            let (alpha, beta, _, _) = self.solver.coefficients(zeta)?;
+            let (l, k) = self.solver.lift_and_indentation(zeta, &alpha, &beta);
+            out.zeta = zeta;
+            out.alpha = alpha;
+            out.beta = beta;
+            out.l = l;
+            out.k = k;
+            out.i = None;
+            Ok(())
+        }
+    }
+
+    fn dissipation_of(&self, d: &ShapeData) -> f64 {
+        match d.i {
+            Some(i) => i,
+            None => self.solver.dissipation(d.zeta, &d.alpha),
+        }
+    }
+}
+
+/// `(p̄, σ̄, ā²(1 − r̄²))` at a reduced point (P26, P22).
+fn point_fields(
+    sh: &ContactShape,
+    abar: f64,
+    abar_dot: f64,
+    pe0: f64,
+    r: f64,
+    th: f64,
+) -> (f64, f64, f64) {
+    let a3 = abar.powi(3);
+    let p = a3 * (pe0 * sh.g_adv(r, th) + abar_dot * sh.g_ind(r, th));
+    let e = abar * abar * (1.0 - r * r);
+    (p, p + e, e)
+}
+
+/// `Ft/F = √(8/(3π)) (A/A0) √(I Pe0) ā^{5/2}` (P28).
+fn friction(area_ratio: f64, i: f64, pe0: f64, abar: f64) -> f64 {
+    (8.0 / (3.0 * PI)).sqrt() * area_ratio * (i.max(0.0) * pe0).sqrt() * abar.powf(2.5)
+}
+
+fn check_pe0(pe0: f64) -> Result<(), SolverError> {
+    if pe0.is_finite() && (0.0..=100.0).contains(&pe0) {
+        Ok(())
+    } else {
+        Err(SolverError::InvalidPeclet { pe0 })
+    }
+}
+
+fn check_zeta(zeta: f64) -> Result<(), SolverError> {
+    if zeta.is_finite() && zeta > 0.0 && zeta <= 1.0 {
+        Ok(())
+    } else {
+        Err(SolverError::InvalidZeta { zeta })
+    }
+}
+
+/// Steady radius from `ā⁴E + ā⁵Pe0 L = π/2` (safeguarded Newton, bracket `[0, ā_hi]`).
+fn steady_radius(d: &ShapeData, pe0: f64, guess: f64) -> Option<f64> {
+    let e = elastic_integral_exact(d.zeta);
+    let c = pe0 * d.l;
+    let f = |a: f64| a.powi(4) * e + a.powi(5) * c - FRAC_PI_2;
+    let df = |a: f64| 4.0 * a.powi(3) * e + 5.0 * a.powi(4) * c;
+    let mut lo = 0.0;
+    let mut hi = (FRAC_PI_2 / e).powf(0.25) * 1.5;
+    if f(hi) < 0.0 {
+        return None;
+    }
+    if c >= 0.0 {
+        hi = hi.min((FRAC_PI_2 / e).powf(0.25) * (1.0 + 1e-12));
+    }
+    let mut x = guess.clamp(lo + 1e-3, hi);
+    for _ in 0..100 {
+        let fx = f(x);
+        if fx > 0.0 {
+            hi = x;
+        } else {
+            lo = x;
+        }
+        let step = fx / df(x);
+        let mut xn = x - step;
+        if !(xn > lo && xn < hi && xn.is_finite()) {
+            xn = 0.5 * (lo + hi);
+        }
+        if (xn - x).abs() <= 1e-15 * x.max(1e-300) + 1e-16 {
+            return Some(xn);
+        }
+        x = xn;
+        if hi - lo < 1e-15 {
+            return Some(x);
+        }
+    }
+    None
+}
+
+/// Brent minimization of `f` on `[a, b]`; returns `(x*, f(x*))`.
+fn brent_min<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, tol: f64, maxit: usize) -> (f64, f64) {
+    const CG: f64 = 0.381_966_011_250_105;
+    let (mut a, mut b) = (a.min(b), a.max(b));
+    let mut x = a + CG * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut fx = f(x);
+    let (mut fw, mut fv) = (fx, fx);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..maxit {
+        let xm = 0.5 * (a + b);
+        let tol1 = tol + 1e-12 * x.abs();
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let etemp = e;
+            if p.abs() < (0.5 * q * etemp).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = CG * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let fu = f(u);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            v = w;
+            fv = fw;
+            w = x;
+            fw = fx;
+            x = u;
+            fx = fu;
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                v = w;
+                fv = fw;
+                w = u;
+                fw = fu;
+            } else if fu <= fv || v == x || v == w {
+                v = u;
+                fv = fu;
+            }
+        }
+    }
+    // Also compare the endpoints (minimum may sit on the boundary).
+    let fa = f(a);
+    let fb = f(b);
+    if fa < fx && fa <= fb {
+        (a, fa)
+    } else if fb < fx {
+        (b, fb)
+    } else {
+        (x, fx)
+    }
+}

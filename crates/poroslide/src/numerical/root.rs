@@ -1,0 +1,306 @@
+//! The largest admissible ζ (MODEL.md §7, selection rule): bracketing from the
+//! circle or from a hint, Brent, verification on the whole contour, and which
+//! admissible range the root ends (`disconnected_branch`).
+
+use super::*;
+
+impl NumericalModel {
+    /// Largest admissible ζ (cold: bracket downward from 1; warm: bracket
+    /// around the hint), then Brent. `eval(ζ, θ-hint)` returns `(M, θ*)`;
+    /// `first_step` is the initial downward step of the cold bracket.
+    pub(super) fn largest_zeta<F>(
+        &self,
+        mut eval: F,
+        first_step: f64,
+        warm: Option<Warm>,
+    ) -> Result<Root, RootErr>
+    where
+        F: FnMut(f64, Option<f64>) -> Result<(f64, f64), SolverError>,
+    {
+        let zmin = self.config.zeta_min;
+        let ztop = 1.0 - 1e-12_f64.max(self.config.zeta_tolerance * 0.1);
+        let mut hist: Vec<(f64, f64)> = Vec::with_capacity(24);
+        let mut hint: Option<f64> = None;
+        let mut ev = |z: f64, hint: &mut Option<f64>, hist: &mut Vec<(f64, f64)>| {
+            let (m, th) = eval(z, *hint).map_err(RootErr::Solver)?;
+            *hint = Some(th);
+            hist.push((z, m));
+            Ok::<f64, RootErr>(m)
+        };
+        let (lo, m_lo, hi, m_hi);
+        if let Some(w) = warm {
+            // Warm bracket: Newton-like step from the hint with the previous
+            // slope (10 % overshoot), expanded ×4 until the sign changes.
+            let z0 = w.zeta.clamp(zmin, ztop);
+            hint = Some(w.theta);
+            let m0 = ev(z0, &mut hint, &mut hist)?;
+            let slope = if w.slope.is_finite() && w.slope < 0.0 {
+                w.slope
+            } else {
+                -50.0
+            };
+            let up = m0 >= 0.0; // admissible: the root lies above
+            let mut step = (1.1 * (m0 / slope).abs() + 1e-9).min(0.05);
+            let (mut za, mut ma) = (z0, m0);
+            loop {
+                let z1 = if up {
+                    (za + step).min(ztop)
+                } else {
+                    (za - step).max(zmin)
+                };
+                let m1 = ev(z1, &mut hint, &mut hist)?;
+                if (m1 >= 0.0) != up {
+                    if up {
+                        (lo, m_lo, hi, m_hi) = (za, ma, z1, m1);
+                    } else {
+                        (lo, m_lo, hi, m_hi) = (z1, m1, za, ma);
+                    }
+                    break;
+                }
+                if up && z1 >= ztop {
+                    return Ok(Root::new(z1, &hist, hint));
+                }
+                if !up && z1 <= zmin {
+                    return Err(RootErr::NoAdmissible);
+                }
+                za = z1;
+                ma = m1;
+                step *= 4.0;
+            }
+        } else {
+            let mut h = 1.0;
+            let mut mh = f64::NAN; // inadmissible side (M < 0)
+            let mut step = first_step.clamp(1e-6, 0.5);
+            let (mut l, mut ml);
+            // The first step comes from the near-circle estimate of the root: grow
+            // gently at first (a tight bracket saves Brent iterations), then double.
+            let mut tries = 0;
+            loop {
+                l = (1.0 - step).max(zmin);
+                let m = ev(l, &mut hint, &mut hist)?;
+                ml = m;
+                if m >= 0.0 {
+                    break;
+                }
+                if l <= zmin {
+                    return Err(RootErr::NoAdmissible);
+                }
+                h = l;
+                mh = m;
+                step *= if tries < 2 { 1.15 } else { 2.0 };
+                tries += 1;
+            }
+            if mh.is_nan() {
+                // First trial already admissible: M(1⁻) from a tiny step.
+                let m = ev(ztop, &mut hint, &mut hist)?;
+                if m >= 0.0 {
+                    return Ok(Root::new(ztop, &hist, hint));
+                }
+                h = ztop;
+                mh = m;
+            }
+            (lo, m_lo, hi, m_hi) = (l, ml, h, mh);
+        }
+        // Brent root on [lo, hi], M(lo) ≥ 0 > M(hi).
+        let tol = self.config.zeta_tolerance;
+        let (mut a, mut b, mut fa, mut fb) = (lo, hi, m_lo, m_hi);
+        let (mut c, mut fc) = (a, fa);
+        let mut dstep = b - a;
+        let mut e = dstep;
+        let mut best_admissible = (lo, m_lo);
+        for _ in 0..100 {
+            if (fb > 0.0) == (fc > 0.0) {
+                c = a;
+                fc = fa;
+                dstep = b - a;
+                e = dstep;
+            }
+            if fc.abs() < fb.abs() {
+                a = b;
+                b = c;
+                c = a;
+                fa = fb;
+                fb = fc;
+                fc = fa;
+            }
+            let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
+            let xm = 0.5 * (c - b);
+            if xm.abs() <= tol1 || fb == 0.0 {
+                break;
+            }
+            if e.abs() >= tol1 && fa.abs() > fb.abs() {
+                let s = fb / fa;
+                let (mut p, mut q);
+                if a == c {
+                    p = 2.0 * xm * s;
+                    q = 1.0 - s;
+                } else {
+                    let qq = fa / fc;
+                    let r = fb / fc;
+                    p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
+                    q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+                }
+                if p > 0.0 {
+                    q = -q;
+                }
+                p = p.abs();
+                let min1 = 3.0 * xm * q - (tol1 * q).abs();
+                let min2 = (e * q).abs();
+                if 2.0 * p < min1.min(min2) {
+                    e = dstep;
+                    dstep = p / q;
+                } else {
+                    dstep = xm;
+                    e = dstep;
+                }
+            } else {
+                dstep = xm;
+                e = dstep;
+            }
+            a = b;
+            fa = fb;
+            b += if dstep.abs() > tol1 {
+                dstep
+            } else {
+                tol1.copysign(xm)
+            };
+            fb = ev(b, &mut hint, &mut hist)?;
+            if fb >= 0.0 && b > best_admissible.0 {
+                best_admissible = (b, fb);
+            }
+        }
+        // Return the admissible end of the final bracket.
+        let z = if fb >= 0.0 {
+            b
+        } else if fc >= 0.0 {
+            c
+        } else {
+            best_admissible.0
+        };
+        Ok(Root::new(z, &hist, hint))
+    }
+
+    /// Common root driver of `steady` and `rate`: hinted (local-angle) margins,
+    /// then a full-contour check at the root, redone with full scans if another
+    /// binding point is worse. On success `data` holds the shape at the root.
+    pub(super) fn solve_root<P>(
+        &self,
+        mut params: P,
+        first_step: f64,
+        warm: Option<Warm>,
+        data: &mut ShapeData,
+        buf: &mut [f64],
+    ) -> Result<Root, RootErr>
+    where
+        P: FnMut(&ShapeData) -> Result<MarginParams, SolverError>,
+    {
+        let run = |full: bool,
+                   step: f64,
+                   warm: Option<Warm>,
+                   data: &mut ShapeData,
+                   buf: &mut [f64],
+                   params: &mut P| {
+            self.largest_zeta(
+                |z, hint| {
+                    self.shape_data(z, data)?;
+                    let mp = params(data)?;
+                    Ok(self.margin(data, mp, if full { None } else { hint }, buf))
+                },
+                step,
+                warm,
+            )
+        };
+        // A hint on a disconnected range is no guide: a hinted search finds the
+        // top of the hint's own range, and a higher range may have reappeared.
+        let mut warm = warm.filter(|w| !w.disconnected);
+        let mut root = match (warm, run(false, first_step, warm, data, buf, &mut params)) {
+            (Some(w), Ok(r)) if (r.zeta - w.zeta).abs() <= BRANCH_CONTINUITY => r,
+            // The hint's range ended or moved far (a hinted search may then step over
+            // a narrow range above): the answer is the cold search's.
+            (Some(_), Ok(_) | Err(RootErr::NoAdmissible)) => {
+                warm = None;
+                run(false, first_step, None, data, buf, &mut params)?
+            }
+            (_, r) => r?,
+        };
+        if self.config.edge_scope == EdgeScope::Contour && root.zeta < 1.0 {
+            if data.zeta != root.zeta {
+                self.shape_data(root.zeta, data).map_err(RootErr::Solver)?;
+            }
+            let mp = params(data).map_err(RootErr::Solver)?;
+            let (m, th) = self.verify_margin(data, mp, root.theta, buf);
+            root.evals += 1;
+            if m < -1e-9 {
+                let e = root.evals;
+                root = run(true, 1.0 - root.zeta, None, data, buf, &mut params)?;
+                root.evals += e;
+            } else {
+                root.theta = th;
+            }
+        }
+        // Which admissible range the root ends (issue 8, item 7). A hinted root that
+        // moved continuously from its hint stays on the hint's range; otherwise scan.
+        root.disconnected = match warm {
+            Some(w) if (root.zeta - w.zeta).abs() <= BRANCH_CONTINUITY => false,
+            _ if root.zeta < 1.0 => {
+                let (rises, evals) = self
+                    .margin_rises_above(&root, &mut params, data, buf)
+                    .map_err(RootErr::Solver)?;
+                root.evals += evals;
+                rises
+            }
+            _ => false,
+        };
+        if data.zeta != root.zeta {
+            self.shape_data(root.zeta, data).map_err(RootErr::Solver)?;
+        }
+        Ok(root)
+    }
+
+    /// Whether the margin `M(ζ)` rises again between the root and the circle: on
+    /// the branch that leaves the circle it decreases monotonically from `M(ζ*) = 0`
+    /// to `M(1)`; a root on a range disconnected from the circle has above it the
+    /// hump of a range that vanished (docs/validation.md). Uses the margins the
+    /// search already evaluated above the root and fills the gaps wider than
+    /// [`BRANCH_SCAN_STEP`] (with the root's binding angle as the scan's hint, as the
+    /// search does). Returns the answer and the number of extra evaluations.
+    pub(super) fn margin_rises_above<P>(
+        &self,
+        root: &Root,
+        params: &mut P,
+        data: &mut ShapeData,
+        buf: &mut [f64],
+    ) -> Result<(bool, usize), SolverError>
+    where
+        P: FnMut(&ShapeData) -> Result<MarginParams, SolverError>,
+    {
+        let z0 = root.zeta;
+        let mut known: Vec<(f64, f64)> = std::iter::once((z0, 0.0))
+            .chain(root.history.iter().copied().filter(|p| p.0 > z0 + 1e-12))
+            .collect();
+        known.sort_by(|a, b| a.0.total_cmp(&b.0));
+        known.dedup_by(|a, b| a.0 == b.0);
+        let hint = root.theta.is_finite().then_some(root.theta);
+        let mut points = Vec::with_capacity(known.len() + 8);
+        let mut evaluations = 0;
+        for (k, &(za, ma)) in known.iter().enumerate() {
+            points.push((za, ma));
+            let last = k + 1 == known.len();
+            let zb = if last { 1.0 } else { known[k + 1].0 };
+            let gap = zb - za;
+            if gap > BRANCH_SCAN_STEP {
+                let pieces = (gap / BRANCH_SCAN_STEP).ceil() as usize;
+                let through = if last { pieces } else { pieces - 1 };
+                for j in 1..=through {
+                    let z = (za + gap * j as f64 / pieces as f64).min(1.0);
+                    self.shape_data(z, data)?;
+                    let mp = params(data)?;
+                    points.push((z, self.margin(data, mp, hint, buf).0));
+                    evaluations += 1;
+                }
+            }
+        }
+        let rises = points.windows(2).any(|w| w[1].1 > w[0].1 + 1e-9);
+        Ok((rises, evaluations))
+    }
+}

@@ -1,0 +1,278 @@
+//! Steady sliding (`ā̇ = 0`, unknowns `ā_s, ζ`) and instantaneous transient
+//! states (unknowns `ā̇, ζ`) of MODEL.md §7, with the derived quantities.
+
+use super::*;
+
+impl NumericalModel {
+    // ---------------------------- steady --------------------------------
+
+    /// Steady sliding at `Pe0` (MODEL.md §7 "Steady sliding"): the largest
+    /// admissible `ζ` with `ā_s(ζ)` from `ā⁴E + ā⁵Pe0 L = π/2`.
+    ///
+    /// Domain: `0 ≤ Pe0 ≤ 100`. Circle (`ζ = 1`, `ā_s = 1`) iff `Pe0 ≤ 1`.
+    ///
+    /// A cold solve: see [`Self::steady_from`] for the warm-started one.
+    pub fn steady(&self, pe0: f64) -> Result<SteadyState, SolverError> {
+        self.steady_impl(pe0, None)
+    }
+
+    /// [`Self::steady`] started from an explicit `hint` (typically the solution
+    /// at a nearby `Pe0`, e.g. the previous point of a sweep). `None` gives a
+    /// cold solve. The answer differs from the cold one only within the ζ root
+    /// tolerance (`zeta_tolerance`); a poor hint only costs evaluations.
+    pub fn steady_from(
+        &self,
+        pe0: f64,
+        hint: Option<&SteadyState>,
+    ) -> Result<SteadyState, SolverError> {
+        self.steady_impl(pe0, hint.and_then(Warm::from_steady_opt))
+    }
+
+    pub(super) fn steady_impl(
+        &self,
+        pe0: f64,
+        warm: Option<Warm>,
+    ) -> Result<SteadyState, SolverError> {
+        check_pe0(pe0)?;
+        let w = self.config.edge_band;
+        let mut data = self.empty_data();
+        let mut buf = vec![0.0; self.config.harmonics + 5];
+        let no_radius = SolverError::RootNotConverged {
+            pe0,
+            abar: None,
+            what: "steady radius",
+        };
+        let root = if pe0 <= 1.0 {
+            Root::circle()
+        } else {
+            // Initial step from the near-circle estimate 1 − ζ² ≈ 2(Pe0 − 1) w̄, i.e.
+            // 1 − ζ ≈ (Pe0 − 1) w̄; the converged roots lie 1.0–1.25 times beyond it
+            // (Pe0 = 3…15, docs/validation.md), so the first trial is just short of it.
+            let step = (1.1 * (pe0 - 1.0) * w).min(0.5) + 1e-4;
+            let mut abar_guess = 1.0;
+            let res = self.solve_root(
+                |d| {
+                    let abar = steady_radius(d, pe0, abar_guess).ok_or(no_radius.clone())?;
+                    abar_guess = abar;
+                    Ok(MarginParams {
+                        a: abar * pe0,
+                        b: 0.0,
+                        depth: w / abar,
+                    })
+                },
+                step,
+                warm.filter(|w| w.zeta < 1.0),
+                &mut data,
+                &mut buf,
+            );
+            match res {
+                Ok(r) => r,
+                Err(RootErr::NoAdmissible) => {
+                    return Err(SolverError::NoAdmissibleShape {
+                        pe0,
+                        abar: None,
+                        zeta_min: self.config.zeta_min,
+                    })
+                }
+                Err(RootErr::Solver(e)) => return Err(e),
+            }
+        };
+        let zeta = root.zeta;
+        if data.zeta != zeta {
+            self.shape_data(zeta, &mut data)?;
+        }
+        let abar = steady_radius(&data, pe0, 1.0).ok_or(no_radius)?;
+        let d = self.derived(abar, pe0, &data);
+        Ok(SteadyState {
+            pe0,
+            abar,
+            zeta,
+            friction_ratio: d.friction_ratio,
+            dissipation_integral: d.dissipation_integral,
+            area_ratio: d.area_ratio,
+            lift: d.lift,
+            elastic_load: d.elastic_load,
+            evaluations: root.evals,
+            binding_angle: root.theta,
+            margin_slope: root.slope,
+            disconnected_branch: root.disconnected,
+        })
+    }
+
+    /// The derived quantities of MODEL.md §7 for a contact of reduced radius `abar`
+    /// with the shape in `data`, forces in units of `2F/π`: area
+    /// `A/A0 = ā² Ā(ζ)/π`, dissipation integral `I` (P27), friction (P28), lift
+    /// `ā⁵ Pe0 L(ζ)` and elastic load `ā⁴ E(ζ)`.
+    pub(super) fn derived(&self, abar: f64, pe0: f64, data: &ShapeData) -> Derived {
+        let dissipation_integral = self.dissipation_of(data);
+        let area_ratio = abar * abar * area_exact(data.zeta) / PI;
+        Derived {
+            friction_ratio: friction(area_ratio, dissipation_integral, pe0, abar),
+            dissipation_integral,
+            area_ratio,
+            lift: abar.powi(5) * pe0 * data.l,
+            elastic_load: abar.powi(4) * elastic_integral_exact(data.zeta),
+        }
+    }
+
+    // ---------------------------- rate ----------------------------------
+
+    /// Instantaneous transient solution at `(ā, Pe0)` (MODEL.md §7 "Transient
+    /// sliding"): the largest admissible `ζ` with `ā̇(ζ)` from the force balance
+    /// `ā̇ = (π/(2ā²) − ā²E − ā³Pe0 L)/(ā³K)`. The circle (`ā̇ = (ā⁻⁴ − 1)/(2ā)`,
+    /// P29) is used iff `ā⁵Pe0 ≤ 1`.
+    ///
+    /// This is the right-hand side of `dā/dt̄ = ā̇(ā; Pe0)`; domain
+    /// `0 < ā ≤ 10`, `0 ≤ Pe0 ≤ 100`.
+    ///
+    /// A cold solve: see [`Self::rate_from`] for the warm-started one (what an
+    /// ODE integration uses, through [`RateWorkspace`]).
+    pub fn rate(&self, abar: f64, pe0: f64) -> Result<RateState, SolverError> {
+        self.rate_impl(abar, pe0, None)
+    }
+
+    /// [`Self::rate`] started from an explicit `hint` (a solution at a nearby
+    /// `(ā, Pe0)`, e.g. the previous right-hand-side call of an ODE solver).
+    /// `None` gives a cold solve. The answer differs from the cold one only within
+    /// the ζ root tolerance.
+    pub fn rate_from(
+        &self,
+        abar: f64,
+        pe0: f64,
+        hint: Option<&RateState>,
+    ) -> Result<RateState, SolverError> {
+        self.rate_impl(abar, pe0, hint.and_then(Warm::from_rate_opt))
+    }
+
+    pub(super) fn rate_impl(
+        &self,
+        abar: f64,
+        pe0: f64,
+        warm: Option<Warm>,
+    ) -> Result<RateState, SolverError> {
+        check_pe0(pe0)?;
+        if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
+            return Err(SolverError::InvalidRadius { abar });
+        }
+        let w = self.config.edge_band;
+        let mut data = self.empty_data();
+        let mut buf = vec![0.0; self.config.harmonics + 5];
+        let circular = crate::circular::circle_admissible(abar, pe0);
+        let rate_of = |d: &ShapeData| {
+            let a2 = abar * abar;
+            (FRAC_PI_2 / a2 - a2 * elastic_integral_exact(d.zeta) - a2 * abar * pe0 * d.l)
+                / (a2 * abar * d.k)
+        };
+        let root = if circular {
+            Root::circle()
+        } else {
+            let step = 0.5 * (2.0 * (abar * pe0 - abar.powi(-4)) * w / abar).min(0.5) + 1e-4;
+            let res = self.solve_root(
+                |d| {
+                    Ok(MarginParams {
+                        a: abar * pe0,
+                        b: abar * rate_of(d),
+                        depth: w / abar,
+                    })
+                },
+                step,
+                warm.filter(|w| w.zeta < 1.0),
+                &mut data,
+                &mut buf,
+            );
+            match res {
+                Ok(r) => r,
+                Err(RootErr::NoAdmissible) => {
+                    return Err(SolverError::NoAdmissibleShape {
+                        pe0,
+                        abar: Some(abar),
+                        zeta_min: self.config.zeta_min,
+                    })
+                }
+                Err(RootErr::Solver(e)) => return Err(e),
+            }
+        };
+        let zeta = root.zeta;
+        if data.zeta != zeta {
+            self.shape_data(zeta, &mut data)?;
+        }
+        let abar_dot = if zeta >= 1.0 {
+            (abar.powi(-4) - 1.0) / (2.0 * abar)
+        } else {
+            rate_of(&data)
+        };
+        let d = self.derived(abar, pe0, &data);
+        Ok(RateState {
+            abar,
+            pe0,
+            abar_dot,
+            zeta,
+            friction_ratio: d.friction_ratio,
+            dissipation_integral: d.dissipation_integral,
+            area_ratio: d.area_ratio,
+            lift: d.lift,
+            elastic_load: d.elastic_load,
+            evaluations: root.evals,
+            binding_angle: root.theta,
+            margin_slope: root.slope,
+            disconnected_branch: root.disconnected,
+        })
+    }
+
+    /// The normalized edge margin `M(ζ)` of the instantaneous state `(ā, Pe0)` at
+    /// each of `zetas`, with `ā̇(ζ)` from the force balance (MODEL.md §7): the
+    /// function whose largest non-negative point [`Self::rate`] selects. Full scans
+    /// (no hints); for diagnostics, branch detection and tests. Returns `(M, ā̇)`.
+    pub fn rate_margin_scan(
+        &self,
+        abar: f64,
+        pe0: f64,
+        zetas: &[f64],
+    ) -> Result<Vec<(f64, f64)>, SolverError> {
+        check_pe0(pe0)?;
+        if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
+            return Err(SolverError::InvalidRadius { abar });
+        }
+        let mut data = self.empty_data();
+        let mut buf = vec![0.0; self.config.harmonics + 5];
+        zetas
+            .iter()
+            .map(|&z| {
+                check_zeta(z)?;
+                self.shape_data(z, &mut data)?;
+                let a2 = abar * abar;
+                let abar_dot = (FRAC_PI_2 / a2
+                    - a2 * elastic_integral_exact(data.zeta)
+                    - a2 * abar * pe0 * data.l)
+                    / (a2 * abar * data.k);
+                let mp = MarginParams {
+                    a: abar * pe0,
+                    b: abar * abar_dot,
+                    depth: self.config.edge_band / abar,
+                };
+                Ok((self.margin(&data, mp, None, &mut buf).0, abar_dot))
+            })
+            .collect()
+    }
+
+    /// Margin `M(ζ)` of the edge criterion for given `(ā, ā̇, Pe0)` (for tests
+    /// and diagnostics; full contour scan). Returns `(M, θ*)`.
+    pub fn edge_margin(
+        &self,
+        abar: f64,
+        abar_dot: f64,
+        pe0: f64,
+        zeta: f64,
+    ) -> Result<(f64, f64), SolverError> {
+        check_zeta(zeta)?;
+        let mut data = self.empty_data();
+        self.shape_data(zeta, &mut data)?;
+        let mut buf = vec![0.0; self.config.harmonics + 5];
+        let mp = MarginParams {
+            a: abar * pe0,
+            b: abar * abar_dot,
+            depth: self.config.edge_band / abar,
+        };
+        Ok(self.margin(&data, mp, None, &mut buf))
+    }
+}
