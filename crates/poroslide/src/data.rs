@@ -1,5 +1,5 @@
 //! Reading measured time series: `a(t)` (contact images) and `Ft(t)` (force sensor)
-//! from CSV-like text files, for the fits of [`crate::fitting`].
+//! from CSV-like text files, for the fits of [`crate::fit`].
 //!
 //! A file has one header row; columns are found by name, case-insensitively:
 //! the files poroslide writes (`t_s`, `t_sli_s`, `t_tot_s`, `a_m`, `ft_n`) and the

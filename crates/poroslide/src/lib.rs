@@ -23,28 +23,25 @@
 //!
 //! The library prints nothing; the `poroslide` binary is a thin layer over it.
 
-mod approximate;
-mod circular;
 mod data;
-mod fitting;
+mod dynamics;
+mod fit;
 mod model;
 mod numerical;
-mod parameters;
-mod protocol;
-mod shape;
-mod stiction;
+mod physics;
+mod series;
 mod synthetic;
-mod transient;
 mod units;
 
-pub use approximate::{approximate_friction_ratio, approximate_radius_ratio, relaxation_time};
-pub use circular::{
-    circle_admissible, circle_admissible_below, circular_friction_ratio, indentation_potential,
-    indentation_radius, indentation_radius_from, indentation_rate, indentation_time,
-    indentation_time_between, CircularError,
-};
 pub use data::{parse_series, read_series, ColumnChoice, DataError, ReadOptions, Series};
-pub use fitting::{
+pub use dynamics::protocol::{
+    Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, Transient, TransientKind,
+};
+pub use dynamics::stiction::{
+    critical_static_time_bar, steady_sweep, stiction_map, stiction_point, StictionPoint,
+};
+pub use dynamics::transient::{evolve, IntegrationStats, IntegratorConfig};
+pub use fit::{
     fit_campaign, fit_indentation, fit_power_law, fit_transient, student_t_cdf, student_t_quantile,
     CampaignOptions, CampaignRun, Estimate, Extra, FitError, FitReport, FitSummary,
     IndentationOptions, PowerLawOptions, ResidualRow, RunKind, RunResidual, TransientOptions,
@@ -57,21 +54,22 @@ pub use numerical::{
     EdgeScope, FieldGrid, FieldProfile, NumericalConfig, NumericalModel, RateState, SolverError,
     SteadyState,
 };
-pub use parameters::{
+pub use physics::approximate::{
+    approximate_friction_ratio, approximate_radius_ratio, relaxation_time,
+};
+pub use physics::circular::{
+    circle_admissible, circle_admissible_below, circular_friction_ratio, indentation_potential,
+    indentation_radius, indentation_radius_from, indentation_rate, indentation_time,
+    indentation_time_between, CircularError,
+};
+pub use physics::parameters::{
     hydraulic_mobility, oedometric_modulus, ContactSetup, Film, FilmSpec, ParameterError, Scales,
     CAVITATION_PECLET, FILM_PRESETS, PAPER_LOAD_N, PAPER_PROBE_RADIUS_M, PDMA_A0_AT_200MN_M,
     PDMA_TAU_AT_200MN_S, PDMA_THICKNESS_M, THIN_FILM_LIMIT,
 };
-pub use protocol::{
-    Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, Transient, TransientKind,
-};
-pub use shape::{contact_radius, ContactShape, ShapeSolver};
-pub use stiction::{
-    critical_static_time_bar, steady_sweep, stiction_map, stiction_point, StictionPoint,
-};
+pub use series::{contact_radius, ContactShape, ShapeSolver};
 pub use synthetic::{
     synthetic_indentation, synthetic_sliding, synthetic_transient, IndentationPoint, Noise,
     SlidingPoint,
 };
-pub use transient::{evolve, IntegrationStats, IntegratorConfig};
 pub use units::{parse_quantity, QuantityKind, UnitError};

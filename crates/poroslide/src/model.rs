@@ -9,12 +9,14 @@ use std::sync::Arc;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::approximate::{approximate_friction_ratio, approximate_radius_ratio, relaxation_time};
-use crate::circular::{
+use crate::numerical::{NumericalModel, RateState, SolverError};
+use crate::physics::approximate::{
+    approximate_friction_ratio, approximate_radius_ratio, relaxation_time,
+};
+use crate::physics::circular::{
     circle_admissible_below, circular_friction_ratio, indentation_radius_from, indentation_rate,
     CircularError,
 };
-use crate::numerical::{NumericalModel, RateState, SolverError};
 
 /// A model could not produce the state of the contact.
 #[derive(Debug, Clone, PartialEq, Error)]

@@ -9,12 +9,12 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
-use crate::approximate::{approximate_friction_ratio, approximate_radius_ratio};
-use crate::circular::indentation_radius;
+use crate::dynamics::protocol::{Protocol, ProtocolError};
+use crate::dynamics::transient::IntegratorConfig;
 use crate::model::ContactModel;
-use crate::parameters::{ContactSetup, ParameterError};
-use crate::protocol::{Protocol, ProtocolError};
-use crate::transient::IntegratorConfig;
+use crate::physics::approximate::{approximate_friction_ratio, approximate_radius_ratio};
+use crate::physics::circular::indentation_radius;
+use crate::physics::parameters::{ContactSetup, ParameterError};
 
 /// Seeded white Gaussian noise.
 #[derive(Debug, Clone)]
@@ -103,9 +103,9 @@ pub fn synthetic_transient(
     force_noise_n: f64,
     seed: u64,
 ) -> Result<Vec<SlidingPoint>, ParameterError> {
-    let a_s = crate::parameters::positive("steady radius", steady_radius_m)?;
-    let tau_s = crate::parameters::positive("relaxation time", relaxation_time_s)?;
-    let a_i = crate::parameters::positive("initial radius", initial_radius_m)?;
+    let a_s = crate::physics::parameters::positive("steady radius", steady_radius_m)?;
+    let tau_s = crate::physics::parameters::positive("relaxation time", relaxation_time_s)?;
+    let a_i = crate::physics::parameters::positive("initial radius", initial_radius_m)?;
     let mut noise = Noise::new(seed);
     Ok(times_s
         .iter()

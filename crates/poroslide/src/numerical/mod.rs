@@ -1,7 +1,7 @@
 //! Steady and instantaneous-rate solvers of the non-circular contact model.
 //!
 //! MODEL.md §7: for a contact line with rear semi-axis `ζ` (see
-//! [`crate::shape`]) the pore pressure is `p̄ = ā³[Pe0 g_adv + ā̇ g_ind]`, the
+//! [`crate::series`]) the pore pressure is `p̄ = ā³[Pe0 g_adv + ā̇ g_ind]`, the
 //! contact stress `σ̄ = p̄ + ā²(1 − r̄²)` (P22) and the force balance (P24)
 //! `ā³Pe0 L(ζ) + ā³ā̇ K(ζ) + ā² E(ζ) = π/(2ā²)`. The solution is the largest
 //! `ζ ∈ (0, 1]` for which the edge criterion (§7 item 3) holds:
@@ -30,7 +30,9 @@ use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
 
-use crate::shape::{area_exact, contact_radius, elastic_integral_exact, ContactShape, ShapeSolver};
+use crate::series::{
+    area_exact, contact_radius, elastic_integral_exact, ContactShape, ShapeSolver,
+};
 
 mod config;
 mod criterion;

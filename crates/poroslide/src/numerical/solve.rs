@@ -157,7 +157,7 @@ impl NumericalModel {
         let w = self.config.edge_band;
         let mut data = self.empty_data();
         let mut buf = vec![0.0; self.config.harmonics + 5];
-        let circular = crate::circular::circle_admissible(abar, pe0);
+        let circular = crate::physics::circular::circle_admissible(abar, pe0);
         let rate_of = |d: &ShapeData| {
             let a2 = abar * abar;
             (FRAC_PI_2 / a2 - a2 * elastic_integral_exact(d.zeta) - a2 * abar * pe0 * d.l)

@@ -395,7 +395,7 @@ fn hinted_rate_matches_cold() {
 fn hinted_steady_matches_cold() {
     let m = NumericalModel::new(NumericalConfig::default()).unwrap();
     let pes: Vec<f64> = (0..40).map(|k| 0.5 + 14.5 * k as f64 / 39.0).collect();
-    let sweep = crate::stiction::steady_sweep(&m, &pes, &|| {});
+    let sweep = crate::dynamics::stiction::steady_sweep(&m, &pes, &|| {});
     for (pe, r) in pes.iter().zip(&sweep) {
         let r = r.as_ref().unwrap();
         let c = m.steady_from(*pe, None).unwrap();
@@ -505,7 +505,7 @@ fn answers_do_not_depend_on_call_history() {
 fn sweeps_are_bit_identical_in_any_order_and_on_any_thread_count() {
     let m = model();
     let forward: Vec<f64> = (0..61).map(|k| 0.5 + 19.5 * k as f64 / 60.0).collect();
-    let reference = crate::stiction::steady_sweep(m, &forward, &|| {});
+    let reference = crate::dynamics::stiction::steady_sweep(m, &forward, &|| {});
     let by_value = |pes: &[f64], results: &[Result<SteadyState, crate::ModelError>]| {
         let mut v: Vec<(u64, SteadyState)> = pes
             .iter()
@@ -525,7 +525,7 @@ fn sweeps_are_bit_identical_in_any_order_and_on_any_thread_count() {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            let results = pool.install(|| crate::stiction::steady_sweep(m, pes, &|| {}));
+            let results = pool.install(|| crate::dynamics::stiction::steady_sweep(m, pes, &|| {}));
             assert_eq!(by_value(pes, &results), expected, "{threads} threads");
             for (p, r) in pes.iter().zip(&results) {
                 assert_eq!(r.as_ref().unwrap().pe0, *p);

@@ -1,6 +1,6 @@
 use super::core::finite_difference_jacobian;
 use super::*;
-use crate::parameters::{ContactSetup, Film};
+use crate::physics::parameters::{ContactSetup, Film};
 use crate::synthetic::{synthetic_indentation, synthetic_transient};
 use nalgebra::{DMatrix, DVector};
 
@@ -253,7 +253,8 @@ fn indentation_agrees_with_an_independent_gauss_newton() {
             let t0 = p.get(2).copied().unwrap_or(0.0);
             t.iter()
                 .map(|&t| {
-                    p[0] * crate::circular::indentation_radius(((t - t0) / p[1]).max(0.0)).unwrap()
+                    p[0] * crate::physics::circular::indentation_radius(((t - t0) / p[1]).max(0.0))
+                        .unwrap()
                 })
                 .collect()
         };
@@ -290,7 +291,8 @@ fn transient_agrees_with_an_independent_gauss_newton() {
         times
             .iter()
             .map(|&t| {
-                p[0] * crate::circular::indentation_radius_from(p[2] / p[0], t / p[1]).unwrap()
+                p[0] * crate::physics::circular::indentation_radius_from(p[2] / p[0], t / p[1])
+                    .unwrap()
             })
             .collect()
     };

@@ -9,12 +9,12 @@
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::approximate::relaxation_time;
+use crate::dynamics::transient::{evolve, IntegrationStats, IntegratorConfig};
 use crate::model::{ContactModel, ModelError, RateWorkspace};
-use crate::parameters::{
+use crate::physics::approximate::relaxation_time;
+use crate::physics::parameters::{
     positive, ContactSetup, ParameterError, Scales, CAVITATION_PECLET, THIN_FILM_LIMIT,
 };
-use crate::transient::{evolve, IntegrationStats, IntegratorConfig};
 
 /// A protocol that cannot be run.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -469,8 +469,8 @@ impl Protocol {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::circular::indentation_radius;
     use crate::model::{ApproximateModel, CircularModel, SteadySource};
+    use crate::physics::circular::indentation_radius;
     use approx::assert_relative_eq;
 
     #[test]

@@ -6,10 +6,10 @@
 
 use serde::Serialize;
 
-use crate::approximate::approximate_friction_ratio;
-use crate::circular::{indentation_radius, indentation_time};
 use crate::model::ModelError;
 use crate::numerical::NumericalModel;
+use crate::physics::approximate::approximate_friction_ratio;
+use crate::physics::circular::{indentation_radius, indentation_time};
 
 /// Where friction peaks appear at one Péclet number, all reduced (`t̄ = t/τ`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -169,7 +169,7 @@ mod tests {
         let high = stiction_point(&m, 6.0, Some(3.0)).unwrap();
         let tc = high.critical_static_time_bar.unwrap();
         // a(t_c) = a_s by construction
-        let a_c = crate::circular::indentation_radius(tc).unwrap();
+        let a_c = crate::physics::circular::indentation_radius(tc).unwrap();
         assert!((a_c - high.steady_abar).abs() < 1e-12);
         assert_eq!(high.peak, Some(3.0 > tc));
         assert!(high.peak_over_steady.unwrap() > 1.0);

@@ -20,10 +20,10 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::approximate::{approximate_radius_ratio, relaxation_time};
-use crate::circular::{indentation_radius, indentation_rate, indentation_time};
 use crate::data::{require_points, DataError, Series};
-use crate::parameters::{positive, ParameterError};
+use crate::physics::approximate::{approximate_radius_ratio, relaxation_time};
+use crate::physics::circular::{indentation_radius, indentation_rate, indentation_time};
+use crate::physics::parameters::{positive, ParameterError};
 
 use self::core::{covariance_at, minimize, rms, solve, Residuals, Solution};
 pub use self::core::{student_t_cdf, student_t_quantile, Estimate, FitSummary, ResidualRow};

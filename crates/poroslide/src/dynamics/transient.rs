@@ -12,8 +12,8 @@ use std::cell::{Cell, RefCell};
 use diffsol::{NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason};
 use serde::{Deserialize, Serialize};
 
-use crate::circular::{indentation_radius_from, indentation_time_between};
 use crate::model::{ContactModel, ModelError, RateWorkspace};
+use crate::physics::circular::{indentation_radius_from, indentation_time_between};
 
 /// Solver knobs of the transient integration.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -295,8 +295,8 @@ fn integrate_rate(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::circular::indentation_radius;
     use crate::model::CircularModel;
+    use crate::physics::circular::indentation_radius;
 
     /// The closed form of P29/P30 against an independent adaptive ODE integration of
     /// the indentation law itself (MODEL.md section 5).

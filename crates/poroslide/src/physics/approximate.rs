@@ -6,7 +6,7 @@
 //! Each formula lives here once; the approximate contact model, the synthetic data,
 //! the transient fit and the figures all call these.
 
-use crate::circular::{indentation_radius_from, CircularError};
+use crate::physics::circular::{indentation_radius_from, CircularError};
 
 /// The relaxation time of P34, `τ_s = τ(a_s) = τ a_s²/a0² = τ ā_s²` (MODEL.md §6):
 /// the poroelastic time of a contact of radius `a_s`. Seconds if `tau_s` is; the
@@ -36,7 +36,7 @@ pub fn approximate_friction_ratio(radius_over_steady: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::circular::indentation_rate;
+    use crate::physics::circular::indentation_rate;
 
     /// P34 solves `ã⁴(1 + 2ã dã/dt̃) = 1`: a centred difference of the closed form
     /// against the law's rate.

@@ -16,12 +16,12 @@ use serde::Serialize;
 
 use super::core::{r_squared, rms, solve, Estimate, FitSummary, ResidualRow, Residuals};
 use super::{Extra, FitError, FitReport};
-use crate::circular::indentation_radius;
 use crate::data::{require_points, Series};
+use crate::dynamics::protocol::Protocol;
+use crate::dynamics::transient::IntegratorConfig;
 use crate::numerical::{NumericalConfig, NumericalModel};
-use crate::parameters::{positive, ContactSetup, Film};
-use crate::protocol::Protocol;
-use crate::transient::IntegratorConfig;
+use crate::physics::circular::indentation_radius;
+use crate::physics::parameters::{positive, ContactSetup, Film};
 
 /// What kind of run a data file holds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

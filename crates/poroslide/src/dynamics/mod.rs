@@ -1,0 +1,6 @@
+//! Time evolution (MODEL.md §7 "Transient sliding", §8): the integration of
+//! `dā/dt̄`, protocols of holds, slides and load steps, and the stiction map.
+
+pub(crate) mod protocol;
+pub(crate) mod stiction;
+pub(crate) mod transient;
