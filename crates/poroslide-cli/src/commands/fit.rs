@@ -1,20 +1,20 @@
-//! `poroslide fit ...` (fitting measured a(t), Ft(t)) and `poroslide synth ...`
-//! (synthetic noisy data from the model). The fits themselves live in the library.
+//! `poroslide fit ...`: fitting measured a(t), Ft(t) (indentation, transient,
+//! power-law, sliding, campaign; MODEL.md sections 5-8). The fits themselves live
+//! in the library; campaign files are read by [`crate::schema::campaign`].
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::{Args, Subcommand};
-use serde::Deserialize;
 
-use crate::args::{self, SetupArgs, SolverArgs};
+use crate::args::{self, SolverArgs};
 use crate::output::{open_output, si, significant, write_csv, write_json};
+use crate::schema::campaign;
 use poroslide::{
-    fit_campaign, fit_indentation, fit_power_law, fit_transient, parse_quantity, read_series,
-    synthetic_indentation, synthetic_sliding, synthetic_transient, CampaignOptions, CampaignRun,
-    ColumnChoice, Estimate, Extra, FitReport, IndentationOptions, PowerLawOptions, Protocol,
-    QuantityKind, ReadOptions, RunKind, Series, TransientOptions,
+    fit_campaign, fit_indentation, fit_power_law, fit_transient, read_series, CampaignOptions,
+    CampaignRun, ColumnChoice, Estimate, Extra, FitReport, IndentationOptions, PowerLawOptions,
+    ReadOptions, RunKind, Series, TransientOptions,
 };
 
 /// Fit measured curves.
@@ -22,13 +22,6 @@ use poroslide::{
 pub struct FitCommand {
     #[command(subcommand)]
     kind: FitKind,
-}
-
-/// Write synthetic noisy data from the model.
-#[derive(Debug, Args)]
-pub struct SynthCommand {
-    #[command(subcommand)]
-    kind: SynthKind,
 }
 
 /// Which columns hold what (default: detected by name, unit from the header).
@@ -280,106 +273,12 @@ pub struct ModelFitArgs {
     solver: SolverArgs,
 }
 
-#[derive(Debug, Subcommand)]
-enum SynthKind {
-    /// A static indentation a(t) (columns t_s, a_m) under the indentation law, plus noise.
-    Indentation {
-        #[command(flatten)]
-        setup: SetupArgs,
-        /// Duration of the record.
-        #[arg(long, value_parser = args::duration, default_value = "60s", allow_hyphen_values = true)]
-        duration: f64,
-        /// Number of samples (uniform, from duration/points to duration).
-        #[arg(long, value_parser = args::points, default_value = "200", allow_hyphen_values = true)]
-        points: usize,
-        /// Instant of first contact within the record.
-        #[arg(long, value_parser = args::time_or_zero, default_value = "0s", allow_hyphen_values = true)]
-        time_offset: f64,
-        #[command(flatten)]
-        noise: NoiseArgs,
-    },
-    /// A static-then-slide run (columns t_sli_s, t_tot_s, a_m, ft_n) with the numerical model, plus noise.
-    Sliding {
-        #[command(flatten)]
-        setup: SetupArgs,
-        /// Sliding velocity v.
-        #[arg(long, value_parser = args::velocity, default_value = "45um/s", allow_hyphen_values = true)]
-        velocity: f64,
-        /// Static contact time before sliding.
-        #[arg(long, value_parser = args::time_or_zero, default_value = "5s", allow_hyphen_values = true)]
-        static_time: f64,
-        /// Sliding duration (samples from 0 to this).
-        #[arg(long, value_parser = args::duration, default_value = "60s", allow_hyphen_values = true)]
-        duration: f64,
-        /// Number of samples, both ends included.
-        #[arg(long, value_parser = args::points, default_value = "200", allow_hyphen_values = true)]
-        points: usize,
-        /// Standard deviation of the friction noise.
-        #[arg(long, value_parser = force_or_zero, default_value = "0N", allow_hyphen_values = true)]
-        force_noise: f64,
-        #[command(flatten)]
-        solver: SolverArgs,
-        #[command(flatten)]
-        noise: NoiseArgs,
-    },
-    /// A sliding transient under the relaxation law P34 (columns t_sli_s, t_tot_s, a_m, ft_n = F_s (a/a_s)^(9/2)).
-    Transient {
-        /// Steady radius a_s.
-        #[arg(long, value_parser = args::length, default_value = "128um", allow_hyphen_values = true)]
-        steady_radius: f64,
-        /// Relaxation time τ_s.
-        #[arg(long, value_parser = args::duration, default_value = "7s", allow_hyphen_values = true)]
-        relaxation_time: f64,
-        /// Initial radius a_ini (below a_s: undershoot; above: overshoot).
-        #[arg(long, value_parser = args::length, default_value = "110um", allow_hyphen_values = true)]
-        initial_radius: f64,
-        /// Steady friction F_s.
-        #[arg(long, value_parser = args::force, default_value = "30mN", allow_hyphen_values = true)]
-        steady_force: f64,
-        /// Duration (samples from 0 to this).
-        #[arg(long, value_parser = args::duration, default_value = "40s", allow_hyphen_values = true)]
-        duration: f64,
-        /// Number of samples, both ends included.
-        #[arg(long, value_parser = args::points, default_value = "200", allow_hyphen_values = true)]
-        points: usize,
-        /// Standard deviation of the friction noise.
-        #[arg(long, value_parser = force_or_zero, default_value = "0N", allow_hyphen_values = true)]
-        force_noise: f64,
-        #[command(flatten)]
-        noise: NoiseArgs,
-    },
-}
-
-/// Noise, seed and destination of synthetic data.
-#[derive(Debug, Clone, Args)]
-pub struct NoiseArgs {
-    /// Standard deviation of the contact-radius noise (white, Gaussian).
-    #[arg(long, value_parser = args::length_or_zero, default_value = "0.5um", allow_hyphen_values = true)]
-    noise: f64,
-    /// Seed of the noise generator.
-    #[arg(long, default_value_t = 7)]
-    seed: u64,
-    /// Write the CSV to this file instead of standard output.
-    #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
-}
-
-/// Force ≥ 0, N.
-fn force_or_zero(s: &str) -> Result<f64, String> {
-    let v = parse_quantity(s, QuantityKind::Force).map_err(|e| e.to_string())?;
-    if v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("must not be negative, got '{s}'"))
-    }
-}
-
 fn read(file: &Path, columns: &ColumnArgs, need_force: bool) -> anyhow::Result<Series> {
     Ok(read_series(file, &columns.options(need_force))?)
 }
 
 /// Run `poroslide fit ...`.
-pub fn run_fit(command: FitCommand) -> anyhow::Result<()> {
+pub fn run(command: FitCommand) -> anyhow::Result<()> {
     match command.kind {
         FitKind::Indentation {
             file,
@@ -478,7 +377,7 @@ pub fn run_fit(command: FitCommand) -> anyhow::Result<()> {
             fit_force,
             output,
         } => {
-            let (runs, mut options) = read_campaign(&file, fit_force)?;
+            let (runs, mut options) = campaign::load(&file, fit_force)?;
             options.fit_edge_band |= fit_edge_band;
             let report = with_progress(|tick| fit_campaign(&runs, &options, tick))
                 .with_context(|| format!("campaign {}", file.display()))?;
@@ -598,241 +497,4 @@ fn emit(report: &FitReport, output: &FitOutputArgs, source: &str) -> anyhow::Res
         eprintln!("warning: {w}");
     }
     Ok(())
-}
-
-// ---- campaign files -------------------------------------------------------------
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CampaignFile {
-    /// Film thickness e0 (default 1.5um).
-    thickness: Option<String>,
-    /// Probe radius R (default 25.9mm).
-    radius: Option<String>,
-    start_modulus: Option<String>,
-    start_mobility: Option<String>,
-    #[serde(default)]
-    fit_edge_band: bool,
-    #[serde(default)]
-    fit_force: bool,
-    edge_band: Option<f64>,
-    #[serde(default)]
-    run: Vec<CampaignEntry>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CampaignEntry {
-    file: String,
-    kind: String,
-    load: String,
-    velocity: Option<String>,
-    static_time: Option<String>,
-    time_column: Option<String>,
-    time_unit: Option<String>,
-    radius_column: Option<String>,
-    radius_unit: Option<String>,
-    force_column: Option<String>,
-    force_unit: Option<String>,
-}
-
-fn quantity(value: &str, kind: QuantityKind, what: &str, path: &Path) -> anyhow::Result<f64> {
-    let v = parse_quantity(value, kind)
-        .map_err(|e| anyhow::anyhow!("{}: {what}: {e}", path.display()))?;
-    if v < 0.0 || (v == 0.0 && kind != QuantityKind::Time) {
-        anyhow::bail!("{}: {what} must be positive, got '{value}'", path.display());
-    }
-    Ok(v)
-}
-
-fn read_campaign(
-    path: &Path,
-    fit_force: bool,
-) -> anyhow::Result<(Vec<CampaignRun>, CampaignOptions)> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        if e.kind() == std::io::ErrorKind::NotFound {
-            anyhow::anyhow!("{}: no such file", path.display())
-        } else {
-            anyhow::anyhow!("{}: cannot read: {e}", path.display())
-        }
-    })?;
-    let raw: CampaignFile = toml::from_str(&text)
-        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.to_string().replace('\n', " ")))?;
-    if raw.run.is_empty() {
-        anyhow::bail!("{}: no [[run]] entries", path.display());
-    }
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let fit_force = fit_force || raw.fit_force;
-    let mut runs = Vec::new();
-    for (i, r) in raw.run.iter().enumerate() {
-        let what = |s: &str| format!("run {} ({}): {s}", i + 1, r.file);
-        let load = quantity(&r.load, QuantityKind::Force, &what("load"), path)?;
-        let kind = match r.kind.trim().to_lowercase().as_str() {
-            "indentation" => RunKind::Indentation,
-            "sliding" => {
-                let v = r.velocity.as_deref().ok_or_else(|| {
-                    anyhow::anyhow!(
-                        "{}: {}",
-                        path.display(),
-                        what("a sliding run needs 'velocity'")
-                    )
-                })?;
-                let ts = r.static_time.as_deref().ok_or_else(|| {
-                    anyhow::anyhow!(
-                        "{}: {}",
-                        path.display(),
-                        what("a sliding run needs 'static_time'")
-                    )
-                })?;
-                RunKind::Sliding {
-                    velocity_m_per_s: quantity(v, QuantityKind::Velocity, &what("velocity"), path)?,
-                    static_time_s: quantity(ts, QuantityKind::Time, &what("static_time"), path)?,
-                }
-            }
-            other => anyhow::bail!(
-                "{}: {}",
-                path.display(),
-                what(&format!(
-                    "kind must be 'indentation' or 'sliding', got '{other}'"
-                ))
-            ),
-        };
-        let columns = ColumnArgs {
-            time_column: r.time_column.clone(),
-            time_unit: r.time_unit.clone(),
-            radius_column: r.radius_column.clone(),
-            radius_unit: r.radius_unit.clone(),
-            force_column: r.force_column.clone(),
-            force_unit: r.force_unit.clone(),
-        };
-        let use_force = fit_force && matches!(kind, RunKind::Sliding { .. });
-        let series = read(&dir.join(&r.file), &columns, use_force)?;
-        runs.push(CampaignRun {
-            name: r.file.clone(),
-            series,
-            load_n: load,
-            kind,
-            use_force,
-        });
-    }
-    let mut numerical = poroslide::NumericalConfig::default();
-    if let Some(w) = raw.edge_band {
-        if !(w > 0.0 && w <= 0.5) {
-            anyhow::bail!("{}: edge_band must be in (0, 0.5], got {w}", path.display());
-        }
-        numerical.edge_band = w;
-    }
-    let options = CampaignOptions {
-        thickness_m: match &raw.thickness {
-            Some(t) => quantity(t, QuantityKind::Length, "thickness", path)?,
-            None => 1.5e-6,
-        },
-        probe_radius_m: match &raw.radius {
-            Some(t) => quantity(t, QuantityKind::Length, "radius", path)?,
-            None => 25.9e-3,
-        },
-        start_modulus_pa: raw
-            .start_modulus
-            .as_deref()
-            .map(|s| quantity(s, QuantityKind::Pressure, "start_modulus", path))
-            .transpose()?,
-        start_mobility_m4_per_n_s: raw
-            .start_mobility
-            .as_deref()
-            .map(|s| quantity(s, QuantityKind::Mobility, "start_mobility", path))
-            .transpose()?,
-        fit_edge_band: raw.fit_edge_band,
-        numerical,
-    };
-    Ok((runs, options))
-}
-
-// ---- synthetic data ---------------------------------------------------------------
-
-/// Run `poroslide synth ...`.
-pub fn run_synth(command: SynthCommand) -> anyhow::Result<()> {
-    match command.kind {
-        SynthKind::Indentation {
-            setup,
-            duration,
-            points,
-            time_offset,
-            noise,
-        } => {
-            let (setup, label) = setup.setup()?;
-            let times: Vec<f64> = (1..=points)
-                .map(|i| duration * i as f64 / points as f64)
-                .collect();
-            let rows = synthetic_indentation(&setup, &times, time_offset, noise.noise, noise.seed);
-            let s = setup.scales();
-            let comments = vec![
-                format!("poroslide synth indentation: film {label}, e0 = {}, R = {}, F = {}", si(setup.film.thickness_m(), "m"), si(setup.radius_m, "m"), si(setup.load_n, "N")),
-                format!("truth: a0 = {:.6e} m, tau = {:.6e} s, E = {:.6e} Pa, kappa = {:.6e} m^4/(N s), first contact at t = {} s", s.a0_m, s.tau_s, setup.film.modulus_pa(), setup.film.mobility_m4_per_n_s(), time_offset),
-                format!("noise: sd {} m on a, seed {}", noise.noise, noise.seed),
-            ];
-            let mut out = open_output(noise.out.as_deref())?;
-            write_csv(&mut *out, &comments, &rows)
-        }
-        SynthKind::Sliding {
-            setup,
-            velocity,
-            static_time,
-            duration,
-            points,
-            force_noise,
-            solver,
-            noise,
-        } => {
-            let (setup, label) = setup.setup()?;
-            let model = solver.model()?;
-            let times = Protocol::uniform_times(0.0, duration, points);
-            let rows = synthetic_sliding(
-                &setup,
-                &model,
-                static_time,
-                velocity,
-                &times,
-                noise.noise,
-                force_noise,
-                noise.seed,
-            )?;
-            let s = setup.scales();
-            let comments = vec![
-                format!("poroslide synth sliding: numerical model, film {label}, e0 = {}, R = {}, F = {}, v = {}/s, t_sta = {} s", si(setup.film.thickness_m(), "m"), si(setup.radius_m, "m"), si(setup.load_n, "N"), si(velocity, "m"), static_time),
-                format!("truth: E = {:.6e} Pa, kappa = {:.6e} m^4/(N s), a0 = {:.6e} m, tau = {:.6e} s, Pe0 = {:.4}", setup.film.modulus_pa(), setup.film.mobility_m4_per_n_s(), s.a0_m, s.tau_s, s.peclet(velocity)),
-                format!("noise: sd {} m on a, {} N on Ft, seed {}", noise.noise, force_noise, noise.seed),
-            ];
-            let mut out = open_output(noise.out.as_deref())?;
-            write_csv(&mut *out, &comments, &rows)
-        }
-        SynthKind::Transient {
-            steady_radius,
-            relaxation_time,
-            initial_radius,
-            steady_force,
-            duration,
-            points,
-            force_noise,
-            noise,
-        } => {
-            let times = Protocol::uniform_times(0.0, duration, points);
-            let rows = synthetic_transient(
-                steady_radius,
-                relaxation_time,
-                initial_radius,
-                steady_force,
-                &times,
-                noise.noise,
-                force_noise,
-                noise.seed,
-            )?;
-            let comments = vec![
-                "poroslide synth transient: relaxation law P34 (MODEL.md section 6), Ft = F_s (a/a_s)^(9/2)".to_string(),
-                format!("truth: a_s = {steady_radius:.6e} m, tau_s = {relaxation_time:.6e} s, a_ini = {initial_radius:.6e} m, F_s = {steady_force:.6e} N"),
-                format!("noise: sd {} m on a, {} N on Ft, seed {}", noise.noise, force_noise, noise.seed),
-            ];
-            let mut out = open_output(noise.out.as_deref())?;
-            write_csv(&mut *out, &comments, &rows)
-        }
-    }
 }

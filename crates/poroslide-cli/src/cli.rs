@@ -1,0 +1,203 @@
+//! The top-level command line: the clap [`Cli`] and its [`Command`] list, one
+//! variant per subcommand (each implemented in `commands/<name>.rs`).
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+use crate::args::{self, ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
+use crate::commands::{fit, synth};
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "poroslide",
+    version,
+    about = "Friction of a rigid sphere sliding on a thin poroelastic hydrogel film",
+    long_about = "Simulates the contact radius a(t) and friction Ft(t) of a sphere pressed on a thin \
+                  poroelastic film and then slid (Ciapa et al., 'Transient sliding of thin hydrogel \
+                  films: the role of poroelasticity'). Every dimensional option takes a number with a \
+                  unit (25.9mm, 10um/s, 200mN, 27MPa, 2min); a bare number is SI."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Print the scales of a film, probe and load: a0, τ, pressure scale, and Pe0.
+    Describe {
+        #[command(flatten)]
+        setup: SetupArgs,
+        /// Sliding velocity, to get the Péclet number Pe0 = τ v / a0.
+        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        velocity: Option<f64>,
+        /// Machine-readable output (SI units).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Static indentation from first contact: a(t) under the indentation law.
+    Indent {
+        #[command(flatten)]
+        setup: SetupArgs,
+        /// Duration of the indentation.
+        #[arg(long, value_parser = args::duration, default_value = "60s", allow_hyphen_values = true)]
+        duration: f64,
+        /// Number of samples, both ends included.
+        #[arg(long, value_parser = args::points, default_value = "301", allow_hyphen_values = true)]
+        points: usize,
+        /// Start from this contact radius instead of first contact.
+        #[arg(long, value_parser = args::length_or_zero, allow_hyphen_values = true)]
+        initial_radius: Option<f64>,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// The paper's experiment: static hold, then sliding at constant velocity.
+    Slide {
+        #[command(flatten)]
+        setup: SetupArgs,
+        /// Sliding velocity v.
+        #[arg(long, value_parser = args::velocity, default_value = "10um/s", allow_hyphen_values = true)]
+        velocity: f64,
+        /// Static contact time before sliding starts (indentation from first contact).
+        #[arg(long, value_parser = args::time_or_zero, conflicts_with = "initial_radius", allow_hyphen_values = true)]
+        static_time: Option<f64>,
+        /// Start sliding from this contact radius instead of after a static time.
+        #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
+        initial_radius: Option<f64>,
+        /// Sliding duration (the series runs from t_sli = 0 to this).
+        #[arg(long, value_parser = args::duration, default_value = "60s", allow_hyphen_values = true)]
+        duration: f64,
+        /// Number of samples, both ends included.
+        #[arg(long, value_parser = args::points, default_value = "301", allow_hyphen_values = true)]
+        points: usize,
+        /// Contact model.
+        #[arg(long, value_enum, default_value = "auto")]
+        model: ModelChoice,
+        /// Steady sliding radius a_s for --model approx (e.g. the measured 128um); default: the numerical model's.
+        #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
+        steady_radius: Option<f64>,
+        #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Run a protocol (holds, slides, load changes) described in a TOML file.
+    Run {
+        /// The experiment file (see examples/).
+        file: PathBuf,
+        /// Samples per run (overrides the file's 'points').
+        #[arg(long, value_parser = args::points, allow_hyphen_values = true)]
+        points: Option<usize>,
+        /// Contact model (overrides the file's 'model').
+        #[arg(long, value_enum)]
+        model: Option<ModelChoice>,
+        #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Steady sliding with the numerical model: a_s, ζ, friction, lift at one Pe0 or over a range.
+    Steady {
+        /// Péclet number Pe0 = τv/a0, or a range 2:12 swept over --points values.
+        #[arg(long, value_parser = args::peclet_range, conflicts_with = "velocity", required_unless_present = "velocity", allow_hyphen_values = true)]
+        pe0: Option<PecletRange>,
+        /// A sliding velocity on the film instead of --pe0: adds a_s in metres and Ft in newtons.
+        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        velocity: Option<f64>,
+        /// Points of a Pe0 sweep, both ends included.
+        #[arg(long, value_parser = args::points, default_value = "101", allow_hyphen_values = true)]
+        points: usize,
+        #[command(flatten)]
+        setup: SetupArgs,
+        #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Pore pressure, contact stress and elastic stress along the sliding axis (or on a 2-D grid).
+    Field {
+        /// Péclet number Pe0.
+        #[arg(long, value_parser = args::peclet_range, conflicts_with = "velocity", required_unless_present = "velocity", allow_hyphen_values = true)]
+        pe0: Option<PecletRange>,
+        /// A sliding velocity on the film instead of --pe0.
+        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        velocity: Option<f64>,
+        /// A transient state: reduced radius a/a0 (its rate and shape follow from the model); default the steady state.
+        #[arg(long, value_parser = args::number, allow_hyphen_values = true)]
+        abar: Option<f64>,
+        /// With --abar and --zeta: a fully given state (rate da/dt in a0/τ), fields evaluated without solving.
+        #[arg(long, value_parser = args::number, allow_hyphen_values = true, requires_all = ["abar", "zeta"])]
+        abar_dot: Option<f64>,
+        /// With --abar and --abar-dot: the contact's rear semi-axis ratio ζ in (0, 1].
+        #[arg(long, value_parser = args::number, allow_hyphen_values = true, requires = "abar_dot")]
+        zeta: Option<f64>,
+        /// Points along the axis, from the trailing to the leading edge.
+        #[arg(long, value_parser = args::points, default_value = "401", allow_hyphen_values = true)]
+        points: usize,
+        /// A 2-D grid over the contact instead of the axis: N (N x N) or NXxNY.
+        #[arg(long, value_parser = grid_size)]
+        grid: Option<(usize, usize)>,
+        #[command(flatten)]
+        setup: SetupArgs,
+        #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Critical static time above which a friction peak appears, over a range of Pe0.
+    StictionMap {
+        /// Péclet range, e.g. 0.5:15 (or one value).
+        #[arg(long, value_parser = args::peclet_range, default_value = "0.5:15", allow_hyphen_values = true)]
+        pe0: PecletRange,
+        /// Points of the sweep, both ends included.
+        #[arg(long, value_parser = args::points, default_value = "60", allow_hyphen_values = true)]
+        points: usize,
+        /// A static time: adds whether it gives a peak and the peak height Ft_peak/F_s.
+        #[arg(long, value_parser = args::time_or_zero, allow_hyphen_values = true)]
+        static_time: Option<f64>,
+        #[command(flatten)]
+        setup: SetupArgs,
+        #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// Fit measured a(t), Ft(t): indentation, transient, power-law, sliding, campaign.
+    Fit(fit::FitCommand),
+    /// Write synthetic noisy data from the model (for trying the fits).
+    Synth(synth::SynthCommand),
+    /// Regenerate the model side of the paper's figures (and two more) as PNG + SVG, with an index.
+    Figures {
+        /// Directory to write into (created if missing).
+        #[arg(long, value_name = "DIR", default_value = "figures")]
+        out: PathBuf,
+        /// Also write the plotted numbers of each figure as CSV.
+        #[arg(long)]
+        data: bool,
+        /// Small runs (fewer points and curves): for tests and previews.
+        #[arg(long)]
+        quick: bool,
+    },
+}
+
+/// `--grid N` or `--grid NXxNY`.
+fn grid_size(s: &str) -> Result<(usize, usize), String> {
+    let parse = |t: &str| -> Result<usize, String> {
+        let n: usize = t
+            .trim()
+            .parse()
+            .map_err(|_| format!("expected a grid size N or NXxNY, got '{s}'"))?;
+        if !(2..=2000).contains(&n) {
+            return Err(format!("grid sizes must be between 2 and 2000, got {n}"));
+        }
+        Ok(n)
+    };
+    match s.split_once(['x', 'X']) {
+        Some((a, b)) => Ok((parse(a)?, parse(b)?)),
+        None => {
+            let n = parse(s)?;
+            Ok((n, n))
+        }
+    }
+}

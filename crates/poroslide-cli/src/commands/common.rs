@@ -1,0 +1,145 @@
+//! Helpers shared by several commands: warnings on stderr, the CSV comment lines
+//! describing a film and a transient, the model choice, progress bars and Pe0 from
+//! `--pe0` or `--velocity`.
+
+use anyhow::bail;
+
+use crate::args::{self, ModelChoice, PecletRange, SolverArgs};
+use crate::output::{self, si, significant};
+use poroslide::{
+    approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactSetup,
+    ProtocolReport, SteadySource, TransientKind, THIN_FILM_LIMIT,
+};
+
+/// The numerical model's shape lies on a range of ζ not connected to the circle
+/// (issue 8): say so, never silently.
+pub fn warn_disconnected(disconnected: bool, pe0: f64, abar: f64, zeta: f64) {
+    if disconnected {
+        warn(&format!(
+            "Pe0 = {pe0:.4}, a/a0 = {abar:.4}: the contact shape lies on an admissible range of \
+             zeta not connected to the circle (zeta = {zeta:.3}): a second solution branch, \
+             poorly converged in the number of harmonics (docs/validation.md, \"Disconnected \
+             branch\")"
+        ));
+    }
+}
+
+/// Print a warning on stderr.
+pub fn warn(message: &str) {
+    eprintln!("warning: {message}");
+}
+
+/// Warnings about the setup itself (a film not thin compared to the contact).
+pub fn setup_warnings(setup: &ContactSetup) -> Vec<String> {
+    let s = setup.scales();
+    let ratio = setup.film.thickness_m() / s.a0_m;
+    let mut w = Vec::new();
+    if ratio > THIN_FILM_LIMIT {
+        w.push(format!(
+            "the film is not thin compared to the contact: e0/a0 = {ratio:.3} > {THIN_FILM_LIMIT}; the thin-film model assumes e0 << a0"
+        ));
+    }
+    w
+}
+
+/// CSV comment lines describing the film, probe, load and scales.
+pub fn film_comments(setup: &ContactSetup, label: &str) -> Vec<String> {
+    let s = setup.scales();
+    vec![
+        format!(
+            "film {label}: e0 = {}, E = {}, kappa = {:.4e} m^4/(N s); probe R = {}; load F = {}",
+            si(setup.film.thickness_m(), "m"),
+            si(setup.film.modulus_pa(), "Pa"),
+            setup.film.mobility_m4_per_n_s(),
+            si(setup.radius_m, "m"),
+            si(setup.load_n, "N"),
+        ),
+        format!(
+            "scales: a0 = {}, tau = {}",
+            si(s.a0_m, "m"),
+            si(s.tau_s, "s")
+        ),
+    ]
+}
+
+/// The contact model chosen by `--model` (or an experiment file's `model`).
+pub fn build_model(
+    choice: ModelChoice,
+    steady_radius_m: Option<f64>,
+    setup: &ContactSetup,
+    solver: &SolverArgs,
+) -> anyhow::Result<Box<dyn ContactModel>> {
+    if steady_radius_m.is_some() && choice != ModelChoice::Approx {
+        bail!("--steady-radius is only used by --model approx");
+    }
+    match choice {
+        ModelChoice::Circular => Ok(Box::new(CircularModel)),
+        ModelChoice::Auto | ModelChoice::Numerical => Ok(Box::new(solver.model()?)),
+        ModelChoice::Approx => Ok(match steady_radius_m {
+            Some(a_s) => Box::new(ApproximateModel::new(SteadySource::Given {
+                abar: a_s / setup.scales().a0_m,
+            })),
+            None => Box::new(approximate_from_numerical(std::sync::Arc::new(
+                solver.model()?,
+            ))),
+        }),
+    }
+}
+
+/// CSV comment lines describing each sliding transient of a report.
+pub fn transient_comments(report: &ProtocolReport, load_n: f64) -> Vec<String> {
+    report
+        .transients
+        .iter()
+        .map(|t| {
+            let what = match t.kind {
+                TransientKind::Overshoot => format!(
+                    "OVERSHOOT: a friction peak, Ft starts at {} x the steady friction and relaxes down",
+                    significant(t.initial_over_steady_friction, 4)
+                ),
+                TransientKind::Undershoot => format!(
+                    "undershoot: no friction peak, Ft rises from {} x the steady friction",
+                    significant(t.initial_over_steady_friction, 4)
+                ),
+                TransientKind::Steady => "already steady".to_string(),
+            };
+            format!(
+                "transient: a from {} to steady a_s = {} (a_ini/a_s = {}); steady Ft = {} (Ft/F = {}, scaling law with unknown prefactor); {what}",
+                si(t.initial_radius_m, "m"),
+                si(t.steady_radius_m, "m"),
+                significant(t.initial_radius_m / t.steady_radius_m, 4),
+                si(t.steady_friction_ratio * load_n, "N"),
+                significant(t.steady_friction_ratio, 4),
+            )
+        })
+        .collect()
+}
+
+/// A bar on stderr for a job of `len` steps, shown after a second (see
+/// [`output::delayed_progress`]).
+pub fn progress(len: usize) -> (indicatif::ProgressBar, impl Fn() + Sync) {
+    output::delayed_progress(Some(len), "{msg} [{bar:40}] {pos}/{len} ({eta} left)")
+}
+
+/// Pe0 from `--pe0` or from `--velocity` on the film.
+pub fn peclet_values(
+    pe0: Option<PecletRange>,
+    velocity: Option<f64>,
+    points: usize,
+    setup: &ContactSetup,
+) -> anyhow::Result<Vec<f64>> {
+    match (pe0, velocity) {
+        (Some(r), _) => Ok(r.values(points)),
+        (None, Some(v)) => {
+            let p = setup.scales().peclet(v);
+            if p > args::MAX_PECLET {
+                bail!(
+                    "--velocity: Pe0 = {p:.4} on this film exceeds {}",
+                    args::MAX_PECLET
+                );
+            }
+            Ok(vec![p])
+        }
+        (None, None) => bail!("give --pe0 or --velocity"),
+    }
+}

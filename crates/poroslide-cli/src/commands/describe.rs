@@ -1,0 +1,109 @@
+//! `poroslide describe`: the scales of a film, probe and load (a0, τ, pressure
+//! scale, Pe0; MODEL.md sections 2-3).
+
+use std::io::Write;
+
+use serde::Serialize;
+
+use super::common::{setup_warnings, warn};
+use crate::args::SetupArgs;
+use crate::output::{si, significant, write_json};
+use poroslide::CAVITATION_PECLET;
+
+#[derive(Debug, Serialize)]
+struct Description {
+    film: String,
+    a0_m: f64,
+    tau_s: f64,
+    pressure_scale_pa: f64,
+    modulus_pa: f64,
+    mobility_m4_per_n_s: f64,
+    thickness_m: f64,
+    radius_m: f64,
+    load_n: f64,
+    thickness_over_a0: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    velocity_m_per_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pe0: Option<f64>,
+}
+
+/// Run `poroslide describe`.
+pub fn run(args: &SetupArgs, velocity: Option<f64>, json: bool) -> anyhow::Result<()> {
+    let (setup, label) = args.setup()?;
+    let s = setup.scales();
+    let pe0 = velocity.map(|v| s.peclet(v));
+    for w in setup_warnings(&setup) {
+        warn(&w);
+    }
+    if let Some(p) = pe0 {
+        if p > CAVITATION_PECLET {
+            warn(&format!(
+                "Pe0 = {p:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"
+            ));
+        }
+    }
+    let d = Description {
+        film: label,
+        a0_m: s.a0_m,
+        tau_s: s.tau_s,
+        pressure_scale_pa: s.pressure_scale_pa,
+        modulus_pa: setup.film.modulus_pa(),
+        mobility_m4_per_n_s: setup.film.mobility_m4_per_n_s(),
+        thickness_m: setup.film.thickness_m(),
+        radius_m: setup.radius_m,
+        load_n: setup.load_n,
+        thickness_over_a0: setup.film.thickness_m() / s.a0_m,
+        velocity_m_per_s: velocity,
+        pe0,
+    };
+    let mut out = std::io::stdout().lock();
+    if json {
+        return write_json(&mut out, &d);
+    }
+    writeln!(out, "film          {}", d.film)?;
+    writeln!(out, "  thickness   e0 = {}", si(d.thickness_m, "m"))?;
+    writeln!(
+        out,
+        "  modulus     E  = {} (drained, oedometric)",
+        si(d.modulus_pa, "Pa")
+    )?;
+    writeln!(
+        out,
+        "  mobility    κ  = {:.3e} m⁴/(N·s)",
+        d.mobility_m4_per_n_s
+    )?;
+    writeln!(out, "probe         R  = {}", si(d.radius_m, "m"))?;
+    writeln!(out, "load          F  = {}", si(d.load_n, "N"))?;
+    writeln!(out, "scales")?;
+    writeln!(out, "  contact radius    a0 = {}", si(d.a0_m, "m"))?;
+    writeln!(out, "  poroelastic time  τ  = {}", si(d.tau_s, "s"))?;
+    writeln!(
+        out,
+        "  pressure scale    P  = {}",
+        si(d.pressure_scale_pa, "Pa")
+    )?;
+    writeln!(
+        out,
+        "  thinness          e0/a0 = {}",
+        significant(d.thickness_over_a0, 3)
+    )?;
+    if let (Some(v), Some(p)) = (velocity, pe0) {
+        writeln!(out, "sliding       v  = {}/s", si(v, "m"))?;
+        writeln!(
+            out,
+            "  Péclet number     Pe0 = τv/a0 = {}",
+            significant(p, 4)
+        )?;
+        writeln!(
+            out,
+            "  regime            {}",
+            if p <= 1.0 {
+                "Pe0 <= 1: circular contact, a relaxes to a0 as in static indentation"
+            } else {
+                "Pe0 > 1: lift shrinks the contact (a_s < a0); friction peaks possible after long holds"
+            }
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,159 @@
+//! `poroslide field`: pore pressure, contact stress and elastic stress along the
+//! sliding axis or on a 2-D grid, for a steady, transient or given state
+//! (MODEL.md section 7).
+
+use anyhow::bail;
+use serde::Serialize;
+
+use super::common::{peclet_values, warn_disconnected};
+use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
+use crate::command_plots;
+use crate::output::{open_output, si, significant, write_csv, write_json};
+
+#[derive(Debug, Serialize)]
+struct AxisRow {
+    x_bar: f64,
+    p_bar: f64,
+    sigma_bar: f64,
+    elastic_bar: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct GridRow {
+    x_bar: f64,
+    y_bar: f64,
+    inside: bool,
+    p_bar: f64,
+    sigma_bar: f64,
+    elastic_bar: f64,
+}
+
+/// Run `poroslide field`.
+#[allow(clippy::too_many_arguments)]
+pub fn run(
+    pe0: Option<PecletRange>,
+    velocity: Option<f64>,
+    state: (Option<f64>, Option<f64>, Option<f64>),
+
+    points: usize,
+    grid: Option<(usize, usize)>,
+    setup_args: &SetupArgs,
+    solver: &SolverArgs,
+    output: &OutputArgs,
+) -> anyhow::Result<()> {
+    command_plots::check(output)?;
+    let (setup, _) = setup_args.setup()?;
+    if matches!(pe0, Some(r) if r.start != r.end) {
+        bail!("--pe0: field takes one Péclet number, not a range");
+    }
+    let pe0 = peclet_values(pe0, velocity, 2, &setup)?[0];
+    let model = solver.model()?;
+    if let Some(a) = state.0 {
+        if !(a > 0.0 && a <= 10.0) {
+            bail!("--abar: the reduced radius a/a0 must be in (0, 10], got {a}");
+        }
+    }
+    let (abar, abar_dot, zeta, what) = match state {
+        (None, _, _) => {
+            let s = model.steady(pe0)?;
+            warn_disconnected(s.disconnected_branch, pe0, s.abar, s.zeta);
+            (s.abar, 0.0, s.zeta, "steady state".to_string())
+        }
+        (Some(a), None, _) => {
+            let r = model.rate(a, pe0)?;
+            warn_disconnected(r.disconnected_branch, pe0, a, r.zeta);
+            (
+                a,
+                r.abar_dot,
+                r.zeta,
+                format!(
+                    "transient state, da/dt = {} a0/τ",
+                    significant(r.abar_dot, 5)
+                ),
+            )
+        }
+        (Some(a), Some(d), Some(z)) => {
+            if !(z > 0.0 && z <= 1.0) {
+                bail!("--zeta: the shape ratio must be in (0, 1], got {z}");
+            }
+            (
+                a,
+                d,
+                z,
+                "given state (no force balance or edge criterion imposed)".to_string(),
+            )
+        }
+        (Some(_), Some(_), None) => bail!("--abar-dot needs --zeta"),
+    };
+    let scales = setup.scales();
+    let comments = vec![
+        format!(
+            "poroslide field: Pe0 = {}, {what}: a/a0 = {}, zeta = {} (MODEL.md section 7)",
+            significant(pe0, 4),
+            significant(abar, 6),
+            significant(zeta, 6)
+        ),
+        format!(
+            "reduced: x_bar = x/a, p_bar = p/P, sigma_bar = sigma/P with P = 2F/(pi a0^2) = {}; a = {}",
+            si(scales.pressure_scale_pa, "Pa"),
+            si(abar * scales.a0_m, "m")
+        ),
+    ];
+    let mut out = open_output(output.out.as_deref())?;
+    match grid {
+        None => {
+            let f = model.field_axis(abar, abar_dot, pe0, zeta, points)?;
+            if let Some(p) = &output.plot {
+                let title = format!(
+                    "Pe0 = {}, a/a0 = {}, ζ = {}",
+                    significant(pe0, 4),
+                    significant(abar, 4),
+                    significant(zeta, 4)
+                );
+                command_plots::field_axis(p, &f.x, &f.pressure, &f.stress, &f.elastic, &title)?;
+            }
+            if output.json {
+                return write_json(&mut out, &f);
+            }
+            let rows: Vec<AxisRow> = (0..f.x.len())
+                .map(|i| AxisRow {
+                    x_bar: f.x[i],
+                    p_bar: f.pressure[i],
+                    sigma_bar: f.stress[i],
+                    elastic_bar: f.elastic[i],
+                })
+                .collect();
+            write_csv(&mut *out, &comments, &rows)
+        }
+        Some((nx, ny)) => {
+            let g = model.field_grid(abar, abar_dot, pe0, zeta, nx, ny)?;
+            if let Some(p) = &output.plot {
+                let mask = |v: &[f64]| -> Vec<f64> {
+                    v.iter()
+                        .zip(&g.inside)
+                        .map(|(v, i)| if *i { *v } else { f64::NAN })
+                        .collect()
+                };
+                command_plots::field_grid(p, &g.x, &g.y, mask(&g.pressure), mask(&g.stress))?;
+            }
+            if output.json {
+                return write_json(&mut out, &g);
+            }
+            let mut rows = Vec::with_capacity(g.inside.len());
+            for (j, &y) in g.y.iter().enumerate() {
+                for (i, &x) in g.x.iter().enumerate() {
+                    let k = j * g.x.len() + i;
+                    rows.push(GridRow {
+                        x_bar: x,
+                        y_bar: y,
+                        inside: g.inside[k],
+                        p_bar: g.pressure[k],
+                        sigma_bar: g.stress[k],
+                        elastic_bar: g.elastic[k],
+                    });
+                }
+            }
+            write_csv(&mut *out, &comments, &rows)
+        }
+    }
+}

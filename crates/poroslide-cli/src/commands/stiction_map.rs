@@ -1,0 +1,92 @@
+//! `poroslide stiction-map`: the critical static time above which a friction
+//! peak appears, over a range of Pe0 (MODEL.md section 8).
+
+use serde::Serialize;
+
+use super::common::{film_comments, progress};
+use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
+use crate::command_plots;
+use crate::output::{open_output, si, write_csv, write_json};
+use poroslide::{stiction_map, NumericalModel, StictionPoint};
+
+#[derive(Debug, Serialize)]
+struct StictionRow {
+    pe0: f64,
+    velocity_m_per_s: f64,
+    steady_abar: f64,
+    steady_radius_m: f64,
+    zeta: f64,
+    steady_friction_ratio: f64,
+    critical_static_time_bar: Option<f64>,
+    critical_static_time_s: Option<f64>,
+    static_time_s: Option<f64>,
+    initial_abar: Option<f64>,
+    peak: Option<bool>,
+    peak_over_steady: Option<f64>,
+    peak_over_steady_model: Option<f64>,
+}
+
+/// Run `poroslide stiction-map`.
+pub fn run(
+    pe0: PecletRange,
+    points: usize,
+    static_time: Option<f64>,
+    setup_args: &SetupArgs,
+    solver: &SolverArgs,
+    output: &OutputArgs,
+) -> anyhow::Result<()> {
+    command_plots::check(output)?;
+    let (setup, label) = setup_args.setup()?;
+    let scales = setup.scales();
+    let model: NumericalModel = solver.model()?;
+    let values = pe0.values(points);
+    let (bar, tick) = progress(values.len());
+    bar.set_message("stiction map");
+    let results = stiction_map(
+        &model,
+        &values,
+        static_time.map(|t| t / scales.tau_s),
+        &tick,
+    );
+    bar.finish_and_clear();
+    let mut rows = Vec::with_capacity(results.len());
+    for r in results {
+        let p: StictionPoint = r?;
+        rows.push(StictionRow {
+            pe0: p.pe0,
+            velocity_m_per_s: scales.velocity_for_peclet(p.pe0),
+            steady_abar: p.steady_abar,
+            steady_radius_m: p.steady_abar * scales.a0_m,
+            zeta: p.zeta,
+            steady_friction_ratio: p.steady_friction_ratio,
+            critical_static_time_bar: p.critical_static_time_bar,
+            critical_static_time_s: p.critical_static_time_bar.map(|t| t * scales.tau_s),
+            static_time_s: static_time,
+            initial_abar: p.initial_abar,
+            peak: p.peak,
+            peak_over_steady: p.peak_over_steady,
+            peak_over_steady_model: p.peak_over_steady_model,
+        });
+    }
+    if let Some(p) = &output.plot {
+        let pe: Vec<f64> = rows.iter().map(|r| r.pe0).collect();
+        let tc: Vec<Option<f64>> = rows.iter().map(|r| r.critical_static_time_s).collect();
+        let heights: Vec<Option<f64>> = rows.iter().map(|r| r.peak_over_steady).collect();
+        command_plots::stiction(p, &pe, &tc, static_time.map(|t| (heights.as_slice(), t)))?;
+    }
+    let mut out = open_output(output.out.as_deref())?;
+    if output.json {
+        return write_json(&mut out, &rows);
+    }
+    let mut comments = vec![
+        "poroslide stiction-map: a friction peak appears iff t_sta > t_c = tau [artanh(a_s^2/a0^2) - a_s^2/a0^2] (MODEL.md section 8); empty t_c: no peak possible (Pe0 <= 1)".to_string(),
+    ];
+    comments.extend(film_comments(&setup, &label));
+    if let Some(t) = static_time {
+        comments.push(format!(
+            "static time {}: peak_over_steady = (a(t_sta)/a_s)^(9/2) (P38-P39); peak_over_steady_model uses the numerical friction at a(t_sta), empty where that state has no admissible shape",
+            si(t, "s")
+        ));
+    }
+    write_csv(&mut *out, &comments, &rows)
+}

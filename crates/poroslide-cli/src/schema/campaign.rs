@@ -1,0 +1,165 @@
+//! Campaign files for `poroslide fit campaign`: film geometry, starting values and
+//! one `[[run]]` table per data file, read into the library's [`CampaignRun`]s and
+//! [`CampaignOptions`] (MODEL.md sections 7-8; see examples/campaign/).
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use poroslide::{
+    parse_quantity, read_series, CampaignOptions, CampaignRun, ColumnChoice, QuantityKind,
+    ReadOptions, RunKind,
+};
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CampaignFile {
+    /// Film thickness e0 (default 1.5um).
+    thickness: Option<String>,
+    /// Probe radius R (default 25.9mm).
+    radius: Option<String>,
+    start_modulus: Option<String>,
+    start_mobility: Option<String>,
+    #[serde(default)]
+    fit_edge_band: bool,
+    #[serde(default)]
+    fit_force: bool,
+    edge_band: Option<f64>,
+    #[serde(default)]
+    run: Vec<CampaignEntry>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CampaignEntry {
+    file: String,
+    kind: String,
+    load: String,
+    velocity: Option<String>,
+    static_time: Option<String>,
+    time_column: Option<String>,
+    time_unit: Option<String>,
+    radius_column: Option<String>,
+    radius_unit: Option<String>,
+    force_column: Option<String>,
+    force_unit: Option<String>,
+}
+
+/// A quantity with a unit, positive (a time may be zero); errors name the file.
+fn quantity(value: &str, kind: QuantityKind, what: &str, path: &Path) -> anyhow::Result<f64> {
+    let v = parse_quantity(value, kind)
+        .map_err(|e| anyhow::anyhow!("{}: {what}: {e}", path.display()))?;
+    if v < 0.0 || (v == 0.0 && kind != QuantityKind::Time) {
+        anyhow::bail!("{}: {what} must be positive, got '{value}'", path.display());
+    }
+    Ok(v)
+}
+
+/// Read and validate a campaign file: its runs (data series read relative to the
+/// file's directory) and the fit options.
+pub fn load(path: &Path, fit_force: bool) -> anyhow::Result<(Vec<CampaignRun>, CampaignOptions)> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            anyhow::anyhow!("{}: no such file", path.display())
+        } else {
+            anyhow::anyhow!("{}: cannot read: {e}", path.display())
+        }
+    })?;
+    let raw: CampaignFile = toml::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.to_string().replace('\n', " ")))?;
+    if raw.run.is_empty() {
+        anyhow::bail!("{}: no [[run]] entries", path.display());
+    }
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let fit_force = fit_force || raw.fit_force;
+    let mut runs = Vec::new();
+    for (i, r) in raw.run.iter().enumerate() {
+        let what = |s: &str| format!("run {} ({}): {s}", i + 1, r.file);
+        let load = quantity(&r.load, QuantityKind::Force, &what("load"), path)?;
+        let kind = match r.kind.trim().to_lowercase().as_str() {
+            "indentation" => RunKind::Indentation,
+            "sliding" => {
+                let v = r.velocity.as_deref().ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "{}: {}",
+                        path.display(),
+                        what("a sliding run needs 'velocity'")
+                    )
+                })?;
+                let ts = r.static_time.as_deref().ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "{}: {}",
+                        path.display(),
+                        what("a sliding run needs 'static_time'")
+                    )
+                })?;
+                RunKind::Sliding {
+                    velocity_m_per_s: quantity(v, QuantityKind::Velocity, &what("velocity"), path)?,
+                    static_time_s: quantity(ts, QuantityKind::Time, &what("static_time"), path)?,
+                }
+            }
+            other => anyhow::bail!(
+                "{}: {}",
+                path.display(),
+                what(&format!(
+                    "kind must be 'indentation' or 'sliding', got '{other}'"
+                ))
+            ),
+        };
+        let use_force = fit_force && matches!(kind, RunKind::Sliding { .. });
+        let columns = ReadOptions {
+            time: ColumnChoice {
+                name: r.time_column.clone(),
+                unit: r.time_unit.clone(),
+            },
+            radius: ColumnChoice {
+                name: r.radius_column.clone(),
+                unit: r.radius_unit.clone(),
+            },
+            force: ColumnChoice {
+                name: r.force_column.clone(),
+                unit: r.force_unit.clone(),
+            },
+            need_radius: true,
+            need_force: use_force,
+        };
+        let series = read_series(&dir.join(&r.file), &columns)?;
+        runs.push(CampaignRun {
+            name: r.file.clone(),
+            series,
+            load_n: load,
+            kind,
+            use_force,
+        });
+    }
+    let mut numerical = poroslide::NumericalConfig::default();
+    if let Some(w) = raw.edge_band {
+        if !(w > 0.0 && w <= 0.5) {
+            anyhow::bail!("{}: edge_band must be in (0, 0.5], got {w}", path.display());
+        }
+        numerical.edge_band = w;
+    }
+    let options = CampaignOptions {
+        thickness_m: match &raw.thickness {
+            Some(t) => quantity(t, QuantityKind::Length, "thickness", path)?,
+            None => 1.5e-6,
+        },
+        probe_radius_m: match &raw.radius {
+            Some(t) => quantity(t, QuantityKind::Length, "radius", path)?,
+            None => 25.9e-3,
+        },
+        start_modulus_pa: raw
+            .start_modulus
+            .as_deref()
+            .map(|s| quantity(s, QuantityKind::Pressure, "start_modulus", path))
+            .transpose()?,
+        start_mobility_m4_per_n_s: raw
+            .start_mobility
+            .as_deref()
+            .map(|s| quantity(s, QuantityKind::Mobility, "start_mobility", path))
+            .transpose()?,
+        fit_edge_band: raw.fit_edge_band,
+        numerical,
+    };
+    Ok((runs, options))
+}
