@@ -1,6 +1,10 @@
 //! `poroslide`: the command-line face of the poroslide library. Argument parsing,
 //! file I/O and formatting only; the physics lives in the library crate.
 
+// The doc comments of the clap structs are the `--help` texts (units in brackets,
+// `<run>` placeholders), not rustdoc markup.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
+
 mod args;
 mod cli;
 mod command_plots;

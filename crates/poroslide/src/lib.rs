@@ -2,26 +2,49 @@
 //!
 //! Transient friction of a rigid sphere sliding on a thin poroelastic hydrogel film,
 //! after Ciapa et al., "Transient sliding of thin hydrogel films: the role of
-//! poroelasticity". The physics is specified in `MODEL.md`; each module below
-//! implements one of its sections:
+//! poroelasticity". The physics is specified in `MODEL.md` (`docs/model.md`); each
+//! module implements one of its sections:
 //!
-//! | module | MODEL.md |
-//! |---|---|
-//! | [`parameters`](Film) — film, probe, load, scales | §1, §2, §9 |
-//! | [`circular`](indentation_radius) — indentation law P29/P30, friction P36 | §5 |
-//! | [`approximate`](approximate_radius_ratio) — the approximate high-Pe law P34, τ_s, P38–P39 | §6 |
-//! | [`model`](ContactModel) — the model interface; circular and approximate (P34) models | §5, §6 |
-//! | [`transient`](evolve) — integration of `dā/dt̄` | §7 (transient) |
-//! | [`shape`](ContactShape) — contact line, pore-pressure series, shape integrals | §4, §7 |
-//! | [`numerical`](NumericalModel) — steady and transient non-circular solver, fields | §7 |
-//! | [`protocol`](Protocol) — holds, slides, load changes | §8 |
-//! | [`stiction`](stiction_point) — critical static time and friction peak | §8 |
-//! | [`units`](parse_quantity) — quantities with units | — |
-//! | [`data`](read_series) — reading measured `a(t)`, `Ft(t)` series | — |
-//! | [`fitting`](fit_indentation) — fits of indentation, transients, power law, campaigns | §2, §5–§8 |
-//! | [`synthetic`](synthetic_indentation) — model data plus seeded noise | §5–§8 |
+//! | module | what (public entry point) | MODEL.md |
+//! |---|---|---|
+//! | `physics::parameters` | film, probe, load, scales ([`Film`], [`FilmSpec`], [`ContactSetup`], [`Scales`]) | §1, §2, §9 |
+//! | `physics::circular` | indentation law P29/P30 and its inverse, P36 ([`indentation_radius`]) | §5 |
+//! | `physics::approximate` | the approximate high-Pe law P34, τ_s, P38–P39 ([`approximate_radius_ratio`]) | §6 |
+//! | `series` | contact line, pore-pressure series, shape integrals ([`ContactShape`]) | §4, §7 |
+//! | `numerical` | steady and instantaneous non-circular states, fields ([`NumericalModel`]) | §7 |
+//! | `model` | the model interface and its three models ([`ContactModel`]) | §5–§7 |
+//! | `dynamics::transient` | integration of `dā/dt̄` ([`evolve`]) | §7 (transient) |
+//! | `dynamics::protocol` | holds, slides, load changes ([`Protocol`]) | §8 |
+//! | `dynamics::stiction` | critical static time, friction peak, sweeps ([`stiction_point`], [`steady_sweep`]) | §8 |
+//! | `units` | quantities with units ([`parse_quantity`]) | — |
+//! | `data` | reading measured `a(t)`, `Ft(t)` series ([`read_series`]) | — |
+//! | `fit` | fits of indentation, transients, power law, campaigns ([`fit_indentation`]) | §2, §5–§8 |
+//! | `synthetic` | model data plus seeded noise ([`synthetic_indentation`]) | §5–§8 |
 //!
-//! The library prints nothing; the `poroslide` binary is a thin layer over it.
+//! The library prints nothing; the `poroslide` binary is a thin layer over it. Every
+//! result is a pure function of its inputs: models keep no state between calls, and
+//! what makes repeated calls cheap (warm starts, the ζ table) is explicit.
+//!
+//! ## Example: an indentation curve and a steady sliding state
+//!
+//! ```
+//! use poroslide::{indentation_radius, ContactSetup, NumericalConfig, NumericalModel};
+//!
+//! // The paper's experiment: PDMA film, R = 25.9 mm, F = 200 mN (a0 = 138 µm, τ = 19 s).
+//! let setup = ContactSetup::paper_default();
+//! let scales = setup.scales();
+//! assert!((scales.a0_m - 138e-6).abs() < 1e-9 && (scales.tau_s - 19.0).abs() < 1e-9);
+//!
+//! // Indentation at rest (P30): the radius after a 20 s static hold.
+//! let a = scales.a0_m * indentation_radius(20.0 / scales.tau_s).unwrap();
+//! assert!(a > 0.9 * scales.a0_m && a < scales.a0_m);
+//!
+//! // Steady sliding at 45 µm/s (Pe0 ≈ 6.2) with the SI's numerical model (§7).
+//! let model = NumericalModel::new(NumericalConfig::default()).unwrap();
+//! let steady = model.steady(scales.peclet(45e-6)).unwrap();
+//! assert!(steady.abar < 1.0 && steady.zeta < 1.0); // the contact lifts and shrinks
+//! assert!((steady.lift + steady.elastic_load - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+//! ```
 
 mod data;
 mod dynamics;

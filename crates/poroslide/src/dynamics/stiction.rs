@@ -96,7 +96,7 @@ const SWEEP_CHAIN: usize = 8;
 
 /// Steady solutions over a list of Péclet numbers, returned in the order given.
 ///
-/// Deterministic: the values are sorted, cut into fixed chains of [`SWEEP_CHAIN`]
+/// Deterministic: the values are sorted, cut into fixed chains of 8
 /// points solved in parallel (rayon), and within a chain each solve is warm-started
 /// from the previous one ([`NumericalModel::steady_from`]), which is what makes a
 /// sweep cheap. The answers therefore depend on the set of values only — not on

@@ -126,7 +126,7 @@ impl NumericalModel {
     /// `0 < ā ≤ 10`, `0 ≤ Pe0 ≤ 100`.
     ///
     /// A cold solve: see [`Self::rate_from`] for the warm-started one (what an
-    /// ODE integration uses, through [`RateWorkspace`]).
+    /// ODE integration uses, through [`crate::RateWorkspace`]).
     pub fn rate(&self, abar: f64, pe0: f64) -> Result<RateState, SolverError> {
         self.rate_impl(abar, pe0, None)
     }
