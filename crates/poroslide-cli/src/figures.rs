@@ -507,7 +507,7 @@ fn si_fig3(q: Quality, model: &Arc<NumericalModel>) -> anyhow::Result<Made> {
         ))
         .legend(Legend::UpperRight);
     for (i, ratio) in [0.89, 1.05].into_iter().enumerate() {
-        let (a, _) = poroslide::evolve(
+        let poroslide::Evolution { abar: a, .. } = poroslide::evolve(
             model.as_ref(),
             ratio * st.abar,
             pe0,

@@ -2,8 +2,8 @@
 //! within 1e-6 of ā_s ≤ 2 ms). `cargo bench -p poroslide --bench transient`.
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use poroslide::{
-    evolve, indentation_radius, CircularModel, ContactSetup, IntegratorConfig, NumericalConfig,
-    NumericalModel, Protocol,
+    evolve, indentation_radius, CircularModel, ContactSetup, Evolution, IntegratorConfig,
+    NumericalConfig, NumericalModel, Protocol,
 };
 
 /// Reduced time after which a transient from `ratio·ā_s` at Pe0 = 6.2 is within
@@ -12,7 +12,7 @@ fn settle_time(model: &NumericalModel, pe0: f64, ratio: f64) -> f64 {
     let steady = model.steady(pe0).unwrap().abar;
     let mut t = 1.0;
     loop {
-        let (a, _) = evolve(
+        let Evolution { abar: a, .. } = evolve(
             model,
             ratio * steady,
             pe0,
@@ -33,7 +33,7 @@ fn benches(c: &mut Criterion) {
     for &ratio in &[0.89, 1.05] {
         let t_end = settle_time(&model, pe0, ratio);
         let steady = model.steady(pe0).unwrap().abar;
-        let (_, stats) = evolve(
+        let Evolution { stats, .. } = evolve(
             &model,
             ratio * steady,
             pe0,

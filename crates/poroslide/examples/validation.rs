@@ -6,8 +6,8 @@
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, DMatrix, DVector, Dyn, U1};
 use poroslide::{
-    evolve, indentation_radius_from, CircularModel, EdgeScope, IntegratorConfig, NumericalConfig,
-    NumericalModel, PDMA_A0_AT_200MN_M, PDMA_TAU_AT_200MN_S,
+    evolve, indentation_radius_from, CircularModel, EdgeScope, Evolution, IntegratorConfig,
+    NumericalConfig, NumericalModel, PDMA_A0_AT_200MN_M, PDMA_TAU_AT_200MN_S,
 };
 
 /// Pe0 of the paper's v = 45 µm/s experiment on the PDMA film at 200 mN.
@@ -88,7 +88,8 @@ fn transient(m: &NumericalModel, pe0: f64, ratio: f64, duration_bar: f64) -> Opt
     let steady = m.steady(pe0).ok()?.abar;
     let initial = ratio * steady;
     let times: Vec<f64> = (0..=200).map(|i| duration_bar * i as f64 / 200.0).collect();
-    let (abar, _) = evolve(m, initial, pe0, &times, &IntegratorConfig::default()).ok()?;
+    let Evolution { abar, .. } =
+        evolve(m, initial, pe0, &times, &IntegratorConfig::default()).ok()?;
     let problem = RelaxationFit {
         times: &times,
         abar: &abar,
@@ -125,7 +126,7 @@ fn main() {
     let times: Vec<f64> = (0..=100).map(|i| 0.05 * i as f64).collect();
     let mut worst: f64 = 0.0;
     for &a0 in &[0.05, 0.3, 0.7, 0.95, 1.05, 1.5] {
-        let (ode, _) = evolve(&CircularModel, a0, 0.0, &times, &config).unwrap();
+        let Evolution { abar: ode, .. } = evolve(&CircularModel, a0, 0.0, &times, &config).unwrap();
         for (t, a) in times.iter().zip(&ode) {
             let exact = indentation_radius_from(a0, *t).unwrap();
             worst = worst.max((a - exact).abs() / exact);

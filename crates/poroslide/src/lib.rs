@@ -63,7 +63,7 @@ pub use dynamics::protocol::{
 pub use dynamics::stiction::{
     critical_static_time_bar, steady_sweep, stiction_map, stiction_point, StictionPoint,
 };
-pub use dynamics::transient::{evolve, IntegrationStats, IntegratorConfig};
+pub use dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 pub use fit::{
     fit_campaign, fit_indentation, fit_power_law, fit_transient, student_t_cdf, student_t_quantile,
     CampaignOptions, CampaignRun, Estimate, Extra, FitError, FitReport, FitSummary,
@@ -74,8 +74,8 @@ pub use model::{
     ModelError, RateWorkspace, SteadySource, SteadyTarget,
 };
 pub use numerical::{
-    EdgeScope, FieldGrid, FieldProfile, NumericalConfig, NumericalModel, RateState, SolverError,
-    SteadyState,
+    EdgeMargin, EdgeScope, FieldGrid, FieldProfile, NumericalConfig, NumericalModel, RateState,
+    SolverError, SteadyState,
 };
 pub use physics::approximate::{
     approximate_friction_ratio, approximate_radius_ratio, relaxation_time,

@@ -15,8 +15,8 @@ use std::f64::consts::FRAC_PI_2;
 use std::sync::Arc;
 
 use poroslide::{
-    approximate_from_numerical, evolve, CircularModel, ContactModel, ContactRate, IntegratorConfig,
-    ModelError, NumericalConfig, NumericalModel, RateWorkspace, SolverError,
+    approximate_from_numerical, evolve, CircularModel, ContactModel, ContactRate, Evolution,
+    IntegratorConfig, ModelError, NumericalConfig, NumericalModel, RateWorkspace, SolverError,
 };
 
 fn models() -> Vec<Box<dyn ContactModel>> {
@@ -196,14 +196,21 @@ fn propagate_agrees_with_integrating_the_rate() {
         for pe0 in [0.0, 0.5, 3.0, 6.0] {
             let a_s = m.steady_abar(pe0).unwrap();
             for start in [0.3, 0.8 * a_s, 1.04 * a_s] {
-                let (integrated, stats) = evolve(m.as_ref(), start, pe0, &times, &ode).unwrap();
+                let Evolution {
+                    abar: integrated,
+                    stats,
+                } = evolve(m.as_ref(), start, pe0, &times, &ode).unwrap();
                 assert!(stats.closed_form_samples == 0, "{}: {stats:?}", m.name());
                 let reference: Vec<f64> = match m.propagate(start, pe0, 1.0) {
                     Some(_) => times
                         .iter()
                         .map(|&t| m.propagate(start, pe0, t).unwrap().unwrap())
                         .collect(),
-                    None => evolve(m.as_ref(), start, pe0, &times, &closed).unwrap().0,
+                    None => {
+                        evolve(m.as_ref(), start, pe0, &times, &closed)
+                            .unwrap()
+                            .abar
+                    }
                 };
                 for ((t, a), b) in times.iter().zip(&integrated).zip(&reference) {
                     assert!(

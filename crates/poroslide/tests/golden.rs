@@ -19,8 +19,8 @@ use std::f64::consts::FRAC_PI_2;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, DMatrix, DVector, Dyn, U1};
 use poroslide::{
-    evolve, indentation_radius_from, EdgeScope, IntegratorConfig, NumericalConfig, NumericalModel,
-    PDMA_A0_AT_200MN_M, PDMA_TAU_AT_200MN_S,
+    evolve, indentation_radius_from, EdgeScope, Evolution, IntegratorConfig, NumericalConfig,
+    NumericalModel, PDMA_A0_AT_200MN_M, PDMA_TAU_AT_200MN_S,
 };
 
 /// Pe0 of the paper's v = 45 µm/s experiment on the PDMA film at 200 mN (as in the example).
@@ -208,7 +208,8 @@ fn transient(
     let steady = m.steady(pe0).unwrap().abar;
     let initial = ratio * steady;
     let times: Vec<f64> = (0..=200).map(|i| duration_bar * i as f64 / 200.0).collect();
-    let (abar, _) = evolve(m, initial, pe0, &times, &IntegratorConfig::default()).unwrap();
+    let Evolution { abar, .. } =
+        evolve(m, initial, pe0, &times, &IntegratorConfig::default()).unwrap();
     let problem = RelaxationFit {
         times: &times,
         abar: &abar,

@@ -219,17 +219,17 @@ fn transient_states_are_the_largest_admissible() {
         let z1 = r.zeta + 1e-6;
         let scan = m.rate_margin_scan(abar, pe0, &[r.zeta, z1]).unwrap();
         assert!(
-            (scan[0].1 - r.abar_dot).abs() < 1e-9 * (1.0 + r.abar_dot.abs()),
+            (scan[0].abar_dot - r.abar_dot).abs() < 1e-9 * (1.0 + r.abar_dot.abs()),
             "({abar}, {pe0}): ā̇ {} vs scan {}",
             r.abar_dot,
-            scan[0].1
+            scan[0].abar_dot
         );
         check(
             &m,
             &format!("rate ā={abar} Pe0={pe0}"),
             pe0,
             (r.zeta, abar, r.abar_dot),
-            (z1, abar, scan[1].1),
+            (z1, abar, scan[1].abar_dot),
         );
     }
 }

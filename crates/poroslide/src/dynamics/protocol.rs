@@ -9,7 +9,7 @@
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::dynamics::transient::{evolve, IntegrationStats, IntegratorConfig};
+use crate::dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 use crate::model::{ContactModel, ModelError, RateWorkspace};
 use crate::physics::approximate::relaxation_time;
 use crate::physics::parameters::{
@@ -380,7 +380,7 @@ impl Protocol {
                 next_sample += 1;
             }
             offsets.push(segment.duration_s / scales.tau_s);
-            let (abars, stats) =
+            let Evolution { abar: abars, stats } =
                 evolve(model, abar_start, pe0, &offsets, config).map_err(model_error)?;
             report.stats += stats;
             let mut branch_warned = false;

@@ -64,9 +64,30 @@ impl std::ops::AddAssign for IntegrationStats {
     }
 }
 
+/// The result of [`evolve`]: the reduced radius at each requested time and how it
+/// was obtained.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Evolution {
+    /// `ā` at each requested reduced time.
+    pub abar: Vec<f64>,
+    /// Counters (closed-form and integrated samples, right-hand-side evaluations).
+    pub stats: IntegrationStats,
+}
+
 /// Reduced radius at each of the reduced times `t_bar` (offsets from the start,
 /// non-decreasing, ≥ 0), starting from `abar_start ≥ 0` at constant `pe0`.
 pub fn evolve(
+    model: &dyn ContactModel,
+    abar_start: f64,
+    pe0: f64,
+    t_bar: &[f64],
+    config: &IntegratorConfig,
+) -> Result<Evolution, ModelError> {
+    evolve_samples(model, abar_start, pe0, t_bar, config)
+        .map(|(abar, stats)| Evolution { abar, stats })
+}
+
+fn evolve_samples(
     model: &dyn ContactModel,
     abar_start: f64,
     pe0: f64,
@@ -310,7 +331,8 @@ mod tests {
         };
         let times: Vec<f64> = (0..=60).map(|i| 0.05 * i as f64).collect();
         for &a0 in &[0.05, 0.4, 0.95, 1.05, 1.6] {
-            let (ode, stats) = evolve(&CircularModel, a0, 0.0, &times, &config).unwrap();
+            let Evolution { abar: ode, stats } =
+                evolve(&CircularModel, a0, 0.0, &times, &config).unwrap();
             assert!(stats.rhs_evaluations > 10);
             for (t, a) in times.iter().zip(&ode) {
                 let exact = indentation_radius_from(a0, *t).unwrap();
@@ -335,7 +357,7 @@ mod tests {
         };
         let times: Vec<f64> = (0..=40).map(|i| 0.1 * i as f64).collect();
         for &(a0, pe0) in &[(0.3, 0.5), (0.7, 1.0), (0.95, 0.2)] {
-            let (ode, _) = evolve(&model, a0, pe0, &times, &config).unwrap();
+            let Evolution { abar: ode, .. } = evolve(&model, a0, pe0, &times, &config).unwrap();
             for (t, a) in times.iter().zip(&ode) {
                 let exact = indentation_radius_from(a0, *t).unwrap();
                 assert!(
@@ -355,7 +377,8 @@ mod tests {
         for &pe0 in &[3.0, 6.0] {
             let steady = model.steady(pe0).unwrap().abar;
             for &start in &[0.6 * steady, 0.89 * steady, 1.04 * steady] {
-                let (a, stats) = evolve(&model, start, pe0, &[0.5, 20.0], &config).unwrap();
+                let Evolution { abar: a, stats } =
+                    evolve(&model, start, pe0, &[0.5, 20.0], &config).unwrap();
                 assert!(stats.rhs_evaluations > 0);
                 assert!(
                     (a[1] - steady).abs() < 1e-6 * steady,
@@ -375,7 +398,7 @@ mod tests {
             use_closed_forms: false,
             ..IntegratorConfig::default()
         };
-        let (a, _) = evolve(&CircularModel, 0.0, 0.5, &times, &config).unwrap();
+        let Evolution { abar: a, .. } = evolve(&CircularModel, 0.0, 0.5, &times, &config).unwrap();
         for (t, v) in times.iter().zip(&a) {
             assert!((v - indentation_radius(*t).unwrap()).abs() < 1e-12);
         }

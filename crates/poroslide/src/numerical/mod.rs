@@ -47,7 +47,7 @@ mod tests;
 
 pub use config::{EdgeScope, NumericalConfig};
 pub use error::SolverError;
-pub use states::{FieldGrid, FieldProfile, RateState, SteadyState};
+pub use states::{EdgeMargin, FieldGrid, FieldProfile, RateState, SteadyState};
 #[cfg(test)]
 use table::DEFAULT_TABLE_BYTES;
 use table::{ShapeData, ShapeTable, TableKey};

@@ -222,13 +222,13 @@ impl NumericalModel {
     /// The normalized edge margin `M(ζ)` of the instantaneous state `(ā, Pe0)` at
     /// each of `zetas`, with `ā̇(ζ)` from the force balance (MODEL.md §7): the
     /// function whose largest non-negative point [`Self::rate`] selects. Full scans
-    /// (no hints); for diagnostics, branch detection and tests. Returns `(M, ā̇)`.
+    /// (no hints); for diagnostics, branch detection and tests.
     pub fn rate_margin_scan(
         &self,
         abar: f64,
         pe0: f64,
         zetas: &[f64],
-    ) -> Result<Vec<(f64, f64)>, SolverError> {
+    ) -> Result<Vec<EdgeMargin>, SolverError> {
         check_pe0(pe0)?;
         if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
             return Err(SolverError::InvalidRadius { abar });
@@ -250,20 +250,26 @@ impl NumericalModel {
                     b: abar * abar_dot,
                     depth: self.config.edge_band / abar,
                 };
-                Ok((self.margin(&data, mp, None, &mut buf).0, abar_dot))
+                let (margin, binding_angle) = self.margin(&data, mp, None, &mut buf);
+                Ok(EdgeMargin {
+                    zeta: z,
+                    margin,
+                    binding_angle,
+                    abar_dot,
+                })
             })
             .collect()
     }
 
     /// Margin `M(ζ)` of the edge criterion for given `(ā, ā̇, Pe0)` (for tests
-    /// and diagnostics; full contour scan). Returns `(M, θ*)`.
+    /// and diagnostics; full contour scan), with `ā̇` given rather than solved.
     pub fn edge_margin(
         &self,
         abar: f64,
         abar_dot: f64,
         pe0: f64,
         zeta: f64,
-    ) -> Result<(f64, f64), SolverError> {
+    ) -> Result<EdgeMargin, SolverError> {
         check_zeta(zeta)?;
         let mut data = self.empty_data();
         self.shape_data(zeta, &mut data)?;
@@ -273,6 +279,12 @@ impl NumericalModel {
             b: abar * abar_dot,
             depth: self.config.edge_band / abar,
         };
-        Ok(self.margin(&data, mp, None, &mut buf))
+        let (margin, binding_angle) = self.margin(&data, mp, None, &mut buf);
+        Ok(EdgeMargin {
+            zeta,
+            margin,
+            binding_angle,
+            abar_dot,
+        })
     }
 }

@@ -124,3 +124,18 @@ pub struct FieldGrid {
     /// Elastic stress `ā²(1 − r̄²)`.
     pub elastic: Vec<f64>,
 }
+
+/// The edge criterion's margin at one shape (MODEL.md §7 item 3): the
+/// depth-normalized minimum `M` of the contact stress over the edge band (≥ 0:
+/// admissible) and where it is reached.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EdgeMargin {
+    /// The shape's rear semi-axis ratio ζ.
+    pub zeta: f64,
+    /// The margin `M(ζ)`.
+    pub margin: f64,
+    /// The angle θ* (radians) of the binding point.
+    pub binding_angle: f64,
+    /// The `ā̇` used (given, or from the force balance at this ζ).
+    pub abar_dot: f64,
+}

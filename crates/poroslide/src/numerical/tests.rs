@@ -101,7 +101,7 @@ fn circle_rate_threshold() {
             let ad = (a.powi(-4) - 1.0) / (2.0 * a);
             assert!(close(r.abar_dot, ad, 1e-14, 1e-12));
             // Circle margin consistent with ā⁵Pe0 ≤ 1.
-            let (mg, _) = m.edge_margin(a, ad, pe, 1.0).unwrap();
+            let mg = m.edge_margin(a, ad, pe, 1.0).unwrap().margin;
             assert!(mg >= -1e-9, "{mg}");
         }
     }
@@ -109,7 +109,7 @@ fn circle_rate_threshold() {
     let a: f64 = 0.8;
     let pe = 1.001 / a.powi(5);
     let ad = (a.powi(-4) - 1.0) / (2.0 * a);
-    assert!(m.edge_margin(a, ad, pe, 1.0).unwrap().0 < 0.0);
+    assert!(m.edge_margin(a, ad, pe, 1.0).unwrap().margin < 0.0);
     assert!(m.rate(a, pe).unwrap().zeta < 1.0);
 }
 
@@ -132,7 +132,7 @@ fn steady_force_balance() {
             let mut d = m.empty_data();
             m.shape_data(z, &mut d).unwrap();
             let a = steady_radius(&d, pe, s.abar).unwrap();
-            m.edge_margin(a, 0.0, pe, z).unwrap().0
+            m.edge_margin(a, 0.0, pe, z).unwrap().margin
         };
         let at_root = steady_margin(s.zeta);
         assert!(at_root >= -1e-8, "pe={pe}: M(ζ={}) = {at_root:e}", s.zeta);
@@ -436,12 +436,16 @@ fn disconnected_branch_is_flagged() {
             .map(|j| (r.zeta + (1.0 - r.zeta) * j as f64 / 400.0).min(1.0))
             .collect();
         let scan = m.rate_margin_scan(abar, 10.0, &zs).unwrap();
-        assert!(scan[0].0 >= -1e-9, "abar {abar}: M(zeta*) = {}", scan[0].0);
-        let rises = scan.windows(2).any(|w| w[1].0 > w[0].0 + 1e-9);
+        assert!(
+            scan[0].margin >= -1e-9,
+            "abar {abar}: M(zeta*) = {}",
+            scan[0].margin
+        );
+        let rises = scan.windows(2).any(|w| w[1].margin > w[0].margin + 1e-9);
         assert_eq!(rises, expected, "abar {abar}: dense scan");
         // and ζ* is the largest admissible ζ on that grid
         assert!(
-            scan[1..].iter().all(|v| v.0 < 0.0),
+            scan[1..].iter().all(|v| v.margin < 0.0),
             "abar {abar}: admissible above"
         );
         assert_eq!(r.disconnected_branch, expected, "abar {abar}: flag");
