@@ -67,7 +67,8 @@ pub use dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorCon
 pub use fit::{
     fit_campaign, fit_indentation, fit_power_law, fit_transient, student_t_cdf, student_t_quantile,
     CampaignOptions, CampaignRun, Estimate, Extra, FitError, FitReport, FitSummary,
-    IndentationOptions, PowerLawOptions, ResidualRow, RunKind, RunResidual, TransientOptions,
+    IndentationOptions, Parameter, PowerLawOptions, ResidualRow, RunKind, RunResidual,
+    TransientOptions,
 };
 pub use model::{
     approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactRate,

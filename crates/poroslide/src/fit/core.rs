@@ -295,6 +295,8 @@ pub(crate) fn covariance_at<P: Residuals + ?Sized>(
 /// One fitted or derived quantity with its uncertainty.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Estimate {
+    /// Which quantity.
+    pub parameter: super::Parameter,
     /// Display name (e.g. `a0`, `E`).
     pub name: String,
     /// Stem of its JSON keys (`a0` gives `a0_m`, `a0_stderr_m`, `a0_ci95_m`).
@@ -316,22 +318,19 @@ pub struct Estimate {
 }
 
 impl Estimate {
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
-        name: &str,
-        key: &str,
-        unit: &str,
-        unit_key: &str,
+        parameter: super::Parameter,
         value: f64,
         stderr: f64,
         t95: f64,
         fitted: bool,
     ) -> Self {
         Estimate {
-            name: name.into(),
-            key: key.into(),
-            unit_key: unit_key.into(),
-            unit: unit.into(),
+            parameter,
+            name: parameter.name().into(),
+            key: parameter.key().into(),
+            unit_key: parameter.unit_key().into(),
+            unit: parameter.unit().into(),
             value,
             stderr,
             ci95_low: value - t95 * stderr,

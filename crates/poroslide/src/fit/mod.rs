@@ -13,6 +13,7 @@
 
 mod core;
 mod model_fit;
+mod parameter;
 
 use std::collections::BTreeMap;
 
@@ -28,6 +29,7 @@ use crate::physics::parameters::{positive, ParameterError};
 use self::core::{covariance_at, minimize, rms, solve, Residuals, Solution};
 pub use self::core::{student_t_cdf, student_t_quantile, Estimate, FitSummary, ResidualRow};
 pub use model_fit::{fit_campaign, CampaignOptions, CampaignRun, RunKind, RunResidual};
+pub use parameter::Parameter;
 
 /// Why a fit gave no answer.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -107,9 +109,9 @@ pub struct FitReport {
 }
 
 impl FitReport {
-    /// The estimate named by its key stem (`a0`, `tau`, ...).
-    pub fn get(&self, key: &str) -> Option<&Estimate> {
-        self.estimates.iter().find(|e| e.key == key)
+    /// The estimate of `parameter`, if this fit has one.
+    pub fn estimate(&self, parameter: Parameter) -> Option<&Estimate> {
+        self.estimates.iter().find(|e| e.parameter == parameter)
     }
 }
 
@@ -425,15 +427,12 @@ pub fn fit_indentation(
     };
     let t95 = sol.t95;
     let mut estimates = vec![
-        Estimate::new("a0", "a0", "m", "m", a0, g(&[a0]), t95, true),
-        Estimate::new("tau", "tau", "s", "s", tau, g(&[0.0, tau]), t95, true),
+        Estimate::new(Parameter::A0, a0, g(&[a0]), t95, true),
+        Estimate::new(Parameter::Tau, tau, g(&[0.0, tau]), t95, true),
     ];
     if let Some(u) = unit {
         estimates.push(Estimate::new(
-            "t0",
-            "time_offset",
-            "s",
-            "s",
+            Parameter::TimeOffset,
             t0,
             g(&[0.0, 0.0, u]),
             t95,
@@ -441,20 +440,14 @@ pub fn fit_indentation(
         ));
     }
     estimates.push(Estimate::new(
-        "E",
-        "modulus",
-        "Pa",
-        "pa",
+        Parameter::Modulus,
         modulus,
         g(&[-4.0 * modulus]),
         t95,
         false,
     ));
     estimates.push(Estimate::new(
-        "kappa",
-        "mobility",
-        "m^4/(N s)",
-        "m4_per_n_s",
+        Parameter::Mobility,
         mobility,
         g(&[6.0 * mobility, -mobility]),
         t95,
@@ -664,12 +657,9 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
     };
     let t95 = sol.t95;
     let mut estimates = vec![
-        Estimate::new("a_s", "steady_radius", "m", "m", a_s, g(&[a_s]), t95, true),
+        Estimate::new(Parameter::SteadyRadius, a_s, g(&[a_s]), t95, true),
         Estimate::new(
-            "tau_s",
-            "relaxation_time",
-            "s",
-            "s",
+            Parameter::RelaxationTime,
             tau_s,
             g(&[0.0, tau_s]),
             t95,
@@ -678,17 +668,14 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
     ];
     estimates.push(if p == 3 {
         Estimate::new(
-            "a_ini",
-            "initial_radius",
-            "m",
-            "m",
+            Parameter::InitialRadius,
             a_ini,
             g(&[0.0, 0.0, a_ini]),
             t95,
             true,
         )
     } else {
-        Estimate::new("a_ini", "initial_radius", "m", "m", a_ini, 0.0, t95, false)
+        Estimate::new(Parameter::InitialRadius, a_ini, 0.0, t95, false)
     });
     let mut report = finish(
         "transient",
@@ -831,10 +818,7 @@ pub fn fit_power_law(series: &[Series], options: &PowerLawOptions) -> Result<Fit
     let sol = solve(&problem, &[4.5], 100, &|q| format!("n = {}", q[0]))?;
     let n = sol.q[0];
     let estimates = vec![Estimate::new(
-        "n",
-        "exponent",
-        "",
-        "",
+        Parameter::Exponent,
         n,
         sol.stderr_of(&[1.0]),
         sol.t95,

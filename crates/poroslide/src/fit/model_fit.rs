@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::core::{r_squared, rms, solve, Estimate, FitSummary, ResidualRow, Residuals};
-use super::{Extra, FitError, FitReport};
+use super::{Extra, FitError, FitReport, Parameter};
 use crate::data::{require_points, Series};
 use crate::dynamics::protocol::Protocol;
 use crate::dynamics::transient::IntegratorConfig;
@@ -379,7 +379,10 @@ pub fn fit_campaign(
             },
         );
         if let Ok(fit) = fit {
-            if let (Some(e), Some(k)) = (fit.get("modulus"), fit.get("mobility")) {
+            if let (Some(e), Some(k)) = (
+                fit.estimate(Parameter::Modulus),
+                fit.estimate(Parameter::Mobility),
+            ) {
                 start = (e.value, k.value);
             }
         }
@@ -461,20 +464,14 @@ pub fn fit_campaign(
     };
     let mut estimates = vec![
         Estimate::new(
-            "E",
-            "modulus",
-            "Pa",
-            "pa",
+            Parameter::Modulus,
             p.modulus,
             g(&[(0, p.modulus)]),
             t95,
             true,
         ),
         Estimate::new(
-            "kappa",
-            "mobility",
-            "m^4/(N s)",
-            "m4_per_n_s",
+            Parameter::Mobility,
             p.mobility,
             g(&[(1, p.mobility)]),
             t95,
@@ -484,10 +481,7 @@ pub fn fit_campaign(
     let mut k = 2;
     if let Some(w) = p.edge_band {
         estimates.push(Estimate::new(
-            "w",
-            "edge_band",
-            "",
-            "",
+            Parameter::EdgeBand,
             w,
             g(&[(k, w)]),
             t95,
@@ -497,10 +491,7 @@ pub fn fit_campaign(
     }
     if any_force {
         estimates.push(Estimate::new(
-            "c",
-            "friction_prefactor",
-            "",
-            "",
+            Parameter::FrictionPrefactor,
             p.prefactor,
             g(&[(k, p.prefactor)]),
             t95,
@@ -511,20 +502,14 @@ pub fn fit_campaign(
     let film = Film::new(options.thickness_m, p.modulus, p.mobility)?;
     let scales = ContactSetup::new(film, options.probe_radius_m, runs[0].load_n)?.scales();
     estimates.push(Estimate::new(
-        "a0",
-        "a0",
-        "m",
-        "m",
+        Parameter::A0,
         scales.a0_m,
         g(&[(0, -0.25 * scales.a0_m)]),
         t95,
         false,
     ));
     estimates.push(Estimate::new(
-        "tau",
-        "tau",
-        "s",
-        "s",
+        Parameter::Tau,
         scales.tau_s,
         g(&[(0, -1.5 * scales.tau_s), (1, -scales.tau_s)]),
         t95,

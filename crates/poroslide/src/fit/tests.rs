@@ -45,11 +45,11 @@ fn indentation_recovers_the_paper_film() {
     let setup = ContactSetup::paper_default();
     let s = indentation_data(&setup, 300, 60.0, 0.0, 0.5e-6, 7);
     let fit = fit_indentation(&s, &paper_options(false)).unwrap();
-    let a0 = fit.get("a0").unwrap();
-    let tau = fit.get("tau").unwrap();
+    let a0 = fit.estimate(Parameter::A0).unwrap();
+    let tau = fit.estimate(Parameter::Tau).unwrap();
     assert!((a0.value / 138e-6 - 1.0).abs() < 4.0 * a0.stderr / a0.value);
     assert!((tau.value / 19.0 - 1.0).abs() < 4.0 * tau.stderr / tau.value);
-    let e = fit.get("modulus").unwrap();
+    let e = fit.estimate(Parameter::Modulus).unwrap();
     assert!((e.value / Film::pdma().modulus_pa() - 1.0).abs() < 0.02);
     assert!(fit.rms_residual > 0.3e-6 && fit.rms_residual < 0.7e-6);
     assert!(fit.summary.r_squared > 0.99);
@@ -67,9 +67,9 @@ fn indentation_with_time_offset() {
         None,
     );
     let fit = fit_indentation(&s, &paper_options(true)).unwrap();
-    let t0 = fit.get("time_offset").unwrap();
+    let t0 = fit.estimate(Parameter::TimeOffset).unwrap();
     assert!((t0.value - 1.3).abs() < 4.0 * t0.stderr, "{t0:?}");
-    let tau = fit.get("tau").unwrap();
+    let tau = fit.estimate(Parameter::Tau).unwrap();
     assert!((tau.value - 19.0).abs() < 4.0 * tau.stderr, "{tau:?}");
 }
 
@@ -122,10 +122,10 @@ fn indentation_coverage_over_200_seeds() {
     for seed in 0..seeds {
         let s = indentation_data(&setup, 60, 40.0, 0.0, 1e-6, 1000 + seed);
         let fit = fit_indentation(&s, &paper_options(false)).unwrap();
-        a0_in += usize::from(fit.get("a0").unwrap().covers(138e-6));
-        tau_in += usize::from(fit.get("tau").unwrap().covers(19.0));
+        a0_in += usize::from(fit.estimate(Parameter::A0).unwrap().covers(138e-6));
+        tau_in += usize::from(fit.estimate(Parameter::Tau).unwrap().covers(19.0));
         e_in += usize::from(
-            fit.get("modulus")
+            fit.estimate(Parameter::Modulus)
                 .unwrap()
                 .covers(Film::pdma().modulus_pa()),
         );
@@ -148,9 +148,17 @@ fn transient_coverage_over_200_seeds() {
         let pts = synthetic_transient(a_s, tau_s, a_ini, 0.1, &times, 0.7e-6, 0.0, seed).unwrap();
         let s = series(times.clone(), pts.iter().map(|p| p.a_m).collect(), None);
         let fit = fit_transient(&s, &TransientOptions::default()).unwrap();
-        inside[0] += usize::from(fit.get("steady_radius").unwrap().covers(a_s));
-        inside[1] += usize::from(fit.get("relaxation_time").unwrap().covers(tau_s));
-        inside[2] += usize::from(fit.get("initial_radius").unwrap().covers(a_ini));
+        inside[0] += usize::from(fit.estimate(Parameter::SteadyRadius).unwrap().covers(a_s));
+        inside[1] += usize::from(
+            fit.estimate(Parameter::RelaxationTime)
+                .unwrap()
+                .covers(tau_s),
+        );
+        inside[2] += usize::from(
+            fit.estimate(Parameter::InitialRadius)
+                .unwrap()
+                .covers(a_ini),
+        );
     }
     for (name, k) in ["a_s", "tau_s", "a_ini"].iter().zip(inside) {
         let frac = k as f64 / seeds as f64;
@@ -188,7 +196,7 @@ fn transient_reports_prediction_and_kind() {
     )
     .unwrap();
     assert_eq!(fit.summary.parameters, 2);
-    assert!((fit.get("relaxation_time").unwrap().value - 7.0).abs() < 0.2);
+    assert!((fit.estimate(Parameter::RelaxationTime).unwrap().value - 7.0).abs() < 0.2);
 }
 
 /// Independent least squares: Gauss–Newton in SI parameters with an SVD solve and a
@@ -259,24 +267,24 @@ fn indentation_agrees_with_an_independent_gauss_newton() {
                 .collect()
         };
         let mut start = vec![
-            fit.get("a0").unwrap().value * 1.03,
-            fit.get("tau").unwrap().value * 0.95,
+            fit.estimate(Parameter::A0).unwrap().value * 1.03,
+            fit.estimate(Parameter::Tau).unwrap().value * 0.95,
         ];
-        let mut keys = vec!["a0", "tau"];
+        let mut keys = vec![Parameter::A0, Parameter::Tau];
         if fit_offset {
-            start.push(fit.get("time_offset").unwrap().value + 0.1);
-            keys.push("time_offset");
+            start.push(fit.estimate(Parameter::TimeOffset).unwrap().value + 0.1);
+            keys.push(Parameter::TimeOffset);
         }
         let (p, se) = gauss_newton(&model, s.radius_m.as_ref().unwrap(), start);
-        for (k, key) in keys.iter().enumerate() {
-            let e = fit.get(key).unwrap();
+        for (k, &key) in keys.iter().enumerate() {
+            let e = fit.estimate(key).unwrap();
             let rel = (e.value - p[k]).abs() / p[k].abs().max(e.stderr);
-            assert!(rel < 1e-4, "{key}: {} vs {}", e.value, p[k]);
+            assert!(rel < 1e-4, "{key:?}: {} vs {}", e.value, p[k]);
             let rel_se = (e.stderr / se[k] - 1.0).abs();
             eprintln!(
-                "independent check {key}: value rel diff {rel:.2e}, stderr rel diff {rel_se:.2e}"
+                "independent check {key:?}: value rel diff {rel:.2e}, stderr rel diff {rel_se:.2e}"
             );
-            assert!(rel_se < 0.1, "{key} stderr: {} vs {}", e.stderr, se[k]);
+            assert!(rel_se < 0.1, "{key:?} stderr: {} vs {}", e.stderr, se[k]);
         }
     }
 }
@@ -296,15 +304,19 @@ fn transient_agrees_with_an_independent_gauss_newton() {
             })
             .collect()
     };
-    let keys = ["steady_radius", "relaxation_time", "initial_radius"];
+    let keys = [
+        Parameter::SteadyRadius,
+        Parameter::RelaxationTime,
+        Parameter::InitialRadius,
+    ];
     let start: Vec<f64> = keys
         .iter()
-        .map(|k| fit.get(k).unwrap().value * 1.02)
+        .map(|&k| fit.estimate(k).unwrap().value * 1.02)
         .collect();
     let (p, se) = gauss_newton(&model, s.radius_m.as_ref().unwrap(), start);
-    for (k, key) in keys.iter().enumerate() {
-        let e = fit.get(key).unwrap();
-        assert!((e.value / p[k] - 1.0).abs() < 1e-4, "{key}");
+    for (k, &key) in keys.iter().enumerate() {
+        let e = fit.estimate(key).unwrap();
+        assert!((e.value / p[k] - 1.0).abs() < 1e-4, "{key:?}");
         assert!(
             (e.stderr / se[k] - 1.0).abs() < 0.1,
             "{key} stderr {} vs {}",
@@ -342,7 +354,7 @@ fn power_law_of_circular_contacts_is_nine_halves() {
         },
     )
     .unwrap();
-    let n = fit.get("exponent").unwrap();
+    let n = fit.estimate(Parameter::Exponent).unwrap();
     assert!((n.value - 4.5).abs() < 4.0 * n.stderr + 0.02, "{n:?}");
     assert!(n.stderr > 0.0 && n.stderr < 0.1);
 }
@@ -410,8 +422,8 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
         numerical: NumericalConfig::default(),
     };
     let fit = fit_campaign(&runs, &options, &|| {}).unwrap();
-    let e = fit.get("modulus").unwrap();
-    let k = fit.get("mobility").unwrap();
+    let e = fit.estimate(Parameter::Modulus).unwrap();
+    let k = fit.estimate(Parameter::Mobility).unwrap();
     assert!(
         (e.value - truth.modulus_pa()).abs() < 4.0 * e.stderr,
         "{e:?}"
