@@ -8,8 +8,8 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use poroslide::{
     fit_campaign, fit_indentation, synthetic_indentation, synthetic_sliding, CampaignOptions,
-    CampaignRun, ContactSetup, Film, IndentationOptions, NumericalConfig, NumericalModel, Protocol,
-    RunKind, Series,
+    CampaignRun, ContactSetup, Film, IndentationOptions, MeasurementNoise, NumericalConfig,
+    NumericalModel, Protocol, RunKind, Series,
 };
 
 fn indentation(c: &mut Criterion) {
@@ -55,9 +55,11 @@ fn campaign(c: &mut Criterion) {
                 static_time,
                 velocity,
                 &times,
-                0.5e-6,
-                0.0,
-                k as u64,
+                &MeasurementNoise {
+                    radius_m: 0.5e-6,
+                    force_n: 0.0,
+                    seed: k as u64,
+                },
             )
             .unwrap();
             CampaignRun {

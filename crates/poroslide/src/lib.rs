@@ -93,7 +93,7 @@ pub use physics::parameters::{
 };
 pub use series::{contact_radius, ContactShape, ShapeSolver};
 pub use synthetic::{
-    synthetic_indentation, synthetic_sliding, synthetic_transient, IndentationPoint, Noise,
-    SlidingPoint,
+    synthetic_indentation, synthetic_sliding, synthetic_transient, IndentationPoint,
+    MeasurementNoise, Noise, RelaxationLaw, SlidingPoint,
 };
 pub use units::{parse_quantity, QuantityKind, UnitError};

@@ -88,25 +88,49 @@ pub fn synthetic_indentation(
         .collect()
 }
 
+/// Gaussian measurement noise of synthetic data (standard deviations, SI) and the
+/// seed of its generator (the same seed gives the same data on every machine).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MeasurementNoise {
+    /// On the contact radius, m.
+    pub radius_m: f64,
+    /// On the friction force, N.
+    pub force_n: f64,
+    /// Seed of the ChaCha generator.
+    pub seed: u64,
+}
+
+/// The relaxation law P34 of a synthetic transient (MODEL.md §6), all SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RelaxationLaw {
+    /// Steady sliding radius `a_s`, m.
+    pub steady_radius_m: f64,
+    /// Relaxation time `τ_s`, s.
+    pub relaxation_time_s: f64,
+    /// Radius when sliding starts, `a_ini`, m.
+    pub initial_radius_m: f64,
+    /// Steady friction `F_s`, N.
+    pub steady_force_n: f64,
+}
+
 /// A noisy sliding transient under the relaxation law P34 (MODEL.md §6):
 /// `a = a_s ã(t/τ_s)` from `ã(0) = a_ini/a_s`, columns `t_sli_s`, `a_m`
 /// (`t_tot_s` = `t_sli_s`, `ft_n = (a/a_s)^{9/2}` × `steady_force_n`, P38–P39,
 /// with relative noise `noise_m / a_s`).
-#[allow(clippy::too_many_arguments)]
 pub fn synthetic_transient(
-    steady_radius_m: f64,
-    relaxation_time_s: f64,
-    initial_radius_m: f64,
-    steady_force_n: f64,
+    law: &RelaxationLaw,
     times_s: &[f64],
-    noise_m: f64,
-    force_noise_n: f64,
-    seed: u64,
+    measurement: &MeasurementNoise,
 ) -> Result<Vec<SlidingPoint>, ParameterError> {
-    let a_s = crate::physics::parameters::positive("steady radius", steady_radius_m)?;
-    let tau_s = crate::physics::parameters::positive("relaxation time", relaxation_time_s)?;
-    let a_i = crate::physics::parameters::positive("initial radius", initial_radius_m)?;
-    let mut noise = Noise::new(seed);
+    let a_s = crate::physics::parameters::positive("steady radius", law.steady_radius_m)?;
+    let tau_s = crate::physics::parameters::positive("relaxation time", law.relaxation_time_s)?;
+    let a_i = crate::physics::parameters::positive("initial radius", law.initial_radius_m)?;
+    let (noise_m, force_noise_n, steady_force_n) = (
+        measurement.radius_m,
+        measurement.force_n,
+        law.steady_force_n,
+    );
+    let mut noise = Noise::new(measurement.seed);
     Ok(times_s
         .iter()
         .map(|&t| {
@@ -124,22 +148,20 @@ pub fn synthetic_transient(
 /// A noisy static-then-slide run (MODEL.md §8) simulated with `model`: static time
 /// `static_time_s`, then sliding at `velocity_m_per_s`, sampled at sliding times
 /// `sliding_times_s` (negative values fall in the static hold).
-#[allow(clippy::too_many_arguments)]
 pub fn synthetic_sliding(
     setup: &ContactSetup,
     model: &dyn ContactModel,
     static_time_s: f64,
     velocity_m_per_s: f64,
     sliding_times_s: &[f64],
-    noise_m: f64,
-    force_noise_n: f64,
-    seed: u64,
+    measurement: &MeasurementNoise,
 ) -> Result<Vec<SlidingPoint>, ProtocolError> {
+    let (noise_m, force_noise_n) = (measurement.radius_m, measurement.force_n);
     let last = sliding_times_s.last().copied().unwrap_or(0.0).max(1e-9);
     let protocol = Protocol::static_then_slide(*setup, static_time_s, velocity_m_per_s, last);
     let times: Vec<f64> = sliding_times_s.iter().map(|t| t + static_time_s).collect();
     let report = protocol.simulate(model, &times, &IntegratorConfig::default())?;
-    let mut noise = Noise::new(seed);
+    let mut noise = Noise::new(measurement.seed);
     Ok(report
         .samples
         .iter()

@@ -9,8 +9,8 @@ use clap::{Args, Subcommand};
 use crate::args::{self, SetupArgs, SolverArgs};
 use crate::output::{open_output, si, write_csv};
 use poroslide::{
-    parse_quantity, synthetic_indentation, synthetic_sliding, synthetic_transient, Protocol,
-    QuantityKind,
+    parse_quantity, synthetic_indentation, synthetic_sliding, synthetic_transient,
+    MeasurementNoise, Protocol, QuantityKind, RelaxationLaw,
 };
 
 /// Write synthetic noisy data from the model.
@@ -157,9 +157,11 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
                 static_time,
                 velocity,
                 &times,
-                noise.noise,
-                force_noise,
-                noise.seed,
+                &MeasurementNoise {
+                    radius_m: noise.noise,
+                    force_n: force_noise,
+                    seed: noise.seed,
+                },
             )?;
             let s = setup.scales();
             let comments = vec![
@@ -182,14 +184,18 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
         } => {
             let times = Protocol::uniform_times(0.0, duration, points);
             let rows = synthetic_transient(
-                steady_radius,
-                relaxation_time,
-                initial_radius,
-                steady_force,
+                &RelaxationLaw {
+                    steady_radius_m: steady_radius,
+                    relaxation_time_s: relaxation_time,
+                    initial_radius_m: initial_radius,
+                    steady_force_n: steady_force,
+                },
                 &times,
-                noise.noise,
-                force_noise,
-                noise.seed,
+                &MeasurementNoise {
+                    radius_m: noise.noise,
+                    force_n: force_noise,
+                    seed: noise.seed,
+                },
             )?;
             let comments = vec![
                 "poroslide synth transient: relaxation law P34 (MODEL.md section 6), Ft = F_s (a/a_s)^(9/2)".to_string(),

@@ -1,7 +1,9 @@
 use super::core::finite_difference_jacobian;
 use super::*;
 use crate::physics::parameters::{ContactSetup, Film};
-use crate::synthetic::{synthetic_indentation, synthetic_transient};
+use crate::synthetic::{
+    synthetic_indentation, synthetic_transient, MeasurementNoise, RelaxationLaw,
+};
 use nalgebra::{DMatrix, DVector};
 
 fn series(t: Vec<f64>, a: Vec<f64>, f: Option<Vec<f64>>) -> Series {
@@ -145,7 +147,21 @@ fn transient_coverage_over_200_seeds() {
     let times: Vec<f64> = (0..80).map(|i| i as f64 * 0.5).collect();
     for seed in 0..seeds {
         let a_ini = if seed % 2 == 0 { 110e-6 } else { 140e-6 };
-        let pts = synthetic_transient(a_s, tau_s, a_ini, 0.1, &times, 0.7e-6, 0.0, seed).unwrap();
+        let pts = synthetic_transient(
+            &RelaxationLaw {
+                steady_radius_m: a_s,
+                relaxation_time_s: tau_s,
+                initial_radius_m: a_ini,
+                steady_force_n: 0.1,
+            },
+            &times,
+            &MeasurementNoise {
+                radius_m: 0.7e-6,
+                force_n: 0.0,
+                seed: seed,
+            },
+        )
+        .unwrap();
         let s = series(times.clone(), pts.iter().map(|p| p.a_m).collect(), None);
         let fit = fit_transient(&s, &TransientOptions::default()).unwrap();
         inside[0] += usize::from(fit.estimate(Parameter::SteadyRadius).unwrap().covers(a_s));
@@ -170,7 +186,21 @@ fn transient_coverage_over_200_seeds() {
 #[test]
 fn transient_reports_prediction_and_kind() {
     let times: Vec<f64> = (0..100).map(|i| i as f64 * 0.4).collect();
-    let pts = synthetic_transient(128e-6, 7.0, 140e-6, 0.1, &times, 0.3e-6, 0.0, 1).unwrap();
+    let pts = synthetic_transient(
+        &RelaxationLaw {
+            steady_radius_m: 128e-6,
+            relaxation_time_s: 7.0,
+            initial_radius_m: 140e-6,
+            steady_force_n: 0.1,
+        },
+        &times,
+        &MeasurementNoise {
+            radius_m: 0.3e-6,
+            force_n: 0.0,
+            seed: 1,
+        },
+    )
+    .unwrap();
     let s = series(times.clone(), pts.iter().map(|p| p.a_m).collect(), None);
     let fit = fit_transient(
         &s,
@@ -292,7 +322,21 @@ fn indentation_agrees_with_an_independent_gauss_newton() {
 #[test]
 fn transient_agrees_with_an_independent_gauss_newton() {
     let times: Vec<f64> = (0..120).map(|i| i as f64 * 0.3).collect();
-    let pts = synthetic_transient(128e-6, 7.0, 112e-6, 0.1, &times, 0.5e-6, 0.0, 5).unwrap();
+    let pts = synthetic_transient(
+        &RelaxationLaw {
+            steady_radius_m: 128e-6,
+            relaxation_time_s: 7.0,
+            initial_radius_m: 112e-6,
+            steady_force_n: 0.1,
+        },
+        &times,
+        &MeasurementNoise {
+            radius_m: 0.5e-6,
+            force_n: 0.0,
+            seed: 5,
+        },
+    )
+    .unwrap();
     let s = series(times.clone(), pts.iter().map(|p| p.a_m).collect(), None);
     let fit = fit_transient(&s, &TransientOptions::default()).unwrap();
     let model = move |p: &[f64]| -> Vec<f64> {
@@ -332,8 +376,21 @@ fn power_law_of_circular_contacts_is_nine_halves() {
     let mut all = Vec::new();
     for (k, a_s) in [100e-6, 130e-6].iter().enumerate() {
         let times: Vec<f64> = (0..60).map(|i| i as f64).collect();
-        let pts =
-            synthetic_transient(*a_s, 5.0, a_s * 0.8, 0.05, &times, 0.0, 0.0, k as u64).unwrap();
+        let pts = synthetic_transient(
+            &RelaxationLaw {
+                steady_radius_m: *a_s,
+                relaxation_time_s: 5.0,
+                initial_radius_m: a_s * 0.8,
+                steady_force_n: 0.05,
+            },
+            &times,
+            &MeasurementNoise {
+                radius_m: 0.0,
+                force_n: 0.0,
+                seed: k as u64,
+            },
+        )
+        .unwrap();
         let mut s = series(
             times,
             pts.iter().map(|p| p.a_m).collect(),
@@ -393,7 +450,16 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
         let setup = ContactSetup::new(truth, 25.9e-3, *load).unwrap();
         let times: Vec<f64> = (0..40).map(|i| i as f64 * 0.75).collect();
         let pts = crate::synthetic::synthetic_sliding(
-            &setup, &model, *tsta, *v, &times, 0.5e-6, 0.0, k as u64,
+            &setup,
+            &model,
+            *tsta,
+            *v,
+            &times,
+            &MeasurementNoise {
+                radius_m: 0.5e-6,
+                force_n: 0.0,
+                seed: k as u64,
+            },
         )
         .unwrap();
         runs.push(CampaignRun {
