@@ -158,7 +158,7 @@ fn transient_coverage_over_200_seeds() {
             &MeasurementNoise {
                 radius_m: 0.7e-6,
                 force_n: 0.0,
-                seed: seed,
+                seed,
             },
         )
         .unwrap();
