@@ -291,6 +291,18 @@ impl Protocol {
 
     /// Simulate the protocol with `model`, sampling at `times_s` (increasing, within
     /// `[0, total duration]`, measured from the start of the protocol).
+    ///
+    /// ```
+    /// use poroslide::{ContactSetup, IntegratorConfig, NumericalConfig, NumericalModel, Protocol};
+    /// // the paper's Fig. 4 experiment: a 51.9 s hold, then 60 s at 45 µm/s
+    /// let protocol = Protocol::static_then_slide(ContactSetup::paper_default(), 51.9, 45e-6, 60.0);
+    /// let times = Protocol::uniform_times(51.9, 111.9, 61);
+    /// let model = NumericalModel::new(NumericalConfig::default()).unwrap();
+    /// let report = protocol.simulate(&model, &times, &IntegratorConfig::default()).unwrap();
+    /// let first = report.samples[0].ft_n;
+    /// let last = report.samples.last().unwrap().ft_n;
+    /// assert!(first > last); // a static friction peak: the hold outgrew the steady contact
+    /// ```
     pub fn simulate(
         &self,
         model: &dyn ContactModel,

@@ -76,6 +76,15 @@ pub struct Evolution {
 
 /// Reduced radius at each of the reduced times `t_bar` (offsets from the start,
 /// non-decreasing, ≥ 0), starting from `abar_start ≥ 0` at constant `pe0`.
+///
+/// ```
+/// use poroslide::{evolve, CircularModel, IntegratorConfig};
+/// // indentation from first contact (P30): ā(t̄) rises towards 1
+/// let run = evolve(&CircularModel, 0.0, 0.0, &[0.1, 1.0, 10.0], &IntegratorConfig::default())
+///     .unwrap();
+/// assert!(run.abar[0] < run.abar[1] && run.abar[1] < run.abar[2] && run.abar[2] < 1.0);
+/// assert_eq!(run.stats.rhs_evaluations, 0); // a closed form, no integration
+/// ```
 pub fn evolve(
     model: &dyn ContactModel,
     abar_start: f64,

@@ -370,6 +370,30 @@ fn require_visible_rise(
 /// P29/P30) for `a0` and `τ` (and `t0`, the instant of first contact, if asked), and
 /// report the film's modulus `E = 4 R e0 F / (π a0⁴)` and mobility
 /// `κ = a0² / (4 τ E)` (MODEL.md §2) with their delta-method errors.
+///
+/// ```
+/// use poroslide::{fit_indentation, synthetic_indentation, ContactSetup, IndentationOptions,
+///     Parameter, Series};
+/// let setup = ContactSetup::paper_default(); // a0 = 138 µm, τ = 19 s
+/// let times: Vec<f64> = (1..=60).map(f64::from).collect();
+/// let data = synthetic_indentation(&setup, &times, 0.0, 0.3e-6, 7);
+/// let series = Series {
+///     file: "synthetic".into(),
+///     time_s: times,
+///     radius_m: Some(data.iter().map(|p| p.a_m).collect()),
+///     force_n: None,
+///     time_column: "t_s".into(),
+/// };
+/// let options = IndentationOptions {
+///     thickness_m: 1.5e-6,
+///     probe_radius_m: 25.9e-3,
+///     load_n: 0.2,
+///     fit_time_offset: false,
+/// };
+/// let fit = fit_indentation(&series, &options).unwrap();
+/// let tau = fit.estimate(Parameter::Tau).unwrap();
+/// assert!(tau.covers(19.0) || (tau.value - 19.0).abs() < 4.0 * tau.stderr);
+/// ```
 pub fn fit_indentation(
     series: &Series,
     options: &IndentationOptions,

@@ -12,6 +12,14 @@ impl NumericalModel {
     /// Domain: `0 ≤ Pe0 ≤ 100`. Circle (`ζ = 1`, `ā_s = 1`) iff `Pe0 ≤ 1`.
     ///
     /// A cold solve: see [`Self::steady_from`] for the warm-started one.
+    ///
+    /// ```
+    /// use poroslide::{NumericalConfig, NumericalModel};
+    /// let model = NumericalModel::new(NumericalConfig::default()).unwrap();
+    /// assert_eq!(model.steady(0.8).unwrap().zeta, 1.0); // Pe0 ≤ 1: a circle
+    /// let s = model.steady(6.0).unwrap();
+    /// assert!(s.abar < 1.0 && s.zeta < 1.0 && !s.disconnected_branch);
+    /// ```
     pub fn steady(&self, pe0: f64) -> Result<SteadyState, SolverError> {
         self.steady_impl(pe0, None)
     }
@@ -127,6 +135,15 @@ impl NumericalModel {
     ///
     /// A cold solve: see [`Self::rate_from`] for the warm-started one (what an
     /// ODE integration uses, through [`crate::RateWorkspace`]).
+    ///
+    /// ```
+    /// use poroslide::{NumericalConfig, NumericalModel};
+    /// let model = NumericalModel::new(NumericalConfig::default()).unwrap();
+    /// let steady = model.steady(6.0).unwrap();
+    /// // above its steady size the contact lifts (ā̇ < 0), below it grows
+    /// assert!(model.rate(1.02 * steady.abar, 6.0).unwrap().abar_dot < 0.0);
+    /// assert!(model.rate(0.9 * steady.abar, 6.0).unwrap().abar_dot > 0.0);
+    /// ```
     pub fn rate(&self, abar: f64, pe0: f64) -> Result<RateState, SolverError> {
         self.rate_impl(abar, pe0, None)
     }

@@ -288,7 +288,10 @@ impl FilmSpec {
 
 /// A film, a rigid spherical probe and a normal load: everything that fixes the
 /// scales of MODEL.md section 2.
+///
+/// Deserialization goes through [`ContactSetup::new`] (radius and load checked).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "SetupFields")]
 pub struct ContactSetup {
     /// The film.
     pub film: Film,
@@ -296,6 +299,21 @@ pub struct ContactSetup {
     pub radius_m: f64,
     /// Normal load `F`, newtons.
     pub load_n: f64,
+}
+
+/// The serialized form of a [`ContactSetup`].
+#[derive(Debug, Clone, Copy, Deserialize)]
+struct SetupFields {
+    film: Film,
+    radius_m: f64,
+    load_n: f64,
+}
+
+impl TryFrom<SetupFields> for ContactSetup {
+    type Error = ParameterError;
+    fn try_from(f: SetupFields) -> Result<Self, Self::Error> {
+        ContactSetup::new(f.film, f.radius_m, f.load_n)
+    }
 }
 
 impl ContactSetup {
@@ -507,5 +525,23 @@ mod film_spec_tests {
             unknown.resolve(),
             Err(ParameterError::UnknownFilm { .. })
         ));
+    }
+}
+
+#[cfg(test)]
+mod setup_deserialization_tests {
+    use super::*;
+
+    #[test]
+    fn deserialized_setups_are_validated() {
+        let text = serde_json::to_string(&ContactSetup::paper_default()).unwrap();
+        assert_eq!(
+            serde_json::from_str::<ContactSetup>(&text).unwrap(),
+            ContactSetup::paper_default()
+        );
+        let bad = text.replace("\"load_n\":0.2", "\"load_n\":-0.2");
+        assert_ne!(bad, text);
+        let err = serde_json::from_str::<ContactSetup>(&bad).unwrap_err();
+        assert!(err.to_string().contains("load"), "{err}");
     }
 }
