@@ -568,3 +568,67 @@ fn campaign_fit_says_why_the_model_failed() {
         other => panic!("expected a model error, got {other:?}"),
     }
 }
+
+/// Issue 8: results are pure functions of their inputs. A model fit run twice in one
+/// process, and on 1 or 2 threads, gives bit-identical reports (the finite-difference
+/// Jacobian used to amplify the history dependence of the old warm starts).
+#[test]
+fn model_fits_are_bit_identical_when_repeated_and_on_any_thread_count() {
+    let truth = Film::new(
+        1.5e-6,
+        1.2 * Film::pdma().modulus_pa(),
+        1.5 * Film::pdma().mobility_m4_per_n_s(),
+    )
+    .unwrap();
+    let model = NumericalModel::new(NumericalConfig::default()).unwrap();
+    let setup = ContactSetup::new(truth, 25.9e-3, 0.2).unwrap();
+    let times: Vec<f64> = (0..25).map(|i| i as f64 * 1.2).collect();
+    let pts = crate::synthetic::synthetic_sliding(
+        &setup,
+        &model,
+        5.0,
+        45e-6,
+        &times,
+        &MeasurementNoise {
+            radius_m: 0.5e-6,
+            force_n: 0.0,
+            seed: 3,
+        },
+    )
+    .unwrap();
+    let runs = vec![CampaignRun {
+        name: "run".into(),
+        series: Series {
+            file: "run".into(),
+            time_s: pts.iter().map(|p| p.t_sli_s).collect(),
+            radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
+            force_n: None,
+            time_column: "t_sli_s".into(),
+        },
+        load_n: 0.2,
+        kind: RunKind::Sliding {
+            velocity_m_per_s: 45e-6,
+            static_time_s: 5.0,
+        },
+        use_force: false,
+    }];
+    let options = CampaignOptions {
+        thickness_m: 1.5e-6,
+        probe_radius_m: 25.9e-3,
+        start_modulus_pa: None,
+        start_mobility_m4_per_n_s: None,
+        fit_edge_band: false,
+        numerical: NumericalConfig::default(),
+    };
+    let first = fit_campaign(&runs, &options, &|| {}).unwrap();
+    let again = fit_campaign(&runs, &options, &|| {}).unwrap();
+    assert_eq!(first, again);
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let other = pool.install(|| fit_campaign(&runs, &options, &|| {}).unwrap());
+        assert_eq!(first, other, "{threads} threads");
+    }
+}
