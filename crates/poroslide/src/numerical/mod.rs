@@ -166,6 +166,9 @@ impl Root {
 #[derive(Debug)]
 enum RootErr {
     NoAdmissible,
+    /// The bracket search took more than [`BRACKET_STEPS`] steps (its steps grow
+    /// geometrically, so this means non-finite margins, not a slow search).
+    Bracket,
     Solver(SolverError),
 }
 
@@ -177,6 +180,10 @@ struct Derived {
     lift: f64,
     elastic_load: f64,
 }
+
+/// Cap on the steps of the ζ bracket search (they grow ×2 or ×4 from ≥ 1e-9, so
+/// ~40 suffice to cross [ζ_min, 1]).
+const BRACKET_STEPS: usize = 200;
 
 /// A hinted ζ root within this distance of its hint is on the hint's range.
 const BRANCH_CONTINUITY: f64 = 0.05;

@@ -42,7 +42,12 @@ impl NumericalModel {
             let up = m0 >= 0.0; // admissible: the root lies above
             let mut step = (1.1 * (m0 / slope).abs() + 1e-9).min(0.05);
             let (mut za, mut ma) = (z0, m0);
+            let mut steps = 0;
             loop {
+                steps += 1;
+                if steps > BRACKET_STEPS {
+                    return Err(RootErr::Bracket);
+                }
                 let z1 = if up {
                     (za + step).min(ztop)
                 } else {
@@ -75,7 +80,12 @@ impl NumericalModel {
             // The first step comes from the near-circle estimate of the root: grow
             // gently at first (a tight bracket saves Brent iterations), then double.
             let mut tries = 0;
+            let mut steps = 0;
             loop {
+                steps += 1;
+                if steps > BRACKET_STEPS {
+                    return Err(RootErr::Bracket);
+                }
                 l = (1.0 - step).max(zmin);
                 let m = ev(l, &mut hint, &mut hist)?;
                 ml = m;

@@ -50,6 +50,11 @@ impl NumericalModel {
             abar: None,
             what: "steady radius",
         };
+        let bracket_failure = SolverError::RootNotConverged {
+            pe0,
+            abar: None,
+            what: "bracket of the largest admissible zeta",
+        };
         let root = if pe0 <= 1.0 {
             Root::circle()
         } else {
@@ -83,6 +88,7 @@ impl NumericalModel {
                     })
                 }
                 Err(RootErr::Solver(e)) => return Err(e),
+                Err(RootErr::Bracket) => return Err(bracket_failure.clone()),
             }
         };
         let zeta = root.zeta;
@@ -180,6 +186,11 @@ impl NumericalModel {
             (FRAC_PI_2 / a2 - a2 * elastic_integral_exact(d.zeta) - a2 * abar * pe0 * d.l)
                 / (a2 * abar * d.k)
         };
+        let bracket_failure = SolverError::RootNotConverged {
+            pe0,
+            abar: Some(abar),
+            what: "bracket of the largest admissible zeta",
+        };
         let root = if circular {
             Root::circle()
         } else {
@@ -207,6 +218,7 @@ impl NumericalModel {
                     })
                 }
                 Err(RootErr::Solver(e)) => return Err(e),
+                Err(RootErr::Bracket) => return Err(bracket_failure.clone()),
             }
         };
         let zeta = root.zeta;
