@@ -249,7 +249,7 @@ fn relaxation_fits_of_the_sensitivity_table() {
 #[rustfmt::skip]
 const FIG3: [(f64, [f64; 5], f64, f64); 2] = [
     (0.89, [0.9496, 0.9752, 0.9936, 0.9995, 1.0000], 1.9, 9.94),
-    (1.05, [1.0268, 1.0141, 1.0039, 1.0003, 1.0000], 1.3, 8.62),
+    (1.05, [1.0268, 1.0141, 1.0039, 1.0003, 1.0000], 1.2, 8.62),
 ];
 
 #[test]
@@ -266,13 +266,10 @@ fn si_fig3_transients_of_validation_md_section_4() {
                 4,
             );
         }
-        // The example prints the deviation as `{:.2e}` of a_s (1.25e-2 for the start from
-        // 1.05: 1.2453 %); the doc rounds that printed value again, to 1.3 %. So the
-        // check is on the double rounding, the way the printed number was made.
-        let printed_by_example: f64 = format!("{max_dev:.2e}").parse().unwrap();
+        // The doc gives the deviation in % of a_s to one decimal (1.2453 % from 1.05).
         assert_printed(
-            &format!("start {ratio}: max deviation % (as printed by the example, {printed_by_example:e})"),
-            100.0 * printed_by_example,
+            &format!("start {ratio}: max deviation %"),
+            100.0 * max_dev,
             dev,
             1,
         );
