@@ -1,6 +1,6 @@
 //! The least-squares machinery shared by every fit: a Levenberg–Marquardt solve
 //! (the `levenberg-marquardt` crate), the covariance `(JᵀJ)⁻¹·s²` with
-//! `s² = SSR/(n−p)` at the optimum, Student-t 95 % intervals, and the summary
+//! `s² = SSR/(n−p)` at the optimum, Student-t 95 % intervals (`statrs`), and the summary
 //! statistics every report carries.
 
 use std::cell::Cell;
@@ -10,6 +10,7 @@ use nalgebra::storage::Owned;
 use nalgebra::{DMatrix, DVector, Dyn};
 use rayon::prelude::*;
 use serde::Serialize;
+use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
 
 use super::FitError;
 
@@ -419,133 +420,79 @@ pub struct ResidualRow {
     pub residual: f64,
 }
 
-// ---- Student t quantile ---------------------------------------------------------
+// ---- Student t distribution (statrs) ---------------------------------------------
 
-fn ln_gamma(x: f64) -> f64 {
-    // Lanczos (g = 7, n = 9), ~1e-15 relative.
-    const C: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    if x < 0.5 {
-        let pi = std::f64::consts::PI;
-        return (pi / (pi * x).sin()).ln() - ln_gamma(1.0 - x);
+/// The standard Student t distribution with `dof` degrees of freedom (`dof ≥ 1e6`:
+/// the standard normal), or `None` for `dof` ≤ 0 or NaN.
+fn student_t(dof: f64) -> Option<Box<dyn ContinuousCDF<f64, f64>>> {
+    // beyond 1e6 dof statrs's incomplete beta loses accuracy (1e-5 at 1e12), while
+    // the normal is within ~1e-6 of the t distribution
+    if dof >= 1e6 {
+        return Normal::new(0.0, 1.0)
+            .ok()
+            .map(|d| Box::new(d) as Box<dyn ContinuousCDF<f64, f64>>);
     }
-    let x = x - 1.0;
-    let mut a = C[0];
-    let t = x + 7.5;
-    for (i, c) in C.iter().enumerate().skip(1) {
-        a += c / (x + i as f64);
-    }
-    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+    StudentsT::new(0.0, 1.0, dof)
+        .ok()
+        .map(|d| Box::new(d) as Box<dyn ContinuousCDF<f64, f64>>)
 }
 
-/// Continued fraction of the incomplete beta function (modified Lentz).
-fn beta_cf(a: f64, b: f64, x: f64) -> f64 {
-    let tiny = 1e-300;
-    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
-    let mut c = 1.0;
-    let mut d = 1.0 - qab * x / qap;
-    if d.abs() < tiny {
-        d = tiny;
-    }
-    d = 1.0 / d;
-    let mut h = d;
-    for m in 1..500 {
-        let m = m as f64;
-        let m2 = 2.0 * m;
-        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < tiny {
-            d = tiny;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < tiny {
-            c = tiny;
-        }
-        d = 1.0 / d;
-        h *= d * c;
-        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < tiny {
-            d = tiny;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < tiny {
-            c = tiny;
-        }
-        d = 1.0 / d;
-        let del = d * c;
-        h *= del;
-        if (del - 1.0).abs() < 1e-16 {
-            break;
-        }
-    }
-    h
-}
-
-/// Regularized incomplete beta `I_x(a, b)`.
-fn incomplete_beta(a: f64, b: f64, x: f64) -> f64 {
-    if x <= 0.0 {
-        return 0.0;
-    }
-    if x >= 1.0 {
-        return 1.0;
-    }
-    let front =
-        (ln_gamma(a + b) - ln_gamma(a) - ln_gamma(b) + a * x.ln() + b * (1.0 - x).ln()).exp();
-    if x < (a + 1.0) / (a + b + 2.0) {
-        front * beta_cf(a, b, x) / a
-    } else {
-        1.0 - front * beta_cf(b, a, 1.0 - x) / b
-    }
-}
-
-/// CDF of Student's t distribution with `dof` degrees of freedom.
+/// CDF of Student's t distribution with `dof` degrees of freedom (`statrs`; NaN for
+/// `dof` ≤ 0 or NaN arguments).
 pub fn student_t_cdf(t: f64, dof: f64) -> f64 {
-    let tail = 0.5 * incomplete_beta(0.5 * dof, 0.5, dof / (dof + t * t));
-    if t >= 0.0 {
-        1.0 - tail
-    } else {
-        tail
+    match student_t(dof) {
+        Some(d) if !t.is_nan() => d.cdf(t),
+        _ => f64::NAN,
     }
 }
 
-/// Quantile of Student's t distribution (`p` in (0, 1), `dof` > 0), by bisection
-/// on [`student_t_cdf`] to 1e-12.
+/// Relative stopping rule for the quantile search.
+struct Relative;
+
+impl roots::Convergency<f64> for Relative {
+    fn is_root_found(&mut self, y: f64) -> bool {
+        y == 0.0
+    }
+
+    fn is_converged(&mut self, x1: f64, x2: f64) -> bool {
+        (x1 - x2).abs() <= 1e-14 * x1.abs().max(x2.abs())
+    }
+
+    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
+        iter >= 200
+    }
+}
+
+/// Quantile of Student's t distribution, finite for `p` in (0, 1) and `dof` > 0
+/// (`dof = ∞`: the normal quantile); NaN outside that domain.
+///
+/// The root of `statrs`'s CDF, bracketed by doubling and refined by Brent's method
+/// (`roots`): `statrs`'s own `inverse_cdf` does not return for some small `dof` and
+/// extreme `p`.
 pub fn student_t_quantile(p: f64, dof: f64) -> f64 {
+    if !(p > 0.0 && p < 1.0 && dof > 0.0) {
+        return f64::NAN;
+    }
     if p == 0.5 {
         return 0.0;
     }
     if p < 0.5 {
         return -student_t_quantile(1.0 - p, dof);
     }
+    let Some(d) = student_t(dof) else {
+        return f64::NAN;
+    };
+    // upper tail q = 1 − p, computed with the survival function for accuracy
+    let q = 1.0 - p;
     let (mut lo, mut hi) = (0.0, 1.0);
-    while student_t_cdf(hi, dof) < p {
+    while d.sf(hi) > q {
+        lo = hi;
         hi *= 2.0;
-        if hi > 1e12 {
-            return f64::INFINITY;
+        if !hi.is_finite() {
+            return f64::MAX;
         }
     }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if student_t_cdf(mid, dof) < p {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-        if hi - lo < 1e-12 * hi {
-            break;
-        }
-    }
-    0.5 * (lo + hi)
+    roots::find_root_brent(lo, hi, |t| q - d.sf(t), &mut Relative).unwrap_or(0.5 * (lo + hi))
 }
 
 #[cfg(test)]
@@ -567,6 +514,54 @@ mod tests {
             assert!((v - q).abs() < 1e-4, "dof {dof}: {v} vs {q}");
         }
         assert!((student_t_quantile(0.025, 5.0) + 2.5706).abs() < 1e-4);
+        assert!((student_t_quantile(0.975, f64::INFINITY) - 1.959_964).abs() < 1e-6);
+    }
+
+    #[test]
+    fn t_distribution_is_finite_and_consistent_on_its_domain() {
+        for dof in [
+            0.05,
+            0.3,
+            1.0,
+            1.5,
+            2.0,
+            3.0,
+            7.0,
+            29.0,
+            1e3,
+            1e5,
+            1e8,
+            1e12,
+            f64::INFINITY,
+        ] {
+            for p in [
+                1e-12,
+                1e-6,
+                0.001,
+                0.025,
+                0.3,
+                0.5,
+                0.6,
+                0.975,
+                0.999,
+                1.0 - 1e-9,
+            ] {
+                let q = student_t_quantile(p, dof);
+                assert!(q.is_finite(), "quantile({p}, {dof}) = {q}");
+                // below 0.3 dof the extreme quantiles (~1e180) overflow t² in the CDF
+                if dof >= 0.3 {
+                    let c = student_t_cdf(q, dof);
+                    assert!(
+                        (c - p).abs() <= 1e-8 * p.min(1.0 - p).max(1e-3),
+                        "cdf(quantile({p}, {dof})) = {c}"
+                    );
+                }
+            }
+            assert_eq!(student_t_cdf(0.0, dof), 0.5);
+        }
+        assert!(student_t_quantile(0.0, 3.0).is_nan());
+        assert!(student_t_quantile(0.5, 0.0).is_nan());
+        assert!(student_t_cdf(1.0, -1.0).is_nan());
     }
 
     struct Line {
