@@ -6,7 +6,9 @@
 //! usual lab spellings with the unit in brackets or parentheses (`t [s]`,
 //! `time (s)`, `a [um]`, `radius (µm)`, `Ft [mN]`). Units are read with
 //! [`crate::parse_quantity`]. Cells are separated by commas, semicolons or tabs
-//! (detected from the header); lines starting with `#` and blank lines are skipped.
+//! (detected from the header) and split by the `csv` crate, so a quoted cell may
+//! contain the separator (`"a, radius [um]"`); lines starting with `#` and blank
+//! lines are skipped.
 //! With semicolons, a decimal comma (`1,5`) is accepted.
 //!
 //! Every error names the file and, where it applies, the 1-based line number.
@@ -30,6 +32,13 @@ pub enum DataError {
     /// No header row (only comments or blank lines).
     #[error("{file}: the file is empty (no header row)")]
     Empty { file: String },
+    /// The text cannot be split into cells (the `csv` reader's message).
+    #[error("{file}, line {line}: {message}")]
+    Malformed {
+        file: String,
+        line: usize,
+        message: String,
+    },
     /// A needed column is not there.
     #[error("{file}: no {what} column (looked for {looked_for}); columns found: {found}")]
     MissingColumn {
@@ -168,7 +177,7 @@ pub fn read_series(path: &Path, options: &ReadOptions) -> Result<Series, DataErr
 
 /// A header split into its name (lower case, trimmed) and its unit, if any.
 fn split_header(header: &str) -> (String, Option<String>) {
-    let h = header.trim().trim_matches('"').trim();
+    let h = clean(header);
     for (open, close) in [('[', ']'), ('(', ')')] {
         if let (Some(i), true) = (h.find(open), h.ends_with(close)) {
             let name = h[..i].trim().to_lowercase();
@@ -228,7 +237,7 @@ fn find_column(
             let w = wanted.trim().to_lowercase();
             headers
                 .iter()
-                .position(|h| h.trim().trim_matches('"').trim().to_lowercase() == w)
+                .position(|h| clean(h).to_lowercase() == w)
                 .or_else(|| split.iter().position(|(n, _)| *n == w))
         }
         None => names
@@ -238,7 +247,7 @@ fn find_column(
     let Some(index) = index else {
         return Ok(None);
     };
-    let header = headers[index].trim().trim_matches('"').trim().to_string();
+    let header = clean(headers[index]).to_string();
     let unit = choice.unit.clone().or_else(|| split[index].1.clone());
     let scale = match unit {
         None => 1.0,
@@ -277,26 +286,83 @@ fn missing(
     }
 }
 
+/// The cell separator, from the header line: a tab if it has one outside quotes,
+/// else a semicolon, else a comma.
+fn detect_separator(header_line: &str) -> u8 {
+    let mut quoted = false;
+    let (mut tab, mut semicolon) = (false, false);
+    for c in header_line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            '\t' if !quoted => tab = true,
+            ';' if !quoted => semicolon = true,
+            _ => {}
+        }
+    }
+    if tab {
+        b'\t'
+    } else if semicolon {
+        b';'
+    } else {
+        b','
+    }
+}
+
+/// A cell with its surrounding whitespace and any stray quotes removed.
+fn clean(cell: &str) -> &str {
+    cell.trim().trim_matches('"').trim()
+}
+
 /// Parse a series from text; `file` names it in errors.
+///
+/// The cells are split by the `csv` crate (RFC 4180 quoting: a quoted cell may
+/// contain the separator, and `""` stands for a quote); comment and blank lines are
+/// dropped first, and the reader's line numbers mapped back to the file's.
 pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Series, DataError> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim_start_matches('\u{feff}')))
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let Some((_, header_line)) = lines.next() else {
+    let kept = |l: &str| !l.trim().is_empty() && !l.trim_start().starts_with('#');
+    // The kept lines, and the file's line number of each.
+    let mut cleaned = String::with_capacity(text.len());
+    let mut line_numbers = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim_start_matches('\u{feff}');
+        if kept(line) {
+            cleaned.push_str(line);
+            cleaned.push('\n');
+            line_numbers.push(i + 1);
+        }
+    }
+    let Some(header_line) = cleaned.lines().next() else {
         return Err(DataError::Empty {
             file: file.to_string(),
         });
     };
-    let separator = if header_line.contains('\t') {
-        '\t'
-    } else if header_line.contains(';') {
-        ';'
-    } else {
-        ','
+    // the reader's 1-based line in `cleaned` → the file's
+    let file_line = |p: Option<&csv::Position>| {
+        p.and_then(|p| line_numbers.get((p.line() as usize).max(1) - 1))
+            .copied()
+            .unwrap_or(0)
     };
-    let headers: Vec<&str> = header_line.split(separator).collect();
+    let separator = detect_separator(header_line);
+    let mut reader = csv::ReaderBuilder::new()
+        .delimiter(separator)
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(cleaned.as_bytes());
+    let malformed = |e: csv::Error| DataError::Malformed {
+        file: file.to_string(),
+        line: file_line(e.position()),
+        message: e.to_string(),
+    };
+    let mut records = reader.records();
+    let header_record = match records.next() {
+        Some(record) => record.map_err(malformed)?,
+        None => {
+            return Err(DataError::Empty {
+                file: file.to_string(),
+            })
+        }
+    };
+    let headers: Vec<&str> = header_record.iter().collect();
     let time = find_column(
         file,
         &headers,
@@ -347,15 +413,13 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
         force_n: force.as_ref().map(|_| Vec::new()),
         time_column: time.header.clone(),
     };
-    for (line, text) in lines {
-        let cells: Vec<&str> = text.split(separator).collect();
+    for record in records {
+        let record = record.map_err(malformed)?;
+        let line = file_line(record.position());
         let cell = |c: &Column| -> Result<f64, DataError> {
-            let raw = cells
-                .get(c.index)
-                .map(|s| s.trim().trim_matches('"').trim())
-                .unwrap_or("");
+            let raw = clean(record.get(c.index).unwrap_or(""));
             let owned;
-            let s = if separator == ';' && raw.contains(',') && !raw.contains('.') {
+            let s = if separator == b';' && raw.contains(',') && !raw.contains('.') {
                 owned = raw.replace(',', ".");
                 owned.as_str()
             } else {
@@ -442,6 +506,49 @@ mod tests {
 
         let s = parse_series("t [s]\ta [um]\n1\t2\n2\t3\n", "x", &opts()).unwrap();
         assert!((s.radius_m.unwrap()[1] - 3e-6).abs() < 1e-18);
+    }
+
+    #[test]
+    fn quoted_cells_may_contain_the_separator() {
+        let s = parse_series(
+            "# lab export\n\"time, elapsed [s]\",\"contact radius (um)\",note\n\
+             0,\"1.5\",\"first, frame\"\n1,2,\"say \"\"hi\"\", ok\"\n",
+            "q.csv",
+            &opts(),
+        );
+        // the time header is found by an explicit name that contains the separator
+        let o = ReadOptions {
+            time: ColumnChoice {
+                name: Some("time, elapsed".into()),
+                unit: None,
+            },
+            ..opts()
+        };
+        assert!(s.is_err(), "'time, elapsed' is not a known time spelling");
+        let text = "# lab export\n\"time, elapsed [s]\",\"contact radius (um)\",note\n\
+                    0,\"1.5\",\"first, frame\"\n1,2,\"say \"\"hi\"\", ok\"\n";
+        let s = parse_series(text, "q.csv", &o).unwrap();
+        assert_eq!(s.time_s, vec![0.0, 1.0]);
+        assert_eq!(s.time_column, "time, elapsed [s]");
+        let r = s.radius_m.unwrap();
+        assert!((r[0] - 1.5e-6).abs() < 1e-18 && (r[1] - 2e-6).abs() < 1e-18);
+        // semicolons, with the decimal comma and a quoted cell holding a semicolon
+        let s = parse_series(
+            "t [s];a [um];comment\n0;1,5;\"x; y\"\n1;2,5;z\n",
+            "q.csv",
+            &opts(),
+        )
+        .unwrap();
+        let r = s.radius_m.unwrap();
+        assert!((r[0] - 1.5e-6).abs() < 1e-18 && (r[1] - 2.5e-6).abs() < 1e-18);
+        // line numbers stay the file's across comments and blank lines
+        let e = parse_series(
+            "# c\nt_s,a_m,note\n\n0,1,\"a,b\"\n# c\n1,x,\"c,d\"\n",
+            "q.csv",
+            &opts(),
+        )
+        .unwrap_err();
+        assert!(matches!(e, DataError::NotNumber { line: 6, .. }), "{e}");
     }
 
     #[test]
