@@ -798,21 +798,15 @@ pub fn write_all(made: &[Made], dir: &Path, data: bool) -> anyhow::Result<Vec<Pa
     Ok(written)
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
 /// The data behind a figure, long format: one row per plotted point.
 pub fn write_data(figure: &Figure, caption: &str, path: &Path) -> anyhow::Result<()> {
     let file = std::fs::File::create(path)
         .with_context(|| format!("cannot write '{}'", path.display()))?;
     let mut out = std::io::BufWriter::new(file);
-    writeln!(out, "# {}", caption.replace('\n', " "))?;
-    writeln!(out, "panel,series,x_label,y_label,x,y,value")?;
+    writeln!(out, "# {}", caption.replace(['\r', '\n'], " "))?;
+    // the csv writer quotes titles and labels that hold commas, quotes or newlines
+    let mut out = csv::Writer::from_writer(out);
+    out.write_record(["panel", "series", "x_label", "y_label", "x", "y", "value"])?;
     for (k, panel) in figure.panels.iter().enumerate() {
         match panel {
             PanelKind::Xy(p) => {
@@ -835,14 +829,15 @@ pub fn write_data(figure: &Figure, caption: &str, path: &Path) -> anyhow::Result
                         format!("{tag}: {name}")
                     };
                     for (x, y) in s.x.iter().zip(&s.y) {
-                        writeln!(
-                            out,
-                            "{},{},{},{},{x},{y},",
-                            csv_field(&title),
-                            csv_field(&name),
-                            csv_field(&p.x_label),
-                            csv_field(&p.y_label)
-                        )?;
+                        out.write_record([
+                            title.as_str(),
+                            &name,
+                            &p.x_label,
+                            &p.y_label,
+                            &x.to_string(),
+                            &y.to_string(),
+                            "",
+                        ])?;
                     }
                 }
             }
@@ -859,28 +854,68 @@ pub fn write_data(figure: &Figure, caption: &str, path: &Path) -> anyhow::Result
                         } else {
                             String::new()
                         };
-                        writeln!(
-                            out,
-                            "{},{},{},{},{x},{y},{v}",
-                            csv_field(&title),
-                            csv_field(&m.value_label),
-                            csv_field(&m.x_label),
-                            csv_field(&m.y_label)
-                        )?;
+                        out.write_record([
+                            title.as_str(),
+                            &m.value_label,
+                            &m.x_label,
+                            &m.y_label,
+                            &x.to_string(),
+                            &y.to_string(),
+                            &v,
+                        ])?;
                     }
                 }
                 for (x, y) in &m.outline {
-                    writeln!(
-                        out,
-                        "{},outline,{},{},{x},{y},",
-                        csv_field(&title),
-                        csv_field(&m.x_label),
-                        csv_field(&m.y_label)
-                    )?;
+                    out.write_record([
+                        title.as_str(),
+                        "outline",
+                        &m.x_label,
+                        &m.y_label,
+                        &x.to_string(),
+                        &y.to_string(),
+                        "",
+                    ])?;
                 }
             }
         }
     }
     out.flush()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figure_data_quotes_labels_with_commas_and_quotes() {
+        let mut panel = Panel::new("t, s", "say \"a\"");
+        panel.title = Some("(a) radius, fitted".into());
+        let mut series = Series::line(vec![0.0, 1.5], vec![2.0, 3.0], PALETTE[0]);
+        series.label = Some("fit, n = 4.5".into());
+        panel.series.push(series);
+        let figure = Figure::new(vec![PanelKind::Xy(panel)], 1);
+        let path =
+            std::env::temp_dir().join(format!("poroslide-figdata-{}.csv", std::process::id()));
+        write_data(&figure, "line one\nline two", &path).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::remove_file(&path).ok();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("# line one line two"));
+        assert_eq!(lines.next(), Some("panel,series,x_label,y_label,x,y,value"));
+        assert_eq!(
+            lines.next(),
+            Some(r#""(a) radius, fitted","fit, n = 4.5","t, s","say ""a""",0,2,"#)
+        );
+        let rows: Vec<csv::StringRecord> = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes())
+            .records()
+            .collect::<Result<_, _>>()
+            .unwrap();
+        assert_eq!(rows.len(), 2);
+        assert_eq!(&rows[1][1], "fit, n = 4.5");
+        assert_eq!(&rows[1][3], "say \"a\"");
+        assert_eq!(&rows[1][4], "1.5");
+    }
 }
