@@ -21,6 +21,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use gauss_quad::legendre::GaussLegendre;
+use nalgebra::DMatrix;
 use serde::Serialize;
 
 use crate::numerical::SolverError;
@@ -154,6 +155,24 @@ pub struct ShapeSolver {
     front_r: Option<Vec<f64>>,
 }
 
+/// Stopping rule of the sign-change search along a ray: an exact zero, a bracket
+/// narrower than the tolerance, or 60 iterations.
+struct RayTolerance(f64);
+
+impl roots::Convergency<f64> for RayTolerance {
+    fn is_root_found(&mut self, y: f64) -> bool {
+        y == 0.0
+    }
+
+    fn is_converged(&mut self, x1: f64, x2: f64) -> bool {
+        (x1 - x2).abs() < self.0
+    }
+
+    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
+        iter >= 60
+    }
+}
+
 impl ShapeSolver {
     /// New solver with `harmonics = N ≥ 1`, `collocation_points ≥ N + 1` points on
     /// `[0, π]` and a `theta_quadrature`-point Gauss–Legendre rule per quarter.
@@ -237,7 +256,7 @@ impl ShapeSolver {
 
     /// Least-squares coefficients `(α, β)` for `ζ` (MODEL.md §7 item 1).
     ///
-    /// One Householder QR (with column equilibration) serves both right-hand
+    /// One Householder QR (nalgebra's, with column equilibration) serves both right-hand
     /// sides. Returns the coefficients and the largest contour residuals.
     /// `ζ = 1` short-circuits to exact zeros.
     #[allow(clippy::type_complexity)]
@@ -291,57 +310,21 @@ impl ShapeSolver {
                 col.iter_mut().for_each(|v| *v /= nrm);
             }
         }
-        // Householder QR, applied on the fly to b0, b1.
-        let mut diag = vec![0.0; n];
-        for k in 0..n {
-            let (left, right) = a.split_at_mut((k + 1) * m);
-            let colk = &mut left[k * m..];
-            let norm = colk[k..].iter().map(|v| v * v).sum::<f64>().sqrt();
-            if norm == 0.0 {
-                return Err(SolverError::LeastSquaresFailed { zeta });
-            }
-            let alpha = if colk[k] > 0.0 { -norm } else { norm };
-            colk[k] -= alpha;
-            let vnorm2: f64 = colk[k..].iter().map(|v| v * v).sum();
-            diag[k] = alpha;
-            if vnorm2 == 0.0 {
-                continue;
-            }
-            let v = &colk[k..];
-            for j in 0..(n - k - 1) {
-                let colj = &mut right[j * m + k..(j + 1) * m];
-                let dot: f64 = v.iter().zip(colj.iter()).map(|(x, y)| x * y).sum();
-                let f = 2.0 * dot / vnorm2;
-                colj.iter_mut().zip(v).for_each(|(y, x)| *y -= f * x);
-            }
-            for bb in [&mut b0, &mut b1] {
-                let seg = &mut bb[k..];
-                let dot: f64 = v.iter().zip(seg.iter()).map(|(x, y)| x * y).sum();
-                let f = 2.0 * dot / vnorm2;
-                seg.iter_mut().zip(v).for_each(|(y, x)| *y -= f * x);
-            }
-        }
-        let dmax = diag.iter().fold(0.0f64, |acc, d| acc.max(d.abs()));
-        if diag.iter().any(|d| d.abs() <= 1e-15 * dmax) {
+        // nalgebra's Householder QR; Qᵀ applied to both right-hand sides at once.
+        let mut rhs = DMatrix::from_fn(m, 2, |i, k| if k == 0 { b0[i] } else { b1[i] });
+        let qr = DMatrix::from_vec(m, n, a).qr();
+        qr.q_tr_mul(&mut rhs);
+        let r = qr.r();
+        let diag = r.diagonal();
+        let dmax = diag.amax();
+        if diag.iter().any(|d| d.abs() <= 1e-15 * dmax) || dmax == 0.0 {
             return Err(SolverError::LeastSquaresFailed { zeta });
         }
-        // Back substitution R x = Qᵀ b (R's strict upper part lives in `a`).
-        let mut x0 = vec![0.0; n];
-        let mut x1 = vec![0.0; n];
-        for k in (0..n).rev() {
-            let (mut s0, mut s1) = (b0[k], b1[k]);
-            for j in (k + 1)..n {
-                let r = a[j * m + k];
-                s0 -= r * x0[j];
-                s1 -= r * x1[j];
-            }
-            x0[k] = s0 / diag[k];
-            x1[k] = s1 / diag[k];
-        }
-        for j in 0..n {
-            x0[j] *= scale[j];
-            x1[j] *= scale[j];
-        }
+        let x = r
+            .solve_upper_triangular(&rhs.rows(0, n))
+            .ok_or(SolverError::LeastSquaresFailed { zeta })?;
+        let x0: Vec<f64> = (0..n).map(|j| x[(j, 0)] * scale[j]).collect();
+        let x1: Vec<f64> = (0..n).map(|j| x[(j, 1)] * scale[j]).collect();
         if x0.iter().chain(x1.iter()).any(|v| !v.is_finite()) {
             return Err(SolverError::LeastSquaresFailed { zeta });
         }
@@ -411,7 +394,7 @@ impl ShapeSolver {
     ///
     /// Along each quadrature ray `r̄² g_adv` is a polynomial; the radial interval
     /// is split at its sign changes (bracketed on a sample grid, refined by
-    /// bisection) and each piece is integrated exactly. The θ-integral uses a
+    /// the Illinois method of the `roots` crate) and each piece is integrated exactly. The θ-integral uses a
     /// composite Gauss–Legendre rule on four panels of `[0, π]`, doubled.
     pub fn dissipation(&self, zeta: f64, alpha: &[f64]) -> f64 {
         let n = alpha.len();
@@ -460,35 +443,13 @@ impl ShapeSolver {
                     let r_hi = rho * s as f64 / samples as f64;
                     let f_hi = poly(r_hi);
                     if f_lo * f_hi < 0.0 {
-                        // Illinois (bracketed secant) for the sign change.
-                        let (mut x0, mut x1, mut f0, mut f1) = (r_lo, r_hi, f_lo, f_hi);
-                        let mut side = 0i32;
-                        let mut root = 0.5 * (x0 + x1);
-                        for _ in 0..60 {
-                            root = (x0 * f1 - x1 * f0) / (f1 - f0);
-                            let fr = poly(root);
-                            if fr == 0.0 || (x1 - x0).abs() < 1e-14 * rho {
-                                break;
-                            }
-                            if fr * f1 < 0.0 {
-                                x0 = x1;
-                                f0 = f1;
-                                if side == -1 {
-                                    f0 *= 0.5;
-                                }
-                                side = -1;
-                            } else {
-                                if side == 1 {
-                                    f0 *= 0.5;
-                                }
-                                side = 1;
-                            }
-                            x1 = root;
-                            f1 = fr;
-                            if (x1 - x0).abs() < 1e-14 * rho {
-                                break;
-                            }
-                        }
+                        // Illinois (bracketed secant, the `roots` crate's regula
+                        // falsi) for the sign change.
+                        let mut tolerance = RayTolerance(1e-14 * rho);
+                        // Brent if that stalls (never seen); the bracket's middle last.
+                        let root = roots::find_root_regula_falsi(r_lo, r_hi, poly, &mut tolerance)
+                            .or_else(|_| roots::find_root_brent(r_lo, r_hi, poly, &mut tolerance))
+                            .unwrap_or(0.5 * (r_lo + r_hi));
                         let a_root = anti(root);
                         ray += (a_root - a_lo).abs();
                         a_lo = a_root;
@@ -656,6 +617,23 @@ mod tests {
                 (x, y, v)
             })
             .collect()
+    }
+
+    /// Timing of the direct path (no assertion on time): `cargo test -p poroslide
+    /// --lib direct_shape_timing -- --ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn direct_shape_timing() {
+        let model =
+            crate::numerical::NumericalModel::new(crate::numerical::NumericalConfig::default())
+                .unwrap();
+        for _ in 0..3 {
+            let t = std::time::Instant::now();
+            for _ in 0..200 {
+                std::hint::black_box(model.shape(std::hint::black_box(0.8)).unwrap());
+            }
+            println!("200 NumericalModel::shape(0.8): {:?}", t.elapsed());
+        }
     }
 
     #[test]
