@@ -1,6 +1,6 @@
 //! The least-squares machinery shared by every fit: a Levenberg–Marquardt solve
 //! (the `levenberg-marquardt` crate), the covariance `(JᵀJ)⁻¹·s²` with
-//! `s² = SSR/(n−p)` at the optimum, Student-t 95 % intervals (`statrs`), and the summary
+//! `s² = SSR/(n−p)` at the optimum (from the SVD of the column-scaled Jacobian), Student-t 95 % intervals (`statrs`), and the summary
 //! statistics every report carries.
 
 use std::cell::Cell;
@@ -104,7 +104,7 @@ pub(crate) struct Solution {
     pub q: Vec<f64>,
     /// Residuals at the optimum (in the problem's weighting).
     pub residuals: Vec<f64>,
-    /// Covariance of `q`: `(JᵀJ)⁻¹·s²`.
+    /// Covariance of `q`: `(JᵀJ)⁻¹·s²` (computed from the SVD of `J`).
     pub covariance: DMatrix<f64>,
     /// Sum of squared residuals.
     #[allow(dead_code)] // read by the tests
@@ -218,22 +218,68 @@ pub(crate) struct Minimum {
 /// Minimize `|r(q)|²` from `q0` and compute the covariance at the optimum.
 ///
 /// `display` maps the internal parameters to human-readable values for the error
-/// messages.
+/// messages; `names` names the internal parameters (one per entry of `q0`).
 pub(crate) fn solve<P: Residuals + ?Sized>(
     problem: &P,
     q0: &[f64],
     patience: usize,
     display: &dyn Fn(&[f64]) -> String,
+    names: &[&str],
 ) -> Result<Solution, FitError> {
     let minimum = minimize(problem, q0, patience, display)?;
-    covariance_at(problem, minimum, display)
+    covariance_at(problem, minimum, display, names)
 }
 
-/// The covariance `(JᵀJ)⁻¹·s²` at a minimum, refusing near-singular problems.
+/// Singular values below this fraction of the largest (of the column-scaled
+/// Jacobian) make the fit not identifiable.
+const RANK_TOLERANCE: f64 = 1e-10;
+
+/// The near-null direction `v` of the scaled Jacobian in words: its components of
+/// more than 5 % of the largest, with the parameter names.
+fn describe_direction(v: &[f64], names: &[&str]) -> String {
+    let vmax = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let sign = if v.contains(&vmax) { 1.0 } else { -1.0 };
+    let mut parts: Vec<(usize, f64)> = v
+        .iter()
+        .map(|x| x * sign)
+        .enumerate()
+        .filter(|(_, x)| x.abs() > 0.05 * vmax)
+        .collect();
+    parts.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+    let name = |i: usize| {
+        names
+            .get(i)
+            .map_or_else(|| format!("q{i}"), |n| n.to_string())
+    };
+    let involved: Vec<String> = parts.iter().map(|(i, _)| name(*i)).collect();
+    let combination = parts
+        .iter()
+        .enumerate()
+        .map(|(k, (i, x))| {
+            let op = match (k, *x < 0.0) {
+                (0, false) => "",
+                (0, true) => "-",
+                (_, false) => " + ",
+                (_, true) => " - ",
+            };
+            format!("{op}{:.3}·{}", x.abs(), name(*i))
+        })
+        .collect::<String>();
+    format!(
+        "{} cannot be told apart: the residuals do not change along {combination} \
+         (internal, scaled parameters)",
+        involved.join(", ")
+    )
+}
+
+/// The covariance `V Σ⁻² Vᵀ · s²` from the SVD `J D⁻¹ = U Σ Vᵀ` of the Jacobian at a
+/// minimum (columns scaled to unit norm by `D`, unscaled afterwards), refusing a
+/// rank-deficient Jacobian with the parameters (`names`) of its near-null direction.
 pub(crate) fn covariance_at<P: Residuals + ?Sized>(
     problem: &P,
     minimum: Minimum,
     display: &dyn Fn(&[f64]) -> String,
+    names: &[&str],
 ) -> Result<Solution, FitError> {
     let Minimum {
         q,
@@ -245,42 +291,58 @@ pub(crate) fn covariance_at<P: Residuals + ?Sized>(
     let n = residuals.len();
     let p = q.len();
     let ssr: f64 = residuals.iter().map(|r| r * r).sum();
-    let jacobian = problem.jacobian(&q).ok_or_else(|| FitError::NotConverged {
-        reason: "the Jacobian could not be evaluated at the optimum".into(),
-        iterations,
-        evaluations,
-        state: display(&q),
-    })?;
-    let jtj = jacobian.transpose() * &jacobian;
-    // Scale to unit diagonal before inverting, and refuse near-singular problems.
-    let d: Vec<f64> = (0..p).map(|i| jtj[(i, i)].sqrt()).collect();
-    if d.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+    let jacobian = problem
+        .jacobian(&q)
+        .filter(|j| j.iter().all(|v| v.is_finite()))
+        .ok_or_else(|| FitError::NotConverged {
+            reason: "the Jacobian could not be evaluated at the optimum".into(),
+            iterations,
+            evaluations,
+            state: display(&q),
+        })?;
+    // Scale the columns to unit norm (conditioning), and refuse dead parameters.
+    let d: Vec<f64> = (0..p).map(|j| jacobian.column(j).norm()).collect();
+    if let Some(j) = d.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+        let name = names
+            .get(j)
+            .map_or_else(|| format!("q{j}"), |n| n.to_string());
         return Err(FitError::NotIdentifiable {
             state: display(&q),
-            detail: "a parameter has no effect on the residuals".into(),
+            detail: format!("{name} has no effect on the residuals"),
         });
     }
-    let scaled = DMatrix::from_fn(p, p, |i, j| jtj[(i, j)] / (d[i] * d[j]));
-    let svd = scaled.clone().svd(false, false);
-    let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
-    if smin.is_nan() || smin <= 1e-13 * smax {
+    let scaled = DMatrix::from_fn(n, p, |i, j| jacobian[(i, j)] / d[j]);
+    let svd = scaled.svd(false, true);
+    let sigma = &svd.singular_values;
+    let v_t = svd.v_t.as_ref().expect("SVD computed with V");
+    let smax = sigma.max();
+    let (kmin, smin) = sigma
+        .iter()
+        .copied()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("at least one parameter");
+    if smin.is_nan() || smin <= RANK_TOLERANCE * smax {
+        let direction: Vec<f64> = v_t.row(kmin).iter().copied().collect();
         return Err(FitError::NotIdentifiable {
             state: display(&q),
             detail: format!(
-                "the normal matrix is singular (condition {:.1e})",
-                smax / smin
+                "the Jacobian is rank deficient (smallest singular value {:.1e} of the \
+                 largest): {}",
+                smin / smax,
+                describe_direction(&direction, names)
             ),
         });
     }
-    let inverse = scaled
-        .try_inverse()
-        .ok_or_else(|| FitError::NotIdentifiable {
-            state: display(&q),
-            detail: "the normal matrix cannot be inverted".into(),
-        })?;
     let dof = n - p;
     let s2 = ssr / dof as f64;
-    let covariance = DMatrix::from_fn(p, p, |i, j| inverse[(i, j)] / (d[i] * d[j]) * s2);
+    // (J D⁻¹)ᵀ(J D⁻¹) = V Σ² Vᵀ, so cov(D q) = V Σ⁻² Vᵀ s².
+    let covariance = DMatrix::from_fn(p, p, |i, j| {
+        let vv: f64 = (0..sigma.len())
+            .map(|k| v_t[(k, i)] * v_t[(k, j)] / (sigma[k] * sigma[k]))
+            .sum();
+        vv / (d[i] * d[j]) * s2
+    });
     Ok(Solution {
         q,
         residuals,
@@ -580,6 +642,52 @@ mod tests {
         }
     }
 
+    /// `y = (b + c)·x`: b and c enter only through their sum.
+    struct Sum {
+        x: Vec<f64>,
+        y: Vec<f64>,
+    }
+    impl Residuals for Sum {
+        fn residuals(&self, q: &[f64]) -> Option<Vec<f64>> {
+            Some(
+                self.x
+                    .iter()
+                    .zip(&self.y)
+                    .map(|(x, y)| q[0] + (q[1] + q[2]) * x - y)
+                    .collect(),
+            )
+        }
+    }
+
+    #[test]
+    fn rank_deficiency_names_the_parameters_of_the_null_direction() {
+        let x: Vec<f64> = (0..10).map(|i| i as f64).collect();
+        let y: Vec<f64> = x
+            .iter()
+            .map(|x| 1.0 + 2.0 * x + 0.1 * (x * 7.0).sin())
+            .collect();
+        let e = solve(
+            &Sum { x, y },
+            &[0.0, 0.5, 0.5],
+            1000,
+            &|q| format!("{q:?}"),
+            &["a", "b", "c"],
+        )
+        .unwrap_err();
+        match e {
+            FitError::NotIdentifiable { detail, .. } => {
+                assert!(detail.contains("rank deficient"), "{detail}");
+                assert!(
+                    detail.contains("b, c cannot be told apart")
+                        || detail.contains("c, b cannot be told apart"),
+                    "{detail}"
+                );
+                assert!(!detail.contains("a,") && !detail.contains("·a"), "{detail}");
+            }
+            other => panic!("expected NotIdentifiable, got {other:?}"),
+        }
+    }
+
     #[test]
     fn straight_line_matches_the_textbook_formulas() {
         let x: Vec<f64> = (0..10).map(|i| i as f64).collect();
@@ -597,6 +705,7 @@ mod tests {
             &[0.0, 0.0],
             1000,
             &|q| format!("{q:?}"),
+            &["intercept", "slope"],
         )
         .unwrap();
         let n = 10.0;

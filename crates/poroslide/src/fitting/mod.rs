@@ -405,7 +405,7 @@ pub fn fit_indentation(
     let minimum = minimize(&problem, &q0, 200 * (p + 1), &display)?;
     let (a0, tau, t0) = problem.unpack(&minimum.q);
     require_visible_rise(t, a, a0, tau, t0, p, &display(&minimum.q))?;
-    let sol = covariance_at(&problem, minimum, &display)?;
+    let sol = covariance_at(&problem, minimum, &display, &["a0", "tau", "t0"][..p])?;
     let modulus = 4.0 * r * e0 * f / (std::f64::consts::PI * a0.powi(4));
     let mobility = a0 * a0 / (4.0 * tau * modulus);
     let g = |v: &[f64]| {
@@ -645,7 +645,8 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
             fixed.unwrap_or_else(|| q.get(2).map_or(f64::NAN, |v| v.exp()))
         )
     };
-    let sol = solve(&problem, &q0, 200 * (p + 1), &display)?;
+    let names = ["a_s", "tau_s", "a_ini"];
+    let sol = solve(&problem, &q0, 200 * (p + 1), &display, &names[..p])?;
     let (a_s, tau_s, a_ini) = problem.unpack(&sol.q);
     let g = |v: &[f64]| {
         let mut g = v.to_vec();
@@ -818,7 +819,7 @@ pub fn fit_power_law(series: &[Series], options: &PowerLawOptions) -> Result<Fit
         });
     }
     let problem = PowerLawProblem { x, y };
-    let sol = solve(&problem, &[4.5], 100, &|q| format!("n = {}", q[0]))?;
+    let sol = solve(&problem, &[4.5], 100, &|q| format!("n = {}", q[0]), &["n"])?;
     let n = sol.q[0];
     let estimates = vec![Estimate::new(
         "n",

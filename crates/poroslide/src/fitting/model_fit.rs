@@ -373,8 +373,15 @@ pub fn fit_campaign(
         }
         s
     };
+    let mut names = vec!["E", "kappa"];
+    if fe {
+        names.push("edge band");
+    }
+    if any_force {
+        names.push("friction prefactor");
+    }
     // pass 1: scale weights; pass 2: noise weights from pass 1
-    let first = solve(&problem, &q0, 100 * (n_params + 1), &display)?;
+    let first = solve(&problem, &q0, 100 * (n_params + 1), &display, &names)?;
     let blocks_res = problem.split(&first.q).ok_or_else(|| FitError::BadStart {
         state: display(&first.q),
     })?;
@@ -384,7 +391,7 @@ pub fn fit_campaign(
             b.sigma = s;
         }
     }
-    let sol = solve(&problem, &first.q, 100 * (n_params + 1), &display)?;
+    let sol = solve(&problem, &first.q, 100 * (n_params + 1), &display, &names)?;
     let blocks_res = problem.split(&sol.q).ok_or_else(|| FitError::BadStart {
         state: display(&sol.q),
     })?;
