@@ -91,7 +91,7 @@ pub use physics::parameters::{
     CAVITATION_PECLET, FILM_PRESETS, PAPER_LOAD_N, PAPER_PROBE_RADIUS_M, PDMA_A0_AT_200MN_M,
     PDMA_TAU_AT_200MN_S, PDMA_THICKNESS_M, THIN_FILM_LIMIT,
 };
-pub use series::{contact_radius, ContactShape, ShapeSolver};
+pub use series::{contact_radius, ContactShape, SeriesError, ShapeSolver};
 pub use synthetic::{
     synthetic_indentation, synthetic_sliding, synthetic_transient, IndentationPoint,
     MeasurementNoise, Noise, RelaxationLaw, SlidingPoint,

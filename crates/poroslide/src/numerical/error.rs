@@ -74,3 +74,13 @@ fn radius_text(abar: Option<f64>) -> String {
         None => "steady state (ā unknown)".to_string(),
     }
 }
+
+impl From<crate::series::SeriesError> for SolverError {
+    fn from(e: crate::series::SeriesError) -> Self {
+        match e {
+            crate::series::SeriesError::LeastSquaresFailed { zeta } => {
+                SolverError::LeastSquaresFailed { zeta }
+            }
+        }
+    }
+}

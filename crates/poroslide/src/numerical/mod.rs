@@ -294,7 +294,7 @@ impl NumericalModel {
     /// and shape integrals (MODEL.md §4, §7 item 1). Independent of `ā`, `Pe0`.
     pub fn shape(&self, zeta: f64) -> Result<ContactShape, SolverError> {
         check_zeta(zeta)?;
-        self.solver.solve(zeta)
+        Ok(self.solver.solve(zeta)?)
     }
 
     /// Shape from the interpolation table (for validation against [`Self::shape`]).

@@ -24,7 +24,17 @@ use gauss_quad::legendre::GaussLegendre;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use crate::numerical::SolverError;
+/// The series solution could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SeriesError {
+    /// The collocation least-squares problem is rank deficient or non-finite.
+    #[error("least-squares series solve failed for ζ = {zeta}")]
+    LeastSquaresFailed {
+        /// ζ of the failing shape.
+        zeta: f64,
+    },
+}
 
 /// Reduced contact-line radius `ρ̄(θ)` (MODEL.md §7 "Contact line").
 ///
@@ -260,13 +270,13 @@ impl ShapeSolver {
     /// sides. Returns the coefficients and the largest contour residuals.
     /// `ζ = 1` short-circuits to exact zeros.
     #[allow(clippy::type_complexity)]
-    pub fn coefficients(&self, zeta: f64) -> Result<(Vec<f64>, Vec<f64>, f64, f64), SolverError> {
+    pub fn coefficients(&self, zeta: f64) -> Result<(Vec<f64>, Vec<f64>, f64, f64), SeriesError> {
         let n = self.harmonics + 1;
         if zeta >= 1.0 {
             return Ok((vec![0.0; n], vec![0.0; n], 0.0, 0.0));
         }
         if !(zeta > 0.0 && zeta.is_finite()) {
-            return Err(SolverError::LeastSquaresFailed { zeta });
+            return Err(SeriesError::LeastSquaresFailed { zeta });
         }
         // The ζ-independent front rows enter through their R factor (zero
         // right-hand sides), followed by the rear rows.
@@ -318,15 +328,15 @@ impl ShapeSolver {
         let diag = r.diagonal();
         let dmax = diag.amax();
         if diag.iter().any(|d| d.abs() <= 1e-15 * dmax) || dmax == 0.0 {
-            return Err(SolverError::LeastSquaresFailed { zeta });
+            return Err(SeriesError::LeastSquaresFailed { zeta });
         }
         let x = r
             .solve_upper_triangular(&rhs.rows(0, n))
-            .ok_or(SolverError::LeastSquaresFailed { zeta })?;
+            .ok_or(SeriesError::LeastSquaresFailed { zeta })?;
         let x0: Vec<f64> = (0..n).map(|j| x[(j, 0)] * scale[j]).collect();
         let x1: Vec<f64> = (0..n).map(|j| x[(j, 1)] * scale[j]).collect();
         if x0.iter().chain(x1.iter()).any(|v| !v.is_finite()) {
-            return Err(SolverError::LeastSquaresFailed { zeta });
+            return Err(SeriesError::LeastSquaresFailed { zeta });
         }
         // Contour residuals at the collocation points.
         let (mut ra, mut ri) = (0.0f64, 0.0f64);
@@ -465,7 +475,7 @@ impl ShapeSolver {
     }
 
     /// Full shape for `ζ`: coefficients, integrals, residuals (direct path).
-    pub fn solve(&self, zeta: f64) -> Result<ContactShape, SolverError> {
+    pub fn solve(&self, zeta: f64) -> Result<ContactShape, SeriesError> {
         if zeta >= 1.0 {
             return Ok(ContactShape::circle(self.harmonics));
         }
