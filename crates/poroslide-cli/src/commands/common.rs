@@ -32,7 +32,7 @@ pub fn warn(message: &str) {
 /// Warnings about the setup itself (a film not thin compared to the contact).
 pub fn setup_warnings(setup: &ContactSetup) -> Vec<String> {
     let s = setup.scales();
-    let ratio = setup.film.thickness_m() / s.a0_m;
+    let ratio = setup.film().thickness_m() / s.a0_m;
     let mut w = Vec::new();
     if ratio > THIN_FILM_LIMIT {
         w.push(format!(
@@ -48,11 +48,11 @@ pub fn film_comments(setup: &ContactSetup, label: &str) -> Vec<String> {
     vec![
         format!(
             "film {label}: e0 = {}, E = {}, kappa = {:.4e} m^4/(N s); probe R = {}; load F = {}",
-            si(setup.film.thickness_m(), "m"),
-            si(setup.film.modulus_pa(), "Pa"),
-            setup.film.mobility_m4_per_n_s(),
-            si(setup.radius_m, "m"),
-            si(setup.load_n, "N"),
+            si(setup.film().thickness_m(), "m"),
+            si(setup.film().modulus_pa(), "Pa"),
+            setup.film().mobility_m4_per_n_s(),
+            si(setup.radius_m(), "m"),
+            si(setup.load_n(), "N"),
         ),
         format!(
             "scales: a0 = {}, tau = {}",

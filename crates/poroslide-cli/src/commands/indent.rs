@@ -44,7 +44,7 @@ pub fn run(
             p,
             &t,
             &a,
-            &format!("static indentation, F = {}", si(setup.load_n, "N")),
+            &format!("static indentation, F = {}", si(setup.load_n(), "N")),
         )?;
     }
     let mut out = open_output(output.out.as_deref())?;

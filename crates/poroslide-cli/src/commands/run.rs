@@ -44,7 +44,7 @@ pub fn run(
         for w in &report.warnings {
             warn(&format!("run '{name}': {w}"));
         }
-        reports.push((name.clone(), protocol.setup.load_n, report));
+        reports.push((name.clone(), protocol.setup.load_n(), report));
     }
     if let Some(p) = &output.plot {
         let runs: Vec<(String, &ProtocolReport)> =

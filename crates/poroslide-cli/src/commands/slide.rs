@@ -108,7 +108,7 @@ pub fn run(
             si(t_sta, "s")
         ));
     }
-    comments.extend(transient_comments(&report, setup.load_n));
+    comments.extend(transient_comments(&report, setup.load_n()));
     if let Some(p) = &output.plot {
         let title = format!(
             "v = {}/s, t_sta = {}, model {}",

@@ -69,7 +69,7 @@ pub fn run(
                 steady_radius_m: s.abar * scales.a0_m,
                 a0_m: scales.a0_m,
                 tau_s: scales.tau_s,
-                friction_n: s.friction_ratio * setup.load_n,
+                friction_n: s.friction_ratio * setup.load_n(),
                 relaxation_time_s: poroslide::relaxation_time(scales.tau_s, s.abar),
                 note: PREFACTOR_NOTE,
             };

@@ -131,8 +131,8 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
             let rows = synthetic_indentation(&setup, &times, time_offset, noise.noise, noise.seed);
             let s = setup.scales();
             let comments = vec![
-                format!("poroslide synth indentation: film {label}, e0 = {}, R = {}, F = {}", si(setup.film.thickness_m(), "m"), si(setup.radius_m, "m"), si(setup.load_n, "N")),
-                format!("truth: a0 = {:.6e} m, tau = {:.6e} s, E = {:.6e} Pa, kappa = {:.6e} m^4/(N s), first contact at t = {} s", s.a0_m, s.tau_s, setup.film.modulus_pa(), setup.film.mobility_m4_per_n_s(), time_offset),
+                format!("poroslide synth indentation: film {label}, e0 = {}, R = {}, F = {}", si(setup.film().thickness_m(), "m"), si(setup.radius_m(), "m"), si(setup.load_n(), "N")),
+                format!("truth: a0 = {:.6e} m, tau = {:.6e} s, E = {:.6e} Pa, kappa = {:.6e} m^4/(N s), first contact at t = {} s", s.a0_m, s.tau_s, setup.film().modulus_pa(), setup.film().mobility_m4_per_n_s(), time_offset),
                 format!("noise: sd {} m on a, seed {}", noise.noise, noise.seed),
             ];
             let mut out = open_output(noise.out.as_deref())?;
@@ -165,8 +165,8 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
             )?;
             let s = setup.scales();
             let comments = vec![
-                format!("poroslide synth sliding: numerical model, film {label}, e0 = {}, R = {}, F = {}, v = {}/s, t_sta = {} s", si(setup.film.thickness_m(), "m"), si(setup.radius_m, "m"), si(setup.load_n, "N"), si(velocity, "m"), static_time),
-                format!("truth: E = {:.6e} Pa, kappa = {:.6e} m^4/(N s), a0 = {:.6e} m, tau = {:.6e} s, Pe0 = {:.4}", setup.film.modulus_pa(), setup.film.mobility_m4_per_n_s(), s.a0_m, s.tau_s, s.peclet(velocity)),
+                format!("poroslide synth sliding: numerical model, film {label}, e0 = {}, R = {}, F = {}, v = {}/s, t_sta = {} s", si(setup.film().thickness_m(), "m"), si(setup.radius_m(), "m"), si(setup.load_n(), "N"), si(velocity, "m"), static_time),
+                format!("truth: E = {:.6e} Pa, kappa = {:.6e} m^4/(N s), a0 = {:.6e} m, tau = {:.6e} s, Pe0 = {:.4}", setup.film().modulus_pa(), setup.film().mobility_m4_per_n_s(), s.a0_m, s.tau_s, s.peclet(velocity)),
                 format!("noise: sd {} m on a, {} N on Ft, seed {}", noise.noise, force_noise, noise.seed),
             ];
             let mut out = open_output(noise.out.as_deref())?;

@@ -233,7 +233,11 @@ impl Protocol {
     /// Check every segment: durations ≥ 0 (> 0 for holds and slides), velocities
     /// ≥ 0 (> 0 for slides), loads > 0, all finite.
     pub fn validate(&self) -> Result<(), ProtocolError> {
-        ContactSetup::new(self.setup.film, self.setup.radius_m, self.setup.load_n)?;
+        ContactSetup::new(
+            self.setup.film(),
+            self.setup.radius_m(),
+            self.setup.load_n(),
+        )?;
         if !(self.initial_radius_m.is_finite() && self.initial_radius_m >= 0.0) {
             return Err(ProtocolError::Segment {
                 segment: 0,
@@ -346,12 +350,12 @@ impl Protocol {
             }
             let scales: Scales = setup.scales();
             let pe0 = scales.peclet(segment.velocity_m_per_s);
-            let thinness = setup.film.thickness_m() / scales.a0_m;
+            let thinness = setup.film().thickness_m() / scales.a0_m;
             if thinness > THIN_FILM_LIMIT {
                 warn(
                     format!(
                         "the film is not thin compared to the contact: e0/a0 = {thinness:.3} > {THIN_FILM_LIMIT} at F = {} N",
-                        setup.load_n
+                        setup.load_n()
                     ),
                     &mut report.warnings,
                 );
@@ -431,14 +435,14 @@ impl Protocol {
                     t_tot_s: t,
                     a_m: abar * scales.a0_m,
                     abar,
-                    ft_n: ft_over_f * setup.load_n,
+                    ft_n: ft_over_f * setup.load_n(),
                     ft_over_f,
                     pe0,
                     zeta: state.map_or(1.0, |s| s.zeta),
                     lift: state.map_or(0.0, |s| s.lift),
                     elastic_load: state.map_or(0.0, |s| s.elastic_load),
                     segment: index,
-                    load_n: setup.load_n,
+                    load_n: setup.load_n(),
                     velocity_m_per_s: segment.velocity_m_per_s,
                 });
             }

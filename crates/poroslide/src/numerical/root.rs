@@ -1,6 +1,12 @@
 //! The largest admissible ζ (MODEL.md §7, selection rule): bracketing from the
 //! circle or from a hint, Brent, verification on the whole contour, and which
 //! admissible range the root ends (`disconnected_branch`).
+//!
+//! The Brent iteration is written out here rather than taken from `roots`: it keeps
+//! the best *admissible* end of the bracket (M ≥ 0) as the answer, not the point of
+//! smallest |M|, and it records every evaluation (the history that gives the warm
+//! start's slope and the branch check). Tested by the dense stress scans
+//! (`tests/largest_admissible.rs`) and the cold/warm agreement tests.
 
 use super::*;
 

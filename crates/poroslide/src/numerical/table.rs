@@ -2,6 +2,12 @@
 //! whole from the series solution, or read from the checked-in
 //! `data/shape_table.bin` for the default discretization (MODEL.md §7, performance
 //! hint).
+//!
+//! Hand-written on purpose: Chebyshev–Lobatto interpolation of ~50 quantities at
+//! once, with degree doubling that reuses the previous nodes, is a few dozen lines,
+//! and no maintained crate serializes such a table for checking in. Tested against
+//! direct solves (`interpolated_table_matches_direct`) and against a fresh build
+//! (`checked_in_table_matches_a_fresh_build`).
 
 use super::*;
 

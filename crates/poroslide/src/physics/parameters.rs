@@ -293,12 +293,9 @@ impl FilmSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "SetupFields")]
 pub struct ContactSetup {
-    /// The film.
-    pub film: Film,
-    /// Probe (sphere) radius `R`, metres.
-    pub radius_m: f64,
-    /// Normal load `F`, newtons.
-    pub load_n: f64,
+    film: Film,
+    radius_m: f64,
+    load_n: f64,
 }
 
 /// The serialized form of a [`ContactSetup`].
@@ -324,6 +321,21 @@ impl ContactSetup {
             radius_m: positive("radius", radius_m)?,
             load_n: positive("load", load_n)?,
         })
+    }
+
+    /// The film.
+    pub fn film(&self) -> Film {
+        self.film
+    }
+
+    /// Probe (sphere) radius `R`, metres.
+    pub fn radius_m(&self) -> f64 {
+        self.radius_m
+    }
+
+    /// Normal load `F`, newtons.
+    pub fn load_n(&self) -> f64 {
+        self.load_n
     }
 
     /// The paper's reference experiment: PDMA film, R = 25.9 mm, F = 200 mN.
