@@ -9,10 +9,10 @@ mod args;
 mod cli;
 mod command_plots;
 mod commands;
-mod figures;
 mod output;
-mod plot;
-mod schema;
+
+// shared with the Python bindings (src/lib.rs)
+use poroslide_cli::{figures, plot, schema};
 
 use std::process::ExitCode;
 

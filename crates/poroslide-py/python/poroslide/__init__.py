@@ -1,0 +1,47 @@
+"""poroslide: friction of a rigid sphere sliding on a thin poroelastic hydrogel film.
+
+Simulate the contact radius a(t) and the friction Ft(t) of a sphere pressed on a
+micrometre-thick hydrogel film and slid (Ciapa et al., "Transient sliding of thin
+hydrogel films: the role of poroelasticity"), fit measured curves for the film's
+modulus and permeability, and make figures. The physics is specified in MODEL.md
+(docs/model.md in the repository); every function names its section.
+
+>>> import poroslide as ps
+>>> contact = ps.Contact(ps.Film.pdma(), radius="25.9mm", load="200mN")
+>>> round(contact.a0 * 1e6, 1), round(contact.tau, 2)
+(138.0, 19.0)
+
+Dimensional arguments take SI floats or strings with units ("45um/s", "200 mN",
+"1.5µm"); results are objects with numpy arrays, ``to_dict()`` (the CLI's JSON/CSV
+keys) and ``to_pandas()``. Errors derive from :class:`PoroslideError` (a ValueError).
+"""
+
+from . import _native
+from ._setup import Contact, Film, NumericalConfig, Quantity, quantity
+from ._steady import SteadyResult, steady
+from .errors import (
+    ConvergenceError,
+    DataFileError,
+    InvalidInputError,
+    NoAdmissibleShapeError,
+    NotIdentifiableError,
+    PoroslideError,
+)
+
+__version__: str = _native.__version__
+
+__all__ = [
+    "Contact",
+    "ConvergenceError",
+    "DataFileError",
+    "Film",
+    "InvalidInputError",
+    "NoAdmissibleShapeError",
+    "NotIdentifiableError",
+    "NumericalConfig",
+    "PoroslideError",
+    "Quantity",
+    "SteadyResult",
+    "quantity",
+    "steady",
+]

@@ -1,0 +1,167 @@
+"""Steady sliding with the numerical model (MODEL.md §7): ``steady``."""
+
+from __future__ import annotations
+
+from typing import Any, Optional, Union
+
+import numpy as np
+
+from . import _native
+from ._results import Result, as_float_array, check_finite
+from ._setup import Contact, NumericalConfig, Quantity, quantity
+
+__all__ = ["steady", "SteadyResult"]
+
+_FIELDS = (
+    "pe0",
+    "abar",
+    "zeta",
+    "friction_ratio",
+    "dissipation_integral",
+    "area_ratio",
+    "lift",
+    "elastic_load",
+    "evaluations",
+    "binding_angle",
+    "margin_slope",
+    "disconnected_branch",
+)
+_DIMENSIONAL = (
+    "velocity_m_per_s",
+    "steady_radius_m",
+    "a0_m",
+    "tau_s",
+    "friction_n",
+    "relaxation_time_s",
+)
+PREFACTOR_NOTE = (
+    "friction from the scaling law P28: its Pe0, radius and shape dependence is "
+    "predicted, its prefactor is not"
+)
+
+
+class SteadyResult(Result):
+    """Steady sliding states (MODEL.md §7), scalars for a scalar Pe0, else numpy
+    arrays in the order of the input.
+
+    Reduced quantities: ``pe0``; ``abar`` = a_s/a0; ``zeta`` (shape: rear semi-axis
+    over front radius); ``friction_ratio`` = Ft/F from the scaling law P28 (its
+    prefactor is unknown); ``dissipation_integral`` I; ``area_ratio`` A/A0;
+    ``lift`` and ``elastic_load`` in units of 2F/π (they sum to π/2);
+    ``binding_angle`` (rad) and ``margin_slope`` of the edge criterion;
+    ``evaluations``; ``disconnected_branch`` (True where the shape lies on a ζ
+    range not connected to the circle: poorly converged, see docs/validation.md).
+    With ``velocity=``: also ``velocity_m_per_s``, ``steady_radius_m``, ``a0_m``,
+    ``tau_s``, ``friction_n``, ``relaxation_time_s`` (τ a_s²/a0²).
+    """
+
+    columns = _FIELDS + _DIMENSIONAL
+
+    pe0: Any
+    abar: Any
+    zeta: Any
+    friction_ratio: Any
+    dissipation_integral: Any
+    area_ratio: Any
+    lift: Any
+    elastic_load: Any
+    evaluations: Any
+    binding_angle: Any
+    margin_slope: Any
+    disconnected_branch: Any
+
+    def __getattr__(self, name: str) -> Any:
+        data = self.__dict__.get("data")
+        if data is not None and name in data:
+            return data[name]
+        raise AttributeError(f"'SteadyResult' has no attribute '{name}'")
+
+    def __len__(self) -> int:
+        return int(np.size(self.data["pe0"]))
+
+
+def steady(
+    pe0: Any = None,
+    *,
+    velocity: Any = None,
+    contact: Optional[Contact] = None,
+    config: Optional[NumericalConfig] = None,
+) -> SteadyResult:
+    """Steady sliding states of the numerical model (MODEL.md §7) — the CLI's
+    ``poroslide steady``.
+
+    ``pe0``: a Péclet number (0 ≤ Pe0 ≤ 100) or an array of them (any shape is
+    flattened; lists, float32 and non-contiguous arrays are fine). Or give
+    ``velocity`` (SI float, string with a unit, or an array of m/s) and a
+    ``contact`` (default: the paper's) to get dimensional values too.
+    ``config``: the solver knobs (:class:`NumericalConfig`, default the CLI's).
+
+    A scalar input gives scalar fields, an array input arrays in the input's order.
+    Sweeps run in parallel with the GIL released; Ctrl-C stops them within a
+    fraction of a second. Raises :class:`NoAdmissibleShapeError` (with ``pe0``)
+    where the SI shape family has no admissible member, :class:`InvalidInputError`
+    for a Pe0 outside its domain.
+
+    >>> s = steady(6.0)
+    >>> round(s.abar, 4), round(s.lift + s.elastic_load, 12)
+    (0.9418, 1.570796326795)
+    """
+    cfg = None if config is None else _config(config)
+    if pe0 is not None and velocity is not None:
+        from .errors import InvalidInputError
+
+        raise InvalidInputError("give pe0 or velocity, not both")
+    dimensional = None
+    if pe0 is None:
+        if velocity is None:
+            from .errors import InvalidInputError
+
+            raise InvalidInputError("give pe0 or velocity")
+        c = contact if contact is not None else Contact()
+        if isinstance(velocity, str) or np.ndim(velocity) == 0:
+            v = quantity(velocity, "velocity", "velocity", "non-negative")
+            scalar = True
+            values = np.array([c.tau * v / c.a0])
+            velocities = np.array([v])
+        else:
+            velocities = as_float_array(velocity, "velocity")
+            check_finite(velocities, "velocity", 0.0)
+            values = c.tau * velocities / c.a0
+            scalar = False
+        dimensional = (c, velocities)
+    elif isinstance(pe0, (float, int)) and not isinstance(pe0, bool):
+        # fast path: one state
+        data = _native.steady_one(float(pe0), cfg)
+        return SteadyResult(data)
+    else:
+        scalar = np.ndim(pe0) == 0 and not isinstance(pe0, (list, tuple))
+        values = as_float_array(pe0, "pe0")
+    if values.size == 0:
+        data = {k: np.empty(0, dtype=bool if k == "disconnected_branch" else np.float64) for k in _FIELDS}
+        return SteadyResult(data)
+    check_finite(values, "pe0")
+    if scalar:
+        data = _native.steady_one(float(values[0]), cfg)
+    else:
+        data = _native.steady_many(values, cfg)
+    if dimensional is not None:
+        c, velocities = dimensional
+        v = velocities[0] if scalar else velocities
+        abar = data["abar"]
+        data["velocity_m_per_s"] = float(v) if scalar else v
+        data["steady_radius_m"] = abar * c.a0
+        data["a0_m"] = c.a0 if scalar else np.full(len(velocities), c.a0)
+        data["tau_s"] = c.tau if scalar else np.full(len(velocities), c.tau)
+        data["friction_n"] = data["friction_ratio"] * c.load
+        data["relaxation_time_s"] = c.tau * abar * abar
+        if scalar:
+            data["note"] = PREFACTOR_NOTE
+    return SteadyResult(data)
+
+
+def _config(config: Any) -> Optional[dict]:
+    if not isinstance(config, NumericalConfig):
+        from .errors import InvalidInputError
+
+        raise InvalidInputError(f"config: expected a poroslide.NumericalConfig, got {type(config).__name__}")
+    return config._native()

@@ -1,0 +1,464 @@
+//! Shared conversions: quantities with units, errors into the Python exception
+//! hierarchy, serde values into Python objects, models by configuration, and running
+//! long work with the GIL released and Ctrl-C honoured.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
+use std::time::Duration;
+
+use numpy::PyArray1;
+use poroslide::{
+    ContactSetup, DataError, Film, FitError, ModelError, NumericalConfig, NumericalModel,
+    ParameterError, ProtocolError, QuantityKind, SolverError,
+};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyList};
+use serde::Serialize;
+use serde_json::Value;
+
+/// An exception of class `poroslide.errors.<class>` with `message` and keyword
+/// attributes (`pe0`, `abar`, `file`, `line`, `state`, …).
+pub fn error(py: Python<'_>, class: &str, message: String, attrs: &[(&str, Py<PyAny>)]) -> PyErr {
+    let build = || -> PyResult<PyErr> {
+        let cls = py.import("poroslide.errors")?.getattr(class)?;
+        let kwargs = PyDict::new(py);
+        for (k, v) in attrs {
+            kwargs.set_item(*k, v)?;
+        }
+        Ok(PyErr::from_value(cls.call((message.clone(),), Some(&kwargs))?))
+    };
+    build().unwrap_or_else(|e| e)
+}
+
+/// Invalid input (`poroslide.InvalidInputError`), naming the argument.
+pub fn invalid(py: Python<'_>, message: impl Into<String>) -> PyErr {
+    error(py, "InvalidInputError", message.into(), &[])
+}
+
+fn optional(py: Python<'_>, v: Option<f64>) -> Py<PyAny> {
+    v.into_pyobject(py).map(|b| b.unbind()).unwrap_or_else(|_| py.None())
+}
+
+fn float(py: Python<'_>, v: f64) -> Py<PyAny> {
+    optional(py, Some(v))
+}
+
+fn text(py: Python<'_>, s: &str) -> Py<PyAny> {
+    s.into_pyobject(py).map(|b| b.into_any().unbind()).unwrap_or_else(|_| py.None())
+}
+
+/// A solver error as the matching Python exception.
+pub fn solver_error(py: Python<'_>, e: &SolverError) -> PyErr {
+    let message = e.to_string();
+    match e {
+        SolverError::NoAdmissibleShape { pe0, abar, .. } => error(
+            py,
+            "NoAdmissibleShapeError",
+            message,
+            &[("pe0", float(py, *pe0)), ("abar", optional(py, *abar))],
+        ),
+        SolverError::RootNotConverged { pe0, abar, what } => error(
+            py,
+            "ConvergenceError",
+            message,
+            &[
+                (
+                    "state",
+                    state_dict(py, &[("pe0", Some(*pe0)), ("abar", *abar)], what),
+                ),
+                ("pe0", float(py, *pe0)),
+                ("abar", optional(py, *abar)),
+            ],
+        ),
+        SolverError::LeastSquaresFailed { zeta } => error(
+            py,
+            "ConvergenceError",
+            message,
+            &[("state", state_dict(py, &[("zeta", Some(*zeta))], "series"))],
+        ),
+        _ => invalid(py, message),
+    }
+}
+
+fn state_dict(py: Python<'_>, values: &[(&str, Option<f64>)], what: &str) -> Py<PyAny> {
+    let d = PyDict::new(py);
+    for (k, v) in values {
+        let _ = d.set_item(*k, optional(py, *v));
+    }
+    let _ = d.set_item("what", what);
+    d.into_any().unbind()
+}
+
+/// A model error as the matching Python exception.
+pub fn model_error(py: Python<'_>, e: &ModelError) -> PyErr {
+    match e {
+        ModelError::Numerical(s) => solver_error(py, s),
+        ModelError::Integration { pe0, abar, reason } => error(
+            py,
+            "ConvergenceError",
+            e.to_string(),
+            &[
+                (
+                    "state",
+                    state_dict(py, &[("pe0", Some(*pe0)), ("abar", Some(*abar))], reason),
+                ),
+                ("pe0", float(py, *pe0)),
+                ("abar", float(py, *abar)),
+            ],
+        ),
+        _ => invalid(py, e.to_string()),
+    }
+}
+
+/// A parameter error (always invalid input).
+pub fn parameter_error(py: Python<'_>, e: &ParameterError) -> PyErr {
+    invalid(py, e.to_string())
+}
+
+/// A protocol error: the model's own failure where there is one, else invalid input.
+pub fn protocol_error(py: Python<'_>, e: &ProtocolError) -> PyErr {
+    match std::error::Error::source(e).and_then(|s| s.downcast_ref::<ModelError>()) {
+        Some(m) => with_context(py, model_error(py, m), e.to_string()),
+        None => invalid(py, e.to_string()),
+    }
+}
+
+/// The same exception with the message of the enclosing error (which names the
+/// segment and time).
+fn with_context(py: Python<'_>, err: PyErr, message: String) -> PyErr {
+    let _ = err.value(py).setattr("args", (message,));
+    err
+}
+
+/// A data-file error (`poroslide.DataFileError` with `file` and, where known, `line`).
+pub fn data_error(py: Python<'_>, e: &DataError) -> PyErr {
+    let (file, line) = match e {
+        DataError::Malformed { file, line, .. }
+        | DataError::NotNumber { file, line, .. }
+        | DataError::NotFinite { file, line, .. }
+        | DataError::NotIncreasing { file, line, .. } => (Some(file.as_str()), Some(*line)),
+        DataError::Missing { file }
+        | DataError::Io { file, .. }
+        | DataError::Empty { file }
+        | DataError::MissingColumn { file, .. }
+        | DataError::BadUnit { file, .. }
+        | DataError::TooFewPoints { file, .. } => (Some(file.as_str()), None),
+    };
+    let line = match line {
+        Some(l) => l.into_pyobject(py).map(|b| b.into_any().unbind()).unwrap_or_else(|_| py.None()),
+        None => py.None(),
+    };
+    error(
+        py,
+        "DataFileError",
+        e.to_string(),
+        &[
+            ("file", file.map(|f| text(py, f)).unwrap_or_else(|| py.None())),
+            ("line", line),
+        ],
+    )
+}
+
+/// A fit error as the matching Python exception.
+pub fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
+    match e {
+        FitError::Data(d) => data_error(py, d),
+        FitError::Parameter(p) => parameter_error(py, p),
+        FitError::NotConverged { state, .. } | FitError::BadStart { state } => error(
+            py,
+            "ConvergenceError",
+            e.to_string(),
+            &[("state", text(py, state))],
+        ),
+        FitError::NotIdentifiable { state, .. } => error(
+            py,
+            "NotIdentifiableError",
+            e.to_string(),
+            &[("state", text(py, state))],
+        ),
+        FitError::Model { state, .. } => error(
+            py,
+            "ConvergenceError",
+            e.to_string(),
+            &[("state", text(py, state))],
+        ),
+        _ => invalid(py, e.to_string()),
+    }
+}
+
+/// The kind of a quantity by its Python name.
+fn kind(name: &str) -> Option<QuantityKind> {
+    Some(match name {
+        "length" => QuantityKind::Length,
+        "velocity" => QuantityKind::Velocity,
+        "force" => QuantityKind::Force,
+        "pressure" => QuantityKind::Pressure,
+        "time" => QuantityKind::Time,
+        "mobility" => QuantityKind::Mobility,
+        "permeability" => QuantityKind::Permeability,
+        "viscosity" => QuantityKind::Viscosity,
+        "dimensionless" => QuantityKind::Dimensionless,
+        _ => return None,
+    })
+}
+
+/// `quantity(value, kind, name, sign)`: an SI float from a float or a string with a
+/// unit (the CLI's parser), checked finite and, with `sign` = "positive" or
+/// "non-negative", of that sign. The error names the argument `name`.
+#[pyfunction]
+#[pyo3(signature = (value, kind_name, name, sign = "positive"))]
+pub fn quantity(
+    py: Python<'_>,
+    value: &Bound<'_, PyAny>,
+    kind_name: &str,
+    name: &str,
+    sign: &str,
+) -> PyResult<f64> {
+    let k = kind(kind_name).ok_or_else(|| invalid(py, format!("unknown quantity kind '{kind_name}'")))?;
+    let v = if value.is_instance_of::<PyBool>() {
+        return Err(invalid(
+            py,
+            format!("{name}: expected {}, got a bool", k.describe()),
+        ));
+    } else if let Ok(s) = value.extract::<String>() {
+        poroslide::parse_quantity(&s, k).map_err(|e| invalid(py, format!("{name}: {e}")))?
+    } else if let Ok(x) = value.extract::<f64>() {
+        if !x.is_finite() {
+            return Err(invalid(
+                py,
+                format!("{name}: {x} is not a finite number; expected {}", k.describe()),
+            ));
+        }
+        x
+    } else {
+        let t = value
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_else(|_| "?".into());
+        return Err(invalid(
+            py,
+            format!("{name}: expected {} (a float in SI units or a string such as '25.9mm'), got {t}", k.describe()),
+        ));
+    };
+    match sign {
+        "positive" if v <= 0.0 => Err(invalid(py, format!("{name}: must be positive, got {v}"))),
+        "non-negative" if v < 0.0 => Err(invalid(
+            py,
+            format!("{name}: must be non-negative, got {v}"),
+        )),
+        "positive" | "non-negative" | "any" => Ok(v),
+        _ => Err(invalid(py, format!("unknown sign rule '{sign}'"))),
+    }
+}
+
+/// The contact setup from SI floats, validated by the library.
+pub fn setup(
+    py: Python<'_>,
+    thickness_m: f64,
+    modulus_pa: f64,
+    mobility: f64,
+    radius_m: f64,
+    load_n: f64,
+) -> PyResult<ContactSetup> {
+    let film = Film::new(thickness_m, modulus_pa, mobility).map_err(|e| parameter_error(py, &e))?;
+    ContactSetup::new(film, radius_m, load_n).map_err(|e| parameter_error(py, &e))
+}
+
+/// The numerical model of a configuration given as a dict of `NumericalConfig`
+/// fields (None: the default), from a small cache. Models keep no state, so the cache
+/// changes no result, only the cost of building the ζ table.
+pub fn model(py: Python<'_>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Arc<NumericalModel>> {
+    let config = match config {
+        None => NumericalConfig::default(),
+        Some(d) => config_from_dict(py, d)?,
+    };
+    static CACHE: OnceLock<Mutex<Vec<(NumericalConfig, Arc<NumericalModel>)>>> = OnceLock::new();
+    let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
+    if let Some((_, m)) = cache
+        .lock()
+        .map_err(|_| invalid(py, "model cache poisoned"))?
+        .iter()
+        .find(|(c, _)| *c == config)
+    {
+        return Ok(m.clone());
+    }
+    let built = py
+        .detach(|| NumericalModel::new(config.clone()))
+        .map_err(|e| solver_error(py, &e))?;
+    let built = Arc::new(built);
+    let mut guard = cache.lock().map_err(|_| invalid(py, "model cache poisoned"))?;
+    if guard.len() >= 16 {
+        guard.remove(0);
+    }
+    guard.push((config, built.clone()));
+    Ok(built)
+}
+
+/// `NumericalConfig` from a dict of its fields (unknown keys refused by serde).
+pub fn config_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<NumericalConfig> {
+    let json = py
+        .import("json")?
+        .call_method1("dumps", (d,))?
+        .extract::<String>()?;
+    let mut de = serde_json::Deserializer::from_str(&json);
+    let c: NumericalConfig = serde::Deserialize::deserialize(&mut de)
+        .map_err(|e| invalid(py, format!("config: {e}")))?;
+    c.validate().map_err(|e| solver_error(py, &e))?;
+    Ok(c)
+}
+
+/// A serde value as a Python object (numbers as floats or ints, maps as dicts).
+pub fn to_python(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
+    Ok(match v {
+        Value::Null => py.None(),
+        Value::Bool(b) => PyBool::new(py, *b).to_owned().into_any().unbind(),
+        Value::Number(n) => match (n.as_u64(), n.as_i64()) {
+            (Some(u), _) if !n.is_f64() => u.into_pyobject(py)?.into_any().unbind(),
+            (_, Some(i)) if !n.is_f64() => i.into_pyobject(py)?.into_any().unbind(),
+            _ => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any().unbind(),
+        },
+        Value::String(s) => s.into_pyobject(py)?.into_any().unbind(),
+        Value::Array(a) => {
+            let l = PyList::empty(py);
+            for x in a {
+                l.append(to_python(py, x)?)?;
+            }
+            l.into_any().unbind()
+        }
+        Value::Object(m) => {
+            let d = PyDict::new(py);
+            for (k, x) in m {
+                d.set_item(k, to_python(py, x)?)?;
+            }
+            d.into_any().unbind()
+        }
+    })
+}
+
+/// A serializable value as a Python dict (or list, …) with the CLI's JSON keys.
+pub fn serialized<T: Serialize>(py: Python<'_>, value: &T) -> PyResult<Py<PyAny>> {
+    let v = serde_json::to_value(value).map_err(|e| invalid(py, format!("serialization: {e}")))?;
+    to_python(py, &v)
+}
+
+/// Rows of a serializable struct as columns: a dict from each field name (the CLI's
+/// CSV header) to a numpy float array, a numpy bool array, or a list of strings.
+pub fn columns<T: Serialize>(py: Python<'_>, rows: &[T]) -> PyResult<Py<PyDict>> {
+    let values: Vec<Value> = rows
+        .iter()
+        .map(serde_json::to_value)
+        .collect::<Result<_, _>>()
+        .map_err(|e| invalid(py, format!("serialization: {e}")))?;
+    let d = PyDict::new(py);
+    let Some(Value::Object(first)) = values.first() else {
+        return Ok(d.unbind());
+    };
+    for (key, sample) in first {
+        match sample {
+            Value::Number(_) => {
+                let col: Vec<f64> = values
+                    .iter()
+                    .map(|r| r.get(key).and_then(Value::as_f64).unwrap_or(f64::NAN))
+                    .collect();
+                d.set_item(key, PyArray1::from_vec(py, col))?;
+            }
+            Value::Bool(_) => {
+                let col: Vec<bool> = values
+                    .iter()
+                    .map(|r| r.get(key).and_then(Value::as_bool).unwrap_or(false))
+                    .collect();
+                d.set_item(key, PyArray1::from_vec(py, col))?;
+            }
+            Value::Null => {
+                // optional numbers: NaN-free — None where absent
+                let l = PyList::empty(py);
+                for r in &values {
+                    l.append(to_python(py, r.get(key).unwrap_or(&Value::Null))?)?;
+                }
+                d.set_item(key, l)?;
+            }
+            _ => {
+                let l = PyList::empty(py);
+                for r in &values {
+                    l.append(to_python(py, r.get(key).unwrap_or(&Value::Null))?)?;
+                }
+                d.set_item(key, l)?;
+            }
+        }
+    }
+    Ok(d.unbind())
+}
+
+/// A flag set by Ctrl-C, polled by long work.
+#[derive(Clone, Default)]
+pub struct Interrupt(Arc<AtomicBool>);
+
+impl Interrupt {
+    pub fn is_set(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+    fn set(&self) {
+        self.0.store(true, Ordering::Relaxed)
+    }
+}
+
+/// Run `work` on a worker thread with the GIL released; every 50 ms the calling
+/// thread checks for signals (Ctrl-C), and on one sets the interrupt flag that
+/// `work` polls, waits for it to return, and raises the signal's exception.
+pub fn interruptible<R: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(&Interrupt) -> R + Send,
+) -> PyResult<R> {
+    let interrupt = Interrupt::default();
+    let flag = interrupt.clone();
+    py.detach(move || {
+        std::thread::scope(|s| {
+            let (tx, rx) = std::sync::mpsc::channel();
+            let worker = s.spawn(move || {
+                let r = work(&flag);
+                let _ = tx.send(());
+                r
+            });
+            let mut pending: Option<PyErr> = None;
+            loop {
+                match rx.recv_timeout(Duration::from_millis(50)) {
+                    Ok(()) | Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                        if pending.is_none() {
+                            if let Err(e) = Python::attach(|py| py.check_signals()) {
+                                interrupt.set();
+                                pending = Some(e);
+                            }
+                        }
+                    }
+                }
+            }
+            let result = worker.join();
+            match (pending, result) {
+                (Some(e), _) => Err(e),
+                (None, Ok(r)) => Ok(r),
+                (None, Err(_)) => Err(Python::attach(|py| {
+                    invalid(py, "internal error: a worker thread panicked (please report)")
+                })),
+            }
+        })
+    })
+}
+
+/// Run `work` over `items` in chunks of `chunk` with the GIL released, checking for
+/// Ctrl-C between chunks: the chunks must give the same results as one call (the
+/// callers chunk at boundaries of the library's own work units).
+pub fn chunked<T: Sync, R: Send>(
+    py: Python<'_>,
+    items: &[T],
+    chunk: usize,
+    work: impl Fn(&[T]) -> Vec<R> + Send + Sync,
+) -> PyResult<Vec<R>> {
+    let mut out = Vec::with_capacity(items.len());
+    for part in items.chunks(chunk.max(1)) {
+        out.extend(py.detach(|| work(part)));
+        py.check_signals()?;
+    }
+    Ok(out)
+}

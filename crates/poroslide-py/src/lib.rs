@@ -1,0 +1,26 @@
+//! `poroslide._native`: the Rust side of the Python package `poroslide`.
+//!
+//! Each function takes SI floats (the pure-Python layer in `python/poroslide` turns
+//! strings with units, numpy arrays and option objects into them) and returns plain
+//! Python data — floats, dicts, numpy arrays — that the Python layer wraps in result
+//! objects. Dictionary keys are the CLI's JSON/CSV names: both come from the same
+//! serde serializations of the library's report structs.
+//!
+//! Long work runs with the GIL released, in chunks or on a worker thread that is
+//! stopped at the next Ctrl-C ([`convert::interruptible`]). Errors are raised as the
+//! exception classes of `poroslide.errors`, never as panics.
+
+use pyo3::prelude::*;
+
+mod convert;
+mod setup;
+mod steady;
+
+/// The extension module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    setup::register(m)?;
+    steady::register(m)?;
+    Ok(())
+}

@@ -1,0 +1,105 @@
+//! Steady sliding with the numerical model (MODEL.md §7), one Pe0 or a sweep.
+
+use numpy::{PyArray1, PyReadonlyArray1};
+use poroslide::{steady_sweep, SteadyState};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::convert::{self, model_error};
+
+/// The sweep's chains of warm starts (poroslide::steady_sweep sorts the values and
+/// warm-starts within chains of 8): a chunk of sorted values that is a multiple of
+/// 8 gives bit-identical results to one call over all of them.
+const CHUNK: usize = 8 * 64;
+
+/// `steady_one(pe0, config)`: the steady state as a dict with the CLI's JSON keys.
+#[pyfunction]
+#[pyo3(signature = (pe0, config = None))]
+fn steady_one<'py>(
+    py: Python<'py>,
+    pe0: f64,
+    config: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let model = convert::model(py, config)?;
+    let s = py
+        .detach(|| model.steady(pe0))
+        .map_err(|e| convert::solver_error(py, &e))?;
+    state_dict(py, &s)
+}
+
+fn state_dict<'py>(py: Python<'py>, s: &SteadyState) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("pe0", s.pe0)?;
+    d.set_item("abar", s.abar)?;
+    d.set_item("zeta", s.zeta)?;
+    d.set_item("friction_ratio", s.friction_ratio)?;
+    d.set_item("dissipation_integral", s.dissipation_integral)?;
+    d.set_item("area_ratio", s.area_ratio)?;
+    d.set_item("lift", s.lift)?;
+    d.set_item("elastic_load", s.elastic_load)?;
+    d.set_item("evaluations", s.evaluations)?;
+    d.set_item("binding_angle", s.binding_angle)?;
+    d.set_item("margin_slope", s.margin_slope)?;
+    d.set_item("disconnected_branch", s.disconnected_branch)?;
+    Ok(d)
+}
+
+/// `steady_many(pe0, config)`: columns (numpy arrays, CLI CSV names) of the steady
+/// states at each Pe0, in the given order; GIL released, Ctrl-C between chunks.
+#[pyfunction]
+#[pyo3(signature = (pe0, config = None))]
+fn steady_many<'py>(
+    py: Python<'py>,
+    pe0: PyReadonlyArray1<'py, f64>,
+    config: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let model = convert::model(py, config)?;
+    let values = pe0.as_slice()?.to_vec();
+    // sort once (as steady_sweep does) so that chunks are runs of the sorted order
+    let mut order: Vec<usize> = (0..values.len()).collect();
+    order.sort_by(|&i, &j| values[i].total_cmp(&values[j]).then(i.cmp(&j)));
+    let sorted: Vec<f64> = order.iter().map(|&i| values[i]).collect();
+    let results = convert::chunked(py, &sorted, CHUNK, |part| {
+        steady_sweep(&model, part, &|| {})
+    })?;
+    let mut states: Vec<Option<SteadyState>> = vec![None; values.len()];
+    for (k, r) in results.into_iter().enumerate() {
+        states[order[k]] = Some(r.map_err(|e| model_error(py, &e))?);
+    }
+    let states: Vec<SteadyState> = states.into_iter().flatten().collect();
+    let d = PyDict::new(py);
+    macro_rules! column {
+        ($name:ident) => {
+            d.set_item(
+                stringify!($name),
+                PyArray1::from_iter(py, states.iter().map(|s| s.$name)),
+            )?;
+        };
+    }
+    column!(pe0);
+    column!(abar);
+    column!(zeta);
+    column!(friction_ratio);
+    column!(dissipation_integral);
+    column!(area_ratio);
+    column!(lift);
+    column!(elastic_load);
+    column!(evaluations);
+    column!(binding_angle);
+    column!(margin_slope);
+    column!(disconnected_branch);
+    Ok(d)
+}
+
+/// `check_config(dict)`: validate a `NumericalConfig` (raises InvalidInputError).
+#[pyfunction]
+fn check_config(py: Python<'_>, config: &Bound<'_, PyDict>) -> PyResult<()> {
+    convert::config_from_dict(py, config).map(|_| ())
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(check_config, m)?)?;
+    m.add_function(wrap_pyfunction!(steady_one, m)?)?;
+    m.add_function(wrap_pyfunction!(steady_many, m)?)?;
+    Ok(())
+}

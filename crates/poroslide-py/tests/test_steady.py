@@ -1,0 +1,110 @@
+"""ps.steady against the CLI (identical digits), closed forms and numpy edge cases."""
+
+import math
+import pickle
+
+import numpy as np
+import pytest
+
+import poroslide as ps
+
+
+def test_scalar_matches_cli_json_exactly(cli_json):
+    expected = cli_json("steady", "--pe0", "6")
+    got = ps.steady(6.0).to_dict()
+    assert got == expected
+
+
+def test_velocity_matches_cli_json_exactly(cli_json):
+    expected = cli_json("steady", "--velocity", "45um/s")
+    got = ps.steady(velocity="45um/s").to_dict()
+    assert got == expected
+
+
+def test_sweep_matches_cli_json_exactly(cli_json):
+    expected = cli_json("steady", "--pe0", "0.5:15", "--points", "37")
+    # the CLI's own grid, fed back: the same inputs give the same digits
+    got = ps.steady(np.array([row["pe0"] for row in expected]))
+    for i, row in enumerate(expected):
+        for key, value in row.items():
+            assert got.data[key][i] == value, (i, key)
+
+
+def test_circle_below_pe0_one_and_lift_sum():
+    s = ps.steady([0.2, 0.9, 3.0, 8.0])
+    np.testing.assert_allclose(s.abar[:2], 1.0, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(s.zeta[:2], 1.0, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(s.lift + s.elastic_load, math.pi / 2, rtol=0, atol=1e-12)
+    # the circle's dissipation integral I = pi/12 (MODEL.md §5)
+    np.testing.assert_allclose(s.dissipation_integral[:2], math.pi / 12, rtol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "values",
+    [
+        [1.5, 3.0],
+        (1.5, 3.0),
+        np.array([1.5, 3.0], dtype=np.float32),
+        np.array([[1.5], [3.0]]),
+        np.array([1.5, 0.0, 3.0, 0.0])[::2],
+    ],
+)
+def test_array_like_inputs(values):
+    s = ps.steady(values)
+    ref = ps.steady(np.array([1.5, 3.0]))
+    np.testing.assert_array_equal(s.abar, ref.abar)
+
+
+def test_zero_d_and_numpy_scalars_give_scalars():
+    for v in (np.float64(3.0), np.array(3.0), 3, np.int64(3)):
+        s = ps.steady(v)
+        assert isinstance(s.abar, float) and s.abar == ps.steady(3.0).abar
+
+
+def test_empty_input():
+    s = ps.steady(np.array([]))
+    assert len(s) == 0 and s.abar.shape == (0,)
+
+
+def test_order_preserved_and_independent_of_sorting():
+    x = np.array([12.0, 2.0, 7.5, 2.0, 0.5])
+    s = ps.steady(x)
+    np.testing.assert_array_equal(s.pe0, x)
+    for i, p in enumerate(x):
+        assert s.abar[i] == ps.steady(np.sort(x)).abar[np.searchsorted(np.sort(x), p)]
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -1.0, 1e300])
+def test_bad_pe0_raises_invalid_input(bad):
+    with pytest.raises(ps.InvalidInputError):
+        ps.steady(bad)
+    with pytest.raises(ps.InvalidInputError):
+        ps.steady(np.array([1.0, bad]))
+
+
+def test_bad_types():
+    with pytest.raises(ps.InvalidInputError):
+        ps.steady(["a", "b"])
+    with pytest.raises(ps.InvalidInputError):
+        ps.steady(velocity="5N")
+    with pytest.raises(ps.InvalidInputError):
+        ps.steady(1.0, config="fast")
+    with pytest.raises(ps.InvalidInputError):
+        ps.NumericalConfig(edge_scope="rim")
+    with pytest.raises(ps.InvalidInputError):
+        ps.NumericalConfig(harmonics=0)
+
+
+def test_errors_are_value_errors():
+    assert issubclass(ps.PoroslideError, ValueError)
+    for cls in (ps.InvalidInputError, ps.NoAdmissibleShapeError, ps.ConvergenceError, ps.DataFileError):
+        assert issubclass(cls, ps.PoroslideError)
+
+
+def test_pickle_round_trip():
+    s = ps.steady(np.linspace(1, 10, 5))
+    assert pickle.loads(pickle.dumps(s)) == s
+    c = ps.Contact(ps.Film.pdma(), radius="25.9mm", load="100mN")
+    assert pickle.loads(pickle.dumps(c)) == c
+    cfg = ps.NumericalConfig(edge_scope="axis")
+    assert pickle.loads(pickle.dumps(cfg)) == cfg
