@@ -108,3 +108,31 @@ def test_pickle_round_trip():
     assert pickle.loads(pickle.dumps(c)) == c
     cfg = ps.NumericalConfig(edge_scope="axis")
     assert pickle.loads(pickle.dumps(cfg)) == cfg
+
+
+def test_threads_give_serial_results():
+    from concurrent.futures import ThreadPoolExecutor
+
+    grids = [np.linspace(0.5 + k, 12 + k, 300) for k in range(8)]
+    serial = [ps.steady(g).abar for g in grids]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        parallel = list(pool.map(lambda g: ps.steady(g).abar, grids))
+    for a, b in zip(serial, parallel):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_ctrl_c_interrupts_a_long_sweep_within_a_second():
+    import os
+    import signal
+    import threading
+    import time
+
+    values = np.linspace(1.5, 15, 400_000)  # a few seconds of work on two cores
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        ps.steady(values)
+    elapsed = time.perf_counter() - start
+    timer.join()
+    assert elapsed < 1.3, elapsed

@@ -29,6 +29,14 @@ fn benches(c: &mut Criterion) {
     c.bench_function("steady_sweep_200_pe0.5-15", |b| {
         b.iter(|| steady_sweep(&warm, black_box(&pes), &|| {}))
     });
+    // The Python package's reference (issue 9): `ps.steady(np.linspace(0.5, 15, 10000))`
+    // must run at this speed (within 10 %).
+    let pes_10k: Vec<f64> = (0..10_000)
+        .map(|k| 0.5 + 14.5 * k as f64 / 9_999.0)
+        .collect();
+    c.bench_function("steady_sweep_10000_pe0.5-15", |b| {
+        b.iter(|| steady_sweep(&warm, black_box(&pes_10k), &|| {}))
+    });
     c.bench_function("steady_cold_pe6", |b| {
         b.iter_batched(
             || NumericalModel::new(NumericalConfig::default()).unwrap(),

@@ -35,7 +35,7 @@ class Result:
         """A ``pandas.DataFrame`` of the columns (pandas is an optional dependency:
         ``pip install pandas``)."""
         try:
-            import pandas as pd
+            import pandas as pd  # type: ignore[import-untyped,unused-ignore]
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("to_pandas() needs pandas: pip install pandas") from e
         cols = self.columns or tuple(self.data)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, Optional, Union
+from typing import Any, Optional, Tuple
 
 import numpy as np
 
@@ -111,7 +111,7 @@ def steady(
         from .errors import InvalidInputError
 
         raise InvalidInputError("give pe0 or velocity, not both")
-    dimensional = None
+    dimensional: Optional[Tuple[Contact, np.ndarray]] = None
     if pe0 is None:
         if velocity is None:
             from .errors import InvalidInputError
@@ -146,9 +146,8 @@ def steady(
         data = _native.steady_many(values, cfg)
     if dimensional is not None:
         c, velocities = dimensional
-        v = velocities[0] if scalar else velocities
         abar = data["abar"]
-        data["velocity_m_per_s"] = float(v) if scalar else v
+        data["velocity_m_per_s"] = float(velocities[0]) if scalar else velocities
         data["steady_radius_m"] = abar * c.a0
         data["a0_m"] = c.a0 if scalar else np.full(len(velocities), c.a0)
         data["tau_s"] = c.tau if scalar else np.full(len(velocities), c.tau)

@@ -1,0 +1,23 @@
+# Stub of the extension module poroslide._native (the Rust side; see src/*.rs).
+# Private: the public API is the pure-Python layer. Checked by mypy.stubtest.
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+__all__: List[str]
+
+def quantity(value: Any, kind_name: str, name: str, sign: str = "positive") -> float: ...
+def film(spec: Dict[str, Any]) -> Tuple[float, float, float]: ...
+def scales(
+    thickness_m: float, modulus_pa: float, mobility: float, radius_m: float, load_n: float
+) -> Tuple[float, float, float]: ...
+def setup_warnings(
+    thickness_m: float, modulus_pa: float, mobility: float, radius_m: float, load_n: float
+) -> List[str]: ...
+def check_config(config: Dict[str, Any]) -> None: ...
+def steady_one(pe0: float, config: Optional[Dict[str, Any]] = None) -> Dict[str, Any]: ...
+def steady_many(
+    pe0: npt.NDArray[np.float64], config: Optional[Dict[str, Any]] = None
+) -> Dict[str, Any]: ...
