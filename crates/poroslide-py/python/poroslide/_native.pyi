@@ -6,7 +6,7 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
-__all__: List[str]
+__all__ = ["__version__", "quantity", "film", "scales", "setup_warnings", "check_config", "steady_one", "steady_many"]
 
 def quantity(value: Any, kind_name: str, name: str, sign: str = "positive") -> float: ...
 def film(spec: Dict[str, Any]) -> Tuple[float, float, float]: ...
