@@ -58,7 +58,8 @@ mod units;
 
 pub use data::{parse_series, read_series, ColumnChoice, DataError, ReadOptions, Series};
 pub use dynamics::protocol::{
-    Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, Transient, TransientKind,
+    Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, SlideExperiment,
+    SlideStart, Transient, TransientKind,
 };
 pub use dynamics::stiction::{
     critical_static_time_bar, steady_sweep, stiction_map, stiction_point, StictionPoint,

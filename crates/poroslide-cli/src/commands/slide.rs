@@ -8,7 +8,7 @@ use super::common::{build_model, film_comments, transient_comments, warn};
 use crate::args::{ModelChoice, OutputArgs, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
-use poroslide::{indentation_time, IntegratorConfig, Protocol, Segment};
+use poroslide::{IntegratorConfig, SlideExperiment, SlideStart};
 
 /// The `slide` options that are not shared with other commands.
 pub struct SlideOptions {
@@ -41,40 +41,19 @@ pub fn run(
     let (setup, label) = args.setup()?;
     let scales = setup.scales();
     let model = build_model(o.model, o.steady_radius, &setup, solver)?;
-    let (protocol, t_sta, equivalent) = match (o.static_time, o.initial_radius) {
-        (_, Some(a_i)) => {
-            let abar = a_i / scales.a0_m;
-            // equivalent static time: the indentation time to reach a_i (if a_i < a0)
-            let equivalent = (abar < 1.0).then(|| scales.tau_s * indentation_time(abar));
-            (
-                Protocol {
-                    setup,
-                    initial_radius_m: a_i,
-                    segments: vec![Segment::slide(o.duration, o.velocity)],
-                },
-                equivalent.unwrap_or(0.0),
-                true,
-            )
-        }
-        (static_time, None) => {
-            let t = static_time.unwrap_or(0.0);
-            (
-                Protocol::static_then_slide(setup, t, o.velocity, o.duration),
-                t,
-                false,
-            )
-        }
+    let start = match (o.static_time, o.initial_radius) {
+        (_, Some(a_i)) => SlideStart::InitialRadius(a_i),
+        (static_time, None) => SlideStart::StaticTime(static_time.unwrap_or(0.0)),
     };
-    let start = protocol.sliding_start_s().unwrap_or(0.0);
-    let times = Protocol::uniform_times(start, start + o.duration, o.points);
-    let mut report = protocol.simulate(model.as_ref(), &times, &IntegratorConfig::default())?;
     // Sliding time on the exact uniform grid; t_tot counts the static time (with
-    // --initial-radius, the equivalent one).
-    let sliding_times = Protocol::uniform_times(0.0, o.duration, o.points);
-    for (s, t) in report.samples.iter_mut().zip(sliding_times) {
-        s.t_sli_s = t;
-        s.t_tot_s = t + t_sta;
-    }
+    // --initial-radius, the equivalent one): the library's SlideExperiment.
+    let experiment = SlideExperiment::new(setup, start, o.velocity, o.duration)?;
+    let report = experiment.simulate(model.as_ref(), o.points, &IntegratorConfig::default())?;
+    let (protocol, t_sta, equivalent) = (
+        &experiment.protocol,
+        experiment.static_time_s,
+        experiment.equivalent,
+    );
     for w in &report.warnings {
         warn(w);
     }

@@ -12,6 +12,7 @@ use thiserror::Error;
 use crate::dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 use crate::model::{ContactModel, ModelError, RateWorkspace};
 use crate::physics::approximate::relaxation_time;
+use crate::physics::circular::indentation_time;
 use crate::physics::parameters::{
     positive, ContactSetup, ParameterError, Scales, CAVITATION_PECLET, THIN_FILM_LIMIT,
 };
@@ -482,6 +483,109 @@ impl Protocol {
     }
 }
 
+/// How the paper's experiment (MODEL.md §8, "static hold then slide") starts sliding.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SlideStart {
+    /// Indentation from first contact for this static time `t_sta` (s, ≥ 0), then
+    /// sliding.
+    StaticTime(f64),
+    /// Sliding at once from this contact radius (m, > 0). The total contact time
+    /// then counts the *equivalent* static time, the indentation time from first
+    /// contact to that radius (P30; none, i.e. 0, for a radius ≥ a0).
+    InitialRadius(f64),
+}
+
+/// The paper's experiment as a protocol: a static hold (or a given starting radius)
+/// then sliding at constant velocity, sampled on a uniform grid of sliding time.
+/// This is what `poroslide slide` runs, shared with the Python bindings so that
+/// both give the same numbers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SlideExperiment {
+    /// The protocol: an optional hold, then one slide.
+    pub protocol: Protocol,
+    /// `t_sta`: the static time, or with [`SlideStart::InitialRadius`] the
+    /// equivalent static time (0 for a starting radius ≥ a0), s.
+    pub static_time_s: f64,
+    /// Whether `static_time_s` is an equivalent static time.
+    pub equivalent: bool,
+    /// Sliding duration, s.
+    pub sliding_duration_s: f64,
+}
+
+impl SlideExperiment {
+    /// The experiment on `setup`: start as `start` says, then slide at
+    /// `velocity_m_per_s` for `sliding_duration_s`. The velocity and duration are
+    /// checked by [`Protocol::validate`] when simulating; the start here.
+    pub fn new(
+        setup: ContactSetup,
+        start: SlideStart,
+        velocity_m_per_s: f64,
+        sliding_duration_s: f64,
+    ) -> Result<Self, ProtocolError> {
+        let bad = |message: String| ProtocolError::Segment {
+            segment: 0,
+            message,
+        };
+        Ok(match start {
+            SlideStart::InitialRadius(a_i) => {
+                if !(a_i.is_finite() && a_i > 0.0) {
+                    return Err(bad(format!("initial radius must be > 0 m, got {a_i}")));
+                }
+                let scales = setup.scales();
+                let abar = a_i / scales.a0_m;
+                // equivalent static time: the indentation time to reach a_i (if a_i < a0)
+                let equivalent = (abar < 1.0).then(|| scales.tau_s * indentation_time(abar));
+                SlideExperiment {
+                    protocol: Protocol {
+                        setup,
+                        initial_radius_m: a_i,
+                        segments: vec![Segment::slide(sliding_duration_s, velocity_m_per_s)],
+                    },
+                    static_time_s: equivalent.unwrap_or(0.0),
+                    equivalent: true,
+                    sliding_duration_s,
+                }
+            }
+            SlideStart::StaticTime(t) => {
+                if !(t.is_finite() && t >= 0.0) {
+                    return Err(bad(format!("static time must be >= 0 s, got {t}")));
+                }
+                SlideExperiment {
+                    protocol: Protocol::static_then_slide(
+                        setup,
+                        t,
+                        velocity_m_per_s,
+                        sliding_duration_s,
+                    ),
+                    static_time_s: t,
+                    equivalent: false,
+                    sliding_duration_s,
+                }
+            }
+        })
+    }
+
+    /// Simulate with `model`, `points ≥ 2` samples over the sliding: `t_sli` on
+    /// the exact uniform grid `[0, duration]`, `t_tot = t_sli + t_sta` (with a given
+    /// starting radius, the equivalent static time).
+    pub fn simulate(
+        &self,
+        model: &dyn ContactModel,
+        points: usize,
+        config: &IntegratorConfig,
+    ) -> Result<ProtocolReport, ProtocolError> {
+        let start = self.protocol.sliding_start_s().unwrap_or(0.0);
+        let times = Protocol::uniform_times(start, start + self.sliding_duration_s, points);
+        let mut report = self.protocol.simulate(model, &times, config)?;
+        let sliding_times = Protocol::uniform_times(0.0, self.sliding_duration_s, points);
+        for (s, t) in report.samples.iter_mut().zip(sliding_times) {
+            s.t_sli_s = t;
+            s.t_tot_s = t + self.static_time_s;
+        }
+        Ok(report)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -559,6 +663,38 @@ mod tests {
         // final radius approaches a0(400 mN) = a0(200 mN)·2^(1/4)
         let a0_400 = setup.with_load(0.4).unwrap().scales().a0_m;
         assert!(r.samples[60].a_m < a0_400 && r.samples[60].a_m > 0.9 * a0_400);
+    }
+
+    #[test]
+    fn slide_experiment_counts_the_static_or_equivalent_time() {
+        let setup = ContactSetup::paper_default();
+        let scales = setup.scales();
+        let e = SlideExperiment::new(setup, SlideStart::StaticTime(5.0), 10e-6, 30.0).unwrap();
+        let r = e
+            .simulate(&CircularModel, 31, &IntegratorConfig::default())
+            .unwrap();
+        assert_eq!(r.samples.len(), 31);
+        for (k, s) in r.samples.iter().enumerate() {
+            assert_eq!(s.t_sli_s, Protocol::uniform_times(0.0, 30.0, 31)[k]);
+            assert_eq!(s.t_tot_s, s.t_sli_s + 5.0);
+        }
+        let a_i = 0.9 * scales.a0_m;
+        let e = SlideExperiment::new(setup, SlideStart::InitialRadius(a_i), 10e-6, 30.0).unwrap();
+        assert!(e.equivalent);
+        assert_eq!(
+            e.static_time_s,
+            scales.tau_s * indentation_time(a_i / scales.a0_m)
+        );
+        let e = SlideExperiment::new(
+            setup,
+            SlideStart::InitialRadius(1.1 * scales.a0_m),
+            1e-6,
+            3.0,
+        )
+        .unwrap();
+        assert_eq!(e.static_time_s, 0.0);
+        assert!(SlideExperiment::new(setup, SlideStart::StaticTime(-1.0), 1e-6, 3.0).is_err());
+        assert!(SlideExperiment::new(setup, SlideStart::InitialRadius(0.0), 1e-6, 3.0).is_err());
     }
 
     #[test]
