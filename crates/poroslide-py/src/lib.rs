@@ -14,6 +14,7 @@ use pyo3::prelude::*;
 
 mod convert;
 mod setup;
+mod simulate;
 mod steady;
 
 /// The extension module.
@@ -22,5 +23,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     setup::register(m)?;
     steady::register(m)?;
+    simulate::register(m)?;
     Ok(())
 }

@@ -18,6 +18,26 @@ keys) and ``to_pandas()``. Errors derive from :class:`PoroslideError` (a ValueEr
 
 from . import _native
 from ._setup import Contact, Film, NumericalConfig, Quantity, quantity
+from ._simulate import (
+    FieldResult,
+    Hold,
+    IndentResult,
+    LoadStep,
+    Protocol,
+    ProtocolRun,
+    RunResult,
+    Slide,
+    SlideRun,
+    StictionMap,
+    describe,
+    describe_warnings,
+    field,
+    figures,
+    indent,
+    run,
+    slide,
+    stiction_map,
+)
 from ._steady import SteadyResult, steady
 from .errors import (
     ConvergenceError,
@@ -44,4 +64,23 @@ __all__ = [
     "SteadyResult",
     "quantity",
     "steady",
+    # simulations
+    "FieldResult",
+    "Hold",
+    "IndentResult",
+    "LoadStep",
+    "Protocol",
+    "ProtocolRun",
+    "RunResult",
+    "Slide",
+    "SlideRun",
+    "StictionMap",
+    "describe",
+    "describe_warnings",
+    "field",
+    "figures",
+    "indent",
+    "run",
+    "slide",
+    "stiction_map",
 ]

@@ -217,6 +217,13 @@ class Contact:
         """The CLI's warnings about this setup (a film not thin compared to a0)."""
         return list(_native.setup_warnings(*self._args()))
 
+    def describe(self, velocity: Optional[Quantity] = None) -> Dict[str, Any]:
+        """The scales, exactly as ``poroslide describe --json`` (MODEL.md §2–§3): see
+        :func:`poroslide.describe`; with a ``velocity`` also ``pe0``."""
+        from ._simulate import describe
+
+        return describe(self, velocity)
+
 
 def _invalid(message: str):
     from .errors import InvalidInputError

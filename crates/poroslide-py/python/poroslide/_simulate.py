@@ -1,0 +1,969 @@
+"""Simulations (MODEL.md §2–§8): ``describe``, ``indent``, ``slide``, ``run`` (protocols
+of :class:`Hold`, :class:`Slide` and :class:`LoadStep` segments, or experiment TOML
+files), ``field``, ``stiction_map`` and ``figures`` — the CLI's commands of the same
+names, with the same numbers.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import pathlib
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _native
+from ._results import Result, as_float_array, check_finite
+from ._setup import Contact, NumericalConfig, Quantity, quantity
+from .errors import InvalidInputError
+
+__all__ = [
+    "describe",
+    "describe_warnings",
+    "indent",
+    "slide",
+    "run",
+    "field",
+    "stiction_map",
+    "figures",
+    "Hold",
+    "Slide",
+    "LoadStep",
+    "Protocol",
+    "IndentResult",
+    "ProtocolRun",
+    "SlideRun",
+    "RunResult",
+    "FieldResult",
+    "StictionMap",
+]
+
+#: the columns of a protocol's time series (``poroslide slide`` CSV header)
+SAMPLE_COLUMNS = (
+    "t_sli_s",
+    "t_tot_s",
+    "a_m",
+    "abar",
+    "ft_n",
+    "ft_over_f",
+    "pe0",
+    "zeta",
+    "lift",
+    "elastic_load",
+    "segment",
+    "load_n",
+    "velocity_m_per_s",
+)
+
+#: short attribute names of the sample columns
+_SAMPLE_ALIASES = {
+    "t_sli": "t_sli_s",
+    "t_tot": "t_tot_s",
+    "a": "a_m",
+    "ft": "ft_n",
+    "load": "load_n",
+    "velocity": "velocity_m_per_s",
+}
+
+MODELS = ("auto", "numerical", "circular", "approx")
+MAX_PECLET = 100.0
+MAX_POINTS = 10_000_000
+
+
+# ----------------------------------------------------------------- helpers
+
+
+def _contact(contact: Optional[Contact], name: str = "contact") -> Contact:
+    if contact is None:
+        return Contact()
+    if not isinstance(contact, Contact):
+        raise InvalidInputError(f"{name}: expected a poroslide.Contact, got {type(contact).__name__}")
+    return contact
+
+
+def _config(config: Any) -> Optional[dict]:
+    if config is None:
+        return None
+    if not isinstance(config, NumericalConfig):
+        raise InvalidInputError(f"config: expected a poroslide.NumericalConfig, got {type(config).__name__}")
+    return config._native()
+
+
+def _points(points: Any, name: str = "points") -> int:
+    if isinstance(points, bool) or not isinstance(points, (int, np.integer)):
+        raise InvalidInputError(f"{name}: expected a whole number of points (>= 2), got {points!r}")
+    n = int(points)
+    if not 2 <= n <= MAX_POINTS:
+        raise InvalidInputError(f"{name}: between 2 and {MAX_POINTS} points, got {n}")
+    return n
+
+
+def _model(model: Any) -> str:
+    if not isinstance(model, str) or model.lower() not in MODELS:
+        raise InvalidInputError(
+            f"model: unknown model {model!r}; expected 'auto', 'numerical', 'circular' or 'approx'"
+        )
+    return model.lower()
+
+
+def _pe0(value: Any, name: str = "pe0") -> float:
+    p = quantity(value, "dimensionless", name, "non-negative")
+    if p > MAX_PECLET:
+        raise InvalidInputError(
+            f"{name}: Pe0 must be <= {MAX_PECLET} (the model's validated range; "
+            f"the paper saw cavitation above 10), got {p}"
+        )
+    return p
+
+
+def _number(value: Any, name: str) -> float:
+    return quantity(value, "dimensionless", name, "any")
+
+
+def _sample_columns(cols: Dict[str, Any]) -> Dict[str, Any]:
+    """The native columns with ``segment`` as integers, in CSV header order."""
+    out: Dict[str, Any] = {}
+    for k in SAMPLE_COLUMNS:
+        if k in cols:
+            v = cols[k]
+            out[k] = v.astype(np.int64) if k == "segment" else v
+        else:  # no samples at all
+            out[k] = np.empty(0, dtype=np.int64 if k == "segment" else np.float64)
+    return out
+
+
+def _rows(cols: Mapping[str, Any], keys: Sequence[str]) -> List[Dict[str, Any]]:
+    """Columns back into the CLI JSON's list of row dicts (Python scalars)."""
+    lists = {k: (cols[k].tolist() if isinstance(cols[k], np.ndarray) else list(cols[k])) for k in keys}
+    n = len(lists[keys[0]]) if keys else 0
+    return [{k: lists[k][i] for k in keys} for i in range(n)]
+
+
+# ----------------------------------------------------------------- describe
+
+
+def describe(contact: Optional[Contact] = None, velocity: Optional[Quantity] = None) -> Dict[str, Any]:
+    """The scales of a film, probe and load (MODEL.md §2–§3), exactly as
+    ``poroslide describe --json``: a dict with ``film`` (its label), ``a0_m``
+    (equilibrium contact radius, P13), ``tau_s`` (poroelastic time, P14),
+    ``pressure_scale_pa`` (2F/(π a0²)), ``modulus_pa``, ``mobility_m4_per_n_s``,
+    ``thickness_m``, ``radius_m``, ``load_n``, ``thickness_over_a0`` and, with a
+    ``velocity`` (m/s or a string such as "45um/s", > 0), ``velocity_m_per_s`` and
+    ``pe0`` = τ v / a0.
+
+    ``contact`` defaults to the paper's (PDMA film, R = 25.9 mm, F = 200 mN). The
+    CLI's warnings (film not thin, Pe0 above the cavitation threshold 10) are in
+    :func:`describe_warnings`; also available as ``Contact.describe(velocity)``.
+
+    >>> round(describe(velocity="45um/s")["pe0"], 3)
+    6.196
+    """
+    return _describe(contact, velocity)[0]
+
+
+def describe_warnings(contact: Optional[Contact] = None, velocity: Optional[Quantity] = None) -> List[str]:
+    """The warnings ``poroslide describe`` prints on stderr for these inputs."""
+    return _describe(contact, velocity)[1]
+
+
+def _describe(contact: Optional[Contact], velocity: Optional[Quantity]) -> Tuple[Dict[str, Any], List[str]]:
+    c = _contact(contact)
+    v = None if velocity is None else quantity(velocity, "velocity", "velocity")
+    d, w = _native.describe(c._args(), c.film.label, v)
+    return dict(d), list(w)
+
+
+# ----------------------------------------------------------------- results
+
+
+class _Report(Result):
+    """Shared by the protocol results: ``meta`` holds the report's ``model``,
+    ``transients``, ``warnings`` (the report's own) and ``stats``."""
+
+    @property
+    def model(self) -> str:
+        """The contact model that produced it (``numerical``, ``circular``, ``approx``)."""
+        return self.meta["model"]
+
+    @property
+    def transients(self) -> List[Dict[str, Any]]:
+        """One summary per sliding segment, with the CLI's JSON keys: ``segment``,
+        ``pe0``, ``initial_radius_m``, ``steady_radius_m``, ``kind`` ("overshoot":
+        a friction peak, "undershoot" or "steady"), ``steady_friction_ratio`` (Ft/F),
+        ``initial_over_steady_friction`` and ``relaxation_time_s`` (τ a_s²/a0², P34)."""
+        return self.meta["transients"]
+
+    @property
+    def stats(self) -> Dict[str, int]:
+        """Integration counters (``rhs_evaluations``, ``closed_form_samples``,
+        ``integrated_samples``)."""
+        return self.meta["stats"]
+
+    def _report(self, cols: Mapping[str, Any]) -> Dict[str, Any]:
+        return {
+            "model": self.meta["model"],
+            "samples": _rows(cols, SAMPLE_COLUMNS),
+            "transients": [dict(t) for t in self.meta["transients"]],
+            "warnings": list(self.meta["report_warnings"]),
+            "stats": dict(self.meta["stats"]),
+        }
+
+
+def _meta(native: Dict[str, Any], warnings: Sequence[str]) -> Dict[str, Any]:
+    return {
+        "model": native["model"],
+        "transients": list(native["transients"]),
+        "report_warnings": list(native["warnings"]),
+        "warnings": list(warnings),
+        "stats": dict(native["stats"]),
+    }
+
+
+class ProtocolRun(_Report):
+    """The time series of one protocol (MODEL.md §8) and its summary.
+
+    ``data`` holds the columns of the CLI's CSV (numpy arrays): ``t_sli_s``
+    (sliding time, negative before sliding starts), ``t_tot_s`` (total contact
+    time), ``a_m`` (contact radius), ``abar`` (a/a0 of the current load), ``ft_n``
+    (friction, N; scaling law P28/P36 with an unknown prefactor), ``ft_over_f``,
+    ``pe0``, ``zeta`` (shape ratio, 1 = circle), ``lift`` and ``elastic_load``
+    (normalized by 2F/π), ``segment`` (index, integers), ``load_n``,
+    ``velocity_m_per_s``. Short attribute names: ``t_sli``, ``t_tot``, ``a``,
+    ``ft``, ``load``, ``velocity``; the others by their column name.
+
+    ``warnings``: where the inputs leave the model's assumptions (what the CLI
+    prints on stderr); ``transients``, ``model``, ``stats``; ``to_report()`` the
+    CLI's ``--json`` document; ``to_pandas()`` the CSV as a DataFrame.
+    """
+
+    columns = SAMPLE_COLUMNS
+
+    t_sli: np.ndarray
+    t_tot: np.ndarray
+    a: np.ndarray
+    ft: np.ndarray
+
+    def __getattr__(self, name: str) -> Any:
+        data = self.__dict__.get("data")
+        if data is not None:
+            key = _SAMPLE_ALIASES.get(name, name)
+            if key in data:
+                return data[key]
+        raise AttributeError(f"'{type(self).__name__}' has no attribute '{name}'")
+
+    def __len__(self) -> int:
+        return int(np.size(self.data["t_tot_s"]))
+
+    @property
+    def warnings(self) -> List[str]:
+        """The warnings the CLI prints on stderr (without its ``warning: `` prefix)."""
+        return list(self.meta["warnings"])
+
+    def to_report(self) -> Dict[str, Any]:
+        """The CLI's ``--json`` document: ``model``, ``samples`` (a list of row dicts),
+        ``transients``, ``warnings``, ``stats`` — plain Python values."""
+        return self._report(self.data)
+
+
+class SlideRun(ProtocolRun):
+    """The paper's experiment, a static hold then sliding (MODEL.md §5–§8): the
+    time series of :class:`ProtocolRun` with ``t_sli`` on the exact uniform grid
+    from 0 to the sliding duration and ``t_tot = t_sli + t_sta`` (with
+    ``initial_radius``, the equivalent static time), plus ``summary``.
+
+    ``summary`` (a dict) describes the transient: the CLI's transient keys
+    (``kind``: "overshoot" = a static friction peak, "undershoot", or "steady";
+    ``pe0``, ``initial_radius_m``, ``steady_radius_m``, ``steady_friction_ratio``,
+    ``initial_over_steady_friction``, ``relaxation_time_s``, ``segment``) and
+    ``initial_over_steady_radius`` (a_ini/a_s), ``steady_friction_n``, ``peak``
+    (bool), ``static_time_s`` (t_sta or the equivalent static time),
+    ``equivalent_static_time`` (bool: from ``initial_radius``), ``model``.
+    """
+
+    @property
+    def summary(self) -> Dict[str, Any]:
+        """The sliding transient (see the class docstring)."""
+        t = dict(self.meta["transients"][0])
+        load = float(self.data["load_n"][0]) if len(self) else float("nan")
+        t["initial_over_steady_radius"] = t["initial_radius_m"] / t["steady_radius_m"]
+        t["steady_friction_n"] = t["steady_friction_ratio"] * load
+        t["peak"] = t["kind"] == "overshoot"
+        t["static_time_s"] = self.meta["static_time_s"]
+        t["equivalent_static_time"] = self.meta["equivalent"]
+        t["model"] = self.meta["model"]
+        return t
+
+    @property
+    def static_time(self) -> float:
+        """t_sta (s): the static time, or the equivalent static time of the given
+        starting radius (0 for a radius >= a0)."""
+        return self.meta["static_time_s"]
+
+
+class IndentResult(_Report):
+    """Static indentation from first contact (MODEL.md §5, law P29/P30), the CLI's
+    ``poroslide indent``.
+
+    ``data`` holds its CSV columns: ``t_s`` (time, s), ``a_m`` (contact radius),
+    ``abar`` (a/a0), ``elastic_load`` (normalized by 2F/π, = π/2 ā⁴). Attributes
+    ``t``, ``a``, ``abar``, ``elastic_load``; ``warnings`` (the setup warnings the
+    CLI prints); ``to_report()`` the CLI's ``--json`` document (the whole protocol
+    report, samples with every column).
+    """
+
+    columns = ("t_s", "a_m", "abar", "elastic_load")
+
+    t: np.ndarray
+    a: np.ndarray
+    abar: np.ndarray
+    elastic_load: np.ndarray
+
+    def __getattr__(self, name: str) -> Any:
+        data = self.__dict__.get("data")
+        key = {"t": "t_s", "a": "a_m"}.get(name, name)
+        if data is not None and key in data:
+            return data[key]
+        raise AttributeError(f"'IndentResult' has no attribute '{name}'")
+
+    def __len__(self) -> int:
+        return int(np.size(self.data["t_s"]))
+
+    @property
+    def warnings(self) -> List[str]:
+        """The warnings the CLI prints on stderr (film not thin compared to a0)."""
+        return list(self.meta["warnings"])
+
+    def to_report(self) -> Dict[str, Any]:
+        """The CLI's ``indent --json`` document."""
+        return self._report(self.meta["samples"])
+
+
+class RunResult(Result):
+    """The runs of :func:`run`: a mapping from run name to :class:`ProtocolRun`, in
+    the file's order (``result["fast"]``, ``result[0]``, ``result.runs``, iteration
+    over names, ``len``). ``title`` (or None), ``warnings`` (each prefixed
+    ``run 'name': `` as the CLI prints them), ``to_report()`` (the CLI's
+    ``run --json`` document) and ``to_pandas()`` (its CSV: a ``run`` column, then
+    the sample columns).
+    """
+
+    def __init__(self, title: Optional[str], runs: Dict[str, ProtocolRun], meta: Optional[Dict[str, Any]] = None):
+        super().__init__({"title": title, "runs": dict(runs)}, meta)
+
+    @property
+    def title(self) -> Optional[str]:
+        return self.data["title"]
+
+    @property
+    def runs(self) -> Dict[str, ProtocolRun]:
+        return self.data["runs"]
+
+    def __getitem__(self, key: Union[str, int]) -> ProtocolRun:
+        if isinstance(key, str):
+            return self.runs[key]
+        if isinstance(key, (int, np.integer)) and not isinstance(key, bool):
+            return list(self.runs.values())[key]
+        raise KeyError(key)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.runs)
+
+    def __len__(self) -> int:
+        return len(self.runs)
+
+    def keys(self):
+        return self.runs.keys()
+
+    def values(self):
+        return self.runs.values()
+
+    def items(self):
+        return self.runs.items()
+
+    @property
+    def warnings(self) -> List[str]:
+        """Every run's warnings, as the CLI prints them (``run 'name': …``)."""
+        return [f"run '{n}': {w}" for n, r in self.runs.items() for w in r.warnings]
+
+    def to_report(self) -> Dict[str, Any]:
+        """The CLI's ``run FILE --json`` document: ``title`` and ``runs`` (a list of
+        ``{"run": name, "report": …}``)."""
+        return {
+            "title": self.title,
+            "runs": [{"run": n, "report": r.to_report()} for n, r in self.runs.items()],
+        }
+
+    def to_pandas(self):
+        """The CLI's CSV as a DataFrame: a ``run`` column, then the sample columns."""
+        import pandas as pd
+
+        frames = []
+        for n, r in self.runs.items():
+            f = r.to_pandas()
+            f.insert(0, "run", n)
+            frames.append(f)
+        if not frames:
+            return pd.DataFrame(columns=("run",) + SAMPLE_COLUMNS)
+        return pd.concat(frames, ignore_index=True)
+
+    def __repr__(self) -> str:
+        names = ", ".join(repr(n) for n in self.runs)
+        return f"RunResult(title={self.title!r}, runs=[{names}])"
+
+
+# ----------------------------------------------------------------- indent
+
+
+def indent(
+    contact: Optional[Contact] = None,
+    *,
+    duration: Quantity = "60s",
+    points: int = 301,
+    initial_radius: Optional[Quantity] = None,
+) -> IndentResult:
+    """Static indentation (MODEL.md §5): the contact radius a(t) under the
+    indentation law P29, ā⁴(1 + 2ā dā/dt̄) = 1, from first contact (P30:
+    t̄ = artanh(ā²) − ā²) or from ``initial_radius`` — the CLI's ``poroslide indent``.
+
+    - ``contact``: film, probe and load (default the paper's);
+    - ``duration``: s or a string with a unit (> 0, default "60s");
+    - ``points``: samples, both ends included (>= 2, default 301), uniform in t;
+    - ``initial_radius``: m or a string (>= 0, default 0: first contact).
+
+    Returns an :class:`IndentResult` (``t``, ``a``, ``abar``, ``elastic_load``).
+
+    >>> r = indent(duration="19s", points=3)
+    >>> round(float(r.abar[-1]), 4)
+    0.9804
+    """
+    c = _contact(contact)
+    d = quantity(duration, "time", "duration")
+    n = _points(points)
+    a_i = None if initial_radius is None else quantity(initial_radius, "length", "initial_radius", "non-negative")
+    native = _native.indent(c._args(), d, n, a_i)
+    cols = _sample_columns(native["columns"])
+    data = {"t_s": cols["t_tot_s"], "a_m": cols["a_m"], "abar": cols["abar"], "elastic_load": cols["elastic_load"]}
+    meta = _meta(native, c.warnings())
+    meta["samples"] = cols
+    return IndentResult(data, meta)
+
+
+# ----------------------------------------------------------------- slide
+
+
+def slide(
+    contact: Optional[Contact] = None,
+    *,
+    velocity: Quantity = "10um/s",
+    static_time: Optional[Quantity] = None,
+    initial_radius: Optional[Quantity] = None,
+    duration: Quantity = "60s",
+    points: int = 301,
+    model: str = "auto",
+    steady_radius: Optional[Quantity] = None,
+    config: Optional[NumericalConfig] = None,
+) -> SlideRun:
+    """The paper's experiment (MODEL.md §8): a static hold of ``static_time``, then
+    sliding at ``velocity`` for ``duration`` — the CLI's ``poroslide slide``, with
+    the same numbers.
+
+    - ``contact``: film, probe and load (default the paper's: PDMA, 25.9 mm, 200 mN);
+    - ``velocity``: sliding velocity v, m/s or a string ("45um/s"; > 0, default
+      "10um/s"); Pe0 = τ v / a0 (§3);
+    - ``static_time``: t_sta, s (>= 0, default 0): indentation from first contact
+      before sliding;
+    - ``initial_radius``: instead of ``static_time``, slide at once from this
+      radius (m, > 0); ``t_tot`` then counts the equivalent static time (P30);
+    - ``duration``: sliding duration, s (> 0, default "60s");
+    - ``points``: samples over the sliding, both ends included (>= 2, default 301);
+    - ``model``: "auto" (default) or "numerical" — the SI's non-circular model
+      (§7); "circular" — the indentation law (§5, valid for Pe0 <= 1);
+      "approx" — the approximate law P34 (§6) relaxing to ``steady_radius`` (m, e.g.
+      a measured "128um") or, by default, to the numerical model's a_s;
+    - ``config``: the numerical model's knobs (:class:`NumericalConfig`).
+
+    Returns a :class:`SlideRun`: ``t_sli``, ``t_tot``, ``a``, ``ft`` and every CSV
+    column, ``summary`` (overshoot or undershoot, a_ini/a_s, steady a_s and Ft, …)
+    and ``warnings``. Raises :class:`InvalidInputError` (bad argument, named),
+    :class:`NoAdmissibleShapeError` (the shape family has no admissible member at
+    that state: try ``NumericalConfig(edge_scope="axis")`` or ``model="approx"``) or
+    :class:`ConvergenceError`.
+
+    >>> r = slide(velocity="45um/s", static_time="51.9s", points=31)
+    >>> r.summary["kind"], float(r.t_sli[-1]), round(float(r.t_tot[0]), 1)
+    ('overshoot', 60.0, 51.9)
+    """
+    c = _contact(contact)
+    v = quantity(velocity, "velocity", "velocity")
+    if static_time is not None and initial_radius is not None:
+        raise InvalidInputError("static_time, initial_radius: give one or the other, not both")
+    t = None if static_time is None else quantity(static_time, "time", "static_time", "non-negative")
+    a_i = None if initial_radius is None else quantity(initial_radius, "length", "initial_radius")
+    d = quantity(duration, "time", "duration")
+    n = _points(points)
+    m = _model(model)
+    a_s = None if steady_radius is None else quantity(steady_radius, "length", "steady_radius")
+    if a_s is not None and m != "approx":
+        raise InvalidInputError(f"steady_radius: only used by model='approx', not model='{m}'")
+    native = _native.slide(c._args(), v, t, a_i, d, n, m, a_s, _config(config))
+    meta = _meta(native, native["warnings"])
+    meta["static_time_s"] = native["static_time_s"]
+    meta["equivalent"] = native["equivalent"]
+    meta["initial_radius_m"] = native["initial_radius_m"]
+    return SlideRun(_sample_columns(native["columns"]), meta)
+
+
+# ----------------------------------------------------------------- protocols
+
+
+def _opt(value: Optional[Quantity]) -> Optional[float]:
+    return None if value is None else float(value)
+
+
+@dataclasses.dataclass(frozen=True)
+class Hold:
+    """A static hold (v = 0) of ``duration`` (s or a string, > 0), with an
+    optional new normal ``load`` (N or a string, > 0) from its start on
+    (MODEL.md §8). Attributes in SI."""
+
+    duration: Quantity
+    load: Optional[Quantity] = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "duration", quantity(self.duration, "time", "Hold.duration"))
+        object.__setattr__(self, "load", None if self.load is None else quantity(self.load, "force", "Hold.load"))
+
+    def _native(self) -> Tuple[str, float, float, Optional[float]]:
+        return ("hold", float(self.duration), 0.0, _opt(self.load))
+
+
+@dataclasses.dataclass(frozen=True)
+class Slide:
+    """Sliding at constant ``velocity`` (m/s or a string, > 0) for ``duration``
+    (s or a string, > 0), with an optional new normal ``load`` (N) from its start on
+    (MODEL.md §8). Attributes in SI."""
+
+    duration: Quantity
+    velocity: Quantity
+    load: Optional[Quantity] = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "duration", quantity(self.duration, "time", "Slide.duration"))
+        object.__setattr__(self, "velocity", quantity(self.velocity, "velocity", "Slide.velocity"))
+        object.__setattr__(self, "load", None if self.load is None else quantity(self.load, "force", "Slide.load"))
+
+    def _native(self) -> Tuple[str, float, float, Optional[float]]:
+        return ("slide", float(self.duration), float(self.velocity), _opt(self.load))
+
+
+@dataclasses.dataclass(frozen=True)
+class LoadStep:
+    """An instantaneous change of the normal load to ``load`` (N or a string,
+    > 0; MODEL.md §8, "general protocols": the radius is continuous, ā jumps with
+    a0(F))."""
+
+    load: Quantity
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "load", quantity(self.load, "force", "LoadStep.load"))
+
+    def _native(self) -> Tuple[str, float, float, Optional[float]]:
+        return ("load", 0.0, 0.0, float(self.load))
+
+
+Segment = Union[Hold, Slide, LoadStep]
+
+
+@dataclasses.dataclass(frozen=True)
+class Protocol:
+    """A sequence of segments (:class:`Hold`, :class:`Slide`, :class:`LoadStep`)
+    applied to one ``contact`` (default the paper's) from ``initial_radius`` (m or a
+    string, >= 0; default 0 = first contact) — MODEL.md §8. Run it with :func:`run`.
+
+    >>> p = Protocol([Hold("20s"), Slide("60s", "45um/s"), LoadStep("300mN"), Slide("30s", "45um/s")])
+    >>> p.duration
+    110.0
+    """
+
+    segments: Tuple[Segment, ...]
+    contact: Contact = dataclasses.field(default_factory=Contact)
+    initial_radius: Quantity = 0.0
+
+    def __post_init__(self) -> None:
+        segs = self.segments
+        if isinstance(segs, (Hold, Slide, LoadStep)):
+            segs = (segs,)
+        try:
+            segs = tuple(segs)
+        except TypeError:
+            raise InvalidInputError(
+                f"segments: expected a list of Hold, Slide and LoadStep, got {type(self.segments).__name__}"
+            ) from None
+        for i, s in enumerate(segs):
+            if not isinstance(s, (Hold, Slide, LoadStep)):
+                raise InvalidInputError(
+                    f"segments[{i}]: expected a Hold, Slide or LoadStep, got {type(s).__name__}"
+                )
+        if not any(isinstance(s, (Hold, Slide)) for s in segs):
+            raise InvalidInputError("segments: the protocol needs at least one Hold or Slide")
+        object.__setattr__(self, "segments", segs)
+        object.__setattr__(self, "contact", _contact(self.contact))
+        object.__setattr__(
+            self, "initial_radius", quantity(self.initial_radius, "length", "initial_radius", "non-negative")
+        )
+
+    @property
+    def duration(self) -> float:
+        """Total duration, s."""
+        return sum(float(s.duration) for s in self.segments if not isinstance(s, LoadStep))
+
+    def _native(self, name: str):
+        return (name, self.contact._args(), float(self.initial_radius), [s._native() for s in self.segments])
+
+
+def _looks_like_toml(text: str) -> bool:
+    return "\n" in text or "=" in text or "[[" in text
+
+
+def run(
+    protocol: Any = None,
+    *,
+    toml: Optional[str] = None,
+    contact: Optional[Contact] = None,
+    initial_radius: Optional[Quantity] = None,
+    points: Optional[int] = None,
+    model: Optional[str] = None,
+    steady_radius: Optional[Quantity] = None,
+    config: Optional[NumericalConfig] = None,
+) -> RunResult:
+    """Run protocols of holds, slides and load changes (MODEL.md §8) — the CLI's
+    ``poroslide run``, with the same numbers.
+
+    ``protocol`` is one of:
+
+    - a :class:`Protocol`, or a list of segments (:class:`Hold`, :class:`Slide`,
+      :class:`LoadStep`; then ``contact`` and ``initial_radius`` apply) — one run
+      named "run";
+    - a dict ``{name: Protocol or list of segments}`` — several named runs;
+    - an experiment file: a ``pathlib.Path`` or a ``str`` path (the CLI's TOML
+      schema, see ``examples/``), or its TOML text (a ``str`` holding a newline or
+      ``=``, or ``toml="..."``).
+
+    - ``points``: samples per run, uniform over the whole protocol, both ends
+      included (>= 2; default the file's ``points``, else 301);
+    - ``model``: "auto" (default, or the file's ``model``), "numerical",
+      "circular" or "approx" (as in :func:`slide`); ``steady_radius`` (m) for
+      "approx" (default the file's, else the numerical model's a_s);
+    - ``config``: the numerical model's knobs (:class:`NumericalConfig`).
+
+    Returns a :class:`RunResult` (run name → :class:`ProtocolRun`). Errors in a
+    file raise :class:`InvalidInputError` naming the file, line and key.
+
+    >>> r = run([Hold("20s"), Slide("60s", "45um/s")], points=41)
+    >>> r["run"].transients[0]["kind"]
+    'overshoot'
+    """
+    cfg = _config(config)
+    m = None if model is None else _model(model)
+    n = None if points is None else _points(points)
+    a_s = None if steady_radius is None else quantity(steady_radius, "length", "steady_radius")
+    if toml is not None:
+        if protocol is not None:
+            raise InvalidInputError("give a protocol or toml=, not both")
+        if not isinstance(toml, str):
+            raise InvalidInputError(f"toml: expected the text of an experiment file, got {type(toml).__name__}")
+        return _experiment(None, toml, n, m, a_s, cfg, contact, initial_radius)
+    if isinstance(protocol, (str, os.PathLike)) and not isinstance(protocol, (Protocol,)):
+        if isinstance(protocol, str) and _looks_like_toml(protocol):
+            return _experiment(None, protocol, n, m, a_s, cfg, contact, initial_radius)
+        path = pathlib.Path(protocol)
+        if not path.is_file():
+            raise InvalidInputError(f"protocol: no experiment file '{path}'")
+        return _experiment(path, None, n, m, a_s, cfg, contact, initial_radius)
+    if protocol is None:
+        raise InvalidInputError("protocol: give a Protocol, a list of segments, a dict of them, or an experiment file")
+    if isinstance(protocol, Mapping):
+        named = list(protocol.items())
+        if not named:
+            raise InvalidInputError("protocol: the dict of runs is empty")
+    else:
+        named = [("run", protocol)]
+    runs = []
+    for name, p in named:
+        if not isinstance(name, str):
+            raise InvalidInputError(f"protocol: run names must be strings, got {name!r}")
+        if isinstance(p, Protocol):
+            if contact is not None or initial_radius is not None:
+                raise InvalidInputError(
+                    "contact, initial_radius: only with a list of segments (a Protocol has its own)"
+                )
+        else:
+            p = Protocol(p, _contact(contact), 0.0 if initial_radius is None else initial_radius)
+        runs.append(p._native(name))
+    reports = _native.run_protocols(runs, 301 if n is None else n, m or "auto", a_s, cfg)
+    return _run_result(None, reports)
+
+
+def _experiment(path, text, n, m, a_s, cfg, contact, initial_radius) -> RunResult:
+    if contact is not None or initial_radius is not None:
+        raise InvalidInputError("contact, initial_radius: an experiment file gives its own")
+    native = _native.run_experiment(None if path is None else str(path), text, "<toml>", n, m, a_s, cfg)
+    return _run_result(native["title"], native["runs"], {"model_choice": native["model"], "points": native["points"]})
+
+
+def _run_result(title, reports, meta=None) -> RunResult:
+    runs: Dict[str, ProtocolRun] = {}
+    for name, native in reports:
+        runs[name] = ProtocolRun(_sample_columns(native["columns"]), _meta(native, native["warnings"]))
+    return RunResult(title, runs, meta)
+
+
+# ----------------------------------------------------------------- field
+
+
+class FieldResult(Result):
+    """Pore pressure, contact stress and elastic stress of a state (MODEL.md §7,
+    P22, P26), as ``poroslide field --json``: ``data`` has ``abar``, ``abar_dot``
+    (dā/dt̄), ``pe0``, ``zeta`` and the arrays ``x`` (x̄ = x/a), ``pressure``
+    (p̄ = p/P), ``stress`` (σ̄ = p̄ + ā²(1 − r̄²)), ``elastic`` (ā²(1 − r̄²)),
+    reduced by the pressure scale P = 2F/(π a0²).
+
+    Along the axis y = 0 the arrays run from the trailing edge x̄ = −ζ to the
+    leading edge x̄ = 1. On a grid they also have ``y`` (ȳ ∈ [−1, 1]) and
+    ``inside`` (bool), and the field arrays are flat, row-major over (y, x):
+    ``r.pressure.reshape(r.shape)`` is the (ny, nx) map; points outside the contact
+    are 0 with ``inside`` False (never NaN). ``what`` says which state;
+    ``warnings`` what the CLI prints; ``to_pandas()`` the CLI's CSV (``x_bar``,
+    [``y_bar``, ``inside``,] ``p_bar``, ``sigma_bar``, ``elastic_bar``).
+    """
+
+    def __getattr__(self, name: str) -> Any:
+        data = self.__dict__.get("data")
+        if data is not None and name in data:
+            return data[name]
+        raise AttributeError(f"'FieldResult' has no attribute '{name}'")
+
+    @property
+    def is_grid(self) -> bool:
+        return "y" in self.data
+
+    @property
+    def shape(self) -> Tuple[int, ...]:
+        """(ny, nx) on a grid, (points,) along the axis."""
+        if self.is_grid:
+            return (len(self.data["y"]), len(self.data["x"]))
+        return (len(self.data["x"]),)
+
+    @property
+    def what(self) -> str:
+        return self.meta["what"]
+
+    @property
+    def warnings(self) -> List[str]:
+        return list(self.meta["warnings"])
+
+    def to_report(self) -> Dict[str, Any]:
+        """The CLI's ``field --json`` document (plain Python values)."""
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in self.data.items()}
+
+    def to_pandas(self):
+        """The CLI's CSV as a DataFrame."""
+        import pandas as pd
+
+        d = self.data
+        if self.is_grid:
+            xx, yy = np.meshgrid(d["x"], d["y"])
+            return pd.DataFrame(
+                {
+                    "x_bar": xx.reshape(-1),
+                    "y_bar": yy.reshape(-1),
+                    "inside": d["inside"],
+                    "p_bar": d["pressure"],
+                    "sigma_bar": d["stress"],
+                    "elastic_bar": d["elastic"],
+                }
+            )
+        return pd.DataFrame(
+            {"x_bar": d["x"], "p_bar": d["pressure"], "sigma_bar": d["stress"], "elastic_bar": d["elastic"]}
+        )
+
+
+def field(
+    pe0: Optional[float] = None,
+    *,
+    velocity: Optional[Quantity] = None,
+    contact: Optional[Contact] = None,
+    abar: Optional[float] = None,
+    abar_dot: Optional[float] = None,
+    zeta: Optional[float] = None,
+    points: int = 401,
+    grid: Union[None, int, Tuple[int, int]] = None,
+    config: Optional[NumericalConfig] = None,
+) -> FieldResult:
+    """Fields of a contact state of the numerical model (MODEL.md §7, SI Fig. 1) —
+    the CLI's ``poroslide field``, with the same numbers.
+
+    - ``pe0``: the Péclet number (0 <= Pe0 <= 100), or ``velocity`` (m/s or a string)
+      on ``contact`` (default the paper's);
+    - the state: by default the steady state; with ``abar`` (a/a0 in (0, 10]) the
+      transient state at that radius (its rate and shape from the model); with
+      ``abar``, ``abar_dot`` (dā/dt̄, a0/τ) and ``zeta`` (in (0, 1]) a fully given
+      state, evaluated without solving;
+    - ``points``: samples along the axis (>= 2, default 401);
+    - ``grid``: N or (nx, ny) (2..2000 each) for a 2-D grid over the contact
+      instead of the axis;
+    - ``config``: the numerical model's knobs.
+
+    Returns a :class:`FieldResult`. Runs with the GIL released.
+
+    >>> f = field(6.0, points=5)
+    >>> bool(f.x[0] == -f.zeta and f.x[-1] == 1.0)
+    True
+    """
+    if (pe0 is None) == (velocity is None):
+        raise InvalidInputError("give pe0 or velocity (one of them)")
+    if pe0 is not None:
+        p = _pe0(pe0)
+    else:
+        assert velocity is not None
+        c = _contact(contact)
+        v = quantity(velocity, "velocity", "velocity")
+        p = c.tau * v / c.a0
+        if p > MAX_PECLET:
+            raise InvalidInputError(f"velocity: Pe0 = {p:.4f} on this film exceeds {MAX_PECLET}")
+    a = None if abar is None else _number(abar, "abar")
+    ad = None if abar_dot is None else _number(abar_dot, "abar_dot")
+    z = None if zeta is None else _number(zeta, "zeta")
+    if a is not None and not 0.0 < a <= 10.0:
+        raise InvalidInputError(f"abar: the reduced radius a/a0 must be in (0, 10], got {a}")
+    if (ad is None) != (z is None) or (ad is not None and a is None):
+        raise InvalidInputError("abar_dot, zeta: a given state needs abar, abar_dot and zeta together")
+    if z is not None and not 0.0 < z <= 1.0:
+        raise InvalidInputError(f"zeta: the shape ratio must be in (0, 1], got {z}")
+    n = _points(points)
+    g = None
+    if grid is not None:
+        if isinstance(grid, (int, np.integer)) and not isinstance(grid, bool):
+            g = (int(grid), int(grid))
+        elif (
+            isinstance(grid, (tuple, list))
+            and len(grid) == 2
+            and all(isinstance(k, (int, np.integer)) and not isinstance(k, bool) for k in grid)
+        ):
+            g = (int(grid[0]), int(grid[1]))
+        else:
+            raise InvalidInputError(f"grid: expected N or (nx, ny), got {grid!r}")
+        if not all(2 <= k <= 2000 for k in g):
+            raise InvalidInputError(f"grid: sizes must be between 2 and 2000, got {g[0]} x {g[1]}")
+    native = _native.field(p, a, ad, z, n, g, _config(config))
+    return FieldResult(dict(native["field"]), {"what": native["what"], "warnings": list(native["warnings"])})
+
+
+# ----------------------------------------------------------------- stiction map
+
+_STICTION_COLUMNS = (
+    "pe0",
+    "velocity_m_per_s",
+    "steady_abar",
+    "steady_radius_m",
+    "zeta",
+    "steady_friction_ratio",
+    "critical_static_time_bar",
+    "critical_static_time_s",
+    "static_time_s",
+    "initial_abar",
+    "peak",
+    "peak_over_steady",
+    "peak_over_steady_model",
+)
+
+
+class StictionMap(Result):
+    """Where friction peaks appear (MODEL.md §8), one row per Pe0, as
+    ``poroslide stiction-map``: a peak iff t_sta > t_c = τ [artanh(ā_s²) − ā_s²].
+
+    Numpy arrays (every point has them): ``pe0``, ``velocity_m_per_s``,
+    ``steady_abar`` (a_s/a0), ``steady_radius_m``, ``zeta``,
+    ``steady_friction_ratio``. Lists with None where a value does not exist
+    (never NaN): ``critical_static_time_bar`` and ``critical_static_time_s`` (None:
+    no peak possible, Pe0 <= 1), and with a ``static_time``: ``static_time_s``,
+    ``initial_abar`` (ā(t_sta)), ``peak`` (bool), ``peak_over_steady``
+    ((a/a_s)^(9/2), P38–P39), ``peak_over_steady_model`` (the numerical friction
+    at a(t_sta) over the steady one; None where that state has no admissible
+    shape). ``np.asarray(m.critical_static_time_s, dtype=float)`` gives NaN for None.
+    """
+
+    columns = _STICTION_COLUMNS
+
+    def __getattr__(self, name: str) -> Any:
+        data = self.__dict__.get("data")
+        if data is not None and name in data:
+            return data[name]
+        raise AttributeError(f"'StictionMap' has no attribute '{name}'")
+
+    def __len__(self) -> int:
+        return int(np.size(self.data["pe0"]))
+
+    def to_report(self) -> List[Dict[str, Any]]:
+        """The CLI's ``stiction-map --json`` document: a list of row dicts."""
+        return _rows(self.data, _STICTION_COLUMNS)
+
+
+def stiction_map(
+    pe0: Any = None,
+    *,
+    static_time: Optional[Quantity] = None,
+    contact: Optional[Contact] = None,
+    config: Optional[NumericalConfig] = None,
+) -> StictionMap:
+    """The stiction map (MODEL.md §8): at each Pe0 the steady radius a_s of the
+    numerical model (§7) and the critical static time t_c above which sliding starts
+    with a friction peak — the CLI's ``poroslide stiction-map``, with the same numbers.
+
+    - ``pe0``: Péclet numbers (an array, list or scalar; 0 <= Pe0 <= 100; default
+      the CLI's 60 points over 0.5–15);
+    - ``static_time``: t_sta (s or a string, >= 0): adds whether that hold gives a
+      peak and its height;
+    - ``contact``: film, probe and load for the dimensional columns (default the
+      paper's); ``config``: the numerical model's knobs.
+
+    Vectorized (points in parallel, GIL released) and interruptible with Ctrl-C.
+    Returns a :class:`StictionMap` in the order of ``pe0``.
+
+    >>> m = stiction_map([0.5, 6.0])
+    >>> m.critical_static_time_s[0] is None, m.critical_static_time_s[1] > 0
+    (True, True)
+    """
+    c = _contact(contact)
+    if pe0 is None:
+        values = np.array([0.5 + (15.0 - 0.5) * i / 59 for i in range(59)] + [15.0])
+    else:
+        values = as_float_array(pe0, "pe0")
+    check_finite(values, "pe0", 0.0)
+    if values.size and values.max() > MAX_PECLET:
+        i = int(np.argmax(values))
+        raise InvalidInputError(f"pe0[{i}] = {values[i]}: Pe0 must be <= {MAX_PECLET}")
+    t = None if static_time is None else quantity(static_time, "time", "static_time", "non-negative")
+    native = _native.stiction(values, t, c._args(), _config(config))
+    data = {k: native[k] for k in _STICTION_COLUMNS}
+    return StictionMap(data, {"static_time_s": t})
+
+
+# ----------------------------------------------------------------- figures
+
+
+def figures(out_dir: Union[str, os.PathLike] = "figures", quick: bool = False, data: bool = False) -> List[pathlib.Path]:
+    """Regenerate the model side of the paper's figures (and two more) as PNG + SVG
+    with an ``index.md`` of captions, into ``out_dir`` (created if missing) — the
+    CLI's ``poroslide figures`` (MODEL.md §9 parameters). ``data=True`` also writes
+    the plotted numbers as CSV; ``quick=True`` makes small runs (previews, tests).
+    Returns the paths written. Runs with the GIL released.
+    """
+    if not isinstance(out_dir, (str, os.PathLike)):
+        raise InvalidInputError(f"out_dir: expected a path, got {type(out_dir).__name__}")
+    for name, flag in (("quick", quick), ("data", data)):
+        if not isinstance(flag, (bool, np.bool_)):
+            raise InvalidInputError(f"{name}: expected True or False, got {flag!r}")
+    paths = _native.make_figures(os.fspath(out_dir), bool(quick), bool(data))
+    return [pathlib.Path(p) for p in paths]

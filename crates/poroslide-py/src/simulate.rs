@@ -1,0 +1,743 @@
+//! Simulations (MODEL.md §2–§8): `describe`, static indentation, the paper's
+//! hold-then-slide experiment, general protocols and experiment files, fields of a
+//! state, the stiction map, and the figures.
+//!
+//! Each function takes SI floats already validated by `python/poroslide/_simulate.py`
+//! (validated again here where a bad value could reach an `expect`) and returns
+//! plain dicts with the CLI's JSON keys: a protocol report as `columns` (numpy
+//! arrays under the CSV header names) plus `model`, `transients`, `warnings` and
+//! `stats`. Simulations run with the GIL released ([`convert::interruptible`]), the
+//! stiction map in chunks ([`convert::chunked`]).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use numpy::{PyArray1, PyReadonlyArray1};
+use poroslide::{
+    approximate_from_numerical, stiction_map, ApproximateModel, CircularModel, ContactModel,
+    ContactSetup, IntegratorConfig, ModelError, Protocol, ProtocolError, ProtocolReport, Segment,
+    SlideExperiment, SlideStart, SolverError, SteadySource, StictionPoint, CAVITATION_PECLET,
+    THIN_FILM_LIMIT,
+};
+use poroslide_cli::figures;
+use poroslide_cli::schema::experiment::{self, Experiment};
+use pyo3::exceptions::PyOSError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::convert::{self, invalid, model_error, protocol_error, setup, solver_error};
+
+/// Film, probe and load as SI floats: (e0, E, κ, R, F).
+type SetupTuple = (f64, f64, f64, f64, f64);
+
+fn contact(py: Python<'_>, s: SetupTuple) -> PyResult<ContactSetup> {
+    setup(py, s.0, s.1, s.2, s.3, s.4)
+}
+
+/// Largest Péclet number the numerical model accepts (the CLI's `MAX_PECLET`).
+const MAX_PECLET: f64 = 100.0;
+
+/// Largest number of samples (the CLI's `--points` limit).
+const MAX_POINTS: usize = 10_000_000;
+
+fn check_points(py: Python<'_>, points: usize, name: &str) -> PyResult<()> {
+    if !(2..=MAX_POINTS).contains(&points) {
+        return Err(invalid(
+            py,
+            format!("{name}: between 2 and {MAX_POINTS} points, got {points}"),
+        ));
+    }
+    Ok(())
+}
+
+/// An error of the CLI's reader or figures (anyhow) as the matching Python
+/// exception: the library's errors in its chain keep their classes, I/O errors are
+/// OSError, the rest invalid input. The message is the whole chain.
+fn anyhow_error(py: Python<'_>, e: &anyhow::Error) -> PyErr {
+    let message = format!("{e:#}");
+    for cause in e.chain() {
+        let err = if let Some(p) = cause.downcast_ref::<ProtocolError>() {
+            protocol_error(py, p)
+        } else if let Some(m) = cause.downcast_ref::<ModelError>() {
+            model_error(py, m)
+        } else if let Some(s) = cause.downcast_ref::<SolverError>() {
+            solver_error(py, s)
+        } else if cause.downcast_ref::<std::io::Error>().is_some() {
+            return PyOSError::new_err(message);
+        } else {
+            continue;
+        };
+        return with_message(py, err, message);
+    }
+    invalid(py, message)
+}
+
+/// The same exception with another message.
+fn with_message(py: Python<'_>, err: PyErr, message: String) -> PyErr {
+    let _ = err.value(py).setattr("args", (message,));
+    err
+}
+
+// ------------------------------------------------------------------ describe
+
+/// `describe(setup, label, velocity)`: the dict of `poroslide describe --json` and
+/// the warnings it prints (MODEL.md §2–§3).
+#[pyfunction]
+#[pyo3(signature = (setup_si, label, velocity = None))]
+fn describe<'py>(
+    py: Python<'py>,
+    setup_si: SetupTuple,
+    label: &str,
+    velocity: Option<f64>,
+) -> PyResult<(Bound<'py, PyDict>, Vec<String>)> {
+    let setup = contact(py, setup_si)?;
+    let s = setup.scales();
+    let pe0 = velocity.map(|v| s.peclet(v));
+    let mut warnings = setup_warnings(&setup);
+    if let Some(p) = pe0 {
+        if p > CAVITATION_PECLET {
+            warnings.push(format!(
+                "Pe0 = {p:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"
+            ));
+        }
+    }
+    let d = PyDict::new(py);
+    d.set_item("film", label)?;
+    d.set_item("a0_m", s.a0_m)?;
+    d.set_item("tau_s", s.tau_s)?;
+    d.set_item("pressure_scale_pa", s.pressure_scale_pa)?;
+    d.set_item("modulus_pa", setup.film().modulus_pa())?;
+    d.set_item("mobility_m4_per_n_s", setup.film().mobility_m4_per_n_s())?;
+    d.set_item("thickness_m", setup.film().thickness_m())?;
+    d.set_item("radius_m", setup.radius_m())?;
+    d.set_item("load_n", setup.load_n())?;
+    d.set_item("thickness_over_a0", setup.film().thickness_m() / s.a0_m)?;
+    if let (Some(v), Some(p)) = (velocity, pe0) {
+        d.set_item("velocity_m_per_s", v)?;
+        d.set_item("pe0", p)?;
+    }
+    Ok((d, warnings))
+}
+
+/// The CLI's warnings about a setup (film not thin compared to the contact).
+fn setup_warnings(setup: &ContactSetup) -> Vec<String> {
+    let ratio = setup.film().thickness_m() / setup.scales().a0_m;
+    if ratio > THIN_FILM_LIMIT {
+        vec![format!(
+            "the film is not thin compared to the contact: e0/a0 = {ratio:.3} > {THIN_FILM_LIMIT}; the thin-film model assumes e0 << a0"
+        )]
+    } else {
+        Vec::new()
+    }
+}
+
+// ------------------------------------------------------------------ reports
+
+/// A protocol report as a dict: `columns` (the samples, numpy arrays under the CSV
+/// header names), `model`, `transients`, `warnings`, `stats` (the JSON keys).
+fn report_dict<'py>(py: Python<'py>, r: &ProtocolReport) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("model", &r.model)?;
+    d.set_item("columns", convert::columns(py, &r.samples)?)?;
+    d.set_item("transients", convert::serialized(py, &r.transients)?)?;
+    d.set_item("warnings", r.warnings.clone())?;
+    d.set_item("stats", convert::serialized(py, &r.stats)?)?;
+    Ok(d)
+}
+
+/// The contact model by name, as the CLI's `--model` (`build_model`): `auto` and
+/// `numerical` the numerical model of `config`, `circular`, `approx` relaxing to
+/// `steady_radius_m` or to the numerical model's steady radius.
+fn build_model(
+    py: Python<'_>,
+    choice: &str,
+    steady_radius_m: Option<f64>,
+    setup: &ContactSetup,
+    config: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Box<dyn ContactModel>> {
+    if steady_radius_m.is_some() && choice != "approx" {
+        return Err(invalid(
+            py,
+            format!("steady_radius: only used by model='approx', not model='{choice}'"),
+        ));
+    }
+    Ok(match choice {
+        "circular" => Box::new(CircularModel),
+        "auto" | "numerical" => Box::new(NumericalRef(convert::model(py, config)?)),
+        "approx" => match steady_radius_m {
+            Some(a_s) if a_s.is_finite() && a_s > 0.0 => {
+                Box::new(ApproximateModel::new(SteadySource::Given {
+                    abar: a_s / setup.scales().a0_m,
+                }))
+            }
+            Some(a_s) => {
+                return Err(invalid(
+                    py,
+                    format!("steady_radius: must be positive, got {a_s}"),
+                ))
+            }
+            None => Box::new(approximate_from_numerical(convert::model(py, config)?)),
+        },
+        other => {
+            return Err(invalid(
+                py,
+                format!(
+                    "model: unknown model '{other}'; expected 'auto', 'numerical', 'circular' or 'approx'"
+                ),
+            ))
+        }
+    })
+}
+
+/// The cached numerical model behind an `Arc`, as a contact model.
+struct NumericalRef(Arc<poroslide::NumericalModel>);
+
+impl ContactModel for NumericalRef {
+    fn name(&self) -> &'static str {
+        ContactModel::name(&*self.0)
+    }
+    fn rate(&self, abar: f64, pe0: f64) -> Result<poroslide::ContactRate, ModelError> {
+        ContactModel::rate(&*self.0, abar, pe0)
+    }
+    fn rate_with(
+        &self,
+        abar: f64,
+        pe0: f64,
+        workspace: &mut poroslide::RateWorkspace,
+    ) -> Result<poroslide::ContactRate, ModelError> {
+        ContactModel::rate_with(&*self.0, abar, pe0, workspace)
+    }
+    fn propagate(&self, abar: f64, pe0: f64, dt_bar: f64) -> Option<Result<f64, ModelError>> {
+        ContactModel::propagate(&*self.0, abar, pe0, dt_bar)
+    }
+    fn circular_below(&self, pe0: f64) -> f64 {
+        ContactModel::circular_below(&*self.0, pe0)
+    }
+    fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {
+        ContactModel::steady_abar(&*self.0, pe0)
+    }
+    fn validity_warning(&self, pe0: f64) -> Option<String> {
+        ContactModel::validity_warning(&*self.0, pe0)
+    }
+}
+
+// ------------------------------------------------------------------ indent
+
+/// `indent(setup, duration, points, initial_radius)`: static indentation under the
+/// circular law P29 (MODEL.md §5), as `poroslide indent --json`.
+#[pyfunction]
+#[pyo3(signature = (setup_si, duration, points, initial_radius = None))]
+fn indent<'py>(
+    py: Python<'py>,
+    setup_si: SetupTuple,
+    duration: f64,
+    points: usize,
+    initial_radius: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let setup = contact(py, setup_si)?;
+    check_points(py, points, "points")?;
+    let protocol = Protocol {
+        setup,
+        initial_radius_m: initial_radius.unwrap_or(0.0),
+        segments: vec![Segment::hold(duration)],
+    };
+    protocol.validate().map_err(|e| protocol_error(py, &e))?;
+    let times = Protocol::uniform_times(0.0, duration, points);
+    let report = convert::interruptible(py, |_| {
+        protocol.simulate(&CircularModel, &times, &IntegratorConfig::default())
+    })?
+    .map_err(|e| protocol_error(py, &e))?;
+    report_dict(py, &report)
+}
+
+// ------------------------------------------------------------------ slide
+
+/// `slide(...)`: the paper's experiment as `poroslide slide --json` (MODEL.md §5–§8),
+/// through the library's [`SlideExperiment`]; adds `static_time_s`, `equivalent`
+/// and `initial_radius_m`.
+#[pyfunction]
+#[pyo3(signature = (setup_si, velocity, static_time, initial_radius, duration, points, model, steady_radius = None, config = None))]
+#[allow(clippy::too_many_arguments)]
+fn slide<'py>(
+    py: Python<'py>,
+    setup_si: SetupTuple,
+    velocity: f64,
+    static_time: Option<f64>,
+    initial_radius: Option<f64>,
+    duration: f64,
+    points: usize,
+    model: &str,
+    steady_radius: Option<f64>,
+    config: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let setup = contact(py, setup_si)?;
+    check_points(py, points, "points")?;
+    let model = build_model(py, model, steady_radius, &setup, config)?;
+    let start = match (static_time, initial_radius) {
+        (Some(_), Some(_)) => {
+            return Err(invalid(
+                py,
+                "static_time, initial_radius: give one or the other, not both",
+            ))
+        }
+        (_, Some(a_i)) => SlideStart::InitialRadius(a_i),
+        (t, None) => SlideStart::StaticTime(t.unwrap_or(0.0)),
+    };
+    let experiment = SlideExperiment::new(setup, start, velocity, duration)
+        .map_err(|e| protocol_error(py, &e))?;
+    experiment
+        .protocol
+        .validate()
+        .map_err(|e| protocol_error(py, &e))?;
+    let report = convert::interruptible(py, |_| {
+        experiment.simulate(model.as_ref(), points, &IntegratorConfig::default())
+    })?
+    .map_err(|e| protocol_error(py, &e))?;
+    let d = report_dict(py, &report)?;
+    d.set_item("static_time_s", experiment.static_time_s)?;
+    d.set_item("equivalent", experiment.equivalent)?;
+    d.set_item("initial_radius_m", experiment.protocol.initial_radius_m)?;
+    Ok(d)
+}
+
+// ------------------------------------------------------------------ run
+
+/// One segment from Python: (kind, duration_s, velocity_m_per_s, load_n).
+type SegmentTuple = (String, f64, f64, Option<f64>);
+
+fn segment(py: Python<'_>, index: usize, s: &SegmentTuple) -> PyResult<Segment> {
+    let (kind, duration, velocity, load) = s;
+    let seg = match kind.as_str() {
+        "hold" => Segment::hold(*duration),
+        "slide" => Segment::slide(*duration, *velocity),
+        "load" => match load {
+            Some(l) => Segment::load_step(*l),
+            None => {
+                return Err(invalid(
+                    py,
+                    format!("segment {index}: a load step needs a load"),
+                ))
+            }
+        },
+        other => {
+            return Err(invalid(
+                py,
+                format!(
+                    "segment {index}: unknown kind '{other}'; expected 'hold', 'slide' or 'load'"
+                ),
+            ))
+        }
+    };
+    Ok(match load {
+        Some(l) => seg.with_load(*l),
+        None => seg,
+    })
+}
+
+/// Simulate named protocols as `poroslide run` does: `points` samples uniformly
+/// over each protocol, one model per run; the list of (name, report dict).
+fn simulate_runs<'py>(
+    py: Python<'py>,
+    runs: &[(String, Protocol)],
+    points: usize,
+    choice: &str,
+    steady_radius_m: Option<f64>,
+    config: Option<&Bound<'py, PyDict>>,
+    file: Option<&str>,
+) -> PyResult<Bound<'py, PyList>> {
+    check_points(py, points, "points")?;
+    let prefix = |name: &str| match file {
+        Some(f) => format!("{f}: run '{name}'"),
+        None => format!("run '{name}'"),
+    };
+    let mut models = Vec::with_capacity(runs.len());
+    for (name, protocol) in runs {
+        protocol.validate().map_err(|e| {
+            with_message(py, protocol_error(py, &e), format!("{}: {e}", prefix(name)))
+        })?;
+        let model =
+            build_model(py, choice, steady_radius_m, &protocol.setup, config).map_err(|e| {
+                match file {
+                    Some(f) => with_message(py, e.clone_ref(py), format!("{f}: {}", e.value(py))),
+                    None => e,
+                }
+            })?;
+        models.push(model);
+    }
+    let results = convert::interruptible(py, |flag| {
+        let mut out = Vec::with_capacity(runs.len());
+        for ((name, protocol), model) in runs.iter().zip(&models) {
+            if flag.is_set() {
+                break;
+            }
+            let times = Protocol::uniform_times(0.0, protocol.total_duration_s(), points);
+            let r = protocol.simulate(model.as_ref(), &times, &IntegratorConfig::default());
+            let failed = r.is_err();
+            out.push((name.clone(), r));
+            if failed {
+                break;
+            }
+        }
+        out
+    })?;
+    let list = PyList::empty(py);
+    for (name, r) in results {
+        let report = r.map_err(|e| {
+            with_message(
+                py,
+                protocol_error(py, &e),
+                format!("{}: {e}", prefix(&name)),
+            )
+        })?;
+        list.append((name, report_dict(py, &report)?))?;
+    }
+    Ok(list)
+}
+
+/// `run_protocols(runs, points, model, steady_radius, config)`: protocols built in
+/// Python, each (name, setup, initial_radius_m, [segment tuples]).
+#[pyfunction]
+#[pyo3(signature = (runs, points, model, steady_radius = None, config = None))]
+fn run_protocols<'py>(
+    py: Python<'py>,
+    runs: Vec<(String, SetupTuple, f64, Vec<SegmentTuple>)>,
+    points: usize,
+    model: &str,
+    steady_radius: Option<f64>,
+    config: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyList>> {
+    let mut protocols = Vec::with_capacity(runs.len());
+    for (name, setup_si, initial_radius_m, segments) in &runs {
+        let setup = contact(py, *setup_si)?;
+        let segments = segments
+            .iter()
+            .enumerate()
+            .map(|(i, s)| segment(py, i, s))
+            .collect::<PyResult<Vec<_>>>()?;
+        protocols.push((
+            name.clone(),
+            Protocol {
+                setup,
+                initial_radius_m: *initial_radius_m,
+                segments,
+            },
+        ));
+    }
+    simulate_runs(py, &protocols, points, model, steady_radius, config, None)
+}
+
+/// `run_experiment(path, text, name, points, model, steady_radius, config)`: an
+/// experiment file (or its TOML text, named `name` in errors) read by the CLI's
+/// schema and run as `poroslide run FILE --json`: a dict with `title`, `runs`
+/// (list of (name, report dict)), `model` (the choice) and `points`.
+#[pyfunction]
+#[pyo3(signature = (path, text, name, points = None, model = None, steady_radius = None, config = None))]
+#[allow(clippy::too_many_arguments)]
+fn run_experiment<'py>(
+    py: Python<'py>,
+    path: Option<PathBuf>,
+    text: Option<String>,
+    name: &str,
+    points: Option<usize>,
+    model: Option<&str>,
+    steady_radius: Option<f64>,
+    config: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (file, parsed): (String, anyhow::Result<Experiment>) = match (&path, &text) {
+        (Some(p), None) => (p.display().to_string(), experiment::load(p)),
+        (None, Some(t)) => (name.to_string(), experiment::parse(name, t)),
+        _ => return Err(invalid(py, "give an experiment file or its TOML text")),
+    };
+    let e = parsed.map_err(|e| anyhow_error(py, &e))?;
+    let choice = match (model, e.model.as_deref()) {
+        (Some(m), _) => m.to_string(),
+        (None, None) => "auto".to_string(),
+        (None, Some(m)) => {
+            let m = m.to_ascii_lowercase();
+            if !matches!(m.as_str(), "auto" | "numerical" | "circular" | "approx") {
+                return Err(invalid(
+                    py,
+                    format!("{file}: unknown model '{m}'; expected circular or approx"),
+                ));
+            }
+            m
+        }
+    };
+    let points = points.or(e.points).unwrap_or(301);
+    let steady = steady_radius.or(e.steady_radius_m);
+    let runs = simulate_runs(py, &e.runs, points, &choice, steady, config, Some(&file))?;
+    let d = PyDict::new(py);
+    d.set_item("title", e.title)?;
+    d.set_item("runs", runs)?;
+    d.set_item("model", choice)?;
+    d.set_item("points", points)?;
+    Ok(d)
+}
+
+// ------------------------------------------------------------------ field
+
+/// The CLI's warning for a shape on the disconnected branch.
+fn disconnected_warning(pe0: f64, abar: f64, zeta: f64) -> String {
+    format!(
+        "Pe0 = {pe0:.4}, a/a0 = {abar:.4}: the contact shape lies on an admissible range of \
+         zeta not connected to the circle (zeta = {zeta:.3}): a second solution branch, \
+         poorly converged in the number of harmonics (docs/validation.md, \"Disconnected \
+         branch\")"
+    )
+}
+
+/// `field(pe0, abar, abar_dot, zeta, points, grid, config)`: the fields of the
+/// steady state (no `abar`), of the transient state at `abar`, or of a fully given
+/// state (`abar`, `abar_dot`, `zeta`), along the axis or on a grid (MODEL.md §7), as
+/// `poroslide field --json`: a dict with `field` (the JSON keys, numpy arrays),
+/// `what` and `warnings`.
+#[pyfunction]
+#[pyo3(signature = (pe0, abar = None, abar_dot = None, zeta = None, points = 401, grid = None, config = None))]
+#[allow(clippy::too_many_arguments)]
+fn field<'py>(
+    py: Python<'py>,
+    pe0: f64,
+    abar: Option<f64>,
+    abar_dot: Option<f64>,
+    zeta: Option<f64>,
+    points: usize,
+    grid: Option<(usize, usize)>,
+    config: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    if !(pe0.is_finite() && (0.0..=MAX_PECLET).contains(&pe0)) {
+        return Err(invalid(
+            py,
+            format!("pe0: must be in [0, {MAX_PECLET}], got {pe0}"),
+        ));
+    }
+    check_points(py, points, "points")?;
+    if let Some((nx, ny)) = grid {
+        if !(2..=2000).contains(&nx) || !(2..=2000).contains(&ny) {
+            return Err(invalid(
+                py,
+                format!("grid: sizes must be between 2 and 2000, got {nx} x {ny}"),
+            ));
+        }
+    }
+    if let Some(a) = abar {
+        if !(a > 0.0 && a <= 10.0) {
+            return Err(invalid(
+                py,
+                format!("abar: the reduced radius a/a0 must be in (0, 10], got {a}"),
+            ));
+        }
+    }
+    let model = convert::model(py, config)?;
+    let mut warnings = Vec::new();
+    let (abar, abar_dot, zeta, what) = match (abar, abar_dot, zeta) {
+        (None, None, None) => {
+            let s = py
+                .detach(|| model.steady(pe0))
+                .map_err(|e| solver_error(py, &e))?;
+            if s.disconnected_branch {
+                warnings.push(disconnected_warning(pe0, s.abar, s.zeta));
+            }
+            (s.abar, 0.0, s.zeta, "steady state".to_string())
+        }
+        (Some(a), None, None) => {
+            let r = py
+                .detach(|| model.rate(a, pe0))
+                .map_err(|e| solver_error(py, &e))?;
+            if r.disconnected_branch {
+                warnings.push(disconnected_warning(pe0, a, r.zeta));
+            }
+            (
+                a,
+                r.abar_dot,
+                r.zeta,
+                format!(
+                    "transient state, da/dt = {} a0/τ",
+                    significant(r.abar_dot, 5)
+                ),
+            )
+        }
+        (Some(a), Some(d), Some(z)) => {
+            if !d.is_finite() {
+                return Err(invalid(
+                    py,
+                    format!("abar_dot: expected a finite number, got {d}"),
+                ));
+            }
+            if !(z > 0.0 && z <= 1.0) {
+                return Err(invalid(
+                    py,
+                    format!("zeta: the shape ratio must be in (0, 1], got {z}"),
+                ));
+            }
+            (
+                a,
+                d,
+                z,
+                "given state (no force balance or edge criterion imposed)".to_string(),
+            )
+        }
+        _ => {
+            return Err(invalid(
+                py,
+                "abar_dot, zeta: a given state needs abar, abar_dot and zeta together",
+            ))
+        }
+    };
+    let f = PyDict::new(py);
+    f.set_item("abar", abar)?;
+    f.set_item("abar_dot", abar_dot)?;
+    f.set_item("pe0", pe0)?;
+    f.set_item("zeta", zeta)?;
+    match grid {
+        None => {
+            let p = convert::interruptible(py, |_| {
+                model.field_axis(abar, abar_dot, pe0, zeta, points)
+            })?
+            .map_err(|e| solver_error(py, &e))?;
+            f.set_item("x", PyArray1::from_vec(py, p.x))?;
+            f.set_item("pressure", PyArray1::from_vec(py, p.pressure))?;
+            f.set_item("stress", PyArray1::from_vec(py, p.stress))?;
+            f.set_item("elastic", PyArray1::from_vec(py, p.elastic))?;
+        }
+        Some((nx, ny)) => {
+            let g = convert::interruptible(py, |_| {
+                model.field_grid(abar, abar_dot, pe0, zeta, nx, ny)
+            })?
+            .map_err(|e| solver_error(py, &e))?;
+            f.set_item("x", PyArray1::from_vec(py, g.x))?;
+            f.set_item("y", PyArray1::from_vec(py, g.y))?;
+            f.set_item("inside", PyArray1::from_vec(py, g.inside))?;
+            f.set_item("pressure", PyArray1::from_vec(py, g.pressure))?;
+            f.set_item("stress", PyArray1::from_vec(py, g.stress))?;
+            f.set_item("elastic", PyArray1::from_vec(py, g.elastic))?;
+        }
+    }
+    let d = PyDict::new(py);
+    d.set_item("field", f)?;
+    d.set_item("what", what)?;
+    d.set_item("warnings", warnings)?;
+    Ok(d)
+}
+
+/// A number with `digits` significant digits (the CLI's `output::significant`).
+fn significant(value: f64, digits: usize) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value}");
+    }
+    let magnitude = value.abs().log10().floor() as i32;
+    if !(-3..6).contains(&magnitude) {
+        return format!("{value:.*e}", digits.saturating_sub(1));
+    }
+    let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
+    format!("{value:.decimals$}")
+}
+
+// ------------------------------------------------------------------ stiction map
+
+/// Points per chunk of the stiction map: `poroslide::stiction_map` solves every
+/// point independently (cold), so any chunking gives the same bits.
+const STICTION_CHUNK: usize = 16;
+
+/// `stiction_map(pe0, static_time, setup, config)`: the columns of
+/// `poroslide stiction-map` (MODEL.md §8), numpy arrays for the values every point
+/// has, lists with None for the optional ones; GIL released, Ctrl-C between chunks.
+#[pyfunction]
+#[pyo3(signature = (pe0, static_time, setup_si, config = None))]
+fn stiction<'py>(
+    py: Python<'py>,
+    pe0: PyReadonlyArray1<'py, f64>,
+    static_time: Option<f64>,
+    setup_si: SetupTuple,
+    config: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let setup = contact(py, setup_si)?;
+    let scales = setup.scales();
+    let values = pe0.as_slice()?.to_vec();
+    if let Some((i, p)) = values
+        .iter()
+        .enumerate()
+        .find(|(_, p)| !(p.is_finite() && (0.0..=MAX_PECLET).contains(*p)))
+    {
+        return Err(invalid(
+            py,
+            format!("pe0[{i}] = {p}: must be in [0, {MAX_PECLET}]"),
+        ));
+    }
+    if let Some(t) = static_time {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(invalid(
+                py,
+                format!("static_time: must be non-negative, got {t}"),
+            ));
+        }
+    }
+    let model = convert::model(py, config)?;
+    let t_bar = static_time.map(|t| t / scales.tau_s);
+    let results = convert::chunked(py, &values, STICTION_CHUNK, |part| {
+        stiction_map(&model, part, t_bar, &|| {})
+    })?;
+    let points: Vec<StictionPoint> = results
+        .into_iter()
+        .collect::<Result<_, _>>()
+        .map_err(|e| model_error(py, &e))?;
+    let d = PyDict::new(py);
+    let floats = |f: &dyn Fn(&StictionPoint) -> f64| PyArray1::from_iter(py, points.iter().map(f));
+    let optional = |f: &dyn Fn(&StictionPoint) -> Option<f64>| -> PyResult<Bound<'py, PyList>> {
+        PyList::new(py, points.iter().map(f))
+    };
+    d.set_item("pe0", floats(&|p| p.pe0))?;
+    d.set_item(
+        "velocity_m_per_s",
+        floats(&|p| scales.velocity_for_peclet(p.pe0)),
+    )?;
+    d.set_item("steady_abar", floats(&|p| p.steady_abar))?;
+    d.set_item("steady_radius_m", floats(&|p| p.steady_abar * scales.a0_m))?;
+    d.set_item("zeta", floats(&|p| p.zeta))?;
+    d.set_item(
+        "steady_friction_ratio",
+        floats(&|p| p.steady_friction_ratio),
+    )?;
+    d.set_item(
+        "critical_static_time_bar",
+        optional(&|p| p.critical_static_time_bar)?,
+    )?;
+    d.set_item(
+        "critical_static_time_s",
+        optional(&|p| p.critical_static_time_bar.map(|t| t * scales.tau_s))?,
+    )?;
+    d.set_item("static_time_s", optional(&|_| static_time)?)?;
+    d.set_item("initial_abar", optional(&|p| p.initial_abar)?)?;
+    d.set_item("peak", PyList::new(py, points.iter().map(|p| p.peak))?)?;
+    d.set_item("peak_over_steady", optional(&|p| p.peak_over_steady)?)?;
+    d.set_item(
+        "peak_over_steady_model",
+        optional(&|p| p.peak_over_steady_model)?,
+    )?;
+    Ok(d)
+}
+
+// ------------------------------------------------------------------ figures
+
+/// `figures(dir, quick, data)`: the paths written by `poroslide figures` (GIL
+/// released; Ctrl-C is honoured when the figures are done).
+#[pyfunction]
+#[pyo3(signature = (dir, quick = false, data = false))]
+fn make_figures(py: Python<'_>, dir: PathBuf, quick: bool, data: bool) -> PyResult<Vec<PathBuf>> {
+    convert::interruptible(py, |_| -> anyhow::Result<Vec<PathBuf>> {
+        let made = figures::make_all(figures::Quality { quick }, &|| {})?;
+        figures::write_all(&made, &dir, data)
+    })?
+    .map_err(|e| anyhow_error(py, &e))
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(describe, m)?)?;
+    m.add_function(wrap_pyfunction!(indent, m)?)?;
+    m.add_function(wrap_pyfunction!(slide, m)?)?;
+    m.add_function(wrap_pyfunction!(run_protocols, m)?)?;
+    m.add_function(wrap_pyfunction!(run_experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(field, m)?)?;
+    m.add_function(wrap_pyfunction!(stiction, m)?)?;
+    m.add_function(wrap_pyfunction!(make_figures, m)?)?;
+    Ok(())
+}
