@@ -47,6 +47,8 @@ fn float(py: Python<'_>, v: f64) -> Py<PyAny> {
     optional(py, Some(v))
 }
 
+// used by the data-file and fit errors, whose bindings are the other half of issue 9
+#[allow(dead_code)]
 fn text(py: Python<'_>, s: &str) -> Py<PyAny> {
     s.into_pyobject(py)
         .map(|b| b.into_any().unbind())
@@ -137,6 +139,7 @@ fn with_context(py: Python<'_>, err: PyErr, message: String) -> PyErr {
 }
 
 /// A data-file error (`poroslide.DataFileError` with `file` and, where known, `line`).
+#[allow(dead_code)] // for the fit bindings
 pub fn data_error(py: Python<'_>, e: &DataError) -> PyErr {
     let (file, line) = match e {
         DataError::Malformed { file, line, .. }
@@ -172,6 +175,7 @@ pub fn data_error(py: Python<'_>, e: &DataError) -> PyErr {
 }
 
 /// A fit error as the matching Python exception.
+#[allow(dead_code)] // for the fit bindings
 pub fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
     match e {
         FitError::Data(d) => data_error(py, d),
@@ -292,7 +296,8 @@ pub fn model(py: Python<'_>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Arc
         None => NumericalConfig::default(),
         Some(d) => config_from_dict(py, d)?,
     };
-    static CACHE: OnceLock<Mutex<Vec<(NumericalConfig, Arc<NumericalModel>)>>> = OnceLock::new();
+    type Cache = Mutex<Vec<(NumericalConfig, Arc<NumericalModel>)>>;
+    static CACHE: OnceLock<Cache> = OnceLock::new();
     let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
     if let Some((_, m)) = cache
         .lock()
