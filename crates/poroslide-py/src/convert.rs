@@ -25,7 +25,9 @@ pub fn error(py: Python<'_>, class: &str, message: String, attrs: &[(&str, Py<Py
         for (k, v) in attrs {
             kwargs.set_item(*k, v)?;
         }
-        Ok(PyErr::from_value(cls.call((message.clone(),), Some(&kwargs))?))
+        Ok(PyErr::from_value(
+            cls.call((message.clone(),), Some(&kwargs))?,
+        ))
     };
     build().unwrap_or_else(|e| e)
 }
@@ -36,15 +38,21 @@ pub fn invalid(py: Python<'_>, message: impl Into<String>) -> PyErr {
 }
 
 fn optional(py: Python<'_>, v: Option<f64>) -> Py<PyAny> {
-    v.into_pyobject(py).map(|b| b.unbind()).unwrap_or_else(|_| py.None())
+    v.into_pyobject(py)
+        .map(|b| b.unbind())
+        .unwrap_or_else(|_| py.None())
 }
 
 fn float(py: Python<'_>, v: f64) -> Py<PyAny> {
     optional(py, Some(v))
 }
 
+// used by the data-file and fit errors, whose bindings are the other half of issue 9
+#[allow(dead_code)]
 fn text(py: Python<'_>, s: &str) -> Py<PyAny> {
-    s.into_pyobject(py).map(|b| b.into_any().unbind()).unwrap_or_else(|_| py.None())
+    s.into_pyobject(py)
+        .map(|b| b.into_any().unbind())
+        .unwrap_or_else(|_| py.None())
 }
 
 /// A solver error as the matching Python exception.
@@ -131,6 +139,7 @@ fn with_context(py: Python<'_>, err: PyErr, message: String) -> PyErr {
 }
 
 /// A data-file error (`poroslide.DataFileError` with `file` and, where known, `line`).
+#[allow(dead_code)] // for the fit bindings
 pub fn data_error(py: Python<'_>, e: &DataError) -> PyErr {
     let (file, line) = match e {
         DataError::Malformed { file, line, .. }
@@ -145,7 +154,10 @@ pub fn data_error(py: Python<'_>, e: &DataError) -> PyErr {
         | DataError::TooFewPoints { file, .. } => (Some(file.as_str()), None),
     };
     let line = match line {
-        Some(l) => l.into_pyobject(py).map(|b| b.into_any().unbind()).unwrap_or_else(|_| py.None()),
+        Some(l) => l
+            .into_pyobject(py)
+            .map(|b| b.into_any().unbind())
+            .unwrap_or_else(|_| py.None()),
         None => py.None(),
     };
     error(
@@ -153,13 +165,17 @@ pub fn data_error(py: Python<'_>, e: &DataError) -> PyErr {
         "DataFileError",
         e.to_string(),
         &[
-            ("file", file.map(|f| text(py, f)).unwrap_or_else(|| py.None())),
+            (
+                "file",
+                file.map(|f| text(py, f)).unwrap_or_else(|| py.None()),
+            ),
             ("line", line),
         ],
     )
 }
 
 /// A fit error as the matching Python exception.
+#[allow(dead_code)] // for the fit bindings
 pub fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
     match e {
         FitError::Data(d) => data_error(py, d),
@@ -214,7 +230,8 @@ pub fn quantity(
     name: &str,
     sign: &str,
 ) -> PyResult<f64> {
-    let k = kind(kind_name).ok_or_else(|| invalid(py, format!("unknown quantity kind '{kind_name}'")))?;
+    let k = kind(kind_name)
+        .ok_or_else(|| invalid(py, format!("unknown quantity kind '{kind_name}'")))?;
     let v = if value.is_instance_of::<PyBool>() {
         return Err(invalid(
             py,
@@ -226,7 +243,10 @@ pub fn quantity(
         if !x.is_finite() {
             return Err(invalid(
                 py,
-                format!("{name}: {x} is not a finite number; expected {}", k.describe()),
+                format!(
+                    "{name}: {x} is not a finite number; expected {}",
+                    k.describe()
+                ),
             ));
         }
         x
@@ -238,7 +258,10 @@ pub fn quantity(
             .unwrap_or_else(|_| "?".into());
         return Err(invalid(
             py,
-            format!("{name}: expected {} (a float in SI units or a string such as '25.9mm'), got {t}", k.describe()),
+            format!(
+                "{name}: expected {} (a float in SI units or a string such as '25.9mm'), got {t}",
+                k.describe()
+            ),
         ));
     };
     match sign {
@@ -273,7 +296,8 @@ pub fn model(py: Python<'_>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Arc
         None => NumericalConfig::default(),
         Some(d) => config_from_dict(py, d)?,
     };
-    static CACHE: OnceLock<Mutex<Vec<(NumericalConfig, Arc<NumericalModel>)>>> = OnceLock::new();
+    type Cache = Mutex<Vec<(NumericalConfig, Arc<NumericalModel>)>>;
+    static CACHE: OnceLock<Cache> = OnceLock::new();
     let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
     if let Some((_, m)) = cache
         .lock()
@@ -287,7 +311,9 @@ pub fn model(py: Python<'_>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Arc
         .detach(|| NumericalModel::new(config.clone()))
         .map_err(|e| solver_error(py, &e))?;
     let built = Arc::new(built);
-    let mut guard = cache.lock().map_err(|_| invalid(py, "model cache poisoned"))?;
+    let mut guard = cache
+        .lock()
+        .map_err(|_| invalid(py, "model cache poisoned"))?;
     if guard.len() >= 16 {
         guard.remove(0);
     }
@@ -316,7 +342,12 @@ pub fn to_python(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
         Value::Number(n) => match (n.as_u64(), n.as_i64()) {
             (Some(u), _) if !n.is_f64() => u.into_pyobject(py)?.into_any().unbind(),
             (_, Some(i)) if !n.is_f64() => i.into_pyobject(py)?.into_any().unbind(),
-            _ => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any().unbind(),
+            _ => n
+                .as_f64()
+                .unwrap_or(f64::NAN)
+                .into_pyobject(py)?
+                .into_any()
+                .unbind(),
         },
         Value::String(s) => s.into_pyobject(py)?.into_any().unbind(),
         Value::Array(a) => {
@@ -439,7 +470,10 @@ pub fn interruptible<R: Send>(
                 (Some(e), _) => Err(e),
                 (None, Ok(r)) => Ok(r),
                 (None, Err(_)) => Err(Python::attach(|py| {
-                    invalid(py, "internal error: a worker thread panicked (please report)")
+                    invalid(
+                        py,
+                        "internal error: a worker thread panicked (please report)",
+                    )
                 })),
             }
         })
