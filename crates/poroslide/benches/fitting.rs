@@ -87,6 +87,7 @@ fn campaign(c: &mut Criterion) {
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
         numerical: NumericalConfig::default(),
+        interrupt: poroslide::Interrupt::default(),
     };
     let mut group = c.benchmark_group("campaign");
     group.sample_size(10);

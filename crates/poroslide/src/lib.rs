@@ -20,6 +20,7 @@
 //! | `data` | reading measured `a(t)`, `Ft(t)` series ([`read_series`]) | — |
 //! | `fit` | fits of indentation, transients, power law, campaigns ([`fit_indentation`]) | §2, §5–§8 |
 //! | `synthetic` | model data plus seeded noise ([`synthetic_indentation`]) | §5–§8 |
+//! | `interrupt` | cancelling long fits from another thread ([`Interrupt`]) | — |
 //!
 //! The library prints nothing; the `poroslide` binary is a thin layer over it. Every
 //! result is a pure function of its inputs: models keep no state between calls, and
@@ -49,6 +50,7 @@
 mod data;
 mod dynamics;
 mod fit;
+mod interrupt;
 mod model;
 mod numerical;
 mod physics;
@@ -66,10 +68,11 @@ pub use dynamics::stiction::{
 pub use dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 pub use fit::{
     fit_campaign, fit_indentation, fit_power_law, fit_transient, student_t_cdf, student_t_quantile,
-    CampaignOptions, CampaignRun, Estimate, Extra, FitError, FitReport, FitSummary,
-    IndentationOptions, Parameter, PowerLawOptions, ResidualRow, RunKind, RunResidual,
+    CampaignOptions, CampaignRun, DataWindow, Estimate, Extra, FitDetails, FitError, FitReport,
+    FitSummary, IndentationOptions, Parameter, PowerLawOptions, ResidualRow, RunKind, RunResidual,
     TransientOptions,
 };
+pub use interrupt::Interrupt;
 pub use model::{
     approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactRate,
     ModelError, RateWorkspace, SteadySource, SteadyTarget,

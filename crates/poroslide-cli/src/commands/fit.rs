@@ -366,6 +366,7 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
                 start_mobility_m4_per_n_s: film.start_mobility,
                 fit_edge_band: film.fit_edge_band,
                 numerical: film.solver.config(),
+                interrupt: poroslide::Interrupt::default(),
             };
             let report = with_progress(|tick| fit_campaign(&[run], &options, tick))
                 .with_context(|| format!("fit of {}", file.display()))?;

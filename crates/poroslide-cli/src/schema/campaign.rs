@@ -160,6 +160,7 @@ pub fn load(path: &Path, fit_force: bool) -> anyhow::Result<(Vec<CampaignRun>, C
             .transpose()?,
         fit_edge_band: raw.fit_edge_band,
         numerical,
+        interrupt: poroslide::Interrupt::default(),
     };
     Ok((runs, options))
 }

@@ -408,6 +408,77 @@ impl Estimate {
     }
 }
 
+/// The estimates of a report being assembled, each with its gradient with respect
+/// to the internal parameters `q`: its standard error is the delta method's
+/// `√(gᵀ C g)` (exactly as [`Solution::stderr_of`]), and the full covariance of the
+/// estimates `G C Gᵀ` comes along.
+pub(crate) struct EstimateSet<'a> {
+    sol: &'a Solution,
+    estimates: Vec<Estimate>,
+    /// `None` for a value held fixed (no uncertainty, no correlation).
+    gradients: Vec<Option<DVector<f64>>>,
+}
+
+impl<'a> EstimateSet<'a> {
+    pub fn new(sol: &'a Solution) -> Self {
+        EstimateSet {
+            sol,
+            estimates: Vec::new(),
+            gradients: Vec::new(),
+        }
+    }
+
+    /// A fitted (or derived, `fitted = false`) quantity of gradient `∂g/∂q`; entries
+    /// missing at the end are zero.
+    pub fn push(
+        &mut self,
+        parameter: super::Parameter,
+        value: f64,
+        gradient: &[f64],
+        fitted: bool,
+    ) {
+        let mut g = gradient.to_vec();
+        g.resize(self.sol.q.len(), 0.0);
+        let stderr = self.sol.stderr_of(&g);
+        self.estimates.push(Estimate::new(
+            parameter,
+            value,
+            stderr,
+            self.sol.t95,
+            fitted,
+        ));
+        self.gradients.push(Some(DVector::from_vec(g)));
+    }
+
+    /// A value held fixed by the caller (standard error 0, not fitted).
+    pub fn push_fixed(&mut self, parameter: super::Parameter, value: f64) {
+        self.estimates
+            .push(Estimate::new(parameter, value, 0.0, self.sol.t95, false));
+        self.gradients.push(None);
+    }
+
+    /// The estimates and their covariance (rows and columns in the same order;
+    /// zero for fixed values). The diagonal is the squared standard errors before
+    /// their clamping at 0.
+    pub fn finish(self) -> (Vec<Estimate>, Vec<Vec<f64>>) {
+        let c = &self.sol.covariance;
+        let covariance = self
+            .gradients
+            .iter()
+            .map(|gi| {
+                self.gradients
+                    .iter()
+                    .map(|gj| match (gi, gj) {
+                        (Some(gi), Some(gj)) => (gi.transpose() * c * gj)[(0, 0)],
+                        _ => 0.0,
+                    })
+                    .collect()
+            })
+            .collect();
+        (self.estimates, covariance)
+    }
+}
+
 /// Summary statistics of a fit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FitSummary {

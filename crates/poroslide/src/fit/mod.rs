@@ -26,7 +26,7 @@ use crate::physics::approximate::{approximate_radius_ratio, relaxation_time};
 use crate::physics::circular::{indentation_radius, indentation_rate, indentation_time};
 use crate::physics::parameters::{positive, ParameterError};
 
-use self::core::{covariance_at, minimize, rms, solve, Residuals, Solution};
+use self::core::{covariance_at, minimize, rms, solve, EstimateSet, Residuals, Solution};
 pub use self::core::{student_t_cdf, student_t_quantile, Estimate, FitSummary, ResidualRow};
 pub use model_fit::{fit_campaign, CampaignOptions, CampaignRun, RunKind, RunResidual};
 pub use parameter::Parameter;
@@ -68,6 +68,10 @@ pub enum FitError {
         /// The parameters at which it failed.
         state: String,
     },
+    /// The caller's [`crate::Interrupt`] was triggered: the fit stopped early and
+    /// has no result.
+    #[error("the fit was interrupted")]
+    Interrupted,
 }
 
 /// A value of a report's extra fields.
@@ -106,6 +110,51 @@ pub struct FitReport {
     pub residuals: Vec<ResidualRow>,
     /// Where the inputs leave the model's assumptions.
     pub warnings: Vec<String>,
+    /// Covariance of the estimates, starting values and data windows: what the
+    /// report carries besides the CLI's JSON (not serialized).
+    pub details: FitDetails,
+}
+
+/// What a fit report carries besides its JSON serialization: the covariance of its
+/// estimates, where the optimizer started, and which data it used.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FitDetails {
+    /// Covariance of the estimates, SI, rows and columns in the order of
+    /// [`FitReport::estimates`]: the delta method `G C Gᵀ` over the covariance `C`
+    /// of the fitted parameters, so derived quantities are correlated with the ones
+    /// they come from. The diagonal is the squared standard errors; rows and columns
+    /// of values held fixed are zero.
+    pub covariance: Vec<Vec<f64>>,
+    /// Starting values of the fitted parameters, SI, in the order they are fitted
+    /// (the best of a multi-start where there is one; the first pass's start for
+    /// the two-pass model fits).
+    pub start: Vec<(Parameter, f64)>,
+    /// The data each series contributed, in the order of the inputs.
+    pub windows: Vec<DataWindow>,
+}
+
+/// The part of one series a fit used.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DataWindow {
+    /// The series (its file or run name).
+    pub run: String,
+    /// Time of the first point used, s, in the series' own clock.
+    pub first_s: f64,
+    /// Time of the last point used, s.
+    pub last_s: f64,
+    /// Number of points used (of a power law: the points with positive `a` and `Ft`).
+    pub points: usize,
+}
+
+impl DataWindow {
+    fn of(run: &str, times: &[f64]) -> Self {
+        DataWindow {
+            run: run.to_string(),
+            first_s: times.first().copied().unwrap_or(f64::NAN),
+            last_s: times.last().copied().unwrap_or(f64::NAN),
+            points: times.len(),
+        }
+    }
 }
 
 impl FitReport {
@@ -444,43 +493,27 @@ pub fn fit_indentation(
     let sol = covariance_at(&problem, minimum, &display, &["a0", "tau", "t0"][..p])?;
     let modulus = 4.0 * r * e0 * f / (std::f64::consts::PI * a0.powi(4));
     let mobility = a0 * a0 / (4.0 * tau * modulus);
-    let g = |v: &[f64]| {
-        let mut g = v.to_vec();
-        g.resize(p, 0.0);
-        sol.stderr_of(&g)
-    };
-    let t95 = sol.t95;
-    let mut estimates = vec![
-        Estimate::new(Parameter::A0, a0, g(&[a0]), t95, true),
-        Estimate::new(Parameter::Tau, tau, g(&[0.0, tau]), t95, true),
-    ];
+    let mut estimates = EstimateSet::new(&sol);
+    estimates.push(Parameter::A0, a0, &[a0], true);
+    estimates.push(Parameter::Tau, tau, &[0.0, tau], true);
+    let mut start = vec![(Parameter::A0, q0[0].exp()), (Parameter::Tau, q0[1].exp())];
     if let Some(u) = unit {
-        estimates.push(Estimate::new(
-            Parameter::TimeOffset,
-            t0,
-            g(&[0.0, 0.0, u]),
-            t95,
-            true,
-        ));
+        estimates.push(Parameter::TimeOffset, t0, &[0.0, 0.0, u], true);
+        start.push((Parameter::TimeOffset, q0[2] * u));
     }
-    estimates.push(Estimate::new(
-        Parameter::Modulus,
-        modulus,
-        g(&[-4.0 * modulus]),
-        t95,
-        false,
-    ));
-    estimates.push(Estimate::new(
+    estimates.push(Parameter::Modulus, modulus, &[-4.0 * modulus], false);
+    estimates.push(
         Parameter::Mobility,
         mobility,
-        g(&[6.0 * mobility, -mobility]),
-        t95,
+        &[6.0 * mobility, -mobility],
         false,
-    ));
+    );
     finish(
         "indentation",
         &sol,
-        estimates,
+        estimates.finish(),
+        start,
+        vec![DataWindow::of(&series.file, t)],
         "m",
         &series.file,
         "a_m",
@@ -495,7 +528,9 @@ pub fn fit_indentation(
 fn finish(
     fit: &str,
     sol: &Solution,
-    estimates: Vec<Estimate>,
+    (estimates, covariance): (Vec<Estimate>, Vec<Vec<f64>>),
+    start: Vec<(Parameter, f64)>,
+    windows: Vec<DataWindow>,
     unit_key: &str,
     file: &str,
     quantity: &str,
@@ -527,6 +562,11 @@ fn finish(
         runs: Vec::new(),
         residuals,
         warnings: Vec::new(),
+        details: FitDetails {
+            covariance,
+            start,
+            windows,
+        },
     })
 }
 
@@ -675,37 +715,25 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
     let names = ["a_s", "tau_s", "a_ini"];
     let sol = solve(&problem, &q0, 200 * (p + 1), &display, &names[..p])?;
     let (a_s, tau_s, a_ini) = problem.unpack(&sol.q);
-    let g = |v: &[f64]| {
-        let mut g = v.to_vec();
-        g.resize(p, 0.0);
-        sol.stderr_of(&g)
-    };
-    let t95 = sol.t95;
-    let mut estimates = vec![
-        Estimate::new(Parameter::SteadyRadius, a_s, g(&[a_s]), t95, true),
-        Estimate::new(
-            Parameter::RelaxationTime,
-            tau_s,
-            g(&[0.0, tau_s]),
-            t95,
-            true,
-        ),
+    let mut estimates = EstimateSet::new(&sol);
+    estimates.push(Parameter::SteadyRadius, a_s, &[a_s], true);
+    estimates.push(Parameter::RelaxationTime, tau_s, &[0.0, tau_s], true);
+    let mut start = vec![
+        (Parameter::SteadyRadius, q0[0].exp()),
+        (Parameter::RelaxationTime, q0[1].exp()),
     ];
-    estimates.push(if p == 3 {
-        Estimate::new(
-            Parameter::InitialRadius,
-            a_ini,
-            g(&[0.0, 0.0, a_ini]),
-            t95,
-            true,
-        )
+    if p == 3 {
+        estimates.push(Parameter::InitialRadius, a_ini, &[0.0, 0.0, a_ini], true);
+        start.push((Parameter::InitialRadius, q0[2].exp()));
     } else {
-        Estimate::new(Parameter::InitialRadius, a_ini, 0.0, t95, false)
-    });
+        estimates.push_fixed(Parameter::InitialRadius, a_ini);
+    }
     let mut report = finish(
         "transient",
         &sol,
-        estimates,
+        estimates.finish(),
+        start,
+        vec![DataWindow::of(&series.file, &t)],
         "m",
         &series.file,
         "a_m",
@@ -781,6 +809,7 @@ pub fn fit_power_law(series: &[Series], options: &PowerLawOptions) -> Result<Fit
     let mut y = Vec::new();
     let mut labels = Vec::new();
     let mut files = Vec::new();
+    let mut windows = Vec::new();
     for s in series {
         let a = radius_of(s)?;
         let ft = s.force_n.as_deref().ok_or_else(|| FitError::Input {
@@ -821,13 +850,16 @@ pub fn fit_power_law(series: &[Series], options: &PowerLawOptions) -> Result<Fit
                 message: format!("steady values must be positive (a_s = {a_s} m, F_s = {f_s} N)"),
             });
         }
+        let mut used = Vec::new();
         for r in &rows {
             if r.1 > 0.0 && r.2 > 0.0 {
                 x.push((r.1 / a_s).ln());
                 y.push((r.2 / f_s).ln());
                 labels.push(s.file.clone());
+                used.push(r.0);
             }
         }
+        windows.push(DataWindow::of(&s.file, &used));
         files.push(s.file.clone());
     }
     let name = files.join(", ");
@@ -842,17 +874,14 @@ pub fn fit_power_law(series: &[Series], options: &PowerLawOptions) -> Result<Fit
     let problem = PowerLawProblem { x, y };
     let sol = solve(&problem, &[4.5], 100, &|q| format!("n = {}", q[0]), &["n"])?;
     let n = sol.q[0];
-    let estimates = vec![Estimate::new(
-        Parameter::Exponent,
-        n,
-        sol.stderr_of(&[1.0]),
-        sol.t95,
-        true,
-    )];
+    let mut estimates = EstimateSet::new(&sol);
+    estimates.push(Parameter::Exponent, n, &[1.0], true);
     let mut report = finish(
         "power-law",
         &sol,
-        estimates,
+        estimates.finish(),
+        vec![(Parameter::Exponent, 4.5)],
+        windows,
         "",
         &name,
         "ln_ft_over_fs",

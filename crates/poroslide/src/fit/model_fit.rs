@@ -14,11 +14,12 @@ use std::sync::Arc;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::core::{r_squared, rms, solve, Estimate, FitSummary, ResidualRow, Residuals};
-use super::{Extra, FitError, FitReport, Parameter};
+use super::core::{r_squared, rms, solve, EstimateSet, FitSummary, ResidualRow, Residuals};
+use super::{DataWindow, Extra, FitDetails, FitError, FitReport, Parameter};
 use crate::data::{require_points, Series};
 use crate::dynamics::protocol::Protocol;
 use crate::dynamics::transient::IntegratorConfig;
+use crate::interrupt::Interrupt;
 use crate::numerical::{NumericalConfig, NumericalModel};
 use crate::physics::circular::indentation_radius;
 use crate::physics::parameters::{positive, ContactSetup, Film};
@@ -68,6 +69,10 @@ pub struct CampaignOptions {
     pub fit_edge_band: bool,
     /// The numerical model's configuration.
     pub numerical: NumericalConfig,
+    /// Polled before each run's simulation: once triggered, the fit stops within
+    /// one run's simulation and returns [`FitError::Interrupted`]. The default token
+    /// is never triggered (and changes no result).
+    pub interrupt: Interrupt,
 }
 
 /// Residual summary of one (run, quantity) block.
@@ -168,6 +173,13 @@ impl CampaignProblem<'_> {
             run: "all runs".into(),
             reason,
         };
+        let interrupted = || ModelFailure {
+            run: "all runs".into(),
+            reason: "interrupted".into(),
+        };
+        if self.options.interrupt.is_triggered() {
+            return Err(interrupted());
+        }
         let film = Film::new(self.options.thickness_m, p.modulus, p.mobility)
             .map_err(|e| all(e.to_string()))?;
         let model = match p.edge_band {
@@ -186,6 +198,9 @@ impl CampaignProblem<'_> {
                     run: run.name.clone(),
                     reason,
                 };
+                if self.options.interrupt.is_triggered() {
+                    return Err(interrupted());
+                }
                 let setup = ContactSetup::new(film, self.options.probe_radius_m, run.load_n)
                     .map_err(|e| failed(e.to_string()))?;
                 let out = match run.kind {
@@ -228,8 +243,12 @@ impl CampaignProblem<'_> {
             .collect()
     }
 
-    /// An optimizer error, with the model's own reason when the model failed.
+    /// An optimizer error, with the model's own reason when the model failed
+    /// ([`FitError::Interrupted`] once the caller's token is triggered).
     fn explain(&self, error: FitError) -> FitError {
+        if self.options.interrupt.is_triggered() {
+            return FitError::Interrupted;
+        }
         let failure = self.last_failure.lock().ok().and_then(|f| f.clone());
         match (error, failure) {
             (FitError::BadStart { state }, Some(f))
@@ -298,6 +317,7 @@ pub fn fit_campaign(
     let n_params = 2 + usize::from(options.fit_edge_band) + usize::from(any_force);
     let mut prepared = Vec::new();
     let mut blocks = Vec::new();
+    let mut windows = Vec::new();
     for (index, run) in runs.iter().enumerate() {
         positive("load", run.load_n)?;
         let s = &run.series;
@@ -321,6 +341,8 @@ pub fn fit_campaign(
             .collect();
         require_points(&s.file, keep.len(), 1)?;
         let times: Vec<f64> = keep.iter().map(|&i| s.time_s[i] + offset).collect();
+        let own_clock: Vec<f64> = keep.iter().map(|&i| s.time_s[i]).collect();
+        windows.push(DataWindow::of(&run.name, &own_clock));
         let duration = match run.kind {
             RunKind::Indentation => 0.0,
             RunKind::Sliding { static_time_s, .. } => {
@@ -392,11 +414,17 @@ pub fn fit_campaign(
         options.start_mobility_m4_per_n_s.unwrap_or(start.1),
     );
     let mut q0 = vec![start.0.ln(), start.1.ln()];
+    let mut start_values = vec![
+        (Parameter::Modulus, start.0),
+        (Parameter::Mobility, start.1),
+    ];
     if options.fit_edge_band {
         q0.push(positive("edge band", options.numerical.edge_band)?.ln());
+        start_values.push((Parameter::EdgeBand, options.numerical.edge_band));
     }
     if any_force {
         q0.push(0.0);
+        start_values.push((Parameter::FrictionPrefactor, 1.0));
     }
     let shared_model =
         Arc::new(
@@ -405,6 +433,9 @@ pub fn fit_campaign(
                 message: format!("numerical model: {e}"),
             })?,
         );
+    if options.interrupt.is_triggered() {
+        return Err(FitError::Interrupted);
+    }
     let mut problem = CampaignProblem {
         runs: prepared,
         blocks,
@@ -461,67 +492,50 @@ pub fn fit_campaign(
     })?;
 
     let p = problem.unpack(&sol.q);
-    let t95 = sol.t95;
     let g = |v: &[(usize, f64)]| {
         let mut g = vec![0.0; n_params];
         for &(i, x) in v {
             g[i] = x;
         }
-        sol.stderr_of(&g)
+        g
     };
-    let mut estimates = vec![
-        Estimate::new(
-            Parameter::Modulus,
-            p.modulus,
-            g(&[(0, p.modulus)]),
-            t95,
-            true,
-        ),
-        Estimate::new(
-            Parameter::Mobility,
-            p.mobility,
-            g(&[(1, p.mobility)]),
-            t95,
-            true,
-        ),
-    ];
+    let mut estimates = EstimateSet::new(&sol);
+    estimates.push(Parameter::Modulus, p.modulus, &g(&[(0, p.modulus)]), true);
+    estimates.push(
+        Parameter::Mobility,
+        p.mobility,
+        &g(&[(1, p.mobility)]),
+        true,
+    );
     let mut k = 2;
     if let Some(w) = p.edge_band {
-        estimates.push(Estimate::new(
-            Parameter::EdgeBand,
-            w,
-            g(&[(k, w)]),
-            t95,
-            true,
-        ));
+        estimates.push(Parameter::EdgeBand, w, &g(&[(k, w)]), true);
         k += 1;
     }
     if any_force {
-        estimates.push(Estimate::new(
+        estimates.push(
             Parameter::FrictionPrefactor,
             p.prefactor,
-            g(&[(k, p.prefactor)]),
-            t95,
+            &g(&[(k, p.prefactor)]),
             true,
-        ));
+        );
     }
     // a0 and τ at the first run's load: ln a0 = −¼ ln E + const, ln τ = 2 ln a0 − ln κ − ln E + const
     let film = Film::new(options.thickness_m, p.modulus, p.mobility)?;
     let scales = ContactSetup::new(film, options.probe_radius_m, runs[0].load_n)?.scales();
-    estimates.push(Estimate::new(
+    estimates.push(
         Parameter::A0,
         scales.a0_m,
-        g(&[(0, -0.25 * scales.a0_m)]),
-        t95,
+        &g(&[(0, -0.25 * scales.a0_m)]),
         false,
-    ));
-    estimates.push(Estimate::new(
+    );
+    estimates.push(
         Parameter::Tau,
         scales.tau_s,
-        g(&[(0, -1.5 * scales.tau_s), (1, -scales.tau_s)]),
-        t95,
+        &g(&[(0, -1.5 * scales.tau_s), (1, -scales.tau_s)]),
         false,
-    ));
+    );
+    let (estimates, covariance) = estimates.finish();
 
     let mut residual_rows = Vec::new();
     let mut run_summaries = Vec::new();
@@ -589,5 +603,10 @@ pub fn fit_campaign(
         runs: run_summaries,
         residuals: residual_rows,
         warnings: Vec::new(),
+        details: FitDetails {
+            covariance,
+            start: start_values,
+            windows,
+        },
     })
 }

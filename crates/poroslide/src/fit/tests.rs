@@ -486,6 +486,7 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
         numerical: NumericalConfig::default(),
+        interrupt: crate::Interrupt::default(),
     };
     let fit = fit_campaign(&runs, &options, &|| {}).unwrap();
     let e = fit.estimate(Parameter::Modulus).unwrap();
@@ -558,6 +559,7 @@ fn campaign_fit_says_why_the_model_failed() {
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
         numerical: NumericalConfig::default(),
+        interrupt: crate::Interrupt::default(),
     };
     match fit_campaign(&runs, &options, &|| {}) {
         Err(FitError::Model { run, reason, .. }) => {
@@ -619,6 +621,7 @@ fn model_fits_are_bit_identical_when_repeated_and_on_any_thread_count() {
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
         numerical: NumericalConfig::default(),
+        interrupt: crate::Interrupt::default(),
     };
     let first = fit_campaign(&runs, &options, &|| {}).unwrap();
     let again = fit_campaign(&runs, &options, &|| {}).unwrap();
@@ -631,4 +634,139 @@ fn model_fits_are_bit_identical_when_repeated_and_on_any_thread_count() {
         let other = pool.install(|| fit_campaign(&runs, &options, &|| {}).unwrap());
         assert_eq!(first, other, "{threads} threads");
     }
+}
+
+/// The covariance of the estimates in `details` has the squared standard errors on
+/// its diagonal, is symmetric, and is zero for a value held fixed; the starting
+/// values and the data window are those of the fit.
+#[test]
+fn details_carry_the_covariance_start_and_window() {
+    let setup = ContactSetup::paper_default();
+    let data = indentation_data(&setup, 80, 60.0, 0.0, 0.3e-6, 11);
+    let fit = fit_indentation(&data, &paper_options(false)).unwrap();
+    let c = &fit.details.covariance;
+    assert_eq!(c.len(), fit.estimates.len());
+    for (i, e) in fit.estimates.iter().enumerate() {
+        assert_eq!(c[i].len(), fit.estimates.len());
+        assert_eq!(c[i][i].max(0.0).sqrt(), e.stderr, "{}", e.name);
+        for j in 0..i {
+            assert!((c[i][j] - c[j][i]).abs() <= 1e-12 * (c[i][i] * c[j][j]).sqrt());
+        }
+    }
+    // E = 4 R e0 F/(π a0⁴) is perfectly anticorrelated with a0
+    let (ia, ie) = (0, 2);
+    assert_eq!(fit.estimates[ie].parameter, Parameter::Modulus);
+    let rho = c[ia][ie] / (c[ia][ia] * c[ie][ie]).sqrt();
+    assert!((rho + 1.0).abs() < 1e-9, "{rho}");
+    assert_eq!(
+        fit.details.start.iter().map(|s| s.0).collect::<Vec<_>>(),
+        vec![Parameter::A0, Parameter::Tau]
+    );
+    let w = &fit.details.windows[0];
+    assert_eq!(
+        (w.first_s, w.last_s, w.points),
+        (data.time_s[0], data.time_s[79], 80)
+    );
+
+    let law = RelaxationLaw {
+        steady_radius_m: 128e-6,
+        relaxation_time_s: 7.0,
+        initial_radius_m: 110e-6,
+        steady_force_n: 0.03,
+    };
+    let times: Vec<f64> = (-5..40).map(f64::from).collect();
+    let pts = synthetic_transient(
+        &law,
+        &times,
+        &MeasurementNoise {
+            radius_m: 0.5e-6,
+            force_n: 0.0,
+            seed: 5,
+        },
+    )
+    .unwrap();
+    let data = series(times, pts.iter().map(|p| p.a_m).collect(), None);
+    let options = TransientOptions {
+        initial_radius_m: Some(110e-6),
+        ..TransientOptions::default()
+    };
+    let fit = fit_transient(&data, &options).unwrap();
+    let c = &fit.details.covariance;
+    assert_eq!(fit.estimates[2].parameter, Parameter::InitialRadius);
+    assert!(c[2].iter().all(|v| *v == 0.0) && c.iter().all(|row| row[2] == 0.0));
+    assert_eq!(fit.details.start.len(), 2);
+    // points before sliding are left out
+    let w = &fit.details.windows[0];
+    assert_eq!((w.first_s, w.last_s, w.points), (0.0, 39.0, 40));
+}
+
+/// A triggered interrupt stops a model fit with `FitError::Interrupted`; an
+/// untriggered token gives the same report as any other.
+#[test]
+fn campaign_fit_stops_when_interrupted() {
+    let model = NumericalModel::new(NumericalConfig::default()).unwrap();
+    let setup = ContactSetup::paper_default();
+    let times: Vec<f64> = (0..20).map(|i| i as f64 * 1.5).collect();
+    let pts = crate::synthetic::synthetic_sliding(
+        &setup,
+        &model,
+        5.0,
+        45e-6,
+        &times,
+        &MeasurementNoise {
+            radius_m: 0.5e-6,
+            force_n: 0.0,
+            seed: 3,
+        },
+    )
+    .unwrap();
+    let runs = vec![CampaignRun {
+        name: "run".into(),
+        series: Series {
+            file: "run".into(),
+            time_s: pts.iter().map(|p| p.t_sli_s).collect(),
+            radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
+            force_n: None,
+            time_column: "t_sli_s".into(),
+        },
+        load_n: 0.2,
+        kind: RunKind::Sliding {
+            velocity_m_per_s: 45e-6,
+            static_time_s: 5.0,
+        },
+        use_force: false,
+    }];
+    let options = CampaignOptions {
+        thickness_m: 1.5e-6,
+        probe_radius_m: 25.9e-3,
+        start_modulus_pa: Some(0.5 * Film::pdma().modulus_pa()),
+        start_mobility_m4_per_n_s: None,
+        fit_edge_band: false,
+        numerical: NumericalConfig::default(),
+        interrupt: crate::Interrupt::default(),
+    };
+    let plain = fit_campaign(&runs, &options, &|| {}).unwrap();
+    let token = crate::Interrupt::new();
+    let watched = CampaignOptions {
+        interrupt: token.clone(),
+        ..options.clone()
+    };
+    assert_eq!(fit_campaign(&runs, &watched, &|| {}).unwrap(), plain);
+    // triggered from the progress callback after a few run simulations
+    let count = std::sync::atomic::AtomicUsize::new(0);
+    let progress = || {
+        if count.fetch_add(1, std::sync::atomic::Ordering::Relaxed) == 3 {
+            token.trigger();
+        }
+    };
+    assert_eq!(
+        fit_campaign(&runs, &watched, &progress),
+        Err(FitError::Interrupted)
+    );
+    assert!(count.load(std::sync::atomic::Ordering::Relaxed) < plain.summary.evaluations);
+    // a token triggered before the start stops the fit at once
+    assert_eq!(
+        fit_campaign(&runs, &watched, &|| {}),
+        Err(FitError::Interrupted)
+    );
 }
