@@ -2,7 +2,6 @@
 //! hierarchy, serde values into Python objects, models by configuration, and running
 //! long work with the GIL released and Ctrl-C honoured.
 
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
@@ -194,6 +193,9 @@ pub fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
             e.to_string(),
             &[("state", text(py, state))],
         ),
+        // reached only if the token was triggered without a signal (the signal's own
+        // exception is raised first by `interruptible`)
+        FitError::Interrupted => pyo3::exceptions::PyKeyboardInterrupt::new_err(e.to_string()),
         _ => invalid(py, e.to_string()),
     }
 }
@@ -416,18 +418,9 @@ pub fn columns<T: Serialize>(py: Python<'_>, rows: &[T]) -> PyResult<Py<PyDict>>
     Ok(d.unbind())
 }
 
-/// A flag set by Ctrl-C, polled by long work.
-#[derive(Clone, Default)]
-pub struct Interrupt(Arc<AtomicBool>);
-
-impl Interrupt {
-    pub fn is_set(&self) -> bool {
-        self.0.load(Ordering::Relaxed)
-    }
-    fn set(&self) {
-        self.0.store(true, Ordering::Relaxed)
-    }
-}
+/// The flag set by Ctrl-C and polled by long work: the library's cancellation
+/// token, so that it can be handed to the fits (`CampaignOptions::interrupt`).
+pub use poroslide::Interrupt;
 
 /// Run `work` on a worker thread with the GIL released; every 50 ms the calling
 /// thread checks for signals (Ctrl-C), and on one sets the interrupt flag that
@@ -453,7 +446,7 @@ pub fn interruptible<R: Send>(
                     Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
                         if pending.is_none() {
                             if let Err(e) = Python::attach(|py| py.check_signals()) {
-                                interrupt.set();
+                                interrupt.trigger();
                                 pending = Some(e);
                             }
                         }

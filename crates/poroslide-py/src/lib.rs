@@ -13,6 +13,7 @@
 use pyo3::prelude::*;
 
 mod convert;
+mod fits;
 mod setup;
 mod steady;
 
@@ -21,6 +22,7 @@ mod steady;
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     setup::register(m)?;
+    fits::register(m)?;
     steady::register(m)?;
     Ok(())
 }

@@ -17,6 +17,21 @@ keys) and ``to_pandas()``. Errors derive from :class:`PoroslideError` (a ValueEr
 """
 
 from . import _native
+from ._fit import (
+    CampaignRun,
+    FitResult,
+    Series,
+    SynthResult,
+    fit_campaign,
+    fit_indentation,
+    fit_power_law,
+    fit_sliding,
+    fit_transient,
+    read_series,
+    synth_indentation,
+    synth_sliding,
+    synth_transient,
+)
 from ._setup import Contact, Film, NumericalConfig, Quantity, quantity
 from ._steady import SteadyResult, steady
 from .errors import (
@@ -31,17 +46,30 @@ from .errors import (
 __version__: str = _native.__version__
 
 __all__ = [
+    "CampaignRun",
     "Contact",
     "ConvergenceError",
     "DataFileError",
     "Film",
+    "FitResult",
     "InvalidInputError",
     "NoAdmissibleShapeError",
     "NotIdentifiableError",
     "NumericalConfig",
     "PoroslideError",
     "Quantity",
+    "Series",
     "SteadyResult",
+    "SynthResult",
+    "fit_campaign",
+    "fit_indentation",
+    "fit_power_law",
+    "fit_sliding",
+    "fit_transient",
     "quantity",
+    "read_series",
     "steady",
+    "synth_indentation",
+    "synth_sliding",
+    "synth_transient",
 ]

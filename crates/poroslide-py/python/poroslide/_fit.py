@@ -1,0 +1,1272 @@
+"""Fitting measured curves (MODEL.md §2, §5–§8) and synthetic data: the CLI's
+``poroslide fit …`` and ``poroslide synth …``.
+
+Data come as numpy arrays in SI units (seconds, metres, newtons), as a
+:class:`Series`, or as a data file read exactly as the CLI reads it
+(:func:`read_series`, or ``file=`` with the CLI's column and unit options). Every
+fit returns a :class:`FitResult` whose ``to_dict()`` is the CLI's ``--json``
+object, key for key and digit for digit.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import os
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _native
+from ._results import Result, as_float_array, check_finite
+from ._setup import Contact, Film, NumericalConfig, Quantity, quantity
+from .errors import InvalidInputError
+
+__all__ = [
+    "CampaignRun",
+    "FitResult",
+    "Series",
+    "SynthResult",
+    "fit_campaign",
+    "fit_indentation",
+    "fit_power_law",
+    "fit_sliding",
+    "fit_transient",
+    "read_series",
+    "synth_indentation",
+    "synth_sliding",
+    "synth_transient",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+# ---- data series ---------------------------------------------------------------------
+
+
+class Series(Result):
+    """A measured series in SI units: time ``t`` (s, strictly increasing), contact
+    radius ``a`` (m) and friction force ``ft`` (N), either of them possibly None.
+
+    ``Series(t, a, ft=None, name="data", total_time=False)`` from arrays (lists,
+    any float or integer dtype, non-contiguous arrays: all copied to float64), or
+    :func:`read_series` from a file. ``file`` names the series in reports (the
+    file's path, or ``name``); ``time_column`` is the header of the time column
+    used — for sliding runs a header starting with ``t_tot`` means the time is the
+    total contact time t_tot = t_sta + t_sli (MODEL.md §8), otherwise the sliding
+    time t_sli (negative during the static hold). ``total_time=True`` marks arrays
+    as total times.
+
+    ``data`` holds the arrays under the library's names ``time_s``, ``radius_m``,
+    ``force_n``; ``to_pandas()`` gives a table of them.
+    """
+
+    columns = ("time_s", "radius_m", "force_n")
+
+    def __init__(
+        self,
+        t: Any,
+        a: Any = None,
+        ft: Any = None,
+        *,
+        name: str = "data",
+        total_time: bool = False,
+    ) -> None:
+        time = as_float_array(t, "t")
+        if time.size == 0:
+            raise InvalidInputError("t: no data points (an empty array)")
+        check_finite(time, "t")
+        steps = np.diff(time)
+        if steps.size and not (steps > 0).all():
+            i = int(np.argmax(~(steps > 0))) + 1
+            raise InvalidInputError(
+                f"t[{i}] = {time[i]}: time is not strictly increasing ({time[i]} s after {time[i - 1]} s)"
+            )
+        data: Dict[str, Any] = {"time_s": time, "radius_m": None, "force_n": None}
+        for key, values, label in (("radius_m", a, "a"), ("force_n", ft, "ft")):
+            if values is None:
+                continue
+            arr = as_float_array(values, label)
+            if arr.size != time.size:
+                raise InvalidInputError(f"{label}: {arr.size} values for {time.size} times (the lengths must agree)")
+            check_finite(arr, label)
+            data[key] = arr
+        if not isinstance(name, str) or not name:
+            raise InvalidInputError(f"name: expected a non-empty string, got {name!r}")
+        super().__init__(data, {"file": name, "time_column": "t_tot_s" if total_time else "t_s"})
+
+    @classmethod
+    def _from_native(cls, d: Dict[str, Any]) -> "Series":
+        s = cls.__new__(cls)
+        Result.__init__(
+            s,
+            {"time_s": d["time_s"], "radius_m": d["radius_m"], "force_n": d["force_n"]},
+            {"file": d["file"], "time_column": d["time_column"]},
+        )
+        return s
+
+    @property
+    def t(self) -> np.ndarray:
+        """Time, s."""
+        return self.data["time_s"]
+
+    @property
+    def a(self) -> Optional[np.ndarray]:
+        """Contact radius, m (None if the series has none)."""
+        return self.data["radius_m"]
+
+    @property
+    def ft(self) -> Optional[np.ndarray]:
+        """Friction force, N (None if the series has none)."""
+        return self.data["force_n"]
+
+    @property
+    def file(self) -> str:
+        """The file the series came from, or its name."""
+        return self.meta["file"]
+
+    @property
+    def time_column(self) -> str:
+        """Header of the time column (``t_tot…``: total contact time)."""
+        return self.meta["time_column"]
+
+    def __len__(self) -> int:
+        return int(self.data["time_s"].size)
+
+    def to_pandas(self):
+        """A ``pandas.DataFrame`` with the columns ``time_s``, ``radius_m``,
+        ``force_n`` (those present)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("to_pandas() needs pandas: pip install pandas") from e
+        return pd.DataFrame({k: v for k, v in self.data.items() if v is not None})
+
+    def _native(self) -> Dict[str, Any]:
+        return {
+            "file": self.file,
+            "time_s": self.t,
+            "radius_m": self.a,
+            "force_n": self.ft,
+            "time_column": self.time_column,
+        }
+
+    def __repr__(self) -> str:
+        have = [k for k in ("radius_m", "force_n") if self.data[k] is not None]
+        return f"Series({self.file!r}, {len(self)} points, time column {self.time_column!r}, {', '.join(have) or 'no data'})"
+
+
+def _text(value: Optional[str], name: str) -> Optional[str]:
+    if value is None or isinstance(value, str):
+        return value
+    raise InvalidInputError(f"{name}: expected a string, got {type(value).__name__}")
+
+
+def _path(path: Any, name: str = "file") -> str:
+    if isinstance(path, (str, os.PathLike)):
+        return os.fspath(path)
+    raise InvalidInputError(f"{name}: expected a path (str or os.PathLike), got {type(path).__name__}")
+
+
+def read_series(
+    path: PathLike,
+    *,
+    time_column: Optional[str] = None,
+    time_unit: Optional[str] = None,
+    radius_column: Optional[str] = None,
+    radius_unit: Optional[str] = None,
+    force_column: Optional[str] = None,
+    force_unit: Optional[str] = None,
+    need_radius: bool = True,
+    need_force: bool = False,
+) -> Series:
+    """Read a data file as the CLI does (its ``--time-column``, ``--time-unit``,
+    ``--radius-column``, ``--radius-unit``, ``--force-column``, ``--force-unit``).
+
+    A CSV-like file with one header row (commas, semicolons or tabs; ``#``
+    comments and blank lines skipped; a decimal comma with semicolons). Columns are
+    found by name, case-insensitively: poroslide's own ``t_s``, ``t_sli_s``,
+    ``t_tot_s``, ``a_m``, ``ft_n`` and lab spellings with a unit (``t [s]``,
+    ``time (min)``, ``a [um]``, ``Ft [mN]``); ``*_column`` picks a header,
+    ``*_unit`` overrides its unit. Values are converted to SI (s, m, N).
+
+    ``need_radius`` (default True) and ``need_force`` make a missing column an
+    error. Raises :class:`DataFileError` with ``file`` and, where it applies, the
+    1-based ``line`` (a cell that is not a number or not finite, time not strictly
+    increasing, a malformed line); a missing file, a missing column or a unit of the
+    wrong kind give ``line = None``.
+    """
+    return Series._from_native(
+        _native.read_series(
+            _path(path, "path"),
+            _text(time_column, "time_column"),
+            _text(time_unit, "time_unit"),
+            _text(radius_column, "radius_column"),
+            _text(radius_unit, "radius_unit"),
+            _text(force_column, "force_column"),
+            _text(force_unit, "force_unit"),
+            bool(need_radius),
+            bool(need_force),
+        )
+    )
+
+
+_COLUMN_OPTIONS = ("time_column", "time_unit", "radius_column", "radius_unit", "force_column", "force_unit")
+
+
+def _series(
+    t: Any,
+    a: Any,
+    ft: Any,
+    file: Any,
+    columns: Dict[str, Optional[str]],
+    *,
+    need_force: bool,
+    name: Optional[str] = None,
+    total_time: bool = False,
+) -> Series:
+    """The series of a fit: a Series passed as ``t``, arrays, or ``file=``."""
+    given_columns = {k: v for k, v in columns.items() if v is not None}
+    if file is not None:
+        if t is not None or a is not None or ft is not None:
+            raise InvalidInputError("give the data as arrays or as file=, not both")
+        if total_time:
+            raise InvalidInputError("total_time: only for arrays; a file says it with its time column (t_tot_s)")
+        s = read_series(file, need_force=need_force, **given_columns)
+        if name is not None:
+            s.meta["file"] = str(name)
+        return s
+    if given_columns:
+        raise InvalidInputError(f"{', '.join(given_columns)}: column options apply only to file=")
+    if isinstance(t, Series):
+        if a is not None or ft is not None:
+            raise InvalidInputError("give a Series alone, or arrays t, a (and ft)")
+        if total_time:
+            raise InvalidInputError("total_time: only for arrays; a Series carries its time column")
+        s = t
+        if name is not None:
+            s = copy.copy(s)
+            s.meta = dict(s.meta, file=str(name))
+        return s
+    if t is None:
+        raise InvalidInputError("no data: give arrays t and a, a Series, or file=")
+    if a is None:
+        raise InvalidInputError("a: the contact radius (m) is needed")
+    return Series(t, a, ft, name="data" if name is None else str(name), total_time=total_time)
+
+
+# ---- results ---------------------------------------------------------------------------
+
+
+_RESIDUAL_COLUMNS = ("run", "quantity", "x", "observed", "fitted", "residual")
+
+
+class FitResult(Result):
+    """The result of a fit (the CLI's ``poroslide fit <kind>``).
+
+    - ``kind``: ``"indentation"``, ``"transient"``, ``"power-law"``,
+      ``"sliding"`` or ``"campaign"``;
+    - ``params``: estimate name → value (SI) of every fitted and derived quantity,
+      named by the stems of the CLI's JSON keys (``a0``, ``tau``,
+      ``time_offset``, ``modulus``, ``mobility``, ``edge_band``,
+      ``friction_prefactor``, ``steady_radius``, ``relaxation_time``,
+      ``initial_radius``, ``exponent``); ``param_names`` their order;
+      ``fitted`` the names that were fitted (the others are derived from them);
+    - ``stderr`` (standard errors, from the covariance (JᵀJ)⁻¹ s² with
+      s² = SSR/(n − p), delta method for derived quantities) and ``ci95``
+      (name → (low, high), Student t with n − p degrees of freedom);
+    - ``covariance`` and ``correlation``: 2-d numpy arrays over ``param_names``
+      (derived quantities included, through the delta method);
+    - ``summary``: ``rms_residual`` (in ``rms_unit``: m, or none for the power
+      law's log residuals), ``r_squared``, ``points``, ``parameters``,
+      ``degrees_of_freedom``, ``t_quantile_95``, ``iterations``,
+      ``evaluations``, ``termination``, ``converged``;
+    - ``residuals``: columns ``run``, ``quantity`` (``a_m``, ``ft_n``,
+      ``ln_ft_over_fs``), ``x`` (time in s — sliding time for sliding runs — or
+      ln(a/a_s) for the power law), ``observed``, ``fitted``, ``residual`` =
+      observed − fitted (numpy arrays; ``run`` and ``quantity`` lists of str);
+    - ``runs`` (per-run residual summaries of model fits), ``extra`` (the
+      report's further fields), ``warnings``;
+    - the fit's context: ``fixed`` (the inputs held fixed, SI, under the
+      library's option names: ``thickness_m``, ``probe_radius_m``, ``load_n``,
+      …), ``start`` (starting values of the fitted parameters), ``window``
+      (per series: ``run``, ``first_s``, ``last_s``, ``points`` used, in the
+      series' own clock), ``termination``, ``iterations``, ``evaluations``,
+      ``version`` (``poroslide.__version__``); all of them in ``context``.
+
+    ``to_dict()`` is exactly the CLI's ``--json`` object; ``to_pandas()`` the
+    residual table. Results pickle and compare equal when all of this is equal.
+    """
+
+    @classmethod
+    def _from_native(cls, d: Dict[str, Any], fixed: Dict[str, Any], fixed_keys: Sequence[str] = ()) -> "FitResult":
+        from . import __version__
+
+        keys = list(d["keys"])
+        keep = [i for i, k in enumerate(keys) if k not in fixed_keys]
+        cov = np.asarray(d["covariance"], dtype=np.float64)
+        cov = cov[np.ix_(keep, keep)] if cov.size else np.zeros((len(keep), len(keep)))
+        json = d["json"]
+        estimates = json["estimates"]
+        for k in fixed_keys:
+            if k in keys:
+                fixed[_fixed_name(estimates[keys.index(k)])] = estimates[keys.index(k)]["value"]
+        meta = {
+            "param_names": tuple(keys[i] for i in keep),
+            "fitted": tuple(keys[i] for i in keep if d["fitted"][i]),
+            "covariance": cov,
+            "residuals": {k: d["residuals"][k] for k in _RESIDUAL_COLUMNS},
+            "start": {k: v for k, v in d["start"]},
+            "window": list(d["windows"]),
+            "fixed": fixed,
+            "version": __version__,
+        }
+        r = cls.__new__(cls)
+        Result.__init__(r, json, meta)
+        return r
+
+    @property
+    def kind(self) -> str:
+        """Which fit: ``indentation``, ``transient``, ``power-law``, ``sliding``, ``campaign``."""
+        return self.data["fit"]
+
+    def _estimates(self) -> Dict[str, dict]:
+        return {e["key"]: e for e in self.data["estimates"]}
+
+    @property
+    def param_names(self) -> Tuple[str, ...]:
+        """Names of the estimates (fitted, then derived), the order of ``covariance``."""
+        return self.meta["param_names"]
+
+    @property
+    def fitted(self) -> Tuple[str, ...]:
+        """Names of the fitted parameters (the rest of ``param_names`` is derived)."""
+        return self.meta["fitted"]
+
+    @property
+    def params(self) -> Dict[str, float]:
+        """Name → value (SI) of every estimate in ``param_names``."""
+        e = self._estimates()
+        return {k: e[k]["value"] for k in self.param_names}
+
+    @property
+    def stderr(self) -> Dict[str, float]:
+        """Name → standard error (SI)."""
+        e = self._estimates()
+        return {k: e[k]["stderr"] for k in self.param_names}
+
+    @property
+    def ci95(self) -> Dict[str, Tuple[float, float]]:
+        """Name → (low, high) 95 % confidence interval (Student t, n − p dof)."""
+        e = self._estimates()
+        return {k: (e[k]["ci95_low"], e[k]["ci95_high"]) for k in self.param_names}
+
+    @property
+    def units(self) -> Dict[str, str]:
+        """Name → SI unit (``m``, ``s``, ``Pa``, ``m^4/(N s)``; empty for pure numbers)."""
+        e = self._estimates()
+        return {k: e[k]["unit"] for k in self.param_names}
+
+    @property
+    def covariance(self) -> np.ndarray:
+        """Covariance of the estimates (SI) in ``param_names`` order (a copy)."""
+        return self.meta["covariance"].copy()
+
+    @property
+    def correlation(self) -> np.ndarray:
+        """Correlation matrix of the estimates in ``param_names`` order."""
+        c = self.meta["covariance"]
+        s = np.sqrt(np.clip(np.diag(c), 0.0, None))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            r = c / np.outer(s, s)
+        np.fill_diagonal(r, 1.0)
+        return r
+
+    def _rms_key(self) -> str:
+        # rms_residual_<unit> of the fitted series (m; none for the power law); the
+        # force residual of a model fit is an extra field
+        return next(k for k in self.data if k.startswith("rms_residual") and k != "rms_residual_force_n")
+
+    @property
+    def summary(self) -> Dict[str, Any]:
+        """rms residual, R², points, parameters, dof, t quantile, optimizer counts."""
+        rms_key = self._rms_key()
+        out: Dict[str, Any] = {
+            "rms_residual": self.data[rms_key],
+            "rms_unit": rms_key[len("rms_residual_") :] if rms_key != "rms_residual" else "",
+        }
+        for k in (
+            "r_squared",
+            "points",
+            "parameters",
+            "degrees_of_freedom",
+            "t_quantile_95",
+            "iterations",
+            "evaluations",
+            "termination",
+            "converged",
+        ):
+            out[k] = self.data[k]
+        if "rms_residual_force_n" in self.data:
+            out["rms_residual_force_n"] = self.data["rms_residual_force_n"]
+        return out
+
+    @property
+    def residuals(self) -> Dict[str, Any]:
+        """The residual series: ``run``, ``quantity``, ``x``, ``observed``, ``fitted``, ``residual``."""
+        return dict(self.meta["residuals"])
+
+    @property
+    def runs(self) -> List[dict]:
+        """Per-run residual summaries of a model fit (empty for the closed-form fits)."""
+        return copy.deepcopy(self.data.get("runs", []))
+
+    @property
+    def extra(self) -> Dict[str, Any]:
+        """The report's further fields (``transient``, ``predicted_relaxation_time_s``,
+        ``exponent_expected``, ``files``, ``runs_count``, ``rms_residual_force_n``, …)."""
+        known = {
+            "fit",
+            "estimates",
+            "runs",
+            "warnings",
+            "r_squared",
+            "points",
+            "parameters",
+            "degrees_of_freedom",
+            "t_quantile_95",
+            "iterations",
+            "evaluations",
+            "termination",
+            "converged",
+        }
+        for e in self.data["estimates"]:
+            u = f"_{e['unit_key']}" if e["unit_key"] else ""
+            known |= {f"{e['key']}{u}", f"{e['key']}_stderr{u}", f"{e['key']}_ci95{u}"}
+        main_rms = self._rms_key()
+        return {k: copy.deepcopy(v) for k, v in self.data.items() if k not in known and k != main_rms}
+
+    @property
+    def warnings(self) -> List[str]:
+        """Where the inputs leave the model's assumptions."""
+        return list(self.data["warnings"])
+
+    @property
+    def fixed(self) -> Dict[str, Any]:
+        """The inputs held fixed (SI): geometry, loads, protocol, fixed parameters."""
+        return copy.deepcopy(self.meta["fixed"])
+
+    @property
+    def start(self) -> Dict[str, float]:
+        """Starting values (SI) of the fitted parameters."""
+        return dict(self.meta["start"])
+
+    @property
+    def window(self) -> List[dict]:
+        """Per series, the data used: ``run``, ``first_s``, ``last_s`` (its own clock), ``points``."""
+        return copy.deepcopy(self.meta["window"])
+
+    @property
+    def termination(self) -> str:
+        """Why the optimizer stopped."""
+        return self.data["termination"]
+
+    @property
+    def iterations(self) -> int:
+        """Optimizer iterations (Jacobian evaluations; both passes of a model fit)."""
+        return self.data["iterations"]
+
+    @property
+    def evaluations(self) -> int:
+        """Residual evaluations."""
+        return self.data["evaluations"]
+
+    @property
+    def version(self) -> str:
+        """The poroslide version that made the fit."""
+        return self.meta["version"]
+
+    @property
+    def context(self) -> Dict[str, Any]:
+        """What the fit was given and how it ran: ``kind``, ``fixed``, ``start``,
+        ``window``, ``termination``, ``iterations``, ``evaluations``, ``version``."""
+        return {
+            "kind": self.kind,
+            "fixed": self.fixed,
+            "start": self.start,
+            "window": self.window,
+            "termination": self.termination,
+            "iterations": self.iterations,
+            "evaluations": self.evaluations,
+            "version": self.version,
+        }
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The CLI's ``poroslide fit <kind> --json`` object (a deep copy)."""
+        return copy.deepcopy(self.data)
+
+    def to_pandas(self):
+        """The residual table as a ``pandas.DataFrame`` (columns ``run``,
+        ``quantity``, ``x``, ``observed``, ``fitted``, ``residual``: the CLI's
+        ``--residuals`` CSV)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("to_pandas() needs pandas: pip install pandas") from e
+        r = self.meta["residuals"]
+        return pd.DataFrame({k: r[k] for k in _RESIDUAL_COLUMNS})
+
+    def __repr__(self) -> str:
+        e = self._estimates()
+        parts = [f"{k}={e[k]['value']:.6g}±{e[k]['stderr']:.2g}" for k in self.param_names]
+        return f"FitResult({self.kind}: {', '.join(parts)}; rms {self.summary['rms_residual']:.3g}, {self.data['points']} points)"
+
+
+def _fixed_name(estimate: dict) -> str:
+    return f"{estimate['key']}_{estimate['unit_key']}" if estimate["unit_key"] else estimate["key"]
+
+
+# ---- option helpers ---------------------------------------------------------------------
+
+
+def _opt(value: Any, kind: str, name: str, sign: str = "positive") -> Optional[float]:
+    return None if value is None else quantity(value, kind, name, sign)
+
+
+def _flag(value: Any, name: str) -> bool:
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise InvalidInputError(f"{name}: expected True or False, got {value!r}")
+
+
+def _solver(
+    config: Optional[NumericalConfig],
+    edge_band: Any,
+    edge_scope: Optional[str],
+    harmonics: Optional[int],
+) -> Tuple[Optional[dict], Optional[float]]:
+    """(config dict or None, edge band or None) from ``config=`` or the CLI's
+    ``--edge-band``, ``--edge-scope``, ``--harmonics`` (N harmonics with 6(N+1)
+    collocation points, as the CLI)."""
+    if config is not None and not isinstance(config, NumericalConfig):
+        raise InvalidInputError(f"config: expected a poroslide.NumericalConfig, got {type(config).__name__}")
+    if config is not None and (edge_scope is not None or harmonics is not None):
+        raise InvalidInputError("give config= or edge_scope=/harmonics=, not both")
+    band = None
+    if edge_band is not None:
+        band = quantity(edge_band, "dimensionless", "edge_band", "non-negative")
+        if band > 0.5:
+            raise InvalidInputError(
+                f"edge_band: the edge band is a fraction of a0 (default 0.01); {band} is larger than half the contact"
+            )
+    if config is None and edge_scope is None and harmonics is None:
+        return None, band
+    cfg = config if config is not None else NumericalConfig()
+    changes: Dict[str, Any] = {}
+    if harmonics is not None:
+        if isinstance(harmonics, bool) or not isinstance(harmonics, (int, np.integer)):
+            raise InvalidInputError(f"harmonics: expected a whole number, got {harmonics!r}")
+        if not 1 <= int(harmonics) <= 200:
+            raise InvalidInputError(f"harmonics: expected 1 to 200, got {harmonics}")
+        changes.update(harmonics=int(harmonics), collocation_points=6 * (int(harmonics) + 1))
+    if edge_scope is not None:
+        changes["edge_scope"] = edge_scope
+    if changes:
+        cfg = dataclasses.replace(cfg, **changes)
+    return cfg._dict(), band
+
+
+# ---- closed-form fits -----------------------------------------------------------------
+
+
+def fit_indentation(
+    t: Any = None,
+    a: Any = None,
+    *,
+    load: Quantity,
+    radius: Quantity = "25.9mm",
+    thickness: Quantity = "1.5um",
+    fit_time_offset: bool = False,
+    file: Optional[PathLike] = None,
+    name: Optional[str] = None,
+    time_column: Optional[str] = None,
+    time_unit: Optional[str] = None,
+    radius_column: Optional[str] = None,
+    radius_unit: Optional[str] = None,
+) -> FitResult:
+    """Fit an indentation a(t) at zero velocity — ``poroslide fit indentation``.
+
+    The model is the indentation law of MODEL.md §5: a(t) = a0 ā((t − t0)/τ) with
+    ā the inverse of t̄ = artanh(ā²) − ā² (P29/P30). Fitted: the equilibrium
+    radius ``a0`` (m) and the poroelastic time ``tau`` (s), and with
+    ``fit_time_offset=True`` the instant of first contact ``time_offset`` t0 (s;
+    else t0 = 0). Derived (§2 inverse relations, delta-method errors): the film's
+    oedometric ``modulus`` E = 4 R e0 F/(π a0⁴) (Pa) and ``mobility``
+    κ = a0²/(4 τ E) (m⁴/(N·s)).
+
+    Data: arrays ``t`` (s) and ``a`` (m), a :class:`Series` as ``t``, or
+    ``file=`` (a data file, with the CLI's ``time_column``, ``time_unit``,
+    ``radius_column``, ``radius_unit``). ``name`` labels the series in the
+    residuals (default: the file's path, or "data").
+
+    ``load`` (required): the normal load F; ``radius``: the probe radius R
+    (default 25.9 mm); ``thickness``: the swollen film thickness e0 (default
+    1.5 µm) — floats in SI or strings with units.
+
+    Raises :class:`NotIdentifiableError` when the data show no indentation
+    transient (flat or pure noise: τ is not determined), :class:`DataFileError`
+    for an unusable file, :class:`InvalidInputError` for bad arguments or arrays.
+    """
+    columns = dict(time_column=time_column, time_unit=time_unit, radius_column=radius_column, radius_unit=radius_unit)
+    series = _series(t, a, None, file, columns, need_force=False, name=name)
+    e0 = quantity(thickness, "length", "thickness")
+    r = quantity(radius, "length", "radius")
+    f = quantity(load, "force", "load")
+    offset = _flag(fit_time_offset, "fit_time_offset")
+    d = _native.fit_indentation(series._native(), e0, r, f, offset)
+    fixed = {"thickness_m": e0, "probe_radius_m": r, "load_n": f, "fit_time_offset": offset}
+    return FitResult._from_native(d, fixed)
+
+
+def fit_transient(
+    t: Any = None,
+    a: Any = None,
+    *,
+    initial_radius: Optional[Quantity] = None,
+    tau: Optional[Quantity] = None,
+    a0: Optional[Quantity] = None,
+    file: Optional[PathLike] = None,
+    name: Optional[str] = None,
+    time_column: Optional[str] = None,
+    time_unit: Optional[str] = None,
+    radius_column: Optional[str] = None,
+    radius_unit: Optional[str] = None,
+) -> FitResult:
+    """Fit a sliding transient a(t_sli) with the relaxation law P34 —
+    ``poroslide fit transient``.
+
+    MODEL.md §6: a = a_s ã(t/τ_s) with ã⁴(1 + 2ã dã/dt̃) = 1 from
+    ã(0) = a_ini/a_s. Fitted: the steady radius ``steady_radius`` a_s (m), the
+    relaxation time ``relaxation_time`` τ_s (s) and the initial radius
+    ``initial_radius`` a_ini (m) — unless ``initial_radius`` is given, which
+    fixes it (it then appears in ``fixed``, not in ``params``). Points before
+    sliding starts (t < 0) are left out. ``extra["transient"]`` says
+    ``undershoot`` or ``overshoot``; with ``tau`` (the poroelastic time τ) and
+    ``a0`` (the equilibrium radius) at this load, also the prediction
+    ``predicted_relaxation_time_s`` = τ a_s²/a0² of §6 and the ratio
+    ``relaxation_time_over_predicted``.
+
+    Data: arrays ``t`` (sliding time, s) and ``a`` (m), a :class:`Series`, or
+    ``file=`` with the CLI's column options.
+    """
+    columns = dict(time_column=time_column, time_unit=time_unit, radius_column=radius_column, radius_unit=radius_unit)
+    series = _series(t, a, None, file, columns, need_force=False, name=name)
+    if (tau is None) != (a0 is None):
+        raise InvalidInputError("tau and a0 go together (the prediction tau a_s²/a0² needs both)")
+    ai = _opt(initial_radius, "length", "initial_radius")
+    tau_s = _opt(tau, "time", "tau")
+    a0_m = _opt(a0, "length", "a0")
+    d = _native.fit_transient(series._native(), ai, tau_s, a0_m)
+    fixed: Dict[str, Any] = {}
+    if tau_s is not None:
+        fixed.update(tau_s=tau_s, a0_m=a0_m)
+    return FitResult._from_native(d, fixed, ("initial_radius",) if ai is not None else ())
+
+
+def fit_power_law(
+    data: Union[Series, PathLike, Sequence[Union[Series, PathLike]]],
+    *,
+    steady_from: Optional[Quantity] = None,
+    steady_radius: Optional[Quantity] = None,
+    steady_force: Optional[Quantity] = None,
+    time_column: Optional[str] = None,
+    time_unit: Optional[str] = None,
+    radius_column: Optional[str] = None,
+    radius_unit: Optional[str] = None,
+    force_column: Optional[str] = None,
+    force_unit: Optional[str] = None,
+) -> FitResult:
+    """Fit Ft/F_s = (a/a_s)^n over pooled sliding series — ``poroslide fit power-law``.
+
+    MODEL.md §6, P38–P39 (the approximate law predicts n = 9/2; the paper's
+    Fig. 5). Each series is normalized by its steady values — the average from
+    ``steady_from`` (a sliding time; default: the last 20 % of each series) on,
+    or the given ``steady_radius`` a_s and ``steady_force`` F_s (the same for
+    every series) — and ``exponent`` n is fitted on log-log axes. Points before
+    sliding (t < 0) and with a ≤ 0 or Ft ≤ 0 are left out. The residuals are in
+    ln(Ft/F_s) against x = ln(a/a_s).
+
+    ``data``: one or several :class:`Series` with radius and force, or data
+    file paths (read with the CLI's column options, which apply to every file).
+    """
+    columns = dict(
+        time_column=time_column,
+        time_unit=time_unit,
+        radius_column=radius_column,
+        radius_unit=radius_unit,
+        force_column=force_column,
+        force_unit=force_unit,
+    )
+    given = {k: v for k, v in columns.items() if v is not None}
+    items = [data] if isinstance(data, (Series, str, os.PathLike)) else list(data)
+    if not items:
+        raise InvalidInputError("data: no series (give Series or data files)")
+    series = []
+    for item in items:
+        if isinstance(item, Series):
+            series.append(item)
+        else:
+            series.append(read_series(_path(item, "data"), need_force=True, **given))
+    d = _native.fit_power_law(
+        [s._native() for s in series],
+        _opt(steady_from, "time", "steady_from", "non-negative"),
+        _opt(steady_radius, "length", "steady_radius"),
+        _opt(steady_force, "force", "steady_force"),
+    )
+    fixed = {
+        k: v
+        for k, v in (
+            ("steady_from_s", _opt(steady_from, "time", "steady_from", "non-negative")),
+            ("steady_radius_m", _opt(steady_radius, "length", "steady_radius")),
+            ("steady_force_n", _opt(steady_force, "force", "steady_force")),
+        )
+        if v is not None
+    }
+    return FitResult._from_native(d, fixed)
+
+
+# ---- model fits ---------------------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True)
+class CampaignRun:
+    """One run of a campaign (:func:`fit_campaign`): a data :class:`Series` (or a
+    data file path, read with default columns), its ``kind`` —
+    ``"indentation"`` (static, first contact at t = 0, MODEL.md §5) or
+    ``"sliding"`` (a static hold of ``static_time``, then sliding at
+    ``velocity``, §8) — and its normal ``load``. Quantities are SI floats or
+    strings with units.
+
+    ``use_force`` (sliding runs): also fit the friction force of this run with the
+    campaign's free prefactor (default: the campaign's ``fit_force``). ``name``
+    labels the run in reports (default: the series' file or name). The time of a
+    sliding series is its sliding time t_sli, or the total time t_tot when its
+    time column starts with ``t_tot`` (``Series(..., total_time=True)``).
+
+    ``CampaignRun.indentation(data, load=…)`` and
+    ``CampaignRun.sliding(data, load=…, velocity=…, static_time=…)`` spell the two
+    kinds.
+    """
+
+    data: Union[Series, PathLike]
+    kind: str
+    load: Quantity
+    velocity: Optional[Quantity] = None
+    static_time: Optional[Quantity] = None
+    use_force: Optional[bool] = None
+    name: Optional[str] = None
+
+    @classmethod
+    def indentation(cls, data: Union[Series, PathLike], *, load: Quantity, name: Optional[str] = None) -> "CampaignRun":
+        """An indentation run (first contact at t = 0)."""
+        return cls(data, "indentation", load, name=name)
+
+    @classmethod
+    def sliding(
+        cls,
+        data: Union[Series, PathLike],
+        *,
+        load: Quantity,
+        velocity: Quantity,
+        static_time: Quantity,
+        use_force: Optional[bool] = None,
+        name: Optional[str] = None,
+    ) -> "CampaignRun":
+        """A static-then-slide run."""
+        return cls(data, "sliding", load, velocity, static_time, use_force, name)
+
+    def _native(self, fit_force: bool) -> Dict[str, Any]:
+        kind = self.kind.strip().lower() if isinstance(self.kind, str) else self.kind
+        if kind not in ("indentation", "sliding"):
+            raise InvalidInputError(f"kind: expected 'indentation' or 'sliding', got {self.kind!r}")
+        use_force = None if self.use_force is None else _flag(self.use_force, "use_force")
+        if isinstance(self.data, Series):
+            series = self.data
+        else:
+            wants_force = kind == "sliding" and (use_force if use_force is not None else fit_force)
+            series = read_series(_path(self.data, "data"), need_force=bool(wants_force))
+        d: Dict[str, Any] = {
+            "name": self.name if self.name is not None else series.file,
+            "series": series._native(),
+            "load_n": quantity(self.load, "force", "load"),
+            "kind": kind,
+            "use_force": use_force,
+        }
+        if kind == "sliding":
+            if self.velocity is None or self.static_time is None:
+                raise InvalidInputError(f"run {d['name']}: a sliding run needs velocity and static_time")
+            d["velocity_m_per_s"] = quantity(self.velocity, "velocity", "velocity")
+            d["static_time_s"] = quantity(self.static_time, "time", "static_time", "non-negative")
+            if use_force and series.ft is None:
+                raise InvalidInputError(f"run {d['name']}: use_force needs a friction force (ft) in the series")
+        return d
+
+
+def _model_fit(
+    file: Optional[str],
+    runs: List[Dict[str, Any]],
+    *,
+    fit_force: bool,
+    fit_edge_band: bool,
+    thickness: Any,
+    radius: Any,
+    start_modulus: Any,
+    start_mobility: Any,
+    config: Optional[dict],
+    edge_band: Optional[float],
+) -> Dict[str, Any]:
+    return _native.fit_campaign(
+        file,
+        runs,
+        fit_force,
+        fit_edge_band,
+        _opt(thickness, "length", "thickness"),
+        _opt(radius, "length", "radius"),
+        _opt(start_modulus, "pressure", "start_modulus"),
+        _opt(start_mobility, "mobility", "start_mobility"),
+        config,
+        edge_band,
+    )
+
+
+def fit_sliding(
+    t: Any = None,
+    a: Any = None,
+    ft: Any = None,
+    *,
+    load: Quantity,
+    velocity: Quantity,
+    static_time: Quantity,
+    radius: Quantity = "25.9mm",
+    thickness: Quantity = "1.5um",
+    start_modulus: Optional[Quantity] = None,
+    start_mobility: Optional[Quantity] = None,
+    fit_force: bool = False,
+    fit_edge_band: bool = False,
+    edge_band: Optional[float] = None,
+    edge_scope: Optional[str] = None,
+    harmonics: Optional[int] = None,
+    config: Optional[NumericalConfig] = None,
+    total_time: bool = False,
+    file: Optional[PathLike] = None,
+    name: Optional[str] = None,
+    time_column: Optional[str] = None,
+    time_unit: Optional[str] = None,
+    radius_column: Optional[str] = None,
+    radius_unit: Optional[str] = None,
+    force_column: Optional[str] = None,
+    force_unit: Optional[str] = None,
+) -> FitResult:
+    """Fit the film's E and κ to one static-then-slide run with the numerical
+    model — ``poroslide fit sliding``.
+
+    The run (MODEL.md §8: a static hold of ``static_time``, then sliding at
+    ``velocity`` under ``load``) is simulated with the SI's non-circular model
+    (§7) and fitted to a(t) by Levenberg–Marquardt in two passes (residuals
+    weighted by 1 % of the data's scale, then by the first pass's rms). Fitted:
+    the oedometric ``modulus`` E (Pa) and the ``mobility`` κ (m⁴/(N·s)); with
+    ``fit_edge_band=True`` also the ``edge_band`` w̄ (start: ``edge_band``,
+    default 0.01); with ``fit_force=True`` also Ft(t) with a free
+    ``friction_prefactor`` c of the friction law P28. Derived: ``a0`` and ``tau``
+    at this load (§2).
+
+    Data: arrays ``t`` (sliding time t_sli, s — negative during the hold — or the
+    total time with ``total_time=True``), ``a`` (m) and ``ft`` (N, for
+    ``fit_force``), a :class:`Series`, or ``file=`` with the CLI's column options.
+    ``radius`` R (default 25.9 mm) and ``thickness`` e0 (1.5 µm) are held fixed;
+    ``start_modulus``/``start_mobility`` default to the PDMA film's. The
+    numerical model: the CLI's ``edge_band``, ``edge_scope``, ``harmonics`` (N
+    harmonics and 6(N+1) collocation points), or a :class:`NumericalConfig`.
+
+    Runs with the GIL released; Ctrl-C stops it within about one run simulation
+    (``KeyboardInterrupt``). Raises :class:`ConvergenceError` where the model
+    fails at the parameters the optimizer asks for (``state`` says where).
+    """
+    ff = _flag(fit_force, "fit_force")
+    fe = _flag(fit_edge_band, "fit_edge_band")
+    columns = dict(
+        time_column=time_column,
+        time_unit=time_unit,
+        radius_column=radius_column,
+        radius_unit=radius_unit,
+        force_column=force_column,
+        force_unit=force_unit,
+    )
+    series = _series(t, a, ft, file, columns, need_force=ff, name=name, total_time=_flag(total_time, "total_time"))
+    if ff and series.ft is None:
+        raise InvalidInputError("fit_force: needs the friction force ft")
+    run = CampaignRun.sliding(series, load=load, velocity=velocity, static_time=static_time, use_force=ff)
+    cfg, band = _solver(config, edge_band, edge_scope, harmonics)
+    native_run = run._native(ff)
+    d = _model_fit(
+        None,
+        [native_run],
+        fit_force=ff,
+        fit_edge_band=fe,
+        thickness=thickness,
+        radius=radius,
+        start_modulus=start_modulus,
+        start_mobility=start_mobility,
+        config=cfg,
+        edge_band=band,
+    )
+    fixed = {
+        "thickness_m": quantity(thickness, "length", "thickness"),
+        "probe_radius_m": quantity(radius, "length", "radius"),
+        "load_n": native_run["load_n"],
+        "velocity_m_per_s": native_run["velocity_m_per_s"],
+        "static_time_s": native_run["static_time_s"],
+    }
+    if not fe:
+        fixed["edge_band"] = band if band is not None else (cfg or NumericalConfig()._dict())["edge_band"]
+    return FitResult._from_native(d, fixed)
+
+
+def fit_campaign(
+    file: Optional[PathLike] = None,
+    runs: Iterable[CampaignRun] = (),
+    *,
+    fit_edge_band: bool = False,
+    fit_force: bool = False,
+    thickness: Optional[Quantity] = None,
+    radius: Optional[Quantity] = None,
+    start_modulus: Optional[Quantity] = None,
+    start_mobility: Optional[Quantity] = None,
+    edge_band: Optional[float] = None,
+    edge_scope: Optional[str] = None,
+    harmonics: Optional[int] = None,
+    config: Optional[NumericalConfig] = None,
+) -> FitResult:
+    """Fit one set of film parameters to every run of a campaign —
+    ``poroslide fit campaign``.
+
+    ``file``: a campaign TOML file, read by the CLI's own schema (film
+    ``thickness``, probe ``radius``, ``start_modulus``, ``start_mobility``,
+    ``fit_edge_band``, ``fit_force``, ``edge_band`` and one ``[[run]]`` table
+    per data file, relative to the file; see ``examples/campaign/``), and/or
+    ``runs``: :class:`CampaignRun` objects, fitted after the file's runs.
+
+    Indentation runs follow the closed-form law (MODEL.md §5), sliding runs the
+    numerical model (§7) under the static-then-slide protocol (§8). Fitted: the
+    ``modulus`` E and ``mobility`` κ, with ``fit_edge_band`` the ``edge_band``
+    w̄, with ``fit_force`` (for sliding runs with force data) one
+    ``friction_prefactor`` shared by all; derived: ``a0`` and ``tau`` at the
+    first run's load. The starting values come from an indentation run's own fit
+    if there is one, else the PDMA film, unless given.
+
+    Options given here override the file's (``fit_edge_band`` and ``fit_force``
+    as the CLI's flags: they switch on, never off); without a file the defaults
+    are the CLI's (e0 = 1.5 µm, R = 25.9 mm). ``config`` replaces the numerical
+    configuration (the file's ``edge_band`` included); ``edge_band`` sets just
+    the band; ``edge_scope``/``harmonics`` as the CLI's solver options.
+
+    Runs with the GIL released; Ctrl-C stops it within about one run simulation.
+    Raises :class:`DataFileError` for an unusable campaign or data file (with the
+    TOML line where known), :class:`ConvergenceError` where the model fails.
+    """
+    ff = _flag(fit_force, "fit_force")
+    fe = _flag(fit_edge_band, "fit_edge_band")
+    path = None if file is None else _path(file)
+    runs = list(runs)
+    for r in runs:
+        if not isinstance(r, CampaignRun):
+            raise InvalidInputError(f"runs: expected poroslide.CampaignRun objects, got {type(r).__name__}")
+    if path is None and not runs:
+        raise InvalidInputError("no runs: give a campaign file or CampaignRun objects")
+    cfg, band = _solver(config, edge_band, edge_scope, harmonics)
+    native_runs = [r._native(ff) for r in runs]
+    d = _model_fit(
+        path,
+        native_runs,
+        fit_force=ff,
+        fit_edge_band=fe,
+        thickness=thickness,
+        radius=radius,
+        start_modulus=start_modulus,
+        start_mobility=start_mobility,
+        config=cfg,
+        edge_band=band,
+    )
+    fixed: Dict[str, Any] = {}
+    if path is not None:
+        fixed["campaign_file"] = path
+    for key, value, kind in (("thickness_m", thickness, "length"), ("probe_radius_m", radius, "length")):
+        if value is not None:
+            fixed[key] = quantity(value, kind, key)
+    fixed["runs"] = [
+        {k: v for k, v in r.items() if k in ("name", "kind", "load_n", "velocity_m_per_s", "static_time_s")}
+        for r in native_runs
+    ]
+    return FitResult._from_native(d, fixed)
+
+
+# ---- synthetic data --------------------------------------------------------------------------
+
+
+class SynthResult(Result):
+    """Synthetic measurements (the CLI's ``poroslide synth <kind>`` CSV): numpy
+    columns under the CSV's headers — ``t_s``, ``a_m`` for an indentation;
+    ``t_sli_s``, ``t_tot_s``, ``a_m``, ``ft_n`` for sliding and transient runs —
+    and ``truth``, the parameters the data were made from (SI).
+
+    ``series()`` gives a :class:`Series` to fit; ``to_csv(path)`` writes a file
+    that the CLI and :func:`read_series` read back to the same numbers;
+    ``to_pandas()`` the table.
+    """
+
+    @property
+    def kind(self) -> str:
+        """``indentation``, ``sliding`` or ``transient``."""
+        return self.meta["kind"]
+
+    @property
+    def truth(self) -> Dict[str, Any]:
+        """The model's parameters (SI): e.g. ``a0_m``, ``tau_s``, ``modulus_pa``, ``mobility_m4_per_n_s``."""
+        return dict(self.meta["truth"])
+
+    @property
+    def settings(self) -> Dict[str, Any]:
+        """Sampling and noise: ``duration_s``, ``points``, ``noise_m``, ``force_noise_n``, ``seed``, …"""
+        return dict(self.meta["settings"])
+
+    def __getattr__(self, name: str) -> Any:
+        data = self.__dict__.get("data")
+        if data is not None and name in data:
+            return data[name]
+        raise AttributeError(f"'SynthResult' has no attribute '{name}'")
+
+    def __len__(self) -> int:
+        return int(next(iter(self.data.values())).size)
+
+    @property
+    def t(self) -> np.ndarray:
+        """The time column: ``t_s`` of an indentation, ``t_sli_s`` of a sliding run."""
+        return self.data["t_s"] if "t_s" in self.data else self.data["t_sli_s"]
+
+    @property
+    def a(self) -> np.ndarray:
+        """Contact radius, m."""
+        return self.data["a_m"]
+
+    @property
+    def ft(self) -> Optional[np.ndarray]:
+        """Friction force, N (None for an indentation)."""
+        return self.data.get("ft_n")
+
+    def series(self, name: Optional[str] = None) -> Series:
+        """The data as a :class:`Series` (sliding time for sliding runs)."""
+        default = f"synth-{self.kind}"
+        return Series(self.t, self.a, self.ft, name=name or default)
+
+    def to_csv(self, path: PathLike) -> None:
+        """Write the columns as CSV (``#`` comment lines with the truth, then the
+        CSV header and rows; every float written with its shortest exact
+        representation, so reading the file back gives the same numbers)."""
+        cols = list(self.data)
+        with open(_path(path, "path"), "w", encoding="utf-8") as out:
+            out.write(f"# poroslide synth {self.kind} (Python {self.meta.get('version', '')})\n")
+            out.write("# truth: " + ", ".join(f"{k} = {v!r}" for k, v in self.meta["truth"].items()) + "\n")
+            out.write(",".join(cols) + "\n")
+            for row in zip(*(self.data[c] for c in cols)):
+                out.write(",".join(repr(float(v)) for v in row) + "\n")
+
+
+def _contact(contact: Optional[Contact], film: Optional[Film], radius: Any, load: Any) -> Contact:
+    if contact is not None:
+        if film is not None or radius is not None or load is not None:
+            raise InvalidInputError("give contact= or film=/radius=/load=, not both")
+        if not isinstance(contact, Contact):
+            raise InvalidInputError(f"contact: expected a poroslide.Contact, got {type(contact).__name__}")
+        return contact
+    return Contact(film, "25.9mm" if radius is None else radius, "200mN" if load is None else load)
+
+
+def _points(points: Any) -> int:
+    if isinstance(points, bool) or not isinstance(points, (int, np.integer)):
+        raise InvalidInputError(f"points: expected a whole number of points (>= 2), got {points!r}")
+    if not 2 <= int(points) <= 10_000_000:
+        raise InvalidInputError(f"points: expected 2 to 10000000 points, got {points}")
+    return int(points)
+
+
+def _seed(seed: Any) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < 2**64:
+        raise InvalidInputError(f"seed: expected a whole number from 0 to 2^64 - 1, got {seed!r}")
+    return int(seed)
+
+
+_SYNTH_COLUMNS = {
+    "indentation": ("t_s", "a_m"),
+    "sliding": ("t_sli_s", "t_tot_s", "a_m", "ft_n"),
+    "transient": ("t_sli_s", "t_tot_s", "a_m", "ft_n"),
+}
+
+
+def _synth(kind: str, data: Dict[str, Any], truth: Dict[str, Any], settings: Dict[str, Any]) -> SynthResult:
+    from . import __version__
+
+    data = {k: data[k] for k in _SYNTH_COLUMNS[kind]}  # the CSV's column order
+
+    r = SynthResult.__new__(SynthResult)
+    Result.__init__(r, data, {"kind": kind, "truth": truth, "settings": settings, "version": __version__})
+    return r
+
+
+def synth_indentation(
+    contact: Optional[Contact] = None,
+    *,
+    film: Optional[Film] = None,
+    radius: Optional[Quantity] = None,
+    load: Optional[Quantity] = None,
+    duration: Quantity = "60s",
+    points: int = 200,
+    time_offset: Quantity = "0s",
+    noise: Quantity = "0.5um",
+    seed: int = 7,
+) -> SynthResult:
+    """A synthetic static indentation — ``poroslide synth indentation``.
+
+    a(t) = a0 ā((t − t0)/τ) under the indentation law (MODEL.md §5, P30), sampled
+    at t = duration·i/points for i = 1…points, first contact at ``time_offset``
+    t0 (a = 0 before), plus white Gaussian noise of standard deviation ``noise``
+    (m) from a ChaCha8 generator seeded by ``seed`` (the same seed gives the same
+    data everywhere). Columns ``t_s``, ``a_m``.
+
+    The contact: ``contact=`` (a :class:`Contact`), or ``film`` (default the
+    PDMA film), ``radius`` (25.9 mm) and ``load`` (200 mN) as the CLI's options;
+    ``Film.from_spec`` gives the CLI's film alternatives. ``truth`` holds a0, τ,
+    E, κ and t0.
+    """
+    c = _contact(contact, film, radius, load)
+    dur = quantity(duration, "time", "duration")
+    n = _points(points)
+    t0 = quantity(time_offset, "time", "time_offset", "non-negative")
+    sd = quantity(noise, "length", "noise", "non-negative")
+    s = _seed(seed)
+    data = _native.synth_indentation(*c._args(), dur, n, t0, sd, s)
+    truth = {
+        "a0_m": c.a0,
+        "tau_s": c.tau,
+        "modulus_pa": c.film.modulus,
+        "mobility_m4_per_n_s": c.film.mobility,
+        "time_offset_s": t0,
+        "thickness_m": c.film.thickness,
+        "probe_radius_m": c.radius,
+        "load_n": c.load,
+    }
+    settings = {"duration_s": dur, "points": n, "noise_m": sd, "seed": s}
+    return _synth("indentation", dict(data), truth, settings)
+
+
+def synth_sliding(
+    contact: Optional[Contact] = None,
+    *,
+    film: Optional[Film] = None,
+    radius: Optional[Quantity] = None,
+    load: Optional[Quantity] = None,
+    velocity: Quantity = "45um/s",
+    static_time: Quantity = "5s",
+    duration: Quantity = "60s",
+    points: int = 200,
+    noise: Quantity = "0.5um",
+    force_noise: Quantity = "0N",
+    seed: int = 7,
+    edge_band: Optional[float] = None,
+    edge_scope: Optional[str] = None,
+    harmonics: Optional[int] = None,
+    config: Optional[NumericalConfig] = None,
+) -> SynthResult:
+    """A synthetic static-then-slide run with the numerical model —
+    ``poroslide synth sliding``.
+
+    A static hold of ``static_time``, then sliding at ``velocity`` (MODEL.md §8)
+    with the SI's non-circular model (§7), sampled at ``points`` uniform sliding
+    times from 0 to ``duration`` (both included), plus seeded Gaussian noise:
+    ``noise`` (m) on a, ``force_noise`` (N) on Ft. Columns ``t_sli_s``,
+    ``t_tot_s``, ``a_m``, ``ft_n`` (friction from P28 with prefactor 1).
+
+    The contact as for :func:`synth_indentation`; the numerical model as the
+    CLI's ``edge_band``, ``edge_scope``, ``harmonics`` or a
+    :class:`NumericalConfig`. ``truth`` holds E, κ, a0, τ and Pe0.
+    """
+    c = _contact(contact, film, radius, load)
+    v = quantity(velocity, "velocity", "velocity")
+    ts = quantity(static_time, "time", "static_time", "non-negative")
+    dur = quantity(duration, "time", "duration")
+    n = _points(points)
+    sd = quantity(noise, "length", "noise", "non-negative")
+    fsd = quantity(force_noise, "force", "force_noise", "non-negative")
+    s = _seed(seed)
+    cfg, band = _solver(config, edge_band, edge_scope, harmonics)
+    if band is not None:
+        cfg = dict(cfg or NumericalConfig()._dict(), edge_band=band)
+        NumericalConfig(**cfg)  # validated as the CLI's --edge-band
+    if cfg is not None and cfg == NumericalConfig()._dict():
+        cfg = None  # the default model, built once per process
+    data = _native.synth_sliding(*c._args(), v, ts, dur, n, sd, fsd, s, cfg)
+    truth = {
+        "modulus_pa": c.film.modulus,
+        "mobility_m4_per_n_s": c.film.mobility,
+        "a0_m": c.a0,
+        "tau_s": c.tau,
+        "pe0": c.peclet(v),
+        "thickness_m": c.film.thickness,
+        "probe_radius_m": c.radius,
+        "load_n": c.load,
+        "velocity_m_per_s": v,
+        "static_time_s": ts,
+    }
+    settings = {"duration_s": dur, "points": n, "noise_m": sd, "force_noise_n": fsd, "seed": s, "config": cfg}
+    return _synth("sliding", dict(data), truth, settings)
+
+
+def synth_transient(
+    *,
+    steady_radius: Quantity = "128um",
+    relaxation_time: Quantity = "7s",
+    initial_radius: Quantity = "110um",
+    steady_force: Quantity = "30mN",
+    duration: Quantity = "40s",
+    points: int = 200,
+    noise: Quantity = "0.5um",
+    force_noise: Quantity = "0N",
+    seed: int = 7,
+) -> SynthResult:
+    """A synthetic sliding transient under the relaxation law P34 —
+    ``poroslide synth transient``.
+
+    a = a_s ã(t/τ_s) from ã(0) = a_ini/a_s (MODEL.md §6) with ``steady_radius``
+    a_s, ``relaxation_time`` τ_s and ``initial_radius`` a_ini (below a_s: an
+    undershoot, above: an overshoot), and Ft = F_s (a/a_s)^(9/2) (P38–P39) with
+    ``steady_force`` F_s, sampled at ``points`` uniform times from 0 to
+    ``duration``, plus seeded Gaussian noise ``noise`` (m) on a and
+    ``force_noise`` (N) on Ft. Columns ``t_sli_s``, ``t_tot_s`` (= t_sli_s),
+    ``a_m``, ``ft_n``.
+    """
+    a_s = quantity(steady_radius, "length", "steady_radius")
+    tau_s = quantity(relaxation_time, "time", "relaxation_time")
+    a_i = quantity(initial_radius, "length", "initial_radius")
+    f_s = quantity(steady_force, "force", "steady_force")
+    dur = quantity(duration, "time", "duration")
+    n = _points(points)
+    sd = quantity(noise, "length", "noise", "non-negative")
+    fsd = quantity(force_noise, "force", "force_noise", "non-negative")
+    s = _seed(seed)
+    data = _native.synth_transient(a_s, tau_s, a_i, f_s, dur, n, sd, fsd, s)
+    truth = {
+        "steady_radius_m": a_s,
+        "relaxation_time_s": tau_s,
+        "initial_radius_m": a_i,
+        "steady_force_n": f_s,
+    }
+    settings = {"duration_s": dur, "points": n, "noise_m": sd, "force_noise_n": fsd, "seed": s}
+    return _synth("transient", dict(data), truth, settings)

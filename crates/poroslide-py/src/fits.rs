@@ -1,0 +1,512 @@
+//! Fits of measured curves (MODEL.md §5–§8) and synthetic data (`poroslide fit …`,
+//! `poroslide synth …`): data series in, the library's `FitReport` out as a dict
+//! with the CLI's JSON under `"json"` and the rest (residual columns, covariance,
+//! starting values, data windows) beside it.
+//!
+//! The model fits (sliding, campaign) run on a worker thread with the GIL released
+//! and stop at Ctrl-C through the library's `Interrupt` token; the closed-form fits
+//! release the GIL too.
+
+use std::path::Path;
+
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use poroslide::{
+    fit_campaign as library_fit_campaign, read_series as library_read_series,
+    synthetic_indentation, synthetic_sliding, synthetic_transient, CampaignOptions, CampaignRun,
+    ColumnChoice, DataError, FitReport, IndentationOptions, MeasurementNoise, PowerLawOptions,
+    Protocol, ReadOptions, RelaxationLaw, RunKind, Series, TransientOptions,
+};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::convert::{self, error, fit_error, invalid};
+
+// ---- series ----------------------------------------------------------------------
+
+/// A float array from a dict entry (None or absent: None).
+fn array_item(d: &Bound<'_, PyDict>, key: &str) -> PyResult<Option<Vec<f64>>> {
+    match d.get_item(key)? {
+        None => Ok(None),
+        Some(v) if v.is_none() => Ok(None),
+        Some(v) => {
+            let a: PyReadonlyArray1<'_, f64> = v.extract()?;
+            Ok(Some(a.as_slice()?.to_vec()))
+        }
+    }
+}
+
+fn text_item(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> PyResult<String> {
+    d.get_item(key)?
+        .ok_or_else(|| invalid(py, format!("internal: series without '{key}'")))?
+        .extract()
+}
+
+/// A `Series` from the Python layer's dict (`file`, `time_s`, `radius_m`, `force_n`,
+/// `time_column`; arrays already validated there).
+fn series_from(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Series> {
+    Ok(Series {
+        file: text_item(py, d, "file")?,
+        time_s: array_item(d, "time_s")?
+            .ok_or_else(|| invalid(py, "internal: series without times"))?,
+        radius_m: array_item(d, "radius_m")?,
+        force_n: array_item(d, "force_n")?,
+        time_column: text_item(py, d, "time_column")?,
+    })
+}
+
+fn series_dict<'py>(py: Python<'py>, s: &Series) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("file", &s.file)?;
+    d.set_item("time_s", PyArray1::from_slice(py, &s.time_s))?;
+    let optional = |v: &Option<Vec<f64>>| -> Py<PyAny> {
+        match v {
+            Some(v) => PyArray1::from_slice(py, v).into_any().unbind(),
+            None => py.None(),
+        }
+    };
+    d.set_item("radius_m", optional(&s.radius_m))?;
+    d.set_item("force_n", optional(&s.force_n))?;
+    d.set_item("time_column", &s.time_column)?;
+    Ok(d)
+}
+
+/// `read_series(path, …)`: a data file read as the CLI reads it (columns found by
+/// name, units from the header or the overrides), as a series dict.
+#[pyfunction]
+#[pyo3(signature = (path, time_column = None, time_unit = None, radius_column = None,
+    radius_unit = None, force_column = None, force_unit = None, need_radius = true,
+    need_force = false))]
+#[allow(clippy::too_many_arguments)]
+fn read_series<'py>(
+    py: Python<'py>,
+    path: String,
+    time_column: Option<String>,
+    time_unit: Option<String>,
+    radius_column: Option<String>,
+    radius_unit: Option<String>,
+    force_column: Option<String>,
+    force_unit: Option<String>,
+    need_radius: bool,
+    need_force: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let options = ReadOptions {
+        time: ColumnChoice {
+            name: time_column,
+            unit: time_unit,
+        },
+        radius: ColumnChoice {
+            name: radius_column,
+            unit: radius_unit,
+        },
+        force: ColumnChoice {
+            name: force_column,
+            unit: force_unit,
+        },
+        need_radius,
+        need_force,
+    };
+    let series = py
+        .detach(|| library_read_series(Path::new(&path), &options))
+        .map_err(|e| convert::data_error(py, &e))?;
+    series_dict(py, &series)
+}
+
+// ---- reports ---------------------------------------------------------------------
+
+/// A report as a dict: `json` (the CLI's `--json` object), `residuals` (columns of
+/// the residual series), `keys` and `fitted` (the estimates' JSON stems and whether
+/// each was fitted), `covariance` (2-d array over the estimates), `start`
+/// ((stem, value) pairs), `windows` (one dict per series) and `warnings`.
+fn report_dict<'py>(py: Python<'py>, report: &FitReport) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("json", convert::serialized(py, report)?)?;
+    let residuals = convert::columns(py, &report.residuals)?;
+    if report.residuals.is_empty() {
+        let r = residuals.bind(py);
+        for k in ["run", "quantity"] {
+            r.set_item(k, PyList::empty(py))?;
+        }
+        for k in ["x", "observed", "fitted", "residual"] {
+            r.set_item(k, PyArray1::<f64>::zeros(py, 0, false))?;
+        }
+    }
+    d.set_item("residuals", residuals)?;
+    let keys: Vec<&str> = report.estimates.iter().map(|e| e.key.as_str()).collect();
+    d.set_item("keys", keys)?;
+    let fitted: Vec<bool> = report.estimates.iter().map(|e| e.fitted).collect();
+    d.set_item("fitted", fitted)?;
+    let n = report.estimates.len();
+    let covariance = if report.details.covariance.len() == n {
+        PyArray2::from_vec2(py, &report.details.covariance)
+            .map_err(|e| invalid(py, format!("internal: covariance: {e}")))?
+    } else {
+        PyArray2::<f64>::zeros(py, [n, n], false)
+    };
+    d.set_item("covariance", covariance)?;
+    let start: Vec<(&str, f64)> = report
+        .details
+        .start
+        .iter()
+        .map(|(p, v)| (p.key(), *v))
+        .collect();
+    d.set_item("start", start)?;
+    d.set_item("windows", convert::serialized(py, &report.details.windows)?)?;
+    Ok(d)
+}
+
+// ---- closed-form fits --------------------------------------------------------------
+
+/// `fit_indentation(series, thickness_m, probe_radius_m, load_n, fit_time_offset)`.
+#[pyfunction]
+fn fit_indentation<'py>(
+    py: Python<'py>,
+    series: &Bound<'py, PyDict>,
+    thickness_m: f64,
+    probe_radius_m: f64,
+    load_n: f64,
+    fit_time_offset: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let series = series_from(py, series)?;
+    let options = IndentationOptions {
+        thickness_m,
+        probe_radius_m,
+        load_n,
+        fit_time_offset,
+    };
+    let report = py
+        .detach(|| poroslide::fit_indentation(&series, &options))
+        .map_err(|e| fit_error(py, &e))?;
+    report_dict(py, &report)
+}
+
+/// `fit_transient(series, initial_radius_m, tau_s, a0_m)`.
+#[pyfunction]
+#[pyo3(signature = (series, initial_radius_m = None, tau_s = None, a0_m = None))]
+fn fit_transient<'py>(
+    py: Python<'py>,
+    series: &Bound<'py, PyDict>,
+    initial_radius_m: Option<f64>,
+    tau_s: Option<f64>,
+    a0_m: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let series = series_from(py, series)?;
+    let options = TransientOptions {
+        initial_radius_m,
+        tau_s,
+        a0_m,
+    };
+    let report = py
+        .detach(|| poroslide::fit_transient(&series, &options))
+        .map_err(|e| fit_error(py, &e))?;
+    report_dict(py, &report)
+}
+
+/// `fit_power_law(series_list, steady_from_s, steady_radius_m, steady_force_n)`.
+#[pyfunction]
+#[pyo3(signature = (series, steady_from_s = None, steady_radius_m = None, steady_force_n = None))]
+fn fit_power_law<'py>(
+    py: Python<'py>,
+    series: Vec<Bound<'py, PyDict>>,
+    steady_from_s: Option<f64>,
+    steady_radius_m: Option<f64>,
+    steady_force_n: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let series: Vec<Series> = series
+        .iter()
+        .map(|d| series_from(py, d))
+        .collect::<PyResult<_>>()?;
+    let options = PowerLawOptions {
+        steady_from_s,
+        steady_radius_m,
+        steady_force_n,
+    };
+    let report = py
+        .detach(|| poroslide::fit_power_law(&series, &options))
+        .map_err(|e| fit_error(py, &e))?;
+    report_dict(py, &report)
+}
+
+// ---- model fits --------------------------------------------------------------------
+
+fn optional_f64(d: &Bound<'_, PyDict>, key: &str) -> PyResult<Option<f64>> {
+    match d.get_item(key)? {
+        Some(v) if !v.is_none() => Ok(Some(v.extract()?)),
+        _ => Ok(None),
+    }
+}
+
+fn optional_bool(d: &Bound<'_, PyDict>, key: &str) -> PyResult<Option<bool>> {
+    match d.get_item(key)? {
+        Some(v) if !v.is_none() => Ok(Some(v.extract()?)),
+        _ => Ok(None),
+    }
+}
+
+/// A campaign run from the Python layer's dict (`name`, `series`, `load_n`, `kind`,
+/// `velocity_m_per_s`, `static_time_s`, `use_force`); `use_force` None follows
+/// `fit_force`.
+fn run_from(py: Python<'_>, d: &Bound<'_, PyDict>, fit_force: bool) -> PyResult<CampaignRun> {
+    let series = d
+        .get_item("series")?
+        .ok_or_else(|| invalid(py, "internal: run without series"))?;
+    let series = series_from(py, series.cast::<PyDict>()?)?;
+    let kind: String = text_item(py, d, "kind")?;
+    let kind = match kind.as_str() {
+        "indentation" => RunKind::Indentation,
+        "sliding" => RunKind::Sliding {
+            velocity_m_per_s: optional_f64(d, "velocity_m_per_s")?
+                .ok_or_else(|| invalid(py, "a sliding run needs a velocity"))?,
+            static_time_s: optional_f64(d, "static_time_s")?
+                .ok_or_else(|| invalid(py, "a sliding run needs a static time"))?,
+        },
+        other => {
+            return Err(invalid(
+                py,
+                format!("kind must be 'indentation' or 'sliding', got '{other}'"),
+            ))
+        }
+    };
+    let use_force = optional_bool(d, "use_force")?.unwrap_or(fit_force)
+        && matches!(kind, RunKind::Sliding { .. });
+    Ok(CampaignRun {
+        name: text_item(py, d, "name")?,
+        series,
+        load_n: optional_f64(d, "load_n")?.ok_or_else(|| invalid(py, "a run needs a load"))?,
+        kind,
+        use_force,
+    })
+}
+
+/// An error of a campaign file: its data-file errors as such, the rest (TOML syntax,
+/// keys, units) as a `DataFileError` naming the campaign file and, where the TOML
+/// parser gave one, the line.
+fn campaign_error(py: Python<'_>, path: &str, e: &anyhow::Error) -> PyErr {
+    if let Some(d) = e.downcast_ref::<DataError>() {
+        return convert::data_error(py, d);
+    }
+    let message = e.to_string();
+    let line = message.find("line ").and_then(|i| {
+        let digits: String = message[i + 5..]
+            .chars()
+            .take_while(|c| c.is_ascii_digit())
+            .collect();
+        digits.parse::<usize>().ok()
+    });
+    let line = match line {
+        Some(l) => l
+            .into_pyobject(py)
+            .map(|b| b.into_any().unbind())
+            .unwrap_or_else(|_| py.None()),
+        None => py.None(),
+    };
+    let file = path
+        .into_pyobject(py)
+        .map(|b| b.into_any().unbind())
+        .unwrap_or_else(|_| py.None());
+    error(
+        py,
+        "DataFileError",
+        message,
+        &[("file", file), ("line", line)],
+    )
+}
+
+/// `fit_campaign(file, runs, fit_force, fit_edge_band, thickness_m, probe_radius_m,
+/// start_modulus_pa, start_mobility, config, edge_band)`: the runs of a campaign
+/// file (read by the CLI's schema, with the CLI's `--fit-force`/`--fit-edge-band`
+/// semantics) followed by the given runs; explicit options override the file's.
+/// Runs on a worker thread, interruptible.
+#[pyfunction]
+#[pyo3(signature = (file = None, runs = Vec::new(), fit_force = false, fit_edge_band = false,
+    thickness_m = None, probe_radius_m = None, start_modulus_pa = None, start_mobility = None,
+    config = None, edge_band = None))]
+#[allow(clippy::too_many_arguments)]
+fn fit_campaign<'py>(
+    py: Python<'py>,
+    file: Option<String>,
+    runs: Vec<Bound<'py, PyDict>>,
+    fit_force: bool,
+    fit_edge_band: bool,
+    thickness_m: Option<f64>,
+    probe_radius_m: Option<f64>,
+    start_modulus_pa: Option<f64>,
+    start_mobility: Option<f64>,
+    config: Option<&Bound<'py, PyDict>>,
+    edge_band: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (mut all, mut options) = match &file {
+        Some(path) => {
+            let loaded =
+                py.detach(|| poroslide_cli::schema::campaign::load(Path::new(path), fit_force));
+            loaded.map_err(|e| campaign_error(py, path, &e))?
+        }
+        None => (
+            Vec::new(),
+            CampaignOptions {
+                thickness_m: 1.5e-6,
+                probe_radius_m: 25.9e-3,
+                start_modulus_pa: None,
+                start_mobility_m4_per_n_s: None,
+                fit_edge_band: false,
+                numerical: poroslide::NumericalConfig::default(),
+                interrupt: poroslide::Interrupt::default(),
+            },
+        ),
+    };
+    // the file's fit_force (seen through its runs) extends to the given runs
+    let force_default = fit_force || all.iter().any(|r| r.use_force);
+    for d in &runs {
+        all.push(run_from(py, d, force_default)?);
+    }
+    options.fit_edge_band |= fit_edge_band;
+    if let Some(t) = thickness_m {
+        options.thickness_m = t;
+    }
+    if let Some(r) = probe_radius_m {
+        options.probe_radius_m = r;
+    }
+    if let Some(e) = start_modulus_pa {
+        options.start_modulus_pa = Some(e);
+    }
+    if let Some(k) = start_mobility {
+        options.start_mobility_m4_per_n_s = Some(k);
+    }
+    if let Some(c) = config {
+        options.numerical = convert::config_from_dict(py, c)?;
+    }
+    if let Some(w) = edge_band {
+        options.numerical.edge_band = w;
+        options
+            .numerical
+            .validate()
+            .map_err(|e| convert::solver_error(py, &e))?;
+    }
+    let report = convert::interruptible(py, move |flag| {
+        options.interrupt = flag.clone();
+        library_fit_campaign(&all, &options, &|| {})
+    })?
+    .map_err(|e| fit_error(py, &e))?;
+    report_dict(py, &report)
+}
+
+// ---- synthetic data ------------------------------------------------------------------
+
+/// `synth_indentation(e0, E, κ, R, F, duration_s, points, time_offset_s, noise_m,
+/// seed)`: columns `t_s`, `a_m` at `duration·i/points`, i = 1…points (the CLI's).
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn synth_indentation<'py>(
+    py: Python<'py>,
+    thickness_m: f64,
+    modulus_pa: f64,
+    mobility: f64,
+    radius_m: f64,
+    load_n: f64,
+    duration_s: f64,
+    points: usize,
+    time_offset_s: f64,
+    noise_m: f64,
+    seed: u64,
+) -> PyResult<Py<PyDict>> {
+    let setup = convert::setup(py, thickness_m, modulus_pa, mobility, radius_m, load_n)?;
+    let rows = py.detach(|| {
+        let times: Vec<f64> = (1..=points)
+            .map(|i| duration_s * i as f64 / points as f64)
+            .collect();
+        synthetic_indentation(&setup, &times, time_offset_s, noise_m, seed)
+    });
+    convert::columns(py, &rows)
+}
+
+/// `synth_sliding(e0, E, κ, R, F, velocity, static_time_s, duration_s, points,
+/// noise_m, force_noise_n, seed, config)`: columns `t_sli_s`, `t_tot_s`, `a_m`,
+/// `ft_n` of a static-then-slide run with the numerical model (the CLI's).
+#[pyfunction]
+#[pyo3(signature = (thickness_m, modulus_pa, mobility, radius_m, load_n, velocity_m_per_s,
+    static_time_s, duration_s, points, noise_m, force_noise_n, seed, config = None))]
+#[allow(clippy::too_many_arguments)]
+fn synth_sliding<'py>(
+    py: Python<'py>,
+    thickness_m: f64,
+    modulus_pa: f64,
+    mobility: f64,
+    radius_m: f64,
+    load_n: f64,
+    velocity_m_per_s: f64,
+    static_time_s: f64,
+    duration_s: f64,
+    points: usize,
+    noise_m: f64,
+    force_noise_n: f64,
+    seed: u64,
+    config: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Py<PyDict>> {
+    let setup = convert::setup(py, thickness_m, modulus_pa, mobility, radius_m, load_n)?;
+    let model = convert::model(py, config)?;
+    let noise = MeasurementNoise {
+        radius_m: noise_m,
+        force_n: force_noise_n,
+        seed,
+    };
+    let rows = convert::interruptible(py, |_| {
+        let times = Protocol::uniform_times(0.0, duration_s, points);
+        synthetic_sliding(
+            &setup,
+            model.as_ref(),
+            static_time_s,
+            velocity_m_per_s,
+            &times,
+            &noise,
+        )
+    })?
+    .map_err(|e| convert::protocol_error(py, &e))?;
+    convert::columns(py, &rows)
+}
+
+/// `synth_transient(a_s, τ_s, a_ini, F_s, duration_s, points, noise_m,
+/// force_noise_n, seed)`: columns `t_sli_s`, `t_tot_s`, `a_m`, `ft_n` under P34.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn synth_transient<'py>(
+    py: Python<'py>,
+    steady_radius_m: f64,
+    relaxation_time_s: f64,
+    initial_radius_m: f64,
+    steady_force_n: f64,
+    duration_s: f64,
+    points: usize,
+    noise_m: f64,
+    force_noise_n: f64,
+    seed: u64,
+) -> PyResult<Py<PyDict>> {
+    let law = RelaxationLaw {
+        steady_radius_m,
+        relaxation_time_s,
+        initial_radius_m,
+        steady_force_n,
+    };
+    let noise = MeasurementNoise {
+        radius_m: noise_m,
+        force_n: force_noise_n,
+        seed,
+    };
+    let rows = py
+        .detach(|| {
+            let times = Protocol::uniform_times(0.0, duration_s, points);
+            synthetic_transient(&law, &times, &noise)
+        })
+        .map_err(|e| convert::parameter_error(py, &e))?;
+    convert::columns(py, &rows)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(read_series, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_indentation, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_transient, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_power_law, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(synth_indentation, m)?)?;
+    m.add_function(wrap_pyfunction!(synth_sliding, m)?)?;
+    m.add_function(wrap_pyfunction!(synth_transient, m)?)?;
+    Ok(())
+}
