@@ -286,6 +286,9 @@ pub fn setup(
     ContactSetup::new(film, radius_m, load_n).map_err(|e| parameter_error(py, &e))
 }
 
+/// Models built so far, by configuration.
+type ModelCache = Mutex<Vec<(NumericalConfig, Arc<NumericalModel>)>>;
+
 /// The numerical model of a configuration given as a dict of `NumericalConfig`
 /// fields (None: the default), from a small cache. Models keep no state, so the cache
 /// changes no result, only the cost of building the ζ table.
@@ -294,7 +297,7 @@ pub fn model(py: Python<'_>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Arc
         None => NumericalConfig::default(),
         Some(d) => config_from_dict(py, d)?,
     };
-    static CACHE: OnceLock<Mutex<Vec<(NumericalConfig, Arc<NumericalModel>)>>> = OnceLock::new();
+    static CACHE: OnceLock<ModelCache> = OnceLock::new();
     let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
     if let Some((_, m)) = cache
         .lock()
