@@ -156,12 +156,14 @@ class Series(Result):
 
 
 def _text(value: Optional[str], name: str) -> Optional[str]:
+    """A column or unit option: None or a string."""
     if value is None or isinstance(value, str):
         return value
     raise InvalidInputError(f"{name}: expected a string, got {type(value).__name__}")
 
 
 def _path(path: Any, name: str = "file") -> str:
+    """A file path (str or os.PathLike) as a string."""
     if isinstance(path, (str, os.PathLike)):
         return os.fspath(path)
     raise InvalidInputError(f"{name}: expected a path (str or os.PathLike), got {type(path).__name__}")
@@ -225,7 +227,7 @@ def _series(
     total_time: bool = False,
 ) -> Series:
     """The series of a fit: a Series passed as ``t``, arrays, or ``file=``."""
-    given_columns = {k: v for k, v in columns.items() if v is not None}
+    given_columns: Dict[str, Any] = {k: v for k, v in columns.items() if v is not None}
     if file is not None:
         if t is not None or a is not None or ft is not None:
             raise InvalidInputError("give the data as arrays or as file=, not both")
@@ -522,6 +524,7 @@ class FitResult(Result):
 
 
 def _fixed_name(estimate: dict) -> str:
+    """The JSON key of an estimate held fixed (``initial_radius_m``)."""
     return f"{estimate['key']}_{estimate['unit_key']}" if estimate["unit_key"] else estimate["key"]
 
 
@@ -529,10 +532,12 @@ def _fixed_name(estimate: dict) -> str:
 
 
 def _opt(value: Any, kind: str, name: str, sign: str = "positive") -> Optional[float]:
+    """An optional quantity in SI (None stays None)."""
     return None if value is None else quantity(value, kind, name, sign)
 
 
 def _flag(value: Any, name: str) -> bool:
+    """A boolean option (no truthy strings or numbers)."""
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     raise InvalidInputError(f"{name}: expected True or False, got {value!r}")
@@ -706,7 +711,7 @@ def fit_power_law(
         force_column=force_column,
         force_unit=force_unit,
     )
-    given = {k: v for k, v in columns.items() if v is not None}
+    given: Dict[str, Any] = {k: v for k, v in columns.items() if v is not None}
     items = [data] if isinstance(data, (Series, str, os.PathLike)) else list(data)
     if not items:
         raise InvalidInputError("data: no series (give Series or data files)")
@@ -824,6 +829,7 @@ def _model_fit(
     config: Optional[dict],
     edge_band: Optional[float],
 ) -> Dict[str, Any]:
+    """The native model fit (a campaign of the file's runs, then ``runs``)."""
     return _native.fit_campaign(
         file,
         runs,
@@ -1081,6 +1087,7 @@ class SynthResult(Result):
 
 
 def _contact(contact: Optional[Contact], film: Optional[Film], radius: Any, load: Any) -> Contact:
+    """The contact of a synth: ``contact=``, or film/radius/load with the CLI's defaults."""
     if contact is not None:
         if film is not None or radius is not None or load is not None:
             raise InvalidInputError("give contact= or film=/radius=/load=, not both")
@@ -1091,6 +1098,7 @@ def _contact(contact: Optional[Contact], film: Optional[Film], radius: Any, load
 
 
 def _points(points: Any) -> int:
+    """A number of samples, 2 to 10 000 000 (the CLI's ``--points``)."""
     if isinstance(points, bool) or not isinstance(points, (int, np.integer)):
         raise InvalidInputError(f"points: expected a whole number of points (>= 2), got {points!r}")
     if not 2 <= int(points) <= 10_000_000:
@@ -1099,6 +1107,7 @@ def _points(points: Any) -> int:
 
 
 def _seed(seed: Any) -> int:
+    """A noise seed (an unsigned 64-bit integer, the CLI's ``--seed``)."""
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < 2**64:
         raise InvalidInputError(f"seed: expected a whole number from 0 to 2^64 - 1, got {seed!r}")
     return int(seed)
@@ -1112,6 +1121,7 @@ _SYNTH_COLUMNS = {
 
 
 def _synth(kind: str, data: Dict[str, Any], truth: Dict[str, Any], settings: Dict[str, Any]) -> SynthResult:
+    """A SynthResult with the columns in the CLI's CSV order."""
     from . import __version__
 
     data = {k: data[k] for k in _SYNTH_COLUMNS[kind]}  # the CSV's column order

@@ -297,7 +297,8 @@ impl Residuals for CampaignProblem<'_> {
 /// prefactor shared by all runs with force data) to every run at once: indentation
 /// runs with the closed form of MODEL.md §5, sliding runs with the numerical model
 /// (§7) under the static-then-slide protocol (§8). `progress` is called once per
-/// run evaluated.
+/// run evaluated. Once `options.interrupt` is triggered the fit stops before the
+/// next run's simulation and returns [`FitError::Interrupted`].
 pub fn fit_campaign(
     runs: &[CampaignRun],
     options: &CampaignOptions,
