@@ -2,7 +2,6 @@
 //! hierarchy, serde values into Python objects, models by configuration, and running
 //! long work with the GIL released and Ctrl-C honoured.
 
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
@@ -139,7 +138,6 @@ fn with_context(py: Python<'_>, err: PyErr, message: String) -> PyErr {
 }
 
 /// A data-file error (`poroslide.DataFileError` with `file` and, where known, `line`).
-#[allow(dead_code)] // for the fit bindings
 pub fn data_error(py: Python<'_>, e: &DataError) -> PyErr {
     let (file, line) = match e {
         DataError::Malformed { file, line, .. }
@@ -175,7 +173,6 @@ pub fn data_error(py: Python<'_>, e: &DataError) -> PyErr {
 }
 
 /// A fit error as the matching Python exception.
-#[allow(dead_code)] // for the fit bindings
 pub fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
     match e {
         FitError::Data(d) => data_error(py, d),
@@ -198,6 +195,9 @@ pub fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
             e.to_string(),
             &[("state", text(py, state))],
         ),
+        // reached only if the token was triggered without a signal (the signal's own
+        // exception is raised first by `interruptible`)
+        FitError::Interrupted => pyo3::exceptions::PyKeyboardInterrupt::new_err(e.to_string()),
         _ => invalid(py, e.to_string()),
     }
 }
@@ -288,6 +288,9 @@ pub fn setup(
     ContactSetup::new(film, radius_m, load_n).map_err(|e| parameter_error(py, &e))
 }
 
+/// Models built so far, by configuration.
+type ModelCache = Mutex<Vec<(NumericalConfig, Arc<NumericalModel>)>>;
+
 /// The numerical model of a configuration given as a dict of `NumericalConfig`
 /// fields (None: the default), from a small cache. Models keep no state, so the cache
 /// changes no result, only the cost of building the ζ table.
@@ -296,8 +299,7 @@ pub fn model(py: Python<'_>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Arc
         None => NumericalConfig::default(),
         Some(d) => config_from_dict(py, d)?,
     };
-    type Cache = Mutex<Vec<(NumericalConfig, Arc<NumericalModel>)>>;
-    static CACHE: OnceLock<Cache> = OnceLock::new();
+    static CACHE: OnceLock<ModelCache> = OnceLock::new();
     let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
     if let Some((_, m)) = cache
         .lock()
@@ -421,18 +423,9 @@ pub fn columns<T: Serialize>(py: Python<'_>, rows: &[T]) -> PyResult<Py<PyDict>>
     Ok(d.unbind())
 }
 
-/// A flag set by Ctrl-C, polled by long work.
-#[derive(Clone, Default)]
-pub struct Interrupt(Arc<AtomicBool>);
-
-impl Interrupt {
-    pub fn is_set(&self) -> bool {
-        self.0.load(Ordering::Relaxed)
-    }
-    fn set(&self) {
-        self.0.store(true, Ordering::Relaxed)
-    }
-}
+/// The flag set by Ctrl-C and polled by long work: the library's cancellation
+/// token, so that it can be handed to the fits (`CampaignOptions::interrupt`).
+pub use poroslide::Interrupt;
 
 /// Run `work` on a worker thread with the GIL released; every 50 ms the calling
 /// thread checks for signals (Ctrl-C), and on one sets the interrupt flag that
@@ -458,7 +451,7 @@ pub fn interruptible<R: Send>(
                     Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
                         if pending.is_none() {
                             if let Err(e) = Python::attach(|py| py.check_signals()) {
-                                interrupt.set();
+                                interrupt.trigger();
                                 pending = Some(e);
                             }
                         }

@@ -367,7 +367,7 @@ fn simulate_runs<'py>(
     let results = convert::interruptible(py, |flag| {
         let mut out = Vec::with_capacity(runs.len());
         for ((name, protocol), model) in runs.iter().zip(&models) {
-            if flag.is_set() {
+            if flag.is_triggered() {
                 break;
             }
             let times = Protocol::uniform_times(0.0, protocol.total_duration_s(), points);
