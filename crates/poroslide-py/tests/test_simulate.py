@@ -129,6 +129,15 @@ def test_indent_matches_cli_json_and_csv_exactly(cli, cli_json, kwargs, args):
     assert r.model == "circular" and len(r) == len(cols["t_s"])
 
 
+def test_indent_warnings_are_the_cli_stderr(cli, cli_json):
+    c = ps.Contact(ps.Film.from_spec(thickness="100um"), load="1mN")
+    args = ["--thickness", "100um", "--load", "1mN", "--points", "11"]
+    r = ps.indent(c, points=11)
+    p = cli("indent", *args)
+    assert r.warnings == stderr_warnings(p) and "not thin" in r.warnings[0]
+    assert r.to_report() == cli_json("indent", *args)
+
+
 def test_indent_follows_p30_from_first_contact():
     # P30: t/τ = artanh(ā²) − ā², evaluated independently in numpy
     c = ps.Contact(load="300mN")
@@ -408,6 +417,10 @@ def test_run_toml_errors_name_file_line_and_key(tmp_path):
         ps.run(f)
     with pytest.raises(ps.InvalidInputError, match="no experiment file"):
         ps.run(tmp_path / "missing.toml")
+    # a path holding "=" is still a path when the file exists
+    odd = tmp_path / "t_sta=1s.toml"
+    odd.write_text('[[segment]]\nkind = "hold"\nduration = "1s"\n')
+    assert len(ps.run(str(odd))["run"]) == 301
     with pytest.raises(ps.InvalidInputError, match="unknown model"):
         ps.run(toml='model = "free"\n[[segment]]\nkind = "hold"\nduration = "5s"\n')
     with pytest.raises(ps.InvalidInputError, match="steady_radius"):
@@ -770,3 +783,23 @@ def test_docstring_examples_run():
 
     result = doctest.testmod(_simulate, optionflags=doctest.ELLIPSIS)
     assert result.attempted >= 8 and result.failed == 0
+
+
+def test_stiction_map_is_interrupted_by_ctrl_c():
+    import os
+    import signal
+    import threading
+    import time
+
+    x = np.linspace(0.5, 15, 40000)  # a few seconds of work
+    timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            ps.stiction_map(x)
+    finally:
+        timer.cancel()
+    assert time.monotonic() - start < 1.5
+    # and the next call is unaffected
+    assert ps.stiction_map([6.0]) == ps.stiction_map(np.array([6.0]))

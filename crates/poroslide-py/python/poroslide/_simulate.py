@@ -623,7 +623,11 @@ class Protocol:
 
 
 def _looks_like_toml(text: str) -> bool:
-    return "\n" in text or "=" in text or "[[" in text
+    """TOML text rather than a path: a newline, or ``=``/``[`` in a string that
+    names no existing file."""
+    if "\n" in text:
+        return True
+    return ("=" in text or "[" in text) and not os.path.isfile(text)
 
 
 def run(
@@ -647,8 +651,8 @@ def run(
       named "run";
     - a dict ``{name: Protocol or list of segments}`` — several named runs;
     - an experiment file: a ``pathlib.Path`` or a ``str`` path (the CLI's TOML
-      schema, see ``examples/``), or its TOML text (a ``str`` holding a newline or
-      ``=``, or ``toml="..."``).
+      schema, see ``examples/``), or its TOML text (``toml="..."``, or a ``str``
+      holding a newline, or ``=`` and naming no file).
 
     - ``points``: samples per run, uniform over the whole protocol, both ends
       included (>= 2; default the file's ``points``, else 301);
