@@ -46,8 +46,6 @@ fn float(py: Python<'_>, v: f64) -> Py<PyAny> {
     optional(py, Some(v))
 }
 
-// used by the data-file and fit errors, whose bindings are the other half of issue 9
-#[allow(dead_code)]
 fn text(py: Python<'_>, s: &str) -> Py<PyAny> {
     s.into_pyobject(py)
         .map(|b| b.into_any().unbind())

@@ -39,5 +39,7 @@ def test_examples_type_check():
 def test_every_public_name_has_a_docstring():
     for name in poroslide.__all__:
         obj = getattr(poroslide, name)
+        if getattr(obj, "__module__", None) == "typing" or type(obj).__module__ == "typing":
+            continue  # a type alias (Quantity), documented in the module
         if callable(obj) or isinstance(obj, type):
             assert (obj.__doc__ or "").strip(), name

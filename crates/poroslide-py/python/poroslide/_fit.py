@@ -136,7 +136,7 @@ class Series(Result):
         """A ``pandas.DataFrame`` with the columns ``time_s``, ``radius_m``,
         ``force_n`` (those present)."""
         try:
-            import pandas as pd
+            import pandas as pd  # type: ignore[import-untyped,unused-ignore]
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("to_pandas() needs pandas: pip install pandas") from e
         return pd.DataFrame({k: v for k, v in self.data.items() if v is not None})
@@ -511,7 +511,7 @@ class FitResult(Result):
         ``quantity``, ``x``, ``observed``, ``fitted``, ``residual``: the CLI's
         ``--residuals`` CSV)."""
         try:
-            import pandas as pd
+            import pandas as pd  # type: ignore[import-untyped,unused-ignore]
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("to_pandas() needs pandas: pip install pandas") from e
         r = self.meta["residuals"]

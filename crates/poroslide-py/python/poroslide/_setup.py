@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any, Dict, Optional, Union
+from typing import Any, Dict, Optional, Tuple, Union
 
 from . import _native
 
@@ -210,7 +210,7 @@ class Contact:
         p = quantity(pe0, "dimensionless", "pe0", "non-negative")
         return p * self.a0 / self.tau
 
-    def _args(self):
+    def _args(self) -> Tuple[float, float, float, float, float]:
         return (self.film.thickness, self.film.modulus, self.film.mobility, self.radius, self.load)
 
     def warnings(self) -> list:

@@ -396,7 +396,7 @@ class RunResult(Result):
 
     def to_pandas(self):
         """The CLI's CSV as a DataFrame: a ``run`` column, then the sample columns."""
-        import pandas as pd
+        import pandas as pd  # type: ignore[import-untyped,unused-ignore]
 
         frames = []
         for n, r in self.runs.items():
@@ -773,7 +773,7 @@ class FieldResult(Result):
 
     def to_pandas(self):
         """The CLI's CSV as a DataFrame."""
-        import pandas as pd
+        import pandas as pd  # type: ignore[import-untyped,unused-ignore]
 
         d = self.data
         if self.is_grid:
