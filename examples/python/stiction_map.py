@@ -14,6 +14,7 @@ import os
 import sys
 
 import matplotlib
+import matplotlib.ticker
 
 if "MPLBACKEND" not in os.environ:
     matplotlib.use("Agg")
@@ -40,6 +41,9 @@ mesh = ax.pcolormesh(v_um, holds, height, shading="nearest", cmap="magma_r", vmi
 fig.colorbar(mesh, label="predicted peak $F_{peak}/F_s = (a/a_s)^{9/2}$")
 ax.plot(v_um, t_c, "c-", lw=2, label="critical static time $t_c$")
 ax.set(xscale="log", yscale="log", xlabel="sliding velocity v (µm/s)", ylabel="static time $t_{sta}$ (s)")
+ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+ax.set_xticks([3, 5, 10, 20, 50])
 ax.set_title(f"stiction map, PDMA film, F = 200 mN ($a_0$ = {contact.a0 * 1e6:.0f} µm, τ = {contact.tau:.0f} s)")
 ax.legend(loc="upper right")
 out = sys.argv[1] if len(sys.argv) > 1 else "stiction_map.png"
