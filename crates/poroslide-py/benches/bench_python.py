@@ -43,14 +43,16 @@ def main() -> None:
     grid = np.linspace(0.5, 15, 10_000)
     sweep = median_time(lambda: ps.steady(grid), repeat=15, number=1)
     print(f"ps.steady(linspace(0.5, 15, 10000)) {sweep * 1e3:8.2f} ms")
-    fit = getattr(ps, "fit_indentation", None)
-    if fit is not None:
-        # the data of the Rust bench "indentation fit, 1000 points" (benches/fitting.rs)
-        from benches_data import indentation_data  # type: ignore[import-not-found]
-
-        t, a, kw = indentation_data()
-        single = median_time(lambda: fit(t, a, **kw), repeat=15, number=20)
-        print(f"ps.fit_indentation, 1000 points     {single * 1e3:8.3f} ms")
+    # the data of the Rust bench "indentation fit, 1000 points" (benches/fitting.rs):
+    # t = 60 s * i/1000, i = 1..1000, 0.5 µm of noise, seed 7
+    data = ps.synth_indentation(duration="60s", points=1000, noise="0.5um", seed=7)
+    t, a = data.t, data.a
+    fit = median_time(
+        lambda: ps.fit_indentation(t, a, load=0.2, radius=25.9e-3, thickness=1.5e-6),
+        repeat=15,
+        number=20,
+    )
+    print(f"ps.fit_indentation, 1000 points     {fit * 1e3:8.3f} ms")
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ use poroslide::{
     fit_campaign as library_fit_campaign, read_series as library_read_series,
     synthetic_indentation, synthetic_sliding, synthetic_transient, CampaignOptions, CampaignRun,
     ColumnChoice, DataError, FitReport, IndentationOptions, MeasurementNoise, PowerLawOptions,
-    Protocol, ReadOptions, RelaxationLaw, RunKind, Series, TransientOptions,
+    Protocol, ReadOptions, RelaxationLaw, ResidualRow, RunKind, Series, TransientOptions,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -117,20 +117,51 @@ fn read_series<'py>(
 /// the residual series), `keys` and `fitted` (the estimates' JSON stems and whether
 /// each was fitted), `covariance` (2-d array over the estimates), `start`
 /// ((stem, value) pairs), `windows` (one dict per series) and `warnings`.
+/// The residual rows as columns (the CLI's `--residuals` CSV header), built field by
+/// field: a fit's overhead over the library must stay small (issue 9: < 1 %), and a
+/// serde round trip per row costs a third of a 1000-point indentation fit. Labels
+/// repeat, so each distinct one is one Python string shared by its rows.
+fn residual_columns<'py>(py: Python<'py>, rows: &[ResidualRow]) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let labels = |get: fn(&ResidualRow) -> &str| -> PyResult<Bound<'py, PyList>> {
+        let list = PyList::empty(py);
+        let mut last: Option<(&str, Bound<'py, pyo3::types::PyString>)> = None;
+        for r in rows {
+            let label = get(r);
+            let item = match &last {
+                Some((text, obj)) if *text == label => obj.clone(),
+                _ => {
+                    let obj = pyo3::types::PyString::new(py, label);
+                    last = Some((label, obj.clone()));
+                    obj
+                }
+            };
+            list.append(item)?;
+        }
+        Ok(list)
+    };
+    d.set_item("run", labels(|r| r.run.as_str())?)?;
+    d.set_item("quantity", labels(|r| r.quantity.as_str())?)?;
+    d.set_item("x", PyArray1::from_iter(py, rows.iter().map(|r| r.x)))?;
+    d.set_item(
+        "observed",
+        PyArray1::from_iter(py, rows.iter().map(|r| r.observed)),
+    )?;
+    d.set_item(
+        "fitted",
+        PyArray1::from_iter(py, rows.iter().map(|r| r.fitted)),
+    )?;
+    d.set_item(
+        "residual",
+        PyArray1::from_iter(py, rows.iter().map(|r| r.residual)),
+    )?;
+    Ok(d)
+}
+
 fn report_dict<'py>(py: Python<'py>, report: &FitReport) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("json", convert::serialized(py, report)?)?;
-    let residuals = convert::columns(py, &report.residuals)?;
-    if report.residuals.is_empty() {
-        let r = residuals.bind(py);
-        for k in ["run", "quantity"] {
-            r.set_item(k, PyList::empty(py))?;
-        }
-        for k in ["x", "observed", "fitted", "residual"] {
-            r.set_item(k, PyArray1::<f64>::zeros(py, 0, false))?;
-        }
-    }
-    d.set_item("residuals", residuals)?;
+    d.set_item("residuals", residual_columns(py, &report.residuals)?)?;
     let keys: Vec<&str> = report.estimates.iter().map(|e| e.key.as_str()).collect();
     d.set_item("keys", keys)?;
     let fitted: Vec<bool> = report.estimates.iter().map(|e| e.fitted).collect();

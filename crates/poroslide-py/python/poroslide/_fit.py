@@ -301,12 +301,13 @@ class FitResult(Result):
 
     @classmethod
     def _from_native(cls, d: Dict[str, Any], fixed: Dict[str, Any], fixed_keys: Sequence[str] = ()) -> "FitResult":
-        from . import __version__
-
         keys = list(d["keys"])
         keep = [i for i, k in enumerate(keys) if k not in fixed_keys]
         cov = np.asarray(d["covariance"], dtype=np.float64)
-        cov = cov[np.ix_(keep, keep)] if cov.size else np.zeros((len(keep), len(keep)))
+        if not cov.size:
+            cov = np.zeros((len(keep), len(keep)))
+        elif len(keep) < len(keys):
+            cov = cov[np.ix_(keep, keep)]
         json = d["json"]
         estimates = json["estimates"]
         for k in fixed_keys:
@@ -320,7 +321,7 @@ class FitResult(Result):
             "start": {k: v for k, v in d["start"]},
             "window": list(d["windows"]),
             "fixed": fixed,
-            "version": __version__,
+            "version": _native.__version__,
         }
         r = cls.__new__(cls)
         Result.__init__(r, json, meta)

@@ -87,28 +87,37 @@ def _equal(a: Any, b: Any) -> bool:
 
 def as_float_array(values: Any, name: str) -> np.ndarray:
     """A 1-d contiguous float64 array from a scalar, list, 0-d or n-d array (any
-    float or integer dtype); refuses non-numeric data with InvalidInputError."""
+    float or integer dtype); refuses non-numeric data with InvalidInputError.
+    The result is always a new array (a copy), so later changes to the caller's
+    array cannot reach a result."""
+    if type(values) is np.ndarray and values.dtype.kind in "fiu":
+        # the common case, without the generic conversion's overhead
+        return np.array(values, dtype=np.float64, order="C").reshape(-1)
     from .errors import InvalidInputError
 
     try:
         arr = np.asarray(values)
     except Exception as e:  # ragged lists and the like
         raise InvalidInputError(f"{name}: expected an array of numbers ({e})") from None
-    if arr.dtype == bool or not (np.issubdtype(arr.dtype, np.floating) or np.issubdtype(arr.dtype, np.integer)):
+    if arr.dtype.kind not in "fiu":
         raise InvalidInputError(f"{name}: expected numbers, got an array of {arr.dtype}")
-    return np.ascontiguousarray(arr, dtype=np.float64).reshape(-1)
+    return np.array(arr, dtype=np.float64, order="C").reshape(-1)
 
 
 def check_finite(arr: np.ndarray, name: str, low: Optional[float] = None) -> None:
+    """Raise InvalidInputError naming the first non-finite element (or the first
+    below ``low``)."""
+    finite = bool(np.isfinite(arr).all())
+    if finite and (low is None or not arr.size or arr.min() >= low):
+        return
     from .errors import InvalidInputError
 
     bad = ~np.isfinite(arr)
     if bad.any():
         i = int(np.argmax(bad))
         raise InvalidInputError(f"{name}[{i}] = {arr[i]}: expected a finite number")
-    if low is not None and arr.size and arr.min() < low:
-        i = int(np.argmin(arr))
-        raise InvalidInputError(f"{name}[{i}] = {arr[i]}: expected >= {low}")
+    i = int(np.argmin(arr))
+    raise InvalidInputError(f"{name}[{i}] = {arr[i]}: expected >= {low}")
 
 
 def keys(items: Iterable[str]) -> tuple:
