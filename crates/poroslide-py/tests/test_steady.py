@@ -136,3 +136,10 @@ def test_ctrl_c_interrupts_a_long_sweep_within_a_second():
     elapsed = time.perf_counter() - start
     timer.join()
     assert elapsed < 1.3, elapsed
+
+
+def test_circular_friction_is_p36_below_pe0_one():
+    # Ft/F = (√2/3) √Pe0 ā^(9/2) with ā = 1 for a steady circle (MODEL.md §5, P36)
+    pe0 = np.array([0.05, 0.3, 0.7, 1.0])
+    s = ps.steady(pe0)
+    np.testing.assert_allclose(s.friction_ratio, math.sqrt(2) / 3 * np.sqrt(pe0), rtol=1e-12)
