@@ -471,19 +471,19 @@ pub fn interruptible<R: Send>(
     })
 }
 
-/// Run `work` over `items` in chunks of `chunk` with the GIL released, checking for
-/// Ctrl-C between chunks: the chunks must give the same results as one call (the
-/// callers chunk at boundaries of the library's own work units).
-pub fn chunked<T: Sync, R: Send>(
+/// A sweep of `len` independent solves: small ones directly with the GIL released
+/// (a worker thread costs ~30 µs), larger ones through [`interruptible`], so that
+/// Ctrl-C stops them within ~50 ms and one solve. `work` must be the library's
+/// `*_with` sweep polling the interrupt: untriggered it gives the plain sweep's
+/// results bit for bit (tested).
+pub fn sweep<R: Send>(
     py: Python<'_>,
-    items: &[T],
-    chunk: usize,
-    work: impl Fn(&[T]) -> Vec<R> + Send + Sync,
-) -> PyResult<Vec<R>> {
-    let mut out = Vec::with_capacity(items.len());
-    for part in items.chunks(chunk.max(1)) {
-        out.extend(py.detach(|| work(part)));
-        py.check_signals()?;
+    len: usize,
+    work: impl FnOnce(&Interrupt) -> R + Send,
+) -> PyResult<R> {
+    if len <= 32 {
+        let interrupt = Interrupt::default();
+        return Ok(py.detach(|| work(&interrupt)));
     }
-    Ok(out)
+    interruptible(py, work)
 }

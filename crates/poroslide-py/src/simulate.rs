@@ -7,14 +7,14 @@
 //! plain dicts with the CLI's JSON keys: a protocol report as `columns` (numpy
 //! arrays under the CSV header names) plus `model`, `transients`, `warnings` and
 //! `stats`. Simulations run with the GIL released ([`convert::interruptible`]), the
-//! stiction map in chunks ([`convert::chunked`]).
+//! stiction map interruptibly ([`convert::sweep`]).
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use numpy::{PyArray1, PyReadonlyArray1};
 use poroslide::{
-    approximate_from_numerical, stiction_map, ApproximateModel, CircularModel, ContactModel,
+    approximate_from_numerical, stiction_map_with, ApproximateModel, CircularModel, ContactModel,
     ContactSetup, IntegratorConfig, ModelError, Protocol, ProtocolError, ProtocolReport, Segment,
     SlideExperiment, SlideStart, SolverError, SteadySource, StictionPoint, CAVITATION_PECLET,
     THIN_FILM_LIMIT,
@@ -634,10 +634,6 @@ fn significant(value: f64, digits: usize) -> String {
 
 // ------------------------------------------------------------------ stiction map
 
-/// Points per chunk of the stiction map: `poroslide::stiction_map` solves every
-/// point independently (cold), so any chunking gives the same bits.
-const STICTION_CHUNK: usize = 16;
-
 /// `stiction_map(pe0, static_time, setup, config)`: the columns of
 /// `poroslide stiction-map` (MODEL.md §8), numpy arrays for the values every point
 /// has, lists with None for the optional ones; GIL released, Ctrl-C between chunks.
@@ -673,8 +669,8 @@ fn stiction<'py>(
     }
     let model = convert::model(py, config)?;
     let t_bar = static_time.map(|t| t / scales.tau_s);
-    let results = convert::chunked(py, &values, STICTION_CHUNK, |part| {
-        stiction_map(&model, part, t_bar, &|| {})
+    let results = convert::sweep(py, values.len(), |interrupt| {
+        stiction_map_with(&model, &values, t_bar, &|| {}, interrupt)
     })?;
     let points: Vec<StictionPoint> = results
         .into_iter()

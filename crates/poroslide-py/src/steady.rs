@@ -1,16 +1,11 @@
 //! Steady sliding with the numerical model (MODEL.md §7), one Pe0 or a sweep.
 
 use numpy::{PyArray1, PyReadonlyArray1};
-use poroslide::{steady_sweep, SteadyState};
+use poroslide::{steady_sweep_with, SteadyState};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::{self, model_error};
-
-/// The sweep's chains of warm starts (poroslide::steady_sweep sorts the values and
-/// warm-starts within chains of 8): a chunk of sorted values that is a multiple of
-/// 8 gives bit-identical results to one call over all of them.
-const CHUNK: usize = 8 * 64;
 
 /// `steady_one(pe0, config)`: the steady state as a dict with the CLI's JSON keys.
 #[pyfunction]
@@ -55,16 +50,12 @@ fn steady_many<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = convert::model(py, config)?;
     let values = pe0.as_slice()?.to_vec();
-    // sort once (as steady_sweep does) so that chunks are runs of the sorted order
-    let mut order: Vec<usize> = (0..values.len()).collect();
-    order.sort_by(|&i, &j| values[i].total_cmp(&values[j]).then(i.cmp(&j)));
-    let sorted: Vec<f64> = order.iter().map(|&i| values[i]).collect();
-    let results = convert::chunked(py, &sorted, CHUNK, |part| {
-        steady_sweep(&model, part, &|| {})
+    let results = convert::sweep(py, values.len(), |interrupt| {
+        steady_sweep_with(&model, &values, &|| {}, interrupt)
     })?;
-    let mut states: Vec<Option<SteadyState>> = vec![None; values.len()];
-    for (k, r) in results.into_iter().enumerate() {
-        states[order[k]] = Some(r.map_err(|e| model_error(py, &e))?);
+    let mut states: Vec<Option<SteadyState>> = Vec::with_capacity(values.len());
+    for r in results {
+        states.push(Some(r.map_err(|e| model_error(py, &e))?));
     }
     let states: Vec<SteadyState> = states.into_iter().flatten().collect();
     let d = PyDict::new(py);

@@ -64,7 +64,8 @@ pub use dynamics::protocol::{
     SlideStart, Transient, TransientKind,
 };
 pub use dynamics::stiction::{
-    critical_static_time_bar, steady_sweep, stiction_map, stiction_point, StictionPoint,
+    critical_static_time_bar, steady_sweep, steady_sweep_with, stiction_map, stiction_map_with,
+    stiction_point, StictionPoint,
 };
 pub use dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 pub use fit::{

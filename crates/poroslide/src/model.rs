@@ -42,6 +42,11 @@ pub enum ModelError {
     /// The approximate model has no steady radius for this Péclet number.
     #[error("the approximate model needs the steady sliding radius at Pe0 = {pe0}")]
     MissingSteadyRadius { pe0: f64 },
+
+    /// The computation was stopped through its [`crate::Interrupt`] before this
+    /// state was solved.
+    #[error("interrupted")]
+    Interrupted,
 }
 
 /// The instantaneous state of the contact returned by a model, all reduced

@@ -4,6 +4,7 @@
 //! possible for `Pe0 ≤ 1` (`ā_s = 1`). The peak height is
 //! `F_peak/F_s ≈ (a(t_sta)/a_s)^{9/2}` (P38–P39).
 
+use crate::Interrupt;
 use serde::Serialize;
 
 use crate::model::ModelError;
@@ -108,6 +109,19 @@ pub fn steady_sweep(
     pe0: &[f64],
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Result<crate::numerical::SteadyState, ModelError>> {
+    steady_sweep_with(model, pe0, progress, &Interrupt::default())
+}
+
+/// [`steady_sweep`] that stops early once `interrupt` is triggered: chains not yet
+/// started are skipped and their points are `Err(ModelError::Interrupted)` (a
+/// chain in progress finishes its current point). Untriggered, the results are
+/// those of [`steady_sweep`], bit for bit.
+pub fn steady_sweep_with(
+    model: &NumericalModel,
+    pe0: &[f64],
+    progress: &(dyn Fn() + Sync),
+    interrupt: &Interrupt,
+) -> Vec<Result<crate::numerical::SteadyState, ModelError>> {
     use rayon::prelude::*;
     let mut order: Vec<usize> = (0..pe0.len()).collect();
     order.sort_by(|&i, &j| pe0[i].total_cmp(&pe0[j]).then(i.cmp(&j)));
@@ -118,6 +132,9 @@ pub fn steady_sweep(
             chain
                 .iter()
                 .map(|&i| {
+                    if interrupt.is_triggered() {
+                        return Err(ModelError::Interrupted);
+                    }
                     let r = model.steady_from(pe0[i], hint.as_ref());
                     if let Ok(s) = &r {
                         hint = Some(s.clone());
@@ -145,9 +162,25 @@ pub fn stiction_map(
     static_time_bar: Option<f64>,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Result<StictionPoint, ModelError>> {
+    stiction_map_with(model, pe0, static_time_bar, progress, &Interrupt::default())
+}
+
+/// [`stiction_map`] that stops early once `interrupt` is triggered: points not yet
+/// started are `Err(ModelError::Interrupted)`. Untriggered, the results are those
+/// of [`stiction_map`] (every point is independent).
+pub fn stiction_map_with(
+    model: &NumericalModel,
+    pe0: &[f64],
+    static_time_bar: Option<f64>,
+    progress: &(dyn Fn() + Sync),
+    interrupt: &Interrupt,
+) -> Vec<Result<StictionPoint, ModelError>> {
     use rayon::prelude::*;
     pe0.par_iter()
         .map(|&p| {
+            if interrupt.is_triggered() {
+                return Err(ModelError::Interrupted);
+            }
             let r = stiction_point(model, p, static_time_bar);
             progress();
             r
@@ -159,6 +192,30 @@ pub fn stiction_map(
 mod tests {
     use super::*;
     use crate::numerical::NumericalConfig;
+
+    #[test]
+    fn interruptible_sweeps_equal_the_plain_ones_and_stop_when_triggered() {
+        let m = NumericalModel::new(NumericalConfig::default()).unwrap();
+        let pe0: Vec<f64> = (0..40).map(|k| 0.5 + 0.3 * k as f64).collect();
+        let token = Interrupt::new();
+        assert_eq!(
+            steady_sweep_with(&m, &pe0, &|| {}, &token),
+            steady_sweep(&m, &pe0, &|| {})
+        );
+        assert_eq!(
+            stiction_map_with(&m, &pe0, Some(3.0), &|| {}, &token),
+            stiction_map(&m, &pe0, Some(3.0), &|| {})
+        );
+        token.trigger();
+        let stopped = steady_sweep_with(&m, &pe0, &|| {}, &token);
+        assert!(stopped
+            .iter()
+            .all(|r| matches!(r, Err(ModelError::Interrupted))));
+        let stopped = stiction_map_with(&m, &pe0, None, &|| {}, &token);
+        assert!(stopped
+            .iter()
+            .all(|r| matches!(r, Err(ModelError::Interrupted))));
+    }
 
     #[test]
     fn no_peak_below_pe_one_and_a_critical_time_above() {
