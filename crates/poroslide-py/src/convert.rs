@@ -382,40 +382,37 @@ pub fn columns<T: Serialize>(py: Python<'_>, rows: &[T]) -> PyResult<Py<PyDict>>
         .collect::<Result<_, _>>()
         .map_err(|e| invalid(py, format!("serialization: {e}")))?;
     let d = PyDict::new(py);
-    let Some(Value::Object(first)) = values.first() else {
-        return Ok(d.unbind());
-    };
-    for (key, sample) in first {
-        match sample {
-            Value::Number(_) => {
-                let col: Vec<f64> = values
-                    .iter()
-                    .map(|r| r.get(key).and_then(Value::as_f64).unwrap_or(f64::NAN))
-                    .collect();
-                d.set_item(key, PyArray1::from_vec(py, col))?;
-            }
-            Value::Bool(_) => {
-                let col: Vec<bool> = values
-                    .iter()
-                    .map(|r| r.get(key).and_then(Value::as_bool).unwrap_or(false))
-                    .collect();
-                d.set_item(key, PyArray1::from_vec(py, col))?;
-            }
-            Value::Null => {
-                // optional numbers: NaN-free — None where absent
-                let l = PyList::empty(py);
-                for r in &values {
-                    l.append(to_python(py, r.get(key).unwrap_or(&Value::Null))?)?;
+    // every key of any row, in the order first seen (optional fields may be absent
+    // from the first rows)
+    let mut keys: Vec<&str> = Vec::new();
+    for r in &values {
+        if let Value::Object(m) = r {
+            for k in m.keys() {
+                if !keys.contains(&k.as_str()) {
+                    keys.push(k);
                 }
-                d.set_item(key, l)?;
             }
-            _ => {
-                let l = PyList::empty(py);
-                for r in &values {
-                    l.append(to_python(py, r.get(key).unwrap_or(&Value::Null))?)?;
-                }
-                d.set_item(key, l)?;
+        }
+    }
+    for key in keys {
+        let cells: Vec<&Value> = values
+            .iter()
+            .map(|r| r.get(key).unwrap_or(&Value::Null))
+            .collect();
+        if cells.iter().all(|c| c.is_number()) {
+            let col: Vec<f64> = cells.iter().filter_map(|c| c.as_f64()).collect();
+            d.set_item(key, PyArray1::from_vec(py, col))?;
+        } else if cells.iter().all(|c| c.is_boolean()) {
+            let col: Vec<bool> = cells.iter().filter_map(|c| c.as_bool()).collect();
+            d.set_item(key, PyArray1::from_vec(py, col))?;
+        } else {
+            // text, or optional values: a list, with None where a value is absent
+            // (never NaN)
+            let l = PyList::empty(py);
+            for c in cells {
+                l.append(to_python(py, c)?)?;
             }
+            d.set_item(key, l)?;
         }
     }
     Ok(d.unbind())
