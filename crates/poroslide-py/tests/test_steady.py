@@ -143,3 +143,12 @@ def test_circular_friction_is_p36_below_pe0_one():
     pe0 = np.array([0.05, 0.3, 0.7, 1.0])
     s = ps.steady(pe0)
     np.testing.assert_allclose(s.friction_ratio, math.sqrt(2) / 3 * np.sqrt(pe0), rtol=1e-12)
+
+
+def test_config_options_are_the_cli_options(cli_json):
+    # --harmonics N also sets 6 (N + 1) collocation points; NumericalConfig does the same
+    expected = cli_json("steady", "--pe0", "7", "--harmonics", "32", "--edge-band", "0.005", "--edge-scope", "axis")
+    cfg = ps.NumericalConfig(harmonics=32, edge_band=0.005, edge_scope="axis")
+    assert cfg.collocation_points == 198
+    assert ps.steady(7.0, config=cfg).to_dict() == expected
+    assert ps.NumericalConfig() == ps.NumericalConfig(harmonics=24, collocation_points=150)

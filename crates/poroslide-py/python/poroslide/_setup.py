@@ -240,9 +240,15 @@ class NumericalConfig:
     - ``edge_scope``: where: ``"contour"`` (the whole line, default) or ``"axis"``
       (the front and rear points on the sliding axis only);
     - ``harmonics``: Fourier harmonics of the pressure series (default 24);
-    - ``collocation_points``, ``theta_quadrature``, ``zeta_min``, ``zeta_tolerance``,
-      ``contour_samples``, ``interpolate``: the discretization (defaults as in the
-      CLI); ``interpolate=False`` solves every state without the Chebyshev ζ table.
+    - ``collocation_points``: collocation points of the series' least squares
+      (default 6 (harmonics + 1), as the CLI's ``--harmonics`` sets it: 150 for 24);
+    - ``theta_quadrature``, ``zeta_min``, ``zeta_tolerance``, ``contour_samples``,
+      ``interpolate``: the rest of the discretization (defaults as in the CLI);
+      ``interpolate=False`` solves every state without the Chebyshev ζ table.
+
+    ``NumericalConfig(edge_band=…, edge_scope=…, harmonics=…)`` is the CLI's
+    ``--edge-band``, ``--edge-scope``, ``--harmonics``: the same model, the same
+    numbers.
 
     The default configuration's model is built once per process; other
     configurations build their own table (a second or so) and are cached too. The
@@ -252,7 +258,7 @@ class NumericalConfig:
     edge_band: float = 0.01
     edge_scope: str = "contour"
     harmonics: int = 24
-    collocation_points: int = 150
+    collocation_points: Optional[int] = None
     theta_quadrature: int = 48
     zeta_min: float = 0.2
     zeta_tolerance: float = 1e-11
@@ -260,6 +266,10 @@ class NumericalConfig:
     interpolate: bool = True
 
     def __post_init__(self) -> None:
+        if self.collocation_points is None:
+            h = self.harmonics
+            if isinstance(h, int) and not isinstance(h, bool):
+                object.__setattr__(self, "collocation_points", 6 * (h + 1))
         if self.edge_scope not in ("contour", "axis"):
             raise _invalid(f'edge_scope: unknown edge scope "{self.edge_scope}": expected "contour" or "axis"')
         for name in ("harmonics", "collocation_points", "theta_quadrature", "contour_samples"):
@@ -284,3 +294,4 @@ class NumericalConfig:
 _DEFAULT_CONFIG = NumericalConfig.__new__(NumericalConfig)
 for _f in dataclasses.fields(NumericalConfig):
     object.__setattr__(_DEFAULT_CONFIG, _f.name, _f.default)
+object.__setattr__(_DEFAULT_CONFIG, "collocation_points", 150)
