@@ -12,6 +12,7 @@
 //! | `physics::approximate` | the approximate high-Pe law P34, τ_s, P38–P39 ([`approximate_radius_ratio`]) | §6 |
 //! | `series` | contact line, pore-pressure series, shape integrals ([`ContactShape`]) | §4, §7 |
 //! | `numerical` | steady and instantaneous non-circular states, fields ([`NumericalModel`]) | §7 |
+//! | `free` | the free contact line: largest-area admissible line, steady and rate solves ([`FreeModel`]) | §10 |
 //! | `model` | the model interface and its three models ([`ContactModel`]) | §5–§7 |
 //! | `dynamics::transient` | integration of `dā/dt̄` ([`evolve`]) | §7 (transient) |
 //! | `dynamics::protocol` | holds, slides, load changes ([`Protocol`]) | §8 |
@@ -49,6 +50,7 @@
 mod data;
 mod dynamics;
 mod fit;
+mod free;
 mod model;
 mod numerical;
 mod physics;
@@ -70,6 +72,7 @@ pub use fit::{
     IndentationOptions, Parameter, PowerLawOptions, ResidualRow, RunKind, RunResidual,
     TransientOptions,
 };
+pub use free::{ContourLine, FreeConfig, FreeError, FreeModel, FreeState};
 pub use model::{
     approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactRate,
     ModelError, RateWorkspace, SteadySource, SteadyTarget,

@@ -1,0 +1,1221 @@
+//! The free-contact-line model of MODEL.md §10.
+//!
+//! The SI's family (circular front, elliptical rear, one parameter ζ; MODEL.md §7) is
+//! replaced by a free line `r̄ = ρ̄(θ)`, even in θ, inside the geometric footprint
+//! `0 < ρ̄ ≤ 1`, represented as `ρ̄ = min(1, S)` with `S` the periodic cubic spline
+//! through `K` node values on `[0, π]` ([`ContourLine`]). Everything else is §4/§7:
+//! the series with `g_adv = g_ind = 0` on the actual line, the force balance and the
+//! derived quantities over the actual contact, and the edge criterion (band `w̄/ā`)
+//! on the **whole** contour. Among admissible lines the solution is the one of
+//! largest area.
+//!
+//! ## Discrete problem
+//! The contour `[0, π]` is split into `K` cells, one per node (`|θ − θ_k| ≤ h/2`).
+//! The cell margin `M_k` is the minimum of the rescaled band margin
+//! `μ = σ̄/(ā²(1 − r̄))` (not degenerate at `ρ̄ = 1`) over the whole cell, sampled
+//! and refined between nodes — so `M_k ≥ 0` for every `k` *is* the criterion on the
+//! whole contour, not at the nodes only. The largest-area line has, at each node,
+//! either `S(θ_k) = 1` (on the footprint) with `M_k ≥ 0`, or `M_k = 0` (pushing the
+//! node out would violate the criterion in its cell). That square system is solved
+//! by Newton's method on the free nodes with an active-set update, reached by
+//! continuation from the circle (in Pe0 for steady states, in ā from the circle's
+//! admissibility limit `ā⁵Pe0 = 1` for rates) or from a caller's previous state,
+//! and every result is accepted only after a dense check of the whole contour.
+
+#![allow(clippy::needless_range_loop)]
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use crate::numerical::{brent_min, EdgeScope};
+use crate::physics::circular::{circular_friction_ratio, indentation_rate};
+
+mod kernels;
+mod line;
+#[cfg(test)]
+mod tests;
+
+#[cfg(test)]
+pub(crate) use kernels::{Contour, SiEllipse};
+use kernels::{Kernels, LineShape, Params};
+pub use line::ContourLine;
+
+/// Errors of the free-line model; every variant carries the offending numbers.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FreeError {
+    /// A configuration option is out of range.
+    #[error("invalid free-line option `{option}` = {value}: expected {expected}")]
+    InvalidConfig {
+        /// Option name.
+        option: &'static str,
+        /// Offending value.
+        value: f64,
+        /// What was expected.
+        expected: &'static str,
+    },
+    /// `Pe0` negative, non-finite or above 100.
+    #[error("invalid Péclet number Pe0 = {pe0}: expected finite 0 ≤ Pe0 ≤ 100")]
+    InvalidPeclet {
+        /// Offending Péclet number.
+        pe0: f64,
+    },
+    /// `ā` not finite or not in `(0, 10]`.
+    #[error("invalid reduced contact radius ā = {abar}: expected finite 0 < ā ≤ 10")]
+    InvalidRadius {
+        /// Offending radius.
+        abar: f64,
+    },
+    /// A line with a non-positive radius somewhere.
+    #[error("invalid contact line: ρ̄({theta}) = {rho}")]
+    InvalidLine {
+        /// Angle.
+        theta: f64,
+        /// Radius there.
+        rho: f64,
+    },
+    /// The least-squares series solve is rank deficient or non-finite.
+    #[error("least-squares series solve failed on the free contact line")]
+    LeastSquaresFailed,
+    /// The line solve did not converge (a bug: please report Pe0 and ā).
+    #[error("free contact line not found at Pe0 = {pe0}, {}: {reason} (please report)", radius_text(*abar))]
+    NotConverged {
+        /// Péclet number.
+        pe0: f64,
+        /// Reduced radius (`None` in steady state, where it is an unknown).
+        abar: Option<f64>,
+        /// What failed.
+        reason: String,
+    },
+}
+
+fn radius_text(abar: Option<f64>) -> String {
+    match abar {
+        Some(a) => format!("ā = {a}"),
+        None => "steady state".to_string(),
+    }
+}
+
+/// Options of the free-line model (MODEL.md §10).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FreeConfig {
+    /// Intervals `K` of the spline on the free arc `[θ_d, π]` (`K` free node values).
+    /// Default 16; 2 ≤ K ≤ 200.
+    pub nodes: usize,
+    /// Harmonics `N` of the series; `N ≥ K + 8` (MODEL.md §10 pitfall). Default 40.
+    pub harmonics: usize,
+    /// Uniform collocation angles on `[0, π]` (plus the panel boundaries);
+    /// 0 = automatic `4(N + 1)`. Otherwise ≥ `2(N + 1)`.
+    pub collocation_points: usize,
+    /// Gauss–Legendre points per panel (panels: between nodes, split where the line
+    /// leaves the footprint). Default 8; ≥ 2.
+    pub quadrature: usize,
+    /// Edge band `w̄` in units of `a0` (as the SI model). Default 0.01.
+    pub edge_band: f64,
+    /// Where the criterion is imposed. `Axis` only binds the cells at θ = 0 and π, so
+    /// the answer then depends on `K` (documented, not recommended).
+    pub edge_scope: EdgeScope,
+    /// Sample angles per cell for the cell margins (then refined). Default 4; ≥ 2.
+    pub cell_samples: usize,
+    /// Band-depth samples per ray (then refined). Default 5; ≥ 2.
+    pub band_samples: usize,
+    /// Angles per node interval in the acceptance check. Default 48; ≥ 4.
+    pub check_samples: usize,
+    /// Newton tolerance on the cell margins. Default 1e-10.
+    pub tolerance: f64,
+    /// Largest violation accepted by the dense acceptance check. Default 1e-6.
+    pub check_tolerance: f64,
+    /// Half-width (radians) of the search window of the detachment angle around the
+    /// start line's. Default 0.35.
+    pub detach_window: f64,
+    /// Tolerance (radians) of the detachment angle. Default 1e-6.
+    pub detach_tolerance: f64,
+}
+
+impl Default for FreeConfig {
+    fn default() -> Self {
+        Self {
+            nodes: 16,
+            harmonics: 40,
+            collocation_points: 0,
+            quadrature: 8,
+            edge_band: 0.01,
+            edge_scope: EdgeScope::Contour,
+            cell_samples: 4,
+            band_samples: 5,
+            check_samples: 48,
+            tolerance: 1e-10,
+            check_tolerance: 1e-6,
+            detach_window: 0.35,
+            detach_tolerance: 1e-6,
+        }
+    }
+}
+
+impl FreeConfig {
+    /// Check every option; returns the first offending one.
+    pub fn validate(&self) -> Result<(), FreeError> {
+        let bad = |option, value: f64, expected| {
+            Err(FreeError::InvalidConfig {
+                option,
+                value,
+                expected,
+            })
+        };
+        if !(2..=200).contains(&self.nodes) {
+            return bad("nodes", self.nodes as f64, "2 ≤ nodes ≤ 200");
+        }
+        if self.harmonics < self.nodes + 8 || self.harmonics > 400 {
+            return bad(
+                "harmonics",
+                self.harmonics as f64,
+                "nodes + 8 ≤ harmonics ≤ 400 (the series needs more harmonics than line nodes)",
+            );
+        }
+        if self.collocation_points != 0
+            && (self.collocation_points < 2 * (self.harmonics + 1)
+                || self.collocation_points > 20_000)
+        {
+            return bad(
+                "collocation_points",
+                self.collocation_points as f64,
+                "0 (automatic) or 2(harmonics + 1) ≤ collocation_points ≤ 20000",
+            );
+        }
+        if !(2..=64).contains(&self.quadrature) {
+            return bad("quadrature", self.quadrature as f64, "2 ≤ quadrature ≤ 64");
+        }
+        if !(self.edge_band.is_finite() && self.edge_band > 0.0 && self.edge_band <= 0.5) {
+            return bad("edge_band", self.edge_band, "finite 0 < edge_band ≤ 0.5");
+        }
+        if !(2..=1000).contains(&self.cell_samples) {
+            return bad("cell_samples", self.cell_samples as f64, "2 ≤ cell_samples ≤ 1000");
+        }
+        if !(2..=1000).contains(&self.band_samples) {
+            return bad("band_samples", self.band_samples as f64, "2 ≤ band_samples ≤ 1000");
+        }
+        if !(4..=10_000).contains(&self.check_samples) {
+            return bad("check_samples", self.check_samples as f64, "4 ≤ check_samples ≤ 10000");
+        }
+        if !(self.tolerance.is_finite() && self.tolerance >= 1e-14 && self.tolerance <= 1e-4) {
+            return bad("tolerance", self.tolerance, "1e-14 ≤ tolerance ≤ 1e-4");
+        }
+        if !(self.check_tolerance.is_finite()
+            && self.check_tolerance >= 0.0
+            && self.check_tolerance <= 1e-2)
+        {
+            return bad("check_tolerance", self.check_tolerance, "0 ≤ check_tolerance ≤ 1e-2");
+        }
+        Ok(())
+    }
+}
+
+/// A steady (`ā̇ = 0`) or instantaneous state of the free-line model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FreeState {
+    /// Péclet number on `a0`.
+    pub pe0: f64,
+    /// Reduced footprint radius `ā = a/a0` (`a² = 2Rδ`).
+    pub abar: f64,
+    /// `dā/dt̄` (0 in steady state).
+    pub abar_dot: f64,
+    /// `Ft/F` (P28 over the actual contact).
+    pub friction_ratio: f64,
+    /// Dissipation integral `I` (P27).
+    pub dissipation_integral: f64,
+    /// `A/A0 = ā² Ā/π`.
+    pub area_ratio: f64,
+    /// `F̄_lift = ā⁵ Pe0 L` (units of `2F/π`).
+    pub lift: f64,
+    /// `F̄_el = ā⁴ E` (units of `2F/π`).
+    pub elastic_load: f64,
+    /// Front radius along the sliding axis, `ā ρ̄(0)` (units of `a0`).
+    pub front_radius_bar: f64,
+    /// Rear radius along the sliding axis, `ā ρ̄(π)` (units of `a0`).
+    pub rear_radius_bar: f64,
+    /// Where the line leaves the footprint (radians; π for a circle).
+    pub detachment_angle: f64,
+    /// The contact line.
+    pub line: ContourLine,
+    /// Series coefficients `α_n` of `g_adv`.
+    pub alpha: Vec<f64>,
+    /// Series coefficients `β_n` of `g_ind`.
+    pub beta: Vec<f64>,
+    /// Smallest rescaled band margin `μ` found by the dense acceptance check of the
+    /// whole contour (≥ −`check_tolerance`; `2(ā⁻⁴ − āPe0)` for a circle).
+    pub dense_margin: f64,
+    /// Newton iterations used (0 for an exact circle).
+    pub iterations: usize,
+    /// Line evaluations (series solves) used.
+    pub evaluations: usize,
+}
+
+impl FreeState {
+    /// Whether the contact is the exact circle.
+    pub fn is_circle(&self) -> bool {
+        self.line.is_circle()
+    }
+
+    /// `ρ̄(π)`: the rear radius in units of `a` (the SI's ζ for an SI line).
+    pub fn rear_rho(&self) -> f64 {
+        self.line.radius(PI)
+    }
+
+    /// The line sampled at `n ≥ 2` angles on `[0°, 180°]`: `(θ in degrees, ρ̄)`.
+    pub fn contour(&self, n: usize) -> (Vec<f64>, Vec<f64>) {
+        let n = n.max(2);
+        (0..n)
+            .map(|i| {
+                let t = PI * i as f64 / (n - 1) as f64;
+                (t.to_degrees(), self.line.radius(t))
+            })
+            .unzip()
+    }
+
+    /// `g_adv(r̄, θ)` (P26) on this line.
+    pub fn g_adv(&self, r: f64, theta: f64) -> f64 {
+        let (s, c) = theta.sin_cos();
+        r * c * (1.0 - r * r) + crate::series::harmonic_sum(&self.alpha, r, c, s)
+    }
+
+    /// `g_ind(r̄, θ)` (P26) on this line.
+    pub fn g_ind(&self, r: f64, theta: f64) -> f64 {
+        let (s, c) = theta.sin_cos();
+        2.0 * (1.0 - r * r) + crate::series::harmonic_sum(&self.beta, r, c, s)
+    }
+
+    /// `(p̄, σ̄, ā²(1 − r̄²))` at a reduced point inside the contact (P26, P22);
+    /// zeros outside it.
+    pub fn fields_at(&self, r: f64, theta: f64) -> (f64, f64, f64) {
+        if r > self.line.radius(theta) {
+            return (0.0, 0.0, 0.0);
+        }
+        let a3 = self.abar.powi(3);
+        let p = a3 * (self.pe0 * self.g_adv(r, theta) + self.abar_dot * self.g_ind(r, theta));
+        let e = self.abar * self.abar * (1.0 - r * r);
+        (p, p + e, e)
+    }
+}
+
+/// What is being solved: a steady state or an instantaneous rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Problem {
+    Steady { pe0: f64 },
+    Rate { abar: f64, pe0: f64 },
+}
+
+impl Problem {
+    fn pe0(self) -> f64 {
+        match self {
+            Problem::Steady { pe0 } | Problem::Rate { pe0, .. } => pe0,
+        }
+    }
+
+    fn abar(self) -> Option<f64> {
+        match self {
+            Problem::Steady { .. } => None,
+            Problem::Rate { abar, .. } => Some(abar),
+        }
+    }
+
+    fn fail(self, reason: impl Into<String>) -> FreeError {
+        FreeError::NotConverged {
+            pe0: self.pe0(),
+            abar: self.abar(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// One line evaluated: its shape, the radius and rate from the force balance.
+#[derive(Debug, Clone)]
+struct Eval {
+    line: ContourLine,
+    shape: LineShape,
+    abar: f64,
+    abar_dot: f64,
+    params: Params,
+}
+
+/// Upper bound of a free node value during Newton steps.
+const NODE_CAP: f64 = 1.05;
+/// Lower bound of a node value.
+const NODE_FLOOR: f64 = 0.05;
+
+/// A converged discrete solution: the line, its margins on the footprint.
+#[derive(Debug, Clone)]
+struct Solution {
+    eval: Eval,
+    /// Smallest margin on the footprint arc `[0, θ_d]`.
+    footprint: f64,
+    iterations: usize,
+    evaluations: usize,
+}
+
+/// The free-contact-line model (MODEL.md §10). Immutable, `Send + Sync`; warm starts
+/// are explicit ([`FreeModel::steady_from`], [`FreeModel::rate_from`]).
+#[derive(Debug, Clone)]
+pub struct FreeModel {
+    config: FreeConfig,
+    kernels: Kernels,
+}
+
+impl FreeModel {
+    /// Build a model; validates the configuration.
+    pub fn new(config: FreeConfig) -> Result<Self, FreeError> {
+        config.validate()?;
+        let colloc = if config.collocation_points == 0 {
+            4 * (config.harmonics + 1)
+        } else {
+            config.collocation_points
+        };
+        let kernels = Kernels::new(config.harmonics, colloc, config.quadrature);
+        Ok(Self { config, kernels })
+    }
+
+    /// The same resolution with another edge criterion (band `w̄`, scope).
+    pub fn with_edge(&self, edge_band: f64, edge_scope: EdgeScope) -> Result<Self, FreeError> {
+        Self::new(FreeConfig {
+            edge_band,
+            edge_scope,
+            ..self.config.clone()
+        })
+    }
+
+    /// The configuration in use.
+    pub fn config(&self) -> &FreeConfig {
+        &self.config
+    }
+
+    // ------------------------------------------------------------ public solves
+
+    /// Steady sliding at `Pe0` (`ā̇ = 0`; unknowns `ā`, `ρ̄(·)`): the circle for
+    /// `Pe0 ≤ 1`, else by continuation in Pe0 from near the circle. Domain
+    /// `0 ≤ Pe0 ≤ 100` (validated for `Pe0 ≤ 25`).
+    ///
+    /// ```
+    /// use poroslide::{FreeConfig, FreeModel};
+    /// let m = FreeModel::new(FreeConfig::default()).unwrap();
+    /// assert!(m.steady(0.9).unwrap().is_circle());
+    /// let s = m.steady(6.0).unwrap();
+    /// assert!(s.abar < 1.0 && s.rear_radius_bar < s.front_radius_bar);
+    /// assert!((s.lift + s.elastic_load - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+    /// ```
+    pub fn steady(&self, pe0: f64) -> Result<FreeState, FreeError> {
+        self.steady_from(pe0, None)
+    }
+
+    /// [`Self::steady`] warm-started from a nearby steady state (e.g. the previous
+    /// point of a sweep); falls back to continuation from it, then from the circle.
+    pub fn steady_from(&self, pe0: f64, hint: Option<&FreeState>) -> Result<FreeState, FreeError> {
+        check_pe0(pe0)?;
+        if pe0 <= 1.0 {
+            return Ok(self.circle_state(1.0, pe0));
+        }
+        let at = |p: f64| Problem::Steady { pe0: p };
+        if let Some(h) = hint.filter(|h| self.usable_hint(h) && h.abar_dot == 0.0) {
+            if let Ok(s) = self.solve_line(at(pe0), h.line.clone(), Some(h.abar)) {
+                return self.accept(at(pe0), s);
+            }
+            if let Ok(st) = self.continuation(at, h.pe0, pe0, h.line.clone(), h.abar) {
+                return Ok(st);
+            }
+        }
+        let p0 = pe0.min(1.2);
+        let line = self.near_circle_guess(1.0, 0.0, p0);
+        self.continuation(at, p0, pe0, line, 1.0)
+    }
+
+    /// The instantaneous state at `(ā, Pe0)` (unknowns `ā̇`, `ρ̄(·)`): the circle
+    /// (indentation law P29, exactly) iff `ā⁵Pe0 ≤ 1`, else by continuation in ā from
+    /// near `ā = Pe0^{−1/5}`. Domain `0 < ā ≤ 10`, `0 ≤ Pe0 ≤ 100`.
+    pub fn rate(&self, abar: f64, pe0: f64) -> Result<FreeState, FreeError> {
+        self.rate_from(abar, pe0, None)
+    }
+
+    /// [`Self::rate`] warm-started from a nearby instantaneous state (the previous
+    /// right-hand side of an ODE integration).
+    pub fn rate_from(
+        &self,
+        abar: f64,
+        pe0: f64,
+        hint: Option<&FreeState>,
+    ) -> Result<FreeState, FreeError> {
+        check_pe0(pe0)?;
+        if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
+            return Err(FreeError::InvalidRadius { abar });
+        }
+        if crate::physics::circular::circle_admissible(abar, pe0) {
+            return Ok(self.circle_state(abar, pe0));
+        }
+        let prob = Problem::Rate { abar, pe0 };
+        let at = |a: f64| Problem::Rate { abar: a, pe0 };
+        if let Some(h) = hint.filter(|h| self.usable_hint(h)) {
+            if let Ok(s) = self.solve_line(prob, h.line.clone(), None) {
+                return self.accept(prob, s);
+            }
+            if h.pe0 == pe0 && h.abar_dot != 0.0 {
+                if let Ok(st) = self.continuation(at, h.abar, abar, h.line.clone(), h.abar) {
+                    return Ok(st);
+                }
+            }
+        }
+        let a_c = pe0.powf(-0.2);
+        let a0 = abar.min(a_c * 1.03);
+        let b = a0 * indentation_rate(a0);
+        let line = self.near_circle_guess(a0, b, pe0);
+        self.continuation(at, a0, abar, line, a0)
+    }
+
+    /// The dense check of a state's line: the smallest rescaled band margin over
+    /// `check_samples` angles per node interval of the free arc and as many on the
+    /// footprint, `4 band_samples` depths, refined — the criterion of §10 on the whole
+    /// contour. Returns `(μ_min, θ at μ_min)`.
+    pub fn dense_margin(&self, state: &FreeState) -> (f64, f64) {
+        let params = Params {
+            a: state.abar * state.pe0,
+            b: state.abar * state.abar_dot,
+            depth: self.config.edge_band / state.abar,
+        };
+        self.dense_margin_of(&state.line, &state.alpha, &state.beta, params)
+    }
+
+    /// A line evaluated at the state's problem (steady: same Pe0, `ā` from the force
+    /// balance; rate: same `(ā, Pe0)`, `ā̇` from it), with its own series and a dense
+    /// margin: what the outward-perturbation tests use.
+    pub fn evaluate_line(&self, like: &FreeState, line: ContourLine) -> Result<FreeState, FreeError> {
+        let prob = Self::problem_of(like);
+        let e = self.evaluate(prob, line, Some(like.abar))?;
+        let mut st = self.state_of(prob, &e, 0, 1);
+        st.dense_margin = self.dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params).0;
+        Ok(st)
+    }
+
+    // ------------------------------------------------------------ internals
+
+    fn problem_of(s: &FreeState) -> Problem {
+        if s.abar_dot == 0.0 {
+            Problem::Steady { pe0: s.pe0 }
+        } else {
+            Problem::Rate {
+                abar: s.abar,
+                pe0: s.pe0,
+            }
+        }
+    }
+
+    fn usable_hint(&self, h: &FreeState) -> bool {
+        !h.is_circle() && h.line.arc_values().len() == self.config.nodes
+    }
+
+    /// A first line near the circle's admissibility limit: it leaves the footprint
+    /// where the circle's margin `2(1 + 2B + A cos θ)` turns negative and recedes at
+    /// the rear by the depth that restores it, `D (A − 1 − 2B)/(1 + 2B)`.
+    fn near_circle_guess(&self, abar: f64, b: f64, pe0: f64) -> ContourLine {
+        let a = abar * pe0;
+        let c = ((1.0 + 2.0 * b) / a).clamp(0.05, 0.95);
+        let td = (-c).acos();
+        let depth = self.config.edge_band / abar;
+        let eps = (depth * (a - 1.0 - 2.0 * b) / (1.0 + 2.0 * b)).clamp(1e-6, 0.2);
+        let k = self.config.nodes;
+        let arc: Vec<f64> = (1..=k)
+            .map(|j| 1.0 - eps * (j as f64 / k as f64).powi(2))
+            .collect();
+        ContourLine::new(td, &arc)
+    }
+
+    fn circle_state(&self, abar: f64, pe0: f64) -> FreeState {
+        let n1 = self.config.harmonics + 1;
+        let rate = if pe0 <= 1.0 && abar == 1.0 {
+            0.0
+        } else {
+            indentation_rate(abar)
+        };
+        FreeState {
+            pe0,
+            abar,
+            abar_dot: rate,
+            friction_ratio: circular_friction_ratio(abar, pe0),
+            dissipation_integral: PI / 12.0,
+            area_ratio: abar * abar,
+            lift: 0.0,
+            elastic_load: FRAC_PI_2 * abar.powi(4),
+            front_radius_bar: abar,
+            rear_radius_bar: abar,
+            detachment_angle: PI,
+            line: ContourLine::circle(),
+            alpha: vec![0.0; n1],
+            beta: vec![0.0; n1],
+            dense_margin: 2.0 * (abar.powi(-4) - abar * pe0),
+            iterations: 0,
+            evaluations: 0,
+        }
+    }
+
+    fn params(&self, prob: Problem, abar: f64, abar_dot: f64) -> Params {
+        Params {
+            a: abar * prob.pe0(),
+            b: match prob {
+                Problem::Steady { .. } => 0.0,
+                Problem::Rate { .. } => abar * abar_dot,
+            },
+            depth: self.config.edge_band / abar,
+        }
+    }
+
+    /// Series, integrals and force balance of a line.
+    fn evaluate(&self, prob: Problem, line: ContourLine, guess: Option<f64>) -> Result<Eval, FreeError> {
+        let shape = if line.is_circle() {
+            LineShape::circle(self.config.harmonics)
+        } else {
+            self.kernels.shape(&line)?
+        };
+        let (abar, abar_dot) = match prob {
+            Problem::Steady { pe0 } => {
+                let a = steady_radius(shape.elastic, pe0 * shape.lift, guess.unwrap_or(1.0))
+                    .ok_or_else(|| prob.fail("no steady radius solves the force balance"))?;
+                (a, 0.0)
+            }
+            Problem::Rate { abar, pe0 } => {
+                let a4 = abar.powi(4);
+                let rate = (FRAC_PI_2 - a4 * shape.elastic - a4 * abar * pe0 * shape.lift)
+                    / (a4 * abar * shape.indentation);
+                (abar, rate)
+            }
+        };
+        if !(abar.is_finite() && abar_dot.is_finite()) {
+            return Err(prob.fail("non-finite force balance"));
+        }
+        let params = self.params(prob, abar, abar_dot);
+        Ok(Eval {
+            line,
+            shape,
+            abar,
+            abar_dot,
+            params,
+        })
+    }
+
+    fn ray(&self, e: &Eval, t: f64, samples: usize, buf: &mut Vec<f64>) -> f64 {
+        kernels::ray_margin(
+            &e.shape.alpha,
+            &e.shape.beta,
+            e.params,
+            t,
+            e.line.radius(t),
+            samples,
+            true,
+            buf,
+        )
+    }
+
+    fn dense_margin_of(&self, line: &ContourLine, alpha: &[f64], beta: &[f64], p: Params) -> (f64, f64) {
+        let mut buf = Vec::new();
+        let ns = 4 * self.config.band_samples;
+        let m = self.config.check_samples;
+        let mut angles: Vec<f64> = if self.config.edge_scope == EdgeScope::Axis {
+            vec![0.0, PI]
+        } else {
+            let td = line.detachment_angle();
+            let mut a: Vec<f64> = (0..=m * 4).map(|i| td * i as f64 / (4 * m) as f64).collect();
+            if !line.is_circle() {
+                let nodes = line.node_angles();
+                for w in nodes.windows(2) {
+                    a.extend((1..=m).map(|i| w[0] + (w[1] - w[0]) * i as f64 / m as f64));
+                }
+            }
+            a
+        };
+        angles.push(PI);
+        angles
+            .into_iter()
+            .map(|t| {
+                let v = kernels::ray_margin(alpha, beta, p, t, line.radius(t), ns, true, &mut buf);
+                (v, t)
+            })
+            .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a })
+    }
+
+    /// The residuals of the discrete problem at a fixed detachment angle (MODEL.md
+    /// §10): the band margin at every free-arc node `t_1..t_K` equals the offset
+    /// `c ≥ 0` (the line recedes exactly as far as the criterion demands there). `c`
+    /// is raised from 0 only as far as the dense check between the nodes demands, and
+    /// the detachment angle is chosen for the largest area ([`Self::solve_line`]).
+    fn residuals(&self, e: &Eval, c: f64, joint: bool, buf: &mut Vec<f64>) -> DVector<f64> {
+        let r = self.arc_residuals(e, c, buf);
+        if !joint {
+            return r;
+        }
+        // The footprint margin vanishes where the line leaves it.
+        let bs = 2 * self.config.band_samples;
+        let td = e.line.detachment_angle();
+        let mut out = DVector::zeros(r.len() + 1);
+        out[0] = if self.config.edge_scope == EdgeScope::Axis {
+            td - self.axis_detach(e)
+        } else {
+            self.ray(e, td, bs, buf) - c
+        };
+        out.rows_mut(1, r.len()).copy_from(&r);
+        out
+    }
+
+    /// Axis scope: the line leaves the footprint where the circle's margin turns
+    /// negative (only the trailing edge binds, so nothing else fixes θ_d).
+    fn axis_detach(&self, e: &Eval) -> f64 {
+        let a = e.params.a;
+        let c = ((1.0 + 2.0 * e.params.b) / a).clamp(0.05, 0.95);
+        (-c).acos()
+    }
+
+    fn arc_residuals(&self, e: &Eval, c: f64, buf: &mut Vec<f64>) -> DVector<f64> {
+        let bs = 2 * self.config.band_samples;
+        let t = e.line.node_angles();
+        let k = t.len() - 1;
+        if self.config.edge_scope == EdgeScope::Axis {
+            // Only the trailing edge binds: the arc recedes uniformly.
+            let v = e.line.arc_values();
+            let mut r = DVector::zeros(k);
+            for j in 0..k - 1 {
+                r[j] = v[j] - (1.0 - (1.0 - v[k - 1]) * ((j + 1) as f64 / k as f64).powi(2));
+            }
+            r[k - 1] = self.ray(e, PI, bs, buf) - c;
+            return r;
+        }
+        DVector::from_iterator(k, (1..=k).map(|j| self.ray(e, t[j], bs, buf) - c))
+    }
+
+    /// Newton's method (finite-difference Jacobian, Broyden updates, backtracking)
+    /// on [`Self::residuals`]: for the free-arc values at the line's `θ_d`, or, when
+    /// `joint`, for `θ_d` too.
+    fn solve_arc(
+        &self,
+        prob: Problem,
+        line: ContourLine,
+        guess: Option<f64>,
+        c: f64,
+    ) -> Result<Solution, FreeError> {
+        self.newton(prob, line, guess, c, false)
+    }
+
+    fn newton(
+        &self,
+        prob: Problem,
+        line: ContourLine,
+        guess: Option<f64>,
+        c: f64,
+        joint: bool,
+    ) -> Result<Solution, FreeError> {
+        let tol = self.config.tolerance;
+        let stall = 1e-6f64.max(1e3 * tol);
+        let mut buf = Vec::new();
+        let mut evals = 1usize;
+        if line.is_circle() {
+            return Err(prob.fail("a circle cannot start the free-arc solve"));
+        }
+        let td0 = line.detachment_angle();
+        let line_of = |x: &DVector<f64>| {
+            if joint {
+                ContourLine::new(x[0], &x.as_slice()[1..])
+            } else {
+                ContourLine::new(td0, x.as_slice())
+            }
+        };
+        let mut e = self.evaluate(prob, line, guess)?;
+        let mut x = if joint {
+            let mut v = vec![td0];
+            v.extend_from_slice(e.line.arc_values());
+            DVector::from_vec(v)
+        } else {
+            DVector::from_column_slice(e.line.arc_values())
+        };
+        let n = x.len();
+        let mut f = self.residuals(&e, c, joint, &mut buf);
+        let mut jac: Option<DMatrix<f64>> = None;
+        let mut fresh = false;
+        let mut it = 0;
+        let clampx = |v: &mut DVector<f64>| {
+            for (i, y) in v.iter_mut().enumerate() {
+                *y = if joint && i == 0 {
+                    y.clamp(0.05, PI - 1e-3)
+                } else {
+                    y.clamp(NODE_FLOOR, NODE_CAP)
+                };
+            }
+        };
+        while f.amax() > tol {
+            it += 1;
+            if it > 40 {
+                if f.amax() <= stall {
+                    break;
+                }
+                return Err(prob.fail(format!("Newton did not converge (max residual {:.3e})", f.amax())));
+            }
+            if jac.is_none() {
+                let mut jm = DMatrix::zeros(n, n);
+                for col in 0..n {
+                    let mut v = x.clone();
+                    let hstep = if joint && col == 0 { 1e-7 } else { -1e-7 };
+                    v[col] += hstep;
+                    let ej = self.evaluate(prob, line_of(&v), Some(e.abar))?;
+                    evals += 1;
+                    let fj = self.residuals(&ej, c, joint, &mut buf);
+                    for row in 0..n {
+                        jm[(row, col)] = (fj[row] - f[row]) / hstep;
+                    }
+                }
+                jac = Some(jm);
+                fresh = true;
+            }
+            let jm = jac.as_ref().expect("set above");
+            let step = match jm.clone().lu().solve(&(-&f)) {
+                Some(s) if s.iter().all(|v| v.is_finite()) => s,
+                _ => {
+                    if fresh {
+                        return Err(prob.fail("singular Jacobian"));
+                    }
+                    jac = None;
+                    continue;
+                }
+            };
+            let f0 = f.norm();
+            if std::env::var("FREE_DEBUG").is_ok() {
+                eprintln!("  {prob:?} joint {joint} td {:.4} c {c:.2e} it {it} |r| {:.3e} fresh {fresh}", line_of(&x).detachment_angle().to_degrees(), f.amax());
+            }
+            let mut lambda = 1.0;
+            let mut accepted = None;
+            for _ in 0..12 {
+                let mut v = &x + lambda * &step;
+                clampx(&mut v);
+                if let Ok(en) = self.evaluate(prob, line_of(&v), Some(e.abar)) {
+                    evals += 1;
+                    let fnew = self.residuals(&en, c, joint, &mut buf);
+                    if fnew.norm() < (1.0 - 1e-4 * lambda) * f0 || fnew.amax() <= tol {
+                        accepted = Some((en, v, fnew));
+                        break;
+                    }
+                }
+                lambda *= 0.5;
+            }
+            match accepted {
+                Some((en, v, fnew)) => {
+                    let dx = &v - &x;
+                    let df = &fnew - &f;
+                    let dxn = dx.norm_squared();
+                    if dxn > 0.0 {
+                        let jm = jac.as_mut().expect("set");
+                        let u = (&df - &*jm * &dx) / dxn;
+                        *jm += u * dx.transpose();
+                    }
+                    fresh = false;
+                    e = en;
+                    x = v;
+                    if lambda < 1.0 || fnew.norm() > 0.1 * f0 {
+                        jac = None; // slow progress: a fresh Jacobian
+                    }
+                    f = fnew;
+                }
+                None => {
+                    if fresh {
+                        if f.amax() <= stall {
+                            break;
+                        }
+                        return Err(prob.fail(format!(
+                            "line search failed with max residual {:.3e}",
+                            f.amax()
+                        )));
+                    }
+                    jac = None;
+                }
+            }
+        }
+        if e.line.arc_values().iter().any(|&v| v <= NODE_FLOOR + 1e-9) {
+            return Err(prob.fail("the line collapsed onto the apex"));
+        }
+        Ok(Solution {
+            eval: e,
+            footprint: f64::NAN,
+            iterations: it,
+            evaluations: evals,
+        })
+    }
+
+    fn dense_of(&self, s: &Solution) -> f64 {
+        let e = &s.eval;
+        let mut m = self.dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params).0;
+        let rmax = e.line.max_arc_radius();
+        if rmax > 1.0 {
+            // Outside the footprint counts as a violation.
+            m = m.min(-(rmax - 1.0) * 1e3);
+        }
+        m
+    }
+
+    /// At a fixed detachment angle: the arc with the smallest offset `c ≥ 0` that
+    /// makes the dense check of the whole contour pass (secant on `c`).
+    fn solve_offset(
+        &self,
+        prob: Problem,
+        start: ContourLine,
+        guess: Option<f64>,
+    ) -> Result<Solution, FreeError> {
+        let tol = self.config.check_tolerance;
+        let mut s = self.solve_arc(prob, start, guess, 0.0)?;
+        let mut m = self.dense_of(&s);
+        s.footprint = m;
+        if m >= -0.5 * tol {
+            return Ok(s);
+        }
+        let (mut c0, mut m0) = (0.0, m);
+        let mut c = -m;
+        let (mut iters, mut evals) = (s.iterations, s.evaluations);
+        for _ in 0..30 {
+            let sc = self.solve_arc(prob, s.eval.line.clone(), Some(s.eval.abar), c)?;
+            iters += sc.iterations;
+            evals += sc.evaluations;
+            m = self.dense_of(&sc);
+            s = sc;
+            s.footprint = m;
+            if m >= -0.5 * tol && m <= 0.5 * tol + 1e-3 * c {
+                break;
+            }
+            let slope = if c != c0 { (m - m0) / (c - c0) } else { 1.0 };
+            let cn = (c - m / slope.max(0.05)).max(0.0);
+            c0 = c;
+            m0 = m;
+            c = cn;
+        }
+        s.iterations = iters;
+        s.evaluations = evals;
+        if m < -0.5 * tol {
+            return Err(prob.fail(format!("no offset makes the line admissible (μ = {m:.3e})")));
+        }
+        Ok(s)
+    }
+
+    /// Smallest band margin on the footprint arc `[0, θ_d]` (`m` samples per degree
+    /// band of 3°, the best refined): ≥ 0 iff the footprint satisfies the criterion.
+    fn footprint_min(&self, e: &Eval, buf: &mut Vec<f64>) -> f64 {
+        let bs = 2 * self.config.band_samples;
+        let td = e.line.detachment_angle();
+        if self.config.edge_scope == EdgeScope::Axis {
+            return self.ray(e, 0.0, bs, buf);
+        }
+        let n = ((td / (PI / 180.0)).ceil() as usize).max(4);
+        let step = td / n as f64;
+        let mut best = (0.0, f64::INFINITY);
+        for i in 0..=n {
+            let t = step * i as f64;
+            let v = self.ray(e, t, bs, buf);
+            if v < best.1 {
+                best = (t, v);
+            }
+        }
+        let (a, b) = ((best.0 - step).max(0.0), (best.0 + step).min(td));
+        let mut local = Vec::new();
+        let (_, v) = brent_min(|t| self.ray(e, t, bs, &mut local), a, b, 1e-9, 40);
+        best.1.min(v)
+    }
+
+    /// The largest-area admissible line (MODEL.md §10). At a fixed detachment angle
+    /// the free arc recedes exactly as far as the criterion demands
+    /// ([`Self::solve_arc`]); the area grows with `θ_d` until the footprint itself
+    /// violates the criterion, so the solution leaves the footprint at the largest
+    /// `θ_d` whose footprint margin is non-negative (a bracketed secant on that
+    /// margin). The offset `c` then lifts the arc's margins between nodes (where the
+    /// series rings near the slope jump at `θ_d`) to pass the dense check.
+    fn solve_line(
+        &self,
+        prob: Problem,
+        start: ContourLine,
+        guess: Option<f64>,
+    ) -> Result<Solution, FreeError> {
+        let mut buf = Vec::new();
+        let mut line = start;
+        let mut abar = guess;
+        let mut c = 0.0;
+        let (mut iters, mut evals) = (0usize, 0usize);
+        let dtol = self.config.detach_tolerance;
+        let mut sol: Option<Solution> = None;
+        // Fast path: θ_d and the arc together (the footprint margin vanishing at θ_d),
+        // accepted when the footprint is admissible everywhere before θ_d.
+        if let Ok(s) = self.newton(prob, line.clone(), abar, 0.0, true) {
+            iters += s.iterations;
+            evals += s.evaluations;
+            let fp = self.footprint_min(&s.eval, &mut buf);
+            let dense = self.dense_of(&s);
+            if fp >= -0.5 * self.config.check_tolerance {
+                if dense >= -0.5 * self.config.check_tolerance {
+                    let mut s = s;
+                    s.iterations = iters;
+                    s.evaluations = evals;
+                    return Ok(s);
+                }
+                // Lift the arc between its nodes by an offset, θ_d still free.
+                let mut cj = 1.1 * (-dense);
+                let mut cur = s;
+                for _ in 0..6 {
+                    match self.newton(prob, cur.eval.line.clone(), Some(cur.eval.abar), cj, true) {
+                        Ok(sc) => {
+                            iters += sc.iterations;
+                            evals += sc.evaluations;
+                            let d = self.dense_of(&sc);
+                            let fp = self.footprint_min(&sc.eval, &mut buf);
+                            cur = sc;
+                            if d >= -0.5 * self.config.check_tolerance && fp >= -0.5 * self.config.check_tolerance {
+                                cur.iterations = iters;
+                                cur.evaluations = evals;
+                                return Ok(cur);
+                            }
+                            cj += 1.1 * (-d.min(fp)).max(0.0);
+                        }
+                        Err(_) => break,
+                    }
+                }
+            }
+            line = s_line_or(&line);
+        }
+        for _pass in 0..4 {
+            // φ(θ_d) = footprint margin of the arc solved at θ_d.
+            let mut phi = |td: f64, from: &ContourLine, abar: Option<f64>| -> Result<(f64, Solution), FreeError> {
+                let l = ContourLine::new(td, from.arc_values());
+                let s = self.solve_arc(prob, l, abar, c)?;
+                let f = self.footprint_min(&s.eval, &mut buf);
+                Ok((f, s))
+            };
+            let td0 = line.detachment_angle();
+            let (f0, s0) = phi(td0, &line, abar)?;
+            iters += s0.iterations;
+            evals += s0.evaluations;
+            // Bracket: step towards the sign change.
+            let dir = if f0 > 0.0 { 1.0 } else { -1.0 };
+            let mut step = 0.5f64.to_radians();
+            let (mut ta, mut fa, mut sa) = (td0, f0, s0);
+            let mut bracket = None;
+            for _ in 0..60 {
+                let tb = (ta + dir * step).clamp(0.05, PI - 1e-3);
+                if tb == ta {
+                    break;
+                }
+                let (fb, sb) = phi(tb, &sa.eval.line, Some(sa.eval.abar))?;
+                iters += sb.iterations;
+                evals += sb.evaluations;
+                if (fb > 0.0) != (fa > 0.0) {
+                    bracket = Some(((ta, fa, sa.clone()), (tb, fb, sb)));
+                    break;
+                }
+                ta = tb;
+                fa = fb;
+                sa = sb;
+                step *= 1.5;
+            }
+            let ((mut t1, mut f1, mut s1), (mut t2, mut f2, mut s2)) =
+                bracket.ok_or_else(|| prob.fail("no detachment angle brackets the footprint margin"))?;
+            // Illinois on the bracket; the admissible end (f ≥ 0) is kept.
+            let (mut side, mut it) = (0i32, 0);
+            while (t1 - t2).abs() > dtol && it < 60 {
+                it += 1;
+                let t = (t1 * f2 - t2 * f1) / (f2 - f1);
+                let t = if t.is_finite() && (t - t1) * (t - t2) < 0.0 { t } else { 0.5 * (t1 + t2) };
+                let from = if (t - t1).abs() < (t - t2).abs() { &s1 } else { &s2 };
+                let (ft, st) = phi(t, &from.eval.line, Some(from.eval.abar))?;
+                iters += st.iterations;
+                evals += st.evaluations;
+                if (ft > 0.0) == (f1 > 0.0) {
+                    t1 = t;
+                    f1 = ft;
+                    s1 = st;
+                    if side == 1 {
+                        f2 *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    t2 = t;
+                    f2 = ft;
+                    s2 = st;
+                    if side == -1 {
+                        f1 *= 0.5;
+                    }
+                    side = -1;
+                }
+                if ft.abs() < 1e-12 {
+                    break;
+                }
+            }
+            let s = if f1 >= f2 { s1 } else { s2 };
+            // Dense check of the free arc between the nodes: offset c to pass it.
+            let dense = self.dense_of(&s);
+            line = s.eval.line.clone();
+            abar = Some(s.eval.abar);
+            let fp = self.footprint_min(&s.eval, &mut buf);
+            let deficit = (fp.min(0.0) - dense.min(0.0)).max(0.0);
+            sol = Some(s);
+            if dense >= -0.5 * self.config.check_tolerance || deficit <= 0.0 {
+                break;
+            }
+            c += 1.1 * deficit;
+        }
+        let mut s = sol.expect("at least one pass");
+        s.iterations = iters;
+        s.evaluations = evals;
+        Ok(s)
+    }
+
+    /// Continuation in `λ` (Pe0 or ā) from `l0` (line `start`) to `l1`.
+    fn continuation<F: Fn(f64) -> Problem>(
+        &self,
+        prob_at: F,
+        l0: f64,
+        l1: f64,
+        start: ContourLine,
+        abar: f64,
+    ) -> Result<FreeState, FreeError> {
+        let mut cur = self.solve_line(prob_at(l0), start, Some(abar))?;
+        let mut lc = l0;
+        let mut prev: Option<(f64, ContourLine)> = None;
+        let span = (l1 - l0).abs();
+        let mut step = (0.05 * l0.abs().max(1.0)).min(span).max(1e-12);
+        let dir = (l1 - l0).signum();
+        let (mut iters, mut evals) = (cur.iterations, cur.evaluations);
+        for _ in 0..400 {
+            let remaining = (l1 - lc).abs();
+            if remaining <= 1e-14 * l1.abs().max(1.0) {
+                cur.iterations = iters;
+                cur.evaluations = evals;
+                return self.accept(prob_at(l1), cur);
+            }
+            let h = step.min(remaining);
+            let l = if h == remaining { l1 } else { lc + dir * h };
+            let line = match &prev {
+                Some((lp, pl)) => extrapolate(pl, *lp, &cur.eval.line, lc, l),
+                None => cur.eval.line.clone(),
+            };
+            match self.solve_line(prob_at(l), line, Some(cur.eval.abar)) {
+                Ok(s) => {
+                    iters += s.iterations;
+                    evals += s.evaluations;
+                    let fast = s.iterations <= 4;
+                    prev = Some((lc, cur.eval.line.clone()));
+                    cur = s;
+                    lc = l;
+                    if fast {
+                        step *= 1.6;
+                    }
+                }
+                Err(e) => {
+                    step *= 0.4;
+                    if step < 1e-6 * span.max(1e-3) {
+                        return Err(e);
+                    }
+                }
+            }
+        }
+        Err(prob_at(l1).fail("continuation took too many steps"))
+    }
+
+    fn state_of(&self, prob: Problem, e: &Eval, iterations: usize, evaluations: usize) -> FreeState {
+        let pe0 = prob.pe0();
+        let dissipation = self.kernels.dissipation(&e.line, &e.shape.alpha);
+        let area_ratio = e.abar * e.abar * e.shape.area / PI;
+        let friction = (8.0 / (3.0 * PI)).sqrt()
+            * area_ratio
+            * (dissipation.max(0.0) * pe0).sqrt()
+            * e.abar.powf(2.5);
+        FreeState {
+            pe0,
+            abar: e.abar,
+            abar_dot: e.abar_dot,
+            friction_ratio: friction,
+            dissipation_integral: dissipation,
+            area_ratio,
+            lift: e.abar.powi(5) * pe0 * e.shape.lift,
+            elastic_load: e.abar.powi(4) * e.shape.elastic,
+            front_radius_bar: e.abar * e.line.radius(0.0),
+            rear_radius_bar: e.abar * e.line.radius(PI),
+            detachment_angle: e.line.detachment_angle(),
+            line: e.line.clone(),
+            alpha: e.shape.alpha.clone(),
+            beta: e.shape.beta.clone(),
+            dense_margin: f64::NAN,
+            iterations,
+            evaluations,
+        }
+    }
+
+    /// Final state with the whole-contour acceptance check.
+    fn accept(&self, prob: Problem, s: Solution) -> Result<FreeState, FreeError> {
+        let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations);
+        let (m, t) = self.dense_margin_of(&s.eval.line, &st.alpha, &st.beta, s.eval.params);
+        st.dense_margin = m;
+        if !(m >= -self.config.check_tolerance) {
+            return Err(prob.fail(format!(
+                "the line violates the edge criterion (μ = {m:.3e} at θ = {:.2}°)",
+                t.to_degrees()
+            )));
+        }
+        let rmax = s.eval.line.max_arc_radius();
+        if rmax > 1.0 + 1e-9 {
+            return Err(prob.fail(format!("the line leaves the footprint (ρ̄ = {rmax:.9})")));
+        }
+        Ok(st)
+    }
+}
+
+fn s_line_or(l: &ContourLine) -> ContourLine {
+    l.clone()
+}
+
+/// Secant predictor of a line at `l` from lines at `l0` and `l1`.
+fn extrapolate(a: &ContourLine, l0: f64, b: &ContourLine, l1: f64, l: f64) -> ContourLine {
+    if a.is_circle() || b.is_circle() || a.arc_values().len() != b.arc_values().len() {
+        return b.clone();
+    }
+    let r = (l - l1) / (l1 - l0);
+    let td = (b.detachment_angle() + r * (b.detachment_angle() - a.detachment_angle()))
+        .clamp(0.02, PI - 1e-3);
+    let arc: Vec<f64> = b
+        .arc_values()
+        .iter()
+        .zip(a.arc_values())
+        .map(|(&y1, &y0)| (y1 + r * (y1 - y0)).clamp(NODE_FLOOR, NODE_CAP))
+        .collect();
+    ContourLine::new(td, &arc)
+}
+
+fn check_pe0(pe0: f64) -> Result<(), FreeError> {
+    if pe0.is_finite() && (0.0..=100.0).contains(&pe0) {
+        Ok(())
+    } else {
+        Err(FreeError::InvalidPeclet { pe0 })
+    }
+}
+
+/// Steady radius from `ā⁴E + ā⁵ c = π/2`, `c = Pe0 L` (safeguarded Newton).
+fn steady_radius(e: f64, c: f64, guess: f64) -> Option<f64> {
+    let f = |a: f64| a.powi(4) * e + a.powi(5) * c - FRAC_PI_2;
+    let df = |a: f64| 4.0 * a.powi(3) * e + 5.0 * a.powi(4) * c;
+    let (mut lo, mut hi) = (0.0, (FRAC_PI_2 / e).powf(0.25) * 1.5);
+    if !(e > 0.0) || f(hi) < 0.0 {
+        return None;
+    }
+    let mut x = guess.clamp(1e-3, hi);
+    for _ in 0..100 {
+        let fx = f(x);
+        if fx > 0.0 {
+            hi = x;
+        } else {
+            lo = x;
+        }
+        let mut xn = x - fx / df(x);
+        if !(xn > lo && xn < hi && xn.is_finite()) {
+            xn = 0.5 * (lo + hi);
+        }
+        if (xn - x).abs() <= 1e-15 * x + 1e-300 || hi - lo < 1e-15 {
+            return Some(xn);
+        }
+        x = xn;
+    }
+    None
+}
