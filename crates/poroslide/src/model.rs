@@ -9,6 +9,7 @@ use std::sync::Arc;
 use serde::Serialize;
 use thiserror::Error;
 
+use crate::free::{FreeError, FreeModel, FreeState};
 use crate::numerical::{NumericalModel, RateState, SolverError};
 use crate::physics::approximate::{
     approximate_friction_ratio, approximate_radius_ratio, relaxation_time,
@@ -28,6 +29,9 @@ pub enum ModelError {
     /// The numerical model failed (no admissible shape, root not converged, …).
     #[error(transparent)]
     Numerical(#[from] SolverError),
+    /// The free-contact-line model failed.
+    #[error(transparent)]
+    Free(#[from] FreeError),
     /// The state handed to the model is not physical.
     #[error("invalid contact state: abar = {abar}, pe0 = {pe0}")]
     InvalidState { abar: f64, pe0: f64 },
@@ -70,6 +74,7 @@ pub struct ContactRate {
 #[derive(Debug, Clone, Default)]
 pub struct RateWorkspace {
     previous: Option<RateState>,
+    free_previous: Option<Box<FreeState>>,
 }
 
 impl RateWorkspace {
@@ -344,6 +349,59 @@ impl ContactModel for NumericalModel {
 
     fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {
         Ok(self.steady(pe0)?.abar)
+    }
+}
+
+/// The free-contact-line model (MODEL.md §10): `ā̇(ā; Pe0)` from the force balance on
+/// the admissible line of largest area. `zeta` reports the rear radius `ρ̄(π)`.
+impl ContactModel for FreeModel {
+    fn name(&self) -> &'static str {
+        "free"
+    }
+
+    fn rate(&self, abar: f64, pe0: f64) -> Result<ContactRate, ModelError> {
+        check_state(abar, pe0)?;
+        Ok(free_rate(&FreeModel::rate(self, abar, pe0)?))
+    }
+
+    fn rate_with(
+        &self,
+        abar: f64,
+        pe0: f64,
+        workspace: &mut RateWorkspace,
+    ) -> Result<ContactRate, ModelError> {
+        check_state(abar, pe0)?;
+        let hint = workspace.free_previous.as_deref().filter(|w| {
+            (w.pe0 - pe0).abs() <= 0.25 * pe0.max(1.0) && (w.abar - abar).abs() <= 0.2 * abar
+        });
+        let r = self.rate_from(abar, pe0, hint)?;
+        let out = free_rate(&r);
+        if !r.is_circle() {
+            workspace.free_previous = Some(Box::new(r));
+        }
+        Ok(out)
+    }
+
+    /// The circle is admissible while `ā⁵ Pe0 ≤ 1` (MODEL.md section 5), and then
+    /// the model is the indentation law exactly.
+    fn circular_below(&self, pe0: f64) -> f64 {
+        circle_admissible_below(pe0)
+    }
+
+    fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {
+        check_peclet(pe0)?;
+        Ok(self.steady(pe0)?.abar)
+    }
+}
+
+fn free_rate(r: &FreeState) -> ContactRate {
+    ContactRate {
+        abar_dot: r.abar_dot,
+        friction_ratio: r.friction_ratio,
+        zeta: r.line.radius(PI),
+        lift: r.lift,
+        elastic_load: r.elastic_load,
+        disconnected_branch: false,
     }
 }
 

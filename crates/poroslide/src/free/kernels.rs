@@ -19,9 +19,8 @@ use crate::numerical::brent_min;
 pub(crate) trait Contour {
     fn rho(&self, theta: f64) -> f64;
     fn panels(&self) -> Vec<f64>;
-    /// Fixed angles added to the collocation set (they must not move with the line:
-    /// a collocation set that changes discretely makes the coefficients jump).
-    fn fixed_angles(&self) -> Vec<f64>;
+    /// The angle of the line's slope jump (collocation clusters there on both sides).
+    fn kink(&self) -> f64;
 }
 
 impl Contour for super::ContourLine {
@@ -31,7 +30,8 @@ impl Contour for super::ContourLine {
 
     fn panels(&self) -> Vec<f64> {
         let td = self.detachment_angle();
-        let nf = ((td / (PI / 16.0)).ceil() as usize).max(1);
+        // A fixed panel count: the discretization must move smoothly with θ_d.
+        let nf = 8;
         let mut p: Vec<f64> = (0..nf).map(|i| td * i as f64 / nf as f64).collect();
         if self.is_circle() {
             p.push(PI);
@@ -41,21 +41,19 @@ impl Contour for super::ContourLine {
         p
     }
 
-    fn fixed_angles(&self) -> Vec<f64> {
-        if self.is_circle() {
-            Vec::new()
-        } else {
-            self.node_angles()
-        }
+    fn kink(&self) -> f64 {
+        self.detachment_angle()
     }
 }
 
 /// The SI line (circular front, elliptical rear of semi-axis ζ), for cross-checks.
+#[cfg(test)]
 pub(crate) struct SiEllipse {
     pub zeta: f64,
     pub panels_per_quarter: usize,
 }
 
+#[cfg(test)]
 impl Contour for SiEllipse {
     fn rho(&self, theta: f64) -> f64 {
         crate::series::contact_radius(self.zeta, theta)
@@ -66,8 +64,8 @@ impl Contour for SiEllipse {
         (0..=2 * n).map(|i| PI * i as f64 / (2 * n) as f64).collect()
     }
 
-    fn fixed_angles(&self) -> Vec<f64> {
-        vec![0.0, 0.5 * PI, PI]
+    fn kink(&self) -> f64 {
+        0.5 * PI
     }
 }
 
@@ -141,10 +139,21 @@ impl Kernels {
     /// boundary (MODEL.md §7 item 1; one Householder QR for both right-hand sides).
     pub fn coefficients(&self, c: &dyn Contour) -> Result<(Vec<f64>, Vec<f64>), FreeError> {
         let n = self.harmonics + 1;
-        let mut angles: Vec<f64> = (0..self.collocation)
-            .map(|i| PI * (i as f64 + 0.5) / self.collocation as f64)
-            .collect();
-        angles.extend(c.fixed_angles());
+        // Half the points on each side of the slope jump, clustered there by a sine
+        // map (as the SI solver does at π/2): the set moves smoothly with the line.
+        let tk = c.kink();
+        let half = self.collocation / 2;
+        let mut angles = Vec::with_capacity(self.collocation + 1);
+        for i in 0..half {
+            let u = i as f64 / half as f64;
+            angles.push(tk * (0.5 * PI * u).sin());
+        }
+        angles.push(tk);
+        let rear = self.collocation - half;
+        for i in (0..rear).rev() {
+            let u = i as f64 / rear as f64;
+            angles.push(PI - (PI - tk) * (0.5 * PI * u).sin());
+        }
         let m = angles.len();
         let mut a = vec![0.0; m * n];
         let mut rhs = DMatrix::zeros(m, 2);

@@ -16,7 +16,9 @@ use std::f64::consts::PI;
 use serde::Serialize;
 
 /// A contact line: `ρ̄ = 1` on `|θ| ≤ θ_d`, a cubic spline through
-/// `values[j]` at `t_j = θ_d + j (π − θ_d)/K` on `θ_d ≤ |θ| ≤ π` (`values[0] = 1`).
+/// `values[j]` at `t_j = θ_d + (π − θ_d) u_j` on `θ_d ≤ |θ| ≤ π` (`values[0] = 1`),
+/// the nodes clustered towards the slope jump at `θ_d`:
+/// `u_j = ½ [j/K + 1 − cos(πj/(2K))]`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ContourLine {
     detach: f64,
@@ -25,6 +27,17 @@ pub struct ContourLine {
     second: Vec<f64>,
     #[serde(skip)]
     h: f64,
+    #[serde(skip)]
+    knots: Vec<f64>,
+}
+
+/// The node map `u_j ∈ [0, 1]` of the free arc.
+fn node_map(j: usize, k: usize) -> f64 {
+    if j >= k {
+        return 1.0;
+    }
+    let x = j as f64 / k as f64;
+    0.5 * (x + 1.0 - (0.5 * std::f64::consts::PI * x).cos())
 }
 
 impl ContourLine {
@@ -37,12 +50,16 @@ impl ContourLine {
         values.extend_from_slice(arc);
         let k = arc.len();
         let h = (PI - detach) / k as f64;
-        let second = arc_second_derivatives(&values, h);
+        let knots: Vec<f64> = (0..=k)
+            .map(|j| if j == k { PI } else { detach + (PI - detach) * node_map(j, k) })
+            .collect();
+        let second = arc_second_derivatives(&values, &knots);
         Self {
             detach,
             values,
             second,
             h,
+            knots,
         }
     }
 
@@ -53,6 +70,7 @@ impl ContourLine {
             values: vec![1.0],
             second: vec![0.0],
             h: 0.0,
+            knots: vec![PI],
         }
     }
 
@@ -73,18 +91,10 @@ impl ContourLine {
 
     /// Node angles `t_0 = θ_d, …, t_K = π` of the free arc (`[π]` for a circle).
     pub fn node_angles(&self) -> Vec<f64> {
-        (0..self.values.len())
-            .map(|j| {
-                if j + 1 == self.values.len() {
-                    PI
-                } else {
-                    self.detach + j as f64 * self.h
-                }
-            })
-            .collect()
+        self.knots.clone()
     }
 
-    /// Node spacing on the free arc.
+    /// Mean node spacing on the free arc.
     pub fn spacing(&self) -> f64 {
         self.h
     }
@@ -96,14 +106,24 @@ impl ContourLine {
             return 1.0;
         }
         let k = self.values.len() - 1;
-        let u = (t - self.detach) / self.h;
-        let j = (u.floor() as usize).min(k - 1);
-        let (a, b) = ((j + 1) as f64 - u, u - j as f64);
-        let h2 = self.h * self.h;
+        // Interval by bisection on the knots.
+        let (mut lo, mut hi) = (0usize, k);
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if self.knots[mid] <= t {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let j = lo.min(k - 1);
+        let h = self.knots[j + 1] - self.knots[j];
+        let b = (t - self.knots[j]) / h;
+        let a = 1.0 - b;
         let (m0, m1) = (self.second[j], self.second[j + 1]);
         a * self.values[j]
             + b * self.values[j + 1]
-            + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h2 / 6.0
+            + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0
     }
 
     /// Largest `ρ̄` on the free arc (sampled 64 times per interval): a line is only
@@ -112,9 +132,10 @@ impl ContourLine {
         if self.is_circle() {
             return 1.0;
         }
-        let k = self.values.len() - 1;
-        (1..=64 * k)
-            .map(|i| self.radius(self.detach + self.h * i as f64 / 64.0))
+        self.knots
+            .windows(2)
+            .flat_map(|w| (1..=64).map(move |i| w[0] + (w[1] - w[0]) * i as f64 / 64.0))
+            .map(|t| self.radius(t))
             .fold(f64::NEG_INFINITY, f64::max)
     }
 }
@@ -129,14 +150,13 @@ fn fold(theta: f64) -> f64 {
     }
 }
 
-/// Second derivatives `M_0..M_K` of the cubic spline through `y` at spacing `h`,
-/// natural at the first node (`M_0 = 0`) and with zero slope at the last:
-/// `M_{K−1} + 2 M_K = 6 (y_{K−1} − y_K)/h²`.
-fn arc_second_derivatives(y: &[f64], h: f64) -> Vec<f64> {
+/// Second derivatives `M_0..M_K` of the cubic spline through `y` at the knots `x`,
+/// natural at the first knot (`M_0 = 0`) and with zero slope at the last:
+/// `h (M_{K−1} + 2 M_K)/6 = −(y_K − y_{K−1})/h`.
+fn arc_second_derivatives(y: &[f64], x: &[f64]) -> Vec<f64> {
     let k = y.len() - 1;
     let mut m = vec![0.0; k + 1];
-    // Unknowns M_1..M_K: rows j = 1..K−1 interior, row K the end condition.
-    let n = k;
+    let n = k; // unknowns M_1..M_K
     let mut sub = vec![0.0; n];
     let mut diag = vec![0.0; n];
     let mut sup = vec![0.0; n];
@@ -144,14 +164,16 @@ fn arc_second_derivatives(y: &[f64], h: f64) -> Vec<f64> {
     for r in 0..n {
         let j = r + 1;
         if j < k {
-            sub[r] = 1.0;
-            diag[r] = 4.0;
-            sup[r] = 1.0;
-            rhs[r] = 6.0 * (y[j - 1] - 2.0 * y[j] + y[j + 1]) / (h * h);
+            let (h0, h1) = (x[j] - x[j - 1], x[j + 1] - x[j]);
+            sub[r] = h0;
+            diag[r] = 2.0 * (h0 + h1);
+            sup[r] = h1;
+            rhs[r] = 6.0 * ((y[j + 1] - y[j]) / h1 - (y[j] - y[j - 1]) / h0);
         } else {
-            sub[r] = 1.0;
-            diag[r] = 2.0;
-            rhs[r] = 6.0 * (y[k - 1] - y[k]) / (h * h);
+            let h = x[k] - x[k - 1];
+            sub[r] = h;
+            diag[r] = 2.0 * h;
+            rhs[r] = -6.0 * (y[k] - y[k - 1]) / h;
         }
     }
     sub[0] = 0.0; // M_0 = 0
@@ -195,8 +217,10 @@ mod tests {
         let td = 0.5 * PI;
         let arc: Vec<f64> = (1..=k).map(|j| f(td + j as f64 * (PI - td) / k as f64)).collect();
         let mut l = ContourLine::new(td, &arc);
+        let arc: Vec<f64> = l.knots[1..].iter().map(|&t| f(t)).collect();
+        l = ContourLine::new(td, &arc);
         l.values[0] = f(td);
-        l.second = arc_second_derivatives(&l.values, l.h);
+        l.second = arc_second_derivatives(&l.values, &l.knots);
         let err = (0..1000)
             .map(|i| {
                 let t = td + 0.3 + (PI - td - 0.3) * i as f64 / 999.0;

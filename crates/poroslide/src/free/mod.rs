@@ -349,8 +349,6 @@ const NODE_FLOOR: f64 = 0.05;
 #[derive(Debug, Clone)]
 struct Solution {
     eval: Eval,
-    /// Smallest margin on the footprint arc `[0, θ_d]`.
-    footprint: f64,
     iterations: usize,
     evaluations: usize,
 }
@@ -709,7 +707,7 @@ impl FreeModel {
         joint: bool,
     ) -> Result<Solution, FreeError> {
         let tol = self.config.tolerance;
-        let stall = 1e-6f64.max(1e3 * tol);
+        let stall = 3e-3f64.max(1e3 * tol);
         let mut buf = Vec::new();
         let mut evals = 1usize;
         if line.is_circle() {
@@ -836,7 +834,6 @@ impl FreeModel {
         }
         Ok(Solution {
             eval: e,
-            footprint: f64::NAN,
             iterations: it,
             evaluations: evals,
         })
@@ -851,48 +848,6 @@ impl FreeModel {
             m = m.min(-(rmax - 1.0) * 1e3);
         }
         m
-    }
-
-    /// At a fixed detachment angle: the arc with the smallest offset `c ≥ 0` that
-    /// makes the dense check of the whole contour pass (secant on `c`).
-    fn solve_offset(
-        &self,
-        prob: Problem,
-        start: ContourLine,
-        guess: Option<f64>,
-    ) -> Result<Solution, FreeError> {
-        let tol = self.config.check_tolerance;
-        let mut s = self.solve_arc(prob, start, guess, 0.0)?;
-        let mut m = self.dense_of(&s);
-        s.footprint = m;
-        if m >= -0.5 * tol {
-            return Ok(s);
-        }
-        let (mut c0, mut m0) = (0.0, m);
-        let mut c = -m;
-        let (mut iters, mut evals) = (s.iterations, s.evaluations);
-        for _ in 0..30 {
-            let sc = self.solve_arc(prob, s.eval.line.clone(), Some(s.eval.abar), c)?;
-            iters += sc.iterations;
-            evals += sc.evaluations;
-            m = self.dense_of(&sc);
-            s = sc;
-            s.footprint = m;
-            if m >= -0.5 * tol && m <= 0.5 * tol + 1e-3 * c {
-                break;
-            }
-            let slope = if c != c0 { (m - m0) / (c - c0) } else { 1.0 };
-            let cn = (c - m / slope.max(0.05)).max(0.0);
-            c0 = c;
-            m0 = m;
-            c = cn;
-        }
-        s.iterations = iters;
-        s.evaluations = evals;
-        if m < -0.5 * tol {
-            return Err(prob.fail(format!("no offset makes the line admissible (μ = {m:.3e})")));
-        }
-        Ok(s)
     }
 
     /// Smallest band margin on the footprint arc `[0, θ_d]` (`m` samples per degree
@@ -954,22 +909,27 @@ impl FreeModel {
                     return Ok(s);
                 }
                 // Lift the arc between its nodes by an offset, θ_d still free.
-                let mut cj = 1.1 * (-dense);
+                let mut cj = 1.02 * (-dense) + 1e-3 * self.config.check_tolerance;
                 let mut cur = s;
-                for _ in 0..6 {
+                for _ in 0..16 {
                     match self.newton(prob, cur.eval.line.clone(), Some(cur.eval.abar), cj, true) {
                         Ok(sc) => {
                             iters += sc.iterations;
                             evals += sc.evaluations;
                             let d = self.dense_of(&sc);
                             let fp = self.footprint_min(&sc.eval, &mut buf);
+                            if std::env::var("FREE_DEBUG").is_ok() {
+                                let e = &sc.eval;
+                                let (m, t) = self.dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params);
+                                eprintln!("   offset {cj:.3e}: dense {m:.3e} at {:.3}° (θ_d {:.3}°), footprint {fp:.3e}", t.to_degrees(), e.line.detachment_angle().to_degrees());
+                            }
                             cur = sc;
                             if d >= -0.5 * self.config.check_tolerance && fp >= -0.5 * self.config.check_tolerance {
                                 cur.iterations = iters;
                                 cur.evaluations = evals;
                                 return Ok(cur);
                             }
-                            cj += 1.1 * (-d.min(fp)).max(0.0);
+                            cj += 1.05 * (-d.min(fp)).max(0.0) + 1e-2 * self.config.check_tolerance;
                         }
                         Err(_) => break,
                     }
@@ -1076,7 +1036,7 @@ impl FreeModel {
         let mut lc = l0;
         let mut prev: Option<(f64, ContourLine)> = None;
         let span = (l1 - l0).abs();
-        let mut step = (0.05 * l0.abs().max(1.0)).min(span).max(1e-12);
+        let mut step = (0.15 * l0.abs().max(1.0)).min(span).max(1e-12);
         let dir = (l1 - l0).signum();
         let (mut iters, mut evals) = (cur.iterations, cur.evaluations);
         for _ in 0..400 {
@@ -1096,16 +1056,16 @@ impl FreeModel {
                 Ok(s) => {
                     iters += s.iterations;
                     evals += s.evaluations;
-                    let fast = s.iterations <= 4;
+                    let fast = s.iterations <= 12;
                     prev = Some((lc, cur.eval.line.clone()));
                     cur = s;
                     lc = l;
                     if fast {
-                        step *= 1.6;
+                        step *= 1.5;
                     }
                 }
                 Err(e) => {
-                    step *= 0.4;
+                    step *= 0.35;
                     if step < 1e-6 * span.max(1e-3) {
                         return Err(e);
                     }

@@ -24,6 +24,26 @@ fn explore() {
             Err(e) => eprintln!("Pe0={pe}: {e} {dt:?}"),
         }
     }
+    for pe in [3.0, 12.4, 25.0] {
+        let s = m.steady(pe).unwrap();
+        let mut hint: Option<FreeState> = None;
+        for f in [0.3, 0.6, 0.9, 1.0, 1.1, 1.3] {
+            let a = f * s.abar;
+            let t = std::time::Instant::now();
+            let r = m.rate_from(a, pe, hint.as_ref());
+            let dt = t.elapsed();
+            match r {
+                Ok(r) => {
+                    eprintln!("rate Pe0={pe} a/as={f}: adot={:.6e} F={:.5} front={:.5} rear={:.5} det={:.2} dense={:.1e} it={} {dt:?}", r.abar_dot, r.friction_ratio, r.front_radius_bar, r.rear_radius_bar, r.detachment_angle.to_degrees(), r.dense_margin, r.iterations);
+                    hint = Some(r);
+                }
+                Err(e) => eprintln!("rate Pe0={pe} a/as={f}: {e} {dt:?}"),
+            }
+            let t = std::time::Instant::now();
+            let r = m.rate(a, pe);
+            eprintln!("   cold: {:?} {:?}", r.map(|r| r.abar_dot), t.elapsed());
+        }
+    }
 }
 
 
@@ -50,5 +70,34 @@ fn arc_probe() {
                 Err(e) => eprintln!("Pe {pe} td {:.2}: {e}", (g.detachment_angle() + dtd.to_radians()).to_degrees()),
             }
         }
+    }
+}
+
+#[test]
+#[ignore]
+fn probe_pe() {
+    let m = model();
+    let pe: f64 = std::env::var("PE").ok().and_then(|s| s.parse().ok()).unwrap_or(7.0);
+    let s6 = m.steady(std::env::var("FROM").ok().and_then(|s| s.parse().ok()).unwrap_or(6.0)).unwrap();
+    let t = std::time::Instant::now();
+    let r = m.steady_from(pe, Some(&s6));
+    eprintln!("{:?} {:?}", r.as_ref().map(|s| (s.abar, s.detachment_angle.to_degrees(), s.rear_radius_bar, s.dense_margin)), t.elapsed());
+}
+
+#[test]
+#[ignore]
+fn band_probe() {
+    let m = model();
+    let s = m.steady(6.0).unwrap();
+    let p = Params { a: s.abar * s.pe0, b: 0.0, depth: 0.01 / s.abar };
+    let mut buf = Vec::new();
+    let t = s.line.node_angles();
+    for &th in t.iter().chain([t[0] - 0.05, t[0] + 0.01, t[0] + 0.02].iter()) {
+        let rho = s.line.radius(th);
+        let row: Vec<String> = (0..=8).map(|i| {
+            let pp = Params { depth: p.depth * i as f64 / 8.0, ..p };
+            format!("{:.5}", kernels::ray_margin(&s.alpha, &s.beta, pp, th, rho, 2, false, &mut buf))
+        }).collect();
+        eprintln!("θ {:.2} ρ {:.6}: μ(d=kD/8, k=0..8 at end) {}", th.to_degrees(), rho, row.join(" "));
     }
 }
