@@ -10,17 +10,25 @@
 //! largest area.
 //!
 //! ## Discrete problem
-//! The contour `[0, π]` is split into `K` cells, one per node (`|θ − θ_k| ≤ h/2`).
-//! The cell margin `M_k` is the minimum of the rescaled band margin
-//! `μ = σ̄/(ā²(1 − r̄))` (not degenerate at `ρ̄ = 1`) over the whole cell, sampled
-//! and refined between nodes — so `M_k ≥ 0` for every `k` *is* the criterion on the
-//! whole contour, not at the nodes only. The largest-area line has, at each node,
-//! either `S(θ_k) = 1` (on the footprint) with `M_k ≥ 0`, or `M_k = 0` (pushing the
-//! node out would violate the criterion in its cell). That square system is solved
-//! by Newton's method on the free nodes with an active-set update, reached by
-//! continuation from the circle (in Pe0 for steady states, in ā from the circle's
-//! admissibility limit `ā⁵Pe0 = 1` for rates) or from a caller's previous state,
-//! and every result is accepted only after a dense check of the whole contour.
+//! The line is `ρ̄ = 1` up to the detachment angle `θ_d`, then a cubic spline through
+//! `K` node values on the free arc `[θ_d, π]` (nodes clustered towards `θ_d`, see
+//! [`ContourLine`]). The criterion is the rescaled band margin
+//! `μ = σ̄/(ā²(1 − r̄))`, minimized over the band (not degenerate at `ρ̄ = 1`).
+//! Unknowns `(θ_d, ρ̄(t_1..t_K))`; equations: `μ = c` at `θ_d` (on the footprint
+//! side) and at every free-arc node, solved by Newton's method (finite-difference
+//! Jacobian, Broyden updates, backtracking). The offset `c ≥ 0` starts at 0 and is
+//! raised, uniformly, only as far as a **dense check of the whole contour** (48 angles
+//! per node interval, as many on the footprint, 20 band depths) demands: a line that
+//! meets the criterion at its nodes only is never returned. Where the footprint's own
+//! margin would turn negative before `θ_d`, a bracketed secant on the detachment angle
+//! takes over (the area grows with `θ_d`, so the solution is the largest `θ_d` whose
+//! footprint is admissible). Solutions are reached by continuation — in Pe0 from the
+//! circle's limit for steady states, in ā from `ā⁵Pe0 = 1` for rates — or from a
+//! caller's previous state, and accepted only after the dense check.
+//!
+//! Measured limits of this discretization (docs/validation.md): the slack left by the
+//! uniform offset is of order 1e-4 in `ρ̄`, so the largest-area property holds to that
+//! resolution; steady states are validated up to Pe0 = 20 with the default `K = 16`.
 
 #![allow(clippy::needless_range_loop)]
 

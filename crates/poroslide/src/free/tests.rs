@@ -1,9 +1,174 @@
-//! Tests of the definition of the free-line model (MODEL.md §10).
+//! Tests of the definition of the free-line model (MODEL.md §10): the criterion on a
+//! dense set of angles between the nodes, outward perturbations, the exact limits,
+//! and the kernels against the SI model's on the SI ellipse.
 
 use super::*;
+use crate::physics::circular::circle_admissible_below;
+use crate::{NumericalConfig, NumericalModel};
+
+/// A much denser acceptance check than the solver's own.
+fn dense_checker() -> FreeModel {
+    FreeModel::new(FreeConfig {
+        check_samples: 400,
+        band_samples: 40,
+        ..FreeConfig::default()
+    })
+    .unwrap()
+}
+
+#[test]
+fn circle_is_exact_where_admissible() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    for pe in [0.0, 0.3, 1.0] {
+        let s = m.steady(pe).unwrap();
+        assert!(s.is_circle());
+        assert_eq!(s.abar, 1.0);
+        assert_eq!(s.friction_ratio, circular_friction_ratio(1.0, pe));
+        assert_eq!(s.lift + s.elastic_load, FRAC_PI_2);
+    }
+    for pe in [0.5, 3.0, 12.4] {
+        let a_c = circle_admissible_below(pe);
+        for a in [0.3 * a_c, 0.9 * a_c, 0.999_999 * a_c] {
+            let r = m.rate(a, pe).unwrap();
+            assert!(r.is_circle());
+            assert_eq!(r.abar_dot, indentation_rate(a));
+            assert_eq!(r.friction_ratio, circular_friction_ratio(a, pe));
+        }
+        // just beyond, the line leaves the footprint
+        assert!(!m.rate(1.05 * a_c, pe).unwrap().is_circle());
+    }
+    assert!(!m.steady(1.1).unwrap().is_circle());
+}
+
+#[test]
+fn steady_states_obey_the_definition() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let check = dense_checker();
+    let mut prev: Option<FreeState> = None;
+    for pe in [3.0, 6.0, 10.0] {
+        let s = m.steady_from(pe, prev.as_ref()).unwrap();
+        // force balance: elastic + lift = π/2
+        assert!((s.lift + s.elastic_load - FRAC_PI_2).abs() < 1e-12, "{pe}");
+        // the front stays on the footprint, the rear recedes
+        assert_eq!(s.front_radius_bar, s.abar);
+        assert!(s.rear_radius_bar < s.abar && s.abar < 1.0);
+        assert!(s.line.max_arc_radius() <= 1.0 + 1e-12);
+        // the criterion on a dense set of angles between the nodes
+        let (mu, t) = check.dense_margin(&s);
+        assert!(mu >= -1e-6, "Pe0 {pe}: μ = {mu:e} at {:.2}°", t.to_degrees());
+        // Largest area: every outward perturbation violates the criterion somewhere.
+        // Amplitude 1e-3 in ρ̄: the uniform offset that lifts the margins between the
+        // nodes leaves a slack at the nodes of order 1e-4 (measured: the rear node
+        // alone pushed out by 2e-4 at Pe0 = 6 stays admissible, by 1e-3 it does not).
+        let k = s.line.arc_values().len();
+        let td = s.detachment_angle;
+        let base = s.line.arc_values().to_vec();
+        let bump = |f: &dyn Fn(usize) -> f64| -> Vec<f64> {
+            base.iter().enumerate().map(|(j, &v)| v + 1e-3 * f(j)).collect()
+        };
+        let outward: Vec<(String, ContourLine)> = vec![
+            ("uniform".into(), ContourLine::new(td, &bump(&|_| 1.0))),
+            ("node 1".into(), ContourLine::new(td, &bump(&|j| (j == 0) as u8 as f64))),
+            ("node K/2".into(), ContourLine::new(td, &bump(&|j| (j == k / 2) as u8 as f64))),
+            ("rear node".into(), ContourLine::new(td, &bump(&|j| (j == k - 1) as u8 as f64))),
+            (
+                "smooth bump".into(),
+                ContourLine::new(td, &bump(&|j| (PI * (j + 1) as f64 / (k + 1) as f64).sin())),
+            ),
+            ("later detachment".into(), ContourLine::new(td + 0.3f64.to_radians(), &base)),
+        ];
+        for (what, line) in outward {
+            let p = m.evaluate_line(&s, line).unwrap();
+            assert!(p.area_ratio > s.area_ratio * (1.0 - 1e-9) || what == "later detachment", "{what}");
+            let (mu, _) = check.dense_margin(&p);
+            assert!(mu < 0.0, "Pe0 {pe}: outward perturbation `{what}` is admissible (μ = {mu:e})");
+        }
+        prev = Some(s);
+    }
+}
+
+#[test]
+fn rates_obey_the_definition_and_end_at_the_steady_state() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let check = dense_checker();
+    let pe = 12.4;
+    let s = m.steady(pe).unwrap();
+    // at the steady radius nothing moves
+    let r = m.rate_from(s.abar, pe, Some(&s)).unwrap();
+    assert!(r.abar_dot.abs() < 1e-5, "{}", r.abar_dot);
+    let mut hint = Some(r);
+    for f in [0.95, 1.05, 1.3] {
+        let r = m.rate_from(f * s.abar, pe, hint.as_ref()).unwrap();
+        assert_eq!(r.abar_dot > 0.0, f < 1.0, "{f}");
+        let (mu, _) = check.dense_margin(&r);
+        assert!(mu >= -1e-6, "ā/ā_s = {f}: μ = {mu:e}");
+        hint = Some(r);
+    }
+    // ā = 1 at Pe0 = 12.4 (after a long static hold): the SI family has no admissible
+    // member there; the free line does.
+    let r = m.rate(1.0, pe).unwrap();
+    assert!(r.abar_dot < 0.0 && r.front_radius_bar == 1.0);
+}
+
+#[test]
+fn kernels_reproduce_the_si_model_on_its_ellipse() {
+    let si = NumericalModel::new(NumericalConfig {
+        interpolate: false,
+        ..NumericalConfig::default()
+    })
+    .unwrap();
+    let kernels = Kernels::new(64, 400, 16);
+    for zeta in [0.95, 0.8, 0.6] {
+        let ell = SiEllipse { zeta, panels_per_quarter: 8 };
+        let mine = kernels.shape(&ell).unwrap();
+        let theirs = si.shape(zeta).unwrap();
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-3);
+        assert!(rel(mine.area, theirs.area) < 1e-12, "area");
+        assert!(rel(mine.elastic, theirs.elastic_integral) < 1e-12, "elastic");
+        assert!(rel(mine.lift, theirs.lift_integral) < 2e-4, "L {zeta}: {} {}", mine.lift, theirs.lift_integral);
+        assert!(rel(mine.indentation, theirs.indentation_integral) < 2e-4, "K {zeta}");
+        let i = kernels.dissipation(&ell, &mine.alpha);
+        assert!(rel(i, theirs.dissipation_integral) < 2e-3, "I {zeta}: {i} {}", theirs.dissipation_integral);
+    }
+    // The SI's steady root is where its margin vanishes: so does the rescaled one.
+    let si = NumericalModel::new(NumericalConfig::default()).unwrap();
+    let st = si.steady(3.0).unwrap();
+    let p = Params { a: st.abar * 3.0, b: 0.0, depth: 0.01 / st.abar };
+    let mut buf = Vec::new();
+    let min_mu = |zeta: f64, buf: &mut Vec<f64>| {
+        let ell = SiEllipse { zeta, panels_per_quarter: 8 };
+        let sh = kernels.shape(&ell).unwrap();
+        (0..=2000)
+            .map(|i| {
+                let t = PI * i as f64 / 2000.0;
+                kernels::ray_margin(&sh.alpha, &sh.beta, p, t, ell.rho(t), 40, true, buf)
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let at_root = min_mu(st.zeta, &mut buf);
+    assert!(at_root.abs() < 5e-3, "{at_root}");
+    assert!(min_mu(st.zeta + 0.01, &mut buf) < at_root - 1e-3);
+}
+
+#[test]
+fn bad_input_is_an_error_not_nan() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    assert!(matches!(m.steady(-1.0), Err(FreeError::InvalidPeclet { .. })));
+    assert!(matches!(m.steady(f64::NAN), Err(FreeError::InvalidPeclet { .. })));
+    assert!(matches!(m.rate(0.0, 3.0), Err(FreeError::InvalidRadius { .. })));
+    let bad = FreeConfig { nodes: 16, harmonics: 20, ..FreeConfig::default() };
+    assert!(matches!(FreeModel::new(bad), Err(FreeError::InvalidConfig { option: "harmonics", .. })));
+}
 
 fn model() -> FreeModel {
-    FreeModel::new(FreeConfig::default()).unwrap()
+    let env = |k: &str, d: usize| std::env::var(k).ok().and_then(|s| s.parse().ok()).unwrap_or(d);
+    let d = FreeConfig::default();
+    FreeModel::new(FreeConfig {
+        nodes: env("NODES", d.nodes),
+        harmonics: env("HARM", d.harmonics),
+        ..d
+    })
+    .unwrap()
 }
 
 #[test]
@@ -99,5 +264,25 @@ fn band_probe() {
             format!("{:.5}", kernels::ray_margin(&s.alpha, &s.beta, pp, th, rho, 2, false, &mut buf))
         }).collect();
         eprintln!("θ {:.2} ρ {:.6}: μ(d=kD/8, k=0..8 at end) {}", th.to_degrees(), rho, row.join(" "));
+    }
+}
+
+#[test]
+#[ignore]
+fn perturb_probe() {
+    let m = model();
+    let check = dense_checker();
+    let s = m.steady(6.0).unwrap();
+    let (mu0, t0) = check.dense_margin(&s);
+    eprintln!("base: dense {mu0:e} at {:.2} area {:.9}", t0.to_degrees(), s.area_ratio);
+    let k = s.line.arc_values().len();
+    for j in [0, k / 2, k - 2, k - 1] {
+        for d in [2e-4, 1e-3, 5e-3] {
+            let mut v = s.line.arc_values().to_vec();
+            v[j] += d;
+            let p = m.evaluate_line(&s, ContourLine::new(s.detachment_angle, &v)).unwrap();
+            let (mu, t) = check.dense_margin(&p);
+            eprintln!("node {j} +{d:e}: dense {mu:.3e} at {:.2}° area {:.9} abar {:.6}", t.to_degrees(), p.area_ratio, p.abar);
+        }
     }
 }
