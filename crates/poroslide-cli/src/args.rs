@@ -167,6 +167,8 @@ pub enum ModelChoice {
     Circular,
     /// Approximate high-Pe law P34 relaxing to the steady radius (--steady-radius, or the numerical model's).
     Approx,
+    /// Free contact line (MODEL.md §10): the whole line free inside the footprint, the admissible line of largest area; answers where the SI's family has no admissible shape.
+    Free,
 }
 
 /// Whether the edge criterion is checked on the whole contact line or on the axis.
@@ -224,6 +226,23 @@ pub struct SolverArgs {
     /// Number of harmonics N of the pore-pressure series.
     #[arg(long, value_parser = harmonics, default_value = "24", allow_hyphen_values = true, help_heading = "Numerical model")]
     pub harmonics: usize,
+    /// Free line (--model free): spline nodes K on the free arc of the contact line.
+    #[arg(long, value_parser = line_nodes, default_value = "16", allow_hyphen_values = true, help_heading = "Free line model")]
+    pub line_nodes: usize,
+    /// Free line (--model free): harmonics of its pore-pressure series (>= line nodes + 8).
+    #[arg(long, value_parser = harmonics, default_value = "40", allow_hyphen_values = true, help_heading = "Free line model")]
+    pub line_harmonics: usize,
+}
+
+fn line_nodes(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("expected a whole number of line nodes (>= 2), got '{s}'"))?;
+    if !(2..=200).contains(&n) {
+        return Err(format!("the free line needs 2 to 200 nodes, got {n}"));
+    }
+    Ok(n)
 }
 
 impl SolverArgs {
@@ -245,6 +264,28 @@ impl SolverArgs {
     /// The numerical model.
     pub fn model(&self) -> anyhow::Result<poroslide::NumericalModel> {
         Ok(poroslide::NumericalModel::new(self.config())?)
+    }
+
+    /// The free-line model's configuration (same band and scope as the SI model).
+    pub fn free_config(&self) -> poroslide::FreeConfig {
+        poroslide::FreeConfig {
+            nodes: self.line_nodes,
+            harmonics: self.line_harmonics,
+            edge_band: self.edge_band,
+            edge_scope: self.config().edge_scope,
+            ..poroslide::FreeConfig::default()
+        }
+    }
+
+    /// The free-line model.
+    pub fn free_model(&self) -> anyhow::Result<poroslide::FreeModel> {
+        if self.edge_band <= 0.0 {
+            anyhow::bail!(
+                "--model free needs an edge band > 0 (got --edge-band {})",
+                self.edge_band
+            );
+        }
+        Ok(poroslide::FreeModel::new(self.free_config())?)
     }
 }
 

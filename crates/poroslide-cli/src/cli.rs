@@ -97,8 +97,11 @@ pub enum Command {
         #[command(flatten)]
         output: OutputArgs,
     },
-    /// Steady sliding with the numerical model: a_s, ζ, friction, lift at one Pe0 or over a range.
+    /// Steady sliding with the numerical model (or the free line): a_s, ζ, friction, lift at one Pe0 or over a range.
     Steady {
+        /// Contact model: numerical (the SI's, default; also `auto`) or free (MODEL.md §10).
+        #[arg(long, value_enum, default_value = "numerical")]
+        model: ModelChoice,
         /// Péclet number Pe0 = τv/a0, or a range 2:12 swept over --points values.
         #[arg(long, value_parser = args::peclet_range, conflicts_with = "velocity", required_unless_present = "velocity", allow_hyphen_values = true)]
         pe0: Option<PecletRange>,

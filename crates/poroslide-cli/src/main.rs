@@ -70,7 +70,8 @@ fn hint(e: &anyhow::Error) -> &'static str {
     });
     if no_shape {
         " (the contact is too far above its steady sliding size for this shape family to keep a \
-         non-negative edge stress; a narrower --edge-band, --edge-scope axis, or --model approx may apply)"
+         non-negative edge stress; --model free frees the whole contact line and has an answer there \
+         (MODEL.md §10); a narrower --edge-band, --edge-scope axis, or --model approx may also apply)"
     } else {
         ""
     }
@@ -124,13 +125,25 @@ fn execute(command: Command) -> anyhow::Result<()> {
             output,
         } => commands::run::run(&file, points, model, &solver, &output),
         Command::Steady {
+            model,
             pe0,
             velocity,
             points,
             setup,
             solver,
             output,
-        } => commands::steady::run(pe0, velocity, points, &setup, &solver, &output),
+        } => match model {
+            args::ModelChoice::Free => {
+                commands::steady::run_free(pe0, velocity, points, &setup, &solver, &output)
+            }
+            args::ModelChoice::Auto | args::ModelChoice::Numerical => {
+                commands::steady::run(pe0, velocity, points, &setup, &solver, &output)
+            }
+            other => Err(anyhow::anyhow!(
+                "steady: --model {} has no steady solver; use numerical or free",
+                format!("{other:?}").to_lowercase()
+            )),
+        },
         Command::Field {
             pe0,
             velocity,

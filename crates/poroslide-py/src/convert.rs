@@ -25,7 +25,9 @@ pub fn error(py: Python<'_>, class: &str, message: String, attrs: &[(&str, Py<Py
         for (k, v) in attrs {
             kwargs.set_item(*k, v)?;
         }
-        Ok(PyErr::from_value(cls.call((message.clone(),), Some(&kwargs))?))
+        Ok(PyErr::from_value(
+            cls.call((message.clone(),), Some(&kwargs))?,
+        ))
     };
     build().unwrap_or_else(|e| e)
 }
@@ -36,7 +38,9 @@ pub fn invalid(py: Python<'_>, message: impl Into<String>) -> PyErr {
 }
 
 fn optional(py: Python<'_>, v: Option<f64>) -> Py<PyAny> {
-    v.into_pyobject(py).map(|b| b.unbind()).unwrap_or_else(|_| py.None())
+    v.into_pyobject(py)
+        .map(|b| b.unbind())
+        .unwrap_or_else(|_| py.None())
 }
 
 fn float(py: Python<'_>, v: f64) -> Py<PyAny> {
@@ -44,7 +48,9 @@ fn float(py: Python<'_>, v: f64) -> Py<PyAny> {
 }
 
 fn text(py: Python<'_>, s: &str) -> Py<PyAny> {
-    s.into_pyobject(py).map(|b| b.into_any().unbind()).unwrap_or_else(|_| py.None())
+    s.into_pyobject(py)
+        .map(|b| b.into_any().unbind())
+        .unwrap_or_else(|_| py.None())
 }
 
 /// A solver error as the matching Python exception.
@@ -145,7 +151,10 @@ pub fn data_error(py: Python<'_>, e: &DataError) -> PyErr {
         | DataError::TooFewPoints { file, .. } => (Some(file.as_str()), None),
     };
     let line = match line {
-        Some(l) => l.into_pyobject(py).map(|b| b.into_any().unbind()).unwrap_or_else(|_| py.None()),
+        Some(l) => l
+            .into_pyobject(py)
+            .map(|b| b.into_any().unbind())
+            .unwrap_or_else(|_| py.None()),
         None => py.None(),
     };
     error(
@@ -153,7 +162,10 @@ pub fn data_error(py: Python<'_>, e: &DataError) -> PyErr {
         "DataFileError",
         e.to_string(),
         &[
-            ("file", file.map(|f| text(py, f)).unwrap_or_else(|| py.None())),
+            (
+                "file",
+                file.map(|f| text(py, f)).unwrap_or_else(|| py.None()),
+            ),
             ("line", line),
         ],
     )
@@ -214,7 +226,8 @@ pub fn quantity(
     name: &str,
     sign: &str,
 ) -> PyResult<f64> {
-    let k = kind(kind_name).ok_or_else(|| invalid(py, format!("unknown quantity kind '{kind_name}'")))?;
+    let k = kind(kind_name)
+        .ok_or_else(|| invalid(py, format!("unknown quantity kind '{kind_name}'")))?;
     let v = if value.is_instance_of::<PyBool>() {
         return Err(invalid(
             py,
@@ -226,7 +239,10 @@ pub fn quantity(
         if !x.is_finite() {
             return Err(invalid(
                 py,
-                format!("{name}: {x} is not a finite number; expected {}", k.describe()),
+                format!(
+                    "{name}: {x} is not a finite number; expected {}",
+                    k.describe()
+                ),
             ));
         }
         x
@@ -238,7 +254,10 @@ pub fn quantity(
             .unwrap_or_else(|_| "?".into());
         return Err(invalid(
             py,
-            format!("{name}: expected {} (a float in SI units or a string such as '25.9mm'), got {t}", k.describe()),
+            format!(
+                "{name}: expected {} (a float in SI units or a string such as '25.9mm'), got {t}",
+                k.describe()
+            ),
         ));
     };
     match sign {
@@ -287,7 +306,9 @@ pub fn model(py: Python<'_>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Arc
         .detach(|| NumericalModel::new(config.clone()))
         .map_err(|e| solver_error(py, &e))?;
     let built = Arc::new(built);
-    let mut guard = cache.lock().map_err(|_| invalid(py, "model cache poisoned"))?;
+    let mut guard = cache
+        .lock()
+        .map_err(|_| invalid(py, "model cache poisoned"))?;
     if guard.len() >= 16 {
         guard.remove(0);
     }
@@ -316,7 +337,12 @@ pub fn to_python(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
         Value::Number(n) => match (n.as_u64(), n.as_i64()) {
             (Some(u), _) if !n.is_f64() => u.into_pyobject(py)?.into_any().unbind(),
             (_, Some(i)) if !n.is_f64() => i.into_pyobject(py)?.into_any().unbind(),
-            _ => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any().unbind(),
+            _ => n
+                .as_f64()
+                .unwrap_or(f64::NAN)
+                .into_pyobject(py)?
+                .into_any()
+                .unbind(),
         },
         Value::String(s) => s.into_pyobject(py)?.into_any().unbind(),
         Value::Array(a) => {
@@ -439,7 +465,10 @@ pub fn interruptible<R: Send>(
                 (Some(e), _) => Err(e),
                 (None, Ok(r)) => Ok(r),
                 (None, Err(_)) => Err(Python::attach(|py| {
-                    invalid(py, "internal error: a worker thread panicked (please report)")
+                    invalid(
+                        py,
+                        "internal error: a worker thread panicked (please report)",
+                    )
                 })),
             }
         })

@@ -16,7 +16,8 @@ fn film(py: Python<'_>, spec: &Bound<'_, PyDict>) -> PyResult<(f64, f64, f64)> {
         .import("json")?
         .call_method1("dumps", (spec,))?
         .extract::<String>()?;
-    let spec: FilmSpec = serde_json::from_str(&json).map_err(|e| invalid(py, format!("film: {e}")))?;
+    let spec: FilmSpec =
+        serde_json::from_str(&json).map_err(|e| invalid(py, format!("film: {e}")))?;
     let f = spec.resolve().map_err(|e| parameter_error(py, &e))?;
     Ok((f.thickness_m(), f.modulus_pa(), f.mobility_m4_per_n_s()))
 }

@@ -75,6 +75,7 @@ pub fn build_model(
     match choice {
         ModelChoice::Circular => Ok(Box::new(CircularModel)),
         ModelChoice::Auto | ModelChoice::Numerical => Ok(Box::new(solver.model()?)),
+        ModelChoice::Free => Ok(Box::new(solver.free_model()?)),
         ModelChoice::Approx => Ok(match steady_radius_m {
             Some(a_s) => Box::new(ApproximateModel::new(SteadySource::Given {
                 abar: a_s / setup.scales().a0_m,

@@ -61,7 +61,9 @@ impl Contour for SiEllipse {
 
     fn panels(&self) -> Vec<f64> {
         let n = self.panels_per_quarter.max(1);
-        (0..=2 * n).map(|i| PI * i as f64 / (2 * n) as f64).collect()
+        (0..=2 * n)
+            .map(|i| PI * i as f64 / (2 * n) as f64)
+            .collect()
     }
 
     fn kink(&self) -> f64 {

@@ -51,7 +51,13 @@ impl ContourLine {
         let k = arc.len();
         let h = (PI - detach) / k as f64;
         let knots: Vec<f64> = (0..=k)
-            .map(|j| if j == k { PI } else { detach + (PI - detach) * node_map(j, k) })
+            .map(|j| {
+                if j == k {
+                    PI
+                } else {
+                    detach + (PI - detach) * node_map(j, k)
+                }
+            })
             .collect();
         let second = arc_second_derivatives(&values, &knots);
         Self {
@@ -196,7 +202,9 @@ mod tests {
     #[test]
     fn spline_interpolates_with_its_end_conditions() {
         let td = 0.6 * PI;
-        let arc: Vec<f64> = (1..=8).map(|j| 1.0 - 0.02 * (j as f64 / 8.0).powi(2)).collect();
+        let arc: Vec<f64> = (1..=8)
+            .map(|j| 1.0 - 0.02 * (j as f64 / 8.0).powi(2))
+            .collect();
         let l = ContourLine::new(td, &arc);
         let t = l.node_angles();
         assert_eq!(t.len(), 9);
@@ -208,14 +216,17 @@ mod tests {
         let e = 1e-5;
         // zero slope at π, zero curvature just after θ_d, C² at an interior node
         assert!(((l.radius(PI) - l.radius(PI - e)) / e).abs() < 1e-5);
-        let c0 = (l.radius(td + 3.0 * e) - 2.0 * l.radius(td + 2.0 * e) + l.radius(td + e)) / (e * e);
+        let c0 =
+            (l.radius(td + 3.0 * e) - 2.0 * l.radius(td + 2.0 * e) + l.radius(td + e)) / (e * e);
         assert!(c0.abs() < 1e-2, "{c0}");
         assert_eq!(l.radius(0.3), 1.0);
         // a smooth function is reproduced to O(h⁴) away from the natural end
         let f = |x: f64| 0.9 + 0.05 * (x - PI).powi(2) * (x - PI).cos();
         let k = 32;
         let td = 0.5 * PI;
-        let arc: Vec<f64> = (1..=k).map(|j| f(td + j as f64 * (PI - td) / k as f64)).collect();
+        let arc: Vec<f64> = (1..=k)
+            .map(|j| f(td + j as f64 * (PI - td) / k as f64))
+            .collect();
         let mut l = ContourLine::new(td, &arc);
         let arc: Vec<f64> = l.knots[1..].iter().map(|&t| f(t)).collect();
         l = ContourLine::new(td, &arc);

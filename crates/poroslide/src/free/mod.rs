@@ -200,13 +200,25 @@ impl FreeConfig {
             return bad("edge_band", self.edge_band, "finite 0 < edge_band ≤ 0.5");
         }
         if !(2..=1000).contains(&self.cell_samples) {
-            return bad("cell_samples", self.cell_samples as f64, "2 ≤ cell_samples ≤ 1000");
+            return bad(
+                "cell_samples",
+                self.cell_samples as f64,
+                "2 ≤ cell_samples ≤ 1000",
+            );
         }
         if !(2..=1000).contains(&self.band_samples) {
-            return bad("band_samples", self.band_samples as f64, "2 ≤ band_samples ≤ 1000");
+            return bad(
+                "band_samples",
+                self.band_samples as f64,
+                "2 ≤ band_samples ≤ 1000",
+            );
         }
         if !(4..=10_000).contains(&self.check_samples) {
-            return bad("check_samples", self.check_samples as f64, "4 ≤ check_samples ≤ 10000");
+            return bad(
+                "check_samples",
+                self.check_samples as f64,
+                "4 ≤ check_samples ≤ 10000",
+            );
         }
         if !(self.tolerance.is_finite() && self.tolerance >= 1e-14 && self.tolerance <= 1e-4) {
             return bad("tolerance", self.tolerance, "1e-14 ≤ tolerance ≤ 1e-4");
@@ -215,7 +227,11 @@ impl FreeConfig {
             && self.check_tolerance >= 0.0
             && self.check_tolerance <= 1e-2)
         {
-            return bad("check_tolerance", self.check_tolerance, "0 ≤ check_tolerance ≤ 1e-2");
+            return bad(
+                "check_tolerance",
+                self.check_tolerance,
+                "0 ≤ check_tolerance ≤ 1e-2",
+            );
         }
         Ok(())
     }
@@ -492,11 +508,17 @@ impl FreeModel {
     /// A line evaluated at the state's problem (steady: same Pe0, `ā` from the force
     /// balance; rate: same `(ā, Pe0)`, `ā̇` from it), with its own series and a dense
     /// margin: what the outward-perturbation tests use.
-    pub fn evaluate_line(&self, like: &FreeState, line: ContourLine) -> Result<FreeState, FreeError> {
+    pub fn evaluate_line(
+        &self,
+        like: &FreeState,
+        line: ContourLine,
+    ) -> Result<FreeState, FreeError> {
         let prob = Self::problem_of(like);
         let e = self.evaluate(prob, line, Some(like.abar))?;
         let mut st = self.state_of(prob, &e, 0, 1);
-        st.dense_margin = self.dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params).0;
+        st.dense_margin = self
+            .dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params)
+            .0;
         Ok(st)
     }
 
@@ -573,7 +595,12 @@ impl FreeModel {
     }
 
     /// Series, integrals and force balance of a line.
-    fn evaluate(&self, prob: Problem, line: ContourLine, guess: Option<f64>) -> Result<Eval, FreeError> {
+    fn evaluate(
+        &self,
+        prob: Problem,
+        line: ContourLine,
+        guess: Option<f64>,
+    ) -> Result<Eval, FreeError> {
         let shape = if line.is_circle() {
             LineShape::circle(self.config.harmonics)
         } else {
@@ -618,7 +645,13 @@ impl FreeModel {
         )
     }
 
-    fn dense_margin_of(&self, line: &ContourLine, alpha: &[f64], beta: &[f64], p: Params) -> (f64, f64) {
+    fn dense_margin_of(
+        &self,
+        line: &ContourLine,
+        alpha: &[f64],
+        beta: &[f64],
+        p: Params,
+    ) -> (f64, f64) {
         let mut buf = Vec::new();
         let ns = 4 * self.config.band_samples;
         let m = self.config.check_samples;
@@ -626,7 +659,9 @@ impl FreeModel {
             vec![0.0, PI]
         } else {
             let td = line.detachment_angle();
-            let mut a: Vec<f64> = (0..=m * 4).map(|i| td * i as f64 / (4 * m) as f64).collect();
+            let mut a: Vec<f64> = (0..=m * 4)
+                .map(|i| td * i as f64 / (4 * m) as f64)
+                .collect();
             if !line.is_circle() {
                 let nodes = line.node_angles();
                 for w in nodes.windows(2) {
@@ -757,7 +792,10 @@ impl FreeModel {
                 if f.amax() <= stall {
                     break;
                 }
-                return Err(prob.fail(format!("Newton did not converge (max residual {:.3e})", f.amax())));
+                return Err(prob.fail(format!(
+                    "Newton did not converge (max residual {:.3e})",
+                    f.amax()
+                )));
             }
             if jac.is_none() {
                 let mut jm = DMatrix::zeros(n, n);
@@ -788,7 +826,11 @@ impl FreeModel {
             };
             let f0 = f.norm();
             if std::env::var("FREE_DEBUG").is_ok() {
-                eprintln!("  {prob:?} joint {joint} td {:.4} c {c:.2e} it {it} |r| {:.3e} fresh {fresh}", line_of(&x).detachment_angle().to_degrees(), f.amax());
+                eprintln!(
+                    "  {prob:?} joint {joint} td {:.4} c {c:.2e} it {it} |r| {:.3e} fresh {fresh}",
+                    line_of(&x).detachment_angle().to_degrees(),
+                    f.amax()
+                );
             }
             let mut lambda = 1.0;
             let mut accepted = None;
@@ -849,7 +891,9 @@ impl FreeModel {
 
     fn dense_of(&self, s: &Solution) -> f64 {
         let e = &s.eval;
-        let mut m = self.dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params).0;
+        let mut m = self
+            .dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params)
+            .0;
         let rmax = e.line.max_arc_radius();
         if rmax > 1.0 {
             // Outside the footprint counts as a violation.
@@ -928,11 +972,18 @@ impl FreeModel {
                             let fp = self.footprint_min(&sc.eval, &mut buf);
                             if std::env::var("FREE_DEBUG").is_ok() {
                                 let e = &sc.eval;
-                                let (m, t) = self.dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params);
+                                let (m, t) = self.dense_margin_of(
+                                    &e.line,
+                                    &e.shape.alpha,
+                                    &e.shape.beta,
+                                    e.params,
+                                );
                                 eprintln!("   offset {cj:.3e}: dense {m:.3e} at {:.3}° (θ_d {:.3}°), footprint {fp:.3e}", t.to_degrees(), e.line.detachment_angle().to_degrees());
                             }
                             cur = sc;
-                            if d >= -0.5 * self.config.check_tolerance && fp >= -0.5 * self.config.check_tolerance {
+                            if d >= -0.5 * self.config.check_tolerance
+                                && fp >= -0.5 * self.config.check_tolerance
+                            {
                                 cur.iterations = iters;
                                 cur.evaluations = evals;
                                 return Ok(cur);
@@ -947,7 +998,10 @@ impl FreeModel {
         }
         for _pass in 0..4 {
             // φ(θ_d) = footprint margin of the arc solved at θ_d.
-            let mut phi = |td: f64, from: &ContourLine, abar: Option<f64>| -> Result<(f64, Solution), FreeError> {
+            let mut phi = |td: f64,
+                           from: &ContourLine,
+                           abar: Option<f64>|
+             -> Result<(f64, Solution), FreeError> {
                 let l = ContourLine::new(td, from.arc_values());
                 let s = self.solve_arc(prob, l, abar, c)?;
                 let f = self.footprint_min(&s.eval, &mut buf);
@@ -979,15 +1033,23 @@ impl FreeModel {
                 sa = sb;
                 step *= 1.5;
             }
-            let ((mut t1, mut f1, mut s1), (mut t2, mut f2, mut s2)) =
-                bracket.ok_or_else(|| prob.fail("no detachment angle brackets the footprint margin"))?;
+            let ((mut t1, mut f1, mut s1), (mut t2, mut f2, mut s2)) = bracket
+                .ok_or_else(|| prob.fail("no detachment angle brackets the footprint margin"))?;
             // Illinois on the bracket; the admissible end (f ≥ 0) is kept.
             let (mut side, mut it) = (0i32, 0);
             while (t1 - t2).abs() > dtol && it < 60 {
                 it += 1;
                 let t = (t1 * f2 - t2 * f1) / (f2 - f1);
-                let t = if t.is_finite() && (t - t1) * (t - t2) < 0.0 { t } else { 0.5 * (t1 + t2) };
-                let from = if (t - t1).abs() < (t - t2).abs() { &s1 } else { &s2 };
+                let t = if t.is_finite() && (t - t1) * (t - t2) < 0.0 {
+                    t
+                } else {
+                    0.5 * (t1 + t2)
+                };
+                let from = if (t - t1).abs() < (t - t2).abs() {
+                    &s1
+                } else {
+                    &s2
+                };
                 let (ft, st) = phi(t, &from.eval.line, Some(from.eval.abar))?;
                 iters += st.iterations;
                 evals += st.evaluations;
@@ -1083,7 +1145,13 @@ impl FreeModel {
         Err(prob_at(l1).fail("continuation took too many steps"))
     }
 
-    fn state_of(&self, prob: Problem, e: &Eval, iterations: usize, evaluations: usize) -> FreeState {
+    fn state_of(
+        &self,
+        prob: Problem,
+        e: &Eval,
+        iterations: usize,
+        evaluations: usize,
+    ) -> FreeState {
         let pe0 = prob.pe0();
         let dissipation = self.kernels.dissipation(&e.line, &e.shape.alpha);
         let area_ratio = e.abar * e.abar * e.shape.area / PI;

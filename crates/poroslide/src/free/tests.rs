@@ -55,7 +55,11 @@ fn steady_states_obey_the_definition() {
         assert!(s.line.max_arc_radius() <= 1.0 + 1e-12);
         // the criterion on a dense set of angles between the nodes
         let (mu, t) = check.dense_margin(&s);
-        assert!(mu >= -1e-6, "Pe0 {pe}: μ = {mu:e} at {:.2}°", t.to_degrees());
+        assert!(
+            mu >= -1e-6,
+            "Pe0 {pe}: μ = {mu:e} at {:.2}°",
+            t.to_degrees()
+        );
         // Largest area: every outward perturbation violates the criterion somewhere.
         // Amplitude 1e-3 in ρ̄: the uniform offset that lifts the margins between the
         // nodes leaves a slack at the nodes of order 1e-4 (measured: the rear node
@@ -64,24 +68,45 @@ fn steady_states_obey_the_definition() {
         let td = s.detachment_angle;
         let base = s.line.arc_values().to_vec();
         let bump = |f: &dyn Fn(usize) -> f64| -> Vec<f64> {
-            base.iter().enumerate().map(|(j, &v)| v + 1e-3 * f(j)).collect()
+            base.iter()
+                .enumerate()
+                .map(|(j, &v)| v + 1e-3 * f(j))
+                .collect()
         };
         let outward: Vec<(String, ContourLine)> = vec![
             ("uniform".into(), ContourLine::new(td, &bump(&|_| 1.0))),
-            ("node 1".into(), ContourLine::new(td, &bump(&|j| (j == 0) as u8 as f64))),
-            ("node K/2".into(), ContourLine::new(td, &bump(&|j| (j == k / 2) as u8 as f64))),
-            ("rear node".into(), ContourLine::new(td, &bump(&|j| (j == k - 1) as u8 as f64))),
+            (
+                "node 1".into(),
+                ContourLine::new(td, &bump(&|j| (j == 0) as u8 as f64)),
+            ),
+            (
+                "node K/2".into(),
+                ContourLine::new(td, &bump(&|j| (j == k / 2) as u8 as f64)),
+            ),
+            (
+                "rear node".into(),
+                ContourLine::new(td, &bump(&|j| (j == k - 1) as u8 as f64)),
+            ),
             (
                 "smooth bump".into(),
                 ContourLine::new(td, &bump(&|j| (PI * (j + 1) as f64 / (k + 1) as f64).sin())),
             ),
-            ("later detachment".into(), ContourLine::new(td + 0.3f64.to_radians(), &base)),
+            (
+                "later detachment".into(),
+                ContourLine::new(td + 0.3f64.to_radians(), &base),
+            ),
         ];
         for (what, line) in outward {
             let p = m.evaluate_line(&s, line).unwrap();
-            assert!(p.area_ratio > s.area_ratio * (1.0 - 1e-9) || what == "later detachment", "{what}");
+            assert!(
+                p.area_ratio > s.area_ratio * (1.0 - 1e-9) || what == "later detachment",
+                "{what}"
+            );
             let (mu, _) = check.dense_margin(&p);
-            assert!(mu < 0.0, "Pe0 {pe}: outward perturbation `{what}` is admissible (μ = {mu:e})");
+            assert!(
+                mu < 0.0,
+                "Pe0 {pe}: outward perturbation `{what}` is admissible (μ = {mu:e})"
+            );
         }
         prev = Some(s);
     }
@@ -119,24 +144,49 @@ fn kernels_reproduce_the_si_model_on_its_ellipse() {
     .unwrap();
     let kernels = Kernels::new(64, 400, 16);
     for zeta in [0.95, 0.8, 0.6] {
-        let ell = SiEllipse { zeta, panels_per_quarter: 8 };
+        let ell = SiEllipse {
+            zeta,
+            panels_per_quarter: 8,
+        };
         let mine = kernels.shape(&ell).unwrap();
         let theirs = si.shape(zeta).unwrap();
         let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-3);
         assert!(rel(mine.area, theirs.area) < 1e-12, "area");
-        assert!(rel(mine.elastic, theirs.elastic_integral) < 1e-12, "elastic");
-        assert!(rel(mine.lift, theirs.lift_integral) < 2e-4, "L {zeta}: {} {}", mine.lift, theirs.lift_integral);
-        assert!(rel(mine.indentation, theirs.indentation_integral) < 2e-4, "K {zeta}");
+        assert!(
+            rel(mine.elastic, theirs.elastic_integral) < 1e-12,
+            "elastic"
+        );
+        assert!(
+            rel(mine.lift, theirs.lift_integral) < 2e-4,
+            "L {zeta}: {} {}",
+            mine.lift,
+            theirs.lift_integral
+        );
+        assert!(
+            rel(mine.indentation, theirs.indentation_integral) < 2e-4,
+            "K {zeta}"
+        );
         let i = kernels.dissipation(&ell, &mine.alpha);
-        assert!(rel(i, theirs.dissipation_integral) < 2e-3, "I {zeta}: {i} {}", theirs.dissipation_integral);
+        assert!(
+            rel(i, theirs.dissipation_integral) < 2e-3,
+            "I {zeta}: {i} {}",
+            theirs.dissipation_integral
+        );
     }
     // The SI's steady root is where its margin vanishes: so does the rescaled one.
     let si = NumericalModel::new(NumericalConfig::default()).unwrap();
     let st = si.steady(3.0).unwrap();
-    let p = Params { a: st.abar * 3.0, b: 0.0, depth: 0.01 / st.abar };
+    let p = Params {
+        a: st.abar * 3.0,
+        b: 0.0,
+        depth: 0.01 / st.abar,
+    };
     let mut buf = Vec::new();
     let min_mu = |zeta: f64, buf: &mut Vec<f64>| {
-        let ell = SiEllipse { zeta, panels_per_quarter: 8 };
+        let ell = SiEllipse {
+            zeta,
+            panels_per_quarter: 8,
+        };
         let sh = kernels.shape(&ell).unwrap();
         (0..=2000)
             .map(|i| {
@@ -153,15 +203,39 @@ fn kernels_reproduce_the_si_model_on_its_ellipse() {
 #[test]
 fn bad_input_is_an_error_not_nan() {
     let m = FreeModel::new(FreeConfig::default()).unwrap();
-    assert!(matches!(m.steady(-1.0), Err(FreeError::InvalidPeclet { .. })));
-    assert!(matches!(m.steady(f64::NAN), Err(FreeError::InvalidPeclet { .. })));
-    assert!(matches!(m.rate(0.0, 3.0), Err(FreeError::InvalidRadius { .. })));
-    let bad = FreeConfig { nodes: 16, harmonics: 20, ..FreeConfig::default() };
-    assert!(matches!(FreeModel::new(bad), Err(FreeError::InvalidConfig { option: "harmonics", .. })));
+    assert!(matches!(
+        m.steady(-1.0),
+        Err(FreeError::InvalidPeclet { .. })
+    ));
+    assert!(matches!(
+        m.steady(f64::NAN),
+        Err(FreeError::InvalidPeclet { .. })
+    ));
+    assert!(matches!(
+        m.rate(0.0, 3.0),
+        Err(FreeError::InvalidRadius { .. })
+    ));
+    let bad = FreeConfig {
+        nodes: 16,
+        harmonics: 20,
+        ..FreeConfig::default()
+    };
+    assert!(matches!(
+        FreeModel::new(bad),
+        Err(FreeError::InvalidConfig {
+            option: "harmonics",
+            ..
+        })
+    ));
 }
 
 fn model() -> FreeModel {
-    let env = |k: &str, d: usize| std::env::var(k).ok().and_then(|s| s.parse().ok()).unwrap_or(d);
+    let env = |k: &str, d: usize| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
     let d = FreeConfig::default();
     FreeModel::new(FreeConfig {
         nodes: env("NODES", d.nodes),
@@ -211,7 +285,6 @@ fn explore() {
     }
 }
 
-
 #[test]
 #[ignore]
 fn arc_probe() {
@@ -225,14 +298,45 @@ fn arc_probe() {
                 Ok(s) => {
                     let e = &s.eval;
                     let mut buf = Vec::new();
-                    let prof: Vec<String> = (0..=60).map(|i| {
-                        let t = PI * (0.5 + 0.5 * i as f64 / 60.0);
-                        format!("{:.0}:{:.4}", t.to_degrees(), kernels::ray_margin(&e.shape.alpha, &e.shape.beta, e.params, t, e.line.radius(t), 20, true, &mut buf))
-                    }).collect();
+                    let prof: Vec<String> = (0..=60)
+                        .map(|i| {
+                            let t = PI * (0.5 + 0.5 * i as f64 / 60.0);
+                            format!(
+                                "{:.0}:{:.4}",
+                                t.to_degrees(),
+                                kernels::ray_margin(
+                                    &e.shape.alpha,
+                                    &e.shape.beta,
+                                    e.params,
+                                    t,
+                                    e.line.radius(t),
+                                    20,
+                                    true,
+                                    &mut buf
+                                )
+                            )
+                        })
+                        .collect();
                     eprintln!("profile {}", prof.join(" "));
-                    eprintln!("Pe {pe} td {:.2}: area {:.8} dense {:.3e} rear {:.6} it {} vals {:?}", s.eval.line.detachment_angle().to_degrees(), s.eval.abar.powi(2)*s.eval.shape.area, m.dense_of(&s), s.eval.line.radius(PI), s.iterations, s.eval.line.arc_values().iter().map(|v| format!("{v:.5}")).collect::<Vec<_>>());
+                    eprintln!(
+                        "Pe {pe} td {:.2}: area {:.8} dense {:.3e} rear {:.6} it {} vals {:?}",
+                        s.eval.line.detachment_angle().to_degrees(),
+                        s.eval.abar.powi(2) * s.eval.shape.area,
+                        m.dense_of(&s),
+                        s.eval.line.radius(PI),
+                        s.iterations,
+                        s.eval
+                            .line
+                            .arc_values()
+                            .iter()
+                            .map(|v| format!("{v:.5}"))
+                            .collect::<Vec<_>>()
+                    );
                 }
-                Err(e) => eprintln!("Pe {pe} td {:.2}: {e}", (g.detachment_angle() + dtd.to_radians()).to_degrees()),
+                Err(e) => eprintln!(
+                    "Pe {pe} td {:.2}: {e}",
+                    (g.detachment_angle() + dtd.to_radians()).to_degrees()
+                ),
             }
         }
     }
@@ -242,11 +346,30 @@ fn arc_probe() {
 #[ignore]
 fn probe_pe() {
     let m = model();
-    let pe: f64 = std::env::var("PE").ok().and_then(|s| s.parse().ok()).unwrap_or(7.0);
-    let s6 = m.steady(std::env::var("FROM").ok().and_then(|s| s.parse().ok()).unwrap_or(6.0)).unwrap();
+    let pe: f64 = std::env::var("PE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(7.0);
+    let s6 = m
+        .steady(
+            std::env::var("FROM")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(6.0),
+        )
+        .unwrap();
     let t = std::time::Instant::now();
     let r = m.steady_from(pe, Some(&s6));
-    eprintln!("{:?} {:?}", r.as_ref().map(|s| (s.abar, s.detachment_angle.to_degrees(), s.rear_radius_bar, s.dense_margin)), t.elapsed());
+    eprintln!(
+        "{:?} {:?}",
+        r.as_ref().map(|s| (
+            s.abar,
+            s.detachment_angle.to_degrees(),
+            s.rear_radius_bar,
+            s.dense_margin
+        )),
+        t.elapsed()
+    );
 }
 
 #[test]
@@ -254,16 +377,36 @@ fn probe_pe() {
 fn band_probe() {
     let m = model();
     let s = m.steady(6.0).unwrap();
-    let p = Params { a: s.abar * s.pe0, b: 0.0, depth: 0.01 / s.abar };
+    let p = Params {
+        a: s.abar * s.pe0,
+        b: 0.0,
+        depth: 0.01 / s.abar,
+    };
     let mut buf = Vec::new();
     let t = s.line.node_angles();
-    for &th in t.iter().chain([t[0] - 0.05, t[0] + 0.01, t[0] + 0.02].iter()) {
+    for &th in t
+        .iter()
+        .chain([t[0] - 0.05, t[0] + 0.01, t[0] + 0.02].iter())
+    {
         let rho = s.line.radius(th);
-        let row: Vec<String> = (0..=8).map(|i| {
-            let pp = Params { depth: p.depth * i as f64 / 8.0, ..p };
-            format!("{:.5}", kernels::ray_margin(&s.alpha, &s.beta, pp, th, rho, 2, false, &mut buf))
-        }).collect();
-        eprintln!("θ {:.2} ρ {:.6}: μ(d=kD/8, k=0..8 at end) {}", th.to_degrees(), rho, row.join(" "));
+        let row: Vec<String> = (0..=8)
+            .map(|i| {
+                let pp = Params {
+                    depth: p.depth * i as f64 / 8.0,
+                    ..p
+                };
+                format!(
+                    "{:.5}",
+                    kernels::ray_margin(&s.alpha, &s.beta, pp, th, rho, 2, false, &mut buf)
+                )
+            })
+            .collect();
+        eprintln!(
+            "θ {:.2} ρ {:.6}: μ(d=kD/8, k=0..8 at end) {}",
+            th.to_degrees(),
+            rho,
+            row.join(" ")
+        );
     }
 }
 
@@ -274,15 +417,86 @@ fn perturb_probe() {
     let check = dense_checker();
     let s = m.steady(6.0).unwrap();
     let (mu0, t0) = check.dense_margin(&s);
-    eprintln!("base: dense {mu0:e} at {:.2} area {:.9}", t0.to_degrees(), s.area_ratio);
+    eprintln!(
+        "base: dense {mu0:e} at {:.2} area {:.9}",
+        t0.to_degrees(),
+        s.area_ratio
+    );
     let k = s.line.arc_values().len();
     for j in [0, k / 2, k - 2, k - 1] {
         for d in [2e-4, 1e-3, 5e-3] {
             let mut v = s.line.arc_values().to_vec();
             v[j] += d;
-            let p = m.evaluate_line(&s, ContourLine::new(s.detachment_angle, &v)).unwrap();
+            let p = m
+                .evaluate_line(&s, ContourLine::new(s.detachment_angle, &v))
+                .unwrap();
             let (mu, t) = check.dense_margin(&p);
-            eprintln!("node {j} +{d:e}: dense {mu:.3e} at {:.2}° area {:.9} abar {:.6}", t.to_degrees(), p.area_ratio, p.abar);
+            eprintln!(
+                "node {j} +{d:e}: dense {mu:.3e} at {:.2}° area {:.9} abar {:.6}",
+                t.to_degrees(),
+                p.area_ratio,
+                p.abar
+            );
         }
+    }
+}
+
+/// Convergence in the line's resolution (docs/validation.md): `cargo test -p poroslide
+/// --lib free::tests::convergence_table -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn convergence_table() {
+    let si = NumericalModel::new(NumericalConfig::default()).unwrap();
+    println!("| model | K | N | Pe0 | a_s/a0 | Ft/F | rear a ρ̄(π)/a0 | θ_d (°) | dense μ | time |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for pe in [3.0, 6.0, 10.0, 20.0] {
+        match si.steady(pe) {
+            Ok(s) => println!(
+                "| SI (ζ) | – | 24 | {pe} | {:.6} | {:.5} | {:.6} | 90 (fixed) | – | – |",
+                s.abar,
+                s.friction_ratio,
+                s.abar * s.zeta
+            ),
+            Err(e) => println!("| SI (ζ) | – | 24 | {pe} | {e} |"),
+        }
+    }
+    for (k, n) in [(8usize, 24usize), (12, 32), (16, 40), (20, 48), (24, 56)] {
+        let m = FreeModel::new(FreeConfig {
+            nodes: k,
+            harmonics: n,
+            ..FreeConfig::default()
+        })
+        .unwrap();
+        let mut prev: Option<FreeState> = None;
+        for pe in [3.0, 6.0, 10.0, 20.0] {
+            let t = std::time::Instant::now();
+            match m.steady_from(pe, prev.as_ref()) {
+                Ok(s) => {
+                    println!(
+                        "| free | {k} | {n} | {pe} | {:.6} | {:.5} | {:.6} | {:.2} | {:.1e} | {:.0?} |",
+                        s.abar, s.friction_ratio, s.rear_radius_bar, s.detachment_angle.to_degrees(),
+                        s.dense_margin, t.elapsed()
+                    );
+                    prev = Some(s);
+                }
+                Err(e) => println!("| free | {k} | {n} | {pe} | failed: {e} |"),
+            }
+        }
+        let t = std::time::Instant::now();
+        match m.rate(1.0, 12.4) {
+            Ok(r) => println!(
+                "| free rate ā = 1 | {k} | {n} | 12.4 | ā̇ = {:.6} | {:.5} | {:.6} | {:.2} | {:.1e} | {:.0?} |",
+                r.abar_dot, r.friction_ratio, r.rear_radius_bar, r.detachment_angle.to_degrees(),
+                r.dense_margin, t.elapsed()
+            ),
+            Err(e) => println!("| free rate ā = 1 | {k} | {n} | 12.4 | failed: {e} |"),
+        }
+    }
+    match si.rate(1.0, 12.4) {
+        Ok(r) => println!(
+            "| SI rate ā = 1 | – | 24 | 12.4 | ā̇ = {:.6} | {:.5} | ζ = {:.4} |",
+            r.abar_dot, r.friction_ratio, r.zeta
+        ),
+        Err(e) => println!("| SI rate ā = 1 | – | 24 | 12.4 | {e} |"),
     }
 }

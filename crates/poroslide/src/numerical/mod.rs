@@ -444,7 +444,13 @@ fn steady_radius(d: &ShapeData, pe0: f64, guess: f64) -> Option<f64> {
 /// closure-based minimizer with an iteration cap (`argmin`'s solver framework costs more
 /// than the dozen evaluations it saves here). Tested through the margin tests and the
 /// independent stress scans.
-pub(crate) fn brent_min<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, tol: f64, maxit: usize) -> (f64, f64) {
+pub(crate) fn brent_min<F: FnMut(f64) -> f64>(
+    mut f: F,
+    a: f64,
+    b: f64,
+    tol: f64,
+    maxit: usize,
+) -> (f64, f64) {
     const CG: f64 = 0.381_966_011_250_105;
     let (mut a, mut b) = (a.min(b), a.max(b));
     let mut x = a + CG * (b - a);
