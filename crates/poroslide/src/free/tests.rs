@@ -500,3 +500,108 @@ fn convergence_table() {
         Err(e) => println!("| SI rate ā = 1 | – | 24 | 12.4 | {e} |"),
     }
 }
+
+/// Transients with the free line (docs/validation.md, docs/performance.md):
+/// `cargo test -p poroslide --lib free::tests::transient_table -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn transient_table() {
+    use crate::{approximate_radius_ratio, evolve, ContactModel, IntegratorConfig};
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let cfg = IntegratorConfig::default();
+    // a full transient at Pe0 = 12.4 from ā = 1 (long static hold) to the steady state
+    let pe = 12.4;
+    let t = std::time::Instant::now();
+    let s = m.steady(pe).unwrap();
+    let t_steady = t.elapsed();
+    let times: Vec<f64> = (0..=60).map(|i| 0.05 * i as f64).collect();
+    let t = std::time::Instant::now();
+    let ev = evolve(&m, 1.0, pe, &times, &cfg).unwrap();
+    let dt = t.elapsed();
+    let last = *ev.abar.last().unwrap();
+    println!(
+        "Pe0 = {pe}: ā from 1 to {last:.9} at t̄ = {} (steady {:.9}, |diff| {:.1e}); evolve {dt:?} ({:?}), cold steady {t_steady:?}",
+        times.last().unwrap(), s.abar, (last - s.abar).abs(), ev.stats
+    );
+    for i in [1, 2, 5, 10, 20, 40, 60] {
+        println!("   t̄ = {:.2}: ā = {:.6}", times[i], ev.abar[i]);
+    }
+    // Pe0 = 6.196 (45 µm/s on the paper's film, τ = 19 s): a(t) from 0.89 and 1.05 a_s,
+    // and the P34 relaxation time fitted to it (least squares on the samples).
+    let pe = 6.195652173913044;
+    let s = m.steady(pe).unwrap();
+    let tau = 19.0;
+    let times: Vec<f64> = (0..=120).map(|i| 60.0 / tau * i as f64 / 120.0).collect();
+    for start in [0.89, 1.05] {
+        let t = std::time::Instant::now();
+        let ev = evolve(&m, start * s.abar, pe, &times, &cfg).unwrap();
+        let dt = t.elapsed();
+        let sse = |tau_s: f64| -> f64 {
+            times
+                .iter()
+                .zip(&ev.abar)
+                .map(|(&tb, &a)| {
+                    let p = approximate_radius_ratio(start, tb * tau / tau_s).unwrap();
+                    (p - a / s.abar).powi(2)
+                })
+                .sum()
+        };
+        let (tau_fit, _) = brent_min(sse, 0.5, 40.0, 1e-6, 200);
+        let at = |sec: f64| {
+            let i = ((sec / tau) / times[1]).round() as usize;
+            ev.abar[i] / s.abar
+        };
+        println!(
+            "Pe0 = {pe:.4}, start {start} a_s: a/a_s at 3 s {:.4}, 6 s {:.4}, 12 s {:.4}, 24 s {:.4}, 60 s {:.4}; P34 τ_s fitted {tau_fit:.2} s (predicted τ a_s²/a0² = {:.1} s); evolve {dt:?}",
+            at(3.0), at(6.0), at(12.0), at(24.0), at(60.0), tau * s.abar * s.abar
+        );
+    }
+    // local relaxation time −1/(dā̇/dā) at the steady radius
+    for pe in [3.0, 6.195652173913044, 10.0] {
+        let s = m.steady(pe).unwrap();
+        let h = 2e-3 * s.abar;
+        let up = m.rate_from(s.abar + h, pe, Some(&s)).unwrap();
+        let dn = m.rate_from(s.abar - h, pe, Some(&s)).unwrap();
+        let slope = (up.abar_dot - dn.abar_dot) / (2.0 * h);
+        println!(
+            "Pe0 = {pe:.4}: a_s/a0 = {:.5}, τ_lin/τ = {:.4}, P34 ā_s²/2 = {:.4}, ratio {:.3}",
+            s.abar,
+            -1.0 / slope,
+            s.abar * s.abar / 2.0,
+            -1.0 / slope / (s.abar * s.abar / 2.0)
+        );
+    }
+    // timings of warm solves
+    let s = m.steady(6.0).unwrap();
+    let t = std::time::Instant::now();
+    for i in 0..10 {
+        std::hint::black_box(
+            m.steady_from(6.0 + 0.01 * (i + 1) as f64, Some(&s))
+                .unwrap(),
+        );
+    }
+    println!(
+        "warm steady (Pe0 6 → 6.01..6.1): {:?} each",
+        t.elapsed() / 10
+    );
+    let r = m.rate(1.0, 12.4).unwrap();
+    let t = std::time::Instant::now();
+    for i in 0..10 {
+        std::hint::black_box(
+            m.rate_from(1.0 - 0.001 * (i + 1) as f64, 12.4, Some(&r))
+                .unwrap(),
+        );
+    }
+    println!(
+        "warm rate (ā 1 → 0.999..0.99, Pe0 12.4): {:?} each",
+        t.elapsed() / 10
+    );
+    let t = std::time::Instant::now();
+    let mut prev: Option<FreeState> = None;
+    for i in 0..200 {
+        let p = 1.0 + 19.0 * i as f64 / 199.0;
+        prev = Some(m.steady_from(p, prev.as_ref()).unwrap());
+    }
+    println!("200-point warm steady sweep Pe0 1..20: {:?}", t.elapsed());
+    let _ = ContactModel::name(&m);
+}
