@@ -557,3 +557,76 @@ fn stiction_map_has_no_peak_below_pe_one() {
         "t_c decreases with Pe0: {tc:?}"
     );
 }
+
+/// `steady --model free` (MODEL.md §10): the SI model's keys plus the line's.
+#[test]
+fn steady_with_the_free_line() {
+    let o = poroslide(&["steady", "--model", "free", "--pe0", "6", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for key in [
+        "pe0",
+        "abar",
+        "zeta",
+        "friction_ratio",
+        "lift",
+        "elastic_load",
+        "front_radius_bar",
+        "rear_radius_bar",
+        "detachment_angle_deg",
+        "contour_theta_deg",
+        "contour_rho_bar",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    let abar = v["abar"].as_f64().unwrap();
+    let rear = v["rear_radius_bar"].as_f64().unwrap();
+    assert!(abar < 1.0 && rear < abar);
+    assert_eq!(v["front_radius_bar"].as_f64().unwrap(), abar);
+    let det = v["detachment_angle_deg"].as_f64().unwrap();
+    assert!((95.0..=125.0).contains(&det), "{det}");
+    let sum = v["lift"].as_f64().unwrap() + v["elastic_load"].as_f64().unwrap();
+    assert!((sum - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+    let rho = v["contour_rho_bar"].as_array().unwrap();
+    assert!(rho.iter().all(|r| r.as_f64().unwrap() <= 1.0));
+    // the circle below Pe0 = 1, the model's own options validated
+    let o = poroslide(&["steady", "--model", "free", "--pe0", "0.8"]);
+    assert!(
+        o.status.success() && stdout(&o).contains("θ = 180"),
+        "{}",
+        stdout(&o)
+    );
+    let o = poroslide(&[
+        "steady",
+        "--model",
+        "free",
+        "--pe0",
+        "3",
+        "--line-nodes",
+        "16",
+        "--line-harmonics",
+        "20",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("harmonics"), "{}", stderr(&o));
+    let o = poroslide(&["steady", "--model", "circular", "--pe0", "3"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+/// Where the SI family has no admissible shape the error suggests --model free.
+#[test]
+fn no_admissible_shape_suggests_the_free_line() {
+    let o = poroslide(&[
+        "slide",
+        "--velocity",
+        "90um/s",
+        "--static-time",
+        "60s",
+        "--duration",
+        "5s",
+        "--points",
+        "3",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
+    assert!(stderr(&o).contains("--model free"), "{}", stderr(&o));
+}

@@ -994,9 +994,7 @@ impl FreeModel {
                                 eprintln!("   offset {cj:.3e}: dense {m:.3e} at {:.3}° (θ_d {:.3}°), footprint {fp:.3e}", t.to_degrees(), e.line.detachment_angle().to_degrees());
                             }
                             cur = sc;
-                            if d >= -OFFSET_TARGET
-                                && fp >= -OFFSET_TARGET
-                            {
+                            if d >= -OFFSET_TARGET && fp >= -OFFSET_TARGET {
                                 cur.iterations = iters;
                                 cur.evaluations = evals;
                                 return Ok(cur);
