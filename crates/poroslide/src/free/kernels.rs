@@ -332,6 +332,7 @@ impl Kernels {
 /// (the least-squares residual there is discarded), so on the footprint `μ` is the
 /// inward stress gradient at the edge. `samples ≥ 2` band points, then a Brent
 /// refinement of an interior minimum when `refine`.
+#[allow(clippy::too_many_arguments)] // the ray, its line and the band, all scalars
 pub(crate) fn ray_margin(
     alpha: &[f64],
     beta: &[f64],

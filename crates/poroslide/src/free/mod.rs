@@ -1196,7 +1196,7 @@ impl FreeModel {
         let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations);
         let (m, t) = self.dense_margin_of(&s.eval.line, &st.alpha, &st.beta, s.eval.params);
         st.dense_margin = m;
-        if !(m >= -self.config.check_tolerance) {
+        if m.is_nan() || m < -self.config.check_tolerance {
             return Err(prob.fail(format!(
                 "the line violates the edge criterion (μ = {m:.3e} at θ = {:.2}°)",
                 t.to_degrees()
@@ -1244,7 +1244,7 @@ fn steady_radius(e: f64, c: f64, guess: f64) -> Option<f64> {
     let f = |a: f64| a.powi(4) * e + a.powi(5) * c - FRAC_PI_2;
     let df = |a: f64| 4.0 * a.powi(3) * e + 5.0 * a.powi(4) * c;
     let (mut lo, mut hi) = (0.0, (FRAC_PI_2 / e).powf(0.25) * 1.5);
-    if !(e > 0.0) || f(hi) < 0.0 {
+    if e.is_nan() || e <= 0.0 || f(hi) < 0.0 {
         return None;
     }
     let mut x = guess.clamp(1e-3, hi);
