@@ -370,6 +370,10 @@ struct Eval {
 /// `check_tolerance` where it stalls).
 const OFFSET_TARGET: f64 = 1e-6;
 
+/// Largest dense margin of an accepted free line: above it the line is admissible but
+/// visibly not the largest-area one (measured slack of good solutions: ≤ 1e-4).
+const MAX_SLACK: f64 = 1e-3;
+
 /// Upper bound of a free node value during Newton steps.
 const NODE_CAP: f64 = 1.05;
 /// Lower bound of a node value.
@@ -1117,7 +1121,7 @@ impl FreeModel {
         let mut lc = l0;
         let mut prev: Option<(f64, ContourLine)> = None;
         let span = (l1 - l0).abs();
-        let mut step = (0.15 * l0.abs().max(1.0)).min(span).max(1e-12);
+        let mut step = (0.08 * l0.abs().max(1.0)).min(span).max(1e-12);
         let dir = (l1 - l0).signum();
         let (mut iters, mut evals) = (cur.iterations, cur.evaluations);
         for _ in 0..400 {
@@ -1133,7 +1137,13 @@ impl FreeModel {
                 Some((lp, pl)) => extrapolate(pl, *lp, &cur.eval.line, lc, l),
                 None => cur.eval.line.clone(),
             };
-            match self.solve_line(prob_at(l), line, Some(cur.eval.abar)) {
+            // A step is taken only if its line passes the acceptance check: a zig-zag
+            // line of node collocation (MODEL.md §10 pitfall) fails it, and a smaller
+            // step then follows the smooth branch.
+            let res = self
+                .solve_line(prob_at(l), line, Some(cur.eval.abar))
+                .and_then(|s| self.accept(prob_at(l), s.clone()).map(|_| s));
+            match res {
                 Ok(s) => {
                     iters += s.iterations;
                     evals += s.evaluations;
@@ -1196,6 +1206,13 @@ impl FreeModel {
         let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations);
         let (m, t) = self.dense_margin_of(&s.eval.line, &st.alpha, &st.beta, s.eval.params);
         st.dense_margin = m;
+        if !st.line.is_circle() && m > MAX_SLACK {
+            // Admissible but with a large margin everywhere: not the largest-area line
+            // (a stalled offset iteration); the callers fall back to continuation.
+            return Err(prob.fail(format!(
+                "the line is admissible with slack μ ≥ {m:.3e}: not the largest-area line"
+            )));
+        }
         if m.is_nan() || m < -self.config.check_tolerance {
             return Err(prob.fail(format!(
                 "the line violates the edge criterion (μ = {m:.3e} at θ = {:.2}°)",
