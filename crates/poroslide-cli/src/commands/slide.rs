@@ -26,6 +26,7 @@ fn model_section(name: &str) -> &'static str {
     match name {
         "circular" => "5",
         "approx" => "6",
+        "free" => "10",
         _ => "7",
     }
 }
