@@ -120,6 +120,9 @@ pub enum Command {
     },
     /// Pore pressure, contact stress and elastic stress along the sliding axis (or on a 2-D grid).
     Field {
+        /// Contact model: numerical (the SI's, default; also `auto`) or free (MODEL.md §10: the non-elliptical contact).
+        #[arg(long, value_enum, default_value = "numerical")]
+        model: ModelChoice,
         /// Péclet number Pe0.
         #[arg(long, value_parser = args::peclet_range, conflicts_with = "velocity", required_unless_present = "velocity", allow_hyphen_values = true)]
         pe0: Option<PecletRange>,

@@ -145,6 +145,7 @@ fn execute(command: Command) -> anyhow::Result<()> {
             )),
         },
         Command::Field {
+            model,
             pe0,
             velocity,
             abar,
@@ -156,6 +157,7 @@ fn execute(command: Command) -> anyhow::Result<()> {
             solver,
             output,
         } => commands::field::run(
+            model,
             pe0,
             velocity,
             (abar, abar_dot, zeta),

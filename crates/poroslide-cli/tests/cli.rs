@@ -630,3 +630,52 @@ fn no_admissible_shape_suggests_the_free_line() {
     assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
     assert!(stderr(&o).contains("--model free"), "{}", stderr(&o));
 }
+
+/// `field --model free --grid` maps the free line's contact; zeros outside, never NaN.
+#[test]
+fn field_of_the_free_line() {
+    let o = poroslide(&["field", "--model", "free", "--pe0", "10", "--grid", "41x31"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("MODEL.md section 10"));
+    let (header, rows) = csv_table(&text);
+    assert_eq!(
+        header,
+        [
+            "x_bar",
+            "y_bar",
+            "inside",
+            "p_bar",
+            "sigma_bar",
+            "elastic_bar"
+        ]
+    );
+    assert_eq!(rows.len(), 41 * 31);
+    let mut inside = 0;
+    for r in &rows {
+        let v: Vec<f64> = [3, 4, 5].iter().map(|&i| r[i].parse().unwrap()).collect();
+        assert!(v.iter().all(|x| x.is_finite()));
+        if r[2] == "true" {
+            inside += 1;
+        } else {
+            assert!(v.iter().all(|&x| x == 0.0));
+        }
+    }
+    assert!(inside > 41 * 31 / 2, "{inside}");
+    let o = poroslide(&["field", "--model", "free", "--pe0", "10", "--points", "11"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = poroslide(&[
+        "field",
+        "--model",
+        "free",
+        "--pe0",
+        "10",
+        "--abar",
+        "0.9",
+        "--abar-dot",
+        "0",
+        "--zeta",
+        "0.9",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -6,7 +6,7 @@ use anyhow::bail;
 use serde::Serialize;
 
 use super::common::{peclet_values, warn_disconnected};
-use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
+use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
 
@@ -31,6 +31,7 @@ struct GridRow {
 /// Run `poroslide field`.
 #[allow(clippy::too_many_arguments)]
 pub fn run(
+    model_choice: ModelChoice,
     pe0: Option<PecletRange>,
     velocity: Option<f64>,
     state: (Option<f64>, Option<f64>, Option<f64>),
@@ -47,6 +48,14 @@ pub fn run(
         bail!("--pe0: field takes one Péclet number, not a range");
     }
     let pe0 = peclet_values(pe0, velocity, 2, &setup)?[0];
+    match model_choice {
+        ModelChoice::Auto | ModelChoice::Numerical => {}
+        ModelChoice::Free => return run_free(pe0, state, points, grid, &setup, solver, output),
+        other => bail!(
+            "field: --model {} has no contact fields; use numerical or free",
+            format!("{other:?}").to_lowercase()
+        ),
+    }
     let model = solver.model()?;
     if let Some(a) = state.0 {
         if !(a > 0.0 && a <= 10.0) {
@@ -152,6 +161,142 @@ pub fn run(
                         elastic_bar: g.elastic[k],
                     });
                 }
+            }
+            write_csv(&mut *out, &comments, &rows)
+        }
+    }
+}
+
+/// `poroslide field --model free`: the fields of the free-line model's contact
+/// (MODEL.md §10), steady or at a given `--abar` (rate and line from the model).
+fn run_free(
+    pe0: f64,
+    state: (Option<f64>, Option<f64>, Option<f64>),
+    points: usize,
+    grid: Option<(usize, usize)>,
+    setup: &poroslide::ContactSetup,
+    solver: &SolverArgs,
+    output: &OutputArgs,
+) -> anyhow::Result<()> {
+    if output.plot.is_some() {
+        bail!("field --model free: --plot is not available yet (use the CSV)");
+    }
+    let model = solver.free_model()?;
+    let (s, what) = match state {
+        (None, _, _) => (model.steady(pe0)?, "steady state".to_string()),
+        (Some(a), None, None) => {
+            if !(a > 0.0 && a <= 10.0) {
+                bail!("--abar: the reduced radius a/a0 must be in (0, 10], got {a}");
+            }
+            let r = model.rate(a, pe0)?;
+            let w = format!(
+                "transient state, da/dt = {} a0/τ",
+                significant(r.abar_dot, 5)
+            );
+            (r, w)
+        }
+        _ => bail!("field --model free: a given state (--abar-dot, --zeta) has no meaning for a free line; give --abar only"),
+    };
+    let scales = setup.scales();
+    let comments = vec![
+        format!(
+            "poroslide field --model free: Pe0 = {}, {what}: a/a0 = {}, front rho(0) = {}, rear rho(pi) = {}, leaves the footprint at {} deg (MODEL.md section 10)",
+            significant(pe0, 4),
+            significant(s.abar, 6),
+            significant(s.line.radius(0.0), 6),
+            significant(s.rear_rho(), 6),
+            significant(s.detachment_angle.to_degrees(), 5)
+        ),
+        format!(
+            "reduced: x_bar = x/a, p_bar = p/P, sigma_bar = sigma/P with P = 2F/(pi a0^2) = {}; a = {}",
+            si(scales.pressure_scale_pa, "Pa"),
+            si(s.abar * scales.a0_m, "m")
+        ),
+    ];
+    let mut out = open_output(output.out.as_deref())?;
+    let x_min = (0..=720)
+        .map(|i| {
+            let t = std::f64::consts::PI * i as f64 / 720.0;
+            s.line.radius(t) * t.cos()
+        })
+        .fold(f64::INFINITY, f64::min);
+    match grid {
+        None => {
+            let (lo, hi) = (-s.rear_rho(), s.line.radius(0.0));
+            let n = points.max(2);
+            let mut f = poroslide::FieldProfile {
+                abar: s.abar,
+                abar_dot: s.abar_dot,
+                pe0,
+                zeta: s.rear_rho(),
+                x: Vec::with_capacity(n),
+                pressure: Vec::with_capacity(n),
+                stress: Vec::with_capacity(n),
+                elastic: Vec::with_capacity(n),
+            };
+            for i in 0..n {
+                let x = lo + (hi - lo) * i as f64 / (n - 1) as f64;
+                let (r, t) = (x.abs(), if x < 0.0 { std::f64::consts::PI } else { 0.0 });
+                let (p, sig, el) = s.fields_at(r, t);
+                f.x.push(x);
+                f.pressure.push(p);
+                f.stress.push(sig);
+                f.elastic.push(el);
+            }
+            if output.json {
+                return write_json(&mut out, &f);
+            }
+            let rows: Vec<AxisRow> = (0..f.x.len())
+                .map(|i| AxisRow {
+                    x_bar: f.x[i],
+                    p_bar: f.pressure[i],
+                    sigma_bar: f.stress[i],
+                    elastic_bar: f.elastic[i],
+                })
+                .collect();
+            write_csv(&mut *out, &comments, &rows)
+        }
+        Some((nx, ny)) => {
+            let xs: Vec<f64> = (0..nx)
+                .map(|i| x_min + (1.0 - x_min) * i as f64 / (nx - 1).max(1) as f64)
+                .collect();
+            let ys: Vec<f64> = (0..ny)
+                .map(|j| -1.0 + 2.0 * j as f64 / (ny - 1).max(1) as f64)
+                .collect();
+            let mut g = poroslide::FieldGrid {
+                abar: s.abar,
+                abar_dot: s.abar_dot,
+                pe0,
+                zeta: s.rear_rho(),
+                x: xs.clone(),
+                y: ys.clone(),
+                inside: Vec::with_capacity(nx * ny),
+                pressure: Vec::with_capacity(nx * ny),
+                stress: Vec::with_capacity(nx * ny),
+                elastic: Vec::with_capacity(nx * ny),
+            };
+            let mut rows = Vec::with_capacity(nx * ny);
+            for &y in &ys {
+                for &x in &xs {
+                    let (r, t) = (x.hypot(y), y.atan2(x));
+                    let inside = r <= s.line.radius(t);
+                    let (p, sig, el) = s.fields_at(r, t);
+                    g.inside.push(inside);
+                    g.pressure.push(p);
+                    g.stress.push(sig);
+                    g.elastic.push(el);
+                    rows.push(GridRow {
+                        x_bar: x,
+                        y_bar: y,
+                        inside,
+                        p_bar: p,
+                        sigma_bar: sig,
+                        elastic_bar: el,
+                    });
+                }
+            }
+            if output.json {
+                return write_json(&mut out, &g);
             }
             write_csv(&mut *out, &comments, &rows)
         }
