@@ -151,6 +151,19 @@ pub enum Command {
         #[command(flatten)]
         output: OutputArgs,
     },
+    /// The SI model and the free contact line side by side over a Pe0 sweep (steady states).
+    CompareModels {
+        /// Péclet number Pe0 or a range 2:20 swept over --points values.
+        #[arg(long, value_parser = args::peclet_range, allow_hyphen_values = true)]
+        pe0: PecletRange,
+        /// Points of the sweep, both ends included.
+        #[arg(long, value_parser = args::points, default_value = "19", allow_hyphen_values = true)]
+        points: usize,
+        #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
     /// Critical static time above which a friction peak appears, over a range of Pe0.
     StictionMap {
         /// Péclet range, e.g. 0.5:15 (or one value).

@@ -167,6 +167,12 @@ fn execute(command: Command) -> anyhow::Result<()> {
             &solver,
             &output,
         ),
+        Command::CompareModels {
+            pe0,
+            points,
+            solver,
+            output,
+        } => commands::compare::run(pe0, points, &solver, &output),
         Command::StictionMap {
             pe0,
             points,

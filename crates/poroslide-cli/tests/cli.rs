@@ -679,3 +679,21 @@ fn field_of_the_free_line() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// `compare-models`: both models side by side, one row per Pe0.
+#[test]
+fn compare_models_side_by_side() {
+    let o = poroslide(&["compare-models", "--pe0", "0.5:6", "--points", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv_table(&stdout(&o));
+    assert_eq!(rows.len(), 3);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    // the circle for both below Pe0 = 1
+    let a: f64 = rows[0][col("si_abar")].parse().unwrap();
+    assert!((a - 1.0).abs() < 1e-12);
+    assert_eq!(rows[0][col("free_abar")], "1.0");
+    // at Pe0 = 6 the free line keeps more contact than the SI family
+    let si: f64 = rows[2][col("si_abar")].parse().unwrap();
+    let fr: f64 = rows[2][col("free_abar")].parse().unwrap();
+    assert!(fr > si && fr < 1.0, "{fr} {si}");
+}

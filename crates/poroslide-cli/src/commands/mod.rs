@@ -2,6 +2,7 @@
 //! dispatch; helpers shared by several commands are in [`common`].
 
 pub mod common;
+pub mod compare;
 pub mod describe;
 pub mod field;
 pub mod figures;
