@@ -166,6 +166,9 @@ pub enum Command {
     },
     /// Critical static time above which a friction peak appears, over a range of Pe0.
     StictionMap {
+        /// Contact model: numerical (the SI's, default; also `auto`) or free (MODEL.md §10).
+        #[arg(long, value_enum, default_value = "numerical")]
+        model: ModelChoice,
         /// Péclet range, e.g. 0.5:15 (or one value).
         #[arg(long, value_parser = args::peclet_range, default_value = "0.5:15", allow_hyphen_values = true)]
         pe0: PecletRange,

@@ -697,3 +697,29 @@ fn compare_models_side_by_side() {
     let fr: f64 = rows[2][col("free_abar")].parse().unwrap();
     assert!(fr > si && fr < 1.0, "{fr} {si}");
 }
+
+/// `stiction-map --model free`: the free line's critical static times and peaks.
+#[test]
+fn stiction_map_with_the_free_line() {
+    let o = poroslide(&[
+        "stiction-map",
+        "--model",
+        "free",
+        "--pe0",
+        "0.5:12.4",
+        "--points",
+        "3",
+        "--static-time",
+        "60s",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv_table(&stdout(&o));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    assert_eq!(rows.len(), 3);
+    assert_eq!(rows[0][col("peak")], "false");
+    // at Pe0 = 12.4 after 60 s: a peak, and the model's own peak ratio exists (the SI
+    // family has no admissible shape there)
+    assert_eq!(rows[2][col("peak")], "true");
+    let model_peak: f64 = rows[2][col("peak_over_steady_model")].parse().unwrap();
+    assert!(model_peak > 1.0, "{model_peak}");
+}

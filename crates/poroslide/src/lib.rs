@@ -63,7 +63,8 @@ pub use dynamics::protocol::{
     Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, Transient, TransientKind,
 };
 pub use dynamics::stiction::{
-    critical_static_time_bar, steady_sweep, stiction_map, stiction_point, StictionPoint,
+    critical_static_time_bar, steady_sweep, stiction_map, stiction_map_free, stiction_point,
+    stiction_point_free, StictionPoint,
 };
 pub use dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 pub use fit::{

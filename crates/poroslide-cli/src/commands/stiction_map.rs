@@ -28,6 +28,7 @@ struct StictionRow {
 
 /// Run `poroslide stiction-map`.
 pub fn run(
+    model_choice: crate::args::ModelChoice,
     pe0: PecletRange,
     points: usize,
     static_time: Option<f64>,
@@ -38,16 +39,24 @@ pub fn run(
     command_plots::check(output)?;
     let (setup, label) = setup_args.setup()?;
     let scales = setup.scales();
-    let model: NumericalModel = solver.model()?;
     let values = pe0.values(points);
     let (bar, tick) = progress(values.len());
     bar.set_message("stiction map");
-    let results = stiction_map(
-        &model,
-        &values,
-        static_time.map(|t| t / scales.tau_s),
-        &tick,
-    );
+    let t_bar = static_time.map(|t| t / scales.tau_s);
+    let results = match model_choice {
+        crate::args::ModelChoice::Auto | crate::args::ModelChoice::Numerical => {
+            let model: NumericalModel = solver.model()?;
+            stiction_map(&model, &values, t_bar, &tick)
+        }
+        crate::args::ModelChoice::Free => {
+            let model = solver.free_model()?;
+            poroslide::stiction_map_free(&model, &values, t_bar, &tick)
+        }
+        other => anyhow::bail!(
+            "stiction-map: --model {} has no steady solver; use numerical or free",
+            format!("{other:?}").to_lowercase()
+        ),
+    };
     bar.finish_and_clear();
     let mut rows = Vec::with_capacity(results.len());
     for r in results {

@@ -54,13 +54,64 @@ pub fn stiction_point(
     static_time_bar: Option<f64>,
 ) -> Result<StictionPoint, ModelError> {
     let steady = model.steady(pe0)?;
-    let a_s = steady.abar;
+    point_from(
+        pe0,
+        (steady.abar, steady.zeta, steady.friction_ratio),
+        static_time_bar,
+        |a_i| model.rate(a_i, pe0).ok().map(|r| r.friction_ratio),
+    )
+}
+
+/// [`stiction_point`] with the free-contact-line model (MODEL.md §10); `zeta` is the
+/// rear radius `ρ̄(π)` of the steady line.
+pub fn stiction_point_free(
+    model: &crate::free::FreeModel,
+    pe0: f64,
+    static_time_bar: Option<f64>,
+) -> Result<StictionPoint, ModelError> {
+    let steady = model.steady(pe0)?;
+    point_from(
+        pe0,
+        (steady.abar, steady.rear_rho(), steady.friction_ratio),
+        static_time_bar,
+        |a_i| {
+            model
+                .rate_from(a_i, pe0, None)
+                .ok()
+                .map(|r| r.friction_ratio)
+        },
+    )
+}
+
+/// The stiction map of the free-contact-line model (see [`stiction_point_free`]).
+pub fn stiction_map_free(
+    model: &crate::free::FreeModel,
+    pe0: &[f64],
+    static_time_bar: Option<f64>,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<Result<StictionPoint, ModelError>> {
+    use rayon::prelude::*;
+    pe0.par_iter()
+        .map(|&p| {
+            let r = stiction_point_free(model, p, static_time_bar);
+            progress();
+            r
+        })
+        .collect()
+}
+
+fn point_from(
+    pe0: f64,
+    (a_s, zeta, steady_friction): (f64, f64, f64),
+    static_time_bar: Option<f64>,
+    rate_friction: impl Fn(f64) -> Option<f64>,
+) -> Result<StictionPoint, ModelError> {
     let critical = critical_static_time_bar(a_s);
     let mut point = StictionPoint {
         pe0,
         steady_abar: a_s,
-        zeta: steady.zeta,
-        steady_friction_ratio: steady.friction_ratio,
+        zeta,
+        steady_friction_ratio: steady_friction,
         critical_static_time_bar: critical,
         static_time_bar,
         initial_abar: None,
@@ -79,10 +130,7 @@ pub fn stiction_point(
             1.0
         });
         point.peak_over_steady_model = if peak {
-            model
-                .rate(a_i, pe0)
-                .ok()
-                .map(|r| r.friction_ratio / steady.friction_ratio)
+            rate_friction(a_i).map(|f| f / steady_friction)
         } else {
             Some(1.0)
         };
