@@ -839,13 +839,6 @@ impl FreeModel {
                 }
             };
             let f0 = f.norm();
-            if std::env::var("FREE_DEBUG").is_ok() {
-                eprintln!(
-                    "  {prob:?} joint {joint} td {:.4} c {c:.2e} it {it} |r| {:.3e} fresh {fresh}",
-                    line_of(&x).detachment_angle().to_degrees(),
-                    f.amax()
-                );
-            }
             let mut lambda = 1.0;
             let mut accepted = None;
             for _ in 0..12 {
@@ -987,16 +980,6 @@ impl FreeModel {
                             evals += sc.evaluations;
                             let d = self.dense_of(&sc);
                             let fp = self.footprint_min(&sc.eval, &mut buf);
-                            if std::env::var("FREE_DEBUG").is_ok() {
-                                let e = &sc.eval;
-                                let (m, t) = self.dense_margin_of(
-                                    &e.line,
-                                    &e.shape.alpha,
-                                    &e.shape.beta,
-                                    e.params,
-                                );
-                                eprintln!("   offset {cj:.3e}: dense {m:.3e} at {:.3}° (θ_d {:.3}°), footprint {fp:.3e}", t.to_degrees(), e.line.detachment_angle().to_degrees());
-                            }
                             cur = sc;
                             if d >= -OFFSET_TARGET && fp >= -OFFSET_TARGET {
                                 cur.iterations = iters;
