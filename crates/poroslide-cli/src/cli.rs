@@ -97,8 +97,11 @@ pub enum Command {
         #[command(flatten)]
         output: OutputArgs,
     },
-    /// Steady sliding with the numerical model: a_s, ζ, friction, lift at one Pe0 or over a range.
+    /// Steady sliding with the numerical model (or the free line): a_s, ζ, friction, lift at one Pe0 or over a range.
     Steady {
+        /// Contact model: numerical (the SI's, default; also `auto`) or free (MODEL.md §10).
+        #[arg(long, value_enum, default_value = "numerical")]
+        model: ModelChoice,
         /// Péclet number Pe0 = τv/a0, or a range 2:12 swept over --points values.
         #[arg(long, value_parser = args::peclet_range, conflicts_with = "velocity", required_unless_present = "velocity", allow_hyphen_values = true)]
         pe0: Option<PecletRange>,
@@ -117,6 +120,9 @@ pub enum Command {
     },
     /// Pore pressure, contact stress and elastic stress along the sliding axis (or on a 2-D grid).
     Field {
+        /// Contact model: numerical (the SI's, default; also `auto`) or free (MODEL.md §10: the non-elliptical contact).
+        #[arg(long, value_enum, default_value = "numerical")]
+        model: ModelChoice,
         /// Péclet number Pe0.
         #[arg(long, value_parser = args::peclet_range, conflicts_with = "velocity", required_unless_present = "velocity", allow_hyphen_values = true)]
         pe0: Option<PecletRange>,
@@ -145,8 +151,24 @@ pub enum Command {
         #[command(flatten)]
         output: OutputArgs,
     },
+    /// The SI model and the free contact line side by side over a Pe0 sweep (steady states).
+    CompareModels {
+        /// Péclet number Pe0 or a range 2:20 swept over --points values.
+        #[arg(long, value_parser = args::peclet_range, allow_hyphen_values = true)]
+        pe0: PecletRange,
+        /// Points of the sweep, both ends included.
+        #[arg(long, value_parser = args::points, default_value = "19", allow_hyphen_values = true)]
+        points: usize,
+        #[command(flatten)]
+        solver: SolverArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
     /// Critical static time above which a friction peak appears, over a range of Pe0.
     StictionMap {
+        /// Contact model: numerical (the SI's, default; also `auto`) or free (MODEL.md §10).
+        #[arg(long, value_enum, default_value = "numerical")]
+        model: ModelChoice,
         /// Péclet range, e.g. 0.5:15 (or one value).
         #[arg(long, value_parser = args::peclet_range, default_value = "0.5:15", allow_hyphen_values = true)]
         pe0: PecletRange,

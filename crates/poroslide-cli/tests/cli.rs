@@ -557,3 +557,169 @@ fn stiction_map_has_no_peak_below_pe_one() {
         "t_c decreases with Pe0: {tc:?}"
     );
 }
+
+/// `steady --model free` (MODEL.md §10): the SI model's keys plus the line's.
+#[test]
+fn steady_with_the_free_line() {
+    let o = poroslide(&["steady", "--model", "free", "--pe0", "6", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for key in [
+        "pe0",
+        "abar",
+        "zeta",
+        "friction_ratio",
+        "lift",
+        "elastic_load",
+        "front_radius_bar",
+        "rear_radius_bar",
+        "detachment_angle_deg",
+        "contour_theta_deg",
+        "contour_rho_bar",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    let abar = v["abar"].as_f64().unwrap();
+    let rear = v["rear_radius_bar"].as_f64().unwrap();
+    assert!(abar < 1.0 && rear < abar);
+    assert_eq!(v["front_radius_bar"].as_f64().unwrap(), abar);
+    let det = v["detachment_angle_deg"].as_f64().unwrap();
+    assert!((95.0..=125.0).contains(&det), "{det}");
+    let sum = v["lift"].as_f64().unwrap() + v["elastic_load"].as_f64().unwrap();
+    assert!((sum - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+    let rho = v["contour_rho_bar"].as_array().unwrap();
+    assert!(rho.iter().all(|r| r.as_f64().unwrap() <= 1.0));
+    // the circle below Pe0 = 1, the model's own options validated
+    let o = poroslide(&["steady", "--model", "free", "--pe0", "0.8"]);
+    assert!(
+        o.status.success() && stdout(&o).contains("θ = 180"),
+        "{}",
+        stdout(&o)
+    );
+    let o = poroslide(&[
+        "steady",
+        "--model",
+        "free",
+        "--pe0",
+        "3",
+        "--line-nodes",
+        "16",
+        "--line-harmonics",
+        "20",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("harmonics"), "{}", stderr(&o));
+    let o = poroslide(&["steady", "--model", "circular", "--pe0", "3"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+/// Where the SI family has no admissible shape the error suggests --model free.
+#[test]
+fn no_admissible_shape_suggests_the_free_line() {
+    let o = poroslide(&[
+        "slide",
+        "--velocity",
+        "90um/s",
+        "--static-time",
+        "60s",
+        "--duration",
+        "5s",
+        "--points",
+        "3",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
+    assert!(stderr(&o).contains("--model free"), "{}", stderr(&o));
+}
+
+/// `field --model free --grid` maps the free line's contact; zeros outside, never NaN.
+#[test]
+fn field_of_the_free_line() {
+    let o = poroslide(&["field", "--model", "free", "--pe0", "10", "--grid", "41x31"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("MODEL.md section 10"));
+    let (header, rows) = csv_table(&text);
+    assert_eq!(
+        header,
+        [
+            "x_bar",
+            "y_bar",
+            "inside",
+            "p_bar",
+            "sigma_bar",
+            "elastic_bar"
+        ]
+    );
+    assert_eq!(rows.len(), 41 * 31);
+    let mut inside = 0;
+    for r in &rows {
+        let v: Vec<f64> = [3, 4, 5].iter().map(|&i| r[i].parse().unwrap()).collect();
+        assert!(v.iter().all(|x| x.is_finite()));
+        if r[2] == "true" {
+            inside += 1;
+        } else {
+            assert!(v.iter().all(|&x| x == 0.0));
+        }
+    }
+    assert!(inside > 41 * 31 / 2, "{inside}");
+    let o = poroslide(&["field", "--model", "free", "--pe0", "10", "--points", "11"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = poroslide(&[
+        "field",
+        "--model",
+        "free",
+        "--pe0",
+        "10",
+        "--abar",
+        "0.9",
+        "--abar-dot",
+        "0",
+        "--zeta",
+        "0.9",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+/// `compare-models`: both models side by side, one row per Pe0.
+#[test]
+fn compare_models_side_by_side() {
+    let o = poroslide(&["compare-models", "--pe0", "0.5:6", "--points", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv_table(&stdout(&o));
+    assert_eq!(rows.len(), 3);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    // the circle for both below Pe0 = 1
+    let a: f64 = rows[0][col("si_abar")].parse().unwrap();
+    assert!((a - 1.0).abs() < 1e-12);
+    assert_eq!(rows[0][col("free_abar")], "1.0");
+    // at Pe0 = 6 the free line keeps more contact than the SI family
+    let si: f64 = rows[2][col("si_abar")].parse().unwrap();
+    let fr: f64 = rows[2][col("free_abar")].parse().unwrap();
+    assert!(fr > si && fr < 1.0, "{fr} {si}");
+}
+
+/// `stiction-map --model free`: the free line's critical static times and peaks.
+#[test]
+fn stiction_map_with_the_free_line() {
+    let o = poroslide(&[
+        "stiction-map",
+        "--model",
+        "free",
+        "--pe0",
+        "0.5:12.4",
+        "--points",
+        "3",
+        "--static-time",
+        "60s",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv_table(&stdout(&o));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    assert_eq!(rows.len(), 3);
+    assert_eq!(rows[0][col("peak")], "false");
+    // at Pe0 = 12.4 after 60 s: a peak, and the model's own peak ratio exists (the SI
+    // family has no admissible shape there)
+    assert_eq!(rows[2][col("peak")], "true");
+    let model_peak: f64 = rows[2][col("peak_over_steady_model")].parse().unwrap();
+    assert!(model_peak > 1.0, "{model_peak}");
+}

@@ -12,6 +12,7 @@
 //! | `physics::approximate` | the approximate high-Pe law P34, τ_s, P38–P39 ([`approximate_radius_ratio`]) | §6 |
 //! | `series` | contact line, pore-pressure series, shape integrals ([`ContactShape`]) | §4, §7 |
 //! | `numerical` | steady and instantaneous non-circular states, fields ([`NumericalModel`]) | §7 |
+//! | `free` | the free contact line: largest-area admissible line, steady and rate solves ([`FreeModel`]) | §10 |
 //! | `model` | the model interface and its three models ([`ContactModel`]) | §5–§7 |
 //! | `dynamics::transient` | integration of `dā/dt̄` ([`evolve`]) | §7 (transient) |
 //! | `dynamics::protocol` | holds, slides, load changes ([`Protocol`]) | §8 |
@@ -50,6 +51,7 @@
 mod data;
 mod dynamics;
 mod fit;
+mod free;
 mod interrupt;
 mod model;
 mod numerical;
@@ -64,8 +66,8 @@ pub use dynamics::protocol::{
     SlideStart, Transient, TransientKind,
 };
 pub use dynamics::stiction::{
-    critical_static_time_bar, steady_sweep, steady_sweep_with, stiction_map, stiction_map_with,
-    stiction_point, StictionPoint,
+    critical_static_time_bar, steady_sweep, steady_sweep_with, stiction_map, stiction_map_free,
+    stiction_map_with, stiction_point, stiction_point_free, StictionPoint,
 };
 pub use dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 pub use fit::{
@@ -74,6 +76,7 @@ pub use fit::{
     FitSummary, IndentationOptions, Parameter, PowerLawOptions, ResidualRow, RunKind, RunResidual,
     TransientOptions,
 };
+pub use free::{ContourLine, FreeConfig, FreeError, FreeModel, FreeState};
 pub use interrupt::Interrupt;
 pub use model::{
     approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactRate,

@@ -1,0 +1,479 @@
+//! Tests of the definition of the free-line model (MODEL.md §10): the criterion on a
+//! dense set of angles between the nodes, outward perturbations, the exact limits,
+//! and the kernels against the SI model's on the SI ellipse.
+
+use super::*;
+use crate::physics::circular::circle_admissible_below;
+use crate::{NumericalConfig, NumericalModel};
+
+/// A much denser acceptance check than the solver's own.
+fn dense_checker() -> FreeModel {
+    FreeModel::new(FreeConfig {
+        check_samples: 400,
+        band_samples: 40,
+        ..FreeConfig::default()
+    })
+    .unwrap()
+}
+
+#[test]
+fn circle_is_exact_where_admissible() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    for pe in [0.0, 0.3, 1.0] {
+        let s = m.steady(pe).unwrap();
+        assert!(s.is_circle());
+        assert_eq!(s.abar, 1.0);
+        assert_eq!(s.friction_ratio, circular_friction_ratio(1.0, pe));
+        assert_eq!(s.lift + s.elastic_load, FRAC_PI_2);
+    }
+    for pe in [0.5, 3.0, 12.4] {
+        let a_c = circle_admissible_below(pe);
+        for a in [0.3 * a_c, 0.9 * a_c, 0.999_999 * a_c] {
+            let r = m.rate(a, pe).unwrap();
+            assert!(r.is_circle());
+            assert_eq!(r.abar_dot, indentation_rate(a));
+            assert_eq!(r.friction_ratio, circular_friction_ratio(a, pe));
+        }
+        // just beyond, the line leaves the footprint
+        assert!(!m.rate(1.05 * a_c, pe).unwrap().is_circle());
+    }
+    assert!(!m.steady(1.1).unwrap().is_circle());
+}
+
+#[test]
+fn steady_states_obey_the_definition() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let check = dense_checker();
+    let mut prev: Option<FreeState> = None;
+    for pe in [3.0, 6.0, 10.0] {
+        let s = m.steady_from(pe, prev.as_ref()).unwrap();
+        // force balance: elastic + lift = π/2
+        assert!((s.lift + s.elastic_load - FRAC_PI_2).abs() < 1e-12, "{pe}");
+        // the front stays on the footprint, the rear recedes
+        assert_eq!(s.front_radius_bar, s.abar);
+        assert!(s.rear_radius_bar < s.abar && s.abar < 1.0);
+        assert!(s.line.max_arc_radius() <= 1.0 + 1e-12);
+        // the criterion on a dense set of angles between the nodes
+        let (mu, t) = check.dense_margin(&s);
+        assert!(
+            mu >= -1e-6,
+            "Pe0 {pe}: μ = {mu:e} at {:.2}°",
+            t.to_degrees()
+        );
+        // Largest area: every outward perturbation violates the criterion somewhere.
+        // Amplitude 1e-3 in ρ̄: the uniform offset that lifts the margins between the
+        // nodes leaves a slack at the nodes of order 1e-4 (measured: the rear node
+        // alone pushed out by 2e-4 at Pe0 = 6 stays admissible, by 1e-3 it does not).
+        let k = s.line.arc_values().len();
+        let td = s.detachment_angle;
+        let base = s.line.arc_values().to_vec();
+        let bump = |f: &dyn Fn(usize) -> f64| -> Vec<f64> {
+            base.iter()
+                .enumerate()
+                .map(|(j, &v)| v + 1e-3 * f(j))
+                .collect()
+        };
+        let outward: Vec<(String, ContourLine)> = vec![
+            ("uniform".into(), ContourLine::new(td, &bump(&|_| 1.0))),
+            (
+                "node 1".into(),
+                ContourLine::new(td, &bump(&|j| (j == 0) as u8 as f64)),
+            ),
+            (
+                "node K/2".into(),
+                ContourLine::new(td, &bump(&|j| (j == k / 2) as u8 as f64)),
+            ),
+            (
+                "rear node".into(),
+                ContourLine::new(td, &bump(&|j| (j == k - 1) as u8 as f64)),
+            ),
+            (
+                "smooth bump".into(),
+                ContourLine::new(td, &bump(&|j| (PI * (j + 1) as f64 / (k + 1) as f64).sin())),
+            ),
+            (
+                "later detachment".into(),
+                ContourLine::new(td + 0.3f64.to_radians(), &base),
+            ),
+        ];
+        for (what, line) in outward {
+            let p = m.evaluate_line(&s, line).unwrap();
+            assert!(
+                p.area_ratio > s.area_ratio * (1.0 - 1e-9) || what == "later detachment",
+                "{what}"
+            );
+            let (mu, _) = check.dense_margin(&p);
+            assert!(
+                mu < 0.0,
+                "Pe0 {pe}: outward perturbation `{what}` is admissible (μ = {mu:e})"
+            );
+        }
+        prev = Some(s);
+    }
+}
+
+#[test]
+fn rates_obey_the_definition_and_end_at_the_steady_state() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let check = dense_checker();
+    let pe = 12.4;
+    let s = m.steady(pe).unwrap();
+    // at the steady radius nothing moves
+    let r = m.rate_from(s.abar, pe, Some(&s)).unwrap();
+    assert!(r.abar_dot.abs() < 1e-5, "{}", r.abar_dot);
+    let mut hint = Some(r);
+    for f in [0.95, 1.05, 1.3] {
+        let r = m.rate_from(f * s.abar, pe, hint.as_ref()).unwrap();
+        assert_eq!(r.abar_dot > 0.0, f < 1.0, "{f}");
+        let (mu, _) = check.dense_margin(&r);
+        assert!(mu >= -1e-6, "ā/ā_s = {f}: μ = {mu:e}");
+        hint = Some(r);
+    }
+    // ā = 1 at Pe0 = 12.4 (after a long static hold): the SI family has no admissible
+    // member there; the free line does.
+    let r = m.rate(1.0, pe).unwrap();
+    assert!(r.abar_dot < 0.0 && r.front_radius_bar == 1.0);
+}
+
+#[test]
+fn kernels_reproduce_the_si_model_on_its_ellipse() {
+    let si = NumericalModel::new(NumericalConfig {
+        interpolate: false,
+        ..NumericalConfig::default()
+    })
+    .unwrap();
+    let kernels = Kernels::new(64, 400, 16);
+    for zeta in [0.95, 0.8, 0.6] {
+        let ell = SiEllipse {
+            zeta,
+            panels_per_quarter: 8,
+        };
+        let mine = kernels.shape(&ell).unwrap();
+        let theirs = si.shape(zeta).unwrap();
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-3);
+        assert!(rel(mine.area, theirs.area) < 1e-12, "area");
+        assert!(
+            rel(mine.elastic, theirs.elastic_integral) < 1e-12,
+            "elastic"
+        );
+        assert!(
+            rel(mine.lift, theirs.lift_integral) < 2e-4,
+            "L {zeta}: {} {}",
+            mine.lift,
+            theirs.lift_integral
+        );
+        assert!(
+            rel(mine.indentation, theirs.indentation_integral) < 2e-4,
+            "K {zeta}"
+        );
+        let i = kernels.dissipation(&ell, &mine.alpha);
+        assert!(
+            rel(i, theirs.dissipation_integral) < 2e-3,
+            "I {zeta}: {i} {}",
+            theirs.dissipation_integral
+        );
+    }
+    // The SI's steady root is where its margin vanishes: so does the rescaled one.
+    let si = NumericalModel::new(NumericalConfig::default()).unwrap();
+    let st = si.steady(3.0).unwrap();
+    let p = Params {
+        a: st.abar * 3.0,
+        b: 0.0,
+        depth: 0.01 / st.abar,
+    };
+    let mut buf = Vec::new();
+    let min_mu = |zeta: f64, buf: &mut Vec<f64>| {
+        let ell = SiEllipse {
+            zeta,
+            panels_per_quarter: 8,
+        };
+        let sh = kernels.shape(&ell).unwrap();
+        (0..=2000)
+            .map(|i| {
+                let t = PI * i as f64 / 2000.0;
+                kernels::ray_margin(&sh.alpha, &sh.beta, p, t, ell.rho(t), 40, true, buf)
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let at_root = min_mu(st.zeta, &mut buf);
+    assert!(at_root.abs() < 5e-3, "{at_root}");
+    assert!(min_mu(st.zeta + 0.01, &mut buf) < at_root - 1e-3);
+}
+
+#[test]
+fn bad_input_is_an_error_not_nan() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    assert!(matches!(
+        m.steady(-1.0),
+        Err(FreeError::InvalidPeclet { .. })
+    ));
+    assert!(matches!(
+        m.steady(f64::NAN),
+        Err(FreeError::InvalidPeclet { .. })
+    ));
+    assert!(matches!(
+        m.rate(0.0, 3.0),
+        Err(FreeError::InvalidRadius { .. })
+    ));
+    let bad = FreeConfig {
+        nodes: 16,
+        harmonics: 20,
+        ..FreeConfig::default()
+    };
+    assert!(matches!(
+        FreeModel::new(bad),
+        Err(FreeError::InvalidConfig {
+            option: "harmonics",
+            ..
+        })
+    ));
+}
+
+fn model() -> FreeModel {
+    let env = |k: &str, d: usize| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
+    let d = FreeConfig::default();
+    FreeModel::new(FreeConfig {
+        nodes: env("NODES", d.nodes),
+        harmonics: env("HARM", d.harmonics),
+        ..d
+    })
+    .unwrap()
+}
+
+#[test]
+#[ignore]
+fn explore() {
+    let m = model();
+    for pe in [1.5, 3.0, 6.0, 10.0, 20.0] {
+        let t = std::time::Instant::now();
+        let s = m.steady(pe);
+        let dt = t.elapsed();
+        match s {
+            Ok(s) => eprintln!(
+                "Pe0={pe}: abar={:.6} F={:.6} front={:.6} rear={:.6} det={:.2} dense={:.2e} it={} ev={} lift+el-pi/2={:.1e} {:?}",
+                s.abar, s.friction_ratio, s.front_radius_bar, s.rear_radius_bar,
+                s.detachment_angle.to_degrees(), s.dense_margin, s.iterations, s.evaluations,
+                s.lift + s.elastic_load - FRAC_PI_2, dt
+            ),
+            Err(e) => eprintln!("Pe0={pe}: {e} {dt:?}"),
+        }
+    }
+    for pe in [3.0, 12.4, 25.0] {
+        let s = m.steady(pe).unwrap();
+        let mut hint: Option<FreeState> = None;
+        for f in [0.3, 0.6, 0.9, 1.0, 1.1, 1.3] {
+            let a = f * s.abar;
+            let t = std::time::Instant::now();
+            let r = m.rate_from(a, pe, hint.as_ref());
+            let dt = t.elapsed();
+            match r {
+                Ok(r) => {
+                    eprintln!("rate Pe0={pe} a/as={f}: adot={:.6e} F={:.5} front={:.5} rear={:.5} det={:.2} dense={:.1e} it={} {dt:?}", r.abar_dot, r.friction_ratio, r.front_radius_bar, r.rear_radius_bar, r.detachment_angle.to_degrees(), r.dense_margin, r.iterations);
+                    hint = Some(r);
+                }
+                Err(e) => eprintln!("rate Pe0={pe} a/as={f}: {e} {dt:?}"),
+            }
+            let t = std::time::Instant::now();
+            let r = m.rate(a, pe);
+            eprintln!("   cold: {:?} {:?}", r.map(|r| r.abar_dot), t.elapsed());
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn probe_pe() {
+    let m = model();
+    let pe: f64 = std::env::var("PE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(7.0);
+    let s6 = m
+        .steady(
+            std::env::var("FROM")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(6.0),
+        )
+        .unwrap();
+    let t = std::time::Instant::now();
+    let r = m.steady_from(pe, Some(&s6));
+    eprintln!(
+        "{:?} {:?}",
+        r.as_ref().map(|s| (
+            s.abar,
+            s.detachment_angle.to_degrees(),
+            s.rear_radius_bar,
+            s.dense_margin
+        )),
+        t.elapsed()
+    );
+}
+
+#[test]
+#[ignore]
+fn convergence_table() {
+    let si = NumericalModel::new(NumericalConfig::default()).unwrap();
+    println!("| model | K | N | Pe0 | a_s/a0 | Ft/F | rear a ρ̄(π)/a0 | θ_d (°) | dense μ | time |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for pe in [3.0, 6.0, 10.0, 20.0] {
+        match si.steady(pe) {
+            Ok(s) => println!(
+                "| SI (ζ) | – | 24 | {pe} | {:.6} | {:.5} | {:.6} | 90 (fixed) | – | – |",
+                s.abar,
+                s.friction_ratio,
+                s.abar * s.zeta
+            ),
+            Err(e) => println!("| SI (ζ) | – | 24 | {pe} | {e} |"),
+        }
+    }
+    for (k, n) in [(8usize, 24usize), (12, 32), (16, 40), (20, 48), (24, 56)] {
+        let m = FreeModel::new(FreeConfig {
+            nodes: k,
+            harmonics: n,
+            ..FreeConfig::default()
+        })
+        .unwrap();
+        let mut prev: Option<FreeState> = None;
+        for pe in [3.0, 6.0, 10.0, 20.0] {
+            let t = std::time::Instant::now();
+            match m.steady_from(pe, prev.as_ref()) {
+                Ok(s) => {
+                    println!(
+                        "| free | {k} | {n} | {pe} | {:.6} | {:.5} | {:.6} | {:.2} | {:.1e} | {:.0?} |",
+                        s.abar, s.friction_ratio, s.rear_radius_bar, s.detachment_angle.to_degrees(),
+                        s.dense_margin, t.elapsed()
+                    );
+                    prev = Some(s);
+                }
+                Err(e) => println!("| free | {k} | {n} | {pe} | failed: {e} |"),
+            }
+        }
+        let t = std::time::Instant::now();
+        match m.rate(1.0, 12.4) {
+            Ok(r) => println!(
+                "| free rate ā = 1 | {k} | {n} | 12.4 | ā̇ = {:.6} | {:.5} | {:.6} | {:.2} | {:.1e} | {:.0?} |",
+                r.abar_dot, r.friction_ratio, r.rear_radius_bar, r.detachment_angle.to_degrees(),
+                r.dense_margin, t.elapsed()
+            ),
+            Err(e) => println!("| free rate ā = 1 | {k} | {n} | 12.4 | failed: {e} |"),
+        }
+    }
+    match si.rate(1.0, 12.4) {
+        Ok(r) => println!(
+            "| SI rate ā = 1 | – | 24 | 12.4 | ā̇ = {:.6} | {:.5} | ζ = {:.4} |",
+            r.abar_dot, r.friction_ratio, r.zeta
+        ),
+        Err(e) => println!("| SI rate ā = 1 | – | 24 | 12.4 | {e} |"),
+    }
+}
+
+/// Transients with the free line (docs/validation.md, docs/performance.md):
+/// `cargo test -p poroslide --lib free::tests::transient_table -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn transient_table() {
+    use crate::{approximate_radius_ratio, evolve, ContactModel, IntegratorConfig};
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let cfg = IntegratorConfig::default();
+    // a full transient at Pe0 = 12.4 from ā = 1 (long static hold) to the steady state
+    let pe = 12.4;
+    let t = std::time::Instant::now();
+    let s = m.steady(pe).unwrap();
+    let t_steady = t.elapsed();
+    let times: Vec<f64> = (0..=60).map(|i| 0.05 * i as f64).collect();
+    let t = std::time::Instant::now();
+    let ev = evolve(&m, 1.0, pe, &times, &cfg).unwrap();
+    let dt = t.elapsed();
+    let last = *ev.abar.last().unwrap();
+    println!(
+        "Pe0 = {pe}: ā from 1 to {last:.9} at t̄ = {} (steady {:.9}, |diff| {:.1e}); evolve {dt:?} ({:?}), cold steady {t_steady:?}",
+        times.last().unwrap(), s.abar, (last - s.abar).abs(), ev.stats
+    );
+    for i in [1, 2, 5, 10, 20, 40, 60] {
+        println!("   t̄ = {:.2}: ā = {:.6}", times[i], ev.abar[i]);
+    }
+    // Pe0 = 6.196 (45 µm/s on the paper's film, τ = 19 s): a(t) from 0.89 and 1.05 a_s,
+    // and the P34 relaxation time fitted to it (least squares on the samples).
+    let pe = 6.195652173913044;
+    let s = m.steady(pe).unwrap();
+    let tau = 19.0;
+    let times: Vec<f64> = (0..=120).map(|i| 60.0 / tau * i as f64 / 120.0).collect();
+    for start in [0.89, 1.05] {
+        let t = std::time::Instant::now();
+        let ev = evolve(&m, start * s.abar, pe, &times, &cfg).unwrap();
+        let dt = t.elapsed();
+        let sse = |tau_s: f64| -> f64 {
+            times
+                .iter()
+                .zip(&ev.abar)
+                .map(|(&tb, &a)| {
+                    let p = approximate_radius_ratio(start, tb * tau / tau_s).unwrap();
+                    (p - a / s.abar).powi(2)
+                })
+                .sum()
+        };
+        let (tau_fit, _) = brent_min(sse, 0.5, 40.0, 1e-6, 200);
+        let at = |sec: f64| {
+            let i = ((sec / tau) / times[1]).round() as usize;
+            ev.abar[i] / s.abar
+        };
+        println!(
+            "Pe0 = {pe:.4}, start {start} a_s: a/a_s at 3 s {:.4}, 6 s {:.4}, 12 s {:.4}, 24 s {:.4}, 60 s {:.4}; P34 τ_s fitted {tau_fit:.2} s (predicted τ a_s²/a0² = {:.1} s); evolve {dt:?}",
+            at(3.0), at(6.0), at(12.0), at(24.0), at(60.0), tau * s.abar * s.abar
+        );
+    }
+    // local relaxation time −1/(dā̇/dā) at the steady radius
+    for pe in [3.0, 6.195652173913044, 10.0] {
+        let s = m.steady(pe).unwrap();
+        let h = 2e-3 * s.abar;
+        let up = m.rate_from(s.abar + h, pe, Some(&s)).unwrap();
+        let dn = m.rate_from(s.abar - h, pe, Some(&s)).unwrap();
+        let slope = (up.abar_dot - dn.abar_dot) / (2.0 * h);
+        println!(
+            "Pe0 = {pe:.4}: a_s/a0 = {:.5}, τ_lin/τ = {:.4}, P34 ā_s²/2 = {:.4}, ratio {:.3}",
+            s.abar,
+            -1.0 / slope,
+            s.abar * s.abar / 2.0,
+            -1.0 / slope / (s.abar * s.abar / 2.0)
+        );
+    }
+    // timings of warm solves
+    let s = m.steady(6.0).unwrap();
+    let t = std::time::Instant::now();
+    for i in 0..10 {
+        std::hint::black_box(
+            m.steady_from(6.0 + 0.01 * (i + 1) as f64, Some(&s))
+                .unwrap(),
+        );
+    }
+    println!(
+        "warm steady (Pe0 6 → 6.01..6.1): {:?} each",
+        t.elapsed() / 10
+    );
+    let r = m.rate(1.0, 12.4).unwrap();
+    let t = std::time::Instant::now();
+    for i in 0..10 {
+        std::hint::black_box(
+            m.rate_from(1.0 - 0.001 * (i + 1) as f64, 12.4, Some(&r))
+                .unwrap(),
+        );
+    }
+    println!(
+        "warm rate (ā 1 → 0.999..0.99, Pe0 12.4): {:?} each",
+        t.elapsed() / 10
+    );
+    let t = std::time::Instant::now();
+    let mut prev: Option<FreeState> = None;
+    for i in 0..200 {
+        let p = 1.0 + 19.0 * i as f64 / 199.0;
+        prev = Some(m.steady_from(p, prev.as_ref()).unwrap());
+    }
+    println!("200-point warm steady sweep Pe0 1..20: {:?}", t.elapsed());
+    let _ = ContactModel::name(&m);
+}
