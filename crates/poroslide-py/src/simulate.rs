@@ -145,6 +145,33 @@ fn report_dict<'py>(py: Python<'py>, r: &ProtocolReport) -> PyResult<Bound<'py, 
     Ok(d)
 }
 
+/// The free-line model (MODEL.md §10) as the CLI's `--model free` builds it: its
+/// default line resolution, with the edge band and scope of `config`.
+fn free_model(
+    py: Python<'_>,
+    config: Option<&Bound<'_, PyDict>>,
+) -> PyResult<poroslide::FreeModel> {
+    let numerical = match config {
+        None => poroslide::NumericalConfig::default(),
+        Some(d) => convert::config_from_dict(py, d)?,
+    };
+    if numerical.edge_band <= 0.0 {
+        return Err(invalid(
+            py,
+            format!(
+                "model='free' needs an edge band > 0 (got edge_band = {})",
+                numerical.edge_band
+            ),
+        ));
+    }
+    let config = poroslide::FreeConfig {
+        edge_band: numerical.edge_band,
+        edge_scope: numerical.edge_scope,
+        ..poroslide::FreeConfig::default()
+    };
+    poroslide::FreeModel::new(config).map_err(|e| invalid(py, e.to_string()))
+}
+
 /// The contact model by name, as the CLI's `--model` (`build_model`): `auto` and
 /// `numerical` the numerical model of `config`, `circular`, `approx` relaxing to
 /// `steady_radius_m` or to the numerical model's steady radius.
@@ -164,6 +191,7 @@ fn build_model(
     Ok(match choice {
         "circular" => Box::new(CircularModel),
         "auto" | "numerical" => Box::new(NumericalRef(convert::model(py, config)?)),
+        "free" => Box::new(free_model(py, config)?),
         "approx" => match steady_radius_m {
             Some(a_s) if a_s.is_finite() && a_s > 0.0 => {
                 Box::new(ApproximateModel::new(SteadySource::Given {
@@ -182,7 +210,7 @@ fn build_model(
             return Err(invalid(
                 py,
                 format!(
-                    "model: unknown model '{other}'; expected 'auto', 'numerical', 'circular' or 'approx'"
+                    "model: unknown model '{other}'; expected 'auto', 'numerical', 'free', 'circular' or 'approx'"
                 ),
             ))
         }
@@ -454,10 +482,13 @@ fn run_experiment<'py>(
         (None, None) => "auto".to_string(),
         (None, Some(m)) => {
             let m = m.to_ascii_lowercase();
-            if !matches!(m.as_str(), "auto" | "numerical" | "circular" | "approx") {
+            if !matches!(
+                m.as_str(),
+                "auto" | "numerical" | "free" | "circular" | "approx"
+            ) {
                 return Err(invalid(
                     py,
-                    format!("{file}: unknown model '{m}'; expected circular or approx"),
+                    format!("{file}: unknown model '{m}'; expected auto, numerical, free, circular or approx"),
                 ));
             }
             m

@@ -422,7 +422,7 @@ def test_run_toml_errors_name_file_line_and_key(tmp_path):
     odd.write_text('[[segment]]\nkind = "hold"\nduration = "1s"\n')
     assert len(ps.run(str(odd))["run"]) == 301
     with pytest.raises(ps.InvalidInputError, match="unknown model"):
-        ps.run(toml='model = "free"\n[[segment]]\nkind = "hold"\nduration = "5s"\n')
+        ps.run(toml='model = "elastic"\n[[segment]]\nkind = "hold"\nduration = "5s"\n')
     with pytest.raises(ps.InvalidInputError, match="steady_radius"):
         ps.run(toml='steady_radius = "120um"\n[[segment]]\nkind = "hold"\nduration = "5s"\n')
     with pytest.raises(ps.InvalidInputError, match="contact"):
@@ -453,7 +453,7 @@ def test_segments_validate_their_arguments():
         lambda: ps.run(None),
         lambda: ps.run({}),
         lambda: ps.run([ps.Hold(1)], points=1),
-        lambda: ps.run([ps.Hold(1)], model="free"),
+        lambda: ps.run([ps.Hold(1)], model="elastic"),
         lambda: ps.run([ps.Hold(1)], steady_radius="1um"),
         lambda: ps.run(ps.Protocol([ps.Hold(1)]), contact=ps.Contact()),
         lambda: ps.run({1: [ps.Hold(1)]}),
@@ -678,7 +678,7 @@ def test_figures_bad_input(tmp_path):
         ({"points": 1}, "points"),
         ({"points": 2.5}, "points"),
         ({"points": 10**8}, "points"),
-        ({"model": "free"}, "model"),
+        ({"model": "elastic"}, "model"),
         ({"model": 3}, "model"),
         ({"steady_radius": "128um"}, "steady_radius"),
         ({"model": "approx", "steady_radius": "-1um"}, "steady_radius"),
@@ -803,3 +803,11 @@ def test_stiction_map_is_interrupted_by_ctrl_c():
     assert time.monotonic() - start < 1.5
     # and the next call is unaffected
     assert ps.stiction_map([6.0]) == ps.stiction_map(np.array([6.0]))
+
+
+def test_free_line_model_matches_the_cli(cli_json):
+    # MODEL.md §10, the CLI's --model free (a short, cheap run: Pe0 = 2.75)
+    args = ["slide", "--velocity", "20um/s", "--static-time", "20s", "--duration", "10s", "--points", "6", "--model", "free"]
+    expected = cli_json(*args)
+    got = ps.slide(velocity="20um/s", static_time="20s", duration="10s", points=6, model="free")
+    assert got.to_report() == expected

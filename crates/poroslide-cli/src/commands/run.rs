@@ -26,7 +26,7 @@ pub fn run(
         (None, Some(name)) => {
             <ModelChoice as clap::ValueEnum>::from_str(name, true).map_err(|_| {
                 anyhow::anyhow!(
-                    "{}: unknown model '{name}'; expected circular or approx",
+                    "{}: unknown model '{name}'; expected auto, numerical, free, circular or approx",
                     file.display()
                 )
             })?

@@ -2,7 +2,7 @@
 //! protocols (sequences of holds, slides and load changes) in TOML.
 //!
 //! ```toml
-//! model = "circular"          # circular | approx
+//! model = "circular"          # auto | numerical | free | circular | approx
 //! points = 301                # samples per run, both ends included
 //!
 //! [film]                      # all optional: start from `preset`, override the rest

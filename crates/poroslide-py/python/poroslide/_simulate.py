@@ -66,7 +66,7 @@ _SAMPLE_ALIASES = {
     "velocity": "velocity_m_per_s",
 }
 
-MODELS = ("auto", "numerical", "circular", "approx")
+MODELS = ("auto", "numerical", "free", "circular", "approx")
 MAX_PECLET = 100.0
 MAX_POINTS = 10_000_000
 
@@ -102,7 +102,7 @@ def _points(points: Any, name: str = "points") -> int:
 def _model(model: Any) -> str:
     if not isinstance(model, str) or model.lower() not in MODELS:
         raise InvalidInputError(
-            f"model: unknown model {model!r}; expected 'auto', 'numerical', 'circular' or 'approx'"
+            f"model: unknown model {model!r}; expected 'auto', 'numerical', 'free', 'circular' or 'approx'"
         )
     return model.lower()
 
@@ -478,7 +478,9 @@ def slide(
     - ``duration``: sliding duration, s (> 0, default "60s");
     - ``points``: samples over the sliding, both ends included (>= 2, default 301);
     - ``model``: "auto" (default) or "numerical" — the SI's non-circular model
-      (§7); "circular" — the indentation law (§5, valid for Pe0 <= 1);
+      (§7); "free" — the free contact line (§10: no failure domain, but ~10 s per
+      transient at high Pe0; edge band and scope from ``config``); "circular" —
+      the indentation law (§5, valid for Pe0 <= 1);
       "approx" — the approximate law P34 (§6) relaxing to ``steady_radius`` (m, e.g.
       a measured "128um") or, by default, to the numerical model's a_s;
     - ``config``: the numerical model's knobs (:class:`NumericalConfig`).
