@@ -144,6 +144,7 @@ impl SetupArgs {
                 name: "shear modulus",
                 ..
             } => anyhow::anyhow!("--shear-modulus/--poisson-ratio: {e}"),
+            poroslide::ParameterError::OutOfRange { name, .. } => anyhow::anyhow!("--{name}: {e}"),
             e => anyhow::Error::from(e),
         })?;
         let label = if spec.is_customised() {
@@ -151,7 +152,10 @@ impl SetupArgs {
         } else {
             format!("{} (built-in)", self.film.to_uppercase())
         };
-        let setup = ContactSetup::new(film, self.radius, self.load)?;
+        let setup = ContactSetup::new(film, self.radius, self.load).map_err(|e| match e {
+            poroslide::ParameterError::OutOfRange { name, .. } => anyhow::anyhow!("--{name}: {e}"),
+            e => anyhow::Error::from(e),
+        })?;
         Ok((setup, label))
     }
 }

@@ -238,3 +238,88 @@ fn indentation_fit_of_constant_or_noisy_radii_says_no_information_on_tau() {
         assert_eq!(message.trim().lines().count(), 1, "{message}");
     }
 }
+
+/// Issue 11: inputs outside the supported domain gave inf and NaN scales
+/// (`describe --load 1e308N --radius 1e308m`, `--modulus 1e-320Pa`, a 1e-320 N load)
+/// and a 1 pN load an unbounded run; now each is refused naming the option and the
+/// range.
+#[test]
+fn absurd_film_probe_and_load_are_refused_with_their_range() {
+    for (args, option) in [
+        (
+            &["describe", "--load", "1e308N", "--radius", "1e308m"][..],
+            "--radius",
+        ),
+        (&["describe", "--modulus", "1e-320Pa"][..], "--modulus"),
+        (
+            &["describe", "--load", "1e-320N", "--velocity", "10um/s"][..],
+            "--load",
+        ),
+        (&["describe", "--thickness", "3cm"][..], "--thickness"),
+        (&["describe", "--mobility", "1e-40"][..], "--mobility"),
+        (
+            &[
+                "slide",
+                "--load",
+                "1e-12N",
+                "--velocity",
+                "10um/s",
+                "--static-time",
+                "5s",
+            ][..],
+            "--load",
+        ),
+        (
+            &["describe", "--radius", "1um", "--thickness", "2um"][..],
+            "smaller than the probe radius",
+        ),
+    ] {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let e = stderr(&out);
+        assert!(
+            e.contains(option) && !e.contains("panicked"),
+            "{args:?}: {e}"
+        );
+        assert!(
+            !stdout(&out).to_ascii_lowercase().contains("inf"),
+            "{args:?}"
+        );
+    }
+    // the edges of the domain answer with finite numbers
+    let out = run(&["describe", "--load", "1kN", "--radius", "10m", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out).to_ascii_lowercase();
+    assert!(!text.contains("nan") && !text.contains("inf"), "{text}");
+}
+
+/// Issue 11: `steady --pe0 0:100 --points 10000000` ran for minutes; sweeps are
+/// bounded with an error naming the limit.
+#[test]
+fn sweep_sizes_are_bounded() {
+    for cmd in ["steady", "stiction-map"] {
+        let out = run(&[cmd, "--pe0", "0.5:100", "--points", "10000000"]);
+        assert_eq!(out.status.code(), Some(2), "{cmd}");
+        assert!(stderr(&out).contains("at most 100000"), "{}", stderr(&out));
+    }
+}
+
+/// Issue 11: `slide --model approx --steady-radius 1e300m` printed NaN.
+#[test]
+fn absurd_steady_radius_is_refused() {
+    let out = run(&[
+        "slide",
+        "--model",
+        "approx",
+        "--steady-radius",
+        "1e300m",
+        "--velocity",
+        "45um/s",
+        "--static-time",
+        "5s",
+        "--points",
+        "5",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--steady-radius"), "{}", stderr(&out));
+}

@@ -193,10 +193,20 @@ fn build_model(
         "auto" | "numerical" => Box::new(NumericalRef(convert::model(py, config)?)),
         "free" => Box::new(free_model(py, config)?),
         "approx" => match steady_radius_m {
-            Some(a_s) if a_s.is_finite() && a_s > 0.0 => {
+            Some(a_s) if a_s.is_finite() && a_s > 0.0 && a_s <= 10.0 * setup.scales().a0_m => {
                 Box::new(ApproximateModel::new(SteadySource::Given {
                     abar: a_s / setup.scales().a0_m,
                 }))
+            }
+            Some(a_s) if a_s.is_finite() && a_s > 0.0 => {
+                let a0 = setup.scales().a0_m;
+                return Err(invalid(
+                    py,
+                    format!(
+                        "steady_radius: {a_s:e} m is outside (0, 10 a0] = (0, {:e}] m for this film, probe and load (a0 = {a0:e} m)",
+                        10.0 * a0
+                    ),
+                ));
             }
             Some(a_s) => {
                 return Err(invalid(

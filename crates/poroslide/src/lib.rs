@@ -96,8 +96,8 @@ pub use physics::circular::{
 };
 pub use physics::parameters::{
     hydraulic_mobility, oedometric_modulus, ContactSetup, Film, FilmSpec, ParameterError, Scales,
-    CAVITATION_PECLET, FILM_PRESETS, PAPER_LOAD_N, PAPER_PROBE_RADIUS_M, PDMA_A0_AT_200MN_M,
-    PDMA_TAU_AT_200MN_S, PDMA_THICKNESS_M, THIN_FILM_LIMIT,
+    CAVITATION_PECLET, DOMAIN, FILM_PRESETS, PAPER_LOAD_N, PAPER_PROBE_RADIUS_M,
+    PDMA_A0_AT_200MN_M, PDMA_TAU_AT_200MN_S, PDMA_THICKNESS_M, THIN_FILM_LIMIT,
 };
 pub use series::{contact_radius, ContactShape, SeriesError, ShapeSolver};
 pub use synthetic::{

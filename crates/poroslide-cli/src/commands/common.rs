@@ -77,9 +77,20 @@ pub fn build_model(
         ModelChoice::Auto | ModelChoice::Numerical => Ok(Box::new(solver.model()?)),
         ModelChoice::Free => Ok(Box::new(solver.free_model()?)),
         ModelChoice::Approx => Ok(match steady_radius_m {
-            Some(a_s) => Box::new(ApproximateModel::new(SteadySource::Given {
-                abar: a_s / setup.scales().a0_m,
-            })),
+            Some(a_s) => {
+                let a0 = setup.scales().a0_m;
+                // a steady sliding contact is smaller than a0 (lift); allow a
+                // calibration margin, refuse the absurd (no overflow in P34)
+                if !(a_s > 0.0 && a_s <= 10.0 * a0) {
+                    bail!(
+                        "--steady-radius: {a_s:e} m is outside (0, 10 a0] = (0, {:e}] m for this film, probe and load (a0 = {a0:e} m)",
+                        10.0 * a0
+                    );
+                }
+                Box::new(ApproximateModel::new(SteadySource::Given {
+                    abar: a_s / a0,
+                }))
+            }
             None => Box::new(approximate_from_numerical(std::sync::Arc::new(
                 solver.model()?,
             ))),
@@ -122,6 +133,10 @@ pub fn progress(len: usize) -> (indicatif::ProgressBar, impl Fn() + Sync) {
     output::delayed_progress(Some(len), "{msg} [{bar:40}] {pos}/{len} ({eta} left)")
 }
 
+/// Largest sweep of `steady` and `stiction-map` (≈ 1 s per 100 000 points on two
+/// cores): a bound on the work a command line can ask for.
+pub const MAX_SWEEP_POINTS: usize = 100_000;
+
 /// Pe0 from `--pe0` or from `--velocity` on the film.
 pub fn peclet_values(
     pe0: Option<PecletRange>,
@@ -129,6 +144,9 @@ pub fn peclet_values(
     points: usize,
     setup: &ContactSetup,
 ) -> anyhow::Result<Vec<f64>> {
+    if points > MAX_SWEEP_POINTS {
+        bail!("--points: at most {MAX_SWEEP_POINTS} values per sweep (got {points}); split the range into several runs");
+    }
     match (pe0, velocity) {
         (Some(r), _) => Ok(r.values(points)),
         (None, Some(v)) => {

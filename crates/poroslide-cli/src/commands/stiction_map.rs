@@ -39,6 +39,12 @@ pub fn run(
     command_plots::check(output)?;
     let (setup, label) = setup_args.setup()?;
     let scales = setup.scales();
+    if points > super::common::MAX_SWEEP_POINTS {
+        anyhow::bail!(
+            "--points: at most {} values per sweep (got {points}); split the range into several runs",
+            super::common::MAX_SWEEP_POINTS
+        );
+    }
     let values = pe0.values(points);
     let (bar, tick) = progress(values.len());
     bar.set_message("stiction map");

@@ -33,6 +33,49 @@ pub enum ParameterError {
         given: &'static str,
         missing: &'static str,
     },
+    /// Outside the supported domain (see [`DOMAIN`]): physically absurd for a thin
+    /// hydrogel film, and where the scales would overflow or underflow.
+    #[error("{name} = {value:e} {unit} is outside the supported range {min:e} to {max:e} {unit}")]
+    OutOfRange {
+        name: &'static str,
+        value: f64,
+        min: f64,
+        max: f64,
+        unit: &'static str,
+    },
+    /// A film at least as thick as the probe's radius is not a thin film on a sphere.
+    #[error("the film thickness e0 = {thickness_m:e} m must be smaller than the probe radius R = {radius_m:e} m")]
+    ThickerThanProbe { thickness_m: f64, radius_m: f64 },
+}
+
+/// The supported domain of the physical inputs, `(name, min, max, unit)`: loads
+/// 1 µN–1 kN, probe radii 1 µm–10 m, film thicknesses 1 nm–1 cm (and below the
+/// probe radius), moduli 1 Pa–1 TPa, mobilities 1e-30–1e-6 m⁴/(N·s). Far wider
+/// than any hydrogel experiment, and narrow enough that every scale (a0, τ, the
+/// pressure scale, Pe0) is a finite, normal number.
+pub const DOMAIN: [(&str, f64, f64, &str); 5] = [
+    ("load", 1e-6, 1e3, "N"),
+    ("radius", 1e-6, 10.0, "m"),
+    ("thickness", 1e-9, 1e-2, "m"),
+    ("modulus", 1.0, 1e12, "Pa"),
+    ("mobility", 1e-30, 1e-6, "m^4/(N s)"),
+];
+
+/// `value`, positive and within its [`DOMAIN`] range.
+fn in_domain(name: &'static str, value: f64) -> Result<f64, ParameterError> {
+    let value = positive(name, value)?;
+    match DOMAIN.iter().find(|(n, ..)| *n == name) {
+        Some(&(_, min, max, unit)) if !(min..=max).contains(&value) => {
+            Err(ParameterError::OutOfRange {
+                name,
+                value,
+                min,
+                max,
+                unit,
+            })
+        }
+        _ => Ok(value),
+    }
 }
 
 pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, ParameterError> {
@@ -84,16 +127,17 @@ impl TryFrom<FilmFields> for Film {
 }
 
 impl Film {
-    /// A film from its thickness, oedometric modulus and mobility (all SI, all > 0).
+    /// A film from its thickness, oedometric modulus and mobility (all SI, within
+    /// [`DOMAIN`]).
     pub fn new(
         thickness_m: f64,
         modulus_pa: f64,
         mobility_m4_per_n_s: f64,
     ) -> Result<Self, ParameterError> {
         Ok(Film {
-            thickness_m: positive("thickness", thickness_m)?,
-            modulus_pa: positive("modulus", modulus_pa)?,
-            mobility_m4_per_n_s: positive("mobility", mobility_m4_per_n_s)?,
+            thickness_m: in_domain("thickness", thickness_m)?,
+            modulus_pa: in_domain("modulus", modulus_pa)?,
+            mobility_m4_per_n_s: in_domain("mobility", mobility_m4_per_n_s)?,
         })
     }
 
@@ -316,10 +360,18 @@ impl TryFrom<SetupFields> for ContactSetup {
 impl ContactSetup {
     /// Validated setup (radius and load finite and > 0).
     pub fn new(film: Film, radius_m: f64, load_n: f64) -> Result<Self, ParameterError> {
+        let radius_m = in_domain("radius", radius_m)?;
+        let load_n = in_domain("load", load_n)?;
+        if film.thickness_m >= radius_m {
+            return Err(ParameterError::ThickerThanProbe {
+                thickness_m: film.thickness_m,
+                radius_m,
+            });
+        }
         Ok(ContactSetup {
             film,
-            radius_m: positive("radius", radius_m)?,
-            load_n: positive("load", load_n)?,
+            radius_m,
+            load_n,
         })
     }
 
