@@ -44,3 +44,23 @@ def cli_json(cli):
         return json.loads(cli(*args, "--json").stdout)
 
     return run
+
+
+@pytest.fixture(autouse=True)
+def python_sigint_handler():
+    """Python's own Ctrl-C handler during every test. A process started in the
+    background by a shell (`cmd &`, nohup, some CI runners) inherits SIGINT as
+    ignored, and Python then installs no handler: the tests that deliver SIGINT to
+    check that long work stops with KeyboardInterrupt need the handler a terminal
+    session has."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
