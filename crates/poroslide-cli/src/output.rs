@@ -133,7 +133,12 @@ pub fn write_labelled_csv<T: Serialize>(
 
 /// Pretty JSON followed by a newline.
 pub fn write_json<T: Serialize>(out: &mut dyn Write, value: &T) -> anyhow::Result<()> {
-    serde_json::to_writer_pretty(&mut *out, value)?;
+    // an I/O failure (a closed pipe: `poroslide slide --json | head`) stays an
+    // io::Error, which main recognises; serde_json would hide it in its own type
+    serde_json::to_writer_pretty(&mut *out, value).map_err(|e| match e.io_error_kind() {
+        Some(kind) => anyhow::Error::from(io::Error::new(kind, e)),
+        None => anyhow::Error::from(e),
+    })?;
     writeln!(out)?;
     out.flush()?;
     Ok(())

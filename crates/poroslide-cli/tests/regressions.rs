@@ -323,3 +323,37 @@ fn absurd_steady_radius_is_refused() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("--steady-radius"), "{}", stderr(&out));
 }
+
+/// Issue 11: `slide --json | head` ended with "error: Broken pipe" and exit 2; a
+/// reader that stops early is not an error.
+#[test]
+fn closed_pipe_after_json_is_not_an_error() {
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_poroslide"))
+        .args([
+            "slide",
+            "--velocity",
+            "10um/s",
+            "--static-time",
+            "5s",
+            "--points",
+            "3000",
+            "--json",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary runs");
+    let mut first = [0u8; 64];
+    child
+        .stdout
+        .as_mut()
+        .unwrap()
+        .read_exact(&mut first)
+        .unwrap();
+    drop(child.stdout.take()); // close the pipe, as `head` does
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
+    assert!(stderr(&out).is_empty(), "{}", stderr(&out));
+}
