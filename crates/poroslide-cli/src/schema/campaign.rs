@@ -65,7 +65,17 @@ pub fn load(path: &Path, fit_force: bool) -> anyhow::Result<(Vec<CampaignRun>, C
             anyhow::anyhow!("{}: cannot read: {e}", path.display())
         }
     })?;
-    let raw: CampaignFile = toml::from_str(&text)
+    parse(path, &text, fit_force)
+}
+
+/// Parse and validate a campaign from its TOML `text`; `path` names it in errors and
+/// its directory is where the runs' data files are read from (as [`load`] does).
+pub fn parse(
+    path: &Path,
+    text: &str,
+    fit_force: bool,
+) -> anyhow::Result<(Vec<CampaignRun>, CampaignOptions)> {
+    let raw: CampaignFile = toml::from_str(text)
         .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.to_string().replace('\n', " ")))?;
     if raw.run.is_empty() {
         anyhow::bail!("{}: no [[run]] entries", path.display());

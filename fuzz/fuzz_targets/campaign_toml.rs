@@ -1,0 +1,43 @@
+//! `poroslide_cli::schema::campaign::parse` on arbitrary TOML text: never a panic,
+//! every number of an `Ok` campaign is finite, an error has a non-empty message.
+//! The runs' data files are looked up next to a campaign file in a directory that
+//! does not exist (so they are missing unless given as absolute paths); inputs that
+//! name device or kernel files are skipped, since reading `/dev/zero` never ends.
+#![no_main]
+
+use std::path::Path;
+
+use libfuzzer_sys::fuzz_target;
+use poroslide::RunKind;
+use poroslide_cli::schema::campaign;
+
+fuzz_target!(|text: &str| {
+    if ["/dev", "/proc", "/sys"].iter().any(|d| text.contains(d)) {
+        return;
+    }
+    let path = Path::new("/nonexistent-poroslide-fuzz/campaign.toml");
+    for fit_force in [false, true] {
+        match campaign::parse(path, text, fit_force) {
+            Ok((runs, o)) => {
+                let mut values = vec![o.thickness_m, o.probe_radius_m, o.numerical.edge_band];
+                values.extend(o.start_modulus_pa);
+                values.extend(o.start_mobility_m4_per_n_s);
+                for r in &runs {
+                    values.push(r.load_n);
+                    if let RunKind::Sliding {
+                        velocity_m_per_s,
+                        static_time_s,
+                    } = r.kind
+                    {
+                        values.extend([velocity_m_per_s, static_time_s]);
+                    }
+                    values.extend(&r.series.time_s);
+                    values.extend(r.series.radius_m.iter().flatten());
+                    values.extend(r.series.force_n.iter().flatten());
+                }
+                assert!(values.iter().all(|v| v.is_finite()), "{values:?}");
+            }
+            Err(e) => assert!(!format!("{e:#}").trim().is_empty(), "empty error"),
+        }
+    }
+});
