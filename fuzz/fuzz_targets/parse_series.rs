@@ -46,7 +46,11 @@ fuzz_target!(|data: &[u8]| {
     match parse_series(text, "fuzz.csv", &options) {
         Ok(s) => {
             let n = s.time_s.len();
-            assert!(s.time_s.iter().all(|t| t.is_finite()), "time {:?}", s.time_s);
+            assert!(
+                s.time_s.iter().all(|t| t.is_finite()),
+                "time {:?}",
+                s.time_s
+            );
             assert!(
                 s.time_s.windows(2).all(|w| w[0] < w[1]),
                 "times not increasing: {:?}",

@@ -174,3 +174,27 @@ pub fn parse(
     };
     Ok((runs, options))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parse_reads_what_load_reads() {
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/campaign/campaign.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let loaded = load(&path, false).unwrap();
+        let parsed = parse(&path, &text, false).unwrap();
+        assert_eq!(loaded.0, parsed.0);
+        assert_eq!(loaded.1.thickness_m, parsed.1.thickness_m);
+        assert_eq!(loaded.1.probe_radius_m, parsed.1.probe_radius_m);
+        assert_eq!(loaded.0.len(), 3);
+    }
+
+    #[test]
+    fn parse_names_the_file_in_errors() {
+        let e = parse(Path::new("dir/c.toml"), "thickness = \"nan\"\n", false).unwrap_err();
+        assert!(e.to_string().starts_with("dir/c.toml: "), "{e}");
+    }
+}
