@@ -65,7 +65,17 @@ pub fn load(path: &Path, fit_force: bool) -> anyhow::Result<(Vec<CampaignRun>, C
             anyhow::anyhow!("{}: cannot read: {e}", path.display())
         }
     })?;
-    let raw: CampaignFile = toml::from_str(&text)
+    parse(path, &text, fit_force)
+}
+
+/// Parse and validate a campaign from its TOML `text`; `path` names it in errors and
+/// its directory is where the runs' data files are read from (as [`load`] does).
+pub fn parse(
+    path: &Path,
+    text: &str,
+    fit_force: bool,
+) -> anyhow::Result<(Vec<CampaignRun>, CampaignOptions)> {
+    let raw: CampaignFile = toml::from_str(text)
         .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.to_string().replace('\n', " ")))?;
     if raw.run.is_empty() {
         anyhow::bail!("{}: no [[run]] entries", path.display());
@@ -163,4 +173,28 @@ pub fn load(path: &Path, fit_force: bool) -> anyhow::Result<(Vec<CampaignRun>, C
         interrupt: poroslide::Interrupt::default(),
     };
     Ok((runs, options))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parse_reads_what_load_reads() {
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/campaign/campaign.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let loaded = load(&path, false).unwrap();
+        let parsed = parse(&path, &text, false).unwrap();
+        assert_eq!(loaded.0, parsed.0);
+        assert_eq!(loaded.1.thickness_m, parsed.1.thickness_m);
+        assert_eq!(loaded.1.probe_radius_m, parsed.1.probe_radius_m);
+        assert_eq!(loaded.0.len(), 3);
+    }
+
+    #[test]
+    fn parse_names_the_file_in_errors() {
+        let e = parse(Path::new("dir/c.toml"), "thickness = \"nan\"\n", false).unwrap_err();
+        assert!(e.to_string().starts_with("dir/c.toml: "), "{e}");
+    }
 }
