@@ -13,8 +13,8 @@ use std::sync::Arc;
 use anyhow::Context;
 use poroslide::{
     approximate_from_numerical, contact_radius, indentation_radius, ContactModel, ContactSetup,
-    EdgeScope, Film, IntegratorConfig, NumericalConfig, NumericalModel, Protocol, ProtocolReport,
-    PAPER_PROBE_RADIUS_M,
+    EdgeScope, Film, FreeConfig, FreeModel, IntegratorConfig, NumericalConfig, NumericalModel,
+    Protocol, ProtocolReport, PAPER_PROBE_RADIUS_M,
 };
 
 use crate::plot::{ramp, Figure, Legend, MapPanel, Mark, Panel, PanelKind, Series, PALETTE};
@@ -742,7 +742,7 @@ fn field_map(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
     })
 }
 
-/// Make every figure; `tick` is called after each step (9 steps).
+/// Make every figure; `tick` is called after each step ([`STEPS`] steps).
 pub fn make_all(q: Quality, tick: &(dyn Fn() + Sync)) -> anyhow::Result<Vec<Made>> {
     let model = Arc::new(numerical(EdgeScope::Contour)?);
     let axis = numerical(EdgeScope::Axis)?;
@@ -761,11 +761,16 @@ pub fn make_all(q: Quality, tick: &(dyn Fn() + Sync)) -> anyhow::Result<Vec<Made
     step(si_fig4(q, &model, &axis).map(|m| vec![m]), "si-fig4")?;
     step(stiction(q, &model).map(|m| vec![m]), "stiction-map")?;
     step(field_map(q, &model).map(|m| vec![m]), "field-map")?;
+    let free = FreeModel::new(FreeConfig::default())?;
+    step(
+        crate::compare_figure::models_figure(q, &model, &free).map(|m| vec![m]),
+        "models",
+    )?;
     Ok(out)
 }
 
 /// Number of progress steps of [`make_all`].
-pub const STEPS: usize = 9;
+pub const STEPS: usize = 10;
 
 /// Write PNG + SVG (+ CSV) of each figure and the index into `dir`.
 pub fn write_all(made: &[Made], dir: &Path, data: bool) -> anyhow::Result<Vec<PathBuf>> {

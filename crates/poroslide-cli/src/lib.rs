@@ -4,6 +4,7 @@
 //! [`plot`]). Everything else of the CLI (argument parsing, output formatting) stays
 //! in the binary.
 
+pub mod compare_figure;
 pub mod figures;
 pub mod plot;
 pub mod schema;

@@ -12,7 +12,7 @@ mod commands;
 mod output;
 
 // shared with the Python bindings (src/lib.rs)
-use poroslide_cli::{figures, plot, schema};
+use poroslide_cli::{compare_figure, figures, plot, schema};
 
 use std::process::ExitCode;
 

@@ -683,8 +683,25 @@ fn field_of_the_free_line() {
 /// `compare-models`: both models side by side, one row per Pe0.
 #[test]
 fn compare_models_side_by_side() {
-    let o = poroslide(&["compare-models", "--pe0", "0.5:6", "--points", "3"]);
+    let png = std::env::temp_dir().join(format!("poroslide-compare-{}.png", std::process::id()));
+    let o = poroslide(&[
+        "compare-models",
+        "--pe0",
+        "0.5:6",
+        "--points",
+        "3",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // --plot draws the three panels (a PNG much larger than an empty canvas)
+    let bytes = std::fs::read(&png).unwrap();
+    std::fs::remove_file(&png).ok();
+    assert!(
+        bytes.starts_with(b"\x89PNG") && bytes.len() > 20_000,
+        "{}",
+        bytes.len()
+    );
     let (header, rows) = csv_table(&stdout(&o));
     assert_eq!(rows.len(), 3);
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();

@@ -5,7 +5,9 @@ use serde::Serialize;
 
 use super::common::{progress, warn};
 use crate::args::{OutputArgs, PecletRange, SolverArgs};
+use crate::compare_figure::{comparison_panels, sweep_both};
 use crate::output::{open_output, write_csv, write_json};
+use crate::plot::{self, Figure};
 
 #[derive(Debug, Serialize)]
 struct Row {
@@ -31,52 +33,42 @@ pub fn run(
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
-    if output.plot.is_some() {
-        anyhow::bail!("compare-models: --plot is not available yet (use the CSV)");
-    }
     let si = solver.model()?;
     let free = solver.free_model()?;
     let values = pe0.values(points);
     let (bar, tick) = progress(values.len());
     bar.set_message("SI model and free line");
-    let mut rows = Vec::with_capacity(values.len());
-    let mut si_prev: Option<poroslide::SteadyState> = None;
-    let mut free_prev: Option<poroslide::FreeState> = None;
-    for &p in &values {
-        let s = si.steady_from(p, si_prev.as_ref());
-        if let Err(e) = &s {
-            warn(&format!("SI model at Pe0 = {p}: {e}"));
-        }
-        let f = free.steady_from(p, free_prev.as_ref());
-        if let Err(e) = &f {
-            warn(&format!("free line at Pe0 = {p}: {e}"));
-        }
-        let s = s.ok();
-        let f = f.ok();
-        rows.push(Row {
-            pe0: p,
-            si_abar: s.as_ref().map(|s| s.abar),
-            si_zeta: s.as_ref().map(|s| s.zeta),
-            si_rear_radius_bar: s.as_ref().map(|s| s.abar * s.zeta),
-            si_friction_ratio: s.as_ref().map(|s| s.friction_ratio),
-            si_disconnected_branch: s.as_ref().map(|s| s.disconnected_branch),
-            free_abar: f.as_ref().map(|f| f.abar),
-            free_rear_over_front: f.as_ref().map(|f| f.rear_rho()),
-            free_rear_radius_bar: f.as_ref().map(|f| f.rear_radius_bar),
-            free_friction_ratio: f.as_ref().map(|f| f.friction_ratio),
-            free_detachment_angle_deg: f.as_ref().map(|f| f.detachment_angle.to_degrees()),
-            free_area_ratio: f.as_ref().map(|f| f.area_ratio),
-            si_area_ratio: s.as_ref().map(|s| s.area_ratio),
-        });
-        if s.is_some() {
-            si_prev = s;
-        }
-        if f.is_some() {
-            free_prev = f;
-        }
-        tick();
-    }
+    let (pairs, failures) = sweep_both(&si, &free, &values, &tick);
     bar.finish_and_clear();
+    for f in &failures {
+        warn(f);
+    }
+    let rows: Vec<Row> = pairs
+        .iter()
+        .map(|p| {
+            let (s, f) = (p.si.as_ref(), p.free.as_ref());
+            Row {
+                pe0: p.pe0,
+                si_abar: s.map(|s| s.abar),
+                si_zeta: s.map(|s| s.zeta),
+                si_rear_radius_bar: s.map(|s| s.abar * s.zeta),
+                si_friction_ratio: s.map(|s| s.friction_ratio),
+                si_disconnected_branch: s.map(|s| s.disconnected_branch),
+                free_abar: f.map(|f| f.abar),
+                free_rear_over_front: f.map(|f| f.rear_rho()),
+                free_rear_radius_bar: f.map(|f| f.rear_radius_bar),
+                free_friction_ratio: f.map(|f| f.friction_ratio),
+                free_detachment_angle_deg: f.map(|f| f.detachment_angle.to_degrees()),
+                free_area_ratio: f.map(|f| f.area_ratio),
+                si_area_ratio: s.map(|s| s.area_ratio),
+            }
+        })
+        .collect();
+    if let Some(path) = &output.plot {
+        let mut figure = Figure::new(comparison_panels(&pairs), 3);
+        figure.panel_size = (560, 480);
+        plot::save(&figure, path)?;
+    }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
         return write_json(&mut out, &rows);
