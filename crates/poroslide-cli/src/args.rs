@@ -356,6 +356,22 @@ pub struct OutputArgs {
     /// Also draw the result to this image (.png or .svg).
     #[arg(long, value_name = "FILE.png|FILE.svg")]
     pub plot: Option<std::path::PathBuf>,
+    /// Resolution of a --plot PNG in dots per inch (50 to 600; SVG is vector).
+    #[arg(long, value_parser = dpi, default_value = "200", value_name = "DPI")]
+    pub dpi: u32,
+}
+
+/// `--dpi`: dots per inch of a PNG, within [`crate::plot::DPI_RANGE`].
+pub fn dpi(s: &str) -> Result<u32, String> {
+    let range = crate::plot::DPI_RANGE;
+    match s.trim().parse::<u32>() {
+        Ok(d) if range.contains(&d) => Ok(d),
+        _ => Err(format!(
+            "expected a whole number of dots per inch from {} to {}, got '{s}'",
+            range.start(),
+            range.end()
+        )),
+    }
 }
 
 #[cfg(test)]

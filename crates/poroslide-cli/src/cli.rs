@@ -200,6 +200,9 @@ pub enum Command {
         /// Small runs (fewer points and curves): for tests and previews.
         #[arg(long)]
         quick: bool,
+        /// Resolution of the PNG files in dots per inch (50 to 600; the SVGs are vector).
+        #[arg(long, value_parser = args::dpi, default_value = "200", value_name = "DPI")]
+        dpi: u32,
     },
 }
 

@@ -16,7 +16,7 @@ pub fn check(output: &OutputArgs) -> anyhow::Result<()> {
 }
 
 /// `indent`: a(t).
-pub fn indent(path: &Path, t_s: &[f64], a_m: &[f64], title: &str) -> anyhow::Result<()> {
+pub fn indent(path: &Path, dpi: u32, t_s: &[f64], a_m: &[f64], title: &str) -> anyhow::Result<()> {
     let panel = Panel::new("time t (s)", "contact radius a (µm)")
         .title(title)
         .legend(Legend::None)
@@ -25,12 +25,13 @@ pub fn indent(path: &Path, t_s: &[f64], a_m: &[f64], title: &str) -> anyhow::Res
             a_m.iter().map(|a| a * 1e6).collect(),
             PALETTE[0],
         ));
-    save(&Figure::single(panel), path)
+    save(&Figure::single(panel), path, dpi)
 }
 
 /// `slide` and `run`: a(t) and Ft(t), one curve per run; `sliding` picks t_sli (else t_tot).
 pub fn transients(
     path: &Path,
+    dpi: u32,
     runs: &[(String, &ProtocolReport)],
     sliding: bool,
     title: &str,
@@ -43,7 +44,9 @@ pub fn transients(
     let mut pa = Panel::new(x_label, "contact radius a (µm)")
         .title(format!("(a) {title}"))
         .legend(Legend::LowerRight);
-    let mut pf = Panel::new(x_label, "friction force Ft (mN)")
+    // Ft/F: the scaling law's prefactor is unknown, so the absolute friction is not a
+    // prediction (the CSV has ft_n)
+    let mut pf = Panel::new(x_label, "Ft / F  (friction over normal load)")
         .title("(b) friction (scaling law P28, prefactor as is)")
         .legend(Legend::LowerRight);
     let n = runs.len();
@@ -59,7 +62,7 @@ pub fn transients(
             r.samples.iter().map(|s| s.a_m * 1e6).collect(),
             c,
         );
-        let f = Series::line(x, r.samples.iter().map(|s| s.ft_n * 1e3).collect(), c);
+        let f = Series::line(x, r.samples.iter().map(|s| s.ft_over_f).collect(), c);
         if n > 1 {
             pa.series.push(a.label(name.as_str()));
             pf.series.push(f.label(name.as_str()));
@@ -68,11 +71,11 @@ pub fn transients(
             pf.series.push(f);
         }
     }
-    save(&Figure::new(vec![pa.into(), pf.into()], 2), path)
+    save(&Figure::new(vec![pa.into(), pf.into()], 2), path, dpi)
 }
 
 /// `steady`: a_s/a0 and ζ, and Ft/F, against Pe0.
-pub fn steady(path: &Path, states: &[SteadyState]) -> anyhow::Result<()> {
+pub fn steady(path: &Path, dpi: u32, states: &[SteadyState]) -> anyhow::Result<()> {
     let x: Vec<f64> = states.iter().map(|s| s.pe0).collect();
     let single = states.len() == 1;
     let mk = |y: Vec<f64>, c| {
@@ -94,12 +97,13 @@ pub fn steady(path: &Path, states: &[SteadyState]) -> anyhow::Result<()> {
             states.iter().map(|s| s.friction_ratio).collect(),
             PALETTE[0],
         ));
-    save(&Figure::new(vec![shape.into(), fric.into()], 2), path)
+    save(&Figure::new(vec![shape.into(), fric.into()], 2), path, dpi)
 }
 
 /// `stiction-map`: critical static time against Pe0, and the peak height at a given static time.
 pub fn stiction(
     path: &Path,
+    dpi: u32,
     pe0: &[f64],
     critical_s: &[Option<f64>],
     peak: Option<(&[Option<f64>], f64)>,
@@ -130,12 +134,13 @@ pub fn stiction(
         );
     }
     let cols = panels.len();
-    save(&Figure::new(panels, cols), path)
+    save(&Figure::new(panels, cols), path, dpi)
 }
 
 /// `field`: the axis profile.
 pub fn field_axis(
     path: &Path,
+    dpi: u32,
     x: &[f64],
     p: &[f64],
     s: &[f64],
@@ -148,12 +153,13 @@ pub fn field_axis(
         .with(Series::line(x.to_vec(), p.to_vec(), PALETTE[0]).label("pore pressure p/P"))
         .with(Series::line(x.to_vec(), s.to_vec(), PALETTE[1]).label("contact stress σ/P"))
         .with(Series::line(x.to_vec(), e.to_vec(), PALETTE[2]).label("elastic stress"));
-    save(&Figure::single(panel), path)
+    save(&Figure::single(panel), path, dpi)
 }
 
 /// `field --grid`: maps of p/P and σ/P (NaN outside the contact).
 pub fn field_grid(
     path: &Path,
+    dpi: u32,
     x: &[f64],
     y: &[f64],
     p: Vec<f64>,
@@ -179,5 +185,5 @@ pub fn field_grid(
         2,
     );
     fig.panel_size = (700, 560);
-    save(&fig, path)
+    save(&fig, path, dpi)
 }

@@ -57,6 +57,17 @@ fn numerical(scope: EdgeScope) -> anyhow::Result<NumericalModel> {
 
 const FRICTION_NOTE: &str = "Ft is the model's scaling law P28 with its prefactor as is (the paper does not give it): its shape and trends are predicted, not its absolute value";
 
+/// The steady friction of a run's first sliding transient, N (the normalization of
+/// friction plots: the scaling law's unknown prefactor cancels in Ft/F_s).
+fn steady_friction_n(r: &ProtocolReport) -> anyhow::Result<f64> {
+    let t = r
+        .transients
+        .first()
+        .context("a run with a sliding transient")?;
+    let load = r.samples.first().context("a run with samples")?.load_n;
+    Ok(t.steady_friction_ratio * load)
+}
+
 /// Static hold for `t_sta`, then sliding at `v` for `duration`, sampled on `points` sliding times.
 fn slide_run(
     model: &dyn ContactModel,
@@ -94,14 +105,14 @@ fn fig2_fig3(q: Quality, model: &NumericalModel) -> anyhow::Result<Vec<Made>> {
         Panel::new("sliding time t_sli (s)", "contact radius a (µm)")
             .title("(a) contact radius")
             .legend(Legend::LowerRight),
-        Panel::new("sliding time t_sli (s)", "friction force Ft (mN)")
-            .title("(b) friction force")
+        Panel::new("sliding time t_sli (s)", "Ft / F_s")
+            .title("(b) friction over its steady value")
             .legend(Legend::LowerRight),
         Panel::new("total contact time t_tot (s)", "contact radius a (µm)")
             .title("(a) contact radius")
             .legend(Legend::LowerRight),
-        Panel::new("total contact time t_tot (s)", "friction force Ft (mN)")
-            .title("(b) friction force")
+        Panel::new("total contact time t_tot (s)", "Ft / F_s")
+            .title("(b) friction over its steady value")
             .legend(Legend::LowerRight),
     );
     for (i, (t, r)) in runs.iter().enumerate() {
@@ -109,7 +120,8 @@ fn fig2_fig3(q: Quality, model: &NumericalModel) -> anyhow::Result<Vec<Made>> {
         let x: Vec<f64> = r.samples.iter().map(|p| p.t_sli_s).collect();
         let xt: Vec<f64> = r.samples.iter().map(|p| p.t_tot_s).collect();
         let a: Vec<f64> = r.samples.iter().map(|p| um(p.a_m)).collect();
-        let f: Vec<f64> = r.samples.iter().map(|p| p.ft_n * 1e3).collect();
+        let f_s = steady_friction_n(r)?;
+        let f: Vec<f64> = r.samples.iter().map(|p| p.ft_n / f_s).collect();
         a_sli
             .series
             .push(Series::line(x.clone(), a.clone(), c).label(label(*t)));
@@ -137,9 +149,10 @@ fn fig2_fig3(q: Quality, model: &NumericalModel) -> anyhow::Result<Vec<Made>> {
     );
     let pe0 = s.peclet(v);
     let a_s = runs[0].1.transients.first().map(|t| um(t.steady_radius_m));
+    let f_s_mn = 1e3 * steady_friction_n(&runs[0].1)?;
     let common = format!(
         "PDMA film, F = 200 mN, v = 10 µm/s (a0 = {:.1} µm, τ = {:.1} s, Pe0 = {pe0:.3}); static times 1.4, 8.9, 19.1, 38.8, 58.5 s (colour, dark to light). \
-         Model: numerical non-circular contact (MODEL.md §7, default edge criterion: band 0.01 a0 on the whole contour), circular where that is admissible; steady radius a_s = {} µm. {FRICTION_NOTE}.",
+         Model: numerical non-circular contact (MODEL.md §7, default edge criterion: band 0.01 a0 on the whole contour), circular where that is admissible; steady radius a_s = {} µm. Friction over its steady value F_s = {f_s_mn:.1} mN, in which the unknown prefactor cancels ({FRICTION_NOTE}).",
         um(s.a0_m),
         s.tau_s,
         a_s.map_or("?".into(), |a| format!("{a:.1}"))
@@ -179,8 +192,8 @@ fn fig4(q: Quality, model: &Arc<NumericalModel>) -> anyhow::Result<Made> {
     let mut pa = Panel::new("sliding time t_sli (s)", "a / a_s")
         .title("(a) normalized contact radius")
         .legend(Legend::LowerRight);
-    let mut pf = Panel::new("sliding time t_sli (s)", "friction force Ft (mN)")
-        .title("(b) friction force")
+    let mut pf = Panel::new("sliding time t_sli (s)", "Ft / F_s")
+        .title("(b) friction over its steady value")
         .legend(Legend::LowerRight);
     let mut a_s_um = 0.0;
     let mut tau_s = 0.0;
@@ -208,20 +221,23 @@ fn fig4(q: Quality, model: &Arc<NumericalModel>) -> anyhow::Result<Made> {
                 c,
             )
             .mark(Mark::Dashed)
-            .size(1),
+            .size(1)
+            .name(format!("{lab}, P34")),
         );
+        let (f_s, f_s_p34) = (steady_friction_n(&r)?, steady_friction_n(&p)?);
         pf.series.push(
             Series::line(
                 x.clone(),
-                r.samples.iter().map(|p| p.ft_n * 1e3).collect(),
+                r.samples.iter().map(|p| p.ft_n / f_s).collect(),
                 c,
             )
-            .label(lab),
+            .label(lab.clone()),
         );
         pf.series.push(
-            Series::line(x, p.samples.iter().map(|p| p.ft_n * 1e3).collect(), c)
+            Series::line(x, p.samples.iter().map(|p| p.ft_n / f_s_p34).collect(), c)
                 .mark(Mark::Dashed)
-                .size(1),
+                .size(1)
+                .name(format!("{lab}, P34")),
         );
     }
     // legend entries for the line styles
@@ -238,7 +254,7 @@ fn fig4(q: Quality, model: &Arc<NumericalModel>) -> anyhow::Result<Made> {
         title: "Fig. 4: a/a_s and Ft against sliding time, v = 45 µm/s",
         caption: format!(
             "Normalized contact radius a/a_s (a) and friction force (b) against sliding time at v = 45 µm/s, F = 200 mN (Pe0 = {:.3}), after static times {} s (colour, dark to light). \
-             Solid: numerical non-circular model (MODEL.md §7, default criterion); dashed: approximate law P34 with the numerical steady radius a_s = {a_s_um:.1} µm and τ_s = τ a_s²/a0² = {tau_s:.1} s (the paper fitted τ_s = 7 s to its data). {FRICTION_NOTE}.",
+             Solid: numerical non-circular model (MODEL.md §7, default criterion); dashed: approximate law P34 with the numerical steady radius a_s = {a_s_um:.1} µm and τ_s = τ a_s²/a0² = {tau_s:.1} s (the paper fitted τ_s = 7 s to its data). Friction over the steady value F_s of each model, in which the unknown prefactor cancels ({FRICTION_NOTE}).",
             s.peclet(v),
             t_sta.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(", ")
         ),
@@ -285,13 +301,19 @@ fn fig5(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
             let pe0 = setup.scales().peclet(v);
             pe_range = (pe_range.0.min(pe0), pe_range.1.max(pe0));
             let (mut x, mut y) = (Vec::new(), Vec::new());
+            // Each velocity samples its runs at its own phase of the log-spaced times:
+            // at low Pe0 the runs at 5, 3 and 1 µm/s follow the same curve, and at
+            // common times their markers would hide one another.
+            let phase = velocities.iter().position(|w| w.0 == v).unwrap_or(0) as f64
+                / velocities.len() as f64;
             for &t in t_sta {
                 let r = slide_run(model, setup, t, v, 60.0, 61)?;
                 let tr = r.transients.first().context("a sliding transient")?;
                 let f_s = tr.steady_friction_ratio * load;
                 // log-spaced subsample: the start carries the transient
                 for k in 0..points {
-                    let i = ((61f64).powf(k as f64 / (points - 1) as f64) - 1.0).round() as usize;
+                    let e = ((k as f64 + phase) / (points - 1) as f64).min(1.0);
+                    let i = ((61f64).powf(e) - 1.0).round() as usize;
                     let smp = &r.samples[i.min(60)];
                     x.push(smp.a_m / tr.steady_radius_m);
                     y.push(smp.ft_n / f_s);
@@ -301,7 +323,13 @@ fn fig5(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
                 lo = lo.min(xi);
                 hi = hi.max(xi);
             }
-            panel.series.push(Series::points(x, y, color, mark));
+            panel
+                .series
+                .push(Series::points(x, y, color, mark).name(format!(
+                    "F = {:.0} mN, v = {:.0} µm/s",
+                    load * 1e3,
+                    v * 1e6
+                )));
         }
     }
     let (lo, hi) = (lo * 0.97, hi * 1.03);
@@ -337,7 +365,7 @@ fn fig5(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
         title: "Fig. 5: Ft/F_s against a/a_s (log-log)",
         caption: format!(
             "Friction normalized by its steady value against contact radius normalized by the steady radius, during slide transients after static times {} s, for loads {} mN (markers: □ 500, ◇ 300, ○ 200, △ 100) and velocities {} µm/s (colours: blue 45, purple 10, black 5, red 3, green 1); Pe0 from {:.2} to {:.2}. \
-             Model: numerical (MODEL.md §7, default criterion), each run normalized by its own a_s and F_s; dashed: the power law (a/a_s)^(9/2) (P38–P39). Points are log-spaced in sliding time over 60 s.",
+             Model: numerical (MODEL.md §7, default criterion), each run normalized by its own a_s and F_s; dashed: the power law (a/a_s)^(9/2) (P38–P39). Points are log-spaced in sliding time over 60 s, each velocity at its own phase of the spacing so that coinciding curves do not hide one another.",
             t_sta.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(", "),
             loads.iter().map(|l| format!("{:.0}", l.0 * 1e3)).collect::<Vec<_>>().join(", "),
             velocities.iter().map(|v| format!("{:.0}", v.0 * 1e6)).collect::<Vec<_>>().join(", "),
@@ -400,7 +428,7 @@ fn si_fig1(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
     );
     inset.legend = Legend::None;
     inset.title = Some(format!(
-        "leading edge; dashed: edge band, x/a = 1 − {band:.4}"
+        "leading edge; dotted: edge band, x/a = 1 − {band:.4}"
     ));
     main.inset = Some((Box::new(inset), [0.52, 0.6, 0.46, 0.38]));
     let mut fig = Figure::single(main);
@@ -466,16 +494,16 @@ fn si_fig2(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
         )
         .with(
             Series::line(
-                x.iter().copied().filter(|p| *p <= 1.0).collect(),
+                x.iter().copied().filter(|p| *p <= 2.5).collect(),
                 x.iter()
                     .copied()
-                    .filter(|p| *p <= 1.0)
+                    .filter(|p| *p <= 2.5)
                     .map(|p| poroslide::circular_friction_ratio(1.0, p))
                     .collect(),
                 PALETTE[2],
             )
             .mark(Mark::Dashed)
-            .label("circle, P36 (Pe0 ≤ 1)"),
+            .label("circle, P36 (exact for Pe0 ≤ 1)"),
         )
         .with(
             Series::points(vec![x[imax]], vec![fmax], PALETTE[1], Mark::Circle)
@@ -485,7 +513,7 @@ fn si_fig2(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
         name: "si-fig2",
         title: "SI Fig. 2: steady shape and friction against Pe0",
         caption: format!(
-            "Steady sliding from the numerical model (MODEL.md §7, default criterion: band 0.01 a0 on the whole contour), {n} values of Pe0 from 0.1 to 15: (a) steady radius a_s/a0 and rear semi-axis ratio ζ (ζ = 1: circle, for Pe0 ≤ 1); (b) friction Ft/F (scaling law P28, prefactor as is), maximal at Pe0 = {:.2}; dashed: the circular law P36 at a = a0. The paper reports a maximum near Pe0 = 8.",
+            "Steady sliding from the numerical model (MODEL.md §7, default criterion: band 0.01 a0 on the whole contour), {n} values of Pe0 from 0.1 to 15: (a) steady radius a_s/a0 and rear semi-axis ratio ζ (ζ = 1: circle, for Pe0 ≤ 1); (b) friction Ft/F (scaling law P28, prefactor as is), maximal at Pe0 = {:.2}; dashed: the circular law P36 at a = a0, exact for Pe0 ≤ 1 and drawn to Pe0 = 2.5 for comparison. The paper reports a maximum near Pe0 = 8.",
             x[imax]
         ),
         figure: Figure::new(vec![shape.into(), fric.into()], 2),
@@ -773,7 +801,7 @@ pub fn make_all(q: Quality, tick: &(dyn Fn() + Sync)) -> anyhow::Result<Vec<Made
 pub const STEPS: usize = 10;
 
 /// Write PNG + SVG (+ CSV) of each figure and the index into `dir`.
-pub fn write_all(made: &[Made], dir: &Path, data: bool) -> anyhow::Result<Vec<PathBuf>> {
+pub fn write_all(made: &[Made], dir: &Path, data: bool, dpi: u32) -> anyhow::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create '{}'", dir.display()))?;
     let mut written = Vec::new();
     let mut index = String::from(
@@ -787,12 +815,16 @@ pub fn write_all(made: &[Made], dir: &Path, data: bool) -> anyhow::Result<Vec<Pa
     for m in made {
         for ext in ["png", "svg"] {
             let p = dir.join(format!("{}.{ext}", m.name));
-            crate::plot::save(&m.figure, &p)?;
+            crate::plot::save(&m.figure, &p, dpi)?;
             written.push(p);
         }
+        // named arguments: a positional `{0}` here once pointed the file links at the
+        // title (issue 11)
         index.push_str(&format!(
-            "## {}\n\n![{}]({}.png)\n\n{}\n\nFiles: [`{0}.png`]({0}.png), [`{0}.svg`]({0}.svg)",
-            m.title, m.name, m.name, m.caption
+            "## {title}\n\n![{name}]({name}.png)\n\n{caption}\n\nFiles: [`{name}.png`]({name}.png), [`{name}.svg`]({name}.svg)",
+            title = m.title,
+            name = m.name,
+            caption = m.caption
         ));
         if data {
             let p = dir.join(format!("{}.csv", m.name));
@@ -801,8 +833,6 @@ pub fn write_all(made: &[Made], dir: &Path, data: bool) -> anyhow::Result<Vec<Pa
             written.push(p);
         }
         index.push_str("\n\n");
-        // keep the first line of the header name stable
-        let _ = m.name;
     }
     let p = dir.join("index.md");
     std::fs::write(&p, index).with_context(|| format!("cannot write '{}'", p.display()))?;
@@ -832,8 +862,9 @@ pub fn write_data(figure: &Figure, caption: &str, path: &Path) -> anyhow::Result
                 }
                 for (j, (s, tag)) in all.iter().enumerate() {
                     let name = s
-                        .label
+                        .name
                         .clone()
+                        .or_else(|| s.label.clone())
                         .unwrap_or_else(|| format!("series {}", j + 1));
                     let name = if tag.is_empty() {
                         name

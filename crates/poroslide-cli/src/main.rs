@@ -184,6 +184,11 @@ fn execute(command: Command) -> anyhow::Result<()> {
         } => commands::stiction_map::run(model, pe0, points, static_time, &setup, &solver, &output),
         Command::Fit(command) => commands::fit::run(command),
         Command::Synth(command) => commands::synth::run(command),
-        Command::Figures { out, data, quick } => commands::figures::run(&out, data, quick),
+        Command::Figures {
+            out,
+            data,
+            quick,
+            dpi,
+        } => commands::figures::run(&out, data, quick, dpi),
     }
 }

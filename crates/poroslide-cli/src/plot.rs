@@ -129,7 +129,11 @@ pub enum Mark {
 /// One curve or set of points.
 #[derive(Debug, Clone)]
 pub struct Series {
+    /// Legend entry (none: not in the legend).
     pub label: Option<String>,
+    /// Name in figure data files when it differs from the legend entry (e.g. a
+    /// series described by a combined legend); default: the label.
+    pub name: Option<String>,
     pub x: Vec<f64>,
     pub y: Vec<f64>,
     pub color: RGBColor,
@@ -143,6 +147,7 @@ impl Series {
     pub fn line(x: Vec<f64>, y: Vec<f64>, color: RGBColor) -> Self {
         Series {
             label: None,
+            name: None,
             x,
             y,
             color,
@@ -154,6 +159,7 @@ impl Series {
     pub fn points(x: Vec<f64>, y: Vec<f64>, color: RGBColor, mark: Mark) -> Self {
         Series {
             label: None,
+            name: None,
             x,
             y,
             color,
@@ -164,6 +170,11 @@ impl Series {
     /// With a legend entry.
     pub fn label(mut self, label: impl Into<String>) -> Self {
         self.label = Some(label.into());
+        self
+    }
+    /// With a name in figure data files (see [`Series::name`]).
+    pub fn name(mut self, name: impl Into<String>) -> Self {
+        self.name = Some(name.into());
         self
     }
     /// With another mark.
@@ -335,8 +346,28 @@ fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("plotting failed: {e:?}")
 }
 
-/// Draw `figure` into `path` (PNG or SVG from the extension).
-pub fn save(figure: &Figure, path: &Path) -> anyhow::Result<()> {
+/// PNG resolution unless told otherwise (`--dpi`). Figures are laid out at
+/// [`LAYOUT_DPI`] (a 640 × 480 px panel is 6.4 × 4.8 in) and scaled to the resolution
+/// asked for, so a figure looks the same at every resolution.
+pub const DEFAULT_DPI: u32 = 200;
+/// The resolution at which panel sizes, fonts and line widths are specified.
+pub const LAYOUT_DPI: u32 = 100;
+/// Accepted PNG resolutions.
+pub const DPI_RANGE: std::ops::RangeInclusive<u32> = 50..=600;
+
+/// Draw `figure` into `path` (PNG or SVG from the extension); a PNG at `dpi` dots
+/// per inch (see [`DEFAULT_DPI`]), an SVG at its layout size (it is vector graphics).
+///
+/// PNGs are drawn at twice their size and averaged down 2 × 2 (up to 400 dpi), which
+/// anti-aliases lines, markers and text: the bitmap backend draws without it.
+pub fn save(figure: &Figure, path: &Path, dpi: u32) -> anyhow::Result<()> {
+    if !DPI_RANGE.contains(&dpi) {
+        bail!(
+            "--dpi: expected {} to {} dots per inch, got {dpi}",
+            DPI_RANGE.start(),
+            DPI_RANGE.end()
+        );
+    }
     let format = format_of(path)?;
     register_font();
     if figure.panels.is_empty() {
@@ -359,15 +390,27 @@ pub fn save(figure: &Figure, path: &Path) -> anyhow::Result<()> {
     }
     match format {
         Format::Png => {
-            let root = BitMapBackend::new(path, size).into_drawing_area();
-            draw_figure(&root, figure, rows, cols)?;
-            root.present()
+            let scale = f64::from(dpi) / f64::from(LAYOUT_DPI);
+            let supersample: u32 = if dpi <= 400 { 2 } else { 1 };
+            let scaled = |n: u32| ((f64::from(n) * scale).round() as u32).max(1);
+            let (w, h) = (scaled(size.0), scaled(size.1));
+            let (bw, bh) = (w * supersample, h * supersample);
+            let mut big = vec![0u8; bw as usize * bh as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut big, (bw, bh)).into_drawing_area();
+                draw_figure(&root, figure, rows, cols, scale * f64::from(supersample))?;
+                root.present().map_err(plot_err)?;
+            }
+            let small = downsample(&big, (bw, bh), supersample);
+            let mut out = BitMapBackend::new(path, (w, h));
+            out.blit_bitmap((0, 0), (w, h), &small).map_err(plot_err)?;
+            out.present()
                 .map_err(plot_err)
                 .with_context(|| format!("cannot write '{}'", path.display()))?;
         }
         Format::Svg => {
             let root = SVGBackend::new(path, size).into_drawing_area();
-            draw_figure(&root, figure, rows, cols)?;
+            draw_figure(&root, figure, rows, cols, 1.0)?;
             root.present()
                 .map_err(plot_err)
                 .with_context(|| format!("cannot write '{}'", path.display()))?;
@@ -376,18 +419,45 @@ pub fn save(figure: &Figure, path: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Averages `factor × factor` blocks of an RGB buffer of `size` pixels.
+fn downsample(rgb: &[u8], size: (u32, u32), factor: u32) -> Vec<u8> {
+    if factor == 1 {
+        return rgb.to_vec();
+    }
+    let (w, h) = (size.0 / factor, size.1 / factor);
+    let (f, bw) = (factor as usize, size.0 as usize);
+    let mut out = vec![0u8; w as usize * h as usize * 3];
+    for y in 0..h as usize {
+        for x in 0..w as usize {
+            for c in 0..3 {
+                let mut sum = 0u32;
+                for dy in 0..f {
+                    for dx in 0..f {
+                        sum += u32::from(rgb[((y * f + dy) * bw + x * f + dx) * 3 + c]);
+                    }
+                }
+                let n = (f * f) as u32;
+                out[(y * w as usize + x) * 3 + c] = ((sum + n / 2) / n) as u8;
+            }
+        }
+    }
+    out
+}
+
+/// `scale`: device pixels per layout pixel (1 for SVG).
 fn draw_figure<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     figure: &Figure,
     rows: usize,
     cols: usize,
+    scale: f64,
 ) -> anyhow::Result<()> {
     root.fill(&WHITE).map_err(plot_err)?;
     let areas = root.split_evenly((rows, cols));
     for (area, panel) in areas.iter().zip(&figure.panels) {
         match panel {
-            PanelKind::Xy(p) => draw_xy(area, p)?,
-            PanelKind::Map(m) => draw_map(area, m)?,
+            PanelKind::Xy(p) => draw_xy(area, p, scale)?,
+            PanelKind::Map(m) => draw_map(area, m, scale)?,
         }
     }
     Ok(())
@@ -417,7 +487,11 @@ fn data_range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     }
 }
 
-fn draw_xy<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> anyhow::Result<()> {
+fn draw_xy<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    scale: f64,
+) -> anyhow::Result<()> {
     let xs = p
         .x_range
         .unwrap_or_else(|| data_range(p.series.iter().flat_map(|s| s.x.iter().copied()), p.x_log));
@@ -434,11 +508,12 @@ fn draw_xy<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> anyh
             .log_scale()
             .with_key_points(log_ticks(ys.0, ys.1))
     };
+    let spans = (xs.1 - xs.0, ys.1 - ys.0);
     match (p.x_log, p.y_log) {
-        (false, false) => chart(area, p, xs.0..xs.1, ys.0..ys.1),
-        (true, false) => chart(area, p, lx(), ys.0..ys.1),
-        (false, true) => chart(area, p, xs.0..xs.1, ly()),
-        (true, true) => chart(area, p, lx(), ly()),
+        (false, false) => chart_sized(area, p, xs.0..xs.1, ys.0..ys.1, scale, false, spans),
+        (true, false) => chart_sized(area, p, lx(), ys.0..ys.1, scale, false, spans),
+        (false, true) => chart_sized(area, p, xs.0..xs.1, ly(), scale, false, spans),
+        (true, true) => chart_sized(area, p, lx(), ly(), scale, false, spans),
     }
 }
 
@@ -484,14 +559,19 @@ fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
     v
 }
 
-/// Tick label: short, without trailing zeros.
-fn tick(v: f64) -> String {
-    if v == 0.0 {
+/// Tick label: short, without trailing zeros; `span` is the axis range, below whose
+/// 1e-9 a value is a rounding residue of zero (a tick at −1e-16 is labelled 0).
+fn tick(v: f64, span: f64) -> String {
+    if v == 0.0 || v.abs() <= 1e-9 * span.abs() {
         return "0".into();
     }
     let a = v.abs();
     if !(1e-3..1e5).contains(&a) {
-        return format!("{v:.0e}");
+        // up to three significant digits: 2.5e-7, not a rounded 2e-7 beside 3e-7
+        let s = format!("{v:.2e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        return format!("{mantissa}e{exponent}");
     }
     let s = format!("{v:.4}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
@@ -502,23 +582,16 @@ fn tick(v: f64) -> String {
     }
 }
 
-fn chart<DB, X, Y>(area: &DrawingArea<DB, Shift>, p: &Panel, x: X, y: Y) -> anyhow::Result<()>
-where
-    DB: DrawingBackend,
-    X: AsRangedCoord<Value = f64>,
-    Y: AsRangedCoord<Value = f64>,
-    X::CoordDescType: ValueFormatter<f64>,
-    Y::CoordDescType: ValueFormatter<f64>,
-{
-    chart_sized(area, p, x, y, 1.0)
-}
-
+/// One x–y chart; `scale` converts layout pixels to device pixels, `inset` drops the
+/// axis titles and shrinks the label areas, `spans` are the axis ranges (for ticks).
 fn chart_sized<DB, X, Y>(
     area: &DrawingArea<DB, Shift>,
     p: &Panel,
     x: X,
     y: Y,
     scale: f64,
+    inset: bool,
+    spans: (f64, f64),
 ) -> anyhow::Result<()>
 where
     DB: DrawingBackend,
@@ -527,116 +600,175 @@ where
     X::CoordDescType: ValueFormatter<f64>,
     Y::CoordDescType: ValueFormatter<f64>,
 {
-    let px = |v: f64| ((v * scale).round() as u32).max(8);
+    let px = |v: f64| ((v * scale).round() as u32).max(1);
     let mut builder = ChartBuilder::on(area);
     builder
         .margin(px(12.0))
         .margin_right(px(22.0))
-        .x_label_area_size(px(if scale < 1.0 { 30.0 } else { 58.0 }))
-        .y_label_area_size(px(if scale < 1.0 { 44.0 } else { 78.0 }));
+        .x_label_area_size(px(if inset { 30.0 } else { 58.0 }))
+        .y_label_area_size(px(if inset { 44.0 } else { 78.0 }));
     if let Some(t) = &p.title {
-        builder.caption(t, (FAMILY, px(21.0)));
+        builder.caption(subscripts(t), (FAMILY, px(21.0)));
     }
     let mut c = builder.build_cartesian_2d(x, y).map_err(plot_err)?;
     let mut mesh = c.configure_mesh();
-    mesh.light_line_style(RGBColor(235, 235, 235))
-        .bold_line_style(RGBColor(215, 215, 215))
-        .axis_style(BLACK.stroke_width(1))
+    let (x_desc, y_desc) = (subscripts(&p.x_label), subscripts(&p.y_label));
+    let x_tick = |v: &f64| tick(*v, spans.0);
+    let y_tick = |v: &f64| tick(*v, spans.1);
+    mesh.light_line_style(RGBColor(235, 235, 235).stroke_width(px(1.0)))
+        .bold_line_style(RGBColor(215, 215, 215).stroke_width(px(1.0)))
+        .axis_style(BLACK.stroke_width(px(1.0)))
+        .set_all_tick_mark_size(px(5.0))
         .label_style((FAMILY, px(16.0)))
         .axis_desc_style((FAMILY, px(19.0)))
         .x_labels(7)
         .y_labels(7)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v));
-    if scale >= 1.0 {
-        mesh.x_desc(p.x_label.as_str()).y_desc(p.y_label.as_str());
+        .x_label_formatter(&x_tick)
+        .y_label_formatter(&y_tick);
+    if !inset {
+        mesh.x_desc(x_desc.as_str()).y_desc(y_desc.as_str());
     }
     mesh.draw().map_err(plot_err)?;
 
-    let mut any_label = false;
-    for s in &p.series {
+    // Draw order: lines first, then markers, so that markers are never hidden
+    // under a line; within each, in the order given.
+    let is_line = |m: Mark| matches!(m, Mark::Line | Mark::Dashed | Mark::Dotted);
+    let order: Vec<&Series> = p
+        .series
+        .iter()
+        .filter(|s| is_line(s.mark))
+        .chain(p.series.iter().filter(|s| !is_line(s.mark)))
+        .collect();
+    let mut legend_entries: Vec<(usize, String)> = Vec::new();
+    let mut drawn_points: Vec<(f64, f64)> = Vec::new();
+    for s in order {
         let color = s.color;
-        let style = ShapeStyle::from(&color).stroke_width(s.size);
+        let width = px(f64::from(s.size));
+        let style = ShapeStyle::from(&color).stroke_width(width);
         let pts: Vec<(f64, f64)> =
             s.x.iter()
                 .zip(&s.y)
                 .map(|(a, b)| (*a, *b))
                 .filter(|(a, b)| a.is_finite() && b.is_finite())
                 .collect();
-        let size = px(s.size as f64).min(px(s.size as f64)) as i32;
-        let size = if scale < 1.0 { size.max(2) } else { size };
-        let s_ = size;
-        let d = size + 1;
+        drawn_points.extend(pts.iter().copied());
+        if is_line(s.mark) {
+            // midpoints too, so that a legend box across a long segment counts as covering it
+            drawn_points.extend(
+                pts.windows(2)
+                    .map(|w| (0.5 * (w[0].0 + w[1].0), 0.5 * (w[0].1 + w[1].1))),
+            );
+        }
+        let marker = (f64::from(s.size) * scale).round().max(2.0) as i32;
+        let d = marker + (scale.round() as i32).max(1);
         let fill = ShapeStyle::from(&color).filled();
-        let open = ShapeStyle::from(&color).stroke_width(2);
+        let open = ShapeStyle::from(&color).stroke_width(px(2.0));
         let square = move |s: i32| vec![(-s, -s), (s, -s), (s, s), (-s, s), (-s, -s)];
         let diamond = move |d: i32| vec![(0, -d), (d, 0), (0, d), (-d, 0), (0, -d)];
         let triangle = move |d: i32| vec![(0, -d), (d, d * 3 / 4), (-d, d * 3 / 4), (0, -d)];
-        let pts = pts.into_iter();
+        let (dash, gap) = match s.mark {
+            Mark::Dotted => (px(3.0), px(5.0)),
+            _ => (px(10.0), px(6.0)),
+        };
+        let it = pts.into_iter();
         let anno = match s.mark {
-            Mark::Line => c.draw_series(LineSeries::new(pts, style)),
-            Mark::Dashed => c.draw_series(DashedLineSeries::new(pts, 10, 6, style)),
-            Mark::Dotted => c.draw_series(DashedLineSeries::new(pts, 3, 5, style)),
-            Mark::Circle => c.draw_series(pts.map(|q| Circle::new(q, s_, fill))),
-            Mark::OpenCircle => c.draw_series(pts.map(|q| Circle::new(q, s_, open))),
-            Mark::Cross => c.draw_series(pts.map(|q| Cross::new(q, s_, open))),
-            Mark::Square => {
-                c.draw_series(pts.map(|q| EmptyElement::at(q) + PathElement::new(square(s_), open)))
+            Mark::Line => c.draw_series(LineSeries::new(it, style)),
+            Mark::Dashed | Mark::Dotted => {
+                c.draw_series(DashedLineSeries::new(it, dash, gap, style))
             }
-            Mark::Diamond => {
-                c.draw_series(pts.map(|q| EmptyElement::at(q) + PathElement::new(diamond(d), open)))
-            }
-            Mark::Triangle => c.draw_series(
-                pts.map(|q| EmptyElement::at(q) + PathElement::new(triangle(d), open)),
+            Mark::Circle => c.draw_series(it.map(|q| Circle::new(q, marker, fill))),
+            Mark::OpenCircle => c.draw_series(it.map(|q| Circle::new(q, marker, open))),
+            Mark::Cross => c.draw_series(it.map(|q| Cross::new(q, marker, open))),
+            Mark::Square => c.draw_series(
+                it.map(|q| EmptyElement::at(q) + PathElement::new(square(marker), open)),
             ),
+            Mark::Diamond => {
+                c.draw_series(it.map(|q| EmptyElement::at(q) + PathElement::new(diamond(d), open)))
+            }
+            Mark::Triangle => {
+                c.draw_series(it.map(|q| EmptyElement::at(q) + PathElement::new(triangle(d), open)))
+            }
         }
         .map_err(plot_err)?;
-        if let Some(l) = &s.label {
-            any_label = true;
-            let width = s.size;
-            let a = anno.label(l.as_str());
-            let line = ShapeStyle::from(&color).stroke_width(width);
-            match s.mark {
-                Mark::Line | Mark::Dashed | Mark::Dotted => {
-                    a.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], line))
-                }
-                Mark::Circle => a.legend(move |(x, y)| Circle::new((x + 12, y), 5, fill)),
-                Mark::OpenCircle => a.legend(move |(x, y)| Circle::new((x + 12, y), 5, open)),
-                Mark::Cross => a.legend(move |(x, y)| Cross::new((x + 12, y), 5, open)),
-                Mark::Square => a.legend(move |(x, y)| {
-                    EmptyElement::at((x + 12, y)) + PathElement::new(square(5), open)
-                }),
-                Mark::Diamond => a.legend(move |(x, y)| {
-                    EmptyElement::at((x + 12, y)) + PathElement::new(diamond(6), open)
-                }),
-                Mark::Triangle => a.legend(move |(x, y)| {
-                    EmptyElement::at((x + 12, y)) + PathElement::new(triangle(6), open)
-                }),
-            };
-        }
+        let Some(label) = &s.label else { continue };
+        // legends keep the order the caller gave, whatever the draw order
+        let position = p
+            .series
+            .iter()
+            .position(|t| std::ptr::eq(t, s))
+            .unwrap_or(0);
+        legend_entries.push((position, label.clone()));
+        let a = anno.label(subscripts(label));
+        let (len, r) = (px(24.0) as i32, px(5.0) as i32);
+        match s.mark {
+            Mark::Line => {
+                a.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + len, y)], style))
+            }
+            // the legend shows the dash pattern of its series
+            Mark::Dashed => {
+                let (d, g) = (dash as i32, gap as i32);
+                a.legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (d, 0)], style)
+                        + PathElement::new(vec![(d + g, 0), ((2 * d + g).min(len), 0)], style)
+                })
+            }
+            Mark::Dotted => {
+                let (d, g) = (dash as i32, gap as i32);
+                a.legend(move |(x, y)| {
+                    let dot = |k: i32| {
+                        PathElement::new(vec![(k * (d + g), 0), (k * (d + g) + d, 0)], style)
+                    };
+                    EmptyElement::at((x, y)) + dot(0) + dot(1) + dot(2)
+                })
+            }
+            Mark::Circle => a.legend(move |(x, y)| Circle::new((x + len / 2, y), r, fill)),
+            Mark::OpenCircle => a.legend(move |(x, y)| Circle::new((x + len / 2, y), r, open)),
+            Mark::Cross => a.legend(move |(x, y)| Cross::new((x + len / 2, y), r, open)),
+            Mark::Square => a.legend(move |(x, y)| {
+                EmptyElement::at((x + len / 2, y)) + PathElement::new(square(r), open)
+            }),
+            Mark::Diamond => a.legend(move |(x, y)| {
+                EmptyElement::at((x + len / 2, y)) + PathElement::new(diamond(r + 1), open)
+            }),
+            Mark::Triangle => a.legend(move |(x, y)| {
+                EmptyElement::at((x + len / 2, y)) + PathElement::new(triangle(r + 1), open)
+            }),
+        };
     }
     for n in &p.notes {
         c.draw_series(std::iter::once(Text::new(
-            n.text.clone(),
+            subscripts(&n.text),
             (n.x, n.y),
             (FAMILY, px(16.0)).into_font().color(&BLACK),
         )))
         .map_err(plot_err)?;
     }
-    if any_label && p.legend != Legend::None {
-        let pos = match p.legend {
-            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-            Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
-            Legend::LowerRight => SeriesLabelPosition::LowerRight,
-            Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
-            _ => SeriesLabelPosition::UpperRight,
-        };
+    if !legend_entries.is_empty() && p.legend != Legend::None {
+        let font = (FAMILY, px(15.0)).into_font();
+        let (margin, entry) = (px(8.0), px(30.0));
+        // the box plotters draws: the text block, the legend entry and the margins
+        let mut block = MultiLineText::<_, String>::new((0, 0), font.clone());
+        legend_entries.sort_by_key(|e| e.0);
+        for (_, l) in &legend_entries {
+            block.push_line(subscripts(l));
+        }
+        let (w, h) = block.estimate_dimension().map_err(plot_err)?;
+        let size = (w + (entry + 2 * margin) as i32, h + 2 * margin as i32);
+        let screen: Vec<(i32, i32)> = drawn_points.iter().map(|q| c.backend_coord(q)).collect();
+        let corner = legend_corner(
+            &c.plotting_area().get_pixel_range(),
+            size,
+            p.legend,
+            &screen,
+        );
         c.configure_series_labels()
-            .position(pos)
-            .label_font((FAMILY, px(15.0)))
-            .background_style(WHITE.mix(0.85))
+            .position(SeriesLabelPosition::Coordinate(corner.0, corner.1))
+            .legend_area_size(entry)
+            .label_font(font.clone())
+            .background_style(WHITE.mix(0.9))
             .border_style(RGBColor(160, 160, 160))
-            .margin(px(8.0))
+            .margin(margin)
             .draw()
             .map_err(plot_err)?;
     }
@@ -660,18 +792,154 @@ where
         let ys = inset.y_range.unwrap_or_else(|| {
             data_range(inset.series.iter().flat_map(|s| s.y.iter().copied()), false)
         });
-        chart_sized(&sub, inset, xs.0..xs.1, ys.0..ys.1, 0.75)?;
+        chart_sized(
+            &sub,
+            inset,
+            xs.0..xs.1,
+            ys.0..ys.1,
+            0.75 * scale,
+            true,
+            (xs.1 - xs.0, ys.1 - ys.0),
+        )?;
         let (sw, sh) = sub.dim_in_pixel();
         sub.draw(&Rectangle::new(
             [(0, 0), (sw as i32 - 1, sh as i32 - 1)],
-            RGBColor(120, 120, 120).stroke_width(1),
+            RGBColor(120, 120, 120).stroke_width(px(1.0)),
         ))
         .map_err(plot_err)?;
     }
     Ok(())
 }
 
-fn draw_map<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &MapPanel) -> anyhow::Result<()> {
+/// Where the legend box of `size` (pixels) goes inside the plotting area `range`:
+/// the preferred corner if the box covers none of the drawn `points` (device
+/// pixels), else the first other place that covers none (corners, then edge
+/// middles), else the place that covers fewest. Returns the box's top-left corner
+/// relative to the plotting area.
+fn legend_corner(
+    range: &(std::ops::Range<i32>, std::ops::Range<i32>),
+    size: (i32, i32),
+    preferred: Legend,
+    points: &[(i32, i32)],
+) -> (i32, i32) {
+    let (w, h) = (range.0.end - range.0.start, range.1.end - range.1.start);
+    let pad = 5;
+    let (left, right, middle_x) = (pad, w - size.0 - pad, (w - size.0) / 2);
+    let (top, bottom, middle_y) = (pad, h - size.1 - pad, (h - size.1) / 2);
+    let corner = |l: Legend| match l {
+        Legend::UpperLeft => (left, top),
+        Legend::LowerLeft => (left, bottom),
+        Legend::LowerRight => (right, bottom),
+        Legend::MiddleRight => (right, middle_y),
+        Legend::UpperRight | Legend::None => (right, top),
+    };
+    let candidates = [
+        corner(preferred),
+        corner(Legend::UpperRight),
+        corner(Legend::UpperLeft),
+        corner(Legend::LowerRight),
+        corner(Legend::LowerLeft),
+        corner(Legend::MiddleRight),
+        (middle_x, top),
+        (middle_x, bottom),
+        (left, middle_y),
+    ];
+    let covered = |(x0, y0): (i32, i32)| {
+        let slack = 3;
+        points
+            .iter()
+            .map(|&(x, y)| (x - range.0.start, y - range.1.start))
+            .filter(|&(x, y)| {
+                x >= x0 - slack
+                    && x <= x0 + size.0 + slack
+                    && y >= y0 - slack
+                    && y <= y0 + size.1 + slack
+            })
+            .count()
+    };
+    let mut best = (usize::MAX, candidates[0]);
+    for c in candidates {
+        let n = covered(c);
+        if n == 0 {
+            return c;
+        }
+        if n < best.0 {
+            best = (n, c);
+        }
+    }
+    best.1
+}
+
+/// Subscripts as subscript glyphs for drawing: `a_s` → aₛ, `t_sli` → tₛₗᵢ, `a0` →
+/// a₀, `Pe0` → Pe₀. A `_` run with a letter that has no subscript glyph stays as
+/// written; data files keep the plain spelling.
+pub fn subscripts(text: &str) -> String {
+    fn sub(c: char) -> Option<char> {
+        Some(match c {
+            '0'..='9' => char::from_u32(0x2080 + (c as u32 - '0' as u32))?,
+            'a' => 'ₐ',
+            'e' => 'ₑ',
+            'o' => 'ₒ',
+            'x' => 'ₓ',
+            'h' => 'ₕ',
+            'k' => 'ₖ',
+            'l' => 'ₗ',
+            'm' => 'ₘ',
+            'n' => 'ₙ',
+            'p' => 'ₚ',
+            's' => 'ₛ',
+            't' => 'ₜ',
+            'i' => 'ᵢ',
+            'r' => 'ᵣ',
+            'u' => 'ᵤ',
+            'v' => 'ᵥ',
+            _ => return None,
+        })
+    }
+    let chars: Vec<char> = text.chars().collect();
+    let word = |c: char| c.is_alphanumeric();
+    let mut out = String::with_capacity(text.len() + 8);
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        let after_letter = i > 0 && chars[i - 1].is_alphabetic();
+        if c == '_' && after_letter {
+            let run: Vec<char> = chars[i + 1..]
+                .iter()
+                .copied()
+                .take_while(|c| c.is_ascii_alphanumeric())
+                .collect();
+            let glyphs: Option<String> = run.iter().map(|&c| sub(c)).collect();
+            if let (false, Some(g)) = (run.is_empty(), glyphs) {
+                out.push_str(&g);
+                i += 1 + run.len();
+                continue;
+            }
+        }
+        // a trailing 0 of a word that starts with a letter: a0, Pe0, e0
+        if c == '0' && after_letter && !chars.get(i + 1).is_some_and(|&n| word(n)) {
+            let start = chars[..i]
+                .iter()
+                .rposition(|&c| !word(c))
+                .map_or(0, |k| k + 1);
+            if chars[start].is_alphabetic() && chars[start..i].iter().all(|c| c.is_alphabetic()) {
+                out.push('₀');
+                i += 1;
+                continue;
+            }
+        }
+        out.push(c);
+        i += 1;
+    }
+    out
+}
+
+fn draw_map<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    m: &MapPanel,
+    scale: f64,
+) -> anyhow::Result<()> {
+    let px = |v: f64| ((v * scale).round() as u32).max(1);
     let (nx, ny) = (m.x.len(), m.y.len());
     if nx < 2 || ny < 2 || m.values.len() != nx * ny {
         bail!("a map needs at least 2 x 2 cells and one value per cell");
@@ -692,30 +960,35 @@ fn draw_map<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &MapPanel) -> 
         }
     };
     let (w, _h) = area.dim_in_pixel();
-    let bar_width = 150u32.min(w / 4);
+    let bar_width = px(150.0).min(w / 4);
     let (main, bar) = area.split_horizontally(w - bar_width);
     let xr = (m.x[0] - dx / 2.0)..(m.x[nx - 1] + dx / 2.0);
     let yr = (m.y[0] - dy / 2.0)..(m.y[ny - 1] + dy / 2.0);
     let mut builder = ChartBuilder::on(&main);
     builder
-        .margin(12)
-        .x_label_area_size(58)
-        .y_label_area_size(70);
+        .margin(px(12.0))
+        .x_label_area_size(px(58.0))
+        .y_label_area_size(px(70.0));
     if let Some(t) = &m.title {
-        builder.caption(t, (FAMILY, 21));
+        builder.caption(subscripts(t), (FAMILY, px(21.0)));
     }
+    let (x_span, y_span) = (xr.end - xr.start, yr.end - yr.start);
+    let x_tick = |v: &f64| tick(*v, x_span);
+    let y_tick = |v: &f64| tick(*v, y_span);
+    let (x_desc, y_desc) = (subscripts(&m.x_label), subscripts(&m.y_label));
     let mut c = builder.build_cartesian_2d(xr, yr).map_err(plot_err)?;
     c.configure_mesh()
         .disable_mesh()
-        .axis_style(BLACK.stroke_width(1))
-        .label_style((FAMILY, 16))
-        .axis_desc_style((FAMILY, 19))
+        .axis_style(BLACK.stroke_width(px(1.0)))
+        .set_all_tick_mark_size(px(5.0))
+        .label_style((FAMILY, px(16.0)))
+        .axis_desc_style((FAMILY, px(19.0)))
         .x_labels(6)
         .y_labels(6)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
-        .x_desc(m.x_label.as_str())
-        .y_desc(m.y_label.as_str())
+        .x_label_formatter(&x_tick)
+        .y_label_formatter(&y_tick)
+        .x_desc(x_desc.as_str())
+        .y_desc(y_desc.as_str())
         .draw()
         .map_err(plot_err)?;
     c.draw_series(m.y.iter().enumerate().flat_map(|(j, &y)| {
@@ -737,26 +1010,28 @@ fn draw_map<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &MapPanel) -> 
         if m.outline_closed {
             pts.push(pts[0]);
         }
-        c.draw_series(LineSeries::new(pts, BLACK.stroke_width(2)))
+        c.draw_series(LineSeries::new(pts, BLACK.stroke_width(px(2.0))))
             .map_err(plot_err)?;
     }
     // colour bar
     let mut bb = ChartBuilder::on(&bar);
-    bb.margin_top(if m.title.is_some() { 46 } else { 14 })
-        .margin_bottom(70)
-        .margin_right(14)
-        .margin_left(24)
-        .caption(m.value_label.as_str(), (FAMILY, 17));
+    bb.margin_top(px(if m.title.is_some() { 46.0 } else { 14.0 }))
+        .margin_bottom(px(70.0))
+        .margin_right(px(14.0))
+        .margin_left(px(24.0))
+        .caption(subscripts(&m.value_label), (FAMILY, px(17.0)));
+    let bar_span = hi - lo;
+    let bar_tick = |v: &f64| tick(*v, bar_span);
     let mut cb = bb
-        .set_label_area_size(LabelAreaPosition::Right, 52)
+        .set_label_area_size(LabelAreaPosition::Right, px(52.0))
         .build_cartesian_2d(0.0..1.0, lo..hi)
         .map_err(plot_err)?;
     cb.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
-        .label_style((FAMILY, 14))
+        .label_style((FAMILY, px(14.0)))
         .y_labels(6)
-        .y_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&bar_tick)
         .draw()
         .map_err(plot_err)?;
     let steps = 100;
@@ -781,6 +1056,7 @@ pub fn plot_fit(
     fitted: &[(f64, f64)],
     residuals: &[(f64, f64)],
     labels: &FitLabels,
+    dpi: u32,
 ) -> anyhow::Result<()> {
     let split = |v: &[(f64, f64)]| -> (Vec<f64>, Vec<f64>) { v.iter().copied().unzip() };
     let (dx, dy) = split(data);
@@ -803,7 +1079,7 @@ pub fn plot_fit(
     .legend(Legend::None);
     let mut fig = Figure::new(vec![top.into(), bottom.into()], 1);
     fig.panel_size = (720, 420);
-    save(&fig, path)
+    save(&fig, path, dpi)
 }
 
 /// Texts of a fit plot (see [`plot_fit`]).
@@ -831,10 +1107,67 @@ mod tests {
 
     #[test]
     fn ticks_are_short() {
-        assert_eq!(tick(0.5), "0.5");
-        assert_eq!(tick(10.0), "10");
-        assert_eq!(tick(0.0), "0");
-        assert_eq!(tick(1.25), "1.25");
+        assert_eq!(tick(0.5, 1.0), "0.5");
+        assert_eq!(tick(10.0, 1.0), "10");
+        assert_eq!(tick(0.0, 1.0), "0");
+        assert_eq!(tick(1.25, 1.0), "1.25");
+    }
+
+    /// Fit plots showed a residual axis tick "-1e-16" (issue 11) and rounded
+    /// mantissas (2.5e-7 drawn as "2e-7" beside a real 2e-7).
+    #[test]
+    fn tick_noise_is_zero_and_mantissas_keep_their_digits() {
+        assert_eq!(tick(-1.1e-16, 2e-6), "0");
+        assert_eq!(tick(2.5e-7, 2e-6), "2.5e-7");
+        assert_eq!(tick(-3e-7, 2e-6), "-3e-7");
+        assert_eq!(tick(1.0e-16, 1e-15), "1e-16");
+    }
+
+    #[test]
+    fn subscripts_are_glyphs() {
+        assert_eq!(subscripts("a / a_s"), "a / aₛ");
+        assert_eq!(
+            subscripts("sliding time t_sli (s)"),
+            "sliding time tₛₗᵢ (s)"
+        );
+        assert_eq!(subscripts("Pe0 = τ v / a0"), "Pe₀ = τ v / a₀");
+        assert_eq!(subscripts("Ft / F_s, 10 s"), "Ft / Fₛ, 10 s");
+        // no subscript glyph for c, and numbers and ids stay
+        assert_eq!(
+            subscripts("t_c 100 x10 snake_case"),
+            "t_c 100 x10 snake_case"
+        );
+    }
+
+    #[test]
+    fn legend_goes_where_it_covers_no_data() {
+        let range = (0..400, 0..300);
+        // data in the upper right: the preferred corner is taken, the next free one is used
+        let points: Vec<(i32, i32)> = (0..50).map(|k| (300 + k, 10 + k)).collect();
+        let c = legend_corner(&range, (100, 60), Legend::UpperRight, &points);
+        assert_eq!(c, (5, 5), "upper left");
+        // nothing covered: the preferred corner
+        let c = legend_corner(&range, (100, 60), Legend::LowerLeft, &[]);
+        assert_eq!(c, (5, 235));
+    }
+
+    #[test]
+    fn png_resolution_scales_the_image_and_is_checked() {
+        let dir = std::env::temp_dir().join(format!("poroslide-dpi-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let panel =
+            Panel::new("x", "y").with(Series::line(vec![0.0, 1.0], vec![0.0, 1.0], PALETTE[0]));
+        let fig = Figure::single(panel);
+        for (dpi, width) in [(100, 640), (200, 1280), (300, 1920)] {
+            let p = dir.join(format!("f{dpi}.png"));
+            save(&fig, &p, dpi).unwrap();
+            let bytes = std::fs::read(&p).unwrap();
+            let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+            assert_eq!(w, width, "{dpi} dpi");
+        }
+        let e = save(&fig, &dir.join("x.png"), 20).unwrap_err().to_string();
+        assert!(e.contains("--dpi") && e.contains("50 to 600"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]
@@ -856,7 +1189,7 @@ mod tests {
         };
         for name in ["fit.png", "fit.svg"] {
             let p = dir.join(name);
-            plot_fit(&p, &data, &fitted, &res, &labels).unwrap();
+            plot_fit(&p, &data, &fitted, &res, &labels, DEFAULT_DPI).unwrap();
             assert!(std::fs::metadata(&p).unwrap().len() > 1000);
         }
         std::fs::remove_dir_all(&dir).ok();

@@ -47,18 +47,23 @@ fn assert_svg(p: &Path) {
     assert!(text.len() > 5_000, "{} is nearly empty", p.display());
 }
 
-#[test]
-fn figures_quick_writes_every_figure_with_data_and_index() {
-    let dir = temp_dir("figures");
-    let out = bin()
-        .args(["figures", "--quick", "--data", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap();
+/// Runs `command`, which must exit 0 (else the failure shows its stderr).
+fn succeeds(command: &mut std::process::Command) {
+    let out = command.output().unwrap();
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn figures_quick_writes_every_figure_with_data_and_index() {
+    let dir = temp_dir("figures");
+    succeeds(
+        bin()
+            .args(["figures", "--quick", "--data", "--out"])
+            .arg(&dir),
     );
     let names = [
         "fig2",
@@ -87,6 +92,21 @@ fn figures_quick_writes_every_figure_with_data_and_index() {
         assert!(lines.count() > 10, "{n}.csv has too few rows");
         assert!(index.contains(&format!("({n}.png)")), "index.md misses {n}");
     }
+    // every link of index.md opens a file that exists (issue 11: links pointed to
+    // missing files)
+    let mut links = 0;
+    for part in index.split("](").skip(1) {
+        let target = part.split(')').next().unwrap();
+        assert!(
+            dir.join(target).is_file(),
+            "index.md links to '{target}', which was not written"
+        );
+        links += 1;
+    }
+    assert!(links >= 3 * names.len(), "{links} links");
+    // PNGs at the default 200 dpi: twice the layout size (fig4 is 2 × 640 px wide)
+    let png = std::fs::read(dir.join("fig4.png")).unwrap();
+    assert_eq!(u32::from_be_bytes(png[16..20].try_into().unwrap()), 2560);
     // the captions say which model and criterion
     assert!(index.contains("default criterion"));
     assert!(index.contains("sliding axis only") || index.contains("axis"));
@@ -199,5 +219,33 @@ fn plot_with_unknown_extension_exits_2() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains(".png or .svg"), "{err}");
     assert!(!p.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `--dpi` sets the PNG resolution (issue 11: figures were ~100 dpi only), and an
+/// out-of-range value is refused at parse time with the range.
+#[test]
+fn dpi_sets_the_png_size_and_is_validated() {
+    let dir = temp_dir("dpi");
+    let p = dir.join("indent.png");
+    succeeds(
+        bin()
+            .args(["indent", "--points", "20", "--dpi", "300", "--plot"])
+            .arg(&p),
+    );
+    let png = std::fs::read(&p).unwrap();
+    // one 640 × 480 layout panel at 300 dpi
+    assert_eq!(u32::from_be_bytes(png[16..20].try_into().unwrap()), 1920);
+    assert_eq!(u32::from_be_bytes(png[20..24].try_into().unwrap()), 1440);
+    for bad in ["0", "1000", "abc", "150.5"] {
+        let out = bin()
+            .args(["indent", "--dpi", bad, "--plot"])
+            .arg(&p)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "--dpi {bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--dpi") && err.contains("50 to 600"), "{err}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -755,14 +755,20 @@ fn stiction<'py>(
 
 // ------------------------------------------------------------------ figures
 
-/// `figures(dir, quick, data)`: the paths written by `poroslide figures` (GIL
+/// `figures(dir, quick, data, dpi)`: the paths written by `poroslide figures` (GIL
 /// released; Ctrl-C is honoured when the figures are done).
 #[pyfunction]
-#[pyo3(signature = (dir, quick = false, data = false))]
-fn make_figures(py: Python<'_>, dir: PathBuf, quick: bool, data: bool) -> PyResult<Vec<PathBuf>> {
+#[pyo3(signature = (dir, quick = false, data = false, dpi = poroslide_cli::plot::DEFAULT_DPI))]
+fn make_figures(
+    py: Python<'_>,
+    dir: PathBuf,
+    quick: bool,
+    data: bool,
+    dpi: u32,
+) -> PyResult<Vec<PathBuf>> {
     convert::interruptible(py, |_| -> anyhow::Result<Vec<PathBuf>> {
         let made = figures::make_all(figures::Quality { quick }, &|| {})?;
-        figures::write_all(&made, &dir, data)
+        figures::write_all(&made, &dir, data, dpi)
     })?
     .map_err(|e| anyhow_error(py, &e))
 }

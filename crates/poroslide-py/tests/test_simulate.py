@@ -653,6 +653,9 @@ def test_figures_bad_input(tmp_path):
         ps.figures(3)
     with pytest.raises(ps.InvalidInputError, match="quick"):
         ps.figures(tmp_path, quick="yes")
+    for dpi in (10, 601, 150.5, True, "200"):
+        with pytest.raises(ps.InvalidInputError, match="dpi"):
+            ps.figures(tmp_path, quick=True, dpi=dpi)
     blocker = tmp_path / "file"
     blocker.write_text("x")
     with pytest.raises(OSError):

@@ -67,7 +67,7 @@ pub fn run(
     if let Some(path) = &output.plot {
         let mut figure = Figure::new(comparison_panels(&pairs), 3);
         figure.panel_size = (560, 480);
-        plot::save(&figure, path)?;
+        plot::save(&figure, path, output.dpi)?;
     }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {

@@ -119,7 +119,15 @@ pub fn run(
                     significant(abar, 4),
                     significant(zeta, 4)
                 );
-                command_plots::field_axis(p, &f.x, &f.pressure, &f.stress, &f.elastic, &title)?;
+                command_plots::field_axis(
+                    p,
+                    output.dpi,
+                    &f.x,
+                    &f.pressure,
+                    &f.stress,
+                    &f.elastic,
+                    &title,
+                )?;
             }
             if output.json {
                 return write_json(&mut out, &f);
@@ -143,7 +151,14 @@ pub fn run(
                         .map(|(v, i)| if *i { *v } else { f64::NAN })
                         .collect()
                 };
-                command_plots::field_grid(p, &g.x, &g.y, mask(&g.pressure), mask(&g.stress))?;
+                command_plots::field_grid(
+                    p,
+                    output.dpi,
+                    &g.x,
+                    &g.y,
+                    mask(&g.pressure),
+                    mask(&g.stress),
+                )?;
             }
             if output.json {
                 return write_json(&mut out, &g);

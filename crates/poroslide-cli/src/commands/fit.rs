@@ -81,10 +81,13 @@ pub struct FitOutputArgs {
     /// and quantity when there are several: FILE-<run>-<quantity>.png).
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
+    /// Resolution of a --plot PNG in dots per inch (50 to 600).
+    #[arg(long, value_parser = crate::args::dpi, default_value = "200", value_name = "DPI")]
+    dpi: u32,
 }
 
 /// Plot every (run, quantity) group of a fit's residual series.
-fn plot_report(report: &FitReport, path: &std::path::Path) -> anyhow::Result<()> {
+fn plot_report(report: &FitReport, path: &std::path::Path, dpi: u32) -> anyhow::Result<()> {
     crate::plot::format_of(path)?;
     let mut groups: Vec<(String, String)> = Vec::new();
     for r in &report.residuals {
@@ -148,6 +151,7 @@ fn plot_report(report: &FitReport, path: &std::path::Path) -> anyhow::Result<()>
                     _ => String::new(),
                 },
             },
+            dpi,
         )?;
     }
     Ok(())
@@ -418,7 +422,7 @@ fn show_value(v: f64, unit: &str) -> String {
 
 fn emit(report: &FitReport, output: &FitOutputArgs, source: &str) -> anyhow::Result<()> {
     if let Some(path) = &output.plot {
-        plot_report(report, path)?;
+        plot_report(report, path, output.dpi)?;
     }
     if let Some(path) = &output.residuals {
         let mut out = open_output(Some(path))?;

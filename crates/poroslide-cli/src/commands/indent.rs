@@ -42,6 +42,7 @@ pub fn run(
         let a: Vec<f64> = report.samples.iter().map(|s| s.a_m).collect();
         command_plots::indent(
             p,
+            output.dpi,
             &t,
             &a,
             &format!("static indentation, F = {}", si(setup.load_n(), "N")),

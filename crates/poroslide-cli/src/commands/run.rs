@@ -53,7 +53,7 @@ pub fn run(
             .title
             .clone()
             .unwrap_or_else(|| format!("{}", file.display()));
-        command_plots::transients(p, &runs, false, &title)?;
+        command_plots::transients(p, output.dpi, &runs, false, &title)?;
     }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {

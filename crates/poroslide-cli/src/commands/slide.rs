@@ -96,7 +96,7 @@ pub fn run(
             si(t_sta, "s"),
             model.name()
         );
-        command_plots::transients(p, &[(String::new(), &report)], true, &title)?;
+        command_plots::transients(p, output.dpi, &[(String::new(), &report)], true, &title)?;
     }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {

@@ -56,7 +56,7 @@ pub fn run(
         warn_disconnected(true, s.pe0, s.abar, s.zeta);
     }
     if let Some(p) = &output.plot {
-        command_plots::steady(p, &states)?;
+        command_plots::steady(p, output.dpi, &states)?;
     }
     let mut out = open_output(output.out.as_deref())?;
     let scales = setup.scales();

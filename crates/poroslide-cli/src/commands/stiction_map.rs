@@ -87,7 +87,13 @@ pub fn run(
         let pe: Vec<f64> = rows.iter().map(|r| r.pe0).collect();
         let tc: Vec<Option<f64>> = rows.iter().map(|r| r.critical_static_time_s).collect();
         let heights: Vec<Option<f64>> = rows.iter().map(|r| r.peak_over_steady).collect();
-        command_plots::stiction(p, &pe, &tc, static_time.map(|t| (heights.as_slice(), t)))?;
+        command_plots::stiction(
+            p,
+            output.dpi,
+            &pe,
+            &tc,
+            static_time.map(|t| (heights.as_slice(), t)),
+        )?;
     }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {

@@ -959,11 +959,17 @@ def stiction_map(
 # ----------------------------------------------------------------- figures
 
 
-def figures(out_dir: Union[str, os.PathLike] = "figures", quick: bool = False, data: bool = False) -> List[pathlib.Path]:
-    """Regenerate the model side of the paper's figures (and two more) as PNG + SVG
+def figures(
+    out_dir: Union[str, os.PathLike] = "figures",
+    quick: bool = False,
+    data: bool = False,
+    dpi: int = 200,
+) -> List[pathlib.Path]:
+    """Regenerate the model side of the paper's figures (and three more) as PNG + SVG
     with an ``index.md`` of captions, into ``out_dir`` (created if missing) — the
     CLI's ``poroslide figures`` (MODEL.md §9 parameters). ``data=True`` also writes
-    the plotted numbers as CSV; ``quick=True`` makes small runs (previews, tests).
+    the plotted numbers as CSV; ``quick=True`` makes small runs (previews, tests);
+    ``dpi`` is the PNG resolution (50 to 600, as ``--dpi``).
     Returns the paths written. Runs with the GIL released.
     """
     if not isinstance(out_dir, (str, os.PathLike)):
@@ -971,5 +977,7 @@ def figures(out_dir: Union[str, os.PathLike] = "figures", quick: bool = False, d
     for name, flag in (("quick", quick), ("data", data)):
         if not isinstance(flag, (bool, np.bool_)):
             raise InvalidInputError(f"{name}: expected True or False, got {flag!r}")
-    paths = _native.make_figures(os.fspath(out_dir), bool(quick), bool(data))
+    if isinstance(dpi, (bool, np.bool_)) or not isinstance(dpi, (int, np.integer)) or not 50 <= dpi <= 600:
+        raise InvalidInputError(f"dpi: expected a whole number of dots per inch from 50 to 600, got {dpi!r}")
+    paths = _native.make_figures(os.fspath(out_dir), bool(quick), bool(data), int(dpi))
     return [pathlib.Path(p) for p in paths]
