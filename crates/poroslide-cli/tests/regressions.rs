@@ -357,3 +357,91 @@ fn closed_pipe_after_json_is_not_an_error() {
     assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(&out));
     assert!(stderr(&out).is_empty(), "{}", stderr(&out));
 }
+
+/// A 1.001× "peak" was announced as "OVERSHOOT: a friction peak" (issue 11): below
+/// the 1 % threshold the summary says there is no significant peak, and the JSON
+/// carries `significant_peak`.
+#[test]
+fn a_peak_below_one_percent_is_not_called_a_peak() {
+    let o = run(&[
+        "slide",
+        "--velocity",
+        "45um/s",
+        "--static-time",
+        "9.5s",
+        "--points",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(!text.contains("OVERSHOOT"), "{text}");
+    assert!(
+        text.contains("without a significant friction peak"),
+        "{text}"
+    );
+    let o = run(&[
+        "slide",
+        "--velocity",
+        "45um/s",
+        "--static-time",
+        "30s",
+        "--points",
+        "3",
+    ]);
+    assert!(stdout(&o).contains("OVERSHOOT: a friction peak"));
+    let o = run(&[
+        "slide",
+        "--velocity",
+        "45um/s",
+        "--static-time",
+        "9.5s",
+        "--points",
+        "3",
+        "--json",
+    ]);
+    let j: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(j["transients"][0]["kind"], "overshoot");
+    assert_eq!(j["transients"][0]["significant_peak"], false);
+}
+
+/// `slide` with neither --static-time nor --initial-radius silently started from
+/// a = 0 (issue 11): it now says so, on stderr and in the summary.
+#[test]
+fn slide_without_an_initial_state_says_it_starts_at_first_contact() {
+    let o = run(&["slide", "--points", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("starts at first contact"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stdout(&o).contains("# start: no static time or initial radius given"));
+    let o = run(&["slide", "--points", "3", "--static-time", "0s"]);
+    assert!(!stderr(&o).contains("first contact"), "{}", stderr(&o));
+}
+
+/// Radii in µm under a header without a unit were read as metres without a word
+/// (issue 11): the fit warns, naming the assumed unit and how to set it.
+#[test]
+fn a_radius_column_read_as_metres_with_implausible_values_is_warned_about() {
+    let path = std::env::temp_dir().join(format!("poroslide-um-{}.csv", std::process::id()));
+    std::fs::write(
+        &path,
+        "t,a\n0,100\n1,110\n2,118\n4,125\n8,132\n16,136\n32,138\n",
+    )
+    .unwrap();
+    let o = run(&[
+        "fit",
+        "indentation",
+        path.to_str().unwrap(),
+        "--load",
+        "200mN",
+    ]);
+    std::fs::remove_file(&path).ok();
+    let err = stderr(&o);
+    assert!(
+        err.contains("warning:") && err.contains("has no unit"),
+        "{err}"
+    );
+    assert!(err.contains("--radius-unit um"), "{err}");
+}

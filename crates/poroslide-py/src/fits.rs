@@ -51,6 +51,7 @@ fn series_from(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Series> {
         radius_m: array_item(d, "radius_m")?,
         force_n: array_item(d, "force_n")?,
         time_column: text_item(py, d, "time_column")?,
+        warnings: Vec::new(),
     })
 }
 
@@ -67,6 +68,7 @@ fn series_dict<'py>(py: Python<'py>, s: &Series) -> PyResult<Bound<'py, PyDict>>
     d.set_item("radius_m", optional(&s.radius_m))?;
     d.set_item("force_n", optional(&s.force_n))?;
     d.set_item("time_column", &s.time_column)?;
+    d.set_item("warnings", &s.warnings)?;
     Ok(d)
 }
 

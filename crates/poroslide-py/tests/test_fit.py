@@ -568,3 +568,19 @@ def test_ctrl_c_interrupts_a_long_fit(make):
     # the process is fine afterwards: the next fit runs to the end
     s = ps.synth_sliding(points=30, duration="30s")
     assert ps.fit_sliding(s.t, s.a, load="200mN", velocity="45um/s", static_time="5s").kind == "sliding"
+
+
+def test_read_series_warns_about_radii_read_as_metres(tmp_path):
+    # issue 11: radii in µm under a header without a unit were read as metres silently
+    f = tmp_path / "um.csv"
+    f.write_text("t,a\n0,100\n1,110\n2,118\n")
+    with pytest.warns(UserWarning, match=r"has no unit.*radius_unit=\"um\""):
+        s = ps.read_series(f)
+    assert float(s.data["radius_m"][0]) == 100.0
+    f.write_text("t,a [um]\n0,100\n1,110\n2,118\n")
+    import warnings as w
+
+    with w.catch_warnings():
+        w.simplefilter("error")
+        s = ps.read_series(f)
+    assert float(s.data["radius_m"][0]) == pytest.approx(1e-4)

@@ -22,6 +22,7 @@ fn indentation(c: &mut Criterion) {
         radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
         force_n: None,
         time_column: "t_s".into(),
+        warnings: Vec::new(),
     };
     let options = IndentationOptions {
         thickness_m: 1.5e-6,
@@ -70,6 +71,7 @@ fn campaign(c: &mut Criterion) {
                     radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
                     force_n: Some(pts.iter().map(|p| p.ft_n).collect()),
                     time_column: "t_sli_s".into(),
+                    warnings: Vec::new(),
                 },
                 load_n: load,
                 kind: RunKind::Sliding {

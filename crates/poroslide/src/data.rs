@@ -125,6 +125,11 @@ pub struct Series {
     pub force_n: Option<Vec<f64>>,
     /// Header of the time column used.
     pub time_column: String,
+    /// Plausibility warnings from reading the file (e.g. a radius column without a
+    /// unit whose values, read as metres, exceed 1 cm): the data are used as read,
+    /// and the caller shows these to the user.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 impl Series {
@@ -221,6 +226,8 @@ struct Column {
     index: usize,
     header: String,
     scale: f64,
+    /// Whether neither the header nor an option gave a unit (the column is read in SI).
+    assumed_si: bool,
 }
 
 fn find_column(
@@ -249,6 +256,7 @@ fn find_column(
     };
     let header = clean(headers[index]).to_string();
     let unit = choice.unit.clone().or_else(|| split[index].1.clone());
+    let assumed_si = unit.is_none();
     let scale = match unit {
         None => 1.0,
         Some(u) => parse_quantity(&format!("1 {u}"), kind).map_err(|e| DataError::BadUnit {
@@ -261,6 +269,7 @@ fn find_column(
         index,
         header,
         scale,
+        assumed_si,
     }))
 }
 
@@ -412,6 +421,7 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
         radius_m: radius.as_ref().map(|_| Vec::new()),
         force_n: force.as_ref().map(|_| Vec::new()),
         time_column: time.header.clone(),
+        warnings: Vec::new(),
     };
     for record in records {
         let record = record.map_err(malformed)?;
@@ -466,7 +476,63 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
             file: file.to_string(),
         });
     }
+    series.warnings = plausibility_warnings(&series, &time, radius.as_ref(), force.as_ref());
     Ok(series)
+}
+
+/// Values that are implausible in the unit they were read in (issue 11: radii written
+/// in µm under a header without a unit were read as metres, giving a0 = 150 m
+/// without a word). Thresholds: a contact radius above 1 cm, a friction force above
+/// 1 kN (the load domain's upper end), a time column spanning less than 1 ms.
+fn plausibility_warnings(
+    series: &Series,
+    time: &Column,
+    radius: Option<&Column>,
+    force: Option<&Column>,
+) -> Vec<String> {
+    let file = &series.file;
+    let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let how = |c: &Column, option: &str, example: &str| {
+        let python = option.trim_start_matches("--").replace('-', "_");
+        if c.assumed_si {
+            format!(
+                "column '{}' has no unit and was read in SI; if it is in {example}, write the unit in its header ('{} [{example}]') or set it ({option} {example} on the command line, {python}=\"{example}\" in Python)",
+                c.header, c.header
+            )
+        } else {
+            format!(
+                "column '{}' was read with the unit given; check it ({option} on the command line, {python}= in Python, overrides it)",
+                c.header
+            )
+        }
+    };
+    let mut out = Vec::new();
+    if let (Some(c), Some(a)) = (radius, series.radius_m.as_deref()) {
+        let m = max_abs(a);
+        if m > 1e-2 {
+            out.push(format!(
+                "{file}: contact radii up to {m:e} m (above 1 cm) are implausible: {}",
+                how(c, "--radius-unit", "um")
+            ));
+        }
+    }
+    if let (Some(c), Some(f)) = (force, series.force_n.as_deref()) {
+        let m = max_abs(f);
+        if m > 1e3 {
+            out.push(format!(
+                "{file}: friction forces up to {m:e} N (above 1 kN) are implausible: {}",
+                how(c, "--force-unit", "mN")
+            ));
+        }
+    }
+    let span = series.time_s[series.time_s.len() - 1] - series.time_s[0];
+    if series.time_s.len() > 1 && span < 1e-3 {
+        out.push(format!(
+            "{file}: the time column spans only {span:e} s (less than 1 ms) for a poroelastic contact: {}",
+            how(time, "--time-unit", "min")
+        ));
+    }
+    out
 }
 
 #[cfg(test)]
@@ -549,6 +615,46 @@ mod tests {
         )
         .unwrap_err();
         assert!(matches!(e, DataError::NotNumber { line: 6, .. }), "{e}");
+    }
+
+    /// Radii in µm under a header without a unit were read as metres without a word
+    /// (issue 11): the series is kept as read, with a warning naming the assumed unit
+    /// and how to set it; a declared unit or plausible values give no warning.
+    #[test]
+    fn implausible_values_in_an_assumed_unit_are_warned_about() {
+        let o = ReadOptions::default();
+        let s = parse_series("t,a\n0,150\n1,151\n", "um.csv", &o).unwrap();
+        assert_eq!(s.radius_m.as_deref(), Some(&[150.0, 151.0][..]));
+        assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
+        let w = &s.warnings[0];
+        assert!(w.starts_with("um.csv:") && w.contains("no unit"), "{w}");
+        assert!(
+            w.contains("'a [um]'") && w.contains("--radius-unit um"),
+            "{w}"
+        );
+        let s = parse_series("t,a [um]\n0,150\n1,151\n", "f.csv", &o).unwrap();
+        assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+        let s = parse_series("t,a\n0,1.5e-4\n1,1.51e-4\n", "f.csv", &o).unwrap();
+        assert!(s.warnings.is_empty());
+        // forces and a time span of microseconds
+        let s = parse_series("t,Ft\n0,2000\n1e-5,2100\n", "f.csv", &o).unwrap();
+        assert_eq!(s.warnings.len(), 2, "{:?}", s.warnings);
+        assert!(s.warnings[0].contains("--force-unit mN"));
+        assert!(s.warnings[1].contains("less than 1 ms") && s.warnings[1].contains("--time-unit"));
+        // a unit given by option is named as such
+        let o = ReadOptions {
+            radius: ColumnChoice {
+                name: None,
+                unit: Some("mm".into()),
+            },
+            ..ReadOptions::default()
+        };
+        let s = parse_series("t,a\n0,150\n1,151\n", "f.csv", &o).unwrap();
+        assert!(
+            s.warnings[0].contains("with the unit given"),
+            "{:?}",
+            s.warnings
+        );
     }
 
     #[test]

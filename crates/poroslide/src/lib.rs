@@ -63,7 +63,7 @@ mod units;
 pub use data::{parse_series, read_series, ColumnChoice, DataError, ReadOptions, Series};
 pub use dynamics::protocol::{
     Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, SlideExperiment,
-    SlideStart, Transient, TransientKind,
+    SlideStart, Transient, TransientKind, PEAK_THRESHOLD,
 };
 pub use dynamics::stiction::{
     critical_static_time_bar, steady_sweep, steady_sweep_with, stiction_map, stiction_map_free,

@@ -105,9 +105,14 @@ pub fn transient_comments(report: &ProtocolReport, load_n: f64) -> Vec<String> {
         .iter()
         .map(|t| {
             let what = match t.kind {
-                TransientKind::Overshoot => format!(
+                TransientKind::Overshoot if t.significant_peak => format!(
                     "OVERSHOOT: a friction peak, Ft starts at {} x the steady friction and relaxes down",
                     significant(t.initial_over_steady_friction, 4)
+                ),
+                TransientKind::Overshoot => format!(
+                    "overshoot without a significant friction peak: Ft starts at {} x the steady friction, within the {} % threshold",
+                    significant(t.initial_over_steady_friction, 4),
+                    poroslide::PEAK_THRESHOLD * 100.0
                 ),
                 TransientKind::Undershoot => format!(
                     "undershoot: no friction peak, Ft rises from {} x the steady friction",

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::{Args, Subcommand};
 
+use super::common::warn;
 use crate::args::{self, SolverArgs};
 use crate::output::{open_output, si, significant, write_csv, write_json};
 use crate::schema::campaign;
@@ -278,7 +279,11 @@ pub struct ModelFitArgs {
 }
 
 fn read(file: &Path, columns: &ColumnArgs, need_force: bool) -> anyhow::Result<Series> {
-    Ok(read_series(file, &columns.options(need_force))?)
+    let series = read_series(file, &columns.options(need_force))?;
+    for w in &series.warnings {
+        warn(w);
+    }
+    Ok(series)
 }
 
 /// Run `poroslide fit ...`.
@@ -383,6 +388,9 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
             output,
         } => {
             let (runs, mut options) = campaign::load(&file, fit_force)?;
+            for w in runs.iter().flat_map(|r| &r.series.warnings) {
+                warn(w);
+            }
             options.fit_edge_band |= fit_edge_band;
             let report = with_progress(|tick| fit_campaign(&runs, &options, tick))
                 .with_context(|| format!("campaign {}", file.display()))?;

@@ -82,6 +82,11 @@ pub fn run(
                 "; a >= a0 has no equivalent static time: t_tot = t_sli".to_string()
             }
         ));
+    } else if o.static_time.is_none() {
+        // said in the summary: a = 0 at the start is a choice the user did not make
+        let note = "start: no static time or initial radius given, so sliding starts at first contact (t_sta = 0, a = 0 at t = 0)";
+        warn(note);
+        comments.push(note.to_string());
     } else {
         comments.push(format!(
             "static time before sliding: t_sta = {}",

@@ -13,6 +13,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import os
+import warnings
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -96,6 +97,10 @@ class Series(Result):
 
     @classmethod
     def _from_native(cls, d: Dict[str, Any]) -> "Series":
+        # values implausible in the unit they were read in (a radius column without a
+        # unit above 1 cm, ...): the data are used as read, the user is told
+        for w in d.get("warnings", ()):
+            warnings.warn(w, UserWarning, stacklevel=3)
         s = cls.__new__(cls)
         Result.__init__(
             s,
@@ -197,7 +202,7 @@ def read_series(
     increasing, a malformed line); a missing file, a missing column or a unit of the
     wrong kind give ``line = None``.
     """
-    return Series._from_native(
+    series = Series._from_native(
         _native.read_series(
             _path(path, "path"),
             _text(time_column, "time_column"),
@@ -210,6 +215,7 @@ def read_series(
             bool(need_force),
         )
     )
+    return series
 
 
 _COLUMN_OPTIONS = ("time_column", "time_unit", "radius_column", "radius_unit", "force_column", "force_unit")

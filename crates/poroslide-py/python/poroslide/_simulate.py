@@ -471,8 +471,9 @@ def slide(
     - ``contact``: film, probe and load (default the paper's: PDMA, 25.9 mm, 200 mN);
     - ``velocity``: sliding velocity v, m/s or a string ("45um/s"; > 0, default
       "10um/s"); Pe0 = τ v / a0 (§3);
-    - ``static_time``: t_sta, s (>= 0, default 0): indentation from first contact
-      before sliding;
+    - ``static_time``: t_sta, s (>= 0): indentation from first contact before
+      sliding; with neither it nor ``initial_radius``, sliding starts at first
+      contact (a = 0), and ``warnings`` says so;
     - ``initial_radius``: instead of ``static_time``, slide at once from this
       radius (m, > 0); ``t_tot`` then counts the equivalent static time (P30);
     - ``duration``: sliding duration, s (> 0, default "60s");
@@ -509,7 +510,13 @@ def slide(
     if a_s is not None and m != "approx":
         raise InvalidInputError(f"steady_radius: only used by model='approx', not model='{m}'")
     native = _native.slide(c._args(), v, t, a_i, d, n, m, a_s, _config(config))
-    meta = _meta(native, native["warnings"])
+    notes = list(native["warnings"])
+    if t is None and a_i is None:
+        # as the CLI says: a = 0 at the start is a choice the caller did not make
+        notes.append(
+            "start: no static time or initial radius given, so sliding starts at first contact (t_sta = 0, a = 0 at t = 0)"
+        )
+    meta = _meta(native, notes)
     meta["static_time_s"] = native["static_time_s"]
     meta["equivalent"] = native["equivalent"]
     meta["initial_radius_m"] = native["initial_radius_m"]

@@ -145,6 +145,10 @@ pub struct Sample {
     pub velocity_m_per_s: f64,
 }
 
+/// Relative excess of the initial over the steady friction above which an overshoot
+/// is reported as a friction peak ([`Transient::significant_peak`]): 1 %.
+pub const PEAK_THRESHOLD: f64 = 0.01;
+
 /// Whether a sliding transient rises or falls to its steady state (MODEL.md §6, §8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -174,6 +178,10 @@ pub struct Transient {
     pub steady_friction_ratio: f64,
     /// Friction at the start of sliding over the steady friction (> 1: a peak).
     pub initial_over_steady_friction: f64,
+    /// Whether the start of sliding is a friction peak worth the name: an overshoot
+    /// whose initial friction exceeds the steady one by more than [`PEAK_THRESHOLD`]
+    /// (a 1.001× "peak" is within any measurement's noise).
+    pub significant_peak: bool,
     /// Reduced relaxation time `τ_s/τ = ā_s²` of the approximate law P34.
     pub relaxation_time_s: f64,
 }
@@ -459,6 +467,7 @@ impl Protocol {
                     0.0
                 };
                 let ratio = abar_start / steady;
+                let initial_over_steady_friction = initial_friction / steady_state.friction_ratio;
                 report.transients.push(Transient {
                     segment: index,
                     pe0,
@@ -472,7 +481,9 @@ impl Protocol {
                         TransientKind::Undershoot
                     },
                     steady_friction_ratio: steady_state.friction_ratio,
-                    initial_over_steady_friction: initial_friction / steady_state.friction_ratio,
+                    initial_over_steady_friction,
+                    significant_peak: ratio > 1.0
+                        && initial_over_steady_friction > 1.0 + PEAK_THRESHOLD,
                     relaxation_time_s: relaxation_time(scales.tau_s, steady),
                 });
             }

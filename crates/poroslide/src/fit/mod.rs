@@ -432,6 +432,7 @@ fn require_visible_rise(
 ///     radius_m: Some(data.iter().map(|p| p.a_m).collect()),
 ///     force_n: None,
 ///     time_column: "t_s".into(),
+///     warnings: Vec::new(),
 /// };
 /// let options = IndentationOptions {
 ///     thickness_m: 1.5e-6,

@@ -13,6 +13,7 @@ fn series(t: Vec<f64>, a: Vec<f64>, f: Option<Vec<f64>>) -> Series {
         radius_m: Some(a),
         force_n: f,
         time_column: "t_s".into(),
+        warnings: Vec::new(),
     }
 }
 
@@ -470,6 +471,7 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
                 radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
                 force_n: Some(pts.iter().map(|p| p.ft_n).collect()),
                 time_column: "t_sli_s".into(),
+                warnings: Vec::new(),
             },
             load_n: *load,
             kind: RunKind::Sliding {
@@ -544,6 +546,7 @@ fn campaign_fit_says_why_the_model_failed() {
             radius_m: Some(vec![130e-6; times.len()]),
             force_n: None,
             time_column: "t_sli_s".into(),
+            warnings: Vec::new(),
         },
         load_n: 0.2,
         kind: RunKind::Sliding {
@@ -606,6 +609,7 @@ fn model_fits_are_bit_identical_when_repeated_and_on_any_thread_count() {
             radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
             force_n: None,
             time_column: "t_sli_s".into(),
+            warnings: Vec::new(),
         },
         load_n: 0.2,
         kind: RunKind::Sliding {
@@ -728,6 +732,7 @@ fn campaign_fit_stops_when_interrupted() {
             radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
             force_n: None,
             time_column: "t_sli_s".into(),
+            warnings: Vec::new(),
         },
         load_n: 0.2,
         kind: RunKind::Sliding {
