@@ -86,7 +86,7 @@ pub enum Command {
     Run {
         /// The experiment file (see examples/).
         file: PathBuf,
-        /// Samples per run (overrides the file's 'points').
+        /// Uniform samples per run (overrides the file's 'points'); every segment boundary is sampled too.
         #[arg(long, value_parser = args::points, allow_hyphen_values = true)]
         points: Option<usize>,
         /// Contact model (overrides the file's 'model').

@@ -9,6 +9,7 @@ mod args;
 mod cli;
 mod command_plots;
 mod commands;
+mod csv_bool;
 mod output;
 
 // shared with the Python bindings (src/lib.rs)

@@ -94,7 +94,7 @@ pub fn write_csv<T: Serialize>(
     }
     let mut w = csv::Writer::from_writer(out);
     for r in rows {
-        w.serialize(r)?;
+        w.serialize(crate::csv_bool::Row01(r))?;
     }
     w.flush()?;
     Ok(())
@@ -125,7 +125,7 @@ pub fn write_labelled_csv<T: Serialize>(
         .has_headers(false)
         .from_writer(out);
     for r in rows {
-        w.serialize(r)?;
+        w.serialize(crate::csv_bool::Row01(r))?;
     }
     w.flush()?;
     Ok(())

@@ -494,8 +494,12 @@ fn field_profiles_and_grid() {
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
     assert_no_nan(&text);
-    let (_, rows) = csv_table(&text);
+    let (header, rows) = csv_table(&text);
     assert_eq!(rows.len(), 231);
+    // booleans as 0/1 in CSV (issue 11: `inside` was true/false)
+    let inside = header.iter().position(|h| h == "inside").unwrap();
+    assert!(rows.iter().all(|r| r[inside] == "0" || r[inside] == "1"));
+    assert!(rows.iter().any(|r| r[inside] == "1") && rows.iter().any(|r| r[inside] == "0"));
     let o = poroslide(&["field", "--pe0", "6", "--abar", "0.9"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("transient state"));
@@ -655,7 +659,7 @@ fn field_of_the_free_line() {
     for r in &rows {
         let v: Vec<f64> = [3, 4, 5].iter().map(|&i| r[i].parse().unwrap()).collect();
         assert!(v.iter().all(|x| x.is_finite()));
-        if r[2] == "true" {
+        if r[2] == "1" {
             inside += 1;
         } else {
             assert!(v.iter().all(|&x| x == 0.0));
@@ -733,10 +737,47 @@ fn stiction_map_with_the_free_line() {
     let (header, rows) = csv_table(&stdout(&o));
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     assert_eq!(rows.len(), 3);
-    assert_eq!(rows[0][col("peak")], "false");
+    assert_eq!(rows[0][col("peak")], "0");
     // at Pe0 = 12.4 after 60 s: a peak, and the model's own peak ratio exists (the SI
     // family has no admissible shape there)
-    assert_eq!(rows[2][col("peak")], "true");
+    assert_eq!(rows[2][col("peak")], "1");
     let model_peak: f64 = rows[2][col("peak_over_steady_model")].parse().unwrap();
     assert!(model_peak > 1.0, "{model_peak}");
+}
+
+/// A single-run file has no `run` column (issue 11: it was filled with "run"), its
+/// samples include the onset of sliding (the peak) and every segment boundary, and
+/// times print as written (`12.4`, not `12.399999999999999`).
+#[test]
+fn run_output_is_script_friendly() {
+    // the paper's Fig. 4 overshoot: 51.9 s, then 45 µm/s; 7 uniform samples over
+    // 111.9 s would miss the onset of sliding by 4 s
+    let path = std::env::temp_dir().join(format!("poroslide-run-{}.toml", std::process::id()));
+    std::fs::write(
+        &path,
+        "[probe]\nload = \"200mN\"\n[[segment]]\nkind = \"hold\"\nduration = \"51.9s\"\n[[segment]]\nkind = \"slide\"\nduration = \"60s\"\nvelocity = \"45um/s\"\n",
+    )
+    .unwrap();
+    let o = poroslide(&["run", path.to_str().unwrap(), "--points", "7"]);
+    std::fs::remove_file(&path).ok();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (h, rows) = csv_table(&stdout(&o));
+    assert_eq!(h[0], "t_sli_s", "{h:?}");
+    assert!(!h.contains(&"run".to_string()));
+    let col = |name: &str| h.iter().position(|x| x == name).unwrap();
+    // the onset of sliding is a sample, and its friction is the largest
+    let onset = rows
+        .iter()
+        .position(|r| r[col("t_sli_s")] == "0.0")
+        .expect("a sample at t_sli = 0");
+    let ft: Vec<f64> = rows
+        .iter()
+        .map(|r| r[col("ft_n")].parse().unwrap())
+        .collect();
+    assert!(ft.iter().all(|f| *f <= ft[onset]), "{ft:?}");
+    for r in &rows {
+        for c in ["t_sli_s", "t_tot_s"] {
+            assert!(r[col(c)].len() <= 10, "{c} = {}", r[col(c)]);
+        }
+    }
 }

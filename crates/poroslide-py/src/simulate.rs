@@ -134,10 +134,13 @@ fn setup_warnings(setup: &ContactSetup) -> Vec<String> {
 // ------------------------------------------------------------------ reports
 
 /// A protocol report as a dict: `columns` (the samples, numpy arrays under the CSV
-/// header names), `model`, `transients`, `warnings`, `stats` (the JSON keys).
+/// header names), `model`, `protocol`, `scales`, `transients`, `warnings`, `stats`
+/// (the JSON keys).
 fn report_dict<'py>(py: Python<'py>, r: &ProtocolReport) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("model", &r.model)?;
+    d.set_item("protocol", convert::serialized(py, &r.protocol)?)?;
+    d.set_item("scales", convert::serialized(py, &r.scales)?)?;
     d.set_item("columns", convert::columns(py, &r.samples)?)?;
     d.set_item("transients", convert::serialized(py, &r.transients)?)?;
     d.set_item("warnings", r.warnings.clone())?;
@@ -408,7 +411,7 @@ fn simulate_runs<'py>(
             if flag.is_triggered() {
                 break;
             }
-            let times = Protocol::uniform_times(0.0, protocol.total_duration_s(), points);
+            let times = protocol.sample_times(points);
             let r = protocol.simulate(model.as_ref(), &times, &IntegratorConfig::default());
             let failed = r.is_err();
             out.push((name.clone(), r));

@@ -6,9 +6,9 @@ use anyhow::Context;
 use super::common::{build_model, film_comments, transient_comments, warn};
 use crate::args::{ModelChoice, OutputArgs, SolverArgs};
 use crate::command_plots;
-use crate::output::{open_output, write_json, write_labelled_csv};
+use crate::output::{open_output, write_csv, write_json, write_labelled_csv};
 use crate::schema::experiment;
-use poroslide::{IntegratorConfig, Protocol, ProtocolReport};
+use poroslide::{IntegratorConfig, ProtocolReport};
 
 /// Run `poroslide run FILE.toml`.
 pub fn run(
@@ -37,7 +37,7 @@ pub fn run(
     for (name, protocol) in &experiment.runs {
         let model = build_model(choice, experiment.steady_radius_m, &protocol.setup, solver)
             .with_context(|| format!("{}", file.display()))?;
-        let times = Protocol::uniform_times(0.0, protocol.total_duration_s(), points);
+        let times = protocol.sample_times(points);
         let report = protocol
             .simulate(model.as_ref(), &times, &IntegratorConfig::default())
             .with_context(|| format!("{}: run '{name}'", file.display()))?;
@@ -82,6 +82,11 @@ pub fn run(
         for c in transient_comments(r, *load) {
             comments.push(format!("run '{name}': {c}"));
         }
+    }
+    // a `run` column only when there is more than one run to tell apart (issue 11:
+    // single-run files got a column filled with the literal "run")
+    if let [(_, _, only)] = reports.as_slice() {
+        return write_csv(&mut *out, &comments, &only.samples);
     }
     let rows: Vec<(&str, &poroslide::Sample)> = reports
         .iter()

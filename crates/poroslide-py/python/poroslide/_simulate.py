@@ -6,6 +6,7 @@ names, with the same numbers.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import os
 import pathlib
@@ -203,6 +204,8 @@ class _Report(Result):
     def _report(self, cols: Mapping[str, Any]) -> Dict[str, Any]:
         return {
             "model": self.meta["model"],
+            "protocol": copy.deepcopy(self.meta["protocol"]),
+            "scales": dict(self.meta["scales"]),
             "samples": _rows(cols, SAMPLE_COLUMNS),
             "transients": [dict(t) for t in self.meta["transients"]],
             "warnings": list(self.meta["report_warnings"]),
@@ -213,6 +216,8 @@ class _Report(Result):
 def _meta(native: Dict[str, Any], warnings: Sequence[str]) -> Dict[str, Any]:
     return {
         "model": native["model"],
+        "protocol": native["protocol"],
+        "scales": dict(native["scales"]),
         "transients": list(native["transients"]),
         "report_warnings": list(native["warnings"]),
         "warnings": list(warnings),
@@ -261,8 +266,9 @@ class ProtocolRun(_Report):
         return list(self.meta["warnings"])
 
     def to_report(self) -> Dict[str, Any]:
-        """The CLI's ``--json`` document: ``model``, ``samples`` (a list of row dicts),
-        ``transients``, ``warnings``, ``stats`` — plain Python values."""
+        """The CLI's ``--json`` document: ``model``, ``protocol`` (film, probe, load,
+        initial radius, segments), ``scales`` (a0, τ, …), ``samples`` (a list of row
+        dicts), ``transients``, ``warnings``, ``stats`` — plain Python values."""
         return self._report(self.data)
 
 
@@ -395,9 +401,12 @@ class RunResult(Result):
         }
 
     def to_pandas(self):
-        """The CLI's CSV as a DataFrame: a ``run`` column, then the sample columns."""
+        """The CLI's CSV as a DataFrame: the sample columns, preceded by a ``run``
+        column when there are several runs to tell apart."""
         import pandas as pd  # type: ignore[import-untyped,unused-ignore]
 
+        if len(self.runs) == 1:
+            return next(iter(self.runs.values())).to_pandas()
         frames = []
         for n, r in self.runs.items():
             f = r.to_pandas()

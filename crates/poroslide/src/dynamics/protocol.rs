@@ -145,6 +145,25 @@ pub struct Sample {
     pub velocity_m_per_s: f64,
 }
 
+/// `value`, the result of adding, subtracting or interpolating times of magnitude
+/// up to `scale`, as the shortest decimal within the representation error of those
+/// times (ε max(`scale`, |`value`|), about one unit in the last place): the residue
+/// goes (`20 − 7.6` gives `12.4`, not `12.399999999999999`), so times print as the
+/// user wrote them. Callers pass an operand that needs no arithmetic unchanged. Pure.
+fn decimal(value: f64, scale: f64) -> f64 {
+    if value == 0.0 || !value.is_finite() || !(scale.is_finite() && scale > 0.0) {
+        return value;
+    }
+    let tolerance = f64::EPSILON * scale.max(value.abs());
+    for digits in 1..17 {
+        let candidate: f64 = format!("{value:.*e}", digits - 1).parse().unwrap_or(value);
+        if (candidate - value).abs() <= tolerance {
+            return candidate;
+        }
+    }
+    value
+}
+
 /// Relative excess of the initial over the steady friction above which an overshoot
 /// is reported as a friction peak ([`Transient::significant_peak`]): 1 %.
 pub const PEAK_THRESHOLD: f64 = 0.01;
@@ -191,6 +210,11 @@ pub struct Transient {
 pub struct ProtocolReport {
     /// Model that produced it.
     pub model: String,
+    /// What was simulated: film, probe, initial load, initial radius and segments
+    /// (so that a saved report says what it is the answer to).
+    pub protocol: Protocol,
+    /// Scales `a0`, `τ`, pressure of the initial load (MODEL.md §3).
+    pub scales: Scales,
     /// The time series.
     pub samples: Vec<Sample>,
     /// One summary per sliding segment.
@@ -288,7 +312,8 @@ impl Protocol {
         Ok(())
     }
 
-    /// `points ≥ 2` times spread uniformly over `[start_s, end_s]`, both ends included.
+    /// `points ≥ 2` times spread uniformly over `[start_s, end_s]`, both ends included
+    /// (the values of `numpy.linspace`).
     pub fn uniform_times(start_s: f64, end_s: f64, points: usize) -> Vec<f64> {
         let n = points.max(2);
         (0..n)
@@ -300,6 +325,36 @@ impl Protocol {
                 }
             })
             .collect()
+    }
+
+    /// Sample times for the whole protocol: `points ≥ 2` uniform times over
+    /// `[0, total duration]` and, in their order, the start of every segment, so that
+    /// the state at each boundary — the onset of sliding, where the friction peak
+    /// is, above all — is sampled at its true height and not somewhere between two
+    /// uniform samples (issue 11). A uniform time closer than 1e-9 of the total to a
+    /// boundary is replaced by the boundary. A sample at a boundary belongs to the
+    /// segment that starts there.
+    pub fn sample_times(&self, points: usize) -> Vec<f64> {
+        let total = self.total_duration_s();
+        let mut boundaries = Vec::new();
+        let mut t = 0.0;
+        for s in &self.segments {
+            if s.duration_s > 0.0 && t > 0.0 && t < total {
+                boundaries.push(t);
+            }
+            t += s.duration_s;
+        }
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * total;
+        // the uniform times as the decimals they are (12.28, not 12.280000000000001)
+        let mut times: Vec<f64> = Protocol::uniform_times(0.0, total, points)
+            .into_iter()
+            .map(|u| decimal(u, total))
+            .filter(|&u| !boundaries.iter().any(|&b| close(u, b)))
+            .chain(boundaries.iter().copied())
+            .collect();
+        times.sort_by(f64::total_cmp);
+        times.dedup_by(|a, b| close(*a, *b));
+        times
     }
 
     /// Simulate the protocol with `model`, sampling at `times_s` (increasing, within
@@ -334,6 +389,8 @@ impl Protocol {
         let sliding_start = self.sliding_start_s().unwrap_or(0.0);
         let mut report = ProtocolReport {
             model: model.name().to_string(),
+            protocol: self.clone(),
+            scales: self.setup.scales(),
             samples: Vec::with_capacity(times_s.len()),
             transients: Vec::new(),
             warnings: Vec::new(),
@@ -440,7 +497,11 @@ impl Protocol {
                 }
                 let ft_over_f = state.map_or(0.0, |s| s.friction_ratio);
                 report.samples.push(Sample {
-                    t_sli_s: t - sliding_start,
+                    t_sli_s: if sliding_start == 0.0 {
+                        t
+                    } else {
+                        decimal(t - sliding_start, t.abs().max(sliding_start))
+                    },
                     t_tot_s: t,
                     a_m: abar * scales.a0_m,
                     abar,
@@ -591,7 +652,11 @@ impl SlideExperiment {
         let sliding_times = Protocol::uniform_times(0.0, self.sliding_duration_s, points);
         for (s, t) in report.samples.iter_mut().zip(sliding_times) {
             s.t_sli_s = t;
-            s.t_tot_s = t + self.static_time_s;
+            s.t_tot_s = if t == 0.0 || self.static_time_s == 0.0 {
+                t + self.static_time_s
+            } else {
+                decimal(t + self.static_time_s, t.abs().max(self.static_time_s))
+            };
         }
         Ok(report)
     }
@@ -603,6 +668,60 @@ mod tests {
     use crate::model::{ApproximateModel, CircularModel, SteadySource};
     use crate::physics::circular::indentation_radius;
     use approx::assert_relative_eq;
+
+    /// Times printed as `-12.399999999999999` and `10.879999999999999` (issue 11).
+    #[test]
+    fn times_are_the_decimals_the_user_wrote() {
+        assert_eq!(decimal(7.6 - 20.0, 20.0), -12.4);
+        assert_eq!(decimal(0.1 + 0.2, 0.2), 0.3);
+        assert_eq!(decimal(1e-300, 1e-300), 1e-300);
+        assert_eq!(decimal(5.0, 0.0), 5.0);
+        // real digits stay: an equivalent static time plus a sliding time of 0
+        assert_eq!(
+            decimal(4.38908549865664, 4.38908549865664),
+            4.38908549865664
+        );
+        assert_eq!(decimal(1.0 / 3.0, 1.0), 1.0 / 3.0);
+        assert_eq!(decimal(2.0 / 3.0 + 1.0, 1.0), 2.0 / 3.0 + 1.0);
+        let p = Protocol::static_then_slide(ContactSetup::paper_default(), 1.4, 10e-6, 121.4);
+        let a0 = ContactSetup::paper_default().scales().a0_m;
+        let model = ApproximateModel::new(SteadySource::Given { abar: 130e-6 / a0 });
+        let r = p
+            .simulate(&model, &p.sample_times(11), &IntegratorConfig::default())
+            .unwrap();
+        for s in &r.samples {
+            let shortest = format!("{}", s.t_sli_s);
+            assert!(shortest.len() <= 8, "{shortest}");
+        }
+    }
+
+    /// `run` sampled uniformly in total time, so the onset of sliding (the friction
+    /// peak) fell between samples and was drawn too low (issue 11); its times are
+    /// the decimals they stand for.
+    #[test]
+    fn sample_times_include_every_segment_boundary_and_the_peak() {
+        let p = Protocol::static_then_slide(ContactSetup::paper_default(), 51.9, 45e-6, 60.0);
+        let times = p.sample_times(12);
+        assert!(times.contains(&51.9), "{times:?}");
+        let r = Protocol::static_then_slide(ContactSetup::paper_default(), 2.8, 45e-6, 120.0);
+        assert_eq!(r.sample_times(21)[3], 12.28);
+        assert_eq!((times[0], times[times.len() - 1]), (0.0, 111.9));
+        assert_eq!(times.len(), 13);
+        assert!(times.windows(2).all(|w| w[1] > w[0]));
+        // a boundary on a uniform time is not doubled
+        let q = Protocol::static_then_slide(ContactSetup::paper_default(), 50.0, 45e-6, 50.0);
+        assert_eq!(q.sample_times(11).len(), 11);
+        // the sample at the onset of sliding carries the peak: more than any later one
+        let a0 = ContactSetup::paper_default().scales().a0_m;
+        let model = ApproximateModel::new(SteadySource::Given { abar: 128e-6 / a0 });
+        let r = p
+            .simulate(&model, &times, &IntegratorConfig::default())
+            .unwrap();
+        let onset = r.samples.iter().find(|s| s.t_tot_s == 51.9).unwrap();
+        let max = r.samples.iter().map(|s| s.ft_n).fold(0.0, f64::max);
+        assert_eq!(onset.ft_n, max);
+        assert!(onset.ft_n > r.transients[0].steady_friction_ratio * 0.2);
+    }
 
     #[test]
     fn low_pe_master_curve_in_total_contact_time() {
