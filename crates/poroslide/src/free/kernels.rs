@@ -100,6 +100,61 @@ impl LineShape {
     }
 }
 
+/// Series coefficients `(α, β)`.
+pub(crate) type Coefficients = (Vec<f64>, Vec<f64>);
+
+/// The least-squares system of one line, kept to give the coefficients of nearby
+/// lines ([`Kernels::linearized`]): collocation angles and radii there, the
+/// column-scaled matrix `Ã = A S`, its R factor, the scaled solution `x̃` (two
+/// right-hand sides) and the right-hand sides `b`.
+#[derive(Debug, Clone)]
+pub(crate) struct LsFactor {
+    kink: f64,
+    angles: Vec<f64>,
+    rho: Vec<f64>,
+    amat: DMatrix<f64>,
+    r: DMatrix<f64>,
+    scale: Vec<f64>,
+    x: DMatrix<f64>,
+    b: DMatrix<f64>,
+}
+
+/// Per-row derivatives of the factored system, shared by all the columns of one
+/// Jacobian: `∂b/∂ρ − (∂A/∂ρ) x` and `(b − A x)/ρ` (the latter multiplied by the
+/// harmonic order inside [`Kernels::linearized`], as `∂A_in/∂ρ = n A_in/ρ`).
+#[derive(Debug, Clone)]
+pub(crate) struct LsTangent {
+    slope: DMatrix<f64>,
+    resid: DMatrix<f64>,
+}
+
+impl LsFactor {
+    /// The row derivatives of this system.
+    pub fn tangent(&self) -> LsTangent {
+        let (m, n) = self.amat.shape();
+        let mut nx = self.x.clone();
+        for j in 0..n {
+            for k in 0..2 {
+                nx[(j, k)] *= j as f64;
+            }
+        }
+        // (∂A/∂ρ) x, row i: Σ_n n A_in x_n / ρ_i = (Ã (N x̃))_i / ρ_i.
+        let gx = &self.amat * nx;
+        let resid0 = &self.b - &self.amat * &self.x;
+        let mut slope = DMatrix::zeros(m, 2);
+        let mut resid = DMatrix::zeros(m, 2);
+        for i in 0..m {
+            let (rho, co) = (self.rho[i], self.angles[i].cos());
+            let db = [-co * (1.0 - 3.0 * rho * rho), 4.0 * rho];
+            for k in 0..2 {
+                slope[(i, k)] = db[k] - gx[(i, k)] / rho;
+                resid[(i, k)] = resid0[(i, k)] / rho;
+            }
+        }
+        LsTangent { slope, resid }
+    }
+}
+
 /// Parameters of the reduced stress along a ray, `m = A g_adv + B g_ind + (1 − r̄²)`
 /// (`A = ā Pe0`, `B = ā ā̇`, `m = σ̄/ā²`), and the band depth `D = w̄/ā`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -136,14 +191,10 @@ impl Kernels {
         })
     }
 
-    /// Series coefficients `(α, β)` with `g_adv = g_ind = 0` on the line, by least
-    /// squares on `collocation` angles spread uniformly on `[0, π]` plus every panel
-    /// boundary (MODEL.md §7 item 1; one Householder QR for both right-hand sides).
-    pub fn coefficients(&self, c: &dyn Contour) -> Result<(Vec<f64>, Vec<f64>), FreeError> {
-        let n = self.harmonics + 1;
-        // Half the points on each side of the slope jump, clustered there by a sine
-        // map (as the SI solver does at π/2): the set moves smoothly with the line.
-        let tk = c.kink();
+    /// The collocation angles of a line: half on each side of the slope jump,
+    /// clustered there by a sine map (as the SI solver does at π/2), so the set moves
+    /// smoothly with the line and depends on nothing but the kink.
+    fn collocation_angles(&self, tk: f64) -> Vec<f64> {
         let half = self.collocation / 2;
         let mut angles = Vec::with_capacity(self.collocation + 1);
         for i in 0..half {
@@ -156,15 +207,38 @@ impl Kernels {
             let u = i as f64 / rear as f64;
             angles.push(PI - (PI - tk) * (0.5 * PI * u).sin());
         }
+        angles
+    }
+
+    /// Series coefficients `(α, β)` with `g_adv = g_ind = 0` on the line, by least
+    /// squares on `collocation` angles spread on `[0, π]`, clustered at the kink
+    /// (MODEL.md §7 item 1; one Householder QR for both right-hand sides).
+    #[cfg(test)]
+    pub fn coefficients(&self, c: &dyn Contour) -> Result<(Vec<f64>, Vec<f64>), FreeError> {
+        self.coefficients_factored(c).map(|(ab, _)| ab)
+    }
+
+    /// [`Self::coefficients`] and, for a line off the circle, the factorization
+    /// that gives the coefficients of nearby lines with the same kink
+    /// ([`Self::linearized`]).
+    pub fn coefficients_factored(
+        &self,
+        c: &dyn Contour,
+    ) -> Result<(Coefficients, Option<LsFactor>), FreeError> {
+        let n = self.harmonics + 1;
+        let tk = c.kink();
+        let angles = self.collocation_angles(tk);
         let m = angles.len();
         let mut a = vec![0.0; m * n];
         let mut rhs = DMatrix::zeros(m, 2);
+        let mut rhos = Vec::with_capacity(m);
         let mut any_off = false;
         for (i, &th) in angles.iter().enumerate() {
             let rho = c.rho(th);
             if !(rho > 0.0 && rho.is_finite()) {
                 return Err(FreeError::InvalidLine { theta: th, rho });
             }
+            rhos.push(rho);
             let (s, co) = th.sin_cos();
             let (zr, zi) = (rho * co, rho * s);
             let (mut pr, mut pi) = (1.0, 0.0);
@@ -180,7 +254,7 @@ impl Kernels {
             rhs[(i, 1)] = -2.0 * e;
         }
         if !any_off {
-            return Ok((vec![0.0; n], vec![0.0; n]));
+            return Ok(((vec![0.0; n], vec![0.0; n]), None));
         }
         let mut scale = vec![1.0; n];
         for j in 0..n {
@@ -191,7 +265,9 @@ impl Kernels {
                 col.iter_mut().for_each(|v| *v /= nrm);
             }
         }
-        let qr = DMatrix::from_vec(m, n, a).qr();
+        let amat = DMatrix::from_vec(m, n, a);
+        let b = rhs.clone();
+        let qr = amat.clone().qr();
         qr.q_tr_mul(&mut rhs);
         let r = qr.r();
         let diag = r.diagonal();
@@ -207,11 +283,82 @@ impl Kernels {
         if alpha.iter().chain(&beta).any(|v| !v.is_finite()) {
             return Err(FreeError::LeastSquaresFailed);
         }
-        Ok((alpha, beta))
+        let factor = LsFactor {
+            kink: tk,
+            angles,
+            rho: rhos,
+            amat,
+            r,
+            scale,
+            x,
+            b,
+        };
+        Ok(((alpha, beta), Some(factor)))
+    }
+
+    /// Coefficients of a line near the factored one, with the same kink (so the same
+    /// collocation angles), to first order in the change of `ρ̄` at those angles:
+    /// the least-squares solution of `A(ρ) x = b(ρ)` moves by
+    /// `dx = (AᵀA)⁻¹ [Aᵀ(db − dA x) + dAᵀ(b − A x)]`, and every row of `dA`, `db`
+    /// is the row's `∂/∂ρ` times its `δρ`. One QR is reused for all of a Jacobian's
+    /// columns instead of a fresh one per column (the coefficients are then exact to
+    /// `O(δρ²)`, far below a finite-difference step's own error). `None` if the kink
+    /// differs.
+    pub fn linearized(
+        &self,
+        f: &LsFactor,
+        t: &LsTangent,
+        c: &dyn Contour,
+    ) -> Result<Option<Coefficients>, FreeError> {
+        if c.kink() != f.kink {
+            return Ok(None);
+        }
+        let (m, n) = f.amat.shape();
+        let mut u = DMatrix::zeros(m, 2);
+        let mut w = DMatrix::zeros(m, 2);
+        let mut moved = false;
+        for (i, &th) in f.angles.iter().enumerate() {
+            let rho = c.rho(th);
+            if !(rho > 0.0 && rho.is_finite()) {
+                return Err(FreeError::InvalidLine { theta: th, rho });
+            }
+            let d = rho - f.rho[i];
+            if d != 0.0 {
+                moved = true;
+                for k in 0..2 {
+                    u[(i, k)] = d * t.slope[(i, k)];
+                    w[(i, k)] = d * t.resid[(i, k)];
+                }
+            }
+        }
+        let unscale = |x: &DMatrix<f64>, k: usize| -> Vec<f64> {
+            (0..n).map(|j| x[(j, k)] * f.scale[j]).collect()
+        };
+        if !moved {
+            return Ok(Some((unscale(&f.x, 0), unscale(&f.x, 1))));
+        }
+        let mut y = f.amat.tr_mul(&u);
+        let yw = f.amat.tr_mul(&w);
+        for j in 0..n {
+            for k in 0..2 {
+                y[(j, k)] += j as f64 * yw[(j, k)];
+            }
+        }
+        let z =
+            f.r.tr_solve_upper_triangular(&y)
+                .and_then(|z| f.r.solve_upper_triangular(&z))
+                .ok_or(FreeError::LeastSquaresFailed)?;
+        let x = &f.x + z;
+        let (alpha, beta) = (unscale(&x, 0), unscale(&x, 1));
+        if alpha.iter().chain(&beta).any(|v| !v.is_finite()) {
+            return Err(FreeError::LeastSquaresFailed);
+        }
+        Ok(Some((alpha, beta)))
     }
 
     /// Coefficients and the shape integrals: radial integrals exact (the integrands
     /// are polynomials in `r̄` times `cos nθ`), θ by Gauss–Legendre on each panel.
+    #[cfg(test)]
     pub fn shape(&self, c: &dyn Contour) -> Result<LineShape, FreeError> {
         let (alpha, beta) = self.coefficients(c)?;
         Ok(self.integrals(c, alpha, beta))
@@ -268,6 +415,7 @@ impl Kernels {
         let deg = alpha.len().max(4);
         let mut coef = vec![0.0; deg];
         let samples = deg + 8;
+        let (mut rs, mut fs) = (vec![0.0; samples + 1], vec![0.0; samples + 1]);
         let mut total = 0.0;
         for (th, w) in self.nodes(&fine) {
             let rho = c.rho(th);
@@ -282,7 +430,6 @@ impl Kernels {
             }
             coef[1] += co;
             coef[3] -= co;
-            let poly = |r: f64| coef.iter().rev().fold(0.0, |acc, &v| acc * r + v);
             let anti = |r: f64| {
                 let mut acc = 0.0;
                 for (k, &v) in coef.iter().enumerate().rev() {
@@ -290,39 +437,76 @@ impl Kernels {
                 }
                 acc * r * r * r
             };
+            // All samples of the ray at once (the same Horner sums, independent
+            // chains: the latency of one overlaps the others).
+            for (s, r) in rs.iter_mut().enumerate() {
+                *r = rho * s as f64 / samples as f64;
+            }
+            horner_many(&coef, &rs, &mut fs);
             let mut ray = 0.0;
-            let (mut r_lo, mut f_lo, mut a_lo) = (0.0, poly(0.0), 0.0);
+            let mut a_lo = 0.0;
             for s in 1..=samples {
-                let r_hi = rho * s as f64 / samples as f64;
-                let f_hi = poly(r_hi);
+                let (r_lo, f_lo, r_hi, f_hi) = (rs[s - 1], fs[s - 1], rs[s], fs[s]);
                 if f_lo * f_hi < 0.0 {
-                    let (mut a, mut b, mut fa) = (r_lo, r_hi, f_lo);
-                    for _ in 0..60 {
-                        let m = 0.5 * (a + b);
-                        let fm = poly(m);
-                        if fm * fa > 0.0 {
-                            a = m;
-                            fa = fm;
-                        } else {
-                            b = m;
-                        }
-                        if b - a < 1e-15 {
-                            break;
-                        }
-                    }
-                    let root = 0.5 * (a + b);
+                    let root = bracketed_root(&coef, r_lo, f_lo, r_hi, f_hi);
                     let a_root = anti(root);
                     ray += (a_root - a_lo).abs();
                     a_lo = a_root;
                 }
-                r_lo = r_hi;
-                f_lo = f_hi;
             }
             ray += (anti(rho) - a_lo).abs();
             total += w * co.abs() * ray;
         }
         2.0 * total
     }
+}
+
+/// `out[i] = Σ_k coef[k] x[i]^k` by Horner, all points in one sweep over the
+/// coefficients (bit for bit the same as one Horner loop per point).
+fn horner_many(coef: &[f64], x: &[f64], out: &mut [f64]) {
+    let out = &mut out[..x.len()];
+    out.iter_mut().for_each(|v| *v = 0.0);
+    for &c in coef.iter().rev() {
+        for (o, &xi) in out.iter_mut().zip(x) {
+            *o = *o * xi + c;
+        }
+    }
+}
+
+/// The root of the polynomial `coef` in `[a, b]` where it changes sign (`fa`, `fb` of
+/// opposite signs): Newton from the secant point, kept in the bracket by bisection,
+/// to 1e-15 (the integral of `|f|` depends on the root only to second order).
+fn bracketed_root(coef: &[f64], mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> f64 {
+    let mut x = a - fa * (b - a) / (fb - fa);
+    if !(x > a && x < b) {
+        x = 0.5 * (a + b);
+    }
+    for _ in 0..60 {
+        // value and slope in one Horner sweep
+        let (mut f, mut df) = (0.0, 0.0);
+        for &c in coef.iter().rev() {
+            df = df * x + f;
+            f = f * x + c;
+        }
+        if f == 0.0 {
+            return x;
+        }
+        if (f > 0.0) == (fa > 0.0) {
+            a = x;
+            fa = f;
+        } else {
+            b = x;
+        }
+        let mut xn = x - f / df;
+        if !(xn > a && xn < b && xn.is_finite()) {
+            xn = 0.5 * (a + b);
+        }
+        if (xn - x).abs() < 1e-15 || b - a < 1e-15 {
+            return xn;
+        }
+        x = xn;
+    }
+    0.5 * (a + b)
 }
 
 /// The edge margin along the ray at angle `theta` of a line through `rho`: the
@@ -365,25 +549,49 @@ pub(crate) fn ray_margin(
         buf[i] = acc;
         acc = c + rho * acc;
     }
-    let q_at = |r: f64| buf.iter().rev().fold(0.0, |s, &v| s * r + v);
     let eps = 1.0 - rho;
     let edge = eps * (1.0 + rho);
-    let mu = |d: f64| {
-        let den = eps + d;
-        if den <= 0.0 {
-            -q_at(rho)
+    let depth = p.depth.min(rho);
+    let ns = if depth <= 0.0 { 1 } else { samples.max(2) };
+    // Scratch after the coefficients: the band points and Q there, all evaluated in
+    // one Horner sweep (the same sums as one at a time).
+    buf.resize(n1 + 2 * ns, 0.0);
+    let (coef, rest) = buf.split_at_mut(n1);
+    let (xs, qs) = rest.split_at_mut(ns);
+    let d_of = |i: usize| {
+        if ns == 1 {
+            0.0
         } else {
-            (edge - d * q_at(rho - d)) / den
+            depth * i as f64 / (ns - 1) as f64
         }
     };
-    let depth = p.depth.min(rho);
-    if depth <= 0.0 {
-        return mu(0.0);
+    for (i, x) in xs.iter_mut().enumerate() {
+        *x = rho - d_of(i);
     }
-    let ns = samples.max(2);
+    horner_many(coef, xs, qs);
+    let coef = &*coef;
+    let q_at = |r: f64| coef.iter().rev().fold(0.0, |s, &v| s * r + v);
+    let mu_with = |d: f64, q: f64| {
+        let den = eps + d;
+        if den <= 0.0 {
+            -q
+        } else {
+            (edge - d * q) / den
+        }
+    };
+    let mu = |d: f64| {
+        if eps + d <= 0.0 {
+            mu_with(d, q_at(rho))
+        } else {
+            mu_with(d, q_at(rho - d))
+        }
+    };
+    if depth <= 0.0 {
+        return mu_with(0.0, qs[0]);
+    }
     let mut best = (0usize, f64::INFINITY);
     for i in 0..ns {
-        let v = mu(depth * i as f64 / (ns - 1) as f64);
+        let v = mu_with(d_of(i), qs[i]);
         if v < best.1 {
             best = (i, v);
         }

@@ -33,6 +33,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use std::f64::consts::{FRAC_PI_2, PI};
+use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -47,7 +48,7 @@ mod tests;
 
 #[cfg(test)]
 pub(crate) use kernels::{Contour, SiEllipse};
-use kernels::{Kernels, LineShape, Params};
+use kernels::{Kernels, LineShape, LsFactor, LsTangent, Params};
 pub use line::ContourLine;
 
 /// Errors of the free-line model; every variant carries the offending numbers.
@@ -364,6 +365,9 @@ struct Eval {
     abar: f64,
     abar_dot: f64,
     params: Params,
+    /// The least-squares factorization of the line (none for a circle or a line
+    /// evaluated by [`FreeModel::evaluate_near`]); shared, as evaluations are cloned.
+    factor: Option<Arc<LsFactor>>,
 }
 
 /// The dense margin the offset iteration aims at (the acceptance check allows up to
@@ -385,6 +389,9 @@ struct Solution {
     eval: Eval,
     iterations: usize,
     evaluations: usize,
+    /// The dense check of this very line, `(μ_min, θ)`, once computed (the solver
+    /// checks every candidate; the acceptance then reuses it instead of redoing it).
+    dense: Option<(f64, f64)>,
 }
 
 /// The free-contact-line model (MODEL.md §10). Immutable, `Send + Sync`; warm starts
@@ -615,11 +622,50 @@ impl FreeModel {
         line: ContourLine,
         guess: Option<f64>,
     ) -> Result<Eval, FreeError> {
-        let shape = if line.is_circle() {
-            LineShape::circle(self.config.harmonics)
+        let (shape, factor) = if line.is_circle() {
+            (LineShape::circle(self.config.harmonics), None)
         } else {
-            self.kernels.shape(&line)?
+            let ((alpha, beta), factor) = self.kernels.coefficients_factored(&line)?;
+            (
+                self.kernels.integrals(&line, alpha, beta),
+                factor.map(Arc::new),
+            )
         };
+        self.balance(prob, line, shape, factor, guess)
+    }
+
+    /// A line near `base` with the same detachment angle (a Jacobian column): its
+    /// coefficients from `base`'s least-squares factorization to first order
+    /// ([`Kernels::linearized`]), everything else (integrals, force balance,
+    /// margins) exact on the new line. Falls back to [`Self::evaluate`].
+    fn evaluate_near(
+        &self,
+        prob: Problem,
+        base: &Eval,
+        tangent: Option<&LsTangent>,
+        line: ContourLine,
+        guess: Option<f64>,
+    ) -> Result<Eval, FreeError> {
+        if let (Some(f), Some(t)) = (base.factor.as_deref(), tangent) {
+            if !line.is_circle() {
+                if let Some((alpha, beta)) = self.kernels.linearized(f, t, &line)? {
+                    let shape = self.kernels.integrals(&line, alpha, beta);
+                    return self.balance(prob, line, shape, None, guess);
+                }
+            }
+        }
+        self.evaluate(prob, line, guess)
+    }
+
+    /// The force balance on an evaluated line: `ā` (steady) or `ā̇` (rate).
+    fn balance(
+        &self,
+        prob: Problem,
+        line: ContourLine,
+        shape: LineShape,
+        factor: Option<Arc<LsFactor>>,
+        guess: Option<f64>,
+    ) -> Result<Eval, FreeError> {
         let (abar, abar_dot) = match prob {
             Problem::Steady { pe0 } => {
                 let a = steady_radius(shape.elastic, pe0 * shape.lift, guess.unwrap_or(1.0))
@@ -643,6 +689,7 @@ impl FreeModel {
             abar,
             abar_dot,
             params,
+            factor,
         })
     }
 
@@ -813,11 +860,14 @@ impl FreeModel {
             }
             if jac.is_none() {
                 let mut jm = DMatrix::zeros(n, n);
+                // The node columns share the line's least-squares factorization.
+                let tangent = e.factor.as_ref().map(|f| f.tangent());
                 for col in 0..n {
                     let mut v = x.clone();
                     let hstep = if joint && col == 0 { 1e-7 } else { -1e-7 };
                     v[col] += hstep;
-                    let ej = self.evaluate(prob, line_of(&v), Some(e.abar))?;
+                    let ej =
+                        self.evaluate_near(prob, &e, tangent.as_ref(), line_of(&v), Some(e.abar))?;
                     evals += 1;
                     let fj = self.residuals(&ej, c, joint, &mut buf);
                     for row in 0..n {
@@ -893,14 +943,15 @@ impl FreeModel {
             eval: e,
             iterations: it,
             evaluations: evals,
+            dense: None,
         })
     }
 
-    fn dense_of(&self, s: &Solution) -> f64 {
+    /// The dense margin of a candidate, with leaving the footprint counted as a
+    /// violation; the check itself is stored in the candidate for [`Self::check`].
+    fn dense_of(&self, s: &mut Solution) -> f64 {
+        let (mut m, _) = self.dense_pair(s);
         let e = &s.eval;
-        let mut m = self
-            .dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params)
-            .0;
         let rmax = e.line.max_arc_radius();
         if rmax > 1.0 {
             // Outside the footprint counts as a violation.
@@ -959,10 +1010,10 @@ impl FreeModel {
             iters += s.iterations;
             evals += s.evaluations;
             let fp = self.footprint_min(&s.eval, &mut buf);
-            let dense = self.dense_of(&s);
+            let mut s = s;
+            let dense = self.dense_of(&mut s);
             if fp >= -OFFSET_TARGET {
                 if dense >= -OFFSET_TARGET {
-                    let mut s = s;
                     s.iterations = iters;
                     s.evaluations = evals;
                     return Ok(s);
@@ -975,10 +1026,10 @@ impl FreeModel {
                         cj *= 1.05; // slow response of the dense minimum: overshoot a little
                     }
                     match self.newton(prob, cur.eval.line.clone(), Some(cur.eval.abar), cj, true) {
-                        Ok(sc) => {
+                        Ok(mut sc) => {
                             iters += sc.iterations;
                             evals += sc.evaluations;
-                            let d = self.dense_of(&sc);
+                            let d = self.dense_of(&mut sc);
                             let fp = self.footprint_min(&sc.eval, &mut buf);
                             cur = sc;
                             if d >= -OFFSET_TARGET && fp >= -OFFSET_TARGET {
@@ -1072,9 +1123,9 @@ impl FreeModel {
                     break;
                 }
             }
-            let s = if f1 >= f2 { s1 } else { s2 };
+            let mut s = if f1 >= f2 { s1 } else { s2 };
             // Dense check of the free arc between the nodes: offset c to pass it.
-            let dense = self.dense_of(&s);
+            let dense = self.dense_of(&mut s);
             line = s.eval.line.clone();
             abar = Some(s.eval.abar);
             let fp = self.footprint_min(&s.eval, &mut buf);
@@ -1125,7 +1176,7 @@ impl FreeModel {
             // step then follows the smooth branch.
             let res = self
                 .solve_line(prob_at(l), line, Some(cur.eval.abar))
-                .and_then(|s| self.accept(prob_at(l), s.clone()).map(|_| s));
+                .and_then(|mut s| self.check(prob_at(l), &mut s).map(|_| s));
             match res {
                 Ok(s) => {
                     iters += s.iterations;
@@ -1184,12 +1235,32 @@ impl FreeModel {
         }
     }
 
+    /// The dense check of a candidate, computed once and kept in it.
+    fn dense_pair(&self, s: &mut Solution) -> (f64, f64) {
+        if let Some(d) = s.dense {
+            return d;
+        }
+        let e = &s.eval;
+        let d = self.dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params);
+        s.dense = Some(d);
+        d
+    }
+
     /// Final state with the whole-contour acceptance check.
-    fn accept(&self, prob: Problem, s: Solution) -> Result<FreeState, FreeError> {
+    fn accept(&self, prob: Problem, mut s: Solution) -> Result<FreeState, FreeError> {
+        let m = self.check(prob, &mut s)?;
         let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations);
-        let (m, t) = self.dense_margin_of(&s.eval.line, &st.alpha, &st.beta, s.eval.params);
         st.dense_margin = m;
-        if !st.line.is_circle() && m > MAX_SLACK {
+        Ok(st)
+    }
+
+    /// The whole-contour acceptance check of a candidate (MODEL.md §10): admissible
+    /// on the dense set of angles, not visibly slack, inside the footprint. Returns
+    /// the dense margin. Continuation steps only need this, not the derived state
+    /// (whose dissipation integral costs as much as a few line evaluations).
+    fn check(&self, prob: Problem, s: &mut Solution) -> Result<f64, FreeError> {
+        let (m, t) = self.dense_pair(s);
+        if !s.eval.line.is_circle() && m > MAX_SLACK {
             // Admissible but with a large margin everywhere: not the largest-area line
             // (a stalled offset iteration); the callers fall back to continuation.
             return Err(prob.fail(format!(
@@ -1206,7 +1277,7 @@ impl FreeModel {
         if rmax > 1.0 + 1e-9 {
             return Err(prob.fail(format!("the line leaves the footprint (ρ̄ = {rmax:.9})")));
         }
-        Ok(st)
+        Ok(m)
     }
 }
 

@@ -477,3 +477,124 @@ fn transient_table() {
     println!("200-point warm steady sweep Pe0 1..20: {:?}", t.elapsed());
     let _ = ContactModel::name(&m);
 }
+
+/// Timing probe (scratch): `PROBE=1 cargo test --release -p poroslide --lib free::tests::perf_probe -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn perf_probe() {
+    use crate::{evolve, IntegratorConfig};
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let s6 = m.steady(6.0).unwrap();
+    let t = std::time::Instant::now();
+    let w = m.steady_from(6.05, Some(&s6)).unwrap();
+    println!(
+        "warm steady 6.05: {:?} it {} ev {} abar {:.9} dense {:.2e}",
+        t.elapsed(),
+        w.iterations,
+        w.evaluations,
+        w.abar,
+        w.dense_margin
+    );
+    let r1 = m.rate(1.0, 12.4).unwrap();
+    let t = std::time::Instant::now();
+    let w = m.rate_from(0.995, 12.4, Some(&r1)).unwrap();
+    println!(
+        "warm rate 0.995: {:?} it {} ev {} adot {:.9} dense {:.2e}",
+        t.elapsed(),
+        w.iterations,
+        w.evaluations,
+        w.abar_dot,
+        w.dense_margin
+    );
+    if std::env::var("PROBE").is_err() {
+        return;
+    }
+    let mut hint = Some(r1.clone());
+    let mut hist = std::collections::BTreeMap::new();
+    let t = std::time::Instant::now();
+    for i in 1..=140 {
+        let a = 1.0 - 0.001 * i as f64;
+        let t1 = std::time::Instant::now();
+        let r = m.rate_from(a, 12.4, hint.as_ref()).unwrap();
+        *hist
+            .entry((t1.elapsed().as_micros() / 1000) as u64)
+            .or_insert(0) += 1;
+        hint = Some(r);
+    }
+    println!(
+        "rate chain 1 → 0.86 step 1e-3: {:?} per call; ms histogram {hist:?}",
+        t.elapsed() / 140
+    );
+    if std::env::var("PROBE").as_deref() == Ok("chain") {
+        return;
+    }
+    let times: Vec<f64> = (0..=30).map(|i| 0.1 * i as f64).collect();
+    let t = std::time::Instant::now();
+    let ev = evolve(&m, 1.0, 12.4, &times, &IntegratorConfig::default()).unwrap();
+    let s = m.steady(12.4).unwrap();
+    println!(
+        "transient: {:?} {:?} last {:.9} steady {:.9} diff {:.1e}",
+        t.elapsed(),
+        ev.stats,
+        ev.abar.last().unwrap(),
+        s.abar,
+        (ev.abar.last().unwrap() - s.abar).abs()
+    );
+    let t = std::time::Instant::now();
+    let mut prev: Option<FreeState> = None;
+    let (mut slow, mut evs) = (0, 0);
+    for i in 0..200 {
+        let p = 1.0 + 19.0 * i as f64 / 199.0;
+        let t1 = std::time::Instant::now();
+        let s = m.steady_from(p, prev.as_ref()).unwrap();
+        evs += s.evaluations;
+        if t1.elapsed().as_millis() > 50 {
+            slow += 1;
+        }
+        prev = Some(s);
+    }
+    println!(
+        "sweep: {:?} slow(>50ms) {slow} evaluations {evs} last abar {:.9}",
+        t.elapsed(),
+        prev.unwrap().abar
+    );
+}
+
+/// The Jacobian's coefficients from a reused factorization agree with a fresh least
+/// squares to second order in the change of the line.
+#[test]
+fn linearized_coefficients_match_a_fresh_solve() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let k = m.config().nodes;
+    let td = 1.8;
+    let arc: Vec<f64> = (1..=k)
+        .map(|j| 1.0 - 0.05 * (j as f64 / k as f64).powi(2))
+        .collect();
+    let base = ContourLine::new(td, &arc);
+    let (_, f) = m.kernels.coefficients_factored(&base).unwrap();
+    let f = f.unwrap();
+    let t = f.tangent();
+    for (j, h) in [(0usize, 1e-6), (k / 2, -1e-6), (k - 1, 1e-5)] {
+        let mut a = arc.clone();
+        a[j] += h;
+        let line = ContourLine::new(td, &a);
+        let (fa, fb) = m.kernels.coefficients(&base).unwrap();
+        let (ea, eb) = m.kernels.coefficients(&line).unwrap();
+        let (la, lb) = m.kernels.linearized(&f, &t, &line).unwrap().unwrap();
+        let change = ea.iter().zip(&fa).chain(eb.iter().zip(&fb));
+        let dmax = change.map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        let err = ea
+            .iter()
+            .zip(&la)
+            .chain(eb.iter().zip(&lb))
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            dmax > 0.0 && err < 1e-3 * dmax,
+            "node {j}: error {err:e} of a change {dmax:e}"
+        );
+    }
+    // another kink: not linearizable
+    let other = ContourLine::new(td + 1e-3, &arc);
+    assert!(m.kernels.linearized(&f, &t, &other).unwrap().is_none());
+}
