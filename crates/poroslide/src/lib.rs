@@ -66,8 +66,8 @@ pub use dynamics::protocol::{
     SlideStart, Transient, TransientKind,
 };
 pub use dynamics::stiction::{
-    critical_static_time_bar, steady_sweep, steady_sweep_with, stiction_map, stiction_map_free,
-    stiction_map_with, stiction_point, stiction_point_free, StictionPoint,
+    critical_static_time_bar, free_steady_sweep, steady_sweep, steady_sweep_with, stiction_map,
+    stiction_map_free, stiction_map_with, stiction_point, stiction_point_free, StictionPoint,
 };
 pub use dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 pub use fit::{

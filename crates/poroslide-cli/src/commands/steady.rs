@@ -9,7 +9,7 @@ use super::common::{peclet_values, progress, warn, warn_disconnected};
 use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
-use poroslide::{steady_sweep, SteadyState, CAVITATION_PECLET};
+use poroslide::{free_steady_sweep, steady_sweep, Interrupt, SteadyState, CAVITATION_PECLET};
 
 #[derive(Debug, Serialize)]
 struct DimensionalSteady<'a> {
@@ -246,19 +246,14 @@ pub fn run_free(
     }
     let (bar, tick) = progress(values.len());
     bar.set_message("steady sweep (free line)");
-    // A warm-started sequence: each state starts from the previous one.
-    let mut states: Vec<poroslide::FreeState> = Vec::with_capacity(values.len());
-    for &p in &values {
-        let hint = states
-            .last()
-            .filter(|s| (s.pe0 - p).abs() <= 0.5 * p.max(1.0));
-        let s = model
-            .steady_from(p, hint)
-            .map_err(|e| anyhow::anyhow!("free line at Pe0 = {p}: {e}"))?;
-        states.push(s);
-        tick();
-    }
+    // Parallel chains of warm-started solves (fixed chains of the sorted values: the
+    // same bits on any number of threads).
+    let results = free_steady_sweep(&model, &values, &tick, &Interrupt::default());
     bar.finish_and_clear();
+    let mut states: Vec<poroslide::FreeState> = Vec::with_capacity(values.len());
+    for (r, &p) in results.into_iter().zip(&values) {
+        states.push(r.map_err(|e| anyhow::anyhow!("free line at Pe0 = {p}: {e}"))?);
+    }
     let rows: Vec<FreeSteadyRow> = states
         .iter()
         .map(|s| FreeSteadyRow::of(s, &model))

@@ -7,6 +7,7 @@
 use crate::Interrupt;
 use serde::Serialize;
 
+use crate::free::{FreeModel, FreeState};
 use crate::model::ModelError;
 use crate::numerical::NumericalModel;
 use crate::physics::approximate::approximate_friction_ratio;
@@ -170,31 +171,82 @@ pub fn steady_sweep_with(
     progress: &(dyn Fn() + Sync),
     interrupt: &Interrupt,
 ) -> Vec<Result<crate::numerical::SteadyState, ModelError>> {
+    chained_sweep(
+        pe0,
+        SWEEP_CHAIN,
+        |p, hint| model.steady_from(p, hint).map_err(ModelError::from),
+        progress,
+        interrupt,
+    )
+}
+
+/// Points per warm-started chain of a free-line sweep ([`free_steady_sweep`]). Fixed,
+/// as [`SWEEP_CHAIN`]; longer, because the first point of a chain is a cold solve
+/// (continuation from the circle, tens of milliseconds) and a warm one costs ~1–3 ms.
+const FREE_SWEEP_CHAIN: usize = 25;
+
+/// Steady states of the free-line model (MODEL.md §10) over a list of Péclet
+/// numbers, returned in the order given: the values are sorted and cut into fixed
+/// chains of 25, solved in parallel (rayon), each solve within a chain warm-started
+/// from the previous state when it is near ([`FreeModel::steady_from`]). The answers
+/// depend on the set of values only — not on their order or the number of threads.
+/// `progress` is called once per finished point (from worker threads). Once
+/// `interrupt` is triggered, points not yet started are
+/// `Err(ModelError::Interrupted)` (pass `&Interrupt::default()` for none).
+pub fn free_steady_sweep(
+    model: &FreeModel,
+    pe0: &[f64],
+    progress: &(dyn Fn() + Sync),
+    interrupt: &Interrupt,
+) -> Vec<Result<FreeState, ModelError>> {
+    chained_sweep(
+        pe0,
+        FREE_SWEEP_CHAIN,
+        |p, hint: Option<&FreeState>| {
+            // A far hint costs more than it saves (and may lead astray).
+            let hint = hint.filter(|s| (s.pe0 - p).abs() <= 0.5 * p.max(1.0));
+            model.steady_from(p, hint).map_err(ModelError::from)
+        },
+        progress,
+        interrupt,
+    )
+}
+
+/// A sweep in warm-started chains: the values sorted, cut into chains of `chain`
+/// points solved in parallel, each point of a chain started from the previous
+/// success (`solve(value, hint)`). The bits depend on the set of values and on
+/// `chain` only, never on scheduling.
+fn chained_sweep<S: Clone + Send, F: Fn(f64, Option<&S>) -> Result<S, ModelError> + Sync>(
+    pe0: &[f64],
+    chain: usize,
+    solve: F,
+    progress: &(dyn Fn() + Sync),
+    interrupt: &Interrupt,
+) -> Vec<Result<S, ModelError>> {
     use rayon::prelude::*;
     let mut order: Vec<usize> = (0..pe0.len()).collect();
     order.sort_by(|&i, &j| pe0[i].total_cmp(&pe0[j]).then(i.cmp(&j)));
-    let sorted: Vec<Result<crate::numerical::SteadyState, ModelError>> = order
-        .par_chunks(SWEEP_CHAIN)
+    let sorted: Vec<Result<S, ModelError>> = order
+        .par_chunks(chain)
         .flat_map_iter(|chain| {
-            let mut hint: Option<crate::numerical::SteadyState> = None;
+            let mut hint: Option<S> = None;
             chain
                 .iter()
                 .map(|&i| {
                     if interrupt.is_triggered() {
                         return Err(ModelError::Interrupted);
                     }
-                    let r = model.steady_from(pe0[i], hint.as_ref());
+                    let r = solve(pe0[i], hint.as_ref());
                     if let Ok(s) = &r {
                         hint = Some(s.clone());
                     }
                     progress();
-                    r.map_err(ModelError::from)
+                    r
                 })
                 .collect::<Vec<_>>()
         })
         .collect();
-    let mut out: Vec<Option<Result<crate::numerical::SteadyState, ModelError>>> =
-        (0..pe0.len()).map(|_| None).collect();
+    let mut out: Vec<Option<Result<S, ModelError>>> = (0..pe0.len()).map(|_| None).collect();
     for (&i, r) in order.iter().zip(sorted) {
         out[i] = Some(r);
     }

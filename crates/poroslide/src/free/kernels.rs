@@ -11,8 +11,9 @@ use std::f64::consts::PI;
 use gauss_quad::legendre::GaussLegendre;
 use nalgebra::DMatrix;
 
+use crate::numerical::Best3;
+
 use super::FreeError;
-use crate::numerical::brent_min;
 
 /// A contact line as the kernels see it: `ρ̄(θ)` on `[0, π]` (even in θ) and the
 /// panel boundaries on `[0, π]` between which it is smooth (sorted, with 0 and π).
@@ -153,6 +154,19 @@ impl LsFactor {
         }
         LsTangent { slope, resid }
     }
+}
+
+/// First-order sensitivities of the shape integrals of one line
+/// ([`Kernels::integral_tangent`]): quadrature angles and radii, per node the weights
+/// of `δρ̄` in `(Ā, E, L, K)`/2, per harmonic those of `δα_n` in `L`/2, `δβ_n` in `K`/2.
+#[derive(Debug, Clone)]
+pub(crate) struct IntTangent {
+    kink: f64,
+    angles: Vec<f64>,
+    rho: Vec<f64>,
+    d_rho: Vec<[f64; 4]>,
+    d_alpha: Vec<f64>,
+    d_beta: Vec<f64>,
 }
 
 /// Parameters of the reduced stress along a ray, `m = A g_adv + B g_ind + (1 − r̄²)`
@@ -399,6 +413,86 @@ impl Kernels {
         }
     }
 
+    /// The first-order change of [`Self::integrals`] with the line (at fixed panels,
+    /// i.e. fixed detachment angle) and with the coefficients, at one line: per
+    /// quadrature node the weight of `δρ̄` there, per harmonic the weight of `δα_n`,
+    /// `δβ_n` (the integrals are linear in the coefficients). For Jacobian columns.
+    pub fn integral_tangent(&self, c: &dyn Contour, alpha: &[f64], beta: &[f64]) -> IntTangent {
+        let panels = c.panels();
+        let n1 = alpha.len();
+        let mut t = IntTangent {
+            kink: c.kink(),
+            angles: Vec::new(),
+            rho: Vec::new(),
+            d_rho: Vec::new(),
+            d_alpha: vec![0.0; n1],
+            d_beta: vec![0.0; n1],
+        };
+        for (th, w) in self.nodes(&panels) {
+            let rho = c.rho(th);
+            let (s, co) = th.sin_cos();
+            let r2 = rho * rho;
+            let (zr, zi) = (rho * co, rho * s);
+            // Re z^n ρ̄ (n ≥ 0): ∂/∂ρ̄ of Re z^n ρ̄²/(n + 2).
+            let (mut pr, mut pim) = (rho, 0.0);
+            let (mut sa, mut sk) = (0.0, 0.0);
+            for n in 0..n1 {
+                sa += alpha[n] * pr;
+                sk += beta[n] * pr;
+                t.d_alpha[n] += w * pr * rho / (n as f64 + 2.0);
+                let nr = pr * zr - pim * zi;
+                pim = pr * zi + pim * zr;
+                pr = nr;
+            }
+            let d_area = w * rho;
+            let d_elastic = w * (rho - rho * r2);
+            let d_lift = w * (co * (r2 - r2 * r2) + sa);
+            let d_ind = w * (2.0 * rho - 2.0 * rho * r2 + sk);
+            t.angles.push(th);
+            t.rho.push(rho);
+            t.d_rho.push([d_area, d_elastic, d_lift, d_ind]);
+        }
+        t.d_beta.copy_from_slice(&t.d_alpha);
+        t
+    }
+
+    /// [`Self::integrals`] of a line near the one of `t` (same kink) with
+    /// coefficients `alpha`, `beta`, to first order from `base` (that line's
+    /// integrals); `None` if the kink differs.
+    pub fn integrals_near(
+        &self,
+        t: &IntTangent,
+        base: &LineShape,
+        c: &dyn Contour,
+        alpha: Vec<f64>,
+        beta: Vec<f64>,
+    ) -> Option<LineShape> {
+        if c.kink() != t.kink {
+            return None;
+        }
+        let mut d = [0.0; 4];
+        for (q, &th) in t.angles.iter().enumerate() {
+            let dr = c.rho(th) - t.rho[q];
+            if dr != 0.0 {
+                for k in 0..4 {
+                    d[k] += t.d_rho[q][k] * dr;
+                }
+            }
+        }
+        for n in 0..alpha.len() {
+            d[2] += t.d_alpha[n] * (alpha[n] - base.alpha[n]);
+            d[3] += t.d_beta[n] * (beta[n] - base.beta[n]);
+        }
+        Some(LineShape {
+            alpha,
+            beta,
+            area: base.area + 2.0 * d[0],
+            elastic: base.elastic + 2.0 * d[1],
+            lift: base.lift + 2.0 * d[2],
+            indentation: base.indentation + 2.0 * d[3],
+        })
+    }
+
     /// Dissipation integral `I = ∬ |r̄² cosθ g_adv| dr̄ dθ` (P27): along each
     /// quadrature ray the integrand is a polynomial; it is split at its sign changes
     /// (bisection on a sample grid) and integrated exactly.
@@ -416,6 +510,7 @@ impl Kernels {
         let mut coef = vec![0.0; deg];
         let samples = deg + 8;
         let (mut rs, mut fs) = (vec![0.0; samples + 1], vec![0.0; samples + 1]);
+        let mut anti_coef = vec![0.0; deg];
         let mut total = 0.0;
         for (th, w) in self.nodes(&fine) {
             let rho = c.rho(th);
@@ -430,13 +525,10 @@ impl Kernels {
             }
             coef[1] += co;
             coef[3] -= co;
-            let anti = |r: f64| {
-                let mut acc = 0.0;
-                for (k, &v) in coef.iter().enumerate().rev() {
-                    acc = acc * r + v / (k as f64 + 3.0);
-                }
-                acc * r * r * r
-            };
+            for (k, (q, &v)) in anti_coef.iter_mut().zip(&coef).enumerate() {
+                *q = v / (k as f64 + 3.0);
+            }
+            let anti = |r: f64| anti_coef.iter().rev().fold(0.0, |acc, &q| acc * r + q) * r * r * r;
             // All samples of the ray at once (the same Horner sums, independent
             // chains: the latency of one overlaps the others).
             for (s, r) in rs.iter_mut().enumerate() {
@@ -464,18 +556,39 @@ impl Kernels {
 /// `out[i] = Σ_k coef[k] x[i]^k` by Horner, all points in one sweep over the
 /// coefficients (bit for bit the same as one Horner loop per point).
 fn horner_many(coef: &[f64], x: &[f64], out: &mut [f64]) {
+    const L: usize = 16;
     let out = &mut out[..x.len()];
-    out.iter_mut().for_each(|v| *v = 0.0);
-    for &c in coef.iter().rev() {
-        for (o, &xi) in out.iter_mut().zip(x) {
-            *o = *o * xi + c;
+    // Blocks of L points held in registers through the whole coefficient sweep.
+    let mut xc = x.chunks_exact(L);
+    let mut oc = out.chunks_exact_mut(L);
+    for (xs, os) in (&mut xc).zip(&mut oc) {
+        let mut acc = [0.0; L];
+        let xs: &[f64; L] = xs.try_into().expect("chunk of L");
+        for &c in coef.iter().rev() {
+            for l in 0..L {
+                acc[l] = acc[l] * xs[l] + c;
+            }
         }
+        os.copy_from_slice(&acc);
+    }
+    // The rest as one padded block (each lane's sum is independent of the others).
+    let (xr, or) = (xc.remainder(), oc.into_remainder());
+    if !xr.is_empty() {
+        let mut xs = [xr[xr.len() - 1]; L];
+        xs[..xr.len()].copy_from_slice(xr);
+        let mut acc = [0.0; L];
+        for &c in coef.iter().rev() {
+            for l in 0..L {
+                acc[l] = acc[l] * xs[l] + c;
+            }
+        }
+        or.copy_from_slice(&acc[..xr.len()]);
     }
 }
 
 /// The root of the polynomial `coef` in `[a, b]` where it changes sign (`fa`, `fb` of
 /// opposite signs): Newton from the secant point, kept in the bracket by bisection,
-/// to 1e-15 (the integral of `|f|` depends on the root only to second order).
+/// to ~1e-15 (the integral of `|f|` depends on the root only to second order).
 fn bracketed_root(coef: &[f64], mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> f64 {
     let mut x = a - fa * (b - a) / (fb - fa);
     if !(x > a && x < b) {
@@ -501,7 +614,8 @@ fn bracketed_root(coef: &[f64], mut a: f64, mut fa: f64, mut b: f64, fb: f64) ->
         if !(xn > a && xn < b && xn.is_finite()) {
             xn = 0.5 * (a + b);
         }
-        if (xn - x).abs() < 1e-15 || b - a < 1e-15 {
+        // Quadratic convergence: a step below 1e-9 leaves an error of order 1e-18.
+        if (xn - x).abs() < 1e-9 || b - a < 1e-15 {
             return xn;
         }
         x = xn;
@@ -597,10 +711,58 @@ pub(crate) fn ray_margin(
         }
     }
     if refine && best.0 > 0 && best.0 < ns - 1 {
-        let h = depth / (ns - 1) as f64;
-        let c = best.0 as f64 * h;
-        let (_, v) = brent_min(mu, c - h, c + h, 1e-9 * depth, 40);
+        let i = best.0;
+        let at = |j: usize| (d_of(j), mu_with(d_of(j), qs[j]));
+        let v = parabolic_min(mu, at(i - 1), at(i), at(i + 1), 1e-9 * depth, 40);
         best.1 = best.1.min(v);
     }
     best.1
+}
+
+/// The minimum value of `f` bracketed by three points `lo < x < hi` with
+/// `f(x) ≤ f(lo), f(hi)` (the sampled minimum and its neighbours): successive
+/// parabolic interpolation through the three best points, kept inside the bracket
+/// (a bisection of the larger side where the parabola leaves it), until the abscissa
+/// moves by less than `tol`. On a smooth minimum it converges superlinearly from the
+/// samples already in hand — a few evaluations where a fresh Brent search, which
+/// also shrinks the bracket to `tol` from both sides, needs 10–20; the value is then
+/// exact to `O(f'' tol²)`.
+fn parabolic_min(
+    mut f: impl FnMut(f64) -> f64,
+    lo: (f64, f64),
+    mid: (f64, f64),
+    hi: (f64, f64),
+    tol: f64,
+    maxit: usize,
+) -> f64 {
+    let ((w, fw), (v, fv)) = if lo.1 <= hi.1 { (lo, hi) } else { (hi, lo) };
+    let mut s = Best3 {
+        a: lo.0,
+        b: hi.0,
+        x: mid.0,
+        fx: mid.1,
+        w,
+        fw,
+        v,
+        fv,
+    };
+    for _ in 0..maxit {
+        let (p, q) = s.parabola();
+        let Best3 { a, b, x, .. } = s;
+        let mut u = if q > 0.0 { x + p / q } else { f64::NAN };
+        if !(u > a && u < b) {
+            // no usable parabola: bisect the larger side
+            u = if x - a > b - x {
+                0.5 * (a + x)
+            } else {
+                0.5 * (x + b)
+            };
+        }
+        let converged = (u - x).abs() < tol;
+        s.update(u, f(u));
+        if converged || s.b - s.a < tol {
+            break;
+        }
+    }
+    s.fx
 }

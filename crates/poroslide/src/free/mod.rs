@@ -48,7 +48,7 @@ mod tests;
 
 #[cfg(test)]
 pub(crate) use kernels::{Contour, SiEllipse};
-use kernels::{Kernels, LineShape, LsFactor, LsTangent, Params};
+use kernels::{IntTangent, Kernels, LineShape, LsFactor, LsTangent, Params};
 pub use line::ContourLine;
 
 /// Errors of the free-line model; every variant carries the offending numbers.
@@ -392,6 +392,9 @@ struct Solution {
     /// The dense check of this very line, `(μ_min, θ)`, once computed (the solver
     /// checks every candidate; the acceptance then reuses it instead of redoing it).
     dense: Option<(f64, f64)>,
+    /// Newton's last Jacobian (fresh or Broyden-updated) at this line, to start a
+    /// nearby solve with.
+    jac: Option<DMatrix<f64>>,
 }
 
 /// The free-contact-line model (MODEL.md §10). Immutable, `Send + Sync`; warm starts
@@ -642,15 +645,19 @@ impl FreeModel {
         &self,
         prob: Problem,
         base: &Eval,
-        tangent: Option<&LsTangent>,
+        tangent: Option<&(LsTangent, IntTangent)>,
         line: ContourLine,
         guess: Option<f64>,
     ) -> Result<Eval, FreeError> {
-        if let (Some(f), Some(t)) = (base.factor.as_deref(), tangent) {
+        if let (Some(f), Some((t, ti))) = (base.factor.as_deref(), tangent) {
             if !line.is_circle() {
                 if let Some((alpha, beta)) = self.kernels.linearized(f, t, &line)? {
-                    let shape = self.kernels.integrals(&line, alpha, beta);
-                    return self.balance(prob, line, shape, None, guess);
+                    if let Some(shape) =
+                        self.kernels
+                            .integrals_near(ti, &base.shape, &line, alpha, beta)
+                    {
+                        return self.balance(prob, line, shape, None, guess);
+                    }
                 }
             }
         }
@@ -799,25 +806,34 @@ impl FreeModel {
         guess: Option<f64>,
         c: f64,
     ) -> Result<Solution, FreeError> {
-        self.newton(prob, line, guess, c, false)
+        if line.is_circle() {
+            return Err(prob.fail("a circle cannot start the free-arc solve"));
+        }
+        let e = self.evaluate(prob, line, guess)?;
+        self.newton(prob, e, 1, c, false, None)
     }
 
+    /// Newton from the evaluated line `start` (`evals` evaluations spent on it),
+    /// optionally with a Jacobian from a previous solve at a nearby point (e.g. the
+    /// same line at another offset `c`, which shifts the residuals without changing
+    /// their slopes). The Jacobian only steers the iteration: the result is accepted
+    /// on its true residuals, so it is the same root to the tolerance either way.
     fn newton(
         &self,
         prob: Problem,
-        line: ContourLine,
-        guess: Option<f64>,
+        start: Eval,
+        mut evals: usize,
         c: f64,
         joint: bool,
+        jac0: Option<DMatrix<f64>>,
     ) -> Result<Solution, FreeError> {
         let tol = self.config.tolerance;
         let stall = 3e-3f64.max(1e3 * tol);
         let mut buf = Vec::new();
-        let mut evals = 1usize;
-        if line.is_circle() {
+        if start.line.is_circle() {
             return Err(prob.fail("a circle cannot start the free-arc solve"));
         }
-        let td0 = line.detachment_angle();
+        let td0 = start.line.detachment_angle();
         let line_of = |x: &DVector<f64>| {
             if joint {
                 ContourLine::new(x[0], &x.as_slice()[1..])
@@ -825,7 +841,7 @@ impl FreeModel {
                 ContourLine::new(td0, x.as_slice())
             }
         };
-        let mut e = self.evaluate(prob, line, guess)?;
+        let mut e = start;
         let mut x = if joint {
             let mut v = vec![td0];
             v.extend_from_slice(e.line.arc_values());
@@ -835,7 +851,7 @@ impl FreeModel {
         };
         let n = x.len();
         let mut f = self.residuals(&e, c, joint, &mut buf);
-        let mut jac: Option<DMatrix<f64>> = None;
+        let mut jac = jac0.filter(|j| j.shape() == (n, n));
         let mut fresh = false;
         let mut it = 0;
         let clampx = |v: &mut DVector<f64>| {
@@ -861,7 +877,12 @@ impl FreeModel {
             if jac.is_none() {
                 let mut jm = DMatrix::zeros(n, n);
                 // The node columns share the line's least-squares factorization.
-                let tangent = e.factor.as_ref().map(|f| f.tangent());
+                let tangent = e.factor.as_ref().map(|f| {
+                    let ti = self
+                        .kernels
+                        .integral_tangent(&e.line, &e.shape.alpha, &e.shape.beta);
+                    (f.tangent(), ti)
+                });
                 for col in 0..n {
                     let mut v = x.clone();
                     let hstep = if joint && col == 0 { 1e-7 } else { -1e-7 };
@@ -944,6 +965,7 @@ impl FreeModel {
             iterations: it,
             evaluations: evals,
             dense: None,
+            jac,
         })
     }
 
@@ -1006,7 +1028,13 @@ impl FreeModel {
         let mut sol: Option<Solution> = None;
         // Fast path: θ_d and the arc together (the footprint margin vanishing at θ_d),
         // accepted when the footprint is admissible everywhere before θ_d.
-        if let Ok(s) = self.newton(prob, line.clone(), abar, 0.0, true) {
+        let first = if line.is_circle() {
+            Err(prob.fail("a circle cannot start the free-arc solve"))
+        } else {
+            self.evaluate(prob, line.clone(), abar)
+                .and_then(|e| self.newton(prob, e, 1, 0.0, true, None))
+        };
+        if let Ok(s) = first {
             iters += s.iterations;
             evals += s.evaluations;
             let fp = self.footprint_min(&s.eval, &mut buf);
@@ -1025,7 +1053,9 @@ impl FreeModel {
                     if round >= 20 {
                         cj *= 1.05; // slow response of the dense minimum: overshoot a little
                     }
-                    match self.newton(prob, cur.eval.line.clone(), Some(cur.eval.abar), cj, true) {
+                    // From the previous round's line and Jacobian: only the offset moved.
+                    let jac0 = cur.jac.take();
+                    match self.newton(prob, cur.eval.clone(), 0, cj, true, jac0) {
                         Ok(mut sc) => {
                             iters += sc.iterations;
                             evals += sc.evaluations;

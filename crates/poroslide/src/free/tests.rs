@@ -485,26 +485,26 @@ fn perf_probe() {
     use crate::{evolve, IntegratorConfig};
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     let s6 = m.steady(6.0).unwrap();
-    let t = std::time::Instant::now();
-    let w = m.steady_from(6.05, Some(&s6)).unwrap();
-    println!(
-        "warm steady 6.05: {:?} it {} ev {} abar {:.9} dense {:.2e}",
-        t.elapsed(),
-        w.iterations,
-        w.evaluations,
-        w.abar,
-        w.dense_margin
-    );
     let r1 = m.rate(1.0, 12.4).unwrap();
-    let t = std::time::Instant::now();
-    let w = m.rate_from(0.995, 12.4, Some(&r1)).unwrap();
+    let best = |f: &dyn Fn() -> FreeState| {
+        let mut b = std::time::Duration::MAX;
+        let mut st = None;
+        for _ in 0..20 {
+            let t = std::time::Instant::now();
+            st = Some(f());
+            b = b.min(t.elapsed());
+        }
+        (b, st.unwrap())
+    };
+    let (dt, w) = best(&|| m.steady_from(6.05, Some(&s6)).unwrap());
     println!(
-        "warm rate 0.995: {:?} it {} ev {} adot {:.9} dense {:.2e}",
-        t.elapsed(),
-        w.iterations,
-        w.evaluations,
-        w.abar_dot,
-        w.dense_margin
+        "warm steady 6.05: {dt:?} (best of 20) it {} ev {} abar {:.12} dense {:.3e}",
+        w.iterations, w.evaluations, w.abar, w.dense_margin
+    );
+    let (dt, w) = best(&|| m.rate_from(0.995, 12.4, Some(&r1)).unwrap());
+    println!(
+        "warm rate 0.995: {dt:?} (best of 20) it {} ev {} adot {:.12} dense {:.3e}",
+        w.iterations, w.evaluations, w.abar_dot, w.dense_margin
     );
     if std::env::var("PROBE").is_err() {
         return;
@@ -593,8 +593,139 @@ fn linearized_coefficients_match_a_fresh_solve() {
             dmax > 0.0 && err < 1e-3 * dmax,
             "node {j}: error {err:e} of a change {dmax:e}"
         );
+        // the integrals to first order too
+        let sb = m.kernels.shape(&base).unwrap();
+        let se = m.kernels.shape(&line).unwrap();
+        let ti = m.kernels.integral_tangent(&base, &sb.alpha, &sb.beta);
+        let sl = m
+            .kernels
+            .integrals_near(&ti, &sb, &line, ea.clone(), eb.clone())
+            .unwrap();
+        for (what, x0, x1, xl) in [
+            ("area", sb.area, se.area, sl.area),
+            ("elastic", sb.elastic, se.elastic, sl.elastic),
+            ("lift", sb.lift, se.lift, sl.lift),
+            (
+                "indentation",
+                sb.indentation,
+                se.indentation,
+                sl.indentation,
+            ),
+        ] {
+            assert!(
+                // second order: δρ̄² (the elastic integral is stationary at ρ̄ = 1)
+                (x1 - xl).abs() <= 1e-3 * (x1 - x0).abs() + 10.0 * h * h,
+                "{what}: {x0} → {x1}, first order {xl}"
+            );
+        }
     }
     // another kink: not linearizable
     let other = ContourLine::new(td + 1e-3, &arc);
     assert!(m.kernels.linearized(&f, &t, &other).unwrap().is_none());
+}
+
+/// Costs of the parts of a solve (scratch timing).
+#[test]
+#[ignore]
+fn part_costs() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let s = m.steady(6.0).unwrap();
+    let prob = Problem::Steady { pe0: 6.0 };
+    let n: u32 = std::env::var("N")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(200);
+    let part = std::env::var("PART").unwrap_or_default();
+    let time = |what: &str, f: &mut dyn FnMut()| {
+        if !part.is_empty() && part != what {
+            return;
+        }
+        let t = std::time::Instant::now();
+        for _ in 0..n {
+            f();
+        }
+        println!("{what}: {:?}", t.elapsed() / n);
+    };
+    let e = m.evaluate(prob, s.line.clone(), Some(s.abar)).unwrap();
+    time("evaluate", &mut || {
+        std::hint::black_box(m.evaluate(prob, s.line.clone(), Some(s.abar)).unwrap());
+    });
+    time("coefficients", &mut || {
+        std::hint::black_box(m.kernels.coefficients_factored(&s.line).unwrap());
+    });
+    time("integrals", &mut || {
+        std::hint::black_box(m.kernels.integrals(
+            &s.line,
+            e.shape.alpha.clone(),
+            e.shape.beta.clone(),
+        ));
+    });
+    let t = (
+        e.factor.as_ref().unwrap().tangent(),
+        m.kernels
+            .integral_tangent(&e.line, &e.shape.alpha, &e.shape.beta),
+    );
+    time("tangent", &mut || {
+        std::hint::black_box(e.factor.as_ref().unwrap().tangent());
+    });
+    let mut v = s.line.arc_values().to_vec();
+    v[3] += 1e-7;
+    let l2 = ContourLine::new(s.detachment_angle, &v);
+    time("evaluate_near", &mut || {
+        std::hint::black_box(
+            m.evaluate_near(prob, &e, Some(&t), l2.clone(), Some(s.abar))
+                .unwrap(),
+        );
+    });
+    let mut buf = Vec::new();
+    time("residuals", &mut || {
+        std::hint::black_box(m.residuals(&e, 0.0, true, &mut buf));
+    });
+    time("dense", &mut || {
+        std::hint::black_box(m.dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params));
+    });
+    time("footprint_min", &mut || {
+        std::hint::black_box(m.footprint_min(&e, &mut buf));
+    });
+    time("dissipation", &mut || {
+        std::hint::black_box(m.kernels.dissipation(&e.line, &e.shape.alpha));
+    });
+}
+
+/// The parallel free-line sweep gives the same bits on one or two threads and in any
+/// order of the values (fixed chains of the sorted values).
+#[test]
+fn free_sweep_is_deterministic() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let forward: Vec<f64> = (0..30).map(|i| 1.5 + 0.2 * i as f64).collect();
+    let shuffled: Vec<f64> = (0..30).map(|k| forward[(k * 7) % 30]).collect();
+    let none = crate::Interrupt::default();
+    let by_value = |pes: &[f64], rs: Vec<Result<FreeState, crate::ModelError>>| {
+        let mut v: Vec<(u64, u64, u64)> = pes
+            .iter()
+            .zip(rs)
+            .map(|(p, r)| {
+                let s = r.unwrap();
+                assert_eq!(s.pe0, *p);
+                (p.to_bits(), s.abar.to_bits(), s.friction_ratio.to_bits())
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    let mut reference = None;
+    for pes in [&forward, &shuffled] {
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let rs = pool.install(|| crate::free_steady_sweep(&m, pes, &|| {}, &none));
+            let got = by_value(pes, rs);
+            match &reference {
+                None => reference = Some(got),
+                Some(r) => assert_eq!(&got, r, "{threads} threads"),
+            }
+        }
+    }
 }

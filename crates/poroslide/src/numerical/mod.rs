@@ -439,6 +439,69 @@ fn steady_radius(d: &ShapeData, pe0: f64, guess: f64) -> Option<f64> {
     None
 }
 
+/// The bookkeeping of Brent's minimizer: a bracket `[a, b]` of the minimum and
+/// the three best points `x` (best), `w`, `v` with their values.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Best3 {
+    pub a: f64,
+    pub b: f64,
+    pub x: f64,
+    pub fx: f64,
+    pub w: f64,
+    pub fw: f64,
+    pub v: f64,
+    pub fv: f64,
+}
+
+impl Best3 {
+    /// The vertex of the parabola through the three best points as `x + p/q`
+    /// (`q ≥ 0`; `q = 0` when they are collinear).
+    pub fn parabola(&self) -> (f64, f64) {
+        let (x, w, v) = (self.x, self.w, self.v);
+        let r = (x - w) * (self.fx - self.fv);
+        let q = (x - v) * (self.fx - self.fw);
+        let mut p = (x - v) * q - (x - w) * r;
+        let q = 2.0 * (q - r);
+        if q > 0.0 {
+            p = -p;
+        }
+        (p, q.abs())
+    }
+
+    /// Take a new point `u` with value `fu`: shrink the bracket towards the best
+    /// point and keep the three best (Brent's rules).
+    pub fn update(&mut self, u: f64, fu: f64) {
+        if fu <= self.fx {
+            if u >= self.x {
+                self.a = self.x;
+            } else {
+                self.b = self.x;
+            }
+            self.v = self.w;
+            self.fv = self.fw;
+            self.w = self.x;
+            self.fw = self.fx;
+            self.x = u;
+            self.fx = fu;
+        } else {
+            if u < self.x {
+                self.a = u;
+            } else {
+                self.b = u;
+            }
+            if fu <= self.fw || self.w == self.x {
+                self.v = self.w;
+                self.fv = self.fw;
+                self.w = u;
+                self.fw = fu;
+            } else if fu <= self.fv || self.v == self.x || self.v == self.w {
+                self.v = u;
+                self.fv = fu;
+            }
+        }
+    }
+}
+
 /// Brent minimization of `f` on `[a, b]`; returns `(x*, f(x*))`. Used for the
 /// binding angle of the edge margin, in the innermost loop: an allocation-free
 /// closure-based minimizer with an iteration cap (`argmin`'s solver framework costs more
@@ -452,13 +515,22 @@ pub(crate) fn brent_min<F: FnMut(f64) -> f64>(
     maxit: usize,
 ) -> (f64, f64) {
     const CG: f64 = 0.381_966_011_250_105;
-    let (mut a, mut b) = (a.min(b), a.max(b));
-    let mut x = a + CG * (b - a);
-    let (mut w, mut v) = (x, x);
-    let mut fx = f(x);
-    let (mut fw, mut fv) = (fx, fx);
+    let (a, b) = (a.min(b), a.max(b));
+    let x = a + CG * (b - a);
+    let fx = f(x);
+    let mut s = Best3 {
+        a,
+        b,
+        x,
+        fx,
+        w: x,
+        fw: fx,
+        v: x,
+        fv: fx,
+    };
     let (mut d, mut e) = (0.0f64, 0.0f64);
     for _ in 0..maxit {
+        let Best3 { a, b, x, .. } = s;
         let xm = 0.5 * (a + b);
         let tol1 = tol + 1e-12 * x.abs();
         let tol2 = 2.0 * tol1;
@@ -467,14 +539,7 @@ pub(crate) fn brent_min<F: FnMut(f64) -> f64>(
         }
         let mut golden = true;
         if e.abs() > tol1 {
-            let r = (x - w) * (fx - fv);
-            let mut q = (x - v) * (fx - fw);
-            let mut p = (x - v) * q - (x - w) * r;
-            q = 2.0 * (q - r);
-            if q > 0.0 {
-                p = -p;
-            }
-            q = q.abs();
+            let (p, q) = s.parabola();
             let etemp = e;
             if p.abs() < (0.5 * q * etemp).abs() && p > q * (a - x) && p < q * (b - x) {
                 e = d;
@@ -495,36 +560,9 @@ pub(crate) fn brent_min<F: FnMut(f64) -> f64>(
         } else {
             x + tol1.copysign(d)
         };
-        let fu = f(u);
-        if fu <= fx {
-            if u >= x {
-                a = x;
-            } else {
-                b = x;
-            }
-            v = w;
-            fv = fw;
-            w = x;
-            fw = fx;
-            x = u;
-            fx = fu;
-        } else {
-            if u < x {
-                a = u;
-            } else {
-                b = u;
-            }
-            if fu <= fw || w == x {
-                v = w;
-                fv = fw;
-                w = u;
-                fw = fu;
-            } else if fu <= fv || v == x || v == w {
-                v = u;
-                fv = fu;
-            }
-        }
+        s.update(u, f(u));
     }
+    let Best3 { a, b, x, fx, .. } = s;
     // Also compare the endpoints (minimum may sit on the boundary).
     let fa = f(a);
     let fb = f(b);
