@@ -80,12 +80,24 @@ pub struct ContactRate {
 pub struct RateWorkspace {
     previous: Option<RateState>,
     free_previous: Option<Box<FreeState>>,
+    /// Only `ā̇` is used (an ODE right-hand side): a model may skip what only the
+    /// friction needs, and report NaN friction.
+    rates_only: bool,
 }
 
 impl RateWorkspace {
     /// An empty workspace: the first evaluation is a cold solve.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// An empty workspace for callers that use `abar_dot` only (the transient's ODE):
+    /// the same `abar_dot` bits as [`Self::new`], the friction may be NaN.
+    pub(crate) fn for_rates_only() -> Self {
+        Self {
+            rates_only: true,
+            ..Self::default()
+        }
     }
 }
 
@@ -369,6 +381,8 @@ impl ContactModel for FreeModel {
         Ok(free_rate(&FreeModel::rate(self, abar, pe0)?))
     }
 
+    /// With a workspace made by [`RateWorkspace::for_rates_only`] (an ODE right-hand
+    /// side) the dissipation integral is skipped: `friction_ratio` is then NaN.
     fn rate_with(
         &self,
         abar: f64,
@@ -379,7 +393,7 @@ impl ContactModel for FreeModel {
         let hint = workspace.free_previous.as_deref().filter(|w| {
             (w.pe0 - pe0).abs() <= 0.25 * pe0.max(1.0) && (w.abar - abar).abs() <= 0.2 * abar
         });
-        let r = self.rate_from(abar, pe0, hint)?;
+        let r = self.rate_impl(abar, pe0, hint, !workspace.rates_only)?;
         let out = free_rate(&r);
         if !r.is_circle() {
             workspace.free_previous = Some(Box::new(r));

@@ -222,7 +222,7 @@ fn integrate_rate(
     let evaluations = Cell::new(0usize);
     // One workspace per integration: its warm starts follow the integrator's own
     // (deterministic) sequence of evaluations.
-    let workspace = RefCell::new(RateWorkspace::new());
+    let workspace = RefCell::new(RateWorkspace::for_rates_only());
     let integration_error = |reason: String| ModelError::Integration {
         pe0,
         abar: abar0,

@@ -370,6 +370,29 @@ struct Eval {
     factor: Option<Arc<LsFactor>>,
 }
 
+/// How a solve runs: whether the final state gets its derived quantities (the
+/// dissipation integral and friction; an ODE right-hand side needs only `ā̇`), and
+/// whether an offset that leaves the line over-slack (dense margin above
+/// [`MAX_SLACK`]) is lowered again rather than the line rejected. The latter gives an
+/// admissible line within the slack where the default path finds none; it is only
+/// tried after the default path failed, so it moves no answer the default gives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Mode {
+    derived: bool,
+    reduce_slack: bool,
+}
+
+impl Mode {
+    const FULL: Mode = Mode {
+        derived: true,
+        reduce_slack: false,
+    };
+    const RESCUE: Mode = Mode {
+        derived: true,
+        reduce_slack: true,
+    };
+}
+
 /// The dense margin the offset iteration aims at (the acceptance check allows up to
 /// `check_tolerance` where it stalls).
 const OFFSET_TARGET: f64 = 1e-6;
@@ -457,20 +480,32 @@ impl FreeModel {
         if pe0 <= 1.0 {
             return Ok(self.circle_state(1.0, pe0));
         }
+        let first = self.steady_as(pe0, hint, Mode::FULL);
+        // Last resort, only where the rest failed (so that no answer the default path
+        // gives moves): offsets lowered out of an over-slack line (Mode::reduce_slack).
+        first.or_else(|e| self.steady_as(pe0, hint, Mode::RESCUE).map_err(|_| e))
+    }
+
+    fn steady_as(
+        &self,
+        pe0: f64,
+        hint: Option<&FreeState>,
+        mode: Mode,
+    ) -> Result<FreeState, FreeError> {
         let at = |p: f64| Problem::Steady { pe0: p };
         if let Some(h) = hint.filter(|h| self.usable_hint(h) && h.abar_dot == 0.0) {
-            if let Ok(s) = self.solve_line(at(pe0), h.line.clone(), Some(h.abar)) {
-                if let Ok(st) = self.accept(at(pe0), s) {
+            if let Ok(s) = self.solve_line(at(pe0), h.line.clone(), Some(h.abar), mode) {
+                if let Ok(st) = self.accept(at(pe0), s, mode) {
                     return Ok(st);
                 }
             }
-            if let Ok(st) = self.continuation(at, h.pe0, pe0, h.line.clone(), h.abar) {
+            if let Ok(st) = self.continuation(at, h.pe0, pe0, h.line.clone(), h.abar, mode) {
                 return Ok(st);
             }
         }
         let p0 = pe0.min(1.2);
         let line = self.near_circle_guess(1.0, 0.0, p0);
-        self.continuation(at, p0, pe0, line, 1.0)
+        self.continuation(at, p0, pe0, line, 1.0, mode)
     }
 
     /// The instantaneous state at `(ā, Pe0)` (unknowns `ā̇`, `ρ̄(·)`): the circle
@@ -488,6 +523,20 @@ impl FreeModel {
         pe0: f64,
         hint: Option<&FreeState>,
     ) -> Result<FreeState, FreeError> {
+        self.rate_impl(abar, pe0, hint, true)
+    }
+
+    /// [`Self::rate_from`]; with `derived` false (an ODE right-hand side, which
+    /// needs `ā̇` only) the dissipation integral, about as costly as the dense check,
+    /// is skipped, so `friction_ratio` and `dissipation_integral` of a non-circular
+    /// state are NaN. Crate-private: such a state only serves as the next call's hint.
+    pub(crate) fn rate_impl(
+        &self,
+        abar: f64,
+        pe0: f64,
+        hint: Option<&FreeState>,
+        derived: bool,
+    ) -> Result<FreeState, FreeError> {
         check_pe0(pe0)?;
         if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
             return Err(FreeError::InvalidRadius { abar });
@@ -495,16 +544,38 @@ impl FreeModel {
         if crate::physics::circular::circle_admissible(abar, pe0) {
             return Ok(self.circle_state(abar, pe0));
         }
+        let full = Mode {
+            derived,
+            reduce_slack: false,
+        };
+        // As in steady_from: the rescue mode only where the default one fails.
+        self.rate_as((abar, pe0), hint, full).or_else(|e| {
+            let rescue = Mode {
+                reduce_slack: true,
+                ..full
+            };
+            self.rate_as((abar, pe0), hint, rescue).map_err(|_| e)
+        })
+    }
+
+    /// One attempt at a non-circular rate: from the hint, by continuation from it,
+    /// then by continuation from the circle's limit.
+    fn rate_as(
+        &self,
+        (abar, pe0): (f64, f64),
+        hint: Option<&FreeState>,
+        mode: Mode,
+    ) -> Result<FreeState, FreeError> {
         let prob = Problem::Rate { abar, pe0 };
         let at = |a: f64| Problem::Rate { abar: a, pe0 };
         if let Some(h) = hint.filter(|h| self.usable_hint(h)) {
-            if let Ok(s) = self.solve_line(prob, h.line.clone(), None) {
-                if let Ok(st) = self.accept(prob, s) {
+            if let Ok(s) = self.solve_line(prob, h.line.clone(), None, mode) {
+                if let Ok(st) = self.accept(prob, s, mode) {
                     return Ok(st);
                 }
             }
             if h.pe0 == pe0 && h.abar_dot != 0.0 {
-                if let Ok(st) = self.continuation(at, h.abar, abar, h.line.clone(), h.abar) {
+                if let Ok(st) = self.continuation(at, h.abar, abar, h.line.clone(), h.abar, mode) {
                     return Ok(st);
                 }
             }
@@ -513,7 +584,7 @@ impl FreeModel {
         let a0 = abar.min(a_c * 1.03);
         let b = a0 * indentation_rate(a0);
         let line = self.near_circle_guess(a0, b, pe0);
-        self.continuation(at, a0, abar, line, a0)
+        self.continuation(at, a0, abar, line, a0, mode)
     }
 
     /// The dense check of a state's line: the smallest rescaled band margin over
@@ -539,7 +610,7 @@ impl FreeModel {
     ) -> Result<FreeState, FreeError> {
         let prob = Self::problem_of(like);
         let e = self.evaluate(prob, line, Some(like.abar))?;
-        let mut st = self.state_of(prob, &e, 0, 1);
+        let mut st = self.state_of(prob, &e, 0, 1, true);
         st.dense_margin = self
             .dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params)
             .0;
@@ -1018,6 +1089,7 @@ impl FreeModel {
         prob: Problem,
         start: ContourLine,
         guess: Option<f64>,
+        mode: Mode,
     ) -> Result<Solution, FreeError> {
         let mut buf = Vec::new();
         let mut line = start;
@@ -1049,9 +1121,17 @@ impl FreeModel {
                 // Lift the arc between its nodes by an offset, θ_d still free.
                 let mut cj = 1.02 * (-dense) + 1e-3 * self.config.check_tolerance;
                 let mut cur = s;
+                // Offsets known to be too small (the dense check fails) and too large
+                // (it passes with a slack above MAX_SLACK everywhere: the dip between
+                // the nodes that asked for the offset has gone, and the line is not the
+                // largest-area one). The first passing offset within the slack is kept.
+                let (mut c_lo, mut c_hi) = (0.0f64, f64::INFINITY);
                 for round in 0..40 {
                     if round >= 20 {
                         cj *= 1.05; // slow response of the dense minimum: overshoot a little
+                    }
+                    if cj >= c_hi {
+                        cj = 0.5 * (c_lo + c_hi);
                     }
                     // From the previous round's line and Jacobian: only the offset moved.
                     let jac0 = cur.jac.take();
@@ -1063,10 +1143,18 @@ impl FreeModel {
                             let fp = self.footprint_min(&sc.eval, &mut buf);
                             cur = sc;
                             if d >= -OFFSET_TARGET && fp >= -OFFSET_TARGET {
-                                cur.iterations = iters;
-                                cur.evaluations = evals;
-                                return Ok(cur);
+                                if d <= MAX_SLACK || !mode.reduce_slack {
+                                    cur.iterations = iters;
+                                    cur.evaluations = evals;
+                                    return Ok(cur);
+                                }
+                                // Too slack: lower the offset by most of the slack
+                                // (margins follow a uniform offset about one for one).
+                                c_hi = cj;
+                                cj = (cj - 0.98 * d).max(0.5 * (c_lo + c_hi));
+                                continue;
                             }
+                            c_lo = c_lo.max(cj);
                             cj += 1.05 * (-d.min(fp)).max(0.0) + 1e-2 * self.config.check_tolerance;
                         }
                         Err(_) => break,
@@ -1180,8 +1268,9 @@ impl FreeModel {
         l1: f64,
         start: ContourLine,
         abar: f64,
+        mode: Mode,
     ) -> Result<FreeState, FreeError> {
-        let mut cur = self.solve_line(prob_at(l0), start, Some(abar))?;
+        let mut cur = self.solve_line(prob_at(l0), start, Some(abar), mode)?;
         let mut lc = l0;
         let mut prev: Option<(f64, ContourLine)> = None;
         let span = (l1 - l0).abs();
@@ -1193,7 +1282,7 @@ impl FreeModel {
             if remaining <= 1e-14 * l1.abs().max(1.0) {
                 cur.iterations = iters;
                 cur.evaluations = evals;
-                return self.accept(prob_at(l1), cur);
+                return self.accept(prob_at(l1), cur, mode);
             }
             let h = step.min(remaining);
             let l = if h == remaining { l1 } else { lc + dir * h };
@@ -1205,7 +1294,7 @@ impl FreeModel {
             // line of node collocation (MODEL.md §10 pitfall) fails it, and a smaller
             // step then follows the smooth branch.
             let res = self
-                .solve_line(prob_at(l), line, Some(cur.eval.abar))
+                .solve_line(prob_at(l), line, Some(cur.eval.abar), mode)
                 .and_then(|mut s| self.check(prob_at(l), &mut s).map(|_| s));
             match res {
                 Ok(s) => {
@@ -1236,9 +1325,14 @@ impl FreeModel {
         e: &Eval,
         iterations: usize,
         evaluations: usize,
+        derived: bool,
     ) -> FreeState {
         let pe0 = prob.pe0();
-        let dissipation = self.kernels.dissipation(&e.line, &e.shape.alpha);
+        let dissipation = if derived {
+            self.kernels.dissipation(&e.line, &e.shape.alpha)
+        } else {
+            f64::NAN
+        };
         let area_ratio = e.abar * e.abar * e.shape.area / PI;
         let friction = (8.0 / (3.0 * PI)).sqrt()
             * area_ratio
@@ -1276,10 +1370,12 @@ impl FreeModel {
         d
     }
 
-    /// Final state with the whole-contour acceptance check.
-    fn accept(&self, prob: Problem, mut s: Solution) -> Result<FreeState, FreeError> {
+    /// Final state with the whole-contour acceptance check (without the quantities
+    /// that only the dissipation integral gives — friction, `I`: NaN — when
+    /// `mode.derived` is false).
+    fn accept(&self, prob: Problem, mut s: Solution, mode: Mode) -> Result<FreeState, FreeError> {
         let m = self.check(prob, &mut s)?;
-        let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations);
+        let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations, mode.derived);
         st.dense_margin = m;
         Ok(st)
     }

@@ -515,11 +515,13 @@ fn perf_probe() {
     for i in 1..=140 {
         let a = 1.0 - 0.001 * i as f64;
         let t1 = std::time::Instant::now();
-        let r = m.rate_from(a, 12.4, hint.as_ref()).unwrap();
+        match m.rate_from(a, 12.4, hint.as_ref()) {
+            Ok(r) => hint = Some(r),
+            Err(e) => println!("rate chain at ā = {a}: {e}"),
+        }
         *hist
             .entry((t1.elapsed().as_micros() / 1000) as u64)
             .or_insert(0) += 1;
-        hint = Some(r);
     }
     println!(
         "rate chain 1 → 0.86 step 1e-3: {:?} per call; ms histogram {hist:?}",
@@ -529,9 +531,11 @@ fn perf_probe() {
         return;
     }
     let times: Vec<f64> = (0..=30).map(|i| 0.1 * i as f64).collect();
+    let t0 = std::time::Instant::now();
+    let s = m.steady(12.4).unwrap();
+    println!("cold steady 12.4: {:?}", t0.elapsed());
     let t = std::time::Instant::now();
     let ev = evolve(&m, 1.0, 12.4, &times, &IntegratorConfig::default()).unwrap();
-    let s = m.steady(12.4).unwrap();
     println!(
         "transient: {:?} {:?} last {:.9} steady {:.9} diff {:.1e}",
         t.elapsed(),
@@ -546,15 +550,19 @@ fn perf_probe() {
     for i in 0..200 {
         let p = 1.0 + 19.0 * i as f64 / 199.0;
         let t1 = std::time::Instant::now();
-        let s = m.steady_from(p, prev.as_ref()).unwrap();
-        evs += s.evaluations;
-        if t1.elapsed().as_millis() > 50 {
+        match m.steady_from(p, prev.as_ref()) {
+            Ok(s) => {
+                evs += s.evaluations;
+                prev = Some(s);
+            }
+            Err(e) => println!("sweep at Pe0 = {p}: {e}"),
+        }
+        if t1.elapsed().as_millis() > 20 {
             slow += 1;
         }
-        prev = Some(s);
     }
     println!(
-        "sweep: {:?} slow(>50ms) {slow} evaluations {evs} last abar {:.9}",
+        "sweep: {:?} slow(>20ms) {slow} evaluations {evs} last abar {:.9}",
         t.elapsed(),
         prev.unwrap().abar
     );
