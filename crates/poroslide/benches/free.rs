@@ -1,7 +1,7 @@
 //! The free-contact-line model (issue 10). Targets: warm steady ≤ 2 ms, warm rate
 //! ≤ 1 ms, a full transient at Pe0 = 12.4 from ā = 1 to within 1e-6 of steady
 //! ≤ 100 ms, a 200-point warm steady sweep ≤ 0.5 s (docs/performance.md has the
-//! measured numbers; the targets are not met yet).
+//! measured numbers).
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use poroslide::{evolve, FreeConfig, FreeModel, FreeState, IntegratorConfig};
 
@@ -33,12 +33,16 @@ fn benches(c: &mut Criterion) {
             .unwrap()
         })
     });
+    // A few points near Pe0 ≈ 19 fail (docs/validation.md §6, limits): the chain
+    // then continues from the last success, as the CLI's chains do.
     g.bench_function("steady_sweep_200_pe1-20_warm", |b| {
         b.iter(|| {
             let mut prev: Option<FreeState> = None;
             for i in 0..200 {
                 let p = 1.0 + 19.0 * i as f64 / 199.0;
-                prev = Some(m.steady_from(black_box(p), prev.as_ref()).unwrap());
+                if let Ok(s) = m.steady_from(black_box(p), prev.as_ref()) {
+                    prev = Some(s);
+                }
             }
         })
     });

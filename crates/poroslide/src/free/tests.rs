@@ -506,6 +506,28 @@ fn perf_probe() {
         "warm rate 0.995: {dt:?} (best of 20) it {} ev {} adot {:.12} dense {:.3e}",
         w.iterations, w.evaluations, w.abar_dot, w.dense_margin
     );
+    for i in 1..=10 {
+        let p = 6.0 + 0.01 * i as f64;
+        let t = std::time::Instant::now();
+        let w = m.steady_from(p, Some(&s6)).unwrap();
+        println!(
+            "  steady {p:.2}: {:?} it {} ev {} dense {:.2e}",
+            t.elapsed(),
+            w.iterations,
+            w.evaluations,
+            w.dense_margin
+        );
+        let a = 1.0 - 0.001 * i as f64;
+        let t = std::time::Instant::now();
+        let w = m.rate_from(a, 12.4, Some(&r1)).unwrap();
+        println!(
+            "  rate {a:.3}: {:?} it {} ev {} dense {:.2e}",
+            t.elapsed(),
+            w.iterations,
+            w.evaluations,
+            w.dense_margin
+        );
+    }
     if std::env::var("PROBE").is_err() {
         return;
     }
