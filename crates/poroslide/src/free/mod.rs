@@ -33,6 +33,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use std::f64::consts::{FRAC_PI_2, PI};
+use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -47,7 +48,7 @@ mod tests;
 
 #[cfg(test)]
 pub(crate) use kernels::{Contour, SiEllipse};
-use kernels::{Kernels, LineShape, Params};
+use kernels::{IntTangent, Kernels, LineShape, LsFactor, LsTangent, Params};
 pub use line::ContourLine;
 
 /// Errors of the free-line model; every variant carries the offending numbers.
@@ -364,6 +365,32 @@ struct Eval {
     abar: f64,
     abar_dot: f64,
     params: Params,
+    /// The least-squares factorization of the line (none for a circle or a line
+    /// evaluated by [`FreeModel::evaluate_near`]); shared, as evaluations are cloned.
+    factor: Option<Arc<LsFactor>>,
+}
+
+/// How a solve runs: whether the final state gets its derived quantities (the
+/// dissipation integral and friction; an ODE right-hand side needs only `ā̇`), and
+/// whether an offset that leaves the line over-slack (dense margin above
+/// [`MAX_SLACK`]) is lowered again rather than the line rejected. The latter gives an
+/// admissible line within the slack where the default path finds none; it is only
+/// tried after the default path failed, so it moves no answer the default gives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Mode {
+    derived: bool,
+    reduce_slack: bool,
+}
+
+impl Mode {
+    const FULL: Mode = Mode {
+        derived: true,
+        reduce_slack: false,
+    };
+    const RESCUE: Mode = Mode {
+        derived: true,
+        reduce_slack: true,
+    };
 }
 
 /// The dense margin the offset iteration aims at (the acceptance check allows up to
@@ -385,6 +412,12 @@ struct Solution {
     eval: Eval,
     iterations: usize,
     evaluations: usize,
+    /// The dense check of this very line, `(μ_min, θ)`, once computed (the solver
+    /// checks every candidate; the acceptance then reuses it instead of redoing it).
+    dense: Option<(f64, f64)>,
+    /// Newton's last Jacobian (fresh or Broyden-updated) at this line, to start a
+    /// nearby solve with.
+    jac: Option<DMatrix<f64>>,
 }
 
 /// The free-contact-line model (MODEL.md §10). Immutable, `Send + Sync`; warm starts
@@ -447,20 +480,32 @@ impl FreeModel {
         if pe0 <= 1.0 {
             return Ok(self.circle_state(1.0, pe0));
         }
+        let first = self.steady_as(pe0, hint, Mode::FULL);
+        // Last resort, only where the rest failed (so that no answer the default path
+        // gives moves): offsets lowered out of an over-slack line (Mode::reduce_slack).
+        first.or_else(|e| self.steady_as(pe0, hint, Mode::RESCUE).map_err(|_| e))
+    }
+
+    fn steady_as(
+        &self,
+        pe0: f64,
+        hint: Option<&FreeState>,
+        mode: Mode,
+    ) -> Result<FreeState, FreeError> {
         let at = |p: f64| Problem::Steady { pe0: p };
         if let Some(h) = hint.filter(|h| self.usable_hint(h) && h.abar_dot == 0.0) {
-            if let Ok(s) = self.solve_line(at(pe0), h.line.clone(), Some(h.abar)) {
-                if let Ok(st) = self.accept(at(pe0), s) {
+            if let Ok(s) = self.solve_line(at(pe0), h.line.clone(), Some(h.abar), mode) {
+                if let Ok(st) = self.accept(at(pe0), s, mode) {
                     return Ok(st);
                 }
             }
-            if let Ok(st) = self.continuation(at, h.pe0, pe0, h.line.clone(), h.abar) {
+            if let Ok(st) = self.continuation(at, h.pe0, pe0, h.line.clone(), h.abar, mode) {
                 return Ok(st);
             }
         }
         let p0 = pe0.min(1.2);
         let line = self.near_circle_guess(1.0, 0.0, p0);
-        self.continuation(at, p0, pe0, line, 1.0)
+        self.continuation(at, p0, pe0, line, 1.0, mode)
     }
 
     /// The instantaneous state at `(ā, Pe0)` (unknowns `ā̇`, `ρ̄(·)`): the circle
@@ -478,6 +523,20 @@ impl FreeModel {
         pe0: f64,
         hint: Option<&FreeState>,
     ) -> Result<FreeState, FreeError> {
+        self.rate_impl(abar, pe0, hint, true)
+    }
+
+    /// [`Self::rate_from`]; with `derived` false (an ODE right-hand side, which
+    /// needs `ā̇` only) the dissipation integral, about as costly as the dense check,
+    /// is skipped, so `friction_ratio` and `dissipation_integral` of a non-circular
+    /// state are NaN. Crate-private: such a state only serves as the next call's hint.
+    pub(crate) fn rate_impl(
+        &self,
+        abar: f64,
+        pe0: f64,
+        hint: Option<&FreeState>,
+        derived: bool,
+    ) -> Result<FreeState, FreeError> {
         check_pe0(pe0)?;
         if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
             return Err(FreeError::InvalidRadius { abar });
@@ -485,16 +544,38 @@ impl FreeModel {
         if crate::physics::circular::circle_admissible(abar, pe0) {
             return Ok(self.circle_state(abar, pe0));
         }
+        let full = Mode {
+            derived,
+            reduce_slack: false,
+        };
+        // As in steady_from: the rescue mode only where the default one fails.
+        self.rate_as((abar, pe0), hint, full).or_else(|e| {
+            let rescue = Mode {
+                reduce_slack: true,
+                ..full
+            };
+            self.rate_as((abar, pe0), hint, rescue).map_err(|_| e)
+        })
+    }
+
+    /// One attempt at a non-circular rate: from the hint, by continuation from it,
+    /// then by continuation from the circle's limit.
+    fn rate_as(
+        &self,
+        (abar, pe0): (f64, f64),
+        hint: Option<&FreeState>,
+        mode: Mode,
+    ) -> Result<FreeState, FreeError> {
         let prob = Problem::Rate { abar, pe0 };
         let at = |a: f64| Problem::Rate { abar: a, pe0 };
         if let Some(h) = hint.filter(|h| self.usable_hint(h)) {
-            if let Ok(s) = self.solve_line(prob, h.line.clone(), None) {
-                if let Ok(st) = self.accept(prob, s) {
+            if let Ok(s) = self.solve_line(prob, h.line.clone(), None, mode) {
+                if let Ok(st) = self.accept(prob, s, mode) {
                     return Ok(st);
                 }
             }
             if h.pe0 == pe0 && h.abar_dot != 0.0 {
-                if let Ok(st) = self.continuation(at, h.abar, abar, h.line.clone(), h.abar) {
+                if let Ok(st) = self.continuation(at, h.abar, abar, h.line.clone(), h.abar, mode) {
                     return Ok(st);
                 }
             }
@@ -503,7 +584,7 @@ impl FreeModel {
         let a0 = abar.min(a_c * 1.03);
         let b = a0 * indentation_rate(a0);
         let line = self.near_circle_guess(a0, b, pe0);
-        self.continuation(at, a0, abar, line, a0)
+        self.continuation(at, a0, abar, line, a0, mode)
     }
 
     /// The dense check of a state's line: the smallest rescaled band margin over
@@ -529,7 +610,7 @@ impl FreeModel {
     ) -> Result<FreeState, FreeError> {
         let prob = Self::problem_of(like);
         let e = self.evaluate(prob, line, Some(like.abar))?;
-        let mut st = self.state_of(prob, &e, 0, 1);
+        let mut st = self.state_of(prob, &e, 0, 1, true);
         st.dense_margin = self
             .dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params)
             .0;
@@ -615,11 +696,54 @@ impl FreeModel {
         line: ContourLine,
         guess: Option<f64>,
     ) -> Result<Eval, FreeError> {
-        let shape = if line.is_circle() {
-            LineShape::circle(self.config.harmonics)
+        let (shape, factor) = if line.is_circle() {
+            (LineShape::circle(self.config.harmonics), None)
         } else {
-            self.kernels.shape(&line)?
+            let ((alpha, beta), factor) = self.kernels.coefficients_factored(&line)?;
+            (
+                self.kernels.integrals(&line, alpha, beta),
+                factor.map(Arc::new),
+            )
         };
+        self.balance(prob, line, shape, factor, guess)
+    }
+
+    /// A line near `base` with the same detachment angle (a Jacobian column): its
+    /// coefficients from `base`'s least-squares factorization to first order
+    /// ([`Kernels::linearized`]), everything else (integrals, force balance,
+    /// margins) exact on the new line. Falls back to [`Self::evaluate`].
+    fn evaluate_near(
+        &self,
+        prob: Problem,
+        base: &Eval,
+        tangent: Option<&(LsTangent, IntTangent)>,
+        line: ContourLine,
+        guess: Option<f64>,
+    ) -> Result<Eval, FreeError> {
+        if let (Some(f), Some((t, ti))) = (base.factor.as_deref(), tangent) {
+            if !line.is_circle() {
+                if let Some((alpha, beta)) = self.kernels.linearized(f, t, &line)? {
+                    if let Some(shape) =
+                        self.kernels
+                            .integrals_near(ti, &base.shape, &line, alpha, beta)
+                    {
+                        return self.balance(prob, line, shape, None, guess);
+                    }
+                }
+            }
+        }
+        self.evaluate(prob, line, guess)
+    }
+
+    /// The force balance on an evaluated line: `ā` (steady) or `ā̇` (rate).
+    fn balance(
+        &self,
+        prob: Problem,
+        line: ContourLine,
+        shape: LineShape,
+        factor: Option<Arc<LsFactor>>,
+        guess: Option<f64>,
+    ) -> Result<Eval, FreeError> {
         let (abar, abar_dot) = match prob {
             Problem::Steady { pe0 } => {
                 let a = steady_radius(shape.elastic, pe0 * shape.lift, guess.unwrap_or(1.0))
@@ -643,6 +767,7 @@ impl FreeModel {
             abar,
             abar_dot,
             params,
+            factor,
         })
     }
 
@@ -752,25 +877,34 @@ impl FreeModel {
         guess: Option<f64>,
         c: f64,
     ) -> Result<Solution, FreeError> {
-        self.newton(prob, line, guess, c, false)
+        if line.is_circle() {
+            return Err(prob.fail("a circle cannot start the free-arc solve"));
+        }
+        let e = self.evaluate(prob, line, guess)?;
+        self.newton(prob, e, 1, c, false, None)
     }
 
+    /// Newton from the evaluated line `start` (`evals` evaluations spent on it),
+    /// optionally with a Jacobian from a previous solve at a nearby point (e.g. the
+    /// same line at another offset `c`, which shifts the residuals without changing
+    /// their slopes). The Jacobian only steers the iteration: the result is accepted
+    /// on its true residuals, so it is the same root to the tolerance either way.
     fn newton(
         &self,
         prob: Problem,
-        line: ContourLine,
-        guess: Option<f64>,
+        start: Eval,
+        mut evals: usize,
         c: f64,
         joint: bool,
+        jac0: Option<DMatrix<f64>>,
     ) -> Result<Solution, FreeError> {
         let tol = self.config.tolerance;
         let stall = 3e-3f64.max(1e3 * tol);
         let mut buf = Vec::new();
-        let mut evals = 1usize;
-        if line.is_circle() {
+        if start.line.is_circle() {
             return Err(prob.fail("a circle cannot start the free-arc solve"));
         }
-        let td0 = line.detachment_angle();
+        let td0 = start.line.detachment_angle();
         let line_of = |x: &DVector<f64>| {
             if joint {
                 ContourLine::new(x[0], &x.as_slice()[1..])
@@ -778,7 +912,7 @@ impl FreeModel {
                 ContourLine::new(td0, x.as_slice())
             }
         };
-        let mut e = self.evaluate(prob, line, guess)?;
+        let mut e = start;
         let mut x = if joint {
             let mut v = vec![td0];
             v.extend_from_slice(e.line.arc_values());
@@ -788,7 +922,7 @@ impl FreeModel {
         };
         let n = x.len();
         let mut f = self.residuals(&e, c, joint, &mut buf);
-        let mut jac: Option<DMatrix<f64>> = None;
+        let mut jac = jac0.filter(|j| j.shape() == (n, n));
         let mut fresh = false;
         let mut it = 0;
         let clampx = |v: &mut DVector<f64>| {
@@ -813,11 +947,19 @@ impl FreeModel {
             }
             if jac.is_none() {
                 let mut jm = DMatrix::zeros(n, n);
+                // The node columns share the line's least-squares factorization.
+                let tangent = e.factor.as_ref().map(|f| {
+                    let ti = self
+                        .kernels
+                        .integral_tangent(&e.line, &e.shape.alpha, &e.shape.beta);
+                    (f.tangent(), ti)
+                });
                 for col in 0..n {
                     let mut v = x.clone();
                     let hstep = if joint && col == 0 { 1e-7 } else { -1e-7 };
                     v[col] += hstep;
-                    let ej = self.evaluate(prob, line_of(&v), Some(e.abar))?;
+                    let ej =
+                        self.evaluate_near(prob, &e, tangent.as_ref(), line_of(&v), Some(e.abar))?;
                     evals += 1;
                     let fj = self.residuals(&ej, c, joint, &mut buf);
                     for row in 0..n {
@@ -893,14 +1035,16 @@ impl FreeModel {
             eval: e,
             iterations: it,
             evaluations: evals,
+            dense: None,
+            jac,
         })
     }
 
-    fn dense_of(&self, s: &Solution) -> f64 {
+    /// The dense margin of a candidate, with leaving the footprint counted as a
+    /// violation; the check itself is stored in the candidate for [`Self::check`].
+    fn dense_of(&self, s: &mut Solution) -> f64 {
+        let (mut m, _) = self.dense_pair(s);
         let e = &s.eval;
-        let mut m = self
-            .dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params)
-            .0;
         let rmax = e.line.max_arc_radius();
         if rmax > 1.0 {
             // Outside the footprint counts as a violation.
@@ -945,6 +1089,7 @@ impl FreeModel {
         prob: Problem,
         start: ContourLine,
         guess: Option<f64>,
+        mode: Mode,
     ) -> Result<Solution, FreeError> {
         let mut buf = Vec::new();
         let mut line = start;
@@ -955,14 +1100,20 @@ impl FreeModel {
         let mut sol: Option<Solution> = None;
         // Fast path: θ_d and the arc together (the footprint margin vanishing at θ_d),
         // accepted when the footprint is admissible everywhere before θ_d.
-        if let Ok(s) = self.newton(prob, line.clone(), abar, 0.0, true) {
+        let first = if line.is_circle() {
+            Err(prob.fail("a circle cannot start the free-arc solve"))
+        } else {
+            self.evaluate(prob, line.clone(), abar)
+                .and_then(|e| self.newton(prob, e, 1, 0.0, true, None))
+        };
+        if let Ok(s) = first {
             iters += s.iterations;
             evals += s.evaluations;
             let fp = self.footprint_min(&s.eval, &mut buf);
-            let dense = self.dense_of(&s);
+            let mut s = s;
+            let dense = self.dense_of(&mut s);
             if fp >= -OFFSET_TARGET {
                 if dense >= -OFFSET_TARGET {
-                    let mut s = s;
                     s.iterations = iters;
                     s.evaluations = evals;
                     return Ok(s);
@@ -970,22 +1121,40 @@ impl FreeModel {
                 // Lift the arc between its nodes by an offset, θ_d still free.
                 let mut cj = 1.02 * (-dense) + 1e-3 * self.config.check_tolerance;
                 let mut cur = s;
+                // Offsets known to be too small (the dense check fails) and too large
+                // (it passes with a slack above MAX_SLACK everywhere: the dip between
+                // the nodes that asked for the offset has gone, and the line is not the
+                // largest-area one). The first passing offset within the slack is kept.
+                let (mut c_lo, mut c_hi) = (0.0f64, f64::INFINITY);
                 for round in 0..40 {
                     if round >= 20 {
                         cj *= 1.05; // slow response of the dense minimum: overshoot a little
                     }
-                    match self.newton(prob, cur.eval.line.clone(), Some(cur.eval.abar), cj, true) {
-                        Ok(sc) => {
+                    if cj >= c_hi {
+                        cj = 0.5 * (c_lo + c_hi);
+                    }
+                    // From the previous round's line and Jacobian: only the offset moved.
+                    let jac0 = cur.jac.take();
+                    match self.newton(prob, cur.eval.clone(), 0, cj, true, jac0) {
+                        Ok(mut sc) => {
                             iters += sc.iterations;
                             evals += sc.evaluations;
-                            let d = self.dense_of(&sc);
+                            let d = self.dense_of(&mut sc);
                             let fp = self.footprint_min(&sc.eval, &mut buf);
                             cur = sc;
                             if d >= -OFFSET_TARGET && fp >= -OFFSET_TARGET {
-                                cur.iterations = iters;
-                                cur.evaluations = evals;
-                                return Ok(cur);
+                                if d <= MAX_SLACK || !mode.reduce_slack {
+                                    cur.iterations = iters;
+                                    cur.evaluations = evals;
+                                    return Ok(cur);
+                                }
+                                // Too slack: lower the offset by most of the slack
+                                // (margins follow a uniform offset about one for one).
+                                c_hi = cj;
+                                cj = (cj - 0.98 * d).max(0.5 * (c_lo + c_hi));
+                                continue;
                             }
+                            c_lo = c_lo.max(cj);
                             cj += 1.05 * (-d.min(fp)).max(0.0) + 1e-2 * self.config.check_tolerance;
                         }
                         Err(_) => break,
@@ -1072,9 +1241,9 @@ impl FreeModel {
                     break;
                 }
             }
-            let s = if f1 >= f2 { s1 } else { s2 };
+            let mut s = if f1 >= f2 { s1 } else { s2 };
             // Dense check of the free arc between the nodes: offset c to pass it.
-            let dense = self.dense_of(&s);
+            let dense = self.dense_of(&mut s);
             line = s.eval.line.clone();
             abar = Some(s.eval.abar);
             let fp = self.footprint_min(&s.eval, &mut buf);
@@ -1099,8 +1268,9 @@ impl FreeModel {
         l1: f64,
         start: ContourLine,
         abar: f64,
+        mode: Mode,
     ) -> Result<FreeState, FreeError> {
-        let mut cur = self.solve_line(prob_at(l0), start, Some(abar))?;
+        let mut cur = self.solve_line(prob_at(l0), start, Some(abar), mode)?;
         let mut lc = l0;
         let mut prev: Option<(f64, ContourLine)> = None;
         let span = (l1 - l0).abs();
@@ -1112,7 +1282,7 @@ impl FreeModel {
             if remaining <= 1e-14 * l1.abs().max(1.0) {
                 cur.iterations = iters;
                 cur.evaluations = evals;
-                return self.accept(prob_at(l1), cur);
+                return self.accept(prob_at(l1), cur, mode);
             }
             let h = step.min(remaining);
             let l = if h == remaining { l1 } else { lc + dir * h };
@@ -1124,8 +1294,8 @@ impl FreeModel {
             // line of node collocation (MODEL.md §10 pitfall) fails it, and a smaller
             // step then follows the smooth branch.
             let res = self
-                .solve_line(prob_at(l), line, Some(cur.eval.abar))
-                .and_then(|s| self.accept(prob_at(l), s.clone()).map(|_| s));
+                .solve_line(prob_at(l), line, Some(cur.eval.abar), mode)
+                .and_then(|mut s| self.check(prob_at(l), &mut s).map(|_| s));
             match res {
                 Ok(s) => {
                     iters += s.iterations;
@@ -1155,9 +1325,14 @@ impl FreeModel {
         e: &Eval,
         iterations: usize,
         evaluations: usize,
+        derived: bool,
     ) -> FreeState {
         let pe0 = prob.pe0();
-        let dissipation = self.kernels.dissipation(&e.line, &e.shape.alpha);
+        let dissipation = if derived {
+            self.kernels.dissipation(&e.line, &e.shape.alpha)
+        } else {
+            f64::NAN
+        };
         let area_ratio = e.abar * e.abar * e.shape.area / PI;
         let friction = (8.0 / (3.0 * PI)).sqrt()
             * area_ratio
@@ -1184,12 +1359,34 @@ impl FreeModel {
         }
     }
 
-    /// Final state with the whole-contour acceptance check.
-    fn accept(&self, prob: Problem, s: Solution) -> Result<FreeState, FreeError> {
-        let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations);
-        let (m, t) = self.dense_margin_of(&s.eval.line, &st.alpha, &st.beta, s.eval.params);
+    /// The dense check of a candidate, computed once and kept in it.
+    fn dense_pair(&self, s: &mut Solution) -> (f64, f64) {
+        if let Some(d) = s.dense {
+            return d;
+        }
+        let e = &s.eval;
+        let d = self.dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params);
+        s.dense = Some(d);
+        d
+    }
+
+    /// Final state with the whole-contour acceptance check (without the quantities
+    /// that only the dissipation integral gives — friction, `I`: NaN — when
+    /// `mode.derived` is false).
+    fn accept(&self, prob: Problem, mut s: Solution, mode: Mode) -> Result<FreeState, FreeError> {
+        let m = self.check(prob, &mut s)?;
+        let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations, mode.derived);
         st.dense_margin = m;
-        if !st.line.is_circle() && m > MAX_SLACK {
+        Ok(st)
+    }
+
+    /// The whole-contour acceptance check of a candidate (MODEL.md §10): admissible
+    /// on the dense set of angles, not visibly slack, inside the footprint. Returns
+    /// the dense margin. Continuation steps only need this, not the derived state
+    /// (whose dissipation integral costs as much as a few line evaluations).
+    fn check(&self, prob: Problem, s: &mut Solution) -> Result<f64, FreeError> {
+        let (m, t) = self.dense_pair(s);
+        if !s.eval.line.is_circle() && m > MAX_SLACK {
             // Admissible but with a large margin everywhere: not the largest-area line
             // (a stalled offset iteration); the callers fall back to continuation.
             return Err(prob.fail(format!(
@@ -1206,7 +1403,7 @@ impl FreeModel {
         if rmax > 1.0 + 1e-9 {
             return Err(prob.fail(format!("the line leaves the footprint (ρ̄ = {rmax:.9})")));
         }
-        Ok(st)
+        Ok(m)
     }
 }
 
