@@ -16,6 +16,7 @@
 //! | `model` | the model interface and its three models ([`ContactModel`]) | §5–§7 |
 //! | `dynamics::transient` | integration of `dā/dt̄` ([`evolve`]) | §7 (transient) |
 //! | `dynamics::protocol` | holds, slides, load changes ([`Protocol`]) | §8 |
+//! | `interfacial` | the optional friction law `c · Ft_poro + A τ_i(v)` ([`InterfacialFriction`], [`apparent_exponent`]) | §11 |
 //! | `dynamics::stiction` | critical static time, friction peak, sweeps ([`stiction_point`], [`steady_sweep`]) | §8 |
 //! | `units` | quantities with units ([`parse_quantity`]) | — |
 //! | `data` | reading measured `a(t)`, `Ft(t)` series ([`read_series`]) | — |
@@ -52,6 +53,7 @@ mod data;
 mod dynamics;
 mod fit;
 mod free;
+mod interfacial;
 mod interrupt;
 mod model;
 mod numerical;
@@ -67,16 +69,21 @@ pub use dynamics::protocol::{
 };
 pub use dynamics::stiction::{
     critical_static_time_bar, steady_sweep, steady_sweep_with, stiction_map, stiction_map_free,
-    stiction_map_with, stiction_point, stiction_point_free, StictionPoint,
+    stiction_map_with, stiction_map_with_friction, stiction_point, stiction_point_free,
+    StictionModel, StictionPoint,
 };
 pub use dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 pub use fit::{
-    fit_campaign, fit_indentation, fit_power_law, fit_transient, student_t_cdf, student_t_quantile,
-    CampaignOptions, CampaignRun, DataWindow, Estimate, Extra, FitDetails, FitError, FitReport,
-    FitSummary, IndentationOptions, Parameter, PowerLawOptions, ResidualRow, RunKind, RunResidual,
-    TransientOptions,
+    fit_campaign, fit_campaign_with_friction, fit_indentation, fit_power_law, fit_transient,
+    student_t_cdf, student_t_quantile, CampaignOptions, CampaignRun, DataWindow, Estimate, Extra,
+    FitDetails, FitError, FitReport, FitSummary, IndentationOptions, InterfacialFit, Parameter,
+    PowerLawOptions, ResidualRow, RunKind, RunResidual, TransientOptions,
 };
 pub use free::{ContourLine, FreeConfig, FreeError, FreeModel, FreeState};
+pub use interfacial::{
+    apparent_exponent, mixed_friction_ratio, FrictionSplit, InterfacialError, InterfacialFriction,
+    INTERFACIAL_EXPONENT, PORO_EXPONENT,
+};
 pub use interrupt::Interrupt;
 pub use model::{
     approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactRate,
@@ -101,7 +108,8 @@ pub use physics::parameters::{
 };
 pub use series::{contact_radius, ContactShape, SeriesError, ShapeSolver};
 pub use synthetic::{
-    synthetic_indentation, synthetic_sliding, synthetic_transient, IndentationPoint,
-    MeasurementNoise, Noise, RelaxationLaw, SlidingPoint,
+    synthetic_indentation, synthetic_sliding, synthetic_sliding_with_friction, synthetic_transient,
+    synthetic_transient_with_friction, IndentationPoint, MeasurementNoise, Noise, RelaxationLaw,
+    SlidingPoint,
 };
 pub use units::{parse_quantity, QuantityKind, UnitError};

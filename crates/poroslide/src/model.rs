@@ -70,6 +70,10 @@ pub struct ContactRate {
     /// The shape lies on an admissible range not connected to the circle
     /// (numerical model only; see [`crate::SteadyState::disconnected_branch`]).
     pub disconnected_branch: bool,
+    /// Contact area over that of the equilibrium circle, `A/A0 = ā² Ā/π`
+    /// (MODEL.md §7: `ā²` for a circle, `ā² (1 + ζ)/2` for the SI shape, the actual
+    /// area for the free line); the `A` of the interfacial friction (§11).
+    pub area_ratio: f64,
 }
 
 /// Caller-owned warm-start state for a sequence of rate evaluations at nearby states
@@ -154,6 +158,7 @@ impl ContactModel for CircularModel {
             lift: 0.0,
             elastic_load: PI / 2.0 * abar.powi(4),
             disconnected_branch: false,
+            area_ratio: abar * abar,
         })
     }
 
@@ -285,6 +290,7 @@ impl ContactModel for ApproximateModel {
             lift: PI / 2.0 * (1.0 - s.abar.powi(4)),
             elastic_load: PI / 2.0 * abar.powi(4),
             disconnected_branch: false,
+            area_ratio: abar * abar,
         })
     }
 
@@ -407,6 +413,7 @@ fn free_rate(r: &FreeState) -> ContactRate {
         lift: r.lift,
         elastic_load: r.elastic_load,
         disconnected_branch: false,
+        area_ratio: r.area_ratio,
     }
 }
 
@@ -418,6 +425,7 @@ fn contact_rate(r: &RateState) -> ContactRate {
         lift: r.lift,
         elastic_load: r.elastic_load,
         disconnected_branch: r.disconnected_branch,
+        area_ratio: r.area_ratio,
     }
 }
 

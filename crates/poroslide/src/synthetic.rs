@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::dynamics::protocol::{Protocol, ProtocolError};
 use crate::dynamics::transient::IntegratorConfig;
+use crate::interfacial::InterfacialFriction;
 use crate::model::ContactModel;
 use crate::physics::approximate::{approximate_friction_ratio, approximate_radius_ratio};
 use crate::physics::circular::indentation_radius;
@@ -122,6 +123,44 @@ pub fn synthetic_transient(
     times_s: &[f64],
     measurement: &MeasurementNoise,
 ) -> Result<Vec<SlidingPoint>, ParameterError> {
+    // the default law changes no bit (MODEL.md §11)
+    transient_inner(
+        law,
+        times_s,
+        measurement,
+        &InterfacialFriction::default(),
+        0.0,
+    )
+}
+
+/// [`synthetic_transient`] with the friction law of MODEL.md §11 for a circular
+/// contact sliding at `velocity_m_per_s`: `Ft = c F_s (a/a_s)^{9/2} + π a² τ_i(v)`,
+/// `F_s` (`law.steady_force_n`) the poroelastic steady friction with prefactor 1.
+/// Refused when `τ_i(v) < 0`.
+pub fn synthetic_transient_with_friction(
+    law: &RelaxationLaw,
+    times_s: &[f64],
+    measurement: &MeasurementNoise,
+    friction: &InterfacialFriction,
+    velocity_m_per_s: f64,
+) -> Result<Vec<SlidingPoint>, ProtocolError> {
+    friction.check_velocities(&[velocity_m_per_s])?;
+    Ok(transient_inner(
+        law,
+        times_s,
+        measurement,
+        friction,
+        velocity_m_per_s,
+    )?)
+}
+
+fn transient_inner(
+    law: &RelaxationLaw,
+    times_s: &[f64],
+    measurement: &MeasurementNoise,
+    friction: &InterfacialFriction,
+    velocity_m_per_s: f64,
+) -> Result<Vec<SlidingPoint>, ParameterError> {
     let a_s = crate::physics::parameters::positive("steady radius", law.steady_radius_m)?;
     let tau_s = crate::physics::parameters::positive("relaxation time", law.relaxation_time_s)?;
     let a_i = crate::physics::parameters::positive("initial radius", law.initial_radius_m)?;
@@ -139,7 +178,14 @@ pub fn synthetic_transient(
                 t_sli_s: t,
                 t_tot_s: t,
                 a_m: a_s * at + noise.draw(noise_m),
-                ft_n: steady_force_n * approximate_friction_ratio(at) + noise.draw(force_noise_n),
+                ft_n: friction
+                    .split(
+                        steady_force_n * approximate_friction_ratio(at),
+                        std::f64::consts::PI * (a_s * at).powi(2),
+                        velocity_m_per_s,
+                    )
+                    .total_n
+                    + noise.draw(force_noise_n),
             }
         })
         .collect())
@@ -156,11 +202,35 @@ pub fn synthetic_sliding(
     sliding_times_s: &[f64],
     measurement: &MeasurementNoise,
 ) -> Result<Vec<SlidingPoint>, ProtocolError> {
+    // the default law changes no bit (MODEL.md §11)
+    synthetic_sliding_with_friction(
+        setup,
+        model,
+        static_time_s,
+        velocity_m_per_s,
+        sliding_times_s,
+        measurement,
+        &InterfacialFriction::default(),
+    )
+}
+
+/// [`synthetic_sliding`] with the friction law `Ft = c · Ft_poro + A τ_i(v)` of
+/// MODEL.md §11 (refused when `τ_i(v) < 0`); the default law gives the same file.
+pub fn synthetic_sliding_with_friction(
+    setup: &ContactSetup,
+    model: &dyn ContactModel,
+    static_time_s: f64,
+    velocity_m_per_s: f64,
+    sliding_times_s: &[f64],
+    measurement: &MeasurementNoise,
+    friction: &InterfacialFriction,
+) -> Result<Vec<SlidingPoint>, ProtocolError> {
     let (noise_m, force_noise_n) = (measurement.radius_m, measurement.force_n);
     let last = sliding_times_s.last().copied().unwrap_or(0.0).max(1e-9);
     let protocol = Protocol::static_then_slide(*setup, static_time_s, velocity_m_per_s, last);
     let times: Vec<f64> = sliding_times_s.iter().map(|t| t + static_time_s).collect();
-    let report = protocol.simulate(model, &times, &IntegratorConfig::default())?;
+    let config = IntegratorConfig::default();
+    let report = protocol.simulate_with_friction(model, &times, &config, friction)?;
     let mut noise = Noise::new(measurement.seed);
     Ok(report
         .samples

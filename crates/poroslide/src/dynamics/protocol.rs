@@ -10,6 +10,7 @@ use serde::Serialize;
 use thiserror::Error;
 
 use crate::dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
+use crate::interfacial::{InterfacialError, InterfacialFriction};
 use crate::model::{ContactModel, ModelError, RateWorkspace};
 use crate::physics::approximate::relaxation_time;
 use crate::physics::circular::indentation_time;
@@ -26,6 +27,9 @@ pub enum ProtocolError {
     /// The protocol itself is malformed.
     #[error("segment {segment}: {message}")]
     Segment { segment: usize, message: String },
+    /// The interfacial friction law is invalid for this protocol (MODEL.md §11).
+    #[error(transparent)]
+    Interfacial(#[from] InterfacialError),
     /// The protocol has no segment of positive duration.
     #[error("the protocol has no segment of positive duration")]
     Empty,
@@ -125,8 +129,16 @@ pub struct Sample {
     pub a_m: f64,
     /// `ā = a/a0(F)`.
     pub abar: f64,
-    /// Friction force `Ft`, N.
+    /// Friction force `Ft`, N (with an interfacial friction law, MODEL.md §11, the
+    /// whole `c · Ft_poro + A τ_i`).
     pub ft_n: f64,
+    /// With an interfacial friction law ([`Protocol::simulate_with_friction`]): its
+    /// poroelastic part `c · Ft_poro`, N; absent (and not serialized) otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ft_poro_n: Option<f64>,
+    /// With an interfacial friction law: its interfacial part `A τ_i(v)`, N.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ft_interfacial_n: Option<f64>,
     /// `Ft/F`.
     pub ft_over_f: f64,
     /// Péclet number `Pe0 = τ v/a0` of the current segment.
@@ -143,6 +155,10 @@ pub struct Sample {
     pub load_n: f64,
     /// Sliding velocity, m/s.
     pub velocity_m_per_s: f64,
+    /// The actual contact area `A` of the model (MODEL.md §7, §11), m² (not
+    /// serialized: the outputs keep their columns).
+    #[serde(skip)]
+    pub contact_area_m2: f64,
 }
 
 /// Whether a sliding transient rises or falls to its steady state (MODEL.md §6, §8).
@@ -314,6 +330,42 @@ impl Protocol {
         times_s: &[f64],
         config: &IntegratorConfig,
     ) -> Result<ProtocolReport, ProtocolError> {
+        self.simulate_inner(model, times_s, config, None)
+    }
+
+    /// [`Protocol::simulate`] with the friction law of MODEL.md §11,
+    /// `Ft = c · Ft_poro + A τ_i(v)`: `ft_n` and `ft_over_f` are the whole friction,
+    /// the samples carry its two parts (`ft_poro_n`, `ft_interfacial_n`), and the
+    /// transients' friction ratios use the whole law. Refused when `τ_i < 0` at a
+    /// sliding velocity of the protocol. With the default law every number is that
+    /// of [`Protocol::simulate`], bit for bit.
+    pub fn simulate_with_friction(
+        &self,
+        model: &dyn ContactModel,
+        times_s: &[f64],
+        config: &IntegratorConfig,
+        friction: &InterfacialFriction,
+    ) -> Result<ProtocolReport, ProtocolError> {
+        friction.check_velocities(&self.sliding_velocities())?;
+        self.simulate_inner(model, times_s, config, Some(friction))
+    }
+
+    /// The velocities of the sliding segments, in order.
+    pub fn sliding_velocities(&self) -> Vec<f64> {
+        self.segments
+            .iter()
+            .filter(|s| s.kind == SegmentKind::Slide)
+            .map(|s| s.velocity_m_per_s)
+            .collect()
+    }
+
+    fn simulate_inner(
+        &self,
+        model: &dyn ContactModel,
+        times_s: &[f64],
+        config: &IntegratorConfig,
+        friction: Option<&InterfacialFriction>,
+    ) -> Result<ProtocolReport, ProtocolError> {
         self.validate()?;
         let total = self.total_duration_s();
         let increasing = times_s.windows(2).all(|w| w[1] >= w[0]);
@@ -381,6 +433,17 @@ impl Protocol {
             }
             let end = start + segment.duration_s;
             let abar_start = radius / scales.a0_m;
+            let area0 = std::f64::consts::PI * scales.a0_m * scales.a0_m;
+            // Ft/F of a state under the friction law in use (MODEL.md §11)
+            let whole = |r: &crate::model::ContactRate| match friction {
+                None => r.friction_ratio,
+                Some(law) => law.friction_ratio(
+                    r.friction_ratio,
+                    r.area_ratio * area0,
+                    segment.velocity_m_per_s,
+                    setup.load_n(),
+                ),
+            };
             // samples in [start, end), and the final end in the last timed segment
             let mut offsets = Vec::new();
             let first_sample = next_sample;
@@ -431,13 +494,29 @@ impl Protocol {
                     );
                 }
                 let ft_over_f = state.map_or(0.0, |s| s.friction_ratio);
+                let area = state.map_or(0.0, |s| s.area_ratio) * area0;
+                // with a law: the whole Ft/F, and the two parts in newtons
+                let (whole_ratio, split) = match friction {
+                    None => (ft_over_f, None),
+                    Some(law) => (
+                        law.friction_ratio(
+                            ft_over_f,
+                            area,
+                            segment.velocity_m_per_s,
+                            setup.load_n(),
+                        ),
+                        Some(law.split(ft_over_f * setup.load_n(), area, segment.velocity_m_per_s)),
+                    ),
+                };
                 report.samples.push(Sample {
                     t_sli_s: t - sliding_start,
                     t_tot_s: t,
                     a_m: abar * scales.a0_m,
                     abar,
-                    ft_n: ft_over_f * setup.load_n(),
-                    ft_over_f,
+                    ft_n: whole_ratio * setup.load_n(),
+                    ft_poro_n: split.map(|s| s.poro_n),
+                    ft_interfacial_n: split.map(|s| s.interfacial_n),
+                    ft_over_f: whole_ratio,
                     pe0,
                     zeta: state.map_or(1.0, |s| s.zeta),
                     lift: state.map_or(0.0, |s| s.lift),
@@ -445,16 +524,14 @@ impl Protocol {
                     segment: index,
                     load_n: setup.load_n(),
                     velocity_m_per_s: segment.velocity_m_per_s,
+                    contact_area_m2: area,
                 });
             }
             if segment.kind == SegmentKind::Slide {
                 let steady = model.steady_abar(pe0).map_err(model_error)?;
                 let steady_state = model.rate(steady, pe0).map_err(model_error)?;
                 let initial_friction = if abar_start > 0.0 {
-                    model
-                        .rate(abar_start, pe0)
-                        .map_err(model_error)?
-                        .friction_ratio
+                    whole(&model.rate(abar_start, pe0).map_err(model_error)?)
                 } else {
                     0.0
                 };
@@ -471,8 +548,8 @@ impl Protocol {
                     } else {
                         TransientKind::Undershoot
                     },
-                    steady_friction_ratio: steady_state.friction_ratio,
-                    initial_over_steady_friction: initial_friction / steady_state.friction_ratio,
+                    steady_friction_ratio: whole(&steady_state),
+                    initial_over_steady_friction: initial_friction / whole(&steady_state),
                     relaxation_time_s: relaxation_time(scales.tau_s, steady),
                 });
             }
@@ -574,9 +651,36 @@ impl SlideExperiment {
         points: usize,
         config: &IntegratorConfig,
     ) -> Result<ProtocolReport, ProtocolError> {
+        self.simulate_inner(model, points, config, None)
+    }
+
+    /// [`SlideExperiment::simulate`] with the friction law of MODEL.md §11 (see
+    /// [`Protocol::simulate_with_friction`]).
+    pub fn simulate_with_friction(
+        &self,
+        model: &dyn ContactModel,
+        points: usize,
+        config: &IntegratorConfig,
+        friction: &InterfacialFriction,
+    ) -> Result<ProtocolReport, ProtocolError> {
+        self.simulate_inner(model, points, config, Some(friction))
+    }
+
+    fn simulate_inner(
+        &self,
+        model: &dyn ContactModel,
+        points: usize,
+        config: &IntegratorConfig,
+        friction: Option<&InterfacialFriction>,
+    ) -> Result<ProtocolReport, ProtocolError> {
         let start = self.protocol.sliding_start_s().unwrap_or(0.0);
         let times = Protocol::uniform_times(start, start + self.sliding_duration_s, points);
-        let mut report = self.protocol.simulate(model, &times, config)?;
+        let mut report = match friction {
+            None => self.protocol.simulate(model, &times, config)?,
+            Some(law) => self
+                .protocol
+                .simulate_with_friction(model, &times, config, law)?,
+        };
         let sliding_times = Protocol::uniform_times(0.0, self.sliding_duration_s, points);
         for (s, t) in report.samples.iter_mut().zip(sliding_times) {
             s.t_sli_s = t;

@@ -7,10 +7,12 @@
 use crate::Interrupt;
 use serde::Serialize;
 
+use crate::interfacial::{mixed_friction_ratio, InterfacialError, InterfacialFriction};
 use crate::model::ModelError;
 use crate::numerical::NumericalModel;
 use crate::physics::approximate::approximate_friction_ratio;
 use crate::physics::circular::{indentation_radius, indentation_time};
+use crate::physics::parameters::ContactSetup;
 
 /// Where friction peaks appear at one Péclet number, all reduced (`t̄ = t/τ`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -59,6 +61,7 @@ pub fn stiction_point(
         pe0,
         (steady.abar, steady.zeta, steady.friction_ratio),
         static_time_bar,
+        approximate_friction_ratio,
         |a_i| model.rate(a_i, pe0).ok().map(|r| r.friction_ratio),
     )
 }
@@ -75,6 +78,7 @@ pub fn stiction_point_free(
         pe0,
         (steady.abar, steady.rear_rho(), steady.friction_ratio),
         static_time_bar,
+        approximate_friction_ratio,
         |a_i| {
             model
                 .rate_from(a_i, pe0, None)
@@ -101,10 +105,99 @@ pub fn stiction_map_free(
         .collect()
 }
 
+/// A steady solver for a stiction map with the friction law of MODEL.md §11: the
+/// SI model or the free contact line.
+#[derive(Debug, Clone, Copy)]
+pub enum StictionModel<'a> {
+    /// The numerical model of §7.
+    Numerical(&'a NumericalModel),
+    /// The free contact line of §10.
+    Free(&'a crate::free::FreeModel),
+}
+
+impl StictionModel<'_> {
+    /// Steady `(ā_s, ζ or ρ̄(π), Ft/F, A/A0)`.
+    fn steady(&self, pe0: f64) -> Result<(f64, f64, f64, f64), ModelError> {
+        Ok(match self {
+            StictionModel::Numerical(m) => {
+                let s = m.steady(pe0)?;
+                (s.abar, s.zeta, s.friction_ratio, s.area_ratio)
+            }
+            StictionModel::Free(m) => {
+                let s = m.steady(pe0)?;
+                (s.abar, s.rear_rho(), s.friction_ratio, s.area_ratio)
+            }
+        })
+    }
+
+    /// `(Ft/F, A/A0)` of the instantaneous state at `abar`, if admissible.
+    fn rate(&self, abar: f64, pe0: f64) -> Option<(f64, f64)> {
+        match self {
+            StictionModel::Numerical(m) => m
+                .rate(abar, pe0)
+                .ok()
+                .map(|r| (r.friction_ratio, r.area_ratio)),
+            StictionModel::Free(m) => m
+                .rate_from(abar, pe0, None)
+                .ok()
+                .map(|r| (r.friction_ratio, r.area_ratio)),
+        }
+    }
+}
+
+/// The stiction map with the friction law `Ft = c · Ft_poro + A τ_i(v)` of MODEL.md
+/// §11 on the film, probe and load of `setup` (each `Pe0` is a velocity there):
+/// `steady_friction_ratio` and `peak_over_steady_model` use the whole law with the
+/// model's areas, and `peak_over_steady` is the mixed approximate law
+/// `(1 − s)(a/a_s)^{9/2} + s (a/a_s)²`, `s = A_s τ_i / F_s` the interfacial share of
+/// the steady friction. Refused when `τ_i < 0` at one of the velocities. With the
+/// default law the points are those of [`stiction_map`] / [`stiction_map_free`].
+pub fn stiction_map_with_friction(
+    model: StictionModel<'_>,
+    pe0: &[f64],
+    static_time_bar: Option<f64>,
+    friction: &InterfacialFriction,
+    setup: &ContactSetup,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Result<StictionPoint, ModelError>>, InterfacialError> {
+    use rayon::prelude::*;
+    let scales = setup.scales();
+    let velocities: Vec<f64> = pe0.iter().map(|p| scales.velocity_for_peclet(*p)).collect();
+    friction.check_velocities(&velocities)?;
+    let load = setup.load_n();
+    let area0 = std::f64::consts::PI * scales.a0_m * scales.a0_m;
+    Ok(pe0
+        .par_iter()
+        .zip(&velocities)
+        .map(|(&p, &v)| {
+            let whole =
+                |(ratio, area): (f64, f64)| friction.friction_ratio(ratio, area * area0, v, load);
+            let r = model.steady(p).and_then(|(a_s, zeta, ratio, area)| {
+                let steady = whole((ratio, area));
+                let share = if steady > 0.0 {
+                    area * area0 * friction.stress_at(v) / load / steady
+                } else {
+                    0.0
+                };
+                point_from(
+                    p,
+                    (a_s, zeta, steady),
+                    static_time_bar,
+                    |x| mixed_friction_ratio(share, x),
+                    |a_i| model.rate(a_i, p).map(whole),
+                )
+            });
+            progress();
+            r
+        })
+        .collect())
+}
+
 fn point_from(
     pe0: f64,
     (a_s, zeta, steady_friction): (f64, f64, f64),
     static_time_bar: Option<f64>,
+    approximate_peak: impl Fn(f64) -> f64,
     rate_friction: impl Fn(f64) -> Option<f64>,
 ) -> Result<StictionPoint, ModelError> {
     let critical = critical_static_time_bar(a_s);
@@ -126,7 +219,7 @@ fn point_from(
         point.initial_abar = Some(a_i);
         point.peak = Some(peak);
         point.peak_over_steady = Some(if peak {
-            approximate_friction_ratio(a_i / a_s)
+            approximate_peak(a_i / a_s)
         } else {
             1.0
         });
@@ -263,6 +356,37 @@ mod tests {
         assert!(stopped
             .iter()
             .all(|r| matches!(r, Err(ModelError::Interrupted))));
+    }
+
+    #[test]
+    fn the_default_friction_law_gives_the_plain_map_and_a_stress_lowers_the_peak() {
+        let m = NumericalModel::new(NumericalConfig::default()).unwrap();
+        let setup = ContactSetup::paper_default();
+        let pe0 = [0.5, 3.0, 6.0, 9.0];
+        let plain = stiction_map(&m, &pe0, Some(3.0), &|| {});
+        let map = |law: &InterfacialFriction, t: Option<f64>| {
+            stiction_map_with_friction(StictionModel::Numerical(&m), &pe0, t, law, &setup, &|| {})
+        };
+        assert_eq!(
+            plain,
+            map(&InterfacialFriction::default(), Some(3.0)).unwrap()
+        );
+        let law = InterfacialFriction::new(1.0, 1e6, 0.0, 1e-6).unwrap();
+        let mixed = map(&law, Some(3.0)).unwrap();
+        for (p, q) in plain.iter().zip(&mixed) {
+            let (p, q) = (p.as_ref().unwrap(), q.as_ref().unwrap());
+            assert!(q.steady_friction_ratio > p.steady_friction_ratio);
+            if p.peak == Some(true) {
+                // a² grows more slowly than a^{9/2}: a smaller peak
+                assert!(q.peak_over_steady.unwrap() < p.peak_over_steady.unwrap());
+                assert!(q.peak_over_steady.unwrap() > 1.0);
+                if let (Some(pm), Some(qm)) = (p.peak_over_steady_model, q.peak_over_steady_model) {
+                    assert!(qm < pm);
+                }
+            }
+        }
+        let negative = InterfacialFriction::new(1.0, 0.0, 1e3, 1e-3).unwrap();
+        assert!(map(&negative, None).is_err());
     }
 
     #[test]

@@ -28,7 +28,10 @@ use crate::physics::parameters::{positive, ParameterError};
 
 use self::core::{covariance_at, minimize, rms, solve, EstimateSet, Residuals, Solution};
 pub use self::core::{student_t_cdf, student_t_quantile, Estimate, FitSummary, ResidualRow};
-pub use model_fit::{fit_campaign, CampaignOptions, CampaignRun, RunKind, RunResidual};
+pub use model_fit::{
+    fit_campaign, fit_campaign_with_friction, CampaignOptions, CampaignRun, InterfacialFit,
+    RunKind, RunResidual,
+};
 pub use parameter::Parameter;
 
 /// Why a fit gave no answer.

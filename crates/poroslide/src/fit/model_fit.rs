@@ -19,6 +19,7 @@ use super::{DataWindow, Extra, FitDetails, FitError, FitReport, Parameter};
 use crate::data::{require_points, Series};
 use crate::dynamics::protocol::Protocol;
 use crate::dynamics::transient::IntegratorConfig;
+use crate::interfacial::InterfacialFriction;
 use crate::interrupt::Interrupt;
 use crate::numerical::{NumericalConfig, NumericalModel};
 use crate::physics::circular::indentation_radius;
@@ -75,6 +76,38 @@ pub struct CampaignOptions {
     pub interrupt: Interrupt,
 }
 
+/// The friction law of a sliding or campaign fit (MODEL.md §11):
+/// `Ft = c · Ft_poro + A τ_i(v)`, `τ_i(v) = τ_0 + β ln(v/v_ref)`. `law` holds the
+/// values of what is not fitted and the starting values of what is (`c` is fitted
+/// whenever a run's force is, from `law.prefactor`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InterfacialFit {
+    /// Fixed and starting values; `v_ref` is always fixed.
+    pub law: InterfacialFriction,
+    /// Fit `τ_0` (needs force data with a transient: [`FitError::NotIdentifiable`]
+    /// otherwise, since `c Ft_poro ∝ a^{9/2}` and `A τ_0 ∝ a²` are told apart only by
+    /// a changing radius).
+    pub fit_stress: bool,
+    /// Fit `β` as well (needs force data at two velocities or more).
+    pub fit_log_slope: bool,
+}
+
+impl Default for CampaignOptions {
+    /// The paper's geometry (PDMA film thickness, 25.9 mm probe), starting values
+    /// from the data, the default numerical model, no edge band fitted.
+    fn default() -> Self {
+        CampaignOptions {
+            thickness_m: crate::physics::parameters::PDMA_THICKNESS_M,
+            probe_radius_m: crate::physics::parameters::PAPER_PROBE_RADIUS_M,
+            start_modulus_pa: None,
+            start_mobility_m4_per_n_s: None,
+            fit_edge_band: false,
+            numerical: NumericalConfig::default(),
+            interrupt: Interrupt::default(),
+        }
+    }
+}
+
 /// Residual summary of one (run, quantity) block.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunResidual {
@@ -118,10 +151,33 @@ struct CampaignProblem<'a> {
     /// (the first failing run in run order, so the same whatever the threads): what
     /// the fit reports instead of "the model could not be evaluated".
     last_failure: std::sync::Mutex<Option<ModelFailure>>,
+    /// The friction law: fixed values, starting values, what is fitted.
+    friction: InterfacialFit,
+    /// Scale of the internal interfacial parameters, Pa (`τ_0 = S q`).
+    stress_scale: f64,
+    /// The last simulations, keyed by the bits of `(E, κ, w̄)`: `c`, `τ_0` and `β`
+    /// do not change them (a pure memo within one fit: the same numbers, fewer runs).
+    memo: std::sync::Mutex<Vec<(SimulationKey, Arc<Vec<RunSimulation>>)>>,
 }
 
 /// Model values of one run: radii and friction forces at its times (SI).
 type RunValues = (Vec<f64>, Vec<f64>);
+
+/// The bits of the parameters a simulation depends on.
+type SimulationKey = (u64, u64, Option<u64>);
+
+/// One run simulated: radii, poroelastic friction (prefactor 1) and contact areas at
+/// its times (SI), and its sliding velocity.
+#[derive(Debug, Clone)]
+struct RunSimulation {
+    a: Vec<f64>,
+    ft_poro: Vec<f64>,
+    area: Vec<f64>,
+    velocity: f64,
+}
+
+/// Simulations kept by the memo (a Jacobian's columns share one base point).
+const MEMO_SIZE: usize = 4;
 
 /// A run the model could not simulate, and why.
 #[derive(Debug, Clone)]
@@ -135,6 +191,8 @@ struct Params {
     mobility: f64,
     edge_band: Option<f64>,
     prefactor: f64,
+    /// The friction law at these parameters (its `c` is `prefactor`).
+    law: InterfacialFriction,
 }
 
 impl CampaignProblem<'_> {
@@ -145,11 +203,22 @@ impl CampaignProblem<'_> {
             q[k - 1].exp()
         });
         let prefactor = if self.any_force { q[k].exp() } else { 1.0 };
+        k += usize::from(self.any_force);
+        let mut law = self.friction.law;
+        law.prefactor = prefactor;
+        if self.friction.fit_stress {
+            law.stress_pa = self.stress_scale * q[k];
+            k += 1;
+        }
+        if self.friction.fit_log_slope {
+            law.log_slope_pa = self.stress_scale * q[k];
+        }
         Params {
             modulus: q[0].exp(),
             mobility: q[1].exp(),
             edge_band,
             prefactor,
+            law,
         }
     }
 
@@ -169,6 +238,52 @@ impl CampaignProblem<'_> {
 
     fn try_evaluate(&self, q: &[f64]) -> Result<Vec<RunValues>, ModelFailure> {
         let p = self.unpack(q);
+        let runs = self.simulate_memo(&p)?;
+        // Ft = c Ft_poro + A τ_i(v) (MODEL.md §11); by default A · 0 adds nothing
+        Ok(runs
+            .iter()
+            .map(|r| {
+                let stress = p.law.stress_at(r.velocity);
+                let ft = r
+                    .ft_poro
+                    .iter()
+                    .zip(&r.area)
+                    .map(|(f, area)| f * p.prefactor + area * stress)
+                    .collect();
+                (r.a.clone(), ft)
+            })
+            .collect())
+    }
+
+    /// The simulations at `p`'s film parameters, from the memo when they were run.
+    fn simulate_memo(&self, p: &Params) -> Result<Arc<Vec<RunSimulation>>, ModelFailure> {
+        let key = (
+            p.modulus.to_bits(),
+            p.mobility.to_bits(),
+            p.edge_band.map(f64::to_bits),
+        );
+        let hit = self
+            .memo
+            .lock()
+            .ok()
+            .and_then(|memo| memo.iter().find(|(k, _)| *k == key).map(|(_, v)| v.clone()));
+        if let Some(runs) = hit {
+            for _ in &self.runs {
+                (self.progress)();
+            }
+            return Ok(runs);
+        }
+        let runs = Arc::new(self.simulate(p)?);
+        if let Ok(mut memo) = self.memo.lock() {
+            if memo.len() >= MEMO_SIZE {
+                memo.remove(0);
+            }
+            memo.push((key, runs.clone()));
+        }
+        Ok(runs)
+    }
+
+    fn simulate(&self, p: &Params) -> Result<Vec<RunSimulation>, ModelFailure> {
         let all = |reason: String| ModelFailure {
             run: "all runs".into(),
             reason,
@@ -215,7 +330,12 @@ impl CampaignProblem<'_> {
                                     .map_err(|e| failed(e.to_string()))
                             })
                             .collect::<Result<Vec<f64>, _>>()?;
-                        (a, Vec::new())
+                        RunSimulation {
+                            a,
+                            ft_poro: Vec::new(),
+                            area: Vec::new(),
+                            velocity: 0.0,
+                        }
                     }
                     RunKind::Sliding {
                         velocity_m_per_s,
@@ -230,11 +350,12 @@ impl CampaignProblem<'_> {
                         let report = protocol
                             .simulate(model.as_ref(), &run.times, &IntegratorConfig::default())
                             .map_err(|e| failed(e.to_string()))?;
-                        report
-                            .samples
-                            .iter()
-                            .map(|s| (s.a_m, s.ft_n * p.prefactor))
-                            .unzip()
+                        RunSimulation {
+                            a: report.samples.iter().map(|s| s.a_m).collect(),
+                            ft_poro: report.samples.iter().map(|s| s.ft_n).collect(),
+                            area: report.samples.iter().map(|s| s.contact_area_m2).collect(),
+                            velocity: velocity_m_per_s,
+                        }
                     }
                 };
                 (self.progress)();
@@ -259,6 +380,64 @@ impl CampaignProblem<'_> {
             },
             (error, _) => error,
         }
+    }
+
+    /// `c` and `τ_0` (and `β`) are told apart only where the radius changes:
+    /// refuse force data on which their weighted columns `c Ft_poro`, `A` (and
+    /// `A ln(v/v_ref)`) are parallel, e.g. a steady-state file.
+    fn check_separable(&self, q: &[f64]) -> Result<(), FitError> {
+        let p = self.unpack(q);
+        let Ok(sims) = self.simulate_memo(&p) else {
+            return Ok(()); // the solve reports why the model fails
+        };
+        let mut columns: Vec<Vec<f64>> =
+            vec![Vec::new(); 2 + usize::from(self.friction.fit_log_slope)];
+        let mut radius: Vec<f64> = Vec::new();
+        for b in self.blocks.iter().filter(|b| b.force) {
+            let r = &sims[b.run];
+            let log_v = (r.velocity / p.law.reference_velocity_m_per_s).ln();
+            for ((f, area), a) in r.ft_poro.iter().zip(&r.area).zip(&r.a) {
+                columns[0].push(p.prefactor * f / b.sigma);
+                columns[1].push(area / b.sigma);
+                if let Some(c) = columns.get_mut(2) {
+                    c.push(area * log_v / b.sigma);
+                }
+                radius.push(*a);
+            }
+        }
+        let n = columns[0].len();
+        let m = nalgebra::DMatrix::from_fn(n, columns.len(), |i, j| {
+            let norm = columns[j].iter().map(|v| v * v).sum::<f64>().sqrt();
+            columns[j][i] / norm.max(1e-300)
+        });
+        let sigma = m.singular_values();
+        let (smin, smax) = (sigma.min(), sigma.max());
+        if smin.is_nan() || smin <= SEPARATION_TOLERANCE * smax {
+            let (lo, hi) = radius
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(l, h), a| (l.min(*a), h.max(*a)));
+            let names = if self.friction.fit_log_slope {
+                "c, tau_0 and beta"
+            } else {
+                "c and tau_0"
+            };
+            return Err(FitError::NotIdentifiable {
+                state: format!(
+                    "E = {:.6e} Pa, kappa = {:.6e} m^4/(N s)",
+                    p.modulus, p.mobility
+                ),
+                detail: format!(
+                    "{names} cannot be told apart by these friction data: over them the \
+                     model's contact radius changes by {:.1e} (relative), so c Ft_poro \
+                     (~ a^9/2) and A tau_i (~ a^2) have the same shape (smallest singular \
+                     value {:.1e} of the largest); fit data that contain the sliding \
+                     transient, or hold tau_0 fixed (MODEL.md section 11)",
+                    (hi - lo) / hi.max(1e-300),
+                    smin / smax.max(1e-300)
+                ),
+            });
+        }
+        Ok(())
     }
 
     fn split(&self, q: &[f64]) -> Option<Vec<Vec<f64>>> {
@@ -304,7 +483,35 @@ pub fn fit_campaign(
     options: &CampaignOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Result<FitReport, FitError> {
+    fit_campaign_with_friction(runs, options, &InterfacialFit::default(), progress)
+}
+
+/// Smallest singular value, relative to the largest, of the unit-normalized force
+/// columns of `c`, `τ_0` (and `β`) below which they are declared inseparable: the
+/// relative change of `a^{5/2}` (the ratio of the two terms' shapes) over the data
+/// is then below about 1e-4, far below any measured transient.
+const SEPARATION_TOLERANCE: f64 = 1e-4;
+
+/// [`fit_campaign`] with the friction law of MODEL.md §11,
+/// `Ft = c · Ft_poro + A τ_i(v)`, `τ_i(v) = τ_0 + β ln(v/v_ref)`: `friction` fixes
+/// `τ_0`, `β` and `v_ref` or fits `τ_0` (one run with a transient suffices) and `β`
+/// (force data at two velocities or more). Reports `tau_0`, `beta` with their
+/// standard errors and intervals, their correlations with `c`
+/// (`correlation_c_tau_0`, …) and the interfacial share of the fitted friction.
+/// Force data without a transient (a steady-state file) cannot tell `c` from `τ_0`:
+/// [`FitError::NotIdentifiable`]. With the default (`InterfacialFit::default()`)
+/// the report is that of [`fit_campaign`], bit for bit.
+pub fn fit_campaign_with_friction(
+    runs: &[CampaignRun],
+    options: &CampaignOptions,
+    friction: &InterfacialFit,
+    progress: &(dyn Fn() + Sync),
+) -> Result<FitReport, FitError> {
     positive("thickness", options.thickness_m)?;
+    friction.law.validate().map_err(|e| FitError::Input {
+        file: "friction law".into(),
+        message: e.to_string(),
+    })?;
     positive("probe radius", options.probe_radius_m)?;
     if runs.is_empty() {
         return Err(FitError::Input {
@@ -315,7 +522,52 @@ pub fn fit_campaign(
     let any_force = runs
         .iter()
         .any(|r| r.use_force && matches!(r.kind, RunKind::Sliding { .. }));
-    let n_params = 2 + usize::from(options.fit_edge_band) + usize::from(any_force);
+    let fitting_interfacial = friction.fit_stress || friction.fit_log_slope;
+    if fitting_interfacial && !any_force {
+        return Err(FitError::Input {
+            file: runs[0].name.clone(),
+            message: "fitting the interfacial stress needs friction data (fit the force too)"
+                .into(),
+        });
+    }
+    let sliding_velocities = |force_only: bool| -> Vec<f64> {
+        runs.iter()
+            .filter(|r| r.use_force || !force_only)
+            .filter_map(|r| match r.kind {
+                RunKind::Sliding {
+                    velocity_m_per_s, ..
+                } => Some(velocity_m_per_s),
+                RunKind::Indentation => None,
+            })
+            .collect()
+    };
+    let force_velocities = sliding_velocities(true);
+    if friction.fit_log_slope
+        && !force_velocities
+            .iter()
+            .any(|v| (v / force_velocities[0] - 1.0).abs() > 1e-9)
+    {
+        return Err(FitError::Input {
+            file: runs[0].name.clone(),
+            message: "the slope beta of the interfacial stress against ln v needs friction \
+                      data at two velocities or more"
+                .into(),
+        });
+    }
+    if !fitting_interfacial {
+        friction
+            .law
+            .check_velocities(&sliding_velocities(false))
+            .map_err(|e| FitError::Input {
+                file: runs[0].name.clone(),
+                message: e.to_string(),
+            })?;
+    }
+    let n_params = 2
+        + usize::from(options.fit_edge_band)
+        + usize::from(any_force)
+        + usize::from(friction.fit_stress)
+        + usize::from(friction.fit_log_slope);
     let mut prepared = Vec::new();
     let mut blocks = Vec::new();
     let mut windows = Vec::new();
@@ -424,8 +676,34 @@ pub fn fit_campaign(
         start_values.push((Parameter::EdgeBand, options.numerical.edge_band));
     }
     if any_force {
-        q0.push(0.0);
-        start_values.push((Parameter::FrictionPrefactor, 1.0));
+        q0.push(friction.law.prefactor.max(1e-6).ln());
+        start_values.push((Parameter::FrictionPrefactor, friction.law.prefactor));
+    }
+    // a stress scale from the data: the largest friction over the largest area
+    let stress_scale = blocks
+        .iter()
+        .filter(|b| b.force)
+        .map(|b| {
+            let a = blocks
+                .iter()
+                .find(|a| a.run == b.run && !a.force)
+                .map_or(0.0, |a| a.y.iter().fold(0.0f64, |m, v| m.max(v.abs())));
+            let f = b.y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            f / (std::f64::consts::PI * a * a).max(1e-300)
+        })
+        .fold(0.0f64, f64::max);
+    let stress_scale = if stress_scale.is_finite() && stress_scale > 0.0 {
+        stress_scale
+    } else {
+        1e6
+    };
+    if friction.fit_stress {
+        q0.push(friction.law.stress_pa / stress_scale);
+        start_values.push((Parameter::InterfacialStress, friction.law.stress_pa));
+    }
+    if friction.fit_log_slope {
+        q0.push(friction.law.log_slope_pa / stress_scale);
+        start_values.push((Parameter::InterfacialLogSlope, friction.law.log_slope_pa));
     }
     let shared_model =
         Arc::new(
@@ -445,8 +723,15 @@ pub fn fit_campaign(
         any_force,
         progress,
         last_failure: std::sync::Mutex::new(None),
+        friction: *friction,
+        stress_scale,
+        memo: std::sync::Mutex::new(Vec::new()),
     };
+    if friction.fit_stress {
+        problem.check_separable(&q0)?;
+    }
     let fe = options.fit_edge_band;
+    let (fs, fb) = (friction.fit_stress, friction.fit_log_slope);
     let display = move |q: &[f64]| {
         let mut s = format!(
             "E = {:.6e} Pa, kappa = {:.6e} m^4/(N s)",
@@ -460,6 +745,14 @@ pub fn fit_campaign(
         }
         if any_force {
             s += &format!(", friction prefactor = {:.6}", q[k].exp());
+            k += 1;
+        }
+        if fs {
+            s += &format!(", tau_0 = {:.6e} Pa", q[k] * stress_scale);
+            k += 1;
+        }
+        if fb {
+            s += &format!(", beta = {:.6e} Pa", q[k] * stress_scale);
         }
         s
     };
@@ -469,6 +762,12 @@ pub fn fit_campaign(
     }
     if any_force {
         names.push("friction prefactor");
+    }
+    if fs {
+        names.push("tau_0");
+    }
+    if fb {
+        names.push("beta");
     }
     // pass 1: scale weights; pass 2: noise weights from pass 1
     let first = solve(&problem, &q0, 100 * (n_params + 1), &display, &names)
@@ -491,6 +790,9 @@ pub fn fit_campaign(
             state: display(&sol.q),
         })
     })?;
+    if friction.fit_stress {
+        problem.check_separable(&sol.q)?;
+    }
 
     let p = problem.unpack(&sol.q);
     let g = |v: &[(usize, f64)]| {
@@ -513,13 +815,32 @@ pub fn fit_campaign(
         estimates.push(Parameter::EdgeBand, w, &g(&[(k, w)]), true);
         k += 1;
     }
-    if any_force {
-        estimates.push(
+    // c (log-parametrized), then τ_0 and β (linear, in units of the stress scale)
+    let friction_estimates = [
+        (
+            any_force,
             Parameter::FrictionPrefactor,
             p.prefactor,
-            &g(&[(k, p.prefactor)]),
-            true,
-        );
+            p.prefactor,
+        ),
+        (
+            friction.fit_stress,
+            Parameter::InterfacialStress,
+            p.law.stress_pa,
+            stress_scale,
+        ),
+        (
+            friction.fit_log_slope,
+            Parameter::InterfacialLogSlope,
+            p.law.log_slope_pa,
+            stress_scale,
+        ),
+    ];
+    for (fitted, parameter, value, derivative) in friction_estimates {
+        if fitted {
+            estimates.push(parameter, value, &g(&[(k, derivative)]), true);
+            k += 1;
+        }
     }
     // a0 and τ at the first run's load: ln a0 = −¼ ln E + const, ln τ = 2 ln a0 − ln κ − ln E + const
     let film = Film::new(options.thickness_m, p.modulus, p.mobility)?;
@@ -583,6 +904,17 @@ pub fn fit_campaign(
         extra.insert("rms_residual_force_n".into(), Extra::Number(rms(&f_res)));
     }
     extra.insert("runs_count".into(), Extra::Number(runs.len() as f64));
+    let mut warnings = Vec::new();
+    if fitting_interfacial {
+        interfacial_extras(
+            &estimates,
+            &covariance,
+            &problem,
+            &sol.q,
+            &mut extra,
+            &mut warnings,
+        );
+    }
     let summary = FitSummary {
         iterations: first.iterations + sol.iterations,
         evaluations: first.evaluations + sol.evaluations,
@@ -603,11 +935,82 @@ pub fn fit_campaign(
         extra,
         runs: run_summaries,
         residuals: residual_rows,
-        warnings: Vec::new(),
+        warnings,
         details: FitDetails {
             covariance,
             start: start_values,
             windows,
         },
     })
+}
+
+/// Correlations of `c` with `τ_0` and `β` (and of `τ_0` with `β`), the interfacial
+/// share of the fitted friction over all force data, and a warning where the
+/// fitted `τ_i` is negative at a run's velocity.
+fn interfacial_extras(
+    estimates: &[super::Estimate],
+    covariance: &[Vec<f64>],
+    problem: &CampaignProblem<'_>,
+    q: &[f64],
+    extra: &mut BTreeMap<String, Extra>,
+    warnings: &mut Vec<String>,
+) {
+    let index = |p: Parameter| estimates.iter().position(|e| e.parameter == p);
+    let pairs = [
+        (
+            Parameter::FrictionPrefactor,
+            Parameter::InterfacialStress,
+            "correlation_c_tau_0",
+        ),
+        (
+            Parameter::FrictionPrefactor,
+            Parameter::InterfacialLogSlope,
+            "correlation_c_beta",
+        ),
+        (
+            Parameter::InterfacialStress,
+            Parameter::InterfacialLogSlope,
+            "correlation_tau_0_beta",
+        ),
+    ];
+    for (a, b, key) in pairs {
+        if let (Some(i), Some(j)) = (index(a), index(b)) {
+            let d = (covariance[i][i] * covariance[j][j]).sqrt();
+            if d > 0.0 {
+                extra.insert(key.into(), Extra::Number(covariance[i][j] / d));
+            }
+        }
+    }
+    let p = problem.unpack(q);
+    let Ok(sims) = problem.simulate_memo(&p) else {
+        return;
+    };
+    let (mut interfacial, mut total) = (0.0, 0.0);
+    for b in problem.blocks.iter().filter(|b| b.force) {
+        let r = &sims[b.run];
+        let stress = p.law.stress_at(r.velocity);
+        if stress < 0.0 {
+            let w = format!(
+                "{}: the fitted interfacial stress is negative at v = {:e} m/s (tau_i = {:.4e} Pa)",
+                problem.runs[b.run].name, r.velocity, stress
+            );
+            if !warnings.contains(&w) {
+                warnings.push(w);
+            }
+        }
+        for (f, area) in r.ft_poro.iter().zip(&r.area) {
+            interfacial += area * stress;
+            total += f * p.prefactor + area * stress;
+        }
+    }
+    if total != 0.0 {
+        extra.insert(
+            "interfacial_share".into(),
+            Extra::Number(interfacial / total),
+        );
+    }
+    extra.insert(
+        "interfacial_reference_velocity_m_per_s".into(),
+        Extra::Number(p.law.reference_velocity_m_per_s),
+    );
 }

@@ -30,6 +30,10 @@ pub enum Parameter {
     InitialRadius,
     /// Exponent of the power law `Ft/F_s = (a/a_s)^n` (P38–P39, Fig. 5).
     Exponent,
+    /// Interfacial shear stress `τ_0` at the reference velocity (MODEL.md §11), Pa.
+    InterfacialStress,
+    /// Slope `β` of the interfacial shear stress against `ln v` (§11), Pa.
+    InterfacialLogSlope,
 }
 
 impl Parameter {
@@ -66,6 +70,8 @@ impl Parameter {
             Parameter::RelaxationTime => ("tau_s", "relaxation_time", "s", "s"),
             Parameter::InitialRadius => ("a_ini", "initial_radius", "m", "m"),
             Parameter::Exponent => ("n", "exponent", "", ""),
+            Parameter::InterfacialStress => ("tau_0", "interfacial_stress", "Pa", "pa"),
+            Parameter::InterfacialLogSlope => ("beta", "interfacial_log_slope", "Pa", "pa"),
         }
     }
 }
