@@ -344,6 +344,52 @@ impl PecletRange {
     }
 }
 
+/// A finite pressure of either sign, Pa (the interfacial `τ_0`, `β`).
+pub fn signed_pressure(s: &str) -> Result<f64, String> {
+    parse_quantity(s, QuantityKind::Pressure).map_err(|e| e.to_string())
+}
+
+/// A pure number ≥ 0 (the friction prefactor `c`).
+pub fn prefactor(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must not be negative, got '{s}'"))
+    }
+}
+
+/// The friction law of MODEL.md §11, `Ft = c · Ft_poro + A τ_i(v)` with
+/// `τ_i(v) = τ_0 + β ln(v/v_ref)`. With none of these options the outputs are
+/// exactly those without the law (no `ft_poro_n`/`ft_interfacial_n` columns).
+#[derive(Debug, Clone, Default, Args)]
+pub struct FrictionArgs {
+    /// Interfacial shear stress τ_0 at the reference velocity (e.g. 20kPa): adds A·τ_i(v) to the friction, A the model's contact area (MODEL.md §11).
+    #[arg(long, value_parser = signed_pressure, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+    pub interfacial_stress: Option<f64>,
+    /// Slope β of the interfacial stress against ln v: τ_i(v) = τ_0 + β ln(v/v_ref) (e.g. 5kPa; default 0).
+    #[arg(long, value_parser = signed_pressure, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+    pub interfacial_log_slope: Option<f64>,
+    /// Reference velocity v_ref of τ_0 (default 1um/s).
+    #[arg(long, value_parser = velocity, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+    pub interfacial_reference_velocity: Option<f64>,
+    /// Prefactor c of the poroelastic friction law P28 (default 1).
+    #[arg(long, value_parser = prefactor, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+    pub friction_prefactor: Option<f64>,
+}
+
+impl FrictionArgs {
+    /// The law, or `None` when no option is given.
+    pub fn law(&self) -> anyhow::Result<Option<poroslide::InterfacialFriction>> {
+        Ok(poroslide::InterfacialFriction::from_options(
+            self.friction_prefactor,
+            self.interfacial_stress,
+            self.interfacial_log_slope,
+            self.interfacial_reference_velocity,
+        )?)
+    }
+}
+
 /// Where time series go.
 #[derive(Debug, Clone, Args)]
 pub struct OutputArgs {

@@ -5,7 +5,9 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 
-use crate::args::{self, ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
+use crate::args::{
+    self, FrictionArgs, ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs,
+};
 use crate::commands::{fit, synth};
 
 #[derive(Debug, Parser)]
@@ -78,6 +80,8 @@ pub enum Command {
         #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
         steady_radius: Option<f64>,
         #[command(flatten)]
+        friction: FrictionArgs,
+        #[command(flatten)]
         solver: SolverArgs,
         #[command(flatten)]
         output: OutputArgs,
@@ -92,6 +96,8 @@ pub enum Command {
         /// Contact model (overrides the file's 'model').
         #[arg(long, value_enum)]
         model: Option<ModelChoice>,
+        #[command(flatten)]
+        friction: FrictionArgs,
         #[command(flatten)]
         solver: SolverArgs,
         #[command(flatten)]
@@ -111,6 +117,8 @@ pub enum Command {
         /// Points of a Pe0 sweep, both ends included.
         #[arg(long, value_parser = args::points, default_value = "101", allow_hyphen_values = true)]
         points: usize,
+        #[command(flatten)]
+        friction: FrictionArgs,
         #[command(flatten)]
         setup: SetupArgs,
         #[command(flatten)]
@@ -178,6 +186,8 @@ pub enum Command {
         /// A static time: adds whether it gives a peak and the peak height Ft_peak/F_s.
         #[arg(long, value_parser = args::time_or_zero, allow_hyphen_values = true)]
         static_time: Option<f64>,
+        #[command(flatten)]
+        friction: FrictionArgs,
         #[command(flatten)]
         setup: SetupArgs,
         #[command(flatten)]

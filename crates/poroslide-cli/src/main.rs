@@ -101,6 +101,7 @@ fn execute(command: Command) -> anyhow::Result<()> {
             points,
             model,
             steady_radius,
+            friction,
             solver,
             output,
         } => commands::slide::run(
@@ -113,6 +114,7 @@ fn execute(command: Command) -> anyhow::Result<()> {
                 points,
                 model,
                 steady_radius,
+                friction: friction.law()?,
             },
             &solver,
             &output,
@@ -121,24 +123,36 @@ fn execute(command: Command) -> anyhow::Result<()> {
             file,
             points,
             model,
+            friction,
             solver,
             output,
-        } => commands::run::run(&file, points, model, &solver, &output),
+        } => commands::run::run(&file, points, model, (&friction, &solver), &output),
         Command::Steady {
             model,
             pe0,
             velocity,
             points,
+            friction,
             setup,
             solver,
             output,
         } => match model {
-            args::ModelChoice::Free => {
-                commands::steady::run_free(pe0, velocity, points, &setup, &solver, &output)
-            }
-            args::ModelChoice::Auto | args::ModelChoice::Numerical => {
-                commands::steady::run(pe0, velocity, points, &setup, &solver, &output)
-            }
+            args::ModelChoice::Free => commands::steady::run_free(
+                pe0,
+                velocity,
+                points,
+                (&setup, friction.law()?),
+                &solver,
+                &output,
+            ),
+            args::ModelChoice::Auto | args::ModelChoice::Numerical => commands::steady::run(
+                pe0,
+                velocity,
+                points,
+                (&setup, friction.law()?),
+                &solver,
+                &output,
+            ),
             other => Err(anyhow::anyhow!(
                 "steady: --model {} has no steady solver; use numerical or free",
                 format!("{other:?}").to_lowercase()
@@ -178,10 +192,19 @@ fn execute(command: Command) -> anyhow::Result<()> {
             pe0,
             points,
             static_time,
+            friction,
             setup,
             solver,
             output,
-        } => commands::stiction_map::run(model, pe0, points, static_time, &setup, &solver, &output),
+        } => commands::stiction_map::run(
+            model,
+            pe0,
+            points,
+            static_time,
+            (&setup, friction.law()?),
+            &solver,
+            &output,
+        ),
         Command::Fit(command) => commands::fit::run(command),
         Command::Synth(command) => commands::synth::run(command),
         Command::Figures { out, data, quick } => commands::figures::run(&out, data, quick),

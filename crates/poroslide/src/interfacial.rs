@@ -39,7 +39,7 @@ pub enum InterfacialError {
     /// `τ_i(v) < 0` at a velocity the command simulates.
     #[error(
         "interfacial shear stress tau_i(v) = tau_0 + beta ln(v/v_ref) is negative at \
-         v = {velocity_m_per_s:e} m/s: tau_i = {stress_pa:e} Pa (tau_0 = {stress_0_pa:e} Pa, \
+         v = {velocity_m_per_s:.4e} m/s: tau_i = {stress_pa:.4e} Pa (tau_0 = {stress_0_pa:e} Pa, \
          beta = {log_slope_pa:e} Pa, v_ref = {reference_velocity_m_per_s:e} m/s); the law must \
          stay >= 0 over the velocities simulated (MODEL.md section 11)"
     )]
@@ -113,6 +113,32 @@ impl InterfacialFriction {
         };
         law.validate()?;
         Ok(law)
+    }
+
+    /// The law from optional parameters as a command line gives them: `None` when
+    /// none is given (the caller then keeps its outputs as they were), else the
+    /// default with the given ones replaced, checked as by [`Self::new`].
+    pub fn from_options(
+        prefactor: Option<f64>,
+        stress_pa: Option<f64>,
+        log_slope_pa: Option<f64>,
+        reference_velocity_m_per_s: Option<f64>,
+    ) -> Result<Option<Self>, InterfacialError> {
+        if prefactor.is_none()
+            && stress_pa.is_none()
+            && log_slope_pa.is_none()
+            && reference_velocity_m_per_s.is_none()
+        {
+            return Ok(None);
+        }
+        let d = Self::default();
+        Self::new(
+            prefactor.unwrap_or(d.prefactor),
+            stress_pa.unwrap_or(d.stress_pa),
+            log_slope_pa.unwrap_or(d.log_slope_pa),
+            reference_velocity_m_per_s.unwrap_or(d.reference_velocity_m_per_s),
+        )
+        .map(Some)
     }
 
     /// Check the parameters (see [`Self::new`]).
@@ -273,7 +299,7 @@ mod tests {
         let e = law.check_velocities(&[45e-6, 0.1e-6]).unwrap_err();
         let m = e.to_string();
         assert!(
-            m.contains("1e-7 m/s") && m.contains("tau_0") && m.contains("v_ref"),
+            m.contains("1.0000e-7 m/s") && m.contains("tau_0") && m.contains("v_ref"),
             "{m}"
         );
         assert!(InterfacialFriction::new(-1.0, 0.0, 0.0, 1e-6).is_err());

@@ -94,7 +94,7 @@ fn a_negative_stress_in_the_velocity_range_is_refused() {
         .unwrap_err();
     assert!(matches!(err, ProtocolError::Interfacial(_)), "{err}");
     let m = err.to_string();
-    assert!(m.contains("1e-7 m/s") && m.contains("negative"), "{m}");
+    assert!(m.contains("1.0000e-7 m/s") && m.contains("negative"), "{m}");
     // the same law is fine above 0.37 µm/s
     let p = Protocol::static_then_slide(setup, 5.0, 10e-6, 5.0);
     let times = Protocol::uniform_times(5.0, 10.0, 6);

@@ -8,7 +8,7 @@ use crate::args::{self, ModelChoice, PecletRange, SolverArgs};
 use crate::output::{self, si, significant};
 use poroslide::{
     approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactSetup,
-    ProtocolReport, SteadySource, TransientKind, THIN_FILM_LIMIT,
+    InterfacialFriction, ProtocolReport, SteadySource, TransientKind, THIN_FILM_LIMIT,
 };
 
 /// The numerical model's shape lies on a range of ζ not connected to the circle
@@ -96,6 +96,30 @@ pub fn build_model(
             ))),
         }),
     }
+}
+
+/// Refuse a friction law with `τ_i < 0` at one of `velocities` (m/s), naming the
+/// options.
+pub fn check_friction(law: Option<&InterfacialFriction>, velocities: &[f64]) -> anyhow::Result<()> {
+    if let Some(law) = law {
+        law.check_velocities(velocities).map_err(|e| {
+            anyhow::anyhow!(
+                "--interfacial-stress / --interfacial-log-slope / --interfacial-reference-velocity: {e}"
+            )
+        })?;
+    }
+    Ok(())
+}
+
+/// The CSV comment line describing the friction law of MODEL.md §11.
+pub fn friction_comment(law: &InterfacialFriction) -> String {
+    format!(
+        "friction: Ft = c Ft_poro + A tau_i(v), tau_i = tau_0 + beta ln(v/v_ref) (MODEL.md section 11): c = {}, tau_0 = {}, beta = {}, v_ref = {}/s, A the model's contact area; ft_n = ft_poro_n + ft_interfacial_n",
+        significant(law.prefactor, 4),
+        si(law.stress_pa, "Pa"),
+        si(law.log_slope_pa, "Pa"),
+        si(law.reference_velocity_m_per_s, "m"),
+    )
 }
 
 /// CSV comment lines describing each sliding transient of a report.

@@ -8,13 +8,14 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::{Args, Subcommand};
 
-use crate::args::{self, SolverArgs};
+use crate::args::{self, FrictionArgs, SolverArgs};
 use crate::output::{open_output, si, significant, write_csv, write_json};
 use crate::schema::campaign;
 use poroslide::{
-    fit_campaign, fit_indentation, fit_power_law, fit_transient, read_series, CampaignOptions,
-    CampaignRun, ColumnChoice, Estimate, Extra, FitReport, IndentationOptions, PowerLawOptions,
-    ReadOptions, RunKind, Series, TransientOptions,
+    fit_campaign_with_friction, fit_indentation, fit_power_law, fit_power_law_with_friction,
+    fit_transient, read_series, CampaignOptions, CampaignRun, ColumnChoice, Estimate, Extra,
+    FitReport, IndentationOptions, InterfacialFit, InterfacialShare, PowerLawOptions, ReadOptions,
+    RunKind, Series, TransientOptions,
 };
 
 /// Fit measured curves.
@@ -208,6 +209,15 @@ enum FitKind {
         /// Steady friction F_s, if known (same for every file).
         #[arg(long, value_parser = args::force, allow_hyphen_values = true)]
         steady_force: Option<f64>,
+        /// Interfacial share s = A_s τ_i / F_s of the steady friction (e.g. a sliding fit's interfacial_share): also report the exponent the mixed law (1 − s)(a/a_s)^(9/2) + s (a/a_s)² predicts for these data (MODEL.md §11).
+        #[arg(long, value_parser = args::number, conflicts_with = "interfacial_stress", allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+        interfacial_share: Option<f64>,
+        /// Sliding velocity of the runs, for τ_i(v) with --interfacial-stress (default v_ref).
+        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+        velocity: Option<f64>,
+        /// With --interfacial-stress: s = π a_s² τ_i(v) / F_s per file.
+        #[command(flatten)]
+        friction: FrictionArgs,
         #[command(flatten)]
         columns: ColumnArgs,
         #[command(flatten)]
@@ -228,6 +238,9 @@ enum FitKind {
         static_time: f64,
         #[command(flatten)]
         film: ModelFitArgs,
+        /// Fixed values, or with --fit-interfacial starting values, of the friction law.
+        #[command(flatten)]
+        friction: FrictionArgs,
         #[command(flatten)]
         columns: ColumnArgs,
         #[command(flatten)]
@@ -243,6 +256,12 @@ enum FitKind {
         /// Also fit the friction force of sliding runs with a free prefactor (overrides the file).
         #[arg(long)]
         fit_force: bool,
+        /// Also fit the interfacial stress τ_0 and, with force data at two velocities or more (and no --interfacial-log-slope), its slope β against ln v (MODEL.md §11; needs --fit-force or the file's fit_force).
+        #[arg(long)]
+        fit_interfacial: bool,
+        /// Fixed values, or with --fit-interfacial starting values, of the friction law.
+        #[command(flatten)]
+        friction: FrictionArgs,
         #[command(flatten)]
         output: FitOutputArgs,
     },
@@ -266,6 +285,9 @@ pub struct ModelFitArgs {
     /// Also fit the friction force with a free prefactor.
     #[arg(long, help_heading = "Model fit")]
     fit_force: bool,
+    /// With --fit-force: also fit the interfacial shear stress τ_0 of Ft = c Ft_poro + A τ_i(v) (MODEL.md §11); needs data with the sliding transient.
+    #[arg(long, requires = "fit_force", help_heading = "Model fit")]
+    fit_interfacial: bool,
     /// Also fit the edge band w̄ of the numerical model (start: --edge-band).
     #[arg(long, help_heading = "Model fit")]
     fit_edge_band: bool,
@@ -323,6 +345,9 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
             steady_from,
             steady_radius,
             steady_force,
+            interfacial_share,
+            velocity,
+            friction,
             columns,
             output,
         } => {
@@ -335,7 +360,18 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
                 steady_radius_m: steady_radius,
                 steady_force_n: steady_force,
             };
-            let report = fit_power_law(&series, &options)?;
+            let share = match (interfacial_share, friction.law()?) {
+                (Some(s), _) => Some(InterfacialShare::Given(s)),
+                (None, Some(law)) => Some(InterfacialShare::Law {
+                    law,
+                    velocity_m_per_s: velocity.unwrap_or(law.reference_velocity_m_per_s),
+                }),
+                (None, None) => None,
+            };
+            let report = match &share {
+                None => fit_power_law(&series, &options)?,
+                Some(share) => fit_power_law_with_friction(&series, &options, share)?,
+            };
             let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
             emit(&report, &output, &names.join(", "))
         }
@@ -345,6 +381,7 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
             velocity,
             static_time,
             film,
+            friction,
             columns,
             output,
         } => {
@@ -368,20 +405,50 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
                 numerical: film.solver.config(),
                 interrupt: poroslide::Interrupt::default(),
             };
-            let report = with_progress(|tick| fit_campaign(&[run], &options, tick))
-                .with_context(|| format!("fit of {}", file.display()))?;
+            let fit = InterfacialFit {
+                law: friction.law()?.unwrap_or_default(),
+                fit_stress: film.fit_interfacial,
+                fit_log_slope: false,
+            };
+            let report =
+                with_progress(|tick| fit_campaign_with_friction(&[run], &options, &fit, tick))
+                    .with_context(|| format!("fit of {}", file.display()))?;
             emit(&report, &output, &file.display().to_string())
         }
         FitKind::Campaign {
             file,
             fit_edge_band,
             fit_force,
+            fit_interfacial,
+            friction,
             output,
         } => {
             let (runs, mut options) = campaign::load(&file, fit_force)?;
             options.fit_edge_band |= fit_edge_band;
-            let report = with_progress(|tick| fit_campaign(&runs, &options, tick))
-                .with_context(|| format!("campaign {}", file.display()))?;
+            // β needs force data at two velocities or more, and no fixed β
+            let velocities: Vec<f64> = runs
+                .iter()
+                .filter(|r| r.use_force)
+                .filter_map(|r| match r.kind {
+                    RunKind::Sliding {
+                        velocity_m_per_s, ..
+                    } => Some(velocity_m_per_s),
+                    RunKind::Indentation => None,
+                })
+                .collect();
+            let several = velocities
+                .iter()
+                .any(|v| (v / velocities[0] - 1.0).abs() > 1e-9);
+            let fit = InterfacialFit {
+                law: friction.law()?.unwrap_or_default(),
+                fit_stress: fit_interfacial,
+                fit_log_slope: fit_interfacial
+                    && several
+                    && friction.interfacial_log_slope.is_none(),
+            };
+            let report =
+                with_progress(|tick| fit_campaign_with_friction(&runs, &options, &fit, tick))
+                    .with_context(|| format!("campaign {}", file.display()))?;
             emit(&report, &output, &file.display().to_string())
         }
     }

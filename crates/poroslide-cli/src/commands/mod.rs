@@ -7,6 +7,7 @@ pub mod describe;
 pub mod field;
 pub mod figures;
 pub mod fit;
+pub mod friction;
 pub mod indent;
 pub mod run;
 pub mod slide;

@@ -3,19 +3,21 @@
 
 use anyhow::Context;
 
-use super::common::{build_model, film_comments, transient_comments, warn};
-use crate::args::{ModelChoice, OutputArgs, SolverArgs};
+use super::common::{
+    build_model, check_friction, film_comments, friction_comment, transient_comments, warn,
+};
+use crate::args::{FrictionArgs, ModelChoice, OutputArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, write_json, write_labelled_csv};
 use crate::schema::experiment;
-use poroslide::{IntegratorConfig, Protocol, ProtocolReport};
+use poroslide::{IntegratorConfig, InterfacialFriction, Protocol, ProtocolReport};
 
 /// Run `poroslide run FILE.toml`.
 pub fn run(
     file: &std::path::Path,
     points: Option<usize>,
     model_override: Option<ModelChoice>,
-    solver: &SolverArgs,
+    (friction_args, solver): (&FrictionArgs, &SolverArgs),
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
     command_plots::check(output)?;
@@ -33,14 +35,34 @@ pub fn run(
         }
     };
     let points = points.or(experiment.points).unwrap_or(301);
+    // the file's friction keys, each overridden by the option of the same name
+    let keys = experiment.friction.unwrap_or_default();
+    let friction = InterfacialFriction::from_options(
+        friction_args.friction_prefactor.or(keys.friction_prefactor),
+        friction_args
+            .interfacial_stress
+            .or(keys.interfacial_stress_pa),
+        friction_args
+            .interfacial_log_slope
+            .or(keys.interfacial_log_slope_pa),
+        friction_args
+            .interfacial_reference_velocity
+            .or(keys.interfacial_reference_velocity_m_per_s),
+    )
+    .with_context(|| format!("{}", file.display()))?;
     let mut reports = Vec::new();
     for (name, protocol) in &experiment.runs {
         let model = build_model(choice, experiment.steady_radius_m, &protocol.setup, solver)
             .with_context(|| format!("{}", file.display()))?;
         let times = Protocol::uniform_times(0.0, protocol.total_duration_s(), points);
-        let report = protocol
-            .simulate(model.as_ref(), &times, &IntegratorConfig::default())
+        check_friction(friction.as_ref(), &protocol.sliding_velocities())
             .with_context(|| format!("{}: run '{name}'", file.display()))?;
+        let config = IntegratorConfig::default();
+        let report = match &friction {
+            None => protocol.simulate(model.as_ref(), &times, &config),
+            Some(law) => protocol.simulate_with_friction(model.as_ref(), &times, &config, law),
+        }
+        .with_context(|| format!("{}: run '{name}'", file.display()))?;
         for w in &report.warnings {
             warn(&format!("run '{name}': {w}"));
         }
@@ -78,6 +100,7 @@ pub fn run(
     if let Some((_, protocol)) = experiment.runs.first() {
         comments.extend(film_comments(&protocol.setup, "from file"));
     }
+    comments.extend(friction.as_ref().map(friction_comment));
     for (name, load, r) in &reports {
         for c in transient_comments(r, *load) {
             comments.push(format!("run '{name}': {c}"));

@@ -4,11 +4,13 @@
 
 use std::io::Write;
 
-use super::common::{build_model, film_comments, transient_comments, warn};
+use super::common::{
+    build_model, check_friction, film_comments, friction_comment, transient_comments, warn,
+};
 use crate::args::{ModelChoice, OutputArgs, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
-use poroslide::{IntegratorConfig, SlideExperiment, SlideStart};
+use poroslide::{IntegratorConfig, InterfacialFriction, SlideExperiment, SlideStart};
 
 /// The `slide` options that are not shared with other commands.
 pub struct SlideOptions {
@@ -19,6 +21,8 @@ pub struct SlideOptions {
     pub points: usize,
     pub model: ModelChoice,
     pub steady_radius: Option<f64>,
+    /// The friction law of MODEL.md §11 (`None`: all poroelastic, columns as before).
+    pub friction: Option<InterfacialFriction>,
 }
 
 /// The MODEL.md section of a model, by name.
@@ -49,7 +53,12 @@ pub fn run(
     // Sliding time on the exact uniform grid; t_tot counts the static time (with
     // --initial-radius, the equivalent one): the library's SlideExperiment.
     let experiment = SlideExperiment::new(setup, start, o.velocity, o.duration)?;
-    let report = experiment.simulate(model.as_ref(), o.points, &IntegratorConfig::default())?;
+    check_friction(o.friction.as_ref(), &[o.velocity])?;
+    let config = IntegratorConfig::default();
+    let report = match &o.friction {
+        None => experiment.simulate(model.as_ref(), o.points, &config)?,
+        Some(law) => experiment.simulate_with_friction(model.as_ref(), o.points, &config, law)?,
+    };
     let (protocol, t_sta, equivalent) = (
         &experiment.protocol,
         experiment.static_time_s,
@@ -88,6 +97,7 @@ pub fn run(
             si(t_sta, "s")
         ));
     }
+    comments.extend(o.friction.as_ref().map(friction_comment));
     comments.extend(transient_comments(&report, setup.load_n()));
     if let Some(p) = &output.plot {
         let title = format!(

@@ -6,10 +6,11 @@ use std::io::Write;
 use serde::Serialize;
 
 use super::common::{peclet_values, progress, warn, warn_disconnected};
+use super::friction::SteadyValues;
 use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
-use poroslide::{steady_sweep, SteadyState, CAVITATION_PECLET};
+use poroslide::{steady_sweep, InterfacialFriction, SteadyState, CAVITATION_PECLET};
 
 #[derive(Debug, Serialize)]
 struct DimensionalSteady<'a> {
@@ -31,7 +32,7 @@ pub fn run(
     pe0: Option<PecletRange>,
     velocity: Option<f64>,
     points: usize,
-    setup_args: &SetupArgs,
+    (setup_args, friction): (&SetupArgs, Option<InterfacialFriction>),
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
@@ -57,6 +58,22 @@ pub fn run(
     }
     if let Some(p) = &output.plot {
         command_plots::steady(p, &states)?;
+    }
+    if let Some(law) = &friction {
+        let values: Vec<SteadyValues> = states
+            .iter()
+            .map(|s| SteadyValues {
+                pe0: s.pe0,
+                abar: s.abar,
+                zeta: s.zeta,
+                friction_ratio: s.friction_ratio,
+                dissipation_integral: s.dissipation_integral,
+                area_ratio: s.area_ratio,
+                lift: s.lift,
+                elastic_load: s.elastic_load,
+            })
+            .collect();
+        return super::friction::write_steady(&values, law, &setup, "numerical", output);
     }
     let mut out = open_output(output.out.as_deref())?;
     let scales = setup.scales();
@@ -229,7 +246,7 @@ pub fn run_free(
     pe0: Option<PecletRange>,
     velocity: Option<f64>,
     points: usize,
-    setup_args: &SetupArgs,
+    (setup_args, friction): (&SetupArgs, Option<InterfacialFriction>),
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
@@ -259,6 +276,22 @@ pub fn run_free(
         tick();
     }
     bar.finish_and_clear();
+    if let Some(law) = &friction {
+        let values: Vec<SteadyValues> = states
+            .iter()
+            .map(|s| SteadyValues {
+                pe0: s.pe0,
+                abar: s.abar,
+                zeta: s.rear_rho(),
+                friction_ratio: s.friction_ratio,
+                dissipation_integral: s.dissipation_integral,
+                area_ratio: s.area_ratio,
+                lift: s.lift,
+                elastic_load: s.elastic_load,
+            })
+            .collect();
+        return super::friction::write_steady(&values, law, &setup, "free", output);
+    }
     let rows: Vec<FreeSteadyRow> = states
         .iter()
         .map(|s| FreeSteadyRow::of(s, &model))

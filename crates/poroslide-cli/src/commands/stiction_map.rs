@@ -3,11 +3,14 @@
 
 use serde::Serialize;
 
-use super::common::{film_comments, progress};
+use super::common::{check_friction, film_comments, friction_comment, progress};
 use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, write_csv, write_json};
-use poroslide::{stiction_map, NumericalModel, StictionPoint};
+use poroslide::{
+    stiction_map, stiction_map_with_friction, InterfacialFriction, NumericalModel, StictionModel,
+    StictionPoint,
+};
 
 #[derive(Debug, Serialize)]
 struct StictionRow {
@@ -32,7 +35,7 @@ pub fn run(
     pe0: PecletRange,
     points: usize,
     static_time: Option<f64>,
-    setup_args: &SetupArgs,
+    (setup_args, friction): (&SetupArgs, Option<InterfacialFriction>),
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
@@ -49,16 +52,31 @@ pub fn run(
     let (bar, tick) = progress(values.len());
     bar.set_message("stiction map");
     let t_bar = static_time.map(|t| t / scales.tau_s);
-    let results = match model_choice {
-        crate::args::ModelChoice::Auto | crate::args::ModelChoice::Numerical => {
+    let velocities: Vec<f64> = values
+        .iter()
+        .map(|p| scales.velocity_for_peclet(*p))
+        .collect();
+    check_friction(friction.as_ref(), &velocities)?;
+    let results = match (model_choice, &friction) {
+        (crate::args::ModelChoice::Auto | crate::args::ModelChoice::Numerical, Some(law)) => {
+            let model: NumericalModel = solver.model()?;
+            let m = StictionModel::Numerical(&model);
+            stiction_map_with_friction(m, &values, t_bar, law, &setup, &tick)?
+        }
+        (crate::args::ModelChoice::Free, Some(law)) => {
+            let model = solver.free_model()?;
+            let m = StictionModel::Free(&model);
+            stiction_map_with_friction(m, &values, t_bar, law, &setup, &tick)?
+        }
+        (crate::args::ModelChoice::Auto | crate::args::ModelChoice::Numerical, None) => {
             let model: NumericalModel = solver.model()?;
             stiction_map(&model, &values, t_bar, &tick)
         }
-        crate::args::ModelChoice::Free => {
+        (crate::args::ModelChoice::Free, None) => {
             let model = solver.free_model()?;
             poroslide::stiction_map_free(&model, &values, t_bar, &tick)
         }
-        other => anyhow::bail!(
+        (other, _) => anyhow::bail!(
             "stiction-map: --model {} has no steady solver; use numerical or free",
             format!("{other:?}").to_lowercase()
         ),
@@ -97,6 +115,10 @@ pub fn run(
         "poroslide stiction-map: a friction peak appears iff t_sta > t_c = tau [artanh(a_s^2/a0^2) - a_s^2/a0^2] (MODEL.md section 8); empty t_c: no peak possible (Pe0 <= 1)".to_string(),
     ];
     comments.extend(film_comments(&setup, &label));
+    if let Some(law) = &friction {
+        comments.push(friction_comment(law));
+        comments.push("with the friction law: steady_friction_ratio is the whole Ft/F; peak_over_steady = (1 - s)(a/a_s)^(9/2) + s (a/a_s)^2 with s = A_s tau_i / F_s; peak_over_steady_model uses the whole law with the model's areas".to_string());
+    }
     if let Some(t) = static_time {
         comments.push(format!(
             "static time {}: peak_over_steady = (a(t_sta)/a_s)^(9/2) (P38-P39); peak_over_steady_model uses the numerical friction at a(t_sta), empty where that state has no admissible shape",

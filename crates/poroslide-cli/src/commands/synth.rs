@@ -6,11 +6,12 @@ use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 
-use crate::args::{self, SetupArgs, SolverArgs};
+use super::common::check_friction;
+use crate::args::{self, FrictionArgs, SetupArgs, SolverArgs};
 use crate::output::{open_output, si, write_csv};
 use poroslide::{
-    parse_quantity, synthetic_indentation, synthetic_sliding, synthetic_transient,
-    MeasurementNoise, Protocol, QuantityKind, RelaxationLaw,
+    parse_quantity, synthetic_indentation, synthetic_sliding_with_friction,
+    synthetic_transient_with_friction, MeasurementNoise, Protocol, QuantityKind, RelaxationLaw,
 };
 
 /// Write synthetic noisy data from the model.
@@ -58,6 +59,8 @@ enum SynthKind {
         #[arg(long, value_parser = force_or_zero, default_value = "0N", allow_hyphen_values = true)]
         force_noise: f64,
         #[command(flatten)]
+        friction: FrictionArgs,
+        #[command(flatten)]
         solver: SolverArgs,
         #[command(flatten)]
         noise: NoiseArgs,
@@ -85,6 +88,12 @@ enum SynthKind {
         /// Standard deviation of the friction noise.
         #[arg(long, value_parser = force_or_zero, default_value = "0N", allow_hyphen_values = true)]
         force_noise: f64,
+        /// Sliding velocity, for the interfacial stress τ_i(v) (needed with --interfacial-log-slope; default v_ref).
+        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        velocity: Option<f64>,
+        /// With the friction law: Ft = c F_s (a/a_s)^(9/2) + π a² τ_i(v), F_s the poroelastic part.
+        #[command(flatten)]
+        friction: FrictionArgs,
         #[command(flatten)]
         noise: NoiseArgs,
     },
@@ -112,6 +121,14 @@ fn force_or_zero(s: &str) -> Result<f64, String> {
     } else {
         Err(format!("must not be negative, got '{s}'"))
     }
+}
+
+/// The `#` line recording the friction law's truth (MODEL.md §11).
+fn truth_of_law(l: &poroslide::InterfacialFriction) -> String {
+    format!(
+        "truth (friction law, MODEL.md section 11): c = {:.6e}, tau_0 = {:.6e} Pa, beta = {:.6e} Pa, v_ref = {:.6e} m/s",
+        l.prefactor, l.stress_pa, l.log_slope_pa, l.reference_velocity_m_per_s
+    )
 }
 
 /// Run `poroslide synth ...`.
@@ -145,13 +162,16 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
             duration,
             points,
             force_noise,
+            friction,
             solver,
             noise,
         } => {
             let (setup, label) = setup.setup()?;
             let model = solver.model()?;
             let times = Protocol::uniform_times(0.0, duration, points);
-            let rows = synthetic_sliding(
+            let law = friction.law()?;
+            check_friction(law.as_ref(), &[velocity])?;
+            let rows = synthetic_sliding_with_friction(
                 &setup,
                 &model,
                 static_time,
@@ -162,13 +182,15 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
                     force_n: force_noise,
                     seed: noise.seed,
                 },
+                &law.unwrap_or_default(),
             )?;
             let s = setup.scales();
-            let comments = vec![
+            let mut comments = vec![
                 format!("poroslide synth sliding: numerical model, film {label}, e0 = {}, R = {}, F = {}, v = {}/s, t_sta = {} s", si(setup.film().thickness_m(), "m"), si(setup.radius_m(), "m"), si(setup.load_n(), "N"), si(velocity, "m"), static_time),
                 format!("truth: E = {:.6e} Pa, kappa = {:.6e} m^4/(N s), a0 = {:.6e} m, tau = {:.6e} s, Pe0 = {:.4}", setup.film().modulus_pa(), setup.film().mobility_m4_per_n_s(), s.a0_m, s.tau_s, s.peclet(velocity)),
                 format!("noise: sd {} m on a, {} N on Ft, seed {}", noise.noise, force_noise, noise.seed),
             ];
+            comments.extend(law.as_ref().map(truth_of_law));
             let mut out = open_output(noise.out.as_deref())?;
             write_csv(&mut *out, &comments, &rows)
         }
@@ -180,10 +202,21 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
             duration,
             points,
             force_noise,
+            velocity,
+            friction,
             noise,
         } => {
             let times = Protocol::uniform_times(0.0, duration, points);
-            let rows = synthetic_transient(
+            let law = friction.law()?;
+            let v = match (velocity, &law) {
+                (Some(v), _) => v,
+                (None, Some(l)) if l.log_slope_pa != 0.0 => {
+                    anyhow::bail!("--interfacial-log-slope needs --velocity (tau_i depends on v)")
+                }
+                (None, l) => l.unwrap_or_default().reference_velocity_m_per_s,
+            };
+            check_friction(law.as_ref(), &[v])?;
+            let rows = synthetic_transient_with_friction(
                 &RelaxationLaw {
                     steady_radius_m: steady_radius,
                     relaxation_time_s: relaxation_time,
@@ -196,12 +229,18 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
                     force_n: force_noise,
                     seed: noise.seed,
                 },
+                &law.unwrap_or_default(),
+                v,
             )?;
-            let comments = vec![
+            let mut comments = vec![
                 "poroslide synth transient: relaxation law P34 (MODEL.md section 6), Ft = F_s (a/a_s)^(9/2)".to_string(),
                 format!("truth: a_s = {steady_radius:.6e} m, tau_s = {relaxation_time:.6e} s, a_ini = {initial_radius:.6e} m, F_s = {steady_force:.6e} N"),
                 format!("noise: sd {} m on a, {} N on Ft, seed {}", noise.noise, force_noise, noise.seed),
             ];
+            if let Some(l) = &law {
+                comments.push(truth_of_law(l));
+                comments.push(format!("interfacial term of a circle: pi a^2 tau_i(v) at v = {v:.6e} m/s; F_s is the poroelastic part"));
+            }
             let mut out = open_output(noise.out.as_deref())?;
             write_csv(&mut *out, &comments, &rows)
         }

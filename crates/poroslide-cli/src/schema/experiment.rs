@@ -26,6 +26,12 @@
 //! load = "300mN"              # optional: load from this segment on
 //! ```
 //!
+//! Optional top-level keys give the friction law of MODEL.md §11,
+//! `Ft = c Ft_poro + A τ_i(v)`: `interfacial_stress = "20kPa"` (τ_0),
+//! `interfacial_log_slope = "5kPa"` (β), `interfacial_reference_velocity = "1um/s"`
+//! and `friction_prefactor = 1.0` (c); the CLI's options of the same names override
+//! them.
+//!
 //! or several named protocols sharing film and model, as `[[run]]` tables each
 //! with `name`, optional `initial_radius` and their own `[[run.segment]]` list.
 
@@ -94,6 +100,10 @@ struct FileExperiment {
     points: Option<Spanned<i64>>,
     steady_radius: Option<Q>,
     initial_radius: Option<Q>,
+    interfacial_stress: Option<Q>,
+    interfacial_log_slope: Option<Q>,
+    interfacial_reference_velocity: Option<Q>,
+    friction_prefactor: Option<Q>,
     film: Option<FileFilm>,
     probe: Option<FileProbe>,
     segment: Option<Vec<FileSegment>>,
@@ -111,6 +121,10 @@ pub struct Experiment {
     pub points: Option<usize>,
     /// Steady radius for the approximate model, metres.
     pub steady_radius_m: Option<f64>,
+    /// The friction law of MODEL.md §11 (keys `interfacial_stress`,
+    /// `interfacial_log_slope`, `interfacial_reference_velocity`,
+    /// `friction_prefactor`); `None` when the file has none of them.
+    pub friction: Option<FrictionKeys>,
     /// Named protocols.
     pub runs: Vec<(String, Protocol)>,
 }
@@ -375,13 +389,55 @@ pub fn parse(file: &str, text: &str) -> anyhow::Result<Experiment> {
         Some(q) => Some(reader.positive(q, "steady_radius", QuantityKind::Length)?),
         None => None,
     };
+    let signed = |q: &Option<Q>, key, kind| {
+        q.as_ref()
+            .map(|q| reader.quantity(q, key, kind))
+            .transpose()
+    };
+    let friction = FrictionKeys {
+        interfacial_stress_pa: signed(
+            &raw.interfacial_stress,
+            "interfacial_stress",
+            QuantityKind::Pressure,
+        )?,
+        interfacial_log_slope_pa: signed(
+            &raw.interfacial_log_slope,
+            "interfacial_log_slope",
+            QuantityKind::Pressure,
+        )?,
+        interfacial_reference_velocity_m_per_s: raw
+            .interfacial_reference_velocity
+            .as_ref()
+            .map(|q| reader.positive(q, "interfacial_reference_velocity", QuantityKind::Velocity))
+            .transpose()?,
+        friction_prefactor: raw
+            .friction_prefactor
+            .as_ref()
+            .map(|q| reader.non_negative(q, "friction_prefactor", QuantityKind::Dimensionless))
+            .transpose()?,
+    };
+    let friction = (friction != FrictionKeys::default()).then_some(friction);
     Ok(Experiment {
         title: raw.title,
         model: raw.model.map(|m| m.into_inner()),
         points,
         steady_radius_m,
+        friction,
         runs,
     })
+}
+
+/// The friction-law keys of an experiment file, each optional (MODEL.md §11).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FrictionKeys {
+    /// `interfacial_stress`: `τ_0`, Pa.
+    pub interfacial_stress_pa: Option<f64>,
+    /// `interfacial_log_slope`: `β`, Pa.
+    pub interfacial_log_slope_pa: Option<f64>,
+    /// `interfacial_reference_velocity`: `v_ref`, m/s.
+    pub interfacial_reference_velocity_m_per_s: Option<f64>,
+    /// `friction_prefactor`: `c`.
+    pub friction_prefactor: Option<f64>,
 }
 
 #[cfg(test)]

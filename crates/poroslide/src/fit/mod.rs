@@ -803,6 +803,131 @@ impl Residuals for PowerLawProblem {
     }
 }
 
+/// A series' sliding rows `(t, a, Ft)` (`t ≥ 0`) and its steady values `a_s`, `F_s`
+/// (given, or the average from `steady_from_s`, by default over the last 20 %).
+fn steady_values(
+    s: &Series,
+    options: &PowerLawOptions,
+) -> Result<(Vec<(f64, f64, f64)>, f64, f64), FitError> {
+    let a = radius_of(s)?;
+    let ft = s.force_n.as_deref().ok_or_else(|| FitError::Input {
+        file: s.file.clone(),
+        message: "no friction force column".into(),
+    })?;
+    let rows: Vec<(f64, f64, f64)> = s
+        .time_s
+        .iter()
+        .zip(a)
+        .zip(ft)
+        .filter(|((t, _), _)| **t >= 0.0)
+        .map(|((t, a), f)| (*t, *a, *f))
+        .collect();
+    require_points(&s.file, rows.len(), 2)?;
+    let (t_first, t_last) = (rows[0].0, rows[rows.len() - 1].0);
+    let from = options
+        .steady_from_s
+        .unwrap_or(t_first + 0.8 * (t_last - t_first));
+    let tail: Vec<&(f64, f64, f64)> = rows.iter().filter(|r| r.0 >= from).collect();
+    if tail.is_empty() {
+        return Err(FitError::Input {
+            file: s.file.clone(),
+            message: format!("no points after the steady-state start {from} s"),
+        });
+    }
+    let mean = |k: usize| {
+        tail.iter()
+            .map(|r| if k == 0 { r.1 } else { r.2 })
+            .sum::<f64>()
+            / tail.len() as f64
+    };
+    let a_s = options.steady_radius_m.unwrap_or_else(|| mean(0));
+    let f_s = options.steady_force_n.unwrap_or_else(|| mean(1));
+    if !(a_s > 0.0 && f_s > 0.0) {
+        return Err(FitError::Input {
+            file: s.file.clone(),
+            message: format!("steady values must be positive (a_s = {a_s} m, F_s = {f_s} N)"),
+        });
+    }
+    Ok((rows, a_s, f_s))
+}
+
+/// Where the interfacial share of the steady friction comes from, for the exponent
+/// the mixed law of MODEL.md §11 predicts in a power-law fit
+/// ([`fit_power_law_with_friction`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InterfacialShare {
+    /// A given share `s = A_s τ_i / F_s` in `[0, 1]` for every file (e.g. the
+    /// `interfacial_share` of a sliding fit).
+    Given(f64),
+    /// From the law at a sliding velocity: `s = π a_s² τ_i(v) / F_s` per file, with
+    /// each file's steady values.
+    Law {
+        /// `τ_0`, `β`, `v_ref` (the prefactor is not used).
+        law: crate::interfacial::InterfacialFriction,
+        /// Sliding velocity of the runs, m/s.
+        velocity_m_per_s: f64,
+    },
+}
+
+/// [`fit_power_law`], and the exponent the mixed law
+/// `Ft/F_s = (1 − s)(a/a_s)^{9/2} + s (a/a_s)²` (MODEL.md §11) gives on the same
+/// radius ratios: extra fields `exponent_mixed_law`, `interfacial_share` (the mean
+/// over files) and `exponent_shift_interfacial` (`exponent_mixed_law − 9/2`).
+pub fn fit_power_law_with_friction(
+    series: &[Series],
+    options: &PowerLawOptions,
+    share: &InterfacialShare,
+) -> Result<FitReport, FitError> {
+    let mut report = fit_power_law(series, options)?;
+    let bad = |message: String| FitError::Input {
+        file: "interfacial share".into(),
+        message,
+    };
+    let (mut sxy, mut sxx, mut shares) = (0.0, 0.0, Vec::new());
+    for s in series {
+        let (_, a_s, f_s) = steady_values(s, options)?;
+        let share = match share {
+            InterfacialShare::Given(v) => *v,
+            InterfacialShare::Law {
+                law,
+                velocity_m_per_s,
+            } => {
+                law.check_velocities(&[*velocity_m_per_s])
+                    .map_err(|e| bad(e.to_string()))?;
+                std::f64::consts::PI * a_s * a_s * law.stress_at(*velocity_m_per_s) / f_s
+            }
+        };
+        if !(0.0..=1.0).contains(&share) {
+            return Err(bad(format!(
+                "{}: the interfacial share of the steady friction must lie in [0, 1], got {share:.4} \
+                 (tau_i too large for the measured F_s?)",
+                s.file
+            )));
+        }
+        shares.push(share);
+        for row in report.residuals.iter().filter(|r| r.run == s.file) {
+            let y = crate::interfacial::mixed_friction_ratio(share, row.x.exp()).ln();
+            sxy += y * row.x;
+            sxx += row.x * row.x;
+        }
+    }
+    if sxx > 0.0 {
+        let n = sxy / sxx;
+        report
+            .extra
+            .insert("exponent_mixed_law".into(), Extra::Number(n));
+        report.extra.insert(
+            "exponent_shift_interfacial".into(),
+            Extra::Number(n - crate::interfacial::PORO_EXPONENT),
+        );
+    }
+    let mean = shares.iter().sum::<f64>() / shares.len().max(1) as f64;
+    report
+        .extra
+        .insert("interfacial_share".into(), Extra::Number(mean));
+    Ok(report)
+}
+
 /// Pool sliding series, normalize each by its steady values (tail average or
 /// given) and fit `Ft/F_s = (a/a_s)^n` on log-log axes (MODEL.md §6, P38–P39: the
 /// approximate law predicts `n = 9/2`). Points before sliding (`t < 0`) and with
@@ -814,45 +939,7 @@ pub fn fit_power_law(series: &[Series], options: &PowerLawOptions) -> Result<Fit
     let mut files = Vec::new();
     let mut windows = Vec::new();
     for s in series {
-        let a = radius_of(s)?;
-        let ft = s.force_n.as_deref().ok_or_else(|| FitError::Input {
-            file: s.file.clone(),
-            message: "no friction force column".into(),
-        })?;
-        let rows: Vec<(f64, f64, f64)> = s
-            .time_s
-            .iter()
-            .zip(a)
-            .zip(ft)
-            .filter(|((t, _), _)| **t >= 0.0)
-            .map(|((t, a), f)| (*t, *a, *f))
-            .collect();
-        require_points(&s.file, rows.len(), 2)?;
-        let (t_first, t_last) = (rows[0].0, rows[rows.len() - 1].0);
-        let from = options
-            .steady_from_s
-            .unwrap_or(t_first + 0.8 * (t_last - t_first));
-        let tail: Vec<&(f64, f64, f64)> = rows.iter().filter(|r| r.0 >= from).collect();
-        if tail.is_empty() {
-            return Err(FitError::Input {
-                file: s.file.clone(),
-                message: format!("no points after the steady-state start {from} s"),
-            });
-        }
-        let mean = |k: usize| {
-            tail.iter()
-                .map(|r| if k == 0 { r.1 } else { r.2 })
-                .sum::<f64>()
-                / tail.len() as f64
-        };
-        let a_s = options.steady_radius_m.unwrap_or_else(|| mean(0));
-        let f_s = options.steady_force_n.unwrap_or_else(|| mean(1));
-        if !(a_s > 0.0 && f_s > 0.0) {
-            return Err(FitError::Input {
-                file: s.file.clone(),
-                message: format!("steady values must be positive (a_s = {a_s} m, F_s = {f_s} N)"),
-            });
-        }
+        let (rows, a_s, f_s) = steady_values(s, options)?;
         let mut used = Vec::new();
         for r in &rows {
             if r.1 > 0.0 && r.2 > 0.0 {
