@@ -803,12 +803,15 @@ impl Residuals for PowerLawProblem {
     }
 }
 
+/// One sliding row of a series: `(t, a, Ft)`, SI.
+type SlidingRow = (f64, f64, f64);
+
 /// A series' sliding rows `(t, a, Ft)` (`t ≥ 0`) and its steady values `a_s`, `F_s`
 /// (given, or the average from `steady_from_s`, by default over the last 20 %).
 fn steady_values(
     s: &Series,
     options: &PowerLawOptions,
-) -> Result<(Vec<(f64, f64, f64)>, f64, f64), FitError> {
+) -> Result<(Vec<SlidingRow>, f64, f64), FitError> {
     let a = radius_of(s)?;
     let ft = s.force_n.as_deref().ok_or_else(|| FitError::Input {
         file: s.file.clone(),
