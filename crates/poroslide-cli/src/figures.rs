@@ -19,6 +19,8 @@ use poroslide::{
 
 use crate::plot::{ramp, Figure, Legend, MapPanel, Mark, Panel, PanelKind, Series, PALETTE};
 
+mod interfacial;
+
 /// One figure: its file stem, caption and drawing.
 pub struct Made {
     pub name: &'static str,
@@ -761,11 +763,15 @@ pub fn make_all(q: Quality, tick: &(dyn Fn() + Sync)) -> anyhow::Result<Vec<Made
     step(si_fig4(q, &model, &axis).map(|m| vec![m]), "si-fig4")?;
     step(stiction(q, &model).map(|m| vec![m]), "stiction-map")?;
     step(field_map(q, &model).map(|m| vec![m]), "field-map")?;
+    step(
+        interfacial::figure(q, &model).map(|m| vec![m]),
+        "interfacial",
+    )?;
     Ok(out)
 }
 
 /// Number of progress steps of [`make_all`].
-pub const STEPS: usize = 9;
+pub const STEPS: usize = 10;
 
 /// Write PNG + SVG (+ CSV) of each figure and the index into `dir`.
 pub fn write_all(made: &[Made], dir: &Path, data: bool) -> anyhow::Result<Vec<PathBuf>> {

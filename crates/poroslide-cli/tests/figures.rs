@@ -71,6 +71,7 @@ fn figures_quick_writes_every_figure_with_data_and_index() {
         "si-fig4",
         "stiction-map",
         "field-map",
+        "interfacial",
     ];
     let index = std::fs::read_to_string(dir.join("index.md")).unwrap();
     for n in names {

@@ -426,26 +426,12 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
             let (runs, mut options) = campaign::load(&file, fit_force)?;
             options.fit_edge_band |= fit_edge_band;
             // β needs force data at two velocities or more, and no fixed β
-            let velocities: Vec<f64> = runs
-                .iter()
-                .filter(|r| r.use_force)
-                .filter_map(|r| match r.kind {
-                    RunKind::Sliding {
-                        velocity_m_per_s, ..
-                    } => Some(velocity_m_per_s),
-                    RunKind::Indentation => None,
-                })
-                .collect();
-            let several = velocities
-                .iter()
-                .any(|v| (v / velocities[0] - 1.0).abs() > 1e-9);
-            let fit = InterfacialFit {
-                law: friction.law()?.unwrap_or_default(),
-                fit_stress: fit_interfacial,
-                fit_log_slope: fit_interfacial
-                    && several
-                    && friction.interfacial_log_slope.is_none(),
-            };
+            let fit = InterfacialFit::for_runs(
+                friction.law()?.unwrap_or_default(),
+                fit_interfacial,
+                friction.interfacial_log_slope.is_some(),
+                &runs,
+            );
             let report =
                 with_progress(|tick| fit_campaign_with_friction(&runs, &options, &fit, tick))
                     .with_context(|| format!("campaign {}", file.display()))?;

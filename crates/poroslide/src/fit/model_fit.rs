@@ -108,6 +108,38 @@ impl Default for CampaignOptions {
     }
 }
 
+impl InterfacialFit {
+    /// What `poroslide fit sliding|campaign --fit-interfacial` fits: `τ_0` when
+    /// `fit_interfacial`, and `β` too when the runs hold force data at two
+    /// velocities or more and no `β` was given (`slope_given`); `law` gives the
+    /// fixed and starting values.
+    pub fn for_runs(
+        law: InterfacialFriction,
+        fit_interfacial: bool,
+        slope_given: bool,
+        runs: &[CampaignRun],
+    ) -> Self {
+        let velocities: Vec<f64> = runs
+            .iter()
+            .filter(|r| r.use_force)
+            .filter_map(|r| match r.kind {
+                RunKind::Sliding {
+                    velocity_m_per_s, ..
+                } => Some(velocity_m_per_s),
+                RunKind::Indentation => None,
+            })
+            .collect();
+        let several = velocities
+            .iter()
+            .any(|v| (v / velocities[0] - 1.0).abs() > 1e-9);
+        InterfacialFit {
+            law,
+            fit_stress: fit_interfacial,
+            fit_log_slope: fit_interfacial && several && !slope_given,
+        }
+    }
+}
+
 /// Residual summary of one (run, quantity) block.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunResidual {
