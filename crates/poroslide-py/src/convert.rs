@@ -31,6 +31,40 @@ pub fn error(py: Python<'_>, class: &str, message: String, attrs: &[(&str, Py<Py
     build().unwrap_or_else(|e| e)
 }
 
+/// The friction law of MODEL.md §11 from Python: `(c, τ_0, β, v_ref)`, each
+/// optional (SI), or `None` for none at all.
+pub type FrictionTuple = (Option<f64>, Option<f64>, Option<f64>, Option<f64>);
+
+/// The law of a [`FrictionTuple`] (`None`: no friction option, outputs as before),
+/// checked as the CLI checks it.
+pub fn friction_law(
+    py: Python<'_>,
+    t: Option<FrictionTuple>,
+) -> PyResult<Option<poroslide::InterfacialFriction>> {
+    let Some((c, stress, slope, v_ref)) = t else {
+        return Ok(None);
+    };
+    poroslide::InterfacialFriction::from_options(c, stress, slope, v_ref)
+        .map_err(|e| invalid(py, e.to_string()))
+}
+
+/// Refuse a law with `τ_i < 0` at one of `velocities` (m/s), as the CLI does.
+pub fn check_friction(
+    py: Python<'_>,
+    law: Option<&poroslide::InterfacialFriction>,
+    velocities: &[f64],
+) -> PyResult<()> {
+    match law {
+        Some(l) => l.check_velocities(velocities).map_err(|e| {
+            invalid(
+                py,
+                format!("interfacial_stress / interfacial_log_slope / interfacial_reference_velocity: {e}"),
+            )
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Invalid input (`poroslide.InvalidInputError`), naming the argument.
 pub fn invalid(py: Python<'_>, message: impl Into<String>) -> PyErr {
     error(py, "InvalidInputError", message.into(), &[])

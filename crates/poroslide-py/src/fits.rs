@@ -11,8 +11,7 @@ use std::path::Path;
 
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use poroslide::{
-    fit_campaign as library_fit_campaign, read_series as library_read_series,
-    synthetic_indentation, synthetic_sliding, synthetic_transient, CampaignOptions, CampaignRun,
+    read_series as library_read_series, synthetic_indentation, CampaignOptions, CampaignRun,
     ColumnChoice, DataError, FitReport, IndentationOptions, MeasurementNoise, PowerLawOptions,
     Protocol, ReadOptions, RelaxationLaw, ResidualRow, RunKind, Series, TransientOptions,
 };
@@ -234,14 +233,34 @@ fn fit_transient<'py>(
 
 /// `fit_power_law(series_list, steady_from_s, steady_radius_m, steady_force_n)`.
 #[pyfunction]
-#[pyo3(signature = (series, steady_from_s = None, steady_radius_m = None, steady_force_n = None))]
+#[pyo3(signature = (series, steady_from_s = None, steady_radius_m = None, steady_force_n = None,
+    interfacial_share = None, friction = None, velocity_m_per_s = None))]
+#[allow(clippy::too_many_arguments)]
 fn fit_power_law<'py>(
     py: Python<'py>,
     series: Vec<Bound<'py, PyDict>>,
     steady_from_s: Option<f64>,
     steady_radius_m: Option<f64>,
     steady_force_n: Option<f64>,
+    interfacial_share: Option<f64>,
+    friction: Option<convert::FrictionTuple>,
+    velocity_m_per_s: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let law = convert::friction_law(py, friction)?;
+    let share = match (interfacial_share, law) {
+        (Some(_), Some(_)) => {
+            return Err(convert::invalid(
+                py,
+                "interfacial_share, interfacial_stress: give one or the other, not both",
+            ))
+        }
+        (Some(s), None) => Some(poroslide::InterfacialShare::Given(s)),
+        (None, Some(law)) => Some(poroslide::InterfacialShare::Law {
+            law,
+            velocity_m_per_s: velocity_m_per_s.unwrap_or(law.reference_velocity_m_per_s),
+        }),
+        (None, None) => None,
+    };
     let series: Vec<Series> = series
         .iter()
         .map(|d| series_from(py, d))
@@ -252,7 +271,10 @@ fn fit_power_law<'py>(
         steady_force_n,
     };
     let report = py
-        .detach(|| poroslide::fit_power_law(&series, &options))
+        .detach(|| match &share {
+            None => poroslide::fit_power_law(&series, &options),
+            Some(s) => poroslide::fit_power_law_with_friction(&series, &options, s),
+        })
         .map_err(|e| fit_error(py, &e))?;
     report_dict(py, &report)
 }
@@ -350,7 +372,7 @@ fn campaign_error(py: Python<'_>, path: &str, e: &anyhow::Error) -> PyErr {
 #[pyfunction]
 #[pyo3(signature = (file = None, runs = Vec::new(), fit_force = false, fit_edge_band = false,
     thickness_m = None, probe_radius_m = None, start_modulus_pa = None, start_mobility = None,
-    config = None, edge_band = None))]
+    config = None, edge_band = None, fit_interfacial = false, friction = None))]
 #[allow(clippy::too_many_arguments)]
 fn fit_campaign<'py>(
     py: Python<'py>,
@@ -364,7 +386,11 @@ fn fit_campaign<'py>(
     start_mobility: Option<f64>,
     config: Option<&Bound<'py, PyDict>>,
     edge_band: Option<f64>,
+    fit_interfacial: bool,
+    friction: Option<convert::FrictionTuple>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let slope_given = friction.is_some_and(|f| f.2.is_some());
+    let law = convert::friction_law(py, friction)?.unwrap_or_default();
     let (mut all, mut options) = match &file {
         Some(path) => {
             let loaded =
@@ -412,9 +438,10 @@ fn fit_campaign<'py>(
             .validate()
             .map_err(|e| convert::solver_error(py, &e))?;
     }
+    let fit = poroslide::InterfacialFit::for_runs(law, fit_interfacial, slope_given, &all);
     let report = convert::interruptible(py, move |flag| {
         options.interrupt = flag.clone();
-        library_fit_campaign(&all, &options, &|| {})
+        poroslide::fit_campaign_with_friction(&all, &options, &fit, &|| {})
     })?
     .map_err(|e| fit_error(py, &e))?;
     report_dict(py, &report)
@@ -454,7 +481,7 @@ fn synth_indentation<'py>(
 /// `ft_n` of a static-then-slide run with the numerical model (the CLI's).
 #[pyfunction]
 #[pyo3(signature = (thickness_m, modulus_pa, mobility, radius_m, load_n, velocity_m_per_s,
-    static_time_s, duration_s, points, noise_m, force_noise_n, seed, config = None))]
+    static_time_s, duration_s, points, noise_m, force_noise_n, seed, config = None, friction = None))]
 #[allow(clippy::too_many_arguments)]
 fn synth_sliding<'py>(
     py: Python<'py>,
@@ -471,8 +498,12 @@ fn synth_sliding<'py>(
     force_noise_n: f64,
     seed: u64,
     config: Option<&Bound<'py, PyDict>>,
+    friction: Option<convert::FrictionTuple>,
 ) -> PyResult<Py<PyDict>> {
     let setup = convert::setup(py, thickness_m, modulus_pa, mobility, radius_m, load_n)?;
+    let law = convert::friction_law(py, friction)?;
+    convert::check_friction(py, law.as_ref(), &[velocity_m_per_s])?;
+    let law = law.unwrap_or_default();
     let model = convert::model(py, config)?;
     let noise = MeasurementNoise {
         radius_m: noise_m,
@@ -481,13 +512,14 @@ fn synth_sliding<'py>(
     };
     let rows = convert::interruptible(py, |_| {
         let times = Protocol::uniform_times(0.0, duration_s, points);
-        synthetic_sliding(
+        poroslide::synthetic_sliding_with_friction(
             &setup,
             model.as_ref(),
             static_time_s,
             velocity_m_per_s,
             &times,
             &noise,
+            &law,
         )
     })?
     .map_err(|e| convert::protocol_error(py, &e))?;
@@ -495,8 +527,12 @@ fn synth_sliding<'py>(
 }
 
 /// `synth_transient(a_s, τ_s, a_ini, F_s, duration_s, points, noise_m,
-/// force_noise_n, seed)`: columns `t_sli_s`, `t_tot_s`, `a_m`, `ft_n` under P34.
+/// force_noise_n, seed, friction, velocity_m_per_s)`: columns `t_sli_s`, `t_tot_s`,
+/// `a_m`, `ft_n` under P34 (with the friction law of MODEL.md §11 for a circle
+/// sliding at `velocity_m_per_s`, default `v_ref`).
 #[pyfunction]
+#[pyo3(signature = (steady_radius_m, relaxation_time_s, initial_radius_m, steady_force_n,
+    duration_s, points, noise_m, force_noise_n, seed, friction = None, velocity_m_per_s = None))]
 #[allow(clippy::too_many_arguments)]
 fn synth_transient<'py>(
     py: Python<'py>,
@@ -509,7 +545,20 @@ fn synth_transient<'py>(
     noise_m: f64,
     force_noise_n: f64,
     seed: u64,
+    friction: Option<convert::FrictionTuple>,
+    velocity_m_per_s: Option<f64>,
 ) -> PyResult<Py<PyDict>> {
+    let friction = convert::friction_law(py, friction)?;
+    if velocity_m_per_s.is_none() && friction.is_some_and(|f| f.log_slope_pa != 0.0) {
+        return Err(convert::invalid(
+            py,
+            "interfacial_log_slope needs velocity (tau_i depends on v)",
+        ));
+    }
+    let velocity =
+        velocity_m_per_s.unwrap_or_else(|| friction.unwrap_or_default().reference_velocity_m_per_s);
+    convert::check_friction(py, friction.as_ref(), &[velocity])?;
+    let friction = friction.unwrap_or_default();
     let law = RelaxationLaw {
         steady_radius_m,
         relaxation_time_s,
@@ -524,9 +573,9 @@ fn synth_transient<'py>(
     let rows = py
         .detach(|| {
             let times = Protocol::uniform_times(0.0, duration_s, points);
-            synthetic_transient(&law, &times, &noise)
+            poroslide::synthetic_transient_with_friction(&law, &times, &noise, &friction, velocity)
         })
-        .map_err(|e| convert::parameter_error(py, &e))?;
+        .map_err(|e| convert::protocol_error(py, &e))?;
     convert::columns(py, &rows)
 }
 

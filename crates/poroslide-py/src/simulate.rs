@@ -294,7 +294,7 @@ fn indent<'py>(
 /// through the library's [`SlideExperiment`]; adds `static_time_s`, `equivalent`
 /// and `initial_radius_m`.
 #[pyfunction]
-#[pyo3(signature = (setup_si, velocity, static_time, initial_radius, duration, points, model, steady_radius = None, config = None))]
+#[pyo3(signature = (setup_si, velocity, static_time, initial_radius, duration, points, model, steady_radius = None, config = None, friction = None))]
 #[allow(clippy::too_many_arguments)]
 fn slide<'py>(
     py: Python<'py>,
@@ -307,8 +307,11 @@ fn slide<'py>(
     model: &str,
     steady_radius: Option<f64>,
     config: Option<&Bound<'py, PyDict>>,
+    friction: Option<convert::FrictionTuple>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let setup = contact(py, setup_si)?;
+    let friction = convert::friction_law(py, friction)?;
+    convert::check_friction(py, friction.as_ref(), &[velocity])?;
     check_points(py, points, "points")?;
     let model = build_model(py, model, steady_radius, &setup, config)?;
     let start = match (static_time, initial_radius) {
@@ -328,7 +331,11 @@ fn slide<'py>(
         .validate()
         .map_err(|e| protocol_error(py, &e))?;
     let report = convert::interruptible(py, |_| {
-        experiment.simulate(model.as_ref(), points, &IntegratorConfig::default())
+        let config = IntegratorConfig::default();
+        match &friction {
+            None => experiment.simulate(model.as_ref(), points, &config),
+            Some(law) => experiment.simulate_with_friction(model.as_ref(), points, &config, law),
+        }
     })?
     .map_err(|e| protocol_error(py, &e))?;
     let d = report_dict(py, &report)?;
@@ -379,7 +386,7 @@ fn simulate_runs<'py>(
     runs: &[(String, Protocol)],
     points: usize,
     choice: &str,
-    steady_radius_m: Option<f64>,
+    (steady_radius_m, friction): (Option<f64>, Option<&poroslide::InterfacialFriction>),
     config: Option<&Bound<'py, PyDict>>,
     file: Option<&str>,
 ) -> PyResult<Bound<'py, PyList>> {
@@ -392,6 +399,13 @@ fn simulate_runs<'py>(
     for (name, protocol) in runs {
         protocol.validate().map_err(|e| {
             with_message(py, protocol_error(py, &e), format!("{}: {e}", prefix(name)))
+        })?;
+        convert::check_friction(py, friction, &protocol.sliding_velocities()).map_err(|e| {
+            with_message(
+                py,
+                e.clone_ref(py),
+                format!("{}: {}", prefix(name), e.value(py)),
+            )
         })?;
         let model =
             build_model(py, choice, steady_radius_m, &protocol.setup, config).map_err(|e| {
@@ -409,7 +423,11 @@ fn simulate_runs<'py>(
                 break;
             }
             let times = Protocol::uniform_times(0.0, protocol.total_duration_s(), points);
-            let r = protocol.simulate(model.as_ref(), &times, &IntegratorConfig::default());
+            let config = IntegratorConfig::default();
+            let r = match friction {
+                None => protocol.simulate(model.as_ref(), &times, &config),
+                Some(law) => protocol.simulate_with_friction(model.as_ref(), &times, &config, law),
+            };
             let failed = r.is_err();
             out.push((name.clone(), r));
             if failed {
@@ -435,7 +453,7 @@ fn simulate_runs<'py>(
 /// `run_protocols(runs, points, model, steady_radius, config)`: protocols built in
 /// Python, each (name, setup, initial_radius_m, [segment tuples]).
 #[pyfunction]
-#[pyo3(signature = (runs, points, model, steady_radius = None, config = None))]
+#[pyo3(signature = (runs, points, model, steady_radius = None, config = None, friction = None))]
 fn run_protocols<'py>(
     py: Python<'py>,
     runs: Vec<(String, SetupTuple, f64, Vec<SegmentTuple>)>,
@@ -443,7 +461,9 @@ fn run_protocols<'py>(
     model: &str,
     steady_radius: Option<f64>,
     config: Option<&Bound<'py, PyDict>>,
+    friction: Option<convert::FrictionTuple>,
 ) -> PyResult<Bound<'py, PyList>> {
+    let friction = convert::friction_law(py, friction)?;
     let mut protocols = Vec::with_capacity(runs.len());
     for (name, setup_si, initial_radius_m, segments) in &runs {
         let setup = contact(py, *setup_si)?;
@@ -461,7 +481,15 @@ fn run_protocols<'py>(
             },
         ));
     }
-    simulate_runs(py, &protocols, points, model, steady_radius, config, None)
+    simulate_runs(
+        py,
+        &protocols,
+        points,
+        model,
+        (steady_radius, friction.as_ref()),
+        config,
+        None,
+    )
 }
 
 /// `run_experiment(path, text, name, points, model, steady_radius, config)`: an
@@ -469,7 +497,7 @@ fn run_protocols<'py>(
 /// schema and run as `poroslide run FILE --json`: a dict with `title`, `runs`
 /// (list of (name, report dict)), `model` (the choice) and `points`.
 #[pyfunction]
-#[pyo3(signature = (path, text, name, points = None, model = None, steady_radius = None, config = None))]
+#[pyo3(signature = (path, text, name, points = None, model = None, steady_radius = None, config = None, friction = None))]
 #[allow(clippy::too_many_arguments)]
 fn run_experiment<'py>(
     py: Python<'py>,
@@ -480,6 +508,7 @@ fn run_experiment<'py>(
     model: Option<&str>,
     steady_radius: Option<f64>,
     config: Option<&Bound<'py, PyDict>>,
+    friction: Option<convert::FrictionTuple>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (file, parsed): (String, anyhow::Result<Experiment>) = match (&path, &text) {
         (Some(p), None) => (p.display().to_string(), experiment::load(p)),
@@ -506,7 +535,28 @@ fn run_experiment<'py>(
     };
     let points = points.or(e.points).unwrap_or(301);
     let steady = steady_radius.or(e.steady_radius_m);
-    let runs = simulate_runs(py, &e.runs, points, &choice, steady, config, Some(&file))?;
+    // the file's friction keys, each overridden by the argument of the same name
+    let keys = e.friction.unwrap_or_default();
+    let (c, stress, slope, v_ref) = friction.unwrap_or_default();
+    let friction = convert::friction_law(
+        py,
+        Some((
+            c.or(keys.friction_prefactor),
+            stress.or(keys.interfacial_stress_pa),
+            slope.or(keys.interfacial_log_slope_pa),
+            v_ref.or(keys.interfacial_reference_velocity_m_per_s),
+        )),
+    )
+    .map_err(|err| with_message(py, err.clone_ref(py), format!("{file}: {}", err.value(py))))?;
+    let runs = simulate_runs(
+        py,
+        &e.runs,
+        points,
+        &choice,
+        (steady, friction.as_ref()),
+        config,
+        Some(&file),
+    )?;
     let d = PyDict::new(py);
     d.set_item("title", e.title)?;
     d.set_item("runs", runs)?;
@@ -679,15 +729,17 @@ fn significant(value: f64, digits: usize) -> String {
 /// `poroslide stiction-map` (MODEL.md §8), numpy arrays for the values every point
 /// has, lists with None for the optional ones; GIL released, Ctrl-C between chunks.
 #[pyfunction]
-#[pyo3(signature = (pe0, static_time, setup_si, config = None))]
+#[pyo3(signature = (pe0, static_time, setup_si, config = None, friction = None))]
 fn stiction<'py>(
     py: Python<'py>,
     pe0: PyReadonlyArray1<'py, f64>,
     static_time: Option<f64>,
     setup_si: SetupTuple,
     config: Option<&Bound<'py, PyDict>>,
+    friction: Option<convert::FrictionTuple>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let setup = contact(py, setup_si)?;
+    let friction = convert::friction_law(py, friction)?;
     let scales = setup.scales();
     let values = pe0.as_slice()?.to_vec();
     if let Some((i, p)) = values
@@ -710,9 +762,23 @@ fn stiction<'py>(
     }
     let model = convert::model(py, config)?;
     let t_bar = static_time.map(|t| t / scales.tau_s);
-    let results = convert::sweep(py, values.len(), |interrupt| {
-        stiction_map_with(&model, &values, t_bar, &|| {}, interrupt)
-    })?;
+    let velocities: Vec<f64> = values
+        .iter()
+        .map(|p| scales.velocity_for_peclet(*p))
+        .collect();
+    convert::check_friction(py, friction.as_ref(), &velocities)?;
+    let results = convert::sweep(py, values.len(), |interrupt| match &friction {
+        None => Ok(stiction_map_with(&model, &values, t_bar, &|| {}, interrupt)),
+        Some(law) => poroslide::stiction_map_with_friction(
+            poroslide::StictionModel::Numerical(&model),
+            &values,
+            t_bar,
+            law,
+            &setup,
+            &|| {},
+        ),
+    })?
+    .map_err(|e| invalid(py, e.to_string()))?;
     let points: Vec<StictionPoint> = results
         .into_iter()
         .collect::<Result<_, _>>()

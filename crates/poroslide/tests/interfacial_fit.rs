@@ -214,12 +214,18 @@ fn report(
     let mut hits = vec![0usize; truths.len()];
     let mut errors = vec![Vec::new(); truths.len()];
     let mut stderrs = vec![Vec::new(); truths.len()];
+    let mut correlations: std::collections::BTreeMap<String, Vec<f64>> = Default::default();
     for fit in fits {
         n += 1;
         let Ok(fit) = fit else {
             failed += 1;
             continue;
         };
+        for (k, v) in &fit.extra {
+            if let (true, poroslide::Extra::Number(x)) = (k.starts_with("correlation"), v) {
+                correlations.entry(k.clone()).or_default().push(*x);
+            }
+        }
         for (k, &(p, t)) in truths.iter().enumerate() {
             let e = fit.estimate(p).unwrap();
             hits[k] += usize::from(e.covers(t));
@@ -243,5 +249,9 @@ fn report(
             rms,
             se
         );
+    }
+    for (k, v) in &correlations {
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        println!("  mean {k} = {mean:+.3}");
     }
 }

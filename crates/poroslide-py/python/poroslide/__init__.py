@@ -32,7 +32,7 @@ from ._fit import (
     synth_sliding,
     synth_transient,
 )
-from ._setup import Contact, Film, NumericalConfig, Quantity, quantity
+from ._setup import Contact, Film, NumericalConfig, Quantity, friction_args, quantity
 from ._simulate import (
     FieldResult,
     Hold,
@@ -71,6 +71,7 @@ __all__ = [
     "ConvergenceError",
     "DataFileError",
     "Film",
+    "friction_args",
     "FitResult",
     "InvalidInputError",
     "NoAdmissibleShapeError",

@@ -19,7 +19,7 @@ import numpy as np
 
 from . import _native
 from ._results import Result, as_float_array, check_finite
-from ._setup import Contact, Film, NumericalConfig, Quantity, quantity
+from ._setup import Contact, Film, NumericalConfig, Quantity, friction_args, quantity
 from .errors import InvalidInputError
 
 __all__ = [
@@ -690,8 +690,20 @@ def fit_power_law(
     radius_unit: Optional[str] = None,
     force_column: Optional[str] = None,
     force_unit: Optional[str] = None,
+    interfacial_share: Optional[float] = None,
+    velocity: Optional[Quantity] = None,
+    interfacial_stress: Optional[Quantity] = None,
+    interfacial_log_slope: Optional[Quantity] = None,
+    interfacial_reference_velocity: Optional[Quantity] = None,
 ) -> FitResult:
     """Fit Ft/F_s = (a/a_s)^n over pooled sliding series — ``poroslide fit power-law``.
+
+    With ``interfacial_share`` s (e.g. a sliding fit's ``interfacial_share``), or
+    ``interfacial_stress`` τ_0 (``interfacial_log_slope`` β,
+    ``interfacial_reference_velocity`` v_ref, the runs' ``velocity``: s = π a_s²
+    τ_i(v)/F_s per file), the report adds ``exponent_mixed_law``: the exponent the
+    mixed law (1 − s)(a/a_s)^(9/2) + s (a/a_s)² of MODEL.md §11 predicts for the
+    same data, with ``interfacial_share`` and ``exponent_shift_interfacial``.
 
     MODEL.md §6, P38–P39 (the approximate law predicts n = 9/2; the paper's
     Fig. 5). Each series is normalized by its steady values — the average from
@@ -727,6 +739,9 @@ def fit_power_law(
         _opt(steady_from, "time", "steady_from", "non-negative"),
         _opt(steady_radius, "length", "steady_radius"),
         _opt(steady_force, "force", "steady_force"),
+        _opt(interfacial_share, "dimensionless", "interfacial_share", "non-negative"),
+        friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity),
+        _opt(velocity, "velocity", "velocity"),
     )
     fixed = {
         k: v
@@ -829,6 +844,8 @@ def _model_fit(
     start_mobility: Any,
     config: Optional[dict],
     edge_band: Optional[float],
+    fit_interfacial: bool = False,
+    friction: Any = None,
 ) -> Dict[str, Any]:
     """The native model fit (a campaign of the file's runs, then ``runs``)."""
     return _native.fit_campaign(
@@ -842,6 +859,8 @@ def _model_fit(
         _opt(start_mobility, "mobility", "start_mobility"),
         config,
         edge_band,
+        fit_interfacial,
+        friction,
     )
 
 
@@ -872,9 +891,22 @@ def fit_sliding(
     radius_unit: Optional[str] = None,
     force_column: Optional[str] = None,
     force_unit: Optional[str] = None,
+    fit_interfacial: bool = False,
+    interfacial_stress: Optional[Quantity] = None,
+    interfacial_log_slope: Optional[Quantity] = None,
+    interfacial_reference_velocity: Optional[Quantity] = None,
+    friction_prefactor: Optional[Quantity] = None,
 ) -> FitResult:
     """Fit the film's E and κ to one static-then-slide run with the numerical
     model — ``poroslide fit sliding``.
+
+    With ``fit_force=True`` and ``fit_interfacial=True`` also the interfacial
+    shear stress ``interfacial_stress`` τ_0 of ``Ft = c · Ft_poro + A τ_i(v)``
+    (MODEL.md §11; extra ``correlation_c_tau_0`` and ``interfacial_share``);
+    the run must contain the sliding transient (a steady-state record raises
+    :class:`NotIdentifiableError`). ``interfacial_stress`` and the other
+    friction-law arguments (:func:`friction_args`) are the fixed values, or with
+    ``fit_interfacial`` the starting values.
 
     The run (MODEL.md §8: a static hold of ``static_time``, then sliding at
     ``velocity`` under ``load``) is simulated with the SI's non-circular model
@@ -900,6 +932,12 @@ def fit_sliding(
     """
     ff = _flag(fit_force, "fit_force")
     fe = _flag(fit_edge_band, "fit_edge_band")
+    fi = _flag(fit_interfacial, "fit_interfacial")
+    if fi and not ff:
+        raise InvalidInputError("fit_interfacial: needs fit_force=True (the interfacial stress is fitted to Ft)")
+    fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
+    if fr is not None and fr[2] is not None:
+        raise InvalidInputError("interfacial_log_slope: one sliding run has one velocity; fit beta with fit_campaign")
     columns = dict(
         time_column=time_column,
         time_unit=time_unit,
@@ -925,6 +963,8 @@ def fit_sliding(
         start_mobility=start_mobility,
         config=cfg,
         edge_band=band,
+        fit_interfacial=fi,
+        friction=fr,
     )
     fixed = {
         "thickness_m": quantity(thickness, "length", "thickness"),
@@ -952,9 +992,20 @@ def fit_campaign(
     edge_scope: Optional[str] = None,
     harmonics: Optional[int] = None,
     config: Optional[NumericalConfig] = None,
+    fit_interfacial: bool = False,
+    interfacial_stress: Optional[Quantity] = None,
+    interfacial_log_slope: Optional[Quantity] = None,
+    interfacial_reference_velocity: Optional[Quantity] = None,
+    friction_prefactor: Optional[Quantity] = None,
 ) -> FitResult:
     """Fit one set of film parameters to every run of a campaign —
     ``poroslide fit campaign``.
+
+    ``fit_interfacial=True`` (with force data) also fits the interfacial stress
+    τ_0 of MODEL.md §11 and, with force data at two velocities or more and no
+    ``interfacial_log_slope``, its slope β against ln v — the CLI's
+    ``--fit-interfacial``; the friction-law arguments (:func:`friction_args`)
+    are fixed or starting values.
 
     ``file``: a campaign TOML file, read by the CLI's own schema (film
     ``thickness``, probe ``radius``, ``start_modulus``, ``start_mobility``,
@@ -1002,6 +1053,8 @@ def fit_campaign(
         start_mobility=start_mobility,
         config=cfg,
         edge_band=band,
+        fit_interfacial=_flag(fit_interfacial, "fit_interfacial"),
+        friction=friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor),
     )
     fixed: Dict[str, Any] = {}
     if path is not None:
@@ -1132,6 +1185,20 @@ def _synth(kind: str, data: Dict[str, Any], truth: Dict[str, Any], settings: Dic
     return r
 
 
+def _friction_truth(fr: Any) -> Dict[str, float]:
+    """The friction law's parameters (defaults filled in) for ``truth``; empty
+    without a law."""
+    if fr is None:
+        return {}
+    c, t0, beta, v_ref = fr
+    return {
+        "friction_prefactor": 1.0 if c is None else c,
+        "interfacial_stress_pa": 0.0 if t0 is None else t0,
+        "interfacial_log_slope_pa": 0.0 if beta is None else beta,
+        "interfacial_reference_velocity_m_per_s": 1e-6 if v_ref is None else v_ref,
+    }
+
+
 def synth_indentation(
     contact: Optional[Contact] = None,
     *,
@@ -1195,9 +1262,17 @@ def synth_sliding(
     edge_scope: Optional[str] = None,
     harmonics: Optional[int] = None,
     config: Optional[NumericalConfig] = None,
+    interfacial_stress: Optional[Quantity] = None,
+    interfacial_log_slope: Optional[Quantity] = None,
+    interfacial_reference_velocity: Optional[Quantity] = None,
+    friction_prefactor: Optional[Quantity] = None,
 ) -> SynthResult:
     """A synthetic static-then-slide run with the numerical model —
     ``poroslide synth sliding``.
+
+    The friction-law arguments (:func:`friction_args`, MODEL.md §11) add
+    ``A τ_i(v)`` to ``c`` times the poroelastic friction; ``truth`` then records
+    them.
 
     A static hold of ``static_time``, then sliding at ``velocity`` (MODEL.md §8)
     with the SI's non-circular model (§7), sampled at ``points`` uniform sliding
@@ -1223,7 +1298,8 @@ def synth_sliding(
         NumericalConfig(**cfg)  # validated as the CLI's --edge-band
     if cfg is not None and cfg == NumericalConfig()._dict():
         cfg = None  # the default model, built once per process
-    data = _native.synth_sliding(*c._args(), v, ts, dur, n, sd, fsd, s, cfg)
+    fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
+    data = _native.synth_sliding(*c._args(), v, ts, dur, n, sd, fsd, s, cfg, fr)
     truth = {
         "modulus_pa": c.film.modulus,
         "mobility_m4_per_n_s": c.film.mobility,
@@ -1236,6 +1312,7 @@ def synth_sliding(
         "velocity_m_per_s": v,
         "static_time_s": ts,
     }
+    truth.update(_friction_truth(fr))
     settings = {"duration_s": dur, "points": n, "noise_m": sd, "force_noise_n": fsd, "seed": s, "config": cfg}
     return _synth("sliding", dict(data), truth, settings)
 
@@ -1251,9 +1328,18 @@ def synth_transient(
     noise: Quantity = "0.5um",
     force_noise: Quantity = "0N",
     seed: int = 7,
+    velocity: Optional[Quantity] = None,
+    interfacial_stress: Optional[Quantity] = None,
+    interfacial_log_slope: Optional[Quantity] = None,
+    interfacial_reference_velocity: Optional[Quantity] = None,
+    friction_prefactor: Optional[Quantity] = None,
 ) -> SynthResult:
     """A synthetic sliding transient under the relaxation law P34 —
     ``poroslide synth transient``.
+
+    With the friction-law arguments (:func:`friction_args`, MODEL.md §11):
+    Ft = c F_s (a/a_s)^(9/2) + π a² τ_i(v) at the sliding ``velocity`` (needed
+    with ``interfacial_log_slope``; default v_ref).
 
     a = a_s ã(t/τ_s) from ã(0) = a_ini/a_s (MODEL.md §6) with ``steady_radius``
     a_s, ``relaxation_time`` τ_s and ``initial_radius`` a_ini (below a_s: an
@@ -1272,12 +1358,15 @@ def synth_transient(
     sd = quantity(noise, "length", "noise", "non-negative")
     fsd = quantity(force_noise, "force", "force_noise", "non-negative")
     s = _seed(seed)
-    data = _native.synth_transient(a_s, tau_s, a_i, f_s, dur, n, sd, fsd, s)
+    fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
+    v = _opt(velocity, "velocity", "velocity")
+    data = _native.synth_transient(a_s, tau_s, a_i, f_s, dur, n, sd, fsd, s, fr, v)
     truth = {
         "steady_radius_m": a_s,
         "relaxation_time_s": tau_s,
         "initial_radius_m": a_i,
         "steady_force_n": f_s,
     }
+    truth.update(_friction_truth(fr))
     settings = {"duration_s": dur, "points": n, "noise_m": sd, "force_noise_n": fsd, "seed": s}
     return _synth("transient", dict(data), truth, settings)

@@ -38,11 +38,15 @@ class Result:
             import pandas as pd  # type: ignore[import-untyped,unused-ignore]
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("to_pandas() needs pandas: pip install pandas") from e
-        cols = self.columns or tuple(self.data)
+        cols = self._columns() or tuple(self.data)
         frame = {k: self.data[k] for k in cols if k in self.data}
         if frame and all(np.ndim(v) == 0 for v in frame.values()):
             return pd.DataFrame({k: [v] for k, v in frame.items()})
         return pd.DataFrame(frame)
+
+    def _columns(self) -> tuple:
+        """The columns of this result (``columns``, unless the values add some)."""
+        return self.columns
 
     def __getstate__(self):
         return {"data": self.data, "meta": self.meta}

@@ -29,6 +29,41 @@ def quantity(value: Quantity, kind: str, name: str, sign: str = "positive") -> f
     return _native.quantity(value, kind, name, sign)
 
 
+FrictionArgs = Tuple[Optional[float], Optional[float], Optional[float], Optional[float]]
+
+
+def friction_args(
+    interfacial_stress: Optional[Quantity] = None,
+    interfacial_log_slope: Optional[Quantity] = None,
+    interfacial_reference_velocity: Optional[Quantity] = None,
+    friction_prefactor: Optional[Quantity] = None,
+) -> Optional[FrictionArgs]:
+    """The friction law of MODEL.md §11, ``Ft = c · Ft_poro + A τ_i(v)`` with
+    ``τ_i(v) = τ_0 + β ln(v/v_ref)``, as the native functions take it:
+    ``(c, τ_0, β, v_ref)`` in SI, each ``None`` where not given, or ``None``
+    when no argument is given (the outputs are then exactly those without the
+    law). ``interfacial_stress`` τ_0 and ``interfacial_log_slope`` β are
+    pressures of either sign ("20kPa"), ``interfacial_reference_velocity`` v_ref
+    a velocity (default 1 µm/s), ``friction_prefactor`` c a number >= 0
+    (default 1) — the CLI's ``--interfacial-*`` and ``--friction-prefactor``.
+    """
+    given = (friction_prefactor, interfacial_stress, interfacial_log_slope, interfacial_reference_velocity)
+    if all(v is None for v in given):
+        return None
+    return (
+        None
+        if friction_prefactor is None
+        else quantity(friction_prefactor, "dimensionless", "friction_prefactor", "non-negative"),
+        None if interfacial_stress is None else quantity(interfacial_stress, "pressure", "interfacial_stress", "any"),
+        None
+        if interfacial_log_slope is None
+        else quantity(interfacial_log_slope, "pressure", "interfacial_log_slope", "any"),
+        None
+        if interfacial_reference_velocity is None
+        else quantity(interfacial_reference_velocity, "velocity", "interfacial_reference_velocity"),
+    )
+
+
 class Film:
     """A thin poroelastic film (MODEL.md §1): thickness ``e0`` (m), drained
     oedometric modulus ``E`` (Pa) and hydraulic mobility ``κ = k/η`` (m⁴/(N·s)).

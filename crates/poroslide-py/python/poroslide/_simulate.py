@@ -15,7 +15,7 @@ import numpy as np
 
 from . import _native
 from ._results import Result, as_float_array, check_finite
-from ._setup import Contact, NumericalConfig, Quantity, quantity
+from ._setup import Contact, NumericalConfig, Quantity, friction_args, quantity
 from .errors import InvalidInputError
 
 __all__ = [
@@ -121,10 +121,23 @@ def _number(value: Any, name: str) -> float:
     return quantity(value, "dimensionless", name, "any")
 
 
+#: The columns a friction law (MODEL.md §11) adds beside ``ft_n``.
+FRICTION_COLUMNS = ("ft_poro_n", "ft_interfacial_n")
+
+
+def _sample_keys(cols: Mapping[str, Any]) -> Tuple[str, ...]:
+    """The CSV header: :data:`SAMPLE_COLUMNS`, with the friction-law columns after
+    ``ft_n`` when the samples have them."""
+    if not all(k in cols for k in FRICTION_COLUMNS):
+        return SAMPLE_COLUMNS
+    i = SAMPLE_COLUMNS.index("ft_n") + 1
+    return SAMPLE_COLUMNS[:i] + FRICTION_COLUMNS + SAMPLE_COLUMNS[i:]
+
+
 def _sample_columns(cols: Dict[str, Any]) -> Dict[str, Any]:
     """The native columns with ``segment`` as integers, in CSV header order."""
     out: Dict[str, Any] = {}
-    for k in SAMPLE_COLUMNS:
+    for k in _sample_keys(cols):
         if k in cols:
             v = cols[k]
             out[k] = v.astype(np.int64) if k == "segment" else v
@@ -203,7 +216,7 @@ class _Report(Result):
     def _report(self, cols: Mapping[str, Any]) -> Dict[str, Any]:
         return {
             "model": self.meta["model"],
-            "samples": _rows(cols, SAMPLE_COLUMNS),
+            "samples": _rows(cols, _sample_keys(cols)),
             "transients": [dict(t) for t in self.meta["transients"]],
             "warnings": list(self.meta["report_warnings"]),
             "stats": dict(self.meta["stats"]),
@@ -238,6 +251,9 @@ class ProtocolRun(_Report):
     """
 
     columns = SAMPLE_COLUMNS
+
+    def _columns(self) -> tuple:
+        return _sample_keys(self.data)
 
     t_sli: np.ndarray
     t_tot: np.ndarray
@@ -463,6 +479,10 @@ def slide(
     model: str = "auto",
     steady_radius: Optional[Quantity] = None,
     config: Optional[NumericalConfig] = None,
+    interfacial_stress: Optional[Quantity] = None,
+    interfacial_log_slope: Optional[Quantity] = None,
+    interfacial_reference_velocity: Optional[Quantity] = None,
+    friction_prefactor: Optional[Quantity] = None,
 ) -> SlideRun:
     """The paper's experiment (MODEL.md §8): a static hold of ``static_time``, then
     sliding at ``velocity`` for ``duration`` — the CLI's ``poroslide slide``, with
@@ -483,7 +503,12 @@ def slide(
       the indentation law (§5, valid for Pe0 <= 1);
       "approx" — the approximate law P34 (§6) relaxing to ``steady_radius`` (m, e.g.
       a measured "128um") or, by default, to the numerical model's a_s;
-    - ``config``: the numerical model's knobs (:class:`NumericalConfig`).
+    - ``config``: the numerical model's knobs (:class:`NumericalConfig`);
+    - ``interfacial_stress``, ``interfacial_log_slope``, ``interfacial_reference_velocity``,
+      ``friction_prefactor``: the friction law of MODEL.md §11,
+      ``Ft = c · Ft_poro + A τ_i(v)``, ``τ_i = τ_0 + β ln(v/v_ref)`` (see
+      :func:`friction_args`); with any of them the samples gain ``ft_poro_n`` and
+      ``ft_interfacial_n`` beside ``ft_n``;
 
     Returns a :class:`SlideRun`: ``t_sli``, ``t_tot``, ``a``, ``ft`` and every CSV
     column, ``summary`` (overshoot or undershoot, a_ini/a_s, steady a_s and Ft, …)
@@ -508,7 +533,8 @@ def slide(
     a_s = None if steady_radius is None else quantity(steady_radius, "length", "steady_radius")
     if a_s is not None and m != "approx":
         raise InvalidInputError(f"steady_radius: only used by model='approx', not model='{m}'")
-    native = _native.slide(c._args(), v, t, a_i, d, n, m, a_s, _config(config))
+    fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
+    native = _native.slide(c._args(), v, t, a_i, d, n, m, a_s, _config(config), fr)
     meta = _meta(native, native["warnings"])
     meta["static_time_s"] = native["static_time_s"]
     meta["equivalent"] = native["equivalent"]
@@ -642,6 +668,10 @@ def run(
     model: Optional[str] = None,
     steady_radius: Optional[Quantity] = None,
     config: Optional[NumericalConfig] = None,
+    interfacial_stress: Optional[Quantity] = None,
+    interfacial_log_slope: Optional[Quantity] = None,
+    interfacial_reference_velocity: Optional[Quantity] = None,
+    friction_prefactor: Optional[Quantity] = None,
 ) -> RunResult:
     """Run protocols of holds, slides and load changes (MODEL.md §8) — the CLI's
     ``poroslide run``, with the same numbers.
@@ -661,7 +691,9 @@ def run(
     - ``model``: "auto" (default, or the file's ``model``), "numerical",
       "circular" or "approx" (as in :func:`slide`); ``steady_radius`` (m) for
       "approx" (default the file's, else the numerical model's a_s);
-    - ``config``: the numerical model's knobs (:class:`NumericalConfig`).
+    - ``config``: the numerical model's knobs (:class:`NumericalConfig`);
+    - the friction-law arguments as for :func:`slide` (MODEL.md §11); an
+      experiment file's keys of the same names apply unless given here.
 
     Returns a :class:`RunResult` (run name → :class:`ProtocolRun`). Errors in a
     file raise :class:`InvalidInputError` naming the file, line and key.
@@ -671,6 +703,7 @@ def run(
     'overshoot'
     """
     cfg = _config(config)
+    fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
     m = None if model is None else _model(model)
     n = None if points is None else _points(points)
     a_s = None if steady_radius is None else quantity(steady_radius, "length", "steady_radius")
@@ -679,14 +712,14 @@ def run(
             raise InvalidInputError("give a protocol or toml=, not both")
         if not isinstance(toml, str):
             raise InvalidInputError(f"toml: expected the text of an experiment file, got {type(toml).__name__}")
-        return _experiment(None, toml, n, m, a_s, cfg, contact, initial_radius)
+        return _experiment(None, toml, n, m, a_s, (cfg, fr), contact, initial_radius)
     if isinstance(protocol, (str, os.PathLike)) and not isinstance(protocol, (Protocol,)):
         if isinstance(protocol, str) and _looks_like_toml(protocol):
-            return _experiment(None, protocol, n, m, a_s, cfg, contact, initial_radius)
+            return _experiment(None, protocol, n, m, a_s, (cfg, fr), contact, initial_radius)
         path = pathlib.Path(protocol)
         if not path.is_file():
             raise InvalidInputError(f"protocol: no experiment file '{path}'")
-        return _experiment(path, None, n, m, a_s, cfg, contact, initial_radius)
+        return _experiment(path, None, n, m, a_s, (cfg, fr), contact, initial_radius)
     if protocol is None:
         raise InvalidInputError("protocol: give a Protocol, a list of segments, a dict of them, or an experiment file")
     if isinstance(protocol, Mapping):
@@ -707,14 +740,15 @@ def run(
         else:
             p = Protocol(p, _contact(contact), 0.0 if initial_radius is None else initial_radius)
         runs.append(p._native(name))
-    reports = _native.run_protocols(runs, 301 if n is None else n, m or "auto", a_s, cfg)
+    reports = _native.run_protocols(runs, 301 if n is None else n, m or "auto", a_s, cfg, fr)
     return _run_result(None, reports)
 
 
-def _experiment(path, text, n, m, a_s, cfg, contact, initial_radius) -> RunResult:
+def _experiment(path, text, n, m, a_s, cfg_friction, contact, initial_radius) -> RunResult:
     if contact is not None or initial_radius is not None:
         raise InvalidInputError("contact, initial_radius: an experiment file gives its own")
-    native = _native.run_experiment(None if path is None else str(path), text, "<toml>", n, m, a_s, cfg)
+    cfg, fr = cfg_friction
+    native = _native.run_experiment(None if path is None else str(path), text, "<toml>", n, m, a_s, cfg, fr)
     return _run_result(native["title"], native["runs"], {"model_choice": native["model"], "points": native["points"]})
 
 
@@ -922,6 +956,10 @@ def stiction_map(
     static_time: Optional[Quantity] = None,
     contact: Optional[Contact] = None,
     config: Optional[NumericalConfig] = None,
+    interfacial_stress: Optional[Quantity] = None,
+    interfacial_log_slope: Optional[Quantity] = None,
+    interfacial_reference_velocity: Optional[Quantity] = None,
+    friction_prefactor: Optional[Quantity] = None,
 ) -> StictionMap:
     """The stiction map (MODEL.md §8): at each Pe0 the steady radius a_s of the
     numerical model (§7) and the critical static time t_c above which sliding starts
@@ -932,7 +970,11 @@ def stiction_map(
     - ``static_time``: t_sta (s or a string, >= 0): adds whether that hold gives a
       peak and its height;
     - ``contact``: film, probe and load for the dimensional columns (default the
-      paper's); ``config``: the numerical model's knobs.
+      paper's); ``config``: the numerical model's knobs;
+    - ``interfacial_stress``, ``interfacial_log_slope``,
+      ``interfacial_reference_velocity``, ``friction_prefactor``: the friction law of
+      MODEL.md §11 (see :func:`friction_args`): ``steady_friction_ratio`` and the
+      peak heights then use the whole law.
 
     Vectorized (points in parallel, GIL released) and interruptible with Ctrl-C.
     Returns a :class:`StictionMap` in the order of ``pe0``.
@@ -951,7 +993,8 @@ def stiction_map(
         i = int(np.argmax(values))
         raise InvalidInputError(f"pe0[{i}] = {values[i]}: Pe0 must be <= {MAX_PECLET}")
     t = None if static_time is None else quantity(static_time, "time", "static_time", "non-negative")
-    native = _native.stiction(values, t, c._args(), _config(config))
+    fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
+    native = _native.stiction(values, t, c._args(), _config(config), fr)
     data = {k: native[k] for k in _STICTION_COLUMNS}
     return StictionMap(data, {"static_time_s": t})
 
