@@ -557,7 +557,7 @@ pub fn fit_campaign_with_friction(
     let fitting_interfacial = friction.fit_stress || friction.fit_log_slope;
     if fitting_interfacial && !any_force {
         return Err(FitError::Input {
-            file: runs[0].name.clone(),
+            file: "interfacial fit".into(),
             message: "fitting the interfacial stress needs friction data (fit the force too)"
                 .into(),
         });
@@ -580,7 +580,7 @@ pub fn fit_campaign_with_friction(
             .any(|v| (v / force_velocities[0] - 1.0).abs() > 1e-9)
     {
         return Err(FitError::Input {
-            file: runs[0].name.clone(),
+            file: "interfacial fit".into(),
             message: "the slope beta of the interfacial stress against ln v needs friction \
                       data at two velocities or more"
                 .into(),
