@@ -414,6 +414,69 @@ impl CampaignProblem<'_> {
         }
     }
 
+    /// The weighted linear least-squares problem of the force data in `c`, `τ_0`
+    /// (and `β`) at fixed film parameters: the columns `Ft_poro/σ`, `A/σ` (and
+    /// `A ln(v/v_ref)/σ`), the right-hand side (data minus any fixed `β` term, over
+    /// `σ`) and the model's radii at those points.
+    fn force_design(
+        &self,
+        p: &Params,
+        sims: &[RunSimulation],
+    ) -> (Vec<Vec<f64>>, Vec<f64>, Vec<f64>) {
+        let mut columns: Vec<Vec<f64>> =
+            vec![Vec::new(); 2 + usize::from(self.friction.fit_log_slope)];
+        let (mut rhs, mut radius) = (Vec::new(), Vec::new());
+        // the interfacial stress not fitted: a fixed β ln(v/v_ref)
+        let mut fixed = p.law;
+        fixed.stress_pa = 0.0;
+        if self.friction.fit_log_slope {
+            fixed.log_slope_pa = 0.0;
+        }
+        for b in self.blocks.iter().filter(|b| b.force) {
+            let r = &sims[b.run];
+            let log_v = (r.velocity / p.law.reference_velocity_m_per_s).ln();
+            let fixed_stress = fixed.stress_at(r.velocity);
+            for (((f, area), a), y) in r.ft_poro.iter().zip(&r.area).zip(&r.a).zip(&b.y) {
+                columns[0].push(f / b.sigma);
+                columns[1].push(area / b.sigma);
+                if let Some(c) = columns.get_mut(2) {
+                    c.push(area * log_v / b.sigma);
+                }
+                rhs.push((y - area * fixed_stress) / b.sigma);
+                radius.push(*a);
+            }
+        }
+        (columns, rhs, radius)
+    }
+
+    /// Start `c`, `τ_0` (and `β`) at their linear least-squares values for the
+    /// starting film parameters (they enter `Ft` linearly), so that the optimizer
+    /// does not have to walk along their weakly determined combination; unchanged
+    /// where that solution has `c ≤ 0` or is not finite.
+    fn linear_start(&self, q: &mut [f64]) {
+        let p = self.unpack(q);
+        let Ok(sims) = self.simulate_memo(&p) else {
+            return;
+        };
+        let (columns, rhs, _) = self.force_design(&p, &sims);
+        let m = nalgebra::DMatrix::from_fn(rhs.len(), columns.len(), |i, j| columns[j][i]);
+        let Ok(x) = m
+            .svd(true, true)
+            .solve(&nalgebra::DVector::from_vec(rhs), 1e-12)
+        else {
+            return;
+        };
+        if !(x.iter().all(|v| v.is_finite()) && x[0] > 0.0) {
+            return;
+        }
+        let k = 2 + usize::from(self.options.fit_edge_band);
+        q[k] = x[0].ln();
+        q[k + 1] = x[1] / self.stress_scale;
+        if self.friction.fit_log_slope {
+            q[k + 2] = x[2] / self.stress_scale;
+        }
+    }
+
     /// `c` and `τ_0` (and `β`) are told apart only where the radius changes:
     /// refuse force data on which their weighted columns `c Ft_poro`, `A` (and
     /// `A ln(v/v_ref)`) are parallel, e.g. a steady-state file.
@@ -422,21 +485,7 @@ impl CampaignProblem<'_> {
         let Ok(sims) = self.simulate_memo(&p) else {
             return Ok(()); // the solve reports why the model fails
         };
-        let mut columns: Vec<Vec<f64>> =
-            vec![Vec::new(); 2 + usize::from(self.friction.fit_log_slope)];
-        let mut radius: Vec<f64> = Vec::new();
-        for b in self.blocks.iter().filter(|b| b.force) {
-            let r = &sims[b.run];
-            let log_v = (r.velocity / p.law.reference_velocity_m_per_s).ln();
-            for ((f, area), a) in r.ft_poro.iter().zip(&r.area).zip(&r.a) {
-                columns[0].push(p.prefactor * f / b.sigma);
-                columns[1].push(area / b.sigma);
-                if let Some(c) = columns.get_mut(2) {
-                    c.push(area * log_v / b.sigma);
-                }
-                radius.push(*a);
-            }
-        }
+        let (columns, _, radius) = self.force_design(&p, &sims);
         let n = columns[0].len();
         let m = nalgebra::DMatrix::from_fn(n, columns.len(), |i, j| {
             let norm = columns[j].iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -761,6 +810,16 @@ pub fn fit_campaign_with_friction(
     };
     if friction.fit_stress {
         problem.check_separable(&q0)?;
+        problem.linear_start(&mut q0);
+        let k = 2 + usize::from(options.fit_edge_band);
+        for (parameter, value) in start_values.iter_mut() {
+            match parameter {
+                Parameter::FrictionPrefactor => *value = q0[k].exp(),
+                Parameter::InterfacialStress => *value = q0[k + 1] * stress_scale,
+                Parameter::InterfacialLogSlope => *value = q0[k + 2] * stress_scale,
+                _ => {}
+            }
+        }
     }
     let fe = options.fit_edge_band;
     let (fs, fb) = (friction.fit_stress, friction.fit_log_slope);
@@ -803,7 +862,7 @@ pub fn fit_campaign_with_friction(
     }
     // pass 1: scale weights; pass 2: noise weights from pass 1
     let first = solve(&problem, &q0, 100 * (n_params + 1), &display, &names)
-        .map_err(|e| problem.explain(e))?;
+        .map_err(|e| interfacial_hint(problem.explain(e), friction))?;
     let blocks_res = problem.split(&first.q).ok_or_else(|| {
         problem.explain(FitError::BadStart {
             state: display(&first.q),
@@ -816,7 +875,7 @@ pub fn fit_campaign_with_friction(
         }
     }
     let sol = solve(&problem, &first.q, 100 * (n_params + 1), &display, &names)
-        .map_err(|e| problem.explain(e))?;
+        .map_err(|e| interfacial_hint(problem.explain(e), friction))?;
     let blocks_res = problem.split(&sol.q).ok_or_else(|| {
         problem.explain(FitError::BadStart {
             state: display(&sol.q),
@@ -974,6 +1033,37 @@ pub fn fit_campaign_with_friction(
             windows,
         },
     })
+}
+
+/// With `τ_0` fitted, a fit that fails or wanders off is most often one whose data
+/// hold too little of the transient to tell `c` from `τ_0`: say so.
+fn interfacial_hint(error: FitError, friction: &InterfacialFit) -> FitError {
+    if !friction.fit_stress {
+        return error;
+    }
+    const HINT: &str = "with tau_0 fitted this often means that the friction data hold too \
+                        little of the sliding transient to tell c from tau_0 (MODEL.md \
+                        section 11): fit a record from the start of sliding, or hold tau_0 \
+                        fixed";
+    match error {
+        FitError::Model { run, reason, state } => FitError::Model {
+            run,
+            reason: format!("{reason}; {HINT}"),
+            state,
+        },
+        FitError::NotConverged {
+            reason,
+            iterations,
+            evaluations,
+            state,
+        } => FitError::NotConverged {
+            reason: format!("{reason}; {HINT}"),
+            iterations,
+            evaluations,
+            state,
+        },
+        other => other,
+    }
 }
 
 /// Correlations of `c` with `τ_0` and `β` (and of `τ_0` with `β`), the interfacial
