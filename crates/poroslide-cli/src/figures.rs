@@ -19,6 +19,8 @@ use poroslide::{
 
 use crate::plot::{ramp, Figure, Legend, MapPanel, Mark, Panel, PanelKind, Series, PALETTE};
 
+mod interfacial;
+
 /// One figure: its file stem, caption and drawing.
 pub struct Made {
     pub name: &'static str,
@@ -794,11 +796,15 @@ pub fn make_all(q: Quality, tick: &(dyn Fn() + Sync)) -> anyhow::Result<Vec<Made
         crate::compare_figure::models_figure(q, &model, &free).map(|m| vec![m]),
         "models",
     )?;
+    step(
+        interfacial::figure(q, &model).map(|m| vec![m]),
+        "interfacial",
+    )?;
     Ok(out)
 }
 
 /// Number of progress steps of [`make_all`].
-pub const STEPS: usize = 10;
+pub const STEPS: usize = 11;
 
 /// Write PNG + SVG (+ CSV) of each figure and the index into `dir`.
 pub fn write_all(made: &[Made], dir: &Path, data: bool, dpi: u32) -> anyhow::Result<Vec<PathBuf>> {

@@ -77,6 +77,7 @@ fn figures_quick_writes_every_figure_with_data_and_index() {
         "stiction-map",
         "field-map",
         "models",
+        "interfacial",
     ];
     let index = std::fs::read_to_string(dir.join("index.md")).unwrap();
     for n in names {

@@ -6,10 +6,13 @@ use std::io::Write;
 use serde::Serialize;
 
 use super::common::{peclet_values, progress, warn, warn_disconnected};
+use super::friction::SteadyValues;
 use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
-use poroslide::{free_steady_sweep, steady_sweep, Interrupt, SteadyState, CAVITATION_PECLET};
+use poroslide::{
+    free_steady_sweep, steady_sweep, InterfacialFriction, Interrupt, SteadyState, CAVITATION_PECLET,
+};
 
 #[derive(Debug, Serialize)]
 struct DimensionalSteady<'a> {
@@ -31,7 +34,7 @@ pub fn run(
     pe0: Option<PecletRange>,
     velocity: Option<f64>,
     points: usize,
-    setup_args: &SetupArgs,
+    (setup_args, friction): (&SetupArgs, Option<InterfacialFriction>),
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
@@ -57,6 +60,22 @@ pub fn run(
     }
     if let Some(p) = &output.plot {
         command_plots::steady(p, output.dpi, &states)?;
+    }
+    if let Some(law) = &friction {
+        let values: Vec<SteadyValues> = states
+            .iter()
+            .map(|s| SteadyValues {
+                pe0: s.pe0,
+                abar: s.abar,
+                zeta: s.zeta,
+                friction_ratio: s.friction_ratio,
+                dissipation_integral: s.dissipation_integral,
+                area_ratio: s.area_ratio,
+                lift: s.lift,
+                elastic_load: s.elastic_load,
+            })
+            .collect();
+        return super::friction::write_steady(&values, law, &setup, "numerical", output);
     }
     let mut out = open_output(output.out.as_deref())?;
     let scales = setup.scales();
@@ -229,7 +248,7 @@ pub fn run_free(
     pe0: Option<PecletRange>,
     velocity: Option<f64>,
     points: usize,
-    setup_args: &SetupArgs,
+    (setup_args, friction): (&SetupArgs, Option<InterfacialFriction>),
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
@@ -253,6 +272,22 @@ pub fn run_free(
     let mut states: Vec<poroslide::FreeState> = Vec::with_capacity(values.len());
     for (r, &p) in results.into_iter().zip(&values) {
         states.push(r.map_err(|e| anyhow::anyhow!("free line at Pe0 = {p}: {e}"))?);
+    }
+    if let Some(law) = &friction {
+        let values: Vec<SteadyValues> = states
+            .iter()
+            .map(|s| SteadyValues {
+                pe0: s.pe0,
+                abar: s.abar,
+                zeta: s.rear_rho(),
+                friction_ratio: s.friction_ratio,
+                dissipation_integral: s.dissipation_integral,
+                area_ratio: s.area_ratio,
+                lift: s.lift,
+                elastic_load: s.elastic_load,
+            })
+            .collect();
+        return super::friction::write_steady(&values, law, &setup, "free", output);
     }
     let rows: Vec<FreeSteadyRow> = states
         .iter()
