@@ -408,6 +408,7 @@ fn fit_campaign<'py>(
                 start_mobility_m4_per_n_s: None,
                 fit_edge_band: false,
                 numerical: poroslide::NumericalConfig::default(),
+                free_line: None,
                 interrupt: poroslide::Interrupt::default(),
             },
         ),

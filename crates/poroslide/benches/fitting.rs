@@ -89,6 +89,7 @@ fn campaign(c: &mut Criterion) {
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
         numerical: NumericalConfig::default(),
+        free_line: None,
         interrupt: poroslide::Interrupt::default(),
     };
     let mut group = c.benchmark_group("campaign");

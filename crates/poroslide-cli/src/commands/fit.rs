@@ -264,6 +264,9 @@ enum FitKind {
         /// Also fit the interfacial stress τ_0 and, with force data at two velocities or more (and no --interfacial-log-slope), its slope β against ln v (MODEL.md §11; needs --fit-force or the file's fit_force).
         #[arg(long)]
         fit_interfacial: bool,
+        /// Contact model of the sliding runs: numerical (the SI's, default) or free (the free contact line, MODEL.md §10, default line resolution).
+        #[arg(long, value_enum, default_value = "numerical")]
+        model: FitModelChoice,
         /// Fixed values, or with --fit-interfacial starting values, of the friction law.
         #[command(flatten)]
         friction: FrictionArgs,
@@ -296,8 +299,25 @@ pub struct ModelFitArgs {
     /// Also fit the edge band w̄ of the numerical model (start: --edge-band).
     #[arg(long, help_heading = "Model fit")]
     fit_edge_band: bool,
+    /// Contact model simulated: numerical (the SI's, default) or free (the free contact line, MODEL.md §10; line resolution from --line-nodes/--line-harmonics; seconds per model run at high Pe0).
+    #[arg(
+        long,
+        value_enum,
+        default_value = "numerical",
+        help_heading = "Model fit"
+    )]
+    model: FitModelChoice,
     #[command(flatten)]
     solver: SolverArgs,
+}
+
+/// The contact model of a sliding or campaign fit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FitModelChoice {
+    /// The SI model (MODEL.md §7).
+    Numerical,
+    /// The free contact line (MODEL.md §10).
+    Free,
 }
 
 fn read(file: &Path, columns: &ColumnArgs, need_force: bool) -> anyhow::Result<Series> {
@@ -412,6 +432,7 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
                 start_mobility_m4_per_n_s: film.start_mobility,
                 fit_edge_band: film.fit_edge_band,
                 numerical: film.solver.config(),
+                free_line: (film.model == FitModelChoice::Free).then(|| film.solver.free_config()),
                 interrupt: poroslide::Interrupt::default(),
             };
             let fit = InterfacialFit {
@@ -429,10 +450,14 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
             fit_edge_band,
             fit_force,
             fit_interfacial,
+            model,
             friction,
             output,
         } => {
             let (runs, mut options) = campaign::load(&file, fit_force)?;
+            if model == FitModelChoice::Free {
+                options.free_line = Some(poroslide::FreeConfig::default());
+            }
             for w in runs.iter().flat_map(|r| &r.series.warnings) {
                 warn(w);
             }

@@ -170,6 +170,7 @@ pub fn parse(
             .transpose()?,
         fit_edge_band: raw.fit_edge_band,
         numerical,
+        free_line: None,
         interrupt: poroslide::Interrupt::default(),
     };
     Ok((runs, options))

@@ -19,9 +19,11 @@ use super::{DataWindow, Extra, FitDetails, FitError, FitReport, Parameter};
 use crate::data::{require_points, Series};
 use crate::dynamics::protocol::Protocol;
 use crate::dynamics::transient::IntegratorConfig;
+use crate::free::{FreeConfig, FreeModel};
 use crate::interfacial::InterfacialFriction;
 use crate::interrupt::Interrupt;
-use crate::numerical::{NumericalConfig, NumericalModel};
+use crate::model::ContactModel;
+use crate::numerical::{EdgeScope, NumericalConfig, NumericalModel};
 use crate::physics::circular::indentation_radius;
 use crate::physics::parameters::{positive, ContactSetup, Film};
 
@@ -68,8 +70,13 @@ pub struct CampaignOptions {
     pub start_mobility_m4_per_n_s: Option<f64>,
     /// Fit the edge band `w̄` of the numerical model (start: `numerical.edge_band`).
     pub fit_edge_band: bool,
-    /// The numerical model's configuration.
+    /// The numerical model's configuration (its edge band and scope also set the
+    /// free line's).
     pub numerical: NumericalConfig,
+    /// Fit with the free contact line (MODEL.md §10) instead of the SI model: its
+    /// line resolution (`edge_band` and `edge_scope` come from `numerical`). `None`
+    /// (the default): the SI model.
+    pub free_line: Option<FreeConfig>,
     /// Polled before each run's simulation: once triggered, the fit stops within
     /// one run's simulation and returns [`FitError::Interrupted`]. The default token
     /// is never triggered (and changes no result).
@@ -103,8 +110,56 @@ impl Default for CampaignOptions {
             start_mobility_m4_per_n_s: None,
             fit_edge_band: false,
             numerical: NumericalConfig::default(),
+            free_line: None,
             interrupt: Interrupt::default(),
         }
+    }
+}
+
+/// The contact model a fit simulates its sliding runs with, built once per fit.
+#[derive(Clone)]
+enum FitModel {
+    /// The SI model (MODEL.md §7).
+    Numerical(Arc<NumericalModel>),
+    /// The free contact line (MODEL.md §10).
+    Free(Arc<FreeModel>),
+}
+
+impl FitModel {
+    fn new(options: &CampaignOptions) -> Result<Self, String> {
+        Ok(match &options.free_line {
+            None => FitModel::Numerical(Arc::new(
+                NumericalModel::new(options.numerical.clone())
+                    .map_err(|e| format!("numerical model: {e}"))?,
+            )),
+            Some(line) => FitModel::Free(Arc::new(
+                FreeModel::new(FreeConfig {
+                    edge_band: options.numerical.edge_band,
+                    edge_scope: options.numerical.edge_scope,
+                    ..line.clone()
+                })
+                .map_err(|e| format!("free-line model: {e}"))?,
+            )),
+        })
+    }
+
+    /// The model, or the same discretization with another edge band (the SI
+    /// model's ζ table is shared).
+    fn with_band(
+        &self,
+        band: Option<f64>,
+        scope: EdgeScope,
+    ) -> Result<Arc<dyn ContactModel>, String> {
+        Ok(match (self, band) {
+            (FitModel::Numerical(m), None) => m.clone(),
+            (FitModel::Free(m), None) => m.clone(),
+            (FitModel::Numerical(m), Some(w)) => {
+                Arc::new(m.with_edge(w, scope).map_err(|e| e.to_string())?)
+            }
+            (FitModel::Free(m), Some(w)) => {
+                Arc::new(m.with_edge(w, scope).map_err(|e| e.to_string())?)
+            }
+        })
     }
 }
 
@@ -176,7 +231,7 @@ struct CampaignProblem<'a> {
     runs: Vec<PreparedRun>,
     blocks: Vec<Block>,
     options: &'a CampaignOptions,
-    shared_model: Arc<NumericalModel>,
+    shared_model: FitModel,
     any_force: bool,
     progress: &'a (dyn Fn() + Sync),
     /// Why the model could not be evaluated at the last parameters where it failed
@@ -329,15 +384,10 @@ impl CampaignProblem<'_> {
         }
         let film = Film::new(self.options.thickness_m, p.modulus, p.mobility)
             .map_err(|e| all(e.to_string()))?;
-        let model = match p.edge_band {
-            // another band, the same discretization: the ζ table is shared
-            Some(w) => Arc::new(
-                self.shared_model
-                    .with_edge(w, self.options.numerical.edge_scope)
-                    .map_err(|e| all(e.to_string()))?,
-            ),
-            None => self.shared_model.clone(),
-        };
+        let model = self
+            .shared_model
+            .with_band(p.edge_band, self.options.numerical.edge_scope)
+            .map_err(all)?;
         self.runs
             .par_iter()
             .map(|run| {
@@ -786,13 +836,10 @@ pub fn fit_campaign_with_friction(
         q0.push(friction.law.log_slope_pa / stress_scale);
         start_values.push((Parameter::InterfacialLogSlope, friction.law.log_slope_pa));
     }
-    let shared_model =
-        Arc::new(
-            NumericalModel::new(options.numerical.clone()).map_err(|e| FitError::Input {
-                file: label.clone(),
-                message: format!("numerical model: {e}"),
-            })?,
-        );
+    let shared_model = FitModel::new(options).map_err(|message| FitError::Input {
+        file: label.clone(),
+        message,
+    })?;
     if options.interrupt.is_triggered() {
         return Err(FitError::Interrupted);
     }

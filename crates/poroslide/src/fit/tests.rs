@@ -488,6 +488,7 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
         numerical: NumericalConfig::default(),
+        free_line: None,
         interrupt: crate::Interrupt::default(),
     };
     let fit = fit_campaign(&runs, &options, &|| {}).unwrap();
@@ -562,6 +563,7 @@ fn campaign_fit_says_why_the_model_failed() {
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
         numerical: NumericalConfig::default(),
+        free_line: None,
         interrupt: crate::Interrupt::default(),
     };
     match fit_campaign(&runs, &options, &|| {}) {
@@ -625,6 +627,7 @@ fn model_fits_are_bit_identical_when_repeated_and_on_any_thread_count() {
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
         numerical: NumericalConfig::default(),
+        free_line: None,
         interrupt: crate::Interrupt::default(),
     };
     let first = fit_campaign(&runs, &options, &|| {}).unwrap();
@@ -748,6 +751,7 @@ fn campaign_fit_stops_when_interrupted() {
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
         numerical: NumericalConfig::default(),
+        free_line: None,
         interrupt: crate::Interrupt::default(),
     };
     let plain = fit_campaign(&runs, &options, &|| {}).unwrap();
