@@ -182,7 +182,7 @@ pub fn steady_sweep_with(
 
 /// Points per warm-started chain of a free-line sweep ([`free_steady_sweep`]). Fixed,
 /// as [`SWEEP_CHAIN`]; longer, because the first point of a chain is a cold solve
-/// (continuation from the circle, tens of milliseconds) and a warm one costs ~1–3 ms.
+/// (continuation from the circle, 50–200 ms) and a warm one a few milliseconds.
 const FREE_SWEEP_CHAIN: usize = 25;
 
 /// Steady states of the free-line model (MODEL.md §10) over a list of Péclet

@@ -371,26 +371,14 @@ struct Eval {
 }
 
 /// How a solve runs: whether the final state gets its derived quantities (the
-/// dissipation integral and friction; an ODE right-hand side needs only `ā̇`), and
-/// whether an offset that leaves the line over-slack (dense margin above
-/// [`MAX_SLACK`]) is lowered again rather than the line rejected. The latter gives an
-/// admissible line within the slack where the default path finds none; it is only
-/// tried after the default path failed, so it moves no answer the default gives.
+/// dissipation integral and friction; an ODE right-hand side needs only `ā̇`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Mode {
     derived: bool,
-    reduce_slack: bool,
 }
 
 impl Mode {
-    const FULL: Mode = Mode {
-        derived: true,
-        reduce_slack: false,
-    };
-    const RESCUE: Mode = Mode {
-        derived: true,
-        reduce_slack: true,
-    };
+    const FULL: Mode = Mode { derived: true };
 }
 
 /// The dense margin the offset iteration aims at (the acceptance check allows up to
@@ -480,10 +468,7 @@ impl FreeModel {
         if pe0 <= 1.0 {
             return Ok(self.circle_state(1.0, pe0));
         }
-        let first = self.steady_as(pe0, hint, Mode::FULL);
-        // Last resort, only where the rest failed (so that no answer the default path
-        // gives moves): offsets lowered out of an over-slack line (Mode::reduce_slack).
-        first.or_else(|e| self.steady_as(pe0, hint, Mode::RESCUE).map_err(|_| e))
+        self.steady_as(pe0, hint, Mode::FULL)
     }
 
     fn steady_as(
@@ -494,7 +479,7 @@ impl FreeModel {
     ) -> Result<FreeState, FreeError> {
         let at = |p: f64| Problem::Steady { pe0: p };
         if let Some(h) = hint.filter(|h| self.usable_hint(h) && h.abar_dot == 0.0) {
-            if let Ok(s) = self.solve_line(at(pe0), h.line.clone(), Some(h.abar), mode) {
+            if let Ok(s) = self.solve_line(at(pe0), h.line.clone(), Some(h.abar)) {
                 if let Ok(st) = self.accept(at(pe0), s, mode) {
                     return Ok(st);
                 }
@@ -544,18 +529,7 @@ impl FreeModel {
         if crate::physics::circular::circle_admissible(abar, pe0) {
             return Ok(self.circle_state(abar, pe0));
         }
-        let full = Mode {
-            derived,
-            reduce_slack: false,
-        };
-        // As in steady_from: the rescue mode only where the default one fails.
-        self.rate_as((abar, pe0), hint, full).or_else(|e| {
-            let rescue = Mode {
-                reduce_slack: true,
-                ..full
-            };
-            self.rate_as((abar, pe0), hint, rescue).map_err(|_| e)
-        })
+        self.rate_as((abar, pe0), hint, Mode { derived })
     }
 
     /// One attempt at a non-circular rate: from the hint, by continuation from it,
@@ -569,7 +543,7 @@ impl FreeModel {
         let prob = Problem::Rate { abar, pe0 };
         let at = |a: f64| Problem::Rate { abar: a, pe0 };
         if let Some(h) = hint.filter(|h| self.usable_hint(h)) {
-            if let Ok(s) = self.solve_line(prob, h.line.clone(), None, mode) {
+            if let Ok(s) = self.solve_line(prob, h.line.clone(), None) {
                 if let Ok(st) = self.accept(prob, s, mode) {
                     return Ok(st);
                 }
@@ -1089,7 +1063,6 @@ impl FreeModel {
         prob: Problem,
         start: ContourLine,
         guess: Option<f64>,
-        mode: Mode,
     ) -> Result<Solution, FreeError> {
         let mut buf = Vec::new();
         let mut line = start;
@@ -1121,17 +1094,9 @@ impl FreeModel {
                 // Lift the arc between its nodes by an offset, θ_d still free.
                 let mut cj = 1.02 * (-dense) + 1e-3 * self.config.check_tolerance;
                 let mut cur = s;
-                // Offsets known to be too small (the dense check fails) and too large
-                // (it passes with a slack above MAX_SLACK everywhere: the dip between
-                // the nodes that asked for the offset has gone, and the line is not the
-                // largest-area one). The first passing offset within the slack is kept.
-                let (mut c_lo, mut c_hi) = (0.0f64, f64::INFINITY);
                 for round in 0..40 {
                     if round >= 20 {
                         cj *= 1.05; // slow response of the dense minimum: overshoot a little
-                    }
-                    if cj >= c_hi {
-                        cj = 0.5 * (c_lo + c_hi);
                     }
                     // From the previous round's line and Jacobian: only the offset moved.
                     let jac0 = cur.jac.take();
@@ -1143,18 +1108,10 @@ impl FreeModel {
                             let fp = self.footprint_min(&sc.eval, &mut buf);
                             cur = sc;
                             if d >= -OFFSET_TARGET && fp >= -OFFSET_TARGET {
-                                if d <= MAX_SLACK || !mode.reduce_slack {
-                                    cur.iterations = iters;
-                                    cur.evaluations = evals;
-                                    return Ok(cur);
-                                }
-                                // Too slack: lower the offset by most of the slack
-                                // (margins follow a uniform offset about one for one).
-                                c_hi = cj;
-                                cj = (cj - 0.98 * d).max(0.5 * (c_lo + c_hi));
-                                continue;
+                                cur.iterations = iters;
+                                cur.evaluations = evals;
+                                return Ok(cur);
                             }
-                            c_lo = c_lo.max(cj);
                             cj += 1.05 * (-d.min(fp)).max(0.0) + 1e-2 * self.config.check_tolerance;
                         }
                         Err(_) => break,
@@ -1270,7 +1227,7 @@ impl FreeModel {
         abar: f64,
         mode: Mode,
     ) -> Result<FreeState, FreeError> {
-        let mut cur = self.solve_line(prob_at(l0), start, Some(abar), mode)?;
+        let mut cur = self.solve_line(prob_at(l0), start, Some(abar))?;
         let mut lc = l0;
         let mut prev: Option<(f64, ContourLine)> = None;
         let span = (l1 - l0).abs();
@@ -1294,7 +1251,7 @@ impl FreeModel {
             // line of node collocation (MODEL.md §10 pitfall) fails it, and a smaller
             // step then follows the smooth branch.
             let res = self
-                .solve_line(prob_at(l), line, Some(cur.eval.abar), mode)
+                .solve_line(prob_at(l), line, Some(cur.eval.abar))
                 .and_then(|mut s| self.check(prob_at(l), &mut s).map(|_| s));
             match res {
                 Ok(s) => {

@@ -759,3 +759,17 @@ fn free_sweep_is_deterministic() {
         }
     }
 }
+
+/// Scratch: one cold rate, `NODES=20 HARM=48 … free::tests::probe_rate -- --ignored`.
+#[test]
+#[ignore]
+fn probe_rate() {
+    let m = model();
+    let t = std::time::Instant::now();
+    let r = m.rate(1.0, 12.4);
+    println!(
+        "{:?} {:?}",
+        r.map(|r| (r.abar_dot, r.dense_margin, r.evaluations)),
+        t.elapsed()
+    );
+}
