@@ -470,3 +470,59 @@ fn every_fit_takes_plot() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// `fit sliding --model free` (issue 10): the free contact line fitted to synthetic
+/// SI-model data at Pe0 = 0.69, where both models are the exact circle, recovers
+/// the film within its 95 % intervals.
+#[test]
+fn free_line_sliding_fit_recovers_the_film_in_the_circle_regime() {
+    let d = dir("free-fit");
+    let synth = run(&[
+        "synth",
+        "sliding",
+        "--velocity",
+        "5um/s",
+        "--static-time",
+        "10s",
+        "--duration",
+        "30s",
+        "--points",
+        "16",
+        "--noise",
+        "0.1um",
+        "--seed",
+        "3",
+    ]);
+    assert!(
+        synth.status.success(),
+        "{}",
+        String::from_utf8_lossy(&synth.stderr)
+    );
+    let file = write(&d, "s5.csv", &String::from_utf8_lossy(&synth.stdout));
+    let o = run(&[
+        "fit",
+        "sliding",
+        &file,
+        "--load",
+        "200mN",
+        "--velocity",
+        "5um/s",
+        "--static-time",
+        "10s",
+        "--model",
+        "free",
+        "--json",
+    ]);
+    let j = json(&o);
+    for (key, truth) in [
+        ("modulus_ci95_pa", 2.727814e7),
+        ("mobility_ci95_m4_per_n_s", 9.186071e-18),
+    ] {
+        let (lo, hi) = (j[key][0].as_f64().unwrap(), j[key][1].as_f64().unwrap());
+        assert!(
+            lo <= truth && truth <= hi,
+            "{key}: {lo} .. {hi} misses {truth}"
+        );
+    }
+    std::fs::remove_dir_all(&d).ok();
+}

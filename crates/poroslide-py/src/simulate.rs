@@ -150,7 +150,7 @@ fn report_dict<'py>(py: Python<'py>, r: &ProtocolReport) -> PyResult<Bound<'py, 
 
 /// The free-line model (MODEL.md §10) as the CLI's `--model free` builds it: its
 /// default line resolution, with the edge band and scope of `config`.
-fn free_model(
+pub fn free_model(
     py: Python<'_>,
     config: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<poroslide::FreeModel> {

@@ -1,7 +1,7 @@
 //! Steady sliding with the numerical model (MODEL.md §7), one Pe0 or a sweep.
 
 use numpy::{PyArray1, PyReadonlyArray1};
-use poroslide::{steady_sweep_with, SteadyState};
+use poroslide::{free_steady_sweep, steady_sweep_with, SteadyState};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -82,6 +82,68 @@ fn steady_many<'py>(
     Ok(d)
 }
 
+/// `steady_free(pe0, config)`: columns of the free line's steady states (MODEL.md
+/// §10) at each Pe0, in the given order, with the CLI's `steady --model free` CSV
+/// names (no `margin_slope`: the free line has no single shape parameter); for one
+/// value also the line, `contour_theta_deg` and `contour_rho_bar` (181 angles, as
+/// `--json`). The CLI's parallel deterministic sweep; GIL released, Ctrl-C honoured.
+#[pyfunction]
+#[pyo3(signature = (pe0, config = None))]
+fn steady_free<'py>(
+    py: Python<'py>,
+    pe0: PyReadonlyArray1<'py, f64>,
+    config: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let model = crate::simulate::free_model(py, config)?;
+    let values = pe0.as_slice()?.to_vec();
+    let results = convert::sweep(py, values.len(), |interrupt| {
+        free_steady_sweep(&model, &values, &|| {}, interrupt)
+    })?;
+    let mut states = Vec::with_capacity(values.len());
+    for r in results {
+        states.push(r.map_err(|e| model_error(py, &e))?);
+    }
+    let dense: Vec<(f64, f64)> =
+        py.detach(|| states.iter().map(|s| model.dense_margin(s)).collect());
+    let d = PyDict::new(py);
+    let column = |name: &str, f: &dyn Fn(&poroslide::FreeState) -> f64| -> PyResult<()> {
+        d.set_item(name, PyArray1::from_iter(py, states.iter().map(f)))
+    };
+    column("pe0", &|s| s.pe0)?;
+    column("abar", &|s| s.abar)?;
+    column("zeta", &|s| s.rear_rho())?;
+    column("friction_ratio", &|s| s.friction_ratio)?;
+    column("dissipation_integral", &|s| s.dissipation_integral)?;
+    column("area_ratio", &|s| s.area_ratio)?;
+    column("lift", &|s| s.lift)?;
+    column("elastic_load", &|s| s.elastic_load)?;
+    d.set_item(
+        "evaluations",
+        PyArray1::from_iter(py, states.iter().map(|s| s.evaluations)),
+    )?;
+    d.set_item(
+        "binding_angle",
+        PyArray1::from_iter(py, dense.iter().map(|m| m.1)),
+    )?;
+    d.set_item(
+        "disconnected_branch",
+        PyArray1::from_iter(py, states.iter().map(|_| false)),
+    )?;
+    column("front_radius_bar", &|s| s.front_radius_bar)?;
+    column("rear_radius_bar", &|s| s.rear_radius_bar)?;
+    column("detachment_angle_deg", &|s| s.detachment_angle.to_degrees())?;
+    d.set_item(
+        "dense_margin",
+        PyArray1::from_iter(py, dense.iter().map(|m| m.0)),
+    )?;
+    if let [only] = states.as_slice() {
+        let (theta, rho) = only.contour(181);
+        d.set_item("contour_theta_deg", PyArray1::from_vec(py, theta))?;
+        d.set_item("contour_rho_bar", PyArray1::from_vec(py, rho))?;
+    }
+    Ok(d)
+}
+
 /// `check_config(dict)`: validate a `NumericalConfig` (raises InvalidInputError).
 #[pyfunction]
 fn check_config(py: Python<'_>, config: &Bound<'_, PyDict>) -> PyResult<()> {
@@ -92,5 +154,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_config, m)?)?;
     m.add_function(wrap_pyfunction!(steady_one, m)?)?;
     m.add_function(wrap_pyfunction!(steady_many, m)?)?;
+    m.add_function(wrap_pyfunction!(steady_free, m)?)?;
     Ok(())
 }

@@ -1,5 +1,6 @@
 """ps.steady against the CLI (identical digits), closed forms and numpy edge cases."""
 
+import csv
 import math
 import pickle
 
@@ -152,3 +153,22 @@ def test_config_options_are_the_cli_options(cli_json):
     assert cfg.collocation_points == 198
     assert ps.steady(7.0, config=cfg).to_dict() == expected
     assert ps.NumericalConfig() == ps.NumericalConfig(harmonics=24, collocation_points=150)
+
+
+def test_free_line_steady_matches_the_cli(cli, cli_json):
+    # issue 10: steady(model="free") is the CLI's steady --model free
+    s = ps.steady(6.0, model="free")
+    assert isinstance(s, ps.FreeSteadyResult)
+    j = cli_json("steady", "--model", "free", "--pe0", "6")
+    for k in ("abar", "zeta", "friction_ratio", "front_radius_bar", "rear_radius_bar", "detachment_angle_deg", "dense_margin"):
+        assert getattr(s, k) == j[k], k
+    assert list(s.contour_rho_bar) == j["contour_rho_bar"]
+    assert s.lift + s.elastic_load == pytest.approx(math.pi / 2, abs=1e-9)
+    sweep = ps.steady([2.0, 4.0, 6.0], model="free")
+    p = cli("steady", "--model", "free", "--pe0", "2:6", "--points", "3")
+    rows = list(csv.DictReader(line for line in p.stdout.splitlines() if not line.startswith("#")))
+    assert [float(r["abar"]) for r in rows] == list(sweep.abar)
+    # a warm chain and a cold solve agree to the solver tolerance
+    assert sweep.abar[2] == pytest.approx(s.abar, rel=1e-9)
+    with pytest.raises(ps.InvalidInputError, match="model"):
+        ps.steady(6.0, model="ellipse")

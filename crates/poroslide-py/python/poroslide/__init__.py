@@ -53,7 +53,7 @@ from ._simulate import (
     slide,
     stiction_map,
 )
-from ._steady import SteadyResult, steady
+from ._steady import FreeSteadyResult, SteadyResult, steady
 from .errors import (
     ConvergenceError,
     DataFileError,
@@ -81,6 +81,7 @@ __all__ = [
     "Quantity",
     "Series",
     "SteadyResult",
+    "FreeSteadyResult",
     "SynthResult",
     "fit_campaign",
     "fit_indentation",

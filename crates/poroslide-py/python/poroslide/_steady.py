@@ -10,7 +10,7 @@ from . import _native
 from ._results import Result, as_float_array, check_finite
 from ._setup import Contact, NumericalConfig, Quantity, quantity
 
-__all__ = ["steady", "SteadyResult"]
+__all__ = ["steady", "SteadyResult", "FreeSteadyResult"]
 
 _FIELDS = (
     "pe0",
@@ -55,7 +55,7 @@ class SteadyResult(Result):
     ``tau_s``, ``friction_n``, ``relaxation_time_s`` (τ a_s²/a0²).
     """
 
-    columns = _FIELDS + _DIMENSIONAL
+    columns: Tuple[str, ...] = _FIELDS + _DIMENSIONAL
 
     pe0: Any
     abar: Any
@@ -80,12 +80,48 @@ class SteadyResult(Result):
         return int(np.size(self.data["pe0"]))
 
 
+_FREE_FIELDS = (
+    "pe0",
+    "abar",
+    "zeta",
+    "friction_ratio",
+    "dissipation_integral",
+    "area_ratio",
+    "lift",
+    "elastic_load",
+    "evaluations",
+    "binding_angle",
+    "disconnected_branch",
+    "front_radius_bar",
+    "rear_radius_bar",
+    "detachment_angle_deg",
+    "dense_margin",
+)
+
+
+class FreeSteadyResult(SteadyResult):
+    """Steady states of the free contact line (MODEL.md §10), from
+    ``steady(..., model="free")`` — the CLI's ``steady --model free``.
+
+    The fields of :class:`SteadyResult` (``zeta`` is the rear radius over the
+    front one, ρ̄(π); there is no ``margin_slope``: the free line has no single
+    shape parameter; ``disconnected_branch`` is always False), plus
+    ``front_radius_bar`` and ``rear_radius_bar`` (ā ρ̄(0), ā ρ̄(π), units of a0),
+    ``detachment_angle_deg`` (where the line leaves the footprint) and
+    ``dense_margin`` (smallest rescaled band margin of the whole-contour check). For
+    one Pe0 also the line: ``contour_theta_deg``, ``contour_rho_bar`` (181 angles).
+    """
+
+    columns: Tuple[str, ...] = _FREE_FIELDS + _DIMENSIONAL
+
+
 def steady(
     pe0: Any = None,
     *,
     velocity: Any = None,
     contact: Optional[Contact] = None,
     config: Optional[NumericalConfig] = None,
+    model: str = "numerical",
 ) -> SteadyResult:
     """Steady sliding states of the numerical model (MODEL.md §7) — the CLI's
     ``poroslide steady``.
@@ -95,6 +131,9 @@ def steady(
     ``velocity`` (SI float, string with a unit, or an array of m/s) and a
     ``contact`` (default: the paper's) to get dimensional values too.
     ``config``: the solver knobs (:class:`NumericalConfig`, default the CLI's).
+    ``model``: "numerical" (the SI's, default) or "free" — the free contact line
+    (MODEL.md §10), a :class:`FreeSteadyResult`, edge band and scope from
+    ``config``, the CLI's parallel deterministic sweep.
 
     A scalar input gives scalar fields, an array input arrays in the input's order.
     Sweeps run in parallel with the GIL released; Ctrl-C stops them within a
@@ -106,6 +145,11 @@ def steady(
     >>> round(s.abar, 4), round(s.lift + s.elastic_load, 12)
     (0.9418, 1.570796326795)
     """
+    if model not in ("numerical", "free"):
+        from .errors import InvalidInputError
+
+        raise InvalidInputError(f"model: expected 'numerical' or 'free', got {model!r}")
+    free = model == "free"
     cfg = None if config is None else _config(config)
     if pe0 is not None and velocity is not None:
         from .errors import InvalidInputError
@@ -129,18 +173,24 @@ def steady(
             values = c.tau * velocities / c.a0
             scalar = False
         dimensional = (c, velocities)
-    elif isinstance(pe0, (float, int)) and not isinstance(pe0, bool):
+    elif isinstance(pe0, (float, int)) and not isinstance(pe0, bool) and not free:
         # fast path: one state
         data = _native.steady_one(float(pe0), cfg)
         return SteadyResult(data)
     else:
         scalar = np.ndim(pe0) == 0 and not isinstance(pe0, (list, tuple))
         values = as_float_array(pe0, "pe0")
+    result = FreeSteadyResult if free else SteadyResult
     if values.size == 0:
-        data = {k: np.empty(0, dtype=bool if k == "disconnected_branch" else np.float64) for k in _FIELDS}
-        return SteadyResult(data)
+        fields = _FREE_FIELDS if free else _FIELDS
+        data = {k: np.empty(0, dtype=bool if k == "disconnected_branch" else np.float64) for k in fields}
+        return result(data)
     check_finite(values, "pe0")
-    if scalar:
+    if free:
+        data = _native.steady_free(np.ascontiguousarray(values, dtype=np.float64), cfg)
+        if scalar:
+            data = {k: (v if k.startswith("contour_") else v[0].item()) for k, v in data.items()}
+    elif scalar:
         data = _native.steady_one(float(values[0]), cfg)
     else:
         data = _native.steady_many(values, cfg)
@@ -155,7 +205,7 @@ def steady(
         data["relaxation_time_s"] = c.tau * abar * abar
         if scalar:
             data["note"] = PREFACTOR_NOTE
-    return SteadyResult(data)
+    return result(data)
 
 
 def _config(config: Any) -> Optional[dict]:
