@@ -100,3 +100,83 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 400,
+        rng_seed: RngSeed::Fixed(11),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// The whole documented domain (`poroslide::DOMAIN`, README "Domain", issue 11):
+    /// loads 1 µN–1 kN, probe radii 1 µm–10 m, films 1 nm–1 cm thick, moduli
+    /// 1 Pa–1 TPa, mobilities 1e-30–1e-6, holds of 1e-3 to 1e9 τ, Péclet numbers
+    /// 1e-3–20. A setup is accepted or refused with a message (a film thicker than
+    /// the probe, …); an accepted one never panics nor gives a non-finite or
+    /// unphysical number, a long hold ends at its equilibrium (ā → 1 at rest), and a
+    /// slide answers cleanly or with a clean error.
+    #[test]
+    fn whole_domain_answers_cleanly_and_rests_at_equilibrium(
+        load_n in log_uniform(1e-6, 1e3),
+        radius_m in log_uniform(1e-6, 10.0),
+        thickness_m in log_uniform(1e-9, 1e-2),
+        modulus_pa in log_uniform(1.0, 1e12),
+        mobility in log_uniform(1e-30, 1e-6),
+        hold_over_tau in log_uniform(1e-3, 1e9),
+        pe0 in log_uniform(1e-3, 20.0),
+        approximate in any::<bool>(),
+    ) {
+        let setup = Film::new(thickness_m, modulus_pa, mobility)
+            .map_err(|e| e.to_string())
+            .and_then(|film| {
+                ContactSetup::new(film, radius_m, load_n).map_err(|e| e.to_string())
+            });
+        let setup = match setup {
+            Ok(s) => s,
+            Err(message) => {
+                prop_assert!(!message.is_empty());
+                return Ok(());
+            }
+        };
+        let scales = setup.scales();
+        prop_assert!(scales.a0_m.is_finite() && scales.a0_m > 0.0, "{:?}", scales);
+        prop_assert!(scales.tau_s.is_finite() && scales.tau_s > 0.0, "{:?}", scales);
+        let hold = hold_over_tau * scales.tau_s;
+        let velocity = pe0 * scales.a0_m / scales.tau_s;
+        prop_assume!(hold.is_finite() && velocity.is_finite() && velocity > 0.0);
+        // the indentation law: a long hold ends at a0 to machine precision
+        let circle = CircularModel;
+        let rest = Protocol::static_then_slide(setup, hold, velocity, 0.0);
+        let times = rest.sample_times(5);
+        match rest.simulate(&circle, &times, &IntegratorConfig::default()) {
+            Ok(r) => {
+                for s in &r.samples {
+                    prop_assert!(s.abar.is_finite() && (0.0..=1.0 + 1e-12).contains(&s.abar), "{:?}", s);
+                }
+                let last = r.samples.last().unwrap();
+                if hold_over_tau > 50.0 {
+                    prop_assert!((last.abar - 1.0).abs() < 1e-9, "{:?}", last);
+                }
+            }
+            Err(e) => prop_assert!(!e.to_string().to_ascii_lowercase().contains("nan")),
+        }
+        // then a short slide with a cheap model of either kind
+        let model: Box<dyn ContactModel> = if approximate {
+            Box::new(poroslide::ApproximateModel::new(poroslide::SteadySource::Given { abar: 0.9 }))
+        } else {
+            Box::new(CircularModel)
+        };
+        let slide = Protocol::static_then_slide(setup, hold, velocity, 5.0 * scales.tau_s);
+        match slide.simulate(model.as_ref(), &slide.sample_times(9), &IntegratorConfig::default()) {
+            Ok(r) => {
+                for s in &r.samples {
+                    prop_assert!(s.a_m.is_finite() && s.a_m >= 0.0, "{:?}", s);
+                    prop_assert!(s.ft_n.is_finite() && s.ft_n >= 0.0, "{:?}", s);
+                    prop_assert!(s.t_tot_s.is_finite() && s.t_sli_s.is_finite(), "{:?}", s);
+                }
+            }
+            Err(e) => prop_assert!(!e.to_string().to_ascii_lowercase().contains("nan")),
+        }
+    }
+}
