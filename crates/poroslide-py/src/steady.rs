@@ -144,6 +144,51 @@ fn steady_free<'py>(
     Ok(d)
 }
 
+/// `steady_friction(pe0, friction_ratio, area_ratio, setup_si, friction)`: the
+/// friction law of MODEL.md §11 on steady states, the columns that `poroslide steady
+/// --interfacial-stress …` adds (`contact_area_m2`, `ft_n`, `ft_poro_n`,
+/// `ft_interfacial_n`, `ft_over_f`, `interfacial_share`), with the same checks (τ_i ≥ 0
+/// at every velocity) and the same arithmetic.
+#[pyfunction]
+fn steady_friction<'py>(
+    py: Python<'py>,
+    pe0: PyReadonlyArray1<'py, f64>,
+    friction_ratio: PyReadonlyArray1<'py, f64>,
+    area_ratio: PyReadonlyArray1<'py, f64>,
+    setup_si: (f64, f64, f64, f64, f64),
+    friction: convert::FrictionTuple,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (e0, modulus, mobility, radius, load) = setup_si;
+    let setup = convert::setup(py, e0, modulus, mobility, radius, load)?;
+    let law = convert::friction_law(py, Some(friction))?.unwrap_or_default();
+    let scales = setup.scales();
+    let (pe0, ratio, area) = (pe0.as_slice()?, friction_ratio.as_slice()?, area_ratio.as_slice()?);
+    let velocities: Vec<f64> = pe0.iter().map(|p| scales.velocity_for_peclet(*p)).collect();
+    convert::check_friction(py, Some(&law), &velocities)?;
+    let area0 = std::f64::consts::PI * scales.a0_m * scales.a0_m;
+    let (mut a, mut ft, mut poro, mut inter, mut over, mut share) =
+        (vec![], vec![], vec![], vec![], vec![], vec![]);
+    for ((&v, &r), &ar) in velocities.iter().zip(ratio).zip(area) {
+        let area_m2 = ar * area0;
+        let split = law.split(r * load, area_m2, v);
+        let whole = law.friction_ratio(r, area_m2, v, load);
+        a.push(area_m2);
+        ft.push(whole * load);
+        poro.push(split.poro_n);
+        inter.push(split.interfacial_n);
+        over.push(whole);
+        share.push(if whole > 0.0 { split.interfacial_n / (whole * load) } else { 0.0 });
+    }
+    let d = PyDict::new(py);
+    d.set_item("contact_area_m2", PyArray1::from_vec(py, a))?;
+    d.set_item("ft_n", PyArray1::from_vec(py, ft))?;
+    d.set_item("ft_poro_n", PyArray1::from_vec(py, poro))?;
+    d.set_item("ft_interfacial_n", PyArray1::from_vec(py, inter))?;
+    d.set_item("ft_over_f", PyArray1::from_vec(py, over))?;
+    d.set_item("interfacial_share", PyArray1::from_vec(py, share))?;
+    Ok(d)
+}
+
 /// `check_config(dict)`: validate a `NumericalConfig` (raises InvalidInputError).
 #[pyfunction]
 fn check_config(py: Python<'_>, config: &Bound<'_, PyDict>) -> PyResult<()> {
@@ -155,5 +200,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(steady_one, m)?)?;
     m.add_function(wrap_pyfunction!(steady_many, m)?)?;
     m.add_function(wrap_pyfunction!(steady_free, m)?)?;
+    m.add_function(wrap_pyfunction!(steady_friction, m)?)?;
     Ok(())
 }

@@ -172,3 +172,22 @@ def test_free_line_steady_matches_the_cli(cli, cli_json):
     assert sweep.abar[2] == pytest.approx(s.abar, rel=1e-9)
     with pytest.raises(ps.InvalidInputError, match="model"):
         ps.steady(6.0, model="ellipse")
+
+
+def test_steady_friction_law_matches_the_cli(cli_json):
+    # issue 12: the friction options of `poroslide steady` in Python
+    s = ps.steady(6.0, interfacial_stress="20kPa", interfacial_log_slope="5kPa", friction_prefactor=0.8)
+    j = cli_json(
+        "steady", "--pe0", "6", "--interfacial-stress", "20kPa", "--interfacial-log-slope", "5kPa",
+        "--friction-prefactor", "0.8",
+    )
+    for k in ("contact_area_m2", "ft_n", "ft_poro_n", "ft_interfacial_n", "ft_over_f", "interfacial_share"):
+        assert getattr(s, k) == j[k], k
+    assert s.ft_n == pytest.approx(s.ft_poro_n + s.ft_interfacial_n, rel=1e-12)
+    sweep = ps.steady([1.0, 6.0], interfacial_stress="20kPa")
+    assert sweep.ft_interfacial_n[1] > 0 and len(sweep.ft_n) == 2
+    # tau_i < 0 in the range is refused, as by the CLI
+    with pytest.raises(ps.InvalidInputError, match="interfacial"):
+        ps.steady(6.0, interfacial_stress="-1kPa")
+    # no law: outputs as before
+    assert "ft_n" not in ps.steady(6.0).data

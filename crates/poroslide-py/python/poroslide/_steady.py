@@ -8,7 +8,7 @@ import numpy as np
 
 from . import _native
 from ._results import Result, as_float_array, check_finite
-from ._setup import Contact, NumericalConfig, Quantity, quantity
+from ._setup import Contact, NumericalConfig, Quantity, friction_args, quantity
 
 __all__ = ["steady", "SteadyResult", "FreeSteadyResult"]
 
@@ -122,6 +122,10 @@ def steady(
     contact: Optional[Contact] = None,
     config: Optional[NumericalConfig] = None,
     model: str = "numerical",
+    interfacial_stress: Optional[Quantity] = None,
+    interfacial_log_slope: Optional[Quantity] = None,
+    interfacial_reference_velocity: Optional[Quantity] = None,
+    friction_prefactor: Optional[Quantity] = None,
 ) -> SteadyResult:
     """Steady sliding states of the numerical model (MODEL.md §7) — the CLI's
     ``poroslide steady``.
@@ -134,6 +138,12 @@ def steady(
     ``model``: "numerical" (the SI's, default) or "free" — the free contact line
     (MODEL.md §10), a :class:`FreeSteadyResult`, edge band and scope from
     ``config``, the CLI's parallel deterministic sweep.
+    ``interfacial_stress``, ``interfacial_log_slope``,
+    ``interfacial_reference_velocity``, ``friction_prefactor``: the friction law
+    ``Ft = c Ft_poro + A τ_i(v)`` of MODEL.md §11 (see :func:`friction_args`), on
+    ``contact`` (default the paper's): adds ``contact_area_m2``, ``ft_n``,
+    ``ft_poro_n``, ``ft_interfacial_n``, ``ft_over_f`` and ``interfacial_share``,
+    as ``poroslide steady --interfacial-stress …`` does.
 
     A scalar input gives scalar fields, an array input arrays in the input's order.
     Sweeps run in parallel with the GIL released; Ctrl-C stops them within a
@@ -150,6 +160,7 @@ def steady(
 
         raise InvalidInputError(f"model: expected 'numerical' or 'free', got {model!r}")
     free = model == "free"
+    friction = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
     cfg = None if config is None else _config(config)
     if pe0 is not None and velocity is not None:
         from .errors import InvalidInputError
@@ -173,7 +184,7 @@ def steady(
             values = c.tau * velocities / c.a0
             scalar = False
         dimensional = (c, velocities)
-    elif isinstance(pe0, (float, int)) and not isinstance(pe0, bool) and not free:
+    elif isinstance(pe0, (float, int)) and not isinstance(pe0, bool) and not free and friction is None:
         # fast path: one state
         data = _native.steady_one(float(pe0), cfg)
         return SteadyResult(data)
@@ -205,6 +216,17 @@ def steady(
         data["relaxation_time_s"] = c.tau * abar * abar
         if scalar:
             data["note"] = PREFACTOR_NOTE
+    if friction is not None:
+        c = contact if contact is not None else Contact()
+        cols = _native.steady_friction(
+            np.atleast_1d(np.asarray(data["pe0"], dtype=np.float64)),
+            np.atleast_1d(np.asarray(data["friction_ratio"], dtype=np.float64)),
+            np.atleast_1d(np.asarray(data["area_ratio"], dtype=np.float64)),
+            c._args(),
+            friction,
+        )
+        for k, v in cols.items():
+            data[k] = v[0].item() if scalar else v
     return result(data)
 
 
