@@ -162,7 +162,11 @@ fn steady_friction<'py>(
     let setup = convert::setup(py, e0, modulus, mobility, radius, load)?;
     let law = convert::friction_law(py, Some(friction))?.unwrap_or_default();
     let scales = setup.scales();
-    let (pe0, ratio, area) = (pe0.as_slice()?, friction_ratio.as_slice()?, area_ratio.as_slice()?);
+    let (pe0, ratio, area) = (
+        pe0.as_slice()?,
+        friction_ratio.as_slice()?,
+        area_ratio.as_slice()?,
+    );
     let velocities: Vec<f64> = pe0.iter().map(|p| scales.velocity_for_peclet(*p)).collect();
     convert::check_friction(py, Some(&law), &velocities)?;
     let area0 = std::f64::consts::PI * scales.a0_m * scales.a0_m;
@@ -177,7 +181,11 @@ fn steady_friction<'py>(
         poro.push(split.poro_n);
         inter.push(split.interfacial_n);
         over.push(whole);
-        share.push(if whole > 0.0 { split.interfacial_n / (whole * load) } else { 0.0 });
+        share.push(if whole > 0.0 {
+            split.interfacial_n / (whole * load)
+        } else {
+            0.0
+        });
     }
     let d = PyDict::new(py);
     d.set_item("contact_area_m2", PyArray1::from_vec(py, a))?;
