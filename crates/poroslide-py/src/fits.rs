@@ -367,14 +367,15 @@ fn campaign_error(py: Python<'_>, path: &str, e: &anyhow::Error) -> PyErr {
 }
 
 /// `fit_campaign(file, runs, fit_force, fit_edge_band, thickness_m, probe_radius_m,
-/// start_modulus_pa, start_mobility, config, edge_band)`: the runs of a campaign
+/// start_modulus_pa, start_mobility, config, edge_band, fit_interfacial, friction,
+/// free_line)`: the runs of a campaign
 /// file (read by the CLI's schema, with the CLI's `--fit-force`/`--fit-edge-band`
 /// semantics) followed by the given runs; explicit options override the file's.
 /// Runs on a worker thread, interruptible.
 #[pyfunction]
 #[pyo3(signature = (file = None, runs = Vec::new(), fit_force = false, fit_edge_band = false,
     thickness_m = None, probe_radius_m = None, start_modulus_pa = None, start_mobility = None,
-    config = None, edge_band = None, fit_interfacial = false, friction = None))]
+    config = None, edge_band = None, fit_interfacial = false, friction = None, free_line = false))]
 #[allow(clippy::too_many_arguments)]
 fn fit_campaign<'py>(
     py: Python<'py>,
@@ -390,6 +391,7 @@ fn fit_campaign<'py>(
     edge_band: Option<f64>,
     fit_interfacial: bool,
     friction: Option<convert::FrictionTuple>,
+    free_line: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let slope_given = friction.is_some_and(|f| f.2.is_some());
     let law = convert::friction_law(py, friction)?.unwrap_or_default();
@@ -440,6 +442,10 @@ fn fit_campaign<'py>(
             .numerical
             .validate()
             .map_err(|e| convert::solver_error(py, &e))?;
+    }
+    if free_line {
+        // the CLI's `--model free`: the default line, the band and scope of `numerical`
+        options.free_line = Some(poroslide::FreeConfig::default());
     }
     let fit = poroslide::InterfacialFit::for_runs(law, fit_interfacial, slope_given, &all);
     let report = convert::interruptible(py, move |flag| {

@@ -584,3 +584,18 @@ def test_read_series_warns_about_radii_read_as_metres(tmp_path):
         w.simplefilter("error")
         s = ps.read_series(f)
     assert float(s.data["radius_m"][0]) == pytest.approx(1e-4)
+
+
+def test_fit_sliding_with_the_free_line_matches_the_cli(tmp_path, cli_json):
+    # issue 10: fit_sliding(model="free") is the CLI's fit sliding --model free
+    # (Pe0 = 0.69: both models are the circle, and the fit is fast)
+    data = ps.synth_sliding(velocity="5um/s", static_time="10s", duration="30s", points=16, noise="0.1um", seed=3)
+    f = tmp_path / "s5.csv"
+    data.to_csv(f)
+    r = ps.fit_sliding(file=f, load="200mN", velocity="5um/s", static_time="10s", model="free")
+    j = cli_json("fit", "sliding", str(f), "--load", "200mN", "--velocity", "5um/s", "--static-time", "10s", "--model", "free")
+    assert r.params["modulus"] == j["modulus_pa"]
+    lo, hi = r.ci95["modulus"]
+    assert lo <= 2.727814e7 <= hi
+    with pytest.raises(ps.InvalidInputError, match="model"):
+        ps.fit_sliding(file=f, load="200mN", velocity="5um/s", static_time="10s", model="ellipse")

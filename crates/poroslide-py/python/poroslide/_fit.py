@@ -852,8 +852,11 @@ def _model_fit(
     edge_band: Optional[float],
     fit_interfacial: bool = False,
     friction: Any = None,
+    model: str = "numerical",
 ) -> Dict[str, Any]:
     """The native model fit (a campaign of the file's runs, then ``runs``)."""
+    if model not in ("numerical", "free"):
+        raise InvalidInputError(f"model: expected 'numerical' or 'free', got {model!r}")
     return _native.fit_campaign(
         file,
         runs,
@@ -867,6 +870,7 @@ def _model_fit(
         edge_band,
         fit_interfacial,
         friction,
+        model == "free",
     )
 
 
@@ -902,9 +906,12 @@ def fit_sliding(
     interfacial_log_slope: Optional[Quantity] = None,
     interfacial_reference_velocity: Optional[Quantity] = None,
     friction_prefactor: Optional[Quantity] = None,
+    model: str = "numerical",
 ) -> FitResult:
     """Fit the film's E and κ to one static-then-slide run with the numerical
-    model — ``poroslide fit sliding``.
+    model — ``poroslide fit sliding``. ``model="free"`` simulates the run with
+    the free contact line instead (MODEL.md §10, the CLI's ``--model free``;
+    seconds per model run at high Pe0, so such a fit can take long).
 
     With ``fit_force=True`` and ``fit_interfacial=True`` also the interfacial
     shear stress ``interfacial_stress`` τ_0 of ``Ft = c · Ft_poro + A τ_i(v)``
@@ -971,6 +978,7 @@ def fit_sliding(
         edge_band=band,
         fit_interfacial=fi,
         friction=fr,
+        model=model,
     )
     fixed = {
         "thickness_m": quantity(thickness, "length", "thickness"),
@@ -1003,9 +1011,11 @@ def fit_campaign(
     interfacial_log_slope: Optional[Quantity] = None,
     interfacial_reference_velocity: Optional[Quantity] = None,
     friction_prefactor: Optional[Quantity] = None,
+    model: str = "numerical",
 ) -> FitResult:
     """Fit one set of film parameters to every run of a campaign —
-    ``poroslide fit campaign``.
+    ``poroslide fit campaign``; ``model="free"`` simulates the sliding runs with
+    the free contact line (MODEL.md §10, the CLI's ``--model free``).
 
     ``fit_interfacial=True`` (with force data) also fits the interfacial stress
     τ_0 of MODEL.md §11 and, with force data at two velocities or more and no
@@ -1061,6 +1071,7 @@ def fit_campaign(
         edge_band=band,
         fit_interfacial=_flag(fit_interfacial, "fit_interfacial"),
         friction=friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor),
+        model=model,
     )
     fixed: Dict[str, Any] = {}
     if path is not None:
