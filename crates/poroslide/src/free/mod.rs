@@ -127,8 +127,12 @@ pub struct FreeConfig {
     /// Where the criterion is imposed. `Axis` only binds the cells at θ = 0 and π, so
     /// the answer then depends on `K` (documented, not recommended).
     pub edge_scope: EdgeScope,
-    /// Sample angles per cell for the cell margins (then refined). Default 4; ≥ 2.
-    pub cell_samples: usize,
+    /// Margin points per node interval of the free arc at which the criterion is
+    /// imposed, in the least-squares sense: the node and `interval_points − 1` angles
+    /// equally spaced inside the interval. 1 is node collocation, which admits
+    /// zig-zag lines exact at the nodes and violated between them (MODEL.md §10
+    /// pitfall); 3 (default) fits the margin between the nodes too. 1 ≤ · ≤ 16.
+    pub interval_points: usize,
     /// Band-depth samples per ray (then refined). Default 5; ≥ 2.
     pub band_samples: usize,
     /// Angles per node interval in the acceptance check. Default 48; ≥ 4.
@@ -155,7 +159,7 @@ impl Default for FreeConfig {
             quadrature: 8,
             edge_band: 0.01,
             edge_scope: EdgeScope::Contour,
-            cell_samples: 4,
+            interval_points: 3,
             band_samples: 5,
             check_samples: 48,
             tolerance: 1e-10,
@@ -202,11 +206,11 @@ impl FreeConfig {
         if !(self.edge_band.is_finite() && self.edge_band > 0.0 && self.edge_band <= 0.5) {
             return bad("edge_band", self.edge_band, "finite 0 < edge_band ≤ 0.5");
         }
-        if !(2..=1000).contains(&self.cell_samples) {
+        if !(1..=16).contains(&self.interval_points) {
             return bad(
-                "cell_samples",
-                self.cell_samples as f64,
-                "2 ≤ cell_samples ≤ 1000",
+                "interval_points",
+                self.interval_points as f64,
+                "1 ≤ interval_points ≤ 16",
             );
         }
         if !(2..=1000).contains(&self.band_samples) {
@@ -385,9 +389,30 @@ impl Mode {
 /// `check_tolerance` where it stalls).
 const OFFSET_TARGET: f64 = 1e-6;
 
+/// Where the offset iteration aims the dense minimum: just above 0, well inside
+/// `[−OFFSET_TARGET, OFFSET_SLACK]`.
+const OFFSET_GOAL: f64 = 1e-5;
+
+/// Largest dense minimum the offset iteration accepts: above it the offset is lowered
+/// (the line would be admissible but slack).
+const OFFSET_SLACK: f64 = 5e-5;
+
 /// Largest dense margin of an accepted free line: above it the line is admissible but
 /// visibly not the largest-area one (measured slack of good solutions: ≤ 1e-4).
 const MAX_SLACK: f64 = 1e-3;
+
+/// Weight of the footprint equation (the margin vanishing at `θ_d`) among the
+/// least-squares margins of the free arc: large, so that it holds almost exactly
+/// (the footprint's own margin must not turn negative before `θ_d`).
+const FOOTPRINT_WEIGHT: f64 = 100.0;
+
+/// Gauss–Newton convergence: the step (in `ρ̄` and radians) below which the
+/// least-squares line is converged — far below its resolution (slack ~1e-4 in `ρ̄`)
+/// and above the noise of the finite-difference residuals (~1e-8).
+const LS_STEP_TOLERANCE: f64 = 1e-7;
+/// A Gauss–Newton iteration that cannot reduce the residual with a step below this is
+/// at the least-squares minimum (to rounding); above it, it failed.
+const LS_STALL: f64 = 1e-6;
 
 /// Upper bound of a free node value during Newton steps.
 const NODE_CAP: f64 = 1.05;
@@ -807,11 +832,12 @@ impl FreeModel {
         let bs = 2 * self.config.band_samples;
         let td = e.line.detachment_angle();
         let mut out = DVector::zeros(r.len() + 1);
-        out[0] = if self.config.edge_scope == EdgeScope::Axis {
-            td - self.axis_detach(e)
-        } else {
-            self.ray(e, td, bs, buf) - c
-        };
+        out[0] = FOOTPRINT_WEIGHT
+            * if self.config.edge_scope == EdgeScope::Axis {
+                td - self.axis_detach(e)
+            } else {
+                self.ray(e, td, bs, buf) - c
+            };
         out.rows_mut(1, r.len()).copy_from(&r);
         out
     }
@@ -838,7 +864,16 @@ impl FreeModel {
             r[k - 1] = self.ray(e, PI, bs, buf) - c;
             return r;
         }
-        DVector::from_iterator(k, (1..=k).map(|j| self.ray(e, t[j], bs, buf) - c))
+        let p = self.config.interval_points;
+        let mut r = DVector::zeros(k * p);
+        for j in 1..=k {
+            for i in 0..p {
+                // The node t_j last, so that p = 1 is node collocation.
+                let th = t[j - 1] + (t[j] - t[j - 1]) * (i + 1) as f64 / p as f64;
+                r[(j - 1) * p + i] = self.ray(e, th, bs, buf) - c;
+            }
+        }
+        r
     }
 
     /// Newton's method (finite-difference Jacobian, Broyden updates, backtracking)
@@ -896,7 +931,18 @@ impl FreeModel {
         };
         let n = x.len();
         let mut f = self.residuals(&e, c, joint, &mut buf);
-        let mut jac = jac0.filter(|j| j.shape() == (n, n));
+        // More margins than unknowns: Gauss–Newton on their squares; the residuals
+        // then do not vanish and convergence is on the step.
+        let rows = f.len();
+        let square = rows == n;
+        let converged = |f: &DVector<f64>, step: Option<&DVector<f64>>| {
+            if square {
+                f.amax() <= tol
+            } else {
+                step.is_some_and(|s| s.amax() <= LS_STEP_TOLERANCE)
+            }
+        };
+        let mut jac = jac0.filter(|j| j.shape() == (rows, n));
         let mut fresh = false;
         let mut it = 0;
         let clampx = |v: &mut DVector<f64>| {
@@ -908,10 +954,13 @@ impl FreeModel {
                 };
             }
         };
-        while f.amax() > tol {
+        let mut last_step: Option<DVector<f64>> = None;
+        while !converged(&f, last_step.as_ref()) {
             it += 1;
             if it > 40 {
-                if f.amax() <= stall {
+                if (square && f.amax() <= stall)
+                    || (!square && last_step.as_ref().is_some_and(|s| s.amax() <= LS_STALL))
+                {
                     break;
                 }
                 return Err(prob.fail(format!(
@@ -920,7 +969,7 @@ impl FreeModel {
                 )));
             }
             if jac.is_none() {
-                let mut jm = DMatrix::zeros(n, n);
+                let mut jm = DMatrix::zeros(rows, n);
                 // The node columns share the line's least-squares factorization.
                 let tangent = e.factor.as_ref().map(|f| {
                     let ti = self
@@ -936,7 +985,7 @@ impl FreeModel {
                         self.evaluate_near(prob, &e, tangent.as_ref(), line_of(&v), Some(e.abar))?;
                     evals += 1;
                     let fj = self.residuals(&ej, c, joint, &mut buf);
-                    for row in 0..n {
+                    for row in 0..rows {
                         jm[(row, col)] = (fj[row] - f[row]) / hstep;
                     }
                 }
@@ -944,7 +993,12 @@ impl FreeModel {
                 fresh = true;
             }
             let jm = jac.as_ref().expect("set above");
-            let step = match jm.clone().lu().solve(&(-&f)) {
+            let solved = if square {
+                jm.clone().lu().solve(&(-&f))
+            } else {
+                jm.clone().svd(true, true).solve(&(-&f), 1e-13).ok()
+            };
+            let step = match solved {
                 Some(s) if s.iter().all(|v| v.is_finite()) => s,
                 _ => {
                     if fresh {
@@ -954,7 +1008,14 @@ impl FreeModel {
                     continue;
                 }
             };
+            if !square && step.amax() <= LS_STEP_TOLERANCE {
+                break; // the Gauss–Newton step is below the line's resolution
+            }
             let f0 = f.norm();
+            // Sufficient decrease (Armijo) of ‖f‖²: relative to the decrease the linear
+            // model predicts (2λ‖J s‖² for a Gauss–Newton step), as a least-squares
+            // residual does not vanish at the solution.
+            let predicted = 2.0 * (jm * &step).norm_squared();
             let mut lambda = 1.0;
             let mut accepted = None;
             for _ in 0..12 {
@@ -963,7 +1024,12 @@ impl FreeModel {
                 if let Ok(en) = self.evaluate(prob, line_of(&v), Some(e.abar)) {
                     evals += 1;
                     let fnew = self.residuals(&en, c, joint, &mut buf);
-                    if fnew.norm() < (1.0 - 1e-4 * lambda) * f0 || fnew.amax() <= tol {
+                    let enough = if square {
+                        fnew.norm() < (1.0 - 1e-4 * lambda) * f0 || fnew.amax() <= tol
+                    } else {
+                        fnew.norm_squared() <= f0 * f0 - 1e-4 * lambda * predicted
+                    };
+                    if enough {
                         accepted = Some((en, v, fnew));
                         break;
                     }
@@ -983,14 +1049,19 @@ impl FreeModel {
                     fresh = false;
                     e = en;
                     x = v;
-                    if lambda < 1.0 || fnew.norm() > 0.1 * f0 {
+                    // (A least-squares residual does not vanish: there only a
+                    // shortened step says the Jacobian is poor.)
+                    if lambda < 1.0 || (square && fnew.norm() > 0.1 * f0) {
                         jac = None; // slow progress: a fresh Jacobian
                     }
                     f = fnew;
+                    last_step = Some(dx);
                 }
                 None => {
                     if fresh {
-                        if f.amax() <= stall {
+                        // A Gauss–Newton step that cannot decrease the residual from
+                        // a fresh Jacobian: at the least-squares minimum if it is tiny.
+                        if (square && f.amax() <= stall) || (!square && step.amax() <= LS_STALL) {
                             break;
                         }
                         return Err(prob.fail(format!(
@@ -1091,13 +1162,13 @@ impl FreeModel {
                     s.evaluations = evals;
                     return Ok(s);
                 }
-                // Lift the arc between its nodes by an offset, θ_d still free.
-                let mut cj = 1.02 * (-dense) + 1e-3 * self.config.check_tolerance;
+                // Lift the arc between its nodes by an offset, θ_d still free: a
+                // secant on the dense minimum m(c) towards OFFSET_GOAL (the minimum
+                // follows the offset at a rate that varies, about ½ to 1).
+                let (mut c_prev, mut m_prev) = (0.0, dense.min(fp));
+                let mut cj = (OFFSET_GOAL - m_prev).max(0.0);
                 let mut cur = s;
-                for round in 0..40 {
-                    if round >= 20 {
-                        cj *= 1.05; // slow response of the dense minimum: overshoot a little
-                    }
+                for _round in 0..40 {
                     // From the previous round's line and Jacobian: only the offset moved.
                     let jac0 = cur.jac.take();
                     match self.newton(prob, cur.eval.clone(), 0, cj, true, jac0) {
@@ -1106,13 +1177,21 @@ impl FreeModel {
                             evals += sc.evaluations;
                             let d = self.dense_of(&mut sc);
                             let fp = self.footprint_min(&sc.eval, &mut buf);
+                            let m = d.min(fp);
                             cur = sc;
-                            if d >= -OFFSET_TARGET && fp >= -OFFSET_TARGET {
+                            if (-OFFSET_TARGET..=OFFSET_SLACK).contains(&m) {
                                 cur.iterations = iters;
                                 cur.evaluations = evals;
                                 return Ok(cur);
                             }
-                            cj += 1.05 * (-d.min(fp)).max(0.0) + 1e-2 * self.config.check_tolerance;
+                            let slope = (m - m_prev) / (cj - c_prev);
+                            let slope = if slope.is_finite() && (0.1..=10.0).contains(&slope) {
+                                slope
+                            } else {
+                                1.0
+                            };
+                            (c_prev, m_prev) = (cj, m);
+                            cj = (cj + (OFFSET_GOAL - m) / slope).max(0.0);
                         }
                         Err(_) => break,
                     }

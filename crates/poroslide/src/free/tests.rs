@@ -773,3 +773,117 @@ fn probe_rate() {
         t.elapsed()
     );
 }
+
+/// Scratch: trace failing warm steady solves, `PES=6.72,5.375 … free::tests::trace_fail -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn trace_fail() {
+    let m = model();
+    let pes: Vec<f64> = std::env::var("PES")
+        .unwrap_or("6.72".into())
+        .split(',')
+        .map(|s| s.parse().unwrap())
+        .collect();
+    for pe in pes {
+        let from = m.steady(pe - 0.05);
+        let Ok(from) = from else {
+            eprintln!("cold {} failed: {:?}", pe - 0.05, from.err());
+            continue;
+        };
+        let prob = Problem::Steady { pe0: pe };
+        eprintln!(
+            "== Pe0 {pe} from {} (abar {:.6}, td {:.3}°)",
+            pe - 0.05,
+            from.abar,
+            from.detachment_angle.to_degrees()
+        );
+        match m.solve_line(prob, from.line.clone(), Some(from.abar)) {
+            Ok(mut s) => {
+                let d = m.dense_pair(&mut s);
+                let mut buf = Vec::new();
+                let fp = m.footprint_min(&s.eval, &mut buf);
+                eprintln!(
+                    "  solved: it {} ev {} dense {:.3e} at {:.2}° fp {:.3e} td {:.3}°",
+                    s.iterations,
+                    s.evaluations,
+                    d.0,
+                    d.1.to_degrees(),
+                    fp,
+                    s.eval.line.detachment_angle().to_degrees()
+                );
+                let nodes = s.eval.line.node_angles();
+                let vals: Vec<String> = s
+                    .eval
+                    .line
+                    .arc_values()
+                    .iter()
+                    .map(|v| format!("{v:.5}"))
+                    .collect();
+                eprintln!(
+                    "  nodes° {:?}",
+                    nodes
+                        .iter()
+                        .map(|t| format!("{:.1}", t.to_degrees()))
+                        .collect::<Vec<_>>()
+                );
+                eprintln!("  values {vals:?}");
+                let prof: Vec<String> = (0..=90)
+                    .map(|i| {
+                        let t = PI * i as f64 / 90.0;
+                        format!(
+                            "{:.0}:{:.1e}",
+                            t.to_degrees(),
+                            m.ray(&s.eval, t, 20, &mut buf)
+                        )
+                    })
+                    .collect();
+                eprintln!("  μ(θ) {}", prof.join(" "));
+            }
+            Err(e) => eprintln!("  solve_line failed: {e}"),
+        }
+    }
+}
+
+/// Scratch: a warm steady chain and cold solves, `LO=1 HI=25 STEP=0.1 … free::tests::sweep_range -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn sweep_range() {
+    let m = model();
+    let g = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
+    let (lo, hi, step) = (g("LO", 1.0), g("HI", 25.0), g("STEP", 0.1));
+    let n = ((hi - lo) / step).round() as usize;
+    let mut prev: Option<FreeState> = None;
+    let t = std::time::Instant::now();
+    let mut fails = 0;
+    for i in 0..=n {
+        let p = lo + step * i as f64;
+        let t1 = std::time::Instant::now();
+        match m.steady_from(p, prev.as_ref()) {
+            Ok(s) => {
+                if i % 20 == 0 || t1.elapsed().as_millis() > 30 {
+                    eprintln!("Pe0 {p:.2}: abar {:.6} F {:.5} rear {:.5} td {:.2} dense {:.1e} ev {} {:?}", s.abar, s.friction_ratio, s.rear_radius_bar, s.detachment_angle.to_degrees(), s.dense_margin, s.evaluations, t1.elapsed());
+                }
+                prev = Some(s);
+            }
+            Err(e) => {
+                fails += 1;
+                eprintln!("Pe0 {p:.2}: {e} {:?}", t1.elapsed());
+            }
+        }
+    }
+    eprintln!("chain: {fails} failures, {:?}", t.elapsed());
+    for p in [g("C1", 20.0), g("C2", 22.5), g("C3", 25.0)] {
+        let t1 = std::time::Instant::now();
+        let r = m.steady(p);
+        eprintln!(
+            "cold {p}: {:?} {:?}",
+            r.map(|s| (s.abar, s.dense_margin)),
+            t1.elapsed()
+        );
+    }
+}
