@@ -46,9 +46,10 @@ mod line;
 #[cfg(test)]
 mod tests;
 
+pub(crate) use kernels::Params;
 #[cfg(test)]
 pub(crate) use kernels::{Contour, SiEllipse};
-use kernels::{IntTangent, Kernels, LineShape, LsFactor, LsTangent, Params};
+use kernels::{IntTangent, Kernels, LineShape, LsFactor, LsTangent};
 pub use line::ContourLine;
 
 /// Errors of the free-line model; every variant carries the offending numbers.
@@ -955,6 +956,9 @@ impl FreeModel {
             }
         };
         let mut last_step: Option<DVector<f64>> = None;
+        // Columns by full evaluations once the first-order ones failed to give a
+        // descent direction (they are first order in the line's change only).
+        let mut exact_columns = false;
         while !converged(&f, last_step.as_ref()) {
             it += 1;
             if it > 40 {
@@ -971,7 +975,7 @@ impl FreeModel {
             if jac.is_none() {
                 let mut jm = DMatrix::zeros(rows, n);
                 // The node columns share the line's least-squares factorization.
-                let tangent = e.factor.as_ref().map(|f| {
+                let tangent = e.factor.as_ref().filter(|_| !exact_columns).map(|f| {
                     let ti = self
                         .kernels
                         .integral_tangent(&e.line, &e.shape.alpha, &e.shape.beta);
@@ -1064,9 +1068,22 @@ impl FreeModel {
                         if (square && f.amax() <= stall) || (!square && step.amax() <= LS_STALL) {
                             break;
                         }
+                        if !exact_columns && e.factor.is_some() {
+                            exact_columns = true;
+                            jac = None;
+                            continue;
+                        }
+                        if !square {
+                            // Stalled on a non-smooth residual (the band minimum of a
+                            // margin switching between depths): the line is returned
+                            // as it is, and the callers' dense acceptance check, which
+                            // is the definition, decides.
+                            break;
+                        }
                         return Err(prob.fail(format!(
-                            "line search failed with max residual {:.3e}",
-                            f.amax()
+                            "line search failed with max residual {:.3e} (step {:.3e})",
+                            f.amax(),
+                            step.amax()
                         )));
                     }
                     jac = None;

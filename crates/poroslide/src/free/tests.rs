@@ -135,6 +135,71 @@ fn rates_obey_the_definition_and_end_at_the_steady_state() {
     assert!(r.abar_dot < 0.0 && r.front_radius_bar == 1.0);
 }
 
+/// Regression: with the criterion collocated at the nodes only, warm chains fell into
+/// zig-zag lines (MODEL.md §10 pitfall) near Pe0 = 5.4, 6.7, 12.6, 15.7 and 18.8–19.7,
+/// and no steady state was found above Pe0 = 20.
+#[test]
+fn warm_steady_chain_reaches_pe0_25_without_gaps() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let tol = m.config().check_tolerance;
+    let mut prev: Option<FreeState> = None;
+    for i in 0..=96 {
+        let pe = 1.0 + 0.25 * i as f64;
+        let s = m
+            .steady_from(pe, prev.as_ref())
+            .unwrap_or_else(|e| panic!("Pe0 {pe}: {e}"));
+        assert!((s.lift + s.elastic_load - FRAC_PI_2).abs() < 1e-12, "{pe}");
+        assert!(s.dense_margin >= -tol && s.dense_margin <= MAX_SLACK, "{pe}");
+        if let Some(p) = &prev {
+            assert!(s.abar < p.abar, "ā_s decreases with Pe0 ({pe})");
+            assert!(s.rear_radius_bar < p.rear_radius_bar, "{pe}");
+        }
+        prev = Some(s);
+    }
+}
+
+/// Regression: the warm rate chain at Pe0 = 12.4 from ā = 1 stopped near ā = 0.903.
+#[test]
+fn warm_rate_chain_passes_the_old_trap_at_abar_0_903() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let mut hint: Option<FreeState> = None;
+    let mut last = f64::NEG_INFINITY;
+    for i in 0..=28 {
+        let a = 1.0 - 0.005 * i as f64;
+        let r = m
+            .rate_from(a, 12.4, hint.as_ref())
+            .unwrap_or_else(|e| panic!("ā {a}: {e}"));
+        // contracting towards ā_s ≈ 0.859: the rate rises to 0 as ā falls
+        assert!(r.abar_dot < 0.0 && r.abar_dot > last, "ā {a}: {}", r.abar_dot);
+        last = r.abar_dot;
+        hint = Some(r);
+    }
+}
+
+/// The rates' domain at the top of the validated range: 0.3 ≤ ā/ā_s ≤ 1.3 at Pe0 = 25.
+#[test]
+fn rates_cover_the_domain_at_pe0_25() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let pe = 25.0;
+    let s = m.steady(pe).unwrap();
+    let mut hint = Some(s.clone());
+    for f in [1.0, 1.1, 1.3, 0.95, 0.9, 0.6, 0.3] {
+        let r = m
+            .rate_from(f * s.abar, pe, hint.as_ref())
+            .unwrap_or_else(|e| panic!("ā/ā_s {f}: {e}"));
+        if f == 1.0 {
+            // the steady state, to the discretization's consistency (docs/validation.md)
+            assert!(r.abar_dot.abs() < 1e-3, "{}", r.abar_dot);
+        } else {
+            assert_eq!(r.abar_dot > 0.0, f < 1.0, "{f}");
+        }
+        assert!(r.dense_margin >= -m.config().check_tolerance, "{f}");
+        if !r.is_circle() {
+            hint = Some(r);
+        }
+    }
+}
+
 #[test]
 fn kernels_reproduce_the_si_model_on_its_ellipse() {
     let si = NumericalModel::new(NumericalConfig {
@@ -886,4 +951,78 @@ fn sweep_range() {
             t1.elapsed()
         );
     }
+}
+
+/// Scratch: one cold rate, `A=0.62 PE=25 … free::tests::trace_rate -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn trace_rate() {
+    let m = model();
+    let g = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
+    let t = std::time::Instant::now();
+    let r = m.rate(g("A", 0.62), g("PE", 25.0));
+    eprintln!(
+        "{:?} {:?}",
+        r.map(|r| (r.abar_dot, r.dense_margin, r.evaluations)),
+        t.elapsed()
+    );
+}
+
+/// Scratch: dump the state of a cold rate, `A=0.586 PE=25 … free::tests::dump_rate -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn dump_rate() {
+    let m = model();
+    let g = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
+    let r = m.rate(g("A", 0.586), g("PE", 25.0)).unwrap();
+    eprintln!(
+        "adot {} td {:.3}° dense {:.2e}",
+        r.abar_dot,
+        r.detachment_angle.to_degrees(),
+        r.dense_margin
+    );
+    eprintln!(
+        "values {:?}",
+        r.line
+            .arc_values()
+            .iter()
+            .map(|v| format!("{v:.5}"))
+            .collect::<Vec<_>>()
+    );
+    let p = Params {
+        a: r.abar * r.pe0,
+        b: r.abar * r.abar_dot,
+        depth: m.config().edge_band / r.abar,
+    };
+    let mut buf = Vec::new();
+    let prof: Vec<String> = (0..=90)
+        .map(|i| {
+            let t = PI * i as f64 / 90.0;
+            format!(
+                "{:.0}:{:.1e}",
+                t.to_degrees(),
+                kernels::ray_margin(
+                    &r.alpha,
+                    &r.beta,
+                    p,
+                    t,
+                    r.line.radius(t),
+                    20,
+                    true,
+                    &mut buf
+                )
+            )
+        })
+        .collect();
+    eprintln!("μ(θ) {}", prof.join(" "));
 }
