@@ -281,6 +281,15 @@ impl SolverArgs {
         }
     }
 
+    /// The settings of the model `choice` runs with, for a report's context: the
+    /// free line's for `--model free`, else the numerical model's.
+    pub fn model_settings(&self, choice: ModelChoice) -> poroslide::ModelSettings {
+        match choice {
+            ModelChoice::Free => poroslide::ModelSettings::Free(self.free_config()),
+            _ => poroslide::ModelSettings::Numerical(self.config()),
+        }
+    }
+
     /// The free-line model.
     pub fn free_model(&self) -> anyhow::Result<poroslide::FreeModel> {
         if self.edge_band <= 0.0 {

@@ -154,6 +154,15 @@ pub fn free_model(
     py: Python<'_>,
     config: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<poroslide::FreeModel> {
+    poroslide::FreeModel::new(free_config(py, config)?).map_err(|e| invalid(py, e.to_string()))
+}
+
+/// The free line's configuration from the numerical model's knobs (edge band and
+/// scope; the rest the CLI's defaults), as `--model free` builds it.
+pub fn free_config(
+    py: Python<'_>,
+    config: Option<&Bound<'_, PyDict>>,
+) -> PyResult<poroslide::FreeConfig> {
     let numerical = match config {
         None => poroslide::NumericalConfig::default(),
         Some(d) => convert::config_from_dict(py, d)?,
@@ -167,12 +176,11 @@ pub fn free_model(
             ),
         ));
     }
-    let config = poroslide::FreeConfig {
+    Ok(poroslide::FreeConfig {
         edge_band: numerical.edge_band,
         edge_scope: numerical.edge_scope,
         ..poroslide::FreeConfig::default()
-    };
-    poroslide::FreeModel::new(config).map_err(|e| invalid(py, e.to_string()))
+    })
 }
 
 /// The contact model by name, as the CLI's `--model` (`build_model`): `auto` and

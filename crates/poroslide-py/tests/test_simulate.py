@@ -562,8 +562,9 @@ def test_field_bad_input_names_the_argument(kwargs, name):
 def test_stiction_map_matches_cli_json_and_csv_exactly(cli, cli_json, kwargs, args):
     if args is None:  # some points of the CLI's own grid, fed back: the same digits
         full = cli_json("stiction-map")
-        expected = [full[i] for i in kwargs["pe0"]]
-        assert ps.stiction_map([row["pe0"] for row in expected]).to_report() == expected
+        expected = [full["points"][i] for i in kwargs["pe0"]]
+        got = ps.stiction_map([row["pe0"] for row in expected]).to_report()
+        assert got == {"context": full["context"], "points": expected}
         return
     m = ps.stiction_map(**kwargs)
     assert m.to_report() == cli_json("stiction-map", *args)
@@ -573,8 +574,12 @@ def test_stiction_map_matches_cli_json_and_csv_exactly(cli, cli_json, kwargs, ar
 
 def test_stiction_map_cli_ranges(cli_json):
     expected = cli_json("stiction-map", "--pe0", "2:12", "--points", "23", "--static-time", "5s")
-    m = ps.stiction_map([row["pe0"] for row in expected], static_time="5s")
+    m = ps.stiction_map([row["pe0"] for row in expected["points"]], static_time="5s")
     assert m.to_report() == expected
+    # issue 11: the map says what it is for
+    c = ps.Contact()
+    assert m.context["setup"]["radius_m"] == 0.0259 and m.context["scales"]["tau_s"] == c.tau
+    assert m.context["static_time_s"] == 5.0 and "friction" not in m.context
 
 
 def test_stiction_map_closed_forms():

@@ -23,12 +23,32 @@ def test_velocity_matches_cli_json_exactly(cli_json):
 
 
 def test_sweep_matches_cli_json_exactly(cli_json):
-    expected = cli_json("steady", "--pe0", "0.5:15", "--points", "37")
+    report = cli_json("steady", "--pe0", "0.5:15", "--points", "37")
+    expected = report["states"]
     # the CLI's own grid, fed back: the same inputs give the same digits
     got = ps.steady(np.array([row["pe0"] for row in expected]))
     for i, row in enumerate(expected):
         for key, value in row.items():
             assert got.data[key][i] == value, (i, key)
+    assert got.context == report["context"]
+
+
+def test_context_says_what_a_steady_state_is_the_answer_to(cli_json):
+    # issue 11: reduced units for Pe0 input (no film), the film with a velocity
+    reduced = ps.steady(6.0).context
+    assert reduced["units"] == "reduced" and reduced["setup"] is None and reduced["scales"] is None
+    assert reduced["model"]["name"] == "numerical" and reduced["model"]["edge_band"] == 0.01
+    c = ps.Contact(load="100mN")
+    s = ps.steady(velocity="20um/s", contact=c)
+    assert s.context == cli_json("steady", "--velocity", "20um/s", "--load", "100mN")["context"]
+    assert s.context["setup"]["load_n"] == 0.1 and s.context["scales"]["a0_m"] == c.a0
+    assert s.context["setup"]["film"]["thickness_m"] == c.film.thickness
+    assert s.context["velocity_m_per_s"] == 20e-6
+    free = ps.steady([2.0, 3.0], model="free").context
+    assert free == cli_json("steady", "--model", "free", "--pe0", "2:3", "--points", "2")["context"]
+    assert free["model"]["name"] == "free" and free["model"]["nodes"] == 16
+    law = ps.steady(6.0, interfacial_stress="20kPa").context
+    assert law["units"] == "dimensional" and law["friction"]["stress_pa"] == 20e3
 
 
 def test_circle_below_pe0_one_and_lift_sum():

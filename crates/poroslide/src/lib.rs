@@ -49,6 +49,7 @@
 //! assert!((steady.lift + steady.elastic_load - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
 //! ```
 
+mod context;
 mod data;
 mod dynamics;
 mod fit;
@@ -62,6 +63,7 @@ mod series;
 mod synthetic;
 mod units;
 
+pub use context::{ModelSettings, ReportContext, Units};
 pub use data::{parse_series, read_series, ColumnChoice, DataError, ReadOptions, Series};
 pub use dynamics::protocol::{
     Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, SlideExperiment,

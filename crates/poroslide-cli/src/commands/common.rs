@@ -1,15 +1,82 @@
 //! Helpers shared by several commands: warnings on stderr, the CSV comment lines
-//! describing a film and a transient, the model choice, progress bars and Pe0 from
-//! `--pe0` or `--velocity`.
+//! describing a film and a transient, the model choice, progress bars, Pe0 from
+//! `--pe0` or `--velocity`, and the context of a JSON report.
 
 use anyhow::bail;
+use serde::ser::{Serialize, SerializeMap, Serializer};
 
 use crate::args::{self, ModelChoice, PecletRange, SolverArgs};
 use crate::output::{self, si, significant};
 use poroslide::{
     approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactSetup,
-    InterfacialFriction, ProtocolReport, SteadySource, TransientKind, THIN_FILM_LIMIT,
+    InterfacialFriction, ModelSettings, ProtocolReport, ReportContext, SteadySource, TransientKind,
+    THIN_FILM_LIMIT,
 };
+
+/// The context of a `steady`, `field` or `stiction-map` report (issue 11): the film,
+/// probe and load with their scales where the result uses them (`dimensional`),
+/// else reduced units (no setup: the built-in film the options resolve to does not
+/// enter the numbers); the model and its settings; the friction law if one is given.
+pub fn report_context(
+    setup: &ContactSetup,
+    dimensional: bool,
+    model: ModelSettings,
+    friction: Option<&InterfacialFriction>,
+) -> ReportContext {
+    let mut context = ReportContext::new(dimensional.then_some(setup), model);
+    context.friction = friction.copied();
+    context
+}
+
+/// A JSON report of one result with its context: `{"context": …, <its fields>}`.
+#[derive(Debug, serde::Serialize)]
+pub struct WithContext<'a, T: Serialize> {
+    /// What the result is the answer to.
+    pub context: &'a ReportContext,
+    /// The result, its fields at the top level.
+    #[serde(flatten)]
+    pub result: &'a T,
+}
+
+/// A JSON report of a list of results with their context: `{"context": …, <key>: […]}`.
+#[derive(Debug)]
+pub struct ListWithContext<'a, T: Serialize> {
+    /// What the results are the answer to.
+    pub context: &'a ReportContext,
+    /// The key of the list (`states`, `points`).
+    pub key: &'static str,
+    /// The results.
+    pub rows: &'a [T],
+}
+
+impl<T: Serialize> Serialize for ListWithContext<'_, T> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(2))?;
+        map.serialize_entry("context", self.context)?;
+        map.serialize_entry(self.key, self.rows)?;
+        map.end()
+    }
+}
+
+/// Write `rows` as JSON with their context: one row as [`WithContext`], several (or
+/// none) as [`ListWithContext`] under `key`.
+pub fn write_json_with_context<T: Serialize>(
+    out: &mut dyn std::io::Write,
+    context: &ReportContext,
+    key: &'static str,
+    rows: &[T],
+) -> anyhow::Result<()> {
+    match rows {
+        [one] => output::write_json(
+            out,
+            &WithContext {
+                context,
+                result: one,
+            },
+        ),
+        _ => output::write_json(out, &ListWithContext { context, key, rows }),
+    }
+}
 
 /// The numerical model's shape lies on a range of ζ not connected to the circle
 /// (issue 8): say so, never silently.

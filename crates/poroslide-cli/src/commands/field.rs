@@ -5,7 +5,7 @@
 use anyhow::bail;
 use serde::Serialize;
 
-use super::common::{peclet_values, warn_disconnected};
+use super::common::{peclet_values, report_context, warn_disconnected, WithContext};
 use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
@@ -48,9 +48,19 @@ pub fn run(
         bail!("--pe0: field takes one Péclet number, not a range");
     }
     let pe0 = peclet_values(pe0, velocity, 2, &setup)?[0];
+    // the fields are reduced; the film enters only through --velocity
+    let mut context = report_context(
+        &setup,
+        velocity.is_some(),
+        solver.model_settings(model_choice),
+        None,
+    );
+    context.velocity_m_per_s = velocity;
     match model_choice {
         ModelChoice::Auto | ModelChoice::Numerical => {}
-        ModelChoice::Free => return run_free(pe0, state, points, grid, &setup, solver, output),
+        ModelChoice::Free => {
+            return run_free(pe0, state, points, grid, (&setup, &context), solver, output)
+        }
         other => bail!(
             "field: --model {} has no contact fields; use numerical or free",
             format!("{other:?}").to_lowercase()
@@ -130,7 +140,13 @@ pub fn run(
                 )?;
             }
             if output.json {
-                return write_json(&mut out, &f);
+                return write_json(
+                    &mut out,
+                    &WithContext {
+                        context: &context,
+                        result: &f,
+                    },
+                );
             }
             let rows: Vec<AxisRow> = (0..f.x.len())
                 .map(|i| AxisRow {
@@ -161,7 +177,13 @@ pub fn run(
                 )?;
             }
             if output.json {
-                return write_json(&mut out, &g);
+                return write_json(
+                    &mut out,
+                    &WithContext {
+                        context: &context,
+                        result: &g,
+                    },
+                );
             }
             let mut rows = Vec::with_capacity(g.inside.len());
             for (j, &y) in g.y.iter().enumerate() {
@@ -189,7 +211,7 @@ fn run_free(
     state: (Option<f64>, Option<f64>, Option<f64>),
     points: usize,
     grid: Option<(usize, usize)>,
-    setup: &poroslide::ContactSetup,
+    (setup, context): (&poroslide::ContactSetup, &poroslide::ReportContext),
     solver: &SolverArgs,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
@@ -259,7 +281,13 @@ fn run_free(
                 f.elastic.push(el);
             }
             if output.json {
-                return write_json(&mut out, &f);
+                return write_json(
+                    &mut out,
+                    &WithContext {
+                        context,
+                        result: &f,
+                    },
+                );
             }
             let rows: Vec<AxisRow> = (0..f.x.len())
                 .map(|i| AxisRow {
@@ -311,7 +339,13 @@ fn run_free(
                 }
             }
             if output.json {
-                return write_json(&mut out, &g);
+                return write_json(
+                    &mut out,
+                    &WithContext {
+                        context,
+                        result: &g,
+                    },
+                );
             }
             write_csv(&mut *out, &comments, &rows)
         }

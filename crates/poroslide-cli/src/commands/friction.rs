@@ -5,10 +5,10 @@
 
 use serde::Serialize;
 
-use super::common::{check_friction, friction_comment};
+use super::common::{check_friction, friction_comment, write_json_with_context};
 use crate::args::OutputArgs;
-use crate::output::{open_output, write_csv, write_json};
-use poroslide::{ContactSetup, InterfacialFriction};
+use crate::output::{open_output, write_csv};
+use poroslide::{ContactSetup, InterfacialFriction, ReportContext};
 
 /// The reduced steady state the rows are made of (both the SI model and the free
 /// line give these).
@@ -49,15 +49,16 @@ struct SteadyFrictionRow {
     interfacial_share: f64,
 }
 
-/// Write steady states with the friction law (CSV, or JSON: one object for one
-/// state, else a list).
+/// Write steady states with the friction law (CSV, or JSON with `context`: one
+/// object for one state, else the list under `states`).
 pub fn write_steady(
     states: &[SteadyValues],
     law: &InterfacialFriction,
     setup: &ContactSetup,
-    model: &str,
+    context: &ReportContext,
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
+    let model = context.model.name();
     let scales = setup.scales();
     let load = setup.load_n();
     let velocities: Vec<f64> = states
@@ -99,10 +100,7 @@ pub fn write_steady(
         .collect();
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
-        return match rows.as_slice() {
-            [one] => write_json(&mut out, one),
-            _ => write_json(&mut out, &rows),
-        };
+        return write_json_with_context(&mut *out, context, "states", &rows);
     }
     let comments = vec![
         format!(

@@ -5,14 +5,33 @@ use std::io::Write;
 
 use serde::Serialize;
 
-use super::common::{peclet_values, progress, warn, warn_disconnected};
+use super::common::{
+    peclet_values, progress, report_context, warn, warn_disconnected, write_json_with_context,
+    WithContext,
+};
 use super::friction::SteadyValues;
-use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
+use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
 use poroslide::{
-    free_steady_sweep, steady_sweep, InterfacialFriction, Interrupt, SteadyState, CAVITATION_PECLET,
+    free_steady_sweep, steady_sweep, ContactSetup, InterfacialFriction, Interrupt, ReportContext,
+    SteadyState, CAVITATION_PECLET,
 };
+
+/// The context of a steady report: on the film with `--velocity` or a friction law
+/// (each Pe0 is then a velocity), else in reduced units.
+fn steady_context(
+    setup: &ContactSetup,
+    velocity: Option<f64>,
+    friction: Option<&InterfacialFriction>,
+    solver: &SolverArgs,
+    choice: ModelChoice,
+) -> ReportContext {
+    let dimensional = velocity.is_some() || friction.is_some();
+    let mut context = report_context(setup, dimensional, solver.model_settings(choice), friction);
+    context.velocity_m_per_s = velocity;
+    context
+}
 
 #[derive(Debug, Serialize)]
 struct DimensionalSteady<'a> {
@@ -42,6 +61,13 @@ pub fn run(
     let (setup, label) = setup_args.setup()?;
     let model = solver.model()?;
     let values = peclet_values(pe0, velocity, points, &setup)?;
+    let context = steady_context(
+        &setup,
+        velocity,
+        friction.as_ref(),
+        solver,
+        ModelChoice::Numerical,
+    );
     for p in values.iter().filter(|p| **p > CAVITATION_PECLET).take(1) {
         warn(&format!(
             "Pe0 = {p:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"
@@ -75,7 +101,7 @@ pub fn run(
                 elastic_load: s.elastic_load,
             })
             .collect();
-        return super::friction::write_steady(&values, law, &setup, "numerical", output);
+        return super::friction::write_steady(&values, law, &setup, &context, output);
     }
     let mut out = open_output(output.out.as_deref())?;
     let scales = setup.scales();
@@ -93,7 +119,7 @@ pub fn run(
                 note: PREFACTOR_NOTE,
             };
             if output.json {
-                return write_json(&mut out, &d);
+                return write_json_with_context(&mut *out, &context, "states", &[d]);
             }
             writeln!(
                 out,
@@ -130,7 +156,7 @@ pub fn run(
             return Ok(());
         }
         if output.json {
-            return write_json(&mut out, s);
+            return write_json_with_context(&mut *out, &context, "states", &states);
         }
         writeln!(out, "steady sliding at Pe0 = {}", significant(s.pe0, 4))?;
         writeln!(
@@ -159,7 +185,7 @@ pub fn run(
         return Ok(());
     }
     if output.json {
-        return write_json(&mut out, &states);
+        return write_json_with_context(&mut *out, &context, "states", &states);
     }
     let comments = vec![
         format!(
@@ -258,6 +284,13 @@ pub fn run_free(
     let (setup, label) = setup_args.setup()?;
     let model = solver.free_model()?;
     let values = peclet_values(pe0, velocity, points, &setup)?;
+    let context = steady_context(
+        &setup,
+        velocity,
+        friction.as_ref(),
+        solver,
+        ModelChoice::Free,
+    );
     if let Some(p) = values.iter().find(|p| **p > 25.0) {
         warn(&format!(
             "Pe0 = {p:.3}: the free-line model is validated for Pe0 <= 25 (docs/validation.md)"
@@ -287,7 +320,7 @@ pub fn run_free(
                 elastic_load: s.elastic_load,
             })
             .collect();
-        return super::friction::write_steady(&values, law, &setup, "free", output);
+        return super::friction::write_steady(&values, law, &setup, &context, output);
     }
     let rows: Vec<FreeSteadyRow> = states
         .iter()
@@ -312,7 +345,13 @@ pub fn run_free(
                 model: "free",
                 note: PREFACTOR_NOTE,
             };
-            return write_json(&mut out, &j);
+            return write_json(
+                &mut out,
+                &WithContext {
+                    context: &context,
+                    result: &j,
+                },
+            );
         }
         match velocity {
             Some(v) => writeln!(
@@ -365,7 +404,7 @@ pub fn run_free(
         return Ok(());
     }
     if output.json {
-        return write_json(&mut out, &rows);
+        return write_json_with_context(&mut *out, &context, "states", &rows);
     }
     let comments = vec![
         format!(

@@ -3,7 +3,9 @@
 
 use serde::Serialize;
 
-use super::common::{check_friction, film_comments, friction_comment, progress};
+use super::common::{
+    check_friction, film_comments, friction_comment, progress, report_context, ListWithContext,
+};
 use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, write_csv, write_json};
@@ -115,7 +117,22 @@ pub fn run(
     }
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
-        return write_json(&mut out, &rows);
+        // every row is dimensional (velocity, a_s in metres, t_c in seconds)
+        let mut context = report_context(
+            &setup,
+            true,
+            solver.model_settings(model_choice),
+            friction.as_ref(),
+        );
+        context.static_time_s = static_time;
+        return write_json(
+            &mut out,
+            &ListWithContext {
+                context: &context,
+                key: "points",
+                rows: &rows,
+            },
+        );
     }
     let mut comments = vec![
         "poroslide stiction-map: a friction peak appears iff t_sta > t_c = tau [artanh(a_s^2/a0^2) - a_s^2/a0^2] (MODEL.md section 8); empty t_c: no peak possible (Pe0 <= 1)".to_string(),

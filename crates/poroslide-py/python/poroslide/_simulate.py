@@ -783,7 +783,10 @@ class FieldResult(Result):
     P22, P26), as ``poroslide field --json``: ``data`` has ``abar``, ``abar_dot``
     (dā/dt̄), ``pe0``, ``zeta`` and the arrays ``x`` (x̄ = x/a), ``pressure``
     (p̄ = p/P), ``stress`` (σ̄ = p̄ + ā²(1 − r̄²)), ``elastic`` (ā²(1 − r̄²)),
-    reduced by the pressure scale P = 2F/(π a0²).
+    reduced by the pressure scale P = 2F/(π a0²). ``context`` says what they are
+    the answer to, as the CLI JSON's: ``units`` ("reduced", or "dimensional" with
+    ``velocity=``, then with ``setup``, ``scales`` and ``velocity_m_per_s``) and
+    ``model`` (name and settings).
 
     Along the axis y = 0 the arrays run from the trailing edge x̄ = −ζ to the
     leading edge x̄ = 1. On a grid they also have ``y`` (ȳ ∈ [−1, 1]) and
@@ -912,8 +915,13 @@ def field(
             raise InvalidInputError(f"grid: expected N or (nx, ny), got {grid!r}")
         if not all(2 <= k <= 2000 for k in g):
             raise InvalidInputError(f"grid: sizes must be between 2 and 2000, got {g[0]} x {g[1]}")
-    native = _native.field(p, a, ad, z, n, g, _config(config))
-    return FieldResult(dict(native["field"]), {"what": native["what"], "warnings": list(native["warnings"])})
+    cfg = _config(config)
+    native = _native.field(p, a, ad, z, n, g, cfg)
+    data = dict(native["field"])
+    # issue 11: what the fields are the answer to (reduced unless a velocity was given)
+    setup = None if velocity is None else c._args()
+    data["context"] = _native.report_context(setup, "numerical", cfg, None, None if velocity is None else v)
+    return FieldResult(data, {"what": native["what"], "warnings": list(native["warnings"])})
 
 
 # ----------------------------------------------------------------- stiction map
@@ -948,6 +956,8 @@ class StictionMap(Result):
     ((a/a_s)^(9/2), P38–P39), ``peak_over_steady_model`` (the numerical friction
     at a(t_sta) over the steady one; None where that state has no admissible
     shape). ``np.asarray(m.critical_static_time_s, dtype=float)`` gives NaN for None.
+    ``context``: the film, probe, load, scales, model, friction law and static time
+    the map is for (the CLI JSON's ``context``).
     """
 
     columns = _STICTION_COLUMNS
@@ -961,9 +971,18 @@ class StictionMap(Result):
     def __len__(self) -> int:
         return int(np.size(self.data["pe0"]))
 
-    def to_report(self) -> List[Dict[str, Any]]:
-        """The CLI's ``stiction-map --json`` document: a list of row dicts."""
-        return _rows(self.data, _STICTION_COLUMNS)
+    @property
+    def context(self) -> Dict[str, Any]:
+        """What the map is the answer to (the CLI JSON's ``context``): ``units``,
+        ``setup`` (film, ``radius_m``, ``load_n``), ``scales`` (``a0_m``, ``tau_s``,
+        ``pressure_scale_pa``), ``model`` (name and settings), and ``friction`` and
+        ``static_time_s`` where given."""
+        return copy.deepcopy(self.meta["context"])
+
+    def to_report(self) -> Dict[str, Any]:
+        """The CLI's ``stiction-map --json`` document: ``context`` and ``points``
+        (a list of row dicts)."""
+        return {"context": self.context, "points": _rows(self.data, _STICTION_COLUMNS)}
 
 
 def stiction_map(
@@ -1010,9 +1029,11 @@ def stiction_map(
         raise InvalidInputError(f"pe0[{i}] = {values[i]}: Pe0 must be <= {MAX_PECLET}")
     t = None if static_time is None else quantity(static_time, "time", "static_time", "non-negative")
     fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
-    native = _native.stiction(values, t, c._args(), _config(config), fr)
+    cfg = _config(config)
+    native = _native.stiction(values, t, c._args(), cfg, fr)
     data = {k: native[k] for k in _STICTION_COLUMNS}
-    return StictionMap(data, {"static_time_s": t})
+    context = _native.report_context(c._args(), "numerical", cfg, fr, None, t)
+    return StictionMap(data, {"static_time_s": t, "context": context})
 
 
 # ----------------------------------------------------------------- figures

@@ -53,6 +53,10 @@ class SteadyResult(Result):
     range not connected to the circle: poorly converged, see docs/validation.md).
     With ``velocity=``: also ``velocity_m_per_s``, ``steady_radius_m``, ``a0_m``,
     ``tau_s``, ``friction_n``, ``relaxation_time_s`` (τ a_s²/a0²).
+    ``context`` (the CLI JSON's): ``units`` ("reduced" for Pe0 input without a
+    friction law, with ``setup`` and ``scales`` None; else "dimensional", with the
+    film, ``radius_m``, ``load_n`` and ``a0_m``, ``tau_s``, ``pressure_scale_pa``),
+    ``model`` (name and settings), ``friction`` and ``velocity_m_per_s`` where given.
     """
 
     columns: Tuple[str, ...] = _FIELDS + _DIMENSIONAL
@@ -187,14 +191,20 @@ def steady(
     elif isinstance(pe0, (float, int)) and not isinstance(pe0, bool) and not free and friction is None:
         # fast path: one state
         data = _native.steady_one(float(pe0), cfg)
+        data["context"] = _context(None, model, cfg, None, None)
         return SteadyResult(data)
     else:
         scalar = np.ndim(pe0) == 0 and not isinstance(pe0, (list, tuple))
         values = as_float_array(pe0, "pe0")
     result = FreeSteadyResult if free else SteadyResult
+    # issue 11: on the contact with a velocity or a friction law, else reduced units
+    on = dimensional[0] if dimensional is not None else (contact or Contact()) if friction is not None else None
+    velocity_input = float(dimensional[1][0]) if dimensional is not None and scalar else None
+    context = _context(on, model, cfg, friction, velocity_input)
     if values.size == 0:
         fields = _FREE_FIELDS if free else _FIELDS
         data = {k: np.empty(0, dtype=bool if k == "disconnected_branch" else np.float64) for k in fields}
+        data["context"] = context
         return result(data)
     check_finite(values, "pe0")
     if free:
@@ -227,7 +237,16 @@ def steady(
         )
         for k, v in cols.items():
             data[k] = v[0].item() if scalar else v
+    data["context"] = context
     return result(data)
+
+
+def _context(
+    contact: Optional[Contact], model: str, cfg: Optional[dict], friction: Any, velocity: Optional[float]
+) -> dict:
+    """The CLI JSON's ``context`` of a steady result (issue 11)."""
+    setup = None if contact is None else contact._args()
+    return _native.report_context(setup, model, cfg, friction, velocity)
 
 
 def _config(config: Any) -> Optional[dict]:
