@@ -120,3 +120,59 @@ fn stiction_map_and_field_carry_their_context() {
     assert_eq!(f["context"]["velocity_m_per_s"], 45e-6);
     assert_eq!(f["context"]["scales"]["tau_s"], 19.0);
 }
+
+#[test]
+fn fits_carry_their_inputs_data_and_starting_values() {
+    let dir = std::env::temp_dir().join(format!("poroslide-context-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("indentation.csv");
+    let f = file.to_str().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_poroslide"))
+        .args([
+            "synth",
+            "indentation",
+            "--load",
+            "100mN",
+            "--seed",
+            "3",
+            "--out",
+            f,
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let v = json(&[
+        "fit",
+        "indentation",
+        f,
+        "--load",
+        "100mN",
+        "--thickness",
+        "2um",
+    ]);
+    let c = &v["context"];
+    assert_eq!(c["inputs"]["load_n"], 0.1);
+    assert_eq!(c["inputs"]["thickness_m"], 2e-6);
+    assert_eq!(c["inputs"]["probe_radius_m"], 0.0259);
+    assert_eq!(c["inputs"]["fit_time_offset"], false);
+    assert_eq!(c["data"][0]["file"], f);
+    assert_eq!(c["data"][0]["time_column"], "t_s");
+    assert_eq!(c["data"][0]["rows"], v["points"]);
+    assert!(c["start"]["a0_m"].as_f64().unwrap() > 0.0);
+    assert!(c["start"]["tau_s"].as_f64().unwrap() > 0.0);
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    let v = json(&["fit", "campaign", "examples/campaign/campaign.toml"]);
+    let c = &v["context"]["inputs"];
+    assert_eq!(c["model"]["name"], "numerical");
+    assert_eq!(c["model"]["edge_band"], 0.01);
+    assert_eq!(c["friction"]["prefactor"], 1.0);
+    let runs = c["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 3);
+    assert_eq!(runs[1]["kind"], "sliding");
+    assert_eq!(runs[1]["velocity_m_per_s"], 45e-6);
+    assert_eq!(runs[1]["static_time_s"], 3.0);
+    assert_eq!(runs[2]["load_n"], 0.1);
+    assert_eq!(v["context"]["data"].as_array().unwrap().len(), 3);
+    assert!(v["context"]["start"]["modulus_pa"].is_number());
+}

@@ -353,6 +353,12 @@ def test_result_fields_are_consistent(data):
     w = fit.window[0]
     assert w["run"] == str(data / "ind.csv") and w["points"] == 200 and w["last_s"] == 60.0
     assert fit.context["window"] == fit.window and fit.context["version"] == ps.__version__
+    # issue 11: the JSON's context holds the fixed inputs, the data and the start
+    c = d["context"]
+    assert c["inputs"] == fit.fixed
+    assert c["data"] == [{"file": str(data / "ind.csv"), "time_column": "t_s", "rows": 200}]
+    assert c["start"] == {"a0_m": fit.start["a0"], "tau_s": fit.start["tau"]}
+    assert "context" not in fit.extra
     r = fit.residuals
     np.testing.assert_allclose(r["residual"], r["observed"] - r["fitted"], rtol=0, atol=1e-18)
     assert fit.covariance.shape == (4, 4) and np.allclose(fit.covariance, fit.covariance.T, rtol=1e-12, atol=0)

@@ -78,9 +78,10 @@ pub use dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorCon
 pub use fit::{
     fit_campaign, fit_campaign_with_friction, fit_indentation, fit_power_law,
     fit_power_law_with_friction, fit_transient, student_t_cdf, student_t_quantile, CampaignOptions,
-    CampaignRun, DataWindow, Estimate, Extra, FitDetails, FitError, FitReport, FitSummary,
-    IndentationOptions, InterfacialFit, InterfacialShare, Parameter, PowerLawOptions, ResidualRow,
-    RunKind, RunResidual, TransientOptions,
+    CampaignRun, DataSource, DataWindow, Estimate, Extra, FitContext, FitDetails, FitError,
+    FitInputs, FitReport, FitSummary, IndentationOptions, InterfacialFit, InterfacialShare,
+    ModelFitInputs, Parameter, PowerLawInputs, PowerLawOptions, ResidualRow, RunInputs, RunKind,
+    RunResidual, TransientOptions,
 };
 pub use free::{ContourLine, FreeConfig, FreeError, FreeModel, FreeState};
 pub use interfacial::{

@@ -301,7 +301,11 @@ class FitResult(Result):
       series' own clock), ``termination``, ``iterations``, ``evaluations``,
       ``version`` (``poroslide.__version__``); all of them in ``context``.
 
-    ``to_dict()`` is exactly the CLI's ``--json`` object; ``to_pandas()`` the
+    ``to_dict()`` is exactly the CLI's ``--json`` object, whose ``context`` (issue
+    11) records the fit's ``inputs`` (the options, under the library's names: for a
+    sliding or campaign fit also the model settings, the friction law and the runs'
+    loads and protocols), its ``data`` (per series: ``file``, ``time_column``,
+    ``rows``) and its ``start`` values (by JSON key); ``to_pandas()`` the
     residual table. Results pickle and compare equal when all of this is equal.
     """
 
@@ -435,6 +439,7 @@ class FitResult(Result):
         ``exponent_expected``, ``files``, ``runs_count``, ``rms_residual_force_n``, …)."""
         known = {
             "fit",
+            "context",
             "estimates",
             "runs",
             "warnings",
@@ -1142,7 +1147,10 @@ class SynthResult(Result):
     def series(self, name: Optional[str] = None) -> Series:
         """The data as a :class:`Series` (sliding time for sliding runs)."""
         default = f"synth-{self.kind}"
-        return Series(self.t, self.a, self.ft, name=name or default)
+        series = Series(self.t, self.a, self.ft, name=name or default)
+        # the header its CSV is read back by (a fit's context records it)
+        series.meta["time_column"] = "t_sli_s" if "t_sli_s" in self.data else "t_s"
+        return series
 
     def to_csv(self, path: PathLike) -> None:
         """Write the columns as CSV (``#`` comment lines with the truth, then the

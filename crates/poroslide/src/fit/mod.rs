@@ -30,7 +30,7 @@ use self::core::{covariance_at, minimize, rms, solve, EstimateSet, Residuals, So
 pub use self::core::{student_t_cdf, student_t_quantile, Estimate, FitSummary, ResidualRow};
 pub use model_fit::{
     fit_campaign, fit_campaign_with_friction, CampaignOptions, CampaignRun, InterfacialFit,
-    RunKind, RunResidual,
+    ModelFitInputs, RunInputs, RunKind, RunResidual,
 };
 pub use parameter::Parameter;
 
@@ -116,6 +116,84 @@ pub struct FitReport {
     /// Covariance of the estimates, starting values and data windows: what the
     /// report carries besides the CLI's JSON (not serialized).
     pub details: FitDetails,
+    /// What the fit is the answer to: its fixed inputs and data (serialized as
+    /// `context`, with the starting values of [`FitDetails::start`]).
+    pub context: FitContext,
+}
+
+/// What a fit is the answer to (issue 11): the inputs it held fixed and the data
+/// series it was given.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct FitContext {
+    /// The fit's options: geometry, load, protocol, fixed values (SI).
+    pub inputs: FitInputs,
+    /// The series fitted, in the order of the inputs.
+    pub data: Vec<DataSource>,
+}
+
+/// The options of a fit, serialized as their fields.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum FitInputs {
+    /// No options recorded (a report built by hand).
+    #[default]
+    None,
+    /// [`fit_indentation`]'s.
+    Indentation(IndentationOptions),
+    /// [`fit_transient`]'s.
+    Transient(TransientOptions),
+    /// [`fit_power_law`]'s, with the interfacial share of
+    /// [`fit_power_law_with_friction`] where there is one.
+    PowerLaw(PowerLawInputs),
+    /// [`fit_campaign_with_friction`]'s (sliding and campaign fits).
+    Model(Box<ModelFitInputs>),
+}
+
+/// The inputs of a power-law fit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PowerLawInputs {
+    /// Steady values: tail start or given `a_s`, `F_s`.
+    #[serde(flatten)]
+    pub options: PowerLawOptions,
+    /// A given interfacial share `s` of the steady friction (MODEL.md §11).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub interfacial_share: Option<f64>,
+    /// The friction law the share follows from, at `velocity_m_per_s`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction: Option<crate::interfacial::InterfacialFriction>,
+    /// The sliding velocity of the runs for that law, m/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity_m_per_s: Option<f64>,
+}
+
+/// One series given to a fit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DataSource {
+    /// Its file (or run name).
+    pub file: String,
+    /// Header of its time column.
+    pub time_column: String,
+    /// Number of rows read.
+    pub rows: usize,
+}
+
+impl DataSource {
+    /// The source of `series`.
+    pub fn of(series: &Series) -> Self {
+        DataSource {
+            file: series.file.clone(),
+            time_column: series.time_column.clone(),
+            rows: series.len(),
+        }
+    }
+}
+
+/// The serialized `context` of a report: its [`FitContext`] and starting values.
+#[derive(Serialize)]
+struct ContextView<'a> {
+    #[serde(flatten)]
+    context: &'a FitContext,
+    start: BTreeMap<String, f64>,
 }
 
 /// What a fit report carries besides its JSON serialization: the covariance of its
@@ -179,6 +257,19 @@ impl Serialize for FitReport {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let mut map = serializer.serialize_map(None)?;
         map.serialize_entry("fit", &self.fit)?;
+        let start = self
+            .details
+            .start
+            .iter()
+            .map(|(p, v)| (suffixed(p.key(), p.unit_key()), *v))
+            .collect();
+        map.serialize_entry(
+            "context",
+            &ContextView {
+                context: &self.context,
+                start,
+            },
+        )?;
         for e in &self.estimates {
             map.serialize_entry(&suffixed(&e.key, &e.unit_key), &e.value)?;
             map.serialize_entry(
@@ -512,7 +603,7 @@ pub fn fit_indentation(
         &[6.0 * mobility, -mobility],
         false,
     );
-    finish(
+    let mut report = finish(
         "indentation",
         &sol,
         estimates.finish(),
@@ -524,7 +615,12 @@ pub fn fit_indentation(
         t,
         a,
         amax,
-    )
+    )?;
+    report.context = FitContext {
+        inputs: FitInputs::Indentation(*options),
+        data: vec![DataSource::of(series)],
+    };
+    Ok(report)
 }
 
 /// Assemble a report from a solution whose residuals are `(model − y)/scale`.
@@ -571,6 +667,7 @@ fn finish(
             start,
             windows,
         },
+        context: FitContext::default(),
     })
 }
 
@@ -764,6 +861,10 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
             Extra::Number(tau_s / predicted),
         );
     }
+    report.context = FitContext {
+        inputs: FitInputs::Transient(*options),
+        data: vec![DataSource::of(series)],
+    };
     Ok(report)
 }
 
@@ -929,6 +1030,18 @@ pub fn fit_power_law_with_friction(
     report
         .extra
         .insert("interfacial_share".into(), Extra::Number(mean));
+    if let FitInputs::PowerLaw(inputs) = &mut report.context.inputs {
+        match share {
+            InterfacialShare::Given(v) => inputs.interfacial_share = Some(*v),
+            InterfacialShare::Law {
+                law,
+                velocity_m_per_s,
+            } => {
+                inputs.friction = Some(*law);
+                inputs.velocity_m_per_s = Some(*velocity_m_per_s);
+            }
+        }
+    }
     Ok(report)
 }
 
@@ -992,6 +1105,15 @@ pub fn fit_power_law(series: &[Series], options: &PowerLawOptions) -> Result<Fit
     report
         .extra
         .insert("exponent_expected".into(), Extra::Number(4.5));
+    report.context = FitContext {
+        inputs: FitInputs::PowerLaw(PowerLawInputs {
+            options: *options,
+            interfacial_share: None,
+            friction: None,
+            velocity_m_per_s: None,
+        }),
+        data: series.iter().map(DataSource::of).collect(),
+    };
     Ok(report)
 }
 

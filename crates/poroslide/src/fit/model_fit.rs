@@ -15,7 +15,11 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::core::{r_squared, rms, solve, EstimateSet, FitSummary, ResidualRow, Residuals};
-use super::{DataWindow, Extra, FitDetails, FitError, FitReport, Parameter};
+use super::{
+    DataSource, DataWindow, Extra, FitContext, FitDetails, FitError, FitInputs, FitReport,
+    Parameter,
+};
+use crate::context::ModelSettings;
 use crate::data::{require_points, Series};
 use crate::dynamics::protocol::Protocol;
 use crate::dynamics::transient::IntegratorConfig;
@@ -123,6 +127,78 @@ enum FitModel {
     Numerical(Arc<NumericalModel>),
     /// The free contact line (MODEL.md §10).
     Free(Arc<FreeModel>),
+}
+
+/// The inputs of a sliding or campaign fit, for its report's context.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelFitInputs {
+    /// Film thickness `e0`, m.
+    pub thickness_m: f64,
+    /// Probe radius `R`, m.
+    pub probe_radius_m: f64,
+    /// Starting modulus given, Pa (`None`: from the data).
+    pub start_modulus_pa: Option<f64>,
+    /// Starting mobility given, m⁴/(N·s).
+    pub start_mobility_m4_per_n_s: Option<f64>,
+    /// Whether the edge band is fitted (from `model.edge_band`).
+    pub fit_edge_band: bool,
+    /// The contact model of the sliding runs and its settings.
+    pub model: ModelSettings,
+    /// The friction law: fixed values, and starting values of what is fitted.
+    pub friction: InterfacialFriction,
+    /// Whether `τ_0` is fitted.
+    pub fit_interfacial_stress: bool,
+    /// Whether `β` is fitted.
+    pub fit_interfacial_log_slope: bool,
+    /// The runs: name, load, kind and protocol, whether their force is fitted.
+    pub runs: Vec<RunInputs>,
+}
+
+/// One run of a sliding or campaign fit, without its data.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunInputs {
+    /// Its label (usually the file name).
+    pub name: String,
+    /// Normal load, N.
+    pub load_n: f64,
+    /// Indentation, or sliding with its velocity and static time.
+    #[serde(flatten)]
+    pub kind: RunKind,
+    /// Whether its friction force is fitted.
+    pub use_force: bool,
+}
+
+impl ModelFitInputs {
+    fn of(
+        runs: &[CampaignRun],
+        options: &CampaignOptions,
+        friction: &InterfacialFit,
+        model: &FitModel,
+    ) -> Self {
+        ModelFitInputs {
+            thickness_m: options.thickness_m,
+            probe_radius_m: options.probe_radius_m,
+            start_modulus_pa: options.start_modulus_pa,
+            start_mobility_m4_per_n_s: options.start_mobility_m4_per_n_s,
+            fit_edge_band: options.fit_edge_band,
+            model: match model {
+                FitModel::Numerical(m) => ModelSettings::Numerical(m.config().clone()),
+                FitModel::Free(m) => ModelSettings::Free(m.config().clone()),
+            },
+            friction: friction.law,
+            fit_interfacial_stress: friction.fit_stress,
+            fit_interfacial_log_slope: friction.fit_log_slope,
+            runs: runs
+                .iter()
+                .map(|r| RunInputs {
+                    name: r.name.clone(),
+                    load_n: r.load_n,
+                    kind: r.kind,
+                    use_force: r.use_force,
+                })
+                .collect(),
+        }
+    }
 }
 
 impl FitModel {
@@ -840,6 +916,7 @@ pub fn fit_campaign_with_friction(
         file: label.clone(),
         message,
     })?;
+    let inputs = ModelFitInputs::of(runs, options, friction, &shared_model);
     if options.interrupt.is_triggered() {
         return Err(FitError::Interrupted);
     }
@@ -1078,6 +1155,10 @@ pub fn fit_campaign_with_friction(
             covariance,
             start: start_values,
             windows,
+        },
+        context: FitContext {
+            inputs: FitInputs::Model(Box::new(inputs)),
+            data: runs.iter().map(|r| DataSource::of(&r.series)).collect(),
         },
     })
 }
