@@ -49,6 +49,7 @@
 //! assert!((steady.lift + steady.elastic_load - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
 //! ```
 
+mod context;
 mod data;
 mod dynamics;
 mod fit;
@@ -62,6 +63,7 @@ mod series;
 mod synthetic;
 mod units;
 
+pub use context::{ModelSettings, ReportContext, Units};
 pub use data::{parse_series, read_series, ColumnChoice, DataError, ReadOptions, Series};
 pub use dynamics::protocol::{
     Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, SlideExperiment,
@@ -76,9 +78,10 @@ pub use dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorCon
 pub use fit::{
     fit_campaign, fit_campaign_with_friction, fit_indentation, fit_power_law,
     fit_power_law_with_friction, fit_transient, student_t_cdf, student_t_quantile, CampaignOptions,
-    CampaignRun, DataWindow, Estimate, Extra, FitDetails, FitError, FitReport, FitSummary,
-    IndentationOptions, InterfacialFit, InterfacialShare, Parameter, PowerLawOptions, ResidualRow,
-    RunKind, RunResidual, TransientOptions,
+    CampaignRun, DataSource, DataWindow, Estimate, Extra, FitContext, FitDetails, FitError,
+    FitInputs, FitReport, FitSummary, IndentationOptions, InterfacialFit, InterfacialShare,
+    ModelFitInputs, Parameter, PowerLawInputs, PowerLawOptions, ResidualRow, RunInputs, RunKind,
+    RunResidual, TransientOptions,
 };
 pub use free::{ContourLine, FreeConfig, FreeError, FreeModel, FreeState};
 pub use interfacial::{
