@@ -408,9 +408,10 @@ const MAX_SLACK: f64 = 1e-3;
 const FOOTPRINT_WEIGHT: f64 = 100.0;
 
 /// Gauss–Newton convergence: the step (in `ρ̄` and radians) below which the
-/// least-squares line is converged — far below its resolution (slack ~1e-4 in `ρ̄`)
-/// and above the noise of the finite-difference residuals (~1e-8).
-const LS_STEP_TOLERANCE: f64 = 1e-7;
+/// least-squares line is converged — far below its resolution (slack ~1e-4 in `ρ̄`),
+/// so that states reached along different paths (a sweep, a cold solve) agree to
+/// ~1e-9 in `ā`.
+const LS_STEP_TOLERANCE: f64 = 1e-9;
 /// A Gauss–Newton iteration that cannot reduce the residual with a step below this is
 /// at the least-squares minimum (to rounding); above it, it failed.
 const LS_STALL: f64 = 1e-6;
@@ -576,6 +577,17 @@ impl FreeModel {
             }
             if h.pe0 == pe0 && h.abar_dot != 0.0 {
                 if let Ok(st) = self.continuation(at, h.abar, abar, h.line.clone(), h.abar, mode) {
+                    return Ok(st);
+                }
+            }
+        }
+        // Cold: by continuation in ā from the steady state at the same Pe0 (a
+        // continuation in Pe0 from the circle, ~0.1 s) — far cheaper than from the
+        // circle's limit ā⁵Pe0 = 1, where the free arc is vanishingly short (1–3 s at
+        // Pe0 ≥ 12); that path remains the fallback.
+        if pe0 > 1.0 {
+            if let Ok(s) = self.steady_as(pe0, None, Mode { derived: false }) {
+                if let Ok(st) = self.continuation(at, s.abar, abar, s.line.clone(), s.abar, mode) {
                     return Ok(st);
                 }
             }
@@ -1045,7 +1057,11 @@ impl FreeModel {
                     let dx = &v - &x;
                     let df = &fnew - &f;
                     let dxn = dx.norm_squared();
-                    if dxn > 0.0 {
+                    // Broyden's update for a square system; a least-squares one keeps
+                    // its Jacobian (chord Gauss–Newton: with a small residual a fresh
+                    // Jacobian converges in a few steps, a Broyden-updated one only
+                    // linearly, at a ratio ≈ 0.6).
+                    if square && dxn > 0.0 {
                         let jm = jac.as_mut().expect("set");
                         let u = (&df - &*jm * &dx) / dxn;
                         *jm += u * dx.transpose();
@@ -1053,10 +1069,18 @@ impl FreeModel {
                     fresh = false;
                     e = en;
                     x = v;
-                    // (A least-squares residual does not vanish: there only a
-                    // shortened step says the Jacobian is poor.)
-                    if lambda < 1.0 || (square && fnew.norm() > 0.1 * f0) {
-                        jac = None; // slow progress: a fresh Jacobian
+                    // Slow progress: a fresh Jacobian. (A least-squares residual does
+                    // not vanish: there a shortened step or steps that shrink slowly
+                    // say the Jacobian is poor.)
+                    let slow = if square {
+                        fnew.norm() > 0.1 * f0
+                    } else {
+                        last_step
+                            .as_ref()
+                            .is_some_and(|p| dx.amax() > 0.3 * p.amax())
+                    };
+                    if lambda < 1.0 || slow {
+                        jac = None;
                     }
                     f = fnew;
                     last_step = Some(dx);

@@ -149,7 +149,10 @@ fn warm_steady_chain_reaches_pe0_25_without_gaps() {
             .steady_from(pe, prev.as_ref())
             .unwrap_or_else(|e| panic!("Pe0 {pe}: {e}"));
         assert!((s.lift + s.elastic_load - FRAC_PI_2).abs() < 1e-12, "{pe}");
-        assert!(s.dense_margin >= -tol && s.dense_margin <= MAX_SLACK, "{pe}");
+        assert!(
+            s.dense_margin >= -tol && s.dense_margin <= MAX_SLACK,
+            "{pe}"
+        );
         if let Some(p) = &prev {
             assert!(s.abar < p.abar, "ā_s decreases with Pe0 ({pe})");
             assert!(s.rear_radius_bar < p.rear_radius_bar, "{pe}");
@@ -170,7 +173,11 @@ fn warm_rate_chain_passes_the_old_trap_at_abar_0_903() {
             .rate_from(a, 12.4, hint.as_ref())
             .unwrap_or_else(|e| panic!("ā {a}: {e}"));
         // contracting towards ā_s ≈ 0.859: the rate rises to 0 as ā falls
-        assert!(r.abar_dot < 0.0 && r.abar_dot > last, "ā {a}: {}", r.abar_dot);
+        assert!(
+            r.abar_dot < 0.0 && r.abar_dot > last,
+            "ā {a}: {}",
+            r.abar_dot
+        );
         last = r.abar_dot;
         hint = Some(r);
     }
