@@ -276,6 +276,11 @@ pub struct FreeState {
     pub alpha: Vec<f64>,
     /// Series coefficients `β_n` of `g_ind`.
     pub beta: Vec<f64>,
+    /// The uniform offset `c ≥ 0` of the margins at the fit points that makes the line
+    /// admissible between them (0 for a circle): the slack the discretization needs,
+    /// set from the offset-free solve's dense minimum, so that it does not depend on
+    /// the path (warm start or cold) that reached the state.
+    pub offset: f64,
     /// Smallest rescaled band margin `μ` found by the dense acceptance check of the
     /// whole contour (≥ −`check_tolerance`; `2(ā⁻⁴ − āPe0)` for a circle).
     pub dense_margin: f64,
@@ -402,6 +407,10 @@ const OFFSET_SLACK: f64 = 5e-5;
 /// visibly not the largest-area one (measured slack of good solutions: ≤ 1e-4).
 const MAX_SLACK: f64 = 1e-3;
 
+/// Angles of the dense check re-evaluated with the fine band sampling (the lowest ones
+/// of the screening pass).
+const DENSE_RECHECKED: usize = 24;
+
 /// Weight of the footprint equation (the margin vanishing at `θ_d`) among the
 /// least-squares margins of the free arc: large, so that it holds almost exactly
 /// (the footprint's own margin must not turn negative before `θ_d`).
@@ -433,6 +442,8 @@ struct Solution {
     /// Newton's last Jacobian (fresh or Broyden-updated) at this line, to start a
     /// nearby solve with.
     jac: Option<DMatrix<f64>>,
+    /// The offset `c` of the margins this line was solved at.
+    offset: f64,
 }
 
 /// The free-contact-line model (MODEL.md §10). Immutable, `Send + Sync`; warm starts
@@ -684,6 +695,7 @@ impl FreeModel {
             line: ContourLine::circle(),
             alpha: vec![0.0; n1],
             beta: vec![0.0; n1],
+            offset: 0.0,
             dense_margin: 2.0 * (abar.powi(-4) - abar * pe0),
             iterations: 0,
             evaluations: 0,
@@ -822,12 +834,30 @@ impl FreeModel {
             a
         };
         angles.push(PI);
-        angles
+        // Screening: every angle with the solver's band sampling (refined, so each value
+        // is the band minimum or just above it), then the lowest ones again with four
+        // times the band depths. The minimum of the contour is at one of those.
+        let screen = self.config.band_samples.max(2);
+        let mut values: Vec<(f64, f64)> = angles
             .into_iter()
             .map(|t| {
-                let v = kernels::ray_margin(alpha, beta, p, t, line.radius(t), ns, true, &mut buf);
+                let v =
+                    kernels::ray_margin(alpha, beta, p, t, line.radius(t), screen, true, &mut buf);
                 (v, t)
             })
+            .collect();
+        let k = DENSE_RECHECKED.min(values.len());
+        if k < values.len() {
+            values.select_nth_unstable_by(k, |a, b| a.0.total_cmp(&b.0));
+        }
+        values[..k]
+            .iter()
+            .map(|&(v, t)| {
+                let fine =
+                    kernels::ray_margin(alpha, beta, p, t, line.radius(t), ns, true, &mut buf);
+                (v.min(fine), t)
+            })
+            .chain(values[k..].iter().copied())
             .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a })
     }
 
@@ -1123,6 +1153,7 @@ impl FreeModel {
             evaluations: evals,
             dense: None,
             jac,
+            offset: c,
         })
     }
 
@@ -1430,6 +1461,7 @@ impl FreeModel {
             line: e.line.clone(),
             alpha: e.shape.alpha.clone(),
             beta: e.shape.beta.clone(),
+            offset: 0.0,
             dense_margin: f64::NAN,
             iterations,
             evaluations,
@@ -1454,6 +1486,7 @@ impl FreeModel {
         let m = self.check(prob, &mut s)?;
         let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations, mode.derived);
         st.dense_margin = m;
+        st.offset = s.offset;
         Ok(st)
     }
 
