@@ -641,6 +641,19 @@ pub(crate) fn ray_margin(
     refine: bool,
     buf: &mut Vec<f64>,
 ) -> f64 {
+    ray_margin_arg(alpha, beta, p, theta, rho, samples, refine, buf).0
+}
+
+/// The coefficients of `Q` with `q(r) = (r − ρ) Q(r) + q(ρ)` along the ray at `theta`
+/// into `buf[..n1]` (returns `n1`): what [`ray_margin`] evaluates at the band depths.
+fn ray_quotient(
+    alpha: &[f64],
+    beta: &[f64],
+    p: Params,
+    theta: f64,
+    rho: f64,
+    buf: &mut Vec<f64>,
+) -> usize {
     let n1 = alpha.len().max(4);
     buf.clear();
     buf.resize(n1, 0.0);
@@ -663,6 +676,50 @@ pub(crate) fn ray_margin(
         buf[i] = acc;
         acc = c + rho * acc;
     }
+    n1
+}
+
+/// `μ` at one band depth `d` (clamped to the band `[0, min(D, ρ)]`) of the ray at
+/// `theta`: at the minimizing depth of [`ray_margin_arg`] it is the ray's margin, and
+/// its change with the line at that fixed depth is the margin's derivative (envelope
+/// theorem) — what the Jacobian columns use.
+#[allow(clippy::too_many_arguments)] // the ray, its line and the depth, all scalars
+pub(crate) fn ray_margin_at_depth(
+    alpha: &[f64],
+    beta: &[f64],
+    p: Params,
+    theta: f64,
+    rho: f64,
+    d: f64,
+    buf: &mut Vec<f64>,
+) -> f64 {
+    let n1 = ray_quotient(alpha, beta, p, theta, rho, buf);
+    let eps = 1.0 - rho;
+    let edge = eps * (1.0 + rho);
+    let d = d.clamp(0.0, p.depth.min(rho).max(0.0));
+    let r = rho - d;
+    let q = buf[..n1].iter().rev().fold(0.0, |s, &v| s * r + v);
+    let den = eps + d;
+    if den <= 0.0 {
+        -q
+    } else {
+        (edge - d * q) / den
+    }
+}
+
+/// [`ray_margin`] and the band depth `d` where the minimum is (∞ at the band's end).
+#[allow(clippy::too_many_arguments)] // the ray, its line and the band, all scalars
+pub(crate) fn ray_margin_arg(
+    alpha: &[f64],
+    beta: &[f64],
+    p: Params,
+    theta: f64,
+    rho: f64,
+    samples: usize,
+    refine: bool,
+    buf: &mut Vec<f64>,
+) -> (f64, f64) {
+    let n1 = ray_quotient(alpha, beta, p, theta, rho, buf);
     let eps = 1.0 - rho;
     let edge = eps * (1.0 + rho);
     let depth = p.depth.min(rho);
@@ -701,7 +758,7 @@ pub(crate) fn ray_margin(
         }
     };
     if depth <= 0.0 {
-        return mu_with(0.0, qs[0]);
+        return (mu_with(0.0, qs[0]), 0.0);
     }
     let mut best = (0usize, f64::INFINITY);
     for i in 0..ns {
@@ -710,13 +767,23 @@ pub(crate) fn ray_margin(
             best = (i, v);
         }
     }
+    // A minimum at the band's inner end is reported as ∞ ("at the end", wherever a
+    // nearby line's band ends), as the envelope theorem then follows the end.
+    let mut arg = if best.0 == ns - 1 {
+        f64::INFINITY
+    } else {
+        d_of(best.0)
+    };
     if refine && best.0 > 0 && best.0 < ns - 1 {
         let i = best.0;
         let at = |j: usize| (d_of(j), mu_with(d_of(j), qs[j]));
-        let v = parabolic_min(mu, at(i - 1), at(i), at(i + 1), 1e-9 * depth, 40);
-        best.1 = best.1.min(v);
+        let (x, v) = parabolic_min(mu, at(i - 1), at(i), at(i + 1), 1e-9 * depth, 40);
+        if v < best.1 {
+            best.1 = v;
+            arg = x;
+        }
     }
-    best.1
+    (best.1, arg)
 }
 
 /// The minimum value of `f` bracketed by three points `lo < x < hi` with
@@ -734,7 +801,7 @@ fn parabolic_min(
     hi: (f64, f64),
     tol: f64,
     maxit: usize,
-) -> f64 {
+) -> (f64, f64) {
     let ((w, fw), (v, fv)) = if lo.1 <= hi.1 { (lo, hi) } else { (hi, lo) };
     let mut s = Best3 {
         a: lo.0,
@@ -764,5 +831,5 @@ fn parabolic_min(
             break;
         }
     }
-    s.fx
+    (s.x, s.fx)
 }

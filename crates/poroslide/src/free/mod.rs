@@ -861,12 +861,17 @@ impl FreeModel {
             .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a })
     }
 
-    /// The residuals of the discrete problem at a fixed detachment angle (MODEL.md
-    /// §10): the band margin at every free-arc node `t_1..t_K` equals the offset
-    /// `c ≥ 0` (the line recedes exactly as far as the criterion demands there). `c`
-    /// is raised from 0 only as far as the dense check between the nodes demands, and
-    /// the detachment angle is chosen for the largest area ([`Self::solve_line`]).
+    /// The residuals of the discrete problem (MODEL.md §10): the band margin minus the
+    /// offset `c ≥ 0` at `interval_points` angles per node interval of the free arc
+    /// (zero in the least-squares sense: the line recedes as far as the criterion
+    /// demands there), and, when `joint` (θ_d an unknown too), first the footprint
+    /// margin at θ_d, weighted. `c` is raised from 0 only as far as the dense check
+    /// between the points demands, and the detachment angle is chosen for the largest
+    /// area ([`Self::solve_line`]).
     fn residuals(&self, e: &Eval, c: f64, joint: bool, buf: &mut Vec<f64>) -> DVector<f64> {
+        if self.config.edge_scope == EdgeScope::Contour {
+            return self.residuals_and_depths(e, c, joint, buf).0;
+        }
         let r = self.arc_residuals(e, c, buf);
         if !joint {
             return r;
@@ -883,6 +888,92 @@ impl FreeModel {
             };
         out.rows_mut(1, r.len()).copy_from(&r);
         out
+    }
+
+    /// The angles of the rows of [`Self::residuals`] in the contour scope: θ_d first
+    /// when `joint`, then `interval_points` per node interval, the node last (so that
+    /// one point per interval is node collocation).
+    fn residual_angles(&self, line: &ContourLine, joint: bool) -> Vec<f64> {
+        let t = line.node_angles();
+        let p = self.config.interval_points;
+        let mut out = Vec::with_capacity(joint as usize + (t.len() - 1) * p);
+        if joint {
+            out.push(line.detachment_angle());
+        }
+        for w in t.windows(2) {
+            out.extend((1..=p).map(|i| w[0] + (w[1] - w[0]) * i as f64 / p as f64));
+        }
+        out
+    }
+
+    /// [`Self::residuals`] in the contour scope, with the band depth of each row's
+    /// minimum.
+    fn residuals_and_depths(
+        &self,
+        e: &Eval,
+        c: f64,
+        joint: bool,
+        buf: &mut Vec<f64>,
+    ) -> (DVector<f64>, Vec<f64>) {
+        let bs = 2 * self.config.band_samples;
+        let angles = self.residual_angles(&e.line, joint);
+        let mut r = DVector::zeros(angles.len());
+        let mut depths = Vec::with_capacity(angles.len());
+        for (i, &t) in angles.iter().enumerate() {
+            let (v, d) = kernels::ray_margin_arg(
+                &e.shape.alpha,
+                &e.shape.beta,
+                e.params,
+                t,
+                e.line.radius(t),
+                bs,
+                true,
+                buf,
+            );
+            let w = if joint && i == 0 {
+                FOOTPRINT_WEIGHT
+            } else {
+                1.0
+            };
+            r[i] = w * (v - c);
+            depths.push(d);
+        }
+        (r, depths)
+    }
+
+    /// The rows of [`Self::residuals_and_depths`] at fixed band depths (those of the
+    /// minima on a nearby line): their change with the line is, to first order, that
+    /// of the minima themselves (envelope theorem), at one evaluation per ray instead
+    /// of a search along the band — what the Jacobian columns need.
+    fn residuals_at_depths(
+        &self,
+        e: &Eval,
+        c: f64,
+        joint: bool,
+        depths: &[f64],
+        buf: &mut Vec<f64>,
+    ) -> DVector<f64> {
+        let angles = self.residual_angles(&e.line, joint);
+        DVector::from_iterator(
+            angles.len(),
+            angles.iter().zip(depths).enumerate().map(|(i, (&t, &d))| {
+                let v = kernels::ray_margin_at_depth(
+                    &e.shape.alpha,
+                    &e.shape.beta,
+                    e.params,
+                    t,
+                    e.line.radius(t),
+                    d,
+                    buf,
+                );
+                let w = if joint && i == 0 {
+                    FOOTPRINT_WEIGHT
+                } else {
+                    1.0
+                };
+                w * (v - c)
+            }),
+        )
     }
 
     /// Axis scope: the line leaves the footprint where the circle's margin turns
@@ -907,16 +998,7 @@ impl FreeModel {
             r[k - 1] = self.ray(e, PI, bs, buf) - c;
             return r;
         }
-        let p = self.config.interval_points;
-        let mut r = DVector::zeros(k * p);
-        for j in 1..=k {
-            for i in 0..p {
-                // The node t_j last, so that p = 1 is node collocation.
-                let th = t[j - 1] + (t[j] - t[j - 1]) * (i + 1) as f64 / p as f64;
-                r[(j - 1) * p + i] = self.ray(e, th, bs, buf) - c;
-            }
-        }
-        r
+        self.residuals_and_depths(e, c, false, buf).0
     }
 
     /// Newton's method (finite-difference Jacobian, Broyden updates, backtracking)
@@ -986,6 +1068,8 @@ impl FreeModel {
             }
         };
         let mut jac = jac0.filter(|j| j.shape() == (rows, n));
+        // The least-squares Jacobian's SVD, kept while the (chord) Jacobian is.
+        let mut svd: Option<nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> = None;
         let mut fresh = false;
         let mut it = 0;
         let clampx = |v: &mut DVector<f64>| {
@@ -1023,6 +1107,14 @@ impl FreeModel {
                         .integral_tangent(&e.line, &e.shape.alpha, &e.shape.beta);
                     (f.tangent(), ti)
                 });
+                // Contour scope: each row at the band depth of its minimum on the
+                // base line (envelope theorem), differenced against the same rows.
+                let depths = (self.config.edge_scope == EdgeScope::Contour)
+                    .then(|| self.residuals_and_depths(&e, c, joint, &mut buf).1);
+                let f_base = match &depths {
+                    Some(d) => self.residuals_at_depths(&e, c, joint, d, &mut buf),
+                    None => f.clone(),
+                };
                 for col in 0..n {
                     let mut v = x.clone();
                     let hstep = if joint && col == 0 { 1e-7 } else { -1e-7 };
@@ -1030,19 +1122,25 @@ impl FreeModel {
                     let ej =
                         self.evaluate_near(prob, &e, tangent.as_ref(), line_of(&v), Some(e.abar))?;
                     evals += 1;
-                    let fj = self.residuals(&ej, c, joint, &mut buf);
+                    let fj = match &depths {
+                        Some(d) => self.residuals_at_depths(&ej, c, joint, d, &mut buf),
+                        None => self.residuals(&ej, c, joint, &mut buf),
+                    };
                     for row in 0..rows {
-                        jm[(row, col)] = (fj[row] - f[row]) / hstep;
+                        jm[(row, col)] = (fj[row] - f_base[row]) / hstep;
                     }
                 }
                 jac = Some(jm);
+                svd = None;
                 fresh = true;
             }
             let jm = jac.as_ref().expect("set above");
             let solved = if square {
                 jm.clone().lu().solve(&(-&f))
             } else {
-                jm.clone().svd(true, true).solve(&(-&f), 1e-13).ok()
+                svd.get_or_insert_with(|| jm.clone().svd(true, true))
+                    .solve(&(-&f), 1e-13)
+                    .ok()
             };
             let step = match solved {
                 Some(s) if s.iter().all(|v| v.is_finite()) => s,

@@ -1033,3 +1033,89 @@ fn dump_rate() {
         .collect();
     eprintln!("μ(θ) {}", prof.join(" "));
 }
+
+/// Scratch: how well a Chebyshev interpolant of ā̇(ā) on [ā_s, 1] at Pe0 = 12.4 does.
+#[test]
+#[ignore]
+fn chebyshev_rate() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let pe = std::env::var("PE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(12.4);
+    let s = m.steady(pe).unwrap();
+    let (lo, hi) = (s.abar - 0.02 * (1.0 - s.abar), 1.0);
+    let f = |a: f64, h: &mut Option<FreeState>| {
+        let r = m.rate_impl(a, pe, h.as_ref(), false).unwrap();
+        let v = r.abar_dot;
+        *h = Some(r);
+        v
+    };
+    let mut h = Some(s.clone());
+    let fine: Vec<(f64, f64)> = (0..=200)
+        .map(|i| {
+            let a = lo + (hi - lo) * i as f64 / 200.0;
+            (a, f(a, &mut h))
+        })
+        .collect();
+    let fmax = fine.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
+    for n in [6usize, 8, 12, 16, 24, 32] {
+        let t = std::time::Instant::now();
+        let mut h = Some(s.clone());
+        let nodes: Vec<f64> = (0..n)
+            .map(|k| (PI * (k as f64 + 0.5) / n as f64).cos())
+            .collect();
+        let vals: Vec<f64> = nodes
+            .iter()
+            .rev()
+            .map(|&x| f(lo + (hi - lo) * 0.5 * (x + 1.0), &mut h))
+            .collect::<Vec<_>>()
+            .into_iter()
+            .rev()
+            .collect();
+        let dt = t.elapsed();
+        // Chebyshev coefficients
+        let c: Vec<f64> = (0..n)
+            .map(|j| {
+                2.0 / n as f64
+                    * (0..n)
+                        .map(|k| vals[k] * (PI * j as f64 * (k as f64 + 0.5) / n as f64).cos())
+                        .sum::<f64>()
+            })
+            .collect();
+        let eval = |a: f64| {
+            let x = 2.0 * (a - lo) / (hi - lo) - 1.0;
+            let (mut b1, mut b2) = (0.0, 0.0);
+            for j in (1..n).rev() {
+                let b0 = 2.0 * x * b1 - b2 + c[j];
+                b2 = b1;
+                b1 = b0;
+            }
+            x * b1 - b2 + 0.5 * c[0]
+        };
+        let err = fine
+            .iter()
+            .map(|&(a, v)| (eval(a) - v).abs())
+            .fold(0.0, f64::max);
+        eprintln!(
+            "n {n}: max error {err:.2e} (|f|max {fmax:.3}) tail coef {:.1e} {dt:?}",
+            c[n - 1].abs()
+        );
+    }
+}
+
+/// Scratch: path dependence of ā̇ at one ā (hints from below and above; cold).
+#[test]
+#[ignore]
+fn rate_path_dependence() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let pe = 12.4;
+    for a in [0.88, 0.9, 0.93, 0.96, 0.99] {
+        let below = m.rate_impl(a - 0.01, pe, None, false).unwrap();
+        let above = m.rate_impl(a + 0.01, pe, None, false).unwrap();
+        let cold = m.rate_impl(a, pe, None, false).unwrap();
+        let fb = m.rate_impl(a, pe, Some(&below), false).unwrap();
+        let fa = m.rate_impl(a, pe, Some(&above), false).unwrap();
+        eprintln!("ā {a}: cold {:.9} (c {:.3e} d {:.2e}) from below {:.9} (c {:.3e} d {:.2e}) from above {:.9} (c {:.3e} d {:.2e})", cold.abar_dot, cold.offset, cold.dense_margin, fb.abar_dot, fb.offset, fb.dense_margin, fa.abar_dot, fa.offset, fa.dense_margin);
+    }
+}
