@@ -420,7 +420,10 @@ const FOOTPRINT_WEIGHT: f64 = 100.0;
 /// least-squares line is converged — far below its resolution (slack ~1e-4 in `ρ̄`),
 /// so that states reached along different paths (a sweep, a cold solve) agree to
 /// ~1e-9 in `ā`.
-const LS_STEP_TOLERANCE: f64 = 1e-9;
+const LS_STEP_TOLERANCE: f64 = 1e-7;
+/// A least-squares Jacobian computed within this distance (max norm, summed steps) of
+/// the current line counts as current for the convergence test.
+const JACOBIAN_CURRENT: f64 = 1e-6;
 /// A Gauss–Newton iteration that cannot reduce the residual with a step below this is
 /// at the least-squares minimum (to rounding); above it, it failed.
 const LS_STALL: f64 = 1e-6;
@@ -442,6 +445,9 @@ struct Solution {
     /// Newton's last Jacobian (fresh or Broyden-updated) at this line, to start a
     /// nearby solve with.
     jac: Option<DMatrix<f64>>,
+    /// How far (max norm, summed over steps) the line moved since that Jacobian was
+    /// computed.
+    jac_moved: f64,
     /// The offset `c` of the margins this line was solved at.
     offset: f64,
 }
@@ -1030,7 +1036,7 @@ impl FreeModel {
         mut evals: usize,
         c: f64,
         joint: bool,
-        jac0: Option<DMatrix<f64>>,
+        jac0: Option<(DMatrix<f64>, f64)>,
     ) -> Result<Solution, FreeError> {
         let tol = self.config.tolerance;
         let stall = 3e-3f64.max(1e3 * tol);
@@ -1060,14 +1066,15 @@ impl FreeModel {
         // then do not vanish and convergence is on the step.
         let rows = f.len();
         let square = rows == n;
-        let converged = |f: &DVector<f64>, step: Option<&DVector<f64>>| {
-            if square {
-                f.amax() <= tol
-            } else {
-                step.is_some_and(|s| s.amax() <= LS_STEP_TOLERANCE)
-            }
+        // (A least-squares iteration ends only on a small step from a Jacobian fresh at
+        // the current line, below: a chord Jacobian's fixed point, where J_oldᵀ f = 0,
+        // is not the least-squares minimum when the residual does not vanish, and
+        // would make the answer depend on where the iteration started.)
+        let converged = |f: &DVector<f64>, _step: Option<&DVector<f64>>| square && f.amax() <= tol;
+        let (mut jac, mut moved) = match jac0.filter(|(j, _)| j.shape() == (rows, n)) {
+            Some((j, m)) => (Some(j), m),
+            None => (None, f64::INFINITY),
         };
-        let mut jac = jac0.filter(|j| j.shape() == (rows, n));
         // The least-squares Jacobian's SVD, kept while the (chord) Jacobian is.
         let mut svd: Option<nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> = None;
         let mut fresh = false;
@@ -1133,6 +1140,7 @@ impl FreeModel {
                 jac = Some(jm);
                 svd = None;
                 fresh = true;
+                moved = 0.0;
             }
             let jm = jac.as_ref().expect("set above");
             let solved = if square {
@@ -1153,7 +1161,14 @@ impl FreeModel {
                 }
             };
             if !square && step.amax() <= LS_STEP_TOLERANCE {
-                break; // the Gauss–Newton step is below the line's resolution
+                // A Jacobian from within JACOBIAN_CURRENT of this line: its chord fixed
+                // point is the minimum to ≈ the rate of Gauss–Newton (≈ 0.04 here)
+                // times that distance, below the tolerance.
+                if fresh || moved <= JACOBIAN_CURRENT {
+                    break; // the Gauss–Newton step is below the line's resolution
+                }
+                jac = None; // confirm with a Jacobian at this line
+                continue;
             }
             let f0 = f.norm();
             // Sufficient decrease (Armijo) of ‖f‖²: relative to the decrease the linear
@@ -1195,6 +1210,7 @@ impl FreeModel {
                         *jm += u * dx.transpose();
                     }
                     fresh = false;
+                    moved += dx.amax();
                     e = en;
                     x = v;
                     // Slow progress: a fresh Jacobian. (A least-squares residual does
@@ -1251,6 +1267,7 @@ impl FreeModel {
             evaluations: evals,
             dense: None,
             jac,
+            jac_moved: moved,
             offset: c,
         })
     }
@@ -1340,7 +1357,7 @@ impl FreeModel {
                 let mut cur = s;
                 for _round in 0..40 {
                     // From the previous round's line and Jacobian: only the offset moved.
-                    let jac0 = cur.jac.take();
+                    let jac0 = cur.jac.take().map(|j| (j, cur.jac_moved));
                     match self.newton(prob, cur.eval.clone(), 0, cj, true, jac0) {
                         Ok(mut sc) => {
                             iters += sc.iterations;

@@ -6,6 +6,9 @@ use super::*;
 use crate::physics::circular::circle_admissible_below;
 use crate::{NumericalConfig, NumericalModel};
 
+/// Scratch counter: Gauss–Newton solves that ended stalled.
+pub(super) static STALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
 /// A much denser acceptance check than the solver's own.
 fn dense_checker() -> FreeModel {
     FreeModel::new(FreeConfig {
@@ -204,6 +207,27 @@ fn rates_cover_the_domain_at_pe0_25() {
         if !r.is_circle() {
             hint = Some(r);
         }
+    }
+}
+
+/// Regression: a Gauss–Newton iteration that stopped on a stale (chord) Jacobian ended
+/// at that Jacobian's fixed point, not at the least-squares minimum, so the same rate
+/// came out 1e-4 apart from different warm starts (ā = 0.93, Pe0 = 12.4: −0.398627
+/// from below, −0.398525 from above) and transients were noisy at 1e-6.
+#[test]
+fn a_rate_does_not_depend_on_the_warm_start() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let (a, pe) = (0.93, 12.4);
+    let below = m.rate(a - 0.01, pe).unwrap();
+    let above = m.rate(a + 0.01, pe).unwrap();
+    let cold = m.rate(a, pe).unwrap().abar_dot;
+    for hint in [&below, &above] {
+        let warm = m.rate_from(a, pe, Some(hint)).unwrap().abar_dot;
+        assert!(
+            (warm - cold).abs() <= 1e-7 * cold.abs(),
+            "from ā = {}: {warm} against {cold} cold",
+            hint.abar
+        );
     }
 }
 
@@ -1111,6 +1135,10 @@ fn rate_path_dependence() {
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     let pe = 12.4;
     for a in [0.88, 0.9, 0.93, 0.96, 0.99] {
+        eprintln!(
+            "stalls so far {}",
+            STALLS.load(std::sync::atomic::Ordering::Relaxed)
+        );
         let below = m.rate_impl(a - 0.01, pe, None, false).unwrap();
         let above = m.rate_impl(a + 0.01, pe, None, false).unwrap();
         let cold = m.rate_impl(a, pe, None, false).unwrap();
@@ -1118,4 +1146,71 @@ fn rate_path_dependence() {
         let fa = m.rate_impl(a, pe, Some(&above), false).unwrap();
         eprintln!("ā {a}: cold {:.9} (c {:.3e} d {:.2e}) from below {:.9} (c {:.3e} d {:.2e}) from above {:.9} (c {:.3e} d {:.2e})", cold.abar_dot, cold.offset, cold.dense_margin, fb.abar_dot, fb.offset, fb.dense_margin, fa.abar_dot, fa.offset, fa.dense_margin);
     }
+}
+
+/// Scratch: transient RHS counts against the integrator's tolerance.
+#[test]
+#[ignore]
+fn transient_tolerances() {
+    use crate::{evolve, IntegratorConfig};
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let s = m.steady(12.4).unwrap();
+    let times: Vec<f64> = (0..=30).map(|i| 0.1 * i as f64).collect();
+    let mut reference: Option<Vec<f64>> = None;
+    for rtol in [1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4] {
+        let cfg = IntegratorConfig {
+            relative_tolerance: rtol,
+            absolute_tolerance: rtol * 1e-2,
+            ..IntegratorConfig::default()
+        };
+        let t = std::time::Instant::now();
+        let ev = evolve(&m, 1.0, 12.4, &times, &cfg).unwrap();
+        let err = reference.as_ref().map(|r| {
+            r.iter()
+                .zip(&ev.abar)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        });
+        eprintln!(
+            "stalls so far {}",
+            STALLS.load(std::sync::atomic::Ordering::Relaxed)
+        );
+        eprintln!(
+            "rtol {rtol:e}: {:?} rhs {} last-steady {:.1e} max dev from rtol 1e-9 {:?}",
+            t.elapsed(),
+            ev.stats.rhs_evaluations,
+            ev.abar.last().unwrap() - s.abar,
+            err
+        );
+        if reference.is_none() {
+            reference = Some(ev.abar.clone());
+        }
+    }
+}
+
+/// Scratch: which path a rate at ā = 0.93 takes from different hints.
+#[test]
+#[ignore]
+fn rate_paths_093() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let pe = 12.4;
+    let a = 0.93;
+    let below = m.rate_impl(a - 0.01, pe, None, false).unwrap();
+    let above = m.rate_impl(a + 0.01, pe, None, false).unwrap();
+    eprintln!("=== from below");
+    let fb = m.rate_impl(a, pe, Some(&below), false).unwrap();
+    eprintln!("=== from above");
+    let fa = m.rate_impl(a, pe, Some(&above), false).unwrap();
+    eprintln!("{} {}", fb.abar_dot, fa.abar_dot);
+}
+
+/// Scratch: one warm steady solve traced.
+#[test]
+#[ignore]
+fn trace_warm_steady() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let h = m.steady(6.0).unwrap();
+    eprintln!("--- warm");
+    let r = m.steady_from(6.05, Some(&h)).unwrap();
+    eprintln!("--- it {} ev {}", r.iterations, r.evaluations);
 }
