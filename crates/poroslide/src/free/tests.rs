@@ -6,9 +6,6 @@ use super::*;
 use crate::physics::circular::circle_admissible_below;
 use crate::{NumericalConfig, NumericalModel};
 
-/// Scratch counter: Gauss–Newton solves that ended stalled.
-pub(super) static STALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-
 /// A much denser acceptance check than the solver's own.
 fn dense_checker() -> FreeModel {
     FreeModel::new(FreeConfig {
@@ -1135,10 +1132,6 @@ fn rate_path_dependence() {
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     let pe = 12.4;
     for a in [0.88, 0.9, 0.93, 0.96, 0.99] {
-        eprintln!(
-            "stalls so far {}",
-            STALLS.load(std::sync::atomic::Ordering::Relaxed)
-        );
         let below = m.rate_impl(a - 0.01, pe, None, false).unwrap();
         let above = m.rate_impl(a + 0.01, pe, None, false).unwrap();
         let cold = m.rate_impl(a, pe, None, false).unwrap();
@@ -1171,10 +1164,6 @@ fn transient_tolerances() {
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max)
         });
-        eprintln!(
-            "stalls so far {}",
-            STALLS.load(std::sync::atomic::Ordering::Relaxed)
-        );
         eprintln!(
             "rtol {rtol:e}: {:?} rhs {} last-steady {:.1e} max dev from rtol 1e-9 {:?}",
             t.elapsed(),
