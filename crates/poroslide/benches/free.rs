@@ -33,16 +33,14 @@ fn benches(c: &mut Criterion) {
             .unwrap()
         })
     });
-    // A few points near Pe0 ≈ 19 fail (docs/validation.md §6, limits): the chain
-    // then continues from the last success, as the CLI's chains do.
+    // One chain, each point from the previous one (one core; the CLI's sweep cuts it
+    // into parallel chains of 25).
     g.bench_function("steady_sweep_200_pe1-20_warm", |b| {
         b.iter(|| {
             let mut prev: Option<FreeState> = None;
             for i in 0..200 {
                 let p = 1.0 + 19.0 * i as f64 / 199.0;
-                if let Ok(s) = m.steady_from(black_box(p), prev.as_ref()) {
-                    prev = Some(s);
-                }
+                prev = Some(m.steady_from(black_box(p), prev.as_ref()).unwrap());
             }
         })
     });

@@ -15,20 +15,31 @@
 //! [`ContourLine`]). The criterion is the rescaled band margin
 //! `μ = σ̄/(ā²(1 − r̄))`, minimized over the band (not degenerate at `ρ̄ = 1`).
 //! Unknowns `(θ_d, ρ̄(t_1..t_K))`; equations: `μ = c` at `θ_d` (on the footprint
-//! side) and at every free-arc node, solved by Newton's method (finite-difference
-//! Jacobian, Broyden updates, backtracking). The offset `c ≥ 0` starts at 0 and is
-//! raised, uniformly, only as far as a **dense check of the whole contour** (48 angles
-//! per node interval, as many on the footprint, 20 band depths) demands: a line that
-//! meets the criterion at its nodes only is never returned. Where the footprint's own
-//! margin would turn negative before `θ_d`, a bracketed secant on the detachment angle
-//! takes over (the area grows with `θ_d`, so the solution is the largest `θ_d` whose
-//! footprint is admissible). Solutions are reached by continuation — in Pe0 from the
-//! circle's limit for steady states, in ā from `ā⁵Pe0 = 1` for rates — or from a
-//! caller's previous state, and accepted only after the dense check.
+//! side, weighted so that it holds almost exactly) and at `interval_points` (default 3)
+//! angles per node interval of the free arc, the node last, **in the least-squares
+//! sense** (Gauss–Newton: finite-difference Jacobian from first-order updates of the
+//! line's series factorization, rows at their minimizing band depths, backtracking).
+//! Imposing the margin between the nodes too is what keeps the iteration off the
+//! spurious zig-zag lines that node collocation admits (MODEL.md §10 pitfall: they
+//! trapped warm chains at several Pe0 before). The iteration ends on a small step from
+//! a Jacobian computed at (within 1e-6 of) its line — a stale Jacobian's fixed point is
+//! not the least-squares minimum, and the answer would depend on the warm start. The
+//! offset `c ≥ 0` starts at 0 and is raised, uniformly, only as far as a **dense check
+//! of the whole contour** (48 angles per node interval, as many on the footprint, the
+//! lowest rechecked with 20 band depths) demands, by a secant on the dense minimum from
+//! the offset-free solution (so `c` does not depend on the path either): a line that
+//! meets the criterion at its fit points only is never returned. Where the footprint's
+//! own margin would turn negative before `θ_d`, a bracketed secant on the detachment
+//! angle takes over (the area grows with `θ_d`, so the solution is the largest `θ_d`
+//! whose footprint is admissible). Solutions are reached by continuation — in Pe0 from
+//! the circle's limit for steady states; in ā from the steady state at the same Pe0
+//! (or from `ā⁵Pe0 = 1`) for rates — or from a caller's previous state, and accepted
+//! only after the dense check.
 //!
-//! Measured limits of this discretization (docs/validation.md): the slack left by the
-//! uniform offset is of order 1e-4 in `ρ̄`, so the largest-area property holds to that
-//! resolution; steady states are validated up to Pe0 = 20 with the default `K = 16`.
+//! Measured limits of this discretization (docs/validation.md §6): the slack left by
+//! the uniform offset is of order 1e-4 in `ρ̄`, so the largest-area property holds to
+//! that resolution; steady states and rates are validated for `Pe0 ≤ 25` with the
+//! default `K = 16`.
 
 #![allow(clippy::needless_range_loop)]
 
@@ -138,7 +149,9 @@ pub struct FreeConfig {
     pub band_samples: usize,
     /// Angles per node interval in the acceptance check. Default 48; ≥ 4.
     pub check_samples: usize,
-    /// Newton tolerance on the cell margins. Default 1e-10.
+    /// Newton tolerance on the residuals of a square system (`interval_points = 1`, node
+    /// collocation, or the axis scope); the least-squares iteration ends on its step
+    /// (1e-7 in `ρ̄` and radians). Default 1e-10.
     pub tolerance: f64,
     /// Largest violation of the rescaled margin `μ` (≈ 2 at an unloaded edge) accepted by
     /// the dense acceptance check. Default 5e-4 (the offset iteration meets 1e-6 in most
@@ -1007,7 +1020,9 @@ impl FreeModel {
         self.residuals_and_depths(e, c, false, buf).0
     }
 
-    /// Newton's method (finite-difference Jacobian, Broyden updates, backtracking)
+    /// Newton's method for a square system (Broyden updates), Gauss–Newton for a
+    /// least-squares one (chord Jacobian, refreshed when progress is slow and to
+    /// confirm convergence); finite-difference Jacobian, backtracking,
     /// on [`Self::residuals`]: for the free-arc values at the line's `θ_d`, or, when
     /// `joint`, for `θ_d` too.
     fn solve_arc(
