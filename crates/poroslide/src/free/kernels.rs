@@ -497,18 +497,32 @@ impl Kernels {
     /// quadrature ray the integrand is a polynomial; it is split at its sign changes
     /// (bisection on a sample grid) and integrated exactly.
     pub fn dissipation(&self, c: &dyn Contour, alpha: &[f64]) -> f64 {
+        // 4 sub-panels: 1e-7–6e-7 relative to a 32-panel, 200-bracket reference at
+        // Pe0 6–20; the brackets only find the sign changes (the antiderivative is
+        // exact between them): half the degree gives the same digits as twice that.
+        self.dissipation_with(c, alpha, 4, alpha.len().max(4) / 2 + 4)
+    }
+
+    /// [`Self::dissipation`] with `split` sub-panels per panel and `samples` root
+    /// brackets per ray (resolution study).
+    pub(crate) fn dissipation_with(
+        &self,
+        c: &dyn Contour,
+        alpha: &[f64],
+        split: usize,
+        samples: usize,
+    ) -> f64 {
         let panels = c.panels();
         // Finer panels for the absolute value's kinks in θ (where g_adv changes sign).
-        let mut fine = Vec::with_capacity(4 * panels.len());
+        let mut fine = Vec::with_capacity(split * panels.len());
         for p in panels.windows(2) {
-            for i in 0..4 {
-                fine.push(p[0] + (p[1] - p[0]) * i as f64 / 4.0);
+            for i in 0..split {
+                fine.push(p[0] + (p[1] - p[0]) * i as f64 / split as f64);
             }
         }
         fine.push(PI);
         let deg = alpha.len().max(4);
         let mut coef = vec![0.0; deg];
-        let samples = deg + 8;
         let (mut rs, mut fs) = (vec![0.0; samples + 1], vec![0.0; samples + 1]);
         let mut anti_coef = vec![0.0; deg];
         let mut total = 0.0;

@@ -301,6 +301,11 @@ pub struct FreeState {
     pub iterations: usize,
     /// Line evaluations (series solves) used.
     pub evaluations: usize,
+    /// The solver's last Jacobian at this line: a warm start from this state starts
+    /// its iteration with it (the answer does not depend on it: convergence is
+    /// confirmed on a Jacobian computed at the final line).
+    #[serde(skip)]
+    pub(crate) jacobian: Option<Arc<DMatrix<f64>>>,
 }
 
 impl FreeState {
@@ -536,7 +541,9 @@ impl FreeModel {
     ) -> Result<FreeState, FreeError> {
         let at = |p: f64| Problem::Steady { pe0: p };
         if let Some(h) = hint.filter(|h| self.usable_hint(h) && h.abar_dot == 0.0) {
-            if let Ok(s) = self.solve_line(at(pe0), h.line.clone(), Some(h.abar)) {
+            if let Ok(s) =
+                self.solve_line(at(pe0), h.line.clone(), Some(h.abar), h.jacobian.as_deref())
+            {
                 if let Ok(st) = self.accept(at(pe0), s, mode) {
                     return Ok(st);
                 }
@@ -600,7 +607,7 @@ impl FreeModel {
         let prob = Problem::Rate { abar, pe0 };
         let at = |a: f64| Problem::Rate { abar: a, pe0 };
         if let Some(h) = hint.filter(|h| self.usable_hint(h)) {
-            if let Ok(s) = self.solve_line(prob, h.line.clone(), None) {
+            if let Ok(s) = self.solve_line(prob, h.line.clone(), None, h.jacobian.as_deref()) {
                 if let Ok(st) = self.accept(prob, s, mode) {
                     return Ok(st);
                 }
@@ -718,6 +725,7 @@ impl FreeModel {
             dense_margin: 2.0 * (abar.powi(-4) - abar * pe0),
             iterations: 0,
             evaluations: 0,
+            jacobian: None,
         }
     }
 
@@ -1336,6 +1344,7 @@ impl FreeModel {
         prob: Problem,
         start: ContourLine,
         guess: Option<f64>,
+        jac_hint: Option<&DMatrix<f64>>,
     ) -> Result<Solution, FreeError> {
         let mut buf = Vec::new();
         let mut line = start;
@@ -1349,8 +1358,11 @@ impl FreeModel {
         let first = if line.is_circle() {
             Err(prob.fail("a circle cannot start the free-arc solve"))
         } else {
-            self.evaluate(prob, line.clone(), abar)
-                .and_then(|e| self.newton(prob, e, 1, 0.0, true, None))
+            self.evaluate(prob, line.clone(), abar).and_then(|e| {
+                // A neighbour's Jacobian: stale in the problem, so never "current".
+                let j0 = jac_hint.map(|j| (j.clone(), f64::INFINITY));
+                self.newton(prob, e, 1, 0.0, true, j0)
+            })
         };
         if let Ok(s) = first {
             iters += s.iterations;
@@ -1508,7 +1520,7 @@ impl FreeModel {
         abar: f64,
         mode: Mode,
     ) -> Result<FreeState, FreeError> {
-        let mut cur = self.solve_line(prob_at(l0), start, Some(abar))?;
+        let mut cur = self.solve_line(prob_at(l0), start, Some(abar), None)?;
         let mut lc = l0;
         let mut prev: Option<(f64, ContourLine)> = None;
         let span = (l1 - l0).abs();
@@ -1532,7 +1544,7 @@ impl FreeModel {
             // line of node collocation (MODEL.md §10 pitfall) fails it, and a smaller
             // step then follows the smooth branch.
             let res = self
-                .solve_line(prob_at(l), line, Some(cur.eval.abar))
+                .solve_line(prob_at(l), line, Some(cur.eval.abar), None)
                 .and_then(|mut s| self.check(prob_at(l), &mut s).map(|_| s));
             match res {
                 Ok(s) => {
@@ -1595,6 +1607,7 @@ impl FreeModel {
             dense_margin: f64::NAN,
             iterations,
             evaluations,
+            jacobian: None,
         }
     }
 
@@ -1617,6 +1630,7 @@ impl FreeModel {
         let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations, mode.derived);
         st.dense_margin = m;
         st.offset = s.offset;
+        st.jacobian = s.jac.map(Arc::new);
         Ok(st)
     }
 

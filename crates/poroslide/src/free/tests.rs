@@ -890,7 +890,7 @@ fn trace_fail() {
             from.abar,
             from.detachment_angle.to_degrees()
         );
-        match m.solve_line(prob, from.line.clone(), Some(from.abar)) {
+        match m.solve_line(prob, from.line.clone(), Some(from.abar), None) {
             Ok(mut s) => {
                 let d = m.dense_pair(&mut s);
                 let mut buf = Vec::new();
@@ -1202,4 +1202,39 @@ fn trace_warm_steady() {
     eprintln!("--- warm");
     let r = m.steady_from(6.05, Some(&h)).unwrap();
     eprintln!("--- it {} ev {}", r.iterations, r.evaluations);
+}
+
+/// Scratch: resolution of the dissipation integral (sub-panels, root brackets).
+#[test]
+#[ignore]
+fn dissipation_resolution() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    for (pe, a) in [(6.0, None), (12.4, Some(1.0)), (20.0, None)] {
+        let s = match a {
+            None => m.steady(pe).unwrap(),
+            Some(a) => m.rate(a, pe).unwrap(),
+        };
+        let reference = m.kernels.dissipation_with(&s.line, &s.alpha, 32, 200);
+        for (split, samples) in [
+            (4, 49),
+            (2, 49),
+            (1, 49),
+            (4, 25),
+            (2, 25),
+            (4, 13),
+            (2, 13),
+            (8, 49),
+            (16, 49),
+        ] {
+            let t = std::time::Instant::now();
+            let v = m
+                .kernels
+                .dissipation_with(&s.line, &s.alpha, split, samples);
+            eprintln!(
+                "Pe0 {pe} split {split} samples {samples}: rel err {:.1e} ({:?})",
+                v / reference - 1.0,
+                t.elapsed()
+            );
+        }
+    }
 }
