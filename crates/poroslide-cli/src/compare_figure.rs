@@ -220,8 +220,9 @@ pub const CONTOUR_PE0: [f64; 4] = [3.0, 6.0, 10.0, 20.0];
 
 /// `poroslide figures`: the `models` figure (issue 10).
 pub fn models_figure(q: Quality, si: &NumericalModel, free: &FreeModel) -> anyhow::Result<Made> {
-    let n = if q.quick { 8 } else { 60 };
-    let (lo, hi) = (0.25, 20.0);
+    // The free line's validated range, 0 < Pe0 ≤ 25.
+    let n = if q.quick { 8 } else { 75 };
+    let (lo, hi) = (0.25, 25.0);
     let mut pe: Vec<f64> = (0..n)
         .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
         .chain(CONTOUR_PE0)
