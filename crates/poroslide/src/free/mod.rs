@@ -440,8 +440,11 @@ const FOOTPRINT_WEIGHT: f64 = 100.0;
 /// ~1e-9 in `ā`.
 const LS_STEP_TOLERANCE: f64 = 1e-7;
 /// A least-squares Jacobian computed within this distance (max norm, summed steps) of
-/// the current line counts as current for the convergence test.
-const JACOBIAN_CURRENT: f64 = 1e-6;
+/// the current line counts as current for the convergence test: the chord's fixed point
+/// then lies within ≈ 0.005–0.04 of that distance of the least-squares minimum
+/// (measured: confirmation steps of 1.5e-8 after 3e-6), below the step tolerance; warm
+/// and cold solves agree to ≈ 2e-7 in ā̇.
+const JACOBIAN_CURRENT: f64 = 4e-6;
 /// A Gauss–Newton iteration that cannot reduce the residual with a step below this is
 /// at the least-squares minimum (to rounding); above it, it failed.
 const LS_STALL: f64 = 1e-6;
@@ -1100,6 +1103,8 @@ impl FreeModel {
         };
         // The least-squares Jacobian's SVD, kept while the (chord) Jacobian is.
         let mut svd: Option<nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> = None;
+        // The last accepted step with the current Jacobian.
+        let mut chord_prev: Option<f64> = None;
         let mut fresh = false;
         let mut it = 0;
         let clampx = |v: &mut DVector<f64>| {
@@ -1164,6 +1169,7 @@ impl FreeModel {
                 svd = None;
                 fresh = true;
                 moved = 0.0;
+                chord_prev = None;
             }
             let jm = jac.as_ref().expect("set above");
             let solved = if square {
@@ -1242,10 +1248,11 @@ impl FreeModel {
                     let slow = if square {
                         fnew.norm() > 0.1 * f0
                     } else {
-                        last_step
-                            .as_ref()
-                            .is_some_and(|p| dx.amax() > 0.3 * p.amax())
+                        // (compared within one Jacobian only: the first step after a
+                        // refresh corrects the previous one's bias and may be larger)
+                        chord_prev.is_some_and(|p| dx.amax() > 0.3 * p)
                     };
+                    chord_prev = Some(dx.amax());
                     if lambda < 1.0 || slow {
                         jac = None;
                     }
