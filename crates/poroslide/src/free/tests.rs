@@ -425,7 +425,18 @@ fn convergence_table() {
             Err(e) => println!("| SI (ζ) | – | 24 | {pe} | {e} |"),
         }
     }
-    for (k, n) in [(8usize, 24usize), (12, 32), (16, 40), (20, 48), (24, 56)] {
+    // Nodes and harmonics together, then the harmonics alone at the default K = 16.
+    for (k, n) in [
+        (8usize, 24usize),
+        (12, 32),
+        (16, 40),
+        (20, 48),
+        (24, 56),
+        (16, 24),
+        (16, 32),
+        (16, 56),
+        (16, 72),
+    ] {
         let m = FreeModel::new(FreeConfig {
             nodes: k,
             harmonics: n,
