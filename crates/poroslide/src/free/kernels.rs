@@ -713,6 +713,12 @@ pub(crate) fn ray_margin_at_depth(
     let d = d.clamp(0.0, p.depth.min(rho).max(0.0));
     let r = rho - d;
     let q = buf[..n1].iter().rev().fold(0.0, |s, &v| s * r + v);
+    band_mu(eps, edge, d, q)
+}
+
+/// `μ` at band depth `d` from `Q(ρ − d)`: `(ε(1 + ρ) − d Q)/(ε + d)`, `ε = 1 − ρ`
+/// (`−Q` where `ε + d` vanishes, at `ρ̄ = 1` on the edge itself).
+fn band_mu(eps: f64, edge: f64, d: f64, q: f64) -> f64 {
     let den = eps + d;
     if den <= 0.0 {
         -q
@@ -756,14 +762,7 @@ pub(crate) fn ray_margin_arg(
     horner_many(coef, xs, qs);
     let coef = &*coef;
     let q_at = |r: f64| coef.iter().rev().fold(0.0, |s, &v| s * r + v);
-    let mu_with = |d: f64, q: f64| {
-        let den = eps + d;
-        if den <= 0.0 {
-            -q
-        } else {
-            (edge - d * q) / den
-        }
-    };
+    let mu_with = |d: f64, q: f64| band_mu(eps, edge, d, q);
     let mu = |d: f64| {
         if eps + d <= 0.0 {
             mu_with(d, q_at(rho))

@@ -878,76 +878,6 @@ fn probe_rate() {
     );
 }
 
-/// Scratch: trace failing warm steady solves, `PES=6.72,5.375 … free::tests::trace_fail -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn trace_fail() {
-    let m = model();
-    let pes: Vec<f64> = std::env::var("PES")
-        .unwrap_or("6.72".into())
-        .split(',')
-        .map(|s| s.parse().unwrap())
-        .collect();
-    for pe in pes {
-        let from = m.steady(pe - 0.05);
-        let Ok(from) = from else {
-            eprintln!("cold {} failed: {:?}", pe - 0.05, from.err());
-            continue;
-        };
-        let prob = Problem::Steady { pe0: pe };
-        eprintln!(
-            "== Pe0 {pe} from {} (abar {:.6}, td {:.3}°)",
-            pe - 0.05,
-            from.abar,
-            from.detachment_angle.to_degrees()
-        );
-        match m.solve_line(prob, from.line.clone(), Some(from.abar), None) {
-            Ok(mut s) => {
-                let d = m.dense_pair(&mut s);
-                let mut buf = Vec::new();
-                let fp = m.footprint_min(&s.eval, &mut buf);
-                eprintln!(
-                    "  solved: it {} ev {} dense {:.3e} at {:.2}° fp {:.3e} td {:.3}°",
-                    s.iterations,
-                    s.evaluations,
-                    d.0,
-                    d.1.to_degrees(),
-                    fp,
-                    s.eval.line.detachment_angle().to_degrees()
-                );
-                let nodes = s.eval.line.node_angles();
-                let vals: Vec<String> = s
-                    .eval
-                    .line
-                    .arc_values()
-                    .iter()
-                    .map(|v| format!("{v:.5}"))
-                    .collect();
-                eprintln!(
-                    "  nodes° {:?}",
-                    nodes
-                        .iter()
-                        .map(|t| format!("{:.1}", t.to_degrees()))
-                        .collect::<Vec<_>>()
-                );
-                eprintln!("  values {vals:?}");
-                let prof: Vec<String> = (0..=90)
-                    .map(|i| {
-                        let t = PI * i as f64 / 90.0;
-                        format!(
-                            "{:.0}:{:.1e}",
-                            t.to_degrees(),
-                            m.ray(&s.eval, t, 20, &mut buf)
-                        )
-                    })
-                    .collect();
-                eprintln!("  μ(θ) {}", prof.join(" "));
-            }
-            Err(e) => eprintln!("  solve_line failed: {e}"),
-        }
-    }
-}
-
 /// Scratch: a warm steady chain and cold solves, `LO=1 HI=25 STEP=0.1 … free::tests::sweep_range -- --ignored --nocapture`.
 #[test]
 #[ignore]
@@ -990,80 +920,6 @@ fn sweep_range() {
             t1.elapsed()
         );
     }
-}
-
-/// Scratch: one cold rate, `A=0.62 PE=25 … free::tests::trace_rate -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn trace_rate() {
-    let m = model();
-    let g = |k: &str, d: f64| {
-        std::env::var(k)
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(d)
-    };
-    let t = std::time::Instant::now();
-    let r = m.rate(g("A", 0.62), g("PE", 25.0));
-    eprintln!(
-        "{:?} {:?}",
-        r.map(|r| (r.abar_dot, r.dense_margin, r.evaluations)),
-        t.elapsed()
-    );
-}
-
-/// Scratch: dump the state of a cold rate, `A=0.586 PE=25 … free::tests::dump_rate -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn dump_rate() {
-    let m = model();
-    let g = |k: &str, d: f64| {
-        std::env::var(k)
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(d)
-    };
-    let r = m.rate(g("A", 0.586), g("PE", 25.0)).unwrap();
-    eprintln!(
-        "adot {} td {:.3}° dense {:.2e}",
-        r.abar_dot,
-        r.detachment_angle.to_degrees(),
-        r.dense_margin
-    );
-    eprintln!(
-        "values {:?}",
-        r.line
-            .arc_values()
-            .iter()
-            .map(|v| format!("{v:.5}"))
-            .collect::<Vec<_>>()
-    );
-    let p = Params {
-        a: r.abar * r.pe0,
-        b: r.abar * r.abar_dot,
-        depth: m.config().edge_band / r.abar,
-    };
-    let mut buf = Vec::new();
-    let prof: Vec<String> = (0..=90)
-        .map(|i| {
-            let t = PI * i as f64 / 90.0;
-            format!(
-                "{:.0}:{:.1e}",
-                t.to_degrees(),
-                kernels::ray_margin(
-                    &r.alpha,
-                    &r.beta,
-                    p,
-                    t,
-                    r.line.radius(t),
-                    20,
-                    true,
-                    &mut buf
-                )
-            )
-        })
-        .collect();
-    eprintln!("μ(θ) {}", prof.join(" "));
 }
 
 /// Scratch: how well a Chebyshev interpolant of ā̇(ā) on [ā_s, 1] at Pe0 = 12.4 does.
@@ -1186,33 +1042,6 @@ fn transient_tolerances() {
             reference = Some(ev.abar.clone());
         }
     }
-}
-
-/// Scratch: which path a rate at ā = 0.93 takes from different hints.
-#[test]
-#[ignore]
-fn rate_paths_093() {
-    let m = FreeModel::new(FreeConfig::default()).unwrap();
-    let pe = 12.4;
-    let a = 0.93;
-    let below = m.rate_impl(a - 0.01, pe, None, false).unwrap();
-    let above = m.rate_impl(a + 0.01, pe, None, false).unwrap();
-    eprintln!("=== from below");
-    let fb = m.rate_impl(a, pe, Some(&below), false).unwrap();
-    eprintln!("=== from above");
-    let fa = m.rate_impl(a, pe, Some(&above), false).unwrap();
-    eprintln!("{} {}", fb.abar_dot, fa.abar_dot);
-}
-
-/// Scratch: one warm steady solve traced.
-#[test]
-#[ignore]
-fn trace_warm_steady() {
-    let m = FreeModel::new(FreeConfig::default()).unwrap();
-    let h = m.steady(6.0).unwrap();
-    eprintln!("--- warm");
-    let r = m.steady_from(6.05, Some(&h)).unwrap();
-    eprintln!("--- it {} ev {}", r.iterations, r.evaluations);
 }
 
 /// Scratch: resolution of the dissipation integral (sub-panels, root brackets).
