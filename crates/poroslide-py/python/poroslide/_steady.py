@@ -84,18 +84,9 @@ class SteadyResult(Result):
         return int(np.size(self.data["pe0"]))
 
 
-_FREE_FIELDS = (
-    "pe0",
-    "abar",
-    "zeta",
-    "friction_ratio",
-    "dissipation_integral",
-    "area_ratio",
-    "lift",
-    "elastic_load",
-    "evaluations",
-    "binding_angle",
-    "disconnected_branch",
+# The SI model's columns without ``margin_slope`` (the free line has no single shape
+# parameter), then the line's own: the CLI's ``steady --model free`` order.
+_FREE_FIELDS = tuple(f for f in _FIELDS if f != "margin_slope") + (
     "front_radius_bar",
     "rear_radius_bar",
     "detachment_angle_deg",
