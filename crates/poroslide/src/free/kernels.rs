@@ -130,6 +130,16 @@ pub(crate) struct LsTangent {
 }
 
 impl LsFactor {
+    #[cfg(test)]
+    pub fn amat_for_tests(&self) -> &DMatrix<f64> {
+        &self.amat
+    }
+
+    /// The collocation angles of this system.
+    pub fn angles(&self) -> &[f64] {
+        &self.angles
+    }
+
     /// The row derivatives of this system.
     pub fn tangent(&self) -> LsTangent {
         let (m, n) = self.amat.shape();
@@ -167,6 +177,13 @@ pub(crate) struct IntTangent {
     d_rho: Vec<[f64; 4]>,
     d_alpha: Vec<f64>,
     d_beta: Vec<f64>,
+}
+
+impl IntTangent {
+    /// The quadrature angles of these sensitivities.
+    pub fn angles(&self) -> &[f64] {
+        &self.angles
+    }
 }
 
 /// Parameters of the reduced stress along a ray, `m = A g_adv + B g_ind + (1 − r̄²)`
@@ -281,17 +298,24 @@ impl Kernels {
         }
         let amat = DMatrix::from_vec(m, n, a);
         let b = rhs.clone();
-        let qr = amat.clone().qr();
-        qr.q_tr_mul(&mut rhs);
-        let r = qr.r();
-        let diag = r.diagonal();
-        let dmax = diag.amax();
-        if dmax == 0.0 || diag.iter().any(|d| d.abs() <= 1e-15 * dmax) {
-            return Err(FreeError::LeastSquaresFailed);
-        }
-        let x = r
-            .solve_upper_triangular(&rhs.rows(0, n))
-            .ok_or(FreeError::LeastSquaresFailed)?;
+        let (r, x) = match Self::semi_normal(&amat, &b) {
+            Some(rx) => rx,
+            None => {
+                // Ill-conditioned Gram matrix: Householder QR.
+                let qr = amat.clone().qr();
+                qr.q_tr_mul(&mut rhs);
+                let r = qr.r();
+                let diag = r.diagonal();
+                let dmax = diag.amax();
+                if dmax == 0.0 || diag.iter().any(|d| d.abs() <= 1e-15 * dmax) {
+                    return Err(FreeError::LeastSquaresFailed);
+                }
+                let x = r
+                    .solve_upper_triangular(&rhs.rows(0, n))
+                    .ok_or(FreeError::LeastSquaresFailed)?;
+                (r, x)
+            }
+        };
         let alpha: Vec<f64> = (0..n).map(|j| x[(j, 0)] * scale[j]).collect();
         let beta: Vec<f64> = (0..n).map(|j| x[(j, 1)] * scale[j]).collect();
         if alpha.iter().chain(&beta).any(|v| !v.is_finite()) {
@@ -308,6 +332,34 @@ impl Kernels {
             b,
         };
         Ok(((alpha, beta), Some(factor)))
+    }
+
+    /// The least-squares solution of `Ã x = b` by the corrected semi-normal equations:
+    /// `R` the Cholesky factor of the Gram matrix `ÃᵀÃ` (`RᵀR = ÃᵀÃ`, the same `R` as a
+    /// QR's up to signs), `x` from `RᵀR x = Ãᵀb`, then one refinement on the true
+    /// residual, `x += (RᵀR)⁻¹ Ãᵀ(b − Ãx)`, which makes it as accurate as the QR
+    /// while `cond(Ã)² ε ≪ 1` (measured `cond(Ã)` of the unit-column collocation
+    /// matrix: 4 at Pe0 = 3, 8e2 at Pe0 = 25, 4e3 for a rate at 1.3 ā_s there). The
+    /// Gram matrix is one matrix product, about a third of the Householder
+    /// reflections' time at this size (170 × 41). `None` when the Cholesky factor's
+    /// diagonal spans more than 1e5 (`cond(Ã)` ≳ 1e5): the caller falls back to QR.
+    fn semi_normal(amat: &DMatrix<f64>, b: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+        let at = amat.transpose();
+        let gram = &at * amat;
+        let chol = gram.cholesky()?;
+        let l = chol.l();
+        let diag = l.diagonal();
+        let (dmin, dmax) = (diag.min(), diag.max());
+        if dmin.is_nan() || dmin <= 1e-5 * dmax {
+            return None;
+        }
+        let mut x = chol.solve(&(&at * b));
+        let res = b - amat * &x;
+        x += chol.solve(&(&at * res));
+        if x.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        Some((l.transpose(), x))
     }
 
     /// Coefficients of a line near the factored one, with the same kink (so the same
@@ -368,6 +420,84 @@ impl Kernels {
             return Err(FreeError::LeastSquaresFailed);
         }
         Ok(Some((alpha, beta)))
+    }
+
+    /// The derivatives of the coefficients with respect to `K` parameters of the line
+    /// at once (its node values), at fixed kink: `basis` holds `∂ρ̄/∂v_j` at the
+    /// factor's collocation angles (row-major `m × K`). The same first-order formula
+    /// as [`Self::linearized`] (which is linear in `δρ̄`), one matrix product for all
+    /// the columns of a Jacobian instead of one least-squares update per column.
+    /// Returns `(∂α/∂v, ∂β/∂v)`, each `(N + 1) × K`.
+    pub fn coefficient_jacobian(
+        &self,
+        f: &LsFactor,
+        t: &LsTangent,
+        basis: &[f64],
+        k: usize,
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), FreeError> {
+        let (m, n) = f.amat.shape();
+        // Columns: [u_α | u_β | w_α | w_β], each K wide.
+        let mut uw = DMatrix::zeros(m, 4 * k);
+        for i in 0..m {
+            let row = &basis[i * k..(i + 1) * k];
+            for (j, &s) in row.iter().enumerate() {
+                if s != 0.0 {
+                    uw[(i, j)] = s * t.slope[(i, 0)];
+                    uw[(i, k + j)] = s * t.slope[(i, 1)];
+                    uw[(i, 2 * k + j)] = s * t.resid[(i, 0)];
+                    uw[(i, 3 * k + j)] = s * t.resid[(i, 1)];
+                }
+            }
+        }
+        let prod = f.amat.transpose() * uw;
+        let mut y = DMatrix::zeros(n, 2 * k);
+        for r in 0..n {
+            for j in 0..2 * k {
+                y[(r, j)] = prod[(r, j)] + r as f64 * prod[(r, 2 * k + j)];
+            }
+        }
+        let z =
+            f.r.tr_solve_upper_triangular(&y)
+                .and_then(|z| f.r.solve_upper_triangular(&z))
+                .ok_or(FreeError::LeastSquaresFailed)?;
+        let da = DMatrix::from_fn(n, k, |r, j| z[(r, j)] * f.scale[r]);
+        let db = DMatrix::from_fn(n, k, |r, j| z[(r, k + j)] * f.scale[r]);
+        if da.iter().chain(db.iter()).any(|v| !v.is_finite()) {
+            return Err(FreeError::LeastSquaresFailed);
+        }
+        Ok((da, db))
+    }
+
+    /// The derivatives of the shape integrals `(Ā, E, L, K)` with respect to the `K`
+    /// node values (first order, as [`Self::integrals_near`]): `basis` holds
+    /// `∂ρ̄/∂v_j` at the tangent's quadrature angles (row-major), `da`, `db` the
+    /// coefficients' derivatives ([`Self::coefficient_jacobian`]).
+    pub fn integral_jacobian(
+        &self,
+        t: &IntTangent,
+        basis: &[f64],
+        k: usize,
+        da: &DMatrix<f64>,
+        db: &DMatrix<f64>,
+    ) -> Vec<[f64; 4]> {
+        let mut out = vec![[0.0; 4]; k];
+        for (q, w) in t.d_rho.iter().enumerate() {
+            for (j, &s) in basis[q * k..(q + 1) * k].iter().enumerate() {
+                if s != 0.0 {
+                    for c in 0..4 {
+                        out[j][c] += w[c] * s;
+                    }
+                }
+            }
+        }
+        for (j, d) in out.iter_mut().enumerate() {
+            for n in 0..t.d_alpha.len() {
+                d[2] += t.d_alpha[n] * da[(n, j)];
+                d[3] += t.d_beta[n] * db[(n, j)];
+            }
+            d.iter_mut().for_each(|v| *v *= 2.0);
+        }
+        out
     }
 
     /// Coefficients and the shape integrals: radial integrals exact (the integrands
@@ -714,6 +844,120 @@ pub(crate) fn ray_margin_at_depth(
     let r = rho - d;
     let q = buf[..n1].iter().rev().fold(0.0, |s, &v| s * r + v);
     band_mu(eps, edge, d, q)
+}
+
+/// The derivatives of [`ray_margin_at_depth`] (same ray, same fixed depth `d`) with
+/// respect to the line's radius there, the stress parameters `A`, `B`, the band
+/// depth `D` (when the depth is the band's end) and, through `g`, the coefficients:
+/// `∂μ/∂α_n = A g[n]`, `∂μ/∂β_n = B g[n]`. From `μ = (1 − ρ² − q(ρ) + q(ρ − d))/(1 − ρ + d)`
+/// (`d Q(ρ − d) = q(ρ) − q(ρ − d)`), with the monomials' quotients
+/// `S_n = (ρⁿ − rⁿ)/(ρ − r)` by their recurrence (no cancellation at small `d`).
+/// What the analytic Jacobian rows use (envelope theorem: at the minimizing depth the
+/// margin's derivative is the fixed-depth one).
+#[allow(clippy::too_many_arguments)] // the ray, its line and the depth, all scalars
+pub(crate) fn ray_margin_gradient(
+    alpha: &[f64],
+    beta: &[f64],
+    p: Params,
+    theta: f64,
+    rho: f64,
+    d: f64,
+    g: &mut Vec<f64>,
+) -> RayGradient {
+    let n1 = alpha.len().max(4);
+    g.clear();
+    g.resize(n1, 0.0);
+    let co = theta.cos();
+    // q's coefficients (as ray_quotient, before the deflation) and cos nθ.
+    let mut coef = vec![0.0; n1];
+    let mut cosn = vec![0.0; n1];
+    let (mut cp, mut cc) = (co, 1.0);
+    for n in 0..n1 {
+        cosn[n] = cc;
+        if n < alpha.len() {
+            coef[n] = (p.a * alpha[n] + p.b * beta[n]) * cc;
+        }
+        let nx = 2.0 * co * cc - cp;
+        cp = cc;
+        cc = nx;
+    }
+    coef[0] += 2.0 * p.b + 1.0;
+    coef[1] += p.a * co;
+    coef[2] -= 2.0 * p.b + 1.0;
+    coef[3] -= p.a * co;
+    let slope_at = |x: f64| {
+        let (mut f, mut df) = (0.0, 0.0);
+        for &c in coef.iter().rev() {
+            df = df * x + f;
+            f = f * x + c;
+        }
+        df
+    };
+    let eps = 1.0 - rho;
+    let dmax = p.depth.min(rho).max(0.0);
+    let dc = d.clamp(0.0, dmax);
+    let at_end = d >= dmax;
+    let den = eps + dc;
+    let mut grad = RayGradient {
+        d_rho: 0.0,
+        d_a: 0.0,
+        d_b: 0.0,
+        d_depth: 0.0,
+    };
+    // ∂μ/∂c_n (c_n the coefficient of rⁿ in q).
+    let mut gc = vec![0.0; n1];
+    if den <= 0.0 {
+        // On the footprint's edge itself: μ = −Q(ρ) = −q'(ρ).
+        let mut pw = 1.0;
+        for n in 1..n1 {
+            gc[n] = -(n as f64) * pw;
+            pw *= rho;
+        }
+    } else {
+        let r = rho - dc;
+        let (mut sn, mut rn) = (0.0, 1.0); // S_0 = 0, r⁰
+        let mut qv = 0.0;
+        for n in 0..n1 {
+            gc[n] = -dc * sn / den;
+            qv += coef[n] * sn;
+            sn = rho * sn + rn;
+            rn *= r;
+        }
+        let mu = (eps * (1.0 + rho) - dc * qv) / den;
+        let (s_rho, s_r) = (slope_at(rho), slope_at(r));
+        grad.d_rho = (-2.0 * rho - s_rho + s_r + mu) / den;
+        let d_dc = (-s_r - mu) / den;
+        if at_end {
+            if p.depth <= rho {
+                grad.d_depth = d_dc;
+            } else {
+                grad.d_rho += d_dc;
+            }
+        }
+    }
+    for n in 0..n1 {
+        g[n] = gc[n] * cosn[n];
+        if n < alpha.len() {
+            grad.d_a += alpha[n] * g[n];
+            grad.d_b += beta[n] * g[n];
+        }
+    }
+    grad.d_a += co * (gc[1] - gc[3]);
+    grad.d_b += 2.0 * (gc[0] - gc[2]);
+    grad
+}
+
+/// The derivatives of a ray's margin at a fixed depth ([`ray_margin_gradient`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RayGradient {
+    /// `∂μ/∂ρ̄` (the line's radius on the ray).
+    pub d_rho: f64,
+    /// `∂μ/∂A`, `A = ā Pe0`.
+    pub d_a: f64,
+    /// `∂μ/∂B`, `B = ā ā̇`.
+    pub d_b: f64,
+    /// `∂μ/∂D` (the band depth; nonzero only for a minimum at the band's end).
+    pub d_depth: f64,
 }
 
 /// `μ` at band depth `d` from `Q(ρ − d)`: `(ε(1 + ρ) − d Q)/(ε + d)`, `ε = 1 − ρ`

@@ -132,6 +132,59 @@ impl ContourLine {
             + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0
     }
 
+    /// The derivatives `∂ρ̄(θ)/∂v_j` of the line at each angle of `thetas` with respect
+    /// to its free-arc node values `v_1..v_K` (the spline is linear in them; zero on the
+    /// footprint), row-major `thetas.len() × K`: what the analytic Jacobian of the
+    /// line solve needs at the collocation, quadrature and margin angles.
+    pub(crate) fn arc_basis(&self, thetas: &[f64]) -> Vec<f64> {
+        let k = self.values.len() - 1;
+        let mut out = vec![0.0; thetas.len() * k];
+        if self.is_circle() || k == 0 {
+            return out;
+        }
+        // Second derivatives of the spline through each unit node vector: `m[i * k + j]`
+        // is `M_i` of the spline with `v_j = 1` (node j + 1), all other values 0.
+        let mut m = vec![0.0; (k + 1) * k];
+        let mut y = vec![0.0; k + 1];
+        for j in 0..k {
+            y.iter_mut().for_each(|v| *v = 0.0);
+            y[j + 1] = 1.0;
+            let mj = arc_second_derivatives(&y, &self.knots);
+            for i in 0..=k {
+                m[i * k + j] = mj[i];
+            }
+        }
+        for (row, &theta) in out.chunks_exact_mut(k).zip(thetas) {
+            let t = fold(theta);
+            if t <= self.detach {
+                continue;
+            }
+            let (mut lo, mut hi) = (0usize, k);
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                if self.knots[mid] <= t {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let i = lo.min(k - 1);
+            let h = self.knots[i + 1] - self.knots[i];
+            let b = (t - self.knots[i]) / h;
+            let a = 1.0 - b;
+            let (c0, c1) = ((a * a * a - a) * h * h / 6.0, (b * b * b - b) * h * h / 6.0);
+            for j in 0..k {
+                row[j] = c0 * m[i * k + j] + c1 * m[(i + 1) * k + j];
+            }
+            // The node values themselves (node 0 is the fixed ρ̄ = 1).
+            if i >= 1 {
+                row[i - 1] += a;
+            }
+            row[i] += b;
+        }
+        out
+    }
+
     /// Largest `ρ̄` on the free arc (sampled 64 times per interval): a line is only
     /// inside the footprint if this is ≤ 1.
     pub fn max_arc_radius(&self) -> f64 {
@@ -239,6 +292,26 @@ mod tests {
             })
             .fold(0.0, f64::max);
         assert!(err < 1e-6, "{err}");
+    }
+
+    #[test]
+    fn arc_basis_is_the_derivative_in_the_node_values() {
+        let td = 0.55 * PI;
+        let arc: Vec<f64> = (1..=10)
+            .map(|j| 1.0 - 0.03 * (j as f64 / 10.0).powi(2) + 0.002 * (j as f64).sin())
+            .collect();
+        let l = ContourLine::new(td, &arc);
+        let thetas: Vec<f64> = (0..=200).map(|i| PI * i as f64 / 200.0).collect();
+        let basis = l.arc_basis(&thetas);
+        for j in 0..10 {
+            let mut p = arc.clone();
+            p[j] += 1.0; // linear: a unit step is exact
+            let lp = ContourLine::new(td, &p);
+            for (i, &t) in thetas.iter().enumerate() {
+                let fd = lp.radius(t) - l.radius(t);
+                assert!((basis[i * 10 + j] - fd).abs() < 1e-12, "{j} {t}: {fd}");
+            }
+        }
     }
 
     #[test]

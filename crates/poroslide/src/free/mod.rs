@@ -1006,6 +1006,101 @@ impl FreeModel {
         )
     }
 
+    /// The node-value columns of the contour-scope Jacobian of [`Self::residuals`]
+    /// (rows at the fixed band depths `depths`), analytically to first order: the
+    /// coefficients' derivatives from the line's factorization
+    /// ([`Kernels::coefficient_jacobian`]), the integrals', the force balance's
+    /// (`ā` in steady state, `ā̇` for a rate) and each row's
+    /// ([`kernels::ray_margin_gradient`]), with `∂ρ̄/∂v_j` from the spline
+    /// ([`ContourLine::arc_basis`]). The same derivatives as finite differences of
+    /// the linearized evaluations (to their `O(h)`), at the cost of about two of them
+    /// instead of `K`. `None` without a factorization.
+    fn node_jacobian(
+        &self,
+        prob: Problem,
+        e: &Eval,
+        joint: bool,
+        depths: &[f64],
+        (t, ti): &(LsTangent, IntTangent),
+    ) -> Result<Option<DMatrix<f64>>, FreeError> {
+        let Some(f) = e.factor.as_deref() else {
+            return Ok(None);
+        };
+        let k = e.line.arc_values().len();
+        let (da, db) = self
+            .kernels
+            .coefficient_jacobian(f, t, &e.line.arc_basis(f.angles()), k)?;
+        let dint = self
+            .kernels
+            .integral_jacobian(ti, &e.line.arc_basis(ti.angles()), k, &da, &db);
+        let (pe0, abar, sh) = (prob.pe0(), e.abar, &e.shape);
+        // Per column: (δA, δB, δD) from the force balance.
+        let dparams: Vec<[f64; 3]> = dint
+            .iter()
+            .map(|&[_, d_el, d_lift, d_ind]| match prob {
+                Problem::Steady { .. } => {
+                    let a3 = abar.powi(3);
+                    let a4 = a3 * abar;
+                    let den = 4.0 * a3 * sh.elastic + 5.0 * a4 * pe0 * sh.lift;
+                    let dabar = -(a4 * d_el + a4 * abar * pe0 * d_lift) / den;
+                    [pe0 * dabar, 0.0, -e.params.depth * dabar / abar]
+                }
+                Problem::Rate { .. } => {
+                    let a4 = abar.powi(4);
+                    let a5 = a4 * abar;
+                    let drate = -(a4 * d_el + a5 * pe0 * d_lift + a5 * e.abar_dot * d_ind)
+                        / (a5 * sh.indentation);
+                    [0.0, abar * drate, 0.0]
+                }
+            })
+            .collect();
+        let angles = self.residual_angles(&e.line, joint);
+        let basis = e.line.arc_basis(&angles);
+        let (alpha, beta) = (&sh.alpha, &sh.beta);
+        let n1 = alpha.len();
+        let rows = angles.len();
+        let mut gmat = DMatrix::zeros(rows, n1);
+        let mut grads = Vec::with_capacity(rows);
+        let mut g = Vec::new();
+        for (i, (&th, &d)) in angles.iter().zip(depths).enumerate() {
+            let w = if joint && i == 0 {
+                FOOTPRINT_WEIGHT
+            } else {
+                1.0
+            };
+            let gr = kernels::ray_margin_gradient(
+                alpha,
+                beta,
+                e.params,
+                th,
+                e.line.radius(th),
+                d,
+                &mut g,
+            );
+            for n in 0..n1 {
+                gmat[(i, n)] = w * g[n];
+            }
+            grads.push((w, gr));
+        }
+        // The coefficients enter the stress as A α + B β.
+        let comb = &da * e.params.a + &db * e.params.b;
+        let mut jm = gmat * comb;
+        for (i, (w, gr)) in grads.iter().enumerate() {
+            for j in 0..k {
+                let [d_a, d_b, d_depth] = dparams[j];
+                jm[(i, j)] += w
+                    * (gr.d_rho * basis[i * k + j]
+                        + gr.d_a * d_a
+                        + gr.d_b * d_b
+                        + gr.d_depth * d_depth);
+            }
+        }
+        if jm.iter().any(|v| !v.is_finite()) {
+            return Ok(None);
+        }
+        Ok(Some(jm))
+    }
+
     /// Axis scope: the line leaves the footprint where the circle's margin turns
     /// negative (only the trailing edge binds, so nothing else fixes θ_d).
     fn axis_detach(&self, e: &Eval) -> f64 {
@@ -1146,11 +1241,25 @@ impl FreeModel {
                 // base line (envelope theorem), differenced against the same rows.
                 let depths = (self.config.edge_scope == EdgeScope::Contour)
                     .then(|| self.residuals_and_depths(&e, c, joint, &mut buf).1);
-                let f_base = match &depths {
-                    Some(d) => self.residuals_at_depths(&e, c, joint, d, &mut buf),
-                    None => f.clone(),
+                // The node columns analytically (first order in the line's change, as the
+                // finite differences of the linearized evaluations were): one pass for
+                // all columns; θ_d, which moves the collocation, by a difference.
+                let analytic = match (&depths, &tangent) {
+                    (Some(d), Some(tg)) => self.node_jacobian(prob, &e, joint, d, tg)?,
+                    _ => None,
+                };
+                let f_base = match (&depths, &analytic) {
+                    (_, Some(_)) if !joint => f.clone(), // unused
+                    (Some(d), _) => self.residuals_at_depths(&e, c, joint, d, &mut buf),
+                    (None, _) => f.clone(),
                 };
                 for col in 0..n {
+                    if let Some(a) = &analytic {
+                        if !(joint && col == 0) {
+                            jm.set_column(col, &a.column(col - joint as usize));
+                            continue;
+                        }
+                    }
                     let mut v = x.clone();
                     let hstep = if joint && col == 0 { 1e-7 } else { -1e-7 };
                     v[col] += hstep;

@@ -758,6 +758,69 @@ fn linearized_coefficients_match_a_fresh_solve() {
     assert!(m.kernels.linearized(&f, &t, &other).unwrap().is_none());
 }
 
+/// The analytic node columns of the line solve's Jacobian agree with central
+/// differences of fresh evaluations (full least squares, integrals, force balance,
+/// margins at the same fixed band depths), in steady state and for a rate, with the
+/// footprint row (joint) and without.
+#[test]
+fn analytic_node_jacobian_matches_central_differences() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let steady = m.steady(6.0).unwrap();
+    let rate = m.rate(0.95, 12.4).unwrap();
+    for (state, prob) in [
+        (&steady, Problem::Steady { pe0: 6.0 }),
+        (
+            &rate,
+            Problem::Rate {
+                abar: 0.95,
+                pe0: 12.4,
+            },
+        ),
+    ] {
+        let e = m
+            .evaluate(prob, state.line.clone(), Some(state.abar))
+            .unwrap();
+        let tg = (
+            e.factor.as_ref().unwrap().tangent(),
+            m.kernels
+                .integral_tangent(&e.line, &e.shape.alpha, &e.shape.beta),
+        );
+        for joint in [false, true] {
+            let mut buf = Vec::new();
+            let c = state.offset;
+            let depths = m.residuals_and_depths(&e, c, joint, &mut buf).1;
+            let jm = m
+                .node_jacobian(prob, &e, joint, &depths, &tg)
+                .unwrap()
+                .unwrap();
+            let arc = e.line.arc_values().to_vec();
+            let td = e.line.detachment_angle();
+            let h = 1e-6;
+            let mut worst: f64 = 0.0;
+            let scale = jm.amax();
+            for j in 0..arc.len() {
+                let mut at = |dv: f64| {
+                    let mut a = arc.clone();
+                    a[j] += dv;
+                    let ej = m
+                        .evaluate(prob, ContourLine::new(td, &a), Some(e.abar))
+                        .unwrap();
+                    m.residuals_at_depths(&ej, c, joint, &depths, &mut buf)
+                };
+                let (up, down) = (at(h), at(-h));
+                let fd = (up - down) / (2.0 * h);
+                for i in 0..fd.len() {
+                    worst = worst.max((fd[i] - jm[(i, j)]).abs());
+                }
+            }
+            assert!(
+                worst <= 1e-5 * scale,
+                "{prob:?} joint {joint}: worst difference {worst:e} of {scale:e}"
+            );
+        }
+    }
+}
+
 /// Costs of the parts of a solve (scratch timing).
 #[test]
 #[ignore]
@@ -1076,5 +1139,51 @@ fn dissipation_resolution() {
                 t.elapsed()
             );
         }
+    }
+}
+
+/// Instruction counts of warm steady solves (`valgrind --tool=callgrind`, repeatable
+/// where wall-clock times on a shared machine are not): run with `N=0` and `N=20`, the
+/// difference over 20 is one warm solve (docs/performance.md).
+#[test]
+#[ignore]
+fn count_warm() {
+    let n: usize = std::env::var("N")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(20);
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let s6 = m.steady(6.0).unwrap();
+    for _ in 0..n {
+        std::hint::black_box(m.steady_from(6.05, Some(&s6)).unwrap());
+    }
+}
+
+/// The condition number of the unit-column collocation matrix across the domain (what
+/// the semi-normal least squares relies on, `Kernels::semi_normal`).
+#[test]
+#[ignore]
+fn collocation_condition() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    for (name, st) in [
+        ("steady 3", m.steady(3.0).unwrap()),
+        ("steady 6", m.steady(6.0).unwrap()),
+        ("steady 12.4", m.steady(12.4).unwrap()),
+        ("steady 25", m.steady(25.0).unwrap()),
+        ("rate 1 @12.4", m.rate(1.0, 12.4).unwrap()),
+        ("rate 1.3as @25", {
+            let s = m.steady(25.0).unwrap();
+            m.rate(1.3 * s.abar, 25.0).unwrap()
+        }),
+    ] {
+        let (_, f) = m.kernels.coefficients_factored(&st.line).unwrap();
+        let f = f.unwrap();
+        let sv = f.amat_for_tests().clone().singular_values();
+        println!(
+            "{name}: cond {:.3e} (smax {:.3e} smin {:.3e})",
+            sv.max() / sv.min(),
+            sv.max(),
+            sv.min()
+        );
     }
 }
