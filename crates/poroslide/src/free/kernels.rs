@@ -200,6 +200,10 @@ pub(crate) struct Params {
 pub(crate) struct Kernels {
     pub harmonics: usize,
     pub collocation: usize,
+    /// `1/(n + 2)` (the radial moments of the harmonics) and `1/(k + 3)` (the
+    /// dissipation's antiderivative), `n, k ≤ max(N, 3)`.
+    inv_n2: Vec<f64>,
+    inv_k3: Vec<f64>,
     /// Gauss–Legendre rule on `[−1, 1]` used on every panel.
     quad: Vec<(f64, f64)>,
 }
@@ -207,9 +211,12 @@ pub(crate) struct Kernels {
 impl Kernels {
     pub fn new(harmonics: usize, collocation: usize, quad_per_panel: usize) -> Self {
         let rule = GaussLegendre::new(quad_per_panel.max(2).try_into().expect(">= 2"));
+        let len = (harmonics + 1).max(4);
         Self {
             harmonics,
             collocation,
+            inv_n2: (0..len).map(|n| 1.0 / (n as f64 + 2.0)).collect(),
+            inv_k3: (0..len).map(|k| 1.0 / (k as f64 + 3.0)).collect(),
             quad: rule.as_node_weight_pairs().to_vec(),
         }
     }
@@ -523,7 +530,7 @@ impl Kernels {
             let (mut pr, mut pim) = (r2, 0.0);
             let (mut sa, mut sk) = (0.0, 0.0);
             for n in 0..alpha.len() {
-                let f = pr / (n as f64 + 2.0);
+                let f = pr * self.inv_n2[n];
                 sa += alpha[n] * f;
                 sk += beta[n] * f;
                 let nr = pr * zr - pim * zi;
@@ -569,7 +576,7 @@ impl Kernels {
             for n in 0..n1 {
                 sa += alpha[n] * pr;
                 sk += beta[n] * pr;
-                t.d_alpha[n] += w * pr * rho / (n as f64 + 2.0);
+                t.d_alpha[n] += w * pr * rho * self.inv_n2[n];
                 let nr = pr * zr - pim * zi;
                 pim = pr * zi + pim * zr;
                 pr = nr;
@@ -660,19 +667,26 @@ impl Kernels {
             let rho = c.rho(th);
             let co = th.cos();
             coef.iter_mut().for_each(|v| *v = 0.0);
-            let (mut cp, mut cc) = (co, 1.0);
-            for (j, a) in alpha.iter().enumerate() {
-                coef[j] += a * cc;
-                let nx = 2.0 * co * cc - cp;
-                cp = cc;
-                cc = nx;
+            // cos nθ by two interleaved recurrences (as in `ray_quotient`).
+            let two_c2 = 2.0 * (2.0 * co * co - 1.0);
+            let mut t = [1.0, co, 0.5 * two_c2, co * (two_c2 - 1.0)];
+            for (n, (cn, a)) in coef.iter_mut().zip(alpha).enumerate() {
+                let slot = n & 3;
+                let tn = if n < 4 {
+                    t[slot]
+                } else {
+                    let v = two_c2 * t[(n + 2) & 3] - t[slot];
+                    t[slot] = v;
+                    v
+                };
+                *cn += a * tn;
             }
             coef[1] += co;
             coef[3] -= co;
-            for (k, (q, &v)) in anti_coef.iter_mut().zip(&coef).enumerate() {
-                *q = v / (k as f64 + 3.0);
+            for ((q, &v), &inv) in anti_coef.iter_mut().zip(&coef).zip(&self.inv_k3) {
+                *q = v * inv;
             }
-            let anti = |r: f64| anti_coef.iter().rev().fold(0.0, |acc, &q| acc * r + q) * r * r * r;
+            let anti = |r: f64| poly(&anti_coef, r) * r * r * r;
             // All samples of the ray at once (the same Horner sums, independent
             // chains: the latency of one overlaps the others).
             for (s, r) in rs.iter_mut().enumerate() {
@@ -695,6 +709,23 @@ impl Kernels {
         }
         2.0 * total
     }
+}
+
+/// `Σ_k coef[k] x^k` as `E(x²) + x O(x²)` (even and odd coefficients): two
+/// independent Horner chains, half the latency of one.
+fn poly(coef: &[f64], x: f64) -> f64 {
+    let y = x * x;
+    let mut pairs = coef.chunks_exact(2);
+    let (mut e, mut o) = match pairs.remainder() {
+        [last] => (*last, 0.0),
+        _ => (0.0, 0.0),
+    };
+    // (an odd count leaves the top coefficient, an even one, as E's start)
+    for pr in pairs.by_ref().rev() {
+        e = e * y + pr[0];
+        o = o * y + pr[1];
+    }
+    e + x * o
 }
 
 /// `out[i] = Σ_k coef[k] x[i]^k` by Horner, all points in one sweep over the
@@ -799,26 +830,41 @@ fn ray_quotient(
     buf: &mut Vec<f64>,
 ) -> usize {
     let n1 = alpha.len().max(4);
+    // Layout: q's coefficients in buf[n1..2n1 + 2] (two zeros of padding), then Q's
+    // into buf[..n1]. Every loop below carries its dependency over two indices (two
+    // independent chains), half the latency of the one-step recurrences.
     buf.clear();
-    buf.resize(n1, 0.0);
+    buf.resize(2 * n1 + 2, 0.0);
+    let (out, c) = buf.split_at_mut(n1);
     let co = theta.cos();
-    let (mut cp, mut cc) = (co, 1.0);
-    for n in 0..alpha.len() {
-        buf[n] = (p.a * alpha[n] + p.b * beta[n]) * cc;
-        let nx = 2.0 * co * cc - cp;
-        cp = cc;
-        cc = nx;
+    // cos nθ from cos((n + 2)θ) = 2 cos 2θ cos nθ − cos((n − 2)θ), even and odd n apart.
+    let two_c2 = 2.0 * (2.0 * co * co - 1.0);
+    let mut t = [1.0, co, 0.5 * two_c2, co * (two_c2 - 1.0)];
+    for (n, (cn, (&a, &b))) in c.iter_mut().zip(alpha.iter().zip(beta)).enumerate() {
+        let slot = n & 3;
+        let tn = if n < 4 {
+            t[slot]
+        } else {
+            let v = two_c2 * t[(n + 2) & 3] - t[slot];
+            t[slot] = v;
+            v
+        };
+        *cn = (p.a * a + p.b * b) * tn;
     }
-    buf[0] += 2.0 * p.b + 1.0;
-    buf[1] += p.a * co;
-    buf[2] -= 2.0 * p.b + 1.0;
-    buf[3] -= p.a * co;
-    // Deflate q(r) = (r − ρ) Q(r) + q(ρ): buf[i] ← coefficient i of Q (Horner).
-    let mut acc = 0.0;
+    c[0] += 2.0 * p.b + 1.0;
+    c[1] += p.a * co;
+    c[2] -= 2.0 * p.b + 1.0;
+    c[3] -= p.a * co;
+    // Deflate q(r) = (r − ρ) Q(r) + q(ρ): Q_i = c_{i+1} + ρ Q_{i+1}, taken two at a
+    // time, Q_i = (c_{i+1} + ρ c_{i+2}) + ρ² Q_{i+2} (Q_{n1−1} = Q_{n1} = 0 by the
+    // padding).
+    let r2 = rho * rho;
+    let (mut q_hi, mut q_lo) = (0.0, 0.0); // Q_{i+2}, Q_{i+1}
     for i in (0..n1).rev() {
-        let c = buf[i];
-        buf[i] = acc;
-        acc = c + rho * acc;
+        let qi = (c[i + 1] + rho * c[i + 2]) + r2 * q_hi;
+        out[i] = qi;
+        q_hi = q_lo;
+        q_lo = qi;
     }
     n1
 }
@@ -842,7 +888,7 @@ pub(crate) fn ray_margin_at_depth(
     let edge = eps * (1.0 + rho);
     let d = d.clamp(0.0, p.depth.min(rho).max(0.0));
     let r = rho - d;
-    let q = buf[..n1].iter().rev().fold(0.0, |s, &v| s * r + v);
+    let q = poly(&buf[..n1], r);
     band_mu(eps, edge, d, q)
 }
 
@@ -1005,7 +1051,7 @@ pub(crate) fn ray_margin_arg(
     }
     horner_many(coef, xs, qs);
     let coef = &*coef;
-    let q_at = |r: f64| coef.iter().rev().fold(0.0, |s, &v| s * r + v);
+    let q_at = |r: f64| poly(coef, r);
     let mu_with = |d: f64, q: f64| band_mu(eps, edge, d, q);
     let mu = |d: f64| {
         if eps + d <= 0.0 {
