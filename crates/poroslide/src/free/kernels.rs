@@ -728,37 +728,70 @@ fn poly(coef: &[f64], x: f64) -> f64 {
     e + x * o
 }
 
-/// `out[i] = Σ_k coef[k] x[i]^k` by Horner, all points in one sweep over the
-/// coefficients (bit for bit the same as one Horner loop per point).
+/// [`poly`] and its derivative, `f = E + x O`, `f' = 2x E' + O + 2y O'` (`y = x²`):
+/// four chains of half the length instead of one Horner sweep's two dependent ones.
+fn poly_and_slope(coef: &[f64], x: f64) -> (f64, f64) {
+    let y = x * x;
+    let mut pairs = coef.chunks_exact(2);
+    let (mut e, mut o) = match pairs.remainder() {
+        [last] => (*last, 0.0),
+        _ => (0.0, 0.0),
+    };
+    let (mut de, mut d_o) = (0.0, 0.0);
+    for pr in pairs.by_ref().rev() {
+        de = de * y + e;
+        e = e * y + pr[0];
+        d_o = d_o * y + o;
+        o = o * y + pr[1];
+    }
+    (e + x * o, 2.0 * x * de + o + 2.0 * y * d_o)
+}
+
+/// `out[i] = Σ_k coef[k] x[i]^k`, all points in one sweep over the coefficients (bit
+/// for bit the same as [`poly`] per point).
 fn horner_many(coef: &[f64], x: &[f64], out: &mut [f64]) {
-    const L: usize = 16;
+    const L: usize = 8;
     let out = &mut out[..x.len()];
-    // Blocks of L points held in registers through the whole coefficient sweep.
+    // Blocks of L points held in registers through the whole coefficient sweep, each
+    // point as `E(x²) + x O(x²)`: 2L independent chains of half the length.
     let mut xc = x.chunks_exact(L);
     let mut oc = out.chunks_exact_mut(L);
     for (xs, os) in (&mut xc).zip(&mut oc) {
-        let mut acc = [0.0; L];
         let xs: &[f64; L] = xs.try_into().expect("chunk of L");
-        for &c in coef.iter().rev() {
-            for l in 0..L {
-                acc[l] = acc[l] * xs[l] + c;
-            }
-        }
-        os.copy_from_slice(&acc);
+        os.copy_from_slice(&horner_block(coef, xs));
     }
     // The rest as one padded block (each lane's sum is independent of the others).
     let (xr, or) = (xc.remainder(), oc.into_remainder());
     if !xr.is_empty() {
         let mut xs = [xr[xr.len() - 1]; L];
         xs[..xr.len()].copy_from_slice(xr);
-        let mut acc = [0.0; L];
-        for &c in coef.iter().rev() {
-            for l in 0..L {
-                acc[l] = acc[l] * xs[l] + c;
-            }
-        }
-        or.copy_from_slice(&acc[..xr.len()]);
+        or.copy_from_slice(&horner_block(coef, &xs)[..xr.len()]);
     }
+}
+
+/// [`poly`] at `L` points at once.
+#[inline(always)]
+fn horner_block<const L: usize>(coef: &[f64], xs: &[f64; L]) -> [f64; L] {
+    let mut y = [0.0; L];
+    for l in 0..L {
+        y[l] = xs[l] * xs[l];
+    }
+    let mut pairs = coef.chunks_exact(2);
+    let (mut e, mut o) = match pairs.remainder() {
+        [last] => ([*last; L], [0.0; L]),
+        _ => ([0.0; L], [0.0; L]),
+    };
+    for pr in pairs.by_ref().rev() {
+        for l in 0..L {
+            e[l] = e[l] * y[l] + pr[0];
+            o[l] = o[l] * y[l] + pr[1];
+        }
+    }
+    let mut out = [0.0; L];
+    for l in 0..L {
+        out[l] = e[l] + xs[l] * o[l];
+    }
+    out
 }
 
 /// The root of the polynomial `coef` in `[a, b]` where it changes sign (`fa`, `fb` of
@@ -770,12 +803,7 @@ fn bracketed_root(coef: &[f64], mut a: f64, mut fa: f64, mut b: f64, fb: f64) ->
         x = 0.5 * (a + b);
     }
     for _ in 0..60 {
-        // value and slope in one Horner sweep
-        let (mut f, mut df) = (0.0, 0.0);
-        for &c in coef.iter().rev() {
-            df = df * x + f;
-            f = f * x + c;
-        }
+        let (f, df) = poly_and_slope(coef, x);
         if f == 0.0 {
             return x;
         }
@@ -1135,4 +1163,35 @@ fn parabolic_min(
         }
     }
     (s.x, s.fx)
+}
+
+#[cfg(test)]
+mod poly_tests {
+    use super::*;
+
+    /// The split Horner sums agree with the plain one (value, slope, many points).
+    #[test]
+    fn split_horner_sums_agree_with_plain_horner() {
+        for len in [1usize, 2, 3, 4, 5, 8, 41, 42] {
+            let coef: Vec<f64> = (0..len).map(|k| ((k * 7 + 3) % 11) as f64 - 5.0).collect();
+            let xs: Vec<f64> = (0..19).map(|i| -1.1 + 0.12 * i as f64).collect();
+            let mut many = vec![0.0; xs.len()];
+            horner_many(&coef, &xs, &mut many);
+            for (&x, &m) in xs.iter().zip(&many) {
+                let (mut f, mut df) = (0.0, 0.0);
+                for &c in coef.iter().rev() {
+                    df = df * x + f;
+                    f = f * x + c;
+                }
+                let scale = coef.iter().map(|c| c.abs()).sum::<f64>() * 1e-13;
+                let (p, dp) = poly_and_slope(&coef, x);
+                assert!((poly(&coef, x) - f).abs() <= scale, "{len} {x}");
+                assert!((m - f).abs() <= scale, "{len} {x}");
+                assert!(
+                    (p - f).abs() <= scale && (dp - df).abs() <= 50.0 * scale,
+                    "{len} {x}"
+                );
+            }
+        }
+    }
 }
