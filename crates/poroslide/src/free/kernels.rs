@@ -195,6 +195,17 @@ pub(crate) struct Params {
     pub depth: f64,
 }
 
+/// Quadrature nodes on a line ([`Kernels::node_values`]).
+#[derive(Debug, Default)]
+struct NodeValues {
+    theta: Vec<f64>,
+    weight: Vec<f64>,
+    rho: Vec<f64>,
+    cos: Vec<f64>,
+    zr: Vec<f64>,
+    zi: Vec<f64>,
+}
+
 /// Discretization of the kernels.
 #[derive(Debug, Clone)]
 pub(crate) struct Kernels {
@@ -227,6 +238,23 @@ impl Kernels {
             let (h, c) = (0.5 * (p[1] - p[0]), 0.5 * (p[1] + p[0]));
             self.quad.iter().map(move |&(x, w)| (c + h * x, h * w))
         })
+    }
+
+    /// The quadrature nodes of `panels` with the line's radius and `z = ρ̄ e^{iθ}`
+    /// there.
+    fn node_values(&self, c: &dyn Contour, panels: &[f64]) -> NodeValues {
+        let mut q = NodeValues::default();
+        for (th, w) in self.nodes(panels) {
+            let rho = c.rho(th);
+            let (s, co) = th.sin_cos();
+            q.theta.push(th);
+            q.weight.push(w);
+            q.rho.push(rho);
+            q.cos.push(co);
+            q.zr.push(rho * co);
+            q.zi.push(rho * s);
+        }
+        q
     }
 
     /// The collocation angles of a line: half on each side of the slope jump,
@@ -267,9 +295,9 @@ impl Kernels {
         let tk = c.kink();
         let angles = self.collocation_angles(tk);
         let m = angles.len();
-        let mut a = vec![0.0; m * n];
         let mut rhs = DMatrix::zeros(m, 2);
         let mut rhos = Vec::with_capacity(m);
+        let (mut zr, mut zi) = (Vec::with_capacity(m), Vec::with_capacity(m));
         let mut any_off = false;
         for (i, &th) in angles.iter().enumerate() {
             let rho = c.rho(th);
@@ -278,14 +306,8 @@ impl Kernels {
             }
             rhos.push(rho);
             let (s, co) = th.sin_cos();
-            let (zr, zi) = (rho * co, rho * s);
-            let (mut pr, mut pi) = (1.0, 0.0);
-            for j in 0..n {
-                a[j * m + i] = pr;
-                let nr = pr * zr - pi * zi;
-                pi = pr * zi + pi * zr;
-                pr = nr;
-            }
+            zr.push(rho * co);
+            zi.push(rho * s);
             let e = (1.0 - rho) * (1.0 + rho);
             any_off |= e != 0.0;
             rhs[(i, 0)] = -rho * co * e;
@@ -294,13 +316,24 @@ impl Kernels {
         if !any_off {
             return Ok(((vec![0.0; n], vec![0.0; n]), None));
         }
+        // Column j is Re zʲ at every angle: the powers of all the angles advance
+        // together (independent chains, contiguous columns), each column scaled to
+        // unit norm.
+        let mut a = Vec::with_capacity(m * n);
         let mut scale = vec![1.0; n];
-        for j in 0..n {
-            let col = &mut a[j * m..(j + 1) * m];
-            let nrm = col.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let (mut pr, mut pi) = (vec![1.0; m], vec![0.0; m]);
+        for sj in scale.iter_mut() {
+            let nrm = pr.iter().map(|v| v * v).sum::<f64>().sqrt();
             if nrm > 0.0 {
-                scale[j] = 1.0 / nrm;
-                col.iter_mut().for_each(|v| *v /= nrm);
+                *sj = 1.0 / nrm;
+                a.extend(pr.iter().map(|v| v / nrm));
+            } else {
+                a.extend_from_slice(&pr);
+            }
+            for i in 0..m {
+                let nr = pr[i] * zr[i] - pi[i] * zi[i];
+                pi[i] = pr[i] * zi[i] + pi[i] * zr[i];
+                pr[i] = nr;
             }
         }
         let amat = DMatrix::from_vec(m, n, a);
@@ -517,28 +550,36 @@ impl Kernels {
 
     pub fn integrals(&self, c: &dyn Contour, alpha: Vec<f64>, beta: Vec<f64>) -> LineShape {
         let panels = c.panels();
+        let q = self.node_values(c, &panels);
+        let nq = q.theta.len();
+        // Σ_n (α_n, β_n) Re zⁿ ρ̄²/(n + 2) at every node, the harmonics advancing
+        // together over the nodes (the same sums, in the same order, per node).
+        let (mut pr, mut pim) = (
+            q.rho.iter().map(|r| r * r).collect::<Vec<_>>(),
+            vec![0.0; nq],
+        );
+        let (mut sa, mut sk) = (vec![0.0; nq], vec![0.0; nq]);
+        for n in 0..alpha.len() {
+            let (an, bn, inv) = (alpha[n], beta[n], self.inv_n2[n]);
+            for i in 0..nq {
+                let f = pr[i] * inv;
+                sa[i] += an * f;
+                sk[i] += bn * f;
+                let nr = pr[i] * q.zr[i] - pim[i] * q.zi[i];
+                pim[i] = pr[i] * q.zi[i] + pim[i] * q.zr[i];
+                pr[i] = nr;
+            }
+        }
         let (mut ar, mut el, mut li, mut ki) = (0.0, 0.0, 0.0, 0.0);
-        for (th, w) in self.nodes(&panels) {
-            let rho = c.rho(th);
-            let (s, co) = th.sin_cos();
+        for i in 0..nq {
+            let (rho, co, w) = (q.rho[i], q.cos[i], q.weight[i]);
             let r2 = rho * rho;
             ar += w * 0.5 * r2;
             el += w * (0.5 * r2 - 0.25 * r2 * r2);
             let pa = co * (rho * r2 / 3.0 - rho * r2 * r2 / 5.0);
             let pk = r2 - 0.5 * r2 * r2;
-            let (zr, zi) = (rho * co, rho * s);
-            let (mut pr, mut pim) = (r2, 0.0);
-            let (mut sa, mut sk) = (0.0, 0.0);
-            for n in 0..alpha.len() {
-                let f = pr * self.inv_n2[n];
-                sa += alpha[n] * f;
-                sk += beta[n] * f;
-                let nr = pr * zr - pim * zi;
-                pim = pr * zi + pim * zr;
-                pr = nr;
-            }
-            li += w * (pa + sa);
-            ki += w * (pk + sk);
+            li += w * (pa + sa[i]);
+            ki += w * (pk + sk[i]);
         }
         LineShape {
             alpha,
@@ -565,30 +606,36 @@ impl Kernels {
             d_alpha: vec![0.0; n1],
             d_beta: vec![0.0; n1],
         };
-        for (th, w) in self.nodes(&panels) {
-            let rho = c.rho(th);
-            let (s, co) = th.sin_cos();
-            let r2 = rho * rho;
-            let (zr, zi) = (rho * co, rho * s);
-            // Re z^n ρ̄ (n ≥ 0): ∂/∂ρ̄ of Re z^n ρ̄²/(n + 2).
-            let (mut pr, mut pim) = (rho, 0.0);
-            let (mut sa, mut sk) = (0.0, 0.0);
-            for n in 0..n1 {
-                sa += alpha[n] * pr;
-                sk += beta[n] * pr;
-                t.d_alpha[n] += w * pr * rho * self.inv_n2[n];
-                let nr = pr * zr - pim * zi;
-                pim = pr * zi + pim * zr;
-                pr = nr;
+        let q = self.node_values(c, &panels);
+        let nq = q.theta.len();
+        // Re zⁿ ρ̄ (n ≥ 0): ∂/∂ρ̄ of Re zⁿ ρ̄²/(n + 2); the harmonics advance together
+        // over the nodes (the same sums, in the same order, per node and per harmonic).
+        let (mut pr, mut pim) = (q.rho.clone(), vec![0.0; nq]);
+        let (mut sa, mut sk) = (vec![0.0; nq], vec![0.0; nq]);
+        for n in 0..n1 {
+            let (an, bn, inv) = (alpha[n], beta[n], self.inv_n2[n]);
+            let mut dn = t.d_alpha[n];
+            for i in 0..nq {
+                sa[i] += an * pr[i];
+                sk[i] += bn * pr[i];
+                dn += q.weight[i] * pr[i] * q.rho[i] * inv;
+                let nr = pr[i] * q.zr[i] - pim[i] * q.zi[i];
+                pim[i] = pr[i] * q.zi[i] + pim[i] * q.zr[i];
+                pr[i] = nr;
             }
+            t.d_alpha[n] = dn;
+        }
+        for i in 0..nq {
+            let (rho, co, w) = (q.rho[i], q.cos[i], q.weight[i]);
+            let r2 = rho * rho;
             let d_area = w * rho;
             let d_elastic = w * (rho - rho * r2);
-            let d_lift = w * (co * (r2 - r2 * r2) + sa);
-            let d_ind = w * (2.0 * rho - 2.0 * rho * r2 + sk);
-            t.angles.push(th);
-            t.rho.push(rho);
+            let d_lift = w * (co * (r2 - r2 * r2) + sa[i]);
+            let d_ind = w * (2.0 * rho - 2.0 * rho * r2 + sk[i]);
             t.d_rho.push([d_area, d_elastic, d_lift, d_ind]);
         }
+        t.angles = q.theta;
+        t.rho = q.rho;
         t.d_beta.copy_from_slice(&t.d_alpha);
         t
     }
