@@ -201,6 +201,9 @@ impl ContourLine {
 
 /// θ folded onto `[0, π]` (even, 2π-periodic).
 fn fold(theta: f64) -> f64 {
+    if (0.0..=PI).contains(&theta) {
+        return theta; // (what the remainder gives, without its division)
+    }
     let t = theta.rem_euclid(2.0 * PI);
     if t > PI {
         2.0 * PI - t

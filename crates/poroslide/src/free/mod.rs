@@ -1197,7 +1197,7 @@ impl FreeModel {
             None => (None, f64::INFINITY),
         };
         // The least-squares Jacobian's SVD, kept while the (chord) Jacobian is.
-        let mut svd: Option<nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> = None;
+        let mut svd: Option<LsStep> = None;
         // The last accepted step with the current Jacobian.
         let mut chord_prev: Option<f64> = None;
         let mut fresh = false;
@@ -1284,9 +1284,7 @@ impl FreeModel {
             let solved = if square {
                 jm.clone().lu().solve(&(-&f))
             } else {
-                svd.get_or_insert_with(|| jm.clone().svd(true, true))
-                    .solve(&(-&f), 1e-13)
-                    .ok()
+                svd.get_or_insert_with(|| LsStep::new(jm)).solve(&(-&f))
             };
             let step = match solved {
                 Some(s) if s.iter().all(|v| v.is_finite()) => s,
@@ -1779,6 +1777,43 @@ impl FreeModel {
 
 fn s_line_or(l: &ContourLine) -> ContourLine {
     l.clone()
+}
+
+/// The Gauss–Newton step's least-squares solve with a (chord) Jacobian, factored once
+/// for all the steps that reuse it: Householder QR, or the SVD (singular values below
+/// 1e-13 dropped) where `R`'s diagonal spans more than 1e10 (a nearly rank-deficient
+/// Jacobian). The QR is a few times cheaper than the SVD at this size (≈ 49 × 17).
+enum LsStep {
+    Qr(
+        nalgebra::linalg::QR<f64, nalgebra::Dyn, nalgebra::Dyn>,
+        DMatrix<f64>,
+    ),
+    Svd(nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>),
+}
+
+impl LsStep {
+    fn new(j: &DMatrix<f64>) -> Self {
+        let qr = j.clone().qr();
+        let r = qr.r();
+        let d = r.diagonal().abs();
+        let (lo, hi) = (d.min(), d.max());
+        if hi > 0.0 && lo > 1e-10 * hi && j.nrows() >= j.ncols() {
+            LsStep::Qr(qr, r)
+        } else {
+            LsStep::Svd(j.clone().svd(true, true))
+        }
+    }
+
+    fn solve(&self, rhs: &DVector<f64>) -> Option<DVector<f64>> {
+        match self {
+            LsStep::Qr(qr, r) => {
+                let mut b = rhs.clone();
+                qr.q_tr_mul(&mut b);
+                r.solve_upper_triangular(&b.rows(0, r.ncols()).into_owned())
+            }
+            LsStep::Svd(svd) => svd.solve(rhs, 1e-13).ok(),
+        }
+    }
 }
 
 /// Secant predictor of a line at `l` from lines at `l0` and `l1`.
