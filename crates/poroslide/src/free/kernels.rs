@@ -206,6 +206,28 @@ struct NodeValues {
     zi: Vec<f64>,
 }
 
+/// The stress along the rays of one state: `q(r) = Σ γ_n cos nθ rⁿ + (2B + 1)(1 − r²)
+/// + A cos θ (r − r³)` with `γ_n = A α_n + B β_n` combined once for all the rays (the
+/// margin functions below take it instead of `α`, `β` and the parameters apart).
+#[derive(Debug, Clone)]
+pub(crate) struct RayCoefficients {
+    gamma: Vec<f64>,
+    pub p: Params,
+}
+
+impl RayCoefficients {
+    pub fn new(alpha: &[f64], beta: &[f64], p: Params) -> Self {
+        Self {
+            gamma: alpha
+                .iter()
+                .zip(beta)
+                .map(|(&a, &b)| p.a * a + p.b * b)
+                .collect(),
+            p,
+        }
+    }
+}
+
 /// Discretization of the kernels.
 #[derive(Debug, Clone)]
 pub(crate) struct Kernels {
@@ -715,18 +737,13 @@ impl Kernels {
             let co = th.cos();
             coef.iter_mut().for_each(|v| *v = 0.0);
             // cos nθ by two interleaved recurrences (as in `ray_quotient`).
-            let two_c2 = 2.0 * (2.0 * co * co - 1.0);
-            let mut t = [1.0, co, 0.5 * two_c2, co * (two_c2 - 1.0)];
-            for (n, (cn, a)) in coef.iter_mut().zip(alpha).enumerate() {
-                let slot = n & 3;
-                let tn = if n < 4 {
-                    t[slot]
-                } else {
-                    let v = two_c2 * t[(n + 2) & 3] - t[slot];
-                    t[slot] = v;
-                    v
-                };
-                *cn += a * tn;
+            let mut chebyshev = CosMultiples::new(co);
+            for (pair, a) in coef.chunks_mut(2).zip(alpha.chunks(2)) {
+                let (even, odd) = chebyshev.next_pair();
+                pair[0] += a[0] * even;
+                if let (Some(cn), Some(an)) = (pair.get_mut(1), a.get(1)) {
+                    *cn += an * odd;
+                }
             }
             coef[1] += co;
             coef[3] -= co;
@@ -773,6 +790,35 @@ fn poly(coef: &[f64], x: f64) -> f64 {
         o = o * y + pr[1];
     }
     e + x * o
+}
+
+/// `cos nθ` for `n = 0, 1, 2, …` in pairs `(cos 2kθ, cos (2k+1)θ)`, from
+/// `cos((n + 2)θ) = 2 cos 2θ cos nθ − cos((n − 2)θ)`: the even and the odd multiples
+/// are two independent recurrences (half the latency of the one-step Chebyshev
+/// recurrence), held in registers.
+struct CosMultiples {
+    two_c2: f64,
+    even: (f64, f64),
+    odd: (f64, f64),
+}
+
+impl CosMultiples {
+    fn new(co: f64) -> Self {
+        let two_c2 = 2.0 * (2.0 * co * co - 1.0);
+        Self {
+            two_c2,
+            even: (1.0, 0.5 * two_c2),
+            odd: (co, co * (two_c2 - 1.0)),
+        }
+    }
+
+    #[inline(always)]
+    fn next_pair(&mut self) -> (f64, f64) {
+        let out = (self.even.0, self.odd.0);
+        self.even = (self.even.1, self.two_c2 * self.even.1 - self.even.0);
+        self.odd = (self.odd.1, self.two_c2 * self.odd.1 - self.odd.0);
+        out
+    }
 }
 
 /// [`poly`] and its derivative, `f = E + x O`, `f' = 2x E' + O + 2y O'` (`y = x²`):
@@ -882,29 +928,21 @@ fn bracketed_root(coef: &[f64], mut a: f64, mut fa: f64, mut b: f64, fb: f64) ->
 /// refinement of an interior minimum when `refine`.
 #[allow(clippy::too_many_arguments)] // the ray, its line and the band, all scalars
 pub(crate) fn ray_margin(
-    alpha: &[f64],
-    beta: &[f64],
-    p: Params,
+    rc: &RayCoefficients,
     theta: f64,
     rho: f64,
     samples: usize,
     refine: bool,
     buf: &mut Vec<f64>,
 ) -> f64 {
-    ray_margin_arg(alpha, beta, p, theta, rho, samples, refine, buf).0
+    ray_margin_arg(rc, theta, rho, samples, refine, buf).0
 }
 
 /// The coefficients of `Q` with `q(r) = (r − ρ) Q(r) + q(ρ)` along the ray at `theta`
 /// into `buf[..n1]` (returns `n1`): what [`ray_margin`] evaluates at the band depths.
-fn ray_quotient(
-    alpha: &[f64],
-    beta: &[f64],
-    p: Params,
-    theta: f64,
-    rho: f64,
-    buf: &mut Vec<f64>,
-) -> usize {
-    let n1 = alpha.len().max(4);
+fn ray_quotient(rc: &RayCoefficients, theta: f64, rho: f64, buf: &mut Vec<f64>) -> usize {
+    let p = rc.p;
+    let n1 = rc.gamma.len().max(4);
     // Layout: q's coefficients in buf[n1..2n1 + 2] (two zeros of padding), then Q's
     // into buf[..n1]. Every loop below carries its dependency over two indices (two
     // independent chains), half the latency of the one-step recurrences.
@@ -913,18 +951,13 @@ fn ray_quotient(
     let (out, c) = buf.split_at_mut(n1);
     let co = theta.cos();
     // cos nθ from cos((n + 2)θ) = 2 cos 2θ cos nθ − cos((n − 2)θ), even and odd n apart.
-    let two_c2 = 2.0 * (2.0 * co * co - 1.0);
-    let mut t = [1.0, co, 0.5 * two_c2, co * (two_c2 - 1.0)];
-    for (n, (cn, (&a, &b))) in c.iter_mut().zip(alpha.iter().zip(beta)).enumerate() {
-        let slot = n & 3;
-        let tn = if n < 4 {
-            t[slot]
-        } else {
-            let v = two_c2 * t[(n + 2) & 3] - t[slot];
-            t[slot] = v;
-            v
-        };
-        *cn = (p.a * a + p.b * b) * tn;
+    let mut chebyshev = CosMultiples::new(co);
+    for (pair, g) in c.chunks_mut(2).zip(rc.gamma.chunks(2)) {
+        let (even, odd) = chebyshev.next_pair();
+        pair[0] = g[0] * even;
+        if let (Some(cn), Some(gn)) = (pair.get_mut(1), g.get(1)) {
+            *cn = gn * odd;
+        }
     }
     c[0] += 2.0 * p.b + 1.0;
     c[1] += p.a * co;
@@ -950,15 +983,14 @@ fn ray_quotient(
 /// theorem) — what the Jacobian columns use.
 #[allow(clippy::too_many_arguments)] // the ray, its line and the depth, all scalars
 pub(crate) fn ray_margin_at_depth(
-    alpha: &[f64],
-    beta: &[f64],
-    p: Params,
+    rc: &RayCoefficients,
     theta: f64,
     rho: f64,
     d: f64,
     buf: &mut Vec<f64>,
 ) -> f64 {
-    let n1 = ray_quotient(alpha, beta, p, theta, rho, buf);
+    let n1 = ray_quotient(rc, theta, rho, buf);
+    let p = rc.p;
     let eps = 1.0 - rho;
     let edge = eps * (1.0 + rho);
     let d = d.clamp(0.0, p.depth.min(rho).max(0.0));
@@ -1095,16 +1127,15 @@ fn band_mu(eps: f64, edge: f64, d: f64, q: f64) -> f64 {
 /// [`ray_margin`] and the band depth `d` where the minimum is (∞ at the band's end).
 #[allow(clippy::too_many_arguments)] // the ray, its line and the band, all scalars
 pub(crate) fn ray_margin_arg(
-    alpha: &[f64],
-    beta: &[f64],
-    p: Params,
+    rc: &RayCoefficients,
     theta: f64,
     rho: f64,
     samples: usize,
     refine: bool,
     buf: &mut Vec<f64>,
 ) -> (f64, f64) {
-    let n1 = ray_quotient(alpha, beta, p, theta, rho, buf);
+    let n1 = ray_quotient(rc, theta, rho, buf);
+    let p = rc.p;
     let eps = 1.0 - rho;
     let edge = eps * (1.0 + rho);
     let depth = p.depth.min(rho);

@@ -60,7 +60,7 @@ mod tests;
 pub(crate) use kernels::Params;
 #[cfg(test)]
 pub(crate) use kernels::{Contour, SiEllipse};
-use kernels::{IntTangent, Kernels, LineShape, LsFactor, LsTangent};
+use kernels::{IntTangent, Kernels, LineShape, LsFactor, LsTangent, RayCoefficients};
 pub use line::ContourLine;
 
 /// Errors of the free-line model; every variant carries the offending numbers.
@@ -393,6 +393,8 @@ struct Eval {
     abar: f64,
     abar_dot: f64,
     params: Params,
+    /// The stress along the rays, combined once from the coefficients and `params`.
+    rays: RayCoefficients,
     /// The least-squares factorization of the line (none for a circle or a line
     /// evaluated by [`FreeModel::evaluate_near`]); shared, as evaluations are cloned.
     factor: Option<Arc<LsFactor>>,
@@ -816,6 +818,7 @@ impl FreeModel {
         }
         let params = self.params(prob, abar, abar_dot);
         Ok(Eval {
+            rays: RayCoefficients::new(&shape.alpha, &shape.beta, params),
             line,
             shape,
             abar,
@@ -826,16 +829,7 @@ impl FreeModel {
     }
 
     fn ray(&self, e: &Eval, t: f64, samples: usize, buf: &mut Vec<f64>) -> f64 {
-        kernels::ray_margin(
-            &e.shape.alpha,
-            &e.shape.beta,
-            e.params,
-            t,
-            e.line.radius(t),
-            samples,
-            true,
-            buf,
-        )
+        kernels::ray_margin(&e.rays, t, e.line.radius(t), samples, true, buf)
     }
 
     fn dense_margin_of(
@@ -846,6 +840,7 @@ impl FreeModel {
         p: Params,
     ) -> (f64, f64) {
         let mut buf = Vec::new();
+        let rc = RayCoefficients::new(alpha, beta, p);
         let ns = 4 * self.config.band_samples;
         let m = self.config.check_samples;
         let mut angles: Vec<f64> = if self.config.edge_scope == EdgeScope::Axis {
@@ -871,8 +866,7 @@ impl FreeModel {
         let mut values: Vec<(f64, f64)> = angles
             .into_iter()
             .map(|t| {
-                let v =
-                    kernels::ray_margin(alpha, beta, p, t, line.radius(t), screen, true, &mut buf);
+                let v = kernels::ray_margin(&rc, t, line.radius(t), screen, true, &mut buf);
                 (v, t)
             })
             .collect();
@@ -883,8 +877,7 @@ impl FreeModel {
         values[..k]
             .iter()
             .map(|&(v, t)| {
-                let fine =
-                    kernels::ray_margin(alpha, beta, p, t, line.radius(t), ns, true, &mut buf);
+                let fine = kernels::ray_margin(&rc, t, line.radius(t), ns, true, &mut buf);
                 (v.min(fine), t)
             })
             .chain(values[k..].iter().copied())
@@ -950,16 +943,7 @@ impl FreeModel {
         let mut r = DVector::zeros(angles.len());
         let mut depths = Vec::with_capacity(angles.len());
         for (i, &t) in angles.iter().enumerate() {
-            let (v, d) = kernels::ray_margin_arg(
-                &e.shape.alpha,
-                &e.shape.beta,
-                e.params,
-                t,
-                e.line.radius(t),
-                bs,
-                true,
-                buf,
-            );
+            let (v, d) = kernels::ray_margin_arg(&e.rays, t, e.line.radius(t), bs, true, buf);
             let w = if joint && i == 0 {
                 FOOTPRINT_WEIGHT
             } else {
@@ -987,15 +971,7 @@ impl FreeModel {
         DVector::from_iterator(
             angles.len(),
             angles.iter().zip(depths).enumerate().map(|(i, (&t, &d))| {
-                let v = kernels::ray_margin_at_depth(
-                    &e.shape.alpha,
-                    &e.shape.beta,
-                    e.params,
-                    t,
-                    e.line.radius(t),
-                    d,
-                    buf,
-                );
+                let v = kernels::ray_margin_at_depth(&e.rays, t, e.line.radius(t), d, buf);
                 let w = if joint && i == 0 {
                     FOOTPRINT_WEIGHT
                 } else {

@@ -284,7 +284,14 @@ fn kernels_reproduce_the_si_model_on_its_ellipse() {
         (0..=2000)
             .map(|i| {
                 let t = PI * i as f64 / 2000.0;
-                kernels::ray_margin(&sh.alpha, &sh.beta, p, t, ell.rho(t), 40, true, buf)
+                kernels::ray_margin(
+                    &kernels::RayCoefficients::new(&sh.alpha, &sh.beta, p),
+                    t,
+                    ell.rho(t),
+                    40,
+                    true,
+                    buf,
+                )
             })
             .fold(f64::INFINITY, f64::min)
     };
