@@ -348,7 +348,8 @@ impl Kernels {
             let nrm = pr.iter().map(|v| v * v).sum::<f64>().sqrt();
             if nrm > 0.0 {
                 *sj = 1.0 / nrm;
-                a.extend(pr.iter().map(|v| v / nrm));
+                let inv = *sj;
+                a.extend(pr.iter().map(|v| v * inv));
             } else {
                 a.extend_from_slice(&pr);
             }

@@ -1194,3 +1194,25 @@ fn collocation_condition() {
         );
     }
 }
+
+#[test]
+#[ignore]
+fn cold_rate_probe() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let t = std::time::Instant::now();
+    let r = m.rate(1.0, 12.4).unwrap();
+    println!(
+        "cold rate 1.0 @ 12.4: {:?} it {} ev {}",
+        t.elapsed(),
+        r.iterations,
+        r.evaluations
+    );
+    let t = std::time::Instant::now();
+    let r = m.rate_impl(1.0, 12.4, None, false).unwrap();
+    println!(
+        "cold rate (no derived): {:?} it {} ev {}",
+        t.elapsed(),
+        r.iterations,
+        r.evaluations
+    );
+}
