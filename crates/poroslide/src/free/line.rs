@@ -136,15 +136,20 @@ impl ContourLine {
     /// to its free-arc node values `v_1..v_K` (the spline is linear in them; zero on the
     /// footprint), row-major `thetas.len() × K`: what the analytic Jacobian of the
     /// line solve needs at the collocation, quadrature and margin angles.
+    #[cfg(test)]
     pub(crate) fn arc_basis(&self, thetas: &[f64]) -> Vec<f64> {
+        self.arc_basis_with(&self.unit_second_derivatives(), thetas)
+    }
+
+    /// The second derivatives of the splines through the unit node vectors:
+    /// `m[i * K + j]` is `M_i` of the spline with `v_j = 1`, all other values 0 (what
+    /// [`Self::arc_basis_with`] combines; computed once for several angle sets).
+    pub(crate) fn unit_second_derivatives(&self) -> Vec<f64> {
         let k = self.values.len() - 1;
-        let mut out = vec![0.0; thetas.len() * k];
-        if self.is_circle() || k == 0 {
-            return out;
-        }
-        // Second derivatives of the spline through each unit node vector: `m[i * k + j]`
-        // is `M_i` of the spline with `v_j = 1` (node j + 1), all other values 0.
         let mut m = vec![0.0; (k + 1) * k];
+        if self.is_circle() || k == 0 {
+            return m;
+        }
         let mut y = vec![0.0; k + 1];
         for j in 0..k {
             y.iter_mut().for_each(|v| *v = 0.0);
@@ -153,6 +158,16 @@ impl ContourLine {
             for i in 0..=k {
                 m[i * k + j] = mj[i];
             }
+        }
+        m
+    }
+
+    /// [`Self::arc_basis`] from [`Self::unit_second_derivatives`].
+    pub(crate) fn arc_basis_with(&self, m: &[f64], thetas: &[f64]) -> Vec<f64> {
+        let k = self.values.len() - 1;
+        let mut out = vec![0.0; thetas.len() * k];
+        if self.is_circle() || k == 0 {
+            return out;
         }
         for (row, &theta) in out.chunks_exact_mut(k).zip(thetas) {
             let t = fold(theta);

@@ -913,6 +913,23 @@ impl FreeModel {
         out
     }
 
+    /// [`Self::residuals`] and, in the contour scope, the band depths of the rows'
+    /// minima (what a Jacobian at this line differences at).
+    fn residuals_with_depths(
+        &self,
+        e: &Eval,
+        c: f64,
+        joint: bool,
+        buf: &mut Vec<f64>,
+    ) -> (DVector<f64>, Option<Vec<f64>>) {
+        if self.config.edge_scope == EdgeScope::Contour {
+            let (r, d) = self.residuals_and_depths(e, c, joint, buf);
+            (r, Some(d))
+        } else {
+            (self.residuals(e, c, joint, buf), None)
+        }
+    }
+
     /// The angles of the rows of [`Self::residuals`] in the contour scope: θ_d first
     /// when `joint`, then `interval_points` per node interval, the node last (so that
     /// one point per interval is node collocation).
@@ -988,7 +1005,7 @@ impl FreeModel {
     /// ([`Kernels::coefficient_jacobian`]), the integrals', the force balance's
     /// (`ā` in steady state, `ā̇` for a rate) and each row's
     /// ([`kernels::ray_margin_gradient`]), with `∂ρ̄/∂v_j` from the spline
-    /// ([`ContourLine::arc_basis`]). The same derivatives as finite differences of
+    /// (`ContourLine::arc_basis_with`). The same derivatives as finite differences of
     /// the linearized evaluations (to their `O(h)`), at the cost of about two of them
     /// instead of `K`. `None` without a factorization.
     fn node_jacobian(
@@ -1003,12 +1020,14 @@ impl FreeModel {
             return Ok(None);
         };
         let k = e.line.arc_values().len();
+        let unit = e.line.unit_second_derivatives();
+        let basis_at = |angles: &[f64]| e.line.arc_basis_with(&unit, angles);
         let (da, db) = self
             .kernels
-            .coefficient_jacobian(f, t, &e.line.arc_basis(f.angles()), k)?;
+            .coefficient_jacobian(f, t, &basis_at(f.angles()), k)?;
         let dint = self
             .kernels
-            .integral_jacobian(ti, &e.line.arc_basis(ti.angles()), k, &da, &db);
+            .integral_jacobian(ti, &basis_at(ti.angles()), k, &da, &db);
         let (pe0, abar, sh) = (prob.pe0(), e.abar, &e.shape);
         // Per column: (δA, δB, δD) from the force balance.
         let dparams: Vec<[f64; 3]> = dint
@@ -1031,7 +1050,7 @@ impl FreeModel {
             })
             .collect();
         let angles = self.residual_angles(&e.line, joint);
-        let basis = e.line.arc_basis(&angles);
+        let basis = basis_at(&angles);
         let (alpha, beta) = (&sh.alpha, &sh.beta);
         let n1 = alpha.len();
         let rows = angles.len();
@@ -1158,7 +1177,7 @@ impl FreeModel {
             DVector::from_column_slice(e.line.arc_values())
         };
         let n = x.len();
-        let mut f = self.residuals(&e, c, joint, &mut buf);
+        let (mut f, mut f_depths) = self.residuals_with_depths(&e, c, joint, &mut buf);
         // More margins than unknowns: Gauss–Newton on their squares; the residuals
         // then do not vanish and convergence is on the step.
         let rows = f.len();
@@ -1215,8 +1234,7 @@ impl FreeModel {
                 });
                 // Contour scope: each row at the band depth of its minimum on the
                 // base line (envelope theorem), differenced against the same rows.
-                let depths = (self.config.edge_scope == EdgeScope::Contour)
-                    .then(|| self.residuals_and_depths(&e, c, joint, &mut buf).1);
+                let depths = f_depths.clone();
                 // The node columns analytically (first order in the line's change, as the
                 // finite differences of the linearized evaluations were): one pass for
                 // all columns; θ_d, which moves the collocation, by a difference.
@@ -1294,21 +1312,21 @@ impl FreeModel {
                 clampx(&mut v);
                 if let Ok(en) = self.evaluate(prob, line_of(&v), Some(e.abar)) {
                     evals += 1;
-                    let fnew = self.residuals(&en, c, joint, &mut buf);
+                    let (fnew, dnew) = self.residuals_with_depths(&en, c, joint, &mut buf);
                     let enough = if square {
                         fnew.norm() < (1.0 - 1e-4 * lambda) * f0 || fnew.amax() <= tol
                     } else {
                         fnew.norm_squared() <= f0 * f0 - 1e-4 * lambda * predicted
                     };
                     if enough {
-                        accepted = Some((en, v, fnew));
+                        accepted = Some((en, v, fnew, dnew));
                         break;
                     }
                 }
                 lambda *= 0.5;
             }
             match accepted {
-                Some((en, v, fnew)) => {
+                Some((en, v, fnew, dnew)) => {
                     let dx = &v - &x;
                     let df = &fnew - &f;
                     let dxn = dx.norm_squared();
@@ -1340,6 +1358,7 @@ impl FreeModel {
                         jac = None;
                     }
                     f = fnew;
+                    f_depths = dnew;
                     last_step = Some(dx);
                 }
                 None => {
