@@ -1136,16 +1136,123 @@ pub(crate) fn ray_margin_arg(
     buf: &mut Vec<f64>,
 ) -> (f64, f64) {
     let n1 = ray_quotient(rc, theta, rho, buf);
+    let need = n1 + 2 * samples.max(2);
+    if buf.len() < need {
+        buf.resize(need, 0.0);
+    }
+    let (coef, scratch) = buf.split_at_mut(n1);
+    band_minimum(coef, rc.p, rho, samples, refine, scratch)
+}
+
+/// [`ray_margin_arg`] for four rays at once: their quotients `Q` side by side (four
+/// independent chains in each recurrence), then each ray's band as
+/// [`ray_margin_arg`] does it (the same operations: the results are identical).
+pub(crate) fn ray_margin_arg_x4(
+    rc: &RayCoefficients,
+    theta: [f64; 4],
+    rho: [f64; 4],
+    samples: usize,
+    refine: bool,
+    buf: &mut Vec<f64>,
+) -> [(f64, f64); 4] {
     let p = rc.p;
+    let g = &rc.gamma;
+    let n1 = g.len().max(4);
+    let ns = samples.max(2);
+    buf.clear();
+    // Q of lane l in buf[l n1..(l + 1) n1]; c (lane-interleaved, two zero rows of
+    // padding) after them; then the band scratch.
+    buf.resize(4 * n1 + 4 * (n1 + 2) + 2 * ns, 0.0);
+    let (qs, rest) = buf.split_at_mut(4 * n1);
+    let (c, scratch) = rest.split_at_mut(4 * (n1 + 2));
+    let co = theta.map(f64::cos);
+    let mut cos = co.map(CosMultiples::new);
+    for (k, gp) in g.chunks(2).enumerate() {
+        let n = 2 * k;
+        for l in 0..4 {
+            let (even, odd) = cos[l].next_pair();
+            c[4 * n + l] = gp[0] * even;
+            if let Some(gn) = gp.get(1) {
+                c[4 * (n + 1) + l] = gn * odd;
+            }
+        }
+    }
+    for l in 0..4 {
+        c[l] += 2.0 * p.b + 1.0;
+        c[4 + l] += p.a * co[l];
+        c[8 + l] -= 2.0 * p.b + 1.0;
+        c[12 + l] -= p.a * co[l];
+    }
+    let r2 = rho.map(|r| r * r);
+    let (mut q_hi, mut q_lo) = ([0.0; 4], [0.0; 4]);
+    for i in (0..n1).rev() {
+        for l in 0..4 {
+            let qi = (c[4 * (i + 1) + l] + rho[l] * c[4 * (i + 2) + l]) + r2[l] * q_hi[l];
+            qs[l * n1 + i] = qi;
+            q_hi[l] = q_lo[l];
+            q_lo[l] = qi;
+        }
+    }
+    let mut out = [(0.0, 0.0); 4];
+    for l in 0..4 {
+        out[l] = band_minimum(
+            &qs[l * n1..(l + 1) * n1],
+            p,
+            rho[l],
+            samples,
+            refine,
+            scratch,
+        );
+    }
+    out
+}
+
+/// [`ray_margin_arg`] at every angle of `thetas` (radii `rhos`), four at a time
+/// ([`ray_margin_arg_x4`], identical values).
+pub(crate) fn ray_margins(
+    rc: &RayCoefficients,
+    thetas: &[f64],
+    rhos: &[f64],
+    samples: usize,
+    refine: bool,
+    buf: &mut Vec<f64>,
+) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(thetas.len());
+    let (mut tq, mut rq) = (thetas.chunks_exact(4), rhos.chunks_exact(4));
+    for (t, r) in (&mut tq).zip(&mut rq) {
+        out.extend(ray_margin_arg_x4(
+            rc,
+            [t[0], t[1], t[2], t[3]],
+            [r[0], r[1], r[2], r[3]],
+            samples,
+            refine,
+            buf,
+        ));
+    }
+    for (&t, &r) in tq.remainder().iter().zip(rq.remainder()) {
+        out.push(ray_margin_arg(rc, t, r, samples, refine, buf));
+    }
+    out
+}
+
+/// The band part of [`ray_margin_arg`] from the ray's quotient `coef` (`scratch`: at
+/// least `2 samples` values).
+fn band_minimum(
+    coef: &[f64],
+    p: Params,
+    rho: f64,
+    samples: usize,
+    refine: bool,
+    scratch: &mut [f64],
+) -> (f64, f64) {
     let eps = 1.0 - rho;
     let edge = eps * (1.0 + rho);
     let depth = p.depth.min(rho);
     let ns = if depth <= 0.0 { 1 } else { samples.max(2) };
-    // Scratch after the coefficients: the band points and Q there, all evaluated in
-    // one Horner sweep (the same sums as one at a time).
-    buf.resize(n1 + 2 * ns, 0.0);
-    let (coef, rest) = buf.split_at_mut(n1);
-    let (xs, qs) = rest.split_at_mut(ns);
+    // The band points and Q there, all evaluated in one Horner sweep (the same sums
+    // as one at a time).
+    let (xs, rest) = scratch.split_at_mut(ns);
+    let qs = &mut rest[..ns];
     let d_of = |i: usize| {
         if ns == 1 {
             0.0
@@ -1157,7 +1264,6 @@ pub(crate) fn ray_margin_arg(
         *x = rho - d_of(i);
     }
     horner_many(coef, xs, qs);
-    let coef = &*coef;
     let q_at = |r: f64| poly(coef, r);
     let mu_with = |d: f64, q: f64| band_mu(eps, edge, d, q);
     let mu = |d: f64| {
@@ -1247,6 +1353,35 @@ fn parabolic_min(
 #[cfg(test)]
 mod poly_tests {
     use super::*;
+
+    /// Four rays at a time give the one-at-a-time values bit for bit.
+    #[test]
+    fn four_rays_at_once_equal_one_at_a_time() {
+        let alpha: Vec<f64> = (0..41)
+            .map(|n| 0.3 * (-0.7f64).powi(n) / (1.0 + n as f64))
+            .collect();
+        let beta: Vec<f64> = (0..41).map(|n| -0.2 * 0.6f64.powi(n)).collect();
+        let p = Params {
+            a: 5.7,
+            b: -0.4,
+            depth: 0.0125,
+        };
+        let rc = RayCoefficients::new(&alpha, &beta, p);
+        let thetas: Vec<f64> = (0..23).map(|i| 0.137 * i as f64).collect();
+        let rhos: Vec<f64> = thetas
+            .iter()
+            .map(|t| 1.0 - 0.04 * (t / PI).powi(2))
+            .collect();
+        let mut buf = Vec::new();
+        for (samples, refine) in [(5, true), (10, true), (3, false)] {
+            let batch = ray_margins(&rc, &thetas, &rhos, samples, refine, &mut buf);
+            for ((&t, &r), &b) in thetas.iter().zip(&rhos).zip(&batch) {
+                let one = ray_margin_arg(&rc, t, r, samples, refine, &mut buf);
+                assert_eq!(one.0.to_bits(), b.0.to_bits(), "θ = {t}");
+                assert_eq!(one.1.to_bits(), b.1.to_bits(), "θ = {t}");
+            }
+        }
+    }
 
     /// The split Horner sums agree with the plain one (value, slope, many points).
     #[test]

@@ -863,13 +863,15 @@ impl FreeModel {
         // is the band minimum or just above it), then the lowest ones again with four
         // times the band depths. The minimum of the contour is at one of those.
         let screen = self.config.band_samples.max(2);
-        let mut values: Vec<(f64, f64)> = angles
-            .into_iter()
-            .map(|t| {
-                let v = kernels::ray_margin(&rc, t, line.radius(t), screen, true, &mut buf);
-                (v, t)
-            })
-            .collect();
+        // (four rays at a time: the same values, the recurrences of four rays side by
+        // side)
+        let rhos: Vec<f64> = angles.iter().map(|&t| line.radius(t)).collect();
+        let mut values: Vec<(f64, f64)> =
+            kernels::ray_margins(&rc, &angles, &rhos, screen, true, &mut buf)
+                .into_iter()
+                .zip(&angles)
+                .map(|((m, _), &t)| (m, t))
+                .collect();
         let k = DENSE_RECHECKED.min(values.len());
         if k < values.len() {
             values.select_nth_unstable_by(k, |a, b| a.0.total_cmp(&b.0));
@@ -957,10 +959,11 @@ impl FreeModel {
     ) -> (DVector<f64>, Vec<f64>) {
         let bs = 2 * self.config.band_samples;
         let angles = self.residual_angles(&e.line, joint);
+        let rhos: Vec<f64> = angles.iter().map(|&t| e.line.radius(t)).collect();
         let mut r = DVector::zeros(angles.len());
         let mut depths = Vec::with_capacity(angles.len());
-        for (i, &t) in angles.iter().enumerate() {
-            let (v, d) = kernels::ray_margin_arg(&e.rays, t, e.line.radius(t), bs, true, buf);
+        let margins = kernels::ray_margins(&e.rays, &angles, &rhos, bs, true, buf);
+        for (i, &(v, d)) in margins.iter().enumerate() {
             let w = if joint && i == 0 {
                 FOOTPRINT_WEIGHT
             } else {
@@ -1427,10 +1430,12 @@ impl FreeModel {
         }
         let n = ((td / (PI / 180.0)).ceil() as usize).max(4);
         let step = td / n as f64;
+        let angles: Vec<f64> = (0..=n).map(|i| step * i as f64).collect();
+        let rhos: Vec<f64> = angles.iter().map(|&t| e.line.radius(t)).collect();
         let mut best = (0.0, f64::INFINITY);
-        for i in 0..=n {
-            let t = step * i as f64;
-            let v = self.ray(e, t, bs, buf);
+        for (&t, &(v, _)) in angles.iter().zip(&kernels::ray_margins(
+            &e.rays, &angles, &rhos, bs, true, buf,
+        )) {
             if v < best.1 {
                 best = (t, v);
             }
