@@ -854,12 +854,19 @@ fn horner_many(coef: &[f64], x: &[f64], out: &mut [f64]) {
         let xs: &[f64; L] = xs.try_into().expect("chunk of L");
         os.copy_from_slice(&horner_block(coef, xs));
     }
-    // The rest as one padded block (each lane's sum is independent of the others).
+    // The rest: a block of four (padded) for three or four points, one at a time for
+    // fewer (each point's sum is independent of the others and the same either way).
     let (xr, or) = (xc.remainder(), oc.into_remainder());
-    if !xr.is_empty() {
-        let mut xs = [xr[xr.len() - 1]; L];
-        xs[..xr.len()].copy_from_slice(xr);
-        or.copy_from_slice(&horner_block(coef, &xs)[..xr.len()]);
+    let mut at = 0;
+    if xr.len() >= 3 {
+        let mut xs = [xr[xr.len() - 1]; 4];
+        let k = xr.len().min(4);
+        xs[..k].copy_from_slice(&xr[..k]);
+        or[..k].copy_from_slice(&horner_block(coef, &xs)[..k]);
+        at = k;
+    }
+    for (o, &x) in or[at..].iter_mut().zip(&xr[at..]) {
+        *o = poly(coef, x);
     }
 }
 
