@@ -300,7 +300,9 @@ impl Kernels {
 
     /// Series coefficients `(α, β)` with `g_adv = g_ind = 0` on the line, by least
     /// squares on `collocation` angles spread on `[0, π]`, clustered at the kink
-    /// (MODEL.md §7 item 1; one Householder QR for both right-hand sides).
+    /// (MODEL.md §7 item 1; both right-hand sides by the corrected semi-normal
+    /// equations, [`Self::semi_normal`], or a Householder QR where those are
+    /// ill-conditioned).
     #[cfg(test)]
     pub fn coefficients(&self, c: &dyn Contour) -> Result<(Vec<f64>, Vec<f64>), FreeError> {
         self.coefficients_factored(c).map(|(ab, _)| ab)

@@ -17,8 +17,9 @@
 //! Unknowns `(θ_d, ρ̄(t_1..t_K))`; equations: `μ = c` at `θ_d` (on the footprint
 //! side, weighted so that it holds almost exactly) and at `interval_points` (default 3)
 //! angles per node interval of the free arc, the node last, **in the least-squares
-//! sense** (Gauss–Newton: finite-difference Jacobian from first-order updates of the
-//! line's series factorization, rows at their minimizing band depths, backtracking).
+//! sense** (Gauss–Newton: the node columns of the Jacobian analytically, to first order
+//! from the line's series factorization, the θ_d column by a difference; rows at their
+//! minimizing band depths; backtracking).
 //! Imposing the margin between the nodes too is what keeps the iteration off the
 //! spurious zig-zag lines that node collocation admits (MODEL.md §10 pitfall: they
 //! trapped warm chains at several Pe0 before). The iteration ends on a small step from
@@ -1126,7 +1127,8 @@ impl FreeModel {
 
     /// Newton's method for a square system (Broyden updates), Gauss–Newton for a
     /// least-squares one (chord Jacobian, refreshed when progress is slow and to
-    /// confirm convergence); finite-difference Jacobian, backtracking,
+    /// confirm convergence); analytic node columns where the line is factored (else
+    /// finite differences), backtracking,
     /// on [`Self::residuals`]: for the free-arc values at the line's `θ_d`, or, when
     /// `joint`, for `θ_d` too.
     fn solve_arc(
