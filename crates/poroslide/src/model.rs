@@ -387,8 +387,9 @@ impl ContactModel for FreeModel {
         Ok(free_rate(&FreeModel::rate(self, abar, pe0)?))
     }
 
-    /// With a workspace made by `RateWorkspace::for_rates_only` (crate-private) (an ODE right-hand
-    /// side) the dissipation integral is skipped: `friction_ratio` is then NaN.
+    /// With a workspace made for an ODE right-hand side (the crate's
+    /// `RateWorkspace::for_rates_only`) the dissipation integral is skipped:
+    /// `friction_ratio` is then NaN.
     fn rate_with(
         &self,
         abar: f64,
