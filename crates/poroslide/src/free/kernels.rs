@@ -920,8 +920,9 @@ fn bracketed_root(coef: &[f64], mut a: f64, mut fa: f64, mut b: f64, fb: f64) ->
         if !(xn > a && xn < b && xn.is_finite()) {
             xn = 0.5 * (a + b);
         }
-        // Quadratic convergence: a step below 1e-9 leaves an error of order 1e-18.
-        if (xn - x).abs() < 1e-9 || b - a < 1e-15 {
+        // Quadratic convergence: a step below 1e-6 leaves an error of order 1e-12 in
+        // the root, which enters ∫|f| at second order (≈ 1e-24).
+        if (xn - x).abs() < 1e-6 || b - a < 1e-15 {
             return xn;
         }
         x = xn;
