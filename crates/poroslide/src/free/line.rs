@@ -111,21 +111,7 @@ impl ContourLine {
         if t <= self.detach || self.is_circle() {
             return 1.0;
         }
-        let k = self.values.len() - 1;
-        // Interval by bisection on the knots.
-        let (mut lo, mut hi) = (0usize, k);
-        while hi - lo > 1 {
-            let mid = (lo + hi) / 2;
-            if self.knots[mid] <= t {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        let j = lo.min(k - 1);
-        let h = self.knots[j + 1] - self.knots[j];
-        let b = (t - self.knots[j]) / h;
-        let a = 1.0 - b;
+        let (j, a, b, h) = self.interval(t);
         let (m0, m1) = (self.second[j], self.second[j + 1]);
         a * self.values[j]
             + b * self.values[j + 1]
@@ -174,19 +160,7 @@ impl ContourLine {
             if t <= self.detach {
                 continue;
             }
-            let (mut lo, mut hi) = (0usize, k);
-            while hi - lo > 1 {
-                let mid = (lo + hi) / 2;
-                if self.knots[mid] <= t {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            let i = lo.min(k - 1);
-            let h = self.knots[i + 1] - self.knots[i];
-            let b = (t - self.knots[i]) / h;
-            let a = 1.0 - b;
+            let (i, a, b, h) = self.interval(t);
             let (c0, c1) = ((a * a * a - a) * h * h / 6.0, (b * b * b - b) * h * h / 6.0);
             for j in 0..k {
                 row[j] = c0 * m[i * k + j] + c1 * m[(i + 1) * k + j];
@@ -198,6 +172,26 @@ impl ContourLine {
             row[i] += b;
         }
         out
+    }
+
+    /// The spline interval `j` holding `t` (on the free arc, folded), the weights
+    /// `a = 1 − b`, `b = (t − t_j)/h` and the interval's width `h` (bisection on the
+    /// knots).
+    fn interval(&self, t: f64) -> (usize, f64, f64, f64) {
+        let k = self.values.len() - 1;
+        let (mut lo, mut hi) = (0usize, k);
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if self.knots[mid] <= t {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let j = lo.min(k - 1);
+        let h = self.knots[j + 1] - self.knots[j];
+        let b = (t - self.knots[j]) / h;
+        (j, 1.0 - b, b, h)
     }
 
     /// Largest `ρ̄` on the free arc (sampled 64 times per interval): a line is only

@@ -1217,6 +1217,8 @@ fn cold_rate_probe() {
     );
 }
 
+/// The cost of one ray's margin, one at a time and four at a time (the numbers of
+/// docs/performance.md, third pass).
 #[test]
 #[ignore]
 fn ray_cost_probe() {
@@ -1231,64 +1233,28 @@ fn ray_cost_probe() {
     let angles: Vec<f64> = (0..1000).map(|i| PI * i as f64 / 999.0).collect();
     let rhos: Vec<f64> = angles.iter().map(|&t| s.line.radius(t)).collect();
     let mut buf = Vec::new();
-    let n = 200;
-    let t = std::time::Instant::now();
-    let mut acc = 0.0;
-    for _ in 0..n {
-        for (&th, &r) in angles.iter().zip(&rhos) {
-            acc += kernels::ray_margin(&rc, th, r, 5, true, &mut buf);
+    let reps = 200;
+    let mut time = |what: &str, f: &mut dyn FnMut(&mut Vec<f64>) -> f64| {
+        let t = std::time::Instant::now();
+        let acc: f64 = (0..reps).map(|_| f(&mut buf)).sum();
+        println!("{what}: {:?} per ray ({acc})", t.elapsed() / (reps * 1000));
+    };
+    let one = |refine: bool| {
+        let (angles, rhos, rc) = (&angles, &rhos, &rc);
+        move |buf: &mut Vec<f64>| -> f64 {
+            angles
+                .iter()
+                .zip(rhos)
+                .map(|(&t, &r)| kernels::ray_margin(rc, t, r, 5, refine, buf))
+                .sum()
         }
-    }
-    println!(
-        "ray_margin(5, refine): {:?} per ray ({acc})",
-        t.elapsed() / (n * 1000)
-    );
-    let t = std::time::Instant::now();
-    for _ in 0..n {
-        for (&th, &r) in angles.iter().zip(&rhos) {
-            acc += kernels::ray_margin(&rc, th, r, 5, false, &mut buf);
-        }
-    }
-    println!(
-        "ray_margin(5, no refine): {:?} per ray ({acc})",
-        t.elapsed() / (n * 1000)
-    );
-    let t = std::time::Instant::now();
-    for _ in 0..n {
-        for (&th, &r) in angles.iter().zip(&rhos) {
-            acc += kernels::ray_margin_at_depth(&rc, th, r, 0.005, &mut buf);
-        }
-    }
-    println!(
-        "ray_margin_at_depth (quotient + 1 poly): {:?} per ray ({acc})",
-        t.elapsed() / (n * 1000)
-    );
-    let t = std::time::Instant::now();
-    for _ in 0..n {
-        for &th in angles.iter() {
-            acc += s.line.radius(th) + th.cos();
-        }
-    }
-    println!(
-        "radius + cos: {:?} per ray ({acc})",
-        t.elapsed() / (n * 1000)
-    );
-    let t = std::time::Instant::now();
-    for _ in 0..n {
-        for (th, r) in angles.chunks_exact(4).zip(rhos.chunks_exact(4)) {
-            let v = kernels::ray_margin_arg_x4(
-                &rc,
-                [th[0], th[1], th[2], th[3]],
-                [r[0], r[1], r[2], r[3]],
-                5,
-                true,
-                &mut buf,
-            );
-            acc += v[0].0 + v[1].0 + v[2].0 + v[3].0;
-        }
-    }
-    println!(
-        "ray_margin_arg_x4(5, refine): {:?} per ray ({acc})",
-        t.elapsed() / (n * 1000)
-    );
+    };
+    time("ray_margin (5 samples, refined)", &mut one(true));
+    time("ray_margin (5 samples)", &mut one(false));
+    time("ray_margins, four at a time", &mut |buf| {
+        kernels::ray_margins(&rc, &angles, &rhos, 5, true, buf)
+            .iter()
+            .map(|v| v.0)
+            .sum()
+    });
 }
