@@ -935,9 +935,8 @@ fn bracketed_root(coef: &[f64], mut a: f64, mut fa: f64, mut b: f64, fb: f64) ->
 /// `μ = σ̄ / (ā² (1 − r̄))`, `r̄ = ρ̄ − d` (MODEL.md §10: not degenerate at `ρ̄ = 1`,
 /// same sign as `σ̄`). The contour value of `σ̄/ā²` is its exact value `1 − ρ̄²`
 /// (the least-squares residual there is discarded), so on the footprint `μ` is the
-/// inward stress gradient at the edge. `samples ≥ 2` band points, then a Brent
+/// inward stress gradient at the edge. `samples ≥ 2` band points, then a parabolic
 /// refinement of an interior minimum when `refine`.
-#[allow(clippy::too_many_arguments)] // the ray, its line and the band, all scalars
 pub(crate) fn ray_margin(
     rc: &RayCoefficients,
     theta: f64,
@@ -992,7 +991,6 @@ fn ray_quotient(rc: &RayCoefficients, theta: f64, rho: f64, buf: &mut Vec<f64>) 
 /// `theta`: at the minimizing depth of [`ray_margin_arg`] it is the ray's margin, and
 /// its change with the line at that fixed depth is the margin's derivative (envelope
 /// theorem) — what the Jacobian columns use.
-#[allow(clippy::too_many_arguments)] // the ray, its line and the depth, all scalars
 pub(crate) fn ray_margin_at_depth(
     rc: &RayCoefficients,
     theta: f64,
@@ -1136,7 +1134,6 @@ fn band_mu(eps: f64, edge: f64, d: f64, q: f64) -> f64 {
 }
 
 /// [`ray_margin`] and the band depth `d` where the minimum is (∞ at the band's end).
-#[allow(clippy::too_many_arguments)] // the ray, its line and the band, all scalars
 pub(crate) fn ray_margin_arg(
     rc: &RayCoefficients,
     theta: f64,
