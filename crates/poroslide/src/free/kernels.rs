@@ -1047,14 +1047,7 @@ pub(crate) fn ray_margin_gradient(
     coef[1] += p.a * co;
     coef[2] -= 2.0 * p.b + 1.0;
     coef[3] -= p.a * co;
-    let slope_at = |x: f64| {
-        let (mut f, mut df) = (0.0, 0.0);
-        for &c in coef.iter().rev() {
-            df = df * x + f;
-            f = f * x + c;
-        }
-        df
-    };
+    let slope_at = |x: f64| poly_and_slope(&coef, x).1;
     let eps = 1.0 - rho;
     let dmax = p.depth.min(rho).max(0.0);
     let dc = d.clamp(0.0, dmax);
