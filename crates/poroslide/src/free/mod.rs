@@ -25,10 +25,16 @@
 //! trapped warm chains at several Pe0 before). The iteration ends on a small step from
 //! a Jacobian computed at (within 1e-6 of) its line — a stale Jacobian's fixed point is
 //! not the least-squares minimum, and the answer would depend on the warm start. The
-//! offset `c ≥ 0` starts at 0 and is raised, uniformly, only as far as a **dense check
-//! of the whole contour** (48 angles per node interval, as many on the footprint, the
-//! lowest rechecked with 20 band depths) demands, by a secant on the dense minimum from
-//! the offset-free solution (so `c` does not depend on the path either): a line that
+//! offset `c ≥ 0` is raised, uniformly, only as far as a **dense check of the whole
+//! contour** (48 angles per node interval, as many on the footprint, the lowest
+//! rechecked with 20 band depths) demands: `c` is the offset at which the dense minimum
+//! of the least-squares line is 1e-5 (0 where the offset-free line already has that
+//! margin), a function of the problem only. It is solved for together with the line
+//! ([`FreeModel::pinned`]: the dense minimum's angle pinned, its margin one more
+//! equation, `c` one more unknown), from a nearby state's line and offset or from the
+//! offset-free solution; a secant on the dense minimum over fixed-offset solves is
+//! the fallback where that iteration fails (measured: a few rates at Pe0 = 25 near
+//! 0.8 ā_s). So a line that
 //! meets the criterion at its fit points only is never returned. Where the footprint's
 //! own margin would turn negative before `θ_d`, a bracketed secant on the detachment
 //! angle takes over (the area grows with `θ_d`, so the solution is the largest `θ_d`
@@ -292,8 +298,9 @@ pub struct FreeState {
     pub beta: Vec<f64>,
     /// The uniform offset `c ≥ 0` of the margins at the fit points that makes the line
     /// admissible between them (0 for a circle): the slack the discretization needs,
-    /// set from the offset-free solve's dense minimum, so that it does not depend on
-    /// the path (warm start or cold) that reached the state.
+    /// defined as the offset at which the dense minimum of the least-squares line is
+    /// 1e-5 (0 where the offset-free line already has that margin), so that it does
+    /// not depend on the path (warm start or cold) that reached the state.
     pub offset: f64,
     /// Smallest rescaled band margin `μ` found by the dense acceptance check of the
     /// whole contour (≥ −`check_tolerance`; `2(ā⁻⁴ − āPe0)` for a circle).
@@ -307,6 +314,10 @@ pub struct FreeState {
     /// confirmed on a Jacobian computed at the final line).
     #[serde(skip)]
     pub(crate) jacobian: Option<Arc<DMatrix<f64>>>,
+    /// The dense check's angle number whose margin pinned the offset (a warm start
+    /// from this state pins the same one first; the answer does not depend on it).
+    #[serde(skip)]
+    pub(crate) pin: Option<usize>,
 }
 
 impl FreeState {
@@ -412,16 +423,23 @@ impl Mode {
     const FULL: Mode = Mode { derived: true };
 }
 
-/// The dense margin the offset iteration aims at (the acceptance check allows up to
-/// `check_tolerance` where it stalls).
+/// How far below 0 a footprint margin (and, in the fallback secant on the offset, the
+/// dense minimum) may be (the acceptance check allows up to `check_tolerance`).
 const OFFSET_TARGET: f64 = 1e-6;
 
-/// Where the offset iteration aims the dense minimum: just above 0, well inside
-/// `[−OFFSET_TARGET, OFFSET_SLACK]`.
+/// The dense minimum that defines the offset: `c = max(0, c*)`, with `c*` the offset
+/// whose least-squares line has this dense minimum ([`FreeModel::pinned`]). Just above
+/// 0, so that the returned line is admissible on the dense set, by a margin far below
+/// the discretization's slack (≈ 1e-4).
 const OFFSET_GOAL: f64 = 1e-5;
 
-/// Largest dense minimum the offset iteration accepts: above it the offset is lowered
-/// (the line would be admissible but slack).
+/// How far from [`OFFSET_GOAL`] the dense minimum of a pinned solution may be: the
+/// iteration ends on steps below [`LS_STEP_TOLERANCE`] once the pinned margin is within
+/// a quarter of this; the other angles of the dense check may then be lower by rounding.
+const PIN_TOLERANCE: f64 = 2e-7;
+
+/// Largest dense minimum the fallback secant on the offset accepts: above it the offset
+/// is lowered (the line would be admissible but slack).
 const OFFSET_SLACK: f64 = 5e-5;
 
 /// Largest dense margin of an accepted free line: above it the line is admissible but
@@ -474,6 +492,41 @@ struct Solution {
     jac_moved: f64,
     /// The offset `c` of the margins this line was solved at.
     offset: f64,
+    /// The dense check's angle number whose margin pins the offset
+    /// ([`FreeModel::pinned`]); none where the offset was not pinned.
+    pin: Option<usize>,
+}
+
+impl Solution {
+    /// A converged iteration's line, refused if it collapsed onto the apex.
+    fn converged(
+        prob: Problem,
+        eval: Eval,
+        (iterations, evaluations): (usize, usize),
+        jac: Option<DMatrix<f64>>,
+        jac_moved: f64,
+        offset: f64,
+        pin: Option<usize>,
+    ) -> Result<Self, FreeError> {
+        if eval
+            .line
+            .arc_values()
+            .iter()
+            .any(|&v| v <= NODE_FLOOR + 1e-9)
+        {
+            return Err(prob.fail("the line collapsed onto the apex"));
+        }
+        Ok(Solution {
+            eval,
+            iterations,
+            evaluations,
+            dense: None,
+            jac,
+            jac_moved,
+            offset,
+            pin,
+        })
+    }
 }
 
 /// The free-contact-line model (MODEL.md §10). Immutable, `Send + Sync`; warm starts
@@ -547,9 +600,13 @@ impl FreeModel {
     ) -> Result<FreeState, FreeError> {
         let at = |p: f64| Problem::Steady { pe0: p };
         if let Some(h) = hint.filter(|h| self.usable_hint(h) && h.abar_dot == 0.0) {
-            if let Ok(s) =
-                self.solve_line(at(pe0), h.line.clone(), Some(h.abar), h.jacobian.as_deref())
-            {
+            if let Ok(s) = self.solve_line(
+                at(pe0),
+                h.line.clone(),
+                Some(h.abar),
+                h.jacobian.as_deref(),
+                Self::offset_hint(h),
+            ) {
                 if let Ok(st) = self.accept(at(pe0), s, mode) {
                     return Ok(st);
                 }
@@ -613,7 +670,13 @@ impl FreeModel {
         let prob = Problem::Rate { abar, pe0 };
         let at = |a: f64| Problem::Rate { abar: a, pe0 };
         if let Some(h) = hint.filter(|h| self.usable_hint(h)) {
-            if let Ok(s) = self.solve_line(prob, h.line.clone(), None, h.jacobian.as_deref()) {
+            if let Ok(s) = self.solve_line(
+                prob,
+                h.line.clone(),
+                None,
+                h.jacobian.as_deref(),
+                Self::offset_hint(h),
+            ) {
                 if let Ok(st) = self.accept(prob, s, mode) {
                     return Ok(st);
                 }
@@ -732,6 +795,7 @@ impl FreeModel {
             iterations: 0,
             evaluations: 0,
             jacobian: None,
+            pin: None,
         }
     }
 
@@ -840,9 +904,15 @@ impl FreeModel {
         beta: &[f64],
         p: Params,
     ) -> (f64, f64) {
-        let mut buf = Vec::new();
-        let rc = RayCoefficients::new(alpha, beta, p);
-        let ns = 4 * self.config.band_samples;
+        let (m, t, _) = self.dense_scan(line, &RayCoefficients::new(alpha, beta, p));
+        (m, t)
+    }
+
+    /// The angles of the dense check of a line: `4 check_samples` on the footprint
+    /// `[0, θ_d]`, `check_samples` in each node interval of the free arc, and π (the
+    /// axis scope: 0 and π). An index into this list names the same place on any
+    /// line with as many nodes (it moves with θ_d and the nodes).
+    fn dense_angles(&self, line: &ContourLine) -> Vec<f64> {
         let m = self.config.check_samples;
         let mut angles: Vec<f64> = if self.config.edge_scope == EdgeScope::Axis {
             vec![0.0, PI]
@@ -860,6 +930,14 @@ impl FreeModel {
             a
         };
         angles.push(PI);
+        angles
+    }
+
+    /// The dense check: `(μ_min, θ at μ_min, its index in [`Self::dense_angles`])`.
+    fn dense_scan(&self, line: &ContourLine, rc: &RayCoefficients) -> (f64, f64, usize) {
+        let mut buf = Vec::new();
+        let ns = 4 * self.config.band_samples;
+        let angles = self.dense_angles(line);
         // Screening: every angle with the solver's band sampling (refined, so each value
         // is the band minimum or just above it), then the lowest ones again with four
         // times the band depths. The minimum of the contour is at one of those.
@@ -867,24 +945,45 @@ impl FreeModel {
         // (four rays at a time: the same values, the recurrences of four rays side by
         // side)
         let rhos: Vec<f64> = angles.iter().map(|&t| line.radius(t)).collect();
-        let mut values: Vec<(f64, f64)> =
-            kernels::ray_margins(&rc, &angles, &rhos, screen, true, &mut buf)
+        let mut values: Vec<(f64, usize)> =
+            kernels::ray_margins(rc, &angles, &rhos, screen, true, &mut buf)
                 .into_iter()
-                .zip(&angles)
-                .map(|((m, _), &t)| (m, t))
+                .enumerate()
+                .map(|(i, (m, _))| (m, i))
                 .collect();
         let k = DENSE_RECHECKED.min(values.len());
         if k < values.len() {
             values.select_nth_unstable_by(k, |a, b| a.0.total_cmp(&b.0));
         }
-        values[..k]
+        let (m, i) = values[..k]
             .iter()
-            .map(|&(v, t)| {
-                let fine = kernels::ray_margin(&rc, t, line.radius(t), ns, true, &mut buf);
-                (v.min(fine), t)
+            .map(|&(v, i)| {
+                let t = angles[i];
+                let fine = kernels::ray_margin(rc, t, rhos[i], ns, true, &mut buf);
+                (v.min(fine), i)
             })
             .chain(values[k..].iter().copied())
-            .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a })
+            .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
+        (m, angles[i], i)
+    }
+
+    /// The dense check's value at its angle number `index` of `e`'s line (the smaller
+    /// of the screening and the fine band minimum, as [`Self::dense_scan`] takes it
+    /// there), with the band depth of that minimum and the angle: the pinned margin of
+    /// [`Self::pinned`].
+    fn pin_margin(&self, e: &Eval, index: usize, buf: &mut Vec<f64>) -> (f64, f64, f64) {
+        let angles = self.dense_angles(&e.line);
+        let t = angles[index.min(angles.len() - 1)];
+        let rho = e.line.radius(t);
+        let screen = self.config.band_samples.max(2);
+        let ns = 4 * self.config.band_samples;
+        let (vs, ds) = kernels::ray_margin_arg(&e.rays, t, rho, screen, true, buf);
+        let (vf, df) = kernels::ray_margin_arg(&e.rays, t, rho, ns, true, buf);
+        if vf <= vs {
+            (vf, df, t)
+        } else {
+            (vs, ds, t)
+        }
     }
 
     /// The residuals of the discrete problem (MODEL.md §10): the band margin minus the
@@ -1019,6 +1118,7 @@ impl FreeModel {
         joint: bool,
         depths: &[f64],
         (t, ti): &(LsTangent, IntTangent),
+        extra: Option<(f64, f64)>,
     ) -> Result<Option<DMatrix<f64>>, FreeError> {
         let Some(f) = e.factor.as_deref() else {
             return Ok(None);
@@ -1053,7 +1153,12 @@ impl FreeModel {
                 }
             })
             .collect();
-        let angles = self.residual_angles(&e.line, joint);
+        let mut angles = self.residual_angles(&e.line, joint);
+        let mut depths = depths.to_vec();
+        if let Some((theta, depth)) = extra {
+            angles.push(theta);
+            depths.push(depth);
+        }
         let basis = basis_at(&angles);
         let (alpha, beta) = (&sh.alpha, &sh.beta);
         let n1 = alpha.len();
@@ -1061,7 +1166,7 @@ impl FreeModel {
         let mut gmat = DMatrix::zeros(rows, n1);
         let mut grads = Vec::with_capacity(rows);
         let mut g = Vec::new();
-        for (i, (&th, &d)) in angles.iter().zip(depths).enumerate() {
+        for (i, (&th, &d)) in angles.iter().zip(&depths).enumerate() {
             let w = if joint && i == 0 {
                 FOOTPRINT_WEIGHT
             } else {
@@ -1244,7 +1349,7 @@ impl FreeModel {
                 // finite differences of the linearized evaluations were): one pass for
                 // all columns; θ_d, which moves the collocation, by a difference.
                 let analytic = match (&depths, &tangent) {
-                    (Some(d), Some(tg)) => self.node_jacobian(prob, &e, joint, d, tg)?,
+                    (Some(d), Some(tg)) => self.node_jacobian(prob, &e, joint, d, tg, None)?,
                     _ => None,
                 };
                 let f_base = match (&depths, &analytic) {
@@ -1395,18 +1500,197 @@ impl FreeModel {
                 }
             }
         }
-        if e.line.arc_values().iter().any(|&v| v <= NODE_FLOOR + 1e-9) {
-            return Err(prob.fail("the line collapsed onto the apex"));
+        Solution::converged(prob, e, (it, evals), jac, moved, c, None)
+    }
+
+    /// The offset-pinned Gauss–Newton solve (contour scope, θ_d an unknown): the
+    /// least-squares line of the margins at offset `c` ([`Self::residuals`], joint),
+    /// with `c` itself an unknown fixed by the dense check's margin at its angle number
+    /// `pin` equalling [`OFFSET_GOAL`]. Each step is the least-squares step at fixed
+    /// `c` plus the offset's own column, `δx = δx₀ + δc J⁺w` (`w` the rows' weights),
+    /// with `δc` from the linearized pin `μ* + g·δx = OFFSET_GOAL`; its fixed point is
+    /// `Jᵀf = 0` (the least-squares line at that `c`) and `μ* = OFFSET_GOAL`, so the
+    /// answer is the offset at which the dense minimum reaches the goal, whatever the
+    /// start. As in [`Self::newton`], it ends only on a small step from a Jacobian
+    /// current at its line. `jac0`: a previous solve's `(rows + 1) × n` Jacobian (the
+    /// pin's gradient last), to start with, never counted current.
+    fn pinned(
+        &self,
+        prob: Problem,
+        start: Eval,
+        mut evals: usize,
+        c0: f64,
+        pin: usize,
+        jac0: Option<&DMatrix<f64>>,
+    ) -> Result<Solution, FreeError> {
+        let mut buf = Vec::new();
+        if start.line.is_circle() || self.config.edge_scope != EdgeScope::Contour {
+            return Err(prob.fail("the pinned offset needs a free arc in the contour scope"));
         }
-        Ok(Solution {
-            eval: e,
-            iterations: it,
-            evaluations: evals,
-            dense: None,
-            jac,
-            jac_moved: moved,
-            offset: c,
-        })
+        let line_of = |x: &DVector<f64>| ContourLine::new(x[0], &x.as_slice()[1..]);
+        let mut e = start;
+        let mut c = c0;
+        let mut x = {
+            let mut v = vec![e.line.detachment_angle()];
+            v.extend_from_slice(e.line.arc_values());
+            DVector::from_vec(v)
+        };
+        let n = x.len();
+        let (mut f, mut depths) = self.residuals_and_depths(&e, c, true, &mut buf);
+        let rows = f.len();
+        let mut p = self.pin_margin(&e, pin, &mut buf);
+        // ∂f/∂c = −w: the footprint row is weighted, the others not.
+        let weights = DVector::from_fn(rows, |i, _| if i == 0 { FOOTPRINT_WEIGHT } else { 1.0 });
+        let mut jac = jac0.filter(|j| j.shape() == (rows + 1, n)).cloned();
+        // How far the line moved since the Jacobian was computed, and whether it was
+        // computed here at all (a previous solve's is never current).
+        let mut moved = 0.0;
+        let mut stale = jac.is_some();
+        let mut ls: Option<(LsStep, DVector<f64>)> = None;
+        let mut chord_prev: Option<f64> = None;
+        let mut it = 0;
+        loop {
+            it += 1;
+            if it > 30 {
+                return Err(prob.fail("the pinned-offset iteration did not converge"));
+            }
+            if jac.is_none() {
+                let (jm, spent) = self.pinned_jacobian(prob, &e, c, &depths, (p.1, pin))?;
+                evals += spent;
+                jac = Some(jm);
+                stale = false;
+                moved = 0.0;
+                ls = None;
+                chord_prev = None;
+            }
+            let jm = jac.as_ref().expect("set above");
+            let g = jm.row(rows).transpose();
+            if ls.is_none() {
+                let step = LsStep::new(&jm.rows(0, rows).into_owned());
+                let u = step
+                    .solve(&weights)
+                    .ok_or_else(|| prob.fail("singular pinned-offset Jacobian"))?;
+                ls = Some((step, u));
+            }
+            let (step, u) = ls.as_ref().expect("set above");
+            let s0 = step
+                .solve(&(-&f))
+                .ok_or_else(|| prob.fail("singular pinned-offset Jacobian"))?;
+            let gu = g.dot(u);
+            if gu.is_nan() || gu.abs() <= 1e-9 {
+                return Err(prob.fail("the pinned margin does not follow the offset"));
+            }
+            let dc = (OFFSET_GOAL - p.0 - g.dot(&s0)) / gu;
+            let dx = &s0 + dc * u;
+            if !(dx.iter().all(|v| v.is_finite()) && dc.is_finite()) {
+                return Err(prob.fail("non-finite pinned-offset step"));
+            }
+            let current = !stale && moved <= JACOBIAN_CURRENT;
+            // (The pinned margin moves by up to ~10 per unit step in ρ̄: a step below
+            // the tolerance is still taken while it misses the goal.)
+            let pinned_ok = (p.0 - OFFSET_GOAL).abs() <= 0.25 * PIN_TOLERANCE;
+            if dx.amax() <= LS_STEP_TOLERANCE && dc.abs() <= LS_STEP_TOLERANCE && pinned_ok {
+                if current {
+                    break;
+                }
+                jac = None; // confirm with a Jacobian at this line
+                continue;
+            }
+            // A chord Jacobian's fixed point lies ≈ 0.005–0.05 of the distance moved
+            // since it was computed (more for a previous solve's) from the least-squares
+            // line: steps below that fraction only approach the wrong point.
+            if !current && dx.amax() < 0.05 * moved {
+                jac = None;
+                continue;
+            }
+            // Full steps (halved only where the line cannot be evaluated): from a
+            // nearby start the iteration contracts at Gauss–Newton's rate.
+            let mut lambda = 1.0;
+            let mut accepted = None;
+            for _ in 0..6 {
+                let mut v = &x + lambda * &dx;
+                v[0] = v[0].clamp(0.05, PI - 1e-3);
+                for y in v.iter_mut().skip(1) {
+                    *y = y.clamp(NODE_FLOOR, NODE_CAP);
+                }
+                if let Ok(en) = self.evaluate(prob, line_of(&v), Some(e.abar)) {
+                    evals += 1;
+                    accepted = Some((en, v));
+                    break;
+                }
+                lambda *= 0.5;
+            }
+            let Some((en, v)) = accepted else {
+                return Err(prob.fail("the pinned-offset step left the evaluable lines"));
+            };
+            let taken = (&v - &x).amax();
+            moved += taken;
+            let slow = chord_prev.is_some_and(|q| taken > 0.3 * q);
+            chord_prev = Some(taken);
+            if lambda < 1.0 || slow {
+                jac = None;
+            }
+            e = en;
+            x = v;
+            c += lambda * dc;
+            (f, depths) = self.residuals_and_depths(&e, c, true, &mut buf);
+            p = self.pin_margin(&e, pin, &mut buf);
+        }
+        Solution::converged(prob, e, (it, evals), jac, moved, c, Some(pin))
+    }
+
+    /// The Jacobian of [`Self::pinned`] at `e`: the residual rows at their band depths
+    /// `depths`, then the pinned margin's row (at its depth `pin.0`, angle number
+    /// `pin.1`); the node columns analytically ([`Self::node_jacobian`]), θ_d's by a
+    /// difference (it moves the collocation and the dense angles). Returns the
+    /// evaluations spent.
+    fn pinned_jacobian(
+        &self,
+        prob: Problem,
+        e: &Eval,
+        c: f64,
+        depths: &[f64],
+        (pin_depth, pin): (f64, usize),
+    ) -> Result<(DMatrix<f64>, usize), FreeError> {
+        let mut buf = Vec::new();
+        let factor = e
+            .factor
+            .as_ref()
+            .ok_or_else(|| prob.fail("the pinned offset needs a factored line"))?;
+        let tangent = (
+            factor.tangent(),
+            self.kernels
+                .integral_tangent(&e.line, &e.shape.alpha, &e.shape.beta),
+        );
+        let pin_angle = |l: &ContourLine| {
+            let a = self.dense_angles(l);
+            a[pin.min(a.len() - 1)]
+        };
+        let theta = pin_angle(&e.line);
+        let nodes = self
+            .node_jacobian(prob, e, true, depths, &tangent, Some((theta, pin_depth)))?
+            .ok_or_else(|| prob.fail("no analytic Jacobian for the pinned offset"))?;
+        let rows = depths.len();
+        let k = e.line.arc_values().len();
+        let mut jm = DMatrix::zeros(rows + 1, k + 1);
+        jm.view_mut((0, 1), (rows + 1, k)).copy_from(&nodes);
+        let at = |ev: &Eval, buf: &mut Vec<f64>| {
+            let mut r = self.residuals_at_depths(ev, c, true, depths, buf);
+            let t = pin_angle(&ev.line);
+            let v = kernels::ray_margin_at_depth(&ev.rays, t, ev.line.radius(t), pin_depth, buf);
+            r = r.push(v);
+            r
+        };
+        let base = at(e, &mut buf);
+        let h = 1e-7;
+        let moved = ContourLine::new(e.line.detachment_angle() + h, e.line.arc_values());
+        let ej = self.evaluate_near(prob, e, Some(&tangent), moved, Some(e.abar))?;
+        let col = (at(&ej, &mut buf) - base) / h;
+        jm.set_column(0, &col);
+        if jm.iter().any(|v| !v.is_finite()) {
+            return Err(prob.fail("non-finite pinned-offset Jacobian"));
+        }
+        Ok((jm, 1))
     }
 
     /// The dense margin of a candidate, with leaving the footprint counted as a
@@ -1448,6 +1732,62 @@ impl FreeModel {
         best.1.min(v)
     }
 
+    /// A state's pinned offset, for a warm start from it.
+    fn offset_hint(h: &FreeState) -> Option<(f64, usize)> {
+        h.pin.map(|p| (h.offset, p))
+    }
+
+    /// [`Self::pinned`] until the dense minimum is the pinned one: where the dense
+    /// check finds a lower angle, the offset is pinned there (the offset that lifts
+    /// every angle to the goal is the largest of the angles' own, so this only
+    /// raises it). Accepted with a non-negative offset and an admissible footprint;
+    /// otherwise an error, and the caller solves without the pin.
+    fn pinned_line(
+        &self,
+        prob: Problem,
+        start: Eval,
+        evals: usize,
+        c0: f64,
+        pin: usize,
+        jac0: Option<&DMatrix<f64>>,
+    ) -> Result<Solution, FreeError> {
+        let mut buf = Vec::new();
+        let mut s = self.pinned(prob, start, evals, c0, pin, jac0)?;
+        let (mut iters, mut evals) = (0, 0);
+        for _ in 0..4 {
+            iters += s.iterations;
+            evals += s.evaluations;
+            if s.offset < 0.0 {
+                return Err(prob.fail("the pinned offset is negative: no offset is needed"));
+            }
+            let (m, t, at) = self.dense_scan(&s.eval.line, &s.eval.rays);
+            let rmax = s.eval.line.max_arc_radius();
+            let m_in = if rmax > 1.0 {
+                m.min(-(rmax - 1.0) * 1e3)
+            } else {
+                m
+            };
+            s.dense = Some((m, t));
+            if m_in >= OFFSET_GOAL - PIN_TOLERANCE {
+                if self.footprint_min(&s.eval, &mut buf) < -OFFSET_TARGET {
+                    return Err(prob.fail("the footprint is not admissible at the pinned offset"));
+                }
+                s.iterations = iters;
+                s.evaluations = evals;
+                return Ok(s);
+            }
+            if rmax > 1.0 || Some(at) == s.pin {
+                return Err(prob.fail(format!(
+                    "the pinned offset did not lift the dense minimum ({m:.3e} at angle {at}, pinned {:?})",
+                    s.pin
+                )));
+            }
+            let jac = s.jac.take();
+            s = self.pinned(prob, s.eval, 0, s.offset, at, jac.as_ref())?;
+        }
+        Err(prob.fail("the dense minimum kept moving under the pinned offset"))
+    }
+
     /// The largest-area admissible line (MODEL.md §10). At a fixed detachment angle
     /// the free arc recedes exactly as far as the criterion demands
     /// ([`Self::solve_arc`]); the area grows with `θ_d` until the footprint itself
@@ -1461,8 +1801,21 @@ impl FreeModel {
         start: ContourLine,
         guess: Option<f64>,
         jac_hint: Option<&DMatrix<f64>>,
+        offset_hint: Option<(f64, usize)>,
     ) -> Result<Solution, FreeError> {
         let mut buf = Vec::new();
+        // A nearby state's pinned offset: the same pin from its offset and line first
+        // (one Gauss–Newton phase instead of the offset-free solve and the offset's).
+        if let Some((c0, pin)) = offset_hint.filter(|&(c0, _)| c0 > 0.0) {
+            if !start.is_circle() {
+                if let Ok(s) = self
+                    .evaluate(prob, start.clone(), guess)
+                    .and_then(|e| self.pinned_line(prob, e, 1, c0, pin, jac_hint))
+                {
+                    return Ok(s);
+                }
+            }
+        }
         let mut line = start;
         let mut abar = guess;
         let mut c = 0.0;
@@ -1486,12 +1839,23 @@ impl FreeModel {
             let fp = self.footprint_min(&s.eval, &mut buf);
             let mut s = s;
             let dense = self.dense_of(&mut s);
+            if fp >= -OFFSET_TARGET && dense >= OFFSET_GOAL - PIN_TOLERANCE {
+                // The offset-free line already meets the goal: no offset.
+                s.iterations = iters;
+                s.evaluations = evals;
+                return Ok(s);
+            }
+            // The offset at which the dense minimum reaches the goal, pinned at the
+            // offset-free line's lowest angle (moved to a lower one if the minimum moves
+            // there); the offset also lifts the footprint, whose margin at θ_d follows it.
+            let (_, _, pin) = self.dense_scan(&s.eval.line, &s.eval.rays);
+            let c0 = OFFSET_GOAL - dense.min(fp).min(0.0);
+            if let Ok(mut sp) = self.pinned_line(prob, s.eval.clone(), 0, c0, pin, None) {
+                sp.iterations += iters;
+                sp.evaluations += evals;
+                return Ok(sp);
+            }
             if fp >= -OFFSET_TARGET {
-                if dense >= -OFFSET_TARGET {
-                    s.iterations = iters;
-                    s.evaluations = evals;
-                    return Ok(s);
-                }
                 // Lift the arc between its nodes by an offset, θ_d still free: a
                 // secant on the dense minimum m(c) towards OFFSET_GOAL (the minimum
                 // follows the offset at a rate that varies, about ½ to 1).
@@ -1636,7 +2000,7 @@ impl FreeModel {
         abar: f64,
         mode: Mode,
     ) -> Result<FreeState, FreeError> {
-        let mut cur = self.solve_line(prob_at(l0), start, Some(abar), None)?;
+        let mut cur = self.solve_line(prob_at(l0), start, Some(abar), None, None)?;
         let mut lc = l0;
         let mut prev: Option<(f64, ContourLine)> = None;
         let span = (l1 - l0).abs();
@@ -1659,8 +2023,15 @@ impl FreeModel {
             // A step is taken only if its line passes the acceptance check: a zig-zag
             // line of node collocation (MODEL.md §10 pitfall) fails it, and a smaller
             // step then follows the smooth branch.
+            let hint = cur.pin.map(|p| (cur.offset, p));
             let res = self
-                .solve_line(prob_at(l), line, Some(cur.eval.abar), None)
+                .solve_line(
+                    prob_at(l),
+                    line,
+                    Some(cur.eval.abar),
+                    cur.jac.as_ref(),
+                    hint,
+                )
                 .and_then(|mut s| self.check(prob_at(l), &mut s).map(|_| s));
             match res {
                 Ok(s) => {
@@ -1724,6 +2095,7 @@ impl FreeModel {
             iterations,
             evaluations,
             jacobian: None,
+            pin: None,
         }
     }
 
@@ -1747,6 +2119,7 @@ impl FreeModel {
         st.dense_margin = m;
         st.offset = s.offset;
         st.jacobian = s.jac.map(Arc::new);
+        st.pin = s.pin;
         Ok(st)
     }
 

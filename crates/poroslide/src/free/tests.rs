@@ -153,6 +153,13 @@ fn warm_steady_chain_reaches_pe0_25_without_gaps() {
             s.dense_margin >= -tol && s.dense_margin <= MAX_SLACK,
             "{pe}"
         );
+        // every non-circular steady state has its offset pinned (no fallback)
+        assert!(
+            s.is_circle() || (s.dense_margin - OFFSET_GOAL).abs() <= PIN_TOLERANCE,
+            "Pe0 {pe}: dense minimum {:e}, offset {:e}",
+            s.dense_margin,
+            s.offset
+        );
         if let Some(p) = &prev {
             assert!(s.abar < p.abar, "ā_s decreases with Pe0 ({pe})");
             assert!(s.rear_radius_bar < p.rear_radius_bar, "{pe}");
@@ -224,6 +231,82 @@ fn a_rate_does_not_depend_on_the_warm_start() {
             (warm - cold).abs() <= 1e-7 * cold.abs(),
             "from ā = {}: {warm} against {cold} cold",
             hint.abar
+        );
+    }
+}
+
+/// The offset is defined by the dense minimum of the least-squares line at that offset
+/// reaching [`OFFSET_GOAL`]; the pinned iteration computes that root directly. Checked
+/// against the nested definition solved by the other algorithm: the fixed-offset
+/// Gauss–Newton at the state's offset gives the same line with the goal as its dense
+/// minimum, and at a slightly smaller (larger) offset the minimum falls below (rises
+/// above) the goal.
+#[test]
+fn the_pinned_offset_solves_the_nested_definition() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let steady = m.steady(6.0).unwrap();
+    let rate = m.rate(0.95, 12.4).unwrap();
+    for st in [&steady, &rate] {
+        let prob = FreeModel::problem_of(st);
+        assert!(st.offset > 0.0 && st.pin.is_some());
+        assert!(
+            (st.dense_margin - OFFSET_GOAL).abs() <= PIN_TOLERANCE,
+            "{prob:?}: dense minimum {:e}",
+            st.dense_margin
+        );
+        let dense_at = |c: f64| {
+            let e = m.evaluate(prob, st.line.clone(), Some(st.abar)).unwrap();
+            let mut s = m.newton(prob, e, 1, c, true, None).unwrap();
+            let d = m.dense_of(&mut s);
+            (d, s.eval.line)
+        };
+        let (d, line) = dense_at(st.offset);
+        let moved = line
+            .arc_values()
+            .iter()
+            .zip(st.line.arc_values())
+            .map(|(a, b)| (a - b).abs())
+            .fold(
+                (line.detachment_angle() - st.line.detachment_angle()).abs(),
+                f64::max,
+            );
+        assert!(
+            moved <= 1e-6,
+            "{prob:?}: the fixed-offset line moved by {moved:e}"
+        );
+        assert!(
+            (d - OFFSET_GOAL).abs() <= 2.0 * PIN_TOLERANCE,
+            "{prob:?}: dense minimum {d:e} at the state's offset"
+        );
+        let (below, _) = dense_at(st.offset - 2e-4);
+        let (above, _) = dense_at(st.offset + 2e-4);
+        assert!(
+            below < OFFSET_GOAL && above > OFFSET_GOAL,
+            "{prob:?}: m(c − δ) = {below:e}, m(c + δ) = {above:e}"
+        );
+    }
+}
+
+/// Regression: the steady and the rate problems carried offsets set by separate secant
+/// iterations (accepted anywhere in a window of dense minima), so the rate at the
+/// steady radius was −7e-6 at Pe0 = 12.4 and −2.9e-4 at Pe0 = 25 and a transient ended
+/// 5.6e-7 (at 25: ≈ 1e-5) away from the steady radius. With both offsets pinned at the
+/// same dense minimum it ends within 1e-6 of it everywhere.
+#[test]
+fn a_transient_ends_at_the_steady_radius() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    for pe in [6.0, 12.4, 25.0] {
+        let s = m.steady(pe).unwrap();
+        let at = m.rate_impl(s.abar, pe, Some(&s), false).unwrap();
+        let near = m.rate_impl(s.abar * 1.001, pe, Some(&at), false).unwrap();
+        // the relaxation rate λ = −∂ā̇/∂ā, and where the rate vanishes
+        let lambda = -(near.abar_dot - at.abar_dot) / (0.001 * s.abar);
+        assert!(lambda > 1.0, "Pe0 {pe}: λ = {lambda}");
+        let end = at.abar_dot / lambda;
+        assert!(
+            end.abs() <= 1e-6 * s.abar,
+            "Pe0 {pe}: ā̇(ā_s) = {:e}, the transient ends {end:e} from ā_s",
+            at.abar_dot
         );
     }
 }
@@ -797,7 +880,7 @@ fn analytic_node_jacobian_matches_central_differences() {
             let c = state.offset;
             let depths = m.residuals_and_depths(&e, c, joint, &mut buf).1;
             let jm = m
-                .node_jacobian(prob, &e, joint, &depths, &tg)
+                .node_jacobian(prob, &e, joint, &depths, &tg, None)
                 .unwrap()
                 .unwrap();
             let arc = e.line.arc_values().to_vec();
@@ -1257,4 +1340,44 @@ fn ray_cost_probe() {
             .map(|v| v.0)
             .sum()
     });
+}
+
+/// Study: which states fall back from the pinned offset to the secant (steady chain
+/// 1…25, rate chains 1.3 → 0.3 ā_s at Pe0 3, 12.4, 25):
+/// `cargo test --release -p poroslide --lib free::tests::pinned_coverage -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn pinned_coverage() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    // Reports a state that is not pinned; counts it.
+    let report = |what: String, s: &FreeState, n: &mut usize| {
+        let off_goal = (s.dense_margin - OFFSET_GOAL).abs() > PIN_TOLERANCE;
+        if !s.is_circle() && (s.offset == 0.0 || off_goal) {
+            *n += 1;
+            println!("{what}: offset {:e} dense {:e}", s.offset, s.dense_margin);
+        }
+    };
+    let mut prev: Option<FreeState> = None;
+    let t = std::time::Instant::now();
+    let mut n = 0;
+    for i in 0..=96 {
+        let p = 1.0 + 0.25 * i as f64;
+        let s = m.steady_from(p, prev.as_ref()).unwrap();
+        report(format!("steady {p}"), &s, &mut n);
+        prev = Some(s);
+    }
+    println!("steady chain {:?}, {n} unpinned", t.elapsed());
+    for pe in [3.0, 12.4, 25.0] {
+        let s = m.steady(pe).unwrap();
+        let mut h = Some(s.clone());
+        let t = std::time::Instant::now();
+        let mut n = 0;
+        for i in 0..=100 {
+            let a = s.abar * (1.3 - 0.01 * i as f64);
+            let r = m.rate_impl(a, pe, h.as_ref(), false).unwrap();
+            report(format!("rate {pe} {a}"), &r, &mut n);
+            h = Some(r);
+        }
+        println!("rate chain {pe} {:?}, {n} unpinned", t.elapsed());
+    }
 }
