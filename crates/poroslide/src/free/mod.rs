@@ -1839,7 +1839,14 @@ impl FreeModel {
             let fp = self.footprint_min(&s.eval, &mut buf);
             let mut s = s;
             let dense = self.dense_of(&mut s);
-            if fp >= -OFFSET_TARGET && dense >= OFFSET_GOAL - PIN_TOLERANCE {
+            // (The pinned offset is the contour scope's; the axis scope keeps the
+            // secant's rule, an offset only where the dense minimum is negative.)
+            let no_offset_above = if self.config.edge_scope == EdgeScope::Contour {
+                OFFSET_GOAL - PIN_TOLERANCE
+            } else {
+                -OFFSET_TARGET
+            };
+            if fp >= -OFFSET_TARGET && dense >= no_offset_above {
                 // The offset-free line already meets the goal: no offset.
                 s.iterations = iters;
                 s.evaluations = evals;
