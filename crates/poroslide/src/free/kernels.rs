@@ -501,20 +501,25 @@ impl Kernels {
         k: usize,
     ) -> Result<(DMatrix<f64>, DMatrix<f64>), FreeError> {
         let (m, n) = f.amat.shape();
+        // Only the rows on the free arc move with the nodes (the footprint half of the
+        // collocation angles has ρ̄ = 1 whatever they are): the product over those.
+        let moving: Vec<usize> = (0..m)
+            .filter(|&i| basis[i * k..(i + 1) * k].iter().any(|&s| s != 0.0))
+            .collect();
+        let rows = moving.len();
         // Columns: [u_α | u_β | w_α | w_β], each K wide.
-        let mut uw = DMatrix::zeros(m, 4 * k);
-        for i in 0..m {
+        let mut uw = DMatrix::zeros(rows, 4 * k);
+        for (c, &i) in moving.iter().enumerate() {
             let row = &basis[i * k..(i + 1) * k];
             for (j, &s) in row.iter().enumerate() {
-                if s != 0.0 {
-                    uw[(i, j)] = s * t.slope[(i, 0)];
-                    uw[(i, k + j)] = s * t.slope[(i, 1)];
-                    uw[(i, 2 * k + j)] = s * t.resid[(i, 0)];
-                    uw[(i, 3 * k + j)] = s * t.resid[(i, 1)];
-                }
+                uw[(c, j)] = s * t.slope[(i, 0)];
+                uw[(c, k + j)] = s * t.slope[(i, 1)];
+                uw[(c, 2 * k + j)] = s * t.resid[(i, 0)];
+                uw[(c, 3 * k + j)] = s * t.resid[(i, 1)];
             }
         }
-        let prod = f.amat.transpose() * uw;
+        let amat = f.amat.select_rows(&moving);
+        let prod = amat.transpose() * uw;
         let mut y = DMatrix::zeros(n, 2 * k);
         for r in 0..n {
             for j in 0..2 * k {

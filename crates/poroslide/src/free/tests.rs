@@ -977,6 +977,22 @@ fn part_costs() {
     time("dissipation", &mut || {
         std::hint::black_box(m.kernels.dissipation(&e.line, &e.shape.alpha));
     });
+    let (_, depths) = m.residuals_and_depths(&e, s.offset, true, &mut buf);
+    let pin = s.pin.expect("a pinned steady state");
+    let (_, pin_depth, _) = m.pin_margin(&e, pin, &mut buf);
+    time("pinned_jacobian", &mut || {
+        std::hint::black_box(
+            m.pinned_jacobian(prob, &e, s.offset, &depths, (pin_depth, pin))
+                .unwrap(),
+        );
+    });
+    let (jm, _) = m
+        .pinned_jacobian(prob, &e, s.offset, &depths, (pin_depth, pin))
+        .unwrap();
+    let rows = depths.len();
+    time("ls_step", &mut || {
+        std::hint::black_box(LsStep::new(&jm.rows(0, rows).into_owned()));
+    });
 }
 
 /// The parallel free-line sweep gives the same bits on one or two threads and in any
