@@ -38,10 +38,13 @@
 //! meets the criterion at its fit points only is never returned. Where the footprint's
 //! own margin would turn negative before `θ_d`, a bracketed secant on the detachment
 //! angle takes over (the area grows with `θ_d`, so the solution is the largest `θ_d`
-//! whose footprint is admissible). Solutions are reached by continuation — in Pe0 from
-//! the circle's limit for steady states; in ā from the steady state at the same Pe0
-//! (or from `ā⁵Pe0 = 1`) for rates — or from a caller's previous state, and accepted
-//! only after the dense check.
+//! whose footprint is admissible). Solutions are reached from a caller's previous
+//! state, or by continuation — for steady states from the nearest of the built-in
+//! steady states of the default configuration (`hints.rs`, Pe0 = 1.5, 2, …, 25; the
+//! answer is the same as without them, to 1e-8, test
+//! `builtin_hints_do_not_change_answers`), else in Pe0 from the circle's limit; in ā
+//! from the steady state at the same Pe0 (or from `ā⁵Pe0 = 1`) for rates — and
+//! accepted only after the dense check.
 //!
 //! Measured limits of this discretization (docs/validation.md §6): the slack left by
 //! the uniform offset is of order 1e-4 in `ρ̄`, so the largest-area property holds to
@@ -59,6 +62,7 @@ use serde::{Deserialize, Serialize};
 use crate::numerical::{brent_min, EdgeScope};
 use crate::physics::circular::{circular_friction_ratio, indentation_rate};
 
+mod hints;
 mod kernels;
 mod line;
 #[cfg(test)]
@@ -530,7 +534,9 @@ impl Solution {
 }
 
 /// The free-contact-line model (MODEL.md §10). Immutable, `Send + Sync`; warm starts
-/// are explicit ([`FreeModel::steady_from`], [`FreeModel::rate_from`]).
+/// are explicit ([`FreeModel::steady_from`], [`FreeModel::rate_from`]); a cold steady
+/// solve of the default configuration starts from a built-in steady state (constant
+/// data, the same answer as from the circle).
 #[derive(Debug, Clone)]
 pub struct FreeModel {
     config: FreeConfig,
@@ -599,7 +605,13 @@ impl FreeModel {
         mode: Mode,
     ) -> Result<FreeState, FreeError> {
         let at = |p: f64| Problem::Steady { pe0: p };
-        if let Some(h) = hint.filter(|h| self.usable_hint(h) && h.abar_dot == 0.0) {
+        let builtin = self.builtin_steady_hint(pe0);
+        // The caller's hint first, then the built-in one nearest in Pe0 (the default
+        // configuration only), then continuation from the circle.
+        for h in hint.into_iter().chain(builtin.as_ref()) {
+            if !(self.usable_hint(h) && h.abar_dot == 0.0) {
+                continue;
+            }
             if let Ok(s) = self.solve_line(
                 at(pe0),
                 h.line.clone(),
@@ -1730,6 +1742,24 @@ impl FreeModel {
         let mut local = Vec::new();
         let (_, v) = brent_min(|t| self.ray(e, t, bs, &mut local), a, b, 1e-9, 40);
         best.1.min(v)
+    }
+
+    /// The built-in steady state nearest to `pe0` ([`hints::STEADY_HINTS`]), as a
+    /// hint: only for the default configuration, whose lines and dense-check angles
+    /// they are. A hint only starts the solve; the answer is the same without it.
+    fn builtin_steady_hint(&self, pe0: f64) -> Option<FreeState> {
+        if self.config != FreeConfig::default() {
+            return None;
+        }
+        let &(p, abar, detach, arc, offset, pin) = hints::STEADY_HINTS
+            .iter()
+            .min_by(|a, b| (a.0 - pe0).abs().total_cmp(&(b.0 - pe0).abs()))?;
+        let mut h = self.circle_state(abar, p);
+        h.abar_dot = 0.0;
+        h.line = ContourLine::new(detach, &arc);
+        h.offset = offset;
+        h.pin = Some(pin);
+        Some(h)
     }
 
     /// A state's pinned offset, for a warm start from it.

@@ -311,6 +311,39 @@ fn a_transient_ends_at_the_steady_radius() {
     }
 }
 
+/// A cold steady solve starts from the built-in state nearest in Pe0
+/// (`hints::STEADY_HINTS`); its answer must be the one of the continuation from the
+/// circle that it replaces.
+#[test]
+fn builtin_hints_do_not_change_answers() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    assert!(m.builtin_steady_hint(6.2).is_some());
+    for pe in [1.1, 3.0, 6.2, 12.4, 24.7] {
+        let hinted = m.steady(pe).unwrap();
+        let at = |p: f64| Problem::Steady { pe0: p };
+        let p0 = pe.min(1.2);
+        let line = m.near_circle_guess(1.0, 0.0, p0);
+        let from_circle = m.continuation(at, p0, pe, line, 1.0, Mode::FULL).unwrap();
+        for (what, a, b) in [
+            ("ā_s", hinted.abar, from_circle.abar),
+            ("Ft/F", hinted.friction_ratio, from_circle.friction_ratio),
+            ("rear", hinted.rear_radius_bar, from_circle.rear_radius_bar),
+        ] {
+            assert!(
+                (a - b).abs() <= 1e-8 * b.abs(),
+                "Pe0 {pe}: {what} {a} from the built-in hint, {b} from the circle"
+            );
+        }
+    }
+    // another configuration has no built-in hints (their lines are the default's)
+    let other = FreeModel::new(FreeConfig {
+        edge_band: 0.02,
+        ..FreeConfig::default()
+    })
+    .unwrap();
+    assert!(other.builtin_steady_hint(6.2).is_none());
+}
+
 #[test]
 fn kernels_reproduce_the_si_model_on_its_ellipse() {
     let si = NumericalModel::new(NumericalConfig {
@@ -1396,4 +1429,56 @@ fn pinned_coverage() {
         }
         println!("rate chain {pe} {:?}, {n} unpinned", t.elapsed());
     }
+}
+
+/// Writes `hints.rs`, the built-in warm starts of the default configuration (steady
+/// states at Pe0 = 1.5, 2, …, 25 along a warm chain from the circle's limit):
+/// `cargo test --release -p poroslide --lib free::tests::write_steady_hints -- --ignored`.
+/// They only start solves (every answer is solved and accepted as without them), so a
+/// stale table costs time, never accuracy; regenerate it when the discrete problem
+/// changes.
+#[test]
+#[ignore]
+fn write_steady_hints() {
+    use std::fmt::Write as _;
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let mut out = String::from(
+        "//! Built-in warm starts of the free-line model's default configuration: steady\n\
+         //! states at Pe0 = 1.5, 2, …, 25, written by `free::tests::write_steady_hints`\n\
+         //! (a warm chain from the circle's limit). A cold steady solve starts from the\n\
+         //! nearest one instead of continuing from the circle; its answer is solved and\n\
+         //! accepted exactly as without it (test `builtin_hints_do_not_change_answers`).\n\n\
+         /// One steady state: Pe0, ā_s, θ_d, the free arc's node values, the offset and the\n\
+         /// dense check's pinned angle number.\n\
+         pub(super) type SteadyHint = (f64, f64, f64, [f64; 16], f64, usize);\n\n\
+         #[rustfmt::skip]\n\
+         pub(super) const STEADY_HINTS: &[SteadyHint] = &[\n",
+    );
+    let mut prev: Option<FreeState> = None;
+    for i in 0..=95 {
+        let pe = 1.25 + 0.25 * i as f64;
+        let s = m.steady_from(pe, prev.as_ref()).unwrap();
+        if i % 2 == 1 {
+            let arc: Vec<String> = s
+                .line
+                .arc_values()
+                .iter()
+                .map(|v| format!("{v:?}"))
+                .collect();
+            writeln!(
+                out,
+                "    ({pe:?}, {:?}, {:?}, [{}], {:?}, {}),",
+                s.abar,
+                s.detachment_angle,
+                arc.join(", "),
+                s.offset,
+                s.pin.expect("pinned")
+            )
+            .unwrap();
+        }
+        prev = Some(s);
+    }
+    out.push_str("];\n");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/src/free/hints.rs");
+    std::fs::write(path, out).unwrap();
 }
