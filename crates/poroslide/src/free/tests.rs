@@ -1454,8 +1454,15 @@ fn write_steady_hints() {
          #[rustfmt::skip]\n\
          pub(super) const STEADY_HINTS: &[SteadyHint] = &[\n",
     );
-    let mut prev: Option<FreeState> = None;
-    for i in 0..=95 {
+    // The chain's first state by continuation from the circle, not from the table
+    // being rewritten (the same bits whatever it holds).
+    let at = |p: f64| Problem::Steady { pe0: p };
+    let start = m.near_circle_guess(1.0, 0.0, 1.2);
+    let mut prev = Some(
+        m.continuation(at, 1.2, 1.25, start, 1.0, Mode::FULL)
+            .unwrap(),
+    );
+    for i in 1..=95 {
         let pe = 1.25 + 0.25 * i as f64;
         let s = m.steady_from(pe, prev.as_ref()).unwrap();
         if i % 2 == 1 {
