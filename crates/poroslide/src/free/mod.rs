@@ -925,24 +925,47 @@ impl FreeModel {
     /// axis scope: 0 and π). An index into this list names the same place on any
     /// line with as many nodes (it moves with θ_d and the nodes).
     fn dense_angles(&self, line: &ContourLine) -> Vec<f64> {
+        let nodes = line.node_angles();
+        (0..self.dense_count(line))
+            .map(|i| self.dense_angle_at(line, &nodes, i))
+            .collect()
+    }
+
+    /// The angle number `index` of [`Self::dense_angles`] alone (clamped to the
+    /// last, π): what the pinned margin needs at every iterate.
+    fn dense_angle(&self, line: &ContourLine, index: usize) -> f64 {
+        let last = self.dense_count(line) - 1;
+        self.dense_angle_at(line, &line.node_angles(), index.min(last))
+    }
+
+    fn dense_count(&self, line: &ContourLine) -> usize {
         let m = self.config.check_samples;
-        let mut angles: Vec<f64> = if self.config.edge_scope == EdgeScope::Axis {
-            vec![0.0, PI]
+        if self.config.edge_scope == EdgeScope::Axis {
+            3
+        } else if line.is_circle() {
+            4 * m + 2
         } else {
-            let td = line.detachment_angle();
-            let mut a: Vec<f64> = (0..=m * 4)
-                .map(|i| td * i as f64 / (4 * m) as f64)
-                .collect();
-            if !line.is_circle() {
-                let nodes = line.node_angles();
-                for w in nodes.windows(2) {
-                    a.extend((1..=m).map(|i| w[0] + (w[1] - w[0]) * i as f64 / m as f64));
-                }
-            }
-            a
-        };
-        angles.push(PI);
-        angles
+            4 * m + 2 + (line.node_angles().len() - 1) * m
+        }
+    }
+
+    /// [`Self::dense_angles`]' layout: the footprint's `4m + 1` angles, then `m` per
+    /// node interval (`nodes`: the line's node angles), then π.
+    fn dense_angle_at(&self, line: &ContourLine, nodes: &[f64], i: usize) -> f64 {
+        let m = self.config.check_samples;
+        if self.config.edge_scope == EdgeScope::Axis {
+            return if i == 0 { 0.0 } else { PI };
+        }
+        if i <= 4 * m {
+            return line.detachment_angle() * i as f64 / (4 * m) as f64;
+        }
+        let j = i - (4 * m + 1);
+        let interval = j / m;
+        if line.is_circle() || interval + 1 >= nodes.len() {
+            return PI;
+        }
+        let (a, b) = (nodes[interval], nodes[interval + 1]);
+        a + (b - a) * (j % m + 1) as f64 / m as f64
     }
 
     /// The dense check: `(μ_min, θ at μ_min, its index in [`Self::dense_angles`])`.
@@ -984,8 +1007,7 @@ impl FreeModel {
     /// there), with the band depth of that minimum and the angle: the pinned margin of
     /// [`Self::pinned`].
     fn pin_margin(&self, e: &Eval, index: usize, buf: &mut Vec<f64>) -> (f64, f64, f64) {
-        let angles = self.dense_angles(&e.line);
-        let t = angles[index.min(angles.len() - 1)];
+        let t = self.dense_angle(&e.line, index);
         let rho = e.line.radius(t);
         let screen = self.config.band_samples.max(2);
         let ns = 4 * self.config.band_samples;
@@ -1674,10 +1696,7 @@ impl FreeModel {
             self.kernels
                 .integral_tangent(&e.line, &e.shape.alpha, &e.shape.beta),
         );
-        let pin_angle = |l: &ContourLine| {
-            let a = self.dense_angles(l);
-            a[pin.min(a.len() - 1)]
-        };
+        let pin_angle = |l: &ContourLine| self.dense_angle(l, pin);
         let theta = pin_angle(&e.line);
         let nodes = self
             .node_jacobian(prob, e, true, depths, &tangent, Some((theta, pin_depth)))?
