@@ -74,7 +74,9 @@ pub use dynamics::stiction::{
     stiction_map_free, stiction_map_with, stiction_map_with_friction, stiction_point,
     stiction_point_free, StictionModel, StictionPoint,
 };
-pub use dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
+pub use dynamics::transient::{
+    evolve, Evolution, IntegrationStats, IntegratorConfig, TransientMethod,
+};
 pub use fit::{
     fit_campaign, fit_campaign_with_friction, fit_indentation, fit_power_law,
     fit_power_law_with_friction, fit_transient, student_t_cdf, student_t_quantile, CampaignOptions,

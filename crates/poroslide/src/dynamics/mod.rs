@@ -2,5 +2,6 @@
 //! `dā/dt̄`, protocols of holds, slides and load steps, and the stiction map.
 
 pub(crate) mod protocol;
+mod relaxation;
 pub(crate) mod stiction;
 pub(crate) mod transient;

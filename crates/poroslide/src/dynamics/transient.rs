@@ -1,9 +1,11 @@
 //! Transient evolution of the reduced contact radius at constant load and velocity:
 //! `dā/dt̄ = ā̇(ā; Pe0)` (MODEL.md section 7, "Transient sliding").
 //!
-//! Models with a closed form (circular, approximate) are propagated exactly; the
-//! others are integrated with diffsol's adaptive Tsitouras 5(4) Runge–Kutta method
-//! and its dense output. From first contact (`ā = 0`, where the rate is singular) the
+//! Models with a closed form (circular, approximate) are propagated exactly. For the
+//! others the relaxation towards the steady radius is a quadrature of `dt̄ = dā/ā̇`
+//! (`relaxation.rs`, [`TransientMethod::Quadrature`], 2–3 times fewer evaluations of
+//! the rate); where that does not apply, or on request, they are integrated with
+//! diffsol's adaptive Tsitouras 5(4) Runge–Kutta method and its dense output. From first contact (`ā = 0`, where the rate is singular) the
 //! circular indentation law is used up to the radius where the model stops being
 //! circular ([`ContactModel::circular_below`]).
 
@@ -12,6 +14,7 @@ use std::cell::{Cell, RefCell};
 use diffsol::{NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason};
 use serde::{Deserialize, Serialize};
 
+use crate::dynamics::relaxation::{relax, Relaxation};
 use crate::model::{ContactModel, ModelError, RateWorkspace};
 use crate::physics::circular::{indentation_radius_from, indentation_time_between};
 
@@ -32,6 +35,23 @@ pub struct IntegratorConfig {
     /// the work, reached only by a stiff or ill-posed rate; exceeding it is an error
     /// naming Pe0, the starting ā and the time reached.
     pub max_steps: usize,
+    /// How a transient without a closed form is computed (default
+    /// [`TransientMethod::Quadrature`]).
+    pub method: TransientMethod,
+}
+
+/// How [`evolve`] computes a transient that has no closed form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TransientMethod {
+    /// The relaxation towards the steady radius as a quadrature of `dt̄ = dā/ā̇` in the
+    /// logarithm of the distance to the fixed point, on Gauss–Legendre panels with the
+    /// same tolerances (`relaxation.rs`); falls back to [`Self::RungeKutta`] where it
+    /// does not apply (no stable fixed point in the direction of the flow).
+    #[default]
+    Quadrature,
+    /// Adaptive Tsitouras 5(4) Runge–Kutta integration of `dā/dt̄` (diffsol).
+    RungeKutta,
 }
 
 impl Default for IntegratorConfig {
@@ -41,6 +61,7 @@ impl Default for IntegratorConfig {
             absolute_tolerance: 1e-9,
             use_closed_forms: true,
             max_steps: 1_000_000,
+            method: TransientMethod::Quadrature,
         }
     }
 }
@@ -52,8 +73,10 @@ pub struct IntegrationStats {
     pub rhs_evaluations: usize,
     /// Samples given by a closed form.
     pub closed_form_samples: usize,
-    /// Samples given by the ODE integrator.
+    /// Samples given by the ODE integrator (quadrature or Runge–Kutta).
     pub integrated_samples: usize,
+    /// Accepted panels of the relaxation quadrature (0 when Runge–Kutta integrated).
+    pub quadrature_panels: usize,
 }
 
 impl std::ops::AddAssign for IntegrationStats {
@@ -61,6 +84,7 @@ impl std::ops::AddAssign for IntegrationStats {
         self.rhs_evaluations += o.rhs_evaluations;
         self.closed_form_samples += o.closed_form_samples;
         self.integrated_samples += o.integrated_samples;
+        self.quadrature_panels += o.quadrature_panels;
     }
 }
 
@@ -187,8 +211,9 @@ fn evolve_samples(
     // diffsol wants strictly increasing output times: integrate the distinct ones.
     let mut distinct = eval_times.clone();
     distinct.dedup();
-    let (distinct_values, rhs_evaluations) =
-        integrate_rate(model, ode_start_abar, pe0, &distinct, config)?;
+    let (distinct_values, rhs_evaluations, panels) =
+        integrate(model, ode_start_abar, pe0, &distinct, config)?;
+    stats.quadrature_panels += panels;
     let mut values = Vec::with_capacity(eval_times.len());
     let mut j = 0;
     for &t in &eval_times {
@@ -207,6 +232,61 @@ fn evolve_samples(
         }
     }
     Ok((out, stats))
+}
+
+/// `ā` at the strictly positive, increasing `times` from `abar0` at `t̄ = 0`: by the
+/// relaxation quadrature where it applies and is asked for, else by Runge–Kutta; with
+/// the rate evaluations of both and the quadrature's panels.
+fn integrate(
+    model: &dyn ContactModel,
+    abar0: f64,
+    pe0: f64,
+    times: &[f64],
+    config: &IntegratorConfig,
+) -> Result<(Vec<f64>, usize, usize), ModelError> {
+    let mut evaluations = 0usize;
+    if config.method == TransientMethod::Quadrature {
+        if let Ok(steady) = model.steady_abar(pe0) {
+            // One workspace for the whole quadrature: its warm starts follow the
+            // method's own (deterministic) sequence of evaluations.
+            let mut workspace = RateWorkspace::for_rates_only();
+            let mut rate = |abar: f64| -> Result<f64, ModelError> {
+                evaluations += 1;
+                if !(abar > 0.0 && abar.is_finite()) {
+                    return Err(ModelError::InvalidState { abar, pe0 });
+                }
+                let v = model.rate_with(abar, pe0, &mut workspace)?.abar_dot;
+                if v.is_finite() {
+                    Ok(v)
+                } else {
+                    Err(ModelError::Integration {
+                        pe0,
+                        abar: abar0,
+                        reason: format!("the model's rate is not finite ({v}) at abar = {abar}"),
+                    })
+                }
+            };
+            // A model failure at one of the quadrature's nodes is left to Runge–Kutta
+            // too, which samples other radii and reports its own failure.
+            let relaxed = match relax(&mut rate, abar0, pe0, steady, times, config) {
+                Err(ModelError::Interrupted) => return Err(ModelError::Interrupted),
+                Err(_) => Relaxation::NotApplicable,
+                Ok(r) => r,
+            };
+            if let Relaxation::Solved(values, panels) = relaxed {
+                if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
+                    return Err(ModelError::Integration {
+                        pe0,
+                        abar: abar0,
+                        reason: format!("non-finite radius {bad}"),
+                    });
+                }
+                return Ok((values, evaluations, panels));
+            }
+        }
+    }
+    let (values, rk_evaluations) = integrate_rate(model, abar0, pe0, times, config)?;
+    Ok((values, evaluations + rk_evaluations, 0))
 }
 
 /// Integrate `dā/dt̄ = model.rate(ā, pe0).abar_dot` from `abar0` at `t̄ = 0` and
@@ -332,10 +412,17 @@ mod tests {
     /// the indentation law itself (MODEL.md section 5).
     #[test]
     fn closed_form_agrees_with_ode_integration_of_p29() {
+        for method in [TransientMethod::Quadrature, TransientMethod::RungeKutta] {
+            closed_form_agrees_with(method);
+        }
+    }
+
+    fn closed_form_agrees_with(method: TransientMethod) {
         let config = IntegratorConfig {
             use_closed_forms: false,
             relative_tolerance: 1e-10,
             absolute_tolerance: 1e-12,
+            method,
             ..IntegratorConfig::default()
         };
         let times: Vec<f64> = (0..=60).map(|i| 0.05 * i as f64).collect();
@@ -343,11 +430,16 @@ mod tests {
             let Evolution { abar: ode, stats } =
                 evolve(&CircularModel, a0, 0.0, &times, &config).unwrap();
             assert!(stats.rhs_evaluations > 10);
+            assert_eq!(
+                stats.quadrature_panels > 0,
+                method == TransientMethod::Quadrature,
+                "{method:?}"
+            );
             for (t, a) in times.iter().zip(&ode) {
                 let exact = indentation_radius_from(a0, *t).unwrap();
                 assert!(
                     (a - exact).abs() <= 1e-8 * exact + 1e-10,
-                    "a0={a0} t={t}: ode {a} vs closed form {exact}"
+                    "{method:?} a0={a0} t={t}: ode {a} vs closed form {exact}"
                 );
             }
         }
@@ -358,21 +450,53 @@ mod tests {
     #[test]
     fn numerical_transient_equals_closed_form_at_low_peclet() {
         let model = crate::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
-        let config = IntegratorConfig {
-            use_closed_forms: false,
+        for method in [TransientMethod::Quadrature, TransientMethod::RungeKutta] {
+            let config = IntegratorConfig {
+                use_closed_forms: false,
+                relative_tolerance: 1e-10,
+                absolute_tolerance: 1e-12,
+                method,
+                ..IntegratorConfig::default()
+            };
+            let times: Vec<f64> = (0..=40).map(|i| 0.1 * i as f64).collect();
+            for &(a0, pe0) in &[(0.3, 0.5), (0.7, 1.0), (0.95, 0.2)] {
+                let Evolution { abar: ode, .. } = evolve(&model, a0, pe0, &times, &config).unwrap();
+                for (t, a) in times.iter().zip(&ode) {
+                    let exact = indentation_radius_from(a0, *t).unwrap();
+                    assert!(
+                        (a - exact).abs() <= 1e-8 * exact,
+                        "{method:?} pe0={pe0} t={t}: {a} vs {exact}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// The SI model's transients by the two methods agree to the tolerance (the
+    /// quadrature against an independent Runge–Kutta integration at 1e-10).
+    #[test]
+    fn numerical_transients_by_quadrature_match_runge_kutta() {
+        let model = crate::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
+        let times: Vec<f64> = (1..=30).map(|i| 0.2 * i as f64).collect();
+        let reference_config = IntegratorConfig {
             relative_tolerance: 1e-10,
             absolute_tolerance: 1e-12,
+            method: TransientMethod::RungeKutta,
             ..IntegratorConfig::default()
         };
-        let times: Vec<f64> = (0..=40).map(|i| 0.1 * i as f64).collect();
-        for &(a0, pe0) in &[(0.3, 0.5), (0.7, 1.0), (0.95, 0.2)] {
-            let Evolution { abar: ode, .. } = evolve(&model, a0, pe0, &times, &config).unwrap();
-            for (t, a) in times.iter().zip(&ode) {
-                let exact = indentation_radius_from(a0, *t).unwrap();
-                assert!(
-                    (a - exact).abs() <= 1e-8 * exact,
-                    "pe0={pe0} t={t}: {a} vs {exact}"
-                );
+        for &pe0 in &[3.0, 6.0] {
+            let steady = model.steady(pe0).unwrap().abar;
+            for &start in &[0.89 * steady, 1.04 * steady] {
+                let reference = evolve(&model, start, pe0, &times, &reference_config).unwrap();
+                let run = evolve(&model, start, pe0, &times, &IntegratorConfig::default()).unwrap();
+                assert!(run.stats.quadrature_panels > 0);
+                assert!(run.stats.rhs_evaluations < reference.stats.rhs_evaluations);
+                for (a, b) in run.abar.iter().zip(&reference.abar) {
+                    assert!(
+                        (a - b).abs() <= 1e-7 * b,
+                        "pe0 {pe0} start {start}: {a} vs {b}"
+                    );
+                }
             }
         }
     }

@@ -1489,3 +1489,100 @@ fn write_steady_hints() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/src/free/hints.rs");
     std::fs::write(path, out).unwrap();
 }
+
+/// Scratch: the relaxation quadrature against Runge–Kutta.
+#[test]
+#[ignore]
+fn transient_methods() {
+    use crate::{evolve, IntegratorConfig, TransientMethod};
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    for (pe0, a0) in [
+        (12.4, 1.0),
+        (6.0, 0.89 * 0.9505),
+        (25.0, 1.3 * 0.738),
+        (3.0, 1.2),
+    ] {
+        let times: Vec<f64> = (0..=30).map(|i| 0.1 * i as f64).collect();
+        let rk = |rtol: f64| IntegratorConfig {
+            relative_tolerance: rtol,
+            absolute_tolerance: rtol * 1e-2,
+            method: TransientMethod::RungeKutta,
+            ..IntegratorConfig::default()
+        };
+        let reference = evolve(&m, a0, pe0, &times, &rk(1e-10)).unwrap().abar;
+        let dev = |v: &[f64]| {
+            v.iter()
+                .zip(&reference)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        };
+        let t = std::time::Instant::now();
+        let default_rk = evolve(
+            &m,
+            a0,
+            pe0,
+            &times,
+            &IntegratorConfig {
+                method: TransientMethod::RungeKutta,
+                ..IntegratorConfig::default()
+            },
+        )
+        .unwrap();
+        let t_rk = t.elapsed();
+        let t = std::time::Instant::now();
+        let q = evolve(&m, a0, pe0, &times, &IntegratorConfig::default()).unwrap();
+        let t_q = t.elapsed();
+        eprintln!(
+            "Pe0 {pe0} a0 {a0:.4}: RK rhs {} dev {:.2e} ({t_rk:?}); quadrature rhs {} panels {} dev {:.2e} ({t_q:?})",
+            default_rk.stats.rhs_evaluations,
+            dev(&default_rk.abar),
+            q.stats.rhs_evaluations,
+            q.stats.quadrature_panels,
+            dev(&q.abar),
+        );
+        for rtol in [1e-9, 1e-8, 1e-6] {
+            let cfg = IntegratorConfig {
+                relative_tolerance: rtol,
+                absolute_tolerance: rtol * 1e-2,
+                ..IntegratorConfig::default()
+            };
+            let q = evolve(&m, a0, pe0, &times, &cfg).unwrap();
+            let r = evolve(&m, a0, pe0, &times, &rk(rtol)).unwrap();
+            let worst = q
+                .abar
+                .iter()
+                .zip(&reference)
+                .map(|(a, b)| (a - b).abs())
+                .enumerate()
+                .fold((0, 0.0), |acc, (i, v)| if v > acc.1 { (i, v) } else { acc });
+            eprintln!("   rtol {rtol:e}: quadrature rhs {} panels {} dev {:.2e} (at t {:.1}, a - a_end {:.1e}); RK rhs {} dev {:.2e}", q.stats.rhs_evaluations, q.stats.quadrature_panels, dev(&q.abar), times[worst.0], reference[worst.0] - reference[30], r.stats.rhs_evaluations, dev(&r.abar));
+        }
+    }
+}
+
+/// The free line's transients by the relaxation quadrature (the default) agree with
+/// an independent Runge–Kutta integration at 1e-10 to the default tolerance, from
+/// below and above the steady radius (docs/validation.md §6).
+#[test]
+fn free_transients_by_quadrature_match_runge_kutta() {
+    use crate::{evolve, IntegratorConfig, TransientMethod};
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let times: Vec<f64> = (1..=30).map(|i| 0.1 * i as f64).collect();
+    let reference_config = IntegratorConfig {
+        relative_tolerance: 1e-10,
+        absolute_tolerance: 1e-12,
+        method: TransientMethod::RungeKutta,
+        ..IntegratorConfig::default()
+    };
+    for (pe0, start) in [(12.4, 1.0), (6.0, 0.85)] {
+        let reference = evolve(&m, start, pe0, &times, &reference_config).unwrap();
+        let run = evolve(&m, start, pe0, &times, &IntegratorConfig::default()).unwrap();
+        assert!(run.stats.quadrature_panels > 0);
+        for (t, (a, b)) in times.iter().zip(run.abar.iter().zip(&reference.abar)) {
+            assert!(
+                (a - b).abs() <= 1e-7 * b,
+                "Pe0 {pe0} from {start}, t {t}: {a} vs {b}"
+            );
+        }
+    }
+}
