@@ -211,7 +211,8 @@ class _Report(Result):
     @property
     def stats(self) -> Dict[str, int]:
         """Integration counters (``rhs_evaluations``, ``closed_form_samples``,
-        ``integrated_samples``)."""
+        ``integrated_samples``, ``quadrature_panels``: panels of the relaxation
+        quadrature, 0 where Runge–Kutta integrated)."""
         return self.meta["stats"]
 
     def _report(self, cols: Mapping[str, Any]) -> Dict[str, Any]:

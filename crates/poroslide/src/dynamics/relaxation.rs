@@ -45,8 +45,11 @@ const GL_W: [f64; NODES] = [
     0.236_926_885_056_189_1,
 ];
 /// First panel width in `s` (a quarter of an e-fold of the distance to the fixed
-/// point); the controller widens the next ones by up to 3 times each.
+/// point); the controller widens the next ones by up to `MAX_GROWTH` each.
 const FIRST_WIDTH: f64 = 0.25;
+/// Largest widening from one panel to the next (3 costs 10–15 % more evaluations on
+/// the free line's transients, in rejected panels).
+const MAX_GROWTH: f64 = 2.0;
 /// Narrowest panel before the method gives up (in `s`: 1e-6 of an e-fold).
 const MIN_WIDTH: f64 = 1e-6;
 /// Secant iterations allowed for the fixed point.
@@ -278,7 +281,7 @@ pub(crate) fn relax(
         t_start += panel.duration();
         s_start += width;
         panels.push(panel);
-        width *= (0.9 * ratio.powf(1.0 / NODES as f64)).min(3.0);
+        width *= (0.9 * ratio.powf(1.0 / NODES as f64)).min(MAX_GROWTH);
         if t_start >= last_time || distance.abs() * (-s_start).exp() <= end_distance {
             break;
         }
