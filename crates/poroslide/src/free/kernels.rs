@@ -711,10 +711,13 @@ impl Kernels {
     /// quadrature ray the integrand is a polynomial; it is split at its sign changes
     /// (bisection on a sample grid) and integrated exactly.
     pub fn dissipation(&self, c: &dyn Contour, alpha: &[f64]) -> f64 {
-        // 4 sub-panels: 1e-7–6e-7 relative to a 32-panel, 200-bracket reference at
-        // Pe0 6–20; the brackets only find the sign changes (the antiderivative is
-        // exact between them): half the degree gives the same digits as twice that.
-        self.dissipation_with(c, alpha, 4, alpha.len().max(4) / 2 + 4)
+        // The line's own panels with a break at π/2: 3e-10–9.4e-8 relative to a
+        // 32-sub-panel, 200-bracket reference at Pe0 6–20 (study
+        // `dissipation_resolution`; 4 sub-panels without the break gave 1e-7–6e-7 at
+        // 4.7 times the cost). The brackets only find the sign changes (the
+        // antiderivative is exact between them): half the degree gives the same digits
+        // as twice that.
+        self.dissipation_with(c, alpha, 1, alpha.len().max(4) / 2 + 4)
     }
 
     /// [`Self::dissipation`] with `split` sub-panels per panel and `samples` root
@@ -735,6 +738,14 @@ impl Kernels {
             }
         }
         fine.push(PI);
+        // |cos θ| has its kink at θ = π/2, where g_adv does not vanish off the circle:
+        // a panel break there (without it, 4 sub-panels reached 1e-7–6e-7, converging
+        // only algebraically; with it one reaches 1e-9–1e-7).
+        if let Some(i) = fine.iter().position(|&t| t >= 0.5 * PI) {
+            if fine[i] != 0.5 * PI {
+                fine.insert(i, 0.5 * PI);
+            }
+        }
         let deg = alpha.len().max(4);
         let mut coef = vec![0.0; deg];
         let (mut rs, mut fs) = (vec![0.0; samples + 1], vec![0.0; samples + 1]);

@@ -322,6 +322,22 @@ pub struct FreeState {
     /// from this state pins the same one first; the answer does not depend on it).
     #[serde(skip)]
     pub(crate) pin: Option<usize>,
+    /// The state's line evaluated (series, integrals and their factorization), which a
+    /// warm start from the state would otherwise recompute bit for bit: its first
+    /// iterate is this line at the new problem, and only the force balance changes.
+    #[serde(skip)]
+    pub(crate) line_evaluation: Option<LineEvaluation>,
+}
+
+/// A line's evaluation kept in a [`FreeState`]: data of the line alone (the same bits
+/// as evaluating it again), so states compare equal whatever they hold here.
+#[derive(Debug, Clone)]
+pub(crate) struct LineEvaluation(Arc<(LineShape, Arc<LsFactor>)>);
+
+impl PartialEq for LineEvaluation {
+    fn eq(&self, _other: &Self) -> bool {
+        true
+    }
 }
 
 impl FreeState {
@@ -414,6 +430,16 @@ struct Eval {
     /// The least-squares factorization of the line (none for a circle or a line
     /// evaluated by [`FreeModel::evaluate_near`]); shared, as evaluations are cloned.
     factor: Option<Arc<LsFactor>>,
+}
+
+impl Eval {
+    /// The evaluation to keep with a state of this line: only a full evaluation has a
+    /// factor (a linearized one's coefficients are not the line's own).
+    fn kept(&self) -> Option<LineEvaluation> {
+        self.factor
+            .as_ref()
+            .map(|f| LineEvaluation(Arc::new((self.shape.clone(), f.clone()))))
+    }
 }
 
 /// How a solve runs: whether the final state gets its derived quantities (the
@@ -618,6 +644,7 @@ impl FreeModel {
                 Some(h.abar),
                 h.jacobian.as_deref(),
                 Self::offset_hint(h),
+                h.line_evaluation.as_ref(),
             ) {
                 if let Ok(st) = self.accept(at(pe0), s, mode) {
                     return Ok(st);
@@ -688,6 +715,7 @@ impl FreeModel {
                 None,
                 h.jacobian.as_deref(),
                 Self::offset_hint(h),
+                h.line_evaluation.as_ref(),
             ) {
                 if let Ok(st) = self.accept(prob, s, mode) {
                     return Ok(st);
@@ -808,6 +836,7 @@ impl FreeModel {
             evaluations: 0,
             jacobian: None,
             pin: None,
+            line_evaluation: None,
         }
     }
 
@@ -1851,15 +1880,25 @@ impl FreeModel {
         guess: Option<f64>,
         jac_hint: Option<&DMatrix<f64>>,
         offset_hint: Option<(f64, usize)>,
+        start_evaluation: Option<&LineEvaluation>,
     ) -> Result<Solution, FreeError> {
         let mut buf = Vec::new();
+        // The start line at this problem: from its kept evaluation where the hint has
+        // one (the same bits), else evaluated.
+        let evaluate_start = |line: ContourLine, guess: Option<f64>| match start_evaluation {
+            Some(LineEvaluation(kept)) => {
+                let (shape, factor) = &**kept;
+                self.balance(prob, line, shape.clone(), Some(factor.clone()), guess)
+                    .map(|e| (e, 0))
+            }
+            None => self.evaluate(prob, line, guess).map(|e| (e, 1)),
+        };
         // A nearby state's pinned offset: the same pin from its offset and line first
         // (one Gauss–Newton phase instead of the offset-free solve and the offset's).
         if let Some((c0, pin)) = offset_hint.filter(|&(c0, _)| c0 > 0.0) {
             if !start.is_circle() {
-                if let Ok(s) = self
-                    .evaluate(prob, start.clone(), guess)
-                    .and_then(|e| self.pinned_line(prob, e, 1, c0, pin, jac_hint))
+                if let Ok(s) = evaluate_start(start.clone(), guess)
+                    .and_then(|(e, n)| self.pinned_line(prob, e, n, c0, pin, jac_hint))
                 {
                     return Ok(s);
                 }
@@ -1876,10 +1915,10 @@ impl FreeModel {
         let first = if line.is_circle() {
             Err(prob.fail("a circle cannot start the free-arc solve"))
         } else {
-            self.evaluate(prob, line.clone(), abar).and_then(|e| {
+            evaluate_start(line.clone(), abar).and_then(|(e, n)| {
                 // A neighbour's Jacobian: stale in the problem, so never "current".
                 let j0 = jac_hint.map(|j| (j.clone(), f64::INFINITY));
-                self.newton(prob, e, 1, 0.0, true, j0)
+                self.newton(prob, e, n, 0.0, true, j0)
             })
         };
         if let Ok(s) = first {
@@ -2056,7 +2095,7 @@ impl FreeModel {
         abar: f64,
         mode: Mode,
     ) -> Result<FreeState, FreeError> {
-        let mut cur = self.solve_line(prob_at(l0), start, Some(abar), None, None)?;
+        let mut cur = self.solve_line(prob_at(l0), start, Some(abar), None, None, None)?;
         let mut lc = l0;
         let mut prev: Option<(f64, ContourLine)> = None;
         let span = (l1 - l0).abs();
@@ -2072,9 +2111,11 @@ impl FreeModel {
             }
             let h = step.min(remaining);
             let l = if h == remaining { l1 } else { lc + dir * h };
-            let line = match &prev {
-                Some((lp, pl)) => extrapolate(pl, *lp, &cur.eval.line, lc, l),
-                None => cur.eval.line.clone(),
+            // (the first step starts from the current line itself, whose evaluation is
+            // at hand)
+            let (line, kept) = match &prev {
+                Some((lp, pl)) => (extrapolate(pl, *lp, &cur.eval.line, lc, l), None),
+                None => (cur.eval.line.clone(), cur.eval.kept()),
             };
             // A step is taken only if its line passes the acceptance check: a zig-zag
             // line of node collocation (MODEL.md §10 pitfall) fails it, and a smaller
@@ -2087,6 +2128,7 @@ impl FreeModel {
                     Some(cur.eval.abar),
                     cur.jac.as_ref(),
                     hint,
+                    kept.as_ref(),
                 )
                 .and_then(|mut s| self.check(prob_at(l), &mut s).map(|_| s));
             match res {
@@ -2152,6 +2194,7 @@ impl FreeModel {
             evaluations,
             jacobian: None,
             pin: None,
+            line_evaluation: e.kept(),
         }
     }
 

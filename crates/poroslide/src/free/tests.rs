@@ -1263,8 +1263,9 @@ fn dissipation_resolution() {
             (1, 49),
             (4, 25),
             (2, 25),
-            (4, 13),
-            (2, 13),
+            (1, 25),
+            (1, 13),
+            (1, 7),
             (8, 49),
             (16, 49),
         ] {
@@ -1295,6 +1296,26 @@ fn count_warm() {
     let s6 = m.steady(6.0).unwrap();
     for _ in 0..n {
         std::hint::black_box(m.steady_from(6.05, Some(&s6)).unwrap());
+    }
+}
+
+/// Instruction counts of the warm rate bench (callgrind, as `count_warm`): the cold
+/// rate at ā = 1, Pe0 = 12.4, then `N` warm rates at 0.995 from it, with friction.
+#[test]
+#[ignore]
+fn count_warm_rate() {
+    let n: usize = std::env::var("N")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(20);
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let r1 = m.rate(1.0, 12.4).unwrap();
+    for _ in 0..n {
+        let r = m.rate_from(0.995, 12.4, Some(&r1)).unwrap();
+        if n == 1 {
+            eprintln!("iterations {} evaluations {}", r.iterations, r.evaluations);
+        }
+        std::hint::black_box(r);
     }
 }
 
