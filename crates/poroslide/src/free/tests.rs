@@ -1288,10 +1288,7 @@ fn dissipation_resolution() {
 #[test]
 #[ignore]
 fn count_warm() {
-    let n: usize = std::env::var("N")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(20);
+    let n = repetitions(20);
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     let s6 = m.steady(6.0).unwrap();
     for _ in 0..n {
@@ -1299,15 +1296,20 @@ fn count_warm() {
     }
 }
 
+/// The studies' repetition count: the environment's `N`, else `default`.
+fn repetitions(default: usize) -> usize {
+    std::env::var("N")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
 /// Instruction counts of the warm rate bench (callgrind, as `count_warm`): the cold
 /// rate at ā = 1, Pe0 = 12.4, then `N` warm rates at 0.995 from it, with friction.
 #[test]
 #[ignore]
 fn count_warm_rate() {
-    let n: usize = std::env::var("N")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(20);
+    let n = repetitions(20);
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     let r1 = m.rate(1.0, 12.4).unwrap();
     for _ in 0..n {
