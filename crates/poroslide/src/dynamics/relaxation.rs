@@ -52,6 +52,10 @@ const FIRST_WIDTH: f64 = 0.25;
 const MAX_GROWTH: f64 = 2.0;
 /// Narrowest panel before the method gives up (in `s`: 1e-6 of an e-fold).
 const MIN_WIDTH: f64 = 1e-6;
+/// Consecutive rejected panels before the method gives up: a rate rough at the
+/// tolerance's scale would otherwise draw ever narrower panels there. (The SI model's
+/// first panel from 0.89 ā_s at Pe0 = 3 needs 5; 4 made it fall back.)
+const MAX_REJECTIONS: usize = 8;
 /// Secant iterations allowed for the fixed point.
 const SECANT_ITERATIONS: usize = 10;
 
@@ -61,6 +65,25 @@ pub(crate) enum Relaxation {
     Solved(Vec<f64>, usize),
     /// The method does not apply here (the caller falls back to Runge–Kutta).
     NotApplicable,
+}
+
+/// The rate of a transient as the quadrature calls it. A model's evaluations are warm
+/// started from the previous one; the quadrature saves that state at each accepted
+/// panel and restores it before retrying a rejected one, so a retry starts from its
+/// neighbour instead of from the far end of the rejected panel.
+pub(crate) trait RateSource {
+    /// `dā/dt̄` at `abar`.
+    fn rate(&mut self, abar: f64) -> Result<f64, ModelError>;
+    /// Remember the current warm start.
+    fn save(&mut self) {}
+    /// Return to the remembered warm start.
+    fn restore(&mut self) {}
+}
+
+impl<F: FnMut(f64) -> Result<f64, ModelError>> RateSource for F {
+    fn rate(&mut self, abar: f64) -> Result<f64, ModelError> {
+        self(abar)
+    }
 }
 
 /// One accepted panel `[s_start, s_start + width]`: Legendre coefficients of `h` in
@@ -135,7 +158,7 @@ impl Panel {
 /// the model, in a deterministic order (fixed point first, then the panels from the
 /// start towards the fixed point).
 pub(crate) fn relax(
-    rate: &mut dyn FnMut(f64) -> Result<f64, ModelError>,
+    source: &mut dyn RateSource,
     abar_start: f64,
     pe0: f64,
     fixed_point_guess: f64,
@@ -149,12 +172,12 @@ pub(crate) fn relax(
     }
     let span = abar_start - fixed_point_guess;
     // The fixed point: secants from the guess and a point just towards the start.
-    let (mut x1, mut f1) = (fixed_point_guess, rate(fixed_point_guess)?);
+    let (mut x1, mut f1) = (fixed_point_guess, source.rate(fixed_point_guess)?);
     let mut x2 = fixed_point_guess + 1e-3 * span;
     if x2 == x1 {
         x2 = fixed_point_guess + tolerance(fixed_point_guess).copysign(span);
     }
-    let mut f2 = rate(x2)?;
+    let mut f2 = source.rate(x2)?;
     let mut fixed_point = None;
     for _ in 0..SECANT_ITERATIONS {
         if f2 == f1 {
@@ -170,7 +193,7 @@ pub(crate) fn relax(
         }
         (x1, f1) = (x2, f2);
         x2 = x3;
-        f2 = rate(x2)?;
+        f2 = source.rate(x2)?;
     }
     let Some(fixed_point) = fixed_point else {
         // The fixed point's secant did not converge.
@@ -199,7 +222,15 @@ pub(crate) fn relax(
     let mut panels: Vec<Panel> = Vec::new();
     let (mut s_start, mut t_start, mut width) = (0.0_f64, 0.0_f64, FIRST_WIDTH);
     let mut attempts = 0usize;
+    let mut rejections = 0usize;
+    // The warm start retries go back to: the first panel's first node until a panel is
+    // accepted (not the fixed point's state, which is far from the start), then the
+    // last accepted panel's end.
+    let mut anchored = false;
     loop {
+        if rejections > 0 && anchored {
+            source.restore();
+        }
         if attempts >= config.max_steps {
             return Err(ModelError::Integration {
                 pe0,
@@ -216,7 +247,11 @@ pub(crate) fn relax(
         let mut admissible = true;
         for (hi, x) in h.iter_mut().zip(GL_X) {
             let d = distance * (-(s_start + 0.5 * width * (x + 1.0))).exp();
-            let f = rate(fixed_point + d)?;
+            let f = source.rate(fixed_point + d)?;
+            if !anchored {
+                source.save();
+                anchored = true;
+            }
             *hi = d / -f;
             if !(*hi > 0.0 && hi.is_finite()) {
                 admissible = false;
@@ -224,6 +259,7 @@ pub(crate) fn relax(
             }
         }
         if !admissible {
+            rejections += 1;
             width *= 0.25;
             if width < MIN_WIDTH {
                 // The rate does not keep its sign towards the fixed point.
@@ -271,13 +307,17 @@ pub(crate) fn relax(
         };
         if ratio < 1.0 {
             width *= (0.9 * ratio.powf(1.0 / NODES as f64)).max(0.2);
-            if width < MIN_WIDTH {
+            rejections += 1;
+            if width < MIN_WIDTH || rejections > MAX_REJECTIONS {
                 // Not resolvable at this tolerance (a rate that vanishes on the way,
-                // or noise above the tolerance): leave it to Runge–Kutta.
+                // or whose kinks or noise are above the tolerance there): leave it to
+                // Runge–Kutta, whose cost such a stretch does not multiply.
                 return Ok(Relaxation::NotApplicable);
             }
             continue;
         }
+        rejections = 0;
+        source.save();
         t_start += panel.duration();
         s_start += width;
         panels.push(panel);
@@ -387,6 +427,32 @@ mod tests {
         for v in &values[1..] {
             assert!(v.is_finite() && (v - 0.5).abs() < 1e-9, "{v}");
         }
+    }
+
+    /// A rate rough far above the tolerance (a ripple of 1 % at a period of 1e-7):
+    /// the quadrature gives up after a few rejected panels instead of drawing ever
+    /// narrower ones, and leaves the transient to Runge–Kutta.
+    #[test]
+    fn a_rough_rate_is_left_to_runge_kutta() {
+        let mut evaluations = 0;
+        let mut rough = |a: f64| -> Result<f64, ModelError> {
+            evaluations += 1;
+            Ok(-3.0 * (a - 0.8) * (1.0 + 0.01 * (6.3e7 * a).sin()))
+        };
+        let config = IntegratorConfig {
+            relative_tolerance: 1e-10,
+            absolute_tolerance: 1e-12,
+            ..IntegratorConfig::default()
+        };
+        assert!(matches!(
+            relax(&mut rough, 1.0, 1.0, 0.8, &[1.0, 2.0], &config).unwrap(),
+            Relaxation::NotApplicable
+        ));
+        // (the panels were tried: more than the secant's evaluations)
+        assert!(
+            evaluations > NODES * MAX_REJECTIONS && evaluations < 100,
+            "{evaluations} evaluations"
+        );
     }
 
     /// No fixed point towards which the flow goes: the caller's Runge–Kutta answers.

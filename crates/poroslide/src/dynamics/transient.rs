@@ -14,7 +14,7 @@ use std::cell::{Cell, RefCell};
 use diffsol::{NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason};
 use serde::{Deserialize, Serialize};
 
-use crate::dynamics::relaxation::{relax, Relaxation};
+use crate::dynamics::relaxation::{relax, RateSource, Relaxation};
 use crate::model::{ContactModel, ModelError, RateWorkspace};
 use crate::physics::circular::{indentation_radius_from, indentation_time_between};
 
@@ -247,32 +247,24 @@ fn integrate(
     let mut evaluations = 0usize;
     if config.method == TransientMethod::Quadrature {
         if let Ok(steady) = model.steady_abar(pe0) {
-            // One workspace for the whole quadrature: its warm starts follow the
-            // method's own (deterministic) sequence of evaluations.
-            let mut workspace = RateWorkspace::for_rates_only();
-            let mut rate = |abar: f64| -> Result<f64, ModelError> {
-                evaluations += 1;
-                if !(abar > 0.0 && abar.is_finite()) {
-                    return Err(ModelError::InvalidState { abar, pe0 });
-                }
-                let v = model.rate_with(abar, pe0, &mut workspace)?.abar_dot;
-                if v.is_finite() {
-                    Ok(v)
-                } else {
-                    Err(ModelError::Integration {
-                        pe0,
-                        abar: abar0,
-                        reason: format!("the model's rate is not finite ({v}) at abar = {abar}"),
-                    })
-                }
+            let mut source = ModelRate {
+                model,
+                pe0,
+                abar0,
+                // One workspace for the whole quadrature: its warm starts follow the
+                // method's own (deterministic) sequence of evaluations.
+                workspace: RateWorkspace::for_rates_only(),
+                saved: None,
+                evaluations: 0,
             };
             // A model failure at one of the quadrature's nodes is left to Runge–Kutta
             // too, which samples other radii and reports its own failure.
-            let relaxed = match relax(&mut rate, abar0, pe0, steady, times, config) {
+            let relaxed = match relax(&mut source, abar0, pe0, steady, times, config) {
                 Err(ModelError::Interrupted) => return Err(ModelError::Interrupted),
                 Err(_) => Relaxation::NotApplicable,
                 Ok(r) => r,
             };
+            evaluations = source.evaluations;
             if let Relaxation::Solved(values, panels) = relaxed {
                 if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
                     return Err(ModelError::Integration {
@@ -287,6 +279,49 @@ fn integrate(
     }
     let (values, rk_evaluations) = integrate_rate(model, abar0, pe0, times, config)?;
     Ok((values, evaluations + rk_evaluations, 0))
+}
+
+/// A model's rate for the relaxation quadrature, with its warm-start workspace.
+struct ModelRate<'a> {
+    model: &'a dyn ContactModel,
+    pe0: f64,
+    abar0: f64,
+    workspace: RateWorkspace,
+    saved: Option<RateWorkspace>,
+    evaluations: usize,
+}
+
+impl RateSource for ModelRate<'_> {
+    fn rate(&mut self, abar: f64) -> Result<f64, ModelError> {
+        self.evaluations += 1;
+        let pe0 = self.pe0;
+        if !(abar > 0.0 && abar.is_finite()) {
+            return Err(ModelError::InvalidState { abar, pe0 });
+        }
+        let v = self
+            .model
+            .rate_with(abar, pe0, &mut self.workspace)?
+            .abar_dot;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(ModelError::Integration {
+                pe0,
+                abar: self.abar0,
+                reason: format!("the model's rate is not finite ({v}) at abar = {abar}"),
+            })
+        }
+    }
+
+    fn save(&mut self) {
+        self.saved = Some(self.workspace.clone());
+    }
+
+    fn restore(&mut self) {
+        if let Some(w) = &self.saved {
+            self.workspace = w.clone();
+        }
+    }
 }
 
 /// Integrate `dā/dt̄ = model.rate(ā, pe0).abar_dot` from `abar0` at `t̄ = 0` and

@@ -1609,3 +1609,66 @@ fn free_transients_by_quadrature_match_runge_kutta() {
         }
     }
 }
+
+/// Study: transients from below the steady radius (a slide after a short hold) at
+/// high Pe0, by the default method or (`RK=1`) Runge–Kutta: `PE` (default 25) and
+/// `FRACS` (starts over ā_s, default 0.3,0.5,0.7,0.8). At Pe0 ≥ 20 from below
+/// ≈ 0.8 ā_s both methods fail where the free line's offset jumps (docs/validation.md
+/// §6, "Limits found").
+#[test]
+#[ignore]
+fn transients_from_below() {
+    use crate::{evolve, IntegratorConfig, TransientMethod};
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let pe: f64 = std::env::var("PE")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(25.0);
+    let steady = m.steady(pe).unwrap().abar;
+    let times: Vec<f64> = (1..=30).map(|i| 0.1 * i as f64).collect();
+    let fracs: Vec<f64> = std::env::var("FRACS")
+        .map(|v| v.split(',').map(|x| x.parse().unwrap()).collect())
+        .unwrap_or(vec![0.3, 0.5, 0.7, 0.8]);
+    let method = if std::env::var("RK").is_ok() {
+        TransientMethod::RungeKutta
+    } else {
+        TransientMethod::Quadrature
+    };
+    let cfg = IntegratorConfig {
+        method,
+        ..IntegratorConfig::default()
+    };
+    for &frac in &fracs {
+        let t0 = std::time::Instant::now();
+        let r = evolve(&m, frac * steady, pe, &times, &cfg);
+        eprintln!(
+            "Pe0 {pe} from {frac} a_s, {method:?}: {:?} in {:?}",
+            r.map(|e| (e.abar[29], e.stats.rhs_evaluations)),
+            t0.elapsed()
+        );
+    }
+}
+
+/// Study: cold rates at Pe0 = 25 on 0.59–0.63 (0.80–0.85 ā_s), every 5e-4: where the
+/// offset jumps between 2e-2 and 8e-2 and 3 of the 81 fail (docs/validation.md §6).
+#[test]
+#[ignore]
+fn cold_rates_in_the_offset_jumps() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let mut failed = 0;
+    for i in 0..=80 {
+        let a = 0.59 + 0.04 * i as f64 / 80.0;
+        match m.rate_impl(a, 25.0, None, false) {
+            Ok(s) => eprintln!(
+                "ā {a:.5}: rate {:.6} offset {:.3e} pinned {}",
+                s.abar_dot,
+                s.offset,
+                s.pin.is_some()
+            ),
+            Err(e) => {
+                failed += 1;
+                eprintln!("ā {a:.5}: {e}");
+            }
+        }
+    }
+    eprintln!("{failed} of 81 failed");
+}
