@@ -66,6 +66,20 @@ impl Default for IntegratorConfig {
     }
 }
 
+#[cfg(test)]
+impl IntegratorConfig {
+    /// Tolerances 1e-10 (relative) and 1e-12 with `method`: the reference of the tests'
+    /// comparisons between methods and with closed forms.
+    pub(crate) fn reference(method: TransientMethod) -> Self {
+        IntegratorConfig {
+            relative_tolerance: 1e-10,
+            absolute_tolerance: 1e-12,
+            method,
+            ..IntegratorConfig::default()
+        }
+    }
+}
+
 /// Counters of one evolution.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct IntegrationStats {
@@ -455,10 +469,7 @@ mod tests {
     fn closed_form_agrees_with(method: TransientMethod) {
         let config = IntegratorConfig {
             use_closed_forms: false,
-            relative_tolerance: 1e-10,
-            absolute_tolerance: 1e-12,
-            method,
-            ..IntegratorConfig::default()
+            ..IntegratorConfig::reference(method)
         };
         let times: Vec<f64> = (0..=60).map(|i| 0.05 * i as f64).collect();
         for &a0 in &[0.05, 0.4, 0.95, 1.05, 1.6] {
@@ -488,10 +499,7 @@ mod tests {
         for method in [TransientMethod::Quadrature, TransientMethod::RungeKutta] {
             let config = IntegratorConfig {
                 use_closed_forms: false,
-                relative_tolerance: 1e-10,
-                absolute_tolerance: 1e-12,
-                method,
-                ..IntegratorConfig::default()
+                ..IntegratorConfig::reference(method)
             };
             let times: Vec<f64> = (0..=40).map(|i| 0.1 * i as f64).collect();
             for &(a0, pe0) in &[(0.3, 0.5), (0.7, 1.0), (0.95, 0.2)] {
@@ -513,12 +521,7 @@ mod tests {
     fn numerical_transients_by_quadrature_match_runge_kutta() {
         let model = crate::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
         let times: Vec<f64> = (1..=30).map(|i| 0.2 * i as f64).collect();
-        let reference_config = IntegratorConfig {
-            relative_tolerance: 1e-10,
-            absolute_tolerance: 1e-12,
-            method: TransientMethod::RungeKutta,
-            ..IntegratorConfig::default()
-        };
+        let reference_config = IntegratorConfig::reference(TransientMethod::RungeKutta);
         for &pe0 in &[3.0, 6.0] {
             let steady = model.steady(pe0).unwrap().abar;
             for &start in &[0.89 * steady, 1.04 * steady] {

@@ -1591,12 +1591,7 @@ fn free_transients_by_quadrature_match_runge_kutta() {
     use crate::{evolve, IntegratorConfig, TransientMethod};
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     let times: Vec<f64> = (1..=30).map(|i| 0.1 * i as f64).collect();
-    let reference_config = IntegratorConfig {
-        relative_tolerance: 1e-10,
-        absolute_tolerance: 1e-12,
-        method: TransientMethod::RungeKutta,
-        ..IntegratorConfig::default()
-    };
+    let reference_config = IntegratorConfig::reference(TransientMethod::RungeKutta);
     for (pe0, start) in [(12.4, 1.0), (6.0, 0.85)] {
         let reference = evolve(&m, start, pe0, &times, &reference_config).unwrap();
         let run = evolve(&m, start, pe0, &times, &IntegratorConfig::default()).unwrap();
