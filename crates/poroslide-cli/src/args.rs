@@ -234,7 +234,7 @@ pub struct SolverArgs {
     #[arg(long, value_parser = line_nodes, default_value = "16", allow_hyphen_values = true, help_heading = "Free line model")]
     pub line_nodes: usize,
     /// Free line (--model free): harmonics of its pore-pressure series (>= line nodes + 8).
-    #[arg(long, value_parser = harmonics, default_value = "40", allow_hyphen_values = true, help_heading = "Free line model")]
+    #[arg(long, value_parser = harmonics, default_value = "60", allow_hyphen_values = true, help_heading = "Free line model")]
     pub line_harmonics: usize,
 }
 

@@ -137,7 +137,10 @@ pub struct FreeConfig {
     /// Intervals `K` of the spline on the free arc `[θ_d, π]` (`K` free node values).
     /// Default 16; 2 ≤ K ≤ 200.
     pub nodes: usize,
-    /// Harmonics `N` of the series; `N ≥ K + 8` (MODEL.md §10 pitfall). Default 40.
+    /// Harmonics `N` of the series; `N ≥ K + 8` (MODEL.md §10 pitfall). Default 60: at
+    /// N = 40 the line's corner at θ_d is under-resolved at Pe0 ≳ 20 around 0.8 ā_s,
+    /// where the offset then jumps between branches and some rates and transients from
+    /// below failed (docs/validation.md §6).
     pub harmonics: usize,
     /// Uniform collocation angles on `[0, π]` (plus the panel boundaries);
     /// 0 = automatic `4(N + 1)`. Otherwise ≥ `2(N + 1)`.
@@ -179,7 +182,7 @@ impl Default for FreeConfig {
     fn default() -> Self {
         Self {
             nodes: 16,
-            harmonics: 40,
+            harmonics: 60,
             collocation_points: 0,
             quadrature: 8,
             edge_band: 0.01,
@@ -495,7 +498,7 @@ const LS_STEP_TOLERANCE: f64 = 1e-7;
 /// then lies within ≈ 0.005–0.04 of that distance of the least-squares minimum
 /// (measured: confirmation steps of 1.5e-8 after 3e-6), below the step tolerance; warm
 /// and cold solves agree to ≈ 2e-7 in ā̇.
-const JACOBIAN_CURRENT: f64 = 4e-6;
+const JACOBIAN_CURRENT: f64 = 2e-6;
 /// A Gauss–Newton iteration that cannot reduce the residual with a step below this is
 /// at the least-squares minimum (to rounding); above it, it failed.
 const LS_STALL: f64 = 1e-6;
@@ -504,6 +507,11 @@ const LS_STALL: f64 = 1e-6;
 const NODE_CAP: f64 = 1.05;
 /// Lower bound of a node value.
 const NODE_FLOOR: f64 = 0.05;
+/// Largest offset a returned line may carry. The offsets of the domain are below 0.05
+/// (μ ≈ 2 at an unloaded edge); a line that needs a far larger uniform offset to pass
+/// the dense check has slack almost everywhere and is not the largest-area line (seen
+/// at N = 40: an offset of 1.33 at Pe0 = 25, ā = 0.615, a rate 13 % off).
+const MAX_OFFSET: f64 = 0.25;
 
 /// A converged discrete solution: the line, its margins on the footprint.
 #[derive(Debug, Clone)]
@@ -2228,6 +2236,12 @@ impl FreeModel {
     /// (whose dissipation integral costs as much as a few line evaluations).
     fn check(&self, prob: Problem, s: &mut Solution) -> Result<f64, FreeError> {
         let (m, t) = self.dense_pair(s);
+        if s.offset > MAX_OFFSET {
+            return Err(prob.fail(format!(
+                "the line needs an offset of {:.3e} to be admissible: not the largest-area line",
+                s.offset
+            )));
+        }
         if !s.eval.line.is_circle() && m > MAX_SLACK {
             // Admissible but with a large margin everywhere: not the largest-area line
             // (a stalled offset iteration); the callers fall back to continuation.

@@ -324,13 +324,26 @@ fn builtin_hints_do_not_change_answers() {
         let p0 = pe.min(1.2);
         let line = m.near_circle_guess(1.0, 0.0, p0);
         let from_circle = m.continuation(at, p0, pe, line, 1.0, Mode::FULL).unwrap();
-        for (what, a, b) in [
-            ("ā_s", hinted.abar, from_circle.abar),
-            ("Ft/F", hinted.friction_ratio, from_circle.friction_ratio),
-            ("rear", hinted.rear_radius_bar, from_circle.rear_radius_bar),
+        // (Both lines are converged to the solver's step tolerance, 1e-7 in ρ̄: they
+        // differ by ≈ 1e-8, which the friction's dissipation integral amplifies to
+        // ≈ 3e-8 at Pe0 ≳ 23 with N = 60.)
+        for (what, a, b, tol) in [
+            ("ā_s", hinted.abar, from_circle.abar, 1e-8),
+            (
+                "Ft/F",
+                hinted.friction_ratio,
+                from_circle.friction_ratio,
+                5e-8,
+            ),
+            (
+                "rear",
+                hinted.rear_radius_bar,
+                from_circle.rear_radius_bar,
+                1e-8,
+            ),
         ] {
             assert!(
-                (a - b).abs() <= 1e-8 * b.abs(),
+                (a - b).abs() <= tol * b.abs(),
                 "Pe0 {pe}: {what} {a} from the built-in hint, {b} from the circle"
             );
         }
@@ -548,7 +561,8 @@ fn convergence_table() {
             Err(e) => println!("| SI (ζ) | – | 24 | {pe} | {e} |"),
         }
     }
-    // Nodes and harmonics together, then the harmonics alone at the default K = 16.
+    // Nodes and harmonics together (N = 2K + 8), the harmonics alone at the default
+    // K = 16, then the nodes alone at the default N = 60.
     for (k, n) in [
         (8usize, 24usize),
         (12, 32),
@@ -558,7 +572,12 @@ fn convergence_table() {
         (16, 24),
         (16, 32),
         (16, 56),
+        (16, 60),
         (16, 72),
+        (16, 88),
+        (12, 60),
+        (20, 60),
+        (24, 60),
     ] {
         let m = FreeModel::new(FreeConfig {
             nodes: k,
@@ -1310,7 +1329,11 @@ fn repetitions(default: usize) -> usize {
 #[ignore]
 fn count_warm_rate() {
     let n = repetitions(20);
-    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let mut fc = FreeConfig::default();
+    if let Ok(v) = std::env::var("NH") {
+        fc.harmonics = v.parse().unwrap();
+    }
+    let m = FreeModel::new(fc).unwrap();
     let r1 = m.rate(1.0, 12.4).unwrap();
     for _ in 0..n {
         let r = m.rate_from(0.995, 12.4, Some(&r1)).unwrap();
@@ -1605,6 +1628,60 @@ fn free_transients_by_quadrature_match_runge_kutta() {
     }
 }
 
+/// Regression: with N = 40 harmonics the line's corner at θ_d was under-resolved at
+/// Pe0 ≳ 20 around 0.8 ā_s, just past the circle's limit, where the free arc is
+/// short: the offset jumped between branches from point to point (1e-2 ↔ 8e-2), 3 of
+/// 81 cold rates at Pe0 = 25 between 0.80 and 0.85 ā_s failed ("Newton did not
+/// converge"), and one came out 13 % off on a line that needed an offset of 1.33
+/// (ā = 0.615). Every cold rate of the band answers, with a small offset, and the rate
+/// decreases with ā.
+#[test]
+fn cold_rates_just_past_the_circles_limit_at_pe0_25_answer() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let steady = m.steady(25.0).unwrap().abar;
+    let mut previous = f64::INFINITY;
+    for i in 0..=8 {
+        let frac = 0.78 + 0.01 * i as f64;
+        let r = m
+            .rate(frac * steady, 25.0)
+            .unwrap_or_else(|e| panic!("{frac} ā_s: {e}"));
+        assert!(!r.is_circle(), "{frac} ā_s");
+        assert!(r.offset < 0.1, "{frac} ā_s: offset {}", r.offset);
+        assert!(r.dense_margin >= -m.config().check_tolerance, "{frac} ā_s");
+        assert!(
+            r.abar_dot > 0.0 && r.abar_dot < previous,
+            "{frac} ā_s: ā̇ = {} after {previous}",
+            r.abar_dot
+        );
+        assert!(r.friction_ratio.is_finite() && r.friction_ratio > 0.0);
+        previous = r.abar_dot;
+    }
+}
+
+/// Regression: slides after a short hold start below the steady radius and cross the
+/// band of the test above; at N = 40 both transient methods failed there after 17–30 s
+/// (Pe0 = 25 from 0.3–0.8 ā_s, Pe0 = 20 from 0.5 ā_s). They reach the steady radius.
+#[test]
+fn transients_from_below_the_steady_radius_reach_it() {
+    use crate::{evolve, IntegratorConfig};
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let times: Vec<f64> = (1..=30).map(|i| 0.1 * i as f64).collect();
+    for (pe0, frac) in [(25.0, 0.3), (25.0, 0.8), (20.0, 0.5)] {
+        let steady = m.steady(pe0).unwrap().abar;
+        let run = evolve(&m, frac * steady, pe0, &times, &IntegratorConfig::default())
+            .unwrap_or_else(|e| panic!("Pe0 {pe0} from {frac} ā_s: {e}"));
+        assert!(
+            run.abar.windows(2).all(|w| w[1] >= w[0]),
+            "Pe0 {pe0} from {frac} ā_s: not monotone"
+        );
+        let end = run.abar[times.len() - 1];
+        assert!(
+            (end - steady).abs() <= 1e-6 * steady,
+            "Pe0 {pe0} from {frac} ā_s: ā(3) = {end}, ā_s = {steady}"
+        );
+    }
+}
+
 /// Study: transients from below the steady radius (a slide after a short hold) at
 /// high Pe0, by the default method or (`RK=1`) Runge–Kutta: `PE` (default 25) and
 /// `FRACS` (starts over ā_s, default 0.3,0.5,0.7,0.8). At Pe0 ≥ 20 from below
@@ -1614,7 +1691,14 @@ fn free_transients_by_quadrature_match_runge_kutta() {
 #[ignore]
 fn transients_from_below() {
     use crate::{evolve, IntegratorConfig, TransientMethod};
-    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let mut fc = FreeConfig::default();
+    if let Ok(v) = std::env::var("NH") {
+        fc.harmonics = v.parse().unwrap();
+    }
+    if let Ok(v) = std::env::var("COL") {
+        fc.collocation_points = v.parse().unwrap();
+    }
+    let m = FreeModel::new(fc).unwrap();
     let pe: f64 = std::env::var("PE")
         .map(|v| v.parse().unwrap())
         .unwrap_or(25.0);
@@ -1666,4 +1750,71 @@ fn cold_rates_in_the_offset_jumps() {
         }
     }
     eprintln!("{failed} of 81 failed");
+}
+
+/// Study: rates across the domain, cold (each from nothing) or along a warm chain
+/// (`WARM=1`, each from the previous state, as an integration's are): `PES` (Péclet
+/// numbers, default 25), `F0`, `F1`, `NF` (ā/ā_s from F0 to F1 in NF steps, default
+/// 0.3, 1.3, 100), and `NH`, `K`, `COL` (harmonics, nodes, collocation points; default
+/// configuration otherwise). One `ROW` per state: Pe0, ā/ā_s, ā, ā̇, offset, pinned,
+/// θ_d (°), ρ̄(π), seconds — or FAIL and the error (docs/validation.md §6).
+#[test]
+#[ignore]
+fn rate_scan() {
+    let pes: Vec<f64> = std::env::var("PES")
+        .unwrap_or("25".into())
+        .split(',')
+        .map(|s| s.parse().unwrap())
+        .collect();
+    let f0: f64 = std::env::var("F0")
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(0.3);
+    let f1: f64 = std::env::var("F1")
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(1.3);
+    let n: usize = std::env::var("NF")
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(100);
+    let warm = std::env::var("WARM").is_ok();
+    let mut cfg = FreeConfig::default();
+    if let Ok(v) = std::env::var("NH") {
+        cfg.harmonics = v.parse().unwrap();
+    }
+    if let Ok(v) = std::env::var("K") {
+        cfg.nodes = v.parse().unwrap();
+    }
+    if let Ok(v) = std::env::var("COL") {
+        cfg.collocation_points = v.parse().unwrap();
+    }
+    let m = FreeModel::new(cfg).unwrap();
+    for &pe in &pes {
+        let s = m.steady(pe).unwrap();
+        let mut prev: Option<FreeState> = None;
+        for i in 0..=n {
+            let f = f0 + (f1 - f0) * i as f64 / n as f64;
+            let a = f * s.abar;
+            let t = std::time::Instant::now();
+            let hint = if warm { prev.as_ref() } else { None };
+            match m.rate_impl(a, pe, hint, false) {
+                Ok(st) => {
+                    eprintln!(
+                        "ROW {pe} {f:.4} {a:.6} {:.8e} {:.4e} {} {:.4} {:.5} {:.3}",
+                        st.abar_dot,
+                        st.offset,
+                        st.pin.is_some() as u8,
+                        st.detachment_angle.to_degrees(),
+                        st.rear_radius_bar / a,
+                        t.elapsed().as_secs_f64()
+                    );
+                    prev = Some(st);
+                }
+                Err(e) => {
+                    eprintln!(
+                        "ROW {pe} {f:.4} {a:.6} FAIL {:.3} {e}",
+                        t.elapsed().as_secs_f64()
+                    );
+                }
+            }
+        }
+    }
 }
