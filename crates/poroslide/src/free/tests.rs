@@ -1684,9 +1684,10 @@ fn transients_from_below_the_steady_radius_reach_it() {
 
 /// Study: transients from below the steady radius (a slide after a short hold) at
 /// high Pe0, by the default method or (`RK=1`) Runge–Kutta: `PE` (default 25) and
-/// `FRACS` (starts over ā_s, default 0.3,0.5,0.7,0.8). At Pe0 ≥ 20 from below
-/// ≈ 0.8 ā_s both methods fail where the free line's offset jumps (docs/validation.md
-/// §6, "Limits found").
+/// `FRACS` (starts over ā_s, default 0.3,0.5,0.7,0.8); `NH`, `COL` override the
+/// harmonics and collocation points. With N = 40 harmonics, at Pe0 ≥ 20 from below
+/// ≈ 0.8 ā_s both methods failed where the free line's offset jumped; with the default
+/// N = 60 they take 0.5–1.8 s (docs/validation.md §6, "Failures found at N = 40").
 #[test]
 #[ignore]
 fn transients_from_below() {
@@ -1727,8 +1728,9 @@ fn transients_from_below() {
     }
 }
 
-/// Study: cold rates at Pe0 = 25 on 0.59–0.63 (0.80–0.85 ā_s), every 5e-4: where the
-/// offset jumps between 2e-2 and 8e-2 and 3 of the 81 fail (docs/validation.md §6).
+/// Study: cold rates at Pe0 = 25 on 0.59–0.63 (0.80–0.85 ā_s), every 5e-4: with N = 40
+/// harmonics the offset jumped between 2e-2 and 8e-2 there and 3 of the 81 failed; with
+/// N = 60 all are pinned, with offsets 1.6e-2–4.5e-2 (docs/validation.md §6).
 #[test]
 #[ignore]
 fn cold_rates_in_the_offset_jumps() {
