@@ -43,7 +43,8 @@
 //! steady states of the default configuration (`hints.rs`, Pe0 = 1.5, 2, …, 25; the
 //! answer is the same as without them, to 1e-8, test
 //! `builtin_hints_do_not_change_answers`), else in Pe0 from the circle's limit; in ā
-//! from the steady state at the same Pe0 (or from `ā⁵Pe0 = 1`) for rates — and
+//! for rates from the nearer of the circle's limit `ā⁵Pe0 = 1` and the steady state at
+//! the same Pe0 (then from the other) — and
 //! accepted only after the dense check.
 //!
 //! Measured limits of this discretization (docs/validation.md §6): the slack left by
@@ -707,7 +708,8 @@ impl FreeModel {
     }
 
     /// One attempt at a non-circular rate: from the hint, by continuation from it,
-    /// then by continuation from the circle's limit.
+    /// then by continuation from the nearer of the circle's limit and the steady state,
+    /// then from the other.
     fn rate_as(
         &self,
         (abar, pe0): (f64, f64),
@@ -735,22 +737,35 @@ impl FreeModel {
                 }
             }
         }
-        // Cold: by continuation in ā from the steady state at the same Pe0 (a
-        // continuation in Pe0 from the circle, ~0.1 s) — far cheaper than from the
-        // circle's limit ā⁵Pe0 = 1, where the free arc is vanishingly short (1–3 s at
-        // Pe0 ≥ 12); that path remains the fallback.
-        if pe0 > 1.0 {
-            if let Ok(s) = self.steady_as(pe0, None, Mode { derived: false }) {
-                if let Ok(st) = self.continuation(at, s.abar, abar, s.line.clone(), s.abar, mode) {
-                    return Ok(st);
-                }
-            }
-        }
+        // Cold: by continuation in ā from whichever end of the non-circular range is
+        // nearer — the circle's limit ā⁵Pe0 = 1 (a_c) or the steady state at the same
+        // Pe0 — then from the other. Measured (study `cold_rate_paths`): just past the
+        // circle's limit the continuation from the steady state crosses the band where
+        // the free arc is short in 1.5–4 s, the one from the limit takes ≈ 10 ms; near
+        // the steady radius (0.9 ā_s) the order reverses (≈ 20 ms against 0.4 s). Both
+        // reach the same state (to ≈ 3e-7 in ā̇ at Pe0 = 25), so the choice only
+        // decides the cost.
         let a_c = pe0.powf(-0.2);
-        let a0 = abar.min(a_c * 1.03);
-        let b = a0 * indentation_rate(a0);
-        let line = self.near_circle_guess(a0, b, pe0);
-        self.continuation(at, a0, abar, line, a0, mode)
+        let from_limit = || {
+            let a0 = abar.min(a_c * 1.03);
+            let b = a0 * indentation_rate(a0);
+            let line = self.near_circle_guess(a0, b, pe0);
+            self.continuation(at, a0, abar, line, a0, mode)
+        };
+        let steady = if pe0 > 1.0 {
+            self.steady_as(pe0, None, Mode { derived: false }).ok()
+        } else {
+            None
+        };
+        let Some(s) = steady else {
+            return from_limit();
+        };
+        let from_steady = || self.continuation(at, s.abar, abar, s.line.clone(), s.abar, mode);
+        if abar - a_c < s.abar - abar {
+            from_limit().or_else(|_| from_steady())
+        } else {
+            from_steady().or_else(|_| from_limit())
+        }
     }
 
     /// The dense check of a state's line: the smallest rescaled band margin over

@@ -1728,6 +1728,50 @@ fn transients_from_below() {
     }
 }
 
+/// Study: transients over the domain, the default method: every Pe0 of `PES` (default
+/// 2, 4, 6, 8, 10, 12.4, 15, 17.5, 20, 22.5, 25) from every start of `FRACS` over ā_s
+/// (default 0.3, 0.5, 0.7, 0.9, 1.1, 1.3; ā ≤ 1.3 ā_s covers a long hold, ā = 1),
+/// to t̄ = 3. One `ROW` per transient: Pe0, start, evaluations, panels, seconds,
+/// |ā(3) − ā_s|/ā_s — or FAIL and the error (docs/validation.md §6).
+#[test]
+#[ignore]
+fn transient_grid() {
+    use crate::{evolve, IntegratorConfig};
+    let list = |name: &str, default: &[f64]| -> Vec<f64> {
+        std::env::var(name)
+            .map(|v| v.split(',').map(|x| x.parse().unwrap()).collect())
+            .unwrap_or(default.to_vec())
+    };
+    let pes = list(
+        "PES",
+        &[2.0, 4.0, 6.0, 8.0, 10.0, 12.4, 15.0, 17.5, 20.0, 22.5, 25.0],
+    );
+    let fracs = list("FRACS", &[0.3, 0.5, 0.7, 0.9, 1.1, 1.3]);
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let times: Vec<f64> = (1..=30).map(|i| 0.1 * i as f64).collect();
+    let mut failed = 0;
+    for &pe in &pes {
+        let steady = m.steady(pe).unwrap().abar;
+        for &frac in &fracs {
+            let t = std::time::Instant::now();
+            match evolve(&m, frac * steady, pe, &times, &IntegratorConfig::default()) {
+                Ok(run) => eprintln!(
+                    "ROW {pe} {frac} {} {} {:.3} {:.1e}",
+                    run.stats.rhs_evaluations,
+                    run.stats.quadrature_panels,
+                    t.elapsed().as_secs_f64(),
+                    (run.abar[29] - steady).abs() / steady
+                ),
+                Err(e) => {
+                    failed += 1;
+                    eprintln!("ROW {pe} {frac} FAIL {:.3} {e}", t.elapsed().as_secs_f64());
+                }
+            }
+        }
+    }
+    eprintln!("{failed} failed");
+}
+
 /// Study: cold rates at Pe0 = 25 on 0.59–0.63 (0.80–0.85 ā_s), every 5e-4: with N = 40
 /// harmonics the offset jumped between 2e-2 and 8e-2 there and 3 of the 81 failed; with
 /// N = 60 all are pinned, with offsets 1.6e-2–4.5e-2 (docs/validation.md §6).
@@ -1818,5 +1862,52 @@ fn rate_scan() {
                 }
             }
         }
+    }
+}
+
+/// Study: the two cold paths of a rate, by continuation from the steady state and from
+/// the circle's limit, timed side by side (`PE`, default 12.4) over 0.705–0.9 ā_s
+/// (docs/performance.md, sixth pass).
+#[test]
+#[ignore]
+fn cold_rate_paths() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let pe: f64 = std::env::var("PE")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(12.4);
+    let s = m.steady(pe).unwrap();
+    let a_c = pe.powf(-0.2);
+    eprintln!(
+        "Pe0 {pe}: a_s {:.5} a_c {a_c:.5} = {:.4} a_s",
+        s.abar,
+        a_c / s.abar
+    );
+    let at = |a: f64| Problem::Rate { abar: a, pe0: pe };
+    for frac in [0.705, 0.71, 0.72, 0.74, 0.77, 0.8, 0.85, 0.9] {
+        let abar = frac * s.abar;
+        if abar <= a_c {
+            continue;
+        }
+        let t = std::time::Instant::now();
+        let r1 = m.continuation(
+            at,
+            s.abar,
+            abar,
+            s.line.clone(),
+            s.abar,
+            Mode { derived: false },
+        );
+        let t1 = t.elapsed();
+        let t = std::time::Instant::now();
+        let a0 = abar.min(a_c * 1.03);
+        let b = a0 * indentation_rate(a0);
+        let line = m.near_circle_guess(a0, b, pe);
+        let r2 = m.continuation(at, a0, abar, line, a0, Mode { derived: false });
+        let t2 = t.elapsed();
+        eprintln!(
+            "{frac}: from steady {:?} {t1:.2?}; from circle {:?} {t2:.2?}",
+            r1.map(|r| r.abar_dot),
+            r2.map(|r| r.abar_dot)
+        );
     }
 }
