@@ -1670,8 +1670,10 @@ fn transients_from_below_the_steady_radius_reach_it() {
         let steady = m.steady(pe0).unwrap().abar;
         let run = evolve(&m, frac * steady, pe0, &times, &IntegratorConfig::default())
             .unwrap_or_else(|e| panic!("Pe0 {pe0} from {frac} ā_s: {e}"));
+        // (monotone to the integrator's tolerance: near ā_s the outputs scatter by
+        // ≈ rtol around it)
         assert!(
-            run.abar.windows(2).all(|w| w[1] >= w[0]),
+            run.abar.windows(2).all(|w| w[1] >= w[0] - 1e-6 * w[0]),
             "Pe0 {pe0} from {frac} ā_s: not monotone"
         );
         let end = run.abar[times.len() - 1];
