@@ -731,7 +731,11 @@ impl FreeModel {
                     return Ok(st);
                 }
             }
-            if h.pe0 == pe0 && h.abar_dot != 0.0 {
+            // Continued from the hint unless the circle's limit is nearer (just past
+            // it the free arc is short and changes fast: from a hint 0.4 % further
+            // out at Pe0 = 10 this took 0.8 s, from the limit ≈ 10 ms).
+            let limit_nearer = abar - pe0.powf(-0.2) < (abar - h.abar).abs();
+            if h.pe0 == pe0 && h.abar_dot != 0.0 && !limit_nearer {
                 if let Ok(st) = self.continuation(at, h.abar, abar, h.line.clone(), h.abar, mode) {
                     return Ok(st);
                 }
