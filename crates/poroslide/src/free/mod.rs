@@ -41,7 +41,7 @@
 //! whose footprint is admissible). Solutions are reached from a caller's previous
 //! state, or by continuation — for steady states from the nearest of the built-in
 //! steady states of the default configuration (`hints.rs`, Pe0 = 1.5, 2, …, 25; the
-//! answer is the same as without them, to 1e-8, test
+//! answer is the same as without them, to 1e-8 in ā_s and 5e-8 in Ft/F, test
 //! `builtin_hints_do_not_change_answers`), else in Pe0 from the circle's limit; in ā
 //! for rates from the nearer of the circle's limit `ā⁵Pe0 = 1` and the steady state at
 //! the same Pe0 (then from the other) — and
@@ -61,7 +61,9 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::numerical::{brent_min, EdgeScope};
-use crate::physics::circular::{circular_friction_ratio, indentation_rate};
+use crate::physics::circular::{
+    circle_admissible_below, circular_friction_ratio, indentation_rate,
+};
 
 mod hints;
 mod kernels;
@@ -498,7 +500,7 @@ const LS_STEP_TOLERANCE: f64 = 1e-7;
 /// the current line counts as current for the convergence test: the chord's fixed point
 /// then lies within ≈ 0.005–0.04 of that distance of the least-squares minimum
 /// (measured: confirmation steps of 1.5e-8 after 3e-6), below the step tolerance; warm
-/// and cold solves agree to ≈ 2e-7 in ā̇.
+/// and cold solves agree to ≤ 8e-8 in ā̇ (N = 60; at 4e-6 they were 2.2e-7 apart).
 const JACOBIAN_CURRENT: f64 = 2e-6;
 /// A Gauss–Newton iteration that cannot reduce the residual with a step below this is
 /// at the least-squares minimum (to rounding); above it, it failed.
@@ -734,7 +736,7 @@ impl FreeModel {
             // Continued from the hint unless the circle's limit is nearer (just past
             // it the free arc is short and changes fast: from a hint 0.4 % further
             // out at Pe0 = 10 this took 0.8 s, from the limit ≈ 10 ms).
-            let limit_nearer = abar - pe0.powf(-0.2) < (abar - h.abar).abs();
+            let limit_nearer = abar - circle_admissible_below(pe0) < (abar - h.abar).abs();
             if h.pe0 == pe0 && h.abar_dot != 0.0 && !limit_nearer {
                 if let Ok(st) = self.continuation(at, h.abar, abar, h.line.clone(), h.abar, mode) {
                     return Ok(st);
@@ -749,7 +751,7 @@ impl FreeModel {
         // the steady radius (0.9 ā_s) the order reverses (≈ 20 ms against 0.4 s). Both
         // reach the same state (to ≈ 3e-7 in ā̇ at Pe0 = 25), so the choice only
         // decides the cost.
-        let a_c = pe0.powf(-0.2);
+        let a_c = circle_admissible_below(pe0);
         let from_limit = || {
             let a0 = abar.min(a_c * 1.03);
             let b = a0 * indentation_rate(a0);
