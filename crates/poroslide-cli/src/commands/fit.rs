@@ -299,7 +299,7 @@ pub struct ModelFitArgs {
     /// Also fit the edge band w̄ of the numerical model (start: --edge-band).
     #[arg(long, help_heading = "Model fit")]
     fit_edge_band: bool,
-    /// Contact model simulated: numerical (the SI's, default) or free (the free contact line, MODEL.md §10; line resolution from --line-nodes/--line-harmonics; seconds per model run at high Pe0).
+    /// Contact model simulated: numerical (the SI's, default) or free (the free contact line, MODEL.md §10; line resolution from --line-nodes/--line-harmonics; 0.2–1 s per model run at high Pe0).
     #[arg(
         long,
         value_enum,

@@ -916,7 +916,7 @@ def fit_sliding(
     """Fit the film's E and κ to one static-then-slide run with the numerical
     model — ``poroslide fit sliding``. ``model="free"`` simulates the run with
     the free contact line instead (MODEL.md §10, the CLI's ``--model free``;
-    seconds per model run at high Pe0, so such a fit can take long).
+    0.2–1 s per model run at high Pe0, so such a fit takes seconds to minutes).
 
     With ``fit_force=True`` and ``fit_interfacial=True`` also the interfacial
     shear stress ``interfacial_stress`` τ_0 of ``Ft = c · Ft_poro + A τ_i(v)``
