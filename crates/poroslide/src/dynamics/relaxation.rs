@@ -205,7 +205,10 @@ pub(crate) fn relax(
         return Ok(Relaxation::NotApplicable);
     }
     let distance = abar_start - fixed_point;
-    let end_distance = 0.1 * tolerance(fixed_point);
+    // Past this distance the linear relaxation takes over: the true and the linear
+    // paths both stay between the fixed point and this distance, so they differ by
+    // less than it (in fact by ≈ κ d² + λ d δt̄, far less).
+    let end_distance = 0.5 * tolerance(fixed_point);
     let last_time = times[times.len() - 1];
     if distance.abs() <= end_distance {
         // Already at the fixed point to within the tolerance: the linear relaxation.
@@ -218,7 +221,7 @@ pub(crate) fn relax(
         ));
     }
     // Panels from the start towards the fixed point, until the last time or the
-    // fixed point (to a tenth of the tolerance) is reached.
+    // fixed point (to half the tolerance) is reached.
     let mut panels: Vec<Panel> = Vec::new();
     let (mut s_start, mut t_start, mut width) = (0.0_f64, 0.0_f64, FIRST_WIDTH);
     let mut attempts = 0usize;
@@ -281,10 +284,10 @@ pub(crate) fn relax(
             t_start,
             coefficients,
         };
-        // The interpolant's error over the panel: its last two coefficients, times
-        // their decay from the two before (the size of the next ones where the
-        // coefficients decay geometrically; the last ones themselves where they do
-        // not, as across a kink of the rate).
+        // The interpolant's error over the panel: the size of the first two omitted
+        // coefficients, extrapolated from the last two by their decay (squared: two
+        // coefficients on) where the coefficients decay geometrically; the last ones
+        // themselves where they do not, as across a kink of the rate (decay 1).
         let last = coefficients[NODES - 1].abs() + coefficients[NODES - 2].abs();
         let before = coefficients[NODES - 3].abs() + coefficients[NODES - 4].abs();
         // The larger of the two decay rates: a single small coefficient (a
@@ -296,7 +299,7 @@ pub(crate) fn relax(
         } else {
             1.0
         };
-        let error = width * last * decay;
+        let error = width * last * decay * decay;
         let d_start = distance.abs() * (-s_start).exp();
         let h_start = panel.h_and_elapsed(-1.0).0.max(f64::MIN_POSITIVE);
         let allowed = tolerance(fixed_point + distance * (-s_start).exp()) * h_start / d_start;
@@ -306,7 +309,7 @@ pub(crate) fn relax(
             f64::INFINITY
         };
         if ratio < 1.0 {
-            width *= (0.9 * ratio.powf(1.0 / NODES as f64)).max(0.2);
+            width *= (0.9 * ratio.powf(1.0 / (NODES + 1) as f64)).max(0.2);
             rejections += 1;
             if width < MIN_WIDTH || rejections > MAX_REJECTIONS {
                 // Not resolvable at this tolerance (a rate that vanishes on the way,
@@ -321,13 +324,13 @@ pub(crate) fn relax(
         t_start += panel.duration();
         s_start += width;
         panels.push(panel);
-        width *= (0.9 * ratio.powf(1.0 / NODES as f64)).min(MAX_GROWTH);
+        width *= (0.9 * ratio.powf(1.0 / (NODES + 1) as f64)).min(MAX_GROWTH);
         if t_start >= last_time || distance.abs() * (-s_start).exp() <= end_distance {
             break;
         }
     }
     // The outputs: inside a panel from its interpolant, past the last one (the fixed
-    // point reached to a tenth of the tolerance) the linear relaxation.
+    // point reached to half the tolerance) the linear relaxation.
     let (t_end, s_end) = (t_start, s_start);
     let mut out = Vec::with_capacity(times.len());
     let mut p = 0;

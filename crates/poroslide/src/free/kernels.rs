@@ -487,6 +487,70 @@ impl Kernels {
         Ok(Some((alpha, beta)))
     }
 
+    /// Coefficients of a line whose kink moved a little from the factored one's (the
+    /// detachment angle's Jacobian column): the least-squares system at the new line's
+    /// own collocation angles (they move with the kink), solved to first order in its
+    /// change from the factored one, `dx = (ÃᵀÃ)⁻¹ [Ãᵀ(Δb − ΔÃ x) + ΔÃᵀ(b − Ã x)]`
+    /// with the full row differences `ΔÃ`, `Δb` (the same formula as
+    /// [`Self::linearized`], whose rows move only through `ρ̄`). Exact to second order
+    /// in the change, as a finite difference needs; it replaces a fresh Gram matrix and
+    /// Cholesky factor by two products with the old factor.
+    pub fn linearized_moved(
+        &self,
+        f: &LsFactor,
+        c: &dyn Contour,
+    ) -> Result<Coefficients, FreeError> {
+        let (m, n) = f.amat.shape();
+        let angles = self.collocation_angles(c.kink());
+        if angles.len() != m {
+            return Err(FreeError::LeastSquaresFailed);
+        }
+        let mut zr = Vec::with_capacity(m);
+        let mut zi = Vec::with_capacity(m);
+        let mut db = DMatrix::zeros(m, 2);
+        for (i, &th) in angles.iter().enumerate() {
+            let rho = c.rho(th);
+            if !(rho > 0.0 && rho.is_finite()) {
+                return Err(FreeError::InvalidLine { theta: th, rho });
+            }
+            let (sn, co) = th.sin_cos();
+            zr.push(rho * co);
+            zi.push(rho * sn);
+            let e = (1.0 - rho) * (1.0 + rho);
+            db[(i, 0)] = -rho * co * e - f.b[(i, 0)];
+            db[(i, 1)] = -2.0 * e - f.b[(i, 1)];
+        }
+        // ΔÃ column by column (the factored system's column scaling), the powers of
+        // all the angles advancing together as in `coefficients_factored`.
+        let mut da = DMatrix::zeros(m, n);
+        let (mut pr, mut pi) = (vec![1.0; m], vec![0.0; m]);
+        let columns = da
+            .as_mut_slice()
+            .chunks_exact_mut(m)
+            .zip(f.amat.as_slice().chunks_exact(m));
+        for ((new, old), &sj) in columns.zip(&f.scale) {
+            for i in 0..m {
+                new[i] = pr[i] * sj - old[i];
+                let nr = pr[i] * zr[i] - pi[i] * zi[i];
+                pi[i] = pr[i] * zi[i] + pi[i] * zr[i];
+                pr[i] = nr;
+            }
+        }
+        let resid = &f.b - &f.amat * &f.x;
+        let y = f.amat.tr_mul(&(db - &da * &f.x)) + da.tr_mul(&resid);
+        let z =
+            f.r.tr_solve_upper_triangular(&y)
+                .and_then(|z| f.r.solve_upper_triangular(&z))
+                .ok_or(FreeError::LeastSquaresFailed)?;
+        let x = &f.x + z;
+        let alpha: Vec<f64> = (0..n).map(|j| x[(j, 0)] * f.scale[j]).collect();
+        let beta: Vec<f64> = (0..n).map(|j| x[(j, 1)] * f.scale[j]).collect();
+        if alpha.iter().chain(&beta).any(|v| !v.is_finite()) {
+            return Err(FreeError::LeastSquaresFailed);
+        }
+        Ok((alpha, beta))
+    }
+
     /// The derivatives of the coefficients with respect to `K` parameters of the line
     /// at once (its node values), at fixed kink: `basis` holds `∂ρ̄/∂v_j` at the
     /// factor's collocation angles (row-major `m × K`). The same first-order formula

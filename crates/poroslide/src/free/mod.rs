@@ -899,10 +899,11 @@ impl FreeModel {
         self.balance(prob, line, shape, factor, guess)
     }
 
-    /// A line near `base` with the same detachment angle (a Jacobian column): its
-    /// coefficients from `base`'s least-squares factorization to first order
-    /// ([`Kernels::linearized`]), everything else (integrals, force balance,
-    /// margins) exact on the new line. Falls back to [`Self::evaluate`].
+    /// A line near `base` (a Jacobian column): its coefficients from `base`'s
+    /// least-squares factorization to first order ([`Kernels::linearized`] at the same
+    /// detachment angle, [`Kernels::linearized_moved`] within 1e-5 rad of it),
+    /// everything else (integrals, force balance, margins) exact on the new line.
+    /// Falls back to [`Self::evaluate`].
     fn evaluate_near(
         &self,
         prob: Problem,
@@ -920,6 +921,12 @@ impl FreeModel {
                     {
                         return self.balance(prob, line, shape, None, guess);
                     }
+                } else if (line.detachment_angle() - base.line.detachment_angle()).abs() <= 1e-5 {
+                    // The detachment angle moved (its Jacobian column): the collocation
+                    // moved with it, the integrals' panels too (computed afresh).
+                    let (alpha, beta) = self.kernels.linearized_moved(f, &line)?;
+                    let shape = self.kernels.integrals(&line, alpha, beta);
+                    return self.balance(prob, line, shape, None, guess);
                 }
             }
         }
@@ -1690,11 +1697,11 @@ impl FreeModel {
             }
             // A chord Jacobian's fixed point lies ≈ 0.005–0.05 of the distance moved
             // since it was computed (more for a previous solve's) from the least-squares
-            // line: steps below that fraction only approach the wrong point.
-            if !current && dx.amax() < 0.05 * moved {
-                jac = None;
-                continue;
-            }
+            // line: steps below that fraction only approach the wrong point. The step in
+            // hand is still taken first (it costs one evaluation, and the Jacobian is
+            // then computed nearer the answer: within `JACOBIAN_CURRENT` of it for a warm
+            // rate 0.5 % from its hint, which saves the confirming Jacobian).
+            let refresh_after = !current && dx.amax() < 0.05 * moved;
             // Full steps (halved only where the line cannot be evaluated): from a
             // nearby start the iteration contracts at Gauss–Newton's rate.
             let mut lambda = 1.0;
@@ -1719,7 +1726,7 @@ impl FreeModel {
             moved += taken;
             let slow = chord_prev.is_some_and(|q| taken > 0.3 * q);
             chord_prev = Some(taken);
-            if lambda < 1.0 || slow {
+            if lambda < 1.0 || slow || refresh_after {
                 jac = None;
             }
             e = en;

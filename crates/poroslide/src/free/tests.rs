@@ -836,6 +836,26 @@ fn perf_probe() {
     );
 }
 
+/// The largest change of the coefficients from `base` to `exact` and the largest error
+/// of their first-order estimate `linear` (max norms over α and β).
+fn change_and_error(
+    base: (&[f64], &[f64]),
+    exact: (&[f64], &[f64]),
+    linear: &(Vec<f64>, Vec<f64>),
+) -> (f64, f64) {
+    let max_diff = |a: (&[f64], &[f64]), b: (&[f64], &[f64])| {
+        a.0.iter()
+            .zip(b.0)
+            .chain(a.1.iter().zip(b.1))
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    (
+        max_diff(exact, base),
+        max_diff(exact, (&linear.0, &linear.1)),
+    )
+}
+
 /// The Jacobian's coefficients from a reused factorization agree with a fresh least
 /// squares to second order in the change of the line.
 #[test]
@@ -856,15 +876,8 @@ fn linearized_coefficients_match_a_fresh_solve() {
         let line = ContourLine::new(td, &a);
         let (fa, fb) = m.kernels.coefficients(&base).unwrap();
         let (ea, eb) = m.kernels.coefficients(&line).unwrap();
-        let (la, lb) = m.kernels.linearized(&f, &t, &line).unwrap().unwrap();
-        let change = ea.iter().zip(&fa).chain(eb.iter().zip(&fb));
-        let dmax = change.map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-        let err = ea
-            .iter()
-            .zip(&la)
-            .chain(eb.iter().zip(&lb))
-            .map(|(x, y)| (x - y).abs())
-            .fold(0.0, f64::max);
+        let linear = m.kernels.linearized(&f, &t, &line).unwrap().unwrap();
+        let (dmax, err) = change_and_error((&fa, &fb), (&ea, &eb), &linear);
         assert!(
             dmax > 0.0 && err < 1e-3 * dmax,
             "node {j}: error {err:e} of a change {dmax:e}"
@@ -898,6 +911,53 @@ fn linearized_coefficients_match_a_fresh_solve() {
     // another kink: not linearizable
     let other = ContourLine::new(td + 1e-3, &arc);
     assert!(m.kernels.linearized(&f, &t, &other).unwrap().is_none());
+}
+
+/// The detachment angle's Jacobian column reuses the factorization too: with the
+/// collocation angles moved with the kink, the coefficients of the moved line agree
+/// with a fresh least squares to second order in the move (and the linearization at
+/// fixed angles refuses it).
+#[test]
+fn moved_kink_coefficients_match_a_fresh_solve() {
+    let m = FreeModel::new(FreeConfig::default()).unwrap();
+    let k = m.config().nodes;
+    let arc: Vec<f64> = (1..=k)
+        .map(|j| 1.0 - 0.05 * (j as f64 / k as f64).powi(2))
+        .collect();
+    for td in [1.2, 1.8, 2.6] {
+        let base = ContourLine::new(td, &arc);
+        let (_, f) = m.kernels.coefficients_factored(&base).unwrap();
+        let f = f.unwrap();
+        let (fa, fb) = m.kernels.coefficients(&base).unwrap();
+        let mut last_ratio = None;
+        for h in [1e-5, 1e-6, -1e-7] {
+            let line = ContourLine::new(td + h, &arc);
+            assert!(m
+                .kernels
+                .linearized(&f, &f.tangent(), &line)
+                .unwrap()
+                .is_none());
+            let (ea, eb) = m.kernels.coefficients(&line).unwrap();
+            let linear = m.kernels.linearized_moved(&f, &line).unwrap();
+            let (dmax, err) = change_and_error((&fa, &fb), (&ea, &eb), &linear);
+            // second order: the error relative to the change shrinks with the move
+            // as its square (measured: 4e-12–5e-11 of a change 2–5e-7 at 1e-5, 3e-16 of 2e-9 at
+            // 1e-7), down to rounding
+            let scale = fa.iter().chain(&fb).map(|v| v.abs()).fold(0.0, f64::max);
+            assert!(
+                dmax > 0.0 && err <= 1e-3 * dmax + 1e-12 * scale,
+                "θ_d {td} + {h:e}: error {err:e} of a change {dmax:e}"
+            );
+            if let Some(r) = last_ratio {
+                let ratio = err / dmax;
+                assert!(
+                    ratio <= r * 0.5 + 1e-12 * scale / dmax,
+                    "{ratio:e} after {r:e}"
+                );
+            }
+            last_ratio = Some(err / dmax);
+        }
+    }
 }
 
 /// The analytic node columns of the line solve's Jacobian agree with central
