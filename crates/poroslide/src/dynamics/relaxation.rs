@@ -226,6 +226,8 @@ pub(crate) fn relax(
     let (mut s_start, mut t_start, mut width) = (0.0_f64, 0.0_f64, FIRST_WIDTH);
     let mut attempts = 0usize;
     let mut rejections = 0usize;
+    // The width and estimated error of the last rejected try of the current panel.
+    let mut last_rejected: Option<(f64, f64)> = None;
     // The warm start retries go back to: the first panel's first node until a panel is
     // accepted (not the fixed point's state, which is far from the start), then the
     // last accepted panel's end.
@@ -263,6 +265,7 @@ pub(crate) fn relax(
         }
         if !admissible {
             rejections += 1;
+            last_rejected = None;
             width *= 0.25;
             if width < MIN_WIDTH {
                 // The rate does not keep its sign towards the fixed point.
@@ -309,7 +312,19 @@ pub(crate) fn relax(
             f64::INFINITY
         };
         if ratio < 1.0 {
-            width *= (0.9 * ratio.powf(1.0 / (NODES + 1) as f64)).max(0.2);
+            // The error's order in the width: NODES + 1 where `h` is smooth, measured
+            // from the last rejection of the same panel where it falls slower — down to
+            // 1 across a jump of the rate (as where the free line's offset changes
+            // branch, 1.6e-4 of ā̇ at Pe0 = 25, ā = 0.642), which would otherwise take
+            // many small cuts.
+            let order = match last_rejected {
+                Some((w0, e0)) if w0 > width && e0 > error && error > 0.0 => {
+                    ((e0 / error).ln() / (w0 / width).ln()).clamp(1.0, (NODES + 1) as f64)
+                }
+                _ => (NODES + 1) as f64,
+            };
+            last_rejected = Some((width, error));
+            width *= (0.9 * ratio.powf(1.0 / order)).max(0.2);
             rejections += 1;
             if width < MIN_WIDTH || rejections > MAX_REJECTIONS {
                 // Not resolvable at this tolerance (a rate that vanishes on the way,
@@ -320,6 +335,7 @@ pub(crate) fn relax(
             continue;
         }
         rejections = 0;
+        last_rejected = None;
         source.save();
         t_start += panel.duration();
         s_start += width;
@@ -407,6 +423,53 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// A rate with a small jump on the way (as the free line's, where its offset
+    /// changes branch: 1.6e-4 of ā̇ at Pe0 = 25, ā = 0.642) is integrated to the
+    /// tolerance: the Bernoulli relaxation of
+    /// `the_quadrature_reproduces_a_closed_form_relaxation`, 1e-3 faster past
+    /// d = 0.05. (A jump of 1e-2 is not: the panel across it passes its error
+    /// estimate and the radius is off by 7e-7 just past it, 9 times the tolerance;
+    /// the free line's jumps are far below that.)
+    #[test]
+    fn the_quadrature_crosses_a_jump_of_the_rate() {
+        let (fixed, lambda, kappa, jump_at, jump) = (0.8, 6.0, 1.9, 0.05, 1e-3);
+        // d(t) from d0 at rate factor c, and the time to reach d from d0
+        let path = |d0: f64, c: f64, t: f64| {
+            let e = (-c * lambda * t).exp();
+            d0 * e / (1.0 - kappa * d0 * (1.0 - e))
+        };
+        let time_to =
+            |d0: f64, d: f64| -((d * (1.0 - kappa * d0)) / (d0 * (1.0 - kappa * d))).ln() / lambda;
+        let d0 = 0.2;
+        let t_jump = time_to(d0, jump_at);
+        let exact = |t: f64| {
+            fixed
+                + if t <= t_jump {
+                    path(d0, 1.0, t)
+                } else {
+                    path(jump_at, 1.0 + jump, t - t_jump)
+                }
+        };
+        let times: Vec<f64> = (1..=40).map(|i| 0.05 * i as f64).collect();
+        let config = IntegratorConfig::default();
+        let mut rate = |a: f64| -> Result<f64, ModelError> {
+            let d = a - fixed;
+            let c = if d < jump_at { 1.0 + jump } else { 1.0 };
+            Ok(-c * lambda * d * (1.0 - kappa * d))
+        };
+        let Relaxation::Solved(values, panels) =
+            relax(&mut rate, fixed + d0, 1.0, fixed, &times, &config).unwrap()
+        else {
+            panic!("the quadrature gave up at the jump");
+        };
+        assert!(panels > 0);
+        for (t, v) in times.iter().zip(&values) {
+            let want = exact(*t);
+            let allowed = config.relative_tolerance * want + config.absolute_tolerance;
+            assert!((v - want).abs() <= allowed, "t {t}: {v} against {want}");
         }
     }
 
