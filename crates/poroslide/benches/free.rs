@@ -2,8 +2,10 @@
 //! ≤ 1 ms, a full transient at Pe0 = 12.4 from ā = 1 to within 1e-6 of steady
 //! ≤ 100 ms, a 200-point warm steady sweep ≤ 0.5 s (docs/performance.md has the
 //! measured numbers).
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use poroslide::{evolve, FreeConfig, FreeModel, FreeState, IntegratorConfig};
+use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
+use poroslide::{
+    evolve, ContactModel, FreeConfig, FreeModel, FreeState, IntegratorConfig, RateWorkspace,
+};
 
 fn benches(c: &mut Criterion) {
     let m = FreeModel::new(FreeConfig::default()).unwrap();
@@ -16,6 +18,18 @@ fn benches(c: &mut Criterion) {
     });
     g.bench_function("rate_warm_abar0.995_from_1_pe12.4", |b| {
         b.iter(|| m.rate_from(black_box(0.995), 12.4, Some(&r1)).unwrap())
+    });
+    // The same rate as an ODE right-hand side uses it (ā̇ only, no dissipation
+    // integral), warm-started from the state at ā = 1 (the workspace's copy is made
+    // outside the timing).
+    let mut seeded = RateWorkspace::for_rates_only();
+    m.rate_with(1.0, 12.4, &mut seeded).unwrap();
+    g.bench_function("rate_warm_abar0.995_from_1_pe12.4_without_friction", |b| {
+        b.iter_batched(
+            || seeded.clone(),
+            |mut ws| m.rate_with(black_box(0.995), 12.4, &mut ws).unwrap(),
+            BatchSize::SmallInput,
+        )
     });
     g.bench_function("steady_cold_pe6", |b| {
         b.iter(|| m.steady(black_box(6.0)).unwrap())

@@ -95,9 +95,11 @@ impl RateWorkspace {
         Self::default()
     }
 
-    /// An empty workspace for callers that use `abar_dot` only (the transient's ODE):
-    /// the same `abar_dot` bits as [`Self::new`], the friction may be NaN.
-    pub(crate) fn for_rates_only() -> Self {
+    /// An empty workspace for callers that use `abar_dot` only (an ODE right-hand
+    /// side, as the transients use it): the same `abar_dot` bits as [`Self::new`];
+    /// a model may skip what only the friction needs (the free line skips its
+    /// dissipation integral) and report NaN friction.
+    pub fn for_rates_only() -> Self {
         Self {
             rates_only: true,
             ..Self::default()

@@ -15,6 +15,38 @@ use crate::numerical::Best3;
 
 use super::FreeError;
 
+/// A function compiled twice, for the baseline x86-64 and for AVX2, the second taken
+/// where the processor has AVX2 (detected at run time, once). The body's operations
+/// are the same in both (multiplications and additions; Rust never fuses them into
+/// multiply-adds), so the values are the same bits on any processor — only the width
+/// of the registers differs. Test `wide_copies_give_the_same_bits`.
+macro_rules! with_avx2 {
+    ($(#[$meta:meta])* $vis:vis fn $name:ident / $wide:ident / $base:ident
+        ($($arg:ident : $ty:ty),* $(,)?) -> $ret:ty $body:block) => {
+        $(#[$meta])*
+        $vis fn $name($($arg: $ty),*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            {
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the processor supports AVX2 (checked just above).
+                    return unsafe { $wide($($arg),*) };
+                }
+            }
+            $base($($arg),*)
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2")]
+        fn $wide($($arg: $ty),*) -> $ret {
+            $base($($arg),*)
+        }
+
+        /// The body of the function above, inlined into both of its compilations.
+        #[inline(always)]
+        fn $base($($arg: $ty),*) -> $ret $body
+    };
+}
+
 /// A contact line as the kernels see it: `ρ̄(θ)` on `[0, π]` (even in θ) and the
 /// panel boundaries on `[0, π]` between which it is smooth (sorted, with 0 and π).
 pub(crate) trait Contour {
@@ -150,8 +182,8 @@ impl LsFactor {
             }
         }
         // (∂A/∂ρ) x, row i: Σ_n n A_in x_n / ρ_i = (Ã (N x̃))_i / ρ_i.
-        let gx = &self.amat * nx;
-        let resid0 = &self.b - &self.amat * &self.x;
+        let gx = mul_narrow(&self.amat, &nx);
+        let resid0 = &self.b - mul_narrow(&self.amat, &self.x);
         let mut slope = DMatrix::zeros(m, 2);
         let mut resid = DMatrix::zeros(m, 2);
         for i in 0..m {
@@ -340,27 +372,8 @@ impl Kernels {
         if !any_off {
             return Ok(((vec![0.0; n], vec![0.0; n]), None));
         }
-        // Column j is Re zʲ at every angle: the powers of all the angles advance
-        // together (independent chains, contiguous columns), each column scaled to
-        // unit norm.
-        let mut a = Vec::with_capacity(m * n);
-        let mut scale = vec![1.0; n];
-        let (mut pr, mut pi) = (vec![1.0; m], vec![0.0; m]);
-        for sj in scale.iter_mut() {
-            let nrm = pr.iter().map(|v| v * v).sum::<f64>().sqrt();
-            if nrm > 0.0 {
-                *sj = 1.0 / nrm;
-                let inv = *sj;
-                a.extend(pr.iter().map(|v| v * inv));
-            } else {
-                a.extend_from_slice(&pr);
-            }
-            for i in 0..m {
-                let nr = pr[i] * zr[i] - pi[i] * zi[i];
-                pi[i] = pr[i] * zi[i] + pi[i] * zr[i];
-                pr[i] = nr;
-            }
-        }
+        // Column j is Re zʲ at every angle, scaled to unit norm.
+        let (a, scale) = collocation_columns(&zr, &zi, n);
         let amat = DMatrix::from_vec(m, n, a);
         let b = rhs.clone();
         let (r, x) = match Self::semi_normal(&amat, &b) {
@@ -409,6 +422,9 @@ impl Kernels {
     /// reflections' time at this size (170 × 41). `None` when the Cholesky factor's
     /// diagonal spans more than 1e5 (`cond(Ã)` ≳ 1e5): the caller falls back to QR.
     fn semi_normal(amat: &DMatrix<f64>, b: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+        // (The Gram product on a transposed copy, which the packed matrix product
+        // takes fastest; the two-column products as column dot products and axpys,
+        // which nalgebra's generic product runs element by element.)
         let at = amat.transpose();
         let gram = &at * amat;
         let chol = gram.cholesky()?;
@@ -418,9 +434,9 @@ impl Kernels {
         if dmin.is_nan() || dmin <= 1e-5 * dmax {
             return None;
         }
-        let mut x = chol.solve(&(&at * b));
-        let res = b - amat * &x;
-        x += chol.solve(&(&at * res));
+        let mut x = chol.solve(&tr_mul_narrow(amat, b));
+        let res = b - mul_narrow(amat, &x);
+        x += chol.solve(&tr_mul_narrow(amat, &res));
         if x.iter().any(|v| !v.is_finite()) {
             return None;
         }
@@ -468,8 +484,8 @@ impl Kernels {
         if !moved {
             return Ok(Some((unscale(&f.x, 0), unscale(&f.x, 1))));
         }
-        let mut y = f.amat.tr_mul(&u);
-        let yw = f.amat.tr_mul(&w);
+        let mut y = tr_mul_narrow(&f.amat, &u);
+        let yw = tr_mul_narrow(&f.amat, &w);
         for j in 0..n {
             for k in 0..2 {
                 y[(j, k)] += j as f64 * yw[(j, k)];
@@ -536,8 +552,8 @@ impl Kernels {
                 pr[i] = nr;
             }
         }
-        let resid = &f.b - &f.amat * &f.x;
-        let y = f.amat.tr_mul(&(db - &da * &f.x)) + da.tr_mul(&resid);
+        let resid = &f.b - mul_narrow(&f.amat, &f.x);
+        let y = tr_mul_narrow(&f.amat, &(db - mul_narrow(&da, &f.x))) + tr_mul_narrow(&da, &resid);
         let z =
             f.r.tr_solve_upper_triangular(&y)
                 .and_then(|z| f.r.solve_upper_triangular(&z))
@@ -648,22 +664,7 @@ impl Kernels {
         let nq = q.theta.len();
         // Σ_n (α_n, β_n) Re zⁿ ρ̄²/(n + 2) at every node, the harmonics advancing
         // together over the nodes (the same sums, in the same order, per node).
-        let (mut pr, mut pim) = (
-            q.rho.iter().map(|r| r * r).collect::<Vec<_>>(),
-            vec![0.0; nq],
-        );
-        let (mut sa, mut sk) = (vec![0.0; nq], vec![0.0; nq]);
-        for n in 0..alpha.len() {
-            let (an, bn, inv) = (alpha[n], beta[n], self.inv_n2[n]);
-            for i in 0..nq {
-                let f = pr[i] * inv;
-                sa[i] += an * f;
-                sk[i] += bn * f;
-                let nr = pr[i] * q.zr[i] - pim[i] * q.zi[i];
-                pim[i] = pr[i] * q.zi[i] + pim[i] * q.zr[i];
-                pr[i] = nr;
-            }
-        }
+        let (sa, sk) = harmonic_sums(alpha.as_slice(), beta.as_slice(), &self.inv_n2, &q);
         let (mut ar, mut el, mut li, mut ki) = (0.0, 0.0, 0.0, 0.0);
         for i in 0..nq {
             let (rho, co, w) = (q.rho[i], q.cos[i], q.weight[i]);
@@ -793,69 +794,194 @@ impl Kernels {
         split: usize,
         samples: usize,
     ) -> f64 {
-        let panels = c.panels();
-        // Finer panels for the absolute value's kinks in θ (where g_adv changes sign).
-        let mut fine = Vec::with_capacity(split * panels.len());
-        for p in panels.windows(2) {
-            for i in 0..split {
-                fine.push(p[0] + (p[1] - p[0]) * i as f64 / split as f64);
-            }
-        }
-        fine.push(PI);
-        // |cos θ| has its kink at θ = π/2, where g_adv does not vanish off the circle:
-        // a panel break there (without it, 4 sub-panels reached 1e-7–6e-7, converging
-        // only algebraically; with it one reaches 1e-9–1e-7).
-        if let Some(i) = fine.iter().position(|&t| t >= 0.5 * PI) {
-            if fine[i] != 0.5 * PI {
-                fine.insert(i, 0.5 * PI);
-            }
-        }
-        let deg = alpha.len().max(4);
-        let mut coef = vec![0.0; deg];
-        let (mut rs, mut fs) = (vec![0.0; samples + 1], vec![0.0; samples + 1]);
-        let mut anti_coef = vec![0.0; deg];
-        let mut total = 0.0;
-        for (th, w) in self.nodes(&fine) {
-            let rho = c.rho(th);
-            let co = th.cos();
-            coef.iter_mut().for_each(|v| *v = 0.0);
-            // cos nθ by two interleaved recurrences (as in `ray_quotient`).
-            let mut chebyshev = CosMultiples::new(co);
-            for (pair, a) in coef.chunks_mut(2).zip(alpha.chunks(2)) {
-                let (even, odd) = chebyshev.next_pair();
-                pair[0] += a[0] * even;
-                if let (Some(cn), Some(an)) = (pair.get_mut(1), a.get(1)) {
-                    *cn += an * odd;
-                }
-            }
-            coef[1] += co;
-            coef[3] -= co;
-            for ((q, &v), &inv) in anti_coef.iter_mut().zip(&coef).zip(&self.inv_k3) {
-                *q = v * inv;
-            }
-            let anti = |r: f64| poly(&anti_coef, r) * r * r * r;
-            // All samples of the ray at once (the same Horner sums, independent
-            // chains: the latency of one overlaps the others).
-            for (s, r) in rs.iter_mut().enumerate() {
-                *r = rho * s as f64 / samples as f64;
-            }
-            horner_many(&coef, &rs, &mut fs);
-            let mut ray = 0.0;
-            let mut a_lo = 0.0;
-            for s in 1..=samples {
-                let (r_lo, f_lo, r_hi, f_hi) = (rs[s - 1], fs[s - 1], rs[s], fs[s]);
-                if f_lo * f_hi < 0.0 {
-                    let root = bracketed_root(&coef, r_lo, f_lo, r_hi, f_hi);
-                    let a_root = anti(root);
-                    ray += (a_root - a_lo).abs();
-                    a_lo = a_root;
-                }
-            }
-            ray += (anti(rho) - a_lo).abs();
-            total += w * co.abs() * ray;
-        }
-        2.0 * total
+        dissipation_sum(self, c, alpha, split, samples)
     }
+}
+
+/// The series' share of the lift and indentation integrands at every quadrature
+/// node, `Σ_n (α_n, β_n) Re zⁿ ρ̄²/(n + 2)`, the harmonics advancing together over
+/// the nodes (the same sums, in the same order, per node).
+fn harmonic_sums(
+    alpha: &[f64],
+    beta: &[f64],
+    inv_n2: &[f64],
+    q: &NodeValues,
+) -> (Vec<f64>, Vec<f64>) {
+    let nq = q.theta.len();
+    let (mut pr, mut pim) = (
+        q.rho.iter().map(|r| r * r).collect::<Vec<_>>(),
+        vec![0.0; nq],
+    );
+    let (mut sa, mut sk) = (vec![0.0; nq], vec![0.0; nq]);
+    for n in 0..alpha.len() {
+        let (an, bn, inv) = (alpha[n], beta[n], inv_n2[n]);
+        for i in 0..nq {
+            let f = pr[i] * inv;
+            sa[i] += an * f;
+            sk[i] += bn * f;
+            let nr = pr[i] * q.zr[i] - pim[i] * q.zi[i];
+            pim[i] = pr[i] * q.zi[i] + pim[i] * q.zr[i];
+            pr[i] = nr;
+        }
+    }
+    (sa, sk)
+}
+
+/// The unit-norm columns `Re zʲ / ‖Re zʲ‖` of the collocation matrix (column-major,
+/// `m × n`) and their scales: the powers of all the angles advance together
+/// (independent chains, contiguous columns).
+fn collocation_columns(zr: &[f64], zi: &[f64], n: usize) -> (Vec<f64>, Vec<f64>) {
+    let m = zr.len();
+    let mut a = Vec::with_capacity(m * n);
+    let mut scale = vec![1.0; n];
+    let (mut pr, mut pi) = (vec![1.0; m], vec![0.0; m]);
+    for sj in scale.iter_mut() {
+        // (four partial sums: a single running sum is bound by its latency)
+        let nrm = dot4(&pr, &pr).sqrt();
+        if nrm > 0.0 {
+            *sj = 1.0 / nrm;
+            let inv = *sj;
+            a.extend(pr.iter().map(|v| v * inv));
+        } else {
+            a.extend_from_slice(&pr);
+        }
+        for i in 0..m {
+            let nr = pr[i] * zr[i] - pi[i] * zi[i];
+            pi[i] = pr[i] * zi[i] + pi[i] * zr[i];
+            pr[i] = nr;
+        }
+    }
+    (a, scale)
+}
+
+with_avx2! {
+    /// `A x` for a tall `A` (m × n) and a narrow `x` (n × k, k = 2 here): one axpy per
+    /// column of `A` and of `x` over contiguous columns (nalgebra's generic product runs
+    /// these shapes element by element). Also compiled for AVX2.
+    fn mul_narrow / mul_narrow_avx2 / mul_narrow_with(
+        a: &DMatrix<f64>,
+        x: &DMatrix<f64>,
+    ) -> DMatrix<f64> {
+        let m = a.nrows();
+        debug_assert_eq!(x.nrows(), a.ncols());
+        let mut out = DMatrix::zeros(m, x.ncols());
+        let columns = out.as_mut_slice().chunks_exact_mut(m);
+        for (oc, xc) in columns.zip(x.as_slice().chunks_exact(x.nrows())) {
+            // out_k = Σ_j x_jk A_j, column after column of A
+            for (ac, &s) in a.as_slice().chunks_exact(m).zip(xc) {
+                oc.iter_mut().zip(ac).for_each(|(o, &v)| *o += v * s);
+            }
+        }
+        out
+    }
+}
+
+with_avx2! {
+    /// `Aᵀ b` for a tall `A` (m × n) and a narrow `b` (m × k): dot products of contiguous
+    /// columns, four partial sums each (independent chains). Also compiled for AVX2.
+    fn tr_mul_narrow / tr_mul_narrow_avx2 / tr_mul_narrow_with(
+        a: &DMatrix<f64>,
+        b: &DMatrix<f64>,
+    ) -> DMatrix<f64> {
+        let (m, n) = a.shape();
+        debug_assert_eq!(b.nrows(), m);
+        let mut out = DMatrix::zeros(n, b.ncols());
+        for (k, bc) in b.as_slice().chunks_exact(m).enumerate() {
+            for (j, ac) in a.as_slice().chunks_exact(m).enumerate() {
+                out[(j, k)] = dot4(ac, bc);
+            }
+        }
+        out
+    }
+}
+
+/// `Σ a_i b_i` in four interleaved partial sums.
+#[inline(always)]
+fn dot4(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    for (x, y) in ra.iter().zip(rb) {
+        acc[0] += x * y;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+/// The body of [`Kernels::dissipation_with`].
+fn dissipation_sum(
+    k: &Kernels,
+    c: &dyn Contour,
+    alpha: &[f64],
+    split: usize,
+    samples: usize,
+) -> f64 {
+    let panels = c.panels();
+    // Finer panels for the absolute value's kinks in θ (where g_adv changes sign).
+    let mut fine = Vec::with_capacity(split * panels.len());
+    for p in panels.windows(2) {
+        for i in 0..split {
+            fine.push(p[0] + (p[1] - p[0]) * i as f64 / split as f64);
+        }
+    }
+    fine.push(PI);
+    // |cos θ| has its kink at θ = π/2, where g_adv does not vanish off the circle:
+    // a panel break there (without it, 4 sub-panels reached 1e-7–6e-7, converging
+    // only algebraically; with it one reaches 1e-9–1e-7).
+    if let Some(i) = fine.iter().position(|&t| t >= 0.5 * PI) {
+        if fine[i] != 0.5 * PI {
+            fine.insert(i, 0.5 * PI);
+        }
+    }
+    let deg = alpha.len().max(4);
+    let mut coef = vec![0.0; deg];
+    let (mut rs, mut fs) = (vec![0.0; samples + 1], vec![0.0; samples + 1]);
+    let mut anti_coef = vec![0.0; deg];
+    let mut total = 0.0;
+    for (th, w) in k.nodes(&fine) {
+        let rho = c.rho(th);
+        let co = th.cos();
+        coef.iter_mut().for_each(|v| *v = 0.0);
+        // cos nθ by two interleaved recurrences (as in `ray_quotient`).
+        let mut chebyshev = CosMultiples::new(co);
+        for (pair, a) in coef.chunks_mut(2).zip(alpha.chunks(2)) {
+            let (even, odd) = chebyshev.next_pair();
+            pair[0] += a[0] * even;
+            if let (Some(cn), Some(an)) = (pair.get_mut(1), a.get(1)) {
+                *cn += an * odd;
+            }
+        }
+        coef[1] += co;
+        coef[3] -= co;
+        for ((q, &v), &inv) in anti_coef.iter_mut().zip(&coef).zip(&k.inv_k3) {
+            *q = v * inv;
+        }
+        let anti = |r: f64| poly(&anti_coef, r) * r * r * r;
+        // All samples of the ray at once (the same Horner sums, independent
+        // chains: the latency of one overlaps the others).
+        for (s, r) in rs.iter_mut().enumerate() {
+            *r = rho * s as f64 / samples as f64;
+        }
+        horner_many(&coef, &rs, &mut fs);
+        let mut ray = 0.0;
+        let mut a_lo = 0.0;
+        for s in 1..=samples {
+            let (r_lo, f_lo, r_hi, f_hi) = (rs[s - 1], fs[s - 1], rs[s], fs[s]);
+            if f_lo * f_hi < 0.0 {
+                let root = bracketed_root(&coef, r_lo, f_lo, r_hi, f_hi);
+                let a_root = anti(root);
+                ray += (a_root - a_lo).abs();
+                a_lo = a_root;
+            }
+        }
+        ray += (anti(rho) - a_lo).abs();
+        total += w * co.abs() * ray;
+    }
+    2.0 * total
 }
 
 /// `Σ_k coef[k] x^k` as `E(x²) + x O(x²)` (even and odd coefficients): two
@@ -1227,6 +1353,7 @@ pub(crate) fn ray_margin_arg(
 /// [`ray_margin_arg`] for four rays at once: their quotients `Q` side by side (four
 /// independent chains in each recurrence), then each ray's band as
 /// [`ray_margin_arg`] does it (the same operations: the results are identical).
+#[inline(always)]
 pub(crate) fn ray_margin_arg_x4(
     rc: &RayCoefficients,
     theta: [f64; 4],
@@ -1242,7 +1369,7 @@ pub(crate) fn ray_margin_arg_x4(
     buf.clear();
     // Q of lane l in buf[l n1..(l + 1) n1]; c (lane-interleaved, two zero rows of
     // padding) after them; then the band scratch.
-    buf.resize(4 * n1 + 4 * (n1 + 2) + 2 * ns, 0.0);
+    buf.resize(4 * n1 + 4 * (n1 + 2) + 8 * ns, 0.0);
     let (qs, rest) = buf.split_at_mut(4 * n1);
     let (c, scratch) = rest.split_at_mut(4 * (n1 + 2));
     let co = theta.map(f64::cos);
@@ -1274,6 +1401,46 @@ pub(crate) fn ray_margin_arg_x4(
         }
     }
     let mut out = [(0.0, 0.0); 4];
+    let extent = rho.map(|r| band_extent(p, r, samples));
+    let ns = extent[0].1;
+    if ns % PAIR_POINTS == 0 && extent.iter().all(|e| e.1 == ns) {
+        // The bands of two rays at a time, PAIR_POINTS depths each, in one Horner
+        // sweep (four rays' ten-point sweeps would not fit in the registers; one
+        // ray's five-point one is bound by the chains' latency). The same sums as
+        // `horner_many`, so the same values.
+        let (xs, qv) = scratch.split_at_mut(4 * ns);
+        let qv = &mut qv[..4 * ns];
+        for l in 0..4 {
+            band_points(rho[l], extent[l].0, &mut xs[l * ns..(l + 1) * ns]);
+        }
+        for pair in [0, 2] {
+            let (c0, c1) = (
+                &qs[pair * n1..(pair + 1) * n1],
+                &qs[(pair + 1) * n1..(pair + 2) * n1],
+            );
+            for chunk in (0..ns).step_by(PAIR_POINTS) {
+                let at = |l: usize| -> [f64; PAIR_POINTS] {
+                    xs[l * ns + chunk..l * ns + chunk + PAIR_POINTS]
+                        .try_into()
+                        .expect("PAIR_POINTS values")
+                };
+                let (v0, v1) = horner_pair(c0, c1, &at(pair), &at(pair + 1));
+                qv[pair * ns + chunk..pair * ns + chunk + PAIR_POINTS].copy_from_slice(&v0);
+                qv[(pair + 1) * ns + chunk..(pair + 1) * ns + chunk + PAIR_POINTS]
+                    .copy_from_slice(&v1);
+            }
+        }
+        for l in 0..4 {
+            out[l] = band_select(
+                &qs[l * n1..(l + 1) * n1],
+                rho[l],
+                extent[l].0,
+                refine,
+                &qv[l * ns..(l + 1) * ns],
+            );
+        }
+        return out;
+    }
     for l in 0..4 {
         out[l] = band_minimum(
             &qs[l * n1..(l + 1) * n1],
@@ -1287,32 +1454,99 @@ pub(crate) fn ray_margin_arg_x4(
     out
 }
 
-/// [`ray_margin_arg`] at every angle of `thetas` (radii `rhos`), four at a time
-/// ([`ray_margin_arg_x4`], identical values).
-pub(crate) fn ray_margins(
-    rc: &RayCoefficients,
-    thetas: &[f64],
-    rhos: &[f64],
-    samples: usize,
-    refine: bool,
-    buf: &mut Vec<f64>,
-) -> Vec<(f64, f64)> {
-    let mut out = Vec::with_capacity(thetas.len());
-    let (mut tq, mut rq) = (thetas.chunks_exact(4), rhos.chunks_exact(4));
-    for (t, r) in (&mut tq).zip(&mut rq) {
-        out.extend(ray_margin_arg_x4(
-            rc,
-            [t[0], t[1], t[2], t[3]],
-            [r[0], r[1], r[2], r[3]],
-            samples,
-            refine,
-            buf,
-        ));
+/// Band depths per ray of one sweep of [`horner_pair`].
+const PAIR_POINTS: usize = 5;
+
+/// [`poly`] of two polynomials of the same length at `PAIR_POINTS` points each, in one
+/// sweep over the coefficients (`4 PAIR_POINTS` independent chains, the same
+/// operations per point as [`poly`]).
+#[inline(always)]
+fn horner_pair(
+    c0: &[f64],
+    c1: &[f64],
+    x0: &[f64; PAIR_POINTS],
+    x1: &[f64; PAIR_POINTS],
+) -> ([f64; PAIR_POINTS], [f64; PAIR_POINTS]) {
+    const P: usize = PAIR_POINTS;
+    debug_assert_eq!(c0.len(), c1.len());
+    let y0 = x0.map(|x| x * x);
+    let y1 = x1.map(|x| x * x);
+    let (p0, p1) = (c0.chunks_exact(2), c1.chunks_exact(2));
+    let (init0, init1) = match (p0.remainder(), p1.remainder()) {
+        ([a], [b]) => (*a, *b),
+        _ => (0.0, 0.0),
+    };
+    let (mut e0, mut o0) = ([init0; P], [0.0; P]);
+    let (mut e1, mut o1) = ([init1; P], [0.0; P]);
+    for (q0, q1) in p0.rev().zip(p1.rev()) {
+        for l in 0..P {
+            e0[l] = e0[l] * y0[l] + q0[0];
+            o0[l] = o0[l] * y0[l] + q0[1];
+            e1[l] = e1[l] * y1[l] + q1[0];
+            o1[l] = o1[l] * y1[l] + q1[1];
+        }
     }
-    for (&t, &r) in tq.remainder().iter().zip(rq.remainder()) {
-        out.push(ray_margin_arg(rc, t, r, samples, refine, buf));
+    let mut out = ([0.0; P], [0.0; P]);
+    for l in 0..P {
+        out.0[l] = e0[l] + x0[l] * o0[l];
+        out.1[l] = e1[l] + x1[l] * o1[l];
     }
     out
+}
+
+with_avx2! {
+    /// [`ray_margin_arg`] at every angle of `thetas` (radii `rhos`), four at a time
+    /// ([`ray_margin_arg_x4`], identical values). Also compiled for AVX2: the four
+    /// rays' recurrences and the two-ray Horner sweeps in wider registers.
+    pub(crate) fn ray_margins / ray_margins_avx2 / ray_margins_with(
+        rc: &RayCoefficients,
+        thetas: &[f64],
+        rhos: &[f64],
+        samples: usize,
+        refine: bool,
+        buf: &mut Vec<f64>,
+    ) -> Vec<(f64, f64)> {
+        let mut out = Vec::with_capacity(thetas.len());
+        let (mut tq, mut rq) = (thetas.chunks_exact(4), rhos.chunks_exact(4));
+        for (t, r) in (&mut tq).zip(&mut rq) {
+            out.extend(ray_margin_arg_x4(
+                rc,
+                [t[0], t[1], t[2], t[3]],
+                [r[0], r[1], r[2], r[3]],
+                samples,
+                refine,
+                buf,
+            ));
+        }
+        for (&t, &r) in tq.remainder().iter().zip(rq.remainder()) {
+            out.push(ray_margin_arg(rc, t, r, samples, refine, buf));
+        }
+        out
+    }
+}
+
+/// The band depth `min(D, ρ̄)` of a ray and its number of sample points (one where
+/// the band is empty).
+fn band_extent(p: Params, rho: f64, samples: usize) -> (f64, usize) {
+    let depth = p.depth.min(rho);
+    (depth, if depth <= 0.0 { 1 } else { samples.max(2) })
+}
+
+/// The band's sample radii `r̄ = ρ̄ − d_i`, `d_i = depth i/(ns − 1)`, into `xs`
+/// (`ns = xs.len()`).
+fn band_points(rho: f64, depth: f64, xs: &mut [f64]) {
+    let ns = xs.len();
+    for (i, x) in xs.iter_mut().enumerate() {
+        *x = rho - band_depth(depth, ns, i);
+    }
+}
+
+fn band_depth(depth: f64, ns: usize, i: usize) -> f64 {
+    if ns == 1 {
+        0.0
+    } else {
+        depth * i as f64 / (ns - 1) as f64
+    }
 }
 
 /// The band part of [`ray_margin_arg`] from the ray's quotient `coef` (`scratch`: at
@@ -1325,25 +1559,23 @@ fn band_minimum(
     refine: bool,
     scratch: &mut [f64],
 ) -> (f64, f64) {
-    let eps = 1.0 - rho;
-    let edge = eps * (1.0 + rho);
-    let depth = p.depth.min(rho);
-    let ns = if depth <= 0.0 { 1 } else { samples.max(2) };
+    let (depth, ns) = band_extent(p, rho, samples);
     // The band points and Q there, all evaluated in one Horner sweep (the same sums
     // as one at a time).
     let (xs, rest) = scratch.split_at_mut(ns);
     let qs = &mut rest[..ns];
-    let d_of = |i: usize| {
-        if ns == 1 {
-            0.0
-        } else {
-            depth * i as f64 / (ns - 1) as f64
-        }
-    };
-    for (i, x) in xs.iter_mut().enumerate() {
-        *x = rho - d_of(i);
-    }
+    band_points(rho, depth, xs);
     horner_many(coef, xs, qs);
+    band_select(coef, rho, depth, refine, qs)
+}
+
+/// The smallest `μ` over the band from `Q` at its sample points (`qs`, from
+/// [`band_points`]), refined where it is interior: the rest of [`band_minimum`].
+fn band_select(coef: &[f64], rho: f64, depth: f64, refine: bool, qs: &[f64]) -> (f64, f64) {
+    let ns = qs.len();
+    let eps = 1.0 - rho;
+    let edge = eps * (1.0 + rho);
+    let d_of = |i: usize| band_depth(depth, ns, i);
     let q_at = |r: f64| poly(coef, r);
     let mu_with = |d: f64, q: f64| band_mu(eps, edge, d, q);
     let mu = |d: f64| {
@@ -1433,6 +1665,51 @@ fn parabolic_min(
 #[cfg(test)]
 mod poly_tests {
     use super::*;
+
+    /// The copies compiled for AVX2 (taken where the processor has it) give the
+    /// baseline copies' bits: the same operations, no fused multiply-add.
+    #[test]
+    fn wide_copies_give_the_same_bits() {
+        let (m, n) = (37, 9);
+        let a = DMatrix::from_fn(m, n, |i, j| ((i * 7 + j * 3) as f64 * 0.37).sin());
+        let x = DMatrix::from_fn(n, 2, |i, j| ((i + 5 * j) as f64 * 0.91).cos());
+        let b = DMatrix::from_fn(m, 2, |i, j| ((3 * i + j) as f64 * 0.53).sin());
+        let bits = |v: &DMatrix<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&mul_narrow(&a, &x)), bits(&mul_narrow_with(&a, &x)));
+        assert_eq!(
+            bits(&tr_mul_narrow(&a, &b)),
+            bits(&tr_mul_narrow_with(&a, &b))
+        );
+        let alpha: Vec<f64> = (0..61)
+            .map(|n| 0.3 * (-0.7f64).powi(n) / (1.0 + n as f64))
+            .collect();
+        let beta: Vec<f64> = (0..61).map(|n| -0.2 * 0.6f64.powi(n)).collect();
+        let rc = RayCoefficients::new(
+            &alpha,
+            &beta,
+            Params {
+                a: 7.0,
+                b: -0.4,
+                depth: 0.012,
+            },
+        );
+        let thetas: Vec<f64> = (0..23).map(|i| 0.137 * i as f64).collect();
+        let rhos: Vec<f64> = thetas
+            .iter()
+            .map(|t| 1.0 - 0.05 * (t / PI).powi(2))
+            .collect();
+        let mut buf = Vec::new();
+        for samples in [5, 10, 3] {
+            let wide = ray_margins(&rc, &thetas, &rhos, samples, true, &mut buf);
+            let base = ray_margins_with(&rc, &thetas, &rhos, samples, true, &mut buf);
+            for (w, b) in wide.iter().zip(&base) {
+                assert_eq!(
+                    (w.0.to_bits(), w.1.to_bits()),
+                    (b.0.to_bits(), b.1.to_bits())
+                );
+            }
+        }
+    }
 
     /// Four rays at a time give the one-at-a-time values bit for bit.
     #[test]
