@@ -23,6 +23,7 @@
 //! | `fit` | fits of indentation, transients, power law, campaigns ([`fit_indentation`]) | §2, §5–§8 |
 //! | `synthetic` | model data plus seeded noise ([`synthetic_indentation`]) | §5–§8 |
 //! | `interrupt` | cancelling long fits from another thread ([`Interrupt`]) | — |
+//! | [`images`] | contact images: optics, synthetic stacks, measurement of the contact ([`images::Frame`]) | §12 |
 //!
 //! The library prints nothing; the `poroslide` binary is a thin layer over it. Every
 //! result is a pure function of its inputs: models keep no state between calls, and
@@ -53,6 +54,7 @@ mod context;
 mod data;
 mod dynamics;
 mod fit;
+pub mod images;
 mod free;
 mod interfacial;
 mod interrupt;

@@ -1,0 +1,1 @@
+//! The optics of RICM contact images (MODEL.md §12): layers, reflectance, spectrum, aperture.

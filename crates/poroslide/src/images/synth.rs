@@ -1,0 +1,1 @@
+//! Synthetic contact images with ground truth (MODEL.md §12).
