@@ -165,11 +165,13 @@ impl SetupArgs {
 pub enum ModelChoice {
     /// The best model available: the numerical non-circular model (exact circular law where the circle is admissible).
     Auto,
-    /// Numerical non-circular contact model of the paper's SI, at any Pe0.
+    /// Numerical non-circular contact model of the paper's SI, at any Pe0 (also: si).
+    #[value(alias = "si")]
     Numerical,
     /// Circular contact following the indentation law (valid for Pe0 <= 1).
     Circular,
-    /// Approximate high-Pe law P34 relaxing to the steady radius (--steady-radius, or the numerical model's).
+    /// Approximate high-Pe law P34 relaxing to the steady radius (--steady-radius, or the numerical model's; also: approximate).
+    #[value(alias = "approximate")]
     Approx,
     /// Free contact line (MODEL.md §10): the whole line free inside the footprint, the admissible line of largest area; answers where the SI's family has no admissible shape.
     Free,
@@ -281,24 +283,34 @@ impl SolverArgs {
         }
     }
 
-    /// The settings of the model `choice` runs with, for a report's context: the
-    /// free line's for `--model free`, else the numerical model's.
-    pub fn model_settings(&self, choice: ModelChoice) -> poroslide::ModelSettings {
-        match choice {
-            ModelChoice::Free => poroslide::ModelSettings::Free(self.free_config()),
-            _ => poroslide::ModelSettings::Numerical(self.config()),
+    /// The model `choice` with these solver options; `steady_abar` is the
+    /// approximate model's given steady radius in units of `a0` (`--steady-radius`).
+    pub fn spec(
+        &self,
+        choice: ModelChoice,
+        steady_abar: Option<f64>,
+    ) -> anyhow::Result<poroslide::ModelSpec> {
+        use poroslide::ModelSpec;
+        if steady_abar.is_some() && choice != ModelChoice::Approx {
+            anyhow::bail!("--steady-radius is only used by --model approx");
         }
-    }
-
-    /// The free-line model.
-    pub fn free_model(&self) -> anyhow::Result<poroslide::FreeModel> {
-        if self.edge_band <= 0.0 {
-            anyhow::bail!(
-                "--model free needs an edge band > 0 (got --edge-band {})",
-                self.edge_band
-            );
-        }
-        Ok(poroslide::FreeModel::new(self.free_config())?)
+        Ok(match choice {
+            ModelChoice::Auto | ModelChoice::Numerical => ModelSpec::Si(self.config()),
+            ModelChoice::Circular => ModelSpec::Circular,
+            ModelChoice::Approx => ModelSpec::Approximate {
+                steady_abar,
+                si: self.config(),
+            },
+            ModelChoice::Free => {
+                if self.edge_band <= 0.0 {
+                    anyhow::bail!(
+                        "--model free needs an edge band > 0 (got --edge-band {})",
+                        self.edge_band
+                    );
+                }
+                ModelSpec::Free(self.free_config())
+            }
+        })
     }
 }
 

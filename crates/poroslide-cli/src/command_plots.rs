@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use poroslide::{ProtocolReport, SteadyState};
+use poroslide::{ContactState, ProtocolReport};
 
 use crate::args::OutputArgs;
 use crate::plot::{ramp, save, Figure, Legend, MapPanel, Mark, Panel, Series, PALETTE};
@@ -75,7 +75,7 @@ pub fn transients(
 }
 
 /// `steady`: a_s/a0 and ζ, and Ft/F, against Pe0.
-pub fn steady(path: &Path, dpi: u32, states: &[SteadyState]) -> anyhow::Result<()> {
+pub fn steady(path: &Path, dpi: u32, states: &[ContactState]) -> anyhow::Result<()> {
     let x: Vec<f64> = states.iter().map(|s| s.pe0).collect();
     let single = states.len() == 1;
     let mk = |y: Vec<f64>, c| {
@@ -94,7 +94,10 @@ pub fn steady(path: &Path, dpi: u32, states: &[SteadyState]) -> anyhow::Result<(
         .title("(b) steady friction (P28, prefactor as is)")
         .legend(Legend::None)
         .with(mk(
-            states.iter().map(|s| s.friction_ratio).collect(),
+            states
+                .iter()
+                .map(|s| s.friction_ratio.unwrap_or(0.0))
+                .collect(),
             PALETTE[0],
         ));
     save(&Figure::new(vec![shape.into(), fric.into()], 2), path, dpi)

@@ -12,9 +12,9 @@ use std::sync::Arc;
 
 use anyhow::Context;
 use poroslide::{
-    approximate_from_numerical, contact_radius, indentation_radius, ContactModel, ContactSetup,
-    EdgeScope, Film, FreeConfig, FreeModel, IntegratorConfig, NumericalConfig, NumericalModel,
-    Protocol, ProtocolReport, PAPER_PROBE_RADIUS_M,
+    contact_radius, indentation_radius, ApproximateModel, ContactModel, ContactSetup, EdgeScope,
+    Film, FreeConfig, FreeModel, IntegratorConfig, NumericalConfig, NumericalModel, Protocol,
+    ProtocolReport, SteadySource, PAPER_PROBE_RADIUS_M,
 };
 
 use crate::plot::{ramp, Figure, Legend, MapPanel, Mark, Panel, PanelKind, Series, PALETTE};
@@ -82,7 +82,7 @@ fn slide_run(
     let protocol = Protocol::static_then_slide(setup, t_sta, v, duration);
     let times = Protocol::uniform_times(t_sta, t_sta + duration, points);
     protocol
-        .simulate(model, &times, &IntegratorConfig::default())
+        .simulate(model, &times, &IntegratorConfig::default(), None)
         .with_context(|| format!("slide after t_sta = {t_sta} s at v = {v} m/s"))
 }
 
@@ -190,7 +190,7 @@ fn fig4(q: Quality, model: &Arc<NumericalModel>) -> anyhow::Result<Made> {
     };
     let duration = 40.0;
     let points = q.n(161, 41);
-    let approx = approximate_from_numerical(model.clone());
+    let approx = ApproximateModel::new(SteadySource::Model(model.clone()));
     let mut pa = Panel::new("sliding time t_sli (s)", "a / a_s")
         .title("(a) normalized contact radius")
         .legend(Legend::LowerRight);
@@ -455,9 +455,10 @@ fn si_fig2(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
     let pe: Vec<f64> = (0..n)
         .map(|k| 0.1 + 14.9 * k as f64 / (n - 1) as f64)
         .collect();
-    let states: Vec<_> = poroslide::steady_sweep(model, &pe, &|| {})
-        .into_iter()
-        .collect::<Result<_, _>>()?;
+    let states: Vec<_> =
+        poroslide::steady_sweep(model, &pe, &|| {}, &poroslide::Interrupt::default())
+            .into_iter()
+            .collect::<Result<_, _>>()?;
     let x: Vec<f64> = states.iter().map(|s| s.pe0).collect();
     let shape = Panel::new("Pe0 = τ v / a0", "a_s / a0,  ζ")
         .title("(a) steady contact shape")
@@ -481,7 +482,7 @@ fn si_fig2(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
     let (imax, fmax) = states
         .iter()
         .enumerate()
-        .map(|(i, s)| (i, s.friction_ratio))
+        .map(|(i, s)| (i, s.friction_ratio.unwrap_or_default()))
         .fold((0, 0.0), |b, c| if c.1 > b.1 { c } else { b });
     let fric = Panel::new("Pe0 = τ v / a0", "Ft / F")
         .title("(b) steady friction")
@@ -489,7 +490,10 @@ fn si_fig2(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
         .with(
             Series::line(
                 x.clone(),
-                states.iter().map(|s| s.friction_ratio).collect(),
+                states
+                    .iter()
+                    .map(|s| s.friction_ratio.unwrap_or_default())
+                    .collect(),
                 PALETTE[0],
             )
             .label("numerical"),
@@ -673,9 +677,10 @@ fn stiction(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
     let pe: Vec<f64> = (0..npe)
         .map(|k| 0.5 + 14.5 * (k as f64 + 0.5) / npe as f64)
         .collect();
-    let steady: Vec<_> = poroslide::steady_sweep(model, &pe, &|| {})
-        .into_iter()
-        .collect::<Result<_, _>>()?;
+    let steady: Vec<_> =
+        poroslide::steady_sweep(model, &pe, &|| {}, &poroslide::Interrupt::default())
+            .into_iter()
+            .collect::<Result<_, _>>()?;
     let t: Vec<f64> = (0..nt)
         .map(|k| 60.0 * (k as f64 + 0.5) / nt as f64)
         .collect();

@@ -137,28 +137,13 @@ fn execute(command: Command) -> anyhow::Result<()> {
             setup,
             solver,
             output,
-        } => match model {
-            args::ModelChoice::Free => commands::steady::run_free(
-                pe0,
-                velocity,
-                points,
-                (&setup, friction.law()?),
-                &solver,
-                &output,
-            ),
-            args::ModelChoice::Auto | args::ModelChoice::Numerical => commands::steady::run(
-                pe0,
-                velocity,
-                points,
-                (&setup, friction.law()?),
-                &solver,
-                &output,
-            ),
-            other => Err(anyhow::anyhow!(
-                "steady: --model {} has no steady solver; use numerical or free",
-                format!("{other:?}").to_lowercase()
-            )),
-        },
+        } => commands::steady::run(
+            model,
+            (pe0, velocity, points),
+            (&setup, friction.law()?),
+            &solver,
+            &output,
+        ),
         Command::Field {
             model,
             pe0,

@@ -408,7 +408,7 @@ fn default_slide_uses_the_numerical_model_and_no_nan() {
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
     assert_no_nan(&text);
-    assert!(text.contains("model numerical"), "{text}");
+    assert!(text.contains("model si"), "{text}");
     assert!(text.contains("OVERSHOOT"), "{text}");
     let (h, rows) = csv_table(&text);
     for c in ["zeta", "lift", "elastic_load"] {
@@ -613,8 +613,10 @@ fn steady_with_the_free_line() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("harmonics"), "{}", stderr(&o));
+    // every model has a steady state; the circle says where it leaves its validity
     let o = poroslide(&["steady", "--model", "circular", "--pe0", "3"]);
-    assert_eq!(o.status.code(), Some(2));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("Pe0 <= 1"), "{}", stderr(&o));
 }
 
 /// Where the SI family has no admissible shape the error suggests --model free.

@@ -39,7 +39,7 @@ fn steady_on_the_film_carries_the_describe_film_and_scales() {
         assert_eq!(c["scales"][k], d[k], "{k}");
     }
     assert_eq!(c["velocity_m_per_s"], 45e-6);
-    assert_eq!(c["model"]["name"], "numerical");
+    assert_eq!(c["model"]["kind"], "si");
     assert_eq!(c["model"]["edge_band"], 0.01);
     assert_eq!(c["model"]["edge_scope"], "contour");
     assert_eq!(c["model"]["harmonics"], 24);
@@ -164,7 +164,7 @@ fn fits_carry_their_inputs_data_and_starting_values() {
 
     let v = json(&["fit", "campaign", "examples/campaign/campaign.toml"]);
     let c = &v["context"]["inputs"];
-    assert_eq!(c["model"]["name"], "numerical");
+    assert_eq!(c["model"]["kind"], "si");
     assert_eq!(c["model"]["edge_band"], 0.01);
     assert_eq!(c["friction"]["prefactor"], 1.0);
     let runs = c["runs"].as_array().unwrap();

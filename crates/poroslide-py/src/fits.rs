@@ -271,12 +271,10 @@ fn fit_power_law<'py>(
         steady_from_s,
         steady_radius_m,
         steady_force_n,
+        interfacial_share: share,
     };
     let report = py
-        .detach(|| match &share {
-            None => poroslide::fit_power_law(&series, &options),
-            Some(s) => poroslide::fit_power_law_with_friction(&series, &options, s),
-        })
+        .detach(|| poroslide::fit_power_law(&series, &options))
         .map_err(|e| fit_error(py, &e))?;
     report_dict(py, &report)
 }
@@ -409,8 +407,7 @@ fn fit_campaign<'py>(
                 start_modulus_pa: None,
                 start_mobility_m4_per_n_s: None,
                 fit_edge_band: false,
-                numerical: poroslide::NumericalConfig::default(),
-                free_line: None,
+                model: poroslide::ModelSpec::default(),
                 interrupt: poroslide::Interrupt::default(),
             },
         ),
@@ -433,24 +430,33 @@ fn fit_campaign<'py>(
     if let Some(k) = start_mobility {
         options.start_mobility_m4_per_n_s = Some(k);
     }
+    let mut numerical = match &options.model {
+        poroslide::ModelSpec::Si(c) => c.clone(),
+        _ => poroslide::NumericalConfig::default(),
+    };
     if let Some(c) = config {
-        options.numerical = convert::config_from_dict(py, c)?;
+        numerical = convert::config_from_dict(py, c)?;
     }
     if let Some(w) = edge_band {
-        options.numerical.edge_band = w;
-        options
-            .numerical
+        numerical.edge_band = w;
+        numerical
             .validate()
             .map_err(|e| convert::solver_error(py, &e))?;
     }
-    if free_line {
+    options.model = if free_line {
         // the CLI's `--model free`: the default line, the band and scope of `numerical`
-        options.free_line = Some(poroslide::FreeConfig::default());
-    }
+        poroslide::ModelSpec::Free(poroslide::FreeConfig {
+            edge_band: numerical.edge_band,
+            edge_scope: numerical.edge_scope,
+            ..poroslide::FreeConfig::default()
+        })
+    } else {
+        poroslide::ModelSpec::Si(numerical)
+    };
     let fit = poroslide::InterfacialFit::for_runs(law, fit_interfacial, slope_given, &all);
     let report = convert::interruptible(py, move |flag| {
         options.interrupt = flag.clone();
-        poroslide::fit_campaign_with_friction(&all, &options, &fit, &|| {})
+        poroslide::fit_campaign(&all, &options, &fit, &|| {})
     })?
     .map_err(|e| fit_error(py, &e))?;
     report_dict(py, &report)
@@ -521,14 +527,13 @@ fn synth_sliding<'py>(
     };
     let rows = convert::interruptible(py, |_| {
         let times = Protocol::uniform_times(0.0, duration_s, points);
-        poroslide::synthetic_sliding_with_friction(
+        poroslide::synthetic_sliding(
             &setup,
             model.as_ref(),
-            static_time_s,
-            velocity_m_per_s,
+            (static_time_s, velocity_m_per_s),
             &times,
             &noise,
-            &law,
+            Some(&law),
         )
     })?
     .map_err(|e| convert::protocol_error(py, &e))?;
@@ -582,7 +587,7 @@ fn synth_transient<'py>(
     let rows = py
         .detach(|| {
             let times = Protocol::uniform_times(0.0, duration_s, points);
-            poroslide::synthetic_transient_with_friction(&law, &times, &noise, &friction, velocity)
+            poroslide::synthetic_transient(&law, &times, &noise, Some((&friction, velocity)))
         })
         .map_err(|e| convert::protocol_error(py, &e))?;
     convert::columns(py, &rows)

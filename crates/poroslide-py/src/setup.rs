@@ -1,7 +1,7 @@
 //! Film, probe and load (MODEL.md §1–§3): validation, scales, `describe`, and the
 //! closed forms of indentation (§5).
 
-use poroslide::{FilmSpec, ModelSettings, ReportContext, THIN_FILM_LIMIT};
+use poroslide::{FilmSpec, ModelSpec, ReportContext, THIN_FILM_LIMIT};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -59,7 +59,7 @@ fn setup_warnings(
 }
 
 /// `report_context(setup_si, model, config, friction, velocity, static_time)`: the
-/// `context` of the CLI's `steady`, `field` and `stiction-map` JSON (issue 11), as a
+/// `context` of the CLI's `steady`, `field` and `stiction-map` JSON, as a
 /// dict: `units` (`reduced` without a setup), `setup` and `scales` (None in reduced
 /// units), `model` (`numerical` or `free` and its settings from `config`), and
 /// `friction`, `velocity_m_per_s`, `static_time_s` where given.
@@ -79,11 +79,11 @@ fn report_context(
         None => None,
     };
     let settings = match model {
-        "numerical" => ModelSettings::Numerical(match config {
+        "numerical" => ModelSpec::Si(match config {
             None => poroslide::NumericalConfig::default(),
             Some(d) => convert::config_from_dict(py, d)?,
         }),
-        "free" => ModelSettings::Free(crate::simulate::free_config(py, config)?),
+        "free" => ModelSpec::Free(crate::simulate::free_config(py, config)?),
         other => {
             return Err(invalid(
                 py,

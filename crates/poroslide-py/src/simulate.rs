@@ -14,8 +14,8 @@ use std::sync::Arc;
 
 use numpy::{PyArray1, PyReadonlyArray1};
 use poroslide::{
-    approximate_from_numerical, stiction_map_with, ApproximateModel, CircularModel, ContactModel,
-    ContactSetup, IntegratorConfig, ModelError, Protocol, ProtocolError, ProtocolReport, Segment,
+    stiction_map, ApproximateModel, CircularModel, ContactModel, ContactSetup, FrictionOnSetup,
+    IntegratorConfig, ModelError, Protocol, ProtocolError, ProtocolReport, Segment,
     SlideExperiment, SlideStart, SolverError, SteadySource, StictionPoint, CAVITATION_PECLET,
     THIN_FILM_LIMIT,
 };
@@ -192,7 +192,7 @@ fn build_model(
     steady_radius_m: Option<f64>,
     setup: &ContactSetup,
     config: Option<&Bound<'_, PyDict>>,
-) -> PyResult<Box<dyn ContactModel>> {
+) -> PyResult<Arc<dyn ContactModel>> {
     if steady_radius_m.is_some() && choice != "approx" {
         return Err(invalid(
             py,
@@ -200,12 +200,12 @@ fn build_model(
         ));
     }
     Ok(match choice {
-        "circular" => Box::new(CircularModel),
-        "auto" | "numerical" => Box::new(NumericalRef(convert::model(py, config)?)),
-        "free" => Box::new(free_model(py, config)?),
+        "circular" => Arc::new(CircularModel),
+        "auto" | "numerical" => convert::model(py, config)?,
+        "free" => Arc::new(free_model(py, config)?),
         "approx" => match steady_radius_m {
             Some(a_s) if a_s.is_finite() && a_s > 0.0 && a_s <= 10.0 * setup.scales().a0_m => {
-                Box::new(ApproximateModel::new(SteadySource::Given {
+                Arc::new(ApproximateModel::new(SteadySource::Given {
                     abar: a_s / setup.scales().a0_m,
                 }))
             }
@@ -225,7 +225,9 @@ fn build_model(
                     format!("steady_radius: must be positive, got {a_s}"),
                 ))
             }
-            None => Box::new(approximate_from_numerical(convert::model(py, config)?)),
+            None => Arc::new(ApproximateModel::new(SteadySource::Model(convert::model(
+                py, config,
+            )?))),
         },
         other => {
             return Err(invalid(
@@ -236,38 +238,6 @@ fn build_model(
             ))
         }
     })
-}
-
-/// The cached numerical model behind an `Arc`, as a contact model.
-struct NumericalRef(Arc<poroslide::NumericalModel>);
-
-impl ContactModel for NumericalRef {
-    fn name(&self) -> &'static str {
-        ContactModel::name(&*self.0)
-    }
-    fn rate(&self, abar: f64, pe0: f64) -> Result<poroslide::ContactRate, ModelError> {
-        ContactModel::rate(&*self.0, abar, pe0)
-    }
-    fn rate_with(
-        &self,
-        abar: f64,
-        pe0: f64,
-        workspace: &mut poroslide::RateWorkspace,
-    ) -> Result<poroslide::ContactRate, ModelError> {
-        ContactModel::rate_with(&*self.0, abar, pe0, workspace)
-    }
-    fn propagate(&self, abar: f64, pe0: f64, dt_bar: f64) -> Option<Result<f64, ModelError>> {
-        ContactModel::propagate(&*self.0, abar, pe0, dt_bar)
-    }
-    fn circular_below(&self, pe0: f64) -> f64 {
-        ContactModel::circular_below(&*self.0, pe0)
-    }
-    fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {
-        ContactModel::steady_abar(&*self.0, pe0)
-    }
-    fn validity_warning(&self, pe0: f64) -> Option<String> {
-        ContactModel::validity_warning(&*self.0, pe0)
-    }
 }
 
 // ------------------------------------------------------------------ indent
@@ -293,7 +263,7 @@ fn indent<'py>(
     protocol.validate().map_err(|e| protocol_error(py, &e))?;
     let times = Protocol::uniform_times(0.0, duration, points);
     let report = convert::interruptible(py, |_| {
-        protocol.simulate(&CircularModel, &times, &IntegratorConfig::default())
+        protocol.simulate(&CircularModel, &times, &IntegratorConfig::default(), None)
     })?
     .map_err(|e| protocol_error(py, &e))?;
     report_dict(py, &report)
@@ -343,10 +313,7 @@ fn slide<'py>(
         .map_err(|e| protocol_error(py, &e))?;
     let report = convert::interruptible(py, |_| {
         let config = IntegratorConfig::default();
-        match &friction {
-            None => experiment.simulate(model.as_ref(), points, &config),
-            Some(law) => experiment.simulate_with_friction(model.as_ref(), points, &config, law),
-        }
+        experiment.simulate(model.as_ref(), points, &config, friction.as_ref())
     })?
     .map_err(|e| protocol_error(py, &e))?;
     let d = report_dict(py, &report)?;
@@ -435,10 +402,7 @@ fn simulate_runs<'py>(
             }
             let times = protocol.sample_times(points);
             let config = IntegratorConfig::default();
-            let r = match friction {
-                None => protocol.simulate(model.as_ref(), &times, &config),
-                Some(law) => protocol.simulate_with_friction(model.as_ref(), &times, &config, law),
-            };
+            let r = protocol.simulate(model.as_ref(), &times, &config, friction);
             let failed = r.is_err();
             out.push((name.clone(), r));
             if failed {
@@ -778,16 +742,16 @@ fn stiction<'py>(
         .map(|p| scales.velocity_for_peclet(*p))
         .collect();
     convert::check_friction(py, friction.as_ref(), &velocities)?;
-    let results = convert::sweep(py, values.len(), |interrupt| match &friction {
-        None => Ok(stiction_map_with(&model, &values, t_bar, &|| {}, interrupt)),
-        Some(law) => poroslide::stiction_map_with_friction(
-            poroslide::StictionModel::Numerical(&model),
+    let friction_on_setup = friction.map(|law| FrictionOnSetup { law, setup });
+    let results = convert::sweep(py, values.len(), |interrupt| {
+        stiction_map(
+            model.as_ref(),
             &values,
             t_bar,
-            law,
-            &setup,
+            friction_on_setup.as_ref(),
             &|| {},
-        ),
+            interrupt,
+        )
     })?
     .map_err(|e| invalid(py, e.to_string()))?;
     let points: Vec<StictionPoint> = results

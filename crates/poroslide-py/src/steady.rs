@@ -1,7 +1,7 @@
 //! Steady sliding with the numerical model (MODEL.md §7), one Pe0 or a sweep.
 
 use numpy::{PyArray1, PyReadonlyArray1};
-use poroslide::{free_steady_sweep, steady_sweep_with, SteadyState};
+use poroslide::{steady_sweep, ContactState, SteadyState};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -51,13 +51,12 @@ fn steady_many<'py>(
     let model = convert::model(py, config)?;
     let values = pe0.as_slice()?.to_vec();
     let results = convert::sweep(py, values.len(), |interrupt| {
-        steady_sweep_with(&model, &values, &|| {}, interrupt)
+        steady_sweep(model.as_ref(), &values, &|| {}, interrupt)
     })?;
-    let mut states: Vec<Option<SteadyState>> = Vec::with_capacity(values.len());
+    let mut states: Vec<ContactState> = Vec::with_capacity(values.len());
     for r in results {
-        states.push(Some(r.map_err(|e| model_error(py, &e))?));
+        states.push(r.map_err(|e| model_error(py, &e))?);
     }
-    let states: Vec<SteadyState> = states.into_iter().flatten().collect();
     let d = PyDict::new(py);
     macro_rules! column {
         ($name:ident) => {
@@ -67,17 +66,26 @@ fn steady_many<'py>(
             )?;
         };
     }
+    // numpy's missing value for what a state does not have
+    macro_rules! optional {
+        ($name:ident) => {
+            d.set_item(
+                stringify!($name),
+                PyArray1::from_iter(py, states.iter().map(|s| s.$name.unwrap_or(f64::NAN))),
+            )?;
+        };
+    }
     column!(pe0);
     column!(abar);
     column!(zeta);
-    column!(friction_ratio);
-    column!(dissipation_integral);
+    optional!(friction_ratio);
+    optional!(dissipation_integral);
     column!(area_ratio);
     column!(lift);
     column!(elastic_load);
     column!(evaluations);
-    column!(binding_angle);
-    column!(margin_slope);
+    optional!(binding_angle);
+    optional!(margin_slope);
     column!(disconnected_branch);
     Ok(d)
 }
@@ -97,23 +105,23 @@ fn steady_free<'py>(
     let model = crate::simulate::free_model(py, config)?;
     let values = pe0.as_slice()?.to_vec();
     let results = convert::sweep(py, values.len(), |interrupt| {
-        free_steady_sweep(&model, &values, &|| {}, interrupt)
+        steady_sweep(&model, &values, &|| {}, interrupt)
     })?;
     let mut states = Vec::with_capacity(values.len());
     for r in results {
         states.push(r.map_err(|e| model_error(py, &e))?);
     }
-    let dense: Vec<(f64, f64)> =
-        py.detach(|| states.iter().map(|s| model.dense_margin(s)).collect());
     let d = PyDict::new(py);
-    let column = |name: &str, f: &dyn Fn(&poroslide::FreeState) -> f64| -> PyResult<()> {
+    let column = |name: &str, f: &dyn Fn(&ContactState) -> f64| -> PyResult<()> {
         d.set_item(name, PyArray1::from_iter(py, states.iter().map(f)))
     };
     column("pe0", &|s| s.pe0)?;
     column("abar", &|s| s.abar)?;
-    column("zeta", &|s| s.rear_rho())?;
-    column("friction_ratio", &|s| s.friction_ratio)?;
-    column("dissipation_integral", &|s| s.dissipation_integral)?;
+    column("zeta", &|s| s.zeta)?;
+    column("friction_ratio", &|s| s.friction_ratio.unwrap_or(f64::NAN))?;
+    column("dissipation_integral", &|s| {
+        s.dissipation_integral.unwrap_or(f64::NAN)
+    })?;
     column("area_ratio", &|s| s.area_ratio)?;
     column("lift", &|s| s.lift)?;
     column("elastic_load", &|s| s.elastic_load)?;
@@ -121,21 +129,15 @@ fn steady_free<'py>(
         "evaluations",
         PyArray1::from_iter(py, states.iter().map(|s| s.evaluations)),
     )?;
-    d.set_item(
-        "binding_angle",
-        PyArray1::from_iter(py, dense.iter().map(|m| m.1)),
-    )?;
+    column("binding_angle", &|s| s.binding_angle.unwrap_or(f64::NAN))?;
     d.set_item(
         "disconnected_branch",
         PyArray1::from_iter(py, states.iter().map(|_| false)),
     )?;
     column("front_radius_bar", &|s| s.front_radius_bar)?;
     column("rear_radius_bar", &|s| s.rear_radius_bar)?;
-    column("detachment_angle_deg", &|s| s.detachment_angle.to_degrees())?;
-    d.set_item(
-        "dense_margin",
-        PyArray1::from_iter(py, dense.iter().map(|m| m.0)),
-    )?;
+    column("detachment_angle_deg", &|s| s.detachment_angle_deg)?;
+    column("dense_margin", &|s| s.dense_margin.unwrap_or(f64::NAN))?;
     if let [only] = states.as_slice() {
         let (theta, rho) = only.contour(181);
         d.set_item("contour_theta_deg", PyArray1::from_vec(py, theta))?;

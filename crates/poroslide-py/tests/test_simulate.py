@@ -266,7 +266,7 @@ def test_slide_approx_given_radius_follows_p34():
     # friction relative to steady: (a/a_s)^(9/2) (P38–P39)
     s = r.summary
     np.testing.assert_allclose(r.ft_over_f / s["steady_friction_ratio"], at**4.5, rtol=1e-12)
-    assert r.model == "approx" and s["kind"] == "overshoot"
+    assert r.model == "approximate" and s["kind"] == "overshoot"
 
 
 def test_slide_result_api():

@@ -37,7 +37,7 @@ def test_context_says_what_a_steady_state_is_the_answer_to(cli_json):
     # issue 11: reduced units for Pe0 input (no film), the film with a velocity
     reduced = ps.steady(6.0).context
     assert reduced["units"] == "reduced" and reduced["setup"] is None and reduced["scales"] is None
-    assert reduced["model"]["name"] == "numerical" and reduced["model"]["edge_band"] == 0.01
+    assert reduced["model"]["kind"] == "si" and reduced["model"]["edge_band"] == 0.01
     c = ps.Contact(load="100mN")
     s = ps.steady(velocity="20um/s", contact=c)
     assert s.context == cli_json("steady", "--velocity", "20um/s", "--load", "100mN")["context"]
@@ -46,7 +46,7 @@ def test_context_says_what_a_steady_state_is_the_answer_to(cli_json):
     assert s.context["velocity_m_per_s"] == 20e-6
     free = ps.steady([2.0, 3.0], model="free").context
     assert free == cli_json("steady", "--model", "free", "--pe0", "2:3", "--points", "2")["context"]
-    assert free["model"]["name"] == "free" and free["model"]["nodes"] == 16
+    assert free["model"]["kind"] == "free" and free["model"]["nodes"] == 16
     law = ps.steady(6.0, interfacial_stress="20kPa").context
     assert law["units"] == "dimensional" and law["friction"]["stress_pa"] == 20e3
 

@@ -53,14 +53,14 @@ fn campaign(c: &mut Criterion) {
             let pts = synthetic_sliding(
                 &setup,
                 &model,
-                static_time,
-                velocity,
+                (static_time, velocity),
                 &times,
                 &MeasurementNoise {
                     radius_m: 0.5e-6,
                     force_n: 0.0,
                     seed: k as u64,
                 },
+                None,
             )
             .unwrap();
             CampaignRun {
@@ -88,14 +88,21 @@ fn campaign(c: &mut Criterion) {
         start_modulus_pa: None,
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
-        numerical: NumericalConfig::default(),
-        free_line: None,
+        model: poroslide::ModelSpec::default(),
         interrupt: poroslide::Interrupt::default(),
     };
     let mut group = c.benchmark_group("campaign");
     group.sample_size(10);
     group.bench_function("campaign fit, 10 sliding runs x 200 points", |b| {
-        b.iter(|| fit_campaign(&runs, &options, &|| {}).unwrap())
+        b.iter(|| {
+            fit_campaign(
+                &runs,
+                &options,
+                &poroslide::InterfacialFit::default(),
+                &|| {},
+            )
+            .unwrap()
+        })
     });
     group.finish();
 }

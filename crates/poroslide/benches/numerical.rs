@@ -27,7 +27,14 @@ fn benches(c: &mut Criterion) {
         b.iter(|| warm.steady_from(black_box(6.0), None).unwrap())
     });
     c.bench_function("steady_sweep_200_pe0.5-15", |b| {
-        b.iter(|| steady_sweep(&warm, black_box(&pes), &|| {}))
+        b.iter(|| {
+            steady_sweep(
+                &warm,
+                black_box(&pes),
+                &|| {},
+                &poroslide::Interrupt::default(),
+            )
+        })
     });
     // The Python package's reference (issue 9): `ps.steady(np.linspace(0.5, 15, 10000))`
     // must run at this speed (within 10 %).
@@ -35,7 +42,14 @@ fn benches(c: &mut Criterion) {
         .map(|k| 0.5 + 14.5 * k as f64 / 9_999.0)
         .collect();
     c.bench_function("steady_sweep_10000_pe0.5-15", |b| {
-        b.iter(|| steady_sweep(&warm, black_box(&pes_10k), &|| {}))
+        b.iter(|| {
+            steady_sweep(
+                &warm,
+                black_box(&pes_10k),
+                &|| {},
+                &poroslide::Interrupt::default(),
+            )
+        })
     });
     c.bench_function("steady_cold_pe6", |b| {
         b.iter_batched(

@@ -71,6 +71,7 @@ fn benches(c: &mut Criterion) {
                     &CircularModel,
                     black_box(&times),
                     &IntegratorConfig::default(),
+                    None,
                 )
                 .unwrap()
         })
@@ -80,7 +81,12 @@ fn benches(c: &mut Criterion) {
     c.bench_function("slide_numerical_301_points_pe6", |b| {
         b.iter(|| {
             protocol45
-                .simulate(&model, black_box(&times45), &IntegratorConfig::default())
+                .simulate(
+                    &model,
+                    black_box(&times45),
+                    &IntegratorConfig::default(),
+                    None,
+                )
                 .unwrap()
         })
     });

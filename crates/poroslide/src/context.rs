@@ -1,4 +1,4 @@
-//! What a result is the answer to (issue 11): the film, probe and load, their
+//! What a result is the answer to: the film, probe and load, their
 //! scales, the contact model with its settings and the friction law, carried by the
 //! reports of the commands that are not protocols (`steady`, `field`,
 //! `stiction-map`) as [`ProtocolReport`](crate::ProtocolReport) carries its
@@ -6,9 +6,8 @@
 
 use serde::Serialize;
 
-use crate::free::FreeConfig;
 use crate::interfacial::InterfacialFriction;
-use crate::numerical::NumericalConfig;
+use crate::model::ModelSpec;
 use crate::physics::parameters::{ContactSetup, Scales};
 
 /// Whether a result's numbers depend on a film, probe and load.
@@ -22,27 +21,6 @@ pub enum Units {
     Dimensional,
 }
 
-/// A contact model and its settings, serialized as `name` and the fields of its
-/// configuration (`{"name": "numerical", "harmonics": 24, "edge_band": 0.01, …}`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "name", rename_all = "lowercase")]
-pub enum ModelSettings {
-    /// The SI model of MODEL.md §7.
-    Numerical(NumericalConfig),
-    /// The free contact line of MODEL.md §10.
-    Free(FreeConfig),
-}
-
-impl ModelSettings {
-    /// The model's name as serialized (`numerical`, `free`).
-    pub fn name(&self) -> &'static str {
-        match self {
-            ModelSettings::Numerical(_) => "numerical",
-            ModelSettings::Free(_) => "free",
-        }
-    }
-}
-
 /// What a steady, field or stiction-map result was computed for.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ReportContext {
@@ -53,7 +31,7 @@ pub struct ReportContext {
     /// Scales of [`ReportContext::setup`] (MODEL.md §2); `None` with it.
     pub scales: Option<Scales>,
     /// The contact model and its settings.
-    pub model: ModelSettings,
+    pub model: ModelSpec,
     /// The friction law of MODEL.md §11 where one is given (not serialized otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub friction: Option<InterfacialFriction>,
@@ -68,7 +46,7 @@ pub struct ReportContext {
 impl ReportContext {
     /// The context of a result on `setup` (dimensional, with its scales), or in
     /// reduced units without one; no friction law, velocity or static time.
-    pub fn new(setup: Option<&ContactSetup>, model: ModelSettings) -> Self {
+    pub fn new(setup: Option<&ContactSetup>, model: ModelSpec) -> Self {
         ReportContext {
             units: match setup {
                 Some(_) => Units::Dimensional,
@@ -90,11 +68,11 @@ mod tests {
 
     #[test]
     fn reduced_and_dimensional_contexts_serialize_their_inputs() {
-        let model = ModelSettings::Numerical(NumericalConfig::default());
+        let model = ModelSpec::default();
         let reduced = serde_json::to_value(ReportContext::new(None, model.clone())).unwrap();
         assert_eq!(reduced["units"], "reduced");
         assert!(reduced["setup"].is_null() && reduced["scales"].is_null());
-        assert_eq!(reduced["model"]["name"], "numerical");
+        assert_eq!(reduced["model"]["kind"], "si");
         assert_eq!(reduced["model"]["harmonics"], 24);
         assert!(reduced.get("friction").is_none());
         let setup = ContactSetup::paper_default();
@@ -106,7 +84,5 @@ mod tests {
         assert_eq!(dimensional["setup"]["load_n"], 0.2);
         assert_eq!(dimensional["scales"]["tau_s"], setup.scales().tau_s);
         assert_eq!(dimensional["velocity_m_per_s"], 45e-6);
-        let free = ModelSettings::Free(FreeConfig::default());
-        assert_eq!(serde_json::to_value(free).unwrap()["name"], "free");
     }
 }

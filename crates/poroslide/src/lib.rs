@@ -13,7 +13,7 @@
 //! | `series` | contact line, pore-pressure series, shape integrals ([`ContactShape`]) | §4, §7 |
 //! | `numerical` | steady and instantaneous non-circular states, fields ([`NumericalModel`]) | §7 |
 //! | `free` | the free contact line: largest-area admissible line, steady and rate solves ([`FreeModel`]) | §10 |
-//! | `model` | the model interface and its three models ([`ContactModel`]) | §5–§7 |
+//! | `model` | the model interface, its state, its choice and the four models ([`ContactModel`], [`ContactState`], [`ModelSpec`]) | §5–§7, §10 |
 //! | `dynamics::transient` | integration of `dā/dt̄` ([`evolve`]) | §7 (transient) |
 //! | `dynamics::protocol` | holds, slides, load changes ([`Protocol`]) | §8 |
 //! | `interfacial` | the optional friction law `c · Ft_poro + A τ_i(v)` ([`InterfacialFriction`], [`apparent_exponent`]) | §11 |
@@ -45,7 +45,7 @@
 //!
 //! // Steady sliding at 45 µm/s (Pe0 ≈ 6.2) with the SI's numerical model (§7).
 //! let model = NumericalModel::new(NumericalConfig::default()).unwrap();
-//! let steady = model.steady(scales.peclet(45e-6)).unwrap();
+//! let steady = model.steady(scales.peclet(45e-6)).unwrap(); // its own solver state
 //! assert!(steady.abar < 1.0 && steady.zeta < 1.0); // the contact lifts and shrinks
 //! assert!((steady.lift + steady.elastic_load - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
 //! ```
@@ -54,8 +54,8 @@ mod context;
 mod data;
 mod dynamics;
 mod fit;
-pub mod images;
 mod free;
+pub mod images;
 mod interfacial;
 mod interrupt;
 mod model;
@@ -65,27 +65,26 @@ mod series;
 mod synthetic;
 mod units;
 
-pub use context::{ModelSettings, ReportContext, Units};
+pub use context::{ReportContext, Units};
 pub use data::{parse_series, read_series, ColumnChoice, DataError, ReadOptions, Series};
 pub use dynamics::protocol::{
     Protocol, ProtocolError, ProtocolReport, Sample, Segment, SegmentKind, SlideExperiment,
     SlideStart, Transient, TransientKind, PEAK_THRESHOLD,
 };
 pub use dynamics::stiction::{
-    critical_static_time_bar, free_steady_sweep, steady_sweep, steady_sweep_with, stiction_map,
-    stiction_map_free, stiction_map_with, stiction_map_with_friction, stiction_point,
-    stiction_point_free, StictionModel, StictionPoint,
+    critical_static_time_bar, steady_sweep, stiction_map, stiction_point, FrictionOnSetup,
+    StictionPoint,
 };
 pub use dynamics::transient::{
     evolve, Evolution, IntegrationStats, IntegratorConfig, TransientMethod,
 };
 pub use fit::{
-    fit_campaign, fit_campaign_with_friction, fit_indentation, fit_power_law,
-    fit_power_law_with_friction, fit_transient, student_t_cdf, student_t_quantile, CampaignOptions,
-    CampaignRun, DataSource, DataWindow, Estimate, Extra, FitContext, FitDetails, FitError,
-    FitInputs, FitReport, FitSummary, IndentationOptions, InterfacialFit, InterfacialShare,
-    ModelFitInputs, Parameter, PowerLawInputs, PowerLawOptions, ResidualRow, RunInputs, RunKind,
-    RunResidual, TransientOptions,
+    compare_fits, fit_campaign, fit_indentation, fit_power_law, fit_transient, student_t_cdf,
+    student_t_quantile, CampaignOptions, CampaignRun, DataSource, DataWindow, Estimate, Extra,
+    FitContext, FitDetails, FitError, FitInputs, FitReport, FitSummary, IndentationOptions,
+    InterfacialFit, InterfacialShare, ModelComparison, ModelFitInputs, ModelScore, Parameter,
+    PowerLawInputs, PowerLawOptions, ResidualRow, RunInputs, RunKind, RunResidual,
+    TransientOptions,
 };
 pub use free::{ContourLine, FreeConfig, FreeError, FreeModel, FreeState};
 pub use interfacial::{
@@ -94,8 +93,8 @@ pub use interfacial::{
 };
 pub use interrupt::Interrupt;
 pub use model::{
-    approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactRate,
-    ModelError, RateWorkspace, SteadySource, SteadyTarget,
+    ApproximateModel, CircularModel, ContactModel, ContactState, ModelError, ModelSpec,
+    RateWorkspace, SteadySource,
 };
 pub use numerical::{
     EdgeMargin, EdgeScope, FieldGrid, FieldProfile, NumericalConfig, NumericalModel, RateState,
@@ -116,8 +115,7 @@ pub use physics::parameters::{
 };
 pub use series::{contact_radius, ContactShape, SeriesError, ShapeSolver};
 pub use synthetic::{
-    synthetic_indentation, synthetic_sliding, synthetic_sliding_with_friction, synthetic_transient,
-    synthetic_transient_with_friction, IndentationPoint, MeasurementNoise, Noise, RelaxationLaw,
-    SlidingPoint,
+    synthetic_indentation, synthetic_sliding, synthetic_transient, IndentationPoint,
+    MeasurementNoise, Noise, RelaxationLaw, SlidingPoint,
 };
 pub use units::{parse_quantity, QuantityKind, UnitError};

@@ -118,38 +118,29 @@ pub struct RelaxationLaw {
 /// `a = a_s ã(t/τ_s)` from `ã(0) = a_ini/a_s`, columns `t_sli_s`, `a_m`
 /// (`t_tot_s` = `t_sli_s`, `ft_n = (a/a_s)^{9/2}` × `steady_force_n`, P38–P39,
 /// with relative noise `noise_m / a_s`).
+///
+/// With a friction law of MODEL.md §11 and the velocity of the slide (`friction`),
+/// the friction of a circular contact is `Ft = c F_s (a/a_s)^{9/2} + π a² τ_i(v)`,
+/// `F_s` (`law.steady_force_n`) the poroelastic steady friction with prefactor 1;
+/// refused when `τ_i(v) < 0`. The default law changes no bit.
 pub fn synthetic_transient(
     law: &RelaxationLaw,
     times_s: &[f64],
     measurement: &MeasurementNoise,
-) -> Result<Vec<SlidingPoint>, ParameterError> {
-    // the default law changes no bit (MODEL.md §11)
-    transient_inner(
-        law,
-        times_s,
-        measurement,
-        &InterfacialFriction::default(),
-        0.0,
-    )
-}
-
-/// [`synthetic_transient`] with the friction law of MODEL.md §11 for a circular
-/// contact sliding at `velocity_m_per_s`: `Ft = c F_s (a/a_s)^{9/2} + π a² τ_i(v)`,
-/// `F_s` (`law.steady_force_n`) the poroelastic steady friction with prefactor 1.
-/// Refused when `τ_i(v) < 0`.
-pub fn synthetic_transient_with_friction(
-    law: &RelaxationLaw,
-    times_s: &[f64],
-    measurement: &MeasurementNoise,
-    friction: &InterfacialFriction,
-    velocity_m_per_s: f64,
+    friction: Option<(&InterfacialFriction, f64)>,
 ) -> Result<Vec<SlidingPoint>, ProtocolError> {
-    friction.check_velocities(&[velocity_m_per_s])?;
+    let (friction, velocity_m_per_s) = match friction {
+        Some((law, v)) => {
+            law.check_velocities(&[v])?;
+            (*law, v)
+        }
+        None => (InterfacialFriction::default(), 0.0),
+    };
     Ok(transient_inner(
         law,
         times_s,
         measurement,
-        friction,
+        &friction,
         velocity_m_per_s,
     )?)
 }
@@ -193,44 +184,23 @@ fn transient_inner(
 
 /// A noisy static-then-slide run (MODEL.md §8) simulated with `model`: static time
 /// `static_time_s`, then sliding at `velocity_m_per_s`, sampled at sliding times
-/// `sliding_times_s` (negative values fall in the static hold).
+/// `sliding_times_s` (negative values fall in the static hold); with a friction law
+/// `Ft = c · Ft_poro + A τ_i(v)` of MODEL.md §11 where given (refused when
+/// `τ_i(v) < 0`; the default law gives the same file as none).
 pub fn synthetic_sliding(
     setup: &ContactSetup,
     model: &dyn ContactModel,
-    static_time_s: f64,
-    velocity_m_per_s: f64,
+    (static_time_s, velocity_m_per_s): (f64, f64),
     sliding_times_s: &[f64],
     measurement: &MeasurementNoise,
-) -> Result<Vec<SlidingPoint>, ProtocolError> {
-    // the default law changes no bit (MODEL.md §11)
-    synthetic_sliding_with_friction(
-        setup,
-        model,
-        static_time_s,
-        velocity_m_per_s,
-        sliding_times_s,
-        measurement,
-        &InterfacialFriction::default(),
-    )
-}
-
-/// [`synthetic_sliding`] with the friction law `Ft = c · Ft_poro + A τ_i(v)` of
-/// MODEL.md §11 (refused when `τ_i(v) < 0`); the default law gives the same file.
-pub fn synthetic_sliding_with_friction(
-    setup: &ContactSetup,
-    model: &dyn ContactModel,
-    static_time_s: f64,
-    velocity_m_per_s: f64,
-    sliding_times_s: &[f64],
-    measurement: &MeasurementNoise,
-    friction: &InterfacialFriction,
+    friction: Option<&InterfacialFriction>,
 ) -> Result<Vec<SlidingPoint>, ProtocolError> {
     let (noise_m, force_noise_n) = (measurement.radius_m, measurement.force_n);
     let last = sliding_times_s.last().copied().unwrap_or(0.0).max(1e-9);
     let protocol = Protocol::static_then_slide(*setup, static_time_s, velocity_m_per_s, last);
     let times: Vec<f64> = sliding_times_s.iter().map(|t| t + static_time_s).collect();
     let config = IntegratorConfig::default();
-    let report = protocol.simulate_with_friction(model, &times, &config, friction)?;
+    let report = protocol.simulate(model, &times, &config, friction)?;
     let mut noise = Noise::new(measurement.seed);
     Ok(report
         .samples

@@ -1,5 +1,5 @@
 //! Conformance of every `ContactModel` implementation to the trait's contract
-//! (`crates/poroslide/src/model.rs`): the circular model (MODEL.md §5), the approximate
+//! (`crates/poroslide/src/model/`): the circular model (MODEL.md §5), the approximate
 //! model relaxing to the numerical steady states (§6) and the numerical model (§7).
 //!
 //! - at `steady_abar(Pe0)` nothing moves (`ā̇ ≈ 0`) and lift + elastic load = π/2;
@@ -15,15 +15,18 @@ use std::f64::consts::FRAC_PI_2;
 use std::sync::Arc;
 
 use poroslide::{
-    approximate_from_numerical, evolve, CircularModel, ContactModel, ContactRate, Evolution,
+    evolve, ApproximateModel, CircularModel, ContactModel, ContactState, Evolution,
     IntegratorConfig, ModelError, NumericalConfig, NumericalModel, RateWorkspace, SolverError,
+    SteadySource,
 };
 
 fn models() -> Vec<Box<dyn ContactModel>> {
     let numerical = Arc::new(NumericalModel::new(NumericalConfig::default()).unwrap());
     vec![
         Box::new(CircularModel),
-        Box::new(approximate_from_numerical(numerical.clone())),
+        Box::new(ApproximateModel::new(SteadySource::Model(
+            numerical.clone(),
+        ))),
         Box::new((*numerical).clone()),
     ]
 }
@@ -43,11 +46,11 @@ fn inadmissible(e: &ModelError) -> bool {
     )
 }
 
-fn assert_finite(name: &str, abar: f64, pe0: f64, r: &ContactRate) {
+fn assert_finite(name: &str, abar: f64, pe0: f64, r: &ContactState) {
     let ctx = format!("{name}: ā = {abar}, Pe0 = {pe0}: {r:?}");
     assert!(r.abar_dot.is_finite(), "{ctx}");
     assert!(
-        r.friction_ratio.is_finite() && r.friction_ratio >= 0.0,
+        r.friction_ratio.is_some_and(|f| f.is_finite() && f >= 0.0),
         "{ctx}"
     );
     assert!(r.zeta > 0.0 && r.zeta <= 1.0, "{ctx}");
@@ -244,7 +247,7 @@ fn rate_with_a_workspace_equals_rate() {
                             format!("{}: Pe0 = {pe0}, ā = {a}: cold {c:?} warm {w:?}", m.name());
                         assert!(close(w.abar_dot, c.abar_dot, 1e-9, 1e-9), "{ctx}");
                         assert!(
-                            close(w.friction_ratio, c.friction_ratio, 1e-9, 1e-9),
+                            close(w.friction().unwrap(), c.friction().unwrap(), 1e-9, 1e-9),
                             "{ctx}"
                         );
                         assert!(close(w.zeta, c.zeta, 1e-9, 0.0), "{ctx}");

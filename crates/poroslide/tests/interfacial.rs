@@ -5,17 +5,17 @@
 use std::f64::consts::PI;
 
 use poroslide::{
-    approximate_from_numerical, CircularModel, ContactModel, ContactSetup, IntegratorConfig,
+    ApproximateModel, CircularModel, ContactModel, ContactSetup, IntegratorConfig,
     InterfacialFriction, NumericalConfig, NumericalModel, Protocol, ProtocolError, Segment,
-    SlideExperiment, SlideStart,
+    SlideExperiment, SlideStart, SteadySource,
 };
 
 fn models() -> Vec<Box<dyn ContactModel>> {
     let numerical = NumericalModel::new(NumericalConfig::default()).unwrap();
     vec![
         Box::new(CircularModel),
-        Box::new(approximate_from_numerical(std::sync::Arc::new(
-            numerical.clone(),
+        Box::new(ApproximateModel::new(SteadySource::Model(
+            std::sync::Arc::new(numerical.clone()),
         ))),
         Box::new(numerical),
     ]
@@ -29,10 +29,8 @@ fn the_default_law_reproduces_every_number_bit_for_bit() {
         for &(t_sta, v) in &[(3.0, 45e-6), (20.0, 10e-6)] {
             let e = SlideExperiment::new(setup, SlideStart::StaticTime(t_sta), v, 30.0).unwrap();
             let config = IntegratorConfig::default();
-            let plain = e.simulate(model.as_ref(), 31, &config).unwrap();
-            let with = e
-                .simulate_with_friction(model.as_ref(), 31, &config, &law)
-                .unwrap();
+            let plain = e.simulate(model.as_ref(), 31, &config, None).unwrap();
+            let with = e.simulate(model.as_ref(), 31, &config, Some(&law)).unwrap();
             assert_eq!(plain.transients, with.transients, "{}", model.name());
             for (p, w) in plain.samples.iter().zip(&with.samples) {
                 assert_eq!(p.ft_n.to_bits(), w.ft_n.to_bits(), "{}", model.name());
@@ -55,10 +53,8 @@ fn the_interfacial_part_is_the_contact_area_times_the_stress() {
     for model in models() {
         let e = SlideExperiment::new(setup, SlideStart::StaticTime(3.0), v, 30.0).unwrap();
         let config = IntegratorConfig::default();
-        let plain = e.simulate(model.as_ref(), 16, &config).unwrap();
-        let with = e
-            .simulate_with_friction(model.as_ref(), 16, &config, &law)
-            .unwrap();
+        let plain = e.simulate(model.as_ref(), 16, &config, None).unwrap();
+        let with = e.simulate(model.as_ref(), 16, &config, Some(&law)).unwrap();
         for (p, w) in plain.samples.iter().zip(&with.samples) {
             let poro = w.ft_poro_n.unwrap();
             let inter = w.ft_interfacial_n.unwrap();
@@ -90,7 +86,12 @@ fn a_negative_stress_in_the_velocity_range_is_refused() {
     };
     let times = Protocol::uniform_times(0.0, 15.0, 11);
     let err = p
-        .simulate_with_friction(&CircularModel, &times, &IntegratorConfig::default(), &law)
+        .simulate(
+            &CircularModel,
+            &times,
+            &IntegratorConfig::default(),
+            Some(&law),
+        )
         .unwrap_err();
     assert!(matches!(err, ProtocolError::Interfacial(_)), "{err}");
     let m = err.to_string();
@@ -99,6 +100,11 @@ fn a_negative_stress_in_the_velocity_range_is_refused() {
     let p = Protocol::static_then_slide(setup, 5.0, 10e-6, 5.0);
     let times = Protocol::uniform_times(5.0, 10.0, 6);
     assert!(p
-        .simulate_with_friction(&CircularModel, &times, &IntegratorConfig::default(), &law)
+        .simulate(
+            &CircularModel,
+            &times,
+            &IntegratorConfig::default(),
+            Some(&law)
+        )
         .is_ok());
 }

@@ -8,9 +8,9 @@
 //! --nocapture`); the non-ignored tests use a few seeds of the same experiment.
 
 use poroslide::{
-    fit_campaign, fit_campaign_with_friction, synthetic_sliding_with_friction, CampaignOptions,
-    CampaignRun, ContactSetup, FitError, FitReport, InterfacialFit, InterfacialFriction,
-    MeasurementNoise, NumericalConfig, NumericalModel, Parameter, Protocol, RunKind, Series,
+    fit_campaign, synthetic_sliding, CampaignOptions, CampaignRun, ContactSetup, FitError,
+    FitReport, InterfacialFit, InterfacialFriction, MeasurementNoise, NumericalConfig,
+    NumericalModel, Parameter, Protocol, RunKind, Series,
 };
 
 /// The truth of the synthetic experiments: PDMA film, 200 mN, `c = 1`,
@@ -38,18 +38,17 @@ fn run(velocity: f64, law: &InterfacialFriction, seed: u64, from_s: f64) -> Camp
     let model = NumericalModel::new(NumericalConfig::default()).unwrap();
     let static_time = 3.0;
     let times = Protocol::uniform_times(0.0, from_s + 40.0, 80);
-    let points = synthetic_sliding_with_friction(
+    let points = synthetic_sliding(
         &setup,
         &model,
-        static_time,
-        velocity,
+        (static_time, velocity),
         &times,
         &MeasurementNoise {
             radius_m: RADIUS_NOISE_M,
             force_n: FORCE_NOISE_N,
             seed,
         },
-        law,
+        Some(law),
     )
     .unwrap();
     let points: Vec<_> = points.into_iter().filter(|p| p.t_sli_s >= from_s).collect();
@@ -78,7 +77,7 @@ fn fit_stress(runs: &[CampaignRun], slope: bool) -> Result<FitReport, FitError> 
         fit_stress: true,
         fit_log_slope: slope,
     };
-    fit_campaign_with_friction(runs, &options(), &friction, &|| {})
+    fit_campaign(runs, &options(), &friction, &|| {})
 }
 
 /// Whether each of `parameters` covers its truth in the report's 95 % interval.
@@ -92,9 +91,14 @@ fn covered(report: &FitReport, truths: &[(Parameter, f64)]) -> Vec<bool> {
 #[test]
 fn the_default_friction_fit_is_the_plain_fit() {
     let data = [run(45e-6, &InterfacialFriction::default(), 3, 0.0)];
-    let plain = fit_campaign(&data, &options(), &|| {}).unwrap();
-    let with =
-        fit_campaign_with_friction(&data, &options(), &InterfacialFit::default(), &|| {}).unwrap();
+    let plain = fit_campaign(
+        &data,
+        &options(),
+        &poroslide::InterfacialFit::default(),
+        &|| {},
+    )
+    .unwrap();
+    let with = fit_campaign(&data, &options(), &InterfacialFit::default(), &|| {}).unwrap();
     assert_eq!(plain, with);
 }
 

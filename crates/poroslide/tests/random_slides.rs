@@ -9,8 +9,8 @@
 use std::sync::Arc;
 
 use poroslide::{
-    approximate_from_numerical, CircularModel, ContactModel, ContactSetup, EdgeScope, Film,
-    IntegratorConfig, NumericalConfig, NumericalModel, Protocol, PAPER_PROBE_RADIUS_M,
+    ApproximateModel, CircularModel, ContactModel, ContactSetup, EdgeScope, Film, IntegratorConfig,
+    NumericalConfig, NumericalModel, Protocol, SteadySource, PAPER_PROBE_RADIUS_M,
 };
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -31,7 +31,9 @@ fn model(choice: Choice, band: f64, scope: EdgeScope) -> Box<dyn ContactModel> {
     let numerical = NumericalModel::new(config).expect("valid configuration");
     match choice {
         Choice::Numerical => Box::new(numerical),
-        Choice::Approximate => Box::new(approximate_from_numerical(Arc::new(numerical))),
+        Choice::Approximate => Box::new(ApproximateModel::new(SteadySource::Model(Arc::new(
+            numerical,
+        )))),
         Choice::Circular => Box::new(CircularModel),
     }
 }
@@ -83,7 +85,7 @@ proptest! {
         let model = model(choice, band, scope);
         let protocol = Protocol::static_then_slide(setup, static_time, velocity, duration);
         let times = Protocol::uniform_times(static_time, static_time + duration, points);
-        match protocol.simulate(model.as_ref(), &times, &IntegratorConfig::default()) {
+        match protocol.simulate(model.as_ref(), &times, &IntegratorConfig::default(), None) {
             Ok(report) => {
                 prop_assert_eq!(report.samples.len(), points);
                 for s in &report.samples {
@@ -149,7 +151,7 @@ proptest! {
         let circle = CircularModel;
         let rest = Protocol::static_then_slide(setup, hold, velocity, 0.0);
         let times = rest.sample_times(5);
-        match rest.simulate(&circle, &times, &IntegratorConfig::default()) {
+        match rest.simulate(&circle, &times, &IntegratorConfig::default(), None) {
             Ok(r) => {
                 for s in &r.samples {
                     prop_assert!(s.abar.is_finite() && (0.0..=1.0 + 1e-12).contains(&s.abar), "{:?}", s);
@@ -168,7 +170,7 @@ proptest! {
             Box::new(CircularModel)
         };
         let slide = Protocol::static_then_slide(setup, hold, velocity, 5.0 * scales.tau_s);
-        match slide.simulate(model.as_ref(), &slide.sample_times(9), &IntegratorConfig::default()) {
+        match slide.simulate(model.as_ref(), &slide.sample_times(9), &IntegratorConfig::default(), None) {
             Ok(r) => {
                 for s in &r.samples {
                     prop_assert!(s.a_m.is_finite() && s.a_m >= 0.0, "{:?}", s);

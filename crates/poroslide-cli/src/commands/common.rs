@@ -7,20 +7,21 @@ use serde::ser::{Serialize, SerializeMap, Serializer};
 
 use crate::args::{self, ModelChoice, PecletRange, SolverArgs};
 use crate::output::{self, si, significant};
+use std::sync::Arc;
+
 use poroslide::{
-    approximate_from_numerical, ApproximateModel, CircularModel, ContactModel, ContactSetup,
-    InterfacialFriction, ModelSettings, ProtocolReport, ReportContext, SteadySource, TransientKind,
-    THIN_FILM_LIMIT,
+    ContactModel, ContactSetup, InterfacialFriction, ModelSpec, ProtocolReport, ReportContext,
+    TransientKind, THIN_FILM_LIMIT,
 };
 
-/// The context of a `steady`, `field` or `stiction-map` report (issue 11): the film,
+/// The context of a `steady`, `field` or `stiction-map` report: the film,
 /// probe and load with their scales where the result uses them (`dimensional`),
 /// else reduced units (no setup: the built-in film the options resolve to does not
 /// enter the numbers); the model and its settings; the friction law if one is given.
 pub fn report_context(
     setup: &ContactSetup,
     dimensional: bool,
-    model: ModelSettings,
+    model: ModelSpec,
     friction: Option<&InterfacialFriction>,
 ) -> ReportContext {
     let mut context = ReportContext::new(dimensional.then_some(setup), model);
@@ -79,7 +80,7 @@ pub fn write_json_with_context<T: Serialize>(
 }
 
 /// The numerical model's shape lies on a range of ζ not connected to the circle
-/// (issue 8): say so, never silently.
+/// (a second branch): say so, never silently.
 pub fn warn_disconnected(disconnected: bool, pe0: f64, abar: f64, zeta: f64) {
     if disconnected {
         warn(&format!(
@@ -129,40 +130,35 @@ pub fn film_comments(setup: &ContactSetup, label: &str) -> Vec<String> {
     ]
 }
 
-/// The contact model chosen by `--model` (or an experiment file's `model`).
+/// The contact model chosen by `--model` (or an experiment file's `model`), with the
+/// approximate model's `--steady-radius` (m) checked against this setup's `a0`.
+pub fn model_spec(
+    choice: ModelChoice,
+    steady_radius_m: Option<f64>,
+    setup: &ContactSetup,
+    solver: &SolverArgs,
+) -> anyhow::Result<ModelSpec> {
+    let a0 = setup.scales().a0_m;
+    let steady_abar = match steady_radius_m {
+        // a steady sliding contact is smaller than a0 (lift); allow a calibration
+        // margin, refuse the absurd (no overflow in P34)
+        Some(a_s) if !(a_s > 0.0 && a_s <= 10.0 * a0) => bail!(
+            "--steady-radius: {a_s:e} m is outside (0, 10 a0] = (0, {:e}] m for this film, probe and load (a0 = {a0:e} m)",
+            10.0 * a0
+        ),
+        given => given.map(|a_s| a_s / a0),
+    };
+    solver.spec(choice, steady_abar)
+}
+
+/// The model of [`model_spec`], built.
 pub fn build_model(
     choice: ModelChoice,
     steady_radius_m: Option<f64>,
     setup: &ContactSetup,
     solver: &SolverArgs,
-) -> anyhow::Result<Box<dyn ContactModel>> {
-    if steady_radius_m.is_some() && choice != ModelChoice::Approx {
-        bail!("--steady-radius is only used by --model approx");
-    }
-    match choice {
-        ModelChoice::Circular => Ok(Box::new(CircularModel)),
-        ModelChoice::Auto | ModelChoice::Numerical => Ok(Box::new(solver.model()?)),
-        ModelChoice::Free => Ok(Box::new(solver.free_model()?)),
-        ModelChoice::Approx => Ok(match steady_radius_m {
-            Some(a_s) => {
-                let a0 = setup.scales().a0_m;
-                // a steady sliding contact is smaller than a0 (lift); allow a
-                // calibration margin, refuse the absurd (no overflow in P34)
-                if !(a_s > 0.0 && a_s <= 10.0 * a0) {
-                    bail!(
-                        "--steady-radius: {a_s:e} m is outside (0, 10 a0] = (0, {:e}] m for this film, probe and load (a0 = {a0:e} m)",
-                        10.0 * a0
-                    );
-                }
-                Box::new(ApproximateModel::new(SteadySource::Given {
-                    abar: a_s / a0,
-                }))
-            }
-            None => Box::new(approximate_from_numerical(std::sync::Arc::new(
-                solver.model()?,
-            ))),
-        }),
-    }
+) -> anyhow::Result<Arc<dyn ContactModel>> {
+    Ok(model_spec(choice, steady_radius_m, setup, solver)?.build()?)
 }
 
 /// Refuse a friction law with `τ_i < 0` at one of `velocities` (m/s), naming the

@@ -49,12 +49,8 @@ pub fn run(
     }
     let pe0 = peclet_values(pe0, velocity, 2, &setup)?[0];
     // the fields are reduced; the film enters only through --velocity
-    let mut context = report_context(
-        &setup,
-        velocity.is_some(),
-        solver.model_settings(model_choice),
-        None,
-    );
+    let spec = super::common::model_spec(model_choice, None, &setup, solver)?;
+    let mut context = report_context(&setup, velocity.is_some(), spec, None);
     context.velocity_m_per_s = velocity;
     match model_choice {
         ModelChoice::Auto | ModelChoice::Numerical => {}
@@ -218,7 +214,7 @@ fn run_free(
     if output.plot.is_some() {
         bail!("field --model free: --plot is not available yet (use the CSV)");
     }
-    let model = solver.free_model()?;
+    let model = poroslide::FreeModel::new(solver.free_config())?;
     let (s, what) = match state {
         (None, _, _) => (model.steady(pe0)?, "steady state".to_string()),
         (Some(a), None, None) => {

@@ -9,13 +9,13 @@ use anyhow::Context;
 use clap::{Args, Subcommand};
 
 use super::common::warn;
-use crate::args::{self, FrictionArgs, SolverArgs};
+use crate::args::{self, FrictionArgs, ModelChoice, SolverArgs};
 use crate::output::{open_output, si, significant, write_csv, write_json};
 use crate::schema::campaign;
 use poroslide::{
-    fit_campaign_with_friction, fit_indentation, fit_power_law, fit_power_law_with_friction,
-    fit_transient, read_series, CampaignOptions, CampaignRun, ColumnChoice, Estimate, Extra,
-    FitReport, IndentationOptions, InterfacialFit, InterfacialShare, PowerLawOptions, ReadOptions,
+    compare_fits, fit_campaign, fit_indentation, fit_power_law, fit_transient, read_series,
+    CampaignOptions, CampaignRun, ColumnChoice, Estimate, Extra, FitReport, IndentationOptions,
+    InterfacialFit, InterfacialShare, ModelComparison, ModelSpec, PowerLawOptions, ReadOptions,
     RunKind, Series, TransientOptions,
 };
 
@@ -264,9 +264,9 @@ enum FitKind {
         /// Also fit the interfacial stress τ_0 and, with force data at two velocities or more (and no --interfacial-log-slope), its slope β against ln v (MODEL.md §11; needs --fit-force or the file's fit_force).
         #[arg(long)]
         fit_interfacial: bool,
-        /// Contact model of the sliding runs: numerical (the SI's, default) or free (the free contact line, MODEL.md §10, default line resolution).
-        #[arg(long, value_enum, default_value = "numerical")]
-        model: FitModelChoice,
+        /// Contact model of the sliding runs: numerical (si, the SI's, default), free (the free contact line, MODEL.md §10, default line resolution), approx or circular; several, comma-separated (--model si,free,approx), fit each and compare them (AIC, BIC, χ²).
+        #[arg(long, value_enum, value_delimiter = ',', default_value = "numerical")]
+        model: Vec<ModelChoice>,
         /// Fixed values, or with --fit-interfacial starting values, of the friction law.
         #[command(flatten)]
         friction: FrictionArgs,
@@ -299,25 +299,152 @@ pub struct ModelFitArgs {
     /// Also fit the edge band w̄ of the numerical model (start: --edge-band).
     #[arg(long, help_heading = "Model fit")]
     fit_edge_band: bool,
-    /// Contact model simulated: numerical (the SI's, default) or free (the free contact line, MODEL.md §10; line resolution from --line-nodes/--line-harmonics; 0.2–1 s per model run at high Pe0).
+    /// Contact model simulated: numerical (si, the SI's, default), free (the free contact line, MODEL.md §10; line resolution from --line-nodes/--line-harmonics; 0.2–1 s per model run at high Pe0), approx or circular; several, comma-separated (--model si,free,approx), fit each and compare them (AIC, BIC, χ²).
     #[arg(
         long,
         value_enum,
+        value_delimiter = ',',
         default_value = "numerical",
         help_heading = "Model fit"
     )]
-    model: FitModelChoice,
+    model: Vec<ModelChoice>,
     #[command(flatten)]
     solver: SolverArgs,
 }
 
-/// The contact model of a sliding or campaign fit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum FitModelChoice {
-    /// The SI model (MODEL.md §7).
-    Numerical,
-    /// The free contact line (MODEL.md §10).
-    Free,
+/// Fit the runs with one model and print its report, or with several and print
+/// their comparison.
+fn fit_models(
+    runs: &[CampaignRun],
+    mut options: CampaignOptions,
+    fit: &InterfacialFit,
+    models: &[ModelSpec],
+    output: &FitOutputArgs,
+    label: &str,
+) -> anyhow::Result<()> {
+    if let [model] = models {
+        options.model = model.clone();
+        let report = with_progress(|tick| fit_campaign(runs, &options, fit, tick))?;
+        return emit(&report, output, label);
+    }
+    let comparison = with_progress(|tick| compare_fits(runs, &options, fit, models, tick))?;
+    emit_comparison(&comparison, output, label)
+}
+
+/// The comparison of several models fitted to the same data: a table of their
+/// parameters with 95 % intervals, χ², AIC, BIC and RMS residual per run, and the
+/// model the data prefer (`--json`: the comparison; `--plot`, `--residuals`: one
+/// file per model, `FILE-<model>.png`).
+fn emit_comparison(
+    comparison: &ModelComparison,
+    output: &FitOutputArgs,
+    source: &str,
+) -> anyhow::Result<()> {
+    let per_model = |path: &Path, model: &str| {
+        let stem = path
+            .file_stem()
+            .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        let extension = path
+            .extension()
+            .map_or_else(String::new, |e| format!(".{}", e.to_string_lossy()));
+        path.with_file_name(format!("{stem}-{model}{extension}"))
+    };
+    for (score, report) in comparison.scores.iter().zip(&comparison.reports) {
+        if let Some(path) = &output.plot {
+            plot_report(report, &per_model(path, &score.model), output.dpi)?;
+        }
+        if let Some(path) = &output.residuals {
+            let mut out = open_output(Some(&per_model(path, &score.model)))?;
+            let comments = vec![format!(
+                "poroslide fit {}: residuals of {source} with the {} model; residual = observed - fitted (SI)",
+                report.fit, score.model
+            )];
+            write_csv(&mut *out, &comments, &report.residuals)?;
+        }
+    }
+    let mut out = std::io::stdout().lock();
+    if output.json {
+        return write_json(&mut out, comparison);
+    }
+    writeln!(
+        out,
+        "poroslide fit {}: {source}: {} models compared on {} points",
+        comparison.reports[0].fit,
+        comparison.scores.len(),
+        comparison.points
+    )?;
+    for score in &comparison.scores {
+        writeln!(
+            out,
+            "model {}: χ² = {}, AIC = {} (ΔAIC = {}, Akaike weight {}), BIC = {}, {} parameters",
+            score.model,
+            significant(score.chi_squared, 4),
+            significant(score.aic, 6),
+            significant(score.delta_aic, 3),
+            significant(score.akaike_weight, 3),
+            significant(score.bic, 6),
+            score.parameters
+        )?;
+        for e in score.estimates.iter().filter(|e| e.fitted) {
+            writeln!(
+                out,
+                "  {} = {} ± {}   (95 % CI {} … {})",
+                e.name,
+                show(e),
+                show_value(e.stderr, &e.unit),
+                show_value(e.ci95_low, &e.unit),
+                show_value(e.ci95_high, &e.unit),
+            )?;
+        }
+        for r in &score.runs {
+            let unit = if r.quantity == "ft_n" { "N" } else { "m" };
+            writeln!(
+                out,
+                "  {} ({}, {}): rms {}",
+                r.run,
+                r.kind,
+                r.quantity,
+                si(r.rms_residual, unit)
+            )?;
+        }
+    }
+    let best = comparison
+        .scores
+        .iter()
+        .find(|s| s.model == comparison.preferred);
+    if let Some(best) = best {
+        writeln!(
+            out,
+            "preferred: the {} model (smallest AIC; Akaike weight {}). χ² uses each block's smallest noise over the models as its yardstick (docs/validation.md).",
+            best.model,
+            significant(best.akaike_weight, 3)
+        )?;
+    }
+    Ok(())
+}
+
+/// The model `choice` of `fit campaign --model`, with the campaign file's edge
+/// criterion (band, scope) and otherwise default settings.
+fn campaign_model(choice: ModelChoice, file: &ModelSpec) -> anyhow::Result<ModelSpec> {
+    let (edge_band, edge_scope) = file.edge().unwrap_or((0.01, poroslide::EdgeScope::Contour));
+    let si = poroslide::NumericalConfig {
+        edge_band,
+        edge_scope,
+        ..poroslide::NumericalConfig::default()
+    };
+    Ok(match choice {
+        ModelChoice::Auto | ModelChoice::Numerical => file.clone(),
+        ModelChoice::Circular => ModelSpec::Circular,
+        ModelChoice::Approx => ModelSpec::Approximate {
+            steady_abar: None,
+            si,
+        },
+        ModelChoice::Free => ModelSpec::Free(poroslide::FreeConfig {
+            edge_band,
+            edge_scope,
+            ..poroslide::FreeConfig::default()
+        }),
+    })
 }
 
 fn read(file: &Path, columns: &ColumnArgs, need_force: bool) -> anyhow::Result<Series> {
@@ -384,11 +511,6 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
                 .iter()
                 .map(|f| read(f, &columns, true))
                 .collect::<anyhow::Result<Vec<_>>>()?;
-            let options = PowerLawOptions {
-                steady_from_s: steady_from,
-                steady_radius_m: steady_radius,
-                steady_force_n: steady_force,
-            };
             let share = match (interfacial_share, friction.law()?) {
                 (Some(s), _) => Some(InterfacialShare::Given(s)),
                 (None, Some(law)) => Some(InterfacialShare::Law {
@@ -397,10 +519,13 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
                 }),
                 (None, None) => None,
             };
-            let report = match &share {
-                None => fit_power_law(&series, &options)?,
-                Some(share) => fit_power_law_with_friction(&series, &options, share)?,
+            let options = PowerLawOptions {
+                steady_from_s: steady_from,
+                steady_radius_m: steady_radius,
+                steady_force_n: steady_force,
+                interfacial_share: share,
             };
+            let report = fit_power_law(&series, &options)?;
             let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
             emit(&report, &output, &names.join(", "))
         }
@@ -431,8 +556,7 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
                 start_modulus_pa: film.start_modulus,
                 start_mobility_m4_per_n_s: film.start_mobility,
                 fit_edge_band: film.fit_edge_band,
-                numerical: film.solver.config(),
-                free_line: (film.model == FitModelChoice::Free).then(|| film.solver.free_config()),
+                model: poroslide::ModelSpec::default(),
                 interrupt: poroslide::Interrupt::default(),
             };
             let fit = InterfacialFit {
@@ -440,10 +564,14 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
                 fit_stress: film.fit_interfacial,
                 fit_log_slope: false,
             };
-            let report =
-                with_progress(|tick| fit_campaign_with_friction(&[run], &options, &fit, tick))
-                    .with_context(|| format!("fit of {}", file.display()))?;
-            emit(&report, &output, &file.display().to_string())
+            let models = film
+                .model
+                .iter()
+                .map(|m| film.solver.spec(*m, None))
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            let label = file.display().to_string();
+            fit_models(&[run], options, &fit, &models, &output, &label)
+                .with_context(|| format!("fit of {}", file.display()))
         }
         FitKind::Campaign {
             file,
@@ -455,9 +583,10 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
             output,
         } => {
             let (runs, mut options) = campaign::load(&file, fit_force)?;
-            if model == FitModelChoice::Free {
-                options.free_line = Some(poroslide::FreeConfig::default());
-            }
+            let models = model
+                .iter()
+                .map(|m| campaign_model(*m, &options.model))
+                .collect::<anyhow::Result<Vec<_>>>()?;
             for w in runs.iter().flat_map(|r| &r.series.warnings) {
                 warn(w);
             }
@@ -469,10 +598,9 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
                 friction.interfacial_log_slope.is_some(),
                 &runs,
             );
-            let report =
-                with_progress(|tick| fit_campaign_with_friction(&runs, &options, &fit, tick))
-                    .with_context(|| format!("campaign {}", file.display()))?;
-            emit(&report, &output, &file.display().to_string())
+            let label = file.display().to_string();
+            fit_models(&runs, options, &fit, &models, &output, &label)
+                .with_context(|| format!("campaign {}", file.display()))
         }
     }
 }

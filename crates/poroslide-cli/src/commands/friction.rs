@@ -10,15 +10,14 @@ use crate::args::OutputArgs;
 use crate::output::{open_output, write_csv};
 use poroslide::{ContactSetup, InterfacialFriction, ReportContext};
 
-/// The reduced steady state the rows are made of (both the SI model and the free
-/// line give these).
+/// The reduced steady state the rows are made of (every model gives these).
 #[derive(Debug, Clone, Copy)]
 pub struct SteadyValues {
     pub pe0: f64,
     pub abar: f64,
     pub zeta: f64,
     pub friction_ratio: f64,
-    pub dissipation_integral: f64,
+    pub dissipation_integral: Option<f64>,
     pub area_ratio: f64,
     pub lift: f64,
     pub elastic_load: f64,
@@ -33,7 +32,7 @@ struct SteadyFrictionRow {
     zeta: f64,
     /// Poroelastic `Ft/F` of P28 with prefactor 1 (as without the law).
     friction_ratio: f64,
-    dissipation_integral: f64,
+    dissipation_integral: Option<f64>,
     area_ratio: f64,
     lift: f64,
     elastic_load: f64,

@@ -36,7 +36,7 @@ pub fn run(
         segments: vec![Segment::hold(duration)],
     };
     let times = Protocol::uniform_times(0.0, duration, points);
-    let report = protocol.simulate(&CircularModel, &times, &IntegratorConfig::default())?;
+    let report = protocol.simulate(&CircularModel, &times, &IntegratorConfig::default(), None)?;
     if let Some(p) = &output.plot {
         let t: Vec<f64> = report.samples.iter().map(|s| s.t_tot_s).collect();
         let a: Vec<f64> = report.samples.iter().map(|s| s.a_m).collect();

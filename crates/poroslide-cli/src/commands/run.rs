@@ -58,11 +58,9 @@ pub fn run(
         check_friction(friction.as_ref(), &protocol.sliding_velocities())
             .with_context(|| format!("{}: run '{name}'", file.display()))?;
         let config = IntegratorConfig::default();
-        let report = match &friction {
-            None => protocol.simulate(model.as_ref(), &times, &config),
-            Some(law) => protocol.simulate_with_friction(model.as_ref(), &times, &config, law),
-        }
-        .with_context(|| format!("{}: run '{name}'", file.display()))?;
+        let report = protocol
+            .simulate(model.as_ref(), &times, &config, friction.as_ref())
+            .with_context(|| format!("{}: run '{name}'", file.display()))?;
         for w in &report.warnings {
             warn(&format!("run '{name}': {w}"));
         }

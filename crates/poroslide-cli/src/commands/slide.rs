@@ -29,7 +29,7 @@ pub struct SlideOptions {
 fn model_section(name: &str) -> &'static str {
     match name {
         "circular" => "5",
-        "approx" => "6",
+        "approximate" => "6",
         "free" => "10",
         _ => "7",
     }
@@ -55,10 +55,7 @@ pub fn run(
     let experiment = SlideExperiment::new(setup, start, o.velocity, o.duration)?;
     check_friction(o.friction.as_ref(), &[o.velocity])?;
     let config = IntegratorConfig::default();
-    let report = match &o.friction {
-        None => experiment.simulate(model.as_ref(), o.points, &config)?,
-        Some(law) => experiment.simulate_with_friction(model.as_ref(), o.points, &config, law)?,
-    };
+    let report = experiment.simulate(model.as_ref(), o.points, &config, o.friction.as_ref())?;
     let (protocol, t_sta, equivalent) = (
         &experiment.protocol,
         experiment.static_time_s,

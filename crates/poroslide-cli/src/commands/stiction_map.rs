@@ -9,10 +9,7 @@ use super::common::{
 use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, write_csv, write_json};
-use poroslide::{
-    stiction_map, stiction_map_with_friction, InterfacialFriction, NumericalModel, StictionModel,
-    StictionPoint,
-};
+use poroslide::{stiction_map, FrictionOnSetup, InterfacialFriction, Interrupt, StictionPoint};
 
 #[derive(Debug, Serialize)]
 struct StictionRow {
@@ -59,30 +56,17 @@ pub fn run(
         .map(|p| scales.velocity_for_peclet(*p))
         .collect();
     check_friction(friction.as_ref(), &velocities)?;
-    let results = match (model_choice, &friction) {
-        (crate::args::ModelChoice::Auto | crate::args::ModelChoice::Numerical, Some(law)) => {
-            let model: NumericalModel = solver.model()?;
-            let m = StictionModel::Numerical(&model);
-            stiction_map_with_friction(m, &values, t_bar, law, &setup, &tick)?
-        }
-        (crate::args::ModelChoice::Free, Some(law)) => {
-            let model = solver.free_model()?;
-            let m = StictionModel::Free(&model);
-            stiction_map_with_friction(m, &values, t_bar, law, &setup, &tick)?
-        }
-        (crate::args::ModelChoice::Auto | crate::args::ModelChoice::Numerical, None) => {
-            let model: NumericalModel = solver.model()?;
-            stiction_map(&model, &values, t_bar, &tick)
-        }
-        (crate::args::ModelChoice::Free, None) => {
-            let model = solver.free_model()?;
-            poroslide::stiction_map_free(&model, &values, t_bar, &tick)
-        }
-        (other, _) => anyhow::bail!(
-            "stiction-map: --model {} has no steady solver; use numerical or free",
-            format!("{other:?}").to_lowercase()
-        ),
-    };
+    let spec = super::common::model_spec(model_choice, None, &setup, solver)?;
+    let model = spec.build()?;
+    let friction_on_setup = friction.map(|law| FrictionOnSetup { law, setup });
+    let results = stiction_map(
+        model.as_ref(),
+        &values,
+        t_bar,
+        friction_on_setup.as_ref(),
+        &tick,
+        &Interrupt::default(),
+    )?;
     bar.finish_and_clear();
     let mut rows = Vec::with_capacity(results.len());
     for r in results {
@@ -118,12 +102,7 @@ pub fn run(
     let mut out = open_output(output.out.as_deref())?;
     if output.json {
         // every row is dimensional (velocity, a_s in metres, t_c in seconds)
-        let mut context = report_context(
-            &setup,
-            true,
-            solver.model_settings(model_choice),
-            friction.as_ref(),
-        );
+        let mut context = report_context(&setup, true, spec, friction.as_ref());
         context.static_time_s = static_time;
         return write_json(
             &mut out,

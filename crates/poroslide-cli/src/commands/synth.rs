@@ -10,8 +10,8 @@ use super::common::check_friction;
 use crate::args::{self, FrictionArgs, SetupArgs, SolverArgs};
 use crate::output::{open_output, si, write_csv};
 use poroslide::{
-    parse_quantity, synthetic_indentation, synthetic_sliding_with_friction,
-    synthetic_transient_with_friction, MeasurementNoise, Protocol, QuantityKind, RelaxationLaw,
+    parse_quantity, synthetic_indentation, synthetic_sliding, synthetic_transient,
+    MeasurementNoise, Protocol, QuantityKind, RelaxationLaw,
 };
 
 /// Write synthetic noisy data from the model.
@@ -167,22 +167,21 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
             noise,
         } => {
             let (setup, label) = setup.setup()?;
-            let model = solver.model()?;
+            let model = poroslide::ModelSpec::Si(solver.config()).build()?;
             let times = Protocol::uniform_times(0.0, duration, points);
             let law = friction.law()?;
             check_friction(law.as_ref(), &[velocity])?;
-            let rows = synthetic_sliding_with_friction(
+            let rows = synthetic_sliding(
                 &setup,
-                &model,
-                static_time,
-                velocity,
+                model.as_ref(),
+                (static_time, velocity),
                 &times,
                 &MeasurementNoise {
                     radius_m: noise.noise,
                     force_n: force_noise,
                     seed: noise.seed,
                 },
-                &law.unwrap_or_default(),
+                law.as_ref(),
             )?;
             let s = setup.scales();
             let mut comments = vec![
@@ -216,7 +215,8 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
                 (None, l) => l.unwrap_or_default().reference_velocity_m_per_s,
             };
             check_friction(law.as_ref(), &[v])?;
-            let rows = synthetic_transient_with_friction(
+            let law_or_default = law.unwrap_or_default();
+            let rows = synthetic_transient(
                 &RelaxationLaw {
                     steady_radius_m: steady_radius,
                     relaxation_time_s: relaxation_time,
@@ -229,8 +229,7 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
                     force_n: force_noise,
                     seed: noise.seed,
                 },
-                &law.unwrap_or_default(),
-                v,
+                Some((&law_or_default, v)),
             )?;
             let mut comments = vec![
                 "poroslide synth transient: relaxation law P34 (MODEL.md section 6), Ft = F_s (a/a_s)^(9/2)".to_string(),

@@ -26,11 +26,9 @@ fn run(
     let protocol = Protocol::static_then_slide(setup, t_sta, v, 60.0);
     let times = Protocol::uniform_times(t_sta, t_sta + 60.0, 61);
     let config = IntegratorConfig::default();
-    match law {
-        None => protocol.simulate(model, &times, &config),
-        Some(l) => protocol.simulate_with_friction(model, &times, &config, l),
-    }
-    .with_context(|| format!("slide after t_sta = {t_sta} s at v = {v} m/s"))
+    protocol
+        .simulate(model, &times, &config, law)
+        .with_context(|| format!("slide after t_sta = {t_sta} s at v = {v} m/s"))
 }
 
 /// `(a/a_s, Ft/F_s)` of a run, each normalized by its own steady values, on

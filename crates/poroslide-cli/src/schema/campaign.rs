@@ -169,8 +169,7 @@ pub fn parse(
             .map(|s| quantity(s, QuantityKind::Mobility, "start_mobility", path))
             .transpose()?,
         fit_edge_band: raw.fit_edge_band,
-        numerical,
-        free_line: None,
+        model: poroslide::ModelSpec::Si(numerical),
         interrupt: poroslide::Interrupt::default(),
     };
     Ok((runs, options))

@@ -132,7 +132,7 @@ pub struct Sample {
     /// Friction force `Ft`, N (with an interfacial friction law, MODEL.md §11, the
     /// whole `c · Ft_poro + A τ_i`).
     pub ft_n: f64,
-    /// With an interfacial friction law ([`Protocol::simulate_with_friction`]): its
+    /// With an interfacial friction law ([`Protocol::simulate`]): its
     /// poroelastic part `c · Ft_poro`, N; absent (and not serialized) otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ft_poro_n: Option<f64>,
@@ -376,13 +376,19 @@ impl Protocol {
     /// Simulate the protocol with `model`, sampling at `times_s` (increasing, within
     /// `[0, total duration]`, measured from the start of the protocol).
     ///
+    /// With a friction law (MODEL.md §11, `Ft = c · Ft_poro + A τ_i(v)`), `ft_n` and
+    /// `ft_over_f` are the whole friction, the samples carry its two parts
+    /// (`ft_poro_n`, `ft_interfacial_n`), and the transients' friction ratios use the
+    /// whole law; refused when `τ_i < 0` at a sliding velocity of the protocol. With
+    /// the default law every number is that of `None`, bit for bit.
+    ///
     /// ```
     /// use poroslide::{ContactSetup, IntegratorConfig, NumericalConfig, NumericalModel, Protocol};
     /// // the paper's Fig. 4 experiment: a 51.9 s hold, then 60 s at 45 µm/s
     /// let protocol = Protocol::static_then_slide(ContactSetup::paper_default(), 51.9, 45e-6, 60.0);
     /// let times = Protocol::uniform_times(51.9, 111.9, 61);
     /// let model = NumericalModel::new(NumericalConfig::default()).unwrap();
-    /// let report = protocol.simulate(&model, &times, &IntegratorConfig::default()).unwrap();
+    /// let report = protocol.simulate(&model, &times, &IntegratorConfig::default(), None).unwrap();
     /// let first = report.samples[0].ft_n;
     /// let last = report.samples.last().unwrap().ft_n;
     /// assert!(first > last); // a static friction peak: the hold outgrew the steady contact
@@ -392,25 +398,12 @@ impl Protocol {
         model: &dyn ContactModel,
         times_s: &[f64],
         config: &IntegratorConfig,
+        friction: Option<&InterfacialFriction>,
     ) -> Result<ProtocolReport, ProtocolError> {
-        self.simulate_inner(model, times_s, config, None)
-    }
-
-    /// [`Protocol::simulate`] with the friction law of MODEL.md §11,
-    /// `Ft = c · Ft_poro + A τ_i(v)`: `ft_n` and `ft_over_f` are the whole friction,
-    /// the samples carry its two parts (`ft_poro_n`, `ft_interfacial_n`), and the
-    /// transients' friction ratios use the whole law. Refused when `τ_i < 0` at a
-    /// sliding velocity of the protocol. With the default law every number is that
-    /// of [`Protocol::simulate`], bit for bit.
-    pub fn simulate_with_friction(
-        &self,
-        model: &dyn ContactModel,
-        times_s: &[f64],
-        config: &IntegratorConfig,
-        friction: &InterfacialFriction,
-    ) -> Result<ProtocolReport, ProtocolError> {
-        friction.check_velocities(&self.sliding_velocities())?;
-        self.simulate_inner(model, times_s, config, Some(friction))
+        if let Some(law) = friction {
+            law.check_velocities(&self.sliding_velocities())?;
+        }
+        self.simulate_inner(model, times_s, config, friction)
     }
 
     /// The velocities of the sliding segments, in order.
@@ -500,14 +493,17 @@ impl Protocol {
             let abar_start = radius / scales.a0_m;
             let area0 = std::f64::consts::PI * scales.a0_m * scales.a0_m;
             // Ft/F of a state under the friction law in use (MODEL.md §11)
-            let whole = |r: &crate::model::ContactRate| match friction {
-                None => r.friction_ratio,
-                Some(law) => law.friction_ratio(
-                    r.friction_ratio,
-                    r.area_ratio * area0,
-                    segment.velocity_m_per_s,
-                    setup.load_n(),
-                ),
+            let whole = |r: &crate::model::ContactState| -> Result<f64, ModelError> {
+                let ratio = r.friction()?;
+                Ok(match friction {
+                    None => ratio,
+                    Some(law) => law.friction_ratio(
+                        ratio,
+                        r.area_ratio * area0,
+                        segment.velocity_m_per_s,
+                        setup.load_n(),
+                    ),
+                })
             };
             // samples in [start, end), and the final end in the last timed segment
             let mut offsets = Vec::new();
@@ -544,7 +540,10 @@ impl Protocol {
                 } else {
                     None
                 };
-                if let Some(s) = state.filter(|s| s.disconnected_branch && !branch_warned) {
+                if let Some(s) = state
+                    .as_ref()
+                    .filter(|s| s.disconnected_branch && !branch_warned)
+                {
                     branch_warned = true;
                     warn(
                         format!(
@@ -558,8 +557,11 @@ impl Protocol {
                         &mut report.warnings,
                     );
                 }
-                let ft_over_f = state.map_or(0.0, |s| s.friction_ratio);
-                let area = state.map_or(0.0, |s| s.area_ratio) * area0;
+                let ft_over_f = match &state {
+                    Some(s) => s.friction().map_err(model_error)?,
+                    None => 0.0,
+                };
+                let area = state.as_ref().map_or(0.0, |s| s.area_ratio) * area0;
                 // with a law: the whole Ft/F, and the two parts in newtons
                 let (whole_ratio, split) = match friction {
                     None => (ft_over_f, None),
@@ -587,9 +589,9 @@ impl Protocol {
                     ft_interfacial_n: split.map(|s| s.interfacial_n),
                     ft_over_f: whole_ratio,
                     pe0,
-                    zeta: state.map_or(1.0, |s| s.zeta),
-                    lift: state.map_or(0.0, |s| s.lift),
-                    elastic_load: state.map_or(0.0, |s| s.elastic_load),
+                    zeta: state.as_ref().map_or(1.0, |s| s.zeta),
+                    lift: state.as_ref().map_or(0.0, |s| s.lift),
+                    elastic_load: state.as_ref().map_or(0.0, |s| s.elastic_load),
                     segment: index,
                     load_n: setup.load_n(),
                     velocity_m_per_s: segment.velocity_m_per_s,
@@ -601,11 +603,13 @@ impl Protocol {
                 let steady_state = model.rate(steady, pe0).map_err(model_error)?;
                 let initial_friction = if abar_start > 0.0 {
                     whole(&model.rate(abar_start, pe0).map_err(model_error)?)
+                        .map_err(model_error)?
                 } else {
                     0.0
                 };
                 let ratio = abar_start / steady;
-                let initial_over_steady_friction = initial_friction / whole(&steady_state);
+                let steady_friction = whole(&steady_state).map_err(model_error)?;
+                let initial_over_steady_friction = initial_friction / steady_friction;
                 report.transients.push(Transient {
                     segment: index,
                     pe0,
@@ -618,7 +622,7 @@ impl Protocol {
                     } else {
                         TransientKind::Undershoot
                     },
-                    steady_friction_ratio: whole(&steady_state),
+                    steady_friction_ratio: steady_friction,
                     initial_over_steady_friction,
                     significant_peak: ratio > 1.0
                         && initial_over_steady_friction > 1.0 + PEAK_THRESHOLD,
@@ -716,26 +720,16 @@ impl SlideExperiment {
 
     /// Simulate with `model`, `points ≥ 2` samples over the sliding: `t_sli` on
     /// the exact uniform grid `[0, duration]`, `t_tot = t_sli + t_sta` (with a given
-    /// starting radius, the equivalent static time).
+    /// starting radius, the equivalent static time); with a friction law as
+    /// [`Protocol::simulate`].
     pub fn simulate(
         &self,
         model: &dyn ContactModel,
         points: usize,
         config: &IntegratorConfig,
+        friction: Option<&InterfacialFriction>,
     ) -> Result<ProtocolReport, ProtocolError> {
-        self.simulate_inner(model, points, config, None)
-    }
-
-    /// [`SlideExperiment::simulate`] with the friction law of MODEL.md §11 (see
-    /// [`Protocol::simulate_with_friction`]).
-    pub fn simulate_with_friction(
-        &self,
-        model: &dyn ContactModel,
-        points: usize,
-        config: &IntegratorConfig,
-        friction: &InterfacialFriction,
-    ) -> Result<ProtocolReport, ProtocolError> {
-        self.simulate_inner(model, points, config, Some(friction))
+        self.simulate_inner(model, points, config, friction)
     }
 
     fn simulate_inner(
@@ -747,12 +741,7 @@ impl SlideExperiment {
     ) -> Result<ProtocolReport, ProtocolError> {
         let start = self.protocol.sliding_start_s().unwrap_or(0.0);
         let times = Protocol::uniform_times(start, start + self.sliding_duration_s, points);
-        let mut report = match friction {
-            None => self.protocol.simulate(model, &times, config)?,
-            Some(law) => self
-                .protocol
-                .simulate_with_friction(model, &times, config, law)?,
-        };
+        let mut report = self.protocol.simulate(model, &times, config, friction)?;
         let sliding_times = Protocol::uniform_times(0.0, self.sliding_duration_s, points);
         for (s, t) in report.samples.iter_mut().zip(sliding_times) {
             s.t_sli_s = t;
@@ -791,7 +780,12 @@ mod tests {
         let a0 = ContactSetup::paper_default().scales().a0_m;
         let model = ApproximateModel::new(SteadySource::Given { abar: 130e-6 / a0 });
         let r = p
-            .simulate(&model, &p.sample_times(11), &IntegratorConfig::default())
+            .simulate(
+                &model,
+                &p.sample_times(11),
+                &IntegratorConfig::default(),
+                None,
+            )
             .unwrap();
         for s in &r.samples {
             let shortest = format!("{}", s.t_sli_s);
@@ -819,7 +813,7 @@ mod tests {
         let a0 = ContactSetup::paper_default().scales().a0_m;
         let model = ApproximateModel::new(SteadySource::Given { abar: 128e-6 / a0 });
         let r = p
-            .simulate(&model, &times, &IntegratorConfig::default())
+            .simulate(&model, &times, &IntegratorConfig::default(), None)
             .unwrap();
         let onset = r.samples.iter().find(|s| s.t_tot_s == 51.9).unwrap();
         let max = r.samples.iter().map(|s| s.ft_n).fold(0.0, f64::max);
@@ -837,7 +831,7 @@ mod tests {
             let p = Protocol::static_then_slide(setup, t_sta, 10e-6, 60.0);
             let times = Protocol::uniform_times(t_sta, t_sta + 60.0, 31);
             let r = p
-                .simulate(&CircularModel, &times, &IntegratorConfig::default())
+                .simulate(&CircularModel, &times, &IntegratorConfig::default(), None)
                 .unwrap();
             assert_eq!(r.samples.len(), 31);
             assert_eq!(r.samples[0].t_sli_s, 0.0);
@@ -862,7 +856,7 @@ mod tests {
         let p = Protocol::static_then_slide(setup, 51.9, 45e-6, 200.0);
         let times = Protocol::uniform_times(51.9, 251.9, 61);
         let r = p
-            .simulate(&model, &times, &IntegratorConfig::default())
+            .simulate(&model, &times, &IntegratorConfig::default(), None)
             .unwrap();
         let t = r.transients[0];
         assert_eq!(t.kind, TransientKind::Overshoot);
@@ -888,7 +882,7 @@ mod tests {
         };
         let times = Protocol::uniform_times(0.0, 60.0, 61);
         let r = p
-            .simulate(&CircularModel, &times, &IntegratorConfig::default())
+            .simulate(&CircularModel, &times, &IntegratorConfig::default(), None)
             .unwrap();
         let at30 = &r.samples[30];
         let before = &r.samples[29];
@@ -905,7 +899,7 @@ mod tests {
         let scales = setup.scales();
         let e = SlideExperiment::new(setup, SlideStart::StaticTime(5.0), 10e-6, 30.0).unwrap();
         let r = e
-            .simulate(&CircularModel, 31, &IntegratorConfig::default())
+            .simulate(&CircularModel, 31, &IntegratorConfig::default(), None)
             .unwrap();
         assert_eq!(r.samples.len(), 31);
         for (k, s) in r.samples.iter().enumerate() {
@@ -940,7 +934,7 @@ mod tests {
         assert!(p.validate().is_err());
         let p = Protocol::static_then_slide(setup, 10.0, 1e-6, 10.0);
         assert!(matches!(
-            p.simulate(&CircularModel, &[30.0], &IntegratorConfig::default()),
+            p.simulate(&CircularModel, &[30.0], &IntegratorConfig::default(), None),
             Err(ProtocolError::SampleTimes { .. })
         ));
     }

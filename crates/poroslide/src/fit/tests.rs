@@ -1,9 +1,12 @@
 use super::core::finite_difference_jacobian;
+use super::indentation::IndentationProblem;
+use super::transient::TransientProblem;
 use super::*;
 use crate::physics::parameters::{ContactSetup, Film};
 use crate::synthetic::{
     synthetic_indentation, synthetic_transient, MeasurementNoise, RelaxationLaw,
 };
+use crate::InterfacialFit;
 use nalgebra::{DMatrix, DVector};
 
 fn series(t: Vec<f64>, a: Vec<f64>, f: Option<Vec<f64>>) -> Series {
@@ -161,6 +164,7 @@ fn transient_coverage_over_200_seeds() {
                 force_n: 0.0,
                 seed,
             },
+            None,
         )
         .unwrap();
         let s = series(times.clone(), pts.iter().map(|p| p.a_m).collect(), None);
@@ -200,6 +204,7 @@ fn transient_reports_prediction_and_kind() {
             force_n: 0.0,
             seed: 1,
         },
+        None,
     )
     .unwrap();
     let s = series(times.clone(), pts.iter().map(|p| p.a_m).collect(), None);
@@ -336,6 +341,7 @@ fn transient_agrees_with_an_independent_gauss_newton() {
             force_n: 0.0,
             seed: 5,
         },
+        None,
     )
     .unwrap();
     let s = series(times.clone(), pts.iter().map(|p| p.a_m).collect(), None);
@@ -390,6 +396,7 @@ fn power_law_of_circular_contacts_is_nine_halves() {
                 force_n: 0.0,
                 seed: k as u64,
             },
+            None,
         )
         .unwrap();
         let mut s = series(
@@ -453,14 +460,14 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
         let pts = crate::synthetic::synthetic_sliding(
             &setup,
             &model,
-            *tsta,
-            *v,
+            (*tsta, *v),
             &times,
             &MeasurementNoise {
                 radius_m: 0.5e-6,
                 force_n: 0.0,
                 seed: k as u64,
             },
+            None,
         )
         .unwrap();
         runs.push(CampaignRun {
@@ -487,11 +494,10 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
         start_modulus_pa: None,
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
-        numerical: NumericalConfig::default(),
-        free_line: None,
+        model: crate::ModelSpec::default(),
         interrupt: crate::Interrupt::default(),
     };
-    let fit = fit_campaign(&runs, &options, &|| {}).unwrap();
+    let fit = fit_campaign(&runs, &options, &InterfacialFit::default(), &|| {}).unwrap();
     let e = fit.estimate(Parameter::Modulus).unwrap();
     let k = fit.estimate(Parameter::Mobility).unwrap();
     assert!(
@@ -562,11 +568,10 @@ fn campaign_fit_says_why_the_model_failed() {
         start_modulus_pa: None,
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
-        numerical: NumericalConfig::default(),
-        free_line: None,
+        model: crate::ModelSpec::default(),
         interrupt: crate::Interrupt::default(),
     };
-    match fit_campaign(&runs, &options, &|| {}) {
+    match fit_campaign(&runs, &options, &InterfacialFit::default(), &|| {}) {
         Err(FitError::Model { run, reason, .. }) => {
             assert_eq!(run, "fast after a long hold");
             assert!(reason.contains("no admissible contact shape"), "{reason}");
@@ -593,14 +598,14 @@ fn model_fits_are_bit_identical_when_repeated_and_on_any_thread_count() {
     let pts = crate::synthetic::synthetic_sliding(
         &setup,
         &model,
-        5.0,
-        45e-6,
+        (5.0, 45e-6),
         &times,
         &MeasurementNoise {
             radius_m: 0.5e-6,
             force_n: 0.0,
             seed: 3,
         },
+        None,
     )
     .unwrap();
     let runs = vec![CampaignRun {
@@ -626,19 +631,19 @@ fn model_fits_are_bit_identical_when_repeated_and_on_any_thread_count() {
         start_modulus_pa: None,
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
-        numerical: NumericalConfig::default(),
-        free_line: None,
+        model: crate::ModelSpec::default(),
         interrupt: crate::Interrupt::default(),
     };
-    let first = fit_campaign(&runs, &options, &|| {}).unwrap();
-    let again = fit_campaign(&runs, &options, &|| {}).unwrap();
+    let first = fit_campaign(&runs, &options, &InterfacialFit::default(), &|| {}).unwrap();
+    let again = fit_campaign(&runs, &options, &InterfacialFit::default(), &|| {}).unwrap();
     assert_eq!(first, again);
     for threads in [1, 2] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
-        let other = pool.install(|| fit_campaign(&runs, &options, &|| {}).unwrap());
+        let other = pool
+            .install(|| fit_campaign(&runs, &options, &InterfacialFit::default(), &|| {}).unwrap());
         assert_eq!(first, other, "{threads} threads");
     }
 }
@@ -690,6 +695,7 @@ fn details_carry_the_covariance_start_and_window() {
             force_n: 0.0,
             seed: 5,
         },
+        None,
     )
     .unwrap();
     let data = series(times, pts.iter().map(|p| p.a_m).collect(), None);
@@ -717,14 +723,14 @@ fn campaign_fit_stops_when_interrupted() {
     let pts = crate::synthetic::synthetic_sliding(
         &setup,
         &model,
-        5.0,
-        45e-6,
+        (5.0, 45e-6),
         &times,
         &MeasurementNoise {
             radius_m: 0.5e-6,
             force_n: 0.0,
             seed: 3,
         },
+        None,
     )
     .unwrap();
     let runs = vec![CampaignRun {
@@ -750,17 +756,19 @@ fn campaign_fit_stops_when_interrupted() {
         start_modulus_pa: Some(0.5 * Film::pdma().modulus_pa()),
         start_mobility_m4_per_n_s: None,
         fit_edge_band: false,
-        numerical: NumericalConfig::default(),
-        free_line: None,
+        model: crate::ModelSpec::default(),
         interrupt: crate::Interrupt::default(),
     };
-    let plain = fit_campaign(&runs, &options, &|| {}).unwrap();
+    let plain = fit_campaign(&runs, &options, &InterfacialFit::default(), &|| {}).unwrap();
     let token = crate::Interrupt::new();
     let watched = CampaignOptions {
         interrupt: token.clone(),
         ..options.clone()
     };
-    assert_eq!(fit_campaign(&runs, &watched, &|| {}).unwrap(), plain);
+    assert_eq!(
+        fit_campaign(&runs, &watched, &InterfacialFit::default(), &|| {}).unwrap(),
+        plain
+    );
     // triggered from the progress callback after a few run simulations
     let count = std::sync::atomic::AtomicUsize::new(0);
     let progress = || {
@@ -769,13 +777,13 @@ fn campaign_fit_stops_when_interrupted() {
         }
     };
     assert_eq!(
-        fit_campaign(&runs, &watched, &progress),
+        fit_campaign(&runs, &watched, &InterfacialFit::default(), &progress),
         Err(FitError::Interrupted)
     );
     assert!(count.load(std::sync::atomic::Ordering::Relaxed) < plain.summary.evaluations);
     // a token triggered before the start stops the fit at once
     assert_eq!(
-        fit_campaign(&runs, &watched, &|| {}),
+        fit_campaign(&runs, &watched, &InterfacialFit::default(), &|| {}),
         Err(FitError::Interrupted)
     );
 }

@@ -135,7 +135,7 @@ fn radius_text(abar: Option<f64>) -> String {
 
 /// Options of the free-line model (MODEL.md §10).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct FreeConfig {
     /// Intervals `K` of the spline on the free arc `[θ_d, π]` (`K` free node values).
     /// Default 16; 2 ≤ K ≤ 200.

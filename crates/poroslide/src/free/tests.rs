@@ -1115,14 +1115,18 @@ fn free_sweep_is_deterministic() {
     let forward: Vec<f64> = (0..30).map(|i| 1.5 + 0.2 * i as f64).collect();
     let shuffled: Vec<f64> = (0..30).map(|k| forward[(k * 7) % 30]).collect();
     let none = crate::Interrupt::default();
-    let by_value = |pes: &[f64], rs: Vec<Result<FreeState, crate::ModelError>>| {
+    let by_value = |pes: &[f64], rs: Vec<Result<crate::ContactState, crate::ModelError>>| {
         let mut v: Vec<(u64, u64, u64)> = pes
             .iter()
             .zip(rs)
             .map(|(p, r)| {
                 let s = r.unwrap();
                 assert_eq!(s.pe0, *p);
-                (p.to_bits(), s.abar.to_bits(), s.friction_ratio.to_bits())
+                (
+                    p.to_bits(),
+                    s.abar.to_bits(),
+                    s.friction_ratio.unwrap().to_bits(),
+                )
             })
             .collect();
         v.sort();
@@ -1135,7 +1139,7 @@ fn free_sweep_is_deterministic() {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            let rs = pool.install(|| crate::free_steady_sweep(&m, pes, &|| {}, &none));
+            let rs = pool.install(|| crate::steady_sweep(&m, pes, &|| {}, &none));
             let got = by_value(pes, rs);
             match &reference {
                 None => reference = Some(got),

@@ -35,7 +35,7 @@ impl FromStr for EdgeScope {
 /// `Pe0 = 3…10` are within 2e-5 of the `N = 64` values, far below the model's
 /// sensitivity to `edge_band`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct NumericalConfig {
     /// Number of harmonics `N` (coefficients `α_0..α_N`). Default 24; ≥ 1.
     pub harmonics: usize,

@@ -395,15 +395,17 @@ fn hinted_rate_matches_cold() {
 fn hinted_steady_matches_cold() {
     let m = NumericalModel::new(NumericalConfig::default()).unwrap();
     let pes: Vec<f64> = (0..40).map(|k| 0.5 + 14.5 * k as f64 / 39.0).collect();
-    let sweep = crate::dynamics::stiction::steady_sweep(&m, &pes, &|| {});
+    let sweep =
+        crate::dynamics::stiction::steady_sweep(&m, &pes, &|| {}, &crate::Interrupt::default());
     for (pe, r) in pes.iter().zip(&sweep) {
         let r = r.as_ref().unwrap();
         let c = m.steady_from(*pe, None).unwrap();
         let w = m.steady(*pe).unwrap();
-        for x in [r, &w] {
-            assert!((x.zeta - c.zeta).abs() < 1e-10, "pe={pe}");
-            assert!((x.abar - c.abar).abs() < 1e-10, "pe={pe}");
-            assert!(close(x.friction_ratio, c.friction_ratio, 1e-10, 1e-9));
+        let swept = (r.zeta, r.abar, r.friction_ratio.unwrap());
+        for x in [swept, (w.zeta, w.abar, w.friction_ratio)] {
+            assert!((x.0 - c.zeta).abs() < 1e-10, "pe={pe}");
+            assert!((x.1 - c.abar).abs() < 1e-10, "pe={pe}");
+            assert!(close(x.2, c.friction_ratio, 1e-10, 1e-9));
         }
     }
     let far = m.steady_from(14.0, None).unwrap();
@@ -509,9 +511,10 @@ fn answers_do_not_depend_on_call_history() {
 fn sweeps_are_bit_identical_in_any_order_and_on_any_thread_count() {
     let m = model();
     let forward: Vec<f64> = (0..61).map(|k| 0.5 + 19.5 * k as f64 / 60.0).collect();
-    let reference = crate::dynamics::stiction::steady_sweep(m, &forward, &|| {});
-    let by_value = |pes: &[f64], results: &[Result<SteadyState, crate::ModelError>]| {
-        let mut v: Vec<(u64, SteadyState)> = pes
+    let reference =
+        crate::dynamics::stiction::steady_sweep(m, &forward, &|| {}, &crate::Interrupt::default());
+    let by_value = |pes: &[f64], results: &[Result<crate::ContactState, crate::ModelError>]| {
+        let mut v: Vec<(u64, crate::ContactState)> = pes
             .iter()
             .zip(results)
             .map(|(p, r)| (p.to_bits(), r.clone().unwrap()))
@@ -529,7 +532,14 @@ fn sweeps_are_bit_identical_in_any_order_and_on_any_thread_count() {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            let results = pool.install(|| crate::dynamics::stiction::steady_sweep(m, pes, &|| {}));
+            let results = pool.install(|| {
+                crate::dynamics::stiction::steady_sweep(
+                    m,
+                    pes,
+                    &|| {},
+                    &crate::Interrupt::default(),
+                )
+            });
             assert_eq!(by_value(pes, &results), expected, "{threads} threads");
             for (p, r) in pes.iter().zip(&results) {
                 assert_eq!(r.as_ref().unwrap().pe0, *p);

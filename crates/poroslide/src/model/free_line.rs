@@ -1,0 +1,119 @@
+//! The free contact line (MODEL.md §10) behind the model interface.
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use super::RateWorkspace;
+use super::{check_peclet, check_state, ContactModel, ContactState, ModelError, ModelSpec};
+use crate::free::{FreeModel, FreeState};
+use crate::numerical::EdgeScope;
+use crate::physics::circular::circle_admissible_below;
+
+/// Points per warm-started chain of a free-line sweep: longer than the SI model's,
+/// because the first point of a chain is a cold solve (continuation from the circle,
+/// 50–200 ms) and a warm one a few milliseconds.
+const FREE_SWEEP_CHAIN: usize = 25;
+
+/// The free-contact-line model (MODEL.md §10): `ā̇(ā; Pe0)` from the force balance on
+/// the admissible line of largest area. `zeta` reports the rear radius `ρ̄(π)`.
+impl ContactModel for FreeModel {
+    fn spec(&self) -> ModelSpec {
+        ModelSpec::Free(self.config().clone())
+    }
+
+    fn name(&self) -> &'static str {
+        "free"
+    }
+
+    /// Warm-started from the workspace's previous state where it is near in Pe0 (a
+    /// far hint costs more than it saves, and may lead astray); the steady state
+    /// carries the dense check of its whole contour (`dense_margin`, `binding_angle`).
+    fn steady_with(
+        &self,
+        pe0: f64,
+        workspace: &mut RateWorkspace,
+    ) -> Result<ContactState, ModelError> {
+        check_peclet(pe0)?;
+        let hint = workspace
+            .free
+            .as_deref()
+            .filter(|s| s.abar_dot == 0.0 && (s.pe0 - pe0).abs() <= 0.5 * pe0.max(1.0));
+        let s = self.steady_from(pe0, hint)?;
+        let (dense, binding) = self.dense_margin(&s);
+        let mut state = free_state(&s);
+        state.dense_margin = Some(dense);
+        state.binding_angle = Some(binding);
+        workspace.free = Some(Box::new(s));
+        Ok(state)
+    }
+
+    /// With a workspace made for an ODE right-hand side
+    /// ([`RateWorkspace::for_rates_only`]) the dissipation integral is skipped:
+    /// `friction_ratio` and `dissipation_integral` are then `None`.
+    fn rate_with(
+        &self,
+        abar: f64,
+        pe0: f64,
+        workspace: &mut RateWorkspace,
+    ) -> Result<ContactState, ModelError> {
+        check_state(abar, pe0)?;
+        let hint = workspace.free.as_deref().filter(|w| {
+            (w.pe0 - pe0).abs() <= 0.25 * pe0.max(1.0) && (w.abar - abar).abs() <= 0.2 * abar
+        });
+        let r = self.rate_impl(abar, pe0, hint, !workspace.rates_only)?;
+        let state = free_state(&r);
+        if !r.is_circle() {
+            workspace.free = Some(Box::new(r));
+        }
+        Ok(state)
+    }
+
+    /// The circle is admissible while `ā⁵ Pe0 ≤ 1` (MODEL.md section 5), and then
+    /// the model is the indentation law exactly.
+    fn circular_below(&self, pe0: f64) -> f64 {
+        circle_admissible_below(pe0)
+    }
+
+    fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {
+        check_peclet(pe0)?;
+        Ok(FreeModel::steady(self, pe0)?.abar)
+    }
+
+    fn with_edge(
+        &self,
+        edge_band: f64,
+        edge_scope: EdgeScope,
+    ) -> Result<Arc<dyn ContactModel>, ModelError> {
+        Ok(Arc::new(FreeModel::with_edge(self, edge_band, edge_scope)?))
+    }
+
+    fn sweep_chain(&self) -> usize {
+        FREE_SWEEP_CHAIN
+    }
+}
+
+/// A free-line state as the model interface reports it: what the solver left
+/// undone (the friction of a rate solved for `ā̇` only) is `None`.
+fn free_state(s: &FreeState) -> ContactState {
+    let computed = |v: f64| v.is_finite().then_some(v);
+    ContactState {
+        pe0: s.pe0,
+        abar: s.abar,
+        zeta: s.line.radius(PI),
+        friction_ratio: computed(s.friction_ratio),
+        dissipation_integral: computed(s.dissipation_integral),
+        area_ratio: s.area_ratio,
+        lift: s.lift,
+        elastic_load: s.elastic_load,
+        evaluations: s.evaluations,
+        binding_angle: None,
+        margin_slope: None,
+        disconnected_branch: false,
+        front_radius_bar: s.front_radius_bar,
+        rear_radius_bar: s.rear_radius_bar,
+        detachment_angle_deg: s.detachment_angle.to_degrees(),
+        dense_margin: Some(s.dense_margin),
+        abar_dot: s.abar_dot,
+        line: (!s.is_circle()).then(|| s.line.clone()),
+    }
+}

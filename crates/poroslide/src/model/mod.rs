@@ -1,0 +1,222 @@
+//! What a contact model is (MODEL.md §5–§7, §10): given the reduced state `(ā, Pe0)`
+//! it returns the [`ContactState`] — `dā/dt̄`, the shape, the forces and the friction —
+//! and its steady sliding state. Everything downstream (protocols, sweeps, stiction
+//! maps, fits, the command line and the Python package) drives any model through
+//! [`ContactModel`] and never asks which one it is; a model is chosen by a
+//! [`ModelSpec`].
+//!
+//! A new model implements [`ContactModel`] (its steady and instantaneous states, the
+//! radius below which it is the circular indentation law, and its [`ModelSpec`]) and
+//! adds one [`ModelSpec`] variant that builds it.
+
+mod closed_form;
+mod free_line;
+mod si;
+mod spec;
+mod state;
+
+use std::sync::Arc;
+
+use thiserror::Error;
+
+pub use closed_form::{ApproximateModel, CircularModel, SteadySource};
+pub use spec::ModelSpec;
+pub use state::ContactState;
+
+use crate::free::{FreeError, FreeState};
+use crate::numerical::{EdgeScope, RateState, SolverError, SteadyState};
+use crate::physics::circular::CircularError;
+
+/// A model could not produce the state of the contact.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// Closed-form evaluation failed.
+    #[error(transparent)]
+    Circular(#[from] CircularError),
+    /// The numerical model failed (no admissible shape, root not converged, …).
+    #[error(transparent)]
+    Numerical(#[from] SolverError),
+    /// The free-contact-line model failed.
+    #[error(transparent)]
+    Free(#[from] FreeError),
+    /// The state handed to the model is not physical.
+    #[error("invalid contact state: abar = {abar}, pe0 = {pe0}")]
+    InvalidState { abar: f64, pe0: f64 },
+    /// A negative or non-finite Péclet number.
+    #[error("invalid Péclet number Pe0 = {pe0}: expected finite Pe0 >= 0")]
+    InvalidPeclet { pe0: f64 },
+    /// The ODE integration of `dā/dt̄` failed.
+    #[error(
+        "integration of the contact radius failed at Pe0 = {pe0} from abar = {abar}: {reason}"
+    )]
+    Integration { pe0: f64, abar: f64, reason: String },
+    /// The approximate model has no steady radius for this Péclet number.
+    #[error("the approximate model needs the steady sliding radius at Pe0 = {pe0}")]
+    MissingSteadyRadius { pe0: f64 },
+    /// A given steady radius of the approximate model outside `(0, 10]` in units of `a0`.
+    #[error(
+        "the approximate model's steady radius a_s/a0 = {abar} is outside (0, 10]: a steady \
+         sliding contact is smaller than a0 (lift)"
+    )]
+    InvalidSteadyRadius { abar: f64 },
+    /// The model has no edge criterion to change (a closed form).
+    #[error("the {model} model has no edge criterion (band, scope) to set")]
+    NoEdgeCriterion { model: &'static str },
+    /// The friction of a state solved for `ā̇` only was asked for.
+    #[error("the friction of the state at Pe0 = {pe0}, abar = {abar} was not computed")]
+    FrictionNotComputed { pe0: f64, abar: f64 },
+    /// The computation was stopped through its [`crate::Interrupt`] before this
+    /// state was solved.
+    #[error("interrupted")]
+    Interrupted,
+}
+
+impl ContactState {
+    /// `Ft/F`, or [`ModelError::FrictionNotComputed`] for a state solved for `ā̇`
+    /// only.
+    pub fn friction(&self) -> Result<f64, ModelError> {
+        self.friction_ratio.ok_or(ModelError::FrictionNotComputed {
+            pe0: self.pe0,
+            abar: self.abar,
+        })
+    }
+}
+
+/// Caller-owned warm-start state for a sequence of solves at nearby states (one ODE
+/// integration, one chain of a sweep): an iterative model starts from the previous
+/// solution held here. A model keeps no such state itself, so the same sequence of
+/// calls with a fresh workspace gives the same bits, on any thread.
+#[derive(Debug, Clone, Default)]
+pub struct RateWorkspace {
+    si_rate: Option<RateState>,
+    si_steady: Option<SteadyState>,
+    free: Option<Box<FreeState>>,
+    /// Only `ā̇` is used (an ODE right-hand side): a model may skip what only the
+    /// friction needs, and report `friction_ratio: None`.
+    rates_only: bool,
+}
+
+impl RateWorkspace {
+    /// An empty workspace: the first evaluation is a cold solve.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// An empty workspace for callers that use `abar_dot` only (an ODE right-hand
+    /// side, as the transients use it): the same `abar_dot` bits as [`Self::new`];
+    /// a model may skip what only the friction needs (the free line skips its
+    /// dissipation integral) and report no friction.
+    pub fn for_rates_only() -> Self {
+        Self {
+            rates_only: true,
+            ..Self::default()
+        }
+    }
+}
+
+/// A contact model: the law `dā/dt̄ = f(ā; Pe0)`, the shape and the friction it
+/// predicts, and its steady sliding state (MODEL.md §4–§7, §10).
+///
+/// Implementations must be thread-safe (sweeps and fits run them in parallel) and
+/// pure: a state depends on its inputs and on the workspace's warm start only within
+/// the model's solver tolerance.
+pub trait ContactModel: Send + Sync + std::fmt::Debug {
+    /// The model and its settings, as it is chosen and reported.
+    fn spec(&self) -> ModelSpec;
+
+    /// Short name (`circular`, `approximate`, `si`, `free`): the `kind` of its spec.
+    fn name(&self) -> &'static str {
+        self.spec().name()
+    }
+
+    /// The steady sliding state (`ā̇ = 0`) at `pe0 ≥ 0`, warm-started from and
+    /// updating `workspace`.
+    fn steady_with(
+        &self,
+        pe0: f64,
+        workspace: &mut RateWorkspace,
+    ) -> Result<ContactState, ModelError>;
+
+    /// The instantaneous state at reduced radius `abar > 0` and Péclet number
+    /// `pe0 ≥ 0` (on the current load's `a0` and `τ`), warm-started from and
+    /// updating `workspace`; the answer differs from the cold one only within the
+    /// model's solver tolerance.
+    fn rate_with(
+        &self,
+        abar: f64,
+        pe0: f64,
+        workspace: &mut RateWorkspace,
+    ) -> Result<ContactState, ModelError>;
+
+    /// Radius below which the model *is* the circular indentation law (P29) at this
+    /// Péclet number; used to start from first contact, where `dā/dt̄` is singular.
+    fn circular_below(&self, pe0: f64) -> f64;
+
+    /// [`ContactModel::steady_with`] from a cold start.
+    fn steady(&self, pe0: f64) -> Result<ContactState, ModelError> {
+        self.steady_with(pe0, &mut RateWorkspace::new())
+    }
+
+    /// [`ContactModel::rate_with`] from a cold start.
+    fn rate(&self, abar: f64, pe0: f64) -> Result<ContactState, ModelError> {
+        self.rate_with(abar, pe0, &mut RateWorkspace::new())
+    }
+
+    /// The reduced steady sliding radius `ā_s(Pe0)` (what a transient relaxes to); a
+    /// model may skip what only the rest of the steady state needs.
+    fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {
+        Ok(self.steady(pe0)?.abar)
+    }
+
+    /// Closed-form propagation: the reduced radius after reduced time `dt_bar ≥ 0`
+    /// at constant `pe0`, starting from `abar ≥ 0`. `None` when the model has no
+    /// closed form (the protocol then integrates [`ContactModel::rate_with`]).
+    fn propagate(&self, abar: f64, pe0: f64, dt_bar: f64) -> Option<Result<f64, ModelError>> {
+        let _ = (abar, pe0, dt_bar);
+        None
+    }
+
+    /// A warning when `pe0` is outside the model's assumptions.
+    fn validity_warning(&self, pe0: f64) -> Option<String> {
+        let _ = pe0;
+        None
+    }
+
+    /// The same model with another edge criterion (band `w̄` in units of `a0`, scope;
+    /// MODEL.md §7 item 3), what a fit of the edge band varies. Closed forms have
+    /// none: [`ModelError::NoEdgeCriterion`].
+    fn with_edge(
+        &self,
+        edge_band: f64,
+        edge_scope: EdgeScope,
+    ) -> Result<Arc<dyn ContactModel>, ModelError> {
+        let _ = (edge_band, edge_scope);
+        Err(ModelError::NoEdgeCriterion { model: self.name() })
+    }
+
+    /// Points per warm-started chain of a steady sweep
+    /// ([`crate::steady_sweep`]): fixed per model (never derived
+    /// from the number of threads), so a sweep gives the same bits on any machine.
+    fn sweep_chain(&self) -> usize {
+        8
+    }
+}
+
+/// A rate needs `ā > 0` (the indentation law is singular at first contact, which
+/// the protocol handles by the closed form) and a finite `Pe0 ≥ 0`.
+fn check_state(abar: f64, pe0: f64) -> Result<(), ModelError> {
+    if abar.is_finite() && abar > 0.0 && check_peclet(pe0).is_ok() {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidState { abar, pe0 })
+    }
+}
+
+fn check_peclet(pe0: f64) -> Result<(), ModelError> {
+    if pe0.is_finite() && pe0 >= 0.0 {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidPeclet { pe0 })
+    }
+}

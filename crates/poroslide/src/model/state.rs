@@ -1,0 +1,127 @@
+//! The state of the contact, one type for every model: what a steady or an
+//! instantaneous solve returns (MODEL.md §4–§7, §10).
+
+use serde::Serialize;
+
+use crate::free::ContourLine;
+
+/// A steady (`ā̇ = 0`) or instantaneous state of the contact at `(ā, Pe0)`, all
+/// reduced (MODEL.md §7, "Derived quantities": forces in units of `2F/π`, lengths in
+/// units of `a0`). Every model returns this type; what a model does not compute is
+/// `None`, never NaN.
+///
+/// Serialized flat (one CSV column per field, the same columns for every model, so
+/// tables of different models concatenate); the contact line is not serialized.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContactState {
+    /// Péclet number on `a0`, `Pe0 = τ v/a0`.
+    pub pe0: f64,
+    /// Reduced footprint radius `ā = a/a0` (`a² = 2Rδ`; the SI's front radius).
+    pub abar: f64,
+    /// ζ-equivalent: the rear radius on the sliding axis in units of `a`, `ρ̄(π)`
+    /// (the SI's ζ; 1 for a circle).
+    pub zeta: f64,
+    /// `Ft/F` of the scaling law P28 (P36 for a circle, P38–P39 for the approximate
+    /// law); `None` where the caller asked for `ā̇` only
+    /// ([`super::RateWorkspace::for_rates_only`]).
+    pub friction_ratio: Option<f64>,
+    /// Dissipation integral `I` (P27, `π/12` for a circle); `None` for the
+    /// approximate law (it has none) and with `ā̇` only.
+    pub dissipation_integral: Option<f64>,
+    /// Contact area over that of the equilibrium circle, `A/A0 = ā² Ā/π` (the `A`
+    /// of the interfacial friction, MODEL.md §11).
+    pub area_ratio: f64,
+    /// Lift force `F̄_lift` (units of `2F/π`).
+    pub lift: f64,
+    /// Elastic load `F̄_el = ā⁴ ∬(1 − r̄²) r̄ dr̄ dθ` (units of `2F/π`); equals
+    /// `π/2 − F̄_lift` in steady state.
+    pub elastic_load: f64,
+    /// Solver evaluations used (margin evaluations of the SI model, line
+    /// evaluations of the free line; 0 for closed forms).
+    pub evaluations: usize,
+    /// Angle where the edge criterion binds, radians (π, the trailing edge, for a
+    /// circle); `None` where the solve does not locate it.
+    pub binding_angle: Option<f64>,
+    /// Slope `dM/dζ` of the SI model's admissibility margin at its root; `None` for
+    /// other models and where it was not estimated.
+    pub margin_slope: Option<f64>,
+    /// The SI shape lies on an admissible range of ζ not connected to the circle (a
+    /// second, poorly converged branch: docs/validation.md); false for other models.
+    pub disconnected_branch: bool,
+    /// Front radius on the sliding axis, `ā ρ̄(0)` (units of `a0`).
+    pub front_radius_bar: f64,
+    /// Rear radius on the sliding axis, `ā ρ̄(π)` (units of `a0`).
+    pub rear_radius_bar: f64,
+    /// Where the contact line leaves the footprint, degrees (90 for the SI's
+    /// ellipse, 180 for a circle).
+    pub detachment_angle_deg: f64,
+    /// Smallest rescaled band margin of the free line's dense check of the whole
+    /// contour (MODEL.md §10); `None` for other models.
+    pub dense_margin: Option<f64>,
+    /// `ā̇ = dā/dt̄` (0 in steady state).
+    pub abar_dot: f64,
+    /// The free contact line `ρ̄(θ)` (MODEL.md §10); `None` for the circle, the
+    /// approximate law and the SI shape (whose line is given by ζ, §7).
+    #[serde(skip)]
+    pub line: Option<ContourLine>,
+}
+
+impl ContactState {
+    /// A circular contact of radius `abar` at `pe0` with rate `abar_dot`, friction
+    /// `friction_ratio` and lift `lift`: everything the closed forms of MODEL.md §5–§6
+    /// give (`ζ = 1`, `A/A0 = ā²`, `F̄_el = π ā⁴/2`).
+    pub(crate) fn circle(
+        pe0: f64,
+        abar: f64,
+        abar_dot: f64,
+        friction_ratio: f64,
+        dissipation_integral: Option<f64>,
+        lift: f64,
+    ) -> Self {
+        ContactState {
+            pe0,
+            abar,
+            zeta: 1.0,
+            friction_ratio: Some(friction_ratio),
+            dissipation_integral,
+            area_ratio: abar * abar,
+            lift,
+            elastic_load: std::f64::consts::FRAC_PI_2 * abar.powi(4),
+            evaluations: 0,
+            binding_angle: Some(std::f64::consts::PI),
+            margin_slope: None,
+            disconnected_branch: false,
+            front_radius_bar: abar,
+            rear_radius_bar: abar,
+            detachment_angle_deg: 180.0,
+            dense_margin: None,
+            abar_dot,
+            line: None,
+        }
+    }
+
+    /// Whether the contact is a circle (`ζ = 1`).
+    pub fn is_circle(&self) -> bool {
+        self.zeta == 1.0
+    }
+
+    /// The contact line sampled at `n ≥ 2` angles on `[0°, 180°]`:
+    /// `(θ in degrees, ρ̄)`, for every model (the SI's ellipse from ζ, MODEL.md §7).
+    pub fn contour(&self, n: usize) -> (Vec<f64>, Vec<f64>) {
+        let n = n.max(2);
+        (0..n)
+            .map(|i| {
+                let theta = std::f64::consts::PI * i as f64 / (n - 1) as f64;
+                (theta.to_degrees(), self.rho(theta))
+            })
+            .unzip()
+    }
+
+    /// The contact line `ρ̄(θ)` in units of `a` at `theta` (radians).
+    pub fn rho(&self, theta: f64) -> f64 {
+        match &self.line {
+            Some(line) => line.radius(theta),
+            None => crate::series::contact_radius(self.zeta, theta),
+        }
+    }
+}
