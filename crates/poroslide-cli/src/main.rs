@@ -12,8 +12,10 @@ mod commands;
 mod csv_bool;
 mod output;
 
-// shared with the Python bindings (src/lib.rs)
-use poroslide_cli::{compare_figure, figures, plot, schema};
+// shared with the Python bindings: the figures (crates/poroslide-figures) and the
+// file schemas (src/lib.rs)
+use poroslide_cli::schema;
+use poroslide_figures::{compare_figure, figures, plot};
 
 use std::process::ExitCode;
 

@@ -19,8 +19,8 @@ use poroslide::{
     SlideExperiment, SlideStart, SolverError, SteadySource, StictionPoint, CAVITATION_PECLET,
     THIN_FILM_LIMIT,
 };
-use poroslide_cli::figures;
 use poroslide_cli::schema::experiment::{self, Experiment};
+use poroslide_figures::figures;
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -835,7 +835,7 @@ fn stiction<'py>(
 /// `figures(dir, quick, data, dpi)`: the paths written by `poroslide figures` (GIL
 /// released; Ctrl-C is honoured when the figures are done).
 #[pyfunction]
-#[pyo3(signature = (dir, quick = false, data = false, dpi = poroslide_cli::plot::DEFAULT_DPI))]
+#[pyo3(signature = (dir, quick = false, data = false, dpi = poroslide_figures::plot::DEFAULT_DPI))]
 fn make_figures(
     py: Python<'_>,
     dir: PathBuf,

@@ -1,5 +1,5 @@
 //! `poroslide figures`: regenerate the model side of the paper's figures; the
-//! figure definitions live in [`crate::figures`].
+//! figure definitions live in [`poroslide_figures::figures`].
 
 use super::common::progress;
 use crate::figures;

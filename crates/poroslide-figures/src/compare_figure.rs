@@ -8,8 +8,8 @@ use std::f64::consts::PI;
 
 use poroslide::{contact_radius, FreeModel, FreeState, NumericalModel, SteadyState};
 
-use crate::figures::{Made, Quality};
 use crate::plot::{ramp, Figure, Legend, Mark, Panel, PanelKind, Series, PALETTE};
+use crate::{Made, Quality};
 
 /// The steady states of both models at one Pe0 (`None`: no solution there).
 #[derive(Debug, Clone)]

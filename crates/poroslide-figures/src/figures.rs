@@ -18,32 +18,9 @@ use poroslide::{
 };
 
 use crate::plot::{ramp, Figure, Legend, MapPanel, Mark, Panel, PanelKind, Series, PALETTE};
+pub use crate::{Made, Quality};
 
 mod interfacial;
-
-/// One figure: its file stem, caption and drawing.
-pub struct Made {
-    pub name: &'static str,
-    pub title: &'static str,
-    pub caption: String,
-    pub figure: Figure,
-}
-
-/// Sizes of the runs: full quality or the small runs the tests use.
-#[derive(Debug, Clone, Copy)]
-pub struct Quality {
-    pub quick: bool,
-}
-
-impl Quality {
-    fn n(&self, full: usize, quick: usize) -> usize {
-        if self.quick {
-            quick
-        } else {
-            full
-        }
-    }
-}
 
 fn pdma(load_n: f64) -> anyhow::Result<ContactSetup> {
     let film = Film::preset("pdma")?;
