@@ -1,5 +1,6 @@
-//! `poroslide_cli::schema::campaign::parse` on arbitrary TOML text: never a panic,
-//! every number of an `Ok` campaign is finite, an error has a non-empty message.
+//! The campaign schema (`poroslide::schema::campaign`) on arbitrary TOML text, read as
+//! the CLI reads it: never a panic, every number of an `Ok` campaign is finite, an
+//! error has a non-empty message.
 //! The runs' data files are looked up next to a campaign file in a directory that
 //! does not exist (so they are missing unless given as absolute paths); inputs that
 //! name device or kernel files are skipped, since reading `/dev/zero` never ends.
@@ -9,15 +10,18 @@ use std::path::Path;
 
 use libfuzzer_sys::fuzz_target;
 use poroslide::RunKind;
-use poroslide_cli::schema::campaign;
+use poroslide::schema::campaign::CampaignFile;
 
 fuzz_target!(|text: &str| {
     if ["/dev", "/proc", "/sys"].iter().any(|d| text.contains(d)) {
         return;
     }
-    let path = Path::new("/nonexistent-poroslide-fuzz/campaign.toml");
+    let dir = Path::new("/nonexistent-poroslide-fuzz");
     for fit_force in [false, true] {
-        match campaign::parse(path, text, fit_force) {
+        let Ok(raw) = toml::from_str::<CampaignFile>(text) else {
+            return;
+        };
+        match raw.into_inputs(dir, fit_force) {
             Ok((runs, o)) => {
                 let mut values = vec![o.thickness_m, o.probe_radius_m, o.numerical.edge_band];
                 values.extend(o.start_modulus_pa);
@@ -37,7 +41,7 @@ fuzz_target!(|text: &str| {
                 }
                 assert!(values.iter().all(|v| v.is_finite()), "{values:?}");
             }
-            Err(e) => assert!(!format!("{e:#}").trim().is_empty(), "empty error"),
+            Err(e) => assert!(!e.to_string().trim().is_empty(), "empty error"),
         }
     }
 });

@@ -1,12 +1,16 @@
-//! `poroslide_cli::schema::experiment::parse` on arbitrary TOML text: never a panic,
-//! every number of an `Ok` experiment is finite, an error has a non-empty message.
+//! The experiment schema (`poroslide::schema::experiment`) on arbitrary TOML text, read
+//! as the CLI reads it: never a panic, every number of an `Ok` experiment is finite,
+//! an error has a non-empty message.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use poroslide_cli::schema::experiment;
+use poroslide::schema::experiment::ExperimentFile;
 
 fuzz_target!(|text: &str| {
-    match experiment::parse("fuzz.toml", text) {
+    let Ok(raw) = toml::from_str::<ExperimentFile>(text) else {
+        return;
+    };
+    match raw.validate() {
         Ok(e) => {
             if let Some(a) = e.steady_radius_m {
                 assert!(a.is_finite() && a > 0.0, "steady_radius {a}");
@@ -34,6 +38,6 @@ fuzz_target!(|text: &str| {
                 }
             }
         }
-        Err(e) => assert!(!format!("{e:#}").trim().is_empty(), "empty error"),
+        Err(e) => assert!(!e.to_string().trim().is_empty(), "empty error"),
     }
 });

@@ -12,9 +12,9 @@ mod commands;
 mod csv_bool;
 mod output;
 
-// shared with the Python bindings: the figures (crates/poroslide-figures) and the
-// file schemas (src/lib.rs)
-use poroslide_cli::schema;
+mod schema;
+
+// shared with the Python bindings (crates/poroslide-figures)
 use poroslide_figures::{compare_figure, figures, plot};
 
 use std::process::ExitCode;

@@ -6,6 +6,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
 use numpy::PyArray1;
+use poroslide::schema::SchemaError;
 use poroslide::{
     ContactSetup, DataError, Film, FitError, ModelError, NumericalConfig, NumericalModel,
     ParameterError, ProtocolError, QuantityKind, SolverError,
@@ -152,6 +153,28 @@ pub fn model_error(py: Python<'_>, e: &ModelError) -> PyErr {
 /// A parameter error (always invalid input).
 pub fn parameter_error(py: Python<'_>, e: &ParameterError) -> PyErr {
     invalid(py, e.to_string())
+}
+
+/// A message of serde_json without its position: the JSON is the one Python wrote
+/// from the file's TOML, whose line and column say nothing about the file.
+pub fn json_message(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    let position = format!(" at line {} column {}", e.line(), e.column());
+    text.strip_suffix(&position).unwrap_or(&text).to_string()
+}
+
+/// An experiment file that the library's schema refuses, as an `InvalidInputError`
+/// naming `file` and where in it (the key path, as the dict's keys: the line is
+/// unknown once the TOML is a dict); the library's own errors as their classes.
+pub fn schema_error(py: Python<'_>, file: &str, e: SchemaError) -> PyErr {
+    match e {
+        SchemaError::Invalid { at, message } if at.is_root() => {
+            invalid(py, format!("{file}: {message}"))
+        }
+        SchemaError::Invalid { at, message } => invalid(py, format!("{file}: {at}: {message}")),
+        SchemaError::Parameter(e) => parameter_error(py, &e),
+        SchemaError::Data(e) => data_error(py, &e),
+    }
 }
 
 /// A protocol error: the model's own failure where there is one, else invalid input.

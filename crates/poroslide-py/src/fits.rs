@@ -10,10 +10,12 @@
 use std::path::Path;
 
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use poroslide::schema::campaign::CampaignFile;
+use poroslide::schema::SchemaError;
 use poroslide::{
     read_series as library_read_series, synthetic_indentation, CampaignOptions, CampaignRun,
-    ColumnChoice, DataError, FitReport, IndentationOptions, MeasurementNoise, PowerLawOptions,
-    Protocol, ReadOptions, RelaxationLaw, ResidualRow, RunKind, Series, TransientOptions,
+    ColumnChoice, FitReport, IndentationOptions, MeasurementNoise, PowerLawOptions, Protocol,
+    ReadOptions, RelaxationLaw, ResidualRow, RunKind, Series, TransientOptions,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -332,28 +334,10 @@ fn run_from(py: Python<'_>, d: &Bound<'_, PyDict>, fit_force: bool) -> PyResult<
     })
 }
 
-/// An error of a campaign file: its data-file errors as such, the rest (TOML syntax,
-/// keys, units) as a `DataFileError` naming the campaign file and, where the TOML
-/// parser gave one, the line.
-fn campaign_error(py: Python<'_>, path: &str, e: &anyhow::Error) -> PyErr {
-    if let Some(d) = e.downcast_ref::<DataError>() {
-        return convert::data_error(py, d);
-    }
-    let message = e.to_string();
-    let line = message.find("line ").and_then(|i| {
-        let digits: String = message[i + 5..]
-            .chars()
-            .take_while(|c| c.is_ascii_digit())
-            .collect();
-        digits.parse::<usize>().ok()
-    });
-    let line = match line {
-        Some(l) => l
-            .into_pyobject(py)
-            .map(|b| b.into_any().unbind())
-            .unwrap_or_else(|_| py.None()),
-        None => py.None(),
-    };
+/// An error of a campaign file: its data-file errors as such, the rest (keys, units)
+/// as a `DataFileError` naming the campaign file (the line is unknown once the TOML
+/// is a dict: TOML syntax errors are raised in Python, with theirs).
+fn campaign_error(py: Python<'_>, path: &str, message: String) -> PyErr {
     let file = path
         .into_pyobject(py)
         .map(|b| b.into_any().unbind())
@@ -361,16 +345,35 @@ fn campaign_error(py: Python<'_>, path: &str, e: &anyhow::Error) -> PyErr {
     error(
         py,
         "DataFileError",
-        message,
-        &[("file", file), ("line", line)],
+        format!("{path}: {message}"),
+        &[("file", file), ("line", py.None())],
     )
+}
+
+/// The runs and options of a campaign file (`document`: the JSON of its TOML, read
+/// in Python), validated by the library's schema, the data files read relative to
+/// the file's directory (GIL released).
+fn campaign_file(
+    py: Python<'_>,
+    path: &str,
+    document: &str,
+    fit_force: bool,
+) -> PyResult<(Vec<CampaignRun>, CampaignOptions)> {
+    let raw: CampaignFile = serde_json::from_str(document)
+        .map_err(|e| campaign_error(py, path, convert::json_message(&e)))?;
+    let dir = Path::new(path).parent().unwrap_or(Path::new("."));
+    py.detach(|| raw.into_inputs(dir, fit_force))
+        .map_err(|e| match e {
+            SchemaError::Data(d) => convert::data_error(py, &d),
+            e => campaign_error(py, path, e.to_string()),
+        })
 }
 
 /// `fit_campaign(file, runs, fit_force, fit_edge_band, thickness_m, probe_radius_m,
 /// start_modulus_pa, start_mobility, config, edge_band, fit_interfacial, friction,
-/// free_line)`: the runs of a campaign
-/// file (read by the CLI's schema, with the CLI's `--fit-force`/`--fit-edge-band`
-/// semantics) followed by the given runs; explicit options override the file's.
+/// free_line)`: the runs of a campaign file (`file`: its path and the JSON of its
+/// TOML, validated by the library's schema as the CLI's, with the CLI's
+/// `--fit-force`/`--fit-edge-band` semantics) followed by the given runs; explicit options override the file's.
 /// Runs on a worker thread, interruptible.
 #[pyfunction]
 #[pyo3(signature = (file = None, runs = Vec::new(), fit_force = false, fit_edge_band = false,
@@ -379,7 +382,7 @@ fn campaign_error(py: Python<'_>, path: &str, e: &anyhow::Error) -> PyErr {
 #[allow(clippy::too_many_arguments)]
 fn fit_campaign<'py>(
     py: Python<'py>,
-    file: Option<String>,
+    file: Option<(String, String)>,
     runs: Vec<Bound<'py, PyDict>>,
     fit_force: bool,
     fit_edge_band: bool,
@@ -396,11 +399,7 @@ fn fit_campaign<'py>(
     let slope_given = friction.is_some_and(|f| f.2.is_some());
     let law = convert::friction_law(py, friction)?.unwrap_or_default();
     let (mut all, mut options) = match &file {
-        Some(path) => {
-            let loaded =
-                py.detach(|| poroslide_cli::schema::campaign::load(Path::new(path), fit_force));
-            loaded.map_err(|e| campaign_error(py, path, &e))?
-        }
+        Some((path, document)) => campaign_file(py, path, document, fit_force)?,
         None => (
             Vec::new(),
             CampaignOptions {

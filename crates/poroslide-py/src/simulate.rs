@@ -13,13 +13,13 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use numpy::{PyArray1, PyReadonlyArray1};
+use poroslide::schema::experiment::ExperimentFile;
 use poroslide::{
     approximate_from_numerical, stiction_map_with, ApproximateModel, CircularModel, ContactModel,
     ContactSetup, IntegratorConfig, ModelError, Protocol, ProtocolError, ProtocolReport, Segment,
     SlideExperiment, SlideStart, SolverError, SteadySource, StictionPoint, CAVITATION_PECLET,
     THIN_FILM_LIMIT,
 };
-use poroslide_cli::schema::experiment::{self, Experiment};
 use poroslide_figures::figures;
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
@@ -503,30 +503,29 @@ fn run_protocols<'py>(
     )
 }
 
-/// `run_experiment(path, text, name, points, model, steady_radius, config)`: an
-/// experiment file (or its TOML text, named `name` in errors) read by the CLI's
-/// schema and run as `poroslide run FILE --json`: a dict with `title`, `runs`
-/// (list of (name, report dict)), `model` (the choice) and `points`.
+/// `run_experiment(file, document, points, model, steady_radius, config)`: an
+/// experiment file (`document`: the JSON of its TOML, read in Python; `file` names it
+/// in errors) validated by the library's schema and run as `poroslide run FILE
+/// --json`: a dict with `title`, `runs` (list of (name, report dict)), `model` (the
+/// choice) and `points`.
 #[pyfunction]
-#[pyo3(signature = (path, text, name, points = None, model = None, steady_radius = None, config = None, friction = None))]
+#[pyo3(signature = (file, document, points = None, model = None, steady_radius = None, config = None, friction = None))]
 #[allow(clippy::too_many_arguments)]
 fn run_experiment<'py>(
     py: Python<'py>,
-    path: Option<PathBuf>,
-    text: Option<String>,
-    name: &str,
+    file: String,
+    document: &str,
     points: Option<usize>,
     model: Option<&str>,
     steady_radius: Option<f64>,
     config: Option<&Bound<'py, PyDict>>,
     friction: Option<convert::FrictionTuple>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (file, parsed): (String, anyhow::Result<Experiment>) = match (&path, &text) {
-        (Some(p), None) => (p.display().to_string(), experiment::load(p)),
-        (None, Some(t)) => (name.to_string(), experiment::parse(name, t)),
-        _ => return Err(invalid(py, "give an experiment file or its TOML text")),
-    };
-    let e = parsed.map_err(|e| anyhow_error(py, &e))?;
+    let raw: ExperimentFile = serde_json::from_str(document)
+        .map_err(|e| invalid(py, format!("{file}: {}", convert::json_message(&e))))?;
+    let e = raw
+        .validate()
+        .map_err(|e| convert::schema_error(py, &file, e))?;
     let choice = match (model, e.model.as_deref()) {
         (Some(m), _) => m.to_string(),
         (None, None) => "auto".to_string(),

@@ -468,6 +468,11 @@ def test_bad_campaign_file(tmp_path):
     toml.write_text('thickness = "1.5um"\nbogus = 1\n')
     with pytest.raises(ps.DataFileError) as e:
         ps.fit_campaign(toml)
+    # an unknown key: the schema names it (the line is gone once the TOML is a dict)
+    assert e.value.file == str(toml) and e.value.line is None and "bogus" in str(e.value)
+    toml.write_text('thickness = "1.5um"\n[[run]\n')
+    with pytest.raises(ps.DataFileError) as e:
+        ps.fit_campaign(toml)
     assert e.value.file == str(toml) and e.value.line == 2
     toml.write_text('[[run]]\nfile = "x.csv"\nkind = "indentation"\nload = "5um"\n')
     with pytest.raises(ps.DataFileError, match="load"):

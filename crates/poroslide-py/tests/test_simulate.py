@@ -407,13 +407,17 @@ def test_run_contact_and_initial_radius_with_segments(cli_json, tmp_path):
 
 
 def test_run_toml_errors_name_file_line_and_key(tmp_path):
-    with pytest.raises(ps.InvalidInputError, match=r"<toml>:2: .*velocity"):
+    # TOML syntax errors have their line (tomllib's); the schema's errors say where
+    # the value stands in the document's dict (the line is gone once it is a dict)
+    with pytest.raises(ps.InvalidInputError, match=r"^<toml>:1: .*array declaration"):
+        ps.run(toml="[[segment]\n")
+    with pytest.raises(ps.InvalidInputError, match=r"^<toml>: segment\[0\]\.kind: .*velocity"):
         ps.run(toml='[[segment]]\nkind = "slide"\nduration = "5s"\n')
     with pytest.raises(ps.InvalidInputError, match=r"duraton"):
         ps.run(toml='[[segment]]\nkind = "hold"\nduraton = "5s"\n')
     f = tmp_path / "bad.toml"
     f.write_text('[[segment]]\nkind = "hold"\nduration = "5mm"\n')
-    with pytest.raises(ps.InvalidInputError, match=r"bad.toml:3"):
+    with pytest.raises(ps.InvalidInputError, match=r"bad.toml: segment\[0\]\.duration: 'duration': .*a time"):
         ps.run(f)
     with pytest.raises(ps.InvalidInputError, match="no experiment file"):
         ps.run(tmp_path / "missing.toml")

@@ -61,6 +61,7 @@ mod interrupt;
 mod model;
 mod numerical;
 mod physics;
+pub mod schema;
 mod series;
 mod synthetic;
 mod units;

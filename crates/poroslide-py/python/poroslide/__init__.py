@@ -20,18 +20,13 @@ from . import _native
 from ._fit import (
     CampaignRun,
     FitResult,
-    Series,
-    SynthResult,
     fit_campaign,
     fit_indentation,
     fit_power_law,
     fit_sliding,
     fit_transient,
-    read_series,
-    synth_indentation,
-    synth_sliding,
-    synth_transient,
 )
+from ._series import Series, read_series
 from ._setup import Contact, Film, NumericalConfig, Quantity, friction_args, quantity
 from ._simulate import (
     FieldResult,
@@ -54,6 +49,7 @@ from ._simulate import (
     stiction_map,
 )
 from ._steady import FreeSteadyResult, SteadyResult, steady
+from ._synth import SynthResult, synth_indentation, synth_sliding, synth_transient
 from .errors import (
     ConvergenceError,
     DataFileError,

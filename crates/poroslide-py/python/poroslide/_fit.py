@@ -1,5 +1,5 @@
-"""Fitting measured curves (MODEL.md §2, §5–§8) and synthetic data: the CLI's
-``poroslide fit …`` and ``poroslide synth …``.
+"""Fitting measured curves (MODEL.md §2, §5–§8): the CLI's ``poroslide fit …``
+(synthetic data, ``poroslide synth …``, are in ``_synth``).
 
 Data come as numpy arrays in SI units (seconds, metres, newtons), as a
 :class:`Series`, or as a data file read exactly as the CLI reads it
@@ -13,253 +13,27 @@ from __future__ import annotations
 import copy
 import dataclasses
 import os
-import warnings
+import pathlib
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _native
-from ._results import Result, as_float_array, check_finite
-from ._setup import Contact, Film, NumericalConfig, Quantity, friction_args, quantity
-from .errors import InvalidInputError
+from ._results import Result
+from ._series import PathLike, Series, _path, _series, read_series
+from ._setup import NumericalConfig, Quantity, friction_args, quantity
+from ._toml import toml_json
+from .errors import DataFileError, InvalidInputError
 
 __all__ = [
     "CampaignRun",
     "FitResult",
-    "Series",
-    "SynthResult",
     "fit_campaign",
     "fit_indentation",
     "fit_power_law",
     "fit_sliding",
     "fit_transient",
-    "read_series",
-    "synth_indentation",
-    "synth_sliding",
-    "synth_transient",
 ]
-
-PathLike = Union[str, "os.PathLike[str]"]
-
-# ---- data series ---------------------------------------------------------------------
-
-
-class Series(Result):
-    """A measured series in SI units: time ``t`` (s, strictly increasing), contact
-    radius ``a`` (m) and friction force ``ft`` (N), either of them possibly None.
-
-    ``Series(t, a, ft=None, name="data", total_time=False)`` from arrays (lists,
-    any float or integer dtype, non-contiguous arrays: all copied to float64), or
-    :func:`read_series` from a file. ``file`` names the series in reports (the
-    file's path, or ``name``); ``time_column`` is the header of the time column
-    used — for sliding runs a header starting with ``t_tot`` means the time is the
-    total contact time t_tot = t_sta + t_sli (MODEL.md §8), otherwise the sliding
-    time t_sli (negative during the static hold). ``total_time=True`` marks arrays
-    as total times.
-
-    ``data`` holds the arrays under the library's names ``time_s``, ``radius_m``,
-    ``force_n``; ``to_pandas()`` gives a table of them.
-    """
-
-    columns = ("time_s", "radius_m", "force_n")
-
-    def __init__(
-        self,
-        t: Any,
-        a: Any = None,
-        ft: Any = None,
-        *,
-        name: str = "data",
-        total_time: bool = False,
-    ) -> None:
-        time = as_float_array(t, "t")
-        if time.size == 0:
-            raise InvalidInputError("t: no data points (an empty array)")
-        check_finite(time, "t")
-        steps = np.diff(time)
-        if steps.size and not (steps > 0).all():
-            i = int(np.argmax(~(steps > 0))) + 1
-            raise InvalidInputError(
-                f"t[{i}] = {time[i]}: time is not strictly increasing ({time[i]} s after {time[i - 1]} s)"
-            )
-        data: Dict[str, Any] = {"time_s": time, "radius_m": None, "force_n": None}
-        for key, values, label in (("radius_m", a, "a"), ("force_n", ft, "ft")):
-            if values is None:
-                continue
-            arr = as_float_array(values, label)
-            if arr.size != time.size:
-                raise InvalidInputError(f"{label}: {arr.size} values for {time.size} times (the lengths must agree)")
-            check_finite(arr, label)
-            data[key] = arr
-        if not isinstance(name, str) or not name:
-            raise InvalidInputError(f"name: expected a non-empty string, got {name!r}")
-        super().__init__(data, {"file": name, "time_column": "t_tot_s" if total_time else "t_s"})
-
-    @classmethod
-    def _from_native(cls, d: Dict[str, Any]) -> "Series":
-        # values implausible in the unit they were read in (a radius column without a
-        # unit above 1 cm, ...): the data are used as read, the user is told
-        for w in d.get("warnings", ()):
-            warnings.warn(w, UserWarning, stacklevel=3)
-        s = cls.__new__(cls)
-        Result.__init__(
-            s,
-            {"time_s": d["time_s"], "radius_m": d["radius_m"], "force_n": d["force_n"]},
-            {"file": d["file"], "time_column": d["time_column"]},
-        )
-        return s
-
-    @property
-    def t(self) -> np.ndarray:
-        """Time, s."""
-        return self.data["time_s"]
-
-    @property
-    def a(self) -> Optional[np.ndarray]:
-        """Contact radius, m (None if the series has none)."""
-        return self.data["radius_m"]
-
-    @property
-    def ft(self) -> Optional[np.ndarray]:
-        """Friction force, N (None if the series has none)."""
-        return self.data["force_n"]
-
-    @property
-    def file(self) -> str:
-        """The file the series came from, or its name."""
-        return self.meta["file"]
-
-    @property
-    def time_column(self) -> str:
-        """Header of the time column (``t_tot…``: total contact time)."""
-        return self.meta["time_column"]
-
-    def __len__(self) -> int:
-        return int(self.data["time_s"].size)
-
-    def to_pandas(self):
-        """A ``pandas.DataFrame`` with the columns ``time_s``, ``radius_m``,
-        ``force_n`` (those present)."""
-        try:
-            import pandas as pd  # type: ignore[import-untyped,unused-ignore]
-        except ImportError as e:  # pragma: no cover - depends on the environment
-            raise ImportError("to_pandas() needs pandas: pip install pandas") from e
-        return pd.DataFrame({k: v for k, v in self.data.items() if v is not None})
-
-    def _native(self) -> Dict[str, Any]:
-        return {
-            "file": self.file,
-            "time_s": self.t,
-            "radius_m": self.a,
-            "force_n": self.ft,
-            "time_column": self.time_column,
-        }
-
-    def __repr__(self) -> str:
-        have = [k for k in ("radius_m", "force_n") if self.data[k] is not None]
-        return f"Series({self.file!r}, {len(self)} points, time column {self.time_column!r}, {', '.join(have) or 'no data'})"
-
-
-def _text(value: Optional[str], name: str) -> Optional[str]:
-    """A column or unit option: None or a string."""
-    if value is None or isinstance(value, str):
-        return value
-    raise InvalidInputError(f"{name}: expected a string, got {type(value).__name__}")
-
-
-def _path(path: Any, name: str = "file") -> str:
-    """A file path (str or os.PathLike) as a string."""
-    if isinstance(path, (str, os.PathLike)):
-        return os.fspath(path)
-    raise InvalidInputError(f"{name}: expected a path (str or os.PathLike), got {type(path).__name__}")
-
-
-def read_series(
-    path: PathLike,
-    *,
-    time_column: Optional[str] = None,
-    time_unit: Optional[str] = None,
-    radius_column: Optional[str] = None,
-    radius_unit: Optional[str] = None,
-    force_column: Optional[str] = None,
-    force_unit: Optional[str] = None,
-    need_radius: bool = True,
-    need_force: bool = False,
-) -> Series:
-    """Read a data file as the CLI does (its ``--time-column``, ``--time-unit``,
-    ``--radius-column``, ``--radius-unit``, ``--force-column``, ``--force-unit``).
-
-    A CSV-like file with one header row (commas, semicolons or tabs; ``#``
-    comments and blank lines skipped; a decimal comma with semicolons). Columns are
-    found by name, case-insensitively: poroslide's own ``t_s``, ``t_sli_s``,
-    ``t_tot_s``, ``a_m``, ``ft_n`` and lab spellings with a unit (``t [s]``,
-    ``time (min)``, ``a [um]``, ``Ft [mN]``); ``*_column`` picks a header,
-    ``*_unit`` overrides its unit. Values are converted to SI (s, m, N).
-
-    ``need_radius`` (default True) and ``need_force`` make a missing column an
-    error. Raises :class:`DataFileError` with ``file`` and, where it applies, the
-    1-based ``line`` (a cell that is not a number or not finite, time not strictly
-    increasing, a malformed line); a missing file, a missing column or a unit of the
-    wrong kind give ``line = None``.
-    """
-    series = Series._from_native(
-        _native.read_series(
-            _path(path, "path"),
-            _text(time_column, "time_column"),
-            _text(time_unit, "time_unit"),
-            _text(radius_column, "radius_column"),
-            _text(radius_unit, "radius_unit"),
-            _text(force_column, "force_column"),
-            _text(force_unit, "force_unit"),
-            bool(need_radius),
-            bool(need_force),
-        )
-    )
-    return series
-
-
-_COLUMN_OPTIONS = ("time_column", "time_unit", "radius_column", "radius_unit", "force_column", "force_unit")
-
-
-def _series(
-    t: Any,
-    a: Any,
-    ft: Any,
-    file: Any,
-    columns: Dict[str, Optional[str]],
-    *,
-    need_force: bool,
-    name: Optional[str] = None,
-    total_time: bool = False,
-) -> Series:
-    """The series of a fit: a Series passed as ``t``, arrays, or ``file=``."""
-    given_columns: Dict[str, Any] = {k: v for k, v in columns.items() if v is not None}
-    if file is not None:
-        if t is not None or a is not None or ft is not None:
-            raise InvalidInputError("give the data as arrays or as file=, not both")
-        if total_time:
-            raise InvalidInputError("total_time: only for arrays; a file says it with its time column (t_tot_s)")
-        s = read_series(file, need_force=need_force, **given_columns)
-        if name is not None:
-            s.meta["file"] = str(name)
-        return s
-    if given_columns:
-        raise InvalidInputError(f"{', '.join(given_columns)}: column options apply only to file=")
-    if isinstance(t, Series):
-        if a is not None or ft is not None:
-            raise InvalidInputError("give a Series alone, or arrays t, a (and ft)")
-        if total_time:
-            raise InvalidInputError("total_time: only for arrays; a Series carries its time column")
-        s = t
-        if name is not None:
-            s = copy.copy(s)
-            s.meta = dict(s.meta, file=str(name))
-        return s
-    if t is None:
-        raise InvalidInputError("no data: give arrays t and a, a Series, or file=")
-    if a is None:
-        raise InvalidInputError("a: the contact radius (m) is needed")
-    return Series(t, a, ft, name="data" if name is None else str(name), total_time=total_time)
 
 
 # ---- results ---------------------------------------------------------------------------
@@ -863,7 +637,7 @@ def _model_fit(
     if model not in ("numerical", "free"):
         raise InvalidInputError(f"model: expected 'numerical' or 'free', got {model!r}")
     return _native.fit_campaign(
-        file,
+        None if file is None else (file, _campaign_json(file)),
         runs,
         fit_force,
         fit_edge_band,
@@ -877,6 +651,17 @@ def _model_fit(
         friction,
         model == "free",
     )
+
+
+def _campaign_json(path: str) -> str:
+    """The JSON of a campaign file's TOML, for the library's schema; an unreadable
+    file or a TOML syntax error is a :class:`DataFileError` naming it (and the line)."""
+    try:
+        return toml_json(path, None, pathlib.Path(path), lambda message, line: DataFileError(message, file=path, line=line))
+    except FileNotFoundError:
+        raise DataFileError(f"{path}: no such file", file=path) from None
+    except OSError as e:
+        raise DataFileError(f"{path}: cannot read: {e.strerror or e}", file=path) from None
 
 
 def fit_sliding(
@@ -1050,7 +835,7 @@ def fit_campaign(
 
     Runs with the GIL released; Ctrl-C stops it within about one run simulation.
     Raises :class:`DataFileError` for an unusable campaign or data file (with the
-    TOML line where known), :class:`ConvergenceError` where the model fails.
+    TOML line of a syntax error), :class:`ConvergenceError` where the model fails.
     """
     ff = _flag(fit_force, "fit_force")
     fe = _flag(fit_edge_band, "fit_edge_band")
@@ -1089,309 +874,3 @@ def fit_campaign(
         for r in native_runs
     ]
     return FitResult._from_native(d, fixed)
-
-
-# ---- synthetic data --------------------------------------------------------------------------
-
-
-class SynthResult(Result):
-    """Synthetic measurements (the CLI's ``poroslide synth <kind>`` CSV): numpy
-    columns under the CSV's headers — ``t_s``, ``a_m`` for an indentation;
-    ``t_sli_s``, ``t_tot_s``, ``a_m``, ``ft_n`` for sliding and transient runs —
-    and ``truth``, the parameters the data were made from (SI).
-
-    ``series()`` gives a :class:`Series` to fit; ``to_csv(path)`` writes a file
-    that the CLI and :func:`read_series` read back to the same numbers;
-    ``to_pandas()`` the table.
-    """
-
-    @property
-    def kind(self) -> str:
-        """``indentation``, ``sliding`` or ``transient``."""
-        return self.meta["kind"]
-
-    @property
-    def truth(self) -> Dict[str, Any]:
-        """The model's parameters (SI): e.g. ``a0_m``, ``tau_s``, ``modulus_pa``, ``mobility_m4_per_n_s``."""
-        return dict(self.meta["truth"])
-
-    @property
-    def settings(self) -> Dict[str, Any]:
-        """Sampling and noise: ``duration_s``, ``points``, ``noise_m``, ``force_noise_n``, ``seed``, …"""
-        return dict(self.meta["settings"])
-
-    def __getattr__(self, name: str) -> Any:
-        data = self.__dict__.get("data")
-        if data is not None and name in data:
-            return data[name]
-        raise AttributeError(f"'SynthResult' has no attribute '{name}'")
-
-    def __len__(self) -> int:
-        return int(next(iter(self.data.values())).size)
-
-    @property
-    def t(self) -> np.ndarray:
-        """The time column: ``t_s`` of an indentation, ``t_sli_s`` of a sliding run."""
-        return self.data["t_s"] if "t_s" in self.data else self.data["t_sli_s"]
-
-    @property
-    def a(self) -> np.ndarray:
-        """Contact radius, m."""
-        return self.data["a_m"]
-
-    @property
-    def ft(self) -> Optional[np.ndarray]:
-        """Friction force, N (None for an indentation)."""
-        return self.data.get("ft_n")
-
-    def series(self, name: Optional[str] = None) -> Series:
-        """The data as a :class:`Series` (sliding time for sliding runs)."""
-        default = f"synth-{self.kind}"
-        series = Series(self.t, self.a, self.ft, name=name or default)
-        # the header its CSV is read back by (a fit's context records it)
-        series.meta["time_column"] = "t_sli_s" if "t_sli_s" in self.data else "t_s"
-        return series
-
-    def to_csv(self, path: PathLike) -> None:
-        """Write the columns as CSV (``#`` comment lines with the truth, then the
-        CSV header and rows; every float written with its shortest exact
-        representation, so reading the file back gives the same numbers)."""
-        cols = list(self.data)
-        with open(_path(path, "path"), "w", encoding="utf-8") as out:
-            out.write(f"# poroslide synth {self.kind} (Python {self.meta.get('version', '')})\n")
-            out.write("# truth: " + ", ".join(f"{k} = {v!r}" for k, v in self.meta["truth"].items()) + "\n")
-            out.write(",".join(cols) + "\n")
-            for row in zip(*(self.data[c] for c in cols)):
-                out.write(",".join(repr(float(v)) for v in row) + "\n")
-
-
-def _contact(contact: Optional[Contact], film: Optional[Film], radius: Any, load: Any) -> Contact:
-    """The contact of a synth: ``contact=``, or film/radius/load with the CLI's defaults."""
-    if contact is not None:
-        if film is not None or radius is not None or load is not None:
-            raise InvalidInputError("give contact= or film=/radius=/load=, not both")
-        if not isinstance(contact, Contact):
-            raise InvalidInputError(f"contact: expected a poroslide.Contact, got {type(contact).__name__}")
-        return contact
-    return Contact(film, "25.9mm" if radius is None else radius, "200mN" if load is None else load)
-
-
-def _points(points: Any) -> int:
-    """A number of samples, 2 to 10 000 000 (the CLI's ``--points``)."""
-    if isinstance(points, bool) or not isinstance(points, (int, np.integer)):
-        raise InvalidInputError(f"points: expected a whole number of points (>= 2), got {points!r}")
-    if not 2 <= int(points) <= 10_000_000:
-        raise InvalidInputError(f"points: expected 2 to 10000000 points, got {points}")
-    return int(points)
-
-
-def _seed(seed: Any) -> int:
-    """A noise seed (an unsigned 64-bit integer, the CLI's ``--seed``)."""
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < 2**64:
-        raise InvalidInputError(f"seed: expected a whole number from 0 to 2^64 - 1, got {seed!r}")
-    return int(seed)
-
-
-_SYNTH_COLUMNS = {
-    "indentation": ("t_s", "a_m"),
-    "sliding": ("t_sli_s", "t_tot_s", "a_m", "ft_n"),
-    "transient": ("t_sli_s", "t_tot_s", "a_m", "ft_n"),
-}
-
-
-def _synth(kind: str, data: Dict[str, Any], truth: Dict[str, Any], settings: Dict[str, Any]) -> SynthResult:
-    """A SynthResult with the columns in the CLI's CSV order."""
-    from . import __version__
-
-    data = {k: data[k] for k in _SYNTH_COLUMNS[kind]}  # the CSV's column order
-
-    r = SynthResult.__new__(SynthResult)
-    Result.__init__(r, data, {"kind": kind, "truth": truth, "settings": settings, "version": __version__})
-    return r
-
-
-def _friction_truth(fr: Any) -> Dict[str, float]:
-    """The friction law's parameters (defaults filled in) for ``truth``; empty
-    without a law."""
-    if fr is None:
-        return {}
-    c, t0, beta, v_ref = fr
-    return {
-        "friction_prefactor": 1.0 if c is None else c,
-        "interfacial_stress_pa": 0.0 if t0 is None else t0,
-        "interfacial_log_slope_pa": 0.0 if beta is None else beta,
-        "interfacial_reference_velocity_m_per_s": 1e-6 if v_ref is None else v_ref,
-    }
-
-
-def synth_indentation(
-    contact: Optional[Contact] = None,
-    *,
-    film: Optional[Film] = None,
-    radius: Optional[Quantity] = None,
-    load: Optional[Quantity] = None,
-    duration: Quantity = "60s",
-    points: int = 200,
-    time_offset: Quantity = "0s",
-    noise: Quantity = "0.5um",
-    seed: int = 7,
-) -> SynthResult:
-    """A synthetic static indentation — ``poroslide synth indentation``.
-
-    a(t) = a0 ā((t − t0)/τ) under the indentation law (MODEL.md §5, P30), sampled
-    at t = duration·i/points for i = 1…points, first contact at ``time_offset``
-    t0 (a = 0 before), plus white Gaussian noise of standard deviation ``noise``
-    (m) from a ChaCha8 generator seeded by ``seed`` (the same seed gives the same
-    data everywhere). Columns ``t_s``, ``a_m``.
-
-    The contact: ``contact=`` (a :class:`Contact`), or ``film`` (default the
-    PDMA film), ``radius`` (25.9 mm) and ``load`` (200 mN) as the CLI's options;
-    ``Film.from_spec`` gives the CLI's film alternatives. ``truth`` holds a0, τ,
-    E, κ and t0.
-    """
-    c = _contact(contact, film, radius, load)
-    dur = quantity(duration, "time", "duration")
-    n = _points(points)
-    t0 = quantity(time_offset, "time", "time_offset", "non-negative")
-    sd = quantity(noise, "length", "noise", "non-negative")
-    s = _seed(seed)
-    data = _native.synth_indentation(*c._args(), dur, n, t0, sd, s)
-    truth = {
-        "a0_m": c.a0,
-        "tau_s": c.tau,
-        "modulus_pa": c.film.modulus,
-        "mobility_m4_per_n_s": c.film.mobility,
-        "time_offset_s": t0,
-        "thickness_m": c.film.thickness,
-        "probe_radius_m": c.radius,
-        "load_n": c.load,
-    }
-    settings = {"duration_s": dur, "points": n, "noise_m": sd, "seed": s}
-    return _synth("indentation", dict(data), truth, settings)
-
-
-def synth_sliding(
-    contact: Optional[Contact] = None,
-    *,
-    film: Optional[Film] = None,
-    radius: Optional[Quantity] = None,
-    load: Optional[Quantity] = None,
-    velocity: Quantity = "45um/s",
-    static_time: Quantity = "5s",
-    duration: Quantity = "60s",
-    points: int = 200,
-    noise: Quantity = "0.5um",
-    force_noise: Quantity = "0N",
-    seed: int = 7,
-    edge_band: Optional[float] = None,
-    edge_scope: Optional[str] = None,
-    harmonics: Optional[int] = None,
-    config: Optional[NumericalConfig] = None,
-    interfacial_stress: Optional[Quantity] = None,
-    interfacial_log_slope: Optional[Quantity] = None,
-    interfacial_reference_velocity: Optional[Quantity] = None,
-    friction_prefactor: Optional[Quantity] = None,
-) -> SynthResult:
-    """A synthetic static-then-slide run with the numerical model —
-    ``poroslide synth sliding``.
-
-    The friction-law arguments (:func:`friction_args`, MODEL.md §11) add
-    ``A τ_i(v)`` to ``c`` times the poroelastic friction; ``truth`` then records
-    them.
-
-    A static hold of ``static_time``, then sliding at ``velocity`` (MODEL.md §8)
-    with the SI's non-circular model (§7), sampled at ``points`` uniform sliding
-    times from 0 to ``duration`` (both included), plus seeded Gaussian noise:
-    ``noise`` (m) on a, ``force_noise`` (N) on Ft. Columns ``t_sli_s``,
-    ``t_tot_s``, ``a_m``, ``ft_n`` (friction from P28 with prefactor 1).
-
-    The contact as for :func:`synth_indentation`; the numerical model as the
-    CLI's ``edge_band``, ``edge_scope``, ``harmonics`` or a
-    :class:`NumericalConfig`. ``truth`` holds E, κ, a0, τ and Pe0.
-    """
-    c = _contact(contact, film, radius, load)
-    v = quantity(velocity, "velocity", "velocity")
-    ts = quantity(static_time, "time", "static_time", "non-negative")
-    dur = quantity(duration, "time", "duration")
-    n = _points(points)
-    sd = quantity(noise, "length", "noise", "non-negative")
-    fsd = quantity(force_noise, "force", "force_noise", "non-negative")
-    s = _seed(seed)
-    cfg, band = _solver(config, edge_band, edge_scope, harmonics)
-    if band is not None:
-        cfg = dict(cfg or NumericalConfig()._dict(), edge_band=band)
-        NumericalConfig(**cfg)  # validated as the CLI's --edge-band
-    if cfg is not None and cfg == NumericalConfig()._dict():
-        cfg = None  # the default model, built once per process
-    fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
-    data = _native.synth_sliding(*c._args(), v, ts, dur, n, sd, fsd, s, cfg, fr)
-    truth = {
-        "modulus_pa": c.film.modulus,
-        "mobility_m4_per_n_s": c.film.mobility,
-        "a0_m": c.a0,
-        "tau_s": c.tau,
-        "pe0": c.peclet(v),
-        "thickness_m": c.film.thickness,
-        "probe_radius_m": c.radius,
-        "load_n": c.load,
-        "velocity_m_per_s": v,
-        "static_time_s": ts,
-    }
-    truth.update(_friction_truth(fr))
-    settings = {"duration_s": dur, "points": n, "noise_m": sd, "force_noise_n": fsd, "seed": s, "config": cfg}
-    return _synth("sliding", dict(data), truth, settings)
-
-
-def synth_transient(
-    *,
-    steady_radius: Quantity = "128um",
-    relaxation_time: Quantity = "7s",
-    initial_radius: Quantity = "110um",
-    steady_force: Quantity = "30mN",
-    duration: Quantity = "40s",
-    points: int = 200,
-    noise: Quantity = "0.5um",
-    force_noise: Quantity = "0N",
-    seed: int = 7,
-    velocity: Optional[Quantity] = None,
-    interfacial_stress: Optional[Quantity] = None,
-    interfacial_log_slope: Optional[Quantity] = None,
-    interfacial_reference_velocity: Optional[Quantity] = None,
-    friction_prefactor: Optional[Quantity] = None,
-) -> SynthResult:
-    """A synthetic sliding transient under the relaxation law P34 —
-    ``poroslide synth transient``.
-
-    With the friction-law arguments (:func:`friction_args`, MODEL.md §11):
-    Ft = c F_s (a/a_s)^(9/2) + π a² τ_i(v) at the sliding ``velocity`` (needed
-    with ``interfacial_log_slope``; default v_ref).
-
-    a = a_s ã(t/τ_s) from ã(0) = a_ini/a_s (MODEL.md §6) with ``steady_radius``
-    a_s, ``relaxation_time`` τ_s and ``initial_radius`` a_ini (below a_s: an
-    undershoot, above: an overshoot), and Ft = F_s (a/a_s)^(9/2) (P38–P39) with
-    ``steady_force`` F_s, sampled at ``points`` uniform times from 0 to
-    ``duration``, plus seeded Gaussian noise ``noise`` (m) on a and
-    ``force_noise`` (N) on Ft. Columns ``t_sli_s``, ``t_tot_s`` (= t_sli_s),
-    ``a_m``, ``ft_n``.
-    """
-    a_s = quantity(steady_radius, "length", "steady_radius")
-    tau_s = quantity(relaxation_time, "time", "relaxation_time")
-    a_i = quantity(initial_radius, "length", "initial_radius")
-    f_s = quantity(steady_force, "force", "steady_force")
-    dur = quantity(duration, "time", "duration")
-    n = _points(points)
-    sd = quantity(noise, "length", "noise", "non-negative")
-    fsd = quantity(force_noise, "force", "force_noise", "non-negative")
-    s = _seed(seed)
-    fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
-    v = _opt(velocity, "velocity", "velocity")
-    data = _native.synth_transient(a_s, tau_s, a_i, f_s, dur, n, sd, fsd, s, fr, v)
-    truth = {
-        "steady_radius_m": a_s,
-        "relaxation_time_s": tau_s,
-        "initial_radius_m": a_i,
-        "steady_force_n": f_s,
-    }
-    truth.update(_friction_truth(fr))
-    settings = {"duration_s": dur, "points": n, "noise_m": sd, "force_noise_n": fsd, "seed": s}
-    return _synth("transient", dict(data), truth, settings)

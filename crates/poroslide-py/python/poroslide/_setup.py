@@ -255,9 +255,13 @@ class Contact:
     def describe(self, velocity: Optional[Quantity] = None) -> Dict[str, Any]:
         """The scales, exactly as ``poroslide describe --json`` (MODEL.md §2–§3): see
         :func:`poroslide.describe`; with a ``velocity`` also ``pe0``."""
-        from ._simulate import describe
+        return self._describe(velocity)[0]
 
-        return describe(self, velocity)
+    def _describe(self, velocity: Optional[Quantity]) -> Tuple[Dict[str, Any], list]:
+        """The scales and the CLI's warnings of ``poroslide describe``."""
+        v = None if velocity is None else quantity(velocity, "velocity", "velocity")
+        d, w = _native.describe(self._args(), self.film.label, v)
+        return dict(d), list(w)
 
 
 def _invalid(message: str):

@@ -17,6 +17,7 @@ import numpy as np
 from . import _native
 from ._results import Result, as_float_array, check_finite
 from ._setup import Contact, NumericalConfig, Quantity, friction_args, quantity
+from ._toml import toml_json
 from .errors import InvalidInputError
 
 __all__ = [
@@ -173,19 +174,12 @@ def describe(contact: Optional[Contact] = None, velocity: Optional[Quantity] = N
     >>> round(describe(velocity="45um/s")["pe0"], 3)
     6.196
     """
-    return _describe(contact, velocity)[0]
+    return _contact(contact)._describe(velocity)[0]
 
 
 def describe_warnings(contact: Optional[Contact] = None, velocity: Optional[Quantity] = None) -> List[str]:
     """The warnings ``poroslide describe`` prints on stderr for these inputs."""
-    return _describe(contact, velocity)[1]
-
-
-def _describe(contact: Optional[Contact], velocity: Optional[Quantity]) -> Tuple[Dict[str, Any], List[str]]:
-    c = _contact(contact)
-    v = None if velocity is None else quantity(velocity, "velocity", "velocity")
-    d, w = _native.describe(c._args(), c.film.label, v)
-    return dict(d), list(w)
+    return _contact(contact)._describe(velocity)[1]
 
 
 # ----------------------------------------------------------------- results
@@ -765,7 +759,12 @@ def _experiment(path, text, n, m, a_s, cfg_friction, contact, initial_radius) ->
     if contact is not None or initial_radius is not None:
         raise InvalidInputError("contact, initial_radius: an experiment file gives its own")
     cfg, fr = cfg_friction
-    native = _native.run_experiment(None if path is None else str(path), text, "<toml>", n, m, a_s, cfg, fr)
+    name = "<toml>" if path is None else str(path)
+    try:
+        document = toml_json(name, text, path, lambda message, line: InvalidInputError(message))
+    except OSError as e:
+        raise OSError(f"cannot read '{name}': {e.strerror or e}") from e
+    native = _native.run_experiment(name, document, n, m, a_s, cfg, fr)
     return _run_result(native["title"], native["runs"], {"model_choice": native["model"], "points": native["points"]})
 
 

@@ -1,0 +1,182 @@
+//! Campaign files for `poroslide fit campaign` (and `fit_campaign` of the Python
+//! package): film geometry, starting values and one `[[run]]` table per data file
+//! (MODEL.md sections 7-8; see examples/campaign/). The CLI reads them from TOML,
+//! the Python package from the dict of `tomllib`; both deserialize into
+//! [`CampaignFile`] and turn it into the library's [`CampaignRun`]s and
+//! [`CampaignOptions`] with [`CampaignFile::into_inputs`].
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use super::{KeyPath, SchemaError};
+use crate::{
+    parse_quantity, read_series, CampaignOptions, CampaignRun, ColumnChoice, QuantityKind,
+    ReadOptions, RunKind,
+};
+
+/// A campaign file as written, before validation.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignFile {
+    /// Film thickness e0 (default 1.5um).
+    thickness: Option<String>,
+    /// Probe radius R (default 25.9mm).
+    radius: Option<String>,
+    start_modulus: Option<String>,
+    start_mobility: Option<String>,
+    #[serde(default)]
+    fit_edge_band: bool,
+    #[serde(default)]
+    fit_force: bool,
+    edge_band: Option<f64>,
+    #[serde(default)]
+    run: Vec<CampaignEntry>,
+}
+
+/// One `[[run]]`: a data file, its kind, load and columns.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignEntry {
+    file: String,
+    kind: String,
+    load: String,
+    velocity: Option<String>,
+    static_time: Option<String>,
+    time_column: Option<String>,
+    time_unit: Option<String>,
+    radius_column: Option<String>,
+    radius_unit: Option<String>,
+    force_column: Option<String>,
+    force_unit: Option<String>,
+}
+
+/// A quantity with a unit, positive (a time may be zero); `what` names it in errors.
+fn quantity(value: &str, kind: QuantityKind, what: &str, at: KeyPath) -> Result<f64, SchemaError> {
+    let v = parse_quantity(value, kind)
+        .map_err(|e| SchemaError::at(at.clone(), format!("{what}: {e}")))?;
+    if v < 0.0 || (v == 0.0 && kind != QuantityKind::Time) {
+        return Err(SchemaError::at(
+            at,
+            format!("{what} must be positive, got '{value}'"),
+        ));
+    }
+    Ok(v)
+}
+
+impl CampaignFile {
+    /// Validate the campaign into its runs (data series read relative to `dir`, the
+    /// directory of the file) and the fit options; `fit_force` adds the friction
+    /// force to the sliding runs' data as the file's `fit_force` does.
+    pub fn into_inputs(
+        self,
+        dir: &Path,
+        fit_force: bool,
+    ) -> Result<(Vec<CampaignRun>, CampaignOptions), SchemaError> {
+        if self.run.is_empty() {
+            return Err(SchemaError::file("no [[run]] entries"));
+        }
+        let root = KeyPath::root();
+        let fit_force = fit_force || self.fit_force;
+        let mut runs = Vec::new();
+        for (i, r) in self.run.iter().enumerate() {
+            let at = root.key("run").index(i);
+            let what = |s: &str| format!("run {} ({}): {s}", i + 1, r.file);
+            let load = quantity(&r.load, QuantityKind::Force, &what("load"), at.key("load"))?;
+            let kind = match r.kind.trim().to_lowercase().as_str() {
+                "indentation" => RunKind::Indentation,
+                "sliding" => {
+                    let v = r.velocity.as_deref().ok_or_else(|| {
+                        SchemaError::at(at.clone(), what("a sliding run needs 'velocity'"))
+                    })?;
+                    let ts = r.static_time.as_deref().ok_or_else(|| {
+                        SchemaError::at(at.clone(), what("a sliding run needs 'static_time'"))
+                    })?;
+                    RunKind::Sliding {
+                        velocity_m_per_s: quantity(
+                            v,
+                            QuantityKind::Velocity,
+                            &what("velocity"),
+                            at.key("velocity"),
+                        )?,
+                        static_time_s: quantity(
+                            ts,
+                            QuantityKind::Time,
+                            &what("static_time"),
+                            at.key("static_time"),
+                        )?,
+                    }
+                }
+                other => {
+                    return Err(SchemaError::at(
+                        at.key("kind"),
+                        what(&format!(
+                            "kind must be 'indentation' or 'sliding', got '{other}'"
+                        )),
+                    ))
+                }
+            };
+            let use_force = fit_force && matches!(kind, RunKind::Sliding { .. });
+            let columns = ReadOptions {
+                time: ColumnChoice {
+                    name: r.time_column.clone(),
+                    unit: r.time_unit.clone(),
+                },
+                radius: ColumnChoice {
+                    name: r.radius_column.clone(),
+                    unit: r.radius_unit.clone(),
+                },
+                force: ColumnChoice {
+                    name: r.force_column.clone(),
+                    unit: r.force_unit.clone(),
+                },
+                need_radius: true,
+                need_force: use_force,
+            };
+            let series = read_series(&dir.join(&r.file), &columns)?;
+            runs.push(CampaignRun {
+                name: r.file.clone(),
+                series,
+                load_n: load,
+                kind,
+                use_force,
+            });
+        }
+        let mut numerical = crate::NumericalConfig::default();
+        if let Some(w) = self.edge_band {
+            if !(w > 0.0 && w <= 0.5) {
+                return Err(SchemaError::at(
+                    root.key("edge_band"),
+                    format!("edge_band must be in (0, 0.5], got {w}"),
+                ));
+            }
+            numerical.edge_band = w;
+        }
+        let optional = |s: &Option<String>, kind, key: &'static str| {
+            s.as_deref()
+                .map(|s| quantity(s, kind, key, root.key(key)))
+                .transpose()
+        };
+        let options = CampaignOptions {
+            thickness_m: optional(&self.thickness, QuantityKind::Length, "thickness")?
+                .unwrap_or(1.5e-6),
+            probe_radius_m: optional(&self.radius, QuantityKind::Length, "radius")?
+                .unwrap_or(25.9e-3),
+            start_modulus_pa: optional(
+                &self.start_modulus,
+                QuantityKind::Pressure,
+                "start_modulus",
+            )?,
+            start_mobility_m4_per_n_s: optional(
+                &self.start_mobility,
+                QuantityKind::Mobility,
+                "start_mobility",
+            )?,
+            fit_edge_band: self.fit_edge_band,
+            numerical,
+            free_line: None,
+            interrupt: crate::Interrupt::default(),
+        };
+        Ok((runs, options))
+    }
+}
