@@ -12,8 +12,10 @@ mod commands;
 mod csv_bool;
 mod output;
 
-// shared with the Python bindings (src/lib.rs)
-use poroslide_cli::{compare_figure, figures, plot, schema};
+mod schema;
+
+// shared with the Python bindings (crates/poroslide-figures)
+use poroslide_figures::{compare_figure, figures, plot};
 
 use std::process::ExitCode;
 
