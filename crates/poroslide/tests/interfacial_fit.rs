@@ -3,83 +3,19 @@
 //! `β` from a campaign at three velocities), the default changing nothing, and a
 //! steady-state file refused as not identifiable.
 //!
-//! The seeded coverage study of docs/validation.md is the ignored test
-//! `coverage_study` (`cargo test -p poroslide --test interfacial_fit -- --ignored
-//! --nocapture`); the non-ignored tests use a few seeds of the same experiment.
+//! The seeded coverage study of docs/validation.md is the example
+//! `interfacial_coverage` (`cargo run --release -p poroslide --example
+//! interfacial_coverage -- --seeds 100 --seeds-campaign 40`); these tests use a few
+//! seeds of the same experiment, shared with it.
 
+#[path = "../examples/interfacial_coverage/experiment.rs"]
+mod experiment;
+
+use experiment::{fit_stress, options, run, truth, TRUTH_BETA, TRUTH_C, TRUTH_TAU0};
 use poroslide::{
-    fit_campaign, fit_campaign_with_friction, synthetic_sliding_with_friction, CampaignOptions,
-    CampaignRun, ContactSetup, FitError, FitReport, InterfacialFit, InterfacialFriction,
-    MeasurementNoise, NumericalConfig, NumericalModel, Parameter, Protocol, RunKind, Series,
+    fit_campaign, fit_campaign_with_friction, CampaignRun, FitError, FitReport, InterfacialFit,
+    InterfacialFriction, Parameter,
 };
-
-/// The truth of the synthetic experiments: PDMA film, 200 mN, `c = 1`,
-/// `τ_0 = 0.5 MPa` at `v_ref = 1 µm/s`, `β = 0.1 MPa` (about a fifth of the friction
-/// at 45 µm/s is interfacial).
-const TRUTH_C: f64 = 1.0;
-const TRUTH_TAU0: f64 = 0.5e6;
-const TRUTH_BETA: f64 = 0.1e6;
-const RADIUS_NOISE_M: f64 = 0.5e-6;
-const FORCE_NOISE_N: f64 = 0.5e-3;
-
-fn truth(beta: f64) -> InterfacialFriction {
-    InterfacialFriction::new(TRUTH_C, TRUTH_TAU0, beta, 1e-6).unwrap()
-}
-
-fn options() -> CampaignOptions {
-    // PDMA thickness, 25.9 mm probe, default numerical model
-    CampaignOptions::default()
-}
-
-/// A synthetic static-then-slide run (3 s hold, 40 s of sliding, 80 points) with
-/// the law `law`, keeping the samples from `from_s` of sliding on.
-fn run(velocity: f64, law: &InterfacialFriction, seed: u64, from_s: f64) -> CampaignRun {
-    let setup = ContactSetup::paper_default();
-    let model = NumericalModel::new(NumericalConfig::default()).unwrap();
-    let static_time = 3.0;
-    let times = Protocol::uniform_times(0.0, from_s + 40.0, 80);
-    let points = synthetic_sliding_with_friction(
-        &setup,
-        &model,
-        static_time,
-        velocity,
-        &times,
-        &MeasurementNoise {
-            radius_m: RADIUS_NOISE_M,
-            force_n: FORCE_NOISE_N,
-            seed,
-        },
-        law,
-    )
-    .unwrap();
-    let points: Vec<_> = points.into_iter().filter(|p| p.t_sli_s >= from_s).collect();
-    CampaignRun {
-        name: format!("{} um/s, seed {seed}", velocity * 1e6),
-        series: Series {
-            file: format!("synthetic-{seed}.csv"),
-            time_s: points.iter().map(|p| p.t_sli_s).collect(),
-            radius_m: Some(points.iter().map(|p| p.a_m).collect()),
-            force_n: Some(points.iter().map(|p| p.ft_n).collect()),
-            time_column: "t_sli_s".into(),
-            warnings: Vec::new(),
-        },
-        load_n: 0.2,
-        kind: RunKind::Sliding {
-            velocity_m_per_s: velocity,
-            static_time_s: static_time,
-        },
-        use_force: true,
-    }
-}
-
-fn fit_stress(runs: &[CampaignRun], slope: bool) -> Result<FitReport, FitError> {
-    let friction = InterfacialFit {
-        law: InterfacialFriction::default(),
-        fit_stress: true,
-        fit_log_slope: slope,
-    };
-    fit_campaign_with_friction(runs, &options(), &friction, &|| {})
-}
 
 /// Whether each of `parameters` covers its truth in the report's 95 % interval.
 fn covered(report: &FitReport, truths: &[(Parameter, f64)]) -> Vec<bool> {
@@ -162,97 +98,4 @@ fn three_velocities_recover_beta() {
         fit_stress(&one, true),
         Err(FitError::Input { .. })
     ));
-}
-
-/// The coverage study of docs/validation.md: `SEEDS` single-run fits (c, τ_0) and
-/// `SEEDS_CAMPAIGN` three-velocity campaigns (c, τ_0, β). Prints a table.
-#[test]
-#[ignore = "slow: the seeded coverage study of docs/validation.md (minutes)"]
-fn coverage_study() {
-    let seeds: u64 = std::env::var("SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(100);
-    let seeds_campaign: u64 = std::env::var("SEEDS_CAMPAIGN")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(40);
-    let single = [
-        (Parameter::FrictionPrefactor, TRUTH_C),
-        (Parameter::InterfacialStress, TRUTH_TAU0),
-    ];
-    report(
-        "single run, 45 um/s: c, tau_0",
-        &single,
-        (1..=seeds).map(|seed| fit_stress(&[run(45e-6, &truth(0.0), seed, 0.0)], false)),
-    );
-    let campaign = [
-        (Parameter::FrictionPrefactor, TRUTH_C),
-        (Parameter::InterfacialStress, TRUTH_TAU0),
-        (Parameter::InterfacialLogSlope, TRUTH_BETA),
-    ];
-    report(
-        "campaign, 10, 20, 45 um/s: c, tau_0, beta",
-        &campaign,
-        (1..=seeds_campaign).map(|seed| {
-            let data: Vec<CampaignRun> = [10e-6, 20e-6, 45e-6]
-                .iter()
-                .enumerate()
-                .map(|(k, v)| run(*v, &truth(TRUTH_BETA), 1000 * seed + k as u64, 0.0))
-                .collect();
-            fit_stress(&data, true)
-        }),
-    );
-}
-
-fn report(
-    title: &str,
-    truths: &[(Parameter, f64)],
-    fits: impl Iterator<Item = Result<FitReport, FitError>>,
-) {
-    let mut n = 0usize;
-    let mut failed = 0usize;
-    let mut hits = vec![0usize; truths.len()];
-    let mut errors = vec![Vec::new(); truths.len()];
-    let mut stderrs = vec![Vec::new(); truths.len()];
-    let mut correlations: std::collections::BTreeMap<String, Vec<f64>> = Default::default();
-    for fit in fits {
-        n += 1;
-        let Ok(fit) = fit else {
-            failed += 1;
-            continue;
-        };
-        for (k, v) in &fit.extra {
-            if let (true, poroslide::Extra::Number(x)) = (k.starts_with("correlation"), v) {
-                correlations.entry(k.clone()).or_default().push(*x);
-            }
-        }
-        for (k, &(p, t)) in truths.iter().enumerate() {
-            let e = fit.estimate(p).unwrap();
-            hits[k] += usize::from(e.covers(t));
-            errors[k].push((e.value - t) / t);
-            stderrs[k].push(e.stderr / t);
-        }
-    }
-    println!("{title}: {n} seeds, {failed} fits failed");
-    for (k, (p, _)) in truths.iter().enumerate() {
-        let m = errors[k].len().max(1) as f64;
-        let bias = errors[k].iter().sum::<f64>() / m;
-        let rms = (errors[k].iter().map(|e| e * e).sum::<f64>() / m).sqrt();
-        let se = stderrs[k].iter().sum::<f64>() / m;
-        println!(
-            "  {:6} coverage {}/{} = {:.3}; relative error: mean {:+.4}, rms {:.4}; mean stderr {:.4}",
-            p.name(),
-            hits[k],
-            errors[k].len(),
-            hits[k] as f64 / m,
-            bias,
-            rms,
-            se
-        );
-    }
-    for (k, v) in &correlations {
-        let mean = v.iter().sum::<f64>() / v.len() as f64;
-        println!("  mean {k} = {mean:+.3}");
-    }
 }

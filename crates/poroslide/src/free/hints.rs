@@ -1,8 +1,12 @@
 //! Built-in warm starts of the free-line model's default configuration: steady
-//! states at Pe0 = 1.5, 2, …, 25, written by `free::tests::write_steady_hints`
-//! (a warm chain from the circle's limit). A cold steady solve starts from the
-//! nearest one instead of continuing from the circle; its answer is solved and
-//! accepted exactly as without it (test `builtin_hints_do_not_change_answers`).
+//! states at Pe0 = 1.5, 2, …, 25, written by `FreeModel::steady_hints_source`
+//! (example `free_studies write-steady-hints`; a warm chain from the circle's
+//! limit). A cold steady solve starts from the nearest one instead of continuing
+//! from the circle; its answer is solved and accepted exactly as without it
+//! (test `builtin_hints_do_not_change_answers`). The table predates the current
+//! kernels: their generator now gives values up to ≈ 1e-10 apart (test
+//! `the_builtin_hints_are_reproduced`); it is kept, as a hint moves a cold answer
+//! by up to 1e-8.
 
 /// One steady state: Pe0, ā_s, θ_d, the free arc's node values, the offset and the
 /// dense check's pinned angle number.

@@ -13,7 +13,7 @@ use nalgebra::DMatrix;
 
 use crate::numerical::Best3;
 
-use super::FreeError;
+use super::LineFailure;
 
 /// A function compiled twice, for the baseline x86-64 and for AVX2, the second taken
 /// where the processor has AVX2 (detected at run time, once). The body's operations
@@ -162,11 +162,6 @@ pub(crate) struct LsTangent {
 }
 
 impl LsFactor {
-    #[cfg(test)]
-    pub fn amat_for_tests(&self) -> &DMatrix<f64> {
-        &self.amat
-    }
-
     /// The collocation angles of this system.
     pub fn angles(&self) -> &[f64] {
         &self.angles
@@ -336,7 +331,7 @@ impl Kernels {
     /// equations, [`Self::semi_normal`], or a Householder QR where those are
     /// ill-conditioned).
     #[cfg(test)]
-    pub fn coefficients(&self, c: &dyn Contour) -> Result<(Vec<f64>, Vec<f64>), FreeError> {
+    pub fn coefficients(&self, c: &dyn Contour) -> Result<(Vec<f64>, Vec<f64>), LineFailure> {
         self.coefficients_factored(c).map(|(ab, _)| ab)
     }
 
@@ -346,7 +341,7 @@ impl Kernels {
     pub fn coefficients_factored(
         &self,
         c: &dyn Contour,
-    ) -> Result<(Coefficients, Option<LsFactor>), FreeError> {
+    ) -> Result<(Coefficients, Option<LsFactor>), LineFailure> {
         let n = self.harmonics + 1;
         let tk = c.kink();
         let angles = self.collocation_angles(tk);
@@ -358,7 +353,7 @@ impl Kernels {
         for (i, &th) in angles.iter().enumerate() {
             let rho = c.rho(th);
             if !(rho > 0.0 && rho.is_finite()) {
-                return Err(FreeError::InvalidLine { theta: th, rho });
+                return Err(LineFailure::InvalidLine { theta: th, rho });
             }
             rhos.push(rho);
             let (s, co) = th.sin_cos();
@@ -386,18 +381,18 @@ impl Kernels {
                 let diag = r.diagonal();
                 let dmax = diag.amax();
                 if dmax == 0.0 || diag.iter().any(|d| d.abs() <= 1e-15 * dmax) {
-                    return Err(FreeError::LeastSquaresFailed);
+                    return Err(LineFailure::LeastSquares);
                 }
                 let x = r
                     .solve_upper_triangular(&rhs.rows(0, n))
-                    .ok_or(FreeError::LeastSquaresFailed)?;
+                    .ok_or(LineFailure::LeastSquares)?;
                 (r, x)
             }
         };
         let alpha: Vec<f64> = (0..n).map(|j| x[(j, 0)] * scale[j]).collect();
         let beta: Vec<f64> = (0..n).map(|j| x[(j, 1)] * scale[j]).collect();
         if alpha.iter().chain(&beta).any(|v| !v.is_finite()) {
-            return Err(FreeError::LeastSquaresFailed);
+            return Err(LineFailure::LeastSquares);
         }
         let factor = LsFactor {
             kink: tk,
@@ -456,7 +451,7 @@ impl Kernels {
         f: &LsFactor,
         t: &LsTangent,
         c: &dyn Contour,
-    ) -> Result<Option<Coefficients>, FreeError> {
+    ) -> Result<Option<Coefficients>, LineFailure> {
         if c.kink() != f.kink {
             return Ok(None);
         }
@@ -467,7 +462,7 @@ impl Kernels {
         for (i, &th) in f.angles.iter().enumerate() {
             let rho = c.rho(th);
             if !(rho > 0.0 && rho.is_finite()) {
-                return Err(FreeError::InvalidLine { theta: th, rho });
+                return Err(LineFailure::InvalidLine { theta: th, rho });
             }
             let d = rho - f.rho[i];
             if d != 0.0 {
@@ -494,11 +489,11 @@ impl Kernels {
         let z =
             f.r.tr_solve_upper_triangular(&y)
                 .and_then(|z| f.r.solve_upper_triangular(&z))
-                .ok_or(FreeError::LeastSquaresFailed)?;
+                .ok_or(LineFailure::LeastSquares)?;
         let x = &f.x + z;
         let (alpha, beta) = (unscale(&x, 0), unscale(&x, 1));
         if alpha.iter().chain(&beta).any(|v| !v.is_finite()) {
-            return Err(FreeError::LeastSquaresFailed);
+            return Err(LineFailure::LeastSquares);
         }
         Ok(Some((alpha, beta)))
     }
@@ -515,11 +510,11 @@ impl Kernels {
         &self,
         f: &LsFactor,
         c: &dyn Contour,
-    ) -> Result<Coefficients, FreeError> {
+    ) -> Result<Coefficients, LineFailure> {
         let (m, n) = f.amat.shape();
         let angles = self.collocation_angles(c.kink());
         if angles.len() != m {
-            return Err(FreeError::LeastSquaresFailed);
+            return Err(LineFailure::LeastSquares);
         }
         let mut zr = Vec::with_capacity(m);
         let mut zi = Vec::with_capacity(m);
@@ -527,7 +522,7 @@ impl Kernels {
         for (i, &th) in angles.iter().enumerate() {
             let rho = c.rho(th);
             if !(rho > 0.0 && rho.is_finite()) {
-                return Err(FreeError::InvalidLine { theta: th, rho });
+                return Err(LineFailure::InvalidLine { theta: th, rho });
             }
             let (sn, co) = th.sin_cos();
             zr.push(rho * co);
@@ -557,12 +552,12 @@ impl Kernels {
         let z =
             f.r.tr_solve_upper_triangular(&y)
                 .and_then(|z| f.r.solve_upper_triangular(&z))
-                .ok_or(FreeError::LeastSquaresFailed)?;
+                .ok_or(LineFailure::LeastSquares)?;
         let x = &f.x + z;
         let alpha: Vec<f64> = (0..n).map(|j| x[(j, 0)] * f.scale[j]).collect();
         let beta: Vec<f64> = (0..n).map(|j| x[(j, 1)] * f.scale[j]).collect();
         if alpha.iter().chain(&beta).any(|v| !v.is_finite()) {
-            return Err(FreeError::LeastSquaresFailed);
+            return Err(LineFailure::LeastSquares);
         }
         Ok((alpha, beta))
     }
@@ -579,7 +574,7 @@ impl Kernels {
         t: &LsTangent,
         basis: &[f64],
         k: usize,
-    ) -> Result<(DMatrix<f64>, DMatrix<f64>), FreeError> {
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), LineFailure> {
         let (m, n) = f.amat.shape();
         // Only the rows on the free arc move with the nodes (the footprint half of the
         // collocation angles has ρ̄ = 1 whatever they are): the product over those.
@@ -609,11 +604,11 @@ impl Kernels {
         let z =
             f.r.tr_solve_upper_triangular(&y)
                 .and_then(|z| f.r.solve_upper_triangular(&z))
-                .ok_or(FreeError::LeastSquaresFailed)?;
+                .ok_or(LineFailure::LeastSquares)?;
         let da = DMatrix::from_fn(n, k, |r, j| z[(r, j)] * f.scale[r]);
         let db = DMatrix::from_fn(n, k, |r, j| z[(r, k + j)] * f.scale[r]);
         if da.iter().chain(db.iter()).any(|v| !v.is_finite()) {
-            return Err(FreeError::LeastSquaresFailed);
+            return Err(LineFailure::LeastSquares);
         }
         Ok((da, db))
     }
@@ -653,7 +648,7 @@ impl Kernels {
     /// Coefficients and the shape integrals: radial integrals exact (the integrands
     /// are polynomials in `r̄` times `cos nθ`), θ by Gauss–Legendre on each panel.
     #[cfg(test)]
-    pub fn shape(&self, c: &dyn Contour) -> Result<LineShape, FreeError> {
+    pub fn shape(&self, c: &dyn Contour) -> Result<LineShape, LineFailure> {
         let (alpha, beta) = self.coefficients(c)?;
         Ok(self.integrals(c, alpha, beta))
     }
@@ -777,8 +772,8 @@ impl Kernels {
     /// (bisection on a sample grid) and integrated exactly.
     pub fn dissipation(&self, c: &dyn Contour, alpha: &[f64]) -> f64 {
         // The line's own panels with a break at π/2: 3e-10–9.4e-8 relative to a
-        // 32-sub-panel, 200-bracket reference at Pe0 6–20 (study
-        // `dissipation_resolution`; 4 sub-panels without the break gave 1e-7–6e-7 at
+        // 32-sub-panel, 200-bracket reference at Pe0 6–20 (test
+        // `the_dissipation_integral_is_resolved`; 4 sub-panels without the break gave 1e-7–6e-7 at
         // 4.7 times the cost). The brackets only find the sign changes (the
         // antiderivative is exact between them): half the degree gives the same digits
         // as twice that.

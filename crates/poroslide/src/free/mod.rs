@@ -61,77 +61,23 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::numerical::{brent_min, EdgeScope};
-use crate::physics::circular::{
-    circle_admissible_below, circular_friction_ratio, indentation_rate,
-};
+use crate::physics::circular::{circular_friction_ratio, indentation_rate};
 
+mod error;
+mod hint_table;
 mod hints;
 mod kernels;
 mod line;
+mod strategy;
 #[cfg(test)]
 mod tests;
 
+pub use error::{Attempt, FreeError, LineFailure, Strategy};
 pub(crate) use kernels::Params;
 #[cfg(test)]
 pub(crate) use kernels::{Contour, SiEllipse};
 use kernels::{IntTangent, Kernels, LineShape, LsFactor, LsTangent, RayCoefficients};
 pub use line::ContourLine;
-
-/// Errors of the free-line model; every variant carries the offending numbers.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum FreeError {
-    /// A configuration option is out of range.
-    #[error("invalid free-line option `{option}` = {value}: expected {expected}")]
-    InvalidConfig {
-        /// Option name.
-        option: &'static str,
-        /// Offending value.
-        value: f64,
-        /// What was expected.
-        expected: &'static str,
-    },
-    /// `Pe0` negative, non-finite or above 100.
-    #[error("invalid Péclet number Pe0 = {pe0}: expected finite 0 ≤ Pe0 ≤ 100")]
-    InvalidPeclet {
-        /// Offending Péclet number.
-        pe0: f64,
-    },
-    /// `ā` not finite or not in `(0, 10]`.
-    #[error("invalid reduced contact radius ā = {abar}: expected finite 0 < ā ≤ 10")]
-    InvalidRadius {
-        /// Offending radius.
-        abar: f64,
-    },
-    /// A line with a non-positive radius somewhere.
-    #[error("invalid contact line: ρ̄({theta}) = {rho}")]
-    InvalidLine {
-        /// Angle.
-        theta: f64,
-        /// Radius there.
-        rho: f64,
-    },
-    /// The least-squares series solve is rank deficient or non-finite.
-    #[error("least-squares series solve failed on the free contact line")]
-    LeastSquaresFailed,
-    /// The line solve did not converge (a bug: please report Pe0 and ā).
-    #[error("free contact line not found at Pe0 = {pe0}, {}: {reason} (please report)", radius_text(*abar))]
-    NotConverged {
-        /// Péclet number.
-        pe0: f64,
-        /// Reduced radius (`None` in steady state, where it is an unknown).
-        abar: Option<f64>,
-        /// What failed.
-        reason: String,
-    },
-}
-
-fn radius_text(abar: Option<f64>) -> String {
-    match abar {
-        Some(a) => format!("ā = {a}"),
-        None => "steady state".to_string(),
-    }
-}
 
 /// Options of the free-line model (MODEL.md §10).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -352,6 +298,15 @@ impl FreeState {
         self.line.is_circle()
     }
 
+    /// The number of the dense check's angle whose margin fixed the offset (the
+    /// offset was solved for with that angle's margin at its goal, 1e-5), `None`
+    /// where no offset was needed, on the circle, and where the fallback secant on
+    /// the offset answered. Angles are numbered along the dense check of
+    /// [`FreeModel::dense_margin`], from θ = 0.
+    pub fn pinned_angle(&self) -> Option<usize> {
+        self.pin
+    }
+
     /// `ρ̄(π)`: the rear radius in units of `a` (the SI's ζ for an SI line).
     pub fn rear_rho(&self) -> f64 {
         self.line.radius(PI)
@@ -411,14 +366,6 @@ impl Problem {
         match self {
             Problem::Steady { .. } => None,
             Problem::Rate { abar, .. } => Some(abar),
-        }
-    }
-
-    fn fail(self, reason: impl Into<String>) -> FreeError {
-        FreeError::NotConverged {
-            pe0: self.pe0(),
-            abar: self.abar(),
-            reason: reason.into(),
         }
     }
 }
@@ -541,21 +488,20 @@ struct Solution {
 impl Solution {
     /// A converged iteration's line, refused if it collapsed onto the apex.
     fn converged(
-        prob: Problem,
         eval: Eval,
         (iterations, evaluations): (usize, usize),
         jac: Option<DMatrix<f64>>,
         jac_moved: f64,
         offset: f64,
         pin: Option<usize>,
-    ) -> Result<Self, FreeError> {
+    ) -> Result<Self, LineFailure> {
         if eval
             .line
             .arc_values()
             .iter()
             .any(|&v| v <= NODE_FLOOR + 1e-9)
         {
-            return Err(prob.fail("the line collapsed onto the apex"));
+            return Err(LineFailure::Collapsed);
         }
         Ok(Solution {
             eval,
@@ -635,41 +581,6 @@ impl FreeModel {
         self.steady_as(pe0, hint, Mode::FULL)
     }
 
-    fn steady_as(
-        &self,
-        pe0: f64,
-        hint: Option<&FreeState>,
-        mode: Mode,
-    ) -> Result<FreeState, FreeError> {
-        let at = |p: f64| Problem::Steady { pe0: p };
-        let builtin = self.builtin_steady_hint(pe0);
-        // The caller's hint first, then the built-in one nearest in Pe0 (the default
-        // configuration only), then continuation from the circle.
-        for h in hint.into_iter().chain(builtin.as_ref()) {
-            if !(self.usable_hint(h) && h.abar_dot == 0.0) {
-                continue;
-            }
-            if let Ok(s) = self.solve_line(
-                at(pe0),
-                h.line.clone(),
-                Some(h.abar),
-                h.jacobian.as_deref(),
-                Self::offset_hint(h),
-                h.line_evaluation.as_ref(),
-            ) {
-                if let Ok(st) = self.accept(at(pe0), s, mode) {
-                    return Ok(st);
-                }
-            }
-            if let Ok(st) = self.continuation(at, h.pe0, pe0, h.line.clone(), h.abar, mode) {
-                return Ok(st);
-            }
-        }
-        let p0 = pe0.min(1.2);
-        let line = self.near_circle_guess(1.0, 0.0, p0);
-        self.continuation(at, p0, pe0, line, 1.0, mode)
-    }
-
     /// The instantaneous state at `(ā, Pe0)` (unknowns `ā̇`, `ρ̄(·)`): the circle
     /// (indentation law P29, exactly) iff `ā⁵Pe0 ≤ 1`, else by continuation in ā from
     /// near `ā = Pe0^{−1/5}`. Domain `0 < ā ≤ 10`, `0 ≤ Pe0 ≤ 100`.
@@ -709,71 +620,6 @@ impl FreeModel {
         self.rate_as((abar, pe0), hint, Mode { derived })
     }
 
-    /// One attempt at a non-circular rate: from the hint, by continuation from it,
-    /// then by continuation from the nearer of the circle's limit and the steady state,
-    /// then from the other.
-    fn rate_as(
-        &self,
-        (abar, pe0): (f64, f64),
-        hint: Option<&FreeState>,
-        mode: Mode,
-    ) -> Result<FreeState, FreeError> {
-        let prob = Problem::Rate { abar, pe0 };
-        let at = |a: f64| Problem::Rate { abar: a, pe0 };
-        if let Some(h) = hint.filter(|h| self.usable_hint(h)) {
-            if let Ok(s) = self.solve_line(
-                prob,
-                h.line.clone(),
-                None,
-                h.jacobian.as_deref(),
-                Self::offset_hint(h),
-                h.line_evaluation.as_ref(),
-            ) {
-                if let Ok(st) = self.accept(prob, s, mode) {
-                    return Ok(st);
-                }
-            }
-            // Continued from the hint unless the circle's limit is nearer (just past
-            // it the free arc is short and changes fast: from a hint 0.4 % further
-            // out at Pe0 = 10 this took 0.8 s, from the limit ≈ 10 ms).
-            let limit_nearer = abar - circle_admissible_below(pe0) < (abar - h.abar).abs();
-            if h.pe0 == pe0 && h.abar_dot != 0.0 && !limit_nearer {
-                if let Ok(st) = self.continuation(at, h.abar, abar, h.line.clone(), h.abar, mode) {
-                    return Ok(st);
-                }
-            }
-        }
-        // Cold: by continuation in ā from whichever end of the non-circular range is
-        // nearer — the circle's limit ā⁵Pe0 = 1 (a_c) or the steady state at the same
-        // Pe0 — then from the other. Measured (study `cold_rate_paths`): just past the
-        // circle's limit the continuation from the steady state crosses the band where
-        // the free arc is short in 1.5–4 s, the one from the limit takes ≈ 10 ms; near
-        // the steady radius (0.9 ā_s) the order reverses (≈ 20 ms against 0.4 s). Both
-        // reach the same state (to ≈ 3e-7 in ā̇ at Pe0 = 25), so the choice only
-        // decides the cost.
-        let a_c = circle_admissible_below(pe0);
-        let from_limit = || {
-            let a0 = abar.min(a_c * 1.03);
-            let b = a0 * indentation_rate(a0);
-            let line = self.near_circle_guess(a0, b, pe0);
-            self.continuation(at, a0, abar, line, a0, mode)
-        };
-        let steady = if pe0 > 1.0 {
-            self.steady_as(pe0, None, Mode { derived: false }).ok()
-        } else {
-            None
-        };
-        let Some(s) = steady else {
-            return from_limit();
-        };
-        let from_steady = || self.continuation(at, s.abar, abar, s.line.clone(), s.abar, mode);
-        if abar - a_c < s.abar - abar {
-            from_limit().or_else(|_| from_steady())
-        } else {
-            from_steady().or_else(|_| from_limit())
-        }
-    }
-
     /// The dense check of a state's line: the smallest rescaled band margin over
     /// `check_samples` angles per node interval of the free arc and as many on the
     /// footprint, `4 band_samples` depths, refined — the criterion of §10 on the whole
@@ -796,7 +642,13 @@ impl FreeModel {
         line: ContourLine,
     ) -> Result<FreeState, FreeError> {
         let prob = Self::problem_of(like);
-        let e = self.evaluate(prob, line, Some(like.abar))?;
+        let e = self
+            .evaluate(prob, line, Some(like.abar))
+            .map_err(|failure| FreeError::LineNotEvaluated {
+                pe0: prob.pe0(),
+                abar: prob.abar(),
+                failure,
+            })?;
         let mut st = self.state_of(prob, &e, 0, 1, true);
         st.dense_margin = self
             .dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params)
@@ -886,7 +738,7 @@ impl FreeModel {
         prob: Problem,
         line: ContourLine,
         guess: Option<f64>,
-    ) -> Result<Eval, FreeError> {
+    ) -> Result<Eval, LineFailure> {
         let (shape, factor) = if line.is_circle() {
             (LineShape::circle(self.config.harmonics), None)
         } else {
@@ -911,7 +763,7 @@ impl FreeModel {
         tangent: Option<&(LsTangent, IntTangent)>,
         line: ContourLine,
         guess: Option<f64>,
-    ) -> Result<Eval, FreeError> {
+    ) -> Result<Eval, LineFailure> {
         if let (Some(f), Some((t, ti))) = (base.factor.as_deref(), tangent) {
             if !line.is_circle() {
                 if let Some((alpha, beta)) = self.kernels.linearized(f, t, &line)? {
@@ -941,11 +793,11 @@ impl FreeModel {
         shape: LineShape,
         factor: Option<Arc<LsFactor>>,
         guess: Option<f64>,
-    ) -> Result<Eval, FreeError> {
+    ) -> Result<Eval, LineFailure> {
         let (abar, abar_dot) = match prob {
             Problem::Steady { pe0 } => {
                 let a = steady_radius(shape.elastic, pe0 * shape.lift, guess.unwrap_or(1.0))
-                    .ok_or_else(|| prob.fail("no steady radius solves the force balance"))?;
+                    .ok_or(LineFailure::NoSteadyRadius)?;
                 (a, 0.0)
             }
             Problem::Rate { abar, pe0 } => {
@@ -956,7 +808,7 @@ impl FreeModel {
             }
         };
         if !(abar.is_finite() && abar_dot.is_finite()) {
-            return Err(prob.fail("non-finite force balance"));
+            return Err(LineFailure::NonFiniteBalance);
         }
         let params = self.params(prob, abar, abar_dot);
         Ok(Eval {
@@ -1218,7 +1070,7 @@ impl FreeModel {
         depths: &[f64],
         (t, ti): &(LsTangent, IntTangent),
         extra: Option<(f64, f64)>,
-    ) -> Result<Option<DMatrix<f64>>, FreeError> {
+    ) -> Result<Option<DMatrix<f64>>, LineFailure> {
         let Some(f) = e.factor.as_deref() else {
             return Ok(None);
         };
@@ -1341,9 +1193,9 @@ impl FreeModel {
         line: ContourLine,
         guess: Option<f64>,
         c: f64,
-    ) -> Result<Solution, FreeError> {
+    ) -> Result<Solution, LineFailure> {
         if line.is_circle() {
-            return Err(prob.fail("a circle cannot start the free-arc solve"));
+            return Err(LineFailure::CircleStart);
         }
         let e = self.evaluate(prob, line, guess)?;
         self.newton(prob, e, 1, c, false, None)
@@ -1362,21 +1214,14 @@ impl FreeModel {
         c: f64,
         joint: bool,
         jac0: Option<(DMatrix<f64>, f64)>,
-    ) -> Result<Solution, FreeError> {
+    ) -> Result<Solution, LineFailure> {
         let tol = self.config.tolerance;
         let stall = 3e-3f64.max(1e3 * tol);
         let mut buf = Vec::new();
         if start.line.is_circle() {
-            return Err(prob.fail("a circle cannot start the free-arc solve"));
+            return Err(LineFailure::CircleStart);
         }
         let td0 = start.line.detachment_angle();
-        let line_of = |x: &DVector<f64>| {
-            if joint {
-                ContourLine::new(x[0], &x.as_slice()[1..])
-            } else {
-                ContourLine::new(td0, x.as_slice())
-            }
-        };
         let mut e = start;
         let mut x = if joint {
             let mut v = vec![td0];
@@ -1406,15 +1251,6 @@ impl FreeModel {
         let mut chord_prev: Option<f64> = None;
         let mut fresh = false;
         let mut it = 0;
-        let clampx = |v: &mut DVector<f64>| {
-            for (i, y) in v.iter_mut().enumerate() {
-                *y = if joint && i == 0 {
-                    y.clamp(0.05, PI - 1e-3)
-                } else {
-                    y.clamp(NODE_FLOOR, NODE_CAP)
-                };
-            }
-        };
         let mut last_step: Option<DVector<f64>> = None;
         // Columns by full evaluations once the first-order ones failed to give a
         // descent direction (they are first order in the line's change only).
@@ -1427,57 +1263,19 @@ impl FreeModel {
                 {
                     break;
                 }
-                return Err(prob.fail(format!(
-                    "Newton did not converge (max residual {:.3e})",
-                    f.amax()
-                )));
+                return Err(LineFailure::NotConverged {
+                    max_residual: f.amax(),
+                });
             }
             if jac.is_none() {
-                let mut jm = DMatrix::zeros(rows, n);
-                // The node columns share the line's least-squares factorization.
-                let tangent = e.factor.as_ref().filter(|_| !exact_columns).map(|f| {
-                    let ti = self
-                        .kernels
-                        .integral_tangent(&e.line, &e.shape.alpha, &e.shape.beta);
-                    (f.tangent(), ti)
-                });
-                // Contour scope: each row at the band depth of its minimum on the
-                // base line (envelope theorem), differenced against the same rows.
-                let depths = f_depths.clone();
-                // The node columns analytically (first order in the line's change, as the
-                // finite differences of the linearized evaluations were): one pass for
-                // all columns; θ_d, which moves the collocation, by a difference.
-                let analytic = match (&depths, &tangent) {
-                    (Some(d), Some(tg)) => self.node_jacobian(prob, &e, joint, d, tg, None)?,
-                    _ => None,
-                };
-                let f_base = match (&depths, &analytic) {
-                    (_, Some(_)) if !joint => f.clone(), // unused
-                    (Some(d), _) => self.residuals_at_depths(&e, c, joint, d, &mut buf),
-                    (None, _) => f.clone(),
-                };
-                for col in 0..n {
-                    if let Some(a) = &analytic {
-                        if !(joint && col == 0) {
-                            jm.set_column(col, &a.column(col - joint as usize));
-                            continue;
-                        }
-                    }
-                    let mut v = x.clone();
-                    let hstep = if joint && col == 0 { 1e-7 } else { -1e-7 };
-                    v[col] += hstep;
-                    let ej =
-                        self.evaluate_near(prob, &e, tangent.as_ref(), line_of(&v), Some(e.abar))?;
-                    evals += 1;
-                    let fj = match &depths {
-                        Some(d) => self.residuals_at_depths(&ej, c, joint, d, &mut buf),
-                        None => self.residuals(&ej, c, joint, &mut buf),
-                    };
-                    for row in 0..rows {
-                        jm[(row, col)] = (fj[row] - f_base[row]) / hstep;
-                    }
-                }
-                jac = Some(jm);
+                let start = (&e, &x, &f, f_depths.as_deref());
+                jac = Some(self.fresh_jacobian(
+                    prob,
+                    start,
+                    (c, joint, !exact_columns),
+                    &mut evals,
+                    &mut buf,
+                )?);
                 svd = None;
                 fresh = true;
                 moved = 0.0;
@@ -1493,7 +1291,7 @@ impl FreeModel {
                 Some(s) if s.iter().all(|v| v.is_finite()) => s,
                 _ => {
                     if fresh {
-                        return Err(prob.fail("singular Jacobian"));
+                        return Err(LineFailure::SingularJacobian);
                     }
                     jac = None;
                     continue;
@@ -1514,26 +1312,14 @@ impl FreeModel {
             // model predicts (2λ‖J s‖² for a Gauss–Newton step), as a least-squares
             // residual does not vanish at the solution.
             let predicted = 2.0 * (jm * &step).norm_squared();
-            let mut lambda = 1.0;
-            let mut accepted = None;
-            for _ in 0..12 {
-                let mut v = &x + lambda * &step;
-                clampx(&mut v);
-                if let Ok(en) = self.evaluate(prob, line_of(&v), Some(e.abar)) {
-                    evals += 1;
-                    let (fnew, dnew) = self.residuals_with_depths(&en, c, joint, &mut buf);
-                    let enough = if square {
-                        fnew.norm() < (1.0 - 1e-4 * lambda) * f0 || fnew.amax() <= tol
-                    } else {
-                        fnew.norm_squared() <= f0 * f0 - 1e-4 * lambda * predicted
-                    };
-                    if enough {
-                        accepted = Some((en, v, fnew, dnew));
-                        break;
-                    }
-                }
-                lambda *= 0.5;
-            }
+            let (lambda, accepted) = self.line_search(
+                prob,
+                (&e, &x, &step),
+                (f0, predicted),
+                (c, joint, square),
+                &mut evals,
+                &mut buf,
+            );
             match accepted {
                 Some((en, v, fnew, dnew)) => {
                     let dx = &v - &x;
@@ -1589,17 +1375,122 @@ impl FreeModel {
                             // is the definition, decides.
                             break;
                         }
-                        return Err(prob.fail(format!(
-                            "line search failed with max residual {:.3e} (step {:.3e})",
-                            f.amax(),
-                            step.amax()
-                        )));
+                        return Err(LineFailure::LineSearch {
+                            max_residual: f.amax(),
+                            step: step.amax(),
+                        });
                     }
                     jac = None;
                 }
             }
         }
-        Solution::converged(prob, e, (it, evals), jac, moved, c, None)
+        Solution::converged(e, (it, evals), jac, moved, c, None)
+    }
+
+    /// A fresh Jacobian of the residuals at `(e, x)` (residuals `f` at band depths
+    /// `depths`): the node columns analytically from the line's least-squares
+    /// factorization where it has one and `(c, joint, analytic)` allows it (first
+    /// order in the line's change, as the finite differences of the linearized
+    /// evaluations were: one pass for all columns), θ_d, which moves the
+    /// collocation, and the rest by differences.
+    fn fresh_jacobian(
+        &self,
+        prob: Problem,
+        (e, x, f, depths): (&Eval, &DVector<f64>, &DVector<f64>, Option<&[f64]>),
+        (c, joint, analytic_allowed): (f64, bool, bool),
+        evals: &mut usize,
+        buf: &mut Vec<f64>,
+    ) -> Result<DMatrix<f64>, LineFailure> {
+        let (rows, n) = (f.len(), x.len());
+        let td0 = e.line.detachment_angle();
+        let mut jm = DMatrix::zeros(rows, n);
+        // The node columns share the line's least-squares factorization.
+        let tangent = e.factor.as_ref().filter(|_| analytic_allowed).map(|fa| {
+            let ti = self
+                .kernels
+                .integral_tangent(&e.line, &e.shape.alpha, &e.shape.beta);
+            (fa.tangent(), ti)
+        });
+        // Contour scope: each row at the band depth of its minimum on the base line
+        // (envelope theorem), differenced against the same rows.
+        let analytic = match (depths, &tangent) {
+            (Some(d), Some(tg)) => self.node_jacobian(prob, e, joint, d, tg, None)?,
+            _ => None,
+        };
+        let f_base = match (depths, &analytic) {
+            (_, Some(_)) if !joint => f.clone(), // unused
+            (Some(d), _) => self.residuals_at_depths(e, c, joint, d, buf),
+            (None, _) => f.clone(),
+        };
+        for col in 0..n {
+            if let Some(a) = &analytic {
+                if !(joint && col == 0) {
+                    jm.set_column(col, &a.column(col - joint as usize));
+                    continue;
+                }
+            }
+            let mut v = x.clone();
+            let hstep = if joint && col == 0 { 1e-7 } else { -1e-7 };
+            v[col] += hstep;
+            let ej = self.evaluate_near(
+                prob,
+                e,
+                tangent.as_ref(),
+                newton_line(&v, joint, td0),
+                Some(e.abar),
+            )?;
+            *evals += 1;
+            let fj = match depths {
+                Some(d) => self.residuals_at_depths(&ej, c, joint, d, buf),
+                None => self.residuals(&ej, c, joint, buf),
+            };
+            for row in 0..rows {
+                jm[(row, col)] = (fj[row] - f_base[row]) / hstep;
+            }
+        }
+        Ok(jm)
+    }
+
+    /// The backtracking line search along `step` from `(e, x)`: the step length
+    /// (1, ½, …, 12 halvings) and the first iterate with a sufficient decrease
+    /// (Armijo) of ‖f‖² — relative to the decrease the linear model predicts
+    /// (`predicted`, 2λ‖J s‖² for a Gauss–Newton step), as a least-squares residual
+    /// does not vanish at the solution; for a square system ‖f‖ itself. `None` if no
+    /// length decreased it.
+    #[allow(clippy::type_complexity)]
+    fn line_search(
+        &self,
+        prob: Problem,
+        (e, x, step): (&Eval, &DVector<f64>, &DVector<f64>),
+        (f0, predicted): (f64, f64),
+        (c, joint, square): (f64, bool, bool),
+        evals: &mut usize,
+        buf: &mut Vec<f64>,
+    ) -> (
+        f64,
+        Option<(Eval, DVector<f64>, DVector<f64>, Option<Vec<f64>>)>,
+    ) {
+        let tol = self.config.tolerance;
+        let td0 = e.line.detachment_angle();
+        let mut lambda = 1.0;
+        for _ in 0..12 {
+            let mut v = x + lambda * step;
+            clamp_unknowns(&mut v, joint);
+            if let Ok(en) = self.evaluate(prob, newton_line(&v, joint, td0), Some(e.abar)) {
+                *evals += 1;
+                let (fnew, dnew) = self.residuals_with_depths(&en, c, joint, buf);
+                let enough = if square {
+                    fnew.norm() < (1.0 - 1e-4 * lambda) * f0 || fnew.amax() <= tol
+                } else {
+                    fnew.norm_squared() <= f0 * f0 - 1e-4 * lambda * predicted
+                };
+                if enough {
+                    return (lambda, Some((en, v, fnew, dnew)));
+                }
+            }
+            lambda *= 0.5;
+        }
+        (lambda, None)
     }
 
     /// The offset-pinned Gauss–Newton solve (contour scope, θ_d an unknown): the
@@ -1621,10 +1512,10 @@ impl FreeModel {
         c0: f64,
         pin: usize,
         jac0: Option<&DMatrix<f64>>,
-    ) -> Result<Solution, FreeError> {
+    ) -> Result<Solution, LineFailure> {
         let mut buf = Vec::new();
         if start.line.is_circle() || self.config.edge_scope != EdgeScope::Contour {
-            return Err(prob.fail("the pinned offset needs a free arc in the contour scope"));
+            return Err(LineFailure::PinNeedsFreeArc);
         }
         let line_of = |x: &DVector<f64>| ContourLine::new(x[0], &x.as_slice()[1..]);
         let mut e = start;
@@ -1651,7 +1542,7 @@ impl FreeModel {
         loop {
             it += 1;
             if it > 30 {
-                return Err(prob.fail("the pinned-offset iteration did not converge"));
+                return Err(LineFailure::PinNotConverged);
             }
             if jac.is_none() {
                 let (jm, spent) = self.pinned_jacobian(prob, &e, c, &depths, (p.1, pin))?;
@@ -1666,23 +1557,19 @@ impl FreeModel {
             let g = jm.row(rows).transpose();
             if ls.is_none() {
                 let step = LsStep::new(&jm.rows(0, rows).into_owned());
-                let u = step
-                    .solve(&weights)
-                    .ok_or_else(|| prob.fail("singular pinned-offset Jacobian"))?;
+                let u = step.solve(&weights).ok_or(LineFailure::PinSingular)?;
                 ls = Some((step, u));
             }
             let (step, u) = ls.as_ref().expect("set above");
-            let s0 = step
-                .solve(&(-&f))
-                .ok_or_else(|| prob.fail("singular pinned-offset Jacobian"))?;
+            let s0 = step.solve(&(-&f)).ok_or(LineFailure::PinSingular)?;
             let gu = g.dot(u);
             if gu.is_nan() || gu.abs() <= 1e-9 {
-                return Err(prob.fail("the pinned margin does not follow the offset"));
+                return Err(LineFailure::PinIndependentOfOffset);
             }
             let dc = (OFFSET_GOAL - p.0 - g.dot(&s0)) / gu;
             let dx = &s0 + dc * u;
             if !(dx.iter().all(|v| v.is_finite()) && dc.is_finite()) {
-                return Err(prob.fail("non-finite pinned-offset step"));
+                return Err(LineFailure::PinNonFinite);
             }
             let current = !stale && moved <= JACOBIAN_CURRENT;
             // (The pinned margin moves by up to ~10 per unit step in ρ̄: a step below
@@ -1720,7 +1607,7 @@ impl FreeModel {
                 lambda *= 0.5;
             }
             let Some((en, v)) = accepted else {
-                return Err(prob.fail("the pinned-offset step left the evaluable lines"));
+                return Err(LineFailure::PinStepLeftLines);
             };
             let taken = (&v - &x).amax();
             moved += taken;
@@ -1735,7 +1622,7 @@ impl FreeModel {
             (f, depths) = self.residuals_and_depths(&e, c, true, &mut buf);
             p = self.pin_margin(&e, pin, &mut buf);
         }
-        Solution::converged(prob, e, (it, evals), jac, moved, c, Some(pin))
+        Solution::converged(e, (it, evals), jac, moved, c, Some(pin))
     }
 
     /// The Jacobian of [`Self::pinned`] at `e`: the residual rows at their band depths
@@ -1750,12 +1637,12 @@ impl FreeModel {
         c: f64,
         depths: &[f64],
         (pin_depth, pin): (f64, usize),
-    ) -> Result<(DMatrix<f64>, usize), FreeError> {
+    ) -> Result<(DMatrix<f64>, usize), LineFailure> {
         let mut buf = Vec::new();
         let factor = e
             .factor
             .as_ref()
-            .ok_or_else(|| prob.fail("the pinned offset needs a factored line"))?;
+            .ok_or(LineFailure::PinNoAnalyticJacobian)?;
         let tangent = (
             factor.tangent(),
             self.kernels
@@ -1765,7 +1652,7 @@ impl FreeModel {
         let theta = pin_angle(&e.line);
         let nodes = self
             .node_jacobian(prob, e, true, depths, &tangent, Some((theta, pin_depth)))?
-            .ok_or_else(|| prob.fail("no analytic Jacobian for the pinned offset"))?;
+            .ok_or(LineFailure::PinNoAnalyticJacobian)?;
         let rows = depths.len();
         let k = e.line.arc_values().len();
         let mut jm = DMatrix::zeros(rows + 1, k + 1);
@@ -1784,7 +1671,7 @@ impl FreeModel {
         let col = (at(&ej, &mut buf) - base) / h;
         jm.set_column(0, &col);
         if jm.iter().any(|v| !v.is_finite()) {
-            return Err(prob.fail("non-finite pinned-offset Jacobian"));
+            return Err(LineFailure::PinNonFinite);
         }
         Ok((jm, 1))
     }
@@ -1864,7 +1751,7 @@ impl FreeModel {
         c0: f64,
         pin: usize,
         jac0: Option<&DMatrix<f64>>,
-    ) -> Result<Solution, FreeError> {
+    ) -> Result<Solution, LineFailure> {
         let mut buf = Vec::new();
         let mut s = self.pinned(prob, start, evals, c0, pin, jac0)?;
         let (mut iters, mut evals) = (0, 0);
@@ -1872,7 +1759,7 @@ impl FreeModel {
             iters += s.iterations;
             evals += s.evaluations;
             if s.offset < 0.0 {
-                return Err(prob.fail("the pinned offset is negative: no offset is needed"));
+                return Err(LineFailure::PinNegativeOffset { offset: s.offset });
             }
             let (m, t, at) = self.dense_scan(&s.eval.line, &s.eval.rays);
             let rmax = s.eval.line.max_arc_radius();
@@ -1884,22 +1771,23 @@ impl FreeModel {
             s.dense = Some((m, t));
             if m_in >= OFFSET_GOAL - PIN_TOLERANCE {
                 if self.footprint_min(&s.eval, &mut buf) < -OFFSET_TARGET {
-                    return Err(prob.fail("the footprint is not admissible at the pinned offset"));
+                    return Err(LineFailure::PinFootprint);
                 }
                 s.iterations = iters;
                 s.evaluations = evals;
                 return Ok(s);
             }
             if rmax > 1.0 || Some(at) == s.pin {
-                return Err(prob.fail(format!(
-                    "the pinned offset did not lift the dense minimum ({m:.3e} at angle {at}, pinned {:?})",
-                    s.pin
-                )));
+                return Err(LineFailure::PinDidNotLift {
+                    margin: m,
+                    angle: at,
+                    pinned: s.pin,
+                });
             }
             let jac = s.jac.take();
             s = self.pinned(prob, s.eval, 0, s.offset, at, jac.as_ref())?;
         }
-        Err(prob.fail("the dense minimum kept moving under the pinned offset"))
+        Err(LineFailure::PinKeptMoving)
     }
 
     /// The largest-area admissible line (MODEL.md §10). At a fixed detachment angle
@@ -1917,7 +1805,7 @@ impl FreeModel {
         jac_hint: Option<&DMatrix<f64>>,
         offset_hint: Option<(f64, usize)>,
         start_evaluation: Option<&LineEvaluation>,
-    ) -> Result<Solution, FreeError> {
+    ) -> Result<Solution, LineFailure> {
         let mut buf = Vec::new();
         // The start line at this problem: from its kept evaluation where the hint has
         // one (the same bits), else evaluated.
@@ -1940,16 +1828,13 @@ impl FreeModel {
                 }
             }
         }
-        let mut line = start;
-        let mut abar = guess;
-        let mut c = 0.0;
+        let line = start;
+        let abar = guess;
         let (mut iters, mut evals) = (0usize, 0usize);
-        let dtol = self.config.detach_tolerance;
-        let mut sol: Option<Solution> = None;
         // Fast path: θ_d and the arc together (the footprint margin vanishing at θ_d),
         // accepted when the footprint is admissible everywhere before θ_d.
         let first = if line.is_circle() {
-            Err(prob.fail("a circle cannot start the free-arc solve"))
+            Err(LineFailure::CircleStart)
         } else {
             evaluate_start(line.clone(), abar).and_then(|(e, n)| {
                 // A neighbour's Jacobian: stale in the problem, so never "current".
@@ -1987,49 +1872,82 @@ impl FreeModel {
                 return Ok(sp);
             }
             if fp >= -OFFSET_TARGET {
-                // Lift the arc between its nodes by an offset, θ_d still free: a
-                // secant on the dense minimum m(c) towards OFFSET_GOAL (the minimum
-                // follows the offset at a rate that varies, about ½ to 1).
-                let (mut c_prev, mut m_prev) = (0.0, dense.min(fp));
-                let mut cj = (OFFSET_GOAL - m_prev).max(0.0);
-                let mut cur = s;
-                for _round in 0..40 {
-                    // From the previous round's line and Jacobian: only the offset moved.
-                    let jac0 = cur.jac.take().map(|j| (j, cur.jac_moved));
-                    match self.newton(prob, cur.eval.clone(), 0, cj, true, jac0) {
-                        Ok(mut sc) => {
-                            iters += sc.iterations;
-                            evals += sc.evaluations;
-                            let d = self.dense_of(&mut sc);
-                            let fp = self.footprint_min(&sc.eval, &mut buf);
-                            let m = d.min(fp);
-                            cur = sc;
-                            if (-OFFSET_TARGET..=OFFSET_SLACK).contains(&m) {
-                                cur.iterations = iters;
-                                cur.evaluations = evals;
-                                return Ok(cur);
-                            }
-                            let slope = (m - m_prev) / (cj - c_prev);
-                            let slope = if slope.is_finite() && (0.1..=10.0).contains(&slope) {
-                                slope
-                            } else {
-                                1.0
-                            };
-                            (c_prev, m_prev) = (cj, m);
-                            cj = (cj + (OFFSET_GOAL - m) / slope).max(0.0);
-                        }
-                        Err(_) => break,
-                    }
+                let counts = (&mut iters, &mut evals);
+                if let Some(sc) = self.offset_secant(prob, s, dense.min(fp), counts, &mut buf) {
+                    return Ok(sc);
                 }
             }
-            line = s_line_or(&line);
         }
+        self.detachment_passes(prob, line, abar, (iters, evals))
+    }
+
+    /// Lifts the arc between its nodes by an offset, θ_d still free: a secant on the
+    /// dense minimum m(c) towards [`OFFSET_GOAL`] (the minimum follows the offset at a
+    /// rate that varies, about ½ to 1), from the offset-free solution `s` whose
+    /// minimum (dense or footprint) is `m0`. Accepted where the minimum falls in
+    /// `[−OFFSET_TARGET, OFFSET_SLACK]`; the counts accumulate every round's.
+    fn offset_secant(
+        &self,
+        prob: Problem,
+        s: Solution,
+        m0: f64,
+        (iters, evals): (&mut usize, &mut usize),
+        buf: &mut Vec<f64>,
+    ) -> Option<Solution> {
+        let (mut c_prev, mut m_prev) = (0.0, m0);
+        let mut cj = (OFFSET_GOAL - m_prev).max(0.0);
+        let mut cur = s;
+        for _round in 0..40 {
+            // From the previous round's line and Jacobian: only the offset moved.
+            let jac0 = cur.jac.take().map(|j| (j, cur.jac_moved));
+            let Ok(mut sc) = self.newton(prob, cur.eval.clone(), 0, cj, true, jac0) else {
+                break;
+            };
+            *iters += sc.iterations;
+            *evals += sc.evaluations;
+            let d = self.dense_of(&mut sc);
+            let fp = self.footprint_min(&sc.eval, buf);
+            let m = d.min(fp);
+            cur = sc;
+            if (-OFFSET_TARGET..=OFFSET_SLACK).contains(&m) {
+                cur.iterations = *iters;
+                cur.evaluations = *evals;
+                return Some(cur);
+            }
+            let slope = (m - m_prev) / (cj - c_prev);
+            let slope = if slope.is_finite() && (0.1..=10.0).contains(&slope) {
+                slope
+            } else {
+                1.0
+            };
+            (c_prev, m_prev) = (cj, m);
+            cj = (cj + (OFFSET_GOAL - m) / slope).max(0.0);
+        }
+        None
+    }
+
+    /// The largest `θ_d` whose footprint is admissible, by a bracketed secant
+    /// (Illinois) on the footprint margin of the arc solved at each `θ_d`
+    /// ([`Self::solve_arc`]) from `line`, at an offset raised (up to four passes)
+    /// until the arc passes the dense check. `counts`: iterations and evaluations
+    /// spent before.
+    fn detachment_passes(
+        &self,
+        prob: Problem,
+        mut line: ContourLine,
+        mut abar: Option<f64>,
+        (mut iters, mut evals): (usize, usize),
+    ) -> Result<Solution, LineFailure> {
+        let mut buf = Vec::new();
+        let dtol = self.config.detach_tolerance;
+        let mut c = 0.0;
+        let mut sol: Option<Solution> = None;
         for _pass in 0..4 {
             // φ(θ_d) = footprint margin of the arc solved at θ_d.
             let mut phi = |td: f64,
                            from: &ContourLine,
                            abar: Option<f64>|
-             -> Result<(f64, Solution), FreeError> {
+             -> Result<(f64, Solution), LineFailure> {
                 let l = ContourLine::new(td, from.arc_values());
                 let s = self.solve_arc(prob, l, abar, c)?;
                 let f = self.footprint_min(&s.eval, &mut buf);
@@ -2061,8 +1979,8 @@ impl FreeModel {
                 sa = sb;
                 step *= 1.5;
             }
-            let ((mut t1, mut f1, mut s1), (mut t2, mut f2, mut s2)) = bracket
-                .ok_or_else(|| prob.fail("no detachment angle brackets the footprint margin"))?;
+            let ((mut t1, mut f1, mut s1), (mut t2, mut f2, mut s2)) =
+                bracket.ok_or(LineFailure::NoDetachmentBracket)?;
             // Illinois on the bracket; the admissible end (f ≥ 0) is kept.
             let (mut side, mut it) = (0i32, 0);
             while (t1 - t2).abs() > dtol && it < 60 {
@@ -2130,7 +2048,7 @@ impl FreeModel {
         start: ContourLine,
         abar: f64,
         mode: Mode,
-    ) -> Result<FreeState, FreeError> {
+    ) -> Result<FreeState, LineFailure> {
         let mut cur = self.solve_line(prob_at(l0), start, Some(abar), None, None, None)?;
         let mut lc = l0;
         let mut prev: Option<(f64, ContourLine)> = None;
@@ -2166,7 +2084,7 @@ impl FreeModel {
                     hint,
                     kept.as_ref(),
                 )
-                .and_then(|mut s| self.check(prob_at(l), &mut s).map(|_| s));
+                .and_then(|mut s| self.check(&mut s).map(|_| s));
             match res {
                 Ok(s) => {
                     iters += s.iterations;
@@ -2187,7 +2105,7 @@ impl FreeModel {
                 }
             }
         }
-        Err(prob_at(l1).fail("continuation took too many steps"))
+        Err(LineFailure::ContinuationTooLong)
     }
 
     fn state_of(
@@ -2248,8 +2166,8 @@ impl FreeModel {
     /// Final state with the whole-contour acceptance check (without the quantities
     /// that only the dissipation integral gives — friction, `I`: NaN — when
     /// `mode.derived` is false).
-    fn accept(&self, prob: Problem, mut s: Solution, mode: Mode) -> Result<FreeState, FreeError> {
-        let m = self.check(prob, &mut s)?;
+    fn accept(&self, prob: Problem, mut s: Solution, mode: Mode) -> Result<FreeState, LineFailure> {
+        let m = self.check(&mut s)?;
         let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations, mode.derived);
         st.dense_margin = m;
         st.offset = s.offset;
@@ -2262,37 +2180,28 @@ impl FreeModel {
     /// on the dense set of angles, not visibly slack, inside the footprint. Returns
     /// the dense margin. Continuation steps only need this, not the derived state
     /// (whose dissipation integral costs as much as a few line evaluations).
-    fn check(&self, prob: Problem, s: &mut Solution) -> Result<f64, FreeError> {
+    fn check(&self, s: &mut Solution) -> Result<f64, LineFailure> {
         let (m, t) = self.dense_pair(s);
         if s.offset > MAX_OFFSET {
-            return Err(prob.fail(format!(
-                "the line needs an offset of {:.3e} to be admissible: not the largest-area line",
-                s.offset
-            )));
+            return Err(LineFailure::OffsetTooLarge { offset: s.offset });
         }
         if !s.eval.line.is_circle() && m > MAX_SLACK {
             // Admissible but with a large margin everywhere: not the largest-area line
             // (a stalled offset iteration); the callers fall back to continuation.
-            return Err(prob.fail(format!(
-                "the line is admissible with slack μ ≥ {m:.3e}: not the largest-area line"
-            )));
+            return Err(LineFailure::Slack { margin: m });
         }
         if m.is_nan() || m < -self.config.check_tolerance {
-            return Err(prob.fail(format!(
-                "the line violates the edge criterion (μ = {m:.3e} at θ = {:.2}°)",
-                t.to_degrees()
-            )));
+            return Err(LineFailure::ViolatesCriterion {
+                margin: m,
+                theta: t,
+            });
         }
         let rmax = s.eval.line.max_arc_radius();
         if rmax > 1.0 + 1e-9 {
-            return Err(prob.fail(format!("the line leaves the footprint (ρ̄ = {rmax:.9})")));
+            return Err(LineFailure::LeavesFootprint { rho: rmax });
         }
         Ok(m)
     }
-}
-
-fn s_line_or(l: &ContourLine) -> ContourLine {
-    l.clone()
 }
 
 /// The Gauss–Newton step's least-squares solve with a (chord) Jacobian, factored once
@@ -2329,6 +2238,27 @@ impl LsStep {
             }
             LsStep::Svd(svd) => svd.solve(rhs, 1e-13).ok(),
         }
+    }
+}
+/// The line of Gauss–Newton's unknowns `x`: `(θ_d, arc values)` when `joint`, else
+/// the arc values at the detachment angle `td0`.
+fn newton_line(x: &DVector<f64>, joint: bool, td0: f64) -> ContourLine {
+    if joint {
+        ContourLine::new(x[0], &x.as_slice()[1..])
+    } else {
+        ContourLine::new(td0, x.as_slice())
+    }
+}
+
+/// Gauss–Newton's unknowns kept in range: θ_d in `[0.05, π − 1e-3]`, the arc values
+/// in `[NODE_FLOOR, NODE_CAP]`.
+fn clamp_unknowns(v: &mut DVector<f64>, joint: bool) {
+    for (i, y) in v.iter_mut().enumerate() {
+        *y = if joint && i == 0 {
+            y.clamp(0.05, PI - 1e-3)
+        } else {
+            y.clamp(NODE_FLOOR, NODE_CAP)
+        };
     }
 }
 

@@ -29,8 +29,8 @@ impl FromStr for EdgeScope {
 
 /// Discretization and criterion options of the numerical model (MODEL.md §7).
 ///
-/// Defaults come from the convergence study (the `convergence_table` ignored
-/// test): convergence in `N` is algebraic (≈ N⁻², from the curvature jump of
+/// Defaults come from the convergence study (example `free_studies
+/// si-convergence-table`, test `convergence_in_harmonics`): convergence in `N` is algebraic (≈ N⁻², from the curvature jump of
 /// the contact line at θ = ±π/2); with `N = 24` the steady `ζ` and `ā_s` at
 /// `Pe0 = 3…10` are within 2e-5 of the `N = 64` values, far below the model's
 /// sensitivity to `edge_band`.

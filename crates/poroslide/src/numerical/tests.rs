@@ -311,38 +311,8 @@ fn assert_converged(
     }
 }
 
-#[test]
-#[ignore = "prints the convergence table (markdown); run with --ignored --nocapture"]
-fn convergence_table() {
-    println!("| N | colloc | quad | Pe0 | zeta | abar_s | Ft/F |");
-    println!("|---|---|---|---|---|---|---|");
-    let mut rows = std::collections::HashMap::new();
-    for &(n, q) in &[
-        (8, 32),
-        (12, 32),
-        (16, 48),
-        (24, 48),
-        (32, 48),
-        (48, 64),
-        (64, 96),
-    ] {
-        let r = convergence_rows(n, q);
-        for (pe, s) in [3.0, 6.0, 10.0].iter().zip(&r) {
-            println!(
-                "| {n} | {} | {q} | {pe} | {:.8} | {:.8} | {:.8} |",
-                6 * (n + 1),
-                s.0,
-                s.1,
-                s.2
-            );
-        }
-        rows.insert(n, r);
-    }
-    assert_converged(&rows[&16], &rows[&24], &rows[&48], &rows[&64]);
-}
-
-/// The assertions of `convergence_table` without the printing (the four
-/// discretizations they need take well under a second).
+/// The convergence in the harmonics (the table itself: example `free_studies
+/// si-convergence-table`; the four discretizations take well under a second).
 #[test]
 fn convergence_in_harmonics() {
     assert_converged(

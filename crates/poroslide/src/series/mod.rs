@@ -629,23 +629,6 @@ mod tests {
             .collect()
     }
 
-    /// Timing of the direct path (no assertion on time): `cargo test -p poroslide
-    /// --lib direct_shape_timing -- --ignored --nocapture`.
-    #[test]
-    #[ignore]
-    fn direct_shape_timing() {
-        let model =
-            crate::numerical::NumericalModel::new(crate::numerical::NumericalConfig::default())
-                .unwrap();
-        for _ in 0..3 {
-            let t = std::time::Instant::now();
-            for _ in 0..200 {
-                std::hint::black_box(model.shape(std::hint::black_box(0.8)).unwrap());
-            }
-            println!("200 NumericalModel::shape(0.8): {:?}", t.elapsed());
-        }
-    }
-
     #[test]
     #[ignore = "slow (~1 min): run with --ignored; result recorded in the report"]
     fn series_matches_finite_differences() {
