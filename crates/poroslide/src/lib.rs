@@ -60,6 +60,7 @@ mod interfacial;
 mod interrupt;
 mod model;
 mod numerical;
+mod numerics;
 mod physics;
 mod series;
 mod synthetic;
@@ -87,7 +88,9 @@ pub use fit::{
     ModelFitInputs, Parameter, PowerLawInputs, PowerLawOptions, ResidualRow, RunInputs, RunKind,
     RunResidual, TransientOptions,
 };
-pub use free::{ContourLine, FreeConfig, FreeError, FreeModel, FreeState};
+pub use free::{
+    Attempt, ContourLine, FreeConfig, FreeError, FreeModel, FreeState, LineFailure, Strategy,
+};
 pub use interfacial::{
     apparent_exponent, mixed_friction_ratio, FrictionSplit, InterfacialError, InterfacialFriction,
     INTERFACIAL_EXPONENT, PORO_EXPONENT,

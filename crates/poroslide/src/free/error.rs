@@ -250,3 +250,36 @@ pub enum LineFailure {
     #[error("no steady state to continue from")]
     NoSteadyState,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A failed solve says where and lists every strategy tried with its typed reason.
+    #[test]
+    fn a_failure_lists_each_attempt() {
+        let e = FreeError::NotFound {
+            pe0: 12.4,
+            abar: Some(0.9),
+            attempts: vec![
+                Attempt {
+                    strategy: Strategy::Hint,
+                    failure: LineFailure::Slack { margin: 2e-3 },
+                },
+                Attempt {
+                    strategy: Strategy::FromSteadyState,
+                    failure: LineFailure::NotConverged { max_residual: 0.5 },
+                },
+            ],
+        };
+        let text = e.to_string();
+        for part in [
+            "Pe0 = 12.4",
+            "ā = 0.9",
+            "from the hint: the line is admissible with slack μ ≥ 2.000e-3",
+            "; continuation in ā from the steady state: Gauss–Newton did not converge (max residual 5.000e-1)",
+        ] {
+            assert!(text.contains(part), "{text}");
+        }
+    }
+}

@@ -69,3 +69,36 @@ impl FreeModel {
         Ok(out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::FreeConfig;
+
+    /// The built-in steady hints are what their generator writes, to 1e-7 in
+    /// every number (measured: 4e-10 in ā_s, 8e-9 in θ_d and the nodes, 6e-8 in the
+    /// offset), the pinned angles exactly (regenerate the table with the example
+    /// `free_studies write-steady-hints`).
+    #[test]
+    fn the_builtin_hints_are_reproduced() {
+        let numbers = |text: &str| -> Vec<f64> {
+            text.lines()
+                .filter(|l| l.starts_with("    ("))
+                .flat_map(|l| {
+                    l.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+                        .filter(|t| !t.is_empty())
+                        .map(|t| t.parse::<f64>().unwrap())
+                        .collect::<Vec<_>>()
+                })
+                .collect()
+        };
+        let m = FreeModel::new(FreeConfig::default()).unwrap();
+        let generated = numbers(&m.steady_hints_source().unwrap());
+        let table = numbers(include_str!("hints.rs"));
+        assert_eq!(generated.len(), table.len());
+        assert_eq!(table.len(), 48 * 21);
+        for (g, t) in generated.iter().zip(&table) {
+            assert!((g - t).abs() <= 1e-7, "{g} against {t}");
+        }
+    }
+}

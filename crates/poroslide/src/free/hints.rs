@@ -4,7 +4,7 @@
 //! limit). A cold steady solve starts from the nearest one instead of continuing
 //! from the circle; its answer is solved and accepted exactly as without it
 //! (test `builtin_hints_do_not_change_answers`). The table predates the current
-//! kernels: their generator now gives values up to ≈ 1e-10 apart (test
+//! kernels: their generator now gives values up to 6e-8 apart (4e-10 in ā_s; test
 //! `the_builtin_hints_are_reproduced`); it is kept, as a hint moves a cold answer
 //! by up to 1e-8.
 

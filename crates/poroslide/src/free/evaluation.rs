@@ -1,0 +1,179 @@
+//! One line evaluated: its series, integrals and force balance (`ā` in steady state,
+//! `ā̇` for a rate), and the state it gives.
+
+use super::*;
+
+impl FreeModel {
+    pub(super) fn params(&self, prob: Problem, abar: f64, abar_dot: f64) -> Params {
+        Params {
+            a: abar * prob.pe0(),
+            b: match prob {
+                Problem::Steady { .. } => 0.0,
+                Problem::Rate { .. } => abar * abar_dot,
+            },
+            depth: self.config.edge_band / abar,
+        }
+    }
+
+    /// Series, integrals and force balance of a line.
+    pub(super) fn evaluate(
+        &self,
+        prob: Problem,
+        line: ContourLine,
+        guess: Option<f64>,
+    ) -> Result<Eval, LineFailure> {
+        let (shape, factor) = if line.is_circle() {
+            (LineShape::circle(self.config.harmonics), None)
+        } else {
+            let ((alpha, beta), factor) = self.kernels.coefficients_factored(&line)?;
+            (
+                self.kernels.integrals(&line, alpha, beta),
+                factor.map(Arc::new),
+            )
+        };
+        self.balance(prob, line, shape, factor, guess)
+    }
+
+    /// A line near `base` (a Jacobian column): its coefficients from `base`'s
+    /// least-squares factorization to first order ([`Kernels::linearized`] at the same
+    /// detachment angle, [`Kernels::linearized_moved`] within 1e-5 rad of it),
+    /// everything else (integrals, force balance, margins) exact on the new line.
+    /// Falls back to [`Self::evaluate`].
+    pub(super) fn evaluate_near(
+        &self,
+        prob: Problem,
+        base: &Eval,
+        tangent: Option<&(LsTangent, IntTangent)>,
+        line: ContourLine,
+        guess: Option<f64>,
+    ) -> Result<Eval, LineFailure> {
+        if let (Some(f), Some((t, ti))) = (base.factor.as_deref(), tangent) {
+            if !line.is_circle() {
+                if let Some((alpha, beta)) = self.kernels.linearized(f, t, &line)? {
+                    if let Some(shape) =
+                        self.kernels
+                            .integrals_near(ti, &base.shape, &line, alpha, beta)
+                    {
+                        return self.balance(prob, line, shape, None, guess);
+                    }
+                } else if (line.detachment_angle() - base.line.detachment_angle()).abs() <= 1e-5 {
+                    // The detachment angle moved (its Jacobian column): the collocation
+                    // moved with it, the integrals' panels too (computed afresh).
+                    let (alpha, beta) = self.kernels.linearized_moved(f, &line)?;
+                    let shape = self.kernels.integrals(&line, alpha, beta);
+                    return self.balance(prob, line, shape, None, guess);
+                }
+            }
+        }
+        self.evaluate(prob, line, guess)
+    }
+
+    /// The force balance on an evaluated line: `ā` (steady) or `ā̇` (rate).
+    pub(super) fn balance(
+        &self,
+        prob: Problem,
+        line: ContourLine,
+        shape: LineShape,
+        factor: Option<Arc<LsFactor>>,
+        guess: Option<f64>,
+    ) -> Result<Eval, LineFailure> {
+        let (abar, abar_dot) = match prob {
+            Problem::Steady { pe0 } => {
+                let a = steady_radius(shape.elastic, pe0 * shape.lift, guess.unwrap_or(1.0))
+                    .ok_or(LineFailure::NoSteadyRadius)?;
+                (a, 0.0)
+            }
+            Problem::Rate { abar, pe0 } => {
+                let a4 = abar.powi(4);
+                let rate = (FRAC_PI_2 - a4 * shape.elastic - a4 * abar * pe0 * shape.lift)
+                    / (a4 * abar * shape.indentation);
+                (abar, rate)
+            }
+        };
+        if !(abar.is_finite() && abar_dot.is_finite()) {
+            return Err(LineFailure::NonFiniteBalance);
+        }
+        let params = self.params(prob, abar, abar_dot);
+        Ok(Eval {
+            rays: RayCoefficients::new(&shape.alpha, &shape.beta, params),
+            line,
+            shape,
+            abar,
+            abar_dot,
+            params,
+            factor,
+        })
+    }
+
+    pub(super) fn state_of(
+        &self,
+        prob: Problem,
+        e: &Eval,
+        iterations: usize,
+        evaluations: usize,
+        derived: bool,
+    ) -> FreeState {
+        let pe0 = prob.pe0();
+        let dissipation = if derived {
+            self.kernels.dissipation(&e.line, &e.shape.alpha)
+        } else {
+            f64::NAN
+        };
+        let area_ratio = e.abar * e.abar * e.shape.area / PI;
+        let friction = (8.0 / (3.0 * PI)).sqrt()
+            * area_ratio
+            * (dissipation.max(0.0) * pe0).sqrt()
+            * e.abar.powf(2.5);
+        FreeState {
+            pe0,
+            abar: e.abar,
+            abar_dot: e.abar_dot,
+            friction_ratio: friction,
+            dissipation_integral: dissipation,
+            area_ratio,
+            lift: e.abar.powi(5) * pe0 * e.shape.lift,
+            elastic_load: e.abar.powi(4) * e.shape.elastic,
+            front_radius_bar: e.abar * e.line.radius(0.0),
+            rear_radius_bar: e.abar * e.line.radius(PI),
+            detachment_angle: e.line.detachment_angle(),
+            line: e.line.clone(),
+            alpha: e.shape.alpha.clone(),
+            beta: e.shape.beta.clone(),
+            offset: 0.0,
+            dense_margin: f64::NAN,
+            iterations,
+            evaluations,
+            jacobian: None,
+            pin: None,
+            line_evaluation: e.kept(),
+        }
+    }
+}
+
+/// Steady radius from `ā⁴E + ā⁵ c = π/2`, `c = Pe0 L` (safeguarded Newton).
+pub(super) fn steady_radius(e: f64, c: f64, guess: f64) -> Option<f64> {
+    let f = |a: f64| a.powi(4) * e + a.powi(5) * c - FRAC_PI_2;
+    let df = |a: f64| 4.0 * a.powi(3) * e + 5.0 * a.powi(4) * c;
+    let (mut lo, mut hi) = (0.0, (FRAC_PI_2 / e).powf(0.25) * 1.5);
+    if e.is_nan() || e <= 0.0 || f(hi) < 0.0 {
+        return None;
+    }
+    let mut x = guess.clamp(1e-3, hi);
+    for _ in 0..100 {
+        let fx = f(x);
+        if fx > 0.0 {
+            hi = x;
+        } else {
+            lo = x;
+        }
+        let mut xn = x - fx / df(x);
+        if !(xn > lo && xn < hi && xn.is_finite()) {
+            xn = 0.5 * (lo + hi);
+        }
+        if (xn - x).abs() <= 1e-15 * x + 1e-300 || hi - lo < 1e-15 {
+            return Some(xn);
+        }
+        x = xn;
+    }
+    None
+}
