@@ -2,13 +2,14 @@
 //! circle or from a hint, Brent, verification on the whole contour, and which
 //! admissible range the root ends (`disconnected_branch`).
 //!
-//! The Brent iteration is written out here rather than taken from `roots`: it keeps
-//! the best *admissible* end of the bracket (M ≥ 0) as the answer, not the point of
-//! smallest |M|, and it records every evaluation (the history that gives the warm
-//! start's slope and the branch check). Tested by the dense stress scans
+//! The Brent iteration ([`brent_root`]) is not taken from `roots`: the answer is the
+//! best *admissible* end of the bracket (M ≥ 0), not the point of smallest |M|, and
+//! every evaluation is recorded (the history that gives the warm start's slope and
+//! the branch check). Tested by the dense stress scans
 //! (`tests/largest_admissible.rs`) and the cold/warm agreement tests.
 
 use super::*;
+use crate::numerics::brent_root;
 
 impl NumericalModel {
     /// Largest admissible ζ (cold: bracket downward from 1; warm: bracket
@@ -117,74 +118,22 @@ impl NumericalModel {
             }
             (lo, m_lo, hi, m_hi) = (l, ml, h, mh);
         }
-        // Brent root on [lo, hi], M(lo) ≥ 0 > M(hi).
+        // Brent root on [lo, hi], M(lo) ≥ 0 > M(hi); the admissible iterate of
+        // largest ζ kept.
         let tol = self.config.zeta_tolerance;
-        let (mut a, mut b, mut fa, mut fb) = (lo, hi, m_lo, m_hi);
-        let (mut c, mut fc) = (a, fa);
-        let mut dstep = b - a;
-        let mut e = dstep;
         let mut best_admissible = (lo, m_lo);
-        for _ in 0..100 {
-            if (fb > 0.0) == (fc > 0.0) {
-                c = a;
-                fc = fa;
-                dstep = b - a;
-                e = dstep;
-            }
-            if fc.abs() < fb.abs() {
-                a = b;
-                b = c;
-                c = a;
-                fa = fb;
-                fb = fc;
-                fc = fa;
-            }
-            let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
-            let xm = 0.5 * (c - b);
-            if xm.abs() <= tol1 || fb == 0.0 {
-                break;
-            }
-            if e.abs() >= tol1 && fa.abs() > fb.abs() {
-                let s = fb / fa;
-                let (mut p, mut q);
-                if a == c {
-                    p = 2.0 * xm * s;
-                    q = 1.0 - s;
-                } else {
-                    let qq = fa / fc;
-                    let r = fb / fc;
-                    p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
-                    q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+        let ((b, fb), (c, fc)) = brent_root(
+            |z| ev(z, &mut hint, &mut hist),
+            (lo, m_lo),
+            (hi, m_hi),
+            tol,
+            100,
+            |b, fb| {
+                if fb >= 0.0 && b > best_admissible.0 {
+                    best_admissible = (b, fb);
                 }
-                if p > 0.0 {
-                    q = -q;
-                }
-                p = p.abs();
-                let min1 = 3.0 * xm * q - (tol1 * q).abs();
-                let min2 = (e * q).abs();
-                if 2.0 * p < min1.min(min2) {
-                    e = dstep;
-                    dstep = p / q;
-                } else {
-                    dstep = xm;
-                    e = dstep;
-                }
-            } else {
-                dstep = xm;
-                e = dstep;
-            }
-            a = b;
-            fa = fb;
-            b += if dstep.abs() > tol1 {
-                dstep
-            } else {
-                tol1.copysign(xm)
-            };
-            fb = ev(b, &mut hint, &mut hist)?;
-            if fb >= 0.0 && b > best_admissible.0 {
-                best_admissible = (b, fb);
-            }
-        }
+            },
+        )?;
         // Return the admissible end of the final bracket.
         let z = if fb >= 0.0 {
             b

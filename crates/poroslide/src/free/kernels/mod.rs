@@ -17,38 +17,6 @@ use crate::numerics::{
 
 use super::LineFailure;
 
-/// A function compiled twice, for the baseline x86-64 and for AVX2, the second taken
-/// where the processor has AVX2 (detected at run time, once). The body's operations
-/// are the same in both (multiplications and additions; Rust never fuses them into
-/// multiply-adds), so the values are the same bits on any processor — only the width
-/// of the registers differs. Test `wide_copies_give_the_same_bits`.
-macro_rules! with_avx2 {
-    ($(#[$meta:meta])* $vis:vis fn $name:ident / $wide:ident / $base:ident
-        ($($arg:ident : $ty:ty),* $(,)?) -> $ret:ty $body:block) => {
-        $(#[$meta])*
-        $vis fn $name($($arg: $ty),*) -> $ret {
-            #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx2") {
-                    // SAFETY: the processor supports AVX2 (checked just above).
-                    return unsafe { $wide($($arg),*) };
-                }
-            }
-            $base($($arg),*)
-        }
-
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx2")]
-        fn $wide($($arg: $ty),*) -> $ret {
-            $base($($arg),*)
-        }
-
-        /// The body of the function above, inlined into both of its compilations.
-        #[inline(always)]
-        fn $base($($arg: $ty),*) -> $ret $body
-    };
-}
-
 mod rays;
 
 pub(crate) use rays::*;
@@ -855,45 +823,35 @@ fn collocation_columns(zr: &[f64], zi: &[f64], n: usize) -> (Vec<f64>, Vec<f64>)
     (a, scale)
 }
 
-with_avx2! {
-    /// `A x` for a tall `A` (m × n) and a narrow `x` (n × k, k = 2 here): one axpy per
-    /// column of `A` and of `x` over contiguous columns (nalgebra's generic product runs
-    /// these shapes element by element). Also compiled for AVX2.
-    fn mul_narrow / mul_narrow_avx2 / mul_narrow_with(
-        a: &DMatrix<f64>,
-        x: &DMatrix<f64>,
-    ) -> DMatrix<f64> {
-        let m = a.nrows();
-        debug_assert_eq!(x.nrows(), a.ncols());
-        let mut out = DMatrix::zeros(m, x.ncols());
-        let columns = out.as_mut_slice().chunks_exact_mut(m);
-        for (oc, xc) in columns.zip(x.as_slice().chunks_exact(x.nrows())) {
-            // out_k = Σ_j x_jk A_j, column after column of A
-            for (ac, &s) in a.as_slice().chunks_exact(m).zip(xc) {
-                oc.iter_mut().zip(ac).for_each(|(o, &v)| *o += v * s);
-            }
+/// `A x` for a tall `A` (m × n) and a narrow `x` (n × k, k = 2 here): one axpy per
+/// column of `A` and of `x` over contiguous columns (nalgebra's generic product runs
+/// these shapes element by element).
+fn mul_narrow(a: &DMatrix<f64>, x: &DMatrix<f64>) -> DMatrix<f64> {
+    let m = a.nrows();
+    debug_assert_eq!(x.nrows(), a.ncols());
+    let mut out = DMatrix::zeros(m, x.ncols());
+    let columns = out.as_mut_slice().chunks_exact_mut(m);
+    for (oc, xc) in columns.zip(x.as_slice().chunks_exact(x.nrows())) {
+        // out_k = Σ_j x_jk A_j, column after column of A
+        for (ac, &s) in a.as_slice().chunks_exact(m).zip(xc) {
+            oc.iter_mut().zip(ac).for_each(|(o, &v)| *o += v * s);
         }
-        out
     }
+    out
 }
 
-with_avx2! {
-    /// `Aᵀ b` for a tall `A` (m × n) and a narrow `b` (m × k): dot products of contiguous
-    /// columns, four partial sums each (independent chains). Also compiled for AVX2.
-    fn tr_mul_narrow / tr_mul_narrow_avx2 / tr_mul_narrow_with(
-        a: &DMatrix<f64>,
-        b: &DMatrix<f64>,
-    ) -> DMatrix<f64> {
-        let (m, n) = a.shape();
-        debug_assert_eq!(b.nrows(), m);
-        let mut out = DMatrix::zeros(n, b.ncols());
-        for (k, bc) in b.as_slice().chunks_exact(m).enumerate() {
-            for (j, ac) in a.as_slice().chunks_exact(m).enumerate() {
-                out[(j, k)] = dot4(ac, bc);
-            }
+/// `Aᵀ b` for a tall `A` (m × n) and a narrow `b` (m × k): dot products of contiguous
+/// columns, four partial sums each (independent chains).
+fn tr_mul_narrow(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
+    let (m, n) = a.shape();
+    debug_assert_eq!(b.nrows(), m);
+    let mut out = DMatrix::zeros(n, b.ncols());
+    for (k, bc) in b.as_slice().chunks_exact(m).enumerate() {
+        for (j, ac) in a.as_slice().chunks_exact(m).enumerate() {
+            out[(j, k)] = dot4(ac, bc);
         }
-        out
     }
+    out
 }
 
 /// `Σ a_i b_i` in four interleaved partial sums.
@@ -987,24 +945,3 @@ fn dissipation_sum(
 
 #[cfg(test)]
 mod tests;
-
-#[cfg(test)]
-mod poly_tests {
-    use super::*;
-
-    /// The copies compiled for AVX2 (taken where the processor has it) give the
-    /// baseline copies' bits: the same operations, no fused multiply-add.
-    #[test]
-    fn wide_copies_give_the_same_bits() {
-        let (m, n) = (37, 9);
-        let a = DMatrix::from_fn(m, n, |i, j| ((i * 7 + j * 3) as f64 * 0.37).sin());
-        let x = DMatrix::from_fn(n, 2, |i, j| ((i + 5 * j) as f64 * 0.91).cos());
-        let b = DMatrix::from_fn(m, 2, |i, j| ((3 * i + j) as f64 * 0.53).sin());
-        let bits = |v: &DMatrix<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&mul_narrow(&a, &x)), bits(&mul_narrow_with(&a, &x)));
-        assert_eq!(
-            bits(&tr_mul_narrow(&a, &b)),
-            bits(&tr_mul_narrow_with(&a, &b))
-        );
-    }
-}

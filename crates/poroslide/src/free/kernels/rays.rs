@@ -367,35 +367,32 @@ pub(crate) fn horner_pair(
     out
 }
 
-with_avx2! {
-    /// [`ray_margin_arg`] at every angle of `thetas` (radii `rhos`), four at a time
-    /// ([`ray_margin_arg_x4`], identical values). Also compiled for AVX2: the four
-    /// rays' recurrences and the two-ray Horner sweeps in wider registers.
-    pub(crate) fn ray_margins / ray_margins_avx2 / ray_margins_with(
-        rc: &RayCoefficients,
-        thetas: &[f64],
-        rhos: &[f64],
-        samples: usize,
-        refine: bool,
-        buf: &mut Vec<f64>,
-    ) -> Vec<(f64, f64)> {
-        let mut out = Vec::with_capacity(thetas.len());
-        let (mut tq, mut rq) = (thetas.chunks_exact(4), rhos.chunks_exact(4));
-        for (t, r) in (&mut tq).zip(&mut rq) {
-            out.extend(ray_margin_arg_x4(
-                rc,
-                [t[0], t[1], t[2], t[3]],
-                [r[0], r[1], r[2], r[3]],
-                samples,
-                refine,
-                buf,
-            ));
-        }
-        for (&t, &r) in tq.remainder().iter().zip(rq.remainder()) {
-            out.push(ray_margin_arg(rc, t, r, samples, refine, buf));
-        }
-        out
+/// [`ray_margin_arg`] at every angle of `thetas` (radii `rhos`), four at a time
+/// ([`ray_margin_arg_x4`], identical values).
+pub(crate) fn ray_margins(
+    rc: &RayCoefficients,
+    thetas: &[f64],
+    rhos: &[f64],
+    samples: usize,
+    refine: bool,
+    buf: &mut Vec<f64>,
+) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(thetas.len());
+    let (mut tq, mut rq) = (thetas.chunks_exact(4), rhos.chunks_exact(4));
+    for (t, r) in (&mut tq).zip(&mut rq) {
+        out.extend(ray_margin_arg_x4(
+            rc,
+            [t[0], t[1], t[2], t[3]],
+            [r[0], r[1], r[2], r[3]],
+            samples,
+            refine,
+            buf,
+        ));
     }
+    for (&t, &r) in tq.remainder().iter().zip(rq.remainder()) {
+        out.push(ray_margin_arg(rc, t, r, samples, refine, buf));
+    }
+    out
 }
 
 /// The band depth `min(D, ρ̄)` of a ray and its number of sample points (one where
@@ -496,41 +493,6 @@ pub(crate) fn band_select(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The ray margins' AVX2 copy (taken where the processor has it) gives the
-    /// baseline copy's bits: the same operations, no fused multiply-add.
-    #[test]
-    fn the_wide_ray_copy_gives_the_same_bits() {
-        let alpha: Vec<f64> = (0..61)
-            .map(|n| 0.3 * (-0.7f64).powi(n) / (1.0 + n as f64))
-            .collect();
-        let beta: Vec<f64> = (0..61).map(|n| -0.2 * 0.6f64.powi(n)).collect();
-        let rc = RayCoefficients::new(
-            &alpha,
-            &beta,
-            Params {
-                a: 7.0,
-                b: -0.4,
-                depth: 0.012,
-            },
-        );
-        let thetas: Vec<f64> = (0..23).map(|i| 0.137 * i as f64).collect();
-        let rhos: Vec<f64> = thetas
-            .iter()
-            .map(|t| 1.0 - 0.05 * (t / PI).powi(2))
-            .collect();
-        let mut buf = Vec::new();
-        for samples in [5, 10, 3] {
-            let wide = ray_margins(&rc, &thetas, &rhos, samples, true, &mut buf);
-            let base = ray_margins_with(&rc, &thetas, &rhos, samples, true, &mut buf);
-            for (w, b) in wide.iter().zip(&base) {
-                assert_eq!(
-                    (w.0.to_bits(), w.1.to_bits()),
-                    (b.0.to_bits(), b.1.to_bits())
-                );
-            }
-        }
-    }
 
     /// Four rays at a time give the one-at-a-time values bit for bit.
     #[test]
