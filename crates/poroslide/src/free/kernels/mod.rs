@@ -11,41 +11,15 @@ use std::f64::consts::PI;
 use gauss_quad::legendre::GaussLegendre;
 use nalgebra::DMatrix;
 
-use crate::numerical::Best3;
+use crate::numerics::{
+    bracketed_root, horner_many, parabolic_min, poly, poly_and_slope, CosMultiples,
+};
 
-use super::FreeError;
+use super::LineFailure;
 
-/// A function compiled twice, for the baseline x86-64 and for AVX2, the second taken
-/// where the processor has AVX2 (detected at run time, once). The body's operations
-/// are the same in both (multiplications and additions; Rust never fuses them into
-/// multiply-adds), so the values are the same bits on any processor — only the width
-/// of the registers differs. Test `wide_copies_give_the_same_bits`.
-macro_rules! with_avx2 {
-    ($(#[$meta:meta])* $vis:vis fn $name:ident / $wide:ident / $base:ident
-        ($($arg:ident : $ty:ty),* $(,)?) -> $ret:ty $body:block) => {
-        $(#[$meta])*
-        $vis fn $name($($arg: $ty),*) -> $ret {
-            #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx2") {
-                    // SAFETY: the processor supports AVX2 (checked just above).
-                    return unsafe { $wide($($arg),*) };
-                }
-            }
-            $base($($arg),*)
-        }
+mod rays;
 
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx2")]
-        fn $wide($($arg: $ty),*) -> $ret {
-            $base($($arg),*)
-        }
-
-        /// The body of the function above, inlined into both of its compilations.
-        #[inline(always)]
-        fn $base($($arg: $ty),*) -> $ret $body
-    };
-}
+pub(crate) use rays::*;
 
 /// A contact line as the kernels see it: `ρ̄(θ)` on `[0, π]` (even in θ) and the
 /// panel boundaries on `[0, π]` between which it is smooth (sorted, with 0 and π).
@@ -162,11 +136,6 @@ pub(crate) struct LsTangent {
 }
 
 impl LsFactor {
-    #[cfg(test)]
-    pub fn amat_for_tests(&self) -> &DMatrix<f64> {
-        &self.amat
-    }
-
     /// The collocation angles of this system.
     pub fn angles(&self) -> &[f64] {
         &self.angles
@@ -336,7 +305,7 @@ impl Kernels {
     /// equations, [`Self::semi_normal`], or a Householder QR where those are
     /// ill-conditioned).
     #[cfg(test)]
-    pub fn coefficients(&self, c: &dyn Contour) -> Result<(Vec<f64>, Vec<f64>), FreeError> {
+    pub fn coefficients(&self, c: &dyn Contour) -> Result<(Vec<f64>, Vec<f64>), LineFailure> {
         self.coefficients_factored(c).map(|(ab, _)| ab)
     }
 
@@ -346,7 +315,7 @@ impl Kernels {
     pub fn coefficients_factored(
         &self,
         c: &dyn Contour,
-    ) -> Result<(Coefficients, Option<LsFactor>), FreeError> {
+    ) -> Result<(Coefficients, Option<LsFactor>), LineFailure> {
         let n = self.harmonics + 1;
         let tk = c.kink();
         let angles = self.collocation_angles(tk);
@@ -358,7 +327,7 @@ impl Kernels {
         for (i, &th) in angles.iter().enumerate() {
             let rho = c.rho(th);
             if !(rho > 0.0 && rho.is_finite()) {
-                return Err(FreeError::InvalidLine { theta: th, rho });
+                return Err(LineFailure::InvalidLine { theta: th, rho });
             }
             rhos.push(rho);
             let (s, co) = th.sin_cos();
@@ -386,18 +355,18 @@ impl Kernels {
                 let diag = r.diagonal();
                 let dmax = diag.amax();
                 if dmax == 0.0 || diag.iter().any(|d| d.abs() <= 1e-15 * dmax) {
-                    return Err(FreeError::LeastSquaresFailed);
+                    return Err(LineFailure::LeastSquares);
                 }
                 let x = r
                     .solve_upper_triangular(&rhs.rows(0, n))
-                    .ok_or(FreeError::LeastSquaresFailed)?;
+                    .ok_or(LineFailure::LeastSquares)?;
                 (r, x)
             }
         };
         let alpha: Vec<f64> = (0..n).map(|j| x[(j, 0)] * scale[j]).collect();
         let beta: Vec<f64> = (0..n).map(|j| x[(j, 1)] * scale[j]).collect();
         if alpha.iter().chain(&beta).any(|v| !v.is_finite()) {
-            return Err(FreeError::LeastSquaresFailed);
+            return Err(LineFailure::LeastSquares);
         }
         let factor = LsFactor {
             kink: tk,
@@ -456,7 +425,7 @@ impl Kernels {
         f: &LsFactor,
         t: &LsTangent,
         c: &dyn Contour,
-    ) -> Result<Option<Coefficients>, FreeError> {
+    ) -> Result<Option<Coefficients>, LineFailure> {
         if c.kink() != f.kink {
             return Ok(None);
         }
@@ -467,7 +436,7 @@ impl Kernels {
         for (i, &th) in f.angles.iter().enumerate() {
             let rho = c.rho(th);
             if !(rho > 0.0 && rho.is_finite()) {
-                return Err(FreeError::InvalidLine { theta: th, rho });
+                return Err(LineFailure::InvalidLine { theta: th, rho });
             }
             let d = rho - f.rho[i];
             if d != 0.0 {
@@ -494,11 +463,11 @@ impl Kernels {
         let z =
             f.r.tr_solve_upper_triangular(&y)
                 .and_then(|z| f.r.solve_upper_triangular(&z))
-                .ok_or(FreeError::LeastSquaresFailed)?;
+                .ok_or(LineFailure::LeastSquares)?;
         let x = &f.x + z;
         let (alpha, beta) = (unscale(&x, 0), unscale(&x, 1));
         if alpha.iter().chain(&beta).any(|v| !v.is_finite()) {
-            return Err(FreeError::LeastSquaresFailed);
+            return Err(LineFailure::LeastSquares);
         }
         Ok(Some((alpha, beta)))
     }
@@ -515,11 +484,11 @@ impl Kernels {
         &self,
         f: &LsFactor,
         c: &dyn Contour,
-    ) -> Result<Coefficients, FreeError> {
+    ) -> Result<Coefficients, LineFailure> {
         let (m, n) = f.amat.shape();
         let angles = self.collocation_angles(c.kink());
         if angles.len() != m {
-            return Err(FreeError::LeastSquaresFailed);
+            return Err(LineFailure::LeastSquares);
         }
         let mut zr = Vec::with_capacity(m);
         let mut zi = Vec::with_capacity(m);
@@ -527,7 +496,7 @@ impl Kernels {
         for (i, &th) in angles.iter().enumerate() {
             let rho = c.rho(th);
             if !(rho > 0.0 && rho.is_finite()) {
-                return Err(FreeError::InvalidLine { theta: th, rho });
+                return Err(LineFailure::InvalidLine { theta: th, rho });
             }
             let (sn, co) = th.sin_cos();
             zr.push(rho * co);
@@ -557,12 +526,12 @@ impl Kernels {
         let z =
             f.r.tr_solve_upper_triangular(&y)
                 .and_then(|z| f.r.solve_upper_triangular(&z))
-                .ok_or(FreeError::LeastSquaresFailed)?;
+                .ok_or(LineFailure::LeastSquares)?;
         let x = &f.x + z;
         let alpha: Vec<f64> = (0..n).map(|j| x[(j, 0)] * f.scale[j]).collect();
         let beta: Vec<f64> = (0..n).map(|j| x[(j, 1)] * f.scale[j]).collect();
         if alpha.iter().chain(&beta).any(|v| !v.is_finite()) {
-            return Err(FreeError::LeastSquaresFailed);
+            return Err(LineFailure::LeastSquares);
         }
         Ok((alpha, beta))
     }
@@ -579,7 +548,7 @@ impl Kernels {
         t: &LsTangent,
         basis: &[f64],
         k: usize,
-    ) -> Result<(DMatrix<f64>, DMatrix<f64>), FreeError> {
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), LineFailure> {
         let (m, n) = f.amat.shape();
         // Only the rows on the free arc move with the nodes (the footprint half of the
         // collocation angles has ρ̄ = 1 whatever they are): the product over those.
@@ -609,11 +578,11 @@ impl Kernels {
         let z =
             f.r.tr_solve_upper_triangular(&y)
                 .and_then(|z| f.r.solve_upper_triangular(&z))
-                .ok_or(FreeError::LeastSquaresFailed)?;
+                .ok_or(LineFailure::LeastSquares)?;
         let da = DMatrix::from_fn(n, k, |r, j| z[(r, j)] * f.scale[r]);
         let db = DMatrix::from_fn(n, k, |r, j| z[(r, k + j)] * f.scale[r]);
         if da.iter().chain(db.iter()).any(|v| !v.is_finite()) {
-            return Err(FreeError::LeastSquaresFailed);
+            return Err(LineFailure::LeastSquares);
         }
         Ok((da, db))
     }
@@ -653,7 +622,7 @@ impl Kernels {
     /// Coefficients and the shape integrals: radial integrals exact (the integrands
     /// are polynomials in `r̄` times `cos nθ`), θ by Gauss–Legendre on each panel.
     #[cfg(test)]
-    pub fn shape(&self, c: &dyn Contour) -> Result<LineShape, FreeError> {
+    pub fn shape(&self, c: &dyn Contour) -> Result<LineShape, LineFailure> {
         let (alpha, beta) = self.coefficients(c)?;
         Ok(self.integrals(c, alpha, beta))
     }
@@ -777,8 +746,8 @@ impl Kernels {
     /// (bisection on a sample grid) and integrated exactly.
     pub fn dissipation(&self, c: &dyn Contour, alpha: &[f64]) -> f64 {
         // The line's own panels with a break at π/2: 3e-10–9.4e-8 relative to a
-        // 32-sub-panel, 200-bracket reference at Pe0 6–20 (study
-        // `dissipation_resolution`; 4 sub-panels without the break gave 1e-7–6e-7 at
+        // 32-sub-panel, 200-bracket reference at Pe0 6–20 (test
+        // `the_dissipation_integral_is_resolved`; 4 sub-panels without the break gave 1e-7–6e-7 at
         // 4.7 times the cost). The brackets only find the sign changes (the
         // antiderivative is exact between them): half the degree gives the same digits
         // as twice that.
@@ -854,45 +823,35 @@ fn collocation_columns(zr: &[f64], zi: &[f64], n: usize) -> (Vec<f64>, Vec<f64>)
     (a, scale)
 }
 
-with_avx2! {
-    /// `A x` for a tall `A` (m × n) and a narrow `x` (n × k, k = 2 here): one axpy per
-    /// column of `A` and of `x` over contiguous columns (nalgebra's generic product runs
-    /// these shapes element by element). Also compiled for AVX2.
-    fn mul_narrow / mul_narrow_avx2 / mul_narrow_with(
-        a: &DMatrix<f64>,
-        x: &DMatrix<f64>,
-    ) -> DMatrix<f64> {
-        let m = a.nrows();
-        debug_assert_eq!(x.nrows(), a.ncols());
-        let mut out = DMatrix::zeros(m, x.ncols());
-        let columns = out.as_mut_slice().chunks_exact_mut(m);
-        for (oc, xc) in columns.zip(x.as_slice().chunks_exact(x.nrows())) {
-            // out_k = Σ_j x_jk A_j, column after column of A
-            for (ac, &s) in a.as_slice().chunks_exact(m).zip(xc) {
-                oc.iter_mut().zip(ac).for_each(|(o, &v)| *o += v * s);
-            }
+/// `A x` for a tall `A` (m × n) and a narrow `x` (n × k, k = 2 here): one axpy per
+/// column of `A` and of `x` over contiguous columns (nalgebra's generic product runs
+/// these shapes element by element).
+fn mul_narrow(a: &DMatrix<f64>, x: &DMatrix<f64>) -> DMatrix<f64> {
+    let m = a.nrows();
+    debug_assert_eq!(x.nrows(), a.ncols());
+    let mut out = DMatrix::zeros(m, x.ncols());
+    let columns = out.as_mut_slice().chunks_exact_mut(m);
+    for (oc, xc) in columns.zip(x.as_slice().chunks_exact(x.nrows())) {
+        // out_k = Σ_j x_jk A_j, column after column of A
+        for (ac, &s) in a.as_slice().chunks_exact(m).zip(xc) {
+            oc.iter_mut().zip(ac).for_each(|(o, &v)| *o += v * s);
         }
-        out
     }
+    out
 }
 
-with_avx2! {
-    /// `Aᵀ b` for a tall `A` (m × n) and a narrow `b` (m × k): dot products of contiguous
-    /// columns, four partial sums each (independent chains). Also compiled for AVX2.
-    fn tr_mul_narrow / tr_mul_narrow_avx2 / tr_mul_narrow_with(
-        a: &DMatrix<f64>,
-        b: &DMatrix<f64>,
-    ) -> DMatrix<f64> {
-        let (m, n) = a.shape();
-        debug_assert_eq!(b.nrows(), m);
-        let mut out = DMatrix::zeros(n, b.ncols());
-        for (k, bc) in b.as_slice().chunks_exact(m).enumerate() {
-            for (j, ac) in a.as_slice().chunks_exact(m).enumerate() {
-                out[(j, k)] = dot4(ac, bc);
-            }
+/// `Aᵀ b` for a tall `A` (m × n) and a narrow `b` (m × k): dot products of contiguous
+/// columns, four partial sums each (independent chains).
+fn tr_mul_narrow(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
+    let (m, n) = a.shape();
+    debug_assert_eq!(b.nrows(), m);
+    let mut out = DMatrix::zeros(n, b.ncols());
+    for (k, bc) in b.as_slice().chunks_exact(m).enumerate() {
+        for (j, ac) in a.as_slice().chunks_exact(m).enumerate() {
+            out[(j, k)] = dot4(ac, bc);
         }
-        out
     }
+    out
 }
 
 /// `Σ a_i b_i` in four interleaved partial sums.
@@ -984,785 +943,5 @@ fn dissipation_sum(
     2.0 * total
 }
 
-/// `Σ_k coef[k] x^k` as `E(x²) + x O(x²)` (even and odd coefficients): two
-/// independent Horner chains, half the latency of one.
-fn poly(coef: &[f64], x: f64) -> f64 {
-    let y = x * x;
-    let mut pairs = coef.chunks_exact(2);
-    let (mut e, mut o) = match pairs.remainder() {
-        [last] => (*last, 0.0),
-        _ => (0.0, 0.0),
-    };
-    // (an odd count leaves the top coefficient, an even one, as E's start)
-    for pr in pairs.by_ref().rev() {
-        e = e * y + pr[0];
-        o = o * y + pr[1];
-    }
-    e + x * o
-}
-
-/// `cos nθ` for `n = 0, 1, 2, …` in pairs `(cos 2kθ, cos (2k+1)θ)`, from
-/// `cos((n + 2)θ) = 2 cos 2θ cos nθ − cos((n − 2)θ)`: the even and the odd multiples
-/// are two independent recurrences (half the latency of the one-step Chebyshev
-/// recurrence), held in registers.
-struct CosMultiples {
-    two_c2: f64,
-    even: (f64, f64),
-    odd: (f64, f64),
-}
-
-impl CosMultiples {
-    fn new(co: f64) -> Self {
-        let two_c2 = 2.0 * (2.0 * co * co - 1.0);
-        Self {
-            two_c2,
-            even: (1.0, 0.5 * two_c2),
-            odd: (co, co * (two_c2 - 1.0)),
-        }
-    }
-
-    #[inline(always)]
-    fn next_pair(&mut self) -> (f64, f64) {
-        let out = (self.even.0, self.odd.0);
-        self.even = (self.even.1, self.two_c2 * self.even.1 - self.even.0);
-        self.odd = (self.odd.1, self.two_c2 * self.odd.1 - self.odd.0);
-        out
-    }
-}
-
-/// [`poly`] and its derivative, `f = E + x O`, `f' = 2x E' + O + 2y O'` (`y = x²`):
-/// four chains of half the length instead of one Horner sweep's two dependent ones.
-fn poly_and_slope(coef: &[f64], x: f64) -> (f64, f64) {
-    let y = x * x;
-    let mut pairs = coef.chunks_exact(2);
-    let (mut e, mut o) = match pairs.remainder() {
-        [last] => (*last, 0.0),
-        _ => (0.0, 0.0),
-    };
-    let (mut de, mut d_o) = (0.0, 0.0);
-    for pr in pairs.by_ref().rev() {
-        de = de * y + e;
-        e = e * y + pr[0];
-        d_o = d_o * y + o;
-        o = o * y + pr[1];
-    }
-    (e + x * o, 2.0 * x * de + o + 2.0 * y * d_o)
-}
-
-/// `out[i] = Σ_k coef[k] x[i]^k`, all points in one sweep over the coefficients (bit
-/// for bit the same as [`poly`] per point).
-fn horner_many(coef: &[f64], x: &[f64], out: &mut [f64]) {
-    const L: usize = 8;
-    let out = &mut out[..x.len()];
-    // Blocks of L points held in registers through the whole coefficient sweep, each
-    // point as `E(x²) + x O(x²)`: 2L independent chains of half the length.
-    let mut xc = x.chunks_exact(L);
-    let mut oc = out.chunks_exact_mut(L);
-    for (xs, os) in (&mut xc).zip(&mut oc) {
-        let xs: &[f64; L] = xs.try_into().expect("chunk of L");
-        os.copy_from_slice(&horner_block(coef, xs));
-    }
-    // The rest: a block of four (padded) for three or four points, one at a time for
-    // fewer (each point's sum is independent of the others and the same either way).
-    let (xr, or) = (xc.remainder(), oc.into_remainder());
-    let mut at = 0;
-    if xr.len() >= 3 {
-        let mut xs = [xr[xr.len() - 1]; 4];
-        let k = xr.len().min(4);
-        xs[..k].copy_from_slice(&xr[..k]);
-        or[..k].copy_from_slice(&horner_block(coef, &xs)[..k]);
-        at = k;
-    }
-    for (o, &x) in or[at..].iter_mut().zip(&xr[at..]) {
-        *o = poly(coef, x);
-    }
-}
-
-/// [`poly`] at `L` points at once.
-#[inline(always)]
-fn horner_block<const L: usize>(coef: &[f64], xs: &[f64; L]) -> [f64; L] {
-    let mut y = [0.0; L];
-    for l in 0..L {
-        y[l] = xs[l] * xs[l];
-    }
-    let mut pairs = coef.chunks_exact(2);
-    let (mut e, mut o) = match pairs.remainder() {
-        [last] => ([*last; L], [0.0; L]),
-        _ => ([0.0; L], [0.0; L]),
-    };
-    for pr in pairs.by_ref().rev() {
-        for l in 0..L {
-            e[l] = e[l] * y[l] + pr[0];
-            o[l] = o[l] * y[l] + pr[1];
-        }
-    }
-    let mut out = [0.0; L];
-    for l in 0..L {
-        out[l] = e[l] + xs[l] * o[l];
-    }
-    out
-}
-
-/// The root of the polynomial `coef` in `[a, b]` where it changes sign (`fa`, `fb` of
-/// opposite signs): Newton from the secant point, kept in the bracket by bisection,
-/// to ~1e-15 (the integral of `|f|` depends on the root only to second order).
-fn bracketed_root(coef: &[f64], mut a: f64, mut fa: f64, mut b: f64, fb: f64) -> f64 {
-    let mut x = a - fa * (b - a) / (fb - fa);
-    if !(x > a && x < b) {
-        x = 0.5 * (a + b);
-    }
-    for _ in 0..60 {
-        let (f, df) = poly_and_slope(coef, x);
-        if f == 0.0 {
-            return x;
-        }
-        if (f > 0.0) == (fa > 0.0) {
-            a = x;
-            fa = f;
-        } else {
-            b = x;
-        }
-        let mut xn = x - f / df;
-        if !(xn > a && xn < b && xn.is_finite()) {
-            xn = 0.5 * (a + b);
-        }
-        // Quadratic convergence: a step below 1e-6 leaves an error of order 1e-12 in
-        // the root, which enters ∫|f| at second order (≈ 1e-24).
-        if (xn - x).abs() < 1e-6 || b - a < 1e-15 {
-            return xn;
-        }
-        x = xn;
-    }
-    0.5 * (a + b)
-}
-
-/// The edge margin along the ray at angle `theta` of a line through `rho`: the
-/// minimum over the band `0 ≤ d ≤ D` of the rescaled stress
-/// `μ = σ̄ / (ā² (1 − r̄))`, `r̄ = ρ̄ − d` (MODEL.md §10: not degenerate at `ρ̄ = 1`,
-/// same sign as `σ̄`). The contour value of `σ̄/ā²` is its exact value `1 − ρ̄²`
-/// (the least-squares residual there is discarded), so on the footprint `μ` is the
-/// inward stress gradient at the edge. `samples ≥ 2` band points, then a parabolic
-/// refinement of an interior minimum when `refine`.
-pub(crate) fn ray_margin(
-    rc: &RayCoefficients,
-    theta: f64,
-    rho: f64,
-    samples: usize,
-    refine: bool,
-    buf: &mut Vec<f64>,
-) -> f64 {
-    ray_margin_arg(rc, theta, rho, samples, refine, buf).0
-}
-
-/// The coefficients of `Q` with `q(r) = (r − ρ) Q(r) + q(ρ)` along the ray at `theta`
-/// into `buf[..n1]` (returns `n1`): what [`ray_margin`] evaluates at the band depths.
-fn ray_quotient(rc: &RayCoefficients, theta: f64, rho: f64, buf: &mut Vec<f64>) -> usize {
-    let p = rc.p;
-    let n1 = rc.gamma.len().max(4);
-    // Layout: q's coefficients in buf[n1..2n1 + 2] (two zeros of padding), then Q's
-    // into buf[..n1]. Every loop below carries its dependency over two indices (two
-    // independent chains), half the latency of the one-step recurrences.
-    buf.clear();
-    buf.resize(2 * n1 + 2, 0.0);
-    let (out, c) = buf.split_at_mut(n1);
-    let co = theta.cos();
-    // cos nθ from cos((n + 2)θ) = 2 cos 2θ cos nθ − cos((n − 2)θ), even and odd n apart.
-    let mut chebyshev = CosMultiples::new(co);
-    for (pair, g) in c.chunks_mut(2).zip(rc.gamma.chunks(2)) {
-        let (even, odd) = chebyshev.next_pair();
-        pair[0] = g[0] * even;
-        if let (Some(cn), Some(gn)) = (pair.get_mut(1), g.get(1)) {
-            *cn = gn * odd;
-        }
-    }
-    c[0] += 2.0 * p.b + 1.0;
-    c[1] += p.a * co;
-    c[2] -= 2.0 * p.b + 1.0;
-    c[3] -= p.a * co;
-    // Deflate q(r) = (r − ρ) Q(r) + q(ρ): Q_i = c_{i+1} + ρ Q_{i+1}, taken two at a
-    // time, Q_i = (c_{i+1} + ρ c_{i+2}) + ρ² Q_{i+2} (Q_{n1−1} = Q_{n1} = 0 by the
-    // padding).
-    let r2 = rho * rho;
-    let (mut q_hi, mut q_lo) = (0.0, 0.0); // Q_{i+2}, Q_{i+1}
-    for i in (0..n1).rev() {
-        let qi = (c[i + 1] + rho * c[i + 2]) + r2 * q_hi;
-        out[i] = qi;
-        q_hi = q_lo;
-        q_lo = qi;
-    }
-    n1
-}
-
-/// `μ` at one band depth `d` (clamped to the band `[0, min(D, ρ)]`) of the ray at
-/// `theta`: at the minimizing depth of [`ray_margin_arg`] it is the ray's margin, and
-/// its change with the line at that fixed depth is the margin's derivative (envelope
-/// theorem) — what the Jacobian columns use.
-pub(crate) fn ray_margin_at_depth(
-    rc: &RayCoefficients,
-    theta: f64,
-    rho: f64,
-    d: f64,
-    buf: &mut Vec<f64>,
-) -> f64 {
-    let n1 = ray_quotient(rc, theta, rho, buf);
-    let p = rc.p;
-    let eps = 1.0 - rho;
-    let edge = eps * (1.0 + rho);
-    let d = d.clamp(0.0, p.depth.min(rho).max(0.0));
-    let r = rho - d;
-    let q = poly(&buf[..n1], r);
-    band_mu(eps, edge, d, q)
-}
-
-/// The derivatives of [`ray_margin_at_depth`] (same ray, same fixed depth `d`) with
-/// respect to the line's radius there, the stress parameters `A`, `B`, the band
-/// depth `D` (when the depth is the band's end) and, through `g`, the coefficients:
-/// `∂μ/∂α_n = A g[n]`, `∂μ/∂β_n = B g[n]`. From `μ = (1 − ρ² − q(ρ) + q(ρ − d))/(1 − ρ + d)`
-/// (`d Q(ρ − d) = q(ρ) − q(ρ − d)`), with the monomials' quotients
-/// `S_n = (ρⁿ − rⁿ)/(ρ − r)` by their recurrence (no cancellation at small `d`).
-/// What the analytic Jacobian rows use (envelope theorem: at the minimizing depth the
-/// margin's derivative is the fixed-depth one).
-#[allow(clippy::too_many_arguments)] // the ray, its line and the depth, all scalars
-pub(crate) fn ray_margin_gradient(
-    alpha: &[f64],
-    beta: &[f64],
-    p: Params,
-    theta: f64,
-    rho: f64,
-    d: f64,
-    g: &mut Vec<f64>,
-) -> RayGradient {
-    let n1 = alpha.len().max(4);
-    g.clear();
-    g.resize(n1, 0.0);
-    let co = theta.cos();
-    // q's coefficients (as ray_quotient, before the deflation) and cos nθ.
-    let mut coef = vec![0.0; n1];
-    let mut cosn = vec![0.0; n1];
-    let (mut cp, mut cc) = (co, 1.0);
-    for n in 0..n1 {
-        cosn[n] = cc;
-        if n < alpha.len() {
-            coef[n] = (p.a * alpha[n] + p.b * beta[n]) * cc;
-        }
-        let nx = 2.0 * co * cc - cp;
-        cp = cc;
-        cc = nx;
-    }
-    coef[0] += 2.0 * p.b + 1.0;
-    coef[1] += p.a * co;
-    coef[2] -= 2.0 * p.b + 1.0;
-    coef[3] -= p.a * co;
-    let slope_at = |x: f64| poly_and_slope(&coef, x).1;
-    let eps = 1.0 - rho;
-    let dmax = p.depth.min(rho).max(0.0);
-    let dc = d.clamp(0.0, dmax);
-    let at_end = d >= dmax;
-    let den = eps + dc;
-    let mut grad = RayGradient {
-        d_rho: 0.0,
-        d_a: 0.0,
-        d_b: 0.0,
-        d_depth: 0.0,
-    };
-    // ∂μ/∂c_n (c_n the coefficient of rⁿ in q).
-    let mut gc = vec![0.0; n1];
-    if den <= 0.0 {
-        // On the footprint's edge itself: μ = −Q(ρ) = −q'(ρ).
-        let mut pw = 1.0;
-        for n in 1..n1 {
-            gc[n] = -(n as f64) * pw;
-            pw *= rho;
-        }
-    } else {
-        let r = rho - dc;
-        let (mut sn, mut rn) = (0.0, 1.0); // S_0 = 0, r⁰
-        let mut qv = 0.0;
-        for n in 0..n1 {
-            gc[n] = -dc * sn / den;
-            qv += coef[n] * sn;
-            sn = rho * sn + rn;
-            rn *= r;
-        }
-        let mu = (eps * (1.0 + rho) - dc * qv) / den;
-        let (s_rho, s_r) = (slope_at(rho), slope_at(r));
-        grad.d_rho = (-2.0 * rho - s_rho + s_r + mu) / den;
-        let d_dc = (-s_r - mu) / den;
-        if at_end {
-            if p.depth <= rho {
-                grad.d_depth = d_dc;
-            } else {
-                grad.d_rho += d_dc;
-            }
-        }
-    }
-    for n in 0..n1 {
-        g[n] = gc[n] * cosn[n];
-        if n < alpha.len() {
-            grad.d_a += alpha[n] * g[n];
-            grad.d_b += beta[n] * g[n];
-        }
-    }
-    grad.d_a += co * (gc[1] - gc[3]);
-    grad.d_b += 2.0 * (gc[0] - gc[2]);
-    grad
-}
-
-/// The derivatives of a ray's margin at a fixed depth ([`ray_margin_gradient`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct RayGradient {
-    /// `∂μ/∂ρ̄` (the line's radius on the ray).
-    pub d_rho: f64,
-    /// `∂μ/∂A`, `A = ā Pe0`.
-    pub d_a: f64,
-    /// `∂μ/∂B`, `B = ā ā̇`.
-    pub d_b: f64,
-    /// `∂μ/∂D` (the band depth; nonzero only for a minimum at the band's end).
-    pub d_depth: f64,
-}
-
-/// `μ` at band depth `d` from `Q(ρ − d)`: `(ε(1 + ρ) − d Q)/(ε + d)`, `ε = 1 − ρ`
-/// (`−Q` where `ε + d` vanishes, at `ρ̄ = 1` on the edge itself).
-fn band_mu(eps: f64, edge: f64, d: f64, q: f64) -> f64 {
-    let den = eps + d;
-    if den <= 0.0 {
-        -q
-    } else {
-        (edge - d * q) / den
-    }
-}
-
-/// [`ray_margin`] and the band depth `d` where the minimum is (∞ at the band's end).
-pub(crate) fn ray_margin_arg(
-    rc: &RayCoefficients,
-    theta: f64,
-    rho: f64,
-    samples: usize,
-    refine: bool,
-    buf: &mut Vec<f64>,
-) -> (f64, f64) {
-    let n1 = ray_quotient(rc, theta, rho, buf);
-    let need = n1 + 2 * samples.max(2);
-    if buf.len() < need {
-        buf.resize(need, 0.0);
-    }
-    let (coef, scratch) = buf.split_at_mut(n1);
-    band_minimum(coef, rc.p, rho, samples, refine, scratch)
-}
-
-/// [`ray_margin_arg`] for four rays at once: their quotients `Q` side by side (four
-/// independent chains in each recurrence), then each ray's band as
-/// [`ray_margin_arg`] does it (the same operations: the results are identical).
-#[inline(always)]
-pub(crate) fn ray_margin_arg_x4(
-    rc: &RayCoefficients,
-    theta: [f64; 4],
-    rho: [f64; 4],
-    samples: usize,
-    refine: bool,
-    buf: &mut Vec<f64>,
-) -> [(f64, f64); 4] {
-    let p = rc.p;
-    let g = &rc.gamma;
-    let n1 = g.len().max(4);
-    let ns = samples.max(2);
-    buf.clear();
-    // Q of lane l in buf[l n1..(l + 1) n1]; c (lane-interleaved, two zero rows of
-    // padding) after them; then the band scratch.
-    buf.resize(4 * n1 + 4 * (n1 + 2) + 8 * ns, 0.0);
-    let (qs, rest) = buf.split_at_mut(4 * n1);
-    let (c, scratch) = rest.split_at_mut(4 * (n1 + 2));
-    let co = theta.map(f64::cos);
-    let mut cos = co.map(CosMultiples::new);
-    for (k, gp) in g.chunks(2).enumerate() {
-        let n = 2 * k;
-        for l in 0..4 {
-            let (even, odd) = cos[l].next_pair();
-            c[4 * n + l] = gp[0] * even;
-            if let Some(gn) = gp.get(1) {
-                c[4 * (n + 1) + l] = gn * odd;
-            }
-        }
-    }
-    for l in 0..4 {
-        c[l] += 2.0 * p.b + 1.0;
-        c[4 + l] += p.a * co[l];
-        c[8 + l] -= 2.0 * p.b + 1.0;
-        c[12 + l] -= p.a * co[l];
-    }
-    let r2 = rho.map(|r| r * r);
-    let (mut q_hi, mut q_lo) = ([0.0; 4], [0.0; 4]);
-    for i in (0..n1).rev() {
-        for l in 0..4 {
-            let qi = (c[4 * (i + 1) + l] + rho[l] * c[4 * (i + 2) + l]) + r2[l] * q_hi[l];
-            qs[l * n1 + i] = qi;
-            q_hi[l] = q_lo[l];
-            q_lo[l] = qi;
-        }
-    }
-    let mut out = [(0.0, 0.0); 4];
-    let extent = rho.map(|r| band_extent(p, r, samples));
-    let ns = extent[0].1;
-    if ns % PAIR_POINTS == 0 && extent.iter().all(|e| e.1 == ns) {
-        // The bands of two rays at a time, PAIR_POINTS depths each, in one Horner
-        // sweep (four rays' ten-point sweeps would not fit in the registers; one
-        // ray's five-point one is bound by the chains' latency). The same sums as
-        // `horner_many`, so the same values.
-        let (xs, qv) = scratch.split_at_mut(4 * ns);
-        let qv = &mut qv[..4 * ns];
-        for l in 0..4 {
-            band_points(rho[l], extent[l].0, &mut xs[l * ns..(l + 1) * ns]);
-        }
-        for pair in [0, 2] {
-            let (c0, c1) = (
-                &qs[pair * n1..(pair + 1) * n1],
-                &qs[(pair + 1) * n1..(pair + 2) * n1],
-            );
-            for chunk in (0..ns).step_by(PAIR_POINTS) {
-                let at = |l: usize| -> [f64; PAIR_POINTS] {
-                    xs[l * ns + chunk..l * ns + chunk + PAIR_POINTS]
-                        .try_into()
-                        .expect("PAIR_POINTS values")
-                };
-                let (v0, v1) = horner_pair(c0, c1, &at(pair), &at(pair + 1));
-                qv[pair * ns + chunk..pair * ns + chunk + PAIR_POINTS].copy_from_slice(&v0);
-                qv[(pair + 1) * ns + chunk..(pair + 1) * ns + chunk + PAIR_POINTS]
-                    .copy_from_slice(&v1);
-            }
-        }
-        for l in 0..4 {
-            out[l] = band_select(
-                &qs[l * n1..(l + 1) * n1],
-                rho[l],
-                extent[l].0,
-                refine,
-                &qv[l * ns..(l + 1) * ns],
-            );
-        }
-        return out;
-    }
-    for l in 0..4 {
-        out[l] = band_minimum(
-            &qs[l * n1..(l + 1) * n1],
-            p,
-            rho[l],
-            samples,
-            refine,
-            scratch,
-        );
-    }
-    out
-}
-
-/// Band depths per ray of one sweep of [`horner_pair`].
-const PAIR_POINTS: usize = 5;
-
-/// [`poly`] of two polynomials of the same length at `PAIR_POINTS` points each, in one
-/// sweep over the coefficients (`4 PAIR_POINTS` independent chains, the same
-/// operations per point as [`poly`]).
-#[inline(always)]
-fn horner_pair(
-    c0: &[f64],
-    c1: &[f64],
-    x0: &[f64; PAIR_POINTS],
-    x1: &[f64; PAIR_POINTS],
-) -> ([f64; PAIR_POINTS], [f64; PAIR_POINTS]) {
-    const P: usize = PAIR_POINTS;
-    debug_assert_eq!(c0.len(), c1.len());
-    let y0 = x0.map(|x| x * x);
-    let y1 = x1.map(|x| x * x);
-    let (p0, p1) = (c0.chunks_exact(2), c1.chunks_exact(2));
-    let (init0, init1) = match (p0.remainder(), p1.remainder()) {
-        ([a], [b]) => (*a, *b),
-        _ => (0.0, 0.0),
-    };
-    let (mut e0, mut o0) = ([init0; P], [0.0; P]);
-    let (mut e1, mut o1) = ([init1; P], [0.0; P]);
-    for (q0, q1) in p0.rev().zip(p1.rev()) {
-        for l in 0..P {
-            e0[l] = e0[l] * y0[l] + q0[0];
-            o0[l] = o0[l] * y0[l] + q0[1];
-            e1[l] = e1[l] * y1[l] + q1[0];
-            o1[l] = o1[l] * y1[l] + q1[1];
-        }
-    }
-    let mut out = ([0.0; P], [0.0; P]);
-    for l in 0..P {
-        out.0[l] = e0[l] + x0[l] * o0[l];
-        out.1[l] = e1[l] + x1[l] * o1[l];
-    }
-    out
-}
-
-with_avx2! {
-    /// [`ray_margin_arg`] at every angle of `thetas` (radii `rhos`), four at a time
-    /// ([`ray_margin_arg_x4`], identical values). Also compiled for AVX2: the four
-    /// rays' recurrences and the two-ray Horner sweeps in wider registers.
-    pub(crate) fn ray_margins / ray_margins_avx2 / ray_margins_with(
-        rc: &RayCoefficients,
-        thetas: &[f64],
-        rhos: &[f64],
-        samples: usize,
-        refine: bool,
-        buf: &mut Vec<f64>,
-    ) -> Vec<(f64, f64)> {
-        let mut out = Vec::with_capacity(thetas.len());
-        let (mut tq, mut rq) = (thetas.chunks_exact(4), rhos.chunks_exact(4));
-        for (t, r) in (&mut tq).zip(&mut rq) {
-            out.extend(ray_margin_arg_x4(
-                rc,
-                [t[0], t[1], t[2], t[3]],
-                [r[0], r[1], r[2], r[3]],
-                samples,
-                refine,
-                buf,
-            ));
-        }
-        for (&t, &r) in tq.remainder().iter().zip(rq.remainder()) {
-            out.push(ray_margin_arg(rc, t, r, samples, refine, buf));
-        }
-        out
-    }
-}
-
-/// The band depth `min(D, ρ̄)` of a ray and its number of sample points (one where
-/// the band is empty).
-fn band_extent(p: Params, rho: f64, samples: usize) -> (f64, usize) {
-    let depth = p.depth.min(rho);
-    (depth, if depth <= 0.0 { 1 } else { samples.max(2) })
-}
-
-/// The band's sample radii `r̄ = ρ̄ − d_i`, `d_i = depth i/(ns − 1)`, into `xs`
-/// (`ns = xs.len()`).
-fn band_points(rho: f64, depth: f64, xs: &mut [f64]) {
-    let ns = xs.len();
-    for (i, x) in xs.iter_mut().enumerate() {
-        *x = rho - band_depth(depth, ns, i);
-    }
-}
-
-fn band_depth(depth: f64, ns: usize, i: usize) -> f64 {
-    if ns == 1 {
-        0.0
-    } else {
-        depth * i as f64 / (ns - 1) as f64
-    }
-}
-
-/// The band part of [`ray_margin_arg`] from the ray's quotient `coef` (`scratch`: at
-/// least `2 samples` values).
-fn band_minimum(
-    coef: &[f64],
-    p: Params,
-    rho: f64,
-    samples: usize,
-    refine: bool,
-    scratch: &mut [f64],
-) -> (f64, f64) {
-    let (depth, ns) = band_extent(p, rho, samples);
-    // The band points and Q there, all evaluated in one Horner sweep (the same sums
-    // as one at a time).
-    let (xs, rest) = scratch.split_at_mut(ns);
-    let qs = &mut rest[..ns];
-    band_points(rho, depth, xs);
-    horner_many(coef, xs, qs);
-    band_select(coef, rho, depth, refine, qs)
-}
-
-/// The smallest `μ` over the band from `Q` at its sample points (`qs`, from
-/// [`band_points`]), refined where it is interior: the rest of [`band_minimum`].
-fn band_select(coef: &[f64], rho: f64, depth: f64, refine: bool, qs: &[f64]) -> (f64, f64) {
-    let ns = qs.len();
-    let eps = 1.0 - rho;
-    let edge = eps * (1.0 + rho);
-    let d_of = |i: usize| band_depth(depth, ns, i);
-    let q_at = |r: f64| poly(coef, r);
-    let mu_with = |d: f64, q: f64| band_mu(eps, edge, d, q);
-    let mu = |d: f64| {
-        if eps + d <= 0.0 {
-            mu_with(d, q_at(rho))
-        } else {
-            mu_with(d, q_at(rho - d))
-        }
-    };
-    if depth <= 0.0 {
-        return (mu_with(0.0, qs[0]), 0.0);
-    }
-    let mut best = (0usize, f64::INFINITY);
-    for i in 0..ns {
-        let v = mu_with(d_of(i), qs[i]);
-        if v < best.1 {
-            best = (i, v);
-        }
-    }
-    // A minimum at the band's inner end is reported as ∞ ("at the end", wherever a
-    // nearby line's band ends), as the envelope theorem then follows the end.
-    let mut arg = if best.0 == ns - 1 {
-        f64::INFINITY
-    } else {
-        d_of(best.0)
-    };
-    if refine && best.0 > 0 && best.0 < ns - 1 {
-        let i = best.0;
-        let at = |j: usize| (d_of(j), mu_with(d_of(j), qs[j]));
-        let (x, v) = parabolic_min(mu, at(i - 1), at(i), at(i + 1), 1e-9 * depth, 40);
-        if v < best.1 {
-            best.1 = v;
-            arg = x;
-        }
-    }
-    (best.1, arg)
-}
-
-/// The minimum value of `f` bracketed by three points `lo < x < hi` with
-/// `f(x) ≤ f(lo), f(hi)` (the sampled minimum and its neighbours): successive
-/// parabolic interpolation through the three best points, kept inside the bracket
-/// (a bisection of the larger side where the parabola leaves it), until the abscissa
-/// moves by less than `tol`. On a smooth minimum it converges superlinearly from the
-/// samples already in hand — a few evaluations where a fresh Brent search, which
-/// also shrinks the bracket to `tol` from both sides, needs 10–20; the value is then
-/// exact to `O(f'' tol²)`.
-fn parabolic_min(
-    mut f: impl FnMut(f64) -> f64,
-    lo: (f64, f64),
-    mid: (f64, f64),
-    hi: (f64, f64),
-    tol: f64,
-    maxit: usize,
-) -> (f64, f64) {
-    let ((w, fw), (v, fv)) = if lo.1 <= hi.1 { (lo, hi) } else { (hi, lo) };
-    let mut s = Best3 {
-        a: lo.0,
-        b: hi.0,
-        x: mid.0,
-        fx: mid.1,
-        w,
-        fw,
-        v,
-        fv,
-    };
-    for _ in 0..maxit {
-        let (p, q) = s.parabola();
-        let Best3 { a, b, x, .. } = s;
-        let mut u = if q > 0.0 { x + p / q } else { f64::NAN };
-        if !(u > a && u < b) {
-            // no usable parabola: bisect the larger side
-            u = if x - a > b - x {
-                0.5 * (a + x)
-            } else {
-                0.5 * (x + b)
-            };
-        }
-        let converged = (u - x).abs() < tol;
-        s.update(u, f(u));
-        if converged || s.b - s.a < tol {
-            break;
-        }
-    }
-    (s.x, s.fx)
-}
-
 #[cfg(test)]
-mod poly_tests {
-    use super::*;
-
-    /// The copies compiled for AVX2 (taken where the processor has it) give the
-    /// baseline copies' bits: the same operations, no fused multiply-add.
-    #[test]
-    fn wide_copies_give_the_same_bits() {
-        let (m, n) = (37, 9);
-        let a = DMatrix::from_fn(m, n, |i, j| ((i * 7 + j * 3) as f64 * 0.37).sin());
-        let x = DMatrix::from_fn(n, 2, |i, j| ((i + 5 * j) as f64 * 0.91).cos());
-        let b = DMatrix::from_fn(m, 2, |i, j| ((3 * i + j) as f64 * 0.53).sin());
-        let bits = |v: &DMatrix<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&mul_narrow(&a, &x)), bits(&mul_narrow_with(&a, &x)));
-        assert_eq!(
-            bits(&tr_mul_narrow(&a, &b)),
-            bits(&tr_mul_narrow_with(&a, &b))
-        );
-        let alpha: Vec<f64> = (0..61)
-            .map(|n| 0.3 * (-0.7f64).powi(n) / (1.0 + n as f64))
-            .collect();
-        let beta: Vec<f64> = (0..61).map(|n| -0.2 * 0.6f64.powi(n)).collect();
-        let rc = RayCoefficients::new(
-            &alpha,
-            &beta,
-            Params {
-                a: 7.0,
-                b: -0.4,
-                depth: 0.012,
-            },
-        );
-        let thetas: Vec<f64> = (0..23).map(|i| 0.137 * i as f64).collect();
-        let rhos: Vec<f64> = thetas
-            .iter()
-            .map(|t| 1.0 - 0.05 * (t / PI).powi(2))
-            .collect();
-        let mut buf = Vec::new();
-        for samples in [5, 10, 3] {
-            let wide = ray_margins(&rc, &thetas, &rhos, samples, true, &mut buf);
-            let base = ray_margins_with(&rc, &thetas, &rhos, samples, true, &mut buf);
-            for (w, b) in wide.iter().zip(&base) {
-                assert_eq!(
-                    (w.0.to_bits(), w.1.to_bits()),
-                    (b.0.to_bits(), b.1.to_bits())
-                );
-            }
-        }
-    }
-
-    /// Four rays at a time give the one-at-a-time values bit for bit.
-    #[test]
-    fn four_rays_at_once_equal_one_at_a_time() {
-        let alpha: Vec<f64> = (0..41)
-            .map(|n| 0.3 * (-0.7f64).powi(n) / (1.0 + n as f64))
-            .collect();
-        let beta: Vec<f64> = (0..41).map(|n| -0.2 * 0.6f64.powi(n)).collect();
-        let p = Params {
-            a: 5.7,
-            b: -0.4,
-            depth: 0.0125,
-        };
-        let rc = RayCoefficients::new(&alpha, &beta, p);
-        let thetas: Vec<f64> = (0..23).map(|i| 0.137 * i as f64).collect();
-        let rhos: Vec<f64> = thetas
-            .iter()
-            .map(|t| 1.0 - 0.04 * (t / PI).powi(2))
-            .collect();
-        let mut buf = Vec::new();
-        for (samples, refine) in [(5, true), (10, true), (3, false)] {
-            let batch = ray_margins(&rc, &thetas, &rhos, samples, refine, &mut buf);
-            for ((&t, &r), &b) in thetas.iter().zip(&rhos).zip(&batch) {
-                let one = ray_margin_arg(&rc, t, r, samples, refine, &mut buf);
-                assert_eq!(one.0.to_bits(), b.0.to_bits(), "θ = {t}");
-                assert_eq!(one.1.to_bits(), b.1.to_bits(), "θ = {t}");
-            }
-        }
-    }
-
-    /// The split Horner sums agree with the plain one (value, slope, many points).
-    #[test]
-    fn split_horner_sums_agree_with_plain_horner() {
-        for len in [1usize, 2, 3, 4, 5, 8, 41, 42] {
-            let coef: Vec<f64> = (0..len).map(|k| ((k * 7 + 3) % 11) as f64 - 5.0).collect();
-            let xs: Vec<f64> = (0..19).map(|i| -1.1 + 0.12 * i as f64).collect();
-            let mut many = vec![0.0; xs.len()];
-            horner_many(&coef, &xs, &mut many);
-            for (&x, &m) in xs.iter().zip(&many) {
-                let (mut f, mut df) = (0.0, 0.0);
-                for &c in coef.iter().rev() {
-                    df = df * x + f;
-                    f = f * x + c;
-                }
-                let scale = coef.iter().map(|c| c.abs()).sum::<f64>() * 1e-13;
-                let (p, dp) = poly_and_slope(&coef, x);
-                assert!((poly(&coef, x) - f).abs() <= scale, "{len} {x}");
-                assert!((m - f).abs() <= scale, "{len} {x}");
-                assert!(
-                    (p - f).abs() <= scale && (dp - df).abs() <= 50.0 * scale,
-                    "{len} {x}"
-                );
-            }
-        }
-    }
-}
+mod tests;
