@@ -94,7 +94,11 @@ mod tests {
     fn a_frame_refuses_a_buffer_of_the_wrong_length() {
         assert!(matches!(
             Frame::new(3, 2, vec![0.0; 5]),
-            Err(FrameError::WrongLength { expected: 6, actual: 5, .. })
+            Err(FrameError::WrongLength {
+                expected: 6,
+                actual: 5,
+                ..
+            })
         ));
         assert!(matches!(
             Frame::new(0, 2, vec![]),

@@ -1,0 +1,410 @@
+//! The apex: a coarse centre from the dark contact, then the common centre of the
+//! circular outer fringes (MODEL.md §12) from their extrema along rays.
+//!
+//! Along any ray from any point, the profile of a radial pattern `f(|p − c|)` has an
+//! extremum where the ray crosses a circle `f′ = 0`, so the extrema found on rays from a
+//! provisional centre lie on the fringe circles whatever that centre's error: a linear
+//! least-squares fit of circles of common centre and one radius per order (with one
+//! round of outlier rejection) gives the apex to a fraction of a pixel.
+
+use super::Image;
+
+/// The dark contact, coarse: centre and inscribed radius (px).
+pub(super) struct Coarse {
+    pub x: f64,
+    pub y: f64,
+    pub radius: f64,
+}
+
+/// Binning factor of the coarse search.
+const BIN: usize = 4;
+
+/// The centre of the largest disc inscribed in the dark region (below half-way between
+/// the 2nd percentile and the median) of the 4×4-binned image.
+pub(super) fn coarse_centre(image: &Image) -> Option<Coarse> {
+    let (w, h) = (image.width / BIN, image.height / BIN);
+    if w < 4 || h < 4 {
+        return None;
+    }
+    let mut small = vec![0.0f64; w * h];
+    for y in 0..h * BIN {
+        for x in 0..w * BIN {
+            small[(y / BIN) * w + x / BIN] += image.at(x, y);
+        }
+    }
+    let mut sorted = small.clone();
+    sorted.sort_by(f64::total_cmp);
+    let low = sorted[sorted.len() / 50];
+    let median = sorted[sorted.len() / 2];
+    let threshold = 0.5 * (low + median);
+    // Two-pass chamfer distance (3-4) to the nearest bright pixel or the frame border.
+    let big = u32::MAX / 2;
+    let mut d: Vec<u32> = small
+        .iter()
+        .map(|&v| if v < threshold { big } else { 0 })
+        .collect();
+    let get = |d: &[u32], x: isize, y: isize| -> u32 {
+        if x < 0 || y < 0 || x >= w as isize || y >= h as isize {
+            0
+        } else {
+            d[y as usize * w + x as usize]
+        }
+    };
+    for y in 0..h as isize {
+        for x in 0..w as isize {
+            let i = y as usize * w + x as usize;
+            if d[i] == 0 {
+                continue;
+            }
+            let m = (get(&d, x - 1, y) + 3)
+                .min(get(&d, x, y - 1) + 3)
+                .min(get(&d, x - 1, y - 1) + 4)
+                .min(get(&d, x + 1, y - 1) + 4);
+            d[i] = d[i].min(m);
+        }
+    }
+    for y in (0..h as isize).rev() {
+        for x in (0..w as isize).rev() {
+            let i = y as usize * w + x as usize;
+            if d[i] == 0 {
+                continue;
+            }
+            let m = (get(&d, x + 1, y) + 3)
+                .min(get(&d, x, y + 1) + 3)
+                .min(get(&d, x + 1, y + 1) + 4)
+                .min(get(&d, x - 1, y + 1) + 4);
+            d[i] = d[i].min(m);
+        }
+    }
+    let (best, &dist) = d.iter().enumerate().max_by_key(|(_, v)| **v)?;
+    let radius = dist as f64 / 3.0 * BIN as f64;
+    if radius < 3.0 * BIN as f64 {
+        return None;
+    }
+    // The centroid and area of the dark component around the deepest pixel (a
+    // bright spot inside the contact only makes a hole in it).
+    let mut seen = vec![false; w * h];
+    let mut stack = vec![best];
+    seen[best] = true;
+    let (mut sx, mut sy, mut n) = (0.0, 0.0, 0.0);
+    while let Some(i) = stack.pop() {
+        let (x, y) = (i % w, i / w);
+        sx += x as f64;
+        sy += y as f64;
+        n += 1.0;
+        let neighbours = [
+            (x > 0).then(|| i - 1),
+            (x + 1 < w).then(|| i + 1),
+            (y > 0).then(|| i - w),
+            (y + 1 < h).then(|| i + w),
+        ];
+        for j in neighbours.into_iter().flatten() {
+            if !seen[j] && d[j] > 0 {
+                seen[j] = true;
+                stack.push(j);
+            }
+        }
+    }
+    let scale = BIN as f64;
+    Some(Coarse {
+        x: (sx / n + 0.5) * scale - 0.5,
+        y: (sy / n + 0.5) * scale - 0.5,
+        radius: radius.max((n / std::f64::consts::PI).sqrt() * scale),
+    })
+}
+
+/// An extremum of the radial profile: radius (px) and kind (`true`: bright).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Extremum {
+    pub radius: f64,
+    pub bright: bool,
+}
+
+/// The first `count` alternating extrema (bright first) beyond `start` of a profile
+/// sampled at `step` px from radius 0, smoothed over `smooth` samples; a swing must
+/// exceed `min_swing` counts to count.
+pub(super) fn profile_extrema(
+    profile: &[f64],
+    step: f64,
+    start: f64,
+    count: usize,
+    min_swing: f64,
+) -> Vec<Extremum> {
+    let n = profile.len();
+    let mut out = Vec::new();
+    let mut i = ((start / step) as usize).min(n);
+    let mut bright = true;
+    // Track the running extremum; accept it once the profile turned back by min_swing.
+    let mut best_i = i;
+    while i < n && out.len() < count {
+        let v = profile[i];
+        let b = profile[best_i];
+        if (bright && v > b) || (!bright && v < b) {
+            best_i = i;
+        } else if (bright && b - v > min_swing) || (!bright && v - b > min_swing) {
+            out.push(Extremum {
+                radius: best_i as f64 * step,
+                bright,
+            });
+            bright = !bright;
+            best_i = i;
+        }
+        i += 1;
+    }
+    out
+}
+
+/// A fringe extremum found on a ray: image point and order index.
+struct RayPoint {
+    x: f64,
+    y: f64,
+    order: usize,
+    ray: usize,
+}
+
+/// The sub-sample position of the extremum of `samples` near index `k`: vertex of a
+/// least-squares parabola over `k ± half` (None when it falls outside).
+fn parabola_vertex(samples: &[f64], k: usize, half: usize) -> Option<f64> {
+    if k < half || k + half >= samples.len() || half == 0 {
+        return None;
+    }
+    // Fit v = c0 + c1 u + c2 u² with u = i − k (symmetric abscissae: closed form).
+    let (mut s0, mut s1, mut s2) = (0.0, 0.0, 0.0);
+    let (mut u2, mut u4) = (0.0, 0.0);
+    for i in 0..=2 * half {
+        let u = i as f64 - half as f64;
+        let v = samples[k - half + i];
+        s0 += v;
+        s1 += u * v;
+        s2 += u * u * v;
+        u2 += u * u;
+        u4 += u * u * u * u;
+    }
+    let m = (2 * half + 1) as f64;
+    let c1 = s1 / u2;
+    let c2 = (s2 - u2 * s0 / m) / (u4 - u2 * u2 / m);
+    if c2 == 0.0 {
+        return None;
+    }
+    let vertex = -c1 / (2.0 * c2);
+    (vertex.abs() <= half as f64).then_some(k as f64 + vertex)
+}
+
+/// The apex from the fringe extrema on `rays` rays over the directions
+/// `direction ± half_angle` (radians; `π` for every direction), from the provisional
+/// centre `(cx, cy)` and the extrema `extrema` of its radial profile. Returns the
+/// centre, one radius per order (px, NaN for an order without points) and the centre's
+/// covariance `[xx, xy, yy]` (px²), or None with fewer than two usable orders.
+pub(super) fn fringe_centre(
+    image: &Image,
+    cx: f64,
+    cy: f64,
+    extrema: &[Extremum],
+    direction: f64,
+    half_angle: f64,
+    rays: usize,
+) -> Option<(f64, f64, Vec<f64>, [f64; 3])> {
+    let step = 0.5;
+    let mut points = Vec::new();
+    let mut samples = Vec::new();
+    let r_end = extrema.last()?.radius + 20.0;
+    for i in 0..rays {
+        let phi = direction + half_angle * (2.0 * (i as f64 + 0.5) / rays as f64 - 1.0);
+        let (ux, uy) = (phi.cos(), phi.sin());
+        samples.clear();
+        let mut t = 0.0;
+        while t <= r_end {
+            match image.bilinear(cx + t * ux, cy + t * uy) {
+                Some(v) => samples.push(v),
+                None => break,
+            }
+            t += step;
+        }
+        for (order, e) in extrema.iter().enumerate() {
+            let prev = if order == 0 {
+                e.radius - 0.5 * (extrema.get(1).map_or(10.0, |n| n.radius - e.radius))
+            } else {
+                extrema[order - 1].radius
+            };
+            let next = extrema
+                .get(order + 1)
+                .map_or(e.radius + (e.radius - prev), |n| n.radius);
+            let window = 0.35
+                * (next - prev)
+                    .min(2.0 * (e.radius - prev))
+                    .min(2.0 * (next - e.radius));
+            let lo = ((e.radius - window) / step).max(0.0) as usize;
+            let hi = (((e.radius + window) / step) as usize).min(samples.len().saturating_sub(1));
+            if hi <= lo + 2 {
+                continue;
+            }
+            let k = (lo..=hi)
+                .max_by(|&a, &b| {
+                    let (va, vb) = (samples[a], samples[b]);
+                    if e.bright {
+                        va.total_cmp(&vb)
+                    } else {
+                        vb.total_cmp(&va)
+                    }
+                })
+                .expect("a non-empty window");
+            if k == lo || k == hi {
+                continue;
+            }
+            let half = ((0.3 * window / step) as usize).max(2);
+            if let Some(u) = parabola_vertex(&samples, k, half) {
+                let t = u * step;
+                points.push(RayPoint {
+                    x: t * ux,
+                    y: t * uy,
+                    order,
+                    ray: i,
+                });
+            }
+        }
+    }
+    let orders = extrema.len();
+    // Round 1 unweighted; round 2 without outliers and weighted by each order's
+    // scatter (the outer fringes, of lower contrast, scatter more).
+    let mut weights = vec![1.0; points.len()];
+    let mut solution = None;
+    for _round in 0..2 {
+        let (x0, y0, radii, cov) = circle_fit(&points, &weights, orders)?;
+        let distances: Vec<f64> = points
+            .iter()
+            .map(|p| (p.x - x0).hypot(p.y - y0) - radii[p.order])
+            .collect();
+        let mut variance = vec![(0.0f64, 0.0f64); orders];
+        for (p, d) in points.iter().zip(&distances) {
+            variance[p.order].0 += d * d;
+            variance[p.order].1 += 1.0;
+        }
+        let mut abs: Vec<f64> = distances.iter().map(|d| d.abs()).collect();
+        abs.sort_by(f64::total_cmp);
+        let mad = abs[abs.len() / 2].max(0.02);
+        for ((w, d), p) in weights.iter_mut().zip(&distances).zip(&points) {
+            let (sum, n) = variance[p.order];
+            let var_d = (sum / n.max(1.0)).max(1e-4);
+            let r = radii[p.order].max(1.0);
+            *w = if d.abs() < 3.0 * 1.4826 * mad {
+                1.0 / (4.0 * r * r * var_d)
+            } else {
+                0.0
+            };
+        }
+        solution = Some((cx + x0, cy + y0, radii, cov));
+    }
+    let (x, y, radii, cov) = solution?;
+    let jackknife = jackknife_covariance(&points, &weights, orders, rays, (x - cx, y - cy));
+    // The larger of the two: neighbouring points share errors (dust, a noisy patch)
+    // that the scatter of independent points misses, and the jackknife catches.
+    let cov = match jackknife {
+        Some(j) if j[0] + j[2] > cov[0] + cov[2] => j,
+        _ => cov,
+    };
+    Some((x, y, radii, cov))
+}
+
+/// Delete-one-block jackknife covariance of the centre over 8 blocks of adjacent rays.
+fn jackknife_covariance(
+    points: &[RayPoint],
+    weights: &[f64],
+    orders: usize,
+    rays: usize,
+    centre: (f64, f64),
+) -> Option<[f64; 3]> {
+    let blocks = 8;
+    let mut estimates = Vec::with_capacity(blocks);
+    for b in 0..blocks {
+        let w: Vec<f64> = points
+            .iter()
+            .zip(weights)
+            .map(|(p, &w)| {
+                if p.ray * blocks / rays.max(1) == b {
+                    0.0
+                } else {
+                    w
+                }
+            })
+            .collect();
+        let (x0, y0, _, _) = circle_fit(points, &w, orders)?;
+        estimates.push((x0, y0));
+    }
+    let k = blocks as f64;
+    let (mx, my) = (
+        estimates.iter().map(|e| e.0).sum::<f64>() / k,
+        estimates.iter().map(|e| e.1).sum::<f64>() / k,
+    );
+    let _ = centre;
+    let f = (k - 1.0) / k;
+    Some([
+        f * estimates.iter().map(|e| (e.0 - mx).powi(2)).sum::<f64>(),
+        f * estimates
+            .iter()
+            .map(|e| (e.0 - mx) * (e.1 - my))
+            .sum::<f64>(),
+        f * estimates.iter().map(|e| (e.1 - my).powi(2)).sum::<f64>(),
+    ])
+}
+
+/// Circles of common centre `(x0, y0)` and radii `r_j` through `points`: linear least
+/// squares on `2x x0 + 2y y0 − c_j = x² + y²`, `c_j = x0² + y0² − r_j²`, with the
+/// covariance of `(x0, y0)` from the weighted scatter of the equations (weight 0
+/// drops a point).
+fn circle_fit(
+    points: &[RayPoint],
+    weights: &[f64],
+    orders: usize,
+) -> Option<(f64, f64, Vec<f64>, [f64; 3])> {
+    let n = 2 + orders;
+    let mut ata = nalgebra::DMatrix::<f64>::zeros(n, n);
+    let mut atb = nalgebra::DVector::<f64>::zeros(n);
+    let mut per_order = vec![0usize; orders];
+    for (p, &w) in points.iter().zip(weights).filter(|(_, w)| **w > 0.0) {
+        let row = [(0, 2.0 * p.x), (1, 2.0 * p.y), (2 + p.order, -1.0)];
+        let b = p.x * p.x + p.y * p.y;
+        for &(i, vi) in &row {
+            atb[i] += w * vi * b;
+            for &(j, vj) in &row {
+                ata[(i, j)] += w * vi * vj;
+            }
+        }
+        per_order[p.order] += 1;
+    }
+    // Orders without points would make the system singular: pin their c_j.
+    let used = per_order.iter().filter(|&&c| c >= 3).count();
+    if used < 2 {
+        return None;
+    }
+    for (j, &c) in per_order.iter().enumerate() {
+        if c == 0 {
+            ata[(2 + j, 2 + j)] = 1.0;
+        }
+    }
+    let inverse = ata.clone().try_inverse()?;
+    let solution = &inverse * &atb;
+    let (x0, y0) = (solution[0], solution[1]);
+    let (mut ssr, mut m) = (0.0, 0usize);
+    for (p, &w) in points.iter().zip(weights).filter(|(_, w)| **w > 0.0) {
+        let e = p.x * p.x + p.y * p.y - 2.0 * p.x * x0 - 2.0 * p.y * y0 + solution[2 + p.order];
+        ssr += w * e * e;
+        m += 1;
+    }
+    let dof = m.saturating_sub(2 + used).max(1) as f64;
+    let s2 = ssr / dof;
+    let cov = [
+        inverse[(0, 0)] * s2,
+        inverse[(0, 1)] * s2,
+        inverse[(1, 1)] * s2,
+    ];
+    let radii = (0..orders)
+        .map(|j| {
+            if per_order[j] == 0 {
+                f64::NAN
+            } else {
+                (x0 * x0 + y0 * y0 - solution[2 + j]).max(0.0).sqrt()
+            }
+        })
+        .collect();
+    Some((x0, y0, radii, cov))
+}

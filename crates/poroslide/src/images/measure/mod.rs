@@ -1,0 +1,1000 @@
+//! Measuring the contact in an image: apex, front and rear radius, contact line (MODEL.md §12).
+//!
+//! Per frame ([`measure_frame`]):
+//!
+//! 1. **Apex.** A coarse centre from the dark contact (largest inscribed disc of the
+//!    dark region), then the common centre of the outer fringes: their extrema along
+//!    rays over the leading and side directions lie on circles centred on the apex
+//!    (§12), fitted by linear least squares (module `apex`).
+//! 2. **Front radius `a`** ([`Method::Model`]): the forward model
+//!    `I(r) = L (r ≤ a); B + C · E(h) cos(q h), h = (r² − a²)/(2R) (r > a)` of
+//!    [`Optics::gap_modulation`] fitted by Levenberg–Marquardt to the azimuthally averaged
+//!    profile of the leading sector, with the background `B`, contrast `C`, contact level
+//!    `L`, centre wavelength and bandwidth free, `R` and the aperture given. Its standard
+//!    error is the covariance's, scaled by the residual.
+//! 3. **Contact line** on `contour_angles` sectors: each sector's profile is fitted with
+//!    the level `L` inside the line `ρ` and, outside, the front's fringe over a local gap
+//!    `h = s d + c d²`, `d = r − ρ`, with `ρ`, the slope `s`, the curvature `c`, a local
+//!    level and gain free: the wake behind a receded edge is not assumed. The rear
+//!    radius is the sector on the trailing axis; `ζ = rear/a`.
+//!
+//! [`Method::Threshold`] reads every radius at the grey level `L + level (I₁ − L)`
+//! between the contact and the first bright fringe, as an ImageJ threshold would: it
+//! exists to show that reading's bias (≈ +9 µm at the paper's contact at level ½, see
+//! [`threshold_offset_m`]), not to be used.
+
+mod apex;
+mod lsq;
+mod profile;
+
+use std::collections::VecDeque;
+
+use serde::{Deserialize, Serialize, Serializer};
+use thiserror::Error;
+
+use super::optics::{Gap, Optics};
+use super::Frame;
+use profile::{FrontContext, PolarSpec, STEP};
+
+/// How the radii are read.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Method {
+    /// The forward model of §12 fitted to the profiles (the measurement).
+    Model,
+    /// The grey level `L + level (I₁ − L)`, `0 < level < 1` (biased; for comparison).
+    Threshold { level: f64 },
+}
+
+/// The direction of the leading edge in the image.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum SlidingDirection {
+    /// Radians from the `+column` axis towards `+row`.
+    Angle { rad: f64 },
+    /// Estimated from the contact line: the leading edge is opposite its most receded
+    /// side (first harmonic of `ρ(θ)`); for a circle any direction is right.
+    Auto,
+}
+
+/// A rectangle of the frame, px.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Roi {
+    pub column: usize,
+    pub row: usize,
+    pub width: usize,
+    pub height: usize,
+}
+
+/// Inputs and knobs of the measurement.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MeasureConfig {
+    /// Pixel size in the object plane, m (default 0.95 µm).
+    pub pixel_size_m: f64,
+    /// Probe radius `R`, m (default 25.9 mm).
+    pub probe_radius_m: f64,
+    /// The optics as known (the fit frees the spectrum; default: the paper's).
+    pub optics: Optics,
+    /// Sliding direction (default: `Angle { rad: 0 }`, leading edge towards `+column`).
+    pub sliding_direction: SlidingDirection,
+    /// Region of the frame to measure (default: all of it).
+    pub roi: Option<Roi>,
+    /// Reading method (default [`Method::Model`]).
+    pub method: Method,
+    /// Number of angle sectors of the contact line (even, 8 to 720; default 36).
+    pub contour_angles: usize,
+    /// Half-angle of the leading sector of the front fit, degrees (default 75).
+    pub front_sector_half_angle_deg: f64,
+    /// Half-angle of the directions used for the apex, degrees (default 85: the
+    /// leading half-plane, clear of any wake).
+    pub apex_half_angle_deg: f64,
+    /// Fringe orders (dark fringes) used by the apex and the front fit (2 to 8;
+    /// default 4).
+    pub fringe_orders: usize,
+    /// Standard deviation of the optics' point-spread function, px (default 1): the
+    /// contact line fits see their sharp edge through it.
+    pub psf_sigma_px: f64,
+    /// Time between frames, s, for [`measure_frames`]'s `t_s` (default none).
+    pub frame_interval_s: Option<f64>,
+}
+
+impl Default for MeasureConfig {
+    fn default() -> Self {
+        Self {
+            pixel_size_m: 0.95e-6,
+            probe_radius_m: 25.9e-3,
+            optics: Optics::default(),
+            sliding_direction: SlidingDirection::Angle { rad: 0.0 },
+            roi: None,
+            method: Method::Model,
+            contour_angles: 36,
+            front_sector_half_angle_deg: 75.0,
+            apex_half_angle_deg: 85.0,
+            fringe_orders: 4,
+            psf_sigma_px: 1.0,
+            frame_interval_s: None,
+        }
+    }
+}
+
+/// Quality flags of a frame's measurement, a bitset (serialized as the names joined by
+/// `|`, empty when none).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Flags(pub u32);
+
+impl Flags {
+    /// The footprint circle `r = a` about the apex leaves the frame or the ROI.
+    pub const OUTSIDE_FRAME: u32 = 1;
+    /// The first bright fringe's contrast is below 0.05.
+    pub const LOW_CONTRAST: u32 = 2;
+    /// Bright pixels inside the contact (gas cavity, trapped water).
+    pub const BRIGHT_SPOT: u32 = 4;
+    /// A fit stopped without convergence.
+    pub const NOT_CONVERGED: u32 = 8;
+    /// Some angles of the contact line could not be measured.
+    pub const CONTOUR_INCOMPLETE: u32 = 16;
+    const NAMES: [(u32, &'static str); 5] = [
+        (Self::OUTSIDE_FRAME, "outside_frame"),
+        (Self::LOW_CONTRAST, "low_contrast"),
+        (Self::BRIGHT_SPOT, "bright_spot"),
+        (Self::NOT_CONVERGED, "not_converged"),
+        (Self::CONTOUR_INCOMPLETE, "contour_incomplete"),
+    ];
+
+    /// Whether `flag` is set.
+    pub fn has(&self, flag: u32) -> bool {
+        self.0 & flag != 0
+    }
+
+    /// The names of the set flags.
+    pub fn names(&self) -> Vec<&'static str> {
+        Self::NAMES
+            .iter()
+            .filter(|(f, _)| self.has(*f))
+            .map(|(_, n)| *n)
+            .collect()
+    }
+}
+
+impl<'de> Deserialize<'de> for Flags {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        let mut bits = 0;
+        for name in text.split('|').map(str::trim).filter(|n| !n.is_empty()) {
+            let (flag, _) = Self::NAMES
+                .iter()
+                .find(|(_, n)| *n == name)
+                .ok_or_else(|| serde::de::Error::custom(format!("unknown flag {name:?}")))?;
+            bits |= flag;
+        }
+        Ok(Flags(bits))
+    }
+}
+
+impl Serialize for Flags {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(&self.names().join("|"))
+    }
+}
+
+/// The contact line at one angle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ContourPoint {
+    /// Angle from the leading edge, degrees.
+    pub theta_deg: f64,
+    /// Distance of the line from the apex, m (`None`: not measurable).
+    pub rho_m: Option<f64>,
+    /// Its standard error, m.
+    pub rho_stderr_m: Option<f64>,
+}
+
+/// One frame's measurement (the CSV columns), plus the contact line (not a column).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FrameMeasurement {
+    /// Frame index in the stack (0 from [`measure_frame`]).
+    pub frame: usize,
+    /// Time, s (from [`MeasureConfig::frame_interval_s`] in [`measure_frames`]).
+    pub t_s: Option<f64>,
+    /// Front radius `a`, m.
+    pub a_m: Option<f64>,
+    /// Standard error of `a`, m (model method only).
+    pub a_stderr_m: Option<f64>,
+    /// Rear radius on the sliding axis, m.
+    pub rear_radius_m: Option<f64>,
+    /// Its standard error, m.
+    pub rear_radius_stderr_m: Option<f64>,
+    /// `rear / a`.
+    pub zeta: Option<f64>,
+    /// Its standard error.
+    pub zeta_stderr: Option<f64>,
+    /// Apex column, px (in the frame, ROI offset added).
+    pub center_x_px: Option<f64>,
+    /// Apex row, px.
+    pub center_y_px: Option<f64>,
+    /// Area enclosed by the contact line, m² (all angles measured).
+    pub area_m2: Option<f64>,
+    /// `(I₁ − L)/(I₁ + L)` of the first bright fringe `I₁` and contact level `L`
+    /// (counts as recorded).
+    pub fringe_contrast: Option<f64>,
+    /// RMS residual of the front fit per pixel, counts.
+    pub residual: Option<f64>,
+    /// Quality flags.
+    pub flags: Flags,
+    /// The contact line, one point per angle sector.
+    #[serde(skip)]
+    pub contour: Vec<ContourPoint>,
+}
+
+/// Why a frame could not be measured.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum MeasureErrorKind {
+    /// No dark region large enough for a contact.
+    #[error("no contact in view: no dark region of radius ≥ 12 px")]
+    NoContact,
+    /// Fewer than three fringe extrema around the contact.
+    #[error("no fringes: {found} fringe extrema around the contact (need 3)")]
+    NoFringes { found: usize },
+    /// The fringes cannot be resolved at this pixel size for this probe.
+    #[error("implausible pixel size {pixel_size_m:e} m for a probe of radius {probe_radius_m:e} m: the first fringe lies {spacing_px:.2} px beyond the contact (need ≥ 2 px)")]
+    ImplausiblePixelSize {
+        pixel_size_m: f64,
+        probe_radius_m: f64,
+        spacing_px: f64,
+    },
+    /// The front fit could not be evaluated.
+    #[error("the front fit failed: {detail}")]
+    FitFailed { detail: String },
+    /// A configuration value is out of range.
+    #[error("{option} = {value}: expected {expected}")]
+    InvalidConfig {
+        option: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
+}
+
+/// A frame's measurement failed (`frame`: its index, when measured in a stack).
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("frame {}: {kind}", frame.map_or_else(|| "?".to_string(), |f| f.to_string()))]
+pub struct MeasureError {
+    pub frame: Option<usize>,
+    pub kind: MeasureErrorKind,
+}
+
+impl From<MeasureErrorKind> for MeasureError {
+    fn from(kind: MeasureErrorKind) -> Self {
+        Self { frame: None, kind }
+    }
+}
+
+/// A frame of a stream could not be read or measured.
+#[derive(Debug, Error)]
+pub enum StreamError<E: std::error::Error + 'static> {
+    /// The source failed to give frame `frame`.
+    #[error("frame {frame}: {source}")]
+    Read {
+        frame: usize,
+        #[source]
+        source: E,
+    },
+    /// The frame was read but not measured.
+    #[error(transparent)]
+    Measure(MeasureError),
+}
+
+/// The measured region as `f64`-ready pixels with its offset in the frame.
+pub(crate) struct Image {
+    width: usize,
+    height: usize,
+    data: Vec<f32>,
+    column: usize,
+    row: usize,
+}
+
+impl Image {
+    fn at(&self, x: usize, y: usize) -> f64 {
+        self.data[y * self.width + x] as f64
+    }
+
+    /// Bilinear interpolation at `(x, y)`, `None` outside the pixel centres' hull.
+    fn bilinear(&self, x: f64, y: f64) -> Option<f64> {
+        if !(x >= 0.0 && y >= 0.0 && x <= (self.width - 1) as f64 && y <= (self.height - 1) as f64)
+        {
+            return None;
+        }
+        let (x0, y0) = (x.floor() as usize, y.floor() as usize);
+        let (x1, y1) = ((x0 + 1).min(self.width - 1), (y0 + 1).min(self.height - 1));
+        let (fx, fy) = (x - x0 as f64, y - y0 as f64);
+        let top = self.at(x0, y0) * (1.0 - fx) + self.at(x1, y0) * fx;
+        let bottom = self.at(x0, y1) * (1.0 - fx) + self.at(x1, y1) * fx;
+        Some(top * (1.0 - fy) + bottom * fy)
+    }
+}
+
+fn invalid(
+    option: &'static str,
+    value: f64,
+    ok: bool,
+    expected: &'static str,
+) -> Result<(), MeasureError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(MeasureErrorKind::InvalidConfig {
+            option,
+            value,
+            expected,
+        }
+        .into())
+    }
+}
+
+impl MeasureConfig {
+    /// Checks the configuration.
+    pub fn validate(&self) -> Result<(), MeasureError> {
+        invalid(
+            "pixel_size_m",
+            self.pixel_size_m,
+            self.pixel_size_m > 1e-8 && self.pixel_size_m < 1e-4,
+            "10 nm to 100 µm",
+        )?;
+        invalid(
+            "probe_radius_m",
+            self.probe_radius_m,
+            self.probe_radius_m > 1e-4 && self.probe_radius_m < 10.0,
+            "0.1 mm to 10 m",
+        )?;
+        let n = self.contour_angles;
+        invalid(
+            "contour_angles",
+            n as f64,
+            (8..=720).contains(&n) && n % 2 == 0,
+            "an even number from 8 to 720",
+        )?;
+        invalid(
+            "front_sector_half_angle_deg",
+            self.front_sector_half_angle_deg,
+            self.front_sector_half_angle_deg >= 10.0 && self.front_sector_half_angle_deg <= 90.0,
+            "10 to 90°",
+        )?;
+        invalid(
+            "apex_half_angle_deg",
+            self.apex_half_angle_deg,
+            self.apex_half_angle_deg >= 30.0 && self.apex_half_angle_deg <= 180.0,
+            "30 to 180°",
+        )?;
+        invalid(
+            "fringe_orders",
+            self.fringe_orders as f64,
+            (2..=8).contains(&self.fringe_orders),
+            "2 to 8",
+        )?;
+        invalid(
+            "psf_sigma_px",
+            self.psf_sigma_px,
+            (0.0..=10.0).contains(&self.psf_sigma_px),
+            "0 to 10 px",
+        )?;
+        if let Method::Threshold { level } = self.method {
+            invalid(
+                "method.level",
+                level,
+                level > 0.0 && level < 1.0,
+                "0 < level < 1",
+            )?;
+        }
+        if let SlidingDirection::Angle { rad } = self.sliding_direction {
+            invalid("sliding_direction", rad, true, "a finite angle")?;
+        }
+        if let Some(dt) = self.frame_interval_s {
+            invalid("frame_interval_s", dt, dt > 0.0, "a positive time")?;
+        }
+        Ok(())
+    }
+
+    fn image(&self, frame: &Frame) -> Result<Image, MeasureError> {
+        let Some(roi) = self.roi else {
+            return Ok(Image {
+                width: frame.width(),
+                height: frame.height(),
+                data: frame.counts().to_vec(),
+                column: 0,
+                row: 0,
+            });
+        };
+        let fits = roi.width >= 16
+            && roi.height >= 16
+            && roi.column + roi.width <= frame.width()
+            && roi.row + roi.height <= frame.height();
+        invalid(
+            "roi",
+            roi.width as f64,
+            fits,
+            "a rectangle of at least 16 × 16 px inside the frame",
+        )?;
+        let mut data = Vec::with_capacity(roi.width * roi.height);
+        for y in roi.row..roi.row + roi.height {
+            let start = y * frame.width() + roi.column;
+            data.extend_from_slice(&frame.counts()[start..start + roi.width]);
+        }
+        Ok(Image {
+            width: roi.width,
+            height: roi.height,
+            data,
+            column: roi.column,
+            row: roi.row,
+        })
+    }
+}
+
+/// The apex and the fringe radii (px) about it.
+struct Apex {
+    x: f64,
+    y: f64,
+    /// Covariance of `(x, y)`: `[xx, xy, yy]`, px².
+    covariance: [f64; 3],
+    radii: Vec<f64>,
+    extrema: Vec<apex::Extremum>,
+}
+
+fn fringe_order(index: usize) -> f64 {
+    0.5 * (index + 1) as f64
+}
+
+/// Finds the apex in two rounds (coarse centre, then the fringe circles twice).
+fn find_apex(
+    image: &Image,
+    config: &MeasureConfig,
+    direction: f64,
+) -> Result<(apex::Coarse, Apex), MeasureError> {
+    let coarse = apex::coarse_centre(image).ok_or(MeasureErrorKind::NoContact)?;
+    let o = &config.optics;
+    let px = config.pixel_size_m;
+    let a0 = coarse.radius * px;
+    let first = ((a0 * a0 + 2.0 * config.probe_radius_m * o.fringe_gap_m(0.5)).sqrt() - a0) / px;
+    if first < 2.0 {
+        return Err(MeasureErrorKind::ImplausiblePixelSize {
+            pixel_size_m: px,
+            probe_radius_m: config.probe_radius_m,
+            spacing_px: first,
+        }
+        .into());
+    }
+    let count = 2 * config.fringe_orders;
+    let r_last = ((a0 * a0
+        + 2.0 * config.probe_radius_m * o.fringe_gap_m(fringe_order(count) + 0.5))
+    .sqrt())
+        / px;
+    let half = config.apex_half_angle_deg.to_radians();
+    let (mut cx, mut cy) = (coarse.x, coarse.y);
+    let mut result = None;
+    for round in 0..2 {
+        let bins = profile::sector_profile(image, cx, cy, direction, half, r_last * 1.3);
+        let smoothed = bins.smoothed(2);
+        let tail = &smoothed[((0.9 * coarse.radius / STEP) as usize).min(smoothed.len())..];
+        let (lo, hi) = tail
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+                (l.min(v), h.max(v))
+            });
+        let swing = 0.08 * (hi - lo).max(0.0);
+        let wanted = if round == 0 { 4.min(count) } else { count };
+        let extrema = apex::profile_extrema(&smoothed, STEP, 0.9 * coarse.radius, wanted, swing);
+        if extrema.len() < 3 {
+            return Err(MeasureErrorKind::NoFringes {
+                found: extrema.len(),
+            }
+            .into());
+        }
+        let (x, y, radii, covariance) = apex::fringe_centre(
+            image, cx, cy, &extrema, direction, half, 64,
+        )
+        .ok_or(MeasureErrorKind::NoFringes {
+            found: extrema.len(),
+        })?;
+        cx = x;
+        cy = y;
+        result = Some(Apex {
+            x,
+            y,
+            covariance,
+            radii,
+            extrema,
+        });
+    }
+    Ok((coarse, result.expect("two rounds ran")))
+}
+
+/// `(a, λ)` from the fringe radii: `r_m² = a² + 2R h_m`, `h_m = m λ/(2 n2 (1 − s))`.
+fn radius_from_fringes(apex: &Apex, config: &MeasureConfig) -> Option<(f64, f64)> {
+    let px = config.pixel_size_m;
+    let pts: Vec<(f64, f64)> = apex
+        .radii
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.is_finite())
+        .map(|(i, r)| (fringe_order(i), (r * px).powi(2)))
+        .collect();
+    if pts.len() < 2 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let slope = sxy / sxx;
+    let a2 = my - slope * mx;
+    let o = config.optics.spec();
+    let lambda =
+        slope * o.water_index * (1.0 - config.optics.aperture_factor()) / config.probe_radius_m;
+    (a2 > 0.0 && lambda > 0.0).then(|| (a2.sqrt() / px, lambda))
+}
+
+/// Measures one frame (module docs); pure in its inputs.
+pub fn measure_frame(
+    frame: &Frame,
+    config: &MeasureConfig,
+) -> Result<FrameMeasurement, MeasureError> {
+    config.validate()?;
+    let image = config.image(frame)?;
+    let direction = match config.sliding_direction {
+        SlidingDirection::Angle { rad } => rad,
+        SlidingDirection::Auto => 0.0,
+    };
+    if config.sliding_direction != SlidingDirection::Auto {
+        return measure_image(&image, config, direction);
+    }
+    // Auto: a first reading with the apex from every direction, then the leading edge
+    // opposite the most receded side of the line, refined once.
+    let everywhere = MeasureConfig {
+        apex_half_angle_deg: 180.0,
+        ..config.clone()
+    };
+    let first = measure_image(&image, &everywhere, 0.0)?;
+    let mut direction = leading_direction(&first.contour, 0.0);
+    let mut m = measure_image(&image, config, direction)?;
+    let refined = leading_direction(&m.contour, direction);
+    if (refined - direction).sin().abs() > 0.05 {
+        direction = refined;
+        m = measure_image(&image, config, direction)?;
+    }
+    Ok(m)
+}
+
+/// The direction of the first harmonic of the line `ρ(θ)` (angles from `reference`):
+/// the leading edge, opposite the most receded side.
+fn leading_direction(contour: &[ContourPoint], reference: f64) -> f64 {
+    let (mut sx, mut sy) = (0.0, 0.0);
+    for p in contour {
+        if let Some(rho) = p.rho_m {
+            let t = p.theta_deg.to_radians() + reference;
+            sx += rho * t.cos();
+            sy += rho * t.sin();
+        }
+    }
+    sy.atan2(sx)
+}
+
+fn measure_image(
+    image: &Image,
+    config: &MeasureConfig,
+    direction: f64,
+) -> Result<FrameMeasurement, MeasureError> {
+    let (coarse, apex) = find_apex(image, config, direction)?;
+    let px = config.pixel_size_m;
+    let (a_start, lambda_start) = radius_from_fringes(&apex, config)
+        .unwrap_or((coarse.radius, config.optics.spec().wavelength_m));
+    let extrema = &apex.extrema;
+    let r_first_bright = extrema[0].radius.max(a_start + 2.0);
+    let spacing = (r_first_bright - a_start).max(2.0);
+    let r_last = extrema.last().map_or(r_first_bright, |e| e.radius);
+    let spec = PolarSpec {
+        cx: apex.x,
+        cy: apex.y,
+        direction,
+        front_half_angle: config.front_sector_half_angle_deg.to_radians(),
+        r_in: (a_start - 2.5 * spacing).clamp(0.2 * a_start, 0.55 * a_start),
+        r_front_out: r_last + 0.5 * spacing.min(r_last - extrema[extrema.len() - 2].radius),
+        r_edge_out: extrema
+            .get(1)
+            .map_or(r_first_bright + spacing, |e| e.radius),
+        n_theta: config.contour_angles,
+    };
+    let polar = profile::accumulate(image, &spec);
+    let front_points = polar.front.points(spec.r_in, spec.r_front_out);
+    let inside: Vec<f64> = front_points
+        .iter()
+        .filter(|p| p.0 < a_start - spacing)
+        .map(|p| p.1)
+        .collect();
+    let outside: Vec<f64> = front_points
+        .iter()
+        .filter(|p| p.0 > r_first_bright)
+        .map(|p| p.1)
+        .collect();
+    let level = if inside.is_empty() {
+        front_points.first().map_or(0.0, |p| p.1)
+    } else {
+        inside.iter().sum::<f64>() / inside.len() as f64
+    };
+    let background = outside.iter().sum::<f64>() / outside.len().max(1) as f64;
+    let mut flags = 0u32;
+    let ctx = FrontContext {
+        pixel_m: px,
+        probe_radius_m: config.probe_radius_m,
+        optics: &config.optics,
+    };
+    let bandwidth = config.optics.spec().bandwidth_fwhm_m;
+    let p0 = [
+        a_start,
+        background,
+        level - background,
+        level,
+        lambda_start * 1e9,
+        bandwidth * 1e9,
+    ];
+    let (a_px, a_stderr_px, front, residual) = match config.method {
+        Method::Model => {
+            let fitted = profile::fit_front(&front_points, &p0, &ctx).ok_or_else(|| {
+                MeasureErrorKind::FitFailed {
+                    detail: format!(
+                        "the model could not be evaluated from a = {:.2} px, λ = {:.1} nm",
+                        a_start,
+                        lambda_start * 1e9
+                    ),
+                }
+            })?;
+            if !fitted.converged {
+                flags |= Flags::NOT_CONVERGED;
+            }
+            let mean_weight =
+                (front_points.iter().map(|p| p.2).sum::<f64>() / front_points.len() as f64).sqrt();
+            let se = fitted.stderr.as_ref().map(|s| s[0]);
+            (
+                fitted.params[0],
+                se,
+                fitted.params.clone(),
+                Some(fitted.rms / mean_weight),
+            )
+        }
+        Method::Threshold { .. } => (a_start, None, p0.to_vec(), None),
+    };
+    let optics = config
+        .optics
+        .with_spectrum(front[4] * 1e-9, front[5] * 1e-9);
+    let contact_level = front[3];
+    let bright = profile::front_model(
+        ((a_px * px).powi(2) + 2.0 * config.probe_radius_m * optics.fringe_gap_m(0.5)).sqrt() / px,
+        &front,
+        &optics,
+        &ctx,
+    );
+    let contrast = (bright - contact_level) / (bright + contact_level);
+    if !(contrast > 0.05) {
+        flags |= Flags::LOW_CONTRAST;
+    }
+    // The threshold reading: every radius at the same grey level.
+    let threshold = match config.method {
+        Method::Threshold { level } => {
+            let bright_data = front_points
+                .iter()
+                .filter(|p| p.0 < r_first_bright + 0.5 * spacing)
+                .map(|p| p.1)
+                .fold(f64::NEG_INFINITY, f64::max);
+            Some(level_between(
+                level,
+                &front_points,
+                a_start - spacing,
+                bright_data,
+            ))
+        }
+        Method::Model => None,
+    };
+    let (a_px, a_stderr_px) = match threshold {
+        Some((_, grey)) => (
+            profile::crossing(&front_points, a_start - spacing, grey).unwrap_or(a_px),
+            None,
+        ),
+        None => (a_px, a_stderr_px),
+    };
+    let table = profile::ModulationTable::new(&optics, 2.0 * optics.fringe_gap_m(1.5));
+    let edge_context = profile::EdgeContext {
+        contrast: front[2],
+        table: &table,
+        pixel_m: px,
+        psf_sigma_px: config.psf_sigma_px,
+    };
+    let mut contour = Vec::with_capacity(config.contour_angles);
+    let mut rear_edge_se_px = None;
+    for (j, sector) in polar.sectors.iter().enumerate() {
+        let theta = 2.0 * std::f64::consts::PI * j as f64 / config.contour_angles as f64;
+        let points = sector.points(spec.r_in, spec.r_edge_out);
+        let edge = match threshold {
+            Some((_, grey)) => profile::crossing(&points, spec.r_in, grey).map(|r| (r, None)),
+            None => edge_at(
+                &points,
+                (contact_level, bright),
+                &edge_context,
+                a_px,
+                spacing,
+                config,
+            ),
+        };
+        if let Some((rho, _)) = edge {
+            let interior = points
+                .iter()
+                .filter(|p| p.0 < rho - spacing)
+                .map(|p| p.1)
+                .fold(f64::NEG_INFINITY, f64::max);
+            if interior > contact_level + 0.5 * (bright - contact_level) {
+                flags |= Flags::BRIGHT_SPOT;
+            }
+        }
+        if j == config.contour_angles / 2 {
+            rear_edge_se_px = edge.and_then(|e| e.1);
+        }
+        let along_theta = apex_variance_along(&apex.covariance, direction + theta);
+        contour.push(ContourPoint {
+            theta_deg: theta.to_degrees(),
+            rho_m: edge.map(|e| e.0 * px),
+            rho_stderr_m: edge
+                .and_then(|e| e.1)
+                .map(|s| (s * s + along_theta).sqrt() * px),
+        });
+    }
+    let rear = &contour[config.contour_angles / 2];
+    let rear_edge_se_px = rear_edge_se_px;
+    if contour.iter().any(|p| p.rho_m.is_none()) {
+        flags |= Flags::CONTOUR_INCOMPLETE;
+    }
+    let (cx, cy) = (apex.x, apex.y);
+    if bright_pixels(
+        image,
+        cx,
+        cy,
+        spec.r_in,
+        contact_level + 0.5 * (bright - contact_level),
+    ) >= 8
+    {
+        flags |= Flags::BRIGHT_SPOT;
+    }
+    if cx - a_px < 0.0
+        || cy - a_px < 0.0
+        || cx + a_px > (image.width - 1) as f64
+        || cy + a_px > (image.height - 1) as f64
+    {
+        flags |= Flags::OUTSIDE_FRAME;
+    }
+    let area = contour
+        .iter()
+        .map(|p| p.rho_m)
+        .collect::<Option<Vec<f64>>>()
+        .map(|rho| {
+            0.5 * rho.iter().map(|r| r * r).sum::<f64>() * 2.0 * std::f64::consts::PI
+                / rho.len() as f64
+        });
+    let a_m = a_px * px;
+    let zeta = rear.rho_m.map(|r| r / a_m);
+    // An apex error δ along the sliding axis moves the averaged front by −m δ
+    // (m = sin φ/φ over the sector ±φ) and the rear by +δ: the two are correlated.
+    let half = config.front_sector_half_angle_deg.to_radians();
+    let m = half.sin() / half;
+    let along = apex_variance_along(&apex.covariance, direction);
+    let rear_edge_se = rear_edge_se_px;
+    let zeta_stderr = match (zeta, rear_edge_se, a_stderr_px) {
+        (Some(z), Some(se_rear), Some(se_front)) => Some(
+            (se_rear.powi(2) + along * (1.0 + z * m).powi(2) + (z * se_front).powi(2)).sqrt()
+                / a_px,
+        ),
+        _ => None,
+    };
+    let a_stderr_px = a_stderr_px.map(|s| (s * s + m * m * along).sqrt());
+    Ok(FrameMeasurement {
+        frame: 0,
+        t_s: None,
+        a_m: Some(a_m),
+        a_stderr_m: a_stderr_px.map(|s| s * px),
+        rear_radius_m: rear.rho_m,
+        rear_radius_stderr_m: rear.rho_stderr_m,
+        zeta,
+        zeta_stderr,
+        center_x_px: Some(cx + image.column as f64),
+        center_y_px: Some(cy + image.row as f64),
+        area_m2: area,
+        fringe_contrast: contrast.is_finite().then_some(contrast),
+        residual: residual.filter(|r| r.is_finite()),
+        flags: Flags(flags),
+        contour,
+    })
+}
+
+/// The number of pixels brighter than `grey` within `radius` of `(cx, cy)` (inside the
+/// contact, a gas cavity or trapped water).
+fn bright_pixels(image: &Image, cx: f64, cy: f64, radius: f64, grey: f64) -> usize {
+    let y_lo = (cy - radius).ceil().max(0.0) as usize;
+    let y_hi = ((cy + radius).floor().max(0.0) as usize).min(image.height - 1);
+    let mut n = 0;
+    for y in y_lo..=y_hi {
+        let dy = y as f64 - cy;
+        let half = (radius * radius - dy * dy).max(0.0).sqrt();
+        let x_lo = (cx - half).ceil().max(0.0) as usize;
+        let x_hi = ((cx + half).floor().max(0.0) as usize).min(image.width - 1);
+        n += (x_lo..=x_hi).filter(|&x| image.at(x, y) > grey).count();
+    }
+    n
+}
+
+/// The variance of the apex along the direction `angle`, px².
+fn apex_variance_along(c: &[f64; 3], angle: f64) -> f64 {
+    let (u, v) = (angle.cos(), angle.sin());
+    (c[0] * u * u + 2.0 * c[1] * u * v + c[2] * v * v).max(0.0)
+}
+
+/// The contact level (mean inside `inside_below`) and the grey level a fraction
+/// `level` of the way to `bright`.
+fn level_between(
+    level: f64,
+    points: &[(f64, f64, f64)],
+    inside_below: f64,
+    bright: f64,
+) -> (f64, f64) {
+    let inside: Vec<f64> = points
+        .iter()
+        .filter(|p| p.0 < inside_below)
+        .map(|p| p.1)
+        .collect();
+    let contact = inside.iter().sum::<f64>() / inside.len().max(1) as f64;
+    (contact, contact + level * (bright - contact))
+}
+
+/// The contact line in one sector: `(ρ, stderr)` px from the local edge fit, started at
+/// the half-way crossing between the contact level and the first bright fringe.
+fn edge_at(
+    points: &[(f64, f64, f64)],
+    (level, bright): (f64, f64),
+    ctx: &profile::EdgeContext,
+    a_px: f64,
+    spacing: f64,
+    config: &MeasureConfig,
+) -> Option<(f64, Option<f64>)> {
+    let half = profile::crossing(points, 0.0, level + 0.5 * (bright - level))?;
+    let rho0 = half - 0.5 * spacing;
+    let window: Vec<(f64, f64, f64)> = points
+        .iter()
+        .copied()
+        .filter(|p| p.0 >= rho0 - 1.2 * spacing && p.0 <= rho0 + 1.5 * spacing)
+        .collect();
+    if window.len() < 12
+        || window.first()?.0 > rho0 - 0.5 * spacing
+        || window.last()?.0 < rho0 + 1.2 * spacing
+    {
+        return None;
+    }
+    let slope = a_px * config.pixel_size_m / config.probe_radius_m;
+    let p0 = [rho0, slope, 0.5 / config.probe_radius_m, level, 1.0];
+    let fitted = profile::fit_edge(&window, &p0, ctx)?;
+    let rho = fitted.params[0];
+    (rho.is_finite() && (rho - rho0).abs() < 2.0 * spacing)
+        .then(|| (rho, fitted.stderr.map(|s| s[0])))
+}
+
+/// Measures a stream of frames in order, `2 × threads` frames at a time in parallel
+/// (bounded memory); frame `i` gets `frame = i` and, with
+/// [`MeasureConfig::frame_interval_s`], `t_s = i · interval`. Same results whatever the
+/// thread count.
+pub fn measure_frames<'a, I, E>(
+    frames: I,
+    config: &'a MeasureConfig,
+) -> MeasuredFrames<'a, I::IntoIter, E>
+where
+    I: IntoIterator<Item = Result<Frame, E>>,
+    E: std::error::Error + Send + 'static,
+{
+    MeasuredFrames {
+        frames: frames.into_iter(),
+        config,
+        ready: VecDeque::new(),
+        next: 0,
+    }
+}
+
+/// The iterator of [`measure_frames`].
+pub struct MeasuredFrames<'a, I, E: std::error::Error + 'static> {
+    frames: I,
+    config: &'a MeasureConfig,
+    ready: VecDeque<Result<FrameMeasurement, StreamError<E>>>,
+    next: usize,
+}
+
+impl<I, E> Iterator for MeasuredFrames<'_, I, E>
+where
+    I: Iterator<Item = Result<Frame, E>>,
+    E: std::error::Error + Send + 'static,
+{
+    type Item = Result<FrameMeasurement, StreamError<E>>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        use rayon::prelude::*;
+        if self.ready.is_empty() {
+            let chunk = 2 * rayon::current_num_threads().max(1);
+            let batch: Vec<(usize, Result<Frame, E>)> = self
+                .frames
+                .by_ref()
+                .take(chunk)
+                .map(|f| {
+                    self.next += 1;
+                    (self.next - 1, f)
+                })
+                .collect();
+            let config = self.config;
+            let results: Vec<Result<FrameMeasurement, StreamError<E>>> = batch
+                .into_par_iter()
+                .map(|(i, f)| match f {
+                    Err(source) => Err(StreamError::Read { frame: i, source }),
+                    Ok(frame) => measure_frame(&frame, config)
+                        .map(|mut m| {
+                            m.frame = i;
+                            m.t_s = config.frame_interval_s.map(|dt| dt * i as f64);
+                            m
+                        })
+                        .map_err(|e| {
+                            StreamError::Measure(MeasureError {
+                                frame: Some(i),
+                                kind: e.kind,
+                            })
+                        }),
+                })
+                .collect();
+            self.ready.extend(results);
+        }
+        self.ready.pop_front()
+    }
+}
+
+/// The threshold reading's offset from the true edge, m: where the optics' radial
+/// profile `I(h(r))`, `h = (r² − a²)/(2R)`, first reaches `L + level (I₁ − L)` between
+/// the contact level `L` and the first bright fringe `I₁` (MODEL.md §12: ≈ +9 µm at
+/// `a = 138 µm`, `R = 25.9 mm`, 550 nm, level ½). `0 < level < 1`.
+pub fn threshold_offset_m(
+    optics: &Optics,
+    a_m: f64,
+    probe_radius_m: f64,
+    level: f64,
+) -> Result<f64, MeasureError> {
+    invalid("level", level, level > 0.0 && level < 1.0, "0 < level < 1")?;
+    invalid("a_m", a_m, a_m > 0.0 && a_m < 0.1, "0 to 10 cm")?;
+    invalid(
+        "probe_radius_m",
+        probe_radius_m,
+        probe_radius_m > 0.0 && probe_radius_m < 10.0,
+        "0 to 10 m",
+    )?;
+    let contact = optics.intensity(Gap::Contact);
+    let h_bright = optics.fringe_gap_m(0.5);
+    let intensity = |h: f64| optics.intensity(Gap::Water { h_m: h });
+    // The first bright fringe's peak, then the crossing below it (monotonic there).
+    let peak = (0..=400)
+        .map(|i| 2.0 * h_bright * i as f64 / 400.0)
+        .max_by(|a, b| intensity(*a).total_cmp(&intensity(*b)))
+        .unwrap_or(h_bright);
+    let grey = contact + level * (intensity(peak) - contact);
+    let f = |h: f64| intensity(h) - grey;
+    let h = if f(0.0) >= 0.0 {
+        0.0
+    } else {
+        roots::find_root_brent(0.0, peak, f, &mut 1e-15f64).map_err(|e| {
+            MeasureErrorKind::FitFailed {
+                detail: format!(
+                    "the grey level {grey:e} is not crossed below the first bright fringe ({e})"
+                ),
+            }
+        })?
+    };
+    Ok((a_m * a_m + 2.0 * probe_radius_m * h).sqrt() - a_m)
+}
+
+#[cfg(test)]
+mod tests;
