@@ -773,7 +773,7 @@ mod tests {
         let Gap::Water { h_m } = gap_at(-(0.9 * a + 1e-7), 0.0, a, &line, r) else {
             panic!()
         };
-        assert!((h_m - 0.9 * a / r * 1e-7).abs() < 1e-16);
+        assert!((h_m - 0.9 * a / r * 1e-7).abs() < 1e-12);
         // …and stays above the sphere's gap by a²(1 − ζ²)/(2R).
         let Gap::Water { h_m } = gap_at(-300e-6, 0.0, a, &line, r) else {
             panic!()

@@ -33,9 +33,11 @@ pub(super) fn coarse_centre(image: &Image) -> Option<Coarse> {
         }
     }
     let mut sorted = small.clone();
-    sorted.sort_by(f64::total_cmp);
-    let low = sorted[sorted.len() / 50];
-    let median = sorted[sorted.len() / 2];
+    let n = sorted.len();
+    let median = *sorted.select_nth_unstable_by(n / 2, f64::total_cmp).1;
+    let low = *sorted[..n / 2]
+        .select_nth_unstable_by(n / 50, f64::total_cmp)
+        .1;
     let threshold = 0.5 * (low + median);
     // Two-pass chamfer distance (3-4) to the nearest bright pixel or the frame border.
     let big = u32::MAX / 2;
@@ -207,38 +209,45 @@ pub(super) fn fringe_centre(
     let step = 0.5;
     let mut points = Vec::new();
     let mut samples = Vec::new();
-    let r_end = extrema.last()?.radius + 20.0;
+    // Each order's search window: ±0.35 of its distance to the neighbouring orders.
+    let windows: Vec<(f64, f64)> = (0..extrema.len())
+        .map(|order| {
+            let e = extrema[order].radius;
+            let next = extrema.get(order + 1).map(|n| n.radius);
+            let prev = if order == 0 {
+                None
+            } else {
+                Some(extrema[order - 1].radius)
+            };
+            let gap = match (prev, next) {
+                (Some(p), Some(n)) => (e - p).min(n - e),
+                (Some(p), None) => e - p,
+                (None, Some(n)) => n - e,
+                (None, None) => 10.0,
+            };
+            (e - 0.35 * gap, e + 0.35 * gap)
+        })
+        .collect();
     for i in 0..rays {
         let phi = direction + half_angle * (2.0 * (i as f64 + 0.5) / rays as f64 - 1.0);
         let (ux, uy) = (phi.cos(), phi.sin());
-        samples.clear();
-        let mut t = 0.0;
-        while t <= r_end {
-            match image.bilinear(cx + t * ux, cy + t * uy) {
-                Some(v) => samples.push(v),
-                None => break,
+        for (order, (e, &(lo, hi))) in extrema.iter().zip(&windows).enumerate() {
+            // Samples over the window, at 0.5 px from the ray's origin.
+            let k0 = (lo / step).ceil().max(0.0) as usize;
+            let k1 = (hi / step).floor().max(0.0) as usize;
+            samples.clear();
+            for k in k0..=k1 {
+                let t = k as f64 * step;
+                match image.bilinear(cx + t * ux, cy + t * uy) {
+                    Some(v) => samples.push(v),
+                    None => break,
+                }
             }
-            t += step;
-        }
-        for (order, e) in extrema.iter().enumerate() {
-            let prev = if order == 0 {
-                e.radius - 0.5 * (extrema.get(1).map_or(10.0, |n| n.radius - e.radius))
-            } else {
-                extrema[order - 1].radius
-            };
-            let next = extrema
-                .get(order + 1)
-                .map_or(e.radius + (e.radius - prev), |n| n.radius);
-            let window = 0.35
-                * (next - prev)
-                    .min(2.0 * (e.radius - prev))
-                    .min(2.0 * (next - e.radius));
-            let lo = ((e.radius - window) / step).max(0.0) as usize;
-            let hi = (((e.radius + window) / step) as usize).min(samples.len().saturating_sub(1));
-            if hi <= lo + 2 {
+            if samples.len() < 5 || samples.len() < k1 - k0 + 1 {
                 continue;
             }
-            let k = (lo..=hi)
+            let last = samples.len() - 1;
+            let k = (0..=last)
                 .max_by(|&a, &b| {
                     let (va, vb) = (samples[a], samples[b]);
                     if e.bright {
@@ -248,12 +257,12 @@ pub(super) fn fringe_centre(
                     }
                 })
                 .expect("a non-empty window");
-            if k == lo || k == hi {
+            if k == 0 || k == last {
                 continue;
             }
-            let half = ((0.3 * window / step) as usize).max(2);
+            let half = ((0.3 * (hi - lo) / 2.0 / step) as usize).max(2);
             if let Some(u) = parabola_vertex(&samples, k, half) {
-                let t = u * step;
+                let t = (k0 as f64 + u) * step;
                 points.push(RayPoint {
                     x: t * ux,
                     y: t * uy,

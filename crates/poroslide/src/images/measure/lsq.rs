@@ -76,12 +76,14 @@ impl<F: Fn(&[f64], &mut Vec<f64>)> LeastSquaresProblem<f64, Dyn, Dyn> for Proble
 
 /// Minimizes `|r(p)|²` from `p0`; `residuals(p, out)` fills `out` (cleared first by the
 /// callee), `steps` are the finite-difference steps per parameter, `patience` bounds
-/// the evaluations (per parameter).
+/// the evaluations (per parameter), `tolerance` is the relative tolerance on the sum
+/// of squares, the step and the gradient.
 pub(super) fn fit<F: Fn(&[f64], &mut Vec<f64>)>(
     residuals: &F,
     p0: &[f64],
     steps: &[f64],
     patience: usize,
+    tolerance: f64,
 ) -> Option<Fitted> {
     let mut problem = Problem {
         residuals,
@@ -96,6 +98,7 @@ pub(super) fn fit<F: Fn(&[f64], &mut Vec<f64>)>(
         return None;
     }
     let (problem, report) = LevenbergMarquardt::new()
+        .with_tol(tolerance)
         .with_patience(patience)
         .minimize(problem);
     let params: Vec<f64> = problem.p.iter().copied().collect();
@@ -143,7 +146,7 @@ mod tests {
             out.clear();
             out.extend(x.iter().zip(&y).map(|(x, y)| y - p[0] - p[1] * x));
         };
-        let f = fit(&res, &[0.0, 0.0], &[1e-6, 1e-6], 100).unwrap();
+        let f = fit(&res, &[0.0, 0.0], &[1e-6, 1e-6], 100, 1e-10).unwrap();
         assert!((f.params[1] - 0.5).abs() < 0.01 && f.converged);
         // Ordinary least squares: se(slope) = s / sqrt(Σ(x − x̄)²).
         let xm = 9.5;

@@ -441,6 +441,9 @@ fn fringe_order(index: usize) -> f64 {
     0.5 * (index + 1) as f64
 }
 
+/// Rays of the apex search over its sector.
+const RAYS: usize = 96;
+
 /// Finds the apex in two rounds (coarse centre, then the fringe circles twice).
 fn find_apex(
     image: &Image,
@@ -466,43 +469,52 @@ fn find_apex(
     .sqrt())
         / px;
     let half = config.apex_half_angle_deg.to_radians();
-    let (mut cx, mut cy) = (coarse.x, coarse.y);
-    let mut result = None;
-    for round in 0..2 {
-        let bins = profile::sector_profile(image, cx, cy, direction, half, r_last * 1.3);
-        let smoothed = bins.smoothed(2);
-        let tail = &smoothed[((0.9 * coarse.radius / STEP) as usize).min(smoothed.len())..];
-        let (lo, hi) = tail
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
-                (l.min(v), h.max(v))
-            });
-        let swing = 0.08 * (hi - lo).max(0.0);
-        let wanted = if round == 0 { 4.min(count) } else { count };
-        let extrema = apex::profile_extrema(&smoothed, STEP, 0.9 * coarse.radius, wanted, swing);
-        if extrema.len() < 3 {
-            return Err(MeasureErrorKind::NoFringes {
-                found: extrema.len(),
-            }
-            .into());
-        }
-        let (x, y, radii, covariance) = apex::fringe_centre(
-            image, cx, cy, &extrema, direction, half, 64,
-        )
-        .ok_or(MeasureErrorKind::NoFringes {
+    // The extrema of the profile about the coarse centre locate each order within a
+    // fraction of its spacing; the rays then find them exactly, twice (the second time
+    // from the first centre).
+    let bins = profile::sector_profile(image, coarse.x, coarse.y, direction, half, r_last * 1.1);
+    let smoothed = bins.smoothed(2);
+    let tail = &smoothed[((0.9 * coarse.radius / STEP) as usize).min(smoothed.len())..];
+    let (lo, hi) = tail
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    let swing = 0.08 * (hi - lo).max(0.0);
+    let extrema = apex::profile_extrema(&smoothed, STEP, 0.9 * coarse.radius, count, swing);
+    if extrema.len() < 3 {
+        return Err(MeasureErrorKind::NoFringes {
             found: extrema.len(),
-        })?;
-        cx = x;
-        cy = y;
-        result = Some(Apex {
+        }
+        .into());
+    }
+    let no_fringes = MeasureErrorKind::NoFringes {
+        found: extrema.len(),
+    };
+    let (x, y, first_radii, _) =
+        apex::fringe_centre(image, coarse.x, coarse.y, &extrema, direction, half, RAYS)
+            .ok_or(no_fringes.clone())?;
+    // The fringe radii about the better centre, for the second round's windows.
+    let extrema: Vec<apex::Extremum> = extrema
+        .iter()
+        .zip(&first_radii)
+        .map(|(e, r)| apex::Extremum {
+            radius: if r.is_finite() { *r } else { e.radius },
+            bright: e.bright,
+        })
+        .collect();
+    let (x, y, radii, covariance) =
+        apex::fringe_centre(image, x, y, &extrema, direction, half, RAYS).ok_or(no_fringes)?;
+    Ok((
+        coarse,
+        Apex {
             x,
             y,
             covariance,
             radii,
             extrema,
-        });
-    }
-    Ok((coarse, result.expect("two rounds ran")))
+        },
+    ))
 }
 
 /// `(a, λ)` from the fringe radii: `r_m² = a² + 2R h_m`, `h_m = m λ/(2 n2 (1 − s))`.
@@ -602,6 +614,7 @@ fn measure_image(
             .get(1)
             .map_or(r_first_bright + spacing, |e| e.radius),
         n_theta: config.contour_angles,
+        stride: 1,
     };
     let polar = profile::accumulate(image, &spec);
     let front_points = polar.front.points(spec.r_in, spec.r_front_out);

@@ -124,6 +124,8 @@ pub(super) struct PolarSpec {
     pub r_front_out: f64,
     pub r_edge_out: f64,
     pub n_theta: usize,
+    /// Every `stride`-th row and column only (1: every pixel).
+    pub stride: usize,
 }
 
 /// One pass over the pixels within `max(r_front_out, r_edge_out)` of the apex.
@@ -141,19 +143,40 @@ pub(super) fn accumulate(image: &Image, s: &PolarSpec) -> Polar {
     let y_hi = ((s.cy + r_out).ceil().max(0.0) as usize).min(image.height.saturating_sub(1));
     let (in2, front2, edge2) = (s.r_in * s.r_in, s.r_front_out.powi(2), s.r_edge_out.powi(2));
     let sector = 2.0 * std::f64::consts::PI / s.n_theta as f64;
-    for y in y_lo..=y_hi {
+    let out2 = r_out * r_out;
+    let stride = s.stride.max(1);
+    let cos2_front = cos_front * cos_front.abs();
+    for y in (y_lo..=y_hi).step_by(stride) {
         let dy = y as f64 - s.cy;
+        // Only the columns within r_out of the apex on this row.
+        let reach = (out2 - dy * dy).max(0.0).sqrt();
+        let x_lo = x_lo.max((s.cx - reach).floor().max(0.0) as usize);
+        let x_hi = x_hi.min((s.cx + reach).ceil().max(0.0) as usize);
+        if x_lo > x_hi {
+            continue;
+        }
         let row = &image.data[y * image.width..(y + 1) * image.width];
-        for (x, &value) in row.iter().enumerate().take(x_hi + 1).skip(x_lo) {
+        for (x, &value) in row
+            .iter()
+            .enumerate()
+            .take(x_hi + 1)
+            .skip(x_lo)
+            .step_by(stride)
+        {
             let dx = x as f64 - s.cx;
             let r2 = dx * dx + dy * dy;
             if r2 < in2 || (r2 > front2 && r2 > edge2) {
                 continue;
             }
-            let r = r2.sqrt();
             let (along, across) = (dx * cd + dy * sd, -dx * sd + dy * cd);
+            // `along ≥ r cos φ` without the square root.
+            let in_front = r2 <= front2 && along * along.abs() >= r2 * cos2_front;
+            if !in_front && r2 > edge2 {
+                continue;
+            }
+            let r = r2.sqrt();
             let v = value as f64;
-            if r2 <= front2 && along >= r * cos_front {
+            if in_front {
                 front.add(r, v);
             }
             if r2 <= edge2 {
@@ -186,6 +209,7 @@ pub(super) fn sector_profile(
             r_front_out: r_out,
             r_edge_out: 0.0,
             n_theta: 1,
+            stride: 2,
         },
     );
     polar.front
@@ -232,7 +256,7 @@ pub(super) fn fit_front(
     };
     let scale = p0[1].abs().max(1.0);
     let steps = [1e-4, 1e-4 * scale, 1e-4 * scale, 1e-4 * scale, 1e-3, 1e-2];
-    fit(&residuals, p0, &steps, 200)
+    fit(&residuals, p0, &steps, 200, 1e-8)
 }
 
 /// `E(h) cos(q h)` of fixed optics tabulated every `step` m from 0 (linear
@@ -329,7 +353,7 @@ pub(super) fn fit_edge(
         1e-3,
         1e-5,
     ];
-    fit(&residuals, p0, &steps, 100)
+    fit(&residuals, p0, &steps, 100, 1e-6)
 }
 
 /// The first radius beyond `from` where the profile `points` (sorted by radius) rises

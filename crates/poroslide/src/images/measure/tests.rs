@@ -19,8 +19,9 @@ struct Errors {
     apex: f64,
     rear: f64,
     zeta: f64,
-    a_within: bool,
-    zeta_within: bool,
+    /// Errors over their standard errors.
+    z_a: f64,
+    z_zeta: f64,
 }
 
 fn measure_case(
@@ -40,8 +41,8 @@ fn measure_case(
             .hypot(m.center_y_px.unwrap() - truth.center_y_px),
         rear: (m.rear_radius_m.unwrap() - truth.rear_radius_m) / px,
         zeta,
-        a_within: a.abs() <= 2.0 * m.a_stderr_m.unwrap() / px,
-        zeta_within: zeta.abs() <= 2.0 * m.zeta_stderr.unwrap(),
+        z_a: a / (m.a_stderr_m.unwrap() / px),
+        z_zeta: zeta / m.zeta_stderr.unwrap(),
     };
     (m, errors)
 }
@@ -75,21 +76,27 @@ fn check_accuracy(errors: &[Errors], label: &str) {
     }
 }
 
-/// Errors within 2 σ in ≥ 90 % of the frames (a) and ≥ 75 % (ζ, few frames).
+/// Honest standard errors: errors within 2 σ in ≥ 90 % of the frames — with fewer
+/// than 20 frames, where a calibrated σ misses that share by chance, at most two
+/// outside 2 σ and none beyond 3.5 σ — and an RMS of error/σ between 0.5 and 1.5.
 fn check_coverage(errors: &[Errors], label: &str) {
-    let n = errors.len();
-    let covered =
-        |f: &dyn Fn(&Errors) -> bool| errors.iter().filter(|e| f(e)).count() as f64 / n as f64;
-    assert!(
-        covered(&|e| e.a_within) >= 0.9 - 1e-9 || n < 10 && covered(&|e| e.a_within) >= 0.75,
-        "{label}: a within 2σ in {:.0} %",
-        100.0 * covered(&|e| e.a_within)
-    );
-    assert!(
-        covered(&|e| e.zeta_within) >= 0.75,
-        "{label}: ζ within 2σ in {:.0} %",
-        100.0 * covered(&|e| e.zeta_within)
-    );
+    for (name, z) in [
+        ("a", errors.iter().map(|e| e.z_a).collect::<Vec<f64>>()),
+        ("ζ", errors.iter().map(|e| e.z_zeta).collect()),
+    ] {
+        let n = z.len();
+        let outside = z.iter().filter(|z| z.abs() > 2.0).count();
+        let rms = (z.iter().map(|z| z * z).sum::<f64>() / n as f64).sqrt();
+        let honest = if n >= 20 {
+            outside as f64 <= 0.1 * n as f64
+        } else {
+            outside <= 2 && z.iter().all(|z| z.abs() <= 3.5)
+        };
+        assert!(
+            honest && (0.5..=1.5).contains(&rms),
+            "{label}: {name} error/σ {z:?} (rms {rms:.2})"
+        );
+    }
 }
 
 #[test]
