@@ -121,7 +121,10 @@ impl ContactLine {
                 if first.abs() > 1e-9 || (last - pi).abs() > 1e-9 {
                     return bad(format!("angles span {first} to {last}: expected 0 to π"));
                 }
-                if let Some(i) = theta_rad.windows(2).position(|w| !(w[1] > w[0])) {
+                if let Some(i) = theta_rad
+                    .windows(2)
+                    .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+                {
                     return bad(format!("angle {} does not increase", i + 1));
                 }
                 if let Some(i) = rho_bar

@@ -348,7 +348,7 @@ impl MeasureConfig {
         invalid(
             "contour_angles",
             n as f64,
-            (8..=720).contains(&n) && n % 2 == 0,
+            (8..=720).contains(&n) && (n & 1) == 0,
             "an even number from 8 to 720",
         )?;
         invalid(
@@ -686,7 +686,7 @@ fn measure_image(
         &ctx,
     );
     let contrast = (bright - contact_level) / (bright + contact_level);
-    if !(contrast > 0.05) {
+    if contrast.is_nan() || contrast <= 0.05 {
         flags |= Flags::LOW_CONTRAST;
     }
     // The threshold reading: every radius at the same grey level.

@@ -370,7 +370,10 @@ fn a_stream_is_measured_in_order_with_the_same_bits_whatever_the_thread_count() 
             .unwrap();
         let frames: Vec<Result<Frame, Unreadable>> = frames
             .iter()
-            .map(|f| f.as_ref().map(|f| f.clone()).map_err(|_| Unreadable))
+            .map(|f| match f {
+                Ok(f) => Ok(f.clone()),
+                Err(_) => Err(Unreadable),
+            })
             .collect();
         pool.install(|| {
             measure_frames(frames, &config)
