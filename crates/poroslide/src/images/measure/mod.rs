@@ -648,6 +648,7 @@ fn measure_image(
         level,
         lambda_start * 1e9,
         bandwidth * 1e9,
+        0.0,
     ];
     let (a_px, a_stderr_px, front, residual) = match config.method {
         Method::Model => {

@@ -222,19 +222,21 @@ pub(super) struct FrontContext<'a> {
     pub optics: &'a Optics,
 }
 
-/// Front fit parameters: `[a (px), B, C, L (counts), λ (nm), FWHM (nm)]`.
-pub(super) const FRONT_PARAMETERS: usize = 6;
+/// Front fit parameters: `[a (px), B, C, L (counts), λ (nm), FWHM (nm), β (1/px)]`.
+pub(super) const FRONT_PARAMETERS: usize = 7;
 
 /// The forward model of the leading profile at radius `r` px: the contact level `L`
-/// inside `a`, `B + C · E(h) cos(q h)` outside with `h = (r² − a²)/(2R)` and the
-/// spectrum `(λ, FWHM)` of the parameters.
+/// inside `a`, `(1 + β (r − a)) (B + C · E(h) cos(q h))` outside with
+/// `h = (r² − a²)/(2R)`, the spectrum `(λ, FWHM)` of the parameters and `β` the
+/// illumination's radial trend over the sector (a lamp is never uniform over the
+/// hundreds of µm the fringes span).
 pub(super) fn front_model(r: f64, p: &[f64], optics: &Optics, ctx: &FrontContext) -> f64 {
     if r <= p[0] {
         return p[3];
     }
     let (rm, am) = (r * ctx.pixel_m, p[0] * ctx.pixel_m);
     let h = (rm * rm - am * am) / (2.0 * ctx.probe_radius_m);
-    p[1] + p[2] * optics.gap_modulation(h)
+    (1.0 + p[6] * (r - p[0])) * (p[1] + p[2] * optics.gap_modulation(h))
 }
 
 /// Fits the front model to `points` (mean radius, mean value, count) from `p0`.
@@ -255,7 +257,15 @@ pub(super) fn fit_front(
         );
     };
     let scale = p0[1].abs().max(1.0);
-    let steps = [1e-4, 1e-4 * scale, 1e-4 * scale, 1e-4 * scale, 1e-3, 1e-2];
+    let steps = [
+        1e-4,
+        1e-4 * scale,
+        1e-4 * scale,
+        1e-4 * scale,
+        1e-3,
+        1e-2,
+        1e-7,
+    ];
     fit(&residuals, p0, &steps, 200, 1e-8)
 }
 
