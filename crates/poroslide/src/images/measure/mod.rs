@@ -26,15 +26,18 @@
 mod apex;
 mod lsq;
 mod profile;
+mod stream;
+mod types;
 
-use std::collections::VecDeque;
-
-use serde::{Deserialize, Serialize, Serializer};
-use thiserror::Error;
+use serde::{Deserialize, Serialize};
 
 use super::optics::{Gap, Optics};
 use super::Frame;
 use profile::{FrontContext, PolarSpec, STEP};
+pub use stream::{measure_frames, MeasuredFrames};
+pub use types::{
+    ContourPoint, Flags, FrameMeasurement, MeasureError, MeasureErrorKind, StreamError,
+};
 
 /// How the radii are read.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -114,172 +117,6 @@ impl Default for MeasureConfig {
             frame_interval_s: None,
         }
     }
-}
-
-/// Quality flags of a frame's measurement, a bitset (serialized as the names joined by
-/// `|`, empty when none).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Flags(pub u32);
-
-impl Flags {
-    /// The footprint circle `r = a` about the apex leaves the frame or the ROI.
-    pub const OUTSIDE_FRAME: u32 = 1;
-    /// The first bright fringe's contrast is below 0.05.
-    pub const LOW_CONTRAST: u32 = 2;
-    /// Bright pixels inside the contact (gas cavity, trapped water).
-    pub const BRIGHT_SPOT: u32 = 4;
-    /// A fit stopped without convergence.
-    pub const NOT_CONVERGED: u32 = 8;
-    /// Some angles of the contact line could not be measured.
-    pub const CONTOUR_INCOMPLETE: u32 = 16;
-    const NAMES: [(u32, &'static str); 5] = [
-        (Self::OUTSIDE_FRAME, "outside_frame"),
-        (Self::LOW_CONTRAST, "low_contrast"),
-        (Self::BRIGHT_SPOT, "bright_spot"),
-        (Self::NOT_CONVERGED, "not_converged"),
-        (Self::CONTOUR_INCOMPLETE, "contour_incomplete"),
-    ];
-
-    /// Whether `flag` is set.
-    pub fn has(&self, flag: u32) -> bool {
-        self.0 & flag != 0
-    }
-
-    /// The names of the set flags.
-    pub fn names(&self) -> Vec<&'static str> {
-        Self::NAMES
-            .iter()
-            .filter(|(f, _)| self.has(*f))
-            .map(|(_, n)| *n)
-            .collect()
-    }
-}
-
-impl<'de> Deserialize<'de> for Flags {
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let text = String::deserialize(deserializer)?;
-        let mut bits = 0;
-        for name in text.split('|').map(str::trim).filter(|n| !n.is_empty()) {
-            let (flag, _) = Self::NAMES
-                .iter()
-                .find(|(_, n)| *n == name)
-                .ok_or_else(|| serde::de::Error::custom(format!("unknown flag {name:?}")))?;
-            bits |= flag;
-        }
-        Ok(Flags(bits))
-    }
-}
-
-impl Serialize for Flags {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.serialize_str(&self.names().join("|"))
-    }
-}
-
-/// The contact line at one angle.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ContourPoint {
-    /// Angle from the leading edge, degrees.
-    pub theta_deg: f64,
-    /// Distance of the line from the apex, m (`None`: not measurable).
-    pub rho_m: Option<f64>,
-    /// Its standard error, m.
-    pub rho_stderr_m: Option<f64>,
-}
-
-/// One frame's measurement (the CSV columns), plus the contact line (not a column).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FrameMeasurement {
-    /// Frame index in the stack (0 from [`measure_frame`]).
-    pub frame: usize,
-    /// Time, s (from [`MeasureConfig::frame_interval_s`] in [`measure_frames`]).
-    pub t_s: Option<f64>,
-    /// Front radius `a`, m.
-    pub a_m: Option<f64>,
-    /// Standard error of `a`, m (model method only).
-    pub a_stderr_m: Option<f64>,
-    /// Rear radius on the sliding axis, m.
-    pub rear_radius_m: Option<f64>,
-    /// Its standard error, m.
-    pub rear_radius_stderr_m: Option<f64>,
-    /// `rear / a`.
-    pub zeta: Option<f64>,
-    /// Its standard error.
-    pub zeta_stderr: Option<f64>,
-    /// Apex column, px (in the frame, ROI offset added).
-    pub center_x_px: Option<f64>,
-    /// Apex row, px.
-    pub center_y_px: Option<f64>,
-    /// Area enclosed by the contact line, m² (all angles measured).
-    pub area_m2: Option<f64>,
-    /// `(I₁ − L)/(I₁ + L)` of the first bright fringe `I₁` and contact level `L`
-    /// (counts as recorded).
-    pub fringe_contrast: Option<f64>,
-    /// RMS residual of the front fit per pixel, counts.
-    pub residual: Option<f64>,
-    /// Quality flags.
-    pub flags: Flags,
-    /// The contact line, one point per angle sector.
-    #[serde(skip)]
-    pub contour: Vec<ContourPoint>,
-}
-
-/// Why a frame could not be measured.
-#[derive(Debug, Clone, PartialEq, Error)]
-#[non_exhaustive]
-pub enum MeasureErrorKind {
-    /// No dark region large enough for a contact.
-    #[error("no contact in view: no dark region of radius ≥ 12 px")]
-    NoContact,
-    /// Fewer than three fringe extrema around the contact.
-    #[error("no fringes: {found} fringe extrema around the contact (need 3)")]
-    NoFringes { found: usize },
-    /// The fringes cannot be resolved at this pixel size for this probe.
-    #[error("implausible pixel size {pixel_size_m:e} m for a probe of radius {probe_radius_m:e} m: the first fringe lies {spacing_px:.2} px beyond the contact (need ≥ 2 px)")]
-    ImplausiblePixelSize {
-        pixel_size_m: f64,
-        probe_radius_m: f64,
-        spacing_px: f64,
-    },
-    /// The front fit could not be evaluated.
-    #[error("the front fit failed: {detail}")]
-    FitFailed { detail: String },
-    /// A configuration value is out of range.
-    #[error("{option} = {value}: expected {expected}")]
-    InvalidConfig {
-        option: &'static str,
-        value: f64,
-        expected: &'static str,
-    },
-}
-
-/// A frame's measurement failed (`frame`: its index, when measured in a stack).
-#[derive(Debug, Clone, PartialEq, Error)]
-#[error("frame {}: {kind}", frame.map_or_else(|| "?".to_string(), |f| f.to_string()))]
-pub struct MeasureError {
-    pub frame: Option<usize>,
-    pub kind: MeasureErrorKind,
-}
-
-impl From<MeasureErrorKind> for MeasureError {
-    fn from(kind: MeasureErrorKind) -> Self {
-        Self { frame: None, kind }
-    }
-}
-
-/// A frame of a stream could not be read or measured.
-#[derive(Debug, Error)]
-pub enum StreamError<E: std::error::Error + 'static> {
-    /// The source failed to give frame `frame`.
-    #[error("frame {frame}: {source}")]
-    Read {
-        frame: usize,
-        #[source]
-        source: E,
-    },
-    /// The frame was read but not measured.
-    #[error(transparent)]
-    Measure(MeasureError),
 }
 
 /// The measured region as `f64`-ready pixels with its offset in the frame.
@@ -590,34 +427,30 @@ fn leading_direction(contour: &[ContourPoint], reference: f64) -> f64 {
     sy.atan2(sx)
 }
 
-fn measure_image(
-    image: &Image,
+/// The front reading: the fitted (or threshold) front radius and what the contact line
+/// fits reuse of it.
+struct Front {
+    a_px: f64,
+    a_stderr_px: Option<f64>,
+    params: Vec<f64>,
+    residual: Option<f64>,
+    optics: Optics,
+    contact_level: f64,
+    bright: f64,
+    contrast: f64,
+    /// The grey level of the threshold method.
+    grey: Option<f64>,
+    flags: u32,
+}
+
+/// Reads the front radius from the leading sector's profile (module docs, step 2).
+fn read_front(
+    front_points: &[(f64, f64, f64)],
+    (a_start, lambda_start): (f64, f64),
+    (r_first_bright, spacing): (f64, f64),
     config: &MeasureConfig,
-    direction: f64,
-) -> Result<FrameMeasurement, MeasureError> {
-    let (coarse, apex) = find_apex(image, config, direction)?;
+) -> Result<Front, MeasureError> {
     let px = config.pixel_size_m;
-    let (a_start, lambda_start) = radius_from_fringes(&apex, config)
-        .unwrap_or((coarse.radius, config.optics.spec().wavelength_m));
-    let extrema = &apex.extrema;
-    let r_first_bright = extrema[0].radius.max(a_start + 2.0);
-    let spacing = (r_first_bright - a_start).max(2.0);
-    let r_last = extrema.last().map_or(r_first_bright, |e| e.radius);
-    let spec = PolarSpec {
-        cx: apex.x,
-        cy: apex.y,
-        direction,
-        front_half_angle: config.front_sector_half_angle_deg.to_radians(),
-        r_in: (a_start - 2.5 * spacing).clamp(0.2 * a_start, 0.55 * a_start),
-        r_front_out: r_last + 0.5 * spacing.min(r_last - extrema[extrema.len() - 2].radius),
-        r_edge_out: extrema
-            .get(1)
-            .map_or(r_first_bright + spacing, |e| e.radius),
-        n_theta: config.contour_angles,
-        stride: 1,
-    };
-    let polar = profile::accumulate(image, &spec);
-    let front_points = polar.front.points(spec.r_in, spec.r_front_out);
     let inside: Vec<f64> = front_points
         .iter()
         .filter(|p| p.0 < a_start - spacing)
@@ -652,7 +485,7 @@ fn measure_image(
     ];
     let (a_px, a_stderr_px, front, residual) = match config.method {
         Method::Model => {
-            let fitted = profile::fit_front(&front_points, &p0, &ctx).ok_or_else(|| {
+            let fitted = profile::fit_front(front_points, &p0, &ctx).ok_or_else(|| {
                 MeasureErrorKind::FitFailed {
                     detail: format!(
                         "the model could not be evaluated from a = {:.2} px, λ = {:.1} nm",
@@ -700,7 +533,7 @@ fn measure_image(
                 .fold(f64::NEG_INFINITY, f64::max);
             Some(level_between(
                 level,
-                &front_points,
+                front_points,
                 a_start - spacing,
                 bright_data,
             ))
@@ -709,14 +542,50 @@ fn measure_image(
     };
     let (a_px, a_stderr_px) = match threshold {
         Some((_, grey)) => (
-            profile::crossing(&front_points, a_start - spacing, grey).unwrap_or(a_px),
+            profile::crossing(front_points, a_start - spacing, grey).unwrap_or(a_px),
             None,
         ),
         None => (a_px, a_stderr_px),
     };
-    let table = profile::ModulationTable::new(&optics, 2.0 * optics.fringe_gap_m(1.5));
+    Ok(Front {
+        a_px,
+        a_stderr_px,
+        params: front,
+        residual,
+        optics,
+        contact_level,
+        bright,
+        contrast,
+        grey: threshold.map(|t| t.1),
+        flags,
+    })
+}
+
+/// The contact line, sector by sector, and the rear edge's own standard error.
+struct Edges {
+    contour: Vec<ContourPoint>,
+    rear_edge_se_px: Option<f64>,
+    flags: u32,
+}
+
+/// Reads the contact line on every sector of `polar` (module docs, step 3).
+fn read_contour(
+    polar: &profile::Polar,
+    spec: &PolarSpec,
+    front: &Front,
+    apex: &Apex,
+    spacing: f64,
+    config: &MeasureConfig,
+) -> Edges {
+    let px = config.pixel_size_m;
+    let (optics, contact_level, bright, a_px) =
+        (&front.optics, front.contact_level, front.bright, front.a_px);
+    let threshold = front.grey.map(|g| ((), g));
+    let direction = spec.direction;
+    let mut flags = 0u32;
+    let table = profile::ModulationTable::new(optics, 2.0 * optics.fringe_gap_m(1.5));
     let edge_context = profile::EdgeContext {
-        contrast: front[2],
+        contrast: front.params[2],
         table: &table,
         pixel_m: px,
         psf_sigma_px: config.psf_sigma_px,
@@ -759,8 +628,60 @@ fn measure_image(
                 .map(|s| (s * s + along_theta).sqrt() * px),
         });
     }
+    Edges {
+        contour,
+        rear_edge_se_px,
+        flags,
+    }
+}
+
+fn measure_image(
+    image: &Image,
+    config: &MeasureConfig,
+    direction: f64,
+) -> Result<FrameMeasurement, MeasureError> {
+    let (coarse, apex) = find_apex(image, config, direction)?;
+    let px = config.pixel_size_m;
+    let (a_start, lambda_start) = radius_from_fringes(&apex, config)
+        .unwrap_or((coarse.radius, config.optics.spec().wavelength_m));
+    let extrema = &apex.extrema;
+    let r_first_bright = extrema[0].radius.max(a_start + 2.0);
+    let spacing = (r_first_bright - a_start).max(2.0);
+    let r_last = extrema.last().map_or(r_first_bright, |e| e.radius);
+    let spec = PolarSpec {
+        cx: apex.x,
+        cy: apex.y,
+        direction,
+        front_half_angle: config.front_sector_half_angle_deg.to_radians(),
+        r_in: (a_start - 2.5 * spacing).clamp(0.2 * a_start, 0.55 * a_start),
+        r_front_out: r_last + 0.5 * spacing.min(r_last - extrema[extrema.len() - 2].radius),
+        r_edge_out: extrema
+            .get(1)
+            .map_or(r_first_bright + spacing, |e| e.radius),
+        n_theta: config.contour_angles,
+        stride: 1,
+    };
+    let polar = profile::accumulate(image, &spec);
+    let polar_points = polar.front.points(spec.r_in, spec.r_front_out);
+    let front = read_front(
+        &polar_points,
+        (a_start, lambda_start),
+        (r_first_bright, spacing),
+        config,
+    )?;
+    let edges = read_contour(&polar, &spec, &front, &apex, spacing, config);
+    let contour = edges.contour;
+    let rear_edge_se_px = edges.rear_edge_se_px;
+    let mut flags = front.flags | edges.flags;
+    let (a_px, a_stderr_px, contact_level, bright, contrast, residual) = (
+        front.a_px,
+        front.a_stderr_px,
+        front.contact_level,
+        front.bright,
+        front.contrast,
+        front.residual,
+    );
     let rear = &contour[config.contour_angles / 2];
-    let rear_edge_se_px = rear_edge_se_px;
     if contour.iter().any(|p| p.rho_m.is_none()) {
         flags |= Flags::CONTOUR_INCOMPLETE;
     }
@@ -893,79 +814,6 @@ fn edge_at(
     let rho = fitted.params[0];
     (rho.is_finite() && (rho - rho0).abs() < 2.0 * spacing)
         .then(|| (rho, fitted.stderr.map(|s| s[0])))
-}
-
-/// Measures a stream of frames in order, `2 × threads` frames at a time in parallel
-/// (bounded memory); frame `i` gets `frame = i` and, with
-/// [`MeasureConfig::frame_interval_s`], `t_s = i · interval`. Same results whatever the
-/// thread count.
-pub fn measure_frames<'a, I, E>(
-    frames: I,
-    config: &'a MeasureConfig,
-) -> MeasuredFrames<'a, I::IntoIter, E>
-where
-    I: IntoIterator<Item = Result<Frame, E>>,
-    E: std::error::Error + Send + 'static,
-{
-    MeasuredFrames {
-        frames: frames.into_iter(),
-        config,
-        ready: VecDeque::new(),
-        next: 0,
-    }
-}
-
-/// The iterator of [`measure_frames`].
-pub struct MeasuredFrames<'a, I, E: std::error::Error + 'static> {
-    frames: I,
-    config: &'a MeasureConfig,
-    ready: VecDeque<Result<FrameMeasurement, StreamError<E>>>,
-    next: usize,
-}
-
-impl<I, E> Iterator for MeasuredFrames<'_, I, E>
-where
-    I: Iterator<Item = Result<Frame, E>>,
-    E: std::error::Error + Send + 'static,
-{
-    type Item = Result<FrameMeasurement, StreamError<E>>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        use rayon::prelude::*;
-        if self.ready.is_empty() {
-            let chunk = 2 * rayon::current_num_threads().max(1);
-            let batch: Vec<(usize, Result<Frame, E>)> = self
-                .frames
-                .by_ref()
-                .take(chunk)
-                .map(|f| {
-                    self.next += 1;
-                    (self.next - 1, f)
-                })
-                .collect();
-            let config = self.config;
-            let results: Vec<Result<FrameMeasurement, StreamError<E>>> = batch
-                .into_par_iter()
-                .map(|(i, f)| match f {
-                    Err(source) => Err(StreamError::Read { frame: i, source }),
-                    Ok(frame) => measure_frame(&frame, config)
-                        .map(|mut m| {
-                            m.frame = i;
-                            m.t_s = config.frame_interval_s.map(|dt| dt * i as f64);
-                            m
-                        })
-                        .map_err(|e| {
-                            StreamError::Measure(MeasureError {
-                                frame: Some(i),
-                                kind: e.kind,
-                            })
-                        }),
-                })
-                .collect();
-            self.ready.extend(results);
-        }
-        self.ready.pop_front()
-    }
 }
 
 /// The threshold reading's offset from the true edge, m: where the optics' radial
