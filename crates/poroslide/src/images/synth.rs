@@ -811,6 +811,25 @@ mod tests {
     }
 
     #[test]
+    fn a_simulated_series_becomes_one_contact_per_frame() {
+        let points = (0..3).map(|i| SeriesPoint {
+            t_s: i as f64,
+            a_m: 100e-6 + 1e-6 * i as f64,
+            line: ContactLine::Ellipse {
+                zeta: 1.0 - 0.01 * i as f64,
+            },
+        });
+        let contacts = contacts_from_series(points, 300.0, 290.0, 0.5);
+        assert_eq!(contacts.len(), 3);
+        assert_eq!(contacts[2].line, ContactLine::Ellipse { zeta: 0.98 });
+        assert!(contacts
+            .iter()
+            .all(|c| c.apex_y_px == 290.0 && c.sliding_direction_rad == 0.5));
+        let truth = ground_truth(&contacts[2], 2);
+        assert!((truth.rear_radius_m - 102e-6 * 0.98).abs() < 1e-15 && truth.t_s == 2.0);
+    }
+
+    #[test]
     fn the_ground_truth_follows_the_line() {
         let t = ground_truth(&contact(0.9), 3);
         assert!((t.zeta - 0.9).abs() < 1e-12 && t.frame == 3);

@@ -304,7 +304,7 @@ pub(super) fn fringe_centre(
         solution = Some((cx + x0, cy + y0, radii, cov));
     }
     let (x, y, radii, cov) = solution?;
-    let jackknife = jackknife_covariance(&points, &weights, orders, rays, (x - cx, y - cy));
+    let jackknife = jackknife_covariance(&points, &weights, orders, rays);
     // The larger of the two: neighbouring points share errors (dust, a noisy patch)
     // that the scatter of independent points misses, and the jackknife catches.
     let cov = match jackknife {
@@ -320,7 +320,6 @@ fn jackknife_covariance(
     weights: &[f64],
     orders: usize,
     rays: usize,
-    centre: (f64, f64),
 ) -> Option<[f64; 3]> {
     let blocks = 8;
     let mut estimates = Vec::with_capacity(blocks);
@@ -344,7 +343,6 @@ fn jackknife_covariance(
         estimates.iter().map(|e| e.0).sum::<f64>() / k,
         estimates.iter().map(|e| e.1).sum::<f64>() / k,
     );
-    let _ = centre;
     let f = (k - 1.0) / k;
     Some([
         f * estimates.iter().map(|e| (e.0 - mx).powi(2)).sum::<f64>(),
