@@ -266,7 +266,7 @@ pub(super) fn fit_front(
         1e-2,
         1e-7,
     ];
-    fit(&residuals, p0, &steps, 200, 1e-8)
+    fit(&residuals, p0, &steps, 200, 1e-6)
 }
 
 /// `E(h) cos(q h)` of fixed optics tabulated every `step` m from 0 (linear
