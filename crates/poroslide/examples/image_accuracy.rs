@@ -177,65 +177,7 @@ fn main() {
     header(
         "Optics mis-specified (truth differs from the measurement's optics; a = 138 µm, ζ = 0.9)",
     );
-    let base = OpticsSpec::default();
-    for (label, spec) in [
-        (
-            "n_gel + 0.04",
-            OpticsSpec {
-                film_index: base.film_index + 0.04,
-                ..base
-            },
-        ),
-        (
-            "n_gel − 0.04",
-            OpticsSpec {
-                film_index: base.film_index - 0.04,
-                ..base
-            },
-        ),
-        (
-            "λ + 30 nm",
-            OpticsSpec {
-                wavelength_m: base.wavelength_m + 30e-9,
-                ..base
-            },
-        ),
-        (
-            "λ − 30 nm",
-            OpticsSpec {
-                wavelength_m: base.wavelength_m - 30e-9,
-                ..base
-            },
-        ),
-        (
-            "bandwidth × 2",
-            OpticsSpec {
-                bandwidth_fwhm_m: 2.0 * base.bandwidth_fwhm_m,
-                ..base
-            },
-        ),
-        (
-            "bandwidth ÷ 2",
-            OpticsSpec {
-                bandwidth_fwhm_m: 0.5 * base.bandwidth_fwhm_m,
-                ..base
-            },
-        ),
-        (
-            "aperture × 2",
-            OpticsSpec {
-                illumination_na: 2.0 * base.illumination_na,
-                ..base
-            },
-        ),
-        (
-            "aperture ÷ 2",
-            OpticsSpec {
-                illumination_na: 0.5 * base.illumination_na,
-                ..base
-            },
-        ),
-    ] {
+    for (label, spec) in OpticsSpec::default().perturbations() {
         let synth = SynthConfig {
             optics: Optics::new(spec).expect("valid optics"),
             ..SynthConfig::default()

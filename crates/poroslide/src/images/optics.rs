@@ -87,6 +87,73 @@ impl Default for OpticsSpec {
     }
 }
 
+impl OpticsSpec {
+    /// The perturbations of the mis-specified-optics study (docs/validation.md §9):
+    /// `n_gel ± 0.04`, centre wavelength ± 30 nm, bandwidth × 2 and ÷ 2, aperture × 2
+    /// and ÷ 2, each with its label.
+    pub fn perturbations(&self) -> [(&'static str, OpticsSpec); 8] {
+        let b = *self;
+        [
+            (
+                "n_gel + 0.04",
+                OpticsSpec {
+                    film_index: b.film_index + 0.04,
+                    ..b
+                },
+            ),
+            (
+                "n_gel − 0.04",
+                OpticsSpec {
+                    film_index: b.film_index - 0.04,
+                    ..b
+                },
+            ),
+            (
+                "λ + 30 nm",
+                OpticsSpec {
+                    wavelength_m: b.wavelength_m + 30e-9,
+                    ..b
+                },
+            ),
+            (
+                "λ − 30 nm",
+                OpticsSpec {
+                    wavelength_m: b.wavelength_m - 30e-9,
+                    ..b
+                },
+            ),
+            (
+                "bandwidth × 2",
+                OpticsSpec {
+                    bandwidth_fwhm_m: 2.0 * b.bandwidth_fwhm_m,
+                    ..b
+                },
+            ),
+            (
+                "bandwidth ÷ 2",
+                OpticsSpec {
+                    bandwidth_fwhm_m: 0.5 * b.bandwidth_fwhm_m,
+                    ..b
+                },
+            ),
+            (
+                "aperture × 2",
+                OpticsSpec {
+                    illumination_na: 2.0 * b.illumination_na,
+                    ..b
+                },
+            ),
+            (
+                "aperture ÷ 2",
+                OpticsSpec {
+                    illumination_na: 0.5 * b.illumination_na,
+                    ..b
+                },
+            ),
+        ]
+    }
+}
+
 /// Validated RICM optics (MODEL.md §12). `Default` is the paper's setup with the
 /// defaults of [`OpticsSpec`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

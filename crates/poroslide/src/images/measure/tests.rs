@@ -125,51 +125,12 @@ fn the_paper_contact_is_measured_within_the_quality_bar() {
 #[test]
 fn mis_specified_optics_are_absorbed_by_the_fitted_spectrum() {
     let config = MeasureConfig::default();
-    let base = OpticsSpec::default();
-    let cases = [
-        (
-            "n_gel + 0.04",
-            OpticsSpec {
-                film_index: base.film_index + 0.04,
-                ..base
-            },
-        ),
-        (
-            "n_gel − 0.04",
-            OpticsSpec {
-                film_index: base.film_index - 0.04,
-                ..base
-            },
-        ),
-        (
-            "λ + 30 nm",
-            OpticsSpec {
-                wavelength_m: base.wavelength_m + 30e-9,
-                ..base
-            },
-        ),
-        (
-            "λ − 30 nm",
-            OpticsSpec {
-                wavelength_m: base.wavelength_m - 30e-9,
-                ..base
-            },
-        ),
-        (
-            "bandwidth × 2",
-            OpticsSpec {
-                bandwidth_fwhm_m: 2.0 * base.bandwidth_fwhm_m,
-                ..base
-            },
-        ),
-        (
-            "aperture × 2",
-            OpticsSpec {
-                illumination_na: 2.0 * base.illumination_na,
-                ..base
-            },
-        ),
-    ];
+    // Half the bandwidth lets the film's own fringes through: a documented limit
+    // (docs/validation.md §9), not part of the bar.
+    let cases = OpticsSpec::default()
+        .perturbations()
+        .into_iter()
+        .filter(|(label, _)| *label != "bandwidth ÷ 2");
     let mut all = Vec::new();
     for (label, spec) in cases {
         let synth = SynthConfig {
