@@ -49,6 +49,7 @@ fn series_from(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Series> {
             .ok_or_else(|| invalid(py, "internal: series without times"))?,
         radius_m: array_item(d, "radius_m")?,
         force_n: array_item(d, "force_n")?,
+        radius_stderr_m: None,
         time_column: text_item(py, d, "time_column")?,
         warnings: Vec::new(),
     })

@@ -21,6 +21,7 @@ fn indentation(c: &mut Criterion) {
         time_s: times,
         radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
         force_n: None,
+        radius_stderr_m: None,
         time_column: "t_s".into(),
         warnings: Vec::new(),
     };
@@ -70,6 +71,7 @@ fn campaign(c: &mut Criterion) {
                     time_s: times,
                     radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
                     force_n: Some(pts.iter().map(|p| p.ft_n).collect()),
+                    radius_stderr_m: None,
                     time_column: "t_sli_s".into(),
                     warnings: Vec::new(),
                 },

@@ -123,6 +123,10 @@ pub struct Series {
     pub radius_m: Option<Vec<f64>>,
     /// Friction force, newtons, if the file has it.
     pub force_n: Option<Vec<f64>>,
+    /// Standard error of each contact radius, metres, if the file has it (the
+    /// `a_stderr_m` column of `poroslide images measure`): the fits of `a(t)` weight
+    /// the points by it.
+    pub radius_stderr_m: Option<Vec<f64>>,
     /// Header of the time column used.
     pub time_column: String,
     /// Plausibility warnings from reading the file (e.g. a radius column without a
@@ -212,6 +216,7 @@ const TIME_NAMES: &[&str] = &[
     "elapsed time",
 ];
 const RADIUS_NAMES: &[&str] = &["a", "radius", "contact radius", "contact_radius", "a_c"];
+const RADIUS_STDERR_NAMES: &[&str] = &["a_stderr", "a stderr", "radius_stderr", "a_se", "sigma_a"];
 const FORCE_NAMES: &[&str] = &[
     "ft",
     "f_t",
@@ -415,11 +420,24 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
             &headers,
         ));
     }
+    // the radius's standard errors, used only beside a radius column
+    let radius_stderr = match &radius {
+        Some(_) => find_column(
+            file,
+            &headers,
+            &ColumnChoice::default(),
+            RADIUS_STDERR_NAMES,
+            QuantityKind::Length,
+            "length",
+        )?,
+        None => None,
+    };
     let mut series = Series {
         file: file.to_string(),
         time_s: Vec::new(),
         radius_m: radius.as_ref().map(|_| Vec::new()),
         force_n: force.as_ref().map(|_| Vec::new()),
+        radius_stderr_m: radius_stderr.as_ref().map(|_| Vec::new()),
         time_column: time.header.clone(),
         warnings: Vec::new(),
     };
@@ -468,6 +486,9 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
             v.push(cell(c)?);
         }
         if let (Some(c), Some(v)) = (&force, series.force_n.as_mut()) {
+            v.push(cell(c)?);
+        }
+        if let (Some(c), Some(v)) = (&radius_stderr, series.radius_stderr_m.as_mut()) {
             v.push(cell(c)?);
         }
     }
@@ -695,5 +716,17 @@ mod tests {
         assert!(matches!(e, DataError::BadUnit { .. }), "{e}");
         let e = read_series(Path::new("/nonexistent/x.csv"), &opts()).unwrap_err();
         assert!(matches!(e, DataError::Missing { .. }));
+    }
+
+    #[test]
+    fn the_image_measurement_csv_is_read_without_column_options() {
+        let text = "# poroslide images measure\nframe,t_s,a_m,a_stderr_m,rear_radius_m,rear_radius_stderr_m,zeta,flags\n0,0.5,1.2e-4,2e-7,1.1e-4,3e-7,0.9,\n1,1,1.3e-4,1e-7,1.2e-4,3e-7,0.9,\n";
+        let s = parse_series(text, "m.csv", &opts()).unwrap();
+        assert_eq!(s.time_s, vec![0.5, 1.0]);
+        assert_eq!(s.radius_m, Some(vec![1.2e-4, 1.3e-4]));
+        assert_eq!(s.radius_stderr_m, Some(vec![2e-7, 1e-7]));
+        // no standard errors in a plain file
+        let s = parse_series("t_s,a_m\n0,1\n1,2\n", "f.csv", &opts()).unwrap();
+        assert_eq!(s.radius_stderr_m, None);
     }
 }

@@ -60,6 +60,7 @@ fn run(velocity: f64, law: &InterfacialFriction, seed: u64, from_s: f64) -> Camp
             time_s: points.iter().map(|p| p.t_sli_s).collect(),
             radius_m: Some(points.iter().map(|p| p.a_m).collect()),
             force_n: Some(points.iter().map(|p| p.ft_n).collect()),
+            radius_stderr_m: None,
             time_column: "t_sli_s".into(),
             warnings: Vec::new(),
         },

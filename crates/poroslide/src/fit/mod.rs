@@ -314,6 +314,28 @@ fn radius_of(series: &Series) -> Result<&[f64], FitError> {
     })
 }
 
+/// The residual scale of each radius: `scale · σ_i / σ_rms` with `σ_i` the series'
+/// per-point standard errors (`a_stderr_m`), or `scale` for every point without them.
+/// The weights are relative: the covariance is still scaled by the residual variance
+/// (as `curve_fit` with `absolute_sigma=False`), so the errors of the radii set how
+/// the points count against one another, and the scatter sets the overall noise level.
+fn point_scales(series: &Series, scale: f64) -> Result<Vec<f64>, FitError> {
+    let Some(stderr) = series.radius_stderr_m.as_deref() else {
+        return Ok(vec![scale; series.len()]);
+    };
+    if let Some(i) = stderr.iter().position(|s| !(*s > 0.0 && s.is_finite())) {
+        return Err(FitError::Input {
+            file: series.file.clone(),
+            message: format!(
+                "the standard error of the radius at t = {} s is {}: weights need positive errors",
+                series.time_s[i], stderr[i]
+            ),
+        });
+    }
+    let rms = (stderr.iter().map(|s| s * s).sum::<f64>() / stderr.len() as f64).sqrt();
+    Ok(stderr.iter().map(|s| scale * s / rms).collect())
+}
+
 fn check_positive_radii(file: &str, a: &[f64]) -> Result<(), FitError> {
     if a.iter().all(|v| *v <= 0.0) {
         return Err(FitError::Input {
@@ -345,7 +367,8 @@ pub struct IndentationOptions {
 struct IndentationProblem<'a> {
     t: &'a [f64],
     a: &'a [f64],
-    scale: f64,
+    /// Per-point residual scale (see [`point_scales`]).
+    scales: Vec<f64>,
     offset_unit: Option<f64>,
     /// The last model evaluation (residuals and Jacobian are asked at the same q).
     cache: std::sync::Mutex<Option<(Vec<f64>, ModelValues)>>,
@@ -354,11 +377,11 @@ struct IndentationProblem<'a> {
 type ModelValues = std::sync::Arc<Vec<(f64, f64, f64)>>;
 
 impl<'a> IndentationProblem<'a> {
-    fn new(t: &'a [f64], a: &'a [f64], scale: f64) -> Self {
+    fn new(t: &'a [f64], a: &'a [f64], scales: Vec<f64>) -> Self {
         IndentationProblem {
             t,
             a,
-            scale,
+            scales,
             offset_unit: None,
             cache: std::sync::Mutex::new(None),
         }
@@ -413,7 +436,8 @@ impl Residuals for IndentationProblem<'_> {
         Some(
             m.iter()
                 .zip(self.a)
-                .map(|((am, _, _), y)| (am - y) / self.scale)
+                .zip(&self.scales)
+                .map(|(((am, _, _), y), s)| (am - y) / s)
                 .collect(),
         )
     }
@@ -429,7 +453,7 @@ impl Residuals for IndentationProblem<'_> {
                 1 => -a0 * rate * s,
                 _ => -a0 * rate * self.offset_unit.unwrap_or(0.0) / tau,
             };
-            d / self.scale
+            d / self.scales[i]
         }))
     }
 }
@@ -525,6 +549,7 @@ fn require_visible_rise(
 ///     time_s: times,
 ///     radius_m: Some(data.iter().map(|p| p.a_m).collect()),
 ///     force_n: None,
+///     radius_stderr_m: None,
 ///     time_column: "t_s".into(),
 ///     warnings: Vec::new(),
 /// };
@@ -557,7 +582,9 @@ pub fn fit_indentation(
     let stride = (t.len() / 100).max(1);
     let ts: Vec<f64> = t.iter().step_by(stride).copied().collect();
     let as_: Vec<f64> = a.iter().step_by(stride).copied().collect();
-    let mut subsample = IndentationProblem::new(&ts, &as_, amax);
+    let scales = point_scales(series, amax)?;
+    let ss: Vec<f64> = scales.iter().step_by(stride).copied().collect();
+    let mut subsample = IndentationProblem::new(&ts, &as_, ss);
     let starts = [1.0, 1.03, 1.1, 1.3, 1.6, 2.0, 3.0].map(|factor| {
         let a0 = amax * factor;
         let tau = tau_guess(t, a, a0).unwrap_or(span / 3.0).max(1e-300);
@@ -572,7 +599,7 @@ pub fn fit_indentation(
         subsample.offset_unit = options.fit_time_offset.then(|| q[1].exp());
         subsample.residuals(q)
     })?;
-    let mut problem = IndentationProblem::new(t, a, amax);
+    let mut problem = IndentationProblem::new(t, a, scales.clone());
     problem.offset_unit = options.fit_time_offset.then(|| q0[1].exp());
     let unit = problem.offset_unit;
     let display = move |q: &[f64]| {
@@ -614,7 +641,7 @@ pub fn fit_indentation(
         "a_m",
         t,
         a,
-        amax,
+        &scales,
     )?;
     report.context = FitContext {
         inputs: FitInputs::Indentation(*options),
@@ -623,7 +650,7 @@ pub fn fit_indentation(
     Ok(report)
 }
 
-/// Assemble a report from a solution whose residuals are `(model − y)/scale`.
+/// Assemble a report from a solution whose residuals are `(model − y)/scale_i`.
 #[allow(clippy::too_many_arguments)]
 fn finish(
     fit: &str,
@@ -636,9 +663,14 @@ fn finish(
     quantity: &str,
     x: &[f64],
     y: &[f64],
-    scale: f64,
+    scales: &[f64],
 ) -> Result<FitReport, FitError> {
-    let res_si: Vec<f64> = sol.residuals.iter().map(|r| -r * scale).collect();
+    let res_si: Vec<f64> = sol
+        .residuals
+        .iter()
+        .zip(scales)
+        .map(|(r, s)| -r * s)
+        .collect();
     let residuals = x
         .iter()
         .zip(y)
@@ -689,7 +721,8 @@ pub struct TransientOptions {
 struct TransientProblem<'a> {
     t: &'a [f64],
     a: &'a [f64],
-    scale: f64,
+    /// Per-point residual scale (see [`point_scales`]).
+    scales: Vec<f64>,
     fixed_initial: Option<f64>,
 }
 
@@ -721,7 +754,8 @@ impl Residuals for TransientProblem<'_> {
             self.model(q)?
                 .iter()
                 .zip(self.a)
-                .map(|(m, y)| (m - y) / self.scale)
+                .zip(&self.scales)
+                .map(|((m, y), s)| (m - y) / s)
                 .collect(),
         )
     }
@@ -751,7 +785,9 @@ impl Residuals for TransientProblem<'_> {
                 jac[(i, 2)] = da_dx * ratio * 2.0 * xi;
             }
         }
-        jac /= self.scale;
+        for (mut row, s) in jac.row_iter_mut().zip(&self.scales) {
+            row /= *s;
+        }
         jac.iter().all(|v| v.is_finite()).then_some(jac)
     }
 }
@@ -789,10 +825,17 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
     let a_s0 = a[n - tail..].iter().sum::<f64>() / tail as f64;
     let a_ini0 = options.initial_radius_m.unwrap_or(a[0]);
     let amax = a.iter().copied().fold(f64::MIN, f64::max);
+    // the scales of the points kept (t >= 0)
+    let scales: Vec<f64> = point_scales(series, amax)?
+        .into_iter()
+        .zip(&series.time_s)
+        .filter(|(_, t)| **t >= 0.0)
+        .map(|(s, _)| s)
+        .collect();
     let problem = TransientProblem {
         t: &t,
         a: &a,
-        scale: amax,
+        scales,
         fixed_initial: options.initial_radius_m,
     };
     let span = t[n - 1] - t[0];
@@ -840,7 +883,7 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
         "a_m",
         &t,
         &a,
-        amax,
+        &problem.scales,
     )?;
     let kind = if a_ini > a_s {
         "overshoot"
@@ -1094,7 +1137,7 @@ pub fn fit_power_law(series: &[Series], options: &PowerLawOptions) -> Result<Fit
         "ln_ft_over_fs",
         &problem.x,
         &problem.y,
-        1.0,
+        &vec![1.0; problem.y.len()],
     )?;
     for (row, label) in report.residuals.iter_mut().zip(labels) {
         row.run = label;

@@ -12,6 +12,7 @@ fn series(t: Vec<f64>, a: Vec<f64>, f: Option<Vec<f64>>) -> Series {
         time_s: t,
         radius_m: Some(a),
         force_n: f,
+        radius_stderr_m: None,
         time_column: "t_s".into(),
         warnings: Vec::new(),
     }
@@ -81,7 +82,9 @@ fn analytic_jacobians_match_finite_differences() {
     let t: Vec<f64> = (1..60).map(|i| i as f64).collect();
     let a: Vec<f64> = t.iter().map(|_| 1e-4).collect();
     for offset in [None, Some(19.0)] {
-        let mut p = IndentationProblem::new(&t, &a, 1e-4);
+        // per-point scales that differ, as weights from standard errors give
+        let scales: Vec<f64> = t.iter().map(|t| 1e-4 * (1.0 + 0.01 * t)).collect();
+        let mut p = IndentationProblem::new(&t, &a, scales);
         p.offset_unit = offset;
         let mut q = vec![(138e-6f64).ln(), 19f64.ln()];
         if offset.is_some() {
@@ -99,7 +102,7 @@ fn analytic_jacobians_match_finite_differences() {
         let p = TransientProblem {
             t: &t,
             a: &a,
-            scale: 1e-4,
+            scales: t.iter().map(|t| 1e-4 * (1.0 + 0.01 * t)).collect(),
             fixed_initial: fixed,
         };
         let mut q = vec![(1e-4f64).ln(), 7f64.ln()];
@@ -470,6 +473,7 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
                 time_s: pts.iter().map(|p| p.t_sli_s).collect(),
                 radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
                 force_n: Some(pts.iter().map(|p| p.ft_n).collect()),
+                radius_stderr_m: None,
                 time_column: "t_sli_s".into(),
                 warnings: Vec::new(),
             },
@@ -546,6 +550,7 @@ fn campaign_fit_says_why_the_model_failed() {
             time_s: times.clone(),
             radius_m: Some(vec![130e-6; times.len()]),
             force_n: None,
+            radius_stderr_m: None,
             time_column: "t_sli_s".into(),
             warnings: Vec::new(),
         },
@@ -610,6 +615,7 @@ fn model_fits_are_bit_identical_when_repeated_and_on_any_thread_count() {
             time_s: pts.iter().map(|p| p.t_sli_s).collect(),
             radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
             force_n: None,
+            radius_stderr_m: None,
             time_column: "t_sli_s".into(),
             warnings: Vec::new(),
         },
@@ -734,6 +740,7 @@ fn campaign_fit_stops_when_interrupted() {
             time_s: pts.iter().map(|p| p.t_sli_s).collect(),
             radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
             force_n: None,
+            radius_stderr_m: None,
             time_column: "t_sli_s".into(),
             warnings: Vec::new(),
         },
@@ -778,4 +785,45 @@ fn campaign_fit_stops_when_interrupted() {
         fit_campaign(&runs, &watched, &|| {}),
         Err(FitError::Interrupted)
     );
+}
+
+#[test]
+fn radius_standard_errors_weight_the_indentation_fit() {
+    // A clean indentation with five points pushed 20 µm off: given large standard
+    // errors they barely count, and the fit finds the truth; unweighted it does not.
+    let setup = crate::ContactSetup::paper_default();
+    let times: Vec<f64> = (1..=60).map(f64::from).collect();
+    let data = crate::synthetic_indentation(&setup, &times, 0.0, 0.05e-6, 3);
+    let mut a: Vec<f64> = data.iter().map(|p| p.a_m).collect();
+    let mut stderr = vec![0.05e-6; a.len()];
+    for i in [5, 6, 7, 8, 9] {
+        a[i] += 20e-6;
+        stderr[i] = 50e-6;
+    }
+    let options = IndentationOptions {
+        thickness_m: 1.5e-6,
+        probe_radius_m: 25.9e-3,
+        load_n: 0.2,
+        fit_time_offset: false,
+    };
+    let mut s = series(times, a, None);
+    let unweighted = fit_indentation(&s, &options).unwrap();
+    s.radius_stderr_m = Some(stderr);
+    let weighted = fit_indentation(&s, &options).unwrap();
+    let tau = |r: &FitReport| r.estimate(Parameter::Tau).unwrap().value;
+    assert!((tau(&weighted) - 19.0).abs() < 0.1, "{}", tau(&weighted));
+    assert!(
+        (tau(&unweighted) - 19.0).abs() > 0.5,
+        "{}",
+        tau(&unweighted)
+    );
+    // the residuals reported stay in metres, unweighted
+    let r = &weighted.residuals[5];
+    assert!((r.observed - r.fitted - r.residual).abs() < 1e-12);
+    assert!(r.residual.abs() > 15e-6);
+    s.radius_stderr_m.as_mut().unwrap()[0] = 0.0;
+    assert!(matches!(
+        fit_indentation(&s, &options),
+        Err(FitError::Input { .. })
+    ));
 }
