@@ -8,7 +8,7 @@ use clap::{Parser, Subcommand};
 use crate::args::{
     self, FrictionArgs, ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs,
 };
-use crate::commands::{fit, synth};
+use crate::commands::{fit, images, synth};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -199,6 +199,8 @@ pub enum Command {
     Fit(fit::FitCommand),
     /// Write synthetic noisy data from the model (for trying the fits).
     Synth(synth::SynthCommand),
+    /// Contact images (RICM, MODEL.md §12): measure a stack frame by frame, or render a synthetic one.
+    Images(images::ImagesCommand),
     /// Regenerate the model side of the paper's figures (and two more) as PNG + SVG, with an index.
     Figures {
         /// Directory to write into (created if missing).

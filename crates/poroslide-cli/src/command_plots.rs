@@ -187,3 +187,35 @@ pub fn field_grid(
     fig.panel_size = (700, 560);
     save(&fig, path, dpi)
 }
+
+/// `images measure`: the front radius a(t) and the rear radius on the sliding axis
+/// (µm), and ζ = rear/front, against time; frames without a value are left out.
+pub fn images(
+    path: &Path,
+    dpi: u32,
+    t_s: &[f64],
+    a_m: &[Option<f64>],
+    rear_m: &[Option<f64>],
+    zeta: &[Option<f64>],
+    title: &str,
+) -> anyhow::Result<()> {
+    let pick = |v: &[Option<f64>], scale: f64| -> (Vec<f64>, Vec<f64>) {
+        t_s.iter()
+            .zip(v)
+            .filter_map(|(&t, y)| y.map(|y| (t, y * scale)))
+            .unzip()
+    };
+    let (ta, a) = pick(a_m, 1e6);
+    let (tr, r) = pick(rear_m, 1e6);
+    let (tz, z) = pick(zeta, 1.0);
+    let pa = Panel::new("time t (s)", "radius (µm)")
+        .title(format!("(a) {title}"))
+        .legend(Legend::LowerRight)
+        .with(Series::points(ta, a, PALETTE[0], Mark::Circle).label("front radius a"))
+        .with(Series::points(tr, r, PALETTE[1], Mark::OpenCircle).label("rear radius"));
+    let pz = Panel::new("time t (s)", "ζ = rear / front radius")
+        .title("(b) asymmetry of the contact")
+        .legend(Legend::None)
+        .with(Series::points(tz, z, PALETTE[2], Mark::Diamond));
+    save(&Figure::new(vec![pa.into(), pz.into()], 2), path, dpi)
+}

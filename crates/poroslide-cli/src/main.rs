@@ -208,6 +208,7 @@ fn execute(command: Command) -> anyhow::Result<()> {
         ),
         Command::Fit(command) => commands::fit::run(command),
         Command::Synth(command) => commands::synth::run(command),
+        Command::Images(command) => commands::images::run(command),
         Command::Figures {
             out,
             data,

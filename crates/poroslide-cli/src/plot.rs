@@ -17,9 +17,11 @@ use plotters::prelude::*;
 
 /// The bundled font (DejaVu Sans, Bitstream Vera licence: `assets/fonts/LICENSE-DejaVu.txt`).
 static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
-const FAMILY: &str = "sans-serif";
+/// The font family name the bundled font is registered under.
+pub const FAMILY: &str = "sans-serif";
 
-fn register_font() {
+/// Register the bundled font with plotters (once per process).
+pub fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         // The bytes are a valid TrueType file compiled in; failure would be a packaging bug.

@@ -14,6 +14,7 @@ use pyo3::prelude::*;
 
 mod convert;
 mod fits;
+mod images;
 mod setup;
 mod simulate;
 mod steady;
@@ -26,5 +27,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     fits::register(m)?;
     steady::register(m)?;
     simulate::register(m)?;
+    images::register(m)?;
     Ok(())
 }

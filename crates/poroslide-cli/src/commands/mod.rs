@@ -8,6 +8,7 @@ pub mod field;
 pub mod figures;
 pub mod fit;
 pub mod friction;
+pub mod images;
 pub mod indent;
 pub mod run;
 pub mod slide;

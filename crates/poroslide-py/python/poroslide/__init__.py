@@ -32,6 +32,7 @@ from ._fit import (
     synth_sliding,
     synth_transient,
 )
+from ._images import read_stack
 from ._setup import Contact, Film, NumericalConfig, Quantity, friction_args, quantity
 from ._simulate import (
     FieldResult,
@@ -90,6 +91,7 @@ __all__ = [
     "fit_transient",
     "quantity",
     "read_series",
+    "read_stack",
     "steady",
     "synth_indentation",
     "synth_sliding",

@@ -1,0 +1,371 @@
+//! Integration tests of `poroslide images synth|measure` on the real binary: the
+//! synth → measure round trip, bad stacks (exit 2, file and frame named), overlays,
+//! plots, contours, and the measure CSV read by `fit` without column options.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn poroslide(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_poroslide"))
+        .args(args)
+        .output()
+        .expect("run poroslide")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("poroslide-images-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Columns of a CSV (comments dropped) by header, empty cells as None.
+fn columns(text: &str) -> std::collections::BTreeMap<String, Vec<Option<f64>>> {
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let mut cols: std::collections::BTreeMap<String, Vec<Option<f64>>> =
+        header.iter().map(|h| (h.clone(), Vec::new())).collect();
+    for l in lines {
+        for (h, cell) in header.iter().zip(l.split(',')) {
+            cols.get_mut(h).unwrap().push(cell.parse().ok());
+        }
+    }
+    cols
+}
+
+/// A small synthetic indentation stack: 200 × 200 px of 0.95 µm (the contact of
+/// a 25.9 mm sphere under 20 mN has a0 ≈ 64 µm ≈ 67 px).
+fn synth_indentation(dir: &Path, frames: usize) -> (PathBuf, PathBuf) {
+    let stack = dir.join("stack.tif");
+    let truth = dir.join("truth.csv");
+    let o = poroslide(&[
+        "images",
+        "synth",
+        "--out",
+        s(&stack),
+        "--truth",
+        s(&truth),
+        "--load",
+        "20mN",
+        "--duration",
+        "30s",
+        "--frames",
+        &frames.to_string(),
+        "--frame-size",
+        "200",
+        "--seed",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    (stack, truth)
+}
+
+#[test]
+fn synth_then_measure_recovers_the_radii_and_fit_reads_the_csv() {
+    let dir = scratch("roundtrip");
+    let (stack, truth) = synth_indentation(&dir, 12);
+    let measured = dir.join("measured.csv");
+    let contour = dir.join("contour.csv");
+    let plot = dir.join("radii.png");
+    let o = poroslide(&[
+        "images",
+        "measure",
+        s(&stack),
+        "--pixel-size",
+        "0.95um",
+        "--frame-interval",
+        "2.5s",
+        "--start-time",
+        "2.5s",
+        "--sliding-direction",
+        "0",
+        "--out",
+        s(&measured),
+        "--contour",
+        s(&contour),
+        "--plot",
+        s(&plot),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let m = columns(&std::fs::read_to_string(&measured).unwrap());
+    for key in [
+        "frame",
+        "t_s",
+        "a_m",
+        "a_stderr_m",
+        "rear_radius_m",
+        "rear_radius_stderr_m",
+        "zeta",
+        "zeta_stderr",
+        "center_x_px",
+        "center_y_px",
+        "area_m2",
+        "fringe_contrast",
+        "residual",
+        "flags",
+    ] {
+        assert!(m.contains_key(key), "no column {key}: {:?}", m.keys());
+    }
+    let t = columns(&std::fs::read_to_string(&truth).unwrap());
+    assert_eq!(m["a_m"].len(), 12);
+    for (i, (am, at)) in m["a_m"].iter().zip(&t["a_m"]).enumerate() {
+        let (am, at) = (am.expect("measured"), at.unwrap());
+        // within a pixel of the truth
+        assert!((am - at).abs() < 0.95e-6, "frame {i}: {am} vs {at}");
+        assert!((m["t_s"][i].unwrap() - t["t_s"][i].unwrap()).abs() < 1e-9);
+    }
+    let contour_text = std::fs::read_to_string(&contour).unwrap();
+    assert!(contour_text
+        .lines()
+        .any(|l| l.starts_with("frame,theta_deg,rho_m,rho_stderr_m")));
+    assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+    // the fit reads t_s and a_m (and weights by a_stderr_m) without column options
+    let o = poroslide(&[
+        "fit",
+        "indentation",
+        s(&measured),
+        "--load",
+        "20mN",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("\"tau_s\""));
+}
+
+#[test]
+fn measure_json_matches_the_csv() {
+    let dir = scratch("json");
+    let (stack, _) = synth_indentation(&dir, 3);
+    let args = [
+        "images",
+        "measure",
+        s(&stack),
+        "--pixel-size",
+        "0.95um",
+        "--frame-interval",
+        "1s",
+    ];
+    let csv = poroslide(&args);
+    assert!(csv.status.success(), "{}", stderr(&csv));
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let json = poroslide(&json_args);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&json)).unwrap();
+    let a = columns(&stdout(&csv))["a_m"].clone();
+    let rows = v["measurements"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    for (row, a) in rows.iter().zip(a) {
+        assert_eq!(row["a_m"].as_f64(), a);
+    }
+    assert!(v["contours"].as_array().unwrap().len() >= 3);
+}
+
+#[test]
+fn overlays_are_written_for_the_chosen_frames() {
+    let dir = scratch("overlay");
+    let (stack, _) = synth_indentation(&dir, 4);
+    let out = dir.join("overlays");
+    let o = poroslide(&[
+        "images",
+        "measure",
+        s(&stack),
+        "--pixel-size",
+        "0.95um",
+        "--frame-interval",
+        "1s",
+        "--sliding-direction",
+        "0",
+        "--overlay",
+        s(&out),
+        "--overlay-frames",
+        "0,-1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, vec!["frame_00000.png", "frame_00003.png"]);
+    let png = std::fs::read(out.join("frame_00003.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG"));
+}
+
+#[test]
+fn the_threshold_method_warns_that_it_is_biased() {
+    let dir = scratch("threshold");
+    let (stack, _) = synth_indentation(&dir, 2);
+    let o = poroslide(&[
+        "images",
+        "measure",
+        s(&stack),
+        "--pixel-size",
+        "0.95um",
+        "--frame-interval",
+        "1s",
+        "--method",
+        "threshold",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("biased"), "{}", stderr(&o));
+}
+
+fn assert_exit_2(args: &[&str], needles: &[&str]) {
+    let o = poroslide(args);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.starts_with("error: "), "{e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "one line: {e}");
+    for n in needles {
+        assert!(e.contains(n), "{args:?}: '{n}' not in {e}");
+    }
+}
+
+#[test]
+fn bad_stacks_exit_2_naming_file_and_frame() {
+    let dir = scratch("bad");
+    let (stack, _) = synth_indentation(&dir, 3);
+    let base = ["--pixel-size", "0.95um", "--frame-interval", "1s"];
+    let measure = |path: &str, extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = ["images", "measure", path]
+            .iter()
+            .map(|x| x.to_string())
+            .collect();
+        v.extend(base.iter().chain(extra).map(|x| x.to_string()));
+        v
+    };
+    let run = |v: Vec<String>, needles: &[&str]| {
+        let refs: Vec<&str> = v.iter().map(String::as_str).collect();
+        assert_exit_2(&refs, needles);
+    };
+    // truncated: the last page cut short
+    let bytes = std::fs::read(&stack).unwrap();
+    let cut = dir.join("cut.tif");
+    std::fs::write(&cut, &bytes[..bytes.len() - 1000]).unwrap();
+    run(measure(s(&cut), &[]), &["cut.tif", "frame"]);
+    // not an image at all
+    let text = dir.join("notes.tif");
+    std::fs::write(&text, "t_s,a_m\n").unwrap();
+    run(measure(s(&text), &[]), &["notes.tif", "not a TIFF or PNG"]);
+    // an RGB PNG and a missing file
+    let rgb = dir.join("colour");
+    std::fs::create_dir_all(&rgb).unwrap();
+    std::fs::write(rgb.join("frame_1.png"), rgb_png()).unwrap();
+    run(
+        measure(s(&rgb), &[]),
+        &["frame_1.png", "frame 0", "8- or 16-bit grey"],
+    );
+    run(
+        measure(s(&dir.join("nope.tif")), &[]),
+        &["nope.tif", "no such file"],
+    );
+    // an empty folder, a glob without a match
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    run(measure(s(&empty), &[]), &["empty", "no .tif"]);
+    run(
+        measure(s(&dir.join("img_*.tif")), &[]),
+        &["img_*.tif", "no file matches"],
+    );
+    // frames of different sizes in a folder
+    let sizes = dir.join("sizes");
+    std::fs::create_dir_all(&sizes).unwrap();
+    std::fs::copy(&stack, sizes.join("a_1.tif")).unwrap();
+    let o = poroslide(&[
+        "images",
+        "synth",
+        "--out",
+        s(&sizes.join("a_2.tif")),
+        "--load",
+        "20mN",
+        "--frames",
+        "2",
+        "--frame-size",
+        "180",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    run(
+        measure(s(&sizes), &[]),
+        &["a_2.tif", "frame 3", "180 x 180"],
+    );
+    // frame times: a file with too few, and none at all
+    let times = dir.join("times.csv");
+    std::fs::write(&times, "t_s\n0\n1\n").unwrap();
+    let mut v: Vec<String> = [
+        "images",
+        "measure",
+        s(&stack),
+        "--pixel-size",
+        "0.95um",
+        "--frame-times",
+        s(&times),
+    ]
+    .iter()
+    .map(|x| x.to_string())
+    .collect();
+    run(v.clone(), &["times.csv", "2 times", "3 frames"]);
+    v.truncate(5);
+    let refs: Vec<&str> = v.iter().map(String::as_str).collect();
+    let o = poroslide(&refs);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--frame-interval"), "{}", stderr(&o));
+}
+
+/// A 1 × 1 RGB PNG, built with the library's own dependency (png), byte by byte.
+fn rgb_png() -> Vec<u8> {
+    // signature, IHDR (1x1, 8 bit, colour type 2), IDAT (zlib of [0, 1, 2, 3]), IEND
+    let mut v = b"\x89PNG\r\n\x1a\n".to_vec();
+    let chunk = |v: &mut Vec<u8>, kind: &[u8], data: &[u8]| {
+        v.extend((data.len() as u32).to_be_bytes());
+        let mut body = kind.to_vec();
+        body.extend(data);
+        v.extend(&body);
+        v.extend(crc32(&body).to_be_bytes());
+    };
+    chunk(&mut v, b"IHDR", &[0, 0, 0, 1, 0, 0, 0, 1, 8, 2, 0, 0, 0]);
+    // a stored (uncompressed) deflate block: header 78 01, block 01 len nlen, adler32
+    let raw = [0u8, 1, 2, 3];
+    let mut z = vec![0x78, 0x01, 0x01, 4, 0, 0xfb, 0xff];
+    z.extend(raw);
+    let (mut a, mut b) = (1u32, 0u32);
+    for &x in &raw {
+        a = (a + u32::from(x)) % 65521;
+        b = (b + a) % 65521;
+    }
+    z.extend(((b << 16) | a).to_be_bytes());
+    chunk(&mut v, b"IDAT", &z);
+    chunk(&mut v, b"IEND", &[]);
+    v
+}
+
+fn crc32(data: &[u8]) -> u32 {
+    let mut crc = 0xffff_ffffu32;
+    for &b in data {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 != 0 {
+                (crc >> 1) ^ 0xedb8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}

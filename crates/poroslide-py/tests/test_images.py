@@ -1,0 +1,62 @@
+"""ps.read_stack: image stacks into numpy arrays, and its errors."""
+
+import struct
+
+import numpy as np
+import pytest
+
+import poroslide as ps
+
+
+def tiff_stack(pages):
+    """A little-endian multi-page 16-bit grey TIFF of the uint16 arrays `pages`,
+    written field by field (uncompressed, one strip per page)."""
+    out = bytearray(b"II" + struct.pack("<HI", 42, 8))
+    for k, page in enumerate(pages):
+        h, w = page.shape
+        data = page.astype("<u2").tobytes()
+        entries = [(256, 4, w), (257, 4, h), (258, 3, 16), (259, 3, 1), (262, 3, 1),
+                   (273, 4, 0), (277, 3, 1), (278, 4, h), (279, 4, len(data))]
+        ifd_size = 2 + 12 * len(entries) + 4
+        data_offset = len(out) + ifd_size
+        next_ifd = 0 if k == len(pages) - 1 else data_offset + len(data) + (len(data) % 2)
+        ifd = struct.pack("<H", len(entries))
+        for tag, kind, value in entries:
+            value = data_offset if tag == 273 else value
+            if kind == 3:
+                ifd += struct.pack("<HHIHH", tag, kind, 1, value, 0)
+            else:
+                ifd += struct.pack("<HHII", tag, kind, 1, value)
+        out += ifd + struct.pack("<I", next_ifd) + data
+        if len(out) % 2:
+            out += b"\0"
+    return bytes(out)
+
+
+def test_a_multi_page_tiff_is_read_as_frames_height_width(tmp_path):
+    rng = np.random.default_rng(3)
+    pages = [rng.integers(0, 4096, size=(5, 7), dtype=np.uint16) for _ in range(3)]
+    path = tmp_path / "stack.tif"
+    path.write_bytes(tiff_stack(pages))
+    stack = ps.read_stack(path)
+    assert stack.shape == (3, 5, 7)
+    assert stack.dtype == np.float32
+    np.testing.assert_array_equal(stack, np.stack(pages).astype(np.float32))
+
+
+def test_bad_stacks_raise_data_file_errors_naming_file_and_frame(tmp_path):
+    with pytest.raises(ps.DataFileError) as e:
+        ps.read_stack(tmp_path / "missing.tif")
+    assert e.value.file.endswith("missing.tif") and e.value.frame is None
+    with pytest.raises(ps.DataFileError, match="no .tif"):
+        ps.read_stack(tmp_path)  # an empty folder
+    good = tiff_stack([np.zeros((4, 4), np.uint16)] * 2)
+    cut = tmp_path / "cut.tif"
+    cut.write_bytes(good[: len(good) - 10])
+    with pytest.raises(ps.DataFileError) as e:
+        ps.read_stack(cut)
+    assert e.value.frame == 1 and "cut.tif" in str(e.value)
+    with pytest.raises(ps.PoroslideError, match="no file matches"):
+        ps.read_stack(str(tmp_path / "img_*.png"))
+    with pytest.raises(ps.InvalidInputError):
+        ps.read_stack(3)
