@@ -50,8 +50,8 @@ fn columns(text: &str) -> std::collections::BTreeMap<String, Vec<Option<f64>>> {
     cols
 }
 
-/// A small synthetic indentation stack: 200 × 200 px of 0.95 µm (the contact of
-/// a 25.9 mm sphere under 20 mN has a0 ≈ 64 µm ≈ 67 px).
+/// A synthetic indentation stack at the paper's defaults: 600 × 600 px of 0.95 µm,
+/// 200 mN on a 25.9 mm sphere (a0 = 138 µm ≈ 145 px, four dark fringes in view).
 fn synth_indentation(dir: &Path, frames: usize) -> (PathBuf, PathBuf) {
     let stack = dir.join("stack.tif");
     let truth = dir.join("truth.csv");
@@ -62,14 +62,10 @@ fn synth_indentation(dir: &Path, frames: usize) -> (PathBuf, PathBuf) {
         s(&stack),
         "--truth",
         s(&truth),
-        "--load",
-        "20mN",
         "--duration",
         "30s",
         "--frames",
         &frames.to_string(),
-        "--frame-size",
-        "200",
         "--seed",
         "3",
     ]);
@@ -142,7 +138,7 @@ fn synth_then_measure_recovers_the_radii_and_fit_reads_the_csv() {
         "indentation",
         s(&measured),
         "--load",
-        "20mN",
+        "200mN",
         "--json",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -230,9 +226,11 @@ fn the_threshold_method_warns_that_it_is_biased() {
 fn assert_exit_2(args: &[&str], needles: &[&str]) {
     let o = poroslide(args);
     assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    // warnings about frames measured before the error may come first
     let e = stderr(&o);
-    assert!(e.starts_with("error: "), "{e}");
-    assert_eq!(e.trim_end().lines().count(), 1, "one line: {e}");
+    let errors: Vec<&str> = e.lines().filter(|l| l.starts_with("error: ")).collect();
+    assert_eq!(errors.len(), 1, "one error line: {e}");
+    let e = errors[0];
     for n in needles {
         assert!(e.contains(n), "{args:?}: '{n}' not in {e}");
     }
@@ -293,8 +291,6 @@ fn bad_stacks_exit_2_naming_file_and_frame() {
         "synth",
         "--out",
         s(&sizes.join("a_2.tif")),
-        "--load",
-        "20mN",
         "--frames",
         "2",
         "--frame-size",

@@ -437,10 +437,13 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
         time_s: Vec::new(),
         radius_m: radius.as_ref().map(|_| Vec::new()),
         force_n: force.as_ref().map(|_| Vec::new()),
-        radius_stderr_m: radius_stderr.as_ref().map(|_| Vec::new()),
+        radius_stderr_m: None,
         time_column: time.header.clone(),
         warnings: Vec::new(),
     };
+    let (mut skipped, mut skipped_rows) = (None, 0usize);
+    let mut stderr_cells: Vec<Option<f64>> = Vec::new();
+    let mut extra_warnings: Vec<String> = Vec::new();
     for record in records {
         let record = record.map_err(malformed)?;
         let line = file_line(record.position());
@@ -471,6 +474,14 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
             Ok(v)
         };
         let t = cell(&time)?;
+        let empty = |c: &Column| clean(record.get(c.index).unwrap_or("")).is_empty();
+        // a row without a radius (a frame the image measurement could not read) is
+        // left out, and said
+        if radius.as_ref().is_some_and(empty) {
+            skipped.get_or_insert(line);
+            skipped_rows += 1;
+            continue;
+        }
         if let Some(&previous) = series.time_s.last() {
             if t <= previous {
                 return Err(DataError::NotIncreasing {
@@ -488,9 +499,24 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
         if let (Some(c), Some(v)) = (&force, series.force_n.as_mut()) {
             v.push(cell(c)?);
         }
-        if let (Some(c), Some(v)) = (&radius_stderr, series.radius_stderr_m.as_mut()) {
-            v.push(cell(c)?);
+        if let Some(c) = &radius_stderr {
+            stderr_cells.push(if empty(c) { None } else { Some(cell(c)?) });
         }
+    }
+    if let Some(c) = &radius_stderr {
+        let values: Option<Vec<f64>> = stderr_cells.into_iter().collect();
+        if values.is_none() {
+            extra_warnings.push(format!(
+                "{file}: column '{}' has empty cells: the radii are not weighted",
+                c.header
+            ));
+        }
+        series.radius_stderr_m = values;
+    }
+    if let Some(line) = skipped {
+        extra_warnings.push(format!(
+            "{file}: {skipped_rows} row(s) without a contact radius left out (the first at line {line})"
+        ));
     }
     if series.time_s.is_empty() {
         return Err(DataError::Empty {
@@ -498,6 +524,7 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
         });
     }
     series.warnings = plausibility_warnings(&series, &time, radius.as_ref(), force.as_ref());
+    series.warnings.extend(extra_warnings);
     Ok(series)
 }
 
@@ -725,6 +752,13 @@ mod tests {
         assert_eq!(s.time_s, vec![0.5, 1.0]);
         assert_eq!(s.radius_m, Some(vec![1.2e-4, 1.3e-4]));
         assert_eq!(s.radius_stderr_m, Some(vec![2e-7, 1e-7]));
+        // unmeasured frames (empty a_m) are left out; empty errors drop the weights
+        let text = "t_s,a_m,a_stderr_m\n0,1e-4,\n1,,\n2,1.2e-4,1e-7\n";
+        let s = parse_series(text, "m.csv", &opts()).unwrap();
+        assert_eq!(s.time_s, vec![0.0, 2.0]);
+        assert_eq!(s.radius_stderr_m, None);
+        assert_eq!(s.warnings.len(), 2, "{:?}", s.warnings);
+        assert!(s.warnings[1].contains("line 3"), "{:?}", s.warnings);
         // no standard errors in a plain file
         let s = parse_series("t_s,a_m\n0,1\n1,2\n", "f.csv", &opts()).unwrap();
         assert_eq!(s.radius_stderr_m, None);

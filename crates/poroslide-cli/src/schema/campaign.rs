@@ -32,7 +32,17 @@ struct CampaignFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CampaignEntry {
+    /// The data file (CSV), or with `stack` its name in the report.
+    #[serde(default)]
     file: String,
+    /// An image stack measured in place of a data file (MODEL.md §12), with the
+    /// options of `poroslide images measure`.
+    stack: Option<String>,
+    pixel_size: Option<String>,
+    frame_interval: Option<String>,
+    start_time: Option<String>,
+    /// Degrees from +x towards +y; absent: estimated per frame.
+    sliding_direction: Option<f64>,
     kind: String,
     load: String,
     velocity: Option<String>,
@@ -84,7 +94,8 @@ pub fn parse(
     let fit_force = fit_force || raw.fit_force;
     let mut runs = Vec::new();
     for (i, r) in raw.run.iter().enumerate() {
-        let what = |s: &str| format!("run {} ({}): {s}", i + 1, r.file);
+        let label = r.stack.as_deref().unwrap_or(&r.file);
+        let what = |s: &str| format!("run {} ({label}): {s}", i + 1);
         let load = quantity(&r.load, QuantityKind::Force, &what("load"), path)?;
         let kind = match r.kind.trim().to_lowercase().as_str() {
             "indentation" => RunKind::Indentation,
@@ -133,9 +144,20 @@ pub fn parse(
             need_radius: true,
             need_force: use_force,
         };
-        let series = read_series(&dir.join(&r.file), &columns)?;
+        let (series, name) = match (&r.stack, r.file.is_empty()) {
+            (Some(stack), true) => (
+                measured_series(path, dir, r, stack, &raw, &what)?,
+                stack.clone(),
+            ),
+            (None, false) => (read_series(&dir.join(&r.file), &columns)?, r.file.clone()),
+            _ => anyhow::bail!(
+                "{}: {}",
+                path.display(),
+                what("give either 'file' (a data file) or 'stack' (an image stack)")
+            ),
+        };
         runs.push(CampaignRun {
-            name: r.file.clone(),
+            name,
             series,
             load_n: load,
             kind,
@@ -174,6 +196,94 @@ pub fn parse(
         interrupt: poroslide::Interrupt::default(),
     };
     Ok((runs, options))
+}
+
+/// The radius series of an image stack: measured frame by frame as `poroslide
+/// images measure` does (the model method), frames that cannot be measured left out.
+fn measured_series(
+    path: &Path,
+    dir: &Path,
+    r: &CampaignEntry,
+    stack: &str,
+    raw: &CampaignFile,
+    what: &dyn Fn(&str) -> String,
+) -> anyhow::Result<poroslide::Series> {
+    use poroslide::images::measure::{measure_frames, MeasureConfig, SlidingDirection};
+    let need = |v: &Option<String>, key: &str, kind: QuantityKind| -> anyhow::Result<f64> {
+        let v = v.as_deref().ok_or_else(|| {
+            anyhow::anyhow!(
+                "{}: {}",
+                path.display(),
+                what(&format!("a stack needs '{key}'"))
+            )
+        })?;
+        quantity(v, kind, &what(key), path)
+    };
+    let pixel_size_m = need(&r.pixel_size, "pixel_size", QuantityKind::Length)?;
+    let interval = need(&r.frame_interval, "frame_interval", QuantityKind::Time)?;
+    let start = match &r.start_time {
+        Some(t) => quantity(t, QuantityKind::Time, &what("start_time"), path)?,
+        None => 0.0,
+    };
+    let thickness_m = match &raw.thickness {
+        Some(t) => quantity(t, QuantityKind::Length, "thickness", path)?,
+        None => 1.5e-6,
+    };
+    let config = MeasureConfig {
+        pixel_size_m,
+        probe_radius_m: match &raw.radius {
+            Some(t) => quantity(t, QuantityKind::Length, "radius", path)?,
+            None => 25.9e-3,
+        },
+        optics: poroslide::images::optics::Optics::new(poroslide::images::optics::OpticsSpec {
+            film_thickness_m: thickness_m,
+            ..Default::default()
+        })?,
+        sliding_direction: match r.sliding_direction {
+            Some(deg) => SlidingDirection::Angle {
+                rad: deg.to_radians(),
+            },
+            None => SlidingDirection::Auto,
+        },
+        ..MeasureConfig::default()
+    };
+    config
+        .validate()
+        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), what(&e.kind.to_string())))?;
+    let file = dir.join(stack);
+    let frames = poroslide::images::stack::Stack::open(&file)?.frames();
+    let (mut t, mut a, mut sa) = (Vec::new(), Vec::new(), Vec::new());
+    for m in measure_frames(frames, &config) {
+        match m {
+            Ok(m) => {
+                if let Some(am) = m.a_m {
+                    t.push(start + interval * m.frame as f64);
+                    a.push(am);
+                    sa.push(m.a_stderr_m);
+                }
+            }
+            Err(poroslide::images::measure::StreamError::Read { source, .. }) => {
+                return Err(source.into())
+            }
+            Err(poroslide::images::measure::StreamError::Measure(_)) => {}
+        }
+    }
+    if t.is_empty() {
+        anyhow::bail!(
+            "{}: {}",
+            path.display(),
+            what("no frame of the stack could be measured")
+        );
+    }
+    Ok(poroslide::Series {
+        file: file.display().to_string(),
+        time_s: t,
+        radius_m: Some(a),
+        force_n: None,
+        radius_stderr_m: sa.into_iter().collect(),
+        time_column: "t_s".into(),
+        warnings: Vec::new(),
+    })
 }
 
 #[cfg(test)]
