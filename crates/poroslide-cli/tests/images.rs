@@ -365,3 +365,28 @@ fn crc32(data: &[u8]) -> u32 {
     }
     !crc
 }
+
+#[test]
+fn a_campaign_run_may_name_an_image_stack() {
+    let dir = scratch("campaign");
+    let (_, _) = synth_indentation(&dir, 8);
+    std::fs::write(
+        dir.join("campaign.toml"),
+        "thickness = \"1.5um\"\nradius = \"25.9mm\"\n\n[[run]]\nstack = \"stack.tif\"\nkind = \"indentation\"\nload = \"200mN\"\npixel_size = \"0.95um\"\nframe_interval = \"3.75s\"\nstart_time = \"3.75s\"\nsliding_direction = 0\n",
+    )
+    .unwrap();
+    let o = poroslide(&["fit", "campaign", s(&dir.join("campaign.toml")), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let text = v.to_string();
+    assert!(text.contains("stack.tif"), "{text}");
+    // a stack without its pixel size is refused, naming the run and the key
+    std::fs::write(
+        dir.join("bad.toml"),
+        "[[run]]\nstack = \"stack.tif\"\nkind = \"indentation\"\nload = \"200mN\"\nframe_interval = \"1s\"\n",
+    )
+    .unwrap();
+    let o = poroslide(&["fit", "campaign", s(&dir.join("bad.toml"))]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("pixel_size"), "{}", stderr(&o));
+}

@@ -21,6 +21,8 @@ RETURNS = {
     "setup_warnings": "List[str]",
     "check_config": "None",
     "make_figures": "List[str]",
+    "measure_contact": "str",
+    "stack_frame_count": "int",
 }
 
 lines = [

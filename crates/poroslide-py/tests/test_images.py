@@ -60,3 +60,30 @@ def test_bad_stacks_raise_data_file_errors_naming_file_and_frame(tmp_path):
         ps.read_stack(str(tmp_path / "img_*.png"))
     with pytest.raises(ps.InvalidInputError):
         ps.read_stack(3)
+
+
+def test_measure_contact_matches_the_cli_json(tmp_path, cli):
+    import json
+
+    stack = tmp_path / "stack.tif"
+    cli("images", "synth", "--out", str(stack), "--duration", "20s", "--frames", "3", "--seed", "5")
+    report = json.loads(cli("images", "measure", str(stack), "--pixel-size", "0.95um",
+                            "--frame-interval", "2s", "--start-time", "1s",
+                            "--sliding-direction", "0", "--json").stdout)
+    m = ps.measure_contact(stack, pixel_size="0.95um", frame_interval="2s", start_time="1s",
+                           sliding_direction=0)
+    assert len(m) == 3
+    assert m.to_dict()["measurements"] == report["measurements"]
+    assert m.to_dict()["contours"] == report["contours"]
+    np.testing.assert_array_equal(m.t_s, [1.0, 3.0, 5.0])
+    assert np.all(m.a_m > 1e-4)
+    # the same frames as an array give the same numbers
+    frames = ps.read_stack(stack)
+    again = ps.measure_contact(frames, pixel_size=0.95e-6, frame_times=[1.0, 3.0, 5.0],
+                               sliding_direction=0)
+    np.testing.assert_array_equal(again.a_m, m.a_m)
+    assert list(m.to_pandas().columns)[:3] == ["frame", "t_s", "a_m"]
+    with pytest.raises(ps.InvalidInputError):
+        ps.measure_contact(frames, pixel_size="0.95um")
+    with pytest.raises(ps.InvalidInputError):
+        ps.measure_contact(np.zeros((2, 2, 2, 2)), pixel_size="0.95um", frame_interval="1s")

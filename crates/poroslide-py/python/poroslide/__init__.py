@@ -32,7 +32,7 @@ from ._fit import (
     synth_sliding,
     synth_transient,
 )
-from ._images import read_stack
+from ._images import ContactMeasurement, measure_contact, read_stack
 from ._setup import Contact, Film, NumericalConfig, Quantity, friction_args, quantity
 from ._simulate import (
     FieldResult,
@@ -92,6 +92,8 @@ __all__ = [
     "quantity",
     "read_series",
     "read_stack",
+    "measure_contact",
+    "ContactMeasurement",
     "steady",
     "synth_indentation",
     "synth_sliding",

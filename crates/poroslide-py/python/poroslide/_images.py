@@ -2,17 +2,21 @@
 
 from __future__ import annotations
 
+import json
+import math
 import os
-from typing import Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _native
 from ._fit import _path
+from ._setup import Quantity, quantity
+from .errors import InvalidInputError
 
 PathLike = Union[str, "os.PathLike[str]"]
 
-__all__ = ["read_stack"]
+__all__ = ["ContactMeasurement", "measure_contact", "read_stack"]
 
 
 def read_stack(path: PathLike) -> np.ndarray:
@@ -30,3 +34,150 @@ def read_stack(path: PathLike) -> np.ndarray:
     file, an unsupported pixel format, frames of different sizes.
     """
     return _native.read_stack(_path(path, "path"))
+
+
+_COLUMNS = (
+    "frame", "t_s", "a_m", "a_stderr_m", "rear_radius_m", "rear_radius_stderr_m", "zeta",
+    "zeta_stderr", "center_x_px", "center_y_px", "area_m2", "fringe_contrast", "residual",
+    "flags",
+)
+
+
+class ContactMeasurement:
+    """The contact per frame, as the rows of ``poroslide images measure``.
+
+    Every column is an attribute: ``frame`` (int array), ``flags`` (a list of
+    strings, flag names joined by ``|``) and float arrays ``t_s``, ``a_m``,
+    ``a_stderr_m``, ``rear_radius_m``, ``rear_radius_stderr_m``, ``zeta``,
+    ``zeta_stderr``, ``center_x_px``, ``center_y_px``, ``area_m2``,
+    ``fringe_contrast``, ``residual`` (NaN where a frame has no value; ``to_dict()``
+    has None there, as the CLI's JSON). ``contours`` holds the contact lines as arrays
+    ``frame``, ``theta_deg``, ``rho_m``, ``rho_stderr_m``; ``warnings`` the frames
+    that could not be measured.
+    """
+
+    def __init__(self, report: Dict[str, Any]) -> None:
+        self._rows: List[Dict[str, Any]] = report["measurements"]
+        self._contours: List[Dict[str, Any]] = report["contours"]
+        self.warnings: List[str] = list(report["warnings"])
+        for key in _COLUMNS:
+            values = [row[key] for row in self._rows]
+            if key == "frame":
+                setattr(self, key, np.array(values, dtype=np.int64))
+            elif key == "flags":
+                setattr(self, key, values)
+            else:
+                setattr(self, key, np.array([np.nan if v is None else v for v in values], dtype=float))
+        self.contours: Dict[str, np.ndarray] = {
+            "frame": np.array([c["frame"] for c in self._contours], dtype=np.int64),
+            **{
+                k: np.array([np.nan if c[k] is None else c[k] for c in self._contours], dtype=float)
+                for k in ("theta_deg", "rho_m", "rho_stderr_m")
+            },
+        }
+
+    def __len__(self) -> int:
+        return len(self._rows)
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The rows and contact lines with the CLI's JSON keys (None where empty)."""
+        return {"measurements": [dict(r) for r in self._rows],
+                "contours": [dict(c) for c in self._contours],
+                "warnings": list(self.warnings)}
+
+    def to_pandas(self) -> Any:
+        """The rows as a pandas DataFrame, one column per CSV column."""
+        import pandas as pd
+
+        return pd.DataFrame({k: getattr(self, k) for k in _COLUMNS})
+
+    def __repr__(self) -> str:
+        return f"ContactMeasurement({len(self)} frames)"
+
+
+def measure_contact(
+    frames_or_path: Union[PathLike, np.ndarray],
+    *,
+    pixel_size: Quantity,
+    frame_interval: Optional[Quantity] = None,
+    frame_times: Optional[Sequence[float]] = None,
+    start_time: Quantity = 0.0,
+    radius: Quantity = "25.9mm",
+    thickness: Quantity = "1.5um",
+    sliding_direction: Union[str, float] = "auto",
+    roi: Optional[Tuple[int, int, int, int]] = None,
+    method: str = "model",
+    level: float = 0.5,
+    dark: Optional[PathLike] = None,
+    flat: Optional[PathLike] = None,
+    wavelength: Quantity = "550nm",
+    bandwidth: Quantity = "100nm",
+    illumination_na: float = 0.4,
+    n_glass: float = 1.52,
+    n_gel: float = 1.42,
+    n_water: float = 1.333,
+    n_sphere: float = 1.51,
+) -> ContactMeasurement:
+    """Measure the contact in every frame (RICM, MODEL.md §12), as ``poroslide images
+    measure`` does, with the same numbers to the last digit.
+
+    ``frames_or_path`` is a stack path (multi-page TIFF, folder or glob of TIFF/PNG)
+    or a 2-D (one frame) or 3-D ``(frames, height, width)`` array of camera counts.
+    Frame ``i`` is at ``start_time + i·frame_interval``, or at ``frame_times[i]``.
+    ``sliding_direction`` is degrees from +x (columns) towards +y (rows), or "auto";
+    ``roi`` is ``(x, y, w, h)`` pixels; ``method`` "model" or "threshold" (biased
+    outwards by several µm; ``level`` between the contact's 0 and the first bright
+    fringe's 1). ``dark`` and ``flat`` are stacks averaged into the correction
+    ``(raw − dark)·mean(flat − dark)/(flat − dark)``. Raises :class:`DataFileError`
+    (``file``, ``frame``) for bad stacks, :class:`InvalidInputError` for bad options.
+    """
+    path: Optional[str] = None
+    array: Optional[np.ndarray] = None
+    if isinstance(frames_or_path, np.ndarray):
+        array = np.asarray(frames_or_path, dtype=np.float32)
+        if array.ndim == 2:
+            array = array[np.newaxis]
+        if array.ndim != 3 or array.shape[0] == 0:
+            raise InvalidInputError(f"frames: expected a 2-D or 3-D array of counts, got shape {array.shape}")
+        if not np.isfinite(array).all():
+            raise InvalidInputError("frames: every count must be finite")
+        array = np.ascontiguousarray(array)
+        count = array.shape[0]
+    else:
+        path = _path(frames_or_path, "frames_or_path")
+        count = _native.stack_frame_count(path)
+    if frame_times is not None:
+        if frame_interval is not None:
+            raise InvalidInputError("give frame_interval or frame_times, not both")
+        times = [float(t) for t in frame_times]
+        if len(times) != count:
+            raise InvalidInputError(f"frame_times: {len(times)} times for a stack of {count} frames; give one time per frame")
+    elif frame_interval is not None:
+        dt = quantity(frame_interval, "time", "frame_interval")
+        t0 = quantity(start_time, "time", "start_time", "non-negative")
+        times = [t0 + dt * i for i in range(count)]
+    else:
+        raise InvalidInputError("give frame_interval or frame_times")
+    if isinstance(sliding_direction, str):
+        if sliding_direction.strip().lower() != "auto":
+            raise InvalidInputError(f"sliding_direction: expected degrees or 'auto', got {sliding_direction!r}")
+        direction = None
+    else:
+        direction = math.radians(float(sliding_direction))
+    optics = (
+        quantity(wavelength, "length", "wavelength"),
+        quantity(bandwidth, "length", "bandwidth", "non-negative"),
+        float(illumination_na), float(n_glass), float(n_gel), float(n_water), float(n_sphere),
+    )
+    text = _native.measure_contact(
+        path, array, times,
+        quantity(pixel_size, "length", "pixel_size"),
+        quantity(radius, "length", "radius"),
+        quantity(thickness, "length", "thickness"),
+        direction,
+        None if roi is None else tuple(int(v) for v in roi),
+        method, float(level), optics,
+        None if dark is None else _path(dark, "dark"),
+        None if flat is None else _path(flat, "flat"),
+    )
+    return ContactMeasurement(json.loads(text))

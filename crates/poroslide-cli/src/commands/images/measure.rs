@@ -12,10 +12,11 @@ use crate::args::{self, OutputArgs};
 use crate::commands::common::warn;
 use crate::output::{delayed_progress, open_output, si, write_csv, write_json};
 use poroslide::images::measure::{
-    measure_frames, FrameMeasurement, MeasureConfig, Method as MeasureMethod, Roi,
-    SlidingDirection, StreamError,
+    FrameMeasurement, MeasureConfig, Method as MeasureMethod, Roi, SlidingDirection,
 };
-use poroslide::images::stack::{Correction, Stack, StackError};
+use poroslide::images::stack::{
+    contour_rows, measure_stack, ContourRow, Correction, Stack, StackError,
+};
 use poroslide::images::Frame;
 
 /// How the edge is read.
@@ -152,15 +153,6 @@ fn overlay_set(a: &MeasureArgs, n: usize) -> Vec<usize> {
     v
 }
 
-/// One row of the contact line file.
-#[derive(Debug, Serialize)]
-struct ContourRow {
-    frame: usize,
-    theta_deg: f64,
-    rho_m: Option<f64>,
-    rho_stderr_m: Option<f64>,
-}
-
 /// The whole report of `--json`.
 #[derive(Debug, Serialize)]
 struct MeasureReport<'a> {
@@ -173,27 +165,6 @@ struct MeasureReport<'a> {
     measurements: &'a [FrameMeasurement],
     /// The contact lines, one row per frame and angle.
     contours: Vec<ContourRow>,
-}
-
-/// A frame that could not be measured: its index and time, every value empty.
-fn unmeasured(frame: usize, t_s: f64) -> FrameMeasurement {
-    FrameMeasurement {
-        frame,
-        t_s: Some(t_s),
-        a_m: None,
-        a_stderr_m: None,
-        rear_radius_m: None,
-        rear_radius_stderr_m: None,
-        zeta: None,
-        zeta_stderr: None,
-        center_x_px: None,
-        center_y_px: None,
-        area_m2: None,
-        fringe_contrast: None,
-        residual: None,
-        flags: Default::default(),
-        contour: Vec::new(),
-    }
 }
 
 /// The measurement options as the library's configuration.
@@ -234,7 +205,7 @@ fn config(a: &MeasureArgs) -> anyhow::Result<MeasureConfig> {
 
 /// Measure every frame in order (decoded, corrected and measured in parallel chunks
 /// by the library: bounded memory); keeps the frames to overlay.
-fn measure_stack(
+fn measure_all(
     a: &MeasureArgs,
     stack: &Stack,
     times: &[f64],
@@ -262,28 +233,15 @@ fn measure_stack(
         Some(times.len()),
         "measuring [{bar:40}] {pos}/{len} frames ({eta} left)",
     );
-    let mut measurements = Vec::with_capacity(times.len());
-    for result in measure_frames(frames, config) {
-        tick();
-        match result {
-            Ok(mut m) => {
-                m.t_s = Some(times[m.frame]);
-                measurements.push(m);
-            }
-            Err(StreamError::Read { source, .. }) => {
-                bar.finish_and_clear();
-                return Err(source.into());
-            }
-            Err(StreamError::Measure(e)) => {
-                let frame = e.frame.unwrap_or(measurements.len());
-                let w = format!("{}, {e} (its row is left empty)", a.stack.display());
-                warn(&w);
-                warnings.push(w);
-                measurements.push(unmeasured(frame, times[frame]));
-            }
-        }
-    }
+    let result = measure_stack(frames, times, config, &tick);
     bar.finish_and_clear();
+    let result = result?;
+    for e in &result.failures {
+        let w = format!("{}, {e} (its row is left empty)", a.stack.display());
+        warn(&w);
+        warnings.push(w);
+    }
+    let measurements = result.measurements;
     Ok((measurements, kept))
 }
 
@@ -361,7 +319,7 @@ pub fn run(a: &MeasureArgs) -> anyhow::Result<()> {
     let n = stack.frame_count()?;
     let times = frame_times(a, n)?;
     let overlays = overlay_set(a, n);
-    let (measurements, kept) = measure_stack(a, &stack, &times, &config, &overlays, &mut warnings)?;
+    let (measurements, kept) = measure_all(a, &stack, &times, &config, &overlays, &mut warnings)?;
     if let Some(dir) = &a.overlay {
         for (i, frame) in &kept {
             let target = dir.join(format!("frame_{i:05}.png"));
@@ -372,17 +330,7 @@ pub fn run(a: &MeasureArgs) -> anyhow::Result<()> {
             )?;
         }
     }
-    let contours: Vec<ContourRow> = measurements
-        .iter()
-        .flat_map(|m| {
-            m.contour.iter().map(move |p| ContourRow {
-                frame: m.frame,
-                theta_deg: p.theta_deg,
-                rho_m: p.rho_m,
-                rho_stderr_m: p.rho_stderr_m,
-            })
-        })
-        .collect();
+    let contours = contour_rows(&measurements);
     if let Some(path) = &a.contour {
         let mut out = open_output(Some(path))?;
         let comment = format!(

@@ -22,6 +22,7 @@
 
 mod correction;
 mod decode;
+mod measured;
 mod write;
 
 use std::cmp::Ordering;
@@ -33,6 +34,7 @@ use thiserror::Error;
 
 pub use correction::Correction;
 pub use decode::{FileFrames, MAX_FRAME_PIXELS};
+pub use measured::{contour_rows, measure_stack, ContourRow, StackMeasurement};
 pub use write::{write_png, write_tiff_stack, PngDepth, TiffStackWriter};
 
 use super::Frame;
@@ -112,6 +114,9 @@ pub enum StackError {
     /// A stack to write with no frame in it.
     #[error("{path}: no frame to write")]
     NothingToWrite { path: PathBuf },
+    /// More frames than frame times.
+    #[error("the stack has at least {frames} frames but {times} frame times were given")]
+    TooManyFrames { frames: usize, times: usize },
     /// The image encoder failed.
     #[error("{path}, frame {frame}: cannot encode the image: {message}")]
     Encode {
