@@ -167,6 +167,9 @@ struct MeasureReport<'a> {
     contours: Vec<ContourRow>,
 }
 
+/// The rows of a stack and the frames kept for overlays (index, corrected frame).
+type MeasuredStack = (Vec<FrameMeasurement>, Vec<(usize, Frame)>);
+
 /// The measurement options as the library's configuration.
 fn config(a: &MeasureArgs) -> anyhow::Result<MeasureConfig> {
     let config = MeasureConfig {
@@ -212,7 +215,7 @@ fn measure_all(
     config: &MeasureConfig,
     overlays: &[usize],
     warnings: &mut Vec<String>,
-) -> anyhow::Result<(Vec<FrameMeasurement>, Vec<(usize, Frame)>)> {
+) -> anyhow::Result<MeasuredStack> {
     let correction = Correction::open(a.dark.as_deref(), a.flat.as_deref())?;
     let path = a.stack.clone();
     let mut kept: Vec<(usize, Frame)> = Vec::new();

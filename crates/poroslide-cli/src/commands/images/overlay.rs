@@ -64,7 +64,7 @@ pub fn write(path: &Path, frame: &Frame, marks: &Marks) -> anyhow::Result<()> {
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
         let px = |(x, y): (f64, f64)| (x.round() as i32, y.round() as i32);
-        let line_width = ((w.min(h) / 300).max(1)) as u32;
+        let line_width = (w.min(h) / 300).max(1);
         if !marks.contact_line_px.is_empty() {
             let mut points: Vec<(i32, i32)> =
                 marks.contact_line_px.iter().map(|&p| px(p)).collect();

@@ -2,7 +2,9 @@
 //! [`measure_frames`](crate::images::measure::measure_frames), timed, with the frames
 //! that cannot be measured kept as empty rows (what the CLI and Python report).
 
-use crate::images::measure::{measure_frames, FrameMeasurement, MeasureConfig, MeasureError, StreamError};
+use crate::images::measure::{
+    measure_frames, FrameMeasurement, MeasureConfig, MeasureError, StreamError,
+};
 use crate::images::Frame;
 use serde::Serialize;
 

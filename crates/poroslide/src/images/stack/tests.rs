@@ -70,7 +70,7 @@ fn pngs_of_both_depths_read_back_bit_for_bit() {
 #[test]
 fn the_writers_round_and_clip_like_a_camera() {
     let frame = Frame::new(4, 1, vec![-3.0, 2.4, 2.6, 70_000.0]).unwrap();
-    let read = decode_bytes(&tiff_bytes(&[frame.clone()]), "x.tif").unwrap();
+    let read = decode_bytes(&tiff_bytes(std::slice::from_ref(&frame)), "x.tif").unwrap();
     assert_eq!(read[0].counts(), &[0.0, 2.0, 3.0, 65535.0]);
     let read = decode_bytes(&png_bytes(&frame, PngDepth::Eight), "x.png").unwrap();
     assert_eq!(read[0].counts(), &[0.0, 2.0, 3.0, 255.0]);
