@@ -113,8 +113,18 @@ fn measure_contact(
     let method = match method {
         "model" => Method::Model,
         "threshold" if level > 0.0 && level < 1.0 => Method::Threshold { level },
-        "threshold" => return Err(invalid(py, format!("level: expected 0 < level < 1, got {level}"))),
-        other => return Err(invalid(py, format!("method: expected 'model' or 'threshold', got '{other}'"))),
+        "threshold" => {
+            return Err(invalid(
+                py,
+                format!("level: expected 0 < level < 1, got {level}"),
+            ))
+        }
+        other => {
+            return Err(invalid(
+                py,
+                format!("method: expected 'model' or 'threshold', got '{other}'"),
+            ))
+        }
     };
     let config = MeasureConfig {
         pixel_size_m,
@@ -124,24 +134,34 @@ fn measure_contact(
             Some(rad) => SlidingDirection::Angle { rad },
             None => SlidingDirection::Auto,
         },
-        roi: roi.map(|(column, row, width, height)| Roi { column, row, width, height }),
+        roi: roi.map(|(column, row, width, height)| Roi {
+            column,
+            row,
+            width,
+            height,
+        }),
         method,
         ..MeasureConfig::default()
     };
     config
         .validate()
         .map_err(|e| invalid(py, format!("measurement options: {}", e.kind)))?;
-    let correction = Correction::open(dark.as_deref(), flat.as_deref())
-        .map_err(|e| stack_error(py, &e))?;
+    let correction =
+        Correction::open(dark.as_deref(), flat.as_deref()).map_err(|e| stack_error(py, &e))?;
     let name = path.clone().unwrap_or_else(|| PathBuf::from("<array>"));
     let array = frames.as_ref().map(|a| a.as_array());
     let run = || -> Result<String, StackError> {
-        let source: Box<dyn Iterator<Item = Result<Frame, StackError>> + '_> = match (&path, &array) {
+        let source: Box<dyn Iterator<Item = Result<Frame, StackError>> + '_> = match (&path, &array)
+        {
             (Some(p), _) => Box::new(Stack::open(p)?.frames()),
             (None, Some(a)) => {
                 let (n, h, w) = a.dim();
                 Box::new((0..n).map(move |i| {
-                    let counts: Vec<f32> = a.index_axis(numpy::ndarray::Axis(0), i).iter().copied().collect();
+                    let counts: Vec<f32> = a
+                        .index_axis(numpy::ndarray::Axis(0), i)
+                        .iter()
+                        .copied()
+                        .collect();
                     Frame::new(w, h, counts).map_err(|e| StackError::Corrupt {
                         path: PathBuf::from("<array>"),
                         frame: i,
