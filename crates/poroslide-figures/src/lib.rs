@@ -2,10 +2,12 @@
 //! bindings so that both draw the same pictures: the paper's figures ([`figures`],
 //! with the model comparison of [`compare_figure`]) drawn with the small plotting
 //! API of [`plot`] (plotters, bundled font). The data come from library calls; this
-//! crate chooses parameters and samples and describes what to draw.
+//! crate chooses parameters and samples and describes what to draw; [`overlay`] draws
+//! what an image measurement found over its frame.
 
 pub mod compare_figure;
 pub mod figures;
+pub mod overlay;
 pub mod plot;
 
 use plot::Figure;

@@ -123,6 +123,10 @@ pub struct Series {
     pub radius_m: Option<Vec<f64>>,
     /// Friction force, newtons, if the file has it.
     pub force_n: Option<Vec<f64>>,
+    /// Standard error of each contact radius, metres, if the file has it (the
+    /// `a_stderr_m` column of `poroslide images measure`): the fits of `a(t)` weight
+    /// the points by it.
+    pub radius_stderr_m: Option<Vec<f64>>,
     /// Header of the time column used.
     pub time_column: String,
     /// Plausibility warnings from reading the file (e.g. a radius column without a
@@ -212,6 +216,7 @@ const TIME_NAMES: &[&str] = &[
     "elapsed time",
 ];
 const RADIUS_NAMES: &[&str] = &["a", "radius", "contact radius", "contact_radius", "a_c"];
+const RADIUS_STDERR_NAMES: &[&str] = &["a_stderr", "a stderr", "radius_stderr", "a_se", "sigma_a"];
 const FORCE_NAMES: &[&str] = &[
     "ft",
     "f_t",
@@ -415,14 +420,30 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
             &headers,
         ));
     }
+    // the radius's standard errors, used only beside a radius column
+    let radius_stderr = match &radius {
+        Some(_) => find_column(
+            file,
+            &headers,
+            &ColumnChoice::default(),
+            RADIUS_STDERR_NAMES,
+            QuantityKind::Length,
+            "length",
+        )?,
+        None => None,
+    };
     let mut series = Series {
         file: file.to_string(),
         time_s: Vec::new(),
         radius_m: radius.as_ref().map(|_| Vec::new()),
         force_n: force.as_ref().map(|_| Vec::new()),
+        radius_stderr_m: None,
         time_column: time.header.clone(),
         warnings: Vec::new(),
     };
+    let (mut skipped, mut skipped_rows) = (None, 0usize);
+    let mut stderr_cells: Vec<Option<f64>> = Vec::new();
+    let mut extra_warnings: Vec<String> = Vec::new();
     for record in records {
         let record = record.map_err(malformed)?;
         let line = file_line(record.position());
@@ -453,6 +474,14 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
             Ok(v)
         };
         let t = cell(&time)?;
+        let empty = |c: &Column| clean(record.get(c.index).unwrap_or("")).is_empty();
+        // a row without a radius (a frame the image measurement could not read) is
+        // left out, and said
+        if radius.as_ref().is_some_and(empty) {
+            skipped.get_or_insert(line);
+            skipped_rows += 1;
+            continue;
+        }
         if let Some(&previous) = series.time_s.last() {
             if t <= previous {
                 return Err(DataError::NotIncreasing {
@@ -470,6 +499,24 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
         if let (Some(c), Some(v)) = (&force, series.force_n.as_mut()) {
             v.push(cell(c)?);
         }
+        if let Some(c) = &radius_stderr {
+            stderr_cells.push(if empty(c) { None } else { Some(cell(c)?) });
+        }
+    }
+    if let Some(c) = &radius_stderr {
+        let values: Option<Vec<f64>> = stderr_cells.into_iter().collect();
+        if values.is_none() {
+            extra_warnings.push(format!(
+                "{file}: column '{}' has empty cells: the radii are not weighted",
+                c.header
+            ));
+        }
+        series.radius_stderr_m = values;
+    }
+    if let Some(line) = skipped {
+        extra_warnings.push(format!(
+            "{file}: {skipped_rows} row(s) without a contact radius left out (the first at line {line})"
+        ));
     }
     if series.time_s.is_empty() {
         return Err(DataError::Empty {
@@ -477,6 +524,7 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
         });
     }
     series.warnings = plausibility_warnings(&series, &time, radius.as_ref(), force.as_ref());
+    series.warnings.extend(extra_warnings);
     Ok(series)
 }
 
@@ -695,5 +743,24 @@ mod tests {
         assert!(matches!(e, DataError::BadUnit { .. }), "{e}");
         let e = read_series(Path::new("/nonexistent/x.csv"), &opts()).unwrap_err();
         assert!(matches!(e, DataError::Missing { .. }));
+    }
+
+    #[test]
+    fn the_image_measurement_csv_is_read_without_column_options() {
+        let text = "# poroslide images measure\nframe,t_s,a_m,a_stderr_m,rear_radius_m,rear_radius_stderr_m,zeta,flags\n0,0.5,1.2e-4,2e-7,1.1e-4,3e-7,0.9,\n1,1,1.3e-4,1e-7,1.2e-4,3e-7,0.9,\n";
+        let s = parse_series(text, "m.csv", &opts()).unwrap();
+        assert_eq!(s.time_s, vec![0.5, 1.0]);
+        assert_eq!(s.radius_m, Some(vec![1.2e-4, 1.3e-4]));
+        assert_eq!(s.radius_stderr_m, Some(vec![2e-7, 1e-7]));
+        // unmeasured frames (empty a_m) are left out; empty errors drop the weights
+        let text = "t_s,a_m,a_stderr_m\n0,1e-4,\n1,,\n2,1.2e-4,1e-7\n";
+        let s = parse_series(text, "m.csv", &opts()).unwrap();
+        assert_eq!(s.time_s, vec![0.0, 2.0]);
+        assert_eq!(s.radius_stderr_m, None);
+        assert_eq!(s.warnings.len(), 2, "{:?}", s.warnings);
+        assert!(s.warnings[1].contains("line 3"), "{:?}", s.warnings);
+        // no standard errors in a plain file
+        let s = parse_series("t_s,a_m\n0,1\n1,2\n", "f.csv", &opts()).unwrap();
+        assert_eq!(s.radius_stderr_m, None);
     }
 }

@@ -26,6 +26,7 @@ from ._fit import (
     fit_sliding,
     fit_transient,
 )
+from ._images import ContactMeasurement, measure_contact, read_stack
 from ._series import Series, read_series
 from ._setup import Contact, Film, NumericalConfig, Quantity, friction_args, quantity
 from ._simulate import (
@@ -86,6 +87,9 @@ __all__ = [
     "fit_transient",
     "quantity",
     "read_series",
+    "read_stack",
+    "measure_contact",
+    "ContactMeasurement",
     "steady",
     "synth_indentation",
     "synth_sliding",

@@ -55,6 +55,7 @@ pub fn run(velocity: f64, law: &InterfacialFriction, seed: u64, from_s: f64) -> 
             time_s: points.iter().map(|p| p.t_sli_s).collect(),
             radius_m: Some(points.iter().map(|p| p.a_m).collect()),
             force_n: Some(points.iter().map(|p| p.ft_n).collect()),
+            radius_stderr_m: None,
             time_column: "t_sli_s".into(),
             warnings: Vec::new(),
         },

@@ -21,7 +21,8 @@ pub struct IndentationOptions {
 pub(super) struct IndentationProblem<'a> {
     t: &'a [f64],
     a: &'a [f64],
-    scale: f64,
+    /// Per-point residual scale (see [`point_scales`]).
+    scales: Vec<f64>,
     pub(super) offset_unit: Option<f64>,
     /// The last model evaluation (residuals and Jacobian are asked at the same q).
     cache: std::sync::Mutex<Option<(Vec<f64>, ModelValues)>>,
@@ -30,11 +31,11 @@ pub(super) struct IndentationProblem<'a> {
 type ModelValues = std::sync::Arc<Vec<(f64, f64, f64)>>;
 
 impl<'a> IndentationProblem<'a> {
-    pub(super) fn new(t: &'a [f64], a: &'a [f64], scale: f64) -> Self {
+    pub(super) fn new(t: &'a [f64], a: &'a [f64], scales: Vec<f64>) -> Self {
         IndentationProblem {
             t,
             a,
-            scale,
+            scales,
             offset_unit: None,
             cache: std::sync::Mutex::new(None),
         }
@@ -89,7 +90,8 @@ impl Residuals for IndentationProblem<'_> {
         Some(
             m.iter()
                 .zip(self.a)
-                .map(|((am, _, _), y)| (am - y) / self.scale)
+                .zip(&self.scales)
+                .map(|(((am, _, _), y), s)| (am - y) / s)
                 .collect(),
         )
     }
@@ -105,7 +107,7 @@ impl Residuals for IndentationProblem<'_> {
                 1 => -a0 * rate * s,
                 _ => -a0 * rate * self.offset_unit.unwrap_or(0.0) / tau,
             };
-            d / self.scale
+            d / self.scales[i]
         }))
     }
 }
@@ -201,6 +203,7 @@ fn require_visible_rise(
 ///     time_s: times,
 ///     radius_m: Some(data.iter().map(|p| p.a_m).collect()),
 ///     force_n: None,
+///     radius_stderr_m: None,
 ///     time_column: "t_s".into(),
 ///     warnings: Vec::new(),
 /// };
@@ -233,7 +236,9 @@ pub fn fit_indentation(
     let stride = (t.len() / 100).max(1);
     let ts: Vec<f64> = t.iter().step_by(stride).copied().collect();
     let as_: Vec<f64> = a.iter().step_by(stride).copied().collect();
-    let mut subsample = IndentationProblem::new(&ts, &as_, amax);
+    let scales = point_scales(series, amax)?;
+    let ss: Vec<f64> = scales.iter().step_by(stride).copied().collect();
+    let mut subsample = IndentationProblem::new(&ts, &as_, ss);
     let starts = [1.0, 1.03, 1.1, 1.3, 1.6, 2.0, 3.0].map(|factor| {
         let a0 = amax * factor;
         let tau = tau_guess(t, a, a0).unwrap_or(span / 3.0).max(1e-300);
@@ -248,7 +253,7 @@ pub fn fit_indentation(
         subsample.offset_unit = options.fit_time_offset.then(|| q[1].exp());
         subsample.residuals(q)
     })?;
-    let mut problem = IndentationProblem::new(t, a, amax);
+    let mut problem = IndentationProblem::new(t, a, scales.clone());
     problem.offset_unit = options.fit_time_offset.then(|| q0[1].exp());
     let unit = problem.offset_unit;
     let display = move |q: &[f64]| {
@@ -290,7 +295,7 @@ pub fn fit_indentation(
         "a_m",
         t,
         a,
-        amax,
+        &scales,
     )?;
     report.context = FitContext {
         inputs: FitInputs::Indentation(*options),

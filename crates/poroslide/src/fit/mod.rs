@@ -322,6 +322,28 @@ fn radius_of(series: &Series) -> Result<&[f64], FitError> {
     })
 }
 
+/// The residual scale of each radius: `scale · σ_i / σ_rms` with `σ_i` the series'
+/// per-point standard errors (`a_stderr_m`), or `scale` for every point without them.
+/// The weights are relative: the covariance is still scaled by the residual variance
+/// (as `curve_fit` with `absolute_sigma=False`), so the errors of the radii set how
+/// the points count against one another, and the scatter sets the overall noise level.
+fn point_scales(series: &Series, scale: f64) -> Result<Vec<f64>, FitError> {
+    let Some(stderr) = series.radius_stderr_m.as_deref() else {
+        return Ok(vec![scale; series.len()]);
+    };
+    if let Some(i) = stderr.iter().position(|s| !(*s > 0.0 && s.is_finite())) {
+        return Err(FitError::Input {
+            file: series.file.clone(),
+            message: format!(
+                "the standard error of the radius at t = {} s is {}: weights need positive errors",
+                series.time_s[i], stderr[i]
+            ),
+        });
+    }
+    let rms = (stderr.iter().map(|s| s * s).sum::<f64>() / stderr.len() as f64).sqrt();
+    Ok(stderr.iter().map(|s| scale * s / rms).collect())
+}
+
 fn check_positive_radii(file: &str, a: &[f64]) -> Result<(), FitError> {
     if a.iter().all(|v| *v <= 0.0) {
         return Err(FitError::Input {
@@ -332,7 +354,7 @@ fn check_positive_radii(file: &str, a: &[f64]) -> Result<(), FitError> {
     Ok(())
 }
 
-/// Assemble a report from a solution whose residuals are `(model − y)/scale`.
+/// Assemble a report from a solution whose residuals are `(model − y)/scale_i`.
 #[allow(clippy::too_many_arguments)]
 fn finish(
     fit: &str,
@@ -345,9 +367,14 @@ fn finish(
     quantity: &str,
     x: &[f64],
     y: &[f64],
-    scale: f64,
+    scales: &[f64],
 ) -> Result<FitReport, FitError> {
-    let res_si: Vec<f64> = sol.residuals.iter().map(|r| -r * scale).collect();
+    let res_si: Vec<f64> = sol
+        .residuals
+        .iter()
+        .zip(scales)
+        .map(|(r, s)| -r * s)
+        .collect();
     let residuals = x
         .iter()
         .zip(y)

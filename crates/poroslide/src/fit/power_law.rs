@@ -245,7 +245,7 @@ fn fit_power_law_alone(
         "ln_ft_over_fs",
         &problem.x,
         &problem.y,
-        1.0,
+        &vec![1.0; problem.y.len()],
     )?;
     for (row, label) in report.residuals.iter_mut().zip(labels) {
         row.run = label;

@@ -18,7 +18,8 @@ pub struct TransientOptions {
 pub(super) struct TransientProblem<'a> {
     pub(super) t: &'a [f64],
     pub(super) a: &'a [f64],
-    pub(super) scale: f64,
+    /// Per-point residual scale (see [`point_scales`]).
+    pub(super) scales: Vec<f64>,
     pub(super) fixed_initial: Option<f64>,
 }
 
@@ -50,7 +51,8 @@ impl Residuals for TransientProblem<'_> {
             self.model(q)?
                 .iter()
                 .zip(self.a)
-                .map(|(m, y)| (m - y) / self.scale)
+                .zip(&self.scales)
+                .map(|((m, y), s)| (m - y) / s)
                 .collect(),
         )
     }
@@ -80,7 +82,9 @@ impl Residuals for TransientProblem<'_> {
                 jac[(i, 2)] = da_dx * ratio * 2.0 * xi;
             }
         }
-        jac /= self.scale;
+        for (mut row, s) in jac.row_iter_mut().zip(&self.scales) {
+            row /= *s;
+        }
         jac.iter().all(|v| v.is_finite()).then_some(jac)
     }
 }
@@ -118,10 +122,17 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
     let a_s0 = a[n - tail..].iter().sum::<f64>() / tail as f64;
     let a_ini0 = options.initial_radius_m.unwrap_or(a[0]);
     let amax = a.iter().copied().fold(f64::MIN, f64::max);
+    // the scales of the points kept (t >= 0)
+    let scales: Vec<f64> = point_scales(series, amax)?
+        .into_iter()
+        .zip(&series.time_s)
+        .filter(|(_, t)| **t >= 0.0)
+        .map(|(s, _)| s)
+        .collect();
     let problem = TransientProblem {
         t: &t,
         a: &a,
-        scale: amax,
+        scales,
         fixed_initial: options.initial_radius_m,
     };
     let span = t[n - 1] - t[0];
@@ -169,7 +180,7 @@ pub fn fit_transient(series: &Series, options: &TransientOptions) -> Result<FitR
         "a_m",
         &t,
         &a,
-        amax,
+        &problem.scales,
     )?;
     let kind = if a_ini > a_s {
         "overshoot"
