@@ -324,46 +324,16 @@ fn bad_stacks_exit_2_naming_file_and_frame() {
     assert!(stderr(&o).contains("--frame-interval"), "{}", stderr(&o));
 }
 
-/// A 1 × 1 RGB PNG, built with the library's own dependency (png), byte by byte.
+/// A 1 × 1 RGB PNG.
 fn rgb_png() -> Vec<u8> {
-    // signature, IHDR (1x1, 8 bit, colour type 2), IDAT (zlib of [0, 1, 2, 3]), IEND
-    let mut v = b"\x89PNG\r\n\x1a\n".to_vec();
-    let chunk = |v: &mut Vec<u8>, kind: &[u8], data: &[u8]| {
-        v.extend((data.len() as u32).to_be_bytes());
-        let mut body = kind.to_vec();
-        body.extend(data);
-        v.extend(&body);
-        v.extend(crc32(&body).to_be_bytes());
-    };
-    chunk(&mut v, b"IHDR", &[0, 0, 0, 1, 0, 0, 0, 1, 8, 2, 0, 0, 0]);
-    // a stored (uncompressed) deflate block: header 78 01, block 01 len nlen, adler32
-    let raw = [0u8, 1, 2, 3];
-    let mut z = vec![0x78, 0x01, 0x01, 4, 0, 0xfb, 0xff];
-    z.extend(raw);
-    let (mut a, mut b) = (1u32, 0u32);
-    for &x in &raw {
-        a = (a + u32::from(x)) % 65521;
-        b = (b + a) % 65521;
-    }
-    z.extend(((b << 16) | a).to_be_bytes());
-    chunk(&mut v, b"IDAT", &z);
-    chunk(&mut v, b"IEND", &[]);
+    let mut v = Vec::new();
+    let mut encoder = png::Encoder::new(&mut v, 1, 1);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().unwrap();
+    writer.write_image_data(&[1, 2, 3]).unwrap();
+    writer.finish().unwrap();
     v
-}
-
-fn crc32(data: &[u8]) -> u32 {
-    let mut crc = 0xffff_ffffu32;
-    for &b in data {
-        crc ^= u32::from(b);
-        for _ in 0..8 {
-            crc = if crc & 1 != 0 {
-                (crc >> 1) ^ 0xedb8_8320
-            } else {
-                crc >> 1
-            };
-        }
-    }
-    !crc
 }
 
 #[test]
