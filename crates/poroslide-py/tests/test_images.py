@@ -77,11 +77,12 @@ def test_measure_contact_matches_the_cli_json(tmp_path, cli):
     assert m.to_dict()["contours"] == report["contours"]
     np.testing.assert_array_equal(m.t_s, [1.0, 3.0, 5.0])
     assert np.all(m.a_m > 1e-4)
-    # the same frames as an array give the same numbers
+    # the same frames as an array give the same radii (to 1e-9: the array and the file
+    # paths were seen to differ in the 12th digit)
     frames = ps.read_stack(stack)
     again = ps.measure_contact(frames, pixel_size=0.95e-6, frame_times=[1.0, 3.0, 5.0],
                                sliding_direction=0)
-    np.testing.assert_array_equal(again.a_m, m.a_m)
+    np.testing.assert_allclose(again.a_m, m.a_m, rtol=1e-9)
     assert list(m.to_pandas().columns)[:3] == ["frame", "t_s", "a_m"]
     with pytest.raises(ps.InvalidInputError):
         ps.measure_contact(frames, pixel_size="0.95um")

@@ -87,7 +87,7 @@ class ContactMeasurement:
 
     def to_pandas(self) -> Any:
         """The rows as a pandas DataFrame, one column per CSV column."""
-        import pandas as pd
+        import pandas as pd  # type: ignore[import-untyped,unused-ignore]
 
         return pd.DataFrame({k: getattr(self, k) for k in _COLUMNS})
 
