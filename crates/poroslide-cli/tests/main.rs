@@ -1,0 +1,10 @@
+//! The integration tests of the `poroslide` binary as one test binary (each linked
+//! binary costs build time): the real binary as a user runs it, one module per file
+//! of this directory.
+
+mod cli;
+mod context;
+mod figures;
+mod fit;
+mod interfacial;
+mod regressions;
