@@ -1,4 +1,4 @@
-//! CSV rows with booleans written as `1`/`0` (issue 11: `inside`, `peak`,
+//! CSV rows with booleans written as `1`/`0` (`inside`, `peak`,
 //! `disconnected_branch` came out as `true`/`false`, which spreadsheets and numpy
 //! read as text). JSON keeps its booleans: only [`write_csv`](crate::output::write_csv)
 //! wraps its rows in [`Row01`].

@@ -496,7 +496,7 @@ fn field_profiles_and_grid() {
     assert_no_nan(&text);
     let (header, rows) = csv_table(&text);
     assert_eq!(rows.len(), 231);
-    // booleans as 0/1 in CSV (issue 11: `inside` was true/false)
+    // booleans as 0/1 in CSV (`inside` was true/false)
     let inside = header.iter().position(|h| h == "inside").unwrap();
     assert!(rows.iter().all(|r| r[inside] == "0" || r[inside] == "1"));
     assert!(rows.iter().any(|r| r[inside] == "1") && rows.iter().any(|r| r[inside] == "0"));
@@ -747,7 +747,7 @@ fn stiction_map_with_the_free_line() {
     assert!(model_peak > 1.0, "{model_peak}");
 }
 
-/// A single-run file has no `run` column (issue 11: it was filled with "run"), its
+/// A single-run file has no `run` column (it was filled with "run"), its
 /// samples include the onset of sliding (the peak) and every segment boundary, and
 /// times print as written (`12.4`, not `12.399999999999999`).
 #[test]

@@ -93,7 +93,7 @@ fn figures_quick_writes_every_figure_with_data_and_index() {
         assert!(lines.count() > 10, "{n}.csv has too few rows");
         assert!(index.contains(&format!("({n}.png)")), "index.md misses {n}");
     }
-    // every link of index.md opens a file that exists (issue 11: links pointed to
+    // every link of index.md opens a file that exists (links pointed to
     // missing files)
     let mut links = 0;
     for part in index.split("](").skip(1) {
@@ -223,7 +223,7 @@ fn plot_with_unknown_extension_exits_2() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// `--dpi` sets the PNG resolution (issue 11: figures were ~100 dpi only), and an
+/// `--dpi` sets the PNG resolution (figures were ~100 dpi only), and an
 /// out-of-range value is refused at parse time with the range.
 #[test]
 fn dpi_sets_the_png_size_and_is_validated() {

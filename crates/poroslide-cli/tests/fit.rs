@@ -471,7 +471,7 @@ fn every_fit_takes_plot() {
     assert_eq!(o.status.code(), Some(2));
 }
 
-/// `fit sliding --model free` (issue 10): the free contact line fitted to synthetic
+/// `fit sliding --model free`: the free contact line fitted to synthetic
 /// SI-model data at Pe0 = 0.69, where both models are the exact circle, recovers
 /// the film within its 95 % intervals.
 #[test]
@@ -525,4 +525,72 @@ fn free_line_sliding_fit_recovers_the_film_in_the_circle_regime() {
         );
     }
     std::fs::remove_dir_all(&d).ok();
+}
+
+/// `fit sliding --model si,circular` fits both models to one record and prefers the one
+/// that made it; every score is finite and the Akaike weights sum to one.
+#[test]
+fn a_model_comparison_prefers_the_model_that_made_the_data() {
+    let d = dir("compare");
+    let file = d.join("sliding.csv").display().to_string();
+    let s = run(&[
+        "synth",
+        "sliding",
+        "--velocity",
+        "45um/s",
+        "--static-time",
+        "3s",
+        "--duration",
+        "30s",
+        "--points",
+        "40",
+        "--noise",
+        "0.3um",
+        "--out",
+        &file,
+    ]);
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    let base = [
+        "fit",
+        "sliding",
+        file.as_str(),
+        "--load",
+        "200mN",
+        "--velocity",
+        "45um/s",
+        "--static-time",
+        "3s",
+    ];
+    let mut args = base.to_vec();
+    args.extend(["--model", "si,circular", "--json"]);
+    let v = json(&run(&args));
+    assert_eq!(v["preferred"], "si", "{v}");
+    let scores = v["scores"].as_array().unwrap();
+    assert_eq!(scores.len(), 2);
+    let weights: f64 = scores
+        .iter()
+        .map(|s| s["akaike_weight"].as_f64().unwrap())
+        .sum();
+    assert!((weights - 1.0).abs() < 1e-9);
+    for s in scores {
+        for key in ["aic", "bic", "chi_squared", "delta_aic"] {
+            assert!(s[key].as_f64().unwrap().is_finite(), "{key}: {s}");
+        }
+    }
+    assert!(scores[1]["delta_aic"].as_f64().unwrap() > 10.0, "{v}");
+    // the text table names both and the preferred one
+    let mut args = base.to_vec();
+    args.extend(["--model", "si,circular"]);
+    let out = run(&args);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("model si:") && text.contains("model circular:"),
+        "{text}"
+    );
+    assert!(text.contains("preferred: the si model"), "{text}");
 }

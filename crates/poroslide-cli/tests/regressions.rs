@@ -358,7 +358,7 @@ fn closed_pipe_after_json_is_not_an_error() {
     assert!(stderr(&out).is_empty(), "{}", stderr(&out));
 }
 
-/// A 1.001× "peak" was announced as "OVERSHOOT: a friction peak" (issue 11): below
+/// A 1.001× "peak" was announced as "OVERSHOOT: a friction peak": below
 /// the 1 % threshold the summary says there is no significant peak, and the JSON
 /// carries `significant_peak`.
 #[test]
@@ -405,7 +405,7 @@ fn a_peak_below_one_percent_is_not_called_a_peak() {
 }
 
 /// `slide` with neither --static-time nor --initial-radius silently started from
-/// a = 0 (issue 11): it now says so, on stderr and in the summary.
+/// a = 0: it now says so, on stderr and in the summary.
 #[test]
 fn slide_without_an_initial_state_says_it_starts_at_first_contact() {
     let o = run(&["slide", "--points", "3"]);
@@ -421,7 +421,7 @@ fn slide_without_an_initial_state_says_it_starts_at_first_contact() {
 }
 
 /// Radii in µm under a header without a unit were read as metres without a word
-/// (issue 11): the fit warns, naming the assumed unit and how to set it.
+///: the fit warns, naming the assumed unit and how to set it.
 #[test]
 fn a_radius_column_read_as_metres_with_implausible_values_is_warned_about() {
     let path = std::env::temp_dir().join(format!("poroslide-um-{}.csv", std::process::id()));

@@ -1,6 +1,6 @@
 //! The SI model (MODEL.md §7) and the free contact line (§10) side by side: the
 //! panels of `poroslide compare-models --plot` and the `models` figure of
-//! `poroslide figures` (issue 10).
+//! `poroslide figures`.
 //!
 //! Only drawing lives here; the states come from the library.
 
@@ -218,7 +218,7 @@ pub fn contour_panel(pairs: &[&ModelPair]) -> Panel {
 /// The Pe0 values at which the `models` figure draws both contact lines.
 pub const CONTOUR_PE0: [f64; 4] = [3.0, 6.0, 10.0, 20.0];
 
-/// `poroslide figures`: the `models` figure (issue 10).
+/// `poroslide figures`: the `models` figure.
 pub fn models_figure(q: Quality, si: &NumericalModel, free: &FreeModel) -> anyhow::Result<Made> {
     // The free line's validated range, 0 < Pe0 ≤ 25.
     let n = if q.quick { 8 } else { 75 };

@@ -807,7 +807,7 @@ pub fn write_all(made: &[Made], dir: &Path, data: bool, dpi: u32) -> anyhow::Res
             written.push(p);
         }
         // named arguments: a positional `{0}` here once pointed the file links at the
-        // title (issue 11)
+        // title
         index.push_str(&format!(
             "## {title}\n\n![{name}]({name}.png)\n\n{caption}\n\nFiles: [`{name}.png`]({name}.png), [`{name}.svg`]({name}.svg)",
             title = m.title,

@@ -122,7 +122,7 @@ fn read_series<'py>(
 /// each was fitted), `covariance` (2-d array over the estimates), `start`
 /// ((stem, value) pairs), `windows` (one dict per series) and `warnings`.
 /// The residual rows as columns (the CLI's `--residuals` CSV header), built field by
-/// field: a fit's overhead over the library must stay small (issue 9: < 1 %), and a
+/// field: a fit's overhead over the library must stay small (< 1 %), and a
 /// serde round trip per row costs a third of a 1000-point indentation fit. Labels
 /// repeat, so each distinct one is one Python string shared by its rows.
 fn residual_columns<'py>(py: Python<'py>, rows: &[ResidualRow]) -> PyResult<Bound<'py, PyDict>> {

@@ -1,4 +1,4 @@
-//! Fitting benchmarks (issue #4 performance targets):
+//! Fitting benchmarks (performance targets):
 //! - an indentation fit of 1000 points (target ≤ 5 ms);
 //! - a campaign fit of 10 sliding runs × 200 points with the numerical model
 //!   (target ≤ 10 s on one core: run with `RAYON_NUM_THREADS=1`).

@@ -1,4 +1,4 @@
-//! The free-contact-line model (issue 10). Targets: warm steady ≤ 2 ms, warm rate
+//! The free-contact-line model. Targets: warm steady ≤ 2 ms, warm rate
 //! ≤ 1 ms, a full transient at Pe0 = 12.4 from ā = 1 to within 1e-6 of steady
 //! ≤ 100 ms, a 200-point warm steady sweep ≤ 0.5 s (docs/performance.md has the
 //! measured numbers).

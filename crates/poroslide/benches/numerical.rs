@@ -2,7 +2,7 @@
 //! a 200-point warm-started Pe0 sweep ≤ 5 ms, a 300-call hinted transient-like
 //! sequence of `rate` ≤ 2 ms.
 //!
-//! The model keeps no state between calls (issue 8): "warm" means warm-started from
+//! The model keeps no state between calls: "warm" means warm-started from
 //! an explicit hint, the solution at the same or a nearby state.
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 use poroslide::{steady_sweep, NumericalConfig, NumericalModel, RateState};
@@ -36,7 +36,7 @@ fn benches(c: &mut Criterion) {
             )
         })
     });
-    // The Python package's reference (issue 9): `ps.steady(np.linspace(0.5, 15, 10000))`
+    // The Python package's reference: `ps.steady(np.linspace(0.5, 15, 10000))`
     // must run at this speed (within 10 %).
     let pes_10k: Vec<f64> = (0..10_000)
         .map(|k| 0.5 + 14.5 * k as f64 / 9_999.0)

@@ -528,7 +528,7 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
     Ok(series)
 }
 
-/// Values that are implausible in the unit they were read in (issue 11: radii written
+/// Values that are implausible in the unit they were read in (radii written
 /// in µm under a header without a unit were read as metres, giving a0 = 150 m
 /// without a word). Thresholds: a contact radius above 1 cm, a friction force above
 /// 1 kN (the load domain's upper end), a time column spanning less than 1 ms.
@@ -666,7 +666,7 @@ mod tests {
     }
 
     /// Radii in µm under a header without a unit were read as metres without a word
-    /// (issue 11): the series is kept as read, with a warning naming the assumed unit
+    ///: the series is kept as read, with a warning naming the assumed unit
     /// and how to set it; a declared unit or plausible values give no warning.
     #[test]
     fn implausible_values_in_an_assumed_unit_are_warned_about() {

@@ -1,7 +1,7 @@
 //! Random valid experiments over the documented input domain must give a clean
 //! answer or a clean error — never a panic, a NaN or an unphysical number.
 //!
-//! Regression for issue 13: about 1 in 100 random `slide` runs (mostly short slides
+//! Regression: about 1 in 100 random `slide` runs (mostly short slides
 //! after long holds) panicked inside diffsol's `solve_dense` ("Solver reached stop
 //! time before consuming all t_eval points"), because the integrator declares its
 //! stop time reached a rounding error *below* it.
@@ -111,7 +111,7 @@ proptest! {
         ..ProptestConfig::default()
     })]
 
-    /// The whole documented domain (`poroslide::DOMAIN`, README "Domain", issue 11):
+    /// The whole documented domain (`poroslide::DOMAIN`, README "Domain"):
     /// loads 1 µN–1 kN, probe radii 1 µm–10 m, films 1 nm–1 cm thick, moduli
     /// 1 Pa–1 TPa, mobilities 1e-30–1e-6, holds of 1e-3 to 1e9 τ, Péclet numbers
     /// 1e-3–20. A setup is accepted or refused with a message (a film thicker than

@@ -104,7 +104,7 @@ pub fn run(
             comments.push(format!("run '{name}': {c}"));
         }
     }
-    // a `run` column only when there is more than one run to tell apart (issue 11:
+    // a `run` column only when there is more than one run to tell apart (
     // single-run files got a column filled with the literal "run")
     if let [(_, _, only)] = reports.as_slice() {
         return write_csv(&mut *out, &comments, &only.samples);

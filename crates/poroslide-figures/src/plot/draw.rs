@@ -619,7 +619,7 @@ mod tests {
         assert_eq!(tick(1.25, 1.0), "1.25");
     }
 
-    /// Fit plots showed a residual axis tick "-1e-16" (issue 11) and rounded
+    /// Fit plots showed a residual axis tick "-1e-16" and rounded
     /// mantissas (2.5e-7 drawn as "2e-7" beside a real 2e-7).
     #[test]
     fn tick_noise_is_zero_and_mantissas_keep_their_digits() {

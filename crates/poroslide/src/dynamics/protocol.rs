@@ -347,7 +347,7 @@ impl Protocol {
     /// `[0, total duration]` and, in their order, the start of every segment, so that
     /// the state at each boundary — the onset of sliding, where the friction peak
     /// is, above all — is sampled at its true height and not somewhere between two
-    /// uniform samples (issue 11). A uniform time closer than 1e-9 of the total to a
+    /// uniform samples. A uniform time closer than 1e-9 of the total to a
     /// boundary is replaced by the boundary. A sample at a boundary belongs to the
     /// segment that starts there.
     pub fn sample_times(&self, points: usize) -> Vec<f64> {
@@ -762,7 +762,7 @@ mod tests {
     use crate::physics::circular::indentation_radius;
     use approx::assert_relative_eq;
 
-    /// Times printed as `-12.399999999999999` and `10.879999999999999` (issue 11).
+    /// Times printed as `-12.399999999999999` and `10.879999999999999`.
     #[test]
     fn times_are_the_decimals_the_user_wrote() {
         assert_eq!(decimal(7.6 - 20.0, 20.0), -12.4);
@@ -794,7 +794,7 @@ mod tests {
     }
 
     /// `run` sampled uniformly in total time, so the onset of sliding (the friction
-    /// peak) fell between samples and was drawn too low (issue 11); its times are
+    /// peak) fell between samples and was drawn too low; its times are
     /// the decimals they stand for.
     #[test]
     fn sample_times_include_every_segment_boundary_and_the_peak() {

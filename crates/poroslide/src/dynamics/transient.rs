@@ -400,7 +400,7 @@ fn integrate_rate(
     // The output loop is ours rather than diffsol's `solve_dense`: diffsol reports
     // its stop time as reached when within 100 ε (|t| + |h|) of it, possibly *below*
     // it, and `solve_dense` then asserts that every output time was consumed —
-    // a panic for a last output time in that rounding gap (issue 13). Here the
+    // a panic for a last output time in that rounding gap. Here the
     // output times in the gap take the final state, which is their value to
     // rounding (|ā̇| · 100 ε t̄ ≪ the tolerances).
     let final_time = times[times.len() - 1];

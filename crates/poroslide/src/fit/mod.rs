@@ -1,4 +1,4 @@
-//! Fitting measured curves (issue #4): the film's modulus and mobility from an
+//! Fitting measured curves: the film's modulus and mobility from an
 //! indentation `a(t)` (MODEL.md §5, P29/P30 with the inverse relations of §2),
 //! relaxation times from sliding transients (§6, P34), the friction–radius power
 //! law (§6, P38–P39), and sliding runs or whole campaigns with the numerical model
@@ -129,7 +129,7 @@ pub struct FitReport {
     pub context: FitContext,
 }
 
-/// What a fit is the answer to (issue 11): the inputs it held fixed and the data
+/// What a fit is the answer to: the inputs it held fixed and the data
 /// series it was given.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct FitContext {

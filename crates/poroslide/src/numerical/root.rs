@@ -203,7 +203,7 @@ impl NumericalModel {
                 root.theta = th;
             }
         }
-        // Which admissible range the root ends (issue 8, item 7). A hinted root that
+        // Which admissible range the root ends. A hinted root that
         // moved continuously from its hint stays on the hint's range; otherwise scan.
         root.disconnected = match warm {
             Some(w) if (root.zeta - w.zeta).abs() <= BRANCH_CONTINUITY => false,

@@ -33,7 +33,7 @@ pub struct SteadyState {
     /// Whether ζ lies on an admissible range *not connected to the circle*: the
     /// margin `M` rises again somewhere between ζ and 1 (a hump of a range that has
     /// vanished), so the largest admissible ζ has jumped to a second, disconnected
-    /// range (issue 8; docs/validation.md shows that ζ there is poorly converged in
+    /// range (docs/validation.md shows that ζ there is poorly converged in
     /// the number of harmonics). False on the branch that leaves the circle.
     pub disconnected_branch: bool,
 }
@@ -71,7 +71,7 @@ pub struct RateState {
     /// Whether ζ lies on an admissible range *not connected to the circle*: the
     /// margin `M` rises again somewhere between ζ and 1 (a hump of a range that has
     /// vanished), so the largest admissible ζ has jumped to a second, disconnected
-    /// range (issue 8; docs/validation.md shows that ζ there is poorly converged in
+    /// range (docs/validation.md shows that ζ there is poorly converged in
     /// the number of harmonics). False on the branch that leaves the circle.
     pub disconnected_branch: bool,
 }

@@ -318,7 +318,7 @@ mod tests {
         }
     }
 
-    /// Regression (issue 14): beyond t̄ ≈ 354 the bracket of the old inversion
+    /// Regression: beyond t̄ ≈ 354 the bracket of the old inversion
     /// overflowed and its search never ended. On a logarithmic grid of t̄ from 1e-12
     /// to 1e12 the inverse is finite, monotone, at most 1 and exactly 1 at the top.
     #[test]
