@@ -1,54 +1,39 @@
-//! Steady sliding with the numerical model (MODEL.md §7), one Pe0 or a sweep.
+//! Steady sliding with any contact model (MODEL.md §5–§7, §10), one Pe0 or a sweep.
 
 use numpy::{PyArray1, PyReadonlyArray1};
-use poroslide::{steady_sweep, ContactState, SteadyState};
+use std::sync::Arc;
+
+use poroslide::{steady_sweep, ContactModel, ContactState};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::{self, model_error};
 
-/// `steady_one(pe0, config)`: the steady state as a dict with the CLI's JSON keys.
+/// `steady_states(pe0, model, config)`: the columns of `poroslide steady` (the
+/// CLI's CSV names, every model the same: numpy arrays, lists with None where a
+/// model has no value) of the steady states at each Pe0, in the given order; for one
+/// value also the contact line, `contour_theta_deg` and `contour_rho_bar` (181
+/// angles, as `--json`). `model` is `numerical` (the SI's) or `free` (with the edge
+/// band and scope of `config`). The CLI's parallel deterministic sweep; GIL
+/// released, Ctrl-C between chunks.
 #[pyfunction]
-#[pyo3(signature = (pe0, config = None))]
-fn steady_one<'py>(
-    py: Python<'py>,
-    pe0: f64,
-    config: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let model = convert::model(py, config)?;
-    let s = py
-        .detach(|| model.steady(pe0))
-        .map_err(|e| convert::solver_error(py, &e))?;
-    state_dict(py, &s)
-}
-
-fn state_dict<'py>(py: Python<'py>, s: &SteadyState) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("pe0", s.pe0)?;
-    d.set_item("abar", s.abar)?;
-    d.set_item("zeta", s.zeta)?;
-    d.set_item("friction_ratio", s.friction_ratio)?;
-    d.set_item("dissipation_integral", s.dissipation_integral)?;
-    d.set_item("area_ratio", s.area_ratio)?;
-    d.set_item("lift", s.lift)?;
-    d.set_item("elastic_load", s.elastic_load)?;
-    d.set_item("evaluations", s.evaluations)?;
-    d.set_item("binding_angle", s.binding_angle)?;
-    d.set_item("margin_slope", s.margin_slope)?;
-    d.set_item("disconnected_branch", s.disconnected_branch)?;
-    Ok(d)
-}
-
-/// `steady_many(pe0, config)`: columns (numpy arrays, CLI CSV names) of the steady
-/// states at each Pe0, in the given order; GIL released, Ctrl-C between chunks.
-#[pyfunction]
-#[pyo3(signature = (pe0, config = None))]
-fn steady_many<'py>(
+#[pyo3(signature = (pe0, model = "numerical", config = None))]
+fn steady_states<'py>(
     py: Python<'py>,
     pe0: PyReadonlyArray1<'py, f64>,
+    model: &str,
     config: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let model = convert::model(py, config)?;
+) -> PyResult<Py<PyDict>> {
+    let model: Arc<dyn ContactModel> = match model {
+        "numerical" | "si" => convert::model(py, config)?,
+        "free" => Arc::new(crate::simulate::free_model(py, config)?),
+        other => {
+            return Err(convert::invalid(
+                py,
+                format!("model: expected 'numerical' or 'free', got '{other}'"),
+            ))
+        }
+    };
     let values = pe0.as_slice()?.to_vec();
     let results = convert::sweep(py, values.len(), |interrupt| {
         steady_sweep(model.as_ref(), &values, &|| {}, interrupt)
@@ -57,89 +42,10 @@ fn steady_many<'py>(
     for r in results {
         states.push(r.map_err(|e| model_error(py, &e))?);
     }
-    let d = PyDict::new(py);
-    macro_rules! column {
-        ($name:ident) => {
-            d.set_item(
-                stringify!($name),
-                PyArray1::from_iter(py, states.iter().map(|s| s.$name)),
-            )?;
-        };
-    }
-    // numpy's missing value for what a state does not have
-    macro_rules! optional {
-        ($name:ident) => {
-            d.set_item(
-                stringify!($name),
-                PyArray1::from_iter(py, states.iter().map(|s| s.$name.unwrap_or(f64::NAN))),
-            )?;
-        };
-    }
-    column!(pe0);
-    column!(abar);
-    column!(zeta);
-    optional!(friction_ratio);
-    optional!(dissipation_integral);
-    column!(area_ratio);
-    column!(lift);
-    column!(elastic_load);
-    column!(evaluations);
-    optional!(binding_angle);
-    optional!(margin_slope);
-    column!(disconnected_branch);
-    Ok(d)
-}
-
-/// `steady_free(pe0, config)`: columns of the free line's steady states (MODEL.md
-/// §10) at each Pe0, in the given order, with the CLI's `steady --model free` CSV
-/// names (no `margin_slope`: the free line has no single shape parameter); for one
-/// value also the line, `contour_theta_deg` and `contour_rho_bar` (181 angles, as
-/// `--json`). The CLI's parallel deterministic sweep; GIL released, Ctrl-C honoured.
-#[pyfunction]
-#[pyo3(signature = (pe0, config = None))]
-fn steady_free<'py>(
-    py: Python<'py>,
-    pe0: PyReadonlyArray1<'py, f64>,
-    config: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let model = crate::simulate::free_model(py, config)?;
-    let values = pe0.as_slice()?.to_vec();
-    let results = convert::sweep(py, values.len(), |interrupt| {
-        steady_sweep(&model, &values, &|| {}, interrupt)
-    })?;
-    let mut states = Vec::with_capacity(values.len());
-    for r in results {
-        states.push(r.map_err(|e| model_error(py, &e))?);
-    }
-    let d = PyDict::new(py);
-    let column = |name: &str, f: &dyn Fn(&ContactState) -> f64| -> PyResult<()> {
-        d.set_item(name, PyArray1::from_iter(py, states.iter().map(f)))
-    };
-    column("pe0", &|s| s.pe0)?;
-    column("abar", &|s| s.abar)?;
-    column("zeta", &|s| s.zeta)?;
-    column("friction_ratio", &|s| s.friction_ratio.unwrap_or(f64::NAN))?;
-    column("dissipation_integral", &|s| {
-        s.dissipation_integral.unwrap_or(f64::NAN)
-    })?;
-    column("area_ratio", &|s| s.area_ratio)?;
-    column("lift", &|s| s.lift)?;
-    column("elastic_load", &|s| s.elastic_load)?;
-    d.set_item(
-        "evaluations",
-        PyArray1::from_iter(py, states.iter().map(|s| s.evaluations)),
-    )?;
-    column("binding_angle", &|s| s.binding_angle.unwrap_or(f64::NAN))?;
-    d.set_item(
-        "disconnected_branch",
-        PyArray1::from_iter(py, states.iter().map(|_| false)),
-    )?;
-    column("front_radius_bar", &|s| s.front_radius_bar)?;
-    column("rear_radius_bar", &|s| s.rear_radius_bar)?;
-    column("detachment_angle_deg", &|s| s.detachment_angle_deg)?;
-    column("dense_margin", &|s| s.dense_margin.unwrap_or(f64::NAN))?;
+    let d = convert::columns(py, &states)?;
     if let [only] = states.as_slice() {
         let (theta, rho) = only.contour(181);
+        let d = d.bind(py);
         d.set_item("contour_theta_deg", PyArray1::from_vec(py, theta))?;
         d.set_item("contour_rho_bar", PyArray1::from_vec(py, rho))?;
     }
@@ -207,9 +113,7 @@ fn check_config(py: Python<'_>, config: &Bound<'_, PyDict>) -> PyResult<()> {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_config, m)?)?;
-    m.add_function(wrap_pyfunction!(steady_one, m)?)?;
-    m.add_function(wrap_pyfunction!(steady_many, m)?)?;
-    m.add_function(wrap_pyfunction!(steady_free, m)?)?;
+    m.add_function(wrap_pyfunction!(steady_states, m)?)?;
     m.add_function(wrap_pyfunction!(steady_friction, m)?)?;
     Ok(())
 }

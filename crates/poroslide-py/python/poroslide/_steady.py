@@ -1,8 +1,8 @@
-"""Steady sliding with the numerical model (MODEL.md §7): ``steady``."""
+"""Steady sliding with any contact model (MODEL.md §5–§7, §10): ``steady``."""
 
 from __future__ import annotations
 
-from typing import Any, Optional, Tuple
+from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
@@ -25,6 +25,11 @@ _FIELDS = (
     "binding_angle",
     "margin_slope",
     "disconnected_branch",
+    "front_radius_bar",
+    "rear_radius_bar",
+    "detachment_angle_deg",
+    "dense_margin",
+    "abar_dot",
 )
 _DIMENSIONAL = (
     "velocity_m_per_s",
@@ -84,30 +89,13 @@ class SteadyResult(Result):
         return int(np.size(self.data["pe0"]))
 
 
-# The SI model's columns without ``margin_slope`` (the free line has no single shape
-# parameter), then the line's own: the CLI's ``steady --model free`` order.
-_FREE_FIELDS = tuple(f for f in _FIELDS if f != "margin_slope") + (
-    "front_radius_bar",
-    "rear_radius_bar",
-    "detachment_angle_deg",
-    "dense_margin",
-)
-
-
 class FreeSteadyResult(SteadyResult):
     """Steady states of the free contact line (MODEL.md §10), from
-    ``steady(..., model="free")`` — the CLI's ``steady --model free``.
-
-    The fields of :class:`SteadyResult` (``zeta`` is the rear radius over the
-    front one, ρ̄(π); there is no ``margin_slope``: the free line has no single
-    shape parameter; ``disconnected_branch`` is always False), plus
-    ``front_radius_bar`` and ``rear_radius_bar`` (ā ρ̄(0), ā ρ̄(π), units of a0),
-    ``detachment_angle_deg`` (where the line leaves the footprint) and
-    ``dense_margin`` (smallest rescaled band margin of the whole-contour check). For
-    one Pe0 also the line: ``contour_theta_deg``, ``contour_rho_bar`` (181 angles).
+    ``steady(..., model="free")``: the columns of :class:`SteadyResult` (every model
+    has the same; ``zeta`` is the rear radius over the front one, ρ̄(π); no
+    ``margin_slope``: the free line has no single shape parameter). For one Pe0 also
+    the line: ``contour_theta_deg``, ``contour_rho_bar`` (181 angles).
     """
-
-    columns: Tuple[str, ...] = _FREE_FIELDS + _DIMENSIONAL
 
 
 def steady(
@@ -179,33 +167,28 @@ def steady(
             values = c.tau * velocities / c.a0
             scalar = False
         dimensional = (c, velocities)
-    elif isinstance(pe0, (float, int)) and not isinstance(pe0, bool) and not free and friction is None:
-        # fast path: one state
-        data = _native.steady_one(float(pe0), cfg)
-        data["context"] = _context(None, model, cfg, None, None)
-        return SteadyResult(data)
     else:
         scalar = np.ndim(pe0) == 0 and not isinstance(pe0, (list, tuple))
         values = as_float_array(pe0, "pe0")
     result = FreeSteadyResult if free else SteadyResult
-    # issue 11: on the contact with a velocity or a friction law, else reduced units
+    # on the contact with a velocity or a friction law, else reduced units
     on = dimensional[0] if dimensional is not None else (contact or Contact()) if friction is not None else None
     velocity_input = float(dimensional[1][0]) if dimensional is not None and scalar else None
     context = _context(on, model, cfg, friction, velocity_input)
     if values.size == 0:
-        fields = _FREE_FIELDS if free else _FIELDS
-        data = {k: np.empty(0, dtype=bool if k == "disconnected_branch" else np.float64) for k in fields}
-        data["context"] = context
-        return result(data)
+        empty: Dict[str, Any] = {k: np.empty(0, dtype=bool if k == "disconnected_branch" else np.float64) for k in _FIELDS}
+        empty["context"] = context
+        return result(empty)
     check_finite(values, "pe0")
-    if free:
-        data = _native.steady_free(np.ascontiguousarray(values, dtype=np.float64), cfg)
-        if scalar:
-            data = {k: (v if k.startswith("contour_") else v[0].item()) for k, v in data.items()}
-    elif scalar:
-        data = _native.steady_one(float(values[0]), cfg)
-    else:
-        data = _native.steady_many(values, cfg)
+    data: Dict[str, Any] = dict(_native.steady_states(np.ascontiguousarray(values, dtype=np.float64), model, cfg))
+    if scalar:
+        data = {k: (np.asarray(v).tolist() if k.startswith("contour_") else _item(v[0])) for k, v in data.items()}
+        # a one-state report names its model and scales, as `steady --json` does
+        c = dimensional[0] if dimensional is not None else contact or Contact()
+        data["a0_m"] = c.a0
+        data["tau_s"] = c.tau
+        data["model"] = "free" if free else "si"
+        data["note"] = PREFACTOR_NOTE
     if dimensional is not None:
         c, velocities = dimensional
         abar = data["abar"]
@@ -215,8 +198,6 @@ def steady(
         data["tau_s"] = c.tau if scalar else np.full(len(velocities), c.tau)
         data["friction_n"] = data["friction_ratio"] * c.load
         data["relaxation_time_s"] = c.tau * abar * abar
-        if scalar:
-            data["note"] = PREFACTOR_NOTE
     if friction is not None:
         c = contact if contact is not None else Contact()
         cols = _native.steady_friction(
@@ -230,6 +211,11 @@ def steady(
             data[k] = v[0].item() if scalar else v
     data["context"] = context
     return result(data)
+
+
+def _item(value: Any) -> Any:
+    """A numpy scalar as a Python number (None and bools stay)."""
+    return value.item() if isinstance(value, np.generic) else value
 
 
 def _context(
