@@ -23,7 +23,8 @@ fuzz_target!(|text: &str| {
         };
         match raw.into_inputs(dir, fit_force) {
             Ok((runs, o)) => {
-                let mut values = vec![o.thickness_m, o.probe_radius_m, o.numerical.edge_band];
+                let band = o.model.edge().map_or(0.0, |(band, _)| band);
+                let mut values = vec![o.thickness_m, o.probe_radius_m, band];
                 values.extend(o.start_modulus_pa);
                 values.extend(o.start_mobility_m4_per_n_s);
                 for r in &runs {
