@@ -3,8 +3,8 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use super::RateWorkspace;
 use super::{check_peclet, check_state, ContactModel, ContactState, ModelError, ModelSpec};
+use super::{near_rate_hint, RateWorkspace};
 use crate::free::{FreeModel, FreeState};
 use crate::numerical::EdgeScope;
 use crate::physics::circular::circle_admissible_below;
@@ -57,9 +57,10 @@ impl ContactModel for FreeModel {
         workspace: &mut RateWorkspace,
     ) -> Result<ContactState, ModelError> {
         check_state(abar, pe0)?;
-        let hint = workspace.free.as_deref().filter(|w| {
-            (w.pe0 - pe0).abs() <= 0.25 * pe0.max(1.0) && (w.abar - abar).abs() <= 0.2 * abar
-        });
+        let hint = workspace
+            .free
+            .as_deref()
+            .filter(|w| near_rate_hint((w.abar, w.pe0), abar, pe0));
         let r = self.rate_impl(abar, pe0, hint, !workspace.rates_only)?;
         let state = free_state(&r);
         if !r.is_circle() {

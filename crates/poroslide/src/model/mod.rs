@@ -213,6 +213,12 @@ fn check_state(abar: f64, pe0: f64) -> Result<(), ModelError> {
     }
 }
 
+/// Whether a previous rate solve at `(ā, Pe0)` is near enough to warm-start the one
+/// at `(abar, pe0)`: a hint from far away costs more evaluations than a cold start.
+fn near_rate_hint((hint_abar, hint_pe0): (f64, f64), abar: f64, pe0: f64) -> bool {
+    (hint_pe0 - pe0).abs() <= 0.25 * pe0.max(1.0) && (hint_abar - abar).abs() <= 0.2 * abar
+}
+
 fn check_peclet(pe0: f64) -> Result<(), ModelError> {
     if pe0.is_finite() && pe0 >= 0.0 {
         Ok(())

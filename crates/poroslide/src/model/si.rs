@@ -2,8 +2,8 @@
 
 use std::sync::Arc;
 
-use super::RateWorkspace;
 use super::{check_peclet, check_state, ContactModel, ContactState, ModelError, ModelSpec};
+use super::{near_rate_hint, RateWorkspace};
 use crate::numerical::{EdgeScope, NumericalModel, RateState, SteadyState};
 use crate::physics::circular::circle_admissible_below;
 
@@ -39,10 +39,10 @@ impl ContactModel for NumericalModel {
         workspace: &mut RateWorkspace,
     ) -> Result<ContactState, ModelError> {
         check_state(abar, pe0)?;
-        // A hint from far away costs more evaluations than a cold bracket.
-        let hint = workspace.si_rate.as_ref().filter(|w| {
-            (w.pe0 - pe0).abs() <= 0.25 * pe0.max(1.0) && (w.abar - abar).abs() <= 0.2 * abar
-        });
+        let hint = workspace
+            .si_rate
+            .as_ref()
+            .filter(|w| near_rate_hint((w.abar, w.pe0), abar, pe0));
         let r = self.rate_from(abar, pe0, hint)?;
         let state = rate_state(&r);
         if r.zeta < 1.0 {
