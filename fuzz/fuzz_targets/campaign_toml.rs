@@ -9,7 +9,7 @@
 use std::path::Path;
 
 use libfuzzer_sys::fuzz_target;
-use poroslide::RunKind;
+use poroslide::fit::RunKind;
 use poroslide::schema::campaign::CampaignFile;
 
 fuzz_target!(|text: &str| {

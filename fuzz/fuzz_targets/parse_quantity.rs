@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use poroslide::{parse_quantity, QuantityKind};
+use poroslide::{parse_quantity, units::QuantityKind};
 
 const KINDS: [QuantityKind; 9] = [
     QuantityKind::Length,

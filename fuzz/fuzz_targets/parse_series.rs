@@ -1,11 +1,11 @@
-//! `poroslide::parse_series` on arbitrary CSV text, with the column options a
+//! `poroslide::data::parse_series` on arbitrary CSV text, with the column options a
 //! campaign or the CLI can set taken from the first bytes: never a panic, an `Ok`
 //! series has finite values, strictly increasing times and columns of one length, an
 //! error has a non-empty message.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use poroslide::{parse_series, ColumnChoice, ReadOptions};
+use poroslide::{data::parse_series, data::ColumnChoice, data::ReadOptions};
 
 const UNITS: [Option<&str>; 8] = [
     None,

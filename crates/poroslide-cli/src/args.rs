@@ -2,7 +2,7 @@
 //! `10um/s` into SI numbers with an error that names what was expected.
 
 use clap::{Args, ValueEnum};
-use poroslide::{parse_quantity, ContactSetup, QuantityKind};
+use poroslide::{parse_quantity, units::QuantityKind, ContactSetup};
 
 fn positive(s: &str, kind: QuantityKind) -> Result<f64, String> {
     let v = parse_quantity(s, kind).map_err(|e| e.to_string())?;
@@ -260,16 +260,16 @@ impl SolverArgs {
             collocation_points: 6 * (self.harmonics + 1),
             edge_band: self.edge_band,
             edge_scope: match self.edge_scope {
-                ScopeChoice::Contour => poroslide::EdgeScope::Contour,
-                ScopeChoice::Axis => poroslide::EdgeScope::Axis,
+                ScopeChoice::Contour => poroslide::numerical::EdgeScope::Contour,
+                ScopeChoice::Axis => poroslide::numerical::EdgeScope::Axis,
             },
             ..defaults
         }
     }
 
     /// The numerical model.
-    pub fn model(&self) -> anyhow::Result<poroslide::NumericalModel> {
-        Ok(poroslide::NumericalModel::new(self.config())?)
+    pub fn model(&self) -> anyhow::Result<poroslide::numerical::NumericalModel> {
+        Ok(poroslide::numerical::NumericalModel::new(self.config())?)
     }
 
     /// The free-line model's configuration (same band and scope as the SI model).

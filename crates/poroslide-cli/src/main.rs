@@ -64,11 +64,11 @@ fn hint(e: &anyhow::Error) -> &'static str {
         matches!(
             c.downcast_ref::<poroslide::ModelError>(),
             Some(poroslide::ModelError::Numerical(
-                poroslide::SolverError::NoAdmissibleShape { .. }
+                poroslide::numerical::SolverError::NoAdmissibleShape { .. }
             ))
         ) || matches!(
-            c.downcast_ref::<poroslide::SolverError>(),
-            Some(poroslide::SolverError::NoAdmissibleShape { .. })
+            c.downcast_ref::<poroslide::numerical::SolverError>(),
+            Some(poroslide::numerical::SolverError::NoAdmissibleShape { .. })
         )
     });
     if no_shape {

@@ -157,7 +157,7 @@ pub mod campaign {
 
     use super::*;
     use poroslide::schema::campaign::CampaignFile;
-    use poroslide::{CampaignOptions, CampaignRun};
+    use poroslide::{fit::CampaignOptions, fit::CampaignRun};
 
     /// Read and validate a campaign file: its runs (data series read relative to the
     /// file's directory) and the fit options.

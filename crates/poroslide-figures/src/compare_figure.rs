@@ -6,7 +6,10 @@
 
 use std::f64::consts::PI;
 
-use poroslide::{contact_radius, FreeModel, FreeState, NumericalModel, SteadyState};
+use poroslide::{
+    free::FreeModel, free::FreeState, numerical::NumericalModel, numerical::SteadyState,
+    series::contact_radius,
+};
 
 use crate::plot::{ramp, Figure, Legend, Mark, Panel, PanelKind, Series, PALETTE};
 use crate::{Made, Quality};

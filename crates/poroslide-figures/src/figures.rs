@@ -12,9 +12,11 @@ use std::sync::Arc;
 
 use anyhow::Context;
 use poroslide::{
-    contact_radius, indentation_radius, ApproximateModel, ContactModel, ContactSetup, EdgeScope,
-    Film, FreeConfig, FreeModel, IntegratorConfig, NumericalConfig, NumericalModel, Protocol,
-    ProtocolReport, SteadySource, PAPER_PROBE_RADIUS_M,
+    dynamics::transient::IntegratorConfig, free::FreeModel, model::ApproximateModel,
+    model::SteadySource, numerical::EdgeScope, numerical::NumericalModel,
+    physics::circular::indentation_radius, physics::parameters::PAPER_PROBE_RADIUS_M,
+    series::contact_radius, ContactModel, ContactSetup, Film, FreeConfig, NumericalConfig,
+    Protocol, ProtocolReport,
 };
 
 use crate::plot::{ramp, Figure, Legend, MapPanel, Mark, Panel, PanelKind, Series, PALETTE};
@@ -317,7 +319,7 @@ fn fig5(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
         .collect();
     let ys: Vec<f64> = xs
         .iter()
-        .map(|&x| poroslide::approximate_friction_ratio(x))
+        .map(|&x| poroslide::physics::approximate::approximate_friction_ratio(x))
         .collect();
     panel.series.insert(
         0,
@@ -481,7 +483,7 @@ fn si_fig2(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
                 x.iter()
                     .copied()
                     .filter(|p| *p <= 2.5)
-                    .map(|p| poroslide::circular_friction_ratio(1.0, p))
+                    .map(|p| poroslide::physics::circular::circular_friction_ratio(1.0, p))
                     .collect(),
                 PALETTE[2],
             )
@@ -518,13 +520,14 @@ fn si_fig3(q: Quality, model: &Arc<NumericalModel>) -> anyhow::Result<Made> {
         ))
         .legend(Legend::UpperRight);
     for (i, ratio) in [0.89, 1.05].into_iter().enumerate() {
-        let poroslide::Evolution { abar: a, .. } = poroslide::evolve(
-            model.as_ref(),
-            ratio * st.abar,
-            pe0,
-            &t_bar,
-            &IntegratorConfig::default(),
-        )?;
+        let poroslide::dynamics::transient::Evolution { abar: a, .. } =
+            poroslide::dynamics::transient::evolve(
+                model.as_ref(),
+                ratio * st.abar,
+                pe0,
+                &t_bar,
+                &IntegratorConfig::default(),
+            )?;
         panel.series.push(
             Series::line(
                 t_s.clone(),
@@ -537,9 +540,9 @@ fn si_fig3(q: Quality, model: &Arc<NumericalModel>) -> anyhow::Result<Made> {
         let p34: Vec<f64> = t_bar
             .iter()
             .map(|t| {
-                poroslide::approximate_radius_ratio(
+                poroslide::physics::approximate::approximate_radius_ratio(
                     ratio,
-                    t / poroslide::relaxation_time(1.0, st.abar),
+                    t / poroslide::physics::approximate::relaxation_time(1.0, st.abar),
                 )
                 .unwrap_or(f64::NAN)
             })
@@ -667,7 +670,7 @@ fn stiction(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
         for st in &steady {
             let ratio = a / st.abar;
             values.push(if ratio > 1.0 {
-                poroslide::approximate_friction_ratio(ratio)
+                poroslide::physics::approximate::approximate_friction_ratio(ratio)
             } else {
                 f64::NAN
             });
@@ -677,7 +680,8 @@ fn stiction(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
     let outline: Vec<(f64, f64)> = steady
         .iter()
         .filter_map(|st| {
-            poroslide::critical_static_time_bar(st.abar).map(|tc| (st.pe0, s.tau_s * tc))
+            poroslide::dynamics::stiction::critical_static_time_bar(st.abar)
+                .map(|tc| (st.pe0, s.tau_s * tc))
         })
         .filter(|(_, tc)| *tc <= 60.0)
         .collect();

@@ -8,8 +8,8 @@ use std::time::Duration;
 use numpy::PyArray1;
 use poroslide::schema::SchemaError;
 use poroslide::{
-    ContactSetup, DataError, Film, FitError, ModelError, NumericalConfig, NumericalModel,
-    ParameterError, ProtocolError, QuantityKind, SolverError,
+    numerical::NumericalModel, numerical::SolverError, units::QuantityKind, ContactSetup,
+    DataError, Film, FitError, ModelError, NumericalConfig, ParameterError, ProtocolError,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};

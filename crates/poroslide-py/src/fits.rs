@@ -13,9 +13,10 @@ use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use poroslide::schema::campaign::CampaignFile;
 use poroslide::schema::SchemaError;
 use poroslide::{
-    read_series as library_read_series, synthetic_indentation, CampaignOptions, CampaignRun,
-    ColumnChoice, FitReport, IndentationOptions, MeasurementNoise, PowerLawOptions, Protocol,
-    ReadOptions, RelaxationLaw, ResidualRow, RunKind, Series, TransientOptions,
+    data::ColumnChoice, data::ReadOptions, fit::CampaignOptions, fit::CampaignRun,
+    fit::IndentationOptions, fit::PowerLawOptions, fit::ResidualRow, fit::RunKind,
+    fit::TransientOptions, read_series as library_read_series, synthetic::synthetic_indentation,
+    synthetic::MeasurementNoise, synthetic::RelaxationLaw, FitReport, Protocol, Series,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -259,8 +260,8 @@ fn fit_power_law<'py>(
                 "interfacial_share, interfacial_stress: give one or the other, not both",
             ))
         }
-        (Some(s), None) => Some(poroslide::InterfacialShare::Given(s)),
-        (None, Some(law)) => Some(poroslide::InterfacialShare::Law {
+        (Some(s), None) => Some(poroslide::fit::InterfacialShare::Given(s)),
+        (None, Some(law)) => Some(poroslide::fit::InterfacialShare::Law {
             law,
             velocity_m_per_s: velocity_m_per_s.unwrap_or(law.reference_velocity_m_per_s),
         }),
@@ -277,7 +278,7 @@ fn fit_power_law<'py>(
         interfacial_share: share,
     };
     let report = py
-        .detach(|| poroslide::fit_power_law(&series, &options))
+        .detach(|| poroslide::fit::fit_power_law(&series, &options))
         .map_err(|e| fit_error(py, &e))?;
     report_dict(py, &report)
 }
@@ -453,7 +454,7 @@ fn fit_campaign<'py>(
     } else {
         poroslide::ModelSpec::Si(numerical)
     };
-    let fit = poroslide::InterfacialFit::for_runs(law, fit_interfacial, slope_given, &all);
+    let fit = poroslide::fit::InterfacialFit::for_runs(law, fit_interfacial, slope_given, &all);
     let report = convert::interruptible(py, move |flag| {
         options.interrupt = flag.clone();
         poroslide::fit_campaign(&all, &options, &fit, &|| {})
@@ -527,7 +528,7 @@ fn synth_sliding<'py>(
     };
     let rows = convert::interruptible(py, |_| {
         let times = Protocol::uniform_times(0.0, duration_s, points);
-        poroslide::synthetic_sliding(
+        poroslide::synthetic::synthetic_sliding(
             &setup,
             model.as_ref(),
             (static_time_s, velocity_m_per_s),
@@ -587,7 +588,12 @@ fn synth_transient<'py>(
     let rows = py
         .detach(|| {
             let times = Protocol::uniform_times(0.0, duration_s, points);
-            poroslide::synthetic_transient(&law, &times, &noise, Some((&friction, velocity)))
+            poroslide::synthetic::synthetic_transient(
+                &law,
+                &times,
+                &noise,
+                Some((&friction, velocity)),
+            )
         })
         .map_err(|e| convert::protocol_error(py, &e))?;
     convert::columns(py, &rows)

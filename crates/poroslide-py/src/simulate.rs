@@ -15,10 +15,12 @@ use std::sync::Arc;
 use numpy::{PyArray1, PyReadonlyArray1};
 use poroslide::schema::experiment::ExperimentFile;
 use poroslide::{
-    stiction_map, ApproximateModel, CircularModel, ContactModel, ContactSetup, FrictionOnSetup,
-    IntegratorConfig, ModelError, Protocol, ProtocolError, ProtocolReport, Segment,
-    SlideExperiment, SlideStart, SolverError, SteadySource, StictionPoint, CAVITATION_PECLET,
-    THIN_FILM_LIMIT,
+    dynamics::protocol::Segment, dynamics::protocol::SlideStart,
+    dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint,
+    dynamics::transient::IntegratorConfig, model::ApproximateModel, model::CircularModel,
+    model::SteadySource, numerical::SolverError, physics::parameters::CAVITATION_PECLET,
+    physics::parameters::THIN_FILM_LIMIT, stiction_map, ContactModel, ContactSetup, ModelError,
+    Protocol, ProtocolError, ProtocolReport, SlideExperiment,
 };
 use poroslide_figures::figures;
 use pyo3::exceptions::PyOSError;
@@ -153,8 +155,9 @@ fn report_dict<'py>(py: Python<'py>, r: &ProtocolReport) -> PyResult<Bound<'py, 
 pub fn free_model(
     py: Python<'_>,
     config: Option<&Bound<'_, PyDict>>,
-) -> PyResult<poroslide::FreeModel> {
-    poroslide::FreeModel::new(free_config(py, config)?).map_err(|e| invalid(py, e.to_string()))
+) -> PyResult<poroslide::free::FreeModel> {
+    poroslide::free::FreeModel::new(free_config(py, config)?)
+        .map_err(|e| invalid(py, e.to_string()))
 }
 
 /// The free line's configuration from the numerical model's knobs (edge band and

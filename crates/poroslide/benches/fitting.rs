@@ -7,9 +7,10 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use poroslide::{
-    fit_campaign, fit_indentation, synthetic_indentation, synthetic_sliding, CampaignOptions,
-    CampaignRun, ContactSetup, Film, IndentationOptions, MeasurementNoise, NumericalConfig,
-    NumericalModel, Protocol, RunKind, Series,
+    fit::CampaignOptions, fit::CampaignRun, fit::IndentationOptions, fit::RunKind, fit_campaign,
+    fit_indentation, numerical::NumericalModel, synthetic::synthetic_indentation,
+    synthetic::synthetic_sliding, synthetic::MeasurementNoise, ContactSetup, Film, NumericalConfig,
+    Protocol, Series,
 };
 
 fn indentation(c: &mut Criterion) {
@@ -100,7 +101,7 @@ fn campaign(c: &mut Criterion) {
             fit_campaign(
                 &runs,
                 &options,
-                &poroslide::InterfacialFit::default(),
+                &poroslide::fit::InterfacialFit::default(),
                 &|| {},
             )
             .unwrap()

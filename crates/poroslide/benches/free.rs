@@ -4,7 +4,8 @@
 //! measured numbers).
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 use poroslide::{
-    evolve, ContactModel, FreeConfig, FreeModel, FreeState, IntegratorConfig, RateWorkspace,
+    dynamics::transient::evolve, dynamics::transient::IntegratorConfig, free::FreeModel,
+    free::FreeState, model::RateWorkspace, ContactModel, FreeConfig,
 };
 
 fn benches(c: &mut Criterion) {

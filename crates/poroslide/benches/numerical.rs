@@ -5,7 +5,7 @@
 //! The model keeps no state between calls: "warm" means warm-started from
 //! an explicit hint, the solution at the same or a nearby state.
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
-use poroslide::{steady_sweep, NumericalConfig, NumericalModel, RateState};
+use poroslide::{numerical::NumericalModel, numerical::RateState, steady_sweep, NumericalConfig};
 
 fn benches(c: &mut Criterion) {
     let warm = NumericalModel::new(NumericalConfig::default()).unwrap();

@@ -2,8 +2,9 @@
 //! within 1e-6 of ā_s ≤ 2 ms). `cargo bench -p poroslide --bench transient`.
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use poroslide::{
-    evolve, indentation_radius, CircularModel, ContactSetup, Evolution, IntegratorConfig,
-    NumericalConfig, NumericalModel, Protocol,
+    dynamics::transient::evolve, dynamics::transient::Evolution,
+    dynamics::transient::IntegratorConfig, model::CircularModel, numerical::NumericalModel,
+    physics::circular::indentation_radius, ContactSetup, NumericalConfig, Protocol,
 };
 
 /// Reduced time after which a transient from `ratio·ā_s` at Pe0 = 6.2 is within

@@ -9,8 +9,10 @@ use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand};
 use poroslide::{
-    approximate_radius_ratio, evolve, FreeConfig, FreeModel, FreeState, IntegratorConfig,
-    NumericalConfig, NumericalModel, TransientMethod,
+    dynamics::transient::evolve, dynamics::transient::IntegratorConfig,
+    dynamics::transient::TransientMethod, free::FreeModel, free::FreeState,
+    numerical::NumericalModel, physics::approximate::approximate_radius_ratio, FreeConfig,
+    NumericalConfig,
 };
 
 #[derive(Parser)]

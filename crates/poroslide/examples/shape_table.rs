@@ -7,7 +7,7 @@
 //!
 //! The test `checked_in_table_matches_a_fresh_build` fails when the file and a fresh
 //! build disagree (after a change of the shape solver or of the defaults).
-use poroslide::{NumericalConfig, NumericalModel};
+use poroslide::{numerical::NumericalModel, NumericalConfig};
 
 fn main() {
     // A fresh build: `interpolate` with a key that differs from the checked-in one

@@ -6,8 +6,11 @@
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, DMatrix, DVector, Dyn, U1};
 use poroslide::{
-    evolve, indentation_radius_from, CircularModel, EdgeScope, Evolution, IntegratorConfig,
-    NumericalConfig, NumericalModel, PDMA_A0_AT_200MN_M, PDMA_TAU_AT_200MN_S,
+    dynamics::transient::evolve, dynamics::transient::Evolution,
+    dynamics::transient::IntegratorConfig, model::CircularModel, numerical::EdgeScope,
+    numerical::NumericalModel, physics::circular::indentation_radius_from,
+    physics::parameters::PDMA_A0_AT_200MN_M, physics::parameters::PDMA_TAU_AT_200MN_S,
+    NumericalConfig,
 };
 
 /// Pe0 of the paper's v = 45 µm/s experiment on the PDMA film at 200 mN.

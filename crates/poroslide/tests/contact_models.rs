@@ -15,9 +15,10 @@ use std::f64::consts::FRAC_PI_2;
 use std::sync::Arc;
 
 use poroslide::{
-    evolve, ApproximateModel, CircularModel, ContactModel, ContactState, Evolution,
-    IntegratorConfig, ModelError, NumericalConfig, NumericalModel, RateWorkspace, SolverError,
-    SteadySource,
+    dynamics::transient::evolve, dynamics::transient::Evolution,
+    dynamics::transient::IntegratorConfig, model::ApproximateModel, model::CircularModel,
+    model::RateWorkspace, model::SteadySource, numerical::NumericalModel, numerical::SolverError,
+    ContactModel, ContactState, ModelError, NumericalConfig,
 };
 
 fn models() -> Vec<Box<dyn ContactModel>> {

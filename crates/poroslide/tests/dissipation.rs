@@ -11,7 +11,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use poroslide::{ContactShape, NumericalConfig, NumericalModel};
+use poroslide::{numerical::NumericalModel, series::ContactShape, NumericalConfig};
 
 /// Gauss–Legendre nodes and weights on [−1, 1].
 fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {

@@ -19,8 +19,10 @@ use std::f64::consts::FRAC_PI_2;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, DMatrix, DVector, Dyn, U1};
 use poroslide::{
-    evolve, indentation_radius_from, EdgeScope, Evolution, IntegratorConfig, NumericalConfig,
-    NumericalModel, PDMA_A0_AT_200MN_M, PDMA_TAU_AT_200MN_S,
+    dynamics::transient::evolve, dynamics::transient::Evolution,
+    dynamics::transient::IntegratorConfig, numerical::EdgeScope, numerical::NumericalModel,
+    physics::circular::indentation_radius_from, physics::parameters::PDMA_A0_AT_200MN_M,
+    physics::parameters::PDMA_TAU_AT_200MN_S, NumericalConfig,
 };
 
 /// Pe0 of the paper's v = 45 µm/s experiment on the PDMA film at 200 mN (as in the example).

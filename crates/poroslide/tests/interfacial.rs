@@ -5,9 +5,10 @@
 use std::f64::consts::PI;
 
 use poroslide::{
-    ApproximateModel, CircularModel, ContactModel, ContactSetup, IntegratorConfig,
-    InterfacialFriction, NumericalConfig, NumericalModel, Protocol, ProtocolError, Segment,
-    SlideExperiment, SlideStart, SteadySource,
+    dynamics::protocol::Segment, dynamics::protocol::SlideStart,
+    dynamics::transient::IntegratorConfig, model::ApproximateModel, model::CircularModel,
+    model::SteadySource, numerical::NumericalModel, ContactModel, ContactSetup,
+    InterfacialFriction, NumericalConfig, Protocol, ProtocolError, SlideExperiment,
 };
 
 fn models() -> Vec<Box<dyn ContactModel>> {

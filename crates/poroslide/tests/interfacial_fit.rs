@@ -13,7 +13,8 @@ mod experiment;
 
 use experiment::{fit_stress, options, run, truth, TRUTH_BETA, TRUTH_C, TRUTH_TAU0};
 use poroslide::{
-    fit_campaign, CampaignRun, FitError, FitReport, InterfacialFit, InterfacialFriction, Parameter,
+    fit::CampaignRun, fit::InterfacialFit, fit::Parameter, fit_campaign, FitError, FitReport,
+    InterfacialFriction,
 };
 
 /// Whether each of `parameters` covers its truth in the report's 95 % interval.
@@ -30,7 +31,7 @@ fn the_default_friction_fit_is_the_plain_fit() {
     let plain = fit_campaign(
         &data,
         &options(),
-        &poroslide::InterfacialFit::default(),
+        &poroslide::fit::InterfacialFit::default(),
         &|| {},
     )
     .unwrap();
@@ -51,7 +52,7 @@ fn one_run_with_a_transient_recovers_c_and_tau0() {
         assert!(t.stderr < 0.2 * TRUTH_TAU0, "{t:?}");
         assert!((c.value - TRUTH_C).abs() < 5.0 * c.stderr, "{c:?}");
         let rho = match fit.extra.get("correlation_c_tau_0") {
-            Some(poroslide::Extra::Number(r)) => *r,
+            Some(poroslide::fit::Extra::Number(r)) => *r,
             other => panic!("no correlation: {other:?}"),
         };
         assert!(rho < 0.0 && rho > -1.0, "{rho}");

@@ -19,7 +19,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use poroslide::{ContactShape, NumericalConfig, NumericalModel};
+use poroslide::{numerical::NumericalModel, series::ContactShape, NumericalConfig};
 
 /// Rounding level of `σ̄_c` (differences of O(1) series sums): a violation must exceed it.
 const ROUNDING: f64 = 1e-14;

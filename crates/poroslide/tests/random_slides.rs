@@ -9,8 +9,10 @@
 use std::sync::Arc;
 
 use poroslide::{
-    ApproximateModel, CircularModel, ContactModel, ContactSetup, EdgeScope, Film, IntegratorConfig,
-    NumericalConfig, NumericalModel, Protocol, SteadySource, PAPER_PROBE_RADIUS_M,
+    dynamics::transient::IntegratorConfig, model::ApproximateModel, model::CircularModel,
+    model::SteadySource, numerical::EdgeScope, numerical::NumericalModel,
+    physics::parameters::PAPER_PROBE_RADIUS_M, ContactModel, ContactSetup, Film, NumericalConfig,
+    Protocol,
 };
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -111,7 +113,7 @@ proptest! {
         ..ProptestConfig::default()
     })]
 
-    /// The whole documented domain (`poroslide::DOMAIN`, README "Domain"):
+    /// The whole documented domain (`poroslide::physics::parameters::DOMAIN`, README "Domain"):
     /// loads 1 µN–1 kN, probe radii 1 µm–10 m, films 1 nm–1 cm thick, moduli
     /// 1 Pa–1 TPa, mobilities 1e-30–1e-6, holds of 1e-3 to 1e9 τ, Péclet numbers
     /// 1e-3–20. A setup is accepted or refused with a message (a film thicker than
@@ -165,7 +167,7 @@ proptest! {
         }
         // then a short slide with a cheap model of either kind
         let model: Box<dyn ContactModel> = if approximate {
-            Box::new(poroslide::ApproximateModel::new(poroslide::SteadySource::Given { abar: 0.9 }))
+            Box::new(poroslide::model::ApproximateModel::new(poroslide::model::SteadySource::Given { abar: 0.9 }))
         } else {
             Box::new(CircularModel)
         };

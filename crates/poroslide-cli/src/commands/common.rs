@@ -10,8 +10,8 @@ use crate::output::{self, si, significant};
 use std::sync::Arc;
 
 use poroslide::{
-    ContactModel, ContactSetup, InterfacialFriction, ModelSpec, ProtocolReport, ReportContext,
-    TransientKind, THIN_FILM_LIMIT,
+    dynamics::protocol::TransientKind, physics::parameters::THIN_FILM_LIMIT, ContactModel,
+    ContactSetup, InterfacialFriction, ModelSpec, ProtocolReport, ReportContext,
 };
 
 /// The context of a `steady`, `field` or `stiction-map` report: the film,
@@ -199,7 +199,7 @@ pub fn transient_comments(report: &ProtocolReport, load_n: f64) -> Vec<String> {
                 TransientKind::Overshoot => format!(
                     "overshoot without a significant friction peak: Ft starts at {} x the steady friction, within the {} % threshold",
                     significant(t.initial_over_steady_friction, 4),
-                    poroslide::PEAK_THRESHOLD * 100.0
+                    poroslide::dynamics::protocol::PEAK_THRESHOLD * 100.0
                 ),
                 TransientKind::Undershoot => format!(
                     "undershoot: no friction peak, Ft rises from {} x the steady friction",

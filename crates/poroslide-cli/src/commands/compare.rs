@@ -34,7 +34,7 @@ pub fn run(
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
     let si = solver.model()?;
-    let free = poroslide::FreeModel::new(solver.free_config())?;
+    let free = poroslide::free::FreeModel::new(solver.free_config())?;
     let values = pe0.values(points);
     let (bar, tick) = progress(values.len());
     bar.set_message("SI model and free line");

@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::common::{setup_warnings, warn};
 use crate::args::SetupArgs;
 use crate::output::{si, significant, write_json};
-use poroslide::CAVITATION_PECLET;
+use poroslide::physics::parameters::CAVITATION_PECLET;
 
 #[derive(Debug, Serialize)]
 struct Description {

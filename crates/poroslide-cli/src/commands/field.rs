@@ -214,7 +214,7 @@ fn run_free(
     if output.plot.is_some() {
         bail!("field --model free: --plot is not available yet (use the CSV)");
     }
-    let model = poroslide::FreeModel::new(solver.free_config())?;
+    let model = poroslide::free::FreeModel::new(solver.free_config())?;
     let (s, what) = match state {
         (None, _, _) => (model.steady(pe0)?, "steady state".to_string()),
         (Some(a), None, None) => {
@@ -257,7 +257,7 @@ fn run_free(
         None => {
             let (lo, hi) = (-s.rear_rho(), s.line.radius(0.0));
             let n = points.max(2);
-            let mut f = poroslide::FieldProfile {
+            let mut f = poroslide::numerical::FieldProfile {
                 abar: s.abar,
                 abar_dot: s.abar_dot,
                 pe0,
@@ -302,7 +302,7 @@ fn run_free(
             let ys: Vec<f64> = (0..ny)
                 .map(|j| -1.0 + 2.0 * j as f64 / (ny - 1).max(1) as f64)
                 .collect();
-            let mut g = poroslide::FieldGrid {
+            let mut g = poroslide::numerical::FieldGrid {
                 abar: s.abar,
                 abar_dot: s.abar_dot,
                 pe0,

@@ -13,10 +13,11 @@ use crate::args::{self, FrictionArgs, ModelChoice, SolverArgs};
 use crate::output::{open_output, si, significant, write_csv, write_json};
 use crate::schema::campaign;
 use poroslide::{
-    compare_fits, fit_campaign, fit_indentation, fit_power_law, fit_transient, read_series,
-    CampaignOptions, CampaignRun, ColumnChoice, Estimate, Extra, FitReport, IndentationOptions,
-    InterfacialFit, InterfacialShare, ModelComparison, ModelSpec, PowerLawOptions, ReadOptions,
-    RunKind, Series, TransientOptions,
+    compare_fits, data::ColumnChoice, data::ReadOptions, fit::fit_power_law, fit::CampaignOptions,
+    fit::CampaignRun, fit::Estimate, fit::Extra, fit::IndentationOptions, fit::InterfacialFit,
+    fit::InterfacialShare, fit::ModelComparison, fit::PowerLawOptions, fit::RunKind,
+    fit::TransientOptions, fit_campaign, fit_indentation, fit_transient, read_series, FitReport,
+    ModelSpec, Series,
 };
 
 /// Fit measured curves.
@@ -110,7 +111,7 @@ fn plot_report(report: &FitReport, path: &std::path::Path, dpi: u32) -> anyhow::
         } else {
             "time (s)".to_string()
         };
-        let mut rows: Vec<&poroslide::ResidualRow> = report
+        let mut rows: Vec<&poroslide::fit::ResidualRow> = report
             .residuals
             .iter()
             .filter(|r| &r.run == run && &r.quantity == quantity)
@@ -426,7 +427,9 @@ fn emit_comparison(
 /// The model `choice` of `fit campaign --model`, with the campaign file's edge
 /// criterion (band, scope) and otherwise default settings.
 fn campaign_model(choice: ModelChoice, file: &ModelSpec) -> anyhow::Result<ModelSpec> {
-    let (edge_band, edge_scope) = file.edge().unwrap_or((0.01, poroslide::EdgeScope::Contour));
+    let (edge_band, edge_scope) = file
+        .edge()
+        .unwrap_or((0.01, poroslide::numerical::EdgeScope::Contour));
     let si = poroslide::NumericalConfig {
         edge_band,
         edge_scope,

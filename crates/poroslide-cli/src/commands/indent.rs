@@ -7,7 +7,10 @@ use super::common::{film_comments, setup_warnings, warn};
 use crate::args::{OutputArgs, SetupArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
-use poroslide::{CircularModel, IntegratorConfig, Protocol, Segment};
+use poroslide::{
+    dynamics::protocol::Segment, dynamics::transient::IntegratorConfig, model::CircularModel,
+    Protocol,
+};
 
 #[derive(Debug, Serialize)]
 struct IndentRow {

@@ -10,7 +10,7 @@ use crate::args::{FrictionArgs, ModelChoice, OutputArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, write_csv, write_json, write_labelled_csv};
 use crate::schema::experiment;
-use poroslide::{IntegratorConfig, InterfacialFriction, ProtocolReport};
+use poroslide::{dynamics::transient::IntegratorConfig, InterfacialFriction, ProtocolReport};
 
 /// Run `poroslide run FILE.toml`.
 pub fn run(
@@ -109,7 +109,7 @@ pub fn run(
     if let [(_, _, only)] = reports.as_slice() {
         return write_csv(&mut *out, &comments, &only.samples);
     }
-    let rows: Vec<(&str, &poroslide::Sample)> = reports
+    let rows: Vec<(&str, &poroslide::dynamics::protocol::Sample)> = reports
         .iter()
         .flat_map(|(name, _, r)| r.samples.iter().map(move |s| (name.as_str(), s)))
         .collect();

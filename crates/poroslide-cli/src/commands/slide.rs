@@ -10,7 +10,10 @@ use super::common::{
 use crate::args::{ModelChoice, OutputArgs, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
-use poroslide::{IntegratorConfig, InterfacialFriction, SlideExperiment, SlideStart};
+use poroslide::{
+    dynamics::protocol::SlideStart, dynamics::transient::IntegratorConfig, InterfacialFriction,
+    SlideExperiment,
+};
 
 /// The `slide` options that are not shared with other commands.
 pub struct SlideOptions {

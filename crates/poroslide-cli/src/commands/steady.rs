@@ -14,8 +14,8 @@ use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
 use poroslide::{
-    steady_sweep, ContactState, InterfacialFriction, Interrupt, ModelSpec, Scales,
-    CAVITATION_PECLET,
+    physics::parameters::CAVITATION_PECLET, steady_sweep, ContactState, InterfacialFriction,
+    Interrupt, ModelSpec, Scales,
 };
 
 /// One steady state as `--json` writes it alone: the state, its dimensional values
@@ -118,8 +118,9 @@ pub fn run(
                 velocity_m_per_s: velocity,
                 steady_radius_m: velocity.map(|_| s.abar * scales.a0_m),
                 friction_n: velocity.map(|_| friction_n),
-                relaxation_time_s: velocity
-                    .map(|_| poroslide::relaxation_time(scales.tau_s, s.abar)),
+                relaxation_time_s: velocity.map(|_| {
+                    poroslide::physics::approximate::relaxation_time(scales.tau_s, s.abar)
+                }),
                 a0_m: scales.a0_m,
                 tau_s: scales.tau_s,
                 contour_theta_deg,
@@ -274,7 +275,10 @@ fn describe(
         writeln!(
             out,
             "  relaxation time τ a_s²/a0² = {}",
-            si(poroslide::relaxation_time(scales.tau_s, s.abar), "s")
+            si(
+                poroslide::physics::approximate::relaxation_time(scales.tau_s, s.abar),
+                "s"
+            )
         )?;
     }
     Ok(())

@@ -9,7 +9,10 @@ use super::common::{
 use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, write_csv, write_json};
-use poroslide::{stiction_map, FrictionOnSetup, InterfacialFriction, Interrupt, StictionPoint};
+use poroslide::{
+    dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint, stiction_map,
+    InterfacialFriction, Interrupt,
+};
 
 #[derive(Debug, Serialize)]
 struct StictionRow {

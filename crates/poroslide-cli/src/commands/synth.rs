@@ -10,8 +10,9 @@ use super::common::check_friction;
 use crate::args::{self, FrictionArgs, SetupArgs, SolverArgs};
 use crate::output::{open_output, si, write_csv};
 use poroslide::{
-    parse_quantity, synthetic_indentation, synthetic_sliding, synthetic_transient,
-    MeasurementNoise, Protocol, QuantityKind, RelaxationLaw,
+    parse_quantity, synthetic::synthetic_indentation, synthetic::synthetic_sliding,
+    synthetic::synthetic_transient, synthetic::MeasurementNoise, synthetic::RelaxationLaw,
+    units::QuantityKind, Protocol,
 };
 
 /// Write synthetic noisy data from the model.

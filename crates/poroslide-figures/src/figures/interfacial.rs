@@ -4,8 +4,9 @@
 
 use anyhow::Context;
 use poroslide::{
-    apparent_exponent, IntegratorConfig, InterfacialFriction, NumericalModel, Protocol,
-    ProtocolReport, PORO_EXPONENT,
+    dynamics::transient::IntegratorConfig, interfacial::apparent_exponent,
+    interfacial::PORO_EXPONENT, numerical::NumericalModel, InterfacialFriction, Protocol,
+    ProtocolReport,
 };
 
 use super::{pdma, Made, Quality};

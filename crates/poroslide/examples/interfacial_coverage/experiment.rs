@@ -4,9 +4,9 @@
 //! `tests/interfacial_fit.rs`.
 
 use poroslide::{
-    fit_campaign, synthetic_sliding, CampaignOptions, CampaignRun, ContactSetup, FitError,
-    FitReport, InterfacialFit, InterfacialFriction, MeasurementNoise, NumericalConfig,
-    NumericalModel, Protocol, RunKind, Series,
+    fit::CampaignOptions, fit::CampaignRun, fit::InterfacialFit, fit::RunKind, fit_campaign,
+    numerical::NumericalModel, synthetic::synthetic_sliding, synthetic::MeasurementNoise,
+    ContactSetup, FitError, FitReport, InterfacialFriction, NumericalConfig, Protocol, Series,
 };
 
 /// The truth of the synthetic experiments: PDMA film, 200 mN, `c = 1`,

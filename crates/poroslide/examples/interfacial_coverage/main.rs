@@ -7,7 +7,7 @@ mod experiment;
 
 use clap::Parser;
 use experiment::{fit_stress, run, truth, TRUTH_BETA, TRUTH_C, TRUTH_TAU0};
-use poroslide::{CampaignRun, FitError, FitReport, Parameter};
+use poroslide::{fit::CampaignRun, fit::Parameter, FitError, FitReport};
 
 #[derive(Parser)]
 #[command(about = "Coverage of the interfacial-friction fits on seeded synthetic data")]
@@ -71,7 +71,7 @@ fn report(
             continue;
         };
         for (k, v) in &fit.extra {
-            if let (true, poroslide::Extra::Number(x)) = (k.starts_with("correlation"), v) {
+            if let (true, poroslide::fit::Extra::Number(x)) = (k.starts_with("correlation"), v) {
                 correlations.entry(k.clone()).or_default().push(*x);
             }
         }

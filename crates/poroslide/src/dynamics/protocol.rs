@@ -383,7 +383,7 @@ impl Protocol {
     /// the default law every number is that of `None`, bit for bit.
     ///
     /// ```
-    /// use poroslide::{ContactSetup, IntegratorConfig, NumericalConfig, NumericalModel, Protocol};
+    /// use poroslide::{ContactSetup, dynamics::transient::IntegratorConfig, NumericalConfig, numerical::NumericalModel, Protocol};
     /// // the paper's Fig. 4 experiment: a 51.9 s hold, then 60 s at 45 µm/s
     /// let protocol = Protocol::static_then_slide(ContactSetup::paper_default(), 51.9, 45e-6, 60.0);
     /// let times = Protocol::uniform_times(51.9, 111.9, 61);

@@ -116,7 +116,7 @@ pub struct Evolution {
 /// non-decreasing, ≥ 0), starting from `abar_start ≥ 0` at constant `pe0`.
 ///
 /// ```
-/// use poroslide::{evolve, CircularModel, IntegratorConfig};
+/// use poroslide::{dynamics::transient::evolve, model::CircularModel, dynamics::transient::IntegratorConfig};
 /// // indentation from first contact (P30): ā(t̄) rises towards 1
 /// let run = evolve(&CircularModel, 0.0, 0.0, &[0.1, 1.0, 10.0], &IntegratorConfig::default())
 ///     .unwrap();
@@ -495,7 +495,8 @@ mod tests {
     /// closed form of §5, here integrated through the numerical model's rate.
     #[test]
     fn numerical_transient_equals_closed_form_at_low_peclet() {
-        let model = crate::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
+        let model =
+            crate::numerical::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
         for method in [TransientMethod::Quadrature, TransientMethod::RungeKutta] {
             let config = IntegratorConfig {
                 use_closed_forms: false,
@@ -519,7 +520,8 @@ mod tests {
     /// quadrature against an independent Runge–Kutta integration at 1e-10).
     #[test]
     fn numerical_transients_by_quadrature_match_runge_kutta() {
-        let model = crate::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
+        let model =
+            crate::numerical::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
         let times: Vec<f64> = (1..=30).map(|i| 0.2 * i as f64).collect();
         let reference_config = IntegratorConfig::reference(TransientMethod::RungeKutta);
         for &pe0 in &[3.0, 6.0] {
@@ -543,7 +545,8 @@ mod tests {
     /// solution of the numerical model (MODEL.md §7).
     #[test]
     fn numerical_transient_ends_at_the_steady_solution() {
-        let model = crate::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
+        let model =
+            crate::numerical::NumericalModel::new(crate::NumericalConfig::default()).unwrap();
         let config = IntegratorConfig::default();
         for &pe0 in &[3.0, 6.0] {
             let steady = model.steady(pe0).unwrap().abar;

@@ -193,8 +193,9 @@ fn require_visible_rise(
 /// `κ = a0² / (4 τ E)` (MODEL.md §2) with their delta-method errors.
 ///
 /// ```
-/// use poroslide::{fit_indentation, synthetic_indentation, ContactSetup, IndentationOptions,
-///     Parameter, Series};
+/// use poroslide::fit::{IndentationOptions, Parameter};
+/// use poroslide::synthetic::synthetic_indentation;
+/// use poroslide::{fit_indentation, ContactSetup, Series};
 /// let setup = ContactSetup::paper_default(); // a0 = 138 µm, τ = 19 s
 /// let times: Vec<f64> = (1..=60).map(f64::from).collect();
 /// let data = synthetic_indentation(&setup, &times, 0.0, 0.3e-6, 7);

@@ -2,11 +2,11 @@ use super::core::finite_difference_jacobian;
 use super::indentation::IndentationProblem;
 use super::transient::TransientProblem;
 use super::*;
+use crate::fit::InterfacialFit;
 use crate::physics::parameters::{ContactSetup, Film};
 use crate::synthetic::{
     synthetic_indentation, synthetic_transient, MeasurementNoise, RelaxationLaw,
 };
-use crate::InterfacialFit;
 use nalgebra::{DMatrix, DVector};
 
 fn series(t: Vec<f64>, a: Vec<f64>, f: Option<Vec<f64>>) -> Series {
@@ -801,7 +801,7 @@ fn radius_standard_errors_weight_the_indentation_fit() {
     // errors they barely count, and the fit finds the truth; unweighted it does not.
     let setup = crate::ContactSetup::paper_default();
     let times: Vec<f64> = (1..=60).map(f64::from).collect();
-    let data = crate::synthetic_indentation(&setup, &times, 0.0, 0.05e-6, 3);
+    let data = crate::synthetic::synthetic_indentation(&setup, &times, 0.0, 0.05e-6, 3);
     let mut a: Vec<f64> = data.iter().map(|p| p.a_m).collect();
     let mut stderr = vec![0.05e-6; a.len()];
     for i in [5, 6, 7, 8, 9] {

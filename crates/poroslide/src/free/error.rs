@@ -29,7 +29,7 @@ pub enum FreeError {
         /// Offending radius.
         abar: f64,
     },
-    /// A given line cannot be evaluated ([`crate::FreeModel::evaluate_line`]).
+    /// A given line cannot be evaluated ([`crate::free::FreeModel::evaluate_line`]).
     #[error("the contact line cannot be evaluated at Pe0 = {pe0}, {}: {failure}", radius_text(*abar))]
     LineNotEvaluated {
         /// Péclet number.

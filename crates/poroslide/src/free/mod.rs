@@ -567,7 +567,7 @@ impl FreeModel {
     /// `0 ≤ Pe0 ≤ 100` (validated for `Pe0 ≤ 25`).
     ///
     /// ```
-    /// use poroslide::{FreeConfig, FreeModel};
+    /// use poroslide::{FreeConfig, free::FreeModel};
     /// let m = FreeModel::new(FreeConfig::default()).unwrap();
     /// assert!(m.steady(0.9).unwrap().is_circle());
     /// let s = m.steady(6.0).unwrap();

@@ -432,7 +432,10 @@ fn free_sweep_is_deterministic() {
 /// below and above the steady radius (docs/validation.md §6).
 #[test]
 fn free_transients_by_quadrature_match_runge_kutta() {
-    use crate::{evolve, IntegratorConfig, TransientMethod};
+    use crate::{
+        dynamics::transient::evolve, dynamics::transient::IntegratorConfig,
+        dynamics::transient::TransientMethod,
+    };
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     let times: Vec<f64> = (1..=30).map(|i| 0.1 * i as f64).collect();
     let reference_config = IntegratorConfig::reference(TransientMethod::RungeKutta);
@@ -484,7 +487,7 @@ fn cold_rates_just_past_the_circles_limit_at_pe0_25_answer() {
 /// (Pe0 = 25 from 0.3–0.8 ā_s, Pe0 = 20 from 0.5 ā_s). They reach the steady radius.
 #[test]
 fn transients_from_below_the_steady_radius_reach_it() {
-    use crate::{evolve, IntegratorConfig};
+    use crate::{dynamics::transient::evolve, dynamics::transient::IntegratorConfig};
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     let times: Vec<f64> = (1..=30).map(|i| 0.1 * i as f64).collect();
     for (pe0, frac) in [(25.0, 0.3), (25.0, 0.8), (20.0, 0.5)] {

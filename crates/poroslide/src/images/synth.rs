@@ -37,7 +37,7 @@ use thiserror::Error;
 
 use super::optics::{Gap, Optics};
 use super::Frame;
-use crate::ContourLine;
+use crate::free::ContourLine;
 
 /// The largest count of a 12-bit camera.
 pub const MAX_COUNTS: f64 = 4095.0;

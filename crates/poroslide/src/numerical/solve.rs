@@ -14,7 +14,7 @@ impl NumericalModel {
     /// A cold solve: see [`Self::steady_from`] for the warm-started one.
     ///
     /// ```
-    /// use poroslide::{NumericalConfig, NumericalModel};
+    /// use poroslide::{NumericalConfig, numerical::NumericalModel};
     /// let model = NumericalModel::new(NumericalConfig::default()).unwrap();
     /// assert_eq!(model.steady(0.8).unwrap().zeta, 1.0); // Pe0 ≤ 1: a circle
     /// let s = model.steady(6.0).unwrap();
@@ -140,10 +140,10 @@ impl NumericalModel {
     /// `0 < ā ≤ 10`, `0 ≤ Pe0 ≤ 100`.
     ///
     /// A cold solve: see [`Self::rate_from`] for the warm-started one (what an
-    /// ODE integration uses, through [`crate::RateWorkspace`]).
+    /// ODE integration uses, through [`crate::model::RateWorkspace`]).
     ///
     /// ```
-    /// use poroslide::{NumericalConfig, NumericalModel};
+    /// use poroslide::{NumericalConfig, numerical::NumericalModel};
     /// let model = NumericalModel::new(NumericalConfig::default()).unwrap();
     /// let steady = model.steady(6.0).unwrap();
     /// // above its steady size the contact lifts (ā̇ < 0), below it grows

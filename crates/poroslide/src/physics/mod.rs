@@ -1,6 +1,6 @@
 //! The physics in closed form (MODEL.md §1–§2, §5, §6): physical inputs and scales,
 //! the circular indentation law and its inverse, the approximate high-Pe law.
 
-pub(crate) mod approximate;
-pub(crate) mod circular;
-pub(crate) mod parameters;
+pub mod approximate;
+pub mod circular;
+pub mod parameters;

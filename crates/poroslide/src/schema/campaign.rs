@@ -11,8 +11,8 @@ use serde::Deserialize;
 
 use super::{KeyPath, SchemaError};
 use crate::{
-    parse_quantity, read_series, CampaignOptions, CampaignRun, ColumnChoice, QuantityKind,
-    ReadOptions, RunKind,
+    data::ColumnChoice, data::ReadOptions, fit::CampaignOptions, fit::CampaignRun, fit::RunKind,
+    parse_quantity, read_series, units::QuantityKind,
 };
 
 /// A campaign file as written, before validation.

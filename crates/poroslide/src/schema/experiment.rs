@@ -42,8 +42,9 @@ use serde::Deserialize;
 
 use super::{KeyPath, SchemaError};
 use crate::{
-    parse_quantity, ContactSetup, Film, ParameterError, Protocol, QuantityKind, Segment,
-    PAPER_LOAD_N, PAPER_PROBE_RADIUS_M,
+    dynamics::protocol::Segment, parse_quantity, physics::parameters::PAPER_LOAD_N,
+    physics::parameters::PAPER_PROBE_RADIUS_M, units::QuantityKind, ContactSetup, Film,
+    ParameterError, Protocol,
 };
 
 /// A quantity in the file: a string with a unit, or a bare number (SI).

@@ -1,7 +1,7 @@
 //! The experiment and campaign file schemas: serde types that any self-describing
 //! format deserializes into (the CLI reads TOML, the Python package hands over the
 //! JSON of the dict `tomllib` read), validated into the library's inputs
-//! ([`Protocol`](crate::Protocol)s, [`CampaignRun`](crate::CampaignRun)s). The
+//! ([`Protocol`](crate::Protocol)s, [`CampaignRun`](crate::fit::CampaignRun)s). The
 //! library reads no TOML itself: an error says where in the file it stands as a
 //! [`KeyPath`], which the reader of the text turns into a line.
 

@@ -117,7 +117,7 @@ fn roi(s: &str) -> Result<[usize; 4], String> {
 fn frame_times(a: &MeasureArgs, frames: usize) -> anyhow::Result<Vec<f64>> {
     match (&a.frame_times, a.frame_interval) {
         (Some(path), _) => {
-            let series = poroslide::read_series(path, &poroslide::ReadOptions::default())?;
+            let series = poroslide::read_series(path, &poroslide::data::ReadOptions::default())?;
             if series.len() != frames {
                 bail!(
                     "--frame-times {}: {} times for a stack of {frames} frames ({}); give one time per frame",

@@ -16,7 +16,10 @@ use poroslide::images::synth::{
     contacts_from_series, render_frame, Camera, ContactLine, FrameContact, GroundTruth,
     SeriesPoint, SynthConfig,
 };
-use poroslide::{CircularModel, IntegratorConfig, Protocol, Segment, SlideExperiment, SlideStart};
+use poroslide::{
+    dynamics::protocol::Segment, dynamics::protocol::SlideStart,
+    dynamics::transient::IntegratorConfig, model::CircularModel, Protocol, SlideExperiment,
+};
 
 /// Which contact line the frames show while sliding.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -159,7 +162,7 @@ fn simulate(a: &SynthArgs) -> anyhow::Result<(Vec<SeriesPoint>, String)> {
         warn(w);
     }
     let free = match a.model {
-        LineModel::Free => Some(poroslide::FreeModel::new(a.solver.free_config())?),
+        LineModel::Free => Some(poroslide::free::FreeModel::new(a.solver.free_config())?),
         LineModel::Si => None,
     };
     let points = report

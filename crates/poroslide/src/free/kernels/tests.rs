@@ -2,7 +2,7 @@
 //! linearized coefficients and integrals, the dissipation integral's resolution.
 
 use super::super::*;
-use crate::{NumericalConfig, NumericalModel};
+use crate::{numerical::NumericalModel, NumericalConfig};
 
 #[test]
 fn kernels_reproduce_the_si_model_on_its_ellipse() {
