@@ -3,5 +3,6 @@
 
 pub mod protocol;
 mod relaxation;
+mod sampling;
 pub mod stiction;
 pub mod transient;

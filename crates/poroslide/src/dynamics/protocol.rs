@@ -9,9 +9,10 @@
 use serde::Serialize;
 use thiserror::Error;
 
+use crate::dynamics::sampling::sample_states;
 use crate::dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 use crate::interfacial::{InterfacialError, InterfacialFriction};
-use crate::model::{ContactModel, ModelError, RateWorkspace};
+use crate::model::{ContactModel, ModelError};
 use crate::physics::approximate::relaxation_time;
 use crate::physics::circular::indentation_time;
 use crate::physics::parameters::{
@@ -524,44 +525,30 @@ impl Protocol {
             let Evolution { abar: abars, stats } =
                 evolve(model, abar_start, pe0, &offsets, config).map_err(model_error)?;
             report.stats += stats;
-            let mut branch_warned = false;
-            // the samples of a segment are neighbouring states: warm-start each from
-            // the previous one (a fresh workspace per segment keeps this a pure
-            // function of the protocol)
-            let mut workspace = RateWorkspace::new();
-            for (k, &abar) in abars[..abars.len() - 1].iter().enumerate() {
+            let states = sample_states(model, &abars[..abars.len() - 1], pe0, config)
+                .map_err(model_error)?;
+            if let Some((k, s)) = states
+                .iter()
+                .enumerate()
+                .find(|(_, s)| s.disconnected_branch)
+            {
+                let (abar, t) = (abars[k], times_s[first_sample + k]);
+                warn(
+                    format!(
+                        "segment {index}, Pe0 = {pe0:.4}: from a/a0 = {abar:.4} (t = {t:.4} s) the \
+                         contact shape lies on an admissible range of zeta not connected to \
+                         the circle (zeta = {:.3}): a second solution branch, poorly \
+                         converged in the number of harmonics (docs/validation.md, \
+                         \"Disconnected branch\")",
+                        s.zeta
+                    ),
+                    &mut report.warnings,
+                );
+            }
+            for (k, (&abar, state)) in abars.iter().zip(&states).enumerate() {
                 let t = times_s[first_sample + k];
-                let state = if abar > 0.0 {
-                    Some(
-                        model
-                            .rate_with(abar, pe0, &mut workspace)
-                            .map_err(model_error)?,
-                    )
-                } else {
-                    None
-                };
-                if let Some(s) = state
-                    .as_ref()
-                    .filter(|s| s.disconnected_branch && !branch_warned)
-                {
-                    branch_warned = true;
-                    warn(
-                        format!(
-                            "segment {index}, Pe0 = {pe0:.4}: from a/a0 = {abar:.4} (t = {t:.4} s) the \
-                             contact shape lies on an admissible range of zeta not connected to \
-                             the circle (zeta = {:.3}): a second solution branch, poorly \
-                             converged in the number of harmonics (docs/validation.md, \
-                             \"Disconnected branch\")",
-                            s.zeta
-                        ),
-                        &mut report.warnings,
-                    );
-                }
-                let ft_over_f = match &state {
-                    Some(s) => s.friction().map_err(model_error)?,
-                    None => 0.0,
-                };
-                let area = state.as_ref().map_or(0.0, |s| s.area_ratio) * area0;
+                let ft_over_f = state.ft_over_f;
+                let area = state.area_ratio * area0;
                 // with a law: the whole Ft/F, and the two parts in newtons
                 let (whole_ratio, split) = match friction {
                     None => (ft_over_f, None),
@@ -589,9 +576,9 @@ impl Protocol {
                     ft_interfacial_n: split.map(|s| s.interfacial_n),
                     ft_over_f: whole_ratio,
                     pe0,
-                    zeta: state.as_ref().map_or(1.0, |s| s.zeta),
-                    lift: state.as_ref().map_or(0.0, |s| s.lift),
-                    elastic_load: state.as_ref().map_or(0.0, |s| s.elastic_load),
+                    zeta: state.zeta,
+                    lift: state.lift,
+                    elastic_load: state.elastic_load,
                     segment: index,
                     load_n: setup.load_n(),
                     velocity_m_per_s: segment.velocity_m_per_s,

@@ -38,6 +38,12 @@ pub struct IntegratorConfig {
     /// How a transient without a closed form is computed (default
     /// [`TransientMethod::Quadrature`]).
     pub method: TransientMethod,
+    /// The most contact states solved per protocol segment (default 1024). A segment
+    /// with more samples than this (a long, densely sampled record) takes its
+    /// friction, area, ζ, lift and elastic load from a cubic interpolant in `ā`
+    /// through this many solved states (`dynamics::sampling`); its radii still come
+    /// from the integrator at every sample. `usize::MAX` solves every sample.
+    pub max_solved_states: usize,
 }
 
 /// How [`evolve`] computes a transient that has no closed form.
@@ -62,6 +68,7 @@ impl Default for IntegratorConfig {
             use_closed_forms: true,
             max_steps: 1_000_000,
             method: TransientMethod::Quadrature,
+            max_solved_states: 1024,
         }
     }
 }
