@@ -343,7 +343,7 @@ mod tests {
             ..IntegratorConfig::default()
         };
         let mut abars = vec![0.0];
-        abars.extend(std::iter::repeat(0.9).take(20));
+        abars.extend(std::iter::repeat_n(0.9, 20));
         let states = sample_states(&si, &abars, 6.0, &config).unwrap();
         assert_eq!(states[0], SampleState::FIRST_CONTACT);
         let solved = SampleState::of(&ContactModel::rate(&si, 0.9, 6.0).unwrap()).unwrap();
