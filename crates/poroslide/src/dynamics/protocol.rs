@@ -172,8 +172,28 @@ fn decimal(value: f64, scale: f64) -> f64 {
         return value;
     }
     let tolerance = f64::EPSILON * scale.max(value.abs());
+    // A d-digit rounding by scaling is within a few ulps of the correctly rounded
+    // decimal; below 15 digits half a unit of the last digit is ≥ 50 ulps, so a
+    // scaled candidate farther than this from `value` rules the exact one out
+    // without formatting it (a sample time costs one format instead of up to 16).
+    let margin = tolerance + 16.0 * f64::EPSILON * value.abs();
+    let exponent = value.abs().log10().floor() as i32;
     for digits in 1..17 {
-        let candidate: f64 = format!("{value:.*e}", digits - 1).parse().unwrap_or(value);
+        if digits < 15 {
+            let shift = digits - 1 - exponent;
+            let power = 10f64.powi(shift.abs());
+            let scaled = if shift >= 0 {
+                (value * power).round() / power
+            } else {
+                (value / power).round() * power
+            };
+            if scaled.is_finite() && (scaled - value).abs() > margin {
+                continue;
+            }
+        }
+        let candidate: f64 = format!("{value:.*e}", (digits - 1) as usize)
+            .parse()
+            .unwrap_or(value);
         if (candidate - value).abs() <= tolerance {
             return candidate;
         }
@@ -750,6 +770,58 @@ mod tests {
     use approx::assert_relative_eq;
 
     /// Times printed as `-12.399999999999999` and `10.879999999999999`.
+    #[test]
+    fn decimal_skips_only_digit_counts_the_exact_search_would_reject() {
+        // the search by formatting every digit count, as the definition states it
+        fn reference(value: f64, scale: f64) -> f64 {
+            if value == 0.0 || !value.is_finite() || !(scale.is_finite() && scale > 0.0) {
+                return value;
+            }
+            let tolerance = f64::EPSILON * scale.max(value.abs());
+            for digits in 1..17 {
+                let candidate: f64 = format!("{value:.*e}", digits - 1).parse().unwrap_or(value);
+                if (candidate - value).abs() <= tolerance {
+                    return candidate;
+                }
+            }
+            value
+        }
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for k in 0..200_000 {
+            let bits = next();
+            let (value, scale) = match k % 4 {
+                // differences of decimal times, as the samples make them
+                0 => {
+                    let start = (bits % 100_000) as f64 / 1000.0;
+                    let t = start + ((bits >> 20) % 1_000_000) as f64 / 10_000.0;
+                    (t - start, t)
+                }
+                1 => {
+                    let t = ((bits >> 3) % 1_000_000_007) as f64 * 1e-7;
+                    (t - 51.9, t.max(51.9))
+                }
+                // arbitrary doubles of every magnitude
+                2 => (f64::from_bits(bits >> 2), 1.0),
+                _ => {
+                    let v =
+                        (bits as f64 / u64::MAX as f64 - 0.5) * 10f64.powi((bits % 40) as i32 - 20);
+                    (v, v.abs() * 3.0)
+                }
+            };
+            let (fast, exact) = (decimal(value, scale), reference(value, scale));
+            assert!(
+                fast.to_bits() == exact.to_bits(),
+                "decimal({value:e}, {scale:e}) = {fast:e}, the search by formatting gives {exact:e}"
+            );
+        }
+    }
+
     #[test]
     fn times_are_the_decimals_the_user_wrote() {
         assert_eq!(decimal(7.6 - 20.0, 20.0), -12.4);
