@@ -216,6 +216,9 @@ pub enum Command {
         #[arg(long, value_parser = args::dpi, default_value = "200", value_name = "DPI")]
         dpi: u32,
     },
+    /// Print the command-line reference (every subcommand and option) as Markdown.
+    #[command(hide = true)]
+    CliReference,
 }
 
 /// `--grid N` or `--grid NXxNY`.

@@ -7,6 +7,7 @@
 
 mod args;
 mod cli;
+mod cli_reference;
 mod command_plots;
 mod commands;
 mod csv_bool;
@@ -202,5 +203,12 @@ fn execute(command: Command) -> anyhow::Result<()> {
             quick,
             dpi,
         } => commands::figures::run(&out, data, quick, dpi),
+        Command::CliReference => {
+            use clap::CommandFactory;
+            use std::io::Write;
+            let text = cli_reference::markdown(&Cli::command());
+            std::io::stdout().lock().write_all(text.as_bytes())?;
+            Ok(())
+        }
     }
 }

@@ -783,3 +783,23 @@ fn run_output_is_script_friendly() {
         }
     }
 }
+
+/// The hidden `cli-reference` prints the Markdown reference of every visible
+/// subcommand (the documentation site's CLI page) and is itself not listed in --help.
+#[test]
+fn cli_reference_lists_the_visible_commands_and_hides_itself() {
+    let out = poroslide(&["cli-reference"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.starts_with("# Command-line reference\n"));
+    for section in [
+        "### `poroslide slide`",
+        "#### `poroslide fit campaign`",
+        "#### `poroslide images measure`",
+    ] {
+        assert!(text.contains(section), "missing {section}");
+    }
+    assert!(text.contains("| `--velocity <VELOCITY>` |"));
+    let help = stdout(&poroslide(&["--help"]));
+    assert!(help.contains("stiction-map") && !help.contains("cli-reference"));
+}
