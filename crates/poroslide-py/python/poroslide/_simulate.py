@@ -273,7 +273,7 @@ class ProtocolRun(_Report):
 
     @property
     def warnings(self) -> List[str]:
-        """The warnings the CLI prints on stderr (without its ``warning: `` prefix)."""
+        """The warnings the CLI prints on stderr (without its ``warning:`` prefix)."""
         return list(self.meta["warnings"])
 
     def to_report(self) -> Dict[str, Any]:
