@@ -36,6 +36,8 @@ exclude_patterns = ["_build", "_generated", "tools", "requirements.txt"]
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
 myst_heading_anchors = 3
 suppress_warnings = ["myst.header"]
+# "--load" stays two hyphens (no typographic dashes or quotes on a command-line site)
+smartquotes = False
 
 # --- notebooks (tutorials): executed on every build, a failing cell fails the build --
 nb_execution_mode = "force"
