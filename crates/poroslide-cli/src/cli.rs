@@ -10,10 +10,14 @@ use crate::args::{
 };
 use crate::commands::{fit, images, synth};
 
+/// `poroslide --version`: the package version and the model specification's
+/// (`0.1.0+spec1`), the same string as the Python package's `__version__`.
+static VERSION: std::sync::LazyLock<String> = std::sync::LazyLock::new(poroslide::schema::version);
+
 #[derive(Debug, Parser)]
 #[command(
     name = "poroslide",
-    version,
+    version = VERSION.as_str(),
     about = "Friction of a rigid sphere sliding on a thin poroelastic hydrogel film",
     long_about = "Simulates the contact radius a(t) and friction Ft(t) of a sphere pressed on a thin \
                   poroelastic film and then slid (Ciapa et al., 'Transient sliding of thin hydrogel \

@@ -28,15 +28,75 @@ RETURNS = {
 lines = [
     "# Stub of the extension module poroslide._native (src/*.rs), written by",
     "# scripts/make_stub.py from the module itself; checked by mypy.stubtest.",
-    "from typing import Any, Dict, List, Tuple",
+    "from typing import Any, Dict, List, Tuple, final",
+    "",
+    "from typing_extensions import disjoint_base",
+    "",
     "",
     "__version__: str",
+    "MODEL_SPEC_VERSION: int",
     "__all__ = [" + ", ".join(f'"{n}"' for n in native.__all__) + "]",
     "",
 ]
+
+def parameters(function):
+    """The parameters of a function or method as stub text (types `Any`)."""
+    params = []
+    for p in inspect.signature(function).parameters.values():
+        if p.kind is p.VAR_KEYWORD:
+            params.append(f"**{p.name}: Any")
+        elif p.default is inspect.Parameter.empty:
+            params.append(f"{p.name}: Any")
+        else:
+            params.append(f"{p.name}: Any = ...")
+        if p.kind is p.POSITIONAL_ONLY and p.name in ("self", "cls"):
+            params[-1] = p.name
+    return params
+
+
+def class_stub(name, cls):
+    """A class: its base among the module's classes, its constructor, methods,
+    properties, and `__getattr__` (the settings and fields read from serde)."""
+    bases = [b.__name__ for b in cls.__bases__ if b.__module__ == cls.__module__ and b is not object]
+    # Py_TPFLAGS_BASETYPE: a base of the module's own classes (its own layout)
+    out = ["@disjoint_base"] if cls.__flags__ & (1 << 10) else ["@final"]
+    out.append(f"class {name}({', '.join(bases)}):" if bases else f"class {name}:")
+    body = []
+    if "__new__" in cls.__dict__:
+        try:
+            sig = inspect.signature(cls)
+            params = ["cls"]
+            for p in sig.parameters.values():
+                prefix = "**" if p.kind is p.VAR_KEYWORD else ""
+                default = "" if prefix or p.default is inspect.Parameter.empty else " = ..."
+                params.append(f"{prefix}{p.name}: Any{default}")
+            body.append(f"    def __new__({', '.join(params)}) -> {name}: ...")
+        except (TypeError, ValueError):
+            pass
+    for attr, value in sorted(cls.__dict__.items()):
+        if attr.startswith("__"):
+            continue
+        if type(value).__name__ == "getset_descriptor":
+            body.append("    @property")
+            body.append(f"    def {attr}(self) -> Any: ...")
+        elif isinstance(value, classmethod) or type(value).__name__ == "classmethod_descriptor":
+            params = ", ".join(["cls"] + parameters(getattr(cls, attr)))
+            body.append("    @classmethod")
+            body.append(f"    def {attr}({params}) -> Any: ...")
+        elif callable(value):
+            params = ", ".join(["self"] + parameters(value)[1:])
+            body.append(f"    def {attr}({params}) -> Any: ...")
+    return out + (body or ["    ..."])
+
+
+classes = [n for n in native.__all__ if isinstance(getattr(native, n), type)]
+# bases before their subclasses
+classes.sort(key=lambda n: len(getattr(native, n).__mro__))
+for name in classes:
+    lines.extend(class_stub(name, getattr(native, name)))
 for name in native.__all__:
     obj = getattr(native, name)
-    if not callable(obj):
+    if not callable(obj) or isinstance(obj, type):
         continue
     params = []
     for p in inspect.signature(obj).parameters.values():

@@ -8,8 +8,8 @@ use std::time::Duration;
 use numpy::PyArray1;
 use poroslide::schema::SchemaError;
 use poroslide::{
-    ContactSetup, DataError, Film, FitError, ModelError, NumericalConfig, NumericalModel,
-    ParameterError, ProtocolError, QuantityKind, SolverError,
+    ContactModel, ContactSetup, DataError, Film, FitError, ModelError, NumericalConfig,
+    NumericalModel, ParameterError, ProtocolError, QuantityKind, SolverError,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
@@ -354,6 +354,11 @@ pub fn model(py: Python<'_>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Arc
         None => NumericalConfig::default(),
         Some(d) => config_from_dict(py, d)?,
     };
+    cached(py, config)
+}
+
+/// The numerical model of a validated configuration, from the cache.
+fn cached(py: Python<'_>, config: NumericalConfig) -> PyResult<Arc<NumericalModel>> {
     static CACHE: OnceLock<ModelCache> = OnceLock::new();
     let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
     if let Some((_, m)) = cache
@@ -376,6 +381,115 @@ pub fn model(py: Python<'_>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Arc
     }
     guard.push((config, built.clone()));
     Ok(built)
+}
+
+/// A `model=` argument: a name, as the CLI's `--model` spells it, or a model
+/// object (`poroslide.SIModel(...)`, … : a spec with its own settings).
+pub enum ModelArg {
+    /// `auto`, `numerical`/`si`, `free`, `circular`, `approx`/`approximate`
+    /// (lower case).
+    Name(String),
+    /// The settings of a model object.
+    Spec(poroslide::ModelSpec),
+}
+
+impl ModelArg {
+    /// The argument from a Python value (a string or a `poroslide.ModelSpec`).
+    pub fn extract(py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<Self> {
+        if let Ok(spec) = value.cast::<crate::models::PyModelSpec>() {
+            return Ok(ModelArg::Spec(spec.get().spec.clone()));
+        }
+        if let Ok(name) = value.extract::<String>() {
+            return Ok(ModelArg::Name(name.trim().to_ascii_lowercase()));
+        }
+        let t = value
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_else(|_| "?".into());
+        Err(invalid(
+            py,
+            format!("model: expected a name ('si', 'free', 'approx', 'circular') or a model object (poroslide.SIModel, …), got {t}"),
+        ))
+    }
+
+    /// The name, or the kind of a model object (for messages and reports).
+    pub fn label(&self) -> String {
+        match self {
+            ModelArg::Name(n) => n.clone(),
+            ModelArg::Spec(s) => s.name().to_string(),
+        }
+    }
+
+    /// An optional argument, `None` as the SI model.
+    pub fn or_default(py: Python<'_>, value: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        match value {
+            Some(v) if !v.is_none() => Self::extract(py, v),
+            _ => Ok(ModelArg::Name("numerical".into())),
+        }
+    }
+}
+
+/// The spec of a `model=` argument: a name as the CLI's `--model` builds it, with
+/// the numerical knobs of `config` (the SI model's, and the free line's band and
+/// scope); an object as it is (then `config` must be `None`: its settings are the
+/// object's).
+pub fn model_spec(
+    py: Python<'_>,
+    model: &ModelArg,
+    config: Option<&Bound<'_, PyDict>>,
+) -> PyResult<poroslide::ModelSpec> {
+    use poroslide::ModelSpec;
+    let name = match model {
+        ModelArg::Spec(spec) => {
+            if config.is_some() {
+                return Err(invalid(
+                    py,
+                    "config: not used with a model object (its settings are the object's: poroslide.SIModel(edge_band=…))",
+                ));
+            }
+            return Ok(spec.clone());
+        }
+        ModelArg::Name(name) => name.as_str(),
+    };
+    let numerical = || match config {
+        None => Ok(NumericalConfig::default()),
+        Some(d) => config_from_dict(py, d),
+    };
+    Ok(match name {
+        "auto" | "numerical" | "si" => ModelSpec::Si(numerical()?),
+        "free" => ModelSpec::Free(crate::simulate::free_config(py, config)?),
+        "circular" => ModelSpec::Circular,
+        "approx" | "approximate" => ModelSpec::Approximate {
+            steady_abar: None,
+            si: numerical()?,
+        },
+        other => {
+            return Err(invalid(
+                py,
+                format!("model: unknown model '{other}'; expected 'auto', 'numerical' (or 'si'), 'free', 'circular' or 'approx', or a model object"),
+            ))
+        }
+    })
+}
+
+/// The model of a spec; the SI's (also the approximate law's steady radius) from
+/// the cache of [`model`].
+pub fn built(py: Python<'_>, spec: &poroslide::ModelSpec) -> PyResult<Arc<dyn ContactModel>> {
+    use poroslide::{ApproximateModel, ModelSpec, SteadySource};
+    Ok(match spec {
+        ModelSpec::Si(c) => cached(py, c.clone())?,
+        ModelSpec::Approximate {
+            steady_abar: None,
+            si,
+        } => Arc::new(ApproximateModel::new(SteadySource::Model(cached(
+            py,
+            si.clone(),
+        )?))),
+        other => py
+            .detach(|| other.build())
+            .map_err(|e| model_error(py, &e))?,
+    })
 }
 
 /// `NumericalConfig` from a dict of its fields (unknown keys refused by serde).

@@ -368,16 +368,57 @@ fn campaign_file(
         })
 }
 
+/// The spec of one model of a campaign fit: a name as `fit campaign --model`
+/// builds it with the SI settings `numerical` (the file's, `config`'s, `edge_band`)
+/// — the free line and the approximate law's SI model with its edge band and scope;
+/// a model object as it is.
+fn campaign_spec(
+    py: Python<'_>,
+    model: &Bound<'_, PyAny>,
+    numerical: &poroslide::NumericalConfig,
+) -> PyResult<poroslide::ModelSpec> {
+    use poroslide::ModelSpec;
+    Ok(match convert::ModelArg::extract(py, model)? {
+        convert::ModelArg::Spec(spec) => spec,
+        convert::ModelArg::Name(name) => match name.as_str() {
+            "auto" | "numerical" | "si" => ModelSpec::Si(numerical.clone()),
+            "free" => ModelSpec::Free(poroslide::FreeConfig {
+                edge_band: numerical.edge_band,
+                edge_scope: numerical.edge_scope,
+                ..poroslide::FreeConfig::default()
+            }),
+            "approx" | "approximate" => ModelSpec::Approximate {
+                steady_abar: None,
+                si: poroslide::NumericalConfig {
+                    edge_band: numerical.edge_band,
+                    edge_scope: numerical.edge_scope,
+                    ..poroslide::NumericalConfig::default()
+                },
+            },
+            "circular" => ModelSpec::Circular,
+            other => {
+                return Err(invalid(
+                    py,
+                    format!("model: unknown model '{other}'; expected 'numerical' (or 'si'), 'free', 'approx', 'circular' or a model object"),
+                ))
+            }
+        },
+    })
+}
+
 /// `fit_campaign(file, runs, fit_force, fit_edge_band, thickness_m, probe_radius_m,
 /// start_modulus_pa, start_mobility, config, edge_band, fit_interfacial, friction,
-/// free_line)`: the runs of a campaign file (`file`: its path and the JSON of its
+/// models)`: the runs of a campaign file (`file`: its path and the JSON of its
 /// TOML, validated by the library's schema as the CLI's, with the CLI's
-/// `--fit-force`/`--fit-edge-band` semantics) followed by the given runs; explicit options override the file's.
-/// Runs on a worker thread, interruptible.
+/// `--fit-force`/`--fit-edge-band` semantics) followed by the given runs; explicit
+/// options override the file's. `models`: names or model objects (none: the file's
+/// SI model); one gives the fit's report dict, several `comparison` (a
+/// `ModelComparison`) and `reports` (one report dict per model), as `--model
+/// si,free,…` does. Runs on a worker thread, interruptible.
 #[pyfunction]
 #[pyo3(signature = (file = None, runs = Vec::new(), fit_force = false, fit_edge_band = false,
     thickness_m = None, probe_radius_m = None, start_modulus_pa = None, start_mobility = None,
-    config = None, edge_band = None, fit_interfacial = false, friction = None, free_line = false))]
+    config = None, edge_band = None, fit_interfacial = false, friction = None, models = Vec::new()))]
 #[allow(clippy::too_many_arguments)]
 fn fit_campaign<'py>(
     py: Python<'py>,
@@ -393,7 +434,7 @@ fn fit_campaign<'py>(
     edge_band: Option<f64>,
     fit_interfacial: bool,
     friction: Option<convert::FrictionTuple>,
-    free_line: bool,
+    models: Vec<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let slope_given = friction.is_some_and(|f| f.2.is_some());
     let law = convert::friction_law(py, friction)?.unwrap_or_default();
@@ -443,23 +484,40 @@ fn fit_campaign<'py>(
             .validate()
             .map_err(|e| convert::solver_error(py, &e))?;
     }
-    options.model = if free_line {
-        // the CLI's `--model free`: the default line, the band and scope of `numerical`
-        poroslide::ModelSpec::Free(poroslide::FreeConfig {
-            edge_band: numerical.edge_band,
-            edge_scope: numerical.edge_scope,
-            ..poroslide::FreeConfig::default()
-        })
+    let specs = if models.is_empty() {
+        vec![poroslide::ModelSpec::Si(numerical)]
     } else {
-        poroslide::ModelSpec::Si(numerical)
+        models
+            .iter()
+            .map(|m| campaign_spec(py, m, &numerical))
+            .collect::<PyResult<Vec<_>>>()?
     };
     let fit = poroslide::InterfacialFit::for_runs(law, fit_interfacial, slope_given, &all);
-    let report = convert::interruptible(py, move |flag| {
+    if let [spec] = specs.as_slice() {
+        options.model = spec.clone();
+        let report = convert::interruptible(py, move |flag| {
+            options.interrupt = flag.clone();
+            poroslide::fit_campaign(&all, &options, &fit, &|| {})
+        })?
+        .map_err(|e| fit_error(py, &e))?;
+        return report_dict(py, &report);
+    }
+    let comparison = convert::interruptible(py, move |flag| {
         options.interrupt = flag.clone();
-        poroslide::fit_campaign(&all, &options, &fit, &|| {})
+        poroslide::compare_fits(&all, &options, &fit, &specs, &|| {})
     })?
     .map_err(|e| fit_error(py, &e))?;
-    report_dict(py, &report)
+    let reports = PyList::empty(py);
+    for report in &comparison.reports {
+        reports.append(report_dict(py, report)?)?;
+    }
+    let d = PyDict::new(py);
+    d.set_item("reports", reports)?;
+    d.set_item(
+        "comparison",
+        Py::new(py, crate::models::PyModelComparison { comparison })?,
+    )?;
+    Ok(d)
 }
 
 // ---- synthetic data ------------------------------------------------------------------

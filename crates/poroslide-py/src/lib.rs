@@ -15,6 +15,7 @@ use pyo3::prelude::*;
 mod convert;
 mod fits;
 mod images;
+mod models;
 mod setup;
 mod simulate;
 mod steady;
@@ -22,8 +23,11 @@ mod steady;
 /// The extension module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // the CLI's `--version`: the package version and the model specification's
+    m.add("__version__", poroslide::schema::version())?;
+    m.add("MODEL_SPEC_VERSION", poroslide::schema::MODEL_SPEC_VERSION)?;
     setup::register(m)?;
+    models::register(m)?;
     fits::register(m)?;
     steady::register(m)?;
     simulate::register(m)?;

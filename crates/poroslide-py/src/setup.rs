@@ -1,7 +1,7 @@
 //! Film, probe and load (MODEL.md §1–§3): validation, scales, `describe`, and the
 //! closed forms of indentation (§5).
 
-use poroslide::{FilmSpec, ModelSpec, ReportContext, THIN_FILM_LIMIT};
+use poroslide::{FilmSpec, ReportContext, THIN_FILM_LIMIT};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -61,14 +61,14 @@ fn setup_warnings(
 /// `report_context(setup_si, model, config, friction, velocity, static_time)`: the
 /// `context` of the CLI's `steady`, `field` and `stiction-map` JSON, as a
 /// dict: `units` (`reduced` without a setup), `setup` and `scales` (None in reduced
-/// units), `model` (`numerical` or `free` and its settings from `config`), and
-/// `friction`, `velocity_m_per_s`, `static_time_s` where given.
+/// units), `model` (the spec of `model`, a name with the knobs of `config` or a
+/// model object), and `friction`, `velocity_m_per_s`, `static_time_s` where given.
 #[pyfunction]
-#[pyo3(signature = (setup_si, model, config = None, friction = None, velocity = None, static_time = None))]
+#[pyo3(signature = (setup_si, model = None, config = None, friction = None, velocity = None, static_time = None))]
 fn report_context(
     py: Python<'_>,
     setup_si: Option<(f64, f64, f64, f64, f64)>,
-    model: &str,
+    model: Option<&Bound<'_, PyAny>>,
     config: Option<&Bound<'_, PyDict>>,
     friction: Option<convert::FrictionTuple>,
     velocity: Option<f64>,
@@ -78,20 +78,8 @@ fn report_context(
         Some((e0, e, k, r, f)) => Some(setup(py, e0, e, k, r, f)?),
         None => None,
     };
-    let settings = match model {
-        "numerical" => ModelSpec::Si(match config {
-            None => poroslide::NumericalConfig::default(),
-            Some(d) => convert::config_from_dict(py, d)?,
-        }),
-        "free" => ModelSpec::Free(crate::simulate::free_config(py, config)?),
-        other => {
-            return Err(invalid(
-                py,
-                format!("model: expected 'numerical' or 'free', got '{other}'"),
-            ))
-        }
-    };
-    let mut context = ReportContext::new(setup.as_ref(), settings);
+    let spec = convert::model_spec(py, &convert::ModelArg::or_default(py, model)?, config)?;
+    let mut context = ReportContext::new(setup.as_ref(), spec);
     context.friction = convert::friction_law(py, friction)?;
     context.velocity_m_per_s = velocity;
     context.static_time_s = static_time;

@@ -148,15 +148,6 @@ fn report_dict<'py>(py: Python<'py>, r: &ProtocolReport) -> PyResult<Bound<'py, 
     Ok(d)
 }
 
-/// The free-line model (MODEL.md §10) as the CLI's `--model free` builds it: its
-/// default line resolution, with the edge band and scope of `config`.
-pub fn free_model(
-    py: Python<'_>,
-    config: Option<&Bound<'_, PyDict>>,
-) -> PyResult<poroslide::FreeModel> {
-    poroslide::FreeModel::new(free_config(py, config)?).map_err(|e| invalid(py, e.to_string()))
-}
-
 /// The free line's configuration from the numerical model's knobs (edge band and
 /// scope; the rest the CLI's defaults), as `--model free` builds it.
 pub fn free_config(
@@ -183,61 +174,50 @@ pub fn free_config(
     })
 }
 
-/// The contact model by name, as the CLI's `--model` (`build_model`): `auto` and
-/// `numerical` the numerical model of `config`, `circular`, `approx` relaxing to
-/// `steady_radius_m` or to the numerical model's steady radius.
+/// The contact model of a `model=` argument, as the CLI's `--model` builds it:
+/// `auto` and `numerical` the numerical model of `config`, `free` the free line
+/// with its band and scope, `circular`, `approx` relaxing to `steady_radius_m` or to
+/// the numerical model's steady radius; a model object as it is.
 fn build_model(
     py: Python<'_>,
-    choice: &str,
+    choice: &convert::ModelArg,
     steady_radius_m: Option<f64>,
     setup: &ContactSetup,
     config: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Arc<dyn ContactModel>> {
-    if steady_radius_m.is_some() && choice != "approx" {
-        return Err(invalid(
-            py,
-            format!("steady_radius: only used by model='approx', not model='{choice}'"),
-        ));
-    }
-    Ok(match choice {
-        "circular" => Arc::new(CircularModel),
-        "auto" | "numerical" => convert::model(py, config)?,
-        "free" => Arc::new(free_model(py, config)?),
-        "approx" => match steady_radius_m {
-            Some(a_s) if a_s.is_finite() && a_s > 0.0 && a_s <= 10.0 * setup.scales().a0_m => {
-                Arc::new(ApproximateModel::new(SteadySource::Given {
-                    abar: a_s / setup.scales().a0_m,
-                }))
-            }
-            Some(a_s) if a_s.is_finite() && a_s > 0.0 => {
-                let a0 = setup.scales().a0_m;
-                return Err(invalid(
-                    py,
-                    format!(
-                        "steady_radius: {a_s:e} m is outside (0, 10 a0] = (0, {:e}] m for this film, probe and load (a0 = {a0:e} m)",
-                        10.0 * a0
-                    ),
-                ));
-            }
-            Some(a_s) => {
-                return Err(invalid(
-                    py,
-                    format!("steady_radius: must be positive, got {a_s}"),
-                ))
-            }
-            None => Arc::new(ApproximateModel::new(SteadySource::Model(convert::model(
-                py, config,
-            )?))),
-        },
-        other => {
+    let approx =
+        matches!(choice, convert::ModelArg::Name(n) if n == "approx" || n == "approximate");
+    let Some(a_s) = steady_radius_m.filter(|_| approx) else {
+        if steady_radius_m.is_some() {
             return Err(invalid(
                 py,
                 format!(
-                    "model: unknown model '{other}'; expected 'auto', 'numerical', 'free', 'circular' or 'approx'"
+                    "steady_radius: only used by model='approx', not model='{}'",
+                    choice.label()
                 ),
-            ))
+            ));
         }
-    })
+        return convert::built(py, &convert::model_spec(py, choice, config)?);
+    };
+    let a0 = setup.scales().a0_m;
+    if a_s.is_finite() && a_s > 0.0 && a_s <= 10.0 * a0 {
+        Ok(Arc::new(ApproximateModel::new(SteadySource::Given {
+            abar: a_s / a0,
+        })))
+    } else if a_s.is_finite() && a_s > 0.0 {
+        Err(invalid(
+            py,
+            format!(
+                "steady_radius: {a_s:e} m is outside (0, 10 a0] = (0, {:e}] m for this film, probe and load (a0 = {a0:e} m)",
+                10.0 * a0
+            ),
+        ))
+    } else {
+        Err(invalid(
+            py,
+            format!("steady_radius: must be positive, got {a_s}"),
+        ))
+    }
 }
 
 // ------------------------------------------------------------------ indent
@@ -285,16 +265,17 @@ fn slide<'py>(
     initial_radius: Option<f64>,
     duration: f64,
     points: usize,
-    model: &str,
+    model: &Bound<'py, PyAny>,
     steady_radius: Option<f64>,
     config: Option<&Bound<'py, PyDict>>,
     friction: Option<convert::FrictionTuple>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let model = convert::ModelArg::extract(py, model)?;
     let setup = contact(py, setup_si)?;
     let friction = convert::friction_law(py, friction)?;
     convert::check_friction(py, friction.as_ref(), &[velocity])?;
     check_points(py, points, "points")?;
-    let model = build_model(py, model, steady_radius, &setup, config)?;
+    let model = build_model(py, &model, steady_radius, &setup, config)?;
     let start = match (static_time, initial_radius) {
         (Some(_), Some(_)) => {
             return Err(invalid(
@@ -363,7 +344,7 @@ fn simulate_runs<'py>(
     py: Python<'py>,
     runs: &[(String, Protocol)],
     points: usize,
-    choice: &str,
+    choice: &convert::ModelArg,
     (steady_radius_m, friction): (Option<f64>, Option<&poroslide::InterfacialFriction>),
     config: Option<&Bound<'py, PyDict>>,
     file: Option<&str>,
@@ -433,11 +414,12 @@ fn run_protocols<'py>(
     py: Python<'py>,
     runs: Vec<(String, SetupTuple, f64, Vec<SegmentTuple>)>,
     points: usize,
-    model: &str,
+    model: &Bound<'py, PyAny>,
     steady_radius: Option<f64>,
     config: Option<&Bound<'py, PyDict>>,
     friction: Option<convert::FrictionTuple>,
 ) -> PyResult<Bound<'py, PyList>> {
+    let model = convert::ModelArg::extract(py, model)?;
     let friction = convert::friction_law(py, friction)?;
     let mut protocols = Vec::with_capacity(runs.len());
     for (name, setup_si, initial_radius_m, segments) in &runs {
@@ -460,7 +442,7 @@ fn run_protocols<'py>(
         py,
         &protocols,
         points,
-        model,
+        &model,
         (steady_radius, friction.as_ref()),
         config,
         None,
@@ -480,7 +462,7 @@ fn run_experiment<'py>(
     file: String,
     document: &str,
     points: Option<usize>,
-    model: Option<&str>,
+    model: Option<&Bound<'py, PyAny>>,
     steady_radius: Option<f64>,
     config: Option<&Bound<'py, PyDict>>,
     friction: Option<convert::FrictionTuple>,
@@ -491,9 +473,9 @@ fn run_experiment<'py>(
         .validate()
         .map_err(|e| convert::schema_error(py, &file, e))?;
     let choice = match (model, e.model.as_deref()) {
-        (Some(m), _) => m.to_string(),
-        (None, None) => "auto".to_string(),
-        (None, Some(m)) => {
+        (Some(m), _) if !m.is_none() => convert::ModelArg::extract(py, m)?,
+        (_, None) => convert::ModelArg::Name("auto".to_string()),
+        (_, Some(m)) => {
             let m = m.to_ascii_lowercase();
             if !matches!(
                 m.as_str(),
@@ -504,7 +486,7 @@ fn run_experiment<'py>(
                     format!("{file}: unknown model '{m}'; expected auto, numerical, free, circular or approx"),
                 ));
             }
-            m
+            convert::ModelArg::Name(m)
         }
     };
     let points = points.or(e.points).unwrap_or(301);
@@ -534,7 +516,7 @@ fn run_experiment<'py>(
     let d = PyDict::new(py);
     d.set_item("title", e.title)?;
     d.set_item("runs", runs)?;
-    d.set_item("model", choice)?;
+    d.set_item("model", choice.label())?;
     d.set_item("points", points)?;
     Ok(d)
 }

@@ -5,35 +5,29 @@ use std::sync::Arc;
 
 use poroslide::{steady_sweep, ContactModel, ContactState};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 
 use crate::convert::{self, model_error};
+use crate::models::PyContactState;
 
 /// `steady_states(pe0, model, config)`: the columns of `poroslide steady` (the
 /// CLI's CSV names, every model the same: numpy arrays, lists with None where a
-/// model has no value) of the steady states at each Pe0, in the given order; for one
-/// value also the contact line, `contour_theta_deg` and `contour_rho_bar` (181
-/// angles, as `--json`). `model` is `numerical` (the SI's) or `free` (with the edge
-/// band and scope of `config`). The CLI's parallel deterministic sweep; GIL
-/// released, Ctrl-C between chunks.
+/// model has no value) of the steady states at each Pe0, in the given order, with
+/// `states` (the `ContactState` objects) and `model` (the model's spec as a dict);
+/// for one value also the contact line, `contour_theta_deg` and `contour_rho_bar`
+/// (181 angles, as `--json`). `model`: a name (`numerical`/`si`, `free`,
+/// `approx`, `circular`, with the knobs of `config`) or a model object. The CLI's
+/// parallel deterministic sweep; GIL released, Ctrl-C between chunks.
 #[pyfunction]
-#[pyo3(signature = (pe0, model = "numerical", config = None))]
+#[pyo3(signature = (pe0, model = None, config = None))]
 fn steady_states<'py>(
     py: Python<'py>,
     pe0: PyReadonlyArray1<'py, f64>,
-    model: &str,
+    model: Option<&Bound<'py, PyAny>>,
     config: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Py<PyDict>> {
-    let model: Arc<dyn ContactModel> = match model {
-        "numerical" | "si" => convert::model(py, config)?,
-        "free" => Arc::new(crate::simulate::free_model(py, config)?),
-        other => {
-            return Err(convert::invalid(
-                py,
-                format!("model: expected 'numerical' or 'free', got '{other}'"),
-            ))
-        }
-    };
+    let spec = convert::model_spec(py, &convert::ModelArg::or_default(py, model)?, config)?;
+    let model: Arc<dyn ContactModel> = convert::built(py, &spec)?;
     let values = pe0.as_slice()?.to_vec();
     let results = convert::sweep(py, values.len(), |interrupt| {
         steady_sweep(model.as_ref(), &values, &|| {}, interrupt)
@@ -43,13 +37,19 @@ fn steady_states<'py>(
         states.push(r.map_err(|e| model_error(py, &e))?);
     }
     let d = convert::columns(py, &states)?;
+    let d = d.bind(py);
     if let [only] = states.as_slice() {
         let (theta, rho) = only.contour(181);
-        let d = d.bind(py);
         d.set_item("contour_theta_deg", PyArray1::from_vec(py, theta))?;
         d.set_item("contour_rho_bar", PyArray1::from_vec(py, rho))?;
     }
-    Ok(d)
+    d.set_item("model", convert::serialized(py, &spec)?)?;
+    let objects = PyList::empty(py);
+    for state in states {
+        objects.append(Py::new(py, PyContactState { state })?)?;
+    }
+    d.set_item("states", objects)?;
+    Ok(d.clone().unbind())
 }
 
 /// `steady_friction(pe0, friction_ratio, area_ratio, setup_si, friction)`: the

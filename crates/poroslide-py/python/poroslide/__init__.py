@@ -17,6 +17,7 @@ keys) and ``to_pandas()``. Errors derive from :class:`PoroslideError` (a ValueEr
 """
 
 from . import _native
+from ._compare import compare_fits
 from ._fit import (
     CampaignRun,
     FitResult,
@@ -27,8 +28,17 @@ from ._fit import (
     fit_transient,
 )
 from ._images import ContactMeasurement, measure_contact, read_stack
+from ._native import (
+    ApproximateModel,
+    CircularModel,
+    ContactState,
+    FreeModel,
+    ModelComparison,
+    ModelSpec,
+    SIModel,
+)
 from ._series import Series, read_series
-from ._setup import Contact, Film, NumericalConfig, Quantity, friction_args, quantity
+from ._setup import Contact, Film, ModelArg, NumericalConfig, Quantity, friction_args, quantity
 from ._simulate import (
     FieldResult,
     Hold,
@@ -61,8 +71,24 @@ from .errors import (
 )
 
 __version__: str = _native.__version__
+"""The package version with the model specification's as its local label
+(``0.1.0+spec1``): the string ``poroslide --version`` prints."""
+MODEL_SPEC_VERSION: int = _native.MODEL_SPEC_VERSION
+"""The version of the model specification (MODEL.md and the model settings) that the
+results follow."""
 
 __all__ = [
+    # models (MODEL.md §5–§7, §10)
+    "MODEL_SPEC_VERSION",
+    "ApproximateModel",
+    "CircularModel",
+    "ContactState",
+    "FreeModel",
+    "ModelArg",
+    "ModelComparison",
+    "ModelSpec",
+    "SIModel",
+    "compare_fits",
     "CampaignRun",
     "Contact",
     "ConvergenceError",

@@ -21,7 +21,7 @@ import numpy as np
 from . import _native
 from ._results import Result
 from ._series import PathLike, Series, _path, _series, read_series
-from ._setup import NumericalConfig, Quantity, friction_args, quantity
+from ._setup import ModelArg, ModelSpec, NumericalConfig, Quantity, friction_args, quantity
 from ._toml import toml_json
 from .errors import DataFileError, InvalidInputError
 
@@ -631,11 +631,13 @@ def _model_fit(
     edge_band: Optional[float],
     fit_interfacial: bool = False,
     friction: Any = None,
-    model: str = "numerical",
+    models: Sequence[ModelArg] = ("numerical",),
 ) -> Dict[str, Any]:
-    """The native model fit (a campaign of the file's runs, then ``runs``)."""
-    if model not in ("numerical", "free"):
-        raise InvalidInputError(f"model: expected 'numerical' or 'free', got {model!r}")
+    """The native model fit (a campaign of the file's runs, then ``runs``): with one
+    model its report, with several ``comparison`` and ``reports``."""
+    for m in models:
+        if not isinstance(m, (str, ModelSpec)):
+            raise InvalidInputError(f"model: expected a name or a model object, got {type(m).__name__}")
     return _native.fit_campaign(
         None if file is None else (file, _campaign_json(file)),
         runs,
@@ -649,7 +651,7 @@ def _model_fit(
         edge_band,
         fit_interfacial,
         friction,
-        model == "free",
+        list(models),
     )
 
 
@@ -696,12 +698,14 @@ def fit_sliding(
     interfacial_log_slope: Optional[Quantity] = None,
     interfacial_reference_velocity: Optional[Quantity] = None,
     friction_prefactor: Optional[Quantity] = None,
-    model: str = "numerical",
+    model: ModelArg = "numerical",
 ) -> FitResult:
     """Fit the film's E and κ to one static-then-slide run with the numerical
     model — ``poroslide fit sliding``. ``model="free"`` simulates the run with
     the free contact line instead (MODEL.md §10, the CLI's ``--model free``;
-    0.2–1 s per model run at high Pe0, so such a fit takes seconds to minutes).
+    0.2–1 s per model run at high Pe0, so such a fit takes seconds to minutes);
+    "approx", "circular" or a model object (:data:`ModelArg`) other models.
+    Several models compared on the same data: :func:`compare_fits`.
 
     With ``fit_force=True`` and ``fit_interfacial=True`` also the interfacial
     shear stress ``interfacial_stress`` τ_0 of ``Ft = c · Ft_poro + A τ_i(v)``
@@ -768,7 +772,7 @@ def fit_sliding(
         edge_band=band,
         fit_interfacial=fi,
         friction=fr,
-        model=model,
+        models=(model,),
     )
     fixed = {
         "thickness_m": quantity(thickness, "length", "thickness"),
@@ -801,11 +805,13 @@ def fit_campaign(
     interfacial_log_slope: Optional[Quantity] = None,
     interfacial_reference_velocity: Optional[Quantity] = None,
     friction_prefactor: Optional[Quantity] = None,
-    model: str = "numerical",
+    model: ModelArg = "numerical",
 ) -> FitResult:
     """Fit one set of film parameters to every run of a campaign —
     ``poroslide fit campaign``; ``model="free"`` simulates the sliding runs with
-    the free contact line (MODEL.md §10, the CLI's ``--model free``).
+    the free contact line (MODEL.md §10, the CLI's ``--model free``), "approx",
+    "circular" or a model object (:data:`ModelArg`) other models. Several models
+    compared on the same data: :func:`compare_fits`.
 
     ``fit_interfacial=True`` (with force data) also fits the interfacial stress
     τ_0 of MODEL.md §11 and, with force data at two velocities or more and no
@@ -837,6 +843,52 @@ def fit_campaign(
     Raises :class:`DataFileError` for an unusable campaign or data file (with the
     TOML line of a syntax error), :class:`ConvergenceError` where the model fails.
     """
+    d, fixed = _campaign(
+        file,
+        runs,
+        (model,),
+        fit_edge_band=fit_edge_band,
+        fit_force=fit_force,
+        thickness=thickness,
+        radius=radius,
+        start_modulus=start_modulus,
+        start_mobility=start_mobility,
+        edge_band=edge_band,
+        edge_scope=edge_scope,
+        harmonics=harmonics,
+        config=config,
+        fit_interfacial=fit_interfacial,
+        interfacial_stress=interfacial_stress,
+        interfacial_log_slope=interfacial_log_slope,
+        interfacial_reference_velocity=interfacial_reference_velocity,
+        friction_prefactor=friction_prefactor,
+    )
+    return FitResult._from_native(d, fixed)
+
+
+def _campaign(
+    file: Optional[PathLike],
+    runs: Iterable[CampaignRun],
+    models: Sequence[ModelArg],
+    *,
+    fit_edge_band: bool = False,
+    fit_force: bool = False,
+    thickness: Optional[Quantity] = None,
+    radius: Optional[Quantity] = None,
+    start_modulus: Optional[Quantity] = None,
+    start_mobility: Optional[Quantity] = None,
+    edge_band: Optional[float] = None,
+    edge_scope: Optional[str] = None,
+    harmonics: Optional[int] = None,
+    config: Optional[NumericalConfig] = None,
+    fit_interfacial: bool = False,
+    interfacial_stress: Optional[Quantity] = None,
+    interfacial_log_slope: Optional[Quantity] = None,
+    interfacial_reference_velocity: Optional[Quantity] = None,
+    friction_prefactor: Optional[Quantity] = None,
+) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+    """A campaign fit of ``models`` (:func:`fit_campaign`, :func:`compare_fits`):
+    the native result and the fixed inputs it was fitted with."""
     ff = _flag(fit_force, "fit_force")
     fe = _flag(fit_edge_band, "fit_edge_band")
     path = None if file is None else _path(file)
@@ -861,7 +913,7 @@ def fit_campaign(
         edge_band=band,
         fit_interfacial=_flag(fit_interfacial, "fit_interfacial"),
         friction=friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor),
-        model=model,
+        models=models,
     )
     fixed: Dict[str, Any] = {}
     if path is not None:
@@ -873,4 +925,4 @@ def fit_campaign(
         {k: v for k, v in r.items() if k in ("name", "kind", "load_n", "velocity_m_per_s", "static_time_s")}
         for r in native_runs
     ]
-    return FitResult._from_native(d, fixed)
+    return d, fixed

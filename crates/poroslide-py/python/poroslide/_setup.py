@@ -7,11 +7,18 @@ import math
 from typing import Any, Dict, Optional, Tuple, Union
 
 from . import _native
+from ._native import ModelSpec
 
 Quantity = Union[float, int, str]
 """A dimensional argument: an SI float, or a string with a unit ("25.9mm", "10 µm/s")."""
 
-__all__ = ["Film", "Contact", "NumericalConfig", "quantity", "Quantity"]
+ModelArg = Union[str, ModelSpec]
+"""A ``model=`` argument: a name as the CLI's ``--model`` spells it ("si" or
+"numerical", "free", "approx", "circular"; the solver knobs then come from
+``config``), or a model object (:class:`SIModel`, :class:`FreeModel`,
+:class:`ApproximateModel`, :class:`CircularModel`) with its own settings."""
+
+__all__ = ["Film", "Contact", "NumericalConfig", "quantity", "Quantity", "ModelArg"]
 
 
 def quantity(value: Quantity, kind: str, name: str, sign: str = "positive") -> float:

@@ -16,7 +16,7 @@ import numpy as np
 
 from . import _native
 from ._results import Result, as_float_array, check_finite
-from ._setup import Contact, NumericalConfig, Quantity, friction_args, quantity
+from ._setup import Contact, ModelArg, ModelSpec, NumericalConfig, Quantity, friction_args, quantity
 from ._toml import toml_json
 from .errors import InvalidInputError
 
@@ -101,10 +101,14 @@ def _points(points: Any, name: str = "points") -> int:
     return n
 
 
-def _model(model: Any) -> str:
+def _model(model: Any) -> Union[str, ModelSpec]:
+    """A ``model=`` argument: a model object as it is, a name in lower case."""
+    if isinstance(model, ModelSpec):
+        return model
     if not isinstance(model, str) or model.lower() not in MODELS:
         raise InvalidInputError(
-            f"model: unknown model {model!r}; expected 'auto', 'numerical', 'free', 'circular' or 'approx'"
+            f"model: unknown model {model!r}; expected 'auto', 'numerical', 'free', 'circular' or 'approx',"
+            " or a model object (poroslide.SIModel, …)"
         )
     return model.lower()
 
@@ -480,7 +484,7 @@ def slide(
     initial_radius: Optional[Quantity] = None,
     duration: Quantity = "60s",
     points: int = 301,
-    model: str = "auto",
+    model: ModelArg = "auto",
     steady_radius: Optional[Quantity] = None,
     config: Optional[NumericalConfig] = None,
     interfacial_stress: Optional[Quantity] = None,
@@ -507,7 +511,9 @@ def slide(
       transient at high Pe0; edge band and scope from ``config``); "circular" —
       the indentation law (§5, valid for Pe0 <= 1);
       "approx" — the approximate law P34 (§6) relaxing to ``steady_radius`` (m, e.g.
-      a measured "128um") or, by default, to the numerical model's a_s;
+      a measured "128um") or, by default, to the numerical model's a_s; or a
+      model object (:class:`SIModel`, :class:`FreeModel`, …, see :data:`ModelArg`)
+      with its own settings;
     - ``config``: the numerical model's knobs (:class:`NumericalConfig`);
     - ``interfacial_stress``, ``interfacial_log_slope``, ``interfacial_reference_velocity``,
       ``friction_prefactor``: the friction law of MODEL.md §11,
@@ -537,7 +543,7 @@ def slide(
     m = _model(model)
     a_s = None if steady_radius is None else quantity(steady_radius, "length", "steady_radius")
     if a_s is not None and m != "approx":
-        raise InvalidInputError(f"steady_radius: only used by model='approx', not model='{m}'")
+        raise InvalidInputError(f"steady_radius: only used by model='approx', not model={m!r}")
     fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
     native = _native.slide(c._args(), v, t, a_i, d, n, m, a_s, _config(config), fr)
     notes = list(native["warnings"])
@@ -676,7 +682,7 @@ def run(
     contact: Optional[Contact] = None,
     initial_radius: Optional[Quantity] = None,
     points: Optional[int] = None,
-    model: Optional[str] = None,
+    model: Optional[ModelArg] = None,
     steady_radius: Optional[Quantity] = None,
     config: Optional[NumericalConfig] = None,
     interfacial_stress: Optional[Quantity] = None,
@@ -700,7 +706,7 @@ def run(
     - ``points``: samples per run, uniform over the whole protocol, both ends
       included (>= 2; default the file's ``points``, else 301);
     - ``model``: "auto" (default, or the file's ``model``), "numerical",
-      "circular" or "approx" (as in :func:`slide`); ``steady_radius`` (m) for
+      "circular" or "approx", or a model object (as in :func:`slide`); ``steady_radius`` (m) for
       "approx" (default the file's, else the numerical model's a_s);
     - ``config``: the numerical model's knobs (:class:`NumericalConfig`);
     - the friction-law arguments as for :func:`slide` (MODEL.md §11); an

@@ -8,7 +8,7 @@ import numpy as np
 
 from . import _native
 from ._results import Result, as_float_array, check_finite
-from ._setup import Contact, NumericalConfig, Quantity, friction_args, quantity
+from ._setup import Contact, ModelArg, ModelSpec, NumericalConfig, Quantity, friction_args, quantity
 
 __all__ = ["steady", "SteadyResult", "FreeSteadyResult"]
 
@@ -78,6 +78,8 @@ class SteadyResult(Result):
     binding_angle: Any
     margin_slope: Any
     disconnected_branch: Any
+    #: the :class:`ContactState` of each Pe0, in the input's order
+    states: Tuple[Any, ...] = ()
 
     def __getattr__(self, name: str) -> Any:
         data = self.__dict__.get("data")
@@ -104,7 +106,7 @@ def steady(
     velocity: Any = None,
     contact: Optional[Contact] = None,
     config: Optional[NumericalConfig] = None,
-    model: str = "numerical",
+    model: ModelArg = "numerical",
     interfacial_stress: Optional[Quantity] = None,
     interfacial_log_slope: Optional[Quantity] = None,
     interfacial_reference_velocity: Optional[Quantity] = None,
@@ -120,7 +122,10 @@ def steady(
     ``config``: the solver knobs (:class:`NumericalConfig`, default the CLI's).
     ``model``: "numerical" (the SI's, default) or "free" — the free contact line
     (MODEL.md §10), a :class:`FreeSteadyResult`, edge band and scope from
-    ``config``, the CLI's parallel deterministic sweep.
+    ``config``, the CLI's parallel deterministic sweep — or "approx", "circular",
+    or a model object (:class:`SIModel`, :class:`FreeModel`, … : its own
+    settings, no ``config``). ``states``: the :class:`ContactState` of each
+    Pe0 (a tuple, in the input's order).
     ``interfacial_stress``, ``interfacial_log_slope``,
     ``interfacial_reference_velocity``, ``friction_prefactor``: the friction law
     ``Ft = c Ft_poro + A τ_i(v)`` of MODEL.md §11 (see :func:`friction_args`), on
@@ -138,11 +143,12 @@ def steady(
     >>> round(s.abar, 4), round(s.lift + s.elastic_load, 12)
     (0.9418, 1.570796326795)
     """
-    if model not in ("numerical", "free"):
+    if not isinstance(model, (str, ModelSpec)):
         from .errors import InvalidInputError
 
-        raise InvalidInputError(f"model: expected 'numerical' or 'free', got {model!r}")
-    free = model == "free"
+        raise InvalidInputError(f"model: expected a name or a model object, got {type(model).__name__}")
+    kind = model.kind if isinstance(model, ModelSpec) else model.strip().lower()
+    free = kind == "free"
     friction = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
     cfg = None if config is None else _config(config)
     if pe0 is not None and velocity is not None:
@@ -178,16 +184,20 @@ def steady(
     if values.size == 0:
         empty: Dict[str, Any] = {k: np.empty(0, dtype=bool if k == "disconnected_branch" else np.float64) for k in _FIELDS}
         empty["context"] = context
-        return result(empty)
+        out = result(empty)
+        out.states = ()
+        return out
     check_finite(values, "pe0")
     data: Dict[str, Any] = dict(_native.steady_states(np.ascontiguousarray(values, dtype=np.float64), model, cfg))
+    states = tuple(data.pop("states"))
+    spec = data.pop("model")
     if scalar:
         data = {k: (np.asarray(v).tolist() if k.startswith("contour_") else _item(v[0])) for k, v in data.items()}
         # a one-state report names its model and scales, as `steady --json` does
         c = dimensional[0] if dimensional is not None else contact or Contact()
         data["a0_m"] = c.a0
         data["tau_s"] = c.tau
-        data["model"] = "free" if free else "si"
+        data["model"] = spec["kind"]
         data["note"] = PREFACTOR_NOTE
     if dimensional is not None:
         c, velocities = dimensional
@@ -210,7 +220,9 @@ def steady(
         for k, v in cols.items():
             data[k] = v[0].item() if scalar else v
     data["context"] = context
-    return result(data)
+    out = result(data)
+    out.states = states
+    return out
 
 
 def _item(value: Any) -> Any:
@@ -219,7 +231,7 @@ def _item(value: Any) -> Any:
 
 
 def _context(
-    contact: Optional[Contact], model: str, cfg: Optional[dict], friction: Any, velocity: Optional[float]
+    contact: Optional[Contact], model: ModelArg, cfg: Optional[dict], friction: Any, velocity: Optional[float]
 ) -> dict:
     """The CLI JSON's ``context`` of a steady result (issue 11)."""
     setup = None if contact is None else contact._args()

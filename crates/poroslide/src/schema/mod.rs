@@ -8,6 +8,26 @@
 pub mod campaign;
 pub mod experiment;
 
+/// The version of the model specification that results follow: the physics of
+/// MODEL.md as implemented, and the settings a [`ModelSpec`](crate::ModelSpec)
+/// serializes (the `[model]` table of a file, the `context.model` of a report). It
+/// is raised by a deliberate change that moves results or renames a setting, so
+/// that an installed CLI or Python package says which specification its numbers
+/// follow.
+pub const MODEL_SPEC_VERSION: u32 = 1;
+
+/// The version that `poroslide --version` and the Python package's `__version__`
+/// report: the package version with the model specification's as its PEP 440 local
+/// label, e.g. `0.1.0+spec1`.
+///
+/// ```
+/// let v = poroslide::schema::version();
+/// assert!(v.ends_with(&format!("+spec{}", poroslide::schema::MODEL_SPEC_VERSION)));
+/// ```
+pub fn version() -> String {
+    format!("{}+spec{MODEL_SPEC_VERSION}", env!("CARGO_PKG_VERSION"))
+}
+
 use std::fmt;
 
 use thiserror::Error;
