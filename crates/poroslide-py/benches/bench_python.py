@@ -1,4 +1,4 @@
-"""Overhead of the Python package over the Rust library (issue 9's targets).
+"""Overhead of the Python package over the Rust library (its targets in docs/performance.md).
 
 Run after `pip install ./crates/poroslide-py` in a quiet machine:
 

@@ -353,7 +353,7 @@ def test_result_fields_are_consistent(data):
     w = fit.window[0]
     assert w["run"] == str(data / "ind.csv") and w["points"] == 200 and w["last_s"] == 60.0
     assert fit.context["window"] == fit.window and fit.context["version"] == ps.__version__
-    # issue 11: the JSON's context holds the fixed inputs, the data and the start
+    # the JSON's context holds the fixed inputs, the data and the start
     c = d["context"]
     assert c["inputs"] == fit.fixed
     assert c["data"] == [{"file": str(data / "ind.csv"), "time_column": "t_s", "rows": 200}]
@@ -582,7 +582,7 @@ def test_ctrl_c_interrupts_a_long_fit(make):
 
 
 def test_read_series_warns_about_radii_read_as_metres(tmp_path):
-    # issue 11: radii in µm under a header without a unit were read as metres silently
+    # radii in µm under a header without a unit were read as metres silently
     f = tmp_path / "um.csv"
     f.write_text("t,a\n0,100\n1,110\n2,118\n")
     with pytest.warns(UserWarning, match=r"has no unit.*radius_unit=\"um\""):
@@ -598,7 +598,7 @@ def test_read_series_warns_about_radii_read_as_metres(tmp_path):
 
 
 def test_fit_sliding_with_the_free_line_matches_the_cli(tmp_path, cli_json):
-    # issue 10: fit_sliding(model="free") is the CLI's fit sliding --model free
+    # fit_sliding(model="free") is the CLI's fit sliding --model free
     # (Pe0 = 0.69: both models are the circle, and the fit is fast)
     data = ps.synth_sliding(velocity="5um/s", static_time="10s", duration="30s", points=16, noise="0.1um", seed=3)
     f = tmp_path / "s5.csv"

@@ -580,7 +580,7 @@ def test_stiction_map_cli_ranges(cli_json):
     expected = cli_json("stiction-map", "--pe0", "2:12", "--points", "23", "--static-time", "5s")
     m = ps.stiction_map([row["pe0"] for row in expected["points"]], static_time="5s")
     assert m.to_report() == expected
-    # issue 11: the map says what it is for
+    # the map says what it is for
     c = ps.Contact()
     assert m.context["setup"]["radius_m"] == 0.0259 and m.context["scales"]["tau_s"] == c.tau
     assert m.context["static_time_s"] == 5.0 and "friction" not in m.context

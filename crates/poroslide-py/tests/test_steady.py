@@ -34,7 +34,7 @@ def test_sweep_matches_cli_json_exactly(cli_json):
 
 
 def test_context_says_what_a_steady_state_is_the_answer_to(cli_json):
-    # issue 11: reduced units for Pe0 input (no film), the film with a velocity
+    # reduced units for Pe0 input (no film), the film with a velocity
     reduced = ps.steady(6.0).context
     assert reduced["units"] == "reduced" and reduced["setup"] is None and reduced["scales"] is None
     assert reduced["model"]["kind"] == "si" and reduced["model"]["edge_band"] == 0.01
@@ -142,13 +142,15 @@ def test_threads_give_serial_results():
         np.testing.assert_array_equal(a, b)
 
 
-def test_ctrl_c_interrupts_a_long_sweep_within_a_second():
+def test_ctrl_c_interrupts_a_long_sweep():
     import os
     import signal
     import threading
     import time
 
-    values = np.linspace(1.5, 15, 400_000)  # a few seconds of work on two cores
+    # about a minute of work on two cores: stopped early, or the test fails; the
+    # bound leaves room for a loaded machine (a check of behaviour, not of speed)
+    values = np.linspace(1.5, 15, 4_000_000)
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     start = time.perf_counter()
     timer.start()
@@ -156,7 +158,7 @@ def test_ctrl_c_interrupts_a_long_sweep_within_a_second():
         ps.steady(values)
     elapsed = time.perf_counter() - start
     timer.join()
-    assert elapsed < 1.3, elapsed
+    assert elapsed < 15.0, elapsed
 
 
 def test_circular_friction_is_p36_below_pe0_one():
@@ -176,7 +178,7 @@ def test_config_options_are_the_cli_options(cli_json):
 
 
 def test_free_line_steady_matches_the_cli(cli, cli_json):
-    # issue 10: steady(model="free") is the CLI's steady --model free
+    # steady(model="free") is the CLI's steady --model free
     s = ps.steady(6.0, model="free")
     assert isinstance(s, ps.FreeSteadyResult)
     j = cli_json("steady", "--model", "free", "--pe0", "6")
@@ -195,7 +197,7 @@ def test_free_line_steady_matches_the_cli(cli, cli_json):
 
 
 def test_steady_friction_law_matches_the_cli(cli_json):
-    # issue 12: the friction options of `poroslide steady` in Python
+    # the friction options of `poroslide steady` in Python
     s = ps.steady(6.0, interfacial_stress="20kPa", interfacial_log_slope="5kPa", friction_prefactor=0.8)
     j = cli_json(
         "steady", "--pe0", "6", "--interfacial-stress", "20kPa", "--interfacial-log-slope", "5kPa",

@@ -924,7 +924,7 @@ def field(
     cfg = _config(config)
     native = _native.field(p, a, ad, z, n, g, cfg)
     data = dict(native["field"])
-    # issue 11: what the fields are the answer to (reduced unless a velocity was given)
+    # what the fields are the answer to (reduced unless a velocity was given)
     setup = None if velocity is None else c._args()
     data["context"] = _native.report_context(setup, "numerical", cfg, None, None if velocity is None else v)
     return FieldResult(data, {"what": native["what"], "warnings": list(native["warnings"])})

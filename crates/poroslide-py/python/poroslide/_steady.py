@@ -233,7 +233,7 @@ def _item(value: Any) -> Any:
 def _context(
     contact: Optional[Contact], model: ModelArg, cfg: Optional[dict], friction: Any, velocity: Optional[float]
 ) -> dict:
-    """The CLI JSON's ``context`` of a steady result (issue 11)."""
+    """The CLI JSON's ``context`` of a steady result."""
     setup = None if contact is None else contact._args()
     return _native.report_context(setup, model, cfg, friction, velocity)
 
