@@ -8,8 +8,9 @@ use std::time::Duration;
 use numpy::PyArray1;
 use poroslide::schema::SchemaError;
 use poroslide::{
-    ContactModel, ContactSetup, DataError, Film, FitError, ModelError, NumericalConfig,
-    numerical::NumericalModel, ParameterError, ProtocolError, units::QuantityKind, numerical::SolverError,
+    numerical::NumericalModel, numerical::SolverError, units::QuantityKind, ContactModel,
+    ContactSetup, DataError, Film, FitError, ModelError, NumericalConfig, ParameterError,
+    ProtocolError,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
@@ -476,7 +477,7 @@ pub fn model_spec(
 /// The model of a spec; the SI's (also the approximate law's steady radius) from
 /// the cache of [`model`].
 pub fn built(py: Python<'_>, spec: &poroslide::ModelSpec) -> PyResult<Arc<dyn ContactModel>> {
-    use poroslide::{model::ApproximateModel, ModelSpec, model::SteadySource};
+    use poroslide::{model::ApproximateModel, model::SteadySource, ModelSpec};
     Ok(match spec {
         ModelSpec::Si(c) => cached(py, c.clone())?,
         ModelSpec::Approximate {

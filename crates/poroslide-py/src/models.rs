@@ -11,7 +11,7 @@ use pyo3::types::{PyDict, PyList, PyType};
 use serde::Serialize;
 use serde_json::{Map, Value};
 
-use poroslide::{ContactState, fit::ModelComparison, ModelSpec, NumericalConfig};
+use poroslide::{fit::ModelComparison, ContactState, ModelSpec, NumericalConfig};
 
 use crate::convert::{self, invalid};
 

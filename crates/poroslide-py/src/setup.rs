@@ -1,7 +1,7 @@
 //! Film, probe and load (MODEL.md §1–§3): validation, scales, `describe`, and the
 //! closed forms of indentation (§5).
 
-use poroslide::{FilmSpec, ReportContext, physics::parameters::THIN_FILM_LIMIT};
+use poroslide::{physics::parameters::THIN_FILM_LIMIT, FilmSpec, ReportContext};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 

@@ -1,13 +1,13 @@
 //! `poroslide synth ...`: synthetic noisy data from the model (indentation law,
-//! numerical sliding, relaxation law P34; MODEL.md sections 5-7), for trying
+//! sliding with any contact model, relaxation law P34; MODEL.md sections 5-7), for trying
 //! the fits.
 
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 
-use super::common::check_friction;
-use crate::args::{self, FrictionArgs, SetupArgs, SolverArgs};
+use super::common::{build_model, check_friction};
+use crate::args::{self, FrictionArgs, ModelChoice, SetupArgs, SolverArgs};
 use crate::output::{open_output, si, write_csv};
 use poroslide::{
     parse_quantity, synthetic::synthetic_indentation, synthetic::synthetic_sliding,
@@ -40,10 +40,16 @@ enum SynthKind {
         #[command(flatten)]
         noise: NoiseArgs,
     },
-    /// A static-then-slide run (columns t_sli_s, t_tot_s, a_m, ft_n) with the numerical model, plus noise.
+    /// A static-then-slide run (columns t_sli_s, t_tot_s, a_m, ft_n) with any contact model (the numerical one by default), plus noise.
     Sliding {
         #[command(flatten)]
         setup: SetupArgs,
+        /// Contact model.
+        #[arg(long, value_enum, default_value = "auto")]
+        model: ModelChoice,
+        /// Steady sliding radius a_s for --model approx (e.g. the measured 128um); default: the numerical model's.
+        #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
+        steady_radius: Option<f64>,
         /// Sliding velocity v.
         #[arg(long, value_parser = args::velocity, default_value = "45um/s", allow_hyphen_values = true)]
         velocity: f64,
@@ -158,6 +164,8 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
         }
         SynthKind::Sliding {
             setup,
+            model,
+            steady_radius,
             velocity,
             static_time,
             duration,
@@ -168,7 +176,7 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
             noise,
         } => {
             let (setup, label) = setup.setup()?;
-            let model = poroslide::ModelSpec::Si(solver.config()).build()?;
+            let model = build_model(model, steady_radius, &setup, &solver)?;
             let times = Protocol::uniform_times(0.0, duration, points);
             let law = friction.law()?;
             check_friction(law.as_ref(), &[velocity])?;
@@ -186,7 +194,7 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
             )?;
             let s = setup.scales();
             let mut comments = vec![
-                format!("poroslide synth sliding: numerical model, film {label}, e0 = {}, R = {}, F = {}, v = {}/s, t_sta = {} s", si(setup.film().thickness_m(), "m"), si(setup.radius_m(), "m"), si(setup.load_n(), "N"), si(velocity, "m"), static_time),
+                format!("poroslide synth sliding: model {}, film {label}, e0 = {}, R = {}, F = {}, v = {}/s, t_sta = {} s", model.name(), si(setup.film().thickness_m(), "m"), si(setup.radius_m(), "m"), si(setup.load_n(), "N"), si(velocity, "m"), static_time),
                 format!("truth: E = {:.6e} Pa, kappa = {:.6e} m^4/(N s), a0 = {:.6e} m, tau = {:.6e} s, Pe0 = {:.4}", setup.film().modulus_pa(), setup.film().mobility_m4_per_n_s(), s.a0_m, s.tau_s, s.peclet(velocity)),
                 format!("noise: sd {} m on a, {} N on Ft, seed {}", noise.noise, force_noise, noise.seed),
             ];
