@@ -4,81 +4,62 @@
 use clap::{Args, ValueEnum};
 use poroslide::{parse_quantity, ContactSetup, QuantityKind};
 
-fn positive(s: &str, kind: QuantityKind) -> Result<f64, String> {
-    let v = parse_quantity(s, kind).map_err(|e| e.to_string())?;
-    if v > 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("must be positive, got '{s}'"))
+/// The value parser of every dimensional option: reads a number with a unit (a bare
+/// number is SI) and checks it against the supported range of the option's name
+/// in [`poroslide::limits`] (`--static-time` has the range `static_time`), so that
+/// the option and the file key of the same name share one range.
+#[derive(Debug, Clone, Copy)]
+pub struct Ranged;
+
+impl clap::builder::TypedValueParser for Ranged {
+    type Value = f64;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<f64, clap::Error> {
+        let id = arg.map_or("", |a| a.get_id().as_str());
+        let option = arg.map_or_else(|| id.to_string(), |a| a.to_string());
+        let text = value.to_string_lossy();
+        let refuse = |message: String| {
+            clap::Error::raw(
+                clap::error::ErrorKind::ValueValidation,
+                format!(
+                    "invalid value '{}' for '{option}': {message}\n",
+                    poroslide::limits::shorten(&text, 80)
+                ),
+            )
+            .with_cmd(cmd)
+        };
+        let limit = poroslide::limits::quantity_named(id)
+            .ok_or_else(|| refuse(format!("no supported range is defined for '{id}'")))?;
+        limit.parse(&text).map_err(|e| refuse(e.to_string()))
     }
 }
 
-fn non_negative(s: &str, kind: QuantityKind) -> Result<f64, String> {
-    let v = parse_quantity(s, kind).map_err(|e| e.to_string())?;
-    if v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("must not be negative, got '{s}'"))
-    }
-}
-
-/// Strictly positive length, metres.
-pub fn length(s: &str) -> Result<f64, String> {
-    positive(s, QuantityKind::Length)
-}
-/// Length ≥ 0, metres.
-pub fn length_or_zero(s: &str) -> Result<f64, String> {
-    non_negative(s, QuantityKind::Length)
-}
-/// Strictly positive velocity, m/s.
-pub fn velocity(s: &str) -> Result<f64, String> {
-    positive(s, QuantityKind::Velocity)
-}
-/// Strictly positive force, N.
-pub fn force(s: &str) -> Result<f64, String> {
-    positive(s, QuantityKind::Force)
-}
-/// Strictly positive pressure, Pa.
-pub fn pressure(s: &str) -> Result<f64, String> {
-    positive(s, QuantityKind::Pressure)
-}
-/// Strictly positive time, s.
-pub fn duration(s: &str) -> Result<f64, String> {
-    positive(s, QuantityKind::Time)
-}
-/// Time ≥ 0, s.
-pub fn time_or_zero(s: &str) -> Result<f64, String> {
-    non_negative(s, QuantityKind::Time)
-}
-/// Strictly positive mobility, m⁴/(N·s).
-pub fn mobility(s: &str) -> Result<f64, String> {
-    positive(s, QuantityKind::Mobility)
-}
-/// Strictly positive permeability, m².
-pub fn permeability(s: &str) -> Result<f64, String> {
-    positive(s, QuantityKind::Permeability)
-}
-/// Strictly positive viscosity, Pa·s.
-pub fn viscosity(s: &str) -> Result<f64, String> {
-    positive(s, QuantityKind::Viscosity)
-}
 /// A finite pure number.
 pub fn number(s: &str) -> Result<f64, String> {
     parse_quantity(s, QuantityKind::Dimensionless).map_err(|e| e.to_string())
 }
-/// Number of samples, ≥ 2.
+/// A seed of the noise generator: any whole number from 0 to 2^64 - 1.
+pub fn seed(s: &str) -> Result<u64, String> {
+    s.trim().parse().map_err(|_| {
+        format!(
+            "expected a whole number from 0 to {} as the seed, got '{}'",
+            u64::MAX,
+            poroslide::limits::shorten(s, 80)
+        )
+    })
+}
+
+/// Number of samples, within [`poroslide::limits::POINTS`].
 pub fn points(s: &str) -> Result<usize, String> {
-    let n: usize = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("expected a whole number of points (>= 2), got '{s}'"))?;
-    if n < 2 {
-        return Err(format!("at least 2 points are needed, got {n}"));
-    }
-    if n > 10_000_000 {
-        return Err(format!("at most 10000000 points, got {n}"));
-    }
-    Ok(n)
+    poroslide::limits::POINTS
+        .parse(s)
+        .map(|n| n as usize)
+        .map_err(|e| e.to_string())
 }
 
 /// Film, probe and load. Unset values come from the built-in film (`--film`,
@@ -89,31 +70,31 @@ pub struct SetupArgs {
     #[arg(long, default_value = "pdma", help_heading = "Film, probe and load")]
     pub film: String,
     /// Swollen film thickness e0 (e.g. 1.5um).
-    #[arg(long, value_parser = length, help_heading = "Film, probe and load", allow_hyphen_values = true)]
+    #[arg(long, value_parser = Ranged, help_heading = "Film, probe and load", allow_hyphen_values = true)]
     pub thickness: Option<f64>,
     /// Drained oedometric modulus E (e.g. 27MPa).
-    #[arg(long, value_parser = pressure, conflicts_with_all = ["shear_modulus", "poisson_ratio"], help_heading = "Film, probe and load")]
+    #[arg(long, value_parser = Ranged, conflicts_with_all = ["shear_modulus", "poisson_ratio"], help_heading = "Film, probe and load")]
     pub modulus: Option<f64>,
     /// Shear modulus G of the drained network (with --poisson-ratio gives E = 2G(1-ν)/(1-2ν)).
-    #[arg(long, value_parser = pressure, requires = "poisson_ratio", help_heading = "Film, probe and load", allow_hyphen_values = true)]
+    #[arg(long, value_parser = Ranged, requires = "poisson_ratio", help_heading = "Film, probe and load", allow_hyphen_values = true)]
     pub shear_modulus: Option<f64>,
     /// Drained Poisson ratio ν (with --shear-modulus).
     #[arg(long, value_parser = number, requires = "shear_modulus", allow_hyphen_values = true, help_heading = "Film, probe and load")]
     pub poisson_ratio: Option<f64>,
     /// Hydraulic mobility κ = Dp/η in m^4/(N s) (e.g. 9.2e-18).
-    #[arg(long, value_parser = mobility, conflicts_with_all = ["permeability", "viscosity"], help_heading = "Film, probe and load")]
+    #[arg(long, value_parser = Ranged, conflicts_with_all = ["permeability", "viscosity"], help_heading = "Film, probe and load")]
     pub mobility: Option<f64>,
     /// Permeability Dp of the network (e.g. 0.01nm^2; with --viscosity gives κ).
-    #[arg(long, value_parser = permeability, requires = "viscosity", help_heading = "Film, probe and load", allow_hyphen_values = true)]
+    #[arg(long, value_parser = Ranged, requires = "viscosity", help_heading = "Film, probe and load", allow_hyphen_values = true)]
     pub permeability: Option<f64>,
     /// Solvent viscosity η (e.g. 1mPa.s; with --permeability).
-    #[arg(long, value_parser = viscosity, requires = "permeability", help_heading = "Film, probe and load", allow_hyphen_values = true)]
+    #[arg(long, value_parser = Ranged, requires = "permeability", help_heading = "Film, probe and load", allow_hyphen_values = true)]
     pub viscosity: Option<f64>,
     /// Probe (sphere) radius R.
-    #[arg(long, value_parser = length, default_value = "25.9mm", help_heading = "Film, probe and load", allow_hyphen_values = true)]
+    #[arg(long, value_parser = Ranged, default_value = "25.9mm", help_heading = "Film, probe and load", allow_hyphen_values = true)]
     pub radius: f64,
     /// Normal load F.
-    #[arg(long, value_parser = force, default_value = "200mN", help_heading = "Film, probe and load", allow_hyphen_values = true)]
+    #[arg(long, value_parser = Ranged, default_value = "200mN", help_heading = "Film, probe and load", allow_hyphen_values = true)]
     pub load: f64,
 }
 
@@ -186,31 +167,24 @@ pub enum ScopeChoice {
     Axis,
 }
 
-fn edge_band(s: &str) -> Result<f64, String> {
-    let v = number(s)?;
-    if v < 0.0 {
-        return Err(format!(
-            "the edge band must be >= 0 (in units of a0), got {s}"
-        ));
-    }
-    if v > 0.5 {
-        return Err(format!(
-            "the edge band is a fraction of a0 (default 0.01); {s} is larger than half the contact"
-        ));
-    }
-    Ok(v)
+/// `--harmonics`, within [`poroslide::limits::HARMONICS`].
+fn harmonics(s: &str) -> Result<usize, String> {
+    poroslide::limits::HARMONICS
+        .parse(s)
+        .map(|n| n as usize)
+        .map_err(|e| e.to_string())
 }
 
-fn harmonics(s: &str) -> Result<usize, String> {
-    let n: usize = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("expected a whole number of harmonics (>= 1), got '{s}'"))?;
-    if n < 1 {
-        return Err("at least 1 harmonic is needed".to_string());
-    }
-    if n > 200 {
-        return Err(format!("at most 200 harmonics, got {n}"));
+/// `--line-harmonics` of the free line: 1 to 200.
+fn line_harmonics(s: &str) -> Result<usize, String> {
+    let n: usize = s.trim().parse().map_err(|_| {
+        format!(
+            "expected a whole number of harmonics (>= 1), got '{}'",
+            poroslide::limits::shorten(s, 80)
+        )
+    })?;
+    if !(1..=200).contains(&n) {
+        return Err(format!("expected 1 to 200 harmonics, got {n}"));
     }
     Ok(n)
 }
@@ -219,7 +193,7 @@ fn harmonics(s: &str) -> Result<usize, String> {
 #[derive(Debug, Clone, Args)]
 pub struct SolverArgs {
     /// Edge band w̄ in units of a0 over which the contact stress must stay >= 0 (MODEL.md §7, criterion 3).
-    #[arg(long, value_parser = edge_band, default_value = "0.01", allow_hyphen_values = true, help_heading = "Numerical model")]
+    #[arg(long, value_parser = Ranged, default_value = "0.01", allow_hyphen_values = true, help_heading = "Numerical model")]
     pub edge_band: f64,
     /// Where the edge criterion is checked.
     #[arg(
@@ -236,7 +210,7 @@ pub struct SolverArgs {
     #[arg(long, value_parser = line_nodes, default_value = "16", allow_hyphen_values = true, help_heading = "Free line model")]
     pub line_nodes: usize,
     /// Free line (--model free): harmonics of its pore-pressure series (>= line nodes + 8).
-    #[arg(long, value_parser = harmonics, default_value = "60", allow_hyphen_values = true, help_heading = "Free line model")]
+    #[arg(long, value_parser = line_harmonics, default_value = "60", allow_hyphen_values = true, help_heading = "Free line model")]
     pub line_harmonics: usize,
 }
 
@@ -301,15 +275,8 @@ impl SolverArgs {
                 steady_abar,
                 si: self.config(),
             },
-            ModelChoice::Free => {
-                if self.edge_band <= 0.0 {
-                    anyhow::bail!(
-                        "--model free needs an edge band > 0 (got --edge-band {})",
-                        self.edge_band
-                    );
-                }
-                ModelSpec::Free(self.free_config())
-            }
+            // the edge band's range starts above zero (`poroslide::limits::EDGE_BAND`)
+            ModelChoice::Free => ModelSpec::Free(self.free_config()),
         })
     }
 }
@@ -365,37 +332,22 @@ impl PecletRange {
     }
 }
 
-/// A finite pressure of either sign, Pa (the interfacial `τ_0`, `β`).
-pub fn signed_pressure(s: &str) -> Result<f64, String> {
-    parse_quantity(s, QuantityKind::Pressure).map_err(|e| e.to_string())
-}
-
-/// A pure number ≥ 0 (the friction prefactor `c`).
-pub fn prefactor(s: &str) -> Result<f64, String> {
-    let v = number(s)?;
-    if v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("must not be negative, got '{s}'"))
-    }
-}
-
 /// The friction law of MODEL.md §11, `Ft = c · Ft_poro + A τ_i(v)` with
 /// `τ_i(v) = τ_0 + β ln(v/v_ref)`. With none of these options the outputs are
 /// exactly those without the law (no `ft_poro_n`/`ft_interfacial_n` columns).
 #[derive(Debug, Clone, Default, Args)]
 pub struct FrictionArgs {
     /// Interfacial shear stress τ_0 at the reference velocity (e.g. 20kPa): adds A·τ_i(v) to the friction, A the model's contact area (MODEL.md §11).
-    #[arg(long, value_parser = signed_pressure, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+    #[arg(long, value_parser = Ranged, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
     pub interfacial_stress: Option<f64>,
     /// Slope β of the interfacial stress against ln v: τ_i(v) = τ_0 + β ln(v/v_ref) (e.g. 5kPa; default 0).
-    #[arg(long, value_parser = signed_pressure, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+    #[arg(long, value_parser = Ranged, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
     pub interfacial_log_slope: Option<f64>,
     /// Reference velocity v_ref of τ_0 (default 1um/s).
-    #[arg(long, value_parser = velocity, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+    #[arg(long, value_parser = Ranged, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
     pub interfacial_reference_velocity: Option<f64>,
     /// Prefactor c of the poroelastic friction law P28 (default 1).
-    #[arg(long, value_parser = prefactor, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+    #[arg(long, value_parser = Ranged, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
     pub friction_prefactor: Option<f64>,
 }
 
@@ -447,13 +399,10 @@ mod tests {
 
     #[test]
     fn parsers_reject_what_the_contract_lists() {
-        for bad in ["-1mN", "nan", "1e400", "0mN", "5mm", "abc"] {
-            assert!(force(bad).is_err(), "{bad}");
-        }
-        assert!(length("0um").is_err());
-        assert_eq!(length_or_zero("0um").unwrap(), 0.0);
         assert!(points("1").is_err());
         assert!(points("2.5").is_err());
         assert_eq!(points("301").unwrap(), 301);
+        assert!(seed("-1").unwrap_err().contains("the seed"));
+        assert_eq!(seed("18446744073709551615").unwrap(), u64::MAX);
     }
 }

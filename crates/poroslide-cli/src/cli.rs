@@ -32,7 +32,7 @@ pub enum Command {
         #[command(flatten)]
         setup: SetupArgs,
         /// Sliding velocity, to get the Péclet number Pe0 = τ v / a0.
-        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         velocity: Option<f64>,
         /// Machine-readable output (SI units).
         #[arg(long)]
@@ -43,13 +43,13 @@ pub enum Command {
         #[command(flatten)]
         setup: SetupArgs,
         /// Duration of the indentation.
-        #[arg(long, value_parser = args::duration, default_value = "60s", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "60s", allow_hyphen_values = true)]
         duration: f64,
         /// Number of samples, both ends included.
         #[arg(long, value_parser = args::points, default_value = "301", allow_hyphen_values = true)]
         points: usize,
         /// Start from this contact radius instead of first contact.
-        #[arg(long, value_parser = args::length_or_zero, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         initial_radius: Option<f64>,
         #[command(flatten)]
         output: OutputArgs,
@@ -59,16 +59,16 @@ pub enum Command {
         #[command(flatten)]
         setup: SetupArgs,
         /// Sliding velocity v.
-        #[arg(long, value_parser = args::velocity, default_value = "10um/s", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "10um/s", allow_hyphen_values = true)]
         velocity: f64,
         /// Static contact time before sliding starts (indentation from first contact).
-        #[arg(long, value_parser = args::time_or_zero, conflicts_with = "initial_radius", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, conflicts_with = "start_radius", allow_hyphen_values = true)]
         static_time: Option<f64>,
         /// Start sliding from this contact radius instead of after a static time.
-        #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
+        #[arg(long = "initial-radius", id = "start_radius", value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         initial_radius: Option<f64>,
         /// Sliding duration (the series runs from t_sli = 0 to this).
-        #[arg(long, value_parser = args::duration, default_value = "60s", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "60s", allow_hyphen_values = true)]
         duration: f64,
         /// Number of samples, both ends included.
         #[arg(long, value_parser = args::points, default_value = "301", allow_hyphen_values = true)]
@@ -77,7 +77,7 @@ pub enum Command {
         #[arg(long, value_enum, default_value = "auto")]
         model: ModelChoice,
         /// Steady sliding radius a_s for --model approx (e.g. the measured 128um); default: the numerical model's.
-        #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         steady_radius: Option<f64>,
         #[command(flatten)]
         friction: FrictionArgs,
@@ -112,7 +112,7 @@ pub enum Command {
         #[arg(long, value_parser = args::peclet_range, conflicts_with = "velocity", required_unless_present = "velocity", allow_hyphen_values = true)]
         pe0: Option<PecletRange>,
         /// A sliding velocity on the film instead of --pe0: adds a_s in metres and Ft in newtons.
-        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         velocity: Option<f64>,
         /// Points of a Pe0 sweep, both ends included.
         #[arg(long, value_parser = args::points, default_value = "101", allow_hyphen_values = true)]
@@ -135,16 +135,16 @@ pub enum Command {
         #[arg(long, value_parser = args::peclet_range, conflicts_with = "velocity", required_unless_present = "velocity", allow_hyphen_values = true)]
         pe0: Option<PecletRange>,
         /// A sliding velocity on the film instead of --pe0.
-        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         velocity: Option<f64>,
         /// A transient state: reduced radius a/a0 (its rate and shape follow from the model); default the steady state.
-        #[arg(long, value_parser = args::number, allow_hyphen_values = true)]
+        #[arg(long, value_parser = args::Ranged, allow_hyphen_values = true)]
         abar: Option<f64>,
         /// With --abar and --zeta: a fully given state (rate da/dt in a0/τ), fields evaluated without solving.
-        #[arg(long, value_parser = args::number, allow_hyphen_values = true, requires_all = ["abar", "zeta"])]
+        #[arg(long, value_parser = args::Ranged, allow_hyphen_values = true, requires_all = ["abar", "zeta"])]
         abar_dot: Option<f64>,
         /// With --abar and --abar-dot: the contact's rear semi-axis ratio ζ in (0, 1].
-        #[arg(long, value_parser = args::number, allow_hyphen_values = true, requires = "abar_dot")]
+        #[arg(long, value_parser = args::Ranged, allow_hyphen_values = true, requires = "abar_dot")]
         zeta: Option<f64>,
         /// Points along the axis, from the trailing to the leading edge.
         #[arg(long, value_parser = args::points, default_value = "401", allow_hyphen_values = true)]
@@ -184,7 +184,7 @@ pub enum Command {
         #[arg(long, value_parser = args::points, default_value = "60", allow_hyphen_values = true)]
         points: usize,
         /// A static time: adds whether it gives a peak and the peak height Ft_peak/F_s.
-        #[arg(long, value_parser = args::time_or_zero, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         static_time: Option<f64>,
         #[command(flatten)]
         friction: FrictionArgs,
@@ -194,6 +194,13 @@ pub enum Command {
         solver: SolverArgs,
         #[command(flatten)]
         output: OutputArgs,
+    },
+    /// Print the supported range of every dimensional option as a Markdown table (docs/option-ranges.md).
+    #[command(hide = true)]
+    OptionRanges {
+        /// Instead: every numeric option of every subcommand, one a line (subcommand, option, ranged or number).
+        #[arg(long)]
+        list: bool,
     },
     /// Fit measured a(t), Ft(t): indentation, transient, power-law, sliding, campaign.
     Fit(fit::FitCommand),

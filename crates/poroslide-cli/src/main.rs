@@ -10,6 +10,7 @@ mod cli;
 mod command_plots;
 mod commands;
 mod csv_bool;
+mod options;
 mod output;
 
 mod schema;
@@ -19,12 +20,18 @@ use poroslide_figures::{compare_figure, figures, plot};
 
 use std::process::ExitCode;
 
-use clap::Parser;
+use clap::FromArgMatches;
 
 use cli::{Cli, Command};
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match options::command()
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m))
+    {
+        Ok(cli) => cli,
+        Err(e) => return clap_error(e),
+    };
     match execute(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -41,10 +48,44 @@ fn main() -> ExitCode {
             if broken_pipe {
                 return ExitCode::SUCCESS;
             }
-            eprintln!("error: {}{}", one_line(&e), hint(&e));
+            eprintln!(
+                "error: {}{}",
+                poroslide::limits::shorten(&one_line(&e), 400),
+                hint(&e)
+            );
             ExitCode::from(2)
         }
     }
+}
+
+/// A command-line error as one line (`--help` and `--version` print as clap has
+/// them): clap's message without its usage lines, the value it quotes cut to a
+/// readable length.
+fn clap_error(e: clap::Error) -> ExitCode {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let _ = e.print();
+        return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+    }
+    let rendered = e.render().to_string();
+    // clap's message, without the usage and the tip that follow it
+    let mut line = rendered
+        .lines()
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ");
+    if let Some(ContextValue::String(value)) = e.get(ContextKind::InvalidValue) {
+        line = line.replace(value.as_str(), &poroslide::limits::shorten(value, 80));
+    }
+    eprintln!("{}", poroslide::limits::shorten(&line, 400));
+    ExitCode::from(2)
 }
 
 fn one_line(e: &anyhow::Error) -> String {
@@ -193,6 +234,17 @@ fn execute(command: Command) -> anyhow::Result<()> {
             &solver,
             &output,
         ),
+        Command::OptionRanges { list } => {
+            print!(
+                "{}",
+                if list {
+                    options::list()
+                } else {
+                    options::ranges_table()
+                }
+            );
+            Ok(())
+        }
         Command::Fit(command) => commands::fit::run(command),
         Command::Synth(command) => commands::synth::run(command),
         Command::Images(command) => commands::images::run(command),

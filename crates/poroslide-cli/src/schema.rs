@@ -34,8 +34,7 @@ fn line_at(text: &str, at: &KeyPath) -> Option<usize> {
 }
 
 /// A schema error as the CLI reports it: `file:line: message` (the line of the value
-/// looked up in `text`; campaign errors are given without), the library's own errors
-/// as they are.
+/// looked up in `text`), the library's own errors as they are.
 fn schema_error(file: &str, text: Option<&str>, e: SchemaError) -> anyhow::Error {
     match e {
         SchemaError::Invalid { at, message } => match text.and_then(|t| line_at(t, &at)) {
@@ -47,14 +46,37 @@ fn schema_error(file: &str, text: Option<&str>, e: SchemaError) -> anyhow::Error
     }
 }
 
+/// The key of the `key = value` line `line` (from 1) of `text`, if it is one: a
+/// value the deserializer refuses (an integer too large for `points`) is reported
+/// with its key and range.
+fn key_on_line(text: &str, line: usize) -> Option<String> {
+    let (key, _) = text.lines().nth(line.checked_sub(1)?)?.split_once('=')?;
+    let key = key.trim().trim_matches('"');
+    (!key.is_empty() && !key.starts_with('[')).then(|| key.to_string())
+}
+
 /// Deserialize TOML `text` into `T`; a syntax or schema error names `file` and the
-/// line (`file:line: message`).
+/// line (`file:line: message`), and the key of a refused value with its range.
 fn from_toml<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> anyhow::Result<T> {
     toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| line_of(text, s.start));
-        match line {
-            Some(l) => anyhow!("{file}:{l}: {}", e.message().trim()),
-            None => anyhow!("{file}: {}", e.message().trim()),
+        let message = e.message().trim().to_string();
+        let Some(span) = e.span() else {
+            return anyhow!("{file}: {message}");
+        };
+        let line = line_of(text, span.start);
+        let Some(key) = key_on_line(text, line) else {
+            return anyhow!("{file}:{line}: {message}");
+        };
+        let last = key.rsplit('.').next().unwrap_or(&key).trim();
+        let range = match last {
+            "points" => Some(poroslide::limits::POINTS.range_text()),
+            name => poroslide::limits::quantity_named(name).map(|l| l.range_text()),
+        };
+        match range {
+            Some(range) => {
+                anyhow!("{file}:{line}: '{key}': {message} (supported range {range})")
+            }
+            None => anyhow!("{file}:{line}: '{key}': {message}"),
         }
     })
 }
@@ -139,6 +161,51 @@ velocity = "10um/s"
             assert!(e.to_string().contains("no protocol"), "{e}");
         }
 
+        /// `points = 100000000000` aborted on an allocation of 800 GB,
+        /// `points = 18446744073709551615` panicked, `points = 10000000` ran for
+        /// minutes: each is refused with the key, its line and the range.
+        #[test]
+        fn huge_points_are_refused_with_the_key_and_range() {
+            let protocol = "[[segment]]\nkind = \"hold\"\nduration = \"20s\"\n";
+            for points in [
+                "100000000000",
+                "18446744073709551615",
+                "10000000",
+                "-1",
+                "0",
+            ] {
+                let text = format!("title = \"x\"\npoints = {points}\n{protocol}");
+                let e = parse("x.toml", &text).unwrap_err().to_string();
+                assert!(e.starts_with("x.toml:2: 'points': "), "{e}");
+                assert!(e.contains("2 to 1000000"), "{e}");
+            }
+        }
+
+        /// A duration of 1e300 s was accepted and overflowed the sampled times.
+        #[test]
+        fn huge_durations_and_velocities_are_refused_with_the_range() {
+            let e = parse(
+                "x.toml",
+                "[[segment]]\nkind = \"slide\"\nduration = 1e300\nvelocity = \"1um/s\"\n",
+            )
+            .unwrap_err()
+            .to_string();
+            assert_eq!(
+                e,
+                "x.toml:3: 'duration': 1e300 s is outside the supported range 1e-6 to 1e8 s"
+            );
+            let e = parse(
+                "x.toml",
+                "[[segment]]\nkind = \"slide\"\nduration = \"1s\"\nvelocity = \"1e300m/s\"\n",
+            )
+            .unwrap_err()
+            .to_string();
+            assert!(
+                e.starts_with("x.toml:4: 'velocity': 1e300 m/s is outside"),
+                "{e}"
+            );
+        }
+
         #[test]
         fn values_in_runs_and_tables_have_their_lines() {
             let text = "[film]\nthickness = \"-1um\"\n[[run]]\n[[run.segment]]\nkind = \"hold\"\nduration = \"1s\"\n";
@@ -183,11 +250,11 @@ pub mod campaign {
         text: &str,
         fit_force: bool,
     ) -> anyhow::Result<(Vec<CampaignRun>, CampaignOptions)> {
-        let raw: CampaignFile = toml::from_str(text)
-            .map_err(|e| anyhow!("{}: {}", path.display(), e.to_string().replace('\n', " ")))?;
+        let file = path.display().to_string();
+        let raw: CampaignFile = from_toml(&file, text)?;
         let dir = path.parent().unwrap_or(Path::new("."));
         raw.into_inputs(dir, fit_force)
-            .map_err(|e| schema_error(&path.display().to_string(), None, e))
+            .map_err(|e| schema_error(&file, Some(text), e))
     }
 
     #[cfg(test)]
@@ -205,6 +272,20 @@ pub mod campaign {
             assert_eq!(loaded.1.thickness_m, parsed.1.thickness_m);
             assert_eq!(loaded.1.probe_radius_m, parsed.1.probe_radius_m);
             assert_eq!(loaded.0.len(), 3);
+        }
+
+        /// A campaign's `static_time = "1e300s"` was accepted.
+        #[test]
+        fn huge_campaign_times_are_refused_with_the_key_and_line() {
+            let text = "[[run]]\nfile = \"a.csv\"\nkind = \"sliding\"\nload = \"200mN\"\nvelocity = \"1um/s\"\nstatic_time = \"1e300s\"\n";
+            let e = parse(Path::new("c.toml"), text, false)
+                .unwrap_err()
+                .to_string();
+            assert!(e.starts_with("c.toml:6: "), "{e}");
+            assert!(
+                e.contains("static_time: 1e300 s is outside the supported range"),
+                "{e}"
+            );
         }
 
         #[test]

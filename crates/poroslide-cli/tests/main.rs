@@ -4,6 +4,7 @@
 
 mod cli;
 mod context;
+mod extremes;
 mod figures;
 mod fit;
 mod images;

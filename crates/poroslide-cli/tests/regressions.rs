@@ -248,7 +248,7 @@ fn absurd_film_probe_and_load_are_refused_with_their_range() {
     for (args, option) in [
         (
             &["describe", "--load", "1e308N", "--radius", "1e308m"][..],
-            "--radius",
+            "--load",
         ),
         (&["describe", "--modulus", "1e-320Pa"][..], "--modulus"),
         (
@@ -300,7 +300,8 @@ fn sweep_sizes_are_bounded() {
     for cmd in ["steady", "stiction-map"] {
         let out = run(&[cmd, "--pe0", "0.5:100", "--points", "10000000"]);
         assert_eq!(out.status.code(), Some(2), "{cmd}");
-        assert!(stderr(&out).contains("at most 100000"), "{}", stderr(&out));
+        let e = stderr(&out);
+        assert!(e.contains("--points") && e.contains("2 to 1000000"), "{e}");
     }
 }
 
@@ -444,4 +445,111 @@ fn a_radius_column_read_as_metres_with_implausible_values_is_warned_about() {
         "{err}"
     );
     assert!(err.contains("--radius-unit um"), "{err}");
+}
+
+/// Exit 2 with one line containing every one of `needles`.
+fn refuses(args: &[&str], needles: &[&str]) {
+    let out = run(args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+    for needle in needles {
+        assert!(
+            err.contains(needle),
+            "{args:?} should say '{needle}': {err}"
+        );
+    }
+}
+
+/// `describe --modulus -1` said "unexpected argument '-1' found": a negative
+/// number was read as a flag.
+#[test]
+fn negative_values_reach_the_options_check() {
+    refuses(
+        &["describe", "--modulus", "-1"],
+        &["--modulus", "must be positive"],
+    );
+    refuses(
+        &["describe", "--mobility", "-inf"],
+        &["--mobility", "not a finite number"],
+    );
+    refuses(&["field", "--pe0", "6", "--grid", "-5"], &["--grid"]);
+    refuses(
+        &["synth", "indentation", "--seed", "-1"],
+        &["--seed", "whole number"],
+    );
+}
+
+/// `--noise 1e308m`, `--steady-force 1e300N` and `field --abar-dot 1e308` printed
+/// inf; `--edge-band 0` printed NaN in margin_slope: each is now outside its range.
+#[test]
+fn extreme_values_are_outside_the_ranges() {
+    refuses(
+        &["synth", "indentation", "--noise", "1e308m"],
+        &["--noise", "supported range"],
+    );
+    refuses(
+        &["synth", "transient", "--steady-force", "1e300N"],
+        &["--steady-force", "1e-6 to 1e3 N"],
+    );
+    refuses(
+        &[
+            "field",
+            "--pe0",
+            "6",
+            "--abar",
+            "0.9",
+            "--abar-dot",
+            "1e308",
+            "--zeta",
+            "0.95",
+        ],
+        &["--abar-dot", "supported range"],
+    );
+    refuses(&["field", "--pe0", "6", "--abar", "1e-300"], &["--abar"]);
+    refuses(
+        &[
+            "steady",
+            "--pe0",
+            "2:60",
+            "--points",
+            "5",
+            "--edge-band",
+            "0",
+        ],
+        &["--edge-band", "must be positive"],
+    );
+    refuses(
+        &["steady", "--pe0", "6", "--harmonics", "200"],
+        &["--harmonics", "1 to 100"],
+    );
+    refuses(
+        &[
+            "fit",
+            "indentation",
+            "x.csv",
+            "--load",
+            "200mN",
+            "--thickness",
+            "1e300m",
+        ],
+        &["--thickness"],
+    );
+}
+
+/// A plot that could not be written printed `DrawingError(ImageError(IoError(…)))`;
+/// a 100 000-character value was echoed whole.
+#[test]
+fn write_failures_and_long_values_read_as_one_short_line() {
+    let dir = std::env::temp_dir().join(format!("poroslide-plot-{}.png", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    refuses(
+        &["indent", "--points", "5", "--plot", dir.to_str().unwrap()],
+        &["cannot write", "is a directory"],
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+    let long = "7".repeat(100_000);
+    let out = run(&["slide", "--load", &long]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).len() < 600, "{}", stderr(&out).len());
 }

@@ -347,8 +347,8 @@ impl Figure {
     }
 }
 
-fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("plotting failed: {e:?}")
+fn plot_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow!("plotting failed: {e}")
 }
 
 /// PNG resolution unless told otherwise (`--dpi`). Figures are laid out at
@@ -392,6 +392,18 @@ pub fn save(figure: &Figure, path: &Path, dpi: u32) -> anyhow::Result<()> {
                 dir.display()
             );
         }
+    }
+    // the backends report a file they cannot create as a nested debug value: say
+    // what is wrong with the destination before drawing
+    if path.is_dir() {
+        bail!("cannot write '{}': is a directory", path.display());
+    }
+    if let Err(e) = std::fs::OpenOptions::new()
+        .append(true)
+        .create(true)
+        .open(path)
+    {
+        bail!("cannot write '{}': {e}", path.display());
     }
     match format {
         Format::Png => {

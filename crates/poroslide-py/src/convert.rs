@@ -198,7 +198,8 @@ pub fn data_error(py: Python<'_>, e: &DataError) -> PyErr {
         DataError::Malformed { file, line, .. }
         | DataError::NotNumber { file, line, .. }
         | DataError::NotFinite { file, line, .. }
-        | DataError::NotIncreasing { file, line, .. } => (Some(file.as_str()), Some(*line)),
+        | DataError::NotIncreasing { file, line, .. }
+        | DataError::OutOfRange { file, line, .. } => (Some(file.as_str()), Some(*line)),
         DataError::Missing { file }
         | DataError::Io { file, .. }
         | DataError::Empty { file }

@@ -70,6 +70,18 @@ pub enum DataError {
         column: String,
         cell: String,
     },
+    /// A finite value beyond any measurement (a time beyond the longest duration,
+    /// a radius beyond the largest probe, a force beyond the largest load of
+    /// [`crate::limits`]): the fits' scales would overflow.
+    #[error("{file}, line {line}: column '{column}': '{cell}' is outside the supported range -{max:e} to {max:e} {unit}")]
+    OutOfRange {
+        file: String,
+        line: usize,
+        column: String,
+        cell: String,
+        max: f64,
+        unit: &'static str,
+    },
     /// Time does not strictly increase.
     #[error("{file}, line {line}: time is not strictly increasing ({value} s after {previous} s)")]
     NotIncreasing {
@@ -169,6 +181,16 @@ pub(crate) fn require_points(
     }
     Ok(())
 }
+
+/// The largest magnitude of a time cell: the longest duration of
+/// [`crate::limits::DURATION`].
+const TIME_BOUND: (f64, &str) = (crate::limits::DURATION.max, "s");
+/// The largest magnitude of a radius cell: far beyond any contact (a radius in µm
+/// read as metres stays below it and is warned about), small enough that the fits'
+/// powers of it stay finite.
+const RADIUS_BOUND: (f64, &str) = (1e6, "m");
+/// The largest magnitude of a force cell, for the same reasons.
+const FORCE_BOUND: (f64, &str) = (1e6, "N");
 
 /// Read a series from a file (see the module documentation for the format).
 pub fn read_series(path: &Path, options: &ReadOptions) -> Result<Series, DataError> {
@@ -447,7 +469,7 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
     for record in records {
         let record = record.map_err(malformed)?;
         let line = file_line(record.position());
-        let cell = |c: &Column| -> Result<f64, DataError> {
+        let cell = |c: &Column, (max, unit): (f64, &'static str)| -> Result<f64, DataError> {
             let raw = clean(record.get(c.index).unwrap_or(""));
             let owned;
             let s = if separator == b';' && raw.contains(',') && !raw.contains('.') {
@@ -471,9 +493,19 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
                     cell: raw.to_string(),
                 });
             }
+            if v.abs() > max {
+                return Err(DataError::OutOfRange {
+                    file: file.to_string(),
+                    line,
+                    column: c.header.clone(),
+                    cell: crate::limits::shorten(raw, 80),
+                    max,
+                    unit,
+                });
+            }
             Ok(v)
         };
-        let t = cell(&time)?;
+        let t = cell(&time, TIME_BOUND)?;
         let empty = |c: &Column| clean(record.get(c.index).unwrap_or("")).is_empty();
         // a row without a radius (a frame the image measurement could not read) is
         // left out, and said
@@ -494,13 +526,17 @@ pub fn parse_series(text: &str, file: &str, options: &ReadOptions) -> Result<Ser
         }
         series.time_s.push(t);
         if let (Some(c), Some(v)) = (&radius, series.radius_m.as_mut()) {
-            v.push(cell(c)?);
+            v.push(cell(c, RADIUS_BOUND)?);
         }
         if let (Some(c), Some(v)) = (&force, series.force_n.as_mut()) {
-            v.push(cell(c)?);
+            v.push(cell(c, FORCE_BOUND)?);
         }
         if let Some(c) = &radius_stderr {
-            stderr_cells.push(if empty(c) { None } else { Some(cell(c)?) });
+            stderr_cells.push(if empty(c) {
+                None
+            } else {
+                Some(cell(c, RADIUS_BOUND)?)
+            });
         }
     }
     if let Some(c) = &radius_stderr {
@@ -743,6 +779,17 @@ mod tests {
         assert!(matches!(e, DataError::BadUnit { .. }), "{e}");
         let e = read_series(Path::new("/nonexistent/x.csv"), &opts()).unwrap_err();
         assert!(matches!(e, DataError::Missing { .. }));
+    }
+
+    /// Times of ~1e300 s were read, and the indentation fit reported
+    /// `tau = 1.9e292 Gs ± inf`.
+    #[test]
+    fn values_beyond_any_measurement_are_refused_with_the_range() {
+        let e = parse_series("t_s,a_m\n0,1e-4\n1e300,1e-4\n", "f.csv", &opts()).unwrap_err();
+        assert!(matches!(e, DataError::OutOfRange { line: 3, .. }), "{e}");
+        assert!(e.to_string().contains("-1e8 to 1e8 s"), "{e}");
+        let e = parse_series("t_s,a_m\n0,1e-4\n1,1e20\n", "f.csv", &opts()).unwrap_err();
+        assert!(e.to_string().contains("column 'a_m'"), "{e}");
     }
 
     #[test]

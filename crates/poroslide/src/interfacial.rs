@@ -39,8 +39,9 @@ pub enum InterfacialError {
     /// `τ_i(v) < 0` at a velocity the command simulates.
     #[error(
         "interfacial shear stress tau_i(v) = tau_0 + beta ln(v/v_ref) is negative at \
-         v = {velocity_m_per_s:.4e} m/s: tau_i = {stress_pa:.4e} Pa (tau_0 = {stress_0_pa:e} Pa, \
-         beta = {log_slope_pa:e} Pa, v_ref = {reference_velocity_m_per_s:e} m/s); the law must \
+         v = {velocity_m_per_s:.4e} m/s: tau_i = {stress_pa:.4e} Pa (interfacial_stress tau_0 = \
+         {stress_0_pa:e} Pa, interfacial_log_slope beta = {log_slope_pa:e} Pa, \
+         interfacial_reference_velocity v_ref = {reference_velocity_m_per_s:e} m/s); the law must \
          stay >= 0 over the velocities simulated (MODEL.md section 11)"
     )]
     NegativeStress {

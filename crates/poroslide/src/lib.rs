@@ -58,6 +58,7 @@ mod free;
 pub mod images;
 mod interfacial;
 mod interrupt;
+pub mod limits;
 mod model;
 mod numerical;
 mod numerics;

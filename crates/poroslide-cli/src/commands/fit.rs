@@ -166,13 +166,13 @@ enum FitKind {
         /// Data file (CSV with a header; time and contact radius columns).
         file: PathBuf,
         /// Normal load F of the indentation.
-        #[arg(long, value_parser = args::force, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         load: f64,
         /// Probe (sphere) radius R.
-        #[arg(long, value_parser = args::length, default_value = "25.9mm", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "25.9mm", allow_hyphen_values = true)]
         radius: f64,
         /// Swollen film thickness e0.
-        #[arg(long, value_parser = args::length, default_value = "1.5um", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "1.5um", allow_hyphen_values = true)]
         thickness: f64,
         /// Also fit the unknown instant of first contact t0.
         #[arg(long)]
@@ -187,13 +187,13 @@ enum FitKind {
         /// Data file (time since sliding started, contact radius).
         file: PathBuf,
         /// Fix the initial radius a_ini instead of fitting it.
-        #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
+        #[arg(long = "initial-radius", id = "start_radius", value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         initial_radius: Option<f64>,
         /// Poroelastic time τ at this load (with --a0: also report τ a_s²/a0²).
-        #[arg(long, value_parser = args::duration, requires = "a0", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, requires = "a0", allow_hyphen_values = true)]
         tau: Option<f64>,
         /// Equilibrium radius a0 at this load (with --tau).
-        #[arg(long, value_parser = args::length, requires = "tau", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, requires = "tau", allow_hyphen_values = true)]
         a0: Option<f64>,
         #[command(flatten)]
         columns: ColumnArgs,
@@ -206,19 +206,19 @@ enum FitKind {
         #[arg(required = true)]
         files: Vec<PathBuf>,
         /// Steady values are the average from this sliding time on (default: the last 20 % of each series).
-        #[arg(long, value_parser = args::time_or_zero, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         steady_from: Option<f64>,
         /// Steady radius a_s, if known (same for every file).
-        #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         steady_radius: Option<f64>,
         /// Steady friction F_s, if known (same for every file).
-        #[arg(long, value_parser = args::force, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         steady_force: Option<f64>,
         /// Interfacial share s = A_s τ_i / F_s of the steady friction (e.g. a sliding fit's interfacial_share): also report the exponent the mixed law (1 − s)(a/a_s)^(9/2) + s (a/a_s)² predicts for these data (MODEL.md §11).
-        #[arg(long, value_parser = args::number, conflicts_with = "interfacial_stress", allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+        #[arg(long, value_parser = args::Ranged, conflicts_with = "interfacial_stress", allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
         interfacial_share: Option<f64>,
         /// Sliding velocity of the runs, for τ_i(v) with --interfacial-stress (default v_ref).
-        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true, help_heading = "Friction law (MODEL.md §11)")]
         velocity: Option<f64>,
         /// With --interfacial-stress: s = π a_s² τ_i(v) / F_s per file.
         #[command(flatten)]
@@ -233,13 +233,13 @@ enum FitKind {
         /// Data file (sliding time t_sli, or total time t_tot; contact radius; optionally friction).
         file: PathBuf,
         /// Normal load F.
-        #[arg(long, value_parser = args::force, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         load: f64,
         /// Sliding velocity v.
-        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         velocity: f64,
         /// Static contact time before sliding.
-        #[arg(long, value_parser = args::time_or_zero, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         static_time: f64,
         #[command(flatten)]
         film: ModelFitArgs,
@@ -279,16 +279,16 @@ enum FitKind {
 #[derive(Debug, Clone, Args)]
 pub struct ModelFitArgs {
     /// Probe (sphere) radius R.
-    #[arg(long, value_parser = args::length, default_value = "25.9mm", allow_hyphen_values = true, help_heading = "Model fit")]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "25.9mm", allow_hyphen_values = true, help_heading = "Model fit")]
     radius: f64,
     /// Swollen film thickness e0.
-    #[arg(long, value_parser = args::length, default_value = "1.5um", allow_hyphen_values = true, help_heading = "Model fit")]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "1.5um", allow_hyphen_values = true, help_heading = "Model fit")]
     thickness: f64,
     /// Starting modulus E (default: the PDMA film's).
-    #[arg(long, value_parser = args::pressure, allow_hyphen_values = true, help_heading = "Model fit")]
+    #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true, help_heading = "Model fit")]
     start_modulus: Option<f64>,
     /// Starting mobility κ in m^4/(N s) (default: the PDMA film's).
-    #[arg(long, value_parser = args::mobility, allow_hyphen_values = true, help_heading = "Model fit")]
+    #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true, help_heading = "Model fit")]
     start_mobility: Option<f64>,
     /// Also fit the friction force with a free prefactor.
     #[arg(long, help_heading = "Model fit")]

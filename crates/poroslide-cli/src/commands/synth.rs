@@ -10,8 +10,8 @@ use super::common::check_friction;
 use crate::args::{self, FrictionArgs, SetupArgs, SolverArgs};
 use crate::output::{open_output, si, write_csv};
 use poroslide::{
-    parse_quantity, synthetic_indentation, synthetic_sliding, synthetic_transient,
-    MeasurementNoise, Protocol, QuantityKind, RelaxationLaw,
+    synthetic_indentation, synthetic_sliding, synthetic_transient, MeasurementNoise, Protocol,
+    RelaxationLaw,
 };
 
 /// Write synthetic noisy data from the model.
@@ -28,13 +28,13 @@ enum SynthKind {
         #[command(flatten)]
         setup: SetupArgs,
         /// Duration of the record.
-        #[arg(long, value_parser = args::duration, default_value = "60s", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "60s", allow_hyphen_values = true)]
         duration: f64,
         /// Number of samples (uniform, from duration/points to duration).
         #[arg(long, value_parser = args::points, default_value = "200", allow_hyphen_values = true)]
         points: usize,
         /// Instant of first contact within the record.
-        #[arg(long, value_parser = args::time_or_zero, default_value = "0s", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "0s", allow_hyphen_values = true)]
         time_offset: f64,
         #[command(flatten)]
         noise: NoiseArgs,
@@ -44,19 +44,19 @@ enum SynthKind {
         #[command(flatten)]
         setup: SetupArgs,
         /// Sliding velocity v.
-        #[arg(long, value_parser = args::velocity, default_value = "45um/s", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "45um/s", allow_hyphen_values = true)]
         velocity: f64,
         /// Static contact time before sliding.
-        #[arg(long, value_parser = args::time_or_zero, default_value = "5s", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "5s", allow_hyphen_values = true)]
         static_time: f64,
         /// Sliding duration (samples from 0 to this).
-        #[arg(long, value_parser = args::duration, default_value = "60s", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "60s", allow_hyphen_values = true)]
         duration: f64,
         /// Number of samples, both ends included.
         #[arg(long, value_parser = args::points, default_value = "200", allow_hyphen_values = true)]
         points: usize,
         /// Standard deviation of the friction noise.
-        #[arg(long, value_parser = force_or_zero, default_value = "0N", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "0N", allow_hyphen_values = true)]
         force_noise: f64,
         #[command(flatten)]
         friction: FrictionArgs,
@@ -68,28 +68,28 @@ enum SynthKind {
     /// A sliding transient under the relaxation law P34 (columns t_sli_s, t_tot_s, a_m, ft_n = F_s (a/a_s)^(9/2)).
     Transient {
         /// Steady radius a_s.
-        #[arg(long, value_parser = args::length, default_value = "128um", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "128um", allow_hyphen_values = true)]
         steady_radius: f64,
         /// Relaxation time τ_s.
-        #[arg(long, value_parser = args::duration, default_value = "7s", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "7s", allow_hyphen_values = true)]
         relaxation_time: f64,
         /// Initial radius a_ini (below a_s: undershoot; above: overshoot).
-        #[arg(long, value_parser = args::length, default_value = "110um", allow_hyphen_values = true)]
+        #[arg(long = "initial-radius", id = "start_radius", value_parser = crate::args::Ranged, default_value = "110um", allow_hyphen_values = true)]
         initial_radius: f64,
         /// Steady friction F_s.
-        #[arg(long, value_parser = args::force, default_value = "30mN", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "30mN", allow_hyphen_values = true)]
         steady_force: f64,
         /// Duration (samples from 0 to this).
-        #[arg(long, value_parser = args::duration, default_value = "40s", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "40s", allow_hyphen_values = true)]
         duration: f64,
         /// Number of samples, both ends included.
         #[arg(long, value_parser = args::points, default_value = "200", allow_hyphen_values = true)]
         points: usize,
         /// Standard deviation of the friction noise.
-        #[arg(long, value_parser = force_or_zero, default_value = "0N", allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, default_value = "0N", allow_hyphen_values = true)]
         force_noise: f64,
         /// Sliding velocity, for the interfacial stress τ_i(v) (needed with --interfacial-log-slope; default v_ref).
-        #[arg(long, value_parser = args::velocity, allow_hyphen_values = true)]
+        #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         velocity: Option<f64>,
         /// With the friction law: Ft = c F_s (a/a_s)^(9/2) + π a² τ_i(v), F_s the poroelastic part.
         #[command(flatten)]
@@ -103,24 +103,14 @@ enum SynthKind {
 #[derive(Debug, Clone, Args)]
 pub struct NoiseArgs {
     /// Standard deviation of the contact-radius noise (white, Gaussian).
-    #[arg(long, value_parser = args::length_or_zero, default_value = "0.5um", allow_hyphen_values = true)]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "0.5um", allow_hyphen_values = true)]
     noise: f64,
     /// Seed of the noise generator.
-    #[arg(long, default_value_t = 7)]
+    #[arg(long, value_parser = crate::args::seed, default_value = "7")]
     seed: u64,
     /// Write the CSV to this file instead of standard output.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
-}
-
-/// Force ≥ 0, N.
-fn force_or_zero(s: &str) -> Result<f64, String> {
-    let v = parse_quantity(s, QuantityKind::Force).map_err(|e| e.to_string())?;
-    if v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("must not be negative, got '{s}'"))
-    }
 }
 
 /// The `#` line recording the friction law's truth (MODEL.md §11).

@@ -38,7 +38,7 @@ const FWHM_PER_SIGMA: f64 = 2.354_820_045_030_949;
 #[non_exhaustive]
 pub enum OpticsError {
     /// A field is out of its domain.
-    #[error("optics: {field} = {value} is out of range, expected {expected}")]
+    #[error("optics: {field} = {} is out of range, expected {expected}", crate::limits::readable(*.value))]
     OutOfRange {
         field: &'static str,
         value: f64,

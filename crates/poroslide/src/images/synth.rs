@@ -47,7 +47,7 @@ pub const MAX_COUNTS: f64 = 4095.0;
 #[non_exhaustive]
 pub enum SynthError {
     /// An input is out of its domain.
-    #[error("synthetic frame {frame:?}: {field} = {value} is out of range, expected {expected}")]
+    #[error("synthetic frame {frame:?}: {field} = {} is out of range, expected {expected}", crate::limits::readable(*.value))]
     OutOfRange {
         frame: Option<usize>,
         field: &'static str,

@@ -84,8 +84,11 @@ impl NumericalConfig {
                 expected,
             })
         };
-        if self.harmonics < 1 || self.harmonics > 200 {
-            return bad("harmonics", self.harmonics as f64, "1 ≤ harmonics ≤ 200");
+        if crate::limits::HARMONICS
+            .check(self.harmonics as u64)
+            .is_err()
+        {
+            return bad("harmonics", self.harmonics as f64, "1 ≤ harmonics ≤ 100");
         }
         if self.collocation_points < self.harmonics + 2 || self.collocation_points > 20_000 {
             return bad(

@@ -16,7 +16,7 @@ pub enum ParameterError {
     #[error("{name} must be a finite positive number, got {value:e}")]
     NotPositive { name: &'static str, value: f64 },
     /// A drained Poisson ratio outside (-1, 1/2).
-    #[error("poisson ratio must lie in (-1, 0.5) for a drained network, got {value}")]
+    #[error("poisson ratio must lie in (-1, 0.5) for a drained network, got {}", crate::limits::readable(*.value))]
     PoissonRatio { value: f64 },
     /// Unknown built-in film.
     #[error("unknown film '{name}'; known films: {known}")]
@@ -52,14 +52,21 @@ pub enum ParameterError {
 /// 1 µN–1 kN, probe radii 1 µm–10 m, film thicknesses 1 nm–1 cm (and below the
 /// probe radius), moduli 1 Pa–1 TPa, mobilities 1e-30–1e-6 m⁴/(N·s). Far wider
 /// than any hydrogel experiment, and narrow enough that every scale (a0, τ, the
-/// pressure scale, Pe0) is a finite, normal number.
-pub const DOMAIN: [(&str, f64, f64, &str); 5] = [
-    ("load", 1e-6, 1e3, "N"),
-    ("radius", 1e-6, 10.0, "m"),
-    ("thickness", 1e-9, 1e-2, "m"),
-    ("modulus", 1.0, 1e12, "Pa"),
-    ("mobility", 1e-30, 1e-6, "m^4/(N s)"),
-];
+/// pressure scale, Pe0) is a finite, normal number. The ranges are those of
+/// [`crate::limits`], where the CLI's options and the files' keys find them too.
+pub const DOMAIN: [(&str, f64, f64, &str); 5] = {
+    use crate::limits::{LOAD, MOBILITY, MODULUS, RADIUS, THICKNESS};
+    const fn row(l: crate::limits::Limit) -> (&'static str, f64, f64, &'static str) {
+        (l.name, l.min, l.max, l.unit)
+    }
+    [
+        row(LOAD),
+        row(RADIUS),
+        row(THICKNESS),
+        row(MODULUS),
+        row(MOBILITY),
+    ]
+};
 
 /// `value`, positive and within its [`DOMAIN`] range.
 fn in_domain(name: &'static str, value: f64) -> Result<f64, ParameterError> {

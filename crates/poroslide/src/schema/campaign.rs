@@ -10,10 +10,8 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::{KeyPath, SchemaError};
-use crate::{
-    parse_quantity, read_series, CampaignOptions, CampaignRun, ColumnChoice, QuantityKind,
-    ReadOptions, RunKind,
-};
+use crate::limits::{self, Limit};
+use crate::{read_series, CampaignOptions, CampaignRun, ColumnChoice, ReadOptions, RunKind};
 
 /// A campaign file as written, before validation.
 #[derive(Debug, Deserialize)]
@@ -51,17 +49,17 @@ pub struct CampaignEntry {
     force_unit: Option<String>,
 }
 
-/// A quantity with a unit, positive (a time may be zero); `what` names it in errors.
-fn quantity(value: &str, kind: QuantityKind, what: &str, at: KeyPath) -> Result<f64, SchemaError> {
-    let v = parse_quantity(value, kind)
-        .map_err(|e| SchemaError::at(at.clone(), format!("{what}: {e}")))?;
-    if v < 0.0 || (v == 0.0 && kind != QuantityKind::Time) {
-        return Err(SchemaError::at(
-            at,
-            format!("{what} must be positive, got '{value}'"),
-        ));
-    }
-    Ok(v)
+/// A quantity with a unit, checked against the range of `limit` (the range of
+/// its key, [`crate::limits`]); `what` names it in errors.
+fn quantity(value: &str, limit: &Limit, what: &str, at: KeyPath) -> Result<f64, SchemaError> {
+    limit
+        .parse(value)
+        .map_err(|e| SchemaError::at(at, format!("{what}: {e}")))
+}
+
+/// The range of the key `name` (every quantity key of the file has one).
+fn range(name: &str) -> &'static Limit {
+    limits::quantity_named(name).expect("every quantity key of the campaign has a range")
 }
 
 impl CampaignFile {
@@ -82,7 +80,7 @@ impl CampaignFile {
         for (i, r) in self.run.iter().enumerate() {
             let at = root.key("run").index(i);
             let what = |s: &str| format!("run {} ({}): {s}", i + 1, r.file);
-            let load = quantity(&r.load, QuantityKind::Force, &what("load"), at.key("load"))?;
+            let load = quantity(&r.load, &limits::LOAD, &what("load"), at.key("load"))?;
             let kind = match r.kind.trim().to_lowercase().as_str() {
                 "indentation" => RunKind::Indentation,
                 "sliding" => {
@@ -95,13 +93,13 @@ impl CampaignFile {
                     RunKind::Sliding {
                         velocity_m_per_s: quantity(
                             v,
-                            QuantityKind::Velocity,
+                            &limits::VELOCITY,
                             &what("velocity"),
                             at.key("velocity"),
                         )?,
                         static_time_s: quantity(
                             ts,
-                            QuantityKind::Time,
+                            range("static_time"),
                             &what("static_time"),
                             at.key("static_time"),
                         )?,
@@ -144,34 +142,20 @@ impl CampaignFile {
         }
         let mut numerical = crate::NumericalConfig::default();
         if let Some(w) = self.edge_band {
-            if !(w > 0.0 && w <= 0.5) {
-                return Err(SchemaError::at(
-                    root.key("edge_band"),
-                    format!("edge_band must be in (0, 0.5], got {w}"),
-                ));
-            }
-            numerical.edge_band = w;
+            numerical.edge_band = limits::EDGE_BAND
+                .check(w)
+                .map_err(|e| SchemaError::at(root.key("edge_band"), format!("edge_band: {e}")))?;
         }
-        let optional = |s: &Option<String>, kind, key: &'static str| {
+        let optional = |s: &Option<String>, key: &'static str| {
             s.as_deref()
-                .map(|s| quantity(s, kind, key, root.key(key)))
+                .map(|s| quantity(s, range(key), key, root.key(key)))
                 .transpose()
         };
         let options = CampaignOptions {
-            thickness_m: optional(&self.thickness, QuantityKind::Length, "thickness")?
-                .unwrap_or(1.5e-6),
-            probe_radius_m: optional(&self.radius, QuantityKind::Length, "radius")?
-                .unwrap_or(25.9e-3),
-            start_modulus_pa: optional(
-                &self.start_modulus,
-                QuantityKind::Pressure,
-                "start_modulus",
-            )?,
-            start_mobility_m4_per_n_s: optional(
-                &self.start_mobility,
-                QuantityKind::Mobility,
-                "start_mobility",
-            )?,
+            thickness_m: optional(&self.thickness, "thickness")?.unwrap_or(1.5e-6),
+            probe_radius_m: optional(&self.radius, "radius")?.unwrap_or(25.9e-3),
+            start_modulus_pa: optional(&self.start_modulus, "start_modulus")?,
+            start_mobility_m4_per_n_s: optional(&self.start_mobility, "start_mobility")?,
             fit_edge_band: self.fit_edge_band,
             model: crate::ModelSpec::Si(numerical),
             interrupt: crate::Interrupt::default(),

@@ -41,6 +41,7 @@
 use serde::Deserialize;
 
 use super::{KeyPath, SchemaError};
+use crate::limits::{self, Limit};
 use crate::{
     parse_quantity, ContactSetup, Film, ParameterError, Protocol, QuantityKind, Segment,
     PAPER_LOAD_N, PAPER_PROBE_RADIUS_M,
@@ -163,40 +164,20 @@ fn quantity(q: &Q, at: &KeyPath, key: &str, kind: QuantityKind) -> Result<f64, S
     }
 }
 
-/// A positive quantity of `kind` under the key `key` of the table at `table`.
-fn positive(
-    q: &Q,
-    table: &KeyPath,
-    key: &'static str,
-    kind: QuantityKind,
-) -> Result<f64, SchemaError> {
-    let at = table.key(key);
-    let v = quantity(q, &at, key, kind)?;
-    if v <= 0.0 {
-        return Err(SchemaError::at(
-            at,
-            format!("'{key}' must be positive, got {v}"),
-        ));
-    }
-    Ok(v)
+/// The quantity under the key `limit.name` of the table at `table`, read with its
+/// unit and checked against its supported range ([`crate::limits`]).
+fn limited(q: &Q, table: &KeyPath, limit: &'static Limit) -> Result<f64, SchemaError> {
+    let key = limit.name;
+    let value = match q {
+        QuantityText::Number(v) => limit.check(*v),
+        QuantityText::Text(s) => limit.parse(s),
+    };
+    value.map_err(|e| SchemaError::at(table.key(key), format!("'{key}': {e}")))
 }
 
-/// A quantity of `kind` at least zero under the key `key` of the table at `table`.
-fn non_negative(
-    q: &Q,
-    table: &KeyPath,
-    key: &'static str,
-    kind: QuantityKind,
-) -> Result<f64, SchemaError> {
-    let at = table.key(key);
-    let v = quantity(q, &at, key, kind)?;
-    if v < 0.0 {
-        return Err(SchemaError::at(
-            at,
-            format!("'{key}' must not be negative, got {v}"),
-        ));
-    }
-    Ok(v)
+/// The range of the key `name` (every quantity key of the file has one).
+fn range(name: &str) -> &'static Limit {
+    limits::quantity_named(name).expect("every quantity key of the schema has a range")
 }
 
 /// The segments of one protocol; `list` is at `at`, `where_` names it in errors.
@@ -219,7 +200,7 @@ fn segments(
                 .ok_or_else(|| here(format!("a '{kind}' segment needs the key '{key}'")))
         };
         let load = match &s.load {
-            Some(q) => Some(positive(q, &table, "load", QuantityKind::Force)?),
+            Some(q) => Some(limited(q, &table, &limits::LOAD)?),
             None => None,
         };
         let segment = match kind {
@@ -230,13 +211,13 @@ fn segments(
                     ));
                 }
                 let duration = need(&s.duration, "duration")?;
-                Segment::hold(positive(&duration, &table, "duration", QuantityKind::Time)?)
+                Segment::hold(limited(&duration, &table, &limits::DURATION)?)
             }
             "slide" => {
                 let duration = need(&s.duration, "duration")?;
-                let duration = positive(&duration, &table, "duration", QuantityKind::Time)?;
+                let duration = limited(&duration, &table, &limits::DURATION)?;
                 let velocity = need(&s.velocity, "velocity")?;
-                let velocity = positive(&velocity, &table, "velocity", QuantityKind::Velocity)?;
+                let velocity = limited(&velocity, &table, &limits::VELOCITY)?;
                 Segment::slide(duration, velocity)
             }
             "load" => {
@@ -270,13 +251,13 @@ fn film(f: Option<&FilmTable>) -> Result<Film, SchemaError> {
         return Ok(Film::pdma());
     };
     let at = KeyPath::root().key("film");
-    let positive_of =
-        |q: &Option<Q>, key, kind| q.as_ref().map(|q| positive(q, &at, key, kind)).transpose();
+    let limited_of =
+        |q: &Option<Q>, key| q.as_ref().map(|q| limited(q, &at, range(key))).transpose();
     let spec = crate::FilmSpec {
         preset: f.preset.clone(),
-        thickness_m: positive_of(&f.thickness, "thickness", QuantityKind::Length)?,
-        modulus_pa: positive_of(&f.modulus, "modulus", QuantityKind::Pressure)?,
-        shear_modulus_pa: positive_of(&f.shear_modulus, "shear_modulus", QuantityKind::Pressure)?,
+        thickness_m: limited_of(&f.thickness, "thickness")?,
+        modulus_pa: limited_of(&f.modulus, "modulus")?,
+        shear_modulus_pa: limited_of(&f.shear_modulus, "shear_modulus")?,
         poisson_ratio: f
             .poisson_ratio
             .as_ref()
@@ -289,11 +270,14 @@ fn film(f: Option<&FilmTable>) -> Result<Film, SchemaError> {
                 )
             })
             .transpose()?,
-        mobility_m4_per_n_s: positive_of(&f.mobility, "mobility", QuantityKind::Mobility)?,
-        permeability_m2: positive_of(&f.permeability, "permeability", QuantityKind::Permeability)?,
-        viscosity_pa_s: positive_of(&f.viscosity, "viscosity", QuantityKind::Viscosity)?,
+        mobility_m4_per_n_s: limited_of(&f.mobility, "mobility")?,
+        permeability_m2: limited_of(&f.permeability, "permeability")?,
+        viscosity_pa_s: limited_of(&f.viscosity, "viscosity")?,
     };
     spec.resolve().map_err(|e| {
+        if let ParameterError::PoissonRatio { .. } = e {
+            return SchemaError::at(at.key("poisson_ratio"), format!("'poisson_ratio': {e}"));
+        }
         SchemaError::file(match e {
             ParameterError::UnknownFilm { .. } => format!("[film] preset: {e}"),
             ParameterError::Conflict {
@@ -326,11 +310,11 @@ impl ExperimentFile {
         let (radius, load) = match &self.probe {
             Some(p) => (
                 match &p.radius {
-                    Some(q) => positive(q, &probe_at, "radius", QuantityKind::Length)?,
+                    Some(q) => limited(q, &probe_at, &limits::RADIUS)?,
                     None => PAPER_PROBE_RADIUS_M,
                 },
                 match &p.load {
-                    Some(q) => positive(q, &probe_at, "load", QuantityKind::Force)?,
+                    Some(q) => limited(q, &probe_at, &limits::LOAD)?,
                     None => PAPER_LOAD_N,
                 },
             ),
@@ -338,7 +322,7 @@ impl ExperimentFile {
         };
         let setup = ContactSetup::new(film, radius, load)?;
         let default_initial = match &self.initial_radius {
-            Some(q) => non_negative(q, &root, "initial_radius", QuantityKind::Length)?,
+            Some(q) => limited(q, &root, range("initial_radius"))?,
             None => 0.0,
         };
         let mut runs = Vec::new();
@@ -366,7 +350,7 @@ impl ExperimentFile {
                     let at = root.key("run").index(i);
                     let name = r.name.clone().unwrap_or_else(|| format!("run{}", i + 1));
                     let initial = match &r.initial_radius {
-                        Some(q) => non_negative(q, &at, "initial_radius", QuantityKind::Length)?,
+                        Some(q) => limited(q, &at, range("initial_radius"))?,
                         None => default_initial,
                     };
                     let list = segments(&r.segment, &at.key("segment"), &format!("run '{name}'"))?;
@@ -381,45 +365,32 @@ impl ExperimentFile {
                 }
             }
         }
-        let points = match self.points {
-            Some(n) if n < 2 => {
-                return Err(SchemaError::at(
-                    root.key("points"),
-                    format!("'points' must be at least 2, got {n}"),
-                ))
-            }
-            Some(n) => Some(n as usize),
-            None => None,
-        };
+        let points = self
+            .points
+            .map(|n| {
+                limits::POINTS
+                    .check_signed(n)
+                    .map_err(|e| SchemaError::at(root.key("points"), format!("'points': {e}")))
+            })
+            .transpose()?
+            .map(|n| n as usize);
         let steady_radius_m = match &self.steady_radius {
-            Some(q) => Some(positive(q, &root, "steady_radius", QuantityKind::Length)?),
+            Some(q) => Some(limited(q, &root, range("steady_radius"))?),
             None => None,
         };
-        let signed = |q: &Option<Q>, key: &'static str| {
+        let key = |q: &Option<Q>, key: &str| {
             q.as_ref()
-                .map(|q| quantity(q, &root.key(key), key, QuantityKind::Pressure))
+                .map(|q| limited(q, &root, range(key)))
                 .transpose()
         };
         let friction = FrictionKeys {
-            interfacial_stress_pa: signed(&self.interfacial_stress, "interfacial_stress")?,
-            interfacial_log_slope_pa: signed(&self.interfacial_log_slope, "interfacial_log_slope")?,
-            interfacial_reference_velocity_m_per_s: self
-                .interfacial_reference_velocity
-                .as_ref()
-                .map(|q| {
-                    positive(
-                        q,
-                        &root,
-                        "interfacial_reference_velocity",
-                        QuantityKind::Velocity,
-                    )
-                })
-                .transpose()?,
-            friction_prefactor: self
-                .friction_prefactor
-                .as_ref()
-                .map(|q| non_negative(q, &root, "friction_prefactor", QuantityKind::Dimensionless))
-                .transpose()?,
+            interfacial_stress_pa: key(&self.interfacial_stress, "interfacial_stress")?,
+            interfacial_log_slope_pa: key(&self.interfacial_log_slope, "interfacial_log_slope")?,
+            interfacial_reference_velocity_m_per_s: key(
+                &self.interfacial_reference_velocity,
+                "interfacial_reference_velocity",
+            )?,
+            friction_prefactor: key(&self.friction_prefactor, "friction_prefactor")?,
         };
         let friction = (friction != FrictionKeys::default()).then_some(friction);
         Ok(Experiment {
@@ -477,6 +448,10 @@ mod tests {
         );
         let e = experiment(r#"{"points": 1, "segment": [{"kind": "hold", "duration": "1s"}]}"#)
             .unwrap_err();
-        assert!(e.to_string().contains("'points' must be at least 2"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("'points': expected a whole number from 2 to"),
+            "{e}"
+        );
     }
 }

@@ -35,22 +35,22 @@ pub struct MeasureArgs {
     /// The stack: a multi-page TIFF, a folder of TIFF/PNG frames (natural order: frame_2 before frame_10), or a glob ('frames/*.png').
     stack: PathBuf,
     /// Pixel size in the object plane (e.g. 0.95um).
-    #[arg(long, value_parser = args::length, allow_hyphen_values = true)]
+    #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
     pixel_size: f64,
     /// Time between frames (frame i at start + i·interval).
-    #[arg(long, value_parser = args::duration, required_unless_present = "frame_times", conflicts_with = "frame_times", allow_hyphen_values = true)]
+    #[arg(long, value_parser = crate::args::Ranged, required_unless_present = "frame_times", conflicts_with = "frame_times", allow_hyphen_values = true)]
     frame_interval: Option<f64>,
     /// A CSV file of frame times instead of --frame-interval (a time column: t_s, time (s), ...; one row per frame).
     #[arg(long, value_name = "FILE")]
     frame_times: Option<PathBuf>,
     /// Time of the first frame (with --frame-interval).
-    #[arg(long, value_parser = args::time_or_zero, default_value = "0s", allow_hyphen_values = true)]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "0s", allow_hyphen_values = true)]
     start_time: f64,
     /// Probe (sphere) radius R.
-    #[arg(long, value_parser = args::length, default_value = "25.9mm", allow_hyphen_values = true)]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "25.9mm", allow_hyphen_values = true)]
     radius: f64,
     /// Swollen film thickness e0 (its reflection is part of the background).
-    #[arg(long, value_parser = args::length, default_value = "1.5um", allow_hyphen_values = true)]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "1.5um", allow_hyphen_values = true)]
     thickness: f64,
     /// Direction of sliding in the image, degrees from +x (columns) towards +y (rows), or auto (from the contact's asymmetry).
     #[arg(long, value_parser = super::direction, default_value = "auto", allow_hyphen_values = true)]

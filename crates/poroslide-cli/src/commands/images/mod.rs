@@ -38,10 +38,10 @@ pub fn run(command: ImagesCommand) -> anyhow::Result<()> {
 #[derive(Debug, Clone, Args)]
 pub struct OpticsArgs {
     /// Centre wavelength of the lamp × camera spectrum.
-    #[arg(long, value_parser = args::length, default_value = "550nm", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "550nm", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
     pub wavelength: f64,
     /// Full width at half maximum of the spectrum (white light ≈ 100 nm).
-    #[arg(long, value_parser = args::length_or_zero, default_value = "100nm", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "100nm", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
     pub bandwidth: f64,
     /// Illumination numerical aperture INA.
     #[arg(long, value_parser = args::number, default_value = "0.4", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
@@ -74,9 +74,33 @@ impl OpticsArgs {
             film_thickness_m,
         })
         .map_err(|e| {
-            anyhow::anyhow!("optics (--wavelength, --bandwidth, --illumination-na, --n-*): {e}")
+            let poroslide::images::optics::OpticsError::OutOfRange { field, .. } = &e else {
+                return anyhow::anyhow!("optics: {e}");
+            };
+            anyhow::anyhow!("{}: {e}", option_of(field))
         })
     }
+}
+
+/// The command-line option of a field of the library's optics or camera (the
+/// fields their range errors name).
+pub fn option_of(field: &str) -> String {
+    let option = match field {
+        "wavelength_m" => "wavelength",
+        "bandwidth_fwhm_m" => "bandwidth",
+        "substrate_index" => "n-glass",
+        "film_index" => "n-gel",
+        "water_index" => "n-water",
+        "sphere_index" => "n-sphere",
+        "psf_sigma_px" => "psf-sigma",
+        "dark_offset_counts" => "dark-offset",
+        "gain_counts_per_electron" => "gain",
+        "read_noise_counts" => "read-noise",
+        "illumination_gradient" => "gradient",
+        "pixel_size_m" => "pixel-size",
+        other => return format!("--{}", other.replace('_', "-")),
+    };
+    format!("--{option}")
 }
 
 /// `--frame-size 600x400` or `600`: width × height in pixels.

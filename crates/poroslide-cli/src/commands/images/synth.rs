@@ -39,16 +39,16 @@ pub struct SynthArgs {
     #[command(flatten)]
     setup: SetupArgs,
     /// Sliding velocity; without it the run is a static indentation from first contact.
-    #[arg(long, value_parser = args::velocity, allow_hyphen_values = true, help_heading = "Protocol")]
+    #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true, help_heading = "Protocol")]
     velocity: Option<f64>,
     /// Static contact time before sliding (with --velocity).
-    #[arg(long, value_parser = args::time_or_zero, requires = "velocity", conflicts_with = "initial_radius", allow_hyphen_values = true, help_heading = "Protocol")]
+    #[arg(long, value_parser = crate::args::Ranged, requires = "velocity", conflicts_with = "start_radius", allow_hyphen_values = true, help_heading = "Protocol")]
     static_time: Option<f64>,
     /// Start sliding from this contact radius (with --velocity).
-    #[arg(long, value_parser = args::length, requires = "velocity", allow_hyphen_values = true, help_heading = "Protocol")]
+    #[arg(long = "initial-radius", id = "start_radius", value_parser = crate::args::Ranged, requires = "velocity", allow_hyphen_values = true, help_heading = "Protocol")]
     initial_radius: Option<f64>,
     /// Duration of the record: the indentation, or the sliding from its onset.
-    #[arg(long, value_parser = args::duration, default_value = "60s", allow_hyphen_values = true, help_heading = "Protocol")]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "60s", allow_hyphen_values = true, help_heading = "Protocol")]
     duration: f64,
     /// Number of frames (indentation: at duration·i/N, i = 1..N; sliding: uniform from 0 to the duration).
     #[arg(long, value_parser = frames, default_value = "61", help_heading = "Protocol")]
@@ -59,7 +59,7 @@ pub struct SynthArgs {
     #[command(flatten)]
     solver: SolverArgs,
     /// Pixel size in the object plane.
-    #[arg(long, value_parser = args::length, default_value = "0.95um", allow_hyphen_values = true, help_heading = "Camera")]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "0.95um", allow_hyphen_values = true, help_heading = "Camera")]
     pixel_size: f64,
     /// Frame size in pixels, N or WxH.
     #[arg(long, value_parser = super::frame_size, default_value = "600", help_heading = "Camera")]
@@ -92,7 +92,7 @@ pub struct SynthArgs {
     #[arg(long, default_value_t = 6, help_heading = "Camera")]
     dust: usize,
     /// Seed of the camera noise and dust.
-    #[arg(long, default_value_t = 1, help_heading = "Camera")]
+    #[arg(long, value_parser = crate::args::seed, default_value = "1", help_heading = "Camera")]
     seed: u64,
     #[command(flatten)]
     optics: OpticsArgs,
@@ -202,6 +202,12 @@ const CHUNK: usize = 32;
 
 /// Run `poroslide images synth`.
 pub fn run(a: &SynthArgs) -> anyhow::Result<()> {
+    if a.static_time == Some(0.0) {
+        anyhow::bail!(
+            "--static-time: an image needs a contact at its first frame: give a static time > 0 \
+             (0 slides from first contact, a = 0)"
+        );
+    }
     let (points, what) = simulate(a)?;
     let (width, height) = a.frame_size;
     let (x0, y0) = a
@@ -227,7 +233,12 @@ pub fn run(a: &SynthArgs) -> anyhow::Result<()> {
         },
         seed: a.seed,
     };
-    config.validate()?;
+    config.validate().map_err(|e| match &e {
+        poroslide::images::synth::SynthError::OutOfRange { field, .. } => {
+            anyhow::anyhow!("{}: {e}", super::option_of(field))
+        }
+        _ => anyhow::Error::from(e),
+    })?;
     let mut writer = TiffStackWriter::create(&a.out)?;
     let mut truth: Vec<GroundTruth> = Vec::with_capacity(contacts.len());
     let (bar, tick) = progress(contacts.len());
