@@ -356,8 +356,8 @@ def _solver(
     if harmonics is not None:
         if isinstance(harmonics, bool) or not isinstance(harmonics, (int, np.integer)):
             raise InvalidInputError(f"harmonics: expected a whole number, got {harmonics!r}")
-        if not 1 <= int(harmonics) <= 200:
-            raise InvalidInputError(f"harmonics: expected 1 to 200, got {harmonics}")
+        if not 1 <= int(harmonics) <= 100:
+            raise InvalidInputError(f"harmonics: expected 1 to 100, got {harmonics}")
         changes.update(harmonics=int(harmonics), collocation_points=6 * (int(harmonics) + 1))
     if edge_scope is not None:
         changes["edge_scope"] = edge_scope
