@@ -61,6 +61,7 @@ pub mod free;
 pub mod images;
 pub mod interfacial;
 mod interrupt;
+pub mod limits;
 pub mod model;
 pub mod numerical;
 mod numerics;
