@@ -3,7 +3,9 @@
 //! error has a non-empty message.
 //! The runs' data files are looked up next to a campaign file in a directory that
 //! does not exist (so they are missing unless given as absolute paths); inputs that
-//! name device or kernel files are skipped, since reading `/dev/zero` never ends.
+//! name device or kernel files are skipped, since reading `/dev/zero` never ends, and
+//! so are those with a recursive glob `**` (an image stack named as `/**/*` would walk
+//! the whole file system).
 #![no_main]
 
 use std::path::Path;
@@ -13,7 +15,7 @@ use poroslide::RunKind;
 use poroslide::schema::campaign::CampaignFile;
 
 fuzz_target!(|text: &str| {
-    if ["/dev", "/proc", "/sys"].iter().any(|d| text.contains(d)) {
+    if ["/dev", "/proc", "/sys", "**"].iter().any(|d| text.contains(d)) {
         return;
     }
     let dir = Path::new("/nonexistent-poroslide-fuzz");

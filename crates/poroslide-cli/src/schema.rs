@@ -44,6 +44,7 @@ fn schema_error(file: &str, text: Option<&str>, e: SchemaError) -> anyhow::Error
         },
         SchemaError::Parameter(e) => e.into(),
         SchemaError::Data(e) => e.into(),
+        SchemaError::Stack(e) => e.into(),
     }
 }
 

@@ -112,6 +112,7 @@ fn synth_then_measure_recovers_the_radii_and_fit_reads_the_csv() {
         "zeta_stderr",
         "center_x_px",
         "center_y_px",
+        "sliding_direction_deg",
         "area_m2",
         "fringe_contrast",
         "residual",
@@ -143,6 +144,77 @@ fn synth_then_measure_recovers_the_radii_and_fit_reads_the_csv() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("\"tau_s\""));
+}
+
+/// `fit campaign --json` of the campaign file `toml` written into `dir`.
+fn fit_campaign(dir: &Path, name: &str, toml: &str) -> serde_json::Value {
+    let file = dir.join(name);
+    std::fs::write(&file, toml).unwrap();
+    let o = poroslide(&["fit", "campaign", s(&file), "--json"]);
+    assert!(o.status.success(), "{name}: {}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).unwrap()
+}
+
+#[test]
+fn a_campaign_naming_a_stack_fits_as_its_measured_csv() {
+    let dir = scratch("campaign");
+    let (_, _) = synth_indentation(&dir, 8);
+    let o = poroslide(&[
+        "images",
+        "measure",
+        s(&dir.join("stack.tif")),
+        "--pixel-size",
+        "0.95um",
+        "--frame-interval",
+        "3.75s",
+        "--start-time",
+        "3.75s",
+        "--sliding-direction",
+        "0",
+        "--out",
+        s(&dir.join("measured.csv")),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let from_csv = fit_campaign(
+        &dir,
+        "csv.toml",
+        "[[run]]\nfile = \"measured.csv\"\nkind = \"indentation\"\nload = \"200mN\"\n",
+    );
+    let from_stack = fit_campaign(
+        &dir,
+        "stack.toml",
+        "[[run]]\nkind = \"indentation\"\nload = \"200mN\"\n\
+         [run.stack]\npath = \"stack.tif\"\npixel_size = \"0.95um\"\n\
+         frame_interval = \"3.75s\"\nstart_time = \"3.75s\"\nsliding_direction = 0\n",
+    );
+    for key in [
+        "modulus_pa",
+        "modulus_stderr_pa",
+        "mobility_m4_per_n_s",
+        "mobility_stderr_m4_per_n_s",
+        "rms_residual_m",
+    ] {
+        let (a, b) = (from_csv[key].as_f64(), from_stack[key].as_f64());
+        assert!(a.is_some() && a == b, "{key}: {a:?} (csv) vs {b:?} (stack)");
+    }
+    // the same points, weighted alike (the CSV's radii are weighted by a_stderr_m: an
+    // unweighted stack fit would differ in every digit above)
+    assert_eq!(from_csv["points"], from_stack["points"]);
+    // a stack's options are checked by name
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "[[run]]\nkind = \"indentation\"\nload = \"200mN\"\n\
+         [run.stack]\npath = \"stack.tif\"\npixel_size = \"0.95um\"\n",
+    )
+    .unwrap();
+    let o = poroslide(&["fit", "campaign", s(&bad)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("frame_interval and frame_times"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]

@@ -15,6 +15,9 @@ pub struct Marks {
     pub contact_line_px: Vec<(f64, f64)>,
     /// The apex (centre of the fringes).
     pub apex_px: Option<(f64, f64)>,
+    /// An arrow from the first point to the second: the sliding direction the contact
+    /// line's angles are measured from (given or estimated).
+    pub direction_arrow_px: Option<[(f64, f64); 2]>,
     /// Circles about the apex of these radii: the fitted fringe radii.
     pub fringe_radii_px: Vec<f64>,
     /// Pixel size, m (for the scale bar).
@@ -71,6 +74,33 @@ pub fn write(path: &Path, frame: &Frame, marks: &Marks) -> anyhow::Result<()> {
             points.push(points[0]);
             root.draw(&PathElement::new(points, RED.stroke_width(line_width)))
                 .map_err(draw_err)?;
+        }
+        if let Some([tail, head]) = marks.direction_arrow_px {
+            let (dx, dy) = (head.0 - tail.0, head.1 - tail.1);
+            let length = dx.hypot(dy);
+            if length > 0.0 {
+                // two barbs at ±25° from the shaft, a fifth of its length
+                let barb = |turn: f64| {
+                    let (c, s) = (turn.cos(), turn.sin());
+                    let k = -0.2;
+                    (
+                        head.0 + k * (c * dx - s * dy),
+                        head.1 + k * (s * dx + c * dy),
+                    )
+                };
+                let head_turn = 25f64.to_radians();
+                for seg in [
+                    [tail, head],
+                    [head, barb(head_turn)],
+                    [head, barb(-head_turn)],
+                ] {
+                    root.draw(&PathElement::new(
+                        vec![px(seg[0]), px(seg[1])],
+                        GREEN.stroke_width(line_width),
+                    ))
+                    .map_err(draw_err)?;
+                }
+            }
         }
         if let Some(apex) = marks.apex_px {
             let (x, y) = px(apex);

@@ -23,6 +23,7 @@ RETURNS = {
     "make_figures": "List[str]",
     "measure_contact": "str",
     "stack_frame_count": "int",
+    "synth_images": "Tuple[Any, Dict[str, Any], List[str]]",
 }
 
 lines = [

@@ -174,6 +174,7 @@ pub fn schema_error(py: Python<'_>, file: &str, e: SchemaError) -> PyErr {
         SchemaError::Invalid { at, message } => invalid(py, format!("{file}: {at}: {message}")),
         SchemaError::Parameter(e) => parameter_error(py, &e),
         SchemaError::Data(e) => data_error(py, &e),
+        SchemaError::Stack(e) => crate::images::stack_error(py, &e),
     }
 }
 

@@ -5,11 +5,15 @@ use std::path::{Path, PathBuf};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray3};
 use poroslide::images::measure::{MeasureConfig, Method, Roi, SlidingDirection};
 use poroslide::images::optics::{Optics, OpticsSpec};
+use poroslide::images::simulated::{LineModel, SimulationError, SynthRun};
 use poroslide::images::stack::{
     contour_rows, measure_stack, ContourRow, Correction, Stack, StackError,
 };
+use poroslide::images::synth::{contacts_from_series, render_stack, Camera, SynthConfig};
 use poroslide::images::Frame;
+use poroslide::SlideStart;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use serde::Serialize;
 
 use crate::convert::{error, invalid};
@@ -28,6 +32,8 @@ pub fn stack_error(py: Python<'_>, e: &StackError) -> PyErr {
         | StackError::Empty { path }
         | StackError::NotAnImage { path }
         | StackError::FlatNotAboveDark { path, .. }
+        | StackError::FrameTimesCount { path, .. }
+        | StackError::NothingMeasured { path, .. }
         | StackError::NothingToWrite { path } => (Some(path), None),
         _ => (None, None),
     };
@@ -67,6 +73,25 @@ fn read_stack<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>
     Ok(flat.reshape([n, h, w])?.into_any())
 }
 
+/// `(wavelength, bandwidth, INA, n_glass, n_gel, n_water, n_sphere)` in SI.
+type OpticsTuple = (f64, f64, f64, f64, f64, f64, f64);
+
+/// The optics of `tuple` with the film thickness, validated by the library.
+fn optics_of(py: Python<'_>, tuple: OpticsTuple, thickness_m: f64) -> PyResult<Optics> {
+    let (wavelength_m, bandwidth_fwhm_m, illumination_na, n0, n1, n2, n3) = tuple;
+    Optics::new(OpticsSpec {
+        wavelength_m,
+        bandwidth_fwhm_m,
+        illumination_na,
+        substrate_index: n0,
+        film_index: n1,
+        water_index: n2,
+        sphere_index: n3,
+        film_thickness_m: thickness_m,
+    })
+    .map_err(|e| invalid(py, format!("optics: {e}")))
+}
+
 /// What `measure_contact` gives back, as JSON text (exact floats).
 #[derive(Serialize)]
 struct Measured<'a> {
@@ -94,22 +119,11 @@ fn measure_contact(
     roi: Option<(usize, usize, usize, usize)>,
     method: &str,
     level: f64,
-    optics: (f64, f64, f64, f64, f64, f64, f64),
+    optics: OpticsTuple,
     dark: Option<PathBuf>,
     flat: Option<PathBuf>,
 ) -> PyResult<String> {
-    let (wavelength_m, bandwidth_fwhm_m, illumination_na, n0, n1, n2, n3) = optics;
-    let optics = Optics::new(OpticsSpec {
-        wavelength_m,
-        bandwidth_fwhm_m,
-        illumination_na,
-        substrate_index: n0,
-        film_index: n1,
-        water_index: n2,
-        sphere_index: n3,
-        film_thickness_m: thickness_m,
-    })
-    .map_err(|e| invalid(py, format!("optics: {e}")))?;
+    let optics = optics_of(py, optics, thickness_m)?;
     let method = match method {
         "model" => Method::Model,
         "threshold" if level > 0.0 && level < 1.0 => Method::Threshold { level },
@@ -204,10 +218,164 @@ fn stack_frame_count(py: Python<'_>, path: PathBuf) -> PyResult<usize> {
         .map_err(|e| stack_error(py, &e))
 }
 
+/// `(psf_sigma_px, background_counts, dark_offset_counts, read_noise_counts,
+/// gain_counts_per_electron, illumination_gradient, dust_specks)`.
+type CameraTuple = (f64, f64, f64, f64, f64, f64, usize);
+
+/// The run of a synthetic stack: an indentation without `velocity`, else sliding
+/// after `static_time` or from `initial_radius`, with the SI or free line (`model`).
+fn synth_run(
+    py: Python<'_>,
+    duration_s: f64,
+    velocity: Option<f64>,
+    static_time: Option<f64>,
+    initial_radius: Option<f64>,
+    model: &str,
+    config: Option<&Bound<'_, PyDict>>,
+) -> PyResult<SynthRun> {
+    let Some(velocity_m_per_s) = velocity else {
+        if static_time.is_some() || initial_radius.is_some() || model != "si" {
+            return Err(invalid(
+                py,
+                "static_time, initial_radius, model: only with velocity (an indentation has none)",
+            ));
+        }
+        return Ok(SynthRun::Indentation { duration_s });
+    };
+    let start = match (static_time, initial_radius) {
+        (Some(_), Some(_)) => {
+            return Err(invalid(
+                py,
+                "static_time, initial_radius: give one or the other, not both",
+            ))
+        }
+        (_, Some(a_i)) => SlideStart::InitialRadius(a_i),
+        (t, None) => SlideStart::StaticTime(t.unwrap_or(0.0)),
+    };
+    let line = match model {
+        "si" => LineModel::Si(match config {
+            None => poroslide::NumericalConfig::default(),
+            Some(d) => crate::convert::config_from_dict(py, d)?,
+        }),
+        "free" => LineModel::Free(crate::simulate::free_config(py, config)?),
+        other => {
+            return Err(invalid(
+                py,
+                format!("model: expected 'si' or 'free', got '{other}'"),
+            ))
+        }
+    };
+    Ok(SynthRun::Sliding {
+        velocity_m_per_s,
+        start,
+        duration_s,
+        line,
+    })
+}
+
+/// A synthetic stack (MODEL.md §12), as `poroslide images synth` renders it, to the
+/// same bits: the run of [`synth_run`] on the setup, `frames` frames of
+/// `width × height` px seen through `optics` and the camera, the apex at `apex`
+/// (default the frame's centre). Returns `(frames (n, h, w) float32, truth columns,
+/// warnings)`.
+#[pyfunction]
+#[pyo3(signature = (setup_si, duration, frames, velocity, static_time, initial_radius, model, config, pixel_size_m, width, height, apex, sliding_direction_rad, camera, seed, optics))]
+#[allow(clippy::too_many_arguments)]
+fn synth_images<'py>(
+    py: Python<'py>,
+    setup_si: (f64, f64, f64, f64, f64),
+    duration: f64,
+    frames: usize,
+    velocity: Option<f64>,
+    static_time: Option<f64>,
+    initial_radius: Option<f64>,
+    model: &str,
+    config: Option<&Bound<'py, PyDict>>,
+    pixel_size_m: f64,
+    width: usize,
+    height: usize,
+    apex: Option<(f64, f64)>,
+    sliding_direction_rad: f64,
+    camera: CameraTuple,
+    seed: u64,
+    optics: OpticsTuple,
+) -> PyResult<(Bound<'py, PyAny>, Py<PyDict>, Vec<String>)> {
+    let (thickness_m, modulus_pa, mobility, radius_m, load_n) = setup_si;
+    let setup = crate::convert::setup(py, thickness_m, modulus_pa, mobility, radius_m, load_n)?;
+    if !(2..=100_000).contains(&frames) {
+        return Err(invalid(
+            py,
+            format!("frames: expected 2 to 100000 frames, got {frames}"),
+        ));
+    }
+    if !((16..=8192).contains(&width) && (16..=8192).contains(&height)) {
+        return Err(invalid(
+            py,
+            format!("frame_size: frame sides must be 16 to 8192 pixels, got {width} x {height}"),
+        ));
+    }
+    let run = synth_run(
+        py,
+        duration,
+        velocity,
+        static_time,
+        initial_radius,
+        model,
+        config,
+    )?;
+    let (psf, background, dark, read_noise, gain, gradient, dust) = camera;
+    let config = SynthConfig {
+        width,
+        height,
+        pixel_size_m,
+        probe_radius_m: radius_m,
+        optics: optics_of(py, optics, thickness_m)?,
+        camera: Camera {
+            psf_sigma_px: psf,
+            background_counts: background,
+            dark_offset_counts: dark,
+            gain_counts_per_electron: gain,
+            read_noise_counts: read_noise,
+            illumination_gradient: gradient,
+            dust_specks: dust,
+            ..Camera::default()
+        },
+        seed,
+    };
+    config.validate().map_err(|e| invalid(py, e.to_string()))?;
+    let (x0, y0) = apex.unwrap_or(((width as f64 - 1.0) / 2.0, (height as f64 - 1.0) / 2.0));
+    let record = crate::convert::interruptible(py, |_| run.simulate(&setup, frames))?
+        .map_err(|e| simulation_error(py, &e))?;
+    let contacts = contacts_from_series(record.points, x0, y0, sliding_direction_rad);
+    let rendered = py
+        .detach(|| render_stack(&contacts, &config))
+        .map_err(|e| invalid(py, e.to_string()))?;
+    let n = rendered.len();
+    let mut counts = Vec::with_capacity(n * width * height);
+    let mut truth = Vec::with_capacity(n);
+    for (frame, t) in rendered {
+        counts.extend_from_slice(frame.counts());
+        truth.push(t);
+    }
+    let array = PyArray1::from_vec(py, counts).reshape([n, height, width])?;
+    let columns = crate::convert::columns(py, &truth)?;
+    Ok((array.into_any(), columns, record.warnings))
+}
+
+/// A simulation failure as the matching Python exception.
+fn simulation_error(py: Python<'_>, e: &SimulationError) -> PyErr {
+    match e {
+        SimulationError::Protocol(p) => crate::convert::protocol_error(py, p),
+        SimulationError::Model(m) => crate::convert::model_error(py, m),
+        other => invalid(py, other.to_string()),
+    }
+}
+
 /// Register the image functions.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_stack, m)?)?;
     m.add_function(wrap_pyfunction!(measure_contact, m)?)?;
     m.add_function(wrap_pyfunction!(stack_frame_count, m)?)?;
+    m.add_function(wrap_pyfunction!(synth_images, m)?)?;
     Ok(())
 }

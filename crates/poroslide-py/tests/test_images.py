@@ -88,3 +88,50 @@ def test_measure_contact_matches_the_cli_json(tmp_path, cli):
         ps.measure_contact(frames, pixel_size="0.95um")
     with pytest.raises(ps.InvalidInputError):
         ps.measure_contact(np.zeros((2, 2, 2, 2)), pixel_size="0.95um", frame_interval="1s")
+
+
+def _truth_columns(text):
+    lines = [line for line in text.splitlines() if not line.startswith("#")]
+    header = lines[0].split(",")
+    rows = [[float(c) for c in line.split(",")] for line in lines[1:]]
+    return {h: np.array([r[i] for r in rows]) for i, h in enumerate(header)}
+
+
+def test_synth_images_renders_the_cli_stack_to_the_bit(tmp_path, cli):
+    stack, truth = tmp_path / "stack.tif", tmp_path / "truth.csv"
+    args = ("--velocity", "45um/s", "--static-time", "20s", "--duration", "4s", "--frames", "3",
+            "--frame-size", "240x200", "--pixel-size", "1.5um", "--sliding-direction", "30",
+            "--seed", "11", "--n-gel", "1.45")
+    cli("images", "synth", "--out", str(stack), "--truth", str(truth), *args)
+    s = ps.synth_images(velocity="45um/s", static_time="20s", duration="4s", frames=3,
+                        frame_size=(240, 200), pixel_size="1.5um", sliding_direction=30,
+                        seed=11, n_gel=1.45)
+    assert s.frames.shape == (3, 200, 240) and s.frames.dtype == np.float32
+    np.testing.assert_array_equal(s.frames, ps.read_stack(stack))
+    expected = _truth_columns(truth.read_text())
+    assert list(s.truth) == list(expected)
+    for key, column in expected.items():
+        np.testing.assert_array_equal(s.truth[key], column, err_msg=key)
+    assert s.truth["zeta"][-1] < 1.0  # sliding: the rear has receded
+    assert list(s.to_pandas().columns) == list(expected)
+    # an indentation by default, and bad options by name
+    assert len(ps.synth_images(duration="10s", frames=2, frame_size=64, pixel_size="4um")) == 2
+    with pytest.raises(ps.InvalidInputError, match="frames"):
+        ps.synth_images(frames=1)
+    with pytest.raises(ps.InvalidInputError, match="model"):
+        ps.synth_images(velocity="10um/s", model="ellipse")
+
+
+def test_a_campaign_naming_a_stack_fits_as_the_cli_fits_it(tmp_path, cli, cli_json):
+    cli("images", "synth", "--out", str(tmp_path / "stack.tif"), "--duration", "30s",
+        "--frames", "6", "--seed", "3")
+    campaign = tmp_path / "campaign.toml"
+    campaign.write_text(
+        '[[run]]\nkind = "indentation"\nload = "200mN"\n'
+        '[run.stack]\npath = "stack.tif"\npixel_size = "0.95um"\n'
+        'frame_interval = "5s"\nstart_time = "5s"\nsliding_direction = 0\n'
+    )
+    assert ps.fit_campaign(campaign).to_dict() == cli_json("fit", "campaign", str(campaign))
+    campaign.write_text(campaign.read_text().replace('frame_interval = "5s"\n', ""))
+    with pytest.raises(ps.PoroslideError, match="frame_interval and frame_times"):
+        ps.fit_campaign(campaign)

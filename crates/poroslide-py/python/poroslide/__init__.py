@@ -26,7 +26,7 @@ from ._fit import (
     fit_sliding,
     fit_transient,
 )
-from ._images import ContactMeasurement, measure_contact, read_stack
+from ._images import ContactMeasurement, SyntheticStack, measure_contact, read_stack, synth_images
 from ._series import Series, read_series
 from ._setup import Contact, Film, NumericalConfig, Quantity, friction_args, quantity
 from ._simulate import (
@@ -90,6 +90,8 @@ __all__ = [
     "read_stack",
     "measure_contact",
     "ContactMeasurement",
+    "synth_images",
+    "SyntheticStack",
     "steady",
     "synth_indentation",
     "synth_sliding",

@@ -1,4 +1,5 @@
-"""Contact images (RICM, MODEL.md §12): reading image stacks."""
+"""Contact images (RICM, MODEL.md §12): reading image stacks, measuring the contact
+in them, and rendering synthetic ones."""
 
 from __future__ import annotations
 
@@ -10,13 +11,13 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _native
-from ._fit import _path
-from ._setup import Quantity, quantity
+from ._fit import _opt, _path
+from ._setup import Contact, NumericalConfig, Quantity, quantity
 from .errors import InvalidInputError
 
 PathLike = Union[str, "os.PathLike[str]"]
 
-__all__ = ["ContactMeasurement", "measure_contact", "read_stack"]
+__all__ = ["ContactMeasurement", "SyntheticStack", "measure_contact", "read_stack", "synth_images"]
 
 
 def read_stack(path: PathLike) -> np.ndarray:
@@ -38,8 +39,8 @@ def read_stack(path: PathLike) -> np.ndarray:
 
 _COLUMNS = (
     "frame", "t_s", "a_m", "a_stderr_m", "rear_radius_m", "rear_radius_stderr_m", "zeta",
-    "zeta_stderr", "center_x_px", "center_y_px", "area_m2", "fringe_contrast", "residual",
-    "flags",
+    "zeta_stderr", "center_x_px", "center_y_px", "sliding_direction_deg", "area_m2",
+    "fringe_contrast", "residual", "flags",
 )
 
 
@@ -49,7 +50,8 @@ class ContactMeasurement:
     Every column is an attribute: ``frame`` (int array), ``flags`` (a list of
     strings, flag names joined by ``|``) and float arrays ``t_s``, ``a_m``,
     ``a_stderr_m``, ``rear_radius_m``, ``rear_radius_stderr_m``, ``zeta``,
-    ``zeta_stderr``, ``center_x_px``, ``center_y_px``, ``area_m2``,
+    ``zeta_stderr``, ``center_x_px``, ``center_y_px``, ``sliding_direction_deg`` (the
+    leading edge's direction in the image, given or estimated), ``area_m2``,
     ``fringe_contrast``, ``residual`` (NaN where a frame has no value; ``to_dict()``
     has None there, as the CLI's JSON). ``contours`` holds the contact lines as arrays
     ``frame``, ``theta_deg``, ``rho_m``, ``rho_stderr_m``; ``warnings`` the frames
@@ -181,3 +183,139 @@ def measure_contact(
         None if flat is None else _path(flat, "flat"),
     )
     return ContactMeasurement(json.loads(text))
+
+
+_TRUTH = ("frame", "t_s", "a_m", "rear_radius_m", "zeta", "center_x_px", "center_y_px", "area_m2")
+
+
+class SyntheticStack:
+    """A synthetic stack of :func:`synth_images`: ``frames``, a ``(n, height, width)``
+    float32 array of whole camera counts (the pages of ``poroslide images synth``'s
+    TIFF, to the bit), ``truth``, the ground truth per frame as numpy arrays under the
+    ``--truth`` CSV's headers (``frame``, ``t_s``, ``a_m``, ``rear_radius_m``,
+    ``zeta``, ``center_x_px``, ``center_y_px``, ``area_m2``), and ``warnings`` of the
+    simulation. ``to_pandas()`` gives the truth table.
+    """
+
+    def __init__(self, frames: np.ndarray, truth: Dict[str, Any], warnings: List[str]) -> None:
+        self.frames: np.ndarray = frames
+        self.truth: Dict[str, np.ndarray] = {
+            k: np.asarray(truth[k], dtype=np.int64 if k == "frame" else float) for k in _TRUTH
+        }
+        self.warnings: List[str] = list(warnings)
+
+    def __len__(self) -> int:
+        return int(self.frames.shape[0])
+
+    def to_pandas(self) -> Any:
+        """The ground truth as a pandas DataFrame, one column per ``--truth`` column."""
+        import pandas as pd  # type: ignore[import-untyped,unused-ignore]
+
+        return pd.DataFrame(dict(self.truth))
+
+    def __repr__(self) -> str:
+        n, h, w = self.frames.shape
+        return f"SyntheticStack({n} frames of {w} x {h} px)"
+
+
+def _count(value: Any, name: str, low: int, high: int) -> int:
+    """A whole number from ``low`` to ``high`` (no bools)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not low <= int(value) <= high:
+        raise InvalidInputError(f"{name}: expected a whole number from {low} to {high}, got {value!r}")
+    return int(value)
+
+
+def synth_images(
+    contact: Optional[Contact] = None,
+    *,
+    velocity: Optional[Quantity] = None,
+    static_time: Optional[Quantity] = None,
+    initial_radius: Optional[Quantity] = None,
+    duration: Quantity = "60s",
+    frames: int = 61,
+    model: str = "si",
+    config: Optional[NumericalConfig] = None,
+    pixel_size: Quantity = "0.95um",
+    frame_size: Union[int, Tuple[int, int]] = 600,
+    apex: Optional[Tuple[float, float]] = None,
+    sliding_direction: float = 0.0,
+    psf_sigma: float = 1.0,
+    background_counts: float = 900.0,
+    dark_offset: float = 100.0,
+    read_noise: float = 2.0,
+    gain: float = 0.25,
+    gradient: float = 0.05,
+    dust: int = 6,
+    seed: int = 1,
+    wavelength: Quantity = "550nm",
+    bandwidth: Quantity = "100nm",
+    illumination_na: float = 0.4,
+    n_glass: float = 1.52,
+    n_gel: float = 1.42,
+    n_water: float = 1.333,
+    n_sphere: float = 1.51,
+) -> SyntheticStack:
+    """A synthetic RICM stack of a simulated run, rendered through the optics of
+    MODEL.md §12 as ``poroslide images synth`` renders it (the same library
+    renderer: the same counts to the bit for the same options).
+
+    - ``contact``: film, probe and load (default the paper's: PDMA, 25.9 mm, 200 mN);
+    - without ``velocity``: a static indentation from first contact, frame ``i`` at
+      ``duration·i/frames`` (i = 1..frames); with it, sliding at ``velocity`` after
+      ``static_time`` (or from ``initial_radius``), frames uniform from the onset of
+      sliding to ``duration``, the contact line of ``model`` "si" (§7) or "free"
+      (§10; edge band and scope from ``config``);
+    - the camera: ``pixel_size``, ``frame_size`` (N or (width, height) px),
+      ``apex`` (x, y px; default the frame's centre), ``sliding_direction`` (degrees
+      from +x towards +y), ``psf_sigma`` (px), ``background_counts``,
+      ``dark_offset``, ``read_noise`` (counts), ``gain`` (counts per photo-electron),
+      ``gradient`` (illumination change across the frame), ``dust`` (specks),
+      ``seed``;
+    - the optics: ``wavelength``, ``bandwidth``, ``illumination_na`` and the indices.
+
+    Returns a :class:`SyntheticStack`. Raises :class:`InvalidInputError` for a bad
+    option (named), the simulation's errors as :func:`slide` does.
+    """
+    c = Contact() if contact is None else contact
+    if not isinstance(c, Contact):
+        raise InvalidInputError(f"contact: expected a poroslide.Contact, got {type(c).__name__}")
+    if config is not None and not isinstance(config, NumericalConfig):
+        raise InvalidInputError(f"config: expected a poroslide.NumericalConfig, got {type(config).__name__}")
+    if isinstance(frame_size, tuple):
+        if len(frame_size) != 2:
+            raise InvalidInputError(f"frame_size: expected N or (width, height), got {frame_size!r}")
+        width, height = (_count(v, "frame_size", 16, 8192) for v in frame_size)
+    else:
+        width = height = _count(frame_size, "frame_size", 16, 8192)
+    if apex is not None:
+        if len(apex) != 2:
+            raise InvalidInputError(f"apex: expected (x, y) in pixels, got {apex!r}")
+        apex = (float(apex[0]), float(apex[1]))
+    camera = (
+        float(psf_sigma), float(background_counts), float(dark_offset), float(read_noise),
+        float(gain), float(gradient), _count(dust, "dust", 0, 10_000),
+    )
+    optics = (
+        quantity(wavelength, "length", "wavelength"),
+        quantity(bandwidth, "length", "bandwidth", "non-negative"),
+        float(illumination_na), float(n_glass), float(n_gel), float(n_water), float(n_sphere),
+    )
+    array, truth, warnings = _native.synth_images(
+        c._args(),
+        quantity(duration, "time", "duration"),
+        _count(frames, "frames", 2, 100_000),
+        _opt(velocity, "velocity", "velocity"),
+        _opt(static_time, "time", "static_time", "non-negative"),
+        _opt(initial_radius, "length", "initial_radius"),
+        str(model),
+        None if config is None else config._native(),
+        quantity(pixel_size, "length", "pixel_size"),
+        width,
+        height,
+        apex,
+        math.radians(float(sliding_direction)),
+        camera,
+        _count(seed, "seed", 0, 2**64 - 1),
+        optics,
+    )
+    return SyntheticStack(array, truth, warnings)

@@ -6,11 +6,13 @@
 //! |---|---|---|
 //! | [`optics`] | layers, reflectance `R(h)`, spectrum and aperture | §12 |
 //! | [`synth`] | synthetic stacks with ground truth | §12 |
+//! | [`simulated`] | the simulated experiment a synthetic stack shows | §5, §7, §10 |
 //! | [`measure`] | apex, front radius, rear radius, contact line per frame | §12 |
 //! | [`stack`] | reading and writing image stacks (TIFF, PNG) | — |
 
 pub mod measure;
 pub mod optics;
+pub mod simulated;
 pub mod stack;
 pub mod synth;
 

@@ -9,6 +9,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+use super::stack::StackEntry;
 use super::{KeyPath, SchemaError};
 use crate::{
     parse_quantity, read_series, CampaignOptions, CampaignRun, ColumnChoice, QuantityKind,
@@ -34,11 +35,15 @@ pub struct CampaignFile {
     run: Vec<CampaignEntry>,
 }
 
-/// One `[[run]]`: a data file, its kind, load and columns.
+/// One `[[run]]`: a data file (or an image stack, [`StackEntry`]), its kind, load and
+/// columns.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CampaignEntry {
-    file: String,
+    /// The radius (and force) data file, relative to the campaign file.
+    file: Option<String>,
+    /// An image stack measured for the radii instead of `file`.
+    stack: Option<StackEntry>,
     kind: String,
     load: String,
     velocity: Option<String>,
@@ -78,10 +83,29 @@ impl CampaignFile {
         }
         let root = KeyPath::root();
         let fit_force = fit_force || self.fit_force;
+        let optional = |s: &Option<String>, kind, key: &'static str| {
+            s.as_deref()
+                .map(|s| quantity(s, kind, key, root.key(key)))
+                .transpose()
+        };
+        let thickness_m =
+            optional(&self.thickness, QuantityKind::Length, "thickness")?.unwrap_or(1.5e-6);
+        let probe_radius_m =
+            optional(&self.radius, QuantityKind::Length, "radius")?.unwrap_or(25.9e-3);
         let mut runs = Vec::new();
         for (i, r) in self.run.iter().enumerate() {
             let at = root.key("run").index(i);
-            let what = |s: &str| format!("run {} ({}): {s}", i + 1, r.file);
+            let name = match (&r.file, &r.stack) {
+                (Some(file), None) => file.clone(),
+                (None, Some(stack)) => stack.path().to_string(),
+                _ => {
+                    return Err(SchemaError::at(
+                        at,
+                        format!("run {}: give exactly one of 'file' and 'stack'", i + 1),
+                    ))
+                }
+            };
+            let what = |s: &str| format!("run {} ({name}): {s}", i + 1);
             let load = quantity(&r.load, QuantityKind::Force, &what("load"), at.key("load"))?;
             let kind = match r.kind.trim().to_lowercase().as_str() {
                 "indentation" => RunKind::Indentation,
@@ -117,25 +141,30 @@ impl CampaignFile {
                 }
             };
             let use_force = fit_force && matches!(kind, RunKind::Sliding { .. });
-            let columns = ReadOptions {
-                time: ColumnChoice {
-                    name: r.time_column.clone(),
-                    unit: r.time_unit.clone(),
-                },
-                radius: ColumnChoice {
-                    name: r.radius_column.clone(),
-                    unit: r.radius_unit.clone(),
-                },
-                force: ColumnChoice {
-                    name: r.force_column.clone(),
-                    unit: r.force_unit.clone(),
-                },
-                need_radius: true,
-                need_force: use_force,
+            let series = match &r.stack {
+                Some(stack) => {
+                    let columns_given = [&r.time_column, &r.time_unit, &r.radius_column]
+                        .into_iter()
+                        .chain([&r.radius_unit, &r.force_column, &r.force_unit])
+                        .any(Option::is_some);
+                    if columns_given {
+                        return Err(SchemaError::at(
+                            at,
+                            what("the columns and units are a data file's: a stack's measurement has t_s and a_m"),
+                        ));
+                    }
+                    if use_force {
+                        return Err(SchemaError::at(
+                            at,
+                            what("fit_force needs the friction force, which an image stack does not record: give the run as a file with a force column"),
+                        ));
+                    }
+                    stack.measure(dir, probe_radius_m, thickness_m, &at.key("stack"))?
+                }
+                None => read_series(&dir.join(&name), &r.columns(use_force))?,
             };
-            let series = read_series(&dir.join(&r.file), &columns)?;
             runs.push(CampaignRun {
-                name: r.file.clone(),
+                name,
                 series,
                 load_n: load,
                 kind,
@@ -152,16 +181,9 @@ impl CampaignFile {
             }
             numerical.edge_band = w;
         }
-        let optional = |s: &Option<String>, kind, key: &'static str| {
-            s.as_deref()
-                .map(|s| quantity(s, kind, key, root.key(key)))
-                .transpose()
-        };
         let options = CampaignOptions {
-            thickness_m: optional(&self.thickness, QuantityKind::Length, "thickness")?
-                .unwrap_or(1.5e-6),
-            probe_radius_m: optional(&self.radius, QuantityKind::Length, "radius")?
-                .unwrap_or(25.9e-3),
+            thickness_m,
+            probe_radius_m,
             start_modulus_pa: optional(
                 &self.start_modulus,
                 QuantityKind::Pressure,
@@ -177,5 +199,27 @@ impl CampaignFile {
             interrupt: crate::Interrupt::default(),
         };
         Ok((runs, options))
+    }
+}
+
+impl CampaignEntry {
+    /// The columns to read from the run's data file.
+    fn columns(&self, use_force: bool) -> ReadOptions {
+        ReadOptions {
+            time: ColumnChoice {
+                name: self.time_column.clone(),
+                unit: self.time_unit.clone(),
+            },
+            radius: ColumnChoice {
+                name: self.radius_column.clone(),
+                unit: self.radius_unit.clone(),
+            },
+            force: ColumnChoice {
+                name: self.force_column.clone(),
+                unit: self.force_unit.clone(),
+            },
+            need_radius: true,
+            need_force: use_force,
+        }
     }
 }

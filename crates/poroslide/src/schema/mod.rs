@@ -7,6 +7,7 @@
 
 pub mod campaign;
 pub mod experiment;
+pub mod stack;
 
 use std::fmt;
 
@@ -85,6 +86,10 @@ pub enum SchemaError {
     /// A campaign's data file is unusable (the error names that file and line).
     #[error(transparent)]
     Data(#[from] DataError),
+    /// A campaign's image stack cannot be read or measured (the error names the
+    /// file and frame).
+    #[error(transparent)]
+    Stack(#[from] crate::images::stack::StackError),
 }
 
 impl SchemaError {

@@ -15,7 +15,7 @@ use poroslide::images::measure::{
     FrameMeasurement, MeasureConfig, Method as MeasureMethod, Roi, SlidingDirection,
 };
 use poroslide::images::stack::{
-    contour_rows, measure_stack, ContourRow, Correction, Stack, StackError,
+    contour_rows, corrected_frames, measure_stack, ContourRow, Correction, FrameTimes, Stack,
 };
 use poroslide::images::Frame;
 use poroslide_figures::overlay;
@@ -115,22 +115,25 @@ fn roi(s: &str) -> Result<[usize; 4], String> {
 
 /// The frame times: from the file, or the interval.
 fn frame_times(a: &MeasureArgs, frames: usize) -> anyhow::Result<Vec<f64>> {
-    match (&a.frame_times, a.frame_interval) {
-        (Some(path), _) => {
-            let series = poroslide::read_series(path, &poroslide::ReadOptions::default())?;
-            if series.len() != frames {
-                bail!(
-                    "--frame-times {}: {} times for a stack of {frames} frames ({}); give one time per frame",
-                    path.display(),
-                    series.len(),
-                    a.stack.display()
-                );
-            }
-            Ok(series.time_s)
-        }
-        (None, Some(dt)) => Ok((0..frames).map(|i| a.start_time + dt * i as f64).collect()),
+    let times = match (&a.frame_times, a.frame_interval) {
+        (Some(path), _) => FrameTimes::File(path.clone()),
+        (None, Some(interval_s)) => FrameTimes::Interval {
+            start_s: a.start_time,
+            interval_s,
+        },
         (None, None) => bail!("give --frame-interval or --frame-times"),
-    }
+    };
+    times.times(frames).with_context(|| {
+        format!(
+            "{} for the stack {}",
+            if a.frame_times.is_some() {
+                "--frame-times"
+            } else {
+                "--frame-interval"
+            },
+            a.stack.display()
+        )
+    })
 }
 
 /// Which frames get an overlay, of `n`.
@@ -218,20 +221,16 @@ fn measure_all(
     warnings: &mut Vec<String>,
 ) -> anyhow::Result<MeasuredStack> {
     let correction = Correction::open(a.dark.as_deref(), a.flat.as_deref())?;
-    let path = a.stack.clone();
     let mut kept: Vec<(usize, Frame)> = Vec::new();
-    let frames = stack
-        .frames()
+    let frames = corrected_frames(stack, correction.as_ref(), &a.stack)
         .enumerate()
-        .map(|(i, f)| -> Result<Frame, StackError> {
-            let frame = match &correction {
-                Some(c) => c.apply(f?, &path, i)?,
-                None => f?,
-            };
-            if overlays.binary_search(&i).is_ok() {
-                kept.push((i, frame.clone()));
+        .map(|(i, frame)| {
+            if let Ok(frame) = &frame {
+                if overlays.binary_search(&i).is_ok() {
+                    kept.push((i, frame.clone()));
+                }
             }
-            Ok(frame)
+            frame
         });
     let (bar, tick) = delayed_progress(
         Some(times.len()),
@@ -249,13 +248,15 @@ fn measure_all(
     Ok((measurements, kept))
 }
 
-/// What an overlay shows of a measurement: the contact line (when the sliding
-/// direction is given: in `auto` the measurement's own estimate is not reported), the
-/// apex, and the dark-fringe radii `r_m² = a² + 2R h_m` of the fitted `a` (§12).
+/// What an overlay shows of a measurement: the contact line about the apex, the
+/// sliding direction its angles are measured from (an arrow from the apex to the
+/// leading edge, given or estimated), the apex, and the dark-fringe radii
+/// `r_m² = a² + 2R h_m` of the fitted `a` (§12).
 fn overlay_marks(m: &FrameMeasurement, a: &MeasureArgs, config: &MeasureConfig) -> overlay::Marks {
     let px = a.pixel_size;
     let apex = m.center_x_px.zip(m.center_y_px);
-    let contact_line_px = match (apex, a.sliding_direction.rad) {
+    let direction = m.sliding_direction_deg.map(f64::to_radians);
+    let contact_line_px = match (apex, direction) {
         (Some((cx, cy)), Some(direction)) => m
             .contour
             .iter()
@@ -266,6 +267,16 @@ fn overlay_marks(m: &FrameMeasurement, a: &MeasureArgs, config: &MeasureConfig) 
             })
             .collect(),
         _ => Vec::new(),
+    };
+    let direction_arrow_px = match (apex, direction, m.a_m) {
+        (Some((cx, cy)), Some(direction), Some(a_m)) => {
+            let length = a_m / px;
+            Some([
+                (cx, cy),
+                (cx + length * direction.cos(), cy + length * direction.sin()),
+            ])
+        }
+        _ => None,
     };
     let fringe_radii_px = m
         .a_m
@@ -279,23 +290,24 @@ fn overlay_marks(m: &FrameMeasurement, a: &MeasureArgs, config: &MeasureConfig) 
                 .collect()
         })
         .unwrap_or_default();
-    let caption = match m.a_m {
-        Some(a_m) => format!(
-            "frame {}, t = {} s, a = {}{}",
+    let caption = match (m.a_m, m.sliding_direction_deg) {
+        (Some(a_m), Some(deg)) => format!(
+            "frame {}, t = {} s, a = {}, sliding {deg:.1}°{}",
             m.frame,
             m.t_s.unwrap_or(0.0),
             si(a_m, "m"),
             if a.sliding_direction.rad.is_none() {
-                " (direction auto: line not drawn)"
+                " (auto)"
             } else {
                 ""
             }
         ),
-        None => format!("frame {}: not measured", m.frame),
+        _ => format!("frame {}: not measured", m.frame),
     };
     overlay::Marks {
         contact_line_px,
         apex_px: apex,
+        direction_arrow_px,
         fringe_radii_px,
         pixel_size_m: px,
         caption,

@@ -9,14 +9,14 @@ use rayon::prelude::*;
 
 use super::OpticsArgs;
 use crate::args::{self, ModelChoice, SetupArgs, SolverArgs};
-use crate::commands::common::{build_model, progress, warn};
+use crate::commands::common::{progress, warn};
 use crate::output::{open_output, si, write_csv};
+use poroslide::images::simulated::{LineModel as SimulatedLine, SynthRun};
 use poroslide::images::stack::TiffStackWriter;
 use poroslide::images::synth::{
-    contacts_from_series, render_frame, Camera, ContactLine, FrameContact, GroundTruth,
-    SeriesPoint, SynthConfig,
+    contacts_from_series, render_frame, Camera, FrameContact, GroundTruth, SeriesPoint, SynthConfig,
 };
-use poroslide::{CircularModel, IntegratorConfig, Protocol, Segment, SlideExperiment, SlideStart};
+use poroslide::SlideStart;
 
 /// Which contact line the frames show while sliding.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -118,81 +118,50 @@ fn apex(s: &str) -> Result<(f64, f64), String> {
 /// The simulated record: time since the record started, front radius and line.
 fn simulate(a: &SynthArgs) -> anyhow::Result<(Vec<SeriesPoint>, String)> {
     let (setup, label) = a.setup.setup()?;
-    let config = IntegratorConfig::default();
     let Some(velocity) = a.velocity else {
-        let protocol = Protocol {
-            setup,
-            initial_radius_m: 0.0,
-            segments: vec![Segment::hold(a.duration)],
-        };
-        let times: Vec<f64> = (1..=a.frames)
-            .map(|i| a.duration * i as f64 / a.frames as f64)
-            .collect();
-        let report = protocol.simulate(&CircularModel, &times, &config, None)?;
-        let points = report
-            .samples
-            .iter()
-            .map(|s| SeriesPoint {
-                t_s: s.t_tot_s,
-                a_m: s.a_m,
-                line: ContactLine::Circle,
-            })
-            .collect();
+        let record = SynthRun::Indentation {
+            duration_s: a.duration,
+        }
+        .simulate(&setup, a.frames)?;
         let what = format!(
             "static indentation from first contact, film {label}, F = {}",
             si(setup.load_n(), "N")
         );
-        return Ok((points, what));
+        return Ok((record.points, what));
     };
     let start = match (a.static_time, a.initial_radius) {
         (_, Some(r)) => SlideStart::InitialRadius(r),
         (t, None) => SlideStart::StaticTime(t.unwrap_or(0.0)),
     };
-    let experiment = SlideExperiment::new(setup, start, velocity, a.duration)?;
-    let choice = match a.model {
-        LineModel::Si => ModelChoice::Numerical,
-        LineModel::Free => ModelChoice::Free,
+    let line = match a.model {
+        LineModel::Si => SimulatedLine::Si(a.solver.config()),
+        LineModel::Free => {
+            // the solver options' own check of the free model's edge band
+            a.solver.spec(ModelChoice::Free, None)?;
+            SimulatedLine::Free(a.solver.free_config())
+        }
     };
-    let model = build_model(choice, None, &setup, &a.solver)?;
-    let report = experiment.simulate(model.as_ref(), a.frames, &config, None)?;
-    for w in &report.warnings {
+    let record = SynthRun::Sliding {
+        velocity_m_per_s: velocity,
+        start,
+        duration_s: a.duration,
+        line,
+    }
+    .simulate(&setup, a.frames)?;
+    for w in &record.warnings {
         warn(w);
     }
-    let free = match a.model {
-        LineModel::Free => Some(poroslide::FreeModel::new(a.solver.free_config())?),
-        LineModel::Si => None,
-    };
-    let points = report
-        .samples
-        .iter()
-        .map(|s| {
-            let line = match &free {
-                // the free line of this state, sampled at 1° steps
-                Some(m) if s.pe0 > 0.0 => {
-                    let state = m.rate(s.abar, s.pe0)?;
-                    ContactLine::from_contour(&state.line, 181)
-                }
-                _ if s.zeta < 1.0 => ContactLine::Ellipse { zeta: s.zeta },
-                _ => ContactLine::Circle,
-            };
-            Ok(SeriesPoint {
-                t_s: s.t_sli_s,
-                a_m: s.a_m,
-                line,
-            })
-        })
-        .collect::<anyhow::Result<Vec<_>>>()?;
     let what = format!(
         "sliding at v = {}/s after t_sta = {}, model {}, film {label}, F = {}; t_s counts from the onset of sliding",
         si(velocity, "m"),
-        si(experiment.static_time_s, "s"),
+        si(record.static_time_s.unwrap_or(0.0), "s"),
         match a.model {
             LineModel::Si => "si (MODEL.md section 7)",
             LineModel::Free => "free (MODEL.md section 10)",
         },
         si(setup.load_n(), "N")
     );
-    Ok((points, what))
+    Ok((record.points, what))
 }
 
 /// Frames rendered in parallel per chunk, then written in order: bounded memory

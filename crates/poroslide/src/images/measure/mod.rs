@@ -738,6 +738,7 @@ fn measure_image(
         zeta_stderr,
         center_x_px: Some(cx + image.column as f64),
         center_y_px: Some(cy + image.row as f64),
+        sliding_direction_deg: Some(direction.to_degrees().rem_euclid(360.0)),
         area_m2: area,
         fringe_contrast: contrast.is_finite().then_some(contrast),
         residual: residual.filter(|r| r.is_finite()),

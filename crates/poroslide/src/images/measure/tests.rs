@@ -217,17 +217,43 @@ fn a_bright_spot_inside_the_contact_is_flagged() {
 }
 
 #[test]
-fn the_sliding_direction_can_be_found_from_the_line() {
+fn the_sliding_direction_is_found_from_the_line_and_reported() {
     let synth = SynthConfig::default();
-    let direction = 2.0;
-    let (frame, truth) =
-        render_frame(&contact(138e-6, 0.9, 300.0, 300.0, direction), &synth, 72).unwrap();
     let auto = MeasureConfig {
         sliding_direction: SlidingDirection::Auto,
         ..MeasureConfig::default()
     };
-    let m = measure_frame(&frame, &auto).unwrap();
-    assert!((m.zeta.unwrap() - truth.zeta).abs() < 0.01, "{:?}", m.zeta);
+    for (k, degrees) in [0.0, 57.0, 114.6, 200.0, 301.0].into_iter().enumerate() {
+        let direction = f64::to_radians(degrees);
+        let c = contact(138e-6, 0.9, 300.2, 299.7, direction);
+        let (frame, truth) = render_frame(&c, &synth, 72 + k).unwrap();
+        let m = measure_frame(&frame, &auto).unwrap();
+        let found = m.sliding_direction_deg.unwrap();
+        assert!((0.0..360.0).contains(&found), "{found}");
+        // the smallest angle between the estimate and the truth
+        let off = (found - degrees + 540.0).rem_euclid(360.0) - 180.0;
+        assert!(off.abs() < 3.0, "{degrees}°: estimated {found}°");
+        assert!(
+            (m.zeta.unwrap() - truth.zeta).abs() < 0.01,
+            "{degrees}°: ζ {:?}",
+            m.zeta
+        );
+        assert!(
+            (m.a_m.unwrap() - truth.a_m).abs() < synth.pixel_size_m,
+            "{degrees}°"
+        );
+    }
+    // a given direction is reported as given, in [0, 360)
+    let given = MeasureConfig {
+        sliding_direction: SlidingDirection::Angle {
+            rad: f64::to_radians(-30.0),
+        },
+        ..MeasureConfig::default()
+    };
+    let c = contact(138e-6, 0.9, 300.0, 300.0, f64::to_radians(330.0));
+    let (frame, _) = render_frame(&c, &synth, 80).unwrap();
+    let m = measure_frame(&frame, &given).unwrap();
+    assert!((m.sliding_direction_deg.unwrap() - 330.0).abs() < 1e-9);
 }
 
 #[test]

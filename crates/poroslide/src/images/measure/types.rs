@@ -97,6 +97,13 @@ pub struct FrameMeasurement {
     pub center_x_px: Option<f64>,
     /// Apex row, px.
     pub center_y_px: Option<f64>,
+    /// Direction of the leading edge in the image that the contact line's angles
+    /// `θ` are measured from, degrees from `+column` towards `+row` in `[0, 360)`: the
+    /// given [`SlidingDirection::Angle`](super::SlidingDirection), or the estimate of
+    /// [`SlidingDirection::Auto`](super::SlidingDirection) (the first harmonic of
+    /// `ρ(θ)`; for a circular contact any direction is right and the estimate is
+    /// the noise's).
+    pub sliding_direction_deg: Option<f64>,
     /// Area enclosed by the contact line, m² (all angles measured).
     pub area_m2: Option<f64>,
     /// `(I₁ − L)/(I₁ + L)` of the first bright fringe `I₁` and contact level `L`

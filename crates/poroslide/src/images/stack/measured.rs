@@ -60,6 +60,7 @@ fn unmeasured(frame: usize, t_s: f64) -> FrameMeasurement {
         zeta_stderr: None,
         center_x_px: None,
         center_y_px: None,
+        sliding_direction_deg: None,
         area_m2: None,
         fringe_contrast: None,
         residual: None,

@@ -23,6 +23,7 @@
 mod correction;
 mod decode;
 mod measured;
+mod source;
 mod write;
 
 use std::cmp::Ordering;
@@ -35,6 +36,7 @@ use thiserror::Error;
 pub use correction::Correction;
 pub use decode::{FileFrames, MAX_FRAME_PIXELS};
 pub use measured::{contour_rows, measure_stack, ContourRow, StackMeasurement};
+pub use source::{corrected_frames, FrameTimes, StackSource};
 pub use write::{write_png, write_tiff_stack, PngDepth, TiffStackWriter};
 
 use super::Frame;
@@ -117,6 +119,26 @@ pub enum StackError {
     /// More frames than frame times.
     #[error("the stack has at least {frames} frames but {times} frame times were given")]
     TooManyFrames { frames: usize, times: usize },
+    /// A frame interval that is not a positive time (or a start that is not finite).
+    #[error("frame interval {interval_s} s from {start_s} s: expected a positive interval and a finite start")]
+    BadFrameInterval { start_s: f64, interval_s: f64 },
+    /// The frame-times file cannot be read.
+    #[error("frame times: {0}")]
+    FrameTimesFile(#[source] crate::DataError),
+    /// The frame-times file does not give one time per frame.
+    #[error("{path}: {times} times for a stack of {frames} frames; give one time per frame")]
+    FrameTimesCount {
+        path: PathBuf,
+        times: usize,
+        frames: usize,
+    },
+    /// No frame of the stack could be measured.
+    #[error("{path}: none of its {frames} frames could be measured{}", first_failure.as_ref().map_or_else(String::new, |e| format!(" (the first: {e})")))]
+    NothingMeasured {
+        path: PathBuf,
+        frames: usize,
+        first_failure: Option<String>,
+    },
     /// The image encoder failed.
     #[error("{path}, frame {frame}: cannot encode the image: {message}")]
     Encode {
