@@ -11,7 +11,6 @@ use poroslide::images::stack::{
 };
 use poroslide::images::synth::{contacts_from_series, render_stack, Camera, SynthConfig};
 use poroslide::images::Frame;
-use poroslide::SlideStart;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde::Serialize;
@@ -242,16 +241,7 @@ fn synth_run(
         }
         return Ok(SynthRun::Indentation { duration_s });
     };
-    let start = match (static_time, initial_radius) {
-        (Some(_), Some(_)) => {
-            return Err(invalid(
-                py,
-                "static_time, initial_radius: give one or the other, not both",
-            ))
-        }
-        (_, Some(a_i)) => SlideStart::InitialRadius(a_i),
-        (t, None) => SlideStart::StaticTime(t.unwrap_or(0.0)),
-    };
+    let start = crate::simulate::slide_start(py, static_time, initial_radius)?;
     let line = match model {
         "si" => LineModel::Si(match config {
             None => poroslide::NumericalConfig::default(),

@@ -274,6 +274,23 @@ fn indent<'py>(
 /// `slide(...)`: the paper's experiment as `poroslide slide --json` (MODEL.md §5–§8),
 /// through the library's [`SlideExperiment`]; adds `static_time_s`, `equivalent`
 /// and `initial_radius_m`.
+/// How a slide starts: after `static_time` (default 0) or from `initial_radius`, not
+/// both.
+pub fn slide_start(
+    py: Python<'_>,
+    static_time: Option<f64>,
+    initial_radius: Option<f64>,
+) -> PyResult<SlideStart> {
+    match (static_time, initial_radius) {
+        (Some(_), Some(_)) => Err(invalid(
+            py,
+            "static_time, initial_radius: give one or the other, not both",
+        )),
+        (_, Some(a_i)) => Ok(SlideStart::InitialRadius(a_i)),
+        (t, None) => Ok(SlideStart::StaticTime(t.unwrap_or(0.0))),
+    }
+}
+
 #[pyfunction]
 #[pyo3(signature = (setup_si, velocity, static_time, initial_radius, duration, points, model, steady_radius = None, config = None, friction = None))]
 #[allow(clippy::too_many_arguments)]
@@ -295,16 +312,7 @@ fn slide<'py>(
     convert::check_friction(py, friction.as_ref(), &[velocity])?;
     check_points(py, points, "points")?;
     let model = build_model(py, model, steady_radius, &setup, config)?;
-    let start = match (static_time, initial_radius) {
-        (Some(_), Some(_)) => {
-            return Err(invalid(
-                py,
-                "static_time, initial_radius: give one or the other, not both",
-            ))
-        }
-        (_, Some(a_i)) => SlideStart::InitialRadius(a_i),
-        (t, None) => SlideStart::StaticTime(t.unwrap_or(0.0)),
-    };
+    let start = slide_start(py, static_time, initial_radius)?;
     let experiment = SlideExperiment::new(setup, start, velocity, duration)
         .map_err(|e| protocol_error(py, &e))?;
     experiment

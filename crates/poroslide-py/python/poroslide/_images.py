@@ -44,6 +44,16 @@ _COLUMNS = (
 )
 
 
+def _optics(wavelength: Quantity, bandwidth: Quantity, illumination_na: float, n_glass: float,
+            n_gel: float, n_water: float, n_sphere: float) -> Tuple[float, ...]:
+    """The optical constants in SI, in the order of the native functions."""
+    return (
+        quantity(wavelength, "length", "wavelength"),
+        quantity(bandwidth, "length", "bandwidth", "non-negative"),
+        float(illumination_na), float(n_glass), float(n_gel), float(n_water), float(n_sphere),
+    )
+
+
 class ContactMeasurement:
     """The contact per frame, as the rows of ``poroslide images measure``.
 
@@ -166,11 +176,7 @@ def measure_contact(
         direction = None
     else:
         direction = math.radians(float(sliding_direction))
-    optics = (
-        quantity(wavelength, "length", "wavelength"),
-        quantity(bandwidth, "length", "bandwidth", "non-negative"),
-        float(illumination_na), float(n_glass), float(n_gel), float(n_water), float(n_sphere),
-    )
+    optics = _optics(wavelength, bandwidth, illumination_na, n_glass, n_gel, n_water, n_sphere)
     text = _native.measure_contact(
         path, array, times,
         quantity(pixel_size, "length", "pixel_size"),
@@ -295,11 +301,7 @@ def synth_images(
         float(psf_sigma), float(background_counts), float(dark_offset), float(read_noise),
         float(gain), float(gradient), _count(dust, "dust", 0, 10_000),
     )
-    optics = (
-        quantity(wavelength, "length", "wavelength"),
-        quantity(bandwidth, "length", "bandwidth", "non-negative"),
-        float(illumination_na), float(n_glass), float(n_gel), float(n_water), float(n_sphere),
-    )
+    optics = _optics(wavelength, bandwidth, illumination_na, n_glass, n_gel, n_water, n_sphere)
     array, truth, warnings = _native.synth_images(
         c._args(),
         quantity(duration, "time", "duration"),
