@@ -27,7 +27,7 @@ from ._fit import (
     fit_sliding,
     fit_transient,
 )
-from ._images import ContactMeasurement, measure_contact, read_stack
+from ._images import ContactMeasurement, SyntheticStack, measure_contact, read_stack, synth_images
 from ._native import (
     ApproximateModel,
     CircularModel,
@@ -116,6 +116,8 @@ __all__ = [
     "read_stack",
     "measure_contact",
     "ContactMeasurement",
+    "synth_images",
+    "SyntheticStack",
     "steady",
     "synth_indentation",
     "synth_sliding",

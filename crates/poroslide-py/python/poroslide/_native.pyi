@@ -7,7 +7,7 @@ from typing_extensions import disjoint_base
 
 __version__: str
 MODEL_SPEC_VERSION: int
-__all__ = ["__version__", "MODEL_SPEC_VERSION", "report_context", "quantity", "film", "scales", "setup_warnings", "ModelSpec", "CircularModel", "ApproximateModel", "SIModel", "FreeModel", "ContactState", "ModelComparison", "read_series", "fit_indentation", "fit_transient", "fit_power_law", "fit_campaign", "synth_indentation", "synth_sliding", "synth_transient", "check_config", "steady_states", "steady_friction", "describe", "indent", "slide", "run_protocols", "run_experiment", "field", "stiction", "make_figures", "read_stack", "measure_contact", "stack_frame_count"]
+__all__ = ["__version__", "MODEL_SPEC_VERSION", "report_context", "quantity", "film", "scales", "setup_warnings", "ModelSpec", "CircularModel", "ApproximateModel", "SIModel", "FreeModel", "ContactState", "ModelComparison", "read_series", "fit_indentation", "fit_transient", "fit_power_law", "fit_campaign", "synth_indentation", "synth_sliding", "synth_transient", "check_config", "steady_states", "steady_friction", "describe", "indent", "slide", "run_protocols", "run_experiment", "field", "stiction", "make_figures", "read_stack", "measure_contact", "stack_frame_count", "synth_images"]
 
 @disjoint_base
 class ModelSpec:
@@ -69,3 +69,4 @@ def make_figures(dir: Any, quick: Any = ..., data: Any = ..., dpi: Any = ...) ->
 def read_stack(path: Any) -> Any: ...
 def measure_contact(path: Any, frames: Any, times: Any, pixel_size_m: Any, radius_m: Any, thickness_m: Any, sliding_direction_rad: Any, roi: Any, method: Any, level: Any, optics: Any, dark: Any, flat: Any) -> str: ...
 def stack_frame_count(path: Any) -> int: ...
+def synth_images(setup_si: Any, duration: Any, frames: Any, velocity: Any, static_time: Any, initial_radius: Any, model: Any, config: Any, pixel_size_m: Any, width: Any, height: Any, apex: Any, sliding_direction_rad: Any, camera: Any, seed: Any, optics: Any) -> Tuple[Any, Dict[str, Any], List[str]]: ...
