@@ -59,6 +59,9 @@ nitpick_ignore_regex = [
     (r"py:class", r"(NDArray|ArrayLike|Path|PathLike|Sequence|Mapping|Iterable|Callable)"),
     (r"py:class", r"poroslide\._.*"),
     (r"py:class", r"_.*"),
+    # the alias is documented as data (reference/python.md); string annotations
+    # (`Sequence[ModelArg]`) refer to it with the class role
+    (r"py:class", r"ModelArg"),
 ]
 
 # --- HTML ----------------------------------------------------------------------------

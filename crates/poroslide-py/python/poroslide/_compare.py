@@ -36,7 +36,7 @@ def compare_fits(
         "approx", "circular"; the free line and the approximate law's SI model
         take the SI settings' edge band and scope) or model objects
         (:class:`SIModel`, :class:`FreeModel`, …).
-    **options
+    ``**options``
         The keyword arguments of :func:`fit_campaign` (``fit_force``,
         ``thickness``, ``radius``, ``edge_band``, the friction law, …), the same
         for every model.
