@@ -43,23 +43,70 @@ impl clap::builder::TypedValueParser for Ranged {
 pub fn number(s: &str) -> Result<f64, String> {
     parse_quantity(s, QuantityKind::Dimensionless).map_err(|e| e.to_string())
 }
-/// A seed of the noise generator: any whole number from 0 to 2^64 - 1.
-pub fn seed(s: &str) -> Result<u64, String> {
-    s.trim().parse().map_err(|_| {
-        format!(
-            "expected a whole number from 0 to {} as the seed, got '{}'",
-            u64::MAX,
-            poroslide::limits::shorten(s, 80)
-        )
-    })
+
+/// The value parser of every whole-number option: reads a whole number and checks it
+/// against the supported range of the option's name in [`poroslide::limits`]
+/// (`--line-harmonics` has the range `line_harmonics`; the sweeps' `--points` has
+/// the id `sweep_points`), like [`Ranged`] for quantities.
+#[derive(Debug, Clone, Copy)]
+pub struct Counted;
+
+impl clap::builder::TypedValueParser for Counted {
+    type Value = usize;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<usize, clap::Error> {
+        let id = arg.map_or("", |a| a.get_id().as_str());
+        let option = arg.map_or_else(|| id.to_string(), |a| a.to_string());
+        let text = value.to_string_lossy();
+        let refuse = |message: String| {
+            clap::Error::raw(
+                clap::error::ErrorKind::ValueValidation,
+                format!(
+                    "invalid value '{}' for '{option}': {message}\n",
+                    poroslide::limits::shorten(&text, 80)
+                ),
+            )
+            .with_cmd(cmd)
+        };
+        let limit = poroslide::limits::count_named(id)
+            .ok_or_else(|| refuse(format!("no supported range is defined for '{id}'")))?;
+        let n = limit.parse(&text).map_err(|e| refuse(e.to_string()))?;
+        usize::try_from(n).map_err(|_| refuse(format!("{n} does not fit this machine's word")))
+    }
 }
 
-/// Number of samples, within [`poroslide::limits::POINTS`].
+/// A seed of the noise generator, within [`poroslide::limits::SEED`].
+pub fn seed(s: &str) -> Result<u64, String> {
+    poroslide::limits::SEED
+        .parse(s)
+        .map_err(|e| format!("the seed: {e}"))
+}
+
+/// Number of samples of a run, within [`poroslide::limits::POINTS`].
 pub fn points(s: &str) -> Result<usize, String> {
     poroslide::limits::POINTS
         .parse(s)
         .map(|n| n as usize)
         .map_err(|e| e.to_string())
+}
+
+/// One side of a pair `N` or `NxM` (`--grid`, `--frame-size`), within `limit`.
+pub fn side_pair(s: &str, limit: &poroslide::limits::CountLimit) -> Result<(usize, usize), String> {
+    let parse = |t: &str| -> Result<usize, String> {
+        limit
+            .parse(t)
+            .map(|n| n as usize)
+            .map_err(|e| format!("{e} (as N or NxM)"))
+    };
+    match s.split_once(['x', 'X']) {
+        Some((a, b)) => Ok((parse(a)?, parse(b)?)),
+        None => parse(s).map(|n| (n, n)),
+    }
 }
 
 /// Film, probe and load. Unset values come from the built-in film (`--film`,
@@ -79,7 +126,7 @@ pub struct SetupArgs {
     #[arg(long, value_parser = Ranged, requires = "poisson_ratio", help_heading = "Film, probe and load", allow_hyphen_values = true)]
     pub shear_modulus: Option<f64>,
     /// Drained Poisson ratio ν (with --shear-modulus).
-    #[arg(long, value_parser = number, requires = "shear_modulus", allow_hyphen_values = true, help_heading = "Film, probe and load")]
+    #[arg(long, value_parser = Ranged, requires = "shear_modulus", allow_hyphen_values = true, help_heading = "Film, probe and load")]
     pub poisson_ratio: Option<f64>,
     /// Hydraulic mobility κ = Dp/η in m^4/(N s) (e.g. 9.2e-18).
     #[arg(long, value_parser = Ranged, conflicts_with_all = ["permeability", "viscosity"], help_heading = "Film, probe and load")]
@@ -167,28 +214,6 @@ pub enum ScopeChoice {
     Axis,
 }
 
-/// `--harmonics`, within [`poroslide::limits::HARMONICS`].
-fn harmonics(s: &str) -> Result<usize, String> {
-    poroslide::limits::HARMONICS
-        .parse(s)
-        .map(|n| n as usize)
-        .map_err(|e| e.to_string())
-}
-
-/// `--line-harmonics` of the free line: 1 to 200.
-fn line_harmonics(s: &str) -> Result<usize, String> {
-    let n: usize = s.trim().parse().map_err(|_| {
-        format!(
-            "expected a whole number of harmonics (>= 1), got '{}'",
-            poroslide::limits::shorten(s, 80)
-        )
-    })?;
-    if !(1..=200).contains(&n) {
-        return Err(format!("expected 1 to 200 harmonics, got {n}"));
-    }
-    Ok(n)
-}
-
 /// Knobs of the numerical contact model (MODEL.md section 7).
 #[derive(Debug, Clone, Args)]
 pub struct SolverArgs {
@@ -204,25 +229,14 @@ pub struct SolverArgs {
     )]
     pub edge_scope: ScopeChoice,
     /// Number of harmonics N of the pore-pressure series.
-    #[arg(long, value_parser = harmonics, default_value = "24", allow_hyphen_values = true, help_heading = "Numerical model")]
+    #[arg(long, value_parser = Counted, default_value = "24", allow_hyphen_values = true, help_heading = "Numerical model")]
     pub harmonics: usize,
     /// Free line (--model free): spline nodes K on the free arc of the contact line.
-    #[arg(long, value_parser = line_nodes, default_value = "16", allow_hyphen_values = true, help_heading = "Free line model")]
+    #[arg(long, value_parser = Counted, default_value = "16", allow_hyphen_values = true, help_heading = "Free line model")]
     pub line_nodes: usize,
     /// Free line (--model free): harmonics of its pore-pressure series (>= line nodes + 8).
-    #[arg(long, value_parser = line_harmonics, default_value = "60", allow_hyphen_values = true, help_heading = "Free line model")]
+    #[arg(long, value_parser = Counted, default_value = "60", allow_hyphen_values = true, help_heading = "Free line model")]
     pub line_harmonics: usize,
-}
-
-fn line_nodes(s: &str) -> Result<usize, String> {
-    let n: usize = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("expected a whole number of line nodes (>= 2), got '{s}'"))?;
-    if !(2..=200).contains(&n) {
-        return Err(format!("the free line needs 2 to 200 nodes, got {n}"));
-    }
-    Ok(n)
 }
 
 impl SolverArgs {
@@ -281,18 +295,10 @@ impl SolverArgs {
     }
 }
 
-/// Largest Péclet number the numerical model accepts.
-pub const MAX_PECLET: f64 = 100.0;
-
 fn one_peclet(s: &str) -> Result<f64, String> {
-    let v = parse_quantity(s, QuantityKind::Dimensionless).map_err(|e| e.to_string())?;
-    if v < 0.0 {
-        return Err(format!("Pe0 must be >= 0, got {s}"));
-    }
-    if v > MAX_PECLET {
-        return Err(format!("Pe0 must be <= {MAX_PECLET} (the model's validated range; the paper saw cavitation above 10), got {s}"));
-    }
-    Ok(v)
+    poroslide::limits::PECLET.parse(s).map_err(|e| {
+        format!("Pe0: {e} (the models' validated range; the paper saw cavitation above 10)")
+    })
 }
 
 /// A Péclet number `6` or a range `2:12`.
@@ -380,17 +386,12 @@ pub struct OutputArgs {
     pub dpi: u32,
 }
 
-/// `--dpi`: dots per inch of a PNG, within [`crate::plot::DPI_RANGE`].
+/// `--dpi`: dots per inch of a PNG, within [`poroslide::limits::DPI`].
 pub fn dpi(s: &str) -> Result<u32, String> {
-    let range = crate::plot::DPI_RANGE;
-    match s.trim().parse::<u32>() {
-        Ok(d) if range.contains(&d) => Ok(d),
-        _ => Err(format!(
-            "expected a whole number of dots per inch from {} to {}, got '{s}'",
-            range.start(),
-            range.end()
-        )),
-    }
+    poroslide::limits::DPI
+        .parse(s)
+        .map(|d| d as u32)
+        .map_err(|e| format!("dots per inch: {e}"))
 }
 
 #[cfg(test)]

@@ -119,7 +119,7 @@ pub enum Command {
         #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         velocity: Option<f64>,
         /// Points of a Pe0 sweep, both ends included.
-        #[arg(long, value_parser = args::points, default_value = "101", allow_hyphen_values = true)]
+        #[arg(long = "points", id = "sweep_points", value_name = "POINTS", value_parser = args::Counted, default_value = "101", allow_hyphen_values = true)]
         points: usize,
         #[command(flatten)]
         friction: FrictionArgs,
@@ -169,7 +169,7 @@ pub enum Command {
         #[arg(long, value_parser = args::peclet_range, allow_hyphen_values = true)]
         pe0: PecletRange,
         /// Points of the sweep, both ends included.
-        #[arg(long, value_parser = args::points, default_value = "19", allow_hyphen_values = true)]
+        #[arg(long = "points", id = "sweep_points", value_name = "POINTS", value_parser = args::Counted, default_value = "19", allow_hyphen_values = true)]
         points: usize,
         #[command(flatten)]
         solver: SolverArgs,
@@ -185,7 +185,7 @@ pub enum Command {
         #[arg(long, value_parser = args::peclet_range, default_value = "0.5:15", allow_hyphen_values = true)]
         pe0: PecletRange,
         /// Points of the sweep, both ends included.
-        #[arg(long, value_parser = args::points, default_value = "60", allow_hyphen_values = true)]
+        #[arg(long = "points", id = "sweep_points", value_name = "POINTS", value_parser = args::Counted, default_value = "60", allow_hyphen_values = true)]
         points: usize,
         /// A static time: adds whether it gives a peak and the peak height Ft_peak/F_s.
         #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
@@ -232,23 +232,7 @@ pub enum Command {
     CliReference,
 }
 
-/// `--grid N` or `--grid NXxNY`.
+/// `--grid N` or `--grid NXxNY`, each within [`poroslide::limits::GRID`].
 fn grid_size(s: &str) -> Result<(usize, usize), String> {
-    let parse = |t: &str| -> Result<usize, String> {
-        let n: usize = t
-            .trim()
-            .parse()
-            .map_err(|_| format!("expected a grid size N or NXxNY, got '{s}'"))?;
-        if !(2..=2000).contains(&n) {
-            return Err(format!("grid sizes must be between 2 and 2000, got {n}"));
-        }
-        Ok(n)
-    };
-    match s.split_once(['x', 'X']) {
-        Some((a, b)) => Ok((parse(a)?, parse(b)?)),
-        None => {
-            let n = parse(s)?;
-            Ok((n, n))
-        }
-    }
+    args::side_pair(s, &poroslide::limits::GRID).map_err(|e| format!("grid size: {e}"))
 }

@@ -327,7 +327,7 @@ fn bad_input_exits_2_and_names_the_problem() {
     );
     assert_bad_input(&["steady", "--pe0", "-1"], "--pe0");
     assert_bad_input(&["steady", "--pe0", "nan"], "finite");
-    assert_bad_input(&["steady", "--pe0", "150"], "100");
+    assert_bad_input(&["steady", "--pe0", "150"], "0 to 1e2");
     assert_bad_input(
         &["steady", "--pe0", "6", "--edge-band", "-0.01"],
         "--edge-band",

@@ -1,4 +1,4 @@
-//! Issue 11: every `--json` report says what it is the answer to — film, probe,
+//! every `--json` report says what it is the answer to — film, probe,
 //! load, scales, model and its settings, friction law, and the inputs.
 
 use std::process::Command;

@@ -54,7 +54,7 @@ fn column(table: &[Vec<String>], name: &str) -> Vec<f64> {
     table[1..].iter().map(|r| r[i].parse().unwrap()).collect()
 }
 
-/// Issue 13: short slides after long holds panicked inside diffsol
+/// short slides after long holds panicked inside diffsol
 /// ("Solver reached stop time before consuming all t_eval points"): the integrator
 /// declares its stop time reached a rounding error below it, and its dense-output
 /// driver then asserted. Each of these commands panicked (exit 101).
@@ -160,7 +160,7 @@ fn short_slides_after_long_holds_do_not_panic_in_the_integrator() {
     }
 }
 
-/// Issue 14: beyond t/τ ≈ 354 the inversion of P30 overflowed its bracket and
+/// beyond t/τ ≈ 354 the inversion of P30 overflowed its bracket and
 /// looped forever; just below, it failed with "did not converge". A two-hour
 /// indentation ends at a = a0 to machine precision.
 #[test]
@@ -175,7 +175,7 @@ fn indentation_beyond_354_poroelastic_times_ends_at_equilibrium() {
     assert_eq!(*column(&table, "abar").last().unwrap(), 1.0);
 }
 
-/// Issue 14: at 1 mN (τ ≈ 1.3 s) any hold beyond ~475 s hung.
+/// at 1 mN (τ ≈ 1.3 s) any hold beyond ~475 s hung.
 #[test]
 fn low_load_long_hold_slide_answers() {
     let table = answers(&[
@@ -192,14 +192,14 @@ fn low_load_long_hold_slide_answers() {
     assert_eq!(column(&table, "abar")[0], 1.0);
 }
 
-/// Issue 14: an hour-long synthetic transient hung.
+/// an hour-long synthetic transient hung.
 #[test]
 fn hour_long_synthetic_transient_answers() {
     let table = answers(&["synth", "transient", "--duration", "1h", "--points", "7"]);
     assert_eq!(table.len() - 1, 7);
 }
 
-/// Issue 14: a fit of constant radii drove τ towards 0 (t/τ beyond the overflow)
+/// a fit of constant radii drove τ towards 0 (t/τ beyond the overflow)
 /// and hung; once that was fixed it returned a τ bound as if it were an estimate.
 /// It must end at once with a clear "no information on tau" error (exit 2).
 #[test]
@@ -239,7 +239,7 @@ fn indentation_fit_of_constant_or_noisy_radii_says_no_information_on_tau() {
     }
 }
 
-/// Issue 11: inputs outside the supported domain gave inf and NaN scales
+/// inputs outside the supported domain gave inf and NaN scales
 /// (`describe --load 1e308N --radius 1e308m`, `--modulus 1e-320Pa`, a 1e-320 N load)
 /// and a 1 pN load an unbounded run; now each is refused naming the option and the
 /// range.
@@ -293,7 +293,7 @@ fn absurd_film_probe_and_load_are_refused_with_their_range() {
     assert!(!text.contains("nan") && !text.contains("inf"), "{text}");
 }
 
-/// Issue 11: `steady --pe0 0:100 --points 10000000` ran for minutes; sweeps are
+/// `steady --pe0 0:100 --points 10000000` ran for minutes; sweeps are
 /// bounded with an error naming the limit.
 #[test]
 fn sweep_sizes_are_bounded() {
@@ -301,11 +301,11 @@ fn sweep_sizes_are_bounded() {
         let out = run(&[cmd, "--pe0", "0.5:100", "--points", "10000000"]);
         assert_eq!(out.status.code(), Some(2), "{cmd}");
         let e = stderr(&out);
-        assert!(e.contains("--points") && e.contains("2 to 1000000"), "{e}");
+        assert!(e.contains("--points") && e.contains("2 to 100000,"), "{e}");
     }
 }
 
-/// Issue 11: `slide --model approx --steady-radius 1e300m` printed NaN.
+/// `slide --model approx --steady-radius 1e300m` printed NaN.
 #[test]
 fn absurd_steady_radius_is_refused() {
     let out = run(&[
@@ -325,7 +325,7 @@ fn absurd_steady_radius_is_refused() {
     assert!(stderr(&out).contains("--steady-radius"), "{}", stderr(&out));
 }
 
-/// Issue 11: `slide --json | head` ended with "error: Broken pipe" and exit 2; a
+/// `slide --json | head` ended with "error: Broken pipe" and exit 2; a
 /// reader that stops early is not an error.
 #[test]
 fn closed_pipe_after_json_is_not_an_error() {

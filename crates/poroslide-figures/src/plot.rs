@@ -357,8 +357,6 @@ fn plot_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
 pub const DEFAULT_DPI: u32 = 200;
 /// The resolution at which panel sizes, fonts and line widths are specified.
 pub const LAYOUT_DPI: u32 = 100;
-/// Accepted PNG resolutions.
-pub const DPI_RANGE: std::ops::RangeInclusive<u32> = 50..=600;
 
 /// Draw `figure` into `path` (PNG or SVG from the extension); a PNG at `dpi` dots
 /// per inch (see [`DEFAULT_DPI`]), an SVG at its layout size (it is vector graphics).
@@ -366,12 +364,8 @@ pub const DPI_RANGE: std::ops::RangeInclusive<u32> = 50..=600;
 /// PNGs are drawn at twice their size and averaged down 2 × 2 (up to 400 dpi), which
 /// anti-aliases lines, markers and text: the bitmap backend draws without it.
 pub fn save(figure: &Figure, path: &Path, dpi: u32) -> anyhow::Result<()> {
-    if !DPI_RANGE.contains(&dpi) {
-        bail!(
-            "--dpi: expected {} to {} dots per inch, got {dpi}",
-            DPI_RANGE.start(),
-            DPI_RANGE.end()
-        );
+    if let Err(e) = poroslide::limits::DPI.check(u64::from(dpi)) {
+        bail!("--dpi: {e} dots per inch");
     }
     let format = format_of(path)?;
     register_font();

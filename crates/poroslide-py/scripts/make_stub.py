@@ -36,6 +36,7 @@ lines = [
     "",
     "__version__: str",
     "MODEL_SPEC_VERSION: int",
+    "LIMITS: Dict[str, Tuple[Any, ...]]",
     "__all__ = [" + ", ".join(f'"{n}"' for n in native.__all__) + "]",
     "",
 ]

@@ -20,12 +20,27 @@ mod setup;
 mod simulate;
 mod steady;
 
+/// The supported ranges of [`poroslide::limits`], the CLI's and the files': `name ->
+/// (min, max, zero accepted)` for quantities (SI), `name -> (min, max)` for whole
+/// numbers.
+fn limits(py: Python<'_>) -> PyResult<Bound<'_, pyo3::types::PyDict>> {
+    let d = pyo3::types::PyDict::new(py);
+    for l in poroslide::limits::QUANTITIES {
+        d.set_item(l.name, (l.min, l.max, l.zero))?;
+    }
+    for l in poroslide::limits::COUNTS {
+        d.set_item(l.name, (l.min, l.max))?;
+    }
+    Ok(d)
+}
+
 /// The extension module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // the CLI's `--version`: the package version and the model specification's
     m.add("__version__", poroslide::schema::version())?;
     m.add("MODEL_SPEC_VERSION", poroslide::schema::MODEL_SPEC_VERSION)?;
+    m.add("LIMITS", limits(m.py())?)?;
     setup::register(m)?;
     models::register(m)?;
     fits::register(m)?;

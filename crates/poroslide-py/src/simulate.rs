@@ -36,20 +36,40 @@ fn contact(py: Python<'_>, s: SetupTuple) -> PyResult<ContactSetup> {
     setup(py, s.0, s.1, s.2, s.3, s.4)
 }
 
-/// Largest Péclet number the numerical model accepts (the CLI's `MAX_PECLET`).
-const MAX_PECLET: f64 = 100.0;
-
-/// Largest number of samples (the CLI's `--points` limit).
-const MAX_POINTS: usize = 10_000_000;
-
+/// `points` samples of a run within [`poroslide::limits::POINTS`] (the CLI's and
+/// the files' range).
 fn check_points(py: Python<'_>, points: usize, name: &str) -> PyResult<()> {
-    if !(2..=MAX_POINTS).contains(&points) {
+    poroslide::limits::POINTS
+        .check(points as u64)
+        .map(|_| ())
+        .map_err(|e| invalid(py, format!("{name}: {e} points")))
+}
+
+/// The Péclet numbers of a sweep: each within [`poroslide::limits::PECLET`], at most
+/// [`poroslide::limits::SWEEP_POINTS`] of them (the CLI's ranges).
+pub(crate) fn check_peclet_values(py: Python<'_>, values: &[f64]) -> PyResult<()> {
+    use poroslide::limits::{PECLET, SWEEP_POINTS};
+    if values.len() > SWEEP_POINTS.max as usize {
         return Err(invalid(
             py,
-            format!("{name}: between 2 and {MAX_POINTS} points, got {points}"),
+            format!(
+                "pe0: {} values, at most {} states per sweep",
+                values.len(),
+                SWEEP_POINTS.max
+            ),
         ));
     }
-    Ok(())
+    match values.iter().position(|p| !PECLET.contains(*p)) {
+        Some(i) => Err(invalid(
+            py,
+            format!(
+                "pe0[{i}] = {}: must be in {}",
+                values[i],
+                PECLET.range_text()
+            ),
+        )),
+        None => Ok(()),
+    }
 }
 
 /// An error of the CLI's reader or figures (anyhow) as the matching Python
@@ -561,18 +581,27 @@ fn field<'py>(
     grid: Option<(usize, usize)>,
     config: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    if !(pe0.is_finite() && (0.0..=MAX_PECLET).contains(&pe0)) {
+    if !poroslide::limits::PECLET.contains(pe0) {
         return Err(invalid(
             py,
-            format!("pe0: must be in [0, {MAX_PECLET}], got {pe0}"),
+            format!(
+                "pe0: must be in {}, got {pe0}",
+                poroslide::limits::PECLET.range_text()
+            ),
         ));
     }
     check_points(py, points, "points")?;
     if let Some((nx, ny)) = grid {
-        if !(2..=2000).contains(&nx) || !(2..=2000).contains(&ny) {
+        if [nx, ny]
+            .iter()
+            .any(|n| poroslide::limits::GRID.check(*n as u64).is_err())
+        {
             return Err(invalid(
                 py,
-                format!("grid: sizes must be between 2 and 2000, got {nx} x {ny}"),
+                format!(
+                    "grid: sizes must be in {}, got {nx} x {ny}",
+                    poroslide::limits::GRID.range_text()
+                ),
             ));
         }
     }
@@ -708,16 +737,7 @@ fn stiction<'py>(
     let friction = convert::friction_law(py, friction)?;
     let scales = setup.scales();
     let values = pe0.as_slice()?.to_vec();
-    if let Some((i, p)) = values
-        .iter()
-        .enumerate()
-        .find(|(_, p)| !(p.is_finite() && (0.0..=MAX_PECLET).contains(*p)))
-    {
-        return Err(invalid(
-            py,
-            format!("pe0[{i}] = {p}: must be in [0, {MAX_PECLET}]"),
-        ));
-    }
+    check_peclet_values(py, &values)?;
     if let Some(t) = static_time {
         if !(t.is_finite() && t >= 0.0) {
             return Err(invalid(

@@ -29,6 +29,7 @@ fn steady_states<'py>(
     let spec = convert::model_spec(py, &convert::ModelArg::or_default(py, model)?, config)?;
     let model: Arc<dyn ContactModel> = convert::built(py, &spec)?;
     let values = pe0.as_slice()?.to_vec();
+    crate::simulate::check_peclet_values(py, &values)?;
     let results = convert::sweep(py, values.len(), |interrupt| {
         steady_sweep(model.as_ref(), &values, &|| {}, interrupt)
     })?;

@@ -148,14 +148,15 @@ def test_ctrl_c_interrupts_a_long_sweep():
     import threading
     import time
 
-    # about a minute of work on two cores: stopped early, or the test fails; the
-    # bound leaves room for a loaded machine (a check of behaviour, not of speed)
-    values = np.linspace(1.5, 15, 4_000_000)
+    # the largest sweep of the free line, minutes of work on two cores: stopped
+    # early, or the test fails; the bound leaves room for a loaded machine (a check
+    # of behaviour, not of speed)
+    values = np.linspace(1.5, 15, 100_000)
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     start = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        ps.steady(values)
+        ps.steady(values, model="free")
     elapsed = time.perf_counter() - start
     timer.join()
     assert elapsed < 15.0, elapsed
@@ -213,3 +214,13 @@ def test_steady_friction_law_matches_the_cli(cli_json):
         ps.steady(6.0, interfacial_stress="-1kPa")
     # no law: outputs as before
     assert "ft_n" not in ps.steady(6.0).data
+
+
+def test_sweep_ranges_are_the_library_limits():
+    # one range per input, the CLI's: Pe0 up to 100, at most 100 000 states a sweep
+    low, high, _ = ps._native.LIMITS["pe0"]
+    assert (low, high) == (0.0, 100.0)
+    with pytest.raises(ps.InvalidInputError, match="pe0"):
+        ps.steady(np.array([1.0, 101.0]))
+    with pytest.raises(ps.InvalidInputError, match="at most 100000"):
+        ps.steady(np.linspace(1.5, 2.0, 100_001))

@@ -298,10 +298,78 @@ pub const VISCOSITY: Limit = quantity("viscosity", QuantityKind::Viscosity, 1e-6
 pub const VELOCITY: Limit = quantity("velocity", QuantityKind::Velocity, 1e-12, 10.0, "m/s");
 /// A duration (of a run, a segment, a relaxation), s.
 pub const DURATION: Limit = quantity("duration", QuantityKind::Time, 1e-6, 1e8, "s");
+/// Time between the frames of an image stack, s.
+pub const FRAME_INTERVAL: Limit = renamed(DURATION, "frame_interval");
 /// A contact radius given as a length (steady, transient radii), m.
 pub const CONTACT_RADIUS: Limit = renamed(RADIUS, "contact_radius");
 /// A force other than the load (a steady friction force), N.
 pub const FORCE: Limit = renamed(LOAD, "force");
+
+/// Pixel size in the object plane of a contact image, m (MODEL.md §12): 10 nm to
+/// 100 µm spans every microscope objective and camera.
+pub const PIXEL_SIZE: Limit = quantity("pixel_size", QuantityKind::Length, 1e-8, 1e-4, "m");
+/// Centre wavelength of the RICM illumination, m (MODEL.md §12): near UV to near IR.
+pub const WAVELENGTH: Limit = quantity("wavelength", QuantityKind::Length, 2e-7, 2e-6, "m");
+/// Spectral full width at half maximum of the illumination, m (0: monochromatic);
+/// it must also stay below the wavelength.
+pub const BANDWIDTH: Limit = or_zero(
+    quantity("bandwidth", QuantityKind::Length, 1e-12, 2e-6, "m"),
+    "bandwidth",
+);
+/// Illumination numerical aperture INA (MODEL.md §12); it must also stay below the
+/// water gap's index.
+pub const ILLUMINATION_NA: Limit =
+    quantity("illumination_na", QuantityKind::Dimensionless, 0.0, 1.5, "");
+/// A refractive index of the RICM stack (glass, film, water, sphere).
+pub const REFRACTIVE_INDEX: Limit = quantity(
+    "refractive_index",
+    QuantityKind::Dimensionless,
+    1.0,
+    3.0,
+    "",
+);
+/// Grey level of the threshold method, a fraction of the swing between the contact's
+/// and the background's levels.
+pub const LEVEL: Limit = quantity("level", QuantityKind::Dimensionless, 1e-3, 0.999, "");
+/// Direction of sliding in a contact image, degrees from the +column axis towards +row.
+pub const SLIDING_DIRECTION: Limit = quantity(
+    "sliding_direction",
+    QuantityKind::Dimensionless,
+    -360.0,
+    360.0,
+    "",
+);
+/// Standard deviation of a synthetic camera's Gaussian point-spread function, px.
+pub const PSF_SIGMA: Limit = quantity("psf_sigma", QuantityKind::Dimensionless, 0.0, 20.0, "");
+/// Background level of a synthetic 12-bit camera above its dark offset, counts.
+pub const BACKGROUND_COUNTS: Limit = quantity(
+    "background_counts",
+    QuantityKind::Dimensionless,
+    1.0,
+    4000.0,
+    "",
+);
+/// Dark offset of a synthetic 12-bit camera, counts.
+pub const DARK_OFFSET: Limit =
+    quantity("dark_offset", QuantityKind::Dimensionless, 0.0, 4000.0, "");
+/// Read noise of a synthetic camera, counts rms.
+pub const READ_NOISE: Limit = quantity("read_noise", QuantityKind::Dimensionless, 0.0, 1000.0, "");
+/// Gain of a synthetic camera, counts per photo-electron (0: no shot noise).
+pub const GAIN: Limit = quantity("gain", QuantityKind::Dimensionless, 0.0, 100.0, "");
+/// Relative change of a synthetic camera's illumination across the frame.
+pub const GRADIENT: Limit = quantity("gradient", QuantityKind::Dimensionless, -0.99, 0.99, "");
+/// Drained Poisson ratio ν of the network (P7): `E = 2G(1−ν)/(1−2ν)` stays within
+/// 501 G.
+pub const POISSON_RATIO: Limit = quantity(
+    "poisson_ratio",
+    QuantityKind::Dimensionless,
+    -0.999,
+    0.499,
+    "",
+);
+/// Péclet number `Pe0 = τ v/a0` of a state or a sweep: the numerical models'
+/// validated range (the paper saw cavitation above 10).
+pub const PECLET: Limit = quantity("pe0", QuantityKind::Dimensionless, 0.0, 100.0, "");
 
 /// Every quantity's range, by name.
 pub const QUANTITIES: &[Limit] = &[
@@ -320,7 +388,7 @@ pub const QUANTITIES: &[Limit] = &[
     DURATION,
     renamed(DURATION, "tau"),
     renamed(DURATION, "relaxation_time"),
-    renamed(DURATION, "frame_interval"),
+    FRAME_INTERVAL,
     or_zero(DURATION, "static_time"),
     or_zero(DURATION, "time_offset"),
     or_zero(DURATION, "start_time"),
@@ -335,12 +403,24 @@ pub const QUANTITIES: &[Limit] = &[
     ),
     or_zero(FORCE, "force_noise"),
     renamed(FORCE, "steady_force"),
-    quantity("pixel_size", QuantityKind::Length, 1e-9, 1e-2, "m"),
-    quantity("wavelength", QuantityKind::Length, 1e-8, 1e-5, "m"),
-    or_zero(
-        quantity("bandwidth", QuantityKind::Length, 1e-12, 1e-5, "m"),
-        "bandwidth",
-    ),
+    PIXEL_SIZE,
+    WAVELENGTH,
+    BANDWIDTH,
+    ILLUMINATION_NA,
+    renamed(REFRACTIVE_INDEX, "n_glass"),
+    renamed(REFRACTIVE_INDEX, "n_gel"),
+    renamed(REFRACTIVE_INDEX, "n_water"),
+    renamed(REFRACTIVE_INDEX, "n_sphere"),
+    LEVEL,
+    SLIDING_DIRECTION,
+    PSF_SIGMA,
+    BACKGROUND_COUNTS,
+    DARK_OFFSET,
+    READ_NOISE,
+    GAIN,
+    GRADIENT,
+    POISSON_RATIO,
+    PECLET,
     quantity(
         "interfacial_stress",
         QuantityKind::Pressure,
@@ -388,6 +468,10 @@ pub const POINTS: CountLimit = CountLimit {
     max: 1_000_000,
 };
 
+/// States of a sweep (`steady`, `stiction-map`): each is a solve (about 1 s of CPU
+/// time per 100 000 SI states).
+pub const SWEEP_POINTS: CountLimit = count("sweep_points", 2, 100_000);
+
 /// Harmonics N of the numerical model's pore-pressure series (MODEL.md §7): the
 /// cost of one state grows as N³ (100 harmonics take about 2 s of CPU time per
 /// state, 200 took 30 s).
@@ -397,10 +481,55 @@ pub const HARMONICS: CountLimit = CountLimit {
     max: 100,
 };
 
+/// Harmonics of the free line's pore-pressure series (MODEL.md §10).
+pub const LINE_HARMONICS: CountLimit = count("line_harmonics", 1, 200);
+/// Spline nodes on the free arc of the free contact line (MODEL.md §10).
+pub const LINE_NODES: CountLimit = count("line_nodes", 2, 200);
+/// Frames of a synthetic image stack.
+pub const FRAMES: CountLimit = count("frames", 2, 100_000);
+/// One side of a synthetic frame, px.
+pub const FRAME_SIDE: CountLimit = count("frame_size", 16, 8192);
+/// One side of a field grid.
+pub const GRID: CountLimit = count("grid", 2, 2000);
+/// Dots per inch of a PNG plot.
+pub const DPI: CountLimit = count("dpi", 50, 600);
+/// Every Nth frame of a stack drawn as an overlay.
+pub const OVERLAY_EVERY: CountLimit = count("overlay_every", 1, 100_000);
+/// Dust specks of a synthetic camera.
+pub const DUST: CountLimit = count("dust", 0, 1000);
+/// A seed of the noise generator: any 64-bit whole number.
+pub const SEED: CountLimit = count("seed", 0, u64::MAX);
+
+/// Every whole-number input's range, by name.
+pub const COUNTS: &[CountLimit] = &[
+    POINTS,
+    SWEEP_POINTS,
+    HARMONICS,
+    LINE_HARMONICS,
+    LINE_NODES,
+    FRAMES,
+    FRAME_SIDE,
+    GRID,
+    DPI,
+    OVERLAY_EVERY,
+    DUST,
+    SEED,
+];
+
+const fn count(name: &'static str, min: u64, max: u64) -> CountLimit {
+    CountLimit { name, min, max }
+}
+
 /// The range of the quantity called `name` (a file key, or a CLI option with `_`
 /// for `-`).
 pub fn quantity_named(name: &str) -> Option<&'static Limit> {
     QUANTITIES.iter().find(|l| l.name == name)
+}
+
+/// The range of the whole number called `name` (a file key, or a CLI option with
+/// `_` for `-`).
+pub fn count_named(name: &str) -> Option<&'static CountLimit> {
+    COUNTS.iter().find(|l| l.name == name)
 }
 
 #[cfg(test)]
@@ -417,6 +546,16 @@ mod tests {
             );
             assert!(a.min <= a.max && a.max.is_finite(), "{}", a.name);
         }
+        for (i, a) in COUNTS.iter().enumerate() {
+            assert!(
+                COUNTS[i + 1..].iter().all(|b| b.name != a.name),
+                "{}",
+                a.name
+            );
+            assert!(a.min <= a.max, "{}", a.name);
+            assert!(quantity_named(a.name).is_none(), "{}", a.name);
+        }
+        assert_eq!(count_named("line_nodes"), Some(&LINE_NODES));
     }
 
     #[test]

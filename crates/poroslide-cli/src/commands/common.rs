@@ -5,7 +5,7 @@
 use anyhow::bail;
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
-use crate::args::{self, ModelChoice, PecletRange, SolverArgs};
+use crate::args::{ModelChoice, PecletRange, SolverArgs};
 use crate::output::{self, si, significant};
 use std::sync::Arc;
 
@@ -225,10 +225,6 @@ pub fn progress(len: usize) -> (indicatif::ProgressBar, impl Fn() + Sync) {
     output::delayed_progress(Some(len), "{msg} [{bar:40}] {pos}/{len} ({eta} left)")
 }
 
-/// Largest sweep of `steady` and `stiction-map` (≈ 1 s per 100 000 points on two
-/// cores): a bound on the work a command line can ask for.
-pub const MAX_SWEEP_POINTS: usize = 100_000;
-
 /// Pe0 from `--pe0` or from `--velocity` on the film.
 pub fn peclet_values(
     pe0: Option<PecletRange>,
@@ -236,17 +232,17 @@ pub fn peclet_values(
     points: usize,
     setup: &ContactSetup,
 ) -> anyhow::Result<Vec<f64>> {
-    if points > MAX_SWEEP_POINTS {
-        bail!("--points: at most {MAX_SWEEP_POINTS} values per sweep (got {points}); split the range into several runs");
+    if let Err(e) = poroslide::limits::SWEEP_POINTS.check(points as u64) {
+        bail!("--points: {e} states per sweep; split the range into several runs");
     }
     match (pe0, velocity) {
         (Some(r), _) => Ok(r.values(points)),
         (None, Some(v)) => {
             let p = setup.scales().peclet(v);
-            if p > args::MAX_PECLET {
+            if !poroslide::limits::PECLET.contains(p) {
                 bail!(
-                    "--velocity: Pe0 = {p:.4} on this film exceeds {}",
-                    args::MAX_PECLET
+                    "--velocity: Pe0 = {p:.4} on this film is outside {}",
+                    poroslide::limits::PECLET.range_text()
                 );
             }
             Ok(vec![p])

@@ -44,11 +44,8 @@ pub fn run(
     command_plots::check(output)?;
     let (setup, label) = setup_args.setup()?;
     let scales = setup.scales();
-    if points > super::common::MAX_SWEEP_POINTS {
-        anyhow::bail!(
-            "--points: at most {} values per sweep (got {points}); split the range into several runs",
-            super::common::MAX_SWEEP_POINTS
-        );
+    if let Err(e) = poroslide::limits::SWEEP_POINTS.check(points as u64) {
+        anyhow::bail!("--points: {e} states per sweep; split the range into several runs");
     }
     let values = pe0.values(points);
     let (bar, tick) = progress(values.len());

@@ -7,7 +7,8 @@ from typing_extensions import disjoint_base
 
 __version__: str
 MODEL_SPEC_VERSION: int
-__all__ = ["__version__", "MODEL_SPEC_VERSION", "report_context", "quantity", "film", "scales", "setup_warnings", "ModelSpec", "CircularModel", "ApproximateModel", "SIModel", "FreeModel", "ContactState", "ModelComparison", "read_series", "fit_indentation", "fit_transient", "fit_power_law", "fit_campaign", "synth_indentation", "synth_sliding", "synth_transient", "check_config", "steady_states", "steady_friction", "describe", "indent", "slide", "run_protocols", "run_experiment", "field", "stiction", "make_figures", "read_stack", "measure_contact", "stack_frame_count", "synth_images"]
+LIMITS: Dict[str, Tuple[Any, ...]]
+__all__ = ["__version__", "MODEL_SPEC_VERSION", "LIMITS", "report_context", "quantity", "film", "scales", "setup_warnings", "ModelSpec", "CircularModel", "ApproximateModel", "SIModel", "FreeModel", "ContactState", "ModelComparison", "read_series", "fit_indentation", "fit_transient", "fit_power_law", "fit_campaign", "synth_indentation", "synth_sliding", "synth_transient", "check_config", "steady_states", "steady_friction", "describe", "indent", "slide", "run_protocols", "run_experiment", "field", "stiction", "make_figures", "read_stack", "measure_contact", "stack_frame_count", "synth_images"]
 
 @disjoint_base
 class ModelSpec:

@@ -69,8 +69,10 @@ _SAMPLE_ALIASES = {
 }
 
 MODELS = ("auto", "numerical", "free", "circular", "approx")
-MAX_PECLET = 100.0
-MAX_POINTS = 10_000_000
+#: the library's ranges (``poroslide::limits``), the CLI's too
+MAX_PECLET = _native.LIMITS["pe0"][1]
+MAX_POINTS = _native.LIMITS["points"][1]
+_GRID = _native.LIMITS["grid"]
 
 
 # ----------------------------------------------------------------- helpers
@@ -919,8 +921,8 @@ def field(
             g = (int(grid[0]), int(grid[1]))
         else:
             raise InvalidInputError(f"grid: expected N or (nx, ny), got {grid!r}")
-        if not all(2 <= k <= 2000 for k in g):
-            raise InvalidInputError(f"grid: sizes must be between 2 and 2000, got {g[0]} x {g[1]}")
+        if not all(_GRID[0] <= k <= _GRID[1] for k in g):
+            raise InvalidInputError(f"grid: sizes must be between {_GRID[0]} and {_GRID[1]}, got {g[0]} x {g[1]}")
     cfg = _config(config)
     native = _native.field(p, a, ad, z, n, g, cfg)
     data = dict(native["field"])

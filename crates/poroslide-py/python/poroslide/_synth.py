@@ -103,11 +103,12 @@ def _contact(contact: Optional[Contact], film: Optional[Film], radius: Any, load
 
 
 def _points(points: Any) -> int:
-    """A number of samples, 2 to 10 000 000 (the CLI's ``--points``)."""
+    """A number of samples within the library's range (the CLI's ``--points``)."""
+    low, high = _native.LIMITS["points"]
     if isinstance(points, bool) or not isinstance(points, (int, np.integer)):
-        raise InvalidInputError(f"points: expected a whole number of points (>= 2), got {points!r}")
-    if not 2 <= int(points) <= 10_000_000:
-        raise InvalidInputError(f"points: expected 2 to 10000000 points, got {points}")
+        raise InvalidInputError(f"points: expected a whole number of points (>= {low}), got {points!r}")
+    if not low <= int(points) <= high:
+        raise InvalidInputError(f"points: expected {low} to {high} points, got {points}")
     return int(points)
 
 

@@ -518,7 +518,7 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
 
 use crate::numerical::{NumericalConfig, NumericalModel};
 
-/// Issue 14: flat data (constant, or recorded only after the contact equilibrated)
+/// flat data (constant, or recorded only after the contact equilibrated)
 /// carry no information on τ; the fit must say so instead of returning the bound the
 /// optimizer stops at, with and without a fitted time offset.
 #[test]
@@ -542,7 +542,7 @@ fn flat_indentation_data_have_no_information_on_tau() {
     }
 }
 
-/// Issue 8: a model failure inside a fit used to reach the user as "the model
+/// a model failure inside a fit used to reach the user as "the model
 /// cannot be evaluated". A sliding run at 90 µm/s after a 60 s hold has no
 /// admissible SI shape at the PDMA film (Pe0 = 12.4, ā ≈ 1): the fit names the run
 /// and the model's own reason (Pe0 and ā).
@@ -586,7 +586,7 @@ fn campaign_fit_says_why_the_model_failed() {
     }
 }
 
-/// Issue 8: results are pure functions of their inputs. A model fit run twice in one
+/// results are pure functions of their inputs. A model fit run twice in one
 /// process, and on 1 or 2 threads, gives bit-identical reports (the finite-difference
 /// Jacobian used to amplify the history dependence of the old warm starts).
 #[test]

@@ -28,6 +28,7 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::limits::{self, Limit};
 use crate::ContactSetup;
 
 /// `2√(2 ln 2)`: full width at half maximum of a Gaussian over its standard deviation.
@@ -42,7 +43,7 @@ pub enum OpticsError {
     OutOfRange {
         field: &'static str,
         value: f64,
-        expected: &'static str,
+        expected: String,
     },
 }
 
@@ -211,21 +212,21 @@ fn fresnel(ni: f64, nj: f64) -> f64 {
     (ni - nj) / (ni + nj)
 }
 
-fn check(
-    field: &'static str,
-    value: f64,
-    ok: bool,
-    expected: &'static str,
-) -> Result<(), OpticsError> {
+fn check(field: &'static str, value: f64, ok: bool, expected: &str) -> Result<(), OpticsError> {
     if value.is_finite() && ok {
         Ok(())
     } else {
         Err(OpticsError::OutOfRange {
             field,
             value,
-            expected,
+            expected: expected.to_string(),
         })
     }
+}
+
+/// `value` within the supported range `limit` of [`crate::limits`].
+fn within(field: &'static str, value: f64, limit: &Limit) -> Result<(), OpticsError> {
+    check(field, value, limit.contains(value), &limit.range_text())
 }
 
 /// `sin y / y`, 1 at 0.
@@ -238,21 +239,18 @@ fn sinc(y: f64) -> f64 {
 }
 
 impl Optics {
-    /// Validated optics: wavelength 200 nm – 2 µm, bandwidth ≥ 0 and below the
-    /// wavelength, `0 ≤ INA < n2`, indices in [1, 3], film thickness ≥ 0 and ≤ 1 mm.
+    /// Validated optics: wavelength, bandwidth, aperture and indices within their
+    /// ranges in [`crate::limits`] (the command line's and the files' too), the
+    /// bandwidth below the wavelength, `INA < n2`, film thickness ≥ 0 and ≤ 1 mm.
     pub fn new(spec: OpticsSpec) -> Result<Self, OpticsError> {
         let s = spec;
-        check(
-            "wavelength_m",
-            s.wavelength_m,
-            (200e-9..=2e-6).contains(&s.wavelength_m),
-            "200 nm to 2 µm",
-        )?;
+        within("wavelength_m", s.wavelength_m, &limits::WAVELENGTH)?;
+        within("bandwidth_fwhm_m", s.bandwidth_fwhm_m, &limits::BANDWIDTH)?;
         check(
             "bandwidth_fwhm_m",
             s.bandwidth_fwhm_m,
-            s.bandwidth_fwhm_m >= 0.0 && s.bandwidth_fwhm_m < s.wavelength_m,
-            "at least 0 and below the wavelength",
+            s.bandwidth_fwhm_m < s.wavelength_m,
+            "below the wavelength",
         )?;
         for (field, n) in [
             ("substrate_index", s.substrate_index),
@@ -260,13 +258,18 @@ impl Optics {
             ("water_index", s.water_index),
             ("sphere_index", s.sphere_index),
         ] {
-            check(field, n, (1.0..=3.0).contains(&n), "1 to 3")?;
+            within(field, n, &limits::REFRACTIVE_INDEX)?;
         }
+        within(
+            "illumination_na",
+            s.illumination_na,
+            &limits::ILLUMINATION_NA,
+        )?;
         check(
             "illumination_na",
             s.illumination_na,
-            s.illumination_na >= 0.0 && s.illumination_na < s.water_index,
-            "at least 0 and below the water index",
+            s.illumination_na < s.water_index,
+            "below the water index",
         )?;
         check(
             "film_thickness_m",

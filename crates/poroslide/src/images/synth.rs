@@ -38,6 +38,7 @@ use thiserror::Error;
 use super::optics::{Gap, Optics};
 use super::Frame;
 use crate::free::ContourLine;
+use crate::limits::{self, CountLimit, Limit};
 
 /// The largest count of a 12-bit camera.
 pub const MAX_COUNTS: f64 = 4095.0;
@@ -52,7 +53,7 @@ pub enum SynthError {
         frame: Option<usize>,
         field: &'static str,
         value: f64,
-        expected: &'static str,
+        expected: String,
     },
     /// A sampled contact line is malformed.
     #[error("synthetic frame {frame:?}: contact line: {detail}")]
@@ -103,7 +104,7 @@ impl ContactLine {
                         frame,
                         field: "zeta",
                         value: *zeta,
-                        expected: "0 < ζ ≤ 1",
+                        expected: "0 < ζ ≤ 1".to_string(),
                     })
                 }
             }
@@ -393,7 +394,7 @@ fn out_of_range(
     field: &'static str,
     value: f64,
     ok: bool,
-    expected: &'static str,
+    expected: &str,
 ) -> Result<(), SynthError> {
     if value.is_finite() && ok {
         Ok(())
@@ -402,9 +403,27 @@ fn out_of_range(
             frame,
             field,
             value,
-            expected,
+            expected: expected.to_string(),
         })
     }
+}
+
+/// `value` within the supported range `limit` of [`crate::limits`] (the command
+/// line's and the files' too).
+fn within(field: &'static str, value: f64, limit: &Limit) -> Result<(), SynthError> {
+    out_of_range(
+        None,
+        field,
+        value,
+        limit.contains(value),
+        &limit.range_text(),
+    )
+}
+
+/// A whole number within the supported range `limit` of [`crate::limits`].
+fn counted(field: &'static str, value: usize, limit: &CountLimit) -> Result<(), SynthError> {
+    let ok = limit.check(value as u64).is_ok();
+    out_of_range(None, field, value as f64, ok, &limit.range_text())
 }
 
 impl SynthConfig {
@@ -412,76 +431,37 @@ impl SynthConfig {
     pub fn validate(&self) -> Result<(), SynthError> {
         let c = &self.camera;
         let f = None;
-        out_of_range(
-            f,
-            "width",
-            self.width as f64,
-            self.width >= 8 && self.width <= 16384,
-            "8 to 16384 px",
-        )?;
-        out_of_range(
-            f,
-            "height",
-            self.height as f64,
-            self.height >= 8 && self.height <= 16384,
-            "8 to 16384 px",
-        )?;
-        out_of_range(
-            f,
-            "pixel_size_m",
-            self.pixel_size_m,
-            self.pixel_size_m > 1e-8 && self.pixel_size_m < 1e-4,
-            "10 nm to 100 µm",
-        )?;
-        out_of_range(
-            f,
-            "probe_radius_m",
-            self.probe_radius_m,
-            self.probe_radius_m > 1e-4 && self.probe_radius_m < 10.0,
-            "0.1 mm to 10 m",
-        )?;
-        out_of_range(
-            f,
-            "psf_sigma_px",
-            c.psf_sigma_px,
-            (0.0..=20.0).contains(&c.psf_sigma_px),
-            "0 to 20 px",
-        )?;
-        out_of_range(
-            f,
+        counted("width", self.width, &limits::FRAME_SIDE)?;
+        counted("height", self.height, &limits::FRAME_SIDE)?;
+        within("pixel_size_m", self.pixel_size_m, &limits::PIXEL_SIZE)?;
+        within("probe_radius_m", self.probe_radius_m, &limits::RADIUS)?;
+        within("psf_sigma_px", c.psf_sigma_px, &limits::PSF_SIGMA)?;
+        within(
             "background_counts",
             c.background_counts,
-            c.background_counts > 0.0 && c.background_counts < MAX_COUNTS,
-            "0 to 4095",
+            &limits::BACKGROUND_COUNTS,
         )?;
-        out_of_range(
-            f,
+        within(
             "dark_offset_counts",
             c.dark_offset_counts,
-            (0.0..MAX_COUNTS).contains(&c.dark_offset_counts),
-            "0 to 4095",
+            &limits::DARK_OFFSET,
         )?;
-        out_of_range(
-            f,
+        within(
             "gain_counts_per_electron",
             c.gain_counts_per_electron,
-            c.gain_counts_per_electron >= 0.0 && c.gain_counts_per_electron < 100.0,
-            "0 to 100",
+            &limits::GAIN,
         )?;
-        out_of_range(
-            f,
+        within(
             "read_noise_counts",
             c.read_noise_counts,
-            (0.0..1000.0).contains(&c.read_noise_counts),
-            "0 to 1000",
+            &limits::READ_NOISE,
         )?;
-        out_of_range(
-            f,
+        within(
             "illumination_gradient",
             c.illumination_gradient,
-            c.illumination_gradient.abs() < 1.0,
-            "|g| < 1",
+            &limits::GRADIENT,
         )?;
+        counted("dust_specks", c.dust_specks, &limits::DUST)?;
         out_of_range(
             f,
             "illumination_gradient_angle_rad",

@@ -384,7 +384,7 @@ fn hinted_steady_matches_cold() {
     assert!((h.zeta - c.zeta).abs() < 1e-10 && (h.abar - c.abar).abs() < 1e-10);
 }
 
-/// Issue 8, item 7: at Pe0 = 10 above the steady radius the largest admissible ζ
+/// at Pe0 = 10 above the steady radius the largest admissible ζ
 /// jumped, with no word, from the range that leaves the circle (ζ ≈ 0.75 at
 /// ā = 0.9425) to a disconnected one (ζ ≈ 0.35 at ā = 0.945). The jump is
 /// flagged — on cold solves, along a warm-started path, by the definition checked
@@ -447,7 +447,7 @@ fn disconnected_branch_is_flagged() {
     }
 }
 
-/// Issue 8: a model used to keep warm starts behind a mutex and to build its
+/// a model used to keep warm starts behind a mutex and to build its
 /// table lazily after the 40th solve, so answers depended on call history (at
 /// ~1e-10). A fresh model and one that has solved many other states give the
 /// same bits.

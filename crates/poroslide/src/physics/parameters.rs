@@ -15,8 +15,9 @@ pub enum ParameterError {
     /// Non-positive or non-finite value.
     #[error("{name} must be a finite positive number, got {value:e}")]
     NotPositive { name: &'static str, value: f64 },
-    /// A drained Poisson ratio outside (-1, 1/2).
-    #[error("poisson ratio must lie in (-1, 0.5) for a drained network, got {}", crate::limits::readable(*.value))]
+    /// A drained Poisson ratio outside [`crate::limits::POISSON_RATIO`] (within
+    /// (-1, 1/2), where `E` stays finite).
+    #[error("poisson ratio must lie in {} for a drained network, got {}", crate::limits::POISSON_RATIO.range_text(), crate::limits::readable(*.value))]
     PoissonRatio { value: f64 },
     /// Unknown built-in film.
     #[error("unknown film '{name}'; known films: {known}")]
@@ -217,7 +218,7 @@ pub fn oedometric_modulus(
     poisson_ratio: f64,
 ) -> Result<f64, ParameterError> {
     let g = positive("shear modulus", shear_modulus_pa)?;
-    if !(poisson_ratio.is_finite() && poisson_ratio > -1.0 && poisson_ratio < 0.5) {
+    if !crate::limits::POISSON_RATIO.contains(poisson_ratio) {
         return Err(ParameterError::PoissonRatio {
             value: poisson_ratio,
         });
@@ -525,7 +526,7 @@ mod tests {
 mod deserialization_tests {
     use super::*;
 
-    /// Issue 8: `Film` derived `Deserialize` on public fields, so a zero modulus
+    /// `Film` derived `Deserialize` on public fields, so a zero modulus
     /// could be read from a file. Deserialization now goes through `Film::new`.
     #[test]
     fn deserialized_films_are_validated() {

@@ -68,7 +68,7 @@ pub struct MeasureArgs {
     #[arg(long, value_enum, default_value = "model")]
     method: Method,
     /// With --method threshold: the grey level between the contact's (0) and the first bright fringe's (1).
-    #[arg(long, value_parser = args::number, default_value = "0.5", allow_hyphen_values = true)]
+    #[arg(long, value_parser = args::Ranged, default_value = "0.5", allow_hyphen_values = true)]
     level: f64,
     /// Write the contact line of every frame (frame, theta_deg, rho_m, rho_stderr_m) to this CSV.
     #[arg(long, value_name = "FILE")]
@@ -85,7 +85,7 @@ pub struct MeasureArgs {
     )]
     overlay_frames: Option<Vec<i64>>,
     /// Overlay every N-th frame instead.
-    #[arg(long)]
+    #[arg(long, value_parser = args::Counted, allow_hyphen_values = true)]
     overlay_every: Option<usize>,
     #[command(flatten)]
     optics: OpticsArgs,

@@ -44,19 +44,19 @@ pub struct OpticsArgs {
     #[arg(long, value_parser = crate::args::Ranged, default_value = "100nm", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
     pub bandwidth: f64,
     /// Illumination numerical aperture INA.
-    #[arg(long, value_parser = args::number, default_value = "0.4", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "0.4", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
     pub illumination_na: f64,
     /// Refractive index of the glass substrate n0.
-    #[arg(long, value_parser = args::number, default_value = "1.52", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "1.52", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
     pub n_glass: f64,
     /// Refractive index of the swollen film n1 (not given by the paper).
-    #[arg(long, value_parser = args::number, default_value = "1.42", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "1.42", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
     pub n_gel: f64,
     /// Refractive index of the water gap n2.
-    #[arg(long, value_parser = args::number, default_value = "1.333", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "1.333", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
     pub n_water: f64,
     /// Refractive index of the glass sphere n3 (borosilicate 1.47-1.52).
-    #[arg(long, value_parser = args::number, default_value = "1.51", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
+    #[arg(long, value_parser = crate::args::Ranged, default_value = "1.51", allow_hyphen_values = true, help_heading = "Optics (MODEL.md §12)")]
     pub n_sphere: f64,
 }
 
@@ -103,22 +103,10 @@ pub fn option_of(field: &str) -> String {
     format!("--{option}")
 }
 
-/// `--frame-size 600x400` or `600`: width × height in pixels.
+/// `--frame-size 600x400` or `600`: width × height in pixels, each within
+/// [`poroslide::limits::FRAME_SIDE`].
 pub fn frame_size(s: &str) -> Result<(usize, usize), String> {
-    let parse = |t: &str| -> Result<usize, String> {
-        let n: usize = t
-            .trim()
-            .parse()
-            .map_err(|_| format!("expected a frame size N or WxH in pixels, got '{s}'"))?;
-        if !(16..=8192).contains(&n) {
-            return Err(format!("frame sides must be 16 to 8192 pixels, got {n}"));
-        }
-        Ok(n)
-    };
-    match s.split_once(['x', 'X']) {
-        Some((w, h)) => Ok((parse(w)?, parse(h)?)),
-        None => parse(s).map(|n| (n, n)),
-    }
+    args::side_pair(s, &poroslide::limits::FRAME_SIDE).map_err(|e| format!("frame size: {e}"))
 }
 
 /// The sliding direction in the image: given, or estimated from each frame.
@@ -133,7 +121,8 @@ pub fn direction(s: &str) -> Result<Direction, String> {
     if s.trim().eq_ignore_ascii_case("auto") {
         return Ok(Direction { rad: None });
     }
-    let deg = args::number(s.trim().trim_end_matches("deg").trim_end_matches('°'))
+    let deg = poroslide::limits::SLIDING_DIRECTION
+        .parse(s.trim().trim_end_matches("deg").trim_end_matches('°'))
         .map_err(|e| format!("expected an angle in degrees or 'auto': {e}"))?;
     Ok(Direction {
         rad: Some(deg.to_radians()),

@@ -51,7 +51,7 @@ pub struct SynthArgs {
     #[arg(long, value_parser = crate::args::Ranged, default_value = "60s", allow_hyphen_values = true, help_heading = "Protocol")]
     duration: f64,
     /// Number of frames (indentation: at duration·i/N, i = 1..N; sliding: uniform from 0 to the duration).
-    #[arg(long, value_parser = frames, default_value = "61", help_heading = "Protocol")]
+    #[arg(long, value_parser = args::Counted, default_value = "61", allow_hyphen_values = true, help_heading = "Protocol")]
     frames: usize,
     /// Contact line while sliding.
     #[arg(long, value_enum, default_value = "si", help_heading = "Protocol")]
@@ -68,43 +68,34 @@ pub struct SynthArgs {
     #[arg(long, value_parser = apex, help_heading = "Camera")]
     apex: Option<(f64, f64)>,
     /// Direction of sliding in the image, degrees from +x (columns) towards +y (rows).
-    #[arg(long, value_parser = args::number, default_value = "0", allow_hyphen_values = true, help_heading = "Camera")]
+    #[arg(long, value_parser = args::Ranged, default_value = "0", allow_hyphen_values = true, help_heading = "Camera")]
     sliding_direction: f64,
     /// Standard deviation of the Gaussian point-spread function, pixels.
-    #[arg(long, value_parser = args::number, default_value = "1", allow_hyphen_values = true, help_heading = "Camera")]
+    #[arg(long, value_parser = args::Ranged, default_value = "1", allow_hyphen_values = true, help_heading = "Camera")]
     psf_sigma: f64,
     /// Counts of the background above the dark offset (sets the fringes' swing, about 2/3 of it).
-    #[arg(long, value_parser = args::number, default_value = "900", allow_hyphen_values = true, help_heading = "Camera")]
+    #[arg(long, value_parser = args::Ranged, default_value = "900", allow_hyphen_values = true, help_heading = "Camera")]
     background_counts: f64,
     /// Dark offset of the camera, counts.
-    #[arg(long, value_parser = args::number, default_value = "100", allow_hyphen_values = true, help_heading = "Camera")]
+    #[arg(long, value_parser = args::Ranged, default_value = "100", allow_hyphen_values = true, help_heading = "Camera")]
     dark_offset: f64,
     /// Read noise, counts rms (shot noise follows from --gain).
-    #[arg(long, value_parser = args::number, default_value = "2", allow_hyphen_values = true, help_heading = "Camera")]
+    #[arg(long, value_parser = args::Ranged, default_value = "2", allow_hyphen_values = true, help_heading = "Camera")]
     read_noise: f64,
     /// Camera gain, counts per photo-electron.
-    #[arg(long, value_parser = args::number, default_value = "0.25", allow_hyphen_values = true, help_heading = "Camera")]
+    #[arg(long, value_parser = args::Ranged, default_value = "0.25", allow_hyphen_values = true, help_heading = "Camera")]
     gain: f64,
     /// Relative change of the illumination across the frame.
-    #[arg(long, value_parser = args::number, default_value = "0.05", allow_hyphen_values = true, help_heading = "Camera")]
+    #[arg(long, value_parser = args::Ranged, default_value = "0.05", allow_hyphen_values = true, help_heading = "Camera")]
     gradient: f64,
     /// Number of dust specks (dark blobs fixed in the field of view).
-    #[arg(long, default_value_t = 6, help_heading = "Camera")]
+    #[arg(long, value_parser = args::Counted, default_value = "6", allow_hyphen_values = true, help_heading = "Camera")]
     dust: usize,
     /// Seed of the camera noise and dust.
     #[arg(long, value_parser = crate::args::seed, default_value = "1", help_heading = "Camera")]
     seed: u64,
     #[command(flatten)]
     optics: OpticsArgs,
-}
-
-/// `--frames`: 2 to 100 000.
-fn frames(s: &str) -> Result<usize, String> {
-    let n = args::points(s)?;
-    if n > 100_000 {
-        return Err(format!("at most 100000 frames, got {n}"));
-    }
-    Ok(n)
 }
 
 /// `--apex 300,300` in pixels.

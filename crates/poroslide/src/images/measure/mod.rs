@@ -33,6 +33,7 @@ use serde::{Deserialize, Serialize};
 
 use super::optics::{Gap, Optics};
 use super::Frame;
+use crate::limits::{self, Limit};
 use profile::{FrontContext, PolarSpec, STEP};
 pub use stream::{measure_frames, MeasuredFrames};
 pub use types::{
@@ -148,39 +149,30 @@ impl Image {
     }
 }
 
-fn invalid(
-    option: &'static str,
-    value: f64,
-    ok: bool,
-    expected: &'static str,
-) -> Result<(), MeasureError> {
+fn invalid(option: &'static str, value: f64, ok: bool, expected: &str) -> Result<(), MeasureError> {
     if value.is_finite() && ok {
         Ok(())
     } else {
         Err(MeasureErrorKind::InvalidConfig {
             option,
             value,
-            expected,
+            expected: expected.to_string(),
         }
         .into())
     }
 }
 
+/// `value` within the supported range `limit` of [`crate::limits`] (the command
+/// line's and the files' too).
+fn within(option: &'static str, value: f64, limit: &Limit) -> Result<(), MeasureError> {
+    invalid(option, value, limit.contains(value), &limit.range_text())
+}
+
 impl MeasureConfig {
     /// Checks the configuration.
     pub fn validate(&self) -> Result<(), MeasureError> {
-        invalid(
-            "pixel_size_m",
-            self.pixel_size_m,
-            self.pixel_size_m > 1e-8 && self.pixel_size_m < 1e-4,
-            "10 nm to 100 µm",
-        )?;
-        invalid(
-            "probe_radius_m",
-            self.probe_radius_m,
-            self.probe_radius_m > 1e-4 && self.probe_radius_m < 10.0,
-            "0.1 mm to 10 m",
-        )?;
+        within("pixel_size_m", self.pixel_size_m, &limits::PIXEL_SIZE)?;
+        within("probe_radius_m", self.probe_radius_m, &limits::RADIUS)?;
         let n = self.contour_angles;
         invalid(
             "contour_angles",
@@ -213,18 +205,16 @@ impl MeasureConfig {
             "0 to 10 px",
         )?;
         if let Method::Threshold { level } = self.method {
-            invalid(
-                "method.level",
-                level,
-                level > 0.0 && level < 1.0,
-                "0 < level < 1",
-            )?;
+            within("method.level", level, &limits::LEVEL)?;
         }
         if let SlidingDirection::Angle { rad } = self.sliding_direction {
-            invalid("sliding_direction", rad, true, "a finite angle")?;
+            let deg = rad.to_degrees();
+            let ok = limits::SLIDING_DIRECTION.contains(deg);
+            let range = limits::SLIDING_DIRECTION.range_text();
+            invalid("sliding_direction", deg, ok, &format!("{range} degrees"))?;
         }
         if let Some(dt) = self.frame_interval_s {
-            invalid("frame_interval_s", dt, dt > 0.0, "a positive time")?;
+            within("frame_interval_s", dt, &limits::FRAME_INTERVAL)?;
         }
         Ok(())
     }

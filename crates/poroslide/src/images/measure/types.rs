@@ -143,7 +143,7 @@ pub enum MeasureErrorKind {
     InvalidConfig {
         option: &'static str,
         value: f64,
-        expected: &'static str,
+        expected: String,
     },
 }
 
