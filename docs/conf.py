@@ -9,6 +9,7 @@ itself (POROSLIDE_MATHJAX_DIR, installed by scripts/docs), so math renders offli
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import subprocess
@@ -33,11 +34,47 @@ extensions = [
 
 # --- sources -----------------------------------------------------------------------
 exclude_patterns = ["_build", "_generated", "tools", "requirements.txt"]
-myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist", "substitution"]
 myst_heading_anchors = 3
 suppress_warnings = ["myst.header"]
 # "--load" stays two hyphens (no typographic dashes or quotes on a command-line site)
 smartquotes = False
+
+# --- numbers quoted in the prose: computed by the CLI of this checkout at build time --
+def _cli() -> str:
+    return os.environ.get("POROSLIDE_CLI", "poroslide")
+
+
+def _json(*args: str) -> dict:
+    out = subprocess.run([_cli(), *args, "--json"], check=True, capture_output=True, text=True)
+    return json.loads(out.stdout)
+
+
+def _numbers() -> dict:
+    """The values the guide pages quote (`{{ name }}`), from the code, so that they
+    cannot drift from it."""
+    si = _json("steady", "--pe0", "6")
+    free = _json("steady", "--pe0", "6", "--model", "free")
+
+    def peak(*model: str) -> float:
+        states = _json("steady", "--pe0", "2:12", "--points", "41", *model)["states"]
+        return max(states, key=lambda s: s["friction_ratio"])["pe0"]
+
+    return {
+        "si_abar_pe6": f"{si['abar']:.4f}",
+        "free_abar_pe6": f"{free['abar']:.4f}",
+        "si_zeta_pe6": f"{si['zeta']:.3f}",
+        "free_rear_over_front_pe6": f"{free['rear_radius_bar'] / free['front_radius_bar']:.3f}",
+        "si_friction_pe6": f"{si['friction_ratio']:.3f}",
+        "free_friction_pe6": f"{free['friction_ratio']:.3f}",
+        "free_detachment_pe6": f"{free['detachment_angle_deg']:.0f}",
+        "si_friction_peak_pe0": f"{peak():.2f}",
+        "free_friction_peak_pe0": f"{peak('--model', 'free'):.2f}",
+        "pe0_90um_s": f"{_json('describe', '--velocity', '90um/s')['pe0']:.1f}",
+    }
+
+
+myst_substitutions = _numbers()
 
 # --- notebooks (tutorials): executed on every build, a failing cell fails the build --
 nb_execution_mode = "force"
@@ -80,10 +117,6 @@ if os.environ.get("POROSLIDE_DOCS_EXTRA"):
 
 
 # --- generated pages -------------------------------------------------------------------
-def _cli() -> str:
-    return os.environ.get("POROSLIDE_CLI", "poroslide")
-
-
 def _generate(app) -> None:
     """Pages whose text the code writes: the CLI reference (clap introspection)."""
     out = here / "_generated"

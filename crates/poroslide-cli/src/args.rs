@@ -172,6 +172,17 @@ impl SetupArgs {
                 name: "shear modulus",
                 ..
             } => anyhow::anyhow!("--shear-modulus/--poisson-ratio: {e}"),
+            // a derived quantity out of range names the options it came from
+            poroslide::ParameterError::OutOfRange {
+                name: "modulus", ..
+            } if self.shear_modulus.is_some() => {
+                anyhow::anyhow!("--shear-modulus/--poisson-ratio give E = 2G(1-ν)/(1-2ν): {e}")
+            }
+            poroslide::ParameterError::OutOfRange {
+                name: "mobility", ..
+            } if self.permeability.is_some() => {
+                anyhow::anyhow!("--permeability/--viscosity give κ = k/η: {e}")
+            }
             poroslide::ParameterError::OutOfRange { name, .. } => anyhow::anyhow!("--{name}: {e}"),
             e => anyhow::Error::from(e),
         })?;
@@ -185,6 +196,69 @@ impl SetupArgs {
             e => anyhow::Error::from(e),
         })?;
         Ok((setup, label))
+    }
+
+    /// The film, probe and load options given on the command line
+    /// (`--modulus 1Pa --load 200mN`), for errors about a quantity they determine.
+    fn given(&self) -> String {
+        use crate::output::si;
+        let options = [
+            ("--thickness", self.thickness, "m"),
+            ("--modulus", self.modulus, "Pa"),
+            ("--shear-modulus", self.shear_modulus, "Pa"),
+            ("--poisson-ratio", self.poisson_ratio, ""),
+            ("--mobility", self.mobility, "m^4/(N s)"),
+            ("--permeability", self.permeability, "m^2"),
+            ("--viscosity", self.viscosity, "Pa s"),
+            ("--radius", Some(self.radius), "m"),
+            ("--load", Some(self.load), "N"),
+        ];
+        options
+            .iter()
+            .filter_map(|(name, v, unit)| v.map(|v| format!("{name} {}", si(v, unit))))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    /// A sliding velocity whose Péclet number `Pe0 = τ v/a0` on `setup` is within
+    /// [`poroslide::limits::PECLET`], and a start radius within 10 a0 (the models'
+    /// domain): the error names the options that make them, before anything is
+    /// solved.
+    pub fn check_sliding(
+        &self,
+        setup: &ContactSetup,
+        velocity_m_per_s: f64,
+        initial_radius_m: Option<f64>,
+    ) -> anyhow::Result<()> {
+        use crate::output::{si, significant};
+        let scales = setup.scales();
+        let pe0 = scales.peclet(velocity_m_per_s);
+        if !poroslide::limits::PECLET.contains(pe0) {
+            anyhow::bail!(
+                "--velocity {}/s gives Pe0 = τv/a0 = {} on this film ({}: a0 = {}, τ = {}), \
+                 outside the models' range {}",
+                si(velocity_m_per_s, "m"),
+                significant(pe0, 4),
+                self.given(),
+                si(scales.a0_m, "m"),
+                si(scales.tau_s, "s"),
+                poroslide::limits::PECLET.range_text()
+            );
+        }
+        if let Some(a) = initial_radius_m {
+            let abar = a / scales.a0_m;
+            if !(abar > 0.0 && abar <= 10.0) {
+                anyhow::bail!(
+                    "--initial-radius {} is {} a0 on this film ({}: a0 = {}), above the \
+                     models' 10 a0",
+                    si(a, "m"),
+                    significant(abar, 4),
+                    self.given(),
+                    si(scales.a0_m, "m")
+                );
+            }
+        }
+        Ok(())
     }
 }
 
@@ -290,7 +364,13 @@ impl SolverArgs {
                 si: self.config(),
             },
             // the edge band's range starts above zero (`poroslide::limits::EDGE_BAND`)
-            ModelChoice::Free => ModelSpec::Free(self.free_config()),
+            ModelChoice::Free => {
+                let config = self.free_config();
+                config
+                    .validate()
+                    .map_err(|e| anyhow::anyhow!("--line-nodes/--line-harmonics: {e}"))?;
+                ModelSpec::Free(config)
+            }
         })
     }
 }

@@ -169,7 +169,7 @@ pub enum Command {
         #[arg(long, value_parser = args::peclet_range, allow_hyphen_values = true)]
         pe0: PecletRange,
         /// Points of the sweep, both ends included.
-        #[arg(long = "points", id = "sweep_points", value_name = "POINTS", value_parser = args::Counted, default_value = "19", allow_hyphen_values = true)]
+        #[arg(long = "points", id = "compare_points", value_name = "POINTS", value_parser = args::Counted, default_value = "19", allow_hyphen_values = true)]
         points: usize,
         #[command(flatten)]
         solver: SolverArgs,

@@ -98,21 +98,48 @@ impl OptionRange {
     }
 }
 
-/// One line per numeric option: the subcommand path, `--option`, and whether the
-/// option has a supported range (every one does: a test checks it), tab-separated.
+/// One line per numeric option, tab-separated: the subcommand path, `--option`,
+/// `ranged` (every option has a supported range: a test checks it; `number`
+/// otherwise), the range's smallest non-zero and largest values, and `json` when
+/// the subcommand can print its report as JSON (`-` otherwise). The extremes
+/// harness of the integration tests reads it.
 pub fn list() -> String {
     numeric_options()
         .into_iter()
         .filter_map(|(path, arg)| {
             let long = arg.get_long()?;
-            let ranged = OptionRange::of(&arg).is_some();
+            let (ranged, min, max) = match OptionRange::of(&arg) {
+                Some(OptionRange::Quantity(l)) => {
+                    ("ranged", format!("{:e}", l.min), format!("{:e}", l.max))
+                }
+                Some(OptionRange::Count(l)) => ("ranged", l.min.to_string(), l.max.to_string()),
+                None => ("number", "-".to_string(), "-".to_string()),
+            };
+            let json = if has_json(&path) { "json" } else { "-" };
             Some(format!(
-                "{}\t--{long}\t{}\n",
-                path.join(" "),
-                if ranged { "ranged" } else { "number" }
+                "{}\t--{long}\t{ranged}\t{min}\t{max}\t{json}\n",
+                path.join(" ")
             ))
         })
         .collect()
+}
+
+/// Whether the subcommand at `path` has a `--json` option.
+fn has_json(path: &[String]) -> bool {
+    let root = command();
+    let mut cmd = &root;
+    for name in path {
+        match cmd.find_subcommand(name) {
+            Some(sub) => cmd = sub,
+            None => return false,
+        }
+    }
+    for arg in cmd.get_arguments() {
+        if arg.get_long() == Some("json") {
+            return true;
+        }
+    }
+    false
 }
 
 /// The Markdown tables of every numeric option: option, the commands that take it,

@@ -178,7 +178,7 @@ velocity = "10um/s"
                 let text = format!("title = \"x\"\npoints = {points}\n{protocol}");
                 let e = parse("x.toml", &text).unwrap_err().to_string();
                 assert!(e.starts_with("x.toml:2: 'points': "), "{e}");
-                assert!(e.contains("2 to 1000000"), "{e}");
+                assert!(e.contains("2 to 100000"), "{e}");
             }
         }
 

@@ -169,8 +169,21 @@ fn without(mut args: Vec<String>, option: &str) -> Vec<String> {
     args
 }
 
-/// The numeric options of the command tree: (subcommand path, `--option`).
-fn numeric_options() -> Vec<(String, String)> {
+/// A numeric option of the command tree, as `poroslide option-ranges --list`
+/// prints it.
+struct NumericOption {
+    /// The subcommand's path (`fit sliding`).
+    subcommand: String,
+    /// `--option`.
+    option: String,
+    /// The smallest non-zero and the largest value of its supported range.
+    range: Option<(String, String)>,
+    /// Whether the subcommand can print JSON.
+    json: bool,
+}
+
+/// The numeric options of the command tree.
+fn numeric_options() -> Vec<NumericOption> {
     let out = Command::new(binary())
         .args(["option-ranges", "--list"])
         .output()
@@ -180,42 +193,70 @@ fn numeric_options() -> Vec<(String, String)> {
         .unwrap()
         .lines()
         .map(|l| {
-            let mut cells = l.split('\t');
-            (
-                cells.next().unwrap().to_string(),
-                cells.next().unwrap().to_string(),
-            )
+            let cells: Vec<&str> = l.split('\t').collect();
+            assert_eq!(cells.len(), 6, "{l}");
+            NumericOption {
+                subcommand: cells[0].to_string(),
+                option: cells[1].to_string(),
+                range: (cells[2] == "ranged").then(|| (cells[3].to_string(), cells[4].to_string())),
+                json: cells[5] == "json",
+            }
         })
         .collect()
 }
 
-/// Every numeric option of the subcommands `keep` accepts at the `values`.
-fn option_cases(fixtures: &Fixtures, keep: impl Fn(&str) -> bool, values: &[&str]) -> Vec<Case> {
+/// Every numeric option of the subcommands `keep` accepts at both ends of its
+/// supported range, printing JSON where the subcommand can (the contract of JSON:
+/// no `null` outside [`OPTIONAL_KEYS`]). Not the fits: a fit of the fixtures' data
+/// at the end of a range (a load of 1 µN, a 1 nm film) fails as the fit of
+/// inconsistent data does, with the fit's error naming the point it reached.
+fn boundary_cases(fixtures: &Fixtures, keep: impl Fn(&str) -> bool) -> Vec<Case> {
     let mut cases = Vec::new();
-    let options = numeric_options();
-    assert!(options.len() > 50, "{}", options.len());
-    for (subcommand, option) in options.iter().filter(|(s, _)| keep(s)) {
-        let base = without(fixtures.base(subcommand), option);
-        for value in values {
-            let mut args: Vec<String> = subcommand.split(' ').map(str::to_string).collect();
-            args.extend(base.iter().cloned());
-            let extra = companions(subcommand, option);
-            args.extend(extra.iter().map(|s| s.to_string()));
-            // as a user types it: a negative value is a separate argument
-            args.extend([option.clone(), value.to_string()]);
-            // the option, or its name as the files and the library spell it
-            let mut names = vec![option.clone(), option[2..].replace('-', "_")];
-            // a companion's error may be the one reported (e.g. the pair is refused)
-            names.extend(
-                extra
-                    .iter()
-                    .filter(|s| s.starts_with("--"))
-                    .map(|s| s.to_string()),
-            );
-            cases.push(Case { args, names });
+    for o in numeric_options().iter().filter(|o| keep(&o.subcommand)) {
+        let (min, max) = o.range.clone().expect("every numeric option has a range");
+        for value in [min, max] {
+            let mut case = one_case(fixtures, &o.subcommand, &o.option, &value);
+            if o.json {
+                case.args.push("--json".to_string());
+            }
+            cases.push(case);
         }
     }
     cases
+}
+
+/// Every numeric option of the subcommands `keep` accepts at the `values`.
+fn option_cases(fixtures: &Fixtures, keep: impl Fn(&str) -> bool, values: &[&str]) -> Vec<Case> {
+    let options = numeric_options();
+    assert!(options.len() > 50, "{}", options.len());
+    let mut cases = Vec::new();
+    for o in options.iter().filter(|o| keep(&o.subcommand)) {
+        for value in values {
+            cases.push(one_case(fixtures, &o.subcommand, &o.option, value));
+        }
+    }
+    cases
+}
+
+/// `poroslide SUBCOMMAND … OPTION VALUE` with the inputs the subcommand needs.
+fn one_case(fixtures: &Fixtures, subcommand: &str, option: &str, value: &str) -> Case {
+    let base = without(fixtures.base(subcommand), option);
+    let mut args: Vec<String> = subcommand.split(' ').map(str::to_string).collect();
+    args.extend(base);
+    let extra = companions(subcommand, option);
+    args.extend(extra.iter().map(|s| s.to_string()));
+    // as a user types it: a negative value is a separate argument
+    args.extend([option.to_string(), value.to_string()]);
+    // the option, or its name as the files and the library spell it
+    let mut names = vec![option.to_string(), option[2..].replace('-', "_")];
+    // a companion's error may be the one reported (e.g. the pair is refused)
+    names.extend(
+        extra
+            .iter()
+            .filter(|s| s.starts_with("--"))
+            .map(|s| s.to_string()),
+    );
+    Case { args, names }
 }
 
 /// A template file's numeric keys: the `key = value` lines whose value is a number
@@ -309,6 +350,99 @@ fn non_finite(text: &str) -> Option<String> {
         })
 }
 
+/// The places in the JSON reports whose value may be `null` (as the end of the
+/// key path, arrays skipped): the `Option` fields of the report types, each "not
+/// computed" or "not given" by its doc comment. A number that overflowed would be
+/// written as `null` by serde_json too, so a `null` anywhere else breaks the
+/// contract.
+const OPTIONAL_KEYS: &[&str] = &[
+    // a protocol segment at the current load
+    "segments.load_n",
+    // reduced reports (no film): no setup, no scales
+    "context.setup",
+    "context.scales",
+    // the inputs a command was not given
+    "context.inputs.a0_m",
+    "context.inputs.tau_s",
+    "context.inputs.initial_radius_m",
+    "context.inputs.start_modulus_pa",
+    "context.inputs.start_mobility_m4_per_n_s",
+    "context.inputs.steady_force_n",
+    "context.inputs.steady_from_s",
+    "context.inputs.steady_radius_m",
+    // the free line's dense check, for other models
+    "dense_margin",
+    // a stiction point without a static time, or whose steady radius is above a0
+    // (no critical time: no peak)
+    "points.static_time_s",
+    "points.initial_abar",
+    "points.peak",
+    "points.peak_over_steady",
+    "points.peak_over_steady_model",
+    "points.critical_static_time_bar",
+    "points.critical_static_time_s",
+    // compare-models: a Pe0 where the free line has no answer
+    "free_abar",
+    "free_area_ratio",
+    "free_detachment_angle_deg",
+    "free_friction_ratio",
+    "free_rear_over_front",
+    "free_rear_radius_bar",
+    // images measure: an interval not given, no region of interest, a frame that
+    // cannot be measured (its row keeps empty values)
+    "config.frame_interval_s",
+    "config.roi",
+    "measurements.a_m",
+    "measurements.a_stderr_m",
+    "measurements.area_m2",
+    "measurements.center_x_px",
+    "measurements.center_y_px",
+    "measurements.fringe_contrast",
+    "measurements.rear_radius_m",
+    "measurements.rear_radius_stderr_m",
+    "measurements.residual",
+    "measurements.sliding_direction_deg",
+    "measurements.zeta",
+    "measurements.zeta_stderr",
+];
+
+/// A JSON report: valid JSON whose only `null`s are at [`OPTIONAL_KEYS`].
+fn json_contract(stdout: &str) -> Result<(), String> {
+    fn walk(value: &serde_json::Value, path: &mut Vec<String>, nulls: &mut Vec<String>) {
+        match value {
+            serde_json::Value::Null => nulls.push(path.join(".")),
+            serde_json::Value::Array(items) => {
+                for item in items {
+                    walk(item, path, nulls);
+                }
+            }
+            serde_json::Value::Object(map) => {
+                for (k, v) in map {
+                    path.push(k.clone());
+                    walk(v, path, nulls);
+                    path.pop();
+                }
+            }
+            _ => {}
+        }
+    }
+    let value: serde_json::Value =
+        serde_json::from_str(stdout).map_err(|e| format!("exit 0 but prints no JSON: {e}"))?;
+    let mut nulls = Vec::new();
+    walk(&value, &mut Vec::new(), &mut nulls);
+    nulls.retain(|p| {
+        !OPTIONAL_KEYS
+            .iter()
+            .any(|k| p == k || p.ends_with(&format!(".{k}")))
+    });
+    nulls.dedup();
+    if nulls.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("JSON has null at {}", nulls.join(", ")))
+    }
+}
+
 /// Run one case; `Err` says how it broke the contract.
 fn check(case: &Case) -> Result<(), String> {
     let child = Command::new("prlimit")
@@ -334,6 +468,7 @@ fn check(case: &Case) -> Result<(), String> {
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
     match out.status.code() {
+        Some(0) if case.args.iter().any(|a| a == "--json") => json_contract(&stdout),
         Some(0) => match non_finite(&stdout) {
             Some(token) => Err(format!("exit 0 but prints '{token}'")),
             None => Ok(()),
@@ -417,6 +552,9 @@ fn extremes_of_cheap_commands() {
         EXPERIMENTS[0],
         &["1e300", "-1"],
     ));
+    cases.extend(boundary_cases(&fixtures, |s| {
+        matches!(s, "describe" | "indent" | "synth indentation")
+    }));
     run_all(cases);
     cleanup(&fixtures.dir);
 }
@@ -428,6 +566,7 @@ fn extremes_of_cheap_commands() {
 fn extremes_of_every_option() {
     let fixtures = Fixtures::new("all");
     let mut cases = option_cases(&fixtures, |_| true, &EXTREMES);
+    cases.extend(boundary_cases(&fixtures, |s| !s.starts_with("fit ")));
     for (i, template) in EXPERIMENTS.iter().enumerate() {
         cases.extend(file_cases(
             &fixtures,

@@ -461,16 +461,20 @@ pub const QUANTITIES: &[Limit] = &[
 /// (MODEL.md §7, criterion 3): a band of zero width has no margin to measure.
 pub const EDGE_BAND: Limit = quantity("edge_band", QuantityKind::Dimensionless, 1e-4, 0.5, "");
 
-/// Samples of a run or a sweep: enough for a curve, few enough to write in seconds.
+/// Samples of a run: enough for a curve (a 1 kHz record of 100 s), few enough that
+/// every run is computed and written in seconds.
 pub const POINTS: CountLimit = CountLimit {
     name: "points",
     min: 2,
-    max: 1_000_000,
+    max: 100_000,
 };
 
 /// States of a sweep (`steady`, `stiction-map`): each is a solve (about 1 s of CPU
 /// time per 100 000 SI states).
 pub const SWEEP_POINTS: CountLimit = count("sweep_points", 2, 100_000);
+/// Péclet numbers of `compare-models`: each is a solve of both models, the free
+/// line's taking milliseconds.
+pub const COMPARE_POINTS: CountLimit = count("compare_points", 2, 1_000);
 
 /// Harmonics N of the numerical model's pore-pressure series (MODEL.md §7): the
 /// cost of one state grows as N³ (100 harmonics take about 2 s of CPU time per
@@ -486,9 +490,9 @@ pub const LINE_HARMONICS: CountLimit = count("line_harmonics", 1, 200);
 /// Spline nodes on the free arc of the free contact line (MODEL.md §10).
 pub const LINE_NODES: CountLimit = count("line_nodes", 2, 200);
 /// Frames of a synthetic image stack.
-pub const FRAMES: CountLimit = count("frames", 2, 100_000);
+pub const FRAMES: CountLimit = count("frames", 2, 10_000);
 /// One side of a synthetic frame, px.
-pub const FRAME_SIDE: CountLimit = count("frame_size", 16, 8192);
+pub const FRAME_SIDE: CountLimit = count("frame_size", 16, 2048);
 /// One side of a field grid.
 pub const GRID: CountLimit = count("grid", 2, 2000);
 /// Dots per inch of a PNG plot.
@@ -504,6 +508,7 @@ pub const SEED: CountLimit = count("seed", 0, u64::MAX);
 pub const COUNTS: &[CountLimit] = &[
     POINTS,
     SWEEP_POINTS,
+    COMPARE_POINTS,
     HARMONICS,
     LINE_HARMONICS,
     LINE_NODES,

@@ -34,6 +34,8 @@ pub fn run(
     output: &OutputArgs,
 ) -> anyhow::Result<()> {
     let si = solver.model()?;
+    // the solver options' own check of the free line's nodes, harmonics and band
+    solver.spec(crate::args::ModelChoice::Free, None)?;
     let free = poroslide::free::FreeModel::new(solver.free_config())?;
     let values = pe0.values(points);
     let (bar, tick) = progress(values.len());

@@ -47,6 +47,7 @@ pub fn run(
 ) -> anyhow::Result<()> {
     command_plots::check(output)?;
     let (setup, label) = args.setup()?;
+    args.check_sliding(&setup, o.velocity, o.initial_radius)?;
     let scales = setup.scales();
     let model = build_model(o.model, o.steady_radius, &setup, solver)?;
     let start = match (o.static_time, o.initial_radius) {

@@ -152,7 +152,7 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
             write_csv(&mut *out, &comments, &rows)
         }
         SynthKind::Sliding {
-            setup,
+            setup: setup_args,
             model,
             steady_radius,
             velocity,
@@ -164,7 +164,8 @@ pub fn run(command: SynthCommand) -> anyhow::Result<()> {
             solver,
             noise,
         } => {
-            let (setup, label) = setup.setup()?;
+            let (setup, label) = setup_args.setup()?;
+            setup_args.check_sliding(&setup, velocity, None)?;
             let model = build_model(model, steady_radius, &setup, &solver)?;
             let times = Protocol::uniform_times(0.0, duration, points);
             let law = friction.law()?;

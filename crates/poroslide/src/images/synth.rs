@@ -537,8 +537,9 @@ fn validate_contact(contact: &FrameContact, index: usize) -> Result<(), SynthErr
         f,
         "a_m",
         contact.a_m,
-        contact.a_m > 0.0 && contact.a_m < 0.1,
-        "0 to 10 cm",
+        // zero: the first frame of a slide from first contact touches at a point
+        contact.a_m >= 0.0 && contact.a_m < 0.1,
+        "0 (a point contact) to 10 cm",
     )?;
     out_of_range(
         f,

@@ -120,6 +120,7 @@ fn simulate(a: &SynthArgs) -> anyhow::Result<(Vec<SeriesPoint>, String)> {
         );
         return Ok((record.points, what));
     };
+    a.setup.check_sliding(&setup, velocity, a.initial_radius)?;
     let start = match (a.static_time, a.initial_radius) {
         (_, Some(r)) => SlideStart::InitialRadius(r),
         (t, None) => SlideStart::StaticTime(t.unwrap_or(0.0)),
