@@ -26,6 +26,19 @@ RETURNS = {
     "synth_images": "Tuple[Any, Dict[str, Any], List[str]]",
 }
 
+# return types of methods and properties, where not `Any`
+METHOD_RETURNS = {
+    "Contact._args": "Tuple[float, float, float, float, float]",
+    **{f"Film.{n}": "float" for n in ("thickness", "modulus", "mobility")},
+    "Film.label": "str",
+    **{f"Contact.{n}": "float" for n in ("radius", "load", "a0", "tau", "pressure_scale", "peclet", "velocity_for_peclet")},
+    "Contact.film": "Film",
+    **{f"Film.{n}": "Film" for n in ("pdma", "from_spec", "from_dict")},
+    **{f"Contact.{n}": "Contact" for n in ("paper", "with_load", "from_dict")},
+    "NumericalConfig.from_dict": "NumericalConfig",
+    "Contact.warnings": "List[str]",
+}
+
 lines = [
     "# Stub of the extension module poroslide._native (src/*.rs), written by",
     "# scripts/make_stub.py from the module itself; checked by mypy.stubtest.",
@@ -44,6 +57,8 @@ def parameters(function):
     """The parameters of a function or method as stub text (types `Any`)."""
     params = []
     for p in inspect.signature(function).parameters.values():
+        if p.kind is p.KEYWORD_ONLY and "*" not in params:
+            params.append("*")
         if p.kind is p.VAR_KEYWORD:
             params.append(f"**{p.name}: Any")
         elif p.default is inspect.Parameter.empty:
@@ -68,6 +83,8 @@ def class_stub(name, cls):
             sig = inspect.signature(cls)
             params = ["cls"]
             for p in sig.parameters.values():
+                if p.kind is p.KEYWORD_ONLY and "*" not in params:
+                    params.append("*")
                 prefix = "**" if p.kind is p.VAR_KEYWORD else ""
                 default = "" if prefix or p.default is inspect.Parameter.empty else " = ..."
                 params.append(f"{prefix}{p.name}: Any{default}")
@@ -75,18 +92,21 @@ def class_stub(name, cls):
         except (TypeError, ValueError):
             pass
     for attr, value in sorted(cls.__dict__.items()):
+        ret = METHOD_RETURNS.get(f"{name}.{attr}", "Any")
+        if attr == "__getattr__":
+            body.append("    def __getattr__(self, name: str) -> Any: ...")
         if attr.startswith("__"):
             continue
         if type(value).__name__ == "getset_descriptor":
             body.append("    @property")
-            body.append(f"    def {attr}(self) -> Any: ...")
+            body.append(f"    def {attr}(self) -> {ret}: ...")
         elif isinstance(value, classmethod) or type(value).__name__ == "classmethod_descriptor":
             params = ", ".join(["cls"] + parameters(getattr(cls, attr)))
             body.append("    @classmethod")
-            body.append(f"    def {attr}({params}) -> Any: ...")
+            body.append(f"    def {attr}({params}) -> {ret}: ...")
         elif callable(value):
             params = ", ".join(["self"] + parameters(value)[1:])
-            body.append(f"    def {attr}({params}) -> Any: ...")
+            body.append(f"    def {attr}({params}) -> {ret}: ...")
     return out + (body or ["    ..."])
 
 

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray3};
-use poroslide::images::measure::{MeasureConfig, Method, Roi, SlidingDirection};
+use poroslide::images::measure::{MeasureConfig, Method, SlidingDirection};
 use poroslide::images::optics::{Optics, OpticsSpec};
 use poroslide::images::simulated::{LineModel, SimulationError, SynthRun};
 use poroslide::images::stack::{
@@ -72,23 +72,74 @@ fn read_stack<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>
     Ok(flat.reshape([n, h, w])?.into_any())
 }
 
-/// `(wavelength, bandwidth, INA, n_glass, n_gel, n_water, n_sphere)` in SI.
-type OpticsTuple = (f64, f64, f64, f64, f64, f64, f64);
+/// The optics options under their names in `poroslide images measure|synth`
+/// (`--wavelength`, `--n-gel`, …) and a campaign's `[run.stack.optics]`: each with
+/// its field of the library's `OpticsSpec`, its kind and sign rule.
+fn optics_options(
+    spec: &mut OpticsSpec,
+) -> [(&'static str, &mut f64, &'static str, &'static str); 7] {
+    [
+        ("wavelength", &mut spec.wavelength_m, "length", "positive"),
+        (
+            "bandwidth",
+            &mut spec.bandwidth_fwhm_m,
+            "length",
+            "non-negative",
+        ),
+        (
+            "illumination_na",
+            &mut spec.illumination_na,
+            "dimensionless",
+            "any",
+        ),
+        ("n_glass", &mut spec.substrate_index, "dimensionless", "any"),
+        ("n_gel", &mut spec.film_index, "dimensionless", "any"),
+        ("n_water", &mut spec.water_index, "dimensionless", "any"),
+        ("n_sphere", &mut spec.sphere_index, "dimensionless", "any"),
+    ]
+}
 
-/// The optics of `tuple` with the film thickness, validated by the library.
-fn optics_of(py: Python<'_>, tuple: OpticsTuple, thickness_m: f64) -> PyResult<Optics> {
-    let (wavelength_m, bandwidth_fwhm_m, illumination_na, n0, n1, n2, n3) = tuple;
-    Optics::new(OpticsSpec {
-        wavelength_m,
-        bandwidth_fwhm_m,
-        illumination_na,
-        substrate_index: n0,
-        film_index: n1,
-        water_index: n2,
-        sphere_index: n3,
+/// The library's default optics (`OpticsSpec::default()`, MODEL.md §12) under the
+/// option names of [`optics_options`], in SI: what `measure_contact` and
+/// `synth_images` use for an optics option not given.
+#[pyfunction]
+fn optics_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let mut spec = OpticsSpec::default();
+    let d = PyDict::new(py);
+    for (name, value, _, _) in optics_options(&mut spec) {
+        d.set_item(name, *value)?;
+    }
+    Ok(d)
+}
+
+/// The optics of the options in `given` (floats or strings with units, by the names
+/// of [`optics_options`]; the library's default for the others) with the film
+/// thickness, validated by the library. An unknown name is refused.
+fn optics_of(
+    py: Python<'_>,
+    given: Option<&Bound<'_, PyDict>>,
+    thickness_m: f64,
+) -> PyResult<Optics> {
+    let mut spec = OpticsSpec {
         film_thickness_m: thickness_m,
-    })
-    .map_err(|e| invalid(py, format!("optics: {e}")))
+        ..OpticsSpec::default()
+    };
+    let mut options = optics_options(&mut spec);
+    for (key, value) in given.into_iter().flat_map(|d| d.iter()) {
+        let key: String = key.extract()?;
+        let Some((name, field, kind, sign)) = options.iter_mut().find(|o| o.0 == key) else {
+            let names: Vec<&str> = options.iter().map(|o| o.0).collect();
+            return Err(invalid(
+                py,
+                format!(
+                    "unknown option '{key}': the optics options are {}",
+                    names.join(", ")
+                ),
+            ));
+        };
+        **field = crate::convert::quantity(py, &value, kind, name, sign)?;
+    }
+    Optics::new(spec).map_err(|e| invalid(py, format!("optics: {e}")))
 }
 
 /// What `measure_contact` gives back, as JSON text (exact floats).
@@ -101,7 +152,7 @@ struct Measured<'a> {
 
 /// Measure the contact in every frame (MODEL.md §12), as `poroslide images measure`
 /// does: from the stack at `path`, or from `frames` (a `(n, h, w)` float32 array).
-/// Optics is `(wavelength, bandwidth, INA, n_glass, n_gel, n_water, n_sphere)`; `roi`
+/// `optics` holds the optics options given ([`optics_options`]); `roi`
 /// `(x, y, w, h)`; `method` "model" or "threshold". Returns the report as JSON text.
 #[pyfunction]
 #[pyo3(signature = (path, frames, times, pixel_size_m, radius_m, thickness_m, sliding_direction_rad, roi, method, level, optics, dark, flat))]
@@ -118,7 +169,7 @@ fn measure_contact(
     roi: Option<(usize, usize, usize, usize)>,
     method: &str,
     level: f64,
-    optics: OpticsTuple,
+    optics: Option<&Bound<'_, PyDict>>,
     dark: Option<PathBuf>,
     flat: Option<PathBuf>,
 ) -> PyResult<String> {
@@ -139,26 +190,20 @@ fn measure_contact(
             ))
         }
     };
-    let config = MeasureConfig {
-        pixel_size_m,
-        probe_radius_m: radius_m,
-        optics,
-        sliding_direction: match sliding_direction_rad {
-            Some(rad) => SlidingDirection::Angle { rad },
-            None => SlidingDirection::Auto,
-        },
-        roi: roi.map(|(column, row, width, height)| Roi {
-            column,
-            row,
-            width,
-            height,
-        }),
-        method,
-        ..MeasureConfig::default()
+    let sliding_direction = match sliding_direction_rad {
+        Some(rad) => SlidingDirection::Angle { rad },
+        None => SlidingDirection::Auto,
     };
-    config
-        .validate()
-        .map_err(|e| invalid(py, format!("measurement options: {}", e.kind)))?;
+    let roi = roi.map(|(x, y, w, h)| [x, y, w, h]);
+    let config = MeasureConfig::from_options(
+        pixel_size_m,
+        radius_m,
+        optics,
+        sliding_direction,
+        roi,
+        method,
+    )
+    .map_err(|e| invalid(py, format!("measurement options: {}", e.kind)))?;
     let correction =
         Correction::open(dark.as_deref(), flat.as_deref()).map_err(|e| stack_error(py, &e))?;
     let name = path.clone().unwrap_or_else(|| PathBuf::from("<array>"));
@@ -288,7 +333,7 @@ fn synth_images<'py>(
     sliding_direction_rad: f64,
     camera: CameraTuple,
     seed: u64,
-    optics: OpticsTuple,
+    optics: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<(Bound<'py, PyAny>, Py<PyDict>, Vec<String>)> {
     let (thickness_m, modulus_pa, mobility, radius_m, load_n) = setup_si;
     let setup = crate::convert::setup(py, thickness_m, modulus_pa, mobility, radius_m, load_n)?;
@@ -364,6 +409,7 @@ fn simulation_error(py: Python<'_>, e: &SimulationError) -> PyErr {
 /// Register the image functions.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_stack, m)?)?;
+    m.add_function(wrap_pyfunction!(optics_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(measure_contact, m)?)?;
     m.add_function(wrap_pyfunction!(stack_frame_count, m)?)?;
     m.add_function(wrap_pyfunction!(synth_images, m)?)?;

@@ -14,6 +14,7 @@ use pyo3::prelude::*;
 
 mod convert;
 mod fits;
+mod frozen;
 mod images;
 mod models;
 mod setup;

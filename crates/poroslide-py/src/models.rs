@@ -7,58 +7,13 @@
 use numpy::PyArray1;
 use pyo3::basic::CompareOp;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyType};
-use serde::Serialize;
+use pyo3::types::{PyDict, PyList, PyTuple, PyType};
 use serde_json::{Map, Value};
 
 use poroslide::{fit::ModelComparison, ContactState, ModelSpec, NumericalConfig};
 
 use crate::convert::{self, invalid};
-
-/// The serde value of `value` as a JSON object.
-fn object<T: Serialize>(py: Python<'_>, value: &T) -> PyResult<Map<String, Value>> {
-    match serde_json::to_value(value) {
-        Ok(Value::Object(m)) => Ok(m),
-        Ok(other) => Err(invalid(py, format!("internal: {other} is not an object"))),
-        Err(e) => Err(invalid(py, format!("serialization: {e}"))),
-    }
-}
-
-/// `name=value` pairs of a JSON object, the values as Python would print them.
-fn arguments(py: Python<'_>, fields: &Map<String, Value>) -> PyResult<String> {
-    let mut parts = Vec::with_capacity(fields.len());
-    for (k, v) in fields {
-        let value = convert::to_python(py, v)?;
-        parts.push(format!("{k}={}", value.bind(py).repr()?));
-    }
-    Ok(parts.join(", "))
-}
-
-/// The attribute `name` of a serialized value, or `AttributeError`.
-fn attribute(
-    py: Python<'_>,
-    class: &str,
-    fields: &Map<String, Value>,
-    name: &str,
-) -> PyResult<Py<PyAny>> {
-    match fields.get(name) {
-        Some(v) => convert::to_python(py, v),
-        None => Err(pyo3::exceptions::PyAttributeError::new_err(format!(
-            "'{class}' has no attribute '{name}'"
-        ))),
-    }
-}
-
-/// `==` and `!=` of frozen values (`equal`: `None` for another type, whose own
-/// comparison Python then tries); no ordering.
-fn equality(py: Python<'_>, equal: Option<bool>, op: CompareOp) -> PyResult<Py<PyAny>> {
-    let answer = match (op, equal) {
-        (CompareOp::Eq, Some(e)) => e,
-        (CompareOp::Ne, Some(e)) => !e,
-        _ => return Ok(py.NotImplemented()),
-    };
-    Ok(answer.into_pyobject(py)?.to_owned().into_any().unbind())
-}
+use crate::frozen::{self, arguments, attribute, object};
 
 /// A JSON object from a dict of keyword arguments (`None`: empty).
 fn kwargs_object(
@@ -256,28 +211,18 @@ impl PyModelSpec {
     }
 
     fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> PyResult<Py<PyAny>> {
-        let equal = other
-            .cast::<PyModelSpec>()
-            .ok()
-            .map(|o| self.spec == o.get().spec);
-        equality(other.py(), equal, op)
+        frozen::compare(other, op, &self.spec, |o: &PyModelSpec| &o.spec)
     }
 
     fn __hash__(&self) -> u64 {
-        use std::hash::{Hash, Hasher};
-        let mut h = std::collections::hash_map::DefaultHasher::new();
-        serde_json::to_string(&self.spec)
-            .unwrap_or_default()
-            .hash(&mut h);
-        h.finish()
+        frozen::hash(&self.spec)
     }
 
-    fn __reduce__(&self, py: Python<'_>) -> PyResult<(Py<PyAny>, (Py<PyAny>,))> {
-        let from_dict = py
-            .import("poroslide")?
-            .getattr("ModelSpec")?
-            .getattr("from_dict")?;
-        Ok((from_dict.unbind(), (self.to_dict(py)?,)))
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        frozen::reduce(py, "ModelSpec", self.to_dict(py)?)
     }
 }
 
@@ -388,6 +333,129 @@ impl FreeModelSpec {
     }
 }
 
+/// Solver knobs of the numerical (SI) model, MODEL.md §7 — not physics: the
+/// library's ``NumericalConfig``, whose fields are its keyword arguments and its
+/// attributes (each validated; an unknown name is refused):
+///
+/// - ``edge_band``: width w̄ of the band along the contact line, in units of a0,
+///   where the edge criterion is checked (default 0.01);
+/// - ``edge_scope``: where: ``"contour"`` (the whole line, default) or ``"axis"``
+///   (the front and rear points on the sliding axis only);
+/// - ``harmonics``: Fourier harmonics of the pressure series (default 24);
+/// - ``collocation_points``: collocation points of the series' least squares
+///   (default 6 (harmonics + 1), as the CLI's ``--harmonics`` sets it: 150 for 24);
+/// - ``theta_quadrature``, ``zeta_min``, ``zeta_tolerance``, ``contour_samples``,
+///   ``interpolate``: the rest of the discretization (defaults as in the CLI);
+///   ``interpolate=False`` solves every state without the Chebyshev ζ table.
+///
+/// ``NumericalConfig(edge_band=…, edge_scope=…, harmonics=…)`` is the CLI's
+/// ``--edge-band``, ``--edge-scope``, ``--harmonics``: the same model, the same
+/// numbers; the settings of an :class:`SIModel`. Frozen, hashable, picklable;
+/// ``to_dict()`` gives the fields, :meth:`from_dict` reads them back.
+///
+/// The default configuration's model is built once per process; other
+/// configurations build their own table (a second or so) and are cached too. The
+/// cache changes no result: models keep no state.
+#[pyclass(frozen, module = "poroslide", name = "NumericalConfig")]
+pub struct PyNumericalConfig {
+    pub config: NumericalConfig,
+}
+
+impl PyNumericalConfig {
+    /// The configuration of settings as the SI model takes them (with the
+    /// collocation-point rule of `--harmonics`).
+    fn of(py: Python<'_>, fields: Map<String, Value>) -> PyResult<Self> {
+        match spec_from(py, "si", fields)? {
+            ModelSpec::Si(config) => Ok(PyNumericalConfig { config }),
+            other => Err(invalid(
+                py,
+                format!("internal: settings gave a {} model", other.name()),
+            )),
+        }
+    }
+}
+
+#[pymethods]
+impl PyNumericalConfig {
+    #[new]
+    #[pyo3(signature = (**settings))]
+    fn new(py: Python<'_>, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Self::of(py, kwargs_object(py, settings)?)
+    }
+
+    /// The fields, as an experiment file's ``[model]`` table of kind ``si`` holds
+    /// them.
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        convert::serialized(py, &self.config)
+    }
+
+    /// The configuration of a dict of fields (a missing one takes its default; no
+    /// collocation-point rule: a written dict is complete).
+    ///
+    /// Parameters
+    /// ----------
+    /// d : dict
+    ///
+    /// Returns
+    /// -------
+    /// NumericalConfig
+    #[classmethod]
+    fn from_dict(
+        _cls: &Bound<'_, PyType>,
+        py: Python<'_>,
+        d: &Bound<'_, PyDict>,
+    ) -> PyResult<Self> {
+        Ok(PyNumericalConfig {
+            config: convert::config_from_dict(py, d)?,
+        })
+    }
+
+    /// The fields as the native functions take them.
+    fn _dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.to_dict(py)
+    }
+
+    /// None for the default configuration (the native functions' fast path), else
+    /// the fields.
+    fn _native(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        if self.config == NumericalConfig::default() {
+            Ok(None)
+        } else {
+            self.to_dict(py).map(Some)
+        }
+    }
+
+    fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
+        attribute(py, "NumericalConfig", &object(py, &self.config)?, name)
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!(
+            "NumericalConfig({})",
+            arguments(py, &object(py, &self.config)?)?
+        ))
+    }
+
+    fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> PyResult<Py<PyAny>> {
+        frozen::compare(other, op, &self.config, |o: &PyNumericalConfig| &o.config)
+    }
+
+    fn __hash__(&self) -> u64 {
+        frozen::hash(&self.config)
+    }
+
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        frozen::reduce(py, "NumericalConfig", self.to_dict(py)?)
+    }
+}
+
 /// A steady or instantaneous state of the contact (MODEL.md §4–§7, §10), reduced:
 /// forces in units of 2F/π, lengths in units of a0. Its attributes are the fields
 /// of the library's ``ContactState`` (``pe0``, ``abar``, ``zeta``,
@@ -446,11 +514,7 @@ impl PyContactState {
     }
 
     fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> PyResult<Py<PyAny>> {
-        let equal = other
-            .cast::<PyContactState>()
-            .ok()
-            .map(|o| self.state == o.get().state);
-        equality(other.py(), equal, op)
+        frozen::compare(other, op, &self.state, |o: &PyContactState| &o.state)
     }
 }
 
@@ -554,6 +618,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ApproximateModelSpec>()?;
     m.add_class::<SiModelSpec>()?;
     m.add_class::<FreeModelSpec>()?;
+    m.add_class::<PyNumericalConfig>()?;
     m.add_class::<PyContactState>()?;
     m.add_class::<PyModelComparison>()?;
     Ok(())

@@ -1,4 +1,4 @@
-//! Simulations (MODEL.md §2–§8): `describe`, static indentation, the paper's
+//! Simulations (MODEL.md §2–§8): static indentation, the paper's
 //! hold-then-slide experiment, general protocols and experiment files, fields of a
 //! state, the stiction map, and the figures.
 //!
@@ -18,9 +18,8 @@ use poroslide::{
     dynamics::protocol::Segment, dynamics::protocol::SlideStart,
     dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint,
     dynamics::transient::IntegratorConfig, model::ApproximateModel, model::CircularModel,
-    model::SteadySource, numerical::SolverError, physics::parameters::CAVITATION_PECLET,
-    physics::parameters::THIN_FILM_LIMIT, stiction_map, ContactModel, ContactSetup, ModelError,
-    Protocol, ProtocolError, ProtocolReport, SlideExperiment,
+    model::SteadySource, numerical::SolverError, stiction_map, ContactModel, ContactSetup,
+    ModelError, Protocol, ProtocolError, ProtocolReport, SlideExperiment,
 };
 use poroslide_figures::figures;
 use pyo3::exceptions::PyOSError;
@@ -78,59 +77,6 @@ fn anyhow_error(py: Python<'_>, e: &anyhow::Error) -> PyErr {
 fn with_message(py: Python<'_>, err: PyErr, message: String) -> PyErr {
     let _ = err.value(py).setattr("args", (message,));
     err
-}
-
-// ------------------------------------------------------------------ describe
-
-/// `describe(setup, label, velocity)`: the dict of `poroslide describe --json` and
-/// the warnings it prints (MODEL.md §2–§3).
-#[pyfunction]
-#[pyo3(signature = (setup_si, label, velocity = None))]
-fn describe<'py>(
-    py: Python<'py>,
-    setup_si: SetupTuple,
-    label: &str,
-    velocity: Option<f64>,
-) -> PyResult<(Bound<'py, PyDict>, Vec<String>)> {
-    let setup = contact(py, setup_si)?;
-    let s = setup.scales();
-    let pe0 = velocity.map(|v| s.peclet(v));
-    let mut warnings = setup_warnings(&setup);
-    if let Some(p) = pe0 {
-        if p > CAVITATION_PECLET {
-            warnings.push(format!(
-                "Pe0 = {p:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"
-            ));
-        }
-    }
-    let d = PyDict::new(py);
-    d.set_item("film", label)?;
-    d.set_item("a0_m", s.a0_m)?;
-    d.set_item("tau_s", s.tau_s)?;
-    d.set_item("pressure_scale_pa", s.pressure_scale_pa)?;
-    d.set_item("modulus_pa", setup.film().modulus_pa())?;
-    d.set_item("mobility_m4_per_n_s", setup.film().mobility_m4_per_n_s())?;
-    d.set_item("thickness_m", setup.film().thickness_m())?;
-    d.set_item("radius_m", setup.radius_m())?;
-    d.set_item("load_n", setup.load_n())?;
-    d.set_item("thickness_over_a0", setup.film().thickness_m() / s.a0_m)?;
-    if let (Some(v), Some(p)) = (velocity, pe0) {
-        d.set_item("velocity_m_per_s", v)?;
-        d.set_item("pe0", p)?;
-    }
-    Ok((d, warnings))
-}
-
-/// The CLI's warnings about a setup (film not thin compared to the contact).
-fn setup_warnings(setup: &ContactSetup) -> Vec<String> {
-    let ratio = setup.film().thickness_m() / setup.scales().a0_m;
-    if ratio > THIN_FILM_LIMIT {
-        vec![format!(
-            "the film is not thin compared to the contact: e0/a0 = {ratio:.3} > {THIN_FILM_LIMIT}; the thin-film model assumes e0 << a0"
-        )]
-    } else {
-        Vec::new()
-    }
 }
 
 // ------------------------------------------------------------------ reports
@@ -806,7 +752,6 @@ fn make_figures(
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(describe, m)?)?;
     m.add_function(wrap_pyfunction!(indent, m)?)?;
     m.add_function(wrap_pyfunction!(slide, m)?)?;
     m.add_function(wrap_pyfunction!(run_protocols, m)?)?;

@@ -135,3 +135,34 @@ def test_a_campaign_naming_a_stack_fits_as_the_cli_fits_it(tmp_path, cli, cli_js
     campaign.write_text(campaign.read_text().replace('frame_interval = "5s"\n', ""))
     with pytest.raises(ps.PoroslideError, match="frame_interval and frame_times"):
         ps.fit_campaign(campaign)
+
+
+def test_optics_defaults_are_the_librarys(tmp_path, cli):
+    import json
+
+    stack = tmp_path / "stack.tif"
+    cli("images", "synth", "--out", str(stack), "--duration", "20s", "--frames", "2", "--seed", "3")
+    report = json.loads(cli("images", "measure", str(stack), "--pixel-size", "0.95um",
+                            "--frame-interval", "2s", "--sliding-direction", "0", "--json").stdout)
+    # the CLI's default optics (the library's OpticsSpec::default(), in its report)
+    optics = report["config"]["optics"]
+    assert dict(ps.OPTICS_DEFAULTS) == {
+        "wavelength": optics["wavelength_m"], "bandwidth": optics["bandwidth_fwhm_m"],
+        "illumination_na": optics["illumination_na"], "n_glass": optics["substrate_index"],
+        "n_gel": optics["film_index"], "n_water": optics["water_index"], "n_sphere": optics["sphere_index"],
+    }
+    with pytest.raises(TypeError):
+        ps.OPTICS_DEFAULTS["n_gel"] = 1.5  # type: ignore[index]
+    # no option and every option at its default are the same measurement
+    plain = ps.measure_contact(stack, pixel_size="0.95um", frame_interval="2s", sliding_direction=0)
+    given = ps.measure_contact(stack, pixel_size="0.95um", frame_interval="2s", sliding_direction=0,
+                               **ps.OPTICS_DEFAULTS)
+    assert plain.to_dict() == given.to_dict()
+    assert plain.to_dict()["measurements"] == report["measurements"]
+    other = ps.measure_contact(stack, pixel_size="0.95um", frame_interval="2s", sliding_direction=0,
+                               illumination_na=0.2)
+    assert other.to_dict() != plain.to_dict()
+    with pytest.raises(ps.InvalidInputError, match="unknown option 'n_film'.*n_gel"):
+        ps.measure_contact(stack, pixel_size="0.95um", frame_interval="2s", n_film=1.4)
+    with pytest.raises(ps.InvalidInputError, match="wavelength"):
+        ps.synth_images(frames=2, wavelength="5N")

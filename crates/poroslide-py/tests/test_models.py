@@ -121,3 +121,59 @@ def test_compare_fits_is_the_cli_comparison_bit_for_bit(tmp_path, cli_json):
     assert "preferred" in repr(c)
     with pytest.raises(ps.InvalidInputError, match="two or more"):
         ps.compare_fits(runs=[run], models=["si"])
+
+
+def test_setup_classes_are_the_library_types(cli_json):
+    film = ps.Film.from_spec(modulus="20MPa")
+    c = ps.Contact(film, radius="20mm", load="100mN")
+    # to_dict is the library's ContactSetup, the film with its label
+    d = c.to_dict()
+    assert d == {
+        "film": {"thickness_m": 1.5e-6, "modulus_pa": 20e6, "mobility_m4_per_n_s": film.mobility,
+                 "label": "custom (from PDMA with overrides)"},
+        "radius_m": 0.02,
+        "load_n": 0.1,
+    }
+    back = ps.Contact.from_dict(d)
+    assert back == c and hash(back) == hash(c) and back.film.label == film.label
+    assert ps.Film.from_dict(film.to_dict()) == film
+    assert pickle.loads(pickle.dumps(c)).tau == c.tau
+    # a JSON report's context.setup (no label) reads back as the same setup
+    context = cli_json("steady", "--modulus", "20MPa", "--radius", "20mm", "--load", "100mN",
+                       "--velocity", "10um/s")["context"]
+    assert ps.Contact.from_dict(context["setup"]) == c
+    assert ps.Contact.from_dict(context["setup"]).film.label == "custom"
+    # the library validates: a film thicker than the probe, a negative load, unknown keys
+    with pytest.raises(ps.InvalidInputError, match="load"):
+        ps.Contact(load="-1mN")
+    with pytest.raises(ps.InvalidInputError):
+        ps.Contact.from_dict({**d, "radius_m": 1e-6})
+    with pytest.raises(ps.InvalidInputError, match="unknown field"):
+        ps.Film.from_dict({**film.to_dict(), "colour": "blue"})
+    with pytest.raises(ps.InvalidInputError, match="unknown field `colour`"):
+        ps.Contact.from_dict({**d, "colour": "blue"})
+    with pytest.raises(ps.InvalidInputError, match="expected a poroslide.Film"):
+        ps.Contact(film="pdma")
+    with pytest.raises(AttributeError):
+        c.load = 0.3  # type: ignore[misc]
+    # units in strings and SI floats give the same bits
+    assert ps.Contact(ps.Film(1.5e-6, "27MPa", 9e-18), 0.0259, 0.2) == ps.Contact(
+        ps.Film("1.5um", 27e6, "9e-18"), "25.9mm", "200mN"
+    )
+
+
+def test_numerical_config_is_the_library_config():
+    cfg = ps.NumericalConfig(harmonics=30, edge_scope="axis")
+    # its attributes are the library's fields
+    assert cfg.to_dict() == {**ps.NumericalConfig().to_dict(), "harmonics": 30, "collocation_points": 186,
+                             "edge_scope": "axis"}
+    assert cfg.harmonics == 30 and cfg.collocation_points == 186 and cfg.zeta_min == 0.2
+    assert set(cfg.to_dict()) == set(ps.SIModel().to_dict()) - {"kind"}
+    assert ps.NumericalConfig.from_dict(cfg.to_dict()) == cfg
+    assert ps.SIModel(**cfg.to_dict()).to_dict() == {"kind": "si", **cfg.to_dict()}
+    assert pickle.loads(pickle.dumps(cfg)) == cfg and hash(cfg) == hash(ps.NumericalConfig.from_dict(cfg.to_dict()))
+    assert repr(cfg).startswith("NumericalConfig(") and "harmonics=30" in repr(cfg)
+    with pytest.raises(ps.InvalidInputError, match="unknown field"):
+        ps.NumericalConfig(harmonic=30)
+    with pytest.raises(AttributeError):
+        cfg.colour  # noqa: B018

@@ -791,10 +791,10 @@ def test_four_threads_equal_serial_calls():
 def test_docstring_examples_run():
     import doctest
 
-    from poroslide import _simulate
+    from poroslide import _maps, _simulate
 
-    result = doctest.testmod(_simulate, optionflags=doctest.ELLIPSIS)
-    assert result.attempted >= 8 and result.failed == 0
+    results = [doctest.testmod(m, optionflags=doctest.ELLIPSIS) for m in (_simulate, _maps)]
+    assert sum(r.attempted for r in results) >= 8 and all(r.failed == 0 for r in results)
 
 
 def test_stiction_map_is_interrupted_by_ctrl_c():

@@ -27,7 +27,8 @@ from ._fit import (
     fit_sliding,
     fit_transient,
 )
-from ._images import ContactMeasurement, SyntheticStack, measure_contact, read_stack, synth_images
+from ._images import OPTICS_DEFAULTS, ContactMeasurement, SyntheticStack, measure_contact, read_stack, synth_images
+from ._maps import FieldResult, StictionMap, field, stiction_map
 from ._native import (
     ApproximateModel,
     CircularModel,
@@ -40,7 +41,6 @@ from ._native import (
 from ._series import Series, read_series
 from ._setup import Contact, Film, ModelArg, NumericalConfig, Quantity, friction_args, quantity
 from ._simulate import (
-    FieldResult,
     Hold,
     IndentResult,
     LoadStep,
@@ -49,15 +49,12 @@ from ._simulate import (
     RunResult,
     Slide,
     SlideRun,
-    StictionMap,
     describe,
     describe_warnings,
-    field,
     figures,
     indent,
     run,
     slide,
-    stiction_map,
 )
 from ._steady import FreeSteadyResult, SteadyResult, steady
 from ._synth import SynthResult, synth_indentation, synth_sliding, synth_transient
@@ -80,6 +77,7 @@ results follow."""
 __all__ = [
     # models (MODEL.md §5–§7, §10)
     "MODEL_SPEC_VERSION",
+    "OPTICS_DEFAULTS",
     "ApproximateModel",
     "CircularModel",
     "ContactState",

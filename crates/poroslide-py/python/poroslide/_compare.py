@@ -3,9 +3,10 @@
 
 from __future__ import annotations
 
+import inspect
 from typing import Any, Iterable, Optional, Sequence
 
-from ._fit import CampaignRun, _campaign
+from ._fit import CampaignRun, _campaign, fit_campaign
 from ._native import ModelComparison
 from ._series import PathLike
 from ._setup import ModelArg
@@ -61,6 +62,14 @@ def compare_fits(
     models = list(models)
     if len(models) < 2:
         raise InvalidInputError(f"models: compare two or more (got {len(models)}); one model: fit_campaign(model=…)")
-    d, _ = _campaign(file, runs, models, **options)
+    if "model" in options:
+        raise InvalidInputError("model: compare_fits fits the models of models=; one model: fit_campaign(model=…)")
+    # fit_campaign's signature is the one list of the options (an unknown one is a
+    # TypeError, as for fit_campaign itself)
+    bound = inspect.signature(fit_campaign).bind(file, runs, **options)
+    bound.apply_defaults()
+    o = dict(bound.arguments)
+    del o["model"]
+    d, _ = _campaign(models, o)
     comparison: ModelComparison = d["comparison"]
     return comparison

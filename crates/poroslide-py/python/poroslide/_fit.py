@@ -362,7 +362,7 @@ def _solver(
     if edge_scope is not None:
         changes["edge_scope"] = edge_scope
     if changes:
-        cfg = dataclasses.replace(cfg, **changes)
+        cfg = NumericalConfig(**{**cfg.to_dict(), **changes})
     return cfg._dict(), band
 
 
@@ -843,62 +843,27 @@ def fit_campaign(
     Raises :class:`DataFileError` for an unusable campaign or data file (with the
     TOML line of a syntax error), :class:`ConvergenceError` where the model fails.
     """
-    d, fixed = _campaign(
-        file,
-        runs,
-        (model,),
-        fit_edge_band=fit_edge_band,
-        fit_force=fit_force,
-        thickness=thickness,
-        radius=radius,
-        start_modulus=start_modulus,
-        start_mobility=start_mobility,
-        edge_band=edge_band,
-        edge_scope=edge_scope,
-        harmonics=harmonics,
-        config=config,
-        fit_interfacial=fit_interfacial,
-        interfacial_stress=interfacial_stress,
-        interfacial_log_slope=interfacial_log_slope,
-        interfacial_reference_velocity=interfacial_reference_velocity,
-        friction_prefactor=friction_prefactor,
-    )
+    options = dict(locals())
+    d, fixed = _campaign((options.pop("model"),), options)
     return FitResult._from_native(d, fixed)
 
 
-def _campaign(
-    file: Optional[PathLike],
-    runs: Iterable[CampaignRun],
-    models: Sequence[ModelArg],
-    *,
-    fit_edge_band: bool = False,
-    fit_force: bool = False,
-    thickness: Optional[Quantity] = None,
-    radius: Optional[Quantity] = None,
-    start_modulus: Optional[Quantity] = None,
-    start_mobility: Optional[Quantity] = None,
-    edge_band: Optional[float] = None,
-    edge_scope: Optional[str] = None,
-    harmonics: Optional[int] = None,
-    config: Optional[NumericalConfig] = None,
-    fit_interfacial: bool = False,
-    interfacial_stress: Optional[Quantity] = None,
-    interfacial_log_slope: Optional[Quantity] = None,
-    interfacial_reference_velocity: Optional[Quantity] = None,
-    friction_prefactor: Optional[Quantity] = None,
-) -> Tuple[Dict[str, Any], Dict[str, Any]]:
-    """A campaign fit of ``models`` (:func:`fit_campaign`, :func:`compare_fits`):
-    the native result and the fixed inputs it was fitted with."""
-    ff = _flag(fit_force, "fit_force")
-    fe = _flag(fit_edge_band, "fit_edge_band")
+def _campaign(models: Sequence[ModelArg], o: Dict[str, Any]) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+    """A campaign fit of ``models`` with the other arguments ``o`` of
+    :func:`fit_campaign`, each given (its signature is the one list of them,
+    :func:`compare_fits` binds to it): the native result and the fixed inputs it was
+    fitted with."""
+    ff = _flag(o["fit_force"], "fit_force")
+    fe = _flag(o["fit_edge_band"], "fit_edge_band")
+    file, thickness, radius = o["file"], o["thickness"], o["radius"]
     path = None if file is None else _path(file)
-    runs = list(runs)
+    runs = list(o["runs"])
     for r in runs:
         if not isinstance(r, CampaignRun):
             raise InvalidInputError(f"runs: expected poroslide.CampaignRun objects, got {type(r).__name__}")
     if path is None and not runs:
         raise InvalidInputError("no runs: give a campaign file or CampaignRun objects")
-    cfg, band = _solver(config, edge_band, edge_scope, harmonics)
+    cfg, band = _solver(o["config"], o["edge_band"], o["edge_scope"], o["harmonics"])
     native_runs = [r._native(ff) for r in runs]
     d = _model_fit(
         path,
@@ -907,12 +872,17 @@ def _campaign(
         fit_edge_band=fe,
         thickness=thickness,
         radius=radius,
-        start_modulus=start_modulus,
-        start_mobility=start_mobility,
+        start_modulus=o["start_modulus"],
+        start_mobility=o["start_mobility"],
         config=cfg,
         edge_band=band,
-        fit_interfacial=_flag(fit_interfacial, "fit_interfacial"),
-        friction=friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor),
+        fit_interfacial=_flag(o["fit_interfacial"], "fit_interfacial"),
+        friction=friction_args(
+            o["interfacial_stress"],
+            o["interfacial_log_slope"],
+            o["interfacial_reference_velocity"],
+            o["friction_prefactor"],
+        ),
         models=models,
     )
     fixed: Dict[str, Any] = {}

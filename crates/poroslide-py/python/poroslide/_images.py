@@ -6,7 +6,8 @@ from __future__ import annotations
 import json
 import math
 import os
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from types import MappingProxyType
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -17,7 +18,7 @@ from .errors import InvalidInputError
 
 PathLike = Union[str, "os.PathLike[str]"]
 
-__all__ = ["ContactMeasurement", "SyntheticStack", "measure_contact", "read_stack", "synth_images"]
+__all__ = ["OPTICS_DEFAULTS", "ContactMeasurement", "SyntheticStack", "measure_contact", "read_stack", "synth_images"]
 
 
 def read_stack(path: PathLike) -> np.ndarray:
@@ -37,21 +38,12 @@ def read_stack(path: PathLike) -> np.ndarray:
     return _native.read_stack(_path(path, "path"))
 
 
-_COLUMNS = (
-    "frame", "t_s", "a_m", "a_stderr_m", "rear_radius_m", "rear_radius_stderr_m", "zeta",
-    "zeta_stderr", "center_x_px", "center_y_px", "sliding_direction_deg", "area_m2",
-    "fringe_contrast", "residual", "flags",
-)
-
-
-def _optics(wavelength: Quantity, bandwidth: Quantity, illumination_na: float, n_glass: float,
-            n_gel: float, n_water: float, n_sphere: float) -> Tuple[float, ...]:
-    """The optical constants in SI, in the order of the native functions."""
-    return (
-        quantity(wavelength, "length", "wavelength"),
-        quantity(bandwidth, "length", "bandwidth", "non-negative"),
-        float(illumination_na), float(n_glass), float(n_gel), float(n_water), float(n_sphere),
-    )
+OPTICS_DEFAULTS: Mapping[str, float] = MappingProxyType(dict(_native.optics_defaults()))
+"""The optics options of :func:`measure_contact` and :func:`synth_images` (the
+``--wavelength``, ``--bandwidth``, ``--illumination-na``, ``--n-glass``, ``--n-gel``,
+``--n-water``, ``--n-sphere`` of ``poroslide images``) with the values used when one
+is not given, in SI: the library's default optics (MODEL.md §12), read from it
+(read-only)."""
 
 
 class ContactMeasurement:
@@ -72,7 +64,9 @@ class ContactMeasurement:
         self._rows: List[Dict[str, Any]] = report["measurements"]
         self._contours: List[Dict[str, Any]] = report["contours"]
         self.warnings: List[str] = list(report["warnings"])
-        for key in _COLUMNS:
+        # the columns of the library's FrameMeasurement, in its serde order (the CSV's)
+        self._columns: Tuple[str, ...] = tuple(self._rows[0]) if self._rows else ()
+        for key in self._columns:
             values = [row[key] for row in self._rows]
             if key == "frame":
                 setattr(self, key, np.array(values, dtype=np.int64))
@@ -84,7 +78,8 @@ class ContactMeasurement:
             "frame": np.array([c["frame"] for c in self._contours], dtype=np.int64),
             **{
                 k: np.array([np.nan if c[k] is None else c[k] for c in self._contours], dtype=float)
-                for k in ("theta_deg", "rho_m", "rho_stderr_m")
+                for k in (tuple(self._contours[0]) if self._contours else ())
+                if k != "frame"
             },
         }
 
@@ -101,7 +96,7 @@ class ContactMeasurement:
         """The rows as a pandas DataFrame, one column per CSV column."""
         import pandas as pd  # type: ignore[import-untyped,unused-ignore]
 
-        return pd.DataFrame({k: getattr(self, k) for k in _COLUMNS})
+        return pd.DataFrame({k: getattr(self, k) for k in self._columns})
 
     def __repr__(self) -> str:
         return f"ContactMeasurement({len(self)} frames)"
@@ -122,13 +117,7 @@ def measure_contact(
     level: float = 0.5,
     dark: Optional[PathLike] = None,
     flat: Optional[PathLike] = None,
-    wavelength: Quantity = "550nm",
-    bandwidth: Quantity = "100nm",
-    illumination_na: float = 0.4,
-    n_glass: float = 1.52,
-    n_gel: float = 1.42,
-    n_water: float = 1.333,
-    n_sphere: float = 1.51,
+    **optics: Quantity,
 ) -> ContactMeasurement:
     """Measure the contact in every frame (RICM, MODEL.md §12), as ``poroslide images
     measure`` does, with the same numbers to the last digit.
@@ -140,7 +129,10 @@ def measure_contact(
     ``roi`` is ``(x, y, w, h)`` pixels; ``method`` "model" or "threshold" (biased
     outwards by several µm; ``level`` between the contact's 0 and the first bright
     fringe's 1). ``dark`` and ``flat`` are stacks averaged into the correction
-    ``(raw − dark)·mean(flat − dark)/(flat − dark)``. Raises :class:`DataFileError`
+    ``(raw − dark)·mean(flat − dark)/(flat − dark)``. The optics options
+    ``wavelength``, ``bandwidth`` (floats in m or strings with units),
+    ``illumination_na``, ``n_glass``, ``n_gel``, ``n_water``, ``n_sphere`` default to
+    the library's values, :data:`OPTICS_DEFAULTS`; another name is refused. Raises :class:`DataFileError`
     (``file``, ``frame``) for bad stacks, :class:`InvalidInputError` for bad options.
     """
     path: Optional[str] = None
@@ -176,7 +168,6 @@ def measure_contact(
         direction = None
     else:
         direction = math.radians(float(sliding_direction))
-    optics = _optics(wavelength, bandwidth, illumination_na, n_glass, n_gel, n_water, n_sphere)
     text = _native.measure_contact(
         path, array, times,
         quantity(pixel_size, "length", "pixel_size"),
@@ -184,7 +175,7 @@ def measure_contact(
         quantity(thickness, "length", "thickness"),
         direction,
         None if roi is None else tuple(int(v) for v in roi),
-        method, float(level), optics,
+        method, float(level), optics or None,
         None if dark is None else _path(dark, "dark"),
         None if flat is None else _path(flat, "flat"),
     )
@@ -253,13 +244,7 @@ def synth_images(
     gradient: float = 0.05,
     dust: int = 6,
     seed: int = 1,
-    wavelength: Quantity = "550nm",
-    bandwidth: Quantity = "100nm",
-    illumination_na: float = 0.4,
-    n_glass: float = 1.52,
-    n_gel: float = 1.42,
-    n_water: float = 1.333,
-    n_sphere: float = 1.51,
+    **optics: Quantity,
 ) -> SyntheticStack:
     """A synthetic RICM stack of a simulated run, rendered through the optics of
     MODEL.md §12 as ``poroslide images synth`` renders it (the same library
@@ -277,7 +262,9 @@ def synth_images(
       ``dark_offset``, ``read_noise`` (counts), ``gain`` (counts per photo-electron),
       ``gradient`` (illumination change across the frame), ``dust`` (specks),
       ``seed``;
-    - the optics: ``wavelength``, ``bandwidth``, ``illumination_na`` and the indices.
+    - the optics: ``wavelength``, ``bandwidth``, ``illumination_na`` and the indices
+      ``n_glass``, ``n_gel``, ``n_water``, ``n_sphere``, as in :func:`measure_contact`
+      (defaults :data:`OPTICS_DEFAULTS`).
 
     Returns a :class:`SyntheticStack`. Raises :class:`InvalidInputError` for a bad
     option (named), the simulation's errors as :func:`slide` does.
@@ -301,7 +288,6 @@ def synth_images(
         float(psf_sigma), float(background_counts), float(dark_offset), float(read_noise),
         float(gain), float(gradient), _count(dust, "dust", 0, 10_000),
     )
-    optics = _optics(wavelength, bandwidth, illumination_na, n_glass, n_gel, n_water, n_sphere)
     array, truth, warnings = _native.synth_images(
         c._args(),
         quantity(duration, "time", "duration"),
@@ -318,6 +304,6 @@ def synth_images(
         math.radians(float(sliding_direction)),
         camera,
         _count(seed, "seed", 0, 2**64 - 1),
-        optics,
+        optics or None,
     )
     return SyntheticStack(array, truth, warnings)

@@ -127,12 +127,10 @@ _SYNTH_COLUMNS = {
 
 def _synth(kind: str, data: Dict[str, Any], truth: Dict[str, Any], settings: Dict[str, Any]) -> SynthResult:
     """A SynthResult with the columns in the CLI's CSV order."""
-    from . import __version__
-
     data = {k: data[k] for k in _SYNTH_COLUMNS[kind]}  # the CSV's column order
 
     r = SynthResult.__new__(SynthResult)
-    Result.__init__(r, data, {"kind": kind, "truth": truth, "settings": settings, "version": __version__})
+    Result.__init__(r, data, {"kind": kind, "truth": truth, "settings": settings, "version": _native.__version__})
     return r
 
 

@@ -9,7 +9,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::{KeyPath, SchemaError};
-use crate::images::measure::{MeasureConfig, MeasureErrorKind, Method, Roi, SlidingDirection};
+use crate::images::measure::{MeasureConfig, MeasureErrorKind, Method, SlidingDirection};
 use crate::images::optics::{Optics, OpticsSpec};
 use crate::images::stack::{FrameTimes, StackSource};
 use crate::{parse_quantity, units::QuantityKind, Series};
@@ -145,21 +145,16 @@ impl StackEntry {
                 "level is the threshold method's: give method = \"threshold\" with it",
             ));
         }
-        let config = MeasureConfig {
+        let optics = self.optics(thickness_m, at)?;
+        MeasureConfig::from_options(
             pixel_size_m,
             probe_radius_m,
-            optics: self.optics(thickness_m, at)?,
+            optics,
             sliding_direction,
-            roi: self.roi.map(|[column, row, width, height]| Roi {
-                column,
-                row,
-                width,
-                height,
-            }),
+            self.roi,
             method,
-            ..MeasureConfig::default()
-        };
-        config.validate().map_err(|e| {
+        )
+        .map_err(|e| {
             let at = match &e.kind {
                 MeasureErrorKind::InvalidConfig { option, .. } => match *option {
                     "roi" => at.key("roi"),
@@ -170,8 +165,7 @@ impl StackEntry {
                 _ => at.clone(),
             };
             named(at, e.kind.to_string())
-        })?;
-        Ok(config)
+        })
     }
 
     /// The optics of `[run.stack.optics]` over the paper's defaults.

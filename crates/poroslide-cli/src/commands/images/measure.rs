@@ -12,7 +12,7 @@ use crate::args::{self, OutputArgs};
 use crate::commands::common::warn;
 use crate::output::{delayed_progress, open_output, si, write_csv, write_json};
 use poroslide::images::measure::{
-    FrameMeasurement, MeasureConfig, Method as MeasureMethod, Roi, SlidingDirection,
+    FrameMeasurement, MeasureConfig, Method as MeasureMethod, SlidingDirection,
 };
 use poroslide::images::stack::{
     contour_rows, corrected_frames, measure_stack, ContourRow, Correction, FrameTimes, Stack,
@@ -176,38 +176,32 @@ type MeasuredStack = (Vec<FrameMeasurement>, Vec<(usize, Frame)>);
 
 /// The measurement options as the library's configuration.
 fn config(a: &MeasureArgs) -> anyhow::Result<MeasureConfig> {
-    let config = MeasureConfig {
-        pixel_size_m: a.pixel_size,
-        probe_radius_m: a.radius,
-        optics: a.optics.optics(a.thickness)?,
-        sliding_direction: match a.sliding_direction.rad {
-            Some(rad) => SlidingDirection::Angle { rad },
-            None => SlidingDirection::Auto,
-        },
-        roi: a.roi.map(|[column, row, width, height]| Roi {
-            column,
-            row,
-            width,
-            height,
-        }),
-        method: match a.method {
-            Method::Model => MeasureMethod::Model,
-            Method::Threshold => {
-                if !(a.level > 0.0 && a.level < 1.0) {
-                    bail!(
-                        "--level: expected a grey level between 0 and 1 (exclusive), got {}",
-                        a.level
-                    );
-                }
-                MeasureMethod::Threshold { level: a.level }
+    let optics = a.optics.optics(a.thickness)?;
+    let method = match a.method {
+        Method::Model => MeasureMethod::Model,
+        Method::Threshold => {
+            if !(a.level > 0.0 && a.level < 1.0) {
+                bail!(
+                    "--level: expected a grey level between 0 and 1 (exclusive), got {}",
+                    a.level
+                );
             }
-        },
-        ..MeasureConfig::default()
+            MeasureMethod::Threshold { level: a.level }
+        }
     };
-    config
-        .validate()
-        .map_err(|e| anyhow::anyhow!("the measurement options: {}", e.kind))?;
-    Ok(config)
+    let sliding_direction = match a.sliding_direction.rad {
+        Some(rad) => SlidingDirection::Angle { rad },
+        None => SlidingDirection::Auto,
+    };
+    MeasureConfig::from_options(
+        a.pixel_size,
+        a.radius,
+        optics,
+        sliding_direction,
+        a.roi,
+        method,
+    )
+    .map_err(|e| anyhow::anyhow!("the measurement options: {}", e.kind))
 }
 
 /// Measure every frame in order (decoded, corrected and measured in parallel chunks

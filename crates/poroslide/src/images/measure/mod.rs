@@ -167,6 +167,36 @@ fn invalid(
 }
 
 impl MeasureConfig {
+    /// The options of `poroslide images measure` (and of a campaign's `[run.stack]`,
+    /// and the Python package's `measure_contact`) over the defaults, validated: the
+    /// one place where those options become a configuration. `roi` is
+    /// `[x, y, w, h]`, px.
+    pub fn from_options(
+        pixel_size_m: f64,
+        probe_radius_m: f64,
+        optics: Optics,
+        sliding_direction: SlidingDirection,
+        roi: Option<[usize; 4]>,
+        method: Method,
+    ) -> Result<Self, MeasureError> {
+        let config = MeasureConfig {
+            pixel_size_m,
+            probe_radius_m,
+            optics,
+            sliding_direction,
+            roi: roi.map(|[column, row, width, height]| Roi {
+                column,
+                row,
+                width,
+                height,
+            }),
+            method,
+            ..MeasureConfig::default()
+        };
+        config.validate()?;
+        Ok(config)
+    }
+
     /// Checks the configuration.
     pub fn validate(&self) -> Result<(), MeasureError> {
         invalid(
