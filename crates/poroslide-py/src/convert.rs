@@ -547,18 +547,52 @@ pub fn serialized<T: Serialize>(py: Python<'_>, value: &T) -> PyResult<Py<PyAny>
     to_python(py, &v)
 }
 
+/// The keys of a serialized struct in its serde order (the order of its fields, the
+/// CLI's CSV header): `serde_json::Value` sorts them, its text does not.
+fn serde_order<T: Serialize>(value: &T) -> Result<Vec<String>, serde_json::Error> {
+    use serde::de::{Deserializer, IgnoredAny, MapAccess, Visitor};
+    struct Keys(Vec<String>);
+    impl<'de> serde::Deserialize<'de> for Keys {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            struct Collect;
+            impl<'de> Visitor<'de> for Collect {
+                type Value = Keys;
+                fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                    f.write_str("a struct")
+                }
+                fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Keys, A::Error> {
+                    let mut keys = Vec::new();
+                    while let Some(k) = map.next_key::<String>()? {
+                        map.next_value::<IgnoredAny>()?;
+                        keys.push(k);
+                    }
+                    Ok(Keys(keys))
+                }
+            }
+            d.deserialize_map(Collect)
+        }
+    }
+    Ok(serde_json::from_str::<Keys>(&serde_json::to_string(value)?)?.0)
+}
+
 /// Rows of a serializable struct as columns: a dict from each field name (the CLI's
-/// CSV header) to a numpy float array, a numpy bool array, or a list of strings.
+/// CSV header, in its order) to a numpy float array, a numpy bool array, or a list
+/// of strings.
 pub fn columns<T: Serialize>(py: Python<'_>, rows: &[T]) -> PyResult<Py<PyDict>> {
+    let error = |e: serde_json::Error| invalid(py, format!("serialization: {e}"));
     let values: Vec<Value> = rows
         .iter()
         .map(serde_json::to_value)
         .collect::<Result<_, _>>()
-        .map_err(|e| invalid(py, format!("serialization: {e}")))?;
+        .map_err(error)?;
     let d = PyDict::new(py);
-    // every key of any row, in the order first seen (optional fields may be absent
-    // from the first rows)
-    let mut keys: Vec<&str> = Vec::new();
+    // the first row's keys in their serde order, then any key of a later row in the
+    // order first seen (optional fields may be absent from the first rows)
+    let first = match rows.first() {
+        Some(r) => serde_order(r).map_err(error)?,
+        None => Vec::new(),
+    };
+    let mut keys: Vec<&str> = first.iter().map(String::as_str).collect();
     for r in &values {
         if let Value::Object(m) = r {
             for k in m.keys() {

@@ -39,9 +39,6 @@ __all__ = [
 # ---- results ---------------------------------------------------------------------------
 
 
-_RESIDUAL_COLUMNS = ("run", "quantity", "x", "observed", "fitted", "residual")
-
-
 class FitResult(Result):
     """The result of a fit (the CLI's ``poroslide fit <kind>``).
 
@@ -101,7 +98,7 @@ class FitResult(Result):
             "param_names": tuple(keys[i] for i in keep),
             "fitted": tuple(keys[i] for i in keep if d["fitted"][i]),
             "covariance": cov,
-            "residuals": {k: d["residuals"][k] for k in _RESIDUAL_COLUMNS},
+            "residuals": dict(d["residuals"]),
             "start": {k: v for k, v in d["start"]},
             "window": list(d["windows"]),
             "fixed": fixed,
@@ -301,7 +298,7 @@ class FitResult(Result):
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("to_pandas() needs pandas: pip install pandas") from e
         r = self.meta["residuals"]
-        return pd.DataFrame({k: r[k] for k in _RESIDUAL_COLUMNS})
+        return pd.DataFrame(dict(r))
 
     def __repr__(self) -> str:
         e = self._estimates()

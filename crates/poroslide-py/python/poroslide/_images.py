@@ -182,9 +182,6 @@ def measure_contact(
     return ContactMeasurement(json.loads(text))
 
 
-_TRUTH = ("frame", "t_s", "a_m", "rear_radius_m", "zeta", "center_x_px", "center_y_px", "area_m2")
-
-
 class SyntheticStack:
     """A synthetic stack of :func:`synth_images`: ``frames``, a ``(n, height, width)``
     float32 array of whole camera counts (the pages of ``poroslide images synth``'s
@@ -196,8 +193,9 @@ class SyntheticStack:
 
     def __init__(self, frames: np.ndarray, truth: Dict[str, Any], warnings: List[str]) -> None:
         self.frames: np.ndarray = frames
+        # the library's ground-truth rows as columns, in their serde order (the CSV's)
         self.truth: Dict[str, np.ndarray] = {
-            k: np.asarray(truth[k], dtype=np.int64 if k == "frame" else float) for k in _TRUTH
+            k: np.asarray(v, dtype=np.int64 if k == "frame" else float) for k, v in truth.items()
         }
         self.warnings: List[str] = list(warnings)
 

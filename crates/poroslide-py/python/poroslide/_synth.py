@@ -118,17 +118,9 @@ def _seed(seed: Any) -> int:
     return int(seed)
 
 
-_SYNTH_COLUMNS = {
-    "indentation": ("t_s", "a_m"),
-    "sliding": ("t_sli_s", "t_tot_s", "a_m", "ft_n"),
-    "transient": ("t_sli_s", "t_tot_s", "a_m", "ft_n"),
-}
-
-
 def _synth(kind: str, data: Dict[str, Any], truth: Dict[str, Any], settings: Dict[str, Any]) -> SynthResult:
-    """A SynthResult with the columns in the CLI's CSV order."""
-    data = {k: data[k] for k in _SYNTH_COLUMNS[kind]}  # the CSV's column order
-
+    """A SynthResult of the native columns (the library's rows, in their serde order:
+    the CLI's CSV header)."""
     r = SynthResult.__new__(SynthResult)
     Result.__init__(r, data, {"kind": kind, "truth": truth, "settings": settings, "version": _native.__version__})
     return r
