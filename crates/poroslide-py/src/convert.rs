@@ -549,7 +549,7 @@ pub fn serialized<T: Serialize>(py: Python<'_>, value: &T) -> PyResult<Py<PyAny>
 
 /// The keys of a serialized struct in its serde order (the order of its fields, the
 /// CLI's CSV header): `serde_json::Value` sorts them, its text does not.
-fn serde_order<T: Serialize>(value: &T) -> Result<Vec<String>, serde_json::Error> {
+pub fn serde_order<T: Serialize>(value: &T) -> Result<Vec<String>, serde_json::Error> {
     use serde::de::{Deserializer, IgnoredAny, MapAccess, Visitor};
     struct Keys(Vec<String>);
     impl<'de> serde::Deserialize<'de> for Keys {

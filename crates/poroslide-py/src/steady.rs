@@ -111,7 +111,19 @@ fn check_config(py: Python<'_>, config: &Bound<'_, PyDict>) -> PyResult<()> {
     convert::config_from_dict(py, config).map(|_| ())
 }
 
+/// The fields of the library's `ContactState` in its serde order: the columns of
+/// `poroslide steady` for every model (those a model does not compute are None).
+/// Read from a state of the circular model, which serializes every field.
+#[pyfunction]
+fn state_fields(py: Python<'_>) -> PyResult<Vec<String>> {
+    let state = poroslide::model::CircularModel
+        .steady(1.0)
+        .map_err(|e| model_error(py, &e))?;
+    convert::serde_order(&state).map_err(|e| convert::invalid(py, format!("serialization: {e}")))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(state_fields, m)?)?;
     m.add_function(wrap_pyfunction!(check_config, m)?)?;
     m.add_function(wrap_pyfunction!(steady_states, m)?)?;
     m.add_function(wrap_pyfunction!(steady_friction, m)?)?;

@@ -12,25 +12,8 @@ from ._setup import Contact, ModelArg, ModelSpec, NumericalConfig, Quantity, fri
 
 __all__ = ["steady", "SteadyResult", "FreeSteadyResult"]
 
-_FIELDS = (
-    "pe0",
-    "abar",
-    "zeta",
-    "friction_ratio",
-    "dissipation_integral",
-    "area_ratio",
-    "lift",
-    "elastic_load",
-    "evaluations",
-    "binding_angle",
-    "margin_slope",
-    "disconnected_branch",
-    "front_radius_bar",
-    "rear_radius_bar",
-    "detachment_angle_deg",
-    "dense_margin",
-    "abar_dot",
-)
+#: the fields of the library's ContactState, in its serde order (the CSV header)
+_FIELDS: Tuple[str, ...] = tuple(_native.state_fields())
 _DIMENSIONAL = (
     "velocity_m_per_s",
     "steady_radius_m",
