@@ -7,7 +7,8 @@ from typing_extensions import disjoint_base
 
 __version__: str
 MODEL_SPEC_VERSION: int
-__all__ = ["__version__", "MODEL_SPEC_VERSION", "report_context", "quantity", "Film", "Contact", "ModelSpec", "CircularModel", "ApproximateModel", "SIModel", "FreeModel", "NumericalConfig", "ContactState", "ModelComparison", "read_series", "fit_indentation", "fit_transient", "fit_power_law", "fit_campaign", "synth_indentation", "synth_sliding", "synth_transient", "state_fields", "check_config", "steady_states", "steady_friction", "indent", "slide", "run_protocols", "run_experiment", "field", "stiction", "make_figures", "read_stack", "optics_defaults", "measure_contact", "stack_frame_count", "synth_images"]
+LIMITS: Dict[str, Tuple[Any, ...]]
+__all__ = ["__version__", "MODEL_SPEC_VERSION", "LIMITS", "report_context", "quantity", "Film", "Contact", "ModelSpec", "CircularModel", "ApproximateModel", "SIModel", "FreeModel", "NumericalConfig", "ContactState", "ModelComparison", "read_series", "fit_indentation", "fit_transient", "fit_power_law", "fit_campaign", "synth_indentation", "synth_sliding", "synth_transient", "state_fields", "check_config", "steady_states", "steady_friction", "indent", "slide", "run_protocols", "run_experiment", "field", "stiction", "make_figures", "read_stack", "optics_defaults", "measure_contact", "stack_frame_count", "synth_images"]
 
 @final
 class Film:
