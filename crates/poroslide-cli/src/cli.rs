@@ -121,6 +121,9 @@ pub enum Command {
         /// Points of a Pe0 sweep, both ends included.
         #[arg(long, value_parser = args::points, default_value = "101", allow_hyphen_values = true)]
         points: usize,
+        /// Add the tension of each steady state (MODEL.md §4): the most tensile contact stress and the lowest pore pressure over the contact, reduced and in MPa, and where they sit.
+        #[arg(long)]
+        cavitation: bool,
         #[command(flatten)]
         friction: FrictionArgs,
         #[command(flatten)]
@@ -132,7 +135,7 @@ pub enum Command {
     },
     /// Pore pressure, contact stress and elastic stress along the sliding axis (or on a 2-D grid).
     Field {
-        /// Contact model: numerical (the SI's, default; also `auto`) or free (MODEL.md §10: the non-elliptical contact).
+        /// Contact model: numerical (the SI's, default; also `auto`), free (MODEL.md §10: the non-elliptical contact) or circular (closed form, MODEL.md §5); the approximate law has no field (it lumps the lift into a constant load).
         #[arg(long, value_enum, default_value = "numerical")]
         model: ModelChoice,
         /// Péclet number Pe0.
@@ -190,6 +193,9 @@ pub enum Command {
         /// A static time: adds whether it gives a peak and the peak height Ft_peak/F_s.
         #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         static_time: Option<f64>,
+        /// Add the tension of each steady state (MODEL.md §4): the most tensile contact stress and the lowest pore pressure over the contact, reduced and in MPa, and where they sit.
+        #[arg(long)]
+        cavitation: bool,
         #[command(flatten)]
         friction: FrictionArgs,
         #[command(flatten)]

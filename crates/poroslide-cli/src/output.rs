@@ -100,6 +100,40 @@ pub fn write_csv<T: Serialize>(
     Ok(())
 }
 
+/// Write `rows` and `extra` side by side as one CSV: the columns of `T`, then those
+/// of `U` (row `i` of each on line `i`; booleans as 1/0), preceded by `comments`.
+pub fn write_csv_side_by_side<T: Serialize, U: Serialize>(
+    out: &mut dyn Write,
+    comments: &[String],
+    rows: &[T],
+    extra: &[U],
+) -> anyhow::Result<()> {
+    anyhow::ensure!(rows.len() == extra.len(), "one extra row per row");
+    for c in comments {
+        writeln!(out, "# {c}")?;
+    }
+    for (a, b) in csv_lines(rows)?.iter().zip(csv_lines(extra)?) {
+        writeln!(out, "{a},{b}")?;
+    }
+    Ok(())
+}
+
+/// The lines (header first) of `rows` written as CSV.
+fn csv_lines<T: Serialize>(rows: &[T]) -> anyhow::Result<Vec<String>> {
+    let mut buf = Vec::new();
+    {
+        let mut w = csv::Writer::from_writer(&mut buf);
+        for r in rows {
+            w.serialize(crate::csv_bool::Row01(r))?;
+        }
+        w.flush()?;
+    }
+    Ok(String::from_utf8(buf)?
+        .lines()
+        .map(str::to_string)
+        .collect())
+}
+
 /// Write `rows` as CSV with a leading text column `label` (e.g. the run name):
 /// header `label,<fields of T>`, preceded by `comments`.
 pub fn write_labelled_csv<T: Serialize>(

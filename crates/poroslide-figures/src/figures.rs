@@ -361,7 +361,9 @@ fn fig5(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
 fn si_fig1(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
     let pe0 = 6.0;
     let st = model.steady(pe0)?;
-    let f = model.field_axis(st.abar, 0.0, pe0, st.zeta, q.n(801, 201))?;
+    let f = model
+        .field_of(st.abar, 0.0, pe0, st.zeta)?
+        .axis(q.n(801, 201));
     let series = |lo: f64| {
         let keep: Vec<usize> = (0..f.x.len()).filter(|&i| f.x[i] >= lo).collect();
         let pick = |v: &Vec<f64>| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
@@ -717,7 +719,7 @@ fn field_map(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
     let pe0 = 10.0;
     let st = model.steady(pe0)?;
     let n = q.n(161, 41);
-    let g = model.field_grid(st.abar, 0.0, pe0, st.zeta, n, n)?;
+    let g = model.field_of(st.abar, 0.0, pe0, st.zeta)?.grid(n, n);
     let outline: Vec<(f64, f64)> = (0..361)
         .map(|k| {
             let th = -PI + 2.0 * PI * k as f64 / 360.0;

@@ -18,7 +18,7 @@ use poroslide::{
     dynamics::protocol::Segment, dynamics::protocol::SlideStart,
     dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint,
     dynamics::transient::IntegratorConfig, model::ApproximateModel, model::CircularModel,
-    model::SteadySource, numerical::SolverError, physics::parameters::CAVITATION_PECLET,
+    model::SteadySource, numerical::NumericalModel, numerical::SolverError,
     physics::parameters::THIN_FILM_LIMIT, stiction_map, ContactModel, ContactSetup, ModelError,
     Protocol, ProtocolError, ProtocolReport, SlideExperiment,
 };
@@ -97,11 +97,13 @@ fn describe<'py>(
     let pe0 = velocity.map(|v| s.peclet(v));
     let mut warnings = setup_warnings(&setup);
     if let Some(p) = pe0 {
-        if p > CAVITATION_PECLET {
-            warnings.push(format!(
-                "Pe0 = {p:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"
-            ));
-        }
+        // the tension of the SI model's steady state (default settings), as the CLI
+        let model = NumericalModel::new(Default::default()).map_err(|e| solver_error(py, &e))?;
+        warnings.extend(poroslide::model::steady_cavitation_warning(
+            &model,
+            p,
+            Some(s.pressure_scale_pa),
+        ));
     }
     let d = PyDict::new(py);
     d.set_item("film", label)?;
@@ -648,7 +650,9 @@ fn field<'py>(
     match grid {
         None => {
             let p = convert::interruptible(py, |_| {
-                model.field_axis(abar, abar_dot, pe0, zeta, points)
+                model
+                    .field_of(abar, abar_dot, pe0, zeta)
+                    .map(|f| f.axis(points))
             })?
             .map_err(|e| solver_error(py, &e))?;
             f.set_item("x", PyArray1::from_vec(py, p.x))?;
@@ -658,7 +662,9 @@ fn field<'py>(
         }
         Some((nx, ny)) => {
             let g = convert::interruptible(py, |_| {
-                model.field_grid(abar, abar_dot, pe0, zeta, nx, ny)
+                model
+                    .field_of(abar, abar_dot, pe0, zeta)
+                    .map(|f| f.grid(nx, ny))
             })?
             .map_err(|e| solver_error(py, &e))?;
             f.set_item("x", PyArray1::from_vec(py, g.x))?;

@@ -3,6 +3,7 @@
 use numpy::{PyArray1, PyReadonlyArray1};
 use std::sync::Arc;
 
+use poroslide::model::{cavitation_reports, CavitationReport};
 use poroslide::{steady_sweep, ContactModel, ContactState};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -18,13 +19,19 @@ use crate::models::PyContactState;
 /// (181 angles, as `--json`). `model`: a name (`numerical`/`si`, `free`,
 /// `approx`, `circular`, with the knobs of `config`) or a model object. The CLI's
 /// parallel deterministic sweep; GIL released, Ctrl-C between chunks.
+///
+/// With `cavitation`, also the columns of [`CavitationReport`] (MODEL.md §4: the most
+/// tensile contact stress and the lowest pore pressure over the contact, where they
+/// sit, and in MPa on `pressure_scale_pa` where given), as `steady --cavitation`.
 #[pyfunction]
-#[pyo3(signature = (pe0, model = None, config = None))]
+#[pyo3(signature = (pe0, model = None, config = None, cavitation = false, pressure_scale_pa = None))]
 fn steady_states<'py>(
     py: Python<'py>,
     pe0: PyReadonlyArray1<'py, f64>,
     model: Option<&Bound<'py, PyAny>>,
     config: Option<&Bound<'py, PyDict>>,
+    cavitation: bool,
+    pressure_scale_pa: Option<f64>,
 ) -> PyResult<Py<PyDict>> {
     let spec = convert::model_spec(py, &convert::ModelArg::or_default(py, model)?, config)?;
     let model: Arc<dyn ContactModel> = convert::built(py, &spec)?;
@@ -38,6 +45,17 @@ fn steady_states<'py>(
     }
     let d = convert::columns(py, &states)?;
     let d = d.bind(py);
+    if cavitation {
+        let reports = py.detach(|| cavitation_reports(model.as_ref(), &states, pressure_scale_pa));
+        let reports = reports
+            .into_iter()
+            .collect::<Result<Vec<CavitationReport>, _>>()
+            .map_err(|e| model_error(py, &e))?;
+        let columns = convert::columns(py, &reports)?;
+        for (k, v) in columns.bind(py).iter() {
+            d.set_item(k, v)?;
+        }
+    }
     if let [only] = states.as_slice() {
         let (theta, rho) = only.contour(181);
         d.set_item("contour_theta_deg", PyArray1::from_vec(py, theta))?;

@@ -8,7 +8,6 @@ use serde::Serialize;
 use super::common::{setup_warnings, warn};
 use crate::args::SetupArgs;
 use crate::output::{si, significant, write_json};
-use poroslide::physics::parameters::CAVITATION_PECLET;
 
 #[derive(Debug, Serialize)]
 struct Description {
@@ -37,10 +36,12 @@ pub fn run(args: &SetupArgs, velocity: Option<f64>, json: bool) -> anyhow::Resul
         warn(&w);
     }
     if let Some(p) = pe0 {
-        if p > CAVITATION_PECLET {
-            warn(&format!(
-                "Pe0 = {p:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"
-            ));
+        // the tension of the SI model's steady state (default settings) at this Pe0
+        let model = poroslide::numerical::NumericalModel::new(Default::default())?;
+        if let Some(w) =
+            poroslide::model::steady_cavitation_warning(&model, p, Some(s.pressure_scale_pa))
+        {
+            warn(&w);
         }
     }
     let d = Description {

@@ -1,6 +1,6 @@
 //! `poroslide field`: pore pressure, contact stress and elastic stress along the
-//! sliding axis or on a 2-D grid, for a steady, transient or given state
-//! (MODEL.md section 7).
+//! sliding axis or on a 2-D grid, for a steady, transient or given state of any
+//! model that has a field (MODEL.md sections 4, 7, 10).
 
 use anyhow::bail;
 use serde::Serialize;
@@ -9,6 +9,8 @@ use super::common::{peclet_values, report_context, warn_disconnected, WithContex
 use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_json};
+use poroslide::model::{ContactField, FieldGrid, FieldProfile};
+use poroslide::{ContactState, ModelSpec};
 
 #[derive(Debug, Serialize)]
 struct AxisRow {
@@ -35,7 +37,6 @@ pub fn run(
     pe0: Option<PecletRange>,
     velocity: Option<f64>,
     state: (Option<f64>, Option<f64>, Option<f64>),
-
     points: usize,
     grid: Option<(usize, usize)>,
     setup_args: &SetupArgs,
@@ -50,80 +51,33 @@ pub fn run(
     let pe0 = peclet_values(pe0, velocity, 2, &setup)?[0];
     // the fields are reduced; the film enters only through --velocity
     let spec = super::common::model_spec(model_choice, None, &setup, solver)?;
-    let mut context = report_context(&setup, velocity.is_some(), spec, None);
+    let mut context = report_context(&setup, velocity.is_some(), spec.clone(), None);
     context.velocity_m_per_s = velocity;
-    match model_choice {
-        ModelChoice::Auto | ModelChoice::Numerical => {}
-        ModelChoice::Free => {
-            return run_free(pe0, state, points, grid, (&setup, &context), solver, output)
-        }
-        other => bail!(
-            "field: --model {} has no contact fields; use numerical or free",
-            format!("{other:?}").to_lowercase()
-        ),
-    }
-    let model = solver.model()?;
     if let Some(a) = state.0 {
         if !(a > 0.0 && a <= 10.0) {
             bail!("--abar: the reduced radius a/a0 must be in (0, 10], got {a}");
         }
     }
-    let (abar, abar_dot, zeta, what) = match state {
-        (None, _, _) => {
-            let s = model.steady(pe0)?;
-            warn_disconnected(s.disconnected_branch, pe0, s.abar, s.zeta);
-            (s.abar, 0.0, s.zeta, "steady state".to_string())
-        }
-        (Some(a), None, _) => {
-            let r = model.rate(a, pe0)?;
-            warn_disconnected(r.disconnected_branch, pe0, a, r.zeta);
-            (
-                a,
-                r.abar_dot,
-                r.zeta,
-                format!(
-                    "transient state, da/dt = {} a0/τ",
-                    significant(r.abar_dot, 5)
-                ),
-            )
-        }
-        (Some(a), Some(d), Some(z)) => {
-            if !(z > 0.0 && z <= 1.0) {
-                bail!("--zeta: the shape ratio must be in (0, 1], got {z}");
-            }
-            (
-                a,
-                d,
-                z,
-                "given state (no force balance or edge criterion imposed)".to_string(),
-            )
-        }
-        (Some(_), Some(_), None) => bail!("--abar-dot needs --zeta"),
-    };
+    let (field, headline) = solve_field(&spec, pe0, state, solver)?;
     let scales = setup.scales();
     let comments = vec![
-        format!(
-            "poroslide field: Pe0 = {}, {what}: a/a0 = {}, zeta = {} (MODEL.md section 7)",
-            significant(pe0, 4),
-            significant(abar, 6),
-            significant(zeta, 6)
-        ),
+        headline,
         format!(
             "reduced: x_bar = x/a, p_bar = p/P, sigma_bar = sigma/P with P = 2F/(pi a0^2) = {}; a = {}",
             si(scales.pressure_scale_pa, "Pa"),
-            si(abar * scales.a0_m, "m")
+            si(field.abar * scales.a0_m, "m")
         ),
     ];
     let mut out = open_output(output.out.as_deref())?;
     match grid {
         None => {
-            let f = model.field_axis(abar, abar_dot, pe0, zeta, points)?;
+            let f = field.axis(points);
             if let Some(p) = &output.plot {
                 let title = format!(
                     "Pe0 = {}, a/a0 = {}, ζ = {}",
                     significant(pe0, 4),
-                    significant(abar, 4),
-                    significant(zeta, 4)
+                    significant(f.abar, 4),
+                    significant(f.zeta, 4)
                 );
                 command_plots::field_axis(
                     p,
@@ -144,18 +98,10 @@ pub fn run(
                     },
                 );
             }
-            let rows: Vec<AxisRow> = (0..f.x.len())
-                .map(|i| AxisRow {
-                    x_bar: f.x[i],
-                    p_bar: f.pressure[i],
-                    sigma_bar: f.stress[i],
-                    elastic_bar: f.elastic[i],
-                })
-                .collect();
-            write_csv(&mut *out, &comments, &rows)
+            write_csv(&mut *out, &comments, &axis_rows(&f))
         }
         Some((nx, ny)) => {
-            let g = model.field_grid(abar, abar_dot, pe0, zeta, nx, ny)?;
+            let g = field.grid(nx, ny);
             if let Some(p) = &output.plot {
                 let mask = |v: &[f64]| -> Vec<f64> {
                     v.iter()
@@ -181,169 +127,111 @@ pub fn run(
                     },
                 );
             }
-            let mut rows = Vec::with_capacity(g.inside.len());
-            for (j, &y) in g.y.iter().enumerate() {
-                for (i, &x) in g.x.iter().enumerate() {
-                    let k = j * g.x.len() + i;
-                    rows.push(GridRow {
-                        x_bar: x,
-                        y_bar: y,
-                        inside: g.inside[k],
-                        p_bar: g.pressure[k],
-                        sigma_bar: g.stress[k],
-                        elastic_bar: g.elastic[k],
-                    });
-                }
-            }
-            write_csv(&mut *out, &comments, &rows)
+            write_csv(&mut *out, &comments, &grid_rows(&g))
         }
     }
 }
 
-/// `poroslide field --model free`: the fields of the free-line model's contact
-/// (MODEL.md §10), steady or at a given `--abar` (rate and line from the model).
-fn run_free(
+/// The field of the state asked for — steady (no `--abar`), transient at `--abar`,
+/// or given (`--abar`, `--abar-dot`, `--zeta`: a shape of the SI's family) — and the
+/// CSV's first comment line, which names it.
+fn solve_field(
+    spec: &ModelSpec,
     pe0: f64,
     state: (Option<f64>, Option<f64>, Option<f64>),
-    points: usize,
-    grid: Option<(usize, usize)>,
-    (setup, context): (&poroslide::ContactSetup, &poroslide::ReportContext),
     solver: &SolverArgs,
-    output: &OutputArgs,
-) -> anyhow::Result<()> {
-    if output.plot.is_some() {
-        bail!("field --model free: --plot is not available yet (use the CSV)");
-    }
-    let model = poroslide::free::FreeModel::new(solver.free_config())?;
-    let (s, what) = match state {
-        (None, _, _) => (model.steady(pe0)?, "steady state".to_string()),
-        (Some(a), None, None) => {
-            if !(a > 0.0 && a <= 10.0) {
-                bail!("--abar: the reduced radius a/a0 must be in (0, 10], got {a}");
-            }
-            let r = model.rate(a, pe0)?;
-            let w = format!(
-                "transient state, da/dt = {} a0/τ",
-                significant(r.abar_dot, 5)
-            );
-            (r, w)
-        }
-        _ => bail!("field --model free: a given state (--abar-dot, --zeta) has no meaning for a free line; give --abar only"),
-    };
-    let scales = setup.scales();
-    let comments = vec![
-        format!(
-            "poroslide field --model free: Pe0 = {}, {what}: a/a0 = {}, front rho(0) = {}, rear rho(pi) = {}, leaves the footprint at {} deg (MODEL.md section 10)",
-            significant(pe0, 4),
-            significant(s.abar, 6),
-            significant(s.line.radius(0.0), 6),
-            significant(s.rear_rho(), 6),
-            significant(s.detachment_angle.to_degrees(), 5)
-        ),
-        format!(
-            "reduced: x_bar = x/a, p_bar = p/P, sigma_bar = sigma/P with P = 2F/(pi a0^2) = {}; a = {}",
-            si(scales.pressure_scale_pa, "Pa"),
-            si(s.abar * scales.a0_m, "m")
-        ),
-    ];
-    let mut out = open_output(output.out.as_deref())?;
-    let x_min = (0..=720)
-        .map(|i| {
-            let t = std::f64::consts::PI * i as f64 / 720.0;
-            s.line.radius(t) * t.cos()
-        })
-        .fold(f64::INFINITY, f64::min);
-    match grid {
-        None => {
-            let (lo, hi) = (-s.rear_rho(), s.line.radius(0.0));
-            let n = points.max(2);
-            let mut f = poroslide::numerical::FieldProfile {
-                abar: s.abar,
-                abar_dot: s.abar_dot,
-                pe0,
-                zeta: s.rear_rho(),
-                x: Vec::with_capacity(n),
-                pressure: Vec::with_capacity(n),
-                stress: Vec::with_capacity(n),
-                elastic: Vec::with_capacity(n),
-            };
-            for i in 0..n {
-                let x = lo + (hi - lo) * i as f64 / (n - 1) as f64;
-                let (r, t) = (x.abs(), if x < 0.0 { std::f64::consts::PI } else { 0.0 });
-                let (p, sig, el) = s.fields_at(r, t);
-                f.x.push(x);
-                f.pressure.push(p);
-                f.stress.push(sig);
-                f.elastic.push(el);
-            }
-            if output.json {
-                return write_json(
-                    &mut out,
-                    &WithContext {
-                        context,
-                        result: &f,
-                    },
-                );
-            }
-            let rows: Vec<AxisRow> = (0..f.x.len())
-                .map(|i| AxisRow {
-                    x_bar: f.x[i],
-                    p_bar: f.pressure[i],
-                    sigma_bar: f.stress[i],
-                    elastic_bar: f.elastic[i],
-                })
-                .collect();
-            write_csv(&mut *out, &comments, &rows)
-        }
-        Some((nx, ny)) => {
-            let xs: Vec<f64> = (0..nx)
-                .map(|i| x_min + (1.0 - x_min) * i as f64 / (nx - 1).max(1) as f64)
-                .collect();
-            let ys: Vec<f64> = (0..ny)
-                .map(|j| -1.0 + 2.0 * j as f64 / (ny - 1).max(1) as f64)
-                .collect();
-            let mut g = poroslide::numerical::FieldGrid {
-                abar: s.abar,
-                abar_dot: s.abar_dot,
-                pe0,
-                zeta: s.rear_rho(),
-                x: xs.clone(),
-                y: ys.clone(),
-                inside: Vec::with_capacity(nx * ny),
-                pressure: Vec::with_capacity(nx * ny),
-                stress: Vec::with_capacity(nx * ny),
-                elastic: Vec::with_capacity(nx * ny),
-            };
-            let mut rows = Vec::with_capacity(nx * ny);
-            for &y in &ys {
-                for &x in &xs {
-                    let (r, t) = (x.hypot(y), y.atan2(x));
-                    let inside = r <= s.line.radius(t);
-                    let (p, sig, el) = s.fields_at(r, t);
-                    g.inside.push(inside);
-                    g.pressure.push(p);
-                    g.stress.push(sig);
-                    g.elastic.push(el);
-                    rows.push(GridRow {
-                        x_bar: x,
-                        y_bar: y,
-                        inside,
-                        p_bar: p,
-                        sigma_bar: sig,
-                        elastic_bar: el,
-                    });
+) -> anyhow::Result<(ContactField, String)> {
+    let (abar, abar_dot, zeta) = match state {
+        (Some(a), Some(d), Some(z)) => (a, d, z),
+        (abar, _, _) => {
+            let model = spec.build()?;
+            let (s, what) = match abar {
+                None => (model.steady(pe0)?, "steady state".to_string()),
+                Some(a) => {
+                    let r = model.rate(a, pe0)?;
+                    let what = format!(
+                        "transient state, da/dt = {} a0/τ",
+                        significant(r.abar_dot, 5)
+                    );
+                    (r, what)
                 }
-            }
-            if output.json {
-                return write_json(
-                    &mut out,
-                    &WithContext {
-                        context,
-                        result: &g,
-                    },
-                );
-            }
-            write_csv(&mut *out, &comments, &rows)
+            };
+            warn_disconnected(s.disconnected_branch, pe0, s.abar, s.zeta);
+            let field = model
+                .field(&s)
+                .map_err(|e| anyhow::anyhow!("field: --model {}: {e}", spec.name()))?;
+            return Ok((field, headline(spec, &s, &what)));
+        }
+    };
+    if !matches!(spec, ModelSpec::Si(_)) {
+        bail!(
+            "field --model {}: a given state (--abar-dot, --zeta) is a shape of the SI's family; use --model numerical, or give --abar only",
+            spec.name()
+        );
+    }
+    if !(zeta > 0.0 && zeta <= 1.0) {
+        bail!("--zeta: the shape ratio must be in (0, 1], got {zeta}");
+    }
+    let field = solver.model()?.field_of(abar, abar_dot, pe0, zeta)?;
+    let line = format!(
+        "poroslide field: Pe0 = {}, given state (no force balance or edge criterion imposed): a/a0 = {}, zeta = {} (MODEL.md section 7)",
+        significant(pe0, 4),
+        significant(abar, 6),
+        significant(zeta, 6)
+    );
+    Ok((field, line))
+}
+
+/// The first comment line of a solved state's field: the state and its line.
+fn headline(spec: &ModelSpec, s: &ContactState, what: &str) -> String {
+    match spec {
+        ModelSpec::Free(_) => format!(
+            "poroslide field --model free: Pe0 = {}, {what}: a/a0 = {}, front rho(0) = {}, rear rho(pi) = {}, leaves the footprint at {} deg (MODEL.md section 10)",
+            significant(s.pe0, 4),
+            significant(s.abar, 6),
+            significant(s.rho(0.0), 6),
+            significant(s.zeta, 6),
+            significant(s.detachment_angle_deg, 5)
+        ),
+        ModelSpec::Circular => format!(
+            "poroslide field --model circular: Pe0 = {}, {what}: a/a0 = {}, a circle (MODEL.md section 5)",
+            significant(s.pe0, 4),
+            significant(s.abar, 6)
+        ),
+        _ => format!(
+            "poroslide field: Pe0 = {}, {what}: a/a0 = {}, zeta = {} (MODEL.md section 7)",
+            significant(s.pe0, 4),
+            significant(s.abar, 6),
+            significant(s.zeta, 6)
+        ),
+    }
+}
+
+fn axis_rows(f: &FieldProfile) -> Vec<AxisRow> {
+    (0..f.x.len())
+        .map(|i| AxisRow {
+            x_bar: f.x[i],
+            p_bar: f.pressure[i],
+            sigma_bar: f.stress[i],
+            elastic_bar: f.elastic[i],
+        })
+        .collect()
+}
+
+fn grid_rows(g: &FieldGrid) -> Vec<GridRow> {
+    let mut rows = Vec::with_capacity(g.inside.len());
+    for (j, &y) in g.y.iter().enumerate() {
+        for (i, &x) in g.x.iter().enumerate() {
+            let k = j * g.x.len() + i;
+            rows.push(GridRow {
+                x_bar: x,
+                y_bar: y,
+                inside: g.inside[k],
+                p_bar: g.pressure[k],
+                sigma_bar: g.stress[k],
+                elastic_bar: g.elastic[k],
+            });
         }
     }
+    rows
 }

@@ -12,10 +12,10 @@ use super::common::{
 use super::friction::SteadyValues;
 use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
-use crate::output::{open_output, si, significant, write_csv, write_json};
+use crate::output::{open_output, si, significant, write_csv, write_csv_side_by_side, write_json};
+use poroslide::model::{cavitation_reports, cavitation_warning, CavitationReport};
 use poroslide::{
-    physics::parameters::CAVITATION_PECLET, steady_sweep, ContactState, InterfacialFriction,
-    Interrupt, ModelSpec, Scales,
+    steady_sweep, ContactModel, ContactState, InterfacialFriction, Interrupt, ModelSpec, Scales,
 };
 
 /// One steady state as `--json` writes it alone: the state, its dimensional values
@@ -38,6 +38,18 @@ struct SteadyJson<'a> {
     contour_rho_bar: Vec<f64>,
     model: &'static str,
     note: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cavitation: Option<&'a CavitationReport>,
+}
+
+/// A state of a sweep as `--json --cavitation` writes it: its columns and the
+/// cavitation columns.
+#[derive(Debug, Serialize)]
+struct StateWithCavitation<'a> {
+    #[serde(flatten)]
+    state: &'a ContactState,
+    #[serde(flatten)]
+    cavitation: &'a CavitationReport,
 }
 
 const PREFACTOR_NOTE: &str = "friction from the scaling law P28: its Pe0, radius and shape dependence is predicted, its prefactor is not";
@@ -48,7 +60,7 @@ const CONTOUR_POINTS: usize = 181;
 /// Run `poroslide steady`.
 pub fn run(
     choice: ModelChoice,
-    (pe0, velocity, points): (Option<PecletRange>, Option<f64>, usize),
+    (pe0, velocity, points, cavitation): (Option<PecletRange>, Option<f64>, usize, bool),
     (setup_args, friction): (&SetupArgs, Option<InterfacialFriction>),
     solver: &SolverArgs,
     output: &OutputArgs,
@@ -62,10 +74,10 @@ pub fn run(
     let dimensional = velocity.is_some() || friction.is_some();
     let mut context = report_context(&setup, dimensional, spec.clone(), friction.as_ref());
     context.velocity_m_per_s = velocity;
-    for p in values.iter().filter(|p| **p > CAVITATION_PECLET).take(1) {
-        warn(&format!(
-            "Pe0 = {p:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"
-        ));
+    if cavitation && friction.is_some() {
+        anyhow::bail!(
+            "--cavitation: not with the interfacial friction options (run the sweep without them for the tension)"
+        );
     }
     if let Some(w) = values
         .iter()
@@ -86,6 +98,20 @@ pub fn run(
     if let Some(s) = states.iter().find(|s| s.disconnected_branch) {
         warn_disconnected(true, s.pe0, s.abar, s.zeta);
     }
+    let scales = setup.scales();
+    // the tension at the fastest state, where the paper saw cavitation
+    if let Some(w) = states
+        .iter()
+        .max_by(|a, b| a.pe0.total_cmp(&b.pe0))
+        .and_then(|s| cavitation_warning(model.as_ref(), s, Some(scales.pressure_scale_pa)))
+    {
+        warn(&w);
+    }
+    let reports = if cavitation {
+        Some(tensions(model.as_ref(), &states, &scales, &spec)?)
+    } else {
+        None
+    };
     if let Some(p) = &output.plot {
         command_plots::steady(p, output.dpi, &states)?;
     }
@@ -108,8 +134,8 @@ pub fn run(
         return super::friction::write_steady(&values, law, &setup, &context, output);
     }
     let mut out = open_output(output.out.as_deref())?;
-    let scales = setup.scales();
     if let [s] = states.as_slice() {
+        let cavitation = reports.as_ref().map(|r| &r[0]);
         if output.json {
             let (contour_theta_deg, contour_rho_bar) = s.contour(CONTOUR_POINTS);
             let friction_n = s.friction()? * setup.load_n();
@@ -127,6 +153,7 @@ pub fn run(
                 contour_rho_bar,
                 model: spec.name(),
                 note: PREFACTOR_NOTE,
+                cavitation,
             };
             return write_json(
                 &mut out,
@@ -137,10 +164,24 @@ pub fn run(
             );
         }
         let on = velocity.map(|v| (v, label.as_str(), setup.load_n()));
-        return describe(&mut *out, s, &spec, on, &scales);
+        describe(&mut *out, s, &spec, on, &scales)?;
+        return match cavitation {
+            Some(c) => describe_tension(&mut *out, c),
+            None => Ok(()),
+        };
     }
     if output.json {
-        return write_json_with_context(&mut *out, &context, "states", &states);
+        return match &reports {
+            Some(r) => {
+                let rows: Vec<StateWithCavitation> = states
+                    .iter()
+                    .zip(r)
+                    .map(|(state, cavitation)| StateWithCavitation { state, cavitation })
+                    .collect();
+                write_json_with_context(&mut *out, &context, "states", &rows)
+            }
+            None => write_json_with_context(&mut *out, &context, "states", &states),
+        };
     }
     let comments = vec![
         format!(
@@ -156,7 +197,66 @@ pub fn run(
             solver_settings(&spec)
         ),
     ];
-    write_csv(&mut *out, &comments, &states)
+    match &reports {
+        Some(r) => {
+            let mut comments = comments;
+            comments.push(cavitation_comment(&scales));
+            write_csv_side_by_side(&mut *out, &comments, &states, r)
+        }
+        None => write_csv(&mut *out, &comments, &states),
+    }
+}
+
+/// The [`CavitationReport`] of each state, in MPa on the setup's pressure scale.
+pub(super) fn tensions(
+    model: &dyn ContactModel,
+    states: &[ContactState],
+    scales: &Scales,
+    spec: &ModelSpec,
+) -> anyhow::Result<Vec<CavitationReport>> {
+    cavitation_reports(model, states, Some(scales.pressure_scale_pa))
+        .into_iter()
+        .zip(states)
+        .map(|(r, s)| {
+            r.map_err(|e| {
+                anyhow::anyhow!(
+                    "--cavitation: {} model at Pe0 = {}: {e}",
+                    spec.name(),
+                    s.pe0
+                )
+            })
+        })
+        .collect()
+}
+
+/// The CSV comment that explains the cavitation columns.
+pub(super) fn cavitation_comment(scales: &Scales) -> String {
+    format!(
+        "cavitation columns (MODEL.md section 4): min_stress = the most tensile contact stress sigma_min, min_pressure = the lowest pore pressure p_min over the contact, in units of P = 2F/(pi a0^2) = {} (_bar) and in MPa, at (x_bar, y_bar) = (x/a, y/a), y >= 0; on_line = 1: no lower value inside the contact than on its line; the paper observed cavitation in every experiment above Pe ~ 10 (F = 200 mN)",
+        si(scales.pressure_scale_pa, "Pa")
+    )
+}
+
+/// The tension lines of the one-state text report.
+fn describe_tension(out: &mut dyn Write, c: &CavitationReport) -> anyhow::Result<()> {
+    let mpa = |v: Option<f64>| v.map_or(String::new(), |m| format!("{} MPa, ", significant(m, 4)));
+    writeln!(
+        out,
+        "  tension         σ_min = {}{} P at x/a = {}, y/a = {}",
+        mpa(c.min_stress_mpa),
+        significant(c.min_stress_bar, 5),
+        significant(c.min_stress_x_bar, 5),
+        significant(c.min_stress_y_bar, 5)
+    )?;
+    writeln!(
+        out,
+        "  pore pressure   p_min = {}{} P at x/a = {}, y/a = {}",
+        mpa(c.min_pressure_mpa),
+        significant(c.min_pressure_bar, 5),
+        significant(c.min_pressure_x_bar, 5),
+        significant(c.min_pressure_y_bar, 5)
+    )?;
+    Ok(())
 }
 
 /// The MODEL.md section of a model.

@@ -8,10 +8,11 @@ use super::common::{
 };
 use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
-use crate::output::{open_output, si, write_csv, write_json};
+use crate::output::{open_output, si, write_csv, write_csv_side_by_side, write_json};
+use poroslide::model::CavitationReport;
 use poroslide::{
-    dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint, stiction_map,
-    InterfacialFriction, Interrupt,
+    dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint, steady_sweep,
+    stiction_map, InterfacialFriction, Interrupt,
 };
 
 #[derive(Debug, Serialize)]
@@ -31,12 +32,22 @@ struct StictionRow {
     peak_over_steady_model: Option<f64>,
 }
 
+/// A point as `--json --cavitation` writes it: its columns and the cavitation
+/// columns of its steady state.
+#[derive(Debug, Serialize)]
+struct RowWithCavitation<'a> {
+    #[serde(flatten)]
+    row: &'a StictionRow,
+    #[serde(flatten)]
+    cavitation: &'a CavitationReport,
+}
+
 /// Run `poroslide stiction-map`.
 pub fn run(
     model_choice: crate::args::ModelChoice,
     pe0: PecletRange,
     points: usize,
-    static_time: Option<f64>,
+    (static_time, cavitation): (Option<f64>, bool),
     (setup_args, friction): (&SetupArgs, Option<InterfacialFriction>),
     solver: &SolverArgs,
     output: &OutputArgs,
@@ -70,6 +81,21 @@ pub fn run(
         &tick,
         &Interrupt::default(),
     )?;
+    // the tension of each steady state: the steady sweep again (the map keeps only
+    // what it needs of the states), so the map without the option costs what it did
+    let reports = if cavitation {
+        let states = steady_sweep(model.as_ref(), &values, &|| {}, &Interrupt::default())
+            .into_iter()
+            .collect::<Result<Vec<_>, _>>()?;
+        Some(super::steady::tensions(
+            model.as_ref(),
+            &states,
+            &scales,
+            &spec,
+        )?)
+    } else {
+        None
+    };
     bar.finish_and_clear();
     let mut rows = Vec::with_capacity(results.len());
     for r in results {
@@ -107,14 +133,31 @@ pub fn run(
         // every row is dimensional (velocity, a_s in metres, t_c in seconds)
         let mut context = report_context(&setup, true, spec, friction.as_ref());
         context.static_time_s = static_time;
-        return write_json(
-            &mut out,
-            &ListWithContext {
-                context: &context,
-                key: "points",
-                rows: &rows,
-            },
-        );
+        return match &reports {
+            Some(r) => {
+                let rows: Vec<RowWithCavitation> = rows
+                    .iter()
+                    .zip(r)
+                    .map(|(row, cavitation)| RowWithCavitation { row, cavitation })
+                    .collect();
+                write_json(
+                    &mut out,
+                    &ListWithContext {
+                        context: &context,
+                        key: "points",
+                        rows: &rows,
+                    },
+                )
+            }
+            None => write_json(
+                &mut out,
+                &ListWithContext {
+                    context: &context,
+                    key: "points",
+                    rows: &rows,
+                },
+            ),
+        };
     }
     let mut comments = vec![
         "poroslide stiction-map: a friction peak appears iff t_sta > t_c = tau [artanh(a_s^2/a0^2) - a_s^2/a0^2] (MODEL.md section 8); empty t_c: no peak possible (Pe0 <= 1)".to_string(),
@@ -130,5 +173,11 @@ pub fn run(
             si(t, "s")
         ));
     }
-    write_csv(&mut *out, &comments, &rows)
+    match &reports {
+        Some(r) => {
+            comments.push(super::steady::cavitation_comment(&scales));
+            write_csv_side_by_side(&mut *out, &comments, &rows, r)
+        }
+        None => write_csv(&mut *out, &comments, &rows),
+    }
 }

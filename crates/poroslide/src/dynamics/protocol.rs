@@ -15,9 +15,7 @@ use crate::interfacial::{InterfacialError, InterfacialFriction};
 use crate::model::{ContactModel, ModelError};
 use crate::physics::approximate::relaxation_time;
 use crate::physics::circular::indentation_time;
-use crate::physics::parameters::{
-    positive, ContactSetup, ParameterError, Scales, CAVITATION_PECLET, THIN_FILM_LIMIT,
-};
+use crate::physics::parameters::{positive, ContactSetup, ParameterError, Scales, THIN_FILM_LIMIT};
 
 /// A protocol that cannot be run.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -492,11 +490,11 @@ impl Protocol {
                     &mut report.warnings,
                 );
             }
-            if pe0 > CAVITATION_PECLET {
-                warn(
-                    format!("Pe0 = {pe0:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"),
-                    &mut report.warnings,
-                );
+            // the tension of the steady state the segment slides towards
+            if let Some(text) =
+                crate::model::steady_cavitation_warning(model, pe0, Some(scales.pressure_scale_pa))
+            {
+                warn(text, &mut report.warnings);
             }
             if let Some(w) = model.validity_warning(pe0) {
                 warn(w, &mut report.warnings);

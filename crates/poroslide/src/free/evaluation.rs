@@ -15,6 +15,15 @@ impl FreeModel {
         }
     }
 
+    /// The series coefficients `(α_n, β_n)` of `line` (MODEL.md §10: `g_adv = g_ind
+    /// = 0` on it in the least-squares sense), what its fields are made of.
+    pub(crate) fn line_coefficients(
+        &self,
+        line: &ContourLine,
+    ) -> Result<(Vec<f64>, Vec<f64>), LineFailure> {
+        self.kernels.coefficients_factored(line).map(|(ab, _)| ab)
+    }
+
     /// Series, integrals and force balance of a line.
     pub(super) fn evaluate(
         &self,

@@ -329,30 +329,6 @@ impl FreeState {
             })
             .unzip()
     }
-
-    /// `g_adv(r̄, θ)` (P26) on this line.
-    pub fn g_adv(&self, r: f64, theta: f64) -> f64 {
-        let (s, c) = theta.sin_cos();
-        r * c * (1.0 - r * r) + crate::series::harmonic_sum(&self.alpha, r, c, s)
-    }
-
-    /// `g_ind(r̄, θ)` (P26) on this line.
-    pub fn g_ind(&self, r: f64, theta: f64) -> f64 {
-        let (s, c) = theta.sin_cos();
-        2.0 * (1.0 - r * r) + crate::series::harmonic_sum(&self.beta, r, c, s)
-    }
-
-    /// `(p̄, σ̄, ā²(1 − r̄²))` at a reduced point inside the contact (P26, P22);
-    /// zeros outside it.
-    pub fn fields_at(&self, r: f64, theta: f64) -> (f64, f64, f64) {
-        if r > self.line.radius(theta) {
-            return (0.0, 0.0, 0.0);
-        }
-        let a3 = self.abar.powi(3);
-        let p = a3 * (self.pe0 * self.g_adv(r, theta) + self.abar_dot * self.g_ind(r, theta));
-        let e = self.abar * self.abar * (1.0 - r * r);
-        (p, p + e, e)
-    }
 }
 
 /// What is being solved: a steady state or an instantaneous rate.

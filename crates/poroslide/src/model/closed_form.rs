@@ -5,7 +5,9 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use super::RateWorkspace;
-use super::{check_peclet, check_state, ContactModel, ContactState, ModelError, ModelSpec};
+use super::{
+    check_peclet, check_state, ContactField, ContactModel, ContactState, ModelError, ModelSpec,
+};
 use crate::numerical::EdgeScope;
 use crate::numerical::NumericalModel;
 use crate::physics::approximate::{
@@ -217,6 +219,20 @@ impl ContactModel for ApproximateModel {
 
     fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {
         Ok(self.target(pe0)?.0)
+    }
+
+    /// At rest the law is the circular indentation law and its field the circle's;
+    /// sliding, the law lumps the lift into a constant load (MODEL.md §6) and has no
+    /// pore pressure consistent with it: [`ModelError::NoField`].
+    fn field(&self, state: &ContactState) -> Result<ContactField, ModelError> {
+        if state.pe0 == 0.0 {
+            return Ok(ContactField::circle(state.pe0, state.abar, state.abar_dot));
+        }
+        Err(ModelError::NoField {
+            model: "approximate",
+            reason: "sliding, it lumps the lift into a constant effective load (MODEL.md §6) \
+                     and solves no pore pressure; use the si or free model",
+        })
     }
 
     fn validity_warning(&self, pe0: f64) -> Option<String> {

@@ -3,9 +3,11 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use super::{check_peclet, check_state, ContactModel, ContactState, ModelError, ModelSpec};
+use super::{
+    check_peclet, check_state, ContactField, ContactModel, ContactState, ModelError, ModelSpec,
+};
 use super::{near_rate_hint, RateWorkspace};
-use crate::free::{FreeModel, FreeState};
+use crate::free::{FreeError, FreeModel, FreeState};
 use crate::numerical::EdgeScope;
 use crate::physics::circular::circle_admissible_below;
 
@@ -90,6 +92,27 @@ impl ContactModel for FreeModel {
 
     fn sweep_chain(&self) -> usize {
         FREE_SWEEP_CHAIN
+    }
+
+    /// The series of the state's line evaluated afresh (the circle's closed form
+    /// where the state is the circle).
+    fn field(&self, state: &ContactState) -> Result<ContactField, ModelError> {
+        let Some(line) = &state.line else {
+            return Ok(ContactField::circle(state.pe0, state.abar, state.abar_dot));
+        };
+        let (alpha, beta) =
+            self.line_coefficients(line)
+                .map_err(|failure| FreeError::LineNotEvaluated {
+                    pe0: state.pe0,
+                    abar: Some(state.abar),
+                    failure,
+                })?;
+        Ok(ContactField::free(
+            (state.pe0, state.abar, state.abar_dot),
+            line.clone(),
+            alpha,
+            beta,
+        ))
     }
 }
 

@@ -9,7 +9,9 @@
 //! radius below which it is the circular indentation law, and its [`ModelSpec`]) and
 //! adds one [`ModelSpec`] variant that builds it.
 
+mod cavitation;
 mod closed_form;
+mod field;
 mod free_line;
 mod si;
 mod spec;
@@ -19,7 +21,12 @@ use std::sync::Arc;
 
 use thiserror::Error;
 
+pub use cavitation::{
+    cavitation_reports, cavitation_warning, steady_cavitation_warning, CavitationReport,
+    ExtremaConfig, FieldExtremum, FieldQuantity,
+};
 pub use closed_form::{ApproximateModel, CircularModel, SteadySource};
+pub use field::{ContactField, FieldGrid, FieldProfile, FieldValues};
 pub use spec::ModelSpec;
 pub use state::ContactState;
 
@@ -63,6 +70,15 @@ pub enum ModelError {
     /// The model has no edge criterion to change (a closed form).
     #[error("the {model} model has no edge criterion (band, scope) to set")]
     NoEdgeCriterion { model: &'static str },
+    /// The model has no pore pressure field for this state (the approximate law
+    /// lumps the lift into a constant load, MODEL.md §6).
+    #[error("the {model} model has no pore pressure field: {reason}")]
+    NoField {
+        /// The model's name.
+        model: &'static str,
+        /// Why.
+        reason: &'static str,
+    },
     /// The friction of a state solved for `ā̇` only was asked for.
     #[error("the friction of the state at Pe0 = {pe0}, abar = {abar} was not computed")]
     FrictionNotComputed { pe0: f64, abar: f64 },
@@ -193,6 +209,20 @@ pub trait ContactModel: Send + Sync + std::fmt::Debug {
     ) -> Result<Arc<dyn ContactModel>, ModelError> {
         let _ = (edge_band, edge_scope);
         Err(ModelError::NoEdgeCriterion { model: self.name() })
+    }
+
+    /// The pore pressure and stress fields of `state`, a state this model returned
+    /// (MODEL.md §4, P21–P26). The default is the circle's closed form (all harmonic
+    /// coefficients zero) for a circular state, [`ModelError::NoField`] otherwise.
+    fn field(&self, state: &ContactState) -> Result<ContactField, ModelError> {
+        if state.is_circle() && state.line.is_none() {
+            Ok(ContactField::circle(state.pe0, state.abar, state.abar_dot))
+        } else {
+            Err(ModelError::NoField {
+                model: self.name(),
+                reason: "the state is not circular and the model gives no series for its line",
+            })
+        }
     }
 
     /// Points per warm-started chain of a steady sweep

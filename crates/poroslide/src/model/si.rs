@@ -2,7 +2,9 @@
 
 use std::sync::Arc;
 
-use super::{check_peclet, check_state, ContactModel, ContactState, ModelError, ModelSpec};
+use super::{
+    check_peclet, check_state, ContactField, ContactModel, ContactState, ModelError, ModelSpec,
+};
 use super::{near_rate_hint, RateWorkspace};
 use crate::numerical::{EdgeScope, NumericalModel, RateState, SteadyState};
 use crate::physics::circular::circle_admissible_below;
@@ -70,6 +72,12 @@ impl ContactModel for NumericalModel {
         Ok(Arc::new(NumericalModel::with_edge(
             self, edge_band, edge_scope,
         )?))
+    }
+
+    /// The series of the state's shape solved afresh at its ζ (the direct solve,
+    /// not the interpolation table the root search uses).
+    fn field(&self, state: &ContactState) -> Result<ContactField, ModelError> {
+        Ok(self.field_of(state.abar, state.abar_dot, state.pe0, state.zeta)?)
     }
 }
 

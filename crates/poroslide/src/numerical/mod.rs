@@ -48,7 +48,7 @@ mod tests;
 
 pub use config::{EdgeScope, NumericalConfig};
 pub use error::SolverError;
-pub use states::{EdgeMargin, FieldGrid, FieldProfile, RateState, SteadyState};
+pub use states::{EdgeMargin, RateState, SteadyState};
 #[cfg(test)]
 use table::DEFAULT_TABLE_BYTES;
 use table::{ShapeData, ShapeTable, TableKey};
@@ -364,21 +364,6 @@ impl NumericalModel {
             None => self.solver.dissipation(d.zeta, &d.alpha),
         }
     }
-}
-
-/// `(p̄, σ̄, ā²(1 − r̄²))` at a reduced point (P26, P22).
-fn point_fields(
-    sh: &ContactShape,
-    abar: f64,
-    abar_dot: f64,
-    pe0: f64,
-    r: f64,
-    th: f64,
-) -> (f64, f64, f64) {
-    let a3 = abar.powi(3);
-    let p = a3 * (pe0 * sh.g_adv(r, th) + abar_dot * sh.g_ind(r, th));
-    let e = abar * abar * (1.0 - r * r);
-    (p, p + e, e)
 }
 
 /// `Ft/F = √(8/(3π)) (A/A0) √(I Pe0) ā^{5/2}` (P28).

@@ -76,55 +76,6 @@ pub struct RateState {
     pub disconnected_branch: bool,
 }
 
-/// Fields along the sliding axis `y = 0` (SI Fig. 1), reduced `x̄ = x/a` from
-/// the trailing edge `x̄ = −ζ` to the leading edge `x̄ = 1`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FieldProfile {
-    /// Inputs: `ā`, `ā̇`, `Pe0`, `ζ`.
-    pub abar: f64,
-    /// `ā̇`.
-    pub abar_dot: f64,
-    /// `Pe0`.
-    pub pe0: f64,
-    /// `ζ`.
-    pub zeta: f64,
-    /// Positions `x̄`.
-    pub x: Vec<f64>,
-    /// Pore pressure `p̄` (P26).
-    pub pressure: Vec<f64>,
-    /// Contact stress `σ̄ = p̄ + ā²(1 − r̄²)` (P22).
-    pub stress: Vec<f64>,
-    /// Elastic stress `ā²(1 − r̄²)`.
-    pub elastic: Vec<f64>,
-}
-
-/// Fields on a rectangular grid `x̄ ∈ [−ζ, 1]`, `ȳ ∈ [−1, 1]`, row-major
-/// (`index = j·nx + i` for `y[j]`, `x[i]`). Points outside the contact have
-/// `inside = false` and zero field values (never NaN).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FieldGrid {
-    /// `ā`.
-    pub abar: f64,
-    /// `ā̇`.
-    pub abar_dot: f64,
-    /// `Pe0`.
-    pub pe0: f64,
-    /// `ζ`.
-    pub zeta: f64,
-    /// Grid abscissae `x̄` (nx).
-    pub x: Vec<f64>,
-    /// Grid ordinates `ȳ` (ny).
-    pub y: Vec<f64>,
-    /// Whether each point is inside the closed contact.
-    pub inside: Vec<bool>,
-    /// Pore pressure `p̄`.
-    pub pressure: Vec<f64>,
-    /// Contact stress `σ̄`.
-    pub stress: Vec<f64>,
-    /// Elastic stress `ā²(1 − r̄²)`.
-    pub elastic: Vec<f64>,
-}
-
 /// The edge criterion's margin at one shape (MODEL.md §7 item 3): the
 /// depth-normalized minimum `M` of the contact stress over the edge band (≥ 0:
 /// admissible) and where it is reached.

@@ -215,7 +215,8 @@ fn direct_and_interpolated_solves_agree() {
 fn fields_are_finite_and_consistent() {
     let m = model();
     let s = m.steady(6.0).unwrap();
-    let prof = m.field_axis(s.abar, 0.0, 6.0, s.zeta, 201).unwrap();
+    let field = m.field_of(s.abar, 0.0, 6.0, s.zeta).unwrap();
+    let prof = field.axis(201);
     assert!((prof.x[0] + s.zeta).abs() < 1e-15 && (prof.x[200] - 1.0).abs() < 1e-15);
     assert!(prof
         .pressure
@@ -225,7 +226,7 @@ fn fields_are_finite_and_consistent() {
     // p̄ vanishes at both ends of the axis; positive at the front inside.
     assert!(prof.pressure[0].abs() < 1e-4 && prof.pressure[200].abs() < 1e-4);
     assert!(prof.pressure[190] > 0.0 && prof.pressure[10] < 0.0);
-    let g = m.field_grid(s.abar, 0.0, 6.0, s.zeta, 41, 31).unwrap();
+    let g = field.grid(41, 31);
     assert_eq!(g.inside.len(), 41 * 31);
     assert!(g
         .pressure

@@ -455,7 +455,9 @@ impl Scales {
 
 /// The ratio `e0/a0` above which the thin-film approximation is doubtful.
 pub const THIN_FILM_LIMIT: f64 = 0.1;
-/// Péclet number above which the paper observed cavitation.
+/// Péclet number above which every experiment of the paper (F = 200 mN) showed
+/// cavitation: where a warning states the tension the model's contact sustains
+/// ([`crate::model::cavitation_warning`]).
 pub const CAVITATION_PECLET: f64 = 10.0;
 
 #[cfg(test)]
