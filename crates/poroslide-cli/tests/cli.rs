@@ -686,6 +686,149 @@ fn field_of_the_free_line() {
     assert_eq!(o.status.code(), Some(2));
 }
 
+/// `field` is one path for every model with a field: the free line plots too, the
+/// circle has its closed form (α = β = 0: `p̄ = Pe0 x̄(1 − x̄²)` on the axis at ā = 1),
+/// the approximate law has none and says why (exit 2).
+#[test]
+fn field_of_every_model() {
+    let png = std::env::temp_dir().join(format!("poroslide-field-{}.png", std::process::id()));
+    let o = poroslide(&[
+        "field",
+        "--model",
+        "free",
+        "--pe0",
+        "6",
+        "--points",
+        "21",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    let _ = std::fs::remove_file(&png);
+    let o = poroslide(&[
+        "field", "--model", "circular", "--pe0", "0.5", "--points", "5",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("MODEL.md section 5"), "{text}");
+    let (header, rows) = csv_table(&text);
+    let (x, p) = (
+        column(&header, &rows, "x_bar"),
+        column(&header, &rows, "p_bar"),
+    );
+    for (x, p) in x.iter().zip(&p) {
+        assert!((p - 0.5 * x * (1.0 - x * x)).abs() < 1e-15, "{x}: {p}");
+    }
+    let o = poroslide(&["field", "--model", "approx", "--pe0", "6"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("no pore pressure field"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// `steady --cavitation`: the tension columns beside the state's, reduced and in MPa
+/// (on P = 2F/(π a0²)), the rear of the SI's contact in tension on the sliding axis;
+/// the warning above Pe0 = 10 names the tension in MPa. Without the option the
+/// columns are those of every model, unchanged.
+#[test]
+fn steady_cavitation_columns_and_warning() {
+    let o = poroslide(&["steady", "--pe0", "4:12", "--points", "3", "--cavitation"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_no_nan(&text);
+    let (header, rows) = csv_table(&text);
+    assert_eq!(header[0], "pe0");
+    assert_eq!(header.len(), 17 + 10, "{header:?}");
+    let (bar, mpa) = (
+        column(&header, &rows, "min_stress_bar"),
+        column(&header, &rows, "min_stress_mpa"),
+    );
+    let scale_mpa = 2.0 * 0.2 / (std::f64::consts::PI * 138.0e-6f64.powi(2)) * 1e-6;
+    for (b, m) in bar.iter().zip(&mpa) {
+        assert!(*b < 0.0, "{b}");
+        assert!((m / b - scale_mpa).abs() < 0.01 * scale_mpa, "{m} / {b}");
+    }
+    // more tension as the contact slides faster; behind the centre, on the axis
+    assert!(bar[2] < bar[1] && bar[1] < bar[0], "{bar:?}");
+    assert!(column(&header, &rows, "min_stress_x_bar")
+        .iter()
+        .all(|&x| x < 0.0));
+    assert!(column(&header, &rows, "min_stress_y_bar")
+        .iter()
+        .all(|&y| y == 0.0));
+    let err = stderr(&o);
+    assert!(
+        err.contains("Pe0 = 12.000") && err.contains("MPa") && err.contains("cavitation"),
+        "{err}"
+    );
+    let plain = poroslide(&["steady", "--pe0", "4:12", "--points", "3"]);
+    let (plain_header, plain_rows) = csv_table(&stdout(&plain));
+    assert_eq!(plain_header[..], header[..17]);
+    for (a, b) in plain_rows.iter().zip(&rows) {
+        assert_eq!(a[..], b[..17]);
+    }
+    // one state: text lines, and JSON with the same columns flat
+    let o = poroslide(&["steady", "--pe0", "12", "--cavitation"]);
+    assert!(
+        stdout(&o).contains("tension         σ_min = -"),
+        "{}",
+        stdout(&o)
+    );
+    let o = poroslide(&["steady", "--pe0", "12", "--cavitation", "--json"]);
+    let json: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(json["min_pressure_bar"].as_f64().unwrap() < 0.0);
+    let o = poroslide(&[
+        "steady",
+        "--pe0",
+        "6",
+        "--cavitation",
+        "--interfacial-stress",
+        "10kPa",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+/// `stiction-map --cavitation`: the tension of each steady state beside the map's
+/// columns (CSV and JSON), for the free line too.
+#[test]
+fn stiction_map_cavitation_columns() {
+    let o = poroslide(&[
+        "stiction-map",
+        "--pe0",
+        "2:8",
+        "--points",
+        "3",
+        "--cavitation",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = csv_table(&stdout(&o));
+    assert_eq!(rows.len(), 3);
+    let stress = column(&header, &rows, "min_stress_bar");
+    assert!(stress.iter().all(|&s| s < 0.0), "{stress:?}");
+    assert!(column(&header, &rows, "steady_abar")
+        .iter()
+        .all(|&a| a < 1.0));
+    let o = poroslide(&[
+        "stiction-map",
+        "--model",
+        "free",
+        "--pe0",
+        "6:8",
+        "--points",
+        "2",
+        "--cavitation",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let point = &json["points"][0];
+    assert!(point["min_stress_mpa"].as_f64().unwrap() < 0.0, "{point}");
+    assert!(point["steady_abar"].as_f64().is_some());
+}
+
 /// `compare-models`: both models side by side, one row per Pe0.
 #[test]
 fn compare_models_side_by_side() {

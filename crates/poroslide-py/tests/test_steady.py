@@ -213,3 +213,32 @@ def test_steady_friction_law_matches_the_cli(cli_json):
         ps.steady(6.0, interfacial_stress="-1kPa")
     # no law: outputs as before
     assert "ft_n" not in ps.steady(6.0).data
+
+
+def test_cavitation_columns_match_the_cli(cli_json):
+    report = cli_json("steady", "--pe0", "2:14", "--points", "4", "--cavitation")
+    rows = report["states"]
+    got = ps.steady(np.array([row["pe0"] for row in rows]), cavitation=True)
+    keys = [k for k in rows[0] if k.startswith("min_")]
+    assert len(keys) == 10
+    for i, row in enumerate(rows):
+        for key in keys:
+            assert got.data[key][i] == row[key], (i, key)
+    one = ps.steady(12.0, cavitation=True).to_dict()
+    assert one == cli_json("steady", "--pe0", "12", "--cavitation")
+    # the SI's rear is in tension at Pe0 = 12, on the sliding axis behind the centre
+    assert one["min_stress_bar"] < 0 and one["min_stress_y_bar"] == 0.0 and one["min_stress_x_bar"] < 0
+    assert one["min_pressure_bar"] < one["min_stress_bar"]
+    scale = ps.Contact().pressure_scale
+    assert math.isclose(one["min_stress_mpa"], one["min_stress_bar"] * scale * 1e-6, rel_tol=1e-15)
+    assert "min_stress_bar" not in ps.steady(12.0).to_dict()
+
+
+def test_cavitation_needs_a_model_with_a_field():
+    with pytest.raises(ps.InvalidInputError, match="no pore pressure field"):
+        ps.steady(6.0, model="approx", cavitation=True)
+    with pytest.raises(ps.InvalidInputError, match="cavitation"):
+        ps.steady(6.0, cavitation="yes")
+    circle = ps.steady(0.5, model="circular", cavitation=True)
+    # a resting-radius circle below Pe0 = 1: no tension inside, least stress on its line
+    assert circle.min_stress_on_line and abs(circle.min_stress_bar) < 1e-12

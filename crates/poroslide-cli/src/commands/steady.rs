@@ -38,7 +38,8 @@ struct SteadyJson<'a> {
     contour_rho_bar: Vec<f64>,
     model: &'static str,
     note: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// The cavitation columns (`--cavitation`), beside the state's.
+    #[serde(flatten)]
     cavitation: Option<&'a CavitationReport>,
 }
 
@@ -239,23 +240,32 @@ pub(super) fn cavitation_comment(scales: &Scales) -> String {
 
 /// The tension lines of the one-state text report.
 fn describe_tension(out: &mut dyn Write, c: &CavitationReport) -> anyhow::Result<()> {
-    let mpa = |v: Option<f64>| v.map_or(String::new(), |m| format!("{} MPa, ", significant(m, 4)));
-    writeln!(
-        out,
-        "  tension         σ_min = {}{} P at x/a = {}, y/a = {}",
-        mpa(c.min_stress_mpa),
-        significant(c.min_stress_bar, 5),
-        significant(c.min_stress_x_bar, 5),
-        significant(c.min_stress_y_bar, 5)
-    )?;
-    writeln!(
-        out,
-        "  pore pressure   p_min = {}{} P at x/a = {}, y/a = {}",
-        mpa(c.min_pressure_mpa),
-        significant(c.min_pressure_bar, 5),
-        significant(c.min_pressure_x_bar, 5),
-        significant(c.min_pressure_y_bar, 5)
-    )?;
+    let lines = [
+        (
+            "tension         σ_min",
+            c.min_stress_bar,
+            c.min_stress_mpa,
+            c.min_stress_x_bar,
+            c.min_stress_y_bar,
+        ),
+        (
+            "pore pressure   p_min",
+            c.min_pressure_bar,
+            c.min_pressure_mpa,
+            c.min_pressure_x_bar,
+            c.min_pressure_y_bar,
+        ),
+    ];
+    for (label, bar, mpa, x, y) in lines {
+        let mpa = mpa.map_or(String::new(), |m| format!("{} MPa, ", significant(m, 4)));
+        writeln!(
+            out,
+            "  {label} = {mpa}{} P at x/a = {}, y/a = {}",
+            significant(bar, 5),
+            significant(x, 5),
+            significant(y, 5)
+        )?;
+    }
     Ok(())
 }
 

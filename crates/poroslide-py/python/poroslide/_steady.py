@@ -39,6 +39,19 @@ _DIMENSIONAL = (
     "friction_n",
     "relaxation_time_s",
 )
+#: the columns ``steady(..., cavitation=True)`` adds (``poroslide steady --cavitation``)
+_CAVITATION = (
+    "min_stress_bar",
+    "min_stress_mpa",
+    "min_stress_x_bar",
+    "min_stress_y_bar",
+    "min_stress_on_line",
+    "min_pressure_bar",
+    "min_pressure_mpa",
+    "min_pressure_x_bar",
+    "min_pressure_y_bar",
+    "min_pressure_on_line",
+)
 PREFACTOR_NOTE = (
     "friction from the scaling law P28: its Pe0, radius and shape dependence is "
     "predicted, its prefactor is not"
@@ -62,9 +75,19 @@ class SteadyResult(Result):
     friction law, with ``setup`` and ``scales`` None; else "dimensional", with the
     film, ``radius_m``, ``load_n`` and ``a0_m``, ``tau_s``, ``pressure_scale_pa``),
     ``model`` (name and settings), ``friction`` and ``velocity_m_per_s`` where given.
+    With ``cavitation=True`` (MODEL.md §4): ``min_stress_bar`` (the most tensile
+    contact stress σ_min/P) and ``min_pressure_bar`` (the lowest pore pressure
+    p_min/P) over the contact, the same in MPa (``min_stress_mpa``,
+    ``min_pressure_mpa``, on ``contact``'s pressure scale P = 2F/(π a0²)), where they
+    sit (``*_x_bar``, ``*_y_bar`` in units of a, y ≥ 0) and whether on the contact
+    line (``*_on_line``: no lower value inside).
     """
 
     columns: Tuple[str, ...] = _FIELDS + _DIMENSIONAL
+
+    def _columns(self) -> Tuple[str, ...]:
+        extra = tuple(k for k in _CAVITATION if k in self.data)
+        return self.columns + extra
 
     pe0: Any
     abar: Any
@@ -111,6 +134,7 @@ def steady(
     interfacial_log_slope: Optional[Quantity] = None,
     interfacial_reference_velocity: Optional[Quantity] = None,
     friction_prefactor: Optional[Quantity] = None,
+    cavitation: bool = False,
 ) -> SteadyResult:
     """Steady sliding states of the numerical model (MODEL.md §7) — the CLI's
     ``poroslide steady``.
@@ -132,6 +156,9 @@ def steady(
     ``contact`` (default the paper's): adds ``contact_area_m2``, ``ft_n``,
     ``ft_poro_n``, ``ft_interfacial_n``, ``ft_over_f`` and ``interfacial_share``,
     as ``poroslide steady --interfacial-stress …`` does.
+    ``cavitation``: also the tension of each state (the columns of
+    ``poroslide steady --cavitation``, see :class:`SteadyResult`), in MPa on
+    ``contact`` (default the paper's).
 
     A scalar input gives scalar fields, an array input arrays in the input's order.
     Sweeps run in parallel with the GIL released; Ctrl-C stops them within a
@@ -188,7 +215,14 @@ def steady(
         out.states = ()
         return out
     check_finite(values, "pe0")
-    data: Dict[str, Any] = dict(_native.steady_states(np.ascontiguousarray(values, dtype=np.float64), model, cfg))
+    if not isinstance(cavitation, bool):
+        from .errors import InvalidInputError
+
+        raise InvalidInputError(f"cavitation: expected True or False, got {cavitation!r}")
+    scale = (dimensional[0] if dimensional is not None else contact or Contact()).pressure_scale
+    data: Dict[str, Any] = dict(
+        _native.steady_states(np.ascontiguousarray(values, dtype=np.float64), model, cfg, cavitation, scale)
+    )
     states = tuple(data.pop("states"))
     spec = data.pop("model")
     if scalar:

@@ -32,8 +32,8 @@ pub struct ExtremaConfig {
 impl Default for ExtremaConfig {
     fn default() -> Self {
         Self {
-            angles: 65,
-            radii: 25,
+            angles: 33,
+            radii: 17,
             step_tolerance: 1e-13,
             max_iterations: 100,
         }
@@ -44,9 +44,9 @@ impl Default for ExtremaConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FieldQuantity {
     /// The pore pressure `p̄`.
-    Pressure,
+    Pressure = 0,
     /// The contact stress `σ̄ = p̄ + ā²(1 − r̄²)`.
-    Stress,
+    Stress = 1,
 }
 
 /// The lowest value of a field over the contact and where it sits (units of `P`
@@ -100,8 +100,7 @@ impl CavitationReport {
     /// (Pa), for the values in MPa.
     pub fn of(field: &ContactField, pressure_scale_pa: Option<f64>) -> Self {
         let config = ExtremaConfig::default();
-        let s = field.minimum(FieldQuantity::Stress, &config);
-        let p = field.minimum(FieldQuantity::Pressure, &config);
+        let (s, p) = field.minima(&config);
         let mpa = |v: f64| pressure_scale_pa.map(|scale| v * scale * 1e-6);
         Self {
             min_stress_bar: s.value,
@@ -215,17 +214,46 @@ impl ContactField {
     /// Newton's method on the exact gradient and Hessian, each step halved until it
     /// stays inside the contact and does not raise the field.
     pub fn minimum(&self, quantity: FieldQuantity, config: &ExtremaConfig) -> FieldExtremum {
-        let value = |r: f64, t: f64| {
-            let v = self.at(r, t);
-            match quantity {
-                FieldQuantity::Pressure => v.pressure,
-                FieldQuantity::Stress => v.stress,
-            }
-        };
+        let starts = self.coarse_minima(config);
+        self.refine(quantity, starts[quantity as usize], config)
+    }
+
+    /// [`Self::minimum`] of the contact stress and of the pore pressure, from one
+    /// pass of the coarse grid: `(σ̄_min, p̄_min)`.
+    pub fn minima(&self, config: &ExtremaConfig) -> (FieldExtremum, FieldExtremum) {
+        let starts = self.coarse_minima(config);
+        (
+            self.refine(
+                FieldQuantity::Stress,
+                starts[FieldQuantity::Stress as usize],
+                config,
+            ),
+            self.refine(
+                FieldQuantity::Pressure,
+                starts[FieldQuantity::Pressure as usize],
+                config,
+            ),
+        )
+    }
+
+    /// The lowest point `(value, x̄, ȳ)` of each quantity (indexed by
+    /// [`FieldQuantity`]) on the coarse polar grid, the series summed once per
+    /// point with the combined coefficients `ā³(Pe0 α_n + ā̇ β_n)`. The axis rays
+    /// get `ȳ = 0` exactly, which Newton keeps (the fields are even in `ȳ`), so a
+    /// minimum on the axis is reported at θ = 0 or π.
+    fn coarse_minima(&self, config: &ExtremaConfig) -> [(f64, f64, f64); 2] {
+        let a3 = self.abar.powi(3);
+        let (adv, ind) = (a3 * self.pe0, a3 * self.abar_dot);
+        let n = self.alpha.len().max(self.beta.len());
+        let combined: Vec<f64> = (0..n)
+            .map(|k| {
+                adv * self.alpha.get(k).copied().unwrap_or(0.0)
+                    + ind * self.beta.get(k).copied().unwrap_or(0.0)
+            })
+            .collect();
+        let elastic = self.abar * self.abar;
         let (na, nr) = (config.angles.max(2), config.radii.max(2));
-        // (value, x̄, ȳ); the axis rays get ȳ = 0 exactly, which Newton keeps (the
-        // fields are even in ȳ), so a minimum on the axis is reported at θ = 0 or π
-        let mut best = (f64::INFINITY, 0.0, 0.0);
+        let mut best = [(f64::INFINITY, 0.0, 0.0); 2];
         for i in 0..na {
             let t = PI * i as f64 / (na - 1) as f64;
             let (sin, cos) = if i == 0 {
@@ -238,12 +266,36 @@ impl ContactField {
             let rho = self.rho(t);
             for j in 0..nr {
                 let r = rho * j as f64 / (nr - 1) as f64;
-                let v = value(r, t);
-                if v < best.0 {
-                    best = (v, r * cos, r * sin);
+                let (x, y) = (r * cos, r * sin);
+                let s = 1.0 - r * r;
+                let pressure = adv * x * s
+                    + 2.0 * ind * s
+                    + crate::series::harmonic_sum(&combined, r, cos, sin);
+                for (k, v) in [pressure, pressure + elastic * s].into_iter().enumerate() {
+                    if v < best[k].0 {
+                        best[k] = (v, x, y);
+                    }
                 }
             }
         }
+        best
+    }
+
+    /// Newton's method from `start` (a point of the coarse grid) on `quantity`.
+    fn refine(
+        &self,
+        quantity: FieldQuantity,
+        start: (f64, f64, f64),
+        config: &ExtremaConfig,
+    ) -> FieldExtremum {
+        let value = |r: f64, t: f64| {
+            let v = self.at(r, t);
+            match quantity {
+                FieldQuantity::Pressure => v.pressure,
+                FieldQuantity::Stress => v.stress,
+            }
+        };
+        let best = start;
         let (mut x, mut y) = (best.1, best.2);
         // strictly inside (no slack), so that the iteration never steps beyond the line
         let inside = |x: f64, y: f64| x.hypot(y) <= self.rho(y.atan2(x));
@@ -462,6 +514,19 @@ mod tests {
         best
     }
 
+    /// The refined minimum is never above the scan's lowest point, and within 1e-5
+    /// of it (the scan's own resolution).
+    fn assert_below_the_scan(min: &FieldExtremum, scan_value: f64, what: &str) {
+        assert!(
+            min.value <= scan_value + 1e-15,
+            "{what}: {min:?} vs {scan_value}"
+        );
+        assert!(
+            scan_value - min.value < 1e-5,
+            "{what}: {min:?} vs {scan_value}"
+        );
+    }
+
     /// The SI's steady and transient states (MODEL.md §7) against a brute-force fine
     /// grid; the position does not depend on the coarse grid that starts Newton
     /// (converged to 1e-9), and a minimum the scan finds on the rear axis is reported
@@ -486,14 +551,7 @@ mod tests {
                 let min = f.minimum(quantity, &ExtremaConfig::default());
                 let (scan_value, scan_r, scan_t) = scan(&f, quantity, 1200);
                 let what = format!("Pe0 = {}, abar = {}, {quantity:?}", s.pe0, s.abar);
-                assert!(
-                    min.value <= scan_value + 1e-15,
-                    "{what}: {min:?} vs {scan_value}"
-                );
-                assert!(
-                    scan_value - min.value < 1e-5,
-                    "{what}: {min:?} vs {scan_value}"
-                );
+                assert_below_the_scan(&min, scan_value, &what);
                 let (sx, sy) = (scan_r * scan_t.cos(), scan_r * scan_t.sin());
                 assert!((sx - min.x_bar).hypot(sy - min.y_bar) < 5e-3, "{what}");
                 if scan_t == PI {
@@ -524,14 +582,7 @@ mod tests {
         for quantity in [FieldQuantity::Pressure, FieldQuantity::Stress] {
             let min = f.minimum(quantity, &ExtremaConfig::default());
             let (scan_value, ..) = scan(&f, quantity, 800);
-            assert!(
-                min.value <= scan_value + 1e-15,
-                "{quantity:?}: {min:?} vs {scan_value}"
-            );
-            assert!(
-                scan_value - min.value < 1e-5,
-                "{quantity:?}: {min:?} vs {scan_value}"
-            );
+            assert_below_the_scan(&min, scan_value, &format!("{quantity:?}"));
         }
     }
 

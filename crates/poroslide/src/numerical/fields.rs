@@ -6,7 +6,8 @@ use crate::model::ContactField;
 
 impl NumericalModel {
     /// The fields of the contact of rear ratio `zeta ∈ (0, 1]` at `(ā, ā̇, Pe0)`
-    /// (MODEL.md §4, §7), from the direct shape solve at that ζ; a given state, not
+    /// (MODEL.md §4, §7), from the series solved directly at that ζ (the
+    /// coefficients of [`Self::shape`], without its integrals); a given state, not
     /// necessarily one the force balance and the edge criterion select.
     pub fn field_of(
         &self,
@@ -15,11 +16,12 @@ impl NumericalModel {
         pe0: f64,
         zeta: f64,
     ) -> Result<ContactField, SolverError> {
-        let sh = self.shape(zeta)?;
+        check_zeta(zeta)?;
+        let (alpha, beta, _, _) = self.solver.coefficients(zeta)?;
         Ok(ContactField::ellipse(
             (pe0, abar, abar_dot, zeta),
-            sh.alpha,
-            sh.beta,
+            alpha,
+            beta,
         ))
     }
 }
