@@ -5,7 +5,7 @@
 //! key here.
 
 use poroslide::physics::parameters::{
-    ContactSetup, Film, FilmSpec, CAVITATION_PECLET, THIN_FILM_LIMIT,
+    ContactSetup, Film, FilmSpec, THIN_FILM_LIMIT,
 };
 use poroslide::ReportContext;
 use pyo3::basic::CompareOp;
@@ -500,11 +500,14 @@ impl PyContact {
         let pe0 = velocity.map(|v| s.peclet(v));
         let mut warnings = setup_warnings(setup);
         if let Some(p) = pe0 {
-            if p > CAVITATION_PECLET {
-                warnings.push(format!(
-                    "Pe0 = {p:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"
-                ));
-            }
+            // the tension of the SI model's steady state (default settings), as the CLI
+            let model = poroslide::numerical::NumericalModel::new(Default::default())
+                .map_err(|e| crate::convert::solver_error(py, &e))?;
+            warnings.extend(poroslide::model::steady_cavitation_warning(
+                &model,
+                p,
+                Some(s.pressure_scale_pa),
+            ));
         }
         let d = PyDict::new(py);
         d.set_item("film", &self.film.get().label)?;

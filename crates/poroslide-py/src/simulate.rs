@@ -623,7 +623,9 @@ fn field<'py>(
     match grid {
         None => {
             let p = convert::interruptible(py, |_| {
-                model.field_axis(abar, abar_dot, pe0, zeta, points)
+                model
+                    .field_of(abar, abar_dot, pe0, zeta)
+                    .map(|f| f.axis(points))
             })?
             .map_err(|e| solver_error(py, &e))?;
             f.set_item("x", PyArray1::from_vec(py, p.x))?;
@@ -633,7 +635,9 @@ fn field<'py>(
         }
         Some((nx, ny)) => {
             let g = convert::interruptible(py, |_| {
-                model.field_grid(abar, abar_dot, pe0, zeta, nx, ny)
+                model
+                    .field_of(abar, abar_dot, pe0, zeta)
+                    .map(|f| f.grid(nx, ny))
             })?
             .map_err(|e| solver_error(py, &e))?;
             f.set_item("x", PyArray1::from_vec(py, g.x))?;
