@@ -4,9 +4,7 @@
 //! `to_dict`/`from_dict` are the library's serde forms, so a field added there is a
 //! key here.
 
-use poroslide::physics::parameters::{
-    ContactSetup, Film, FilmSpec, THIN_FILM_LIMIT,
-};
+use poroslide::physics::parameters::{ContactSetup, Film, FilmSpec, THIN_FILM_LIMIT};
 use poroslide::ReportContext;
 use pyo3::basic::CompareOp;
 use pyo3::prelude::*;
