@@ -106,8 +106,8 @@ pub fn comparison_panels(pairs: &[ModelPair]) -> Vec<PanelKind> {
             .map(|p| p.si.as_ref().filter(|s| !s.disconnected_branch).map(f))
             .collect()
     };
-    let fr = |f: &dyn Fn(&FreeState) -> f64| -> Vec<Option<f64>> {
-        pairs.iter().map(|p| p.free.as_ref().map(f)).collect()
+    let fr = |f: &dyn Fn(&FreeState) -> Option<f64>| -> Vec<Option<f64>> {
+        pairs.iter().map(|p| p.free.as_ref().and_then(f)).collect()
     };
     let disconnected: Vec<&SteadyState> = pairs
         .iter()
@@ -119,7 +119,13 @@ pub fn comparison_panels(pairs: &[ModelPair]) -> Vec<PanelKind> {
             .legend(legend)
     };
     let mut abar = panel("(a) steady radius", "a_s / a0", Legend::LowerLeft);
-    add_curve(&mut abar, &x, &fr(&|s| s.abar), true, "free line (§10)");
+    add_curve(
+        &mut abar,
+        &x,
+        &fr(&|s| Some(s.abar)),
+        true,
+        "free line (§10)",
+    );
     add_curve(&mut abar, &x, &si(&|s| s.abar), false, "SI shape (§7)");
     let mut friction = panel("(b) steady friction", "Ft / F", Legend::LowerRight);
     add_curve(
@@ -144,7 +150,7 @@ pub fn comparison_panels(pairs: &[ModelPair]) -> Vec<PanelKind> {
     add_curve(
         &mut rear,
         &x,
-        &fr(&|s| s.rear_radius_bar),
+        &fr(&|s| Some(s.rear_radius_bar)),
         true,
         "free line, ā ρ̄(π)",
     );

@@ -77,23 +77,16 @@ fn steady_friction<'py>(
     );
     let velocities: Vec<f64> = pe0.iter().map(|p| scales.velocity_for_peclet(*p)).collect();
     convert::check_friction(py, Some(&law), &velocities)?;
-    let area0 = std::f64::consts::PI * scales.a0_m * scales.a0_m;
     let (mut a, mut ft, mut poro, mut inter, mut over, mut share) =
         (vec![], vec![], vec![], vec![], vec![], vec![]);
     for ((&v, &r), &ar) in velocities.iter().zip(ratio).zip(area) {
-        let area_m2 = ar * area0;
-        let split = law.split(r * load, area_m2, v);
-        let whole = law.friction_ratio(r, area_m2, v, load);
-        a.push(area_m2);
-        ft.push(whole * load);
-        poro.push(split.poro_n);
-        inter.push(split.interfacial_n);
-        over.push(whole);
-        share.push(if whole > 0.0 {
-            split.interfacial_n / (whole * load)
-        } else {
-            0.0
-        });
+        let f = law.of_state(r, ar, scales.a0_m, v, load);
+        a.push(f.contact_area_m2);
+        ft.push(f.ft_n);
+        poro.push(f.split.poro_n);
+        inter.push(f.split.interfacial_n);
+        over.push(f.ft_over_f);
+        share.push(f.interfacial_share);
     }
     let d = PyDict::new(py);
     d.set_item("contact_area_m2", PyArray1::from_vec(py, a))?;

@@ -96,7 +96,54 @@ pub struct FrictionSplit {
     pub total_n: f64,
 }
 
+/// The friction of one contact state under a law (MODEL.md §11), in newtons and as a
+/// ratio: what every table of states with a friction law reports.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StateFriction {
+    /// The actual contact area `A = (A/A0) π a0²`, m².
+    pub contact_area_m2: f64,
+    /// The whole `Ft/F = c · Ft_poro/F + A τ_i(v)/F`
+    /// ([`InterfacialFriction::friction_ratio`]).
+    pub ft_over_f: f64,
+    /// The whole `Ft = (Ft/F) · F`, N.
+    pub ft_n: f64,
+    /// `c · Ft_poro` and `A · τ_i(v)`, N ([`InterfacialFriction::split`]).
+    pub split: FrictionSplit,
+    /// The interfacial share of the whole friction, `A τ_i / Ft` (0 where `Ft = 0`).
+    pub interfacial_share: f64,
+}
+
 impl InterfacialFriction {
+    /// The friction of a state of poroelastic friction ratio `ft_poro_ratio` (P28,
+    /// prefactor 1) and area ratio `area_ratio = A/A0` on a contact of equilibrium
+    /// radius `a0_m`, sliding at `velocity_m_per_s` under `load_n`: the area in m²,
+    /// the whole friction and its two terms.
+    pub fn of_state(
+        &self,
+        ft_poro_ratio: f64,
+        area_ratio: f64,
+        a0_m: f64,
+        velocity_m_per_s: f64,
+        load_n: f64,
+    ) -> StateFriction {
+        let contact_area_m2 = crate::physics::derived::contact_area_m2(area_ratio, a0_m);
+        let split = self.split(ft_poro_ratio * load_n, contact_area_m2, velocity_m_per_s);
+        let ft_over_f =
+            self.friction_ratio(ft_poro_ratio, contact_area_m2, velocity_m_per_s, load_n);
+        let ft_n = ft_over_f * load_n;
+        StateFriction {
+            contact_area_m2,
+            ft_over_f,
+            ft_n,
+            split,
+            interfacial_share: if ft_over_f > 0.0 {
+                split.interfacial_n / ft_n
+            } else {
+                0.0
+            },
+        }
+    }
+
     /// A law from its four parameters, checked: `c ≥ 0`, `τ_0` and `β` finite,
     /// `v_ref > 0` (all finite). Whether `τ_i ≥ 0` depends on the velocities used:
     /// [`Self::check_velocities`].
@@ -255,10 +302,32 @@ pub fn apparent_exponent(share: f64, x: &[f64]) -> Option<f64> {
     if !(0.0..=1.0).contains(&share) {
         return None;
     }
+    let x: Vec<f64> = x
+        .iter()
+        .copied()
+        .filter(|v| *v > 0.0 && v.is_finite())
+        .collect();
+    let y: Vec<f64> = x
+        .iter()
+        .map(|&xi| mixed_friction_ratio(share, xi))
+        .collect();
+    power_law_exponent(&x, &y)
+}
+
+/// The exponent `n` of a power law `y = xⁿ` fitted to the pairs `(x, y)` as
+/// `fit power-law` fits Fig. 5's collapse (MODEL.md §6, P38–P39): least squares of
+/// `ln y` on `ln x` through the origin, `n = Σ ln x ln y / Σ (ln x)²`, over the
+/// pairs with both values positive and finite. `None` when no such `x` differs
+/// from 1.
+pub fn power_law_exponent(x: &[f64], y: &[f64]) -> Option<f64> {
     let (mut sxy, mut sxx) = (0.0, 0.0);
-    for &xi in x.iter().filter(|v| **v > 0.0 && v.is_finite()) {
+    for (&xi, &yi) in x
+        .iter()
+        .zip(y)
+        .filter(|(x, y)| **x > 0.0 && x.is_finite() && **y > 0.0 && y.is_finite())
+    {
         let lx = xi.ln();
-        sxy += mixed_friction_ratio(share, xi).ln() * lx;
+        sxy += yi.ln() * lx;
         sxx += lx * lx;
     }
     (sxx > 0.0).then(|| sxy / sxx)
@@ -306,6 +375,22 @@ mod tests {
         assert!(InterfacialFriction::new(-1.0, 0.0, 0.0, 1e-6).is_err());
         assert!(InterfacialFriction::new(1.0, f64::NAN, 0.0, 1e-6).is_err());
         assert!(InterfacialFriction::new(1.0, 0.0, 0.0, 0.0).is_err());
+    }
+
+    /// On exact power laws the fitted exponent is theirs; pairs that have no
+    /// logarithm are left out; nothing to fit gives none.
+    #[test]
+    fn power_law_exponent_recovers_exact_power_laws() {
+        let x = [0.5, 0.8, 1.0, 1.3, 2.0];
+        for n in [-1.5, 2.0, 4.5] {
+            let y: Vec<f64> = x.iter().map(|v: &f64| v.powf(n)).collect();
+            let fitted = power_law_exponent(&x, &y).unwrap();
+            assert!((fitted - n).abs() < 1e-14, "{n}: {fitted}");
+        }
+        let fitted = power_law_exponent(&[0.5, -1.0, 2.0, 3.0], &[0.25, 1.0, 4.0, 0.0]);
+        assert!((fitted.unwrap() - 2.0).abs() < 1e-14);
+        assert_eq!(power_law_exponent(&[1.0, 1.0], &[2.0, 3.0]), None);
+        assert_eq!(power_law_exponent(&[], &[]), None);
     }
 
     #[test]

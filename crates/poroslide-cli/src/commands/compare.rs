@@ -57,7 +57,7 @@ pub fn run(
                 free_abar: f.map(|f| f.abar),
                 free_rear_over_front: f.map(|f| f.rear_rho()),
                 free_rear_radius_bar: f.map(|f| f.rear_radius_bar),
-                free_friction_ratio: f.map(|f| f.friction_ratio),
+                free_friction_ratio: f.and_then(|f| f.friction_ratio),
                 free_detachment_angle_deg: f.map(|f| f.detachment_angle.to_degrees()),
                 free_area_ratio: f.map(|f| f.area_ratio),
                 si_area_ratio: s.map(|s| s.area_ratio),

@@ -65,14 +65,11 @@ pub fn write_steady(
         .map(|s| scales.velocity_for_peclet(s.pe0))
         .collect();
     check_friction(Some(law), &velocities)?;
-    let area0 = std::f64::consts::PI * scales.a0_m * scales.a0_m;
     let rows: Vec<SteadyFrictionRow> = states
         .iter()
         .zip(&velocities)
         .map(|(s, &v)| {
-            let area = s.area_ratio * area0;
-            let split = law.split(s.friction_ratio * load, area, v);
-            let whole = law.friction_ratio(s.friction_ratio, area, v, load);
+            let f = law.of_state(s.friction_ratio, s.area_ratio, scales.a0_m, v, load);
             SteadyFrictionRow {
                 pe0: s.pe0,
                 abar: s.abar,
@@ -84,16 +81,12 @@ pub fn write_steady(
                 elastic_load: s.elastic_load,
                 velocity_m_per_s: v,
                 steady_radius_m: s.abar * scales.a0_m,
-                contact_area_m2: area,
-                ft_n: whole * load,
-                ft_poro_n: split.poro_n,
-                ft_interfacial_n: split.interfacial_n,
-                ft_over_f: whole,
-                interfacial_share: if whole > 0.0 {
-                    split.interfacial_n / (whole * load)
-                } else {
-                    0.0
-                },
+                contact_area_m2: f.contact_area_m2,
+                ft_n: f.ft_n,
+                ft_poro_n: f.split.poro_n,
+                ft_interfacial_n: f.split.interfacial_n,
+                ft_over_f: f.ft_over_f,
+                interfacial_share: f.interfacial_share,
             }
         })
         .collect();

@@ -5,8 +5,8 @@
 use anyhow::Context;
 use poroslide::{
     dynamics::transient::IntegratorConfig, interfacial::apparent_exponent,
-    interfacial::PORO_EXPONENT, numerical::NumericalModel, InterfacialFriction, Protocol,
-    ProtocolReport,
+    interfacial::power_law_exponent, interfacial::PORO_EXPONENT, numerical::NumericalModel,
+    InterfacialFriction, Protocol, ProtocolReport,
 };
 
 use super::{pdma, Made, Quality};
@@ -46,12 +46,10 @@ fn normalized(r: &ProtocolReport, points: usize) -> anyhow::Result<(Vec<f64>, Ve
         .unzip())
 }
 
-/// The exponent `fit power-law` finds: `ln(Ft/F_s)` on `ln(a/a_s)` through the origin.
-fn fitted_exponent(x: &[f64], y: &[f64]) -> f64 {
-    let (sxy, sxx) = x.iter().zip(y).fold((0.0, 0.0), |(a, b), (x, y)| {
-        (a + x.ln() * y.ln(), b + x.ln() * x.ln())
-    });
-    sxy / sxx
+/// The exponent `fit power-law` finds on the pairs (`ln(Ft/F_s)` on `ln(a/a_s)`
+/// through the origin).
+fn fitted_exponent(x: &[f64], y: &[f64]) -> anyhow::Result<f64> {
+    power_law_exponent(x, y).context("a power-law exponent needs a radius ratio other than 1")
 }
 
 pub(super) fn figure(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
@@ -105,7 +103,7 @@ pub(super) fn figure(q: Quality, model: &NumericalModel) -> anyhow::Result<Made>
     let xs: Vec<f64> = (0..=50)
         .map(|k| lo * (hi / lo).powf(k as f64 / 50.0))
         .collect();
-    let n_mixed = fitted_exponent(&mixed_x, &mixed_y);
+    let n_mixed = fitted_exponent(&mixed_x, &mixed_y)?;
     for (n, mark, label) in [
         (PORO_EXPONENT, Mark::Dashed, "(a/a_s)^(9/2)".to_string()),
         (
@@ -168,7 +166,7 @@ pub(super) fn figure(q: Quality, model: &NumericalModel) -> anyhow::Result<Made>
                 y.extend(yi);
             }
             sx.push(share);
-            ny.push(fitted_exponent(&x, &y));
+            ny.push(fitted_exponent(&x, &y)?);
         }
         right
             .series

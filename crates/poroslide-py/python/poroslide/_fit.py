@@ -250,7 +250,7 @@ class FitResult(Result):
 
     @property
     def window(self) -> List[dict]:
-        """Per series, the data used: ``run``, ``first_s``, ``last_s`` (its own clock), ``points``."""
+        """Per series, the data used: ``run``, ``first_s``, ``last_s`` (its own clock; ``None`` where no point was used), ``points``."""
         return copy.deepcopy(self.meta["window"])
 
     @property

@@ -15,6 +15,7 @@ use crate::interfacial::{InterfacialError, InterfacialFriction};
 use crate::model::{ContactModel, ModelError};
 use crate::physics::approximate::relaxation_time;
 use crate::physics::circular::indentation_time;
+use crate::physics::derived;
 use crate::physics::parameters::{
     positive, ContactSetup, ParameterError, Scales, CAVITATION_PECLET, THIN_FILM_LIMIT,
 };
@@ -512,19 +513,21 @@ impl Protocol {
             }
             let end = start + segment.duration_s;
             let abar_start = radius / scales.a0_m;
-            let area0 = std::f64::consts::PI * scales.a0_m * scales.a0_m;
             // Ft/F of a state under the friction law in use (MODEL.md §11)
-            let whole = |r: &crate::model::ContactState| -> Result<f64, ModelError> {
-                let ratio = r.friction()?;
-                Ok(match friction {
-                    None => ratio,
-                    Some(law) => law.friction_ratio(
+            let of_state = |ratio: f64, area_ratio: f64| {
+                friction.map(|law| {
+                    law.of_state(
                         ratio,
-                        r.area_ratio * area0,
+                        area_ratio,
+                        scales.a0_m,
                         segment.velocity_m_per_s,
                         setup.load_n(),
-                    ),
+                    )
                 })
+            };
+            let whole = |r: &crate::model::ContactState| -> Result<f64, ModelError> {
+                let ratio = r.friction()?;
+                Ok(of_state(ratio, r.area_ratio).map_or(ratio, |f| f.ft_over_f))
             };
             // samples in [start, end), and the final end in the last timed segment
             let mut offsets = Vec::new();
@@ -568,20 +571,14 @@ impl Protocol {
             for (k, (&abar, state)) in abars.iter().zip(&states).enumerate() {
                 let t = times_s[first_sample + k];
                 let ft_over_f = state.ft_over_f;
-                let area = state.area_ratio * area0;
+                let with_law = of_state(ft_over_f, state.area_ratio);
+                let area = with_law.map_or_else(
+                    || derived::contact_area_m2(state.area_ratio, scales.a0_m),
+                    |f| f.contact_area_m2,
+                );
                 // with a law: the whole Ft/F, and the two parts in newtons
-                let (whole_ratio, split) = match friction {
-                    None => (ft_over_f, None),
-                    Some(law) => (
-                        law.friction_ratio(
-                            ft_over_f,
-                            area,
-                            segment.velocity_m_per_s,
-                            setup.load_n(),
-                        ),
-                        Some(law.split(ft_over_f * setup.load_n(), area, segment.velocity_m_per_s)),
-                    ),
-                };
+                let whole_ratio = with_law.map_or(ft_over_f, |f| f.ft_over_f);
+                let split = with_law.map(|f| f.split);
                 report.samples.push(Sample {
                     t_sli_s: if sliding_start == 0.0 {
                         t

@@ -4,6 +4,7 @@
 //! possible for `Pe0 ≤ 1` (`ā_s = 1`). The peak height is
 //! `F_peak/F_s ≈ (a(t_sta)/a_s)^{9/2}` (P38–P39).
 
+use crate::physics::derived;
 use crate::Interrupt;
 use serde::Serialize;
 
@@ -87,11 +88,11 @@ pub fn stiction_point(
     };
     let scales = f.setup.scales();
     let (v, load) = (scales.velocity_for_peclet(pe0), f.setup.load_n());
-    let area0 = std::f64::consts::PI * scales.a0_m * scales.a0_m;
-    let whole = |ratio: f64, area: f64| f.law.friction_ratio(ratio, area * area0, v, load);
+    let area_m2 = |area_ratio: f64| derived::contact_area_m2(area_ratio, scales.a0_m);
+    let whole = |ratio: f64, area: f64| f.law.friction_ratio(ratio, area_m2(area), v, load);
     let steady_whole = whole(ratio, steady.area_ratio);
     let share = if steady_whole > 0.0 {
-        steady.area_ratio * area0 * f.law.stress_at(v) / load / steady_whole
+        area_m2(steady.area_ratio) * f.law.stress_at(v) / load / steady_whole
     } else {
         0.0
     };

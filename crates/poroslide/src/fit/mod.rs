@@ -227,10 +227,11 @@ pub struct FitDetails {
 pub struct DataWindow {
     /// The series (its file or run name).
     pub run: String,
-    /// Time of the first point used, s, in the series' own clock.
-    pub first_s: f64,
-    /// Time of the last point used, s.
-    pub last_s: f64,
+    /// Time of the first point used, s, in the series' own clock; `None` where no
+    /// point was used.
+    pub first_s: Option<f64>,
+    /// Time of the last point used, s; `None` where no point was used.
+    pub last_s: Option<f64>,
     /// Number of points used (of a power law: the points with positive `a` and `Ft`).
     pub points: usize,
 }
@@ -239,8 +240,8 @@ impl DataWindow {
     fn of(run: &str, times: &[f64]) -> Self {
         DataWindow {
             run: run.to_string(),
-            first_s: times.first().copied().unwrap_or(f64::NAN),
-            last_s: times.last().copied().unwrap_or(f64::NAN),
+            first_s: times.first().copied(),
+            last_s: times.last().copied(),
             points: times.len(),
         }
     }

@@ -683,7 +683,7 @@ fn details_carry_the_covariance_start_and_window() {
     let w = &fit.details.windows[0];
     assert_eq!(
         (w.first_s, w.last_s, w.points),
-        (data.time_s[0], data.time_s[79], 80)
+        (Some(data.time_s[0]), Some(data.time_s[79]), 80)
     );
 
     let law = RelaxationLaw {
@@ -716,7 +716,7 @@ fn details_carry_the_covariance_start_and_window() {
     assert_eq!(fit.details.start.len(), 2);
     // points before sliding are left out
     let w = &fit.details.windows[0];
-    assert_eq!((w.first_s, w.last_s, w.points), (0.0, 39.0, 40));
+    assert_eq!((w.first_s, w.last_s, w.points), (Some(0.0), Some(39.0), 40));
 }
 
 /// A triggered interrupt stops a model fit with `FitError::Interrupted`; an

@@ -232,10 +232,17 @@ pub enum LineFailure {
         /// The dense minimum.
         margin: f64,
     },
+    /// The dense check of the line gave a margin that is not a number (a line the
+    /// series cannot represent there).
+    #[error("the dense check's margin is not finite (at θ = {:.2}°)", theta.to_degrees())]
+    MarginNotFinite {
+        /// The angle (rad) of the dense minimum.
+        theta: f64,
+    },
     /// The line violates the edge criterion on the dense check.
     #[error("the line violates the edge criterion (μ = {margin:.3e} at θ = {:.2}°)", theta.to_degrees())]
     ViolatesCriterion {
-        /// The dense minimum (NaN where it cannot be computed).
+        /// The dense minimum.
         margin: f64,
         /// Its angle (rad).
         theta: f64,
@@ -249,6 +256,16 @@ pub enum LineFailure {
     /// The steady state that a cold rate continues from was not found.
     #[error("no steady state to continue from")]
     NoSteadyState,
+}
+
+impl From<crate::physics::derived::DomainError> for FreeError {
+    fn from(e: crate::physics::derived::DomainError) -> Self {
+        use crate::physics::derived::DomainError;
+        match e {
+            DomainError::Peclet { pe0 } => FreeError::InvalidPeclet { pe0 },
+            DomainError::Radius { abar } => FreeError::InvalidRadius { abar },
+        }
+    }
 }
 
 #[cfg(test)]

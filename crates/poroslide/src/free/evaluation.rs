@@ -2,6 +2,7 @@
 //! `ā̇` for a rate), and the state it gives.
 
 use super::*;
+use crate::physics::derived;
 
 impl FreeModel {
     pub(super) fn params(&self, prob: Problem, abar: f64, abar_dot: f64) -> Params {
@@ -79,14 +80,19 @@ impl FreeModel {
     ) -> Result<Eval, LineFailure> {
         let (abar, abar_dot) = match prob {
             Problem::Steady { pe0 } => {
-                let a = steady_radius(shape.elastic, pe0 * shape.lift, guess.unwrap_or(1.0))
-                    .ok_or(LineFailure::NoSteadyRadius)?;
+                let a =
+                    derived::steady_radius(shape.elastic, pe0 * shape.lift, guess.unwrap_or(1.0))
+                        .ok_or(LineFailure::NoSteadyRadius)?;
                 (a, 0.0)
             }
             Problem::Rate { abar, pe0 } => {
-                let a4 = abar.powi(4);
-                let rate = (FRAC_PI_2 - a4 * shape.elastic - a4 * abar * pe0 * shape.lift)
-                    / (a4 * abar * shape.indentation);
+                let rate = derived::rate_from_balance(
+                    abar,
+                    pe0,
+                    shape.elastic,
+                    shape.lift,
+                    shape.indentation,
+                );
                 (abar, rate)
             }
         };
@@ -109,21 +115,14 @@ impl FreeModel {
         &self,
         prob: Problem,
         e: &Eval,
-        iterations: usize,
-        evaluations: usize,
-        derived: bool,
+        (iterations, evaluations): (usize, usize),
+        dense_margin: f64,
+        with_friction: bool,
     ) -> FreeState {
         let pe0 = prob.pe0();
-        let dissipation = if derived {
-            self.kernels.dissipation(&e.line, &e.shape.alpha)
-        } else {
-            f64::NAN
-        };
-        let area_ratio = e.abar * e.abar * e.shape.area / PI;
-        let friction = (8.0 / (3.0 * PI)).sqrt()
-            * area_ratio
-            * (dissipation.max(0.0) * pe0).sqrt()
-            * e.abar.powf(2.5);
+        let dissipation = with_friction.then(|| self.kernels.dissipation(&e.line, &e.shape.alpha));
+        let area_ratio = derived::area_ratio(e.abar, e.shape.area);
+        let friction = dissipation.map(|i| derived::friction_ratio(area_ratio, i, pe0, e.abar));
         FreeState {
             pe0,
             abar: e.abar,
@@ -131,8 +130,8 @@ impl FreeModel {
             friction_ratio: friction,
             dissipation_integral: dissipation,
             area_ratio,
-            lift: e.abar.powi(5) * pe0 * e.shape.lift,
-            elastic_load: e.abar.powi(4) * e.shape.elastic,
+            lift: derived::lift(e.abar, pe0, e.shape.lift),
+            elastic_load: derived::elastic_load(e.abar, e.shape.elastic),
             front_radius_bar: e.abar * e.line.radius(0.0),
             rear_radius_bar: e.abar * e.line.radius(PI),
             detachment_angle: e.line.detachment_angle(),
@@ -140,7 +139,7 @@ impl FreeModel {
             alpha: e.shape.alpha.clone(),
             beta: e.shape.beta.clone(),
             offset: 0.0,
-            dense_margin: f64::NAN,
+            dense_margin,
             iterations,
             evaluations,
             jacobian: None,
@@ -148,32 +147,4 @@ impl FreeModel {
             line_evaluation: e.kept(),
         }
     }
-}
-
-/// Steady radius from `ā⁴E + ā⁵ c = π/2`, `c = Pe0 L` (safeguarded Newton).
-pub(super) fn steady_radius(e: f64, c: f64, guess: f64) -> Option<f64> {
-    let f = |a: f64| a.powi(4) * e + a.powi(5) * c - FRAC_PI_2;
-    let df = |a: f64| 4.0 * a.powi(3) * e + 5.0 * a.powi(4) * c;
-    let (mut lo, mut hi) = (0.0, (FRAC_PI_2 / e).powf(0.25) * 1.5);
-    if e.is_nan() || e <= 0.0 || f(hi) < 0.0 {
-        return None;
-    }
-    let mut x = guess.clamp(1e-3, hi);
-    for _ in 0..100 {
-        let fx = f(x);
-        if fx > 0.0 {
-            hi = x;
-        } else {
-            lo = x;
-        }
-        let mut xn = x - fx / df(x);
-        if !(xn > lo && xn < hi && xn.is_finite()) {
-            xn = 0.5 * (lo + hi);
-        }
-        if (xn - x).abs() <= 1e-15 * x + 1e-300 || hi - lo < 1e-15 {
-            return Some(xn);
-        }
-        x = xn;
-    }
-    None
 }

@@ -323,7 +323,7 @@ impl FreeModel {
     }
 
     /// Final state with the whole-contour acceptance check (without the quantities
-    /// that only the dissipation integral gives — friction, `I`: NaN — when
+    /// that only the dissipation integral gives — friction, `I`: `None` — when
     /// `mode.derived` is false).
     pub(super) fn accept(
         &self,
@@ -332,8 +332,8 @@ impl FreeModel {
         mode: Mode,
     ) -> Result<FreeState, LineFailure> {
         let m = self.check(&mut s)?;
-        let mut st = self.state_of(prob, &s.eval, s.iterations, s.evaluations, mode.derived);
-        st.dense_margin = m;
+        let counts = (s.iterations, s.evaluations);
+        let mut st = self.state_of(prob, &s.eval, counts, m, mode.derived);
         st.offset = s.offset;
         st.jacobian = s.jac.map(Arc::new);
         st.pin = s.pin;
@@ -354,7 +354,10 @@ impl FreeModel {
             // (a stalled offset iteration); the callers fall back to continuation.
             return Err(LineFailure::Slack { margin: m });
         }
-        if m.is_nan() || m < -self.config.check_tolerance {
+        if m.is_nan() {
+            return Err(LineFailure::MarginNotFinite { theta: t });
+        }
+        if m < -self.config.check_tolerance {
             return Err(LineFailure::ViolatesCriterion {
                 margin: m,
                 theta: t,

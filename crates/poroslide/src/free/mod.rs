@@ -63,6 +63,7 @@ use serde::{Deserialize, Serialize};
 use crate::numerical::EdgeScope;
 use crate::numerics::{brent_min, LsStep};
 use crate::physics::circular::{circular_friction_ratio, indentation_rate};
+use crate::physics::derived;
 
 mod error;
 mod evaluation;
@@ -237,10 +238,11 @@ pub struct FreeState {
     pub abar: f64,
     /// `dā/dt̄` (0 in steady state).
     pub abar_dot: f64,
-    /// `Ft/F` (P28 over the actual contact).
-    pub friction_ratio: f64,
-    /// Dissipation integral `I` (P27).
-    pub dissipation_integral: f64,
+    /// `Ft/F` (P28 over the actual contact); `None` for a rate solved for `ā̇` only
+    /// (an ODE right-hand side, which skips the dissipation integral).
+    pub friction_ratio: Option<f64>,
+    /// Dissipation integral `I` (P27); `None` where `friction_ratio` is.
+    pub dissipation_integral: Option<f64>,
     /// `A/A0 = ā² Ā/π`.
     pub area_ratio: f64,
     /// `F̄_lift = ā⁵ Pe0 L` (units of `2F/π`).
@@ -609,7 +611,7 @@ impl FreeModel {
     /// [`Self::rate_from`]; with `derived` false (an ODE right-hand side, which
     /// needs `ā̇` only) the dissipation integral, about as costly as the dense check,
     /// is skipped, so `friction_ratio` and `dissipation_integral` of a non-circular
-    /// state are NaN. Crate-private: such a state only serves as the next call's hint.
+    /// state are `None`. Crate-private: such a state only serves as the next call's hint.
     pub(crate) fn rate_impl(
         &self,
         abar: f64,
@@ -618,9 +620,7 @@ impl FreeModel {
         derived: bool,
     ) -> Result<FreeState, FreeError> {
         check_pe0(pe0)?;
-        if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
-            return Err(FreeError::InvalidRadius { abar });
-        }
+        derived::check_radius(abar)?;
         if crate::physics::circular::circle_admissible(abar, pe0) {
             return Ok(self.circle_state(abar, pe0));
         }
@@ -656,11 +656,10 @@ impl FreeModel {
                 abar: prob.abar(),
                 failure,
             })?;
-        let mut st = self.state_of(prob, &e, 0, 1, true);
-        st.dense_margin = self
+        let dense = self
             .dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params)
             .0;
-        Ok(st)
+        Ok(self.state_of(prob, &e, (0, 1), dense, true))
     }
 
     fn problem_of(s: &FreeState) -> Problem {
@@ -705,11 +704,11 @@ impl FreeModel {
             pe0,
             abar,
             abar_dot: rate,
-            friction_ratio: circular_friction_ratio(abar, pe0),
-            dissipation_integral: PI / 12.0,
+            friction_ratio: Some(circular_friction_ratio(abar, pe0)),
+            dissipation_integral: Some(derived::CIRCLE_DISSIPATION),
             area_ratio: abar * abar,
             lift: 0.0,
-            elastic_load: FRAC_PI_2 * abar.powi(4),
+            elastic_load: derived::elastic_load(abar, FRAC_PI_2),
             front_radius_bar: abar,
             rear_radius_bar: abar,
             detachment_angle: PI,
@@ -751,9 +750,5 @@ impl FreeModel {
 }
 
 fn check_pe0(pe0: f64) -> Result<(), FreeError> {
-    if pe0.is_finite() && (0.0..=100.0).contains(&pe0) {
-        Ok(())
-    } else {
-        Err(FreeError::InvalidPeclet { pe0 })
-    }
+    Ok(derived::check_peclet(pe0)?)
 }

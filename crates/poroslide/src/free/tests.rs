@@ -22,7 +22,7 @@ fn circle_is_exact_where_admissible() {
         let s = m.steady(pe).unwrap();
         assert!(s.is_circle());
         assert_eq!(s.abar, 1.0);
-        assert_eq!(s.friction_ratio, circular_friction_ratio(1.0, pe));
+        assert_eq!(s.friction_ratio, Some(circular_friction_ratio(1.0, pe)));
         assert_eq!(s.lift + s.elastic_load, FRAC_PI_2);
     }
     for pe in [0.5, 3.0, 12.4] {
@@ -31,7 +31,7 @@ fn circle_is_exact_where_admissible() {
             let r = m.rate(a, pe).unwrap();
             assert!(r.is_circle());
             assert_eq!(r.abar_dot, indentation_rate(a));
-            assert_eq!(r.friction_ratio, circular_friction_ratio(a, pe));
+            assert_eq!(r.friction_ratio, Some(circular_friction_ratio(a, pe)));
         }
         // just beyond, the line leaves the footprint
         assert!(!m.rate(1.05 * a_c, pe).unwrap().is_circle());
@@ -330,8 +330,8 @@ fn builtin_hints_do_not_change_answers() {
             ("ā_s", hinted.abar, from_circle.abar, 1e-8),
             (
                 "Ft/F",
-                hinted.friction_ratio,
-                from_circle.friction_ratio,
+                hinted.friction_ratio.unwrap(),
+                from_circle.friction_ratio.unwrap(),
                 5e-8,
             ),
             (
@@ -477,7 +477,7 @@ fn cold_rates_just_past_the_circles_limit_at_pe0_25_answer() {
             "{frac} ā_s: ā̇ = {} after {previous}",
             r.abar_dot
         );
-        assert!(r.friction_ratio.is_finite() && r.friction_ratio > 0.0);
+        assert!(r.friction_ratio.is_some_and(|f| f.is_finite() && f > 0.0));
         previous = r.abar_dot;
     }
 }

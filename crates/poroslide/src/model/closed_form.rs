@@ -14,9 +14,7 @@ use crate::physics::approximate::{
 use crate::physics::circular::{
     circular_friction_ratio, indentation_radius_from, indentation_rate,
 };
-
-/// Dissipation integral of a circle, `I = π/12` (P27).
-const CIRCLE_DISSIPATION: f64 = PI / 12.0;
+use crate::physics::derived::CIRCLE_DISSIPATION;
 
 /// The circular model (MODEL.md section 5): `ā` follows the indentation law P29
 /// whatever the sliding, friction from P36. Valid for `Pe0 ≤ 1`.

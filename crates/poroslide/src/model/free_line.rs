@@ -96,13 +96,12 @@ impl ContactModel for FreeModel {
 /// A free-line state as the model interface reports it: what the solver left
 /// undone (the friction of a rate solved for `ā̇` only) is `None`.
 fn free_state(s: &FreeState) -> ContactState {
-    let computed = |v: f64| v.is_finite().then_some(v);
     ContactState {
         pe0: s.pe0,
         abar: s.abar,
         zeta: s.line.radius(PI),
-        friction_ratio: computed(s.friction_ratio),
-        dissipation_integral: computed(s.dissipation_integral),
+        friction_ratio: s.friction_ratio,
+        dissipation_integral: s.dissipation_integral,
         area_ratio: s.area_ratio,
         lift: s.lift,
         elastic_load: s.elastic_load,

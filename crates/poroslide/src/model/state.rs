@@ -86,7 +86,7 @@ impl ContactState {
             dissipation_integral,
             area_ratio: abar * abar,
             lift,
-            elastic_load: std::f64::consts::FRAC_PI_2 * abar.powi(4),
+            elastic_load: crate::physics::derived::elastic_load(abar, std::f64::consts::FRAC_PI_2),
             evaluations: 0,
             binding_angle: Some(std::f64::consts::PI),
             margin_slope: None,

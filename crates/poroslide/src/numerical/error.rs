@@ -84,3 +84,13 @@ impl From<crate::series::SeriesError> for SolverError {
         }
     }
 }
+
+impl From<crate::physics::derived::DomainError> for SolverError {
+    fn from(e: crate::physics::derived::DomainError) -> Self {
+        use crate::physics::derived::DomainError;
+        match e {
+            DomainError::Peclet { pe0 } => SolverError::InvalidPeclet { pe0 },
+            DomainError::Radius { abar } => SolverError::InvalidRadius { abar },
+        }
+    }
+}

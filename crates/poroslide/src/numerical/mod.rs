@@ -25,7 +25,8 @@
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
 use crate::numerics::brent_min;
-use std::f64::consts::{FRAC_PI_2, PI};
+use crate::physics::derived;
+use std::f64::consts::PI;
 use std::str::FromStr;
 use std::sync::{Arc, OnceLock};
 
@@ -381,17 +382,8 @@ fn point_fields(
     (p, p + e, e)
 }
 
-/// `Ft/F = √(8/(3π)) (A/A0) √(I Pe0) ā^{5/2}` (P28).
-fn friction(area_ratio: f64, i: f64, pe0: f64, abar: f64) -> f64 {
-    (8.0 / (3.0 * PI)).sqrt() * area_ratio * (i.max(0.0) * pe0).sqrt() * abar.powf(2.5)
-}
-
 fn check_pe0(pe0: f64) -> Result<(), SolverError> {
-    if pe0.is_finite() && (0.0..=100.0).contains(&pe0) {
-        Ok(())
-    } else {
-        Err(SolverError::InvalidPeclet { pe0 })
-    }
+    Ok(derived::check_peclet(pe0)?)
 }
 
 fn check_zeta(zeta: f64) -> Result<(), SolverError> {
@@ -402,40 +394,8 @@ fn check_zeta(zeta: f64) -> Result<(), SolverError> {
     }
 }
 
-/// Steady radius from `ā⁴E + ā⁵Pe0 L = π/2` (safeguarded Newton, bracket `[0, ā_hi]`).
+/// Steady radius of the shape in `d` from `ā⁴E + ā⁵Pe0 L = π/2`
+/// ([`derived::steady_radius`]).
 fn steady_radius(d: &ShapeData, pe0: f64, guess: f64) -> Option<f64> {
-    let e = elastic_integral_exact(d.zeta);
-    let c = pe0 * d.l;
-    let f = |a: f64| a.powi(4) * e + a.powi(5) * c - FRAC_PI_2;
-    let df = |a: f64| 4.0 * a.powi(3) * e + 5.0 * a.powi(4) * c;
-    let mut lo = 0.0;
-    let mut hi = (FRAC_PI_2 / e).powf(0.25) * 1.5;
-    if f(hi) < 0.0 {
-        return None;
-    }
-    if c >= 0.0 {
-        hi = hi.min((FRAC_PI_2 / e).powf(0.25) * (1.0 + 1e-12));
-    }
-    let mut x = guess.clamp(lo + 1e-3, hi);
-    for _ in 0..100 {
-        let fx = f(x);
-        if fx > 0.0 {
-            hi = x;
-        } else {
-            lo = x;
-        }
-        let step = fx / df(x);
-        let mut xn = x - step;
-        if !(xn > lo && xn < hi && xn.is_finite()) {
-            xn = 0.5 * (lo + hi);
-        }
-        if (xn - x).abs() <= 1e-15 * x.max(1e-300) + 1e-16 {
-            return Some(xn);
-        }
-        x = xn;
-        if hi - lo < 1e-15 {
-            return Some(x);
-        }
-    }
-    None
+    derived::steady_radius(elastic_integral_exact(d.zeta), pe0 * d.l, guess)
 }

@@ -119,13 +119,13 @@ impl NumericalModel {
     /// `ā⁵ Pe0 L(ζ)` and elastic load `ā⁴ E(ζ)`.
     pub(super) fn derived(&self, abar: f64, pe0: f64, data: &ShapeData) -> Derived {
         let dissipation_integral = self.dissipation_of(data);
-        let area_ratio = abar * abar * area_exact(data.zeta) / PI;
+        let area_ratio = derived::area_ratio(abar, area_exact(data.zeta));
         Derived {
-            friction_ratio: friction(area_ratio, dissipation_integral, pe0, abar),
+            friction_ratio: derived::friction_ratio(area_ratio, dissipation_integral, pe0, abar),
             dissipation_integral,
             area_ratio,
-            lift: abar.powi(5) * pe0 * data.l,
-            elastic_load: abar.powi(4) * elastic_integral_exact(data.zeta),
+            lift: derived::lift(abar, pe0, data.l),
+            elastic_load: derived::elastic_load(abar, elastic_integral_exact(data.zeta)),
         }
     }
 
@@ -174,18 +174,12 @@ impl NumericalModel {
         warm: Option<Warm>,
     ) -> Result<RateState, SolverError> {
         check_pe0(pe0)?;
-        if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
-            return Err(SolverError::InvalidRadius { abar });
-        }
+        derived::check_radius(abar)?;
         let w = self.config.edge_band;
         let mut data = self.empty_data();
         let mut buf = vec![0.0; self.config.harmonics + 5];
         let circular = crate::physics::circular::circle_admissible(abar, pe0);
-        let rate_of = |d: &ShapeData| {
-            let a2 = abar * abar;
-            (FRAC_PI_2 / a2 - a2 * elastic_integral_exact(d.zeta) - a2 * abar * pe0 * d.l)
-                / (a2 * abar * d.k)
-        };
+        let rate_of = |d: &ShapeData| balance_rate(abar, pe0, d);
         let bracket_failure = SolverError::RootNotConverged {
             pe0,
             abar: Some(abar),
@@ -226,7 +220,7 @@ impl NumericalModel {
             self.shape_data(zeta, &mut data)?;
         }
         let abar_dot = if zeta >= 1.0 {
-            (abar.powi(-4) - 1.0) / (2.0 * abar)
+            crate::physics::circular::indentation_rate(abar)
         } else {
             rate_of(&data)
         };
@@ -259,9 +253,7 @@ impl NumericalModel {
         zetas: &[f64],
     ) -> Result<Vec<EdgeMargin>, SolverError> {
         check_pe0(pe0)?;
-        if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
-            return Err(SolverError::InvalidRadius { abar });
-        }
+        derived::check_radius(abar)?;
         let mut data = self.empty_data();
         let mut buf = vec![0.0; self.config.harmonics + 5];
         zetas
@@ -269,11 +261,7 @@ impl NumericalModel {
             .map(|&z| {
                 check_zeta(z)?;
                 self.shape_data(z, &mut data)?;
-                let a2 = abar * abar;
-                let abar_dot = (FRAC_PI_2 / a2
-                    - a2 * elastic_integral_exact(data.zeta)
-                    - a2 * abar * pe0 * data.l)
-                    / (a2 * abar * data.k);
+                let abar_dot = balance_rate(abar, pe0, &data);
                 let mp = MarginParams {
                     a: abar * pe0,
                     b: abar * abar_dot,
@@ -316,4 +304,9 @@ impl NumericalModel {
             abar_dot,
         })
     }
+}
+
+/// `ā̇` of the shape in `d` from the force balance ([`derived::rate_from_balance`]).
+fn balance_rate(abar: f64, pe0: f64, d: &ShapeData) -> f64 {
+    derived::rate_from_balance(abar, pe0, elastic_integral_exact(d.zeta), d.l, d.k)
 }

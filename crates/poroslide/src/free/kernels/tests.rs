@@ -213,7 +213,7 @@ fn the_dissipation_integral_is_resolved() {
         };
         let reference = m.kernels.dissipation_with(&s.line, &s.alpha, 32, 200);
         let default = m.kernels.dissipation(&s.line, &s.alpha);
-        assert_eq!(default, s.dissipation_integral);
+        assert_eq!(Some(default), s.dissipation_integral);
         assert!(
             (default / reference - 1.0).abs() <= 2e-7,
             "Pe0 {pe}: {default} against {reference}"
