@@ -232,11 +232,13 @@ impl SolverArgs {
         poroslide::NumericalConfig {
             harmonics: self.harmonics,
             collocation_points: 6 * (self.harmonics + 1),
-            edge_band: self.edge_band,
-            edge_scope: match self.edge_scope {
-                ScopeChoice::Contour => poroslide::numerical::EdgeScope::Contour,
-                ScopeChoice::Axis => poroslide::numerical::EdgeScope::Axis,
-            },
+            edge: poroslide::physics::edge::EdgeCriterion::new(
+                self.edge_band,
+                match self.edge_scope {
+                    ScopeChoice::Contour => poroslide::physics::edge::EdgeScope::Contour,
+                    ScopeChoice::Axis => poroslide::physics::edge::EdgeScope::Axis,
+                },
+            ),
             ..defaults
         }
     }
@@ -251,8 +253,7 @@ impl SolverArgs {
         poroslide::FreeConfig {
             nodes: self.line_nodes,
             harmonics: self.line_harmonics,
-            edge_band: self.edge_band,
-            edge_scope: self.config().edge_scope,
+            edge: self.config().edge,
             ..poroslide::FreeConfig::default()
         }
     }

@@ -289,6 +289,25 @@ pub mod campaign {
             );
         }
 
+        /// A model's settings written as a TOML table, with the edge criterion under
+        /// the names users write, still read (and an unknown key refused).
+        #[test]
+        fn a_model_table_reads_its_edge_criterion() {
+            use poroslide::physics::edge::{EdgeCriterion, EdgeScope};
+            let text = "kind = \"free\"\nharmonics = 60\nedge_band = 0.02\nedge_scope = \"axis\"\n";
+            let spec: poroslide::ModelSpec = toml::from_str(text).unwrap();
+            assert_eq!(spec.edge(), Some(EdgeCriterion::new(0.02, EdgeScope::Axis)));
+            let si: poroslide::ModelSpec =
+                toml::from_str("kind = \"si\"\nedge_band = 0.005\n").unwrap();
+            assert_eq!(
+                si.edge(),
+                Some(EdgeCriterion::new(0.005, EdgeScope::Contour))
+            );
+            assert!(
+                toml::from_str::<poroslide::ModelSpec>("kind = \"si\"\nedge = 0.01\n").is_err()
+            );
+        }
+
         #[test]
         fn parse_names_the_file_in_errors() {
             let e = parse(Path::new("dir/c.toml"), "thickness = \"nan\"\n", false).unwrap_err();

@@ -14,9 +14,9 @@ use anyhow::Context;
 use poroslide::{
     dynamics::transient::IntegratorConfig, free::FreeModel, model::ApproximateModel,
     model::SteadySource, numerical::EdgeScope, numerical::NumericalModel,
-    physics::circular::indentation_radius, physics::parameters::PAPER_PROBE_RADIUS_M,
-    series::contact_radius, ContactModel, ContactSetup, Film, FreeConfig, NumericalConfig,
-    Protocol, ProtocolReport,
+    physics::circular::indentation_radius, physics::edge::EdgeCriterion,
+    physics::parameters::PAPER_PROBE_RADIUS_M, series::contact_radius, ContactModel, ContactSetup,
+    Film, FreeConfig, NumericalConfig, Protocol, ProtocolReport,
 };
 
 use crate::plot::{ramp, Figure, Legend, MapPanel, Mark, Panel, PanelKind, Series, PALETTE};
@@ -31,7 +31,10 @@ fn pdma(load_n: f64) -> anyhow::Result<ContactSetup> {
 
 fn numerical(scope: EdgeScope) -> anyhow::Result<NumericalModel> {
     Ok(NumericalModel::new(NumericalConfig {
-        edge_scope: scope,
+        edge: EdgeCriterion {
+            scope,
+            ..EdgeCriterion::default()
+        },
         ..NumericalConfig::default()
     })?)
 }
@@ -388,7 +391,7 @@ fn si_fig1(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
         .fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
     let span = y_max - y_min;
     main.y_range = Some((y_min - 0.85 * span, y_max + 0.05 * span));
-    let band = model.config().edge_band / st.abar;
+    let band = model.config().edge.depth(st.abar);
     let mut inset = Panel::new("x / a", "");
     let lo = 1.0 - 4.0 * band;
     inset.series = series(lo);
@@ -422,7 +425,7 @@ fn si_fig1(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
              Inset: the leading edge, where σ̄ must stay ≥ 0 over the band w̄ = {} a0 (dotted line, x/a = 1 − w̄/ā). Model: numerical, default criterion (whole contour).",
             st.abar,
             st.zeta,
-            model.config().edge_band
+            model.config().edge.band
         ),
         figure: fig,
     })

@@ -384,15 +384,13 @@ fn campaign_spec(
         convert::ModelArg::Name(name) => match name.as_str() {
             "auto" | "numerical" | "si" => ModelSpec::Si(numerical.clone()),
             "free" => ModelSpec::Free(poroslide::FreeConfig {
-                edge_band: numerical.edge_band,
-                edge_scope: numerical.edge_scope,
+                edge: numerical.edge,
                 ..poroslide::FreeConfig::default()
             }),
             "approx" | "approximate" => ModelSpec::Approximate {
                 steady_abar: None,
                 si: poroslide::NumericalConfig {
-                    edge_band: numerical.edge_band,
-                    edge_scope: numerical.edge_scope,
+                    edge: numerical.edge,
                     ..poroslide::NumericalConfig::default()
                 },
             },
@@ -480,7 +478,7 @@ fn fit_campaign<'py>(
         numerical = convert::config_from_dict(py, c)?;
     }
     if let Some(w) = edge_band {
-        numerical.edge_band = w;
+        numerical.edge.band = w;
         numerical
             .validate()
             .map_err(|e| convert::solver_error(py, &e))?;

@@ -160,18 +160,8 @@ pub fn free_config(
         None => poroslide::NumericalConfig::default(),
         Some(d) => convert::config_from_dict(py, d)?,
     };
-    if numerical.edge_band <= 0.0 {
-        return Err(invalid(
-            py,
-            format!(
-                "model='free' needs an edge band > 0 (got edge_band = {})",
-                numerical.edge_band
-            ),
-        ));
-    }
     Ok(poroslide::FreeConfig {
-        edge_band: numerical.edge_band,
-        edge_scope: numerical.edge_scope,
+        edge: numerical.edge,
         ..poroslide::FreeConfig::default()
     })
 }

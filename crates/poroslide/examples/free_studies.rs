@@ -242,7 +242,7 @@ fn convergence_table() {
                 Ok(s) => {
                     println!(
                         "| free | {k} | {n} | {pe} | {:.6} | {:.5} | {:.6} | {:.2} | {:.1e} | {:.0?} |",
-                        s.abar, s.friction_ratio, s.rear_radius_bar, s.detachment_angle.to_degrees(),
+                        s.abar, friction(&s), s.rear_radius_bar, s.detachment_angle.to_degrees(),
                         s.dense_margin, t.elapsed()
                     );
                     prev = Some(s);
@@ -254,7 +254,7 @@ fn convergence_table() {
         match m.rate(1.0, 12.4) {
             Ok(r) => println!(
                 "| free rate ā = 1 | {k} | {n} | 12.4 | ā̇ = {:.6} | {:.5} | {:.6} | {:.2} | {:.1e} | {:.0?} |",
-                r.abar_dot, r.friction_ratio, r.rear_radius_bar, r.detachment_angle.to_degrees(),
+                r.abar_dot, friction(&r), r.rear_radius_bar, r.detachment_angle.to_degrees(),
                 r.dense_margin, t.elapsed()
             ),
             Err(e) => println!("| free rate ā = 1 | {k} | {n} | 12.4 | failed: {e} |"),
@@ -404,7 +404,7 @@ fn sweep_range(a: &SweepRange) {
                     println!(
                         "Pe0 {p:.2}: abar {:.6} F {:.5} rear {:.5} td {:.2} dense {:.1e} ev {} {:?}",
                         s.abar,
-                        s.friction_ratio,
+                        friction(&s),
                         s.rear_radius_bar,
                         s.detachment_angle.to_degrees(),
                         s.dense_margin,
@@ -847,4 +847,11 @@ fn si_convergence_table() {
             }
         }
     }
+}
+
+/// `Ft/F` of a free-line state of a full solve (only a rate solved for `ā̇` alone, an
+/// ODE right-hand side, leaves it out).
+fn friction(s: &FreeState) -> f64 {
+    s.friction_ratio
+        .expect("a full solve computes the friction")
 }

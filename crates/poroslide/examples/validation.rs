@@ -9,8 +9,8 @@ use poroslide::{
     dynamics::transient::evolve, dynamics::transient::Evolution,
     dynamics::transient::IntegratorConfig, model::CircularModel, numerical::EdgeScope,
     numerical::NumericalModel, physics::circular::indentation_radius_from,
-    physics::parameters::PDMA_A0_AT_200MN_M, physics::parameters::PDMA_TAU_AT_200MN_S,
-    NumericalConfig,
+    physics::edge::EdgeCriterion, physics::parameters::PDMA_A0_AT_200MN_M,
+    physics::parameters::PDMA_TAU_AT_200MN_S, NumericalConfig,
 };
 
 /// Pe0 of the paper's v = 45 µm/s experiment on the PDMA film at 200 mN.
@@ -18,8 +18,7 @@ const PE0_45: f64 = PDMA_TAU_AT_200MN_S * 45e-6 / PDMA_A0_AT_200MN_M;
 
 fn model(band: f64, scope: EdgeScope) -> NumericalModel {
     NumericalModel::new(NumericalConfig {
-        edge_band: band,
-        edge_scope: scope,
+        edge: EdgeCriterion::new(band, scope),
         ..NumericalConfig::default()
     })
     .expect("valid config")

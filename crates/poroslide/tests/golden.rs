@@ -21,8 +21,9 @@ use nalgebra::{storage::Owned, DMatrix, DVector, Dyn, U1};
 use poroslide::{
     dynamics::transient::evolve, dynamics::transient::Evolution,
     dynamics::transient::IntegratorConfig, numerical::EdgeScope, numerical::NumericalModel,
-    physics::circular::indentation_radius_from, physics::parameters::PDMA_A0_AT_200MN_M,
-    physics::parameters::PDMA_TAU_AT_200MN_S, NumericalConfig,
+    physics::circular::indentation_radius_from, physics::edge::EdgeCriterion,
+    physics::parameters::PDMA_A0_AT_200MN_M, physics::parameters::PDMA_TAU_AT_200MN_S,
+    NumericalConfig,
 };
 
 /// Pe0 of the paper's v = 45 µm/s experiment on the PDMA film at 200 mN (as in the example).
@@ -44,8 +45,7 @@ fn assert_printed(what: &str, value: f64, printed: f64, decimals: i32) {
 
 fn model(band: f64, scope: EdgeScope) -> NumericalModel {
     NumericalModel::new(NumericalConfig {
-        edge_band: band,
-        edge_scope: scope,
+        edge: EdgeCriterion::new(band, scope),
         ..NumericalConfig::default()
     })
     .unwrap()

@@ -131,7 +131,7 @@ fn check(
     chosen: (f64, f64, f64),
     above: (f64, f64, f64),
 ) {
-    let band = m.config().edge_band;
+    let band = m.config().edge.band;
     let (zeta, abar, abar_dot) = chosen;
     assert!(
         zeta < 1.0,

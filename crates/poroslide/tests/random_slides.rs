@@ -11,8 +11,8 @@ use std::sync::Arc;
 use poroslide::{
     dynamics::transient::IntegratorConfig, model::ApproximateModel, model::CircularModel,
     model::SteadySource, numerical::EdgeScope, numerical::NumericalModel,
-    physics::parameters::PAPER_PROBE_RADIUS_M, ContactModel, ContactSetup, Film, NumericalConfig,
-    Protocol,
+    physics::edge::EdgeCriterion, physics::parameters::PAPER_PROBE_RADIUS_M, ContactModel,
+    ContactSetup, Film, NumericalConfig, Protocol,
 };
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -26,8 +26,7 @@ enum Choice {
 
 fn model(choice: Choice, band: f64, scope: EdgeScope) -> Box<dyn ContactModel> {
     let config = NumericalConfig {
-        edge_band: band,
-        edge_scope: scope,
+        edge: EdgeCriterion::new(band, scope),
         ..NumericalConfig::default()
     };
     let numerical = NumericalModel::new(config).expect("valid configuration");

@@ -427,12 +427,9 @@ fn emit_comparison(
 /// The model `choice` of `fit campaign --model`, with the campaign file's edge
 /// criterion (band, scope) and otherwise default settings.
 fn campaign_model(choice: ModelChoice, file: &ModelSpec) -> anyhow::Result<ModelSpec> {
-    let (edge_band, edge_scope) = file
-        .edge()
-        .unwrap_or((0.01, poroslide::numerical::EdgeScope::Contour));
+    let edge = file.edge().unwrap_or_default();
     let si = poroslide::NumericalConfig {
-        edge_band,
-        edge_scope,
+        edge,
         ..poroslide::NumericalConfig::default()
     };
     Ok(match choice {
@@ -443,8 +440,7 @@ fn campaign_model(choice: ModelChoice, file: &ModelSpec) -> anyhow::Result<Model
             si,
         },
         ModelChoice::Free => ModelSpec::Free(poroslide::FreeConfig {
-            edge_band,
-            edge_scope,
+            edge,
             ..poroslide::FreeConfig::default()
         }),
     })

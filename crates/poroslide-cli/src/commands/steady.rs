@@ -183,11 +183,11 @@ fn solver_settings(spec: &ModelSpec) -> String {
         }
         | ModelSpec::Si(c) => format!(
             "edge band {} a0 ({:?}), {} harmonics",
-            c.edge_band, c.edge_scope, c.harmonics
+            c.edge.band, c.edge.scope, c.harmonics
         ),
         ModelSpec::Free(c) => format!(
             "edge band {} a0 ({:?}), line nodes {}, harmonics {}",
-            c.edge_band, c.edge_scope, c.nodes, c.harmonics
+            c.edge.band, c.edge.scope, c.nodes, c.harmonics
         ),
     }
 }

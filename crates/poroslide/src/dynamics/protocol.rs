@@ -12,7 +12,7 @@ use thiserror::Error;
 use crate::dynamics::sampling::sample_states;
 use crate::dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 use crate::interfacial::{InterfacialError, InterfacialFriction};
-use crate::model::{ContactModel, ModelError};
+use crate::model::{ContactModel, ContactState, ModelError};
 use crate::physics::approximate::relaxation_time;
 use crate::physics::circular::indentation_time;
 use crate::physics::derived;
@@ -445,14 +445,7 @@ impl Protocol {
         friction: Option<&InterfacialFriction>,
     ) -> Result<ProtocolReport, ProtocolError> {
         self.validate()?;
-        let total = self.total_duration_s();
-        let increasing = times_s.windows(2).all(|w| w[1] >= w[0]);
-        let in_range = times_s
-            .iter()
-            .all(|t| t.is_finite() && *t >= 0.0 && *t <= total * (1.0 + 1e-12));
-        if !(increasing && in_range) {
-            return Err(ProtocolError::SampleTimes { total_s: total });
-        }
+        check_sample_times(times_s, self.total_duration_s())?;
         let sliding_start = self.sliding_start_s().unwrap_or(0.0);
         let mut report = ProtocolReport {
             model: model.name().to_string(),
@@ -483,23 +476,7 @@ impl Protocol {
             }
             let scales: Scales = setup.scales();
             let pe0 = scales.peclet(segment.velocity_m_per_s);
-            let thinness = setup.film().thickness_m() / scales.a0_m;
-            if thinness > THIN_FILM_LIMIT {
-                warn(
-                    format!(
-                        "the film is not thin compared to the contact: e0/a0 = {thinness:.3} > {THIN_FILM_LIMIT} at F = {} N",
-                        setup.load_n()
-                    ),
-                    &mut report.warnings,
-                );
-            }
-            if pe0 > CAVITATION_PECLET {
-                warn(
-                    format!("Pe0 = {pe0:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"),
-                    &mut report.warnings,
-                );
-            }
-            if let Some(w) = model.validity_warning(pe0) {
+            for w in segment_warnings(model, &setup, &scales, pe0) {
                 warn(w, &mut report.warnings);
             }
             let model_error = |source: ModelError| ProtocolError::Model {
@@ -603,41 +580,91 @@ impl Protocol {
                 });
             }
             if segment.kind == SegmentKind::Slide {
-                let steady = model.steady_abar(pe0).map_err(model_error)?;
-                let steady_state = model.rate(steady, pe0).map_err(model_error)?;
-                let initial_friction = if abar_start > 0.0 {
-                    whole(&model.rate(abar_start, pe0).map_err(model_error)?)
-                        .map_err(model_error)?
-                } else {
-                    0.0
-                };
-                let ratio = abar_start / steady;
-                let steady_friction = whole(&steady_state).map_err(model_error)?;
-                let initial_over_steady_friction = initial_friction / steady_friction;
-                report.transients.push(Transient {
-                    segment: index,
-                    pe0,
-                    initial_radius_m: radius,
-                    steady_radius_m: steady * scales.a0_m,
-                    kind: if (ratio - 1.0).abs() <= 1e-9 {
-                        TransientKind::Steady
-                    } else if ratio > 1.0 {
-                        TransientKind::Overshoot
-                    } else {
-                        TransientKind::Undershoot
-                    },
-                    steady_friction_ratio: steady_friction,
-                    initial_over_steady_friction,
-                    significant_peak: ratio > 1.0
-                        && initial_over_steady_friction > 1.0 + PEAK_THRESHOLD,
-                    relaxation_time_s: relaxation_time(scales.tau_s, steady),
-                });
+                let at = (index, pe0, &scales);
+                let transient = slide_transient(model, at, (abar_start, radius), &whole);
+                report.transients.push(transient.map_err(model_error)?);
             }
             radius = abars[abars.len() - 1] * scales.a0_m;
             start = end;
         }
         Ok(report)
     }
+}
+
+/// The samples' times are increasing and inside the protocol's `total_s`.
+fn check_sample_times(times_s: &[f64], total_s: f64) -> Result<(), ProtocolError> {
+    let increasing = times_s.windows(2).all(|w| w[1] >= w[0]);
+    let in_range = times_s
+        .iter()
+        .all(|t| t.is_finite() && *t >= 0.0 && *t <= total_s * (1.0 + 1e-12));
+    if increasing && in_range {
+        Ok(())
+    } else {
+        Err(ProtocolError::SampleTimes { total_s })
+    }
+}
+
+/// What a segment at `pe0` on `setup` warns of: a film not thin against the contact,
+/// the regime where the paper observed cavitation, and the model's own validity.
+fn segment_warnings(
+    model: &dyn ContactModel,
+    setup: &ContactSetup,
+    scales: &Scales,
+    pe0: f64,
+) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let thinness = setup.film().thickness_m() / scales.a0_m;
+    if thinness > THIN_FILM_LIMIT {
+        warnings.push(format!(
+            "the film is not thin compared to the contact: e0/a0 = {thinness:.3} > {THIN_FILM_LIMIT} at F = {} N",
+            setup.load_n()
+        ));
+    }
+    if pe0 > CAVITATION_PECLET {
+        warnings.push(format!(
+            "Pe0 = {pe0:.3} > {CAVITATION_PECLET}: the paper observed cavitation in this regime"
+        ));
+    }
+    warnings.extend(model.validity_warning(pe0));
+    warnings
+}
+
+/// The sliding transient of segment `index` at `pe0` starting from `abar_start`
+/// (radius `radius_m`): its steady state, kind and friction peak (MODEL.md §6, §8),
+/// `whole` giving the friction of a state under the law in use.
+fn slide_transient(
+    model: &dyn ContactModel,
+    (index, pe0, scales): (usize, f64, &Scales),
+    (abar_start, radius): (f64, f64),
+    whole: &dyn Fn(&ContactState) -> Result<f64, ModelError>,
+) -> Result<Transient, ModelError> {
+    let steady = model.steady_abar(pe0)?;
+    let steady_state = model.rate(steady, pe0)?;
+    let initial_friction = if abar_start > 0.0 {
+        whole(&model.rate(abar_start, pe0)?)?
+    } else {
+        0.0
+    };
+    let ratio = abar_start / steady;
+    let steady_friction = whole(&steady_state)?;
+    let initial_over_steady_friction = initial_friction / steady_friction;
+    Ok(Transient {
+        segment: index,
+        pe0,
+        initial_radius_m: radius,
+        steady_radius_m: steady * scales.a0_m,
+        kind: if (ratio - 1.0).abs() <= 1e-9 {
+            TransientKind::Steady
+        } else if ratio > 1.0 {
+            TransientKind::Overshoot
+        } else {
+            TransientKind::Undershoot
+        },
+        steady_friction_ratio: steady_friction,
+        initial_over_steady_friction,
+        significant_peak: ratio > 1.0 && initial_over_steady_friction > 1.0 + PEAK_THRESHOLD,
+        relaxation_time_s: relaxation_time(scales.tau_s, steady),
+    })
 }
 
 /// How the paper's experiment (MODEL.md §8, "static hold then slide") starts sliding.

@@ -165,7 +165,8 @@ fn evolve_samples(
     }
     // Phase 1: exactly circular below `circular_below` (needed to leave ā = 0).
     let limit = model.circular_below(pe0);
-    let mut out = vec![f64::NAN; t_bar.len()];
+    // a sample's radius, once one of the phases has computed it
+    let mut out: Vec<Option<f64>> = vec![None; t_bar.len()];
     let mut ode_start_abar = abar_start;
     let mut ode_start_time = 0.0;
     let starts_singular = abar_start < 1e-3;
@@ -179,6 +180,15 @@ fn evolve_samples(
         stats.closed_form_samples = t_bar.len();
         return Ok((out, stats));
     }
+    let done = |out: Vec<Option<f64>>, stats| {
+        let abar: Option<Vec<f64>> = out.into_iter().collect();
+        abar.map(|a| (a, stats))
+            .ok_or_else(|| ModelError::Integration {
+                pe0,
+                abar: abar_start,
+                reason: "a sample time was left without a radius".into(),
+            })
+    };
     if (config.use_closed_forms || starts_singular) && abar_start < limit.min(1.0) {
         let switch = if limit >= 1.0 { f64::INFINITY } else { limit };
         let time_to_switch = if switch.is_finite() {
@@ -188,12 +198,12 @@ fn evolve_samples(
         };
         for (o, &t) in out.iter_mut().zip(t_bar) {
             if t <= time_to_switch {
-                *o = indentation_radius_from(abar_start, t)?;
+                *o = Some(indentation_radius_from(abar_start, t)?);
                 stats.closed_form_samples += 1;
             }
         }
         if time_to_switch.is_infinite() {
-            return Ok((out, stats));
+            return done(out, stats);
         }
         ode_start_abar = switch;
         ode_start_time = time_to_switch;
@@ -207,11 +217,11 @@ fn evolve_samples(
     let pending: Vec<(usize, f64)> = t_bar
         .iter()
         .enumerate()
-        .filter(|(i, _)| out[*i].is_nan())
+        .filter(|(i, _)| out[*i].is_none())
         .map(|(i, &t)| (i, t - ode_start_time))
         .collect();
     if pending.is_empty() {
-        return Ok((out, stats));
+        return done(out, stats);
     }
     let mut eval_times: Vec<f64> = Vec::with_capacity(pending.len());
     let mut at_start = Vec::new();
@@ -223,11 +233,11 @@ fn evolve_samples(
         }
     }
     for i in at_start {
-        out[i] = ode_start_abar;
+        out[i] = Some(ode_start_abar);
         stats.integrated_samples += 1;
     }
     if eval_times.is_empty() {
-        return Ok((out, stats));
+        return done(out, stats);
     }
     // diffsol wants strictly increasing output times: integrate the distinct ones.
     let mut distinct = eval_times.clone();
@@ -247,12 +257,12 @@ fn evolve_samples(
     let mut k = 0;
     for &(i, dt) in &pending {
         if dt > 0.0 {
-            out[i] = values[k];
+            out[i] = Some(values[k]);
             k += 1;
             stats.integrated_samples += 1;
         }
     }
-    Ok((out, stats))
+    done(out, stats)
 }
 
 /// `ā` at the strictly positive, increasing `times` from `abar0` at `t̄ = 0`: by the

@@ -268,6 +268,16 @@ impl From<crate::physics::derived::DomainError> for FreeError {
     }
 }
 
+impl From<crate::physics::edge::InvalidEdgeBand> for FreeError {
+    fn from(e: crate::physics::edge::InvalidEdgeBand) -> Self {
+        FreeError::InvalidConfig {
+            option: crate::physics::edge::InvalidEdgeBand::OPTION,
+            value: e.band,
+            expected: crate::physics::edge::InvalidEdgeBand::EXPECTED,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -12,7 +12,7 @@ impl FreeModel {
                 Problem::Steady { .. } => 0.0,
                 Problem::Rate { .. } => abar * abar_dot,
             },
-            depth: self.config.edge_band / abar,
+            depth: self.config.edge.depth(abar),
         }
     }
 

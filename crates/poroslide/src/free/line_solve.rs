@@ -64,7 +64,7 @@ impl FreeModel {
             let dense = self.dense_of(&mut s);
             // (The pinned offset is the contour scope's; the axis scope keeps the
             // secant's rule, an offset only where the dense minimum is negative.)
-            let no_offset_above = if self.config.edge_scope == EdgeScope::Contour {
+            let no_offset_above = if self.config.edge.scope == EdgeScope::Contour {
                 OFFSET_GOAL - PIN_TOLERANCE
             } else {
                 -OFFSET_TARGET

@@ -39,7 +39,7 @@ impl FreeModel {
 
     pub(super) fn dense_count(&self, line: &ContourLine) -> usize {
         let m = self.config.check_samples;
-        if self.config.edge_scope == EdgeScope::Axis {
+        if self.config.edge.scope == EdgeScope::Axis {
             3
         } else if line.is_circle() {
             4 * m + 2
@@ -52,7 +52,7 @@ impl FreeModel {
     /// node interval (`nodes`: the line's node angles), then π.
     pub(super) fn dense_angle_at(&self, line: &ContourLine, nodes: &[f64], i: usize) -> f64 {
         let m = self.config.check_samples;
-        if self.config.edge_scope == EdgeScope::Axis {
+        if self.config.edge.scope == EdgeScope::Axis {
             return if i == 0 { 0.0 } else { PI };
         }
         if i <= 4 * m {
@@ -133,7 +133,7 @@ impl FreeModel {
         joint: bool,
         buf: &mut Vec<f64>,
     ) -> DVector<f64> {
-        if self.config.edge_scope == EdgeScope::Contour {
+        if self.config.edge.scope == EdgeScope::Contour {
             return self.residuals_and_depths(e, c, joint, buf).0;
         }
         let r = self.arc_residuals(e, c, buf);
@@ -145,7 +145,7 @@ impl FreeModel {
         let td = e.line.detachment_angle();
         let mut out = DVector::zeros(r.len() + 1);
         out[0] = FOOTPRINT_WEIGHT
-            * if self.config.edge_scope == EdgeScope::Axis {
+            * if self.config.edge.scope == EdgeScope::Axis {
                 td - self.axis_detach(e)
             } else {
                 self.ray(e, td, bs, buf) - c
@@ -163,7 +163,7 @@ impl FreeModel {
         joint: bool,
         buf: &mut Vec<f64>,
     ) -> (DVector<f64>, Option<Vec<f64>>) {
-        if self.config.edge_scope == EdgeScope::Contour {
+        if self.config.edge.scope == EdgeScope::Contour {
             let (r, d) = self.residuals_and_depths(e, c, joint, buf);
             (r, Some(d))
         } else {
@@ -253,7 +253,7 @@ impl FreeModel {
         let bs = 2 * self.config.band_samples;
         let t = e.line.node_angles();
         let k = t.len() - 1;
-        if self.config.edge_scope == EdgeScope::Axis {
+        if self.config.edge.scope == EdgeScope::Axis {
             // Only the trailing edge binds: the arc recedes uniformly.
             let v = e.line.arc_values();
             let mut r = DVector::zeros(k);
@@ -284,7 +284,7 @@ impl FreeModel {
     pub(super) fn footprint_min(&self, e: &Eval, buf: &mut Vec<f64>) -> f64 {
         let bs = 2 * self.config.band_samples;
         let td = e.line.detachment_angle();
-        if self.config.edge_scope == EdgeScope::Axis {
+        if self.config.edge.scope == EdgeScope::Axis {
             return self.ray(e, 0.0, bs, buf);
         }
         let n = ((td / (PI / 180.0)).ceil() as usize).max(4);

@@ -60,10 +60,10 @@ use std::sync::Arc;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use crate::numerical::EdgeScope;
 use crate::numerics::{brent_min, LsStep};
 use crate::physics::circular::{circular_friction_ratio, indentation_rate};
 use crate::physics::derived;
+use crate::physics::edge::{EdgeCriterion, EdgeScope};
 
 mod error;
 mod evaluation;
@@ -105,11 +105,12 @@ pub struct FreeConfig {
     /// Gauss–Legendre points per panel (panels: between nodes, split where the line
     /// leaves the footprint). Default 8; ≥ 2.
     pub quadrature: usize,
-    /// Edge band `w̄` in units of `a0` (as the SI model). Default 0.01.
-    pub edge_band: f64,
-    /// Where the criterion is imposed. `Axis` only binds the cells at θ = 0 and π, so
-    /// the answer then depends on `K` (documented, not recommended).
-    pub edge_scope: EdgeScope,
+    /// The edge criterion (as the SI model's): band `edge_band` = 0.01 and scope
+    /// `edge_scope` = contour by default, written flat under those names. The axis
+    /// scope only binds the cells at θ = 0 and π, so the answer then depends on `K`
+    /// (documented, not recommended).
+    #[serde(flatten)]
+    pub edge: EdgeCriterion,
     /// Margin points per node interval of the free arc at which the criterion is
     /// imposed, in the least-squares sense: the node and `interval_points − 1` angles
     /// equally spaced inside the interval. 1 is node collocation, which admits
@@ -142,8 +143,7 @@ impl Default for FreeConfig {
             harmonics: 60,
             collocation_points: 0,
             quadrature: 8,
-            edge_band: 0.01,
-            edge_scope: EdgeScope::Contour,
+            edge: EdgeCriterion::default(),
             interval_points: 3,
             band_samples: 5,
             check_samples: 48,
@@ -188,9 +188,7 @@ impl FreeConfig {
         if !(2..=64).contains(&self.quadrature) {
             return bad("quadrature", self.quadrature as f64, "2 ≤ quadrature ≤ 64");
         }
-        if !(self.edge_band.is_finite() && self.edge_band > 0.0 && self.edge_band <= 0.5) {
-            return bad("edge_band", self.edge_band, "finite 0 < edge_band ≤ 0.5");
-        }
+        self.edge.validate()?;
         if !(1..=16).contains(&self.interval_points) {
             return bad(
                 "interval_points",
@@ -548,15 +546,6 @@ impl FreeModel {
         Ok(Self { config, kernels })
     }
 
-    /// The same resolution with another edge criterion (band `w̄`, scope).
-    pub fn with_edge(&self, edge_band: f64, edge_scope: EdgeScope) -> Result<Self, FreeError> {
-        Self::new(FreeConfig {
-            edge_band,
-            edge_scope,
-            ..self.config.clone()
-        })
-    }
-
     /// The configuration in use.
     pub fn config(&self) -> &FreeConfig {
         &self.config
@@ -635,7 +624,7 @@ impl FreeModel {
         let params = Params {
             a: state.abar * state.pe0,
             b: state.abar * state.abar_dot,
-            depth: self.config.edge_band / state.abar,
+            depth: self.config.edge.depth(state.abar),
         };
         self.dense_margin_of(&state.line, &state.alpha, &state.beta, params)
     }
@@ -684,7 +673,7 @@ impl FreeModel {
         let a = abar * pe0;
         let c = ((1.0 + 2.0 * b) / a).clamp(0.05, 0.95);
         let td = (-c).acos();
-        let depth = self.config.edge_band / abar;
+        let depth = self.config.edge.depth(abar);
         let eps = (depth * (a - 1.0 - 2.0 * b) / (1.0 + 2.0 * b)).clamp(1e-6, 0.2);
         let k = self.config.nodes;
         let arc: Vec<f64> = (1..=k)

@@ -25,7 +25,7 @@ impl FreeModel {
         jac0: Option<&DMatrix<f64>>,
     ) -> Result<Solution, LineFailure> {
         let mut buf = Vec::new();
-        if start.line.is_circle() || self.config.edge_scope != EdgeScope::Contour {
+        if start.line.is_circle() || self.config.edge.scope != EdgeScope::Contour {
             return Err(LineFailure::PinNeedsFreeArc);
         }
         let line_of = |x: &DVector<f64>| ContourLine::new(x[0], &x.as_slice()[1..]);

@@ -349,7 +349,7 @@ fn builtin_hints_do_not_change_answers() {
     }
     // another configuration has no built-in hints (their lines are the default's)
     let other = FreeModel::new(FreeConfig {
-        edge_band: 0.02,
+        edge: EdgeCriterion::new(0.02, EdgeScope::Contour),
         ..FreeConfig::default()
     })
     .unwrap();

@@ -6,7 +6,6 @@ use std::sync::Arc;
 
 use super::RateWorkspace;
 use super::{check_peclet, check_state, ContactModel, ContactState, ModelError, ModelSpec};
-use crate::numerical::EdgeScope;
 use crate::numerical::NumericalModel;
 use crate::physics::approximate::{
     approximate_friction_ratio, approximate_radius_ratio, relaxation_time,
@@ -15,6 +14,7 @@ use crate::physics::circular::{
     circular_friction_ratio, indentation_radius_from, indentation_rate,
 };
 use crate::physics::derived::CIRCLE_DISSIPATION;
+use crate::physics::edge::EdgeCriterion;
 
 /// The circular model (MODEL.md section 5): `ā` follows the indentation law P29
 /// whatever the sliding, friction from P36. Valid for `Pe0 ≤ 1`.
@@ -179,14 +179,10 @@ impl ContactModel for ApproximateModel {
         Ok(Self::state(pe0, abar, target, abar_dot))
     }
 
-    fn with_edge(
-        &self,
-        edge_band: f64,
-        edge_scope: EdgeScope,
-    ) -> Result<Arc<dyn ContactModel>, ModelError> {
+    fn with_edge(&self, edge: EdgeCriterion) -> Result<Arc<dyn ContactModel>, ModelError> {
         match &self.steady {
             SteadySource::Model(m) => Ok(Arc::new(ApproximateModel::new(SteadySource::Model(
-                Arc::new(m.with_edge(edge_band, edge_scope)?),
+                Arc::new(m.with_edge(edge)?),
             )))),
             SteadySource::Given { .. } => Err(ModelError::NoEdgeCriterion {
                 model: "approximate with a given steady radius",

@@ -5,9 +5,10 @@ use std::sync::Arc;
 
 use super::{check_peclet, check_state, ContactModel, ContactState, ModelError, ModelSpec};
 use super::{near_rate_hint, RateWorkspace};
+use crate::free::FreeConfig;
 use crate::free::{FreeModel, FreeState};
-use crate::numerical::EdgeScope;
 use crate::physics::circular::circle_admissible_below;
+use crate::physics::edge::EdgeCriterion;
 
 /// Points per warm-started chain of a free-line sweep: longer than the SI model's,
 /// because the first point of a chain is a cold solve (continuation from the circle,
@@ -80,12 +81,12 @@ impl ContactModel for FreeModel {
         Ok(FreeModel::steady(self, pe0)?.abar)
     }
 
-    fn with_edge(
-        &self,
-        edge_band: f64,
-        edge_scope: EdgeScope,
-    ) -> Result<Arc<dyn ContactModel>, ModelError> {
-        Ok(Arc::new(FreeModel::with_edge(self, edge_band, edge_scope)?))
+    /// The same resolution with another edge criterion.
+    fn with_edge(&self, edge: EdgeCriterion) -> Result<Arc<dyn ContactModel>, ModelError> {
+        Ok(Arc::new(FreeModel::new(FreeConfig {
+            edge,
+            ..self.config().clone()
+        })?))
     }
 
     fn sweep_chain(&self) -> usize {

@@ -24,8 +24,9 @@ pub use spec::ModelSpec;
 pub use state::ContactState;
 
 use crate::free::{FreeError, FreeState};
-use crate::numerical::{EdgeScope, RateState, SolverError, SteadyState};
+use crate::numerical::{RateState, SolverError, SteadyState};
 use crate::physics::circular::CircularError;
+use crate::physics::edge::EdgeCriterion;
 
 /// A model could not produce the state of the contact.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -183,15 +184,11 @@ pub trait ContactModel: Send + Sync + std::fmt::Debug {
         None
     }
 
-    /// The same model with another edge criterion (band `w̄` in units of `a0`, scope;
-    /// MODEL.md §7 item 3), what a fit of the edge band varies. Closed forms have
-    /// none: [`ModelError::NoEdgeCriterion`].
-    fn with_edge(
-        &self,
-        edge_band: f64,
-        edge_scope: EdgeScope,
-    ) -> Result<Arc<dyn ContactModel>, ModelError> {
-        let _ = (edge_band, edge_scope);
+    /// The same model with another edge criterion (MODEL.md §7 item 3), what a fit
+    /// of the edge band varies. Closed forms have none:
+    /// [`ModelError::NoEdgeCriterion`].
+    fn with_edge(&self, edge: EdgeCriterion) -> Result<Arc<dyn ContactModel>, ModelError> {
+        let _ = edge;
         Err(ModelError::NoEdgeCriterion { model: self.name() })
     }
 

@@ -4,8 +4,9 @@ use std::sync::Arc;
 
 use super::{check_peclet, check_state, ContactModel, ContactState, ModelError, ModelSpec};
 use super::{near_rate_hint, RateWorkspace};
-use crate::numerical::{EdgeScope, NumericalModel, RateState, SteadyState};
+use crate::numerical::{NumericalModel, RateState, SteadyState};
 use crate::physics::circular::circle_admissible_below;
+use crate::physics::edge::EdgeCriterion;
 
 /// The numerical non-circular model (MODEL.md section 7): `ā̇(ā; Pe0)` from the force
 /// balance on the least asymmetric admissible contact shape.
@@ -62,14 +63,8 @@ impl ContactModel for NumericalModel {
         Ok(NumericalModel::steady(self, pe0)?.abar)
     }
 
-    fn with_edge(
-        &self,
-        edge_band: f64,
-        edge_scope: EdgeScope,
-    ) -> Result<Arc<dyn ContactModel>, ModelError> {
-        Ok(Arc::new(NumericalModel::with_edge(
-            self, edge_band, edge_scope,
-        )?))
+    fn with_edge(&self, edge: EdgeCriterion) -> Result<Arc<dyn ContactModel>, ModelError> {
+        Ok(Arc::new(NumericalModel::with_edge(self, edge)?))
     }
 }
 

@@ -8,7 +8,8 @@ use serde::{Deserialize, Serialize};
 use super::closed_form::{ApproximateModel, CircularModel, SteadySource};
 use super::{ContactModel, ModelError};
 use crate::free::{FreeConfig, FreeModel};
-use crate::numerical::{EdgeScope, NumericalConfig, NumericalModel};
+use crate::numerical::{NumericalConfig, NumericalModel};
+use crate::physics::edge::EdgeCriterion;
 
 /// A contact model and its settings (MODEL.md §5–§7, §10). Serialized with its
 /// `kind` beside the fields of its configuration:
@@ -66,16 +67,14 @@ impl ModelSpec {
         }
     }
 
-    /// The edge criterion (band `w̄` in units of `a0`, scope) of the model's shape
-    /// solver (MODEL.md §7 item 3, §10); `None` for the closed forms.
-    pub fn edge(&self) -> Option<(f64, EdgeScope)> {
+    /// The edge criterion of the model's shape solver (MODEL.md §7 item 3, §10);
+    /// `None` for the closed forms.
+    pub fn edge(&self) -> Option<EdgeCriterion> {
         match self {
             ModelSpec::Circular => None,
-            ModelSpec::Approximate { steady_abar, si } => steady_abar
-                .is_none()
-                .then_some((si.edge_band, si.edge_scope)),
-            ModelSpec::Si(c) => Some((c.edge_band, c.edge_scope)),
-            ModelSpec::Free(c) => Some((c.edge_band, c.edge_scope)),
+            ModelSpec::Approximate { steady_abar, si } => steady_abar.is_none().then_some(si.edge),
+            ModelSpec::Si(c) => Some(c.edge),
+            ModelSpec::Free(c) => Some(c.edge),
         }
     }
 
@@ -125,6 +124,47 @@ mod tests {
         assert_eq!(json["harmonics"], 60);
         assert!(serde_json::from_str::<ModelSpec>(r#"{"kind": "si", "harmonic": 3}"#).is_err());
         assert!(serde_json::from_str::<ModelSpec>(r#"{"kind": "elastic"}"#).is_err());
+    }
+
+    /// The edge criterion is one type in the configurations, read and written flat
+    /// under the names users write (`edge_band`, `edge_scope`), at their old place.
+    #[test]
+    fn the_edge_criterion_keeps_its_flat_names() {
+        use crate::physics::edge::EdgeScope;
+        let read = |text: &str| serde_json::from_str::<ModelSpec>(text);
+        let si =
+            read(r#"{"kind": "si", "harmonics": 24, "edge_band": 0.02, "edge_scope": "axis"}"#);
+        assert_eq!(
+            si.unwrap().edge(),
+            Some(EdgeCriterion::new(0.02, EdgeScope::Axis))
+        );
+        let free = read(r#"{"kind": "free", "nodes": 12, "edge_band": 0.015}"#).unwrap();
+        assert_eq!(
+            free.edge(),
+            Some(EdgeCriterion::new(0.015, EdgeScope::Contour))
+        );
+        let approx = read(r#"{"kind": "approximate", "si": {"edge_scope": "axis"}}"#).unwrap();
+        assert_eq!(
+            approx.edge(),
+            Some(EdgeCriterion::new(0.01, EdgeScope::Axis))
+        );
+        let written = serde_json::to_string(&ModelSpec::default()).unwrap();
+        assert_eq!(
+            written,
+            r#"{"kind":"si","harmonics":24,"collocation_points":150,"theta_quadrature":48,"edge_band":0.01,"edge_scope":"contour","zeta_min":0.2,"zeta_tolerance":1e-11,"contour_samples":16,"interpolate":true}"#
+        );
+        assert_eq!(read(&written).unwrap(), ModelSpec::default());
+        let free_written = serde_json::to_value(ModelSpec::Free(FreeConfig::default())).unwrap();
+        assert_eq!(free_written["edge_band"], 0.01);
+        assert_eq!(free_written["edge_scope"], "contour");
+        // unknown names are still refused, and the bad value of a choice too
+        for bad in [
+            r#"{"kind": "si", "edge_width": 0.02}"#,
+            r#"{"kind": "free", "edge": {"band": 0.02}}"#,
+            r#"{"kind": "si", "edge_scope": "everywhere"}"#,
+        ] {
+            assert!(read(bad).is_err(), "{bad}");
+        }
     }
 
     #[test]

@@ -3,29 +3,7 @@
 
 use super::*;
 
-/// Where the edge criterion (MODEL.md §7 item 3) is checked.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum EdgeScope {
-    /// Whole contact line `θ ∈ [0, π]` (default; MODEL.md's reading).
-    #[default]
-    Contour,
-    /// Sliding axis only: `θ = 0` and `θ = π`.
-    Axis,
-}
-
-impl FromStr for EdgeScope {
-    type Err = SolverError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "contour" => Ok(Self::Contour),
-            "axis" => Ok(Self::Axis),
-            _ => Err(SolverError::UnknownEdgeScope {
-                given: s.to_string(),
-            }),
-        }
-    }
-}
+pub use crate::physics::edge::{EdgeCriterion, EdgeScope};
 
 /// Discretization and criterion options of the numerical model (MODEL.md §7).
 ///
@@ -43,10 +21,10 @@ pub struct NumericalConfig {
     pub collocation_points: usize,
     /// Gauss–Legendre points per quarter `[0, π/2]`, `[π/2, π]`. Default 48; ≥ 4.
     pub theta_quadrature: usize,
-    /// Edge band width `w̄` in units of `a0` (MODEL.md §7 item 3). Default 0.01; ≥ 0.
-    pub edge_band: f64,
-    /// Where the edge criterion is checked. Default [`EdgeScope::Contour`].
-    pub edge_scope: EdgeScope,
+    /// The edge criterion (MODEL.md §7 item 3): band `edge_band` = 0.01 and scope
+    /// `edge_scope` = contour by default, written flat under those names.
+    #[serde(flatten)]
+    pub edge: EdgeCriterion,
     /// Smallest ζ searched; below it [`SolverError::NoAdmissibleShape`]. Default 0.2.
     pub zeta_min: f64,
     /// Absolute tolerance of the ζ root. Default 1e-11.
@@ -64,8 +42,7 @@ impl Default for NumericalConfig {
             harmonics: 24,
             collocation_points: 150,
             theta_quadrature: 48,
-            edge_band: 0.01,
-            edge_scope: EdgeScope::Contour,
+            edge: EdgeCriterion::default(),
             zeta_min: 0.2,
             zeta_tolerance: 1e-11,
             contour_samples: 16,
@@ -104,9 +81,7 @@ impl NumericalConfig {
                 "4 ≤ theta_quadrature ≤ 10000",
             );
         }
-        if !(self.edge_band.is_finite() && self.edge_band >= 0.0 && self.edge_band <= 0.5) {
-            return bad("edge_band", self.edge_band, "finite 0 ≤ edge_band ≤ 0.5");
-        }
+        self.edge.validate()?;
         if !(self.zeta_min.is_finite() && self.zeta_min >= 0.05 && self.zeta_min < 1.0) {
             return bad("zeta_min", self.zeta_min, "0.05 ≤ zeta_min < 1");
         }

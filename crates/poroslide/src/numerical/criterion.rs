@@ -112,7 +112,7 @@ impl NumericalModel {
         } else {
             0.0
         };
-        match (self.config.edge_scope, hint) {
+        match (self.config.edge.scope, hint) {
             (EdgeScope::Axis, _) => {
                 let m0 = self.ray_min(d, 0.0, Some(&self.sample_cos[..n1]), mp, buf);
                 let m1 = self.ray_min(d, PI, Some(&self.sample_cos[n1..2 * n1]), mp, buf);

@@ -94,3 +94,19 @@ impl From<crate::physics::derived::DomainError> for SolverError {
         }
     }
 }
+
+impl From<crate::physics::edge::UnknownEdgeScope> for SolverError {
+    fn from(e: crate::physics::edge::UnknownEdgeScope) -> Self {
+        SolverError::UnknownEdgeScope { given: e.given }
+    }
+}
+
+impl From<crate::physics::edge::InvalidEdgeBand> for SolverError {
+    fn from(e: crate::physics::edge::InvalidEdgeBand) -> Self {
+        SolverError::InvalidConfig {
+            option: crate::physics::edge::InvalidEdgeBand::OPTION,
+            value: e.band,
+            expected: crate::physics::edge::InvalidEdgeBand::EXPECTED,
+        }
+    }
+}

@@ -27,7 +27,6 @@
 use crate::numerics::brent_min;
 use crate::physics::derived;
 use std::f64::consts::PI;
-use std::str::FromStr;
 use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
@@ -47,7 +46,7 @@ mod table;
 #[cfg(test)]
 mod tests;
 
-pub use config::{EdgeScope, NumericalConfig};
+pub use config::{EdgeCriterion, EdgeScope, NumericalConfig};
 pub use error::SolverError;
 pub use states::{EdgeMargin, FieldGrid, FieldProfile, RateState, SteadyState};
 #[cfg(test)]
@@ -229,12 +228,11 @@ impl NumericalModel {
     }
 
     /// The same discretization (and so the same ζ table, not rebuilt) with another
-    /// edge criterion: band `w̄` and scope (MODEL.md §7 item 3). What a fit of the
-    /// band uses at every residual evaluation.
-    pub fn with_edge(&self, edge_band: f64, edge_scope: EdgeScope) -> Result<Self, SolverError> {
+    /// edge criterion (MODEL.md §7 item 3). What a fit of the band uses at every
+    /// residual evaluation.
+    pub fn with_edge(&self, edge: EdgeCriterion) -> Result<Self, SolverError> {
         let config = NumericalConfig {
-            edge_band,
-            edge_scope,
+            edge,
             ..self.config.clone()
         };
         config.validate()?;
@@ -247,7 +245,7 @@ impl NumericalModel {
     }
 
     fn set_samples(&mut self) {
-        self.samples = match self.config.edge_scope {
+        self.samples = match self.config.edge.scope {
             EdgeScope::Axis => vec![0.0, PI],
             EdgeScope::Contour => {
                 let j = self.config.contour_samples;

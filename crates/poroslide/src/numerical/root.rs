@@ -188,7 +188,7 @@ impl NumericalModel {
             }
             (_, r) => r?,
         };
-        if self.config.edge_scope == EdgeScope::Contour && root.zeta < 1.0 {
+        if self.config.edge.scope == EdgeScope::Contour && root.zeta < 1.0 {
             if data.zeta != root.zeta {
                 self.shape_data(root.zeta, data).map_err(RootErr::Solver)?;
             }

@@ -42,7 +42,7 @@ impl NumericalModel {
         warm: Option<Warm>,
     ) -> Result<SteadyState, SolverError> {
         check_pe0(pe0)?;
-        let w = self.config.edge_band;
+        let w = self.config.edge.band;
         let mut data = self.empty_data();
         let mut buf = vec![0.0; self.config.harmonics + 5];
         let no_radius = SolverError::RootNotConverged {
@@ -175,7 +175,7 @@ impl NumericalModel {
     ) -> Result<RateState, SolverError> {
         check_pe0(pe0)?;
         derived::check_radius(abar)?;
-        let w = self.config.edge_band;
+        let w = self.config.edge.band;
         let mut data = self.empty_data();
         let mut buf = vec![0.0; self.config.harmonics + 5];
         let circular = crate::physics::circular::circle_admissible(abar, pe0);
@@ -265,7 +265,7 @@ impl NumericalModel {
                 let mp = MarginParams {
                     a: abar * pe0,
                     b: abar * abar_dot,
-                    depth: self.config.edge_band / abar,
+                    depth: self.config.edge.depth(abar),
                 };
                 let (margin, binding_angle) = self.margin(&data, mp, None, &mut buf);
                 Ok(EdgeMargin {
@@ -294,7 +294,7 @@ impl NumericalModel {
         let mp = MarginParams {
             a: abar * pe0,
             b: abar * abar_dot,
-            depth: self.config.edge_band / abar,
+            depth: self.config.edge.depth(abar),
         };
         let (margin, binding_angle) = self.margin(&data, mp, None, &mut buf);
         Ok(EdgeMargin {

@@ -2,6 +2,7 @@
 
 use super::*;
 use proptest::prelude::*;
+use std::f64::consts::FRAC_PI_2;
 use std::sync::OnceLock;
 
 fn model() -> &'static NumericalModel {
@@ -20,14 +21,6 @@ fn send_sync() {
 }
 
 #[test]
-fn edge_scope_parse_and_default() {
-    assert_eq!(EdgeScope::default(), EdgeScope::Contour);
-    assert_eq!("Axis".parse::<EdgeScope>().unwrap(), EdgeScope::Axis);
-    assert_eq!("contour".parse::<EdgeScope>().unwrap(), EdgeScope::Contour);
-    assert!("rim".parse::<EdgeScope>().is_err());
-}
-
-#[test]
 fn config_validation() {
     assert!(NumericalConfig::default().validate().is_ok());
     let bad = NumericalConfig {
@@ -42,12 +35,12 @@ fn config_validation() {
         })
     ));
     let bad = NumericalConfig {
-        edge_band: f64::NAN,
+        edge: EdgeCriterion::new(f64::NAN, EdgeScope::Contour),
         ..Default::default()
     };
     assert!(NumericalModel::new(bad).is_err());
     let bad = NumericalConfig {
-        edge_band: -0.1,
+        edge: EdgeCriterion::new(-0.1, EdgeScope::Contour),
         ..Default::default()
     };
     assert!(bad.validate().is_err());
@@ -239,7 +232,7 @@ fn fields_are_finite_and_consistent() {
 #[test]
 fn axis_scope_is_less_restrictive() {
     let axis = NumericalModel::new(NumericalConfig {
-        edge_scope: EdgeScope::Axis,
+        edge: EdgeCriterion::new(0.01, EdgeScope::Axis),
         ..Default::default()
     })
     .unwrap();
@@ -559,19 +552,22 @@ fn with_edge_reuses_the_table() {
         ..NumericalConfig::default()
     })
     .unwrap();
-    let other = base.with_edge(0.02, EdgeScope::Axis).unwrap();
+    let other = base
+        .with_edge(EdgeCriterion::new(0.02, EdgeScope::Axis))
+        .unwrap();
     assert!(Arc::ptr_eq(
         base.table.as_ref().unwrap(),
         other.table.as_ref().unwrap()
     ));
     let scratch = NumericalModel::new(NumericalConfig {
-        edge_band: 0.02,
-        edge_scope: EdgeScope::Axis,
+        edge: EdgeCriterion::new(0.02, EdgeScope::Axis),
         ..base.config().clone()
     })
     .unwrap();
     assert_eq!(other.steady(6.0).unwrap(), scratch.steady(6.0).unwrap());
-    assert!(base.with_edge(-1.0, EdgeScope::Axis).is_err());
+    assert!(base
+        .with_edge(EdgeCriterion::new(-1.0, EdgeScope::Axis))
+        .is_err());
 }
 
 proptest! {

@@ -176,7 +176,12 @@ mod tests {
             assert_eq!(lift(abar, pe0, 0.0), 0.0);
             assert_relative_eq!(elastic_load(abar, FRAC_PI_2), FRAC_PI_2 * abar.powi(4));
         }
-        assert_relative_eq!(steady_radius(FRAC_PI_2, 0.0, 0.7).unwrap(), 1.0);
+        // (the Newton iteration stops on a relative step of 1e-15: a few ulps)
+        assert_relative_eq!(
+            steady_radius(FRAC_PI_2, 0.0, 0.7).unwrap(),
+            1.0,
+            max_relative = 1e-14
+        );
     }
 
     /// The steady radius solves its force balance, from any guess, with lift of

@@ -172,7 +172,7 @@ impl CampaignFile {
         }
         let mut numerical = crate::NumericalConfig::default();
         if let Some(w) = self.edge_band {
-            numerical.edge_band = limits::EDGE_BAND
+            numerical.edge.band = limits::EDGE_BAND
                 .check(w)
                 .map_err(|e| SchemaError::at(root.key("edge_band"), format!("edge_band: {e}")))?;
         }

@@ -9,6 +9,7 @@
 //! first optimum — the RMS residual of the block found by the first. The reported
 //! covariance is that of the second solve.
 
+use crate::physics::edge::EdgeCriterion;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
@@ -530,7 +531,7 @@ fn starting_point(
         (Parameter::Mobility, start.1),
     ];
     if options.fit_edge_band {
-        let Some((band, _)) = options.model.edge() else {
+        let Some(EdgeCriterion { band, .. }) = options.model.edge() else {
             return Err(FitError::Input {
                 file: label.to_string(),
                 message: format!("the {} model has no edge band to fit", options.model.name()),

@@ -3,6 +3,7 @@
 //! friction parameters' start and their separability.
 
 use super::*;
+use crate::physics::edge::EdgeCriterion;
 
 pub(super) struct Block {
     pub(super) run: usize,
@@ -180,9 +181,9 @@ impl CampaignProblem<'_> {
         let film = Film::new(self.options.thickness_m, p.modulus, p.mobility)
             .map_err(|e| all(e.to_string()))?;
         let model = match (p.edge_band, self.options.model.edge()) {
-            (Some(band), Some((_, scope))) => self
+            (Some(band), Some(edge)) => self
                 .shared_model
-                .with_edge(band, scope)
+                .with_edge(EdgeCriterion { band, ..edge })
                 .map_err(|e| all(e.to_string()))?,
             _ => self.shared_model.clone(),
         };
