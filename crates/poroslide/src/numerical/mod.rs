@@ -308,9 +308,9 @@ impl NumericalModel {
             lift_integral: d.l,
             indentation_integral: d.k,
             area: area_exact(zeta),
-            dissipation_integral: d.i.unwrap_or(f64::NAN),
-            residual_adv: f64::NAN,
-            residual_ind: f64::NAN,
+            dissipation_integral: self.dissipation_of(&d),
+            residual_adv: None,
+            residual_ind: None,
             alpha: d.alpha,
             beta: d.beta,
         })

@@ -87,10 +87,12 @@ pub struct ContactShape {
     pub area: f64,
     /// Dissipation integral `I(ζ) = ∬ |r̄² cosθ g_adv| dr̄ dθ` (P27; `π/12` for a circle).
     pub dissipation_integral: f64,
-    /// Largest contour residual `max |g_adv|` at the collocation points.
-    pub residual_adv: f64,
-    /// Largest contour residual `max |g_ind|` at the collocation points.
-    pub residual_ind: f64,
+    /// Largest contour residual `max |g_adv|` at the collocation points; `None` for a
+    /// shape interpolated from the ζ table, which keeps no residuals.
+    pub residual_adv: Option<f64>,
+    /// Largest contour residual `max |g_ind|` at the collocation points; `None` as
+    /// `residual_adv`.
+    pub residual_ind: Option<f64>,
 }
 
 impl ContactShape {
@@ -105,8 +107,8 @@ impl ContactShape {
             indentation_integral: PI,
             area: PI,
             dissipation_integral: PI / 12.0,
-            residual_adv: 0.0,
-            residual_ind: 0.0,
+            residual_adv: Some(0.0),
+            residual_ind: Some(0.0),
         }
     }
 
@@ -489,8 +491,8 @@ impl ShapeSolver {
             indentation_integral: k,
             area: area_exact(zeta),
             dissipation_integral,
-            residual_adv: ra,
-            residual_ind: ri,
+            residual_adv: Some(ra),
+            residual_ind: Some(ri),
             alpha,
             beta,
         })
