@@ -22,7 +22,11 @@ def test_model_objects_read_and_write_the_library_settings():
     assert approx.steady_abar == 0.9 and approx.si["harmonics"] == 24
     assert ps.ApproximateModel(si=ps.SIModel(edge_band=0.02)).si["edge_band"] == 0.02
     assert ps.CircularModel().to_dict() == {"kind": "circular"}
-    for m in (si, free, approx, ps.CircularModel(), ps.SIModel(edge_scope="axis", edge_band=0.0)):
+    # one range of the edge band for every model (MODEL.md §7 item 3): 0 < w̄ ≤ 0.5
+    for model in (ps.SIModel, ps.FreeModel):
+        with pytest.raises(ps.InvalidInputError, match="edge_band"):
+            model(edge_band=0.0)
+    for m in (si, free, approx, ps.CircularModel(), ps.SIModel(edge_scope="axis", edge_band=0.005)):
         d = m.to_dict()
         back = ps.ModelSpec.from_dict(d)
         assert type(back) is type(m) and back == m and hash(back) == hash(m)
