@@ -12,9 +12,10 @@ use thiserror::Error;
 use crate::dynamics::sampling::sample_states;
 use crate::dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 use crate::interfacial::{InterfacialError, InterfacialFriction};
-use crate::model::{ContactModel, ModelError};
+use crate::model::{ContactModel, ContactState, ModelError};
 use crate::physics::approximate::relaxation_time;
 use crate::physics::circular::indentation_time;
+use crate::physics::derived;
 use crate::physics::parameters::{positive, ContactSetup, ParameterError, Scales, THIN_FILM_LIMIT};
 
 /// A protocol that cannot be run.
@@ -442,14 +443,7 @@ impl Protocol {
         friction: Option<&InterfacialFriction>,
     ) -> Result<ProtocolReport, ProtocolError> {
         self.validate()?;
-        let total = self.total_duration_s();
-        let increasing = times_s.windows(2).all(|w| w[1] >= w[0]);
-        let in_range = times_s
-            .iter()
-            .all(|t| t.is_finite() && *t >= 0.0 && *t <= total * (1.0 + 1e-12));
-        if !(increasing && in_range) {
-            return Err(ProtocolError::SampleTimes { total_s: total });
-        }
+        check_sample_times(times_s, self.total_duration_s())?;
         let sliding_start = self.sliding_start_s().unwrap_or(0.0);
         let mut report = ProtocolReport {
             model: model.name().to_string(),
@@ -480,23 +474,7 @@ impl Protocol {
             }
             let scales: Scales = setup.scales();
             let pe0 = scales.peclet(segment.velocity_m_per_s);
-            let thinness = setup.film().thickness_m() / scales.a0_m;
-            if thinness > THIN_FILM_LIMIT {
-                warn(
-                    format!(
-                        "the film is not thin compared to the contact: e0/a0 = {thinness:.3} > {THIN_FILM_LIMIT} at F = {} N",
-                        setup.load_n()
-                    ),
-                    &mut report.warnings,
-                );
-            }
-            // the tension of the steady state the segment slides towards
-            if let Some(text) =
-                crate::model::steady_cavitation_warning(model, pe0, Some(scales.pressure_scale_pa))
-            {
-                warn(text, &mut report.warnings);
-            }
-            if let Some(w) = model.validity_warning(pe0) {
+            for w in segment_warnings(model, &setup, &scales, pe0) {
                 warn(w, &mut report.warnings);
             }
             let model_error = |source: ModelError| ProtocolError::Model {
@@ -510,19 +488,21 @@ impl Protocol {
             }
             let end = start + segment.duration_s;
             let abar_start = radius / scales.a0_m;
-            let area0 = std::f64::consts::PI * scales.a0_m * scales.a0_m;
             // Ft/F of a state under the friction law in use (MODEL.md §11)
-            let whole = |r: &crate::model::ContactState| -> Result<f64, ModelError> {
-                let ratio = r.friction()?;
-                Ok(match friction {
-                    None => ratio,
-                    Some(law) => law.friction_ratio(
+            let of_state = |ratio: f64, area_ratio: f64| {
+                friction.map(|law| {
+                    law.of_state(
                         ratio,
-                        r.area_ratio * area0,
+                        area_ratio,
+                        scales.a0_m,
                         segment.velocity_m_per_s,
                         setup.load_n(),
-                    ),
+                    )
                 })
+            };
+            let whole = |r: &crate::model::ContactState| -> Result<f64, ModelError> {
+                let ratio = r.friction()?;
+                Ok(of_state(ratio, r.area_ratio).map_or(ratio, |f| f.ft_over_f))
             };
             // samples in [start, end), and the final end in the last timed segment
             let mut offsets = Vec::new();
@@ -566,20 +546,14 @@ impl Protocol {
             for (k, (&abar, state)) in abars.iter().zip(&states).enumerate() {
                 let t = times_s[first_sample + k];
                 let ft_over_f = state.ft_over_f;
-                let area = state.area_ratio * area0;
+                let with_law = of_state(ft_over_f, state.area_ratio);
+                let area = with_law.map_or_else(
+                    || derived::contact_area_m2(state.area_ratio, scales.a0_m),
+                    |f| f.contact_area_m2,
+                );
                 // with a law: the whole Ft/F, and the two parts in newtons
-                let (whole_ratio, split) = match friction {
-                    None => (ft_over_f, None),
-                    Some(law) => (
-                        law.friction_ratio(
-                            ft_over_f,
-                            area,
-                            segment.velocity_m_per_s,
-                            setup.load_n(),
-                        ),
-                        Some(law.split(ft_over_f * setup.load_n(), area, segment.velocity_m_per_s)),
-                    ),
-                };
+                let whole_ratio = with_law.map_or(ft_over_f, |f| f.ft_over_f);
+                let split = with_law.map(|f| f.split);
                 report.samples.push(Sample {
                     t_sli_s: if sliding_start == 0.0 {
                         t
@@ -604,41 +578,92 @@ impl Protocol {
                 });
             }
             if segment.kind == SegmentKind::Slide {
-                let steady = model.steady_abar(pe0).map_err(model_error)?;
-                let steady_state = model.rate(steady, pe0).map_err(model_error)?;
-                let initial_friction = if abar_start > 0.0 {
-                    whole(&model.rate(abar_start, pe0).map_err(model_error)?)
-                        .map_err(model_error)?
-                } else {
-                    0.0
-                };
-                let ratio = abar_start / steady;
-                let steady_friction = whole(&steady_state).map_err(model_error)?;
-                let initial_over_steady_friction = initial_friction / steady_friction;
-                report.transients.push(Transient {
-                    segment: index,
-                    pe0,
-                    initial_radius_m: radius,
-                    steady_radius_m: steady * scales.a0_m,
-                    kind: if (ratio - 1.0).abs() <= 1e-9 {
-                        TransientKind::Steady
-                    } else if ratio > 1.0 {
-                        TransientKind::Overshoot
-                    } else {
-                        TransientKind::Undershoot
-                    },
-                    steady_friction_ratio: steady_friction,
-                    initial_over_steady_friction,
-                    significant_peak: ratio > 1.0
-                        && initial_over_steady_friction > 1.0 + PEAK_THRESHOLD,
-                    relaxation_time_s: relaxation_time(scales.tau_s, steady),
-                });
+                let at = (index, pe0, &scales);
+                let transient = slide_transient(model, at, (abar_start, radius), &whole);
+                report.transients.push(transient.map_err(model_error)?);
             }
             radius = abars[abars.len() - 1] * scales.a0_m;
             start = end;
         }
         Ok(report)
     }
+}
+
+/// The samples' times are increasing and inside the protocol's `total_s`.
+fn check_sample_times(times_s: &[f64], total_s: f64) -> Result<(), ProtocolError> {
+    let increasing = times_s.windows(2).all(|w| w[1] >= w[0]);
+    let in_range = times_s
+        .iter()
+        .all(|t| t.is_finite() && *t >= 0.0 && *t <= total_s * (1.0 + 1e-12));
+    if increasing && in_range {
+        Ok(())
+    } else {
+        Err(ProtocolError::SampleTimes { total_s })
+    }
+}
+
+/// What a segment at `pe0` on `setup` warns of: a film not thin against the contact,
+/// the regime where the paper observed cavitation, and the model's own validity.
+fn segment_warnings(
+    model: &dyn ContactModel,
+    setup: &ContactSetup,
+    scales: &Scales,
+    pe0: f64,
+) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let thinness = setup.film().thickness_m() / scales.a0_m;
+    if thinness > THIN_FILM_LIMIT {
+        warnings.push(format!(
+            "the film is not thin compared to the contact: e0/a0 = {thinness:.3} > {THIN_FILM_LIMIT} at F = {} N",
+            setup.load_n()
+        ));
+    }
+    // the tension of the steady state the segment slides towards
+    warnings.extend(crate::model::steady_cavitation_warning(
+        model,
+        pe0,
+        Some(scales.pressure_scale_pa),
+    ));
+    warnings.extend(model.validity_warning(pe0));
+    warnings
+}
+
+/// The sliding transient of segment `index` at `pe0` starting from `abar_start`
+/// (radius `radius_m`): its steady state, kind and friction peak (MODEL.md §6, §8),
+/// `whole` giving the friction of a state under the law in use.
+fn slide_transient(
+    model: &dyn ContactModel,
+    (index, pe0, scales): (usize, f64, &Scales),
+    (abar_start, radius): (f64, f64),
+    whole: &dyn Fn(&ContactState) -> Result<f64, ModelError>,
+) -> Result<Transient, ModelError> {
+    let steady = model.steady_abar(pe0)?;
+    let steady_state = model.rate(steady, pe0)?;
+    let initial_friction = if abar_start > 0.0 {
+        whole(&model.rate(abar_start, pe0)?)?
+    } else {
+        0.0
+    };
+    let ratio = abar_start / steady;
+    let steady_friction = whole(&steady_state)?;
+    let initial_over_steady_friction = initial_friction / steady_friction;
+    Ok(Transient {
+        segment: index,
+        pe0,
+        initial_radius_m: radius,
+        steady_radius_m: steady * scales.a0_m,
+        kind: if (ratio - 1.0).abs() <= 1e-9 {
+            TransientKind::Steady
+        } else if ratio > 1.0 {
+            TransientKind::Overshoot
+        } else {
+            TransientKind::Undershoot
+        },
+        steady_friction_ratio: steady_friction,
+        initial_over_steady_friction,
+        significant_peak: ratio > 1.0 && initial_over_steady_friction > 1.0 + PEAK_THRESHOLD,
+        relaxation_time_s: relaxation_time(scales.tau_s, steady),
+    })
 }
 
 /// How the paper's experiment (MODEL.md §8, "static hold then slide") starts sliding.

@@ -60,9 +60,10 @@ use std::sync::Arc;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use crate::numerical::EdgeScope;
 use crate::numerics::{brent_min, LsStep};
 use crate::physics::circular::{circular_friction_ratio, indentation_rate};
+use crate::physics::derived;
+use crate::physics::edge::{EdgeCriterion, EdgeScope};
 
 mod error;
 mod evaluation;
@@ -104,11 +105,12 @@ pub struct FreeConfig {
     /// Gauss–Legendre points per panel (panels: between nodes, split where the line
     /// leaves the footprint). Default 8; ≥ 2.
     pub quadrature: usize,
-    /// Edge band `w̄` in units of `a0` (as the SI model). Default 0.01.
-    pub edge_band: f64,
-    /// Where the criterion is imposed. `Axis` only binds the cells at θ = 0 and π, so
-    /// the answer then depends on `K` (documented, not recommended).
-    pub edge_scope: EdgeScope,
+    /// The edge criterion (as the SI model's): band `edge_band` = 0.01 and scope
+    /// `edge_scope` = contour by default, written flat under those names. The axis
+    /// scope only binds the cells at θ = 0 and π, so the answer then depends on `K`
+    /// (documented, not recommended).
+    #[serde(flatten)]
+    pub edge: EdgeCriterion,
     /// Margin points per node interval of the free arc at which the criterion is
     /// imposed, in the least-squares sense: the node and `interval_points − 1` angles
     /// equally spaced inside the interval. 1 is node collocation, which admits
@@ -141,8 +143,7 @@ impl Default for FreeConfig {
             harmonics: 60,
             collocation_points: 0,
             quadrature: 8,
-            edge_band: 0.01,
-            edge_scope: EdgeScope::Contour,
+            edge: EdgeCriterion::default(),
             interval_points: 3,
             band_samples: 5,
             check_samples: 48,
@@ -187,9 +188,7 @@ impl FreeConfig {
         if !(2..=64).contains(&self.quadrature) {
             return bad("quadrature", self.quadrature as f64, "2 ≤ quadrature ≤ 64");
         }
-        if !(self.edge_band.is_finite() && self.edge_band > 0.0 && self.edge_band <= 0.5) {
-            return bad("edge_band", self.edge_band, "finite 0 < edge_band ≤ 0.5");
-        }
+        self.edge.validate()?;
         if !(1..=16).contains(&self.interval_points) {
             return bad(
                 "interval_points",
@@ -237,10 +236,11 @@ pub struct FreeState {
     pub abar: f64,
     /// `dā/dt̄` (0 in steady state).
     pub abar_dot: f64,
-    /// `Ft/F` (P28 over the actual contact).
-    pub friction_ratio: f64,
-    /// Dissipation integral `I` (P27).
-    pub dissipation_integral: f64,
+    /// `Ft/F` (P28 over the actual contact); `None` for a rate solved for `ā̇` only
+    /// (an ODE right-hand side, which skips the dissipation integral).
+    pub friction_ratio: Option<f64>,
+    /// Dissipation integral `I` (P27); `None` where `friction_ratio` is.
+    pub dissipation_integral: Option<f64>,
     /// `A/A0 = ā² Ā/π`.
     pub area_ratio: f64,
     /// `F̄_lift = ā⁵ Pe0 L` (units of `2F/π`).
@@ -522,15 +522,6 @@ impl FreeModel {
         Ok(Self { config, kernels })
     }
 
-    /// The same resolution with another edge criterion (band `w̄`, scope).
-    pub fn with_edge(&self, edge_band: f64, edge_scope: EdgeScope) -> Result<Self, FreeError> {
-        Self::new(FreeConfig {
-            edge_band,
-            edge_scope,
-            ..self.config.clone()
-        })
-    }
-
     /// The configuration in use.
     pub fn config(&self) -> &FreeConfig {
         &self.config
@@ -585,7 +576,7 @@ impl FreeModel {
     /// [`Self::rate_from`]; with `derived` false (an ODE right-hand side, which
     /// needs `ā̇` only) the dissipation integral, about as costly as the dense check,
     /// is skipped, so `friction_ratio` and `dissipation_integral` of a non-circular
-    /// state are NaN. Crate-private: such a state only serves as the next call's hint.
+    /// state are `None`. Crate-private: such a state only serves as the next call's hint.
     pub(crate) fn rate_impl(
         &self,
         abar: f64,
@@ -594,9 +585,7 @@ impl FreeModel {
         derived: bool,
     ) -> Result<FreeState, FreeError> {
         check_pe0(pe0)?;
-        if !(abar.is_finite() && abar > 0.0 && abar <= 10.0) {
-            return Err(FreeError::InvalidRadius { abar });
-        }
+        derived::check_radius(abar)?;
         if crate::physics::circular::circle_admissible(abar, pe0) {
             return Ok(self.circle_state(abar, pe0));
         }
@@ -611,7 +600,7 @@ impl FreeModel {
         let params = Params {
             a: state.abar * state.pe0,
             b: state.abar * state.abar_dot,
-            depth: self.config.edge_band / state.abar,
+            depth: self.config.edge.depth(state.abar),
         };
         self.dense_margin_of(&state.line, &state.alpha, &state.beta, params)
     }
@@ -632,11 +621,10 @@ impl FreeModel {
                 abar: prob.abar(),
                 failure,
             })?;
-        let mut st = self.state_of(prob, &e, 0, 1, true);
-        st.dense_margin = self
+        let dense = self
             .dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params)
             .0;
-        Ok(st)
+        Ok(self.state_of(prob, &e, (0, 1), dense, true))
     }
 
     fn problem_of(s: &FreeState) -> Problem {
@@ -661,7 +649,7 @@ impl FreeModel {
         let a = abar * pe0;
         let c = ((1.0 + 2.0 * b) / a).clamp(0.05, 0.95);
         let td = (-c).acos();
-        let depth = self.config.edge_band / abar;
+        let depth = self.config.edge.depth(abar);
         let eps = (depth * (a - 1.0 - 2.0 * b) / (1.0 + 2.0 * b)).clamp(1e-6, 0.2);
         let k = self.config.nodes;
         let arc: Vec<f64> = (1..=k)
@@ -681,11 +669,11 @@ impl FreeModel {
             pe0,
             abar,
             abar_dot: rate,
-            friction_ratio: circular_friction_ratio(abar, pe0),
-            dissipation_integral: PI / 12.0,
+            friction_ratio: Some(circular_friction_ratio(abar, pe0)),
+            dissipation_integral: Some(derived::CIRCLE_DISSIPATION),
             area_ratio: abar * abar,
             lift: 0.0,
-            elastic_load: FRAC_PI_2 * abar.powi(4),
+            elastic_load: derived::elastic_load(abar, FRAC_PI_2),
             front_radius_bar: abar,
             rear_radius_bar: abar,
             detachment_angle: PI,
@@ -727,9 +715,5 @@ impl FreeModel {
 }
 
 fn check_pe0(pe0: f64) -> Result<(), FreeError> {
-    if pe0.is_finite() && (0.0..=100.0).contains(&pe0) {
-        Ok(())
-    } else {
-        Err(FreeError::InvalidPeclet { pe0 })
-    }
+    Ok(derived::check_peclet(pe0)?)
 }

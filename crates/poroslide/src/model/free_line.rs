@@ -7,9 +7,9 @@ use super::{
     check_peclet, check_state, ContactField, ContactModel, ContactState, ModelError, ModelSpec,
 };
 use super::{near_rate_hint, RateWorkspace};
-use crate::free::{FreeError, FreeModel, FreeState};
-use crate::numerical::EdgeScope;
+use crate::free::{FreeConfig, FreeError, FreeModel, FreeState};
 use crate::physics::circular::circle_admissible_below;
+use crate::physics::edge::EdgeCriterion;
 
 /// Points per warm-started chain of a free-line sweep: longer than the SI model's,
 /// because the first point of a chain is a cold solve (continuation from the circle,
@@ -82,12 +82,12 @@ impl ContactModel for FreeModel {
         Ok(FreeModel::steady(self, pe0)?.abar)
     }
 
-    fn with_edge(
-        &self,
-        edge_band: f64,
-        edge_scope: EdgeScope,
-    ) -> Result<Arc<dyn ContactModel>, ModelError> {
-        Ok(Arc::new(FreeModel::with_edge(self, edge_band, edge_scope)?))
+    /// The same resolution with another edge criterion.
+    fn with_edge(&self, edge: EdgeCriterion) -> Result<Arc<dyn ContactModel>, ModelError> {
+        Ok(Arc::new(FreeModel::new(FreeConfig {
+            edge,
+            ..self.config().clone()
+        })?))
     }
 
     fn sweep_chain(&self) -> usize {
@@ -119,13 +119,12 @@ impl ContactModel for FreeModel {
 /// A free-line state as the model interface reports it: what the solver left
 /// undone (the friction of a rate solved for `ā̇` only) is `None`.
 fn free_state(s: &FreeState) -> ContactState {
-    let computed = |v: f64| v.is_finite().then_some(v);
     ContactState {
         pe0: s.pe0,
         abar: s.abar,
         zeta: s.line.radius(PI),
-        friction_ratio: computed(s.friction_ratio),
-        dissipation_integral: computed(s.dissipation_integral),
+        friction_ratio: s.friction_ratio,
+        dissipation_integral: s.dissipation_integral,
         area_ratio: s.area_ratio,
         lift: s.lift,
         elastic_load: s.elastic_load,

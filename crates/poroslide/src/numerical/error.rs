@@ -84,3 +84,29 @@ impl From<crate::series::SeriesError> for SolverError {
         }
     }
 }
+
+impl From<crate::physics::derived::DomainError> for SolverError {
+    fn from(e: crate::physics::derived::DomainError) -> Self {
+        use crate::physics::derived::DomainError;
+        match e {
+            DomainError::Peclet { pe0 } => SolverError::InvalidPeclet { pe0 },
+            DomainError::Radius { abar } => SolverError::InvalidRadius { abar },
+        }
+    }
+}
+
+impl From<crate::physics::edge::UnknownEdgeScope> for SolverError {
+    fn from(e: crate::physics::edge::UnknownEdgeScope) -> Self {
+        SolverError::UnknownEdgeScope { given: e.given }
+    }
+}
+
+impl From<crate::physics::edge::InvalidEdgeBand> for SolverError {
+    fn from(e: crate::physics::edge::InvalidEdgeBand) -> Self {
+        SolverError::InvalidConfig {
+            option: crate::physics::edge::InvalidEdgeBand::OPTION,
+            value: e.band,
+            expected: crate::physics::edge::InvalidEdgeBand::EXPECTED,
+        }
+    }
+}
