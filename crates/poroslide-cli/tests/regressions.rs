@@ -553,3 +553,41 @@ fn write_failures_and_long_values_read_as_one_short_line() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).len() < 600, "{}", stderr(&out).len());
 }
+
+/// A 38-point `steady` sweep used to differ from single `steady --pe0` solves by up
+/// to 5e-12 (SI) and 3e-7 (free line) in most rows, its chains being warm-started:
+/// each row of the sweep's JSON is now the single solve's state to the bit (only the
+/// `evaluations` counter differs), for both models.
+#[test]
+fn steady_sweep_rows_are_single_solves_bit_for_bit() {
+    let json = |args: &[&str]| -> serde_json::Value {
+        let out = run(args);
+        assert!(out.status.success(), "{args:?}: {}", stderr(&out));
+        serde_json::from_slice(&out.stdout).expect("JSON report")
+    };
+    for model in ["si", "free"] {
+        let sweep = json(&[
+            "steady", "--model", model, "--pe0", "1.5:20", "--points", "38", "--json",
+        ]);
+        let rows = sweep["states"].as_array().expect("states");
+        assert_eq!(rows.len(), 38);
+        // every fifth row, the ends included: single solves cost a process each
+        for row in rows.iter().step_by(5).chain(rows.last()) {
+            let pe0 = row["pe0"].as_f64().unwrap();
+            let single = json(&[
+                "steady",
+                "--model",
+                model,
+                "--pe0",
+                &format!("{pe0:?}"),
+                "--json",
+            ]);
+            let row = row.as_object().unwrap();
+            for (key, value) in row {
+                if key != "evaluations" {
+                    assert_eq!(Some(value), single.get(key), "{model}, Pe0 = {pe0}: {key}");
+                }
+            }
+        }
+    }
+}

@@ -59,6 +59,20 @@ fn benches(c: &mut Criterion) {
             }
         })
     });
+    // What `poroslide steady --model free --pe0 1.5:20 --points 200` and
+    // `ps.steady(np.linspace(1.5, 20, 200), model="free")` run: the model interface's
+    // sweep (each state with its dense check of the whole contour, chains in parallel).
+    let pes: Vec<f64> = (0..200).map(|i| 1.5 + 18.5 * i as f64 / 199.0).collect();
+    g.bench_function("steady_sweep_200_pe1.5-20_model_interface", |b| {
+        b.iter(|| {
+            poroslide::steady_sweep(
+                &m,
+                black_box(&pes),
+                &|| {},
+                &poroslide::Interrupt::default(),
+            )
+        })
+    });
     g.finish();
 }
 

@@ -186,9 +186,11 @@ fn point_from(
 /// [`ContactModel::sweep_chain`] points solved in parallel (rayon), and within a
 /// chain each solve is warm-started from the previous one
 /// ([`ContactModel::steady_with`] with one workspace per chain), which is what makes
-/// a sweep cheap. The answers therefore depend on the set of values only — not on
-/// their order, the number of threads or earlier calls — and differ from cold
-/// solves within the model's root tolerance. `progress` is called once per finished
+/// a sweep cheap. The answers depend on the set of values only — not on their
+/// order, the number of threads or earlier calls. The SI model's rows, and the free
+/// line's where its built-in hints reach (the default configuration), are the single
+/// solves bit for bit (only `evaluations` differs); elsewhere the free line's rows
+/// agree with single solves within its tolerance. `progress` is called once per finished
 /// point (from worker threads). Once `interrupt` is triggered, chains not yet
 /// started are skipped and their points are `Err(ModelError::Interrupted)` (a chain
 /// in progress finishes its current point; pass `&Interrupt::default()` for none).

@@ -744,6 +744,15 @@ impl FreeModel {
         Some(h)
     }
 
+    /// Whether a cold steady solve at `pe0` starts from a built-in hint within half
+    /// the table's spacing (the default configuration, `Pe0 ≤ 25.25`): it is then as
+    /// cheap as a warm start from a neighbouring state, and a sweep solves each point
+    /// from it, so that its rows are the single solves bit for bit.
+    pub(crate) fn has_near_builtin_steady_hint(&self, pe0: f64) -> bool {
+        self.builtin_steady_hint(pe0)
+            .is_some_and(|h| (h.pe0 - pe0).abs() <= 0.25)
+    }
+
     /// A state's pinned offset, for a warm start from it.
     fn offset_hint(h: &FreeState) -> Option<(f64, usize)> {
         h.pin.map(|p| (h.offset, p))

@@ -25,8 +25,13 @@ impl ContactModel for FreeModel {
         "free"
     }
 
-    /// Warm-started from the workspace's previous state where it is near in Pe0 (a
-    /// far hint costs more than it saves, and may lead astray); the steady state
+    /// Started as a single solve is, from the built-in hint nearest in Pe0, where
+    /// there is one within half its table's spacing (the default configuration up to
+    /// Pe0 = 25.25; 0.8 ms, as cheap as a warm start): a sweep's rows are then the
+    /// single solves bit for bit. Elsewhere warm-started from the workspace's previous
+    /// state where it is near in Pe0 (a cold solve there continues from the circle,
+    /// ~20 ms; a far hint costs more than it saves, and may lead astray), and the rows
+    /// agree with single solves within the solver's tolerance. The steady state
     /// carries the dense check of its whole contour (`dense_margin`, `binding_angle`).
     fn steady_with(
         &self,
@@ -34,10 +39,11 @@ impl ContactModel for FreeModel {
         workspace: &mut RateWorkspace,
     ) -> Result<ContactState, ModelError> {
         check_peclet(pe0)?;
-        let hint = workspace
-            .free
-            .as_deref()
-            .filter(|s| s.abar_dot == 0.0 && (s.pe0 - pe0).abs() <= 0.5 * pe0.max(1.0));
+        let hint = workspace.free.as_deref().filter(|s| {
+            !self.has_near_builtin_steady_hint(pe0)
+                && s.abar_dot == 0.0
+                && (s.pe0 - pe0).abs() <= 0.5 * pe0.max(1.0)
+        });
         let s = self.steady_from(pe0, hint)?;
         let (dense, binding) = self.dense_margin(&s);
         let mut state = free_state(&s);

@@ -49,7 +49,10 @@ pub struct NumericalConfig {
     pub edge_scope: EdgeScope,
     /// Smallest ζ searched; below it [`SolverError::NoAdmissibleShape`]. Default 0.2.
     pub zeta_min: f64,
-    /// Absolute tolerance of the ζ root. Default 1e-11.
+    /// Scale of the ζ root's search. Default 1e-11. The search locates the root
+    /// within a quarter of a cell, the smallest power of two ≥ 16 × this tolerance
+    /// (2⁻³² ≈ 2.3e-10 by default); a finish on that cell converges it to the last
+    /// bits, so that its value does not depend on the search's hint.
     pub zeta_tolerance: f64,
     /// Contour sample angles per quarter for the band-minimum scan. Default 16; ≥ 2.
     pub contour_samples: usize,

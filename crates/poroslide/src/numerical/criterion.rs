@@ -153,56 +153,6 @@ impl NumericalModel {
         }
     }
 
-    /// Full-contour margin at a root whose binding angle `theta` was already
-    /// refined: the sample scan, with the local refinement of the best sample
-    /// (as in [`Self::margin`]) done only when that sample is not next to
-    /// `theta` (next to it the refinement would return the known minimum).
-    pub(super) fn verify_margin(
-        &self,
-        d: &ShapeData,
-        mp: MarginParams,
-        theta: f64,
-        buf: &mut [f64],
-    ) -> (f64, f64) {
-        let n1 = self.config.harmonics + 1;
-        let ns = self.samples.len();
-        if ns <= 2 || !theta.is_finite() {
-            return self.margin(d, mp, None, buf);
-        }
-        let h = self.samples[1] - self.samples[0];
-        let mut jbest = 0;
-        let mut vbest = f64::INFINITY;
-        for j in 0..ns {
-            let v = self.ray_min(
-                d,
-                self.samples[j],
-                Some(&self.sample_cos[j * n1..(j + 1) * n1]),
-                mp,
-                buf,
-            );
-            if v < vbest {
-                vbest = v;
-                jbest = j;
-            }
-        }
-        let th = self.samples[jbest];
-        let at_root = self.ray_min(d, theta, None, mp, buf);
-        if (th - theta).abs() <= 1.01 * h {
-            return if at_root <= vbest {
-                (at_root, theta)
-            } else {
-                (vbest, th)
-            };
-        }
-        let (t, v) = self.local_min(d, mp, th, h, buf);
-        let (t, v) = if v < vbest { (t, v) } else { (th, vbest) };
-        if at_root <= v {
-            (at_root, theta)
-        } else {
-            (v, t)
-        }
-    }
-
     /// Local minimum of the ray minimum `F(θ)` near `th0` (within `±h`).
     ///
     /// Parabolic (three-point Newton) steps with a fixed small spacing, which

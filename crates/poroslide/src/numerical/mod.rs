@@ -189,6 +189,10 @@ const BRACKET_STEPS: usize = 200;
 /// A hinted ζ root within this distance of its hint is on the hint's range.
 const BRANCH_CONTINUITY: f64 = 0.05;
 
+/// Cells [`NumericalModel::finish_root`] may move to a neighbour before the search
+/// is redone with full-contour scans.
+const FINISH_CELL_MOVES: usize = 2;
+
 /// Largest ζ spacing of the scan that tells which range a root ends.
 const BRANCH_SCAN_STEP: f64 = 0.1;
 

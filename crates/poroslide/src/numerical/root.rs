@@ -25,7 +25,7 @@ impl NumericalModel {
         F: FnMut(f64, Option<f64>) -> Result<(f64, f64), SolverError>,
     {
         let zmin = self.config.zeta_min;
-        let ztop = 1.0 - 1e-12_f64.max(self.config.zeta_tolerance * 0.1);
+        let ztop = self.zeta_top();
         let mut hist: Vec<(f64, f64)> = Vec::with_capacity(24);
         let mut hint: Option<f64> = None;
         let mut ev = |z: f64, hint: &mut Option<f64>, hist: &mut Vec<(f64, f64)>| {
@@ -120,7 +120,8 @@ impl NumericalModel {
         }
         // Brent root on [lo, hi], M(lo) ≥ 0 > M(hi); the admissible iterate of
         // largest ζ kept.
-        let tol = self.config.zeta_tolerance;
+        // The search only has to find the root's cell (`finish_root`).
+        let tol = 0.25 * self.root_cell();
         let mut best_admissible = (lo, m_lo);
         let ((b, fb), (c, fc)) = brent_root(
             |z| ev(z, &mut hint, &mut hist),
@@ -188,21 +189,19 @@ impl NumericalModel {
             }
             (_, r) => r?,
         };
-        if self.config.edge_scope == EdgeScope::Contour && root.zeta < 1.0 {
-            if data.zeta != root.zeta {
-                self.shape_data(root.zeta, data).map_err(RootErr::Solver)?;
+        // The finish's first margin is a full-contour scan next to the root: well
+        // below zero there, another binding point is worse than the one the hinted
+        // search followed, and the search is redone with full scans.
+        root = match self.finish_root(&root, &mut params, data, buf)? {
+            Some(finished) => finished,
+            None => {
+                let e = root.evals + 1;
+                let mut full = run(true, 1.0 - root.zeta, None, data, buf, &mut params)?;
+                full.evals += e;
+                self.finish_root(&full, &mut params, data, buf)?
+                    .unwrap_or(full)
             }
-            let mp = params(data).map_err(RootErr::Solver)?;
-            let (m, th) = self.verify_margin(data, mp, root.theta, buf);
-            root.evals += 1;
-            if m < -1e-9 {
-                let e = root.evals;
-                root = run(true, 1.0 - root.zeta, None, data, buf, &mut params)?;
-                root.evals += e;
-            } else {
-                root.theta = th;
-            }
-        }
+        };
         // Which admissible range the root ends. A hinted root that
         // moved continuously from its hint stays on the hint's range; otherwise scan.
         root.disconnected = match warm {
@@ -220,6 +219,114 @@ impl NumericalModel {
             self.shape_data(root.zeta, data).map_err(RootErr::Solver)?;
         }
         Ok(root)
+    }
+
+    /// The root to the last bits, the same whatever search found it: a sweep's
+    /// warm-started solve, a single cold solve and an ODE's hinted right-hand side
+    /// give the same bits for the same arguments.
+    ///
+    /// The searches above end near the root at a point that depends on their hint
+    /// (and their margins carry the hint's angle). The finish starts afresh from data
+    /// of the root's *cell* only: ζ is cut into cells of [`Self::root_cell`] (a power
+    /// of two, so the cell ends are exact floats); the margin at the cell's lower end
+    /// is a full-contour scan (no hint), the others take their angle from it, and two
+    /// secant steps end at the root: across the cell, then across the part of it that
+    /// holds the root (on a cell this narrow `M` is nearly linear: the first step is
+    /// within ~w²M''/M' of the root, the second at the last bits). Every number of the
+    /// finish is a function of the cell alone. A cell whose ends do not bracket the
+    /// root is replaced by its neighbour (the search ends within a quarter cell of
+    /// the root); a root at the circle's end of the range is that end.
+    ///
+    /// The returned slope is the secant of `M` across the cell, the binding angle the
+    /// one found at the first secant step.
+    ///
+    /// `None` when the first full-contour margin is below −1e-9 or the root is not in
+    /// the cell or its neighbours: the hinted search followed a binding point that is
+    /// not the worst, and [`Self::solve_root`] redoes it with full scans.
+    fn finish_root<P>(
+        &self,
+        root: &Root,
+        params: &mut P,
+        data: &mut ShapeData,
+        buf: &mut [f64],
+    ) -> Result<Option<Root>, RootErr>
+    where
+        P: FnMut(&ShapeData) -> Result<MarginParams, SolverError>,
+    {
+        let zmin = self.config.zeta_min;
+        let ztop = self.zeta_top();
+        if !(root.zeta > zmin && root.zeta < ztop) {
+            return Ok(Some(root.clone()));
+        }
+        let cell = self.root_cell();
+        let mut history = root.history.clone();
+        let mut ev = |z: f64, hint: Option<f64>, history: &mut Vec<(f64, f64)>| {
+            self.shape_data(z, data).map_err(RootErr::Solver)?;
+            let mp = params(data).map_err(RootErr::Solver)?;
+            let (m, th) = self.margin(data, mp, hint, buf);
+            history.push((z, m));
+            Ok::<(f64, f64), RootErr>((m, th))
+        };
+        let mut k = (root.zeta / cell).floor();
+        for moves in 0..=FINISH_CELL_MOVES {
+            let a = (k * cell).max(zmin);
+            let b = ((k + 1.0) * cell).min(ztop);
+            let (ma, tha) = ev(a, None, &mut history)?;
+            if ma < 0.0 {
+                if (moves == 0 && ma < -1e-9) || a <= zmin {
+                    return Ok(None);
+                }
+                k -= 1.0;
+                continue;
+            }
+            let (mb, thb) = ev(b, Some(tha), &mut history)?;
+            let slope = (mb - ma) / (b - a);
+            let evals = root.evals + history.len() - root.history.len();
+            if mb >= 0.0 {
+                if b >= ztop {
+                    return Ok(Some(Root {
+                        zeta: b,
+                        evals,
+                        theta: thb,
+                        slope,
+                        disconnected: false,
+                        history,
+                    }));
+                }
+                k += 1.0;
+                continue;
+            }
+            let z1 = secant((a, ma), (b, mb));
+            let (m1, theta) = ev(z1, Some(tha), &mut history)?;
+            let zeta = if m1 >= 0.0 {
+                secant((z1, m1), (b, mb))
+            } else {
+                secant((a, ma), (z1, m1))
+            };
+            return Ok(Some(Root {
+                zeta,
+                evals: evals + 1,
+                theta,
+                slope,
+                disconnected: false,
+                history,
+            }));
+        }
+        Ok(None)
+    }
+
+    /// Width of the cells of [`Self::finish_root`]: the power of two at least 1e5
+    /// times `zeta_tolerance` (2⁻²⁰ ≈ 9.5e-7 for the default 1e-11): wide enough for
+    /// the search to find the cell in few evaluations, narrow enough for two secant
+    /// steps to reach the last bits.
+    fn root_cell(&self) -> f64 {
+        2f64.powi((1e5 * self.config.zeta_tolerance).log2().ceil() as i32)
+            .min(0.25)
+    }
+
+    /// The largest ζ searched below the circle.
+    fn zeta_top(&self) -> f64 {
+        1.0 - 1e-12_f64.max(self.config.zeta_tolerance * 0.1)
     }
 
     /// Whether the margin `M(ζ)` rises again between the root and the circle: on
@@ -267,5 +374,16 @@ impl NumericalModel {
         }
         let rises = points.windows(2).any(|w| w[1].1 > w[0].1 + 1e-9);
         Ok((rises, evaluations))
+    }
+}
+
+/// The zero of the secant through two points of opposite signs, kept inside their
+/// interval (the midpoint where the secant is flat or leaves it).
+fn secant((x0, m0): (f64, f64), (x1, m1): (f64, f64)) -> f64 {
+    let x = x0 - m0 * (x1 - x0) / (m1 - m0);
+    if x.is_finite() && x >= x0.min(x1) && x <= x0.max(x1) {
+        x
+    } else {
+        0.5 * (x0 + x1)
     }
 }

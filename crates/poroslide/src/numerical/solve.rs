@@ -26,8 +26,9 @@ impl NumericalModel {
 
     /// [`Self::steady`] started from an explicit `hint` (typically the solution
     /// at a nearby `Pe0`, e.g. the previous point of a sweep). `None` gives a
-    /// cold solve. The answer differs from the cold one only within the ζ root
-    /// tolerance (`zeta_tolerance`); a poor hint only costs evaluations.
+    /// cold solve. The answer is the cold one, bit for bit (the root's last bits
+    /// come from a finish that ignores the hint); only `evaluations` depends on
+    /// the hint, and a poor hint only costs evaluations.
     pub fn steady_from(
         &self,
         pe0: f64,
@@ -62,11 +63,12 @@ impl NumericalModel {
             // 1 − ζ ≈ (Pe0 − 1) w̄; the converged roots lie 1.0–1.25 times beyond it
             // (Pe0 = 3…15, docs/validation.md), so the first trial is just short of it.
             let step = (1.1 * (pe0 - 1.0) * w).min(0.5) + 1e-4;
-            let mut abar_guess = 1.0;
+            // The radius at each ζ is solved from the same start (not the previous
+            // ζ's radius), so that the margin is a function of ζ alone: the root's
+            // finish depends on that (`finish_root`).
             let res = self.solve_root(
                 |d| {
-                    let abar = steady_radius(d, pe0, abar_guess).ok_or(no_radius.clone())?;
-                    abar_guess = abar;
+                    let abar = steady_radius(d, pe0, 1.0).ok_or(no_radius.clone())?;
                     Ok(MarginParams {
                         a: abar * pe0,
                         b: 0.0,
@@ -156,8 +158,8 @@ impl NumericalModel {
 
     /// [`Self::rate`] started from an explicit `hint` (a solution at a nearby
     /// `(ā, Pe0)`, e.g. the previous right-hand-side call of an ODE solver).
-    /// `None` gives a cold solve. The answer differs from the cold one only within
-    /// the ζ root tolerance.
+    /// `None` gives a cold solve. The answer is the cold one, bit for bit; only the
+    /// number of evaluations depends on the hint.
     pub fn rate_from(
         &self,
         abar: f64,

@@ -323,8 +323,33 @@ fn convergence_in_harmonics() {
     );
 }
 
+/// The state's bits, whatever number of evaluations found it (Debug prints each
+/// float's shortest round-trip form, so equal text is equal bits).
+fn rate_bits(r: &RateState) -> String {
+    format!(
+        "{:?}",
+        RateState {
+            evaluations: 0,
+            ..r.clone()
+        }
+    )
+}
+
+fn steady_bits(s: &SteadyState) -> String {
+    format!(
+        "{:?}",
+        SteadyState {
+            evaluations: 0,
+            ..s.clone()
+        }
+    )
+}
+
+/// An ODE's hinted right-hand side used to differ from the cold solve of the same
+/// `(ā, Pe0)` within the ζ tolerance (up to 5e-12): the root's finish now makes them
+/// the same bits, whatever the hint.
 #[test]
-fn hinted_rate_matches_cold() {
+fn hinted_rate_is_the_cold_solve_bit_for_bit() {
     let m = NumericalModel::new(NumericalConfig::default()).unwrap();
     let s = m.steady_from(6.0, None).unwrap();
     let mut hint: Option<RateState> = None;
@@ -333,55 +358,51 @@ fn hinted_rate_matches_cold() {
         let h = m.rate_from(a, 6.0, hint.as_ref()).unwrap();
         let c = m.rate_from(a, 6.0, None).unwrap();
         let w = m.rate(a, 6.0).unwrap();
-        for r in [&h, &w] {
-            assert!(
-                (r.zeta - c.zeta).abs() < 1e-10,
-                "a={a}: {} {}",
-                r.zeta,
-                c.zeta
-            );
-            assert!((r.abar_dot - c.abar_dot).abs() < 1e-10, "a={a}");
-            assert!(close(r.friction_ratio, c.friction_ratio, 1e-10, 1e-9));
-        }
+        assert_eq!(rate_bits(&h), rate_bits(&c), "a={a}");
+        assert_eq!(w, c, "a={a}");
         assert!(h.binding_angle.is_finite() && h.margin_slope < 0.0);
         hint = Some(h);
     }
-    // A poor hint (other ā, other Pe0) costs evaluations, not accuracy.
+    // A poor hint (other ā, other Pe0) costs evaluations, not bits.
     let far = m.rate_from(0.8, 12.0, None).unwrap();
     for &(a, pe) in &[(0.9, 6.0), (1.1, 3.0), (0.6, 30.0)] {
         let c = m.rate_from(a, pe, None).unwrap();
         let h = m.rate_from(a, pe, Some(&far)).unwrap();
-        assert!((h.zeta - c.zeta).abs() < 1e-10 && (h.abar_dot - c.abar_dot).abs() < 1e-10);
+        assert_eq!(rate_bits(&h), rate_bits(&c), "a={a}, Pe0={pe}");
     }
     // Circle hint or circle answer.
     let circ = m.rate_from(0.5, 6.0, None).unwrap();
     assert_eq!(circ.zeta, 1.0);
     let h = m.rate_from(0.9, 6.0, Some(&circ)).unwrap();
-    assert!((h.zeta - m.rate_from(0.9, 6.0, None).unwrap().zeta).abs() < 1e-10);
+    assert_eq!(
+        rate_bits(&h),
+        rate_bits(&m.rate_from(0.9, 6.0, None).unwrap())
+    );
     assert_eq!(m.rate_from(0.5, 6.0, Some(&h)).unwrap(), circ);
 }
 
+/// A 38-point sweep used to differ from single `steady` solves by up to 5e-12 in
+/// most rows (its chains are warm-started): a state is now the same bits alone, in
+/// a sweep or from any hint.
 #[test]
-fn hinted_steady_matches_cold() {
+fn sweep_rows_are_single_solves_bit_for_bit() {
     let m = NumericalModel::new(NumericalConfig::default()).unwrap();
-    let pes: Vec<f64> = (0..40).map(|k| 0.5 + 14.5 * k as f64 / 39.0).collect();
+    let pes: Vec<f64> = (0..38).map(|k| 1.5 + 18.5 * k as f64 / 37.0).collect();
     let sweep =
         crate::dynamics::stiction::steady_sweep(&m, &pes, &|| {}, &crate::Interrupt::default());
     for (pe, r) in pes.iter().zip(&sweep) {
-        let r = r.as_ref().unwrap();
+        let mut r = r.clone().unwrap();
+        let single = crate::model::ContactModel::steady(&m, *pe).unwrap();
+        r.evaluations = single.evaluations;
+        assert_eq!(format!("{r:?}"), format!("{single:?}"), "Pe0 = {pe}");
         let c = m.steady_from(*pe, None).unwrap();
-        let w = m.steady(*pe).unwrap();
-        let swept = (r.zeta, r.abar, r.friction_ratio.unwrap());
-        for x in [swept, (w.zeta, w.abar, w.friction_ratio)] {
-            assert!((x.0 - c.zeta).abs() < 1e-10, "pe={pe}");
-            assert!((x.1 - c.abar).abs() < 1e-10, "pe={pe}");
-            assert!(close(x.2, c.friction_ratio, 1e-10, 1e-9));
-        }
+        assert_eq!(steady_bits(&m.steady(*pe).unwrap()), steady_bits(&c));
+        assert_eq!((r.zeta, r.abar), (c.zeta, c.abar), "Pe0 = {pe}");
     }
     let far = m.steady_from(14.0, None).unwrap();
     let c = m.steady_from(2.0, None).unwrap();
     let h = m.steady_from(2.0, Some(&far)).unwrap();
-    assert!((h.zeta - c.zeta).abs() < 1e-10 && (h.abar - c.abar).abs() < 1e-10);
+    assert_eq!(steady_bits(&h), steady_bits(&c));
 }
 
 /// Issue 8, item 7: at Pe0 = 10 above the steady radius the largest admissible ζ
