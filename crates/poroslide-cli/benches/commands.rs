@@ -11,25 +11,25 @@
 //! are written once by the binary's own `synth` commands into a scratch folder, so the
 //! benches need nothing checked in.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
-/// Runs `poroslide args…` to completion, its standard output discarded; a failure
-/// stops the bench (a timing of an error message is no timing of the command).
-fn run(args: &[&str]) {
+/// Runs `poroslide` with the words of `line` (as a shell splits them; the scratch
+/// folder's path has no spaces) to completion, its standard output discarded; a
+/// failure stops the bench (a timing of an error message is no timing of the command).
+fn run(line: &str) {
     let out = Command::new(env!("CARGO_BIN_EXE_poroslide"))
-        .args(args)
+        .args(line.split_whitespace())
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .output()
         .expect("the poroslide binary starts");
     assert!(
         out.status.success(),
-        "poroslide {} failed: {}",
-        args.join(" "),
+        "poroslide {line} failed: {}",
         String::from_utf8_lossy(&out.stderr)
     );
 }
@@ -38,123 +38,90 @@ fn run(args: &[&str]) {
 fn inputs() -> PathBuf {
     let dir =
         std::env::temp_dir().join(format!("poroslide-command-benches-{}", std::process::id()));
+    assert!(
+        !dir.to_string_lossy().contains(char::is_whitespace),
+        "a scratch folder without spaces: {}",
+        dir.display()
+    );
     std::fs::create_dir_all(&dir).expect("scratch folder");
-    let path = |name: &str| dir.join(name).to_str().expect("UTF-8 path").to_string();
-    run(&[
-        "synth",
-        "indentation",
-        "--load",
-        "200mN",
-        "--noise",
-        "0.5um",
-        "--seed",
-        "7",
-        "--out",
-        &path("indentation.csv"),
-    ]);
-    run(&[
-        "synth",
-        "sliding",
-        "--velocity",
-        "45um/s",
-        "--static-time",
-        "3s",
-        "--duration",
-        "40s",
-        "--points",
-        "30",
-        "--out",
-        &path("sliding.csv"),
-    ]);
-    run(&[
-        "images",
-        "synth",
-        "--out",
-        &path("stack.tif"),
-        "--load",
-        "200mN",
-        "--duration",
-        "20s",
-        "--frames",
-        "20",
-    ]);
+    let d = dir.display();
+    run(&format!(
+        "synth indentation --load 200mN --noise 0.5um --seed 7 --out {d}/indentation.csv"
+    ));
+    run(&format!(
+        "synth sliding --velocity 45um/s --static-time 3s --duration 40s --points 30 \
+         --out {d}/sliding.csv"
+    ));
+    run(&format!(
+        "images synth --out {d}/stack.tif --load 200mN --duration 20s --frames 20"
+    ));
     dir
 }
 
-fn file(dir: &Path, name: &str) -> String {
-    dir.join(name).to_str().expect("UTF-8 path").to_string()
+/// One bench per command line, `{d}` standing for the scratch folder.
+fn commands(c: &mut Criterion, group: &str, samples: usize, seconds: u64, lines: &[(&str, &str)]) {
+    let dir = inputs();
+    let mut g = c.benchmark_group(group);
+    g.sample_size(samples)
+        .measurement_time(Duration::from_secs(seconds));
+    for (name, line) in lines {
+        let line = line.replace("{d}", &dir.display().to_string());
+        g.bench_function(*name, |b| b.iter(|| run(&line)));
+    }
+    g.finish();
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 fn benches(c: &mut Criterion) {
-    let dir = inputs();
-    let mut g = c.benchmark_group("command");
-    g.sample_size(15).measurement_time(Duration::from_secs(4));
-    // Process start-up and argument parsing: the floor under every command.
-    g.bench_function("version", |b| b.iter(|| run(&["--version"])));
-    g.bench_function("steady_pe0_6", |b| {
-        b.iter(|| run(&["steady", "--pe0", "6"]))
-    });
-    g.bench_function("steady_pe0_1.5-20_200_points", |b| {
-        b.iter(|| run(&["steady", "--pe0", "1.5:20", "--points", "200"]))
-    });
-    g.bench_function("steady_pe0_0.5-15_30_points_readme", |b| {
-        b.iter(|| run(&["steady", "--pe0", "0.5:15", "--points", "30"]))
-    });
-    g.bench_function("slide_45um_s_after_51.9s_readme", |b| {
-        b.iter(|| run(&["slide", "--velocity", "45um/s", "--static-time", "51.9s"]))
-    });
-    let indentation = file(&dir, "indentation.csv");
-    g.bench_function("fit_indentation_readme", |b| {
-        b.iter(|| run(&["fit", "indentation", &indentation, "--load", "200mN"]))
-    });
-    let stack = file(&dir, "stack.tif");
-    let measured = file(&dir, "a.csv");
-    g.bench_function("images_measure_20_frames", |b| {
-        b.iter(|| {
-            run(&[
-                "images",
-                "measure",
-                &stack,
-                "--pixel-size",
-                "0.95um",
-                "--frame-interval",
-                "1s",
-                "--start-time",
-                "1s",
-                "--out",
-                &measured,
-            ])
-        })
-    });
-    g.finish();
-    // The slow ones: fewer samples.
-    let mut g = c.benchmark_group("command_slow");
-    g.sample_size(10).measurement_time(Duration::from_secs(20));
-    g.bench_function("steady_free_pe0_1.5-20_200_points", |b| {
-        b.iter(|| {
-            run(&[
-                "steady", "--model", "free", "--pe0", "1.5:20", "--points", "200",
-            ])
-        })
-    });
-    let sliding = file(&dir, "sliding.csv");
-    g.bench_function("fit_sliding_si", |b| {
-        b.iter(|| {
-            run(&[
-                "fit",
-                "sliding",
-                &sliding,
-                "--load",
-                "200mN",
-                "--velocity",
-                "45um/s",
-                "--static-time",
-                "3s",
-            ])
-        })
-    });
-    g.finish();
-    let _ = std::fs::remove_dir_all(&dir);
+    commands(
+        c,
+        "command",
+        15,
+        4,
+        &[
+            // process start-up and argument parsing: the floor under every command
+            ("version", "--version"),
+            ("steady_pe0_6", "steady --pe0 6"),
+            (
+                "steady_pe0_1.5-20_200_points",
+                "steady --pe0 1.5:20 --points 200",
+            ),
+            (
+                "steady_pe0_0.5-15_30_points_readme",
+                "steady --pe0 0.5:15 --points 30",
+            ),
+            (
+                "slide_45um_s_after_51.9s_readme",
+                "slide --velocity 45um/s --static-time 51.9s",
+            ),
+            (
+                "fit_indentation_readme",
+                "fit indentation {d}/indentation.csv --load 200mN",
+            ),
+            (
+                "images_measure_20_frames",
+                "images measure {d}/stack.tif --pixel-size 0.95um --frame-interval 1s \
+                 --start-time 1s --out {d}/a.csv",
+            ),
+        ],
+    );
+    // the slow ones: fewer samples
+    commands(
+        c,
+        "command_slow",
+        10,
+        20,
+        &[
+            (
+                "steady_free_pe0_1.5-20_200_points",
+                "steady --model free --pe0 1.5:20 --points 200",
+            ),
+            (
+                "fit_sliding_si",
+                "fit sliding {d}/sliding.csv --load 200mN --velocity 45um/s --static-time 3s",
+            ),
+        ],
+    );
 }
 
 criterion_group!(command_benches, benches);
