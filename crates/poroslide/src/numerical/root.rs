@@ -229,16 +229,15 @@ impl NumericalModel {
     /// (and their margins carry the hint's angle). The finish starts afresh from data
     /// of the root's *cell* only: ζ is cut into cells of [`Self::root_cell`] (a power
     /// of two, so the cell ends are exact floats); the margin at the cell's lower end
-    /// is a full-contour scan (no hint), the others take their angle from it, and two
-    /// secant steps end at the root: across the cell, then across the part of it that
-    /// holds the root (on a cell this narrow `M` is nearly linear: the first step is
-    /// within ~w²M''/M' of the root, the second at the last bits). Every number of the
-    /// finish is a function of the cell alone. A cell whose ends do not bracket the
+    /// is a full-contour scan (no hint), the one at its upper end takes its angle from
+    /// it, and the root is the secant's zero across the cell (on a cell this narrow `M`
+    /// is nearly linear: the zero is within ~w²|M''/M'|/8 of the root). Every number of
+    /// the finish is a function of the cell alone. A cell whose ends do not bracket the
     /// root is replaced by its neighbour (the search ends within a quarter cell of
     /// the root); a root at the circle's end of the range is that end.
     ///
     /// The returned slope is the secant of `M` across the cell, the binding angle the
-    /// one found at the first secant step.
+    /// cell ends' angles interpolated to the root.
     ///
     /// `None` when the first full-contour margin is below −1e-9 or the root is not in
     /// the cell or its neighbours: the hinted search followed a binding point that is
@@ -296,17 +295,11 @@ impl NumericalModel {
                 k += 1.0;
                 continue;
             }
-            let z1 = secant((a, ma), (b, mb));
-            let (m1, theta) = ev(z1, Some(tha), &mut history)?;
-            let zeta = if m1 >= 0.0 {
-                secant((z1, m1), (b, mb))
-            } else {
-                secant((a, ma), (z1, m1))
-            };
+            let zeta = secant((a, ma), (b, mb));
             return Ok(Some(Root {
                 zeta,
-                evals: evals + 1,
-                theta,
+                evals,
+                theta: tha + (thb - tha) * (zeta - a) / (b - a),
                 slope,
                 disconnected: false,
                 history,
@@ -315,12 +308,12 @@ impl NumericalModel {
         Ok(None)
     }
 
-    /// Width of the cells of [`Self::finish_root`]: the power of two at least 1e5
-    /// times `zeta_tolerance` (2⁻²⁰ ≈ 9.5e-7 for the default 1e-11): wide enough for
-    /// the search to find the cell in few evaluations, narrow enough for two secant
-    /// steps to reach the last bits.
+    /// Width of the cells of [`Self::finish_root`]: the power of two at least 2e4
+    /// times `zeta_tolerance` (2⁻²² ≈ 2.4e-7 for the default 1e-11): wide enough for
+    /// the search to find the cell in few evaluations, narrow enough for the secant
+    /// across it to be far within the tolerance.
     fn root_cell(&self) -> f64 {
-        2f64.powi((1e5 * self.config.zeta_tolerance).log2().ceil() as i32)
+        2f64.powi((2e4 * self.config.zeta_tolerance).log2().ceil() as i32)
             .min(0.25)
     }
 
