@@ -4,6 +4,31 @@
 use clap::{Args, ValueEnum};
 use poroslide::{parse_quantity, units::QuantityKind, ContactSetup};
 
+/// The option being parsed: its id (the name of its range in [`poroslide::limits`]),
+/// and a refusal of `value` for it that names the option, as clap's own errors do.
+fn ranged_option<'a>(
+    cmd: &'a clap::Command,
+    arg: Option<&'a clap::Arg>,
+    value: &'a std::ffi::OsStr,
+) -> (
+    &'a str,
+    std::borrow::Cow<'a, str>,
+    impl Fn(String) -> clap::Error + 'a,
+) {
+    let id = arg.map_or("", |a| a.get_id().as_str());
+    let text = value.to_string_lossy();
+    let shown = poroslide::limits::shorten(&text, 80);
+    let refuse = move |message: String| {
+        let option = arg.map_or_else(|| id.to_string(), |a| a.to_string());
+        clap::Error::raw(
+            clap::error::ErrorKind::ValueValidation,
+            format!("invalid value '{shown}' for '{option}': {message}\n"),
+        )
+        .with_cmd(cmd)
+    };
+    (id, text, refuse)
+}
+
 /// The value parser of every dimensional option: reads a number with a unit (a bare
 /// number is SI) and checks it against the supported range of the option's name
 /// in [`poroslide::limits`] (`--static-time` has the range `static_time`), so that
@@ -20,19 +45,7 @@ impl clap::builder::TypedValueParser for Ranged {
         arg: Option<&clap::Arg>,
         value: &std::ffi::OsStr,
     ) -> Result<f64, clap::Error> {
-        let id = arg.map_or("", |a| a.get_id().as_str());
-        let option = arg.map_or_else(|| id.to_string(), |a| a.to_string());
-        let text = value.to_string_lossy();
-        let refuse = |message: String| {
-            clap::Error::raw(
-                clap::error::ErrorKind::ValueValidation,
-                format!(
-                    "invalid value '{}' for '{option}': {message}\n",
-                    poroslide::limits::shorten(&text, 80)
-                ),
-            )
-            .with_cmd(cmd)
-        };
+        let (id, text, refuse) = ranged_option(cmd, arg, value);
         let limit = poroslide::limits::quantity_named(id)
             .ok_or_else(|| refuse(format!("no supported range is defined for '{id}'")))?;
         limit.parse(&text).map_err(|e| refuse(e.to_string()))
@@ -60,19 +73,7 @@ impl clap::builder::TypedValueParser for Counted {
         arg: Option<&clap::Arg>,
         value: &std::ffi::OsStr,
     ) -> Result<usize, clap::Error> {
-        let id = arg.map_or("", |a| a.get_id().as_str());
-        let option = arg.map_or_else(|| id.to_string(), |a| a.to_string());
-        let text = value.to_string_lossy();
-        let refuse = |message: String| {
-            clap::Error::raw(
-                clap::error::ErrorKind::ValueValidation,
-                format!(
-                    "invalid value '{}' for '{option}': {message}\n",
-                    poroslide::limits::shorten(&text, 80)
-                ),
-            )
-            .with_cmd(cmd)
-        };
+        let (id, text, refuse) = ranged_option(cmd, arg, value);
         let limit = poroslide::limits::count_named(id)
             .ok_or_else(|| refuse(format!("no supported range is defined for '{id}'")))?;
         let n = limit.parse(&text).map_err(|e| refuse(e.to_string()))?;

@@ -21,7 +21,7 @@
 //! the flow, a non-positive `h`, a fixed point the secant does not pin down), it
 //! reports so and the caller integrates with Runge–Kutta instead.
 
-use crate::dynamics::transient::IntegratorConfig;
+use crate::dynamics::integrator::IntegratorConfig;
 use crate::model::ModelError;
 
 /// Gauss–Legendre nodes per panel: order 10 for the panel's integral, an interpolant
