@@ -68,8 +68,8 @@ def _numbers() -> dict:
         "si_friction_pe6": f"{si['friction_ratio']:.3f}",
         "free_friction_pe6": f"{free['friction_ratio']:.3f}",
         "free_detachment_pe6": f"{free['detachment_angle_deg']:.0f}",
-        "si_friction_peak_pe0": f"{peak():.2f}",
-        "free_friction_peak_pe0": f"{peak('--model', 'free'):.2f}",
+        "si_friction_peak_pe0": f"{peak():.1f}",
+        "free_friction_peak_pe0": f"{peak('--model', 'free'):.1f}",
         "pe0_90um_s": f"{_json('describe', '--velocity', '90um/s')['pe0']:.1f}",
     }
 
