@@ -25,7 +25,7 @@ fuzz_target!(|text: &str| {
         };
         match raw.into_inputs(dir, fit_force) {
             Ok((runs, o)) => {
-                let band = o.model.edge().map_or(0.0, |(band, _)| band);
+                let band = o.model.edge().map_or(0.0, |edge| edge.band);
                 let mut values = vec![o.thickness_m, o.probe_radius_m, band];
                 values.extend(o.start_modulus_pa);
                 values.extend(o.start_mobility_m4_per_n_s);
