@@ -11,6 +11,8 @@ mod cli_reference;
 mod command_plots;
 mod commands;
 mod csv_bool;
+#[cfg(test)]
+mod guide_defaults;
 mod options;
 mod output;
 
