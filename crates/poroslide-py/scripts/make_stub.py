@@ -16,7 +16,7 @@ import poroslide._native as native
 
 RETURNS = {
     "quantity": "float",
-    "state_fields": "List[str]",
+    "fields": "List[str]",
     "film": "Tuple[float, float, float]",
     "scales": "Tuple[float, float, float]",
     "setup_warnings": "List[str]",

@@ -1,16 +1,16 @@
 //! Shared conversions: quantities with units, errors into the Python exception
-//! hierarchy, serde values into Python objects, models by configuration, and running
+//! hierarchy, serde values into Python objects, and running
 //! long work with the GIL released and Ctrl-C honoured.
 
-use std::sync::{Arc, Mutex, OnceLock};
+use std::path::Path;
 use std::time::Duration;
 
 use numpy::PyArray1;
+use poroslide::images::stack::StackError;
 use poroslide::schema::SchemaError;
 use poroslide::{
-    numerical::NumericalModel, numerical::SolverError, units::QuantityKind, ContactModel,
-    ContactSetup, DataError, Film, FitError, ModelError, NumericalConfig, ParameterError,
-    ProtocolError,
+    numerical::SolverError, units::QuantityKind, ContactSetup, DataError, Film, FitError,
+    ModelError, NumericalConfig, ParameterError, ProtocolError,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
@@ -164,6 +164,40 @@ pub fn json_message(e: &serde_json::Error) -> String {
     text.strip_suffix(&position).unwrap_or(&text).to_string()
 }
 
+/// A stack error as `poroslide.DataFileError` with `file` and `frame` (0-based, or
+/// None) attributes.
+pub fn stack_error(py: Python<'_>, e: &StackError) -> PyErr {
+    let (file, frame): (Option<&Path>, Option<usize>) = match e {
+        StackError::Corrupt { path, frame, .. }
+        | StackError::Unsupported { path, frame, .. }
+        | StackError::TooLarge { path, frame, .. }
+        | StackError::SizeMismatch { path, frame, .. }
+        | StackError::Encode { path, frame, .. } => (Some(path), Some(*frame)),
+        StackError::Missing { path }
+        | StackError::Io { path, .. }
+        | StackError::Empty { path }
+        | StackError::NotAnImage { path }
+        | StackError::FlatNotAboveDark { path, .. }
+        | StackError::FrameTimesCount { path, .. }
+        | StackError::NothingMeasured { path, .. }
+        | StackError::NothingToWrite { path } => (Some(path), None),
+        _ => (None, None),
+    };
+    let file = file
+        .and_then(|f| f.display().to_string().into_pyobject(py).ok())
+        .map_or_else(|| py.None(), |b| b.into_any().unbind());
+    let frame = frame
+        .and_then(|f| f.into_pyobject(py).ok())
+        .map_or_else(|| py.None(), |b| b.into_any().unbind());
+    let line = py.None();
+    error(
+        py,
+        "DataFileError",
+        e.to_string(),
+        &[("file", file), ("frame", frame), ("line", line)],
+    )
+}
+
 /// An experiment file that the library's schema refuses, as an `InvalidInputError`
 /// naming `file` and where in it (the key path, as the dict's keys: the line is
 /// unknown once the TOML is a dict); the library's own errors as their classes.
@@ -175,7 +209,7 @@ pub fn schema_error(py: Python<'_>, file: &str, e: SchemaError) -> PyErr {
         SchemaError::Invalid { at, message } => invalid(py, format!("{file}: {at}: {message}")),
         SchemaError::Parameter(e) => parameter_error(py, &e),
         SchemaError::Data(e) => data_error(py, &e),
-        SchemaError::Stack(e) => crate::images::stack_error(py, &e),
+        SchemaError::Stack(e) => stack_error(py, &e),
     }
 }
 
@@ -346,155 +380,6 @@ pub fn setup(
     ContactSetup::new(film, radius_m, load_n).map_err(|e| parameter_error(py, &e))
 }
 
-/// Models built so far, by configuration.
-type ModelCache = Mutex<Vec<(NumericalConfig, Arc<NumericalModel>)>>;
-
-/// The numerical model of a configuration given as a dict of `NumericalConfig`
-/// fields (None: the default), from a small cache. Models keep no state, so the cache
-/// changes no result, only the cost of building the ζ table.
-pub fn model(py: Python<'_>, config: Option<&Bound<'_, PyDict>>) -> PyResult<Arc<NumericalModel>> {
-    let config = match config {
-        None => NumericalConfig::default(),
-        Some(d) => config_from_dict(py, d)?,
-    };
-    cached(py, config)
-}
-
-/// The numerical model of a validated configuration, from the cache.
-fn cached(py: Python<'_>, config: NumericalConfig) -> PyResult<Arc<NumericalModel>> {
-    static CACHE: OnceLock<ModelCache> = OnceLock::new();
-    let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
-    if let Some((_, m)) = cache
-        .lock()
-        .map_err(|_| invalid(py, "model cache poisoned"))?
-        .iter()
-        .find(|(c, _)| *c == config)
-    {
-        return Ok(m.clone());
-    }
-    let built = py
-        .detach(|| NumericalModel::new(config.clone()))
-        .map_err(|e| solver_error(py, &e))?;
-    let built = Arc::new(built);
-    let mut guard = cache
-        .lock()
-        .map_err(|_| invalid(py, "model cache poisoned"))?;
-    if guard.len() >= 16 {
-        guard.remove(0);
-    }
-    guard.push((config, built.clone()));
-    Ok(built)
-}
-
-/// A `model=` argument: a name, as the CLI's `--model` spells it, or a model
-/// object (`poroslide.SIModel(...)`, … : a spec with its own settings).
-pub enum ModelArg {
-    /// `auto`, `numerical`/`si`, `free`, `circular`, `approx`/`approximate`
-    /// (lower case).
-    Name(String),
-    /// The settings of a model object.
-    Spec(poroslide::ModelSpec),
-}
-
-impl ModelArg {
-    /// The argument from a Python value (a string or a `poroslide.ModelSpec`).
-    pub fn extract(py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<Self> {
-        if let Ok(spec) = value.cast::<crate::models::PyModelSpec>() {
-            return Ok(ModelArg::Spec(spec.get().spec.clone()));
-        }
-        if let Ok(name) = value.extract::<String>() {
-            return Ok(ModelArg::Name(name.trim().to_ascii_lowercase()));
-        }
-        let t = value
-            .get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_else(|_| "?".into());
-        Err(invalid(
-            py,
-            format!("model: expected a name ('si', 'free', 'approx', 'circular') or a model object (poroslide.SIModel, …), got {t}"),
-        ))
-    }
-
-    /// The name, or the kind of a model object (for messages and reports).
-    pub fn label(&self) -> String {
-        match self {
-            ModelArg::Name(n) => n.clone(),
-            ModelArg::Spec(s) => s.name().to_string(),
-        }
-    }
-
-    /// An optional argument, `None` as the SI model.
-    pub fn or_default(py: Python<'_>, value: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
-        match value {
-            Some(v) if !v.is_none() => Self::extract(py, v),
-            _ => Ok(ModelArg::Name("numerical".into())),
-        }
-    }
-}
-
-/// The spec of a `model=` argument: a name as the CLI's `--model` builds it, with
-/// the numerical knobs of `config` (the SI model's, and the free line's band and
-/// scope); an object as it is (then `config` must be `None`: its settings are the
-/// object's).
-pub fn model_spec(
-    py: Python<'_>,
-    model: &ModelArg,
-    config: Option<&Bound<'_, PyDict>>,
-) -> PyResult<poroslide::ModelSpec> {
-    use poroslide::ModelSpec;
-    let name = match model {
-        ModelArg::Spec(spec) => {
-            if config.is_some() {
-                return Err(invalid(
-                    py,
-                    "config: not used with a model object (its settings are the object's: poroslide.SIModel(edge_band=…))",
-                ));
-            }
-            return Ok(spec.clone());
-        }
-        ModelArg::Name(name) => name.as_str(),
-    };
-    let numerical = || match config {
-        None => Ok(NumericalConfig::default()),
-        Some(d) => config_from_dict(py, d),
-    };
-    Ok(match name {
-        "auto" | "numerical" | "si" => ModelSpec::Si(numerical()?),
-        "free" => ModelSpec::Free(crate::simulate::free_config(py, config)?),
-        "circular" => ModelSpec::Circular,
-        "approx" | "approximate" => ModelSpec::Approximate {
-            steady_abar: None,
-            si: numerical()?,
-        },
-        other => {
-            return Err(invalid(
-                py,
-                format!("model: unknown model '{other}'; expected 'auto', 'numerical' (or 'si'), 'free', 'circular' or 'approx', or a model object"),
-            ))
-        }
-    })
-}
-
-/// The model of a spec; the SI's (also the approximate law's steady radius) from
-/// the cache of [`model`].
-pub fn built(py: Python<'_>, spec: &poroslide::ModelSpec) -> PyResult<Arc<dyn ContactModel>> {
-    use poroslide::{model::ApproximateModel, model::SteadySource, ModelSpec};
-    Ok(match spec {
-        ModelSpec::Si(c) => cached(py, c.clone())?,
-        ModelSpec::Approximate {
-            steady_abar: None,
-            si,
-        } => Arc::new(ApproximateModel::new(SteadySource::Model(cached(
-            py,
-            si.clone(),
-        )?))),
-        other => py
-            .detach(|| other.build())
-            .map_err(|e| model_error(py, &e))?,
-    })
-}
-
 /// `NumericalConfig` from a dict of its fields (unknown keys refused by serde).
 pub fn config_from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<NumericalConfig> {
     let json = py
@@ -575,9 +460,69 @@ pub fn serde_order<T: Serialize>(value: &T) -> Result<Vec<String>, serde_json::E
     Ok(serde_json::from_str::<Keys>(&serde_json::to_string(value)?)?.0)
 }
 
+/// A serializable struct as a Python dict in its serde order (the CLI JSON's key
+/// order; a `serde_json::Value` would sort the keys).
+pub fn ordered<'py, T: Serialize>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyDict>> {
+    let error = |e: serde_json::Error| invalid(py, format!("serialization: {e}"));
+    let v = serde_json::to_value(value).map_err(error)?;
+    let d = PyDict::new(py);
+    for k in serde_order(value).map_err(error)? {
+        d.set_item(&k, to_python(py, v.get(&k).unwrap_or(&Value::Null))?)?;
+    }
+    Ok(d)
+}
+
+/// One column of cells: a numpy float array where every cell is a number, a numpy
+/// bool array where every cell is a bool (unless `list`), else a list with None
+/// where a value is absent (never NaN).
+fn column(py: Python<'_>, cells: &[&Value], list: bool) -> PyResult<Py<PyAny>> {
+    if !list && cells.iter().all(|c| c.is_number()) {
+        let col: Vec<f64> = cells.iter().filter_map(|c| c.as_f64()).collect();
+        return Ok(PyArray1::from_vec(py, col).into_any().unbind());
+    }
+    if !list && cells.iter().all(|c| c.is_boolean()) {
+        let col: Vec<bool> = cells.iter().filter_map(|c| c.as_bool()).collect();
+        return Ok(PyArray1::from_vec(py, col).into_any().unbind());
+    }
+    let l = PyList::empty(py);
+    for c in cells {
+        l.append(to_python(py, c)?)?;
+    }
+    Ok(l.into_any().unbind())
+}
+
+/// Rows as a dict of columns: `keys` in their order, then any key of a row in the
+/// order first seen (optional fields may be absent from the first rows); a key of
+/// `lists` is always a list (see [`column`]).
+fn tabulate(
+    py: Python<'_>,
+    values: &[Value],
+    mut keys: Vec<String>,
+    lists: &[String],
+) -> PyResult<Py<PyDict>> {
+    for r in values {
+        if let Value::Object(m) = r {
+            for k in m.keys() {
+                if !keys.contains(k) {
+                    keys.push(k.clone());
+                }
+            }
+        }
+    }
+    let d = PyDict::new(py);
+    for key in keys {
+        let cells: Vec<&Value> = values
+            .iter()
+            .map(|r| r.get(&key).unwrap_or(&Value::Null))
+            .collect();
+        d.set_item(&key, column(py, &cells, lists.contains(&key))?)?;
+    }
+    Ok(d.unbind())
+}
+
 /// Rows of a serializable struct as columns: a dict from each field name (the CLI's
 /// CSV header, in its order) to a numpy float array, a numpy bool array, or a list
-/// of strings.
+/// (text, or values absent from some rows).
 pub fn columns<T: Serialize>(py: Python<'_>, rows: &[T]) -> PyResult<Py<PyDict>> {
     let error = |e: serde_json::Error| invalid(py, format!("serialization: {e}"));
     let values: Vec<Value> = rows
@@ -585,45 +530,33 @@ pub fn columns<T: Serialize>(py: Python<'_>, rows: &[T]) -> PyResult<Py<PyDict>>
         .map(serde_json::to_value)
         .collect::<Result<_, _>>()
         .map_err(error)?;
-    let d = PyDict::new(py);
-    // the first row's keys in their serde order, then any key of a later row in the
-    // order first seen (optional fields may be absent from the first rows)
     let first = match rows.first() {
         Some(r) => serde_order(r).map_err(error)?,
         None => Vec::new(),
     };
-    let mut keys: Vec<&str> = first.iter().map(String::as_str).collect();
-    for r in &values {
-        if let Value::Object(m) = r {
-            for k in m.keys() {
-                if !keys.contains(&k.as_str()) {
-                    keys.push(k);
-                }
-            }
-        }
-    }
-    for key in keys {
-        let cells: Vec<&Value> = values
-            .iter()
-            .map(|r| r.get(key).unwrap_or(&Value::Null))
-            .collect();
-        if cells.iter().all(|c| c.is_number()) {
-            let col: Vec<f64> = cells.iter().filter_map(|c| c.as_f64()).collect();
-            d.set_item(key, PyArray1::from_vec(py, col))?;
-        } else if cells.iter().all(|c| c.is_boolean()) {
-            let col: Vec<bool> = cells.iter().filter_map(|c| c.as_bool()).collect();
-            d.set_item(key, PyArray1::from_vec(py, col))?;
-        } else {
-            // text, or optional values: a list, with None where a value is absent
-            // (never NaN)
-            let l = PyList::empty(py);
-            for c in cells {
-                l.append(to_python(py, c)?)?;
-            }
-            d.set_item(key, l)?;
-        }
-    }
-    Ok(d.unbind())
+    tabulate(py, &values, first, &[])
+}
+
+/// Rows of a row type as columns with a fixed layout, whatever the data: every
+/// field of `T::default()` in its serde order (also for no rows), and a field that
+/// the default leaves `None` (an optional value) always a list with None where the
+/// value is absent, never an array.
+pub fn table<T: Serialize + Default>(py: Python<'_>, rows: &[T]) -> PyResult<Py<PyDict>> {
+    let error = |e: serde_json::Error| invalid(py, format!("serialization: {e}"));
+    let values: Vec<Value> = rows
+        .iter()
+        .map(serde_json::to_value)
+        .collect::<Result<_, _>>()
+        .map_err(error)?;
+    let empty = T::default();
+    let keys = serde_order(&empty).map_err(error)?;
+    let defaults = serde_json::to_value(&empty).map_err(error)?;
+    let lists: Vec<String> = keys
+        .iter()
+        .filter(|k| defaults.get(k.as_str()).is_some_and(Value::is_null))
+        .cloned()
+        .collect();
+    tabulate(py, &values, keys, &lists)
 }
 
 /// The flag set by Ctrl-C and polled by long work: the library's cancellation

@@ -379,9 +379,9 @@ fn campaign_spec(
     numerical: &poroslide::NumericalConfig,
 ) -> PyResult<poroslide::ModelSpec> {
     use poroslide::ModelSpec;
-    Ok(match convert::ModelArg::extract(py, model)? {
-        convert::ModelArg::Spec(spec) => spec,
-        convert::ModelArg::Name(name) => match name.as_str() {
+    Ok(match crate::spec::ModelArg::extract(py, model)? {
+        crate::spec::ModelArg::Spec(spec) => spec,
+        crate::spec::ModelArg::Name(name) => match name.as_str() {
             "auto" | "numerical" | "si" => ModelSpec::Si(numerical.clone()),
             "free" => ModelSpec::Free(poroslide::FreeConfig {
                 edge: numerical.edge,
@@ -576,7 +576,7 @@ fn synth_sliding<'py>(
     let law = convert::friction_law(py, friction)?;
     convert::check_friction(py, law.as_ref(), &[velocity_m_per_s])?;
     let law = law.unwrap_or_default();
-    let model = convert::model(py, config)?;
+    let model = crate::spec::model(py, config)?;
     let noise = MeasurementNoise {
         radius_m: noise_m,
         force_n: force_noise_n,

@@ -1,6 +1,6 @@
 //! Contact images (MODEL.md §12): reading image stacks into numpy arrays.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray3};
 use poroslide::images::measure::{MeasureConfig, Method, SlidingDirection};
@@ -15,41 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde::Serialize;
 
-use crate::convert::{error, invalid};
-
-/// A stack error as `poroslide.DataFileError` with `file` and `frame` (0-based, or
-/// None) attributes.
-pub fn stack_error(py: Python<'_>, e: &StackError) -> PyErr {
-    let (file, frame): (Option<&Path>, Option<usize>) = match e {
-        StackError::Corrupt { path, frame, .. }
-        | StackError::Unsupported { path, frame, .. }
-        | StackError::TooLarge { path, frame, .. }
-        | StackError::SizeMismatch { path, frame, .. }
-        | StackError::Encode { path, frame, .. } => (Some(path), Some(*frame)),
-        StackError::Missing { path }
-        | StackError::Io { path, .. }
-        | StackError::Empty { path }
-        | StackError::NotAnImage { path }
-        | StackError::FlatNotAboveDark { path, .. }
-        | StackError::FrameTimesCount { path, .. }
-        | StackError::NothingMeasured { path, .. }
-        | StackError::NothingToWrite { path } => (Some(path), None),
-        _ => (None, None),
-    };
-    let file = file
-        .and_then(|f| f.display().to_string().into_pyobject(py).ok())
-        .map_or_else(|| py.None(), |b| b.into_any().unbind());
-    let frame = frame
-        .and_then(|f| f.into_pyobject(py).ok())
-        .map_or_else(|| py.None(), |b| b.into_any().unbind());
-    let line = py.None();
-    error(
-        py,
-        "DataFileError",
-        e.to_string(),
-        &[("file", file), ("frame", frame), ("line", line)],
-    )
-}
+use crate::convert::{invalid, stack_error};
 
 /// Every frame of the stack at `path` (a multi-page TIFF, a folder or a glob of
 /// TIFF/PNG files), as a `(frames, height, width)` float32 array of camera counts.
@@ -292,7 +258,7 @@ fn synth_run(
             None => poroslide::NumericalConfig::default(),
             Some(d) => crate::convert::config_from_dict(py, d)?,
         }),
-        "free" => LineModel::Free(crate::simulate::free_config(py, config)?),
+        "free" => LineModel::Free(crate::spec::free_config(py, config)?),
         other => {
             return Err(invalid(
                 py,

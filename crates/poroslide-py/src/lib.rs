@@ -19,6 +19,7 @@ mod images;
 mod models;
 mod setup;
 mod simulate;
+mod spec;
 mod steady;
 
 /// The supported ranges of [`poroslide::limits`], the CLI's and the files': `name ->

@@ -4,6 +4,7 @@
 //! `to_dict`/`from_dict` are the library's serde forms, so a field added there is a
 //! key here.
 
+use poroslide::context::SetupDescription;
 use poroslide::physics::parameters::{ContactSetup, Film, FilmSpec, THIN_FILM_LIMIT};
 use poroslide::ReportContext;
 use pyo3::basic::CompareOp;
@@ -507,22 +508,8 @@ impl PyContact {
                 Some(s.pressure_scale_pa),
             ));
         }
-        let d = PyDict::new(py);
-        d.set_item("film", &self.film.get().label)?;
-        d.set_item("a0_m", s.a0_m)?;
-        d.set_item("tau_s", s.tau_s)?;
-        d.set_item("pressure_scale_pa", s.pressure_scale_pa)?;
-        d.set_item("modulus_pa", setup.film().modulus_pa())?;
-        d.set_item("mobility_m4_per_n_s", setup.film().mobility_m4_per_n_s())?;
-        d.set_item("thickness_m", setup.film().thickness_m())?;
-        d.set_item("radius_m", setup.radius_m())?;
-        d.set_item("load_n", setup.load_n())?;
-        d.set_item("thickness_over_a0", setup.film().thickness_m() / s.a0_m)?;
-        if let (Some(v), Some(p)) = (velocity, pe0) {
-            d.set_item("velocity_m_per_s", v)?;
-            d.set_item("pe0", p)?;
-        }
-        Ok((d, warnings))
+        let d = SetupDescription::new(setup, &self.film.get().label, velocity);
+        Ok((convert::ordered(py, &d)?, warnings))
     }
 
     /// The library's ``ContactSetup`` (``film``, ``radius_m``, ``load_n``), the
@@ -634,7 +621,7 @@ fn report_context(
         Some((e0, e, k, r, f)) => Some(convert::setup(py, e0, e, k, r, f)?),
         None => None,
     };
-    let spec = convert::model_spec(py, &convert::ModelArg::or_default(py, model)?, config)?;
+    let spec = crate::spec::model_spec(py, &crate::spec::ModelArg::or_default(py, model)?, config)?;
     let mut context = ReportContext::new(setup.as_ref(), spec);
     context.friction = convert::friction_law(py, friction)?;
     context.velocity_m_per_s = velocity;

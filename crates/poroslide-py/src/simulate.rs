@@ -16,10 +16,11 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use poroslide::schema::experiment::ExperimentFile;
 use poroslide::{
     dynamics::protocol::Segment, dynamics::protocol::SlideStart,
-    dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint,
-    dynamics::transient::IntegratorConfig, model::ApproximateModel, model::CircularModel,
-    model::SteadySource, numerical::SolverError, stiction_map, ContactModel, ContactSetup,
-    ModelError, Protocol, ProtocolError, ProtocolReport, SlideExperiment,
+    dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionRow,
+    dynamics::transient::IntegratorConfig, model::cavitation_reports, model::ApproximateModel,
+    model::CircularModel, model::SteadySource, numerical::SolverError, steady_sweep, stiction_map,
+    ContactModel, ContactSetup, ModelError, Protocol, ProtocolError, ProtocolReport,
+    SlideExperiment,
 };
 use poroslide_figures::figures;
 use pyo3::exceptions::PyOSError;
@@ -116,35 +117,19 @@ fn report_dict<'py>(py: Python<'py>, r: &ProtocolReport) -> PyResult<Bound<'py, 
     Ok(d)
 }
 
-/// The free line's configuration from the numerical model's knobs (edge band and
-/// scope; the rest the CLI's defaults), as `--model free` builds it.
-pub fn free_config(
-    py: Python<'_>,
-    config: Option<&Bound<'_, PyDict>>,
-) -> PyResult<poroslide::FreeConfig> {
-    let numerical = match config {
-        None => poroslide::NumericalConfig::default(),
-        Some(d) => convert::config_from_dict(py, d)?,
-    };
-    Ok(poroslide::FreeConfig {
-        edge: numerical.edge,
-        ..poroslide::FreeConfig::default()
-    })
-}
-
 /// The contact model of a `model=` argument, as the CLI's `--model` builds it:
 /// `auto` and `numerical` the numerical model of `config`, `free` the free line
 /// with its band and scope, `circular`, `approx` relaxing to `steady_radius_m` or to
 /// the numerical model's steady radius; a model object as it is.
 fn build_model(
     py: Python<'_>,
-    choice: &convert::ModelArg,
+    choice: &crate::spec::ModelArg,
     steady_radius_m: Option<f64>,
     setup: &ContactSetup,
     config: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Arc<dyn ContactModel>> {
     let approx =
-        matches!(choice, convert::ModelArg::Name(n) if n == "approx" || n == "approximate");
+        matches!(choice, crate::spec::ModelArg::Name(n) if n == "approx" || n == "approximate");
     let Some(a_s) = steady_radius_m.filter(|_| approx) else {
         if steady_radius_m.is_some() {
             return Err(invalid(
@@ -155,7 +140,7 @@ fn build_model(
                 ),
             ));
         }
-        return convert::built(py, &convert::model_spec(py, choice, config)?);
+        return crate::spec::built(py, &crate::spec::model_spec(py, choice, config)?);
     };
     let a0 = setup.scales().a0_m;
     if a_s.is_finite() && a_s > 0.0 && a_s <= 10.0 * a0 {
@@ -245,7 +230,7 @@ fn slide<'py>(
     config: Option<&Bound<'py, PyDict>>,
     friction: Option<convert::FrictionTuple>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let model = convert::ModelArg::extract(py, model)?;
+    let model = crate::spec::ModelArg::extract(py, model)?;
     let setup = contact(py, setup_si)?;
     let friction = convert::friction_law(py, friction)?;
     convert::check_friction(py, friction.as_ref(), &[velocity])?;
@@ -310,7 +295,7 @@ fn simulate_runs<'py>(
     py: Python<'py>,
     runs: &[(String, Protocol)],
     points: usize,
-    choice: &convert::ModelArg,
+    choice: &crate::spec::ModelArg,
     (steady_radius_m, friction): (Option<f64>, Option<&poroslide::InterfacialFriction>),
     config: Option<&Bound<'py, PyDict>>,
     file: Option<&str>,
@@ -385,7 +370,7 @@ fn run_protocols<'py>(
     config: Option<&Bound<'py, PyDict>>,
     friction: Option<convert::FrictionTuple>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let model = convert::ModelArg::extract(py, model)?;
+    let model = crate::spec::ModelArg::extract(py, model)?;
     let friction = convert::friction_law(py, friction)?;
     let mut protocols = Vec::with_capacity(runs.len());
     for (name, setup_si, initial_radius_m, segments) in &runs {
@@ -439,8 +424,8 @@ fn run_experiment<'py>(
         .validate()
         .map_err(|e| convert::schema_error(py, &file, e))?;
     let choice = match (model, e.model.as_deref()) {
-        (Some(m), _) if !m.is_none() => convert::ModelArg::extract(py, m)?,
-        (_, None) => convert::ModelArg::Name("auto".to_string()),
+        (Some(m), _) if !m.is_none() => crate::spec::ModelArg::extract(py, m)?,
+        (_, None) => crate::spec::ModelArg::Name("auto".to_string()),
         (_, Some(m)) => {
             let m = m.to_ascii_lowercase();
             if !matches!(
@@ -452,7 +437,7 @@ fn run_experiment<'py>(
                     format!("{file}: unknown model '{m}'; expected auto, numerical, free, circular or approx"),
                 ));
             }
-            convert::ModelArg::Name(m)
+            crate::spec::ModelArg::Name(m)
         }
     };
     let points = points.or(e.points).unwrap_or(301);
@@ -549,7 +534,7 @@ fn field<'py>(
             ));
         }
     }
-    let model = convert::model(py, config)?;
+    let model = crate::spec::model(py, config)?;
     let mut warnings = Vec::new();
     let (abar, abar_dot, zeta, what) = match (abar, abar_dot, zeta) {
         (None, None, None) => {
@@ -660,11 +645,14 @@ fn significant(value: f64, digits: usize) -> String {
 
 // ------------------------------------------------------------------ stiction map
 
-/// `stiction_map(pe0, static_time, setup, config)`: the columns of
-/// `poroslide stiction-map` (MODEL.md §8), numpy arrays for the values every point
-/// has, lists with None for the optional ones; GIL released, Ctrl-C between chunks.
+/// `stiction(pe0, static_time, setup, config, friction, cavitation)`: the columns
+/// of `poroslide stiction-map` (MODEL.md §8, the library's `StictionRow`), numpy
+/// arrays for the values every point has, lists with None for the optional ones;
+/// with `cavitation`, also the columns of `CavitationReport` of each steady state (in
+/// MPa on the setup's pressure scale), as `stiction-map --cavitation`. GIL released,
+/// Ctrl-C between chunks.
 #[pyfunction]
-#[pyo3(signature = (pe0, static_time, setup_si, config = None, friction = None))]
+#[pyo3(signature = (pe0, static_time, setup_si, config = None, friction = None, cavitation = false))]
 fn stiction<'py>(
     py: Python<'py>,
     pe0: PyReadonlyArray1<'py, f64>,
@@ -672,7 +660,8 @@ fn stiction<'py>(
     setup_si: SetupTuple,
     config: Option<&Bound<'py, PyDict>>,
     friction: Option<convert::FrictionTuple>,
-) -> PyResult<Bound<'py, PyDict>> {
+    cavitation: bool,
+) -> PyResult<Py<PyDict>> {
     let setup = contact(py, setup_si)?;
     let friction = convert::friction_law(py, friction)?;
     let scales = setup.scales();
@@ -686,7 +675,7 @@ fn stiction<'py>(
             ));
         }
     }
-    let model = convert::model(py, config)?;
+    let model = crate::spec::model(py, config)?;
     let t_bar = static_time.map(|t| t / scales.tau_s);
     let velocities: Vec<f64> = values
         .iter()
@@ -705,43 +694,31 @@ fn stiction<'py>(
         )
     })?
     .map_err(|e| invalid(py, e.to_string()))?;
-    let points: Vec<StictionPoint> = results
+    let rows: Vec<StictionRow> = results
         .into_iter()
+        .map(|r| r.map(|p| StictionRow::new(&p, &scales, static_time)))
         .collect::<Result<_, _>>()
         .map_err(|e| model_error(py, &e))?;
-    let d = PyDict::new(py);
-    let floats = |f: &dyn Fn(&StictionPoint) -> f64| PyArray1::from_iter(py, points.iter().map(f));
-    let optional = |f: &dyn Fn(&StictionPoint) -> Option<f64>| -> PyResult<Bound<'py, PyList>> {
-        PyList::new(py, points.iter().map(f))
-    };
-    d.set_item("pe0", floats(&|p| p.pe0))?;
-    d.set_item(
-        "velocity_m_per_s",
-        floats(&|p| scales.velocity_for_peclet(p.pe0)),
-    )?;
-    d.set_item("steady_abar", floats(&|p| p.steady_abar))?;
-    d.set_item("steady_radius_m", floats(&|p| p.steady_abar * scales.a0_m))?;
-    d.set_item("zeta", floats(&|p| p.zeta))?;
-    d.set_item(
-        "steady_friction_ratio",
-        floats(&|p| p.steady_friction_ratio),
-    )?;
-    d.set_item(
-        "critical_static_time_bar",
-        optional(&|p| p.critical_static_time_bar)?,
-    )?;
-    d.set_item(
-        "critical_static_time_s",
-        optional(&|p| p.critical_static_time_bar.map(|t| t * scales.tau_s))?,
-    )?;
-    d.set_item("static_time_s", optional(&|_| static_time)?)?;
-    d.set_item("initial_abar", optional(&|p| p.initial_abar)?)?;
-    d.set_item("peak", PyList::new(py, points.iter().map(|p| p.peak))?)?;
-    d.set_item("peak_over_steady", optional(&|p| p.peak_over_steady)?)?;
-    d.set_item(
-        "peak_over_steady_model",
-        optional(&|p| p.peak_over_steady_model)?,
-    )?;
+    let d = convert::table(py, &rows)?;
+    if cavitation {
+        // the tension of each steady state, from the steady sweep (the map keeps only
+        // what it needs of the states), as the CLI
+        let states = convert::sweep(py, values.len(), |interrupt| {
+            steady_sweep(model.as_ref(), &values, &|| {}, interrupt)
+        })?
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| model_error(py, &e))?;
+        let reports = py
+            .detach(|| cavitation_reports(model.as_ref(), &states, Some(scales.pressure_scale_pa)))
+            .into_iter()
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| model_error(py, &e))?;
+        let columns = convert::columns(py, &reports)?;
+        for (k, v) in columns.bind(py).iter() {
+            d.bind(py).set_item(k, v)?;
+        }
+    }
     Ok(d)
 }
 

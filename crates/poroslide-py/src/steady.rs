@@ -3,6 +3,7 @@
 use numpy::{PyArray1, PyReadonlyArray1};
 use std::sync::Arc;
 
+use poroslide::dynamics::{protocol::Sample, stiction::StictionRow};
 use poroslide::model::{cavitation_reports, CavitationReport};
 use poroslide::{steady_sweep, ContactModel, ContactState};
 use pyo3::prelude::*;
@@ -33,8 +34,8 @@ fn steady_states<'py>(
     cavitation: bool,
     pressure_scale_pa: Option<f64>,
 ) -> PyResult<Py<PyDict>> {
-    let spec = convert::model_spec(py, &convert::ModelArg::or_default(py, model)?, config)?;
-    let model: Arc<dyn ContactModel> = convert::built(py, &spec)?;
+    let spec = crate::spec::model_spec(py, &crate::spec::ModelArg::or_default(py, model)?, config)?;
+    let model: Arc<dyn ContactModel> = crate::spec::built(py, &spec)?;
     let values = pe0.as_slice()?.to_vec();
     crate::simulate::check_peclet_values(py, &values)?;
     let results = convert::sweep(py, values.len(), |interrupt| {
@@ -123,19 +124,42 @@ fn check_config(py: Python<'_>, config: &Bound<'_, PyDict>) -> PyResult<()> {
     convert::config_from_dict(py, config).map(|_| ())
 }
 
-/// The fields of the library's `ContactState` in its serde order: the columns of
-/// `poroslide steady` for every model (those a model does not compute are None).
-/// Read from a state of the circular model, which serializes every field.
+/// The columns of a table of the library in their serde order (the CLI's CSV
+/// header), read from its row type so that a new field appears without an edit
+/// here: `"state"` the `ContactState` (`poroslide steady`, every model: a state of
+/// the circular model serializes every field), `"cavitation"` the `CavitationReport`
+/// (`--cavitation`), `"stiction"` the `StictionRow` (`poroslide stiction-map`),
+/// `"sample"` a protocol's `Sample` (`poroslide slide`), `"sample_friction"` the
+/// same with the friction law's parts.
 #[pyfunction]
-fn state_fields(py: Python<'_>) -> PyResult<Vec<String>> {
-    let state = poroslide::model::CircularModel
-        .steady(1.0)
-        .map_err(|e| model_error(py, &e))?;
-    convert::serde_order(&state).map_err(|e| convert::invalid(py, format!("serialization: {e}")))
+fn fields(py: Python<'_>, table: &str) -> PyResult<Vec<String>> {
+    let order = match table {
+        "state" => {
+            let state = poroslide::model::CircularModel
+                .steady(1.0)
+                .map_err(|e| model_error(py, &e))?;
+            convert::serde_order(&state)
+        }
+        "cavitation" => convert::serde_order(&CavitationReport::default()),
+        "stiction" => convert::serde_order(&StictionRow::default()),
+        "sample" => convert::serde_order(&Sample::default()),
+        "sample_friction" => convert::serde_order(&Sample {
+            ft_poro_n: Some(0.0),
+            ft_interfacial_n: Some(0.0),
+            ..Sample::default()
+        }),
+        other => {
+            return Err(convert::invalid(
+                py,
+                format!("fields: unknown table '{other}'; expected state, cavitation, stiction, sample or sample_friction"),
+            ))
+        }
+    };
+    order.map_err(|e| convert::invalid(py, format!("serialization: {e}")))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(state_fields, m)?)?;
+    m.add_function(wrap_pyfunction!(fields, m)?)?;
     m.add_function(wrap_pyfunction!(check_config, m)?)?;
     m.add_function(wrap_pyfunction!(steady_states, m)?)?;
     m.add_function(wrap_pyfunction!(steady_friction, m)?)?;

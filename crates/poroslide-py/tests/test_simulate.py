@@ -576,6 +576,42 @@ def test_stiction_map_matches_cli_json_and_csv_exactly(cli, cli_json, kwargs, ar
     assert_columns_equal(m.to_dict(), cols)
 
 
+def test_stiction_map_cavitation_matches_the_cli(cli, cli_json):
+    args = ["--pe0", "2:14", "--points", "4", "--static-time", "30s", "--cavitation"]
+    expected = cli_json("stiction-map", *args)
+    m = ps.stiction_map([row["pe0"] for row in expected["points"]], static_time="30s", cavitation=True)
+    assert m.to_report() == expected
+    _, cols = parse_csv(cli("stiction-map", *args).stdout)
+    assert_columns_equal(m.to_dict(), cols)
+    assert list(m.to_pandas().columns) == list(cols)
+    # the SI's rear is in tension at Pe0 = 14, the stress in MPa on the paper's scale
+    assert m.min_stress_bar[-1] < 0
+    scale = ps.Contact().pressure_scale
+    assert math.isclose(m.min_stress_mpa[-1], m.min_stress_bar[-1] * scale * 1e-6, rel_tol=1e-15)
+    assert "min_stress_bar" not in ps.stiction_map([6.0]).to_dict()
+    with pytest.raises(ps.InvalidInputError, match="cavitation"):
+        ps.stiction_map([6.0], cavitation=1)
+
+
+def test_column_lists_are_the_cli_csv_headers(cli):
+    """The Python column lists come from the library's row types, as the CLI's."""
+    from poroslide._maps import _CAVITATION
+    from poroslide._simulate import FRICTION_COLUMNS, SAMPLE_COLUMNS
+
+    _, cols = parse_csv(cli("stiction-map", "--pe0", "3:6", "--points", "2").stdout)
+    assert ps.StictionMap.columns == tuple(cols)
+    _, cols = parse_csv(cli("stiction-map", "--pe0", "3:6", "--points", "2", "--cavitation").stdout)
+    assert ps.StictionMap.columns + _CAVITATION == tuple(cols)
+    _, cols = parse_csv(cli("steady", "--pe0", "3:6", "--points", "2").stdout)
+    assert ps.SteadyResult.columns[: len(cols)] == tuple(cols)
+    _, cols = parse_csv(cli("slide", "--velocity", "45um/s", "--points", "3").stdout)
+    assert SAMPLE_COLUMNS == tuple(cols)
+    law = ["--interfacial-stress", "20kPa"]
+    _, cols = parse_csv(cli("slide", "--velocity", "45um/s", "--points", "3", *law).stdout)
+    i = SAMPLE_COLUMNS.index("ft_n") + 1
+    assert SAMPLE_COLUMNS[:i] + FRICTION_COLUMNS + SAMPLE_COLUMNS[i:] == tuple(cols)
+
+
 def test_stiction_map_cli_ranges(cli_json):
     expected = cli_json("stiction-map", "--pe0", "2:12", "--points", "23", "--static-time", "5s")
     m = ps.stiction_map([row["pe0"] for row in expected["points"]], static_time="5s")

@@ -86,3 +86,60 @@ mod tests {
         assert_eq!(dimensional["velocity_m_per_s"], 45e-6);
     }
 }
+
+/// The scales of a film, probe and load (MODEL.md §2–§3) as `poroslide describe`
+/// reports them: where the film comes from, `a0` (P13), `τ` (P14), the pressure
+/// scale `P = 2F/(π a0²)`, the film's properties, the probe and load, `e0/a0`, and
+/// with a sliding velocity its Péclet number `Pe0 = τ v/a0`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SetupDescription {
+    /// Where the film comes from (`"PDMA (built-in)"`, `"custom"`, …).
+    pub film: String,
+    /// Equilibrium contact radius `a0`, m.
+    pub a0_m: f64,
+    /// Poroelastic time `τ`, s.
+    pub tau_s: f64,
+    /// Pressure scale `P = 2F/(π a0²)`, Pa.
+    pub pressure_scale_pa: f64,
+    /// Drained oedometric modulus `E`, Pa.
+    pub modulus_pa: f64,
+    /// Hydraulic mobility `κ`, m⁴/(N·s).
+    pub mobility_m4_per_n_s: f64,
+    /// Swollen thickness `e0`, m.
+    pub thickness_m: f64,
+    /// Probe radius `R`, m.
+    pub radius_m: f64,
+    /// Normal load `F`, N.
+    pub load_n: f64,
+    /// `e0/a0` (the thin-film theory wants it small).
+    pub thickness_over_a0: f64,
+    /// The sliding velocity given, m/s (not serialized without one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity_m_per_s: Option<f64>,
+    /// Its Péclet number `Pe0 = τ v/a0` (not serialized without a velocity).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pe0: Option<f64>,
+}
+
+impl SetupDescription {
+    /// The description of `setup`, its film labelled `film`, at `velocity_m_per_s`
+    /// where given.
+    pub fn new(setup: &ContactSetup, film: &str, velocity_m_per_s: Option<f64>) -> Self {
+        let s = setup.scales();
+        let f = setup.film();
+        Self {
+            film: film.to_string(),
+            a0_m: s.a0_m,
+            tau_s: s.tau_s,
+            pressure_scale_pa: s.pressure_scale_pa,
+            modulus_pa: f.modulus_pa(),
+            mobility_m4_per_n_s: f.mobility_m4_per_n_s(),
+            thickness_m: f.thickness_m(),
+            radius_m: setup.radius_m(),
+            load_n: setup.load_n(),
+            thickness_over_a0: f.thickness_m() / s.a0_m,
+            velocity_m_per_s,
+            pe0: velocity_m_per_s.map(|v| s.peclet(v)),
+        }
+    }
+}

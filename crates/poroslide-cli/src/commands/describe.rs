@@ -3,29 +3,10 @@
 
 use std::io::Write;
 
-use serde::Serialize;
-
 use super::common::{setup_warnings, warn};
 use crate::args::SetupArgs;
 use crate::output::{si, significant, write_json};
-
-#[derive(Debug, Serialize)]
-struct Description {
-    film: String,
-    a0_m: f64,
-    tau_s: f64,
-    pressure_scale_pa: f64,
-    modulus_pa: f64,
-    mobility_m4_per_n_s: f64,
-    thickness_m: f64,
-    radius_m: f64,
-    load_n: f64,
-    thickness_over_a0: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    velocity_m_per_s: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pe0: Option<f64>,
-}
+use poroslide::context::SetupDescription;
 
 /// Run `poroslide describe`.
 pub fn run(args: &SetupArgs, velocity: Option<f64>, json: bool) -> anyhow::Result<()> {
@@ -44,20 +25,7 @@ pub fn run(args: &SetupArgs, velocity: Option<f64>, json: bool) -> anyhow::Resul
             warn(&w);
         }
     }
-    let d = Description {
-        film: label,
-        a0_m: s.a0_m,
-        tau_s: s.tau_s,
-        pressure_scale_pa: s.pressure_scale_pa,
-        modulus_pa: setup.film().modulus_pa(),
-        mobility_m4_per_n_s: setup.film().mobility_m4_per_n_s(),
-        thickness_m: setup.film().thickness_m(),
-        radius_m: setup.radius_m(),
-        load_n: setup.load_n(),
-        thickness_over_a0: setup.film().thickness_m() / s.a0_m,
-        velocity_m_per_s: velocity,
-        pe0,
-    };
+    let d = SetupDescription::new(&setup, &label, velocity);
     let mut out = std::io::stdout().lock();
     if json {
         return write_json(&mut out, &d);

@@ -11,26 +11,9 @@ use crate::command_plots;
 use crate::output::{open_output, si, write_csv, write_csv_side_by_side, write_json};
 use poroslide::model::CavitationReport;
 use poroslide::{
-    dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint, steady_sweep,
-    stiction_map, InterfacialFriction, Interrupt,
+    dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint,
+    dynamics::stiction::StictionRow, steady_sweep, stiction_map, InterfacialFriction, Interrupt,
 };
-
-#[derive(Debug, Serialize)]
-struct StictionRow {
-    pe0: f64,
-    velocity_m_per_s: f64,
-    steady_abar: f64,
-    steady_radius_m: f64,
-    zeta: f64,
-    steady_friction_ratio: f64,
-    critical_static_time_bar: Option<f64>,
-    critical_static_time_s: Option<f64>,
-    static_time_s: Option<f64>,
-    initial_abar: Option<f64>,
-    peak: Option<bool>,
-    peak_over_steady: Option<f64>,
-    peak_over_steady_model: Option<f64>,
-}
 
 /// A point as `--json --cavitation` writes it: its columns and the cavitation
 /// columns of its steady state.
@@ -97,21 +80,7 @@ pub fn run(
     let mut rows = Vec::with_capacity(results.len());
     for r in results {
         let p: StictionPoint = r?;
-        rows.push(StictionRow {
-            pe0: p.pe0,
-            velocity_m_per_s: scales.velocity_for_peclet(p.pe0),
-            steady_abar: p.steady_abar,
-            steady_radius_m: p.steady_abar * scales.a0_m,
-            zeta: p.zeta,
-            steady_friction_ratio: p.steady_friction_ratio,
-            critical_static_time_bar: p.critical_static_time_bar,
-            critical_static_time_s: p.critical_static_time_bar.map(|t| t * scales.tau_s),
-            static_time_s: static_time,
-            initial_abar: p.initial_abar,
-            peak: p.peak,
-            peak_over_steady: p.peak_over_steady,
-            peak_over_steady_model: p.peak_over_steady_model,
-        });
+        rows.push(StictionRow::new(&p, &scales, static_time));
     }
     if let Some(p) = &output.plot {
         let pe: Vec<f64> = rows.iter().map(|r| r.pe0).collect();

@@ -170,21 +170,11 @@ def field(
 
 # ----------------------------------------------------------------- stiction map
 
-_STICTION_COLUMNS = (
-    "pe0",
-    "velocity_m_per_s",
-    "steady_abar",
-    "steady_radius_m",
-    "zeta",
-    "steady_friction_ratio",
-    "critical_static_time_bar",
-    "critical_static_time_s",
-    "static_time_s",
-    "initial_abar",
-    "peak",
-    "peak_over_steady",
-    "peak_over_steady_model",
-)
+#: the columns of ``poroslide stiction-map``: the fields of the library's
+#: StictionRow, in its serde order
+_STICTION_COLUMNS: Tuple[str, ...] = tuple(_native.fields("stiction"))
+#: the columns ``stiction_map(..., cavitation=True)`` adds (``--cavitation``)
+_CAVITATION: Tuple[str, ...] = tuple(_native.fields("cavitation"))
 
 
 class StictionMap(Result):
@@ -200,11 +190,20 @@ class StictionMap(Result):
     ((a/a_s)^(9/2), P38–P39), ``peak_over_steady_model`` (the numerical friction
     at a(t_sta) over the steady one; None where that state has no admissible
     shape). ``np.asarray(m.critical_static_time_s, dtype=float)`` gives NaN for None.
+    With ``cavitation=True`` (MODEL.md §4), the tension of each steady state, as
+    ``stiction-map --cavitation``: ``min_stress_bar`` (σ̄_min, the most tensile
+    contact stress over P = 2F/(π a0²)) and ``min_pressure_bar`` (p̄_min, the lowest
+    pore pressure), the same in MPa (``min_stress_mpa``, ``min_pressure_mpa``),
+    where they sit (``*_x_bar``, ``*_y_bar`` in units of a, y ≥ 0) and whether on
+    the contact line (``*_on_line``).
     ``context``: the film, probe, load, scales, model, friction law and static time
     the map is for (the CLI JSON's ``context``).
     """
 
     columns = _STICTION_COLUMNS
+
+    def _columns(self) -> Tuple[str, ...]:
+        return self.columns + tuple(k for k in _CAVITATION if k in self.data)
 
     def __getattr__(self, name: str) -> Any:
         data = self.__dict__.get("data")
@@ -226,7 +225,7 @@ class StictionMap(Result):
     def to_report(self) -> Dict[str, Any]:
         """The CLI's ``stiction-map --json`` document: ``context`` and ``points``
         (a list of row dicts)."""
-        return {"context": self.context, "points": _rows(self.data, _STICTION_COLUMNS)}
+        return {"context": self.context, "points": _rows(self.data, self._columns())}
 
 
 def stiction_map(
@@ -239,6 +238,7 @@ def stiction_map(
     interfacial_log_slope: Optional[Quantity] = None,
     interfacial_reference_velocity: Optional[Quantity] = None,
     friction_prefactor: Optional[Quantity] = None,
+    cavitation: bool = False,
 ) -> StictionMap:
     """The stiction map (MODEL.md §8): at each Pe0 the steady radius a_s of the
     numerical model (§7) and the critical static time t_c above which sliding starts
@@ -254,6 +254,8 @@ def stiction_map(
       ``interfacial_reference_velocity``, ``friction_prefactor``: the friction law of
       MODEL.md §11 (see :func:`friction_args`): ``steady_friction_ratio`` and the
       peak heights then use the whole law.
+    - ``cavitation``: also the tension of each steady state (the columns of
+      ``poroslide stiction-map --cavitation``, see :class:`StictionMap`).
 
     Vectorized (points in parallel, GIL released) and interruptible with Ctrl-C.
     Returns a :class:`StictionMap` in the order of ``pe0``.
@@ -274,7 +276,9 @@ def stiction_map(
     t = None if static_time is None else quantity(static_time, "time", "static_time", "non-negative")
     fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
     cfg = _config(config)
-    native = _native.stiction(values, t, c._args(), cfg, fr)
-    data = {k: native[k] for k in _STICTION_COLUMNS}
+    if not isinstance(cavitation, bool):
+        raise InvalidInputError(f"cavitation: expected True or False, got {cavitation!r}")
+    native = _native.stiction(values, t, c._args(), cfg, fr, cavitation)
+    data = {k: native[k] for k in _STICTION_COLUMNS + _CAVITATION if k in native}
     context = _native.report_context(c._args(), "numerical", cfg, fr, None, t)
     return StictionMap(data, {"static_time_s": t, "context": context})

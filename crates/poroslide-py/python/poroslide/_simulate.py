@@ -37,7 +37,9 @@ __all__ = [
     "RunResult",
 ]
 
-#: the columns of a protocol's time series (``poroslide slide`` CSV header)
+#: the columns of a protocol's time series (``poroslide slide`` CSV header): the
+#: fields of the library's Sample, in its serde order
+SAMPLE_COLUMNS: Tuple[str, ...] = tuple(_native.fields("sample"))
 SAMPLE_COLUMNS = (
     "t_sli_s",
     "t_tot_s",
@@ -124,8 +126,10 @@ def _number(value: Any, name: str) -> float:
     return quantity(value, "dimensionless", name, "any")
 
 
+#: the columns of a time series with a friction law (MODEL.md §11), in the CSV order
+_SAMPLE_FRICTION_COLUMNS: Tuple[str, ...] = tuple(_native.fields("sample_friction"))
 #: The columns a friction law (MODEL.md §11) adds beside ``ft_n``.
-FRICTION_COLUMNS = ("ft_poro_n", "ft_interfacial_n")
+FRICTION_COLUMNS: Tuple[str, ...] = tuple(k for k in _SAMPLE_FRICTION_COLUMNS if k not in SAMPLE_COLUMNS)
 
 
 def _sample_keys(cols: Mapping[str, Any]) -> Tuple[str, ...]:
@@ -133,8 +137,7 @@ def _sample_keys(cols: Mapping[str, Any]) -> Tuple[str, ...]:
     ``ft_n`` when the samples have them."""
     if not all(k in cols for k in FRICTION_COLUMNS):
         return SAMPLE_COLUMNS
-    i = SAMPLE_COLUMNS.index("ft_n") + 1
-    return SAMPLE_COLUMNS[:i] + FRICTION_COLUMNS + SAMPLE_COLUMNS[i:]
+    return _SAMPLE_FRICTION_COLUMNS
 
 
 def _sample_columns(cols: Dict[str, Any]) -> Dict[str, Any]:

@@ -13,7 +13,7 @@ from ._setup import Contact, ModelArg, ModelSpec, NumericalConfig, Quantity, fri
 __all__ = ["steady", "SteadyResult", "FreeSteadyResult"]
 
 #: the fields of the library's ContactState, in its serde order (the CSV header)
-_FIELDS: Tuple[str, ...] = tuple(_native.state_fields())
+_FIELDS: Tuple[str, ...] = tuple(_native.fields("state"))
 _DIMENSIONAL = (
     "velocity_m_per_s",
     "steady_radius_m",
@@ -22,7 +22,9 @@ _DIMENSIONAL = (
     "friction_n",
     "relaxation_time_s",
 )
-#: the columns ``steady(..., cavitation=True)`` adds (``poroslide steady --cavitation``)
+#: the columns ``steady(..., cavitation=True)`` adds (``poroslide steady --cavitation``):
+#: the fields of the library's CavitationReport, in its serde order
+_CAVITATION: Tuple[str, ...] = tuple(_native.fields("cavitation"))
 _CAVITATION = (
     "min_stress_bar",
     "min_stress_mpa",

@@ -119,7 +119,8 @@ pub struct Protocol {
 }
 
 /// One row of a simulated time series (SI units, reduced quantities named as such).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// Its `Default` (zeros, no friction-law parts) serves to list the columns.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct Sample {
     /// Sliding time `t_sli = t_tot − t_sta` (negative before sliding starts), s.
     pub t_sli_s: f64,

@@ -12,7 +12,7 @@ use crate::interfacial::{mixed_friction_ratio, InterfacialError, InterfacialFric
 use crate::model::{ContactModel, ContactState, ModelError, RateWorkspace};
 use crate::physics::approximate::approximate_friction_ratio;
 use crate::physics::circular::{indentation_radius, indentation_time};
-use crate::physics::parameters::ContactSetup;
+use crate::physics::parameters::{ContactSetup, Scales};
 
 /// Where friction peaks appear at one Péclet number, all reduced (`t̄ = t/τ`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -39,6 +39,62 @@ pub struct StictionPoint {
     /// friction (includes the shape factors `A` and `I`); `None` where that state has
     /// no admissible shape.
     pub peak_over_steady_model: Option<f64>,
+}
+
+/// One row of a stiction map on a setup: the point's reduced values with the
+/// velocity, the steady radius and the times in SI (the columns of `poroslide
+/// stiction-map`, in this order). `None` where a value does not exist; the
+/// `Default` (zeros and `None`) serves to list the columns.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct StictionRow {
+    /// Péclet number `Pe0`.
+    pub pe0: f64,
+    /// Sliding velocity `v = Pe0 a0/τ`, m/s.
+    pub velocity_m_per_s: f64,
+    /// Steady sliding radius `ā_s = a_s/a0`.
+    pub steady_abar: f64,
+    /// Steady sliding radius `a_s`, m.
+    pub steady_radius_m: f64,
+    /// Steady contact asymmetry ζ.
+    pub zeta: f64,
+    /// Steady `Ft/F`.
+    pub steady_friction_ratio: f64,
+    /// Critical static time `t_c/τ` (`None`: no peak possible, Pe0 ≤ 1).
+    pub critical_static_time_bar: Option<f64>,
+    /// Critical static time `t_c`, s.
+    pub critical_static_time_s: Option<f64>,
+    /// The static time asked about, `t_sta`, s.
+    pub static_time_s: Option<f64>,
+    /// Radius at the start of sliding, `ā(t_sta)`.
+    pub initial_abar: Option<f64>,
+    /// Whether that static time gives a friction peak.
+    pub peak: Option<bool>,
+    /// Peak height of the approximate law, `(a(t_sta)/a_s)^{9/2}` (P38–P39).
+    pub peak_over_steady: Option<f64>,
+    /// Peak height from the model's friction at `a(t_sta)` over its steady friction.
+    pub peak_over_steady_model: Option<f64>,
+}
+
+impl StictionRow {
+    /// The row of `point` on the setup of `scales`; `static_time_s` is the hold the
+    /// map was asked about (s), as given.
+    pub fn new(point: &StictionPoint, scales: &Scales, static_time_s: Option<f64>) -> Self {
+        Self {
+            pe0: point.pe0,
+            velocity_m_per_s: scales.velocity_for_peclet(point.pe0),
+            steady_abar: point.steady_abar,
+            steady_radius_m: point.steady_abar * scales.a0_m,
+            zeta: point.zeta,
+            steady_friction_ratio: point.steady_friction_ratio,
+            critical_static_time_bar: point.critical_static_time_bar,
+            critical_static_time_s: point.critical_static_time_bar.map(|t| t * scales.tau_s),
+            static_time_s,
+            initial_abar: point.initial_abar,
+            peak: point.peak,
+            peak_over_steady: point.peak_over_steady,
+            peak_over_steady_model: point.peak_over_steady_model,
+        }
+    }
 }
 
 /// The critical static time `t_c/τ = artanh(ā_s²) − ā_s²` (MODEL.md §8): a hold

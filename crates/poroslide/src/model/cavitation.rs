@@ -70,8 +70,9 @@ pub struct FieldExtremum {
 
 /// The tension a contact sustains (MODEL.md §4): its most tensile contact stress
 /// and lowest pore pressure, reduced and, with the pressure scale of a setup, in MPa
-/// (`None` without one). Serialized flat: the cavitation columns of a sweep.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// (`None` without one). Serialized flat: the cavitation columns of a sweep. Its
+/// `Default` (zeros, no MPa) serves to list those columns.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct CavitationReport {
     /// `σ̄_min`, units of `P`.
     pub min_stress_bar: f64,
