@@ -520,16 +520,17 @@ fn tabulate(
     Ok(d.unbind())
 }
 
+/// The serde value of each row.
+fn values<T: Serialize>(rows: &[T]) -> Result<Vec<Value>, serde_json::Error> {
+    rows.iter().map(serde_json::to_value).collect()
+}
+
 /// Rows of a serializable struct as columns: a dict from each field name (the CLI's
 /// CSV header, in its order) to a numpy float array, a numpy bool array, or a list
 /// (text, or values absent from some rows).
 pub fn columns<T: Serialize>(py: Python<'_>, rows: &[T]) -> PyResult<Py<PyDict>> {
     let error = |e: serde_json::Error| invalid(py, format!("serialization: {e}"));
-    let values: Vec<Value> = rows
-        .iter()
-        .map(serde_json::to_value)
-        .collect::<Result<_, _>>()
-        .map_err(error)?;
+    let values = values(rows).map_err(error)?;
     let first = match rows.first() {
         Some(r) => serde_order(r).map_err(error)?,
         None => Vec::new(),
@@ -543,11 +544,7 @@ pub fn columns<T: Serialize>(py: Python<'_>, rows: &[T]) -> PyResult<Py<PyDict>>
 /// value is absent, never an array.
 pub fn table<T: Serialize + Default>(py: Python<'_>, rows: &[T]) -> PyResult<Py<PyDict>> {
     let error = |e: serde_json::Error| invalid(py, format!("serialization: {e}"));
-    let values: Vec<Value> = rows
-        .iter()
-        .map(serde_json::to_value)
-        .collect::<Result<_, _>>()
-        .map_err(error)?;
+    let values = values(rows).map_err(error)?;
     let empty = T::default();
     let keys = serde_order(&empty).map_err(error)?;
     let defaults = serde_json::to_value(&empty).map_err(error)?;

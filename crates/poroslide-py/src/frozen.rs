@@ -3,11 +3,8 @@
 //! pickling read from the library value's serde serialization, so that every
 //! class follows its library type's field list.
 
-use pyo3::basic::CompareOp;
 use pyo3::prelude::*;
-use pyo3::pyclass::boolean_struct::True;
 use pyo3::types::PyTuple;
-use pyo3::PyClass;
 use serde::Serialize;
 use serde_json::{Map, Value};
 
@@ -47,29 +44,6 @@ pub fn attribute(
     }
 }
 
-/// `==` and `!=` of frozen values: `mine` against the value `field` reads from
-/// `other` when it is a `C`, else `NotImplemented` (Python then tries the other
-/// side's comparison); no ordering.
-pub fn compare<C, T>(
-    other: &Bound<'_, PyAny>,
-    op: CompareOp,
-    mine: &T,
-    field: fn(&C) -> &T,
-) -> PyResult<Py<PyAny>>
-where
-    C: PyClass<Frozen = True> + Sync,
-    T: PartialEq,
-{
-    let py = other.py();
-    let equal = other.cast::<C>().ok().map(|o| field(o.get()) == mine);
-    let answer = match (op, equal) {
-        (CompareOp::Eq, Some(e)) => e,
-        (CompareOp::Ne, Some(e)) => !e,
-        _ => return Ok(py.NotImplemented()),
-    };
-    Ok(answer.into_pyobject(py)?.to_owned().into_any().unbind())
-}
-
 /// A hash of the serialized value (equal values serialize alike).
 pub fn hash<T: Serialize>(value: &T) -> u64 {
     use std::hash::{Hash, Hasher};
@@ -80,12 +54,32 @@ pub fn hash<T: Serialize>(value: &T) -> u64 {
     h.finish()
 }
 
+/// `==` (pyo3's `eq` option) and, with `hash`, `hash()` (its `hash` option) of a
+/// frozen class from the one field that holds its library value ([`hash`]).
+macro_rules! value_identity {
+    ($class:ty, $field:ident) => {
+        impl PartialEq for $class {
+            fn eq(&self, other: &Self) -> bool {
+                self.$field == other.$field
+            }
+        }
+    };
+    ($class:ty, $field:ident, hash) => {
+        $crate::frozen::value_identity!($class, $field);
+        impl std::hash::Hash for $class {
+            fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+                std::hash::Hash::hash(&$crate::frozen::hash(&self.$field), state);
+            }
+        }
+    };
+}
+pub(crate) use value_identity;
+
+/// What `__reduce__` returns.
+pub type Reduced<'py> = PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)>;
+
 /// `(poroslide.<class>.from_dict, (d,))`: pickling through the serde form.
-pub fn reduce<'py>(
-    py: Python<'py>,
-    class: &str,
-    d: Py<PyAny>,
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+pub fn reduce<'py>(py: Python<'py>, class: &str, d: Py<PyAny>) -> Reduced<'py> {
     let from_dict = py
         .import("poroslide")?
         .getattr(class)?

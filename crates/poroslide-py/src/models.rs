@@ -5,9 +5,8 @@
 //! library's own: a field added there is an attribute here.
 
 use numpy::PyArray1;
-use pyo3::basic::CompareOp;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyTuple, PyType};
+use pyo3::types::{PyDict, PyList, PyType};
 use serde_json::{Map, Value};
 
 use poroslide::{fit::ModelComparison, ContactState, ModelSpec, NumericalConfig};
@@ -98,10 +97,12 @@ fn validate(py: Python<'_>, spec: &ModelSpec) -> PyResult<()> {
 /// Frozen; its settings are attributes (the fields of the library's ``ModelSpec``),
 /// ``to_dict()`` is the ``model`` of a JSON report or the ``[model]`` table of an
 /// experiment file (with its ``kind``), and :meth:`from_dict` reads one back.
-#[pyclass(frozen, subclass, module = "poroslide", name = "ModelSpec")]
+#[pyclass(frozen, eq, hash, subclass, module = "poroslide", name = "ModelSpec")]
 pub struct PyModelSpec {
     pub spec: ModelSpec,
 }
+
+frozen::value_identity!(PyModelSpec, spec, hash);
 
 /// The class name of a spec's kind.
 fn class_name(spec: &ModelSpec) -> &'static str {
@@ -210,18 +211,7 @@ impl PyModelSpec {
         ))
     }
 
-    fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> PyResult<Py<PyAny>> {
-        frozen::compare(other, op, &self.spec, |o: &PyModelSpec| &o.spec)
-    }
-
-    fn __hash__(&self) -> u64 {
-        frozen::hash(&self.spec)
-    }
-
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> frozen::Reduced<'py> {
         frozen::reduce(py, "ModelSpec", self.to_dict(py)?)
     }
 }
@@ -356,10 +346,12 @@ impl FreeModelSpec {
 /// The default configuration's model is built once per process; other
 /// configurations build their own table (a second or so) and are cached too. The
 /// cache changes no result: models keep no state.
-#[pyclass(frozen, module = "poroslide", name = "NumericalConfig")]
+#[pyclass(frozen, eq, hash, module = "poroslide", name = "NumericalConfig")]
 pub struct PyNumericalConfig {
     pub config: NumericalConfig,
 }
+
+frozen::value_identity!(PyNumericalConfig, config, hash);
 
 impl PyNumericalConfig {
     /// The configuration of settings as the SI model takes them (with the
@@ -440,18 +432,7 @@ impl PyNumericalConfig {
         ))
     }
 
-    fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> PyResult<Py<PyAny>> {
-        frozen::compare(other, op, &self.config, |o: &PyNumericalConfig| &o.config)
-    }
-
-    fn __hash__(&self) -> u64 {
-        frozen::hash(&self.config)
-    }
-
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> frozen::Reduced<'py> {
         frozen::reduce(py, "NumericalConfig", self.to_dict(py)?)
     }
 }
@@ -462,10 +443,12 @@ impl PyNumericalConfig {
 /// ``friction_ratio``, ``dissipation_integral``, ``area_ratio``, ``lift``,
 /// ``elastic_load``, ``front_radius_bar``, ``rear_radius_bar``, …), ``None`` where
 /// the model does not compute a value — the columns of ``poroslide steady``.
-#[pyclass(frozen, module = "poroslide", name = "ContactState")]
+#[pyclass(frozen, eq, module = "poroslide", name = "ContactState")]
 pub struct PyContactState {
     pub state: ContactState,
 }
+
+frozen::value_identity!(PyContactState, state);
 
 #[pymethods]
 impl PyContactState {
@@ -511,10 +494,6 @@ impl PyContactState {
             .filter_map(|k| fields.get(*k).map(|v| (k.to_string(), v.clone())))
             .collect();
         Ok(format!("ContactState({}, …)", arguments(py, &shown)?))
-    }
-
-    fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> PyResult<Py<PyAny>> {
-        frozen::compare(other, op, &self.state, |o: &PyContactState| &o.state)
     }
 }
 

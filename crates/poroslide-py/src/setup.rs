@@ -7,9 +7,8 @@
 use poroslide::context::SetupDescription;
 use poroslide::physics::parameters::{ContactSetup, Film, FilmSpec, THIN_FILM_LIMIT};
 use poroslide::ReportContext;
-use pyo3::basic::CompareOp;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyFloat, PyTuple, PyType};
+use pyo3::types::{PyDict, PyFloat, PyType};
 use serde_json::Value;
 
 use crate::convert::{self, invalid, parameter_error};
@@ -79,11 +78,14 @@ fn refuse_unknown<T: serde::Serialize>(
 /// Frozen, hashable, picklable; ``==`` compares the three values (not the label).
 /// ``to_dict()`` is the library's ``Film`` (``thickness_m``, ``modulus_pa``,
 /// ``mobility_m4_per_n_s``) with the ``label``; :meth:`from_dict` reads it back.
-#[pyclass(frozen, module = "poroslide", name = "Film")]
+#[pyclass(frozen, eq, hash, module = "poroslide", name = "Film")]
 pub struct PyFilm {
     pub film: Film,
     label: String,
 }
+
+// a film is its properties: the label says where they come from
+frozen::value_identity!(PyFilm, film, hash);
 
 impl PyFilm {
     /// The film of a resolved spec, labelled as the CLI's `describe` labels it.
@@ -264,14 +266,6 @@ impl PyFilm {
         Ok(PyFilm { film, label })
     }
 
-    fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> PyResult<Py<PyAny>> {
-        frozen::compare(other, op, &self.film, |o: &PyFilm| &o.film)
-    }
-
-    fn __hash__(&self) -> u64 {
-        frozen::hash(&self.film)
-    }
-
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         Ok(format!(
             "Film(thickness={}, modulus={}, mobility={})  # {}",
@@ -282,10 +276,7 @@ impl PyFilm {
         ))
     }
 
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> frozen::Reduced<'py> {
         frozen::reduce(py, "Film", self.to_dict(py)?)
     }
 }
@@ -301,11 +292,13 @@ impl PyFilm {
 /// Frozen, hashable, picklable. ``to_dict()`` is the library's ``ContactSetup``
 /// (``film``, ``radius_m``, ``load_n``: the ``setup`` of a JSON report's
 /// ``context``, with the film's ``label``); :meth:`from_dict` reads it back.
-#[pyclass(frozen, module = "poroslide", name = "Contact")]
+#[pyclass(frozen, eq, hash, module = "poroslide", name = "Contact")]
 pub struct PyContact {
     pub setup: ContactSetup,
     film: Py<PyFilm>,
 }
+
+frozen::value_identity!(PyContact, setup, hash);
 
 impl PyContact {
     /// The setup of `film` (a `poroslide.Film`) at `radius_m` and `load_n`.
@@ -557,14 +550,6 @@ impl PyContact {
         })
     }
 
-    fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> PyResult<Py<PyAny>> {
-        frozen::compare(other, op, &self.setup, |o: &PyContact| &o.setup)
-    }
-
-    fn __hash__(&self) -> u64 {
-        frozen::hash(&self.setup)
-    }
-
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let format = |v: f64| -> PyResult<String> {
             py.import("builtins")?
@@ -581,10 +566,7 @@ impl PyContact {
         ))
     }
 
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> frozen::Reduced<'py> {
         frozen::reduce(py, "Contact", self.to_dict(py)?)
     }
 }
