@@ -3,6 +3,7 @@
 use numpy::{PyArray1, PyReadonlyArray1};
 use std::sync::Arc;
 
+use poroslide::context::SteadyOnSetup;
 use poroslide::dynamics::{protocol::Sample, stiction::StictionRow};
 use poroslide::model::{cavitation_reports, CavitationReport};
 use poroslide::{steady_sweep, ContactModel, ContactState};
@@ -10,6 +11,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::convert::{self, model_error};
+
+/// Film, probe and load as SI floats: (e0, E, κ, R, F).
+type SetupTuple = (f64, f64, f64, f64, f64);
 use crate::models::PyContactState;
 
 /// `steady_states(pe0, model, config)`: the columns of `poroslide steady` (the
@@ -24,8 +28,12 @@ use crate::models::PyContactState;
 /// With `cavitation`, also the columns of [`CavitationReport`] (MODEL.md §4: the most
 /// tensile contact stress and the lowest pore pressure over the contact, where they
 /// sit, and in MPa on `pressure_scale_pa` where given), as `steady --cavitation`.
+///
+/// With `on = (setup_si, velocity_m_per_s)` (the velocity of each Pe0 on that film,
+/// probe and load), also `dimensional`: the columns of the library's
+/// `SteadyOnSetup` (`poroslide steady --velocity`).
 #[pyfunction]
-#[pyo3(signature = (pe0, model = None, config = None, cavitation = false, pressure_scale_pa = None))]
+#[pyo3(signature = (pe0, model = None, config = None, cavitation = false, pressure_scale_pa = None, on = None))]
 fn steady_states<'py>(
     py: Python<'py>,
     pe0: PyReadonlyArray1<'py, f64>,
@@ -33,6 +41,7 @@ fn steady_states<'py>(
     config: Option<&Bound<'py, PyDict>>,
     cavitation: bool,
     pressure_scale_pa: Option<f64>,
+    on: Option<(SetupTuple, PyReadonlyArray1<'py, f64>)>,
 ) -> PyResult<Py<PyDict>> {
     let spec = crate::spec::model_spec(py, &crate::spec::ModelArg::or_default(py, model)?, config)?;
     let model: Arc<dyn ContactModel> = crate::spec::built(py, &spec)?;
@@ -57,6 +66,27 @@ fn steady_states<'py>(
         for (k, v) in columns.bind(py).iter() {
             d.set_item(k, v)?;
         }
+    }
+    if let Some(((e0, modulus, mobility, radius, load), velocities)) = on {
+        let setup = convert::setup(py, e0, modulus, mobility, radius, load)?;
+        let velocities = velocities.as_slice()?;
+        if velocities.len() != states.len() {
+            return Err(convert::invalid(
+                py,
+                format!(
+                    "velocity: {} values for {} states",
+                    velocities.len(),
+                    states.len()
+                ),
+            ));
+        }
+        let rows = states
+            .iter()
+            .zip(velocities)
+            .map(|(s, &v)| SteadyOnSetup::new(s, &setup, v))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| model_error(py, &e))?;
+        d.set_item("dimensional", convert::columns(py, &rows)?)?;
     }
     if let [only] = states.as_slice() {
         let (theta, rho) = only.contour(181);
@@ -83,7 +113,7 @@ fn steady_friction<'py>(
     pe0: PyReadonlyArray1<'py, f64>,
     friction_ratio: PyReadonlyArray1<'py, f64>,
     area_ratio: PyReadonlyArray1<'py, f64>,
-    setup_si: (f64, f64, f64, f64, f64),
+    setup_si: SetupTuple,
     friction: convert::FrictionTuple,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (e0, modulus, mobility, radius, load) = setup_si;
@@ -128,7 +158,8 @@ fn check_config(py: Python<'_>, config: &Bound<'_, PyDict>) -> PyResult<()> {
 /// header), read from its row type so that a new field appears without an edit
 /// here: `"state"` the `ContactState` (`poroslide steady`, every model: a state of
 /// the circular model serializes every field), `"cavitation"` the `CavitationReport`
-/// (`--cavitation`), `"stiction"` the `StictionRow` (`poroslide stiction-map`),
+/// (`--cavitation`), `"steady_on_setup"` the `SteadyOnSetup` (`steady --velocity`),
+/// `"stiction"` the `StictionRow` (`poroslide stiction-map`),
 /// `"sample"` a protocol's `Sample` (`poroslide slide`), `"sample_friction"` the
 /// same with the friction law's parts.
 #[pyfunction]
@@ -142,6 +173,7 @@ fn fields(py: Python<'_>, table: &str) -> PyResult<Vec<String>> {
         }
         "cavitation" => convert::serde_order(&CavitationReport::default()),
         "stiction" => convert::serde_order(&StictionRow::default()),
+        "steady_on_setup" => convert::serde_order(&SteadyOnSetup::default()),
         "sample" => convert::serde_order(&Sample::default()),
         "sample_friction" => convert::serde_order(&Sample {
             ft_poro_n: Some(0.0),
@@ -151,7 +183,7 @@ fn fields(py: Python<'_>, table: &str) -> PyResult<Vec<String>> {
         other => {
             return Err(convert::invalid(
                 py,
-                format!("fields: unknown table '{other}'; expected state, cavitation, stiction, sample or sample_friction"),
+                format!("fields: unknown table '{other}'; expected state, cavitation, steady_on_setup, stiction, sample or sample_friction"),
             ))
         }
     };

@@ -7,7 +7,8 @@
 use serde::Serialize;
 
 use crate::interfacial::InterfacialFriction;
-use crate::model::ModelSpec;
+use crate::model::{ContactState, ModelError, ModelSpec};
+use crate::physics::approximate::relaxation_time;
 use crate::physics::parameters::{ContactSetup, Scales};
 
 /// Whether a result's numbers depend on a film, probe and load.
@@ -141,5 +142,44 @@ impl SetupDescription {
             velocity_m_per_s,
             pe0: velocity_m_per_s.map(|v| s.peclet(v)),
         }
+    }
+}
+
+/// A steady state on a film, probe and load at the sliding velocity given (MODEL.md
+/// §2, §6): the dimensional columns of `poroslide steady --velocity`. Its `Default`
+/// (zeros) serves to list them.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct SteadyOnSetup {
+    /// The sliding velocity `v`, m/s, as given.
+    pub velocity_m_per_s: f64,
+    /// Steady contact radius `a_s = ā a0`, m.
+    pub steady_radius_m: f64,
+    /// Equilibrium contact radius `a0` (P13), m.
+    pub a0_m: f64,
+    /// Poroelastic time `τ` (P14), s.
+    pub tau_s: f64,
+    /// Friction force `Ft = (Ft/F) F` of the scaling law P28, N.
+    pub friction_n: f64,
+    /// Relaxation time of the approximate law `τ_s = τ ā_s²` (P34), s.
+    pub relaxation_time_s: f64,
+}
+
+impl SteadyOnSetup {
+    /// The dimensional values of the steady `state` on `setup` at
+    /// `velocity_m_per_s`; an error where the state has no friction.
+    pub fn new(
+        state: &ContactState,
+        setup: &ContactSetup,
+        velocity_m_per_s: f64,
+    ) -> Result<Self, ModelError> {
+        let scales = setup.scales();
+        Ok(Self {
+            velocity_m_per_s,
+            steady_radius_m: state.abar * scales.a0_m,
+            a0_m: scales.a0_m,
+            tau_s: scales.tau_s,
+            friction_n: state.friction()? * setup.load_n(),
+            relaxation_time_s: relaxation_time(scales.tau_s, state.abar),
+        })
     }
 }

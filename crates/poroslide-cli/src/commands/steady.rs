@@ -13,6 +13,7 @@ use super::friction::SteadyValues;
 use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_csv_side_by_side, write_json};
+use poroslide::context::SteadyOnSetup;
 use poroslide::model::{cavitation_reports, cavitation_warning, CavitationReport};
 use poroslide::{
     steady_sweep, ContactModel, ContactState, InterfacialFriction, Interrupt, ModelSpec, Scales,
@@ -139,15 +140,15 @@ pub fn run(
         let cavitation = reports.as_ref().map(|r| &r[0]);
         if output.json {
             let (contour_theta_deg, contour_rho_bar) = s.contour(CONTOUR_POINTS);
-            let friction_n = s.friction()? * setup.load_n();
+            let on = velocity
+                .map(|v| SteadyOnSetup::new(s, &setup, v))
+                .transpose()?;
             let json = SteadyJson {
                 state: s,
-                velocity_m_per_s: velocity,
-                steady_radius_m: velocity.map(|_| s.abar * scales.a0_m),
-                friction_n: velocity.map(|_| friction_n),
-                relaxation_time_s: velocity.map(|_| {
-                    poroslide::physics::approximate::relaxation_time(scales.tau_s, s.abar)
-                }),
+                velocity_m_per_s: on.map(|d| d.velocity_m_per_s),
+                steady_radius_m: on.map(|d| d.steady_radius_m),
+                friction_n: on.map(|d| d.friction_n),
+                relaxation_time_s: on.map(|d| d.relaxation_time_s),
                 a0_m: scales.a0_m,
                 tau_s: scales.tau_s,
                 contour_theta_deg,

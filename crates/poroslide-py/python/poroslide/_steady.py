@@ -14,14 +14,8 @@ __all__ = ["steady", "SteadyResult", "FreeSteadyResult"]
 
 #: the fields of the library's ContactState, in its serde order (the CSV header)
 _FIELDS: Tuple[str, ...] = tuple(_native.fields("state"))
-_DIMENSIONAL = (
-    "velocity_m_per_s",
-    "steady_radius_m",
-    "a0_m",
-    "tau_s",
-    "friction_n",
-    "relaxation_time_s",
-)
+#: the columns with ``velocity=``: the fields of the library's SteadyOnSetup
+_DIMENSIONAL: Tuple[str, ...] = tuple(_native.fields("steady_on_setup"))
 #: the columns ``steady(..., cavitation=True)`` adds (``poroslide steady --cavitation``):
 #: the fields of the library's CavitationReport, in its serde order
 _CAVITATION: Tuple[str, ...] = tuple(_native.fields("cavitation"))
@@ -205,10 +199,14 @@ def steady(
 
         raise InvalidInputError(f"cavitation: expected True or False, got {cavitation!r}")
     scale = (dimensional[0] if dimensional is not None else contact or Contact()).pressure_scale
+    velocities_on = None if dimensional is None else (dimensional[0]._args(), dimensional[1])
     data: Dict[str, Any] = dict(
-        _native.steady_states(np.ascontiguousarray(values, dtype=np.float64), model, cfg, cavitation, scale)
+        _native.steady_states(
+            np.ascontiguousarray(values, dtype=np.float64), model, cfg, cavitation, scale, velocities_on
+        )
     )
     states = tuple(data.pop("states"))
+    columns_on_setup = data.pop("dimensional", None)
     spec = data.pop("model")
     if scalar:
         data = {k: (np.asarray(v).tolist() if k.startswith("contour_") else _item(v[0])) for k, v in data.items()}
@@ -218,15 +216,9 @@ def steady(
         data["tau_s"] = c.tau
         data["model"] = spec["kind"]
         data["note"] = PREFACTOR_NOTE
-    if dimensional is not None:
-        c, velocities = dimensional
-        abar = data["abar"]
-        data["velocity_m_per_s"] = float(velocities[0]) if scalar else velocities
-        data["steady_radius_m"] = abar * c.a0
-        data["a0_m"] = c.a0 if scalar else np.full(len(velocities), c.a0)
-        data["tau_s"] = c.tau if scalar else np.full(len(velocities), c.tau)
-        data["friction_n"] = data["friction_ratio"] * c.load
-        data["relaxation_time_s"] = c.tau * abar * abar
+    if columns_on_setup is not None:
+        for k in _DIMENSIONAL:
+            data[k] = _item(columns_on_setup[k][0]) if scalar else columns_on_setup[k]
     if friction is not None:
         c = contact if contact is not None else Contact()
         cols = _native.steady_friction(
