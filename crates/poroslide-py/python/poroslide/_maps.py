@@ -201,9 +201,7 @@ class StictionMap(Result):
     """
 
     columns = _STICTION_COLUMNS
-
-    def _columns(self) -> Tuple[str, ...]:
-        return self.columns + tuple(k for k in _CAVITATION if k in self.data)
+    _optional_columns = _CAVITATION
 
     def __getattr__(self, name: str) -> Any:
         data = self.__dict__.get("data")

@@ -21,6 +21,8 @@ class Result:
 
     #: names of the column arrays in ``data`` (CSV header order)
     columns: tuple = ()
+    #: columns that some results of the class have, listed after ``columns``
+    _optional_columns: tuple = ()
 
     def __init__(self, data: Dict[str, Any], meta: Optional[Dict[str, Any]] = None) -> None:
         self.data = data
@@ -45,8 +47,9 @@ class Result:
         return pd.DataFrame(frame)
 
     def _columns(self) -> tuple:
-        """The columns of this result (``columns``, unless the values add some)."""
-        return self.columns
+        """The columns of this result: ``columns``, then those of
+        ``_optional_columns`` that its values have."""
+        return self.columns + tuple(k for k in self._optional_columns if k in self.data)
 
     def __getstate__(self):
         return {"data": self.data, "meta": self.meta}

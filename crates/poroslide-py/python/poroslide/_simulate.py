@@ -40,21 +40,6 @@ __all__ = [
 #: the columns of a protocol's time series (``poroslide slide`` CSV header): the
 #: fields of the library's Sample, in its serde order
 SAMPLE_COLUMNS: Tuple[str, ...] = tuple(_native.fields("sample"))
-SAMPLE_COLUMNS = (
-    "t_sli_s",
-    "t_tot_s",
-    "a_m",
-    "abar",
-    "ft_n",
-    "ft_over_f",
-    "pe0",
-    "zeta",
-    "lift",
-    "elastic_load",
-    "segment",
-    "load_n",
-    "velocity_m_per_s",
-)
 
 #: short attribute names of the sample columns
 _SAMPLE_ALIASES = {

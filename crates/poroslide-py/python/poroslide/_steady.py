@@ -19,18 +19,6 @@ _DIMENSIONAL: Tuple[str, ...] = tuple(_native.fields("steady_on_setup"))
 #: the columns ``steady(..., cavitation=True)`` adds (``poroslide steady --cavitation``):
 #: the fields of the library's CavitationReport, in its serde order
 _CAVITATION: Tuple[str, ...] = tuple(_native.fields("cavitation"))
-_CAVITATION = (
-    "min_stress_bar",
-    "min_stress_mpa",
-    "min_stress_x_bar",
-    "min_stress_y_bar",
-    "min_stress_on_line",
-    "min_pressure_bar",
-    "min_pressure_mpa",
-    "min_pressure_x_bar",
-    "min_pressure_y_bar",
-    "min_pressure_on_line",
-)
 PREFACTOR_NOTE = (
     "friction from the scaling law P28: its Pe0, radius and shape dependence is "
     "predicted, its prefactor is not"
@@ -63,10 +51,7 @@ class SteadyResult(Result):
     """
 
     columns: Tuple[str, ...] = _FIELDS + _DIMENSIONAL
-
-    def _columns(self) -> Tuple[str, ...]:
-        extra = tuple(k for k in _CAVITATION if k in self.data)
-        return self.columns + extra
+    _optional_columns = _CAVITATION
 
     pe0: Any
     abar: Any
