@@ -3,12 +3,17 @@
 use numpy::{PyArray1, PyReadonlyArray1};
 use std::sync::Arc;
 
+use poroslide::context::SteadyOnSetup;
+use poroslide::dynamics::{protocol::Sample, stiction::StictionRow};
 use poroslide::model::{cavitation_reports, CavitationReport};
 use poroslide::{steady_sweep, ContactModel, ContactState};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::convert::{self, model_error};
+
+/// Film, probe and load as SI floats: (e0, E, κ, R, F).
+type SetupTuple = (f64, f64, f64, f64, f64);
 use crate::models::PyContactState;
 
 /// `steady_states(pe0, model, config)`: the columns of `poroslide steady` (the
@@ -23,8 +28,12 @@ use crate::models::PyContactState;
 /// With `cavitation`, also the columns of [`CavitationReport`] (MODEL.md §4: the most
 /// tensile contact stress and the lowest pore pressure over the contact, where they
 /// sit, and in MPa on `pressure_scale_pa` where given), as `steady --cavitation`.
+///
+/// With `on = (setup_si, velocity_m_per_s)` (the velocity of each Pe0 on that film,
+/// probe and load), also `dimensional`: the columns of the library's
+/// `SteadyOnSetup` (`poroslide steady --velocity`).
 #[pyfunction]
-#[pyo3(signature = (pe0, model = None, config = None, cavitation = false, pressure_scale_pa = None))]
+#[pyo3(signature = (pe0, model = None, config = None, cavitation = false, pressure_scale_pa = None, on = None))]
 fn steady_states<'py>(
     py: Python<'py>,
     pe0: PyReadonlyArray1<'py, f64>,
@@ -32,9 +41,10 @@ fn steady_states<'py>(
     config: Option<&Bound<'py, PyDict>>,
     cavitation: bool,
     pressure_scale_pa: Option<f64>,
+    on: Option<(SetupTuple, PyReadonlyArray1<'py, f64>)>,
 ) -> PyResult<Py<PyDict>> {
-    let spec = convert::model_spec(py, &convert::ModelArg::or_default(py, model)?, config)?;
-    let model: Arc<dyn ContactModel> = convert::built(py, &spec)?;
+    let spec = crate::spec::model_spec(py, &crate::spec::ModelArg::or_default(py, model)?, config)?;
+    let model: Arc<dyn ContactModel> = crate::spec::built(py, &spec)?;
     let values = pe0.as_slice()?.to_vec();
     crate::simulate::check_peclet_values(py, &values)?;
     let results = convert::sweep(py, values.len(), |interrupt| {
@@ -56,6 +66,27 @@ fn steady_states<'py>(
         for (k, v) in columns.bind(py).iter() {
             d.set_item(k, v)?;
         }
+    }
+    if let Some(((e0, modulus, mobility, radius, load), velocities)) = on {
+        let setup = convert::setup(py, e0, modulus, mobility, radius, load)?;
+        let velocities = velocities.as_slice()?;
+        if velocities.len() != states.len() {
+            return Err(convert::invalid(
+                py,
+                format!(
+                    "velocity: {} values for {} states",
+                    velocities.len(),
+                    states.len()
+                ),
+            ));
+        }
+        let rows = states
+            .iter()
+            .zip(velocities)
+            .map(|(s, &v)| SteadyOnSetup::new(s, &setup, v))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| model_error(py, &e))?;
+        d.set_item("dimensional", convert::columns(py, &rows)?)?;
     }
     if let [only] = states.as_slice() {
         let (theta, rho) = only.contour(181);
@@ -82,7 +113,7 @@ fn steady_friction<'py>(
     pe0: PyReadonlyArray1<'py, f64>,
     friction_ratio: PyReadonlyArray1<'py, f64>,
     area_ratio: PyReadonlyArray1<'py, f64>,
-    setup_si: (f64, f64, f64, f64, f64),
+    setup_si: SetupTuple,
     friction: convert::FrictionTuple,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (e0, modulus, mobility, radius, load) = setup_si;
@@ -123,19 +154,44 @@ fn check_config(py: Python<'_>, config: &Bound<'_, PyDict>) -> PyResult<()> {
     convert::config_from_dict(py, config).map(|_| ())
 }
 
-/// The fields of the library's `ContactState` in its serde order: the columns of
-/// `poroslide steady` for every model (those a model does not compute are None).
-/// Read from a state of the circular model, which serializes every field.
+/// The columns of a table of the library in their serde order (the CLI's CSV
+/// header), read from its row type so that a new field appears without an edit
+/// here: `"state"` the `ContactState` (`poroslide steady`, every model: a state of
+/// the circular model serializes every field), `"cavitation"` the `CavitationReport`
+/// (`--cavitation`), `"steady_on_setup"` the `SteadyOnSetup` (`steady --velocity`),
+/// `"stiction"` the `StictionRow` (`poroslide stiction-map`),
+/// `"sample"` a protocol's `Sample` (`poroslide slide`), `"sample_friction"` the
+/// same with the friction law's parts.
 #[pyfunction]
-fn state_fields(py: Python<'_>) -> PyResult<Vec<String>> {
-    let state = poroslide::model::CircularModel
-        .steady(1.0)
-        .map_err(|e| model_error(py, &e))?;
-    convert::serde_order(&state).map_err(|e| convert::invalid(py, format!("serialization: {e}")))
+fn fields(py: Python<'_>, table: &str) -> PyResult<Vec<String>> {
+    let order = match table {
+        "state" => {
+            let state = poroslide::model::CircularModel
+                .steady(1.0)
+                .map_err(|e| model_error(py, &e))?;
+            convert::serde_order(&state)
+        }
+        "cavitation" => convert::serde_order(&CavitationReport::default()),
+        "stiction" => convert::serde_order(&StictionRow::default()),
+        "steady_on_setup" => convert::serde_order(&SteadyOnSetup::default()),
+        "sample" => convert::serde_order(&Sample::default()),
+        "sample_friction" => convert::serde_order(&Sample {
+            ft_poro_n: Some(0.0),
+            ft_interfacial_n: Some(0.0),
+            ..Sample::default()
+        }),
+        other => {
+            return Err(convert::invalid(
+                py,
+                format!("fields: unknown table '{other}'; expected state, cavitation, steady_on_setup, stiction, sample or sample_friction"),
+            ))
+        }
+    };
+    order.map_err(|e| convert::invalid(py, format!("serialization: {e}")))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(state_fields, m)?)?;
+    m.add_function(wrap_pyfunction!(fields, m)?)?;
     m.add_function(wrap_pyfunction!(check_config, m)?)?;
     m.add_function(wrap_pyfunction!(steady_states, m)?)?;
     m.add_function(wrap_pyfunction!(steady_friction, m)?)?;
