@@ -52,6 +52,7 @@
 //! assert!(steady.abar < 1.0 && steady.zeta < 1.0); // the contact lifts and shrinks
 //! assert!((steady.lift + steady.elastic_load - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
 //! ```
+#![forbid(unsafe_code)]
 
 pub mod context;
 pub mod data;
