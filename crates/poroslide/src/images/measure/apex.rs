@@ -26,10 +26,14 @@ pub(super) fn coarse_centre(image: &Image) -> Option<Coarse> {
     if w < 4 || h < 4 {
         return None;
     }
+    // Each bin's sum in the order pixel by pixel along the rows (counts are exact in
+    // f64 sums, so the grouping by four does not change the bits).
     let mut small = vec![0.0f64; w * h];
     for y in 0..h * BIN {
-        for x in 0..w * BIN {
-            small[(y / BIN) * w + x / BIN] += image.at(x, y);
+        let row = &image.data[y * image.width..y * image.width + w * BIN];
+        let bins = &mut small[(y / BIN) * w..(y / BIN + 1) * w];
+        for (bin, pixels) in bins.iter_mut().zip(row.chunks_exact(BIN)) {
+            *bin += pixels.iter().map(|&v| v as f64).sum::<f64>();
         }
     }
     let mut sorted = small.clone();

@@ -1,6 +1,6 @@
 //! A small weighted least-squares solve for the image fits: Levenberg–Marquardt (the
-//! `levenberg-marquardt` crate) on a residual closure with a forward-difference
-//! Jacobian, and the covariance `(JᵀJ)⁻¹ · SSR/(n − p)` at the optimum (residuals
+//! `levenberg-marquardt` crate) on a residual closure with an analytic or a
+//! forward-difference Jacobian, and the covariance `(JᵀJ)⁻¹ · SSR/(n − p)` at the optimum (residuals
 //! already weighted by `√count / σ`-like factors, so the scale is estimated from the
 //! data). Serial on purpose: the frames are measured in parallel.
 
@@ -22,9 +22,18 @@ pub(super) struct Fitted {
     pub converged: bool,
 }
 
+/// How a fit forms its Jacobian.
+pub(super) enum Jacobian<'a> {
+    /// Forward differences with these steps, one per parameter.
+    Differences(&'a [f64]),
+    /// The derivatives of the residuals: fills the (residuals × parameters) matrix
+    /// at the parameters given (it is zeroed first).
+    Analytic(&'a dyn Fn(&[f64], &mut DMatrix<f64>)),
+}
+
 struct Problem<'a, F: Fn(&[f64], &mut Vec<f64>)> {
     residuals: &'a F,
-    steps: &'a [f64],
+    jacobian: &'a Jacobian<'a>,
     p: DVector<f64>,
     r: Vec<f64>,
 }
@@ -32,10 +41,17 @@ struct Problem<'a, F: Fn(&[f64], &mut Vec<f64>)> {
 impl<F: Fn(&[f64], &mut Vec<f64>)> Problem<'_, F> {
     fn jacobian_at(&self, p: &[f64], r0: &[f64]) -> DMatrix<f64> {
         let mut j = DMatrix::zeros(r0.len(), p.len());
+        let steps = match self.jacobian {
+            Jacobian::Analytic(derivatives) => {
+                derivatives(p, &mut j);
+                return j;
+            }
+            Jacobian::Differences(steps) => steps,
+        };
         let mut q = p.to_vec();
         let mut r = Vec::with_capacity(r0.len());
         for k in 0..p.len() {
-            let h = self.steps[k];
+            let h = steps[k];
             q[k] = p[k] + h;
             (self.residuals)(&q, &mut r);
             for (i, (a, b)) in r.iter().zip(r0).enumerate() {
@@ -75,19 +91,19 @@ impl<F: Fn(&[f64], &mut Vec<f64>)> LeastSquaresProblem<f64, Dyn, Dyn> for Proble
 }
 
 /// Minimizes `|r(p)|²` from `p0`; `residuals(p, out)` fills `out` (cleared first by the
-/// callee), `steps` are the finite-difference steps per parameter, `patience` bounds
+/// callee), `jacobian` says how the derivatives are formed, `patience` bounds
 /// the evaluations (per parameter), `tolerance` is the relative tolerance on the sum
 /// of squares, the step and the gradient.
 pub(super) fn fit<F: Fn(&[f64], &mut Vec<f64>)>(
     residuals: &F,
     p0: &[f64],
-    steps: &[f64],
+    jacobian: &Jacobian,
     patience: usize,
     tolerance: f64,
 ) -> Option<Fitted> {
     let mut problem = Problem {
         residuals,
-        steps,
+        jacobian,
         p: DVector::from_column_slice(p0),
         r: Vec::new(),
     };
@@ -146,7 +162,14 @@ mod tests {
             out.clear();
             out.extend(x.iter().zip(&y).map(|(x, y)| y - p[0] - p[1] * x));
         };
-        let f = fit(&res, &[0.0, 0.0], &[1e-6, 1e-6], 100, 1e-10).unwrap();
+        let f = fit(
+            &res,
+            &[0.0, 0.0],
+            &Jacobian::Differences(&[1e-6, 1e-6]),
+            100,
+            1e-10,
+        )
+        .unwrap();
         assert!((f.params[1] - 0.5).abs() < 0.01 && f.converged);
         // Ordinary least squares: se(slope) = s / sqrt(Σ(x − x̄)²).
         let xm = 9.5;
@@ -154,5 +177,42 @@ mod tests {
         let s = (f.rms.powi(2) * 20.0 / 18.0).sqrt();
         let se = f.stderr.unwrap()[1];
         assert!((se - s / sxx.sqrt()).abs() < 1e-3 * se, "{se}");
+    }
+
+    #[test]
+    fn analytic_derivatives_give_the_differences_optimum_and_errors() {
+        // y = c0 exp(−c1 x) with noise: the two Jacobians must agree on the optimum
+        // and on the covariance (the analytic one is what the edge fits use).
+        let x: Vec<f64> = (0..30).map(|i| 0.1 * i as f64).collect();
+        let y: Vec<f64> = x
+            .iter()
+            .enumerate()
+            .map(|(i, x)| 3.0 * (-0.7 * x).exp() + 0.02 * ((i * 7919) % 13) as f64 - 0.12)
+            .collect();
+        let res = |p: &[f64], out: &mut Vec<f64>| {
+            out.clear();
+            out.extend(x.iter().zip(&y).map(|(x, y)| y - p[0] * (-p[1] * x).exp()));
+        };
+        let derivatives = |p: &[f64], j: &mut DMatrix<f64>| {
+            for (i, x) in x.iter().enumerate() {
+                let e = (-p[1] * x).exp();
+                j[(i, 0)] = -e;
+                j[(i, 1)] = p[0] * x * e;
+            }
+        };
+        let p0 = [1.0, 0.3];
+        let a = fit(&res, &p0, &Jacobian::Analytic(&derivatives), 100, 1e-12).unwrap();
+        let d = fit(&res, &p0, &Jacobian::Differences(&[1e-7, 1e-7]), 100, 1e-12).unwrap();
+        assert!(a.converged && d.converged);
+        for k in 0..2 {
+            assert!(
+                (a.params[k] - d.params[k]).abs() < 1e-6,
+                "{:?} {:?}",
+                a.params,
+                d.params
+            );
+            let (sa, sd) = (a.stderr.as_ref().unwrap()[k], d.stderr.as_ref().unwrap()[k]);
+            assert!((sa - sd).abs() < 1e-4 * sd, "{sa} {sd}");
+        }
     }
 }

@@ -120,16 +120,17 @@ impl Default for MeasureConfig {
     }
 }
 
-/// The measured region as `f64`-ready pixels with its offset in the frame.
-pub(crate) struct Image {
+/// The measured region's pixels (the frame's own, or a copy of the ROI) with its
+/// offset in the frame.
+pub(crate) struct Image<'a> {
     width: usize,
     height: usize,
-    data: Vec<f32>,
+    data: std::borrow::Cow<'a, [f32]>,
     column: usize,
     row: usize,
 }
 
-impl Image {
+impl Image<'_> {
     fn at(&self, x: usize, y: usize) -> f64 {
         self.data[y * self.width + x] as f64
     }
@@ -249,12 +250,12 @@ impl MeasureConfig {
         Ok(())
     }
 
-    fn image(&self, frame: &Frame) -> Result<Image, MeasureError> {
+    fn image<'a>(&self, frame: &'a Frame) -> Result<Image<'a>, MeasureError> {
         let Some(roi) = self.roi else {
             return Ok(Image {
                 width: frame.width(),
                 height: frame.height(),
-                data: frame.counts().to_vec(),
+                data: std::borrow::Cow::Borrowed(frame.counts()),
                 column: 0,
                 row: 0,
             });
@@ -277,7 +278,7 @@ impl MeasureConfig {
         Ok(Image {
             width: roi.width,
             height: roi.height,
-            data,
+            data: std::borrow::Cow::Owned(data),
             column: roi.column,
             row: roi.row,
         })

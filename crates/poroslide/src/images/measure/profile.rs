@@ -2,7 +2,7 @@
 //! forward model on the leading sector, and the contact line angle by angle from the
 //! departure from the contact level with a local, fitted gap (MODEL.md §12).
 
-use super::lsq::{fit, Fitted};
+use super::lsq::{fit, Fitted, Jacobian};
 use super::Image;
 use crate::images::optics::Optics;
 
@@ -142,7 +142,9 @@ pub(super) fn accumulate(image: &Image, s: &PolarSpec) -> Polar {
     let y_lo = (s.cy - r_out).floor().max(0.0) as usize;
     let y_hi = ((s.cy + r_out).ceil().max(0.0) as usize).min(image.height.saturating_sub(1));
     let (in2, front2, edge2) = (s.r_in * s.r_in, s.r_front_out.powi(2), s.r_edge_out.powi(2));
-    let sector = 2.0 * std::f64::consts::PI / s.n_theta as f64;
+    let per_sector = s.n_theta as f64 / (2.0 * std::f64::consts::PI);
+    let n_theta = s.n_theta;
+    let shift = n_theta as f64 + 0.5;
     let out2 = r_out * r_out;
     let stride = s.stride.max(1);
     let cos2_front = cos_front * cos_front.abs();
@@ -180,8 +182,10 @@ pub(super) fn accumulate(image: &Image, s: &PolarSpec) -> Polar {
                 front.add(r, v);
             }
             if r2 <= edge2 {
-                let theta = fast_atan2(across, along);
-                let j = ((theta / sector).round() as isize).rem_euclid(s.n_theta as isize) as usize;
+                // The nearest sector centre: `θ n/2π ∈ [−n/2, n/2]`, shifted positive
+                // so that truncation rounds it (no libm call, no integer division).
+                let k = (fast_atan2(across, along) * per_sector + shift) as usize;
+                let j = if k >= n_theta { k - n_theta } else { k };
                 sectors[j].add(r, v);
             }
         }
@@ -266,7 +270,7 @@ pub(super) fn fit_front(
         1e-2,
         1e-7,
     ];
-    fit(&residuals, p0, &steps, 200, 1e-6)
+    fit(&residuals, p0, &Jacobian::Differences(&steps), 200, 1e-6)
 }
 
 /// `E(h) cos(q h)` of fixed optics tabulated every `step` m from 0 (linear
@@ -298,6 +302,19 @@ impl ModulationTable {
         let f = u - i as f64;
         self.values[i] * (1.0 - f) + self.values[i + 1] * f
     }
+
+    /// The interpolated value at `h` and its slope there (per m; 0 outside the table).
+    fn at_with_slope(&self, h: f64) -> (f64, f64) {
+        let u = (h / self.step).max(0.0);
+        let i = u as usize;
+        if i + 1 >= self.values.len() {
+            return (self.values[self.values.len() - 1], 0.0);
+        }
+        let f = u - i as f64;
+        let (lo, hi) = (self.values[i], self.values[i + 1]);
+        let slope = if h > 0.0 { (hi - lo) / self.step } else { 0.0 };
+        (lo * (1.0 - f) + hi * f, slope)
+    }
 }
 
 /// What a local edge fit knows besides the data.
@@ -328,6 +345,25 @@ fn edge_sharp(r: f64, p: &[f64], ctx: &EdgeContext) -> f64 {
     p[3] + p[4] * ctx.contrast * (ctx.table.at(h) - 1.0)
 }
 
+/// The derivatives of [`edge_sharp`] with respect to the parameters (piecewise
+/// exact: the gap's clamp at 0 and the table's linear pieces).
+fn edge_sharp_gradient(r: f64, p: &[f64], ctx: &EdgeContext) -> [f64; EDGE_PARAMETERS] {
+    if r <= p[0] {
+        return [0.0, 0.0, 0.0, 1.0, 0.0];
+    }
+    let d = (r - p[0]) * ctx.pixel_m;
+    let h = (p[1] * d + p[2] * d * d).max(0.0);
+    let (t, slope) = ctx.table.at_with_slope(h);
+    let dh = p[4] * ctx.contrast * slope;
+    [
+        -dh * ctx.pixel_m * (p[1] + 2.0 * p[2] * d),
+        dh * d,
+        dh * d * d,
+        1.0,
+        ctx.contrast * (t - 1.0),
+    ]
+}
+
 /// The edge model seen through the point-spread function: the sharp model averaged
 /// along the radius with the 3-point Gauss–Hermite rule of the Gaussian PSF (exact
 /// for quintics; the kink at `ρ` would otherwise pull the fitted edge inwards by a
@@ -340,7 +376,14 @@ pub(super) fn edge_model(r: f64, p: &[f64], ctx: &EdgeContext) -> f64 {
     (edge_sharp(r - u, p, ctx) + 4.0 * edge_sharp(r, p, ctx) + edge_sharp(r + u, p, ctx)) / 6.0
 }
 
-/// Fits the local edge model to `points` from `p0`.
+/// The PSF's 3-point Gauss–Hermite nodes along the radius (offsets, px, and weights).
+fn psf_nodes(ctx: &EdgeContext) -> [(f64, f64); 3] {
+    let u = 3f64.sqrt() * ctx.psf_sigma_px;
+    [(-u, 1.0 / 6.0), (0.0, 4.0 / 6.0), (u, 1.0 / 6.0)]
+}
+
+/// Fits the local edge model to `points` from `p0`, with the model's analytic
+/// derivatives.
 pub(super) fn fit_edge(
     points: &[(f64, f64, f64)],
     p0: &[f64; EDGE_PARAMETERS],
@@ -356,14 +399,26 @@ pub(super) fn fit_edge(
                 .map(|(&(r, v, _), w)| w * (v - edge_model(r, p, ctx))),
         );
     };
-    let steps = [
-        1e-4,
-        1e-4 * p0[1].abs().max(1e-6),
-        1e-4 * p0[2].abs().max(1.0),
-        1e-3,
-        1e-5,
-    ];
-    fit(&residuals, p0, &steps, 100, 1e-6)
+    let nodes = psf_nodes(ctx);
+    let derivatives = |p: &[f64], j: &mut nalgebra::DMatrix<f64>| {
+        for (i, (&(r, _, _), w)) in points.iter().zip(&weights).enumerate() {
+            let mut gradient = [0.0; EDGE_PARAMETERS];
+            if ctx.psf_sigma_px <= 0.0 {
+                gradient = edge_sharp_gradient(r, p, ctx);
+            } else {
+                for (offset, weight) in nodes {
+                    let g = edge_sharp_gradient(r + offset, p, ctx);
+                    for (total, gk) in gradient.iter_mut().zip(g) {
+                        *total += weight * gk;
+                    }
+                }
+            }
+            for (k, gk) in gradient.iter().enumerate() {
+                j[(i, k)] = -w * gk;
+            }
+        }
+    };
+    fit(&residuals, p0, &Jacobian::Analytic(&derivatives), 100, 1e-6)
 }
 
 /// The first radius beyond `from` where the profile `points` (sorted by radius) rises
@@ -386,6 +441,37 @@ mod tests {
             let t = -3.1 + 6.2 * i as f64 / 999.0;
             let (y, x) = (t.sin() * 2.0, t.cos() * 2.0);
             assert!((fast_atan2(y, x) - y.atan2(x)).abs() < 2e-5, "{t}");
+        }
+    }
+
+    #[test]
+    fn the_edge_models_derivatives_are_its_differences() {
+        let optics = Optics::default();
+        let table = ModulationTable::new(&optics, 2.0 * optics.fringe_gap_m(1.5));
+        let ctx = EdgeContext {
+            contrast: -600.0,
+            table: &table,
+            pixel_m: 0.95e-6,
+            psf_sigma_px: 1.0,
+        };
+        let p = [140.3, 5.3e-3, 19.0, 310.0, 1.02];
+        let steps = [1e-5, 1e-9, 1e-3, 1e-4, 1e-7];
+        for i in 0..60 {
+            let r = 138.0 + 0.37 * i as f64;
+            let gradient = edge_sharp_gradient(r, &p, &ctx);
+            for k in 0..EDGE_PARAMETERS {
+                let (mut up, mut down) = (p, p);
+                up[k] += steps[k];
+                down[k] -= steps[k];
+                let difference =
+                    (edge_sharp(r, &up, &ctx) - edge_sharp(r, &down, &ctx)) / (2.0 * steps[k]);
+                let scale = difference.abs().max(gradient[k].abs()).max(1e-9);
+                assert!(
+                    (difference - gradient[k]).abs() <= 1e-3 * scale,
+                    "r = {r}, parameter {k}: {difference} against {}",
+                    gradient[k]
+                );
+            }
         }
     }
 }
