@@ -43,6 +43,7 @@ struct Stats {
     rear: Vec<f64>,
     zeta: Vec<f64>,
     a_within: usize,
+    rear_within: usize,
     zeta_within: usize,
     failed: usize,
     seconds: f64,
@@ -102,6 +103,11 @@ fn run(
         }
         if let (Some(r), Some(z)) = (m.rear_radius_m, m.zeta) {
             s.rear.push(((r - truth.rear_radius_m) / px).abs());
+            if m.rear_radius_stderr_m
+                .is_some_and(|se| (r - truth.rear_radius_m).abs() <= 2.0 * se)
+            {
+                s.rear_within += 1;
+            }
             s.zeta.push((z - truth.zeta).abs());
             if m.zeta_stderr
                 .is_some_and(|se| (z - truth.zeta).abs() <= 2.0 * se)
@@ -116,7 +122,7 @@ fn run(
 fn row(label: &str, s: &Stats, frames: usize) {
     let n = s.a.len().max(1) as f64;
     println!(
-        "| {label} | {:.3} / {:.3} | {:.3} / {:.3} | {:.3} / {:.3} | {:.4} / {:.4} | {:.0} % | {:.0} % | {} | {:.1} |",
+        "| {label} | {:.3} / {:.3} | {:.3} / {:.3} | {:.3} / {:.3} | {:.4} / {:.4} | {:.0} % | {:.0} % | {:.0} % | {} | {:.1} |",
         median(&s.a),
         max(&s.a),
         median(&s.apex),
@@ -126,6 +132,7 @@ fn row(label: &str, s: &Stats, frames: usize) {
         median(&s.zeta),
         max(&s.zeta),
         100.0 * s.a_within as f64 / n,
+        100.0 * s.rear_within as f64 / s.rear.len().max(1) as f64,
         100.0 * s.zeta_within as f64 / s.zeta.len().max(1) as f64,
         s.failed,
         1e3 * s.seconds / frames as f64,
@@ -134,8 +141,8 @@ fn row(label: &str, s: &Stats, frames: usize) {
 
 fn header(title: &str) {
     println!("\n### {title}\n");
-    println!("| case | \\|Δa\\| px median / max | \\|Δapex\\| px | \\|Δrear\\| px | \\|Δζ\\| | a within 2σ | ζ within 2σ | failed | ms/frame |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("| case | \\|Δa\\| px median / max | \\|Δapex\\| px | \\|Δrear\\| px | \\|Δζ\\| | a within 2σ | rear within 2σ | ζ within 2σ | failed | ms/frame |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
 }
 
 fn main() {

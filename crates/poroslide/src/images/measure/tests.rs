@@ -156,6 +156,66 @@ fn mis_specified_optics_are_absorbed_by_the_fitted_spectrum() {
     check(&all, "mis-specified optics");
 }
 
+/// The film's and the sphere's indices, the substrate's and the film's thickness
+/// enter the image only through the amplitudes of the four reflections, i.e. the
+/// background, the contact level and the contrast — all three fitted — while the gap
+/// fringe `E(h) cos(q h)` the measurement fits depends on the water's index, the
+/// spectrum and the aperture alone: the measurement is deliberately the same bits
+/// whatever they are. The centre wavelength and the bandwidth are fitted too (the
+/// fit starts from the wavelength the fringe radii give, and from the bandwidth
+/// given); the given wavelength only sizes the fringe search: they move the result
+/// by less than its standard errors, often not at all.
+#[test]
+fn the_indices_cancel_exactly_and_the_spectrum_is_fitted() {
+    let synth = SynthConfig::default();
+    let c = contact(138e-6, 0.9, 300.4, 299.3, 0.0);
+    let (frame, _) = render_frame(&c, &synth, 3).unwrap();
+    let reference = measure_frame(&frame, &MeasureConfig::default()).unwrap();
+    let measured_with = |change: &dyn Fn(&mut OpticsSpec)| {
+        let mut spec = OpticsSpec::default();
+        change(&mut spec);
+        let config = MeasureConfig {
+            optics: Optics::new(spec).unwrap(),
+            ..MeasureConfig::default()
+        };
+        measure_frame(&frame, &config).unwrap()
+    };
+    let invariant: [(&str, &dyn Fn(&mut OpticsSpec)); 6] = [
+        ("n_gel + 0.04", &|s| s.film_index += 0.04),
+        ("n_gel − 0.04", &|s| s.film_index -= 0.04),
+        ("n_glass", &|s| s.substrate_index = 1.50),
+        ("n_sphere", &|s| s.sphere_index = 1.47),
+        ("thickness", &|s| s.film_thickness_m *= 2.0),
+        ("n_gel and n_sphere", &|s| {
+            s.film_index = 1.38;
+            s.sphere_index = 1.51;
+        }),
+    ];
+    for (label, change) in invariant {
+        assert_eq!(measured_with(change), reference, "{label}");
+    }
+    let fitted: [(&str, &dyn Fn(&mut OpticsSpec)); 3] = [
+        ("λ + 30 nm", &|s| s.wavelength_m += 30e-9),
+        ("λ − 30 nm", &|s| s.wavelength_m -= 30e-9),
+        ("bandwidth × 2", &|s| s.bandwidth_fwhm_m *= 2.0),
+    ];
+    for (label, change) in fitted {
+        let m = measured_with(change);
+        let (da, se_a) = (
+            m.a_m.unwrap() - reference.a_m.unwrap(),
+            reference.a_stderr_m.unwrap(),
+        );
+        let (dz, se_z) = (
+            m.zeta.unwrap() - reference.zeta.unwrap(),
+            reference.zeta_stderr.unwrap(),
+        );
+        assert!(
+            da.abs() < se_a && dz.abs() < se_z,
+            "{label}: Δa {da:e} m (σ {se_a:e}), Δζ {dz:e} (σ {se_z:e})"
+        );
+    }
+}
+
 #[test]
 fn radii_and_pixel_sizes_across_the_range() {
     for (a_m, pixel_m, zeta) in [
