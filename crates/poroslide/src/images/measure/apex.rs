@@ -3,9 +3,10 @@
 //!
 //! Along any ray from any point, the profile of a radial pattern `f(|p − c|)` has an
 //! extremum where the ray crosses a circle `f′ = 0`, so the extrema found on rays from a
-//! provisional centre lie on the fringe circles whatever that centre's error: a linear
-//! least-squares fit of circles of common centre and one radius per order (with one
-//! round of outlier rejection) gives the apex to a fraction of a pixel.
+//! provisional centre lie on the fringe circles whatever that centre's error: a fit of
+//! circles of common centre and one radius per order (linear least squares, refined on
+//! the geometric distances; with one round of outlier rejection) gives the apex to a
+//! fraction of a pixel.
 
 use super::Image;
 
@@ -358,15 +359,103 @@ fn jackknife_covariance(
     ])
 }
 
-/// Circles of common centre `(x0, y0)` and radii `r_j` through `points`: linear least
-/// squares on `2x x0 + 2y y0 − c_j = x² + y²`, `c_j = x0² + y0² − r_j²`, with the
-/// covariance of `(x0, y0)` from the weighted scatter of the equations (weight 0
-/// drops a point).
+/// Circles of common centre `(x0, y0)` and radii `r_j` through `points`, weighted (weight
+/// 0 drops a point), with the covariance of `(x0, y0)` from the weighted scatter.
+///
+/// First linear least squares on `2x x0 + 2y y0 − c_j = x² + y²`, `c_j = x0² + y0² −
+/// r_j²` (the algebraic fit), then Gauss–Newton on the geometric distances
+/// `|p − c| − r_j` from there, weighted by `w (2 r_j)²` (the algebraic weight carried to
+/// distances): on an arc — the leading half-plane — the algebraic fit is biased towards
+/// the arc by the points' scatter (by ≈ 0.03 px of a 40 µm contact's apex at the
+/// default noise), the geometric one is not.
 fn circle_fit(
     points: &[RayPoint],
     weights: &[f64],
     orders: usize,
 ) -> Option<(f64, f64, Vec<f64>, [f64; 3])> {
+    let (x0, y0, radii) = algebraic_circle_fit(points, weights, orders)?;
+    let n = 2 + orders;
+    let mut per_order = vec![0usize; orders];
+    for (p, _) in points.iter().zip(weights).filter(|(_, w)| **w > 0.0) {
+        per_order[p.order] += 1;
+    }
+    let used = per_order.iter().filter(|&&c| c >= 3).count();
+    let geometric: Vec<f64> = points
+        .iter()
+        .zip(weights)
+        .map(|(p, &w)| {
+            let r = radii[p.order];
+            if r.is_finite() {
+                w * 4.0 * r * r
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let mut solution: Vec<f64> = [x0, y0]
+        .into_iter()
+        .chain(radii.iter().map(|r| if r.is_finite() { *r } else { 0.0 }))
+        .collect();
+    let mut inverse = nalgebra::DMatrix::<f64>::zeros(n, n);
+    let mut ssr = 0.0;
+    let mut m = 0usize;
+    // Gauss–Newton from a start within a fraction of a pixel: three steps reach the
+    // optimum to rounding; the last normal matrix gives the covariance.
+    for _ in 0..3 {
+        let mut ata = nalgebra::DMatrix::<f64>::zeros(n, n);
+        let mut atb = nalgebra::DVector::<f64>::zeros(n);
+        (ssr, m) = (0.0, 0);
+        for (p, &w) in points.iter().zip(&geometric).filter(|(_, w)| **w > 0.0) {
+            let (dx, dy) = (p.x - solution[0], p.y - solution[1]);
+            let d = dx.hypot(dy).max(1e-9);
+            let e = d - solution[2 + p.order];
+            let row = [(0, -dx / d), (1, -dy / d), (2 + p.order, -1.0)];
+            for &(i, vi) in &row {
+                atb[i] -= w * vi * e;
+                for &(j, vj) in &row {
+                    ata[(i, j)] += w * vi * vj;
+                }
+            }
+            ssr += w * e * e;
+            m += 1;
+        }
+        for (j, &c) in per_order.iter().enumerate() {
+            if c == 0 {
+                ata[(2 + j, 2 + j)] = 1.0;
+            }
+        }
+        inverse = ata.try_inverse()?;
+        let step = &inverse * &atb;
+        for (s, d) in solution.iter_mut().zip(step.iter()) {
+            *s += d;
+        }
+    }
+    let dof = m.saturating_sub(2 + used).max(1) as f64;
+    let s2 = ssr / dof;
+    let cov = [
+        inverse[(0, 0)] * s2,
+        inverse[(0, 1)] * s2,
+        inverse[(1, 1)] * s2,
+    ];
+    let radii = (0..orders)
+        .map(|j| {
+            if per_order[j] == 0 {
+                f64::NAN
+            } else {
+                solution[2 + j].max(0.0)
+            }
+        })
+        .collect();
+    Some((solution[0], solution[1], radii, cov))
+}
+
+/// The algebraic circle fit of [`circle_fit`]: centre and radii (NaN for an order
+/// without points), or None with fewer than two orders of three points.
+fn algebraic_circle_fit(
+    points: &[RayPoint],
+    weights: &[f64],
+    orders: usize,
+) -> Option<(f64, f64, Vec<f64>)> {
     let n = 2 + orders;
     let mut ata = nalgebra::DMatrix::<f64>::zeros(n, n);
     let mut atb = nalgebra::DVector::<f64>::zeros(n);
@@ -392,22 +481,8 @@ fn circle_fit(
             ata[(2 + j, 2 + j)] = 1.0;
         }
     }
-    let inverse = ata.clone().try_inverse()?;
-    let solution = &inverse * &atb;
+    let solution = ata.try_inverse()? * atb;
     let (x0, y0) = (solution[0], solution[1]);
-    let (mut ssr, mut m) = (0.0, 0usize);
-    for (p, &w) in points.iter().zip(weights).filter(|(_, w)| **w > 0.0) {
-        let e = p.x * p.x + p.y * p.y - 2.0 * p.x * x0 - 2.0 * p.y * y0 + solution[2 + p.order];
-        ssr += w * e * e;
-        m += 1;
-    }
-    let dof = m.saturating_sub(2 + used).max(1) as f64;
-    let s2 = ssr / dof;
-    let cov = [
-        inverse[(0, 0)] * s2,
-        inverse[(0, 1)] * s2,
-        inverse[(1, 1)] * s2,
-    ];
     let radii = (0..orders)
         .map(|j| {
             if per_order[j] == 0 {
@@ -417,5 +492,5 @@ fn circle_fit(
             }
         })
         .collect();
-    Some((x0, y0, radii, cov))
+    Some((x0, y0, radii))
 }
