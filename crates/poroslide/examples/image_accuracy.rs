@@ -3,34 +3,67 @@
 //! measured with the default configuration, errors against the ground truth.
 //!
 //! ```sh
-//! cargo run --release -p poroslide --example image_accuracy -- [--frames N] [--seed S]
+//! cargo run --release -p poroslide --example image_accuracy -- [--frames N] [--seed S] \
+//!     [--only radii] [--no-gradient] [--no-dust] [--no-psf] [--no-noise]
 //! ```
 //!
-//! Prints markdown tables: the accuracy per case (median and maximum |error| in px,
+//! `--only radii` prints the radii table alone; the `--no-…` switches render without
+//! the illumination gradient, the dust specks, the point-spread function or the shot
+//! and read noise, to isolate what limits a case. Prints markdown tables: the accuracy per case (median and maximum |error| in px,
 //! share of frames whose error is within 2 standard errors), the same with the optics
 //! mis-specified, the threshold reading's bias, and the measurement time per frame.
 
 use poroslide::images::measure::{measure_frame, threshold_offset_m, MeasureConfig, Method};
 use poroslide::images::optics::{Optics, OpticsSpec};
-use poroslide::images::synth::{render_frame, ContactLine, FrameContact, SynthConfig};
+use poroslide::images::synth::{render_frame, Camera, ContactLine, FrameContact, SynthConfig};
 
 struct Args {
     frames: usize,
     seed: u64,
+    only_radii: bool,
+    /// The camera of every synthetic frame (the defaults less what was switched off).
+    camera: Camera,
 }
 
 fn parse_args() -> Args {
     let mut args = Args {
         frames: 12,
         seed: 7,
+        only_radii: false,
+        camera: Camera::default(),
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
-        let value = it.next().unwrap_or_default();
         match flag.as_str() {
-            "--frames" => args.frames = value.parse().expect("--frames expects a count"),
-            "--seed" => args.seed = value.parse().expect("--seed expects an integer"),
-            other => panic!("unknown option {other}: expected --frames N or --seed S"),
+            "--frames" => {
+                args.frames = it
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--frames expects a count")
+            }
+            "--seed" => {
+                args.seed = it
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--seed expects an integer")
+            }
+            "--only" => {
+                let table = it.next().unwrap_or_default();
+                assert!(table == "radii", "--only expects radii");
+                args.only_radii = true;
+            }
+            "--no-gradient" => args.camera.illumination_gradient = 0.0,
+            "--no-dust" => args.camera.dust_specks = 0,
+            "--no-psf" => args.camera.psf_sigma_px = 0.0,
+            "--no-noise" => {
+                // Many electrons per count: shot noise far below a count.
+                args.camera.gain_counts_per_electron = 1e-4;
+                args.camera.read_noise_counts = 0.0;
+            }
+            other => panic!(
+                "unknown option {other}: expected --frames N, --seed S, --only radii, \
+                 --no-gradient, --no-dust, --no-psf or --no-noise"
+            ),
         }
     }
     args
@@ -148,15 +181,20 @@ fn header(title: &str) {
 fn main() {
     let args = parse_args();
     let n = args.frames;
-    header("Paper optics (600×600 px, 0.95 µm/px, a = 138 µm)");
-    let synth = SynthConfig::default();
-    let config = MeasureConfig::default();
-    for zeta in [1.0, 0.97, 0.9] {
-        row(
-            &format!("ζ = {zeta}"),
-            &run(&synth, &config, 138e-6, zeta, n, args.seed),
-            n,
-        );
+    let base = SynthConfig {
+        camera: args.camera.clone(),
+        ..SynthConfig::default()
+    };
+    if !args.only_radii {
+        header("Paper optics (600×600 px, 0.95 µm/px, a = 138 µm)");
+        let config = MeasureConfig::default();
+        for zeta in [1.0, 0.97, 0.9] {
+            row(
+                &format!("ζ = {zeta}"),
+                &run(&base, &config, 138e-6, zeta, n, args.seed),
+                n,
+            );
+        }
     }
     header("Radii and pixel sizes (ζ = 0.95)");
     for (a_m, pixel_m) in [
@@ -169,7 +207,7 @@ fn main() {
     ] {
         let synth = SynthConfig {
             pixel_size_m: pixel_m,
-            ..SynthConfig::default()
+            ..base.clone()
         };
         let config = MeasureConfig {
             pixel_size_m: pixel_m,
@@ -181,13 +219,16 @@ fn main() {
             n,
         );
     }
+    if args.only_radii {
+        return;
+    }
     header(
         "Optics mis-specified (truth differs from the measurement's optics; a = 138 µm, ζ = 0.9)",
     );
     for (label, spec) in OpticsSpec::default().perturbations() {
         let synth = SynthConfig {
             optics: Optics::new(spec).expect("valid optics"),
-            ..SynthConfig::default()
+            ..base.clone()
         };
         row(
             label,
@@ -197,7 +238,10 @@ fn main() {
     }
     println!("\n### Threshold reading: offset of the grey level `L + level (I₁ − L)` outside the true edge\n");
     println!("Computed from the optics (`threshold_offset_m`), R = 25.9 mm, default optics; in parentheses the");
-    println!("mean offset read by `Method::Threshold` on synthetic frames (ζ = 1, {n} frames).\n");
+    println!(
+        "mean offset read by `Method::Threshold` on synthetic frames (ζ = 1, {} frames).\n",
+        n.min(4)
+    );
     println!("| a (µm) | level 0.25 | level 0.5 | level 0.75 | E bias at 0.5 (∝ a⁻⁴) | τ bias at 0.5 (∝ a²) |");
     println!("|---|---|---|---|---|---|");
     let optics = Optics::default();
@@ -218,7 +262,7 @@ fn main() {
             };
             let synth = SynthConfig {
                 pixel_size_m: pixel_m,
-                ..SynthConfig::default()
+                ..base.clone()
             };
             let config = MeasureConfig {
                 pixel_size_m: pixel_m,

@@ -340,7 +340,9 @@ fn jackknife_covariance(
                 }
             })
             .collect();
-        let (x0, y0, _, _) = circle_fit(points, &w, orders)?;
+        // The linear fit suffices here: its bias is common to every block and
+        // cancels in their spread.
+        let (x0, y0, _) = algebraic_circle_fit(points, &w, orders)?;
         estimates.push((x0, y0));
     }
     let k = blocks as f64;
@@ -407,7 +409,7 @@ fn circle_fit(
         (ssr, m) = (0.0, 0);
         for (p, &w) in points.iter().zip(&geometric).filter(|(_, w)| **w > 0.0) {
             let (dx, dy) = (p.x - solution[0], p.y - solution[1]);
-            let d = dx.hypot(dy).max(1e-9);
+            let d = (dx * dx + dy * dy).sqrt().max(1e-9);
             let e = d - solution[2 + p.order];
             let row = [(0, -dx / d), (1, -dy / d), (2 + p.order, -1.0)];
             for &(i, vi) in &row {
