@@ -165,6 +165,9 @@ fn mis_specified_optics_are_absorbed_by_the_fitted_spectrum() {
 /// fit starts from the wavelength the fringe radii give, and from the bandwidth
 /// given); the given wavelength only sizes the fringe search: they move the result
 /// by less than its standard errors, often not at all.
+/// A named change of the optics the measurement assumes.
+type OpticsChange<'a> = (&'a str, &'a dyn Fn(&mut OpticsSpec));
+
 #[test]
 fn the_indices_cancel_exactly_and_the_spectrum_is_fitted() {
     let synth = SynthConfig::default();
@@ -180,7 +183,7 @@ fn the_indices_cancel_exactly_and_the_spectrum_is_fitted() {
         };
         measure_frame(&frame, &config).unwrap()
     };
-    let invariant: [(&str, &dyn Fn(&mut OpticsSpec)); 6] = [
+    let invariant: [OpticsChange; 6] = [
         ("n_gel + 0.04", &|s| s.film_index += 0.04),
         ("n_gel − 0.04", &|s| s.film_index -= 0.04),
         ("n_glass", &|s| s.substrate_index = 1.50),
@@ -194,7 +197,7 @@ fn the_indices_cancel_exactly_and_the_spectrum_is_fitted() {
     for (label, change) in invariant {
         assert_eq!(measured_with(change), reference, "{label}");
     }
-    let fitted: [(&str, &dyn Fn(&mut OpticsSpec)); 3] = [
+    let fitted: [OpticsChange; 3] = [
         ("λ + 30 nm", &|s| s.wavelength_m += 30e-9),
         ("λ − 30 nm", &|s| s.wavelength_m -= 30e-9),
         ("bandwidth × 2", &|s| s.bandwidth_fwhm_m *= 2.0),
