@@ -7,7 +7,7 @@
 use std::f64::consts::PI;
 
 use poroslide::{
-    free::FreeModel, free::FreeState, numerical::NumericalModel, numerical::SteadyState,
+    free::FreeModel, free::FreeState, model::ContactState, numerical::NumericalModel,
     series::contact_radius,
 };
 
@@ -18,7 +18,7 @@ use crate::{Made, Quality};
 #[derive(Debug, Clone)]
 pub struct ModelPair {
     pub pe0: f64,
-    pub si: Option<SteadyState>,
+    pub si: Option<ContactState>,
     pub free: Option<FreeState>,
 }
 
@@ -33,7 +33,7 @@ pub fn sweep_both(
 ) -> (Vec<ModelPair>, Vec<String>) {
     let mut pairs = Vec::with_capacity(pe0.len());
     let mut failures = Vec::new();
-    let mut si_prev: Option<SteadyState> = None;
+    let mut si_prev: Option<ContactState> = None;
     let mut free_prev: Option<FreeState> = None;
     for &p in pe0 {
         let s = si
@@ -100,16 +100,16 @@ fn add_curve(panel: &mut Panel, x: &[f64], y: &[Option<f64>], free: bool, label:
 /// Three panels over Pe0: steady radius, friction and rear radius of both models.
 pub fn comparison_panels(pairs: &[ModelPair]) -> Vec<PanelKind> {
     let x: Vec<f64> = pairs.iter().map(|p| p.pe0).collect();
-    let si = |f: &dyn Fn(&SteadyState) -> f64| -> Vec<Option<f64>> {
+    let si = |f: &dyn Fn(&ContactState) -> Option<f64>| -> Vec<Option<f64>> {
         pairs
             .iter()
-            .map(|p| p.si.as_ref().filter(|s| !s.disconnected_branch).map(f))
+            .map(|p| p.si.as_ref().filter(|s| !s.disconnected_branch).and_then(f))
             .collect()
     };
     let fr = |f: &dyn Fn(&FreeState) -> Option<f64>| -> Vec<Option<f64>> {
         pairs.iter().map(|p| p.free.as_ref().and_then(f)).collect()
     };
-    let disconnected: Vec<&SteadyState> = pairs
+    let disconnected: Vec<&ContactState> = pairs
         .iter()
         .filter_map(|p| p.si.as_ref().filter(|s| s.disconnected_branch))
         .collect();
@@ -126,7 +126,13 @@ pub fn comparison_panels(pairs: &[ModelPair]) -> Vec<PanelKind> {
         true,
         "free line (§10)",
     );
-    add_curve(&mut abar, &x, &si(&|s| s.abar), false, "SI shape (§7)");
+    add_curve(
+        &mut abar,
+        &x,
+        &si(&|s| Some(s.abar)),
+        false,
+        "SI shape (§7)",
+    );
     let mut friction = panel("(b) steady friction", "Ft / F", Legend::LowerRight);
     add_curve(
         &mut friction,
@@ -157,7 +163,7 @@ pub fn comparison_panels(pairs: &[ModelPair]) -> Vec<PanelKind> {
     add_curve(
         &mut rear,
         &x,
-        &si(&|s| s.abar * s.zeta),
+        &si(&|s| Some(s.abar * s.zeta)),
         false,
         "SI shape, ā ζ",
     );
@@ -167,9 +173,13 @@ pub fn comparison_panels(pairs: &[ModelPair]) -> Vec<PanelKind> {
         abar.series.push(
             point(disconnected.iter().map(|s| s.abar).collect()).label("SI, disconnected branch"),
         );
-        friction.series.push(point(
-            disconnected.iter().map(|s| s.friction_ratio).collect(),
-        ));
+        let (xf, yf) = disconnected
+            .iter()
+            .filter_map(|s| Some((s.pe0, s.friction_ratio?)))
+            .unzip();
+        friction
+            .series
+            .push(Series::points(xf, yf, PALETTE[1], Mark::OpenCircle));
         rear.series.push(point(
             disconnected.iter().map(|s| s.abar * s.zeta).collect(),
         ));

@@ -5,7 +5,7 @@
 //! The model keeps no state between calls: "warm" means warm-started from
 //! an explicit hint, the solution at the same or a nearby state.
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
-use poroslide::{numerical::NumericalModel, numerical::RateState, steady_sweep, NumericalConfig};
+use poroslide::{model::ContactState, numerical::NumericalModel, steady_sweep, NumericalConfig};
 
 fn benches(c: &mut Criterion) {
     let warm = NumericalModel::new(NumericalConfig::default()).unwrap();
@@ -82,7 +82,7 @@ fn benches(c: &mut Criterion) {
     });
     c.bench_function("transient_300_rate_hinted_pe6", |b| {
         b.iter(|| {
-            let mut hint: Option<RateState> = None;
+            let mut hint: Option<ContactState> = None;
             let mut acc = 0.0;
             for &a in &path {
                 let r = warm.rate_from(black_box(a), 6.0, hint.as_ref()).unwrap();

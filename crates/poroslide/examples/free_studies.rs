@@ -205,7 +205,7 @@ fn convergence_table() {
             Ok(s) => println!(
                 "| SI (ζ) | – | 24 | {pe} | {:.6} | {:.5} | {:.6} | 90 (fixed) | – | – |",
                 s.abar,
-                s.friction_ratio,
+                s.friction().expect("the SI model computes its friction"),
                 s.abar * s.zeta
             ),
             Err(e) => println!("| SI (ζ) | – | 24 | {pe} | {e} |"),
@@ -263,7 +263,9 @@ fn convergence_table() {
     match si.rate(1.0, 12.4) {
         Ok(r) => println!(
             "| SI rate ā = 1 | – | 24 | 12.4 | ā̇ = {:.6} | {:.5} | ζ = {:.4} |",
-            r.abar_dot, r.friction_ratio, r.zeta
+            r.abar_dot,
+            r.friction().expect("the SI model computes its friction"),
+            r.zeta
         ),
         Err(e) => println!("| SI rate ā = 1 | – | 24 | 12.4 | {e} |"),
     }
@@ -841,7 +843,7 @@ fn si_convergence_table() {
                     6 * (n + 1),
                     s.zeta,
                     s.abar,
-                    s.friction_ratio
+                    s.friction().expect("the SI model computes its friction")
                 ),
                 Err(e) => println!("| {n} | {} | {q} | {pe} | {e} |", 6 * (n + 1)),
             }

@@ -148,8 +148,8 @@ fn main() {
             "| {pe:.3} | {:.5} | {:.5} | {:.4} | {:.5} | {:.5} | {:.5} | {:.5} | {:.1e} |",
             s.abar,
             s.zeta,
-            s.friction_ratio,
-            s.dissipation_integral,
+            s.friction_ratio.expect("SI friction"),
+            s.dissipation_integral.expect("SI dissipation"),
             s.area_ratio,
             s.lift,
             s.elastic_load,
@@ -168,7 +168,7 @@ fn main() {
             let (mut best_pe, mut best) = (0.0, 0.0);
             let mut pe = 1.0;
             while pe <= 30.0 {
-                let f = m.steady(pe).unwrap().friction_ratio;
+                let f = m.steady(pe).unwrap().friction_ratio.expect("SI friction");
                 if f > best {
                     best = f;
                     best_pe = pe;

@@ -77,8 +77,8 @@ fn steady_table_of_validation_md_section_3() {
         let cols = [
             ("a_s/a0", s.abar, 5),
             ("zeta", s.zeta, 5),
-            ("Ft/F", s.friction_ratio, 4),
-            ("I", s.dissipation_integral, 5),
+            ("Ft/F", s.friction_ratio.expect("SI friction"), 4),
+            ("I", s.dissipation_integral.expect("SI dissipation"), 5),
             ("A/A0", s.area_ratio, 5),
             ("lift", s.lift, 5),
             ("elastic load", s.elastic_load, 5),
@@ -129,7 +129,7 @@ fn sensitivity_table_of_validation_md_section_4() {
         let (mut best_pe, mut best) = (0.0, 0.0);
         let mut pe = 1.0;
         while pe <= 30.0 {
-            let f = m.steady(pe).unwrap().friction_ratio;
+            let f = m.steady(pe).unwrap().friction_ratio.expect("SI friction");
             if f > best {
                 best = f;
                 best_pe = pe;

@@ -54,7 +54,7 @@ pub fn run(
                 si_abar: s.map(|s| s.abar),
                 si_zeta: s.map(|s| s.zeta),
                 si_rear_radius_bar: s.map(|s| s.abar * s.zeta),
-                si_friction_ratio: s.map(|s| s.friction_ratio),
+                si_friction_ratio: s.and_then(|s| s.friction_ratio),
                 si_disconnected_branch: s.map(|s| s.disconnected_branch),
                 free_abar: f.map(|f| f.abar),
                 free_rear_over_front: f.map(|f| f.rear_rho()),

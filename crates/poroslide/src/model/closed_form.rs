@@ -116,7 +116,7 @@ impl ApproximateModel {
             SteadySource::Given { abar } => (*abar, circular_friction_ratio(*abar, pe0)),
             SteadySource::Model(m) => {
                 let s = m.steady(pe0)?;
-                (s.abar, s.friction_ratio)
+                (s.abar, s.friction()?)
             }
         };
         if !(abar.is_finite() && abar > 0.0) {

@@ -8,7 +8,6 @@ use super::{
 };
 use super::{near_rate_hint, RateWorkspace};
 use crate::free::{FreeConfig, FreeError, FreeModel, FreeState};
-use crate::physics::circular::circle_admissible_below;
 use crate::physics::edge::EdgeCriterion;
 
 /// Points per warm-started chain of a free-line sweep: longer than the SI model's,
@@ -21,10 +20,6 @@ const FREE_SWEEP_CHAIN: usize = 25;
 impl ContactModel for FreeModel {
     fn spec(&self) -> ModelSpec {
         ModelSpec::Free(self.config().clone())
-    }
-
-    fn name(&self) -> &'static str {
-        "free"
     }
 
     /// Started as a single solve is, from the built-in hint nearest in Pe0, where
@@ -75,12 +70,6 @@ impl ContactModel for FreeModel {
             workspace.free = Some(Box::new(r));
         }
         Ok(state)
-    }
-
-    /// The circle is admissible while `ā⁵ Pe0 ≤ 1` (MODEL.md section 5), and then
-    /// the model is the indentation law exactly.
-    fn circular_below(&self, pe0: f64) -> f64 {
-        circle_admissible_below(pe0)
     }
 
     fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {

@@ -31,7 +31,7 @@ pub use spec::ModelSpec;
 pub use state::ContactState;
 
 use crate::free::{FreeError, FreeState};
-use crate::numerical::{RateState, SolverError, SteadyState};
+use crate::numerical::SolverError;
 use crate::physics::circular::CircularError;
 use crate::physics::edge::EdgeCriterion;
 
@@ -106,8 +106,8 @@ impl ContactState {
 /// calls with a fresh workspace gives the same bits, on any thread.
 #[derive(Debug, Clone, Default)]
 pub struct RateWorkspace {
-    si_rate: Option<RateState>,
-    si_steady: Option<SteadyState>,
+    si_rate: Option<ContactState>,
+    si_steady: Option<ContactState>,
     free: Option<Box<FreeState>>,
     /// Only `ā̇` is used (an ODE right-hand side): a model may skip what only the
     /// friction needs, and report `friction_ratio: None`.
@@ -168,7 +168,12 @@ pub trait ContactModel: Send + Sync + std::fmt::Debug {
 
     /// Radius below which the model *is* the circular indentation law (P29) at this
     /// Péclet number; used to start from first contact, where `dā/dt̄` is singular.
-    fn circular_below(&self, pe0: f64) -> f64;
+    /// The default is that of a model whose shape is free to leave the circle: the
+    /// circle is admissible while `ā⁵ Pe0 ≤ 1` (MODEL.md section 5), and there the
+    /// model is the indentation law exactly.
+    fn circular_below(&self, pe0: f64) -> f64 {
+        crate::physics::circular::circle_admissible_below(pe0)
+    }
 
     /// [`ContactModel::steady_with`] from a cold start.
     fn steady(&self, pe0: f64) -> Result<ContactState, ModelError> {

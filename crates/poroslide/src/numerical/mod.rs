@@ -24,6 +24,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
+use crate::model::ContactState;
 use crate::numerics::brent_min;
 use crate::physics::derived;
 use std::f64::consts::PI;
@@ -48,7 +49,7 @@ mod tests;
 
 pub use config::{EdgeCriterion, EdgeScope, NumericalConfig};
 pub use error::SolverError;
-pub use states::{EdgeMargin, RateState, SteadyState};
+pub use states::EdgeMargin;
 #[cfg(test)]
 use table::DEFAULT_TABLE_BYTES;
 use table::{ShapeData, ShapeTable, TableKey};
@@ -73,45 +74,26 @@ pub struct NumericalModel {
 }
 
 /// Warm-start data for the ζ root: a previous root, its binding angle and
-/// the slope `dM/dζ` of the margin there.
+/// the slope `dM/dζ` of the margin there (where it was estimated).
 #[derive(Debug, Clone, Copy)]
 struct Warm {
     zeta: f64,
     disconnected: bool,
     theta: f64,
-    slope: f64,
+    slope: Option<f64>,
 }
 
 impl Warm {
-    fn from_steady(s: &SteadyState) -> Self {
-        Self {
+    /// The warm start a previous state gives: a non-circular root with its binding
+    /// angle (a circle or a state without one is no guide to the root).
+    fn from_state(s: &ContactState) -> Option<Self> {
+        let theta = s.binding_angle?;
+        (s.zeta.is_finite() && s.zeta > 0.0 && s.zeta < 1.0 && theta.is_finite()).then_some(Self {
             zeta: s.zeta,
             disconnected: s.disconnected_branch,
-            theta: s.binding_angle,
+            theta,
             slope: s.margin_slope,
-        }
-    }
-
-    fn from_rate(r: &RateState) -> Self {
-        Self {
-            zeta: r.zeta,
-            disconnected: r.disconnected_branch,
-            theta: r.binding_angle,
-            slope: r.margin_slope,
-        }
-    }
-
-    fn usable(self) -> Option<Self> {
-        (self.zeta.is_finite() && self.zeta > 0.0 && self.zeta < 1.0 && self.theta.is_finite())
-            .then_some(self)
-    }
-
-    fn from_steady_opt(s: &SteadyState) -> Option<Self> {
-        Self::from_steady(s).usable()
-    }
-
-    fn from_rate_opt(r: &RateState) -> Option<Self> {
-        Self::from_rate(r).usable()
+        })
     }
 }
 
@@ -120,9 +102,12 @@ impl Warm {
 struct Root {
     zeta: f64,
     evals: usize,
-    theta: f64,
-    slope: f64,
-    /// See [`SteadyState::disconnected_branch`].
+    /// The binding angle θ* at the root (`None` before any margin was evaluated).
+    theta: Option<f64>,
+    /// The slope `dM/dζ` at the root (`None` where no evaluation lies far enough
+    /// from the root to estimate it).
+    slope: Option<f64>,
+    /// See [`ContactState::disconnected_branch`].
     disconnected: bool,
     /// The margins `(ζ, M)` evaluated by the search that found the root.
     history: Vec<(f64, f64)>,
@@ -133,29 +118,29 @@ impl Root {
         Self {
             zeta: 1.0,
             evals: 0,
-            theta: PI,
-            slope: 0.0,
+            theta: Some(PI),
+            slope: Some(0.0),
             disconnected: false,
             history: Vec::new(),
         }
     }
 
     /// Root `z` with the evaluation history `(ζ, M)`; the slope is the secant
-    /// to the nearest evaluation at least 1e-7 away (NaN if none).
+    /// to the nearest evaluation at least 1e-7 away (`None` if there is none).
     fn new(z: f64, hist: &[(f64, f64)], theta: Option<f64>) -> Self {
-        let mz = hist
-            .iter()
-            .min_by(|a, b| (a.0 - z).abs().total_cmp(&(b.0 - z).abs()))
-            .map_or(f64::NAN, |p| p.1);
-        let slope = hist
-            .iter()
-            .filter(|p| (p.0 - z).abs() >= 1e-7)
-            .min_by(|a, b| (a.0 - z).abs().total_cmp(&(b.0 - z).abs()))
-            .map_or(f64::NAN, |p| (p.1 - mz) / (p.0 - z));
+        let nearest = |points: &mut dyn Iterator<Item = &(f64, f64)>| {
+            points
+                .min_by(|a, b| (a.0 - z).abs().total_cmp(&(b.0 - z).abs()))
+                .copied()
+        };
+        let slope = nearest(&mut hist.iter()).and_then(|(_, mz)| {
+            nearest(&mut hist.iter().filter(|p| (p.0 - z).abs() >= 1e-7))
+                .map(|p| (p.1 - mz) / (p.0 - z))
+        });
         Self {
             zeta: z,
             evals: hist.len(),
-            theta: theta.unwrap_or(f64::NAN),
+            theta,
             slope,
             disconnected: false,
             history: hist.to_vec(),

@@ -41,11 +41,10 @@ impl NumericalModel {
             let z0 = w.zeta.clamp(zmin, ztop);
             hint = Some(w.theta);
             let m0 = ev(z0, &mut hint, &mut hist)?;
-            let slope = if w.slope.is_finite() && w.slope < 0.0 {
-                w.slope
-            } else {
-                -50.0
-            };
+            let slope = w
+                .slope
+                .filter(|s| s.is_finite() && *s < 0.0)
+                .unwrap_or(-50.0);
             let up = m0 >= 0.0; // admissible: the root lies above
             let mut step = (1.1 * (m0 / slope).abs() + 1e-9).min(0.05);
             let (mut za, mut ma) = (z0, m0);
@@ -286,8 +285,8 @@ impl NumericalModel {
                     return Ok(Some(Root {
                         zeta: b,
                         evals,
-                        theta: thb,
-                        slope,
+                        theta: Some(thb),
+                        slope: Some(slope),
                         disconnected: false,
                         history,
                     }));
@@ -299,8 +298,8 @@ impl NumericalModel {
             return Ok(Some(Root {
                 zeta,
                 evals,
-                theta: tha + (thb - tha) * (zeta - a) / (b - a),
-                slope,
+                theta: Some(tha + (thb - tha) * (zeta - a) / (b - a)),
+                slope: Some(slope),
                 disconnected: false,
                 history,
             }));
@@ -345,7 +344,7 @@ impl NumericalModel {
             .collect();
         known.sort_by(|a, b| a.0.total_cmp(&b.0));
         known.dedup_by(|a, b| a.0 == b.0);
-        let hint = root.theta.is_finite().then_some(root.theta);
+        let hint = root.theta.filter(|t| t.is_finite());
         let mut points = Vec::with_capacity(known.len() + 8);
         let mut evaluations = 0;
         for (k, &(za, ma)) in known.iter().enumerate() {

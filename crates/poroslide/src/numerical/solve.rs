@@ -20,7 +20,7 @@ impl NumericalModel {
     /// let s = model.steady(6.0).unwrap();
     /// assert!(s.abar < 1.0 && s.zeta < 1.0 && !s.disconnected_branch);
     /// ```
-    pub fn steady(&self, pe0: f64) -> Result<SteadyState, SolverError> {
+    pub fn steady(&self, pe0: f64) -> Result<ContactState, SolverError> {
         self.steady_impl(pe0, None)
     }
 
@@ -32,49 +32,69 @@ impl NumericalModel {
     pub fn steady_from(
         &self,
         pe0: f64,
-        hint: Option<&SteadyState>,
-    ) -> Result<SteadyState, SolverError> {
-        self.steady_impl(pe0, hint.and_then(Warm::from_steady_opt))
+        hint: Option<&ContactState>,
+    ) -> Result<ContactState, SolverError> {
+        self.steady_impl(pe0, hint.and_then(Warm::from_state))
     }
 
     pub(super) fn steady_impl(
         &self,
         pe0: f64,
         warm: Option<Warm>,
-    ) -> Result<SteadyState, SolverError> {
+    ) -> Result<ContactState, SolverError> {
         check_pe0(pe0)?;
         let w = self.config.edge.band;
-        let mut data = self.empty_data();
-        let mut buf = vec![0.0; self.config.harmonics + 5];
         let no_radius = SolverError::RootNotConverged {
             pe0,
             abar: None,
             what: "steady radius",
         };
-        let bracket_failure = SolverError::RootNotConverged {
-            pe0,
-            abar: None,
-            what: "bracket of the largest admissible zeta",
-        };
-        let root = if pe0 <= 1.0 {
+        // Initial step from the near-circle estimate 1 − ζ² ≈ 2(Pe0 − 1) w̄, i.e.
+        // 1 − ζ ≈ (Pe0 − 1) w̄; the converged roots lie 1.0–1.25 times beyond it
+        // (Pe0 = 3…15, docs/validation.md), so the first trial is just short of it.
+        let step = (1.1 * (pe0 - 1.0) * w).min(0.5) + 1e-4;
+        // The radius at each ζ is solved from the same start (not the previous
+        // ζ's radius), so that the margin is a function of ζ alone: the root's
+        // finish depends on that (`finish_root`).
+        let (root, data) = self.root_state(
+            (pe0, None),
+            pe0 <= 1.0,
+            |d| {
+                let abar = steady_radius(d, pe0, 1.0).ok_or(no_radius.clone())?;
+                Ok(MarginParams {
+                    a: abar * pe0,
+                    b: 0.0,
+                    depth: w / abar,
+                })
+            },
+            step,
+            warm,
+        )?;
+        let abar = steady_radius(&data, pe0, 1.0).ok_or(no_radius)?;
+        Ok(self.state_at_root((pe0, abar, 0.0), &root, &data))
+    }
+
+    /// The largest admissible ζ of one state (`(Pe0, ā)`, `ā` `None` for a steady
+    /// state), the circle where `circular`; returns the root and the shape data at
+    /// it. A search that fails is the typed error naming the state.
+    fn root_state<P>(
+        &self,
+        (pe0, abar): (f64, Option<f64>),
+        circular: bool,
+        params: P,
+        step: f64,
+        warm: Option<Warm>,
+    ) -> Result<(Root, ShapeData), SolverError>
+    where
+        P: FnMut(&ShapeData) -> Result<MarginParams, SolverError>,
+    {
+        let mut data = self.empty_data();
+        let mut buf = vec![0.0; self.config.harmonics + 5];
+        let root = if circular {
             Root::circle()
         } else {
-            // Initial step from the near-circle estimate 1 − ζ² ≈ 2(Pe0 − 1) w̄, i.e.
-            // 1 − ζ ≈ (Pe0 − 1) w̄; the converged roots lie 1.0–1.25 times beyond it
-            // (Pe0 = 3…15, docs/validation.md), so the first trial is just short of it.
-            let step = (1.1 * (pe0 - 1.0) * w).min(0.5) + 1e-4;
-            // The radius at each ζ is solved from the same start (not the previous
-            // ζ's radius), so that the margin is a function of ζ alone: the root's
-            // finish depends on that (`finish_root`).
             let res = self.solve_root(
-                |d| {
-                    let abar = steady_radius(d, pe0, 1.0).ok_or(no_radius.clone())?;
-                    Ok(MarginParams {
-                        a: abar * pe0,
-                        b: 0.0,
-                        depth: w / abar,
-                    })
-                },
+                params,
                 step,
                 warm.filter(|w| w.zeta < 1.0),
                 &mut data,
@@ -85,34 +105,24 @@ impl NumericalModel {
                 Err(RootErr::NoAdmissible) => {
                     return Err(SolverError::NoAdmissibleShape {
                         pe0,
-                        abar: None,
+                        abar,
                         zeta_min: self.config.zeta_min,
                     })
                 }
                 Err(RootErr::Solver(e)) => return Err(e),
-                Err(RootErr::Bracket) => return Err(bracket_failure.clone()),
+                Err(RootErr::Bracket) => {
+                    return Err(SolverError::RootNotConverged {
+                        pe0,
+                        abar,
+                        what: "bracket of the largest admissible zeta",
+                    })
+                }
             }
         };
-        let zeta = root.zeta;
-        if data.zeta != zeta {
-            self.shape_data(zeta, &mut data)?;
+        if data.zeta != root.zeta {
+            self.shape_data(root.zeta, &mut data)?;
         }
-        let abar = steady_radius(&data, pe0, 1.0).ok_or(no_radius)?;
-        let d = self.derived(abar, pe0, &data);
-        Ok(SteadyState {
-            pe0,
-            abar,
-            zeta,
-            friction_ratio: d.friction_ratio,
-            dissipation_integral: d.dissipation_integral,
-            area_ratio: d.area_ratio,
-            lift: d.lift,
-            elastic_load: d.elastic_load,
-            evaluations: root.evals,
-            binding_angle: root.theta,
-            margin_slope: root.slope,
-            disconnected_branch: root.disconnected,
-        })
+        Ok((root, data))
     }
 
     /// The derived quantities of MODEL.md §7 for a contact of reduced radius `abar`
@@ -152,7 +162,7 @@ impl NumericalModel {
     /// assert!(model.rate(1.02 * steady.abar, 6.0).unwrap().abar_dot < 0.0);
     /// assert!(model.rate(0.9 * steady.abar, 6.0).unwrap().abar_dot > 0.0);
     /// ```
-    pub fn rate(&self, abar: f64, pe0: f64) -> Result<RateState, SolverError> {
+    pub fn rate(&self, abar: f64, pe0: f64) -> Result<ContactState, SolverError> {
         self.rate_impl(abar, pe0, None)
     }
 
@@ -164,9 +174,9 @@ impl NumericalModel {
         &self,
         abar: f64,
         pe0: f64,
-        hint: Option<&RateState>,
-    ) -> Result<RateState, SolverError> {
-        self.rate_impl(abar, pe0, hint.and_then(Warm::from_rate_opt))
+        hint: Option<&ContactState>,
+    ) -> Result<ContactState, SolverError> {
+        self.rate_impl(abar, pe0, hint.and_then(Warm::from_state))
     }
 
     pub(super) fn rate_impl(
@@ -174,74 +184,31 @@ impl NumericalModel {
         abar: f64,
         pe0: f64,
         warm: Option<Warm>,
-    ) -> Result<RateState, SolverError> {
+    ) -> Result<ContactState, SolverError> {
         check_pe0(pe0)?;
         derived::check_radius(abar)?;
         let w = self.config.edge.band;
-        let mut data = self.empty_data();
-        let mut buf = vec![0.0; self.config.harmonics + 5];
-        let circular = crate::physics::circular::circle_admissible(abar, pe0);
         let rate_of = |d: &ShapeData| balance_rate(abar, pe0, d);
-        let bracket_failure = SolverError::RootNotConverged {
-            pe0,
-            abar: Some(abar),
-            what: "bracket of the largest admissible zeta",
-        };
-        let root = if circular {
-            Root::circle()
-        } else {
-            let step = 0.5 * (2.0 * (abar * pe0 - abar.powi(-4)) * w / abar).min(0.5) + 1e-4;
-            let res = self.solve_root(
-                |d| {
-                    Ok(MarginParams {
-                        a: abar * pe0,
-                        b: abar * rate_of(d),
-                        depth: w / abar,
-                    })
-                },
-                step,
-                warm.filter(|w| w.zeta < 1.0),
-                &mut data,
-                &mut buf,
-            );
-            match res {
-                Ok(r) => r,
-                Err(RootErr::NoAdmissible) => {
-                    return Err(SolverError::NoAdmissibleShape {
-                        pe0,
-                        abar: Some(abar),
-                        zeta_min: self.config.zeta_min,
-                    })
-                }
-                Err(RootErr::Solver(e)) => return Err(e),
-                Err(RootErr::Bracket) => return Err(bracket_failure.clone()),
-            }
-        };
-        let zeta = root.zeta;
-        if data.zeta != zeta {
-            self.shape_data(zeta, &mut data)?;
-        }
-        let abar_dot = if zeta >= 1.0 {
+        let step = 0.5 * (2.0 * (abar * pe0 - abar.powi(-4)) * w / abar).min(0.5) + 1e-4;
+        let (root, data) = self.root_state(
+            (pe0, Some(abar)),
+            crate::physics::circular::circle_admissible(abar, pe0),
+            |d| {
+                Ok(MarginParams {
+                    a: abar * pe0,
+                    b: abar * rate_of(d),
+                    depth: w / abar,
+                })
+            },
+            step,
+            warm,
+        )?;
+        let abar_dot = if root.zeta >= 1.0 {
             crate::physics::circular::indentation_rate(abar)
         } else {
             rate_of(&data)
         };
-        let d = self.derived(abar, pe0, &data);
-        Ok(RateState {
-            abar,
-            pe0,
-            abar_dot,
-            zeta,
-            friction_ratio: d.friction_ratio,
-            dissipation_integral: d.dissipation_integral,
-            area_ratio: d.area_ratio,
-            lift: d.lift,
-            elastic_load: d.elastic_load,
-            evaluations: root.evals,
-            binding_angle: root.theta,
-            margin_slope: root.slope,
-            disconnected_branch: root.disconnected,
-        })
+        Ok(self.state_at_root((pe0, abar, abar_dot), &root, &data))
     }
 
     /// The normalized edge margin `M(ζ)` of the instantaneous state `(ā, Pe0)` at

@@ -1,79 +1,41 @@
-//! What the numerical model returns: steady and instantaneous states, fields.
+//! What the numerical model returns: its states (one [`ContactState`] for steady
+//! and instantaneous solves) and its edge margins.
 
 use super::*;
 
-/// Steady sliding solution (MODEL.md §7 "Steady sliding", `ā̇ = 0`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SteadyState {
-    /// Péclet number on `a0`.
-    pub pe0: f64,
-    /// Steady reduced radius `ā_s = a_s/a0` (front semi-axis).
-    pub abar: f64,
-    /// Rear semi-axis ratio `ζ` (1 = circle).
-    pub zeta: f64,
-    /// `Ft/F = √(8/(3π)) (A/A0) √(I Pe0) ā^{5/2}` (P28).
-    pub friction_ratio: f64,
-    /// `I(ζ)` (P27).
-    pub dissipation_integral: f64,
-    /// `A/A0 = ā² Ā/π`.
-    pub area_ratio: f64,
-    /// `F̄_lift = ā⁵ Pe0 L(ζ)` (units of `2F/π`).
-    pub lift: f64,
-    /// `F̄_el = ā⁴ E(ζ)` (units of `2F/π`); `lift + elastic_load = π/2`.
-    pub elastic_load: f64,
-    /// Number of margin evaluations `M(ζ)` used.
-    pub evaluations: usize,
-    /// Binding angle `θ*` of the edge criterion at the root (`π`, the trailing
-    /// edge, for a circle).
-    pub binding_angle: f64,
-    /// Slope `dM/dζ` of the admissibility margin at the root (0 for a circle;
-    /// NaN if not estimated); with `binding_angle` it makes a state a
-    /// warm-start hint.
-    pub margin_slope: f64,
-    /// Whether ζ lies on an admissible range *not connected to the circle*: the
-    /// margin `M` rises again somewhere between ζ and 1 (a hump of a range that has
-    /// vanished), so the largest admissible ζ has jumped to a second, disconnected
-    /// range (docs/validation.md shows that ζ there is poorly converged in
-    /// the number of harmonics). False on the branch that leaves the circle.
-    pub disconnected_branch: bool,
-}
-
-/// Instantaneous transient solution at given `(ā, Pe0)` (MODEL.md §7 "Transient sliding").
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RateState {
-    /// Reduced radius `ā` (input).
-    pub abar: f64,
-    /// Péclet number on `a0` (input).
-    pub pe0: f64,
-    /// `ā̇ = dā/dt̄` from the force balance (P24).
-    pub abar_dot: f64,
-    /// Rear semi-axis ratio `ζ` (1 = circle).
-    pub zeta: f64,
-    /// `Ft/F` (P28).
-    pub friction_ratio: f64,
-    /// `I(ζ)` (P27).
-    pub dissipation_integral: f64,
-    /// `A/A0 = ā² Ā/π`.
-    pub area_ratio: f64,
-    /// `F̄_lift = ā⁵ Pe0 L(ζ)`.
-    pub lift: f64,
-    /// `F̄_el = ā⁴ E(ζ)`.
-    pub elastic_load: f64,
-    /// Number of margin evaluations `M(ζ)` used.
-    pub evaluations: usize,
-    /// Binding angle `θ*` of the edge criterion at the root (`π`, the trailing
-    /// edge, for a circle).
-    pub binding_angle: f64,
-    /// Slope `dM/dζ` of the admissibility margin at the root (0 for a circle;
-    /// NaN if not estimated); with `binding_angle` it makes a state a
-    /// warm-start hint.
-    pub margin_slope: f64,
-    /// Whether ζ lies on an admissible range *not connected to the circle*: the
-    /// margin `M` rises again somewhere between ζ and 1 (a hump of a range that has
-    /// vanished), so the largest admissible ζ has jumped to a second, disconnected
-    /// range (docs/validation.md shows that ζ there is poorly converged in
-    /// the number of harmonics). False on the branch that leaves the circle.
-    pub disconnected_branch: bool,
+impl NumericalModel {
+    /// The state of the SI shape at its root (MODEL.md §7): circular front of radius
+    /// `ā`, elliptical rear of ratio ζ from θ = 90° (a circle leaves the footprint
+    /// nowhere: 180°), with the derived quantities of `data`, the shape at the root.
+    pub(super) fn state_at_root(
+        &self,
+        (pe0, abar, abar_dot): (f64, f64, f64),
+        root: &Root,
+        data: &ShapeData,
+    ) -> ContactState {
+        let d = self.derived(abar, pe0, data);
+        let zeta = root.zeta;
+        ContactState {
+            pe0,
+            abar,
+            zeta,
+            friction_ratio: Some(d.friction_ratio),
+            dissipation_integral: Some(d.dissipation_integral),
+            area_ratio: d.area_ratio,
+            lift: d.lift,
+            elastic_load: d.elastic_load,
+            evaluations: root.evals,
+            binding_angle: root.theta,
+            margin_slope: root.slope.filter(|s| s.is_finite()),
+            disconnected_branch: root.disconnected,
+            front_radius_bar: abar,
+            rear_radius_bar: abar * zeta,
+            detachment_angle_deg: if zeta < 1.0 { 90.0 } else { 180.0 },
+            dense_margin: None,
+            abar_dot,
+            line: None,
+        }
+    }
 }
 
 /// The edge criterion's margin at one shape (MODEL.md §7 item 3): the

@@ -76,8 +76,8 @@ fn circle_steady_for_small_peclet() {
         assert_eq!(s.zeta, 1.0);
         assert!((s.abar - 1.0).abs() < 1e-14);
         let ft = 2f64.sqrt() / 3.0 * pe.sqrt();
-        assert!(close(s.friction_ratio, ft, 1e-14, 1e-12));
-        assert!((s.dissipation_integral - PI / 12.0).abs() < 1e-15);
+        assert!(close(s.friction_ratio.unwrap(), ft, 1e-14, 1e-12));
+        assert!((s.dissipation_integral.unwrap() - PI / 12.0).abs() < 1e-15);
     }
     let s = m.steady(1.05).unwrap();
     assert!(s.zeta < 1.0 && s.abar < 1.0);
@@ -200,7 +200,12 @@ fn direct_and_interpolated_solves_agree() {
         let b = m.steady(pe).unwrap();
         assert!(close(a.zeta, b.zeta, 1e-9, 0.0), "{} {}", a.zeta, b.zeta);
         assert!(close(a.abar, b.abar, 1e-9, 0.0));
-        assert!(close(a.friction_ratio, b.friction_ratio, 1e-8, 1e-7));
+        assert!(close(
+            a.friction_ratio.unwrap(),
+            b.friction_ratio.unwrap(),
+            1e-8,
+            1e-7
+        ));
     }
 }
 
@@ -257,7 +262,7 @@ fn convergence_rows(n: usize, q: usize) -> Vec<(f64, f64, f64)> {
         .iter()
         .map(|&pe| {
             let s = m.steady(pe).unwrap();
-            (s.zeta, s.abar, s.friction_ratio)
+            (s.zeta, s.abar, s.friction_ratio.unwrap())
         })
         .collect()
 }
@@ -319,20 +324,10 @@ fn convergence_in_harmonics() {
 
 /// The state's bits, whatever number of evaluations found it (Debug prints each
 /// float's shortest round-trip form, so equal text is equal bits).
-fn rate_bits(r: &RateState) -> String {
+fn state_bits(s: &ContactState) -> String {
     format!(
         "{:?}",
-        RateState {
-            evaluations: 0,
-            ..r.clone()
-        }
-    )
-}
-
-fn steady_bits(s: &SteadyState) -> String {
-    format!(
-        "{:?}",
-        SteadyState {
+        ContactState {
             evaluations: 0,
             ..s.clone()
         }
@@ -346,15 +341,16 @@ fn steady_bits(s: &SteadyState) -> String {
 fn hinted_rate_is_the_cold_solve_bit_for_bit() {
     let m = NumericalModel::new(NumericalConfig::default()).unwrap();
     let s = m.steady_from(6.0, None).unwrap();
-    let mut hint: Option<RateState> = None;
+    let mut hint: Option<ContactState> = None;
     for k in 0..60 {
         let a = s.abar * (1.05 - 0.05 * k as f64 / 59.0);
         let h = m.rate_from(a, 6.0, hint.as_ref()).unwrap();
         let c = m.rate_from(a, 6.0, None).unwrap();
         let w = m.rate(a, 6.0).unwrap();
-        assert_eq!(rate_bits(&h), rate_bits(&c), "a={a}");
+        assert_eq!(state_bits(&h), state_bits(&c), "a={a}");
         assert_eq!(w, c, "a={a}");
-        assert!(h.binding_angle.is_finite() && h.margin_slope < 0.0);
+        assert!(h.binding_angle.is_some_and(f64::is_finite));
+        assert!(h.margin_slope.is_some_and(|slope| slope < 0.0));
         hint = Some(h);
     }
     // A poor hint (other ā, other Pe0) costs evaluations, not bits.
@@ -362,15 +358,15 @@ fn hinted_rate_is_the_cold_solve_bit_for_bit() {
     for &(a, pe) in &[(0.9, 6.0), (1.1, 3.0), (0.6, 30.0)] {
         let c = m.rate_from(a, pe, None).unwrap();
         let h = m.rate_from(a, pe, Some(&far)).unwrap();
-        assert_eq!(rate_bits(&h), rate_bits(&c), "a={a}, Pe0={pe}");
+        assert_eq!(state_bits(&h), state_bits(&c), "a={a}, Pe0={pe}");
     }
     // Circle hint or circle answer.
     let circ = m.rate_from(0.5, 6.0, None).unwrap();
     assert_eq!(circ.zeta, 1.0);
     let h = m.rate_from(0.9, 6.0, Some(&circ)).unwrap();
     assert_eq!(
-        rate_bits(&h),
-        rate_bits(&m.rate_from(0.9, 6.0, None).unwrap())
+        state_bits(&h),
+        state_bits(&m.rate_from(0.9, 6.0, None).unwrap())
     );
     assert_eq!(m.rate_from(0.5, 6.0, Some(&h)).unwrap(), circ);
 }
@@ -390,13 +386,13 @@ fn sweep_rows_are_single_solves_bit_for_bit() {
         r.evaluations = single.evaluations;
         assert_eq!(format!("{r:?}"), format!("{single:?}"), "Pe0 = {pe}");
         let c = m.steady_from(*pe, None).unwrap();
-        assert_eq!(steady_bits(&m.steady(*pe).unwrap()), steady_bits(&c));
+        assert_eq!(state_bits(&m.steady(*pe).unwrap()), state_bits(&c));
         assert_eq!((r.zeta, r.abar), (c.zeta, c.abar), "Pe0 = {pe}");
     }
     let far = m.steady_from(14.0, None).unwrap();
     let c = m.steady_from(2.0, None).unwrap();
     let h = m.steady_from(2.0, Some(&far)).unwrap();
-    assert_eq!(steady_bits(&h), steady_bits(&c));
+    assert_eq!(state_bits(&h), state_bits(&c));
 }
 
 /// at Pe0 = 10 above the steady radius the largest admissible ζ
@@ -439,7 +435,7 @@ fn disconnected_branch_is_flagged() {
     }
     // warm-started along a path across the jump, both ways: the cold flags
     for direction in [1.0, -1.0] {
-        let mut hint: Option<RateState> = None;
+        let mut hint: Option<ContactState> = None;
         for k in 0..=16 {
             let abar = if direction > 0.0 {
                 0.93 + 0.0025 * k as f64
@@ -614,10 +610,10 @@ proptest! {
             Err(e) => prop_assert!(false, "{e}"),
         }
         for st in &states {
-            prop_assert!(st.friction_ratio > 0.0 && st.friction_ratio.is_finite());
+            prop_assert!(st.friction_ratio.is_some_and(|f| f > 0.0 && f.is_finite()));
             prop_assert!(st.zeta.is_finite() && st.lift.is_finite() && st.elastic_load.is_finite());
         }
-        prop_assert!(s.friction_ratio > 0.0);
+        prop_assert!(s.friction_ratio.is_some_and(|f| f > 0.0));
     }
 
     #[test]
@@ -625,7 +621,7 @@ proptest! {
         match model().rate(a, pe) {
             Ok(r) => {
                 prop_assert!(r.abar_dot.is_finite() && r.zeta > 0.0 && r.zeta <= 1.0);
-                prop_assert!(r.friction_ratio >= 0.0 && r.friction_ratio.is_finite());
+                prop_assert!(r.friction_ratio.is_some_and(|f| f >= 0.0 && f.is_finite()));
             }
             Err(SolverError::NoAdmissibleShape { .. }) => {}
             Err(e) => prop_assert!(false, "{e}"),
