@@ -463,11 +463,7 @@ pub const EDGE_BAND: Limit = quantity("edge_band", QuantityKind::Dimensionless, 
 
 /// Samples of a run: enough for a curve (a 1 kHz record of 100 s), few enough that
 /// every run is computed and written in seconds.
-pub const POINTS: CountLimit = CountLimit {
-    name: "points",
-    min: 2,
-    max: 100_000,
-};
+pub const POINTS: CountLimit = count("points", 2, 100_000);
 
 /// States of a sweep (`steady`, `stiction-map`): each is a solve (about 1 s of CPU
 /// time per 100 000 SI states).
@@ -479,11 +475,7 @@ pub const COMPARE_POINTS: CountLimit = count("compare_points", 2, 1_000);
 /// Harmonics N of the numerical model's pore-pressure series (MODEL.md §7): the
 /// cost of one state grows as N³ (100 harmonics take about 2 s of CPU time per
 /// state, 200 took 30 s).
-pub const HARMONICS: CountLimit = CountLimit {
-    name: "harmonics",
-    min: 1,
-    max: 100,
-};
+pub const HARMONICS: CountLimit = count("harmonics", 1, 100);
 
 /// Harmonics of the free line's pore-pressure series (MODEL.md §10).
 pub const LINE_HARMONICS: CountLimit = count("line_harmonics", 1, 200);

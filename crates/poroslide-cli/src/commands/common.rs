@@ -39,6 +39,27 @@ pub struct WithContext<'a, T: Serialize> {
     pub result: &'a T,
 }
 
+/// A row of a sweep as `--json --cavitation` writes it: its columns, then the
+/// cavitation columns of its steady state (MODEL.md §4).
+#[derive(Debug, serde::Serialize)]
+pub struct WithCavitation<'a, T: Serialize> {
+    #[serde(flatten)]
+    row: &'a T,
+    #[serde(flatten)]
+    cavitation: &'a poroslide::model::CavitationReport,
+}
+
+/// Each of `rows` beside its cavitation report (`reports` in the same order).
+pub fn with_cavitation<'a, T: Serialize>(
+    rows: &'a [T],
+    reports: &'a [poroslide::model::CavitationReport],
+) -> Vec<WithCavitation<'a, T>> {
+    rows.iter()
+        .zip(reports)
+        .map(|(row, cavitation)| WithCavitation { row, cavitation })
+        .collect()
+}
+
 /// A JSON report of a list of results with their context: `{"context": …, <key>: […]}`.
 #[derive(Debug)]
 pub struct ListWithContext<'a, T: Serialize> {
@@ -68,15 +89,18 @@ pub fn write_json_with_context<T: Serialize>(
     rows: &[T],
 ) -> anyhow::Result<()> {
     match rows {
-        [one] => output::write_json(
-            out,
-            &WithContext {
-                context,
-                result: one,
-            },
-        ),
+        [one] => write_json_result(out, context, one),
         _ => output::write_json(out, &ListWithContext { context, key, rows }),
     }
+}
+
+/// Writes one result with its context: `{"context": …, <its fields>}`.
+pub fn write_json_result<T: Serialize>(
+    out: &mut dyn std::io::Write,
+    context: &ReportContext,
+    result: &T,
+) -> anyhow::Result<()> {
+    output::write_json(out, &WithContext { context, result })
 }
 
 /// The numerical model's shape lies on a range of ζ not connected to the circle

@@ -5,10 +5,10 @@
 use anyhow::bail;
 use serde::Serialize;
 
-use super::common::{peclet_values, report_context, warn_disconnected, WithContext};
+use super::common::{peclet_values, report_context, warn_disconnected, write_json_result};
 use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
-use crate::output::{open_output, si, significant, write_csv, write_json};
+use crate::output::{open_output, si, significant, write_csv};
 use poroslide::model::{ContactField, FieldGrid, FieldProfile};
 use poroslide::{ContactState, ModelSpec};
 
@@ -90,13 +90,7 @@ pub fn run(
                 )?;
             }
             if output.json {
-                return write_json(
-                    &mut out,
-                    &WithContext {
-                        context: &context,
-                        result: &f,
-                    },
-                );
+                return write_json_result(&mut out, &context, &f);
             }
             write_csv(&mut *out, &comments, &axis_rows(&f))
         }
@@ -119,13 +113,7 @@ pub fn run(
                 )?;
             }
             if output.json {
-                return write_json(
-                    &mut out,
-                    &WithContext {
-                        context: &context,
-                        result: &g,
-                    },
-                );
+                return write_json_result(&mut out, &context, &g);
             }
             write_csv(&mut *out, &comments, &grid_rows(&g))
         }

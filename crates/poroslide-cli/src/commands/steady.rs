@@ -6,13 +6,13 @@ use std::io::Write;
 use serde::Serialize;
 
 use super::common::{
-    model_spec, peclet_values, progress, report_context, warn, warn_disconnected,
-    write_json_with_context, WithContext,
+    model_spec, peclet_values, progress, report_context, warn, warn_disconnected, with_cavitation,
+    write_json_result, write_json_with_context,
 };
 use super::friction::SteadyValues;
 use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
-use crate::output::{open_output, si, significant, write_csv, write_csv_side_by_side, write_json};
+use crate::output::{open_output, si, significant, write_csv, write_csv_side_by_side};
 use poroslide::model::{cavitation_reports, cavitation_warning, CavitationReport};
 use poroslide::{
     steady_sweep, ContactModel, ContactState, InterfacialFriction, Interrupt, ModelSpec, Scales,
@@ -41,16 +41,6 @@ struct SteadyJson<'a> {
     /// The cavitation columns (`--cavitation`), beside the state's.
     #[serde(flatten)]
     cavitation: Option<&'a CavitationReport>,
-}
-
-/// A state of a sweep as `--json --cavitation` writes it: its columns and the
-/// cavitation columns.
-#[derive(Debug, Serialize)]
-struct StateWithCavitation<'a> {
-    #[serde(flatten)]
-    state: &'a ContactState,
-    #[serde(flatten)]
-    cavitation: &'a CavitationReport,
 }
 
 const PREFACTOR_NOTE: &str = "friction from the scaling law P28: its Pe0, radius and shape dependence is predicted, its prefactor is not";
@@ -156,13 +146,7 @@ pub fn run(
                 note: PREFACTOR_NOTE,
                 cavitation,
             };
-            return write_json(
-                &mut out,
-                &WithContext {
-                    context: &context,
-                    result: &json,
-                },
-            );
+            return write_json_result(&mut out, &context, &json);
         }
         let on = velocity.map(|v| (v, label.as_str(), setup.load_n()));
         describe(&mut *out, s, &spec, on, &scales)?;
@@ -174,12 +158,7 @@ pub fn run(
     if output.json {
         return match &reports {
             Some(r) => {
-                let rows: Vec<StateWithCavitation> = states
-                    .iter()
-                    .zip(r)
-                    .map(|(state, cavitation)| StateWithCavitation { state, cavitation })
-                    .collect();
-                write_json_with_context(&mut *out, &context, "states", &rows)
+                write_json_with_context(&mut *out, &context, "states", &with_cavitation(&states, r))
             }
             None => write_json_with_context(&mut *out, &context, "states", &states),
         };

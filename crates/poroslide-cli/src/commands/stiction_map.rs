@@ -4,12 +4,13 @@
 use serde::Serialize;
 
 use super::common::{
-    check_friction, film_comments, friction_comment, progress, report_context, ListWithContext,
+    check_friction, film_comments, friction_comment, progress, report_context, with_cavitation,
+    ListWithContext,
 };
 use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, write_csv, write_csv_side_by_side, write_json};
-use poroslide::model::CavitationReport;
+use poroslide::context::ReportContext;
 use poroslide::{
     dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint, steady_sweep,
     stiction_map, InterfacialFriction, Interrupt,
@@ -30,16 +31,6 @@ struct StictionRow {
     peak: Option<bool>,
     peak_over_steady: Option<f64>,
     peak_over_steady_model: Option<f64>,
-}
-
-/// A point as `--json --cavitation` writes it: its columns and the cavitation
-/// columns of its steady state.
-#[derive(Debug, Serialize)]
-struct RowWithCavitation<'a> {
-    #[serde(flatten)]
-    row: &'a StictionRow,
-    #[serde(flatten)]
-    cavitation: &'a CavitationReport,
 }
 
 /// Run `poroslide stiction-map`.
@@ -131,29 +122,8 @@ pub fn run(
         let mut context = report_context(&setup, true, spec, friction.as_ref());
         context.static_time_s = static_time;
         return match &reports {
-            Some(r) => {
-                let rows: Vec<RowWithCavitation> = rows
-                    .iter()
-                    .zip(r)
-                    .map(|(row, cavitation)| RowWithCavitation { row, cavitation })
-                    .collect();
-                write_json(
-                    &mut out,
-                    &ListWithContext {
-                        context: &context,
-                        key: "points",
-                        rows: &rows,
-                    },
-                )
-            }
-            None => write_json(
-                &mut out,
-                &ListWithContext {
-                    context: &context,
-                    key: "points",
-                    rows: &rows,
-                },
-            ),
+            Some(r) => write_points(&mut out, &context, &with_cavitation(&rows, r)),
+            None => write_points(&mut out, &context, &rows),
         };
     }
     let mut comments = vec![
@@ -177,4 +147,21 @@ pub fn run(
         }
         None => write_csv(&mut *out, &comments, &rows),
     }
+}
+
+/// The JSON report of a map: its context and its points (a list, whatever their
+/// number).
+fn write_points<T: Serialize>(
+    out: &mut dyn std::io::Write,
+    context: &ReportContext,
+    rows: &[T],
+) -> anyhow::Result<()> {
+    write_json(
+        out,
+        &ListWithContext {
+            context,
+            key: "points",
+            rows,
+        },
+    )
 }

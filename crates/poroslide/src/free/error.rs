@@ -17,18 +17,10 @@ pub enum FreeError {
         /// What was expected.
         expected: &'static str,
     },
-    /// `Pe0` negative, non-finite or above 100.
-    #[error("invalid Péclet number Pe0 = {pe0}: expected finite 0 ≤ Pe0 ≤ 100")]
-    InvalidPeclet {
-        /// Offending Péclet number.
-        pe0: f64,
-    },
-    /// `ā` not finite or not in `(0, 10]`.
-    #[error("invalid reduced contact radius ā = {abar}: expected finite 0 < ā ≤ 10")]
-    InvalidRadius {
-        /// Offending radius.
-        abar: f64,
-    },
+    /// `Pe0` or `ā` outside the domain of the shape solvers (`0 ≤ Pe0 ≤ 100`,
+    /// `0 < ā ≤ 10`).
+    #[error(transparent)]
+    Domain(#[from] crate::physics::derived::DomainError),
     /// A given line cannot be evaluated ([`crate::free::FreeModel::evaluate_line`]).
     #[error("the contact line cannot be evaluated at Pe0 = {pe0}, {}: {failure}", radius_text(*abar))]
     LineNotEvaluated {
@@ -256,16 +248,6 @@ pub enum LineFailure {
     /// The steady state that a cold rate continues from was not found.
     #[error("no steady state to continue from")]
     NoSteadyState,
-}
-
-impl From<crate::physics::derived::DomainError> for FreeError {
-    fn from(e: crate::physics::derived::DomainError) -> Self {
-        use crate::physics::derived::DomainError;
-        match e {
-            DomainError::Peclet { pe0 } => FreeError::InvalidPeclet { pe0 },
-            DomainError::Radius { abar } => FreeError::InvalidRadius { abar },
-        }
-    }
 }
 
 impl From<crate::physics::edge::InvalidEdgeBand> for FreeError {

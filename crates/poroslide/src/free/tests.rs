@@ -4,6 +4,7 @@
 
 use super::*;
 use crate::physics::circular::circle_admissible_below;
+use crate::physics::derived::DomainError;
 
 /// A much denser acceptance check than the solver's own.
 fn dense_checker() -> FreeModel {
@@ -361,15 +362,15 @@ fn bad_input_is_an_error_not_nan() {
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     assert!(matches!(
         m.steady(-1.0),
-        Err(FreeError::InvalidPeclet { .. })
+        Err(FreeError::Domain(DomainError::Peclet { .. }))
     ));
     assert!(matches!(
         m.steady(f64::NAN),
-        Err(FreeError::InvalidPeclet { .. })
+        Err(FreeError::Domain(DomainError::Peclet { .. }))
     ));
     assert!(matches!(
         m.rate(0.0, 3.0),
-        Err(FreeError::InvalidRadius { .. })
+        Err(FreeError::Domain(DomainError::Radius { .. }))
     ));
     let bad = FreeConfig {
         nodes: 16,

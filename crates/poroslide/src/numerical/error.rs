@@ -21,18 +21,10 @@ pub enum SolverError {
         /// What was given.
         given: String,
     },
-    /// `Pe0` negative, non-finite or above 100 (outside the model's validated range).
-    #[error("invalid Péclet number Pe0 = {pe0}: expected finite 0 ≤ Pe0 ≤ 100")]
-    InvalidPeclet {
-        /// Offending Péclet number.
-        pe0: f64,
-    },
-    /// Reduced radius `ā` not finite or not in `(0, 10]`.
-    #[error("invalid reduced contact radius ā = {abar}: expected finite 0 < ā ≤ 10")]
-    InvalidRadius {
-        /// Offending radius.
-        abar: f64,
-    },
+    /// `Pe0` or `ā` outside the domain of the shape solvers (`0 ≤ Pe0 ≤ 100`,
+    /// `0 < ā ≤ 10`).
+    #[error(transparent)]
+    Domain(#[from] crate::physics::derived::DomainError),
     /// Shape parameter `ζ` not in `(0, 1]`.
     #[error("invalid shape parameter ζ = {zeta}: expected 0 < ζ ≤ 1")]
     InvalidZeta {
@@ -81,16 +73,6 @@ impl From<crate::series::SeriesError> for SolverError {
             crate::series::SeriesError::LeastSquaresFailed { zeta } => {
                 SolverError::LeastSquaresFailed { zeta }
             }
-        }
-    }
-}
-
-impl From<crate::physics::derived::DomainError> for SolverError {
-    fn from(e: crate::physics::derived::DomainError) -> Self {
-        use crate::physics::derived::DomainError;
-        match e {
-            DomainError::Peclet { pe0 } => SolverError::InvalidPeclet { pe0 },
-            DomainError::Radius { abar } => SolverError::InvalidRadius { abar },
         }
     }
 }

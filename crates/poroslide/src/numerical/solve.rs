@@ -231,18 +231,7 @@ impl NumericalModel {
                 check_zeta(z)?;
                 self.shape_data(z, &mut data)?;
                 let abar_dot = balance_rate(abar, pe0, &data);
-                let mp = MarginParams {
-                    a: abar * pe0,
-                    b: abar * abar_dot,
-                    depth: self.config.edge.depth(abar),
-                };
-                let (margin, binding_angle) = self.margin(&data, mp, None, &mut buf);
-                Ok(EdgeMargin {
-                    zeta: z,
-                    margin,
-                    binding_angle,
-                    abar_dot,
-                })
+                Ok(self.full_margin(&data, (abar, abar_dot, pe0), &mut buf))
             })
             .collect()
     }
@@ -260,18 +249,28 @@ impl NumericalModel {
         let mut data = self.empty_data();
         self.shape_data(zeta, &mut data)?;
         let mut buf = vec![0.0; self.config.harmonics + 5];
+        Ok(self.full_margin(&data, (abar, abar_dot, pe0), &mut buf))
+    }
+
+    /// The margin of the shape in `data` at `(ā, ā̇, Pe0)` from a full-contour scan.
+    fn full_margin(
+        &self,
+        data: &ShapeData,
+        (abar, abar_dot, pe0): (f64, f64, f64),
+        buf: &mut [f64],
+    ) -> EdgeMargin {
         let mp = MarginParams {
             a: abar * pe0,
             b: abar * abar_dot,
             depth: self.config.edge.depth(abar),
         };
-        let (margin, binding_angle) = self.margin(&data, mp, None, &mut buf);
-        Ok(EdgeMargin {
-            zeta,
+        let (margin, binding_angle) = self.margin(data, mp, None, buf);
+        EdgeMargin {
+            zeta: data.zeta,
             margin,
             binding_angle,
             abar_dot,
-        })
+        }
     }
 }
 

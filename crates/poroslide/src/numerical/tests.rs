@@ -1,6 +1,7 @@
 //! Unit tests of the numerical model.
 
 use super::*;
+use crate::physics::derived::DomainError;
 use proptest::prelude::*;
 use std::f64::consts::FRAC_PI_2;
 use std::sync::OnceLock;
@@ -51,19 +52,19 @@ fn invalid_inputs() {
     let m = model();
     assert!(matches!(
         m.steady(-1.0),
-        Err(SolverError::InvalidPeclet { .. })
+        Err(SolverError::Domain(DomainError::Peclet { .. }))
     ));
     assert!(matches!(
         m.steady(f64::NAN),
-        Err(SolverError::InvalidPeclet { .. })
+        Err(SolverError::Domain(DomainError::Peclet { .. }))
     ));
     assert!(matches!(
         m.steady(101.0),
-        Err(SolverError::InvalidPeclet { .. })
+        Err(SolverError::Domain(DomainError::Peclet { .. }))
     ));
     assert!(matches!(
         m.rate(0.0, 1.0),
-        Err(SolverError::InvalidRadius { .. })
+        Err(SolverError::Domain(DomainError::Radius { .. }))
     ));
     assert!(matches!(m.shape(1.5), Err(SolverError::InvalidZeta { .. })));
 }

@@ -22,15 +22,18 @@ pub const RADIUS_MAX: f64 = 10.0;
 /// Dissipation integral of a circle, `I = π/12` (P27).
 pub const CIRCLE_DISSIPATION: f64 = PI / 12.0;
 
-/// A reduced state outside the domain of the shape solvers.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A reduced state outside the domain of the shape solvers (the SI's and the free
+/// line's, which report it as it is).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum DomainError {
     /// `Pe0` negative, non-finite or above [`PECLET_MAX`].
+    #[error("invalid Péclet number Pe0 = {pe0}: expected finite 0 ≤ Pe0 ≤ 100")]
     Peclet {
         /// The offending Péclet number.
         pe0: f64,
     },
     /// `ā` non-finite or outside `(0, RADIUS_MAX]`.
+    #[error("invalid reduced contact radius ā = {abar}: expected finite 0 < ā ≤ 10")]
     Radius {
         /// The offending reduced radius.
         abar: f64,
