@@ -420,6 +420,23 @@ impl PecletRange {
     }
 }
 
+/// What a sweep of steady states (`steady`, `stiction-map`) adds to its states and
+/// how it solves and writes them.
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    /// Add the tension of each steady state (MODEL.md §4): the most tensile contact stress and the lowest pore pressure over the contact, reduced and in MPa, and where they sit.
+    #[arg(long)]
+    pub cavitation: bool,
+    #[command(flatten)]
+    pub friction: FrictionArgs,
+    #[command(flatten)]
+    pub setup: SetupArgs,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
 /// The friction law of MODEL.md §11, `Ft = c · Ft_poro + A τ_i(v)` with
 /// `τ_i(v) = τ_0 + β ln(v/v_ref)`. With none of these options the outputs are
 /// exactly those without the law (no `ft_poro_n`/`ft_interfacial_n` columns).

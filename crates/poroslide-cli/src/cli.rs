@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::{Parser, Subcommand};
 
 use crate::args::{
-    self, FrictionArgs, ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs,
+    self, FrictionArgs, ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs, SweepArgs,
 };
 use crate::commands::{fit, images, synth};
 
@@ -121,17 +121,8 @@ pub enum Command {
         /// Points of a Pe0 sweep, both ends included.
         #[arg(long = "points", id = "sweep_points", value_name = "POINTS", value_parser = args::Counted, default_value = "101", allow_hyphen_values = true)]
         points: usize,
-        /// Add the tension of each steady state (MODEL.md §4): the most tensile contact stress and the lowest pore pressure over the contact, reduced and in MPa, and where they sit.
-        #[arg(long)]
-        cavitation: bool,
         #[command(flatten)]
-        friction: FrictionArgs,
-        #[command(flatten)]
-        setup: SetupArgs,
-        #[command(flatten)]
-        solver: SolverArgs,
-        #[command(flatten)]
-        output: OutputArgs,
+        sweep: SweepArgs,
     },
     /// Pore pressure, contact stress and elastic stress along the sliding axis (or on a 2-D grid).
     Field {
@@ -193,17 +184,8 @@ pub enum Command {
         /// A static time: adds whether it gives a peak and the peak height Ft_peak/F_s.
         #[arg(long, value_parser = crate::args::Ranged, allow_hyphen_values = true)]
         static_time: Option<f64>,
-        /// Add the tension of each steady state (MODEL.md §4): the most tensile contact stress and the lowest pore pressure over the contact, reduced and in MPa, and where they sit.
-        #[arg(long)]
-        cavitation: bool,
         #[command(flatten)]
-        friction: FrictionArgs,
-        #[command(flatten)]
-        setup: SetupArgs,
-        #[command(flatten)]
-        solver: SolverArgs,
-        #[command(flatten)]
-        output: OutputArgs,
+        sweep: SweepArgs,
     },
     /// Print the supported range of every dimensional option as a Markdown table (docs/option-ranges.md).
     #[command(hide = true)]

@@ -109,6 +109,17 @@ pub struct ColumnChoice {
     pub unit: Option<String>,
 }
 
+impl ColumnChoice {
+    /// The column called `name` (`None`: detected by name) in `unit` (`None`: from
+    /// the header, else SI).
+    pub fn named(name: &Option<String>, unit: &Option<String>) -> Self {
+        ColumnChoice {
+            name: name.clone(),
+            unit: unit.clone(),
+        }
+    }
+}
+
 /// What to read from a file.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ReadOptions {

@@ -193,18 +193,9 @@ impl CampaignEntry {
     /// The columns to read from the run's data file.
     fn columns(&self, use_force: bool) -> ReadOptions {
         ReadOptions {
-            time: ColumnChoice {
-                name: self.time_column.clone(),
-                unit: self.time_unit.clone(),
-            },
-            radius: ColumnChoice {
-                name: self.radius_column.clone(),
-                unit: self.radius_unit.clone(),
-            },
-            force: ColumnChoice {
-                name: self.force_column.clone(),
-                unit: self.force_unit.clone(),
-            },
+            time: ColumnChoice::named(&self.time_column, &self.time_unit),
+            radius: ColumnChoice::named(&self.radius_column, &self.radius_unit),
+            force: ColumnChoice::named(&self.force_column, &self.force_unit),
             need_radius: true,
             need_force: use_force,
         }
