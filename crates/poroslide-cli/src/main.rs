@@ -178,13 +178,7 @@ fn execute(command: Command) -> anyhow::Result<()> {
             velocity,
             points,
             sweep,
-        } => commands::steady::run(
-            model,
-            (pe0, velocity, points, sweep.cavitation),
-            (&sweep.setup, sweep.friction.law()?),
-            &sweep.solver,
-            &sweep.output,
-        ),
+        } => commands::steady::run(model, (pe0, velocity, points), &sweep),
         Command::Field {
             model,
             pe0,
@@ -220,15 +214,7 @@ fn execute(command: Command) -> anyhow::Result<()> {
             points,
             static_time,
             sweep,
-        } => commands::stiction_map::run(
-            model,
-            pe0,
-            points,
-            (static_time, sweep.cavitation),
-            (&sweep.setup, sweep.friction.law()?),
-            &sweep.solver,
-            &sweep.output,
-        ),
+        } => commands::stiction_map::run(model, pe0, points, static_time, &sweep),
         Command::OptionRanges { list } => {
             print!(
                 "{}",

@@ -39,6 +39,39 @@ pub struct WithContext<'a, T: Serialize> {
     pub result: &'a T,
 }
 
+/// The options of a sweep of steady states (`steady`, `stiction-map`) checked and
+/// resolved: the friction law, then the plot's format, then the film and probe
+/// (the order in which their errors are reported).
+pub struct Sweep<'a> {
+    /// The film, probe and load.
+    pub setup: poroslide::ContactSetup,
+    /// The film's label for the CSV comments.
+    pub label: String,
+    /// The friction law, if one is given.
+    pub friction: Option<poroslide::InterfacialFriction>,
+    /// Whether the tension of each state is added.
+    pub cavitation: bool,
+    /// The solver options.
+    pub solver: &'a SolverArgs,
+    /// Where and how the result is written.
+    pub output: &'a crate::args::OutputArgs,
+}
+
+/// Resolves the options shared by the sweep commands.
+pub fn sweep_options(sweep: &crate::args::SweepArgs) -> anyhow::Result<Sweep<'_>> {
+    let friction = sweep.friction.law()?;
+    crate::command_plots::check(&sweep.output)?;
+    let (setup, label) = sweep.setup.setup()?;
+    Ok(Sweep {
+        setup,
+        label,
+        friction,
+        cavitation: sweep.cavitation,
+        solver: &sweep.solver,
+        output: &sweep.output,
+    })
+}
+
 /// A row of a sweep as `--json --cavitation` writes it: its columns, then the
 /// cavitation columns of its steady state (MODEL.md §4).
 #[derive(Debug, serde::Serialize)]

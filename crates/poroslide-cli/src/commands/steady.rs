@@ -6,17 +6,15 @@ use std::io::Write;
 use serde::Serialize;
 
 use super::common::{
-    model_spec, peclet_values, progress, report_context, warn, warn_disconnected, with_cavitation,
-    write_json_result, write_json_with_context,
+    model_spec, peclet_values, progress, report_context, sweep_options, warn, warn_disconnected,
+    with_cavitation, write_json_result, write_json_with_context, Sweep,
 };
 use super::friction::SteadyValues;
-use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
+use crate::args::{ModelChoice, PecletRange, SweepArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_csv_side_by_side};
 use poroslide::model::{cavitation_reports, cavitation_warning, CavitationReport};
-use poroslide::{
-    steady_sweep, ContactModel, ContactState, InterfacialFriction, Interrupt, ModelSpec, Scales,
-};
+use poroslide::{steady_sweep, ContactModel, ContactState, Interrupt, ModelSpec, Scales};
 
 /// One steady state as `--json` writes it alone: the state, its dimensional values
 /// where a velocity was given, the scales and the contact line.
@@ -51,13 +49,17 @@ const CONTOUR_POINTS: usize = 181;
 /// Run `poroslide steady`.
 pub fn run(
     choice: ModelChoice,
-    (pe0, velocity, points, cavitation): (Option<PecletRange>, Option<f64>, usize, bool),
-    (setup_args, friction): (&SetupArgs, Option<InterfacialFriction>),
-    solver: &SolverArgs,
-    output: &OutputArgs,
+    (pe0, velocity, points): (Option<PecletRange>, Option<f64>, usize),
+    sweep: &SweepArgs,
 ) -> anyhow::Result<()> {
-    command_plots::check(output)?;
-    let (setup, label) = setup_args.setup()?;
+    let Sweep {
+        setup,
+        label,
+        friction,
+        cavitation,
+        solver,
+        output,
+    } = sweep_options(sweep)?;
     let spec = model_spec(choice, None, &setup, solver)?;
     let model = spec.build()?;
     let values = peclet_values(pe0, velocity, points, &setup)?;

@@ -4,16 +4,16 @@
 use serde::Serialize;
 
 use super::common::{
-    check_friction, film_comments, friction_comment, progress, report_context, with_cavitation,
-    ListWithContext,
+    check_friction, film_comments, friction_comment, progress, report_context, sweep_options,
+    with_cavitation, ListWithContext, Sweep,
 };
-use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
+use crate::args::{PecletRange, SweepArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, write_csv, write_csv_side_by_side, write_json};
 use poroslide::context::ReportContext;
 use poroslide::{
     dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint, steady_sweep,
-    stiction_map, InterfacialFriction, Interrupt,
+    stiction_map, Interrupt,
 };
 
 #[derive(Debug, Serialize)]
@@ -38,13 +38,17 @@ pub fn run(
     model_choice: crate::args::ModelChoice,
     pe0: PecletRange,
     points: usize,
-    (static_time, cavitation): (Option<f64>, bool),
-    (setup_args, friction): (&SetupArgs, Option<InterfacialFriction>),
-    solver: &SolverArgs,
-    output: &OutputArgs,
+    static_time: Option<f64>,
+    sweep: &SweepArgs,
 ) -> anyhow::Result<()> {
-    command_plots::check(output)?;
-    let (setup, label) = setup_args.setup()?;
+    let Sweep {
+        setup,
+        label,
+        friction,
+        cavitation,
+        solver,
+        output,
+    } = sweep_options(sweep)?;
     let scales = setup.scales();
     if let Err(e) = poroslide::limits::SWEEP_POINTS.check(points as u64) {
         anyhow::bail!("--points: {e} states per sweep; split the range into several runs");
