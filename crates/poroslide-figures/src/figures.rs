@@ -372,9 +372,10 @@ fn si_fig1(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
         let pick = |v: &Vec<f64>| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
         let x = pick(&f.x);
         vec![
-            Series::line(x.clone(), pick(&f.pressure), PALETTE[0]).label("pore pressure p/P"),
-            Series::line(x.clone(), pick(&f.stress), PALETTE[1]).label("contact stress σ/P"),
-            Series::line(x, pick(&f.elastic), PALETTE[2])
+            Series::line(x.clone(), pick(&f.values.pressure), PALETTE[0])
+                .label("pore pressure p/P"),
+            Series::line(x.clone(), pick(&f.values.stress), PALETTE[1]).label("contact stress σ/P"),
+            Series::line(x, pick(&f.values.elastic), PALETTE[2])
                 .label("elastic stress (a/a0)²(1 − r²/a²)"),
         ]
     };
@@ -748,8 +749,18 @@ fn field_map(q: Quality, model: &NumericalModel) -> anyhow::Result<Made> {
         outline: outline.clone(),
         outline_closed: true,
     };
-    let p = mk("(a) pore pressure p/P", mask(&g.pressure), "p/P", true);
-    let sg = mk("(b) contact stress σ/P", mask(&g.stress), "σ/P", true);
+    let p = mk(
+        "(a) pore pressure p/P",
+        mask(&g.values.pressure),
+        "p/P",
+        true,
+    );
+    let sg = mk(
+        "(b) contact stress σ/P",
+        mask(&g.values.stress),
+        "σ/P",
+        true,
+    );
     let mut fig = Figure::new(vec![PanelKind::Map(p), PanelKind::Map(sg)], 2);
     fig.panel_size = (700, 560);
     Ok(Made {

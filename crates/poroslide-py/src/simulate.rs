@@ -619,9 +619,9 @@ fn field<'py>(
             })?
             .map_err(|e| solver_error(py, &e))?;
             f.set_item("x", PyArray1::from_vec(py, p.x))?;
-            f.set_item("pressure", PyArray1::from_vec(py, p.pressure))?;
-            f.set_item("stress", PyArray1::from_vec(py, p.stress))?;
-            f.set_item("elastic", PyArray1::from_vec(py, p.elastic))?;
+            f.set_item("pressure", PyArray1::from_vec(py, p.values.pressure))?;
+            f.set_item("stress", PyArray1::from_vec(py, p.values.stress))?;
+            f.set_item("elastic", PyArray1::from_vec(py, p.values.elastic))?;
         }
         Some((nx, ny)) => {
             let g = convert::interruptible(py, |_| {
@@ -633,9 +633,9 @@ fn field<'py>(
             f.set_item("x", PyArray1::from_vec(py, g.x))?;
             f.set_item("y", PyArray1::from_vec(py, g.y))?;
             f.set_item("inside", PyArray1::from_vec(py, g.inside))?;
-            f.set_item("pressure", PyArray1::from_vec(py, g.pressure))?;
-            f.set_item("stress", PyArray1::from_vec(py, g.stress))?;
-            f.set_item("elastic", PyArray1::from_vec(py, g.elastic))?;
+            f.set_item("pressure", PyArray1::from_vec(py, g.values.pressure))?;
+            f.set_item("stress", PyArray1::from_vec(py, g.values.stress))?;
+            f.set_item("elastic", PyArray1::from_vec(py, g.values.elastic))?;
         }
     }
     let d = PyDict::new(py);

@@ -76,16 +76,16 @@ pub fn run(
                 let title = format!(
                     "Pe0 = {}, a/a0 = {}, ζ = {}",
                     significant(pe0, 4),
-                    significant(f.abar, 4),
-                    significant(f.zeta, 4)
+                    significant(f.state.abar, 4),
+                    significant(f.state.zeta, 4)
                 );
                 command_plots::field_axis(
                     p,
                     output.dpi,
                     &f.x,
-                    &f.pressure,
-                    &f.stress,
-                    &f.elastic,
+                    &f.values.pressure,
+                    &f.values.stress,
+                    &f.values.elastic,
                     &title,
                 )?;
             }
@@ -108,8 +108,8 @@ pub fn run(
                     output.dpi,
                     &g.x,
                     &g.y,
-                    mask(&g.pressure),
-                    mask(&g.stress),
+                    mask(&g.values.pressure),
+                    mask(&g.values.stress),
                 )?;
             }
             if output.json {
@@ -199,9 +199,9 @@ fn axis_rows(f: &FieldProfile) -> Vec<AxisRow> {
     (0..f.x.len())
         .map(|i| AxisRow {
             x_bar: f.x[i],
-            p_bar: f.pressure[i],
-            sigma_bar: f.stress[i],
-            elastic_bar: f.elastic[i],
+            p_bar: f.values.pressure[i],
+            sigma_bar: f.values.stress[i],
+            elastic_bar: f.values.elastic[i],
         })
         .collect()
 }
@@ -215,9 +215,9 @@ fn grid_rows(g: &FieldGrid) -> Vec<GridRow> {
                 x_bar: x,
                 y_bar: y,
                 inside: g.inside[k],
-                p_bar: g.pressure[k],
-                sigma_bar: g.stress[k],
-                elastic_bar: g.elastic[k],
+                p_bar: g.values.pressure[k],
+                sigma_bar: g.values.stress[k],
+                elastic_bar: g.values.elastic[k],
             });
         }
     }

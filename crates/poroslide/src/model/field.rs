@@ -60,10 +60,9 @@ pub struct FieldValues {
     pub elastic: f64,
 }
 
-/// Fields along the sliding axis `y = 0` (SI Fig. 1), reduced `x̄ = x/a` from
-/// the trailing edge `x̄ = −ζ` to the leading edge `x̄ = 1`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FieldProfile {
+/// The reduced contact state a field was evaluated at (MODEL.md §4).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FieldState {
     /// `ā`.
     pub abar: f64,
     /// `ā̇`.
@@ -72,8 +71,11 @@ pub struct FieldProfile {
     pub pe0: f64,
     /// `ζ = ρ̄(π)`.
     pub zeta: f64,
-    /// Positions `x̄`.
-    pub x: Vec<f64>,
+}
+
+/// `p̄`, `σ̄` and `ā²(1 − r̄²)` at a list of points (units of `P`), one column each.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct FieldColumns {
     /// Pore pressure `p̄` (P26).
     pub pressure: Vec<f64>,
     /// Contact stress `σ̄ = p̄ + ā²(1 − r̄²)` (P22).
@@ -82,31 +84,55 @@ pub struct FieldProfile {
     pub elastic: Vec<f64>,
 }
 
+impl FieldColumns {
+    fn with_capacity(points: usize) -> Self {
+        FieldColumns {
+            pressure: Vec::with_capacity(points),
+            stress: Vec::with_capacity(points),
+            elastic: Vec::with_capacity(points),
+        }
+    }
+
+    fn push(&mut self, v: FieldValues) {
+        self.pressure.push(v.pressure);
+        self.stress.push(v.stress);
+        self.elastic.push(v.elastic);
+    }
+}
+
+/// Fields along the sliding axis `y = 0` (SI Fig. 1), reduced `x̄ = x/a` from
+/// the trailing edge `x̄ = −ζ` to the leading edge `x̄ = 1`. Serialized flat: the
+/// state's fields, `x`, then the columns.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FieldProfile {
+    /// The state of the contact.
+    #[serde(flatten)]
+    pub state: FieldState,
+    /// Positions `x̄`.
+    pub x: Vec<f64>,
+    /// The fields at each position.
+    #[serde(flatten)]
+    pub values: FieldColumns,
+}
+
 /// Fields on a rectangular grid from the rearmost point of the line to `x̄ = 1`,
 /// `ȳ ∈ [−1, 1]`, row-major (`index = j·nx + i` for `y[j]`, `x[i]`). Points outside
-/// the contact have `inside = false` and zero field values (never NaN).
+/// the contact have `inside = false` and zero field values (never NaN). Serialized
+/// flat: the state's fields, `x`, `y`, `inside`, then the columns.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FieldGrid {
-    /// `ā`.
-    pub abar: f64,
-    /// `ā̇`.
-    pub abar_dot: f64,
-    /// `Pe0`.
-    pub pe0: f64,
-    /// `ζ = ρ̄(π)`.
-    pub zeta: f64,
+    /// The state of the contact.
+    #[serde(flatten)]
+    pub state: FieldState,
     /// Grid abscissae `x̄` (nx).
     pub x: Vec<f64>,
     /// Grid ordinates `ȳ` (ny).
     pub y: Vec<f64>,
     /// Whether each point is inside the closed contact.
     pub inside: Vec<bool>,
-    /// Pore pressure `p̄`.
-    pub pressure: Vec<f64>,
-    /// Contact stress `σ̄`.
-    pub stress: Vec<f64>,
-    /// Elastic stress `ā²(1 − r̄²)`.
-    pub elastic: Vec<f64>,
+    /// The fields at each point (zero outside the contact).
+    #[serde(flatten)]
+    pub values: FieldColumns,
 }
 
 impl ContactField {
@@ -214,24 +240,16 @@ impl ContactField {
     pub fn axis(&self, points: usize) -> FieldProfile {
         let points = points.max(2);
         let mut out = FieldProfile {
-            abar: self.abar,
-            abar_dot: self.abar_dot,
-            pe0: self.pe0,
-            zeta: self.zeta,
+            state: self.state(),
             x: Vec::with_capacity(points),
-            pressure: Vec::with_capacity(points),
-            stress: Vec::with_capacity(points),
-            elastic: Vec::with_capacity(points),
+            values: FieldColumns::with_capacity(points),
         };
         let (lo, hi) = (-self.zeta, 1.0);
         for k in 0..points {
             let x = lo + (hi - lo) * k as f64 / (points - 1) as f64;
             let (r, theta) = if x < 0.0 { (-x, PI) } else { (x, 0.0) };
-            let v = self.at(r, theta);
             out.x.push(x);
-            out.pressure.push(v.pressure);
-            out.stress.push(v.stress);
-            out.elastic.push(v.elastic);
+            out.values.push(self.at(r, theta));
         }
         out
     }
@@ -248,27 +266,29 @@ impl ContactField {
             .map(|j| -1.0 + 2.0 * j as f64 / (ny - 1) as f64)
             .collect();
         let mut g = FieldGrid {
-            abar: self.abar,
-            abar_dot: self.abar_dot,
-            pe0: self.pe0,
-            zeta: self.zeta,
+            state: self.state(),
             inside: Vec::with_capacity(nx * ny),
-            pressure: Vec::with_capacity(nx * ny),
-            stress: Vec::with_capacity(nx * ny),
-            elastic: Vec::with_capacity(nx * ny),
+            values: FieldColumns::with_capacity(nx * ny),
             x: x.clone(),
             y: y.clone(),
         };
         for &yy in &y {
             for &xx in &x {
                 let (r, theta) = (xx.hypot(yy), yy.atan2(xx));
-                let v = self.at(r, theta);
                 g.inside.push(self.contains(r, theta));
-                g.pressure.push(v.pressure);
-                g.stress.push(v.stress);
-                g.elastic.push(v.elastic);
+                g.values.push(self.at(r, theta));
             }
         }
         g
+    }
+
+    /// The state the field was evaluated at.
+    fn state(&self) -> FieldState {
+        FieldState {
+            abar: self.abar,
+            abar_dot: self.abar_dot,
+            pe0: self.pe0,
+            zeta: self.zeta,
+        }
     }
 }

@@ -26,7 +26,7 @@ pub use cavitation::{
     ExtremaConfig, FieldExtremum, FieldQuantity,
 };
 pub use closed_form::{ApproximateModel, CircularModel, SteadySource};
-pub use field::{ContactField, FieldGrid, FieldProfile, FieldValues};
+pub use field::{ContactField, FieldColumns, FieldGrid, FieldProfile, FieldState, FieldValues};
 pub use spec::ModelSpec;
 pub use state::ContactState;
 

@@ -218,20 +218,22 @@ fn fields_are_finite_and_consistent() {
     let prof = field.axis(201);
     assert!((prof.x[0] + s.zeta).abs() < 1e-15 && (prof.x[200] - 1.0).abs() < 1e-15);
     assert!(prof
+        .values
         .pressure
         .iter()
-        .chain(&prof.stress)
+        .chain(&prof.values.stress)
         .all(|v| v.is_finite()));
     // p̄ vanishes at both ends of the axis; positive at the front inside.
-    assert!(prof.pressure[0].abs() < 1e-4 && prof.pressure[200].abs() < 1e-4);
-    assert!(prof.pressure[190] > 0.0 && prof.pressure[10] < 0.0);
+    assert!(prof.values.pressure[0].abs() < 1e-4 && prof.values.pressure[200].abs() < 1e-4);
+    assert!(prof.values.pressure[190] > 0.0 && prof.values.pressure[10] < 0.0);
     let g = field.grid(41, 31);
     assert_eq!(g.inside.len(), 41 * 31);
     assert!(g
+        .values
         .pressure
         .iter()
-        .chain(&g.stress)
-        .chain(&g.elastic)
+        .chain(&g.values.stress)
+        .chain(&g.values.elastic)
         .all(|v| v.is_finite()));
     assert!(g.inside.iter().any(|&b| !b) && g.inside.iter().any(|&b| b));
 }
