@@ -39,37 +39,34 @@ pub struct WithContext<'a, T: Serialize> {
     pub result: &'a T,
 }
 
-/// The options of a sweep of steady states (`steady`, `stiction-map`) checked and
-/// resolved: the friction law, then the plot's format, then the film and probe
-/// (the order in which their errors are reported).
-pub struct Sweep<'a> {
-    /// The film, probe and load.
-    pub setup: poroslide::ContactSetup,
-    /// The film's label for the CSV comments.
-    pub label: String,
-    /// The friction law, if one is given.
-    pub friction: Option<poroslide::InterfacialFriction>,
-    /// Whether the tension of each state is added.
-    pub cavitation: bool,
-    /// The solver options.
-    pub solver: &'a SolverArgs,
-    /// Where and how the result is written.
-    pub output: &'a crate::args::OutputArgs,
-}
+/// The resolved options of a sweep: film, probe and load; the film's label; the
+/// friction law; whether the tension is added; the solver and output options.
+pub type SweepOptions<'a> = (
+    poroslide::ContactSetup,
+    String,
+    Option<poroslide::InterfacialFriction>,
+    bool,
+    &'a SolverArgs,
+    &'a crate::args::OutputArgs,
+);
 
-/// Resolves the options shared by the sweep commands.
-pub fn sweep_options(sweep: &crate::args::SweepArgs) -> anyhow::Result<Sweep<'_>> {
+/// The options shared by the sweep commands (`steady`, `stiction-map`) checked and
+/// resolved: the friction law, then the plot's format, then the film and probe (the
+/// order in which their errors are reported). Returns the film, probe and load, the
+/// film's label for the CSV comments, the friction law if one is given, whether the
+/// tension of each state is added, the solver options and the output options.
+pub fn sweep_options(sweep: &crate::args::SweepArgs) -> anyhow::Result<SweepOptions<'_>> {
     let friction = sweep.friction.law()?;
     crate::command_plots::check(&sweep.output)?;
     let (setup, label) = sweep.setup.setup()?;
-    Ok(Sweep {
+    Ok((
         setup,
         label,
         friction,
-        cavitation: sweep.cavitation,
-        solver: &sweep.solver,
-        output: &sweep.output,
-    })
+        sweep.cavitation,
+        &sweep.solver,
+        &sweep.output,
+    ))
 }
 
 /// A row of a sweep as `--json --cavitation` writes it: its columns, then the

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::common::{
     model_spec, peclet_values, progress, report_context, sweep_options, warn, warn_disconnected,
-    with_cavitation, write_json_result, write_json_with_context, Sweep,
+    with_cavitation, write_json_result, write_json_with_context,
 };
 use super::friction::SteadyValues;
 use crate::args::{ModelChoice, PecletRange, SweepArgs};
@@ -52,14 +52,7 @@ pub fn run(
     (pe0, velocity, points): (Option<PecletRange>, Option<f64>, usize),
     sweep: &SweepArgs,
 ) -> anyhow::Result<()> {
-    let Sweep {
-        setup,
-        label,
-        friction,
-        cavitation,
-        solver,
-        output,
-    } = sweep_options(sweep)?;
+    let (setup, label, friction, cavitation, solver, output) = sweep_options(sweep)?;
     let spec = model_spec(choice, None, &setup, solver)?;
     let model = spec.build()?;
     let values = peclet_values(pe0, velocity, points, &setup)?;

@@ -5,7 +5,7 @@ use serde::Serialize;
 
 use super::common::{
     check_friction, film_comments, friction_comment, progress, report_context, sweep_options,
-    with_cavitation, ListWithContext, Sweep,
+    with_cavitation, ListWithContext,
 };
 use crate::args::{PecletRange, SweepArgs};
 use crate::command_plots;
@@ -41,14 +41,7 @@ pub fn run(
     static_time: Option<f64>,
     sweep: &SweepArgs,
 ) -> anyhow::Result<()> {
-    let Sweep {
-        setup,
-        label,
-        friction,
-        cavitation,
-        solver,
-        output,
-    } = sweep_options(sweep)?;
+    let (setup, label, friction, cavitation, solver, output) = sweep_options(sweep)?;
     let scales = setup.scales();
     if let Err(e) = poroslide::limits::SWEEP_POINTS.check(points as u64) {
         anyhow::bail!("--points: {e} states per sweep; split the range into several runs");
