@@ -39,6 +39,57 @@ pub struct WithContext<'a, T: Serialize> {
     pub result: &'a T,
 }
 
+/// The resolved options of a sweep: film, probe and load; the film's label; the
+/// friction law; whether the tension is added; the solver and output options.
+pub type SweepOptions<'a> = (
+    poroslide::ContactSetup,
+    String,
+    Option<poroslide::InterfacialFriction>,
+    bool,
+    &'a SolverArgs,
+    &'a crate::args::OutputArgs,
+);
+
+/// The options shared by the sweep commands (`steady`, `stiction-map`) checked and
+/// resolved: the friction law, then the plot's format, then the film and probe (the
+/// order in which their errors are reported). Returns the film, probe and load, the
+/// film's label for the CSV comments, the friction law if one is given, whether the
+/// tension of each state is added, the solver options and the output options.
+pub fn sweep_options(sweep: &crate::args::SweepArgs) -> anyhow::Result<SweepOptions<'_>> {
+    let friction = sweep.friction.law()?;
+    crate::command_plots::check(&sweep.output)?;
+    let (setup, label) = sweep.setup.setup()?;
+    Ok((
+        setup,
+        label,
+        friction,
+        sweep.cavitation,
+        &sweep.solver,
+        &sweep.output,
+    ))
+}
+
+/// A row of a sweep as `--json --cavitation` writes it: its columns, then the
+/// cavitation columns of its steady state (MODEL.md §4).
+#[derive(Debug, serde::Serialize)]
+pub struct WithCavitation<'a, T: Serialize> {
+    #[serde(flatten)]
+    row: &'a T,
+    #[serde(flatten)]
+    cavitation: &'a poroslide::model::CavitationReport,
+}
+
+/// Each of `rows` beside its cavitation report (`reports` in the same order).
+pub fn with_cavitation<'a, T: Serialize>(
+    rows: &'a [T],
+    reports: &'a [poroslide::model::CavitationReport],
+) -> Vec<WithCavitation<'a, T>> {
+    rows.iter()
+        .zip(reports)
+        .map(|(row, cavitation)| WithCavitation { row, cavitation })
+        .collect()
+}
+
 /// A JSON report of a list of results with their context: `{"context": …, <key>: […]}`.
 #[derive(Debug)]
 pub struct ListWithContext<'a, T: Serialize> {
@@ -68,15 +119,18 @@ pub fn write_json_with_context<T: Serialize>(
     rows: &[T],
 ) -> anyhow::Result<()> {
     match rows {
-        [one] => output::write_json(
-            out,
-            &WithContext {
-                context,
-                result: one,
-            },
-        ),
+        [one] => write_json_result(out, context, one),
         _ => output::write_json(out, &ListWithContext { context, key, rows }),
     }
+}
+
+/// Writes one result with its context: `{"context": …, <its fields>}`.
+pub fn write_json_result<T: Serialize>(
+    out: &mut dyn std::io::Write,
+    context: &ReportContext,
+    result: &T,
+) -> anyhow::Result<()> {
+    output::write_json(out, &WithContext { context, result })
 }
 
 /// The numerical model's shape lies on a range of ζ not connected to the circle

@@ -6,18 +6,16 @@ use std::io::Write;
 use serde::Serialize;
 
 use super::common::{
-    model_spec, peclet_values, progress, report_context, warn, warn_disconnected,
-    write_json_with_context, WithContext,
+    model_spec, peclet_values, progress, report_context, sweep_options, warn, warn_disconnected,
+    with_cavitation, write_json_result, write_json_with_context,
 };
 use super::friction::SteadyValues;
-use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
+use crate::args::{ModelChoice, PecletRange, SweepArgs};
 use crate::command_plots;
-use crate::output::{open_output, si, significant, write_csv, write_csv_side_by_side, write_json};
+use crate::output::{open_output, si, significant, write_csv, write_csv_side_by_side};
 use poroslide::context::SteadyOnSetup;
 use poroslide::model::{cavitation_reports, cavitation_warning, CavitationReport};
-use poroslide::{
-    steady_sweep, ContactModel, ContactState, InterfacialFriction, Interrupt, ModelSpec, Scales,
-};
+use poroslide::{steady_sweep, ContactModel, ContactState, Interrupt, ModelSpec, Scales};
 
 /// One steady state as `--json` writes it alone: the state, its dimensional values
 /// where a velocity was given, the scales and the contact line.
@@ -44,16 +42,6 @@ struct SteadyJson<'a> {
     cavitation: Option<&'a CavitationReport>,
 }
 
-/// A state of a sweep as `--json --cavitation` writes it: its columns and the
-/// cavitation columns.
-#[derive(Debug, Serialize)]
-struct StateWithCavitation<'a> {
-    #[serde(flatten)]
-    state: &'a ContactState,
-    #[serde(flatten)]
-    cavitation: &'a CavitationReport,
-}
-
 const PREFACTOR_NOTE: &str = "friction from the scaling law P28: its Pe0, radius and shape dependence is predicted, its prefactor is not";
 
 /// Angles of the contact line in a one-state JSON report (every degree).
@@ -62,13 +50,10 @@ const CONTOUR_POINTS: usize = 181;
 /// Run `poroslide steady`.
 pub fn run(
     choice: ModelChoice,
-    (pe0, velocity, points, cavitation): (Option<PecletRange>, Option<f64>, usize, bool),
-    (setup_args, friction): (&SetupArgs, Option<InterfacialFriction>),
-    solver: &SolverArgs,
-    output: &OutputArgs,
+    (pe0, velocity, points): (Option<PecletRange>, Option<f64>, usize),
+    sweep: &SweepArgs,
 ) -> anyhow::Result<()> {
-    command_plots::check(output)?;
-    let (setup, label) = setup_args.setup()?;
+    let (setup, label, friction, cavitation, solver, output) = sweep_options(sweep)?;
     let spec = model_spec(choice, None, &setup, solver)?;
     let model = spec.build()?;
     let values = peclet_values(pe0, velocity, points, &setup)?;
@@ -157,13 +142,7 @@ pub fn run(
                 note: PREFACTOR_NOTE,
                 cavitation,
             };
-            return write_json(
-                &mut out,
-                &WithContext {
-                    context: &context,
-                    result: &json,
-                },
-            );
+            return write_json_result(&mut out, &context, &json);
         }
         let on = velocity.map(|v| (v, label.as_str(), setup.load_n()));
         describe(&mut *out, s, &spec, on, &scales)?;
@@ -175,12 +154,7 @@ pub fn run(
     if output.json {
         return match &reports {
             Some(r) => {
-                let rows: Vec<StateWithCavitation> = states
-                    .iter()
-                    .zip(r)
-                    .map(|(state, cavitation)| StateWithCavitation { state, cavitation })
-                    .collect();
-                write_json_with_context(&mut *out, &context, "states", &rows)
+                write_json_with_context(&mut *out, &context, "states", &with_cavitation(&states, r))
             }
             None => write_json_with_context(&mut *out, &context, "states", &states),
         };

@@ -4,39 +4,27 @@
 use serde::Serialize;
 
 use super::common::{
-    check_friction, film_comments, friction_comment, progress, report_context, ListWithContext,
+    check_friction, film_comments, friction_comment, progress, report_context, sweep_options,
+    with_cavitation, ListWithContext,
 };
-use crate::args::{OutputArgs, PecletRange, SetupArgs, SolverArgs};
+use crate::args::{PecletRange, SweepArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, write_csv, write_csv_side_by_side, write_json};
-use poroslide::model::CavitationReport;
+use poroslide::context::ReportContext;
 use poroslide::{
     dynamics::stiction::FrictionOnSetup, dynamics::stiction::StictionPoint,
-    dynamics::stiction::StictionRow, steady_sweep, stiction_map, InterfacialFriction, Interrupt,
+    dynamics::stiction::StictionRow, steady_sweep, stiction_map, Interrupt,
 };
-
-/// A point as `--json --cavitation` writes it: its columns and the cavitation
-/// columns of its steady state.
-#[derive(Debug, Serialize)]
-struct RowWithCavitation<'a> {
-    #[serde(flatten)]
-    row: &'a StictionRow,
-    #[serde(flatten)]
-    cavitation: &'a CavitationReport,
-}
 
 /// Run `poroslide stiction-map`.
 pub fn run(
     model_choice: crate::args::ModelChoice,
     pe0: PecletRange,
     points: usize,
-    (static_time, cavitation): (Option<f64>, bool),
-    (setup_args, friction): (&SetupArgs, Option<InterfacialFriction>),
-    solver: &SolverArgs,
-    output: &OutputArgs,
+    static_time: Option<f64>,
+    sweep: &SweepArgs,
 ) -> anyhow::Result<()> {
-    command_plots::check(output)?;
-    let (setup, label) = setup_args.setup()?;
+    let (setup, label, friction, cavitation, solver, output) = sweep_options(sweep)?;
     let scales = setup.scales();
     if let Err(e) = poroslide::limits::SWEEP_POINTS.check(points as u64) {
         anyhow::bail!("--points: {e} states per sweep; split the range into several runs");
@@ -100,29 +88,8 @@ pub fn run(
         let mut context = report_context(&setup, true, spec, friction.as_ref());
         context.static_time_s = static_time;
         return match &reports {
-            Some(r) => {
-                let rows: Vec<RowWithCavitation> = rows
-                    .iter()
-                    .zip(r)
-                    .map(|(row, cavitation)| RowWithCavitation { row, cavitation })
-                    .collect();
-                write_json(
-                    &mut out,
-                    &ListWithContext {
-                        context: &context,
-                        key: "points",
-                        rows: &rows,
-                    },
-                )
-            }
-            None => write_json(
-                &mut out,
-                &ListWithContext {
-                    context: &context,
-                    key: "points",
-                    rows: &rows,
-                },
-            ),
+            Some(r) => write_points(&mut out, &context, &with_cavitation(&rows, r)),
+            None => write_points(&mut out, &context, &rows),
         };
     }
     let mut comments = vec![
@@ -146,4 +113,21 @@ pub fn run(
         }
         None => write_csv(&mut *out, &comments, &rows),
     }
+}
+
+/// The JSON report of a map: its context and its points (a list, whatever their
+/// number).
+fn write_points<T: Serialize>(
+    out: &mut dyn std::io::Write,
+    context: &ReportContext,
+    rows: &[T],
+) -> anyhow::Result<()> {
+    write_json(
+        out,
+        &ListWithContext {
+            context,
+            key: "points",
+            rows,
+        },
+    )
 }
