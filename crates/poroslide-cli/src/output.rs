@@ -8,6 +8,31 @@ use std::path::Path;
 use anyhow::Context;
 use serde::Serialize;
 
+/// The process's cancellation token, with Ctrl-C (SIGINT) set to trigger it: the
+/// long computations given it (the fits, the steady sweeps) poll it and end with
+/// their "interrupted" error, which the CLI prints as one line. The handler is
+/// installed at the first call, so Ctrl-C ends the process at once (its default)
+/// until a computation that polls the token starts; a second Ctrl-C ends it at once
+/// too (exit 130).
+pub fn interrupt() -> poroslide::Interrupt {
+    static TOKEN: std::sync::OnceLock<poroslide::Interrupt> = std::sync::OnceLock::new();
+    TOKEN
+        .get_or_init(|| {
+            let token = poroslide::Interrupt::new();
+            let handler = token.clone();
+            // without a handler (one could not be installed) Ctrl-C keeps its
+            // default action, ending the process
+            let _ = ctrlc::set_handler(move || {
+                if handler.is_triggered() {
+                    std::process::exit(130);
+                }
+                handler.trigger();
+            });
+            token
+        })
+        .clone()
+}
+
 /// A progress indicator on stderr that appears only once a job has run for a second
 /// (and only on a terminal, as indicatif decides), and the callback that advances it:
 /// a bar when the number of steps is known, a spinner counting steps otherwise.

@@ -323,6 +323,7 @@ fn fit_models(
     output: &FitOutputArgs,
     label: &str,
 ) -> anyhow::Result<()> {
+    options.interrupt = crate::output::interrupt();
     if let [model] = models {
         options.model = model.clone();
         let report = with_progress(|tick| fit_campaign(runs, &options, fit, tick))?;

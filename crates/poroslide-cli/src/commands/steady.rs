@@ -14,9 +14,7 @@ use crate::args::{ModelChoice, OutputArgs, PecletRange, SetupArgs, SolverArgs};
 use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_csv_side_by_side, write_json};
 use poroslide::model::{cavitation_reports, cavitation_warning, CavitationReport};
-use poroslide::{
-    steady_sweep, ContactModel, ContactState, InterfacialFriction, Interrupt, ModelSpec, Scales,
-};
+use poroslide::{steady_sweep, ContactModel, ContactState, InterfacialFriction, ModelSpec, Scales};
 
 /// One steady state as `--json` writes it alone: the state, its dimensional values
 /// where a velocity was given, the scales and the contact line.
@@ -90,7 +88,7 @@ pub fn run(
     }
     let (bar, tick) = progress(values.len());
     bar.set_message("steady sweep");
-    let results = steady_sweep(model.as_ref(), &values, &tick, &Interrupt::default());
+    let results = steady_sweep(model.as_ref(), &values, &tick, &crate::output::interrupt());
     bar.finish_and_clear();
     let mut states = Vec::with_capacity(results.len());
     for (r, p) in results.into_iter().zip(&values) {

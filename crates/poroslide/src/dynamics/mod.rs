@@ -5,5 +5,6 @@ mod integrator;
 pub mod protocol;
 mod relaxation;
 mod sampling;
+pub mod segments;
 pub mod stiction;
 pub mod transient;

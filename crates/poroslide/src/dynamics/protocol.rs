@@ -9,14 +9,14 @@
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::dynamics::sampling::sample_states;
-use crate::dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
+use crate::dynamics::segments::{push_once, SolvedSegment};
+use crate::dynamics::transient::{IntegrationStats, IntegratorConfig};
 use crate::interfacial::{InterfacialError, InterfacialFriction};
 use crate::model::{ContactModel, ContactState, ModelError};
 use crate::physics::approximate::relaxation_time;
 use crate::physics::circular::indentation_time;
 use crate::physics::derived;
-use crate::physics::parameters::{positive, ContactSetup, ParameterError, Scales, THIN_FILM_LIMIT};
+use crate::physics::parameters::{positive, ContactSetup, ParameterError, Scales};
 
 /// A protocol that cannot be run.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -454,143 +454,135 @@ impl Protocol {
             warnings: Vec::new(),
             stats: IntegrationStats::default(),
         };
-        let warn = |w: String, warnings: &mut Vec<String>| {
-            if !warnings.contains(&w) {
-                warnings.push(w);
-            }
-        };
-        let mut setup = self.setup;
-        let mut radius = self.initial_radius_m;
-        let mut start = 0.0;
-        let mut next_sample = 0;
-        let last_timed = self
-            .segments
-            .iter()
-            .rposition(|s| s.duration_s > 0.0)
-            .expect("validated: one segment has a duration");
-        for (index, segment) in self.segments.iter().enumerate() {
-            if let Some(load) = segment.load_n {
-                setup = setup.with_load(load)?;
-            }
-            let scales: Scales = setup.scales();
-            let pe0 = scales.peclet(segment.velocity_m_per_s);
-            for w in segment_warnings(model, &setup, &scales, pe0) {
-                warn(w, &mut report.warnings);
-            }
-            let model_error = |source: ModelError| ProtocolError::Model {
-                segment: index,
-                start_s: start,
-                pe0,
-                source,
-            };
-            if segment.duration_s <= 0.0 {
-                continue;
-            }
-            let end = start + segment.duration_s;
-            let abar_start = radius / scales.a0_m;
-            // Ft/F of a state under the friction law in use (MODEL.md §11)
-            let of_state = |ratio: f64, area_ratio: f64| {
-                friction.map(|law| {
-                    law.of_state(
-                        ratio,
-                        area_ratio,
-                        scales.a0_m,
-                        segment.velocity_m_per_s,
-                        setup.load_n(),
-                    )
-                })
-            };
-            let whole = |r: &crate::model::ContactState| -> Result<f64, ModelError> {
-                let ratio = r.friction()?;
-                Ok(of_state(ratio, r.area_ratio).map_or(ratio, |f| f.ft_over_f))
-            };
-            // samples in [start, end), and the final end in the last timed segment
-            let mut offsets = Vec::new();
-            let first_sample = next_sample;
-            while next_sample < times_s.len() {
-                let t = times_s[next_sample];
-                let inside = t < end || (index == last_timed);
-                if !inside {
-                    break;
+        let (stats, warnings) =
+            self.solve_segments(model, times_s, config, true, &mut |solved, warnings| {
+                let samples = solved_samples(solved, times_s, sliding_start, friction);
+                report.samples.extend(samples);
+                if let Some(w) = disconnected_warning(solved, times_s) {
+                    push_once(warnings, w);
                 }
-                // clamp: `t − start` may exceed the duration by rounding at the end
-                offsets.push(
-                    ((t - start) / scales.tau_s).clamp(0.0, segment.duration_s / scales.tau_s),
-                );
-                next_sample += 1;
-            }
-            offsets.push(segment.duration_s / scales.tau_s);
-            let Evolution { abar: abars, stats } =
-                evolve(model, abar_start, pe0, &offsets, config).map_err(model_error)?;
-            report.stats += stats;
-            let states = sample_states(model, &abars[..abars.len() - 1], pe0, config)
-                .map_err(model_error)?;
-            if let Some((k, s)) = states
-                .iter()
-                .enumerate()
-                .find(|(_, s)| s.disconnected_branch)
-            {
-                let (abar, t) = (abars[k], times_s[first_sample + k]);
-                warn(
-                    format!(
-                        "segment {index}, Pe0 = {pe0:.4}: from a/a0 = {abar:.4} (t = {t:.4} s) the \
-                         contact shape lies on an admissible range of zeta not connected to \
-                         the circle (zeta = {:.3}): a second solution branch, poorly \
-                         converged in the number of harmonics (docs/validation.md, \
-                         \"Disconnected branch\")",
-                        s.zeta
-                    ),
-                    &mut report.warnings,
-                );
-            }
-            for (k, (&abar, state)) in abars.iter().zip(&states).enumerate() {
-                let t = times_s[first_sample + k];
-                let ft_over_f = state.ft_over_f;
-                let with_law = of_state(ft_over_f, state.area_ratio);
-                let area = with_law.map_or_else(
-                    || derived::contact_area_m2(state.area_ratio, scales.a0_m),
-                    |f| f.contact_area_m2,
-                );
-                // with a law: the whole Ft/F, and the two parts in newtons
-                let whole_ratio = with_law.map_or(ft_over_f, |f| f.ft_over_f);
-                let split = with_law.map(|f| f.split);
-                report.samples.push(Sample {
-                    t_sli_s: if sliding_start == 0.0 {
-                        t
-                    } else {
-                        decimal(t - sliding_start, t.abs().max(sliding_start))
-                    },
-                    t_tot_s: t,
-                    a_m: abar * scales.a0_m,
-                    abar,
-                    ft_n: whole_ratio * setup.load_n(),
-                    ft_poro_n: split.map(|s| s.poro_n),
-                    ft_interfacial_n: split.map(|s| s.interfacial_n),
-                    ft_over_f: whole_ratio,
-                    pe0,
-                    zeta: state.zeta,
-                    lift: state.lift,
-                    elastic_load: state.elastic_load,
-                    segment: index,
-                    load_n: setup.load_n(),
-                    velocity_m_per_s: segment.velocity_m_per_s,
-                    contact_area_m2: area,
-                });
-            }
-            if segment.kind == SegmentKind::Slide {
-                let at = (index, pe0, &scales);
-                let transient = slide_transient(model, at, (abar_start, radius), &whole);
-                report.transients.push(transient.map_err(model_error)?);
-            }
-            radius = abars[abars.len() - 1] * scales.a0_m;
-            start = end;
-        }
+                if solved.segment.kind == SegmentKind::Slide {
+                    report
+                        .transients
+                        .push(solved_transient(model, solved, friction)?);
+                }
+                Ok(())
+            })?;
+        report.stats = stats;
+        report.warnings = warnings;
         Ok(report)
     }
 }
 
+/// The warning that a segment's states reach a disconnected solution branch.
+fn disconnected_warning(solved: &SolvedSegment, times_s: &[f64]) -> Option<String> {
+    let (k, s) = solved
+        .states
+        .iter()
+        .enumerate()
+        .find(|(_, s)| s.disconnected_branch)?;
+    let (index, pe0) = (solved.index, solved.pe0);
+    let (abar, t) = (solved.abars[k], times_s[solved.first_sample + k]);
+    Some(format!(
+        "segment {index}, Pe0 = {pe0:.4}: from a/a0 = {abar:.4} (t = {t:.4} s) the \
+         contact shape lies on an admissible range of zeta not connected to \
+         the circle (zeta = {:.3}): a second solution branch, poorly \
+         converged in the number of harmonics (docs/validation.md, \
+         \"Disconnected branch\")",
+        s.zeta
+    ))
+}
+
+/// The printed samples of a solved segment, under the friction law in use.
+fn solved_samples<'a>(
+    solved: &'a SolvedSegment,
+    times_s: &'a [f64],
+    sliding_start: f64,
+    friction: Option<&'a InterfacialFriction>,
+) -> impl Iterator<Item = Sample> + 'a {
+    let (scales, setup, segment) = (&solved.scales, &solved.setup, solved.segment);
+    solved
+        .abars
+        .iter()
+        .zip(solved.states)
+        .enumerate()
+        .map(move |(k, (&abar, state))| {
+            let t = times_s[solved.first_sample + k];
+            let ft_over_f = state.ft_over_f;
+            let with_law = friction.map(|law| {
+                law.of_state(
+                    ft_over_f,
+                    state.area_ratio,
+                    scales.a0_m,
+                    segment.velocity_m_per_s,
+                    setup.load_n(),
+                )
+            });
+            let area = with_law.map_or_else(
+                || derived::contact_area_m2(state.area_ratio, scales.a0_m),
+                |f| f.contact_area_m2,
+            );
+            // with a law: the whole Ft/F, and the two parts in newtons
+            let whole_ratio = with_law.map_or(ft_over_f, |f| f.ft_over_f);
+            let split = with_law.map(|f| f.split);
+            Sample {
+                t_sli_s: if sliding_start == 0.0 {
+                    t
+                } else {
+                    decimal(t - sliding_start, t.abs().max(sliding_start))
+                },
+                t_tot_s: t,
+                a_m: abar * scales.a0_m,
+                abar,
+                ft_n: whole_ratio * setup.load_n(),
+                ft_poro_n: split.map(|s| s.poro_n),
+                ft_interfacial_n: split.map(|s| s.interfacial_n),
+                ft_over_f: whole_ratio,
+                pe0: solved.pe0,
+                zeta: state.zeta,
+                lift: state.lift,
+                elastic_load: state.elastic_load,
+                segment: solved.index,
+                load_n: setup.load_n(),
+                velocity_m_per_s: segment.velocity_m_per_s,
+                contact_area_m2: area,
+            }
+        })
+}
+
+/// The summary of a solved sliding segment, under the friction law in use.
+fn solved_transient(
+    model: &dyn ContactModel,
+    solved: &SolvedSegment,
+    friction: Option<&InterfacialFriction>,
+) -> Result<Transient, ProtocolError> {
+    let (scales, setup, segment) = (&solved.scales, &solved.setup, solved.segment);
+    // Ft/F of a state under the friction law in use (MODEL.md §11)
+    let whole = |r: &ContactState| -> Result<f64, ModelError> {
+        let ratio = r.friction()?;
+        Ok(friction.map_or(ratio, |law| {
+            law.of_state(
+                ratio,
+                r.area_ratio,
+                scales.a0_m,
+                segment.velocity_m_per_s,
+                setup.load_n(),
+            )
+            .ft_over_f
+        }))
+    };
+    let at = (solved.index, solved.pe0, scales);
+    let start = (solved.abar_start, solved.radius_start_m);
+    slide_transient(model, at, start, &whole).map_err(|source| ProtocolError::Model {
+        segment: solved.index,
+        start_s: solved.start_s,
+        pe0: solved.pe0,
+        source,
+    })
+}
+
 /// The samples' times are increasing and inside the protocol's `total_s`.
-fn check_sample_times(times_s: &[f64], total_s: f64) -> Result<(), ProtocolError> {
+pub(crate) fn check_sample_times(times_s: &[f64], total_s: f64) -> Result<(), ProtocolError> {
     let increasing = times_s.windows(2).all(|w| w[1] >= w[0]);
     let in_range = times_s
         .iter()
@@ -600,32 +592,6 @@ fn check_sample_times(times_s: &[f64], total_s: f64) -> Result<(), ProtocolError
     } else {
         Err(ProtocolError::SampleTimes { total_s })
     }
-}
-
-/// What a segment at `pe0` on `setup` warns of: a film not thin against the contact,
-/// the regime where the paper observed cavitation, and the model's own validity.
-fn segment_warnings(
-    model: &dyn ContactModel,
-    setup: &ContactSetup,
-    scales: &Scales,
-    pe0: f64,
-) -> Vec<String> {
-    let mut warnings = Vec::new();
-    let thinness = setup.film().thickness_m() / scales.a0_m;
-    if thinness > THIN_FILM_LIMIT {
-        warnings.push(format!(
-            "the film is not thin compared to the contact: e0/a0 = {thinness:.3} > {THIN_FILM_LIMIT} at F = {} N",
-            setup.load_n()
-        ));
-    }
-    // the tension of the steady state the segment slides towards
-    warnings.extend(crate::model::steady_cavitation_warning(
-        model,
-        pe0,
-        Some(scales.pressure_scale_pa),
-    ));
-    warnings.extend(model.validity_warning(pe0));
-    warnings
 }
 
 /// The sliding transient of segment `index` at `pe0` starting from `abar_start`

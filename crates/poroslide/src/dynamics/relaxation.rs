@@ -56,6 +56,10 @@ const MIN_WIDTH: f64 = 1e-6;
 /// tolerance's scale would otherwise draw ever narrower panels there. (The SI model's
 /// first panel from 0.89 ā_s at Pe0 = 3 needs 5; 4 made it fall back.)
 const MAX_REJECTIONS: usize = 8;
+/// Newton step in a panel's coordinate (`x ∈ [−1, 1]`) below which the inversion of
+/// the panel's time has converged: the step after it would be of the order of its
+/// square times `h′/h` (of order one on an accepted panel), far below rounding.
+const NEWTON_CONVERGED: f64 = 1e-9;
 /// Secant iterations allowed for the fixed point.
 const SECANT_ITERATIONS: usize = 10;
 
@@ -120,23 +124,70 @@ impl Panel {
         (h, 0.5 * self.width * integral)
     }
 
+    /// The elapsed time from the panel's start as a polynomial in the panel's
+    /// coordinate, monomial coefficients of `x⁰ … x^NODES` (the integral of the
+    /// interpolant of `h`, zero at `x = −1`): [`Panel::coordinate_at`] evaluates it
+    /// and its derivative by Horner's rule at each sample, instead of the Legendre
+    /// recurrence's chain of divisions.
+    fn elapsed_polynomial(&self) -> [f64; NODES + 1] {
+        // monomial coefficients of P_0 … P_{NODES−1} by the recurrence (exact
+        // binary fractions up to P_4)
+        let mut legendre = [[0.0; NODES]; NODES];
+        legendre[0][0] = 1.0;
+        legendre[1][1] = 1.0;
+        for k in 1..NODES - 1 {
+            for j in 0..NODES {
+                let shifted = if j > 0 { legendre[k][j - 1] } else { 0.0 };
+                legendre[k + 1][j] =
+                    ((2 * k + 1) as f64 * shifted - k as f64 * legendre[k - 1][j]) / (k + 1) as f64;
+            }
+        }
+        let mut h = [0.0; NODES];
+        for (c, p) in self.coefficients.iter().zip(&legendre) {
+            for (m, pj) in h.iter_mut().zip(p) {
+                *m += c * pj;
+            }
+        }
+        // 0.5 width ∫_{−1}^{x} h
+        let mut elapsed = [0.0; NODES + 1];
+        for (j, m) in h.iter().enumerate() {
+            let term = 0.5 * self.width * m / (j + 1) as f64;
+            elapsed[j + 1] = term;
+            elapsed[0] -= if j % 2 == 0 { -term } else { term };
+        }
+        elapsed
+    }
+
     /// The panel coordinate where the time is `t` (`t_start ≤ t ≤ t_start +
-    /// duration`): Newton's method on the elapsed time (whose slope is `h > 0`), kept
-    /// inside a bisection bracket.
-    fn coordinate_at(&self, t: f64) -> f64 {
+    /// duration`), with `elapsed` the panel's [`Panel::elapsed_polynomial`]:
+    /// Newton's method on the elapsed time (whose slope is `h > 0`), kept inside a
+    /// bisection bracket. A Newton step below [`NEWTON_CONVERGED`] ends the solve:
+    /// it converges quadratically, so that step leaves an error of the order of its
+    /// square, below rounding (iterating on would only chase the rounding of the
+    /// elapsed time, up to the iteration cap).
+    fn coordinate_at(&self, elapsed: &[f64; NODES + 1], t: f64) -> f64 {
         let target = t - self.t_start;
         let (mut lo, mut hi) = (-1.0_f64, 1.0_f64);
         let mut x = -1.0 + 2.0 * (target / self.duration()).clamp(0.0, 1.0);
         for _ in 0..64 {
-            let (h, elapsed) = self.h_and_elapsed(x);
-            let residual = elapsed - target;
+            // the elapsed time and its slope by Horner's rule
+            let (mut value, mut slope) = (elapsed[NODES], 0.0);
+            for c in elapsed[..NODES].iter().rev() {
+                slope = slope * x + value;
+                value = value * x + c;
+            }
+            let residual = value - target;
             if residual < 0.0 {
                 lo = x;
             } else {
                 hi = x;
             }
-            let slope = 0.5 * self.width * h;
             let newton = x - residual / slope;
+            // (a converged step may land on the bracket's end: `x` itself, where the
+            // residual rounded to the other sign)
+            if slope > 0.0 && (newton - x).abs() <= NEWTON_CONVERGED {
+                return newton.clamp(lo, hi);
+            }
             let next = if slope > 0.0 && newton > lo && newton < hi {
                 newton
             } else {
@@ -350,15 +401,17 @@ pub(crate) fn relax(
     let (t_end, s_end) = (t_start, s_start);
     let mut out = Vec::with_capacity(times.len());
     let mut p = 0;
+    let mut elapsed = panels.first().map(Panel::elapsed_polynomial);
     for &t in times {
         let s = if t >= t_end {
             s_end + (t - t_end) * rate_constant
         } else {
             while p + 1 < panels.len() && panels[p + 1].t_start <= t {
                 p += 1;
+                elapsed = Some(panels[p].elapsed_polynomial());
             }
             let panel = &panels[p];
-            let x = panel.coordinate_at(t);
+            let x = panel.coordinate_at(elapsed.as_ref().expect("a panel"), t);
             panel.s_start + 0.5 * panel.width * (x + 1.0)
         };
         out.push(fixed_point + distance * (-s).exp());
@@ -545,5 +598,68 @@ mod tests {
             relax(&mut behind, 2.5, 1.0, 1.0, &[1.0], &config).unwrap(),
             Relaxation::NotApplicable
         ));
+    }
+
+    /// The coordinate of time `t` by bisection on the Legendre form of the elapsed
+    /// time down to adjacent floats (a reference for [`Panel::coordinate_at`]).
+    fn bracketed_inverse(panel: &Panel, t: f64) -> f64 {
+        let (mut lo, mut hi) = (-1.0_f64, 1.0_f64);
+        for _ in 0..200 {
+            let middle = 0.5 * (lo + hi);
+            if middle <= lo || middle >= hi {
+                break;
+            }
+            if panel.t_start + panel.h_and_elapsed(middle).1 < t {
+                lo = middle;
+            } else {
+                hi = middle;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// The monomial form of a panel's elapsed time agrees with the Legendre
+    /// recurrence it is derived from, and its inversion returns the coordinate of a
+    /// given time to rounding, also where the time's residual rounds to the wrong
+    /// sign at the root (a near-constant `h`, as on the first panels of a transient).
+    #[test]
+    fn a_panel_inverts_its_elapsed_time_to_rounding() {
+        let panels = [
+            Panel {
+                s_start: 0.0,
+                width: 0.7,
+                t_start: 2.0,
+                coefficients: [1.0, 0.3, -0.2, 0.05, 0.01],
+            },
+            Panel {
+                s_start: 0.0,
+                width: 0.25,
+                t_start: 0.0,
+                coefficients: [
+                    0.215_076_983_126_736_62,
+                    0.003_447_834_059_425_798,
+                    -0.000_161_872_430_615_404_85,
+                    4.467_003_434_233_119e-6,
+                    -7.343_520_678_267_795e-8,
+                ],
+            },
+        ];
+        for panel in &panels {
+            let polynomial = panel.elapsed_polynomial();
+            let horner = |x: f64| polynomial.iter().rev().fold(0.0, |v, c| v * x + c);
+            for k in 0..=40 {
+                let x = -1.0 + k as f64 / 20.0;
+                let legendre = panel.h_and_elapsed(x).1;
+                assert!((horner(x) - legendre).abs() <= 1e-15 * panel.duration());
+                let t = panel.t_start + legendre;
+                let found = panel.coordinate_at(&polynomial, t);
+                assert!((found - x).abs() <= 1e-13, "x {x}: found {found}");
+                let bisected = bracketed_inverse(panel, t);
+                assert!(
+                    (found - bisected).abs() <= 8.0 * f64::EPSILON,
+                    "x {x}: {found} against {bisected} by bisection"
+                );
+            }
+        }
     }
 }

@@ -228,18 +228,13 @@ impl CampaignProblem<'_> {
                             velocity_m_per_s,
                             run.duration,
                         );
-                        let report = protocol
-                            .simulate(
-                                model.as_ref(),
-                                &run.times,
-                                &IntegratorConfig::default(),
-                                None,
-                            )
+                        let series = protocol
+                            .model_series(model.as_ref(), &run.times, &IntegratorConfig::default())
                             .map_err(|e| failed(e.to_string()))?;
                         RunSimulation {
-                            a: report.samples.iter().map(|s| s.a_m).collect(),
-                            ft_poro: report.samples.iter().map(|s| s.ft_n).collect(),
-                            area: report.samples.iter().map(|s| s.contact_area_m2).collect(),
+                            a: series.a_m,
+                            ft_poro: series.ft_n,
+                            area: series.contact_area_m2,
                             velocity: velocity_m_per_s,
                         }
                     }
