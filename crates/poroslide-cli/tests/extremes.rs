@@ -207,9 +207,10 @@ fn numeric_options() -> Vec<NumericOption> {
 
 /// Every numeric option of the subcommands `keep` accepts at both ends of its
 /// supported range, printing JSON where the subcommand can (the contract of JSON:
-/// no `null` outside [`OPTIONAL_KEYS`]). Not the fits: a fit of the fixtures' data
-/// at the end of a range (a load of 1 µN, a 1 nm film) fails as the fit of
-/// inconsistent data does, with the fit's error naming the point it reached.
+/// no `null` outside [`OPTIONAL_KEYS`]). A fit of the fixtures' data at the end of
+/// a range (a load of 1 µN, a 1 nm film) may fail as the fit of inconsistent data
+/// does: its one line then names the option or the point the fit reached
+/// ([`FIT_STATES`]).
 fn boundary_cases(fixtures: &Fixtures, keep: impl Fn(&str) -> bool) -> Vec<Case> {
     let mut cases = Vec::new();
     for o in numeric_options().iter().filter(|o| keep(&o.subcommand)) {
@@ -224,6 +225,10 @@ fn boundary_cases(fixtures: &Fixtures, keep: impl Fn(&str) -> bool) -> Vec<Case>
     }
     cases
 }
+
+/// How a fit's error names the point it reached: the film parameters of a model
+/// fit (`at E = …, kappa = …`), the last state of a closed-form fit.
+const FIT_STATES: [&str; 2] = [" at E = ", "last state: "];
 
 /// Every numeric option of the subcommands `keep` accepts at the `values`.
 fn option_cases(fixtures: &Fixtures, keep: impl Fn(&str) -> bool, values: &[&str]) -> Vec<Case> {
@@ -249,6 +254,9 @@ fn one_case(fixtures: &Fixtures, subcommand: &str, option: &str, value: &str) ->
     args.extend([option.to_string(), value.to_string()]);
     // the option, or its name as the files and the library spell it
     let mut names = vec![option.to_string(), option[2..].replace('-', "_")];
+    if subcommand.starts_with("fit ") {
+        names.extend(FIT_STATES.iter().map(|s| s.to_string()));
+    }
     // a companion's error may be the one reported (e.g. the pair is refused)
     names.extend(
         extra
@@ -530,7 +538,8 @@ fn cleanup(dir: &Path) {
 }
 
 /// The subset of the normal suite: the cheap commands' options and the experiment
-/// file's keys, at the values that broke them.
+/// file's keys, at the values that broke them, and the closed-form fits' options at
+/// both ends of their ranges.
 #[test]
 fn extremes_of_cheap_commands() {
     let fixtures = Fixtures::new("cheap");
@@ -553,7 +562,15 @@ fn extremes_of_cheap_commands() {
         &["1e300", "-1"],
     ));
     cases.extend(boundary_cases(&fixtures, |s| {
-        matches!(s, "describe" | "indent" | "synth indentation")
+        matches!(
+            s,
+            "describe"
+                | "indent"
+                | "synth indentation"
+                | "fit indentation"
+                | "fit transient"
+                | "fit power-law"
+        )
     }));
     run_all(cases);
     cleanup(&fixtures.dir);
@@ -566,7 +583,7 @@ fn extremes_of_cheap_commands() {
 fn extremes_of_every_option() {
     let fixtures = Fixtures::new("all");
     let mut cases = option_cases(&fixtures, |_| true, &EXTREMES);
-    cases.extend(boundary_cases(&fixtures, |s| !s.starts_with("fit ")));
+    cases.extend(boundary_cases(&fixtures, |_| true));
     for (i, template) in EXPERIMENTS.iter().enumerate() {
         cases.extend(file_cases(
             &fixtures,

@@ -73,7 +73,10 @@ fn steady_values(
     if tail.is_empty() {
         return Err(FitError::Input {
             file: s.file.clone(),
-            message: format!("no points after the steady-state start {from} s"),
+            message: format!(
+                "no points after the steady-state start steady_from = {from} s (the last \
+                 point is at {t_last} s)"
+            ),
         });
     }
     let mean = |k: usize| {
@@ -126,6 +129,7 @@ fn add_mixed_law_exponent(
         message,
     };
     let (mut sxy, mut sxx, mut shares) = (0.0, 0.0, Vec::new());
+    let share_kind = share;
     for s in series {
         let (_, a_s, f_s) = steady_values(s, options)?;
         let share = match share {
@@ -140,9 +144,16 @@ fn add_mixed_law_exponent(
             }
         };
         if !(0.0..=1.0).contains(&share) {
+            let from = match share_kind {
+                InterfacialShare::Given(_) => "interfacial_share",
+                InterfacialShare::Law { .. } => {
+                    "pi a_s^2 tau_i(v) / F_s of the law's interfacial_stress and \
+                     interfacial_log_slope: tau_i too large for the measured F_s?"
+                }
+            };
             return Err(bad(format!(
-                "{}: the interfacial share of the steady friction must lie in [0, 1], got {share:.4} \
-                 (tau_i too large for the measured F_s?)",
+                "{}: the interfacial share of the steady friction must lie in [0, 1], got \
+                 {share:.4} ({from})",
                 s.file
             )));
         }
