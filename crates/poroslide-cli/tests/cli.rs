@@ -946,3 +946,34 @@ fn cli_reference_lists_the_visible_commands_and_hides_itself() {
     let help = stdout(&poroslide(&["--help"]));
     assert!(help.contains("stiction-map") && !help.contains("cli-reference"));
 }
+
+/// Ctrl-C (SIGINT) stops a long steady sweep with one line saying so and exit 2,
+/// not a trace or a death by the signal (the sweep takes minutes; the signal comes
+/// after two seconds, once the sweep is running).
+#[test]
+fn ctrl_c_stops_a_long_sweep_with_one_line() {
+    let child = Command::new(env!("CARGO_BIN_EXE_poroslide"))
+        .args([
+            "steady", "--model", "free", "--pe0", "1:20", "--points", "100000",
+        ])
+        .current_dir(workspace_root())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("error")).collect();
+    assert_eq!(lines.len(), 1, "{err}");
+    assert!(
+        lines[0].contains("the steady sweep was interrupted (") && lines[0].contains("of 100000"),
+        "{err}"
+    );
+}

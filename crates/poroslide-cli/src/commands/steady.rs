@@ -90,6 +90,16 @@ pub fn run(
     bar.set_message("steady sweep");
     let results = steady_sweep(model.as_ref(), &values, &tick, &crate::output::interrupt());
     bar.finish_and_clear();
+    if results
+        .iter()
+        .any(|r| matches!(r, Err(poroslide::model::ModelError::Interrupted)))
+    {
+        let solved = results.iter().filter(|r| r.is_ok()).count();
+        anyhow::bail!(
+            "the steady sweep was interrupted ({solved} of {} points solved)",
+            values.len()
+        );
+    }
     let mut states = Vec::with_capacity(results.len());
     for (r, p) in results.into_iter().zip(&values) {
         states.push(r.map_err(|e| anyhow::anyhow!("{} model at Pe0 = {p}: {e}", spec.name()))?);

@@ -227,6 +227,11 @@ fn chained_sweep<F: Fn(f64, &mut RateWorkspace) -> Result<ContactState, ModelErr
     let sorted: Vec<Result<ContactState, ModelError>> = order
         .par_chunks(chain.max(1))
         .flat_map_iter(|chain| {
+            // once interrupted, the chains not begun cost nothing (not even their
+            // workspace, whose tables a model may build when it is made)
+            if interrupt.is_triggered() {
+                return chain.iter().map(|_| Err(ModelError::Interrupted)).collect();
+            }
             let mut workspace = RateWorkspace::new();
             chain
                 .iter()
