@@ -15,7 +15,7 @@ use crate::command_plots;
 use crate::output::{open_output, si, significant, write_csv, write_csv_side_by_side};
 use poroslide::context::SteadyOnSetup;
 use poroslide::model::{cavitation_reports, cavitation_warning, CavitationReport};
-use poroslide::{steady_sweep, ContactModel, ContactState, Interrupt, ModelSpec, Scales};
+use poroslide::{steady_sweep, ContactModel, ContactState, ModelSpec, Scales};
 
 /// One steady state as `--json` writes it alone: the state, its dimensional values
 /// where a velocity was given, the scales and the contact line.
@@ -76,8 +76,18 @@ pub fn run(
     }
     let (bar, tick) = progress(values.len());
     bar.set_message("steady sweep");
-    let results = steady_sweep(model.as_ref(), &values, &tick, &Interrupt::default());
+    let results = steady_sweep(model.as_ref(), &values, &tick, &crate::output::interrupt());
     bar.finish_and_clear();
+    if results
+        .iter()
+        .any(|r| matches!(r, Err(poroslide::model::ModelError::Interrupted)))
+    {
+        let solved = results.iter().filter(|r| r.is_ok()).count();
+        anyhow::bail!(
+            "the steady sweep was interrupted ({solved} of {} points solved)",
+            values.len()
+        );
+    }
     let mut states = Vec::with_capacity(results.len());
     for (r, p) in results.into_iter().zip(&values) {
         states.push(r.map_err(|e| anyhow::anyhow!("{} model at Pe0 = {p}: {e}", spec.name()))?);
