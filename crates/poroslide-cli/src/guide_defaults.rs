@@ -64,6 +64,24 @@ fn quoted_options(line: &str) -> Vec<(String, String)> {
     pairs
 }
 
+/// For each line of `page`, whether its paragraph (lines between blank ones) says
+/// that it quotes defaults: elsewhere `--points 100000` is an example, not a default.
+fn paragraphs_naming_defaults(page: &str) -> Vec<bool> {
+    let lines: Vec<&str> = page.lines().collect();
+    let mut marks = vec![false; lines.len()];
+    let mut start = 0;
+    for end in 0..=lines.len() {
+        if end == lines.len() || lines[end].trim().is_empty() {
+            let says = lines[start..end]
+                .iter()
+                .any(|l| l.to_lowercase().contains("default"));
+            marks[start..end].fill(says);
+            start = end + 1;
+        }
+    }
+    marks
+}
+
 /// The mismatches of one guide page: `(line, option, quoted, default)`.
 fn mismatches(root: &Command, page: &str) -> Vec<(usize, String, String, String)> {
     let mut found = Vec::new();
@@ -74,6 +92,7 @@ fn mismatches(root: &Command, page: &str) -> Vec<(usize, String, String, String)
         .find_subcommand("images")
         .and_then(|c| c.find_subcommand("measure"))
         .expect("the images measure subcommand");
+    let quotes_defaults = paragraphs_naming_defaults(page);
     for (number, line) in page.lines().enumerate() {
         if line.starts_with("```") {
             fenced = !fenced;
@@ -112,7 +131,7 @@ fn mismatches(root: &Command, page: &str) -> Vec<(usize, String, String, String)
             section = heading_command(root, line);
             continue;
         }
-        let Some(command) = section.as_ref() else {
+        let Some(command) = section.as_ref().filter(|_| quotes_defaults[number]) else {
             continue;
         };
         for (option, value) in quoted_options(line) {
@@ -155,7 +174,7 @@ fn the_guide_quotes_the_binarys_defaults() {
 #[test]
 fn a_changed_default_is_caught() {
     let root = crate::options::command();
-    let page = "## `poroslide images measure STACK`\n\nthe optics `--wavelength 560nm`, `--level 0.5`, `--roi x,y,w,h`\n\n```toml\n[run.stack]\nstart_time = \"1s\" # (default 1s)\n# [run.stack.optics]\n# n_gel = 1.40\n```\n";
+    let page = "## `poroslide images measure STACK`\n\nan example: `--level 0.7`\n\nthe defaults: optics `--wavelength 560nm`, `--level 0.5`, `--roi x,y,w,h`\n\n```toml\n[run.stack]\nstart_time = \"1s\" # (default 1s)\n# [run.stack.optics]\n# n_gel = 1.40\n```\n";
     let found = mismatches(&root, page);
     let options: Vec<_> = found.iter().map(|m| m.1.as_str()).collect();
     assert_eq!(options, ["wavelength", "start-time", "n-gel"], "{found:?}");
