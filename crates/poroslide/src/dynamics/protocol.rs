@@ -9,7 +9,7 @@
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::dynamics::segments::{push_once, SolvedSegment};
+use crate::dynamics::sampling::SampleState;
 use crate::dynamics::transient::{IntegrationStats, IntegratorConfig};
 use crate::interfacial::{InterfacialError, InterfacialFriction};
 use crate::model::{ContactModel, ContactState, ModelError};
@@ -105,6 +105,28 @@ impl Segment {
         self.load_n = Some(load_n);
         self
     }
+}
+
+/// One timed segment as solved: what the outputs of its samples are built from.
+pub(crate) struct SolvedSegment<'a> {
+    /// Index of the segment in the protocol.
+    pub(crate) index: usize,
+    pub(crate) segment: &'a Segment,
+    /// Film, probe and the load of this segment.
+    pub(crate) setup: ContactSetup,
+    pub(crate) scales: Scales,
+    pub(crate) pe0: f64,
+    /// Time at the segment's start, s.
+    pub(crate) start_s: f64,
+    /// Index of the segment's first sample in the sample times.
+    pub(crate) first_sample: usize,
+    /// `ā` and the radius (m) at the segment's start.
+    pub(crate) abar_start: f64,
+    pub(crate) radius_start_m: f64,
+    /// `ā` at the segment's samples.
+    pub(crate) abars: &'a [f64],
+    /// The contact states at those samples.
+    pub(crate) states: &'a [SampleState],
 }
 
 /// A sequence of segments applied to one contact from a given initial radius.
@@ -749,6 +771,13 @@ impl SlideExperiment {
             };
         }
         Ok(report)
+    }
+}
+
+/// Add `warning` to `warnings` unless it is there.
+pub(crate) fn push_once(warnings: &mut Vec<String>, warning: String) {
+    if !warnings.contains(&warning) {
+        warnings.push(warning);
     }
 }
 

@@ -1,40 +1,18 @@
 //! A protocol's timed segments solved one after the other (MODEL.md §8): the reduced
 //! radius at the samples of each segment from the integrator's dense output, and the
 //! contact states there (a grid of solved states for long
-//! segments). [`Protocol::simulate`] builds its printed samples from them;
+//! segments), handed on as [`SolvedSegment`]s. [`Protocol::simulate`] builds its printed samples from them;
 //! [`Protocol::model_series`] takes only the radius, friction and area that a fit
 //! compares with data, without a per-sample record or decimal.
 
 use serde::Serialize;
 
-use crate::dynamics::protocol::{Protocol, ProtocolError, Segment};
-use crate::dynamics::sampling::{sample_states, SampleState};
+use crate::dynamics::protocol::{push_once, Protocol, ProtocolError, SolvedSegment};
+use crate::dynamics::sampling::sample_states;
 use crate::dynamics::transient::{evolve, Evolution, IntegrationStats, IntegratorConfig};
 use crate::model::{ContactModel, ModelError};
 use crate::physics::derived;
 use crate::physics::parameters::{ContactSetup, Scales, THIN_FILM_LIMIT};
-
-/// One timed segment as solved: what the outputs of its samples are built from.
-pub(crate) struct SolvedSegment<'a> {
-    /// Index of the segment in the protocol.
-    pub(crate) index: usize,
-    pub(crate) segment: &'a Segment,
-    /// Film, probe and the load of this segment.
-    pub(crate) setup: ContactSetup,
-    pub(crate) scales: Scales,
-    pub(crate) pe0: f64,
-    /// Time at the segment's start, s.
-    pub(crate) start_s: f64,
-    /// Index of the segment's first sample in the sample times.
-    pub(crate) first_sample: usize,
-    /// `ā` and the radius (m) at the segment's start.
-    pub(crate) abar_start: f64,
-    pub(crate) radius_start_m: f64,
-    /// `ā` at the segment's samples.
-    pub(crate) abars: &'a [f64],
-    /// The contact states at those samples.
-    pub(crate) states: &'a [SampleState],
-}
 
 /// What [`Protocol::solve_segments`] calls with each solved segment and the
 /// warnings so far.
@@ -200,13 +178,6 @@ fn segment_warnings(
     ));
     warnings.extend(model.validity_warning(pe0));
     warnings
-}
-
-/// Add `warning` to `warnings` unless it is there.
-pub(crate) fn push_once(warnings: &mut Vec<String>, warning: String) {
-    if !warnings.contains(&warning) {
-        warnings.push(warning);
-    }
 }
 
 #[cfg(test)]

@@ -11,11 +11,11 @@
 
 mod cavitation;
 mod closed_form;
-mod field;
+pub(crate) mod field;
 mod free_line;
 mod si;
 mod spec;
-mod state;
+pub(crate) mod state;
 
 use std::sync::Arc;
 

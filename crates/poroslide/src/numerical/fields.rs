@@ -2,7 +2,7 @@
 //! Fig. 1, field maps).
 
 use super::*;
-use crate::model::ContactField;
+use crate::model::field::ContactField;
 
 impl NumericalModel {
     /// The fields of the contact of rear ratio `zeta ∈ (0, 1]` at `(ā, ā̇, Pe0)`

@@ -24,7 +24,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 
-use crate::model::ContactState;
+use crate::model::state::ContactState;
 use crate::numerics::brent_min;
 use crate::physics::derived;
 use std::f64::consts::PI;
