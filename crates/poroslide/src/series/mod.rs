@@ -634,18 +634,22 @@ mod tests {
     #[test]
     #[ignore = "slow (~1 min): run with --ignored; result recorded in the report"]
     fn series_matches_finite_differences() {
-        // Richardson-extrapolated FD on h = 1/200 and 1/400 vs the series (N = 64).
+        // Richardson-extrapolated FD on h = 1/200 and 1/400 vs the series (N = 64). The
+        // eight relaxation solves are independent: rayon spreads them over the cores.
+        use rayon::prelude::*;
         let solver = ShapeSolver::new(64, 6 * 65, 64);
-        for zeta in [0.9, 0.7] {
-            let sh = solver.solve(zeta).unwrap();
-            type Rhs = Box<dyn Fn(f64, f64) -> f64>;
-            let cases: [(&str, Rhs); 2] = [
-                ("adv", Box::new(|x: f64, _y: f64| -8.0 * x)),
-                ("ind", Box::new(|_x: f64, _y: f64| -8.0)),
-            ];
-            for (name, f) in cases.iter() {
-                let coarse = fd_solve(zeta, 200, f.as_ref());
-                let fine = fd_solve(zeta, 400, f.as_ref());
+        type Rhs = fn(f64, f64) -> f64;
+        let cases: [(&str, Rhs); 2] = [("adv", |x, _y| -8.0 * x), ("ind", |_x, _y| -8.0)];
+        let jobs: Vec<(f64, &str, Rhs)> = [0.9, 0.7]
+            .into_iter()
+            .flat_map(|zeta| cases.map(|(name, f)| (zeta, name, f)))
+            .collect();
+        let errors: Vec<(f64, &str, f64)> = jobs
+            .par_iter()
+            .map(|&(zeta, name, f)| {
+                let sh = solver.solve(zeta).unwrap();
+                let (coarse, fine) =
+                    rayon::join(|| fd_solve(zeta, 200, &f), || fd_solve(zeta, 400, &f));
                 let mut map = std::collections::HashMap::new();
                 for &(x, y, v) in &fine {
                     map.insert(((x * 400.0).round() as i64, (y * 400.0).round() as i64), v);
@@ -655,16 +659,19 @@ mod tests {
                     let vf = map[&((x * 400.0).round() as i64, (y * 400.0).round() as i64)];
                     let rich = (4.0 * vf - vc) / 3.0;
                     let (r, th) = (x.hypot(y), y.atan2(x));
-                    let g = if *name == "adv" {
+                    let g = if name == "adv" {
                         sh.g_adv(r, th)
                     } else {
                         sh.g_ind(r, th)
                     };
                     err = err.max((g - rich).abs());
                 }
-                eprintln!("zeta={zeta} {name}: max |series - FD| = {err:.3e}");
-                assert!(err < 1e-4, "zeta={zeta} {name}: {err}");
-            }
+                (zeta, name, err)
+            })
+            .collect();
+        for (zeta, name, err) in errors {
+            eprintln!("zeta={zeta} {name}: max |series - FD| = {err:.3e}");
+            assert!(err < 1e-4, "zeta={zeta} {name}: {err}");
         }
     }
 
