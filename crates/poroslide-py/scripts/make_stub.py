@@ -38,6 +38,19 @@ METHOD_RETURNS = {
     **{f"Contact.{n}": "Contact" for n in ("paper", "with_load", "from_dict")},
     "NumericalConfig.from_dict": "NumericalConfig",
     "Contact.warnings": "List[str]",
+    **{f"FitReport.{n}": "str" for n in ("kind", "rms_unit")},
+    **{f"FitReport.{n}": "Tuple[str, ...]" for n in ("param_names", "fitted")},
+    **{f"FitReport.{n}": "Dict[str, float]" for n in ("estimates", "stderr", "start")},
+    "FitReport.units": "Dict[str, str]",
+    "FitReport.ci95": "Dict[str, Tuple[float, float]]",
+    "FitReport.rms_residual": "float",
+    "FitReport.degrees_of_freedom": "int",
+    "FitReport.warnings": "List[str]",
+    "FitReport._from_state": "FitReport",
+    "ModelComparison.reports": "List[FitReport]",
+    "ProtocolReport.model": "str",
+    "ProtocolReport.warnings": "List[str]",
+    "ProtocolReport._from_state": "ProtocolReport",
 }
 
 lines = [

@@ -1,7 +1,6 @@
 //! Fits of measured curves (MODEL.md §5–§8) and synthetic data (`poroslide fit …`,
-//! `poroslide synth …`): data series in, the library's `FitReport` out as a dict
-//! with the CLI's JSON under `"json"` and the rest (residual columns, covariance,
-//! starting values, data windows) beside it.
+//! `poroslide synth …`): data series in, the library's `FitReport` out as a
+//! `poroslide.FitReport` ([`crate::reports`]).
 //!
 //! The model fits (sliding, campaign) run on a worker thread with the GIL released
 //! and stop at Ctrl-C through the library's `Interrupt` token; the closed-form fits
@@ -9,19 +8,20 @@
 
 use std::path::Path;
 
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::{PyArray1, PyReadonlyArray1};
 use poroslide::schema::campaign::CampaignFile;
 use poroslide::schema::SchemaError;
 use poroslide::{
     data::ColumnChoice, data::ReadOptions, fit::CampaignOptions, fit::CampaignRun,
-    fit::IndentationOptions, fit::PowerLawOptions, fit::ResidualRow, fit::RunKind,
-    fit::TransientOptions, read_series as library_read_series, synthetic::synthetic_indentation,
-    synthetic::MeasurementNoise, synthetic::RelaxationLaw, FitReport, Protocol, Series,
+    fit::IndentationOptions, fit::PowerLawOptions, fit::RunKind, fit::TransientOptions,
+    read_series as library_read_series, synthetic::synthetic_indentation,
+    synthetic::MeasurementNoise, synthetic::RelaxationLaw, Protocol, Series,
 };
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 
 use crate::convert::{self, error, fit_error, invalid};
+use crate::reports::PyFitReport;
 
 // ---- series ----------------------------------------------------------------------
 
@@ -116,80 +116,6 @@ fn read_series<'py>(
     series_dict(py, &series)
 }
 
-// ---- reports ---------------------------------------------------------------------
-
-/// A report as a dict: `json` (the CLI's `--json` object), `residuals` (columns of
-/// the residual series), `keys` and `fitted` (the estimates' JSON stems and whether
-/// each was fitted), `covariance` (2-d array over the estimates), `start`
-/// ((stem, value) pairs), `windows` (one dict per series) and `warnings`.
-/// The residual rows as columns (the CLI's `--residuals` CSV header), built field by
-/// field: a fit's overhead over the library must stay small (< 1 %), and a
-/// serde round trip per row costs a third of a 1000-point indentation fit. Labels
-/// repeat, so each distinct one is one Python string shared by its rows.
-fn residual_columns<'py>(py: Python<'py>, rows: &[ResidualRow]) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let labels = |get: fn(&ResidualRow) -> &str| -> PyResult<Bound<'py, PyList>> {
-        let list = PyList::empty(py);
-        let mut last: Option<(&str, Bound<'py, pyo3::types::PyString>)> = None;
-        for r in rows {
-            let label = get(r);
-            let item = match &last {
-                Some((text, obj)) if *text == label => obj.clone(),
-                _ => {
-                    let obj = pyo3::types::PyString::new(py, label);
-                    last = Some((label, obj.clone()));
-                    obj
-                }
-            };
-            list.append(item)?;
-        }
-        Ok(list)
-    };
-    d.set_item("run", labels(|r| r.run.as_str())?)?;
-    d.set_item("quantity", labels(|r| r.quantity.as_str())?)?;
-    d.set_item("x", PyArray1::from_iter(py, rows.iter().map(|r| r.x)))?;
-    d.set_item(
-        "observed",
-        PyArray1::from_iter(py, rows.iter().map(|r| r.observed)),
-    )?;
-    d.set_item(
-        "fitted",
-        PyArray1::from_iter(py, rows.iter().map(|r| r.fitted)),
-    )?;
-    d.set_item(
-        "residual",
-        PyArray1::from_iter(py, rows.iter().map(|r| r.residual)),
-    )?;
-    Ok(d)
-}
-
-fn report_dict<'py>(py: Python<'py>, report: &FitReport) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("json", convert::serialized(py, report)?)?;
-    d.set_item("residuals", residual_columns(py, &report.residuals)?)?;
-    let keys: Vec<&str> = report.estimates.iter().map(|e| e.key.as_str()).collect();
-    d.set_item("keys", keys)?;
-    let fitted: Vec<bool> = report.estimates.iter().map(|e| e.fitted).collect();
-    d.set_item("fitted", fitted)?;
-    let n = report.estimates.len();
-    let covariance = if report.details.covariance.len() == n {
-        PyArray2::from_vec2(py, &report.details.covariance)
-            .map_err(|e| invalid(py, format!("internal: covariance: {e}")))?
-    } else {
-        PyArray2::<f64>::zeros(py, [n, n], false)
-    };
-    d.set_item("covariance", covariance)?;
-    let start: Vec<(&str, f64)> = report
-        .details
-        .start
-        .iter()
-        .map(|(p, v)| (p.key(), *v))
-        .collect();
-    d.set_item("start", start)?;
-    d.set_item("windows", convert::serialized(py, &report.details.windows)?)?;
-    Ok(d)
-}
-
 // ---- closed-form fits --------------------------------------------------------------
 
 /// `fit_indentation(series, thickness_m, probe_radius_m, load_n, fit_time_offset)`.
@@ -201,7 +127,7 @@ fn fit_indentation<'py>(
     probe_radius_m: f64,
     load_n: f64,
     fit_time_offset: bool,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<PyFitReport> {
     let series = series_from(py, series)?;
     let options = IndentationOptions {
         thickness_m,
@@ -212,7 +138,7 @@ fn fit_indentation<'py>(
     let report = py
         .detach(|| poroslide::fit_indentation(&series, &options))
         .map_err(|e| fit_error(py, &e))?;
-    report_dict(py, &report)
+    PyFitReport::new(py, report, None)
 }
 
 /// `fit_transient(series, initial_radius_m, tau_s, a0_m)`.
@@ -224,7 +150,7 @@ fn fit_transient<'py>(
     initial_radius_m: Option<f64>,
     tau_s: Option<f64>,
     a0_m: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<PyFitReport> {
     let series = series_from(py, series)?;
     let options = TransientOptions {
         initial_radius_m,
@@ -234,7 +160,7 @@ fn fit_transient<'py>(
     let report = py
         .detach(|| poroslide::fit_transient(&series, &options))
         .map_err(|e| fit_error(py, &e))?;
-    report_dict(py, &report)
+    PyFitReport::new(py, report, None)
 }
 
 /// `fit_power_law(series_list, steady_from_s, steady_radius_m, steady_force_n)`.
@@ -251,7 +177,7 @@ fn fit_power_law<'py>(
     interfacial_share: Option<f64>,
     friction: Option<convert::FrictionTuple>,
     velocity_m_per_s: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<PyFitReport> {
     let law = convert::friction_law(py, friction)?;
     let share = match (interfacial_share, law) {
         (Some(_), Some(_)) => {
@@ -280,7 +206,7 @@ fn fit_power_law<'py>(
     let report = py
         .detach(|| poroslide::fit::fit_power_law(&series, &options))
         .map_err(|e| fit_error(py, &e))?;
-    report_dict(py, &report)
+    PyFitReport::new(py, report, None)
 }
 
 // ---- model fits --------------------------------------------------------------------
@@ -411,9 +337,9 @@ fn campaign_spec(
 /// TOML, validated by the library's schema as the CLI's, with the CLI's
 /// `--fit-force`/`--fit-edge-band` semantics) followed by the given runs; explicit
 /// options override the file's. `models`: names or model objects (none: the file's
-/// SI model); one gives the fit's report dict, several `comparison` (a
-/// `ModelComparison`) and `reports` (one report dict per model), as `--model
-/// si,free,…` does. Runs on a worker thread, interruptible.
+/// SI model); one gives the fit's `FitReport`, several a `ModelComparison` (with
+/// each model's report), as `--model si,free,…` does. Runs on a worker thread,
+/// interruptible.
 #[pyfunction]
 #[pyo3(signature = (file = None, runs = Vec::new(), fit_force = false, fit_edge_band = false,
     thickness_m = None, probe_radius_m = None, start_modulus_pa = None, start_mobility = None,
@@ -434,7 +360,7 @@ fn fit_campaign<'py>(
     fit_interfacial: bool,
     friction: Option<convert::FrictionTuple>,
     models: Vec<Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<Py<PyAny>> {
     let slope_given = friction.is_some_and(|f| f.2.is_some());
     let law = convert::friction_law(py, friction)?.unwrap_or_default();
     let (mut all, mut options) = match &file {
@@ -499,24 +425,14 @@ fn fit_campaign<'py>(
             poroslide::fit_campaign(&all, &options, &fit, &|| {})
         })?
         .map_err(|e| fit_error(py, &e))?;
-        return report_dict(py, &report);
+        return Ok(Py::new(py, PyFitReport::new(py, report, None)?)?.into_any());
     }
     let comparison = convert::interruptible(py, move |flag| {
         options.interrupt = flag.clone();
         poroslide::compare_fits(&all, &options, &fit, &specs, &|| {})
     })?
     .map_err(|e| fit_error(py, &e))?;
-    let reports = PyList::empty(py);
-    for report in &comparison.reports {
-        reports.append(report_dict(py, report)?)?;
-    }
-    let d = PyDict::new(py);
-    d.set_item("reports", reports)?;
-    d.set_item(
-        "comparison",
-        Py::new(py, crate::models::PyModelComparison { comparison })?,
-    )?;
-    Ok(d)
+    Ok(Py::new(py, crate::models::PyModelComparison { comparison })?.into_any())
 }
 
 // ---- synthetic data ------------------------------------------------------------------

@@ -17,6 +17,8 @@ mod fits;
 mod frozen;
 mod images;
 mod models;
+mod protocol_report;
+mod reports;
 mod setup;
 mod simulate;
 mod spec;
@@ -46,6 +48,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     setup::register(m)?;
     models::register(m)?;
     fits::register(m)?;
+    reports::register(m)?;
+    protocol_report::register(m)?;
     steady::register(m)?;
     simulate::register(m)?;
     images::register(m)?;

@@ -127,7 +127,7 @@ pub fn spec_object(py: Python<'_>, spec: ModelSpec) -> PyResult<Py<PyAny>> {
     })
 }
 
-#[pymethods]
+frozen::value_methods! {
 impl PyModelSpec {
     /// The model's kind: ``"circular"``, ``"approximate"``, ``"si"`` or ``"free"``.
     #[getter]
@@ -194,25 +194,22 @@ impl PyModelSpec {
         }
         spec_object(py, spec)
     }
+}
+}
 
-    fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
+impl frozen::SerdeValue for PyModelSpec {
+    type Value = ModelSpec;
+    fn value(&self) -> &ModelSpec {
+        &self.spec
+    }
+    fn class_name(&self) -> &'static str {
+        class_name(&self.spec)
+    }
+    /// The settings: the serde form without its `kind` (a class of its own).
+    fn fields(&self, py: Python<'_>) -> PyResult<Map<String, Value>> {
         let mut fields = object(py, &self.spec)?;
         fields.remove("kind");
-        attribute(py, class_name(&self.spec), &fields, name)
-    }
-
-    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        let mut fields = object(py, &self.spec)?;
-        fields.remove("kind");
-        Ok(format!(
-            "{}({})",
-            class_name(&self.spec),
-            arguments(py, &fields)?
-        ))
-    }
-
-    fn __reduce__<'py>(&self, py: Python<'py>) -> frozen::Reduced<'py> {
-        frozen::reduce(py, "ModelSpec", self.to_dict(py)?)
+        Ok(fields)
     }
 }
 
@@ -367,7 +364,7 @@ impl PyNumericalConfig {
     }
 }
 
-#[pymethods]
+frozen::value_methods! {
 impl PyNumericalConfig {
     #[new]
     #[pyo3(signature = (**settings))]
@@ -420,20 +417,16 @@ impl PyNumericalConfig {
             self.to_dict(py).map(Some)
         }
     }
+}
+}
 
-    fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
-        attribute(py, "NumericalConfig", &object(py, &self.config)?, name)
+impl frozen::SerdeValue for PyNumericalConfig {
+    type Value = NumericalConfig;
+    fn value(&self) -> &NumericalConfig {
+        &self.config
     }
-
-    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        Ok(format!(
-            "NumericalConfig({})",
-            arguments(py, &object(py, &self.config)?)?
-        ))
-    }
-
-    fn __reduce__<'py>(&self, py: Python<'py>) -> frozen::Reduced<'py> {
-        frozen::reduce(py, "NumericalConfig", self.to_dict(py)?)
+    fn class_name(&self) -> &'static str {
+        "NumericalConfig"
     }
 }
 
@@ -530,6 +523,18 @@ impl PyModelComparison {
     #[getter]
     fn scores(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         convert::serialized(py, &self.comparison.scores)
+    }
+
+    /// Each model's whole report (:class:`FitReport`: residuals, covariance, …,
+    /// with its ``chi_squared``), in the order the models were given.
+    #[getter]
+    fn reports(&self, py: Python<'_>) -> PyResult<Vec<crate::reports::PyFitReport>> {
+        self.comparison
+            .reports
+            .iter()
+            .zip(&self.comparison.scores)
+            .map(|(r, s)| crate::reports::PyFitReport::new(py, r.clone(), Some(s.chi_squared)))
+            .collect()
     }
 
     /// The comparison as ``--json`` prints it.

@@ -4,9 +4,9 @@
 //!
 //! Each function takes SI floats already validated by `python/poroslide/_simulate.py`
 //! (validated again here where a bad value could reach an `expect`) and returns
-//! plain dicts with the CLI's JSON keys: a protocol report as `columns` (numpy
-//! arrays under the CSV header names) plus `model`, `transients`, `warnings` and
-//! `stats`. Simulations run with the GIL released ([`convert::interruptible`]), the
+//! the library's protocol reports as `ProtocolReport` objects
+//! ([`crate::protocol_report`]), the other results as dicts with the CLI's JSON
+//! keys. Simulations run with the GIL released ([`convert::interruptible`]), the
 //! stiction map interruptibly ([`convert::sweep`]).
 
 use std::path::PathBuf;
@@ -28,6 +28,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::convert::{self, invalid, model_error, protocol_error, setup, solver_error};
+use crate::protocol_report::PyProtocolReport;
 
 /// Film, probe and load as SI floats: (e0, E, κ, R, F).
 type SetupTuple = (f64, f64, f64, f64, f64);
@@ -102,19 +103,9 @@ fn with_message(py: Python<'_>, err: PyErr, message: String) -> PyErr {
 
 // ------------------------------------------------------------------ reports
 
-/// A protocol report as a dict: `columns` (the samples, numpy arrays under the CSV
-/// header names), `model`, `protocol`, `scales`, `transients`, `warnings`, `stats`
-/// (the JSON keys).
-fn report_dict<'py>(py: Python<'py>, r: &ProtocolReport) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("model", &r.model)?;
-    d.set_item("protocol", convert::serialized(py, &r.protocol)?)?;
-    d.set_item("scales", convert::serialized(py, &r.scales)?)?;
-    d.set_item("columns", convert::columns(py, &r.samples)?)?;
-    d.set_item("transients", convert::serialized(py, &r.transients)?)?;
-    d.set_item("warnings", r.warnings.clone())?;
-    d.set_item("stats", convert::serialized(py, &r.stats)?)?;
-    Ok(d)
+/// A protocol report as its Python class.
+fn report_object(py: Python<'_>, report: ProtocolReport) -> PyResult<Py<PyProtocolReport>> {
+    Py::new(py, PyProtocolReport { report })
 }
 
 /// The contact model of a `model=` argument, as the CLI's `--model` builds it:
@@ -175,7 +166,7 @@ fn indent<'py>(
     duration: f64,
     points: usize,
     initial_radius: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<Py<PyProtocolReport>> {
     let setup = contact(py, setup_si)?;
     check_points(py, points, "points")?;
     let protocol = Protocol {
@@ -189,14 +180,11 @@ fn indent<'py>(
         protocol.simulate(&CircularModel, &times, &IntegratorConfig::default(), None)
     })?
     .map_err(|e| protocol_error(py, &e))?;
-    report_dict(py, &report)
+    report_object(py, report)
 }
 
 // ------------------------------------------------------------------ slide
 
-/// `slide(...)`: the paper's experiment as `poroslide slide --json` (MODEL.md §5–§8),
-/// through the library's [`SlideExperiment`]; adds `static_time_s`, `equivalent`
-/// and `initial_radius_m`.
 /// How a slide starts: after `static_time` (default 0) or from `initial_radius`, not
 /// both.
 pub fn slide_start(
@@ -214,6 +202,9 @@ pub fn slide_start(
     }
 }
 
+/// `slide(...)`: the paper's experiment as `poroslide slide --json` (MODEL.md §5–§8),
+/// through the library's [`SlideExperiment`]: a dict of the `report` (a
+/// `ProtocolReport`), `static_time_s`, `equivalent` and `initial_radius_m`.
 #[pyfunction]
 #[pyo3(signature = (setup_si, velocity, static_time, initial_radius, duration, points, model, steady_radius = None, config = None, friction = None))]
 #[allow(clippy::too_many_arguments)]
@@ -248,7 +239,8 @@ fn slide<'py>(
         experiment.simulate(model.as_ref(), points, &config, friction.as_ref())
     })?
     .map_err(|e| protocol_error(py, &e))?;
-    let d = report_dict(py, &report)?;
+    let d = PyDict::new(py);
+    d.set_item("report", report_object(py, report)?)?;
     d.set_item("static_time_s", experiment.static_time_s)?;
     d.set_item("equivalent", experiment.equivalent)?;
     d.set_item("initial_radius_m", experiment.protocol.initial_radius_m)?;
@@ -290,7 +282,7 @@ fn segment(py: Python<'_>, index: usize, s: &SegmentTuple) -> PyResult<Segment> 
 }
 
 /// Simulate named protocols as `poroslide run` does: `points` samples uniformly
-/// over each protocol, one model per run; the list of (name, report dict).
+/// over each protocol, one model per run; the list of (name, `ProtocolReport`).
 fn simulate_runs<'py>(
     py: Python<'py>,
     runs: &[(String, Protocol)],
@@ -352,7 +344,7 @@ fn simulate_runs<'py>(
                 format!("{}: {e}", prefix(&name)),
             )
         })?;
-        list.append((name, report_dict(py, &report)?))?;
+        list.append((name, report_object(py, report)?))?;
     }
     Ok(list)
 }
@@ -403,7 +395,7 @@ fn run_protocols<'py>(
 /// `run_experiment(file, document, points, model, steady_radius, config)`: an
 /// experiment file (`document`: the JSON of its TOML, read in Python; `file` names it
 /// in errors) validated by the library's schema and run as `poroslide run FILE
-/// --json`: a dict with `title`, `runs` (list of (name, report dict)), `model` (the
+/// --json`: a dict with `title`, `runs` (list of (name, `ProtocolReport`)), `model` (the
 /// choice) and `points`.
 #[pyfunction]
 #[pyo3(signature = (file, document, points = None, model = None, steady_radius = None, config = None, friction = None))]

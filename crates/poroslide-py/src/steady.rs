@@ -4,7 +4,7 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use std::sync::Arc;
 
 use poroslide::context::SteadyOnSetup;
-use poroslide::dynamics::{protocol::Sample, stiction::StictionRow};
+use poroslide::dynamics::stiction::StictionRow;
 use poroslide::model::{cavitation_reports, CavitationReport};
 use poroslide::{steady_sweep, ContactModel, ContactState};
 use pyo3::prelude::*;
@@ -174,12 +174,8 @@ fn fields(py: Python<'_>, table: &str) -> PyResult<Vec<String>> {
         "cavitation" => convert::serde_order(&CavitationReport::default()),
         "stiction" => convert::serde_order(&StictionRow::default()),
         "steady_on_setup" => convert::serde_order(&SteadyOnSetup::default()),
-        "sample" => convert::serde_order(&Sample::default()),
-        "sample_friction" => convert::serde_order(&Sample {
-            ft_poro_n: Some(0.0),
-            ft_interfacial_n: Some(0.0),
-            ..Sample::default()
-        }),
+        "sample" => convert::serde_order(&crate::protocol_report::sample_template(false)),
+        "sample_friction" => convert::serde_order(&crate::protocol_report::sample_template(true)),
         other => {
             return Err(convert::invalid(
                 py,

@@ -47,10 +47,10 @@ def compare_fits(
     ModelComparison
         ``preferred`` (smallest AIC), ``points``, ``scores`` (per model: the
         parameters with 95 % intervals, χ², AIC, BIC, ΔAIC, Akaike weight, RMS
-        residual per run), ``to_dict()`` (``--json``'s document) and
-        ``to_pandas()``; the numbers are those of the CLI, bit for bit. One
-        model's whole report (residuals, details): :func:`fit_campaign` with
-        ``model=`` that model.
+        residual per run), ``reports`` (each model's whole
+        :class:`FitReport`: residuals, covariance, …), ``to_dict()``
+        (``--json``'s document) and ``to_pandas()``; the numbers are those of
+        the CLI, bit for bit.
 
     Raises
     ------
@@ -70,6 +70,5 @@ def compare_fits(
     bound.apply_defaults()
     o = dict(bound.arguments)
     del o["model"]
-    d, _ = _campaign(models, o)
-    comparison: ModelComparison = d["comparison"]
+    comparison, _ = _campaign(models, o)
     return comparison

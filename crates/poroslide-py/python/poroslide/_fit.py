@@ -19,6 +19,7 @@ from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _native
+from ._native import FitReport
 from ._results import Result
 from ._series import PathLike, Series, _path, _series, read_series
 from ._setup import ModelArg, ModelSpec, NumericalConfig, Quantity, friction_args, quantity
@@ -40,7 +41,8 @@ __all__ = [
 
 
 class FitResult(Result):
-    """The result of a fit (the CLI's ``poroslide fit <kind>``).
+    """The result of a fit (the CLI's ``poroslide fit <kind>``): the native
+    :class:`FitReport` (``report``) with the fit's context.
 
     - ``kind``: ``"indentation"``, ``"transient"``, ``"power-law"``,
       ``"sliding"`` or ``"campaign"``;
@@ -72,8 +74,8 @@ class FitResult(Result):
       series' own clock), ``termination``, ``iterations``, ``evaluations``,
       ``version`` (``poroslide.__version__``); all of them in ``context``.
 
-    ``to_dict()`` is exactly the CLI's ``--json`` object, whose ``context`` (issue
-    11) records the fit's ``inputs`` (the options, under the library's names: for a
+    ``to_dict()`` is exactly the CLI's ``--json`` object, whose ``context``
+    records the fit's ``inputs`` (the options, under the library's names: for a
     sliding or campaign fit also the model settings, the friction law and the runs'
     loads and protocols), its ``data`` (per series: ``file``, ``time_column``,
     ``rows``) and its ``start`` values (by JSON key); ``to_pandas()`` the
@@ -81,26 +83,18 @@ class FitResult(Result):
     """
 
     @classmethod
-    def _from_native(cls, d: Dict[str, Any], fixed: Dict[str, Any], fixed_keys: Sequence[str] = ()) -> "FitResult":
-        keys = list(d["keys"])
-        keep = [i for i, k in enumerate(keys) if k not in fixed_keys]
-        cov = np.asarray(d["covariance"], dtype=np.float64)
-        if not cov.size:
-            cov = np.zeros((len(keep), len(keep)))
-        elif len(keep) < len(keys):
-            cov = cov[np.ix_(keep, keep)]
-        json = d["json"]
+    def _from_native(cls, report: Any, fixed: Dict[str, Any], fixed_keys: Sequence[str] = ()) -> "FitResult":
+        json = report.to_dict()
         estimates = json["estimates"]
+        keys = list(report.param_names)
         for k in fixed_keys:
             if k in keys:
                 fixed[_fixed_name(estimates[keys.index(k)])] = estimates[keys.index(k)]["value"]
+        keep = tuple(k for k in keys if k not in fixed_keys)
         meta = {
-            "param_names": tuple(keys[i] for i in keep),
-            "fitted": tuple(keys[i] for i in keep if d["fitted"][i]),
-            "covariance": cov,
-            "residuals": dict(d["residuals"]),
-            "start": {k: v for k, v in d["start"]},
-            "window": list(d["windows"]),
+            "report": report,
+            "param_names": keep,
+            "fitted": tuple(k for k in report.fitted if k not in fixed_keys),
             "fixed": fixed,
             "version": _native.__version__,
         }
@@ -109,12 +103,22 @@ class FitResult(Result):
         return r
 
     @property
+    def report(self) -> FitReport:
+        """The native :class:`FitReport` (every estimate, fixed ones included)."""
+        return self.meta["report"]
+
+    def _square(self, matrix: np.ndarray) -> np.ndarray:
+        """``matrix`` over the report's estimates, restricted to ``param_names``."""
+        names = self.report.param_names
+        if len(names) == len(self.param_names):
+            return matrix
+        keep = [names.index(k) for k in self.param_names]
+        return matrix[np.ix_(keep, keep)]
+
+    @property
     def kind(self) -> str:
         """Which fit: ``indentation``, ``transient``, ``power-law``, ``sliding``, ``campaign``."""
-        return self.data["fit"]
-
-    def _estimates(self) -> Dict[str, dict]:
-        return {e["key"]: e for e in self.data["estimates"]}
+        return self.report.kind
 
     @property
     def param_names(self) -> Tuple[str, ...]:
@@ -126,58 +130,46 @@ class FitResult(Result):
         """Names of the fitted parameters (the rest of ``param_names`` is derived)."""
         return self.meta["fitted"]
 
+    def _named(self, values: Dict[str, Any]) -> Dict[str, Any]:
+        return {k: values[k] for k in self.param_names}
+
     @property
     def params(self) -> Dict[str, float]:
         """Name → value (SI) of every estimate in ``param_names``."""
-        e = self._estimates()
-        return {k: e[k]["value"] for k in self.param_names}
+        return self._named(self.report.estimates)
 
     @property
     def stderr(self) -> Dict[str, float]:
         """Name → standard error (SI)."""
-        e = self._estimates()
-        return {k: e[k]["stderr"] for k in self.param_names}
+        return self._named(self.report.stderr)
 
     @property
     def ci95(self) -> Dict[str, Tuple[float, float]]:
         """Name → (low, high) 95 % confidence interval (Student t, n − p dof)."""
-        e = self._estimates()
-        return {k: (e[k]["ci95_low"], e[k]["ci95_high"]) for k in self.param_names}
+        return self._named(self.report.ci95)
 
     @property
     def units(self) -> Dict[str, str]:
         """Name → SI unit (``m``, ``s``, ``Pa``, ``m^4/(N s)``; empty for pure numbers)."""
-        e = self._estimates()
-        return {k: e[k]["unit"] for k in self.param_names}
+        return self._named(self.report.units)
 
     @property
     def covariance(self) -> np.ndarray:
         """Covariance of the estimates (SI) in ``param_names`` order (a copy)."""
-        return self.meta["covariance"].copy()
+        return self._square(self.report.covariance)
 
     @property
     def correlation(self) -> np.ndarray:
-        """Correlation matrix of the estimates in ``param_names`` order."""
-        c = self.meta["covariance"]
-        s = np.sqrt(np.clip(np.diag(c), 0.0, None))
-        with np.errstate(invalid="ignore", divide="ignore"):
-            r = c / np.outer(s, s)
-        np.fill_diagonal(r, 1.0)
-        return r
-
-    def _rms_key(self) -> str:
-        # rms_residual_<unit> of the fitted series (m; none for the power law); the
-        # force residual of a model fit is an extra field
-        return next(k for k in self.data if k.startswith("rms_residual") and k != "rms_residual_force_n")
+        """Correlation matrix of the estimates in ``param_names`` order (0 beside a
+        value of zero variance)."""
+        return self._square(self.report.correlation)
 
     @property
     def summary(self) -> Dict[str, Any]:
         """rms residual, R², points, parameters, dof, t quantile, optimizer counts."""
-        rms_key = self._rms_key()
-        out: Dict[str, Any] = {
-            "rms_residual": self.data[rms_key],
-            "rms_unit": rms_key[len("rms_residual_") :] if rms_key != "rms_residual" else "",
-        }
+        report = self.report
+        out: Dict[str, Any] = {"rms_residual": report.rms_residual, "rms_unit": report.rms_unit}
+        summary = report.summary
         for k in (
             "r_squared",
             "points",
@@ -189,51 +181,32 @@ class FitResult(Result):
             "termination",
             "converged",
         ):
-            out[k] = self.data[k]
-        if "rms_residual_force_n" in self.data:
-            out["rms_residual_force_n"] = self.data["rms_residual_force_n"]
+            out[k] = summary[k]
+        extra = report.extra
+        if "rms_residual_force_n" in extra:
+            out["rms_residual_force_n"] = extra["rms_residual_force_n"]
         return out
 
     @property
     def residuals(self) -> Dict[str, Any]:
         """The residual series: ``run``, ``quantity``, ``x``, ``observed``, ``fitted``, ``residual``."""
-        return dict(self.meta["residuals"])
+        return self.report.residuals
 
     @property
     def runs(self) -> List[dict]:
         """Per-run residual summaries of a model fit (empty for the closed-form fits)."""
-        return copy.deepcopy(self.data.get("runs", []))
+        return self.report.runs
 
     @property
     def extra(self) -> Dict[str, Any]:
         """The report's further fields (``transient``, ``predicted_relaxation_time_s``,
         ``exponent_expected``, ``files``, ``runs_count``, ``rms_residual_force_n``, …)."""
-        known = {
-            "fit",
-            "context",
-            "estimates",
-            "runs",
-            "warnings",
-            "r_squared",
-            "points",
-            "parameters",
-            "degrees_of_freedom",
-            "t_quantile_95",
-            "iterations",
-            "evaluations",
-            "termination",
-            "converged",
-        }
-        for e in self.data["estimates"]:
-            u = f"_{e['unit_key']}" if e["unit_key"] else ""
-            known |= {f"{e['key']}{u}", f"{e['key']}_stderr{u}", f"{e['key']}_ci95{u}"}
-        main_rms = self._rms_key()
-        return {k: copy.deepcopy(v) for k, v in self.data.items() if k not in known and k != main_rms}
+        return self.report.extra
 
     @property
     def warnings(self) -> List[str]:
         """Where the inputs leave the model's assumptions."""
-        return list(self.data["warnings"])
+        return self.report.warnings
 
     @property
     def fixed(self) -> Dict[str, Any]:
@@ -243,12 +216,12 @@ class FitResult(Result):
     @property
     def start(self) -> Dict[str, float]:
         """Starting values (SI) of the fitted parameters."""
-        return dict(self.meta["start"])
+        return self.report.start
 
     @property
     def window(self) -> List[dict]:
         """Per series, the data used: ``run``, ``first_s``, ``last_s`` (its own clock; ``None`` where no point was used), ``points``."""
-        return copy.deepcopy(self.meta["window"])
+        return self.report.windows
 
     @property
     def termination(self) -> str:
@@ -297,13 +270,12 @@ class FitResult(Result):
             import pandas as pd  # type: ignore[import-untyped,unused-ignore]
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("to_pandas() needs pandas: pip install pandas") from e
-        r = self.meta["residuals"]
-        return pd.DataFrame(dict(r))
+        return pd.DataFrame(self.report.residuals)
 
     def __repr__(self) -> str:
-        e = self._estimates()
-        parts = [f"{k}={e[k]['value']:.6g}±{e[k]['stderr']:.2g}" for k in self.param_names]
-        return f"FitResult({self.kind}: {', '.join(parts)}; rms {self.summary['rms_residual']:.3g}, {self.data['points']} points)"
+        params, stderr = self.params, self.stderr
+        parts = [f"{k}={params[k]:.6g}±{stderr[k]:.2g}" for k in self.param_names]
+        return f"FitResult({self.kind}: {', '.join(parts)}; rms {self.report.rms_residual:.3g}, {self.data['points']} points)"
 
 
 def _fixed_name(estimate: dict) -> str:
@@ -629,9 +601,9 @@ def _model_fit(
     fit_interfacial: bool = False,
     friction: Any = None,
     models: Sequence[ModelArg] = ("numerical",),
-) -> Dict[str, Any]:
+) -> Any:
     """The native model fit (a campaign of the file's runs, then ``runs``): with one
-    model its report, with several ``comparison`` and ``reports``."""
+    model its :class:`FitReport`, with several a :class:`ModelComparison`."""
     for m in models:
         if not isinstance(m, (str, ModelSpec)):
             raise InvalidInputError(f"model: expected a name or a model object, got {type(m).__name__}")
@@ -845,10 +817,11 @@ def fit_campaign(
     return FitResult._from_native(d, fixed)
 
 
-def _campaign(models: Sequence[ModelArg], o: Dict[str, Any]) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+def _campaign(models: Sequence[ModelArg], o: Dict[str, Any]) -> Tuple[Any, Dict[str, Any]]:
     """A campaign fit of ``models`` with the other arguments ``o`` of
     :func:`fit_campaign`, each given (its signature is the one list of them,
-    :func:`compare_fits` binds to it): the native result and the fixed inputs it was
+    :func:`compare_fits` binds to it): the native result (a :class:`FitReport`, or
+    a :class:`ModelComparison` of several models) and the fixed inputs it was
     fitted with."""
     ff = _flag(o["fit_force"], "fit_force")
     fe = _flag(o["fit_edge_band"], "fit_edge_band")

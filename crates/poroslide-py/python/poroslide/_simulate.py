@@ -6,7 +6,6 @@ files) and ``figures`` — the CLI's commands of the same names, with the same n
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import os
 import pathlib
@@ -15,6 +14,7 @@ from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _native
+from ._native import ProtocolReport
 from ._results import Result
 from ._setup import Contact, ModelArg, ModelSpec, NumericalConfig, Quantity, friction_args, quantity
 from ._toml import toml_json
@@ -125,18 +125,6 @@ def _sample_keys(cols: Mapping[str, Any]) -> Tuple[str, ...]:
     return _SAMPLE_FRICTION_COLUMNS
 
 
-def _sample_columns(cols: Dict[str, Any]) -> Dict[str, Any]:
-    """The native columns with ``segment`` as integers, in CSV header order."""
-    out: Dict[str, Any] = {}
-    for k in _sample_keys(cols):
-        if k in cols:
-            v = cols[k]
-            out[k] = v.astype(np.int64) if k == "segment" else v
-        else:  # no samples at all
-            out[k] = np.empty(0, dtype=np.int64 if k == "segment" else np.float64)
-    return out
-
-
 def _rows(cols: Mapping[str, Any], keys: Sequence[str]) -> List[Dict[str, Any]]:
     """Columns back into the CLI JSON's list of row dicts (Python scalars)."""
     lists = {k: (cols[k].tolist() if isinstance(cols[k], np.ndarray) else list(cols[k])) for k in keys}
@@ -175,13 +163,18 @@ def describe_warnings(contact: Optional[Contact] = None, velocity: Optional[Quan
 
 
 class _Report(Result):
-    """Shared by the protocol results: ``meta`` holds the report's ``model``,
-    ``transients``, ``warnings`` (the report's own) and ``stats``."""
+    """Shared by the protocol results: ``meta`` holds the native
+    :class:`ProtocolReport` (``report``) and the warnings the CLI prints."""
+
+    @property
+    def report(self) -> ProtocolReport:
+        """The native :class:`ProtocolReport` of the simulation."""
+        return self.meta["report"]
 
     @property
     def model(self) -> str:
         """The contact model that produced it (``numerical``, ``circular``, ``approx``)."""
-        return self.meta["model"]
+        return self.report.model
 
     @property
     def transients(self) -> List[Dict[str, Any]]:
@@ -189,37 +182,24 @@ class _Report(Result):
         ``pe0``, ``initial_radius_m``, ``steady_radius_m``, ``kind`` ("overshoot":
         a friction peak, "undershoot" or "steady"), ``steady_friction_ratio`` (Ft/F),
         ``initial_over_steady_friction`` and ``relaxation_time_s`` (τ a_s²/a0², P34)."""
-        return self.meta["transients"]
+        return self.report.transients
 
     @property
     def stats(self) -> Dict[str, int]:
         """Integration counters (``rhs_evaluations``, ``closed_form_samples``,
         ``integrated_samples``, ``quadrature_panels``: panels of the relaxation
         quadrature, 0 where Runge–Kutta integrated)."""
-        return self.meta["stats"]
+        return self.report.stats
 
-    def _report(self, cols: Mapping[str, Any]) -> Dict[str, Any]:
-        return {
-            "model": self.meta["model"],
-            "protocol": copy.deepcopy(self.meta["protocol"]),
-            "scales": dict(self.meta["scales"]),
-            "samples": _rows(cols, _sample_keys(cols)),
-            "transients": [dict(t) for t in self.meta["transients"]],
-            "warnings": list(self.meta["report_warnings"]),
-            "stats": dict(self.meta["stats"]),
-        }
+    def to_report(self) -> Dict[str, Any]:
+        """The CLI's ``--json`` document: ``model``, ``protocol`` (film, probe, load,
+        initial radius, segments), ``scales`` (a0, τ, …), ``samples`` (a list of row
+        dicts), ``transients``, ``warnings``, ``stats`` — plain Python values."""
+        return self.report.to_dict()
 
 
-def _meta(native: Dict[str, Any], warnings: Sequence[str]) -> Dict[str, Any]:
-    return {
-        "model": native["model"],
-        "protocol": native["protocol"],
-        "scales": dict(native["scales"]),
-        "transients": list(native["transients"]),
-        "report_warnings": list(native["warnings"]),
-        "warnings": list(warnings),
-        "stats": dict(native["stats"]),
-    }
+def _meta(report: ProtocolReport, warnings: Sequence[str]) -> Dict[str, Any]:
+    return {"report": report, "warnings": list(warnings)}
 
 
 class ProtocolRun(_Report):
@@ -235,8 +215,9 @@ class ProtocolRun(_Report):
     ``ft``, ``load``, ``velocity``; the others by their column name.
 
     ``warnings``: where the inputs leave the model's assumptions (what the CLI
-    prints on stderr); ``transients``, ``model``, ``stats``; ``to_report()`` the
-    CLI's ``--json`` document; ``to_pandas()`` the CSV as a DataFrame.
+    prints on stderr); ``transients``, ``model``, ``stats``; ``report`` the
+    native :class:`ProtocolReport`; ``to_report()`` the CLI's ``--json``
+    document; ``to_pandas()`` the CSV as a DataFrame.
     """
 
     columns = SAMPLE_COLUMNS
@@ -265,12 +246,6 @@ class ProtocolRun(_Report):
         """The warnings the CLI prints on stderr (without its ``warning:`` prefix)."""
         return list(self.meta["warnings"])
 
-    def to_report(self) -> Dict[str, Any]:
-        """The CLI's ``--json`` document: ``model``, ``protocol`` (film, probe, load,
-        initial radius, segments), ``scales`` (a0, τ, …), ``samples`` (a list of row
-        dicts), ``transients``, ``warnings``, ``stats`` — plain Python values."""
-        return self._report(self.data)
-
 
 class SlideRun(ProtocolRun):
     """The paper's experiment, a static hold then sliding (MODEL.md §5–§8): the
@@ -290,14 +265,14 @@ class SlideRun(ProtocolRun):
     @property
     def summary(self) -> Dict[str, Any]:
         """The sliding transient (see the class docstring)."""
-        t = dict(self.meta["transients"][0])
+        t = dict(self.transients[0])
         load = float(self.data["load_n"][0]) if len(self) else float("nan")
         t["initial_over_steady_radius"] = t["initial_radius_m"] / t["steady_radius_m"]
         t["steady_friction_n"] = t["steady_friction_ratio"] * load
         t["peak"] = t["kind"] == "overshoot"
         t["static_time_s"] = self.meta["static_time_s"]
         t["equivalent_static_time"] = self.meta["equivalent"]
-        t["model"] = self.meta["model"]
+        t["model"] = self.model
         return t
 
     @property
@@ -314,8 +289,9 @@ class IndentResult(_Report):
     ``data`` holds its CSV columns: ``t_s`` (time, s), ``a_m`` (contact radius),
     ``abar`` (a/a0), ``elastic_load`` (normalized by 2F/π, = π/2 ā⁴). Attributes
     ``t``, ``a``, ``abar``, ``elastic_load``; ``warnings`` (the setup warnings the
-    CLI prints); ``to_report()`` the CLI's ``--json`` document (the whole protocol
-    report, samples with every column).
+    CLI prints); ``report`` the native :class:`ProtocolReport`; ``to_report()``
+    the CLI's ``--json`` document (the whole protocol report, samples with every
+    column).
     """
 
     columns = ("t_s", "a_m", "abar", "elastic_load")
@@ -339,10 +315,6 @@ class IndentResult(_Report):
     def warnings(self) -> List[str]:
         """The warnings the CLI prints on stderr (film not thin compared to a0)."""
         return list(self.meta["warnings"])
-
-    def to_report(self) -> Dict[str, Any]:
-        """The CLI's ``indent --json`` document."""
-        return self._report(self.meta["samples"])
 
 
 class RunResult(Result):
@@ -450,12 +422,10 @@ def indent(
     d = quantity(duration, "time", "duration")
     n = _points(points)
     a_i = None if initial_radius is None else quantity(initial_radius, "length", "initial_radius", "non-negative")
-    native = _native.indent(c._args(), d, n, a_i)
-    cols = _sample_columns(native["columns"])
+    report = _native.indent(c._args(), d, n, a_i)
+    cols = report.columns
     data = {"t_s": cols["t_tot_s"], "a_m": cols["a_m"], "abar": cols["abar"], "elastic_load": cols["elastic_load"]}
-    meta = _meta(native, c.warnings())
-    meta["samples"] = cols
-    return IndentResult(data, meta)
+    return IndentResult(data, _meta(report, c.warnings()))
 
 
 # ----------------------------------------------------------------- slide
@@ -531,17 +501,18 @@ def slide(
         raise InvalidInputError(f"steady_radius: only used by model='approx', not model={m!r}")
     fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
     native = _native.slide(c._args(), v, t, a_i, d, n, m, a_s, _config(config), fr)
-    notes = list(native["warnings"])
+    report = native["report"]
+    notes = report.warnings
     if t is None and a_i is None:
         # as the CLI says: a = 0 at the start is a choice the caller did not make
         notes.append(
             "start: no static time or initial radius given, so sliding starts at first contact (t_sta = 0, a = 0 at t = 0)"
         )
-    meta = _meta(native, notes)
+    meta = _meta(report, notes)
     meta["static_time_s"] = native["static_time_s"]
     meta["equivalent"] = native["equivalent"]
     meta["initial_radius_m"] = native["initial_radius_m"]
-    return SlideRun(_sample_columns(native["columns"]), meta)
+    return SlideRun(report.columns, meta)
 
 
 # ----------------------------------------------------------------- protocols
@@ -761,8 +732,8 @@ def _experiment(path, text, n, m, a_s, cfg_friction, contact, initial_radius) ->
 
 def _run_result(title, reports, meta=None) -> RunResult:
     runs: Dict[str, ProtocolRun] = {}
-    for name, native in reports:
-        runs[name] = ProtocolRun(_sample_columns(native["columns"]), _meta(native, native["warnings"]))
+    for name, report in reports:
+        runs[name] = ProtocolRun(report.columns, _meta(report, report.warnings))
     return RunResult(title, runs, meta)
 
 

@@ -6,7 +6,7 @@
 //! dimensional radius is continuous across segments; when the load changes, `ā`
 //! jumps because `a0(F)` does (MODEL.md section 8, "general protocols").
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::dynamics::sampling::SampleState;
@@ -47,7 +47,7 @@ pub enum ProtocolError {
 }
 
 /// What a segment does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SegmentKind {
     /// Static contact (`v = 0`).
@@ -60,7 +60,7 @@ pub enum SegmentKind {
 
 /// One step of a protocol. `load_n`, when given, is the load from the start of the
 /// segment on; otherwise the previous load is kept.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Segment {
     /// What it does.
     pub kind: SegmentKind,
@@ -130,7 +130,9 @@ pub(crate) struct SolvedSegment<'a> {
 }
 
 /// A sequence of segments applied to one contact from a given initial radius.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// Deserialization reads a serialized protocol back as it was (the setup is
+/// validated, the segments are not: [`Protocol::validate`] checks them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Protocol {
     /// Film, probe and initial load.
     pub setup: ContactSetup,
@@ -142,7 +144,7 @@ pub struct Protocol {
 
 /// One row of a simulated time series (SI units, reduced quantities named as such).
 /// Its `Default` (zeros, no friction-law parts) serves to list the columns.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
     /// Sliding time `t_sli = t_tot − t_sta` (negative before sliding starts), s.
     pub t_sli_s: f64,
@@ -228,7 +230,7 @@ fn decimal(value: f64, scale: f64) -> f64 {
 pub const PEAK_THRESHOLD: f64 = 0.01;
 
 /// Whether a sliding transient rises or falls to its steady state (MODEL.md §6, §8).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TransientKind {
     /// `a_ini < a_s`: monotonic rise, no friction peak.
@@ -240,7 +242,7 @@ pub enum TransientKind {
 }
 
 /// Summary of one sliding segment.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Transient {
     /// Index of the segment.
     pub segment: usize,
@@ -265,7 +267,7 @@ pub struct Transient {
 }
 
 /// The result of simulating a protocol.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ProtocolReport {
     /// Model that produced it.
     pub model: String,

@@ -12,7 +12,7 @@
 use std::cell::{Cell, RefCell};
 
 use diffsol::{NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 pub use crate::dynamics::integrator::{IntegratorConfig, TransientMethod};
 use crate::dynamics::relaxation::{relax, RateSource, Relaxation};
@@ -20,7 +20,7 @@ use crate::model::{ContactModel, ModelError, RateWorkspace};
 use crate::physics::circular::{indentation_radius_from, indentation_time_between};
 
 /// Counters of one evolution.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct IntegrationStats {
     /// Right-hand-side evaluations of the ODE (0 for closed forms).
     pub rhs_evaluations: usize,

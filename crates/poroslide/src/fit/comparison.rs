@@ -87,6 +87,38 @@ pub fn compare_fits(
     Ok(compare(models, reports))
 }
 
+/// `Σ_b n_b ln(RSS_b / n_b)` over the (run, quantity) blocks of `runs`: `−2 ln L` of
+/// the Gaussian likelihood maximized over one noise variance per block, less the
+/// constant every model shares (see the module's documentation).
+fn log_likelihood_term(runs: &[super::RunResidual]) -> f64 {
+    runs.iter()
+        .map(|run| {
+            let mean_square = (run.rms_residual * run.rms_residual).max(f64::MIN_POSITIVE);
+            run.points as f64 * mean_square.ln()
+        })
+        .sum()
+}
+
+impl FitReport {
+    /// Akaike's and Schwarz's criteria `(AIC, BIC)` of a sliding or campaign fit,
+    /// `Σ_b n_b ln(RSS_b/n_b) + 2k` and `… + k ln n` over its (run, quantity)
+    /// blocks, `k` the fitted parameters, `n` the points of all blocks (the
+    /// numbers [`compare_fits`] ranks models by); `None` for a report without
+    /// per-run blocks (the closed-form fits).
+    pub fn information_criteria(&self) -> Option<(f64, f64)> {
+        if self.runs.is_empty() {
+            return None;
+        }
+        let k = self.summary.parameters as f64;
+        let points: usize = self.runs.iter().map(|r| r.points).sum();
+        let log_likelihood = log_likelihood_term(&self.runs);
+        Some((
+            log_likelihood + 2.0 * k,
+            log_likelihood + k * (points as f64).ln(),
+        ))
+    }
+}
+
 /// The scores of reports fitted to the same data (`reports[i]` with `models[i]`).
 fn compare(models: &[ModelSpec], reports: Vec<FitReport>) -> ModelComparison {
     let blocks = reports[0].runs.len();
@@ -107,19 +139,20 @@ fn compare(models: &[ModelSpec], reports: Vec<FitReport>) -> ModelComparison {
         .zip(&reports)
         .map(|(spec, report)| {
             let k = report.summary.parameters;
-            let (mut log_likelihood, mut chi_squared) = (0.0, 0.0);
+            let mut chi_squared = 0.0;
             for (b, run) in report.runs.iter().enumerate() {
-                let n = run.points as f64;
                 let mean_square = (run.rms_residual * run.rms_residual).max(f64::MIN_POSITIVE);
-                log_likelihood += n * mean_square.ln();
-                chi_squared += n * mean_square / floor[b];
+                chi_squared += run.points as f64 * mean_square / floor[b];
             }
+            let (aic, bic) = report
+                .information_criteria()
+                .unwrap_or((2.0 * k as f64, k as f64 * (points as f64).ln()));
             ModelScore {
                 model: spec.name().into(),
                 estimates: report.estimates.clone(),
                 chi_squared,
-                aic: log_likelihood + 2.0 * k as f64,
-                bic: log_likelihood + k as f64 * (points as f64).ln(),
+                aic,
+                bic,
                 delta_aic: 0.0,
                 akaike_weight: 0.0,
                 parameters: k,
@@ -208,5 +241,26 @@ mod tests {
         let c = compare(&models, vec![report(&[1e-6], 3), report(&[1e-6], 2)]);
         assert_eq!(c.preferred, "circular");
         assert!((c.scores[0].delta_aic - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_report_alone_has_the_criteria_of_its_score() {
+        // two blocks of 20 points, rms 1 µm and 2 µm, 2 parameters
+        let alone = report(&[1e-6, 2e-6], 2);
+        let (aic, bic) = alone
+            .information_criteria()
+            .expect("a model fit has blocks");
+        let expected = 20.0 * (1e-12f64).ln() + 20.0 * (4e-12f64).ln();
+        assert!((aic - (expected + 4.0)).abs() < 1e-9);
+        assert!((bic - (expected + 2.0 * 40f64.ln())).abs() < 1e-9);
+        let c = compare(
+            &[ModelSpec::default(), ModelSpec::Circular],
+            vec![alone.clone(), report(&[2e-6, 2e-6], 2)],
+        );
+        assert_eq!((c.scores[0].aic, c.scores[0].bic), (aic, bic));
+        // a closed-form fit has no blocks
+        let mut closed = alone;
+        closed.runs.clear();
+        assert_eq!(closed.information_criteria(), None);
     }
 }

@@ -9,7 +9,7 @@ use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationRe
 use nalgebra::storage::Owned;
 use nalgebra::{DMatrix, DVector, Dyn};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
 
 use super::FitError;
@@ -356,7 +356,7 @@ pub(crate) fn covariance_at<P: Residuals + ?Sized>(
 }
 
 /// One fitted or derived quantity with its uncertainty.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
     /// Which quantity.
     pub parameter: super::Parameter,
@@ -480,7 +480,7 @@ impl<'a> EstimateSet<'a> {
 }
 
 /// Summary statistics of a fit.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FitSummary {
     /// Coefficient of determination `1 − SSR/SST` of the fitted series.
     pub r_squared: f64,
@@ -536,7 +536,7 @@ impl Solution {
 }
 
 /// One row of a residual series.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ResidualRow {
     /// Run (file) the point belongs to.
     pub run: String,

@@ -22,7 +22,7 @@ mod transient;
 use std::collections::BTreeMap;
 
 use serde::ser::{SerializeMap, Serializer};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::data::{require_points, DataError, Series};
@@ -86,7 +86,7 @@ pub enum FitError {
 }
 
 /// A value of a report's extra fields.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Extra {
     /// A number (SI).
@@ -223,7 +223,7 @@ pub struct FitDetails {
 }
 
 /// The part of one series a fit used.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DataWindow {
     /// The series (its file or run name).
     pub run: String,

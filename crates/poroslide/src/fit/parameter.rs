@@ -1,10 +1,10 @@
 //! The quantities a fit estimates, named once: their display name, the stem and
 //! unit suffix of their JSON/CSV keys, and their SI unit.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A fitted or derived quantity of a fit report (see [`super::FitReport::estimate`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum Parameter {

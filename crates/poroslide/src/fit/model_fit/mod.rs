@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::core::{r_squared, rms, solve, EstimateSet, FitSummary, ResidualRow, Residuals};
 use super::{
@@ -215,7 +215,7 @@ impl InterfacialFit {
 }
 
 /// Residual summary of one (run, quantity) block.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunResidual {
     /// Run label.
     pub run: String,
