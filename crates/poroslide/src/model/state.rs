@@ -42,8 +42,10 @@ pub struct ContactState {
     /// Angle where the edge criterion binds, radians (π, the trailing edge, for a
     /// circle); `None` where the solve does not locate it.
     pub binding_angle: Option<f64>,
-    /// Slope `dM/dζ` of the SI model's admissibility margin at its root; `None` for
-    /// other models and where it was not estimated.
+    /// Slope `dM/dζ` of the SI model's admissibility margin at its root, `M` the
+    /// edge margin of every model ([`crate::physics::edge::band_margin`] minimized over
+    /// the band and the scope); `None` for other models (no single shape parameter)
+    /// and where it was not estimated.
     pub margin_slope: Option<f64>,
     /// The SI shape lies on an admissible range of ζ not connected to the circle (a
     /// second, poorly converged branch: docs/validation.md); false for other models.
@@ -55,8 +57,12 @@ pub struct ContactState {
     /// Where the contact line leaves the footprint, degrees (90 for the SI's
     /// ellipse, 180 for a circle).
     pub detachment_angle_deg: f64,
-    /// Smallest rescaled band margin of the free line's dense check of the whole
-    /// contour (MODEL.md §10); `None` for other models.
+    /// The edge margin of the state's line, the same `M` as the SI model's
+    /// ([`crate::physics::edge::band_margin`] minimized over the band and the scope),
+    /// as the free line's dense check of the whole contour evaluates it (MODEL.md §10;
+    /// ≥ 0 within the check's tolerance, the pinned offset above zero); `None` for the
+    /// other models (the SI shape's margin vanishes at a root below the circle by
+    /// construction; its slope there is `margin_slope`).
     pub dense_margin: Option<f64>,
     /// `ā̇ = dā/dt̄` (0 in steady state).
     pub abar_dot: f64,

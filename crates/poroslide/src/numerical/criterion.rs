@@ -1,14 +1,19 @@
-//! The edge criterion of MODEL.md §7 item 3: the depth-normalized admissibility
-//! margin `M(ζ)` along rays of the contour (whole contour or axis), its local and
-//! verified minima.
+//! The edge criterion of MODEL.md §7 item 3 on the SI shape: the admissibility
+//! margin `M(ζ)`, the minimum of the rescaled band stress of [`band_margin`] (the
+//! free line's margin too) along rays of the contour (whole contour or axis), its
+//! local and verified minima.
 
 use super::*;
+use crate::numerics::{poly, poly_and_slope};
+use crate::physics::edge::band_margin;
 
 impl NumericalModel {
     // ---------------------------- margin ---------------------------------
 
-    /// Minimum over the band of the depth-normalized stress along one ray.
-    /// `cos_n`: `cos nθ` for n = 0..N, `buf`: scratch of length ≥ N + 1.
+    /// The ray's margin: the minimum over the band `0 ≤ d ≤ min(w̄/ā, ρ̄)` of the
+    /// rescaled stress `μ(d)` of [`band_margin`] (MODEL.md §7 item 3), to the
+    /// tolerance of a Brent search along the band where its minimum is interior.
+    /// `cos_n`: `cos nθ` for n = 0..N, `buf`: scratch of length ≥ max(N + 1, 4).
     pub(super) fn ray_min(
         &self,
         d: &ShapeData,
@@ -18,7 +23,7 @@ impl NumericalModel {
         buf: &mut [f64],
     ) -> f64 {
         let n1 = d.alpha.len();
-        let (sin_t, cos_t) = theta.sin_cos();
+        let cos_t = theta.cos();
         let rho = contact_radius(d.zeta, theta);
         let q = &mut buf[..n1.max(4)];
         q.iter_mut().for_each(|v| *v = 0.0);
@@ -38,60 +43,32 @@ impl NumericalModel {
                 }
             }
         }
-        let _ = sin_t;
         q[0] += 2.0 * mp.b + 1.0;
         q[1] += mp.a * cos_t;
         q[2] -= 2.0 * mp.b + 1.0;
         q[3] -= mp.a * cos_t;
-        let horner = |r: f64| {
-            let (mut p, mut dp) = (0.0, 0.0);
-            for &c in q.iter().rev() {
-                dp = dp * r + p;
-                p = p * r + c;
-            }
-            (p, dp)
-        };
-        let c0 = (1.0 - rho * rho).max(0.0);
+        // Deflate in place, q(r) = (r − ρ̄) Q(r) + q(ρ̄): afterwards q[0] = q(ρ̄) and
+        // q[1..] holds Q, whose values give μ without cancellation at small depths.
+        for i in (0..q.len() - 1).rev() {
+            q[i] += rho * q[i + 1];
+        }
+        let quotient = &q[1..];
+        // The contour end (d = 0: Q(ρ̄) = q'(ρ̄)) and the band's inner end, with the
+        // slope dμ/dd = (−q'(ρ̄ − d) − μ)/(1 − ρ̄ + d), q'(r) = Q(r) + (r − ρ̄) Q'(r).
+        let at_contour = band_margin(rho, 0.0, poly(quotient, rho));
         let depth = mp.depth.min(rho);
-        // Edge and band-end values together (independent Horner chains).
-        let r_in = rho - depth;
-        let (mut pe, mut dpe, mut pd, mut dpd) = (0.0, 0.0, 0.0, 0.0);
-        for &c in q.iter().rev() {
-            dpe = dpe * rho + pe;
-            pe = pe * rho + c;
-            dpd = dpd * r_in + pd;
-            pd = pd * r_in + c;
-        }
-        let (q_edge, dq_edge) = (pe, dpe);
         if depth <= 0.0 {
-            // Zero band: the criterion is the inward gradient at the edge
-            // (front) or the positive edge value (rear).
-            return if c0 > 0.0 { f64::INFINITY } else { -dq_edge };
+            return at_contour;
         }
-        let f = |dd: f64| {
-            let (p, dp) = horner(rho - dd);
-            let h = (p - q_edge) / dd;
-            (
-                c0 / dd + h,
-                (-dp * dd - (p - q_edge)) / (dd * dd) - c0 / (dd * dd),
-            )
-        };
-        let (f_d, fp_d) = {
-            let (p, dp, dd) = (pd, dpd, depth);
-            (
-                c0 / dd + (p - q_edge) / dd,
-                (-dp * dd - (p - q_edge)) / (dd * dd) - c0 / (dd * dd),
-            )
-        };
-        let mut best = f_d;
-        if c0 <= 1e-14 {
-            best = best.min(-dq_edge);
-        }
-        if fp_d > 0.0 {
-            // Interior minimum: golden/parabolic search on (0, D].
-            let g = |dd: f64| f(dd).0;
-            let (_, fmin) = brent_min(g, depth * 1e-9, depth, 1e-10 * depth, 60);
-            best = best.min(fmin);
+        let (q_in, dq_in) = poly_and_slope(quotient, rho - depth);
+        let at_end = band_margin(rho, depth, q_in);
+        let slope_at_end = (depth * dq_in - q_in - at_end) / (1.0 - rho + depth);
+        let mut best = at_end.min(at_contour);
+        if slope_at_end > 0.0 {
+            // Interior minimum: golden/parabolic search on [0, D].
+            let mu = |dd: f64| band_margin(rho, dd, poly(quotient, rho - dd));
+            let (_, interior) = brent_min(mu, 0.0, depth, 1e-10 * depth, 60);
+            best = best.min(interior);
         }
         best
     }

@@ -16,11 +16,12 @@
 //! Along each ray the reduced stress `m = σ̄/ā² = āPe0 g_adv + āā̇ g_ind + (1 − r̄²)`
 //! is a polynomial in `r̄`. On the front half it vanishes *on* the contour, so the
 //! plain minimum of `m` over the band would be `≤ 0` for every `ζ`. The margin
-//! used for the root solve is therefore the depth-normalized stress
-//! `M(ζ) = min_{θ, 0<d≤w̄/ā} m(ρ̄ − d, θ)/d`, which has the same sign as `m`
-//! (so the same admissible set) and tends to the inward stress gradient as
-//! `d → 0`. The contour value of `m` is taken as its exact value `1 − ρ̄²`
-//! (the least-squares residual on the contour is discarded).
+//! used for the root solve is therefore the stress rescaled by the footprint's
+//! local depth, `M(ζ) = min_{θ, 0≤d≤w̄/ā} m(ρ̄ − d, θ)/(1 − ρ̄ + d)`
+//! ([`crate::physics::edge::band_margin`], the free line's margin too), which has
+//! the same sign as `m` (so the same admissible set) and tends to the inward stress
+//! gradient at the footprint's edge. The contour value of `m` is taken as its exact
+//! value `1 − ρ̄²` (the least-squares residual on the contour is discarded).
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas
 

@@ -38,9 +38,9 @@ impl NumericalModel {
     }
 }
 
-/// The edge criterion's margin at one shape (MODEL.md §7 item 3): the
-/// depth-normalized minimum `M` of the contact stress over the edge band (≥ 0:
-/// admissible) and where it is reached.
+/// The edge criterion's margin at one shape (MODEL.md §7 item 3): the minimum `M`
+/// over the edge band and the scope of the rescaled contact stress
+/// ([`crate::physics::edge::band_margin`], ≥ 0: admissible) and where it is reached.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct EdgeMargin {
     /// The shape's rear semi-axis ratio ζ.

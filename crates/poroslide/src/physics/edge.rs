@@ -1,7 +1,8 @@
 //! The edge criterion of MODEL.md §7 item 3, one type for every shape solver (the SI
 //! shape of §7, the free line of §10): the band `w̄` in which the contact may not
-//! sustain suction, where along the line it is checked, one validation, and the
-//! band's depth along a ray.
+//! sustain suction, where along the line it is checked, one validation, the band's
+//! depth along a ray, and the one margin both solvers find the root of or check
+//! ([`band_margin`]).
 
 use std::str::FromStr;
 
@@ -102,6 +103,50 @@ impl EdgeCriterion {
     }
 }
 
+/// The edge margin at one point of the band (MODEL.md §7 item 3, §10): the contact
+/// stress rescaled by the footprint's local depth,
+///
+/// `μ(d) = σ̄(ρ̄ − d, θ) / (ā² (1 − ρ̄ + d))`, `0 ≤ d ≤ min(w̄/ā, ρ̄)`,
+///
+/// written, with `m = σ̄/ā² = (1 − ρ̄²) + q(r̄) − q(ρ̄)` the reduced stress along the
+/// ray (`q` the series part, the contour value of `m` taken as its exact value
+/// `1 − ρ̄²`), through the quotient `Q = (q(ρ̄) − q(ρ̄ − d))/d` (`Q = q'(ρ̄)` at
+/// `d = 0`), which has no cancellation at small depths:
+///
+/// `μ = ((1 − ρ̄²) − d Q) / (1 − ρ̄ + d)`, and `μ = −Q` where `1 − ρ̄ + d = 0`
+/// (`ρ̄ = 1`, `d = 0`: the inward stress gradient at the footprint's edge, the limit of
+/// `μ` there).
+///
+/// The margin of a ray is the minimum of `μ` over the band, that of a contact line
+/// the minimum over the criterion's scope; `≥ 0` is admissible. The divisor is
+/// positive on the whole band, so `μ` has the sign of `σ̄` and its zero set (the
+/// admissibility boundary) is that of the stress itself. Why this rescaling, the
+/// same for the SI shape and the free line:
+/// - it is bounded and continuous on the closed band for every `ρ̄ ∈ (0, 1]`: at
+///   `ρ̄ = 1` it tends to the edge's inward stress gradient, and where the line lies
+///   inside the footprint (`ρ̄ < 1`) its value at the contour is `1 + ρ̄`, the strain's
+///   (a stress divided by the depth `d` instead diverges there, so its band minimum
+///   changes character where the line leaves the footprint, and a minimizer along
+///   the band must start off the contour);
+/// - the weight `1/(1 − r̄)` belongs to the point `r̄`, not to the ray's edge, so
+///   margins of rays with and without their edge on the footprint compare on one
+///   scale (the strain part of `m` is `(1 − r̄)(1 + r̄)`: `μ` of an unloaded contact is
+///   `1 + r̄ ∈ [1, 2]`), which keeps the contour's minimum and the root's slope
+///   `dM/dζ` of order one;
+/// - it costs one division per band point, nothing over the stress itself.
+///
+/// `rho` is `ρ̄(θ)` (units of `a`, `0 < ρ̄ ≤ 1`), `depth` the band depth `d` (units of
+/// `a`), `quotient` the `Q` above (dimensionless, units of the reduced stress per `a`).
+pub fn band_margin(rho: f64, depth: f64, quotient: f64) -> f64 {
+    let eps = 1.0 - rho;
+    let den = eps + depth;
+    if den <= 0.0 {
+        -quotient
+    } else {
+        (eps * (1.0 + rho) - depth * quotient) / den
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,6 +177,39 @@ mod tests {
             EdgeCriterion::new(0.02, EdgeScope::Contour).depth(0.5),
             0.04
         );
+    }
+
+    /// The margin of a stress known in closed form, `q(r̄) = k r̄ − r̄²`, so
+    /// `m(r̄) = (1 − r̄²) + k (r̄ − ρ̄)` along a ray through `ρ̄` (`Q` computed here from
+    /// `q` directly): `μ = m(ρ̄ − d)/(1 − ρ̄ + d)`, and at the footprint's edge
+    /// `μ(0) = −q'(1)`, the limit of `m(1 − d)/d`.
+    #[test]
+    fn the_margin_is_the_stress_over_the_local_depth() {
+        let k = 0.7;
+        let q = |r: f64| k * r - r * r;
+        for (rho, depth) in [(1.0, 0.02), (0.93, 0.02), (0.93, 0.0), (0.5, 0.3)] {
+            let r: f64 = rho - depth;
+            let quotient = if depth > 0.0 {
+                (q(rho) - q(r)) / depth
+            } else {
+                k - 2.0 * rho
+            };
+            let m = (1.0 - rho * rho) + q(r) - q(rho);
+            let expected = m / (1.0 - r);
+            let mu = band_margin(rho, depth, quotient);
+            assert!(
+                (mu - expected).abs() <= 1e-14,
+                "{rho} {depth}: {mu} {expected}"
+            );
+        }
+        // ρ̄ = 1, d = 0: the inward gradient −q'(1), the limit of m(1 − d)/d.
+        assert_eq!(band_margin(1.0, 0.0, k - 2.0), 2.0 - k);
+        let d = 1e-7;
+        let limit = (q(1.0 - d) - q(1.0)) / d;
+        assert!((band_margin(1.0, 0.0, k - 2.0) - limit).abs() < 1e-6);
+        // An unloaded contact (k = 0, Q = d − 2ρ̄): μ = 1 + r̄.
+        let mu = band_margin(0.9, 0.1, 0.1 - 2.0 * 0.9);
+        assert!((mu - 1.8).abs() < 1e-15, "{mu}");
     }
 
     /// The criterion reads and writes the names users write.

@@ -1,15 +1,17 @@
 //! The edge margin along one ray of the contact: the rescaled band stress
-//! `μ = σ̄/(ā²(1 − r̄))` minimized over the band's depths (MODEL.md §10), one ray or
+//! `μ = σ̄/(ā²(1 − r̄))` of [`band_margin`] (the one margin of the SI shape and the
+//! free line, MODEL.md §7 item 3, §10) minimized over the band's depths, one ray or
 //! four at a time, its gradient in the line's nodes, and the band sampling.
 
 use super::*;
+use crate::physics::edge::band_margin;
 
 /// The edge margin along the ray at angle `theta` of a line through `rho`: the
 /// minimum over the band `0 ≤ d ≤ D` of the rescaled stress
-/// `μ = σ̄ / (ā² (1 − r̄))`, `r̄ = ρ̄ − d` (MODEL.md §10: not degenerate at `ρ̄ = 1`,
-/// same sign as `σ̄`). The contour value of `σ̄/ā²` is its exact value `1 − ρ̄²`
-/// (the least-squares residual there is discarded), so on the footprint `μ` is the
-/// inward stress gradient at the edge. `samples ≥ 2` band points, then a parabolic
+/// `μ = σ̄ / (ā² (1 − r̄))`, `r̄ = ρ̄ − d` ([`band_margin`]: not degenerate at
+/// `ρ̄ = 1`, same sign as `σ̄`). The contour value of `σ̄/ā²` is its exact value
+/// `1 − ρ̄²` (the least-squares residual there is discarded), so on the footprint `μ`
+/// is the inward stress gradient at the edge. `samples ≥ 2` band points, then a parabolic
 /// refinement of an interior minimum when `refine`.
 pub(crate) fn ray_margin(
     rc: &RayCoefficients,
@@ -79,12 +81,10 @@ pub(crate) fn ray_margin_at_depth(
 ) -> f64 {
     let n1 = ray_quotient(rc, theta, rho, buf);
     let p = rc.p;
-    let eps = 1.0 - rho;
-    let edge = eps * (1.0 + rho);
     let d = d.clamp(0.0, p.depth.min(rho).max(0.0));
     let r = rho - d;
     let q = poly(&buf[..n1], r);
-    band_mu(eps, edge, d, q)
+    band_margin(rho, d, q)
 }
 
 /// The derivatives of [`ray_margin_at_depth`] (same ray, same fixed depth `d`) with
@@ -157,7 +157,7 @@ pub(crate) fn ray_margin_gradient(
             sn = rho * sn + rn;
             rn *= r;
         }
-        let mu = (eps * (1.0 + rho) - dc * qv) / den;
+        let mu = band_margin(rho, dc, qv);
         let (s_rho, s_r) = (slope_at(rho), slope_at(r));
         grad.d_rho = (-2.0 * rho - s_rho + s_r + mu) / den;
         let d_dc = (-s_r - mu) / den;
@@ -192,17 +192,6 @@ pub(crate) struct RayGradient {
     pub d_b: f64,
     /// `∂μ/∂D` (the band depth; nonzero only for a minimum at the band's end).
     pub d_depth: f64,
-}
-
-/// `μ` at band depth `d` from `Q(ρ − d)`: `(ε(1 + ρ) − d Q)/(ε + d)`, `ε = 1 − ρ`
-/// (`−Q` where `ε + d` vanishes, at `ρ̄ = 1` on the edge itself).
-pub(crate) fn band_mu(eps: f64, edge: f64, d: f64, q: f64) -> f64 {
-    let den = eps + d;
-    if den <= 0.0 {
-        -q
-    } else {
-        (edge - d * q) / den
-    }
 }
 
 /// [`ray_margin`] and the band depth `d` where the minimum is (∞ at the band's end).
@@ -450,10 +439,9 @@ pub(crate) fn band_select(
 ) -> (f64, f64) {
     let ns = qs.len();
     let eps = 1.0 - rho;
-    let edge = eps * (1.0 + rho);
     let d_of = |i: usize| band_depth(depth, ns, i);
     let q_at = |r: f64| poly(coef, r);
-    let mu_with = |d: f64, q: f64| band_mu(eps, edge, d, q);
+    let mu_with = |d: f64, q: f64| band_margin(rho, d, q);
     let mu = |d: f64| {
         if eps + d <= 0.0 {
             mu_with(d, q_at(rho))
