@@ -7,8 +7,7 @@
 use std::f64::consts::PI;
 
 use poroslide::{
-    free::FreeModel, free::FreeState, model::ContactState, numerical::NumericalModel,
-    series::contact_radius,
+    free::FreeModel, model::ContactState, numerical::NumericalModel, series::contact_radius,
 };
 
 use crate::plot::{ramp, Figure, Legend, Mark, Panel, PanelKind, Series, PALETTE};
@@ -19,7 +18,7 @@ use crate::{Made, Quality};
 pub struct ModelPair {
     pub pe0: f64,
     pub si: Option<ContactState>,
-    pub free: Option<FreeState>,
+    pub free: Option<ContactState>,
 }
 
 /// Steady states of both models along `pe0` (ascending), each model warm-started
@@ -34,7 +33,7 @@ pub fn sweep_both(
     let mut pairs = Vec::with_capacity(pe0.len());
     let mut failures = Vec::new();
     let mut si_prev: Option<ContactState> = None;
-    let mut free_prev: Option<FreeState> = None;
+    let mut free_prev: Option<ContactState> = None;
     for &p in pe0 {
         let s = si
             .steady_from(p, si_prev.as_ref())
@@ -106,7 +105,7 @@ pub fn comparison_panels(pairs: &[ModelPair]) -> Vec<PanelKind> {
             .map(|p| p.si.as_ref().filter(|s| !s.disconnected_branch).and_then(f))
             .collect()
     };
-    let fr = |f: &dyn Fn(&FreeState) -> Option<f64>| -> Vec<Option<f64>> {
+    let fr = |f: &dyn Fn(&ContactState) -> Option<f64>| -> Vec<Option<f64>> {
         pairs.iter().map(|p| p.free.as_ref().and_then(f)).collect()
     };
     let disconnected: Vec<&ContactState> = pairs
@@ -206,7 +205,7 @@ pub fn contour_panel(pairs: &[&ModelPair]) -> Panel {
     for (i, p) in pairs.iter().enumerate() {
         let color = ramp(i, pairs.len());
         if let Some(f) = &p.free {
-            let (x, y) = xy(&|t| f.abar * f.line.radius(t.abs()));
+            let (x, y) = xy(&|t| f.abar * f.rho(t.abs()));
             panel
                 .series
                 .push(Series::line(x, y, color).label(format!("Pe0 = {}", p.pe0)));

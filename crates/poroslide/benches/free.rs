@@ -5,7 +5,7 @@
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 use poroslide::{
     dynamics::transient::evolve, dynamics::transient::IntegratorConfig, free::FreeModel,
-    free::FreeState, model::RateWorkspace, ContactModel, FreeConfig,
+    model::ContactState, model::RateWorkspace, ContactModel, FreeConfig,
 };
 
 fn benches(c: &mut Criterion) {
@@ -52,7 +52,7 @@ fn benches(c: &mut Criterion) {
     // into parallel chains of 25).
     g.bench_function("steady_sweep_200_pe1-20_warm", |b| {
         b.iter(|| {
-            let mut prev: Option<FreeState> = None;
+            let mut prev: Option<ContactState> = None;
             for i in 0..200 {
                 let p = 1.0 + 19.0 * i as f64 / 199.0;
                 prev = Some(m.steady_from(black_box(p), prev.as_ref()).unwrap());

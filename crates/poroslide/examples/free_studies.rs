@@ -10,7 +10,7 @@ use std::time::Instant;
 use clap::{Args, Parser, Subcommand};
 use poroslide::{
     dynamics::transient::evolve, dynamics::transient::IntegratorConfig,
-    dynamics::transient::TransientMethod, free::FreeModel, free::FreeState,
+    dynamics::transient::TransientMethod, free::FreeModel, free::FreeSolution, model::ContactState,
     numerical::NumericalModel, physics::approximate::approximate_radius_ratio, FreeConfig,
     NumericalConfig,
 };
@@ -235,15 +235,15 @@ fn convergence_table() {
             collocation_points: None,
         }
         .model();
-        let mut prev: Option<FreeState> = None;
+        let mut prev: Option<ContactState> = None;
         for pe in [3.0, 6.0, 10.0, 20.0] {
             let t = Instant::now();
             match m.steady_from(pe, prev.as_ref()) {
                 Ok(s) => {
                     println!(
                         "| free | {k} | {n} | {pe} | {:.6} | {:.5} | {:.6} | {:.2} | {:.1e} | {:.0?} |",
-                        s.abar, friction(&s), s.rear_radius_bar, s.detachment_angle.to_degrees(),
-                        s.dense_margin, t.elapsed()
+                        s.abar, friction(&s), s.rear_radius_bar, s.detachment_angle_deg,
+                        dense(&s), t.elapsed()
                     );
                     prev = Some(s);
                 }
@@ -254,8 +254,8 @@ fn convergence_table() {
         match m.rate(1.0, 12.4) {
             Ok(r) => println!(
                 "| free rate ā = 1 | {k} | {n} | 12.4 | ā̇ = {:.6} | {:.5} | {:.6} | {:.2} | {:.1e} | {:.0?} |",
-                r.abar_dot, friction(&r), r.rear_radius_bar, r.detachment_angle.to_degrees(),
-                r.dense_margin, t.elapsed()
+                r.abar_dot, friction(&r), r.rear_radius_bar, r.detachment_angle_deg,
+                dense(&r), t.elapsed()
             ),
             Err(e) => println!("| free rate ā = 1 | {k} | {n} | 12.4 | failed: {e} |"),
         }
@@ -383,7 +383,7 @@ fn transient_table() {
         t.elapsed() / 10
     );
     let t = Instant::now();
-    let mut prev: Option<FreeState> = None;
+    let mut prev: Option<ContactState> = None;
     for i in 0..200 {
         let p = 1.0 + 19.0 * i as f64 / 199.0;
         prev = Some(m.steady_from(p, prev.as_ref()).expect("steady"));
@@ -394,7 +394,7 @@ fn transient_table() {
 fn sweep_range(a: &SweepRange) {
     let m = a.resolution.model();
     let n = ((a.to - a.from) / a.step).round() as usize;
-    let mut prev: Option<FreeState> = None;
+    let mut prev: Option<ContactState> = None;
     let t = Instant::now();
     let mut fails = 0;
     for i in 0..=n {
@@ -408,8 +408,8 @@ fn sweep_range(a: &SweepRange) {
                         s.abar,
                         friction(&s),
                         s.rear_radius_bar,
-                        s.detachment_angle.to_degrees(),
-                        s.dense_margin,
+                        s.detachment_angle_deg,
+                        dense(&s),
                         s.evaluations,
                         t1.elapsed()
                     );
@@ -428,7 +428,7 @@ fn sweep_range(a: &SweepRange) {
         let r = m.steady(p);
         println!(
             "cold {p}: {:?} {:?}",
-            r.map(|s| (s.abar, s.dense_margin)),
+            r.map(|s| (s.abar, dense(&s))),
             t1.elapsed()
         );
     }
@@ -484,7 +484,7 @@ fn chebyshev_rate(pe: f64) {
     let m = default_model();
     let s = m.steady(pe).expect("steady state");
     let (lo, hi) = (s.abar - 0.02 * (1.0 - s.abar), 1.0);
-    let rate = |a: f64, h: &mut Option<FreeState>| {
+    let rate = |a: f64, h: &mut Option<ContactState>| {
         let r = m.rate_from(a, pe, h.as_ref()).expect("rate");
         let v = r.abar_dot;
         *h = Some(r);
@@ -521,10 +521,12 @@ fn chebyshev_rate(pe: f64) {
 fn rate_path_dependence() {
     let m = default_model();
     let pe = 12.4;
-    let show = |s: &FreeState| {
+    let show = |s: &ContactState| {
         format!(
             "{:.9} (c {:.3e} d {:.2e})",
-            s.abar_dot, s.offset, s.dense_margin
+            s.abar_dot,
+            solution(s).offset,
+            dense(s)
         )
     };
     for a in [0.88, 0.9, 0.93, 0.96, 0.99] {
@@ -651,13 +653,17 @@ fn pinned_coverage() {
     let m = default_model();
     // Reports a non-circular state whose offset the pinned iteration did not give
     // (offset-free, or by the fallback secant); counts it.
-    let report = |what: String, s: &FreeState, n: &mut usize| {
-        if !s.is_circle() && s.pinned_angle().is_none() {
+    let report = |what: String, s: &ContactState, n: &mut usize| {
+        if !s.is_circle() && solution(s).pinned_angle().is_none() {
             *n += 1;
-            println!("{what}: offset {:e} dense {:e}", s.offset, s.dense_margin);
+            println!(
+                "{what}: offset {:e} dense {:e}",
+                solution(s).offset,
+                dense(s)
+            );
         }
     };
-    let mut prev: Option<FreeState> = None;
+    let mut prev: Option<ContactState> = None;
     let t = Instant::now();
     let mut n = 0;
     for i in 0..=96 {
@@ -744,8 +750,8 @@ fn cold_rates_in_the_offset_jumps() {
             Ok(s) => println!(
                 "ā {a:.5}: rate {:.6} offset {:.3e} pinned {}",
                 s.abar_dot,
-                s.offset,
-                s.pinned_angle().is_some()
+                solution(&s).offset,
+                solution(&s).pinned_angle().is_some()
             ),
             Err(e) => {
                 failed += 1;
@@ -762,7 +768,7 @@ fn rate_scan(a: &RateScan) {
     let m = a.resolution.model();
     for &pe in &a.pe0 {
         let s = m.steady(pe).expect("steady state");
-        let mut prev: Option<FreeState> = None;
+        let mut prev: Option<ContactState> = None;
         for i in 0..=a.steps {
             let f = a.from + (a.to - a.from) * i as f64 / a.steps as f64;
             let abar = f * s.abar;
@@ -773,9 +779,9 @@ fn rate_scan(a: &RateScan) {
                     println!(
                         "ROW {pe} {f:.4} {abar:.6} {:.8e} {:.4e} {} {:.4} {:.5} {:.3}",
                         st.abar_dot,
-                        st.offset,
-                        st.pinned_angle().is_some() as u8,
-                        st.detachment_angle.to_degrees(),
+                        solution(&st).offset,
+                        solution(&st).pinned_angle().is_some() as u8,
+                        st.detachment_angle_deg,
                         st.rear_radius_bar / abar,
                         t.elapsed().as_secs_f64()
                     );
@@ -851,9 +857,19 @@ fn si_convergence_table() {
     }
 }
 
+/// The free solver's part of a state of the free-line model.
+fn solution(s: &ContactState) -> &FreeSolution {
+    s.free.as_ref().expect("a state of the free-line model")
+}
+
+/// The acceptance check's dense minimum of a state of the free-line model.
+fn dense(s: &ContactState) -> f64 {
+    s.dense_margin.expect("a state of the free-line model")
+}
+
 /// `Ft/F` of a free-line state of a full solve (only a rate solved for `ā̇` alone, an
 /// ODE right-hand side, leaves it out).
-fn friction(s: &FreeState) -> f64 {
+fn friction(s: &ContactState) -> f64 {
     s.friction_ratio
         .expect("a full solve computes the friction")
 }

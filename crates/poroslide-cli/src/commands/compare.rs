@@ -57,10 +57,10 @@ pub fn run(
                 si_friction_ratio: s.and_then(|s| s.friction_ratio),
                 si_disconnected_branch: s.map(|s| s.disconnected_branch),
                 free_abar: f.map(|f| f.abar),
-                free_rear_over_front: f.map(|f| f.rear_rho()),
+                free_rear_over_front: f.map(|f| f.zeta),
                 free_rear_radius_bar: f.map(|f| f.rear_radius_bar),
                 free_friction_ratio: f.and_then(|f| f.friction_ratio),
-                free_detachment_angle_deg: f.map(|f| f.detachment_angle.to_degrees()),
+                free_detachment_angle_deg: f.map(|f| f.detachment_angle_deg),
                 free_area_ratio: f.map(|f| f.area_ratio),
                 si_area_ratio: s.map(|s| s.area_ratio),
             }

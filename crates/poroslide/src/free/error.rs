@@ -31,6 +31,18 @@ pub enum FreeError {
         /// Why.
         failure: LineFailure,
     },
+    /// A state without the free solver's series ([`crate::model::ContactState::free`])
+    /// was handed to a free-line method that needs them (a state of another model).
+    #[error(
+        "the state at Pe0 = {pe0}, ā = {abar} carries no free-line solution (series \
+         coefficients): it is not a state of the free-line model"
+    )]
+    NoSolution {
+        /// Péclet number of the state.
+        pe0: f64,
+        /// Reduced radius of the state.
+        abar: f64,
+    },
     /// No strategy reached an admissible line (a bug: please report Pe0 and ā).
     #[error(
         "free contact line not found at Pe0 = {pe0}, {}; tried {} (please report)",

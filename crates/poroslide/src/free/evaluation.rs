@@ -120,6 +120,10 @@ impl FreeModel {
         })
     }
 
+    /// The state of an evaluated line, with the dense margin of its acceptance check
+    /// (MODEL.md §10 on the whole contour) and its friction where `with_friction`
+    /// (the dissipation integral, skipped for an ODE right-hand side); the offset and
+    /// the warm-start data are the caller's to fill.
     pub(super) fn state_of(
         &self,
         prob: Problem,
@@ -127,33 +131,40 @@ impl FreeModel {
         (iterations, evaluations): (usize, usize),
         dense_margin: f64,
         with_friction: bool,
-    ) -> FreeState {
+    ) -> ContactState {
         let pe0 = prob.pe0();
         let dissipation = with_friction.then(|| self.kernels.dissipation(&e.line, &e.shape.alpha));
         let area_ratio = derived::area_ratio(e.abar, e.shape.area);
         let friction = dissipation.map(|i| derived::friction_ratio(area_ratio, i, pe0, e.abar));
-        FreeState {
+        ContactState {
             pe0,
             abar: e.abar,
-            abar_dot: e.abar_dot,
+            zeta: e.line.radius(PI),
             friction_ratio: friction,
             dissipation_integral: dissipation,
             area_ratio,
             lift: derived::lift(e.abar, pe0, e.shape.lift),
             elastic_load: derived::elastic_load(e.abar, e.shape.elastic),
+            evaluations,
+            binding_angle: None,
+            margin_slope: None,
+            disconnected_branch: false,
             front_radius_bar: e.abar * e.line.radius(0.0),
             rear_radius_bar: e.abar * e.line.radius(PI),
-            detachment_angle: e.line.detachment_angle(),
-            line: e.line.clone(),
-            alpha: e.shape.alpha.clone(),
-            beta: e.shape.beta.clone(),
-            offset: 0.0,
-            dense_margin,
-            iterations,
-            evaluations,
-            jacobian: None,
-            pin: None,
-            line_evaluation: e.kept(),
+            detachment_angle_deg: e.line.detachment_angle().to_degrees(),
+            dense_margin: Some(dense_margin),
+            abar_dot: e.abar_dot,
+            line: (!e.line.is_circle()).then(|| e.line.clone()),
+            free: Some(FreeSolution {
+                alpha: e.shape.alpha.clone(),
+                beta: e.shape.beta.clone(),
+                offset: 0.0,
+                iterations,
+                warm: WarmStart {
+                    line_evaluation: e.kept(),
+                    ..WarmStart::default()
+                },
+            }),
         }
     }
 }

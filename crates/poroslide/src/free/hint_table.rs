@@ -4,7 +4,8 @@
 
 use std::fmt::Write as _;
 
-use super::{Attempt, FreeError, FreeModel, FreeState, Mode, Problem, Strategy};
+use super::{line_of, Attempt, FreeError, FreeModel, Mode, Problem, Strategy};
+use crate::model::ContactState;
 
 impl FreeModel {
     /// The source text of `hints.rs`: steady states at Pe0 = 1.5, 2, …, 25 along a
@@ -30,7 +31,7 @@ impl FreeModel {
         );
         let at = |p: f64| Problem::Steady { pe0: p };
         let start = self.near_circle_guess(1.0, 0.0, 1.2);
-        let mut prev: FreeState = self
+        let mut prev: ContactState = self
             .continuation(at, 1.2, 1.25, start, 1.0, Mode::FULL)
             .map_err(|failure| FreeError::NotFound {
                 pe0: 1.25,
@@ -44,22 +45,21 @@ impl FreeModel {
             let pe = 1.25 + 0.25 * i as f64;
             let s = self.steady_from(pe, Some(&prev))?;
             if i % 2 == 1 {
-                let arc: Vec<String> = s
-                    .line
-                    .arc_values()
-                    .iter()
-                    .map(|v| format!("{v:?}"))
-                    .collect();
+                let line = line_of(&s);
+                let arc: Vec<String> = line.arc_values().iter().map(|v| format!("{v:?}")).collect();
                 // (a state without a pinned angle would be a hint without its pin;
                 // every state of the default chain has one)
-                let pin = s.pin.map_or("0".to_string(), |p| p.to_string());
+                let solution = s.free.as_ref();
+                let pin = solution
+                    .and_then(|f| f.pinned_angle())
+                    .map_or("0".to_string(), |p| p.to_string());
                 writeln!(
                     out,
                     "    ({pe:?}, {:?}, {:?}, [{}], {:?}, {pin}),",
                     s.abar,
-                    s.detachment_angle,
+                    line.detachment_angle(),
                     arc.join(", "),
-                    s.offset,
+                    solution.map_or(0.0, |f| f.offset),
                 )
                 .expect("writing to a string");
             }

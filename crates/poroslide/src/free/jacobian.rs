@@ -182,9 +182,7 @@ mod tests {
                 },
             ),
         ] {
-            let e = m
-                .evaluate(prob, state.line.clone(), Some(state.abar))
-                .unwrap();
+            let e = m.evaluate(prob, line_of(state), Some(state.abar)).unwrap();
             let tg = (
                 e.factor.as_ref().unwrap().tangent(),
                 m.kernels
@@ -192,7 +190,7 @@ mod tests {
             );
             for joint in [false, true] {
                 let mut buf = Vec::new();
-                let c = state.offset;
+                let c = state.free.as_ref().unwrap().offset;
                 let depths = m.residuals_and_depths(&e, c, joint, &mut buf).1;
                 let jm = m
                     .node_jacobian(prob, &e, joint, &depths, &tg, None)

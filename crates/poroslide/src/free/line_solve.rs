@@ -262,7 +262,7 @@ impl FreeModel {
         start: ContourLine,
         abar: f64,
         mode: Mode,
-    ) -> Result<FreeState, LineFailure> {
+    ) -> Result<ContactState, LineFailure> {
         let mut cur = self.solve_line(prob_at(l0), start, Some(abar), None, None, None)?;
         let mut lc = l0;
         let mut prev: Option<(f64, ContourLine)> = None;
@@ -330,14 +330,22 @@ impl FreeModel {
         prob: Problem,
         mut s: Solution,
         mode: Mode,
-    ) -> Result<FreeState, LineFailure> {
+    ) -> Result<ContactState, LineFailure> {
         let m = self.check(&mut s)?;
         let counts = (s.iterations, s.evaluations);
-        let mut st = self.state_of(prob, &s.eval, counts, m, mode.derived);
-        st.offset = s.offset;
-        st.jacobian = s.jac.map(Arc::new);
-        st.pin = s.pin;
-        Ok(st)
+        let state = self.state_of(prob, &s.eval, counts, m, mode.derived);
+        Ok(ContactState {
+            free: state.free.map(|solution| FreeSolution {
+                offset: s.offset,
+                warm: WarmStart {
+                    jacobian: s.jac.map(Arc::new),
+                    pin: s.pin,
+                    ..solution.warm
+                },
+                ..solution
+            }),
+            ..state
+        })
     }
 
     /// The whole-contour acceptance check of a candidate (MODEL.md §10): admissible

@@ -54,12 +54,13 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::PI;
 use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use crate::model::ContactState;
 use crate::numerics::{brent_min, LsStep};
 use crate::physics::circular::{circular_friction_ratio, indentation_rate};
 use crate::physics::derived;
@@ -227,37 +228,15 @@ impl FreeConfig {
     }
 }
 
-/// A steady (`ā̇ = 0`) or instantaneous state of the free-line model.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FreeState {
-    /// Péclet number on `a0`.
-    pub pe0: f64,
-    /// Reduced footprint radius `ā = a/a0` (`a² = 2Rδ`).
-    pub abar: f64,
-    /// `dā/dt̄` (0 in steady state).
-    pub abar_dot: f64,
-    /// `Ft/F` (P28 over the actual contact); `None` for a rate solved for `ā̇` only
-    /// (an ODE right-hand side, which skips the dissipation integral).
-    pub friction_ratio: Option<f64>,
-    /// Dissipation integral `I` (P27); `None` where `friction_ratio` is.
-    pub dissipation_integral: Option<f64>,
-    /// `A/A0 = ā² Ā/π`.
-    pub area_ratio: f64,
-    /// `F̄_lift = ā⁵ Pe0 L` (units of `2F/π`).
-    pub lift: f64,
-    /// `F̄_el = ā⁴ E` (units of `2F/π`).
-    pub elastic_load: f64,
-    /// Front radius along the sliding axis, `ā ρ̄(0)` (units of `a0`).
-    pub front_radius_bar: f64,
-    /// Rear radius along the sliding axis, `ā ρ̄(π)` (units of `a0`).
-    pub rear_radius_bar: f64,
-    /// Where the line leaves the footprint (radians; π for a circle).
-    pub detachment_angle: f64,
-    /// The contact line.
-    pub line: ContourLine,
-    /// Series coefficients `α_n` of `g_adv`.
+/// What the free-line solver adds to the [`ContactState`] it returns (MODEL.md §10),
+/// held in [`ContactState::free`]: the series of the line, the offset the
+/// discretization needed, the iterations, and the data a warm start from the state
+/// reuses. Equality ignores the warm-start data (the answer does not depend on it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeSolution {
+    /// Series coefficients `α_n` of `g_adv` (`n = 0..=N`; zero for a circle).
     pub alpha: Vec<f64>,
-    /// Series coefficients `β_n` of `g_ind`.
+    /// Series coefficients `β_n` of `g_ind` (`n = 0..=N`; zero for a circle).
     pub beta: Vec<f64>,
     /// The uniform offset `c ≥ 0` of the margins at the fit points that makes the line
     /// admissible between them (0 for a circle): the slack the discretization needs,
@@ -265,44 +244,22 @@ pub struct FreeState {
     /// 1e-5 (0 where the offset-free line already has that margin), so that it does
     /// not depend on the path (warm start or cold) that reached the state.
     pub offset: f64,
-    /// Smallest rescaled band margin `μ` found by the dense acceptance check of the
-    /// whole contour (≥ −`check_tolerance`; `2(ā⁻⁴ − āPe0)` for a circle).
-    pub dense_margin: f64,
     /// Newton iterations used (0 for an exact circle).
     pub iterations: usize,
-    /// Line evaluations (series solves) used.
-    pub evaluations: usize,
-    /// The solver's last Jacobian at this line: a warm start from this state starts
-    /// its iteration with it (the answer does not depend on it: convergence is
-    /// confirmed on a Jacobian computed at the final line).
-    #[serde(skip)]
-    pub(crate) jacobian: Option<Arc<DMatrix<f64>>>,
-    /// The dense check's angle number whose margin pinned the offset (a warm start
-    /// from this state pins the same one first; the answer does not depend on it).
-    #[serde(skip)]
-    pub(crate) pin: Option<usize>,
-    /// The state's line evaluated (series, integrals and their factorization), which a
-    /// warm start from the state would otherwise recompute bit for bit: its first
-    /// iterate is this line at the new problem, and only the force balance changes.
-    #[serde(skip)]
-    pub(crate) line_evaluation: Option<LineEvaluation>,
+    /// What a warm start from the state reuses.
+    pub(crate) warm: WarmStart,
 }
 
-/// A line's evaluation kept in a [`FreeState`]: data of the line alone (the same bits
-/// as evaluating it again), so states compare equal whatever they hold here.
-#[derive(Debug, Clone)]
-pub(crate) struct LineEvaluation(Arc<(LineShape, Arc<LsFactor>)>);
-
-impl PartialEq for LineEvaluation {
-    fn eq(&self, _other: &Self) -> bool {
-        true
-    }
-}
-
-impl FreeState {
-    /// Whether the contact is the exact circle.
-    pub fn is_circle(&self) -> bool {
-        self.line.is_circle()
+impl FreeSolution {
+    /// The solution of an exact circle: `N + 1` zero coefficients of each series.
+    fn circle(harmonics: usize) -> Self {
+        FreeSolution {
+            alpha: vec![0.0; harmonics + 1],
+            beta: vec![0.0; harmonics + 1],
+            offset: 0.0,
+            iterations: 0,
+            warm: WarmStart::default(),
+        }
     }
 
     /// The number of the dense check's angle whose margin fixed the offset (the
@@ -311,24 +268,41 @@ impl FreeState {
     /// the offset answered. Angles are numbered along the dense check of
     /// [`FreeModel::dense_margin`], from θ = 0.
     pub fn pinned_angle(&self) -> Option<usize> {
-        self.pin
+        self.warm.pin
     }
+}
 
-    /// `ρ̄(π)`: the rear radius in units of `a` (the SI's ζ for an SI line).
-    pub fn rear_rho(&self) -> f64 {
-        self.line.radius(PI)
-    }
+/// The solver's data a warm start from a state starts with; the answer does not
+/// depend on it (convergence is confirmed on a Jacobian computed at the final line),
+/// so states compare equal whatever they hold here.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct WarmStart {
+    /// The solver's last Jacobian at this line: a warm start starts its iteration
+    /// with it.
+    pub(crate) jacobian: Option<Arc<DMatrix<f64>>>,
+    /// The dense check's angle number whose margin pinned the offset (a warm start
+    /// pins the same one first).
+    pub(crate) pin: Option<usize>,
+    /// The state's line evaluated (series, integrals and their factorization), which a
+    /// warm start would otherwise recompute bit for bit: its first iterate is this
+    /// line at the new problem, and only the force balance changes.
+    pub(crate) line_evaluation: Option<LineEvaluation>,
+}
 
-    /// The line sampled at `n ≥ 2` angles on `[0°, 180°]`: `(θ in degrees, ρ̄)`.
-    pub fn contour(&self, n: usize) -> (Vec<f64>, Vec<f64>) {
-        let n = n.max(2);
-        (0..n)
-            .map(|i| {
-                let t = PI * i as f64 / (n - 1) as f64;
-                (t.to_degrees(), self.line.radius(t))
-            })
-            .unzip()
+impl PartialEq for WarmStart {
+    fn eq(&self, _other: &Self) -> bool {
+        true
     }
+}
+
+/// A line's evaluation kept in a state's [`WarmStart`]: data of the line alone (the
+/// same bits as evaluating it again).
+#[derive(Debug, Clone)]
+pub(crate) struct LineEvaluation(Arc<(LineShape, Arc<LsFactor>)>);
+
+/// The line of a state of this model (the circle where the state has none).
+fn line_of(state: &ContactState) -> ContourLine {
+    state.line.clone().unwrap_or_else(ContourLine::circle)
 }
 
 /// What is being solved: a steady state or an instantaneous rate.
@@ -531,7 +505,9 @@ impl FreeModel {
 
     /// Steady sliding at `Pe0` (`ā̇ = 0`; unknowns `ā`, `ρ̄(·)`): the circle for
     /// `Pe0 ≤ 1`, else by continuation in Pe0 from near the circle. Domain
-    /// `0 ≤ Pe0 ≤ 100` (validated for `Pe0 ≤ 25`).
+    /// `0 ≤ Pe0 ≤ 100` (validated for `Pe0 ≤ 25`). The state's `line` is the free
+    /// line (`None` for the circle), its `free` the solver's [`FreeSolution`], its
+    /// `dense_margin` the acceptance check's minimum.
     ///
     /// ```
     /// use poroslide::{FreeConfig, free::FreeModel};
@@ -541,13 +517,19 @@ impl FreeModel {
     /// assert!(s.abar < 1.0 && s.rear_radius_bar < s.front_radius_bar);
     /// assert!((s.lift + s.elastic_load - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
     /// ```
-    pub fn steady(&self, pe0: f64) -> Result<FreeState, FreeError> {
+    pub fn steady(&self, pe0: f64) -> Result<ContactState, FreeError> {
         self.steady_from(pe0, None)
     }
 
-    /// [`Self::steady`] warm-started from a nearby steady state (e.g. the previous
-    /// point of a sweep); falls back to continuation from it, then from the circle.
-    pub fn steady_from(&self, pe0: f64, hint: Option<&FreeState>) -> Result<FreeState, FreeError> {
+    /// [`Self::steady`] warm-started from a nearby steady state of this model (e.g.
+    /// the previous point of a sweep); falls back to continuation from it, then from
+    /// the circle. A hint without a free line (a circle, another model's state) is
+    /// not used.
+    pub fn steady_from(
+        &self,
+        pe0: f64,
+        hint: Option<&ContactState>,
+    ) -> Result<ContactState, FreeError> {
         check_pe0(pe0)?;
         if pe0 <= 1.0 {
             return Ok(self.circle_state(1.0, pe0));
@@ -558,7 +540,7 @@ impl FreeModel {
     /// The instantaneous state at `(ā, Pe0)` (unknowns `ā̇`, `ρ̄(·)`): the circle
     /// (indentation law P29, exactly) iff `ā⁵Pe0 ≤ 1`, else by continuation in ā from
     /// near `ā = Pe0^{−1/5}`. Domain `0 < ā ≤ 10`, `0 ≤ Pe0 ≤ 100`.
-    pub fn rate(&self, abar: f64, pe0: f64) -> Result<FreeState, FreeError> {
+    pub fn rate(&self, abar: f64, pe0: f64) -> Result<ContactState, FreeError> {
         self.rate_from(abar, pe0, None)
     }
 
@@ -568,8 +550,8 @@ impl FreeModel {
         &self,
         abar: f64,
         pe0: f64,
-        hint: Option<&FreeState>,
-    ) -> Result<FreeState, FreeError> {
+        hint: Option<&ContactState>,
+    ) -> Result<ContactState, FreeError> {
         self.rate_impl(abar, pe0, hint, true)
     }
 
@@ -581,9 +563,9 @@ impl FreeModel {
         &self,
         abar: f64,
         pe0: f64,
-        hint: Option<&FreeState>,
+        hint: Option<&ContactState>,
         derived: bool,
-    ) -> Result<FreeState, FreeError> {
+    ) -> Result<ContactState, FreeError> {
         check_pe0(pe0)?;
         derived::check_radius(abar)?;
         if crate::physics::circular::circle_admissible(abar, pe0) {
@@ -595,14 +577,19 @@ impl FreeModel {
     /// The dense check of a state's line: the smallest rescaled band margin over
     /// `check_samples` angles per node interval of the free arc and as many on the
     /// footprint, `4 band_samples` depths, refined — the criterion of §10 on the whole
-    /// contour. Returns `(μ_min, θ at μ_min)`.
-    pub fn dense_margin(&self, state: &FreeState) -> (f64, f64) {
+    /// contour. Returns `(μ_min, θ at μ_min)`; [`FreeError::NoSolution`] for a state
+    /// without the free solver's series ([`ContactState::free`]: another model's).
+    pub fn dense_margin(&self, state: &ContactState) -> Result<(f64, f64), FreeError> {
+        let solution = state.free.as_ref().ok_or(FreeError::NoSolution {
+            pe0: state.pe0,
+            abar: state.abar,
+        })?;
         let params = Params {
             a: state.abar * state.pe0,
             b: state.abar * state.abar_dot,
             depth: self.config.edge.depth(state.abar),
         };
-        self.dense_margin_of(&state.line, &state.alpha, &state.beta, params)
+        Ok(self.dense_margin_of(&line_of(state), &solution.alpha, &solution.beta, params))
     }
 
     /// A line evaluated at the state's problem (steady: same Pe0, `ā` from the force
@@ -610,9 +597,9 @@ impl FreeModel {
     /// margin: what the outward-perturbation tests use.
     pub fn evaluate_line(
         &self,
-        like: &FreeState,
+        like: &ContactState,
         line: ContourLine,
-    ) -> Result<FreeState, FreeError> {
+    ) -> Result<ContactState, FreeError> {
         let prob = Self::problem_of(like);
         let e = self
             .evaluate(prob, line, Some(like.abar))
@@ -627,7 +614,7 @@ impl FreeModel {
         Ok(self.state_of(prob, &e, (0, 1), dense, true))
     }
 
-    fn problem_of(s: &FreeState) -> Problem {
+    fn problem_of(s: &ContactState) -> Problem {
         if s.abar_dot == 0.0 {
             Problem::Steady { pe0: s.pe0 }
         } else {
@@ -638,8 +625,12 @@ impl FreeModel {
         }
     }
 
-    fn usable_hint(&self, h: &FreeState) -> bool {
-        !h.is_circle() && h.line.arc_values().len() == self.config.nodes
+    /// Whether a state can start a solve: it has a free line of this configuration's
+    /// number of nodes.
+    fn usable_hint(&self, h: &ContactState) -> bool {
+        h.line
+            .as_ref()
+            .is_some_and(|l| !l.is_circle() && l.arc_values().len() == self.config.nodes)
     }
 
     /// A first line near the circle's admissibility limit: it leaves the footprint
@@ -658,54 +649,55 @@ impl FreeModel {
         ContourLine::new(td, &arc)
     }
 
-    fn circle_state(&self, abar: f64, pe0: f64) -> FreeState {
-        let n1 = self.config.harmonics + 1;
+    /// The exact circle at `(ā, Pe0)` (its margin `2(ā⁻⁴ − āPe0)` in closed form);
+    /// the binding angle is left to the dense check.
+    fn circle_state(&self, abar: f64, pe0: f64) -> ContactState {
         let rate = if pe0 <= 1.0 && abar == 1.0 {
             0.0
         } else {
             indentation_rate(abar)
         };
-        FreeState {
-            pe0,
-            abar,
-            abar_dot: rate,
-            friction_ratio: Some(circular_friction_ratio(abar, pe0)),
-            dissipation_integral: Some(derived::CIRCLE_DISSIPATION),
-            area_ratio: abar * abar,
-            lift: 0.0,
-            elastic_load: derived::elastic_load(abar, FRAC_PI_2),
-            front_radius_bar: abar,
-            rear_radius_bar: abar,
-            detachment_angle: PI,
-            line: ContourLine::circle(),
-            alpha: vec![0.0; n1],
-            beta: vec![0.0; n1],
-            offset: 0.0,
-            dense_margin: 2.0 * (abar.powi(-4) - abar * pe0),
-            iterations: 0,
-            evaluations: 0,
-            jacobian: None,
-            pin: None,
-            line_evaluation: None,
+        ContactState {
+            binding_angle: None,
+            dense_margin: Some(2.0 * (abar.powi(-4) - abar * pe0)),
+            free: Some(FreeSolution::circle(self.config.harmonics)),
+            ..ContactState::circle(
+                pe0,
+                abar,
+                rate,
+                circular_friction_ratio(abar, pe0),
+                Some(derived::CIRCLE_DISSIPATION),
+                0.0,
+            )
         }
     }
 
     /// The built-in steady state nearest to `pe0` ([`hints::STEADY_HINTS`]), as a
     /// hint: only for the default configuration, whose lines and dense-check angles
     /// they are. A hint only starts the solve; the answer is the same without it.
-    fn builtin_steady_hint(&self, pe0: f64) -> Option<FreeState> {
+    fn builtin_steady_hint(&self, pe0: f64) -> Option<ContactState> {
         if self.config != FreeConfig::default() {
             return None;
         }
         let &(p, abar, detach, arc, offset, pin) = hints::STEADY_HINTS
             .iter()
             .min_by(|a, b| (a.0 - pe0).abs().total_cmp(&(b.0 - pe0).abs()))?;
-        let mut h = self.circle_state(abar, p);
-        h.abar_dot = 0.0;
-        h.line = ContourLine::new(detach, &arc);
-        h.offset = offset;
-        h.pin = Some(pin);
-        Some(h)
+        let line = ContourLine::new(detach, &arc);
+        let circle = self.circle_state(abar, p);
+        Some(ContactState {
+            abar_dot: 0.0,
+            zeta: line.radius(PI),
+            line: Some(line),
+            free: Some(FreeSolution {
+                offset,
+                warm: WarmStart {
+                    pin: Some(pin),
+                    ..WarmStart::default()
+                },
+                ..FreeSolution::circle(self.config.harmonics)
+            }),
+            ..circle
+        })
     }
 
     /// Whether a cold steady solve at `pe0` starts from a built-in hint within half
@@ -718,8 +710,9 @@ impl FreeModel {
     }
 
     /// A state's pinned offset, for a warm start from it.
-    fn offset_hint(h: &FreeState) -> Option<(f64, usize)> {
-        h.pin.map(|p| (h.offset, p))
+    fn offset_hint(h: &ContactState) -> Option<(f64, usize)> {
+        let solution = h.free.as_ref()?;
+        solution.warm.pin.map(|p| (solution.offset, p))
     }
 }
 

@@ -3,13 +3,14 @@
 //! and why it failed.
 
 use super::error::{Attempt, FreeError, LineFailure, Strategy};
-use super::{FreeModel, FreeState, Mode, Problem};
+use super::{line_of, FreeModel, Mode, Problem};
+use crate::model::ContactState;
 use crate::physics::circular::{circle_admissible_below, indentation_rate};
 
 /// One step of a plan: a strategy and the state it starts from (the hint, the
 /// built-in steady state or the steady state at the same Pe0; none for a start
 /// near the circle).
-type Step<'a> = (Strategy, Option<&'a FreeState>);
+type Step<'a> = (Strategy, Option<&'a ContactState>);
 
 impl FreeModel {
     /// A steady state at `pe0 > 1`: the caller's hint (one solve, then continuation
@@ -18,12 +19,12 @@ impl FreeModel {
     pub(super) fn steady_as(
         &self,
         pe0: f64,
-        hint: Option<&FreeState>,
+        hint: Option<&ContactState>,
         mode: Mode,
-    ) -> Result<FreeState, FreeError> {
+    ) -> Result<ContactState, FreeError> {
         let prob = Problem::Steady { pe0 };
         let builtin = self.builtin_steady_hint(pe0);
-        let usable = |h: &&FreeState| self.usable_hint(h) && h.abar_dot == 0.0;
+        let usable = |h: &&ContactState| self.usable_hint(h) && h.abar_dot == 0.0;
         let mut plan: Vec<Step> = Vec::new();
         if let Some(h) = hint.filter(usable) {
             plan.extend([
@@ -54,9 +55,9 @@ impl FreeModel {
     pub(super) fn rate_as(
         &self,
         (abar, pe0): (f64, f64),
-        hint: Option<&FreeState>,
+        hint: Option<&ContactState>,
         mode: Mode,
-    ) -> Result<FreeState, FreeError> {
+    ) -> Result<ContactState, FreeError> {
         let prob = Problem::Rate { abar, pe0 };
         let a_c = circle_admissible_below(pe0);
         let mut attempts = Vec::new();
@@ -121,7 +122,7 @@ impl FreeModel {
         plan: Vec<Step>,
         mode: Mode,
         attempts: &mut Vec<Attempt>,
-    ) -> Option<FreeState> {
+    ) -> Option<ContactState> {
         for (strategy, start) in plan {
             match self.attempt(prob, strategy, start, mode) {
                 Ok(st) => return Some(st),
@@ -136,28 +137,29 @@ impl FreeModel {
         &self,
         prob: Problem,
         strategy: Strategy,
-        start: Option<&FreeState>,
+        start: Option<&ContactState>,
         mode: Mode,
-    ) -> Result<FreeState, LineFailure> {
+    ) -> Result<ContactState, LineFailure> {
         // The continuation parameter: Pe0 for a steady state, ā for a rate.
         let at = |l: f64| match prob {
             Problem::Steady { .. } => Problem::Steady { pe0: l },
             Problem::Rate { pe0, .. } => Problem::Rate { abar: l, pe0 },
         };
-        let (target, of): (f64, fn(&FreeState) -> f64) = match prob {
+        let (target, of): (f64, fn(&ContactState) -> f64) = match prob {
             Problem::Steady { pe0 } => (pe0, |s| s.pe0),
             Problem::Rate { abar, .. } => (abar, |s| s.abar),
         };
         match (strategy, start) {
             (Strategy::Hint | Strategy::BuiltinHint, Some(h)) => {
                 let guess = prob.abar().is_none().then_some(h.abar);
+                let warm = h.free.as_ref().map(|solution| &solution.warm);
                 let s = self.solve_line(
                     prob,
-                    h.line.clone(),
+                    line_of(h),
                     guess,
-                    h.jacobian.as_deref(),
+                    warm.and_then(|w| w.jacobian.as_deref()),
                     Self::offset_hint(h),
-                    h.line_evaluation.as_ref(),
+                    warm.and_then(|w| w.line_evaluation.as_ref()),
                 )?;
                 self.accept(prob, s, mode)
             }
@@ -166,7 +168,7 @@ impl FreeModel {
                 | Strategy::ContinuationFromBuiltinHint
                 | Strategy::FromSteadyState,
                 Some(h),
-            ) => self.continuation(at, of(h), target, h.line.clone(), h.abar, mode),
+            ) => self.continuation(at, of(h), target, line_of(h), h.abar, mode),
             (Strategy::FromCircle, _) => {
                 let p0 = target.min(1.2);
                 let line = self.near_circle_guess(1.0, 0.0, p0);

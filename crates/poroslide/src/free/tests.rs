@@ -2,9 +2,21 @@
 //! dense set of angles between the nodes, outward perturbations, the exact limits,
 //! and the kernels against the SI model's on the SI ellipse.
 
+use std::f64::consts::FRAC_PI_2;
+
 use super::*;
 use crate::physics::circular::circle_admissible_below;
 use crate::physics::derived::DomainError;
+
+/// The free solver's part of a state of this model.
+fn solution(s: &ContactState) -> &FreeSolution {
+    s.free.as_ref().expect("a state of the free-line model")
+}
+
+/// The acceptance check's dense minimum of a state of this model.
+fn dense(s: &ContactState) -> f64 {
+    s.dense_margin.expect("a state of the free-line model")
+}
 
 /// A much denser acceptance check than the solver's own.
 fn dense_checker() -> FreeModel {
@@ -44,7 +56,7 @@ fn circle_is_exact_where_admissible() {
 fn steady_states_obey_the_definition() {
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     let check = dense_checker();
-    let mut prev: Option<FreeState> = None;
+    let mut prev: Option<ContactState> = None;
     for pe in [3.0, 6.0, 10.0] {
         let s = m.steady_from(pe, prev.as_ref()).unwrap();
         // force balance: elastic + lift = π/2
@@ -52,9 +64,10 @@ fn steady_states_obey_the_definition() {
         // the front stays on the footprint, the rear recedes
         assert_eq!(s.front_radius_bar, s.abar);
         assert!(s.rear_radius_bar < s.abar && s.abar < 1.0);
-        assert!(s.line.max_arc_radius() <= 1.0 + 1e-12);
+        let s_line = line_of(&s);
+        assert!(s_line.max_arc_radius() <= 1.0 + 1e-12);
         // the criterion on a dense set of angles between the nodes
-        let (mu, t) = check.dense_margin(&s);
+        let (mu, t) = check.dense_margin(&s).unwrap();
         assert!(
             mu >= -1e-6,
             "Pe0 {pe}: μ = {mu:e} at {:.2}°",
@@ -64,9 +77,9 @@ fn steady_states_obey_the_definition() {
         // Amplitude 1e-3 in ρ̄: the uniform offset that lifts the margins between the
         // nodes leaves a slack at the nodes of order 1e-4 (measured: the rear node
         // alone pushed out by 2e-4 at Pe0 = 6 stays admissible, by 1e-3 it does not).
-        let k = s.line.arc_values().len();
-        let td = s.detachment_angle;
-        let base = s.line.arc_values().to_vec();
+        let k = s_line.arc_values().len();
+        let td = s_line.detachment_angle();
+        let base = s_line.arc_values().to_vec();
         let bump = |f: &dyn Fn(usize) -> f64| -> Vec<f64> {
             base.iter()
                 .enumerate()
@@ -102,7 +115,7 @@ fn steady_states_obey_the_definition() {
                 p.area_ratio > s.area_ratio * (1.0 - 1e-9) || what == "later detachment",
                 "{what}"
             );
-            let (mu, _) = check.dense_margin(&p);
+            let (mu, _) = check.dense_margin(&p).unwrap();
             assert!(
                 mu < 0.0,
                 "Pe0 {pe}: outward perturbation `{what}` is admissible (μ = {mu:e})"
@@ -125,7 +138,7 @@ fn rates_obey_the_definition_and_end_at_the_steady_state() {
     for f in [0.95, 1.05, 1.3] {
         let r = m.rate_from(f * s.abar, pe, hint.as_ref()).unwrap();
         assert_eq!(r.abar_dot > 0.0, f < 1.0, "{f}");
-        let (mu, _) = check.dense_margin(&r);
+        let (mu, _) = check.dense_margin(&r).unwrap();
         assert!(mu >= -1e-6, "ā/ā_s = {f}: μ = {mu:e}");
         hint = Some(r);
     }
@@ -142,23 +155,20 @@ fn rates_obey_the_definition_and_end_at_the_steady_state() {
 fn warm_steady_chain_reaches_pe0_25_without_gaps() {
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     let tol = m.config().check_tolerance;
-    let mut prev: Option<FreeState> = None;
+    let mut prev: Option<ContactState> = None;
     for i in 0..=96 {
         let pe = 1.0 + 0.25 * i as f64;
         let s = m
             .steady_from(pe, prev.as_ref())
             .unwrap_or_else(|e| panic!("Pe0 {pe}: {e}"));
         assert!((s.lift + s.elastic_load - FRAC_PI_2).abs() < 1e-12, "{pe}");
-        assert!(
-            s.dense_margin >= -tol && s.dense_margin <= MAX_SLACK,
-            "{pe}"
-        );
+        assert!(dense(&s) >= -tol && dense(&s) <= MAX_SLACK, "{pe}");
         // every non-circular steady state has its offset pinned (no fallback)
         assert!(
-            s.is_circle() || (s.dense_margin - OFFSET_GOAL).abs() <= PIN_TOLERANCE,
+            s.is_circle() || (dense(&s) - OFFSET_GOAL).abs() <= PIN_TOLERANCE,
             "Pe0 {pe}: dense minimum {:e}, offset {:e}",
-            s.dense_margin,
-            s.offset
+            dense(&s),
+            solution(&s).offset
         );
         if let Some(p) = &prev {
             assert!(s.abar < p.abar, "ā_s decreases with Pe0 ({pe})");
@@ -172,7 +182,7 @@ fn warm_steady_chain_reaches_pe0_25_without_gaps() {
 #[test]
 fn warm_rate_chain_passes_the_old_trap_at_abar_0_903() {
     let m = FreeModel::new(FreeConfig::default()).unwrap();
-    let mut hint: Option<FreeState> = None;
+    let mut hint: Option<ContactState> = None;
     let mut last = f64::NEG_INFINITY;
     for i in 0..=28 {
         let a = 1.0 - 0.005 * i as f64;
@@ -207,7 +217,7 @@ fn rates_cover_the_domain_at_pe0_25() {
         } else {
             assert_eq!(r.abar_dot > 0.0, f < 1.0, "{f}");
         }
-        assert!(r.dense_margin >= -m.config().check_tolerance, "{f}");
+        assert!(dense(&r) >= -m.config().check_tolerance, "{f}");
         if !r.is_circle() {
             hint = Some(r);
         }
@@ -248,26 +258,28 @@ fn the_pinned_offset_solves_the_nested_definition() {
     let rate = m.rate(0.95, 12.4).unwrap();
     for st in [&steady, &rate] {
         let prob = FreeModel::problem_of(st);
-        assert!(st.offset > 0.0 && st.pin.is_some());
+        let offset = solution(st).offset;
+        assert!(offset > 0.0 && solution(st).pinned_angle().is_some());
         assert!(
-            (st.dense_margin - OFFSET_GOAL).abs() <= PIN_TOLERANCE,
+            (dense(st) - OFFSET_GOAL).abs() <= PIN_TOLERANCE,
             "{prob:?}: dense minimum {:e}",
-            st.dense_margin
+            dense(st)
         );
+        let st_line = line_of(st);
         let dense_at = |c: f64| {
-            let e = m.evaluate(prob, st.line.clone(), Some(st.abar)).unwrap();
+            let e = m.evaluate(prob, st_line.clone(), Some(st.abar)).unwrap();
             let mut s = m.newton(prob, e, 1, c, true, None).unwrap();
             let d = m.dense_of(&mut s);
             (d, s.eval.line)
         };
-        let (d, line) = dense_at(st.offset);
+        let (d, line) = dense_at(offset);
         let moved = line
             .arc_values()
             .iter()
-            .zip(st.line.arc_values())
+            .zip(st_line.arc_values())
             .map(|(a, b)| (a - b).abs())
             .fold(
-                (line.detachment_angle() - st.line.detachment_angle()).abs(),
+                (line.detachment_angle() - st_line.detachment_angle()).abs(),
                 f64::max,
             );
         assert!(
@@ -278,8 +290,8 @@ fn the_pinned_offset_solves_the_nested_definition() {
             (d - OFFSET_GOAL).abs() <= 2.0 * PIN_TOLERANCE,
             "{prob:?}: dense minimum {d:e} at the state's offset"
         );
-        let (below, _) = dense_at(st.offset - 2e-4);
-        let (above, _) = dense_at(st.offset + 2e-4);
+        let (below, _) = dense_at(offset - 2e-4);
+        let (above, _) = dense_at(offset + 2e-4);
         assert!(
             below < OFFSET_GOAL && above > OFFSET_GOAL,
             "{prob:?}: m(c − δ) = {below:e}, m(c + δ) = {above:e}"
@@ -471,8 +483,9 @@ fn cold_rates_just_past_the_circles_limit_at_pe0_25_answer() {
             .rate(frac * steady, 25.0)
             .unwrap_or_else(|e| panic!("{frac} ā_s: {e}"));
         assert!(!r.is_circle(), "{frac} ā_s");
-        assert!(r.offset < 0.1, "{frac} ā_s: offset {}", r.offset);
-        assert!(r.dense_margin >= -m.config().check_tolerance, "{frac} ā_s");
+        let offset = solution(&r).offset;
+        assert!(offset < 0.1, "{frac} ā_s: offset {offset}");
+        assert!(dense(&r) >= -m.config().check_tolerance, "{frac} ā_s");
         assert!(
             r.abar_dot > 0.0 && r.abar_dot < previous,
             "{frac} ā_s: ā̇ = {} after {previous}",

@@ -7,9 +7,9 @@ use thiserror::Error;
 use super::synth::{ContactLine, SeriesPoint};
 use crate::{
     dynamics::protocol::Segment, dynamics::protocol::SlideStart,
-    dynamics::transient::IntegratorConfig, free::FreeError, free::FreeModel, model::CircularModel,
-    ContactModel, ContactSetup, FreeConfig, ModelError, ModelSpec, NumericalConfig, Protocol,
-    ProtocolError, SlideExperiment,
+    dynamics::transient::IntegratorConfig, free::ContourLine, free::FreeError, free::FreeModel,
+    model::CircularModel, ContactModel, ContactSetup, FreeConfig, ModelError, ModelSpec,
+    NumericalConfig, Protocol, ProtocolError, SlideExperiment,
 };
 
 /// The contact line while sliding, and the model that moves the contact.
@@ -133,7 +133,8 @@ impl SynthRun {
                                     pe0: s.pe0,
                                     source,
                                 })?;
-                        ContactLine::from_contour(&state.line, 181)
+                        let line = state.line.unwrap_or_else(ContourLine::circle);
+                        ContactLine::from_contour(&line, 181)
                     }
                     _ if s.zeta < 1.0 => ContactLine::Ellipse { zeta: s.zeta },
                     _ => ContactLine::Circle,

@@ -1,13 +1,12 @@
 //! The free contact line (MODEL.md §10) behind the model interface.
 
-use std::f64::consts::PI;
 use std::sync::Arc;
 
 use super::{
     check_peclet, check_state, ContactField, ContactModel, ContactState, ModelError, ModelSpec,
 };
 use super::{near_rate_hint, RateWorkspace};
-use crate::free::{FreeConfig, FreeError, FreeModel, FreeState};
+use crate::free::{FreeConfig, FreeError, FreeModel};
 use crate::physics::edge::EdgeCriterion;
 
 /// Points per warm-started chain of a free-line sweep: longer than the SI model's,
@@ -36,17 +35,16 @@ impl ContactModel for FreeModel {
         workspace: &mut RateWorkspace,
     ) -> Result<ContactState, ModelError> {
         check_peclet(pe0)?;
-        let hint = workspace.free.as_deref().filter(|s| {
+        let hint = workspace.free.as_ref().filter(|s| {
             !self.has_near_builtin_steady_hint(pe0)
                 && s.abar_dot == 0.0
                 && (s.pe0 - pe0).abs() <= 0.5 * pe0.max(1.0)
         });
-        let s = self.steady_from(pe0, hint)?;
-        let (dense, binding) = self.dense_margin(&s);
-        let mut state = free_state(&s);
+        let mut state = self.steady_from(pe0, hint)?;
+        let (dense, binding) = self.dense_margin(&state)?;
         state.dense_margin = Some(dense);
         state.binding_angle = Some(binding);
-        workspace.free = Some(Box::new(s));
+        workspace.free = Some(state.clone());
         Ok(state)
     }
 
@@ -62,12 +60,11 @@ impl ContactModel for FreeModel {
         check_state(abar, pe0)?;
         let hint = workspace
             .free
-            .as_deref()
+            .as_ref()
             .filter(|w| near_rate_hint((w.abar, w.pe0), abar, pe0));
-        let r = self.rate_impl(abar, pe0, hint, !workspace.rates_only)?;
-        let state = free_state(&r);
-        if !r.is_circle() {
-            workspace.free = Some(Box::new(r));
+        let state = self.rate_impl(abar, pe0, hint, !workspace.rates_only)?;
+        if state.line.is_some() {
+            workspace.free = Some(state.clone());
         }
         Ok(state)
     }
@@ -108,30 +105,5 @@ impl ContactModel for FreeModel {
             alpha,
             beta,
         ))
-    }
-}
-
-/// A free-line state as the model interface reports it: what the solver left
-/// undone (the friction of a rate solved for `ā̇` only) is `None`.
-fn free_state(s: &FreeState) -> ContactState {
-    ContactState {
-        pe0: s.pe0,
-        abar: s.abar,
-        zeta: s.line.radius(PI),
-        friction_ratio: s.friction_ratio,
-        dissipation_integral: s.dissipation_integral,
-        area_ratio: s.area_ratio,
-        lift: s.lift,
-        elastic_load: s.elastic_load,
-        evaluations: s.evaluations,
-        binding_angle: None,
-        margin_slope: None,
-        disconnected_branch: false,
-        front_radius_bar: s.front_radius_bar,
-        rear_radius_bar: s.rear_radius_bar,
-        detachment_angle_deg: s.detachment_angle.to_degrees(),
-        dense_margin: Some(s.dense_margin),
-        abar_dot: s.abar_dot,
-        line: (!s.is_circle()).then(|| s.line.clone()),
     }
 }

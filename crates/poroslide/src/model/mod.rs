@@ -30,7 +30,7 @@ pub use field::{ContactField, FieldColumns, FieldGrid, FieldProfile, FieldState,
 pub use spec::ModelSpec;
 pub use state::ContactState;
 
-use crate::free::{FreeError, FreeState};
+use crate::free::FreeError;
 use crate::numerical::SolverError;
 use crate::physics::circular::CircularError;
 use crate::physics::edge::EdgeCriterion;
@@ -108,7 +108,7 @@ impl ContactState {
 pub struct RateWorkspace {
     si_rate: Option<ContactState>,
     si_steady: Option<ContactState>,
-    free: Option<Box<FreeState>>,
+    free: Option<ContactState>,
     /// Only `ā̇` is used (an ODE right-hand side): a model may skip what only the
     /// friction needs, and report `friction_ratio: None`.
     rates_only: bool,

@@ -3,15 +3,17 @@
 
 use serde::Serialize;
 
-use crate::free::ContourLine;
+use crate::free::{ContourLine, FreeSolution};
 
 /// A steady (`ā̇ = 0`) or instantaneous state of the contact at `(ā, Pe0)`, all
 /// reduced (MODEL.md §7, "Derived quantities": forces in units of `2F/π`, lengths in
 /// units of `a0`). Every model returns this type; what a model does not compute is
-/// `None`, never NaN.
+/// `None`, never NaN; what only one model computes is an `Option` of that model's
+/// type ([`Self::free`]).
 ///
 /// Serialized flat (one CSV column per field, the same columns for every model, so
-/// tables of different models concatenate); the contact line is not serialized.
+/// tables of different models concatenate); the contact line and the free solver's
+/// extras are not serialized.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ContactState {
     /// Péclet number on `a0`, `Pe0 = τ v/a0`.
@@ -64,6 +66,13 @@ pub struct ContactState {
     /// approximate law and the SI shape (whose line is given by ζ, §7).
     #[serde(skip)]
     pub line: Option<ContourLine>,
+    /// What the free-line solver adds (its series, offset, iterations and warm-start
+    /// data: [`FreeSolution`]); `Some` for every state of the free-line model
+    /// (its circles too), `None` for the other models. A state of the free-line
+    /// model handed back to it as a hint warm-starts the next solve
+    /// ([`crate::free::FreeModel::steady_from`]).
+    #[serde(skip)]
+    pub free: Option<FreeSolution>,
 }
 
 impl ContactState {
@@ -97,6 +106,7 @@ impl ContactState {
             dense_margin: None,
             abar_dot,
             line: None,
+            free: None,
         }
     }
 

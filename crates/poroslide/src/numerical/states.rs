@@ -34,6 +34,7 @@ impl NumericalModel {
             dense_margin: None,
             abar_dot,
             line: None,
+            free: None,
         }
     }
 }

@@ -211,8 +211,9 @@ fn the_dissipation_integral_is_resolved() {
             None => m.steady(pe).unwrap(),
             Some(a) => m.rate(a, pe).unwrap(),
         };
-        let reference = m.kernels.dissipation_with(&s.line, &s.alpha, 32, 200);
-        let default = m.kernels.dissipation(&s.line, &s.alpha);
+        let (line, alpha) = (s.line.as_ref().unwrap(), &s.free.as_ref().unwrap().alpha);
+        let reference = m.kernels.dissipation_with(line, alpha, 32, 200);
+        let default = m.kernels.dissipation(line, alpha);
         assert_eq!(Some(default), s.dissipation_integral);
         assert!(
             (default / reference - 1.0).abs() <= 2e-7,
