@@ -2,10 +2,8 @@
 
 use std::sync::Arc;
 
-use super::{
-    check_peclet, check_state, ContactField, ContactModel, ContactState, ModelError, ModelSpec,
-};
-use super::{near_rate_hint, RateWorkspace};
+use super::{check_peclet, warm_rate, RateWorkspace};
+use super::{ContactField, ContactModel, ContactState, ModelError, ModelSpec};
 use crate::free::{FreeConfig, FreeError, FreeModel};
 use crate::physics::edge::EdgeCriterion;
 
@@ -57,16 +55,10 @@ impl ContactModel for FreeModel {
         pe0: f64,
         workspace: &mut RateWorkspace,
     ) -> Result<ContactState, ModelError> {
-        check_state(abar, pe0)?;
-        let hint = workspace
-            .free
-            .as_ref()
-            .filter(|w| near_rate_hint((w.abar, w.pe0), abar, pe0));
-        let state = self.rate_impl(abar, pe0, hint, !workspace.rates_only)?;
-        if state.line.is_some() {
-            workspace.free = Some(state.clone());
-        }
-        Ok(state)
+        let derived = !workspace.rates_only;
+        warm_rate(&mut workspace.free, (abar, pe0), |hint| {
+            self.rate_impl(abar, pe0, hint, derived)
+        })
     }
 
     fn steady_abar(&self, pe0: f64) -> Result<f64, ModelError> {

@@ -217,7 +217,7 @@ pub trait ContactModel: Send + Sync + std::fmt::Debug {
     /// (MODEL.md §4, P21–P26). The default is the circle's closed form (all harmonic
     /// coefficients zero) for a circular state, [`ModelError::NoField`] otherwise.
     fn field(&self, state: &ContactState) -> Result<ContactField, ModelError> {
-        if state.is_circle() && state.line.is_none() {
+        if state.is_circle() {
             Ok(ContactField::circle(state.pe0, state.abar, state.abar_dot))
         } else {
             Err(ModelError::NoField {
@@ -245,10 +245,27 @@ fn check_state(abar: f64, pe0: f64) -> Result<(), ModelError> {
     }
 }
 
-/// Whether a previous rate solve at `(ā, Pe0)` is near enough to warm-start the one
-/// at `(abar, pe0)`: a hint from far away costs more evaluations than a cold start.
-fn near_rate_hint((hint_abar, hint_pe0): (f64, f64), abar: f64, pe0: f64) -> bool {
-    (hint_pe0 - pe0).abs() <= 0.25 * pe0.max(1.0) && (hint_abar - abar).abs() <= 0.2 * abar
+/// The rate at `(abar, pe0)` of an iterative model: `solve` starts from the state in
+/// `slot` (a workspace's previous rate) where it is near enough — a hint from far away
+/// costs more evaluations than a cold start — and the answer is kept there as the
+/// next hint unless it is a circle (exact, it starts nothing).
+fn warm_rate<E>(
+    slot: &mut Option<ContactState>,
+    (abar, pe0): (f64, f64),
+    solve: impl FnOnce(Option<&ContactState>) -> Result<ContactState, E>,
+) -> Result<ContactState, ModelError>
+where
+    ModelError: From<E>,
+{
+    check_state(abar, pe0)?;
+    let hint = slot.as_ref().filter(|h| {
+        (h.pe0 - pe0).abs() <= 0.25 * pe0.max(1.0) && (h.abar - abar).abs() <= 0.2 * abar
+    });
+    let state = solve(hint)?;
+    if !state.is_circle() {
+        *slot = Some(state.clone());
+    }
+    Ok(state)
 }
 
 fn check_peclet(pe0: f64) -> Result<(), ModelError> {

@@ -2,10 +2,8 @@
 
 use std::sync::Arc;
 
-use super::{
-    check_peclet, check_state, ContactField, ContactModel, ContactState, ModelError, ModelSpec,
-};
-use super::{near_rate_hint, RateWorkspace};
+use super::{check_peclet, warm_rate, RateWorkspace};
+use super::{ContactField, ContactModel, ContactState, ModelError, ModelSpec};
 use crate::numerical::NumericalModel;
 use crate::physics::edge::EdgeCriterion;
 
@@ -36,16 +34,9 @@ impl ContactModel for NumericalModel {
         pe0: f64,
         workspace: &mut RateWorkspace,
     ) -> Result<ContactState, ModelError> {
-        check_state(abar, pe0)?;
-        let hint = workspace
-            .si_rate
-            .as_ref()
-            .filter(|w| near_rate_hint((w.abar, w.pe0), abar, pe0));
-        let state = self.rate_from(abar, pe0, hint)?;
-        if state.zeta < 1.0 {
-            workspace.si_rate = Some(state.clone());
-        }
-        Ok(state)
+        warm_rate(&mut workspace.si_rate, (abar, pe0), |hint| {
+            self.rate_from(abar, pe0, hint)
+        })
     }
 
     fn with_edge(&self, edge: EdgeCriterion) -> Result<Arc<dyn ContactModel>, ModelError> {

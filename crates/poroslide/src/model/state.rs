@@ -110,9 +110,9 @@ impl ContactState {
         }
     }
 
-    /// Whether the contact is a circle (`ζ = 1`).
+    /// Whether the contact is a circle: no free line and `ζ = 1`.
     pub fn is_circle(&self) -> bool {
-        self.zeta == 1.0
+        self.line.is_none() && self.zeta == 1.0
     }
 
     /// The contact line sampled at `n ≥ 2` angles on `[0°, 180°]`:
