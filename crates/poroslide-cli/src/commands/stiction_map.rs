@@ -71,9 +71,9 @@ pub fn run(
         rows.push(StictionRow::new(&p, &scales, static_time));
     }
     if let Some(p) = &output.plot {
-        let pe: Vec<f64> = rows.iter().map(|r| r.pe0).collect();
+        let pe: Vec<f64> = rows.iter().map(|r| r.point.pe0).collect();
         let tc: Vec<Option<f64>> = rows.iter().map(|r| r.critical_static_time_s).collect();
-        let heights: Vec<Option<f64>> = rows.iter().map(|r| r.peak_over_steady).collect();
+        let heights: Vec<Option<f64>> = rows.iter().map(|r| r.point.peak_over_steady).collect();
         command_plots::stiction(
             p,
             output.dpi,

@@ -6,6 +6,7 @@
 
 use crate::physics::derived;
 use crate::Interrupt;
+use serde::ser::{SerializeStruct, Serializer};
 use serde::Serialize;
 
 use crate::interfacial::{mixed_friction_ratio, InterfacialError, InterfacialFriction};
@@ -15,7 +16,7 @@ use crate::physics::circular::{indentation_radius, indentation_time};
 use crate::physics::parameters::{ContactSetup, Scales};
 
 /// Where friction peaks appear at one Péclet number, all reduced (`t̄ = t/τ`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct StictionPoint {
     /// Péclet number `Pe0`.
     pub pe0: f64,
@@ -41,38 +42,27 @@ pub struct StictionPoint {
     pub peak_over_steady_model: Option<f64>,
 }
 
-/// One row of a stiction map on a setup: the point's reduced values with the
-/// velocity, the steady radius and the times in SI (the columns of `poroslide
-/// stiction-map`, in this order). `None` where a value does not exist; the
-/// `Default` (zeros and `None`) serves to list the columns.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+/// One row of a stiction map on a setup: the point with the velocity, the steady
+/// radius and the times in SI. Serialized flat as the columns of `poroslide
+/// stiction-map`, in this order: `pe0`, `velocity_m_per_s`, `steady_abar`,
+/// `steady_radius_m`, `zeta`, `steady_friction_ratio`, `critical_static_time_bar`,
+/// `critical_static_time_s`, `static_time_s`, `initial_abar`, `peak`,
+/// `peak_over_steady`, `peak_over_steady_model` (the point's fields and the SI
+/// values beside the reduced ones; the hold is written in seconds only). `None`
+/// where a value does not exist; the `Default` (zeros and `None`) serves to list
+/// the columns.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StictionRow {
-    /// Péclet number `Pe0`.
-    pub pe0: f64,
+    /// The point's reduced values.
+    pub point: StictionPoint,
     /// Sliding velocity `v = Pe0 a0/τ`, m/s.
     pub velocity_m_per_s: f64,
-    /// Steady sliding radius `ā_s = a_s/a0`.
-    pub steady_abar: f64,
     /// Steady sliding radius `a_s`, m.
     pub steady_radius_m: f64,
-    /// Steady contact asymmetry ζ.
-    pub zeta: f64,
-    /// Steady `Ft/F`.
-    pub steady_friction_ratio: f64,
-    /// Critical static time `t_c/τ` (`None`: no peak possible, Pe0 ≤ 1).
-    pub critical_static_time_bar: Option<f64>,
-    /// Critical static time `t_c`, s.
+    /// Critical static time `t_c`, s (`None`: no peak possible, Pe0 ≤ 1).
     pub critical_static_time_s: Option<f64>,
     /// The static time asked about, `t_sta`, s.
     pub static_time_s: Option<f64>,
-    /// Radius at the start of sliding, `ā(t_sta)`.
-    pub initial_abar: Option<f64>,
-    /// Whether that static time gives a friction peak.
-    pub peak: Option<bool>,
-    /// Peak height of the approximate law, `(a(t_sta)/a_s)^{9/2}` (P38–P39).
-    pub peak_over_steady: Option<f64>,
-    /// Peak height from the model's friction at `a(t_sta)` over its steady friction.
-    pub peak_over_steady_model: Option<f64>,
 }
 
 impl StictionRow {
@@ -80,20 +70,33 @@ impl StictionRow {
     /// map was asked about (s), as given.
     pub fn new(point: &StictionPoint, scales: &Scales, static_time_s: Option<f64>) -> Self {
         Self {
-            pe0: point.pe0,
+            point: *point,
             velocity_m_per_s: scales.velocity_for_peclet(point.pe0),
-            steady_abar: point.steady_abar,
             steady_radius_m: point.steady_abar * scales.a0_m,
-            zeta: point.zeta,
-            steady_friction_ratio: point.steady_friction_ratio,
-            critical_static_time_bar: point.critical_static_time_bar,
             critical_static_time_s: point.critical_static_time_bar.map(|t| t * scales.tau_s),
             static_time_s,
-            initial_abar: point.initial_abar,
-            peak: point.peak,
-            peak_over_steady: point.peak_over_steady,
-            peak_over_steady_model: point.peak_over_steady_model,
         }
+    }
+}
+
+impl Serialize for StictionRow {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let p = &self.point;
+        let mut row = serializer.serialize_struct("StictionRow", 13)?;
+        row.serialize_field("pe0", &p.pe0)?;
+        row.serialize_field("velocity_m_per_s", &self.velocity_m_per_s)?;
+        row.serialize_field("steady_abar", &p.steady_abar)?;
+        row.serialize_field("steady_radius_m", &self.steady_radius_m)?;
+        row.serialize_field("zeta", &p.zeta)?;
+        row.serialize_field("steady_friction_ratio", &p.steady_friction_ratio)?;
+        row.serialize_field("critical_static_time_bar", &p.critical_static_time_bar)?;
+        row.serialize_field("critical_static_time_s", &self.critical_static_time_s)?;
+        row.serialize_field("static_time_s", &self.static_time_s)?;
+        row.serialize_field("initial_abar", &p.initial_abar)?;
+        row.serialize_field("peak", &p.peak)?;
+        row.serialize_field("peak_over_steady", &p.peak_over_steady)?;
+        row.serialize_field("peak_over_steady_model", &p.peak_over_steady_model)?;
+        row.end()
     }
 }
 
