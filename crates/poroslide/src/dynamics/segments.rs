@@ -1,7 +1,7 @@
 //! A protocol's timed segments solved one after the other (MODEL.md §8): the reduced
 //! radius at the samples of each segment from the integrator's dense output, and the
 //! contact states there (a grid of solved states for long
-//! segments), handed on as [`SolvedSegment`]s. [`Protocol::simulate`] builds its printed samples from them;
+//! segments), handed on as solved segments. [`Protocol::simulate`] builds its printed samples from them;
 //! [`Protocol::model_series`] takes only the radius, friction and area that a fit
 //! compares with data, without a per-sample record or decimal.
 

@@ -30,7 +30,7 @@
 //! rechecked with 20 band depths) demands: `c` is the offset at which the dense minimum
 //! of the least-squares line is 1e-5 (0 where the offset-free line already has that
 //! margin), a function of the problem only. It is solved for together with the line
-//! ([`FreeModel::pinned`]: the dense minimum's angle pinned, its margin one more
+//! (the pinned solve: the dense minimum's angle pinned, its margin one more
 //! equation, `c` one more unknown), from a nearby state's line and offset or from the
 //! offset-free solution; a secant on the dense minimum over fixed-offset solves is
 //! the fallback where that iteration fails (measured: a few rates at Pe0 = 25 near

@@ -77,9 +77,9 @@ pub struct ContourPoint {
 /// One frame's measurement (the CSV columns), plus the contact line (not a column).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrameMeasurement {
-    /// Frame index in the stack (0 from [`measure_frame`]).
+    /// Frame index in the stack (0 from [`measure_frame`](crate::images::measure::measure_frame)).
     pub frame: usize,
-    /// Time, s (from [`MeasureConfig::frame_interval_s`] in [`measure_frames`]).
+    /// Time, s (from [`MeasureConfig::frame_interval_s`](crate::images::measure::MeasureConfig::frame_interval_s) in [`measure_frames`](crate::images::measure::measure_frames)).
     pub t_s: Option<f64>,
     /// Front radius `a`, m.
     pub a_m: Option<f64>,
