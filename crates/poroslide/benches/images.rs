@@ -1,7 +1,9 @@
 //! Contact images: measuring one 600×600 synthetic frame at the paper's optics (target
-//! ≥ 100 frames/s on one core, i.e. ≤ 10 ms) and rendering one.
+//! ≥ 100 frames/s on one core, i.e. ≤ 10 ms) along a given direction and with the
+//! direction found from the frame (`auto`, on a receded and on a circular contact),
+//! and rendering one.
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use poroslide::images::measure::{measure_frame, MeasureConfig};
+use poroslide::images::measure::{measure_frame, MeasureConfig, SlidingDirection};
 use poroslide::images::synth::{render_frame, ContactLine, FrameContact, SynthConfig};
 
 fn benches(c: &mut Criterion) {
@@ -20,6 +22,21 @@ fn benches(c: &mut Criterion) {
     g.sample_size(20);
     g.bench_function("measure_frame_600x600", |b| {
         b.iter(|| measure_frame(black_box(&frame), &config).unwrap())
+    });
+    let auto = MeasureConfig {
+        sliding_direction: SlidingDirection::Auto,
+        ..MeasureConfig::default()
+    };
+    g.bench_function("measure_frame_600x600_auto", |b| {
+        b.iter(|| measure_frame(black_box(&frame), &auto).unwrap())
+    });
+    let circle = FrameContact {
+        line: ContactLine::Circle,
+        ..contact.clone()
+    };
+    let (round, _) = render_frame(&circle, &synth, 2).unwrap();
+    g.bench_function("measure_frame_600x600_auto_circle", |b| {
+        b.iter(|| measure_frame(black_box(&round), &auto).unwrap())
     });
     g.bench_function("render_frame_600x600", |b| {
         b.iter(|| render_frame(black_box(&contact), &synth, 1).unwrap())

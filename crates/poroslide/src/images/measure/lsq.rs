@@ -20,6 +20,28 @@ pub(super) struct Fitted {
     pub rms: f64,
     /// Whether the optimizer reported convergence.
     pub converged: bool,
+    /// The Jacobian of the residuals at the optimum (residuals × parameters).
+    pub jacobian: DMatrix<f64>,
+}
+
+impl Fitted {
+    /// The first-order change of the optimum when the residuals at it change by
+    /// `delta` (the Gauss–Newton step `−(JᵀJ)⁻¹ Jᵀ δ`, columns scaled to unit norm
+    /// for the solve); None when `JᵀJ` is singular or `delta` has another length.
+    pub fn response(&self, delta: &[f64]) -> Option<Vec<f64>> {
+        let j = &self.jacobian;
+        if delta.len() != j.nrows() {
+            return None;
+        }
+        let d: Vec<f64> = (0..j.ncols()).map(|k| j.column(k).norm()).collect();
+        if !d.iter().all(|v| v.is_finite() && *v > 0.0) {
+            return None;
+        }
+        let scaled = DMatrix::from_fn(j.nrows(), j.ncols(), |i, k| j[(i, k)] / d[k]);
+        let rhs = scaled.transpose() * DVector::from_column_slice(delta);
+        let step = (scaled.transpose() * &scaled).try_inverse()? * rhs;
+        Some(step.iter().zip(&d).map(|(s, dk)| -s / dk).collect())
+    }
 }
 
 /// How a fit forms its Jacobian.
@@ -143,6 +165,7 @@ pub(super) fn fit<F: Fn(&[f64], &mut Vec<f64>)>(
         stderr,
         rms,
         converged,
+        jacobian: j,
     })
 }
 
@@ -177,6 +200,35 @@ mod tests {
         let s = (f.rms.powi(2) * 20.0 / 18.0).sqrt();
         let se = f.stderr.unwrap()[1];
         assert!((se - s / sxx.sqrt()).abs() < 1e-3 * se, "{se}");
+    }
+
+    #[test]
+    fn the_response_to_shifted_data_is_the_refitted_optimum() {
+        // A line through data shifted by δ: the optimum moves by δ in the intercept.
+        let x: Vec<f64> = (0..20).map(|i| i as f64).collect();
+        let y: Vec<f64> = x
+            .iter()
+            .map(|x| 1.0 + 0.3 * x + 0.05 * (x * 1.7).sin())
+            .collect();
+        let res = |p: &[f64], out: &mut Vec<f64>| {
+            out.clear();
+            out.extend(x.iter().zip(&y).map(|(x, y)| y - p[0] - p[1] * x));
+        };
+        let f = fit(
+            &res,
+            &[0.0, 0.0],
+            &Jacobian::Differences(&[1e-6, 1e-6]),
+            100,
+            1e-12,
+        )
+        .unwrap();
+        let delta = vec![0.25; x.len()];
+        let step = f.response(&delta).unwrap();
+        assert!(
+            (step[0] - 0.25).abs() < 1e-6 && step[1].abs() < 1e-6,
+            "{step:?}"
+        );
+        assert!(f.response(&delta[1..]).is_none());
     }
 
     #[test]

@@ -10,13 +10,20 @@
 //!    `I(r) = L (r ≤ a); B + C · E(h) cos(q h), h = (r² − a²)/(2R) (r > a)` of
 //!    [`Optics::gap_modulation`] fitted by Levenberg–Marquardt to the azimuthally averaged
 //!    profile of the leading sector, with the background `B`, contrast `C`, contact level
-//!    `L`, centre wavelength and bandwidth free, `R` and the aperture given. Its standard
-//!    error is the covariance's, scaled by the residual.
+//!    `L`, centre wavelength and bandwidth free, `R` and the aperture given, seen
+//!    through the point-spread function (`psf_sigma_px`). Its standard error is the
+//!    covariance's, scaled by the residual, and the apex's along the sliding axis
+//!    through the fit's response to a shift of the pattern.
 //! 3. **Contact line** on `contour_angles` sectors: each sector's profile is fitted with
-//!    the level `L` inside the line `ρ` and, outside, the front's fringe over a local gap
-//!    `h = s d + c d²`, `d = r − ρ`, with `ρ`, the slope `s`, the curvature `c`, a local
-//!    level and gain free: the wake behind a receded edge is not assumed. The rear
-//!    radius is the sector on the trailing axis; `ζ = rear/a`.
+//!    the level `L` inside the line `ρ` and, outside, the front's fringe (its jump at the
+//!    edge, contrast and spectrum) over a local gap `h = s d + c d²`, `d = r − ρ`, seen
+//!    through the same PSF, with `ρ`, the slope `s`, the curvature `c`, a local level and
+//!    gain free: the wake behind a receded edge is not assumed. The rear radius is the
+//!    sector on the trailing axis; `ζ = rear/a`.
+//!
+//! With [`SlidingDirection::Auto`] the direction comes from the frame (module
+//! `direction`): measured once along a quick line's, again only when the measured
+//! line points more than 2° elsewhere.
 //!
 //! [`Method::Threshold`] reads every radius at the grey level `L + level (I₁ − L)`
 //! between the contact and the first bright fringe, as an ImageJ threshold would: it
@@ -24,6 +31,7 @@
 //! [`threshold_offset_m`]), not to be used.
 
 mod apex;
+mod direction;
 mod lsq;
 mod profile;
 mod stream;
@@ -54,8 +62,12 @@ pub enum Method {
 pub enum SlidingDirection {
     /// Radians from the `+column` axis towards `+row`.
     Angle { rad: f64 },
-    /// Estimated from the contact line: the leading edge is opposite its most receded
-    /// side (first harmonic of `ρ(θ)`); for a circle any direction is right.
+    /// Estimated from the frame: the leading edge is opposite the contact line's most
+    /// receded side (the first harmonic of `ρ(θ)` about the apex). A quick line gives
+    /// the direction measured along; the measured line is measured again along its
+    /// own harmonic only when that lies more than 2° off and the line has a direction
+    /// (a circular contact has none: any direction is right, and the one reported is
+    /// the quick line's, i.e. the noise's).
     Auto,
 }
 
@@ -95,7 +107,7 @@ pub struct MeasureConfig {
     /// default 4).
     pub fringe_orders: usize,
     /// Standard deviation of the optics' point-spread function, px (default 1): the
-    /// contact line fits see their sharp edge through it.
+    /// front fit and the contact line fits see their sharp models through it.
     pub psf_sigma_px: f64,
     /// Time between frames, s, for [`measure_frames`]'s `t_s` (default none).
     pub frame_interval_s: Option<f64>,
@@ -302,12 +314,21 @@ fn fringe_order(index: usize) -> f64 {
 /// Rays of the apex search over its sector.
 const RAYS: usize = 96;
 
-/// Finds the apex in two rounds (coarse centre, then the fringe circles twice).
-fn find_apex(
+/// Where the apex search starts: the dark contact and the fringe extrema of the
+/// radial profile about its centre over the directions `direction ± half_angle`.
+struct ApexStart {
+    coarse: apex::Coarse,
+    extrema: Vec<apex::Extremum>,
+}
+
+/// The coarse centre and the profile's extrema (module docs, step 1), or why there is
+/// no contact with fringes to measure.
+fn apex_start(
     image: &Image,
     config: &MeasureConfig,
     direction: f64,
-) -> Result<(apex::Coarse, Apex), MeasureError> {
+    half_angle: f64,
+) -> Result<ApexStart, MeasureError> {
     let coarse = apex::coarse_centre(image).ok_or(MeasureErrorKind::NoContact)?;
     let o = &config.optics;
     let px = config.pixel_size_m;
@@ -326,11 +347,16 @@ fn find_apex(
         + 2.0 * config.probe_radius_m * o.fringe_gap_m(fringe_order(count) + 0.5))
     .sqrt())
         / px;
-    let half = config.apex_half_angle_deg.to_radians();
     // The extrema of the profile about the coarse centre locate each order within a
-    // fraction of its spacing; the rays then find them exactly, twice (the second time
-    // from the first centre).
-    let bins = profile::sector_profile(image, coarse.x, coarse.y, direction, half, r_last * 1.1);
+    // fraction of its spacing; the rays then find them exactly.
+    let bins = profile::sector_profile(
+        image,
+        coarse.x,
+        coarse.y,
+        direction,
+        half_angle,
+        r_last * 1.1,
+    );
     let smoothed = bins.smoothed(2);
     let tail = &smoothed[((0.9 * coarse.radius / STEP) as usize).min(smoothed.len())..];
     let (lo, hi) = tail
@@ -346,11 +372,24 @@ fn find_apex(
         }
         .into());
     }
+    Ok(ApexStart { coarse, extrema })
+}
+
+/// Finds the apex from `start` over the directions `direction ±` the configured
+/// half-angle: the fringe circles twice, the second time from the first centre.
+fn find_apex(
+    image: &Image,
+    config: &MeasureConfig,
+    start: &ApexStart,
+    direction: f64,
+) -> Result<Apex, MeasureError> {
+    let half = config.apex_half_angle_deg.to_radians();
+    let (coarse, extrema) = (&start.coarse, &start.extrema);
     let no_fringes = MeasureErrorKind::NoFringes {
         found: extrema.len(),
     };
     let (x, y, first_radii, _) =
-        apex::fringe_centre(image, coarse.x, coarse.y, &extrema, direction, half, RAYS)
+        apex::fringe_centre(image, coarse.x, coarse.y, extrema, direction, half, RAYS)
             .ok_or(no_fringes.clone())?;
     // The fringe radii about the better centre, for the second round's windows.
     let extrema: Vec<apex::Extremum> = extrema
@@ -363,16 +402,13 @@ fn find_apex(
         .collect();
     let (x, y, radii, covariance) =
         apex::fringe_centre(image, x, y, &extrema, direction, half, RAYS).ok_or(no_fringes)?;
-    Ok((
-        coarse,
-        Apex {
-            x,
-            y,
-            covariance,
-            radii,
-            extrema,
-        },
-    ))
+    Ok(Apex {
+        x,
+        y,
+        covariance,
+        radii,
+        extrema,
+    })
 }
 
 /// `(a, λ)` from the fringe radii: `r_m² = a² + 2R h_m`, `h_m = m λ/(2 n2 (1 − s))`.
@@ -412,40 +448,15 @@ pub fn measure_frame(
     let image = config.image(frame)?;
     let direction = match config.sliding_direction {
         SlidingDirection::Angle { rad } => rad,
-        SlidingDirection::Auto => 0.0,
+        SlidingDirection::Auto => return direction::measure_auto(&image, config),
     };
-    if config.sliding_direction != SlidingDirection::Auto {
-        return measure_image(&image, config, direction);
-    }
-    // Auto: a first reading with the apex from every direction, then the leading edge
-    // opposite the most receded side of the line, refined once.
-    let everywhere = MeasureConfig {
-        apex_half_angle_deg: 180.0,
-        ..config.clone()
-    };
-    let first = measure_image(&image, &everywhere, 0.0)?;
-    let mut direction = leading_direction(&first.contour, 0.0);
-    let mut m = measure_image(&image, config, direction)?;
-    let refined = leading_direction(&m.contour, direction);
-    if (refined - direction).sin().abs() > 0.05 {
-        direction = refined;
-        m = measure_image(&image, config, direction)?;
-    }
-    Ok(m)
-}
-
-/// The direction of the first harmonic of the line `ρ(θ)` (angles from `reference`):
-/// the leading edge, opposite the most receded side.
-fn leading_direction(contour: &[ContourPoint], reference: f64) -> f64 {
-    let (mut sx, mut sy) = (0.0, 0.0);
-    for p in contour {
-        if let Some(rho) = p.rho_m {
-            let t = p.theta_deg.to_radians() + reference;
-            sx += rho * t.cos();
-            sy += rho * t.sin();
-        }
-    }
-    sy.atan2(sx)
+    let start = apex_start(
+        &image,
+        config,
+        direction,
+        config.apex_half_angle_deg.to_radians(),
+    )?;
+    measure_image(&image, config, &start, direction).map(|(m, _)| m)
 }
 
 /// The front reading: the fitted (or threshold) front radius and what the contact line
@@ -461,6 +472,8 @@ struct Front {
     contrast: f64,
     /// The grey level of the threshold method.
     grey: Option<f64>,
+    /// `∂a/∂u` of [`profile::front_shift_response`] (1 for the threshold reading).
+    shift_response: f64,
     flags: u32,
 }
 
@@ -493,6 +506,9 @@ fn read_front(
         pixel_m: px,
         probe_radius_m: config.probe_radius_m,
         optics: &config.optics,
+        psf: profile::Psf {
+            sigma_px: config.psf_sigma_px,
+        },
     };
     let bandwidth = config.optics.spec().bandwidth_fwhm_m;
     let p0 = [
@@ -523,7 +539,7 @@ fn read_front(
             let se = fitted.stderr.as_ref().map(|s| s[0]);
             (
                 fitted.params[0],
-                se,
+                se.zip(profile::front_shift_response(front_points, &fitted, &ctx)),
                 fitted.params.clone(),
                 Some(fitted.rms / mean_weight),
             )
@@ -568,6 +584,10 @@ fn read_front(
         ),
         None => (a_px, a_stderr_px),
     };
+    let (a_stderr_px, shift_response) = match a_stderr_px {
+        Some((se, k)) => (Some(se), k),
+        None => (None, 1.0),
+    };
     Ok(Front {
         a_px,
         a_stderr_px,
@@ -578,6 +598,7 @@ fn read_front(
         bright,
         contrast,
         grey: threshold.map(|t| t.1),
+        shift_response,
         flags,
     })
 }
@@ -585,7 +606,9 @@ fn read_front(
 /// The contact line, sector by sector, and the rear edge's own standard error.
 struct Edges {
     contour: Vec<ContourPoint>,
-    rear_edge_se_px: Option<f64>,
+    /// Each sector's edge (px) and its own standard error (px, without the apex's).
+    rho_px: Vec<Option<f64>>,
+    edge_se_px: Vec<Option<f64>>,
     flags: u32,
 }
 
@@ -607,12 +630,16 @@ fn read_contour(
     let table = profile::ModulationTable::new(optics, 2.0 * optics.fringe_gap_m(1.5));
     let edge_context = profile::EdgeContext {
         contrast: front.params[2],
+        jump: front.params[1] + front.params[2] - front.params[3],
         table: &table,
         pixel_m: px,
-        psf_sigma_px: config.psf_sigma_px,
+        psf: profile::Psf {
+            sigma_px: config.psf_sigma_px,
+        },
     };
     let mut contour = Vec::with_capacity(config.contour_angles);
-    let mut rear_edge_se_px = None;
+    let mut rho_px = Vec::with_capacity(config.contour_angles);
+    let mut edge_se_px = Vec::with_capacity(config.contour_angles);
     for (j, sector) in polar.sectors.iter().enumerate() {
         let theta = 2.0 * std::f64::consts::PI * j as f64 / config.contour_angles as f64;
         let points = sector.points(spec.r_in, spec.r_edge_out);
@@ -637,9 +664,8 @@ fn read_contour(
                 flags |= Flags::BRIGHT_SPOT;
             }
         }
-        if j == config.contour_angles / 2 {
-            rear_edge_se_px = edge.and_then(|e| e.1);
-        }
+        rho_px.push(edge.map(|e| e.0));
+        edge_se_px.push(edge.and_then(|e| e.1));
         let along_theta = apex_variance_along(&apex.covariance, direction + theta);
         contour.push(ContourPoint {
             theta_deg: theta.to_degrees(),
@@ -651,17 +677,23 @@ fn read_contour(
     }
     Edges {
         contour,
-        rear_edge_se_px,
+        rho_px,
+        edge_se_px,
         flags,
     }
 }
 
+/// Measures the image along `direction` from the apex search's `start`; with the
+/// measured line's first harmonic (None for the threshold reading, whose radii have
+/// no standard errors).
 fn measure_image(
     image: &Image,
     config: &MeasureConfig,
+    start: &ApexStart,
     direction: f64,
-) -> Result<FrameMeasurement, MeasureError> {
-    let (coarse, apex) = find_apex(image, config, direction)?;
+) -> Result<(FrameMeasurement, Option<direction::Harmonic>), MeasureError> {
+    let apex = find_apex(image, config, start, direction)?;
+    let coarse = &start.coarse;
     let px = config.pixel_size_m;
     let (a_start, lambda_start) = radius_from_fringes(&apex, config)
         .unwrap_or((coarse.radius, config.optics.spec().wavelength_m));
@@ -691,8 +723,14 @@ fn measure_image(
         config,
     )?;
     let edges = read_contour(&polar, &spec, &front, &apex, spacing, config);
+    let harmonic = direction::first_harmonic(
+        &edges.rho_px,
+        &edges.edge_se_px,
+        &apex.covariance,
+        direction,
+    );
     let contour = edges.contour;
-    let rear_edge_se_px = edges.rear_edge_se_px;
+    let rear_edge_se_px = edges.edge_se_px[config.contour_angles / 2];
     let mut flags = front.flags | edges.flags;
     let (a_px, a_stderr_px, contact_level, bright, contrast, residual) = (
         front.a_px,
@@ -734,10 +772,11 @@ fn measure_image(
         });
     let a_m = a_px * px;
     let zeta = rear.rho_m.map(|r| r / a_m);
-    // An apex error δ along the sliding axis moves the averaged front by −m δ
-    // (m = sin φ/φ over the sector ±φ) and the rear by +δ: the two are correlated.
+    // An apex error δ along the sliding axis moves the averaged front pattern inwards
+    // by m δ (m = sin φ/φ over the sector ±φ), hence the fitted front by −k m δ (k the
+    // fit's response to that shift), and the rear by +δ: the two are correlated.
     let half = config.front_sector_half_angle_deg.to_radians();
-    let m = half.sin() / half;
+    let m = front.shift_response * half.sin() / half;
     let along = apex_variance_along(&apex.covariance, direction);
     let rear_edge_se = rear_edge_se_px;
     let zeta_stderr = match (zeta, rear_edge_se, a_stderr_px) {
@@ -748,7 +787,7 @@ fn measure_image(
         _ => None,
     };
     let a_stderr_px = a_stderr_px.map(|s| (s * s + m * m * along).sqrt());
-    Ok(FrameMeasurement {
+    let measurement = FrameMeasurement {
         frame: 0,
         t_s: None,
         a_m: Some(a_m),
@@ -765,7 +804,8 @@ fn measure_image(
         residual: residual.filter(|r| r.is_finite()),
         flags: Flags(flags),
         contour,
-    })
+    };
+    Ok((measurement, harmonic))
 }
 
 /// The number of pixels brighter than `grey` within `radius` of `(cx, cy)` (inside the

@@ -219,28 +219,118 @@ pub(super) fn sector_profile(
     polar.front
 }
 
+/// The optics' point-spread function as the radial fits see it: a Gaussian of
+/// standard deviation `sigma_px` over the image plane.
+///
+/// Blurred in 2-D, a profile `f(r)` about the apex becomes
+/// `f + (σ²/2)(f″ + f′/r) + O(σ⁴)`: the blur along the radius plus the shift
+/// `σ²/(2r)` of the ring's curvature (`f′/r`, which reads a contact `σ²/(2a)` short if
+/// left out: 0.012 px at a 42 px contact). The radial models are a level inside an
+/// edge and a deviation `D(x)` from it outside, which may start with a jump `D(edge⁺)`
+/// (the zero-order dark fringe is not exactly the contact's level, MODEL.md §12): the
+/// jump is blurred exactly (`Φ`, the Gaussian's distribution function), the rest
+/// — continuous, `∝ (x − edge)²` at the edge — with the 3-point Gauss–Hermite rule
+/// of the Gaussian (exact for quintics), both at the radius `r + σ²/(2r)`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Psf {
+    pub sigma_px: f64,
+}
+
+impl Psf {
+    /// The radii (px) and weights at which the continuous part of a model is averaged
+    /// to be seen at `r`.
+    pub fn nodes(&self, r: f64) -> [(f64, f64); 3] {
+        let s = self.sigma_px;
+        if s <= 0.0 {
+            return [(r, 1.0), (r, 0.0), (r, 0.0)];
+        }
+        let centre = self.centre(r);
+        let u = 3f64.sqrt() * s;
+        [
+            (centre - u, 1.0 / 6.0),
+            (centre, 4.0 / 6.0),
+            (centre + u, 1.0 / 6.0),
+        ]
+    }
+
+    fn centre(&self, r: f64) -> f64 {
+        let s = self.sigma_px;
+        r + 0.5 * s * s / r.max(s)
+    }
+
+    /// The share of a unit jump at `edge` seen at `r` (`Φ((r − edge)/σ)` at the
+    /// shifted radius; a step without blur). Beyond 8σ it is 0 or 1 to rounding, and
+    /// most radii of a fit lie there: no `erfc` for them.
+    pub fn jump(&self, r: f64, edge: f64) -> f64 {
+        let s = self.sigma_px;
+        if s <= 0.0 {
+            return if r > edge { 1.0 } else { 0.0 };
+        }
+        let z = (self.centre(r) - edge) / s;
+        if z.abs() > 8.0 {
+            return if z > 0.0 { 1.0 } else { 0.0 };
+        }
+        0.5 * statrs::function::erf::erfc(-z / std::f64::consts::SQRT_2)
+    }
+
+    /// The derivative of [`Psf::jump`] with respect to `edge` (0 without blur).
+    pub fn jump_slope(&self, r: f64, edge: f64) -> f64 {
+        let s = self.sigma_px;
+        if s <= 0.0 {
+            return 0.0;
+        }
+        let z = (self.centre(r) - edge) / s;
+        if z.abs() > 8.0 {
+            return 0.0;
+        }
+        -(-0.5 * z * z).exp() / ((2.0 * std::f64::consts::PI).sqrt() * s)
+    }
+
+    /// The model `level` inside `edge`, `level + outside(x)` beyond it, seen at `r`;
+    /// `jump` is `outside(edge⁺)`.
+    pub fn seen(
+        &self,
+        r: f64,
+        (edge, level, jump): (f64, f64, f64),
+        outside: impl Fn(f64) -> f64,
+    ) -> f64 {
+        let continuous: f64 = self
+            .nodes(r)
+            .iter()
+            .filter(|&&(x, w)| w > 0.0 && x > edge)
+            .map(|&(x, w)| w * (outside(x) - jump))
+            .sum();
+        level + jump * self.jump(r, edge) + continuous
+    }
+}
+
 /// What the front fit knows besides the data.
 pub(super) struct FrontContext<'a> {
     pub pixel_m: f64,
     pub probe_radius_m: f64,
     pub optics: &'a Optics,
+    /// The PSF the profile was recorded through.
+    pub psf: Psf,
 }
 
 /// Front fit parameters: `[a (px), B, C, L (counts), λ (nm), FWHM (nm), β (1/px)]`.
 pub(super) const FRONT_PARAMETERS: usize = 7;
 
-/// The forward model of the leading profile at radius `r` px: the contact level `L`
-/// inside `a`, `(1 + β (r − a)) (B + C · E(h) cos(q h))` outside with
-/// `h = (r² − a²)/(2R)`, the spectrum `(λ, FWHM)` of the parameters and `β` the
-/// illumination's radial trend over the sector (a lamp is never uniform over the
-/// hundreds of µm the fringes span).
+/// The forward model of the leading profile at radius `r` px as recorded: the sharp
+/// model — the contact level `L` inside `a`, `(1 + β (r − a)) (B + C · E(h) cos(q h))`
+/// outside with `h = (r² − a²)/(2R)`, the spectrum `(λ, FWHM)` of the parameters and
+/// `β` the illumination's radial trend over the sector (a lamp is never uniform over
+/// the hundreds of µm the fringes span) — seen through the PSF ([`Psf`]). Through the
+/// PSF its contrast and spectrum are the sharp fringe's, the ones the contact line
+/// fits blur again, and its edge is not pulled inwards by the blur lifting the
+/// profile's foot.
 pub(super) fn front_model(r: f64, p: &[f64], optics: &Optics, ctx: &FrontContext) -> f64 {
-    if r <= p[0] {
-        return p[3];
-    }
-    let (rm, am) = (r * ctx.pixel_m, p[0] * ctx.pixel_m);
-    let h = (rm * rm - am * am) / (2.0 * ctx.probe_radius_m);
-    (1.0 + p[6] * (r - p[0])) * (p[1] + p[2] * optics.gap_modulation(h))
+    let outside = |x: f64| {
+        let (rm, am) = (x * ctx.pixel_m, p[0] * ctx.pixel_m);
+        let h = (rm * rm - am * am) / (2.0 * ctx.probe_radius_m);
+        (1.0 + p[6] * (x - p[0])) * (p[1] + p[2] * optics.gap_modulation(h)) - p[3]
+    };
+    ctx.psf.seen(r, (p[0], p[3], p[1] + p[2] - p[3]), outside)
 }
 
 /// Fits the front model to `points` (mean radius, mean value, count) from `p0`.
@@ -271,6 +361,32 @@ pub(super) fn fit_front(
         1e-7,
     ];
     fit(&residuals, p0, &Jacobian::Differences(&steps), 200, 1e-6)
+}
+
+/// How far the fitted front radius moves, px, per px that the recorded pattern moves
+/// inwards (`∂a/∂u` for the profile `v(r + u)`), to first order at the optimum
+/// `fitted` of [`fit_front`] on `points`. An apex error `δ` along the sliding axis
+/// moves the averaged pattern inwards by `m δ` (`m = sin φ/φ` over the sector): the
+/// edge alone would follow it one for one, but the fringes fix `a` through
+/// `r_m² = a² + 2R h_m` with the centre wavelength free, so `a` moves by more (by
+/// ≈ 1.5 at a 40 µm contact, whose fringes lie at several times `a`).
+pub(super) fn front_shift_response(
+    points: &[(f64, f64, f64)],
+    fitted: &Fitted,
+    ctx: &FrontContext,
+) -> Option<f64> {
+    let p = &fitted.params;
+    let optics = ctx.optics.with_spectrum(p[4] * 1e-9, p[5] * 1e-9);
+    let u = 1e-2;
+    let delta: Vec<f64> = points
+        .iter()
+        .map(|&(r, _, n)| {
+            n.sqrt() * (front_model(r + u, p, &optics, ctx) - front_model(r, p, &optics, ctx))
+        })
+        .collect();
+    let step = fitted.response(&delta)?;
+    let k = -step[0] / u;
+    k.is_finite().then_some(k)
 }
 
 /// `E(h) cos(q h)` of fixed optics tabulated every `step` m from 0 (linear
@@ -321,37 +437,33 @@ impl ModulationTable {
 pub(super) struct EdgeContext<'a> {
     /// The front fit's contrast `C`, counts.
     pub contrast: f64,
+    /// The front fit's jump at its edge, `B + C − L`, counts.
+    pub jump: f64,
     /// The front fit's fringe.
     pub table: &'a ModulationTable,
     /// Pixel size, m.
     pub pixel_m: f64,
-    /// Standard deviation of the point-spread function, px.
-    pub psf_sigma_px: f64,
+    /// The PSF the profiles were recorded through.
+    pub psf: Psf,
 }
 
 /// Edge fit parameters: `[ρ (px), slope s, curvature c (1/m), L, g]`.
 pub(super) const EDGE_PARAMETERS: usize = 5;
 
-/// The sharp local edge model at radius `r` px: `L` inside `ρ`; outside,
-/// `L + g · C · (E(h) cos(q h) − 1)` with the local gap `h = s d + c d²`,
-/// `d = (r − ρ)` in m, and the front fit's fringe (`C`, spectrum) — only the edge,
-/// the gap's slope and curvature, the level and the gain are local.
-fn edge_sharp(r: f64, p: &[f64], ctx: &EdgeContext) -> f64 {
-    if r <= p[0] {
-        return p[3];
-    }
-    let d = (r - p[0]) * ctx.pixel_m;
+/// The local edge model's deviation from its level `L` at radius `x` px beyond the
+/// edge, sharp: `g · (J + C · (E(h) cos(q h) − 1))` with the local gap `h = s d + c d²`,
+/// `d = (x − ρ)` in m, and the front fit's fringe (jump `J`, contrast `C`, spectrum) —
+/// only the edge, the gap's slope and curvature, the level and the gain `g` are local.
+fn edge_outside(x: f64, p: &[f64], ctx: &EdgeContext) -> f64 {
+    let d = (x - p[0]) * ctx.pixel_m;
     let h = (p[1] * d + p[2] * d * d).max(0.0);
-    p[3] + p[4] * ctx.contrast * (ctx.table.at(h) - 1.0)
+    p[4] * (ctx.jump + ctx.contrast * (ctx.table.at(h) - 1.0))
 }
 
-/// The derivatives of [`edge_sharp`] with respect to the parameters (piecewise
-/// exact: the gap's clamp at 0 and the table's linear pieces).
-fn edge_sharp_gradient(r: f64, p: &[f64], ctx: &EdgeContext) -> [f64; EDGE_PARAMETERS] {
-    if r <= p[0] {
-        return [0.0, 0.0, 0.0, 1.0, 0.0];
-    }
-    let d = (r - p[0]) * ctx.pixel_m;
+/// The derivatives of [`edge_outside`] less its jump `g J` with respect to the
+/// parameters (piecewise exact: the gap's clamp at 0 and the table's linear pieces).
+fn edge_outside_gradient(x: f64, p: &[f64], ctx: &EdgeContext) -> [f64; EDGE_PARAMETERS] {
+    let d = (x - p[0]) * ctx.pixel_m;
     let h = (p[1] * d + p[2] * d * d).max(0.0);
     let (t, slope) = ctx.table.at_with_slope(h);
     let dh = p[4] * ctx.contrast * slope;
@@ -359,27 +471,34 @@ fn edge_sharp_gradient(r: f64, p: &[f64], ctx: &EdgeContext) -> [f64; EDGE_PARAM
         -dh * ctx.pixel_m * (p[1] + 2.0 * p[2] * d),
         dh * d,
         dh * d * d,
-        1.0,
+        0.0,
         ctx.contrast * (t - 1.0),
     ]
 }
 
-/// The edge model seen through the point-spread function: the sharp model averaged
-/// along the radius with the 3-point Gauss–Hermite rule of the Gaussian PSF (exact
-/// for quintics; the kink at `ρ` would otherwise pull the fitted edge inwards by a
-/// fraction of the blur).
+/// The local edge model at radius `r` px: the level `L` inside `ρ`, `L +`
+/// [`edge_outside`] beyond, seen through the PSF ([`Psf`]: the kink and the jump at
+/// `ρ` would otherwise pull the fitted edge by a fraction of the blur).
 pub(super) fn edge_model(r: f64, p: &[f64], ctx: &EdgeContext) -> f64 {
-    if ctx.psf_sigma_px <= 0.0 {
-        return edge_sharp(r, p, ctx);
-    }
-    let u = 3f64.sqrt() * ctx.psf_sigma_px;
-    (edge_sharp(r - u, p, ctx) + 4.0 * edge_sharp(r, p, ctx) + edge_sharp(r + u, p, ctx)) / 6.0
+    ctx.psf.seen(r, (p[0], p[3], p[4] * ctx.jump), |x| {
+        edge_outside(x, p, ctx)
+    })
 }
 
-/// The PSF's 3-point Gauss–Hermite nodes along the radius (offsets, px, and weights).
-fn psf_nodes(ctx: &EdgeContext) -> [(f64, f64); 3] {
-    let u = 3f64.sqrt() * ctx.psf_sigma_px;
-    [(-u, 1.0 / 6.0), (0.0, 4.0 / 6.0), (u, 1.0 / 6.0)]
+/// The derivatives of [`edge_model`] with respect to the parameters.
+fn edge_model_gradient(r: f64, p: &[f64], ctx: &EdgeContext) -> [f64; EDGE_PARAMETERS] {
+    let (share, d_share) = (ctx.psf.jump(r, p[0]), ctx.psf.jump_slope(r, p[0]));
+    let mut gradient = [p[4] * ctx.jump * d_share, 0.0, 0.0, 1.0, ctx.jump * share];
+    for (x, weight) in ctx.psf.nodes(r) {
+        if weight == 0.0 || x <= p[0] {
+            continue;
+        }
+        let g = edge_outside_gradient(x, p, ctx);
+        for (total, gk) in gradient.iter_mut().zip(g) {
+            *total += weight * gk;
+        }
+    }
+    gradient
 }
 
 /// Fits the local edge model to `points` from `p0`, with the model's analytic
@@ -399,21 +518,9 @@ pub(super) fn fit_edge(
                 .map(|(&(r, v, _), w)| w * (v - edge_model(r, p, ctx))),
         );
     };
-    let nodes = psf_nodes(ctx);
     let derivatives = |p: &[f64], j: &mut nalgebra::DMatrix<f64>| {
         for (i, (&(r, _, _), w)) in points.iter().zip(&weights).enumerate() {
-            let mut gradient = [0.0; EDGE_PARAMETERS];
-            if ctx.psf_sigma_px <= 0.0 {
-                gradient = edge_sharp_gradient(r, p, ctx);
-            } else {
-                for (offset, weight) in nodes {
-                    let g = edge_sharp_gradient(r + offset, p, ctx);
-                    for (total, gk) in gradient.iter_mut().zip(g) {
-                        *total += weight * gk;
-                    }
-                }
-            }
-            for (k, gk) in gradient.iter().enumerate() {
+            for (k, gk) in edge_model_gradient(r, p, ctx).iter().enumerate() {
                 j[(i, k)] = -w * gk;
             }
         }
@@ -448,30 +555,57 @@ mod tests {
     fn the_edge_models_derivatives_are_its_differences() {
         let optics = Optics::default();
         let table = ModulationTable::new(&optics, 2.0 * optics.fringe_gap_m(1.5));
-        let ctx = EdgeContext {
-            contrast: -600.0,
-            table: &table,
-            pixel_m: 0.95e-6,
-            psf_sigma_px: 1.0,
-        };
-        let p = [140.3, 5.3e-3, 19.0, 310.0, 1.02];
-        let steps = [1e-5, 1e-9, 1e-3, 1e-4, 1e-7];
-        for i in 0..60 {
-            let r = 138.0 + 0.37 * i as f64;
-            let gradient = edge_sharp_gradient(r, &p, &ctx);
-            for k in 0..EDGE_PARAMETERS {
-                let (mut up, mut down) = (p, p);
-                up[k] += steps[k];
-                down[k] -= steps[k];
-                let difference =
-                    (edge_sharp(r, &up, &ctx) - edge_sharp(r, &down, &ctx)) / (2.0 * steps[k]);
-                let scale = difference.abs().max(gradient[k].abs()).max(1e-9);
-                assert!(
-                    (difference - gradient[k]).abs() <= 1e-3 * scale,
-                    "r = {r}, parameter {k}: {difference} against {}",
-                    gradient[k]
-                );
+        for sigma_px in [0.0, 1.0] {
+            let ctx = EdgeContext {
+                contrast: -600.0,
+                jump: -4.0,
+                table: &table,
+                pixel_m: 0.95e-6,
+                psf: Psf { sigma_px },
+            };
+            let p = [140.3, 5.3e-3, 19.0, 310.0, 1.02];
+            let steps = [1e-5, 1e-9, 1e-3, 1e-4, 1e-7];
+            for i in 0..60 {
+                // Radii off the edge by more than a difference step (the sharp model's
+                // jump has no derivative there).
+                let r = 138.01 + 0.37 * i as f64;
+                let gradient = edge_model_gradient(r, &p, &ctx);
+                for k in 0..EDGE_PARAMETERS {
+                    let (mut up, mut down) = (p, p);
+                    up[k] += steps[k];
+                    down[k] -= steps[k];
+                    let difference =
+                        (edge_model(r, &up, &ctx) - edge_model(r, &down, &ctx)) / (2.0 * steps[k]);
+                    let scale = difference.abs().max(gradient[k].abs()).max(1e-9);
+                    assert!(
+                        (difference - gradient[k]).abs() <= 1e-3 * scale,
+                        "σ = {sigma_px} px, r = {r}, parameter {k}: {difference} against {}",
+                        gradient[k]
+                    );
+                }
             }
+        }
+    }
+
+    #[test]
+    fn a_blurred_jump_and_kink_are_the_gaussians_convolution() {
+        // L inside 0, L + J + K x² beyond: the convolution with a Gaussian of σ is
+        // L + J Φ(z) + K σ² ((z² + 1) Φ(z) + z φ(z)), z = r/σ (closed form), at the
+        // radius shifted by σ²/(2r).
+        let psf = Psf { sigma_px: 1.0 };
+        let (level, jump, k) = (300.0, -2.0, 5.0);
+        for i in 0..41 {
+            let r = 40.0 - 4.0 + 0.2 * i as f64;
+            let seen = psf.seen(r, (40.0, level, jump), |x| jump + k * (x - 40.0).powi(2));
+            let z = psf.centre(r) - 40.0;
+            let phi = (-0.5 * z * z).exp() / (2.0 * std::f64::consts::PI).sqrt();
+            let cdf = 0.5 * statrs::function::erf::erfc(-z / std::f64::consts::SQRT_2);
+            let exact = level + jump * cdf + k * ((z * z + 1.0) * cdf + z * phi);
+            // The 3-point rule's error on the kink: below 5 % of K σ² (4 % at 0.6 σ inside).
+            assert!(
+                (seen - exact).abs() < 0.05 * k,
+                "r = {r}: {seen} against {exact}"
+            );
         }
     }
 }

@@ -306,6 +306,18 @@ fn the_sliding_direction_is_found_from_the_line_and_reported() {
             "{degrees}°"
         );
     }
+    // A circular contact has no direction: auto reports the quick line's (the
+    // noise's), and what it measures along it agrees with a given direction's
+    // reading within the errors.
+    let c = contact(138e-6, 1.0, 300.2, 299.7, 0.0);
+    let (frame, truth) = render_frame(&c, &synth, 79).unwrap();
+    let found = measure_frame(&frame, &auto).unwrap();
+    let given = measure_frame(&frame, &MeasureConfig::default()).unwrap();
+    assert!((0.0..360.0).contains(&found.sliding_direction_deg.unwrap()));
+    let se_a = given.a_stderr_m.unwrap();
+    assert!((found.a_m.unwrap() - given.a_m.unwrap()).abs() < 2.0 * se_a);
+    assert!((found.a_m.unwrap() - truth.a_m).abs() < 3.0 * se_a);
+    assert!((found.zeta.unwrap() - 1.0).abs() < 3.0 * found.zeta_stderr.unwrap());
     // a given direction is reported as given, in [0, 360)
     let given = MeasureConfig {
         sliding_direction: SlidingDirection::Angle {

@@ -101,8 +101,8 @@ pub struct FrameMeasurement {
     /// `θ` are measured from, degrees from `+column` towards `+row` in `[0, 360)`: the
     /// given [`SlidingDirection::Angle`](super::SlidingDirection), or the estimate of
     /// [`SlidingDirection::Auto`](super::SlidingDirection) (the first harmonic of
-    /// `ρ(θ)`; for a circular contact any direction is right and the estimate is
-    /// the noise's).
+    /// `ρ(θ)`, within 2° of the measured line's; for a circular contact any direction
+    /// is right and the estimate is the noise's).
     pub sliding_direction_deg: Option<f64>,
     /// Area enclosed by the contact line, m² (all angles measured).
     pub area_m2: Option<f64>,
