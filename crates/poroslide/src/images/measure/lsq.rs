@@ -198,30 +198,9 @@ mod tests {
         let xm = 9.5;
         let sxx: f64 = x.iter().map(|x| (x - xm).powi(2)).sum();
         let s = (f.rms.powi(2) * 20.0 / 18.0).sqrt();
-        let se = f.stderr.unwrap()[1];
+        let se = f.stderr.as_ref().unwrap()[1];
         assert!((se - s / sxx.sqrt()).abs() < 1e-3 * se, "{se}");
-    }
-
-    #[test]
-    fn the_response_to_shifted_data_is_the_refitted_optimum() {
-        // A line through data shifted by δ: the optimum moves by δ in the intercept.
-        let x: Vec<f64> = (0..20).map(|i| i as f64).collect();
-        let y: Vec<f64> = x
-            .iter()
-            .map(|x| 1.0 + 0.3 * x + 0.05 * (x * 1.7).sin())
-            .collect();
-        let res = |p: &[f64], out: &mut Vec<f64>| {
-            out.clear();
-            out.extend(x.iter().zip(&y).map(|(x, y)| y - p[0] - p[1] * x));
-        };
-        let f = fit(
-            &res,
-            &[0.0, 0.0],
-            &Jacobian::Differences(&[1e-6, 1e-6]),
-            100,
-            1e-12,
-        )
-        .unwrap();
+        // Data raised by δ move the optimum by δ in the intercept alone.
         let delta = vec![0.25; x.len()];
         let step = f.response(&delta).unwrap();
         assert!(
