@@ -20,6 +20,28 @@ pub(super) struct Fitted {
     pub rms: f64,
     /// Whether the optimizer reported convergence.
     pub converged: bool,
+    /// The Jacobian of the residuals at the optimum (residuals × parameters).
+    pub jacobian: DMatrix<f64>,
+}
+
+impl Fitted {
+    /// The first-order change of the optimum when the residuals at it change by
+    /// `delta` (the Gauss–Newton step `−(JᵀJ)⁻¹ Jᵀ δ`, columns scaled to unit norm
+    /// for the solve); None when `JᵀJ` is singular or `delta` has another length.
+    pub fn response(&self, delta: &[f64]) -> Option<Vec<f64>> {
+        let j = &self.jacobian;
+        if delta.len() != j.nrows() {
+            return None;
+        }
+        let d: Vec<f64> = (0..j.ncols()).map(|k| j.column(k).norm()).collect();
+        if !d.iter().all(|v| v.is_finite() && *v > 0.0) {
+            return None;
+        }
+        let scaled = DMatrix::from_fn(j.nrows(), j.ncols(), |i, k| j[(i, k)] / d[k]);
+        let rhs = scaled.transpose() * DVector::from_column_slice(delta);
+        let step = (scaled.transpose() * &scaled).try_inverse()? * rhs;
+        Some(step.iter().zip(&d).map(|(s, dk)| -s / dk).collect())
+    }
 }
 
 /// How a fit forms its Jacobian.
@@ -143,6 +165,7 @@ pub(super) fn fit<F: Fn(&[f64], &mut Vec<f64>)>(
         stderr,
         rms,
         converged,
+        jacobian: j,
     })
 }
 
@@ -175,8 +198,16 @@ mod tests {
         let xm = 9.5;
         let sxx: f64 = x.iter().map(|x| (x - xm).powi(2)).sum();
         let s = (f.rms.powi(2) * 20.0 / 18.0).sqrt();
-        let se = f.stderr.unwrap()[1];
+        let se = f.stderr.as_ref().unwrap()[1];
         assert!((se - s / sxx.sqrt()).abs() < 1e-3 * se, "{se}");
+        // Data raised by δ move the optimum by δ in the intercept alone.
+        let delta = vec![0.25; x.len()];
+        let step = f.response(&delta).unwrap();
+        assert!(
+            (step[0] - 0.25).abs() < 1e-6 && step[1].abs() < 1e-6,
+            "{step:?}"
+        );
+        assert!(f.response(&delta[1..]).is_none());
     }
 
     #[test]
