@@ -13,9 +13,42 @@
 //! share of frames whose error is within 2 standard errors), the same with the optics
 //! mis-specified, the threshold reading's bias, and the measurement time per frame.
 
+use clap::Parser;
 use poroslide::images::measure::{measure_frame, threshold_offset_m, MeasureConfig, Method};
 use poroslide::images::optics::{Optics, OpticsSpec};
 use poroslide::images::synth::{render_frame, Camera, ContactLine, FrameContact, SynthConfig};
+
+/// The accuracy study of the contact-image measurement on synthetic frames.
+#[derive(Parser)]
+struct Cli {
+    /// Frames per case.
+    #[arg(long, default_value_t = 12, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+    frames: u64,
+    /// Seed of the synthetic frames' noise and apex motion.
+    #[arg(long, default_value_t = 7)]
+    seed: u64,
+    /// Print one table alone.
+    #[arg(long, value_enum)]
+    only: Option<Table>,
+    /// Render without the illumination gradient.
+    #[arg(long)]
+    no_gradient: bool,
+    /// Render without dust specks.
+    #[arg(long)]
+    no_dust: bool,
+    /// Render without the point-spread function.
+    #[arg(long)]
+    no_psf: bool,
+    /// Render without shot and read noise.
+    #[arg(long)]
+    no_noise: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, clap::ValueEnum)]
+enum Table {
+    /// The accuracy per contact radius and pixel size.
+    Radii,
+}
 
 struct Args {
     frames: usize,
@@ -26,47 +59,28 @@ struct Args {
 }
 
 fn parse_args() -> Args {
-    let mut args = Args {
-        frames: 12,
-        seed: 7,
-        only_radii: false,
-        camera: Camera::default(),
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(flag) = it.next() {
-        match flag.as_str() {
-            "--frames" => {
-                args.frames = it
-                    .next()
-                    .and_then(|v| v.parse().ok())
-                    .expect("--frames expects a count")
-            }
-            "--seed" => {
-                args.seed = it
-                    .next()
-                    .and_then(|v| v.parse().ok())
-                    .expect("--seed expects an integer")
-            }
-            "--only" => {
-                let table = it.next().unwrap_or_default();
-                assert!(table == "radii", "--only expects radii");
-                args.only_radii = true;
-            }
-            "--no-gradient" => args.camera.illumination_gradient = 0.0,
-            "--no-dust" => args.camera.dust_specks = 0,
-            "--no-psf" => args.camera.psf_sigma_px = 0.0,
-            "--no-noise" => {
-                // Many electrons per count: shot noise far below a count.
-                args.camera.gain_counts_per_electron = 1e-4;
-                args.camera.read_noise_counts = 0.0;
-            }
-            other => panic!(
-                "unknown option {other}: expected --frames N, --seed S, --only radii, \
-                 --no-gradient, --no-dust, --no-psf or --no-noise"
-            ),
-        }
+    let cli = Cli::parse();
+    let mut camera = Camera::default();
+    if cli.no_gradient {
+        camera.illumination_gradient = 0.0;
     }
-    args
+    if cli.no_dust {
+        camera.dust_specks = 0;
+    }
+    if cli.no_psf {
+        camera.psf_sigma_px = 0.0;
+    }
+    if cli.no_noise {
+        // Many electrons per count: shot noise far below a count.
+        camera.gain_counts_per_electron = 1e-4;
+        camera.read_noise_counts = 0.0;
+    }
+    Args {
+        frames: cli.frames as usize,
+        seed: cli.seed,
+        only_radii: cli.only == Some(Table::Radii),
+        camera,
+    }
 }
 
 #[derive(Default)]
