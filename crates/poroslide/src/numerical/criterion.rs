@@ -6,6 +6,7 @@
 use super::*;
 use crate::numerics::{poly, poly_and_slope};
 use crate::physics::edge::band_margin;
+use std::f64::consts::FRAC_PI_2;
 
 impl NumericalModel {
     // ---------------------------- margin ---------------------------------
@@ -84,11 +85,7 @@ impl NumericalModel {
     ) -> (f64, f64) {
         let n1 = self.config.harmonics + 1;
         let ns = self.samples.len();
-        let h = if ns > 2 {
-            self.samples[1] - self.samples[0]
-        } else {
-            0.0
-        };
+        let h = PI / (2 * self.config.contour_samples) as f64;
         match (self.config.edge.scope, hint) {
             (EdgeScope::Axis, _) => {
                 let m0 = self.ray_min(d, 0.0, Some(&self.sample_cos[..n1]), mp, buf);
@@ -100,53 +97,86 @@ impl NumericalModel {
                 }
             }
             (EdgeScope::Contour, Some(th)) => {
-                let (t, v) = self.local_min(d, mp, th, h, buf);
+                let (t, v) = self.local_min(d, mp, th, (th - h, th + h), buf);
                 (v, t)
             }
             (EdgeScope::Contour, None) => {
-                let mut jbest = 0;
-                let mut vbest = f64::INFINITY;
-                for j in 0..ns {
-                    let v = self.ray_min(
-                        d,
-                        self.samples[j],
-                        Some(&self.sample_cos[j * n1..(j + 1) * n1]),
-                        mp,
-                        buf,
-                    );
-                    if v < vbest {
-                        vbest = v;
-                        jbest = j;
+                let values: Vec<f64> = (0..ns)
+                    .map(|j| {
+                        let cos_n = &self.sample_cos[j * n1..(j + 1) * n1];
+                        self.ray_min(d, self.samples[j], Some(cos_n), mp, buf)
+                    })
+                    .collect();
+                let mut best = (f64::INFINITY, 0.0);
+                for (j, &v) in values.iter().enumerate() {
+                    if v < best.0 {
+                        best = (v, self.samples[j]);
                     }
                 }
-                let th = self.samples[jbest];
-                let (t, v) = self.local_min(d, mp, th, h, buf);
-                if v < vbest {
-                    (v, t)
-                } else {
-                    (vbest, th)
+                // Every local minimum of the sampled margin is bracketed by its
+                // neighbours and refined, not only the lowest: a dip whose samples are
+                // not the lowest can still be the deepest. The ray margin is smooth
+                // on each side of the junction π/2 (where the line's curvature jumps)
+                // and has a kink there, so no bracket crosses it; a minimum at the
+                // junction itself is refined on each side. The contour's ends θ = 0
+                // and π are mirror lines of the margin: their brackets reach across.
+                for j in 0..ns {
+                    let th = self.samples[j];
+                    let left = if j > 0 { values[j - 1] } else { values[1] };
+                    let right = if j + 1 < ns {
+                        values[j + 1]
+                    } else {
+                        values[ns - 2]
+                    };
+                    if !(values[j] <= left && values[j] <= right) {
+                        continue;
+                    }
+                    let lo = if j > 0 { self.samples[j - 1] } else { -h };
+                    let hi = if j + 1 < ns {
+                        self.samples[j + 1]
+                    } else {
+                        PI + h
+                    };
+                    let brackets: [Option<(f64, f64)>; 2] = if th == FRAC_PI_2 {
+                        [Some((lo, th)), Some((th, hi))]
+                    } else {
+                        [Some((lo, hi)), None]
+                    };
+                    for (lo, hi) in brackets.into_iter().flatten() {
+                        let (t, v) = if th == FRAC_PI_2 {
+                            let mut f = |t: f64| self.ray_min(d, t, None, mp, buf);
+                            brent_min(&mut f, lo, hi, 1e-6, 40)
+                        } else {
+                            self.local_min(d, mp, th, (lo, hi), buf)
+                        };
+                        if v < best.0 {
+                            best = (v, t);
+                        }
+                    }
                 }
+                best
             }
         }
     }
 
-    /// Local minimum of the ray minimum `F(θ)` near `th0` (within `±h`).
+    /// Local minimum of the ray minimum `F(θ)` near `th0` within the bracket
+    /// `(lo, hi)` around it.
     ///
     /// Parabolic (three-point Newton) steps with a fixed small spacing, which
     /// converge in one or two steps when `th0` is a good guess (the binding
-    /// angle moves continuously with ζ); falls back to Brent on `[th0 − h,
-    /// th0 + h]` when the local model is not convex or the step leaves the
-    /// window. Returns `(θ*, F(θ*))`, the best point evaluated.
+    /// angle moves continuously with ζ); falls back to Brent on the bracket
+    /// when the local model is not convex or the step leaves the bracket.
+    /// Returns `(θ*, F(θ*))`, the best point evaluated.
     pub(super) fn local_min(
         &self,
         d: &ShapeData,
         mp: MarginParams,
         th0: f64,
-        h: f64,
+        (lo, hi): (f64, f64),
         buf: &mut [f64],
     ) -> (f64, f64) {
         let mut f = |t: f64| self.ray_min(d, t, None, mp, buf);
-        let eps = (2e-4f64).min(0.25 * h);
+        let eps = (2e-4f64).min(0.25 * (th0 - lo).min(hi - th0));
         let mut c = th0;
         let mut fc = f(c);
         let mut best = (c, fc);
@@ -167,7 +197,7 @@ impl NumericalModel {
                     break;
                 }
                 let step = 0.5 * eps * (fm - fp) / c2;
-                if !step.is_finite() || step.abs() > h || (c + step - th0).abs() > h {
+                if !step.is_finite() || !(lo..=hi).contains(&(c + step)) {
                     break;
                 }
                 let t = c + step;
@@ -182,7 +212,7 @@ impl NumericalModel {
             }
         }
         if !converged {
-            let (t, v) = brent_min(&mut f, th0 - h, th0 + h, 1e-6, 40);
+            let (t, v) = brent_min(&mut f, lo, hi, 1e-6, 40);
             upd(&mut best, t, v);
         }
         best

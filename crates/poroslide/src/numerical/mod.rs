@@ -28,7 +28,7 @@
 use crate::model::state::ContactState;
 use crate::numerics::brent_min;
 use crate::physics::derived;
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
@@ -172,6 +172,11 @@ struct Derived {
 /// ~40 suffice to cross [ζ_min, 1]).
 const BRACKET_STEPS: usize = 200;
 
+/// Contour samples clustered on each side of the junction θ = π/2, at
+/// `π/2 ± h/2^k`, k = 1..=5, `h` the uniform spacing: with the default spacing
+/// (π/32) the closest lies 3.1e-3 rad from the junction.
+const JUNCTION_SAMPLES: usize = 5;
+
 /// A hinted ζ root within this distance of its hint is on the hint's range.
 const BRANCH_CONTINUITY: f64 = 0.05;
 
@@ -238,10 +243,29 @@ impl NumericalModel {
         self.samples = match self.config.edge.scope {
             EdgeScope::Axis => vec![0.0, PI],
             EdgeScope::Contour => {
+                // Uniform angles, plus angles clustered geometrically at the
+                // front–rear junction θ = π/2 on both sides: the line's curvature
+                // jumps there (MODEL.md §7), so the ray margin has a kink at π/2 and
+                // can dip below zero in a band next to it narrower than the uniform
+                // spacing (docs/validation.md §11).
                 let j = self.config.contour_samples;
-                (0..=2 * j)
-                    .map(|k| PI * k as f64 / (2 * j) as f64)
-                    .collect()
+                let h = PI / (2 * j) as f64;
+                let mut angles: Vec<f64> = (0..=2 * j)
+                    .map(|k| {
+                        if k == j {
+                            FRAC_PI_2
+                        } else {
+                            PI * k as f64 / (2 * j) as f64
+                        }
+                    })
+                    .chain((1..=JUNCTION_SAMPLES).flat_map(|k| {
+                        let offset = h * 0.5f64.powi(k as i32);
+                        [FRAC_PI_2 - offset, FRAC_PI_2 + offset]
+                    }))
+                    .collect();
+                angles.sort_by(f64::total_cmp);
+                angles.dedup();
+                angles
             }
         };
         let n1 = self.config.harmonics + 1;

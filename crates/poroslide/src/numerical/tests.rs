@@ -631,3 +631,74 @@ proptest! {
         }
     }
 }
+
+/// The margin of the instantaneous state `(ā, Pe0)` at `zeta` by a dense uniform scan
+/// of the ray margins (the band minimum at each of 40001 angles), independent of the
+/// solver's sample angles and contour search: `(M, θ)`.
+fn dense_rate_margin(m: &NumericalModel, abar: f64, pe0: f64, zeta: f64) -> (f64, f64) {
+    let abar_dot = m.rate_margin_scan(abar, pe0, &[zeta]).unwrap()[0].abar_dot;
+    let mut data = m.empty_data();
+    m.shape_data(zeta, &mut data).unwrap();
+    let mp = MarginParams {
+        a: abar * pe0,
+        b: abar * abar_dot,
+        depth: m.config.edge.depth(abar),
+    };
+    let mut buf = vec![0.0; m.config.harmonics + 5];
+    let n = 40_000;
+    (0..=n)
+        .map(|j| {
+            let theta = PI * j as f64 / n as f64;
+            (m.ray_min(&data, theta, None, mp, &mut buf), theta)
+        })
+        .fold(
+            (f64::INFINITY, 0.0),
+            |best, p| if p.0 < best.0 { p } else { best },
+        )
+}
+
+/// The contour search used to refine only its lowest sample, with windows that
+/// crossed the kink of the ray margin at the front–rear junction θ = π/2: at
+/// Pe0 = 8.61, ā = 0.9825 it missed a dip at θ ≈ 1.54 (dense margin −0.049) and
+/// returned the inadmissible ζ = 0.3241.
+#[test]
+fn rate_root_is_admissible_next_to_the_junction_dip() {
+    let m = model();
+    let r = m.rate(0.9825, 8.61).unwrap();
+    let (margin, theta) = dense_rate_margin(m, 0.9825, 8.61, r.zeta);
+    assert!(
+        margin >= -1e-9,
+        "zeta {}: dense margin {margin} at {theta}",
+        r.zeta
+    );
+    assert!(r.zeta < 0.3241, "zeta {}", r.zeta);
+}
+
+/// Over the disconnected branch of the stiction map's model peak (Pe0 8.5–9.5 at
+/// ā = 0.97, 0.9825 (the static radius at 20 s) and 0.99), no returned root is
+/// inadmissible by a dense scan.
+#[test]
+fn disconnected_branch_roots_are_admissible_by_a_dense_scan() {
+    let m = model();
+    for abar in [0.97, 0.9825, 0.99] {
+        for k in 0..=20 {
+            let pe0 = 8.5 + 0.05 * k as f64;
+            let r = match m.rate(abar, pe0) {
+                Ok(r) => r,
+                Err(SolverError::NoAdmissibleShape { zeta_min, .. }) => {
+                    // no admissible ζ is an answer where ζ_min is not admissible
+                    let (margin, _) = dense_rate_margin(m, abar, pe0, zeta_min);
+                    assert!(margin < 0.0, "abar {abar}, Pe0 {pe0}: M(zeta_min) {margin}");
+                    continue;
+                }
+                Err(e) => panic!("abar {abar}, Pe0 {pe0}: {e}"),
+            };
+            let (margin, theta) = dense_rate_margin(m, abar, pe0, r.zeta);
+            assert!(
+                margin >= -1e-9,
+                "abar {abar}, Pe0 {pe0}: zeta {} has dense margin {margin} at {theta}",
+                r.zeta
+            );
+        }
+    }
+}
