@@ -32,7 +32,8 @@ pub struct NumericalConfig {
     /// (2⁻³² ≈ 2.3e-10 by default); a finish on that cell converges it to the last
     /// bits, so that its value does not depend on the search's hint.
     pub zeta_tolerance: f64,
-    /// Contour sample angles per quarter for the band-minimum scan. Default 16; ≥ 2.
+    /// Contour sample angles per quarter for the band-minimum scan (uniform; ten
+    /// more are clustered at the front–rear junction θ = π/2). Default 16; ≥ 2.
     pub contour_samples: usize,
     /// Use the precomputed Chebyshev-in-ζ table (built lazily) instead of a
     /// least-squares solve per ζ. Default true.

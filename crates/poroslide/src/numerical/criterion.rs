@@ -75,7 +75,8 @@ impl NumericalModel {
     }
 
     /// `M(ζ)`: the band minimum over the scope (MODEL.md §7 item 3). With a
-    /// `hint` angle only its neighbourhood is refined; returns `(M, θ*)`.
+    /// `hint` angle only its neighbourhood is refined; without, every local
+    /// minimum of the margin at the sample angles is; returns `(M, θ*)`.
     pub(super) fn margin(
         &self,
         d: &ShapeData,
