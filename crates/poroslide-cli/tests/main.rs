@@ -3,10 +3,12 @@
 //! of this directory.
 
 mod cli;
+mod common;
 mod context;
 mod extremes;
 mod figures;
 mod fit;
 mod images;
 mod interfacial;
+mod models;
 mod regressions;
