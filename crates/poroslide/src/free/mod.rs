@@ -60,23 +60,24 @@ use std::sync::Arc;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use crate::model::ContactState;
+use crate::model::state::ContactState;
 use crate::numerics::{brent_min, LsStep};
 use crate::physics::circular::{circular_friction_ratio, indentation_rate};
 use crate::physics::derived;
 use crate::physics::edge::{EdgeCriterion, EdgeScope};
 
-mod error;
+pub(crate) mod error;
 mod evaluation;
 mod gauss_newton;
 mod hint_table;
 mod hints;
 mod jacobian;
 mod kernels;
-mod line;
+pub(crate) mod line;
 mod line_solve;
 mod margins;
 mod pinned;
+pub(crate) mod solution;
 mod strategy;
 #[cfg(test)]
 mod tests;
@@ -87,6 +88,8 @@ pub(crate) use kernels::Params;
 pub(crate) use kernels::{Contour, SiEllipse};
 use kernels::{IntTangent, Kernels, LineShape, LsFactor, LsTangent, RayCoefficients};
 pub use line::ContourLine;
+pub use solution::FreeSolution;
+pub(crate) use solution::{LineEvaluation, WarmStart};
 
 /// Options of the free-line model (MODEL.md §10).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -227,78 +230,6 @@ impl FreeConfig {
         Ok(())
     }
 }
-
-/// What the free-line solver adds to the [`ContactState`] it returns (MODEL.md §10),
-/// held in [`ContactState::free`]: the series of the line, the offset the
-/// discretization needed, the iterations, and the data a warm start from the state
-/// reuses. Equality ignores the warm-start data (the answer does not depend on it).
-#[derive(Debug, Clone, PartialEq)]
-pub struct FreeSolution {
-    /// Series coefficients `α_n` of `g_adv` (`n = 0..=N`; zero for a circle).
-    pub alpha: Vec<f64>,
-    /// Series coefficients `β_n` of `g_ind` (`n = 0..=N`; zero for a circle).
-    pub beta: Vec<f64>,
-    /// The uniform offset `c ≥ 0` of the margins at the fit points that makes the line
-    /// admissible between them (0 for a circle): the slack the discretization needs,
-    /// defined as the offset at which the dense minimum of the least-squares line is
-    /// 1e-5 (0 where the offset-free line already has that margin), so that it does
-    /// not depend on the path (warm start or cold) that reached the state.
-    pub offset: f64,
-    /// Newton iterations used (0 for an exact circle).
-    pub iterations: usize,
-    /// What a warm start from the state reuses.
-    pub(crate) warm: WarmStart,
-}
-
-impl FreeSolution {
-    /// The solution of an exact circle: `N + 1` zero coefficients of each series.
-    fn circle(harmonics: usize) -> Self {
-        FreeSolution {
-            alpha: vec![0.0; harmonics + 1],
-            beta: vec![0.0; harmonics + 1],
-            offset: 0.0,
-            iterations: 0,
-            warm: WarmStart::default(),
-        }
-    }
-
-    /// The number of the dense check's angle whose margin fixed the offset (the
-    /// offset was solved for with that angle's margin at its goal, 1e-5), `None`
-    /// where no offset was needed, on the circle, and where the fallback secant on
-    /// the offset answered. Angles are numbered along the dense check of
-    /// [`FreeModel::dense_margin`], from θ = 0.
-    pub fn pinned_angle(&self) -> Option<usize> {
-        self.warm.pin
-    }
-}
-
-/// The solver's data a warm start from a state starts with; the answer does not
-/// depend on it (convergence is confirmed on a Jacobian computed at the final line),
-/// so states compare equal whatever they hold here.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct WarmStart {
-    /// The solver's last Jacobian at this line: a warm start starts its iteration
-    /// with it.
-    pub(crate) jacobian: Option<Arc<DMatrix<f64>>>,
-    /// The dense check's angle number whose margin pinned the offset (a warm start
-    /// pins the same one first).
-    pub(crate) pin: Option<usize>,
-    /// The state's line evaluated (series, integrals and their factorization), which a
-    /// warm start would otherwise recompute bit for bit: its first iterate is this
-    /// line at the new problem, and only the force balance changes.
-    pub(crate) line_evaluation: Option<LineEvaluation>,
-}
-
-impl PartialEq for WarmStart {
-    fn eq(&self, _other: &Self) -> bool {
-        true
-    }
-}
-
-/// A line's evaluation kept in a state's [`WarmStart`]: data of the line alone (the
-/// same bits as evaluating it again).
-#[derive(Debug, Clone)]
-pub(crate) struct LineEvaluation(Arc<(LineShape, Arc<LsFactor>)>);
 
 /// The line of a state of this model (the circle where the state has none).
 fn line_of(state: &ContactState) -> ContourLine {

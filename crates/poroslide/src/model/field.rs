@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 
 use serde::Serialize;
 
-use crate::free::ContourLine;
+use crate::free::line::ContourLine;
 use crate::series::contact_radius;
 
 /// Relative slack of the inside test: a point on the contact line computed in

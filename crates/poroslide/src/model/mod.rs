@@ -30,7 +30,7 @@ pub use field::{ContactField, FieldColumns, FieldGrid, FieldProfile, FieldState,
 pub use spec::ModelSpec;
 pub use state::ContactState;
 
-use crate::free::FreeError;
+use crate::free::error::FreeError;
 use crate::numerical::SolverError;
 use crate::physics::circular::CircularError;
 use crate::physics::edge::EdgeCriterion;

@@ -3,7 +3,8 @@
 
 use serde::Serialize;
 
-use crate::free::{ContourLine, FreeSolution};
+use crate::free::line::ContourLine;
+use crate::free::solution::FreeSolution;
 
 /// A steady (`ā̇ = 0`) or instantaneous state of the contact at `(ā, Pe0)`, all
 /// reduced (MODEL.md §7, "Derived quantities": forces in units of `2F/π`, lengths in
