@@ -331,10 +331,13 @@ impl FreeModel {
         mut s: Solution,
         mode: Mode,
     ) -> Result<ContactState, LineFailure> {
-        let m = self.check(&mut s)?;
+        let (m, theta) = self.check(&mut s)?;
         let counts = (s.iterations, s.evaluations);
         let state = self.state_of(prob, &s.eval, counts, m, mode.derived);
         Ok(ContactState {
+            // A steady state reports where its dense check binds; the rates leave it
+            // unset, as the circle's do.
+            binding_angle: matches!(prob, Problem::Steady { .. }).then_some(theta),
             free: state.free.map(|solution| FreeSolution {
                 offset: s.offset,
                 warm: WarmStart {
@@ -350,9 +353,9 @@ impl FreeModel {
 
     /// The whole-contour acceptance check of a candidate (MODEL.md §10): admissible
     /// on the dense set of angles, not visibly slack, inside the footprint. Returns
-    /// the dense margin. Continuation steps only need this, not the derived state
+    /// the dense margin and its angle. Continuation steps only need this, not the derived state
     /// (whose dissipation integral costs as much as a few line evaluations).
-    pub(super) fn check(&self, s: &mut Solution) -> Result<f64, LineFailure> {
+    pub(super) fn check(&self, s: &mut Solution) -> Result<(f64, f64), LineFailure> {
         let (m, t) = self.dense_pair(s);
         if s.offset > MAX_OFFSET {
             return Err(LineFailure::OffsetTooLarge { offset: s.offset });
@@ -375,7 +378,7 @@ impl FreeModel {
         if rmax > 1.0 + 1e-9 {
             return Err(LineFailure::LeavesFootprint { rho: rmax });
         }
-        Ok(m)
+        Ok((m, t))
     }
 }
 

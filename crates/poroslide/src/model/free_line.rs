@@ -39,9 +39,12 @@ impl ContactModel for FreeModel {
                 && (s.pe0 - pe0).abs() <= 0.5 * pe0.max(1.0)
         });
         let mut state = self.steady_from(pe0, hint)?;
-        let (dense, binding) = self.dense_margin(&state)?;
-        state.dense_margin = Some(dense);
-        state.binding_angle = Some(binding);
+        if state.binding_angle.is_none() {
+            // the circle, whose state the line solver did not check
+            let (dense, binding) = self.dense_margin(&state)?;
+            state.dense_margin = Some(dense);
+            state.binding_angle = Some(binding);
+        }
         workspace.free = Some(state.clone());
         Ok(state)
     }
