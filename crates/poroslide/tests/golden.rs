@@ -16,18 +16,14 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
-use nalgebra::{storage::Owned, DMatrix, DVector, Dyn, U1};
 use poroslide::{
-    dynamics::transient::evolve, dynamics::transient::Evolution,
-    dynamics::transient::IntegratorConfig, numerical::EdgeScope, numerical::NumericalModel,
-    physics::circular::indentation_radius_from, physics::edge::EdgeCriterion,
-    physics::parameters::PDMA_A0_AT_200MN_M, physics::parameters::PDMA_TAU_AT_200MN_S,
-    NumericalConfig,
+    numerical::EdgeScope, physics::parameters::PDMA_A0_AT_200MN_M,
+    physics::parameters::PDMA_TAU_AT_200MN_S,
 };
 
-/// Pe0 of the paper's v = 45 µm/s experiment on the PDMA film at 200 mN (as in the example).
-const PE0_45: f64 = PDMA_TAU_AT_200MN_S * 45e-6 / PDMA_A0_AT_200MN_M;
+use crate::validation_cases::{
+    friction_peak, linearised_relaxation, model, transient, TransientFit, PE0_45,
+};
 
 /// `value` rounds to `printed` with `decimals` decimals: |value − printed| ≤ ½·10^−decimals
 /// (plus 1e-12 relative for the binary representation of the printed literal).
@@ -41,14 +37,6 @@ fn assert_printed(what: &str, value: f64, printed: f64, decimals: i32) {
         decimals as usize + 3,
         decimals as usize
     );
-}
-
-fn model(band: f64, scope: EdgeScope) -> NumericalModel {
-    NumericalModel::new(NumericalConfig {
-        edge: EdgeCriterion::new(band, scope),
-        ..NumericalConfig::default()
-    })
-    .unwrap()
 }
 
 /// docs/validation.md §3: Pe0, a_s/a0, ζ, Ft/F, I, A/A0, lift, elastic load.
@@ -125,17 +113,7 @@ fn sensitivity_table_of_validation_md_section_4() {
         let what = |c: &str| format!("band {band}, {scope:?}: {c}");
         let z6 = m.steady(6.0).unwrap().zeta;
         let s62 = m.steady(PE0_45).unwrap().abar;
-        // The example's sweep, step for step (accumulated pe += 0.05).
-        let (mut best_pe, mut best) = (0.0, 0.0);
-        let mut pe = 1.0;
-        while pe <= 30.0 {
-            let f = m.steady(pe).unwrap().friction_ratio.expect("SI friction");
-            if f > best {
-                best = f;
-                best_pe = pe;
-            }
-            pe += 0.05;
-        }
+        let (best_pe, best) = friction_peak(&m);
         assert_printed(&what("zeta(Pe0=6)"), z6, row[0], 4);
         assert_printed(&what("a_s/a0(6.2)"), s62, row[1], 4);
         assert_printed(
@@ -150,92 +128,15 @@ fn sensitivity_table_of_validation_md_section_4() {
     }
 }
 
-/// Fit of the approximate law P34, ā = ā_s ã(t̄/ā_s²·τ/τ_s), to a numerical transient for
-/// τ_s/τ (as in the example program).
-struct RelaxationFit<'a> {
-    times: &'a [f64],
-    abar: &'a [f64],
-    steady: f64,
-    initial: f64,
-    log_tau_s: f64,
-}
-
-impl RelaxationFit<'_> {
-    fn predict(&self, log_tau_s: f64, t: f64) -> f64 {
-        let tau_s = log_tau_s.exp();
-        self.steady * indentation_radius_from(self.initial / self.steady, t / tau_s).unwrap()
-    }
-}
-
-impl LeastSquaresProblem<f64, Dyn, U1> for RelaxationFit<'_> {
-    type ResidualStorage = Owned<f64, Dyn>;
-    type JacobianStorage = Owned<f64, Dyn, U1>;
-    type ParameterStorage = Owned<f64, U1>;
-    fn set_params(&mut self, x: &nalgebra::Vector1<f64>) {
-        self.log_tau_s = x[0];
-    }
-    fn params(&self) -> nalgebra::Vector1<f64> {
-        nalgebra::Vector1::new(self.log_tau_s)
-    }
-    fn residuals(&self) -> Option<DVector<f64>> {
-        Some(DVector::from_iterator(
-            self.times.len(),
-            self.times
-                .iter()
-                .zip(self.abar)
-                .map(|(t, a)| self.predict(self.log_tau_s, *t) - a),
-        ))
-    }
-    fn jacobian(&self) -> Option<nalgebra::Matrix<f64, Dyn, U1, Owned<f64, Dyn, U1>>> {
-        let h = 1e-6;
-        let col = self.times.iter().map(|t| {
-            (self.predict(self.log_tau_s + h, *t) - self.predict(self.log_tau_s - h, *t))
-                / (2.0 * h)
-        });
-        let m = DMatrix::from_iterator(self.times.len(), 1, col);
-        Some(nalgebra::Matrix::<f64, Dyn, U1, _>::from_column_slice(
-            m.as_slice(),
-        ))
-    }
-}
-
-/// Numerical transient at `pe0` from `ratio · ā_s` over `duration_bar` (201 samples):
-/// `(ā_s, fitted τ_s/τ, max |ā − ā_P34(τ_s = τ ā_s²)| / ā_s, times, ā)`.
-fn transient(
-    m: &NumericalModel,
-    pe0: f64,
-    ratio: f64,
-    duration_bar: f64,
-) -> (f64, f64, f64, Vec<f64>, Vec<f64>) {
-    let steady = m.steady(pe0).unwrap().abar;
-    let initial = ratio * steady;
-    let times: Vec<f64> = (0..=200).map(|i| duration_bar * i as f64 / 200.0).collect();
-    let Evolution { abar, .. } =
-        evolve(m, initial, pe0, &times, &IntegratorConfig::default()).unwrap();
-    let problem = RelaxationFit {
-        times: &times,
-        abar: &abar,
-        steady,
-        initial,
-        log_tau_s: (steady * steady).ln(),
-    };
-    let predicted = problem.log_tau_s;
-    let max_dev = times
-        .iter()
-        .zip(&abar)
-        .map(|(t, a)| (problem.predict(predicted, *t) - a).abs() / steady)
-        .fold(0.0, f64::max);
-    let (fitted, _report) = LevenbergMarquardt::new().minimize(problem);
-    (steady, fitted.log_tau_s.exp(), max_dev, times, abar)
-}
-
 #[test]
 fn relaxation_fits_of_the_sensitivity_table() {
     let tau = PDMA_TAU_AT_200MN_S;
     for ((band, scope, _), fits) in SENSITIVITY.iter().zip(SENSITIVITY_TAU_FIT) {
         let m = model(*band, *scope);
         for (ratio, printed) in [0.89, 1.05].into_iter().zip(fits) {
-            let (_, tau_fit, _, _, _) = transient(&m, PE0_45, ratio, 60.0 / tau);
+            let tau_fit = transient(&m, PE0_45, ratio, 60.0 / tau)
+                .expect("an admissible transient")
+                .tau_fit;
             assert_printed(
                 &format!("band {band}, {scope:?}: tau_fit from {ratio}"),
                 tau_fit * tau,
@@ -259,7 +160,13 @@ fn si_fig3_transients_of_validation_md_section_4() {
     let tau = PDMA_TAU_AT_200MN_S;
     let m = model(0.01, EdgeScope::Contour);
     for (ratio, at, dev, fit) in FIG3 {
-        let (steady, tau_fit, max_dev, times, abar) = transient(&m, PE0_45, ratio, 60.0 / tau);
+        let TransientFit {
+            steady,
+            tau_fit,
+            max_dev,
+            times,
+            abar,
+        } = transient(&m, PE0_45, ratio, 60.0 / tau).expect("an admissible transient");
         for (&i, printed) in [10usize, 20, 40, 80, 200].iter().zip(at) {
             assert_printed(
                 &format!("start {ratio}: a/a_s at {:.0} s", times[i] * tau),
@@ -306,10 +213,7 @@ fn linearised_relaxation_table_of_validation_md_section_4() {
     for row in RELAXATION {
         let pe = row[0];
         let s = m.steady(pe).unwrap();
-        let h = 1e-5 * s.abar;
-        let up = m.rate(s.abar + h, pe).unwrap().abar_dot;
-        let down = m.rate(s.abar - h, pe).unwrap().abar_dot;
-        let tau_lin = -1.0 / ((up - down) / (2.0 * h));
+        let (_, tau_lin) = linearised_relaxation(&m, pe);
         let p34 = s.abar * s.abar / 2.0;
         let what = |c: &str| format!("Pe0 = {pe}: {c}");
         assert_printed(&what("a_s/a0"), s.abar, row[1], 5);

@@ -8,3 +8,4 @@ mod interfacial;
 mod interfacial_fit;
 mod largest_admissible;
 mod random_slides;
+mod validation_cases;
