@@ -85,18 +85,7 @@ pub fn si(value: f64, unit: &str) -> String {
     format!("{value:.3e} {unit}")
 }
 
-/// A number with `digits` significant digits, without exponent for 1e-3..1e6.
-pub fn significant(value: f64, digits: usize) -> String {
-    if value == 0.0 || !value.is_finite() {
-        return format!("{value}");
-    }
-    let magnitude = value.abs().log10().floor() as i32;
-    if !(-3..6).contains(&magnitude) {
-        return format!("{value:.*e}", digits.saturating_sub(1));
-    }
-    let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
-    format!("{value:.decimals$}")
-}
+pub use poroslide::limits::significant;
 
 /// Where a time series goes: a file or standard output.
 pub fn open_output(path: Option<&Path>) -> anyhow::Result<Box<dyn Write>> {

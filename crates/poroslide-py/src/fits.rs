@@ -12,9 +12,9 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use poroslide::schema::campaign::CampaignFile;
 use poroslide::schema::SchemaError;
 use poroslide::{
-    data::ColumnChoice, data::ReadOptions, fit::CampaignOptions, fit::CampaignRun,
-    fit::IndentationOptions, fit::PowerLawOptions, fit::RunKind, fit::TransientOptions,
-    read_series as library_read_series, synthetic::synthetic_indentation,
+    data::ColumnChoice, data::ReadOptions, fit::CampaignOptions, fit::CampaignRun, fit::FitError,
+    fit::FitReport, fit::IndentationOptions, fit::PowerLawOptions, fit::RunKind,
+    fit::TransientOptions, read_series as library_read_series, synthetic::synthetic_indentation,
     synthetic::MeasurementNoise, synthetic::RelaxationLaw, Protocol, Series,
 };
 use pyo3::prelude::*;
@@ -118,6 +118,18 @@ fn read_series<'py>(
 
 // ---- closed-form fits --------------------------------------------------------------
 
+/// A fit of one series (indentation, transient) with the GIL released, as a
+/// `poroslide.FitReport`.
+fn fit_series(
+    py: Python<'_>,
+    series: &Bound<'_, PyDict>,
+    fit: impl FnOnce(&Series) -> Result<FitReport, FitError> + Send,
+) -> PyResult<PyFitReport> {
+    let series = series_from(py, series)?;
+    let report = py.detach(|| fit(&series)).map_err(|e| fit_error(py, &e))?;
+    PyFitReport::new(py, report, None)
+}
+
 /// `fit_indentation(series, thickness_m, probe_radius_m, load_n, fit_time_offset)`.
 #[pyfunction]
 fn fit_indentation<'py>(
@@ -128,17 +140,13 @@ fn fit_indentation<'py>(
     load_n: f64,
     fit_time_offset: bool,
 ) -> PyResult<PyFitReport> {
-    let series = series_from(py, series)?;
     let options = IndentationOptions {
         thickness_m,
         probe_radius_m,
         load_n,
         fit_time_offset,
     };
-    let report = py
-        .detach(|| poroslide::fit_indentation(&series, &options))
-        .map_err(|e| fit_error(py, &e))?;
-    PyFitReport::new(py, report, None)
+    fit_series(py, series, |s| poroslide::fit_indentation(s, &options))
 }
 
 /// `fit_transient(series, initial_radius_m, tau_s, a0_m)`.
@@ -151,16 +159,12 @@ fn fit_transient<'py>(
     tau_s: Option<f64>,
     a0_m: Option<f64>,
 ) -> PyResult<PyFitReport> {
-    let series = series_from(py, series)?;
     let options = TransientOptions {
         initial_radius_m,
         tau_s,
         a0_m,
     };
-    let report = py
-        .detach(|| poroslide::fit_transient(&series, &options))
-        .map_err(|e| fit_error(py, &e))?;
-    PyFitReport::new(py, report, None)
+    fit_series(py, series, |s| poroslide::fit_transient(s, &options))
 }
 
 /// `fit_power_law(series_list, steady_from_s, steady_radius_m, steady_force_n)`.
@@ -367,15 +371,8 @@ fn fit_campaign<'py>(
         Some((path, document)) => campaign_file(py, path, document, fit_force)?,
         None => (
             Vec::new(),
-            CampaignOptions {
-                thickness_m: 1.5e-6,
-                probe_radius_m: 25.9e-3,
-                start_modulus_pa: None,
-                start_mobility_m4_per_n_s: None,
-                fit_edge_band: false,
-                model: poroslide::ModelSpec::default(),
-                interrupt: poroslide::Interrupt::default(),
-            },
+            // the CLI's defaults: e0 = 1.5 µm, R = 25.9 mm
+            CampaignOptions::default(),
         ),
     };
     // the file's fit_force (seen through its runs) extends to the given runs

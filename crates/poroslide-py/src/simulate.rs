@@ -13,6 +13,8 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use numpy::{PyArray1, PyReadonlyArray1};
+use poroslide::limits::significant;
+use poroslide::model::disconnected_branch_warning;
 use poroslide::schema::experiment::ExperimentFile;
 use poroslide::{
     dynamics::protocol::Segment, dynamics::protocol::SlideStart,
@@ -466,16 +468,6 @@ fn run_experiment<'py>(
 
 // ------------------------------------------------------------------ field
 
-/// The CLI's warning for a shape on the disconnected branch.
-fn disconnected_warning(pe0: f64, abar: f64, zeta: f64) -> String {
-    format!(
-        "Pe0 = {pe0:.4}, a/a0 = {abar:.4}: the contact shape lies on an admissible range of \
-         zeta not connected to the circle (zeta = {zeta:.3}): a second solution branch, \
-         poorly converged in the number of harmonics (docs/validation.md, \"Disconnected \
-         branch\")"
-    )
-}
-
 /// `field(pe0, abar, abar_dot, zeta, points, grid, config)`: the fields of the
 /// steady state (no `abar`), of the transient state at `abar`, or of a fully given
 /// state (`abar`, `abar_dot`, `zeta`), along the axis or on a grid (MODEL.md §7), as
@@ -534,7 +526,7 @@ fn field<'py>(
                 .detach(|| model.steady(pe0))
                 .map_err(|e| solver_error(py, &e))?;
             if s.disconnected_branch {
-                warnings.push(disconnected_warning(pe0, s.abar, s.zeta));
+                warnings.push(disconnected_branch_warning(pe0, s.abar, s.zeta));
             }
             (s.abar, 0.0, s.zeta, "steady state".to_string())
         }
@@ -543,7 +535,7 @@ fn field<'py>(
                 .detach(|| model.rate(a, pe0))
                 .map_err(|e| solver_error(py, &e))?;
             if r.disconnected_branch {
-                warnings.push(disconnected_warning(pe0, a, r.zeta));
+                warnings.push(disconnected_branch_warning(pe0, a, r.zeta));
             }
             (
                 a,
@@ -620,19 +612,6 @@ fn field<'py>(
     d.set_item("what", what)?;
     d.set_item("warnings", warnings)?;
     Ok(d)
-}
-
-/// A number with `digits` significant digits (the CLI's `output::significant`).
-fn significant(value: f64, digits: usize) -> String {
-    if value == 0.0 || !value.is_finite() {
-        return format!("{value}");
-    }
-    let magnitude = value.abs().log10().floor() as i32;
-    if !(-3..6).contains(&magnitude) {
-        return format!("{value:.*e}", digits.saturating_sub(1));
-    }
-    let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
-    format!("{value:.decimals$}")
 }
 
 // ------------------------------------------------------------------ stiction map

@@ -85,15 +85,8 @@ fn campaign(c: &mut Criterion) {
             }
         })
         .collect();
-    let options = CampaignOptions {
-        thickness_m: 1.5e-6,
-        probe_radius_m: 25.9e-3,
-        start_modulus_pa: None,
-        start_mobility_m4_per_n_s: None,
-        fit_edge_band: false,
-        model: poroslide::ModelSpec::default(),
-        interrupt: poroslide::Interrupt::default(),
-    };
+    // the paper's geometry: e0 = 1.5 µm, R = 25.9 mm
+    let options = CampaignOptions::default();
     let mut group = c.benchmark_group("campaign");
     group.sample_size(10);
     group.bench_function("campaign fit, 10 sliding runs x 200 points", |b| {

@@ -130,6 +130,21 @@ pub fn readable(value: f64) -> String {
     }
 }
 
+/// `value` with `digits` significant digits, plain for magnitudes 1e-3 to 1e6 and
+/// in exponent form outside: the numbers of the CLI's tables and of the messages both
+/// the CLI and the Python package print (`5.234`, `0.01234`, `1.234e7`).
+pub fn significant(value: f64, digits: usize) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value}");
+    }
+    let magnitude = value.abs().log10().floor() as i32;
+    if !(-3..6).contains(&magnitude) {
+        return format!("{value:.*e}", digits.saturating_sub(1));
+    }
+    let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
+    format!("{value:.decimals$}")
+}
+
 impl Limit {
     /// Whether `value` is in the range (finite, in `[min, max]`, or zero where
     /// allowed).
@@ -532,6 +547,16 @@ pub fn count_named(name: &str) -> Option<&'static CountLimit> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn significant_digits_plain_in_range_and_exponent_outside() {
+        assert_eq!(significant(5.23449, 4), "5.234");
+        assert_eq!(significant(0.0123449, 4), "0.01234");
+        assert_eq!(significant(12345.0, 3), "12345");
+        assert_eq!(significant(1.23456e7, 4), "1.235e7");
+        assert_eq!(significant(-2.5e-4, 2), "-2.5e-4");
+        assert_eq!(significant(0.0, 4), "0");
+    }
 
     #[test]
     fn names_are_unique() {

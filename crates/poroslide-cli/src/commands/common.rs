@@ -137,11 +137,8 @@ pub fn write_json_result<T: Serialize>(
 /// (a second branch): say so, never silently.
 pub fn warn_disconnected(disconnected: bool, pe0: f64, abar: f64, zeta: f64) {
     if disconnected {
-        warn(&format!(
-            "Pe0 = {pe0:.4}, a/a0 = {abar:.4}: the contact shape lies on an admissible range of \
-             zeta not connected to the circle (zeta = {zeta:.3}): a second solution branch, \
-             poorly converged in the number of harmonics (docs/validation.md, \"Disconnected \
-             branch\")"
+        warn(&poroslide::model::disconnected_branch_warning(
+            pe0, abar, zeta,
         ));
     }
 }

@@ -14,10 +14,10 @@ use crate::output::{open_output, si, significant, write_csv, write_json};
 use crate::schema::campaign;
 use poroslide::{
     compare_fits, data::ColumnChoice, data::ReadOptions, fit::fit_power_law, fit::CampaignOptions,
-    fit::CampaignRun, fit::Estimate, fit::Extra, fit::IndentationOptions, fit::InterfacialFit,
-    fit::InterfacialShare, fit::ModelComparison, fit::PowerLawOptions, fit::RunKind,
-    fit::TransientOptions, fit_campaign, fit_indentation, fit_transient, read_series, FitReport,
-    ModelSpec, Series,
+    fit::CampaignRun, fit::Estimate, fit::Extra, fit::FitError, fit::IndentationOptions,
+    fit::InterfacialFit, fit::InterfacialShare, fit::ModelComparison, fit::PowerLawOptions,
+    fit::RunKind, fit::TransientOptions, fit_campaign, fit_indentation, fit_transient, read_series,
+    FitReport, ModelSpec, Series,
 };
 
 /// Fit measured curves.
@@ -446,6 +446,19 @@ fn read(file: &Path, columns: &ColumnArgs, need_force: bool) -> anyhow::Result<S
     Ok(series)
 }
 
+/// The fits of one radius series (indentation, transient): read `file`, fit it,
+/// write the report.
+fn fit_file(
+    file: &Path,
+    columns: &ColumnArgs,
+    output: &FitOutputArgs,
+    fit: impl FnOnce(&Series) -> Result<FitReport, FitError>,
+) -> anyhow::Result<()> {
+    let series = read(file, columns, false)?;
+    let report = fit(&series).with_context(|| format!("fit of {}", file.display()))?;
+    emit(&report, output, &file.display().to_string())
+}
+
 /// Run `poroslide fit ...`.
 pub fn run(command: FitCommand) -> anyhow::Result<()> {
     match command.kind {
@@ -458,16 +471,13 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
             columns,
             output,
         } => {
-            let series = read(&file, &columns, false)?;
             let options = IndentationOptions {
                 thickness_m: thickness,
                 probe_radius_m: radius,
                 load_n: load,
                 fit_time_offset,
             };
-            let report = fit_indentation(&series, &options)
-                .with_context(|| format!("fit of {}", file.display()))?;
-            emit(&report, &output, &file.display().to_string())
+            fit_file(&file, &columns, &output, |s| fit_indentation(s, &options))
         }
         FitKind::Transient {
             file,
@@ -477,15 +487,12 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
             columns,
             output,
         } => {
-            let series = read(&file, &columns, false)?;
             let options = TransientOptions {
                 initial_radius_m: initial_radius,
                 tau_s: tau,
                 a0_m: a0,
             };
-            let report = fit_transient(&series, &options)
-                .with_context(|| format!("fit of {}", file.display()))?;
-            emit(&report, &output, &file.display().to_string())
+            fit_file(&file, &columns, &output, |s| fit_transient(s, &options))
         }
         FitKind::PowerLaw {
             files,

@@ -28,7 +28,7 @@ pub use cavitation::{
 pub use closed_form::{ApproximateModel, CircularModel, SteadySource};
 pub use field::{ContactField, FieldColumns, FieldGrid, FieldProfile, FieldState, FieldValues};
 pub use spec::ModelSpec;
-pub use state::ContactState;
+pub use state::{disconnected_branch_warning, ContactState};
 
 use crate::free::error::FreeError;
 use crate::numerical::SolverError;

@@ -82,6 +82,18 @@ pub struct ContactState {
     pub free: Option<FreeSolution>,
 }
 
+/// The warning for a state on the disconnected branch
+/// ([`ContactState::disconnected_branch`]) at `(pe0, ā, ζ)`: the text the CLI and the
+/// Python package both print.
+pub fn disconnected_branch_warning(pe0: f64, abar: f64, zeta: f64) -> String {
+    format!(
+        "Pe0 = {pe0:.4}, a/a0 = {abar:.4}: the contact shape lies on an admissible range of \
+         zeta not connected to the circle (zeta = {zeta:.3}): a second solution branch, \
+         poorly converged in the number of harmonics (docs/validation.md, \"Disconnected \
+         branch\")"
+    )
+}
+
 impl ContactState {
     /// A circular contact of radius `abar` at `pe0` with rate `abar_dot`, friction
     /// `friction_ratio` and lift `lift`: everything the closed forms of MODEL.md §5–§6
