@@ -492,15 +492,8 @@ fn campaign_recovers_a_film_from_sliding_and_indentation_runs() {
             use_force: false,
         });
     }
-    let options = CampaignOptions {
-        thickness_m: 1.5e-6,
-        probe_radius_m: 25.9e-3,
-        start_modulus_pa: None,
-        start_mobility_m4_per_n_s: None,
-        fit_edge_band: false,
-        model: crate::ModelSpec::default(),
-        interrupt: crate::Interrupt::default(),
-    };
+    // the paper's geometry: e0 = 1.5 µm, R = 25.9 mm
+    let options = CampaignOptions::default();
     let fit = fit_campaign(&runs, &options, &InterfacialFit::default(), &|| {}).unwrap();
     let e = fit.estimate(Parameter::Modulus).unwrap();
     let k = fit.estimate(Parameter::Mobility).unwrap();
@@ -567,15 +560,8 @@ fn campaign_fit_says_why_the_model_failed() {
         },
         use_force: false,
     }];
-    let options = CampaignOptions {
-        thickness_m: 1.5e-6,
-        probe_radius_m: 25.9e-3,
-        start_modulus_pa: None,
-        start_mobility_m4_per_n_s: None,
-        fit_edge_band: false,
-        model: crate::ModelSpec::default(),
-        interrupt: crate::Interrupt::default(),
-    };
+    // the paper's geometry: e0 = 1.5 µm, R = 25.9 mm
+    let options = CampaignOptions::default();
     match fit_campaign(&runs, &options, &InterfacialFit::default(), &|| {}) {
         Err(FitError::Model { run, reason, .. }) => {
             assert_eq!(run, "fast after a long hold");
@@ -583,6 +569,46 @@ fn campaign_fit_says_why_the_model_failed() {
             assert!(reason.contains("Pe0 = 12.3"), "{reason}");
         }
         other => panic!("expected a model error, got {other:?}"),
+    }
+}
+
+/// One sliding run of synthetic radii (noise 0.5 µm, seed 3) of `model` at `setup`:
+/// a 5 s hold, then sliding at 45 µm/s, sampled at the sliding times `times`.
+fn sliding_run_after_5s_at_45um_per_s(
+    setup: &ContactSetup,
+    model: &NumericalModel,
+    times: &[f64],
+) -> CampaignRun {
+    let pts = crate::synthetic::synthetic_sliding(
+        setup,
+        model,
+        (5.0, 45e-6),
+        times,
+        &MeasurementNoise {
+            radius_m: 0.5e-6,
+            force_n: 0.0,
+            seed: 3,
+        },
+        None,
+    )
+    .unwrap();
+    CampaignRun {
+        name: "run".into(),
+        series: Series {
+            file: "run".into(),
+            time_s: pts.iter().map(|p| p.t_sli_s).collect(),
+            radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
+            force_n: None,
+            radius_stderr_m: None,
+            time_column: "t_sli_s".into(),
+            warnings: Vec::new(),
+        },
+        load_n: 0.2,
+        kind: RunKind::Sliding {
+            velocity_m_per_s: 45e-6,
+            static_time_s: 5.0,
+        },
+        use_force: false,
     }
 }
 
@@ -600,46 +626,9 @@ fn model_fits_are_bit_identical_when_repeated_and_on_any_thread_count() {
     let model = NumericalModel::new(NumericalConfig::default()).unwrap();
     let setup = ContactSetup::new(truth, 25.9e-3, 0.2).unwrap();
     let times: Vec<f64> = (0..25).map(|i| i as f64 * 1.2).collect();
-    let pts = crate::synthetic::synthetic_sliding(
-        &setup,
-        &model,
-        (5.0, 45e-6),
-        &times,
-        &MeasurementNoise {
-            radius_m: 0.5e-6,
-            force_n: 0.0,
-            seed: 3,
-        },
-        None,
-    )
-    .unwrap();
-    let runs = vec![CampaignRun {
-        name: "run".into(),
-        series: Series {
-            file: "run".into(),
-            time_s: pts.iter().map(|p| p.t_sli_s).collect(),
-            radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
-            force_n: None,
-            radius_stderr_m: None,
-            time_column: "t_sli_s".into(),
-            warnings: Vec::new(),
-        },
-        load_n: 0.2,
-        kind: RunKind::Sliding {
-            velocity_m_per_s: 45e-6,
-            static_time_s: 5.0,
-        },
-        use_force: false,
-    }];
-    let options = CampaignOptions {
-        thickness_m: 1.5e-6,
-        probe_radius_m: 25.9e-3,
-        start_modulus_pa: None,
-        start_mobility_m4_per_n_s: None,
-        fit_edge_band: false,
-        model: crate::ModelSpec::default(),
-        interrupt: crate::Interrupt::default(),
-    };
+    let runs = vec![sliding_run_after_5s_at_45um_per_s(&setup, &model, &times)];
+    // the paper's geometry: e0 = 1.5 µm, R = 25.9 mm
+    let options = CampaignOptions::default();
     let first = fit_campaign(&runs, &options, &InterfacialFit::default(), &|| {}).unwrap();
     let again = fit_campaign(&runs, &options, &InterfacialFit::default(), &|| {}).unwrap();
     assert_eq!(first, again);
@@ -726,45 +715,10 @@ fn campaign_fit_stops_when_interrupted() {
     let model = NumericalModel::new(NumericalConfig::default()).unwrap();
     let setup = ContactSetup::paper_default();
     let times: Vec<f64> = (0..20).map(|i| i as f64 * 1.5).collect();
-    let pts = crate::synthetic::synthetic_sliding(
-        &setup,
-        &model,
-        (5.0, 45e-6),
-        &times,
-        &MeasurementNoise {
-            radius_m: 0.5e-6,
-            force_n: 0.0,
-            seed: 3,
-        },
-        None,
-    )
-    .unwrap();
-    let runs = vec![CampaignRun {
-        name: "run".into(),
-        series: Series {
-            file: "run".into(),
-            time_s: pts.iter().map(|p| p.t_sli_s).collect(),
-            radius_m: Some(pts.iter().map(|p| p.a_m).collect()),
-            force_n: None,
-            radius_stderr_m: None,
-            time_column: "t_sli_s".into(),
-            warnings: Vec::new(),
-        },
-        load_n: 0.2,
-        kind: RunKind::Sliding {
-            velocity_m_per_s: 45e-6,
-            static_time_s: 5.0,
-        },
-        use_force: false,
-    }];
+    let runs = vec![sliding_run_after_5s_at_45um_per_s(&setup, &model, &times)];
     let options = CampaignOptions {
-        thickness_m: 1.5e-6,
-        probe_radius_m: 25.9e-3,
         start_modulus_pa: Some(0.5 * Film::pdma().modulus_pa()),
-        start_mobility_m4_per_n_s: None,
-        fit_edge_band: false,
-        model: crate::ModelSpec::default(),
-        interrupt: crate::Interrupt::default(),
+        ..CampaignOptions::default()
     };
     let plain = fit_campaign(&runs, &options, &InterfacialFit::default(), &|| {}).unwrap();
     let token = crate::Interrupt::new();
