@@ -21,7 +21,7 @@ import numpy as np
 from . import _native
 from ._native import FitReport
 from ._results import Result
-from ._series import PathLike, Series, _path, _series, read_series
+from ._series import PathLike, Series, _column_options, _path, _series, read_series
 from ._setup import ModelArg, ModelSpec, NumericalConfig, Quantity, friction_args, quantity
 from ._toml import toml_json
 from .errors import DataFileError, InvalidInputError
@@ -376,7 +376,7 @@ def fit_indentation(
     transient (flat or pure noise: τ is not determined), :class:`DataFileError`
     for an unusable file, :class:`InvalidInputError` for bad arguments or arrays.
     """
-    columns = dict(time_column=time_column, time_unit=time_unit, radius_column=radius_column, radius_unit=radius_unit)
+    columns = _column_options(locals())
     series = _series(t, a, None, file, columns, need_force=False, name=name)
     e0 = quantity(thickness, "length", "thickness")
     r = quantity(radius, "length", "radius")
@@ -418,7 +418,7 @@ def fit_transient(
     Data: arrays ``t`` (sliding time, s) and ``a`` (m), a :class:`Series`, or
     ``file=`` with the CLI's column options.
     """
-    columns = dict(time_column=time_column, time_unit=time_unit, radius_column=radius_column, radius_unit=radius_unit)
+    columns = _column_options(locals())
     series = _series(t, a, None, file, columns, need_force=False, name=name)
     if (tau is None) != (a0 is None):
         raise InvalidInputError("tau and a0 go together (the prediction tau a_s²/a0² needs both)")
@@ -470,14 +470,7 @@ def fit_power_law(
     ``data``: one or several :class:`Series` with radius and force, or data
     file paths (read with the CLI's column options, which apply to every file).
     """
-    columns = dict(
-        time_column=time_column,
-        time_unit=time_unit,
-        radius_column=radius_column,
-        radius_unit=radius_unit,
-        force_column=force_column,
-        force_unit=force_unit,
-    )
+    columns = _column_options(locals())
     given: Dict[str, Any] = {k: v for k, v in columns.items() if v is not None}
     items = [data] if isinstance(data, (Series, str, os.PathLike)) else list(data)
     if not items:
@@ -714,14 +707,7 @@ def fit_sliding(
     fr = friction_args(interfacial_stress, interfacial_log_slope, interfacial_reference_velocity, friction_prefactor)
     if fr is not None and fr[2] is not None:
         raise InvalidInputError("interfacial_log_slope: one sliding run has one velocity; fit beta with fit_campaign")
-    columns = dict(
-        time_column=time_column,
-        time_unit=time_unit,
-        radius_column=radius_column,
-        radius_unit=radius_unit,
-        force_column=force_column,
-        force_unit=force_unit,
-    )
+    columns = _column_options(locals())
     series = _series(t, a, ft, file, columns, need_force=ff, name=name, total_time=_flag(total_time, "total_time"))
     if ff and series.ft is None:
         raise InvalidInputError("fit_force: needs the friction force ft")

@@ -198,6 +198,12 @@ def read_series(
 _COLUMN_OPTIONS = ("time_column", "time_unit", "radius_column", "radius_unit", "force_column", "force_unit")
 
 
+def _column_options(arguments: Dict[str, Any]) -> Dict[str, Optional[str]]:
+    """The column and unit options (the CLI's ``--time-column`` …) among a
+    function's ``arguments`` (its ``locals()``), by name."""
+    return {k: arguments[k] for k in _COLUMN_OPTIONS if k in arguments}
+
+
 def _series(
     t: Any,
     a: Any,

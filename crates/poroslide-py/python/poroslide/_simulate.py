@@ -164,7 +164,22 @@ def describe_warnings(contact: Optional[Contact] = None, velocity: Optional[Quan
 
 class _Report(Result):
     """Shared by the protocol results: ``meta`` holds the native
-    :class:`ProtocolReport` (``report``) and the warnings the CLI prints."""
+    :class:`ProtocolReport` (``report``) and the warnings the CLI prints; the
+    columns are attributes by their name or a short alias (``_aliases``), the
+    length is that of the time column ``_time_column``."""
+
+    _aliases: Dict[str, str] = {}
+    _time_column = "t_tot_s"
+
+    def __getattr__(self, name: str) -> Any:
+        data = self.__dict__.get("data")
+        key = self._aliases.get(name, name)
+        if data is not None and key in data:
+            return data[key]
+        raise AttributeError(f"'{type(self).__name__}' has no attribute '{name}'")
+
+    def __len__(self) -> int:
+        return int(np.size(self.data[self._time_column]))
 
     @property
     def report(self) -> ProtocolReport:
@@ -221,6 +236,7 @@ class ProtocolRun(_Report):
     """
 
     columns = SAMPLE_COLUMNS
+    _aliases = _SAMPLE_ALIASES
 
     def _columns(self) -> tuple:
         return _sample_keys(self.data)
@@ -229,17 +245,6 @@ class ProtocolRun(_Report):
     t_tot: np.ndarray
     a: np.ndarray
     ft: np.ndarray
-
-    def __getattr__(self, name: str) -> Any:
-        data = self.__dict__.get("data")
-        if data is not None:
-            key = _SAMPLE_ALIASES.get(name, name)
-            if key in data:
-                return data[key]
-        raise AttributeError(f"'{type(self).__name__}' has no attribute '{name}'")
-
-    def __len__(self) -> int:
-        return int(np.size(self.data["t_tot_s"]))
 
     @property
     def warnings(self) -> List[str]:
@@ -295,21 +300,13 @@ class IndentResult(_Report):
     """
 
     columns = ("t_s", "a_m", "abar", "elastic_load")
+    _aliases = {"t": "t_s", "a": "a_m"}
+    _time_column = "t_s"
 
     t: np.ndarray
     a: np.ndarray
     abar: np.ndarray
     elastic_load: np.ndarray
-
-    def __getattr__(self, name: str) -> Any:
-        data = self.__dict__.get("data")
-        key = {"t": "t_s", "a": "a_m"}.get(name, name)
-        if data is not None and key in data:
-            return data[key]
-        raise AttributeError(f"'IndentResult' has no attribute '{name}'")
-
-    def __len__(self) -> int:
-        return int(np.size(self.data["t_s"]))
 
     @property
     def warnings(self) -> List[str]:
