@@ -379,15 +379,7 @@ fn emit_comparison(
             score.parameters
         )?;
         for e in score.estimates.iter().filter(|e| e.fitted) {
-            writeln!(
-                out,
-                "  {} = {} ± {}   (95 % CI {} … {})",
-                e.name,
-                show(e),
-                show_value(e.stderr, &e.unit),
-                show_value(e.ci95_low, &e.unit),
-                show_value(e.ci95_high, &e.unit),
-            )?;
+            writeln!(out, "  {} = {}", e.name, with_interval(e))?;
         }
         for r in &score.runs {
             let unit = if r.quantity == "ft_n" { "N" } else { "m" };
@@ -612,6 +604,18 @@ fn with_progress<T>(job: impl FnOnce(&(dyn Fn() + Sync)) -> T) -> T {
     out
 }
 
+/// An estimate with its standard error and 95 % interval, as the report and the
+/// model comparison print it: `value ± stderr   (95 % CI low … high)`.
+fn with_interval(e: &Estimate) -> String {
+    format!(
+        "{} ± {}   (95 % CI {} … {})",
+        show(e),
+        show_value(e.stderr, &e.unit),
+        show_value(e.ci95_low, &e.unit),
+        show_value(e.ci95_high, &e.unit),
+    )
+}
+
 fn show(e: &Estimate) -> String {
     if e.unit.contains('/') {
         format!("{:.4e} {}", e.value, e.unit)
@@ -659,12 +663,9 @@ fn emit(report: &FitReport, output: &FitOutputArgs, source: &str) -> anyhow::Res
     for e in &report.estimates {
         writeln!(
             out,
-            "  {:width$} = {} ± {}   (95 % CI {} … {}){}",
+            "  {:width$} = {}{}",
             e.name,
-            show(e),
-            show_value(e.stderr, &e.unit),
-            show_value(e.ci95_low, &e.unit),
-            show_value(e.ci95_high, &e.unit),
+            with_interval(e),
             if e.fitted { "" } else { "   [derived]" },
         )?;
     }
