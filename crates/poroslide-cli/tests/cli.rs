@@ -6,9 +6,7 @@ use crate::common::*;
 
 #[test]
 fn describe_default_film_prints_the_paper_scales() {
-    let o = poroslide(&["describe"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let s = stdout(&o);
+    let s = stdout_of(&["describe"]);
     assert!(s.contains("a0 = 138.0 µm"), "{s}");
     assert!(s.contains("τ  = 19.00 s"), "{s}");
 }
@@ -62,9 +60,7 @@ fn describe_from_microscopic_parameters() {
 
 #[test]
 fn indent_samples_uniformly_and_matches_p30() {
-    let o = poroslide(&["indent", "--duration", "60s", "--points", "301"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
+    let text = stdout_of(&["indent", "--duration", "60s", "--points", "301"]);
     assert_no_nan(&text);
     let (h, rows) = csv_table(&text);
     assert_eq!(rows.len(), 301);
@@ -132,42 +128,28 @@ fn slide_series_runs_in_sliding_time_with_the_contract_columns() {
 
 #[test]
 fn slide_approx_overshoots_after_a_long_hold() {
-    let o = poroslide(&[
-        "slide",
-        "--model",
-        "approx",
-        "--steady-radius",
-        "128um",
-        "--velocity",
-        "45um/s",
-        "--static-time",
-        "51.9s",
-        "--points",
-        "11",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("OVERSHOOT"));
-    let o = poroslide(&[
-        "slide",
-        "--model",
-        "approx",
-        "--steady-radius",
-        "128um",
-        "--velocity",
-        "45um/s",
-        "--initial-radius",
-        "100um",
-        "--points",
-        "11",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("undershoot"));
+    let slide_from = |start: [&str; 2]| {
+        stdout_of(&[
+            "slide",
+            "--model",
+            "approx",
+            "--steady-radius",
+            "128um",
+            "--velocity",
+            "45um/s",
+            start[0],
+            start[1],
+            "--points",
+            "11",
+        ])
+    };
+    assert!(slide_from(["--static-time", "51.9s"]).contains("OVERSHOOT"));
+    assert!(slide_from(["--initial-radius", "100um"]).contains("undershoot"));
 }
 
 #[test]
 fn slide_writes_to_a_file_and_json() {
-    let dir = std::env::temp_dir().join(format!("poroslide-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("cli");
     let file = dir.join("slide.csv");
     let o = poroslide(&[
         "slide",
@@ -205,9 +187,7 @@ fn every_example_file_runs() {
 
 #[test]
 fn fig2_example_has_the_five_static_times() {
-    let o = poroslide(&["run", "examples/fig2-static-times.toml", "--points", "11"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
+    let text = stdout_of(&["run", "examples/fig2-static-times.toml", "--points", "11"]);
     let (h, rows) = csv_table(&text);
     assert_eq!(h[0], "run");
     let mut names: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();
@@ -278,8 +258,7 @@ fn bad_input_exits_2_and_names_the_problem() {
 
 #[test]
 fn bad_experiment_files_name_file_line_and_key() {
-    let dir = std::env::temp_dir().join(format!("poroslide-toml-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("toml");
     let cases = [
         (
             "malformed.toml",

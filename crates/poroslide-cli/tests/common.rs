@@ -1,7 +1,8 @@
 //! What the integration tests of the binary share: running it from the workspace's
-//! root, its output as text, and the CSV tables it prints.
+//! root, its output as text or JSON, the CSV tables it prints, scratch directories
+//! and files for its inputs.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// Runs the binary with `args` from the workspace root.
@@ -79,4 +80,42 @@ pub fn assert_bad_input(args: &[&str], needle: &str) {
     );
     assert!(!err.contains("panicked"), "{err}");
     assert!(o.stdout.is_empty() || !stdout(&o).to_lowercase().contains("nan"));
+}
+
+/// The JSON document on standard output of a run that succeeded.
+pub fn json_stdout(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "stderr: {}", stderr(o));
+    serde_json::from_slice(&o.stdout).expect("valid JSON")
+}
+
+/// A fresh, empty scratch directory of one test, `name` unique across the tests.
+pub fn scratch_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("poroslide-tests-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Writes `text` to `dir/name`; returns the path as an argument of the binary.
+pub fn write_file(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+/// Runs `poroslide synth <args> --out <out>` and asserts that it succeeded.
+pub fn synth_to(out: &str, args: &[&str]) {
+    let mut all = vec!["synth"];
+    all.extend_from_slice(args);
+    all.extend(["--out", out]);
+    let o = poroslide(&all);
+    assert!(o.status.success(), "{all:?}: {}", stderr(&o));
+}
+
+/// Runs the binary with `args`, asserts that it succeeded and returns its standard
+/// output.
+pub fn stdout_of(args: &[&str]) -> String {
+    let o = poroslide(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    stdout(&o)
 }

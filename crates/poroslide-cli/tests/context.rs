@@ -5,18 +5,13 @@ use std::process::Command;
 
 use serde_json::Value;
 
+use crate::common::*;
+
 fn json(args: &[&str]) -> Value {
-    let o = Command::new(env!("CARGO_BIN_EXE_poroslide"))
-        .args(args)
-        .arg("--json")
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .output()
-        .expect("run poroslide");
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let mut args = args.to_vec();
+    args.push("--json");
+    let o = poroslide(&args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
     serde_json::from_slice(&o.stdout).expect("JSON")
 }
 
@@ -123,8 +118,7 @@ fn stiction_map_and_field_carry_their_context() {
 
 #[test]
 fn fits_carry_their_inputs_data_and_starting_values() {
-    let dir = std::env::temp_dir().join(format!("poroslide-context-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("context");
     let file = dir.join("indentation.csv");
     let f = file.to_str().unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_poroslide"))

@@ -19,6 +19,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
+use crate::common::workspace_root;
+
 const EXTREMES: [&str; 10] = [
     "0", "-1", "1e-320", "1e-300", "1e300", "1e308", "inf", "-inf", "NaN", "1 kg",
 ];
@@ -28,13 +30,6 @@ const HUGE_COUNTS: [&str; 3] = ["10000000", "100000000000", "1844674407370955161
 
 fn binary() -> &'static str {
     env!("CARGO_BIN_EXE_poroslide")
-}
-
-fn workspace_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .canonicalize()
-        .unwrap()
 }
 
 /// One run of the binary: its arguments and the names one of which its error

@@ -1,17 +1,12 @@
 //! `poroslide figures` and `--plot`: the real binary writes valid, non-trivial images.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
+
+use crate::common::scratch_dir;
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_poroslide"))
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("poroslide-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', 0x0d, 0x0a, 0x1a, 0x0a];
@@ -59,7 +54,7 @@ fn succeeds(command: &mut std::process::Command) {
 
 #[test]
 fn figures_quick_writes_every_figure_with_data_and_index() {
-    let dir = temp_dir("figures");
+    let dir = scratch_dir("figures-figures");
     succeeds(
         bin()
             .args(["figures", "--quick", "--data", "--out"])
@@ -116,7 +111,7 @@ fn figures_quick_writes_every_figure_with_data_and_index() {
 
 #[test]
 fn plot_flag_on_every_command() {
-    let dir = temp_dir("plot");
+    let dir = scratch_dir("figures-plot");
     let examples =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/fig2-static-times.toml");
     let cases: Vec<(&str, Vec<String>)> = vec![
@@ -213,7 +208,7 @@ fn plot_flag_on_every_command() {
 
 #[test]
 fn plot_with_unknown_extension_exits_2() {
-    let dir = temp_dir("badplot");
+    let dir = scratch_dir("figures-badplot");
     let p = dir.join("x.pdf");
     let out = bin().args(["slide", "--plot"]).arg(&p).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
@@ -227,7 +222,7 @@ fn plot_with_unknown_extension_exits_2() {
 /// out-of-range value is refused at parse time with the range.
 #[test]
 fn dpi_sets_the_png_size_and_is_validated() {
-    let dir = temp_dir("dpi");
+    let dir = scratch_dir("figures-dpi");
     let p = dir.join("indent.png");
     succeeds(
         bin()

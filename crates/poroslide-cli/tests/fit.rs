@@ -1,56 +1,28 @@
 //! Integration tests of `poroslide fit ...` and `poroslide synth ...`: the real binary.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Command;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_poroslide"))
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().expect("binary runs")
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("poroslide-fit-tests-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
-}
-
-fn json(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+use crate::common::*;
 
 #[test]
 fn synth_then_fit_indentation_recovers_the_film() {
-    let d = dir("indent");
+    let d = scratch_dir("fit-indent");
     let file = d.join("ind.csv").display().to_string();
-    let s = run(&[
-        "synth",
-        "indentation",
-        "--load",
-        "200mN",
-        "--noise",
-        "0.5um",
-        "--seed",
-        "7",
-        "--out",
+    synth_to(
         &file,
-    ]);
-    assert!(s.status.success());
+        &[
+            "indentation",
+            "--load",
+            "200mN",
+            "--noise",
+            "0.5um",
+            "--seed",
+            "7",
+        ],
+    );
     let res = d.join("res.csv").display().to_string();
-    let out = run(&[
+    let out = poroslide(&[
         "fit",
         "indentation",
         &file,
@@ -64,7 +36,7 @@ fn synth_then_fit_indentation_recovers_the_film() {
         "--residuals",
         &res,
     ]);
-    let v = json(&out);
+    let v = json_stdout(&out);
     for key in [
         "a0_m",
         "tau_s",
@@ -95,7 +67,7 @@ fn synth_then_fit_indentation_recovers_the_film() {
         201
     );
     // human-readable
-    let out = run(&[
+    let out = poroslide(&[
         "fit",
         "indentation",
         &file,
@@ -116,21 +88,19 @@ fn synth_then_fit_indentation_recovers_the_film() {
 
 #[test]
 fn transient_and_power_law_fits() {
-    let d = dir("transient");
+    let d = scratch_dir("fit-transient");
     let file = d.join("tr.csv").display().to_string();
-    assert!(run(&[
-        "synth",
-        "transient",
-        "--initial-radius",
-        "140um",
-        "--force-noise",
-        "0.3mN",
-        "--out",
-        &file
-    ])
-    .status
-    .success());
-    let v = json(&run(&[
+    synth_to(
+        &file,
+        &[
+            "transient",
+            "--initial-radius",
+            "140um",
+            "--force-noise",
+            "0.3mN",
+        ],
+    );
+    let v = json_stdout(&poroslide(&[
         "fit",
         "transient",
         &file,
@@ -159,7 +129,7 @@ fn transient_and_power_law_fits() {
         (v["relaxation_time_s"].as_f64().unwrap() - 7.0).abs()
             < 4.0 * v["relaxation_time_stderr_s"].as_f64().unwrap()
     );
-    let v = json(&run(&[
+    let v = json_stdout(&poroslide(&[
         "fit",
         "transient",
         &file,
@@ -168,7 +138,7 @@ fn transient_and_power_law_fits() {
         "--json",
     ]));
     assert_eq!(v["parameters"], 2);
-    let v = json(&run(&[
+    let v = json_stdout(&poroslide(&[
         "fit",
         "power-law",
         &file,
@@ -185,10 +155,10 @@ fn transient_and_power_law_fits() {
 
 #[test]
 fn lab_spellings_are_read() {
-    let d = dir("lab");
+    let d = scratch_dir("fit-lab");
     // semicolons, decimal commas, units in parentheses, minutes and micrometres
     let mut text = String::from("# exported by the lab software\nTime (min);Radius (µm)\n");
-    let out = run(&["synth", "indentation", "--points", "40", "--noise", "0.2um"]);
+    let out = poroslide(&["synth", "indentation", "--points", "40", "--noise", "0.2um"]);
     for line in String::from_utf8_lossy(&out.stdout)
         .lines()
         .filter(|l| !l.starts_with('#'))
@@ -203,8 +173,8 @@ fn lab_spellings_are_read() {
             format!("{}", a * 1e6).replace('.', ",")
         );
     }
-    let file = write(&d, "lab.csv", &text);
-    let v = json(&run(&[
+    let file = write_file(&d, "lab.csv", &text);
+    let v = json_stdout(&poroslide(&[
         "fit",
         "indentation",
         &file,
@@ -228,8 +198,8 @@ fn lab_spellings_are_read() {
         let a: f64 = a.parse().unwrap();
         text += &format!("{}\t{}\n", t * 1e3, a * 1e6);
     }
-    let file = write(&d, "cols.csv", &text);
-    let v = json(&run(&[
+    let file = write_file(&d, "cols.csv", &text);
+    let v = json_stdout(&poroslide(&[
         "fit",
         "indentation",
         &file,
@@ -252,7 +222,7 @@ fn lab_spellings_are_read() {
 }
 
 fn bad(args: &[&str], expect: &[&str]) {
-    let out = run(args);
+    let out = poroslide(args);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
     assert!(!err.contains("panicked"), "{err}");
@@ -268,7 +238,7 @@ fn bad(args: &[&str], expect: &[&str]) {
 
 #[test]
 fn bad_files_exit_2_with_file_and_line() {
-    let d = dir("bad");
+    let d = scratch_dir("fit-bad");
     let ind = |f: &str| {
         vec![
             "fit".to_string(),
@@ -283,15 +253,15 @@ fn bad_files_exit_2_with_file_and_line() {
         let a: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
         bad(&a, expect);
     };
-    let f = write(&d, "text.csv", "t_s,a_m\n1,1e-5\n2,abc\n3,3e-5\n");
+    let f = write_file(&d, "text.csv", "t_s,a_m\n1,1e-5\n2,abc\n3,3e-5\n");
     call(&f, &["text.csv", "line 3", "'abc' is not a number"]);
-    let f = write(&d, "nan.csv", "t_s,a_m\n1,1e-5\n2,NaN\n3,3e-5\n");
+    let f = write_file(&d, "nan.csv", "t_s,a_m\n1,1e-5\n2,NaN\n3,3e-5\n");
     call(&f, &["nan.csv", "line 3", "not finite"]);
-    let f = write(&d, "inf.csv", "t_s,a_m\n1,1e-5\n2,2e-5\n3,inf\n");
+    let f = write_file(&d, "inf.csv", "t_s,a_m\n1,1e-5\n2,2e-5\n3,inf\n");
     call(&f, &["inf.csv", "line 4", "not finite"]);
-    let f = write(&d, "order.csv", "t_s,a_m\n1,1e-5\n3,2e-5\n2,3e-5\n");
+    let f = write_file(&d, "order.csv", "t_s,a_m\n1,1e-5\n3,2e-5\n2,3e-5\n");
     call(&f, &["order.csv", "line 4", "not strictly increasing"]);
-    let f = write(&d, "cols.csv", "time,width\n1,1e-5\n2,2e-5\n");
+    let f = write_file(&d, "cols.csv", "time,width\n1,1e-5\n2,2e-5\n");
     call(
         &f,
         &[
@@ -300,35 +270,35 @@ fn bad_files_exit_2_with_file_and_line() {
             "columns found: 'time', 'width'",
         ],
     );
-    let f = write(&d, "notime.csv", "x,a_m\n1,1e-5\n2,2e-5\n");
+    let f = write_file(&d, "notime.csv", "x,a_m\n1,1e-5\n2,2e-5\n");
     call(&f, &["notime.csv", "no time column", "columns found"]);
-    let f = write(&d, "few.csv", "t_s,a_m\n1,1e-5\n2,2e-5\n");
+    let f = write_file(&d, "few.csv", "t_s,a_m\n1,1e-5\n2,2e-5\n");
     call(&f, &["few.csv", "2 data points", "at least 3"]);
-    let f = write(&d, "empty.csv", "");
+    let f = write_file(&d, "empty.csv", "");
     call(&f, &["empty.csv", "empty"]);
-    let f = write(&d, "header.csv", "# comment\nt_s,a_m\n");
+    let f = write_file(&d, "header.csv", "# comment\nt_s,a_m\n");
     call(&f, &["header.csv", "empty"]);
-    let f = write(&d, "unit.csv", "t [s],a [mN]\n1,1\n2,2\n3,3\n");
+    let f = write_file(&d, "unit.csv", "t [s],a [mN]\n1,1\n2,2\n3,3\n");
     call(&f, &["unit.csv", "a [mN]"]);
     let missing = d.join("nope.csv").display().to_string();
     call(&missing, &["nope.csv", "no such file"]);
     // power law needs a force column
-    let f = write(&d, "noforce.csv", "t_s,a_m\n1,1e-5\n2,2e-5\n3,3e-5\n");
+    let f = write_file(&d, "noforce.csv", "t_s,a_m\n1,1e-5\n2,2e-5\n3,3e-5\n");
     bad(
         &["fit", "power-law", &f],
         &["noforce.csv", "friction force"],
     );
     // a flat record cannot give a relaxation time: say so, no confident answer
-    let f = write(
+    let f = write_file(
         &d,
         "flat.csv",
         &(String::from("t_s,a_m\n") + &(0..30).map(|i| format!("{i},1e-4\n")).collect::<String>()),
     );
     bad(&["fit", "transient", &f], &["cannot be determined"]);
     // campaign errors name the file
-    let c = write(&d, "bad.toml", "thickness = \"1.5um\"\n[[run]]\nfile = \"nope.csv\"\nkind = \"sliding\"\nload = \"200mN\"\n");
+    let c = write_file(&d, "bad.toml", "thickness = \"1.5um\"\n[[run]]\nfile = \"nope.csv\"\nkind = \"sliding\"\nload = \"200mN\"\n");
     bad(&["fit", "campaign", &c], &["bad.toml", "velocity"]);
-    let c = write(
+    let c = write_file(
         &d,
         "bad2.toml",
         "[[run]]\nfile = \"text.csv\"\nkind = \"indentation\"\nload = \"200mN\"\n",
@@ -339,7 +309,12 @@ fn bad_files_exit_2_with_file_and_line() {
 #[test]
 fn example_campaign_fits() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/campaign/campaign.toml");
-    let v = json(&run(&["fit", "campaign", root.to_str().unwrap(), "--json"]));
+    let v = json_stdout(&poroslide(&[
+        "fit",
+        "campaign",
+        root.to_str().unwrap(),
+        "--json",
+    ]));
     for key in [
         "modulus_pa",
         "modulus_stderr_pa",
@@ -378,21 +353,10 @@ fn indentation_agrees_with_scipy_curve_fit() {
         ),
         Err(e) => panic!("python3 is not available: {e}"),
     }
-    let d = dir("scipy");
+    let d = scratch_dir("fit-scipy");
     let file = d.join("ind.csv").display().to_string();
-    assert!(run(&[
-        "synth",
-        "indentation",
-        "--noise",
-        "0.8um",
-        "--seed",
-        "3",
-        "--out",
-        &file
-    ])
-    .status
-    .success());
-    let v = json(&run(&[
+    synth_to(&file, &["indentation", "--noise", "0.8um", "--seed", "3"]);
+    let v = json_stdout(&poroslide(&[
         "fit",
         "indentation",
         &file,
@@ -435,13 +399,11 @@ print(json.dumps({"a0": p[0], "tau": p[1], "a0_se": float(np.sqrt(cov[0, 0])), "
 
 #[test]
 fn every_fit_takes_plot() {
-    let d = dir("plot");
+    let d = scratch_dir("fit-plot");
     let ind = d.join("ind.csv").display().to_string();
-    assert!(run(&["synth", "indentation", "--seed", "5", "--out", &ind])
-        .status
-        .success());
+    synth_to(&ind, &["indentation", "--seed", "5"]);
     let png = d.join("ind.png");
-    let o = run(&[
+    let o = poroslide(&[
         "fit",
         "indentation",
         &ind,
@@ -454,14 +416,12 @@ fn every_fit_takes_plot() {
     let bytes = std::fs::read(&png).unwrap();
     assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000);
     let tr = d.join("tr.csv").display().to_string();
-    assert!(run(&["synth", "transient", "--seed", "5", "--out", &tr])
-        .status
-        .success());
+    synth_to(&tr, &["transient", "--seed", "5"]);
     let svg = d.join("tr.svg");
-    let o = run(&["fit", "transient", &tr, "--plot", svg.to_str().unwrap()]);
+    let o = poroslide(&["fit", "transient", &tr, "--plot", svg.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
-    let o = run(&[
+    let o = poroslide(&[
         "fit",
         "transient",
         &tr,
@@ -476,8 +436,8 @@ fn every_fit_takes_plot() {
 /// the film within its 95 % intervals.
 #[test]
 fn free_line_sliding_fit_recovers_the_film_in_the_circle_regime() {
-    let d = dir("free-fit");
-    let synth = run(&[
+    let d = scratch_dir("fit-free-fit");
+    let synth = poroslide(&[
         "synth",
         "sliding",
         "--velocity",
@@ -498,8 +458,8 @@ fn free_line_sliding_fit_recovers_the_film_in_the_circle_regime() {
         "{}",
         String::from_utf8_lossy(&synth.stderr)
     );
-    let file = write(&d, "s5.csv", &String::from_utf8_lossy(&synth.stdout));
-    let o = run(&[
+    let file = write_file(&d, "s5.csv", &String::from_utf8_lossy(&synth.stdout));
+    let o = poroslide(&[
         "fit",
         "sliding",
         &file,
@@ -513,7 +473,7 @@ fn free_line_sliding_fit_recovers_the_film_in_the_circle_regime() {
         "free",
         "--json",
     ]);
-    let j = json(&o);
+    let j = json_stdout(&o);
     for (key, truth) in [
         ("modulus_ci95_pa", 2.727814e7),
         ("mobility_ci95_m4_per_n_s", 9.186071e-18),
@@ -531,25 +491,24 @@ fn free_line_sliding_fit_recovers_the_film_in_the_circle_regime() {
 /// that made it; every score is finite and the Akaike weights sum to one.
 #[test]
 fn a_model_comparison_prefers_the_model_that_made_the_data() {
-    let d = dir("compare");
+    let d = scratch_dir("fit-compare");
     let file = d.join("sliding.csv").display().to_string();
-    let s = run(&[
-        "synth",
-        "sliding",
-        "--velocity",
-        "45um/s",
-        "--static-time",
-        "3s",
-        "--duration",
-        "30s",
-        "--points",
-        "40",
-        "--noise",
-        "0.3um",
-        "--out",
+    synth_to(
         &file,
-    ]);
-    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+        &[
+            "sliding",
+            "--velocity",
+            "45um/s",
+            "--static-time",
+            "3s",
+            "--duration",
+            "30s",
+            "--points",
+            "40",
+            "--noise",
+            "0.3um",
+        ],
+    );
     let base = [
         "fit",
         "sliding",
@@ -563,7 +522,7 @@ fn a_model_comparison_prefers_the_model_that_made_the_data() {
     ];
     let mut args = base.to_vec();
     args.extend(["--model", "si,circular", "--json"]);
-    let v = json(&run(&args));
+    let v = json_stdout(&poroslide(&args));
     assert_eq!(v["preferred"], "si", "{v}");
     let scores = v["scores"].as_array().unwrap();
     assert_eq!(scores.len(), 2);
@@ -581,7 +540,7 @@ fn a_model_comparison_prefers_the_model_that_made_the_data() {
     // the text table names both and the preferred one
     let mut args = base.to_vec();
     args.extend(["--model", "si,circular"]);
-    let out = run(&args);
+    let out = poroslide(&args);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         out.status.success(),

@@ -3,29 +3,9 @@
 //! plots, contours, and the measure CSV read by `fit` without column options.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn poroslide(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_poroslide"))
-        .args(args)
-        .output()
-        .expect("run poroslide")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).unwrap()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("poroslide-images-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use crate::common::*;
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
@@ -73,32 +53,45 @@ fn synth_indentation(dir: &Path, frames: usize) -> (PathBuf, PathBuf) {
     (stack, truth)
 }
 
+/// `images measure <stack> --pixel-size 0.95um --frame-interval <frame_interval>`
+/// (the pixel size of the synthetic stacks) with the options `extra`.
+fn measure_stack(stack: &str, frame_interval: &str, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "images",
+        "measure",
+        stack,
+        "--pixel-size",
+        "0.95um",
+        "--frame-interval",
+        frame_interval,
+    ];
+    args.extend_from_slice(extra);
+    poroslide(&args)
+}
+
 #[test]
 fn synth_then_measure_recovers_the_radii_and_fit_reads_the_csv() {
-    let dir = scratch("roundtrip");
+    let dir = scratch_dir("images-roundtrip");
     let (stack, truth) = synth_indentation(&dir, 12);
     let measured = dir.join("measured.csv");
     let contour = dir.join("contour.csv");
     let plot = dir.join("radii.png");
-    let o = poroslide(&[
-        "images",
-        "measure",
+    let o = measure_stack(
         s(&stack),
-        "--pixel-size",
-        "0.95um",
-        "--frame-interval",
         "2.5s",
-        "--start-time",
-        "2.5s",
-        "--sliding-direction",
-        "0",
-        "--out",
-        s(&measured),
-        "--contour",
-        s(&contour),
-        "--plot",
-        s(&plot),
-    ]);
+        &[
+            "--start-time",
+            "2.5s",
+            "--sliding-direction",
+            "0",
+            "--out",
+            s(&measured),
+            "--contour",
+            s(&contour),
+            "--plot",
+            s(&plot),
+        ],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let m = columns(&std::fs::read_to_string(&measured).unwrap());
     for key in [
@@ -157,23 +150,20 @@ fn fit_campaign(dir: &Path, name: &str, toml: &str) -> serde_json::Value {
 
 #[test]
 fn a_campaign_naming_a_stack_fits_as_its_measured_csv() {
-    let dir = scratch("campaign");
+    let dir = scratch_dir("images-campaign");
     let (_, _) = synth_indentation(&dir, 8);
-    let o = poroslide(&[
-        "images",
-        "measure",
+    let o = measure_stack(
         s(&dir.join("stack.tif")),
-        "--pixel-size",
-        "0.95um",
-        "--frame-interval",
         "3.75s",
-        "--start-time",
-        "3.75s",
-        "--sliding-direction",
-        "0",
-        "--out",
-        s(&dir.join("measured.csv")),
-    ]);
+        &[
+            "--start-time",
+            "3.75s",
+            "--sliding-direction",
+            "0",
+            "--out",
+            s(&dir.join("measured.csv")),
+        ],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let from_csv = fit_campaign(
         &dir,
@@ -219,22 +209,11 @@ fn a_campaign_naming_a_stack_fits_as_its_measured_csv() {
 
 #[test]
 fn measure_json_matches_the_csv() {
-    let dir = scratch("json");
+    let dir = scratch_dir("images-json");
     let (stack, _) = synth_indentation(&dir, 3);
-    let args = [
-        "images",
-        "measure",
-        s(&stack),
-        "--pixel-size",
-        "0.95um",
-        "--frame-interval",
-        "1s",
-    ];
-    let csv = poroslide(&args);
+    let csv = measure_stack(s(&stack), "1s", &[]);
     assert!(csv.status.success(), "{}", stderr(&csv));
-    let mut json_args = args.to_vec();
-    json_args.push("--json");
-    let json = poroslide(&json_args);
+    let json = measure_stack(s(&stack), "1s", &["--json"]);
     let v: serde_json::Value = serde_json::from_str(&stdout(&json)).unwrap();
     let a = columns(&stdout(&csv))["a_m"].clone();
     let rows = v["measurements"].as_array().unwrap();
@@ -247,24 +226,21 @@ fn measure_json_matches_the_csv() {
 
 #[test]
 fn overlays_are_written_for_the_chosen_frames() {
-    let dir = scratch("overlay");
+    let dir = scratch_dir("images-overlay");
     let (stack, _) = synth_indentation(&dir, 4);
     let out = dir.join("overlays");
-    let o = poroslide(&[
-        "images",
-        "measure",
+    let o = measure_stack(
         s(&stack),
-        "--pixel-size",
-        "0.95um",
-        "--frame-interval",
         "1s",
-        "--sliding-direction",
-        "0",
-        "--overlay",
-        s(&out),
-        "--overlay-frames",
-        "0,-1",
-    ]);
+        &[
+            "--sliding-direction",
+            "0",
+            "--overlay",
+            s(&out),
+            "--overlay-frames",
+            "0,-1",
+        ],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let mut names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
@@ -278,19 +254,9 @@ fn overlays_are_written_for_the_chosen_frames() {
 
 #[test]
 fn the_threshold_method_warns_that_it_is_biased() {
-    let dir = scratch("threshold");
+    let dir = scratch_dir("images-threshold");
     let (stack, _) = synth_indentation(&dir, 2);
-    let o = poroslide(&[
-        "images",
-        "measure",
-        s(&stack),
-        "--pixel-size",
-        "0.95um",
-        "--frame-interval",
-        "1s",
-        "--method",
-        "threshold",
-    ]);
+    let o = measure_stack(s(&stack), "1s", &["--method", "threshold"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("biased"), "{}", stderr(&o));
 }
@@ -310,7 +276,7 @@ fn assert_exit_2(args: &[&str], needles: &[&str]) {
 
 #[test]
 fn bad_stacks_exit_2_naming_file_and_frame() {
-    let dir = scratch("bad");
+    let dir = scratch_dir("images-bad");
     let (stack, _) = synth_indentation(&dir, 3);
     let base = ["--pixel-size", "0.95um", "--frame-interval", "1s"];
     let measure = |path: &str, extra: &[&str]| -> Vec<String> {

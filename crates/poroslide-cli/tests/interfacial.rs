@@ -3,35 +3,13 @@
 //! `ft_poro_n`/`ft_interfacial_n` columns, bad values exit 2 naming the option, and
 //! a steady-state file cannot tell `c` from `τ_0`.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn poroslide(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_poroslide"))
-        .args(args)
-        .current_dir(
-            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-                .join("../..")
-                .canonicalize()
-                .unwrap(),
-        )
-        .output()
-        .expect("run poroslide")
-}
+use crate::common::*;
 
+/// Standard output and standard error as text.
 fn text(o: &Output) -> (String, String) {
-    (
-        String::from_utf8(o.stdout.clone()).unwrap(),
-        String::from_utf8(o.stderr.clone()).unwrap(),
-    )
-}
-
-/// Header and rows of a CSV, comment lines dropped.
-fn table(s: &str) -> (Vec<String>, Vec<Vec<String>>) {
-    let mut lines = s.lines().filter(|l| !l.starts_with('#'));
-    let split = |l: &str| l.split(',').map(str::to_string).collect::<Vec<_>>();
-    let header = split(lines.next().expect("header"));
-    (header, lines.map(split).collect())
+    (stdout(o), stderr(o))
 }
 
 /// The table without the given columns.
@@ -45,9 +23,9 @@ fn without(t: &(Vec<String>, Vec<Vec<String>>), drop: &[&str]) -> Vec<Vec<String
         .collect()
 }
 
-fn column(t: &(Vec<String>, Vec<Vec<String>>), name: &str) -> Vec<f64> {
-    let i = t.0.iter().position(|h| h == name).expect(name);
-    t.1.iter().map(|r| r[i].parse().unwrap()).collect()
+/// The column `name` of a table, parsed as numbers.
+fn numbers(t: &(Vec<String>, Vec<Vec<String>>), name: &str) -> Vec<f64> {
+    column(&t.0, &t.1, name)
 }
 
 const PARTS: [&str; 2] = ["ft_poro_n", "ft_interfacial_n"];
@@ -71,14 +49,14 @@ fn the_default_law_reproduces_slide_and_run_exactly() {
     with.extend(["--friction-prefactor", "1", "--interfacial-stress", "0Pa"]);
     let law = poroslide(&with);
     assert!(law.status.success(), "{}", text(&law).1);
-    let (p, l) = (table(&text(&plain).0), table(&text(&law).0));
+    let (p, l) = (csv_table(&text(&plain).0), csv_table(&text(&law).0));
     // the same header without the two new columns, which sit beside ft_n
     assert!(!p.0.iter().any(|h| PARTS.contains(&h.as_str())));
     let i = l.0.iter().position(|h| h == "ft_n").unwrap();
     assert_eq!(l.0[i + 1..i + 3], PARTS);
     assert_eq!(without(&p, &[]), without(&l, &PARTS));
-    assert_eq!(column(&l, "ft_poro_n"), column(&p, "ft_n"));
-    assert!(column(&l, "ft_interfacial_n").iter().all(|v| *v == 0.0));
+    assert_eq!(numbers(&l, "ft_poro_n"), numbers(&p, "ft_n"));
+    assert!(numbers(&l, "ft_interfacial_n").iter().all(|v| *v == 0.0));
     // and `run` without friction keys writes what it always wrote
     let run = poroslide(&["run", "examples/hold-then-slide.toml", "--points", "7"]);
     let (out, _) = text(&run);
@@ -124,11 +102,11 @@ fn every_friction_command_takes_the_law() {
         let o = poroslide(&a);
         let (out, err) = text(&o);
         assert!(o.status.success(), "{a:?}: {err}");
-        let t = table(&out);
+        let t = csv_table(&out);
         let (ft, poro, inter) = (
-            column(&t, "ft_n"),
-            column(&t, "ft_poro_n"),
-            column(&t, "ft_interfacial_n"),
+            numbers(&t, "ft_n"),
+            numbers(&t, "ft_poro_n"),
+            numbers(&t, "ft_interfacial_n"),
         );
         for k in 0..ft.len() {
             assert!((ft[k] - poro[k] - inter[k]).abs() <= 1e-12 * ft[k].abs().max(1e-30));
@@ -146,7 +124,7 @@ fn every_friction_command_takes_the_law() {
         a.extend(extra);
         let o = poroslide(&a);
         assert!(o.status.success(), "{}", text(&o).1);
-        column(&table(&text(&o).0), "peak_over_steady")[0]
+        numbers(&csv_table(&text(&o).0), "peak_over_steady")[0]
     };
     let (plain, mixed) = (map(&[]), map(&["--interfacial-stress", "1MPa"]));
     assert!(mixed < plain && mixed > 1.0, "{plain} {mixed}");
@@ -233,31 +211,29 @@ fn bad_friction_values_exit_2_naming_the_option() {
 
 #[test]
 fn fit_sliding_separates_c_from_tau0_only_with_a_transient() {
-    let dir = std::env::temp_dir().join(format!("poroslide-interf-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("interfacial-fit");
     let file = |name: &str| dir.join(name).display().to_string();
     let synth = |duration: &str, out: &str| {
-        let o = poroslide(&[
-            "synth",
-            "sliding",
-            "--velocity",
-            "45um/s",
-            "--static-time",
-            "3s",
-            "--duration",
-            duration,
-            "--points",
-            "80",
-            "--force-noise",
-            "0.5mN",
-            "--interfacial-stress",
-            "500kPa",
-            "--seed",
-            "5",
-            "--out",
+        synth_to(
             out,
-        ]);
-        assert!(o.status.success(), "{}", text(&o).1);
+            &[
+                "sliding",
+                "--velocity",
+                "45um/s",
+                "--static-time",
+                "3s",
+                "--duration",
+                duration,
+                "--points",
+                "80",
+                "--force-noise",
+                "0.5mN",
+                "--interfacial-stress",
+                "500kPa",
+                "--seed",
+                "5",
+            ],
+        )
     };
     let fit = |data: &str| {
         poroslide(&[
@@ -310,8 +286,7 @@ fn fit_sliding_separates_c_from_tau0_only_with_a_transient() {
 
 #[test]
 fn power_law_reports_the_exponent_of_the_mixed_law() {
-    let dir = std::env::temp_dir().join(format!("poroslide-interf-pl-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("interf-pl");
     let mut files = Vec::new();
     for (a_ini, seed) in [("110um", "8"), ("140um", "9")] {
         let f = dir.join(format!("{a_ini}.csv")).display().to_string();

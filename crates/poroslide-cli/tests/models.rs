@@ -6,7 +6,7 @@ use crate::common::*;
 
 #[test]
 fn default_slide_uses_the_numerical_model_and_no_nan() {
-    let o = poroslide(&[
+    let text = stdout_of(&[
         "slide",
         "--velocity",
         "45um/s",
@@ -15,8 +15,6 @@ fn default_slide_uses_the_numerical_model_and_no_nan() {
         "--points",
         "21",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
     assert_no_nan(&text);
     assert!(text.contains("model si"), "{text}");
     assert!(text.contains("OVERSHOOT"), "{text}");
@@ -60,9 +58,7 @@ fn steady_json_has_the_contract_keys_and_circle_below_pe_one() {
 
 #[test]
 fn steady_sweep_and_dimensional_steady() {
-    let o = poroslide(&["steady", "--pe0", "2:12", "--points", "11"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
+    let text = stdout_of(&["steady", "--pe0", "2:12", "--points", "11"]);
     assert_no_nan(&text);
     let (h, rows) = csv_table(&text);
     assert_eq!(rows.len(), 11);
@@ -82,9 +78,7 @@ fn steady_sweep_and_dimensional_steady() {
 
 #[test]
 fn field_profiles_and_grid() {
-    let o = poroslide(&["field", "--pe0", "6", "--points", "101"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
+    let text = stdout_of(&["field", "--pe0", "6", "--points", "101"]);
     assert_no_nan(&text);
     let (h, rows) = csv_table(&text);
     assert_eq!(rows.len(), 101);
@@ -100,9 +94,7 @@ fn field_profiles_and_grid() {
         p[100]
     );
     assert!(p[90] > 0.0 && p[10] < 0.0);
-    let o = poroslide(&["field", "--pe0", "6", "--grid", "21x11"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
+    let text = stdout_of(&["field", "--pe0", "6", "--grid", "21x11"]);
     assert_no_nan(&text);
     let (header, rows) = csv_table(&text);
     assert_eq!(rows.len(), 231);
@@ -113,7 +105,7 @@ fn field_profiles_and_grid() {
     let o = poroslide(&["field", "--pe0", "6", "--abar", "0.9"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("transient state"));
-    let o = poroslide(&[
+    assert!(stdout_of(&[
         "field",
         "--pe0",
         "6",
@@ -125,9 +117,8 @@ fn field_profiles_and_grid() {
         "0.95",
         "--points",
         "11",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("given state"));
+    ])
+    .contains("given state"));
     assert_bad_input(
         &[
             "field",
@@ -146,7 +137,7 @@ fn field_profiles_and_grid() {
 
 #[test]
 fn stiction_map_has_no_peak_below_pe_one() {
-    let o = poroslide(&[
+    let text = stdout_of(&[
         "stiction-map",
         "--pe0",
         "0.5:15",
@@ -155,8 +146,6 @@ fn stiction_map_has_no_peak_below_pe_one() {
         "--static-time",
         "20s",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
     assert_no_nan(&text);
     let (h, rows) = csv_table(&text);
     assert_eq!(rows.len(), 8);
@@ -250,9 +239,7 @@ fn no_admissible_shape_suggests_the_free_line() {
 /// `field --model free --grid` maps the free line's contact; zeros outside, never NaN.
 #[test]
 fn field_of_the_free_line() {
-    let o = poroslide(&["field", "--model", "free", "--pe0", "10", "--grid", "41x31"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
+    let text = stdout_of(&["field", "--model", "free", "--pe0", "10", "--grid", "41x31"]);
     assert!(text.contains("MODEL.md section 10"));
     let (header, rows) = csv_table(&text);
     assert_eq!(
@@ -316,11 +303,9 @@ fn field_of_every_model() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(std::fs::metadata(&png).unwrap().len() > 1000);
     let _ = std::fs::remove_file(&png);
-    let o = poroslide(&[
+    let text = stdout_of(&[
         "field", "--model", "circular", "--pe0", "0.5", "--points", "5",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = stdout(&o);
     assert!(text.contains("MODEL.md section 5"), "{text}");
     let (header, rows) = csv_table(&text);
     let (x, p) = (

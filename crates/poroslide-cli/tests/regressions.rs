@@ -2,26 +2,13 @@
 //! bug reports, each of which must answer (exit 0, finite numbers) or fail cleanly
 //! (exit 2, one line naming the cause) — never panic or hang.
 
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_poroslide"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use crate::common::*;
 
 /// Exit 0 and a CSV body without NaN or inf; returns the data rows.
 fn answers(args: &[&str]) -> Vec<Vec<String>> {
-    let out = run(args);
+    let out = poroslide(args);
     assert!(
         out.status.success(),
         "{args:?}: exit {:?}, stderr: {}",
@@ -204,8 +191,7 @@ fn hour_long_synthetic_transient_answers() {
 /// It must end at once with a clear "no information on tau" error (exit 2).
 #[test]
 fn indentation_fit_of_constant_or_noisy_radii_says_no_information_on_tau() {
-    let dir = std::env::temp_dir().join(format!("poroslide-regressions-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("regressions");
     let constant = dir.join("constant.csv");
     let mut text = String::from("t_s,a_m\n");
     for i in 1..60 {
@@ -225,7 +211,7 @@ fn indentation_fit_of_constant_or_noisy_radii_says_no_information_on_tau() {
     }
     std::fs::write(&noisy, text).unwrap();
     for file in [&constant, &noisy] {
-        let out = run(&[
+        let out = poroslide(&[
             "fit",
             "indentation",
             file.to_str().unwrap(),
@@ -274,7 +260,7 @@ fn absurd_film_probe_and_load_are_refused_with_their_range() {
             "smaller than the probe radius",
         ),
     ] {
-        let out = run(args);
+        let out = poroslide(args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         let e = stderr(&out);
         assert!(
@@ -287,7 +273,7 @@ fn absurd_film_probe_and_load_are_refused_with_their_range() {
         );
     }
     // the edges of the domain answer with finite numbers
-    let out = run(&["describe", "--load", "1kN", "--radius", "10m", "--json"]);
+    let out = poroslide(&["describe", "--load", "1kN", "--radius", "10m", "--json"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = stdout(&out).to_ascii_lowercase();
     assert!(!text.contains("nan") && !text.contains("inf"), "{text}");
@@ -298,7 +284,7 @@ fn absurd_film_probe_and_load_are_refused_with_their_range() {
 #[test]
 fn sweep_sizes_are_bounded() {
     for cmd in ["steady", "stiction-map"] {
-        let out = run(&[cmd, "--pe0", "0.5:100", "--points", "10000000"]);
+        let out = poroslide(&[cmd, "--pe0", "0.5:100", "--points", "10000000"]);
         assert_eq!(out.status.code(), Some(2), "{cmd}");
         let e = stderr(&out);
         assert!(e.contains("--points") && e.contains("2 to 100000,"), "{e}");
@@ -308,7 +294,7 @@ fn sweep_sizes_are_bounded() {
 /// `slide --model approx --steady-radius 1e300m` printed NaN.
 #[test]
 fn absurd_steady_radius_is_refused() {
-    let out = run(&[
+    let out = poroslide(&[
         "slide",
         "--model",
         "approx",
@@ -364,15 +350,20 @@ fn closed_pipe_after_json_is_not_an_error() {
 /// carries `significant_peak`.
 #[test]
 fn a_peak_below_one_percent_is_not_called_a_peak() {
-    let o = run(&[
-        "slide",
-        "--velocity",
-        "45um/s",
-        "--static-time",
-        "9.5s",
-        "--points",
-        "3",
-    ]);
+    fn slide_after(static_time: &str, extra: &[&str]) -> std::process::Output {
+        let mut args = vec![
+            "slide",
+            "--velocity",
+            "45um/s",
+            "--static-time",
+            static_time,
+            "--points",
+            "3",
+        ];
+        args.extend_from_slice(extra);
+        poroslide(&args)
+    }
+    let o = slide_after("9.5s", &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
     assert!(!text.contains("OVERSHOOT"), "{text}");
@@ -380,26 +371,9 @@ fn a_peak_below_one_percent_is_not_called_a_peak() {
         text.contains("without a significant friction peak"),
         "{text}"
     );
-    let o = run(&[
-        "slide",
-        "--velocity",
-        "45um/s",
-        "--static-time",
-        "30s",
-        "--points",
-        "3",
-    ]);
+    let o = slide_after("30s", &[]);
     assert!(stdout(&o).contains("OVERSHOOT: a friction peak"));
-    let o = run(&[
-        "slide",
-        "--velocity",
-        "45um/s",
-        "--static-time",
-        "9.5s",
-        "--points",
-        "3",
-        "--json",
-    ]);
+    let o = slide_after("9.5s", &["--json"]);
     let j: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(j["transients"][0]["kind"], "overshoot");
     assert_eq!(j["transients"][0]["significant_peak"], false);
@@ -409,7 +383,7 @@ fn a_peak_below_one_percent_is_not_called_a_peak() {
 /// a = 0: it now says so, on stderr and in the summary.
 #[test]
 fn slide_without_an_initial_state_says_it_starts_at_first_contact() {
-    let o = run(&["slide", "--points", "3"]);
+    let o = poroslide(&["slide", "--points", "3"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("starts at first contact"),
@@ -417,7 +391,7 @@ fn slide_without_an_initial_state_says_it_starts_at_first_contact() {
         stderr(&o)
     );
     assert!(stdout(&o).contains("# start: no static time or initial radius given"));
-    let o = run(&["slide", "--points", "3", "--static-time", "0s"]);
+    let o = poroslide(&["slide", "--points", "3", "--static-time", "0s"]);
     assert!(!stderr(&o).contains("first contact"), "{}", stderr(&o));
 }
 
@@ -431,7 +405,7 @@ fn a_radius_column_read_as_metres_with_implausible_values_is_warned_about() {
         "t,a\n0,100\n1,110\n2,118\n4,125\n8,132\n16,136\n32,138\n",
     )
     .unwrap();
-    let o = run(&[
+    let o = poroslide(&[
         "fit",
         "indentation",
         path.to_str().unwrap(),
@@ -449,7 +423,7 @@ fn a_radius_column_read_as_metres_with_implausible_values_is_warned_about() {
 
 /// Exit 2 with one line containing every one of `needles`.
 fn refuses(args: &[&str], needles: &[&str]) {
-    let out = run(args);
+    let out = poroslide(args);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
     assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
@@ -549,7 +523,7 @@ fn write_failures_and_long_values_read_as_one_short_line() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
     let long = "7".repeat(100_000);
-    let out = run(&["slide", "--load", &long]);
+    let out = poroslide(&["slide", "--load", &long]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).len() < 600, "{}", stderr(&out).len());
 }
@@ -561,7 +535,7 @@ fn write_failures_and_long_values_read_as_one_short_line() {
 #[test]
 fn steady_sweep_rows_are_single_solves_bit_for_bit() {
     let json = |args: &[&str]| -> serde_json::Value {
-        let out = run(args);
+        let out = poroslide(args);
         assert!(out.status.success(), "{args:?}: {}", stderr(&out));
         serde_json::from_slice(&out.stdout).expect("JSON report")
     };
