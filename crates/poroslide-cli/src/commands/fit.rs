@@ -14,10 +14,10 @@ use crate::output::{open_output, si, significant, write_csv, write_json};
 use crate::schema::campaign;
 use poroslide::{
     compare_fits, data::ColumnChoice, data::ReadOptions, fit::fit_power_law, fit::CampaignOptions,
-    fit::CampaignRun, fit::Estimate, fit::Extra, fit::IndentationOptions, fit::InterfacialFit,
-    fit::InterfacialShare, fit::ModelComparison, fit::PowerLawOptions, fit::RunKind,
-    fit::TransientOptions, fit_campaign, fit_indentation, fit_transient, read_series, FitReport,
-    ModelSpec, Series,
+    fit::CampaignRun, fit::Estimate, fit::Extra, fit::FitError, fit::IndentationOptions,
+    fit::InterfacialFit, fit::InterfacialShare, fit::ModelComparison, fit::PowerLawOptions,
+    fit::RunKind, fit::TransientOptions, fit_campaign, fit_indentation, fit_transient, read_series,
+    FitReport, ModelSpec, Series,
 };
 
 /// Fit measured curves.
@@ -379,15 +379,7 @@ fn emit_comparison(
             score.parameters
         )?;
         for e in score.estimates.iter().filter(|e| e.fitted) {
-            writeln!(
-                out,
-                "  {} = {} ± {}   (95 % CI {} … {})",
-                e.name,
-                show(e),
-                show_value(e.stderr, &e.unit),
-                show_value(e.ci95_low, &e.unit),
-                show_value(e.ci95_high, &e.unit),
-            )?;
+            writeln!(out, "  {} = {}", e.name, with_interval(e))?;
         }
         for r in &score.runs {
             let unit = if r.quantity == "ft_n" { "N" } else { "m" };
@@ -446,6 +438,19 @@ fn read(file: &Path, columns: &ColumnArgs, need_force: bool) -> anyhow::Result<S
     Ok(series)
 }
 
+/// The fits of one radius series (indentation, transient): read `file`, fit it,
+/// write the report.
+fn fit_file(
+    file: &Path,
+    columns: &ColumnArgs,
+    output: &FitOutputArgs,
+    fit: impl FnOnce(&Series) -> Result<FitReport, FitError>,
+) -> anyhow::Result<()> {
+    let series = read(file, columns, false)?;
+    let report = fit(&series).with_context(|| format!("fit of {}", file.display()))?;
+    emit(&report, output, &file.display().to_string())
+}
+
 /// Run `poroslide fit ...`.
 pub fn run(command: FitCommand) -> anyhow::Result<()> {
     match command.kind {
@@ -458,16 +463,13 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
             columns,
             output,
         } => {
-            let series = read(&file, &columns, false)?;
             let options = IndentationOptions {
                 thickness_m: thickness,
                 probe_radius_m: radius,
                 load_n: load,
                 fit_time_offset,
             };
-            let report = fit_indentation(&series, &options)
-                .with_context(|| format!("fit of {}", file.display()))?;
-            emit(&report, &output, &file.display().to_string())
+            fit_file(&file, &columns, &output, |s| fit_indentation(s, &options))
         }
         FitKind::Transient {
             file,
@@ -477,15 +479,12 @@ pub fn run(command: FitCommand) -> anyhow::Result<()> {
             columns,
             output,
         } => {
-            let series = read(&file, &columns, false)?;
             let options = TransientOptions {
                 initial_radius_m: initial_radius,
                 tau_s: tau,
                 a0_m: a0,
             };
-            let report = fit_transient(&series, &options)
-                .with_context(|| format!("fit of {}", file.display()))?;
-            emit(&report, &output, &file.display().to_string())
+            fit_file(&file, &columns, &output, |s| fit_transient(s, &options))
         }
         FitKind::PowerLaw {
             files,
@@ -605,6 +604,18 @@ fn with_progress<T>(job: impl FnOnce(&(dyn Fn() + Sync)) -> T) -> T {
     out
 }
 
+/// An estimate with its standard error and 95 % interval, as the report and the
+/// model comparison print it: `value ± stderr   (95 % CI low … high)`.
+fn with_interval(e: &Estimate) -> String {
+    format!(
+        "{} ± {}   (95 % CI {} … {})",
+        show(e),
+        show_value(e.stderr, &e.unit),
+        show_value(e.ci95_low, &e.unit),
+        show_value(e.ci95_high, &e.unit),
+    )
+}
+
 fn show(e: &Estimate) -> String {
     if e.unit.contains('/') {
         format!("{:.4e} {}", e.value, e.unit)
@@ -652,12 +663,9 @@ fn emit(report: &FitReport, output: &FitOutputArgs, source: &str) -> anyhow::Res
     for e in &report.estimates {
         writeln!(
             out,
-            "  {:width$} = {} ± {}   (95 % CI {} … {}){}",
+            "  {:width$} = {}{}",
             e.name,
-            show(e),
-            show_value(e.stderr, &e.unit),
-            show_value(e.ci95_low, &e.unit),
-            show_value(e.ci95_high, &e.unit),
+            with_interval(e),
             if e.fitted { "" } else { "   [derived]" },
         )?;
     }
