@@ -14,30 +14,59 @@ impl NumericalModel {
     /// The ray's margin: the minimum over the band `0 ≤ d ≤ min(w̄/ā, ρ̄)` of the
     /// rescaled stress `μ(d)` of [`band_margin`] (MODEL.md §7 item 3), to the
     /// tolerance of a Brent search along the band where its minimum is interior.
-    /// `cos_n`: `cos nθ` for n = 0..N, `buf`: scratch of length ≥ max(N + 1, 4).
+    /// `sample`: the index `j` when `theta` is the sample angle `samples[j]`, whose
+    /// `cos nθ` and `sin θ` are tabulated; `buf`: scratch of length ≥ max(N + 1, 4).
     pub(super) fn ray_min(
         &self,
         d: &ShapeData,
         theta: f64,
-        cos_n: Option<&[f64]>,
+        sample: Option<usize>,
         mp: MarginParams,
         buf: &mut [f64],
     ) -> f64 {
-        let n1 = d.alpha.len();
-        let cos_t = theta.cos();
-        let rho = contact_radius(d.zeta, theta);
+        let n1 = self.config.harmonics + 1;
+        let (cos_t, rho) = match sample {
+            Some(j) => {
+                let cos_t = self.sample_cos[j * n1 + 1];
+                (
+                    cos_t,
+                    contact_radius_at(d.zeta, cos_t, || self.sample_sin[j]),
+                )
+            }
+            None => {
+                let cos_t = theta.cos();
+                (cos_t, contact_radius_at(d.zeta, cos_t, || theta.sin()))
+            }
+        };
         let q = &mut buf[..n1.max(4)];
-        q.iter_mut().for_each(|v| *v = 0.0);
-        match cos_n {
-            Some(cs) => {
-                for n in 0..n1 {
-                    q[n] = (mp.a * d.alpha[n] + mp.b * d.beta[n]) * cs[n];
+        q[n1..].iter_mut().for_each(|v| *v = 0.0);
+        // A steady state (ā̇ = 0: b = 0) has no g_ind term, and its shape data no β
+        // (`ShapeData::with_beta`); `a α_n + 0 β_n` is `a α_n` to the bit, the table's
+        // α_n being sums from +0, never −0.
+        let (a, b) = (mp.a, mp.b);
+        let steady = b == 0.0;
+        match sample {
+            Some(j) => {
+                let cs = &self.sample_cos[j * n1..(j + 1) * n1];
+                if steady {
+                    for n in 0..n1 {
+                        q[n] = a * d.alpha[n] * cs[n];
+                    }
+                } else {
+                    for n in 0..n1 {
+                        q[n] = (a * d.alpha[n] + b * d.beta[n]) * cs[n];
+                    }
                 }
             }
             None => {
                 let (mut cp, mut cc) = (cos_t, 1.0);
                 for n in 0..n1 {
-                    q[n] = (mp.a * d.alpha[n] + mp.b * d.beta[n]) * cc;
+                    let c = if steady {
+                        a * d.alpha[n]
+                    } else {
+                        a * d.alpha[n] + b * d.beta[n]
+                    };
+                    q[n] = c * cc;
                     let nx = 2.0 * cos_t * cc - cp;
                     cp = cc;
                     cc = nx;
@@ -84,13 +113,12 @@ impl NumericalModel {
         hint: Option<f64>,
         buf: &mut [f64],
     ) -> (f64, f64) {
-        let n1 = self.config.harmonics + 1;
         let ns = self.samples.len();
         let h = PI / (2 * self.config.contour_samples) as f64;
         match (self.config.edge.scope, hint) {
             (EdgeScope::Axis, _) => {
-                let m0 = self.ray_min(d, 0.0, Some(&self.sample_cos[..n1]), mp, buf);
-                let m1 = self.ray_min(d, PI, Some(&self.sample_cos[n1..2 * n1]), mp, buf);
+                let m0 = self.ray_min(d, 0.0, Some(0), mp, buf);
+                let m1 = self.ray_min(d, PI, Some(1), mp, buf);
                 if m1 <= m0 {
                     (m1, PI)
                 } else {
@@ -103,10 +131,7 @@ impl NumericalModel {
             }
             (EdgeScope::Contour, None) => {
                 let values: Vec<f64> = (0..ns)
-                    .map(|j| {
-                        let cos_n = &self.sample_cos[j * n1..(j + 1) * n1];
-                        self.ray_min(d, self.samples[j], Some(cos_n), mp, buf)
-                    })
+                    .map(|j| self.ray_min(d, self.samples[j], Some(j), mp, buf))
                     .collect();
                 let mut best = (f64::INFINITY, 0.0);
                 for (j, &v) in values.iter().enumerate() {

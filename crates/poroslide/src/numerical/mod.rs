@@ -34,7 +34,7 @@ use std::sync::{Arc, OnceLock};
 use serde::{Deserialize, Serialize};
 
 use crate::series::{
-    area_exact, contact_radius, elastic_integral_exact, ContactShape, ShapeSolver,
+    area_exact, contact_radius_at, elastic_integral_exact, ContactShape, ShapeSolver,
 };
 
 mod config;
@@ -53,7 +53,7 @@ pub use error::SolverError;
 pub use states::EdgeMargin;
 #[cfg(test)]
 use table::DEFAULT_TABLE_BYTES;
-use table::{ShapeData, ShapeTable, TableKey};
+use table::{Columns, ShapeData, ShapeTable, TableKey};
 
 /// The numerical contact model of MODEL.md §7 (SI of the paper).
 ///
@@ -69,9 +69,11 @@ pub struct NumericalModel {
     solver: ShapeSolver,
     /// `None` when the configuration asks for direct solves (`interpolate = false`).
     table: Option<Arc<ShapeTable>>,
-    /// Sample angles for the band-minimum scan and `cos nθ` at them.
+    /// Sample angles for the band-minimum scan, `cos nθ` (n = 0..N) and `sin θ` at
+    /// them.
     samples: Vec<f64>,
     sample_cos: Vec<f64>,
+    sample_sin: Vec<f64>,
 }
 
 /// Warm-start data for the ζ root: a previous root, its binding angle and
@@ -217,6 +219,7 @@ impl NumericalModel {
             table,
             samples: Vec::new(),
             sample_cos: Vec::new(),
+            sample_sin: Vec::new(),
         };
         model.set_samples();
         Ok(model)
@@ -274,6 +277,7 @@ impl NumericalModel {
             self.sample_cos
                 .extend((0..n1).map(|n| (n as f64 * th).cos()));
         }
+        self.sample_sin = self.samples.iter().map(|th| th.sin()).collect();
     }
 
     /// Chebyshev degrees of the ζ-table panels (`(lo, hi, degree)`); empty without
@@ -314,7 +318,7 @@ impl NumericalModel {
     /// Shape from the interpolation table (for validation against [`Self::shape`]).
     pub fn shape_interpolated(&self, zeta: f64) -> Result<ContactShape, SolverError> {
         check_zeta(zeta)?;
-        let mut d = self.empty_data();
+        let mut d = self.empty_data(Columns::All);
         self.shape_data(zeta, &mut d)?;
         Ok(ContactShape {
             zeta,
@@ -330,7 +334,9 @@ impl NumericalModel {
         })
     }
 
-    fn empty_data(&self) -> ShapeData {
+    /// Shape data before any evaluation, of which [`Self::shape_data`] computes
+    /// `columns` (from the table; a direct solve gives them all).
+    fn empty_data(&self, columns: Columns) -> ShapeData {
         let n1 = self.config.harmonics + 1;
         ShapeData {
             zeta: 1.0,
@@ -339,6 +345,7 @@ impl NumericalModel {
             l: 0.0,
             k: PI,
             i: Some(PI / 12.0),
+            columns,
             scratch: Vec::new(),
         }
     }

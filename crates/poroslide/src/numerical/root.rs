@@ -147,7 +147,8 @@ impl NumericalModel {
 
     /// Common root driver of `steady` and `rate`: hinted (local-angle) margins,
     /// then a full-contour check at the root, redone with full scans if another
-    /// binding point is worse. On success `data` holds the shape at the root.
+    /// binding point is worse. On success `data` holds the shape of the last margin
+    /// evaluated (the caller evaluates what it needs at the root).
     pub(super) fn solve_root<P>(
         &self,
         mut params: P,
@@ -214,9 +215,6 @@ impl NumericalModel {
             }
             _ => false,
         };
-        if data.zeta != root.zeta {
-            self.shape_data(root.zeta, data).map_err(RootErr::Solver)?;
-        }
         Ok(root)
     }
 

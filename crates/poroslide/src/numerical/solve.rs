@@ -88,7 +88,12 @@ impl NumericalModel {
     where
         P: FnMut(&ShapeData) -> Result<MarginParams, SolverError>,
     {
-        let mut data = self.empty_data();
+        // A steady state (no ā) has ā̇ = 0: its margins need no β.
+        let mut data = self.empty_data(if abar.is_some() {
+            Columns::All
+        } else {
+            Columns::WithoutBeta
+        });
         let mut buf = vec![0.0; self.config.harmonics + 5];
         let root = if circular {
             Root::circle()
@@ -119,7 +124,10 @@ impl NumericalModel {
                 }
             }
         };
+        // What the state needs at its root: the integrals of the force balance and
+        // the derived quantities.
         if data.zeta != root.zeta {
+            data.columns = Columns::Integrals;
             self.shape_data(root.zeta, &mut data)?;
         }
         Ok((root, data))
@@ -223,7 +231,7 @@ impl NumericalModel {
     ) -> Result<Vec<EdgeMargin>, SolverError> {
         check_pe0(pe0)?;
         derived::check_radius(abar)?;
-        let mut data = self.empty_data();
+        let mut data = self.empty_data(Columns::All);
         let mut buf = vec![0.0; self.config.harmonics + 5];
         zetas
             .iter()
@@ -246,7 +254,7 @@ impl NumericalModel {
         zeta: f64,
     ) -> Result<EdgeMargin, SolverError> {
         check_zeta(zeta)?;
-        let mut data = self.empty_data();
+        let mut data = self.empty_data(Columns::All);
         self.shape_data(zeta, &mut data)?;
         let mut buf = vec![0.0; self.config.harmonics + 5];
         Ok(self.full_margin(&data, (abar, abar_dot, pe0), &mut buf))

@@ -63,6 +63,19 @@ pub(super) static DEFAULT_TABLE_BYTES: &[u8] = include_bytes!("../../data/shape_
 /// Magic and version of the table file format (little-endian f64/u64 words).
 pub(super) const TABLE_MAGIC: u64 = 0x706f_726f_7461_6231; // "porotab1"
 
+/// The columns of the ζ table an evaluation computes: each is the same sum in the
+/// same order whichever others are computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Columns {
+    /// α, β and the integrals L, K, I.
+    All,
+    /// α and the integrals, no β: the margins of a steady state, whose `ā̇ = 0`
+    /// leaves no `g_ind` term.
+    WithoutBeta,
+    /// The integrals only: the derived quantities and the force balance at a root.
+    Integrals,
+}
+
 /// Evaluated shape data at one ζ (coefficients and integrals).
 #[derive(Debug, Clone)]
 pub(super) struct ShapeData {
@@ -73,6 +86,9 @@ pub(super) struct ShapeData {
     pub(super) k: f64,
     /// Dissipation integral when known.
     pub(super) i: Option<f64>,
+    /// Which of the table's columns an evaluation fills in (the others are left
+    /// empty).
+    pub(super) columns: Columns,
     /// Scratch for the table evaluation.
     pub(super) scratch: Vec<f64>,
 }
@@ -275,18 +291,31 @@ impl ShapeTable {
         let acc = &mut out.scratch;
         acc.clear();
         acc.resize(nq, 0.0);
-        for j in 0..=p {
-            let w = tj[j];
-            let c = &panel.coef[j * nq..(j + 1) * nq];
-            for (a, &v) in acc.iter_mut().zip(c) {
-                *a += w * v;
+        // Each column is the same sum in the same order with or without β.
+        let columns = match out.columns {
+            Columns::All => [0..nq, 0..0],
+            Columns::WithoutBeta => [0..n1, 2 * n1..nq],
+            Columns::Integrals => [2 * n1..nq, 0..0],
+        };
+        for range in columns {
+            let acc = &mut acc[range.clone()];
+            for j in 0..=p {
+                let w = tj[j];
+                let c = &panel.coef[j * nq + range.start..j * nq + range.end];
+                for (a, &v) in acc.iter_mut().zip(c) {
+                    *a += w * v;
+                }
             }
         }
         out.zeta = zeta;
         out.alpha.clear();
         out.beta.clear();
-        out.alpha.extend_from_slice(&acc[..n1]);
-        out.beta.extend_from_slice(&acc[n1..2 * n1]);
+        if out.columns != Columns::Integrals {
+            out.alpha.extend_from_slice(&acc[..n1]);
+        }
+        if out.columns == Columns::All {
+            out.beta.extend_from_slice(&acc[n1..2 * n1]);
+        }
         out.l = acc[2 * n1];
         out.k = acc[2 * n1 + 1];
         out.i = Some(acc[2 * n1 + 2]);

@@ -123,7 +123,7 @@ fn steady_force_balance() {
         // The returned ζ is admissible and a slightly larger one is not: the
         // steady margin at ζ' uses the steady radius ā_s(ζ') of ζ' (ā̇ = 0).
         let steady_margin = |z: f64| {
-            let mut d = m.empty_data();
+            let mut d = m.empty_data(Columns::All);
             m.shape_data(z, &mut d).unwrap();
             let a = steady_radius(&d, pe, s.abar).unwrap();
             m.edge_margin(a, 0.0, pe, z).unwrap().margin
@@ -637,7 +637,7 @@ proptest! {
 /// solver's sample angles and contour search: `(M, θ)`.
 fn dense_rate_margin(m: &NumericalModel, abar: f64, pe0: f64, zeta: f64) -> (f64, f64) {
     let abar_dot = m.rate_margin_scan(abar, pe0, &[zeta]).unwrap()[0].abar_dot;
-    let mut data = m.empty_data();
+    let mut data = m.empty_data(Columns::All);
     m.shape_data(zeta, &mut data).unwrap();
     let mp = MarginParams {
         a: abar * pe0,
@@ -699,6 +699,38 @@ fn disconnected_branch_roots_are_admissible_by_a_dense_scan() {
                 "abar {abar}, Pe0 {pe0}: zeta {} has dense margin {margin} at {theta}",
                 r.zeta
             );
+        }
+    }
+}
+
+/// The table's columns are the same bits whichever of them an evaluation computes
+/// (the steady search leaves β out, a root evaluates only the integrals), and a
+/// steady margin's coefficients without β are the ones with β to the bit.
+#[test]
+fn table_columns_are_the_same_bits_whichever_are_computed() {
+    let m = model();
+    for zeta in [0.2, 0.3137, 0.55, 0.8, 0.9731, 0.999] {
+        let mut all = m.empty_data(Columns::All);
+        m.shape_data(zeta, &mut all).unwrap();
+        let mut without_beta = m.empty_data(Columns::WithoutBeta);
+        m.shape_data(zeta, &mut without_beta).unwrap();
+        let mut integrals = m.empty_data(Columns::Integrals);
+        m.shape_data(zeta, &mut integrals).unwrap();
+        assert_eq!(all.beta.len(), m.config.harmonics + 1);
+        assert!(without_beta.beta.is_empty() && integrals.alpha.is_empty());
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&all.alpha), bits(&without_beta.alpha));
+        for d in [&without_beta, &integrals] {
+            assert_eq!(
+                (all.l.to_bits(), all.k.to_bits(), all.i.map(f64::to_bits)),
+                (d.l.to_bits(), d.k.to_bits(), d.i.map(f64::to_bits))
+            );
+        }
+        // The steady margin's coefficient `a α_n` is `a α_n + 0 β_n` to the bit
+        // (no α_n is −0), so leaving β out moves nothing.
+        let a = 6.0 * 0.9;
+        for (alpha, beta) in all.alpha.iter().zip(&all.beta) {
+            assert_eq!((a * alpha + 0.0 * beta).to_bits(), (a * alpha).to_bits());
         }
     }
 }

@@ -104,12 +104,13 @@ pub fn steady_radius(elastic_integral: f64, lift_coefficient: f64, guess: f64) -
     let f = |a: f64| a.powi(4) * e + a.powi(5) * c - FRAC_PI_2;
     let df = |a: f64| 4.0 * a.powi(3) * e + 5.0 * a.powi(4) * c;
     let mut lo = 0.0;
-    let mut hi = (FRAC_PI_2 / e).powf(0.25) * 1.5;
+    let no_lift_radius = (FRAC_PI_2 / e).powf(0.25);
+    let mut hi = no_lift_radius * 1.5;
     if e.is_nan() || e <= 0.0 || f(hi) < 0.0 {
         return None;
     }
     if c >= 0.0 {
-        hi = hi.min((FRAC_PI_2 / e).powf(0.25) * (1.0 + 1e-12));
+        hi = hi.min(no_lift_radius * (1.0 + 1e-12));
     }
     let mut x = guess.clamp(lo + 1e-3, hi);
     for _ in 0..100 {

@@ -42,11 +42,18 @@ pub enum SeriesError {
 /// Returns `1` on the front half `|θ| ≤ π/2` and the ellipse `x̄²/ζ² + ȳ² = 1`
 /// on the rear half.
 pub fn contact_radius(zeta: f64, theta: f64) -> f64 {
-    let c = theta.cos();
+    contact_radius_at(zeta, theta.cos(), || theta.sin())
+}
+
+/// [`contact_radius`] from `cos θ`, with `sin θ` asked for only on the rear half
+/// (for callers that hold them already).
+#[inline]
+pub(crate) fn contact_radius_at(zeta: f64, cos_theta: f64, sin_theta: impl FnOnce() -> f64) -> f64 {
+    let c = cos_theta;
     if c >= 0.0 || zeta >= 1.0 {
         1.0
     } else {
-        let s = theta.sin();
+        let s = sin_theta();
         1.0 / (c * c / (zeta * zeta) + s * s).sqrt()
     }
 }
