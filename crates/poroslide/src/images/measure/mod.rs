@@ -22,8 +22,8 @@
 //!    sector on the trailing axis; `ζ = rear/a`.
 //!
 //! With [`SlidingDirection::Auto`] the direction comes from the frame (module
-//! `direction`): measured once along a quick line's, again only when the measured
-//! line points more than 2° elsewhere.
+//! `direction`): measured once along a quick line's symmetry axis, again only when
+//! the measured line's axis lies more than 2° elsewhere.
 //!
 //! [`Method::Threshold`] reads every radius at the grey level `L + level (I₁ − L)`
 //! between the contact and the first bright fringe, as an ImageJ threshold would: it
@@ -62,10 +62,11 @@ pub enum Method {
 pub enum SlidingDirection {
     /// Radians from the `+column` axis towards `+row`.
     Angle { rad: f64 },
-    /// Estimated from the frame: the leading edge is opposite the contact line's most
-    /// receded side (the first harmonic of `ρ(θ)` about the apex). A quick line gives
-    /// the direction measured along; the measured line is measured again along its
-    /// own harmonic only when that lies more than 2° off and the line has a direction
+    /// Estimated from the frame: the leading edge lies on the contact line's symmetry
+    /// axis, at its round end (the line's second and third harmonics of `ρ(θ)`, which
+    /// the centre they are read about does not move). A quick line gives the
+    /// direction measured along; the frame is measured again along the measured
+    /// line's axis only when that lies more than 2° off and the line has a direction
     /// (a circular contact has none: any direction is right, and the one reported is
     /// the quick line's, i.e. the noise's).
     Auto,
