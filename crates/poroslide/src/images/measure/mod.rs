@@ -154,7 +154,8 @@ impl Image<'_> {
         {
             return None;
         }
-        let (x0, y0) = (x.floor() as usize, y.floor() as usize);
+        // Truncation is the floor here (both are ≥ 0), without libm's `floor` call.
+        let (x0, y0) = (x as usize, y as usize);
         let (x1, y1) = ((x0 + 1).min(self.width - 1), (y0 + 1).min(self.height - 1));
         let (fx, fy) = (x - x0 as f64, y - y0 as f64);
         let top = self.at(x0, y0) * (1.0 - fx) + self.at(x1, y0) * fx;

@@ -13,9 +13,16 @@ pub(super) const STEP: f64 = 0.5;
 #[derive(Debug, Clone)]
 pub(super) struct Bins {
     pub r_in: f64,
-    pub sum: Vec<f64>,
-    pub sum_r: Vec<f64>,
-    pub count: Vec<u32>,
+    /// Per bin: the sum of the values, the sum of the radii and the count, side by
+    /// side (the polar pass adds to all three of one bin at each pixel).
+    bins: Vec<Bin>,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Bin {
+    sum: f64,
+    sum_r: f64,
+    count: u32,
 }
 
 impl Bins {
@@ -23,28 +30,28 @@ impl Bins {
         let n = (((r_out - r_in) / STEP).ceil().max(1.0)) as usize;
         Self {
             r_in,
-            sum: vec![0.0; n],
-            sum_r: vec![0.0; n],
-            count: vec![0; n],
+            bins: vec![Bin::default(); n],
         }
     }
 
     fn add(&mut self, r: f64, v: f64) {
-        let k = ((r - self.r_in) / STEP) as usize;
-        if k < self.count.len() {
-            self.sum[k] += v;
-            self.sum_r[k] += r;
-            self.count[k] += 1;
+        // `× (1/STEP)` is the division exactly: STEP is a power of two.
+        let k = ((r - self.r_in) * (1.0 / STEP)) as usize;
+        if let Some(bin) = self.bins.get_mut(k) {
+            bin.sum += v;
+            bin.sum_r += r;
+            bin.count += 1;
         }
     }
 
     /// `(mean radius, mean value, count)` of the filled bins with radius in `[lo, hi]`.
     pub fn points(&self, lo: f64, hi: f64) -> Vec<(f64, f64, f64)> {
-        (0..self.count.len())
-            .filter(|&k| self.count[k] > 0)
-            .map(|k| {
-                let n = self.count[k] as f64;
-                (self.sum_r[k] / n, self.sum[k] / n, n)
+        self.bins
+            .iter()
+            .filter(|b| b.count > 0)
+            .map(|b| {
+                let n = b.count as f64;
+                (b.sum_r / n, b.sum / n, n)
             })
             .filter(|(r, _, _)| *r >= lo && *r <= hi)
             .collect()
@@ -53,11 +60,11 @@ impl Bins {
     /// The mean value per bin (bins without pixels take the previous value), from
     /// radius `r_in`, box-smoothed over `2 half + 1` bins.
     pub fn smoothed(&self, half: usize) -> Vec<f64> {
-        let mut filled = Vec::with_capacity(self.count.len());
+        let mut filled = Vec::with_capacity(self.bins.len());
         let mut last = None;
-        for k in 0..self.count.len() {
-            let v = if self.count[k] > 0 {
-                Some(self.sum[k] / self.count[k] as f64)
+        for b in &self.bins {
+            let v = if b.count > 0 {
+                Some(b.sum / b.count as f64)
             } else {
                 last
             };
@@ -158,14 +165,13 @@ pub(super) fn accumulate(image: &Image, s: &PolarSpec) -> Polar {
             continue;
         }
         let row = &image.data[y * image.width..(y + 1) * image.width];
-        for (x, &value) in row
-            .iter()
-            .enumerate()
-            .take(x_hi + 1)
-            .skip(x_lo)
-            .step_by(stride)
-        {
-            let dx = x as f64 - s.cx;
+        // A plain stepped index (the iterator chain of `skip`/`step_by` was not
+        // flattened by the optimizer).
+        let mut x = x_lo;
+        while x <= x_hi {
+            let value = row[x];
+            x += stride;
+            let dx = (x - stride) as f64 - s.cx;
             let r2 = dx * dx + dy * dy;
             if r2 < in2 || (r2 > front2 && r2 > edge2) {
                 continue;
