@@ -54,10 +54,10 @@ fn column(table: &[Vec<String>], name: &str) -> Vec<f64> {
     table[1..].iter().map(|r| r[i].parse().unwrap()).collect()
 }
 
-/// short slides after long holds panicked inside diffsol
-/// ("Solver reached stop time before consuming all t_eval points"): the integrator
-/// declares its stop time reached a rounding error below it, and its dense-output
-/// driver then asserted. Each of these commands panicked (exit 101).
+/// Short slides after long holds: an integrator that declares its stop time reached a
+/// rounding error below it must still give every output time in that gap a radius
+/// (a dense-output driver that asserted otherwise made each of these commands panic,
+/// exit 101).
 #[test]
 fn short_slides_after_long_holds_do_not_panic_in_the_integrator() {
     let cases: &[&[&str]] = &[

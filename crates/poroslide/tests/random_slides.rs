@@ -1,10 +1,9 @@
 //! Random valid experiments over the documented input domain must give a clean
 //! answer or a clean error — never a panic, a NaN or an unphysical number.
 //!
-//! Regression: about 1 in 100 random `slide` runs (mostly short slides
-//! after long holds) panicked inside diffsol's `solve_dense` ("Solver reached stop
-//! time before consuming all t_eval points"), because the integrator declares its
-//! stop time reached a rounding error *below* it.
+//! Regression: about 1 in 100 random `slide` runs (mostly short slides after long
+//! holds) end their integration a rounding error *below* the last output time; every
+//! output time in that gap must still get a radius, not a panic.
 
 use std::sync::Arc;
 

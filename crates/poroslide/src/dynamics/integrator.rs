@@ -18,9 +18,10 @@ pub struct IntegratorConfig {
     /// Use a model's closed form when it has one (default true). Off, every model is
     /// integrated numerically — the way to check closed forms against the ODE.
     pub use_closed_forms: bool,
-    /// Cap on the adaptive steps of one integration (default 1 000 000): a bound on
-    /// the work, reached only by a stiff or ill-posed rate; exceeding it is an error
-    /// naming Pe0, the starting ā and the time reached.
+    /// Cap on the adaptive steps (or quadrature panels) of one integration, accepted
+    /// or rejected (default 1 000 000): a bound on the work, reached only by a stiff
+    /// or ill-posed rate; exceeding it is an error naming Pe0, the starting ā and the
+    /// time reached.
     pub max_steps: usize,
     /// How a transient without a closed form is computed (default
     /// [`TransientMethod::Quadrature`]).
@@ -43,7 +44,9 @@ pub enum TransientMethod {
     /// does not apply (no stable fixed point in the direction of the flow).
     #[default]
     Quadrature,
-    /// Adaptive Tsitouras 5(4) Runge–Kutta integration of `dā/dt̄` (diffsol).
+    /// Adaptive Runge–Kutta integration of `dā/dt̄` by Verner's 6(5) pair (RKV65e of
+    /// the `differential-equations` crate), with its order-5 dense output at the
+    /// output times.
     RungeKutta,
 }
 

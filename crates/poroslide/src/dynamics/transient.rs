@@ -4,14 +4,22 @@
 //! Models with a closed form (circular, approximate) are propagated exactly. For the
 //! others the relaxation towards the steady radius is a quadrature of `dt̄ = dā/ā̇`
 //! (`relaxation.rs`, [`TransientMethod::Quadrature`], 2–3 times fewer evaluations of
-//! the rate); where that does not apply, or on request, they are integrated with
-//! diffsol's adaptive Tsitouras 5(4) Runge–Kutta method and its dense output. From first contact (`ā = 0`, where the rate is singular) the
-//! circular indentation law is used up to the radius where the model stops being
-//! circular ([`ContactModel::circular_below`]).
+//! the rate); where that does not apply, or on request
+//! ([`TransientMethod::RungeKutta`]), they are integrated with Verner's adaptive 6(5)
+//! Runge–Kutta pair (RKV65e of the `differential-equations` crate) and its dense
+//! output. From first contact (`ā = 0`, where the rate is
+//! singular) the circular indentation law is used up to the radius where the model
+//! stops being circular ([`ContactModel::circular_below`]).
 
 use std::cell::{Cell, RefCell};
 
-use diffsol::{NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason};
+use differential_equations::{
+    error::Error as OdeError,
+    interpolate::Interpolation,
+    methods::{Adaptive, ExplicitRungeKutta, Ordinary},
+    ode::{OrdinaryNumericalMethod, ODE},
+    status::Status,
+};
 use serde::{Deserialize, Serialize};
 
 pub use crate::dynamics::integrator::{IntegratorConfig, TransientMethod};
@@ -171,7 +179,7 @@ fn evolve_samples(
     if eval_times.is_empty() {
         return done(out, stats);
     }
-    // diffsol wants strictly increasing output times: integrate the distinct ones.
+    // Both methods take strictly increasing output times: integrate the distinct ones.
     let mut distinct = eval_times.clone();
     distinct.dedup();
     let (distinct_values, rhs_evaluations, panels) =
@@ -287,8 +295,66 @@ impl RateSource for ModelRate<'_> {
     }
 }
 
-/// Integrate `dā/dt̄ = model.rate(ā, pe0).abar_dot` from `abar0` at `t̄ = 0` and
-/// return `ā` at the strictly positive, increasing `times`.
+/// Consecutive rejected Runge–Kutta steps before the integration gives up (each one
+/// shortens the step at least fivefold).
+const MAX_REJECTED_STEPS: usize = 100;
+
+/// `dā/dt̄ = model.rate(ā, pe0).abar_dot` as the Runge–Kutta method calls it: its
+/// `diff` cannot fail, so the first model error (or non-finite rate) at a radius of
+/// the domain is kept here and the rate reads 0 until the integration loop sees it
+/// and stops.
+struct RateOde<'a> {
+    model: &'a dyn ContactModel,
+    pe0: f64,
+    // One workspace per integration: its warm starts follow the integrator's own
+    // (deterministic) sequence of evaluations.
+    workspace: RefCell<RateWorkspace>,
+    evaluations: Cell<usize>,
+    failure: RefCell<Option<ModelError>>,
+}
+
+impl ODE<f64, f64> for RateOde<'_> {
+    fn diff(&self, _t: f64, abar: &f64, rate: &mut f64) {
+        let (abar, pe0) = (*abar, self.pe0);
+        if !(abar > 0.0 && abar.is_finite()) {
+            // A stage of a trial step too long for the flow, beyond the domain ā > 0 (the
+            // radius never reaches 0 from above: the rate diverges there). NaN fails the
+            // step's error test, and the method retries a shorter one.
+            *rate = f64::NAN;
+            return;
+        }
+        self.evaluations.set(self.evaluations.get() + 1);
+        let value = self
+            .model
+            .rate_with(abar, pe0, &mut self.workspace.borrow_mut())
+            .map(|r| r.abar_dot);
+        *rate = match value {
+            Ok(v) if v.is_finite() => v,
+            Ok(v) => {
+                self.failure
+                    .borrow_mut()
+                    .get_or_insert(ModelError::Integration {
+                        pe0,
+                        abar,
+                        reason: format!("the model's rate is not finite ({v}) at abar = {abar}"),
+                    });
+                0.0
+            }
+            Err(e) => {
+                self.failure.borrow_mut().get_or_insert(e);
+                0.0
+            }
+        };
+    }
+}
+
+/// Integrate `dā/dt̄ = model.rate(ā, pe0).abar_dot` from `abar0` at `t̄ = 0` with
+/// Verner's adaptive 6(5) pair (RKV65e of `differential-equations`: nine stages, the
+/// last one the next step's first, local extrapolation, the step controlled by the
+/// embedded order-5 solution) and return `ā` at the strictly positive, increasing
+/// `times` from the method's own order-5 dense output (one more stage per step).
+/// The crate's Dormand–Prince methods are not used: their dense outputs lose orders
+/// (docs/validation.md, "Transients").
 fn integrate_rate(
     model: &dyn ContactModel,
     abar0: f64,
@@ -296,108 +362,99 @@ fn integrate_rate(
     times: &[f64],
     config: &IntegratorConfig,
 ) -> Result<(Vec<f64>, usize), ModelError> {
-    let failure: RefCell<Option<ModelError>> = RefCell::new(None);
-    let evaluations = Cell::new(0usize);
-    // One workspace per integration: its warm starts follow the integrator's own
-    // (deterministic) sequence of evaluations.
-    let workspace = RefCell::new(RateWorkspace::for_rates_only());
+    let ode = RateOde {
+        model,
+        pe0,
+        workspace: RefCell::new(RateWorkspace::for_rates_only()),
+        evaluations: Cell::new(0),
+        failure: RefCell::new(None),
+    };
     let integration_error = |reason: String| ModelError::Integration {
         pe0,
         abar: abar0,
         reason,
     };
-    let rhs = |x: &diffsol::NalgebraVec<f64>,
-               _p: &diffsol::NalgebraVec<f64>,
-               _t: f64,
-               y: &mut diffsol::NalgebraVec<f64>| {
-        evaluations.set(evaluations.get() + 1);
-        let abar = x[0];
-        let value = if abar > 0.0 {
-            model
-                .rate_with(abar, pe0, &mut workspace.borrow_mut())
-                .map(|r| r.abar_dot)
-        } else {
-            Err(ModelError::InvalidState { abar, pe0 })
-        };
-        y[0] = match value {
-            Ok(v) if v.is_finite() => v,
-            Ok(v) => {
-                failure.borrow_mut().get_or_insert(ModelError::Integration {
-                    pe0,
-                    abar,
-                    reason: format!("the model's rate is not finite ({v}) at abar = {abar}"),
-                });
-                0.0
-            }
-            Err(e) => {
-                failure.borrow_mut().get_or_insert(e);
-                0.0
-            }
-        };
-    };
-    let problem = OdeBuilder::<NalgebraMat<f64>>::new()
-        .t0(0.0)
-        .rtol(config.relative_tolerance)
-        .atol([config.absolute_tolerance])
-        .rhs(rhs)
-        .init(move |_p, _t, y| y[0] = abar0, 1)
-        .build()
-        .map_err(|e| integration_error(e.to_string()))?;
-    let mut solver = problem
-        .tsit45()
-        .map_err(|e| integration_error(e.to_string()))?;
-    // The output loop is ours rather than diffsol's `solve_dense`: diffsol reports
-    // its stop time as reached when within 100 ε (|t| + |h|) of it, possibly *below*
-    // it, and `solve_dense` then asserts that every output time was consumed —
-    // a panic for a last output time in that rounding gap. Here the
-    // output times in the gap take the final state, which is their value to
-    // rounding (|ā̇| · 100 ε t̄ ≪ the tolerances).
     let final_time = times[times.len() - 1];
+    // The loop below is the bound on the work (it counts rejected steps too).
+    let mut solver: ExplicitRungeKutta<Ordinary, Adaptive, f64, f64, 6, 9, 10> =
+        ExplicitRungeKutta::rkv655e()
+            .rtol(config.relative_tolerance)
+            .atol(config.absolute_tolerance)
+            .max_rejects(MAX_REJECTED_STEPS)
+            .max_steps(usize::MAX);
+    // Within this of the final time the integration has arrived: a last step that
+    // short would be refused by the method (a step below 1e-14 of the previous one),
+    // and the output times in the gap take the final state, which is their value to
+    // rounding (|ā̇| · 64 ε t̄ ≪ the tolerances).
+    let arrival_gap = 64.0 * f64::EPSILON * final_time;
     let outcome = (|| -> Result<Vec<f64>, ModelError> {
         solver
-            .set_stop_time(final_time)
+            .init(&ode, 0.0, final_time, &abar0)
             .map_err(|e| integration_error(e.to_string()))?;
+        solver.set_status(Status::Solving);
         let mut values = Vec::with_capacity(times.len());
         let mut steps = 0usize;
-        while values.len() < times.len() {
+        while values.len() < times.len() && ode.failure.borrow().is_none() {
+            let remaining = final_time - solver.t();
+            if remaining <= arrival_gap {
+                values.resize(times.len(), *solver.y());
+                break;
+            }
             if steps >= config.max_steps {
                 return Err(integration_error(format!(
                     "no convergence within {} steps (reached t_bar = {:.6}, asked {:.6})",
                     config.max_steps,
-                    solver.state().t,
+                    solver.t(),
                     final_time
                 )));
             }
-            let reason = solver
-                .step()
-                .map_err(|e| integration_error(e.to_string()))?;
+            if solver.h() > remaining {
+                solver.set_h(remaining);
+            }
+            solver
+                .step(&ode)
+                .map_err(|e| integration_error(step_failure(&e)))?;
             steps += 1;
-            if failure.borrow().is_some() {
-                break;
+            if ode.failure.borrow().is_some() || *solver.status() == Status::RejectedStep {
+                continue;
             }
-            let reached = solver.state().t;
+            let reached = solver.t();
             while values.len() < times.len() && times[values.len()] <= reached {
-                let y = solver
-                    .interpolate(times[values.len()])
-                    .map_err(|e| integration_error(e.to_string()))?;
-                values.push(y[0]);
-            }
-            if matches!(reason, OdeSolverStopReason::TstopReached) {
-                let last = solver.state().y[0];
-                values.resize(times.len(), last);
+                let t = times[values.len()];
+                values.push(if t == reached {
+                    *solver.y()
+                } else {
+                    solver
+                        .interpolate(t)
+                        .map_err(|e| integration_error(e.to_string()))?
+                });
             }
         }
         Ok(values)
     })();
-    drop(solver);
-    if let Some(e) = failure.borrow_mut().take() {
+    if let Some(e) = ode.failure.borrow_mut().take() {
         return Err(e);
     }
     let values = outcome?;
     if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
         return Err(integration_error(format!("non-finite radius {bad}")));
     }
-    Ok((values, evaluations.get()))
+    Ok((values, ode.evaluations.get()))
+}
+
+/// Why the Runge–Kutta method refused a step, in this problem's terms.
+fn step_failure(error: &OdeError<f64, f64>) -> String {
+    match error {
+        OdeError::StepSize { t, y } => format!(
+            "the Runge–Kutta step fell below 1e-14 of the previous one at t_bar = {t:.6}, \
+             abar = {y}"
+        ),
+        OdeError::Stiffness { t, y } => format!(
+            "{MAX_REJECTED_STEPS} Runge–Kutta steps in a row were rejected at t_bar = {t:.6}, \
+             abar = {y}"
+        ),
+        other => other.to_string(),
+    }
 }
 
 #[cfg(test)]
