@@ -14,11 +14,14 @@ impl NumericalModel {
     /// The ray's margin: the minimum over the band `0 ≤ d ≤ min(w̄/ā, ρ̄)` of the
     /// rescaled stress `μ(d)` of [`band_margin`] (MODEL.md §7 item 3), to the
     /// tolerance of a Brent search along the band where its minimum is interior.
-    /// `sample`: the index `j` when `theta` is the sample angle `samples[j]`, whose
-    /// `cos nθ` and `sin θ` are tabulated; `buf`: scratch of length ≥ max(N + 1, 4).
+    /// `coef`: the ray-independent coefficients `A α_n + B β_n` of
+    /// [`Self::ray_coefficients`]; `sample`: the index `j` when `theta` is the sample
+    /// angle `samples[j]`, whose `cos nθ` and `sin θ` are tabulated; `buf`: scratch of
+    /// length ≥ max(N + 1, 4).
     pub(super) fn ray_min(
         &self,
         d: &ShapeData,
+        coef: &[f64],
         theta: f64,
         sample: Option<usize>,
         mp: MarginParams,
@@ -40,33 +43,17 @@ impl NumericalModel {
         };
         let q = &mut buf[..n1.max(4)];
         q[n1..].iter_mut().for_each(|v| *v = 0.0);
-        // A steady state (ā̇ = 0: b = 0) has no g_ind term, and its shape data no β
-        // (`ShapeData::with_beta`); `a α_n + 0 β_n` is `a α_n` to the bit, the table's
-        // α_n being sums from +0, never −0.
-        let (a, b) = (mp.a, mp.b);
-        let steady = b == 0.0;
         match sample {
             Some(j) => {
                 let cs = &self.sample_cos[j * n1..(j + 1) * n1];
-                if steady {
-                    for n in 0..n1 {
-                        q[n] = a * d.alpha[n] * cs[n];
-                    }
-                } else {
-                    for n in 0..n1 {
-                        q[n] = (a * d.alpha[n] + b * d.beta[n]) * cs[n];
-                    }
+                for n in 0..n1 {
+                    q[n] = coef[n] * cs[n];
                 }
             }
             None => {
                 let (mut cp, mut cc) = (cos_t, 1.0);
                 for n in 0..n1 {
-                    let c = if steady {
-                        a * d.alpha[n]
-                    } else {
-                        a * d.alpha[n] + b * d.beta[n]
-                    };
-                    q[n] = c * cc;
+                    q[n] = coef[n] * cc;
                     let nx = 2.0 * cos_t * cc - cp;
                     cp = cc;
                     cc = nx;
@@ -103,6 +90,31 @@ impl NumericalModel {
         best
     }
 
+    /// The harmonic coefficients of the ray polynomial that do not depend on the
+    /// ray, `A α_n + B β_n` (n = 0…N), written to `coef[..N + 1]`: computed once a
+    /// margin evaluation, the same products every ray of it used to form. A steady
+    /// state (ā̇ = 0: B = 0) has no g_ind term, and its shape data no β
+    /// (`ShapeData::with_beta`); `A α_n + 0 β_n` is `A α_n` to the bit, the table's
+    /// α_n being sums from +0, never −0.
+    pub(super) fn ray_coefficients(&self, d: &ShapeData, mp: MarginParams, coef: &mut [f64]) {
+        let n1 = self.config.harmonics + 1;
+        let (a, b) = (mp.a, mp.b);
+        if b == 0.0 {
+            for n in 0..n1 {
+                coef[n] = a * d.alpha[n];
+            }
+        } else {
+            for n in 0..n1 {
+                coef[n] = a * d.alpha[n] + b * d.beta[n];
+            }
+        }
+    }
+
+    /// Scratch for [`Self::margin`]: the ray coefficients, then the ray polynomial.
+    pub(super) fn margin_scratch(&self) -> Vec<f64> {
+        vec![0.0; 2 * (self.config.harmonics + 1) + 4]
+    }
+
     /// `M(ζ)`: the band minimum over the scope (MODEL.md §7 item 3). With a
     /// `hint` angle only its neighbourhood is refined; without, every local
     /// minimum of the margin at the sample angles is; returns `(M, θ*)`.
@@ -113,12 +125,15 @@ impl NumericalModel {
         hint: Option<f64>,
         buf: &mut [f64],
     ) -> (f64, f64) {
+        let (coef, buf) = buf.split_at_mut(self.config.harmonics + 1);
+        self.ray_coefficients(d, mp, coef);
+        let coef = &*coef;
         let ns = self.samples.len();
         let h = PI / (2 * self.config.contour_samples) as f64;
         match (self.config.edge.scope, hint) {
             (EdgeScope::Axis, _) => {
-                let m0 = self.ray_min(d, 0.0, Some(0), mp, buf);
-                let m1 = self.ray_min(d, PI, Some(1), mp, buf);
+                let m0 = self.ray_min(d, coef, 0.0, Some(0), mp, buf);
+                let m1 = self.ray_min(d, coef, PI, Some(1), mp, buf);
                 if m1 <= m0 {
                     (m1, PI)
                 } else {
@@ -126,12 +141,12 @@ impl NumericalModel {
                 }
             }
             (EdgeScope::Contour, Some(th)) => {
-                let (t, v) = self.local_min(d, mp, th, (th - h, th + h), buf);
+                let (t, v) = self.local_min(d, coef, mp, th, (th - h, th + h), buf);
                 (v, t)
             }
             (EdgeScope::Contour, None) => {
                 let values: Vec<f64> = (0..ns)
-                    .map(|j| self.ray_min(d, self.samples[j], Some(j), mp, buf))
+                    .map(|j| self.ray_min(d, coef, self.samples[j], Some(j), mp, buf))
                     .collect();
                 let mut best = (f64::INFINITY, 0.0);
                 for (j, &v) in values.iter().enumerate() {
@@ -170,10 +185,10 @@ impl NumericalModel {
                     };
                     for (lo, hi) in brackets.into_iter().flatten() {
                         let (t, v) = if th == FRAC_PI_2 {
-                            let mut f = |t: f64| self.ray_min(d, t, None, mp, buf);
+                            let mut f = |t: f64| self.ray_min(d, coef, t, None, mp, buf);
                             brent_min(&mut f, lo, hi, 1e-6, 40)
                         } else {
-                            self.local_min(d, mp, th, (lo, hi), buf)
+                            self.local_min(d, coef, mp, th, (lo, hi), buf)
                         };
                         if v < best.0 {
                             best = (v, t);
@@ -196,12 +211,13 @@ impl NumericalModel {
     pub(super) fn local_min(
         &self,
         d: &ShapeData,
+        coef: &[f64],
         mp: MarginParams,
         th0: f64,
         (lo, hi): (f64, f64),
         buf: &mut [f64],
     ) -> (f64, f64) {
-        let mut f = |t: f64| self.ray_min(d, t, None, mp, buf);
+        let mut f = |t: f64| self.ray_min(d, coef, t, None, mp, buf);
         let eps = (2e-4f64).min(0.25 * (th0 - lo).min(hi - th0));
         let mut c = th0;
         let mut fc = f(c);

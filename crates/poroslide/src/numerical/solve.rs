@@ -94,7 +94,7 @@ impl NumericalModel {
         } else {
             Columns::WithoutBeta
         });
-        let mut buf = vec![0.0; self.config.harmonics + 5];
+        let mut buf = self.margin_scratch();
         let root = if circular {
             Root::circle()
         } else {
@@ -232,7 +232,7 @@ impl NumericalModel {
         check_pe0(pe0)?;
         derived::check_radius(abar)?;
         let mut data = self.empty_data(Columns::All);
-        let mut buf = vec![0.0; self.config.harmonics + 5];
+        let mut buf = self.margin_scratch();
         zetas
             .iter()
             .map(|&z| {
@@ -256,7 +256,7 @@ impl NumericalModel {
         check_zeta(zeta)?;
         let mut data = self.empty_data(Columns::All);
         self.shape_data(zeta, &mut data)?;
-        let mut buf = vec![0.0; self.config.harmonics + 5];
+        let mut buf = self.margin_scratch();
         Ok(self.full_margin(&data, (abar, abar_dot, pe0), &mut buf))
     }
 

@@ -644,12 +644,14 @@ fn dense_rate_margin(m: &NumericalModel, abar: f64, pe0: f64, zeta: f64) -> (f64
         b: abar * abar_dot,
         depth: m.config.edge.depth(abar),
     };
-    let mut buf = vec![0.0; m.config.harmonics + 5];
+    let mut coef = vec![0.0; m.config.harmonics + 1];
+    m.ray_coefficients(&data, mp, &mut coef);
+    let mut buf = m.margin_scratch();
     let n = 40_000;
     (0..=n)
         .map(|j| {
             let theta = PI * j as f64 / n as f64;
-            (m.ray_min(&data, theta, None, mp, &mut buf), theta)
+            (m.ray_min(&data, &coef, theta, None, mp, &mut buf), theta)
         })
         .fold(
             (f64::INFINITY, 0.0),
