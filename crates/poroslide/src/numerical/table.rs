@@ -297,12 +297,32 @@ impl ShapeTable {
             Columns::WithoutBeta => [0..n1, 2 * n1..nq],
             Columns::Integrals => [2 * n1..nq, 0..0],
         };
+        // Four rows a pass: each column's accumulator takes the rows' terms in
+        // the order j = 0, 1, …, p as one row at a time would (the same sum to the
+        // bit), loading and storing it once for four rows.
+        let row = |j: usize, range: &std::ops::Range<usize>| {
+            &panel.coef[j * nq + range.start..j * nq + range.end]
+        };
         for range in columns {
             let acc = &mut acc[range.clone()];
-            for j in 0..=p {
+            let mut j = 0;
+            while j + 3 <= p {
+                let (w0, w1, w2, w3) = (tj[j], tj[j + 1], tj[j + 2], tj[j + 3]);
+                let (c0, c1, c2, c3) = (
+                    row(j, &range),
+                    row(j + 1, &range),
+                    row(j + 2, &range),
+                    row(j + 3, &range),
+                );
+                let terms = c0.iter().zip(c1).zip(c2).zip(c3);
+                for (a, (((&v0, &v1), &v2), &v3)) in acc.iter_mut().zip(terms) {
+                    *a = *a + w0 * v0 + w1 * v1 + w2 * v2 + w3 * v3;
+                }
+                j += 4;
+            }
+            for j in j..=p {
                 let w = tj[j];
-                let c = &panel.coef[j * nq + range.start..j * nq + range.end];
-                for (a, &v) in acc.iter_mut().zip(c) {
+                for (a, &v) in acc.iter_mut().zip(row(j, &range)) {
                     *a += w * v;
                 }
             }
