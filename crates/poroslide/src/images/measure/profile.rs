@@ -331,12 +331,75 @@ pub(super) const FRONT_PARAMETERS: usize = 7;
 /// fits blur again, and its edge is not pulled inwards by the blur lifting the
 /// profile's foot.
 pub(super) fn front_model(r: f64, p: &[f64], optics: &Optics, ctx: &FrontContext) -> f64 {
-    let outside = |x: f64| {
-        let (rm, am) = (x * ctx.pixel_m, p[0] * ctx.pixel_m);
-        let h = (rm * rm - am * am) / (2.0 * ctx.probe_radius_m);
-        (1.0 + p[6] * (x - p[0])) * (p[1] + p[2] * optics.gap_modulation(h)) - p[3]
-    };
+    front_model_given(r, p, ctx, |x| front_modulation(x, p[0], optics, ctx))
+}
+
+/// The gap fringe's modulation `E(h) cos(q h)` of [`front_model`] at `x` px outside
+/// the edge `a` px.
+fn front_modulation(x: f64, a: f64, optics: &Optics, ctx: &FrontContext) -> f64 {
+    let (rm, am) = (x * ctx.pixel_m, a * ctx.pixel_m);
+    let h = (rm * rm - am * am) / (2.0 * ctx.probe_radius_m);
+    optics.gap_modulation(h)
+}
+
+/// [`front_model`] with the modulation at each PSF node given by `modulation(x)`.
+fn front_model_given(
+    r: f64,
+    p: &[f64],
+    ctx: &FrontContext,
+    modulation: impl Fn(f64) -> f64,
+) -> f64 {
+    let outside = |x: f64| (1.0 + p[6] * (x - p[0])) * (p[1] + p[2] * modulation(x)) - p[3];
     ctx.psf.seen(r, (p[0], p[3], p[1] + p[2] - p[3]), outside)
+}
+
+/// The front model's modulation at every point's PSF nodes for the last few
+/// `(a, λ, FWHM)` it was asked for: the modulation depends on those three
+/// parameters only, so the Jacobian's columns of `B`, `C`, `L` and `β` (and the
+/// optimizer's return to an accepted point) reuse the values of the point they
+/// differ from, the same bits without the optics' sines and cosines.
+struct ModulationCache {
+    /// `(a, λ, FWHM)` as bits, and per data point its nodes' `(x, modulation)`.
+    entries: Vec<([u64; 3], Vec<[(f64, f64); 3]>)>,
+    /// The entry replaced next once all are filled.
+    next: usize,
+}
+
+impl ModulationCache {
+    /// Entries kept: a forward-difference Jacobian asks for its point and the three
+    /// points of `a`, `λ` and `FWHM` moved.
+    const ENTRIES: usize = 4;
+
+    /// The index of the entry for `p`, filled for `points` if it was not there.
+    fn entry(&mut self, p: &[f64], points: &[(f64, f64, f64)], ctx: &FrontContext) -> usize {
+        let key = [p[0].to_bits(), p[4].to_bits(), p[5].to_bits()];
+        if let Some(i) = self.entries.iter().position(|e| e.0 == key) {
+            return i;
+        }
+        let optics = ctx.optics.with_spectrum(p[4] * 1e-9, p[5] * 1e-9);
+        let values = points
+            .iter()
+            .map(|&(r, _, _)| {
+                ctx.psf.nodes(r).map(|(x, w)| {
+                    let m = if w > 0.0 && x > p[0] {
+                        front_modulation(x, p[0], &optics, ctx)
+                    } else {
+                        0.0
+                    };
+                    (x, m)
+                })
+            })
+            .collect();
+        if self.entries.len() < Self::ENTRIES {
+            self.entries.push((key, values));
+            self.entries.len() - 1
+        } else {
+            let i = self.next;
+            self.entries[i] = (key, values);
+            self.next = (i + 1) % Self::ENTRIES;
+            i
+        }
+    }
 }
 
 /// Fits the front model to `points` (mean radius, mean value, count) from `p0`.
@@ -346,14 +409,29 @@ pub(super) fn fit_front(
     ctx: &FrontContext,
 ) -> Option<Fitted> {
     let weights: Vec<f64> = points.iter().map(|p| p.2.sqrt()).collect();
+    let cache = std::cell::RefCell::new(ModulationCache {
+        entries: Vec::with_capacity(ModulationCache::ENTRIES),
+        next: 0,
+    });
     let residuals = |p: &[f64], out: &mut Vec<f64>| {
-        let optics = ctx.optics.with_spectrum(p[4] * 1e-9, p[5] * 1e-9);
+        let mut cache = cache.borrow_mut();
+        let i = cache.entry(p, points, ctx);
+        let values = &cache.entries[i].1;
         out.clear();
         out.extend(
             points
                 .iter()
                 .zip(&weights)
-                .map(|(&(r, v, _), w)| w * (v - front_model(r, p, &optics, ctx))),
+                .zip(values)
+                .map(|((&(r, v, _), w), nodes)| {
+                    let modulation = |x: f64| {
+                        nodes
+                            .iter()
+                            .find(|node| node.0 == x)
+                            .map_or(0.0, |node| node.1)
+                    };
+                    w * (v - front_model_given(r, p, ctx, modulation))
+                }),
         );
     };
     let scale = p0[1].abs().max(1.0);
