@@ -353,6 +353,9 @@ fn front_model_given(
     ctx.psf.seen(r, (p[0], p[3], p[1] + p[2] - p[3]), outside)
 }
 
+/// A data point's PSF nodes `(x px, modulation)`, in [`Psf::nodes`]' order.
+type NodeModulations = [(f64, f64); 3];
+
 /// The front model's modulation at every point's PSF nodes for the last few
 /// `(a, λ, FWHM)` it was asked for: the modulation depends on those three
 /// parameters only, so the Jacobian's columns of `B`, `C`, `L` and `β` (and the
@@ -360,7 +363,7 @@ fn front_model_given(
 /// differ from, the same bits without the optics' sines and cosines.
 struct ModulationCache {
     /// `(a, λ, FWHM)` as bits, and per data point its nodes' `(x, modulation)`.
-    entries: Vec<([u64; 3], Vec<[(f64, f64); 3]>)>,
+    entries: Vec<([u64; 3], Vec<NodeModulations>)>,
     /// The entry replaced next once all are filled.
     next: usize,
 }
