@@ -365,7 +365,11 @@ fn integrate_rate(
     let ode = RateOde {
         model,
         pe0,
-        workspace: RefCell::new(RateWorkspace::for_rates_only()),
+        // Rates converged for this tolerance: the pair's error estimate takes a warm
+        // start's scatter in the rate for a truncation error (docs/validation.md §13).
+        workspace: RefCell::new(
+            RateWorkspace::for_rates_only().with_relative_tolerance(config.relative_tolerance),
+        ),
         evaluations: Cell::new(0),
         failure: RefCell::new(None),
     };

@@ -94,7 +94,7 @@ impl FreeModel {
                         .ok_or(LineFailure::NoSteadyRadius)?;
                 (a, 0.0)
             }
-            Problem::Rate { abar, pe0 } => {
+            Problem::Rate { abar, pe0, .. } => {
                 let rate = derived::rate_from_balance(
                     abar,
                     pe0,

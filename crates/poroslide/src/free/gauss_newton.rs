@@ -120,11 +120,11 @@ impl FreeModel {
                     continue;
                 }
             };
-            if !square && step.amax() <= LS_STEP_TOLERANCE {
-                // A Jacobian from within JACOBIAN_CURRENT of this line: its chord fixed
-                // point is the minimum to ≈ the rate of Gauss–Newton (≈ 0.04 here)
-                // times that distance, below the tolerance.
-                if fresh || moved <= JACOBIAN_CURRENT {
+            if !square && step.amax() <= prob.step_tolerance() {
+                // A Jacobian from within `jacobian_current` of this line: its chord
+                // fixed point is the minimum to ≈ the rate of Gauss–Newton (≈ 0.04
+                // here) times that distance, below the tolerance.
+                if fresh || moved <= prob.jacobian_current() {
                     break; // the Gauss–Newton step is below the line's resolution
                 }
                 jac = None; // confirm with a Jacobian at this line

@@ -179,6 +179,7 @@ mod tests {
                 Problem::Rate {
                     abar: 0.95,
                     pe0: 12.4,
+                    step_tolerance: LS_STEP_TOLERANCE,
                 },
             ),
         ] {

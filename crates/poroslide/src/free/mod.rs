@@ -236,14 +236,43 @@ fn line_of(state: &ContactState) -> ContourLine {
     state.line.clone().unwrap_or_else(ContourLine::circle)
 }
 
-/// What is being solved: a steady state or an instantaneous rate.
+/// What is being solved: a steady state or an instantaneous rate, the latter with the
+/// Gauss–Newton step (in `ρ̄` and radians) below which its line counts as converged
+/// ([`LS_STEP_TOLERANCE`], or tighter for an ODE integration: [`rate_step_tolerance`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Problem {
-    Steady { pe0: f64 },
-    Rate { abar: f64, pe0: f64 },
+    Steady {
+        pe0: f64,
+    },
+    Rate {
+        abar: f64,
+        pe0: f64,
+        step_tolerance: f64,
+    },
 }
 
 impl Problem {
+    /// The least-squares iterations' convergence test: a step below this (in `ρ̄` and
+    /// radians, and in the offset).
+    fn step_tolerance(self) -> f64 {
+        match self {
+            Problem::Steady { .. } => LS_STEP_TOLERANCE,
+            Problem::Rate { step_tolerance, .. } => step_tolerance,
+        }
+    }
+
+    /// [`JACOBIAN_CURRENT`] in proportion to the step tolerance: the chord's fixed
+    /// point lies within a few hundredths of this of the least-squares minimum.
+    fn jacobian_current(self) -> f64 {
+        JACOBIAN_CURRENT * (self.step_tolerance() / LS_STEP_TOLERANCE)
+    }
+
+    /// How close to [`OFFSET_GOAL`] the pinned margin must be for the pinned iteration
+    /// to end: a quarter of [`PIN_TOLERANCE`], in proportion to the step tolerance.
+    fn pin_tolerance(self) -> f64 {
+        0.25 * PIN_TOLERANCE * (self.step_tolerance() / LS_STEP_TOLERANCE)
+    }
+
     fn pe0(self) -> f64 {
         match self {
             Problem::Steady { pe0 } | Problem::Rate { pe0, .. } => pe0,
@@ -284,15 +313,44 @@ impl Eval {
 }
 
 /// How a solve runs: whether the final state gets its derived quantities (the
-/// dissipation integral and friction; an ODE right-hand side needs only `ā̇`).
+/// dissipation integral and friction; an ODE right-hand side needs only `ā̇`), and
+/// the step tolerance of a rate's line ([`Problem::Rate`]; steady states keep
+/// [`LS_STEP_TOLERANCE`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Mode {
-    derived: bool,
+pub(crate) struct Mode {
+    pub(crate) derived: bool,
+    pub(crate) step_tolerance: f64,
 }
 
 impl Mode {
-    const FULL: Mode = Mode { derived: true };
+    const FULL: Mode = Mode {
+        derived: true,
+        step_tolerance: LS_STEP_TOLERANCE,
+    };
 }
+
+/// The step tolerance of a rate solved for an ODE integration at relative tolerance
+/// `relative_tolerance` on `ā` ([`crate::model::RateWorkspace::with_relative_tolerance`]):
+/// a tenth of it, between [`FINEST_STEP_TOLERANCE`] and [`LS_STEP_TOLERANCE`]
+/// (the latter without one). A warm-started rate differs from the cold one by about
+/// the line's distance from its least-squares minimum: 1e-8 in `ā̇` at the default
+/// 1e-7, and Verner's 6(5) pair differences two stages 5e-4 of a step apart with
+/// weights ±176 in its error estimate, so that difference, not the truncation error,
+/// set its steps (3 264 steps from ā = 1 at Pe0 = 12.4 at rtol 1e-10; 66 with cold
+/// rates). Measured at rtol 1e-10 (docs/validation.md §13): the rate is smooth to
+/// 1e-11 with steps converged to 1e-11, and the pair takes 66 steps.
+pub(crate) fn rate_step_tolerance(relative_tolerance: Option<f64>) -> f64 {
+    match relative_tolerance {
+        Some(r) if r.is_finite() && r > 0.0 => {
+            (0.1 * r).clamp(FINEST_STEP_TOLERANCE, LS_STEP_TOLERANCE)
+        }
+        _ => LS_STEP_TOLERANCE,
+    }
+}
+
+/// The finest step tolerance a rate's line is converged to (rtol 1e-11 and below):
+/// at 1e-12 a warm rate matches the cold one to 6e-12, at 1.7 times the cost of 1e-11.
+const FINEST_STEP_TOLERANCE: f64 = 1e-12;
 
 /// How far below 0 a footprint margin (and, in the fallback secant on the offset, the
 /// dense minimum) may be (the acceptance check allows up to `check_tolerance`).
@@ -329,7 +387,8 @@ const FOOTPRINT_WEIGHT: f64 = 100.0;
 /// Gauss–Newton convergence: the step (in `ρ̄` and radians) below which the
 /// least-squares line is converged — far below its resolution (slack ~1e-4 in `ρ̄`),
 /// so that states reached along different paths (a sweep, a cold solve) agree to
-/// ~1e-9 in `ā`.
+/// ~1e-9 in `ā`. A rate for an ODE integration may ask for a finer one
+/// ([`rate_step_tolerance`]).
 const LS_STEP_TOLERANCE: f64 = 1e-7;
 /// A least-squares Jacobian computed within this distance (max norm, summed steps) of
 /// the current line counts as current for the convergence test: the chord's fixed point
@@ -337,6 +396,15 @@ const LS_STEP_TOLERANCE: f64 = 1e-7;
 /// (measured: confirmation steps of 1.5e-8 after 3e-6), below the step tolerance; warm
 /// and cold solves agree to ≤ 8e-8 in ā̇ (N = 60; at 4e-6 they were 2.2e-7 apart).
 const JACOBIAN_CURRENT: f64 = 2e-6;
+/// Steps the pinned iteration takes beyond the default convergence test in pursuit of a
+/// finer step tolerance ([`rate_step_tolerance`]) before it returns the line that met
+/// the default one. Gauss–Newton contracts by ≈ 0.04 a step where the residual is
+/// smooth; near the offset's jumps at Pe0 = 25 it is not, and there 6 steps returned
+/// too many lines at the default tolerance (their scatter doubled the Runge–Kutta
+/// steps from ā = 0.6 at rtol 1e-7), while without a bound the failed iterations went
+/// on to the slower strategies (0.1–0.2 s a rate): 12 took 1.2 s of CPU for that
+/// transient, against 3.5 s and 4.5 s (docs/validation.md §13).
+const POLISH_ITERATIONS: usize = 12;
 /// A Gauss–Newton iteration that cannot reduce the residual with a step below this is
 /// at the least-squares minimum (to rounding); above it, it failed.
 const LS_STALL: f64 = 1e-6;
@@ -483,26 +551,28 @@ impl FreeModel {
         pe0: f64,
         hint: Option<&ContactState>,
     ) -> Result<ContactState, FreeError> {
-        self.rate_impl(abar, pe0, hint, true)
+        self.rate_impl(abar, pe0, hint, Mode::FULL)
     }
 
-    /// [`Self::rate_from`]; with `derived` false (an ODE right-hand side, which
+    /// [`Self::rate_from`]; with `mode.derived` false (an ODE right-hand side, which
     /// needs `ā̇` only) the dissipation integral, about as costly as the dense check,
     /// is skipped, so `friction_ratio` and `dissipation_integral` of a non-circular
-    /// state are `None`. Crate-private: such a state only serves as the next call's hint.
+    /// state are `None`; `mode.step_tolerance` converges the line further for an ODE
+    /// integration ([`rate_step_tolerance`]). Crate-private: such a state only serves
+    /// as the next call's hint.
     pub(crate) fn rate_impl(
         &self,
         abar: f64,
         pe0: f64,
         hint: Option<&ContactState>,
-        derived: bool,
+        mode: Mode,
     ) -> Result<ContactState, FreeError> {
         check_pe0(pe0)?;
         derived::check_radius(abar)?;
         if crate::physics::circular::circle_admissible(abar, pe0) {
             return Ok(self.circle_state(abar, pe0));
         }
-        self.rate_as((abar, pe0), hint, Mode { derived })
+        self.rate_as((abar, pe0), hint, mode)
     }
 
     /// The dense check of a state's line: the smallest rescaled band margin over
@@ -552,6 +622,7 @@ impl FreeModel {
             Problem::Rate {
                 abar: s.abar,
                 pe0: s.pe0,
+                step_tolerance: LS_STEP_TOLERANCE,
             }
         }
     }

@@ -49,9 +49,21 @@ impl FreeModel {
         let mut stale = jac.is_some();
         let mut ls: Option<(LsStep, DVector<f64>)> = None;
         let mut chord_prev: Option<f64> = None;
+        // Where a finer step tolerance than the default is asked (a rate for an ODE
+        // integration), the line that first met the default test is kept: the
+        // iteration polishes it for at most `POLISH_ITERATIONS` more steps and
+        // returns it where the finer test is out of reach (a residual not smooth at
+        // that level, as near the offset's jumps at Pe0 = 25).
+        let mut converged: Option<Solution> = None;
         let mut it = 0;
-        loop {
+        let outcome = (|| loop {
             it += 1;
+            if converged
+                .as_ref()
+                .is_some_and(|s| it > s.iterations + POLISH_ITERATIONS)
+            {
+                return Err(LineFailure::PinNotConverged);
+            }
             if it > 30 {
                 return Err(LineFailure::PinNotConverged);
             }
@@ -82,13 +94,31 @@ impl FreeModel {
             if !(dx.iter().all(|v| v.is_finite()) && dc.is_finite()) {
                 return Err(LineFailure::PinNonFinite);
             }
-            let current = !stale && moved <= JACOBIAN_CURRENT;
+            let current = !stale && moved <= prob.jacobian_current();
             // (The pinned margin moves by up to ~10 per unit step in ρ̄: a step below
             // the tolerance is still taken while it misses the goal.)
-            let pinned_ok = (p.0 - OFFSET_GOAL).abs() <= 0.25 * PIN_TOLERANCE;
-            if dx.amax() <= LS_STEP_TOLERANCE && dc.abs() <= LS_STEP_TOLERANCE && pinned_ok {
+            let pinned_ok = (p.0 - OFFSET_GOAL).abs() <= prob.pin_tolerance();
+            let small = |tolerance: f64| dx.amax() <= tolerance && dc.abs() <= tolerance;
+            if converged.is_none()
+                && !stale
+                && moved <= JACOBIAN_CURRENT
+                && small(LS_STEP_TOLERANCE)
+                && (p.0 - OFFSET_GOAL).abs() <= 0.25 * PIN_TOLERANCE
+            {
+                let line = (e.clone(), (it, evals), jac.clone(), moved, c, Some(pin));
+                converged =
+                    Solution::converged(line.0, line.1, line.2, line.3, line.4, line.5).ok();
+            }
+            if small(prob.step_tolerance()) && pinned_ok {
                 if current {
-                    break;
+                    return Solution::converged(
+                        e.clone(),
+                        (it, evals),
+                        jac.take(),
+                        moved,
+                        c,
+                        Some(pin),
+                    );
                 }
                 jac = None; // confirm with a Jacobian at this line
                 continue;
@@ -97,7 +127,7 @@ impl FreeModel {
             // since it was computed (more for a previous solve's) from the least-squares
             // line: steps below that fraction only approach the wrong point. The step in
             // hand is still taken first (it costs one evaluation, and the Jacobian is
-            // then computed nearer the answer: within `JACOBIAN_CURRENT` of it for a warm
+            // then computed nearer the answer: within `jacobian_current` of it for a warm
             // rate 0.5 % from its hint, which saves the confirming Jacobian).
             let refresh_after = !current && dx.amax() < 0.05 * moved;
             // Full steps (halved only where the line cannot be evaluated): from a
@@ -132,8 +162,16 @@ impl FreeModel {
             c += lambda * dc;
             (f, depths) = self.residuals_and_depths(&e, c, true, &mut buf);
             p = self.pin_margin(&e, pin, &mut buf);
-        }
-        Solution::converged(e, (it, evals), jac, moved, c, Some(pin))
+        })();
+        // (the counts of a kept line include the polishing steps)
+        outcome.or_else(|failure| {
+            converged
+                .map(|s| Solution {
+                    evaluations: evals,
+                    ..s
+                })
+                .ok_or(failure)
+        })
     }
 
     /// [`Self::pinned`] until the dense minimum is the pinned one: where the dense

@@ -58,7 +58,11 @@ impl FreeModel {
         hint: Option<&ContactState>,
         mode: Mode,
     ) -> Result<ContactState, FreeError> {
-        let prob = Problem::Rate { abar, pe0 };
+        let prob = Problem::Rate {
+            abar,
+            pe0,
+            step_tolerance: mode.step_tolerance,
+        };
         let a_c = circle_admissible_below(pe0);
         let mut attempts = Vec::new();
         let mut warm: Vec<Step> = Vec::new();
@@ -84,7 +88,16 @@ impl FreeModel {
         // reach the same state (to ≈ 3e-7 in ā̇ at Pe0 = 25), so the choice only
         // decides the cost.
         let steady = if pe0 > 1.0 {
-            let s = self.steady_as(pe0, None, Mode { derived: false }).ok();
+            let s = self
+                .steady_as(
+                    pe0,
+                    None,
+                    Mode {
+                        derived: false,
+                        ..Mode::FULL
+                    },
+                )
+                .ok();
             if s.is_none() {
                 attempts.push(Attempt {
                     strategy: Strategy::FromSteadyState,
@@ -143,7 +156,15 @@ impl FreeModel {
         // The continuation parameter: Pe0 for a steady state, ā for a rate.
         let at = |l: f64| match prob {
             Problem::Steady { .. } => Problem::Steady { pe0: l },
-            Problem::Rate { pe0, .. } => Problem::Rate { abar: l, pe0 },
+            Problem::Rate {
+                pe0,
+                step_tolerance,
+                ..
+            } => Problem::Rate {
+                abar: l,
+                pe0,
+                step_tolerance,
+            },
         };
         let (target, of): (f64, fn(&ContactState) -> f64) = match prob {
             Problem::Steady { pe0 } => (pe0, |s| s.pe0),

@@ -309,8 +309,28 @@ fn a_transient_ends_at_the_steady_radius() {
     let m = FreeModel::new(FreeConfig::default()).unwrap();
     for pe in [6.0, 12.4, 25.0] {
         let s = m.steady(pe).unwrap();
-        let at = m.rate_impl(s.abar, pe, Some(&s), false).unwrap();
-        let near = m.rate_impl(s.abar * 1.001, pe, Some(&at), false).unwrap();
+        let at = m
+            .rate_impl(
+                s.abar,
+                pe,
+                Some(&s),
+                Mode {
+                    derived: false,
+                    ..Mode::FULL
+                },
+            )
+            .unwrap();
+        let near = m
+            .rate_impl(
+                s.abar * 1.001,
+                pe,
+                Some(&at),
+                Mode {
+                    derived: false,
+                    ..Mode::FULL
+                },
+            )
+            .unwrap();
         // the relaxation rate λ = −∂ā̇/∂ā, and where the rate vanishes
         let lambda = -(near.abar_dot - at.abar_dot) / (0.001 * s.abar);
         assert!(lambda > 1.0, "Pe0 {pe}: λ = {lambda}");

@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use super::{check_peclet, warm_rate, RateWorkspace};
 use super::{ContactField, ContactModel, ContactState, ModelError, ModelSpec};
-use crate::free::{FreeConfig, FreeError, FreeModel};
+use crate::free::{rate_step_tolerance, FreeConfig, FreeError, FreeModel, Mode};
 use crate::physics::edge::EdgeCriterion;
 
 /// Points per warm-started chain of a free-line sweep: longer than the SI model's,
@@ -51,16 +51,21 @@ impl ContactModel for FreeModel {
 
     /// With a workspace made for an ODE right-hand side
     /// ([`RateWorkspace::for_rates_only`]) the dissipation integral is skipped:
-    /// `friction_ratio` and `dissipation_integral` are then `None`.
+    /// `friction_ratio` and `dissipation_integral` are then `None`; with an
+    /// integration's tolerance ([`RateWorkspace::with_relative_tolerance`]) the line is
+    /// converged to a tenth of it.
     fn rate_with(
         &self,
         abar: f64,
         pe0: f64,
         workspace: &mut RateWorkspace,
     ) -> Result<ContactState, ModelError> {
-        let derived = !workspace.rates_only;
+        let mode = Mode {
+            derived: !workspace.rates_only,
+            step_tolerance: rate_step_tolerance(workspace.relative_tolerance),
+        };
         warm_rate(&mut workspace.free, (abar, pe0), |hint| {
-            self.rate_impl(abar, pe0, hint, derived)
+            self.rate_impl(abar, pe0, hint, mode)
         })
     }
 

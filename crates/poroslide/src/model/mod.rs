@@ -112,6 +112,9 @@ pub struct RateWorkspace {
     /// Only `ā̇` is used (an ODE right-hand side): a model may skip what only the
     /// friction needs, and report `friction_ratio: None`.
     rates_only: bool,
+    /// The relative tolerance on `ā` of the ODE integration these rates serve
+    /// ([`Self::with_relative_tolerance`]); `None`: the model's own convergence.
+    relative_tolerance: Option<f64>,
 }
 
 impl RateWorkspace {
@@ -128,6 +131,23 @@ impl RateWorkspace {
         Self {
             rates_only: true,
             ..Self::default()
+        }
+    }
+
+    /// This workspace for an ODE integration at relative tolerance
+    /// `relative_tolerance` on `ā` (an embedded Runge–Kutta error estimate). A model
+    /// whose rate is an iterative solve converges it far enough that `ā̇` is smooth
+    /// in `ā` at that level whatever the warm start: the free line converges its
+    /// least-squares line to a tenth of the tolerance (down to 1e-12; 1e-7 without
+    /// one), since the error estimate of Verner's 6(5) pair weighs a difference of
+    /// two nearby stages by ±176 and takes the warm starts' scatter for a truncation
+    /// error (docs/validation.md §13). The closed forms and the SI model, whose rates
+    /// do not depend on the warm start, are unaffected. A non-positive or non-finite
+    /// tolerance is ignored.
+    pub fn with_relative_tolerance(self, relative_tolerance: f64) -> Self {
+        Self {
+            relative_tolerance: Some(relative_tolerance),
+            ..self
         }
     }
 }
