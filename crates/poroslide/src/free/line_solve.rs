@@ -335,9 +335,9 @@ impl FreeModel {
         let counts = (s.iterations, s.evaluations);
         let state = self.state_of(prob, &s.eval, counts, m, mode.derived);
         Ok(ContactState {
-            // A steady state reports where its dense check binds; the rates leave it
-            // unset, as the circle's do.
-            binding_angle: matches!(prob, Problem::Steady { .. }).then_some(theta),
+            // Where its dense check binds, steady state or rate alike
+            // (`ContactState::binding_angle`).
+            binding_angle: Some(theta),
             free: state.free.map(|solution| FreeSolution {
                 offset: s.offset,
                 warm: WarmStart {

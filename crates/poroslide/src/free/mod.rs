@@ -609,10 +609,12 @@ impl FreeModel {
                 abar: prob.abar(),
                 failure,
             })?;
-        let dense = self
-            .dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params)
-            .0;
-        Ok(self.state_of(prob, &e, (0, 1), dense, true))
+        let (dense, binding) =
+            self.dense_margin_of(&e.line, &e.shape.alpha, &e.shape.beta, e.params);
+        Ok(ContactState {
+            binding_angle: Some(binding),
+            ..self.state_of(prob, &e, (0, 1), dense, true)
+        })
     }
 
     fn problem_of(s: &ContactState) -> Problem {
@@ -651,8 +653,8 @@ impl FreeModel {
         ContourLine::new(td, &arc)
     }
 
-    /// The exact circle at `(ā, Pe0)` (its margin `2(ā⁻⁴ − āPe0)` in closed form);
-    /// the binding angle is left to the dense check.
+    /// The exact circle at `(ā, Pe0)`: its margin `2(ā⁻⁴ − āPe0)` in closed form,
+    /// binding at the trailing edge (π) as every circle's does.
     fn circle_state(&self, abar: f64, pe0: f64) -> ContactState {
         let rate = if pe0 <= 1.0 && abar == 1.0 {
             0.0
@@ -660,7 +662,6 @@ impl FreeModel {
             indentation_rate(abar)
         };
         ContactState {
-            binding_angle: None,
             dense_margin: Some(2.0 * (abar.powi(-4) - abar * pe0)),
             free: Some(FreeSolution::circle(self.config.harmonics)),
             ..ContactState::circle(

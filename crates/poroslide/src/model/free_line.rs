@@ -39,7 +39,7 @@ impl ContactModel for FreeModel {
                 && (s.pe0 - pe0).abs() <= 0.5 * pe0.max(1.0)
         });
         let mut state = self.steady_from(pe0, hint)?;
-        if state.binding_angle.is_none() {
+        if state.line.is_none() {
             // the circle, whose state the line solver did not check
             let (dense, binding) = self.dense_margin(&state)?;
             state.dense_margin = Some(dense);

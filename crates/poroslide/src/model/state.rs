@@ -42,8 +42,12 @@ pub struct ContactState {
     /// Solver evaluations used (margin evaluations of the SI model, line
     /// evaluations of the free line; 0 for closed forms).
     pub evaluations: usize,
-    /// Angle where the edge criterion binds, radians (π, the trailing edge, for a
-    /// circle); `None` where the solve does not locate it.
+    /// Angle where the edge criterion binds on the state's contact line, radians, for
+    /// steady states and rates alike: the SI shape's θ* at its root, the free line's
+    /// dense-check minimum, and π, the trailing edge, for a circle of any model (the
+    /// circle's margin `2(1 + 2B + A cos θ)` is lowest there; the closed forms'
+    /// states are circles). `None` only where a solve does not locate it (an SI root
+    /// accepted before any margin was evaluated).
     pub binding_angle: Option<f64>,
     /// Slope `dM/dζ` of the SI model's admissibility margin at its root, `M` the
     /// edge margin of every model ([`crate::physics::edge::band_margin`] minimized over
@@ -151,6 +155,56 @@ impl ContactState {
         match &self.line {
             Some(line) => line.radius(theta),
             None => crate::series::contact_radius(self.zeta, theta),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::PI;
+
+    use crate::free::FreeModel;
+    use crate::model::{ApproximateModel, CircularModel, ContactModel, SteadySource};
+    use crate::numerical::NumericalModel;
+    use crate::{FreeConfig, NumericalConfig};
+
+    /// One rule for `binding_angle` in every model: reported for steady states and
+    /// rates alike, π for a circle, and for the free line the angle of its own dense
+    /// check (the steady states' values were reported before; the free rates' are new).
+    #[test]
+    fn the_binding_angle_is_reported_for_steady_states_and_rates_of_every_model() {
+        let free = FreeModel::new(FreeConfig::default()).unwrap();
+        let si = NumericalModel::new(NumericalConfig::default()).unwrap();
+        let approximate = ApproximateModel::new(SteadySource::Given { abar: 0.9 });
+        let models: [&dyn ContactModel; 4] = [&CircularModel, &approximate, &si, &free];
+        for model in models {
+            let name = model.name();
+            // a circle, sliding (ā⁵Pe0 = 0.19) and at rest
+            for state in [model.rate(0.5, 6.0).unwrap(), model.steady(0.5).unwrap()] {
+                assert!(state.is_circle(), "{name}");
+                assert_eq!(
+                    state.binding_angle,
+                    Some(PI),
+                    "{name} at ā = {}",
+                    state.abar
+                );
+            }
+            if name == "si" || name == "free" {
+                let steady = model.steady(6.0).unwrap();
+                let rate = model.rate(0.9 * steady.abar, 6.0).unwrap();
+                for state in [steady, rate] {
+                    assert!(!state.is_circle(), "{name}");
+                    let theta = state.binding_angle.expect("located");
+                    assert!(theta > 0.0 && theta < PI, "{name}: θ* = {theta}");
+                }
+            }
+        }
+        // the free line's rates: where the dense check of the returned line binds
+        for abar in [1.0, 0.9] {
+            let rate = free.rate(abar, 12.4).unwrap();
+            let (_, theta) = free.dense_margin(&rate).unwrap();
+            let reported = rate.binding_angle.expect("located");
+            assert!((reported - theta).abs() <= 1e-9, "{reported} vs {theta}");
         }
     }
 }
