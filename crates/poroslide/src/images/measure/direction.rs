@@ -1,12 +1,13 @@
 //! The sliding direction read from the frame
 //! ([`SlidingDirection::Auto`](super::SlidingDirection::Auto)): a quick line about the
 //! fringes' centre gives the direction to measure along (its symmetry axis, at its
-//! round end), the measured line's axis confirms it or gives the one to measure along
-//! again.
+//! round end), the frame is measured as along that direction, and the measured line's
+//! axis confirms it or, where it lies off beyond its own noise, gives the one to
+//! measure along again.
 
 use super::{
-    apex, apex_start, apex_variance_along, measure_image, profile, ApexStart, FrameMeasurement,
-    Image, MeasureConfig, MeasureError, PolarSpec, RAYS,
+    apex, apex_start, apex_variance_along, extrema_start, measure_image, profile, ApexStart,
+    FrameMeasurement, Image, MeasureConfig, MeasureError, PolarSpec, RAYS,
 };
 
 /// How far the leading edge may lie from the direction measured along before `auto`
@@ -15,25 +16,50 @@ use super::{
 /// sectors end 15° and 5° short of the rear).
 const DIRECTION_TOLERANCE_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
 
-/// [`SlidingDirection::Auto`](super::SlidingDirection::Auto): the profile's extrema over every direction, the
-/// direction estimated from a quick line about the fringes' centre
-/// ([`direction_estimate`]), the measurement along it, and a second one along the
-/// measured line's symmetry axis only when the line has a direction (its first
-/// harmonic 3σ out of the noise, [`Harmonic::significant`]) and that axis lies more
-/// than [`DIRECTION_TOLERANCE_RAD`] off the first.
+/// [`SlidingDirection::Auto`](super::SlidingDirection::Auto): the direction estimated
+/// from a quick line about the fringes' centre over every direction
+/// ([`direction_estimate`]), then the frame measured as along a given direction: the
+/// apex search started from the profile's extrema over the estimated leading
+/// half-plane ([`leading_start`]). A second measurement along the measured line's
+/// symmetry axis only where that axis lies off the first beyond the tolerance and
+/// beyond its own noise ([`Harmonic::correction_rad`]).
 pub(super) fn measure_auto(
     image: &Image,
     config: &MeasureConfig,
 ) -> Result<FrameMeasurement, MeasureError> {
-    let start = apex_start(image, config, 0.0, std::f64::consts::PI)?;
-    let guess = direction_estimate(image, config, &start).unwrap_or(0.0);
+    let (start, guess) = auto_start(image, config)?;
     let (m, harmonic) = measure_image(image, config, &start, guess)?;
-    match harmonic {
-        Some(h) if h.significant() && h.offset_rad().abs() > DIRECTION_TOLERANCE_RAD => {
-            measure_image(image, config, &start, guess + h.offset_rad()).map(|(m, _)| m)
+    match harmonic.and_then(|h| h.correction_rad()) {
+        Some(offset) => {
+            let direction = guess + offset;
+            let start = leading_start(image, config, start.coarse, direction)?;
+            measure_image(image, config, &start, direction).map(|(m, _)| m)
         }
-        _ => Ok(m),
+        None => Ok(m),
     }
+}
+
+/// The estimated direction ([`direction_estimate`], 0 without a quick line) and the
+/// apex search's start over its leading half-plane.
+fn auto_start(image: &Image, config: &MeasureConfig) -> Result<(ApexStart, f64), MeasureError> {
+    let all = apex_start(image, config, 0.0, std::f64::consts::PI)?;
+    let guess = direction_estimate(image, config, &all).unwrap_or(0.0);
+    Ok((leading_start(image, config, all.coarse, guess)?, guess))
+}
+
+/// The apex search's start over the half-plane ahead of `direction`, as along a
+/// given direction: behind a receded rear the wake's fringes are not the front's, and
+/// started from the extrema of the profile over every direction, which mix the two,
+/// the apex search of a ζ = 0.6 frame (138 µm) read the front radius 24 px off and ζ
+/// as 0.98–1.04.
+fn leading_start(
+    image: &Image,
+    config: &MeasureConfig,
+    coarse: apex::Coarse,
+    direction: f64,
+) -> Result<ApexStart, MeasureError> {
+    let half = config.apex_half_angle_deg.to_radians();
+    extrema_start(image, config, coarse, direction, half)
 }
 
 /// The leading edge's direction from a quick line about the centre of the fringe
@@ -116,6 +142,32 @@ fn harmonics(rho_px: &[Option<f64>]) -> [f64; 6] {
     sums.map(|s| f * s)
 }
 
+/// The variance of a line's radii (px, per sector, as for [`harmonics`]) about its
+/// mean and first three harmonics `h`, px² (0 with fewer than eight radii).
+fn scatter_variance(rho_px: &[Option<f64>], h: &[f64; 6]) -> f64 {
+    let n = rho_px.len();
+    let found: Vec<(f64, f64)> = rho_px
+        .iter()
+        .enumerate()
+        .filter_map(|(j, rho)| rho.map(|r| (2.0 * std::f64::consts::PI * j as f64 / n as f64, r)))
+        .collect();
+    if found.len() < 8 {
+        return 0.0;
+    }
+    let mean = found.iter().map(|p| p.1).sum::<f64>() / found.len() as f64;
+    let squares: f64 = found
+        .iter()
+        .map(|&(theta, rho)| {
+            let model = (0..3).fold(mean, |m, k| {
+                let (sin, cos) = ((k + 1) as f64 * theta).sin_cos();
+                m + h[2 * k] * cos + h[2 * k + 1] * sin
+            });
+            (rho - model).powi(2)
+        })
+        .sum();
+    squares / (found.len() - 7) as f64
+}
+
 /// The leading edge's direction from a line's harmonics `[c1, s1, c2, s2, c3, s3]`
 /// ([`harmonics`]), rad in `(−π, π]` from the direction it was read along: the
 /// line's symmetry axis — the second harmonic's axes, `½ atan2(s2, c2)` modulo a
@@ -153,8 +205,9 @@ fn half_axes(h: &[f64; 6]) -> [f64; 4] {
 
 /// The harmonics of a measured line `ρ(θ)` (θ from the direction measured along): the
 /// first, `ρ ≈ ρ0 + c cos θ + s sin θ`, with the standard errors of `c` and `s` (the
-/// edges' own and the apex's, which shifts the whole line), and the first three of
-/// [`harmonics`] for its direction.
+/// edges' own and the apex's, which shifts the whole line), the first three of
+/// [`harmonics`] for its direction, and the standard error of its second harmonic's
+/// axis.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Harmonic {
     mean: f64,
@@ -164,6 +217,10 @@ pub(super) struct Harmonic {
     s_stderr: f64,
     /// The harmonics of [`harmonics`], px.
     all: [f64; 6],
+    /// The standard error of the second harmonic's axis `½ atan2(s2, c2)`, rad, from
+    /// the edges' own errors (an apex shift `d` moves the second harmonic by
+    /// `d²/(4ρ)`, second order).
+    axis_stderr_rad: f64,
 }
 
 impl Harmonic {
@@ -179,6 +236,20 @@ impl Harmonic {
             .unwrap_or(0.0)
     }
 
+    /// The turn to measure along again, rad: [`Self::offset_rad`] where the line has
+    /// a direction ([`Self::significant`]) and its axis lies off the direction
+    /// measured along by more than [`DIRECTION_TOLERANCE_RAD`] and by more than three
+    /// of its own standard errors; None where the measurement stands. Near ζ = 1 the
+    /// second harmonic is small (1.1 px at ζ = 0.97 on a 145 px contact) and the
+    /// edges' noise turns its axis by ≈ 1°–4°: without its error the test sent
+    /// noisy frames whose quick direction was within 1.7° along an axis 2.4°–4° off.
+    fn correction_rad(&self) -> Option<f64> {
+        let offset = self.offset_rad();
+        (self.significant()
+            && offset.abs() > DIRECTION_TOLERANCE_RAD.max(3.0 * self.axis_stderr_rad))
+        .then_some(offset)
+    }
+
     /// Whether the line has a direction: its harmonic stands 3σ out of the noise and
     /// above 1 % of its mean radius (`ζ ≲ 0.98`; the apex and the line of a circular
     /// contact differ by a few tenths of a pixel, which is not a direction, and a
@@ -191,9 +262,9 @@ impl Harmonic {
     }
 }
 
-/// The first harmonic of `contour` (radii px, with the edges' own standard errors
-/// `edge_se_px`) and the apex covariance `apex_covariance` along `direction`; None
-/// without a line in half the sectors.
+/// The harmonics of `contour` (radii px, with the edges' own standard errors
+/// `edge_se_px`) and the apex covariance `apex_covariance` along `direction`
+/// ([`Harmonic`]); None without a line in half the sectors.
 pub(super) fn first_harmonic(
     rho_px: &[Option<f64>],
     edge_se_px: &[Option<f64>],
@@ -202,33 +273,52 @@ pub(super) fn first_harmonic(
 ) -> Option<Harmonic> {
     let n = rho_px.len();
     let (mut mean, mut c, mut s) = (0.0, 0.0, 0.0);
-    let (mut var_c, mut var_s, mut found) = (0.0, 0.0, 0usize);
+    // Variances of (c1, s1, c2, s2) from the edges' own errors, and the sums of the
+    // squared weights of (c2, s2) for the line's scatter.
+    let (mut var, mut weights, mut found) = ([0.0f64; 4], [0.0f64; 2], 0usize);
     for (j, (rho, se)) in rho_px.iter().zip(edge_se_px).enumerate() {
         let (Some(rho), Some(se)) = (rho, se) else {
             continue;
         };
         let theta = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
-        let (cos, sin) = (theta.cos(), theta.sin());
+        let (sin, cos) = theta.sin_cos();
+        let (sin2, cos2) = (2.0 * theta).sin_cos();
         mean += rho;
         c += rho * cos;
         s += rho * sin;
-        var_c += (se * cos).powi(2);
-        var_s += (se * sin).powi(2);
+        for (v, w) in var.iter_mut().zip([cos, sin, cos2, sin2]) {
+            *v += (se * w).powi(2);
+        }
+        weights[0] += cos2 * cos2;
+        weights[1] += sin2 * sin2;
         found += 1;
     }
     if 2 * found < n {
         return None;
     }
     let f = 2.0 / found as f64;
+    let all = harmonics(rho_px);
+    // The line's scatter about its first three harmonics stands for the edges' errors
+    // where it is larger: a dust speck on the line moves one edge by a pixel or more,
+    // which that edge's fit does not see.
+    let scatter = scatter_variance(rho_px, &all);
+    let (var_c2, var_s2) = (
+        var[2].max(scatter * weights[0]),
+        var[3].max(scatter * weights[1]),
+    );
+    let (c2, s2) = (all[2], all[3]);
+    let axis_stderr_rad =
+        0.5 * f * (s2 * s2 * var_c2 + c2 * c2 * var_s2).sqrt() / (c2 * c2 + s2 * s2);
     Some(Harmonic {
-        all: harmonics(rho_px),
+        all,
         mean: mean / found as f64,
         c: f * c,
         s: f * s,
-        c_stderr: (f * f * var_c + apex_variance_along(apex_covariance, direction)).sqrt(),
-        s_stderr: (f * f * var_s
+        c_stderr: (f * f * var[0] + apex_variance_along(apex_covariance, direction)).sqrt(),
+        s_stderr: (f * f * var[1]
             + apex_variance_along(apex_covariance, direction + std::f64::consts::FRAC_PI_2))
         .sqrt(),
+        axis_stderr_rad,
     })
 }
 
@@ -272,6 +362,114 @@ mod tests {
                         found.to_degrees()
                     );
                 }
+            }
+        }
+    }
+
+    /// Measures `frame` with `auto`, checks that it was measured once (the measured
+    /// line confirms the quick direction: the same bits as [`measure_auto`]) and
+    /// returns the measurement with its direction's error from `degrees`, degrees.
+    fn measured_once(
+        frame: &crate::images::Frame,
+        degrees: f64,
+        label: &str,
+    ) -> (FrameMeasurement, f64) {
+        let config = MeasureConfig::default();
+        let image = config.image(frame).unwrap();
+        let (start, guess) = auto_start(&image, &config).unwrap();
+        let (m, harmonic) = measure_image(&image, &config, &start, guess).unwrap();
+        let h = harmonic.unwrap();
+        assert!(
+            h.correction_rad().is_none(),
+            "{label}: measured again, {:.2}° from {:.2}° (3σ {:.2}°)",
+            h.offset_rad().to_degrees(),
+            guess.to_degrees(),
+            3.0 * h.axis_stderr_rad.to_degrees()
+        );
+        assert_eq!(measure_auto(&image, &config).unwrap(), m, "{label}");
+        let found = m.sliding_direction_deg.unwrap();
+        (m, (found - degrees + 540.0).rem_euclid(360.0) - 180.0)
+    }
+
+    /// ζ = 0.6: started from the extrema over every direction, which mix the front's
+    /// fringes with the wake's, the apex search read the front 24 px off (ζ ≈ 1) and
+    /// the measured line sent some frames along a second direction, 2°–3° off. The
+    /// ζ = 0.97 frames of seed 5 (a dust speck on the line) were measured again along
+    /// an axis 2.3°–3.8° off by the edges' noise.
+    #[test]
+    fn a_receded_contact_is_measured_once_along_its_direction() {
+        let synth = SynthConfig::default();
+        let mut frames = Vec::new();
+        for seed in [4, 5] {
+            for (j, degrees) in [0.0f64, 57.0, 130.0, 200.0, 301.0].into_iter().enumerate() {
+                frames.push((0.6, seed, j, degrees));
+            }
+        }
+        frames.extend([(0.97, 5, 0, 0.0), (0.97, 5, 1, 57.0)]);
+        for (zeta, seed, j, degrees) in frames {
+            let synth = SynthConfig {
+                seed,
+                ..synth.clone()
+            };
+            let contact = FrameContact {
+                t_s: 0.0,
+                apex_x_px: 300.2 + 0.137 * j as f64,
+                apex_y_px: 299.7 - 0.291 * j as f64,
+                a_m: 138e-6,
+                line: ContactLine::Ellipse { zeta },
+                sliding_direction_rad: degrees.to_radians(),
+            };
+            let (frame, truth) = render_frame(&contact, &synth, j).unwrap();
+            let label = format!("ζ = {zeta}, seed {seed}, {degrees}°");
+            let (m, off) = measured_once(&frame, degrees, &label);
+            assert!(off.abs() < 1.5, "{label}: {off:.2}° off");
+            let da_px = (m.a_m.unwrap() - truth.a_m) / synth.pixel_size_m;
+            assert!(da_px.abs() < 0.5, "{label}: a {da_px:.2} px off");
+            assert!(
+                (m.zeta.unwrap() - truth.zeta).abs() < 0.005,
+                "{label}: ζ {:?}",
+                m.zeta
+            );
+        }
+    }
+
+    /// Free lines (MODEL.md §10) leave the footprint at 87°–106° rather than 90° and
+    /// recede less on the axis than the SI's semi-ellipse of the same ζ: the third
+    /// harmonic of the quick line still points to the front (0.04–1.7 px on these
+    /// lines), and every frame is measured once.
+    #[test]
+    fn free_lines_lead_at_their_round_end() {
+        let free = crate::free::FreeModel::new(crate::FreeConfig::default()).unwrap();
+        let states = [
+            free.steady(4.0).unwrap(),
+            free.steady(25.0).unwrap(),
+            free.rate(1.0, 25.0).unwrap(),
+            free.rate(1.2, 4.0).unwrap(),
+        ];
+        let synth = SynthConfig {
+            seed: 5,
+            ..SynthConfig::default()
+        };
+        for state in &states {
+            let line = ContactLine::from_contour(state.line.as_ref().unwrap(), 181);
+            for (j, degrees) in [0.0f64, 57.0, 130.0, 200.0, 301.0].into_iter().enumerate() {
+                let contact = FrameContact {
+                    t_s: 0.0,
+                    apex_x_px: 300.2 + 0.137 * j as f64,
+                    apex_y_px: 299.7 - 0.291 * j as f64,
+                    a_m: 138e-6,
+                    line: line.clone(),
+                    sliding_direction_rad: degrees.to_radians(),
+                };
+                let (frame, truth) = render_frame(&contact, &synth, j).unwrap();
+                let label = format!("ā = {:.3}, Pe0 = {}, {degrees}°", state.abar, state.pe0);
+                let (m, off) = measured_once(&frame, degrees, &label);
+                assert!(off.abs() < 2.0, "{label}: {off:.2}° off");
+                assert!(
+                    (m.zeta.unwrap() - truth.zeta).abs() < 0.005,
+                    "{label}: ζ {:?}",
+                    m.zeta
+                );
             }
         }
     }

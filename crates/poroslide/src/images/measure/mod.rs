@@ -22,8 +22,9 @@
 //!    sector on the trailing axis; `ζ = rear/a`.
 //!
 //! With [`SlidingDirection::Auto`] the direction comes from the frame (module
-//! `direction`): measured once along a quick line's symmetry axis, again only when
-//! the measured line's axis lies more than 2° elsewhere.
+//! `direction`): measured once along a quick line's symmetry axis, as along a given
+//! direction, again only when the measured line's axis lies more than 2° and three of
+//! its standard errors elsewhere.
 //!
 //! [`Method::Threshold`] reads every radius at the grey level `L + level (I₁ − L)`
 //! between the contact and the first bright fringe, as an ImageJ threshold would: it
@@ -65,10 +66,11 @@ pub enum SlidingDirection {
     /// Estimated from the frame: the leading edge lies on the contact line's symmetry
     /// axis, at its round end (the line's second and third harmonics of `ρ(θ)`, which
     /// the centre they are read about does not move). A quick line gives the
-    /// direction measured along; the frame is measured again along the measured
-    /// line's axis only when that lies more than 2° off and the line has a direction
-    /// (a circular contact has none: any direction is right, and the one reported is
-    /// the quick line's, i.e. the noise's).
+    /// direction, and the frame is measured as along that direction; again along the
+    /// measured line's axis only when that lies more than 2° and three of its
+    /// standard errors off and the line has a direction (a circular contact has
+    /// none: any direction is right, and the one reported is the quick line's, i.e.
+    /// the noise's).
     Auto,
 }
 
@@ -332,6 +334,17 @@ fn apex_start(
     half_angle: f64,
 ) -> Result<ApexStart, MeasureError> {
     let coarse = apex::coarse_centre(image).ok_or(MeasureErrorKind::NoContact)?;
+    extrema_start(image, config, coarse, direction, half_angle)
+}
+
+/// [`apex_start`] from the coarse centre `coarse` already found.
+fn extrema_start(
+    image: &Image,
+    config: &MeasureConfig,
+    coarse: apex::Coarse,
+    direction: f64,
+    half_angle: f64,
+) -> Result<ApexStart, MeasureError> {
     let o = &config.optics;
     let px = config.pixel_size_m;
     let a0 = coarse.radius * px;
