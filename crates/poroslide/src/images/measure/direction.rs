@@ -184,7 +184,11 @@ fn scatter_variance(rho_px: &[Option<f64>], h: &[f64; 6]) -> f64 {
 /// second harmonic's axes along and across it; a front circular to ±90° and a rear
 /// receded most on the axis (the SI's semi-ellipse: `c3 ≈ 0.085 a (1 − ζ)` towards
 /// the front for ζ near 1, 1.8 px at ζ = 0.6 and a = 145 px) make the third
-/// harmonic positive towards the front, nought across.
+/// harmonic positive towards the front, nought across. A free line (MODEL.md §10)
+/// has a smaller one, of either sign about the apex (−0.0021 a at ā = 1, Pe0 = 25,
+/// which leaves the footprint at 87°); the quick line's, read at the half-way
+/// crossing about the fringes' centre, pointed to the front on every free line tried
+/// (docs/validation.md §9), by 0.04 px at its thinnest.
 fn line_direction(h: &[f64; 6]) -> f64 {
     let third = |psi: f64| h[4] * (3.0 * psi).cos() + h[5] * (3.0 * psi).sin();
     half_axes(h)
@@ -327,6 +331,19 @@ mod tests {
     use super::*;
     use crate::images::synth::{render_frame, ContactLine, FrameContact, SynthConfig};
 
+    /// A 138 µm contact with `line`, its leading edge at `degrees`, its apex moved by
+    /// (0.137, −0.291) px per step `j` from (300.2, 299.7).
+    fn contact_at(j: usize, degrees: f64, line: ContactLine) -> FrameContact {
+        FrameContact {
+            t_s: 0.0,
+            apex_x_px: 300.2 + 0.137 * j as f64,
+            apex_y_px: 299.7 - 0.291 * j as f64,
+            a_m: 138e-6,
+            line,
+            sliding_direction_rad: degrees.to_radians(),
+        }
+    }
+
     /// The quick line's direction was its first harmonic about the all-direction
     /// fringe centre, which sits off the apex by most of that harmonic: 3°–10° off on
     /// receded contacts. Its symmetry axis is not moved by the centre.
@@ -343,14 +360,7 @@ mod tests {
         for (label, synth) in [("noise-free", &clean), ("noisy", &noisy)] {
             for (k, zeta) in [0.9, 0.97].into_iter().enumerate() {
                 for (j, degrees) in [0.0f64, 57.0, 130.0, 200.0, 301.0].into_iter().enumerate() {
-                    let contact = FrameContact {
-                        t_s: 0.0,
-                        apex_x_px: 300.2 + 0.137 * j as f64,
-                        apex_y_px: 299.7 - 0.291 * j as f64,
-                        a_m: 138e-6,
-                        line: ContactLine::Ellipse { zeta },
-                        sliding_direction_rad: degrees.to_radians(),
-                    };
+                    let contact = contact_at(j, degrees, ContactLine::Ellipse { zeta });
                     let (frame, _) = render_frame(&contact, synth, 5 * k + j).unwrap();
                     let image = config.image(&frame).unwrap();
                     let start = apex_start(&image, &config, 0.0, std::f64::consts::PI).unwrap();
@@ -411,14 +421,7 @@ mod tests {
                 seed,
                 ..synth.clone()
             };
-            let contact = FrameContact {
-                t_s: 0.0,
-                apex_x_px: 300.2 + 0.137 * j as f64,
-                apex_y_px: 299.7 - 0.291 * j as f64,
-                a_m: 138e-6,
-                line: ContactLine::Ellipse { zeta },
-                sliding_direction_rad: degrees.to_radians(),
-            };
+            let contact = contact_at(j, degrees, ContactLine::Ellipse { zeta });
             let (frame, truth) = render_frame(&contact, &synth, j).unwrap();
             let label = format!("ζ = {zeta}, seed {seed}, {degrees}°");
             let (m, off) = measured_once(&frame, degrees, &label);
@@ -453,14 +456,7 @@ mod tests {
         for state in &states {
             let line = ContactLine::from_contour(state.line.as_ref().unwrap(), 181);
             for (j, degrees) in [0.0f64, 57.0, 130.0, 200.0, 301.0].into_iter().enumerate() {
-                let contact = FrameContact {
-                    t_s: 0.0,
-                    apex_x_px: 300.2 + 0.137 * j as f64,
-                    apex_y_px: 299.7 - 0.291 * j as f64,
-                    a_m: 138e-6,
-                    line: line.clone(),
-                    sliding_direction_rad: degrees.to_radians(),
-                };
+                let contact = contact_at(j, degrees, line.clone());
                 let (frame, truth) = render_frame(&contact, &synth, j).unwrap();
                 let label = format!("ā = {:.3}, Pe0 = {}, {degrees}°", state.abar, state.pe0);
                 let (m, off) = measured_once(&frame, degrees, &label);
