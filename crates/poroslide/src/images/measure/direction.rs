@@ -170,9 +170,8 @@ fn scatter_variance(rho_px: &[Option<f64>], h: &[f64; 6]) -> f64 {
 
 /// The leading edge's direction from a line's harmonics `[c1, s1, c2, s2, c3, s3]`
 /// ([`harmonics`]), rad in `(−π, π]` from the direction it was read along: the
-/// line's symmetry axis — the second harmonic's axes, `½ atan2(s2, c2)` modulo a
-/// quarter turn ([`half_axes`]) — on the half-axis where the third harmonic is
-/// largest.
+/// sliding axis — the second harmonic's minimum ([`sliding_half_axes`]) — at the end
+/// where the third harmonic is positive.
 ///
 /// Neither depends on the centre the line is read about to first order, unlike the
 /// first harmonic, which gains the centre's offset: about the centre of the fringe
@@ -188,13 +187,30 @@ fn scatter_variance(rho_px: &[Option<f64>], h: &[f64; 6]) -> f64 {
 /// has a smaller one, of either sign about the apex (−0.0021 a at ā = 1, Pe0 = 25,
 /// which leaves the footprint at 87°); the quick line's, read at the half-way
 /// crossing about the fringes' centre, pointed to the front on every free line tried
-/// (docs/validation.md §9), by 0.04 px at its thinnest.
+/// (docs/validation.md §9), by 0.04 px at its thinnest: too thin to tell the axis
+/// from the cross-axis, whose third harmonic is the noise's, so the third harmonic
+/// only chooses between the two ends of the axis the second gives.
 fn line_direction(h: &[f64; 6]) -> f64 {
     let third = |psi: f64| h[4] * (3.0 * psi).cos() + h[5] * (3.0 * psi).sin();
-    half_axes(h)
-        .into_iter()
-        .max_by(|a, b| third(*a).total_cmp(&third(*b)))
-        .unwrap_or(0.0)
+    let [one, other] = sliding_half_axes(h);
+    if third(other) > third(one) {
+        other
+    } else {
+        one
+    }
+}
+
+/// The two half-axes of the sliding axis, rad in `(−π, π]`: where the line's second
+/// harmonic (of [`harmonics`]) is smallest. The line is shorter along the sliding
+/// axis than across it: it lies inside the footprint (`ρ̄ ≤ 1`, MODEL.md §7, §10)
+/// and reaches it at ±90° (the SI's line; a free line leaves it between 87° and
+/// 121°, `ρ̄(90°) ≥ 0.99`), while its rear recedes most on the axis, so that
+/// `c2 = −(1/π) ∫ (a − ρ) cos 2θ dθ` is negative along the axis (the solver's free
+/// lines: −0.0027 a to −0.044 a, five to fifty times their third harmonic).
+fn sliding_half_axes(h: &[f64; 6]) -> [f64; 2] {
+    // `half_axes` starts at `½ atan2(s2, c2)`, the second harmonic's maximum.
+    let axes = half_axes(h);
+    [axes[1], axes[3]]
 }
 
 /// The four half-axes of a line's second harmonic (of [`harmonics`]), rad in
@@ -229,12 +245,13 @@ pub(super) struct Harmonic {
 
 impl Harmonic {
     /// The leading edge's angle from the direction measured along: the line's
-    /// symmetry axis (its second harmonic's, [`half_axes`]) nearest that direction.
+    /// sliding axis (its second harmonic's minimum, [`sliding_half_axes`]) nearest
+    /// that direction.
     /// The end is the quick line's ([`line_direction`]): measured about an apex
     /// found over the leading half-plane, a line's harmonics confirm the axis they
     /// were read along, not which end leads.
     fn offset_rad(&self) -> f64 {
-        half_axes(&self.all)
+        sliding_half_axes(&self.all)
             .into_iter()
             .min_by(|a, b| a.abs().total_cmp(&b.abs()))
             .unwrap_or(0.0)
@@ -439,7 +456,7 @@ mod tests {
     /// Free lines (MODEL.md §10) leave the footprint at 87°–106° rather than 90° and
     /// recede less on the axis than the SI's semi-ellipse of the same ζ: the third
     /// harmonic of the quick line still points to the front (0.04–1.7 px on these
-    /// lines), and every frame is measured once.
+    /// lines), the second gives the axis, and every frame is measured once.
     #[test]
     fn free_lines_lead_at_their_round_end() {
         let free = crate::free::FreeModel::new(crate::FreeConfig::default()).unwrap();
@@ -449,24 +466,35 @@ mod tests {
             free.rate(1.0, 25.0).unwrap(),
             free.rate(1.2, 4.0).unwrap(),
         ];
-        let synth = SynthConfig {
-            seed: 5,
-            ..SynthConfig::default()
-        };
-        for state in &states {
-            let line = ContactLine::from_contour(state.line.as_ref().unwrap(), 181);
+        // Seed 5 (dust on the line) at every direction; seed 14 at 301° read the
+        // ā = 1.2 line's cross-axis when the third harmonic chose among all four
+        // half-axes of the second.
+        let mut frames: Vec<(usize, u64, usize, f64)> = Vec::new();
+        for k in 0..states.len() {
             for (j, degrees) in [0.0f64, 57.0, 130.0, 200.0, 301.0].into_iter().enumerate() {
-                let contact = contact_at(j, degrees, line.clone());
-                let (frame, truth) = render_frame(&contact, &synth, j).unwrap();
-                let label = format!("ā = {:.3}, Pe0 = {}, {degrees}°", state.abar, state.pe0);
-                let (m, off) = measured_once(&frame, degrees, &label);
-                assert!(off.abs() < 2.0, "{label}: {off:.2}° off");
-                assert!(
-                    (m.zeta.unwrap() - truth.zeta).abs() < 0.005,
-                    "{label}: ζ {:?}",
-                    m.zeta
-                );
+                frames.push((k, 5, j, degrees));
             }
+        }
+        frames.push((3, 14, 4, 301.0));
+        for (k, seed, j, degrees) in frames {
+            let state = &states[k];
+            let synth = SynthConfig {
+                seed,
+                ..SynthConfig::default()
+            };
+            let line = ContactLine::from_contour(state.line.as_ref().unwrap(), 181);
+            let (frame, truth) = render_frame(&contact_at(j, degrees, line), &synth, j).unwrap();
+            let label = format!(
+                "ā = {:.3}, Pe0 = {}, seed {seed}, {degrees}°",
+                state.abar, state.pe0
+            );
+            let (m, off) = measured_once(&frame, degrees, &label);
+            assert!(off.abs() < 2.0, "{label}: {off:.2}° off");
+            assert!(
+                (m.zeta.unwrap() - truth.zeta).abs() < 0.005,
+                "{label}: ζ {:?}",
+                m.zeta
+            );
         }
     }
 
