@@ -1,171 +1,252 @@
-//! A small weighted least-squares solve for the image fits: Levenberg–Marquardt (the
-//! `levenberg-marquardt` crate) on a residual closure with an analytic or a
-//! forward-difference Jacobian, and the covariance `(JᵀJ)⁻¹ · SSR/(n − p)` at the optimum (residuals
-//! already weighted by `√count / σ`-like factors, so the scale is estimated from the
-//! data). Serial on purpose: the frames are measured in parallel.
+//! A small weighted least-squares solve for the image fits: Levenberg–Marquardt on a
+//! residual closure with an analytic or a forward-difference Jacobian, and the
+//! covariance `(JᵀJ)⁻¹ · SSR/(n − p)` at the optimum (residuals already weighted by
+//! `√count / σ`-like factors, so the scale is estimated from the data). Serial on
+//! purpose: the frames are measured in parallel.
+//!
+//! The fits have five or seven parameters and tens to hundreds of residuals, and a frame
+//! runs hundreds of them: the parameters are a fixed-size array, the Jacobian's rows are
+//! kept in one buffer for the whole fit, and each step solves the damped normal
+//! equations `(JᵀJ + μ D²) δ = −Jᵀr` of the `N × N` system with nalgebra's fixed-size
+//! Cholesky factorization (no allocation per iteration). `D` is Marquardt's scaling, the
+//! largest column norms of `J` seen so far (MINPACK's); `μ` follows Nielsen's update
+//! (Madsen, Nielsen & Tingleff, *Methods for non-linear least squares problems*, 2004,
+//! §3.2). The stopping tests are MINPACK's three at one tolerance: relative reduction
+//! of the sum of squares (actual and predicted), relative step and the gradient's
+//! cosine with the residuals.
 
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
-use nalgebra::storage::Owned;
-use nalgebra::{DMatrix, DVector, Dyn};
+use nalgebra::{SMatrix, SVector};
 
-/// The optimum of a fit.
+/// The optimum of a fit of `N` parameters.
 #[derive(Debug, Clone)]
-pub(super) struct Fitted {
+pub(super) struct Fitted<const N: usize> {
     /// Parameters at the optimum.
-    pub params: Vec<f64>,
+    pub params: [f64; N],
     /// Standard errors (square roots of the covariance's diagonal); `None` when the
     /// Jacobian is rank deficient.
-    pub stderr: Option<Vec<f64>>,
+    pub stderr: Option<[f64; N]>,
     /// Root mean square of the weighted residuals.
     pub rms: f64,
-    /// Whether the optimizer reported convergence.
+    /// Whether a stopping test was met within the evaluations allowed.
     pub converged: bool,
-    /// The Jacobian of the residuals at the optimum (residuals × parameters).
-    pub jacobian: DMatrix<f64>,
+    /// The Jacobian of the residuals at the optimum, one row per residual.
+    jacobian: Vec<[f64; N]>,
 }
 
-impl Fitted {
+/// The columns' norms of `rows`; None if one is zero or not finite.
+fn column_norms<const N: usize>(rows: &[[f64; N]]) -> Option<[f64; N]> {
+    let mut sums = [0.0; N];
+    for row in rows {
+        for (s, v) in sums.iter_mut().zip(row) {
+            *s += v * v;
+        }
+    }
+    let norms = sums.map(f64::sqrt);
+    norms
+        .iter()
+        .all(|v| v.is_finite() && *v > 0.0)
+        .then_some(norms)
+}
+
+/// `JᵀJ` of the rows `rows` of `J`.
+fn normal_matrix<const N: usize>(rows: &[[f64; N]]) -> SMatrix<f64, N, N> {
+    let mut a = SMatrix::<f64, N, N>::zeros();
+    for row in rows {
+        for i in 0..N {
+            for j in 0..=i {
+                a[(i, j)] += row[i] * row[j];
+            }
+        }
+    }
+    for i in 0..N {
+        for j in 0..i {
+            a[(j, i)] = a[(i, j)];
+        }
+    }
+    a
+}
+
+/// `Jᵀv` of the rows `rows` of `J`.
+fn transpose_times<const N: usize>(rows: &[[f64; N]], v: &[f64]) -> SVector<f64, N> {
+    let mut b = SVector::<f64, N>::zeros();
+    for (row, &vi) in rows.iter().zip(v) {
+        for i in 0..N {
+            b[i] += row[i] * vi;
+        }
+    }
+    b
+}
+
+/// `(JᵀJ)⁻¹` with the columns scaled to unit norm for the inversion, and the scales.
+fn scaled_inverse<const N: usize>(rows: &[[f64; N]]) -> Option<(SMatrix<f64, N, N>, [f64; N])> {
+    let d = column_norms(rows)?;
+    let normal = normal_matrix(rows);
+    let scaled = SMatrix::<f64, N, N>::from_fn(|i, j| normal[(i, j)] / (d[i] * d[j]));
+    Some((scaled.try_inverse()?, d))
+}
+
+impl<const N: usize> Fitted<N> {
     /// The first-order change of the optimum when the residuals at it change by
     /// `delta` (the Gauss–Newton step `−(JᵀJ)⁻¹ Jᵀ δ`, columns scaled to unit norm
     /// for the solve); None when `JᵀJ` is singular or `delta` has another length.
-    pub fn response(&self, delta: &[f64]) -> Option<Vec<f64>> {
-        let j = &self.jacobian;
-        if delta.len() != j.nrows() {
+    pub fn response(&self, delta: &[f64]) -> Option<[f64; N]> {
+        if delta.len() != self.jacobian.len() {
             return None;
         }
-        let d: Vec<f64> = (0..j.ncols()).map(|k| j.column(k).norm()).collect();
-        if !d.iter().all(|v| v.is_finite() && *v > 0.0) {
-            return None;
-        }
-        let scaled = DMatrix::from_fn(j.nrows(), j.ncols(), |i, k| j[(i, k)] / d[k]);
-        let rhs = scaled.transpose() * DVector::from_column_slice(delta);
-        let step = (scaled.transpose() * &scaled).try_inverse()? * rhs;
-        Some(step.iter().zip(&d).map(|(s, dk)| -s / dk).collect())
+        let (inverse, d) = scaled_inverse(&self.jacobian)?;
+        let jt_delta = transpose_times(&self.jacobian, delta);
+        let rhs = SVector::<f64, N>::from_fn(|k, _| jt_delta[k] / d[k]);
+        let step = inverse * rhs;
+        Some(std::array::from_fn(|k| -step[k] / d[k]))
     }
 }
 
 /// How a fit forms its Jacobian.
-pub(super) enum Jacobian<'a> {
+pub(super) enum Jacobian<'a, const N: usize> {
     /// Forward differences with these steps, one per parameter.
-    Differences(&'a [f64]),
-    /// The derivatives of the residuals: fills the (residuals × parameters) matrix
-    /// at the parameters given (it is zeroed first).
-    Analytic(&'a dyn Fn(&[f64], &mut DMatrix<f64>)),
+    Differences(&'a [f64; N]),
+    /// The derivatives of the residuals: fills one row per residual at the parameters
+    /// given.
+    Analytic(&'a dyn Fn(&[f64; N], &mut [[f64; N]])),
 }
 
-struct Problem<'a, F: Fn(&[f64], &mut Vec<f64>)> {
-    residuals: &'a F,
-    jacobian: &'a Jacobian<'a>,
-    p: DVector<f64>,
-    r: Vec<f64>,
-}
-
-impl<F: Fn(&[f64], &mut Vec<f64>)> Problem<'_, F> {
-    fn jacobian_at(&self, p: &[f64], r0: &[f64]) -> DMatrix<f64> {
-        let mut j = DMatrix::zeros(r0.len(), p.len());
-        let steps = match self.jacobian {
-            Jacobian::Analytic(derivatives) => {
-                derivatives(p, &mut j);
-                return j;
-            }
-            Jacobian::Differences(steps) => steps,
-        };
-        let mut q = p.to_vec();
-        let mut r = Vec::with_capacity(r0.len());
-        for k in 0..p.len() {
-            let h = steps[k];
-            q[k] = p[k] + h;
-            (self.residuals)(&q, &mut r);
-            for (i, (a, b)) in r.iter().zip(r0).enumerate() {
-                j[(i, k)] = (a - b) / h;
-            }
-            q[k] = p[k];
-        }
-        j
-    }
-}
-
-impl<F: Fn(&[f64], &mut Vec<f64>)> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, F> {
-    type ResidualStorage = Owned<f64, Dyn>;
-    type JacobianStorage = Owned<f64, Dyn, Dyn>;
-    type ParameterStorage = Owned<f64, Dyn>;
-
-    fn set_params(&mut self, p: &DVector<f64>) {
-        self.p.copy_from(p);
-        (self.residuals)(p.as_slice(), &mut self.r);
-    }
-
-    fn params(&self) -> DVector<f64> {
-        self.p.clone()
-    }
-
-    fn residuals(&self) -> Option<DVector<f64>> {
-        self.r
-            .iter()
-            .all(|v| v.is_finite())
-            .then(|| DVector::from_column_slice(&self.r))
-    }
-
-    fn jacobian(&self) -> Option<DMatrix<f64>> {
-        let j = self.jacobian_at(self.p.as_slice(), &self.r);
-        j.iter().all(|v| v.is_finite()).then_some(j)
-    }
-}
-
-/// Minimizes `|r(p)|²` from `p0`; `residuals(p, out)` fills `out` (cleared first by the
-/// callee), `jacobian` says how the derivatives are formed, `patience` bounds
-/// the evaluations (per parameter), `tolerance` is the relative tolerance on the sum
-/// of squares, the step and the gradient.
-pub(super) fn fit<F: Fn(&[f64], &mut Vec<f64>)>(
+/// Fills `rows` with the Jacobian at `p`, whose residuals are `r` (`scratch` holds the
+/// residuals of the differences' moved points); false when an entry is not finite.
+fn jacobian_at<const N: usize, F: Fn(&[f64; N], &mut Vec<f64>)>(
     residuals: &F,
-    p0: &[f64],
-    jacobian: &Jacobian,
+    jacobian: &Jacobian<N>,
+    (p, r): (&[f64; N], &[f64]),
+    rows: &mut [[f64; N]],
+    scratch: &mut Vec<f64>,
+) -> bool {
+    match jacobian {
+        Jacobian::Analytic(derivatives) => derivatives(p, rows),
+        Jacobian::Differences(steps) => {
+            let mut q = *p;
+            for k in 0..N {
+                let h = steps[k];
+                q[k] = p[k] + h;
+                residuals(&q, scratch);
+                if scratch.len() != r.len() {
+                    return false;
+                }
+                for ((row, a), b) in rows.iter_mut().zip(scratch.iter()).zip(r) {
+                    row[k] = (a - b) / h;
+                }
+                q[k] = p[k];
+            }
+        }
+    }
+    rows.iter().flatten().all(|v| v.is_finite())
+}
+
+/// Minimizes `|r(p)|²` from `p0` (module docs); `residuals(p, out)` fills `out`
+/// (cleared first by the callee), `jacobian` says how the derivatives are formed,
+/// `patience` bounds the residuals' evaluations (`patience · (N + 1)`), `tolerance` is
+/// the relative tolerance on the sum of squares, the step and the gradient. None when
+/// the residuals at `p0` are not finite or not more than `N`.
+pub(super) fn fit<const N: usize, F: Fn(&[f64; N], &mut Vec<f64>)>(
+    residuals: &F,
+    p0: &[f64; N],
+    jacobian: &Jacobian<N>,
     patience: usize,
     tolerance: f64,
-) -> Option<Fitted> {
-    let mut problem = Problem {
-        residuals,
-        jacobian,
-        p: DVector::from_column_slice(p0),
-        r: Vec::new(),
-    };
-    problem.set_params(&DVector::from_column_slice(p0));
-    let n = problem.r.len();
-    let np = p0.len();
-    if n <= np || !problem.r.iter().all(|v| v.is_finite()) {
+) -> Option<Fitted<N>> {
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    let mut r = Vec::new();
+    residuals(p0, &mut r);
+    let n = r.len();
+    if n <= N || !finite(&r) {
         return None;
     }
-    let (problem, report) = LevenbergMarquardt::new()
-        .with_tol(tolerance)
-        .with_patience(patience)
-        .minimize(problem);
-    let params: Vec<f64> = problem.p.iter().copied().collect();
-    if !params.iter().all(|v| v.is_finite()) || !problem.r.iter().all(|v| v.is_finite()) {
+    let mut p = *p0;
+    let mut ssr: f64 = r.iter().map(|v| v * v).sum();
+    let mut rows = vec![[0.0; N]; n];
+    let (mut trial, mut scratch) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    let mut jacobian_finite = jacobian_at(residuals, jacobian, (&p, &r), &mut rows, &mut scratch);
+    let max_evaluations = patience * (N + 1);
+    let mut evaluations = 1;
+    let mut scale = [0.0f64; N];
+    let (mut mu, mut nu) = (1e-3, 2.0);
+    let mut converged = ssr == 0.0;
+    'steps: while jacobian_finite && !converged && evaluations < max_evaluations {
+        let a = normal_matrix(&rows);
+        let g = transpose_times(&rows, &r);
+        for (k, s) in scale.iter_mut().enumerate() {
+            *s = s.max(a[(k, k)].sqrt());
+        }
+        let d = scale.map(|s| if s > 0.0 { s } else { 1.0 });
+        // In the scaled parameters `D p` the normal matrix has a diagonal of at most 1.
+        let a = SMatrix::<f64, N, N>::from_fn(|i, j| a[(i, j)] / (d[i] * d[j]));
+        let g = SVector::<f64, N>::from_fn(|k, _| g[k] / d[k]);
+        let cosine = (0..N)
+            .filter(|&k| a[(k, k)] > 0.0)
+            .map(|k| (g[k] / (a[(k, k)] * ssr).sqrt()).abs())
+            .fold(0.0, f64::max);
+        if cosine <= tolerance {
+            converged = true;
+            break;
+        }
+        let p_norm = (0..N).map(|k| (d[k] * p[k]).powi(2)).sum::<f64>().sqrt();
+        while evaluations < max_evaluations {
+            let mut damped = a;
+            for k in 0..N {
+                damped[(k, k)] += mu;
+            }
+            let Some(step) = damped.cholesky().map(|c| c.solve(&(-g))) else {
+                mu *= nu;
+                nu *= 2.0;
+                if !(mu < 1e30) {
+                    break 'steps;
+                }
+                continue;
+            };
+            let trial_p: [f64; N] = std::array::from_fn(|k| p[k] + step[k] / d[k]);
+            residuals(&trial_p, &mut trial);
+            evaluations += 1;
+            let trial_ssr = if trial.len() == n && finite(&trial) {
+                trial.iter().map(|v| v * v).sum()
+            } else {
+                f64::INFINITY
+            };
+            let step_norm = step.norm();
+            let predicted = mu * step_norm * step_norm - g.dot(&step);
+            let actual = ssr - trial_ssr;
+            if actual > 0.0 && predicted > 0.0 {
+                let rho = actual / predicted;
+                let small = actual <= tolerance * ssr && predicted <= tolerance * ssr;
+                (p, ssr) = (trial_p, trial_ssr);
+                std::mem::swap(&mut r, &mut trial);
+                jacobian_finite =
+                    jacobian_at(residuals, jacobian, (&p, &r), &mut rows, &mut scratch);
+                mu *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
+                nu = 2.0;
+                converged = small || step_norm <= tolerance * p_norm || ssr == 0.0;
+                continue 'steps;
+            }
+            // Rejected: a step this small is the optimum to rounding.
+            if step_norm <= tolerance * p_norm {
+                converged = true;
+                break 'steps;
+            }
+            mu *= nu;
+            nu *= 2.0;
+        }
+    }
+    if !finite(&p) {
         return None;
     }
-    let ssr: f64 = problem.r.iter().map(|v| v * v).sum();
     let rms = (ssr / n as f64).sqrt();
-    let converged = report.termination.was_successful();
-    let j = problem.jacobian_at(&params, &problem.r);
-    let d: Vec<f64> = (0..np).map(|k| j.column(k).norm()).collect();
-    let stderr = if d.iter().all(|v| v.is_finite() && *v > 0.0) {
-        let scaled = DMatrix::from_fn(n, np, |i, k| j[(i, k)] / d[k]);
-        let normal = scaled.transpose() * &scaled;
-        normal.try_inverse().map(|inv| {
-            let s2 = ssr / (n - np) as f64;
-            (0..np)
-                .map(|k| (inv[(k, k)].max(0.0) * s2).sqrt() / d[k])
-                .collect()
-        })
-    } else {
-        None
-    };
+    let stderr = scaled_inverse(&rows).map(|(inverse, d)| {
+        let s2 = ssr / (n - N) as f64;
+        std::array::from_fn(|k| (inverse[(k, k)].max(0.0) * s2).sqrt() / d[k])
+    });
     Some(Fitted {
-        params,
+        params: p,
         stderr,
         rms,
-        converged,
-        jacobian: j,
+        converged: converged && jacobian_finite,
+        jacobian: rows,
     })
 }
 
@@ -181,7 +262,7 @@ mod tests {
             .enumerate()
             .map(|(i, x)| 2.0 + 0.5 * x + if i % 2 == 0 { 0.1 } else { -0.1 })
             .collect();
-        let res = |p: &[f64], out: &mut Vec<f64>| {
+        let res = |p: &[f64; 2], out: &mut Vec<f64>| {
             out.clear();
             out.extend(x.iter().zip(&y).map(|(x, y)| y - p[0] - p[1] * x));
         };
@@ -220,15 +301,14 @@ mod tests {
             .enumerate()
             .map(|(i, x)| 3.0 * (-0.7 * x).exp() + 0.02 * ((i * 7919) % 13) as f64 - 0.12)
             .collect();
-        let res = |p: &[f64], out: &mut Vec<f64>| {
+        let res = |p: &[f64; 2], out: &mut Vec<f64>| {
             out.clear();
             out.extend(x.iter().zip(&y).map(|(x, y)| y - p[0] * (-p[1] * x).exp()));
         };
-        let derivatives = |p: &[f64], j: &mut DMatrix<f64>| {
-            for (i, x) in x.iter().enumerate() {
+        let derivatives = |p: &[f64; 2], rows: &mut [[f64; 2]]| {
+            for (row, x) in rows.iter_mut().zip(&x) {
                 let e = (-p[1] * x).exp();
-                j[(i, 0)] = -e;
-                j[(i, 1)] = p[0] * x * e;
+                *row = [-e, p[0] * x * e];
             }
         };
         let p0 = [1.0, 0.3];

@@ -542,7 +542,7 @@ fn read_front(
             (
                 fitted.params[0],
                 se.zip(profile::front_shift_response(front_points, &fitted, &ctx)),
-                fitted.params.clone(),
+                fitted.params.to_vec(),
                 Some(fitted.rms / mean_weight),
             )
         }

@@ -410,13 +410,13 @@ pub(super) fn fit_front(
     points: &[(f64, f64, f64)],
     p0: &[f64; FRONT_PARAMETERS],
     ctx: &FrontContext,
-) -> Option<Fitted> {
+) -> Option<Fitted<FRONT_PARAMETERS>> {
     let weights: Vec<f64> = points.iter().map(|p| p.2.sqrt()).collect();
     let cache = std::cell::RefCell::new(ModulationCache {
         entries: Vec::with_capacity(ModulationCache::ENTRIES),
         next: 0,
     });
-    let residuals = |p: &[f64], out: &mut Vec<f64>| {
+    let residuals = |p: &[f64; FRONT_PARAMETERS], out: &mut Vec<f64>| {
         let mut cache = cache.borrow_mut();
         let i = cache.entry(p, points, ctx);
         let values = &cache.entries[i].1;
@@ -459,7 +459,7 @@ pub(super) fn fit_front(
 /// ≈ 1.5 at a 40 µm contact, whose fringes lie at several times `a`).
 pub(super) fn front_shift_response(
     points: &[(f64, f64, f64)],
-    fitted: &Fitted,
+    fitted: &Fitted<FRONT_PARAMETERS>,
     ctx: &FrontContext,
 ) -> Option<f64> {
     let p = &fitted.params;
@@ -594,9 +594,9 @@ pub(super) fn fit_edge(
     points: &[(f64, f64, f64)],
     p0: &[f64; EDGE_PARAMETERS],
     ctx: &EdgeContext,
-) -> Option<Fitted> {
+) -> Option<Fitted<EDGE_PARAMETERS>> {
     let weights: Vec<f64> = points.iter().map(|p| p.2.sqrt()).collect();
-    let residuals = |p: &[f64], out: &mut Vec<f64>| {
+    let residuals = |p: &[f64; EDGE_PARAMETERS], out: &mut Vec<f64>| {
         out.clear();
         out.extend(
             points
@@ -605,11 +605,9 @@ pub(super) fn fit_edge(
                 .map(|(&(r, v, _), w)| w * (v - edge_model(r, p, ctx))),
         );
     };
-    let derivatives = |p: &[f64], j: &mut nalgebra::DMatrix<f64>| {
-        for (i, (&(r, _, _), w)) in points.iter().zip(&weights).enumerate() {
-            for (k, gk) in edge_model_gradient(r, p, ctx).iter().enumerate() {
-                j[(i, k)] = -w * gk;
-            }
+    let derivatives = |p: &[f64; EDGE_PARAMETERS], rows: &mut [[f64; EDGE_PARAMETERS]]| {
+        for (row, (&(r, _, _), w)) in rows.iter_mut().zip(points.iter().zip(&weights)) {
+            *row = edge_model_gradient(r, p, ctx).map(|gk| -w * gk);
         }
     };
     fit(&residuals, p0, &Jacobian::Analytic(&derivatives), 100, 1e-6)
