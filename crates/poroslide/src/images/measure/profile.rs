@@ -9,10 +9,9 @@ use crate::images::optics::Optics;
 /// Radial bin width, px.
 pub(super) const STEP: f64 = 0.5;
 
-/// Sums per radial bin.
+/// Sums per radial bin from the radius `r_in` they were made from (the polar pass's).
 #[derive(Debug, Clone)]
 pub(super) struct Bins {
-    pub r_in: f64,
     /// Per bin: the sum of the values, the sum of the radii and the count, side by
     /// side (the polar pass adds to all three of one bin at each pixel).
     bins: Vec<Bin>,
@@ -29,14 +28,19 @@ impl Bins {
     fn new(r_in: f64, r_out: f64) -> Self {
         let n = (((r_out - r_in) / STEP).ceil().max(1.0)) as usize;
         Self {
-            r_in,
             bins: vec![Bin::default(); n],
         }
     }
 
-    fn add(&mut self, r: f64, v: f64) {
-        // `× (1/STEP)` is the division exactly: STEP is a power of two.
-        let k = ((r - self.r_in) * (1.0 / STEP)) as usize;
+    /// The bin of radius `r` ≥ `r_in` (less a rounding) of bins starting at `r_in`.
+    fn index(r_in: f64, r: f64) -> usize {
+        // `× (1/STEP)` is the division exactly: STEP is a power of two. Through `i64`,
+        // whose truncation of values above −1 is `usize`'s, in fewer instructions.
+        ((r - r_in) * (1.0 / STEP)) as i64 as usize
+    }
+
+    /// Adds the value `v` at radius `r` to bin `k` (of [`Bins::index`]), if there is one.
+    fn add_at(&mut self, k: usize, r: f64, v: f64) {
         if let Some(bin) = self.bins.get_mut(k) {
             bin.sum += v;
             bin.sum_r += r;
@@ -135,7 +139,71 @@ pub(super) struct PolarSpec {
     pub stride: usize,
 }
 
-/// One pass over the pixels within `max(r_front_out, r_edge_out)` of the apex.
+/// The front sector's wedge, within `half` of `direction`, as two half-planes through
+/// the centre (None for a half-angle of 90° or more, which is not convex).
+struct Wedge {
+    /// The inward normals of the boundary rays at `direction ± half`.
+    normals: Option<[(f64, f64); 2]>,
+}
+
+impl Wedge {
+    fn new(direction: f64, half: f64) -> Self {
+        let normals = (half < std::f64::consts::FRAC_PI_2).then(|| {
+            let (upper, lower) = ((direction + half).sin_cos(), (direction - half).sin_cos());
+            [(upper.0, -upper.1), (-lower.0, lower.1)]
+        });
+        Self { normals }
+    }
+
+    /// The columns `dx` (from the centre) of the row `dy` that can hold a pixel of the
+    /// wedge, a superset (the half-planes widened by 1.5 px); `(−∞, ∞)` for a wedge that
+    /// is not convex.
+    fn columns(&self, dy: f64) -> (f64, f64) {
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for (nx, ny) in self.normals.into_iter().flatten() {
+            let bound = -1.5 - ny * dy;
+            if nx > 1e-9 {
+                lo = lo.max(bound / nx);
+            } else if nx < -1e-9 {
+                hi = hi.min(bound / nx);
+            } else if bound > 0.5 {
+                return (1.0, -1.0);
+            }
+        }
+        (lo, hi)
+    }
+}
+
+/// The spans of columns `[first, last]` of a row to visit, in increasing order: the
+/// row's columns `[x_lo, x_hi]` within `edge_reach` of `cx` (the angle sectors' disc)
+/// or within `front` (offsets from `cx`; the front sector's part of the row).
+fn row_spans(
+    (x_lo, x_hi): (usize, usize),
+    cx: f64,
+    edge_reach: Option<f64>,
+    front: Option<(f64, f64)>,
+) -> ([(usize, usize); 2], usize) {
+    let columns = |(lo, hi): (f64, f64)| {
+        let first = (cx + lo - 1.0).max(x_lo as f64);
+        let last = (cx + hi + 1.0).min(x_hi as f64);
+        // Truncation is the floor and the ceiling here within the 1 px of margin.
+        (first <= last).then(|| (first as usize, (last as usize + 1).min(x_hi)))
+    };
+    let edge = edge_reach.and_then(|reach| columns((-reach, reach)));
+    let front = front.and_then(columns);
+    match (edge, front) {
+        (Some(e), Some(f)) if f.0 <= e.1 + 1 && e.0 <= f.1 + 1 => {
+            ([(e.0.min(f.0), e.1.max(f.1)), (0, 0)], 1)
+        }
+        (Some(e), Some(f)) if e.0 < f.0 => ([e, f], 2),
+        (Some(e), Some(f)) => ([f, e], 2),
+        (Some(only), None) | (None, Some(only)) => ([only, (0, 0)], 1),
+        (None, None) => ([(0, 0); 2], 0),
+    }
+}
+
+/// One pass over the pixels within `max(r_front_out, r_edge_out)` of the apex, each
+/// row only where the front sector or the angle sectors' disc can reach.
 pub(super) fn accumulate(image: &Image, s: &PolarSpec) -> Polar {
     let mut front = Bins::new(s.r_in, s.r_front_out);
     let mut sectors: Vec<Bins> = (0..s.n_theta)
@@ -155,44 +223,65 @@ pub(super) fn accumulate(image: &Image, s: &PolarSpec) -> Polar {
     let out2 = r_out * r_out;
     let stride = s.stride.max(1);
     let cos2_front = cos_front * cos_front.abs();
+    let wedge = Wedge::new(s.direction, s.front_half_angle);
     for y in (y_lo..=y_hi).step_by(stride) {
         let dy = y as f64 - s.cy;
+        let dy2 = dy * dy;
         // Only the columns within r_out of the apex on this row.
-        let reach = (out2 - dy * dy).max(0.0).sqrt();
+        let reach = (out2 - dy2).max(0.0).sqrt();
         let x_lo = x_lo.max((s.cx - reach).floor().max(0.0) as usize);
         let x_hi = x_hi.min((s.cx + reach).ceil().max(0.0) as usize);
         if x_lo > x_hi {
             continue;
         }
+        // Beyond the sectors' disc only the front sector's pixels count.
+        let edge_reach = (dy2 <= edge2).then(|| (edge2 - dy2).sqrt());
+        let front_columns = (dy2 <= front2)
+            .then(|| {
+                let reach = (front2 - dy2).sqrt();
+                let (lo, hi) = wedge.columns(dy);
+                (lo.max(-reach), hi.min(reach))
+            })
+            .filter(|(lo, hi)| lo <= hi);
+        let (spans, count) = row_spans((x_lo, x_hi), s.cx, edge_reach, front_columns);
         let row = &image.data[y * image.width..(y + 1) * image.width];
-        // A plain stepped index (the iterator chain of `skip`/`step_by` was not
-        // flattened by the optimizer).
-        let mut x = x_lo;
-        while x <= x_hi {
-            let value = row[x];
-            x += stride;
-            let dx = (x - stride) as f64 - s.cx;
-            let r2 = dx * dx + dy * dy;
-            if r2 < in2 || (r2 > front2 && r2 > edge2) {
-                continue;
-            }
-            let (along, across) = (dx * cd + dy * sd, -dx * sd + dy * cd);
-            // `along ≥ r cos φ` without the square root.
-            let in_front = r2 <= front2 && along * along.abs() >= r2 * cos2_front;
-            if !in_front && r2 > edge2 {
-                continue;
-            }
-            let r = r2.sqrt();
-            let v = value as f64;
-            if in_front {
-                front.add(r, v);
-            }
-            if r2 <= edge2 {
-                // The nearest sector centre: `θ n/2π ∈ [−n/2, n/2]`, shifted positive
-                // so that truncation rounds it (no libm call, no integer division).
-                let k = (fast_atan2(across, along) * per_sector + shift) as usize;
-                let j = if k >= n_theta { k - n_theta } else { k };
-                sectors[j].add(r, v);
+        let (dy_sd, dy_cd) = (dy * sd, dy * cd);
+        for &(first, last) in &spans[..count] {
+            // The columns of the row's lattice `x_lo + i · stride` (the bins' sums
+            // take the pixels in the same order whatever the spans).
+            let mut x = x_lo + (first.saturating_sub(x_lo)).div_ceil(stride) * stride;
+            // Columns as floats by exact increments (no integer conversion a pixel).
+            let mut column = x as f64;
+            while x <= last {
+                let value = row[x];
+                let dx = column - s.cx;
+                x += stride;
+                column += stride as f64;
+                let r2 = dx * dx + dy2;
+                if r2 < in2 || (r2 > front2 && r2 > edge2) {
+                    continue;
+                }
+                let (along, across) = (dx * cd + dy_sd, -dx * sd + dy_cd);
+                // `along ≥ r cos φ` without the square root.
+                let in_front = r2 <= front2 && along * along.abs() >= r2 * cos2_front;
+                if !in_front && r2 > edge2 {
+                    continue;
+                }
+                let r = r2.sqrt();
+                let v = value as f64;
+                // The front and the sectors start at the same radius: one bin index.
+                let k = Bins::index(s.r_in, r);
+                if in_front {
+                    front.add_at(k, r, v);
+                }
+                if r2 <= edge2 {
+                    // The nearest sector centre: `θ n/2π ∈ [−n/2, n/2]`, shifted
+                    // positive so that truncation rounds it (no libm call, no integer
+                    // division).
+                    let j = (fast_atan2(across, along) * per_sector + shift) as i64 as usize;
+                    let j = if j >= n_theta { j - n_theta } else { j };
+                    sectors[j].add_at(k, r, v);
+                }
             }
         }
     }
