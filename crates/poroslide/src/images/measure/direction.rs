@@ -1,12 +1,12 @@
 //! The sliding direction read from the frame
 //! ([`SlidingDirection::Auto`](super::SlidingDirection::Auto)): a quick line about the
-//! fringes' centre gives the direction to measure along (its symmetry axis, at its
+//! dark contact's centre gives the direction to measure along (its symmetry axis, at its
 //! round end), the measured line's axis confirms it or gives the one to measure along
 //! again.
 
 use super::{
-    apex, apex_start, apex_variance_along, measure_image, profile, ApexStart, FrameMeasurement,
-    Image, MeasureConfig, MeasureError, PolarSpec, RAYS,
+    apex_start, apex_variance_along, measure_image, profile, ApexStart, FrameMeasurement, Image,
+    MeasureConfig, MeasureError,
 };
 
 /// How far the leading edge may lie from the direction measured along before `auto`
@@ -16,7 +16,7 @@ use super::{
 const DIRECTION_TOLERANCE_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
 
 /// [`SlidingDirection::Auto`](super::SlidingDirection::Auto): the profile's extrema over every direction, the
-/// direction estimated from a quick line about the fringes' centre
+/// direction estimated from a quick line about the dark contact's centre
 /// ([`direction_estimate`]), the measurement along it, and a second one along the
 /// measured line's symmetry axis only when the line has a direction (its first
 /// harmonic 3σ out of the noise, [`Harmonic::significant`]) and that axis lies more
@@ -25,8 +25,13 @@ pub(super) fn measure_auto(
     image: &Image,
     config: &MeasureConfig,
 ) -> Result<FrameMeasurement, MeasureError> {
-    let start = apex_start(image, config, 0.0, std::f64::consts::PI)?;
-    let guess = direction_estimate(image, config, &start).unwrap_or(0.0);
+    let start = apex_start(
+        image,
+        config,
+        (0.0, std::f64::consts::PI),
+        config.contour_angles,
+    )?;
+    let guess = direction_estimate(config, &start).unwrap_or(0.0);
     let (m, harmonic) = measure_image(image, config, &start, guess)?;
     match harmonic {
         Some(h) if h.significant() && h.offset_rad().abs() > DIRECTION_TOLERANCE_RAD => {
@@ -36,42 +41,24 @@ pub(super) fn measure_auto(
     }
 }
 
-/// The leading edge's direction from a quick line about the centre of the fringe
-/// circles over every direction (one round of [`apex::fringe_centre`]): each sector's
-/// line where its profile first crosses half-way from the contact level to its first
-/// bright fringe (one polar pass on every other row and column), and that line's
-/// direction ([`line_direction`]). None without a line in half the sectors.
-fn direction_estimate(image: &Image, config: &MeasureConfig, start: &ApexStart) -> Option<f64> {
-    let (coarse, extrema) = (&start.coarse, &start.extrema);
-    let (cx, cy, radii, _) = apex::fringe_centre(
-        image,
-        coarse.x,
-        coarse.y,
-        extrema,
-        0.0,
-        std::f64::consts::PI,
-        RAYS,
-    )?;
-    let a = coarse.radius;
-    let first_dark = radii.get(1).copied().filter(|r| r.is_finite())?;
+/// The leading edge's direction from a quick line about the coarse centre (the dark
+/// contact's), read from the sectors its start's pass over the pixels filled (every
+/// other row and column): each sector's line where its profile first crosses half-way
+/// from the contact level to its first bright fringe, and that line's direction
+/// ([`line_direction`]). The coarse centre sits off the apex along the sliding axis
+/// (the dark region's centroid, behind a receded rear), which moves the line's first
+/// harmonic but, to first order, neither its second nor its third. None without a
+/// line in half the sectors.
+fn direction_estimate(config: &MeasureConfig, start: &ApexStart) -> Option<f64> {
+    let a = start.coarse.radius;
+    let first_dark = start.extrema.get(1).map(|e| e.radius)?;
     let spacing = (first_dark - a).max(4.0) / 2.0;
     let n = config.contour_angles;
-    let spec = PolarSpec {
-        cx,
-        cy,
-        direction: 0.0,
-        front_half_angle: 0.0,
-        r_in: (a - 2.5 * spacing).clamp(0.2 * a, 0.55 * a),
-        r_front_out: 0.0,
-        r_edge_out: first_dark,
-        n_theta: n,
-        stride: 2,
-    };
-    let polar = profile::accumulate(image, &spec);
-    let sectors: Vec<Vec<(f64, f64, f64)>> = polar
+    let r_in = (a - 2.5 * spacing).clamp(0.2 * a, 0.55 * a);
+    let sectors: Vec<Vec<(f64, f64, f64)>> = start
         .sectors
         .iter()
-        .map(|b| b.points(spec.r_in, spec.r_edge_out))
+        .map(|b| b.points(r_in, first_dark))
         .collect();
     let (sum, count) = sectors
         .iter()
@@ -86,7 +73,7 @@ fn direction_estimate(image: &Image, config: &MeasureConfig, start: &ApexStart) 
         .iter()
         .map(|points| {
             let bright = points.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
-            profile::crossing(points, spec.r_in, 0.5 * (level + bright))
+            profile::crossing(points, r_in, 0.5 * (level + bright))
         })
         .collect();
     let found = rho.iter().flatten().count();
@@ -263,8 +250,14 @@ mod tests {
                     };
                     let (frame, _) = render_frame(&contact, synth, 5 * k + j).unwrap();
                     let image = config.image(&frame).unwrap();
-                    let start = apex_start(&image, &config, 0.0, std::f64::consts::PI).unwrap();
-                    let found = direction_estimate(&image, &config, &start).unwrap();
+                    let start = apex_start(
+                        &image,
+                        &config,
+                        (0.0, std::f64::consts::PI),
+                        config.contour_angles,
+                    )
+                    .unwrap();
+                    let found = direction_estimate(&config, &start).unwrap();
                     let off = (found.to_degrees() - degrees + 540.0).rem_euclid(360.0) - 180.0;
                     assert!(
                         off.abs() < 2.0,

@@ -321,15 +321,20 @@ const RAYS: usize = 96;
 struct ApexStart {
     coarse: apex::Coarse,
     extrema: Vec<apex::Extremum>,
+    /// The angle sectors about the coarse centre (centred on `direction + j · 2π/n`,
+    /// radial bins from 0 out to beyond the first dark fringe) that the same pass over
+    /// the pixels filled when asked for (empty otherwise).
+    sectors: Vec<profile::Bins>,
 }
 
-/// The coarse centre and the profile's extrema (module docs, step 1), or why there is
-/// no contact with fringes to measure.
+/// The coarse centre and the profile's extrema (module docs, step 1), and `sectors`
+/// angle sectors about the coarse centre, or why there is no contact with fringes to
+/// measure.
 fn apex_start(
     image: &Image,
     config: &MeasureConfig,
-    direction: f64,
-    half_angle: f64,
+    (direction, half_angle): (f64, f64),
+    sectors: usize,
 ) -> Result<ApexStart, MeasureError> {
     let coarse = apex::coarse_centre(image).ok_or(MeasureErrorKind::NoContact)?;
     let o = &config.optics;
@@ -345,21 +350,31 @@ fn apex_start(
         .into());
     }
     let count = 2 * config.fringe_orders;
-    let r_last = ((a0 * a0
-        + 2.0 * config.probe_radius_m * o.fringe_gap_m(fringe_order(count) + 0.5))
-    .sqrt())
-        / px;
+    let fringe_radius =
+        |order: f64| (a0 * a0 + 2.0 * config.probe_radius_m * o.fringe_gap_m(order)).sqrt() / px;
+    let r_last = fringe_radius(fringe_order(count) + 0.5);
     // The extrema of the profile about the coarse centre locate each order within a
-    // fraction of its spacing; the rays then find them exactly.
-    let bins = profile::sector_profile(
+    // fraction of its spacing; the rays then find them exactly. The sectors reach the
+    // first dark fringe with 10 % to spare for the wavelength's error.
+    let polar = profile::accumulate(
         image,
-        coarse.x,
-        coarse.y,
-        direction,
-        half_angle,
-        r_last * 1.1,
+        &PolarSpec {
+            cx: coarse.x,
+            cy: coarse.y,
+            direction,
+            front_half_angle: half_angle,
+            r_in: 0.0,
+            r_front_out: r_last * 1.1,
+            r_edge_out: if sectors > 0 {
+                1.1 * fringe_radius(1.0)
+            } else {
+                0.0
+            },
+            n_theta: sectors.max(1),
+            stride: 2,
+        },
     );
-    let smoothed = bins.smoothed(2);
+    let smoothed = polar.front.smoothed(2);
     let tail = &smoothed[((0.9 * coarse.radius / STEP) as usize).min(smoothed.len())..];
     let (lo, hi) = tail
         .iter()
@@ -374,7 +389,16 @@ fn apex_start(
         }
         .into());
     }
-    Ok(ApexStart { coarse, extrema })
+    let sectors = if sectors > 0 {
+        polar.sectors
+    } else {
+        Vec::new()
+    };
+    Ok(ApexStart {
+        coarse,
+        extrema,
+        sectors,
+    })
 }
 
 /// Finds the apex from `start` over the directions `direction ±` the configured
@@ -455,8 +479,8 @@ pub fn measure_frame(
     let start = apex_start(
         &image,
         config,
-        direction,
-        config.apex_half_angle_deg.to_radians(),
+        (direction, config.apex_half_angle_deg.to_radians()),
+        0,
     )?;
     measure_image(&image, config, &start, direction).map(|(m, _)| m)
 }

@@ -288,32 +288,6 @@ pub(super) fn accumulate(image: &Image, s: &PolarSpec) -> Polar {
     Polar { front, sectors }
 }
 
-/// The leading sector's profile about a provisional centre (no angle sectors).
-pub(super) fn sector_profile(
-    image: &Image,
-    cx: f64,
-    cy: f64,
-    direction: f64,
-    half_angle: f64,
-    r_out: f64,
-) -> Bins {
-    let polar = accumulate(
-        image,
-        &PolarSpec {
-            cx,
-            cy,
-            direction,
-            front_half_angle: half_angle,
-            r_in: 0.0,
-            r_front_out: r_out,
-            r_edge_out: 0.0,
-            n_theta: 1,
-            stride: 2,
-        },
-    );
-    polar.front
-}
-
 /// The optics' point-spread function as the radial fits see it: a Gaussian of
 /// standard deviation `sigma_px` over the image plane.
 ///
