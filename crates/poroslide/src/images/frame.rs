@@ -47,7 +47,15 @@ impl Frame {
                 actual: counts.len(),
             });
         }
-        if let Some(i) = counts.iter().position(|c| !c.is_finite()) {
+        // All-ones exponent bits are the infinities and NaNs: an OR over the frame,
+        // without a branch a pixel, then the position only when there is one.
+        let non_finite = counts.iter().fold(0u32, |any, c| {
+            any | u32::from((c.to_bits() >> 23) & 0xff == 0xff)
+        });
+        if let Some(i) = (non_finite != 0)
+            .then(|| counts.iter().position(|c| !c.is_finite()))
+            .flatten()
+        {
             return Err(FrameError::NonFinite {
                 column: i % width,
                 row: i / width,

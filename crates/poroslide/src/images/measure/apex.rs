@@ -294,8 +294,11 @@ pub(super) fn fringe_centre(
             variance[p.order].1 += 1.0;
         }
         let mut abs: Vec<f64> = distances.iter().map(|d| d.abs()).collect();
-        abs.sort_by(f64::total_cmp);
-        let mad = abs[abs.len() / 2].max(0.02);
+        let middle = abs.len() / 2;
+        let mad = abs
+            .select_nth_unstable_by(middle, f64::total_cmp)
+            .1
+            .max(0.02);
         for ((w, d), p) in weights.iter_mut().zip(&distances).zip(&points) {
             let (sum, n) = variance[p.order];
             let var_d = (sum / n.max(1.0)).max(1e-4);

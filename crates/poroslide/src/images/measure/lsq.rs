@@ -50,20 +50,16 @@ fn column_norms<const N: usize>(rows: &[[f64; N]]) -> Option<[f64; N]> {
 
 /// `JᵀJ` of the rows `rows` of `J`.
 fn normal_matrix<const N: usize>(rows: &[[f64; N]]) -> SMatrix<f64, N, N> {
-    let mut a = SMatrix::<f64, N, N>::zeros();
+    // Plain arrays in the loop (nalgebra's indexing checks its bounds every time).
+    let mut a = [[0.0; N]; N];
     for row in rows {
         for i in 0..N {
             for j in 0..=i {
-                a[(i, j)] += row[i] * row[j];
+                a[i][j] += row[i] * row[j];
             }
         }
     }
-    for i in 0..N {
-        for j in 0..i {
-            a[(j, i)] = a[(i, j)];
-        }
-    }
-    a
+    SMatrix::<f64, N, N>::from_fn(|i, j| if j <= i { a[i][j] } else { a[j][i] })
 }
 
 /// `Jᵀv` of the rows `rows` of `J`.

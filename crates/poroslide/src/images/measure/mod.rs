@@ -154,12 +154,21 @@ impl Image<'_> {
         {
             return None;
         }
-        // Truncation is the floor here (both are ≥ 0), without libm's `floor` call.
-        let (x0, y0) = (x as usize, y as usize);
-        let (x1, y1) = ((x0 + 1).min(self.width - 1), (y0 + 1).min(self.height - 1));
-        let (fx, fy) = (x - x0 as f64, y - y0 as f64);
-        let top = self.at(x0, y0) * (1.0 - fx) + self.at(x1, y0) * fx;
-        let bottom = self.at(x0, y1) * (1.0 - fx) + self.at(x1, y1) * fx;
+        // Truncation is the floor here (both are ≥ 0), without libm's `floor` call;
+        // through `i64`, whose conversions both ways are single instructions.
+        let (xi, yi) = (x as i64, y as i64);
+        let (fx, fy) = (x - xi as f64, y - yi as f64);
+        let (x0, y0) = (xi as usize, yi as usize);
+        let dx = usize::from(x0 + 1 < self.width);
+        let row0 = y0 * self.width + x0;
+        let row1 = if y0 + 1 < self.height {
+            row0 + self.width
+        } else {
+            row0
+        };
+        let at = |i: usize| self.data[i] as f64;
+        let top = at(row0) * (1.0 - fx) + at(row0 + dx) * fx;
+        let bottom = at(row1) * (1.0 - fx) + at(row1 + dx) * fx;
         Some(top * (1.0 - fy) + bottom * fy)
     }
 }
