@@ -44,45 +44,47 @@ pub(super) fn coarse_centre(image: &Image) -> Option<Coarse> {
         .select_nth_unstable_by(n / 50, f64::total_cmp)
         .1;
     let threshold = 0.5 * (low + median);
-    // Two-pass chamfer distance (3-4) to the nearest bright pixel or the frame border.
+    // Two-pass chamfer distance (3-4) to the nearest bright pixel or the frame border,
+    // on the grid padded by a border of bright pixels (no bounds checks a pixel).
     let big = u32::MAX / 2;
-    let mut d: Vec<u32> = small
-        .iter()
-        .map(|&v| if v < threshold { big } else { 0 })
+    let stride = w + 2;
+    let mut padded = vec![0u32; stride * (h + 2)];
+    for (y, bins) in small.chunks_exact(w).enumerate() {
+        let row = &mut padded[(y + 1) * stride + 1..(y + 1) * stride + 1 + w];
+        for (p, &v) in row.iter_mut().zip(bins) {
+            *p = if v < threshold { big } else { 0 };
+        }
+    }
+    for y in 1..=h {
+        for i in y * stride + 1..y * stride + 1 + w {
+            if padded[i] == 0 {
+                continue;
+            }
+            let m = (padded[i - 1] + 3)
+                .min(padded[i - stride] + 3)
+                .min(padded[i - stride - 1] + 4)
+                .min(padded[i - stride + 1] + 4);
+            padded[i] = padded[i].min(m);
+        }
+    }
+    for y in (1..=h).rev() {
+        for i in (y * stride + 1..y * stride + 1 + w).rev() {
+            if padded[i] == 0 {
+                continue;
+            }
+            let m = (padded[i + 1] + 3)
+                .min(padded[i + stride] + 3)
+                .min(padded[i + stride + 1] + 4)
+                .min(padded[i + stride - 1] + 4);
+            padded[i] = padded[i].min(m);
+        }
+    }
+    let d: Vec<u32> = padded
+        .chunks_exact(stride)
+        .skip(1)
+        .take(h)
+        .flat_map(|row| row[1..=w].iter().copied())
         .collect();
-    let get = |d: &[u32], x: isize, y: isize| -> u32 {
-        if x < 0 || y < 0 || x >= w as isize || y >= h as isize {
-            0
-        } else {
-            d[y as usize * w + x as usize]
-        }
-    };
-    for y in 0..h as isize {
-        for x in 0..w as isize {
-            let i = y as usize * w + x as usize;
-            if d[i] == 0 {
-                continue;
-            }
-            let m = (get(&d, x - 1, y) + 3)
-                .min(get(&d, x, y - 1) + 3)
-                .min(get(&d, x - 1, y - 1) + 4)
-                .min(get(&d, x + 1, y - 1) + 4);
-            d[i] = d[i].min(m);
-        }
-    }
-    for y in (0..h as isize).rev() {
-        for x in (0..w as isize).rev() {
-            let i = y as usize * w + x as usize;
-            if d[i] == 0 {
-                continue;
-            }
-            let m = (get(&d, x + 1, y) + 3)
-                .min(get(&d, x, y + 1) + 3)
-                .min(get(&d, x + 1, y + 1) + 4)
-                .min(get(&d, x - 1, y + 1) + 4);
-            d[i] = d[i].min(m);
-        }
-    }
     let (best, &dist) = d.iter().enumerate().max_by_key(|(_, v)| **v)?;
     let radius = dist as f64 / 3.0 * BIN as f64;
     if radius < 3.0 * BIN as f64 {
@@ -242,7 +244,8 @@ pub(super) fn fringe_centre(
             let k1 = (hi / step).floor().max(0.0) as usize;
             samples.clear();
             for k in k0..=k1 {
-                let t = k as f64 * step;
+                // Through `u32` (window indices are small): one conversion instruction.
+                let t = f64::from(k as u32) * step;
                 match image.bilinear(cx + t * ux, cy + t * uy) {
                     Some(v) => samples.push(v),
                     None => break,

@@ -50,16 +50,17 @@ fn column_norms<const N: usize>(rows: &[[f64; N]]) -> Option<[f64; N]> {
 
 /// `JᵀJ` of the rows `rows` of `J`.
 fn normal_matrix<const N: usize>(rows: &[[f64; N]]) -> SMatrix<f64, N, N> {
-    // Plain arrays in the loop (nalgebra's indexing checks its bounds every time).
+    // Every product in plain arrays, a row's outer product at a time (vectorized;
+    // `rᵢ rⱼ = rⱼ rᵢ` exactly, so the matrix is symmetric to the bit).
     let mut a = [[0.0; N]; N];
     for row in rows {
-        for i in 0..N {
-            for j in 0..=i {
-                a[i][j] += row[i] * row[j];
+        for (line, &ri) in a.iter_mut().zip(row) {
+            for (aij, &rj) in line.iter_mut().zip(row) {
+                *aij += ri * rj;
             }
         }
     }
-    SMatrix::<f64, N, N>::from_fn(|i, j| if j <= i { a[i][j] } else { a[j][i] })
+    SMatrix::<f64, N, N>::from_fn(|i, j| a[i][j])
 }
 
 /// `Jᵀv` of the rows `rows` of `J`.
