@@ -98,69 +98,89 @@ impl<const N: usize> Fitted<N> {
     }
 }
 
-/// How a fit forms its Jacobian.
-pub(super) enum Jacobian<'a, const N: usize> {
-    /// Forward differences with these steps, one per parameter.
-    Differences(&'a [f64; N]),
-    /// The derivatives of the residuals: fills one row per residual at the parameters
-    /// given.
-    Analytic(&'a dyn Fn(&[f64; N], &mut [[f64; N]])),
+/// What a fit minimizes: residuals, and how their Jacobian is formed.
+pub(super) enum Model<'a, const N: usize> {
+    /// `residuals(p, out)` fills `out` (cleared first by the callee); the Jacobian by
+    /// forward differences with `steps`, one per parameter.
+    Differences {
+        residuals: &'a dyn Fn(&[f64; N], &mut Vec<f64>),
+        steps: &'a [f64; N],
+    },
+    /// The residuals and their derivatives together, `(p, out, rows)`: fills `out`
+    /// and `rows`, one row per residual (both cleared first by the callee). A model
+    /// whose value and derivatives share their work evaluates both at once; the rows
+    /// of a rejected step are not used.
+    Analytic(&'a ResidualsAndRows<'a, N>),
 }
 
-/// Fills `rows` with the Jacobian at `p`, whose residuals are `r` (`scratch` holds the
-/// residuals of the differences' moved points); false when an entry is not finite.
-fn jacobian_at<const N: usize, F: Fn(&[f64; N], &mut Vec<f64>)>(
-    residuals: &F,
-    jacobian: &Jacobian<N>,
+/// The closure of [`Model::Analytic`]: `(p, out, rows)`.
+pub(super) type ResidualsAndRows<'a, const N: usize> =
+    dyn Fn(&[f64; N], &mut Vec<f64>, &mut Vec<[f64; N]>) + 'a;
+
+/// Evaluates the residuals at `p` into `r` (and, for [`Model::Analytic`], the
+/// Jacobian's rows into `rows`).
+fn evaluate<const N: usize>(
+    model: &Model<N>,
+    p: &[f64; N],
+    r: &mut Vec<f64>,
+    rows: &mut Vec<[f64; N]>,
+) {
+    match model {
+        Model::Differences { residuals, .. } => residuals(p, r),
+        Model::Analytic(both) => both(p, r, rows),
+    }
+}
+
+/// Completes `rows` as the Jacobian at `p`, whose residuals are `r` (`scratch` holds
+/// the residuals of the differences' moved points; the analytic rows came with `r`);
+/// false when an entry is not finite or the rows are not one per residual.
+fn jacobian_at<const N: usize>(
+    model: &Model<N>,
     (p, r): (&[f64; N], &[f64]),
-    rows: &mut [[f64; N]],
+    rows: &mut Vec<[f64; N]>,
     scratch: &mut Vec<f64>,
 ) -> bool {
-    match jacobian {
-        Jacobian::Analytic(derivatives) => derivatives(p, rows),
-        Jacobian::Differences(steps) => {
-            let mut q = *p;
-            for k in 0..N {
-                let h = steps[k];
-                q[k] = p[k] + h;
-                residuals(&q, scratch);
-                if scratch.len() != r.len() {
-                    return false;
-                }
-                for ((row, a), b) in rows.iter_mut().zip(scratch.iter()).zip(r) {
-                    row[k] = (a - b) / h;
-                }
-                q[k] = p[k];
+    if let Model::Differences { residuals, steps } = model {
+        rows.resize(r.len(), [0.0; N]);
+        let mut q = *p;
+        for k in 0..N {
+            let h = steps[k];
+            q[k] = p[k] + h;
+            residuals(&q, scratch);
+            if scratch.len() != r.len() {
+                return false;
             }
+            for ((row, a), b) in rows.iter_mut().zip(scratch.iter()).zip(r) {
+                row[k] = (a - b) / h;
+            }
+            q[k] = p[k];
         }
     }
-    rows.iter().flatten().all(|v| v.is_finite())
+    rows.len() == r.len() && rows.iter().flatten().all(|v| v.is_finite())
 }
 
-/// Minimizes `|r(p)|²` from `p0` (module docs); `residuals(p, out)` fills `out`
-/// (cleared first by the callee), `jacobian` says how the derivatives are formed,
-/// `patience` bounds the residuals' evaluations (`patience · (N + 1)`), `tolerance` is
-/// the relative tolerance on the sum of squares, the step and the gradient. None when
-/// the residuals at `p0` are not finite or not more than `N`.
-pub(super) fn fit<const N: usize, F: Fn(&[f64; N], &mut Vec<f64>)>(
-    residuals: &F,
+/// Minimizes `|r(p)|²` of `model` from `p0` (module docs); `patience` bounds the
+/// residuals' evaluations (`patience · (N + 1)`), `tolerance` is the relative
+/// tolerance on the sum of squares, the step and the gradient. None when the
+/// residuals at `p0` are not finite or not more than `N`.
+pub(super) fn fit<const N: usize>(
+    model: &Model<N>,
     p0: &[f64; N],
-    jacobian: &Jacobian<N>,
     patience: usize,
     tolerance: f64,
 ) -> Option<Fitted<N>> {
     let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-    let mut r = Vec::new();
-    residuals(p0, &mut r);
+    let (mut r, mut rows) = (Vec::new(), Vec::new());
+    evaluate(model, p0, &mut r, &mut rows);
     let n = r.len();
     if n <= N || !finite(&r) {
         return None;
     }
     let mut p = *p0;
     let mut ssr: f64 = r.iter().map(|v| v * v).sum();
-    let mut rows = vec![[0.0; N]; n];
     let (mut trial, mut scratch) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    let mut jacobian_finite = jacobian_at(residuals, jacobian, (&p, &r), &mut rows, &mut scratch);
+    let mut trial_rows = Vec::with_capacity(n);
+    let mut jacobian_finite = jacobian_at(model, (&p, &r), &mut rows, &mut scratch);
     let max_evaluations = patience * (N + 1);
     let mut evaluations = 1;
     let mut scale = [0.0f64; N];
@@ -193,13 +213,13 @@ pub(super) fn fit<const N: usize, F: Fn(&[f64; N], &mut Vec<f64>)>(
             let Some(step) = damped.cholesky().map(|c| c.solve(&(-g))) else {
                 mu *= nu;
                 nu *= 2.0;
-                if !(mu < 1e30) {
+                if mu.is_nan() || mu >= 1e30 {
                     break 'steps;
                 }
                 continue;
             };
             let trial_p: [f64; N] = std::array::from_fn(|k| p[k] + step[k] / d[k]);
-            residuals(&trial_p, &mut trial);
+            evaluate(model, &trial_p, &mut trial, &mut trial_rows);
             evaluations += 1;
             let trial_ssr = if trial.len() == n && finite(&trial) {
                 trial.iter().map(|v| v * v).sum()
@@ -214,8 +234,8 @@ pub(super) fn fit<const N: usize, F: Fn(&[f64; N], &mut Vec<f64>)>(
                 let small = actual <= tolerance * ssr && predicted <= tolerance * ssr;
                 (p, ssr) = (trial_p, trial_ssr);
                 std::mem::swap(&mut r, &mut trial);
-                jacobian_finite =
-                    jacobian_at(residuals, jacobian, (&p, &r), &mut rows, &mut scratch);
+                std::mem::swap(&mut rows, &mut trial_rows);
+                jacobian_finite = jacobian_at(model, (&p, &r), &mut rows, &mut scratch);
                 mu *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
                 nu = 2.0;
                 converged = small || step_norm <= tolerance * p_norm || ssr == 0.0;
@@ -263,14 +283,11 @@ mod tests {
             out.clear();
             out.extend(x.iter().zip(&y).map(|(x, y)| y - p[0] - p[1] * x));
         };
-        let f = fit(
-            &res,
-            &[0.0, 0.0],
-            &Jacobian::Differences(&[1e-6, 1e-6]),
-            100,
-            1e-10,
-        )
-        .unwrap();
+        let model = Model::Differences {
+            residuals: &res,
+            steps: &[1e-6, 1e-6],
+        };
+        let f = fit(&model, &[0.0, 0.0], 100, 1e-10).unwrap();
         assert!((f.params[1] - 0.5).abs() < 0.01 && f.converged);
         // Ordinary least squares: se(slope) = s / sqrt(Σ(x − x̄)²).
         let xm = 9.5;
@@ -302,15 +319,21 @@ mod tests {
             out.clear();
             out.extend(x.iter().zip(&y).map(|(x, y)| y - p[0] * (-p[1] * x).exp()));
         };
-        let derivatives = |p: &[f64; 2], rows: &mut [[f64; 2]]| {
-            for (row, x) in rows.iter_mut().zip(&x) {
+        let both = |p: &[f64; 2], out: &mut Vec<f64>, rows: &mut Vec<[f64; 2]>| {
+            res(p, out);
+            rows.clear();
+            rows.extend(x.iter().map(|x| {
                 let e = (-p[1] * x).exp();
-                *row = [-e, p[0] * x * e];
-            }
+                [-e, p[0] * x * e]
+            }));
         };
         let p0 = [1.0, 0.3];
-        let a = fit(&res, &p0, &Jacobian::Analytic(&derivatives), 100, 1e-12).unwrap();
-        let d = fit(&res, &p0, &Jacobian::Differences(&[1e-7, 1e-7]), 100, 1e-12).unwrap();
+        let a = fit(&Model::Analytic(&both), &p0, 100, 1e-12).unwrap();
+        let differences = Model::Differences {
+            residuals: &res,
+            steps: &[1e-7, 1e-7],
+        };
+        let d = fit(&differences, &p0, 100, 1e-12).unwrap();
         assert!(a.converged && d.converged);
         for k in 0..2 {
             assert!(

@@ -2,7 +2,7 @@
 //! forward model on the leading sector, and the contact line angle by angle from the
 //! departure from the contact level with a local, fitted gap (MODEL.md §12).
 
-use super::lsq::{fit, Fitted, Jacobian};
+use super::lsq::{fit, Fitted, Model};
 use super::Image;
 use crate::images::optics::Optics;
 
@@ -510,7 +510,11 @@ pub(super) fn fit_front(
         1e-2,
         1e-7,
     ];
-    fit(&residuals, p0, &Jacobian::Differences(&steps), 200, 1e-6)
+    let model = Model::Differences {
+        residuals: &residuals,
+        steps: &steps,
+    };
+    fit(&model, p0, 200, 1e-6)
 }
 
 /// How far the fitted front radius moves, px, per px that the recorded pattern moves
@@ -559,16 +563,6 @@ impl ModulationTable {
         }
     }
 
-    fn at(&self, h: f64) -> f64 {
-        let u = (h / self.step).max(0.0);
-        let i = u as usize;
-        if i + 1 >= self.values.len() {
-            return self.values[self.values.len() - 1];
-        }
-        let f = u - i as f64;
-        self.values[i] * (1.0 - f) + self.values[i + 1] * f
-    }
-
     /// The interpolated value at `h` and its slope there (per m; 0 outside the table).
     fn at_with_slope(&self, h: f64) -> (f64, f64) {
         let u = (h / self.step).max(0.0);
@@ -600,55 +594,44 @@ pub(super) struct EdgeContext<'a> {
 /// Edge fit parameters: `[ρ (px), slope s, curvature c (1/m), L, g]`.
 pub(super) const EDGE_PARAMETERS: usize = 5;
 
-/// The local edge model's deviation from its level `L` at radius `x` px beyond the
-/// edge, sharp: `g · (J + C · (E(h) cos(q h) − 1))` with the local gap `h = s d + c d²`,
-/// `d = (x − ρ)` in m, and the front fit's fringe (jump `J`, contrast `C`, spectrum) —
-/// only the edge, the gap's slope and curvature, the level and the gain `g` are local.
-fn edge_outside(x: f64, p: &[f64], ctx: &EdgeContext) -> f64 {
-    let d = (x - p[0]) * ctx.pixel_m;
-    let h = (p[1] * d + p[2] * d * d).max(0.0);
-    p[4] * (ctx.jump + ctx.contrast * (ctx.table.at(h) - 1.0))
-}
-
-/// The derivatives of [`edge_outside`] less its jump `g J` with respect to the
-/// parameters (piecewise exact: the gap's clamp at 0 and the table's linear pieces).
-fn edge_outside_gradient(x: f64, p: &[f64], ctx: &EdgeContext) -> [f64; EDGE_PARAMETERS] {
-    let d = (x - p[0]) * ctx.pixel_m;
-    let h = (p[1] * d + p[2] * d * d).max(0.0);
-    let (t, slope) = ctx.table.at_with_slope(h);
-    let dh = p[4] * ctx.contrast * slope;
-    [
-        -dh * ctx.pixel_m * (p[1] + 2.0 * p[2] * d),
-        dh * d,
-        dh * d * d,
-        0.0,
-        ctx.contrast * (t - 1.0),
-    ]
-}
-
-/// The local edge model at radius `r` px: the level `L` inside `ρ`, `L +`
-/// [`edge_outside`] beyond, seen through the PSF ([`Psf`]: the kink and the jump at
-/// `ρ` would otherwise pull the fitted edge by a fraction of the blur).
-pub(super) fn edge_model(r: f64, p: &[f64], ctx: &EdgeContext) -> f64 {
-    ctx.psf.seen(r, (p[0], p[3], p[4] * ctx.jump), |x| {
-        edge_outside(x, p, ctx)
-    })
-}
-
-/// The derivatives of [`edge_model`] with respect to the parameters.
-fn edge_model_gradient(r: f64, p: &[f64], ctx: &EdgeContext) -> [f64; EDGE_PARAMETERS] {
+/// The local edge model at radius `r` px and its derivatives with respect to the
+/// parameters: the level `L` inside `ρ`, beyond it `L + g · (J + C · (E(h) cos(q h) −
+/// 1))` with the local gap `h = s d + c d²`, `d = (x − ρ)` in m, and the front fit's
+/// fringe (jump `J`, contrast `C`, spectrum) — only the edge, the gap's slope and
+/// curvature, the level and the gain `g` are local — seen through the PSF ([`Psf`]:
+/// the kink and the jump at `ρ` would otherwise pull the fitted edge by a fraction of
+/// the blur). The derivatives are piecewise exact (the gap's clamp at 0 and the
+/// table's linear pieces). One pass over the PSF's nodes for both: the jump's share
+/// and each node's fringe are the value's and the derivatives' alike.
+pub(super) fn edge_model(r: f64, p: &[f64], ctx: &EdgeContext) -> (f64, [f64; EDGE_PARAMETERS]) {
     let (share, d_share) = (ctx.psf.jump(r, p[0]), ctx.psf.jump_slope(r, p[0]));
+    let jump = p[4] * ctx.jump;
     let mut gradient = [p[4] * ctx.jump * d_share, 0.0, 0.0, 1.0, ctx.jump * share];
-    for (x, weight) in ctx.psf.nodes(r) {
-        if weight == 0.0 || x <= p[0] {
-            continue;
-        }
-        let g = edge_outside_gradient(x, p, ctx);
-        for (total, gk) in gradient.iter_mut().zip(g) {
-            *total += weight * gk;
-        }
-    }
-    gradient
+    // [`Psf::seen`]'s sum over the nodes beyond the edge, term by term.
+    let continuous: f64 = ctx
+        .psf
+        .nodes(r)
+        .iter()
+        .filter(|&&(x, w)| w > 0.0 && x > p[0])
+        .map(|&(x, weight)| {
+            let d = (x - p[0]) * ctx.pixel_m;
+            let h = (p[1] * d + p[2] * d * d).max(0.0);
+            let (t, slope) = ctx.table.at_with_slope(h);
+            let dh = p[4] * ctx.contrast * slope;
+            let node = [
+                -dh * ctx.pixel_m * (p[1] + 2.0 * p[2] * d),
+                dh * d,
+                dh * d * d,
+                0.0,
+                ctx.contrast * (t - 1.0),
+            ];
+            for (total, gk) in gradient.iter_mut().zip(node) {
+                *total += weight * gk;
+            }
+            weight * (p[4] * (ctx.jump + ctx.contrast * (t - 1.0)) - jump)
+        })
+        .sum();
+    (p[3] + jump * share + continuous, gradient)
 }
 
 /// Fits the local edge model to `points` from `p0`, with the model's analytic
@@ -659,21 +642,17 @@ pub(super) fn fit_edge(
     ctx: &EdgeContext,
 ) -> Option<Fitted<EDGE_PARAMETERS>> {
     let weights: Vec<f64> = points.iter().map(|p| p.2.sqrt()).collect();
-    let residuals = |p: &[f64; EDGE_PARAMETERS], out: &mut Vec<f64>| {
-        out.clear();
-        out.extend(
-            points
-                .iter()
-                .zip(&weights)
-                .map(|(&(r, v, _), w)| w * (v - edge_model(r, p, ctx))),
-        );
-    };
-    let derivatives = |p: &[f64; EDGE_PARAMETERS], rows: &mut [[f64; EDGE_PARAMETERS]]| {
-        for (row, (&(r, _, _), w)) in rows.iter_mut().zip(points.iter().zip(&weights)) {
-            *row = edge_model_gradient(r, p, ctx).map(|gk| -w * gk);
-        }
-    };
-    fit(&residuals, p0, &Jacobian::Analytic(&derivatives), 100, 1e-6)
+    let both =
+        |p: &[f64; EDGE_PARAMETERS], out: &mut Vec<f64>, rows: &mut Vec<[f64; EDGE_PARAMETERS]>| {
+            out.clear();
+            rows.clear();
+            for (&(r, v, _), w) in points.iter().zip(&weights) {
+                let (value, gradient) = edge_model(r, p, ctx);
+                out.push(w * (v - value));
+                rows.push(gradient.map(|gk| -w * gk));
+            }
+        };
+    fit(&Model::Analytic(&both), p0, 100, 1e-6)
 }
 
 /// The first radius beyond `from` where the profile `points` (sorted by radius) rises
@@ -717,13 +696,13 @@ mod tests {
                 // Radii off the edge by more than a difference step (the sharp model's
                 // jump has no derivative there).
                 let r = 138.01 + 0.37 * i as f64;
-                let gradient = edge_model_gradient(r, &p, &ctx);
+                let gradient = edge_model(r, &p, &ctx).1;
                 for k in 0..EDGE_PARAMETERS {
                     let (mut up, mut down) = (p, p);
                     up[k] += steps[k];
                     down[k] -= steps[k];
-                    let difference =
-                        (edge_model(r, &up, &ctx) - edge_model(r, &down, &ctx)) / (2.0 * steps[k]);
+                    let difference = (edge_model(r, &up, &ctx).0 - edge_model(r, &down, &ctx).0)
+                        / (2.0 * steps[k]);
                     let scale = difference.abs().max(gradient[k].abs()).max(1e-9);
                     assert!(
                         (difference - gradient[k]).abs() <= 1e-3 * scale,
