@@ -1,13 +1,13 @@
 //! The sliding direction read from the frame
 //! ([`SlidingDirection::Auto`](super::SlidingDirection::Auto)): a quick line about the
-//! fringes' centre gives the direction to measure along (its symmetry axis, at its
+//! dark contact's centre gives the direction to measure along (its symmetry axis, at its
 //! round end), the frame is measured as along that direction, and the measured line's
 //! axis confirms it or, where it lies off beyond its own noise, gives the one to
 //! measure along again.
 
 use super::{
     apex, apex_start, apex_variance_along, extrema_start, measure_image, profile, ApexStart,
-    FrameMeasurement, Image, MeasureConfig, MeasureError, PolarSpec, RAYS,
+    FrameMeasurement, Image, MeasureConfig, MeasureError,
 };
 
 /// How far the leading edge may lie from the direction measured along before `auto`
@@ -17,12 +17,12 @@ use super::{
 const DIRECTION_TOLERANCE_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
 
 /// [`SlidingDirection::Auto`](super::SlidingDirection::Auto): the direction estimated
-/// from a quick line about the fringes' centre over every direction
-/// ([`direction_estimate`]), then the frame measured as along a given direction: the
-/// apex search started from the profile's extrema over the estimated leading
-/// half-plane ([`leading_start`]). A second measurement along the measured line's
-/// symmetry axis only where that axis lies off the first beyond the tolerance and
-/// beyond its own noise ([`Harmonic::correction_rad`]).
+/// from a quick line about the dark contact's centre ([`direction_estimate`]), then the
+/// frame measured as along a given direction: the apex search started from the
+/// profile's extrema over the estimated leading half-plane ([`leading_start`]). A
+/// second measurement along the measured line's symmetry axis only where that axis lies
+/// off the first beyond the tolerance and beyond its own noise
+/// ([`Harmonic::correction_rad`]).
 pub(super) fn measure_auto(
     image: &Image,
     config: &MeasureConfig,
@@ -42,8 +42,13 @@ pub(super) fn measure_auto(
 /// The estimated direction ([`direction_estimate`], 0 without a quick line) and the
 /// apex search's start over its leading half-plane.
 fn auto_start(image: &Image, config: &MeasureConfig) -> Result<(ApexStart, f64), MeasureError> {
-    let all = apex_start(image, config, 0.0, std::f64::consts::PI)?;
-    let guess = direction_estimate(image, config, &all).unwrap_or(0.0);
+    let all = apex_start(
+        image,
+        config,
+        (0.0, std::f64::consts::PI),
+        config.contour_angles,
+    )?;
+    let guess = direction_estimate(config, &all).unwrap_or(0.0);
     Ok((leading_start(image, config, all.coarse, guess)?, guess))
 }
 
@@ -59,45 +64,27 @@ fn leading_start(
     direction: f64,
 ) -> Result<ApexStart, MeasureError> {
     let half = config.apex_half_angle_deg.to_radians();
-    extrema_start(image, config, coarse, direction, half)
+    extrema_start(image, config, coarse, (direction, half), 0)
 }
 
-/// The leading edge's direction from a quick line about the centre of the fringe
-/// circles over every direction (one round of [`apex::fringe_centre`]): each sector's
-/// line where its profile first crosses half-way from the contact level to its first
-/// bright fringe (one polar pass on every other row and column), and that line's
-/// direction ([`line_direction`]). None without a line in half the sectors.
-fn direction_estimate(image: &Image, config: &MeasureConfig, start: &ApexStart) -> Option<f64> {
-    let (coarse, extrema) = (&start.coarse, &start.extrema);
-    let (cx, cy, radii, _) = apex::fringe_centre(
-        image,
-        coarse.x,
-        coarse.y,
-        extrema,
-        0.0,
-        std::f64::consts::PI,
-        RAYS,
-    )?;
-    let a = coarse.radius;
-    let first_dark = radii.get(1).copied().filter(|r| r.is_finite())?;
+/// The leading edge's direction from a quick line about the coarse centre (the dark
+/// contact's), read from the sectors its start's pass over the pixels filled (every
+/// other row and column): each sector's line where its profile first crosses half-way
+/// from the contact level to its first bright fringe, and that line's direction
+/// ([`line_direction`]). The coarse centre sits off the apex along the sliding axis
+/// (the dark region's centroid, behind a receded rear), which moves the line's first
+/// harmonic but, to first order, neither its second nor its third. None without a
+/// line in half the sectors.
+fn direction_estimate(config: &MeasureConfig, start: &ApexStart) -> Option<f64> {
+    let a = start.coarse.radius;
+    let first_dark = start.extrema.get(1).map(|e| e.radius)?;
     let spacing = (first_dark - a).max(4.0) / 2.0;
     let n = config.contour_angles;
-    let spec = PolarSpec {
-        cx,
-        cy,
-        direction: 0.0,
-        front_half_angle: 0.0,
-        r_in: (a - 2.5 * spacing).clamp(0.2 * a, 0.55 * a),
-        r_front_out: 0.0,
-        r_edge_out: first_dark,
-        n_theta: n,
-        stride: 2,
-    };
-    let polar = profile::accumulate(image, &spec);
-    let sectors: Vec<Vec<(f64, f64, f64)>> = polar
+    let r_in = (a - 2.5 * spacing).clamp(0.2 * a, 0.55 * a);
+    let sectors: Vec<Vec<(f64, f64, f64)>> = start
         .sectors
         .iter()
-        .map(|b| b.points(spec.r_in, spec.r_edge_out))
+        .map(|b| b.points(r_in, first_dark))
         .collect();
     let (sum, count) = sectors
         .iter()
@@ -112,7 +99,7 @@ fn direction_estimate(image: &Image, config: &MeasureConfig, start: &ApexStart) 
         .iter()
         .map(|points| {
             let bright = points.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
-            profile::crossing(points, spec.r_in, 0.5 * (level + bright))
+            profile::crossing(points, r_in, 0.5 * (level + bright))
         })
         .collect();
     let found = rho.iter().flatten().count();
@@ -380,8 +367,14 @@ mod tests {
                     let contact = contact_at(j, degrees, ContactLine::Ellipse { zeta });
                     let (frame, _) = render_frame(&contact, synth, 5 * k + j).unwrap();
                     let image = config.image(&frame).unwrap();
-                    let start = apex_start(&image, &config, 0.0, std::f64::consts::PI).unwrap();
-                    let found = direction_estimate(&image, &config, &start).unwrap();
+                    let start = apex_start(
+                        &image,
+                        &config,
+                        (0.0, std::f64::consts::PI),
+                        config.contour_angles,
+                    )
+                    .unwrap();
+                    let found = direction_estimate(&config, &start).unwrap();
                     let off = (found.to_degrees() - degrees + 540.0).rem_euclid(360.0) - 180.0;
                     assert!(
                         off.abs() < 2.0,

@@ -156,12 +156,21 @@ impl Image<'_> {
         {
             return None;
         }
-        // Truncation is the floor here (both are ≥ 0), without libm's `floor` call.
-        let (x0, y0) = (x as usize, y as usize);
-        let (x1, y1) = ((x0 + 1).min(self.width - 1), (y0 + 1).min(self.height - 1));
-        let (fx, fy) = (x - x0 as f64, y - y0 as f64);
-        let top = self.at(x0, y0) * (1.0 - fx) + self.at(x1, y0) * fx;
-        let bottom = self.at(x0, y1) * (1.0 - fx) + self.at(x1, y1) * fx;
+        // Truncation is the floor here (both are ≥ 0), without libm's `floor` call;
+        // through `i64`, whose conversions both ways are single instructions.
+        let (xi, yi) = (x as i64, y as i64);
+        let (fx, fy) = (x - xi as f64, y - yi as f64);
+        let (x0, y0) = (xi as usize, yi as usize);
+        let dx = usize::from(x0 + 1 < self.width);
+        let row0 = y0 * self.width + x0;
+        let row1 = if y0 + 1 < self.height {
+            row0 + self.width
+        } else {
+            row0
+        };
+        let at = |i: usize| self.data[i] as f64;
+        let top = at(row0) * (1.0 - fx) + at(row0 + dx) * fx;
+        let bottom = at(row1) * (1.0 - fx) + at(row1 + dx) * fx;
         Some(top * (1.0 - fy) + bottom * fy)
     }
 }
@@ -323,18 +332,23 @@ const RAYS: usize = 96;
 struct ApexStart {
     coarse: apex::Coarse,
     extrema: Vec<apex::Extremum>,
+    /// The angle sectors about the coarse centre (centred on `direction + j · 2π/n`,
+    /// radial bins from 0 out to beyond the first dark fringe) that the same pass over
+    /// the pixels filled when asked for (empty otherwise).
+    sectors: Vec<profile::Bins>,
 }
 
-/// The coarse centre and the profile's extrema (module docs, step 1), or why there is
-/// no contact with fringes to measure.
+/// The coarse centre and the profile's extrema (module docs, step 1), and `sectors`
+/// angle sectors about the coarse centre, or why there is no contact with fringes to
+/// measure.
 fn apex_start(
     image: &Image,
     config: &MeasureConfig,
-    direction: f64,
-    half_angle: f64,
+    (direction, half_angle): (f64, f64),
+    sectors: usize,
 ) -> Result<ApexStart, MeasureError> {
     let coarse = apex::coarse_centre(image).ok_or(MeasureErrorKind::NoContact)?;
-    extrema_start(image, config, coarse, direction, half_angle)
+    extrema_start(image, config, coarse, (direction, half_angle), sectors)
 }
 
 /// [`apex_start`] from the coarse centre `coarse` already found.
@@ -342,8 +356,8 @@ fn extrema_start(
     image: &Image,
     config: &MeasureConfig,
     coarse: apex::Coarse,
-    direction: f64,
-    half_angle: f64,
+    (direction, half_angle): (f64, f64),
+    sectors: usize,
 ) -> Result<ApexStart, MeasureError> {
     let o = &config.optics;
     let px = config.pixel_size_m;
@@ -358,21 +372,31 @@ fn extrema_start(
         .into());
     }
     let count = 2 * config.fringe_orders;
-    let r_last = ((a0 * a0
-        + 2.0 * config.probe_radius_m * o.fringe_gap_m(fringe_order(count) + 0.5))
-    .sqrt())
-        / px;
+    let fringe_radius =
+        |order: f64| (a0 * a0 + 2.0 * config.probe_radius_m * o.fringe_gap_m(order)).sqrt() / px;
+    let r_last = fringe_radius(fringe_order(count) + 0.5);
     // The extrema of the profile about the coarse centre locate each order within a
-    // fraction of its spacing; the rays then find them exactly.
-    let bins = profile::sector_profile(
+    // fraction of its spacing; the rays then find them exactly. The sectors reach the
+    // first dark fringe with 10 % to spare for the wavelength's error.
+    let polar = profile::accumulate(
         image,
-        coarse.x,
-        coarse.y,
-        direction,
-        half_angle,
-        r_last * 1.1,
+        &PolarSpec {
+            cx: coarse.x,
+            cy: coarse.y,
+            direction,
+            front_half_angle: half_angle,
+            r_in: 0.0,
+            r_front_out: r_last * 1.1,
+            r_edge_out: if sectors > 0 {
+                1.1 * fringe_radius(1.0)
+            } else {
+                0.0
+            },
+            n_theta: sectors.max(1),
+            stride: 2,
+        },
     );
-    let smoothed = bins.smoothed(2);
+    let smoothed = polar.front.smoothed(2);
     let tail = &smoothed[((0.9 * coarse.radius / STEP) as usize).min(smoothed.len())..];
     let (lo, hi) = tail
         .iter()
@@ -387,7 +411,16 @@ fn extrema_start(
         }
         .into());
     }
-    Ok(ApexStart { coarse, extrema })
+    let sectors = if sectors > 0 {
+        polar.sectors
+    } else {
+        Vec::new()
+    };
+    Ok(ApexStart {
+        coarse,
+        extrema,
+        sectors,
+    })
 }
 
 /// Finds the apex from `start` over the directions `direction ±` the configured
@@ -468,8 +501,8 @@ pub fn measure_frame(
     let start = apex_start(
         &image,
         config,
-        direction,
-        config.apex_half_angle_deg.to_radians(),
+        (direction, config.apex_half_angle_deg.to_radians()),
+        0,
     )?;
     measure_image(&image, config, &start, direction).map(|(m, _)| m)
 }
@@ -555,7 +588,7 @@ fn read_front(
             (
                 fitted.params[0],
                 se.zip(profile::front_shift_response(front_points, &fitted, &ctx)),
-                fitted.params.clone(),
+                fitted.params.to_vec(),
                 Some(fitted.rms / mean_weight),
             )
         }

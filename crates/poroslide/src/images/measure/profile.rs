@@ -2,17 +2,16 @@
 //! forward model on the leading sector, and the contact line angle by angle from the
 //! departure from the contact level with a local, fitted gap (MODEL.md §12).
 
-use super::lsq::{fit, Fitted, Jacobian};
+use super::lsq::{fit, Fitted, Model};
 use super::Image;
 use crate::images::optics::Optics;
 
 /// Radial bin width, px.
 pub(super) const STEP: f64 = 0.5;
 
-/// Sums per radial bin.
+/// Sums per radial bin from the radius `r_in` they were made from (the polar pass's).
 #[derive(Debug, Clone)]
 pub(super) struct Bins {
-    pub r_in: f64,
     /// Per bin: the sum of the values, the sum of the radii and the count, side by
     /// side (the polar pass adds to all three of one bin at each pixel).
     bins: Vec<Bin>,
@@ -29,14 +28,19 @@ impl Bins {
     fn new(r_in: f64, r_out: f64) -> Self {
         let n = (((r_out - r_in) / STEP).ceil().max(1.0)) as usize;
         Self {
-            r_in,
             bins: vec![Bin::default(); n],
         }
     }
 
-    fn add(&mut self, r: f64, v: f64) {
-        // `× (1/STEP)` is the division exactly: STEP is a power of two.
-        let k = ((r - self.r_in) * (1.0 / STEP)) as usize;
+    /// The bin of radius `r` ≥ `r_in` (less a rounding) of bins starting at `r_in`.
+    fn index(r_in: f64, r: f64) -> usize {
+        // `× (1/STEP)` is the division exactly: STEP is a power of two. Through `i64`,
+        // whose truncation of values above −1 is `usize`'s, in fewer instructions.
+        ((r - r_in) * (1.0 / STEP)) as i64 as usize
+    }
+
+    /// Adds the value `v` at radius `r` to bin `k` (of [`Bins::index`]), if there is one.
+    fn add_at(&mut self, k: usize, r: f64, v: f64) {
         if let Some(bin) = self.bins.get_mut(k) {
             bin.sum += v;
             bin.sum_r += r;
@@ -135,7 +139,71 @@ pub(super) struct PolarSpec {
     pub stride: usize,
 }
 
-/// One pass over the pixels within `max(r_front_out, r_edge_out)` of the apex.
+/// The front sector's wedge, within `half` of `direction`, as two half-planes through
+/// the centre (None for a half-angle of 90° or more, which is not convex).
+struct Wedge {
+    /// The inward normals of the boundary rays at `direction ± half`.
+    normals: Option<[(f64, f64); 2]>,
+}
+
+impl Wedge {
+    fn new(direction: f64, half: f64) -> Self {
+        let normals = (half < std::f64::consts::FRAC_PI_2).then(|| {
+            let (upper, lower) = ((direction + half).sin_cos(), (direction - half).sin_cos());
+            [(upper.0, -upper.1), (-lower.0, lower.1)]
+        });
+        Self { normals }
+    }
+
+    /// The columns `dx` (from the centre) of the row `dy` that can hold a pixel of the
+    /// wedge, a superset (the half-planes widened by 1.5 px); `(−∞, ∞)` for a wedge that
+    /// is not convex.
+    fn columns(&self, dy: f64) -> (f64, f64) {
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for (nx, ny) in self.normals.into_iter().flatten() {
+            let bound = -1.5 - ny * dy;
+            if nx > 1e-9 {
+                lo = lo.max(bound / nx);
+            } else if nx < -1e-9 {
+                hi = hi.min(bound / nx);
+            } else if bound > 0.5 {
+                return (1.0, -1.0);
+            }
+        }
+        (lo, hi)
+    }
+}
+
+/// The spans of columns `[first, last]` of a row to visit, in increasing order: the
+/// row's columns `[x_lo, x_hi]` within `edge_reach` of `cx` (the angle sectors' disc)
+/// or within `front` (offsets from `cx`; the front sector's part of the row).
+fn row_spans(
+    (x_lo, x_hi): (usize, usize),
+    cx: f64,
+    edge_reach: Option<f64>,
+    front: Option<(f64, f64)>,
+) -> ([(usize, usize); 2], usize) {
+    let columns = |(lo, hi): (f64, f64)| {
+        let first = (cx + lo - 1.0).max(x_lo as f64);
+        let last = (cx + hi + 1.0).min(x_hi as f64);
+        // Truncation is the floor and the ceiling here within the 1 px of margin.
+        (first <= last).then(|| (first as usize, (last as usize + 1).min(x_hi)))
+    };
+    let edge = edge_reach.and_then(|reach| columns((-reach, reach)));
+    let front = front.and_then(columns);
+    match (edge, front) {
+        (Some(e), Some(f)) if f.0 <= e.1 + 1 && e.0 <= f.1 + 1 => {
+            ([(e.0.min(f.0), e.1.max(f.1)), (0, 0)], 1)
+        }
+        (Some(e), Some(f)) if e.0 < f.0 => ([e, f], 2),
+        (Some(e), Some(f)) => ([f, e], 2),
+        (Some(only), None) | (None, Some(only)) => ([only, (0, 0)], 1),
+        (None, None) => ([(0, 0); 2], 0),
+    }
+}
+
+/// One pass over the pixels within `max(r_front_out, r_edge_out)` of the apex, each
+/// row only where the front sector or the angle sectors' disc can reach.
 pub(super) fn accumulate(image: &Image, s: &PolarSpec) -> Polar {
     let mut front = Bins::new(s.r_in, s.r_front_out);
     let mut sectors: Vec<Bins> = (0..s.n_theta)
@@ -155,74 +223,69 @@ pub(super) fn accumulate(image: &Image, s: &PolarSpec) -> Polar {
     let out2 = r_out * r_out;
     let stride = s.stride.max(1);
     let cos2_front = cos_front * cos_front.abs();
+    let wedge = Wedge::new(s.direction, s.front_half_angle);
     for y in (y_lo..=y_hi).step_by(stride) {
         let dy = y as f64 - s.cy;
+        let dy2 = dy * dy;
         // Only the columns within r_out of the apex on this row.
-        let reach = (out2 - dy * dy).max(0.0).sqrt();
+        let reach = (out2 - dy2).max(0.0).sqrt();
         let x_lo = x_lo.max((s.cx - reach).floor().max(0.0) as usize);
         let x_hi = x_hi.min((s.cx + reach).ceil().max(0.0) as usize);
         if x_lo > x_hi {
             continue;
         }
+        // Beyond the sectors' disc only the front sector's pixels count.
+        let edge_reach = (dy2 <= edge2).then(|| (edge2 - dy2).sqrt());
+        let front_columns = (dy2 <= front2)
+            .then(|| {
+                let reach = (front2 - dy2).sqrt();
+                let (lo, hi) = wedge.columns(dy);
+                (lo.max(-reach), hi.min(reach))
+            })
+            .filter(|(lo, hi)| lo <= hi);
+        let (spans, count) = row_spans((x_lo, x_hi), s.cx, edge_reach, front_columns);
         let row = &image.data[y * image.width..(y + 1) * image.width];
-        // A plain stepped index (the iterator chain of `skip`/`step_by` was not
-        // flattened by the optimizer).
-        let mut x = x_lo;
-        while x <= x_hi {
-            let value = row[x];
-            x += stride;
-            let dx = (x - stride) as f64 - s.cx;
-            let r2 = dx * dx + dy * dy;
-            if r2 < in2 || (r2 > front2 && r2 > edge2) {
-                continue;
-            }
-            let (along, across) = (dx * cd + dy * sd, -dx * sd + dy * cd);
-            // `along ≥ r cos φ` without the square root.
-            let in_front = r2 <= front2 && along * along.abs() >= r2 * cos2_front;
-            if !in_front && r2 > edge2 {
-                continue;
-            }
-            let r = r2.sqrt();
-            let v = value as f64;
-            if in_front {
-                front.add(r, v);
-            }
-            if r2 <= edge2 {
-                // The nearest sector centre: `θ n/2π ∈ [−n/2, n/2]`, shifted positive
-                // so that truncation rounds it (no libm call, no integer division).
-                let k = (fast_atan2(across, along) * per_sector + shift) as usize;
-                let j = if k >= n_theta { k - n_theta } else { k };
-                sectors[j].add(r, v);
+        let (dy_sd, dy_cd) = (dy * sd, dy * cd);
+        for &(first, last) in &spans[..count] {
+            // The columns of the row's lattice `x_lo + i · stride` (the bins' sums
+            // take the pixels in the same order whatever the spans).
+            let mut x = x_lo + (first.saturating_sub(x_lo)).div_ceil(stride) * stride;
+            // Columns as floats by exact increments (no integer conversion a pixel).
+            let mut column = x as f64;
+            while x <= last {
+                let value = row[x];
+                let dx = column - s.cx;
+                x += stride;
+                column += stride as f64;
+                let r2 = dx * dx + dy2;
+                if r2 < in2 || (r2 > front2 && r2 > edge2) {
+                    continue;
+                }
+                let (along, across) = (dx * cd + dy_sd, -dx * sd + dy_cd);
+                // `along ≥ r cos φ` without the square root.
+                let in_front = r2 <= front2 && along * along.abs() >= r2 * cos2_front;
+                if !in_front && r2 > edge2 {
+                    continue;
+                }
+                let r = r2.sqrt();
+                let v = value as f64;
+                // The front and the sectors start at the same radius: one bin index.
+                let k = Bins::index(s.r_in, r);
+                if in_front {
+                    front.add_at(k, r, v);
+                }
+                if r2 <= edge2 {
+                    // The nearest sector centre: `θ n/2π ∈ [−n/2, n/2]`, shifted
+                    // positive so that truncation rounds it (no libm call, no integer
+                    // division).
+                    let j = (fast_atan2(across, along) * per_sector + shift) as i64 as usize;
+                    let j = if j >= n_theta { j - n_theta } else { j };
+                    sectors[j].add_at(k, r, v);
+                }
             }
         }
     }
     Polar { front, sectors }
-}
-
-/// The leading sector's profile about a provisional centre (no angle sectors).
-pub(super) fn sector_profile(
-    image: &Image,
-    cx: f64,
-    cy: f64,
-    direction: f64,
-    half_angle: f64,
-    r_out: f64,
-) -> Bins {
-    let polar = accumulate(
-        image,
-        &PolarSpec {
-            cx,
-            cy,
-            direction,
-            front_half_angle: half_angle,
-            r_in: 0.0,
-            r_front_out: r_out,
-            r_edge_out: 0.0,
-            n_theta: 1,
-            stride: 2,
-        },
-    );
-    polar.front
 }
 
 /// The optics' point-spread function as the radial fits see it: a Gaussian of
@@ -410,13 +473,13 @@ pub(super) fn fit_front(
     points: &[(f64, f64, f64)],
     p0: &[f64; FRONT_PARAMETERS],
     ctx: &FrontContext,
-) -> Option<Fitted> {
+) -> Option<Fitted<FRONT_PARAMETERS>> {
     let weights: Vec<f64> = points.iter().map(|p| p.2.sqrt()).collect();
     let cache = std::cell::RefCell::new(ModulationCache {
         entries: Vec::with_capacity(ModulationCache::ENTRIES),
         next: 0,
     });
-    let residuals = |p: &[f64], out: &mut Vec<f64>| {
+    let residuals = |p: &[f64; FRONT_PARAMETERS], out: &mut Vec<f64>| {
         let mut cache = cache.borrow_mut();
         let i = cache.entry(p, points, ctx);
         let values = &cache.entries[i].1;
@@ -447,7 +510,11 @@ pub(super) fn fit_front(
         1e-2,
         1e-7,
     ];
-    fit(&residuals, p0, &Jacobian::Differences(&steps), 200, 1e-6)
+    let model = Model::Differences {
+        residuals: &residuals,
+        steps: &steps,
+    };
+    fit(&model, p0, 200, 1e-6)
 }
 
 /// How far the fitted front radius moves, px, per px that the recorded pattern moves
@@ -459,7 +526,7 @@ pub(super) fn fit_front(
 /// ≈ 1.5 at a 40 µm contact, whose fringes lie at several times `a`).
 pub(super) fn front_shift_response(
     points: &[(f64, f64, f64)],
-    fitted: &Fitted,
+    fitted: &Fitted<FRONT_PARAMETERS>,
     ctx: &FrontContext,
 ) -> Option<f64> {
     let p = &fitted.params;
@@ -496,16 +563,6 @@ impl ModulationTable {
         }
     }
 
-    fn at(&self, h: f64) -> f64 {
-        let u = (h / self.step).max(0.0);
-        let i = u as usize;
-        if i + 1 >= self.values.len() {
-            return self.values[self.values.len() - 1];
-        }
-        let f = u - i as f64;
-        self.values[i] * (1.0 - f) + self.values[i + 1] * f
-    }
-
     /// The interpolated value at `h` and its slope there (per m; 0 outside the table).
     fn at_with_slope(&self, h: f64) -> (f64, f64) {
         let u = (h / self.step).max(0.0);
@@ -537,55 +594,44 @@ pub(super) struct EdgeContext<'a> {
 /// Edge fit parameters: `[ρ (px), slope s, curvature c (1/m), L, g]`.
 pub(super) const EDGE_PARAMETERS: usize = 5;
 
-/// The local edge model's deviation from its level `L` at radius `x` px beyond the
-/// edge, sharp: `g · (J + C · (E(h) cos(q h) − 1))` with the local gap `h = s d + c d²`,
-/// `d = (x − ρ)` in m, and the front fit's fringe (jump `J`, contrast `C`, spectrum) —
-/// only the edge, the gap's slope and curvature, the level and the gain `g` are local.
-fn edge_outside(x: f64, p: &[f64], ctx: &EdgeContext) -> f64 {
-    let d = (x - p[0]) * ctx.pixel_m;
-    let h = (p[1] * d + p[2] * d * d).max(0.0);
-    p[4] * (ctx.jump + ctx.contrast * (ctx.table.at(h) - 1.0))
-}
-
-/// The derivatives of [`edge_outside`] less its jump `g J` with respect to the
-/// parameters (piecewise exact: the gap's clamp at 0 and the table's linear pieces).
-fn edge_outside_gradient(x: f64, p: &[f64], ctx: &EdgeContext) -> [f64; EDGE_PARAMETERS] {
-    let d = (x - p[0]) * ctx.pixel_m;
-    let h = (p[1] * d + p[2] * d * d).max(0.0);
-    let (t, slope) = ctx.table.at_with_slope(h);
-    let dh = p[4] * ctx.contrast * slope;
-    [
-        -dh * ctx.pixel_m * (p[1] + 2.0 * p[2] * d),
-        dh * d,
-        dh * d * d,
-        0.0,
-        ctx.contrast * (t - 1.0),
-    ]
-}
-
-/// The local edge model at radius `r` px: the level `L` inside `ρ`, `L +`
-/// [`edge_outside`] beyond, seen through the PSF ([`Psf`]: the kink and the jump at
-/// `ρ` would otherwise pull the fitted edge by a fraction of the blur).
-pub(super) fn edge_model(r: f64, p: &[f64], ctx: &EdgeContext) -> f64 {
-    ctx.psf.seen(r, (p[0], p[3], p[4] * ctx.jump), |x| {
-        edge_outside(x, p, ctx)
-    })
-}
-
-/// The derivatives of [`edge_model`] with respect to the parameters.
-fn edge_model_gradient(r: f64, p: &[f64], ctx: &EdgeContext) -> [f64; EDGE_PARAMETERS] {
+/// The local edge model at radius `r` px and its derivatives with respect to the
+/// parameters: the level `L` inside `ρ`, beyond it `L + g · (J + C · (E(h) cos(q h) −
+/// 1))` with the local gap `h = s d + c d²`, `d = (x − ρ)` in m, and the front fit's
+/// fringe (jump `J`, contrast `C`, spectrum) — only the edge, the gap's slope and
+/// curvature, the level and the gain `g` are local — seen through the PSF ([`Psf`]:
+/// the kink and the jump at `ρ` would otherwise pull the fitted edge by a fraction of
+/// the blur). The derivatives are piecewise exact (the gap's clamp at 0 and the
+/// table's linear pieces). One pass over the PSF's nodes for both: the jump's share
+/// and each node's fringe are the value's and the derivatives' alike.
+pub(super) fn edge_model(r: f64, p: &[f64], ctx: &EdgeContext) -> (f64, [f64; EDGE_PARAMETERS]) {
     let (share, d_share) = (ctx.psf.jump(r, p[0]), ctx.psf.jump_slope(r, p[0]));
+    let jump = p[4] * ctx.jump;
     let mut gradient = [p[4] * ctx.jump * d_share, 0.0, 0.0, 1.0, ctx.jump * share];
-    for (x, weight) in ctx.psf.nodes(r) {
-        if weight == 0.0 || x <= p[0] {
-            continue;
-        }
-        let g = edge_outside_gradient(x, p, ctx);
-        for (total, gk) in gradient.iter_mut().zip(g) {
-            *total += weight * gk;
-        }
-    }
-    gradient
+    // [`Psf::seen`]'s sum over the nodes beyond the edge, term by term.
+    let continuous: f64 = ctx
+        .psf
+        .nodes(r)
+        .iter()
+        .filter(|&&(x, w)| w > 0.0 && x > p[0])
+        .map(|&(x, weight)| {
+            let d = (x - p[0]) * ctx.pixel_m;
+            let h = (p[1] * d + p[2] * d * d).max(0.0);
+            let (t, slope) = ctx.table.at_with_slope(h);
+            let dh = p[4] * ctx.contrast * slope;
+            let node = [
+                -dh * ctx.pixel_m * (p[1] + 2.0 * p[2] * d),
+                dh * d,
+                dh * d * d,
+                0.0,
+                ctx.contrast * (t - 1.0),
+            ];
+            for (total, gk) in gradient.iter_mut().zip(node) {
+                *total += weight * gk;
+            }
+            weight * (p[4] * (ctx.jump + ctx.contrast * (t - 1.0)) - jump)
+        })
+        .sum();
+    (p[3] + jump * share + continuous, gradient)
 }
 
 /// Fits the local edge model to `points` from `p0`, with the model's analytic
@@ -594,25 +640,19 @@ pub(super) fn fit_edge(
     points: &[(f64, f64, f64)],
     p0: &[f64; EDGE_PARAMETERS],
     ctx: &EdgeContext,
-) -> Option<Fitted> {
+) -> Option<Fitted<EDGE_PARAMETERS>> {
     let weights: Vec<f64> = points.iter().map(|p| p.2.sqrt()).collect();
-    let residuals = |p: &[f64], out: &mut Vec<f64>| {
-        out.clear();
-        out.extend(
-            points
-                .iter()
-                .zip(&weights)
-                .map(|(&(r, v, _), w)| w * (v - edge_model(r, p, ctx))),
-        );
-    };
-    let derivatives = |p: &[f64], j: &mut nalgebra::DMatrix<f64>| {
-        for (i, (&(r, _, _), w)) in points.iter().zip(&weights).enumerate() {
-            for (k, gk) in edge_model_gradient(r, p, ctx).iter().enumerate() {
-                j[(i, k)] = -w * gk;
+    let both =
+        |p: &[f64; EDGE_PARAMETERS], out: &mut Vec<f64>, rows: &mut Vec<[f64; EDGE_PARAMETERS]>| {
+            out.clear();
+            rows.clear();
+            for (&(r, v, _), w) in points.iter().zip(&weights) {
+                let (value, gradient) = edge_model(r, p, ctx);
+                out.push(w * (v - value));
+                rows.push(gradient.map(|gk| -w * gk));
             }
-        }
-    };
-    fit(&residuals, p0, &Jacobian::Analytic(&derivatives), 100, 1e-6)
+        };
+    fit(&Model::Analytic(&both), p0, 100, 1e-6)
 }
 
 /// The first radius beyond `from` where the profile `points` (sorted by radius) rises
@@ -656,13 +696,13 @@ mod tests {
                 // Radii off the edge by more than a difference step (the sharp model's
                 // jump has no derivative there).
                 let r = 138.01 + 0.37 * i as f64;
-                let gradient = edge_model_gradient(r, &p, &ctx);
+                let gradient = edge_model(r, &p, &ctx).1;
                 for k in 0..EDGE_PARAMETERS {
                     let (mut up, mut down) = (p, p);
                     up[k] += steps[k];
                     down[k] -= steps[k];
-                    let difference =
-                        (edge_model(r, &up, &ctx) - edge_model(r, &down, &ctx)) / (2.0 * steps[k]);
+                    let difference = (edge_model(r, &up, &ctx).0 - edge_model(r, &down, &ctx).0)
+                        / (2.0 * steps[k]);
                     let scale = difference.abs().max(gradient[k].abs()).max(1e-9);
                     assert!(
                         (difference - gradient[k]).abs() <= 1e-3 * scale,
