@@ -121,7 +121,7 @@ pub struct SetupArgs {
     #[arg(long, value_parser = Ranged, help_heading = "Film, probe and load", allow_hyphen_values = true)]
     pub thickness: Option<f64>,
     /// Drained oedometric modulus E (e.g. 27MPa).
-    #[arg(long, value_parser = Ranged, conflicts_with_all = ["shear_modulus", "poisson_ratio"], help_heading = "Film, probe and load")]
+    #[arg(long, value_parser = Ranged, conflicts_with_all = ["shear_modulus", "poisson_ratio"], help_heading = "Film, probe and load", allow_hyphen_values = true)]
     pub modulus: Option<f64>,
     /// Shear modulus G of the drained network (with --poisson-ratio gives E = 2G(1-ν)/(1-2ν)).
     #[arg(long, value_parser = Ranged, requires = "poisson_ratio", help_heading = "Film, probe and load", allow_hyphen_values = true)]
@@ -130,7 +130,7 @@ pub struct SetupArgs {
     #[arg(long, value_parser = Ranged, requires = "shear_modulus", allow_hyphen_values = true, help_heading = "Film, probe and load")]
     pub poisson_ratio: Option<f64>,
     /// Hydraulic mobility κ = Dp/η in m^4/(N s) (e.g. 9.2e-18).
-    #[arg(long, value_parser = Ranged, conflicts_with_all = ["permeability", "viscosity"], help_heading = "Film, probe and load")]
+    #[arg(long, value_parser = Ranged, conflicts_with_all = ["permeability", "viscosity"], help_heading = "Film, probe and load", allow_hyphen_values = true)]
     pub mobility: Option<f64>,
     /// Permeability Dp of the network (e.g. 0.01nm^2; with --viscosity gives κ).
     #[arg(long, value_parser = Ranged, requires = "viscosity", help_heading = "Film, probe and load", allow_hyphen_values = true)]
@@ -481,7 +481,7 @@ pub struct OutputArgs {
     #[arg(long, value_name = "FILE.png|FILE.svg")]
     pub plot: Option<std::path::PathBuf>,
     /// Resolution of a --plot PNG in dots per inch (50 to 600; SVG is vector).
-    #[arg(long, value_parser = dpi, default_value = "200", value_name = "DPI")]
+    #[arg(long, value_parser = dpi, default_value = "200", value_name = "DPI", allow_hyphen_values = true)]
     pub dpi: u32,
 }
 

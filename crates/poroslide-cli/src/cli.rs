@@ -148,7 +148,7 @@ pub enum Command {
         #[arg(long, value_parser = args::points, default_value = "401", allow_hyphen_values = true)]
         points: usize,
         /// A 2-D grid over the contact instead of the axis: N (N x N) or NXxNY.
-        #[arg(long, value_parser = grid_size)]
+        #[arg(long, value_parser = grid_size, allow_hyphen_values = true)]
         grid: Option<(usize, usize)>,
         #[command(flatten)]
         setup: SetupArgs,
@@ -212,7 +212,7 @@ pub enum Command {
         #[arg(long)]
         quick: bool,
         /// Resolution of the PNG files in dots per inch (50 to 600; the SVGs are vector).
-        #[arg(long, value_parser = args::dpi, default_value = "200", value_name = "DPI")]
+        #[arg(long, value_parser = args::dpi, default_value = "200", value_name = "DPI", allow_hyphen_values = true)]
         dpi: u32,
     },
     /// Print the command-line reference (every subcommand and option) as Markdown.

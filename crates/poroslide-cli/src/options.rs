@@ -29,21 +29,14 @@ pub fn is_numeric(arg: &Arg) -> bool {
     .any(|t| produced == t)
 }
 
-/// The command line the binary parses: [`Cli`] with every numeric option taking
-/// values that start with `-` (a negative number reaches the option's check, which
-/// names the option and its range, instead of being read as an unknown flag).
+/// The command line the binary parses: [`Cli`], whose numeric options each take
+/// values that start with `-` (`allow_hyphen_values` on every one, checked by the
+/// test `every_numeric_option_takes_values_with_a_hyphen`): a negative number reaches
+/// the option's check, which names the option and its range, instead of being read
+/// as an unknown flag. Set where each option is declared, not by a pass over the
+/// whole tree at start-up, which cost more than a steady state's solve.
 pub fn command() -> clap::Command {
-    fn numeric_take_hyphens(cmd: clap::Command) -> clap::Command {
-        cmd.mut_args(|a| {
-            if is_numeric(&a) {
-                a.allow_hyphen_values(true)
-            } else {
-                a
-            }
-        })
-        .mut_subcommands(numeric_take_hyphens)
-    }
-    numeric_take_hyphens(Cli::command())
+    Cli::command()
 }
 
 /// Every numeric option of every (leaf) subcommand: the subcommand's path and the
@@ -250,6 +243,26 @@ mod tests {
             );
             assert!(refused(&path, long, "-1e300".to_string()), "{name}");
         }
+    }
+
+    #[test]
+    fn every_numeric_option_takes_values_with_a_hyphen() {
+        fn walk(cmd: &clap::Command, path: &str, missing: &mut Vec<String>) {
+            for arg in cmd.get_arguments() {
+                if is_numeric(arg) && !arg.is_allow_hyphen_values_set() {
+                    missing.push(format!("{path} --{}", arg.get_long().unwrap_or("?")));
+                }
+            }
+            for sub in cmd.get_subcommands() {
+                walk(sub, &format!("{path} {}", sub.get_name()), missing);
+            }
+        }
+        let mut missing = Vec::new();
+        walk(&command(), "poroslide", &mut missing);
+        assert!(
+            missing.is_empty(),
+            "without allow_hyphen_values: {missing:?}"
+        );
     }
 
     #[test]

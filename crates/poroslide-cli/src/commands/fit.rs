@@ -76,7 +76,7 @@ pub struct FitOutputArgs {
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
     /// Resolution of a --plot PNG in dots per inch (50 to 600).
-    #[arg(long, value_parser = crate::args::dpi, default_value = "200", value_name = "DPI")]
+    #[arg(long, value_parser = crate::args::dpi, default_value = "200", value_name = "DPI", allow_hyphen_values = true)]
     dpi: u32,
 }
 

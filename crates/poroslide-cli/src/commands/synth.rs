@@ -112,7 +112,7 @@ pub struct NoiseArgs {
     #[arg(long, value_parser = crate::args::Ranged, default_value = "0.5um", allow_hyphen_values = true)]
     noise: f64,
     /// Seed of the noise generator.
-    #[arg(long, value_parser = crate::args::seed, default_value = "7")]
+    #[arg(long, value_parser = crate::args::seed, default_value = "7", allow_hyphen_values = true)]
     seed: u64,
     /// Write the CSV to this file instead of standard output.
     #[arg(long, value_name = "FILE")]

@@ -62,7 +62,7 @@ pub struct SynthArgs {
     #[arg(long, value_parser = crate::args::Ranged, default_value = "0.95um", allow_hyphen_values = true, help_heading = "Camera")]
     pixel_size: f64,
     /// Frame size in pixels, N or WxH.
-    #[arg(long, value_parser = super::frame_size, default_value = "600", help_heading = "Camera")]
+    #[arg(long, value_parser = super::frame_size, default_value = "600", help_heading = "Camera", allow_hyphen_values = true)]
     frame_size: (usize, usize),
     /// Apex position in pixels, x,y (default the frame's centre).
     #[arg(long, value_parser = apex, help_heading = "Camera")]
@@ -92,7 +92,7 @@ pub struct SynthArgs {
     #[arg(long, value_parser = args::Counted, default_value = "6", allow_hyphen_values = true, help_heading = "Camera")]
     dust: usize,
     /// Seed of the camera noise and dust.
-    #[arg(long, value_parser = crate::args::seed, default_value = "1", help_heading = "Camera")]
+    #[arg(long, value_parser = crate::args::seed, default_value = "1", help_heading = "Camera", allow_hyphen_values = true)]
     seed: u64,
     #[command(flatten)]
     optics: OpticsArgs,
