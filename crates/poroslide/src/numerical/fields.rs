@@ -17,7 +17,7 @@ impl NumericalModel {
         zeta: f64,
     ) -> Result<ContactField, SolverError> {
         check_zeta(zeta)?;
-        let (alpha, beta, _, _) = self.solver.coefficients(zeta)?;
+        let (alpha, beta, _, _) = self.solver().coefficients(zeta)?;
         Ok(ContactField::ellipse(
             (pe0, abar, abar_dot, zeta),
             alpha,

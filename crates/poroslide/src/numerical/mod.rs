@@ -66,7 +66,10 @@ use table::{Columns, ShapeData, ShapeTable, TableKey};
 #[derive(Debug, Clone)]
 pub struct NumericalModel {
     config: NumericalConfig,
-    solver: ShapeSolver,
+    /// The series solver of the configuration's discretization, made at its first use:
+    /// a model whose ζ table is the checked-in one solves no shape directly (building
+    /// the solver, a QR factor and a quadrature rule, costs more than a steady state).
+    solver: OnceLock<ShapeSolver>,
     /// `None` when the configuration asks for direct solves (`interpolate = false`).
     table: Option<Arc<ShapeTable>>,
     /// Sample angles for the band-minimum scan, `cos nθ` (n = 0..N) and `sin θ` at
@@ -203,13 +206,11 @@ impl NumericalModel {
     /// its table here, whole (tens of milliseconds).
     pub fn new(config: NumericalConfig) -> Result<Self, SolverError> {
         config.validate()?;
-        let solver = ShapeSolver::new(
-            config.harmonics,
-            config.collocation_points,
-            config.theta_quadrature,
-        );
+        let solver = OnceLock::new();
         let table = if config.interpolate {
-            Some(ShapeTable::for_key(&solver, TableKey::of(&config))?)
+            Some(ShapeTable::for_key(TableKey::of(&config), || {
+                solver.get_or_init(|| series_solver(&config))
+            })?)
         } else {
             None
         };
@@ -295,12 +296,7 @@ impl NumericalModel {
     #[doc(hidden)]
     pub fn fresh_table_bytes(config: &NumericalConfig) -> Result<Vec<u8>, SolverError> {
         config.validate()?;
-        let solver = ShapeSolver::new(
-            config.harmonics,
-            config.collocation_points,
-            config.theta_quadrature,
-        );
-        Ok(ShapeTable::build_all(&solver, TableKey::of(config))?.to_bytes())
+        Ok(ShapeTable::build_all(&series_solver(config), TableKey::of(config))?.to_bytes())
     }
 
     /// The configuration in use.
@@ -308,11 +304,16 @@ impl NumericalModel {
         &self.config
     }
 
+    /// The series solver, made at the first direct shape solve.
+    fn solver(&self) -> &ShapeSolver {
+        self.solver.get_or_init(|| series_solver(&self.config))
+    }
+
     /// Direct (non-interpolated) shape for `ζ ∈ (0, 1]`: least-squares series
     /// and shape integrals (MODEL.md §4, §7 item 1). Independent of `ā`, `Pe0`.
     pub fn shape(&self, zeta: f64) -> Result<ContactShape, SolverError> {
         check_zeta(zeta)?;
-        Ok(self.solver.solve(zeta)?)
+        Ok(self.solver().solve(zeta)?)
     }
 
     /// Shape from the interpolation table (for validation against [`Self::shape`]).
@@ -366,8 +367,8 @@ impl NumericalModel {
         if let Some(table) = &self.table {
             table.eval(zeta, out)
         } else {
-            let (alpha, beta, _, _) = self.solver.coefficients(zeta)?;
-            let (l, k) = self.solver.lift_and_indentation(zeta, &alpha, &beta);
+            let (alpha, beta, _, _) = self.solver().coefficients(zeta)?;
+            let (l, k) = self.solver().lift_and_indentation(zeta, &alpha, &beta);
             out.zeta = zeta;
             out.alpha = alpha;
             out.beta = beta;
@@ -381,9 +382,18 @@ impl NumericalModel {
     fn dissipation_of(&self, d: &ShapeData) -> f64 {
         match d.i {
             Some(i) => i,
-            None => self.solver.dissipation(d.zeta, &d.alpha),
+            None => self.solver().dissipation(d.zeta, &d.alpha),
         }
     }
+}
+
+/// The series solver of `config`'s discretization (MODEL.md §7 item 1).
+fn series_solver(config: &NumericalConfig) -> ShapeSolver {
+    ShapeSolver::new(
+        config.harmonics,
+        config.collocation_points,
+        config.theta_quadrature,
+    )
 }
 
 fn check_pe0(pe0: f64) -> Result<(), SolverError> {

@@ -120,14 +120,17 @@ impl ShapeTable {
     }
 
     /// The table for `key`: the checked-in one when it was generated for this
-    /// discretization, else a fresh build.
-    pub(super) fn for_key(solver: &ShapeSolver, key: TableKey) -> Result<Arc<Self>, SolverError> {
+    /// discretization, else a fresh build by the series solver `solver()` gives.
+    pub(super) fn for_key<'s>(
+        key: TableKey,
+        solver: impl FnOnce() -> &'s ShapeSolver,
+    ) -> Result<Arc<Self>, SolverError> {
         static DEFAULT: OnceLock<Option<Arc<ShapeTable>>> = OnceLock::new();
         let checked_in =
             DEFAULT.get_or_init(|| Self::from_bytes(DEFAULT_TABLE_BYTES).map(Arc::new));
         match checked_in {
             Some(table) if table.key == key => Ok(Arc::clone(table)),
-            _ => Self::build_all(solver, key).map(Arc::new),
+            _ => Self::build_all(solver(), key).map(Arc::new),
         }
     }
 
@@ -156,35 +159,30 @@ impl ShapeTable {
 
     /// Parse [`Self::to_bytes`]; `None` for an empty, foreign or truncated file.
     pub(super) fn from_bytes(bytes: &[u8]) -> Option<Self> {
-        let mut words = bytes
-            .chunks_exact(8)
-            .map(|c| u64::from_le_bytes(c.try_into().expect("chunks of 8")));
-        let mut next = || words.next();
-        if next()? != TABLE_MAGIC {
+        let mut words = Words(bytes);
+        if words.next()? != TABLE_MAGIC {
             return None;
         }
         let key = TableKey {
-            harmonics: next()? as usize,
-            collocation_points: next()? as usize,
-            theta_quadrature: next()? as usize,
-            zeta_min: f64::from_bits(next()?),
+            harmonics: words.next()? as usize,
+            collocation_points: words.next()? as usize,
+            theta_quadrature: words.next()? as usize,
+            zeta_min: f64::from_bits(words.next()?),
         };
-        let nq = next()? as usize;
+        let nq = words.next()? as usize;
         if nq != 2 * (key.harmonics + 1) + 3 {
             return None;
         }
-        let count = next()? as usize;
+        let count = words.next()? as usize;
         let mut panels = Vec::with_capacity(count.min(64));
         for _ in 0..count {
-            let lo = f64::from_bits(next()?);
-            let hi = f64::from_bits(next()?);
-            let degree = next()? as usize;
+            let lo = f64::from_bits(words.next()?);
+            let hi = f64::from_bits(words.next()?);
+            let degree = words.next()? as usize;
             if !(1..=128).contains(&degree) {
                 return None;
             }
-            let coef = (0..(degree + 1) * nq)
-                .map(|_| next().map(f64::from_bits))
-                .collect::<Option<Vec<f64>>>()?;
+            let coef = words.floats((degree + 1) * nq)?;
             panels.push(Panel {
                 lo,
                 hi,
@@ -340,6 +338,34 @@ impl ShapeTable {
         out.k = acc[2 * n1 + 1];
         out.i = Some(acc[2 * n1 + 2]);
         Ok(())
+    }
+}
+
+/// Little-endian 64-bit words read from the front of a byte slice.
+struct Words<'a>(&'a [u8]);
+
+impl Words<'_> {
+    fn next(&mut self) -> Option<u64> {
+        let (word, rest) = self.0.split_first_chunk::<8>()?;
+        self.0 = rest;
+        Some(u64::from_le_bytes(*word))
+    }
+
+    /// The next `count` words as floats, in one pass over their bytes (the table's
+    /// 10⁴ coefficients are read at every start of a process that uses the model).
+    fn floats(&mut self, count: usize) -> Option<Vec<f64>> {
+        let len = count.checked_mul(8)?;
+        if self.0.len() < len {
+            return None;
+        }
+        let (floats, rest) = self.0.split_at(len);
+        self.0 = rest;
+        Some(
+            floats
+                .chunks_exact(8)
+                .map(|c| f64::from_le_bytes(c.try_into().expect("chunks of 8")))
+                .collect(),
+        )
     }
 }
 

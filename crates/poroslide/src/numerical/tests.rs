@@ -532,6 +532,22 @@ fn sweeps_are_bit_identical_in_any_order_and_on_any_thread_count() {
     }
 }
 
+/// The table file reads back to the same words, and an empty, foreign or truncated
+/// one is refused.
+#[test]
+fn table_file_round_trips_and_refuses_truncated_files() {
+    let table = ShapeTable::from_bytes(DEFAULT_TABLE_BYTES).unwrap();
+    assert_eq!(table.to_bytes(), DEFAULT_TABLE_BYTES);
+    let bytes = DEFAULT_TABLE_BYTES;
+    assert!(ShapeTable::from_bytes(&[]).is_none());
+    assert!(ShapeTable::from_bytes(&bytes[..bytes.len() - 8]).is_none());
+    assert!(ShapeTable::from_bytes(&bytes[..bytes.len() - 1]).is_none());
+    assert!(ShapeTable::from_bytes(&bytes[..100]).is_none());
+    let mut foreign = bytes.to_vec();
+    foreign[0] ^= 1;
+    assert!(ShapeTable::from_bytes(&foreign).is_none());
+}
+
 /// The checked-in table of the default discretization is what a fresh build
 /// gives (regenerate it with `cargo run -p poroslide --example shape_table`).
 #[test]
@@ -559,7 +575,7 @@ fn checked_in_table_matches_a_fresh_build() {
     let m = NumericalModel::new(config.clone()).unwrap();
     assert!(Arc::ptr_eq(
         m.table.as_ref().unwrap(),
-        &ShapeTable::for_key(&m.solver, TableKey::of(&config)).unwrap()
+        &ShapeTable::for_key(TableKey::of(&config), || m.solver()).unwrap()
     ));
 }
 
