@@ -23,6 +23,10 @@ use poroslide_figures::{compare_figure, figures, plot};
 
 use std::process::ExitCode;
 
+/// The process's allocator (Cargo.toml says why).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use clap::FromArgMatches;
 
 use cli::{Cli, Command};

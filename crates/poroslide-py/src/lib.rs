@@ -12,6 +12,11 @@
 
 use pyo3::prelude::*;
 
+/// The allocator of the extension's Rust allocations: a streamed image stack's megabyte
+/// frames stay with it instead of going back to the kernel every frame.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod convert;
 mod fits;
 mod frozen;
