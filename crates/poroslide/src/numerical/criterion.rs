@@ -72,7 +72,8 @@ impl NumericalModel {
         let quotient = &q[1..];
         // The contour end (d = 0: Q(ρ̄) = q'(ρ̄)) and the band's inner end, with the
         // slope dμ/dd = (−q'(ρ̄ − d) − μ)/(1 − ρ̄ + d), q'(r) = Q(r) + (r − ρ̄) Q'(r).
-        let at_contour = band_margin(rho, 0.0, poly(quotient, rho));
+        let q_contour = poly(quotient, rho);
+        let at_contour = band_margin(rho, 0.0, q_contour);
         let depth = mp.depth.min(rho);
         if depth <= 0.0 {
             return at_contour;
@@ -81,7 +82,7 @@ impl NumericalModel {
         let at_end = band_margin(rho, depth, q_in);
         let slope_at_end = (depth * dq_in - q_in - at_end) / (1.0 - rho + depth);
         let mut best = at_end.min(at_contour);
-        if slope_at_end > 0.0 {
+        if slope_at_end > 0.0 && falls_from_contour(quotient, rho, q_contour, at_contour) {
             // Interior minimum: golden/parabolic search on [0, D].
             let mu = |dd: f64| band_margin(rho, dd, poly(quotient, rho - dd));
             let (_, interior) = brent_min(mu, 0.0, depth, 1e-10 * depth, 60);
@@ -258,5 +259,55 @@ impl NumericalModel {
             upd(&mut best, t, v);
         }
         best
+    }
+}
+
+/// Whether the band margin `μ(d)` of a ray (MODEL.md §7 item 3) falls as it leaves
+/// the contour, `dμ/dd < 0` at `d = 0`: with `μ` rising at the band's inner end too,
+/// only such a ray has its minimum inside the band. Where `μ` rises at both ends the
+/// contour's value is the band's minimum, the one a Brent search along the band
+/// converges on (a search that costs 43 evaluations of the ray polynomial). With `Q`
+/// the quotient of [`band_margin`] and `ε = 1 − ρ̄`, the slope is
+/// `(−Q(ρ̄) − μ(0))/ε` (`q_contour = Q(ρ̄)`, `at_contour = μ(0)`); on the footprint's
+/// edge (`ε = 0`, where `μ(d) = −Q(ρ̄ − d)`) it is `Q'(ρ̄)`.
+fn falls_from_contour(quotient: &[f64], rho: f64, q_contour: f64, at_contour: f64) -> bool {
+    let eps = 1.0 - rho;
+    let slope = if eps > 0.0 {
+        (-q_contour - at_contour) / eps
+    } else {
+        poly_and_slope(quotient, rho).1
+    };
+    // (a NaN slope keeps the search)
+    slope < 0.0 || slope.is_nan()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The slope's sign against a finite difference of the band margin itself, on
+    /// quotients `Q(r) = c0 + c1 r + c2 r²`, inside the footprint and on its edge.
+    #[test]
+    fn the_contour_slope_is_the_band_margins() {
+        let mut verdicts = [0; 2];
+        for rho in [1.0, 0.999, 0.97, 0.8] {
+            for quotient in [
+                [0.5, -3.0, 1.0],
+                [-2.0, 0.3, 0.0],
+                [-2.2, 0.3, 0.1],
+                [4.0, 1.0, -2.0],
+                [-3.5, 0.2, 0.0],
+                [-4.0, 1.0, -0.5],
+            ] {
+                let mu = |d: f64| band_margin(rho, d, poly(&quotient, rho - d));
+                let h = 1e-7;
+                let slope = (mu(2.0 * h) - mu(h)) / h;
+                let q_contour = poly(&quotient, rho);
+                let falls = falls_from_contour(&quotient, rho, q_contour, mu(0.0));
+                assert_eq!(falls, slope < 0.0, "ρ̄ = {rho}, Q = {quotient:?}: {slope}");
+                verdicts[usize::from(falls)] += 1;
+            }
+        }
+        assert!(verdicts.iter().all(|&n| n > 0), "{verdicts:?}");
     }
 }
