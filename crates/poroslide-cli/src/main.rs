@@ -23,15 +23,31 @@ use poroslide_figures::{compare_figure, figures, plot};
 
 use std::process::ExitCode;
 
-/// The process's allocator (Cargo.toml says why).
-#[global_allocator]
-static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 use clap::FromArgMatches;
 
 use cli::{Cli, Command};
 
+/// Keeps glibc's malloc from handing freed blocks back to the kernel: a streamed image
+/// stack frees and allocates a frame's megabyte buffers every frame, and with glibc's
+/// defaults each of them is unmapped (or trimmed from the heap's top) and faulted in
+/// again, ≈ 40 000 page faults and a quarter of the CPU time of a 100-frame stack.
+/// Blocks below 32 MiB come from the heap, and up to 128 MiB of free heap is kept.
+/// Other allocators (other targets) keep freed memory on their own.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn keep_freed_memory() {
+    // SAFETY: `mallopt` only sets the allocator's parameters; it is called first in
+    // `main`, before any other thread exists.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 128 << 20);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn keep_freed_memory() {}
+
 fn main() -> ExitCode {
+    keep_freed_memory();
     let mut command = options::command();
     let parsed = command
         .try_get_matches_from_mut(std::env::args_os())

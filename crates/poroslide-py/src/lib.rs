@@ -13,7 +13,9 @@
 use pyo3::prelude::*;
 
 /// The allocator of the extension's Rust allocations: a streamed image stack's megabyte
-/// frames stay with it instead of going back to the kernel every frame.
+/// frames stay with it instead of going back to the kernel every frame. (The CLI gets
+/// the same from glibc's malloc by setting its parameters, a process-wide setting that
+/// an extension leaves to its host.)
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
