@@ -228,12 +228,17 @@ pub(crate) fn ray_margin_arg_x4(
     let g = &rc.gamma;
     let n1 = g.len().max(4);
     let ns = samples.max(2);
-    buf.clear();
     // Q of lane l in buf[l n1..(l + 1) n1]; c (lane-interleaved, two zero rows of
-    // padding) after them; then the band scratch.
-    buf.resize(4 * n1 + 4 * (n1 + 2) + 8 * ns, 0.0);
+    // padding) after them; then the band scratch. Only c's rows past the
+    // coefficients are zeroed (every other value is written before it is read): the
+    // whole buffer's zeroing cost as much as a tenth of a free-line solve.
+    let need = 4 * n1 + 4 * (n1 + 2) + 8 * ns;
+    if buf.len() < need {
+        buf.resize(need, 0.0);
+    }
     let (qs, rest) = buf.split_at_mut(4 * n1);
     let (c, scratch) = rest.split_at_mut(4 * (n1 + 2));
+    c[4 * g.len()..].fill(0.0);
     let co = theta.map(f64::cos);
     let mut cos = co.map(CosMultiples::new);
     for (k, gp) in g.chunks(2).enumerate() {
