@@ -4,7 +4,7 @@
 //! local and verified minima.
 
 use super::*;
-use crate::numerics::{poly, poly_and_slope};
+use crate::numerics::{poly, poly_and_slope, poly_and_slope_interleaved, poly_interleaved};
 use crate::physics::edge::band_margin;
 use std::f64::consts::FRAC_PI_2;
 
@@ -17,7 +17,7 @@ impl NumericalModel {
     /// `coef`: the ray-independent coefficients `A α_n + B β_n` of
     /// [`Self::ray_coefficients`]; `sample`: the index `j` when `theta` is the sample
     /// angle `samples[j]`, whose `cos nθ` and `sin θ` are tabulated; `buf`: scratch of
-    /// length ≥ max(N + 1, 4).
+    /// length ≥ 2 max(N + 1, 4).
     pub(super) fn ray_min(
         &self,
         d: &ShapeData,
@@ -27,68 +27,114 @@ impl NumericalModel {
         mp: MarginParams,
         buf: &mut [f64],
     ) -> f64 {
+        self.ray_min_lanes(d, coef, [theta], [sample], mp, buf)[0]
+    }
+
+    /// [`Self::ray_min`] of `L` rays at once (`buf`: scratch of length
+    /// ≥ `(L + 1) max(N + 1, 4)`). Each ray takes the operations it takes alone, in the same
+    /// order (the same bits); what the lanes share is the loops: a ray's deflation and
+    /// Horner sums are chains of dependent steps, and `L` independent rays interleaved
+    /// run in about the time of one.
+    pub(super) fn ray_min_lanes<const L: usize>(
+        &self,
+        d: &ShapeData,
+        coef: &[f64],
+        theta: [f64; L],
+        sample: [Option<usize>; L],
+        mp: MarginParams,
+        buf: &mut [f64],
+    ) -> [f64; L] {
         let n1 = self.config.harmonics + 1;
-        let (cos_t, rho) = match sample {
-            Some(j) => {
-                let cos_t = self.sample_cos[j * n1 + 1];
-                (
-                    cos_t,
-                    contact_radius_at(d.zeta, cos_t, || self.sample_sin[j]),
-                )
-            }
-            None => {
-                let cos_t = theta.cos();
-                (cos_t, contact_radius_at(d.zeta, cos_t, || theta.sin()))
-            }
-        };
-        let q = &mut buf[..n1.max(4)];
-        q[n1..].iter_mut().for_each(|v| *v = 0.0);
-        match sample {
-            Some(j) => {
-                let cs = &self.sample_cos[j * n1..(j + 1) * n1];
-                for n in 0..n1 {
-                    q[n] = coef[n] * cs[n];
+        let width = n1.max(4);
+        let (mut cos_t, mut rho) = ([0.0; L], [0.0; L]);
+        for l in 0..L {
+            (cos_t[l], rho[l]) = match sample[l] {
+                Some(j) => {
+                    let c = self.sample_cos[j * n1 + 1];
+                    (c, contact_radius_at(d.zeta, c, || self.sample_sin[j]))
                 }
-            }
-            None => {
-                let (mut cp, mut cc) = (cos_t, 1.0);
-                for n in 0..n1 {
-                    q[n] = coef[n] * cc;
-                    let nx = 2.0 * cos_t * cc - cp;
-                    cp = cc;
-                    cc = nx;
+                None => {
+                    let c = theta[l].cos();
+                    (c, contact_radius_at(d.zeta, c, || theta[l].sin()))
                 }
-            }
+            };
         }
-        q[0] += 2.0 * mp.b + 1.0;
-        q[1] += mp.a * cos_t;
-        q[2] -= 2.0 * mp.b + 1.0;
-        q[3] -= mp.a * cos_t;
+        // The rays' polynomials interleaved, q[n L + l] the coefficient n of ray l;
+        // after them, one ray's quotient laid out alone for a search along its band.
+        let (lanes, single) = buf[..(L + 1) * width].split_at_mut(L * width);
+        for n in n1..width {
+            lanes[n * L..(n + 1) * L].fill(0.0);
+        }
+        for l in 0..L {
+            match sample[l] {
+                Some(j) => {
+                    let cs = &self.sample_cos[j * n1..(j + 1) * n1];
+                    for n in 0..n1 {
+                        lanes[n * L + l] = coef[n] * cs[n];
+                    }
+                }
+                None => {
+                    let (mut cp, mut cc) = (cos_t[l], 1.0);
+                    for n in 0..n1 {
+                        lanes[n * L + l] = coef[n] * cc;
+                        let nx = 2.0 * cos_t[l] * cc - cp;
+                        cp = cc;
+                        cc = nx;
+                    }
+                }
+            }
+            lanes[l] += 2.0 * mp.b + 1.0;
+            lanes[L + l] += mp.a * cos_t[l];
+            lanes[2 * L + l] -= 2.0 * mp.b + 1.0;
+            lanes[3 * L + l] -= mp.a * cos_t[l];
+        }
         // Deflate in place, q(r) = (r − ρ̄) Q(r) + q(ρ̄): afterwards q[0] = q(ρ̄) and
         // q[1..] holds Q, whose values give μ without cancellation at small depths.
-        for i in (0..q.len() - 1).rev() {
-            q[i] += rho * q[i + 1];
+        let mut rows = lanes.rchunks_exact_mut(L);
+        let mut carry: [f64; L] = rows
+            .next()
+            .and_then(|row| <[f64; L]>::try_from(&*row).ok())
+            .expect("a row of L");
+        for row in rows {
+            for l in 0..L {
+                let v = row[l] + rho[l] * carry[l];
+                row[l] = v;
+                carry[l] = v;
+            }
         }
-        let quotient = &q[1..];
+        let quotients = &lanes[L..];
         // The contour end (d = 0: Q(ρ̄) = q'(ρ̄)) and the band's inner end, with the
         // slope dμ/dd = (−q'(ρ̄ − d) − μ)/(1 − ρ̄ + d), q'(r) = Q(r) + (r − ρ̄) Q'(r).
-        let q_contour = poly(quotient, rho);
-        let at_contour = band_margin(rho, 0.0, q_contour);
-        let depth = mp.depth.min(rho);
-        if depth <= 0.0 {
-            return at_contour;
-        }
-        let (q_in, dq_in) = poly_and_slope(quotient, rho - depth);
-        let at_end = band_margin(rho, depth, q_in);
-        let slope_at_end = (depth * dq_in - q_in - at_end) / (1.0 - rho + depth);
-        let mut best = at_end.min(at_contour);
-        if slope_at_end > 0.0 && falls_from_contour(quotient, rho, q_contour, at_contour) {
-            // Interior minimum: golden/parabolic search on [0, D].
-            let mu = |dd: f64| band_margin(rho, dd, poly(quotient, rho - dd));
-            let (_, interior) = brent_min(mu, 0.0, depth, 1e-10 * depth, 60);
-            best = best.min(interior);
-        }
-        best
+        let q_contour = poly_interleaved(quotients, rho);
+        let depth: [f64; L] = std::array::from_fn(|l| mp.depth.min(rho[l]));
+        let inner_points: [f64; L] = std::array::from_fn(|l| rho[l] - depth[l]);
+        let inner = poly_and_slope_interleaved(quotients, inner_points);
+        std::array::from_fn(|l| {
+            let (rho, depth) = (rho[l], depth[l]);
+            let at_contour = band_margin(rho, 0.0, q_contour[l]);
+            if depth <= 0.0 {
+                return at_contour;
+            }
+            let (q_in, dq_in) = inner[l];
+            let at_end = band_margin(rho, depth, q_in);
+            let slope_at_end = (depth * dq_in - q_in - at_end) / (1.0 - rho + depth);
+            let mut best = at_end.min(at_contour);
+            if slope_at_end > 0.0 {
+                let quotient = &mut single[..width - 1];
+                for (k, v) in quotient.iter_mut().enumerate() {
+                    *v = quotients[k * L + l];
+                }
+                let quotient = &*quotient;
+                if !falls_from_contour(quotient, rho, q_contour[l], at_contour) {
+                    return best;
+                }
+                // Interior minimum: golden/parabolic search on [0, D].
+                let mu = |dd: f64| band_margin(rho, dd, poly(quotient, rho - dd));
+                let (_, interior) = brent_min(mu, 0.0, depth, 1e-10 * depth, 60);
+                best = best.min(interior);
+            }
+            best
+        })
     }
 
     /// The harmonic coefficients of the ray polynomial that do not depend on the
@@ -111,9 +157,11 @@ impl NumericalModel {
         }
     }
 
-    /// Scratch for [`Self::margin`]: the ray coefficients, then the ray polynomial.
+    /// Scratch for [`Self::margin`]: the ray coefficients, then the ray polynomials
+    /// of four rays and one ray's quotient.
     pub(super) fn margin_scratch(&self) -> Vec<f64> {
-        vec![0.0; 2 * (self.config.harmonics + 1) + 4]
+        let n1 = self.config.harmonics + 1;
+        vec![0.0; n1 + 5 * n1.max(4)]
     }
 
     /// `M(ζ)`: the band minimum over the scope (MODEL.md §7 item 3). With a
@@ -133,8 +181,7 @@ impl NumericalModel {
         let h = PI / (2 * self.config.contour_samples) as f64;
         match (self.config.edge.scope, hint) {
             (EdgeScope::Axis, _) => {
-                let m0 = self.ray_min(d, coef, 0.0, Some(0), mp, buf);
-                let m1 = self.ray_min(d, coef, PI, Some(1), mp, buf);
+                let [m0, m1] = self.ray_min_lanes(d, coef, [0.0, PI], [Some(0), Some(1)], mp, buf);
                 if m1 <= m0 {
                     (m1, PI)
                 } else {
@@ -146,9 +193,24 @@ impl NumericalModel {
                 (v, t)
             }
             (EdgeScope::Contour, None) => {
-                let values: Vec<f64> = (0..ns)
-                    .map(|j| self.ray_min(d, coef, self.samples[j], Some(j), mp, buf))
-                    .collect();
+                // The sample rays four at a time (the same values as one at a time).
+                let mut values = vec![0.0; ns];
+                let mut quads = values.chunks_exact_mut(4);
+                for (k, v) in (&mut quads).enumerate() {
+                    let j: [usize; 4] = std::array::from_fn(|l| 4 * k + l);
+                    v.copy_from_slice(&self.ray_min_lanes(
+                        d,
+                        coef,
+                        j.map(|j| self.samples[j]),
+                        j.map(Some),
+                        mp,
+                        buf,
+                    ));
+                }
+                let rest = ns - quads.into_remainder().len();
+                for j in rest..ns {
+                    values[j] = self.ray_min(d, coef, self.samples[j], Some(j), mp, buf);
+                }
                 let mut best = (f64::INFINITY, 0.0);
                 for (j, &v) in values.iter().enumerate() {
                     if v < best.0 {
@@ -218,10 +280,9 @@ impl NumericalModel {
         (lo, hi): (f64, f64),
         buf: &mut [f64],
     ) -> (f64, f64) {
-        let mut f = |t: f64| self.ray_min(d, coef, t, None, mp, buf);
         let eps = (2e-4f64).min(0.25 * (th0 - lo).min(hi - th0));
         let mut c = th0;
-        let mut fc = f(c);
+        let mut fc = self.ray_min(d, coef, c, None, mp, buf);
         let mut best = (c, fc);
         let upd = |best: &mut (f64, f64), t: f64, v: f64| {
             if v < best.1 {
@@ -231,8 +292,8 @@ impl NumericalModel {
         let mut converged = false;
         if eps > 0.0 {
             for _ in 0..8 {
-                let fm = f(c - eps);
-                let fp = f(c + eps);
+                let [fm, fp] =
+                    self.ray_min_lanes(d, coef, [c - eps, c + eps], [None, None], mp, buf);
                 upd(&mut best, c - eps, fm);
                 upd(&mut best, c + eps, fp);
                 let c2 = fp + fm - 2.0 * fc;
@@ -244,7 +305,7 @@ impl NumericalModel {
                     break;
                 }
                 let t = c + step;
-                let ft = f(t);
+                let ft = self.ray_min(d, coef, t, None, mp, buf);
                 upd(&mut best, t, ft);
                 if step.abs() <= eps {
                     converged = true;
@@ -255,7 +316,8 @@ impl NumericalModel {
             }
         }
         if !converged {
-            let (t, v) = brent_min(&mut f, lo, hi, 1e-6, 40);
+            let f = |t: f64| self.ray_min(d, coef, t, None, mp, buf);
+            let (t, v) = brent_min(f, lo, hi, 1e-6, 40);
             upd(&mut best, t, v);
         }
         best

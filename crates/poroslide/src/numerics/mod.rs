@@ -9,5 +9,8 @@ mod root;
 
 pub(crate) use least_squares::LsStep;
 pub(crate) use minimize::{brent_min, parabolic_min};
-pub(crate) use polynomial::{bracketed_root, horner_many, poly, poly_and_slope, CosMultiples};
+pub(crate) use polynomial::{
+    bracketed_root, horner_many, poly, poly_and_slope, poly_and_slope_interleaved,
+    poly_interleaved, CosMultiples,
+};
 pub(crate) use root::brent_root;

@@ -92,6 +92,61 @@ pub(crate) fn horner_block<const L: usize>(coef: &[f64], xs: &[f64; L]) -> [f64;
     out
 }
 
+/// [`poly`] of `L` polynomials of one length, each at its own point, their
+/// coefficients interleaved (`coef[k L + l]`: coefficient `k` of polynomial `l`): the
+/// same operations per polynomial as [`poly`] (the same bits), their chains side by
+/// side.
+#[inline(always)]
+pub(crate) fn poly_interleaved<const L: usize>(coef: &[f64], xs: [f64; L]) -> [f64; L] {
+    let y = xs.map(|x| x * x);
+    let mut pairs = coef.chunks_exact(2 * L);
+    let mut e = [0.0; L];
+    if let Ok(last) = <&[f64; L]>::try_from(pairs.remainder()) {
+        e = *last;
+    }
+    let mut o = [0.0; L];
+    for pr in pairs.by_ref().rev() {
+        let (even, odd) = pr.split_at(L);
+        for l in 0..L {
+            e[l] = e[l] * y[l] + even[l];
+            o[l] = o[l] * y[l] + odd[l];
+        }
+    }
+    std::array::from_fn(|l| e[l] + xs[l] * o[l])
+}
+
+/// [`poly_and_slope`] of `L` polynomials of one length, each at its own point, their
+/// coefficients interleaved as in [`poly_interleaved`] (the same bits as one at a
+/// time).
+#[inline(always)]
+pub(crate) fn poly_and_slope_interleaved<const L: usize>(
+    coef: &[f64],
+    xs: [f64; L],
+) -> [(f64, f64); L] {
+    let y = xs.map(|x| x * x);
+    let mut pairs = coef.chunks_exact(2 * L);
+    let mut e = [0.0; L];
+    if let Ok(last) = <&[f64; L]>::try_from(pairs.remainder()) {
+        e = *last;
+    }
+    let (mut o, mut de, mut d_o) = ([0.0; L], [0.0; L], [0.0; L]);
+    for pr in pairs.by_ref().rev() {
+        let (even, odd) = pr.split_at(L);
+        for l in 0..L {
+            de[l] = de[l] * y[l] + e[l];
+            e[l] = e[l] * y[l] + even[l];
+            d_o[l] = d_o[l] * y[l] + o[l];
+            o[l] = o[l] * y[l] + odd[l];
+        }
+    }
+    std::array::from_fn(|l| {
+        (
+            e[l] + xs[l] * o[l],
+            2.0 * xs[l] * de[l] + o[l] + 2.0 * y[l] * d_o[l],
+        )
+    })
+}
+
 /// The root of the polynomial `coef` in `[a, b]` where it changes sign (`fa`, `fb` of
 /// opposite signs): Newton from the secant point, kept in the bracket by bisection,
 /// to ~1e-15 (the integral of `|f|` depends on the root only to second order).
@@ -157,6 +212,28 @@ impl CosMultiples {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Interleaved polynomials give each polynomial's own sums, bit for bit.
+    #[test]
+    fn interleaved_polynomials_are_each_polynomials_sums() {
+        for n in [1usize, 2, 5, 8, 41] {
+            let coefs: Vec<Vec<f64>> = (0..3)
+                .map(|l| (0..n).map(|k| ((k * 7 + l * 3) as f64).sin()).collect())
+                .collect();
+            let interleaved: Vec<f64> = (0..n)
+                .flat_map(|k| coefs.iter().map(move |c| c[k]))
+                .collect();
+            let xs = [0.93, -0.41, 1.07];
+            let values = poly_interleaved(&interleaved, xs);
+            let with_slopes = poly_and_slope_interleaved(&interleaved, xs);
+            for l in 0..3 {
+                assert_eq!(values[l].to_bits(), poly(&coefs[l], xs[l]).to_bits());
+                let (v, s) = poly_and_slope(&coefs[l], xs[l]);
+                assert_eq!(with_slopes[l].0.to_bits(), v.to_bits());
+                assert_eq!(with_slopes[l].1.to_bits(), s.to_bits());
+            }
+        }
+    }
 
     /// The split Horner sums agree with the plain one (value, slope, many points).
     #[test]
