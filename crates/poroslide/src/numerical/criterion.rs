@@ -65,24 +65,28 @@ impl NumericalModel {
         for n in n1..width {
             lanes[n * L..(n + 1) * L].fill(0.0);
         }
+        // `cos nθ` tabulated at the sample angles, by its recurrence elsewhere (the
+        // rays' recurrences side by side: each is a chain of dependent steps).
         for l in 0..L {
-            match sample[l] {
-                Some(j) => {
-                    let cs = &self.sample_cos[j * n1..(j + 1) * n1];
-                    for n in 0..n1 {
-                        lanes[n * L + l] = coef[n] * cs[n];
-                    }
-                }
-                None => {
-                    let (mut cp, mut cc) = (cos_t[l], 1.0);
-                    for n in 0..n1 {
-                        lanes[n * L + l] = coef[n] * cc;
-                        let nx = 2.0 * cos_t[l] * cc - cp;
-                        cp = cc;
-                        cc = nx;
-                    }
+            if let Some(j) = sample[l] {
+                let cs = &self.sample_cos[j * n1..(j + 1) * n1];
+                for n in 0..n1 {
+                    lanes[n * L + l] = coef[n] * cs[n];
                 }
             }
+        }
+        let (mut cp, mut cc) = (cos_t, [1.0; L]);
+        for n in 0..n1 {
+            for l in 0..L {
+                if sample[l].is_none() {
+                    lanes[n * L + l] = coef[n] * cc[l];
+                    let nx = 2.0 * cos_t[l] * cc[l] - cp[l];
+                    cp[l] = cc[l];
+                    cc[l] = nx;
+                }
+            }
+        }
+        for l in 0..L {
             lanes[l] += 2.0 * mp.b + 1.0;
             lanes[L + l] += mp.a * cos_t[l];
             lanes[2 * L + l] -= 2.0 * mp.b + 1.0;
