@@ -286,7 +286,15 @@ impl NumericalModel {
     ) -> (f64, f64) {
         let eps = (2e-4f64).min(0.25 * (th0 - lo).min(hi - th0));
         let mut c = th0;
-        let mut fc = self.ray_min(d, coef, c, None, mp, buf);
+        // The start and its first two neighbours are known at once: one call of
+        // three rays (the same values as three calls).
+        let (mut fc, mut first_pair) = if eps > 0.0 {
+            let [fc, fm, fp] =
+                self.ray_min_lanes(d, coef, [c, c - eps, c + eps], [None; 3], mp, buf);
+            (fc, Some([fm, fp]))
+        } else {
+            (self.ray_min(d, coef, c, None, mp, buf), None)
+        };
         let mut best = (c, fc);
         let upd = |best: &mut (f64, f64), t: f64, v: f64| {
             if v < best.1 {
@@ -296,8 +304,9 @@ impl NumericalModel {
         let mut converged = false;
         if eps > 0.0 {
             for _ in 0..8 {
-                let [fm, fp] =
-                    self.ray_min_lanes(d, coef, [c - eps, c + eps], [None, None], mp, buf);
+                let [fm, fp] = first_pair.take().unwrap_or_else(|| {
+                    self.ray_min_lanes(d, coef, [c - eps, c + eps], [None, None], mp, buf)
+                });
                 upd(&mut best, c - eps, fm);
                 upd(&mut best, c + eps, fp);
                 let c2 = fp + fm - 2.0 * fc;
