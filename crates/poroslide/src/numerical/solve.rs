@@ -94,10 +94,10 @@ impl NumericalModel {
         } else {
             Columns::WithoutBeta
         });
-        let mut buf = self.margin_scratch();
         let root = if circular {
             Root::circle()
         } else {
+            let mut buf = self.margin_scratch();
             let res = self.solve_root(
                 params,
                 step,
