@@ -3,39 +3,19 @@
 //! root, and the cosine multiples `cos nθ` by their recurrence.
 
 /// `Σ_k coef[k] x^k` as `E(x²) + x O(x²)` (even and odd coefficients): two
-/// independent Horner chains, half the latency of one.
+/// independent Horner chains, half the latency of one ([`poly_interleaved`] of one
+/// polynomial).
+#[inline]
 pub(crate) fn poly(coef: &[f64], x: f64) -> f64 {
-    let y = x * x;
-    let mut pairs = coef.chunks_exact(2);
-    let (mut e, mut o) = match pairs.remainder() {
-        [last] => (*last, 0.0),
-        _ => (0.0, 0.0),
-    };
-    // (an odd count leaves the top coefficient, an even one, as E's start)
-    for pr in pairs.by_ref().rev() {
-        e = e * y + pr[0];
-        o = o * y + pr[1];
-    }
-    e + x * o
+    poly_interleaved(coef, [x])[0]
 }
 
 /// [`poly`] and its derivative, `f = E + x O`, `f' = 2x E' + O + 2y O'` (`y = x²`):
-/// four chains of half the length instead of one Horner sweep's two dependent ones.
+/// four chains of half the length instead of one Horner sweep's two dependent ones
+/// ([`poly_and_slope_interleaved`] of one polynomial).
+#[inline]
 pub(crate) fn poly_and_slope(coef: &[f64], x: f64) -> (f64, f64) {
-    let y = x * x;
-    let mut pairs = coef.chunks_exact(2);
-    let (mut e, mut o) = match pairs.remainder() {
-        [last] => (*last, 0.0),
-        _ => (0.0, 0.0),
-    };
-    let (mut de, mut d_o) = (0.0, 0.0);
-    for pr in pairs.by_ref().rev() {
-        de = de * y + e;
-        e = e * y + pr[0];
-        d_o = d_o * y + o;
-        o = o * y + pr[1];
-    }
-    (e + x * o, 2.0 * x * de + o + 2.0 * y * d_o)
+    poly_and_slope_interleaved(coef, [x])[0]
 }
 
 /// `out[i] = Σ_k coef[k] x[i]^k`, all points in one sweep over the coefficients (bit
@@ -100,6 +80,7 @@ pub(crate) fn horner_block<const L: usize>(coef: &[f64], xs: &[f64; L]) -> [f64;
 pub(crate) fn poly_interleaved<const L: usize>(coef: &[f64], xs: [f64; L]) -> [f64; L] {
     let y = xs.map(|x| x * x);
     let mut pairs = coef.chunks_exact(2 * L);
+    // (an odd count leaves the top coefficients, an even one nothing, as E's start)
     let mut e = [0.0; L];
     if let Ok(last) = <&[f64; L]>::try_from(pairs.remainder()) {
         e = *last;
